@@ -1,0 +1,293 @@
+#!/usr/bin/env bash
+# Regenerate the LAMMPS reference outputs under reference/lammps/<case>/.
+#
+#   scripts/make-reference.sh                 # every case (pour_full takes minutes)
+#   scripts/make-reference.sh CASE...         # only these cases
+#   scripts/make-reference.sh --quick         # every case except pour_small and pour_full
+#   scripts/make-reference.sh --no-run CASE.. # only rewrite SOURCE.md from existing outputs
+#
+# Each case folder holds its deck in.<case> and any data.* file it reads; these
+# are the inputs and are never touched.  Everything else in the folder is an
+# output and is deleted before the case is rerun.  Every case runs serially
+# (one MPI rank, OMP_NUM_THREADS=1) with scripts/lmp (LAMMPS 22 Jul 2025).
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+REF="$ROOT/reference/lammps"
+LMP="$ROOT/scripts/lmp"
+SUMMARY="$ROOT/scripts/reference-summary.py"
+
+ALL_CASES=(
+    collide_hooke_history collide_hooke collide_hertz_history
+    collide_hertz_history_limit collide_periodic
+    wall_drop_legacy wall_drop_legacy_spin wall_drop_modern wall_xplane
+    pour_ranges pour_small pour_full
+)
+SLOW_CASES=(pour_small pour_full)
+
+die() { echo "make-reference: $*" >&2; exit 1; }
+
+# ---------------------------------------------------------------- descriptions
+# What each case checks; pasted at the top of its SOURCE.md.
+describe() {
+    case "$1" in
+    collide_hooke_history|collide_hooke|collide_hertz_history|collide_hertz_history_limit)
+        local law dt
+        case "$1" in
+        collide_hooke_history) dt=2e-4; law='`pair_style gran/hooke/history 5200 NULL 5.2 NULL 0.5 1` (Hooke normal spring, tangential spring with shear history; kt NULL = 2/7 kn, gamma_t NULL = gamma_n/2 and kept since dampflag = 1)' ;;
+        collide_hooke) dt=2e-4; law='`pair_style gran/hooke 5200 NULL 5.2 NULL 0.5 1` (no shear history: the tangential force is the damping term only, capped by Coulomb; it reaches the cap only at the very start and end of the contact)' ;;
+        collide_hertz_history) dt=5e-4; law='`pair_style gran/hertz/history 5200 NULL 60.0 NULL 0.5 1` (Hertzian: the whole Hooke force, normal and tangential, scaled by sqrt(overlap*R1*R2/(R1+R2)); gamma_n = 60 so that the damping makes the net normal force negative for the last 5 contact steps)' ;;
+        collide_hertz_history_limit) dt=5e-4; law='`pair_style gran/hertz/history 5200 NULL 60.0 NULL 0.5 1 limit_damping` (as collide_hertz_history, but the net normal force is clamped at zero: in the last 5 contact steps Fn = 0 and so Ft = 0, where collide_hertz_history has Fn < 0)' ;;
+        esac
+        cat <<EOT
+Two unequal spheres (type 1: d = 1.0, density 1.0, m = pi/6; type 2: d = 0.7, density 2.0,
+m = 0.35918...) with initial velocities and spins (\`data.collide\`: x1 = 0, v1 = (0.5, 0, 0),
+omega1 = (0, 0, 2.4); x2 = (0.81, 0.28, 0.1), v2 = (-0.5, 0, 0), omega2 = (0.5, 0, 2.4))
+collide obliquely in a big fixed box (\`boundary f f f\`, -10..10, \`units si\`, no gravity,
+\`comm_modify mode single vel yes\`, \`newton off\`, \`neighbor 0.2 bin\`, \`fix nve/sphere\`,
+dt = $dt, 300 steps). Pair law: $law.
+The spins make the contact slide (tangential force at the Coulomb cap, xmu = 0.5) for part
+of the contact and stick for the rest; see the per-step pattern below.
+
+Checks: pair forces and torques between unequal radii and masses (meff), the tangential
+history update and its rescaling at the cap, torques with two different radii, and the
+nve/sphere integration of x, v and omega.
+\`dump.collide\`: every step 0..300, id type x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz,
+sorted by id, %.17g. The forces in a row are the ones computed at that row's positions
+(end of the step, before the second half-kick). Step 0 rows are the input state with the
+setup forces (zero here: the spheres start apart).
+Thermo every 10 steps: step atoms ke c_rot (erotate/sphere), \`norm no\`, %.17g.
+EOT
+        ;;
+    collide_periodic)
+        cat <<'EOT'
+The same two spheres and law as collide_hooke_history (`gran/hooke/history 5200 NULL 5.2 NULL 0.5 1`,
+dt = 2e-4, 300 steps) in a periodic box 6 x 6 x 6 (`boundary p p p`, -3..3). The pair has the
+same relative position and velocity as in `data.collide`, shifted so that the contact is across
+the x, y and z faces (`data.collide_periodic`: x1 = (2.6, 2.85, 2.97), x2 = (-2.59, -2.87, -2.93)),
+plus a common drift vz = 2 for both, so atom 1 crosses the z face at step 76, in mid-contact
+(its iz goes 0 -> 1). Contact steps and the slide/stick pattern equal collide_hooke_history's.
+
+`neigh_modify delay 0 every 1 check no`: the lists are rebuilt every step, so every dumped
+position is wrapped into the box. (With the default `check yes`, LAMMPS only remaps an atom into
+the box at a rebuild: the dump then shows z > 3 for some steps. A test comparing positions
+with a code that wraps every step must either use this deck or compare modulo the box.)
+
+Checks: minimum-image contact geometry, ghost velocities/omegas across the boundary,
+keeping the shear history when an atom is wrapped while in contact, and image flags.
+`dump.collide`: every step, id type x y z ix iy iz vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz,
+sorted by id, %.17g.
+EOT
+        ;;
+    wall_drop_legacy|wall_drop_legacy_spin|wall_drop_modern)
+        local wall extra
+        case "$1" in
+        wall_drop_modern) wall='`fix wall/gran hooke/history 5200 NULL 5.2 NULL 0.5 0 zplane 0.0 NULL` (LAMMPS 2025'"'"'s own hooke/history wall, whose tangential spring is scaled by sqrt(overlap*R): not the 2013 law)' ;;
+        *) wall='`fix wall/gran granular hooke 5200 5.2 tangential linear_history 1485.7142857142858 0 0.5 damping mass_velocity zplane 0.0 NULL` (the 2013 law of `wall/gran 5200 NULL 5.2 NULL 0.5 0 zplane 0.0 2000.0`)' ;;
+        esac
+        case "$1" in
+        wall_drop_legacy_spin) extra='The bead starts with v = (0.3, 0.1, 0) and omega = (6, -9, 1) rad/s, so the contact point slips at about 5.7 m/s at the first impact: most contacts slide at the Coulomb cap for part of the time and stick for the rest (pattern column). The tangential spring also reverses the slip, so vx, vy and omegax, omegay change sign from one bounce to the next; omegaz never changes (no twisting torque).' ;;
+        wall_drop_modern) extra='Same start as wall_drop_legacy_spin (v = (0.3, 0.1, 0), omega = (6, -9, 1)). The normal motion is the same as in the legacy cases: z and vz in dump.bead are bit-identical in all three wall_drop cases (fz differs in its last bits in 21 of 3061 rows against wall_drop_legacy, 8 rows for wall_drop_legacy_spin), and a run of this deck without spin gives x, v, omega bit-identical to wall_drop_legacy. The tangential motion differs completely because of the sqrt(overlap*R) spring: compare the tables of this case and wall_drop_legacy_spin.' ;;
+        *) extra='Pure vertical drop (no horizontal velocity, no spin): normal law only.' ;;
+        esac
+        cat <<EOT
+One bead (d = 1, density 1, m = 0.5235987755982988) dropped from rest at z = 5 onto the floor
+$wall,
+gravity 1 along -z, \`units si\`, box -5..5 x -5..5 x -0.5..10 \`boundary p p f\`, \`atom_modify map array\`,
+pair gran/hooke/history 5200 NULL 5.2 NULL 0.5 0 (defined, never active with one bead),
+\`neighbor 0.2 bin\`, dt = 0.001, 40000 steps: 9 contacts.
+$extra
+
+Outputs: \`dump.bead\`: id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz (%.17g), written
+every step while z < 0.75 (within 0.25 of touching; \`dump_modify skip\`) and every 100 steps
+otherwise; fz includes gravity (-m). \`log.lammps\`: thermo every 100 steps (step atoms ke c_1 z vz, %.17g;
+ke is 0 throughout because thermo_temp has 3N-3 = 0 degrees of freedom for one atom).
+The key numbers list, for each contact (centre z < 0.5), the first and last step in contact
+and the velocity on the last step out of contact before it ("before") and on the first step
+out of contact after it ("after"). The "steps at Coulomb cap" count uses the wall force
+f - m*g from the dump.
+EOT
+        ;;
+    wall_xplane)
+        cat <<'EOT'
+Two beads (d = 1, density 1), each thrown (no gravity) at a side wall: bead 1 along -x at an
+`xplane -4.0 NULL` wall, bead 2 along +y at a `yplane NULL 4.0` wall, both with a tangential
+velocity component and spin, both walls in the legacy-equivalent form
+`wall/gran granular hooke 5200 5.2 tangential linear_history 1485.7142857142858 0 0.5 damping mass_velocity`.
+Box -10..10 fixed in x,y,z (`boundary f f f`), the beads far apart (no pair contact).
+The xplane wall has only a lower plane, the yplane wall only an upper plane (NULL = none).
+Bead 1: x = (-3.2, -5, 0), v = (-2, 0.5, 0.3), omega = (1, 5, -3.5); bead 2: x = (3, 3.2, 1),
+v = (0.4, 2, -0.6), omega = (-4, 0.5, 3). Both touch their wall at steps 151..181; bead 1
+slides at the Coulomb cap for most of it, bead 2 mostly sticks (pattern column).
+
+Checks: wall normal along x and along y (sign of dx for a lower and an upper plane),
+tangential history in the wall plane, torques. `dump.bead` every step, %.17g.
+EOT
+        ;;
+    pour_ranges)
+        cat <<'EOT'
+`fix pour 500 1 4767548 diam range 0.8 1.2 vol 0.3 100 dens 0.9 1.1 region slab` into a small
+periodic box (x, y -5..5 periodic, z -0.5..30 `fm`); slab = the whole x-y section (-5 5 -5 5) for
+z 8.0..13.2 (above the final pile, whose top is near z = 6), gravity 1 along -z, legacy-equivalent
+granular floor `zplane 0.0 NULL`, pair gran/hooke/history 5200 NULL 5.2 NULL 0.5 0,
+`neighbor 0.2 bin`, `neigh_modify delay 0`, dt 0.001, 12000 steps.
+The slab spans the periodic x and y width, so fix pour's overlap test needs minimum images.
+LAMMPS plans 172 per event (volume counted with d_max = 1.2) every 3225 steps, "500 by step
+6451", but random insertion fails before 172 twice (`Fewer insertions than requested`), so it
+takes 4 events: 165, 157, 172, 6.
+
+Checks: fix pour's schedule (the "Particle insertion:" line), its draw order with a radius
+draw (range) and a density draw per particle, the per-event counts, the positions,
+velocities, radii and masses of inserted atoms (bit for bit), and the early pile.
+`dump.pour.gz`: every 100 steps, id type x y z vx vy vz radius mass, sorted by id, %.17g
+(new atoms appear in the step-100 snapshot after each event: steps 1, 3226, 6451, 9676).
+Thermo every 100 steps: step atoms f_ins ke c_1 (`norm no`, `dynamic/dof yes`, %.17g).
+EOT
+        ;;
+    pour_small)
+        cat <<'EOT'
+The report's pour deck (Annexe C, deck 1) at reduced size: 2,000 beads in a 10 x 10 box
+(region reg block -5 5 -5 5 -0.5 200; slab block -4.5 4.5 -4.5 4.5 150 199), every other line
+as the report deck in modern syntax: gran/hooke/history 5200 NULL 5.2 NULL 0.5 0,
+legacy-equivalent granular wall zplane 0.0 2000.0, neighbor 0.2 bin, neigh_modify delay 0,
+timestep 0.001, fix pour seed 300719 diam one 1 vol 0.3 100 dens 1 1, comm_modify mode single vel yes,
+compute_modify thermo_temp dynamic/dof yes, thermo 1000 (step atoms ke c_1), lost ignore norm no.
+Run 60000 steps with the pour, unfix, then 50000 more (not shortened: the whole run takes under a minute).
+The xyz dump of the deck is kept (nom_du_fichier.xyz.gz, every 10000 steps, %g); no restart.
+
+Checks: the whole pour-and-settle pipeline at a size that runs in minutes; the final pile.
+`final.dump.gz`: the last step, id type x y z vx vy vz radius sorted by id, %.17g.
+Thermo format %.17g.
+EOT
+        ;;
+    pour_full)
+        cat <<'EOT'
+The whole report pour deck (Annexe C, deck 1, 10,000 beads in a 20 x 20 box) in LAMMPS 2025
+syntax: `comm_modify mode single vel yes`, the wall in the legacy-equivalent granular form
+(`wall/gran granular hooke 5200 5.2 tangential linear_history 1485.7142857142858 0 0.5 damping mass_velocity zplane 0.0 2000.0`),
+`diam one 1`, `region slab`, `compute_modify thermo_temp dynamic/dof yes`, restart into
+./initialisation (created first). The xyz dump is written gzipped (nom_du_fichier.xyz.gz,
+every 10000 steps, %g as LAMMPS writes it) and a full-precision final dump is added
+(final.dump.gz: id type x y z vx vy vz radius, sorted, %.17g). Thermo format %.17g.
+
+Checks: run time and memory of the real problem on one core, the final atom count and
+energies, the schedule line. The max RSS below is that of the largest process of the run
+(`/usr/bin/time -v` on scripts/lmp; the PyPI `lmp` is a Python launcher that starts the real
+binary as a child; a 2-atom case shows about 30 MB, the launcher and the binary at rest).
+The thermo line of step 60000 is printed twice (end of run 1, setup of run 2) and differs in
+the last digits (relative 2e-16 to 4e-16), most likely because the setup of run 2 re-sorts or
+re-lists the atoms and the sums are then taken in another order (pour_small's two lines agree). The restart initialisation/nom_du_fichier_depart.110000 is
+written but git-ignored (10,000 beads).
+EOT
+        ;;
+    *) die "no description for $1" ;;
+    esac
+}
+
+# ---------------------------------------------------------------- running
+is_slow() { local c; for c in "${SLOW_CASES[@]}"; do [[ $c == "$1" ]] && return 0; done; return 1; }
+
+run_case() {
+    local c="$1" dir="$REF/$1"
+    [[ -f "$dir/in.$c" ]] || die "missing deck $dir/in.$c"
+    # delete previous outputs (everything but the deck, data files, .gitignore)
+    find "$dir" -mindepth 1 -maxdepth 1 ! -name "in.$c" ! -name 'data.*' ! -name .gitignore \
+        -exec rm -rf {} +
+    case "$c" in
+    pour_full) mkdir -p "$dir/initialisation" ;;
+    esac
+    echo "make-reference: running $c" >&2
+    local started rc=0
+    started="$(date -u '+%Y-%m-%d %H:%M:%S UTC')"
+    (
+        cd "$dir"
+        OMP_NUM_THREADS=1 /usr/bin/time -v -o time-v.txt \
+            "$LMP" -in "in.$c" -log log.lammps -screen none
+    ) || rc=$?
+    {
+        echo "date: $started"
+        echo "command: cd reference/lammps/$c && OMP_NUM_THREADS=1 ../../../scripts/lmp -in in.$c -log log.lammps -screen none"
+        echo "timed with: /usr/bin/time -v -o time-v.txt (output kept in time-v.txt)"
+        echo "host: $(nproc) cores, $(uname -sr)"
+    } > "$dir/run-info.txt"
+    if (( rc != 0 )) || grep -q '^ERROR' "$dir/log.lammps"; then
+        grep -m5 'ERROR' "$dir/log.lammps" >&2 || true
+        die "$c failed (rc=$rc)"
+    fi
+}
+
+write_source() {
+    local c="$1" dir="$REF/$1"
+    [[ -f "$dir/log.lammps" ]] || die "$c has no log.lammps; run it first"
+    local version elapsed rss warnings
+    version="$(grep -m1 '^LAMMPS (' "$dir/log.lammps" || echo '?')"
+    elapsed="$(sed -n 's/^[[:space:]]*Elapsed (wall clock) time (h:mm:ss or m:ss): //p' "$dir/time-v.txt")"
+    rss="$(sed -n 's/^[[:space:]]*Maximum resident set size (kbytes): //p' "$dir/time-v.txt")"
+    warnings="$(grep -h 'WARNING' "$dir/log.lammps" | sed 's/^/    /' | sort | uniq -c || true)"
+    {
+        echo "# Reference case \`$c\`"
+        echo
+        describe "$c"
+        echo
+        echo "## Run"
+        echo
+        echo "- LAMMPS version (from log.lammps): \`$version\`"
+        echo "- $(sed -n 's/^date: /date: /p' "$dir/run-info.txt")"
+        echo "- command (from the repo top): \`$(sed -n 's/^command: //p' "$dir/run-info.txt")\`"
+        echo "- regenerate with: \`scripts/make-reference.sh $c\`"
+        echo "- wall time (elapsed): $elapsed; max RSS: $rss kB; $(sed -n 's/^host: //p' "$dir/run-info.txt"), 1 MPI rank, 1 thread"
+        echo
+        echo "## Warnings in log.lammps"
+        echo
+        if [[ -n "$warnings" ]]; then
+            echo '```'
+            echo "$warnings"
+            echo '```'
+        else
+            echo "None."
+        fi
+        echo
+        echo "## Key numbers"
+        echo
+        "$ROOT/V/bin/python3" "$SUMMARY" "$c" "$dir"
+        echo
+        echo "## Files"
+        echo
+        (cd "$dir" && find . -type f ! -path './initialisation/*' | sort | sed 's|^\./||' | while read -r f; do
+            echo "- \`$f\` ($(stat -c %s "$f") bytes)"; done)
+        if [[ -d "$dir/initialisation" ]]; then
+            (cd "$dir" && find initialisation -type f | sort | while read -r f; do
+                echo "- \`$f\` ($(stat -c %s "$f") bytes, git-ignored, not committed)"; done)
+        fi
+    } > "$dir/SOURCE.md"
+}
+
+main() {
+    local norun=0 quick=0 cases=() c
+    while (( $# )); do
+        case "$1" in
+        --no-run) norun=1 ;;
+        --quick) quick=1 ;;
+        -h|--help) sed -n '2,12p' "${BASH_SOURCE[0]}"; exit 0 ;;
+        -*) die "unknown option $1" ;;
+        *) cases+=("$1") ;;
+        esac
+        shift
+    done
+    if (( ${#cases[@]} == 0 )); then
+        for c in "${ALL_CASES[@]}"; do
+            if (( quick )) && is_slow "$c"; then continue; fi
+            cases+=("$c")
+        done
+    fi
+    (( norun )) || "$ROOT/scripts/install-lammps.sh" >/dev/null
+    for c in "${cases[@]}"; do
+        (( norun )) || run_case "$c"
+        write_source "$c"
+        echo "make-reference: $c done -> reference/lammps/$c/SOURCE.md" >&2
+    done
+}
+
+# main is called on the last line so that bash has parsed the whole file
+# before running (editing the script during a long run is then harmless).
+main "$@"; exit

@@ -1,0 +1,224 @@
+//! Per-atom data, as columns (structure of arrays).
+//!
+//! LAMMPS's `atom_style sphere` carries: tag (id), type, mask (group bits), x, v, f, image,
+//! radius, rmass, omega, torque. sable keeps exactly those, each in its own flat `Vec`, so that hot
+//! loops touch only the columns they need and atoms can be reordered (spatial sort) or deleted
+//! (lost through a fixed face) by one permutation applied to every column, including the per-atom
+//! arrays owned by fixes (the wall contact history of `fix wall/gran`, the reference positions of
+//! `compute displace/atom`), which live in [`Atoms::extra`] for that reason.
+
+use nalgebra::Vector3;
+
+pub type V3 = Vector3<f64>;
+
+/// A per-atom array owned by a fix or compute, moved with the atoms.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExtraArray {
+    /// `fix:<ID>` or `compute:<ID>`: who owns it.
+    pub owner: String,
+    /// values per atom
+    pub width: usize,
+    pub data: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Atoms {
+    pub tag: Vec<i64>,
+    pub type_: Vec<i32>,
+    /// group membership bits; bit 0 is group `all`
+    pub mask: Vec<u32>,
+    pub x: Vec<V3>,
+    pub v: Vec<V3>,
+    pub f: Vec<V3>,
+    pub omega: Vec<V3>,
+    pub torque: Vec<V3>,
+    pub radius: Vec<f64>,
+    pub rmass: Vec<f64>,
+    /// periodic image counts (LAMMPS `image` flags)
+    pub image: Vec<[i32; 3]>,
+    pub extra: Vec<ExtraArray>,
+}
+
+/// What a new atom needs; everything else starts at zero.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NewAtom {
+    pub tag: i64,
+    pub type_: i32,
+    pub x: V3,
+    pub v: V3,
+    pub omega: V3,
+    pub radius: f64,
+    pub rmass: f64,
+    pub image: [i32; 3],
+}
+
+impl Atoms {
+    pub fn len(&self) -> usize {
+        self.tag.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.tag.is_empty()
+    }
+
+    pub fn push(&mut self, a: NewAtom) {
+        self.tag.push(a.tag);
+        self.type_.push(a.type_);
+        self.mask.push(1);
+        self.x.push(a.x);
+        self.v.push(a.v);
+        self.f.push(V3::zeros());
+        self.omega.push(a.omega);
+        self.torque.push(V3::zeros());
+        self.radius.push(a.radius);
+        self.rmass.push(a.rmass);
+        self.image.push(a.image);
+        for e in &mut self.extra {
+            e.data.extend(std::iter::repeat_n(0.0, e.width));
+        }
+    }
+
+    pub fn max_tag(&self) -> i64 {
+        self.tag.iter().copied().max().unwrap_or(0)
+    }
+
+    /// Keep only the atoms for which `keep[i]` is true, preserving order (as LAMMPS's exchange
+    /// would not; order matters only for memory layout, never for results).
+    pub fn retain(&mut self, keep: &[bool]) {
+        fn filt<T: Copy>(v: &mut Vec<T>, keep: &[bool]) {
+            let mut k = 0;
+            for i in 0..v.len() {
+                if keep[i] {
+                    v[k] = v[i];
+                    k += 1;
+                }
+            }
+            v.truncate(k);
+        }
+        filt(&mut self.tag, keep);
+        filt(&mut self.type_, keep);
+        filt(&mut self.mask, keep);
+        filt(&mut self.x, keep);
+        filt(&mut self.v, keep);
+        filt(&mut self.f, keep);
+        filt(&mut self.omega, keep);
+        filt(&mut self.torque, keep);
+        filt(&mut self.radius, keep);
+        filt(&mut self.rmass, keep);
+        filt(&mut self.image, keep);
+        for e in &mut self.extra {
+            let w = e.width;
+            let mut k = 0;
+            for i in 0..keep.len() {
+                if keep[i] {
+                    e.data.copy_within(i * w..(i + 1) * w, k * w);
+                    k += 1;
+                }
+            }
+            e.data.truncate(k * w);
+        }
+    }
+
+    /// Reorder: new atom `k` is old atom `perm[k]`.
+    pub fn permute(&mut self, perm: &[usize]) {
+        fn p<T: Copy>(v: &mut Vec<T>, perm: &[usize]) {
+            let old = std::mem::take(v);
+            *v = perm.iter().map(|&i| old[i]).collect();
+        }
+        p(&mut self.tag, perm);
+        p(&mut self.type_, perm);
+        p(&mut self.mask, perm);
+        p(&mut self.x, perm);
+        p(&mut self.v, perm);
+        p(&mut self.f, perm);
+        p(&mut self.omega, perm);
+        p(&mut self.torque, perm);
+        p(&mut self.radius, perm);
+        p(&mut self.rmass, perm);
+        p(&mut self.image, perm);
+        for e in &mut self.extra {
+            let w = e.width;
+            let old = std::mem::take(&mut e.data);
+            e.data = Vec::with_capacity(old.len());
+            for &i in perm {
+                e.data.extend_from_slice(&old[i * w..(i + 1) * w]);
+            }
+        }
+    }
+
+    /// The per-atom array of `owner`, created (zeroed) if missing.
+    pub fn extra_mut(&mut self, owner: &str, width: usize) -> &mut ExtraArray {
+        let n = self.len();
+        if let Some(k) = self.extra.iter().position(|e| e.owner == owner) {
+            assert_eq!(
+                self.extra[k].width, width,
+                "per-atom array {owner} changed width"
+            );
+            return &mut self.extra[k];
+        }
+        self.extra.push(ExtraArray {
+            owner: owner.to_string(),
+            width,
+            data: vec![0.0; n * width],
+        });
+        self.extra.last_mut().unwrap()
+    }
+
+    pub fn extra(&self, owner: &str) -> Option<&ExtraArray> {
+        self.extra.iter().find(|e| e.owner == owner)
+    }
+
+    pub fn remove_extra(&mut self, owner: &str) {
+        self.extra.retain(|e| e.owner != owner);
+    }
+
+    /// Index of each tag, for lookups by id (LAMMPS's atom->map()).
+    pub fn tag_map(&self) -> std::collections::HashMap<i64, usize> {
+        self.tag.iter().enumerate().map(|(i, &t)| (t, i)).collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn atom(tag: i64) -> NewAtom {
+        NewAtom {
+            tag,
+            type_: 1,
+            x: V3::new(tag as f64, 0.0, 0.0),
+            v: V3::zeros(),
+            omega: V3::zeros(),
+            radius: 0.5,
+            rmass: 1.0,
+            image: [0; 3],
+        }
+    }
+
+    #[test]
+    fn retain_and_permute_move_extra_arrays_with_atoms() {
+        let mut a = Atoms::default();
+        for t in 1..=4 {
+            a.push(atom(t));
+        }
+        let e = a.extra_mut("fix:w", 2);
+        for i in 0..4 {
+            e.data[2 * i] = i as f64 + 1.0;
+            e.data[2 * i + 1] = -(i as f64 + 1.0);
+        }
+        a.retain(&[true, false, true, true]);
+        assert_eq!(a.tag, [1, 3, 4]);
+        assert_eq!(
+            a.extra("fix:w").unwrap().data,
+            [1.0, -1.0, 3.0, -3.0, 4.0, -4.0]
+        );
+        a.permute(&[2, 0, 1]);
+        assert_eq!(a.tag, [4, 1, 3]);
+        assert_eq!(a.x[0].x, 4.0);
+        assert_eq!(
+            a.extra("fix:w").unwrap().data,
+            [4.0, -4.0, 1.0, -1.0, 3.0, -3.0]
+        );
+        a.push(atom(9));
+        assert_eq!(a.extra("fix:w").unwrap().data.len(), 8);
+    }
+}

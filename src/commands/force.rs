@@ -1,0 +1,150 @@
+//! Force field, neighbor lists and time: pair_style, pair_coeff, neighbor, neigh_modify,
+//! timestep, reset_timestep.
+
+use super::args::Args;
+use crate::error::{Diag, Result};
+use crate::pair::Pair;
+use crate::sim::Sim;
+
+pub fn pair_style(sim: &mut Sim, a: &Args) -> Result<()> {
+    let new = Pair::from_style(a, sim.ntypes)?;
+    match &mut sim.pair {
+        // LAMMPS: the same style again only re-reads the settings; coefficients and the
+        // contact history are kept (the 2013 vibration deck does this after read_restart).
+        Some(old) if old.style == new.style => {
+            old.law = new.law;
+            old.p = new.p;
+        }
+        _ => {
+            sim.pair = Some(new);
+            sim.neigh.history = None;
+            sim.neigh.built = false;
+        }
+    }
+    Ok(())
+}
+
+pub fn pair_coeff(sim: &mut Sim, a: &Args) -> Result<()> {
+    let n = sim.ntypes;
+    let pair = sim
+        .pair
+        .as_mut()
+        .ok_or_else(|| Diag::new("pair_coeff needs a pair style: use pair_style first"))?;
+    pair.coeff(a, n)
+}
+
+pub fn neighbor(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(2, 2, "SKIN bin|nsq|multi")?;
+    let skin = a.non_negative(0, "the skin distance")?;
+    let style = a.choice(
+        1,
+        "the neighbor style",
+        &["bin", "nsq", "multi", "multi/old"],
+    )?;
+    if style != "bin" {
+        sim.note_once(&format!(
+            "neighbor style {style} is built as 'bin' (same pairs, faster)"
+        ));
+    }
+    sim.neigh_settings.skin = Some(skin);
+    Ok(())
+}
+
+pub fn neigh_modify(sim: &mut Sim, a: &Args) -> Result<()> {
+    if a.is_empty() {
+        return Err(Diag::new(
+            "expected keywords: delay, every, check, once, ...",
+        ));
+    }
+    let s = &mut sim.neigh_settings;
+    let mut k = 0;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "delay" => {
+                s.delay = a.int_min(k + 1, 0, "the delay (steps)")?;
+                k += 2;
+            }
+            "every" => {
+                s.every = a.int_min(k + 1, 1, "every (steps)")?;
+                k += 2;
+            }
+            "check" => {
+                s.check = a.yes_no(k + 1, "check")?;
+                k += 2;
+            }
+            "once" => {
+                s.once = a.yes_no(k + 1, "once")?;
+                k += 2;
+            }
+            "page" | "one" => {
+                a.int_min(k + 1, 1, "a size")?;
+                k += 2;
+            }
+            "binsize" => {
+                a.non_negative(k + 1, "the bin size")?;
+                k += 2;
+            }
+            "cluster" => {
+                a.yes_no(k + 1, "cluster")?;
+                k += 2;
+            }
+            w @ ("exclude" | "include" | "collection/type" | "collection/interval") => {
+                return Err(
+                    Diag::new("sable does not support this neigh_modify keyword yet").word(w),
+                )
+            }
+            _ => {
+                return Err(a.unknown_keyword(
+                    k,
+                    &[
+                        "delay", "every", "check", "once", "page", "one", "binsize", "cluster",
+                        "exclude",
+                    ],
+                ))
+            }
+        }
+    }
+    if s.every > 1 && s.delay % s.every != 0 {
+        return Err(Diag::new(
+            "neigh_modify: delay must be a multiple of every (LAMMPS rule)",
+        ));
+    }
+    Ok(())
+}
+
+pub fn timestep(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(1, 1, "dt")?;
+    let dt = a.positive(0, "the time step")?;
+    // keep the elapsed time continuous (LAMMPS Update::update_time)
+    sim.atime = sim.time();
+    sim.atime_step = sim.step;
+    sim.dt = dt;
+    Ok(())
+}
+
+pub fn reset_timestep(sim: &mut Sim, a: &Args) -> Result<()> {
+    let n = a.int_min(0, 0, "the new step number")?;
+    let mut k = 1;
+    let mut time = None;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "time" => {
+                time = Some(a.non_negative(k + 1, "the time")?);
+                k += 2;
+            }
+            _ => return Err(a.unknown_keyword(k, &["time"])),
+        }
+    }
+    if let Some(f) = sim.fixes.values().find(|f| f.style == "pour") {
+        return Err(Diag::new(format!(
+            "cannot reset the timestep while the time-dependent fix {} ({}) is defined (LAMMPS refuses it too)",
+            f.id, f.style
+        )));
+    }
+    sim.step = n;
+    sim.atime_step = n;
+    if let Some(t) = time {
+        sim.atime = t;
+    }
+    Ok(())
+}

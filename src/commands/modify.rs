@@ -1,0 +1,221 @@
+//! fix, unfix, compute, uncompute, compute_modify.
+
+use super::args::Args;
+use crate::compute::{Compute, ComputeKind};
+use crate::error::{Diag, Result};
+use crate::fix::{self, Fix, FixKind};
+use crate::sim::Sim;
+
+fn check_id(id: &str, what: &str) -> Result<()> {
+    if id.is_empty() || !id.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        return Err(Diag::new(format!(
+            "{what} IDs may contain only letters, digits and underscores"
+        ))
+        .word(id));
+    }
+    Ok(())
+}
+
+pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
+    let id = a.word(0, "a fix ID")?;
+    check_id(id, "fix")?;
+    let group = a.word(1, "a group ID")?;
+    let groupbit = sim.groups.require(group)?;
+    let style = a.word(2, "a fix style")?;
+    let rest = a.from(3);
+    let header = format!("{id} {group}");
+    let kind = match style {
+        "nve/sphere" => {
+            FixKind::NveSphere(fix::nve_sphere::NveSphere::parse(&rest, sim.dimension)?)
+        }
+        "gravity" => FixKind::Gravity(fix::gravity::Gravity::parse(&rest)?),
+        "wall/gran" => {
+            let w = fix::wall_gran::WallGran::parse(&rest, sim.pair.as_ref(), &header, sim.step)?;
+            if let Some(m) = &w.modern_form {
+                sim.note_once(&format!(
+                    "legacy 'fix {header} wall/gran {}' (model from the pair style) means '{m}' in LAMMPS 2025",
+                    rest.joined()
+                ));
+            }
+            if let fix::wall_gran::WallLaw::Granular(m) = &w.law {
+                if let Some(n) = m.note() {
+                    sim.note_once(&n);
+                }
+            }
+            FixKind::WallGran(Box::new(w))
+        }
+        "pour" => {
+            let p = fix::pour::PourFix::parse(sim, &rest, groupbit, id)?;
+            FixKind::Pour(Box::new(p))
+        }
+        s => {
+            if fix::NOT_YET.contains(&s) {
+                return Err(Diag::new("sable does not support this fix style yet")
+                    .word(s)
+                    .help("see docs/commands.md"));
+            }
+            let mut d = Diag::new(format!(
+                "unknown fix style: expected one of {}",
+                fix::styles().keys().copied().collect::<Vec<_>>().join(", ")
+            ))
+            .word(s);
+            if let Some(h) = crate::error::did_you_mean(s, fix::styles().keys().copied()) {
+                d = d.help(h);
+            }
+            return Err(d);
+        }
+    };
+    if let Some(old) = sim.fixes.get(id) {
+        if old.style != style {
+            return Err(Diag::new(format!(
+                "a fix with this ID already exists with style {}: replacing it needs the same style (LAMMPS rule)",
+                old.style
+            ))
+            .word(id));
+        }
+    }
+    let (origin, _) = sim.current.clone().unwrap_or_default();
+    let f = Fix {
+        id: id.to_string(),
+        group: group.to_string(),
+        groupbit,
+        style: style.to_string(),
+        kind,
+        origin,
+    };
+    // per-atom arrays: created now (zero), or kept if the fix is being replaced by one of the
+    // same ID and style, or restored from a restart file (LAMMPS: same ID and style)
+    let has_array = matches!(&f.kind, FixKind::WallGran(w) if w.has_history());
+    let key = f.extra_key();
+    sim.fixes.insert(id.to_string(), f);
+    if has_array {
+        crate::io::restart::claim_fix_array(sim, id, style);
+        sim.atoms.extra_mut(&key, 3);
+    }
+    Ok(())
+}
+
+pub fn unfix(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(1, 1, "ID")?;
+    let id = a.word(0, "a fix ID")?;
+    let f = sim.fixes.shift_remove(id).ok_or_else(|| {
+        let mut d = Diag::new("no fix with this ID").word(id);
+        if let Some(h) = crate::error::did_you_mean(id, sim.fixes.keys().map(|s| s.as_str())) {
+            d = d.help(h);
+        }
+        d
+    })?;
+    sim.atoms.remove_extra(&f.extra_key());
+    Ok(())
+}
+
+pub fn compute(sim: &mut Sim, a: &Args) -> Result<()> {
+    let id = a.word(0, "a compute ID")?;
+    check_id(id, "compute")?;
+    let group = a.word(1, "a group ID")?;
+    let groupbit = sim.groups.require(group)?;
+    if sim.computes.contains_key(id) {
+        return Err(
+            Diag::new("a compute with this ID already exists (use uncompute first)").word(id),
+        );
+    }
+    let mut notes = Vec::new();
+    let c = Compute::parse(id, group, groupbit, &a.from(2), &mut |s| notes.push(s))?;
+    for n in notes {
+        sim.note_once(&n);
+    }
+    if let ComputeKind::StressAtom { temp: Some(t), .. } = &c.kind {
+        if !sim.computes.contains_key(t) {
+            return Err(Diag::new(
+                "no compute with this ID (the temperature compute of stress/atom)",
+            )
+            .word(t.clone()));
+        }
+    }
+    if let ComputeKind::Pressure { temp } = &c.kind {
+        if !sim.computes.contains_key(temp) {
+            return Err(
+                Diag::new("no compute with this ID (the temperature compute of pressure)")
+                    .word(temp.clone()),
+            );
+        }
+    }
+    if matches!(c.kind, ComputeKind::DisplaceAtom) {
+        // reference: the unwrapped position now (LAMMPS ComputeDisplaceAtom constructor)
+        let key = format!("compute:{id}");
+        let d = sim.domain()?.clone();
+        let xu: Vec<[f64; 3]> = (0..sim.atoms.len())
+            .map(|i| {
+                let u = d.unmap(&sim.atoms.x[i], &sim.atoms.image[i]);
+                [u.x, u.y, u.z]
+            })
+            .collect();
+        let e = sim.atoms.extra_mut(&key, 3);
+        for (i, u) in xu.iter().enumerate() {
+            e.data[3 * i..3 * i + 3].copy_from_slice(u);
+        }
+    }
+    sim.computes.insert(id.to_string(), c);
+    Ok(())
+}
+
+pub fn uncompute(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(1, 1, "ID")?;
+    let id = a.word(0, "a compute ID")?;
+    sim.computes
+        .shift_remove(id)
+        .ok_or_else(|| Diag::new("no compute with this ID").word(id))?;
+    sim.atoms.remove_extra(&format!("compute:{id}"));
+    Ok(())
+}
+
+pub fn compute_modify(sim: &mut Sim, a: &Args) -> Result<()> {
+    let id = a.word(0, "a compute ID")?;
+    if !sim.computes.contains_key(id) {
+        let mut d = Diag::new("no compute with this ID").word(id);
+        if let Some(h) = crate::error::did_you_mean(id, sim.computes.keys().map(|s| s.as_str())) {
+            d = d.help(h);
+        }
+        return Err(d);
+    }
+    if a.len() < 3 {
+        return Err(Diag::new(
+            "expected a keyword and a value: dynamic/dof yes|no, extra/dof N",
+        ));
+    }
+    let mut k = 1;
+    let mut note = None;
+    while k < a.len() {
+        let kw = a.word(k, "a keyword")?;
+        let c = sim.computes.get_mut(id).unwrap();
+        match (kw, &mut c.kind) {
+            ("dynamic/dof" | "dynamic", ComputeKind::Temp { dynamic, .. }) => {
+                *dynamic = a.yes_no(k + 1, kw)?;
+                if kw == "dynamic" {
+                    note = Some(format!(
+                        "legacy 'compute_modify {id} dynamic {}' means 'compute_modify {id} dynamic/dof {}' in LAMMPS 2025",
+                        a.w[k + 1].text,
+                        a.w[k + 1].text
+                    ));
+                }
+                k += 2;
+            }
+            ("extra/dof" | "extra", ComputeKind::Temp { extra_dof, .. }) => {
+                *extra_dof = a.f64(k + 1, "the extra degrees of freedom")?;
+                k += 2;
+            }
+            ("dynamic/dof" | "dynamic" | "extra/dof" | "extra", _) => {
+                return Err(Diag::new(format!(
+                    "compute {id} (style {}) has no degrees of freedom to modify",
+                    c.style
+                ))
+                .word(kw))
+            }
+            _ => return Err(a.unknown_keyword(k, &["dynamic/dof", "extra/dof"])),
+        }
+    }
+    if let Some(n) = note {
+        sim.note_once(&n);
+    }
+    Ok(())
+}

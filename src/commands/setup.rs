@@ -1,0 +1,798 @@
+//! Setup commands: units, atom style, box, regions, atoms, groups, per-atom values.
+
+use super::args::{parse_f64, Args};
+use crate::atoms::{NewAtom, V3};
+use crate::domain::{parse_boundary_word, Domain, Lattice, Region, Shape};
+use crate::error::{Diag, Result};
+use crate::sim::Sim;
+use crate::units::Units;
+
+fn no_box_yet(sim: &Sim, what: &str) -> Result<()> {
+    if sim.domain.is_some() {
+        return Err(Diag::new(format!(
+            "{what} must come before the simulation box is created (create_box, read_data, read_restart)"
+        )));
+    }
+    Ok(())
+}
+
+pub fn units(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(1, 1, "lj|si")?;
+    no_box_yet(sim, "units")?;
+    let u = match a.word(0, "a unit style")? {
+        "lj" => Units::Lj,
+        "si" => Units::Si,
+        w if crate::units::NOT_YET.contains(&w) => {
+            return Err(Diag::new(
+                "sable supports units lj and si only (granular decks use one of them)",
+            )
+            .word(w))
+        }
+        _ => return Err(a.unknown_keyword(0, &["lj", "si"])),
+    };
+    sim.units = u;
+    sim.units_set = true;
+    sim.dt = u.default_dt();
+    Ok(())
+}
+
+pub fn atom_style(sim: &mut Sim, a: &Args) -> Result<()> {
+    no_box_yet(sim, "atom_style")?;
+    let s = a.word(0, "an atom style")?;
+    if s != "sphere" {
+        return Err(
+            Diag::new("sable supports atom_style sphere only (granular particles)").word(s),
+        );
+    }
+    if a.len() > 1 {
+        // sphere 0|1: dynamic radius flag (LAMMPS 2023+); accepted
+        let f = a.choice(1, "the dynamic radius flag", &["0", "1"])?;
+        let _ = f;
+        a.count(1, 2, "sphere [0|1]")?;
+    }
+    sim.atom_style = Some(s.to_string());
+    Ok(())
+}
+
+pub fn dimension(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(1, 1, "2|3")?;
+    no_box_yet(sim, "dimension")?;
+    match a.int(0, "the dimension")? {
+        3 => Ok(()),
+        2 => Err(Diag::new("sable supports 3d simulations only").word("2")),
+        _ => Err(Diag::new("expected 2 or 3").word(a.w[0].text.clone())),
+    }?;
+    sim.dimension = 3;
+    Ok(())
+}
+
+pub fn boundary(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(3, 3, "x y z (each p, f, s, m or two letters like fm)")?;
+    no_box_yet(sim, "boundary")?;
+    for d in 0..3 {
+        let w = a.word(d, "a boundary")?;
+        sim.boundary[d] = parse_boundary_word(w).ok_or_else(|| {
+            Diag::new("expected a boundary: p, f, s, m, or two of f s m for the lo and hi faces (p must be on both)")
+                .word(w)
+        })?;
+    }
+    Ok(())
+}
+
+pub fn newton(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(1, 2, "on|off [on|off]")?;
+    let p = a.choice(0, "on or off", &["on", "off"])?;
+    if a.has(1) {
+        a.choice(1, "on or off", &["on", "off"])?;
+    }
+    sim.newton_pair = p == "on";
+    Ok(())
+}
+
+/// `comm_modify` keywords (shared with the 2013 `communicate`).
+fn comm_keywords(sim: &mut Sim, a: &Args, mut k: usize) -> Result<()> {
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "mode" => {
+                a.choice(k + 1, "the communication mode", &["single", "multi"])?;
+                k += 2;
+            }
+            "vel" => {
+                sim.comm_vel = a.yes_no(k + 1, "vel")?;
+                k += 2;
+            }
+            "cutoff" => {
+                a.non_negative(k + 1, "the ghost cutoff")?;
+                k += 2;
+            }
+            "group" => {
+                a.word(k + 1, "a group ID")?;
+                k += 2;
+            }
+            _ => return Err(a.unknown_keyword(k, &["mode", "vel", "cutoff", "group"])),
+        }
+    }
+    Ok(())
+}
+
+pub fn communicate(sim: &mut Sim, a: &Args) -> Result<()> {
+    let mode = a.choice(0, "the communication style", &["single", "multi"])?;
+    comm_keywords(sim, a, 1)?;
+    let rest = a.from(1).joined();
+    let modern = format!(
+        "comm_modify mode {mode}{}{rest}",
+        if rest.is_empty() { "" } else { " " }
+    );
+    sim.note_once(&format!(
+        "legacy 'communicate {}' means '{modern}' in LAMMPS 2025",
+        a.joined()
+    ));
+    Ok(())
+}
+
+pub fn comm_modify(sim: &mut Sim, a: &Args) -> Result<()> {
+    if a.is_empty() {
+        return Err(Diag::new("expected keywords: mode, vel, cutoff, group"));
+    }
+    comm_keywords(sim, a, 0)
+}
+
+pub fn atom_modify(_sim: &mut Sim, a: &Args) -> Result<()> {
+    let mut k = 0;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "map" => {
+                a.choice(k + 1, "the map style", &["array", "hash", "yes"])?;
+                k += 2;
+            }
+            "sort" => {
+                a.int_min(k + 1, 0, "the sort frequency")?;
+                a.non_negative(k + 2, "the sort bin size")?;
+                k += 3;
+            }
+            "first" => {
+                a.word(k + 1, "a group ID")?;
+                k += 2;
+            }
+            "id" => {
+                a.yes_no(k + 1, "id")?;
+                k += 2;
+            }
+            _ => return Err(a.unknown_keyword(k, &["map", "sort", "first", "id"])),
+        }
+    }
+    Ok(())
+}
+
+pub fn lattice(sim: &mut Sim, a: &Args) -> Result<()> {
+    let style = a.word(0, "a lattice style")?;
+    let scale = a.positive(1, "the lattice scale")?;
+    if a.len() > 2 {
+        return Err(Diag::new(
+            "sable does not support lattice keywords yet (orient, origin, spacing, basis)",
+        )
+        .word(a.w[2].text.clone()));
+    }
+    sim.lattice = Lattice::new(style, scale, sim.units == Units::Lj)?;
+    let s = sim.lattice.spacing;
+    sim.out.line(&format!(
+        "Lattice spacing in x,y,z = {} {} {}",
+        s[0], s[1], s[2]
+    ));
+    Ok(())
+}
+
+/// A region coordinate: number, INF/-INF, or EDGE (the box face; needs a box).
+fn coord(sim: &Sim, a: &Args, i: usize, dim: usize, hi: bool, what: &str) -> Result<(f64, bool)> {
+    let w = a.word(i, what)?;
+    const BIG: f64 = 1.0e20;
+    match w {
+        "INF" | "+INF" => Ok((if hi { BIG } else { -BIG }, false)),
+        "-INF" => Ok((-BIG, false)),
+        "EDGE" => {
+            let d = sim.domain.as_ref().ok_or_else(|| {
+                Diag::new("EDGE needs a simulation box: define the box first or give a number")
+                    .word(w)
+            })?;
+            Ok((if hi { d.boxhi[dim] } else { d.boxlo[dim] }, false))
+        }
+        _ => parse_f64(w)
+            .map(|v| (v, true))
+            .ok_or_else(|| Diag::new(format!("expected {what} (a number, INF or EDGE)")).word(w)),
+    }
+}
+
+pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
+    let id = a.word(0, "a region ID")?;
+    if id == "delete" {
+        return Err(Diag::new("region delete: use 'region ID delete'").word(id));
+    }
+    let style = a.word(1, "a region style")?;
+    if style == "delete" {
+        sim.regions
+            .shift_remove(id)
+            .ok_or_else(|| Diag::new("no region with this ID").word(id))?;
+        return Ok(());
+    }
+    if sim.regions.contains_key(id) {
+        return Err(Diag::new("a region with this ID already exists").word(id));
+    }
+    let (shape, nargs, style) = match style {
+        "block" => {
+            let mut lo = [0.0; 3];
+            let mut hi = [0.0; 3];
+            let mut scale_lo = [false; 3];
+            let mut scale_hi = [false; 3];
+            let names = ["xlo", "xhi", "ylo", "yhi", "zlo", "zhi"];
+            for d in 0..3 {
+                (lo[d], scale_lo[d]) = coord(sim, a, 2 + 2 * d, d, false, names[2 * d])?;
+                (hi[d], scale_hi[d]) = coord(sim, a, 3 + 2 * d, d, true, names[2 * d + 1])?;
+            }
+            // keywords, then lattice scaling of the numeric bounds
+            let (inside, lattice_units) = region_keywords(a, 8)?;
+            if lattice_units {
+                let s = sim.lattice.spacing;
+                for d in 0..3 {
+                    if scale_lo[d] {
+                        lo[d] *= s[d];
+                    }
+                    if scale_hi[d] {
+                        hi[d] *= s[d];
+                    }
+                }
+            }
+            for d in 0..3 {
+                if lo[d] > hi[d] {
+                    return Err(Diag::new(format!(
+                        "region block: {} > {}",
+                        names[2 * d],
+                        names[2 * d + 1]
+                    ))
+                    .word(format!(
+                        "{} {}",
+                        a.w[2 + 2 * d].text,
+                        a.w[3 + 2 * d].text
+                    )));
+                }
+            }
+            (Shape::Block { lo, hi }, inside, "block")
+        }
+        s if [
+            "cylinder",
+            "sphere",
+            "prism",
+            "cone",
+            "plane",
+            "union",
+            "intersect",
+            "ellipsoid",
+        ]
+        .contains(&s) =>
+        {
+            return Err(
+                Diag::new("sable does not support this region style yet (block only)").word(s),
+            )
+        }
+        _ => return Err(a.unknown_keyword(1, &["block"])),
+    };
+    sim.regions.insert(
+        id.to_string(),
+        Region {
+            id: id.to_string(),
+            style,
+            shape,
+            inside: nargs,
+        },
+    );
+    Ok(())
+}
+
+/// `side in|out`, `units box|lattice` (default lattice, as LAMMPS), `open`/`move` not yet.
+fn region_keywords(a: &Args, mut k: usize) -> Result<(bool, bool)> {
+    let mut inside = true;
+    let mut lattice = true;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "side" => {
+                inside = a.choice(k + 1, "side", &["in", "out"])? == "in";
+                k += 2;
+            }
+            "units" => {
+                lattice = a.choice(k + 1, "units", &["box", "lattice"])? == "lattice";
+                k += 2;
+            }
+            w @ ("move" | "rotate" | "open") => {
+                return Err(Diag::new("sable does not support this region keyword yet").word(w))
+            }
+            _ => return Err(a.unknown_keyword(k, &["side", "units"])),
+        }
+    }
+    Ok((inside, lattice))
+}
+
+pub fn create_box(sim: &mut Sim, a: &Args) -> Result<()> {
+    no_box_yet(sim, "create_box")?;
+    if sim.atom_style.is_none() {
+        sim.atom_style = Some("sphere".into());
+        sim.note_once("no atom_style given: using atom_style sphere");
+    }
+    let n = a.int_min(0, 1, "the number of atom types")? as usize;
+    let rid = a.word(1, "a region ID")?;
+    let r = sim.region(rid)?.clone();
+    let mut k = 2;
+    while k < a.len() {
+        let w = a.word(k, "a keyword")?;
+        if w.starts_with("extra/") {
+            a.int_min(k + 1, 0, "a count")?;
+            k += 2;
+        } else {
+            return Err(a.unknown_keyword(k, &["extra/bond/per/atom", "extra/special/per/atom"]));
+        }
+    }
+    let Shape::Block { lo, hi } = r.shape;
+    for d in 0..3 {
+        if hi[d] - lo[d] >= 1.0e19 {
+            return Err(
+                Diag::new("create_box needs a bounded region: INF bounds are not allowed")
+                    .word(rid),
+            );
+        }
+    }
+    sim.domain = Some(Domain::new(lo, hi, sim.boundary));
+    sim.ntypes = n;
+    sim.out.line(&format!(
+        "Created orthogonal box = ({} {} {}) to ({} {} {})",
+        lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]
+    ));
+    Ok(())
+}
+
+pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
+    let t = a.int(0, "an atom type")?;
+    if t < 1 || t as usize > sim.ntypes {
+        return Err(
+            Diag::new(format!("expected an atom type in 1..{}", sim.ntypes))
+                .word(a.w[0].text.clone()),
+        );
+    }
+    let style = a.word(1, "a style (single)")?;
+    if style != "single" {
+        if ["box", "region", "random", "mesh"].contains(&style) {
+            return Err(Diag::new("sable supports create_atoms single only, for now").word(style));
+        }
+        return Err(a.unknown_keyword(1, &["single", "box", "region", "random"]));
+    }
+    let mut p = V3::new(a.f64(2, "x")?, a.f64(3, "y")?, a.f64(4, "z")?);
+    let mut lattice_units = true;
+    let mut remap = false;
+    let mut k = 5;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "units" => {
+                lattice_units = a.choice(k + 1, "units", &["box", "lattice"])? == "lattice";
+                k += 2;
+            }
+            "remap" => {
+                remap = a.yes_no(k + 1, "remap")?;
+                k += 2;
+            }
+            w @ ("mol" | "basis" | "ratio" | "subset" | "var" | "set" | "rotate" | "overlap"
+            | "maxtry") => {
+                return Err(
+                    Diag::new("sable does not support this create_atoms keyword yet").word(w),
+                )
+            }
+            _ => return Err(a.unknown_keyword(k, &["units", "remap"])),
+        }
+    }
+    if lattice_units {
+        let s = sim.lattice.spacing;
+        p = V3::new(p.x * s[0], p.y * s[1], p.z * s[2]);
+    }
+    let d = sim.domain()?.clone();
+    let mut image = [0; 3];
+    if remap {
+        for k in 0..3 {
+            if d.periodic(k) {
+                let l = d.boxhi[k] - d.boxlo[k];
+                while p[k] < d.boxlo[k] {
+                    p[k] += l;
+                    image[k] -= 1;
+                }
+                while p[k] >= d.boxhi[k] {
+                    p[k] -= l;
+                    image[k] += 1;
+                }
+            }
+        }
+    }
+    let inside = (0..3).all(|k| p[k] >= d.boxlo[k] && p[k] < d.boxhi[k]);
+    let mut created = 0;
+    if inside {
+        // atom_style sphere defaults: diameter 1, density 1
+        let radius = 0.5;
+        let rmass = 4.0 * std::f64::consts::PI / 3.0 * radius * radius * radius;
+        let tag = sim.atoms.max_tag() + 1;
+        sim.atoms.push(NewAtom {
+            tag,
+            type_: t as i32,
+            x: p,
+            v: V3::zeros(),
+            omega: V3::zeros(),
+            radius,
+            rmass,
+            image,
+        });
+        sim.natoms += 1;
+        created = 1;
+    }
+    sim.out.line(&format!("Created {created} atoms"));
+    if created == 0 {
+        sim.warn("create_atoms single: the point is outside the box, no atom created (use remap yes for periodic dimensions)");
+    }
+    Ok(())
+}
+
+/// Parse `a`, `a:b`, `a*b`, `*`, `a:b:c` as LAMMPS's id/type ranges.
+fn int_range(s: &str, max: i64) -> Option<(i64, i64, i64)> {
+    if let Some((x, y)) = s.split_once('*') {
+        let lo = if x.is_empty() { 1 } else { x.parse().ok()? };
+        let hi = if y.is_empty() { max } else { y.parse().ok()? };
+        return Some((lo, hi, 1));
+    }
+    let parts: Vec<&str> = s.split(':').collect();
+    match parts.as_slice() {
+        [a] => {
+            let v = a.parse().ok()?;
+            Some((v, v, 1))
+        }
+        [a, b] => Some((a.parse().ok()?, b.parse().ok()?, 1)),
+        [a, b, c] => Some((a.parse().ok()?, b.parse().ok()?, c.parse().ok()?)),
+        _ => None,
+    }
+}
+
+/// Which atoms an id/type list selects: values and ranges, or a logical comparison.
+fn select_by(values: &[i64], a: &Args, k: usize, what: &str, max: i64) -> Result<Vec<bool>> {
+    let op = a.word(
+        k,
+        &format!("{what} values or ranges, or a comparison (<, >, <=, >=, ==, !=, <>)"),
+    )?;
+    if ["<", ">", "<=", ">=", "==", "!=", "<>"].contains(&op) {
+        let x = a.int(k + 1, what)?;
+        let y = if op == "<>" { a.int(k + 2, what)? } else { 0 };
+        return Ok(values
+            .iter()
+            .map(|&v| match op {
+                "<" => v < x,
+                ">" => v > x,
+                "<=" => v <= x,
+                ">=" => v >= x,
+                "==" => v == x,
+                "!=" => v != x,
+                _ => v >= x && v <= y,
+            })
+            .collect());
+    }
+    let mut ranges = Vec::new();
+    for i in k..a.len() {
+        let w = a.w[i].text.as_str();
+        let r = int_range(w, max).ok_or_else(|| {
+            Diag::new(format!(
+                "expected {what} values or ranges (n, a:b, a:b:step, a*b)"
+            ))
+            .word(w)
+        })?;
+        ranges.push(r);
+    }
+    Ok(values
+        .iter()
+        .map(|&v| {
+            ranges
+                .iter()
+                .any(|&(lo, hi, st)| v >= lo && v <= hi && (v - lo) % st.max(1) == 0)
+        })
+        .collect())
+}
+
+pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
+    let id = a.word(0, "a group ID")?;
+    let style = a.word(1, "a group style (region, type, id, delete, clear)")?;
+    let sel: Vec<bool> = match style {
+        "delete" => {
+            let b = sim.groups.delete(id)?;
+            for m in &mut sim.atoms.mask {
+                *m &= !b;
+            }
+            return Ok(());
+        }
+        "clear" => {
+            let b = sim.groups.require(id)?;
+            for m in &mut sim.atoms.mask {
+                *m &= !b;
+            }
+            return Ok(());
+        }
+        "region" => {
+            a.count(3, 3, "ID region REGION-ID")?;
+            let r = sim.region(a.word(2, "a region ID")?)?;
+            sim.atoms.x.iter().map(|p| r.contains(p)).collect()
+        }
+        "type" => {
+            let t: Vec<i64> = sim.atoms.type_.iter().map(|&t| t as i64).collect();
+            select_by(&t, a, 2, "atom type", sim.ntypes as i64)?
+        }
+        "id" => {
+            let max = sim.atoms.max_tag();
+            select_by(&sim.atoms.tag.clone(), a, 2, "atom id", max)?
+        }
+        "empty" => vec![false; sim.atoms.len()],
+        s if [
+            "subtract",
+            "union",
+            "intersect",
+            "dynamic",
+            "static",
+            "molecule",
+            "variable",
+            "include",
+        ]
+        .contains(&s) =>
+        {
+            return Err(Diag::new("sable does not support this group style yet").word(s))
+        }
+        _ => {
+            return Err(a.unknown_keyword(1, &["region", "type", "id", "delete", "clear", "empty"]))
+        }
+    };
+    let bit = sim.groups.find_or_create(id)?;
+    let mut n = 0;
+    for (m, s) in sim.atoms.mask.iter_mut().zip(&sel) {
+        if *s {
+            *m |= bit;
+        }
+        if *m & bit != 0 {
+            n += 1;
+        }
+    }
+    sim.out.line(&format!("{n} atoms in group {id}"));
+    Ok(())
+}
+
+pub fn mass(_sim: &mut Sim, _a: &Args) -> Result<()> {
+    Err(Diag::new(
+        "atom_style sphere has a mass per atom, not per type: set it with 'set ... density' or 'set ... mass'",
+    ))
+}
+
+pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
+    let style = a.choice(
+        0,
+        "what to set (atom, type, group, region)",
+        &["atom", "type", "group", "region"],
+    )?;
+    let id = a.word(1, "an ID or range")?;
+    let n = sim.atoms.len();
+    let sel: Vec<bool> = match style {
+        "group" => {
+            let b = sim.groups.require(id)?;
+            sim.atoms.mask.iter().map(|m| m & b != 0).collect()
+        }
+        "region" => {
+            let r = sim.region(id)?;
+            sim.atoms.x.iter().map(|p| r.contains(p)).collect()
+        }
+        "atom" | "type" => {
+            let max = if style == "atom" {
+                sim.atoms.max_tag()
+            } else {
+                sim.ntypes as i64
+            };
+            let (lo, hi, _) = int_range(id, max).ok_or_else(|| {
+                Diag::new(format!("expected an {style} ID or range (n, a*b, *)")).word(id)
+            })?;
+            (0..n)
+                .map(|i| {
+                    let v = if style == "atom" {
+                        sim.atoms.tag[i]
+                    } else {
+                        sim.atoms.type_[i] as i64
+                    };
+                    v >= lo && v <= hi
+                })
+                .collect()
+        }
+        _ => unreachable!(),
+    };
+    sim.out.line("Setting atom values ...");
+    let mut k = 2;
+    if !a.has(k) {
+        return Err(Diag::new("expected a keyword and value(s) to set"));
+    }
+    let count = sel.iter().filter(|&&s| s).count();
+    while k < a.len() {
+        let kw = a.word(k, "a keyword")?;
+        let at = &mut sim.atoms;
+        match kw {
+            "diameter" => {
+                let d = a.non_negative(k + 1, "the diameter")?;
+                for i in (0..n).filter(|&i| sel[i]) {
+                    at.radius[i] = 0.5 * d;
+                }
+                k += 2;
+            }
+            "density" | "density/disc" => {
+                let rho = a.positive(k + 1, "the density")?;
+                if kw == "density/disc" {
+                    return Err(Diag::new("density/disc is for 2d simulations").word(kw));
+                }
+                for i in (0..n).filter(|&i| sel[i]) {
+                    let r = at.radius[i];
+                    // LAMMPS Set: finite-size sphere: mass = 4 pi/3 r^3 rho; point: mass = rho
+                    at.rmass[i] = if r > 0.0 {
+                        4.0 * std::f64::consts::PI / 3.0 * r * r * r * rho
+                    } else {
+                        rho
+                    };
+                }
+                k += 2;
+            }
+            "mass" => {
+                let m = a.positive(k + 1, "the mass")?;
+                for i in (0..n).filter(|&i| sel[i]) {
+                    at.rmass[i] = m;
+                }
+                k += 2;
+            }
+            "omega" => {
+                let w = V3::new(
+                    a.f64(k + 1, "omega x")?,
+                    a.f64(k + 2, "omega y")?,
+                    a.f64(k + 3, "omega z")?,
+                );
+                for i in (0..n).filter(|&i| sel[i]) {
+                    at.omega[i] = w;
+                }
+                k += 4;
+            }
+            "vx" | "vy" | "vz" | "x" | "y" | "z" => {
+                let v = a.f64(k + 1, kw)?;
+                let c = ["x", "y", "z"]
+                    .iter()
+                    .position(|s| kw.ends_with(s))
+                    .unwrap();
+                for i in (0..n).filter(|&i| sel[i]) {
+                    if kw.starts_with('v') {
+                        at.v[i][c] = v;
+                    } else {
+                        at.x[i][c] = v;
+                    }
+                }
+                k += 2;
+            }
+            "type" => {
+                let t = a.int(k + 1, "an atom type")?;
+                if t < 1 || t as usize > sim.ntypes {
+                    return Err(
+                        Diag::new(format!("expected an atom type in 1..{}", sim.ntypes))
+                            .word(a.w[k + 1].text.clone()),
+                    );
+                }
+                for i in (0..n).filter(|&i| sel[i]) {
+                    at.type_[i] = t as i32;
+                }
+                k += 2;
+            }
+            "image" => {
+                let im = [
+                    a.int(k + 1, "image x")?,
+                    a.int(k + 2, "image y")?,
+                    a.int(k + 3, "image z")?,
+                ];
+                for i in (0..n).filter(|&i| sel[i]) {
+                    at.image[i] = [im[0] as i32, im[1] as i32, im[2] as i32];
+                }
+                k += 4;
+            }
+            _ => {
+                return Err(a.unknown_keyword(
+                    k,
+                    &[
+                        "diameter", "density", "mass", "omega", "vx", "vy", "vz", "x", "y", "z",
+                        "type", "image",
+                    ],
+                ))
+            }
+        }
+        sim.out.line(&format!("  {count} settings made for {kw}"));
+    }
+    Ok(())
+}
+
+pub fn velocity(sim: &mut Sim, a: &Args) -> Result<()> {
+    let g = a.word(0, "a group ID")?;
+    let bit = sim.groups.require(g)?;
+    let style = a.word(1, "a velocity style (set, zero)")?;
+    match style {
+        "set" => {
+            let mut comp = [None; 3];
+            for d in 0..3 {
+                let w = a.word(2 + d, "a velocity component or NULL")?;
+                if w.starts_with("v_") {
+                    return Err(
+                        Diag::new("sable does not support variables in velocity set yet").word(w),
+                    );
+                }
+                comp[d] = a.f64_or_null(2 + d, "a velocity component")?;
+            }
+            let mut lattice_units = true;
+            let mut sum = false;
+            let mut k = 5;
+            while k < a.len() {
+                match a.word(k, "a keyword")? {
+                    "units" => {
+                        lattice_units = a.choice(k + 1, "units", &["box", "lattice"])? == "lattice";
+                        k += 2;
+                    }
+                    "sum" => {
+                        sum = a.yes_no(k + 1, "sum")?;
+                        k += 2;
+                    }
+                    w @ ("dist" | "mom" | "rot" | "temp" | "bias" | "loop" | "rigid") => {
+                        return Err(Diag::new("this keyword is not used by velocity set").word(w))
+                    }
+                    _ => return Err(a.unknown_keyword(k, &["units", "sum"])),
+                }
+            }
+            let s = if lattice_units {
+                sim.lattice.spacing
+            } else {
+                [1.0; 3]
+            };
+            for i in 0..sim.atoms.len() {
+                if sim.atoms.mask[i] & bit == 0 {
+                    continue;
+                }
+                for d in 0..3 {
+                    if let Some(v) = comp[d] {
+                        let v = v * s[d];
+                        if sum {
+                            sim.atoms.v[i][d] += v;
+                        } else {
+                            sim.atoms.v[i][d] = v;
+                        }
+                    }
+                }
+            }
+            Ok(())
+        }
+        "zero" => {
+            let what = a.choice(2, "linear or angular", &["linear", "angular"])?;
+            if what == "angular" {
+                return Err(
+                    Diag::new("sable does not support velocity zero angular yet").word(what),
+                );
+            }
+            let (mut p, mut m) = (V3::zeros(), 0.0);
+            for i in 0..sim.atoms.len() {
+                if sim.atoms.mask[i] & bit != 0 {
+                    p += sim.atoms.v[i] * sim.atoms.rmass[i];
+                    m += sim.atoms.rmass[i];
+                }
+            }
+            if m > 0.0 {
+                let vcm = p / m;
+                for i in 0..sim.atoms.len() {
+                    if sim.atoms.mask[i] & bit != 0 {
+                        sim.atoms.v[i] -= vcm;
+                    }
+                }
+            }
+            Ok(())
+        }
+        "create" | "scale" | "ramp" => {
+            Err(Diag::new("sable does not support this velocity style yet").word(style))
+        }
+        _ => Err(a.unknown_keyword(1, &["set", "zero", "create", "scale", "ramp"])),
+    }
+}

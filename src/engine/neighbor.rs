@@ -1,0 +1,423 @@
+//! Neighbor list: binning over the occupied part of the box, a half list in CSR form, rebuilt by
+//! the skin criterion, with per-pair contact history carried across rebuilds by atom ids
+//! (LAMMPS `neighbor.cpp`, `npair_half_size_bin_newtoff.cpp`, `fix_neigh_history.cpp`).
+//!
+//! Periodic images are handled without ghost atoms: each listed pair stores which periodic image
+//! of `j` is the near one (minimum image at build time). Atoms are wrapped into the box only at
+//! rebuilds, as LAMMPS does, so between rebuilds the stored image stays valid.
+
+use crate::atoms::{Atoms, V3};
+use crate::domain::Domain;
+use crate::error::{Diag, Result};
+use std::collections::HashMap;
+
+/// `neighbor SKIN bin` and `neigh_modify delay/every/check/once`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NeighSettings {
+    /// None: the default of the unit system (LAMMPS: 0.3 lj, 0.001 si), see [`effective_skin`]
+    pub skin: Option<f64>,
+    pub delay: i64,
+    pub every: i64,
+    pub check: bool,
+    pub once: bool,
+}
+
+impl Default for NeighSettings {
+    /// LAMMPS 2025 defaults: delay 0, every 1, check yes.
+    fn default() -> Self {
+        NeighSettings {
+            skin: None,
+            delay: 0,
+            every: 1,
+            check: true,
+            once: false,
+        }
+    }
+}
+
+/// The shift of `j`'s image: index into a 27-entry table (-1, 0, +1 box lengths per dimension).
+fn shift_index(s: [i32; 3]) -> u8 {
+    ((s[0] + 1) * 9 + (s[1] + 1) * 3 + (s[2] + 1)) as u8
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct NeighList {
+    /// pairs of atom i are `offsets[i]..offsets[i+1]` in `j` and `shift`
+    pub offsets: Vec<u32>,
+    pub j: Vec<u32>,
+    pub shift: Vec<u8>,
+    /// the vector added to x_j for each shift index
+    pub shift_vec: [[f64; 3]; 27],
+    /// per-pair shear history (3 values), None when the pair style keeps none
+    pub history: Option<Vec<[f64; 3]>>,
+    /// positions at the last build, for the skin criterion
+    pub xhold: Vec<V3>,
+    /// atom ids at the last build: list indices refer to this order, which atoms inserted,
+    /// deleted or re-sorted since may have changed
+    pub tag_hold: Vec<i64>,
+    /// steps since the last build (LAMMPS `ago`)
+    pub ago: i64,
+    pub nbuilds: u64,
+    pub ndanger: u64,
+    /// the skin and the largest radius the list was built for
+    pub skin: f64,
+    pub built: bool,
+    /// pair history read from a restart file, (tag_i, tag_j, shear), used at the next build
+    pub restored: Vec<(i64, i64, [f64; 3])>,
+}
+
+impl NeighList {
+    pub fn npairs(&self) -> usize {
+        self.j.len()
+    }
+
+    /// LAMMPS `Neighbor::decide` without the forced cases (handled by the caller): counts `ago`
+    /// and applies delay/every/check.
+    pub fn decide(&mut self, s: &NeighSettings, atoms: &Atoms) -> bool {
+        self.ago += 1;
+        if self.ago >= s.delay && self.ago % s.every.max(1) == 0 {
+            if s.once {
+                return false;
+            }
+            if !s.check {
+                return true;
+            }
+            let trigger = 0.25 * self.skin * self.skin;
+            let moved = atoms
+                .x
+                .iter()
+                .zip(&self.xhold)
+                .any(|(x, h)| (x - h).norm_squared() > trigger);
+            if moved && self.ago == s.delay.max(s.every) {
+                self.ndanger += 1;
+            }
+            moved
+        } else {
+            false
+        }
+    }
+
+    /// Build the list for pairs closer than `r_i + r_j + skin`, carrying the shear history of
+    /// pairs that were listed before by their atom ids.
+    pub fn build(
+        &mut self,
+        atoms: &Atoms,
+        domain: &Domain,
+        skin: f64,
+        with_history: bool,
+    ) -> Result<()> {
+        let n = atoms.len();
+        let rmax = atoms.radius.iter().copied().fold(0.0, f64::max);
+        let cut = (2.0 * rmax + skin).max(1e-300);
+        let prd = domain.prd();
+        for d in 0..3 {
+            if domain.periodic(d) && prd[d] < 2.0 * cut {
+                return Err(Diag::new(format!(
+                    "the periodic box length {} along {} is less than twice the neighbor cutoff \
+                     {cut} (largest diameter + skin): sable needs at least two cutoffs per \
+                     periodic length",
+                    prd[d],
+                    ["x", "y", "z"][d]
+                )));
+            }
+        }
+        // carry history: old pairs (by tags) with non-zero shear
+        let carried: HashMap<(i64, i64), [f64; 3]> = match &self.history {
+            Some(h) if with_history && self.built => {
+                let tags = &self.tag_hold;
+                let mut m = HashMap::new();
+                for i in 0..self.offsets.len().saturating_sub(1) {
+                    for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
+                        if h[k] != [0.0; 3] {
+                            m.insert((tags[i], tags[self.j[k] as usize]), h[k]);
+                        }
+                    }
+                }
+                m
+            }
+            _ => HashMap::new(),
+        };
+        let mut carried = carried;
+        for (ti, tj, s) in self.restored.drain(..) {
+            carried.insert((ti, tj), s);
+        }
+
+        for (s, v) in self.shift_vec.iter_mut().enumerate() {
+            let sx = (s / 9) as f64 - 1.0;
+            let sy = ((s / 3) % 3) as f64 - 1.0;
+            let sz = (s % 3) as f64 - 1.0;
+            *v = [sx * prd.x, sy * prd.y, sz * prd.z];
+        }
+
+        // bins over the occupied region (periodic dims: the whole box)
+        let mut lo = [0.0; 3];
+        let mut nb = [1usize; 3];
+        let mut inv = [0.0; 3];
+        for d in 0..3 {
+            let (a, b) = if domain.periodic(d) {
+                (domain.boxlo[d], domain.boxhi[d])
+            } else {
+                let mut a = f64::INFINITY;
+                let mut b = f64::NEG_INFINITY;
+                for p in &atoms.x {
+                    a = a.min(p[d]);
+                    b = b.max(p[d]);
+                }
+                if n == 0 {
+                    (0.0, 1.0)
+                } else {
+                    (a, b)
+                }
+            };
+            lo[d] = a;
+            let ext = (b - a).max(0.0);
+            nb[d] = ((ext / cut).floor() as usize).clamp(1, 1 << 20);
+            inv[d] = if ext > 0.0 { nb[d] as f64 / ext } else { 0.0 };
+        }
+        let nbins = nb[0] * nb[1] * nb[2];
+        let bin_of = |p: &V3| -> [usize; 3] {
+            let mut c = [0usize; 3];
+            for d in 0..3 {
+                let t = ((p[d] - lo[d]) * inv[d]).floor();
+                c[d] = (t.max(0.0) as usize).min(nb[d] - 1);
+            }
+            c
+        };
+        let flat = |c: [usize; 3]| (c[2] * nb[1] + c[1]) * nb[0] + c[0];
+        let mut count = vec![0u32; nbins + 1];
+        let cells: Vec<[usize; 3]> = atoms.x.iter().map(bin_of).collect();
+        for c in &cells {
+            count[flat(*c) + 1] += 1;
+        }
+        for b in 0..nbins {
+            count[b + 1] += count[b];
+        }
+        let start = count.clone();
+        let mut fill = count;
+        let mut sorted = vec![0u32; n];
+        for (i, c) in cells.iter().enumerate() {
+            let b = flat(*c);
+            sorted[fill[b] as usize] = i as u32;
+            fill[b] += 1;
+        }
+        // distinct neighbor bin coordinates per dimension
+        let neigh_coords = |d: usize, c: usize| -> Vec<usize> {
+            let mut v = Vec::with_capacity(3);
+            for off in [-1i64, 0, 1] {
+                let mut k = c as i64 + off;
+                if domain.periodic(d) {
+                    k = k.rem_euclid(nb[d] as i64);
+                } else if k < 0 || k >= nb[d] as i64 {
+                    continue;
+                }
+                if !v.contains(&(k as usize)) {
+                    v.push(k as usize);
+                }
+            }
+            v
+        };
+
+        let half = [0.5 * prd.x, 0.5 * prd.y, 0.5 * prd.z];
+        let periodic = [domain.periodic(0), domain.periodic(1), domain.periodic(2)];
+        self.offsets.clear();
+        self.offsets.reserve(n + 1);
+        self.j.clear();
+        self.shift.clear();
+        self.offsets.push(0);
+        for i in 0..n {
+            let xi = atoms.x[i];
+            let ri = atoms.radius[i];
+            let c = cells[i];
+            let (bx, by, bz) = (
+                neigh_coords(0, c[0]),
+                neigh_coords(1, c[1]),
+                neigh_coords(2, c[2]),
+            );
+            for &z in &bz {
+                for &y in &by {
+                    for &x in &bx {
+                        let b = flat([x, y, z]);
+                        for &jj in &sorted[start[b] as usize..start[b + 1] as usize] {
+                            let j = jj as usize;
+                            if j <= i {
+                                continue;
+                            }
+                            let xj = atoms.x[j];
+                            let mut s = [0i32; 3];
+                            let mut del = [xi.x - xj.x, xi.y - xj.y, xi.z - xj.z];
+                            for d in 0..3 {
+                                if periodic[d] {
+                                    if del[d] > half[d] {
+                                        s[d] = 1;
+                                        del[d] -= prd[d];
+                                    } else if del[d] < -half[d] {
+                                        s[d] = -1;
+                                        del[d] += prd[d];
+                                    }
+                                }
+                            }
+                            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+                            let cutij = ri + atoms.radius[j] + skin;
+                            if rsq <= cutij * cutij {
+                                self.j.push(jj);
+                                self.shift.push(shift_index(s));
+                            }
+                        }
+                    }
+                }
+            }
+            self.offsets.push(self.j.len() as u32);
+        }
+
+        self.history = if with_history {
+            let mut h = vec![[0.0; 3]; self.j.len()];
+            if !carried.is_empty() {
+                for i in 0..n {
+                    for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
+                        let (ti, tj) = (atoms.tag[i], atoms.tag[self.j[k] as usize]);
+                        if let Some(s) = carried.get(&(ti, tj)) {
+                            h[k] = *s;
+                        } else if let Some(s) = carried.get(&(tj, ti)) {
+                            h[k] = [-s[0], -s[1], -s[2]];
+                        }
+                    }
+                }
+            }
+            Some(h)
+        } else {
+            None
+        };
+        self.xhold.clear();
+        self.xhold.extend_from_slice(&atoms.x);
+        self.tag_hold.clear();
+        self.tag_hold.extend_from_slice(&atoms.tag);
+        self.ago = 0;
+        self.nbuilds += 1;
+        self.skin = skin;
+        self.built = true;
+        Ok(())
+    }
+
+    /// Contact history keyed by atom ids, as stored in restart files: (tag_i, tag_j, shear).
+    pub fn history_by_tags(&self) -> Vec<(i64, i64, [f64; 3])> {
+        let tags = &self.tag_hold;
+        let mut out = Vec::new();
+        if let Some(h) = &self.history {
+            for i in 0..self.offsets.len().saturating_sub(1) {
+                for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
+                    if h[k] != [0.0; 3] {
+                        out.push((tags[i], tags[self.j[k] as usize], h[k]));
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::atoms::NewAtom;
+    use crate::domain::Bound;
+
+    fn atoms(pos: &[[f64; 3]]) -> Atoms {
+        let mut a = Atoms::default();
+        for (k, p) in pos.iter().enumerate() {
+            a.push(NewAtom {
+                tag: k as i64 + 1,
+                type_: 1,
+                x: V3::new(p[0], p[1], p[2]),
+                v: V3::zeros(),
+                omega: V3::zeros(),
+                radius: 0.5,
+                rmass: 1.0,
+                image: [0; 3],
+            });
+        }
+        a
+    }
+
+    fn brute_pairs(a: &Atoms, d: &Domain, skin: f64) -> Vec<(i64, i64)> {
+        let mut v = Vec::new();
+        for i in 0..a.len() {
+            for j in i + 1..a.len() {
+                let mut del = a.x[i] - a.x[j];
+                d.minimum_image(&mut del);
+                let c = a.radius[i] + a.radius[j] + skin;
+                if del.norm_squared() <= c * c {
+                    v.push((a.tag[i].min(a.tag[j]), a.tag[i].max(a.tag[j])));
+                }
+            }
+        }
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn list_equals_brute_force_in_a_periodic_box_and_history_follows_tags() {
+        let b = [
+            [Bound::Periodic; 2],
+            [Bound::Periodic; 2],
+            [Bound::Fixed, Bound::ShrinkMin],
+        ];
+        let d = Domain::new([-3.0, -3.0, 0.0], [3.0, 3.0, 10.0], b);
+        // a lattice-ish cloud, with atoms near the periodic faces
+        let mut pos = Vec::new();
+        let mut s = 12345u64;
+        for _ in 0..300 {
+            let mut r = || {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (s >> 11) as f64 / (1u64 << 53) as f64
+            };
+            pos.push([-3.0 + 6.0 * r(), -3.0 + 6.0 * r(), 10.0 * r()]);
+        }
+        let mut a = atoms(&pos);
+        let mut nl = NeighList::default();
+        nl.build(&a, &d, 0.2, true).unwrap();
+        let mut got: Vec<(i64, i64)> = (0..a.len())
+            .flat_map(|i| {
+                let nl = &nl;
+                let a = &a;
+                (nl.offsets[i]..nl.offsets[i + 1]).map(move |k| {
+                    let (ti, tj) = (a.tag[i], a.tag[nl.j[k as usize] as usize]);
+                    (ti.min(tj), ti.max(tj))
+                })
+            })
+            .collect();
+        got.sort();
+        assert_eq!(got, brute_pairs(&a, &d, 0.2));
+        assert!(!got.is_empty());
+
+        // give each pair a history value derived from its oriented tags, reverse the atom order,
+        // rebuild: every pair must find its value back (negated when the orientation flipped)
+        let h = nl.history.as_mut().unwrap();
+        for i in 0..a.len() {
+            for k in nl.offsets[i] as usize..nl.offsets[i + 1] as usize {
+                let (ti, tj) = (a.tag[i] as f64, a.tag[nl.j[k] as usize] as f64);
+                h[k] = [ti - tj, 0.0, 1.0 * (ti - tj)];
+            }
+        }
+        let perm: Vec<usize> = (0..a.len()).rev().collect();
+        a.permute(&perm);
+        nl.build(&a, &d, 0.2, true).unwrap();
+        let h = nl.history.as_ref().unwrap();
+        for i in 0..a.len() {
+            for k in nl.offsets[i] as usize..nl.offsets[i + 1] as usize {
+                let (ti, tj) = (a.tag[i] as f64, a.tag[nl.j[k] as usize] as f64);
+                assert_eq!(h[k], [ti - tj, 0.0, ti - tj]);
+            }
+        }
+    }
+
+    #[test]
+    fn too_small_periodic_box_is_an_error() {
+        let b = [[Bound::Periodic; 2]; 3];
+        let d = Domain::new([0.0; 3], [2.0; 3], b);
+        let a = atoms(&[[0.5, 0.5, 0.5]]);
+        let mut nl = NeighList::default();
+        assert!(nl.build(&a, &d, 0.2, false).is_err());
+    }
+}

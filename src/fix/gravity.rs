@@ -1,0 +1,78 @@
+//! `fix gravity`: a force m g on every atom of the group (doc `fix_gravity.rst`, LAMMPS
+//! `src/fix_gravity.cpp`). Styles `vector x y z` (direction normalised), `spherical phi theta`,
+//! `chute angle`; the acceleration is `magnitude * unit direction`.
+
+use crate::atoms::Atoms;
+use crate::commands::args::Args;
+use crate::error::{Diag, Result};
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gravity {
+    pub magnitude: f64,
+    /// unit direction
+    pub dir: [f64; 3],
+    /// magnitude * dir: the acceleration (LAMMPS `xacc, yacc, zacc`)
+    pub acc: [f64; 3],
+}
+
+impl Gravity {
+    pub fn parse(a: &Args) -> Result<Gravity> {
+        let magnitude = a.f64(0, "the gravity magnitude")?;
+        let style = a.choice(1, "a gravity style", &["vector", "spherical", "chute"])?;
+        let deg = std::f64::consts::PI / 180.0;
+        let dir = match style {
+            "vector" => {
+                a.count(5, 5, "ID group gravity magnitude vector x y z")?;
+                let (x, y, z) = (
+                    a.f64(2, "x of the direction")?,
+                    a.f64(3, "y of the direction")?,
+                    a.f64(4, "z of the direction")?,
+                );
+                let len = (x * x + y * y + z * z).sqrt();
+                if len == 0.0 {
+                    return Err(Diag::new("the gravity direction vector is zero")
+                        .word(format!("{x} {y} {z}")));
+                }
+                [x / len, y / len, z / len]
+            }
+            "spherical" => {
+                a.count(4, 4, "ID group gravity magnitude spherical phi theta")?;
+                let phi = a.f64(2, "phi (degrees)")?;
+                let theta = a.f64(3, "theta (degrees)")?;
+                spherical(phi, theta, deg)
+            }
+            _ => {
+                a.count(3, 3, "ID group gravity magnitude chute angle")?;
+                let vert = a.f64(2, "the chute angle (degrees)")?;
+                spherical(0.0, 180.0 - vert, deg)
+            }
+        };
+        Ok(Gravity {
+            magnitude,
+            dir,
+            acc: [magnitude * dir[0], magnitude * dir[1], magnitude * dir[2]],
+        })
+    }
+
+    pub fn post_force(&self, atoms: &mut Atoms, groupbit: u32) {
+        let [ax, ay, az] = self.acc;
+        for i in 0..atoms.len() {
+            if atoms.mask[i] & groupbit == 0 {
+                continue;
+            }
+            let m = atoms.rmass[i];
+            let f = &mut atoms.f[i];
+            f.x += m * ax;
+            f.y += m * ay;
+            f.z += m * az;
+        }
+    }
+}
+
+fn spherical(phi: f64, theta: f64, deg: f64) -> [f64; 3] {
+    [
+        (deg * theta).sin() * (deg * phi).cos(),
+        (deg * theta).sin() * (deg * phi).sin(),
+        (deg * theta).cos(),
+    ]
+}

@@ -1,0 +1,348 @@
+//! `fix wall/gran`: frictional walls for granular particles (doc `fix_wall_gran.rst`).
+//!
+//! Two generations of syntax are accepted:
+//! - **2013 (legacy)**: `wall/gran Kn Kt gamma_n gamma_t xmu dampflag wallstyle args ...`; the
+//!   contact law is the pair style's (hooke, hooke/history, hertz/history) with the wall as the
+//!   second body: `meff = m_i`, the wall's radius drops out, the wall velocity is `v_j`. This is
+//!   the law of the report's decks and sable evaluates it with the pair kernels of
+//!   [`crate::pair::gran`].
+//! - **2025**: `wall/gran fstyle params wallstyle args ...` with fstyle `hooke`, `hooke/history`,
+//!   `hertz/history` (LAMMPS 2025 maps these onto its granular sub-models; `hooke/history` then
+//!   scales the tangential spring by sqrt(overlap*R), which the 2013 law does not: see
+//!   ../shared/notes/lammps-legacy.md 2b), or `granular` with sub-model keywords.
+//!
+//! Wall styles: `xplane|yplane|zplane lo hi` (either may be NULL). Only the nearer plane acts on a
+//! given atom. `wiggle dim A T` moves the wall as `lo + A (1 - cos(2 pi t / T))` with t counted
+//! from the step the fix was defined (report eq. 4.1); `shear dim v` gives it a velocity.
+
+use crate::atoms::Atoms;
+use crate::commands::args::Args;
+use crate::error::{Diag, Result};
+use crate::fix::granular::GranularModel;
+use crate::pair::gran::{self, Bodies, GranParams};
+use crate::pair::{GranLaw, Pair};
+
+/// LAMMPS's `BIG` for a NULL wall position
+const BIG: f64 = 1.0e20;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum WallLaw {
+    /// 2013 form: the pair law with the wall as body j
+    Legacy { law: GranLaw, p: GranParams },
+    /// 2025 `granular` form, or a 2025 named form mapped onto it
+    Granular(GranularModel),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WallGeom {
+    /// dim 0/1/2, lo and hi positions (NULL: -BIG/+BIG)
+    Plane { dim: usize, lo: f64, hi: f64 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wiggle {
+    pub dim: usize,
+    pub amplitude: f64,
+    pub period: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct WallGran {
+    pub law: WallLaw,
+    pub geom: WallGeom,
+    pub wiggle: Option<Wiggle>,
+    /// `shear dim vshear`
+    pub shear: Option<(usize, f64)>,
+    /// step at which the fix was defined (origin of the wiggle time)
+    pub time_origin: i64,
+    /// the modern form of a legacy line, to report
+    pub modern_form: Option<String>,
+}
+
+fn dim_of(w: &str) -> Option<usize> {
+    match w {
+        "x" => Some(0),
+        "y" => Some(1),
+        "z" => Some(2),
+        _ => None,
+    }
+}
+
+const WALLSTYLES: &[&str] = &["xplane", "yplane", "zplane"];
+
+impl WallGran {
+    /// Parse everything after `wall/gran`. `pair` is the current pair style (the legacy form
+    /// takes its law from it); `header` is `ID group` for the modern-form message.
+    pub fn parse(a: &Args, pair: Option<&Pair>, header: &str, step: i64) -> Result<WallGran> {
+        let first = a.word(
+            0,
+            "a wall model (hooke, hooke/history, hertz/history, granular) or Kn",
+        )?;
+        let (law, rest, modern_form) = if crate::commands::args::parse_f64(first).is_some() {
+            // 2013: Kn Kt gamma_n gamma_t xmu dampflag, law from the pair style
+            let pair = pair.ok_or_else(|| {
+                Diag::new(
+                    "the 2013 form of fix wall/gran (numbers right after wall/gran) takes its \
+                     contact model from the pair style, and no pair style is defined yet",
+                )
+                .word(first)
+                .help("put pair_style gran/... before this fix, or use the 2025 form 'wall/gran hooke/history Kn Kt ...'")
+            })?;
+            let p = legacy_params(a, pair)?;
+            let rest = a.from(6);
+            let wall_text = rest.joined();
+            let modern = modern_equivalent(header, pair.law, &p, &wall_text);
+            (WallLaw::Legacy { law: pair.law, p }, rest, Some(modern))
+        } else {
+            let (model, used) = GranularModel::parse_wall_model(a)?;
+            (WallLaw::Granular(model), a.from(used), None)
+        };
+        // wall style
+        let ws = rest.choice(0, "a wall style", WALLSTYLES)?;
+        let dim = ["xplane", "yplane", "zplane"]
+            .iter()
+            .position(|s| *s == ws)
+            .unwrap();
+        let lo = rest.f64_or_null(1, "the lower wall position (or NULL)")?;
+        let hi = rest.f64_or_null(2, "the upper wall position (or NULL)")?;
+        if let (Some(l), Some(h)) = (lo, hi) {
+            if l > h {
+                return Err(
+                    Diag::new("the lower wall is above the upper wall").word(format!("{l} {h}"))
+                );
+            }
+        }
+        let geom = WallGeom::Plane {
+            dim,
+            lo: lo.unwrap_or(-BIG),
+            hi: hi.unwrap_or(BIG),
+        };
+        let mut wiggle = None;
+        let mut shear = None;
+        let mut k = 3;
+        while k < rest.len() {
+            match rest.word(k, "a keyword")? {
+                "wiggle" => {
+                    let d = rest.word(k + 1, "the wiggle dimension x, y or z")?;
+                    let dim = dim_of(d).ok_or_else(|| {
+                        Diag::new("expected the wiggle dimension x, y or z").word(d)
+                    })?;
+                    let amplitude = rest.f64(k + 2, "the wiggle amplitude")?;
+                    let period = rest.positive(k + 3, "the wiggle period")?;
+                    wiggle = Some(Wiggle {
+                        dim,
+                        amplitude,
+                        period,
+                    });
+                    k += 4;
+                }
+                "shear" => {
+                    let d = rest.word(k + 1, "the shear dimension x, y or z")?;
+                    let dim = dim_of(d).ok_or_else(|| {
+                        Diag::new("expected the shear dimension x, y or z").word(d)
+                    })?;
+                    let v = rest.f64(k + 2, "the shear velocity")?;
+                    shear = Some((dim, v));
+                    k += 3;
+                }
+                "contacts" | "temperature" | "store_contacts" => {
+                    return Err(
+                        Diag::new("sable does not support this fix wall/gran keyword yet")
+                            .word(rest.w[k].text.clone()),
+                    )
+                }
+                _ => return Err(rest.unknown_keyword(k, &["wiggle", "shear"])),
+            }
+        }
+        if wiggle.is_some() && shear.is_some() {
+            return Err(Diag::new("cannot wiggle and shear the same wall").word("shear"));
+        }
+        if let Some((d, _)) = shear {
+            if d == dim {
+                return Err(
+                    Diag::new("a plane wall cannot be sheared along its own normal")
+                        .word(["x", "y", "z"][d]),
+                );
+            }
+        }
+        Ok(WallGran {
+            law,
+            geom,
+            wiggle,
+            shear,
+            time_origin: step,
+            modern_form,
+        })
+    }
+
+    /// Does this wall keep per-atom contact history (3 values per atom)?
+    pub fn has_history(&self) -> bool {
+        match &self.law {
+            WallLaw::Legacy { law, .. } => law.has_history(),
+            WallLaw::Granular(m) => m.has_history(),
+        }
+    }
+
+    /// Wall positions and velocity at `step` (LAMMPS `FixWallGran::post_force` preamble).
+    pub fn wall_state(&self, step: i64, dt: f64) -> (f64, f64, [f64; 3]) {
+        let WallGeom::Plane { dim, lo, hi } = self.geom;
+        let mut wlo = lo;
+        let mut whi = hi;
+        let mut vwall = [0.0; 3];
+        if let Some(w) = self.wiggle {
+            let omega = 2.0 * std::f64::consts::PI / w.period;
+            let arg = omega * (step - self.time_origin) as f64 * dt;
+            if w.dim == dim {
+                wlo = lo + w.amplitude - w.amplitude * arg.cos();
+                whi = hi + w.amplitude - w.amplitude * arg.cos();
+            }
+            vwall[w.dim] = w.amplitude * omega * arg.sin();
+        } else if let Some((d, v)) = self.shear {
+            vwall[d] = v;
+        }
+        (wlo, whi, vwall)
+    }
+
+    /// Forces and torques of the wall on the atoms of the group. `history` is the per-atom array
+    /// (3 per atom) when the law keeps history; `update` is false during setup (no history
+    /// increment on the setup force call, as LAMMPS).
+    #[allow(clippy::too_many_arguments)]
+    pub fn post_force(
+        &self,
+        atoms: &mut Atoms,
+        groupbit: u32,
+        history: Option<&mut [f64]>,
+        step: i64,
+        dt: f64,
+        update: bool,
+        rotate: bool,
+    ) {
+        let (wlo, whi, vwall) = self.wall_state(step, dt);
+        let WallGeom::Plane { dim, .. } = self.geom;
+        let mut hist = history;
+        for i in 0..atoms.len() {
+            if atoms.mask[i] & groupbit == 0 {
+                continue;
+            }
+            let xi = atoms.x[i][dim];
+            let del1 = xi - wlo;
+            let del2 = whi - xi;
+            let d = if del1 < del2 { del1 } else { -del2 };
+            let mut del = [0.0; 3];
+            del[dim] = d;
+            let rsq = d * d;
+            let radius = atoms.radius[i];
+            let h: Option<&mut [f64; 3]> = hist
+                .as_deref_mut()
+                .map(|h| (&mut h[3 * i..3 * i + 3]).try_into().unwrap());
+            if rsq >= radius * radius {
+                if let Some(h) = h {
+                    *h = [0.0; 3];
+                }
+                continue;
+            }
+            let w = if rotate {
+                atoms.omega[i]
+            } else {
+                Default::default()
+            };
+            let c = Bodies {
+                del,
+                rsq,
+                radi: radius,
+                radj: 0.0,
+                vi: [atoms.v[i].x, atoms.v[i].y, atoms.v[i].z],
+                vj: vwall,
+                omegai: [w.x, w.y, w.z],
+                omegaj: [0.0; 3],
+                meff: atoms.rmass[i],
+            };
+            let e = match &self.law {
+                WallLaw::Legacy { law, p } => {
+                    let mut none = [0.0; 3];
+                    match law {
+                        GranLaw::Hooke => gran::hooke(p, &c, radius),
+                        GranLaw::HookeHistory => {
+                            gran::hooke_history(p, &c, radius, h.unwrap_or(&mut none), update, dt)
+                        }
+                        GranLaw::HertzHistory => gran::hertz_history(
+                            p,
+                            &c,
+                            radius,
+                            true,
+                            h.unwrap_or(&mut none),
+                            update,
+                            dt,
+                        ),
+                    }
+                }
+                WallLaw::Granular(m) => {
+                    let mut none = [0.0; 3];
+                    m.wall_contact(&c, h.unwrap_or(&mut none), update, dt)
+                }
+            };
+            let f = &mut atoms.f[i];
+            f.x += e.f[0];
+            f.y += e.f[1];
+            f.z += e.f[2];
+            let t = &mut atoms.torque[i];
+            t.x -= radius * e.tor[0];
+            t.y -= radius * e.tor[1];
+            t.z -= radius * e.tor[2];
+        }
+    }
+}
+
+/// The six legacy numbers, with the pair style's defaults for NULL (2013
+/// `FixWallGran::FixWallGran`): Kt NULL = 2/7 Kn, gamma_t NULL = gamma_n/2, dampflag 0 zeroes
+/// gamma_t; hertz/history divides Kn and Kt by nktv2p (1 in lj and si).
+fn legacy_params(a: &Args, pair: &Pair) -> Result<GranParams> {
+    let kn = a.non_negative(0, "Kn (normal stiffness)")?;
+    let kt = a.f64_or_null(1, "Kt (tangential stiffness) or NULL")?;
+    let gamman = a.non_negative(2, "gamma_n (normal damping)")?;
+    let gammat = a.f64_or_null(3, "gamma_t (tangential damping) or NULL")?;
+    let xmu = a.non_negative(4, "xmu (friction coefficient)")?;
+    let dampflag = a.int(5, "dampflag (0 or 1)")?;
+    if !(0..=1).contains(&dampflag) {
+        return Err(Diag::new("expected dampflag 0 or 1").word(a.w[5].text.clone()));
+    }
+    let kt = kt.unwrap_or(2.0 / 7.0 * kn);
+    let mut gammat = gammat.unwrap_or(0.5 * gamman);
+    if dampflag == 0 {
+        gammat = 0.0;
+    }
+    Ok(GranParams {
+        kn,
+        kt,
+        gamman,
+        gammat,
+        xmu,
+        dampflag: dampflag as i32,
+        limit_damping: pair.p.limit_damping,
+    })
+}
+
+/// The LAMMPS 2025 line that computes the 2013 law (checked to 3e-13 for hooke/history in
+/// ../shared/notes/lammps-legacy.md).
+fn modern_equivalent(header: &str, law: GranLaw, p: &GranParams, wall: &str) -> String {
+    let xgammat = if p.gamman > 0.0 {
+        p.gammat / p.gamman
+    } else {
+        0.0
+    };
+    let model = match law {
+        GranLaw::Hooke => format!(
+            "granular hooke {} {} tangential linear_nohistory {} {} damping mass_velocity",
+            p.kn, p.gamman, xgammat, p.xmu
+        ),
+        GranLaw::HookeHistory => format!(
+            "granular hooke {} {} tangential linear_history {} {} {} damping mass_velocity",
+            p.kn, p.gamman, p.kt, xgammat, p.xmu
+        ),
+        GranLaw::HertzHistory => format!(
+            "granular hertz {} {} tangential mindlin {} {} {} damping viscoelastic",
+            p.kn, p.gamman, p.kt, xgammat, p.xmu
+        ),
+    };
+    format!("fix {header} wall/gran {model} {wall}")
+}

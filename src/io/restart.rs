@@ -1,0 +1,488 @@
+//! Restart files: sable's own versioned binary format with a checksum (documented in
+//! docs/restart-format.md), and `read_restart`.
+//!
+//! As in LAMMPS (docs/lammps-semantics/runtime.md 5.3), a restart file holds the box, units, time
+//! step, atoms, groups, the pair style with its coefficients and the contact history of pairs, and
+//! the per-atom arrays of fixes (the wall contact history of `fix wall/gran`), which are given back
+//! to a fix defined later with the same ID and style. Fixes, computes, dumps, thermo and neighbor
+//! settings are not stored: the deck gives them again.
+
+use crate::atoms::{ExtraArray, NewAtom, V3};
+use crate::commands::args::Args;
+use crate::domain::{Bound, Domain};
+use crate::error::{Diag, Result};
+use crate::pair::gran::GranParams;
+use crate::pair::{styles as pair_styles, Pair};
+use crate::sim::Sim;
+use crate::units::Units;
+
+const MAGIC: &[u8; 14] = b"SABLE-RESTART\n";
+pub const FORMAT_VERSION: u32 = 1;
+
+/// Per-atom arrays and pair history read from a restart file, waiting for their owner.
+#[derive(Clone, Debug, Default)]
+pub struct Pending {
+    /// (fix ID, fix style, array)
+    pub fix_arrays: Vec<(String, String, ExtraArray)>,
+}
+
+struct W(Vec<u8>);
+impl W {
+    fn u8(&mut self, v: u8) {
+        self.0.push(v);
+    }
+    fn u32(&mut self, v: u32) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn u64(&mut self, v: u64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn i64(&mut self, v: i64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn f64(&mut self, v: f64) {
+        self.0.extend_from_slice(&v.to_le_bytes());
+    }
+    fn str(&mut self, s: &str) {
+        self.u64(s.len() as u64);
+        self.0.extend_from_slice(s.as_bytes());
+    }
+}
+
+struct R<'a> {
+    b: &'a [u8],
+    p: usize,
+}
+impl R<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8]> {
+        if self.p + n > self.b.len() {
+            return Err(Diag::new("the restart file ends too early (truncated?)"));
+        }
+        let s = &self.b[self.p..self.p + n];
+        self.p += n;
+        Ok(s)
+    }
+    fn u8(&mut self) -> Result<u8> {
+        Ok(self.take(1)?[0])
+    }
+    fn u32(&mut self) -> Result<u32> {
+        Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap()))
+    }
+    fn u64(&mut self) -> Result<u64> {
+        Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn i64(&mut self) -> Result<i64> {
+        Ok(i64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn f64(&mut self) -> Result<f64> {
+        Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
+    }
+    fn len(&mut self, max: usize) -> Result<usize> {
+        let n = self.u64()? as usize;
+        if n > max {
+            return Err(Diag::new("the restart file is damaged (impossible length)"));
+        }
+        Ok(n)
+    }
+    fn str(&mut self) -> Result<String> {
+        let n = self.len(1 << 20)?;
+        String::from_utf8(self.take(n)?.to_vec())
+            .map_err(|_| Diag::new("the restart file is damaged (bad text)"))
+    }
+}
+
+fn body(sim: &Sim) -> Vec<u8> {
+    let mut w = W(Vec::new());
+    let d = sim.domain.as_ref().expect("box");
+    w.str(env!("CARGO_PKG_VERSION"));
+    w.str(sim.units.name());
+    w.str(sim.atom_style.as_deref().unwrap_or("sphere"));
+    w.u64(sim.dimension as u64);
+    for dim in 0..3 {
+        for side in 0..2 {
+            w.u8(d.boundary[dim][side].letter() as u8);
+        }
+    }
+    for arr in [d.boxlo, d.boxhi, d.minlo, d.minhi, d.small] {
+        for v in arr {
+            w.f64(v);
+        }
+    }
+    w.u64(sim.ntypes as u64);
+    w.i64(sim.step);
+    w.f64(sim.dt);
+    w.f64(sim.atime);
+    w.i64(sim.atime_step);
+    w.u8(sim.comm_vel as u8);
+    w.u8(sim.newton_pair as u8);
+    for n in &sim.groups.names {
+        w.str(n.as_deref().unwrap_or(""));
+    }
+    match &sim.pair {
+        None => w.u8(0),
+        Some(p) => {
+            w.u8(1);
+            w.str(&p.style);
+            for v in [p.p.kn, p.p.kt, p.p.gamman, p.p.gammat, p.p.xmu] {
+                w.f64(v);
+            }
+            w.i64(p.p.dampflag as i64);
+            w.u8(p.p.limit_damping as u8);
+            w.u64(p.coeff_set.len() as u64);
+            for row in &p.coeff_set {
+                for &b in row {
+                    w.u8(b as u8);
+                }
+            }
+        }
+    }
+    let a = &sim.atoms;
+    w.u64(a.len() as u64);
+    for i in 0..a.len() {
+        w.i64(a.tag[i]);
+        w.i64(a.type_[i] as i64);
+        w.u32(a.mask[i]);
+        for v in [a.x[i], a.v[i], a.omega[i]] {
+            w.f64(v.x);
+            w.f64(v.y);
+            w.f64(v.z);
+        }
+        w.f64(a.radius[i]);
+        w.f64(a.rmass[i]);
+        for k in 0..3 {
+            w.i64(a.image[i][k] as i64);
+        }
+    }
+    // per-atom arrays of fixes (not computes: those are not in restart files, as LAMMPS)
+    let fixes: Vec<(&ExtraArray, String)> = a
+        .extra
+        .iter()
+        .filter_map(|e| {
+            let id = e.owner.strip_prefix("fix:")?;
+            sim.fixes.get(id).map(|f| (e, f.style.clone()))
+        })
+        .collect();
+    w.u64(fixes.len() as u64);
+    for (e, style) in fixes {
+        w.str(e.owner.strip_prefix("fix:").unwrap());
+        w.str(&style);
+        w.u64(e.width as u64);
+        for &v in &e.data {
+            w.f64(v);
+        }
+    }
+    let h = sim.neigh.history_by_tags();
+    w.u64(h.len() as u64);
+    for (ti, tj, s) in h {
+        w.i64(ti);
+        w.i64(tj);
+        for v in s {
+            w.f64(v);
+        }
+    }
+    w.0
+}
+
+/// Write a restart file at `path` (through a temporary name).
+pub fn write_file(sim: &mut Sim, path: &str) -> Result<()> {
+    // LAMMPS wraps atoms into the box before writing
+    if let Some(d) = sim.domain.as_mut() {
+        d.pbc(&mut sim.atoms);
+    }
+    if sim.neigh.built
+        && !sim.neigh.tag_hold.is_empty()
+        && sim.neigh.tag_hold != sim.atoms.tag
+        && sim.neigh.history.is_some()
+    {
+        // the history is indexed by the atoms of the last build; it is written by tags, so only
+        // the atom order matters here, and history_by_tags handles it
+    }
+    let b = body(sim);
+    let mut out = Vec::with_capacity(b.len() + 32);
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(b.len() as u64).to_le_bytes());
+    out.extend_from_slice(&b);
+    out.extend_from_slice(&crc32fast::hash(&b).to_le_bytes());
+    crate::io::dump::write_whole_file(path, &out, false)
+        .map_err(|e| Diag::new(format!("cannot write the restart file: {e}")).word(path))
+}
+
+/// `restart N root`: the file of this step.
+pub fn write_periodic(sim: &mut Sim) -> Result<()> {
+    let r = sim.restart.as_mut().unwrap();
+    let root = if r.roots.len() == 2 {
+        let f = r.roots[r.toggle].clone();
+        r.toggle = 1 - r.toggle;
+        f
+    } else {
+        r.roots[0].clone()
+    };
+    let path = root.replace('*', &sim.step.to_string());
+    write_file(sim, &path)
+}
+
+/// `*` in a read_restart name: the file with the largest step.
+fn resolve_star(pattern: &str) -> Result<String> {
+    if !pattern.contains('*') {
+        return Ok(pattern.to_string());
+    }
+    let p = std::path::Path::new(pattern);
+    let dir = p
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(std::path::Path::new("."));
+    let name = p.file_name().unwrap().to_string_lossy().to_string();
+    let (pre, post) = name.split_once('*').unwrap();
+    let mut best: Option<(i64, std::path::PathBuf)> = None;
+    for e in std::fs::read_dir(dir)
+        .map_err(|e| Diag::new(format!("cannot list {}: {e}", dir.display())).word(pattern))?
+    {
+        let e = e?;
+        let f = e.file_name().to_string_lossy().to_string();
+        if let Some(mid) = f.strip_prefix(pre).and_then(|r| r.strip_suffix(post)) {
+            if let Ok(n) = mid.parse::<i64>() {
+                if best.as_ref().is_none_or(|(b, _)| n > *b) {
+                    best = Some((n, e.path()));
+                }
+            }
+        }
+    }
+    best.map(|(_, p)| p.to_string_lossy().to_string())
+        .ok_or_else(|| Diag::new("no restart file matches this pattern").word(pattern))
+}
+
+pub fn read_restart_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(1, 2, "FILE [remap]")?;
+    let path = resolve_star(a.word(0, "a restart file name")?)?;
+    if sim.domain.is_some() {
+        return Err(Diag::new(
+            "read_restart must come before the box exists (no create_box/read_data before it)",
+        ));
+    }
+    let bytes = std::fs::read(&path)
+        .map_err(|e| Diag::new(format!("cannot read the restart file: {e}")).word(path.clone()))?;
+    read_bytes(sim, &bytes).map_err(|d| Diag {
+        word: Some(path.clone()),
+        ..d
+    })?;
+    Ok(())
+}
+
+fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
+    if bytes.len() < MAGIC.len() + 12 || &bytes[..MAGIC.len()] != MAGIC {
+        return Err(Diag::new(
+            "not a sable restart file (LAMMPS binary restart files cannot be read: convert with 'lmp -restart2data' and use read_data)",
+        ));
+    }
+    let mut r = R {
+        b: bytes,
+        p: MAGIC.len(),
+    };
+    let version = r.u32()?;
+    if version != FORMAT_VERSION {
+        return Err(Diag::new(format!(
+            "restart format version {version}; this sable reads version {FORMAT_VERSION}"
+        )));
+    }
+    let n = r.u64()? as usize;
+    let start = r.p;
+    if start + n + 4 != bytes.len() {
+        return Err(Diag::new(
+            "the restart file is damaged or truncated (its length does not match its header)",
+        ));
+    }
+    let b = &bytes[start..start + n];
+    let crc = u32::from_le_bytes(bytes[start + n..].try_into().unwrap());
+    if crc32fast::hash(b) != crc {
+        return Err(Diag::new("the restart file is damaged (checksum mismatch)"));
+    }
+    let mut r = R { b, p: 0 };
+    let written_by = r.str()?;
+    let units = match r.str()?.as_str() {
+        "lj" => Units::Lj,
+        "si" => Units::Si,
+        u => {
+            return Err(Diag::new(format!(
+                "unknown units '{u}' in the restart file"
+            )))
+        }
+    };
+    let style = r.str()?;
+    let dim = r.u64()? as usize;
+    let mut boundary = [[Bound::Periodic; 2]; 3];
+    for d in boundary.iter_mut() {
+        for s in d.iter_mut() {
+            *s = Bound::from_letter(r.u8()? as char)
+                .ok_or_else(|| Diag::new("bad boundary in restart file"))?;
+        }
+    }
+    let mut arrs = [[0.0; 3]; 5];
+    for arr in arrs.iter_mut() {
+        for v in arr.iter_mut() {
+            *v = r.f64()?;
+        }
+    }
+    let ntypes = r.u64()? as usize;
+    let step = r.i64()?;
+    let dt = r.f64()?;
+    let atime = r.f64()?;
+    let atime_step = r.i64()?;
+    let comm_vel = r.u8()? != 0;
+    let newton = r.u8()? != 0;
+    let mut groups = Vec::new();
+    for _ in 0..crate::group::MAX_GROUPS {
+        let g = r.str()?;
+        groups.push(if g.is_empty() { None } else { Some(g) });
+    }
+    let pair = if r.u8()? == 1 {
+        let style = r.str()?;
+        let law = pair_styles()
+            .get(style.as_str())
+            .ok_or_else(|| Diag::new(format!("unknown pair style {style} in restart file")))?
+            .law;
+        let kn = r.f64()?;
+        let kt = r.f64()?;
+        let gamman = r.f64()?;
+        let gammat = r.f64()?;
+        let xmu = r.f64()?;
+        let dampflag = r.i64()? as i32;
+        let limit_damping = r.u8()? != 0;
+        let m = r.len(1 << 16)?;
+        let mut coeff_set = vec![vec![false; m]; m];
+        for row in coeff_set.iter_mut() {
+            for c in row.iter_mut() {
+                *c = r.u8()? != 0;
+            }
+        }
+        Some(Pair {
+            style,
+            law,
+            p: GranParams {
+                kn,
+                kt,
+                gamman,
+                gammat,
+                xmu,
+                dampflag,
+                limit_damping,
+            },
+            coeff_set,
+        })
+    } else {
+        None
+    };
+    let natoms = r.len(1 << 34)?;
+    let mut atoms = crate::atoms::Atoms::default();
+    for _ in 0..natoms {
+        let tag = r.i64()?;
+        let type_ = r.i64()? as i32;
+        let mask = r.u32()?;
+        let mut v3 = [V3::zeros(); 3];
+        for v in v3.iter_mut() {
+            *v = V3::new(r.f64()?, r.f64()?, r.f64()?);
+        }
+        let radius = r.f64()?;
+        let rmass = r.f64()?;
+        let image = [r.i64()? as i32, r.i64()? as i32, r.i64()? as i32];
+        atoms.push(NewAtom {
+            tag,
+            type_,
+            x: v3[0],
+            v: v3[1],
+            omega: v3[2],
+            radius,
+            rmass,
+            image,
+        });
+        *atoms.mask.last_mut().unwrap() = mask;
+    }
+    let nfix = r.len(1 << 20)?;
+    let mut pending = Pending::default();
+    for _ in 0..nfix {
+        let id = r.str()?;
+        let fstyle = r.str()?;
+        let width = r.len(1 << 10)?;
+        let mut data = Vec::with_capacity(width * natoms);
+        for _ in 0..width * natoms {
+            data.push(r.f64()?);
+        }
+        pending.fix_arrays.push((
+            id.clone(),
+            fstyle,
+            ExtraArray {
+                owner: format!("fix:{id}"),
+                width,
+                data,
+            },
+        ));
+    }
+    let nh = r.len(1 << 34)?;
+    let mut hist = Vec::with_capacity(nh);
+    for _ in 0..nh {
+        let ti = r.i64()?;
+        let tj = r.i64()?;
+        hist.push((ti, tj, [r.f64()?, r.f64()?, r.f64()?]));
+    }
+    if r.p != b.len() {
+        return Err(Diag::new("the restart file has unexpected trailing data"));
+    }
+    // apply
+    sim.out.line("Reading restart file ...");
+    sim.out
+        .line(&format!("  restart file written by sable {written_by}"));
+    sim.units = units;
+    sim.units_set = true;
+    sim.atom_style = Some(style.clone());
+    sim.out
+        .line(&format!("  restoring atom style {style} from restart"));
+    sim.dimension = dim;
+    sim.boundary = boundary;
+    let mut d = Domain::new(arrs[0], arrs[1], boundary);
+    d.minlo = arrs[2];
+    d.minhi = arrs[3];
+    d.small = arrs[4];
+    sim.out.line(&format!(
+        "  orthogonal box = ({} {} {}) to ({} {} {})",
+        d.boxlo[0], d.boxlo[1], d.boxlo[2], d.boxhi[0], d.boxhi[1], d.boxhi[2]
+    ));
+    sim.domain = Some(d);
+    sim.ntypes = ntypes;
+    sim.step = step;
+    sim.dt = dt;
+    sim.atime = atime;
+    sim.atime_step = atime_step;
+    sim.comm_vel = comm_vel;
+    sim.newton_pair = newton;
+    sim.groups.names = groups;
+    if let Some(p) = &pair {
+        sim.out
+            .line(&format!("  restoring pair style {} from restart", p.style));
+    }
+    sim.pair = pair;
+    sim.atoms = atoms;
+    sim.natoms = natoms as u64;
+    sim.out.line(&format!("  {natoms} atoms"));
+    sim.neigh = Default::default();
+    sim.neigh.restored = hist;
+    sim.pending = pending;
+    Ok(())
+}
+
+/// A fix just defined takes back its per-atom array from the restart file, if one has the same
+/// ID and style (LAMMPS: "Resetting peratom fix info from restart file").
+pub fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
+    if let Some(k) = sim
+        .pending
+        .fix_arrays
+        .iter()
+        .position(|(i, s, _)| i == id && s == style)
+    {
+        let (_, _, arr) = sim.pending.fix_arrays.remove(k);
+        sim.atoms.remove_extra(&arr.owner);
+        sim.atoms.extra.push(arr);
+        sim.out
+            .line("Resetting peratom fix info from restart file:");
+        sim.out.line(&format!("  fix style: {style}, fix ID: {id}"));
+    }
+}

@@ -1,0 +1,47 @@
+//! sable: runs LAMMPS input decks for granular matter on a native DEM engine.
+//!
+//! The pipeline follows LAMMPS: [`input`] reads a deck into commands; [`commands`] holds the one
+//! table of commands and validates each into the state of [`sim::Sim`]; at each `run`,
+//! [`plan::Plan`] decides what must be computed; [`engine`] runs LAMMPS's Verlet loop over the
+//! per-atom columns of [`atoms::Atoms`]; [`io`] writes thermo, dumps and restart files.
+
+// Errors are `Diag` values carrying file, line, command, word and help: large, but only on the
+// cold path (hot loops never return `Result`), so boxing them would buy nothing.
+#![allow(clippy::result_large_err)]
+// Component loops `for d in 0..3` index several arrays at once; iterators would hide that.
+#![allow(clippy::needless_range_loop)]
+
+pub mod atoms;
+pub mod commands;
+pub mod compute;
+pub mod domain;
+pub mod engine;
+pub mod error;
+pub mod fix;
+pub mod group;
+pub mod input;
+pub mod io;
+pub mod pair;
+pub mod plan;
+pub mod random;
+pub mod sim;
+pub mod units;
+
+pub use error::{Diag, Result};
+pub use sim::Sim;
+
+/// The version line printed at start.
+pub fn banner() -> String {
+    format!(
+        "sable {} (reads LAMMPS 22 Jul 2025 decks and the 2013 granular forms)",
+        env!("CARGO_PKG_VERSION")
+    )
+}
+
+/// Run a deck given as text, capturing all output; for tests and library users.
+pub fn run_deck_text(name: &str, text: &str) -> (Sim, Result<()>) {
+    let mut sim = Sim::new(io::output::Output::capturing());
+    let r = input::run_source(&mut sim, name, text);
+    io::dump::close_all(&mut sim);
+    (sim, r)
+}

@@ -1,0 +1,168 @@
+//! The `sable` command line, following LAMMPS's: `sable -in FILE [-var NAME VALUE ...]
+//! [-log FILE|none] [-screen none] [-echo none|screen|log|both]`; without `-in` the deck is read
+//! from standard input.
+
+use sable::io::output::{Echo, Output};
+use sable::{Diag, Sim};
+use std::io::Read;
+use std::process::ExitCode;
+
+struct Cli {
+    input: Option<String>,
+    vars: Vec<(String, Vec<String>)>,
+    log: Option<String>,
+    screen: bool,
+    echo: Echo,
+    notes: Vec<String>,
+}
+
+const USAGE: &str = "usage: sable [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo none|screen|log|both] [-nocite] [-sf STYLE] [-pk STYLE ARGS]";
+
+fn parse_cli(args: &[String]) -> Result<Cli, String> {
+    let mut c = Cli {
+        input: None,
+        vars: Vec::new(),
+        log: Some("log.lammps".into()),
+        screen: true,
+        echo: Echo::Log,
+        notes: Vec::new(),
+    };
+    let mut i = 0;
+    let need = |i: usize, what: &str| -> Result<String, String> {
+        args.get(i + 1)
+            .cloned()
+            .ok_or_else(|| format!("'{}' needs {what}\n{USAGE}", args[i]))
+    };
+    while i < args.len() {
+        match args[i].as_str() {
+            "-in" | "-i" => {
+                c.input = Some(need(i, "a file name")?);
+                i += 2;
+            }
+            "-var" | "-v" => {
+                let name = need(i, "a variable name and at least one value")?;
+                let mut vals = vec![need(i + 1, "at least one value")?];
+                let mut j = i + 3;
+                while j < args.len() && !args[j].starts_with('-') {
+                    vals.push(args[j].clone());
+                    j += 1;
+                }
+                c.vars.push((name, vals));
+                i = j;
+            }
+            "-log" | "-l" => {
+                let f = need(i, "a file name or none")?;
+                c.log = if f == "none" { None } else { Some(f) };
+                i += 2;
+            }
+            "-screen" | "-sc" => {
+                let f = need(i, "none")?;
+                if f != "none" {
+                    return Err(format!("-screen takes 'none' only (sable writes the screen to standard output), not '{f}'"));
+                }
+                c.screen = false;
+                i += 2;
+            }
+            "-echo" | "-e" => {
+                c.echo = match need(i, "none, screen, log or both")?.as_str() {
+                    "none" => Echo::None,
+                    "screen" => Echo::Screen,
+                    "log" => Echo::Log,
+                    "both" => Echo::Both,
+                    w => return Err(format!("-echo takes none, screen, log or both, not '{w}'")),
+                };
+                i += 2;
+            }
+            "-nocite" | "-nc" => i += 1,
+            "-sf" | "-suffix" => {
+                let s = need(i, "a suffix style")?;
+                c.notes.push(format!(
+                    "-sf {s} ignored: sable has one engine, threaded by itself"
+                ));
+                i += 2;
+            }
+            "-pk" | "-package" => {
+                let s = need(i, "a package style")?;
+                let mut j = i + 2;
+                while j < args.len() && !args[j].starts_with('-') {
+                    j += 1;
+                }
+                c.notes
+                    .push(format!("-pk {s} {} ignored", args[i + 2..j].join(" ")));
+                i = j;
+            }
+            "-h" | "-help" | "--help" => return Err(USAGE.into()),
+            w => return Err(format!("unknown command-line option '{w}'\n{USAGE}")),
+        }
+    }
+    Ok(c)
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let cli = match parse_cli(&args) {
+        Ok(c) => c,
+        Err(m) => {
+            eprintln!("{m}");
+            return ExitCode::from(2);
+        }
+    };
+    let mut out = Output::default();
+    if cli.screen {
+        out.screen = Some(Box::new(std::io::stdout()));
+    }
+    out.echo = cli.echo;
+    if let Some(l) = &cli.log {
+        if let Err(e) = out.open_log(l, false) {
+            eprintln!("ERROR: cannot open the log file {l}: {e}");
+            return ExitCode::from(1);
+        }
+    }
+    let mut sim = Sim::new(out);
+    sim.out.line(&sable::banner());
+    for n in &cli.notes {
+        sim.out.line(&format!("sable: {n}"));
+    }
+    let mut result: Result<(), Diag> = Ok(());
+    for (name, vals) in &cli.vars {
+        if let Err(e) = sim.vars.set_index(name, vals.clone()) {
+            result = Err(e);
+        }
+    }
+    if result.is_ok() {
+        result = match &cli.input {
+            Some(f) => sable::input::run_file(&mut sim, f),
+            None => {
+                let mut s = String::new();
+                match std::io::stdin().read_to_string(&mut s) {
+                    Ok(_) => sable::input::run_source(&mut sim, "<stdin>", &s),
+                    Err(e) => Err(Diag::new(format!("cannot read standard input: {e}"))),
+                }
+            }
+        };
+    }
+    sable::io::dump::close_all(&mut sim);
+    match result {
+        Ok(()) => {
+            let t = sim.started.elapsed().as_secs();
+            sim.out.line(&format!(
+                "Total wall time: {}:{:02}:{:02}",
+                t / 3600,
+                (t / 60) % 60,
+                t % 60
+            ));
+            sim.out.flush();
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            let msg = e.to_string();
+            if let Some(w) = &mut sim.out.log {
+                use std::io::Write;
+                let _ = writeln!(w, "{msg}");
+            }
+            sim.out.flush();
+            eprintln!("{msg}");
+            ExitCode::from(1)
+        }
+    }
+}

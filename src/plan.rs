@@ -1,0 +1,71 @@
+//! What a run must compute, decided once from the deck's state before the run starts.
+//!
+//! LAMMPS's granular sub-models declare what they need (history size, rotation) and the model sums
+//! it; sable does the same at the level of the whole deck: the plan knows whether pair shear
+//! history, torques and rotation are needed, and the engine allocates and computes only that.
+//! `sable check` prints it; every left-out item says why.
+
+use crate::fix::FixKind;
+use crate::pair::gran::GranParams;
+use crate::pair::GranLaw;
+use crate::sim::Sim;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// the pair law and its coefficients, None without a pair style
+    pub pair: Option<(GranLaw, GranParams)>,
+    /// compute the tangential (friction) part of pair contacts
+    pub pair_tangential: bool,
+    /// keep per-pair shear history
+    pub pair_history: bool,
+    /// compute torques and integrate angular velocity
+    pub rotation: bool,
+    pub skin: f64,
+    /// what is computed and what is left out, and why
+    pub notes: Vec<String>,
+}
+
+impl Plan {
+    pub fn new(sim: &Sim) -> Plan {
+        let mut notes = Vec::new();
+        let pair = sim.pair.as_ref().map(|p| (p.law, p.p));
+        let mut pair_tangential = false;
+        let mut pair_history = false;
+        if let Some((law, p)) = pair {
+            // The Coulomb limit xmu*|Fn| bounds the tangential force: with xmu = 0 it is zero
+            // whatever the history; without history the only tangential force is damping.
+            pair_tangential = p.xmu > 0.0 && (law.has_history() && p.kt > 0.0 || p.gammat > 0.0);
+            pair_history = law.has_history() && pair_tangential;
+            if !pair_tangential {
+                notes.push(format!(
+                    "pair {}: no tangential force (xmu = {}, gamma_t = {}): shear history and pair torques left out",
+                    sim.pair.as_ref().unwrap().style,
+                    p.xmu,
+                    p.gammat
+                ));
+            } else if pair_history {
+                notes.push(
+                    "pair: normal force, tangential spring with shear history, torques".into(),
+                );
+            } else {
+                notes.push("pair: normal force, tangential damping (no history), torques".into());
+            }
+        }
+        let integrates_omega = sim
+            .fixes
+            .values()
+            .any(|f| matches!(f.kind, FixKind::NveSphere(_)));
+        let rotation = integrates_omega;
+        if !rotation {
+            notes.push("rotation: no fix integrates angular velocity: torques left out".into());
+        }
+        Plan {
+            pair,
+            pair_tangential,
+            pair_history,
+            rotation,
+            skin: sim.skin(),
+            notes,
+        }
+    }
+}

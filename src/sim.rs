@@ -1,0 +1,227 @@
+//! The state a deck builds, command by command (LAMMPS's `LAMMPS` instance with its `Domain`,
+//! `Atom`, `Force`, `Modify`, `Output`, `Update` and `Neighbor` parts).
+//!
+//! Commands validate their arguments and record settings here; nothing heavy happens until a
+//! `run`, when [`crate::plan::Plan`] decides what the engine must compute.
+
+use crate::atoms::Atoms;
+use crate::compute::{Compute, ComputeKind};
+use crate::domain::{Bound, Boundary, Domain, Lattice, Region};
+use crate::engine::neighbor::{NeighList, NeighSettings};
+use crate::error::{Diag, Origin, Result};
+use crate::fix::Fix;
+use crate::group::Groups;
+use crate::input::variables::Variables;
+use crate::io::dump::Dump;
+use crate::io::output::Output;
+use crate::io::thermo::Thermo;
+use crate::pair::Pair;
+use crate::units::Units;
+use indexmap::IndexMap;
+use std::time::Instant;
+
+/// `restart N root [root2]`
+#[derive(Clone, Debug, PartialEq)]
+pub struct RestartSettings {
+    pub every: i64,
+    pub roots: Vec<String>,
+    /// which of two toggled files comes next
+    pub toggle: usize,
+}
+
+/// Time spent per section, as LAMMPS's "MPI task timing breakdown".
+#[derive(Clone, Debug, Default)]
+pub struct Timers {
+    pub pair: f64,
+    pub neigh: f64,
+    pub comm: f64,
+    pub output: f64,
+    pub modify: f64,
+}
+
+pub struct Sim {
+    pub units: Units,
+    pub units_set: bool,
+    pub atom_style: Option<String>,
+    pub dimension: usize,
+    pub boundary: Boundary,
+    pub newton_pair: bool,
+    pub comm_vel: bool,
+    pub domain: Option<Domain>,
+    pub lattice: Lattice,
+    pub ntypes: usize,
+    pub atoms: Atoms,
+    /// LAMMPS `atom->natoms`: the count thermo compares with to detect lost atoms
+    pub natoms: u64,
+    pub groups: Groups,
+    pub regions: IndexMap<String, Region>,
+    pub pair: Option<Pair>,
+    pub neigh_settings: NeighSettings,
+    pub neigh: NeighList,
+    pub dt: f64,
+    pub step: i64,
+    /// elapsed time at `atime_step` (LAMMPS `update->atime`, `atimestep`)
+    pub atime: f64,
+    pub atime_step: i64,
+    pub fixes: IndexMap<String, Fix>,
+    pub computes: IndexMap<String, Compute>,
+    pub dumps: IndexMap<String, Dump>,
+    pub thermo: Thermo,
+    pub restart: Option<RestartSettings>,
+    pub vars: Variables,
+    pub out: Output,
+    pub timers: Timers,
+    pub started: Instant,
+    /// the command being executed, for run-time error messages
+    pub current: Option<(Origin, String)>,
+    /// one-line notes already printed (legacy forms, chosen defaults), printed once each
+    pub notes_done: std::collections::HashSet<String>,
+    /// the deck's own directory-creating policy: make output folders that do not exist
+    pub create_dirs: bool,
+    /// runs so far (the first run prints the neighbor-list info block)
+    pub nruns: usize,
+    /// First step of the current/last run and its last step (for `run ... start/stop`).
+    pub run_first: i64,
+    pub run_last: i64,
+    /// inside a run (formulas like ramp() depend on it)
+    pub running: bool,
+    /// number of threads for the engine
+    pub nthreads: usize,
+    /// per-atom fix data read from a restart file, waiting for its fix
+    pub pending: crate::io::restart::Pending,
+}
+
+impl Sim {
+    pub fn new(out: Output) -> Sim {
+        let units = Units::Lj;
+        let mut s = Sim {
+            units,
+            units_set: false,
+            atom_style: None,
+            dimension: 3,
+            boundary: [[Bound::Periodic; 2]; 3],
+            newton_pair: true,
+            comm_vel: false,
+            domain: None,
+            lattice: Lattice::default(),
+            ntypes: 0,
+            atoms: Atoms::default(),
+            natoms: 0,
+            groups: Groups::default(),
+            regions: IndexMap::new(),
+            pair: None,
+            neigh_settings: NeighSettings::default(),
+            neigh: NeighList::default(),
+            dt: units.default_dt(),
+            step: 0,
+            atime: 0.0,
+            atime_step: 0,
+            fixes: IndexMap::new(),
+            computes: IndexMap::new(),
+            dumps: IndexMap::new(),
+            thermo: Thermo::default(),
+            restart: None,
+            vars: Variables::default(),
+            out,
+            timers: Timers::default(),
+            started: Instant::now(),
+            current: None,
+            notes_done: Default::default(),
+            create_dirs: true,
+            nruns: 0,
+            run_first: 0,
+            run_last: 0,
+            running: false,
+            nthreads: 1,
+            pending: Default::default(),
+        };
+        s.add_default_computes();
+        s
+    }
+
+    /// LAMMPS creates `thermo_temp`, `thermo_press` and `thermo_pe` with the Output class.
+    pub fn add_default_computes(&mut self) {
+        let defaults = [
+            (
+                "thermo_temp",
+                "temp",
+                ComputeKind::Temp {
+                    dynamic: false,
+                    extra_dof: 3.0,
+                    dof: 0.0,
+                },
+            ),
+            (
+                "thermo_press",
+                "pressure",
+                ComputeKind::Pressure {
+                    temp: "thermo_temp".into(),
+                },
+            ),
+            ("thermo_pe", "pe", ComputeKind::Pe),
+        ];
+        for (id, style, kind) in defaults {
+            self.computes.insert(
+                id.to_string(),
+                Compute {
+                    id: id.to_string(),
+                    group: "all".into(),
+                    groupbit: 1,
+                    style: style.to_string(),
+                    kind,
+                },
+            );
+        }
+    }
+
+    pub fn domain(&self) -> Result<&Domain> {
+        self.domain
+            .as_ref()
+            .ok_or_else(|| Diag::new("this command needs a simulation box: use create_box, read_data or read_restart first"))
+    }
+
+    /// elapsed simulated time (thermo keyword `time`)
+    pub fn time(&self) -> f64 {
+        self.atime + (self.step - self.atime_step) as f64 * self.dt
+    }
+
+    /// The skin the engine uses: the deck's, else LAMMPS's default for the units.
+    pub fn skin(&self) -> f64 {
+        self.neigh_settings
+            .skin
+            .unwrap_or(self.units.default_skin())
+    }
+
+    /// Print a one-line note once per distinct text.
+    pub fn note_once(&mut self, text: &str) {
+        if self.notes_done.insert(text.to_string()) {
+            self.out.line(&format!("sable: {text}"));
+        }
+    }
+
+    pub fn warn(&mut self, text: &str) {
+        self.out.warning(text);
+    }
+
+    pub fn region(&self, id: &str) -> Result<&Region> {
+        self.regions.get(id).ok_or_else(|| {
+            let mut d = Diag::new(format!(
+                "no region with this ID{}",
+                if self.regions.is_empty() {
+                    String::new()
+                } else {
+                    format!(
+                        ": defined regions are {}",
+                        self.regions.keys().cloned().collect::<Vec<_>>().join(", ")
+                    )
+                }
+            ))
+            .word(id);
+            if let Some(h) = crate::error::did_you_mean(id, self.regions.keys().map(|s| s.as_str()))
+            {
+                d = d.help(h);
+            }
+            d
+        })
+    }
+}

@@ -1,0 +1,158 @@
+//! Shared helpers of the integration tests: run the `sable` binary on a deck in a fresh folder,
+//! read the dumps and logs it writes, compare them with LAMMPS's committed outputs.
+#![allow(dead_code)]
+
+use sable::io::dump_read::{read_custom, Frame};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+pub fn reference(case: &str) -> PathBuf {
+    root().join("reference/lammps").join(case)
+}
+
+pub struct Run {
+    pub dir: PathBuf,
+    pub stdout: String,
+    pub stderr: String,
+    pub ok: bool,
+}
+
+impl Run {
+    pub fn log(&self) -> String {
+        std::fs::read_to_string(self.dir.join("log.lammps")).unwrap_or_default()
+    }
+    pub fn path(&self, f: &str) -> String {
+        self.dir.join(f).to_string_lossy().to_string()
+    }
+    pub fn frames(&self, f: &str) -> Vec<Frame> {
+        read_custom(&self.path(f))
+            .unwrap_or_else(|e| panic!("{e}\nstdout:\n{}\nstderr:\n{}", self.stdout, self.stderr))
+    }
+}
+
+/// A fresh empty folder for one test.
+pub fn fresh_dir(name: &str) -> PathBuf {
+    let d = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join("runs")
+        .join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Copy `files` into a fresh folder and run `sable -in deck` there.
+pub fn run_sable(name: &str, deck: &Path, files: &[PathBuf], extra_args: &[&str]) -> Run {
+    let dir = fresh_dir(name);
+    let deck_name = deck.file_name().unwrap();
+    std::fs::copy(deck, dir.join(deck_name)).unwrap();
+    for f in files {
+        std::fs::copy(f, dir.join(f.file_name().unwrap())).unwrap();
+    }
+    let out = Command::new(env!("CARGO_BIN_EXE_sable"))
+        .arg("-in")
+        .arg(deck_name)
+        .args(extra_args)
+        .current_dir(&dir)
+        .output()
+        .expect("run sable");
+    Run {
+        dir,
+        stdout: String::from_utf8_lossy(&out.stdout).to_string(),
+        stderr: String::from_utf8_lossy(&out.stderr).to_string(),
+        ok: out.status.success(),
+    }
+}
+
+/// Run a LAMMPS reference deck (case folder `reference/lammps/<case>`, deck `in.<case>` and its
+/// data files) through sable, unchanged.
+pub fn run_reference_deck(case: &str) -> Run {
+    let dir = reference(case);
+    let mut data = Vec::new();
+    for e in std::fs::read_dir(&dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.file_name()
+            .unwrap()
+            .to_string_lossy()
+            .starts_with("data.")
+        {
+            data.push(p);
+        }
+    }
+    let r = run_sable(
+        &format!("ref-{case}"),
+        &dir.join(format!("in.{case}")),
+        &data,
+        &["-log", "log.lammps"],
+    );
+    assert!(r.ok, "sable failed on {case}:\n{}\n{}", r.stdout, r.stderr);
+    r
+}
+
+/// Largest difference between two sets of frames, per column, relative to the largest magnitude
+/// of that column in the frame (so values crossing zero are compared on the column's scale).
+/// Atoms are matched by id, frames by step; positions are compared modulo the periodic box.
+pub struct Diff {
+    pub worst_rel: f64,
+    pub where_: String,
+    pub frames: usize,
+}
+
+pub fn compare_frames(a: &[Frame], b: &[Frame], columns: &[&str]) -> Diff {
+    let bmap: std::collections::HashMap<i64, &Frame> = b.iter().map(|f| (f.step, f)).collect();
+    let mut worst = 0.0f64;
+    let mut where_ = String::new();
+    let mut n = 0;
+    for fa in a {
+        let fb = bmap
+            .get(&fa.step)
+            .unwrap_or_else(|| panic!("step {} missing from the second dump", fa.step));
+        let ra = fa.by_id().unwrap();
+        let rb = fb.by_id().unwrap();
+        assert_eq!(
+            ra.keys().collect::<Vec<_>>(),
+            rb.keys().collect::<Vec<_>>(),
+            "different atom ids at step {}",
+            fa.step
+        );
+        n += 1;
+        let periodic: Vec<bool> = fa.boundary.split_whitespace().map(|s| s == "pp").collect();
+        for c in columns {
+            let (ka, kb) = (
+                fa.col(c).unwrap_or_else(|| panic!("no column {c}")),
+                fb.col(c).unwrap(),
+            );
+            let scale = ra
+                .values()
+                .map(|r| r[ka].abs())
+                .fold(0.0, f64::max)
+                .max(1e-300);
+            let dim = ["x", "y", "z"].iter().position(|x| x == c);
+            for (id, r) in &ra {
+                let mut d = (r[ka] - rb[id][kb]).abs();
+                if let Some(k) = dim {
+                    if periodic.get(k) == Some(&true) {
+                        let l = fa.hi[k] - fa.lo[k];
+                        d = d.min((d - l).abs());
+                    }
+                }
+                let rel = d / scale;
+                if rel > worst {
+                    worst = rel;
+                    where_ = format!(
+                        "step {} atom {id} column {c}: {} vs {}",
+                        fa.step, r[ka], rb[id][kb]
+                    );
+                }
+            }
+        }
+    }
+    Diff {
+        worst_rel: worst,
+        where_,
+        frames: n,
+    }
+}
