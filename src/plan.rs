@@ -64,8 +64,43 @@ impl Plan {
             pair_tangential,
             pair_history,
             rotation,
-            skin: sim.skin(),
+            skin: choose_skin(sim).0,
             notes,
         }
+    }
+}
+
+/// The neighbor skin: the deck's, else LAMMPS's default for the units, unless that default is
+/// tiny against the beads (the SI default 0.001 with the report's dimensionless d = 1 beads makes
+/// LAMMPS rebuild its list almost every step). Then sable uses a tenth of the largest diameter:
+/// the skin changes how often the list is rebuilt, never which contacts are found.
+/// Returns the skin and, when sable chose it, the reason.
+pub fn choose_skin(sim: &Sim) -> (f64, Option<String>) {
+    if let Some(s) = sim.neigh_settings.skin {
+        return (s, None);
+    }
+    let default = sim.units.default_skin();
+    let rmax_atoms = sim.atoms.radius.iter().copied().fold(0.0, f64::max);
+    let rmax_pour = sim
+        .fixes
+        .values()
+        .filter_map(|f| match &f.kind {
+            FixKind::Pour(p) => Some(p.max_radius()),
+            _ => None,
+        })
+        .fold(0.0, f64::max);
+    let auto = 0.2 * rmax_atoms.max(rmax_pour);
+    if auto > default {
+        (
+            auto,
+            Some(format!(
+                "no 'neighbor' command: LAMMPS's default skin for units {} ({default}) would rebuild the \
+                 neighbor list almost every step; sable uses {auto} (a tenth of the largest diameter): \
+                 same contacts, fewer rebuilds",
+                sim.units.name()
+            )),
+        )
+    } else {
+        (default, None)
     }
 }

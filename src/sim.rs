@@ -87,6 +87,8 @@ pub struct Sim {
     pub running: bool,
     /// number of threads for the engine
     pub nthreads: usize,
+    /// pair virial (xx yy zz xy xz yz) of the current step, when output needed it
+    pub virial: Option<[f64; 6]>,
     /// per-atom fix data read from a restart file, waiting for its fix
     pub pending: crate::io::restart::Pending,
 }
@@ -134,6 +136,7 @@ impl Sim {
             running: false,
             nthreads: 1,
             pending: Default::default(),
+            virial: None,
         };
         s.add_default_computes();
         s

@@ -246,4 +246,47 @@ fn settled_small_pour_has_lammps_height_and_volume_fraction() {
     assert!((h1 - h0).abs() <= 0.01 * h0, "height {h1} vs {h0}");
     assert!((p1 - p0).abs() <= 0.01 * p0, "volume fraction {p1} vs {p0}");
     assert!(p1 > 0.55 && p1 < 0.66, "a random packing of spheres: {p1}");
+
+    // Output formats, text for text, while the pour is still deterministic (no bead has reached
+    // the floor before step ~11,500): the thermo lines of LAMMPS 2025 (header, `%10d`, the deck's
+    // `format float %.17g`) and the xyz dump frames.
+    let thermo = |log: &str| -> Vec<String> {
+        log.lines()
+            .skip_while(|l| !l.trim_start().starts_with("Step"))
+            .filter(|l| !l.starts_with("WARNING"))
+            .take_while(|l| !l.starts_with("Loop time"))
+            .map(|l| l.to_string())
+            .collect()
+    };
+    let ours_t = thermo(&r.log());
+    let lammps_t =
+        thermo(&std::fs::read_to_string(reference("pour_small").join("log.lammps")).unwrap());
+    assert!(lammps_t.len() > 11);
+    assert_eq!(ours_t[0], lammps_t[0], "thermo header");
+    for (a, b) in ours_t[1..12].iter().zip(&lammps_t[1..12]) {
+        // `%10d` columns text for text; the sums (ke, erotate) to round-off: LAMMPS sums over
+        // its atoms in its own memory order (re-sorted spatially every 1000 steps)
+        assert_eq!(a[..22], b[..22], "integer columns");
+        for (x, y) in a.split_whitespace().zip(b.split_whitespace()).skip(2) {
+            let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+            assert!((x - y).abs() <= 1e-13 * y.abs(), "{a}\n{b}");
+        }
+    }
+    let xyz = |p: &str| -> Vec<String> {
+        let t = sable::io::dump_read::read_text(p).unwrap();
+        t.lines().map(|l| l.to_string()).collect()
+    };
+    let ours_x = xyz(&r.path("nom_du_fichier.xyz.gz"));
+    let lammps_x = xyz(reference("pour_small")
+        .join("nom_du_fichier.xyz.gz")
+        .to_str()
+        .unwrap());
+    // frames at steps 0 (no atom) and 10000 (972 beads): 2 + 2 + 972 lines
+    let n = 4 + 972;
+    assert_eq!(lammps_x[2], "972");
+    assert_eq!(
+        ours_x[..n],
+        lammps_x[..n],
+        "xyz frames of steps 0 and 10000"
+    );
 }

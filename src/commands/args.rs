@@ -61,18 +61,17 @@ impl<'a> Args<'a> {
         self.w.get(i).map(|w| w.text.as_str())
     }
 
-    /// Word `i`, or an error naming what was expected there.
+    /// Word `i`, or an error naming what was expected there. (Arguments taken with [`Args::from`]
+    /// do not know the words before them: the message then names no position, the command or
+    /// style in front of it says where.)
     pub fn word(&self, i: usize, what: &str) -> Result<&'a str> {
         self.get(i).ok_or_else(|| {
-            let after = if i == 0 {
-                self.cmd.to_string()
+            if i == 0 {
+                Diag::new(format!("missing argument: expected {what}"))
             } else {
-                self.w[i - 1].text.clone()
-            };
-            Diag::new(format!(
-                "missing argument {} after '{after}': expected {what}",
-                i + 1
-            ))
+                let after = &self.w[i - 1].text;
+                Diag::new(format!("missing argument after '{after}': expected {what}"))
+            }
         })
     }
 

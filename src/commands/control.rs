@@ -153,5 +153,30 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
             }
         }
     }
+    if let Some(s) = spec.start.filter(|&s| s > sim.step) {
+        return Err(Diag::new(format!(
+            "the start step {s} is after the first step of the run ({}): expected start <= {}",
+            sim.step, sim.step
+        ))
+        .word(s.to_string()));
+    }
+    if let Some(s) = spec
+        .stop
+        .filter(|&s| sim.step.checked_add(spec.nsteps).is_some_and(|end| s < end))
+    {
+        return Err(Diag::new(format!(
+            "the stop step {s} is before the last step of the run ({}): expected stop >= {}",
+            sim.step + spec.nsteps,
+            sim.step + spec.nsteps
+        ))
+        .word(s.to_string()));
+    }
+    if sim.step.checked_add(spec.nsteps).is_none() {
+        return Err(Diag::new(format!(
+            "too many timesteps: step {} + {} steps is past the largest step number 2^63-1 (LAMMPS: Too many timesteps)",
+            sim.step, spec.nsteps
+        ))
+        .word(a.w[0].text.clone()));
+    }
     crate::engine::verlet::run(sim, &spec)
 }

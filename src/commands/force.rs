@@ -105,9 +105,10 @@ pub fn neigh_modify(sim: &mut Sim, a: &Args) -> Result<()> {
         }
     }
     if s.every > 1 && s.delay % s.every != 0 {
-        return Err(Diag::new(
-            "neigh_modify: delay must be a multiple of every (LAMMPS rule)",
-        ));
+        return Err(Diag::new(format!(
+            "delay {} is not a multiple of every {}: expected a multiple (LAMMPS rule)",
+            s.delay, s.every
+        )));
     }
     Ok(())
 }

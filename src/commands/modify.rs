@@ -24,13 +24,16 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     let style = a.word(2, "a fix style")?;
     let rest = a.from(3);
     let header = format!("{id} {group}");
+    // errors in the arguments of a known style name the style: "fix pour: ..."
+    let in_style = |e: Diag| e.in_command(a.origin, &format!("fix {style}"));
     let kind = match style {
-        "nve/sphere" => {
-            FixKind::NveSphere(fix::nve_sphere::NveSphere::parse(&rest, sim.dimension)?)
-        }
-        "gravity" => FixKind::Gravity(fix::gravity::Gravity::parse(&rest)?),
+        "nve/sphere" => FixKind::NveSphere(
+            fix::nve_sphere::NveSphere::parse(&rest, sim.dimension).map_err(in_style)?,
+        ),
+        "gravity" => FixKind::Gravity(fix::gravity::Gravity::parse(&rest).map_err(in_style)?),
         "wall/gran" => {
-            let w = fix::wall_gran::WallGran::parse(&rest, sim.pair.as_ref(), &header, sim.step)?;
+            let w = fix::wall_gran::WallGran::parse(&rest, sim.pair.as_ref(), &header, sim.step)
+                .map_err(in_style)?;
             if let Some(m) = &w.modern_form {
                 sim.note_once(&format!(
                     "legacy 'fix {header} wall/gran {}' (model from the pair style) means '{m}' in LAMMPS 2025",
@@ -45,7 +48,7 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
             FixKind::WallGran(Box::new(w))
         }
         "pour" => {
-            let p = fix::pour::PourFix::parse(sim, &rest, groupbit, id)?;
+            let p = fix::pour::PourFix::parse(sim, &rest, groupbit, id).map_err(in_style)?;
             FixKind::Pour(Box::new(p))
         }
         s => {
@@ -120,7 +123,16 @@ pub fn compute(sim: &mut Sim, a: &Args) -> Result<()> {
         );
     }
     let mut notes = Vec::new();
-    let c = Compute::parse(id, group, groupbit, &a.from(2), &mut |s| notes.push(s))?;
+    let c =
+        Compute::parse(id, group, groupbit, &a.from(2), &mut |s| notes.push(s)).map_err(|e| {
+            // errors in the arguments of a known style name the style: "compute stress/atom: ..."
+            match a.get(2) {
+                Some(s) if crate::compute::styles().contains_key(s) => {
+                    e.in_command(a.origin, &format!("compute {s}"))
+                }
+                _ => e,
+            }
+        })?;
     for n in notes {
         sim.note_once(&n);
     }

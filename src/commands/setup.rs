@@ -8,6 +8,11 @@ use crate::sim::Sim;
 use crate::units::Units;
 
 fn no_box_yet(sim: &Sim, what: &str) -> Result<()> {
+    if sim.domain.is_some() && what == "create_box" {
+        return Err(Diag::new(
+            "the simulation box already exists (create_box, read_data and read_restart create it once)",
+        ));
+    }
     if sim.domain.is_some() {
         return Err(Diag::new(format!(
             "{what} must come before the simulation box is created (create_box, read_data, read_restart)"
@@ -23,9 +28,9 @@ pub fn units(sim: &mut Sim, a: &Args) -> Result<()> {
         "lj" => Units::Lj,
         "si" => Units::Si,
         w if crate::units::NOT_YET.contains(&w) => {
-            return Err(Diag::new(
-                "sable supports units lj and si only (granular decks use one of them)",
-            )
+            return Err(Diag::new(format!(
+                "sable does not support units {w} yet: expected lj or si (granular decks use one of them)"
+            ))
             .word(w))
         }
         _ => return Err(a.unknown_keyword(0, &["lj", "si"])),
@@ -40,9 +45,18 @@ pub fn atom_style(sim: &mut Sim, a: &Args) -> Result<()> {
     no_box_yet(sim, "atom_style")?;
     let s = a.word(0, "an atom style")?;
     if s != "sphere" {
-        return Err(
-            Diag::new("sable supports atom_style sphere only (granular particles)").word(s),
-        );
+        if ATOM_STYLES_NOT_YET.contains(&s) {
+            return Err(Diag::new(format!(
+                "sable does not support atom_style {s} yet: expected sphere (granular particles)"
+            ))
+            .word(s));
+        }
+        let mut d = Diag::new("unknown atom style: expected sphere").word(s);
+        let known = ATOM_STYLES_NOT_YET.iter().chain(&["sphere"]).copied();
+        if let Some(h) = crate::error::did_you_mean(s, known) {
+            d = d.help(h);
+        }
+        return Err(d);
     }
     if a.len() > 1 {
         // sphere 0|1: dynamic radius flag (LAMMPS 2023+); accepted
@@ -53,6 +67,39 @@ pub fn atom_style(sim: &mut Sim, a: &Args) -> Result<()> {
     sim.atom_style = Some(s.to_string());
     Ok(())
 }
+
+/// LAMMPS atom styles other than sphere.
+const ATOM_STYLES_NOT_YET: &[&str] = &[
+    "amoeba",
+    "angle",
+    "atomic",
+    "body",
+    "bond",
+    "bpm/sphere",
+    "charge",
+    "dielectric",
+    "dipole",
+    "dpd",
+    "edpd",
+    "electron",
+    "ellipsoid",
+    "full",
+    "hybrid",
+    "line",
+    "mdpd",
+    "molecular",
+    "oxdna",
+    "peri",
+    "rheo",
+    "rheo/thermal",
+    "smd",
+    "sph",
+    "spin",
+    "tdpd",
+    "template",
+    "tri",
+    "wavepacket",
+];
 
 pub fn dimension(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 1, "2|3")?;
@@ -81,9 +128,9 @@ pub fn boundary(sim: &mut Sim, a: &Args) -> Result<()> {
 
 pub fn newton(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 2, "on|off [on|off]")?;
-    let p = a.choice(0, "on or off", &["on", "off"])?;
+    let p = a.choice(0, "the pair newton flag", &["on", "off"])?;
     if a.has(1) {
-        a.choice(1, "on or off", &["on", "off"])?;
+        a.choice(1, "the bond newton flag", &["on", "off"])?;
     }
     sim.newton_pair = p == "on";
     Ok(())
@@ -244,7 +291,7 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
             for d in 0..3 {
                 if lo[d] > hi[d] {
                     return Err(Diag::new(format!(
-                        "region block: {} > {}",
+                        "expected {} <= {}",
                         names[2 * d],
                         names[2 * d + 1]
                     ))
@@ -358,7 +405,10 @@ pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
     let style = a.word(1, "a style (single)")?;
     if style != "single" {
         if ["box", "region", "random", "mesh"].contains(&style) {
-            return Err(Diag::new("sable supports create_atoms single only, for now").word(style));
+            return Err(Diag::new(format!(
+                "sable does not support create_atoms {style} yet: expected single"
+            ))
+            .word(style));
         }
         return Err(a.unknown_keyword(1, &["single", "box", "region", "random"]));
     }
@@ -395,6 +445,14 @@ pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
         for k in 0..3 {
             if d.periodic(k) {
                 let l = d.boxhi[k] - d.boxlo[k];
+                // one box length per step, as LAMMPS: bounded so that the loop ends
+                if ((p[k] - d.boxlo[k]) / l).abs() > 1.0e6 {
+                    return Err(Diag::new(format!(
+                        "the point is more than a million box lengths away along {}: remap cannot bring it into the box",
+                        ["x", "y", "z"][k]
+                    ))
+                    .word(a.w[2 + k].text.clone()));
+                }
                 while p[k] < d.boxlo[k] {
                     p[k] += l;
                     image[k] -= 1;

@@ -22,38 +22,41 @@ pub fn clear(atoms: &mut Atoms, rotation: bool) {
 }
 
 /// Accumulate pair forces. `update` is false on the setup force call: the shear history is then
-/// not incremented (LAMMPS `shearupdate`).
-pub fn pair_compute(plan: &Plan, nl: &mut NeighList, atoms: &mut Atoms, dt: f64, update: bool) {
+/// not incremented (LAMMPS `shearupdate`). With `virial`, also sum the pair virial
+/// `sum del_a F_b` (xx yy zz xy xz yz), only on the steps whose output needs the pressure.
+pub fn pair_compute(
+    plan: &Plan,
+    nl: &mut NeighList,
+    atoms: &mut Atoms,
+    dt: f64,
+    update: bool,
+    virial: Option<&mut [f64; 6]>,
+) {
     let Some((law, p)) = plan.pair else { return };
+    let rot = plan.rotation;
     if !plan.pair_tangential {
         let hertz = law == GranLaw::HertzHistory;
-        pair_loop(
-            nl,
-            atoms,
-            |c, radsum, _h| normal_only(&p, c, radsum, hertz),
-            false,
-        );
+        let f = |c: &Bodies, radsum, _h: &mut [f64; 3]| normal_only(&p, c, radsum, hertz);
+        pair_loop(nl, atoms, f, false, virial);
         return;
     }
     match law {
-        GranLaw::Hooke => pair_loop(
-            nl,
-            atoms,
-            |c, radsum, _h| gran::hooke(&p, c, radsum),
-            plan.rotation,
-        ),
-        GranLaw::HookeHistory => pair_loop(
-            nl,
-            atoms,
-            |c, radsum, h| gran::hooke_history(&p, c, radsum, h, update, dt),
-            plan.rotation,
-        ),
-        GranLaw::HertzHistory => pair_loop(
-            nl,
-            atoms,
-            |c, radsum, h| gran::hertz_history(&p, c, radsum, false, h, update, dt),
-            plan.rotation,
-        ),
+        GranLaw::Hooke => {
+            let f = |c: &Bodies, radsum, _h: &mut [f64; 3]| gran::hooke(&p, c, radsum);
+            pair_loop(nl, atoms, f, rot, virial)
+        }
+        GranLaw::HookeHistory => {
+            let f = |c: &Bodies, radsum, h: &mut [f64; 3]| {
+                gran::hooke_history(&p, c, radsum, h, update, dt)
+            };
+            pair_loop(nl, atoms, f, rot, virial)
+        }
+        GranLaw::HertzHistory => {
+            let f = |c: &Bodies, radsum, h: &mut [f64; 3]| {
+                gran::hertz_history(&p, c, radsum, false, h, update, dt)
+            };
+            pair_loop(nl, atoms, f, rot, virial)
+        }
     }
 }
 
@@ -86,6 +89,7 @@ fn pair_loop(
     atoms: &mut Atoms,
     mut law: impl FnMut(&Bodies, f64, &mut [f64; 3]) -> gran::Effect,
     rotation: bool,
+    mut virial: Option<&mut [f64; 6]>,
 ) {
     let n = atoms.len();
     let mut dummy = [0.0; 3];
@@ -135,6 +139,14 @@ fn pair_loop(
                 None => &mut dummy,
             };
             let e = law(&c, radsum, h);
+            if let Some(v) = virial.as_deref_mut() {
+                v[0] += del[0] * e.f[0];
+                v[1] += del[1] * e.f[1];
+                v[2] += del[2] * e.f[2];
+                v[3] += del[0] * e.f[1];
+                v[4] += del[0] * e.f[2];
+                v[5] += del[1] * e.f[2];
+            }
             let fi = &mut atoms.f[i];
             fi.x += e.f[0];
             fi.y += e.f[1];

@@ -153,6 +153,7 @@ impl NeighList {
         let mut lo = [0.0; 3];
         let mut nb = [1usize; 3];
         let mut inv = [0.0; 3];
+        let mut ext = [0.0; 3];
         for d in 0..3 {
             let (a, b) = if domain.periodic(d) {
                 (domain.boxlo[d], domain.boxhi[d])
@@ -170,9 +171,23 @@ impl NeighList {
                 }
             };
             lo[d] = a;
-            let ext = (b - a).max(0.0);
-            nb[d] = ((ext / cut).floor() as usize).clamp(1, 1 << 20);
-            inv[d] = if ext > 0.0 { nb[d] as f64 / ext } else { 0.0 };
+            ext[d] = (b - a).max(0.0);
+            nb[d] = ((ext[d] / cut).floor() as usize).clamp(1, 1 << 20);
+        }
+        // never more than a few bins per atom: a tiny cutoff (no atoms yet, or the SI default
+        // skin with small beads) in a tall box would otherwise ask for billions of bins
+        let max_bins = 8 * n.max(1) + 64;
+        while nb[0] * nb[1] * nb[2] > max_bins {
+            for k in nb.iter_mut() {
+                *k = k.div_ceil(2);
+            }
+        }
+        for d in 0..3 {
+            inv[d] = if ext[d] > 0.0 {
+                nb[d] as f64 / ext[d]
+            } else {
+                0.0
+            };
         }
         let nbins = nb[0] * nb[1] * nb[2];
         let bin_of = |p: &V3| -> [usize; 3] {

@@ -94,7 +94,18 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
 fn forces(sim: &mut Sim, plan: &Plan, update: bool) {
     let t = Instant::now();
     crate::engine::force::clear(&mut sim.atoms, plan.rotation);
-    crate::engine::force::pair_compute(plan, &mut sim.neigh, &mut sim.atoms, sim.dt, update);
+    // the virial only on steps whose output reads the pressure
+    let mut virial = [0.0; 6];
+    let want_virial = crate::io::thermo::needs_virial(sim);
+    crate::engine::force::pair_compute(
+        plan,
+        &mut sim.neigh,
+        &mut sim.atoms,
+        sim.dt,
+        update,
+        want_virial.then_some(&mut virial),
+    );
+    sim.virial = want_virial.then_some(virial);
     let t1 = Instant::now();
     sim.timers.pair += (t1 - t).as_secs_f64();
     let step = sim.step;

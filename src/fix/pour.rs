@@ -7,9 +7,9 @@ pub mod core;
 
 use self::core::{Pour, PourGravity, PourParams, RegionInfo, RegionShape};
 use crate::atoms::{NewAtom, V3};
-use crate::commands::args::Args;
+use crate::commands::args::{parse_f64, Args};
 use crate::domain::Shape;
-use crate::error::{did_you_mean, Diag, Result};
+use crate::error::{Diag, Result};
 use crate::fix::FixKind;
 use crate::sim::Sim;
 
@@ -30,40 +30,172 @@ impl PartialEq for PourFix {
     }
 }
 
-/// Words each keyword takes after it (for the pre-scan that names unknown keywords).
-fn keyword_arity(args: &[&str], i: usize) -> Option<usize> {
-    Some(match args[i] {
-        "region" | "id" | "rate" | "rigid" | "shake" | "mol" | "molfrac" => 1,
-        "ignore" => 0,
-        "dens" | "vol" => 2,
-        "vel" => 5,
-        "diam" => match args.get(i + 1).copied() {
-            Some("one") => 2,
-            Some("range") => 3,
-            Some("poly") => {
-                let n: usize = args.get(i + 2)?.parse().ok()?;
-                2 + 2 * n
-            }
-            _ => 2,
-        },
-        _ => return None,
-    })
-}
-
 const KEYWORDS: &[&str] = &[
     "region", "diam", "dens", "vol", "rate", "vel", "id", "ignore", "mol", "molfrac", "rigid",
     "shake",
 ];
 
+/// `lo` at word `i` must not exceed `hi` at word `i + 1`.
+fn ordered(a: &Args, i: usize, lo: f64, hi: f64, what: &str) -> Result<()> {
+    if lo > hi {
+        return Err(
+            Diag::new(format!("expected {what} LO HI with LO <= HI")).word(format!(
+                "{} {}",
+                a.w[i].text,
+                a.w[i + 1].text
+            )),
+        );
+    }
+    Ok(())
+}
+
+/// Check every word of `fix ... pour` (2013 or 2025 form) before the LAMMPS-order parse, so that
+/// an error names the word and what was expected there.
+fn check_words(sim: &Sim, a: &Args) -> Result<()> {
+    for (k, what) in [
+        "N (the number of particles)",
+        "the atom type",
+        "the random seed",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let v = a.int(k, what)?;
+        if i32::try_from(v).is_err() {
+            return Err(Diag::new(format!("expected {what} below 2^31")).word(a.w[k].text.clone()));
+        }
+    }
+    let ntypes = sim.ntypes as i64;
+    if !(1..=ntypes).contains(&a.int(1, "the atom type")?) {
+        return Err(
+            Diag::new(format!("expected the atom type in 1..{ntypes}")).word(a.w[1].text.clone())
+        );
+    }
+    if a.int(2, "the random seed")? <= 0 {
+        return Err(Diag::new("expected the random seed > 0").word(a.w[2].text.clone()));
+    }
+    let mut region = false;
+    let mut i = 3;
+    while i < a.len() {
+        let kw = a.w[i].text.as_str();
+        match kw {
+            "region" => {
+                let r = sim.region(a.word(i + 1, "a region ID")?)?;
+                if !r.inside {
+                    return Err(Diag::new(
+                        "fix pour needs a region with side in (inserting outside a region is not possible)",
+                    )
+                    .word(r.id.clone()));
+                }
+                region = true;
+                i += 2;
+            }
+            "diam" => {
+                let style = a.word(i + 1, "a diameter style: one, range or poly")?;
+                if parse_f64(style).is_some() {
+                    // 2013: diam LO HI
+                    let lo = a.positive(i + 1, "the smallest diameter")?;
+                    let hi = a.positive(i + 2, "the largest diameter")?;
+                    ordered(a, i + 1, lo, hi, "diam")?;
+                    i += 3;
+                } else {
+                    match a.choice(i + 1, "a diameter style", &["one", "range", "poly"])? {
+                        "one" => {
+                            a.positive(i + 2, "the diameter")?;
+                            i += 3;
+                        }
+                        "range" => {
+                            let lo = a.positive(i + 2, "the smallest diameter")?;
+                            let hi = a.positive(i + 3, "the largest diameter")?;
+                            ordered(a, i + 2, lo, hi, "diam range")?;
+                            i += 4;
+                        }
+                        _ => {
+                            let n = a.int_min(i + 2, 1, "the number of diameters")?;
+                            let mut j = i + 3;
+                            for _ in 0..n {
+                                a.positive(j, "a diameter")?;
+                                a.non_negative(j + 1, "the fraction of this diameter")?;
+                                j += 2;
+                            }
+                            i = j;
+                        }
+                    }
+                }
+            }
+            "dens" => {
+                let lo = a.positive(i + 1, "the smallest density")?;
+                let hi = a.positive(i + 2, "the largest density")?;
+                ordered(a, i + 1, lo, hi, "dens")?;
+                i += 3;
+            }
+            "vol" => {
+                a.positive(i + 1, "the volume fraction")?;
+                a.int_min(i + 2, 1, "the number of insertion attempts")?;
+                i += 3;
+            }
+            "rate" => {
+                a.f64(i + 1, "the insertion rate")?;
+                i += 2;
+            }
+            "vel" => {
+                let xlo = a.f64(i + 1, "vxlo")?;
+                let xhi = a.f64(i + 2, "vxhi")?;
+                ordered(a, i + 1, xlo, xhi, "vel vx")?;
+                let ylo = a.f64(i + 3, "vylo")?;
+                let yhi = a.f64(i + 4, "vyhi")?;
+                ordered(a, i + 3, ylo, yhi, "vel vy")?;
+                a.f64(i + 5, "vz")?;
+                i += 6;
+            }
+            "id" => {
+                a.choice(i + 1, "the id style", &["max", "next"])?;
+                i += 2;
+            }
+            "ignore" => i += 1,
+            "mol" | "molfrac" | "rigid" | "shake" => {
+                return Err(Diag::new(
+                    "sable does not support this fix pour keyword yet (no molecules)",
+                )
+                .word(kw))
+            }
+            _ => {
+                let mut d = a.unknown_keyword(i, KEYWORDS);
+                if !kw.is_empty() && "region".starts_with(kw) {
+                    let last = sim
+                        .regions
+                        .keys()
+                        .last()
+                        .cloned()
+                        .unwrap_or_else(|| "ID".into());
+                    d = d.help(format!(
+                        "did you mean 'region {last}'? the report's printed deck cuts this line at 'reg'"
+                    ));
+                }
+                return Err(d);
+            }
+        }
+    }
+    if !region {
+        let mut d = Diag::new(
+            "missing keyword region: expected 'region ID', the region to insert into (LAMMPS: Must specify a region in fix pour)",
+        );
+        if let Some(last) = sim.regions.keys().last() {
+            d = d.help(format!("for example 'region {last}'"));
+        }
+        return Err(d);
+    }
+    Ok(())
+}
+
 impl PourFix {
     pub fn parse(sim: &mut Sim, a: &Args, groupbit: u32, id: &str) -> Result<PourFix> {
+        check_words(sim, a)?;
         let mut words: Vec<String> = a.w.iter().map(|w| w.text.clone()).collect();
-        if words.len() < 3 {
-            return Err(Diag::new(
-                "expected N type seed followed by keywords (region ID is required)",
-            ));
-        }
-        // The 2013 form `diam LO HI`: a number right after `diam`.
+        // The 2013 form `diam LO HI`: a number right after `diam`, meaning a uniform range of
+        // diameters. Its modern form is `diam range LO HI`; with LO == HI it is `diam one LO`,
+        // the form a translation gives (the two differ by one discarded random draw per bead,
+        // and neither reproduces the 2013 random stream, whose draw order was different).
         let mut legacy_note = None;
         if let Some(k) = words.iter().position(|w| w == "diam") {
             if words
@@ -71,7 +203,19 @@ impl PourFix {
                 .is_some_and(|w| crate::commands::args::parse_f64(w).is_some())
             {
                 let before = words.join(" ");
-                let modern = core::modernize_legacy_pour(&before).map_err(Diag::new)?;
+                let mut modern = core::modernize_legacy_pour(&before).map_err(Diag::new)?;
+                let num = |i: usize| {
+                    words
+                        .get(i)
+                        .and_then(|w| crate::commands::args::parse_f64(w))
+                };
+                if let (Some(lo), Some(hi)) = (num(k + 1), num(k + 2)) {
+                    if lo == hi {
+                        let mut w = words.clone();
+                        w[k + 1] = "one".into(); // w[k + 2] is the diameter
+                        modern = w.join(" ");
+                    }
+                }
                 legacy_note = Some(format!(
                     "legacy 'fix {id} {} pour {before}' (diam LO HI) means 'fix {id} {} pour {modern}' in LAMMPS 2025",
                     sim.groups.names[groupbit.trailing_zeros() as usize].as_deref().unwrap_or("all"),
@@ -81,51 +225,6 @@ impl PourFix {
             }
         }
         let refs: Vec<&str> = words.iter().map(|s| s.as_str()).collect();
-        // name unknown or truncated keywords precisely before the LAMMPS-order checks
-        for k in 0..3 {
-            if crate::commands::args::parse_i64(refs[k]).is_none() {
-                let what = [
-                    "N (the number of particles)",
-                    "the atom type",
-                    "the random seed",
-                ][k];
-                return Err(Diag::new(format!("expected {what} (an integer)")).word(refs[k]));
-            }
-        }
-        let mut i = 3;
-        while i < refs.len() {
-            match keyword_arity(&refs, i) {
-                Some(n) => {
-                    if i + n >= refs.len() + usize::from(n == 0) && n > 0 {
-                        return Err(Diag::new(format!("keyword {} needs {n} value(s)", refs[i]))
-                            .word(refs[i]));
-                    }
-                    i += 1 + n;
-                }
-                None => {
-                    let w = refs[i];
-                    let mut d = Diag::new(format!(
-                        "unknown keyword: expected one of {}",
-                        KEYWORDS.join(", ")
-                    ))
-                    .word(w);
-                    if "region".starts_with(w) && !w.is_empty() {
-                        let last = sim
-                            .regions
-                            .keys()
-                            .last()
-                            .cloned()
-                            .unwrap_or_else(|| "ID".into());
-                        d = d.help(format!(
-                            "did you mean 'region {last}'? (the report's printed page cuts this line at 'reg')"
-                        ));
-                    } else if let Some(h) = did_you_mean(w, KEYWORDS.iter().copied()) {
-                        d = d.help(h);
-                    }
-                    return Err(d);
-                }
-            }
-        }
         let lattice = sim.lattice.clone();
         let regions = &sim.regions;
         let lookup = |rid: &str| -> Option<RegionInfo> {
@@ -139,19 +238,7 @@ impl PourFix {
                 },
             })
         };
-        let params = PourParams::parse(&refs, sim.ntypes as i32, &lookup).map_err(|m| {
-            let mut d = Diag::new(m.clone());
-            if m.contains("region") && m.contains("does not exist") {
-                if let Some(k) = refs.iter().position(|w| *w == "region") {
-                    let w = refs.get(k + 1).copied().unwrap_or("");
-                    d = d.word(w);
-                    if let Some(h) = did_you_mean(w, sim.regions.keys().map(|s| s.as_str())) {
-                        d = d.help(h);
-                    }
-                }
-            }
-            d
-        })?;
+        let params = PourParams::parse(&refs, sim.ntypes as i32, &lookup).map_err(Diag::new)?;
         if let Some(n) = legacy_note {
             sim.note_once(&n);
         }
@@ -196,6 +283,21 @@ fn gravity(sim: &Sim) -> Result<PourGravity> {
     }
 }
 
+/// The errors of the schedule, in words a user can act on (with LAMMPS's message).
+fn setup_error(m: String, region: &str) -> Diag {
+    match m.as_str() {
+        "Fix pour insertion count per timestep is 0" => Diag::new(format!(
+            "no bead fits in the insertion region: its volume times the volume fraction is less than one bead of the largest diameter (LAMMPS: {m})"
+        ))
+        .word(region),
+        "Insertion region extends outside simulation box" => Diag::new(format!(
+            "the insertion region must lie inside the simulation box (LAMMPS: {m})"
+        ))
+        .word(region),
+        _ => Diag::new(m),
+    }
+}
+
 /// Run setup: build the schedule at the first run (LAMMPS computes it then) and move the next
 /// event to the first step of this run (LAMMPS `setup_pre_exchange`).
 pub fn setup_run(sim: &mut Sim) -> Result<()> {
@@ -229,7 +331,9 @@ pub fn setup_run(sim: &mut Sim) -> Result<()> {
                     d.boxhi,
                     periodic,
                 )
-                .map_err(|m| Diag::new(m).in_command(&f.origin, "fix pour"))?;
+                .map_err(|m| {
+                    setup_error(m, &p.params.region_id).in_command(&f.origin, "fix pour")
+                })?;
                 pour.set_initial_max_id(maxtag);
                 lines.push(pour.info_line().to_string());
                 p.pour = Some(pour);

@@ -108,7 +108,8 @@ impl WallGran {
         if let (Some(l), Some(h)) = (lo, hi) {
             if l > h {
                 return Err(
-                    Diag::new("the lower wall is above the upper wall").word(format!("{l} {h}"))
+                    Diag::new("the lower wall is above the upper wall: expected lo <= hi")
+                        .word(format!("{} {}", rest.w[1].text, rest.w[2].text)),
                 );
             }
         }
@@ -306,7 +307,7 @@ fn legacy_params(a: &Args, pair: &Pair) -> Result<GranParams> {
     if !(0..=1).contains(&dampflag) {
         return Err(Diag::new("expected dampflag 0 or 1").word(a.w[5].text.clone()));
     }
-    let kt = kt.unwrap_or(2.0 / 7.0 * kn);
+    let kt = kt.unwrap_or((kn * 2.0) / 7.0); // LAMMPS: kn*2.0/7.0, in that order
     let mut gammat = gammat.unwrap_or(0.5 * gamman);
     if dampflag == 0 {
         gammat = 0.0;

@@ -239,9 +239,22 @@ pub fn substitute(
         if after.is_empty() {
             return Err(Diag::new("a '$' at the end of the line has no variable name").word("$"));
         }
+        if after.starts_with('{') && !after.contains('}') {
+            return Err(Diag::new("this '${' is never closed: expected ${name}").word(&s[p..]));
+        }
         match dollar_ref(after) {
             Ok((rest, r)) => {
-                out.push_str(&resolve(&r)?);
+                // name the reference as written (`${name}`, not `$name`)
+                let written = &s[p..s.len() - rest.len()];
+                let value = resolve(&r).map_err(|mut d| {
+                    if matches!(r, DollarRef::Var(_))
+                        && d.word.as_deref().is_some_and(|w| w.starts_with('$'))
+                    {
+                        d.word = Some(written.to_string());
+                    }
+                    d
+                })?;
+                out.push_str(&value);
                 last = s.len() - rest.len();
             }
             Err(_) => {

@@ -10,11 +10,28 @@ use crate::sim::Sim;
 use lexer::{DollarRef, LogicalLine};
 use std::sync::Arc;
 
+/// How deep `include` may nest (a file that includes itself would otherwise overflow the stack).
+const MAX_INCLUDE_DEPTH: usize = 64;
+
+thread_local! {
+    static DEPTH: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
 /// Run every command of a file (`-in FILE`, `include FILE`).
 pub fn run_file(sim: &mut Sim, path: &str) -> Result<()> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| Diag::new(format!("cannot read the input file: {e}")).word(path))?;
-    run_source(sim, path, &text)
+    let depth = DEPTH.get();
+    if depth >= MAX_INCLUDE_DEPTH {
+        return Err(Diag::new(format!(
+            "input files nested more than {MAX_INCLUDE_DEPTH} deep: does this file include itself?"
+        ))
+        .word(path));
+    }
+    DEPTH.set(depth + 1);
+    let r = run_source(sim, path, &text);
+    DEPTH.set(depth);
+    r
 }
 
 /// Run every command of a deck given as text, named `name` in messages.

@@ -219,8 +219,10 @@ pub fn evaluate_equal(sim: &mut Sim, name: &str) -> Result<f64> {
 pub fn substitute_var(sim: &mut Sim, name: &str) -> Result<String> {
     match sim.vars.map.get(name).cloned() {
         None => {
-            let mut d = Diag::new("no variable with this name to substitute (LAMMPS: Substitution for illegal variable)")
-                .word(format!("${name}"));
+            let mut d = Diag::new(
+                "no variable with this name: define it with the variable command before this line",
+            )
+            .word(format!("${name}"));
             if let Some(h) =
                 crate::error::did_you_mean(name, sim.vars.map.keys().map(|s| s.as_str()))
             {

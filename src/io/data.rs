@@ -7,18 +7,13 @@
 use crate::atoms::{NewAtom, V3};
 use crate::commands::args::{parse_f64, parse_i64, Args};
 use crate::domain::Domain;
-use crate::error::{Diag, Origin, Result};
+use crate::error::{Diag, Result};
 use crate::sim::Sim;
-use std::sync::Arc;
 
+/// An error at a line of the data file. The deck's file and line (of the read_data command) come
+/// first, as for every command; the data file's place is the start of the message.
 fn err_at(file: &str, line: usize, msg: impl Into<String>) -> Diag {
-    Diag {
-        origin: Some(Origin {
-            file: Arc::from(file),
-            line,
-        }),
-        ..Diag::new(msg)
-    }
+    Diag::new(format!("{file}:{line}: {}", msg.into()))
 }
 
 /// Shortest round-trip text of a number, with an exponent for very large or small magnitudes
@@ -92,7 +87,8 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
                 })? as usize)
             }
             [a, b, lohi, hihi]
-                if lohi.len() == 3 && hihi.len() == 3 && ["xlo", "ylo", "zlo"].contains(lohi) =>
+                if ["xlo", "ylo", "zlo"].contains(lohi)
+                    && hihi[..] == format!("{}hi", &lohi[..1]) =>
             {
                 let d = (lohi.as_bytes()[0] - b'x') as usize;
                 lo[d] = Some(parse_f64(a).ok_or_else(|| {
@@ -164,7 +160,8 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     ));
     let mut atoms_read = 0usize;
     let mut vel_read = 0usize;
-    let mut new_atoms: Vec<NewAtom> = Vec::with_capacity(natoms);
+    // (the header's count is not trusted for the allocation: a file may announce more than it has)
+    let mut new_atoms: Vec<NewAtom> = Vec::with_capacity(natoms.min(lines.len()));
     let mut vels: Vec<(i64, [f64; 6], usize)> = Vec::new();
     while i < lines.len() {
         let l = lines[i].trim();

@@ -329,6 +329,27 @@ enum Val {
 
 /// Scalar value of a compute (LAMMPS `compute_scalar`), or element `idx` of its vector.
 pub fn compute_scalar(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64> {
+    if let Some(ComputeKind::Pressure { temp }) = sim.computes.get(id).map(|c| c.kind.clone()) {
+        if idx.is_some() {
+            return Err(
+                Diag::new("sable computes the scalar pressure only, not its tensor")
+                    .word(format!("c_{id}")),
+            );
+        }
+        // LAMMPS ComputePressure::compute_scalar: (dof kB T + tr W) / (3 V); walls and gravity
+        // add no virial
+        let t = compute_scalar(sim, &temp, None)?;
+        let dof = match sim.computes.get(&temp).map(|c| &c.kind) {
+            Some(ComputeKind::Temp { dof, .. }) => *dof,
+            _ => 0.0,
+        };
+        let w = sim.virial.ok_or_else(|| {
+            Diag::new("the pressure is only computed on thermo output steps")
+                .word(format!("c_{id}"))
+        })?;
+        let v = sim.domain()?.volume();
+        return Ok((dof * sim.units.boltz() * t + w[0] + w[1] + w[2]) / 3.0 / v);
+    }
     let c = sim
         .computes
         .get_mut(id)
@@ -361,12 +382,7 @@ pub fn compute_scalar(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64
         ComputeKind::Ke => 0.5 * compute::sum_mv2(atoms, g),
         ComputeKind::ErotateSphere => compute::erotate_sphere(atoms, g),
         ComputeKind::Pe => 0.0,
-        ComputeKind::Pressure { .. } => {
-            return Err(Diag::new(
-                "sable does not compute the pressure yet (thermo keyword press, compute pressure)",
-            )
-            .word(id))
-        }
+        ComputeKind::Pressure { .. } => unreachable!("handled above"),
         _ => {
             return Err(Diag::new(format!(
                 "compute {id} ({}) computes per-atom values, not a scalar",
@@ -375,6 +391,23 @@ pub fn compute_scalar(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64
             .word(format!("c_{id}")))
         }
     })
+}
+
+/// Does the output of this step read the pressure (so the force call must sum the virial)?
+pub fn needs_virial(sim: &Sim) -> bool {
+    let t = &sim.thermo;
+    let uses = t.cols.iter().any(|(_, c)| match c {
+        Col::Keyword(k) => *k == "press",
+        Col::Compute(id, _) => matches!(
+            sim.computes.get(id).map(|c| &c.kind),
+            Some(ComputeKind::Pressure { .. })
+        ),
+        _ => false,
+    });
+    uses && (!sim.running
+        || sim.step == sim.run_first
+        || (t.every > 0 && sim.step % t.every == 0)
+        || sim.step == sim.run_last)
 }
 
 /// A fix's global scalar: `fix pour` gives the number of beads inserted so far (intensive).
@@ -439,9 +472,7 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                     let ke = temp * 0.5 * temp_dof(sim) * sim.units.boltz();
                     Val::Float(nrm(ke))
                 }
-                "press" => {
-                    return Err(Diag::new("sable does not compute the pressure yet").word("press"));
-                }
+                "press" => Val::Float(compute_scalar(sim, "thermo_press", None)?),
                 "vol" => Val::Float(box_(&|d| d.volume())),
                 "density" => {
                     let m: f64 = sim.atoms.rmass.iter().sum();
@@ -577,14 +608,10 @@ fn lost_check(sim: &mut Sim) -> Result<()> {
 
 /// The lines LAMMPS prints when a run starts.
 pub fn print_setup(sim: &mut Sim, plan: &Plan) {
+    if let (_, Some(note)) = crate::plan::choose_skin(sim) {
+        sim.note_once(&note);
+    }
     if sim.nruns == 0 {
-        if sim.neigh_settings.skin.is_none() {
-            sim.note_once(&format!(
-                "no 'neighbor' command: using LAMMPS's default skin {} for units {} (LAMMPS rebuilds the list almost every step with it)",
-                sim.units.default_skin(),
-                sim.units.name()
-            ));
-        }
         for n in &plan.notes {
             sim.out.line(&format!("sable plan: {n}"));
         }

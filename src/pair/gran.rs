@@ -121,6 +121,8 @@ pub fn hooke(p: &GranParams, c: &Bodies, radsum: f64) -> Effect {
 /// the tangent plane, compute the spring-dashpot force scaled by `scale` (1 for Hooke, the Hertz
 /// factor for Hertz) and apply the Coulomb limit, rescaling the stored displacement so that the
 /// spring is consistent with the limited force (pair_gran.rst: "history effects").
+// a hot inline kernel: its inputs are passed as values, not gathered in a struct
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn tangential_history(
     p: &GranParams,
