@@ -1,0 +1,164 @@
+//! Checks that run real LAMMPS 22 Jul 2025 next to sable on the same deck. LAMMPS is installed by
+//! scripts/install-lammps.sh when missing; without it these tests skip, except under CI=true,
+//! where they fail.
+
+mod common;
+use common::*;
+use std::process::Command;
+
+/// The LAMMPS wrapper, or None (skip) when LAMMPS cannot be installed outside CI.
+fn lammps() -> Option<std::path::PathBuf> {
+    let ok = Command::new(root().join("scripts/install-lammps.sh"))
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if ok {
+        return Some(root().join("scripts/lmp"));
+    }
+    if std::env::var("CI").as_deref() == Ok("true") {
+        panic!(
+            "LAMMPS is needed for this test and could not be installed (scripts/install-lammps.sh)"
+        );
+    }
+    eprintln!("LAMMPS not available: test skipped");
+    None
+}
+
+/// Run `deck` (text) with files in a fresh folder, through LAMMPS and through sable.
+fn both(name: &str, deck: &str, files: &[&str]) -> Option<(Run, Run)> {
+    let lmp = lammps()?;
+    let mut out = Vec::new();
+    for who in ["lammps", "sable"] {
+        let dir = fresh_dir(&format!("live-{name}-{who}"));
+        std::fs::write(dir.join("in.deck"), deck).unwrap();
+        for f in files {
+            std::fs::copy(root().join("tests/live").join(f), dir.join(f)).unwrap();
+        }
+        let mut c = if who == "lammps" {
+            Command::new(&lmp)
+        } else {
+            Command::new(env!("CARGO_BIN_EXE_sable"))
+        };
+        let o = c
+            .args(["-in", "in.deck", "-log", "log.lammps"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        out.push(Run {
+            dir,
+            stdout: String::from_utf8_lossy(&o.stdout).to_string(),
+            stderr: String::from_utf8_lossy(&o.stderr).to_string(),
+            ok: o.status.success(),
+        });
+    }
+    let s = out.pop().unwrap();
+    let l = out.pop().unwrap();
+    Some((l, s))
+}
+
+/// The thermo lines (headers and rows) and ERROR/WARNING lines of a screen output, with LAMMPS's
+/// source locations removed.
+fn screen_lines(s: &str) -> Vec<String> {
+    let mut v = Vec::new();
+    let mut in_table = false;
+    for l in s.lines() {
+        let t = l.trim_start();
+        if t.starts_with("Step") {
+            in_table = true;
+        }
+        if t.starts_with("Loop time") {
+            in_table = false;
+        }
+        if t.starts_with("WARNING: Lost") || t.starts_with("ERROR") && t.contains("Lost atoms") {
+            // the message itself, without LAMMPS's source location or sable's file:line and step
+            let kind = if t.starts_with("ERROR") {
+                "ERROR"
+            } else {
+                "WARNING"
+            };
+            let msg = &t[t.find("Lost atoms").unwrap()..];
+            let msg = msg.split(" (").next().unwrap();
+            v.push(format!("{kind}: {msg}"));
+        } else if in_table && !t.starts_with("WARNING") && !t.starts_with("For more information") {
+            v.push(l.to_string());
+        }
+    }
+    v
+}
+
+#[test]
+fn lost_atoms_policies_as_lammps() {
+    let deck = std::fs::read_to_string(root().join("tests/live/lost.in")).unwrap();
+    for policy in ["warn", "ignore", "error"] {
+        let Some((l, s)) = both(
+            &format!("lost-{policy}"),
+            &deck.replace("POLICY", policy),
+            &[],
+        ) else {
+            return;
+        };
+        assert_eq!(l.ok, s.ok, "{policy}: exit status");
+        let (a, b) = (screen_lines(&l.stdout), screen_lines(&s.stdout));
+        let a: Vec<String> = a.into_iter().chain(screen_lines(&l.stderr)).collect();
+        let b: Vec<String> = b.into_iter().chain(screen_lines(&s.stderr)).collect();
+        assert_eq!(
+            b, a,
+            "{policy}: sable\n{}\n{}\nLAMMPS\n{}\n{}",
+            s.stdout, s.stderr, l.stdout, l.stderr
+        );
+    }
+}
+
+#[test]
+fn thermo_keywords_and_formats_as_lammps() {
+    let deck = std::fs::read_to_string(root().join("tests/live/thermo.in")).unwrap();
+    let Some((l, s)) = both("thermo", &deck, &["data.collide"]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let (a, b) = (screen_lines(&l.stdout), screen_lines(&s.stdout));
+    assert!(a.len() > 12);
+    // cpu-like columns do not exist in this deck: every line must be the same text
+    assert_eq!(b, a);
+}
+
+#[test]
+fn write_data_as_lammps() {
+    let deck = std::fs::read_to_string(root().join("tests/live/thermo.in")).unwrap();
+    let Some((l, s)) = both("write-data", &deck, &["data.collide"]) else {
+        return;
+    };
+    assert!(l.ok && s.ok);
+    let body = |r: &Run| -> Vec<String> {
+        std::fs::read_to_string(r.dir.join("out.data"))
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|x| x.to_string())
+            .collect()
+    };
+    // everything after the first (comment) line: counts, box, Atoms and Velocities, text for text
+    assert_eq!(body(&s), body(&l));
+}
+
+#[test]
+fn committed_reference_is_what_this_lammps_writes() {
+    let Some(lmp) = lammps() else { return };
+    let case = "collide_hooke_history";
+    let dir = fresh_dir("live-reference");
+    for f in ["in.collide_hooke_history", "data.collide"] {
+        std::fs::copy(reference(case).join(f), dir.join(f)).unwrap();
+    }
+    let o = Command::new(lmp)
+        .args(["-in", "in.collide_hooke_history", "-log", "none"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success());
+    let fresh = std::fs::read_to_string(dir.join("dump.collide")).unwrap();
+    let committed = std::fs::read_to_string(reference(case).join("dump.collide")).unwrap();
+    assert!(
+        fresh == committed,
+        "reference/lammps/{case} is stale: rerun scripts/make-reference.sh {case}"
+    );
+}
