@@ -12,7 +12,7 @@
 
 use crate::commands::args::{parse_f64, Args};
 use crate::error::{Diag, Result};
-use crate::pair::gran::{Bodies, Effect};
+use crate::pair::gran::{Bodies, Effect, GranParams};
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Normal {
@@ -125,20 +125,14 @@ impl GranularModel {
         match style {
             "hooke" | "hooke/history" | "hertz/history" => {
                 let s = a.from(1);
-                let kn = s.non_negative(0, "Kn")?;
-                let kt = s.f64_or_null(1, "Kt or NULL")?;
-                let gn = s.non_negative(2, "gamma_n")?;
-                let gt = s.f64_or_null(3, "gamma_t or NULL")?;
-                let mu = s.non_negative(4, "xmu")?;
-                let dampflag = s.int(5, "dampflag (0 or 1)")?;
-                if !(0..=1).contains(&dampflag) {
-                    return Err(Diag::new("expected dampflag 0 or 1").word(s.w[5].text.clone()));
-                }
-                let kt = kt.unwrap_or((kn * 2.0) / 7.0);
-                let mut gt = gt.unwrap_or(0.5 * gn);
-                if dampflag == 0 {
-                    gt = 0.0;
-                }
+                let GranParams {
+                    kn,
+                    kt,
+                    gamman: gn,
+                    gammat: gt,
+                    xmu: mu,
+                    ..
+                } = GranParams::parse(&s)?;
                 if gn == 0.0 {
                     return Err(Diag::new(
                         "gamma_n = 0 makes LAMMPS 2025 compute gamma_t/gamma_n = 0/0 (NaN \

@@ -45,55 +45,48 @@ impl NveSphere {
         Ok(NveSphere { inertia })
     }
 
-    pub fn initial_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, rotate: bool) {
-        let dtv = dt;
-        let dtf = 0.5 * dt; // ftm2v = 1 in the unit systems sable supports
-        let dtfrotate = dtf / self.inertia;
-        let n = atoms.len();
-        for i in 0..n {
-            if atoms.mask[i] & groupbit == 0 {
-                continue;
-            }
-            let dtfm = dtf / atoms.rmass[i];
-            let (v, f) = (&mut atoms.v[i], &atoms.f[i]);
-            v.x += dtfm * f.x;
-            v.y += dtfm * f.y;
-            v.z += dtfm * f.z;
-            let x = &mut atoms.x[i];
-            x.x += dtv * v.x;
-            x.y += dtv * v.y;
-            x.z += dtv * v.z;
-            if rotate {
-                let r = atoms.radius[i];
-                let dtirotate = dtfrotate / (r * r * atoms.rmass[i]);
-                let (w, t) = (&mut atoms.omega[i], &atoms.torque[i]);
-                w.x += dtirotate * t.x;
-                w.y += dtirotate * t.y;
-                w.z += dtirotate * t.z;
-            }
+    /// Half-kick of atom i: v += dtf/m F, omega += dtf/(I/(m R^2)) T / (m R^2).
+    #[inline(always)]
+    fn kick(atoms: &mut Atoms, i: usize, dtf: f64, dtfrotate: f64, rotate: bool) {
+        let dtfm = dtf / atoms.rmass[i];
+        let (v, f) = (&mut atoms.v[i], &atoms.f[i]);
+        v.x += dtfm * f.x;
+        v.y += dtfm * f.y;
+        v.z += dtfm * f.z;
+        if rotate {
+            let r = atoms.radius[i];
+            let dtirotate = dtfrotate / (r * r * atoms.rmass[i]);
+            let (w, t) = (&mut atoms.omega[i], &atoms.torque[i]);
+            w.x += dtirotate * t.x;
+            w.y += dtirotate * t.y;
+            w.z += dtirotate * t.z;
         }
     }
 
-    pub fn final_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, rotate: bool) {
-        let dtf = 0.5 * dt;
+    /// First half: kick, then drift x += dt v (LAMMPS kicks v, drifts x, then kicks omega; the
+    /// omega kick does not depend on x, so the order is the same computation).
+    pub fn initial_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, rotate: bool) {
+        let dtf = 0.5 * dt; // ftm2v = 1 in the unit systems sable supports
         let dtfrotate = dtf / self.inertia;
-        let n = atoms.len();
-        for i in 0..n {
+        for i in 0..atoms.len() {
             if atoms.mask[i] & groupbit == 0 {
                 continue;
             }
-            let dtfm = dtf / atoms.rmass[i];
-            let (v, f) = (&mut atoms.v[i], &atoms.f[i]);
-            v.x += dtfm * f.x;
-            v.y += dtfm * f.y;
-            v.z += dtfm * f.z;
-            if rotate {
-                let r = atoms.radius[i];
-                let dtirotate = dtfrotate / (r * r * atoms.rmass[i]);
-                let (w, t) = (&mut atoms.omega[i], &atoms.torque[i]);
-                w.x += dtirotate * t.x;
-                w.y += dtirotate * t.y;
-                w.z += dtirotate * t.z;
+            Self::kick(atoms, i, dtf, dtfrotate, rotate);
+            let (x, v) = (&mut atoms.x[i], &atoms.v[i]);
+            x.x += dt * v.x;
+            x.y += dt * v.y;
+            x.z += dt * v.z;
+        }
+    }
+
+    /// Second half: kick.
+    pub fn final_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, rotate: bool) {
+        let dtf = 0.5 * dt;
+        let dtfrotate = dtf / self.inertia;
+        for i in 0..atoms.len() {
+            if atoms.mask[i] & groupbit != 0 {
+                Self::kick(atoms, i, dtf, dtfrotate, rotate);
             }
         }
     }

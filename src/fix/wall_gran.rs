@@ -294,33 +294,12 @@ impl WallGran {
     }
 }
 
-/// The six legacy numbers, with the pair style's defaults for NULL (2013
-/// `FixWallGran::FixWallGran`): Kt NULL = 2/7 Kn, gamma_t NULL = gamma_n/2, dampflag 0 zeroes
-/// gamma_t; hertz/history divides Kn and Kt by nktv2p (1 in lj and si).
+/// The six legacy numbers (the pair style's rules for NULL and dampflag, 2013
+/// `FixWallGran::FixWallGran`); `limit_damping` follows the pair style.
 fn legacy_params(a: &Args, pair: &Pair) -> Result<GranParams> {
-    let kn = a.non_negative(0, "Kn (normal stiffness)")?;
-    let kt = a.f64_or_null(1, "Kt (tangential stiffness) or NULL")?;
-    let gamman = a.non_negative(2, "gamma_n (normal damping)")?;
-    let gammat = a.f64_or_null(3, "gamma_t (tangential damping) or NULL")?;
-    let xmu = a.non_negative(4, "xmu (friction coefficient)")?;
-    let dampflag = a.int(5, "dampflag (0 or 1)")?;
-    if !(0..=1).contains(&dampflag) {
-        return Err(Diag::new("expected dampflag 0 or 1").word(a.w[5].text.clone()));
-    }
-    let kt = kt.unwrap_or((kn * 2.0) / 7.0); // LAMMPS: kn*2.0/7.0, in that order
-    let mut gammat = gammat.unwrap_or(0.5 * gamman);
-    if dampflag == 0 {
-        gammat = 0.0;
-    }
-    Ok(GranParams {
-        kn,
-        kt,
-        gamman,
-        gammat,
-        xmu,
-        dampflag: dampflag as i32,
-        limit_damping: pair.p.limit_damping,
-    })
+    let mut p = GranParams::parse(a)?;
+    p.limit_damping = pair.p.limit_damping;
+    Ok(p)
 }
 
 /// The LAMMPS 2025 line that computes the 2013 law (checked to 3e-13 for hooke/history in

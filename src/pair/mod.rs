@@ -401,43 +401,16 @@ impl Pair {
                 spec.name
             ),
         )?;
-        let kn = s.non_negative(0, "Kn (normal stiffness)")?;
-        let kt = s.f64_or_null(1, "Kt (tangential stiffness)")?;
-        let gamman = s.non_negative(2, "gamma_n (normal damping)")?;
-        let gammat = s.f64_or_null(3, "gamma_t (tangential damping)")?;
-        let xmu = s.non_negative(4, "xmu (friction coefficient)")?;
-        if xmu > 10000.0 {
-            return Err(Diag::new("expected xmu <= 10000").word(s.w[4].text.clone()));
-        }
-        let dampflag = s.int(5, "dampflag (0 or 1)")?;
-        if !(0..=1).contains(&dampflag) {
-            return Err(Diag::new("expected dampflag 0 or 1").word(s.w[5].text.clone()));
-        }
-        let limit_damping = match s.get(6) {
+        let mut p = GranParams::parse(&s)?;
+        p.limit_damping = match s.get(6) {
             None => false,
             Some("limit_damping") => true,
             Some(_) => return Err(s.unknown_keyword(6, &["limit_damping"])),
         };
-        let kt = kt.unwrap_or((kn * 2.0) / 7.0); // LAMMPS: kn*2.0/7.0, in that order
-        let mut gammat = gammat.unwrap_or(0.5 * gamman);
-        if kt < 0.0 || gammat < 0.0 {
-            return Err(Diag::new("Kt and gamma_t must be >= 0"));
-        }
-        if dampflag == 0 {
-            gammat = 0.0;
-        }
         Ok(Pair {
             style: spec.name.to_string(),
             law: spec.law,
-            p: GranParams {
-                kn,
-                kt,
-                gamman,
-                gammat,
-                xmu,
-                dampflag: dampflag as i32,
-                limit_damping,
-            },
+            p,
             coeff_set: vec![vec![false; ntypes + 1]; ntypes + 1],
         })
     }
