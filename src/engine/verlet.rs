@@ -24,7 +24,10 @@ pub struct RunSpec {
     /// `start`/`stop` bounds for time-dependent settings (accepted; used by thermo `elaplong`)
     pub start: Option<i64>,
     pub stop: Option<i64>,
+    /// `pre no` is accepted: sable always does the full setup (a neighbor rebuild and a force
+    /// call), which changes nothing but round-off
     pub pre: bool,
+    /// `post no`: print only the Loop time line
     pub post: bool,
 }
 
@@ -48,7 +51,19 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     sim.atime = sim.time();
     sim.atime_step = sim.step;
     let loop_time = r?;
-    crate::io::thermo::finish_run(sim, &plan, spec.nsteps, loop_time);
+    if spec.post {
+        crate::io::thermo::finish_run(sim, &plan, spec.nsteps, loop_time);
+    } else {
+        // `run ... post no`: the Loop time line only
+        let line = format!(
+            "Loop time of {} on {} procs for {} steps with {} atoms\n",
+            crate::input::expr::c_format("%.6g", loop_time).unwrap_or_default(),
+            sim.nthreads,
+            spec.nsteps,
+            sim.atoms.len()
+        );
+        sim.out.line(&line);
+    }
     sim.nruns += 1;
     Ok(())
 }

@@ -189,14 +189,7 @@ pub fn write_file(sim: &mut Sim, path: &str) -> Result<()> {
     if let Some(d) = sim.domain.as_mut() {
         d.pbc(&mut sim.atoms);
     }
-    if sim.neigh.built
-        && !sim.neigh.tag_hold.is_empty()
-        && sim.neigh.tag_hold != sim.atoms.tag
-        && sim.neigh.history.is_some()
-    {
-        // the history is indexed by the atoms of the last build; it is written by tags, so only
-        // the atom order matters here, and history_by_tags handles it
-    }
+    // pair history is written by atom ids (history_by_tags), whatever the atom order
     let b = body(sim);
     let mut out = Vec::with_capacity(b.len() + 32);
     out.extend_from_slice(MAGIC);

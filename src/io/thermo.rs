@@ -465,7 +465,8 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                     Val::Float(nrm(ke))
                 }
                 "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp"
-                | "emol" | "elong" | "etail" => Val::Float(nrm(0.0) * 1.0),
+                | "emol" | "elong" | "etail" => Val::Float(0.0), // granular styles have no energy
+                // etotal = pe + ke, and pe is 0
                 "etotal" => {
                     let t = sim.thermo.temp.clone();
                     let temp = compute_scalar(sim, &t, None)?;
