@@ -3,13 +3,14 @@
 #
 #   scripts/make-reference.sh                 # every case (pour_full takes minutes)
 #   scripts/make-reference.sh CASE...         # only these cases
-#   scripts/make-reference.sh --quick         # every case except pour_small and pour_full
+#   scripts/make-reference.sh --quick         # every case except pour_small, pour_full, make_pile, vib_small
 #   scripts/make-reference.sh --no-run CASE.. # only rewrite SOURCE.md from existing outputs
 #
 # Each case folder holds its deck in.<case> and any data.* file it reads; these
 # are the inputs and are never touched.  Everything else in the folder is an
-# output and is deleted before the case is rerun.  Every case runs serially
-# (one MPI rank, OMP_NUM_THREADS=1) with scripts/lmp (LAMMPS 22 Jul 2025).
+# output and is deleted before the case is rerun (make_pile's pile.data too: it is
+# an output, committed because vib_small and stress_frame read it).  Every case runs
+# serially (one MPI rank, OMP_NUM_THREADS=1) with scripts/lmp (LAMMPS 22 Jul 2025).
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,8 +23,9 @@ ALL_CASES=(
     collide_hertz_history_limit collide_periodic
     wall_drop_legacy wall_drop_legacy_spin wall_drop_modern wall_xplane
     pour_ranges pour_small pour_full
+    vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
 )
-SLOW_CASES=(pour_small pour_full)
+SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
 die() { echo "make-reference: $*" >&2; exit 1; }
 
@@ -187,9 +189,19 @@ EOT
 # ---------------------------------------------------------------- running
 is_slow() { local c; for c in "${SLOW_CASES[@]}"; do [[ $c == "$1" ]] && return 0; done; return 1; }
 
+# A file written by another case that this case reads (that case must be run first;
+# it comes earlier in ALL_CASES).
+needs_file() {
+    case "$1" in
+    vib_small|stress_frame) echo make_pile/pile.data ;;
+    esac
+}
+
 run_case() {
-    local c="$1" dir="$REF/$1"
+    local c="$1" dir="$REF/$1" need
+    need="$(needs_file "$c")"
     [[ -f "$dir/in.$c" ]] || die "missing deck $dir/in.$c"
+    [[ -z "$need" || -f "$REF/$need" ]] || die "$c reads reference/lammps/$need: run that case first"
     # delete previous outputs (everything but the deck, data files, .gitignore)
     find "$dir" -mindepth 1 -maxdepth 1 ! -name "in.$c" ! -name 'data.*' ! -name .gitignore \
         -exec rm -rf {} +

@@ -313,6 +313,329 @@ def pour_big(case, d):
     dump_stats(os.path.join(d, "final.dump.gz"), "final.dump.gz")
 
 
+# ----------------------------------------------------------------- vibrating floors
+def episodes(steps):
+    """Runs of consecutive steps: list of [first, last]."""
+    out = []
+    for s in steps:
+        if out and s == out[-1][1] + 1:
+            out[-1][1] = s
+        else:
+            out.append([s, s])
+    return out
+
+
+def wiggle_z(step, lo=0.0, amp=1.0, period=6.3, dt=0.001):
+    """Lower plane position and velocity of `zplane lo ... wiggle z amp period` (fix defined at step 0)."""
+    omega = 2.0 * math.pi / period
+    arg = omega * step * dt
+    return lo + amp - amp * math.cos(arg), amp * omega * math.sin(arg)
+
+
+def cap_pattern(r, normal=(0, 0, 1), gravity=(0, 0, -1.0)):
+    """'S' if the wall force of dump row r is at the Coulomb cap, 's' below it, '.' if zero."""
+    fw = [r["fx"] - BEAD_M * gravity[0], r["fy"] - BEAD_M * gravity[1], r["fz"] - BEAD_M * gravity[2]]
+    fn = sum(fw[k] * normal[k] for k in range(3))
+    ft = norm([fw[k] - fn * normal[k] for k in range(3)])
+    if fn == 0 and ft == 0:
+        return "."
+    return "S" if ft > 0 and ft >= MU * abs(fn) * (1 - SLIDE_TOL) else "s"
+
+
+def vib_bead(case, d):
+    zs = read_dump(os.path.join(d, "dump.z.gz"))
+    rows = {step: r[0] for step, box, r in zs}
+    steps = sorted(rows)
+    contact = []
+    disagree = 0
+    for s in steps:
+        w, vw = wiggle_z(s)
+        touching = rows[s]["z"] - w < BEAD_R
+        # -m*g exactly (gravity only) <=> no wall force
+        forced = rows[s]["fz"] != -BEAD_M
+        disagree += touching != forced
+        if touching:
+            contact.append(s)
+    eps = episodes(contact)
+    n = len(steps)
+    print("From `dump.z.gz` (every step %d..%d): the floor is at z_w = 1 - cos(2 pi step dt/6.3), moving"
+          % (steps[0], steps[-1]))
+    print("at v_w = (2 pi/6.3) sin(2 pi step dt/6.3); contact = z - z_w < 0.5 (the same steps as fz != -m:")
+    print("%d disagreements)." % disagree)
+    print()
+    print("- contact steps: **%d** of %d dumped steps (%d in flight), in **%d** contacts"
+          % (len(contact), n, n - len(contact), len(eps)))
+    last = eps[-1]
+    if last[1] == steps[-1]:
+        print("- the last contact starts at step %d and lasts to the end of the run (%d steps): the bead"
+              % (last[0], last[1] - last[0] + 1))
+        print("  then rides the floor (peak floor acceleration 0.9947 < g)")
+    zmax = max(zs, key=lambda t: t[2][0]["z"])
+    print("- highest centre: z = %s at step %d" % (g(zmax[2][0]["z"]), zmax[0]))
+    print()
+    print("Each contact: floor z_w and v_w at its first step; the bead's vz on the step before and")
+    print("after it (\"after\" is empty for the last contact if it lasts to the end), and e =")
+    print("-(vz - v_w)_after/(vz - v_w)_before, the relative normal speed ratio.")
+    print()
+    print("| # | first | last | steps | z_w first | v_w first | vz before | vz after | e |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for k, (a, b) in enumerate(eps, 1):
+        w, vw = wiggle_z(a)
+        vb = rows[a - 1]["vz"] if a - 1 in rows else float("nan")
+        rel_b = vb - wiggle_z(a - 1)[1]
+        if b + 1 in rows:
+            va = rows[b + 1]["vz"]
+            rel_a = va - wiggle_z(b + 1)[1]
+            after, e = g(va), "%.6f" % (-rel_a / rel_b)
+        else:
+            after, e = "", ""
+        print("| %d | %d | %d | %d | %.6f | %.6f | %s | %s | %s |" % (k, a, b, b - a + 1, w, vw, g(vb), after, e))
+    print()
+    snaps = read_dump(os.path.join(d, "dump.bead"))
+    pat = {".": 0, "s": 0, "S": 0}
+    for step, box, r in snaps:
+        if step in rows and rows[step]["z"] - wiggle_z(step)[0] < BEAD_R:
+            pat[cap_pattern(r[0])] += 1
+    print("- `dump.bead` (every 10 steps, %d snapshots): %d snapshots in contact, %d of them with the"
+          % (len(snaps), pat["s"] + pat["S"] + pat["."], pat["S"]))
+    print("  wall force at the Coulomb cap (sliding), %d below it (sticking)" % pat["s"])
+    step, box, r = snaps[-1]
+    r = r[0]
+    print("- final state (step %d): %s" % (step, ", ".join("%s = %s" % (c, g(r[c])) for c in
+          ("x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz"))))
+    thermo(d)
+
+
+def vib_bead_flat(case, d):
+    snaps = read_dump(os.path.join(d, "dump.bead"))
+    pat = ""
+    zmin = min(r[0]["z"] for s, b, r in snaps)
+    zmax = max(r[0]["z"] for s, b, r in snaps)
+    for step, box, r in snaps:
+        pat += cap_pattern(r[0])
+    print("- `dump.bead`: %d snapshots (every 10 steps, %d..%d); the bead never leaves the floor: centre"
+          % (len(snaps), snaps[0][0], snaps[-1][0]))
+    print("  z between %s and %s, wall force non-zero in %d of them" % (g(zmin), g(zmax), len(pat) - pat.count(".")))
+    print("- wall force at the Coulomb cap |Ft| = 0.5 |Fn| (sliding) in %d snapshots, below it (sticking)"
+          " in %d; per snapshot, 100 a line (`S` slide, `s` stick, `.` no force):" % (pat.count("S"), pat.count("s")))
+    print()
+    print("```")
+    for k in range(0, len(pat), 100):
+        print("%5d %s" % (snaps[k][0], pat[k:k + 100]))
+    print("```")
+    print()
+    half = [r[0] for s, b, r in snaps if s >= snaps[-1][0] // 2]
+    for c in ("vx", "vy", "omegax", "omegay", "omegaz"):
+        vals = [r[0][c] for s, b, r in snaps]
+        print("- %s: min %s, max %s, mean over the second half %.12g"
+              % (c, g(min(vals)), g(max(vals)), sum(r[c] for r in half) / len(half)))
+    if case == "vib_bead_shear":
+        print("- a sphere dragged from rest by a belt at 0.3 ends up rolling at (2/7)*0.3 = %.12g" % (0.3 * 2 / 7))
+    print()
+    print("| step | x | y | vx | vy | omegax | omegay | fx | fy | fz |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for step, box, r in snaps:
+        if step % 1000 == 0:
+            r = r[0]
+            print("| %d | %s |" % (step, " | ".join("%.10g" % r[c] for c in
+                  ("x", "y", "vx", "vy", "omegax", "omegay", "fx", "fy", "fz"))))
+    print()
+    step, box, r = snaps[-1]
+    r = r[0]
+    print("- final state (step %d), %%.17g: %s" % (step, ", ".join("%s = %s" % (c, g(r[c])) for c in
+          ("x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz"))))
+    thermo(d)
+
+
+# ----------------------------------------------------------------- the pile and what reads it
+def read_data_file(path):
+    """Header dict and sections {name: {id: [words]}} of a LAMMPS data file."""
+    with open(path) as f:
+        lines = f.read().split("\n")
+    head = {"title": lines[0]}
+    sections = {}
+    cur = None
+    for l in lines[1:]:
+        w = l.split()
+        if not w:
+            continue
+        if w[0] in ("Atoms", "Velocities"):
+            cur = w[0]
+            sections[cur] = {}
+            continue
+        if cur is None:
+            if len(w) >= 4 and w[2].endswith("lo"):
+                head[w[2]] = (float(w[0]), float(w[1]))
+            else:
+                head[" ".join(w[1:])] = w[0]
+        else:
+            sections[cur][int(w[0])] = w
+    return head, sections
+
+
+def make_pile(case, d):
+    pour_events(d)
+    final_thermo(d)
+    head, sec = read_data_file(os.path.join(d, "pile.data"))
+    atoms, vel = sec["Atoms"], sec["Velocities"]
+    print("- `pile.data`: `%s`" % head["title"])
+    print("- %s atoms, box x %s, y %s, z %s; Atoms (sphere: id type diameter density x y z ix iy iz), "
+          "Velocities (id vx vy vz omegax omegay omegaz), %d and %d rows, in memory order"
+          % (head.get("atoms"), head["xlo"], head["ylo"], head["zlo"], len(atoms), len(vel)))
+    diam = set(w[2] for w in atoms.values())
+    dens = set(w[3] for w in atoms.values())
+    print("- diameters written: %s; densities written: %s" % (sorted(diam), sorted(dens)))
+    zs = [float(w[6]) for w in atoms.values()]
+    print("- centre z min/max: %s / %s; mean %.12g" % (g(min(zs)), g(max(zs)), sum(zs) / len(zs)))
+    ims = [tuple(int(x) for x in w[7:10]) for w in atoms.values()]
+    print("- image flags: ix %d..%d, iy %d..%d, iz %d..%d"
+          % (min(i[0] for i in ims), max(i[0] for i in ims), min(i[1] for i in ims),
+             max(i[1] for i in ims), min(i[2] for i in ims), max(i[2] for i in ims)))
+    ref = os.path.join(d, "..", "pour_small", "final.dump.gz")
+    if os.path.exists(ref):
+        step, box, rows = read_dump(ref)[-1]
+        same = diff = 0
+        notes = []
+        for r in rows:
+            i = int(r["id"])
+            a, v = atoms[i], vel[i]
+            mine = [float(x) for x in a[4:7] + v[1:4]]
+            for k, c in enumerate(("x", "y", "z", "vx", "vy", "vz")):
+                if r[c] == mine[k]:
+                    same += 1
+                else:
+                    L = box[k][1] - box[k][0] if k < 3 else 0
+                    wrapped = k < 3 and abs(abs(r[c] - mine[k]) - L) < 1e-9
+                    diff += 1
+                    notes.append("id %d %s: final.dump.gz %s, pile.data %s%s" % (
+                        i, c, g(r[c]), g(mine[k]), " (the same position wrapped by one box length)" if wrapped else ""))
+        print("- against `../pour_small/final.dump.gz` (step %d): %d of %d x, y, z, vx, vy, vz values equal"
+              % (step, same, same + diff))
+        for n in notes:
+            print("  - %s" % n)
+
+
+def vib_small(case, d):
+    blocks = read_log(os.path.join(d, "log.lammps"))
+    cols, rows = blocks[0]
+    ke = [(int(r[0]), float(r[2]), float(r[3])) for r in rows]
+    print("- thermo `%s` every 630 steps (10 per period): %d rows" % (" ".join(cols), len(rows)))
+    kmax = max(ke, key=lambda t: t[1])
+    print("- largest ke: %s at step %d (the pile moving with the floor: 1/2 M v_w^2 with M = 2000 pi/6 and the"
+          " floor's peak speed 0.9973 is %.6g)" % (g(kmax[1]), kmax[0], 0.5 * 2000 * math.pi / 6 * (2 * math.pi / 6.3) ** 2))
+    print("- final: step %d, ke = %s, c_1 (rotational ke) = %s" % (ke[-1][0], g(ke[-1][1]), g(ke[-1][2])))
+    for l in log_lines(os.path.join(d, "log.lammps"), r"^(Loop time|Neighbor list builds|Dangerous builds|Per MPI rank memory)"):
+        print("- `%s`" % l.strip())
+    print()
+    print("Once a period (floor at rest at its lowest, z_w = 0): thermo and the per-period dump.")
+    print()
+    print("| period | step | atoms | ke | c_1 | mean z | max z | min z | dump file |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    byk = {s: (k, c) for s, k, c in ke}
+    step = 0
+    while True:
+        path = os.path.join(d, "dump_vib_%d.gz" % step)
+        if not os.path.exists(path):
+            break
+        snap = read_dump(path)
+        st, box, rws = snap[-1]
+        zs = [r["z"] for r in rws]
+        k, c = byk.get(step, (float("nan"), float("nan")))
+        print("| %d | %d | %d | %s | %s | %.10g | %.10g | %.10g | `dump_vib_%d.gz` |" % (
+            step // 6300, step, len(rws), g(k), g(c), sum(zs) / len(zs), max(zs), min(zs), step))
+        step += 6300
+    print()
+
+
+def step0_check(d, snap, kn=5200.0, gamman=5.2):
+    """Recompute c_spa at step 0 from ../make_pile/pile.data: normal force only (the data file
+    holds no shear history, so the tangential spring is zero at setup, and dampflag 0)."""
+    path = os.path.join(d, "..", "make_pile", "pile.data")
+    if not os.path.exists(path):
+        return
+    head, sec = read_data_file(path)
+    L = [head["xlo"][1] - head["xlo"][0], head["ylo"][1] - head["ylo"][0]]
+    ids = sorted(sec["Atoms"])
+    pos = {i: [float(x) for x in sec["Atoms"][i][4:7]] for i in ids}
+    vel = {i: [float(x) for x in sec["Velocities"][i][1:4]] for i in ids}
+    rad = {i: 0.5 * float(sec["Atoms"][i][2]) for i in ids}
+    mass = {i: float(sec["Atoms"][i][3]) * 4.0 / 3.0 * math.pi * rad[i] ** 3 for i in ids}
+    # cell list (cells >= 1 in x, y; z open)
+    cells = {}
+    for i in ids:
+        x, y, z = pos[i]
+        cells.setdefault((int((x + 5) // 1) % 10, int((y + 5) // 1) % 10, int(z // 1)), []).append(i)
+    vir = {i: [0.0] * 6 for i in ids}
+    npair = 0
+    for (cx, cy, cz), members in cells.items():
+        for dx in (-1, 0, 1):
+            for dy in (-1, 0, 1):
+                for dz in (-1, 0, 1):
+                    other = cells.get(((cx + dx) % 10, (cy + dy) % 10, cz + dz), [])
+                    for i in members:
+                        for j in other:
+                            if j <= i:
+                                continue
+                            dd = [pos[i][k] - pos[j][k] for k in range(3)]
+                            for k in range(2):
+                                if dd[k] > 0.5 * L[k]:
+                                    dd[k] -= L[k]
+                                elif dd[k] < -0.5 * L[k]:
+                                    dd[k] += L[k]
+                            r = norm(dd)
+                            if r >= rad[i] + rad[j]:
+                                continue
+                            npair += 1
+                            n = [c / r for c in dd]
+                            vn = sum((vel[i][k] - vel[j][k]) * n[k] for k in range(3))
+                            meff = mass[i] * mass[j] / (mass[i] + mass[j])
+                            f = kn * (rad[i] + rad[j] - r) - meff * gamman * vn
+                            F = [f * c for c in n]
+                            v6 = [dd[0] * F[0], dd[1] * F[1], dd[2] * F[2], dd[0] * F[1], dd[0] * F[2], dd[1] * F[2]]
+                            for k in range(6):
+                                vir[i][k] -= 0.5 * v6[k]
+                                vir[j][k] -= 0.5 * v6[k]
+    step, box, rows = snap
+    worst = 0.0
+    scale = max(abs(r["c_spa[%d]" % (k + 1)]) for r in rows for k in range(6))
+    for r in rows:
+        i = int(r["id"])
+        for k in range(6):
+            worst = max(worst, abs(r["c_spa[%d]" % (k + 1)] - vir[i][k]))
+    print("- step-0 check: c_spa recomputed from `../make_pile/pile.data` with the normal force only"
+          " (k_n delta - m_eff gamma_n v_n, %d touching pairs; no tangential force at setup since the data"
+          " file holds no shear history): max |difference| %.3g, largest |c_spa| %.6g" % (npair, worst, scale))
+
+
+def stress_frame(case, d):
+    snaps = read_dump(os.path.join(d, "dump.stress.gz"))
+    m = 2000 * BEAD_M
+    for step, box, rows in snaps:
+        n = len(rows)
+        print("- step %d: %d atoms" % (step, n))
+        sums = [sum(r["c_spa[%d]" % k] for r in rows) for k in range(1, 7)]
+        print("  - sum over atoms of c_spa[1..6] (xx yy zz xy xz yz, N m): %s" % ", ".join("%.12g" % v for v in sums))
+        zero = sum(all(r["c_spa[%d]" % k] == 0 for k in range(1, 7)) for r in rows)
+        print("  - atoms with all six c_spa zero (no pair contact): %d" % zero)
+        zc = sum(r["z"] for r in rows) / n
+        print("  - for comparison, -M g (z_com - 0.5) = %.12g, the sum of c_spa[3] if every bead were in static"
+              " equilibrium with every floor contact at z = 0.5 (they are not: ke is not 0, and at step 0 the"
+              " friction forces are missing)" % (-m * (zc - 0.5)))
+        kin = max(max(abs(r["c_spafull[%d]" % k] - r["c_spa[%d]" % k]) for k in range(1, 7)) for r in rows)
+        print("  - max |c_spafull - c_spa| (the kinetic term -m v_a v_b): %.6g" % kin)
+        dmax = max(rows, key=lambda r: r["c_dqm[4]"])
+        print("  - max c_dqm[4] (|displacement|): %s (id %d)" % (g(dmax["c_dqm[4]"]), int(dmax["id"])))
+        bad = max(abs(r["c_dqm[4]"] - math.sqrt(r["c_dqm[1]"] ** 2 + r["c_dqm[2]"] ** 2 + r["c_dqm[3]"] ** 2)) for r in rows)
+        print("  - max |c_dqm[4] - |(c_dqm[1..3])||: %.3g" % bad)
+    step0_check(d, snaps[0])
+    a = {int(r["id"]): r for r in snaps[0][2]}
+    b = {int(r["id"]): r for r in snaps[-1][2]}
+    ch = max(max(abs(b[i]["c_spa[%d]" % k] - a[i]["c_spa[%d]" % k]) for k in range(1, 7)) for i in a)
+    print("- largest change of a c_spa component between step %d and %d: %.6g"
+          % (snaps[0][0], snaps[-1][0], ch))
+    final_thermo(d)
+
+
 HANDLERS = {
     "collide_hooke_history": collide,
     "collide_hooke": collide,
@@ -326,6 +649,12 @@ HANDLERS = {
     "pour_ranges": pour_ranges,
     "pour_small": pour_big,
     "pour_full": pour_big,
+    "vib_bead": vib_bead,
+    "vib_bead_x": vib_bead_flat,
+    "vib_bead_shear": vib_bead_flat,
+    "make_pile": make_pile,
+    "vib_small": vib_small,
+    "stress_frame": stress_frame,
 }
 
 

@@ -14,9 +14,10 @@ struct Cli {
     screen: bool,
     echo: Echo,
     notes: Vec<String>,
+    stop_after: Option<i64>,
 }
 
-const USAGE: &str = "usage: sable [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo none|screen|log|both] [-nocite] [-sf STYLE] [-pk STYLE ARGS]";
+const USAGE: &str = "usage: sable [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo none|screen|log|both] [-nocite] [-sf STYLE] [-pk STYLE ARGS] [-stop-after STEPS]";
 
 fn parse_cli(args: &[String]) -> Result<Cli, String> {
     let mut c = Cli {
@@ -26,6 +27,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
         screen: true,
         echo: Echo::Log,
         notes: Vec::new(),
+        stop_after: None,
     };
     let mut i = 0;
     let need = |i: usize, what: &str| -> Result<String, String> {
@@ -74,6 +76,13 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
                 i += 2;
             }
             "-nocite" | "-nc" => i += 1,
+            "-stop-after" => {
+                let n = need(i, "a number of steps")?;
+                c.stop_after = Some(n.parse().ok().filter(|&v: &i64| v >= 0).ok_or_else(|| {
+                    format!("-stop-after takes a number of steps, not '{n}'")
+                })?);
+                i += 2;
+            }
             "-sf" | "-suffix" => {
                 let s = need(i, "a suffix style")?;
                 c.notes.push(format!(
@@ -119,6 +128,13 @@ fn main() -> ExitCode {
         }
     }
     let mut sim = Sim::new(out);
+    sim.max_run_steps = cli.stop_after;
+    // SIGINT/SIGTERM: stop at the end of the step, with a restart file (a second signal kills)
+    let flag = sable::engine::verlet::stop_flag();
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        let _ = signal_hook::flag::register_conditional_shutdown(sig, 130, flag.clone());
+        let _ = signal_hook::flag::register(sig, flag.clone());
+    }
     sim.out.line(&sable::banner());
     for n in &cli.notes {
         sim.out.line(&format!("sable: {n}"));
@@ -162,7 +178,7 @@ fn main() -> ExitCode {
             }
             sim.out.flush();
             eprintln!("{msg}");
-            ExitCode::from(1)
+            ExitCode::from(if sim.interrupted { 130 } else { 1 })
         }
     }
 }

@@ -87,8 +87,14 @@ pub struct Sim {
     pub running: bool,
     /// number of threads for the engine
     pub nthreads: usize,
+    /// `-stop-after N`: each run stops after at most N steps (a quick look at a long deck)
+    pub max_run_steps: Option<i64>,
+    /// the run was stopped by a signal
+    pub interrupted: bool,
     /// pair virial (xx yy zz xy xz yz) of the current step, when output needed it
     pub virial: Option<[f64; 6]>,
+    /// per-atom pair virial of the current step, when a dumped stress/atom needs it
+    pub vatom: Option<Vec<[f64; 6]>>,
     /// per-atom fix data read from a restart file, waiting for its fix
     pub pending: crate::io::restart::Pending,
 }
@@ -137,6 +143,9 @@ impl Sim {
             nthreads: 1,
             pending: Default::default(),
             virial: None,
+            max_run_steps: None,
+            interrupted: false,
+            vatom: None,
         };
         s.add_default_computes();
         s

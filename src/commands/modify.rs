@@ -85,6 +85,7 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
         style: style.to_string(),
         kind,
         origin,
+        text: a.joined(),
     };
     // per-atom arrays: created now (zero), or kept if the fix is being replaced by one of the
     // same ID and style, or restored from a restart file (LAMMPS: same ID and style)
@@ -95,6 +96,7 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
         crate::io::restart::claim_fix_array(sim, id, style);
         sim.atoms.extra_mut(&key, 3);
     }
+    crate::io::restart::claim_wall_origin(sim, id);
     Ok(())
 }
 

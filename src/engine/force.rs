@@ -9,6 +9,21 @@ use crate::pair::gran::{self, Bodies, GranParams};
 use crate::pair::GranLaw;
 use crate::plan::Plan;
 
+/// Which virials the pair loop sums on this step (LAMMPS `vflag_global`, `vflag_atom`): the
+/// global one for a printed pressure, the per-atom one for a dumped `compute stress/atom`.
+#[derive(Default)]
+pub struct Virial<'a> {
+    /// xx yy zz xy xz yz
+    pub global: Option<&'a mut [f64; 6]>,
+    pub peratom: Option<&'a mut [[f64; 6]]>,
+}
+
+impl Virial<'_> {
+    fn wanted(&self) -> bool {
+        self.global.is_some() || self.peratom.is_some()
+    }
+}
+
 /// Clear forces and torques (LAMMPS `Verlet::force_clear`).
 pub fn clear(atoms: &mut Atoms, rotation: bool) {
     for f in &mut atoms.f {
@@ -22,15 +37,15 @@ pub fn clear(atoms: &mut Atoms, rotation: bool) {
 }
 
 /// Accumulate pair forces. `update` is false on the setup force call: the shear history is then
-/// not incremented (LAMMPS `shearupdate`). With `virial`, also sum the pair virial
-/// `sum del_a F_b` (xx yy zz xy xz yz), only on the steps whose output needs the pressure.
+/// not incremented (LAMMPS `shearupdate`). `virial` asks for the pair virial (global and/or per
+/// atom), only on the steps whose output reads it.
 pub fn pair_compute(
     plan: &Plan,
     nl: &mut NeighList,
     atoms: &mut Atoms,
     dt: f64,
     update: bool,
-    virial: Option<&mut [f64; 6]>,
+    virial: Virial<'_>,
 ) {
     let Some((law, p)) = plan.pair else { return };
     let rot = plan.rotation;
@@ -89,7 +104,7 @@ fn pair_loop(
     atoms: &mut Atoms,
     mut law: impl FnMut(&Bodies, f64, &mut [f64; 3]) -> gran::Effect,
     rotation: bool,
-    mut virial: Option<&mut [f64; 6]>,
+    mut virial: Virial<'_>,
 ) {
     let n = atoms.len();
     let mut dummy = [0.0; 3];
@@ -139,13 +154,27 @@ fn pair_loop(
                 None => &mut dummy,
             };
             let e = law(&c, radsum, h);
-            if let Some(v) = virial.as_deref_mut() {
-                v[0] += del[0] * e.f[0];
-                v[1] += del[1] * e.f[1];
-                v[2] += del[2] * e.f[2];
-                v[3] += del[0] * e.f[1];
-                v[4] += del[0] * e.f[2];
-                v[5] += del[1] * e.f[2];
+            if virial.wanted() {
+                // LAMMPS ev_tally_xyz: v = del (x) F, half to each atom of the pair
+                let w = [
+                    del[0] * e.f[0],
+                    del[1] * e.f[1],
+                    del[2] * e.f[2],
+                    del[0] * e.f[1],
+                    del[0] * e.f[2],
+                    del[1] * e.f[2],
+                ];
+                if let Some(v) = virial.global.as_deref_mut() {
+                    for k in 0..6 {
+                        v[k] += w[k];
+                    }
+                }
+                if let Some(va) = virial.peratom.as_deref_mut() {
+                    for k in 0..6 {
+                        va[i][k] += 0.5 * w[k];
+                        va[j][k] += 0.5 * w[k];
+                    }
+                }
             }
             let fi = &mut atoms.f[i];
             fi.x += e.f[0];

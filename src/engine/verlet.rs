@@ -15,7 +15,17 @@ use crate::error::{Diag, Result};
 use crate::fix::FixKind;
 use crate::plan::Plan;
 use crate::sim::Sim;
+use std::io::{IsTerminal, Write};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 use std::time::Instant;
+
+/// Set by SIGINT/SIGTERM (registered by the command-line program): the run stops at the end of
+/// the current step, writes a restart file and a last dump frame, and says where they are.
+pub fn stop_flag() -> Arc<AtomicBool> {
+    static F: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    F.get_or_init(|| Arc::new(AtomicBool::new(false))).clone()
+}
 
 /// The `run` command's options.
 #[derive(Clone, Debug, Default)]
@@ -37,13 +47,32 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     sim.run_first = sim.step;
     sim.run_last = sim.step + spec.nsteps;
     sim.running = true;
+    let nsteps = match sim.max_run_steps {
+        Some(m) if m < spec.nsteps => {
+            sim.note_once(&format!(
+                "-stop-after {m}: each run stops after {m} steps (this one asks for {})",
+                spec.nsteps
+            ));
+            m
+        }
+        _ => spec.nsteps,
+    };
+    sim.run_last = sim.step + nsteps;
+    let stop = stop_flag();
     let r = (|| -> Result<f64> {
         setup(sim, &plan)?;
         sim.timers = Default::default();
         let t0 = Instant::now();
-        for _ in 0..spec.nsteps {
+        let mut progress = Progress::new(sim.step, nsteps);
+        for _ in 0..nsteps {
             step(sim, &plan)?;
+            progress.tick(sim.step);
+            if stop.load(Ordering::Relaxed) {
+                progress.done();
+                return Err(interrupt(sim));
+            }
         }
+        progress.done();
         Ok(t0.elapsed().as_secs_f64())
     })();
     sim.running = false;
@@ -52,14 +81,14 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     sim.atime_step = sim.step;
     let loop_time = r?;
     if spec.post {
-        crate::io::thermo::finish_run(sim, &plan, spec.nsteps, loop_time);
+        crate::io::thermo::finish_run(sim, &plan, nsteps, loop_time);
     } else {
         // `run ... post no`: the Loop time line only
         let line = format!(
             "Loop time of {} on {} procs for {} steps with {} atoms\n",
             crate::input::expr::c_format("%.6g", loop_time).unwrap_or_default(),
             sim.nthreads,
-            spec.nsteps,
+            nsteps,
             sim.atoms.len()
         );
         sim.out.line(&line);
@@ -109,18 +138,27 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
 fn forces(sim: &mut Sim, plan: &Plan, update: bool) {
     let t = Instant::now();
     crate::engine::force::clear(&mut sim.atoms, plan.rotation);
-    // the virial only on steps whose output reads the pressure
+    // virials only on the steps whose output reads them
     let mut virial = [0.0; 6];
     let want_virial = crate::io::thermo::needs_virial(sim);
+    let mut vatom = if crate::io::dump::needs_peratom_virial(sim) {
+        Some(vec![[0.0; 6]; sim.atoms.len()])
+    } else {
+        None
+    };
     crate::engine::force::pair_compute(
         plan,
         &mut sim.neigh,
         &mut sim.atoms,
         sim.dt,
         update,
-        want_virial.then_some(&mut virial),
+        crate::engine::force::Virial {
+            global: want_virial.then_some(&mut virial),
+            peratom: vatom.as_deref_mut(),
+        },
     );
     sim.virial = want_virial.then_some(virial);
+    sim.vatom = vatom;
     let t1 = Instant::now();
     sim.timers.pair += (t1 - t).as_secs_f64();
     let step = sim.step;
@@ -159,6 +197,19 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) {
     sim.timers.modify += t1.elapsed().as_secs_f64();
 }
 
+/// Virials at the setup of a resumed run, without touching the forces or the contact history:
+/// a force call on copies.
+fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
+    let (f, t) = (sim.atoms.f.clone(), sim.atoms.torque.clone());
+    let hist = sim.neigh.history.clone();
+    let walls: Vec<_> = sim.atoms.extra.clone();
+    forces(sim, plan, false);
+    sim.atoms.f = f;
+    sim.atoms.torque = t;
+    sim.neigh.history = hist;
+    sim.atoms.extra = walls;
+}
+
 fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     crate::io::thermo::print_setup(sim, plan);
     for c in sim.computes.values_mut() {
@@ -169,7 +220,15 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     // LAMMPS counts builds and dangerous builds per run, the setup build excluded
     sim.neigh.nbuilds = 0;
     sim.neigh.ndanger = 0;
-    forces(sim, plan, false);
+    if crate::io::restart::resume_forces(sim) {
+        sim.note_once("the run continues from the restart file with its forces (same settings): the resumed run is the run that wrote it");
+        // the output of this step may still need virials
+        if crate::io::thermo::needs_virial(sim) || crate::io::dump::needs_peratom_virial(sim) {
+            forces_virial_only(sim, plan);
+        }
+    } else {
+        forces(sim, plan, false);
+    }
     crate::io::thermo::setup_output(sim)?;
     Ok(())
 }
@@ -238,4 +297,75 @@ fn check_stable(sim: &Sim) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Stop on a signal: a restart file and a last frame of every dump at this step, then an error
+/// that says where they are.
+fn interrupt(sim: &mut Sim) -> Diag {
+    let step = sim.step;
+    let path = match &sim.restart {
+        Some(r) => r.roots[r.toggle % r.roots.len()].replace('*', &step.to_string()),
+        None => format!("sable-interrupted.{step}.restart"),
+    };
+    let mut said = Vec::new();
+    match crate::io::restart::write_file(sim, &path) {
+        Ok(()) => said.push(format!("restart file {path}")),
+        Err(e) => said.push(format!("no restart file ({})", e.message)),
+    }
+    match crate::io::dump::write_last_frames(sim) {
+        Ok(files) if !files.is_empty() => said.push(format!("last dump frames in {}", files.join(", "))),
+        Ok(_) => {}
+        Err(e) => said.push(format!("no last dump frame ({})", e.message)),
+    }
+    sim.interrupted = true;
+    sim.out.flush();
+    Diag::new(format!(
+        "interrupted by a signal at the end of step {step}: {}; resume with 'read_restart {path}'",
+        said.join("; ")
+    ))
+    .at_step(step)
+}
+
+/// The progress line on standard error (only when it is a terminal): step, percent, speed, time
+/// left.
+struct Progress {
+    on: bool,
+    start_step: i64,
+    total: i64,
+    t0: Instant,
+    last: Instant,
+}
+
+impl Progress {
+    fn new(start_step: i64, total: i64) -> Progress {
+        let now = Instant::now();
+        Progress { on: std::io::stderr().is_terminal() && total > 0, start_step, total, t0: now, last: now }
+    }
+    fn tick(&mut self, step: i64) {
+        if !self.on || step % 16 != 0 {
+            return;
+        }
+        let now = Instant::now();
+        if (now - self.last).as_secs_f64() < 0.5 {
+            return;
+        }
+        self.last = now;
+        let done = step - self.start_step;
+        let rate = done as f64 / (now - self.t0).as_secs_f64().max(1e-9);
+        let left = ((self.total - done) as f64 / rate.max(1e-9)) as u64;
+        let _ = write!(
+            std::io::stderr(),
+            "\rstep {step} ({:.1}%), {rate:.0} steps/s, {}:{:02}:{:02} left   ",
+            100.0 * done as f64 / self.total as f64,
+            left / 3600,
+            (left / 60) % 60,
+            left % 60
+        );
+    }
+    fn done(&mut self) {
+        if self.on {
+            let _ = writeln!(std::io::stderr());
+            self.on = false;
+        }
+    }
 }

@@ -28,6 +28,9 @@ pub struct Fix {
     pub style: String,
     pub kind: FixKind,
     pub origin: Origin,
+    /// the command's words after `fix` (for restart files: whether a resumed run has the same
+    /// forces as the run that wrote the file)
+    pub text: String,
 }
 
 impl Fix {

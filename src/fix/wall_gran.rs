@@ -176,6 +176,16 @@ impl WallGran {
         })
     }
 
+    /// The wall's motion as text (`wiggle z 1 6.3`, `shear x 0.5`), None for a fixed wall.
+    pub fn motion(&self) -> Option<String> {
+        let d = ["x", "y", "z"];
+        if let Some(w) = self.wiggle {
+            Some(format!("wiggle {} {} {}", d[w.dim], w.amplitude, w.period))
+        } else {
+            self.shear.map(|(k, v)| format!("shear {} {v}", d[k]))
+        }
+    }
+
     /// Does this wall keep per-atom contact history (3 values per atom)?
     pub fn has_history(&self) -> bool {
         match &self.law {

@@ -115,9 +115,6 @@ fn parse_column(sim: &Sim, w: &str) -> Result<Column> {
                 }
                 _ => {}
             }
-            if matches!(c.kind, ComputeKind::StressAtom { .. }) {
-                return Err(Diag::new("sable does not compute stress/atom values yet").word(w));
-            }
             Column::Compute(id.to_string(), col)
         }
         _ if w.starts_with("v_") || w.starts_with("f_") || w.starts_with("i_") || w.starts_with("d_") => {
@@ -582,6 +579,26 @@ fn snapshot_text(sim: &Sim, d: &Dump) -> Result<String> {
     let prd = dom.prd();
     // per-atom compute values needed by columns
     let disp_ref = |id: &str| atoms.extra(&format!("compute:{id}")).map(|e| &e.data);
+    // stress/atom computes read by this dump: group bit, kinetic term, pair term
+    let mut stress = std::collections::HashMap::new();
+    for c in sim.computes.values() {
+        if let ComputeKind::StressAtom { ke, pair, .. } = c.kind {
+            stress.insert(c.id.as_str(), (c.groupbit, ke, pair));
+        }
+    }
+    let reads_stress = match &d.style {
+        Style::Custom(cols) => cols
+            .iter()
+            .any(|(_, c)| matches!(c, Column::Compute(id, _) if stress.contains_key(id.as_str()))),
+        _ => false,
+    };
+    let vatom = sim.vatom.as_deref().filter(|v| v.len() == atoms.len());
+    if reads_stress && vatom.is_none() && stress.values().any(|s| s.2) {
+        return Err(Diag::new(
+            "compute stress/atom values exist only on the dump steps of a run (the per-atom virial is summed then)",
+        )
+        .word(d.id.clone()));
+    }
     let value = |i: usize, c: &Column| -> f64 {
         match c {
             Column::Id => atoms.tag[i] as f64,
@@ -603,6 +620,24 @@ fn snapshot_text(sim: &Sim, d: &Dump) -> Result<String> {
             Column::Diameter => 2.0 * atoms.radius[i],
             Column::Omega(k) => atoms.omega[i][*k],
             Column::Torque(k) => atoms.torque[i][*k],
+            Column::Compute(id, col) if stress.contains_key(id.as_str()) => {
+                // LAMMPS ComputeStressAtom: -(pair virial + m v_a v_b), stress times volume
+                let (bit, ke, pair) = stress[id.as_str()];
+                if atoms.mask[i] & bit == 0 {
+                    return 0.0;
+                }
+                let k = col.unwrap_or(0);
+                let mut s = 0.0;
+                if pair {
+                    s += vatom.map_or(0.0, |va| va[i][k]);
+                }
+                if ke {
+                    let v = atoms.v[i];
+                    let (a, b) = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)][k];
+                    s += atoms.rmass[i] * v[a] * v[b];
+                }
+                s * -1.0
+            }
             Column::Compute(id, col) => {
                 let r = disp_ref(id).expect("displace/atom reference");
                 let u = dom.unmap(&atoms.x[i], &atoms.image[i]);
@@ -771,4 +806,36 @@ pub fn close_all(sim: &mut Sim) {
             drop(w);
         }
     }
+}
+
+/// Does a dump written at this step read a `compute stress/atom` with a pair term (so the force
+/// call must sum the per-atom virial)? Decided per step: the per-atom virial costs a third of
+/// the pair loop, so it is only summed when it is written.
+pub fn needs_peratom_virial(sim: &Sim) -> bool {
+    let step = sim.step;
+    sim.dumps.values().any(|d| {
+        let due = (step % d.every == 0 && d.last_step != Some(step)) || (d.first && d.last_step.is_none());
+        due && match &d.style {
+            Style::Custom(cols) => cols.iter().any(|(_, c)| {
+                matches!(c, Column::Compute(id, _)
+                    if matches!(sim.computes.get(id).map(|c| &c.kind), Some(ComputeKind::StressAtom { pair: true, .. })))
+            }),
+            _ => false,
+        }
+    })
+}
+
+/// A frame of every dump at the current step, if not written yet (a run stopped by a signal).
+/// Returns the files written.
+pub fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
+    let step = sim.step;
+    let ids: Vec<String> = sim.dumps.values().filter(|d| d.last_step != Some(step)).map(|d| d.id.clone()).collect();
+    let mut files = Vec::new();
+    for id in ids {
+        check_finite(sim)?;
+        write_one(sim, &id)?;
+        let d = &sim.dumps[&id];
+        files.push(if d.per_snapshot() { d.file_for(step) } else { d.file.clone() });
+    }
+    Ok(files)
 }

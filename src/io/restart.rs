@@ -17,13 +17,56 @@ use crate::sim::Sim;
 use crate::units::Units;
 
 const MAGIC: &[u8; 14] = b"SABLE-RESTART\n";
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 3;
 
 /// Per-atom arrays and pair history read from a restart file, waiting for their owner.
 #[derive(Clone, Debug, Default)]
 pub struct Pending {
     /// (fix ID, fix style, array)
     pub fix_arrays: Vec<(String, String, ExtraArray)>,
+    /// moving walls: (fix ID, wall motion as text, time origin), and the step of the file
+    pub wall_origins: Vec<(String, String, i64)>,
+    pub step: i64,
+    /// forces and torques at the step of the file, with the settings that made them
+    pub forces: Option<(String, Vec<[f64; 6]>)>,
+    /// checksum of the atoms as read (a command that changes them voids the stored forces)
+    pub atoms_crc: u32,
+}
+
+/// Checksum of everything forces depend on per atom.
+pub fn atoms_crc(a: &crate::atoms::Atoms) -> u32 {
+    let mut h = crc32fast::Hasher::new();
+    for i in 0..a.len() {
+        h.update(&a.tag[i].to_le_bytes());
+        h.update(&a.type_[i].to_le_bytes());
+        h.update(&a.mask[i].to_le_bytes());
+        for v in [a.x[i], a.v[i], a.omega[i]] {
+            for c in [v.x, v.y, v.z] {
+                h.update(&c.to_le_bytes());
+            }
+        }
+        h.update(&a.radius[i].to_le_bytes());
+        h.update(&a.rmass[i].to_le_bytes());
+    }
+    h.finalize()
+}
+
+/// What the forces depend on besides the atoms: pair style and coefficients, the fixes (in
+/// order, as written), the time step. Equal fingerprints: the forces of the file are the
+/// forces a new setup would compute, but for round-off and the half-step velocities.
+pub fn force_fingerprint(sim: &Sim) -> String {
+    let mut s = String::new();
+    if let Some(p) = &sim.pair {
+        s.push_str(&format!("pair {} {:?} {:?};", p.style, p.p, p.coeff_set));
+    }
+    for f in sim.fixes.values() {
+        s.push_str(&format!("fix {};", f.text));
+        if let crate::fix::FixKind::WallGran(w) = &f.kind {
+            s.push_str(&format!("origin {};", w.time_origin));
+        }
+    }
+    s.push_str(&format!("dt {:?}", sim.dt.to_bits()));
+    s
 }
 
 struct W(Vec<u8>);
@@ -178,6 +221,33 @@ fn body(sim: &Sim) -> Vec<u8> {
         w.i64(tj);
         for v in s {
             w.f64(v);
+        }
+    }
+    // the time origin of moving walls (sable only: LAMMPS restarts a wiggle's phase at the step
+    // the fix is defined again), so that a run resumed from this file is the same run
+    let walls: Vec<(String, String, i64)> = sim
+        .fixes
+        .values()
+        .filter_map(|f| match &f.kind {
+            crate::fix::FixKind::WallGran(wg) => wg.motion().map(|m| (f.id.clone(), m, wg.time_origin)),
+            _ => None,
+        })
+        .collect();
+    w.u64(walls.len() as u64);
+    for (id, m, t) in walls {
+        w.str(&id);
+        w.str(&m);
+        w.i64(t);
+    }
+    // the forces and torques of this step, so that a run resumed from the file continues
+    // exactly (LAMMPS recomputes them at setup from the full-step velocities, which changes
+    // velocity-dependent forces: damping, and the friction cap)
+    w.str(&force_fingerprint(sim));
+    for i in 0..a.len() {
+        for v in [a.f[i], a.torque[i]] {
+            w.f64(v.x);
+            w.f64(v.y);
+            w.f64(v.z);
         }
     }
     w.0
@@ -417,6 +487,24 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
         let tj = r.i64()?;
         hist.push((ti, tj, [r.f64()?, r.f64()?, r.f64()?]));
     }
+    let nw = r.len(1 << 20)?;
+    for _ in 0..nw {
+        let id = r.str()?;
+        let m = r.str()?;
+        let t = r.i64()?;
+        pending.wall_origins.push((id, m, t));
+    }
+    pending.step = step;
+    let fp = r.str()?;
+    let mut ft = Vec::with_capacity(natoms);
+    for _ in 0..natoms {
+        let mut v = [0.0; 6];
+        for x in v.iter_mut() {
+            *x = r.f64()?;
+        }
+        ft.push(v);
+    }
+    pending.forces = Some((fp, ft));
     if r.p != b.len() {
         return Err(Diag::new("the restart file has unexpected trailing data"));
     }
@@ -458,6 +546,7 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     sim.out.line(&format!("  {natoms} atoms"));
     sim.neigh = Default::default();
     sim.neigh.restored = hist;
+    pending.atoms_crc = atoms_crc(&sim.atoms);
     sim.pending = pending;
     Ok(())
 }
@@ -478,4 +567,49 @@ pub fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
             .line("Resetting peratom fix info from restart file:");
         sim.out.line(&format!("  fix style: {style}, fix ID: {id}"));
     }
+}
+
+/// A moving wall defined right after `read_restart` (same ID, same motion, no `reset_timestep`
+/// in between) continues the wall motion of the run that wrote the file: its time origin is
+/// taken back, so that the resumed run is the same run. LAMMPS would restart the phase.
+pub fn claim_wall_origin(sim: &mut Sim, id: &str) {
+    let Some(f) = sim.fixes.get(id) else { return };
+    let crate::fix::FixKind::WallGran(w) = &f.kind else { return };
+    let Some(m) = w.motion() else { return };
+    if sim.step != sim.pending.step {
+        return;
+    }
+    if let Some(k) = sim.pending.wall_origins.iter().position(|(i, mm, _)| i == id && *mm == m) {
+        let (_, _, t) = sim.pending.wall_origins.remove(k);
+        if let Some(f) = sim.fixes.get_mut(id) {
+            if let crate::fix::FixKind::WallGran(w) = &mut f.kind {
+                if w.time_origin != t {
+                    w.time_origin = t;
+                    let step = sim.step;
+                    sim.note_once(&format!(
+                        "fix {id}: the wall motion continues from the restart file (time origin step {t}); LAMMPS would restart it at step {step}"
+                    ));
+                }
+            }
+        }
+    }
+}
+
+/// At the setup of a run that starts where a restart file left off, with the same force
+/// settings and the same atoms: put back the file's forces and torques instead of recomputing
+/// them, so that the resumed run is the run that wrote the file. Returns true if it did.
+pub fn resume_forces(sim: &mut Sim) -> bool {
+    let Some((fp, ft)) = sim.pending.forces.take() else { return false };
+    if sim.step != sim.pending.step
+        || ft.len() != sim.atoms.len()
+        || fp != force_fingerprint(sim)
+        || atoms_crc(&sim.atoms) != sim.pending.atoms_crc
+    {
+        return false;
+    }
+    for (i, v) in ft.iter().enumerate() {
+        sim.atoms.f[i] = crate::atoms::V3::new(v[0], v[1], v[2]);
+        sim.atoms.torque[i] = crate::atoms::V3::new(v[3], v[4], v[5]);
+    }
+    true
 }
