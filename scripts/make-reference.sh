@@ -182,6 +182,119 @@ re-lists the atoms and the sums are then taken in another order (pour_small's tw
 written but git-ignored (10,000 beads).
 EOT
         ;;
+    vib_bead)
+        cat <<'EOT'
+One bead (d = 1, density 1, m = pi/6) on the report's vibrating floor: `fix wall/gran granular
+hooke 5200 5.2 tangential linear_history 1485.7142857142858 0 0.5 damping mass_velocity zplane
+0.0 2000.0 wiggle z 1 6.3`, the 2013 law of the report's `wall/gran 5200 NULL 5.2 NULL 0.5 0
+zplane 0.0 2000.0 wiggle z 1 6.3`. The fix is defined at step 0, so the lower plane is at
+z_w = 1 - cos(2 pi t/6.3) (0 at step 0, 2 at step 3150) and moves at v_w = (2 pi/6.3) sin(2 pi t/6.3)
+(peak 0.9973); its peak acceleration (2 pi/6.3)^2 = 0.9947 is just below g = 1, so a bead resting on
+it is never thrown, but a bouncing bead is kicked. `units si`, box -5..5 x -5..5 x -0.5..20
+`boundary p p fm`, `atom_modify map array`, gravity 1 along -z, pair gran/hooke/history 5200 NULL
+5.2 NULL 0.5 0 (defined, never active with one bead), `neighbor 0.2 bin`, `neigh_modify delay 0`,
+dt = 0.001, 20000 steps (3.17 periods).
+
+The bead starts at z = 0.6 (0.1 above the floor at its lowest), vz = 0, with v = (0.2, 0.1, 0) and
+omega = (3, -2, 1). Started at z = 3 instead, it hops up to z = 12.7 and meets the floor only 3 times
+(95 contact steps) in the 20000 steps; from z = 0.6 it bounces 35 times at all phases of the floor
+(up and down, each contact 32 to 52 steps) and then rides the floor to the end (table below).
+
+Checks: the moving wall (position and velocity, the relative normal velocity in the damping,
+the wall velocity in the tangential slip), many contacts at different phases, a long contact
+with an almost unloaded bead (at the floor's top the wall's normal force drops below 1e-3,
+against m g = 0.52: see the key numbers).
+Outputs: `dump.bead`: every 10 steps, id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz,
+sorted, %.17g (fz includes gravity, -m); `dump.z.gz`: every step, id z vz fz, %.17g (for counting
+the contact steps); thermo every 100 steps: step atoms ke c_1 z vz (`norm no`, %.17g; ke is 0
+for one atom, as in wall_drop_legacy).
+EOT
+        ;;
+    vib_bead_x|vib_bead_shear)
+        local kw what
+        case "$1" in
+        vib_bead_x) kw='wiggle x 0.5 2.0'; what='The wiggle is along x, not along the wall normal: the plane stays at z = 0 and only its velocity oscillates, v_w = (A omega sin(omega t), 0, 0) with A = 0.5, omega = pi (peak 1.571). The bead slides at the Coulomb cap (|Ft| = mu m g = 0.2618) almost all the time, alternately pushed along +x and -x; it drifts a little in x and spins about y.' ;;
+        vib_bead_shear) kw='shear y 0.3'; what='The plane stays at z = 0 and moves at v_w = (0, 0.3, 0). The bead slides for the first ~170 steps, then rolls: vy averages (2/7)*0.3, the rolling speed of a sphere dragged from rest by a belt, with an undamped oscillation of the tangential spring (gamma_t = 0) on top.' ;;
+        esac
+        cat <<EOT
+One bead (d = 1, density 1, m = pi/6) resting on a floor that moves in its own plane:
+\`fix wall/gran granular hooke 5200 5.2 tangential linear_history 1485.7142857142858 0 0.5 damping
+mass_velocity zplane 0.0 2000.0 $kw\` (the 2013 wall law), gravity 1 along -z, \`units si\`, box
+-5..5 x -5..5 x -0.5..20 \`boundary p p fm\`, pair gran/hooke/history 5200 NULL 5.2 NULL 0.5 0 (never
+active), \`neighbor 0.2 bin\`, dt = 0.001, 10000 steps. The bead starts at rest (v = 0, omega = 0)
+at z = 0.49989930792776954 = 0.5 - (pi/6)/5200, the static overlap, and never leaves the floor.
+$what
+
+Checks: the wall velocity in the tangential slip without any wall motion, the tangential
+history and the Coulomb cap under a constant normal load, the friction torque.
+\`dump.bead\`: every 10 steps, id x y z vx vy vz omegax omegay omegaz fx fy fz tqx tqy tqz, sorted,
+%.17g (fz includes gravity). Thermo every 100 steps: step atoms ke c_1 x y z (%.17g).
+EOT
+        ;;
+    make_pile)
+        cat <<'EOT'
+The settled 2,000-bead pile that vib_small and stress_frame read (`read_data
+../make_pile/pile.data`). The deck is pour_small's (reference/lammps/pour_small/in.pour_small:
+the report's pour deck at reduced size, 60000 steps of pour, 50000 of settling) without its two
+dumps, plus `write_data pile.data` at the end. The pile is the same as pour_small's final state
+(compared below with ../pour_small/final.dump.gz).
+
+`pile.data` (write_data defaults): header with the box (-5..5, -5..5, -0.5..200: z-high is the
+shrink-wrap minimum of `fm`), `Atoms # sphere` (id type diameter density x y z ix iy iz) and
+`Velocities` (id vx vy vz omegax omegay omegaz), rows in memory order, floats written in the
+shortest form that reads back to the same double; no Pair Coeffs for gran pair styles. The data
+file holds no pair or wall shear history (a restart would), so the cases that read it start
+with all tangential springs at zero. The header says `timestep = 110000`, but read_data leaves
+the timestep at 0. The file is an output of this case but committed, because the other two
+cases read it; rerunning make_pile reproduces it byte for byte.
+EOT
+        ;;
+    vib_small)
+        cat <<'EOT'
+The report's vibration deck (Annexe C, deck 2, reference/decks/report/in.vibrate) in LAMMPS 2025
+syntax, on the 2,000-bead pile of ../make_pile/pile.data (10 x 10 box, `boundary p p fm`) instead
+of the 10,000-bead restart, for 20 periods (126000 steps) instead of 3000:
+`read_data ../make_pile/pile.data` (after units si, atom_style sphere, boundary p p fm, newton
+off, comm_modify mode single vel yes), `neighbor 0.2 bin` and `neigh_modify delay 0` (as in the
+pour; see lammps-traps.md), then the deck's own lines: gran/hooke/history 5200 NULL 5.2 NULL 0.5 0,
+timestep 0.001, reset_timestep 0, nve/sphere, gravity 1, `fix zlower all wall/gran granular hooke
+5200 5.2 tangential linear_history 1485.7142857142858 0 0.5 damping mass_velocity zplane 0.0 2000.0
+wiggle z 1 6.3`, compute 1 erotate/sphere, thermo_style custom step atoms ke c_1, `thermo_modify
+lost ignore norm no`, `compute_modify thermo_temp dynamic/dof yes`, `compute spa all stress/atom
+NULL virial`, `compute dqm all displace/atom` (both unused, as in the report deck), `dump id all
+custom 6300 dump_vib_*.gz id type x y z vx vy vz`. Changed: thermo every 630 steps (not 6300)
+with %.17g; the dumps are written here (not ./dump/), sorted by id, %.17g; no xyz dump.
+Unlike the report's restart, the data file holds no shear history: all tangential springs
+start at zero.
+
+Checks: the whole vibration pipeline (read_data, a pile on the moving floor, per-period gzipped
+dumps named by step) on a problem that runs in a minute. At every multiple of 6300 steps the
+floor is back at z = 0 and at rest, which is where the dumps are taken. The pile follows the
+floor but rings on it: ke swings between near 0 (floor at rest) and up to 1.6 times
+1/2 M v_w^2 within each period.
+EOT
+        ;;
+    stress_frame)
+        cat <<'EOT'
+Per-atom stress and displacement of the settled pile (`read_data ../make_pile/pile.data`, 2,000
+beads, 10 x 10 box, `boundary p p fm`) on a static floor: the vib_small settings without the
+wiggle (`wall/gran granular hooke 5200 5.2 tangential linear_history 1485.7142857142858 0 0.5
+damping mass_velocity zplane 0.0 2000.0`, gran/hooke/history 5200 NULL 5.2 NULL 0.5 0, gravity 1,
+neighbor 0.2 bin, dt 0.001), with `compute spa all stress/atom NULL virial` (the report's
+`stress/atom virial`; the 2013 spelling is an error in LAMMPS 2025), `compute spafull all
+stress/atom NULL` (with the kinetic term) and `compute dqm all displace/atom`, 200 steps.
+`dump.stress.gz`: steps 0 and 200, id x y z c_spa[1..6] c_spafull[1..6] c_dqm[1..4], sorted,
+%.17g (components xx yy zz xy xz yz; stress times volume in N m, compression negative; the
+wall and gravity add nothing).
+
+At step 0 the forces are those of the setup: the data file holds no shear history and
+dampflag = 0, so every contact force is normal, k_n delta - m_eff gamma_n v_n (the key numbers
+recompute c_spa from pile.data this way). In 200 steps the tangential springs are built up
+again, so step 200 has the stress of contacts with tangential history. The displacements are
+measured from the positions read (the compute is defined at step 0).
+Thermo every 10 steps: step atoms ke c_1 (%.17g).
+EOT
+        ;;
     *) die "no description for $1" ;;
     esac
 }

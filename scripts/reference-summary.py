@@ -370,6 +370,10 @@ def vib_bead(case, d):
         print("- the last contact starts at step %d and lasts to the end of the run (%d steps): the bead"
               % (last[0], last[1] - last[0] + 1))
         print("  then rides the floor (peak floor acceleration 0.9947 < g)")
+        fmin = min((rows[t]["fz"] + BEAD_M, t) for t in range(last[0], last[1] + 1))
+        print("- smallest wall normal force in it: fz + m g = %s at step %d (floor top at steps 3150 + 6300 k;"
+              " a rigid bead would keep m (g - 0.9947) = %.6g)" % (g(fmin[0]), fmin[1],
+                                                                  BEAD_M * (1 - (2 * math.pi / 6.3) ** 2)))
     zmax = max(zs, key=lambda t: t[2][0]["z"])
     print("- highest centre: z = %s at step %d" % (g(zmax[2][0]["z"]), zmax[0]))
     print()
@@ -521,8 +525,16 @@ def vib_small(case, d):
     ke = [(int(r[0]), float(r[2]), float(r[3])) for r in rows]
     print("- thermo `%s` every 630 steps (10 per period): %d rows" % (" ".join(cols), len(rows)))
     kmax = max(ke, key=lambda t: t[1])
-    print("- largest ke: %s at step %d (the pile moving with the floor: 1/2 M v_w^2 with M = 2000 pi/6 and the"
-          " floor's peak speed 0.9973 is %.6g)" % (g(kmax[1]), kmax[0], 0.5 * 2000 * math.pi / 6 * (2 * math.pi / 6.3) ** 2))
+    M = 2000 * BEAD_M
+    print("- largest ke: %s at step %d; for comparison 1/2 M v_w^2 at the floor's peak speed 0.9973 is %.6g"
+          " (M = 2000 m)" % (g(kmax[1]), kmax[0], 0.5 * M * (2 * math.pi / 6.3) ** 2))
+    ratios = []
+    for s_, k_, c_ in ke:
+        vw = wiggle_z(s_)[1]
+        if abs(vw) > 0.5:
+            ratios.append(k_ / (0.5 * M * vw * vw))
+    print("- ke / (1/2 M v_w^2) on the thermo rows where |v_w| > 0.5: min %.4f, max %.4f (1 for a pile moving"
+          " rigidly with the floor: it rings on it)" % (min(ratios), max(ratios)))
     print("- final: step %d, ke = %s, c_1 (rotational ke) = %s" % (ke[-1][0], g(ke[-1][1]), g(ke[-1][2])))
     for l in log_lines(os.path.join(d, "log.lammps"), r"^(Loop time|Neighbor list builds|Dangerous builds|Per MPI rank memory)"):
         print("- `%s`" % l.strip())

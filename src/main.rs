@@ -78,9 +78,10 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
             "-nocite" | "-nc" => i += 1,
             "-stop-after" => {
                 let n = need(i, "a number of steps")?;
-                c.stop_after = Some(n.parse().ok().filter(|&v: &i64| v >= 0).ok_or_else(|| {
-                    format!("-stop-after takes a number of steps, not '{n}'")
-                })?);
+                c.stop_after =
+                    Some(n.parse().ok().filter(|&v: &i64| v >= 0).ok_or_else(|| {
+                        format!("-stop-after takes a number of steps, not '{n}'")
+                    })?);
                 i += 2;
             }
             "-sf" | "-suffix" => {

@@ -6,7 +6,11 @@ use common::*;
 use std::process::Command;
 
 fn sable(dir: &std::path::Path, deck: &str) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sable")).args(["-in", deck, "-log", "none"]).current_dir(dir).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_sable"))
+        .args(["-in", deck, "-log", "none"])
+        .current_dir(dir)
+        .output()
+        .unwrap()
 }
 
 fn setup(name: &str) -> std::path::PathBuf {
@@ -29,11 +33,18 @@ fn restart_is_exact_with_friction_and_a_moving_wall() {
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     // the wall goes on moving with its phase, and the wall and pair histories come back
-    assert!(out.contains("the wall motion continues from the restart file"), "{out}");
-    assert!(out.contains("fix style: wall/gran, fix ID: zlower"), "{out}");
+    assert!(
+        out.contains("the wall motion continues from the restart file"),
+        "{out}"
+    );
+    assert!(
+        out.contains("fix style: wall/gran, fix ID: zlower"),
+        "{out}"
+    );
     let a = std::fs::read(dir.join("straight.dump")).unwrap();
     let b = std::fs::read(dir.join("final.dump")).unwrap();
-    let frames = sable::io::dump_read::read_custom(dir.join("final.dump").to_str().unwrap()).unwrap();
+    let frames =
+        sable::io::dump_read::read_custom(dir.join("final.dump").to_str().unwrap()).unwrap();
     assert!(frames[0].rows.len() >= 90, "{} beads", frames[0].rows.len());
     // the floor has moved (amplitude 0.5, period 2: 1.5 periods) and beads rotate
     let w = frames[0].col("omegax").unwrap();
@@ -54,13 +65,20 @@ fn damaged_restart_files_are_refused() {
     for (what, bytes, expect) in [
         ("flipped", flipped, "checksum"),
         ("truncated", good[..good.len() - 100].to_vec(), "truncated"),
-        ("not a restart", b"hello".to_vec(), "not a sable restart file"),
+        (
+            "not a restart",
+            b"hello".to_vec(),
+            "not a sable restart file",
+        ),
     ] {
         std::fs::write(dir.join("bad.restart"), bytes).unwrap();
         let o = sable(&dir, "in.bad");
         let e = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(1), "{what}: {e}");
-        assert!(e.contains(expect) && e.contains("bad.restart"), "{what}: {e}");
+        assert!(
+            e.contains(expect) && e.contains("bad.restart"),
+            "{what}: {e}"
+        );
     }
 }
 
@@ -80,18 +98,44 @@ fn a_signal_stops_the_run_with_a_restart_file_and_a_last_frame() {
         .spawn()
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(1500));
-    let ok = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    let ok = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
     assert!(ok.success());
     let o = child.wait_with_output().unwrap();
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{e}");
-    assert!(e.contains("interrupted by a signal at the end of step"), "{e}");
+    assert!(
+        e.contains("interrupted by a signal at the end of step"),
+        "{e}"
+    );
     // the restart file it names reads back, and the last frame it names exists
-    let rst = e.split("restart file ").nth(1).unwrap().split(';').next().unwrap().trim().to_string();
-    let frame = e.split("last dump frames in ").nth(1).unwrap().split(';').next().unwrap().trim().to_string();
+    let rst = e
+        .split("restart file ")
+        .nth(1)
+        .unwrap()
+        .split(';')
+        .next()
+        .unwrap()
+        .trim()
+        .to_string();
+    let frame = e
+        .split("last dump frames in ")
+        .nth(1)
+        .unwrap()
+        .split(';')
+        .next()
+        .unwrap()
+        .trim()
+        .to_string();
     assert!(dir.join(&frame).exists(), "{frame}");
     let step: i64 = rst.split('.').nth(1).unwrap().parse().unwrap();
-    std::fs::write(dir.join("resume.in"), format!("read_restart {rst}\ninclude walls.in\nrun 100\n")).unwrap();
+    std::fs::write(
+        dir.join("resume.in"),
+        format!("read_restart {rst}\ninclude walls.in\nrun 100\n"),
+    )
+    .unwrap();
     let o = sable(&dir, "resume.in");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stdout).contains(&format!("{} ", step + 100)));

@@ -313,7 +313,9 @@ fn interrupt(sim: &mut Sim) -> Diag {
         Err(e) => said.push(format!("no restart file ({})", e.message)),
     }
     match crate::io::dump::write_last_frames(sim) {
-        Ok(files) if !files.is_empty() => said.push(format!("last dump frames in {}", files.join(", "))),
+        Ok(files) if !files.is_empty() => {
+            said.push(format!("last dump frames in {}", files.join(", ")))
+        }
         Ok(_) => {}
         Err(e) => said.push(format!("no last dump frame ({})", e.message)),
     }
@@ -339,7 +341,13 @@ struct Progress {
 impl Progress {
     fn new(start_step: i64, total: i64) -> Progress {
         let now = Instant::now();
-        Progress { on: std::io::stderr().is_terminal() && total > 0, start_step, total, t0: now, last: now }
+        Progress {
+            on: std::io::stderr().is_terminal() && total > 0,
+            start_step,
+            total,
+            t0: now,
+            last: now,
+        }
     }
     fn tick(&mut self, step: i64) {
         if !self.on || step % 16 != 0 {

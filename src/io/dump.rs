@@ -636,7 +636,7 @@ fn snapshot_text(sim: &Sim, d: &Dump) -> Result<String> {
                     let (a, b) = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)][k];
                     s += atoms.rmass[i] * v[a] * v[b];
                 }
-                s * -1.0
+                -s
             }
             Column::Compute(id, col) => {
                 let r = disp_ref(id).expect("displace/atom reference");
@@ -708,6 +708,10 @@ fn snapshot_text(sim: &Sim, d: &Dump) -> Result<String> {
                 .unwrap_or_else(|| if c.is_int() { "%d".into() } else { "%g".into() })
         })
         .collect();
+    let gprec: Vec<Option<usize>> = formats
+        .iter()
+        .map(|f| crate::io::cfmt::plain_g(f))
+        .collect();
     for &i in &sel {
         for (k, c) in cols.iter().enumerate() {
             if k > 0 {
@@ -720,8 +724,8 @@ fn snapshot_text(sim: &Sim, d: &Dump) -> Result<String> {
             }
             let v = value(i, c);
             let f = &formats[k];
-            if f == "%g" {
-                s.push_str(&fmt_g(v));
+            if let Some(p) = gprec[k] {
+                crate::io::cfmt::push_g(&mut s, v, p);
             } else if f == "%d" {
                 s.push_str(&(v as i64).to_string());
             } else {
@@ -829,13 +833,22 @@ pub fn needs_peratom_virial(sim: &Sim) -> bool {
 /// Returns the files written.
 pub fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
     let step = sim.step;
-    let ids: Vec<String> = sim.dumps.values().filter(|d| d.last_step != Some(step)).map(|d| d.id.clone()).collect();
+    let ids: Vec<String> = sim
+        .dumps
+        .values()
+        .filter(|d| d.last_step != Some(step))
+        .map(|d| d.id.clone())
+        .collect();
     let mut files = Vec::new();
     for id in ids {
         check_finite(sim)?;
         write_one(sim, &id)?;
         let d = &sim.dumps[&id];
-        files.push(if d.per_snapshot() { d.file_for(step) } else { d.file.clone() });
+        files.push(if d.per_snapshot() {
+            d.file_for(step)
+        } else {
+            d.file.clone()
+        });
     }
     Ok(files)
 }

@@ -229,7 +229,9 @@ fn body(sim: &Sim) -> Vec<u8> {
         .fixes
         .values()
         .filter_map(|f| match &f.kind {
-            crate::fix::FixKind::WallGran(wg) => wg.motion().map(|m| (f.id.clone(), m, wg.time_origin)),
+            crate::fix::FixKind::WallGran(wg) => {
+                wg.motion().map(|m| (f.id.clone(), m, wg.time_origin))
+            }
             _ => None,
         })
         .collect();
@@ -574,12 +576,19 @@ pub fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
 /// taken back, so that the resumed run is the same run. LAMMPS would restart the phase.
 pub fn claim_wall_origin(sim: &mut Sim, id: &str) {
     let Some(f) = sim.fixes.get(id) else { return };
-    let crate::fix::FixKind::WallGran(w) = &f.kind else { return };
+    let crate::fix::FixKind::WallGran(w) = &f.kind else {
+        return;
+    };
     let Some(m) = w.motion() else { return };
     if sim.step != sim.pending.step {
         return;
     }
-    if let Some(k) = sim.pending.wall_origins.iter().position(|(i, mm, _)| i == id && *mm == m) {
+    if let Some(k) = sim
+        .pending
+        .wall_origins
+        .iter()
+        .position(|(i, mm, _)| i == id && *mm == m)
+    {
         let (_, _, t) = sim.pending.wall_origins.remove(k);
         if let Some(f) = sim.fixes.get_mut(id) {
             if let crate::fix::FixKind::WallGran(w) = &mut f.kind {
@@ -599,7 +608,9 @@ pub fn claim_wall_origin(sim: &mut Sim, id: &str) {
 /// settings and the same atoms: put back the file's forces and torques instead of recomputing
 /// them, so that the resumed run is the run that wrote the file. Returns true if it did.
 pub fn resume_forces(sim: &mut Sim) -> bool {
-    let Some((fp, ft)) = sim.pending.forces.take() else { return false };
+    let Some((fp, ft)) = sim.pending.forces.take() else {
+        return false;
+    };
     if sim.step != sim.pending.step
         || ft.len() != sim.atoms.len()
         || fp != force_fingerprint(sim)
