@@ -25,6 +25,7 @@ pub mod pair;
 pub mod plan;
 pub mod random;
 pub mod sim;
+pub mod tools;
 pub mod units;
 
 pub use error::{Diag, Result};

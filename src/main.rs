@@ -110,6 +110,16 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    // subcommands: sable translate | compare | check ...
+    let sub: Option<fn(&[String]) -> i32> = match args.first().map(|s| s.as_str()) {
+        Some("translate") => Some(sable::tools::translate::main),
+        Some("compare") => Some(sable::tools::compare::main),
+        Some("check") => Some(sable::tools::check::main),
+        _ => None,
+    };
+    if let Some(f) = sub {
+        return ExitCode::from(f(&args[1..]).clamp(0, 255) as u8);
+    }
     let cli = match parse_cli(&args) {
         Ok(c) => c,
         Err(m) => {
