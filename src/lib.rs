@@ -24,6 +24,7 @@ pub mod io;
 pub mod pair;
 pub mod plan;
 pub mod random;
+pub mod scales;
 pub mod sim;
 pub mod tools;
 pub mod units;

@@ -91,6 +91,11 @@ pub struct Sim {
     pub max_run_steps: Option<i64>,
     /// the run was stopped by a signal
     pub interrupted: bool,
+    /// `sable check`: commands are validated and recorded, `run` prints the plan instead of
+    /// running, nothing is written
+    pub check_mode: bool,
+    /// in check mode, the bead sample of the previous run (atoms are not created there)
+    pub check_bead: Option<crate::scales::Bead>,
     /// pair virial (xx yy zz xy xz yz) of the current step, when output needed it
     pub virial: Option<[f64; 6]>,
     /// per-atom pair virial of the current step, when a dumped stress/atom needs it
@@ -145,6 +150,8 @@ impl Sim {
             virial: None,
             max_run_steps: None,
             interrupted: false,
+            check_mode: false,
+            check_bead: None,
             vatom: None,
         };
         s.add_default_computes();
@@ -213,6 +220,13 @@ impl Sim {
 
     pub fn warn(&mut self, text: &str) {
         self.out.warning(text);
+    }
+
+    /// A warning printed once per distinct text.
+    pub fn warn_once(&mut self, text: &str) {
+        if self.notes_done.insert(format!("W:{text}")) {
+            self.out.warning(text);
+        }
     }
 
     pub fn region(&self, id: &str) -> Result<&Region> {

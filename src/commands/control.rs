@@ -178,5 +178,8 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
         ))
         .word(a.w[0].text.clone()));
     }
+    if sim.check_mode {
+        return crate::tools::check::report_run(sim, &spec);
+    }
     crate::engine::verlet::run(sim, &spec)
 }

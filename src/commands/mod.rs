@@ -5,9 +5,9 @@
 pub mod args;
 mod control;
 mod force;
-mod modify;
+pub(crate) mod modify;
 mod output;
-mod setup;
+pub(crate) mod setup;
 
 use crate::error::{did_you_mean, Diag, Origin, Result};
 use crate::input::lexer::Word;

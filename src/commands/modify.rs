@@ -206,10 +206,10 @@ pub fn compute_modify(sim: &mut Sim, a: &Args) -> Result<()> {
             ("dynamic/dof" | "dynamic", ComputeKind::Temp { dynamic, .. }) => {
                 *dynamic = a.yes_no(k + 1, kw)?;
                 if kw == "dynamic" {
+                    let v = a.w[k + 1].text.as_str();
                     note = Some(format!(
-                        "legacy 'compute_modify {id} dynamic {}' means 'compute_modify {id} dynamic/dof {}' in LAMMPS 2025",
-                        a.w[k + 1].text,
-                        a.w[k + 1].text
+                        "legacy 'compute_modify {id} dynamic {v}' means '{}' in LAMMPS 2025",
+                        modern_compute_modify_words(&[id, "dynamic", v])
                     ));
                 }
                 k += 2;
@@ -232,4 +232,55 @@ pub fn compute_modify(sim: &mut Sim, a: &Args) -> Result<()> {
         sim.note_once(&n);
     }
     Ok(())
+}
+
+/// 2013 `compute_modify` keywords and their LAMMPS 2025 names (LAMMPS 2025 rejects the old ones:
+/// "Compute thermo_temp temp does not support compute_modify dynamic command").
+pub const LEGACY_COMPUTE_MODIFY: &[(&str, &str)] =
+    &[("dynamic", "dynamic/dof"), ("extra", "extra/dof")];
+
+/// `compute_modify ID KEYWORD VALUE ...` (`words`: the words after `compute_modify`) with every
+/// 2013 keyword renamed to its 2025 name. Shared by the note of [`compute_modify`] and
+/// `sable translate`.
+pub fn modern_compute_modify_words(words: &[&str]) -> String {
+    let mut out = vec!["compute_modify"];
+    for (k, w) in words.iter().enumerate() {
+        let renamed = if k % 2 == 1 {
+            LEGACY_COMPUTE_MODIFY
+                .iter()
+                .find(|(old, _)| old == w)
+                .map(|(_, new)| *new)
+        } else {
+            None
+        };
+        out.push(renamed.unwrap_or(w));
+    }
+    out.join(" ")
+}
+
+/// Check the keywords of `compute_modify` (`a`: the words after it) as [`compute_modify`] does,
+/// without the computes of a run (which `sable translate` does not have), and return the line in
+/// LAMMPS 2025 syntax.
+pub fn modern_compute_modify(a: &Args) -> Result<String> {
+    a.word(0, "a compute ID")?;
+    if a.len() < 3 {
+        return Err(Diag::new(
+            "expected a keyword and a value: dynamic/dof yes|no, extra/dof N",
+        ));
+    }
+    let mut k = 1;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            kw @ ("dynamic/dof" | "dynamic") => {
+                a.yes_no(k + 1, kw)?;
+            }
+            "extra/dof" | "extra" => {
+                a.f64(k + 1, "the extra degrees of freedom")?;
+            }
+            _ => return Err(a.unknown_keyword(k, &["dynamic/dof", "extra/dof"])),
+        }
+        k += 2;
+    }
+    let words: Vec<&str> = a.w.iter().map(|w| w.text.as_str()).collect();
+    Ok(modern_compute_modify_words(&words))
 }

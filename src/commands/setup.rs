@@ -136,8 +136,10 @@ pub fn newton(sim: &mut Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
-/// `comm_modify` keywords (shared with the 2013 `communicate`).
-fn comm_keywords(sim: &mut Sim, a: &Args, mut k: usize) -> Result<()> {
+/// `comm_modify` keywords (shared with the 2013 `communicate`), checked from word `k` on;
+/// returns the last `vel` setting given, if any.
+fn comm_keywords(a: &Args, mut k: usize) -> Result<Option<bool>> {
+    let mut vel = None;
     while k < a.len() {
         match a.word(k, "a keyword")? {
             "mode" => {
@@ -145,7 +147,7 @@ fn comm_keywords(sim: &mut Sim, a: &Args, mut k: usize) -> Result<()> {
                 k += 2;
             }
             "vel" => {
-                sim.comm_vel = a.yes_no(k + 1, "vel")?;
+                vel = Some(a.yes_no(k + 1, "vel")?);
                 k += 2;
             }
             "cutoff" => {
@@ -159,17 +161,27 @@ fn comm_keywords(sim: &mut Sim, a: &Args, mut k: usize) -> Result<()> {
             _ => return Err(a.unknown_keyword(k, &["mode", "vel", "cutoff", "group"])),
         }
     }
-    Ok(())
+    Ok(vel)
+}
+
+/// The LAMMPS 2025 form of the 2013 `communicate STYLE keywords...` (`a`: the words after
+/// `communicate`), checked as sable checks it: `comm_modify mode STYLE keywords...`. Shared by
+/// the `communicate` handler (its one-line note) and `sable translate`.
+pub fn modern_communicate(a: &Args) -> Result<String> {
+    let mode = a.choice(0, "the communication style", &["single", "multi"])?;
+    comm_keywords(a, 1)?;
+    let rest = a.from(1).joined();
+    Ok(format!(
+        "comm_modify mode {mode}{}{rest}",
+        if rest.is_empty() { "" } else { " " }
+    ))
 }
 
 pub fn communicate(sim: &mut Sim, a: &Args) -> Result<()> {
-    let mode = a.choice(0, "the communication style", &["single", "multi"])?;
-    comm_keywords(sim, a, 1)?;
-    let rest = a.from(1).joined();
-    let modern = format!(
-        "comm_modify mode {mode}{}{rest}",
-        if rest.is_empty() { "" } else { " " }
-    );
+    let modern = modern_communicate(a)?;
+    if let Some(v) = comm_keywords(a, 1)? {
+        sim.comm_vel = v;
+    }
     sim.note_once(&format!(
         "legacy 'communicate {}' means '{modern}' in LAMMPS 2025",
         a.joined()
@@ -181,7 +193,10 @@ pub fn comm_modify(sim: &mut Sim, a: &Args) -> Result<()> {
     if a.is_empty() {
         return Err(Diag::new("expected keywords: mode, vel, cutoff, group"));
     }
-    comm_keywords(sim, a, 0)
+    if let Some(v) = comm_keywords(a, 0)? {
+        sim.comm_vel = v;
+    }
+    Ok(())
 }
 
 pub fn atom_modify(_sim: &mut Sim, a: &Args) -> Result<()> {

@@ -283,6 +283,20 @@ pub const NOT_YET: &[&str] = &[
     "xrd",
 ];
 
+/// The LAMMPS 2025 form of the 2013 `compute ID group stress/atom KEYWORDS` (no temperature
+/// compute ID; `keywords`: the words after `stress/atom`): the ID `NULL` goes first. Shared by
+/// the one-line note of [`Compute::parse`] and `sable translate`.
+pub fn modern_stress_atom(id: &str, group: &str, keywords: &str) -> String {
+    let sep = if keywords.is_empty() { "" } else { " " };
+    format!("compute {id} {group} stress/atom NULL{sep}{keywords}")
+}
+
+/// The keywords of `compute stress/atom` (after the temperature compute ID in 2025; the first
+/// word in the 2013 form, which had no temperature compute ID).
+pub const STRESS_ATOM_KEYWORDS: &[&str] = &[
+    "ke", "pair", "bond", "angle", "dihedral", "improper", "kspace", "fix", "virial",
+];
+
 impl Compute {
     /// Parse `compute ID group style args`; `warn` receives the one-line note for legacy forms.
     pub fn parse(
@@ -321,10 +335,7 @@ impl Compute {
             "stress/atom" => {
                 // 2025: stress/atom TEMP-ID [ke pair fix virial ...]; 2013 also allowed the
                 // keywords without a temperature ID first.
-                let kw = [
-                    "ke", "pair", "bond", "angle", "dihedral", "improper", "kspace", "fix",
-                    "virial",
-                ];
+                let kw = STRESS_ATOM_KEYWORDS;
                 let (temp, rest) = match s.get(0) {
                     None => {
                         return Err(Diag::new(
@@ -333,9 +344,9 @@ impl Compute {
                     }
                     Some(w) if kw.contains(&w) => {
                         warn(format!(
-                            "legacy form 'compute {id} {group} stress/atom {}' means 'compute {id} {group} stress/atom NULL {}' in LAMMPS 2025",
+                            "legacy form 'compute {id} {group} stress/atom {}' means '{}' in LAMMPS 2025",
                             s.joined(),
-                            s.joined()
+                            modern_stress_atom(id, group, &s.joined())
                         ));
                         (None, s)
                     }
@@ -354,7 +365,7 @@ impl Compute {
                             fix = true;
                         }
                         "bond" | "angle" | "dihedral" | "improper" | "kspace" => {}
-                        _ => return Err(rest.unknown_keyword(k, &kw)),
+                        _ => return Err(rest.unknown_keyword(k, kw)),
                     }
                 }
                 ComputeKind::StressAtom {

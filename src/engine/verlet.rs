@@ -64,8 +64,10 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         sim.timers = Default::default();
         let t0 = Instant::now();
         let mut progress = Progress::new(sim.step, nsteps);
+        let mut guard = EnergyGuard::new(sim);
         for _ in 0..nsteps {
             step(sim, &plan)?;
+            guard.check(sim)?;
             progress.tick(sim.step);
             if stop.load(Ordering::Relaxed) {
                 progress.done();
@@ -135,7 +137,7 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
 }
 
 /// Forces at the current positions. `update` false in setup.
-fn forces(sim: &mut Sim, plan: &Plan, update: bool) {
+fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     let t = Instant::now();
     crate::engine::force::clear(&mut sim.atoms, plan.rotation);
     // virials only on the steps whose output reads them
@@ -163,6 +165,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) {
     sim.timers.pair += (t1 - t).as_secs_f64();
     let step = sim.step;
     let dt = sim.dt;
+    let mut crossed = None;
     for f in sim.fixes.values_mut() {
         match &mut f.kind {
             FixKind::Gravity(g) => g.post_force(&mut sim.atoms, f.groupbit),
@@ -177,7 +180,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) {
                         .position(|e| e.owner == key)
                         .expect("wall history array");
                     let mut h = std::mem::take(&mut atoms.extra[k].data);
-                    w.post_force(
+                    let c = w.post_force(
                         atoms,
                         f.groupbit,
                         Some(&mut h),
@@ -186,15 +189,47 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) {
                         update,
                         plan.rotation,
                     );
+                    crossed = crossed.or(c.map(|c| (f.id.clone(), c)));
                     atoms.extra[k].data = h;
                 } else {
-                    w.post_force(atoms, f.groupbit, None, step, dt, update, plan.rotation);
+                    let c = w.post_force(atoms, f.groupbit, None, step, dt, update, plan.rotation);
+                    crossed = crossed.or(c.map(|c| (f.id.clone(), c)));
                 }
             }
             _ => {}
         }
     }
     sim.timers.modify += t1.elapsed().as_secs_f64();
+    match crossed {
+        None => Ok(()),
+        Some((id, c)) => {
+            let i = c.index;
+            let x = sim.atoms.x[i];
+            let v = sim.atoms.v[i];
+            Err(Diag::new(format!(
+                "atom {} went through the wall of fix {id}: its centre is at {} = {:.6} beyond the wall at {:.6} (velocity ({:.4}, {:.4}, {:.4})); {}",
+                sim.atoms.tag[i],
+                ["x", "y", "z"][c.dim],
+                x[c.dim],
+                c.wall,
+                v.x,
+                v.y,
+                v.z,
+                through_wall_cause(sim)
+            ))
+            .at_step(sim.step))
+        }
+    }
+}
+
+/// Why a bead goes through a wall: the impact overlap v sqrt(m/kn) exceeds its radius (report
+/// annex A: kn too soft), or the time step is too large.
+fn through_wall_cause(sim: &Sim) -> String {
+    let cause = likely_cause(sim);
+    if cause.contains("stability limit") || cause.contains("damping is too strong") {
+        return cause;
+    }
+    "likely cause: the wall is too soft for the impact speed (the overlap at impact is about v sqrt(m/kn); report annex A: below kn ~ 350 beads sink through the floor) or dt is too large; see 'sable check'".to_string()
 }
 
 /// Virials at the setup of a resumed run, without touching the forces or the contact history:
@@ -203,7 +238,7 @@ fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
     let (f, t) = (sim.atoms.f.clone(), sim.atoms.torque.clone());
     let hist = sim.neigh.history.clone();
     let walls: Vec<_> = sim.atoms.extra.clone();
-    forces(sim, plan, false);
+    let _ = forces(sim, plan, false);
     sim.atoms.f = f;
     sim.atoms.torque = t;
     sim.neigh.history = hist;
@@ -227,7 +262,7 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
             forces_virial_only(sim, plan);
         }
     } else {
-        forces(sim, plan, false);
+        forces(sim, plan, false)?;
     }
     crate::io::thermo::setup_output(sim)?;
     Ok(())
@@ -262,7 +297,7 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
         sim.timers.modify += t.elapsed().as_secs_f64();
         rebuild(sim, plan)?;
     }
-    forces(sim, plan, true);
+    forces(sim, plan, true)?;
     let t = Instant::now();
     for f in sim.fixes.values() {
         if let FixKind::NveSphere(n) = &f.kind {
@@ -277,26 +312,178 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
     Ok(())
 }
 
-/// A run that goes unstable stops with a clear message instead of writing NaN.
+/// A run that goes unstable stops at once with a clear message instead of writing NaN: every
+/// step, each atom must have a finite position and velocity and must not move more than its
+/// radius in one step (beyond that, contacts are crossed rather than resolved).
 fn check_stable(sim: &Sim) -> Result<()> {
-    // cheap: test the sum of forces, which is NaN if any component is
-    if sim.step % 16 != 0 {
-        return Ok(());
-    }
+    let dt = sim.dt;
     for i in 0..sim.atoms.len() {
         let v = sim.atoms.v[i];
         let x = sim.atoms.x[i];
-        if !(v.x + v.y + v.z + x.x + x.y + x.z).is_finite() {
+        let r = sim.atoms.radius[i];
+        let finite = (v.x + v.y + v.z + x.x + x.y + x.z).is_finite();
+        let step_len = v.norm() * dt;
+        if !finite || (r > 0.0 && step_len > r) {
+            let what = if finite {
+                format!(
+                    "moved {} in one step, more than its radius {} (speed {})",
+                    crate::input::expr::c_format("%.4g", step_len).unwrap_or_default(),
+                    r,
+                    crate::input::expr::c_format("%.4g", v.norm()).unwrap_or_default()
+                )
+            } else {
+                "has a non-finite position or velocity".to_string()
+            };
             return Err(Diag::new(format!(
-                "the run went unstable: atom {} has a non-finite position or velocity; the time step \
-                 ({}) is probably too large for the contact stiffness (check the contact time \
-                 pi*sqrt(m/kn) against dt)",
-                sim.atoms.tag[i], sim.dt
+                "the run went unstable: atom {} {what} at x = ({:.6}, {:.6}, {:.6}); {}",
+                sim.atoms.tag[i],
+                x.x,
+                x.y,
+                x.z,
+                likely_cause(sim)
             ))
             .at_step(sim.step));
         }
     }
     Ok(())
+}
+
+/// Watches the mechanical energy of a run without energy input (no moving wall; insertions
+/// reset the reference): kinetic + rotational + gravitational energy above the lowest bead of
+/// the start. Without input it can only decrease (elastic energy >= 0, contacts dissipate),
+/// up to velocity Verlet's O((w0 dt)^2) error; a growth by more than 5% is an instability.
+struct EnergyGuard {
+    on: bool,
+    g: [f64; 3],
+    /// reference potential: min over atoms of -m g.x per unit mass, at the start
+    e0: f64,
+    pe_min: f64,
+    natoms: usize,
+    since: i64,
+}
+
+impl EnergyGuard {
+    fn new(sim: &Sim) -> EnergyGuard {
+        let input = sim.fixes.values().any(|f| match &f.kind {
+            FixKind::WallGran(w) => w.motion().is_some(),
+            _ => false,
+        });
+        let mut g = [0.0; 3];
+        for f in sim.fixes.values() {
+            if let FixKind::Gravity(gr) = &f.kind {
+                for k in 0..3 {
+                    g[k] += gr.acc[k];
+                }
+            }
+        }
+        let mut e = EnergyGuard {
+            on: !input,
+            g,
+            e0: 0.0,
+            pe_min: 0.0,
+            natoms: 0,
+            since: sim.step,
+        };
+        e.reset(sim);
+        e
+    }
+    fn potential(&self, x: &crate::atoms::V3) -> f64 {
+        -(self.g[0] * x.x + self.g[1] * x.y + self.g[2] * x.z)
+    }
+    fn energy(&self, sim: &Sim) -> f64 {
+        let a = &sim.atoms;
+        let mut e = 0.0;
+        for i in 0..a.len() {
+            let (v, w, r, m) = (a.v[i], a.omega[i], a.radius[i], a.rmass[i]);
+            e += 0.5 * m * v.norm_squared()
+                + 0.2 * m * r * r * w.norm_squared()
+                + m * (self.potential(&a.x[i]) - self.pe_min);
+        }
+        e
+    }
+    fn reset(&mut self, sim: &Sim) {
+        self.pe_min = sim
+            .atoms
+            .x
+            .iter()
+            .map(|x| self.potential(x))
+            .fold(f64::INFINITY, f64::min);
+        if !self.pe_min.is_finite() {
+            self.pe_min = 0.0;
+        }
+        self.e0 = self.energy(sim);
+        self.natoms = sim.atoms.len();
+        self.since = sim.step;
+    }
+    fn check(&mut self, sim: &Sim) -> Result<()> {
+        if !self.on || sim.step % 100 != 0 {
+            return Ok(());
+        }
+        if sim.atoms.len() != self.natoms {
+            // beads inserted or lost: a new reference
+            self.reset(sim);
+            return Ok(());
+        }
+        let e = self.energy(sim);
+        if e > 1.05 * self.e0 + 1e-12 {
+            let a = &sim.atoms;
+            let (i, _) = (0..a.len())
+                .map(|i| (i, a.v[i].norm()))
+                .fold((0, -1.0), |b, c| if c.1 > b.1 { c } else { b });
+            return Err(Diag::new(format!(
+                "the run went unstable: the energy grew from {:.6e} to {:.6e} ({:+.1}%) between steps {} and {} with no input (no moving wall, no insertion); the fastest atom is {} at speed {:.4e}; {}",
+                self.e0,
+                e,
+                100.0 * (e / self.e0 - 1.0),
+                self.since,
+                sim.step,
+                a.tag[i],
+                a.v[i].norm(),
+                likely_cause(sim)
+            ))
+            .at_step(sim.step));
+        }
+        Ok(())
+    }
+}
+
+/// The likely cause of a blow-up, from the contact models (src/scales.rs).
+fn likely_cause(sim: &Sim) -> String {
+    let Some(b) = crate::scales::bead(sim) else {
+        return "the time step is probably too large".into();
+    };
+    for c in crate::scales::contacts(sim, &b) {
+        let w0 = c.w0();
+        if sim.dt >= 0.5 * 2.0 / w0 {
+            return format!(
+                "likely cause: dt = {} is {:.0}% of the stability limit 2/sqrt(kn/meff) = {:.3e} of the {} contact (kn = {}): a contact lasts only {:.1} steps; lower dt below {:.3e}",
+                sim.dt,
+                100.0 * sim.dt * w0 / 2.0,
+                2.0 / w0,
+                c.what,
+                c.kn,
+                c.contact_time().map_or(0.0, |t| t / sim.dt),
+                0.1 * std::f64::consts::PI / w0
+            );
+        }
+        if sim.dt >= 2.0 / w0 {
+            return format!(
+                "likely cause: dt = {} is beyond the stability limit 2/sqrt(kn/meff) = {:.3e} of the {} contact (kn = {}): lower dt below {:.3e}",
+                sim.dt, 2.0 / w0, c.what, c.kn, 0.1 * std::f64::consts::PI / w0
+            );
+        }
+        if c.gamman * sim.dt >= 1.0 {
+            return format!(
+                "likely cause: gamma_n * dt = {:.3} for the {} contact: the damping is too strong for dt (keep gamma_n dt well below 1)",
+                c.gamman * sim.dt,
+                c.what
+            );
+        }
+    }
+    format!(
+        "likely cause: the time step ({}) is too large for the contact stiffness, or a contact overlaps more than a radius (see 'sable check' for the time scales)",
+        sim.dt
+    )
 }
 
 /// Stop on a signal: a restart file and a last frame of every dump at this step, then an error

@@ -50,8 +50,10 @@ fn ordered(a: &Args, i: usize, lo: f64, hi: f64, what: &str) -> Result<()> {
 }
 
 /// Check every word of `fix ... pour` (2013 or 2025 form) before the LAMMPS-order parse, so that
-/// an error names the word and what was expected there.
-fn check_words(sim: &Sim, a: &Args) -> Result<()> {
+/// an error names the word and what was expected there. `sim`: the deck's state, for the atom
+/// type range and the region (None for `sable translate`, which checks the syntax only);
+/// `last_region`: the last region defined, for the help of a missing or cut `region` keyword.
+pub fn check_words(sim: Option<&Sim>, a: &Args, last_region: Option<&str>) -> Result<()> {
     for (k, what) in [
         "N (the number of particles)",
         "the atom type",
@@ -65,11 +67,12 @@ fn check_words(sim: &Sim, a: &Args) -> Result<()> {
             return Err(Diag::new(format!("expected {what} below 2^31")).word(a.w[k].text.clone()));
         }
     }
-    let ntypes = sim.ntypes as i64;
-    if !(1..=ntypes).contains(&a.int(1, "the atom type")?) {
-        return Err(
-            Diag::new(format!("expected the atom type in 1..{ntypes}")).word(a.w[1].text.clone())
-        );
+    if let Some(sim) = sim {
+        let ntypes = sim.ntypes as i64;
+        if !(1..=ntypes).contains(&a.int(1, "the atom type")?) {
+            return Err(Diag::new(format!("expected the atom type in 1..{ntypes}"))
+                .word(a.w[1].text.clone()));
+        }
     }
     if a.int(2, "the random seed")? <= 0 {
         return Err(Diag::new("expected the random seed > 0").word(a.w[2].text.clone()));
@@ -80,12 +83,15 @@ fn check_words(sim: &Sim, a: &Args) -> Result<()> {
         let kw = a.w[i].text.as_str();
         match kw {
             "region" => {
-                let r = sim.region(a.word(i + 1, "a region ID")?)?;
-                if !r.inside {
-                    return Err(Diag::new(
-                        "fix pour needs a region with side in (inserting outside a region is not possible)",
-                    )
-                    .word(r.id.clone()));
+                let rid = a.word(i + 1, "a region ID")?;
+                if let Some(sim) = sim {
+                    let r = sim.region(rid)?;
+                    if !r.inside {
+                        return Err(Diag::new(
+                            "fix pour needs a region with side in (inserting outside a region is not possible)",
+                        )
+                        .word(r.id.clone()));
+                    }
                 }
                 region = true;
                 i += 2;
@@ -162,12 +168,7 @@ fn check_words(sim: &Sim, a: &Args) -> Result<()> {
             _ => {
                 let mut d = a.unknown_keyword(i, KEYWORDS);
                 if !kw.is_empty() && "region".starts_with(kw) {
-                    let last = sim
-                        .regions
-                        .keys()
-                        .last()
-                        .cloned()
-                        .unwrap_or_else(|| "ID".into());
+                    let last = last_region.unwrap_or("ID");
                     d = d.help(format!(
                         "did you mean 'region {last}'? the report's printed deck cuts this line at 'reg'"
                     ));
@@ -180,7 +181,7 @@ fn check_words(sim: &Sim, a: &Args) -> Result<()> {
         let mut d = Diag::new(
             "missing keyword region: expected 'region ID', the region to insert into (LAMMPS: Must specify a region in fix pour)",
         );
-        if let Some(last) = sim.regions.keys().last() {
+        if let Some(last) = last_region {
             d = d.help(format!("for example 'region {last}'"));
         }
         return Err(d);
@@ -188,41 +189,48 @@ fn check_words(sim: &Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
+/// The words after `pour` in LAMMPS 2025 syntax when they hold the 2013 form `diam LO HI` (a
+/// number right after `diam`, meaning a uniform range of diameters), None when they do not. The
+/// modern form is `diam range LO HI`; with LO == HI it is `diam one LO`, the form a translation
+/// gives (the two differ by one discarded random draw per bead, and neither reproduces the 2013
+/// random stream, whose draw order was different). Shared by the one-line note of
+/// [`PourFix::parse`] and `sable translate`.
+pub fn modern_pour_words(words: &[String]) -> Result<Option<Vec<String>>> {
+    let Some(k) = words.iter().position(|w| w == "diam") else {
+        return Ok(None);
+    };
+    if words.get(k + 1).is_none_or(|w| parse_f64(w).is_none()) {
+        return Ok(None);
+    }
+    let before = words.join(" ");
+    let mut modern = core::modernize_legacy_pour(&before).map_err(Diag::new)?;
+    let num = |i: usize| words.get(i).and_then(|w| parse_f64(w));
+    if let (Some(lo), Some(hi)) = (num(k + 1), num(k + 2)) {
+        if lo == hi {
+            let mut w = words.to_vec();
+            w[k + 1] = "one".into(); // w[k + 2] is the diameter
+            modern = w.join(" ");
+        }
+    }
+    Ok(Some(
+        modern.split_whitespace().map(|s| s.to_string()).collect(),
+    ))
+}
+
 impl PourFix {
     pub fn parse(sim: &mut Sim, a: &Args, groupbit: u32, id: &str) -> Result<PourFix> {
-        check_words(sim, a)?;
+        let last_region = sim.regions.keys().last().map(|s| s.as_str());
+        check_words(Some(sim), a, last_region)?;
         let mut words: Vec<String> = a.w.iter().map(|w| w.text.clone()).collect();
-        // The 2013 form `diam LO HI`: a number right after `diam`, meaning a uniform range of
-        // diameters. Its modern form is `diam range LO HI`; with LO == HI it is `diam one LO`,
-        // the form a translation gives (the two differ by one discarded random draw per bead,
-        // and neither reproduces the 2013 random stream, whose draw order was different).
         let mut legacy_note = None;
-        if let Some(k) = words.iter().position(|w| w == "diam") {
-            if words
-                .get(k + 1)
-                .is_some_and(|w| crate::commands::args::parse_f64(w).is_some())
-            {
-                let before = words.join(" ");
-                let mut modern = core::modernize_legacy_pour(&before).map_err(Diag::new)?;
-                let num = |i: usize| {
-                    words
-                        .get(i)
-                        .and_then(|w| crate::commands::args::parse_f64(w))
-                };
-                if let (Some(lo), Some(hi)) = (num(k + 1), num(k + 2)) {
-                    if lo == hi {
-                        let mut w = words.clone();
-                        w[k + 1] = "one".into(); // w[k + 2] is the diameter
-                        modern = w.join(" ");
-                    }
-                }
-                legacy_note = Some(format!(
-                    "legacy 'fix {id} {} pour {before}' (diam LO HI) means 'fix {id} {} pour {modern}' in LAMMPS 2025",
-                    sim.groups.names[groupbit.trailing_zeros() as usize].as_deref().unwrap_or("all"),
-                    sim.groups.names[groupbit.trailing_zeros() as usize].as_deref().unwrap_or("all"),
-                ));
-                words = modern.split_whitespace().map(|s| s.to_string()).collect();
-            }
+        if let Some(modern) = modern_pour_words(&words)? {
+            let (before, modern_text) = (words.join(" "), modern.join(" "));
+            legacy_note = Some(format!(
+                "legacy 'fix {id} {} pour {before}' (diam LO HI) means 'fix {id} {} pour {modern_text}' in LAMMPS 2025",
+                sim.groups.names[groupbit.trailing_zeros() as usize].as_deref().unwrap_or("all"),
+                sim.groups.names[groupbit.trailing_zeros() as usize].as_deref().unwrap_or("all"),
+            ));
+            words = modern;
         }
         let refs: Vec<&str> = words.iter().map(|s| s.as_str()).collect();
         let lattice = sim.lattice.clone();

@@ -39,6 +39,15 @@ pub enum WallGeom {
     Plane { dim: usize, lo: f64, hi: f64 },
 }
 
+/// A bead found on the far side of a wall plane (it went through).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Crossed {
+    pub index: usize,
+    /// the plane's position and axis
+    pub wall: f64,
+    pub dim: usize,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Wiggle {
     pub dim: usize,
@@ -91,7 +100,7 @@ impl WallGran {
             let p = legacy_params(a, pair)?;
             let rest = a.from(6);
             let wall_text = rest.joined();
-            let modern = modern_equivalent(header, pair.law, &p, &wall_text);
+            let modern = modern_wall_gran(header, pair.law, &p, &wall_text);
             (WallLaw::Legacy { law: pair.law, p }, rest, Some(modern))
         } else {
             let (model, used) = GranularModel::parse_wall_model(a)?;
@@ -227,10 +236,11 @@ impl WallGran {
         dt: f64,
         update: bool,
         rotate: bool,
-    ) {
+    ) -> Option<Crossed> {
         let (wlo, whi, vwall) = self.wall_state(step, dt);
         let WallGeom::Plane { dim, .. } = self.geom;
         let mut hist = history;
+        let mut crossed = None;
         for i in 0..atoms.len() {
             if atoms.mask[i] & groupbit == 0 {
                 continue;
@@ -239,6 +249,14 @@ impl WallGran {
             let del1 = xi - wlo;
             let del2 = whi - xi;
             let d = if del1 < del2 { del1 } else { -del2 };
+            // a centre on the far side of the plane: the bead went through the wall
+            if (del1 < 0.0 || del2 < 0.0) && crossed.is_none() {
+                crossed = Some(Crossed {
+                    index: i,
+                    wall: if del1 < 0.0 { wlo } else { whi },
+                    dim,
+                });
+            }
             let mut del = [0.0; 3];
             del[dim] = d;
             let rsq = d * d;
@@ -301,6 +319,7 @@ impl WallGran {
             t.y -= radius * e.tor[1];
             t.z -= radius * e.tor[2];
         }
+        crossed
     }
 }
 
@@ -313,8 +332,11 @@ fn legacy_params(a: &Args, pair: &Pair) -> Result<GranParams> {
 }
 
 /// The LAMMPS 2025 line that computes the 2013 law (checked to 3e-13 for hooke/history in
-/// ../shared/notes/lammps-legacy.md).
-fn modern_equivalent(header: &str, law: GranLaw, p: &GranParams, wall: &str) -> String {
+/// ../shared/notes/lammps-legacy.md): `header` is `ID group`, `law` and `p` the pair style's law
+/// and the wall's six numbers as sable reads them, `wall` the words after the six numbers.
+/// Shared by the one-line note of the 2013 form and `sable translate`; where this line is not
+/// the 2013 law, [`modern_wall_gran_inexact`] says why.
+pub fn modern_wall_gran(header: &str, law: GranLaw, p: &GranParams, wall: &str) -> String {
     let xgammat = if p.gamman > 0.0 {
         p.gammat / p.gamman
     } else {
@@ -335,4 +357,34 @@ fn modern_equivalent(header: &str, law: GranLaw, p: &GranParams, wall: &str) -> 
         ),
     };
     format!("fix {header} wall/gran {model} {wall}")
+}
+
+/// Why the line of [`modern_wall_gran`] does not compute exactly the 2013 law sable computes for
+/// a 2013 wall, or None when it does (hooke and hooke/history with gamma_n > 0 and no
+/// `limit_damping`).
+pub fn modern_wall_gran_inexact(law: GranLaw, p: &GranParams) -> Option<String> {
+    let mut why = Vec::new();
+    if law == GranLaw::HertzHistory {
+        why.push(
+            "under gran/hertz/history the 2013 wall law has no exact LAMMPS 2025 form: the \
+             granular hertz/mindlin/viscoelastic line is the nearest one, not checked against \
+             the 2013 law (sable computes the 2013 law)"
+                .to_string(),
+        );
+    }
+    if p.gamman == 0.0 && p.gammat > 0.0 {
+        why.push(format!(
+            "gamma_n = 0 with gamma_t = {}: the 2025 line gives the tangential damping as a \
+             fraction of the normal one, so the wall has none",
+            p.gammat
+        ));
+    }
+    if p.limit_damping {
+        why.push(
+            "the pair style has limit_damping, which sable applies to this wall too; the 2025 \
+             line has no limit_damping"
+                .to_string(),
+        );
+    }
+    (!why.is_empty()).then(|| why.join("; "))
 }

@@ -203,6 +203,9 @@ impl Dump {
 /// Check (and create, with a note) the folder a file will be written into. LAMMPS only finds a
 /// missing folder when it first writes there, which for a restart file can be hours into a run.
 pub fn ensure_parent_dir(sim: &mut Sim, path: &str, what: &str) -> Result<()> {
+    if sim.check_mode {
+        return Ok(());
+    }
     let p = std::path::Path::new(path);
     if let Some(dir) = p.parent() {
         if !dir.as_os_str().is_empty() && !dir.exists() {
@@ -506,6 +509,9 @@ pub fn write_due(sim: &mut Sim, setup: bool) -> Result<()> {
 
 /// `write_dump group style file args [modify keyword values ...]`: one snapshot now.
 pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
+    if sim.check_mode {
+        return Ok(());
+    }
     use crate::input::lexer::Word;
     let w = |s: &str| Word {
         text: s.to_string(),

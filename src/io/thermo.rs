@@ -612,6 +612,9 @@ pub fn print_setup(sim: &mut Sim, plan: &Plan) {
     if let (_, Some(note)) = crate::plan::choose_skin(sim) {
         sim.note_once(&note);
     }
+    for w in crate::scales::analyse(sim).warnings {
+        sim.warn_once(&w);
+    }
     if sim.nruns == 0 {
         for n in &plan.notes {
             sim.out.line(&format!("sable plan: {n}"));

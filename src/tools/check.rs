@@ -1,7 +1,116 @@
-//! `sable check`.
+//! `sable check DECK [-var NAME VALUE ...]`: reads and validates the whole deck, runs nothing
+//! and writes nothing. At each `run` it prints the plan (styles, what will be computed, what is
+//! left out and why) and the time scales, restitution and overlaps of the contact models
+//! (src/scales.rs), with warnings where the report's rules are broken.
 
-/// Entry point: the arguments after `sable check`; returns the exit status.
+use crate::engine::verlet::RunSpec;
+use crate::error::Result;
+use crate::io::output::Output;
+use crate::plan::Plan;
+use crate::sim::Sim;
+
+const USAGE: &str = "usage: sable check DECK [-var NAME VALUE ...]";
+
 pub fn main(args: &[String]) -> i32 {
-    eprintln!("sable check: not available in this build ({} arguments)", args.len());
-    2
+    let Some(deck) = args.first().filter(|a| !a.starts_with('-')) else {
+        eprintln!("{USAGE}");
+        return 2;
+    };
+    let out = Output {
+        screen: Some(Box::new(std::io::stdout())),
+        echo: crate::io::output::Echo::None,
+        ..Output::default()
+    };
+    let mut sim = Sim::new(out);
+    sim.check_mode = true;
+    let mut i = 1;
+    while i < args.len() {
+        match args[i].as_str() {
+            "-var" | "-v" if i + 2 < args.len() + 1 && i + 2 <= args.len() => {
+                let mut vals = Vec::new();
+                let mut j = i + 2;
+                while j < args.len() && !args[j].starts_with('-') {
+                    vals.push(args[j].clone());
+                    j += 1;
+                }
+                if vals.is_empty() {
+                    eprintln!("-var needs a name and at least one value\n{USAGE}");
+                    return 2;
+                }
+                if let Err(e) = sim.vars.set_index(&args[i + 1], vals) {
+                    eprintln!("{e}");
+                    return 2;
+                }
+                i = j;
+            }
+            w => {
+                eprintln!("unknown option '{w}'\n{USAGE}");
+                return 2;
+            }
+        }
+    }
+    sim.out.line(&format!(
+        "sable check {deck}: reads the deck, runs nothing, writes nothing"
+    ));
+    match crate::input::run_file(&mut sim, deck) {
+        Ok(()) => {
+            let n = sim
+                .notes_done
+                .iter()
+                .filter(|s| s.starts_with("W:"))
+                .count();
+            sim.out.line(&format!("{deck}: valid; {n} warning(s)"));
+            sim.out.flush();
+            0
+        }
+        Err(e) => {
+            sim.out.flush();
+            eprintln!("{e}");
+            1
+        }
+    }
+}
+
+/// What `run` does in check mode: the plan and the time scales of this run.
+pub fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
+    let (origin, _) = sim.current.clone().unwrap_or_default();
+    let plan = Plan::new(sim);
+    let o = &mut sim.out;
+    o.line("");
+    o.line(&format!(
+        "== run {} at {origin} (steps {} to {}) ==",
+        spec.nsteps,
+        sim.step,
+        sim.step + spec.nsteps
+    ));
+    if let Some(p) = &sim.pair {
+        o.line(&format!(
+            "pair_style {}: kn {} kt {} gamma_n {} gamma_t {} xmu {}",
+            p.style, p.p.kn, p.p.kt, p.p.gamman, p.p.gammat, p.p.xmu
+        ));
+    }
+    for f in sim.fixes.values() {
+        o.line(&format!("fix {} {} {}", f.id, f.group, f.style));
+    }
+    o.line(&format!("neighbor skin {}", plan.skin));
+    if let (_, Some(n)) = crate::plan::choose_skin(sim) {
+        sim.out.line(&format!("  ({n})"));
+    }
+    for n in &plan.notes {
+        sim.out.line(&format!("plan: {n}"));
+    }
+    let r = crate::scales::analyse(sim);
+    for l in &r.lines {
+        sim.out.line(l);
+    }
+    for w in &r.warnings {
+        sim.warn_once(w);
+    }
+    // the state after the run is not known: keep the step counter as if it ran, and the beads
+    // it would have made
+    sim.step += spec.nsteps;
+    if let Some(b) = crate::scales::bead(sim) {
+        sim.check_bead = Some(b);
+    }
+    Ok(())
 }

@@ -1,7 +1,657 @@
-//! `sable translate`.
+//! `sable translate DECK [-o OUT] [--check]`: writes a deck in LAMMPS 22 Jul 2025 syntax.
+//!
+//! Every 2013 form sable accepts (docs/commands.md, "Legacy (2013) forms") is replaced by the
+//! 2025 form sable's one-line note names for it; the builders of those forms are shared with the
+//! command handlers ([`setup::modern_communicate`], [`wall_gran::modern_wall_gran`],
+//! [`pour::modern_pour_words`], [`modify::modern_compute_modify`],
+//! [`compute::modern_stress_atom`]), so the translation and the note cannot disagree. Everything
+//! else is copied byte for byte: comments, blank lines, `&` continuations, spacing, line ends.
+//! A rewritten command keeps its trailing comment, and the line before it says what it was:
+//! `# sable translate: was '<old command>'`. When the words on the continuation lines of a
+//! rewritten command are unchanged (the wall of `fix ... wall/gran ... &` / `zplane 0.0 2000.0`),
+//! those lines are kept as written.
+//!
+//! The 2013 `wall/gran` takes its contact model from the pair style defined before it, as in
+//! sable's engine: the translator follows the `pair_style` lines in file order (and in the files
+//! an `include` names, which it reads for that only; it does not translate them).
+//!
+//! The translator does not run the deck: it does not evaluate variables, so a legacy command
+//! holding a `$` reference is left unchanged with a warning, and a 2013 wall whose pair style
+//! comes from a restart file cannot be translated (warning). Such lines make the exit status 1.
 
-/// Entry point: the arguments after `sable translate`; returns the exit status.
+use crate::commands::args::{parse_f64, Args};
+use crate::commands::{modify, setup};
+use crate::compute::{self, Compute};
+use crate::error::{Diag, Origin, Result};
+use crate::fix::pour;
+use crate::fix::wall_gran::{self, WallGran, WallLaw};
+use crate::input::lexer::{self, LogicalLine, Word};
+use crate::pair::Pair;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+const USAGE: &str = "usage: sable translate DECK [-o OUT] [--check]
+  writes DECK in LAMMPS 22 Jul 2025 syntax to standard output (or OUT);
+  --check: write nothing, list the lines that would change, exit 1 if there are any";
+
+/// How deep `include`d files are followed (for their pair styles).
+const MAX_INCLUDE_DEPTH: usize = 16;
+
+/// One command rewritten in 2025 syntax.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Change {
+    /// the line of the deck where the command starts (1-based, in the input)
+    pub line: usize,
+    /// the command as written, without its comment, white space collapsed
+    pub old: String,
+    /// its LAMMPS 2025 form on one line: the text of sable's one-line note for it
+    pub new: String,
+}
+
+/// A legacy command the translator had to leave as it was.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Untranslated {
+    pub line: usize,
+    pub old: String,
+    pub reason: String,
+}
+
+/// The result of translating one deck.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Translation {
+    /// the deck in 2025 syntax
+    pub text: String,
+    pub changes: Vec<Change>,
+    pub untranslated: Vec<Untranslated>,
+    /// `file:line: message`: translations that are not exactly the 2013 physics, included files
+    /// (not translated), legacy lines left unchanged
+    pub warnings: Vec<String>,
+    /// `file:line: message`: what LAMMPS needs beside the deck (folders, restart files)
+    pub notes: Vec<String>,
+    /// folders the deck writes into, which LAMMPS (unlike sable) does not create
+    pub folders: Vec<String>,
+    /// the files named by `include` commands, as written
+    pub includes: Vec<String>,
+    /// the restart files read by `read_restart`, as written
+    pub restart_files: Vec<String>,
+}
+
+impl Translation {
+    /// Did the translation change nothing and leave no legacy line behind?
+    pub fn is_modern(&self) -> bool {
+        self.changes.is_empty() && self.untranslated.is_empty()
+    }
+}
+
+/// What decides the model of a 2013 `wall/gran`: the last pair style seen.
+#[derive(Clone, Debug)]
+enum PairState {
+    Undefined,
+    Known(Box<Pair>),
+    /// a pair_style line sable rejects: its error (reported if a 2013 wall needs it)
+    Invalid(Diag),
+    /// not known without running the deck; says why
+    Unknown(String),
+}
+
+#[derive(Clone, Debug)]
+struct State {
+    pair: PairState,
+    /// region IDs defined so far (for fix pour's help on a cut `region` keyword)
+    regions: Vec<String>,
+    /// folders where an included file is looked for when it is not found from the current one
+    deck_dir: Option<PathBuf>,
+}
+
+/// The legacy forms, recognised by their words before any checking.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Legacy {
+    Communicate,
+    ComputeModify,
+    StressAtom,
+    WallGran,
+    Pour,
+}
+
+/// Is `w` a number, or a `$` reference that could be one?
+fn number_or_dollar(w: &str) -> bool {
+    w.contains('$') || parse_f64(w).is_some()
+}
+
+fn legacy_kind(w: &[&str]) -> Option<Legacy> {
+    match (w[0], w.get(3).copied()) {
+        ("communicate", _) => Some(Legacy::Communicate),
+        ("compute_modify", _) => w
+            .iter()
+            .skip(2)
+            .step_by(2)
+            .any(|k| {
+                modify::LEGACY_COMPUTE_MODIFY
+                    .iter()
+                    .any(|(old, _)| old == k)
+            })
+            .then_some(Legacy::ComputeModify),
+        ("compute", Some("stress/atom")) => match w.get(4) {
+            // 2013: no keyword meant every term; 2025 needs the temperature ID first
+            None => Some(Legacy::StressAtom),
+            Some(k) => (k.contains('$') || compute::STRESS_ATOM_KEYWORDS.contains(k))
+                .then_some(Legacy::StressAtom),
+        },
+        ("fix", Some("wall/gran")) => w
+            .get(4)
+            .filter(|k| number_or_dollar(k))
+            .map(|_| Legacy::WallGran),
+        ("fix", Some("pour")) => {
+            let rest = &w[4..];
+            let k = rest.iter().position(|x| *x == "diam")?;
+            rest.get(k + 1)
+                .filter(|x| number_or_dollar(x))
+                .map(|_| Legacy::Pour)
+        }
+        _ => None,
+    }
+}
+
+/// A word that loses its meaning when written without quotes.
+fn needs_quotes(w: &Word) -> bool {
+    w.quoted
+        && (w.text.is_empty()
+            || w.text
+                .chars()
+                .any(|c| c.is_whitespace() || matches!(c, '#' | '"' | '\'' | '&' | '$')))
+}
+
+fn args<'a>(cmd: &'a str, w: &'a [Word], origin: &'a Origin) -> Args<'a> {
+    Args { cmd, w, origin }
+}
+
+/// The folder part of a file name a command writes, if it has one other than `.`.
+fn folder_of(file: &str) -> Option<String> {
+    let p = Path::new(file).parent()?;
+    let s = p.to_string_lossy().to_string();
+    (!s.is_empty() && s != ".").then_some(s)
+}
+
+/// Translate a deck given as text; `name` is used in messages and to find included files.
+pub fn translate_text(name: &str, text: &str) -> Result<Translation> {
+    let file: Arc<str> = Arc::from(name);
+    let lines = lexer::logical_lines(&file, text)?;
+    let phys: Vec<&str> = text.split_inclusive('\n').collect();
+    let mut st = State {
+        pair: PairState::Undefined,
+        regions: Vec::new(),
+        deck_dir: Path::new(name).parent().map(|p| p.to_path_buf()),
+    };
+    let mut t = Translation::default();
+    for (k, l) in lines.iter().enumerate() {
+        let first = l.origin.line - 1;
+        let end = lines.get(k + 1).map_or(phys.len(), |n| n.origin.line - 1);
+        let raw = &phys[first..end];
+        match command(&mut st, &mut t, l, 0)? {
+            None => t.text.extend(raw.iter().copied()),
+            Some((old, new)) => {
+                t.text.push_str(&rewrite(l, raw, &old, &new));
+                t.changes.push(Change {
+                    line: l.origin.line,
+                    old,
+                    new,
+                });
+            }
+        }
+    }
+    Ok(t)
+}
+
+/// One logical line: follow the deck's state, and return `(old, new)` when it is rewritten.
+/// `depth` > 0: a line of an included file, read for its pair style only.
+fn command(
+    st: &mut State,
+    t: &mut Translation,
+    l: &LogicalLine,
+    depth: usize,
+) -> Result<Option<(String, String)>> {
+    let cmd = lexer::strip_comment(&l.text);
+    let origin = &l.origin;
+    let ctx = |d: Diag| Diag {
+        origin: Some(origin.clone()),
+        ..d
+    };
+    // the checks sable makes before a command runs: `$` references and quotes
+    let mut dollar = false;
+    lexer::substitute(cmd, |_| {
+        dollar = true;
+        Ok(String::new())
+    })
+    .map_err(ctx)?;
+    let words = lexer::split_words(cmd).map_err(ctx)?;
+    if words.is_empty() {
+        return Ok(None);
+    }
+    let w: Vec<&str> = words.iter().map(|w| w.text.as_str()).collect();
+    follow_state(st, t, &words, &w, origin, dollar, depth);
+    if depth > 0 {
+        return Ok(None);
+    }
+    let Some(kind) = legacy_kind(&w) else {
+        return Ok(None);
+    };
+    let old = cmd.split_whitespace().collect::<Vec<_>>().join(" ");
+    let leave = |t: &mut Translation, reason: String| -> Result<Option<(String, String)>> {
+        t.warnings.push(format!(
+            "{origin}: not translated, left as written (translate it by hand): {reason}"
+        ));
+        t.untranslated.push(Untranslated {
+            line: origin.line,
+            old: old.clone(),
+            reason,
+        });
+        Ok(None)
+    };
+    if dollar {
+        return leave(
+            t,
+            "it holds '$' references, and sable translate does not evaluate variables".into(),
+        );
+    }
+    if let Some(q) = words.iter().find(|w| needs_quotes(w)) {
+        return leave(
+            t,
+            format!("the quoted word \"{}\" would have to be rewritten", q.text),
+        );
+    }
+    let new = match kind {
+        Legacy::Communicate => setup::modern_communicate(&args(w[0], &words[1..], origin))
+            .map_err(|e| e.in_command(origin, "communicate"))?,
+        Legacy::ComputeModify => modify::modern_compute_modify(&args(w[0], &words[1..], origin))
+            .map_err(|e| e.in_command(origin, "compute_modify"))?,
+        Legacy::StressAtom => {
+            if words.len() == 4 {
+                // 2013 `stress/atom` alone: every term, which 2025 writes `stress/atom NULL`
+                compute::modern_stress_atom(w[1], w[2], "")
+            } else {
+                let a = args(w[0], &words[3..], origin);
+                Compute::parse(w[1], w[2], 1, &a, &mut |_| {})
+                    .map_err(|e| e.in_command(origin, "compute stress/atom"))?;
+                compute::modern_stress_atom(w[1], w[2], &a.from(1).joined())
+            }
+        }
+        Legacy::WallGran => {
+            let pair = match &st.pair {
+                PairState::Known(p) => Some(p.as_ref()),
+                // WallGran::parse gives sable's error
+                PairState::Undefined => None,
+                PairState::Invalid(d) => return Err(d.clone()),
+                PairState::Unknown(why) => {
+                    let why = why.clone();
+                    return leave(
+                        t,
+                        format!(
+                            "the 2013 fix wall/gran takes its contact model from the pair style, and {why} (put the pair_style line before this fix)"
+                        ),
+                    );
+                }
+            };
+            let header = format!("{} {}", w[1], w[2]);
+            let wall = WallGran::parse(&args(w[0], &words[4..], origin), pair, &header, 0)
+                .map_err(|e| e.in_command(origin, "fix wall/gran"))?;
+            if let WallLaw::Legacy { law, p } = &wall.law {
+                if let Some(why) = wall_gran::modern_wall_gran_inexact(*law, p) {
+                    t.warnings.push(format!(
+                        "{origin}: the LAMMPS 2025 line does not reproduce the 2013 physics exactly: {why}"
+                    ));
+                }
+            }
+            wall.modern_form
+                .expect("a 2013 wall/gran has a modern form")
+        }
+        Legacy::Pour => {
+            let a = args(w[0], &words[4..], origin);
+            let in_pour = |e: Diag| e.in_command(origin, "fix pour");
+            pour::check_words(None, &a, st.regions.last().map(|s| s.as_str())).map_err(in_pour)?;
+            let rest: Vec<String> = w[4..].iter().map(|s| s.to_string()).collect();
+            let modern = pour::modern_pour_words(&rest)
+                .map_err(in_pour)?
+                .expect("a 2013 diam has a modern form");
+            t.warnings.push(format!(
+                "{origin}: the same seed gives other beads than LAMMPS 2013 gave: LAMMPS changed the order of fix pour's random draws (and discards 30 first); the translated line gives the beads sable gives for the 2013 line, which are LAMMPS 2025's"
+            ));
+            format!("fix {} {} pour {}", w[1], w[2], modern.join(" "))
+        }
+    };
+    Ok(Some((old, new)))
+}
+
+/// The commands that change what a later 2013 wall means, or that LAMMPS needs something for.
+fn follow_state(
+    st: &mut State,
+    t: &mut Translation,
+    words: &[Word],
+    w: &[&str],
+    origin: &Origin,
+    dollar: bool,
+    depth: usize,
+) {
+    let top = depth == 0;
+    match w[0] {
+        "pair_style" => {
+            st.pair = if dollar {
+                PairState::Unknown(format!(
+                    "the pair style at {origin} holds '$' references, which sable translate does not evaluate"
+                ))
+            } else {
+                match Pair::from_style(&args(w[0], &words[1..], origin), 0) {
+                    Ok(p) => PairState::Known(Box::new(p)),
+                    Err(e) => PairState::Invalid(e.in_command(origin, "pair_style")),
+                }
+            };
+        }
+        "clear" => {
+            st.pair = PairState::Undefined;
+            st.regions.clear();
+        }
+        "region" if w.len() > 2 => {
+            st.regions.retain(|r| r != w[1]);
+            if w[2] != "delete" {
+                st.regions.push(w[1].to_string());
+            }
+        }
+        "read_restart" => {
+            let f = w.get(1).copied().unwrap_or("");
+            st.pair = PairState::Unknown(format!(
+                "it comes from the restart file '{f}' read at {origin}, which sable translate does not read"
+            ));
+            if top {
+                t.restart_files.push(f.to_string());
+                t.notes.push(format!(
+                    "{origin}: LAMMPS reads only restart files written by LAMMPS: make '{f}' with LAMMPS (the deck that writes it, translated, run on LAMMPS), not with sable, whose restart files are its own format"
+                ));
+            }
+        }
+        "include" => {
+            let f = w.get(1).copied().unwrap_or("");
+            let found = include_path(st, f);
+            if top {
+                t.includes.push(f.to_string());
+                t.warnings.push(format!(
+                    "{origin}: the included file '{f}' is not translated: run sable translate on it too{}",
+                    if found.is_none() {
+                        " (not found: the pair style it may define is unknown here)"
+                    } else {
+                        ""
+                    }
+                ));
+            }
+            if dollar || depth >= MAX_INCLUDE_DEPTH {
+                return;
+            }
+            if let Some(p) = found {
+                if let Ok(text) = std::fs::read_to_string(&p) {
+                    let name: Arc<str> = Arc::from(p.to_string_lossy().as_ref());
+                    if let Ok(lines) = lexer::logical_lines(&name, &text) {
+                        for l in &lines {
+                            // errors of an included file are its own translation's business
+                            let _ = command(st, t, l, depth + 1);
+                        }
+                    }
+                }
+            }
+        }
+        _ if top => {
+            // files a command writes: LAMMPS does not create their folders
+            let files: Vec<&str> = match w[0] {
+                "restart" if w.get(1).is_some_and(|n| *n != "0") => w
+                    .iter()
+                    .skip(2)
+                    .take(2)
+                    .copied()
+                    .filter(|f| !matches!(*f, "fileper" | "nfile"))
+                    .collect(),
+                "dump" => w.get(5).into_iter().copied().collect(),
+                "write_restart" | "write_data" | "log" => w.get(1).into_iter().copied().collect(),
+                "write_dump" => w.get(3).into_iter().copied().collect(),
+                _ => Vec::new(),
+            };
+            for f in files {
+                if let Some(d) = folder_of(f) {
+                    if !t.folders.contains(&d) {
+                        t.notes.push(format!(
+                            "{origin}: LAMMPS does not create folders (sable does): make '{d}' before running this deck on LAMMPS"
+                        ));
+                        t.folders.push(d);
+                    }
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+/// An included file as sable finds it (from the current folder), else next to the deck.
+fn include_path(st: &State, f: &str) -> Option<PathBuf> {
+    if f.is_empty() || f.contains('$') {
+        return None;
+    }
+    let p = PathBuf::from(f);
+    if p.is_file() {
+        return Some(p);
+    }
+    let q = st.deck_dir.as_ref()?.join(f);
+    q.is_file().then_some(q)
+}
+
+/// A physical line without its line end (as the lexer reads it).
+fn content(s: &str) -> &str {
+    let c = s
+        .strip_suffix('\n')
+        .map(|x| x.strip_suffix('\r').unwrap_or(x))
+        .unwrap_or(s);
+    c.strip_suffix('\r').unwrap_or(c)
+}
+
+fn line_end(s: &str) -> &str {
+    &s[content(s).len()..]
+}
+
+/// The text replacing the physical lines `raw` of the logical line `l`: the marker comment, then
+/// `new` with the trailing comment of the command and, where their words are unchanged, the
+/// continuation lines as written.
+fn rewrite(l: &LogicalLine, raw: &[&str], old: &str, new: &str) -> String {
+    let indent: String = raw[0]
+        .chars()
+        .take_while(|c| *c == ' ' || *c == '\t')
+        .collect();
+    let nl = if line_end(raw[0]) == "\r\n" {
+        "\r\n"
+    } else {
+        "\n"
+    };
+    let mut out = format!("{indent}# sable translate: was '{old}'{nl}");
+    // where each physical line starts in the logical text (as the lexer joins them)
+    let mut starts = Vec::with_capacity(raw.len());
+    let mut joined = String::new();
+    for (i, s) in raw.iter().enumerate() {
+        starts.push(joined.len());
+        let c = content(s);
+        if i + 1 < raw.len() {
+            match c.trim_end().strip_suffix('&') {
+                Some(p) => joined.push_str(p),
+                None => joined.push_str(c),
+            }
+        } else {
+            joined.push_str(c);
+        }
+    }
+    let last_end = line_end(raw[raw.len() - 1]);
+    let cstart = lexer::strip_comment(&l.text).len();
+    if joined != l.text {
+        // a triple-quoted argument spans the lines: one line, the comment on it
+        let comment = l.text[cstart..].replace('\n', " ");
+        let sep = if comment.is_empty() { "" } else { " " };
+        out.push_str(&format!("{indent}{new}{sep}{comment}{last_end}"));
+        return out;
+    }
+    let new_words: Vec<&str> = new.split(' ').filter(|s| !s.is_empty()).collect();
+    // keep continuation lines k.. as written when their words end the new command unchanged
+    for k in 1..raw.len() {
+        if starts[k] >= cstart {
+            break;
+        }
+        let at_boundary = joined[..starts[k]].ends_with(char::is_whitespace)
+            || joined[starts[k]..].starts_with(char::is_whitespace);
+        let Ok(tail) = lexer::split_words(&joined[starts[k]..cstart]) else {
+            continue;
+        };
+        let n = tail.len();
+        if at_boundary
+            && n > 0
+            && new_words.len() > n
+            && tail
+                .iter()
+                .zip(&new_words[new_words.len() - n..])
+                .all(|(a, b)| !a.quoted && a.text == *b)
+        {
+            let head = new_words[..new_words.len() - n].join(" ");
+            out.push_str(&format!("{indent}{head} &{}", line_end(raw[k - 1])));
+            for s in &raw[k..] {
+                out.push_str(s);
+            }
+            return out;
+        }
+    }
+    out.push_str(&indent);
+    out.push_str(new);
+    if cstart < l.text.len() {
+        // the comment, as written from its '#' (with any lines it swallowed), after the same
+        // white space as before
+        let p = (0..raw.len()).rev().find(|&i| starts[i] <= cstart).unwrap();
+        let before = &joined[..cstart];
+        let ws = &before[before.trim_end().len()..];
+        out.push_str(if ws.is_empty() { " " } else { ws });
+        out.push_str(&raw[p][cstart - starts[p]..]);
+        for s in &raw[p + 1..] {
+            out.push_str(s);
+        }
+    } else {
+        out.push_str(last_end);
+    }
+    out
+}
+
+/// Entry point: the arguments after `sable translate`; returns the exit status (0: done;
+/// 1: a deck error, nothing written, or a legacy line left as written, or with `--check`
+/// anything to change; 2: usage).
 pub fn main(args: &[String]) -> i32 {
-    eprintln!("sable translate: not available in this build ({} arguments)", args.len());
-    2
+    let mut deck = None;
+    let mut out = None;
+    let mut check = false;
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "-o" => match args.get(i + 1) {
+                Some(o) => {
+                    out = Some(o.clone());
+                    i += 2;
+                }
+                None => {
+                    eprintln!("'-o' needs a file name\n{USAGE}");
+                    return 2;
+                }
+            },
+            "--check" => {
+                check = true;
+                i += 1;
+            }
+            "-h" | "-help" | "--help" => {
+                println!("{USAGE}");
+                return 0;
+            }
+            w if w.starts_with('-') && w != "-" => {
+                eprintln!("unknown option '{w}'\n{USAGE}");
+                return 2;
+            }
+            w => {
+                if deck.is_some() {
+                    eprintln!("one deck at a time: '{w}' is a second one\n{USAGE}");
+                    return 2;
+                }
+                deck = Some(w.to_string());
+                i += 1;
+            }
+        }
+    }
+    let Some(deck) = deck else {
+        eprintln!("{USAGE}");
+        return 2;
+    };
+    if check && out.is_some() {
+        eprintln!("--check writes nothing: it takes no -o\n{USAGE}");
+        return 2;
+    }
+    let text = match std::fs::read_to_string(&deck) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!(
+                "{}",
+                Diag::new(format!("cannot read the input file: {e}")).word(deck.as_str())
+            );
+            return 1;
+        }
+    };
+    let t = match translate_text(&deck, &text) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("{e}");
+            return 1;
+        }
+    };
+    for w in &t.warnings {
+        eprintln!("WARNING: {w}");
+    }
+    for n in &t.notes {
+        eprintln!("note: {n}");
+    }
+    if check {
+        for c in &t.changes {
+            println!("{deck}:{}: '{}' -> '{}'", c.line, c.old, c.new);
+        }
+        for u in &t.untranslated {
+            println!(
+                "{deck}:{}: '{}' (not translated: {})",
+                u.line, u.old, u.reason
+            );
+        }
+        let n = t.changes.len() + t.untranslated.len();
+        if n == 0 {
+            println!("{deck}: already in LAMMPS 2025 syntax");
+        } else {
+            println!("{deck}: {n} line(s) in LAMMPS 2013 syntax");
+        }
+        return i32::from(n > 0);
+    }
+    let written = match &out {
+        Some(o) if Path::new(o).is_dir() => {
+            eprintln!(
+                "{}",
+                Diag::new("this is a folder: -o takes the name of the file to write")
+                    .word(o.as_str())
+            );
+            return 1;
+        }
+        Some(o) => std::fs::write(o, &t.text).map_err(|e| (o.as_str(), e)),
+        None => {
+            let mut so = std::io::stdout().lock();
+            so.write_all(t.text.as_bytes())
+                .and_then(|_| so.flush())
+                .map_err(|e| ("standard output", e))
+        }
+    };
+    if let Err((o, e)) = written {
+        eprintln!(
+            "{}",
+            Diag::new(format!("cannot write the translation: {e}")).word(o)
+        );
+        return 1;
+    }
+    i32::from(!t.untranslated.is_empty())
 }
