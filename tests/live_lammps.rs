@@ -166,7 +166,9 @@ fn committed_reference_is_what_this_lammps_writes() {
 #[test]
 fn dump_modify_first_every_element_as_lammps() {
     let deck = std::fs::read_to_string(root().join("tests/live/dump_modify.in")).unwrap();
-    let Some((l, s)) = both("dump-modify", &deck, &[]) else { return };
+    let Some((l, s)) = both("dump-modify", &deck, &[]) else {
+        return;
+    };
     assert!(l.ok && s.ok, "{}\n{}", s.stdout, s.stderr);
     let mut names: Vec<String> = std::fs::read_dir(&l.dir)
         .unwrap()
@@ -177,7 +179,8 @@ fn dump_modify_first_every_element_as_lammps() {
     assert!(names.len() >= 4, "{names:?}");
     for n in names {
         let a = std::fs::read_to_string(l.dir.join(&n)).unwrap();
-        let b = std::fs::read_to_string(s.dir.join(&n)).unwrap_or_else(|_| panic!("sable wrote no {n}"));
+        let b = std::fs::read_to_string(s.dir.join(&n))
+            .unwrap_or_else(|_| panic!("sable wrote no {n}"));
         assert_eq!(b, a, "{n}");
     }
 }
