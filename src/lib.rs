@@ -26,6 +26,7 @@ pub mod plan;
 pub mod random;
 pub mod scales;
 pub mod sim;
+pub mod threads;
 pub mod tools;
 pub mod units;
 

@@ -15,6 +15,8 @@ struct Cli {
     echo: Echo,
     notes: Vec<String>,
     stop_after: Option<i64>,
+    /// -pk omp N
+    threads: Option<usize>,
 }
 
 const USAGE: &str = "usage: sable [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo none|screen|log|both] [-nocite] [-sf STYLE] [-pk STYLE ARGS] [-stop-after STEPS]";
@@ -28,6 +30,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
         echo: Echo::Log,
         notes: Vec::new(),
         stop_after: None,
+        threads: None,
     };
     let mut i = 0;
     let need = |i: usize, what: &str| -> Result<String, String> {
@@ -97,8 +100,27 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
                 while j < args.len() && !args[j].starts_with('-') {
                     j += 1;
                 }
-                c.notes
-                    .push(format!("-pk {s} {} ignored", args[i + 2..j].join(" ")));
+                if s == "omp" {
+                    // -pk omp N: the number of threads (0: OMP_NUM_THREADS or every core)
+                    let n = args.get(i + 2).and_then(|v| v.parse::<usize>().ok());
+                    match n {
+                        Some(0) => c.threads = None,
+                        Some(n) => c.threads = Some(n),
+                        None => {
+                            return Err(format!(
+                                "-pk omp needs a number of threads, not '{}'\n{USAGE}",
+                                args.get(i + 2).map(String::as_str).unwrap_or("")
+                            ))
+                        }
+                    }
+                    if j > i + 3 {
+                        c.notes
+                            .push(format!("-pk omp: {} ignored", args[i + 3..j].join(" ")));
+                    }
+                } else {
+                    c.notes
+                        .push(format!("-pk {s} {} ignored", args[i + 2..j].join(" ")));
+                }
                 i = j;
             }
             "-h" | "-help" | "--help" => return Err(USAGE.into()),
@@ -140,6 +162,9 @@ fn main() -> ExitCode {
     }
     let mut sim = Sim::new(out);
     sim.max_run_steps = cli.stop_after;
+    if let Some(n) = cli.threads {
+        sim.nthreads = n;
+    }
     // SIGINT/SIGTERM: stop at the end of the step, with a restart file (a second signal kills)
     let flag = sable::engine::verlet::stop_flag();
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {

@@ -8,6 +8,7 @@ use crate::atoms::Atoms;
 use crate::compute::{Compute, ComputeKind};
 use crate::domain::{Bound, Boundary, Domain, Lattice, Region};
 use crate::engine::neighbor::{NeighList, NeighSettings};
+use crate::engine::sort::AtomSort;
 use crate::error::{Diag, Origin, Result};
 use crate::fix::Fix;
 use crate::group::Groups;
@@ -58,6 +59,8 @@ pub struct Sim {
     pub pair: Option<Pair>,
     pub neigh_settings: NeighSettings,
     pub neigh: NeighList,
+    /// `atom_modify sort` and the sort schedule (LAMMPS `Atom::sort`)
+    pub sort: AtomSort,
     pub dt: f64,
     pub step: i64,
     /// elapsed time at `atime_step` (LAMMPS `update->atime`, `atimestep`)
@@ -125,6 +128,7 @@ impl Sim {
             pair: None,
             neigh_settings: NeighSettings::default(),
             neigh: NeighList::default(),
+            sort: AtomSort::default(),
             dt: units.default_dt(),
             step: 0,
             atime: 0.0,
@@ -145,7 +149,7 @@ impl Sim {
             run_first: 0,
             run_last: 0,
             running: false,
-            nthreads: 1,
+            nthreads: crate::threads::from_environment(),
             pending: Default::default(),
             virial: None,
             max_run_steps: None,

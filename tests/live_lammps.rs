@@ -184,3 +184,63 @@ fn dump_modify_first_every_element_as_lammps() {
         assert_eq!(b, a, "{n}");
     }
 }
+
+/// The ids of a dump frame, in the order of the file.
+fn dump_ids(path: &std::path::Path) -> Vec<i64> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    for l in lines.by_ref() {
+        if l.starts_with("ITEM: ATOMS") {
+            break;
+        }
+    }
+    lines
+        .map(|l| l.split_whitespace().next().unwrap().parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn atom_sort_gives_the_unsorted_dump_order_of_lammps() {
+    // a gas with setups, sorts every 1000 steps, then every 300 with a given bin size, then
+    // none; a pour with a shrink-wrapped top
+    for (deck, files, prefix) in [
+        ("sort.in", &["data.sort"][..], "sort."),
+        ("sort_pour.in", &[][..], "pour."),
+    ] {
+        let text = std::fs::read_to_string(root().join("tests/live").join(deck)).unwrap();
+        let Some((l, s)) = both(deck.trim_end_matches(".in"), &text, files) else {
+            return;
+        };
+        assert!(
+            l.ok && s.ok,
+            "{deck}: {}\n{}\n{}",
+            l.stderr,
+            s.stdout,
+            s.stderr
+        );
+        let mut steps: Vec<i64> = std::fs::read_dir(&l.dir)
+            .unwrap()
+            .filter_map(|e| {
+                let n = e.unwrap().file_name().to_string_lossy().to_string();
+                n.strip_prefix(prefix)?.strip_suffix(".dump")?.parse().ok()
+            })
+            .collect();
+        steps.sort();
+        assert!(
+            steps.len() >= 8 && *steps.last().unwrap() >= 3000,
+            "{deck}: {steps:?}"
+        );
+        let mut orders = Vec::new();
+        for step in &steps {
+            let n = format!("{prefix}{step}.dump");
+            let a = std::fs::read_to_string(l.dir.join(&n)).unwrap();
+            let b = std::fs::read_to_string(s.dir.join(&n))
+                .unwrap_or_else(|_| panic!("sable wrote no {n}"));
+            assert_eq!(b, a, "{deck}: {n}");
+            orders.push(dump_ids(&l.dir.join(&n)));
+        }
+        // both decks create their atoms in id order: frames in another order show sorts
+        let shuffled = orders.iter().filter(|o| o.windows(2).any(|w| w[0] > w[1]));
+        assert!(shuffled.count() >= 3, "{deck}: no sort seen");
+    }
+}

@@ -105,6 +105,13 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "atom map and sorting"
             ),
             cmd!(
+                "package",
+                setup::package,
+                false,
+                Partial("omp: the number of threads; other packages ignored"),
+                "accelerator package settings"
+            ),
+            cmd!(
                 "lattice",
                 setup::lattice,
                 false,
@@ -389,7 +396,6 @@ pub const NOT_YET: &[&str] = &[
     "neb",
     "neb/spin",
     "next",
-    "package",
     "pair_modify",
     "pair_write",
     "partition",

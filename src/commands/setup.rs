@@ -199,7 +199,7 @@ pub fn comm_modify(sim: &mut Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
-pub fn atom_modify(_sim: &mut Sim, a: &Args) -> Result<()> {
+pub fn atom_modify(sim: &mut Sim, a: &Args) -> Result<()> {
     let mut k = 0;
     while k < a.len() {
         match a.word(k, "a keyword")? {
@@ -208,12 +208,27 @@ pub fn atom_modify(_sim: &mut Sim, a: &Args) -> Result<()> {
                 k += 2;
             }
             "sort" => {
-                a.int_min(k + 1, 0, "the sort frequency")?;
-                a.non_negative(k + 2, "the sort bin size")?;
+                // LAMMPS Atom::modify_params: frequency (0: off) and bin size (0: half the
+                // neighbor cutoff), used by the spatial sort (src/engine/sort.rs)
+                let freq = a.int_min(k + 1, 0, "the sort frequency")?;
+                let binsize = a.non_negative(k + 2, "the sort bin size")?;
+                if sim.sort.first_group {
+                    return Err(Diag::new(
+                        "atom_modify sort and first options cannot be used together (as in LAMMPS)",
+                    )
+                    .word(a.w[k].text.clone()));
+                }
+                sim.sort.freq = freq;
+                sim.sort.binsize = binsize;
                 k += 3;
             }
             "first" => {
-                a.word(k + 1, "a group ID")?;
+                // accepted, no reordering; a group other than `all` turns sorting off, as LAMMPS
+                let g = a.word(k + 1, "a group ID")?;
+                sim.sort.first_group = g != "all";
+                if sim.sort.first_group {
+                    sim.sort.freq = 0;
+                }
                 k += 2;
             }
             "id" => {
@@ -223,6 +238,32 @@ pub fn atom_modify(_sim: &mut Sim, a: &Args) -> Result<()> {
             _ => return Err(a.unknown_keyword(k, &["map", "sort", "first", "id"])),
         }
     }
+    Ok(())
+}
+
+/// `package omp N [keywords]` sets the number of threads (0: `OMP_NUM_THREADS`, else every
+/// core), as LAMMPS's OPENMP package does (doc `package.rst`); the other packages and the omp
+/// keywords tune LAMMPS's accelerators and mean nothing for sable's one engine.
+pub fn package(sim: &mut Sim, a: &Args) -> Result<()> {
+    let style = a.choice(
+        0,
+        "a package style",
+        &["omp", "gpu", "kokkos", "intel", "opt"],
+    )?;
+    if style != "omp" {
+        sim.note_once(&format!("package {style} ignored: sable has one engine"));
+        return Ok(());
+    }
+    let n = a.int_min(
+        1,
+        0,
+        "the number of threads (0: OMP_NUM_THREADS or every core)",
+    )?;
+    sim.nthreads = if n == 0 {
+        crate::threads::from_environment()
+    } else {
+        n as usize
+    };
     Ok(())
 }
 

@@ -1,4 +1,16 @@
-//! Pair forces over the neighbor list (LAMMPS `PairGran*::compute`).
+//! Pair forces over the neighbor list (LAMMPS `PairGran*::compute`), in three passes that give
+//! the same bits whatever the number of threads:
+//!
+//! 1. **contacts**, in parallel over fixed chunks of the list: which listed pairs touch
+//!    (`rsq < radsum^2`; the shear history of the others is reset, as LAMMPS does), then the
+//!    contact law on the touching ones only, four at a time in SIMD lanes where the law has a
+//!    lane kernel ([`crate::pair::lanes`]). Each pair's force and torque go to its own slot.
+//! 2. **gather**, in parallel over atoms: each atom sums the slots of its pairs in list order,
+//!    which is the order in which the one-loop scatter `f[i] += F; f[j] -= F` over the half list
+//!    adds them (the pairs where the atom is `j` come first: their `i` is smaller). So the
+//!    result does not depend on how the work is split, and equals the serial loop to the bit.
+//! 3. **virial**, serially and only on the steps whose output reads a pressure or a per-atom
+//!    stress (LAMMPS `vflag`), in list order.
 //!
 //! Each listed pair is evaluated once; the force on `j` is minus the force on `i` (the result of
 //! LAMMPS's `newton off` double evaluation of ghost pairs is the same up to round-off).
@@ -6,8 +18,15 @@
 use crate::atoms::Atoms;
 use crate::engine::neighbor::NeighList;
 use crate::pair::gran::{self, Bodies, GranParams};
+use crate::pair::lanes::{self, Contacts, LaneLaw};
 use crate::pair::GranLaw;
 use crate::plan::Plan;
+use rayon::prelude::*;
+
+/// Pairs per work item of pass 1 and atoms per work item of pass 2: large enough that the
+/// scheduling cost is small, small enough for two threads to balance.
+const PAIR_CHUNK: usize = 2048;
+const ATOM_CHUNK: usize = 1024;
 
 /// Which virials the pair loop sums on this step (LAMMPS `vflag_global`, `vflag_atom`): the
 /// global one for a printed pressure, the per-atom one for a dumped `compute stress/atom`.
@@ -24,21 +43,50 @@ impl Virial<'_> {
     }
 }
 
+/// Per-pair results of pass 1, kept between steps to avoid reallocating.
+#[derive(Clone, Debug, Default)]
+pub struct PairSlots {
+    /// per listed pair k: `k + 1` where the pair touches on this step, else 0, the index of a
+    /// slot that stays zero (so the gather adds it without a branch: adding +0.0 to a sum that
+    /// starts at +0.0 changes no bit)
+    pub slot: Vec<u32>,
+    /// force on i, per slot (slot 0 is zero; only touching pairs' slots are written)
+    pub f: Vec<[f64; 3]>,
+    /// LAMMPS's `tor1..3`: the torque on i is `-radi * tor`, on j `-radj * tor`
+    pub tor: Vec<[f64; 3]>,
+}
+
 /// Clear forces and torques (LAMMPS `Verlet::force_clear`).
 pub fn clear(atoms: &mut Atoms, rotation: bool) {
-    for f in &mut atoms.f {
-        *f = Default::default();
-    }
+    atoms.f.fill(Default::default());
     if rotation {
-        for t in &mut atoms.torque {
-            *t = Default::default();
-        }
+        atoms.torque.fill(Default::default());
     }
 }
 
-/// Accumulate pair forces. `update` is false on the setup force call: the shear history is then
-/// not incremented (LAMMPS `shearupdate`). `virial` asks for the pair virial (global and/or per
-/// atom), only on the steps whose output reads it.
+/// One work item of pass 1: the first pair index, and the chunk's slices of the slot indices,
+/// forces, torques and shear history.
+type Chunk<'a> = (
+    usize,
+    &'a mut [u32],
+    &'a mut [[f64; 3]],
+    &'a mut [[f64; 3]],
+    Option<&'a mut [[f64; 3]]>,
+);
+
+/// What pass 1 evaluates for a touching pair.
+#[derive(Clone, Copy)]
+enum Kernel {
+    /// a lane kernel (`pair::lanes`)
+    Lanes(LaneLaw),
+    /// `gran/hooke` with friction: the scalar kernel, contact by contact
+    Hooke,
+}
+
+/// Accumulate pair forces into `atoms.f` and `atoms.torque` (which the caller has cleared).
+/// `update` is false on the setup force call: the shear history is then not incremented
+/// (LAMMPS `shearupdate`). `virial` asks for the pair virial (global and/or per atom), only on
+/// the steps whose output reads it.
 pub fn pair_compute(
     plan: &Plan,
     nl: &mut NeighList,
@@ -49,150 +97,212 @@ pub fn pair_compute(
 ) {
     let Some((law, p)) = plan.pair else { return };
     let rot = plan.rotation;
-    if !plan.pair_tangential {
-        let hertz = law == GranLaw::HertzHistory;
-        let f = |c: &Bodies, radsum, _h: &mut [f64; 3]| normal_only(&p, c, radsum, hertz);
-        pair_loop(nl, atoms, f, false, virial);
-        return;
+    let kernel = if !plan.pair_tangential {
+        Kernel::Lanes(LaneLaw::NormalOnly {
+            hertz: law == GranLaw::HertzHistory,
+        })
+    } else {
+        match law {
+            GranLaw::Hooke => Kernel::Hooke,
+            GranLaw::HookeHistory => Kernel::Lanes(LaneLaw::History { hertz: false }),
+            GranLaw::HertzHistory => Kernel::Lanes(LaneLaw::History { hertz: true }),
+        }
+    };
+    let torques = rot && plan.pair_tangential;
+    let npairs = nl.npairs();
+    if nl.offsets.len() < atoms.len() + 1 {
+        return; // no list yet (no atoms when it was built)
     }
-    match law {
-        GranLaw::Hooke => {
-            let f = |c: &Bodies, radsum, _h: &mut [f64; 3]| gran::hooke(&p, c, radsum);
-            pair_loop(nl, atoms, f, rot, virial)
-        }
-        GranLaw::HookeHistory => {
-            let f = |c: &Bodies, radsum, h: &mut [f64; 3]| {
-                gran::hooke_history(&p, c, radsum, h, update, dt)
-            };
-            pair_loop(nl, atoms, f, rot, virial)
-        }
-        GranLaw::HertzHistory => {
-            let f = |c: &Bodies, radsum, h: &mut [f64; 3]| {
-                gran::hertz_history(&p, c, radsum, false, h, update, dt)
-            };
-            pair_loop(nl, atoms, f, rot, virial)
-        }
-    }
-}
+    let slots = &mut nl.slots;
+    slots.slot.resize(npairs, 0);
+    slots.f.resize(npairs + 1, [0.0; 3]);
+    slots.tor.resize(npairs + 1, [0.0; 3]);
 
-/// Normal force only (frictionless contacts): spring and damping, no history, no torque;
-/// `hertz` scales it by sqrt(overlap * reff) as gran/hertz/history.
-#[inline(always)]
-fn normal_only(p: &GranParams, c: &Bodies, radsum: f64, hertz: bool) -> gran::Effect {
-    let r = c.rsq.sqrt();
-    let rinv = 1.0 / r;
-    let rsqinv = 1.0 / c.rsq;
-    let [dx, dy, dz] = c.del;
-    let vnnr = (c.vi[0] - c.vj[0]) * dx + (c.vi[1] - c.vj[1]) * dy + (c.vi[2] - c.vj[2]) * dz;
-    let damp = c.meff * p.gamman * vnnr * rsqinv;
-    let mut ccel = p.kn * (radsum - r) * rinv - damp;
-    if hertz {
-        ccel *= ((radsum - r) * c.radi * c.radj / radsum).sqrt();
-    }
-    if p.limit_damping && ccel < 0.0 {
-        ccel = 0.0;
-    }
-    gran::Effect {
-        f: [dx * ccel, dy * ccel, dz * ccel],
-        tor: [0.0; 3],
-    }
-}
-
-#[inline(always)]
-fn pair_loop(
-    nl: &mut NeighList,
-    atoms: &mut Atoms,
-    mut law: impl FnMut(&Bodies, f64, &mut [f64; 3]) -> gran::Effect,
-    rotation: bool,
-    mut virial: Virial<'_>,
-) {
-    let n = atoms.len();
-    let mut dummy = [0.0; 3];
-    let has_hist = nl.history.is_some();
-    for i in 0..n.min(nl.offsets.len().saturating_sub(1)) {
-        let xi = atoms.x[i];
-        let radi = atoms.radius[i];
-        let mi = atoms.rmass[i];
-        for k in nl.offsets[i] as usize..nl.offsets[i + 1] as usize {
-            let j = nl.j[k] as usize;
-            let s = nl.shift_vec[nl.shift[k] as usize];
-            let xj = atoms.x[j];
-            let del = [
-                xi.x - (xj.x + s[0]),
-                xi.y - (xj.y + s[1]),
-                xi.z - (xj.z + s[2]),
-            ];
-            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-            let radj = atoms.radius[j];
-            let radsum = radi + radj;
-            if rsq >= radsum * radsum {
-                if has_hist {
-                    nl.history.as_mut().unwrap()[k] = [0.0; 3];
-                }
-                continue;
-            }
-            let mj = atoms.rmass[j];
-            let (vi, vj) = (atoms.v[i], atoms.v[j]);
-            let (wi, wj) = if rotation {
-                (atoms.omega[i], atoms.omega[j])
+    // pass 1: contacts, chunk by chunk
+    {
+        let ctx = Contacts {
+            x: &atoms.x,
+            v: &atoms.v,
+            omega: &atoms.omega,
+            radius: &atoms.radius,
+            rmass: &atoms.rmass,
+            pi: &nl.pi,
+            j: &nl.j,
+            shift: &nl.shift,
+            shift_vec: &nl.shift_vec,
+            rotation: rot,
+        };
+        let mut hist_rest: &mut [[f64; 3]] = match nl.history.as_mut() {
+            Some(h) => h.as_mut_slice(),
+            None => &mut [],
+        };
+        let has_hist = !hist_rest.is_empty();
+        let mut items = Vec::with_capacity(npairs.div_ceil(PAIR_CHUNK));
+        let chunks = slots
+            .slot
+            .chunks_mut(PAIR_CHUNK)
+            .zip(slots.f[1..].chunks_mut(PAIR_CHUNK))
+            .zip(slots.tor[1..].chunks_mut(PAIR_CHUNK));
+        for (c, ((touch, f), tor)) in chunks.enumerate() {
+            let h = if has_hist {
+                let (a, b) = std::mem::take(&mut hist_rest).split_at_mut(touch.len());
+                hist_rest = b;
+                Some(a)
             } else {
-                Default::default()
+                None
             };
-            let c = Bodies {
-                del,
-                rsq,
-                radi,
-                radj,
-                vi: [vi.x, vi.y, vi.z],
-                vj: [vj.x, vj.y, vj.z],
-                omegai: [wi.x, wi.y, wi.z],
-                omegaj: [wj.x, wj.y, wj.z],
-                meff: mi * mj / (mi + mj),
-            };
-            let h = match nl.history.as_mut() {
-                Some(h) => &mut h[k],
-                None => &mut dummy,
-            };
-            let e = law(&c, radsum, h);
-            if virial.wanted() {
-                // LAMMPS ev_tally_xyz: v = del (x) F, half to each atom of the pair
-                let w = [
-                    del[0] * e.f[0],
-                    del[1] * e.f[1],
-                    del[2] * e.f[2],
-                    del[0] * e.f[1],
-                    del[0] * e.f[2],
-                    del[1] * e.f[2],
-                ];
-                if let Some(v) = virial.global.as_deref_mut() {
-                    for k in 0..6 {
-                        v[k] += w[k];
-                    }
+            items.push((c * PAIR_CHUNK, touch, f, tor, h));
+        }
+        let work = |(base, touch, f, tor, h): Chunk<'_>| {
+            let mut h = h;
+            let ks = lanes::classify(&ctx, base, touch, h.as_deref_mut());
+            match kernel {
+                Kernel::Lanes(law) => {
+                    lanes::evaluate(&ctx, law, &p, base, &ks, f, tor, h, update, dt)
                 }
-                if let Some(va) = virial.peratom.as_deref_mut() {
-                    for k in 0..6 {
-                        va[i][k] += 0.5 * w[k];
-                        va[j][k] += 0.5 * w[k];
-                    }
+                Kernel::Hooke => hooke_scalar(&ctx, &p, base, &ks, f, tor),
+            }
+        };
+        if crate::threads::split(npairs, PAIR_CHUNK) {
+            items.into_par_iter().for_each(work);
+        } else {
+            items.into_iter().for_each(work);
+        }
+    }
+
+    // pass 2: gather, atom by atom, in list order
+    gather(nl, atoms, torques);
+
+    // pass 3: virial, in list order
+    if virial.wanted() {
+        tally_virial(nl, atoms, virial);
+    }
+}
+
+/// `gran/hooke` (tangential damping without history) through the scalar kernel.
+fn hooke_scalar(
+    ctx: &Contacts<'_>,
+    p: &GranParams,
+    base: usize,
+    ks: &[u32],
+    f: &mut [[f64; 3]],
+    tor: &mut [[f64; 3]],
+) {
+    for &k in ks {
+        let k = k as usize;
+        let c: Bodies = ctx.bodies(k);
+        let radsum = c.radi + c.radj;
+        let e = gran::hooke(p, &c, radsum);
+        f[k - base] = e.f;
+        tor[k - base] = e.tor;
+    }
+}
+
+/// Pass 2: each atom adds the slots of its pairs in list order (`nl.jpairs` first: the pairs
+/// where it is `j`, with smaller `k`; then its own range as `i`), from a zero start as the
+/// serial loop after `force_clear`.
+fn gather(nl: &NeighList, atoms: &mut Atoms, torques: bool) {
+    let slots = &nl.slots;
+    let radius = &atoms.radius;
+    let n = atoms.len();
+    let body = |a0: usize, f: &mut [crate::atoms::V3], t: &mut [crate::atoms::V3]| {
+        for (da, fa) in f.iter_mut().enumerate() {
+            let a = a0 + da;
+            let (mut sx, mut sy, mut sz) = (0.0, 0.0, 0.0);
+            let (mut tx, mut ty, mut tz) = (0.0, 0.0, 0.0);
+            let ra = radius[a];
+            let js = &nl.jpairs[nl.jpairs_off[a] as usize..nl.jpairs_off[a + 1] as usize];
+            // open pairs read the zero slot 0: no branch
+            for &k in js {
+                let k = slots.slot[k as usize] as usize;
+                let e = slots.f[k];
+                sx -= e[0];
+                sy -= e[1];
+                sz -= e[2];
+                if torques {
+                    let q = slots.tor[k];
+                    tx -= ra * q[0];
+                    ty -= ra * q[1];
+                    tz -= ra * q[2];
                 }
             }
-            let fi = &mut atoms.f[i];
-            fi.x += e.f[0];
-            fi.y += e.f[1];
-            fi.z += e.f[2];
-            let fj = &mut atoms.f[j];
-            fj.x -= e.f[0];
-            fj.y -= e.f[1];
-            fj.z -= e.f[2];
-            if rotation {
-                let ti = &mut atoms.torque[i];
-                ti.x -= radi * e.tor[0];
-                ti.y -= radi * e.tor[1];
-                ti.z -= radi * e.tor[2];
-                let tj = &mut atoms.torque[j];
-                tj.x -= radj * e.tor[0];
-                tj.y -= radj * e.tor[1];
-                tj.z -= radj * e.tor[2];
+            for k in nl.offsets[a] as usize..nl.offsets[a + 1] as usize {
+                let k = slots.slot[k] as usize;
+                let e = slots.f[k];
+                sx += e[0];
+                sy += e[1];
+                sz += e[2];
+                if torques {
+                    let q = slots.tor[k];
+                    tx -= ra * q[0];
+                    ty -= ra * q[1];
+                    tz -= ra * q[2];
+                }
+            }
+            fa.x += sx;
+            fa.y += sy;
+            fa.z += sz;
+            if torques {
+                let ta = &mut t[da];
+                ta.x += tx;
+                ta.y += ty;
+                ta.z += tz;
+            }
+        }
+    };
+    let f = &mut atoms.f;
+    let t = &mut atoms.torque;
+    if crate::threads::split(n, ATOM_CHUNK) {
+        if torques {
+            f.par_chunks_mut(ATOM_CHUNK)
+                .zip(t.par_chunks_mut(ATOM_CHUNK))
+                .enumerate()
+                .for_each(|(c, (f, t))| body(c * ATOM_CHUNK, f, t));
+        } else {
+            f.par_chunks_mut(ATOM_CHUNK)
+                .enumerate()
+                .for_each(|(c, f)| body(c * ATOM_CHUNK, f, &mut []));
+        }
+    } else if torques {
+        body(0, f, t);
+    } else {
+        body(0, f, &mut []);
+    }
+}
+
+/// Pass 3: LAMMPS `ev_tally_xyz`: v = del (x) F for each touching pair, half to each atom.
+fn tally_virial(nl: &NeighList, atoms: &Atoms, mut virial: Virial<'_>) {
+    let slots = &nl.slots;
+    for k in 0..nl.npairs() {
+        if slots.slot[k] == 0 {
+            continue;
+        }
+        let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
+        let s = nl.shift_vec[nl.shift[k] as usize];
+        let (xi, xj) = (atoms.x[i], atoms.x[j]);
+        let del = [
+            xi.x - (xj.x + s[0]),
+            xi.y - (xj.y + s[1]),
+            xi.z - (xj.z + s[2]),
+        ];
+        let e = slots.f[k + 1];
+        let w = [
+            del[0] * e[0],
+            del[1] * e[1],
+            del[2] * e[2],
+            del[0] * e[1],
+            del[0] * e[2],
+            del[1] * e[2],
+        ];
+        if let Some(v) = virial.global.as_deref_mut() {
+            for m in 0..6 {
+                v[m] += w[m];
+            }
+        }
+        if let Some(va) = virial.peratom.as_deref_mut() {
+            for m in 0..6 {
+                va[i][m] += 0.5 * w[m];
+                va[j][m] += 0.5 * w[m];
             }
         }
     }

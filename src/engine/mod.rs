@@ -1,5 +1,7 @@
-//! The DEM engine: neighbor list, pair forces, and the velocity-Verlet run loop.
+//! The DEM engine: neighbor list, pair forces, spatial sort of the atoms, and the
+//! velocity-Verlet run loop.
 
 pub mod force;
 pub mod neighbor;
+pub mod sort;
 pub mod verlet;

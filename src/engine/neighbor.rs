@@ -9,7 +9,69 @@
 use crate::atoms::{Atoms, V3};
 use crate::domain::Domain;
 use crate::error::{Diag, Result};
+use rayon::prelude::*;
 use std::collections::HashMap;
+
+/// Atom ids to indices of the previous build: a table when ids are dense (the usual case), a
+/// hash map otherwise.
+enum TagIndex {
+    Dense(Vec<u32>),
+    Sparse(HashMap<i64, u32>),
+}
+
+impl TagIndex {
+    fn new(tags: &[i64]) -> TagIndex {
+        let max = tags.iter().copied().max().unwrap_or(0);
+        let min = tags.iter().copied().min().unwrap_or(0);
+        if min >= 0 && (max as usize) < 4 * tags.len() + 1024 {
+            let mut t = vec![u32::MAX; max as usize + 1];
+            for (i, &g) in tags.iter().enumerate() {
+                t[g as usize] = i as u32;
+            }
+            TagIndex::Dense(t)
+        } else {
+            TagIndex::Sparse(
+                tags.iter()
+                    .enumerate()
+                    .map(|(i, &g)| (g, i as u32))
+                    .collect(),
+            )
+        }
+    }
+    fn get(&self, tag: i64) -> Option<usize> {
+        match self {
+            TagIndex::Dense(t) => t
+                .get(usize::try_from(tag).ok()?)
+                .filter(|&&i| i != u32::MAX)
+                .map(|&i| i as usize),
+            TagIndex::Sparse(m) => m.get(&tag).map(|&i| i as usize),
+        }
+    }
+}
+
+/// The list of the previous build, to carry shear history by atom ids.
+struct OldList<'a> {
+    offsets: &'a [u32],
+    j: &'a [u32],
+    h: &'a [[f64; 3]],
+    index: TagIndex,
+}
+
+impl OldList<'_> {
+    /// The shear of pair (ti, tj) in the old list, negated when it was listed as (tj, ti).
+    fn find(&self, ti: i64, tj: i64) -> Option<[f64; 3]> {
+        let (oi, oj) = (self.index.get(ti)?, self.index.get(tj)?);
+        let row = |a: usize, b: usize| {
+            (self.offsets[a] as usize..self.offsets[a + 1] as usize)
+                .find(|&k| self.j[k] as usize == b)
+                .map(|k| self.h[k])
+        };
+        if let Some(s) = row(oi, oj) {
+            return Some(s);
+        }
+        row(oj, oi).map(|s| [-s[0], -s[1], -s[2]])
+    }
+}
 
 /// `neighbor SKIN bin` and `neigh_modify delay/every/check/once`.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,6 +126,13 @@ pub struct NeighList {
     pub built: bool,
     /// pair history read from a restart file, (tag_i, tag_j, shear), used at the next build
     pub restored: Vec<(i64, i64, [f64; 3])>,
+    /// `i` of each listed pair (the CSR row, for work split by pairs)
+    pub pi: Vec<u32>,
+    /// the pairs where each atom is `j`, in list order: `jpairs[jpairs_off[a]..jpairs_off[a+1]]`
+    pub jpairs_off: Vec<u32>,
+    pub jpairs: Vec<u32>,
+    /// per-pair results of the force passes (engine::force)
+    pub slots: crate::engine::force::PairSlots,
 }
 
 impl NeighList {
@@ -83,11 +152,12 @@ impl NeighList {
                 return true;
             }
             let trigger = 0.25 * self.skin * self.skin;
-            let moved = atoms
-                .x
-                .iter()
-                .zip(&self.xhold)
-                .any(|(x, h)| (x - h).norm_squared() > trigger);
+            let far = |(x, h): (&V3, &V3)| (x - h).norm_squared() > trigger;
+            let moved = if crate::threads::split(atoms.len(), 4096) {
+                atoms.x.par_iter().zip(&self.xhold).any(far)
+            } else {
+                atoms.x.iter().zip(&self.xhold).any(far)
+            };
             if moved && self.ago == s.delay.max(s.every) {
                 self.ndanger += 1;
             }
@@ -121,27 +191,6 @@ impl NeighList {
                 )));
             }
         }
-        // carry history: old pairs (by tags) with non-zero shear
-        let carried: HashMap<(i64, i64), [f64; 3]> = match &self.history {
-            Some(h) if with_history && self.built => {
-                let tags = &self.tag_hold;
-                let mut m = HashMap::new();
-                for i in 0..self.offsets.len().saturating_sub(1) {
-                    for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
-                        if h[k] != [0.0; 3] {
-                            m.insert((tags[i], tags[self.j[k] as usize]), h[k]);
-                        }
-                    }
-                }
-                m
-            }
-            _ => HashMap::new(),
-        };
-        let mut carried = carried;
-        for (ti, tj, s) in self.restored.drain(..) {
-            carried.insert((ti, tj), s);
-        }
-
         for (s, v) in self.shift_vec.iter_mut().enumerate() {
             let sx = (s / 9) as f64 - 1.0;
             let sy = ((s / 3) % 3) as f64 - 1.0;
@@ -190,19 +239,19 @@ impl NeighList {
             };
         }
         let nbins = nb[0] * nb[1] * nb[2];
-        let bin_of = |p: &V3| -> [usize; 3] {
-            let mut c = [0usize; 3];
+        let bin_of = |p: &V3| -> [u32; 3] {
+            let mut c = [0u32; 3];
             for d in 0..3 {
                 let t = ((p[d] - lo[d]) * inv[d]).floor();
-                c[d] = (t.max(0.0) as usize).min(nb[d] - 1);
+                c[d] = (t.max(0.0) as usize).min(nb[d] - 1) as u32;
             }
             c
         };
         let flat = |c: [usize; 3]| (c[2] * nb[1] + c[1]) * nb[0] + c[0];
         let mut count = vec![0u32; nbins + 1];
-        let cells: Vec<[usize; 3]> = atoms.x.iter().map(bin_of).collect();
+        let cells: Vec<[u32; 3]> = atoms.x.iter().map(bin_of).collect();
         for c in &cells {
-            count[flat(*c) + 1] += 1;
+            count[flat(c.map(|v| v as usize)) + 1] += 1;
         }
         for b in 0..nbins {
             count[b + 1] += count[b];
@@ -211,13 +260,15 @@ impl NeighList {
         let mut fill = count;
         let mut sorted = vec![0u32; n];
         for (i, c) in cells.iter().enumerate() {
-            let b = flat(*c);
+            let b = flat(c.map(|v| v as usize));
             sorted[fill[b] as usize] = i as u32;
             fill[b] += 1;
         }
-        // distinct neighbor bin coordinates per dimension
-        let neigh_coords = |d: usize, c: usize| -> Vec<usize> {
-            let mut v = Vec::with_capacity(3);
+        // the distinct neighbor bin coordinates of coordinate c along d (-1, 0, +1; wrapped
+        // in periodic dimensions, dropped beyond a fixed face), at most 3
+        let neigh_coords = |d: usize, c: usize| -> ([usize; 3], usize) {
+            let mut v = [0usize; 3];
+            let mut m = 0;
             for off in [-1i64, 0, 1] {
                 let mut k = c as i64 + off;
                 if domain.periodic(d) {
@@ -225,76 +276,160 @@ impl NeighList {
                 } else if k < 0 || k >= nb[d] as i64 {
                     continue;
                 }
-                if !v.contains(&(k as usize)) {
-                    v.push(k as usize);
+                if !v[..m].contains(&(k as usize)) {
+                    v[m] = k as usize;
+                    m += 1;
                 }
             }
-            v
+            (v, m)
         };
 
         let half = [0.5 * prd.x, 0.5 * prd.y, 0.5 * prd.z];
         let periodic = [domain.periodic(0), domain.periodic(1), domain.periodic(2)];
-        self.offsets.clear();
-        self.offsets.reserve(n + 1);
-        self.j.clear();
-        self.shift.clear();
-        self.offsets.push(0);
-        for i in 0..n {
-            let xi = atoms.x[i];
-            let ri = atoms.radius[i];
-            let c = cells[i];
-            let (bx, by, bz) = (
-                neigh_coords(0, c[0]),
-                neigh_coords(1, c[1]),
-                neigh_coords(2, c[2]),
-            );
-            for &z in &bz {
-                for &y in &by {
-                    for &x in &bx {
-                        let b = flat([x, y, z]);
-                        for &jj in &sorted[start[b] as usize..start[b + 1] as usize] {
-                            let j = jj as usize;
-                            if j <= i {
-                                continue;
-                            }
-                            let xj = atoms.x[j];
-                            let mut s = [0i32; 3];
-                            let mut del = [xi.x - xj.x, xi.y - xj.y, xi.z - xj.z];
-                            for d in 0..3 {
-                                if periodic[d] {
-                                    if del[d] > half[d] {
-                                        s[d] = 1;
-                                        del[d] -= prd[d];
-                                    } else if del[d] < -half[d] {
-                                        s[d] = -1;
-                                        del[d] += prd[d];
+        // the pairs of atoms lo..hi, in the order the serial loop finds them
+        let rows = |lo_i: usize, hi_i: usize| -> (Vec<u32>, Vec<u32>, Vec<u8>) {
+            let mut cnt = Vec::with_capacity(hi_i - lo_i);
+            let mut js = Vec::with_capacity(8 * (hi_i - lo_i));
+            let mut sh = Vec::with_capacity(8 * (hi_i - lo_i));
+            for i in lo_i..hi_i {
+                let before = js.len();
+                let xi = atoms.x[i];
+                let ri = atoms.radius[i];
+                let c = cells[i];
+                let (bx, mx) = neigh_coords(0, c[0] as usize);
+                let (by, my) = neigh_coords(1, c[1] as usize);
+                let (bz, mz) = neigh_coords(2, c[2] as usize);
+                for &z in &bz[..mz] {
+                    for &y in &by[..my] {
+                        for &x in &bx[..mx] {
+                            let b = flat([x, y, z]);
+                            for &jj in &sorted[start[b] as usize..start[b + 1] as usize] {
+                                let j = jj as usize;
+                                if j <= i {
+                                    continue;
+                                }
+                                let xj = atoms.x[j];
+                                let mut s = [0i32; 3];
+                                let mut del = [xi.x - xj.x, xi.y - xj.y, xi.z - xj.z];
+                                for d in 0..3 {
+                                    if periodic[d] {
+                                        if del[d] > half[d] {
+                                            s[d] = 1;
+                                            del[d] -= prd[d];
+                                        } else if del[d] < -half[d] {
+                                            s[d] = -1;
+                                            del[d] += prd[d];
+                                        }
                                     }
                                 }
-                            }
-                            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-                            let cutij = ri + atoms.radius[j] + skin;
-                            if rsq <= cutij * cutij {
-                                self.j.push(jj);
-                                self.shift.push(shift_index(s));
+                                let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+                                let cutij = ri + atoms.radius[j] + skin;
+                                if rsq <= cutij * cutij {
+                                    js.push(jj);
+                                    sh.push(shift_index(s));
+                                }
                             }
                         }
                     }
                 }
+                cnt.push((js.len() - before) as u32);
             }
-            self.offsets.push(self.j.len() as u32);
+            (cnt, js, sh)
+        };
+        const ROWS: usize = 1024;
+        let parts: Vec<(Vec<u32>, Vec<u32>, Vec<u8>)> = if crate::threads::split(n, ROWS) {
+            (0..n.div_ceil(ROWS))
+                .into_par_iter()
+                .map(|c| rows(c * ROWS, ((c + 1) * ROWS).min(n)))
+                .collect()
+        } else {
+            vec![rows(0, n)]
+        };
+        let old_offsets = std::mem::take(&mut self.offsets);
+        let old_j = std::mem::take(&mut self.j);
+        let old_hist = self.history.take();
+        self.offsets.reserve(n + 1);
+        self.offsets.push(0);
+        let total: usize = parts.iter().map(|p| p.1.len()).sum();
+        self.j.reserve(total);
+        self.shift.clear();
+        self.shift.reserve(total);
+        for (cnt, js, sh) in parts {
+            for c in cnt {
+                let last = *self.offsets.last().unwrap();
+                self.offsets.push(last + c);
+            }
+            self.j.extend_from_slice(&js);
+            self.shift.extend_from_slice(&sh);
+        }
+        let np = self.j.len();
+        self.pi.clear();
+        self.pi.reserve(np);
+        for i in 0..n {
+            let m = (self.offsets[i + 1] - self.offsets[i]) as usize;
+            self.pi.extend(std::iter::repeat_n(i as u32, m));
+        }
+        // the pairs of each atom as j, in list order (a counting sort of j)
+        self.jpairs_off.clear();
+        self.jpairs_off.resize(n + 1, 0);
+        for &j in &self.j {
+            self.jpairs_off[j as usize + 1] += 1;
+        }
+        for a in 0..n {
+            self.jpairs_off[a + 1] += self.jpairs_off[a];
+        }
+        self.jpairs.clear();
+        self.jpairs.resize(np, 0);
+        {
+            let mut fill = self.jpairs_off.clone();
+            for (k, &j) in self.j.iter().enumerate() {
+                self.jpairs[fill[j as usize] as usize] = k as u32;
+                fill[j as usize] += 1;
+            }
         }
 
+        // carry the shear history of pairs listed before, found by atom ids
         self.history = if with_history {
-            let mut h = vec![[0.0; 3]; self.j.len()];
-            if !carried.is_empty() {
-                for i in 0..n {
-                    for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
-                        let (ti, tj) = (atoms.tag[i], atoms.tag[self.j[k] as usize]);
-                        if let Some(s) = carried.get(&(ti, tj)) {
-                            h[k] = *s;
-                        } else if let Some(s) = carried.get(&(tj, ti)) {
-                            h[k] = [-s[0], -s[1], -s[2]];
+            let mut h = vec![[0.0; 3]; np];
+            let restored = std::mem::take(&mut self.restored);
+            if let (Some(oh), true) = (&old_hist, self.built) {
+                let old = OldList {
+                    offsets: &old_offsets,
+                    j: &old_j,
+                    h: oh,
+                    index: TagIndex::new(&self.tag_hold),
+                };
+                let (tags, offsets, js) = (&atoms.tag, &self.offsets, &self.j);
+                let carry = |(c, hc): (usize, &mut [[f64; 3]])| {
+                    let k0 = c * PAIRS;
+                    for (dk, s) in hc.iter_mut().enumerate() {
+                        let k = k0 + dk;
+                        let i = self.pi[k] as usize;
+                        debug_assert!(k >= offsets[i] as usize);
+                        if let Some(v) = old.find(tags[i], tags[js[k] as usize]) {
+                            *s = v;
                         }
+                    }
+                };
+                const PAIRS: usize = 4096;
+                if crate::threads::split(np, PAIRS) {
+                    h.par_chunks_mut(PAIRS).enumerate().for_each(carry);
+                } else {
+                    h.chunks_mut(PAIRS).enumerate().for_each(carry);
+                }
+            }
+            if !restored.is_empty() {
+                let m: HashMap<(i64, i64), [f64; 3]> =
+                    restored.into_iter().map(|(a, b, s)| ((a, b), s)).collect();
+                for k in 0..np {
+                    let (ti, tj) = (
+                        atoms.tag[self.pi[k] as usize],
+                        atoms.tag[self.j[k] as usize],
+                    );
+                    if let Some(s) = m.get(&(ti, tj)) {
+                        h[k] = *s;
+                    } else if let Some(s) = m.get(&(tj, ti)) {
+                        h[k] = [-s[0], -s[1], -s[2]];
                     }
                 }
             }

@@ -44,6 +44,14 @@ pub struct RunSpec {
 pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     let plan = Plan::new(sim);
     check(sim)?;
+    let threads = crate::threads::ensure(sim.nthreads);
+    if threads != sim.nthreads {
+        sim.note_once(&format!(
+            "{} threads asked for; sable keeps the {threads} of its first run",
+            sim.nthreads
+        ));
+        sim.nthreads = threads;
+    }
     sim.run_first = sim.step;
     sim.run_last = sim.step + spec.nsteps;
     sim.running = true;
@@ -59,7 +67,7 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     };
     sim.run_last = sim.step + nsteps;
     let stop = stop_flag();
-    let r = (|| -> Result<f64> {
+    let r = crate::threads::run_in_pool(|| -> Result<f64> {
         setup(sim, &plan)?;
         sim.timers = Default::default();
         let t0 = Instant::now();
@@ -76,7 +84,7 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         }
         progress.done();
         Ok(t0.elapsed().as_secs_f64())
-    })();
+    });
     sim.running = false;
     // fold the elapsed steps into the simulated time (LAMMPS Update::update_time)
     sim.atime = sim.time();
@@ -89,7 +97,7 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         let line = format!(
             "Loop time of {} on {} procs for {} steps with {} atoms\n",
             crate::input::expr::c_format("%.6g", loop_time).unwrap_or_default(),
-            sim.nthreads,
+            1,
             nsteps,
             sim.atoms.len()
         );
@@ -127,6 +135,8 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
     if let Some(keep) = domain.keep_mask(&sim.atoms) {
         sim.atoms.retain(&keep);
     }
+    // spatial sort at setup and from the due step on (LAMMPS: after exchange, before borders)
+    crate::engine::sort::at_rebuild(sim)?;
     let t1 = Instant::now();
     sim.timers.comm += (t1 - t).as_secs_f64();
     let domain = sim.domain.as_ref().unwrap();
@@ -317,13 +327,25 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
 /// radius in one step (beyond that, contacts are crossed rather than resolved).
 fn check_stable(sim: &Sim) -> Result<()> {
     let dt = sim.dt;
-    for i in 0..sim.atoms.len() {
-        let v = sim.atoms.v[i];
-        let x = sim.atoms.x[i];
-        let r = sim.atoms.radius[i];
+    let a = &sim.atoms;
+    let bad = |i: usize| {
+        let (v, x, r) = (a.v[i], a.x[i], a.radius[i]);
         let finite = (v.x + v.y + v.z + x.x + x.y + x.z).is_finite();
-        let step_len = v.norm() * dt;
-        if !finite || (r > 0.0 && step_len > r) {
+        !finite || (r > 0.0 && v.norm() * dt > r)
+    };
+    let first = if crate::threads::split(a.len(), 4096) {
+        use rayon::prelude::*;
+        (0..a.len()).into_par_iter().find_first(|&i| bad(i))
+    } else {
+        (0..a.len()).find(|&i| bad(i))
+    };
+    if let Some(i) = first {
+        {
+            let v = sim.atoms.v[i];
+            let x = sim.atoms.x[i];
+            let r = sim.atoms.radius[i];
+            let finite = (v.x + v.y + v.z + x.x + x.y + x.z).is_finite();
+            let step_len = v.norm() * dt;
             let what = if finite {
                 format!(
                     "moved {} in one step, more than its radius {} (speed {})",

@@ -5,7 +5,7 @@
 //! I = 0.4 m R^2 for a solid sphere (`disc`: 0.5 m R^2, 2-d only). The divisions are written as
 //! LAMMPS writes them (`dtfm = dtf / m`, `dtirotate = dtfrotate / (R^2 m)`) to agree to the bit.
 
-use crate::atoms::Atoms;
+use crate::atoms::{Atoms, V3};
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
 
@@ -45,49 +45,69 @@ impl NveSphere {
         Ok(NveSphere { inertia })
     }
 
-    /// Half-kick of atom i: v += dtf/m F, omega += dtf/(I/(m R^2)) T / (m R^2).
-    #[inline(always)]
-    fn kick(atoms: &mut Atoms, i: usize, dtf: f64, dtfrotate: f64, rotate: bool) {
-        let dtfm = dtf / atoms.rmass[i];
-        let (v, f) = (&mut atoms.v[i], &atoms.f[i]);
-        v.x += dtfm * f.x;
-        v.y += dtfm * f.y;
-        v.z += dtfm * f.z;
-        if rotate {
-            let r = atoms.radius[i];
-            let dtirotate = dtfrotate / (r * r * atoms.rmass[i]);
-            let (w, t) = (&mut atoms.omega[i], &atoms.torque[i]);
-            w.x += dtirotate * t.x;
-            w.y += dtirotate * t.y;
-            w.z += dtirotate * t.z;
-        }
-    }
-
     /// First half: kick, then drift x += dt v (LAMMPS kicks v, drifts x, then kicks omega; the
     /// omega kick does not depend on x, so the order is the same computation).
     pub fn initial_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, rotate: bool) {
-        let dtf = 0.5 * dt; // ftm2v = 1 in the unit systems sable supports
-        let dtfrotate = dtf / self.inertia;
-        for i in 0..atoms.len() {
-            if atoms.mask[i] & groupbit == 0 {
-                continue;
-            }
-            Self::kick(atoms, i, dtf, dtfrotate, rotate);
-            let (x, v) = (&mut atoms.x[i], &atoms.v[i]);
-            x.x += dt * v.x;
-            x.y += dt * v.y;
-            x.z += dt * v.z;
-        }
+        self.each(atoms, groupbit, dt, rotate, true);
     }
 
     /// Second half: kick.
     pub fn final_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, rotate: bool) {
-        let dtf = 0.5 * dt;
+        self.each(atoms, groupbit, dt, rotate, false);
+    }
+
+    /// Atom by atom (independent: split across threads in chunks). The half-kick of atom i is
+    /// v += dtf/m F, omega += dtf/(I/(m R^2)) T / (m R^2), with LAMMPS's divisions (`dtfm = dtf /
+    /// m`, `dtirotate = dtfrotate / (R^2 m)`).
+    fn each(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, rotate: bool, drift: bool) {
+        let dtf = 0.5 * dt; // ftm2v = 1 in the unit systems sable supports
         let dtfrotate = dtf / self.inertia;
-        for i in 0..atoms.len() {
-            if atoms.mask[i] & groupbit != 0 {
-                Self::kick(atoms, i, dtf, dtfrotate, rotate);
+        let (mask, rmass, radius, f, torque) = (
+            &atoms.mask,
+            &atoms.rmass,
+            &atoms.radius,
+            &atoms.f,
+            &atoms.torque,
+        );
+        let body = |i0: usize, x: &mut [V3], v: &mut [V3], w: &mut [V3]| {
+            for di in 0..v.len() {
+                let i = i0 + di;
+                if mask[i] & groupbit == 0 {
+                    continue;
+                }
+                let dtfm = dtf / rmass[i];
+                let (vi, fi) = (&mut v[di], &f[i]);
+                vi.x += dtfm * fi.x;
+                vi.y += dtfm * fi.y;
+                vi.z += dtfm * fi.z;
+                if drift {
+                    let xi = &mut x[di];
+                    xi.x += dt * vi.x;
+                    xi.y += dt * vi.y;
+                    xi.z += dt * vi.z;
+                }
+                if rotate {
+                    let r = radius[i];
+                    let dtirotate = dtfrotate / (r * r * rmass[i]);
+                    let (wi, ti) = (&mut w[di], &torque[i]);
+                    wi.x += dtirotate * ti.x;
+                    wi.y += dtirotate * ti.y;
+                    wi.z += dtirotate * ti.z;
+                }
             }
+        };
+        const CHUNK: usize = 2048;
+        let n = atoms.v.len();
+        let (x, v, w) = (&mut atoms.x, &mut atoms.v, &mut atoms.omega);
+        if crate::threads::split(n, CHUNK) {
+            use rayon::prelude::*;
+            x.par_chunks_mut(CHUNK)
+                .zip(v.par_chunks_mut(CHUNK))
+                .zip(w.par_chunks_mut(CHUNK))
+                .enumerate()
+                .for_each(|(c, ((x, v), w))| body(c * CHUNK, x, v, w));
+        } else {
+            body(0, x, v, w);
         }
     }
 }

@@ -15,7 +15,7 @@
 //! given atom. `wiggle dim A T` moves the wall as `lo + A (1 - cos(2 pi t / T))` with t counted
 //! from the step the fix was defined (report eq. 4.1); `shear dim v` gives it a velocity.
 
-use crate::atoms::Atoms;
+use crate::atoms::{Atoms, V3};
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
 use crate::fix::granular::GranularModel;
@@ -239,13 +239,71 @@ impl WallGran {
     ) -> Option<Crossed> {
         let (wlo, whi, vwall) = self.wall_state(step, dt);
         let WallGeom::Plane { dim, .. } = self.geom;
-        let mut hist = history;
+        let ctx = WallCtx {
+            x: &atoms.x,
+            v: &atoms.v,
+            omega: &atoms.omega,
+            radius: &atoms.radius,
+            rmass: &atoms.rmass,
+            mask: &atoms.mask,
+            groupbit,
+            wlo,
+            whi,
+            vwall,
+            dim,
+            update,
+            rotate,
+            dt,
+        };
+        // atom by atom, each independent: split in chunks across threads; the first atom
+        // through the wall (lowest index) is the one reported
+        const CHUNK: usize = 1024;
+        let n = atoms.len();
+        let f = &mut atoms.f;
+        let t = &mut atoms.torque;
+        let mut hists: Vec<Option<&mut [f64]>> = match history {
+            Some(h) => h.chunks_mut(3 * CHUNK).map(Some).collect(),
+            None => (0..n.div_ceil(CHUNK)).map(|_| None).collect(),
+        };
+        if crate::threads::split(n, CHUNK) {
+            use rayon::prelude::*;
+            f.par_chunks_mut(CHUNK)
+                .zip(t.par_chunks_mut(CHUNK))
+                .zip(hists.par_iter_mut())
+                .enumerate()
+                .filter_map(|(c, ((f, t), h))| {
+                    self.contacts(&ctx, c * CHUNK, f, t, h.as_deref_mut())
+                })
+                .min_by_key(|c| c.index)
+        } else {
+            f.chunks_mut(CHUNK)
+                .zip(t.chunks_mut(CHUNK))
+                .zip(hists.iter_mut())
+                .enumerate()
+                .filter_map(|(c, ((f, t), h))| {
+                    self.contacts(&ctx, c * CHUNK, f, t, h.as_deref_mut())
+                })
+                .min_by_key(|c| c.index)
+        }
+    }
+
+    /// The wall contacts of atoms `i0..i0 + f.len()`.
+    fn contacts(
+        &self,
+        w: &WallCtx<'_>,
+        i0: usize,
+        fs: &mut [V3],
+        ts: &mut [V3],
+        mut hist: Option<&mut [f64]>,
+    ) -> Option<Crossed> {
+        let (wlo, whi, dim, dt, update) = (w.wlo, w.whi, w.dim, w.dt, w.update);
         let mut crossed = None;
-        for i in 0..atoms.len() {
-            if atoms.mask[i] & groupbit == 0 {
+        for di in 0..fs.len() {
+            let i = i0 + di;
+            if w.mask[i] & w.groupbit == 0 {
                 continue;
             }
-            let xi = atoms.x[i][dim];
+            let xi = w.x[i][dim];
             let del1 = xi - wlo;
             let del2 = whi - xi;
             let d = if del1 < del2 { del1 } else { -del2 };
@@ -260,18 +318,18 @@ impl WallGran {
             let mut del = [0.0; 3];
             del[dim] = d;
             let rsq = d * d;
-            let radius = atoms.radius[i];
+            let radius = w.radius[i];
             let h: Option<&mut [f64; 3]> = hist
                 .as_deref_mut()
-                .map(|h| (&mut h[3 * i..3 * i + 3]).try_into().unwrap());
+                .map(|h| (&mut h[3 * di..3 * di + 3]).try_into().unwrap());
             if rsq >= radius * radius {
                 if let Some(h) = h {
                     *h = [0.0; 3];
                 }
                 continue;
             }
-            let w = if rotate {
-                atoms.omega[i]
+            let om = if w.rotate {
+                w.omega[i]
             } else {
                 Default::default()
             };
@@ -280,11 +338,11 @@ impl WallGran {
                 rsq,
                 radi: radius,
                 radj: 0.0,
-                vi: [atoms.v[i].x, atoms.v[i].y, atoms.v[i].z],
-                vj: vwall,
-                omegai: [w.x, w.y, w.z],
+                vi: [w.v[i].x, w.v[i].y, w.v[i].z],
+                vj: w.vwall,
+                omegai: [om.x, om.y, om.z],
                 omegaj: [0.0; 3],
-                meff: atoms.rmass[i],
+                meff: w.rmass[i],
             };
             let e = match &self.law {
                 WallLaw::Legacy { law, p } => {
@@ -310,17 +368,35 @@ impl WallGran {
                     m.wall_contact(&c, h.unwrap_or(&mut none), update, dt)
                 }
             };
-            let f = &mut atoms.f[i];
+            let f = &mut fs[di];
             f.x += e.f[0];
             f.y += e.f[1];
             f.z += e.f[2];
-            let t = &mut atoms.torque[i];
+            let t = &mut ts[di];
             t.x -= radius * e.tor[0];
             t.y -= radius * e.tor[1];
             t.z -= radius * e.tor[2];
         }
         crossed
     }
+}
+
+/// What the wall contacts read: the atom columns and the wall's state on this step.
+struct WallCtx<'a> {
+    x: &'a [V3],
+    v: &'a [V3],
+    omega: &'a [V3],
+    radius: &'a [f64],
+    rmass: &'a [f64],
+    mask: &'a [u32],
+    groupbit: u32,
+    wlo: f64,
+    whi: f64,
+    vwall: [f64; 3],
+    dim: usize,
+    update: bool,
+    rotate: bool,
+    dt: f64,
 }
 
 /// The six legacy numbers (the pair style's rules for NULL and dampflag, 2013

@@ -683,7 +683,7 @@ pub fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f64) {
     o.line(&format!(
         "Loop time of {} on {} procs for {} steps with {} atoms",
         fmt_g6(loop_time),
-        sim.nthreads,
+        1,
         nsteps,
         natoms
     ));

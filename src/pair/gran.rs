@@ -129,6 +129,29 @@ fn torque_of(del: [f64; 3], rinv: f64, fs: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// Normal force only (frictionless contacts): spring and damping, no history, no torque;
+/// `hertz` scales it by sqrt(overlap * reff) as gran/hertz/history.
+#[inline(always)]
+pub fn normal_only(p: &GranParams, c: &Bodies, radsum: f64, hertz: bool) -> Effect {
+    let r = c.rsq.sqrt();
+    let rinv = 1.0 / r;
+    let rsqinv = 1.0 / c.rsq;
+    let [dx, dy, dz] = c.del;
+    let vnnr = (c.vi[0] - c.vj[0]) * dx + (c.vi[1] - c.vj[1]) * dy + (c.vi[2] - c.vj[2]) * dz;
+    let damp = c.meff * p.gamman * vnnr * rsqinv;
+    let mut ccel = p.kn * (radsum - r) * rinv - damp;
+    if hertz {
+        ccel *= ((radsum - r) * c.radi * c.radj / radsum).sqrt();
+    }
+    if p.limit_damping && ccel < 0.0 {
+        ccel = 0.0;
+    }
+    Effect {
+        f: [dx * ccel, dy * ccel, dz * ccel],
+        tor: [0.0; 3],
+    }
+}
+
 /// `gran/hooke`: Hookean normal force with velocity damping; tangential force is damping only,
 /// limited by Coulomb friction (no history).
 #[inline(always)]

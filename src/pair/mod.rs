@@ -1,6 +1,7 @@
 //! `pair_style` and `pair_coeff`: the style table and the granular pair styles' settings.
 
 pub mod gran;
+pub mod lanes;
 
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
