@@ -35,6 +35,9 @@ impl Plan {
             // The Coulomb limit xmu*|Fn| bounds the tangential force: with xmu = 0 it is zero
             // whatever the history; without history the only tangential force is damping.
             pair_tangential = p.xmu > 0.0 && (law.has_history() && p.kt > 0.0 || p.gammat > 0.0);
+            if compute_all() {
+                pair_tangential = true;
+            }
             pair_history = law.has_history() && pair_tangential;
             if !pair_tangential {
                 notes.push(format!(
@@ -55,9 +58,25 @@ impl Plan {
             .fixes
             .values()
             .any(|f| matches!(f.kind, FixKind::NveSphere(_)));
-        let rotation = integrates_omega;
+        let rotation = integrates_omega || compute_all();
         if !rotation {
             notes.push("rotation: no fix integrates angular velocity: torques left out".into());
+        }
+        for f in sim.fixes.values() {
+            if let FixKind::WallGran(w) = &f.kind {
+                if w.frictionless() {
+                    notes.push(format!(
+                        "fix {} wall/gran: xmu = 0: wall shear history and tangential force left out",
+                        f.id
+                    ));
+                }
+            }
+        }
+        if compute_all() {
+            notes.push(
+                "SABLE_PLAN=all: everything computed (tangential forces, history, torques, per-atom stress every step), to measure what the plan saves"
+                    .into(),
+            );
         }
         Plan {
             pair,
@@ -68,6 +87,13 @@ impl Plan {
             notes,
         }
     }
+}
+
+/// `SABLE_PLAN=all` in the environment: compute everything the plan would leave out (for the
+/// benchmark of what leaving things out saves, docs/performance.md); results are the same.
+pub fn compute_all() -> bool {
+    static ALL: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *ALL.get_or_init(|| std::env::var("SABLE_PLAN").is_ok_and(|v| v == "all"))
 }
 
 /// The neighbor skin: the deck's, else LAMMPS's default for the units, unless that default is

@@ -153,7 +153,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     // virials only on the steps whose output reads them
     let mut virial = [0.0; 6];
     let want_virial = crate::io::thermo::needs_virial(sim);
-    let mut vatom = if crate::io::dump::needs_peratom_virial(sim) {
+    let mut vatom = if crate::io::dump::needs_peratom_virial(sim) || crate::plan::compute_all() {
         Some(vec![[0.0; 6]; sim.atoms.len()])
     } else {
         None

@@ -198,9 +198,17 @@ impl WallGran {
     /// Does this wall keep per-atom contact history (3 values per atom)?
     pub fn has_history(&self) -> bool {
         match &self.law {
-            WallLaw::Legacy { law, .. } => law.has_history(),
+            WallLaw::Legacy { law, .. } => law.has_history() && !self.frictionless(),
             WallLaw::Granular(m) => m.has_history(),
         }
+    }
+
+    /// A 2013-law wall with xmu = 0: the Coulomb limit xmu |Fn| makes the tangential force zero
+    /// whatever the shear, so neither the history nor the tangential force is computed (unless
+    /// `SABLE_PLAN=all` asks for everything, to measure what leaving them out saves).
+    pub fn frictionless(&self) -> bool {
+        matches!(&self.law, WallLaw::Legacy { p, .. } if p.xmu == 0.0)
+            && !crate::plan::compute_all()
     }
 
     /// Wall positions and velocity at `step` (LAMMPS `FixWallGran::post_force` preamble).
@@ -297,6 +305,7 @@ impl WallGran {
         mut hist: Option<&mut [f64]>,
     ) -> Option<Crossed> {
         let (wlo, whi, dim, dt, update) = (w.wlo, w.whi, w.dim, w.dt, w.update);
+        let frictionless = self.frictionless();
         let mut crossed = None;
         for di in 0..fs.len() {
             let i = i0 + di;
@@ -345,6 +354,11 @@ impl WallGran {
                 meff: w.rmass[i],
             };
             let e = match &self.law {
+                // frictionless flat wall: the normal force alone (the Hertz wall keeps the full
+                // kernel: its factor is sqrt(overlap * radius), not the pair form)
+                WallLaw::Legacy { law, p } if frictionless && *law != GranLaw::HertzHistory => {
+                    gran::normal_only(p, &c, radius, false)
+                }
                 WallLaw::Legacy { law, p } => {
                     let mut none = [0.0; 3];
                     match law {
