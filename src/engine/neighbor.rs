@@ -102,6 +102,159 @@ fn shift_index(s: [i32; 3]) -> u8 {
     ((s[0] + 1) * 9 + (s[1] + 1) * 3 + (s[2] + 1)) as u8
 }
 
+/// The neighbor bins of one bin coordinate along one dimension, in scan order (-1, 0, +1;
+/// wrapped in periodic dimensions, dropped beyond a fixed face, distinct): runs of consecutive
+/// coordinates `lo..hi` with the periodic image `s` of the atoms in them.
+#[derive(Clone, Copy, Default)]
+struct Near {
+    n: u8,
+    run: [(u32, u32, i8); 3],
+}
+
+/// The runs of bin coordinates next to `c` along a dimension of `nb` bins. `image`: the image
+/// follows from the wrap (else it is 0, and left to the per-pair minimum image); `merge`: join
+/// consecutive coordinates of the same image into one run (the x dimension, whose neighbors are
+/// adjacent in the bin order).
+fn near(c: usize, nb: usize, periodic: bool, image: bool, merge: bool) -> Near {
+    let mut out = Near::default();
+    let mut seen = [0usize; 3];
+    let mut m = 0;
+    for off in [-1i64, 0, 1] {
+        let mut k = c as i64 + off;
+        let mut s = 0i8;
+        if periodic {
+            if k < 0 {
+                s = -1;
+            } else if k >= nb as i64 {
+                s = 1;
+            }
+            k = k.rem_euclid(nb as i64);
+        } else if k < 0 || k >= nb as i64 {
+            continue;
+        }
+        if !image {
+            s = 0;
+        }
+        let k = k as usize;
+        if seen[..m].contains(&k) {
+            continue;
+        }
+        seen[m] = k;
+        m += 1;
+        let n = out.n as usize;
+        if merge && n > 0 && out.run[n - 1].1 as usize == k && out.run[n - 1].2 == s {
+            out.run[n - 1].1 += 1;
+        } else {
+            out.run[n] = (k as u32, k as u32 + 1, s);
+            out.n += 1;
+        }
+    }
+    out
+}
+
+/// The atoms binned for one build: bin `b` holds slots `start[b]..start[b+1]`, each slot the
+/// atom index (ascending within a bin) and its position and radius.
+struct Grid {
+    nb: [usize; 3],
+    start: Vec<u32>,
+    ids: Vec<u32>,
+    xr: Vec<[f64; 4]>,
+    cells: Vec<[u32; 3]>,
+    near: [Vec<Near>; 3],
+}
+
+/// What the pair test of one build needs besides the grid.
+struct PairCtx<'a> {
+    x: &'a [V3],
+    radius: &'a [f64],
+    skin: f64,
+    prd: [f64; 3],
+    half: [f64; 3],
+    /// the periodic dimensions where the image is found per pair (fewer than 3 bins, or atoms
+    /// outside the box)
+    per_pair: [bool; 3],
+    shift_vec: &'a [[f64; 3]; 27],
+}
+
+/// The pairs (j > i) of atom i, appended at `js[*len..]`, `sh[*len..]` (the vectors are grown
+/// as needed and only their first `*len` entries are meaningful), in the order of the scan of
+/// the neighbor bins in z, y, x order and of the atoms of each bin.
+#[inline(always)]
+fn row<const PER_PAIR: bool>(
+    g: &Grid,
+    c: &PairCtx,
+    i: usize,
+    js: &mut Vec<u32>,
+    sh: &mut Vec<u8>,
+    len: &mut usize,
+) {
+    let xi = c.x[i];
+    let (xi0, xi1, xi2) = (xi.x, xi.y, xi.z);
+    let ri = c.radius[i];
+    let cell = g.cells[i];
+    let nz = g.near[2][cell[2] as usize];
+    let ny = g.near[1][cell[1] as usize];
+    let nx = g.near[0][cell[0] as usize];
+    let mut n = *len;
+    let iu = i as u32;
+    for &(z, _, sz) in &nz.run[..nz.n as usize] {
+        for &(y, _, sy) in &ny.run[..ny.n as usize] {
+            let base = (z as usize * g.nb[1] + y as usize) * g.nb[0];
+            for &(x0, x1, sx) in &nx.run[..nx.n as usize] {
+                let mut a = g.start[base + x0 as usize] as usize;
+                let b = g.start[base + x1 as usize] as usize;
+                // atoms j <= i are not listed: skip the leading ones without loading them
+                // (within a bin ids ascend; the later ones are tested below)
+                while a < b && g.ids[a] <= iu {
+                    a += 1;
+                }
+                if a == b {
+                    continue;
+                }
+                if js.len() < n + (b - a) {
+                    let m = (n + (b - a)).max(2 * js.len()).max(64);
+                    js.resize(m, 0);
+                    sh.resize(m, 0);
+                }
+                let s0 = shift_index([sx as i32, sy as i32, sz as i32]);
+                let v = c.shift_vec[s0 as usize];
+                let ids = &g.ids[a..b];
+                let xr = &g.xr[a..b];
+                for (&jj, p) in ids.iter().zip(xr) {
+                    let mut d0 = (xi0 - p[0]) - v[0];
+                    let mut d1 = (xi1 - p[1]) - v[1];
+                    let mut d2 = (xi2 - p[2]) - v[2];
+                    let mut s = s0;
+                    if PER_PAIR {
+                        let mut del = [d0, d1, d2];
+                        for d in 0..3 {
+                            if c.per_pair[d] {
+                                let w = [9u8, 3, 1][d];
+                                if del[d] > c.half[d] {
+                                    s += w;
+                                    del[d] -= c.prd[d];
+                                } else if del[d] < -c.half[d] {
+                                    s -= w;
+                                    del[d] += c.prd[d];
+                                }
+                            }
+                        }
+                        [d0, d1, d2] = del;
+                    }
+                    let rsq = d0 * d0 + d1 * d1 + d2 * d2;
+                    let cutij = ri + p[3] + c.skin;
+                    if (jj > iu) & (rsq <= cutij * cutij) {
+                        js[n] = jj;
+                        sh[n] = s;
+                        n += 1;
+                    }
+                }
+            }
+        }
+    }
+    *len = n;
+}
+
 #[derive(Clone, Debug, Default)]
 pub struct NeighList {
     /// pairs of atom i are `offsets[i]..offsets[i+1]` in `j` and `shift`
@@ -192,6 +345,436 @@ impl NeighList {
             }
         }
         for (s, v) in self.shift_vec.iter_mut().enumerate() {
+            let sx = (s / 9) as f64 - 1.0;
+            let sy = ((s / 3) % 3) as f64 - 1.0;
+            let sz = (s % 3) as f64 - 1.0;
+            *v = [sx * prd.x, sy * prd.y, sz * prd.z];
+        }
+        let periodic = [domain.periodic(0), domain.periodic(1), domain.periodic(2)];
+
+        // bins over the occupied region (periodic dims: the whole box)
+        let mut amin = [f64::INFINITY; 3];
+        let mut amax = [f64::NEG_INFINITY; 3];
+        for p in &atoms.x {
+            for d in 0..3 {
+                amin[d] = amin[d].min(p[d]);
+                amax[d] = amax[d].max(p[d]);
+            }
+        }
+        let mut lo = [0.0; 3];
+        let mut nb = [1usize; 3];
+        let mut inv = [0.0; 3];
+        let mut ext = [0.0; 3];
+        for d in 0..3 {
+            let (a, b) = if periodic[d] {
+                (domain.boxlo[d], domain.boxhi[d])
+            } else if n == 0 {
+                (0.0, 1.0)
+            } else {
+                (amin[d], amax[d])
+            };
+            lo[d] = a;
+            ext[d] = (b - a).max(0.0);
+            nb[d] = ((ext[d] / cut).floor() as usize).clamp(1, 1 << 20);
+        }
+        // never more than a few bins per atom: a tiny cutoff (no atoms yet, or the SI default
+        // skin with small beads) in a tall box would otherwise ask for billions of bins
+        let max_bins = 8 * n.max(1) + 64;
+        while nb[0] * nb[1] * nb[2] > max_bins {
+            for k in nb.iter_mut() {
+                *k = k.div_ceil(2);
+            }
+        }
+        for d in 0..3 {
+            inv[d] = if ext[d] > 0.0 {
+                nb[d] as f64 / ext[d]
+            } else {
+                0.0
+            };
+        }
+        let nbins = nb[0] * nb[1] * nb[2];
+        // `t as usize` is floor(t) clamped at 0 (negative and NaN give 0), as LAMMPS's bins
+        let bin_of = |p: &V3| -> [u32; 3] {
+            let mut c = [0u32; 3];
+            for d in 0..3 {
+                let t = (p[d] - lo[d]) * inv[d];
+                c[d] = (t as usize).min(nb[d] - 1) as u32;
+            }
+            c
+        };
+        let flat = |c: [u32; 3]| (c[2] as usize * nb[1] + c[1] as usize) * nb[0] + c[0] as usize;
+        let mut start = vec![0u32; nbins + 1];
+        let cells: Vec<[u32; 3]> = atoms.x.iter().map(bin_of).collect();
+        for &c in &cells {
+            start[flat(c) + 1] += 1;
+        }
+        for b in 0..nbins {
+            start[b + 1] += start[b];
+        }
+        let mut fill = start[..nbins].to_vec();
+        let mut ids = vec![0u32; n];
+        let mut xr = vec![[0.0; 4]; n];
+        for (i, &c) in cells.iter().enumerate() {
+            let b = flat(c);
+            let s = fill[b] as usize;
+            fill[b] += 1;
+            ids[s] = i as u32;
+            let p = atoms.x[i];
+            xr[s] = [p.x, p.y, p.z, atoms.radius[i]];
+        }
+        drop(fill);
+        // the periodic image of a neighbor follows from the wrap of its bin coordinate when
+        // there are at least 3 bins (no bin is then a neighbor on both sides) and every atom is
+        // in the box; else the minimum image is found per pair
+        let mut per_pair = [false; 3];
+        for d in 0..3 {
+            per_pair[d] = periodic[d]
+                && (nb[d] < 3 || !(amin[d] >= domain.boxlo[d] && amax[d] <= domain.boxhi[d]));
+        }
+        let near: [Vec<Near>; 3] = std::array::from_fn(|d| {
+            (0..nb[d])
+                .map(|c| near(c, nb[d], periodic[d], !per_pair[d], d == 0))
+                .collect()
+        });
+        let grid = Grid {
+            nb,
+            start,
+            ids,
+            xr,
+            cells,
+            near,
+        };
+        let ctx = PairCtx {
+            x: &atoms.x,
+            radius: &atoms.radius,
+            skin,
+            prd: [prd.x, prd.y, prd.z],
+            half: [0.5 * prd.x, 0.5 * prd.y, 0.5 * prd.z],
+            per_pair,
+            shift_vec: &self.shift_vec,
+        };
+        let any_per_pair = per_pair.iter().any(|&b| b);
+        // the pairs of atoms lo..hi, in the order the serial loop finds them
+        let rows = |lo_i: usize, hi_i: usize| -> (Vec<u32>, Vec<u32>, Vec<u8>) {
+            let mut cnt = Vec::with_capacity(hi_i - lo_i);
+            let cap = 8 * (hi_i - lo_i) + 64;
+            let mut js = vec![0u32; cap];
+            let mut sh = vec![0u8; cap];
+            let mut len = 0;
+            for i in lo_i..hi_i {
+                let before = len;
+                if any_per_pair {
+                    row::<true>(&grid, &ctx, i, &mut js, &mut sh, &mut len);
+                } else {
+                    row::<false>(&grid, &ctx, i, &mut js, &mut sh, &mut len);
+                }
+                cnt.push((len - before) as u32);
+            }
+            js.truncate(len);
+            sh.truncate(len);
+            (cnt, js, sh)
+        };
+        const ROWS: usize = 1024;
+        let parts: Vec<(Vec<u32>, Vec<u32>, Vec<u8>)> = if crate::threads::split(n, ROWS) {
+            (0..n.div_ceil(ROWS))
+                .into_par_iter()
+                .map(|c| rows(c * ROWS, ((c + 1) * ROWS).min(n)))
+                .collect()
+        } else {
+            vec![rows(0, n)]
+        };
+        drop(grid);
+        let old_offsets = std::mem::take(&mut self.offsets);
+        let old_j = std::mem::take(&mut self.j);
+        let old_hist = self.history.take();
+        self.offsets.reserve(n + 1);
+        self.offsets.push(0);
+        let total: usize = parts.iter().map(|p| p.1.len()).sum();
+        self.j.reserve(total);
+        self.shift.clear();
+        self.shift.reserve(total);
+        self.pi.clear();
+        self.pi.reserve(total);
+        let mut i = 0u32;
+        let mut last = 0u32;
+        for (cnt, js, sh) in parts {
+            for c in cnt {
+                last += c;
+                self.offsets.push(last);
+                self.pi.extend(std::iter::repeat_n(i, c as usize));
+                i += 1;
+            }
+            self.j.extend_from_slice(&js);
+            self.shift.extend_from_slice(&sh);
+        }
+        let np = self.j.len();
+        // the pairs of each atom as j, in list order (a counting sort of j)
+        self.jpairs_off.clear();
+        self.jpairs_off.resize(n + 1, 0);
+        for &j in &self.j {
+            self.jpairs_off[j as usize + 1] += 1;
+        }
+        for a in 0..n {
+            self.jpairs_off[a + 1] += self.jpairs_off[a];
+        }
+        self.jpairs.clear();
+        self.jpairs.resize(np, 0);
+        {
+            let mut fill = self.jpairs_off[..n].to_vec();
+            for (k, &j) in self.j.iter().enumerate() {
+                self.jpairs[fill[j as usize] as usize] = k as u32;
+                fill[j as usize] += 1;
+            }
+        }
+
+        // carry the shear history of pairs listed before, found by atom ids
+        self.history = if with_history {
+            let mut h = vec![[0.0; 3]; np];
+            let restored = std::mem::take(&mut self.restored);
+            if let (Some(oh), true) = (&old_hist, self.built) {
+                const PAIRS: usize = 4096;
+                let (offsets, js, pi) = (&self.offsets, &self.j, &self.pi);
+                let index = TagIndex::new(&self.tag_hold);
+                let same_order = self.tag_hold == atoms.tag
+                    && old_offsets.len() == n + 1
+                    && (0..n).all(|i| index.get(atoms.tag[i]) == Some(i));
+                if same_order {
+                    // the same atoms (distinct ids) in the same order: old row i is new row i's
+                    // old row, and (j > i in both) a pair can only be in it, mostly in the same
+                    // order
+                    let carry = |(c, hc): (usize, &mut [[f64; 3]])| {
+                        let k0 = c * PAIRS;
+                        let mut cur_i = usize::MAX;
+                        let (mut o0, mut o1, mut at) = (0, 0, 0);
+                        for (dk, s) in hc.iter_mut().enumerate() {
+                            let k = k0 + dk;
+                            let i = pi[k] as usize;
+                            if i != cur_i {
+                                cur_i = i;
+                                o0 = old_offsets[i] as usize;
+                                o1 = old_offsets[i + 1] as usize;
+                                at = o0;
+                            }
+                            let j = js[k];
+                            let hit = if at < o1 && old_j[at] == j {
+                                Some(at)
+                            } else {
+                                (o0..o1).find(|&q| old_j[q] == j)
+                            };
+                            if let Some(q) = hit {
+                                *s = oh[q];
+                                at = q + 1;
+                            }
+                        }
+                    };
+                    if crate::threads::split(np, PAIRS) {
+                        h.par_chunks_mut(PAIRS).enumerate().for_each(carry);
+                    } else {
+                        h.chunks_mut(PAIRS).enumerate().for_each(carry);
+                    }
+                } else {
+                    let old = OldList {
+                        offsets: &old_offsets,
+                        j: &old_j,
+                        h: oh,
+                        index,
+                    };
+                    let tags = &atoms.tag;
+                    let carry = |(c, hc): (usize, &mut [[f64; 3]])| {
+                        let k0 = c * PAIRS;
+                        for (dk, s) in hc.iter_mut().enumerate() {
+                            let k = k0 + dk;
+                            let i = pi[k] as usize;
+                            debug_assert!(k >= offsets[i] as usize);
+                            if let Some(v) = old.find(tags[i], tags[js[k] as usize]) {
+                                *s = v;
+                            }
+                        }
+                    };
+                    if crate::threads::split(np, PAIRS) {
+                        h.par_chunks_mut(PAIRS).enumerate().for_each(carry);
+                    } else {
+                        h.chunks_mut(PAIRS).enumerate().for_each(carry);
+                    }
+                }
+            }
+            if !restored.is_empty() {
+                let m: HashMap<(i64, i64), [f64; 3]> =
+                    restored.into_iter().map(|(a, b, s)| ((a, b), s)).collect();
+                for k in 0..np {
+                    let (ti, tj) = (
+                        atoms.tag[self.pi[k] as usize],
+                        atoms.tag[self.j[k] as usize],
+                    );
+                    if let Some(s) = m.get(&(ti, tj)) {
+                        h[k] = *s;
+                    } else if let Some(s) = m.get(&(tj, ti)) {
+                        h[k] = [-s[0], -s[1], -s[2]];
+                    }
+                }
+            }
+            Some(h)
+        } else {
+            None
+        };
+        self.xhold.clear();
+        self.xhold.extend_from_slice(&atoms.x);
+        self.tag_hold.clear();
+        self.tag_hold.extend_from_slice(&atoms.tag);
+        self.ago = 0;
+        self.nbuilds += 1;
+        self.skin = skin;
+        self.built = true;
+        Ok(())
+    }
+
+    /// Contact history keyed by atom ids, as stored in restart files: (tag_i, tag_j, shear).
+    pub fn history_by_tags(&self) -> Vec<(i64, i64, [f64; 3])> {
+        let tags = &self.tag_hold;
+        let mut out = Vec::new();
+        if let Some(h) = &self.history {
+            for i in 0..self.offsets.len().saturating_sub(1) {
+                for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
+                    if h[k] != [0.0; 3] {
+                        out.push((tags[i], tags[self.j[k] as usize], h[k]));
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::atoms::NewAtom;
+    use crate::domain::{Bound, Boundary};
+
+    fn atoms(pos: &[[f64; 3]]) -> Atoms {
+        let mut a = Atoms::default();
+        for (k, p) in pos.iter().enumerate() {
+            a.push(NewAtom {
+                tag: k as i64 + 1,
+                type_: 1,
+                x: V3::new(p[0], p[1], p[2]),
+                v: V3::zeros(),
+                omega: V3::zeros(),
+                radius: 0.5,
+                rmass: 1.0,
+                image: [0; 3],
+            });
+        }
+        a
+    }
+
+    fn brute_pairs(a: &Atoms, d: &Domain, skin: f64) -> Vec<(i64, i64)> {
+        let mut v = Vec::new();
+        for i in 0..a.len() {
+            for j in i + 1..a.len() {
+                let mut del = a.x[i] - a.x[j];
+                d.minimum_image(&mut del);
+                let c = a.radius[i] + a.radius[j] + skin;
+                if del.norm_squared() <= c * c {
+                    v.push((a.tag[i].min(a.tag[j]), a.tag[i].max(a.tag[j])));
+                }
+            }
+        }
+        v.sort();
+        v
+    }
+
+    #[test]
+    fn list_equals_brute_force_in_a_periodic_box_and_history_follows_tags() {
+        let b = [
+            [Bound::Periodic; 2],
+            [Bound::Periodic; 2],
+            [Bound::Fixed, Bound::ShrinkMin],
+        ];
+        let d = Domain::new([-3.0, -3.0, 0.0], [3.0, 3.0, 10.0], b);
+        // a lattice-ish cloud, with atoms near the periodic faces
+        let mut pos = Vec::new();
+        let mut s = 12345u64;
+        for _ in 0..300 {
+            let mut r = || {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                (s >> 11) as f64 / (1u64 << 53) as f64
+            };
+            pos.push([-3.0 + 6.0 * r(), -3.0 + 6.0 * r(), 10.0 * r()]);
+        }
+        let mut a = atoms(&pos);
+        let mut nl = NeighList::default();
+        nl.build(&a, &d, 0.2, true).unwrap();
+        let mut got: Vec<(i64, i64)> = (0..a.len())
+            .flat_map(|i| {
+                let nl = &nl;
+                let a = &a;
+                (nl.offsets[i]..nl.offsets[i + 1]).map(move |k| {
+                    let (ti, tj) = (a.tag[i], a.tag[nl.j[k as usize] as usize]);
+                    (ti.min(tj), ti.max(tj))
+                })
+            })
+            .collect();
+        got.sort();
+        assert_eq!(got, brute_pairs(&a, &d, 0.2));
+        assert!(!got.is_empty());
+
+        // give each pair a history value derived from its oriented tags, reverse the atom order,
+        // rebuild: every pair must find its value back (negated when the orientation flipped)
+        let h = nl.history.as_mut().unwrap();
+        for i in 0..a.len() {
+            for k in nl.offsets[i] as usize..nl.offsets[i + 1] as usize {
+                let (ti, tj) = (a.tag[i] as f64, a.tag[nl.j[k] as usize] as f64);
+                h[k] = [ti - tj, 0.0, 1.0 * (ti - tj)];
+            }
+        }
+        let perm: Vec<usize> = (0..a.len()).rev().collect();
+        a.permute(&perm);
+        nl.build(&a, &d, 0.2, true).unwrap();
+        let h = nl.history.as_ref().unwrap();
+        for i in 0..a.len() {
+            for k in nl.offsets[i] as usize..nl.offsets[i + 1] as usize {
+                let (ti, tj) = (a.tag[i] as f64, a.tag[nl.j[k] as usize] as f64);
+                assert_eq!(h[k], [ti - tj, 0.0, ti - tj]);
+            }
+        }
+    }
+
+    #[test]
+    fn too_small_periodic_box_is_an_error() {
+        let b = [[Bound::Periodic; 2]; 3];
+        let d = Domain::new([0.0; 3], [2.0; 3], b);
+        let a = atoms(&[[0.5, 0.5, 0.5]]);
+        let mut nl = NeighList::default();
+        assert!(nl.build(&a, &d, 0.2, false).is_err());
+    }
+
+    /// The build as it was before the binned stencils (the reference the list must equal).
+    fn reference_build(
+        nl: &mut NeighList,
+        atoms: &Atoms,
+        domain: &Domain,
+        skin: f64,
+        with_history: bool,
+    ) -> Result<()> {
+        let n = atoms.len();
+        let rmax = atoms.radius.iter().copied().fold(0.0, f64::max);
+        let cut = (2.0 * rmax + skin).max(1e-300);
+        let prd = domain.prd();
+        for d in 0..3 {
+            if domain.periodic(d) && prd[d] < 2.0 * cut {
+                return Err(Diag::new(format!(
+                    "the periodic box length {} along {} is less than twice the neighbor cutoff \
+                     {cut} (largest diameter + skin): sable needs at least two cutoffs per \
+                     periodic length",
+                    prd[d],
+                    ["x", "y", "z"][d]
+                )));
+            }
+        }
+        for (s, v) in nl.shift_vec.iter_mut().enumerate() {
             let sx = (s / 9) as f64 - 1.0;
             let sy = ((s / 3) % 3) as f64 - 1.0;
             let sz = (s % 3) as f64 - 1.0;
@@ -345,66 +928,66 @@ impl NeighList {
         } else {
             vec![rows(0, n)]
         };
-        let old_offsets = std::mem::take(&mut self.offsets);
-        let old_j = std::mem::take(&mut self.j);
-        let old_hist = self.history.take();
-        self.offsets.reserve(n + 1);
-        self.offsets.push(0);
+        let old_offsets = std::mem::take(&mut nl.offsets);
+        let old_j = std::mem::take(&mut nl.j);
+        let old_hist = nl.history.take();
+        nl.offsets.reserve(n + 1);
+        nl.offsets.push(0);
         let total: usize = parts.iter().map(|p| p.1.len()).sum();
-        self.j.reserve(total);
-        self.shift.clear();
-        self.shift.reserve(total);
+        nl.j.reserve(total);
+        nl.shift.clear();
+        nl.shift.reserve(total);
         for (cnt, js, sh) in parts {
             for c in cnt {
-                let last = *self.offsets.last().unwrap();
-                self.offsets.push(last + c);
+                let last = *nl.offsets.last().unwrap();
+                nl.offsets.push(last + c);
             }
-            self.j.extend_from_slice(&js);
-            self.shift.extend_from_slice(&sh);
+            nl.j.extend_from_slice(&js);
+            nl.shift.extend_from_slice(&sh);
         }
-        let np = self.j.len();
-        self.pi.clear();
-        self.pi.reserve(np);
+        let np = nl.j.len();
+        nl.pi.clear();
+        nl.pi.reserve(np);
         for i in 0..n {
-            let m = (self.offsets[i + 1] - self.offsets[i]) as usize;
-            self.pi.extend(std::iter::repeat_n(i as u32, m));
+            let m = (nl.offsets[i + 1] - nl.offsets[i]) as usize;
+            nl.pi.extend(std::iter::repeat_n(i as u32, m));
         }
         // the pairs of each atom as j, in list order (a counting sort of j)
-        self.jpairs_off.clear();
-        self.jpairs_off.resize(n + 1, 0);
-        for &j in &self.j {
-            self.jpairs_off[j as usize + 1] += 1;
+        nl.jpairs_off.clear();
+        nl.jpairs_off.resize(n + 1, 0);
+        for &j in &nl.j {
+            nl.jpairs_off[j as usize + 1] += 1;
         }
         for a in 0..n {
-            self.jpairs_off[a + 1] += self.jpairs_off[a];
+            nl.jpairs_off[a + 1] += nl.jpairs_off[a];
         }
-        self.jpairs.clear();
-        self.jpairs.resize(np, 0);
+        nl.jpairs.clear();
+        nl.jpairs.resize(np, 0);
         {
-            let mut fill = self.jpairs_off.clone();
-            for (k, &j) in self.j.iter().enumerate() {
-                self.jpairs[fill[j as usize] as usize] = k as u32;
+            let mut fill = nl.jpairs_off.clone();
+            for (k, &j) in nl.j.iter().enumerate() {
+                nl.jpairs[fill[j as usize] as usize] = k as u32;
                 fill[j as usize] += 1;
             }
         }
 
         // carry the shear history of pairs listed before, found by atom ids
-        self.history = if with_history {
+        nl.history = if with_history {
             let mut h = vec![[0.0; 3]; np];
-            let restored = std::mem::take(&mut self.restored);
-            if let (Some(oh), true) = (&old_hist, self.built) {
+            let restored = std::mem::take(&mut nl.restored);
+            if let (Some(oh), true) = (&old_hist, nl.built) {
                 let old = OldList {
                     offsets: &old_offsets,
                     j: &old_j,
                     h: oh,
-                    index: TagIndex::new(&self.tag_hold),
+                    index: TagIndex::new(&nl.tag_hold),
                 };
-                let (tags, offsets, js) = (&atoms.tag, &self.offsets, &self.j);
+                let (tags, offsets, js) = (&atoms.tag, &nl.offsets, &nl.j);
                 let carry = |(c, hc): (usize, &mut [[f64; 3]])| {
                     let k0 = c * PAIRS;
                     for (dk, s) in hc.iter_mut().enumerate() {
                         let k = k0 + dk;
-                        let i = self.pi[k] as usize;
+                        let i = nl.pi[k] as usize;
                         debug_assert!(k >= offsets[i] as usize);
                         if let Some(v) = old.find(tags[i], tags[js[k] as usize]) {
                             *s = v;
@@ -422,10 +1005,7 @@ impl NeighList {
                 let m: HashMap<(i64, i64), [f64; 3]> =
                     restored.into_iter().map(|(a, b, s)| ((a, b), s)).collect();
                 for k in 0..np {
-                    let (ti, tj) = (
-                        atoms.tag[self.pi[k] as usize],
-                        atoms.tag[self.j[k] as usize],
-                    );
+                    let (ti, tj) = (atoms.tag[nl.pi[k] as usize], atoms.tag[nl.j[k] as usize]);
                     if let Some(s) = m.get(&(ti, tj)) {
                         h[k] = *s;
                     } else if let Some(s) = m.get(&(tj, ti)) {
@@ -437,137 +1017,231 @@ impl NeighList {
         } else {
             None
         };
-        self.xhold.clear();
-        self.xhold.extend_from_slice(&atoms.x);
-        self.tag_hold.clear();
-        self.tag_hold.extend_from_slice(&atoms.tag);
-        self.ago = 0;
-        self.nbuilds += 1;
-        self.skin = skin;
-        self.built = true;
+        nl.xhold.clear();
+        nl.xhold.extend_from_slice(&atoms.x);
+        nl.tag_hold.clear();
+        nl.tag_hold.extend_from_slice(&atoms.tag);
+        nl.ago = 0;
+        nl.nbuilds += 1;
+        nl.skin = skin;
+        nl.built = true;
         Ok(())
     }
 
-    /// Contact history keyed by atom ids, as stored in restart files: (tag_i, tag_j, shear).
-    pub fn history_by_tags(&self) -> Vec<(i64, i64, [f64; 3])> {
-        let tags = &self.tag_hold;
-        let mut out = Vec::new();
-        if let Some(h) = &self.history {
-            for i in 0..self.offsets.len().saturating_sub(1) {
-                for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
-                    if h[k] != [0.0; 3] {
-                        out.push((tags[i], tags[self.j[k] as usize], h[k]));
-                    }
-                }
-            }
+    struct Rng(u64);
+    impl Rng {
+        fn f(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
         }
-        out
     }
-}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::atoms::NewAtom;
-    use crate::domain::Bound;
+    fn same<T: PartialEq + std::fmt::Debug>(a: &[T], b: &[T], what: &str) {
+        if let Some(k) = (0..a.len().min(b.len())).find(|&k| a[k] != b[k]) {
+            panic!("{what}: first difference at {k}: {:?} != {:?}", a[k], b[k]);
+        }
+        assert_eq!(a.len(), b.len(), "{what}: lengths");
+    }
 
-    fn atoms(pos: &[[f64; 3]]) -> Atoms {
+    fn assert_same(a: &NeighList, b: &NeighList, what: &str) {
+        same(&a.offsets, &b.offsets, &format!("{what}: offsets"));
+        same(&a.j, &b.j, &format!("{what}: j"));
+        same(&a.shift, &b.shift, &format!("{what}: shift"));
+        assert_eq!(a.shift_vec, b.shift_vec, "{what}: shift_vec");
+        same(&a.pi, &b.pi, &format!("{what}: pi"));
+        same(&a.jpairs_off, &b.jpairs_off, &format!("{what}: jpairs_off"));
+        same(&a.jpairs, &b.jpairs, &format!("{what}: jpairs"));
+        let (ha, hb) = (a.history.as_ref().unwrap(), b.history.as_ref().unwrap());
+        same(ha, hb, &format!("{what}: history"));
+        same(&a.tag_hold, &b.tag_hold, &format!("{what}: tag_hold"));
+    }
+
+    /// Builds with both implementations, then moves the atoms (staying in order: the fast
+    /// history path), then reverses their order (the search by ids), comparing every time.
+    fn compare(what: &str, d: &Domain, pos: &[[f64; 3]], rad: &[f64], tags: &[i64], skin: f64) {
         let mut a = Atoms::default();
         for (k, p) in pos.iter().enumerate() {
             a.push(NewAtom {
-                tag: k as i64 + 1,
+                tag: tags[k],
                 type_: 1,
                 x: V3::new(p[0], p[1], p[2]),
                 v: V3::zeros(),
                 omega: V3::zeros(),
-                radius: 0.5,
+                radius: rad[k],
                 rmass: 1.0,
                 image: [0; 3],
             });
         }
-        a
-    }
-
-    fn brute_pairs(a: &Atoms, d: &Domain, skin: f64) -> Vec<(i64, i64)> {
-        let mut v = Vec::new();
-        for i in 0..a.len() {
-            for j in i + 1..a.len() {
-                let mut del = a.x[i] - a.x[j];
-                d.minimum_image(&mut del);
-                let c = a.radius[i] + a.radius[j] + skin;
-                if del.norm_squared() <= c * c {
-                    v.push((a.tag[i].min(a.tag[j]), a.tag[i].max(a.tag[j])));
+        let mut new = NeighList::default();
+        let mut old = NeighList::default();
+        let mut rng = Rng(99);
+        for step in 0..4 {
+            new.build(&a, d, skin, true).unwrap();
+            reference_build(&mut old, &a, d, skin, true).unwrap();
+            assert_same(&new, &old, &format!("{what}, step {step}"));
+            assert!(!new.j.is_empty(), "{what}: no pairs");
+            if step > 0 && what != "repeated ids" {
+                let h = new.history.as_ref().unwrap();
+                assert!(h.iter().any(|v| v[0] != 0.0), "{what}: no history carried");
+            }
+            // a history value per pair, the same in both lists
+            for nl in [&mut new, &mut old] {
+                let h = nl.history.as_mut().unwrap();
+                for (k, v) in h.iter_mut().enumerate() {
+                    if k % 3 != 0 {
+                        *v = [k as f64 + 1.0, step as f64, -(k as f64)];
+                    }
+                }
+            }
+            if step == 2 {
+                let perm: Vec<usize> = (0..a.len()).rev().collect();
+                a.permute(&perm);
+            } else {
+                for x in a.x.iter_mut() {
+                    for c in 0..3 {
+                        x[c] += 0.1 * skin * (rng.f() - 0.5);
+                    }
                 }
             }
         }
-        v.sort();
-        v
     }
 
-    #[test]
-    fn list_equals_brute_force_in_a_periodic_box_and_history_follows_tags() {
-        let b = [
-            [Bound::Periodic; 2],
-            [Bound::Periodic; 2],
-            [Bound::Fixed, Bound::ShrinkMin],
+    /// name, box lo and hi, boundary, number of atoms, radius range
+    type Case = (
+        &'static str,
+        [f64; 3],
+        [f64; 3],
+        Boundary,
+        usize,
+        (f64, f64),
+    );
+
+    fn run_cases() {
+        let p = Bound::Periodic;
+        let f = Bound::Fixed;
+        let m = Bound::ShrinkMin;
+        let skin = 0.2;
+        let mut rng = Rng(7);
+        // (name, lo, hi, boundary, number of atoms, radius range)
+        let cases: Vec<Case> = vec![
+            (
+                "periodic cube",
+                [-3.0; 3],
+                [3.0; 3],
+                [[p; 2]; 3],
+                400,
+                (0.5, 0.5),
+            ),
+            (
+                "p p f",
+                [0.0; 3],
+                [6.0, 5.0, 7.0],
+                [[p; 2], [p; 2], [f; 2]],
+                500,
+                (0.2, 0.6),
+            ),
+            (
+                "f f m",
+                [0.0; 3],
+                [5.0, 6.0, 4.0],
+                [[f; 2], [f; 2], [f, m]],
+                400,
+                (0.3, 0.5),
+            ),
+            // 1.2 cutoff: exactly 2 and 3 bins per periodic length
+            (
+                "2 bins",
+                [0.0; 3],
+                [2.4, 2.4, 6.0],
+                [[p; 2], [p; 2], [f; 2]],
+                60,
+                (0.5, 0.5),
+            ),
+            (
+                "3 bins",
+                [0.0; 3],
+                [3.6, 3.6, 3.6],
+                [[p; 2]; 3],
+                120,
+                (0.5, 0.5),
+            ),
+            (
+                "2 and 3 bins",
+                [0.0; 3],
+                [2.4, 3.6, 4.0],
+                [[p; 2], [p; 2], [f; 2]],
+                90,
+                (0.5, 0.5),
+            ),
+            (
+                "tall pour",
+                [-10.0, -10.0, -0.5],
+                [10.0, 10.0, 200.0],
+                [[p; 2], [p; 2], [f, m]],
+                3000,
+                (0.5, 0.5),
+            ),
+            (
+                "mixed radii, threads",
+                [0.0; 3],
+                [12.0, 12.0, 12.0],
+                [[p; 2], [f; 2], [p; 2]],
+                3000,
+                (0.1, 0.6),
+            ),
         ];
-        let d = Domain::new([-3.0, -3.0, 0.0], [3.0, 3.0, 10.0], b);
-        // a lattice-ish cloud, with atoms near the periodic faces
-        let mut pos = Vec::new();
-        let mut s = 12345u64;
-        for _ in 0..300 {
-            let mut r = || {
-                s = s
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                (s >> 11) as f64 / (1u64 << 53) as f64
-            };
-            pos.push([-3.0 + 6.0 * r(), -3.0 + 6.0 * r(), 10.0 * r()]);
-        }
-        let mut a = atoms(&pos);
-        let mut nl = NeighList::default();
-        nl.build(&a, &d, 0.2, true).unwrap();
-        let mut got: Vec<(i64, i64)> = (0..a.len())
-            .flat_map(|i| {
-                let nl = &nl;
-                let a = &a;
-                (nl.offsets[i]..nl.offsets[i + 1]).map(move |k| {
-                    let (ti, tj) = (a.tag[i], a.tag[nl.j[k as usize] as usize]);
-                    (ti.min(tj), ti.max(tj))
-                })
-            })
-            .collect();
-        got.sort();
-        assert_eq!(got, brute_pairs(&a, &d, 0.2));
-        assert!(!got.is_empty());
-
-        // give each pair a history value derived from its oriented tags, reverse the atom order,
-        // rebuild: every pair must find its value back (negated when the orientation flipped)
-        let h = nl.history.as_mut().unwrap();
-        for i in 0..a.len() {
-            for k in nl.offsets[i] as usize..nl.offsets[i + 1] as usize {
-                let (ti, tj) = (a.tag[i] as f64, a.tag[nl.j[k] as usize] as f64);
-                h[k] = [ti - tj, 0.0, 1.0 * (ti - tj)];
+        for (name, lo, hi, b, natoms, (r0, r1)) in cases {
+            let d = Domain::new(lo, hi, b);
+            let prd = d.prd();
+            let mut pos = Vec::new();
+            let mut rad = Vec::new();
+            for k in 0..natoms {
+                let mut x = [0.0; 3];
+                for c in 0..3 {
+                    let mut t = rng.f();
+                    if name == "tall pour" && c == 2 {
+                        // two dense slabs, the rest empty
+                        t = if k % 2 == 0 { 0.02 * t } else { 0.75 + 0.2 * t };
+                    }
+                    x[c] = lo[c] + prd[c] * t;
+                }
+                // every tenth atom on a bin face (or a box face) in some dimension
+                if k % 10 == 0 {
+                    let c = k / 10 % 3;
+                    let nbin = ((prd[c] / (2.0 * r1 + skin)).floor()).max(1.0);
+                    let q = (rng.f() * (nbin + 1.0)).floor();
+                    x[c] = lo[c] + q * prd[c] / nbin;
+                }
+                pos.push(x);
+                rad.push(r0 + (r1 - r0) * rng.f());
             }
-        }
-        let perm: Vec<usize> = (0..a.len()).rev().collect();
-        a.permute(&perm);
-        nl.build(&a, &d, 0.2, true).unwrap();
-        let h = nl.history.as_ref().unwrap();
-        for i in 0..a.len() {
-            for k in nl.offsets[i] as usize..nl.offsets[i + 1] as usize {
-                let (ti, tj) = (a.tag[i] as f64, a.tag[nl.j[k] as usize] as f64);
-                assert_eq!(h[k], [ti - tj, 0.0, ti - tj]);
+            rad[0] = r1;
+            let tags: Vec<i64> = (0..natoms as i64).map(|t| 3 * t + 5).collect();
+            compare(name, &d, &pos, &rad, &tags, skin);
+            if name == "periodic cube" {
+                // atoms out of the periodic box (the image found per pair), repeated ids
+                let mut out = pos.clone();
+                for x in out.iter_mut().step_by(7) {
+                    x[0] += 0.3 * prd[0];
+                }
+                compare("out of the box", &d, &out, &rad, &tags, skin);
+                let same = vec![0i64; natoms];
+                compare("repeated ids", &d, &pos, &rad, &same, skin);
             }
         }
     }
 
     #[test]
-    fn too_small_periodic_box_is_an_error() {
-        let b = [[Bound::Periodic; 2]; 3];
-        let d = Domain::new([0.0; 3], [2.0; 3], b);
-        let a = atoms(&[[0.5, 0.5, 0.5]]);
-        let mut nl = NeighList::default();
-        assert!(nl.build(&a, &d, 0.2, false).is_err());
+    fn build_equals_the_reference_build() {
+        run_cases();
+        // and with the rows and the history carry split over threads
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .unwrap()
+            .install(run_cases);
     }
 }
