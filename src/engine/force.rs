@@ -56,6 +56,35 @@ pub struct PairSlots {
     pub tor: Vec<[f64; 3]>,
 }
 
+impl PairSlots {
+    /// Whether the shear history of pair `k` (of a list of `npairs`) is live: the pair touched
+    /// at the last force call, or no force call has run since the list was built. LAMMPS resets
+    /// the history of every open pair at every force call; sable resets it when the contact
+    /// forms again (`lanes::classify`), which gives the same values without rewriting the
+    /// history of every open pair on every step.
+    pub fn live(&self, k: usize, npairs: usize) -> bool {
+        self.slot.len() != npairs || self.slot[k] != 0
+    }
+
+    /// Zero the stale history entries (open at the last force call) of the list these slots
+    /// belong to.
+    pub fn zero_stale(&self, hist: &mut [[f64; 3]]) {
+        if self.slot.len() == hist.len() {
+            for (h, &s) in hist.iter_mut().zip(&self.slot) {
+                if s == 0 {
+                    *h = [0.0; 3];
+                }
+            }
+        }
+    }
+
+    /// A new list of `npairs`: every history entry is live.
+    pub fn all_live(&mut self, npairs: usize) {
+        self.slot.clear();
+        self.slot.resize(npairs, 1);
+    }
+}
+
 /// Clear forces and torques (LAMMPS `Verlet::force_clear`).
 pub fn clear(atoms: &mut Atoms, rotation: bool) {
     atoms.f.fill(Default::default());
@@ -114,7 +143,8 @@ pub fn pair_compute(
         return; // no list yet (no atoms when it was built)
     }
     let slots = &mut nl.slots;
-    slots.slot.resize(npairs, 0);
+    // (an unknown pair counts as live: neighbor builds size the slots, see PairSlots::all_live)
+    slots.slot.resize(npairs, 1);
     slots.f.resize(npairs + 1, [0.0; 3]);
     slots.tor.resize(npairs + 1, [0.0; 3]);
 

@@ -486,7 +486,12 @@ impl NeighList {
         drop(grid);
         let old_offsets = std::mem::take(&mut self.offsets);
         let old_j = std::mem::take(&mut self.j);
-        let old_hist = self.history.take();
+        let mut old_hist = self.history.take();
+        // the history of pairs that were open at the last force call is stale (it is reset
+        // lazily, when a contact forms: engine::force): zero it before carrying
+        if let Some(oh) = old_hist.as_mut() {
+            self.slots.zero_stale(oh);
+        }
         self.offsets.reserve(n + 1);
         self.offsets.push(0);
         let total: usize = parts.iter().map(|p| p.1.len()).sum();
@@ -617,6 +622,8 @@ impl NeighList {
         } else {
             None
         };
+        // every carried or restored history is live until the next force call says otherwise
+        self.slots.all_live(np);
         self.xhold.clear();
         self.xhold.extend_from_slice(&atoms.x);
         self.tag_hold.clear();
@@ -635,7 +642,7 @@ impl NeighList {
         if let Some(h) = &self.history {
             for i in 0..self.offsets.len().saturating_sub(1) {
                 for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
-                    if h[k] != [0.0; 3] {
+                    if h[k] != [0.0; 3] && self.slots.live(k, h.len()) {
                         out.push((tags[i], tags[self.j[k] as usize], h[k]));
                     }
                 }

@@ -83,8 +83,10 @@ impl Contacts<'_> {
 
 /// Marks which pairs of `base..base + slot.len()` touch (`rsq < (radi + radj)^2`, the serial
 /// loop's test): `slot[k] = k + 1` where they do, 0 (the zero slot) where they do not, and
-/// returns their indices. The shear history of an open pair is zeroed (LAMMPS resets it when a
-/// contact opens).
+/// returns their indices. A pair that touches now but did not at the last force call (its slot
+/// was 0) starts from a zero shear history: LAMMPS zeroes the history of every open pair at every
+/// force call; zeroing it when the contact forms again gives the same values (the history of an
+/// open pair is never read) without a pass over the history of every pair on every step.
 pub fn classify(
     ctx: &Contacts<'_>,
     base: usize,
@@ -99,13 +101,16 @@ pub fn classify(
         let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
         let radsum = ctx.radius[i] + ctx.radius[j];
         let yes = rsq < radsum * radsum;
+        let was = *t != 0;
         // branch-free: half the pairs touch, in no predictable order
         *t = (k as u32 + 1) * yes as u32;
         ks[m] = k as u32;
         m += yes as usize;
-        if let Some(h) = hist.as_deref_mut() {
-            let keep = (yes as u64).wrapping_neg();
-            h[dk] = h[dk].map(|v| f64::from_bits(v.to_bits() & keep));
+        // a contact forming (rare, so a well-predicted branch)
+        if yes && !was {
+            if let Some(h) = hist.as_deref_mut() {
+                h[dk] = [0.0; 3];
+            }
         }
     }
     ks.truncate(m);
