@@ -46,19 +46,7 @@ fn run(name: &str, text: &str, all: bool) -> (String, String) {
 }
 
 fn same(a: &str, b: &str, what: &str) {
-    if a != b {
-        let line = a
-            .lines()
-            .zip(b.lines())
-            .position(|(x, y)| x != y)
-            .unwrap_or(0);
-        panic!(
-            "{what}: the plan's run differs from SABLE_PLAN=all at dump line {}:\n  plan: {}\n  all:  {}",
-            line + 1,
-            a.lines().nth(line).unwrap_or(""),
-            b.lines().nth(line).unwrap_or("")
-        );
-    }
+    assert_same_text(a, b, what, "the plan's run", "SABLE_PLAN=all");
 }
 
 #[test]

@@ -69,19 +69,13 @@ fn one_two_and_four_threads_give_the_same_bytes() {
         assert!(one.lines().count() > 4 * 2000, "four frames of 2,000 beads");
         for n in [2, 4] {
             let (other, _) = run(&format!("threads-{n}-{sort}"), &text, n);
-            if other != one {
-                let line = one
-                    .lines()
-                    .zip(other.lines())
-                    .position(|(a, b)| a != b)
-                    .unwrap_or(0);
-                panic!(
-                    "{n} threads (sort {sort}) differ from 1 thread at dump line {}:\n  1: {}\n  {n}: {}",
-                    line + 1,
-                    one.lines().nth(line).unwrap_or(""),
-                    other.lines().nth(line).unwrap_or("")
-                );
-            }
+            assert_same_text(
+                &one,
+                &other,
+                &format!("sort {sort}"),
+                "1 thread",
+                &format!("{n} threads"),
+            );
         }
     }
 }

@@ -342,32 +342,30 @@ fn check_stable(sim: &Sim) -> Result<()> {
         (0..a.len()).find(|&i| bad(i))
     };
     if let Some(i) = first {
-        {
-            let v = sim.atoms.v[i];
-            let x = sim.atoms.x[i];
-            let r = sim.atoms.radius[i];
-            let finite = (v.x + v.y + v.z + x.x + x.y + x.z).is_finite();
-            let step_len = v.norm() * dt;
-            let what = if finite {
-                format!(
-                    "moved {} in one step, more than its radius {} (speed {})",
-                    crate::input::expr::c_format("%.4g", step_len).unwrap_or_default(),
-                    r,
-                    crate::input::expr::c_format("%.4g", v.norm()).unwrap_or_default()
-                )
-            } else {
-                "has a non-finite position or velocity".to_string()
-            };
-            return Err(Diag::new(format!(
-                "the run went unstable: atom {} {what} at x = ({:.6}, {:.6}, {:.6}); {}",
-                sim.atoms.tag[i],
-                x.x,
-                x.y,
-                x.z,
-                likely_cause(sim)
-            ))
-            .at_step(sim.step));
-        }
+        let v = sim.atoms.v[i];
+        let x = sim.atoms.x[i];
+        let r = sim.atoms.radius[i];
+        let finite = (v.x + v.y + v.z + x.x + x.y + x.z).is_finite();
+        let step_len = v.norm() * dt;
+        let what = if finite {
+            format!(
+                "moved {} in one step, more than its radius {} (speed {})",
+                crate::input::expr::c_format("%.4g", step_len).unwrap_or_default(),
+                r,
+                crate::input::expr::c_format("%.4g", v.norm()).unwrap_or_default()
+            )
+        } else {
+            "has a non-finite position or velocity".to_string()
+        };
+        return Err(Diag::new(format!(
+            "the run went unstable: atom {} {what} at x = ({:.6}, {:.6}, {:.6}); {}",
+            sim.atoms.tag[i],
+            x.x,
+            x.y,
+            x.z,
+            likely_cause(sim)
+        ))
+        .at_step(sim.step));
     }
     Ok(())
 }

@@ -156,3 +156,20 @@ pub fn compare_frames(a: &[Frame], b: &[Frame], columns: &[&str]) -> Diff {
         frames: n,
     }
 }
+
+/// Panics unless two texts (dumps) are byte-identical, naming the first differing line of each.
+pub fn assert_same_text(a: &str, b: &str, what: &str, name_a: &str, name_b: &str) {
+    if a != b {
+        let line = a
+            .lines()
+            .zip(b.lines())
+            .position(|(x, y)| x != y)
+            .unwrap_or(0);
+        panic!(
+            "{what}: {name_b} differs from {name_a} at dump line {}:\n  {name_a}: {}\n  {name_b}: {}",
+            line + 1,
+            a.lines().nth(line).unwrap_or(""),
+            b.lines().nth(line).unwrap_or("")
+        );
+    }
+}
