@@ -11,6 +11,7 @@
 // Component loops `for d in 0..3` index several arrays at once; iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
+pub mod analyze;
 pub mod atoms;
 pub mod commands;
 pub mod compute;

@@ -137,6 +137,7 @@ fn main() -> ExitCode {
         Some("translate") => Some(sable::tools::translate::main),
         Some("compare") => Some(sable::tools::compare::main),
         Some("check") => Some(sable::tools::check::main),
+        Some("analyze") => Some(sable::analyze::main),
         _ => None,
     };
     if let Some(f) = sub {

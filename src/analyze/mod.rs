@@ -1,0 +1,50 @@
+//! `sable analyze`: the report's chapter 5 on dumps (volume fraction, Voronoi volumes,
+//! displacement statistics, mean square displacement), each as CSV tables and PNG/SVG figures.
+//!
+//! One table lists the analyses (as [`crate::commands`] lists the deck's commands); each takes
+//! the words after its name and returns the process exit status.
+
+/// An analysis: its name after `sable analyze`, one line of help, its entry point.
+pub struct Analysis {
+    pub name: &'static str,
+    pub about: &'static str,
+    pub main: fn(&[String]) -> i32,
+}
+
+/// The analyses, in the order of the report's chapter 5.
+pub const ANALYSES: &[Analysis] = &[];
+
+/// Entry point: the arguments after `sable analyze`.
+pub fn main(args: &[String]) -> i32 {
+    let usage = || {
+        let mut s = String::from("usage: sable analyze ANALYSIS [options] DUMP...\nanalyses:\n");
+        for a in ANALYSES {
+            s.push_str(&format!("  {:<14} {}\n", a.name, a.about));
+        }
+        s.push_str("(sable analyze ANALYSIS --help for its options)\n");
+        s
+    };
+    match args.first().map(|s| s.as_str()) {
+        None | Some("-h") | Some("--help") | Some("help") => {
+            print!("{}", usage());
+            if args.is_empty() {
+                2
+            } else {
+                0
+            }
+        }
+        Some(name) => match ANALYSES.iter().find(|a| a.name == name) {
+            Some(a) => (a.main)(&args[1..]),
+            None => {
+                let names: Vec<&str> = ANALYSES.iter().map(|a| a.name).collect();
+                let near = crate::error::closest(name, names.iter().copied());
+                eprintln!(
+                    "sable analyze: unknown analysis '{name}'{}\n{}",
+                    near.map(|n| format!(" (did you mean '{n}'?)")).unwrap_or_default(),
+                    usage()
+                );
+                2
+            }
+        },
+    }
+}
