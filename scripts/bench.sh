@@ -5,7 +5,9 @@
 #     (and LAMMPS 2 OpenMP threads, -sf omp -pk omp 2, with --omp-pour);
 #   in.vibrate, one period (6,300 steps) on the 10,000-bead pile each program's own 1-thread pour
 #     made: sable 1T and 2T (deck as written), sable 1T with `neighbor 0.2 bin` added; LAMMPS 1T
-#     and 2T OpenMP, each as written and with `neighbor 0.2 bin` added.
+#     and 2T OpenMP, each as written and with `neighbor 0.2 bin` added;
+#   what the plan saves: sable 1T, one period, on deck variants (as written, frictionless, fix
+#     nve), each as planned and with one left-out item computed anyway (SABLE_PLAN=ITEM).
 # sable runs the decks as printed in the report (2013 syntax, reference/decks/report/); LAMMPS
 # 22 Jul 2025 runs their 2025 translations (reference/lammps/pour_full/in.pour_full,
 # reference/decks/report/in.vibrate.2025). Each run is timed with /usr/bin/time -v (peak RSS).
@@ -194,6 +196,33 @@ vib_lammps lammps-1t 1 0
 vib_lammps lammps-omp2 2 0 omp
 vib_lammps lammps-1t-neigh0.2 1 1
 vib_lammps lammps-omp2-neigh0.2 2 1 omp
+
+# --- what the plan saves (issue 5, point 4) -----------------------------------------------------
+# sable 1T on sable's pile, one period: each deck variant as the plan runs it, then with one
+# left-out item computed anyway (SABLE_PLAN=ITEM, src/plan.rs): the ratio is what leaving it out
+# saves. Variants: the deck as written (its `compute stress/atom` is read by nobody), frictionless
+# (xmu = 0 for the pair and the wall: no tangential force, shear history or torques; no wall
+# history), `fix nve` instead of `nve/sphere` (no torques; the pile's spins stay as they are).
+PLAN="$WORK/plan"
+rm -rf "$PLAN"
+plan_run() { # DECK ITEM SED-EXPR   (ITEM "none": the plan as it is)
+    local d="$PLAN/$1--$2"; mkdir -p "$d/dump"
+    cp "$POUR/sable-1t/$RST" "$d/depart_10mil"
+    sed "$3" "$DECKS/in.vibrate" > "$d/in.vibrate"
+    local envs=(); [[ $2 != none ]] && envs=("SABLE_PLAN=$2")
+    run "$d" plan sable 1 "$1, computing: $2" "$STEPS" -- \
+        env "${envs[@]}" "$SABLE" -in in.vibrate -stop-after "$STEPS" -log log.lammps
+}
+FRICTIONLESS='s/5200 NULL 5.2 NULL 0.5 0/5200 NULL 5.2 NULL 0.0 0/'
+grep -c '5200 NULL 5.2 NULL 0.5 0' "$DECKS/in.vibrate" | grep -qx 2 \
+    || die "in.vibrate: expected the pair and the wall with '5200 NULL 5.2 NULL 0.5 0'"
+plan_run aswritten none ''
+plan_run aswritten stress ''
+plan_run frictionless none "$FRICTIONLESS"
+plan_run frictionless tangential "$FRICTIONLESS"
+plan_run frictionless wall "$FRICTIONLESS"
+plan_run nve none 's|all nve/sphere|all nve|'
+plan_run nve rotation 's|all nve/sphere|all nve|'
 
 # --- report ------------------------------------------------------------------------------------
 # which styles of the LAMMPS decks have an /omp version in this LAMMPS (the others stay plain)

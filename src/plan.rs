@@ -20,6 +20,9 @@ pub struct Plan {
     pub pair_history: bool,
     /// compute torques and integrate angular velocity
     pub rotation: bool,
+    /// contacts read angular velocity: it is integrated, or some bead spins (its spin then stays
+    /// as it is, as under LAMMPS's `fix nve`, and still enters the contact velocity)
+    pub omega: bool,
     pub skin: f64,
     /// what is computed and what is left out, and why
     pub notes: Vec<String>,
@@ -35,7 +38,7 @@ impl Plan {
             // The Coulomb limit xmu*|Fn| bounds the tangential force: with xmu = 0 it is zero
             // whatever the history; without history the only tangential force is damping.
             pair_tangential = p.xmu > 0.0 && (law.has_history() && p.kt > 0.0 || p.gammat > 0.0);
-            if compute_all() {
+            if keep("tangential") {
                 pair_tangential = true;
             }
             pair_history = law.has_history() && pair_tangential;
@@ -58,9 +61,23 @@ impl Plan {
             .fixes
             .values()
             .any(|f| matches!(f.kind, FixKind::NveSphere(_)));
-        let rotation = integrates_omega || compute_all();
+        // (`fix nve` moves the beads without turning them)
+        let rotation = integrates_omega || crate::io::dump::reads_torque(sim) || keep("rotation");
+        let spins = sim
+            .atoms
+            .omega
+            .iter()
+            .any(|w| w.x != 0.0 || w.y != 0.0 || w.z != 0.0);
+        let omega = rotation || spins;
         if !rotation {
-            notes.push("rotation: no fix integrates angular velocity: torques left out".into());
+            notes.push(format!(
+                "rotation: no fix integrates angular velocity and no dump writes torques: torques left out{}",
+                if spins {
+                    " (the beads' spins stay as they are and enter the contact velocities)"
+                } else {
+                    " (no bead spins: angular velocity left out of the contacts)"
+                }
+            ));
         }
         for f in sim.fixes.values() {
             if let FixKind::WallGran(w) = &f.kind {
@@ -72,28 +89,60 @@ impl Plan {
                 }
             }
         }
-        if compute_all() {
+        let kept = kept();
+        if kept.len() == ITEMS.len() {
             notes.push(
-                "SABLE_PLAN=all: everything computed (tangential forces, history, torques, per-atom stress every step), to measure what the plan saves"
+                "SABLE_PLAN=all: everything computed (tangential forces, history, torques, per-atom stress every step, wall history), to measure what the plan saves"
                     .into(),
             );
+        } else if !kept.is_empty() {
+            notes.push(format!(
+                "SABLE_PLAN: computed although not needed: {} (to measure what the plan saves)",
+                kept.join(", ")
+            ));
+        }
+        if let Ok(v) = std::env::var("SABLE_PLAN") {
+            for w in v.split(',').map(str::trim) {
+                if w != "all" && !ITEMS.contains(&w) {
+                    notes.push(format!(
+                        "SABLE_PLAN: '{w}' is not an item (all, {}): ignored",
+                        ITEMS.join(", ")
+                    ));
+                }
+            }
         }
         Plan {
             pair,
             pair_tangential,
             pair_history,
             rotation,
+            omega,
             skin: choose_skin(sim).0,
             notes,
         }
     }
 }
 
-/// `SABLE_PLAN=all` in the environment: compute everything the plan would leave out (for the
-/// benchmark of what leaving things out saves, docs/performance.md); results are the same.
-pub fn compute_all() -> bool {
-    static ALL: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *ALL.get_or_init(|| std::env::var("SABLE_PLAN").is_ok_and(|v| v == "all"))
+/// What the plan may leave out, by the names `SABLE_PLAN` takes.
+pub const ITEMS: &[&str] = &["tangential", "rotation", "stress", "wall"];
+
+/// `SABLE_PLAN=all` in the environment: compute everything the plan would leave out; or a comma
+/// list of [`ITEMS`] to compute (`SABLE_PLAN=stress`): pair tangential force and history,
+/// torques, per-atom stress on every step, frictionless-wall history. For the benchmark of
+/// what leaving each out saves (scripts/bench.sh, docs/performance.md); results are the same.
+pub fn keep(item: &str) -> bool {
+    static LIST: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    let list = LIST.get_or_init(|| match std::env::var("SABLE_PLAN") {
+        Ok(v) if v == "all" => ITEMS.iter().map(|s| s.to_string()).collect(),
+        Ok(v) => v.split(',').map(|s| s.trim().to_string()).collect(),
+        Err(_) => Vec::new(),
+    });
+    list.iter().any(|s| s == item)
+}
+
+/// The items `SABLE_PLAN` asks to compute, for the plan's notes (empty when unset).
+fn kept() -> Vec<&'static str> {
+    ITEMS.iter().copied().filter(|i| keep(i)).collect()
 }
 
 /// The neighbor skin: the deck's, else LAMMPS's default for the units, unless that default is

@@ -244,3 +244,39 @@ fn atom_sort_gives_the_unsorted_dump_order_of_lammps() {
         assert!(shuffled.count() >= 3, "{deck}: no sort seen");
     }
 }
+
+#[test]
+fn fix_nve_keeps_spins_and_computes_dumped_torques_as_lammps() {
+    let deck = std::fs::read_to_string(root().join("tests/live/nve.in")).unwrap();
+    let Some((l, s)) = both("nve", &deck, &["data.collide"]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let mut names: Vec<String> = std::fs::read_dir(&l.dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.ends_with(".dump"))
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 12, "{names:?}");
+    let mut torque_seen = false;
+    for n in names {
+        let a = std::fs::read_to_string(l.dir.join(&n)).unwrap();
+        let b = std::fs::read_to_string(s.dir.join(&n))
+            .unwrap_or_else(|_| panic!("sable wrote no {n}"));
+        assert_eq!(b, a, "{n}");
+        if n.starts_with("tq.") {
+            // the last three columns are the torques: some must be non-zero
+            torque_seen |= a
+                .lines()
+                .skip_while(|l| !l.starts_with("ITEM: ATOMS"))
+                .skip(1)
+                .any(|l| {
+                    l.split_whitespace()
+                        .skip(4)
+                        .any(|w| w.parse::<f64>().unwrap() != 0.0)
+                });
+        }
+    }
+    assert!(torque_seen, "the deck should make torques");
+}

@@ -2,6 +2,7 @@
 //! for the pair and the wall: no tangential force, no shear history, no pair torques, no wall
 //! history) and a deck dumping per-atom stress every 100 steps (stress computed on those steps
 //! only) give the same bytes as with `SABLE_PLAN=all`, which computes everything on every step.
+//! A deck integrating with `fix nve` (no rotation) leaves out torques, with the same bytes.
 //! The plan's notes, which `sable check` prints, say what was left out.
 
 mod common;
@@ -71,4 +72,14 @@ fn stress_only_on_dump_steps_gives_the_same_stress() {
     let (plan, _) = run("plan-stress", &deck(0.5), false);
     let (all, _) = run("plan-stress-all", &deck(0.5), true);
     same(&plan, &all, "stress every 100 steps");
+}
+
+#[test]
+fn fix_nve_leaves_out_torques_with_the_same_results() {
+    let text = deck(0.5).replace("fix 1 all nve/sphere", "fix 1 all nve");
+    assert!(text.contains("fix 1 all nve\n"));
+    let (plan, out) = run("plan-nve", &text, false);
+    assert!(out.contains("torques left out"), "{out}");
+    let (all, _) = run("plan-nve-all", &text, true);
+    same(&plan, &all, "fix nve");
 }

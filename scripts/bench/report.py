@@ -88,7 +88,7 @@ def atom_steps(thermo, steps, final_atoms):
 
 def collect():
     runs = []
-    for phase in ("pour", "vibrate"):
+    for phase in ("pour", "vibrate", "plan"):
         base = os.path.join(WORK, phase)
         if not os.path.isdir(base):
             continue
@@ -118,6 +118,10 @@ def collect():
         e = r["env"]
         if e["phase"] == "pour":
             return (0, order.get((e["phase"], e["program"], e["threads"]), 9), r["name"])
+        if e["phase"] == "plan":
+            d, item = r["name"].split("--")
+            return (2, ["aswritten", "frictionless", "nve"].index(d) if d in
+                    ("aswritten", "frictionless", "nve") else 9, item != "none", r["name"])
         return (1, vorder.index(r["name"]) if r["name"] in vorder else 99, r["name"])
     return sorted(runs, key=key)
 
@@ -225,6 +229,30 @@ ratio("in.pour: sable 1T / sable 2T (wall time)",
 ratio("in.pour: LAMMPS 1T / LAMMPS 2T OpenMP (wall time)",
       wall_of(P("lammps-1t")), wall_of(P("lammps-omp2")), "t")
 
+# --- what the plan saves -----------------------------------------------------------------------
+PLAN_DECKS = {"aswritten": "in.vibrate as written (its compute stress/atom read by nobody)",
+              "frictionless": "in.vibrate with xmu = 0 (pair and wall)",
+              "nve": "in.vibrate with fix nve instead of nve/sphere"}
+PLAN_ITEMS = {"stress": "per-atom stress (virial) on every step",
+              "tangential": "pair tangential force, shear history, pair torques",
+              "wall": "wall shear history and tangential force",
+              "rotation": "torques (pair and wall)"}
+plan_body = []
+for r in runs:
+    if r["env"]["phase"] != "plan" or r["name"].endswith("--none"):
+        continue
+    d, item = r["name"].split("--")
+    base = get("plan", f"{d}--none")
+    if base is None:
+        continue
+    t, t0 = r["log"]["loop"], base["log"]["loop"]
+    plan_body.append([PLAN_DECKS.get(d, d), PLAN_ITEMS.get(item, item),
+                      f"{1000 * t0 / base['log']['steps']:.3f}",
+                      f"{1000 * t / r['log']['steps']:.3f}", f"{t / t0:.2f}",
+                      f"{100 * (t - t0) / t:.1f}"])
+plan_cols = ["deck", "left out by the plan", "ms/step as planned", "ms/step computing it",
+             "ratio", "saved (% of the time computing it)"]
+
 # --- notes: threads and styles -----------------------------------------------------------------
 notes = []
 for r in runs:
@@ -310,6 +338,10 @@ md.append("")
 md.append("## Ratios\n")
 md.append(md_table(["ratio", "value", "target", "verdict"], ratio_body))
 md.append("")
+if plan_body:
+    md.append("## What the plan saves (sable 1T, one period; SABLE_PLAN=ITEM computes the item anyway)\n")
+    md.append(md_table(plan_cols, plan_body))
+    md.append("")
 md.append("## Where the time goes (the log's MPI task timing breakdown, % of loop time)\n")
 md.append(md_table(pct_cols, [[row[c] for c in pct_cols] for row in rows]))
 md.append("")
@@ -345,6 +377,9 @@ print(text_table(main_cols, [[row[c] for c in main_cols] for row in rows]))
 print()
 print(text_table(["ratio", "value", "target", "verdict"], ratio_body))
 print()
+if plan_body:
+    print(text_table(plan_cols, plan_body))
+    print()
 print(text_table(pct_cols, [[row[c] for c in pct_cols] for row in rows]))
 for n in notes:
     print("- " + n)

@@ -40,7 +40,8 @@ pub fn main(args: &[String]) -> i32 {
                 let near = crate::error::closest(name, names.iter().copied());
                 eprintln!(
                     "sable analyze: unknown analysis '{name}'{}\n{}",
-                    near.map(|n| format!(" (did you mean '{n}'?)")).unwrap_or_default(),
+                    near.map(|n| format!(" (did you mean '{n}'?)"))
+                        .unwrap_or_default(),
                     usage()
                 );
                 2

@@ -30,6 +30,7 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
         "nve/sphere" => FixKind::NveSphere(
             fix::nve_sphere::NveSphere::parse(&rest, sim.dimension).map_err(in_style)?,
         ),
+        "nve" => FixKind::Nve(fix::nve_sphere::Nve::parse(&rest).map_err(in_style)?),
         "gravity" => FixKind::Gravity(fix::gravity::Gravity::parse(&rest).map_err(in_style)?),
         "wall/gran" => {
             let w = fix::wall_gran::WallGran::parse(&rest, sim.pair.as_ref(), &header, sim.step)

@@ -125,7 +125,7 @@ pub fn pair_compute(
     virial: Virial<'_>,
 ) {
     let Some((law, p)) = plan.pair else { return };
-    let rot = plan.rotation;
+    let rot = plan.omega;
     let kernel = if !plan.pair_tangential {
         Kernel::Lanes(LaneLaw::NormalOnly {
             hertz: law == GranLaw::HertzHistory,
@@ -137,7 +137,7 @@ pub fn pair_compute(
             GranLaw::HertzHistory => Kernel::Lanes(LaneLaw::History { hertz: true }),
         }
     };
-    let torques = rot && plan.pair_tangential;
+    let torques = plan.rotation && plan.pair_tangential;
     let npairs = nl.npairs();
     if nl.offsets.len() < atoms.len() + 1 {
         return; // no list yet (no atoms when it was built)

@@ -153,7 +153,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     // virials only on the steps whose output reads them
     let mut virial = [0.0; 6];
     let want_virial = crate::io::thermo::needs_virial(sim);
-    let mut vatom = if crate::io::dump::needs_peratom_virial(sim) || crate::plan::compute_all() {
+    let mut vatom = if crate::io::dump::needs_peratom_virial(sim) || crate::plan::keep("stress") {
         Some(vec![[0.0; 6]; sim.atoms.len()])
     } else {
         None
@@ -197,12 +197,12 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
                         step,
                         dt,
                         update,
-                        plan.rotation,
+                        plan.omega,
                     );
                     crossed = crossed.or(c.map(|c| (f.id.clone(), c)));
                     atoms.extra[k].data = h;
                 } else {
-                    let c = w.post_force(atoms, f.groupbit, None, step, dt, update, plan.rotation);
+                    let c = w.post_force(atoms, f.groupbit, None, step, dt, update, plan.omega);
                     crossed = crossed.or(c.map(|c| (f.id.clone(), c)));
                 }
             }
@@ -285,8 +285,12 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
     let dt = sim.dt;
     let t = Instant::now();
     for f in sim.fixes.values() {
-        if let FixKind::NveSphere(n) = &f.kind {
-            n.initial_integrate(&mut sim.atoms, f.groupbit, dt, plan.rotation);
+        match &f.kind {
+            FixKind::NveSphere(n) => {
+                n.initial_integrate(&mut sim.atoms, f.groupbit, dt, plan.rotation)
+            }
+            FixKind::Nve(n) => n.initial_integrate(&mut sim.atoms, f.groupbit, dt),
+            _ => {}
         }
     }
     sim.timers.modify += t.elapsed().as_secs_f64();
@@ -312,8 +316,12 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
     forces(sim, plan, true)?;
     let t = Instant::now();
     for f in sim.fixes.values() {
-        if let FixKind::NveSphere(n) = &f.kind {
-            n.final_integrate(&mut sim.atoms, f.groupbit, dt, plan.rotation);
+        match &f.kind {
+            FixKind::NveSphere(n) => {
+                n.final_integrate(&mut sim.atoms, f.groupbit, dt, plan.rotation)
+            }
+            FixKind::Nve(n) => n.final_integrate(&mut sim.atoms, f.groupbit, dt),
+            _ => {}
         }
     }
     sim.timers.modify += t.elapsed().as_secs_f64();

@@ -15,6 +15,7 @@ use std::sync::OnceLock;
 #[derive(Clone, Debug, PartialEq)]
 pub enum FixKind {
     NveSphere(nve_sphere::NveSphere),
+    Nve(nve_sphere::Nve),
     Gravity(gravity::Gravity),
     WallGran(Box<wall_gran::WallGran>),
     Pour(Box<pour::PourFix>),
@@ -57,6 +58,11 @@ pub fn styles() -> &'static IndexMap<&'static str, FixSpec> {
                 name: "nve/sphere",
                 summary: "velocity-Verlet for position, velocity and angular velocity",
                 usage: "fix ID group nve/sphere [disc]",
+            },
+            FixSpec {
+                name: "nve",
+                summary: "velocity-Verlet for position and velocity (angular velocity kept as it is)",
+                usage: "fix ID group nve",
             },
             FixSpec {
                 name: "gravity",
@@ -205,7 +211,6 @@ pub const NOT_YET: &[&str] = &[
     "npt/uef",
     "numdiff",
     "numdiff/virial",
-    "nve",
     "nve/asphere",
     "nve/asphere/noforce",
     "nve/awpmd",

@@ -1,5 +1,7 @@
 //! `fix nve/sphere`: velocity-Verlet for translation and rotation of finite-size spheres
-//! (doc `fix_nve_sphere.rst`, LAMMPS `src/fix_nve_sphere.cpp`).
+//! (doc `fix_nve_sphere.rst`, LAMMPS `src/fix_nve_sphere.cpp`); `fix nve`, its translation part
+//! alone (doc `fix_nve.rst`, `src/fix_nve.cpp`: the same kicks and drift with `dtfm = dtf /
+//! rmass`; angular velocity is left as it is).
 //!
 //! Initial half: v += dt/2 F/m, x += dt v, omega += dt/2 T/I. Final half: the two kicks again.
 //! I = 0.4 m R^2 for a solid sphere (`disc`: 0.5 m R^2, 2-d only). The divisions are written as
@@ -15,6 +17,33 @@ pub const INERTIA_SPHERE: f64 = 0.4;
 #[derive(Clone, Debug, PartialEq)]
 pub struct NveSphere {
     pub inertia: f64,
+}
+
+/// `fix nve`: translation only.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Nve;
+
+impl Nve {
+    pub fn parse(a: &Args) -> Result<Nve> {
+        if !a.is_empty() {
+            return Err(
+                Diag::new("fix nve takes no arguments after the style").word(a.word(0, "")?)
+            );
+        }
+        Ok(Nve)
+    }
+    pub fn initial_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
+        NveSphere {
+            inertia: INERTIA_SPHERE,
+        }
+        .each(atoms, groupbit, dt, false, true);
+    }
+    pub fn final_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
+        NveSphere {
+            inertia: INERTIA_SPHERE,
+        }
+        .each(atoms, groupbit, dt, false, false);
+    }
 }
 
 impl NveSphere {

@@ -205,10 +205,9 @@ impl WallGran {
 
     /// A 2013-law wall with xmu = 0: the Coulomb limit xmu |Fn| makes the tangential force zero
     /// whatever the shear, so neither the history nor the tangential force is computed (unless
-    /// `SABLE_PLAN=all` asks for everything, to measure what leaving them out saves).
+    /// `SABLE_PLAN=all` or `wall` asks for them, to measure what leaving them out saves).
     pub fn frictionless(&self) -> bool {
-        matches!(&self.law, WallLaw::Legacy { p, .. } if p.xmu == 0.0)
-            && !crate::plan::compute_all()
+        matches!(&self.law, WallLaw::Legacy { p, .. } if p.xmu == 0.0) && !crate::plan::keep("wall")
     }
 
     /// Wall positions and velocity at `step` (LAMMPS `FixWallGran::post_force` preamble).

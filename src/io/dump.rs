@@ -821,6 +821,15 @@ pub fn close_all(sim: &mut Sim) {
 /// Does a dump written at this step read a `compute stress/atom` with a pair term (so the force
 /// call must sum the per-atom virial)? Decided per step: the per-atom virial costs a third of
 /// the pair loop, so it is only summed when it is written.
+/// Whether any dump writes torques (`tqx tqy tqz`): then the pair loop computes them even when
+/// nothing integrates angular velocity.
+pub fn reads_torque(sim: &Sim) -> bool {
+    sim.dumps.values().any(|d| match &d.style {
+        Style::Custom(cols) => cols.iter().any(|(_, c)| matches!(c, Column::Torque(_))),
+        _ => false,
+    })
+}
+
 pub fn needs_peratom_virial(sim: &Sim) -> bool {
     let step = sim.step;
     sim.dumps.values().any(|d| {
