@@ -5,7 +5,8 @@
 #     (and LAMMPS 2 OpenMP threads, -sf omp -pk omp 2, with --omp-pour);
 #   in.vibrate, one period (6,300 steps) on the 10,000-bead pile each program's own 1-thread pour
 #     made: sable 1T and 2T (deck as written), sable 1T with `neighbor 0.2 bin` added; LAMMPS 1T
-#     and 2T OpenMP, each as written and with `neighbor 0.2 bin` added;
+#     and 2T OpenMP, each as written and with `neighbor 0.2 bin` added; two sable 1T runs at once
+#     (what two cores give: the ceiling of any 2-thread speed-up on this machine);
 #   what the plan saves: sable 1T, one period, on deck variants (as written, frictionless, fix
 #     nve), each as planned and with one left-out item computed anyway (SABLE_PLAN=ITEM).
 # sable runs the decks as printed in the report (2013 syntax, reference/decks/report/); LAMMPS
@@ -172,8 +173,8 @@ vib_dir() {
     fi
     echo "$d"
 }
-vib_sable() { # NAME THREADS NEIGH
-    local v="as written"; [[ $3 -eq 1 ]] && v="neighbor 0.2 bin"
+vib_sable() { # NAME THREADS NEIGH [NOTE]
+    local v="as written"; [[ $3 -eq 1 ]] && v="neighbor 0.2 bin"; [[ -n "${4:-}" ]] && v="$v, $4"
     local d; d=$(vib_dir "$1" sable "$DECKS/in.vibrate" in.vibrate "$3")
     run "$d" vibrate sable "$2" "$v" "$STEPS" -- "$SABLE" -in in.vibrate -stop-after "$STEPS" -log log.lammps
 }
@@ -192,6 +193,13 @@ vib_lammps() { # NAME THREADS NEIGH [omp]
 vib_sable sable-1t 1 0
 vib_sable sable-2t 2 0
 vib_sable sable-1t-neigh0.2 1 1
+# what two cores of this machine give to this workload: two independent 1-thread runs at once
+# (no sharing of work, no synchronisation); 2 x t(alone) / t(together) is the most any 2-thread
+# run can gain over 1 thread here (cores sharing a memory bus, a cache or a physical core)
+vib_sable sable-1t-pair-a 1 0 "two runs at once" &
+PA=$!
+vib_sable sable-1t-pair-b 1 0 "two runs at once"
+wait $PA || die "the first of the two simultaneous 1-thread runs failed"
 vib_lammps lammps-1t 1 0
 vib_lammps lammps-omp2 2 0 omp
 vib_lammps lammps-1t-neigh0.2 1 1

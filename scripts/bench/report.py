@@ -111,7 +111,8 @@ def collect():
                              rss=tv.get("rss"), cpu=tv.get("cpu", ""), atom_steps=bs, basis=basis))
     order = {("pour", "sable", "1"): 0, ("pour", "sable", "2"): 1,
              ("pour", "lammps", "1"): 2, ("pour", "lammps", "2"): 3}
-    vorder = ["sable-1t", "sable-2t", "sable-1t-neigh0.2", "lammps-1t", "lammps-omp2",
+    vorder = ["sable-1t", "sable-2t", "sable-1t-neigh0.2", "sable-1t-pair-a", "sable-1t-pair-b",
+              "lammps-1t", "lammps-omp2",
               "lammps-1t-neigh0.2", "lammps-omp2-neigh0.2"]
 
     def key(r):
@@ -213,6 +214,17 @@ for ph, a, b, label in [
         ("pour", "sable-1t", "lammps-1t", "in.pour 1T"),
         ("pour", "sable-2t", "lammps-omp2", "in.pour 2T")]:
     ratio(f"peak RSS sable / LAMMPS, {label}", rss_of(get(ph, a)), rss_of(get(ph, b)), "m", 1, "<=")
+pa, pb = V("sable-1t-pair-a"), V("sable-1t-pair-b")
+if pa and pb and V("sable-1t"):
+    both_t = {"t": (pa["log"]["loop"] + pb["log"]["loop"]) / 2}
+    alone = loop_of(V("sable-1t"))
+    ceiling = {"t": 2 * alone["t"] / both_t["t"]}
+    ratios.append(("two sable 1T runs at once: 2 x t(1T alone) / t(each, together): the ceiling "
+                   "of a 2-thread speed-up on this machine", ceiling["t"], None, "info"))
+    s2 = V("sable-2t")
+    if s2:
+        ratios.append(("sable 2T speed-up / that ceiling (the threading's own efficiency)",
+                       alone["t"] / s2["log"]["loop"] / ceiling["t"], None, "info"))
 # for information, no target
 ratio("in.vibrate: LAMMPS 2T OpenMP as written / sable 2T as written (loop time)",
       loop_of(V("lammps-omp2")), loop_of(V("sable-2t")), "t")
