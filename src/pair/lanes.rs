@@ -11,6 +11,10 @@
 use crate::atoms::V3;
 use crate::pair::gran::{self, Bodies, GranParams};
 
+#[cfg(target_arch = "x86_64")]
+#[path = "lanes_avx2.rs"]
+mod avx2;
+
 /// Contacts per group: four f64 fill an AVX2 register.
 pub const LANES: usize = 4;
 
@@ -164,8 +168,17 @@ pub fn evaluate(
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above)
-            unsafe { evaluate_avx2(ctx, law, p, base, ks, f, tor, hist, update, dt) };
+            // SAFETY: the CPU has AVX2 (checked just above); `ks` indexes the chunk (classify)
+            unsafe {
+                match law {
+                    LaneLaw::History { hertz } => {
+                        avx2::history(ctx, p, hertz, base, ks, f, tor, hist, update, dt)
+                    }
+                    LaneLaw::NormalOnly { .. } => {
+                        evaluate_avx2(ctx, law, p, base, ks, f, tor, hist, update, dt)
+                    }
+                }
+            };
             return;
         }
     }
@@ -491,29 +504,42 @@ mod tests {
                         dampflag: 1,
                         limit_damping: limit,
                     };
-                    let mut f = vec![[0.0; 3]; n];
-                    let mut t = vec![[0.0; 3]; n];
-                    let mut h = hist0.clone();
-                    evaluate(
-                        &ctx,
-                        law,
-                        &p,
-                        0,
-                        &ks,
-                        &mut f,
-                        &mut t,
-                        Some(&mut h),
-                        true,
-                        1e-3,
-                    );
-                    for k in 0..n {
-                        let mut sh = hist0[k];
-                        let e = scalar(law, &p, &ctx.bodies(k), &mut sh, 1e-3);
-                        let bits = |a: [f64; 3]| a.map(f64::to_bits);
-                        assert_eq!(bits(f[k]), bits(e.f), "force, {law:?} pair {k}");
-                        assert_eq!(bits(t[k]), bits(e.tor), "torque, {law:?} pair {k}");
-                        if matches!(law, LaneLaw::History { .. }) {
-                            assert_eq!(bits(h[k]), bits(sh), "shear, {law:?} pair {k}");
+                    // the dispatched kernel (AVX2 intrinsics where the CPU has them), then
+                    // the portable lanes
+                    for path in 0..2 {
+                        let mut f = vec![[0.0; 3]; n];
+                        let mut t = vec![[0.0; 3]; n];
+                        let mut h = hist0.clone();
+                        let run = if path == 0 {
+                            evaluate
+                        } else {
+                            evaluate_generic
+                        };
+                        run(
+                            &ctx,
+                            law,
+                            &p,
+                            0,
+                            &ks,
+                            &mut f,
+                            &mut t,
+                            Some(&mut h),
+                            true,
+                            1e-3,
+                        );
+                        for k in 0..n {
+                            let mut sh = hist0[k];
+                            let e = scalar(law, &p, &ctx.bodies(k), &mut sh, 1e-3);
+                            let bits = |a: [f64; 3]| a.map(f64::to_bits);
+                            assert_eq!(
+                                bits(f[k]),
+                                bits(e.f),
+                                "force, {law:?} pair {k} path {path}"
+                            );
+                            assert_eq!(bits(t[k]), bits(e.tor), "torque, {law:?} pair {k}");
+                            if matches!(law, LaneLaw::History { .. }) {
+                                assert_eq!(bits(h[k]), bits(sh), "shear, {law:?} pair {k}");
+                            }
                         }
                     }
                 }
