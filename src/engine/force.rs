@@ -50,7 +50,9 @@ pub struct PairSlots {
     /// slot that stays zero (so the gather adds it without a branch: adding +0.0 to a sum that
     /// starts at +0.0 changes no bit)
     pub slot: Vec<u32>,
-    /// force on i, per slot (slot 0 is zero; only touching pairs' slots are written)
+    /// force on i, per slot: slot 0, and the slot `k + 1` of every pair `k` open at the last
+    /// force call, are zero (`lanes::classify` zeroes the slots of contacts that open); so the
+    /// gather reads `f[k + 1]` whether the pair touches or not
     pub f: Vec<[f64; 3]>,
     /// LAMMPS's `tor1..3`: the torque on i is `-radi * tor`, on j `-radj * tor`
     pub tor: Vec<[f64; 3]>,
@@ -78,10 +80,16 @@ impl PairSlots {
         }
     }
 
-    /// A new list of `npairs`: every history entry is live.
+    /// A new list of `npairs`: every history entry is live; every force and torque slot is
+    /// zero (classify zeroes those of the pairs found open at the first force call: they are,
+    /// already).
     pub fn all_live(&mut self, npairs: usize) {
         self.slot.clear();
         self.slot.resize(npairs, 1);
+        for v in [&mut self.f, &mut self.tor] {
+            v.clear();
+            v.resize(npairs + 1, [0.0; 3]);
+        }
     }
 }
 
@@ -143,10 +151,15 @@ pub fn pair_compute(
         return; // no list yet (no atoms when it was built)
     }
     let slots = &mut nl.slots;
-    // (an unknown pair counts as live: neighbor builds size the slots, see PairSlots::all_live)
-    slots.slot.resize(npairs, 1);
-    slots.f.resize(npairs + 1, [0.0; 3]);
-    slots.tor.resize(npairs + 1, [0.0; 3]);
+    // neighbor builds size the slots (PairSlots::all_live); should they not, every pair counts
+    // as live and every slot is zero
+    if slots.slot.len() != npairs || slots.f.len() != npairs + 1 || slots.tor.len() != npairs + 1 {
+        slots.slot.resize(npairs, 1);
+        for v in [&mut slots.f, &mut slots.tor] {
+            v.clear();
+            v.resize(npairs + 1, [0.0; 3]);
+        }
+    }
 
     // pass 1: contacts, chunk by chunk
     {
@@ -185,7 +198,7 @@ pub fn pair_compute(
         }
         let work = |(base, touch, f, tor, h): Chunk<'_>| {
             let mut h = h;
-            let ks = lanes::classify(&ctx, base, touch, h.as_deref_mut());
+            let ks = lanes::classify(&ctx, base, touch, f, tor, h.as_deref_mut());
             match kernel {
                 Kernel::Lanes(law) => {
                     lanes::evaluate(&ctx, law, &p, base, &ks, f, tor, h, update, dt)
@@ -230,7 +243,8 @@ fn hooke_scalar(
 
 /// Pass 2: each atom adds the slots of its pairs in list order (`nl.jpairs` first: the pairs
 /// where it is `j`, with smaller `k`; then its own range as `i`), from a zero start as the
-/// serial loop after `force_clear`.
+/// serial loop after `force_clear`. The slots of open pairs are zero, and adding +0.0 to a sum
+/// that starts at +0.0 changes no bit (the sum is never -0.0).
 fn gather(nl: &NeighList, atoms: &mut Atoms, torques: bool) {
     let slots = &nl.slots;
     let radius = &atoms.radius;
@@ -242,9 +256,9 @@ fn gather(nl: &NeighList, atoms: &mut Atoms, torques: bool) {
             let (mut tx, mut ty, mut tz) = (0.0, 0.0, 0.0);
             let ra = radius[a];
             let js = &nl.jpairs[nl.jpairs_off[a] as usize..nl.jpairs_off[a + 1] as usize];
-            // open pairs read the zero slot 0: no branch
+            // open pairs' slots are zero: no branch, no indirection
             for &k in js {
-                let k = slots.slot[k as usize] as usize;
+                let k = k as usize + 1;
                 let e = slots.f[k];
                 sx -= e[0];
                 sy -= e[1];
@@ -256,8 +270,7 @@ fn gather(nl: &NeighList, atoms: &mut Atoms, torques: bool) {
                     tz -= ra * q[2];
                 }
             }
-            for k in nl.offsets[a] as usize..nl.offsets[a + 1] as usize {
-                let k = slots.slot[k] as usize;
+            for k in nl.offsets[a] as usize + 1..nl.offsets[a + 1] as usize + 1 {
                 let e = slots.f[k];
                 sx += e[0];
                 sy += e[1];

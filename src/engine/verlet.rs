@@ -247,13 +247,13 @@ fn through_wall_cause(sim: &Sim) -> String {
 fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
     let (f, t) = (sim.atoms.f.clone(), sim.atoms.torque.clone());
     let hist = sim.neigh.history.clone();
-    let live = sim.neigh.slots.slot.clone();
+    let slots = sim.neigh.slots.clone();
     let walls: Vec<_> = sim.atoms.extra.clone();
     let _ = forces(sim, plan, false);
     sim.atoms.f = f;
     sim.atoms.torque = t;
     sim.neigh.history = hist;
-    sim.neigh.slots.slot = live;
+    sim.neigh.slots = slots;
     sim.atoms.extra = walls;
 }
 

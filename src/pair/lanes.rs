@@ -91,10 +91,16 @@ impl Contacts<'_> {
 /// was 0) starts from a zero shear history: LAMMPS zeroes the history of every open pair at every
 /// force call; zeroing it when the contact forms again gives the same values (the history of an
 /// open pair is never read) without a pass over the history of every pair on every step.
+///
+/// A pair that touched at the last force call and does not now gets its force and torque slots
+/// zeroed: so the slot of every open pair holds zeros and the per-atom gather reads a pair's slot
+/// directly, without going through `slot`.
 pub fn classify(
     ctx: &Contacts<'_>,
     base: usize,
     slot: &mut [u32],
+    f: &mut [[f64; 3]],
+    tor: &mut [[f64; 3]],
     mut hist: Option<&mut [[f64; 3]]>,
 ) -> Vec<u32> {
     let mut ks = vec![0u32; slot.len()];
@@ -110,10 +116,15 @@ pub fn classify(
         *t = (k as u32 + 1) * yes as u32;
         ks[m] = k as u32;
         m += yes as usize;
-        // a contact forming (rare, so a well-predicted branch)
-        if yes && !was {
-            if let Some(h) = hist.as_deref_mut() {
-                h[dk] = [0.0; 3];
+        // a contact forming or breaking (rare, so a well-predicted branch)
+        if yes != was {
+            if yes {
+                if let Some(h) = hist.as_deref_mut() {
+                    h[dk] = [0.0; 3];
+                }
+            } else {
+                f[dk] = [0.0; 3];
+                tor[dk] = [0.0; 3];
             }
         }
     }
