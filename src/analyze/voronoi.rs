@@ -1,0 +1,970 @@
+//! `sable analyze voronoi`: the Voronoi volume of each bead (report §5.2, figures 5.8 and 5.9).
+//!
+//! Cells come from voro++ (through the voro_rs crate), the library LAMMPS's
+//! `compute voronoi/atom` uses: a container periodic where the dump's box is periodic (x and y
+//! of the report's box), bounded by planes elsewhere (z: the floor and the top). Beads near the
+//! floor and the free surface are left out (their cells are cut by the container), the volumes
+//! are normalised as Aste does, u = (V − Vmin)/(⟨V⟩ − Vmin), and the k-gamma of Aste and the
+//! gamma law of eq. 5.7 are fitted (maximum likelihood and least squares on the histogram).
+//! Outputs: per-bead table, histogram with the fitted densities, summary, PNG and SVG figures.
+
+pub mod gamma;
+mod plot;
+
+use crate::error::{Diag, Result};
+use crate::io::dump_read::{DumpKind, DumpReader, Snapshot};
+use gamma::Estimate;
+use std::io::Write;
+use voro_rs::prelude::*;
+
+/// One line of help for `sable analyze`.
+pub const ABOUT: &str = "Voronoi volume of each bead, Aste's u, gamma fits (eq. 5.7, fig. 5.8-5.9)";
+
+/// The smallest Voronoi cell of equal spheres of diameter D, in D³: the regular dodecahedron
+/// whose inscribed sphere is the bead (Aste): (15 + 7√5)/4 a³ with the inradius
+/// a/2 √((25 + 11√5)/10) = D/2. About 0.6938.
+pub fn vmin_dodecahedron() -> f64 {
+    let s5 = 5f64.sqrt();
+    let a = 1.0 / ((25.0 + 11.0 * s5) / 10.0).sqrt(); // edge for D = 1
+    (15.0 + 7.0 * s5) / 4.0 * a * a * a
+}
+
+const USAGE: &str = "\
+usage: sable analyze voronoi [options] DUMP|FOLDER...
+
+The Voronoi volume of each bead (voro++, as LAMMPS's compute voronoi/atom), periodic where the
+dump's box is periodic; Aste's u = (V - Vmin)/(<V> - Vmin); fits of the k-gamma of Aste
+P(u) = k^k/G(k) u^(k-1) e^(-ku) and of the gamma law of the report (eq. 5.7)
+f(u) = u^(a-1) e^(-u/b) / (b^a G(a)). A FOLDER stands for the dump files in it.
+
+options:
+  -o, --out DIR       output folder (default: voronoi)
+  --diameter D        bead diameter (default: from a radius or diameter column, else 1)
+  --vmin V            Vmin in D^3 (default: 0.6938, the regular dodecahedron of Aste)
+  --bottom H          leave out beads less than H diameters above the floor (default: 10)
+  --top H             leave out beads less than H diameters below the free surface (default: 3)
+  --floor Z           floor height (default: lowest bead's z - D/2)
+  --surface Z         free surface height (default: mean z of the highest Lx*Ly/D^2 beads + D/2)
+  --all               keep every bead (no layer left out)
+  --walls beads|box   non-periodic bounds of the container: planes tangent to the outermost
+                      beads (default), or the dump's box (as LAMMPS's compute voronoi/atom)
+  --radical           radical (Laguerre) tessellation with the beads' radii (needs a radius or
+                      diameter column)
+  --from STEP         skip snapshots before STEP
+  --to STEP           skip snapshots after STEP
+  --every N           keep one snapshot in N (after --from/--to)
+  --bins N            histogram bins (default: 60)
+  --umax U            histogram range 0..U (default: 3)
+  --series            each DUMP or FOLDER argument is its own series (figure 5.9); otherwise all
+                      snapshots are pooled into one
+  --labels A,B,...    labels of the series (default: the file or folder names)
+  --no-cells          do not write the per-bead table cells.csv
+  --no-plot           do not draw the figures
+  --font FILE         TrueType font for the figures' text (default: DejaVuSans if found)
+
+outputs in DIR: cells.csv (series, step, id, z, V, u, kept), histogram.csv (densities and fitted
+laws), summary.csv (per series: beads kept, <V>, Vmin, fits with their standard errors),
+voronoi.png and voronoi.svg; the summary is also printed.
+";
+
+/// Bounds of the container along a non-periodic dimension.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Walls {
+    /// planes tangent to the outermost beads (min − r, max + r)
+    Beads,
+    /// the dump's box bounds, as LAMMPS's compute voronoi/atom
+    Box,
+}
+
+#[derive(Clone, Debug)]
+struct Options {
+    out: String,
+    diameter: Option<f64>,
+    vmin: f64,
+    bottom: f64,
+    top: f64,
+    floor: Option<f64>,
+    surface: Option<f64>,
+    all: bool,
+    walls: Walls,
+    radical: bool,
+    from: Option<i64>,
+    to: Option<i64>,
+    every: usize,
+    bins: usize,
+    umax: f64,
+    series: bool,
+    labels: Option<Vec<String>>,
+    cells: bool,
+    plot: bool,
+    font: Option<String>,
+    inputs: Vec<String>,
+}
+
+fn parse(args: &[String]) -> Result<Option<Options>> {
+    let mut o = Options {
+        out: "voronoi".into(),
+        diameter: None,
+        vmin: vmin_dodecahedron(),
+        bottom: 10.0,
+        top: 3.0,
+        floor: None,
+        surface: None,
+        all: false,
+        walls: Walls::Beads,
+        radical: false,
+        from: None,
+        to: None,
+        every: 1,
+        bins: 60,
+        umax: 3.0,
+        series: false,
+        labels: None,
+        cells: true,
+        plot: true,
+        font: None,
+        inputs: Vec::new(),
+    };
+    let mut i = 0;
+    let value = |i: &mut usize, name: &str| -> Result<String> {
+        *i += 1;
+        args.get(*i)
+            .cloned()
+            .ok_or_else(|| Diag::new(format!("option {name} needs a value")).help("see --help"))
+    };
+    fn num<T: std::str::FromStr>(s: &str, name: &str, what: &str) -> Result<T> {
+        s.parse()
+            .map_err(|_| Diag::new(format!("option {name}: expected {what}, not '{s}'")))
+    }
+    fn positive(x: f64, name: &str) -> Result<f64> {
+        if x.is_finite() && x > 0.0 {
+            Ok(x)
+        } else {
+            Err(Diag::new(format!(
+                "option {name}: expected a positive number, not {x}"
+            )))
+        }
+    }
+    fn non_negative(x: f64, name: &str) -> Result<f64> {
+        if x.is_finite() && x >= 0.0 {
+            Ok(x)
+        } else {
+            Err(Diag::new(format!(
+                "option {name}: expected a number >= 0, not {x}"
+            )))
+        }
+    }
+    while i < args.len() {
+        let a = args[i].as_str();
+        match a {
+            "-h" | "--help" => {
+                print!("{USAGE}");
+                return Ok(None);
+            }
+            "-o" | "--out" => o.out = value(&mut i, a)?,
+            "--diameter" => {
+                o.diameter = Some(positive(num(&value(&mut i, a)?, a, "a number")?, a)?)
+            }
+            "--vmin" => o.vmin = non_negative(num(&value(&mut i, a)?, a, "a number")?, a)?,
+            "--bottom" => o.bottom = non_negative(num(&value(&mut i, a)?, a, "a number")?, a)?,
+            "--top" => o.top = non_negative(num(&value(&mut i, a)?, a, "a number")?, a)?,
+            "--floor" => o.floor = Some(num(&value(&mut i, a)?, a, "a height")?),
+            "--surface" => o.surface = Some(num(&value(&mut i, a)?, a, "a height")?),
+            "--all" => o.all = true,
+            "--walls" => {
+                o.walls = match value(&mut i, a)?.as_str() {
+                    "beads" => Walls::Beads,
+                    "box" => Walls::Box,
+                    w => {
+                        return Err(Diag::new(format!(
+                            "option --walls: expected 'beads' or 'box', not '{w}'"
+                        )))
+                    }
+                }
+            }
+            "--radical" => o.radical = true,
+            "--from" => o.from = Some(num(&value(&mut i, a)?, a, "a step")?),
+            "--to" => o.to = Some(num(&value(&mut i, a)?, a, "a step")?),
+            "--every" => {
+                o.every = num(&value(&mut i, a)?, a, "a count >= 1")?;
+                if o.every == 0 {
+                    return Err(Diag::new("option --every: expected a count >= 1, not 0"));
+                }
+            }
+            "--bins" => {
+                o.bins = num(&value(&mut i, a)?, a, "a count >= 2")?;
+                if o.bins < 2 {
+                    return Err(Diag::new("option --bins: expected a count >= 2"));
+                }
+            }
+            "--umax" => o.umax = positive(num(&value(&mut i, a)?, a, "a number")?, a)?,
+            "--series" => o.series = true,
+            "--labels" => {
+                o.labels = Some(
+                    value(&mut i, a)?
+                        .split(',')
+                        .map(|s| s.trim().to_string())
+                        .collect(),
+                )
+            }
+            "--no-cells" => o.cells = false,
+            "--no-plot" => o.plot = false,
+            "--font" => o.font = Some(value(&mut i, a)?),
+            _ if a.starts_with('-') && a.len() > 1 => {
+                let known = [
+                    "--out",
+                    "--diameter",
+                    "--vmin",
+                    "--bottom",
+                    "--top",
+                    "--floor",
+                    "--surface",
+                    "--all",
+                    "--walls",
+                    "--radical",
+                    "--from",
+                    "--to",
+                    "--every",
+                    "--bins",
+                    "--umax",
+                    "--series",
+                    "--labels",
+                    "--no-cells",
+                    "--no-plot",
+                    "--font",
+                    "--help",
+                ];
+                let mut d = Diag::new(format!("unknown option '{a}'"));
+                if let Some(n) = crate::error::closest(a, known.iter().copied()) {
+                    d = d.help(format!("did you mean '{n}'?"));
+                }
+                return Err(d);
+            }
+            _ => o.inputs.push(a.to_string()),
+        }
+        i += 1;
+    }
+    if o.inputs.is_empty() {
+        return Err(Diag::new("no dump file given").help("sable analyze voronoi --help"));
+    }
+    if let Some(l) = &o.labels {
+        let n = if o.series { o.inputs.len() } else { 1 };
+        if l.len() != n {
+            return Err(Diag::new(format!(
+                "option --labels: {} label(s) for {n} series",
+                l.len()
+            )));
+        }
+    }
+    Ok(Some(o))
+}
+
+/// Voronoi cell volumes of points in an orthogonal box: `periodic` per dimension, else the
+/// box's faces bound the cells. With `radii`, the radical (Laguerre) tessellation. A point
+/// outside a non-periodic extent has no cell: its volume is NaN.
+pub fn cell_volumes(
+    pos: &[[f64; 3]],
+    radii: Option<&[f64]>,
+    lo: [f64; 3],
+    hi: [f64; 3],
+    periodic: [bool; 3],
+) -> Result<Vec<f64>> {
+    let n = pos.len();
+    if n > i32::MAX as usize {
+        return Err(Diag::new("too many points for voro++"));
+    }
+    for d in 0..3 {
+        if !(hi[d] > lo[d]) || !lo[d].is_finite() || !hi[d].is_finite() {
+            return Err(Diag::new(format!(
+                "empty or invalid box along {}: {} .. {}",
+                ["x", "y", "z"][d],
+                lo[d],
+                hi[d]
+            )));
+        }
+    }
+    // blocks of about 5 points (voro++'s advice), shaped like the box
+    let len = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+    let side = (len[0] * len[1] * len[2] * 5.0 / n.max(1) as f64).cbrt();
+    let grid = len.map(|l| ((l / side).round() as i64).clamp(1, 1 << 10) as i32);
+    let mut out = vec![f64::NAN; n];
+    macro_rules! run {
+        ($con:expr, $of:path) => {{
+            let mut con = $con;
+            for (i, p) in pos.iter().enumerate() {
+                let r = radii.map(|r| r[i]).unwrap_or(0.0);
+                con.put(i as i32, *p, r);
+            }
+            let mut lp = $of(&mut con);
+            if lp.start() {
+                loop {
+                    let id = lp.particle_id() as usize;
+                    let c: Option<VoroCellSgl> = con.compute_cell(&mut lp);
+                    if let Some(mut c) = c {
+                        out[id] = c.volume();
+                    }
+                    if !lp.inc() {
+                        break;
+                    }
+                }
+            }
+        }};
+    }
+    if radii.is_some() {
+        run!(
+            ContainerRad::new(lo, hi, grid, periodic),
+            LoopAll::of_container_rad
+        );
+    } else {
+        run!(
+            ContainerStd::new(lo, hi, grid, periodic),
+            LoopAll::of_container_std
+        );
+    }
+    Ok(out)
+}
+
+/// The cells of one snapshot.
+struct FrameCells {
+    step: i64,
+    id: Vec<i64>,
+    z: Vec<f64>,
+    v: Vec<f64>,
+    kept: Vec<bool>,
+}
+
+/// One series: its label and its snapshots' cells.
+struct Series {
+    label: String,
+    frames: Vec<FrameCells>,
+    diameter: f64,
+}
+
+/// The first of `names` that the snapshot has as a numeric column.
+fn column(s: &Snapshot, names: &[&str]) -> Option<(usize, &'static str)> {
+    for n in names {
+        if let Some(k) = s.numeric_col(n) {
+            let kind = if n.ends_with('s') && n.len() == 2 {
+                "scaled"
+            } else {
+                "plain"
+            };
+            return Some((k, kind));
+        }
+    }
+    None
+}
+
+/// Cells of one snapshot, with the beads kept for the statistics.
+fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64)> {
+    let at = |m: String| Diag::new(format!("{}:{}: {m}", s.path, s.line));
+    if s.kind != DumpKind::Custom || !s.has_box {
+        return Err(at(
+            "this snapshot has no orthogonal box (dump xyz or general triclinic): the Voronoi \
+             analysis needs a dump custom with its box"
+                .into(),
+        ));
+    }
+    if s.tilt.is_some_and(|t| t.iter().any(|&v| v != 0.0)) {
+        return Err(at(
+            "triclinic box: only orthogonal boxes are supported (as in compute voronoi/atom)"
+                .into(),
+        ));
+    }
+    let id = s.numeric_col("id").ok_or_else(|| {
+        at(format!(
+            "expected an id column (columns: {})",
+            s.columns.join(" ")
+        ))
+    })?;
+    let mut xyz = [(0usize, ""); 3];
+    for (d, names) in [["x", "xu", "xs"], ["y", "yu", "ys"], ["z", "zu", "zs"]]
+        .iter()
+        .enumerate()
+    {
+        xyz[d] = column(s, names).ok_or_else(|| {
+            at(format!(
+                "expected a {} column ({}; columns: {})",
+                names[0],
+                names.join(", "),
+                s.columns.join(" ")
+            ))
+        })?;
+    }
+    let rad = s
+        .numeric_col("radius")
+        .map(|k| (k, 1.0))
+        .or_else(|| s.numeric_col("diameter").map(|k| (k, 0.5)));
+    let n = s.natoms;
+    let mut pos = Vec::with_capacity(n);
+    let mut ids = Vec::with_capacity(n);
+    let mut radii = Vec::new();
+    for r in 0..n {
+        let bad = |what: &str, v: f64| {
+            Diag::new(format!(
+                "{}:{}: expected {what}, not {v}",
+                s.path,
+                s.row_line(r)
+            ))
+        };
+        let i = s.value(r, id);
+        if !i.is_finite() || i.fract() != 0.0 {
+            return Err(bad("an integer atom id", i));
+        }
+        ids.push(i as i64);
+        let mut p = [0.0; 3];
+        for d in 0..3 {
+            let v = s.value(r, xyz[d].0);
+            if !v.is_finite() {
+                return Err(bad("a finite coordinate", v));
+            }
+            p[d] = if xyz[d].1 == "scaled" {
+                s.lo[d] + v * s.length(d)
+            } else {
+                v
+            };
+        }
+        pos.push(p);
+        if let Some((k, f)) = rad {
+            let v = s.value(r, k) * f;
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad("a positive radius", v));
+            }
+            radii.push(v);
+        }
+    }
+    if o.radical && rad.is_none() {
+        return Err(at(
+            "--radical needs a radius or diameter column in the dump".into(),
+        ));
+    }
+    let diameter = match (o.diameter, rad) {
+        (Some(d), _) => d,
+        (None, Some(_)) if n > 0 => 2.0 * radii.iter().sum::<f64>() / n as f64,
+        _ => 1.0,
+    };
+    let periodic: [bool; 3] = std::array::from_fn(|d| s.boundary_of(d).starts_with('p'));
+    let (mut lo, mut hi) = (s.lo, s.hi);
+    if o.walls == Walls::Beads && n > 0 {
+        for d in 0..3 {
+            if !periodic[d] {
+                let r = |i: usize| {
+                    if radii.is_empty() {
+                        diameter / 2.0
+                    } else {
+                        radii[i]
+                    }
+                };
+                lo[d] = (0..n)
+                    .map(|i| pos[i][d] - r(i))
+                    .fold(f64::INFINITY, f64::min);
+                hi[d] = (0..n)
+                    .map(|i| pos[i][d] + r(i))
+                    .fold(f64::NEG_INFINITY, f64::max);
+            }
+        }
+    }
+    let v = cell_volumes(
+        &pos,
+        if o.radical { Some(&radii) } else { None },
+        lo,
+        hi,
+        periodic,
+    )
+    .map_err(|e| at(e.message))?;
+    let outside = v.iter().filter(|x| x.is_nan()).count();
+    if outside > 0 {
+        let first = v.iter().position(|x| x.is_nan()).unwrap();
+        eprintln!(
+            "sable analyze voronoi: {}:{}: {outside} bead(s) outside the box have no cell (first: \
+             id {} at line {})",
+            s.path,
+            s.line,
+            ids[first],
+            s.row_line(first)
+        );
+    }
+    let z: Vec<f64> = pos.iter().map(|p| p[2]).collect();
+    let kept = if o.all || n == 0 {
+        v.iter().map(|x| !x.is_nan()).collect()
+    } else {
+        let zmin = z.iter().copied().fold(f64::INFINITY, f64::min);
+        let floor = o.floor.unwrap_or(zmin - diameter / 2.0);
+        let surface = o.surface.unwrap_or_else(|| {
+            // one layer: Lx Ly / D² beads
+            let layer = if periodic[0] && periodic[1] {
+                (s.length(0) * s.length(1) / (diameter * diameter)).round() as usize
+            } else {
+                1
+            }
+            .clamp(1, n);
+            let mut zs = z.clone();
+            zs.sort_by(|a, b| b.total_cmp(a));
+            zs[..layer].iter().sum::<f64>() / layer as f64 + diameter / 2.0
+        });
+        let (zlo, zhi) = (floor + o.bottom * diameter, surface - o.top * diameter);
+        z.iter()
+            .zip(&v)
+            .map(|(&z, v)| !v.is_nan() && z >= zlo && z <= zhi)
+            .collect()
+    };
+    Ok((
+        FrameCells {
+            step: s.step,
+            id: ids,
+            z,
+            v,
+            kept,
+        },
+        diameter,
+    ))
+}
+
+/// Dump files of an argument: the file, or the files of a folder in natural order.
+fn expand(arg: &str) -> Result<Vec<(String, bool)>> {
+    let p = std::path::Path::new(arg);
+    if !p.is_dir() {
+        return Ok(vec![(arg.to_string(), false)]);
+    }
+    let mut files: Vec<String> = std::fs::read_dir(p)
+        .map_err(|e| Diag::new(format!("cannot read folder {arg}: {e}")))?
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().is_file())
+        .map(|e| e.path().to_string_lossy().to_string())
+        .collect();
+    files.sort_by_key(|f| natural_key(f));
+    if files.is_empty() {
+        return Err(Diag::new(format!("folder {arg} has no file")));
+    }
+    Ok(files.into_iter().map(|f| (f, true)).collect())
+}
+
+/// Sort key with digit runs compared as numbers (dump_9 before dump_10).
+fn natural_key(s: &str) -> Vec<(String, u128)> {
+    let mut out = Vec::new();
+    let mut text = String::new();
+    let mut digits = String::new();
+    for c in s.chars() {
+        if c.is_ascii_digit() {
+            digits.push(c);
+        } else {
+            if !digits.is_empty() {
+                out.push((
+                    std::mem::take(&mut text),
+                    digits.parse().unwrap_or(u128::MAX),
+                ));
+                digits.clear();
+            }
+            text.push(c);
+        }
+    }
+    out.push((text, digits.parse().unwrap_or(0)));
+    out
+}
+
+/// Read and tessellate the snapshots of the arguments of one series.
+fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
+    let mut frames = Vec::new();
+    let mut diameter = None;
+    let mut rank = 0usize;
+    for arg in args {
+        for (path, in_folder) in expand(arg)? {
+            let mut r = DumpReader::open(&path)?;
+            let mut first = true;
+            loop {
+                let snap = match r.next_snapshot() {
+                    Ok(Some(s)) => s,
+                    Ok(None) => break,
+                    Err(e) if first && in_folder => {
+                        eprintln!("sable analyze voronoi: skipped {path} (not a dump: {e})");
+                        break;
+                    }
+                    Err(e) => return Err(e),
+                };
+                if first && in_folder && (snap.kind != DumpKind::Custom || !snap.has_box) {
+                    eprintln!(
+                        "sable analyze voronoi: skipped {path} ({} without a box)",
+                        snap.kind.name()
+                    );
+                    break;
+                }
+                first = false;
+                if o.from.is_some_and(|f| snap.step < f) || o.to.is_some_and(|t| snap.step > t) {
+                    continue;
+                }
+                rank += 1;
+                if (rank - 1) % o.every != 0 {
+                    continue;
+                }
+                let (f, d) = frame_cells(&snap, o)?;
+                diameter.get_or_insert(d);
+                frames.push(f);
+            }
+        }
+    }
+    if frames.is_empty() {
+        return Err(Diag::new(format!(
+            "series {label}: no snapshot selected in {}",
+            args.join(" ")
+        )));
+    }
+    Ok(Series {
+        label,
+        frames,
+        diameter: diameter.unwrap_or(1.0),
+    })
+}
+
+/// The statistics of one series.
+pub struct Stats {
+    pub label: String,
+    pub frames: usize,
+    pub beads: usize,
+    pub kept: usize,
+    pub diameter: f64,
+    /// Vmin in D³ and absolute
+    pub vmin_d3: f64,
+    pub vmin: f64,
+    pub mean_v: f64,
+    pub std_v: f64,
+    /// kept cells with u ≤ 0 (V ≤ Vmin, overlapping beads), left out of the fits
+    pub nonpositive: usize,
+    pub k_mle: Option<Estimate>,
+    pub ab_mle: Option<(Estimate, Estimate)>,
+    pub k_lsq: Option<Estimate>,
+    pub ab_lsq: Option<(Estimate, Estimate)>,
+    /// Kolmogorov-Smirnov distance of the u samples to the k-gamma of k_mle
+    pub ks: f64,
+    /// R² of the histogram against the k-gamma of k_mle
+    pub r2: f64,
+    /// histogram densities (bins of [0, umax])
+    pub hist: Vec<f64>,
+}
+
+fn stats(s: &Series, o: &Options) -> Result<(Stats, Vec<Vec<f64>>)> {
+    let d3 = s.diameter.powi(3);
+    let vmin = o.vmin * d3;
+    let kept: Vec<f64> = s
+        .frames
+        .iter()
+        .flat_map(|f| f.v.iter().zip(&f.kept).filter(|(_, &k)| k).map(|(&v, _)| v))
+        .collect();
+    let beads = s.frames.iter().map(|f| f.v.len()).sum();
+    if kept.is_empty() {
+        return Err(Diag::new(format!(
+            "series {}: no bead kept (the pile is thinner than --bottom + --top = {} D; \
+             use smaller values or --all)",
+            s.label,
+            o.bottom + o.top
+        )));
+    }
+    let n = kept.len() as f64;
+    let mean_v = kept.iter().sum::<f64>() / n;
+    let std_v = (kept.iter().map(|v| (v - mean_v).powi(2)).sum::<f64>() / n).sqrt();
+    if mean_v <= vmin {
+        return Err(Diag::new(format!(
+            "series {}: the mean cell <V> = {:.4} D^3 is not larger than Vmin = {:.4} D^3, so \
+             u = (V - Vmin)/(<V> - Vmin) is undefined",
+            s.label,
+            mean_v / d3,
+            o.vmin
+        ))
+        .help("the report's 0.964 D^3 exceeds the mean cell of a dense pile; Aste's Vmin is 0.694 D^3 (the default)"));
+    }
+    let us: Vec<Vec<f64>> = s
+        .frames
+        .iter()
+        .map(|f| f.v.iter().map(|v| (v - vmin) / (mean_v - vmin)).collect())
+        .collect();
+    let mut u: Vec<f64> = s
+        .frames
+        .iter()
+        .zip(&us)
+        .flat_map(|(f, u)| u.iter().zip(&f.kept).filter(|(_, &k)| k).map(|(&u, _)| u))
+        .collect();
+    let nonpositive = u.iter().filter(|&&x| x <= 0.0).count();
+    u.retain(|&x| x > 0.0);
+    u.sort_by(f64::total_cmp);
+    let width = o.umax / o.bins as f64;
+    let mut hist = vec![0.0; o.bins];
+    for &x in &u {
+        let b = (x / width) as usize;
+        if b < o.bins {
+            hist[b] += 1.0;
+        }
+    }
+    let total = (u.len() + nonpositive) as f64;
+    for h in &mut hist {
+        *h /= total * width;
+    }
+    let centres: Vec<f64> = (0..o.bins).map(|i| (i as f64 + 0.5) * width).collect();
+    let k_mle = gamma::fit_k_mle(&u);
+    let ab_mle = gamma::fit_gamma_mle(&u);
+    let k_lsq = gamma::fit_k_lsq(&centres, &hist);
+    let (a0, b0) = ab_mle
+        .map(|(a, b)| (a.value, b.value))
+        .unwrap_or((12.0, 1.0 / 12.0));
+    let ab_lsq = gamma::fit_gamma_lsq(&centres, &hist, a0, b0);
+    let (ks, r2) = match k_mle {
+        Some(k) => {
+            let mean_h = hist.iter().sum::<f64>() / hist.len() as f64;
+            let ss: f64 = hist.iter().map(|h| (h - mean_h).powi(2)).sum();
+            let res: f64 = centres
+                .iter()
+                .zip(&hist)
+                .map(|(&c, &h)| (h - gamma::k_gamma_pdf(k.value, c)).powi(2))
+                .sum();
+            (gamma::ks_k_gamma(&u, k.value), 1.0 - res / ss)
+        }
+        None => (f64::NAN, f64::NAN),
+    };
+    Ok((
+        Stats {
+            label: s.label.clone(),
+            frames: s.frames.len(),
+            beads,
+            kept: kept.len(),
+            diameter: s.diameter,
+            vmin_d3: o.vmin,
+            vmin,
+            mean_v,
+            std_v,
+            nonpositive,
+            k_mle,
+            ab_mle,
+            k_lsq,
+            ab_lsq,
+            ks,
+            r2,
+            hist,
+        },
+        us,
+    ))
+}
+
+fn fmt_est(e: Option<Estimate>) -> (String, String) {
+    match e {
+        Some(e) => (format!("{:.6}", e.value), format!("{:.6}", e.error)),
+        None => ("nan".into(), "nan".into()),
+    }
+}
+
+fn create(path: &std::path::Path) -> Result<std::io::BufWriter<std::fs::File>> {
+    std::fs::File::create(path)
+        .map(std::io::BufWriter::new)
+        .map_err(|e| Diag::new(format!("cannot write {}: {e}", path.display())))
+}
+
+fn write_err(path: &std::path::Path) -> impl Fn(std::io::Error) -> Diag + '_ {
+    move |e| Diag::new(format!("cannot write {}: {e}", path.display()))
+}
+
+fn run(o: &Options) -> Result<()> {
+    let groups: Vec<(String, Vec<String>)> = if o.series {
+        o.inputs
+            .iter()
+            .enumerate()
+            .map(|(i, a)| {
+                let label = match &o.labels {
+                    Some(l) => l[i].clone(),
+                    None => std::path::Path::new(a.trim_end_matches('/'))
+                        .file_name()
+                        .map(|f| f.to_string_lossy().to_string())
+                        .unwrap_or_else(|| a.clone()),
+                };
+                (label, vec![a.clone()])
+            })
+            .collect()
+    } else {
+        let label = o
+            .labels
+            .as_ref()
+            .map(|l| l[0].clone())
+            .unwrap_or_else(|| "all".into());
+        vec![(label, o.inputs.clone())]
+    };
+    let dir = std::path::Path::new(&o.out);
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Diag::new(format!("cannot create folder {}: {e}", o.out)))?;
+    let mut all = Vec::new();
+    let cells_path = dir.join("cells.csv");
+    let mut cells = if o.cells {
+        let mut w = create(&cells_path)?;
+        writeln!(w, "series,step,id,z,V,u,kept").map_err(write_err(&cells_path))?;
+        Some(w)
+    } else {
+        None
+    };
+    for (label, args) in groups {
+        let t = std::time::Instant::now();
+        let series = read_series(label, &args, o)?;
+        let elapsed = t.elapsed().as_secs_f64();
+        let (st, us) = stats(&series, o)?;
+        if let Some(w) = cells.as_mut() {
+            for (f, u) in series.frames.iter().zip(&us) {
+                for i in 0..f.v.len() {
+                    writeln!(
+                        w,
+                        "{},{},{},{},{:.17e},{:.17e},{}",
+                        series.label, f.step, f.id[i], f.z[i], f.v[i], u[i], f.kept[i] as u8
+                    )
+                    .map_err(write_err(&cells_path))?;
+                }
+            }
+        }
+        eprintln!(
+            "sable analyze voronoi: series {}: {} snapshot(s), {} cells in {:.3} s",
+            st.label, st.frames, st.beads, elapsed
+        );
+        all.push(st);
+    }
+    if let Some(mut w) = cells {
+        w.flush().map_err(write_err(&cells_path))?;
+    }
+    write_histogram(&dir.join("histogram.csv"), &all, o)?;
+    write_summary(&dir.join("summary.csv"), &all)?;
+    for s in &all {
+        print_summary(s);
+    }
+    if o.plot {
+        match plot::draw(dir, &all, o.umax, o.font.as_deref()) {
+            Ok(files) => {
+                for f in files {
+                    eprintln!("sable analyze voronoi: wrote {f}");
+                }
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(())
+}
+
+fn write_histogram(path: &std::path::Path, all: &[Stats], o: &Options) -> Result<()> {
+    let mut w = create(path)?;
+    let e = write_err(path);
+    let mut head = String::from("u_lo,u_hi,u");
+    for s in all {
+        let l = &s.label;
+        head.push_str(&format!(
+            ",{l}:density,{l}:k_gamma_mle,{l}:k_gamma_lsq,{l}:gamma_lsq"
+        ));
+    }
+    writeln!(w, "{head}").map_err(&e)?;
+    let width = o.umax / o.bins as f64;
+    for b in 0..o.bins {
+        let (lo, hi) = (b as f64 * width, (b + 1) as f64 * width);
+        let c = 0.5 * (lo + hi);
+        let mut line = format!("{lo},{hi},{c}");
+        for s in all {
+            let f = |k: Option<Estimate>| {
+                k.map(|k| format!("{:.9e}", gamma::k_gamma_pdf(k.value, c)))
+                    .unwrap_or_else(|| "nan".into())
+            };
+            let g = s
+                .ab_lsq
+                .map(|(a, b)| format!("{:.9e}", gamma::gamma_pdf(a.value, b.value, c)))
+                .unwrap_or_else(|| "nan".into());
+            line.push_str(&format!(
+                ",{:.9e},{},{},{}",
+                s.hist[b],
+                f(s.k_mle),
+                f(s.k_lsq),
+                g
+            ));
+        }
+        writeln!(w, "{line}").map_err(&e)?;
+    }
+    w.flush().map_err(&e)
+}
+
+fn write_summary(path: &std::path::Path, all: &[Stats]) -> Result<()> {
+    let mut w = create(path)?;
+    let e = write_err(path);
+    writeln!(
+        w,
+        "series,snapshots,beads,kept,diameter,vmin_D3,vmin,mean_V,std_V,u_nonpositive,\
+         k_mle,k_mle_err,a_mle,a_mle_err,b_mle,b_mle_err,k_lsq,k_lsq_err,a_lsq,a_lsq_err,\
+         b_lsq,b_lsq_err,ks_k_mle,r2_k_mle"
+    )
+    .map_err(&e)?;
+    for s in all {
+        let (k, ke) = fmt_est(s.k_mle);
+        let (a, ae) = fmt_est(s.ab_mle.map(|x| x.0));
+        let (b, be) = fmt_est(s.ab_mle.map(|x| x.1));
+        let (kl, kle) = fmt_est(s.k_lsq);
+        let (al, ale) = fmt_est(s.ab_lsq.map(|x| x.0));
+        let (bl, ble) = fmt_est(s.ab_lsq.map(|x| x.1));
+        writeln!(
+            w,
+            "{},{},{},{},{},{:.6},{:.9},{:.9},{:.9},{},{k},{ke},{a},{ae},{b},{be},{kl},{kle},\
+             {al},{ale},{bl},{ble},{:.6},{:.6}",
+            s.label,
+            s.frames,
+            s.beads,
+            s.kept,
+            s.diameter,
+            s.vmin_d3,
+            s.vmin,
+            s.mean_v,
+            s.std_v,
+            s.nonpositive,
+            s.ks,
+            s.r2
+        )
+        .map_err(&e)?;
+    }
+    w.flush().map_err(&e)
+}
+
+fn print_summary(s: &Stats) {
+    let pm = |e: Option<Estimate>| {
+        e.map(|e| format!("{:.3} ± {:.3}", e.value, e.error))
+            .unwrap_or_else(|| "no fit".into())
+    };
+    let d3 = s.diameter.powi(3);
+    println!("series {}", s.label);
+    println!(
+        "  snapshots {}, cells {}, kept {} (u <= 0: {})",
+        s.frames, s.beads, s.kept, s.nonpositive
+    );
+    println!(
+        "  <V> = {:.5} D^3 (sd {:.5}), Vmin = {:.4} D^3 (Aste's dodecahedron is 0.6938)",
+        s.mean_v / d3,
+        s.std_v / d3,
+        s.vmin_d3
+    );
+    println!(
+        "  k-gamma, maximum likelihood: k = {} (KS distance {:.4}, histogram R² {:.4})",
+        pm(s.k_mle),
+        s.ks,
+        s.r2
+    );
+    println!(
+        "  k-gamma, least squares on the histogram: k = {}",
+        pm(s.k_lsq)
+    );
+    println!(
+        "  gamma (eq. 5.7), maximum likelihood: a = {}, b = {}",
+        pm(s.ab_mle.map(|x| x.0)),
+        pm(s.ab_mle.map(|x| x.1))
+    );
+    println!(
+        "  gamma (eq. 5.7), least squares on the histogram: a = {}, b = {}",
+        pm(s.ab_lsq.map(|x| x.0)),
+        pm(s.ab_lsq.map(|x| x.1))
+    );
+}
+
+/// Entry point: the words after `sable analyze voronoi`.
+pub fn main(args: &[String]) -> i32 {
+    match parse(args).and_then(|o| match o {
+        Some(o) => run(&o),
+        None => Ok(()),
+    }) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("sable analyze voronoi: {e}");
+            1
+        }
+    }
+}
