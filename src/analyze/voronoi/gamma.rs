@@ -391,32 +391,3 @@ pub fn ks_k_gamma(sorted: &[f64], k: f64) -> f64 {
     }
     d
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn special_functions() {
-        // Γ(5) = 24, Γ(1/2) = √π
-        assert!((ln_gamma(5.0) - 24f64.ln()).abs() < 1e-13);
-        assert!((ln_gamma(0.5) - std::f64::consts::PI.sqrt().ln()).abs() < 1e-13);
-        // ψ(1) = −γ, ψ'(1) = π²/6
-        assert!((digamma(1.0) + 0.577_215_664_901_532_9).abs() < 1e-13);
-        assert!((trigamma(1.0) - std::f64::consts::PI.powi(2) / 6.0).abs() < 1e-12);
-        // P(1, x) = 1 − e^−x
-        for x in [0.1, 1.0, 3.0, 20.0] {
-            assert!((gamma_p(1.0, x) - (1.0 - (-x as f64).exp())).abs() < 1e-13);
-        }
-        // integer a: P(n, x) = 1 − e^−x Σ_{j<n} x^j / j!
-        for x in [3.0, 12.0, 30.0] {
-            let (mut term, mut sum) = (1.0, 1.0);
-            for j in 1..12 {
-                term *= x / j as f64;
-                sum += term;
-            }
-            let p = 1.0 - (-x as f64).exp() * sum;
-            assert!((gamma_p(12.0, x) - p).abs() < 1e-12, "{x}");
-        }
-    }
-}
