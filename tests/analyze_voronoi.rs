@@ -285,7 +285,7 @@ fn special_functions_of_the_fits() {
     assert!((gamma::trigamma(1.0) - std::f64::consts::PI.powi(2) / 6.0).abs() < 1e-12);
     // P(1, x) = 1 − e^−x
     for x in [0.1, 1.0, 3.0, 20.0] {
-        assert!((gamma::gamma_p(1.0, x) - (1.0 - (-x as f64).exp())).abs() < 1e-13);
+        assert!((gamma::gamma_p(1.0, x) - (1.0 - (-x).exp())).abs() < 1e-13);
     }
     // integer a: P(n, x) = 1 − e^−x Σ_{j<n} x^j / j!
     for x in [3.0, 12.0, 30.0] {
@@ -294,7 +294,7 @@ fn special_functions_of_the_fits() {
             term *= x / j as f64;
             sum += term;
         }
-        let p = 1.0 - (-x as f64).exp() * sum;
+        let p = 1.0 - (-x).exp() * sum;
         assert!((gamma::gamma_p(12.0, x) - p).abs() < 1e-12, "{x}");
     }
 }

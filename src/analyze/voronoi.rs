@@ -274,7 +274,7 @@ pub fn cell_volumes(
         return Err(Diag::new("too many points for voro++"));
     }
     for d in 0..3 {
-        if !(hi[d] > lo[d]) || !lo[d].is_finite() || !hi[d].is_finite() {
+        if !lo[d].is_finite() || !hi[d].is_finite() || hi[d] <= lo[d] {
             return Err(Diag::new(format!(
                 "empty or invalid box along {}: {} .. {}",
                 ["x", "y", "z"][d],
@@ -338,6 +338,8 @@ struct Series {
     label: String,
     frames: Vec<FrameCells>,
     diameter: f64,
+    /// time spent in voro++
+    tess_seconds: f64,
 }
 
 /// The first of `names` that the snapshot has as a numeric column.
@@ -356,7 +358,8 @@ fn column(s: &Snapshot, names: &[&str]) -> Option<(usize, &'static str)> {
 }
 
 /// Cells of one snapshot, with the beads kept for the statistics.
-fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64)> {
+/// Also returns the bead diameter and the time spent in voro++ (seconds).
+fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
     let at = |m: String| Diag::new(format!("{}:{}: {m}", s.path, s.line));
     if s.kind != DumpKind::Custom || !s.has_box {
         return Err(at(
@@ -464,6 +467,7 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64)> {
             }
         }
     }
+    let t = std::time::Instant::now();
     let v = cell_volumes(
         &pos,
         if o.radical { Some(&radii) } else { None },
@@ -472,6 +476,7 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64)> {
         periodic,
     )
     .map_err(|e| at(e.message))?;
+    let tess = t.elapsed().as_secs_f64();
     let outside = v.iter().filter(|x| x.is_nan()).count();
     if outside > 0 {
         let first = v.iter().position(|x| x.is_nan()).unwrap();
@@ -517,6 +522,7 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64)> {
             kept,
         },
         diameter,
+        tess,
     ))
 }
 
@@ -567,6 +573,7 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
     let mut frames = Vec::new();
     let mut diameter = None;
     let mut rank = 0usize;
+    let mut tess = 0.0;
     for arg in args {
         for (path, in_folder) in expand(arg)? {
             let mut r = DumpReader::open(&path)?;
@@ -593,11 +600,12 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
                     continue;
                 }
                 rank += 1;
-                if (rank - 1) % o.every != 0 {
+                if !(rank - 1).is_multiple_of(o.every) {
                     continue;
                 }
-                let (f, d) = frame_cells(&snap, o)?;
+                let (f, d, t) = frame_cells(&snap, o)?;
                 diameter.get_or_insert(d);
+                tess += t;
                 frames.push(f);
             }
         }
@@ -612,6 +620,7 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
         label,
         frames,
         diameter: diameter.unwrap_or(1.0),
+        tess_seconds: tess,
     })
 }
 
@@ -813,8 +822,8 @@ fn run(o: &Options) -> Result<()> {
             }
         }
         eprintln!(
-            "sable analyze voronoi: series {}: {} snapshot(s), {} cells in {:.3} s",
-            st.label, st.frames, st.beads, elapsed
+            "sable analyze voronoi: series {}: {} snapshot(s), {} cells in {:.3} s (voro++ {:.3} s)",
+            st.label, st.frames, st.beads, elapsed, series.tess_seconds
         );
         all.push(st);
     }

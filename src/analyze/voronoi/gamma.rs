@@ -144,7 +144,7 @@ pub fn fit_k_mle(u: &[f64]) -> Option<Estimate> {
     let s = mean_ln - mean;
     // g(k) = ln k + 1 − ψ(k) + s is decreasing from +∞ to 1 + s; 1 + s < 0 by Jensen unless all
     // samples are equal to 1.
-    if !(s + 1.0 < 0.0) || !s.is_finite() {
+    if !s.is_finite() || s + 1.0 >= 0.0 {
         return None;
     }
     let g = |k: f64| k.ln() + 1.0 - digamma(k) + s;
@@ -184,7 +184,7 @@ pub fn fit_gamma_mle(u: &[f64]) -> Option<(Estimate, Estimate)> {
     let mean = u.iter().sum::<f64>() / n;
     let mean_ln = u.iter().map(|x| x.ln()).sum::<f64>() / n;
     let r = mean.ln() - mean_ln;
-    if !(r > 0.0) || !r.is_finite() {
+    if !r.is_finite() || r <= 0.0 {
         return None;
     }
     let mut a = ((3.0 - r + ((r - 3.0).powi(2) + 24.0 * r).sqrt()) / (12.0 * r)).max(1e-3);
