@@ -321,7 +321,7 @@ fn k_fit_recovers_a_known_k_gamma() {
             h[(x / w) as usize] += 1.0 / (u.len() as f64 * w);
         }
     }
-    let c: Vec<f64> = (0..bins).map(|i| (i as f64 + 0.5) * w).collect();
+    let c: Vec<f64> = (0..=bins).map(|i| i as f64 * w).collect();
     let l = gamma::fit_k_lsq(&c, &h).unwrap();
     eprintln!("k LS = {} ± {}", l.value, l.error);
     assert!((l.value - k).abs() < 3.0 * l.error.max(e.error), "{l:?}");

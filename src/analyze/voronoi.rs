@@ -706,22 +706,22 @@ fn stats(s: &Series, o: &Options) -> Result<(Stats, Vec<Vec<f64>>)> {
     for h in &mut hist {
         *h /= total * width;
     }
-    let centres: Vec<f64> = (0..o.bins).map(|i| (i as f64 + 0.5) * width).collect();
+    let edges: Vec<f64> = (0..=o.bins).map(|i| i as f64 * width).collect();
     let k_mle = gamma::fit_k_mle(&u);
     let ab_mle = gamma::fit_gamma_mle(&u);
-    let k_lsq = gamma::fit_k_lsq(&centres, &hist);
+    let k_lsq = gamma::fit_k_lsq(&edges, &hist);
     let (a0, b0) = ab_mle
         .map(|(a, b)| (a.value, b.value))
         .unwrap_or((12.0, 1.0 / 12.0));
-    let ab_lsq = gamma::fit_gamma_lsq(&centres, &hist, a0, b0);
+    let ab_lsq = gamma::fit_gamma_lsq(&edges, &hist, a0, b0);
     let (ks, r2) = match k_mle {
         Some(k) => {
             let mean_h = hist.iter().sum::<f64>() / hist.len() as f64;
             let ss: f64 = hist.iter().map(|h| (h - mean_h).powi(2)).sum();
-            let res: f64 = centres
-                .iter()
+            let res: f64 = edges
+                .windows(2)
                 .zip(&hist)
-                .map(|(&c, &h)| (h - gamma::k_gamma_pdf(k.value, c)).powi(2))
+                .map(|(w, &h)| (h - gamma::k_gamma_bin(k.value, w[0], w[1])).powi(2))
                 .sum();
             (gamma::ks_k_gamma(&u, k.value), 1.0 - res / ss)
         }
@@ -866,12 +866,12 @@ fn write_histogram(path: &std::path::Path, all: &[Stats], o: &Options) -> Result
         let mut line = format!("{lo},{hi},{c}");
         for s in all {
             let f = |k: Option<Estimate>| {
-                k.map(|k| format!("{:.9e}", gamma::k_gamma_pdf(k.value, c)))
+                k.map(|k| format!("{:.9e}", gamma::k_gamma_bin(k.value, lo, hi)))
                     .unwrap_or_else(|| "nan".into())
             };
             let g = s
                 .ab_lsq
-                .map(|(a, b)| format!("{:.9e}", gamma::gamma_pdf(a.value, b.value, c)))
+                .map(|(a, b)| format!("{:.9e}", gamma::gamma_bin(a.value, b.value, lo, hi)))
                 .unwrap_or_else(|| "nan".into());
             line.push_str(&format!(
                 ",{:.9e},{},{},{}",

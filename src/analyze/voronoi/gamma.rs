@@ -218,14 +218,31 @@ pub fn fit_gamma_mle(u: &[f64]) -> Option<(Estimate, Estimate)> {
     ))
 }
 
-/// Least-squares fit of the k-gamma density to a histogram (bin centres `x`, densities `y`):
-/// minimises Σ (y − P(x; k))² over k by golden-section search on ln k, then the standard error
-/// from the curvature: σ² = RSS/(m − 1) / Σ (∂P/∂k)².
-pub fn fit_k_lsq(x: &[f64], y: &[f64]) -> Option<Estimate> {
+/// Mean density of the k-gamma over the bin [lo, hi]: what a histogram bin estimates (the
+/// density at the bin's centre is lower at the peak by about k² w²/24 of itself, a bias of a
+/// few percent on k for w = 0.05).
+pub fn k_gamma_bin(k: f64, lo: f64, hi: f64) -> f64 {
+    (gamma_p(k, k * hi) - gamma_p(k, k * lo)) / (hi - lo)
+}
+
+/// Mean density of the two-parameter gamma (eq. 5.7) over the bin [lo, hi].
+pub fn gamma_bin(a: f64, b: f64, lo: f64, hi: f64) -> f64 {
+    (gamma_p(a, hi / b) - gamma_p(a, lo / b)) / (hi - lo)
+}
+
+/// Least-squares fit of the k-gamma to a histogram (bin `edges`, m + 1 of them, densities `y`,
+/// m of them), the law averaged over each bin: minimises Σ (y − P̄(k))² over k by
+/// golden-section search on ln k, then the standard error from the curvature:
+/// σ² = RSS/(m − 1) / Σ (∂P̄/∂k)².
+pub fn fit_k_lsq(edges: &[f64], y: &[f64]) -> Option<Estimate> {
+    let x: Vec<(f64, f64)> = edges.windows(2).map(|w| (w[0], w[1])).collect();
+    if x.len() != y.len() || x.len() < 2 {
+        return None;
+    }
     let rss = |k: f64| -> f64 {
         x.iter()
             .zip(y)
-            .map(|(&u, &h)| (h - k_gamma_pdf(k, u)).powi(2))
+            .map(|(&(lo, hi), &h)| (h - k_gamma_bin(k, lo, hi)).powi(2))
             .sum()
     };
     let (mut lo, mut hi) = (0.05_f64.ln(), 300.0_f64.ln());
@@ -260,7 +277,9 @@ pub fn fit_k_lsq(x: &[f64], y: &[f64]) -> Option<Estimate> {
     let eps = 1e-6 * k;
     let jj: f64 = x
         .iter()
-        .map(|&u| ((k_gamma_pdf(k + eps, u) - k_gamma_pdf(k - eps, u)) / (2.0 * eps)).powi(2))
+        .map(|&(lo, hi)| {
+            ((k_gamma_bin(k + eps, lo, hi) - k_gamma_bin(k - eps, lo, hi)) / (2.0 * eps)).powi(2)
+        })
         .sum();
     let err = (rss(k) / dof / jj).sqrt();
     k.is_finite().then_some(Estimate {
@@ -269,14 +288,19 @@ pub fn fit_k_lsq(x: &[f64], y: &[f64]) -> Option<Estimate> {
     })
 }
 
-/// Least-squares fit of the two-parameter gamma (eq. 5.7) to a histogram, by Levenberg-Marquardt
-/// on (ln a, ln b) from the start (a0, b0); standard errors from σ² (JᵀJ)⁻¹ in (a, b).
-pub fn fit_gamma_lsq(x: &[f64], y: &[f64], a0: f64, b0: f64) -> Option<(Estimate, Estimate)> {
+/// Least-squares fit of the two-parameter gamma (eq. 5.7) to a histogram (bin `edges`,
+/// densities `y`), the law averaged over each bin, by Levenberg-Marquardt on (ln a, ln b) from
+/// the start (a0, b0); standard errors from σ² (JᵀJ)⁻¹ in (a, b).
+pub fn fit_gamma_lsq(edges: &[f64], y: &[f64], a0: f64, b0: f64) -> Option<(Estimate, Estimate)> {
+    let x: Vec<(f64, f64)> = edges.windows(2).map(|w| (w[0], w[1])).collect();
+    if x.len() != y.len() || x.len() < 3 {
+        return None;
+    }
     let resid = |p: [f64; 2]| -> Vec<f64> {
         let (a, b) = (p[0].exp(), p[1].exp());
         x.iter()
             .zip(y)
-            .map(|(&u, &h)| h - gamma_pdf(a, b, u))
+            .map(|(&(lo, hi), &h)| h - gamma_bin(a, b, lo, hi))
             .collect()
     };
     let rss = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>();
@@ -284,7 +308,7 @@ pub fn fit_gamma_lsq(x: &[f64], y: &[f64], a0: f64, b0: f64) -> Option<(Estimate
     let jac = |q: [f64; 2], f: &dyn Fn([f64; 2]) -> [f64; 2]| -> Vec<[f64; 2]> {
         let p = f(q);
         x.iter()
-            .map(|&u| {
+            .map(|&(lo, hi)| {
                 let mut row = [0.0; 2];
                 for (j, r) in row.iter_mut().enumerate() {
                     let h = 1e-6 * q[j].abs().max(1e-3);
@@ -293,7 +317,8 @@ pub fn fit_gamma_lsq(x: &[f64], y: &[f64], a0: f64, b0: f64) -> Option<(Estimate
                     let mut qm = q;
                     qm[j] -= h;
                     let (pp, pm) = (f(qp), f(qm));
-                    *r = (gamma_pdf(pp[0], pp[1], u) - gamma_pdf(pm[0], pm[1], u)) / (2.0 * h);
+                    *r = (gamma_bin(pp[0], pp[1], lo, hi) - gamma_bin(pm[0], pm[1], lo, hi))
+                        / (2.0 * h);
                 }
                 let _ = p;
                 row
