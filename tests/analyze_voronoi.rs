@@ -188,51 +188,75 @@ fn deck(zb: &str) -> String {
     )
 }
 
+/// Run LAMMPS on `deck` in a fresh folder, then `sable analyze voronoi ARGS dump.voro`; the
+/// worst relative difference of the volumes (LAMMPS's column `c_v[1]`) over all beads.
+fn against_lammps(lmp: &Path, name: &str, deck: &str, args: &[&str]) -> f64 {
+    let dir = fresh_dir(name);
+    std::fs::write(dir.join("in.voro"), deck).unwrap();
+    let o = Command::new(lmp)
+        .args(["-in", "in.voro", "-log", "none"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "LAMMPS failed:\n{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let mut a = args.to_vec();
+    a.extend(["--no-plot", "-o", "out", "dump.voro"]);
+    let (ok, out, err) = analyze(&dir, &a);
+    assert!(ok, "{out}\n{err}");
+    let ours = cells(&dir.join("out/cells.csv"));
+    let frame =
+        &sable::io::dump_read::read_custom(&dir.join("dump.voro").to_string_lossy()).unwrap()[0];
+    let (kid, kv) = (frame.col("id").unwrap(), frame.col("c_v[1]").unwrap());
+    assert_eq!(ours.len(), frame.rows.len());
+    let mut worst: f64 = 0.0;
+    let mut total = 0.0;
+    for r in &frame.rows {
+        let v = ours[&(r[kid] as i64)];
+        worst = worst.max((v - r[kv]).abs() / r[kv]);
+        total += r[kv];
+    }
+    let box_volume: f64 = (0..3).map(|d| frame.hi[d] - frame.lo[d]).product();
+    assert!((total - box_volume).abs() < 1e-9 * box_volume);
+    worst
+}
+
+#[test]
+fn radical_volumes_as_lammps_with_radius() {
+    let Some(lmp) = lammps() else { return };
+    // beads of diameters 0.8 .. 1.2, compute voronoi/atom radius v_r
+    let deck = deck("f")
+        .replace(
+            "set type 1 diameter 1.0",
+            "variable d atom 0.8+0.4*random(0,1,123)\nset atom * diameter v_d\n\
+             variable r atom radius",
+        )
+        .replace("voronoi/atom", "voronoi/atom radius v_r")
+        .replace("id x y z c_v[1]", "id x y z radius c_v[1]");
+    let worst = against_lammps(
+        &lmp,
+        "voronoi-lammps-radical",
+        &deck,
+        &["--all", "--walls", "box", "--radical"],
+    );
+    eprintln!("radical, p p f: worst relative difference to LAMMPS {worst:e}");
+    assert!(worst < 1e-9, "radical: worst relative difference {worst:e}");
+}
+
 #[test]
 fn same_volumes_as_lammps_compute_voronoi_atom() {
     let Some(lmp) = lammps() else { return };
     for zb in ["f", "fm"] {
-        let dir = fresh_dir(&format!("voronoi-lammps-{zb}"));
-        std::fs::write(dir.join("in.voro"), deck(zb)).unwrap();
-        let o = Command::new(&lmp)
-            .args(["-in", "in.voro", "-log", "none"])
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        assert!(
-            o.status.success(),
-            "LAMMPS failed:\n{}{}",
-            String::from_utf8_lossy(&o.stdout),
-            String::from_utf8_lossy(&o.stderr)
+        let worst = against_lammps(
+            &lmp,
+            &format!("voronoi-lammps-{zb}"),
+            &deck(zb),
+            &["--all", "--walls", "box"],
         );
-        let (ok, out, err) = analyze(
-            &dir,
-            &[
-                "--all",
-                "--walls",
-                "box",
-                "--no-plot",
-                "-o",
-                "out",
-                "dump.voro",
-            ],
-        );
-        assert!(ok, "{out}\n{err}");
-        let ours = cells(&dir.join("out/cells.csv"));
-        let frame = &sable::io::dump_read::read_custom(&dir.join("dump.voro").to_string_lossy())
-            .unwrap()[0];
-        let (kid, kv) = (frame.col("id").unwrap(), frame.col("c_v[1]").unwrap());
-        assert_eq!(frame.rows.len(), 300);
-        assert_eq!(ours.len(), 300);
-        let mut worst: f64 = 0.0;
-        let mut total = 0.0;
-        for r in &frame.rows {
-            let v = ours[&(r[kid] as i64)];
-            worst = worst.max((v - r[kv]).abs() / r[kv]);
-            total += r[kv];
-        }
-        let box_volume: f64 = (0..3).map(|d| frame.hi[d] - frame.lo[d]).product();
-        assert!((total - box_volume).abs() < 1e-9 * box_volume);
         eprintln!("boundary p p {zb}: worst relative difference to LAMMPS {worst:e}");
         assert!(
             worst < 1e-9,
@@ -370,14 +394,31 @@ fn bad_input_is_reported_not_panicked() {
         !ok && err.contains("noid.dump") && err.contains("id column"),
         "{err}"
     );
-    // a Vmin above the mean cell (the report's 0.964 D³ on a dense lattice)
+    // a Vmin above the mean cell (the report's 0.964 D³ on a dense lattice): the volumes are
+    // written, u and the fits are not, with a warning
     let p = lattice(1.2, 3, &FCC);
     write_dump(&dir.join("fcc.dump"), &p, [0.0; 3], [3.6; 3], "pp pp pp");
-    let (ok, _, err) = analyze(&dir, &["--all", "--no-plot", "--vmin", "0.964", "fcc.dump"]);
+    let (ok, out, err) = analyze(
+        &dir,
+        &[
+            "--all",
+            "--no-plot",
+            "--vmin",
+            "0.964",
+            "-o",
+            "o964",
+            "fcc.dump",
+        ],
+    );
     assert!(
-        !ok && err.contains("Vmin") && !err.contains("panicked"),
+        ok && err.contains("WARNING") && err.contains("Vmin"),
         "{err}"
     );
+    assert!(
+        out.contains("no fit") && !err.contains("panicked"),
+        "{out}\n{err}"
+    );
+    assert_eq!(cells(&dir.join("o964/cells.csv")).len(), p.len());
     // options
     let (ok, _, err) = analyze(&dir, &["--bins", "x", "fcc.dump"]);
     assert!(!ok && err.contains("--bins"), "{err}");

@@ -670,20 +670,33 @@ fn stats(s: &Series, o: &Options) -> Result<(Stats, Vec<Vec<f64>>)> {
     let n = kept.len() as f64;
     let mean_v = kept.iter().sum::<f64>() / n;
     let std_v = (kept.iter().map(|v| (v - mean_v).powi(2)).sum::<f64>() / n).sqrt();
-    if mean_v <= vmin {
-        return Err(Diag::new(format!(
-            "series {}: the mean cell <V> = {:.4} D^3 is not larger than Vmin = {:.4} D^3, so \
-             u = (V - Vmin)/(<V> - Vmin) is undefined",
+    // u is undefined when <V> <= Vmin: the volumes are still written, without u or fits
+    let defined = mean_v > vmin;
+    if !defined {
+        eprintln!(
+            "sable analyze voronoi: WARNING: series {}: the mean cell <V> = {:.4} D^3 is not \
+             larger than Vmin = {:.4} D^3, so u = (V - Vmin)/(<V> - Vmin) is undefined: volumes \
+             written, no u and no fit (the report's 0.964 D^3 exceeds the mean cell of a dense \
+             pile; Aste's Vmin, the default, is 0.694 D^3)",
             s.label,
             mean_v / d3,
             o.vmin
-        ))
-        .help("the report's 0.964 D^3 exceeds the mean cell of a dense pile; Aste's Vmin is 0.694 D^3 (the default)"));
+        );
     }
     let us: Vec<Vec<f64>> = s
         .frames
         .iter()
-        .map(|f| f.v.iter().map(|v| (v - vmin) / (mean_v - vmin)).collect())
+        .map(|f| {
+            f.v.iter()
+                .map(|v| {
+                    if defined {
+                        (v - vmin) / (mean_v - vmin)
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect()
+        })
         .collect();
     let mut u: Vec<f64> = s
         .frames
@@ -703,17 +716,20 @@ fn stats(s: &Series, o: &Options) -> Result<(Stats, Vec<Vec<f64>>)> {
         }
     }
     let total = (u.len() + nonpositive) as f64;
-    for h in &mut hist {
-        *h /= total * width;
+    if total > 0.0 {
+        for h in &mut hist {
+            *h /= total * width;
+        }
     }
     let edges: Vec<f64> = (0..=o.bins).map(|i| i as f64 * width).collect();
+    let fit = u.len() >= 2;
     let k_mle = gamma::fit_k_mle(&u);
     let ab_mle = gamma::fit_gamma_mle(&u);
-    let k_lsq = gamma::fit_k_lsq(&edges, &hist);
+    let k_lsq = gamma::fit_k_lsq(&edges, &hist).filter(|_| fit);
     let (a0, b0) = ab_mle
         .map(|(a, b)| (a.value, b.value))
         .unwrap_or((12.0, 1.0 / 12.0));
-    let ab_lsq = gamma::fit_gamma_lsq(&edges, &hist, a0, b0);
+    let ab_lsq = gamma::fit_gamma_lsq(&edges, &hist, a0, b0).filter(|_| fit);
     let (ks, r2) = match k_mle {
         Some(k) => {
             let mean_h = hist.iter().sum::<f64>() / hist.len() as f64;
