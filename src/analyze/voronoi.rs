@@ -646,6 +646,8 @@ pub struct Stats {
     pub ks: f64,
     /// R² of the histogram against the k-gamma of k_mle
     pub r2: f64,
+    /// k (maximum likelihood) of each snapshot alone: count, mean, standard deviation
+    pub k_snapshots: (usize, f64, f64),
     /// histogram densities (bins of [0, umax])
     pub hist: Vec<f64>,
 }
@@ -704,6 +706,34 @@ fn stats(s: &Series, o: &Options) -> Result<(Stats, Vec<Vec<f64>>)> {
         .zip(&us)
         .flat_map(|(f, u)| u.iter().zip(&f.kept).filter(|(_, &k)| k).map(|(&u, _)| u))
         .collect();
+    // k of each snapshot alone: their spread tells how far the pooled error (which takes the
+    // cells as independent) can be trusted when snapshots repeat nearly the same cells
+    let per_snapshot: Vec<f64> = s
+        .frames
+        .iter()
+        .zip(&us)
+        .filter_map(|(f, u)| {
+            let u: Vec<f64> = u
+                .iter()
+                .zip(&f.kept)
+                .filter(|(&u, &k)| k && u > 0.0)
+                .map(|(&u, _)| u)
+                .collect();
+            gamma::fit_k_mle(&u).map(|e| e.value)
+        })
+        .collect();
+    let k_snapshots = match per_snapshot.len() {
+        0 => (0, f64::NAN, f64::NAN),
+        n => {
+            let m = per_snapshot.iter().sum::<f64>() / n as f64;
+            let sd = if n > 1 {
+                (per_snapshot.iter().map(|k| (k - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+            } else {
+                f64::NAN
+            };
+            (n, m, sd)
+        }
+    };
     let nonpositive = u.iter().filter(|&&x| x <= 0.0).count();
     u.retain(|&x| x > 0.0);
     u.sort_by(f64::total_cmp);
@@ -761,6 +791,7 @@ fn stats(s: &Series, o: &Options) -> Result<(Stats, Vec<Vec<f64>>)> {
             ab_lsq,
             ks,
             r2,
+            k_snapshots,
             hist,
         },
         us,
@@ -909,7 +940,7 @@ fn write_summary(path: &std::path::Path, all: &[Stats]) -> Result<()> {
         w,
         "series,snapshots,beads,kept,diameter,vmin_D3,vmin,mean_V,std_V,u_nonpositive,\
          k_mle,k_mle_err,a_mle,a_mle_err,b_mle,b_mle_err,k_lsq,k_lsq_err,a_lsq,a_lsq_err,\
-         b_lsq,b_lsq_err,ks_k_mle,r2_k_mle"
+         b_lsq,b_lsq_err,ks_k_mle,r2_k_mle,k_snapshots,k_snapshot_mean,k_snapshot_sd"
     )
     .map_err(&e)?;
     for s in all {
@@ -922,7 +953,7 @@ fn write_summary(path: &std::path::Path, all: &[Stats]) -> Result<()> {
         writeln!(
             w,
             "{},{},{},{},{},{:.6},{:.9},{:.9},{:.9},{},{k},{ke},{a},{ae},{b},{be},{kl},{kle},\
-             {al},{ale},{bl},{ble},{:.6},{:.6}",
+             {al},{ale},{bl},{ble},{:.6},{:.6},{},{:.6},{:.6}",
             s.label,
             s.frames,
             s.beads,
@@ -934,7 +965,10 @@ fn write_summary(path: &std::path::Path, all: &[Stats]) -> Result<()> {
             s.std_v,
             s.nonpositive,
             s.ks,
-            s.r2
+            s.r2,
+            s.k_snapshots.0,
+            s.k_snapshots.1,
+            s.k_snapshots.2
         )
         .map_err(&e)?;
     }
