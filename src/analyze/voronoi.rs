@@ -481,8 +481,9 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
     if outside > 0 {
         let first = v.iter().position(|x| x.is_nan()).unwrap();
         eprintln!(
-            "sable analyze voronoi: {}:{}: {outside} bead(s) outside the box have no cell (first: \
-             id {} at line {})",
+            "sable analyze voronoi: WARNING: {}:{}: {outside} bead(s) have no cell, left out \
+             (outside the container along a non-periodic axis, or at the same place as another \
+             bead; first: id {} at line {})",
             s.path,
             s.line,
             ids[first],
