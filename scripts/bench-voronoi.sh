@@ -47,7 +47,7 @@ for mode in "" "--all --walls box"; do
         # shellcheck disable=SC2086
         /usr/bin/env time -f "%e" -o "$WORK/t" "$SABLE" analyze voronoi $mode --no-plot --no-cells \
             -o "$WORK/out" "$FRAME" >/dev/null 2>"$WORK/err"
-        tess=$(sed -n 's/.*(voro++ \([0-9.]*\) s).*/\1/p' "$WORK/err")
+        tess=$(sed -n 's/.*(voro++ \([0-9.]*\) s.*/\1/p' "$WORK/err")
         echo "  run $i: whole command $(tail -n 1 "$WORK/t") s, voro++ $tess s"
     done
 done

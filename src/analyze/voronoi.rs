@@ -570,11 +570,31 @@ fn natural_key(s: &str) -> Vec<(String, u128)> {
 }
 
 /// Read and tessellate the snapshots of the arguments of one series.
+/// Snapshots are tessellated in batches, one snapshot per thread (`OMP_NUM_THREADS`, else every
+/// core); results keep the snapshots' order.
 fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
     let mut frames = Vec::new();
     let mut diameter = None;
     let mut rank = 0usize;
     let mut tess = 0.0;
+    let threads = crate::threads::ensure(crate::threads::from_environment());
+    let mut batch: Vec<Snapshot> = Vec::new();
+    let mut flush = |batch: &mut Vec<Snapshot>| -> Result<()> {
+        let done: Vec<Result<(FrameCells, f64, f64)>> = if threads > 1 && batch.len() > 1 {
+            use rayon::prelude::*;
+            crate::threads::run_in_pool(|| batch.par_iter().map(|s| frame_cells(s, o)).collect())
+        } else {
+            batch.iter().map(|s| frame_cells(s, o)).collect()
+        };
+        batch.clear();
+        for r in done {
+            let (f, d, t) = r?;
+            diameter.get_or_insert(d);
+            tess += t;
+            frames.push(f);
+        }
+        Ok(())
+    };
     for arg in args {
         for (path, in_folder) in expand(arg)? {
             let mut r = DumpReader::open(&path)?;
@@ -604,13 +624,15 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
                 if !(rank - 1).is_multiple_of(o.every) {
                     continue;
                 }
-                let (f, d, t) = frame_cells(&snap, o)?;
-                diameter.get_or_insert(d);
-                tess += t;
-                frames.push(f);
+                batch.push(snap);
+                if batch.len() >= 2 * threads {
+                    flush(&mut batch)?;
+                }
             }
         }
     }
+    flush(&mut batch)?;
+    drop(flush);
     if frames.is_empty() {
         return Err(Diag::new(format!(
             "series {label}: no snapshot selected in {}",
@@ -870,7 +892,7 @@ fn run(o: &Options) -> Result<()> {
             }
         }
         eprintln!(
-            "sable analyze voronoi: series {}: {} snapshot(s), {} cells in {:.3} s (voro++ {:.3} s)",
+            "sable analyze voronoi: series {}: {} snapshot(s), {} cells in {:.3} s (voro++ {:.3} s, summed over snapshots)",
             st.label, st.frames, st.beads, elapsed, series.tess_seconds
         );
         all.push(st);
