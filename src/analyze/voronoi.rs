@@ -632,7 +632,6 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
         }
     }
     flush(&mut batch)?;
-    drop(flush);
     if frames.is_empty() {
         return Err(Diag::new(format!(
             "series {label}: no snapshot selected in {}",
