@@ -155,6 +155,32 @@ fn lattice_through_the_command() {
     let vals: Vec<f64> = v.values().copied().collect();
     let w = worst_relative(&vals, a * a * a / 4.0);
     assert!(w < 1e-12, "worst relative error {w:e}");
+    // beads outside the periodic box (as in a dump between two re-neighborings, or unwrapped
+    // coordinates) are wrapped: the same cells
+    let moved: Vec<[f64; 3]> = p
+        .iter()
+        .enumerate()
+        .map(|(i, q)| {
+            let s = [(i % 3) as f64 - 1.0, (i % 5) as f64 - 2.0, (i % 2) as f64];
+            [q[0] + s[0] * l, q[1] + s[1] * l, q[2] + s[2] * l]
+        })
+        .collect();
+    write_dump(
+        &dir.join("moved.dump"),
+        &moved,
+        [0.0; 3],
+        [l; 3],
+        "pp pp pp",
+    );
+    let (ok, out, err) = analyze(&dir, &["--all", "--no-plot", "-o", "moved", "moved.dump"]);
+    assert!(ok, "{out}\n{err}");
+    let vals: Vec<f64> = cells(&dir.join("moved/cells.csv"))
+        .values()
+        .copied()
+        .collect();
+    assert_eq!(vals.len(), p.len());
+    let w = worst_relative(&vals, a * a * a / 4.0);
+    assert!(w < 1e-12, "moved beads: worst relative error {w:e}");
 }
 
 /// The LAMMPS wrapper, or None (skip) when LAMMPS cannot be installed outside CI.

@@ -293,7 +293,21 @@ pub fn cell_volumes(
             let mut con = $con;
             for (i, p) in pos.iter().enumerate() {
                 let r = radii.map(|r| r[i]).unwrap_or(0.0);
-                con.put(i as i32, *p, r);
+                // wrapped here into the periodic box (voro++'s own wrapping converts to int:
+                // a coordinate very far out would overflow it)
+                let q: [f64; 3] = std::array::from_fn(|d| {
+                    if periodic[d] && (p[d] < lo[d] || p[d] >= hi[d]) {
+                        let w = lo[d] + (p[d] - lo[d]).rem_euclid(len[d]);
+                        if w >= hi[d] {
+                            lo[d]
+                        } else {
+                            w
+                        }
+                    } else {
+                        p[d]
+                    }
+                });
+                con.put(i as i32, q, r);
             }
             let mut lp = $of(&mut con);
             if lp.start() {
