@@ -54,17 +54,31 @@ impl Gravity {
         })
     }
 
+    /// f += m g, atom by atom (independent: split across threads in chunks).
     pub fn post_force(&self, atoms: &mut Atoms, groupbit: u32) {
         let [ax, ay, az] = self.acc;
-        for i in 0..atoms.len() {
-            if atoms.mask[i] & groupbit == 0 {
-                continue;
+        let (mask, rmass) = (&atoms.mask, &atoms.rmass);
+        let body = |i0: usize, f: &mut [crate::atoms::V3]| {
+            for (di, f) in f.iter_mut().enumerate() {
+                let i = i0 + di;
+                if mask[i] & groupbit == 0 {
+                    continue;
+                }
+                let m = rmass[i];
+                f.x += m * ax;
+                f.y += m * ay;
+                f.z += m * az;
             }
-            let m = atoms.rmass[i];
-            let f = &mut atoms.f[i];
-            f.x += m * ax;
-            f.y += m * ay;
-            f.z += m * az;
+        };
+        const CHUNK: usize = 2048;
+        let f = &mut atoms.f;
+        if crate::threads::split(f.len(), CHUNK) {
+            use rayon::prelude::*;
+            f.par_chunks_mut(CHUNK)
+                .enumerate()
+                .for_each(|(c, f)| body(c * CHUNK, f));
+        } else {
+            body(0, f);
         }
     }
 }
