@@ -4,6 +4,10 @@
 //! One table lists the analyses (as [`crate::commands`] lists the deck's commands); each takes
 //! the words after its name and returns the process exit status.
 
+pub mod frames;
+pub mod msd;
+pub mod plot;
+
 /// An analysis: its name after `sable analyze`, one line of help, its entry point.
 pub struct Analysis {
     pub name: &'static str,
@@ -12,7 +16,11 @@ pub struct Analysis {
 }
 
 /// The analyses, in the order of the report's chapter 5.
-pub const ANALYSES: &[Analysis] = &[];
+pub const ANALYSES: &[Analysis] = &[Analysis {
+    name: "msd",
+    about: "mean square displacement per layer, slope and D, scalings (§5.4)",
+    main: msd::main,
+}];
 
 /// Entry point: the arguments after `sable analyze`.
 pub fn main(args: &[String]) -> i32 {
@@ -40,7 +48,8 @@ pub fn main(args: &[String]) -> i32 {
                 let near = crate::error::closest(name, names.iter().copied());
                 eprintln!(
                     "sable analyze: unknown analysis '{name}'{}\n{}",
-                    near.map(|n| format!(" (did you mean '{n}'?)")).unwrap_or_default(),
+                    near.map(|n| format!(" (did you mean '{n}'?)"))
+                        .unwrap_or_default(),
                     usage()
                 );
                 2

@@ -322,7 +322,7 @@ fn parse_args(args: &[String]) -> std::result::Result<Option<Opts>, String> {
 // sources: a file or a pattern with '*'
 
 /// The files an argument stands for, in step order.
-fn resolve(arg: &str) -> Result<Vec<String>> {
+pub fn resolve(arg: &str) -> Result<Vec<String>> {
     if !arg.contains('*') || std::path::Path::new(arg).is_file() {
         return Ok(vec![arg.to_string()]);
     }

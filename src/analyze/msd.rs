@@ -1,0 +1,848 @@
+//! `sable analyze msd`: the mean square displacement of the report's §5.4 ("déplacement
+//! quadratique moyen", <dqm²>), per layer, with its log-log slope α and diffusion coefficient,
+//! and the report's scalings over several runs (figures 5.22-5.27).
+//!
+//! For a lag τ (in periods) and a time origin t, each bead of layer n (its layer taken at t)
+//! contributes dqm² = Σ_i [x_i(t+τ) - x_i(t)]², i over x,y (eq. 5.14) or x,y,z (eq. 5.11); the
+//! mean is over the N_c beads and the N_t origins, eq. 5.15: <dqm²> = Σ dqm² / (N_c N_t).
+//! Lags follow eq. 5.16 (dτ = 10^floor(log10 τ): 1..10, 20..100, 200..1000) or every lag; the
+//! origins are every τ (eq. 5.17, the report's choice: no displacement counted twice) or every
+//! frame (more statistics at the same cost per pair), or the first frame only (as LAMMPS's
+//! `compute msd`). Positions are unwrapped (src/analyze/frames.rs says how).
+
+use super::frames::{self, fmt_g, layer_of, Args, Clock, Frames, Layers};
+use super::plot::{self, linear_fit, num, Figure, Kind, Series};
+use crate::error::{Diag, Result};
+use rayon::prelude::*;
+
+pub const HELP: &str = "usage: sable analyze msd [options] DUMP...
+       sable analyze msd [options] --run A=1,T=10 DUMP... --run A=2,T=10 DUMP...
+
+The mean square displacement <dqm²> of the report's §5.4 (eqs. 5.11-5.17), per layer.
+
+DUMP     dump custom files, text or gzip, or patterns with '*' (quote them: 'dump_vib_*.gz'),
+         with id and x y z (or xu yu zu, xs ys zs); with ix iy iz the positions are
+         unwrapped exactly, without them by the minimum image between frames (said in the
+         output).
+--run LABEL DUMP...   several runs at once, each labelled KEY=VALUE,... ; A= (amplitude, in
+         diameters) and T= (period, time units) give the report's scalings (figs. 5.22-5.24)
+
+Options
+  --diameter D       bead diameter (1): the layer thickness and the length unit
+  --floor Z          height of the floor at the dumps (0: the report dumps when the floor is
+                     at its lowest, eq. 4.1)
+  --layers L         all (the whole pile, default), each (every layer), N, A:B or A,B,C;
+                     layer n has thickness D, n = 1 at the floor, a bead's layer is taken at
+                     the time origin (report §5.4.2)
+  --dims xy|xyz|x|y|z  components summed (xy, the report's choice, §5.4.3)
+  --amplitude A      with --dims ..z: subtract the floor's height A(1-cos(2πt/T)) (eq. 4.1)
+                     at each dump (not needed when dumps are at whole periods)
+  --period T         the vibration period in time units (default: the interval between
+                     dumps, as the report dumps once per period); lags are in periods
+  --timestep DT      (0.001, the report's)
+  --lags report|all|L1,L2,...   eq. 5.16's schedule (default), every lag, or a list (periods)
+  --origins tau|frame|first     origins every τ (eq. 5.17, default), every frame, or the
+                     first frame only (LAMMPS compute msd)
+  --fit A:B          lags (periods) of the log-log fit for α and of D (default: 1 to half
+                     the run)
+  --at P             the lag (periods) of the scalings (200, the report's)
+  --nmax N           the top layer for the depth scaling (n_max - n)<dqm²> (fig. 5.27);
+                     default: the layer of the highest bead at the first frame
+  --out DIR          output folder (msd-out)
+  --no-plots         tables only
+
+Outputs (in DIR): msd.csv (run, layer, lag, time, <dqm²> and its x, y, z parts, pairs),
+fits.csv (α, D per run and layer), msd.png/.svg (log-log, figs. 5.18-5.21, 5.25); with
+several labelled runs scaling.csv and scaling_{A,T,Af2,Af_sq}.png/.svg (figs. 5.22-5.24);
+with several layers depth.csv, depth.png (fig. 5.26) and depth_scaled.png (fig. 5.27).
+
+D is the slope of a straight-line fit <dqm²> = 2 d D t + c over the fit range (d components:
+eq. 5.12 with α = 1 gives 6Dt in 3D, 4Dt in x,y), in diameters² per time unit √(D/g).
+";
+
+const VALUED: &[&str] = &[
+    "--diameter",
+    "--floor",
+    "--layers",
+    "--dims",
+    "--amplitude",
+    "--period",
+    "--timestep",
+    "--lags",
+    "--origins",
+    "--fit",
+    "--at",
+    "--nmax",
+    "--out",
+];
+const FLAGS: &[&str] = &["--no-plots"];
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Lags {
+    Report,
+    All,
+    List(Vec<f64>),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Origins {
+    Tau,
+    Frame,
+    First,
+}
+
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub diameter: f64,
+    pub floor: f64,
+    pub layers: Layers,
+    pub dims: [bool; 3],
+    pub amplitude: Option<f64>,
+    pub lags: Lags,
+    pub origins: Origins,
+}
+
+impl Default for Options {
+    fn default() -> Options {
+        Options {
+            diameter: 1.0,
+            floor: 0.0,
+            layers: Layers::All,
+            dims: [true, true, false],
+            amplitude: None,
+            lags: Lags::Report,
+            origins: Origins::Tau,
+        }
+    }
+}
+
+/// One point of a curve.
+#[derive(Clone, Debug)]
+pub struct Point {
+    pub lag: f64,
+    /// time in time units
+    pub time: f64,
+    pub msd: f64,
+    /// per component (x, y, z), whatever `dims`
+    pub parts: [f64; 3],
+    /// (bead, origin) pairs averaged
+    pub pairs: usize,
+    pub origins: usize,
+}
+
+/// The curve of one layer (None: the whole pile).
+#[derive(Clone, Debug)]
+pub struct Curve {
+    pub layer: Option<i64>,
+    pub points: Vec<Point>,
+}
+
+/// Lags of eq. 5.16 up to `max`: dτ = 10^floor(log10 τ).
+pub fn report_lags(max: f64) -> Vec<f64> {
+    let mut v = Vec::new();
+    let mut t: i64 = 1;
+    let mut step: i64 = 1;
+    while t as f64 <= max + 1e-9 {
+        v.push(t as f64);
+        if t >= 10 * step {
+            step *= 10;
+        }
+        t += step;
+    }
+    v
+}
+
+/// The highest layer holding a bead at frame `f`.
+pub fn top_layer(fr: &Frames, f: usize, floor: f64, diameter: f64) -> i64 {
+    (0..fr.natoms())
+        .map(|i| layer_of(fr.wrapped(f, i)[2], floor, diameter))
+        .max()
+        .unwrap_or(1)
+}
+
+/// The mean square displacement curves of a run.
+pub fn compute(fr: &Frames, clock: &Clock, o: &Options) -> Result<Vec<Curve>> {
+    if fr.len() < 2 {
+        return Err(Diag::new(
+            "the mean square displacement needs at least two frames",
+        ));
+    }
+    let step0 = fr.steps[0];
+    let last = *fr.steps.last().unwrap();
+    let ps = clock.period_steps;
+    let max_lag = ((last - step0) as f64 / ps + 1e-9).floor();
+    if max_lag < 1.0 {
+        return Err(Diag::new(format!(
+            "the dumps span {} steps, less than one period ({} steps): no lag to compute (--period)",
+            last - step0,
+            fmt_g(ps)
+        )));
+    }
+    let lags: Vec<f64> = match &o.lags {
+        Lags::Report => report_lags(max_lag),
+        Lags::All => (1..=max_lag as i64).map(|l| l as f64).collect(),
+        Lags::List(v) => v.iter().copied().filter(|&l| l <= max_lag + 1e-9).collect(),
+    };
+    // which layers: slot 0 the whole pile or each wanted layer
+    let nmax = top_layer(fr, 0, o.floor, o.diameter).max(1);
+    let wanted: Vec<Option<i64>> = match &o.layers {
+        Layers::All => vec![None],
+        Layers::Each => (1..=nmax).map(Some).collect(),
+        Layers::List(v) => v.iter().map(|&n| Some(n)).collect(),
+    };
+    let layered = o.layers != Layers::All;
+    let top = wanted
+        .iter()
+        .flatten()
+        .copied()
+        .max()
+        .unwrap_or(0)
+        .max(nmax)
+        + 2;
+    let mut slot_of = vec![usize::MAX; top as usize + 1];
+    for (s, w) in wanted.iter().enumerate() {
+        if let Some(n) = w {
+            slot_of[*n as usize] = s;
+        }
+    }
+    let nslots = wanted.len();
+    let n = fr.natoms();
+    // the layer of each bead at each frame (a bead's layer is that of its time origin)
+    let layer_slot: Vec<Vec<u32>> = if layered {
+        (0..fr.len())
+            .into_par_iter()
+            .map(|f| {
+                (0..n)
+                    .map(|i| {
+                        let l = layer_of(fr.wrapped(f, i)[2], o.floor, o.diameter);
+                        if l >= 1 && (l as usize) < slot_of.len() {
+                            slot_of[l as usize] as u32
+                        } else {
+                            u32::MAX
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    // the floor's height at a step (eq. 4.1), subtracted from z when asked
+    let zfloor = |step: i64| -> f64 {
+        match o.amplitude {
+            Some(a) => {
+                let t = step as f64 / ps;
+                a * (1.0 - (2.0 * std::f64::consts::PI * t).cos())
+            }
+            None => 0.0,
+        }
+    };
+    let step_of_lag = |lag: f64| (lag * ps).round() as i64;
+    // per lag: per slot [sx, sy, sz], pairs, origins
+    type Acc = (Vec<[f64; 3]>, Vec<usize>, usize);
+    let per_lag: Vec<Acc> = lags
+        .par_iter()
+        .map(|&lag| {
+            let dl = step_of_lag(lag);
+            let mut sums = vec![[0.0f64; 3]; nslots];
+            let mut cnt = vec![0usize; nslots];
+            let mut norig = 0;
+            // origins: eq. 5.17 (every τ from the first frame), every frame, or the first
+            let origins: Vec<usize> = match o.origins {
+                Origins::First => vec![0],
+                Origins::Frame => (0..fr.len()).collect(),
+                Origins::Tau => {
+                    let mut v = Vec::new();
+                    let mut s = step0;
+                    while s + dl <= last {
+                        if let Some(f) = fr.frame_of(s) {
+                            v.push(f);
+                        }
+                        s += dl;
+                    }
+                    v
+                }
+            };
+            for f0 in origins {
+                let Some(f1) = fr.frame_of(fr.steps[f0] + dl) else {
+                    continue;
+                };
+                norig += 1;
+                let dzf = zfloor(fr.steps[f1]) - zfloor(fr.steps[f0]);
+                let (p0, p1) = (&fr.pos[f0], &fr.pos[f1]);
+                if layered {
+                    let ls = &layer_slot[f0];
+                    for i in 0..n {
+                        let s = ls[i];
+                        if s == u32::MAX {
+                            continue;
+                        }
+                        let s = s as usize;
+                        let dx = p1[i][0] - p0[i][0];
+                        let dy = p1[i][1] - p0[i][1];
+                        let dz = p1[i][2] - p0[i][2] - dzf;
+                        sums[s][0] += dx * dx;
+                        sums[s][1] += dy * dy;
+                        sums[s][2] += dz * dz;
+                        cnt[s] += 1;
+                    }
+                } else {
+                    let mut a = [0.0f64; 3];
+                    for i in 0..n {
+                        let dx = p1[i][0] - p0[i][0];
+                        let dy = p1[i][1] - p0[i][1];
+                        let dz = p1[i][2] - p0[i][2] - dzf;
+                        a[0] += dx * dx;
+                        a[1] += dy * dy;
+                        a[2] += dz * dz;
+                    }
+                    for d in 0..3 {
+                        sums[0][d] += a[d];
+                    }
+                    cnt[0] += n;
+                }
+            }
+            (sums, cnt, norig)
+        })
+        .collect();
+    let mut curves: Vec<Curve> = wanted
+        .iter()
+        .map(|&w| Curve {
+            layer: w,
+            points: Vec::new(),
+        })
+        .collect();
+    for (k, &lag) in lags.iter().enumerate() {
+        let (sums, cnt, norig) = &per_lag[k];
+        for s in 0..nslots {
+            if cnt[s] == 0 {
+                continue;
+            }
+            let m = cnt[s] as f64;
+            let parts = [sums[s][0] / m, sums[s][1] / m, sums[s][2] / m];
+            let msd = (0..3).filter(|&d| o.dims[d]).map(|d| parts[d]).sum();
+            curves[s].points.push(Point {
+                lag,
+                time: step_of_lag(lag) as f64 * clock.dt,
+                msd,
+                parts,
+                pairs: cnt[s],
+                origins: *norig,
+            });
+        }
+    }
+    Ok(curves)
+}
+
+/// α (log-log slope, eq. 5.13) and D (linear fit, eq. 5.12 with α = 1) over lags [a, b].
+#[derive(Clone, Debug)]
+pub struct Fit {
+    pub alpha: f64,
+    pub d: f64,
+    /// eq. 5.13's intercept: log10(<dqm²>) = log10(K) + α log10(t), K (2d D when α = 1)
+    pub prefactor: f64,
+    pub points: usize,
+    pub from: f64,
+    pub to: f64,
+}
+
+pub fn fit(c: &Curve, from: f64, to: f64, ndims: usize) -> Option<Fit> {
+    let pts: Vec<&Point> = c
+        .points
+        .iter()
+        .filter(|p| p.lag >= from - 1e-9 && p.lag <= to + 1e-9 && p.msd > 0.0)
+        .collect();
+    if pts.len() < 2 {
+        return None;
+    }
+    let lg: Vec<(f64, f64)> = pts
+        .iter()
+        .map(|p| (p.time.log10(), p.msd.log10()))
+        .collect();
+    let (alpha, b, _) = linear_fit(&lg)?;
+    let lin: Vec<(f64, f64)> = pts.iter().map(|p| (p.time, p.msd)).collect();
+    let (slope, _, _) = linear_fit(&lin)?;
+    Some(Fit {
+        alpha,
+        d: slope / (2.0 * ndims as f64),
+        prefactor: 10f64.powf(b),
+        points: pts.len(),
+        from: pts[0].lag,
+        to: pts[pts.len() - 1].lag,
+    })
+}
+
+fn parse_opts(a: &Args) -> Result<Options> {
+    let mut o = Options {
+        diameter: a.num("--diameter", 1.0)?,
+        floor: a.num("--floor", 0.0)?,
+        amplitude: a.opt_num("--amplitude")?,
+        ..Options::default()
+    };
+    if o.diameter <= 0.0 {
+        return Err(Diag::new("--diameter must be positive"));
+    }
+    if let Some(l) = a.get("--layers") {
+        o.layers = frames::parse_layers(l)?;
+    }
+    if let Some(d) = a.get("--dims") {
+        o.dims = match d {
+            "xy" => [true, true, false],
+            "xyz" => [true, true, true],
+            "x" => [true, false, false],
+            "y" => [false, true, false],
+            "z" => [false, false, true],
+            _ => {
+                return Err(Diag::new(format!(
+                    "--dims: expected xy, xyz, x, y or z, not '{d}'"
+                )))
+            }
+        };
+    }
+    if let Some(l) = a.get("--lags") {
+        o.lags = match l {
+            "report" => Lags::Report,
+            "all" => Lags::All,
+            _ => {
+                let v: Option<Vec<f64>> = l.split(',').map(frames::parse_num).collect();
+                match v {
+                    Some(v) if v.iter().all(|&x| x > 0.0) => Lags::List(v),
+                    _ => {
+                        return Err(Diag::new(format!(
+                            "--lags: expected report, all or a list of lags in periods (1,2,5), not '{l}'"
+                        )))
+                    }
+                }
+            }
+        };
+    }
+    if let Some(l) = a.get("--origins") {
+        o.origins = match l {
+            "tau" => Origins::Tau,
+            "frame" => Origins::Frame,
+            "first" => Origins::First,
+            _ => {
+                return Err(Diag::new(format!(
+                    "--origins: expected tau, frame or first, not '{l}'"
+                )))
+            }
+        };
+    }
+    Ok(o)
+}
+
+fn dims_name(d: [bool; 3]) -> String {
+    ["x", "y", "z"]
+        .iter()
+        .zip(d)
+        .filter(|(_, b)| *b)
+        .map(|(n, _)| *n)
+        .collect::<String>()
+}
+
+fn layer_name(l: Option<i64>) -> String {
+    l.map(|n| n.to_string()).unwrap_or_else(|| "all".into())
+}
+
+/// Entry point: `sable analyze msd ...`.
+pub fn main(args: &[String]) -> i32 {
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        print!("{HELP}");
+        return 0;
+    }
+    match run(args) {
+        Ok(()) => 0,
+        Err(e) => frames::fail("msd", e),
+    }
+}
+
+struct RunResult {
+    name: String,
+    a: Option<f64>,
+    t: Option<f64>,
+    curves: Vec<Curve>,
+    nmax: i64,
+}
+
+fn run(args: &[String]) -> Result<()> {
+    let a = Args::parse(args, VALUED, FLAGS, "msd")?;
+    if a.runs.is_empty() {
+        return Err(Diag::new(
+            "no dump given (sable analyze msd --help)".to_string(),
+        ));
+    }
+    let o = parse_opts(&a)?;
+    let out = a.out_dir("msd-out")?;
+    let at = a.num("--at", 200.0)?;
+    let ndims = o.dims.iter().filter(|&&b| b).count();
+    let mut results = Vec::new();
+    let mut rows = Vec::new();
+    let mut fit_rows = Vec::new();
+    for (k, r) in a.runs.iter().enumerate() {
+        let t0 = std::time::Instant::now();
+        let fr = frames::load(&r.patterns)?;
+        let t_read = t0.elapsed().as_secs_f64();
+        let clock = Clock::of(&a, &fr)?;
+        let name = r.name(k);
+        println!("{name}: {}", fr.summary());
+        for n in &fr.notes {
+            println!("{name}: note: {n}");
+        }
+        println!("{name}: {}", clock.describe());
+        let curves = compute(&fr, &clock, &o)?;
+        let nmax = match a.opt_num("--nmax")? {
+            Some(v) => v as i64,
+            None => top_layer(&fr, 0, o.floor, o.diameter),
+        };
+        println!(
+            "{name}: <dqm²> over {} ({}), origins {}, lags {}; read {:.1} s, computed {:.1} s",
+            dims_name(o.dims),
+            if ndims == 3 { "eq. 5.11" } else { "eq. 5.14" },
+            match o.origins {
+                Origins::Tau => "every τ (eq. 5.17)",
+                Origins::Frame => "every frame",
+                Origins::First => "the first frame only",
+            },
+            match o.lags {
+                Lags::Report => "of eq. 5.16".to_string(),
+                Lags::All => "every period".to_string(),
+                Lags::List(_) => "as listed".to_string(),
+            },
+            t_read,
+            t0.elapsed().as_secs_f64() - t_read
+        );
+        let max_lag = curves
+            .iter()
+            .flat_map(|c| c.points.iter().map(|p| p.lag))
+            .fold(0.0, f64::max);
+        let (f_a, f_b) = match a.get("--fit") {
+            Some(v) => frames::parse_range(v, "--fit")?,
+            None => (None, None),
+        };
+        let from = f_a.unwrap_or(1.0);
+        let to = f_b.unwrap_or((max_lag / 2.0).max(from));
+        for c in &curves {
+            for p in &c.points {
+                rows.push(vec![
+                    name.clone(),
+                    layer_name(c.layer),
+                    num(p.lag),
+                    num(p.time),
+                    num(p.msd),
+                    num(p.parts[0]),
+                    num(p.parts[1]),
+                    num(p.parts[2]),
+                    p.pairs.to_string(),
+                    p.origins.to_string(),
+                ]);
+            }
+            match fit(c, from, to, ndims) {
+                Some(f) => {
+                    println!(
+                        "{name}: layer {}: alpha = {:.4} (log-log fit over lags {}..{} periods, {} points), D = {} diameters²/time unit (<dqm²> = {}·D·t)",
+                        layer_name(c.layer),
+                        f.alpha,
+                        fmt_g(f.from),
+                        fmt_g(f.to),
+                        f.points,
+                        fmt_g(f.d),
+                        2 * ndims
+                    );
+                    fit_rows.push(vec![
+                        name.clone(),
+                        layer_name(c.layer),
+                        num(f.alpha),
+                        num(f.d),
+                        num(f.prefactor),
+                        num(f.from),
+                        num(f.to),
+                        f.points.to_string(),
+                        dims_name(o.dims),
+                    ]);
+                }
+                None => println!(
+                    "{name}: layer {}: fewer than two lags in the fit range {}..{}: no fit",
+                    layer_name(c.layer),
+                    fmt_g(from),
+                    fmt_g(to)
+                ),
+            }
+        }
+        results.push(RunResult {
+            name,
+            a: r.param("A"),
+            t: r.param("T").or(Some(clock.period())),
+            curves,
+            nmax,
+        });
+    }
+    plot::write_csv(
+        &out.join("msd.csv"),
+        &[
+            "run",
+            "layer",
+            "lag_periods",
+            "time",
+            "msd",
+            "msd_x",
+            "msd_y",
+            "msd_z",
+            "pairs",
+            "origins",
+        ],
+        &rows,
+    )?;
+    plot::write_csv(
+        &out.join("fits.csv"),
+        &[
+            "run",
+            "layer",
+            "alpha",
+            "D",
+            "prefactor",
+            "fit_from",
+            "fit_to",
+            "points",
+            "dims",
+        ],
+        &fit_rows,
+    )?;
+    let mut written = vec![
+        out.join("msd.csv").display().to_string(),
+        out.join("fits.csv").display().to_string(),
+    ];
+    let plots = !a.has("--no-plots");
+    let ylab = format!("<dqm²> ({}, diameters²)", dims_name(o.dims));
+    if plots {
+        let mut fig = Figure {
+            title: "Mean square displacement".into(),
+            xlabel: "lag τ (periods)".into(),
+            ylabel: ylab.clone(),
+            logx: true,
+            logy: true,
+            series: Vec::new(),
+        };
+        for r in &results {
+            for c in &r.curves {
+                let label = if results.len() > 1 {
+                    format!("{} n={}", r.name, layer_name(c.layer))
+                } else {
+                    format!("n={}", layer_name(c.layer))
+                };
+                fig.series.push(Series::new(
+                    label,
+                    c.points.iter().map(|p| (p.lag, p.msd)).collect(),
+                    Kind::LinePoints,
+                ));
+            }
+        }
+        // a guide of slope 1 (diffusion) through the first curve's first point
+        if let Some(p) = results
+            .first()
+            .and_then(|r| r.curves.first())
+            .and_then(|c| c.points.first())
+        {
+            let lmax = results
+                .iter()
+                .flat_map(|r| r.curves.iter().flat_map(|c| c.points.iter().map(|p| p.lag)))
+                .fold(1.0, f64::max);
+            fig.series.push(Series::new(
+                "slope 1",
+                vec![(p.lag, p.msd), (lmax, p.msd * lmax / p.lag)],
+                Kind::Guide,
+            ));
+        }
+        written.extend(plot::figure(&out.join("msd"), &fig)?);
+    }
+    // the value at lag `at` of a curve (the nearest lag, said when not exact)
+    let value_at = |c: &Curve| -> Option<(f64, f64)> {
+        c.points
+            .iter()
+            .min_by(|p, q| (p.lag - at).abs().partial_cmp(&(q.lag - at).abs()).unwrap())
+            .map(|p| (p.lag, p.msd))
+    };
+    // scalings over runs (figs. 5.22-5.24): the first curve of each run
+    if results.len() > 1 {
+        let mut srows = Vec::new();
+        let mut pts: [Vec<(f64, f64)>; 4] = Default::default();
+        for r in &results {
+            let Some(c) = r.curves.first() else { continue };
+            let Some((lag, m)) = value_at(c) else {
+                continue;
+            };
+            let f = r.t.map(|t| 1.0 / t);
+            let af2 = r.a.zip(f).map(|(a, f)| a * f * f);
+            let afsq = r.a.zip(f).map(|(a, f)| (a * f).powi(2));
+            srows.push(vec![
+                r.name.clone(),
+                layer_name(c.layer),
+                r.a.map(num).unwrap_or_default(),
+                r.t.map(num).unwrap_or_default(),
+                f.map(num).unwrap_or_default(),
+                af2.map(num).unwrap_or_default(),
+                afsq.map(num).unwrap_or_default(),
+                num(lag),
+                num(m),
+                f.map(|f| num(m / f)).unwrap_or_default(),
+            ]);
+            if let Some(a) = r.a {
+                pts[0].push((a, m));
+            }
+            if let Some(t) = r.t {
+                pts[1].push((t, m));
+            }
+            if let Some(x) = af2 {
+                pts[2].push((x, m));
+            }
+            if let (Some(x), Some(f)) = (afsq, f) {
+                pts[3].push((x, m / f));
+            }
+        }
+        plot::write_csv(
+            &out.join("scaling.csv"),
+            &[
+                "run",
+                "layer",
+                "A",
+                "T",
+                "f",
+                "Af2",
+                "Af_sq",
+                "lag",
+                "msd",
+                "msd_over_f",
+            ],
+            &srows,
+        )?;
+        written.push(out.join("scaling.csv").display().to_string());
+        if plots {
+            let specs = [
+                ("scaling_A", "A (diameters)", "<dqm²>", "fig. 5.22"),
+                ("scaling_T", "T (time units)", "<dqm²>", "fig. 5.23"),
+                ("scaling_Af2", "A f²", "<dqm²>", "fig. 5.24"),
+                ("scaling_Af_sq", "(A f)²", "<dqm²> / f", "fig. 5.24 insert"),
+            ];
+            for (k, (stem, xl, yl, which)) in specs.iter().enumerate() {
+                let mut p = pts[k].clone();
+                if p.len() < 2 {
+                    continue;
+                }
+                p.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+                let fig = Figure {
+                    title: format!("<dqm²> at period {} ({which})", fmt_g(at)),
+                    xlabel: xl.to_string(),
+                    ylabel: yl.to_string(),
+                    logx: true,
+                    logy: true,
+                    series: vec![Series::new("", p, Kind::LinePoints)],
+                };
+                written.extend(plot::figure(&out.join(stem), &fig)?);
+            }
+        }
+    }
+    // depth (figs. 5.25-5.27): runs with several layers
+    for r in &results {
+        let layered: Vec<&Curve> = r.curves.iter().filter(|c| c.layer.is_some()).collect();
+        if layered.len() < 2 {
+            continue;
+        }
+        let suffix = if results.len() > 1 {
+            format!("_{}", sanitize(&r.name))
+        } else {
+            String::new()
+        };
+        let mut drows = Vec::new();
+        let mut at_pts = Vec::new();
+        for c in &layered {
+            let n = c.layer.unwrap();
+            if let Some((lag, m)) = value_at(c) {
+                drows.push(vec![
+                    r.name.clone(),
+                    n.to_string(),
+                    num(lag),
+                    num(m),
+                    (r.nmax - n).to_string(),
+                    num((r.nmax - n) as f64 * m),
+                ]);
+                at_pts.push((n as f64, m));
+            }
+        }
+        let stem = format!("depth{suffix}");
+        plot::write_csv(
+            &out.join(format!("{stem}.csv")),
+            &["run", "layer", "lag", "msd", "nmax_minus_n", "scaled_msd"],
+            &drows,
+        )?;
+        written.push(out.join(format!("{stem}.csv")).display().to_string());
+        if let Some((b, c0, rr)) = linear_fit(&at_pts) {
+            println!(
+                "{}: <dqm²> at period {} against layer n: slope {} per layer, R = {:.4} (fig. 5.26; n_max = {})",
+                r.name,
+                fmt_g(at),
+                fmt_g(b),
+                rr,
+                r.nmax
+            );
+            if plots {
+                let (n0, n1) = (at_pts[0].0, at_pts[at_pts.len() - 1].0);
+                let fig = Figure {
+                    title: format!("<dqm²> at period {} against layer (fig. 5.26)", fmt_g(at)),
+                    xlabel: "layer n".into(),
+                    ylabel: ylab.clone(),
+                    logx: false,
+                    logy: false,
+                    series: vec![
+                        Series::new("", at_pts.clone(), Kind::Points),
+                        Series::new(
+                            format!("linear fit, R = {rr:.3}"),
+                            vec![(n0, c0 + b * n0), (n1, c0 + b * n1)],
+                            Kind::Line,
+                        ),
+                    ],
+                };
+                written.extend(plot::figure(&out.join(&stem), &fig)?);
+            }
+        }
+        if plots {
+            let fig = Figure {
+                title: format!("(n_max - n) <dqm²>, n_max = {} (fig. 5.27)", r.nmax),
+                xlabel: "lag τ (periods)".into(),
+                ylabel: "(n_max - n) <dqm²>".into(),
+                logx: true,
+                logy: true,
+                series: layered
+                    .iter()
+                    .map(|c| {
+                        let n = c.layer.unwrap();
+                        Series::new(
+                            format!("n={n}"),
+                            c.points
+                                .iter()
+                                .map(|p| (p.lag, (r.nmax - n) as f64 * p.msd))
+                                .collect(),
+                            Kind::Line,
+                        )
+                    })
+                    .collect(),
+            };
+            written.extend(plot::figure(
+                &out.join(format!("depth_scaled{suffix}")),
+                &fig,
+            )?);
+        }
+    }
+    println!("written: {}", written.join(" "));
+    Ok(())
+}
+
+fn sanitize(s: &str) -> String {
+    s.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '.' || c == '-' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
