@@ -1,0 +1,355 @@
+//! Checks of `sable analyze` (issue 6): each analysis against a case whose answer is known
+//! exactly or statistically, with the tolerance stated where it is asserted.
+
+mod common;
+use common::*;
+use sable::analyze::frames::{self, Layers};
+use sable::analyze::msd::{self, Lags, Origins};
+use std::io::Write;
+use std::process::Command;
+
+/// A small reproducible generator (xorshift64*) with Gaussian draws (Box-Muller).
+struct Rng(u64);
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        ((self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    }
+    fn gauss(&mut self) -> f64 {
+        let (u, v) = (self.uniform(), self.uniform());
+        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
+    }
+}
+
+fn sable(args: &[&str]) -> (bool, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_sable"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.success(),
+        String::from_utf8_lossy(&o.stdout).to_string(),
+        String::from_utf8_lossy(&o.stderr).to_string(),
+    )
+}
+
+/// Rows of a CSV written by sable analyze, as maps column -> text.
+fn csv(path: &std::path::Path) -> Vec<std::collections::HashMap<String, String>> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            head.iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+fn f(r: &std::collections::HashMap<String, String>, k: &str) -> f64 {
+    r[k].parse()
+        .unwrap_or_else(|_| panic!("column {k}: '{}'", r[k]))
+}
+
+/// Write frames as a `dump custom` file (gzip when the name ends in .gz), wrapped into the box
+/// in x and y, with image flags or without.
+fn write_dump(path: &std::path::Path, steps: &[i64], pos: &[Vec<[f64; 3]>], l: f64, flags: bool) {
+    let mut s = String::new();
+    for (k, st) in steps.iter().enumerate() {
+        s.push_str(&format!(
+            "ITEM: TIMESTEP\n{st}\nITEM: NUMBER OF ATOMS\n{}\nITEM: BOX BOUNDS pp pp fm\n0 {l}\n0 {l}\n-0.5 200\nITEM: ATOMS id type x y z{}\n",
+            pos[k].len(),
+            if flags { " ix iy iz" } else { "" }
+        ));
+        // rows in reverse id order: the analyses must match atoms by id
+        for (i, p) in pos[k].iter().enumerate().rev() {
+            let ix = (p[0] / l).floor();
+            let iy = (p[1] / l).floor();
+            let (x, y) = (p[0] - ix * l, p[1] - iy * l);
+            if flags {
+                s.push_str(&format!(
+                    "{} 1 {x:.15} {y:.15} {:.15} {ix} {iy} 0\n",
+                    i + 1,
+                    p[2]
+                ));
+            } else {
+                s.push_str(&format!("{} 1 {x:.15} {y:.15} {:.15}\n", i + 1, p[2]));
+            }
+        }
+    }
+    let file = std::fs::File::create(path).unwrap();
+    if path.extension().is_some_and(|e| e == "gz") {
+        let mut g = flate2::write::GzEncoder::new(file, flate2::Compression::fast());
+        g.write_all(s.as_bytes()).unwrap();
+        g.finish().unwrap();
+    } else {
+        std::io::BufWriter::new(file)
+            .write_all(s.as_bytes())
+            .unwrap();
+    }
+}
+
+/// Random walks with a known diffusion coefficient: <dqm²>_xy = 4 D t, so α = 1 and D back.
+#[test]
+fn msd_of_random_walks_gives_alpha_1_and_d() {
+    let (n, nf, d, dt_period) = (3000usize, 401usize, 0.02f64, 1.0f64);
+    let sigma = (2.0 * d * dt_period).sqrt(); // per component and per period
+    let mut rng = Rng(0x9E3779B97F4A7C15);
+    let mut pos = vec![vec![[0.0; 3]; n]];
+    for i in 0..n {
+        pos[0][i] = [rng.uniform() * 20.0, rng.uniform() * 20.0, 5.0];
+    }
+    for f in 1..nf {
+        let mut p = pos[f - 1].clone();
+        for q in p.iter_mut() {
+            q[0] += sigma * rng.gauss();
+            q[1] += sigma * rng.gauss();
+        }
+        pos.push(p);
+    }
+    // one period = 1000 steps of 0.001: t in periods and in time units coincide
+    let steps: Vec<i64> = (0..nf as i64).map(|k| k * 1000).collect();
+    let fr = frames::from_positions(
+        steps,
+        pos,
+        [0.0; 3],
+        [20.0, 20.0, 200.0],
+        [true, true, false],
+    );
+    let clock = frames::Clock {
+        dt: 0.001,
+        period_steps: 1000.0,
+        from_dump_interval: true,
+    };
+    let o = msd::Options {
+        origins: Origins::Frame,
+        ..msd::Options::default()
+    };
+    let c = msd::compute(&fr, &clock, &o).unwrap();
+    let lags: Vec<f64> = c[0].points.iter().map(|p| p.lag).collect();
+    // eq. 5.16's schedule up to 400
+    assert_eq!(
+        &lags[..12],
+        &[1., 2., 3., 4., 5., 6., 7., 8., 9., 10., 20., 30.]
+    );
+    assert_eq!(*lags.last().unwrap(), 400.0);
+    let fit = msd::fit(&c[0], 1.0, 100.0, 2).unwrap();
+    eprintln!(
+        "random walk: alpha = {}, D = {} (true 0.02)",
+        fit.alpha, fit.d
+    );
+    assert!(
+        (fit.alpha - 1.0).abs() < 0.02,
+        "alpha = {} (1 within 2%)",
+        fit.alpha
+    );
+    assert!(
+        (fit.d - d).abs() < 0.03 * d,
+        "D = {} (0.02 within 3%)",
+        fit.d
+    );
+    // origins every τ (eq. 5.17) give the same answer with less statistics
+    let o = msd::Options::default();
+    let c = msd::compute(&fr, &clock, &o).unwrap();
+    let fit = msd::fit(&c[0], 1.0, 100.0, 2).unwrap();
+    assert!(
+        (fit.alpha - 1.0).abs() < 0.02,
+        "origins tau: alpha = {}",
+        fit.alpha
+    );
+    assert!(
+        (fit.d - d).abs() < 0.05 * d,
+        "origins tau: D = {} (0.02 within 5%)",
+        fit.d
+    );
+}
+
+/// A lattice drifting at a constant velocity through the periodic sides, dumped wrapped without
+/// image flags (gzip): unwrapping by the minimum image must give <dqm²> = |v|² t² exactly
+/// (α = 2), the same as with image flags; layers are those of the lattice planes.
+#[test]
+fn msd_of_a_drifting_lattice_through_the_periodic_sides() {
+    let dir = fresh_dir("analyze-drift");
+    let (l, v) = (6.0, [0.37, -0.21]);
+    let mut base = Vec::new();
+    for i in 0..6 {
+        for j in 0..6 {
+            for k in 0..4 {
+                base.push([i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5]);
+            }
+        }
+    }
+    let steps: Vec<i64> = (0..40).map(|k| k * 6300).collect();
+    let pos: Vec<Vec<[f64; 3]>> = (0..40)
+        .map(|t| {
+            base.iter()
+                .map(|p| [p[0] + v[0] * t as f64, p[1] + v[1] * t as f64, p[2]])
+                .collect()
+        })
+        .collect();
+    for (name, flags) in [("wrapped.gz", false), ("flags.txt", true)] {
+        write_dump(&dir.join(name), &steps, &pos, l, flags);
+        let out = dir.join(format!("out-{name}"));
+        let (ok, so, se) = sable(&[
+            "analyze",
+            "msd",
+            dir.join(name).to_str().unwrap(),
+            "--layers",
+            "each",
+            "--lags",
+            "all",
+            "--out",
+            out.to_str().unwrap(),
+            "--no-plots",
+        ]);
+        assert!(ok, "{so}\n{se}");
+        if flags {
+            assert!(so.contains("image flags ix iy iz"), "{so}");
+        } else {
+            assert!(so.contains("minimum image"), "{so}");
+        }
+        let rows = csv(&out.join("msd.csv"));
+        assert_eq!(rows.len(), 4 * 39, "4 layers x 39 lags");
+        let v2 = v[0] * v[0] + v[1] * v[1];
+        for r in &rows {
+            let t = f(r, "lag_periods");
+            let want = v2 * t * t;
+            assert!(
+                (f(r, "msd") - want).abs() < 1e-9 * want.max(1.0),
+                "{r:?}: want {want}"
+            );
+            assert_eq!(f(r, "pairs") as usize % 36, 0, "36 beads per layer");
+        }
+        let fits = csv(&out.join("fits.csv"));
+        for r in &fits {
+            assert!((f(r, "alpha") - 2.0).abs() < 1e-9, "{r:?}");
+        }
+    }
+}
+
+/// Bad input names the file and line.
+#[test]
+fn msd_bad_input_names_file_and_line() {
+    let dir = fresh_dir("analyze-bad");
+    let p = dir.join("bad.dump");
+    std::fs::write(
+        &p,
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp fm\n0 1\n0 1\n0 1\nITEM: ATOMS id x y z\n1 0 0 0\n2 0 zero 0\n",
+    )
+    .unwrap();
+    let (ok, _, se) = sable(&[
+        "analyze",
+        "msd",
+        p.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(se.contains("bad.dump:11") && se.contains("zero"), "{se}");
+    let (ok, _, se) = sable(&["analyze", "msd", "--lags", "sometimes", p.to_str().unwrap()]);
+    assert!(!ok && se.contains("--lags"), "{se}");
+    let (ok, _, se) = sable(&["analyze", "msd", "--layer", "3", p.to_str().unwrap()]);
+    assert!(!ok && se.contains("did you mean '--layers'"), "{se}");
+    let (ok, _, se) = sable(&["analyze", "msd", dir.join("none_*.gz").to_str().unwrap()]);
+    assert!(!ok && se.contains("no file matches"), "{se}");
+}
+
+/// LAMMPS, or None (skip) when it cannot be installed outside CI (as tests/live_lammps.rs).
+fn lammps() -> Option<std::path::PathBuf> {
+    let ok = Command::new(root().join("scripts/install-lammps.sh"))
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if ok {
+        return Some(root().join("scripts/lmp"));
+    }
+    if std::env::var("CI").as_deref() == Ok("true") {
+        panic!(
+            "LAMMPS is needed for this test and could not be installed (scripts/install-lammps.sh)"
+        );
+    }
+    eprintln!("LAMMPS not available: test skipped");
+    None
+}
+
+/// The whole group's <dqm²> from LAMMPS's own dump equals LAMMPS's `compute msd` on the same run
+/// (tests/analyze/in.msd: 300 beads on a vibrated floor, crossing the periodic sides; dump every
+/// 100 steps with ix iy iz, printed with %.17g; compute msd printed with %.16g by fix ave/time).
+/// Tolerance 1e-12 relative: the positions are printed to 17 digits (round-off 1e-16 of a
+/// coordinate of a few diameters), the msd to 16.
+#[test]
+fn msd_of_the_whole_group_equals_lammps_compute_msd() {
+    let Some(lmp) = lammps() else { return };
+    let dir = fresh_dir("analyze-lammps-msd");
+    std::fs::copy(root().join("tests/analyze/in.msd"), dir.join("in.msd")).unwrap();
+    let o = Command::new(&lmp)
+        .args(["-in", "in.msd", "-log", "log.lammps"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    let out = dir.join("out");
+    let (ok, so, se) = sable(&[
+        "analyze",
+        "msd",
+        dir.join("dump.msd").to_str().unwrap(),
+        "--dims",
+        "xyz",
+        "--lags",
+        "all",
+        "--origins",
+        "first",
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert!(ok, "{so}\n{se}");
+    let ours = csv(&out.join("msd.csv"));
+    let theirs: Vec<Vec<f64>> = std::fs::read_to_string(dir.join("msd.txt"))
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(theirs.len(), 31);
+    assert_eq!(ours.len(), 30, "lags 1..30 dump intervals");
+    let mut worst = 0.0f64;
+    for r in &ours {
+        let step = (f(r, "lag_periods") * 100.0).round();
+        let t = theirs
+            .iter()
+            .find(|t| t[0] == step)
+            .expect("a LAMMPS row at that step");
+        for (col, k) in [("msd_x", 1), ("msd_y", 2), ("msd_z", 3), ("msd", 4)] {
+            let rel = (f(r, col) - t[k]).abs() / t[k].abs();
+            worst = worst.max(rel);
+            assert!(
+                rel < 1e-12,
+                "step {step} {col}: sable {} LAMMPS {}",
+                f(r, col),
+                t[k]
+            );
+        }
+    }
+    eprintln!("sable analyze msd vs LAMMPS compute msd: worst relative difference {worst:e}");
+}
+
+#[test]
+fn layers_parse_as_a_physicist_writes_them() {
+    assert_eq!(frames::parse_layers("all").unwrap(), Layers::All);
+    assert_eq!(
+        frames::parse_layers("10:12").unwrap(),
+        Layers::List(vec![10, 11, 12])
+    );
+    assert_eq!(
+        frames::parse_layers("5,25,45").unwrap(),
+        Layers::List(vec![5, 25, 45])
+    );
+    assert!(frames::parse_layers("0").is_err());
+    assert_eq!(msd::report_lags(1000.0).len(), 28);
+    let _ = Lags::All;
+}
