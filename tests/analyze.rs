@@ -353,3 +353,134 @@ fn layers_parse_as_a_physicist_writes_them() {
     assert_eq!(msd::report_lags(1000.0).len(), 28);
     let _ = Lags::All;
 }
+
+use sable::analyze::phi;
+
+/// FCC positions (touching beads of diameter 1: cube edge √2) in an m×m×k block of cells,
+/// resting on the floor z = 0.
+fn fcc(m: usize, k: usize) -> (Vec<[f64; 3]>, f64) {
+    let a = 2f64.sqrt();
+    let basis = [
+        [0.0, 0.0, 0.0],
+        [0.5, 0.5, 0.0],
+        [0.5, 0.0, 0.5],
+        [0.0, 0.5, 0.5],
+    ];
+    let mut v = Vec::new();
+    for i in 0..m {
+        for j in 0..m {
+            for l in 0..k {
+                for b in basis {
+                    v.push([
+                        (i as f64 + b[0] + 0.25) * a,
+                        (j as f64 + b[1] + 0.25) * a,
+                        0.5 + (l as f64 + b[2]) * a,
+                    ]);
+                }
+            }
+        }
+    }
+    (v, m as f64 * a)
+}
+
+/// A perfect FCC crystal: Φ = π/(3√2) = 0.74048. Over whole periods of its layering (a/2),
+/// the mean of the slices is the crystal's fraction: 1e-4 from the library (slices inside the
+/// window, midpoint rule over whole periods), 1e-3 from the command line (--bulk on the default
+/// 3,000-slice grid, whose end slices straddle the window's ends).
+#[test]
+fn phi_of_a_perfect_fcc_crystal() {
+    let want = std::f64::consts::PI / (3.0 * 2f64.sqrt());
+    let (pos, l) = fcc(4, 12);
+    let a = 2f64.sqrt();
+    let zs: Vec<f64> = pos.iter().map(|p| p[2]).collect();
+    let (z0, z1) = (0.5 + 3.0 * a, 0.5 + 9.0 * a); // 12 periods of a/2 inside the crystal
+    let p = phi::profile(&zs, 0.5, l * l, z0, z1, 3000);
+    let m = p.iter().sum::<f64>() / p.len() as f64;
+    eprintln!("FCC: library mean {m} (want {want})");
+    assert!(
+        (m - want).abs() < 1e-4,
+        "FCC Φ {m}, want {want} within 1e-4"
+    );
+    // the command line on a dump of it
+    let dir = fresh_dir("analyze-fcc");
+    write_dump(&dir.join("fcc.dump"), &[0], &[pos.clone()], l, false);
+    let out = dir.join("out");
+    let bulk = format!("{z0}:{z1}");
+    let (ok, so, se) = sable(&[
+        "analyze",
+        "phi",
+        dir.join("fcc.dump").to_str().unwrap(),
+        "--bulk",
+        &bulk,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{so}\n{se}");
+    let rows = csv(&out.join("phi_time.csv"));
+    let b = f(&rows[0], "phi_bulk");
+    eprintln!("FCC: command line bulk {b}");
+    assert!(
+        (b - want).abs() < 1e-3,
+        "FCC bulk Φ {b}, want {want} within 1e-3\n{so}"
+    );
+    // the default window (10 diameters above the floor to 2 below the surface) is not a whole
+    // number of periods: within 2%
+    let (ok, so, _) = sable(&[
+        "analyze",
+        "phi",
+        dir.join("fcc.dump").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert!(ok);
+    let b = f(&csv(&out.join("phi_time.csv"))[0], "phi_bulk");
+    assert!((b - want).abs() < 0.02 * want, "default window: {b}\n{so}");
+}
+
+/// One bead: each slice's Φ_h is its exact disc π(R² - dz²)/L² (eq. 5.4), and the slices add up
+/// to the bead's volume πD³/6 (to the midpoint rule's error at the two end slices: 5.6e-6
+/// relative with slices of D/300; asserted 1e-5).
+#[test]
+fn phi_of_a_single_bead_is_its_exact_sections() {
+    let (l, zb, r) = (5.0, 3.2, 0.5);
+    let (z0, z1, n) = (0.0, 10.0, 3000);
+    let p = phi::profile(&[zb], r, l * l, z0, z1, n);
+    let z = phi::heights(z0, z1, n);
+    let mut vol = 0.0;
+    for (zh, ph) in z.iter().zip(&p) {
+        let dz = zh - zb;
+        let exact = if dz.abs() < r {
+            std::f64::consts::PI * (r * r - dz * dz) / (l * l)
+        } else {
+            0.0
+        };
+        assert!((ph - exact).abs() < 1e-15, "slice at {zh}: {ph} vs {exact}");
+        vol += ph * (z1 - z0) / n as f64 * l * l;
+    }
+    let want = std::f64::consts::PI / 6.0;
+    eprintln!("single bead: volume from the slices {vol}, exact {want}");
+    assert!((vol - want).abs() < 1e-5 * want, "volume {vol} vs {want}");
+}
+
+/// The steady-state test: Φ relaxing as 0.62 + 0.02(1 - e^{-t/50}) with noise 0.001 is steady
+/// after a few relaxation times, with the plateau's value; a steady ramp never is.
+#[test]
+fn phi_steady_state_test() {
+    let mut rng = Rng(42);
+    let t: Vec<f64> = (0..1000).map(|k| k as f64).collect();
+    let v: Vec<f64> = t
+        .iter()
+        .map(|t| 0.62 + 0.02 * (1.0 - (-t / 50.0).exp()) + 0.001 * rng.gauss())
+        .collect();
+    let s = phi::steady(&t, &v).unwrap();
+    let k = s.start.expect("steady");
+    eprintln!("steady from period {}: {} ± {}", t[k], s.mean, s.scatter);
+    assert!((100.0..=400.0).contains(&t[k]), "start {}", t[k]);
+    assert!((s.mean - 0.64).abs() < 0.001, "plateau {}", s.mean);
+    let ramp: Vec<f64> = t
+        .iter()
+        .map(|t| 0.6 + 1e-5 * t + 0.001 * rng.gauss())
+        .collect();
+    assert!(phi::steady(&t, &ramp).unwrap().start.is_none());
+}

@@ -6,6 +6,7 @@
 
 pub mod frames;
 pub mod msd;
+pub mod phi;
 pub mod plot;
 
 /// An analysis: its name after `sable analyze`, one line of help, its entry point.
@@ -16,11 +17,18 @@ pub struct Analysis {
 }
 
 /// The analyses, in the order of the report's chapter 5.
-pub const ANALYSES: &[Analysis] = &[Analysis {
-    name: "msd",
-    about: "mean square displacement per layer, slope and D, scalings (§5.4)",
-    main: msd::main,
-}];
+pub const ANALYSES: &[Analysis] = &[
+    Analysis {
+        name: "phi",
+        about: "volume fraction profile, bulk average, against time, steady state (§5.1)",
+        main: phi::main,
+    },
+    Analysis {
+        name: "msd",
+        about: "mean square displacement per layer, slope and D, scalings (§5.4)",
+        main: msd::main,
+    },
+];
 
 /// Entry point: the arguments after `sable analyze`.
 pub fn main(args: &[String]) -> i32 {

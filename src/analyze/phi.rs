@@ -1,0 +1,422 @@
+//! `sable analyze phi`: the volume fraction ("compacité") of the report's §5.1: its profile
+//! through horizontal slices, the bulk average, and its evolution over the frames with a test of
+//! the steady state (§5.1.3).
+//!
+//! Each slice at height z_h is cut by the beads whose centre z_b is within a radius of it; a bead
+//! covers the disc A_i = π((D/2)² - dz²), dz = |z_b - z_h| (eqs. 5.3-5.4), and the slice's
+//! volume fraction is Φ_h = Σ A_i / L² (eqs. 5.2, 5.5, 5.6): the exact area of the section,
+//! whatever the slice thickness, as in the report's Matlab program (3,000 slices by default).
+//! The sides are periodic, so a disc cut by a side is whole on the other side: L² is the box's
+//! Lx·Ly.
+//!
+//! The bulk value leaves out the bottom 10 diameters (the floor orders the first layers, fig.
+//! 5.4) and the surface; the report's Φ = Σ Φ_h (§5.1.3) is this mean over the slices kept.
+
+use super::frames::{self, fmt_g, Args, Clock, Frames};
+use super::plot::{self, num, Figure, Kind, Series};
+use crate::error::{Diag, Result};
+use rayon::prelude::*;
+
+pub const HELP: &str = "usage: sable analyze phi [options] DUMP...
+       sable analyze phi [options] --run A=1.5 DUMP... --run A=2 DUMP...
+
+The volume fraction of the report's §5.1: the profile Φ_h through horizontal slices (eqs.
+5.2-5.6, the exact disc cut by each slice), the bulk average, and Φ against time with a
+steady-state test.
+
+DUMP     dump custom files (text or gzip) or patterns with '*' (quoted), with x y z
+--run LABEL DUMP...   several runs in one figure (fig. 5.5: one curve per amplitude)
+
+Options
+  --diameter D     bead diameter (1)
+  --floor Z        height of the floor (0)
+  --slices N       number of slices from the floor to the top of the pile (3000, the report's)
+  --top Z          top of the slices (default: the highest bead top over the frames)
+  --bottom B       diameters above the floor left out of the bulk average (10, §5.1.2)
+  --surface S      diameters below the surface left out of the bulk average (2); the
+                   surface is the highest slice where Φ_h is still half the pile's median
+  --bulk A:B       the heights of the bulk average, instead of --bottom/--surface
+  --period T       the vibration period in time units (default: the interval between
+                   dumps); times are in periods
+  --timestep DT    (0.001)
+  --out DIR        output folder (phi-out)
+  --no-plots       tables only
+
+Steady state: Φ is steady from the earliest frame (tried at every 5% of the run, up to its
+half) after which a straight-line fit of Φ against time drifts, over that window, by less
+than the scatter of Φ about the line (its standard deviation): Φ no longer drifts, within its
+noise. The output states the start, Φ's mean and scatter there, or that no such window exists.
+
+Outputs (in DIR): profile.csv (height, Φ_h averaged over the frames, of the first and of the
+last frame), phi_time.csv (per frame: step, period, bulk Φ, surface height), profile.png/.svg
+(fig. 5.4), phi_time.png/.svg (fig. 5.5).
+";
+
+const VALUED: &[&str] = &[
+    "--diameter",
+    "--floor",
+    "--slices",
+    "--top",
+    "--bottom",
+    "--surface",
+    "--bulk",
+    "--period",
+    "--timestep",
+    "--out",
+];
+const FLAGS: &[&str] = &["--no-plots"];
+
+/// Φ_h at the centres of `n` slices between `z0` and `z1` (eqs. 5.2-5.6).
+pub fn profile(zs: &[f64], radius: f64, area: f64, z0: f64, z1: f64, n: usize) -> Vec<f64> {
+    let h = (z1 - z0) / n as f64;
+    let mut phi = vec![0.0; n];
+    let r2 = radius * radius;
+    for &zb in zs {
+        // slices k with |z0 + (k + 1/2) h - zb| < R
+        let ka = ((zb - radius - z0) / h - 0.5).ceil().max(0.0) as i64;
+        let kb = ((zb + radius - z0) / h - 0.5).floor().min(n as f64 - 1.0) as i64;
+        for k in ka..=kb {
+            let dz = z0 + (k as f64 + 0.5) * h - zb; // eq. 5.3
+            let a = r2 - dz * dz;
+            if a > 0.0 {
+                phi[k as usize] += a; // eq. 5.4 without π, applied once below
+            }
+        }
+    }
+    let f = std::f64::consts::PI / area;
+    for p in phi.iter_mut() {
+        *p *= f; // eqs. 5.5-5.6
+    }
+    phi
+}
+
+/// Slice heights (centres).
+pub fn heights(z0: f64, z1: f64, n: usize) -> Vec<f64> {
+    let h = (z1 - z0) / n as f64;
+    (0..n).map(|k| z0 + (k as f64 + 0.5) * h).collect()
+}
+
+/// The surface: the highest slice where Φ_h is at least half the median of the nonzero Φ_h
+/// above `above`.
+pub fn surface(z: &[f64], phi: &[f64], above: f64) -> f64 {
+    let mut v: Vec<f64> = z
+        .iter()
+        .zip(phi)
+        .filter(|(z, p)| **z >= above && **p > 0.0)
+        .map(|(_, p)| *p)
+        .collect();
+    if v.is_empty() {
+        v = phi.iter().copied().filter(|p| *p > 0.0).collect();
+    }
+    if v.is_empty() {
+        return z.first().copied().unwrap_or(0.0);
+    }
+    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let half = v[v.len() / 2] / 2.0;
+    z.iter()
+        .zip(phi)
+        .rev()
+        .find(|(_, p)| **p >= half)
+        .map(|(z, _)| *z)
+        .unwrap_or(z[0])
+}
+
+/// Mean of Φ_h over heights in [a, b].
+pub fn mean_between(z: &[f64], phi: &[f64], a: f64, b: f64) -> Option<f64> {
+    let (mut s, mut n) = (0.0, 0usize);
+    for (z, p) in z.iter().zip(phi) {
+        if *z >= a && *z <= b {
+            s += p;
+            n += 1;
+        }
+    }
+    (n > 0).then(|| s / n as f64)
+}
+
+/// The result of the steady-state test.
+#[derive(Clone, Debug)]
+pub struct Steady {
+    /// index of the first frame of the steady window, None when Φ drifts in every window
+    pub start: Option<usize>,
+    pub mean: f64,
+    pub scatter: f64,
+    /// |slope| × window length of the window tested last (the steady one, or the last half)
+    pub drift: f64,
+}
+
+/// The steady-state test (see HELP): windows [k, n) for k at every 5% of the run up to its half.
+pub fn steady(t: &[f64], phi: &[f64]) -> Option<Steady> {
+    let n = t.len();
+    if n < 10 {
+        return None;
+    }
+    let mut last = None;
+    for j in 0..=10 {
+        let k = j * n / 20;
+        let pts: Vec<(f64, f64)> = (k..n).map(|i| (t[i], phi[i])).collect();
+        let (b, c, _) = plot::linear_fit(&pts)?;
+        let m = pts.len() as f64;
+        let scatter = (pts
+            .iter()
+            .map(|p| (p.1 - (c + b * p.0)).powi(2))
+            .sum::<f64>()
+            / (m - 2.0))
+            .sqrt();
+        let drift = b.abs() * (t[n - 1] - t[k]);
+        let mean = pts.iter().map(|p| p.1).sum::<f64>() / m;
+        let sd = (pts.iter().map(|p| (p.1 - mean).powi(2)).sum::<f64>() / (m - 1.0)).sqrt();
+        let s = Steady {
+            start: Some(k),
+            mean,
+            scatter: sd,
+            drift,
+        };
+        if drift < scatter {
+            return Some(s);
+        }
+        last = Some(Steady { start: None, ..s });
+    }
+    last
+}
+
+struct RunPhi {
+    name: String,
+    z: Vec<f64>,
+    mean: Vec<f64>,
+    periods: Vec<f64>,
+    bulk: Vec<f64>,
+}
+
+pub fn main(args: &[String]) -> i32 {
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        print!("{HELP}");
+        return 0;
+    }
+    match run(args) {
+        Ok(()) => 0,
+        Err(e) => frames::fail("phi", e),
+    }
+}
+
+/// Per-frame profiles of a run on one slice grid.
+pub fn profiles(fr: &Frames, d: f64, z0: f64, z1: f64, n: usize) -> Vec<Vec<f64>> {
+    (0..fr.len())
+        .into_par_iter()
+        .map(|f| {
+            let zs: Vec<f64> = (0..fr.natoms()).map(|i| fr.wrapped(f, i)[2]).collect();
+            let area = (fr.hi[f][0] - fr.lo[f][0]) * (fr.hi[f][1] - fr.lo[f][1]);
+            profile(&zs, d / 2.0, area, z0, z1, n)
+        })
+        .collect()
+}
+
+fn run(args: &[String]) -> Result<()> {
+    let a = Args::parse(args, VALUED, FLAGS, "phi")?;
+    if a.runs.is_empty() {
+        return Err(Diag::new("no dump given (sable analyze phi --help)"));
+    }
+    let d = a.num("--diameter", 1.0)?;
+    if d <= 0.0 {
+        return Err(Diag::new("--diameter must be positive"));
+    }
+    let floor = a.num("--floor", 0.0)?;
+    let nsl = a.num("--slices", 3000.0)?;
+    if nsl < 1.0 || nsl.fract() != 0.0 {
+        return Err(Diag::new("--slices must be a positive whole number"));
+    }
+    let nsl = nsl as usize;
+    let bottom = a.num("--bottom", 10.0)?;
+    let surf_cut = a.num("--surface", 2.0)?;
+    let bulk = match a.get("--bulk") {
+        Some(v) => Some(frames::parse_range(v, "--bulk")?),
+        None => None,
+    };
+    let out = a.out_dir("phi-out")?;
+    let mut runs = Vec::new();
+    let mut prow = Vec::new();
+    let mut trow = Vec::new();
+    for (k, r) in a.runs.iter().enumerate() {
+        let name = r.name(k);
+        let fr = frames::load(&r.patterns)?;
+        let clock = Clock::of(&a, &fr)?;
+        println!("{name}: {}", fr.summary());
+        for n in &fr.notes {
+            println!("{name}: note: {n}");
+        }
+        let top = match a.opt_num("--top")? {
+            Some(t) => t,
+            None => {
+                let mut m = f64::NEG_INFINITY;
+                for f in 0..fr.len() {
+                    for i in 0..fr.natoms() {
+                        m = m.max(fr.wrapped(f, i)[2]);
+                    }
+                }
+                m + d / 2.0
+            }
+        };
+        if top <= floor {
+            return Err(Diag::new(format!(
+                "the top of the slices ({top}) is not above the floor ({floor})"
+            )));
+        }
+        let z = heights(floor, top, nsl);
+        let prof = profiles(&fr, d, floor, top, nsl);
+        let mut mean = vec![0.0; nsl];
+        for p in &prof {
+            for (m, v) in mean.iter_mut().zip(p) {
+                *m += v / prof.len() as f64;
+            }
+        }
+        let mut periods = Vec::new();
+        let mut bulks = Vec::new();
+        for (f, p) in prof.iter().enumerate() {
+            let zs = surface(&z, p, floor + bottom * d);
+            let (lo, hi) = match bulk {
+                Some((x, y)) => (
+                    x.unwrap_or(floor + bottom * d),
+                    y.unwrap_or(zs - surf_cut * d),
+                ),
+                None => (floor + bottom * d, zs - surf_cut * d),
+            };
+            let b = mean_between(&z, p, lo, hi).ok_or_else(|| {
+                Diag::new(format!(
+                    "{name}, step {}: no slice between the heights {} and {} for the bulk average (the pile is {} high: --bottom, --surface or --bulk)",
+                    fr.steps[f],
+                    fmt_g(lo),
+                    fmt_g(hi),
+                    fmt_g(zs - floor)
+                ))
+            })?;
+            let t = clock.periods(fr.steps[f], fr.steps[0]);
+            periods.push(t);
+            bulks.push(b);
+            trow.push(vec![
+                name.clone(),
+                fr.steps[f].to_string(),
+                num(t),
+                num(b),
+                num(zs),
+                num(lo),
+                num(hi),
+            ]);
+            if f + 1 == fr.len() {
+                println!(
+                    "{name}: last frame (step {}): bulk Φ = {:.5} between heights {} and {} (surface at {}, {} slices of {})",
+                    fr.steps[f],
+                    b,
+                    fmt_g(lo),
+                    fmt_g(hi),
+                    fmt_g(zs),
+                    nsl,
+                    fmt_g((top - floor) / nsl as f64)
+                );
+            }
+        }
+        for i in 0..nsl {
+            prow.push(vec![
+                name.clone(),
+                num(z[i]),
+                num(mean[i]),
+                num(prof[0][i]),
+                num(prof[prof.len() - 1][i]),
+            ]);
+        }
+        let all_mean = bulks.iter().sum::<f64>() / bulks.len() as f64;
+        println!(
+            "{name}: bulk Φ over the {} frames: mean {:.5}; {}",
+            bulks.len(),
+            all_mean,
+            clock.describe()
+        );
+        match steady(&periods, &bulks) {
+            None => println!(
+                "{name}: steady state: not tested (fewer than 10 frames)"
+            ),
+            Some(s) => match s.start {
+                Some(k) => println!(
+                    "{name}: steady state: yes, from period {} (frame {k}): Φ = {:.5} ± {:.5} (scatter); drift over the window {:.2e} < scatter about the trend",
+                    fmt_g(periods[k]),
+                    s.mean,
+                    s.scatter,
+                    s.drift
+                ),
+                None => println!(
+                    "{name}: steady state: no: Φ still drifts by {:.2e} over the last half of the run, more than its scatter {:.2e}",
+                    s.drift, s.scatter
+                ),
+            },
+        }
+        runs.push(RunPhi {
+            name,
+            z,
+            mean,
+            periods,
+            bulk: bulks,
+        });
+    }
+    plot::write_csv(
+        &out.join("profile.csv"),
+        &["run", "height", "phi_mean", "phi_first", "phi_last"],
+        &prow,
+    )?;
+    plot::write_csv(
+        &out.join("phi_time.csv"),
+        &[
+            "run",
+            "step",
+            "period",
+            "phi_bulk",
+            "surface",
+            "bulk_from",
+            "bulk_to",
+        ],
+        &trow,
+    )?;
+    let mut written = vec![
+        out.join("profile.csv").display().to_string(),
+        out.join("phi_time.csv").display().to_string(),
+    ];
+    if !a.has("--no-plots") {
+        let fig = Figure {
+            title: "Volume fraction against height (fig. 5.4)".into(),
+            xlabel: "height (diameters)".into(),
+            ylabel: "Φ_h (averaged over the frames)".into(),
+            series: runs
+                .iter()
+                .map(|r| {
+                    Series::new(
+                        r.name.clone(),
+                        r.z.iter().copied().zip(r.mean.iter().copied()).collect(),
+                        Kind::Line,
+                    )
+                })
+                .collect(),
+            ..Figure::default()
+        };
+        written.extend(plot::figure(&out.join("profile"), &fig)?);
+        let fig = Figure {
+            title: "Bulk volume fraction against time (fig. 5.5)".into(),
+            xlabel: "time (periods)".into(),
+            ylabel: "Φ".into(),
+            series: runs
+                .iter()
+                .map(|r| {
+                    Series::new(
+                        r.name.clone(),
+                        r.periods
+                            .iter()
+                            .copied()
+                            .zip(r.bulk.iter().copied())
+                            .collect(),
+                        Kind::LinePoints,
+                    )
+                })
+                .collect(),
+            ..Figure::default()
+        };
+        written.extend(plot::figure(&out.join("phi_time"), &fig)?);
+    }
+    println!("written: {}", written.join(" "));
+    Ok(())
+}
