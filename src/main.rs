@@ -138,6 +138,7 @@ fn main() -> ExitCode {
         Some("compare") => Some(sable::tools::compare::main),
         Some("check") => Some(sable::tools::check::main),
         Some("analyze") => Some(sable::analyze::main),
+        Some("units") => Some(sable::analyze::units::main),
         _ => None,
     };
     if let Some(f) = sub {

@@ -484,3 +484,49 @@ fn phi_steady_state_test() {
         .collect();
     assert!(phi::steady(&t, &ramp).unwrap().start.is_none());
 }
+
+/// `sable units`: the report's worked example for 100 µm glass beads (§4.2.2, eq. 5.18).
+/// T, f, dt and the viscosity factor to the report's 3 printed digits (0.5%); γn to its one
+/// digit (4e-6: 3.909e-6, within 3%); kn to 2% (1.224 against the report's 1.24, which rounds
+/// the bead mass up to 1.27e-9 kg).
+#[test]
+fn units_worked_example_of_the_report() {
+    use sable::analyze::units::{convert, parse_length, Units};
+    let d = parse_length("100um").unwrap();
+    assert!((d - 1e-4).abs() < 1e-18);
+    let u = Units::new(d, 2400.0, 9.81);
+    let c = convert(&u, 10.0, 1.0, 0.001, 5200.0, 5.2, 1.0, 1.0);
+    let near = |x: f64, want: f64, tol: f64, what: &str| {
+        assert!(
+            (x - want).abs() <= tol * want,
+            "{what}: {x} vs the report's {want}"
+        );
+    };
+    near(u.time, 3.19e-3, 0.005, "T_chute");
+    near(c.period, 3.19e-2, 0.005, "T");
+    near(c.frequency, 31.3, 0.005, "f");
+    near(c.timestep, 3.19e-6, 0.005, "dt");
+    near(u.bead_mass(), 1.257e-9, 0.001, "bead mass");
+    near(c.kn, 1.24, 0.02, "kn");
+    near(c.gamman, 4e-6, 0.03, "γn");
+    near(
+        c.viscosity_report,
+        3.9e-3,
+        0.01,
+        "viscosity factor of eq. 5.18",
+    );
+    // the command line prints them
+    let (ok, so, se) = sable(&["units", "--diameter", "100um", "--density", "2400"]);
+    assert!(ok, "{se}");
+    for s in [
+        "3.193e-2 s",
+        "31.3 Hz",
+        "1.224e0 kg/s²",
+        "3.909e-6 kg/s",
+        "3.936e-3 kg/(m s)",
+    ] {
+        assert!(so.contains(s), "missing {s} in\n{so}");
+    }
+    let (ok, _, se) = sable(&["units", "--diametre", "1mm"]);
+    assert!(!ok && se.contains("did you mean '--diameter'"), "{se}");
+}

@@ -8,6 +8,7 @@ pub mod frames;
 pub mod msd;
 pub mod phi;
 pub mod plot;
+pub mod units;
 
 /// An analysis: its name after `sable analyze`, one line of help, its entry point.
 pub struct Analysis {
