@@ -530,3 +530,129 @@ fn units_worked_example_of_the_report() {
     let (ok, _, se) = sable(&["units", "--diametre", "1mm"]);
     assert!(!ok && se.contains("did you mean '--diameter'"), "{se}");
 }
+
+/// The fits of §5.3.1: samples of Student's t (ν = 4, σ = 0.02) give back ν within 10% and σ
+/// within 3%, and the t wins on AIC; Gaussian samples make the Gaussian win (the t's extra
+/// parameter is not earned: ν runs to its bound or AIC is within 2 in the Gaussian's favour).
+#[test]
+fn displacement_fits_tell_student_from_gauss() {
+    use sable::analyze::displacement::{fit_gauss, fit_student, ln_gamma};
+    assert!((ln_gamma(0.5) - std::f64::consts::PI.sqrt().ln()).abs() < 1e-13);
+    assert!((ln_gamma(5.0) - 24f64.ln()).abs() < 1e-13);
+    let mut rng = Rng(7);
+    let (nu, sigma, n) = (4usize, 0.02, 20000);
+    let t: Vec<f64> = (0..n)
+        .map(|_| {
+            let z = rng.gauss();
+            let chi2: f64 = (0..nu).map(|_| rng.gauss().powi(2)).sum();
+            0.001 + sigma * z / (chi2 / nu as f64).sqrt()
+        })
+        .collect();
+    let ft = fit_student(&t).unwrap();
+    let fg = fit_gauss(&t).unwrap();
+    eprintln!(
+        "t samples: nu = {} sigma = {} mu = {}; AIC t {} gauss {}",
+        ft.nu,
+        ft.sigma,
+        ft.mu,
+        ft.aic(),
+        fg.aic()
+    );
+    assert!((ft.nu - 4.0).abs() < 0.4, "nu = {}", ft.nu);
+    assert!(
+        (ft.sigma - sigma).abs() < 0.03 * sigma,
+        "sigma = {}",
+        ft.sigma
+    );
+    assert!(ft.aic() < fg.aic());
+    let g: Vec<f64> = (0..n).map(|_| 0.01 * rng.gauss()).collect();
+    let ft = fit_student(&g).unwrap();
+    let fg = fit_gauss(&g).unwrap();
+    eprintln!(
+        "gauss samples: nu = {}; AIC t {} gauss {}",
+        ft.nu,
+        ft.aic(),
+        fg.aic()
+    );
+    assert!(fg.aic() <= ft.aic(), "Gauss must win on Gaussian samples");
+    assert!((fg.sigma - 0.01).abs() < 0.02 * 0.01);
+}
+
+/// The command line of displacement and trajectory on the drifting lattice: every bead moves by
+/// the drift (δx exactly, the histogram collapses), and a trajectory is the straight line.
+#[test]
+fn displacement_and_trajectory_command_lines() {
+    let dir = fresh_dir("analyze-disp");
+    let mut rng = Rng(3);
+    let l = 6.0;
+    let base: Vec<[f64; 3]> = (0..200)
+        .map(|_| {
+            [
+                rng.uniform() * l,
+                rng.uniform() * l,
+                0.5 + rng.uniform() * 5.0,
+            ]
+        })
+        .collect();
+    let mut pos = vec![base.clone()];
+    for _ in 1..20 {
+        let mut p = pos.last().unwrap().clone();
+        for q in p.iter_mut() {
+            q[0] += 0.05 * rng.gauss() + 0.4;
+            q[1] += 0.05 * rng.gauss();
+        }
+        pos.push(p);
+    }
+    let steps: Vec<i64> = (0..20).map(|k| k * 100).collect();
+    write_dump(&dir.join("walk.gz"), &steps, &pos, l, false);
+    let out = dir.join("out");
+    let (ok, so, se) = sable(&[
+        "analyze",
+        "displacement",
+        dir.join("walk.gz").to_str().unwrap(),
+        "--interval",
+        "1",
+        "--pool",
+        "--layers",
+        "each",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{so}\n{se}");
+    let fits = csv(&out.join("fits.csv"));
+    assert!(fits.len() >= 5, "{fits:?}");
+    let all: f64 = fits.iter().map(|r| f(r, "beads")).sum();
+    assert_eq!(
+        all as usize,
+        200 * 19,
+        "every bead in one layer per interval"
+    );
+    for r in &fits {
+        if f(r, "beads") > 300.0 {
+            assert!((f(r, "gauss_mu") - 0.4).abs() < 0.01, "{r:?}");
+            assert!((f(r, "gauss_sigma") - 0.05).abs() < 0.005, "{r:?}");
+        }
+    }
+    let (ok, so, se) = sable(&[
+        "analyze",
+        "trajectory",
+        "7",
+        "12",
+        dir.join("walk.gz").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{so}\n{se}");
+    let rows = csv(&out.join("trajectory.csv"));
+    assert_eq!(rows.len(), 40);
+    let last = rows
+        .iter()
+        .find(|r| r["id"] == "7" && r["step"] == "1900")
+        .unwrap();
+    let want = pos[19][6][0] - pos[0][6][0];
+    assert!(
+        (f(last, "dx") - want).abs() < 1e-9,
+        "unwrapped dx {} vs {want}",
+        f(last, "dx")
+    );
+}

@@ -4,6 +4,7 @@
 //! One table lists the analyses (as [`crate::commands`] lists the deck's commands); each takes
 //! the words after its name and returns the process exit status.
 
+pub mod displacement;
 pub mod frames;
 pub mod msd;
 pub mod phi;
@@ -23,6 +24,16 @@ pub const ANALYSES: &[Analysis] = &[
         name: "phi",
         about: "volume fraction profile, bulk average, against time, steady state (§5.1)",
         main: phi::main,
+    },
+    Analysis {
+        name: "displacement",
+        about: "distributions of δx, δxy per layer, Gaussian and Student's t fits (§5.3.1)",
+        main: displacement::main,
+    },
+    Analysis {
+        name: "trajectory",
+        about: "paths of chosen beads, unwrapped (§5.3.2)",
+        main: displacement::trajectory_main,
     },
     Analysis {
         name: "msd",

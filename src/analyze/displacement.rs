@@ -1,0 +1,711 @@
+//! `sable analyze displacement`: the distributions of the displacements δx and δxy = √(δx²+δy²)
+//! over an interval, per layer, with fits of a Gaussian and of Student's t (report §5.3.1,
+//! eq. 5.9, figs. 5.10-5.12); and `sable analyze trajectory`: the paths of chosen beads (§5.3.2,
+//! figs. 5.13-5.14).
+//!
+//! Both fits are by maximum likelihood: the Gaussian's mean and standard deviation in closed
+//! form; Student's t (location ⟨δx⟩, scale σ_x, degrees of freedom ν) by the EM iteration for
+//! (⟨δx⟩, σ_x) at fixed ν, and a golden-section search of ν on the profile likelihood. The
+//! report's eq. 5.9 prints the normalisation as Γ((ν+1)/2)/(σ√(νπ)); the density needs a
+//! Γ(ν/2) more in the denominator, as written here. Which fits better is told by Akaike's
+//! criterion AIC = 2k - 2 ln L (k = 2 and 3 parameters): the lower wins, so the t must earn its
+//! third parameter.
+
+use super::frames::{self, fmt_g, layer_of, Args, Clock, Frames, Layers};
+use super::plot::{self, num, Figure, Kind, Series};
+use crate::error::{Diag, Result};
+
+pub const HELP: &str = "usage: sable analyze displacement [options] DUMP...
+
+Distributions of the displacements δx and δxy = √(δx²+δy²) of the report's §5.3.1 over an
+interval, per layer (the layer at the start), with Gaussian and Student's t fits of δx
+(eq. 5.9), their parameters, and which fits better (figs. 5.10-5.12).
+
+Options
+  --from P         start of the interval, in periods from the first frame (0)
+  --interval P     its length in periods (default: to the last frame)
+  --pool           pool every interval [P0 + kP, P0 + (k+1)P] of the run (more statistics)
+  --layers L       all (default), each, N, A:B or A,B,C (layer n: thickness D, n = 1 at the
+                   floor)
+  --diameter D (1)  --floor Z (0)  --period T (the dump interval)  --timestep DT (0.001)
+  --bins N         histogram bins (60)
+  --out DIR        (displacement-out)
+  --no-plots
+
+Outputs: histograms.csv (layer, quantity dx|dxy, bin centre, density, the two fitted
+densities for dx), fits.csv (per layer: beads, ⟨δx⟩, the Gaussian's μ σ, the t's μ σ ν,
+ln L and AIC of each, the better one, ⟨δxy⟩ as in the insert of fig. 5.10), dx.png, dxy.png
+(figs. 5.11, 5.10), dx_fit.png (fig. 5.12, first layer, log scale).
+
+  sable analyze trajectory [options] ID... DUMP...
+The paths of beads (by id) unwrapped, relative to their start: trajectory.csv and
+trajectory_xy.png (fig. 5.14), trajectory_z.png (z against time, fig. 5.13).
+  --ids A,B,C      the ids (or as the first words)
+  --pick-layers L  one bead per layer of L (5,25,45): the one nearest the box's axis at the
+                   first frame (fig. 5.13: beads at three heights)
+  --diameter D --floor Z --period T --timestep DT --out DIR (trajectory-out) --no-plots
+";
+
+const VALUED: &[&str] = &[
+    "--from",
+    "--interval",
+    "--layers",
+    "--diameter",
+    "--floor",
+    "--period",
+    "--timestep",
+    "--bins",
+    "--out",
+];
+const FLAGS: &[&str] = &["--no-plots", "--pool"];
+
+/// ln Γ(x), x > 0 (Lanczos, g = 7, 9 terms: 1e-15 relative).
+pub fn ln_gamma(x: f64) -> f64 {
+    const C: [f64; 9] = [
+        0.999_999_999_999_809_9,
+        676.520_368_121_885_1,
+        -1_259.139_216_722_402_8,
+        771.323_428_777_653_1,
+        -176.615_029_162_140_6,
+        12.507_343_278_686_905,
+        -0.138_571_095_265_720_12,
+        9.984_369_578_019_572e-6,
+        1.505_632_735_149_311_6e-7,
+    ];
+    if x < 0.5 {
+        let pi = std::f64::consts::PI;
+        return (pi / (pi * x).sin()).ln() - ln_gamma(1.0 - x);
+    }
+    let x = x - 1.0;
+    let mut a = C[0];
+    let t = x + 7.5;
+    for (i, c) in C.iter().enumerate().skip(1) {
+        a += c / (x + i as f64);
+    }
+    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
+}
+
+/// A fitted Gaussian.
+#[derive(Clone, Copy, Debug)]
+pub struct Gauss {
+    pub mu: f64,
+    pub sigma: f64,
+    pub ln_l: f64,
+}
+
+impl Gauss {
+    pub fn pdf(&self, x: f64) -> f64 {
+        let z = (x - self.mu) / self.sigma;
+        (-0.5 * z * z).exp() / (self.sigma * (2.0 * std::f64::consts::PI).sqrt())
+    }
+    pub fn aic(&self) -> f64 {
+        4.0 - 2.0 * self.ln_l
+    }
+}
+
+/// A fitted Student's t (eq. 5.9).
+#[derive(Clone, Copy, Debug)]
+pub struct StudentT {
+    pub mu: f64,
+    pub sigma: f64,
+    pub nu: f64,
+    pub ln_l: f64,
+}
+
+fn t_ln_norm(sigma: f64, nu: f64) -> f64 {
+    ln_gamma((nu + 1.0) / 2.0)
+        - ln_gamma(nu / 2.0)
+        - sigma.ln()
+        - 0.5 * (nu * std::f64::consts::PI).ln()
+}
+
+impl StudentT {
+    pub fn pdf(&self, x: f64) -> f64 {
+        let z = (x - self.mu) / self.sigma;
+        (t_ln_norm(self.sigma, self.nu) - (self.nu + 1.0) / 2.0 * (1.0 + z * z / self.nu).ln())
+            .exp()
+    }
+    pub fn aic(&self) -> f64 {
+        6.0 - 2.0 * self.ln_l
+    }
+}
+
+pub fn fit_gauss(x: &[f64]) -> Option<Gauss> {
+    let n = x.len() as f64;
+    if x.len() < 2 {
+        return None;
+    }
+    let mu = x.iter().sum::<f64>() / n;
+    let var = x.iter().map(|v| (v - mu).powi(2)).sum::<f64>() / n; // the MLE
+    if var <= 0.0 {
+        return None;
+    }
+    let sigma = var.sqrt();
+    let ln_l = -0.5 * n * (2.0 * std::f64::consts::PI * var).ln() - 0.5 * n;
+    Some(Gauss { mu, sigma, ln_l })
+}
+
+fn t_ln_l(x: &[f64], mu: f64, sigma: f64, nu: f64) -> f64 {
+    let c = t_ln_norm(sigma, nu);
+    x.iter()
+        .map(|v| {
+            let z = (v - mu) / sigma;
+            c - (nu + 1.0) / 2.0 * (1.0 + z * z / nu).ln()
+        })
+        .sum()
+}
+
+/// EM for (μ, σ) at fixed ν, from a start.
+fn t_em(x: &[f64], nu: f64, mut mu: f64, mut sigma: f64) -> (f64, f64) {
+    let n = x.len() as f64;
+    for _ in 0..500 {
+        let (mut sw, mut swx) = (0.0, 0.0);
+        let w: Vec<f64> = x
+            .iter()
+            .map(|v| {
+                let z = (v - mu) / sigma;
+                (nu + 1.0) / (nu + z * z)
+            })
+            .collect();
+        for (wi, v) in w.iter().zip(x) {
+            sw += wi;
+            swx += wi * v;
+        }
+        let mu1 = swx / sw;
+        let s2: f64 = w
+            .iter()
+            .zip(x)
+            .map(|(wi, v)| wi * (v - mu1).powi(2))
+            .sum::<f64>()
+            / n;
+        let s1 = s2.sqrt();
+        let done = (mu1 - mu).abs() < 1e-12 * sigma && (s1 - sigma).abs() < 1e-12 * sigma;
+        mu = mu1;
+        sigma = s1;
+        if done || sigma <= 0.0 {
+            break;
+        }
+    }
+    (mu, sigma)
+}
+
+/// Maximum-likelihood Student's t: ν searched in [0.3, 1000] (log scale).
+pub fn fit_student(x: &[f64]) -> Option<StudentT> {
+    if x.len() < 3 {
+        return None;
+    }
+    let mut s: Vec<f64> = x.to_vec();
+    s.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let med = s[s.len() / 2];
+    let mut dev: Vec<f64> = s.iter().map(|v| (v - med).abs()).collect();
+    dev.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    let mad = 1.4826 * dev[dev.len() / 2];
+    let sigma0 = if mad > 0.0 {
+        mad
+    } else {
+        fit_gauss(x).map(|g| g.sigma)?
+    };
+    let prof = |lnu: f64| -> (f64, f64, f64) {
+        let nu = lnu.exp();
+        let (m, sg) = t_em(x, nu, med, sigma0);
+        (t_ln_l(x, m, sg, nu), m, sg)
+    };
+    // golden section on ln ν (maximising ln L)
+    let (mut a, mut b) = (0.3f64.ln(), 1000f64.ln());
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    let mut c = b - r * (b - a);
+    let mut d = a + r * (b - a);
+    let mut fc = prof(c).0;
+    let mut fd = prof(d).0;
+    for _ in 0..40 {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - r * (b - a);
+            fc = prof(c).0;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + r * (b - a);
+            fd = prof(d).0;
+        }
+    }
+    let lnu = (a + b) / 2.0;
+    let (ln_l, mu, sigma) = prof(lnu);
+    Some(StudentT {
+        mu,
+        sigma,
+        nu: lnu.exp(),
+        ln_l,
+    })
+}
+
+/// A histogram as a density: (bin centres, densities).
+pub fn histogram(x: &[f64], bins: usize, lo: f64, hi: f64) -> Vec<(f64, f64)> {
+    let w = (hi - lo) / bins as f64;
+    let mut c = vec![0usize; bins];
+    for &v in x {
+        let k = ((v - lo) / w).floor();
+        if k >= 0.0 && (k as usize) < bins {
+            c[k as usize] += 1;
+        } else if v == hi {
+            c[bins - 1] += 1;
+        }
+    }
+    let n = x.len() as f64;
+    (0..bins)
+        .map(|k| (lo + (k as f64 + 0.5) * w, c[k] as f64 / (n * w)))
+        .collect()
+}
+
+pub fn main(args: &[String]) -> i32 {
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        print!("{HELP}");
+        return 0;
+    }
+    match run(args) {
+        Ok(()) => 0,
+        Err(e) => frames::fail("displacement", e),
+    }
+}
+
+/// The (origin, end) frame pairs of the interval options.
+fn pairs(a: &Args, fr: &Frames, clock: &Clock) -> Result<Vec<(usize, usize)>> {
+    let from = a.num("--from", 0.0)?;
+    let s0 = fr.steps[0] + (from * clock.period_steps).round() as i64;
+    let last = *fr.steps.last().unwrap();
+    let len = match a.opt_num("--interval")? {
+        Some(p) if p > 0.0 => (p * clock.period_steps).round() as i64,
+        Some(_) => return Err(Diag::new("--interval must be positive")),
+        None => last - s0,
+    };
+    let mut v = Vec::new();
+    let mut s = s0;
+    while s + len <= last && len > 0 {
+        match (fr.frame_of(s), fr.frame_of(s + len)) {
+            (Some(f0), Some(f1)) => v.push((f0, f1)),
+            _ if v.is_empty() && !a.has("--pool") => {
+                return Err(Diag::new(format!(
+                    "no frame at step {} or {} (the interval's ends): --from and --interval are in periods of {} steps",
+                    s,
+                    s + len,
+                    fmt_g(clock.period_steps)
+                )))
+            }
+            _ => {}
+        }
+        if !a.has("--pool") {
+            break;
+        }
+        s += len;
+    }
+    if v.is_empty() {
+        return Err(Diag::new(
+            "the interval does not fit in the run (--from, --interval)",
+        ));
+    }
+    Ok(v)
+}
+
+fn run(args: &[String]) -> Result<()> {
+    let a = Args::parse(args, VALUED, FLAGS, "displacement")?;
+    if a.runs.len() != 1 {
+        return Err(Diag::new(
+            "give the dumps of one run (sable analyze displacement --help)",
+        ));
+    }
+    let d = a.num("--diameter", 1.0)?;
+    let floor = a.num("--floor", 0.0)?;
+    let bins = a.num("--bins", 60.0)? as usize;
+    if bins < 2 {
+        return Err(Diag::new("--bins must be at least 2"));
+    }
+    let layers = frames::parse_layers(a.get("--layers").unwrap_or("all"))?;
+    let out = a.out_dir("displacement-out")?;
+    let fr = frames::load(&a.runs[0].patterns)?;
+    let clock = Clock::of(&a, &fr)?;
+    println!("{}", fr.summary());
+    for n in &fr.notes {
+        println!("note: {n}");
+    }
+    println!("{}", clock.describe());
+    let pr = pairs(&a, &fr, &clock)?;
+    println!(
+        "interval: {} pair(s) of frames, {} periods each (steps {}..{} first)",
+        pr.len(),
+        fmt_g(clock.periods(fr.steps[pr[0].1], fr.steps[pr[0].0])),
+        fr.steps[pr[0].0],
+        fr.steps[pr[0].1]
+    );
+    let top = (0..fr.natoms())
+        .map(|i| layer_of(fr.wrapped(pr[0].0, i)[2], floor, d))
+        .max()
+        .unwrap_or(1);
+    let wanted: Vec<Option<i64>> = match &layers {
+        Layers::All => vec![None],
+        Layers::Each => (1..=top).map(Some).collect(),
+        Layers::List(v) => v.iter().map(|&n| Some(n)).collect(),
+    };
+    let mut samples: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); wanted.len()];
+    for &(f0, f1) in &pr {
+        for i in 0..fr.natoms() {
+            let l = layer_of(fr.wrapped(f0, i)[2], floor, d);
+            let dx = fr.pos[f1][i][0] - fr.pos[f0][i][0];
+            let dy = fr.pos[f1][i][1] - fr.pos[f0][i][1];
+            for (k, w) in wanted.iter().enumerate() {
+                if w.is_none_or(|n| n == l) {
+                    samples[k].0.push(dx);
+                    samples[k].1.push((dx * dx + dy * dy).sqrt());
+                }
+            }
+        }
+    }
+    let lname = |w: Option<i64>| w.map(|n| n.to_string()).unwrap_or_else(|| "all".into());
+    let mut hrows = Vec::new();
+    let mut frows = Vec::new();
+    let mut fig_dx = Figure {
+        title: "Distribution of δx (fig. 5.11)".into(),
+        xlabel: "δx (diameters)".into(),
+        ylabel: "P(δx)".into(),
+        logy: true,
+        ..Figure::default()
+    };
+    let mut fig_dxy = Figure {
+        title: "Distribution of δxy (fig. 5.10)".into(),
+        xlabel: "δxy (diameters)".into(),
+        ylabel: "P(δxy)".into(),
+        ..Figure::default()
+    };
+    let mut fit_fig: Option<Figure> = None;
+    for (k, w) in wanted.iter().enumerate() {
+        let (dx, dxy) = &samples[k];
+        if dx.len() < 3 {
+            println!("layer {}: {} bead(s): no distribution", lname(*w), dx.len());
+            continue;
+        }
+        let g = fit_gauss(dx);
+        let t = fit_student(dx);
+        let lo = dx.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = dx.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = if hi > lo {
+            (lo, hi)
+        } else {
+            (lo - 0.5, hi + 0.5)
+        };
+        let h = histogram(dx, bins, lo, hi);
+        for &(x, p) in &h {
+            hrows.push(vec![
+                lname(*w),
+                "dx".into(),
+                num(x),
+                num(p),
+                g.map(|g| num(g.pdf(x))).unwrap_or_default(),
+                t.map(|t| num(t.pdf(x))).unwrap_or_default(),
+            ]);
+        }
+        let hxy_hi = dxy.iter().copied().fold(0.0, f64::max).max(1e-12);
+        let hxy = histogram(dxy, bins, 0.0, hxy_hi);
+        for &(x, p) in &hxy {
+            hrows.push(vec![
+                lname(*w),
+                "dxy".into(),
+                num(x),
+                num(p),
+                String::new(),
+                String::new(),
+            ]);
+        }
+        let mean_dx = dx.iter().sum::<f64>() / dx.len() as f64;
+        let mean_dxy = dxy.iter().sum::<f64>() / dxy.len() as f64;
+        let better = match (g, t) {
+            (Some(g), Some(t)) => {
+                if t.aic() < g.aic() {
+                    "student"
+                } else {
+                    "gauss"
+                }
+            }
+            _ => "",
+        };
+        if let (Some(g), Some(t)) = (g, t) {
+            println!(
+                "layer {}: {} beads, <δx> = {}, <δxy> = {}; Gauss μ = {} σ = {} (AIC {:.1}); Student μ = {} σ = {} ν = {:.3} (AIC {:.1}): {} fits better (ΔAIC = {:.1})",
+                lname(*w),
+                dx.len(),
+                fmt_g(mean_dx),
+                fmt_g(mean_dxy),
+                fmt_g(g.mu),
+                fmt_g(g.sigma),
+                g.aic(),
+                fmt_g(t.mu),
+                fmt_g(t.sigma),
+                t.nu,
+                t.aic(),
+                if better == "student" { "Student's t" } else { "the Gaussian" },
+                (g.aic() - t.aic()).abs()
+            );
+        }
+        frows.push(vec![
+            lname(*w),
+            dx.len().to_string(),
+            num(mean_dx),
+            num(mean_dxy),
+            g.map(|g| num(g.mu)).unwrap_or_default(),
+            g.map(|g| num(g.sigma)).unwrap_or_default(),
+            g.map(|g| num(g.ln_l)).unwrap_or_default(),
+            g.map(|g| num(g.aic())).unwrap_or_default(),
+            t.map(|t| num(t.mu)).unwrap_or_default(),
+            t.map(|t| num(t.sigma)).unwrap_or_default(),
+            t.map(|t| num(t.nu)).unwrap_or_default(),
+            t.map(|t| num(t.ln_l)).unwrap_or_default(),
+            t.map(|t| num(t.aic())).unwrap_or_default(),
+            better.into(),
+        ]);
+        let label = format!("n={}", lname(*w));
+        fig_dx
+            .series
+            .push(Series::new(label.clone(), h.clone(), Kind::LinePoints));
+        fig_dxy
+            .series
+            .push(Series::new(label, hxy, Kind::LinePoints));
+        if fit_fig.is_none() {
+            let xs: Vec<f64> = (0..400)
+                .map(|i| lo + (hi - lo) * i as f64 / 399.0)
+                .collect();
+            let mut s = vec![Series::new(
+                format!("δx, layer {}", lname(*w)),
+                h.iter().copied().filter(|p| p.1 > 0.0).collect(),
+                Kind::Points,
+            )];
+            if let Some(g) = g {
+                s.push(Series::new(
+                    format!("Gauss σ = {}", fmt_g(g.sigma)),
+                    xs.iter().map(|&x| (x, g.pdf(x))).collect(),
+                    Kind::Line,
+                ));
+            }
+            if let Some(t) = t {
+                s.push(Series::new(
+                    format!("Student σ = {}, ν = {:.2}", fmt_g(t.sigma), t.nu),
+                    xs.iter().map(|&x| (x, t.pdf(x))).collect(),
+                    Kind::Line,
+                ));
+            }
+            fit_fig = Some(Figure {
+                title: "δx with Gaussian and Student's t fits (fig. 5.12, eq. 5.9)".into(),
+                xlabel: "δx (diameters)".into(),
+                ylabel: "P(δx)".into(),
+                logy: true,
+                series: s,
+                ..Figure::default()
+            });
+        }
+    }
+    plot::write_csv(
+        &out.join("histograms.csv"),
+        &["layer", "quantity", "bin", "density", "gauss", "student"],
+        &hrows,
+    )?;
+    plot::write_csv(
+        &out.join("fits.csv"),
+        &[
+            "layer",
+            "beads",
+            "mean_dx",
+            "mean_dxy",
+            "gauss_mu",
+            "gauss_sigma",
+            "gauss_lnL",
+            "gauss_AIC",
+            "student_mu",
+            "student_sigma",
+            "student_nu",
+            "student_lnL",
+            "student_AIC",
+            "better",
+        ],
+        &frows,
+    )?;
+    let mut written = vec![
+        out.join("histograms.csv").display().to_string(),
+        out.join("fits.csv").display().to_string(),
+    ];
+    if !a.has("--no-plots") {
+        written.extend(plot::figure(&out.join("dx"), &fig_dx)?);
+        written.extend(plot::figure(&out.join("dxy"), &fig_dxy)?);
+        if let Some(f) = fit_fig {
+            written.extend(plot::figure(&out.join("dx_fit"), &f)?);
+        }
+    }
+    println!("written: {}", written.join(" "));
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------------
+// sable analyze trajectory
+
+const TVALUED: &[&str] = &[
+    "--ids",
+    "--pick-layers",
+    "--diameter",
+    "--floor",
+    "--period",
+    "--timestep",
+    "--out",
+];
+
+pub fn trajectory_main(args: &[String]) -> i32 {
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        print!("{HELP}");
+        return 0;
+    }
+    match trajectory(args) {
+        Ok(()) => 0,
+        Err(e) => frames::fail("trajectory", e),
+    }
+}
+
+fn trajectory(args: &[String]) -> Result<()> {
+    // leading whole numbers that are not files are bead ids
+    let mut ids: Vec<i64> = Vec::new();
+    let mut rest = Vec::new();
+    for w in args {
+        match w.parse::<i64>() {
+            Ok(id)
+                if rest.iter().all(|r: &String| r.starts_with("--"))
+                    && !std::path::Path::new(w).exists() =>
+            {
+                ids.push(id)
+            }
+            _ => rest.push(w.clone()),
+        }
+    }
+    let a = Args::parse(&rest, TVALUED, &["--no-plots"], "trajectory")?;
+    if let Some(v) = a.get("--ids") {
+        for w in v.split(',') {
+            ids.push(w.trim().parse().map_err(|_| {
+                Diag::new(format!("--ids: expected bead ids like 12,40,7, not '{v}'"))
+            })?);
+        }
+    }
+    if a.runs.len() != 1 {
+        return Err(Diag::new(
+            "give the dumps of one run (sable analyze trajectory --help)",
+        ));
+    }
+    let d = a.num("--diameter", 1.0)?;
+    let floor = a.num("--floor", 0.0)?;
+    let out = a.out_dir("trajectory-out")?;
+    let fr = frames::load(&a.runs[0].patterns)?;
+    let clock = Clock::of(&a, &fr)?;
+    println!("{}", fr.summary());
+    println!("{}", clock.describe());
+    if let Some(v) = a.get("--pick-layers") {
+        let Layers::List(ls) = frames::parse_layers(v)? else {
+            return Err(Diag::new("--pick-layers: give layers, like 5,25,45"));
+        };
+        let cx = (fr.lo[0][0] + fr.hi[0][0]) / 2.0;
+        let cy = (fr.lo[0][1] + fr.hi[0][1]) / 2.0;
+        for n in ls {
+            let best = (0..fr.natoms())
+                .filter(|&i| layer_of(fr.wrapped(0, i)[2], floor, d) == n)
+                .min_by(|&i, &j| {
+                    let r = |k: usize| {
+                        let p = fr.wrapped(0, k);
+                        (p[0] - cx).powi(2) + (p[1] - cy).powi(2)
+                    };
+                    r(i).partial_cmp(&r(j)).unwrap()
+                });
+            match best {
+                Some(i) => {
+                    println!("layer {n}: bead {} (nearest the box's axis)", fr.ids[i]);
+                    ids.push(fr.ids[i]);
+                }
+                None => println!("layer {n}: no bead at the first frame"),
+            }
+        }
+    }
+    if ids.is_empty() {
+        return Err(Diag::new(
+            "no bead chosen: give ids (sable analyze trajectory 12 40 DUMP...) or --pick-layers",
+        ));
+    }
+    let mut rows = Vec::new();
+    let mut xy = Vec::new();
+    let mut zt = Vec::new();
+    for id in &ids {
+        let i = fr.ids.binary_search(id).map_err(|_| {
+            Diag::new(format!(
+                "bead {id} is not in every frame of the dumps (ids {}..{})",
+                fr.ids[0],
+                fr.ids[fr.natoms() - 1]
+            ))
+        })?;
+        let p0 = fr.pos[0][i];
+        let mut path = Vec::new();
+        let mut zs = Vec::new();
+        for f in 0..fr.len() {
+            let p = fr.pos[f][i];
+            let t = clock.periods(fr.steps[f], fr.steps[0]);
+            rows.push(vec![
+                id.to_string(),
+                fr.steps[f].to_string(),
+                num(t),
+                num(p[0]),
+                num(p[1]),
+                num(p[2]),
+                num(p[0] - p0[0]),
+                num(p[1] - p0[1]),
+                num(p[2] - p0[2]),
+            ]);
+            path.push((p[0] - p0[0], p[1] - p0[1]));
+            zs.push((t, p[2]));
+        }
+        let span = path
+            .iter()
+            .map(|q| (q.0 * q.0 + q.1 * q.1).sqrt())
+            .fold(0.0, f64::max);
+        let last = path[path.len() - 1];
+        println!(
+            "bead {id}: layer {} at the start; moved δx = {}, δy = {} (furthest {} from its start)",
+            layer_of(p0[2], floor, d),
+            fmt_g(last.0),
+            fmt_g(last.1),
+            fmt_g(span)
+        );
+        xy.push(Series::new(format!("bead {id}"), path, Kind::Line));
+        zt.push(Series::new(format!("bead {id}"), zs, Kind::Line));
+    }
+    plot::write_csv(
+        &out.join("trajectory.csv"),
+        &["id", "step", "period", "x", "y", "z", "dx", "dy", "dz"],
+        &rows,
+    )?;
+    let mut written = vec![out.join("trajectory.csv").display().to_string()];
+    if !a.has("--no-plots") {
+        written.extend(plot::figure(
+            &out.join("trajectory_xy"),
+            &Figure {
+                title: "Trajectories in x, y from the start (fig. 5.14)".into(),
+                xlabel: "x - x0 (diameters)".into(),
+                ylabel: "y - y0 (diameters)".into(),
+                series: xy,
+                ..Figure::default()
+            },
+        )?);
+        written.extend(plot::figure(
+            &out.join("trajectory_z"),
+            &Figure {
+                title: "Height against time (fig. 5.13)".into(),
+                xlabel: "time (periods)".into(),
+                ylabel: "z (diameters)".into(),
+                series: zt,
+                ..Figure::default()
+            },
+        )?);
+    }
+    println!("written: {}", written.join(" "));
+    Ok(())
+}
