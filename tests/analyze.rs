@@ -100,8 +100,8 @@ fn msd_of_random_walks_gives_alpha_1_and_d() {
     let sigma = (2.0 * d * dt_period).sqrt(); // per component and per period
     let mut rng = Rng(0x9E3779B97F4A7C15);
     let mut pos = vec![vec![[0.0; 3]; n]];
-    for i in 0..n {
-        pos[0][i] = [rng.uniform() * 20.0, rng.uniform() * 20.0, 5.0];
+    for p in pos[0].iter_mut() {
+        *p = [rng.uniform() * 20.0, rng.uniform() * 20.0, 5.0];
     }
     for f in 1..nf {
         let mut p = pos[f - 1].clone();
@@ -403,7 +403,13 @@ fn phi_of_a_perfect_fcc_crystal() {
     );
     // the command line on a dump of it
     let dir = fresh_dir("analyze-fcc");
-    write_dump(&dir.join("fcc.dump"), &[0], &[pos.clone()], l, false);
+    write_dump(
+        &dir.join("fcc.dump"),
+        &[0],
+        std::slice::from_ref(&pos),
+        l,
+        false,
+    );
     let out = dir.join("out");
     let bulk = format!("{z0}:{z1}");
     let (ok, so, se) = sable(&[
@@ -491,11 +497,11 @@ fn phi_steady_state_test() {
 /// the bead mass up to 1.27e-9 kg).
 #[test]
 fn units_worked_example_of_the_report() {
-    use sable::analyze::units::{convert, parse_length, Units};
+    use sable::analyze::units::{convert, parse_length, Units, Values};
     let d = parse_length("100um").unwrap();
     assert!((d - 1e-4).abs() < 1e-18);
     let u = Units::new(d, 2400.0, 9.81);
-    let c = convert(&u, 10.0, 1.0, 0.001, 5200.0, 5.2, 1.0, 1.0);
+    let c = convert(&u, &Values::default());
     let near = |x: f64, want: f64, tol: f64, what: &str| {
         assert!(
             (x - want).abs() <= tol * want,

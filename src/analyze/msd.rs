@@ -664,12 +664,14 @@ fn run(args: &[String]) -> Result<()> {
     // scalings over runs (figs. 5.22-5.24): the first curve of each run
     if results.len() > 1 {
         let mut srows = Vec::new();
+        let mut used_s = at;
         let mut pts: [Vec<(f64, f64)>; 4] = Default::default();
         for r in &results {
             let Some(c) = r.curves.first() else { continue };
             let Some((lag, m)) = value_at(c) else {
                 continue;
             };
+            used_s = lag;
             let f = r.t.map(|t| 1.0 / t);
             let af2 = r.a.zip(f).map(|(a, f)| a * f * f);
             let afsq = r.a.zip(f).map(|(a, f)| (a * f).powi(2));
@@ -729,7 +731,7 @@ fn run(args: &[String]) -> Result<()> {
                 }
                 p.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
                 let fig = Figure {
-                    title: format!("<dqm²> at period {} ({which})", fmt_g(at)),
+                    title: format!("<dqm²> at period {} ({which})", fmt_g(used_s)),
                     xlabel: xl.to_string(),
                     ylabel: yl.to_string(),
                     logx: true,
@@ -753,6 +755,7 @@ fn run(args: &[String]) -> Result<()> {
         };
         let mut drows = Vec::new();
         let mut at_pts = Vec::new();
+        let mut used = at;
         for c in &layered {
             let n = c.layer.unwrap();
             if let Some((lag, m)) = value_at(c) {
@@ -765,6 +768,7 @@ fn run(args: &[String]) -> Result<()> {
                     num((r.nmax - n) as f64 * m),
                 ]);
                 at_pts.push((n as f64, m));
+                used = lag;
             }
         }
         let stem = format!("depth{suffix}");
@@ -778,7 +782,7 @@ fn run(args: &[String]) -> Result<()> {
             println!(
                 "{}: <dqm²> at period {} against layer n: slope {} per layer, R = {:.4} (fig. 5.26; n_max = {})",
                 r.name,
-                fmt_g(at),
+                fmt_g(used),
                 fmt_g(b),
                 rr,
                 r.nmax
@@ -786,7 +790,7 @@ fn run(args: &[String]) -> Result<()> {
             if plots {
                 let (n0, n1) = (at_pts[0].0, at_pts[at_pts.len() - 1].0);
                 let fig = Figure {
-                    title: format!("<dqm²> at period {} against layer (fig. 5.26)", fmt_g(at)),
+                    title: format!("<dqm²> at period {} against layer (fig. 5.26)", fmt_g(used)),
                     xlabel: "layer n".into(),
                     ylabel: ylab.clone(),
                     logx: false,

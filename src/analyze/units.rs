@@ -102,26 +102,43 @@ pub struct Converted {
     pub velocity: f64,
 }
 
-pub fn convert(
-    u: &Units,
-    period: f64,
-    amplitude: f64,
-    dt: f64,
-    kn: f64,
-    gn: f64,
-    mu: f64,
-    v: f64,
-) -> Converted {
+/// Dimensionless values to convert; the default is the report's (Table 4.2, §4.2.3).
+#[derive(Clone, Copy, Debug)]
+pub struct Values {
+    pub period: f64,
+    pub amplitude: f64,
+    pub timestep: f64,
+    pub kn: f64,
+    pub gamman: f64,
+    pub viscosity: f64,
+    pub velocity: f64,
+}
+
+impl Default for Values {
+    fn default() -> Values {
+        Values {
+            period: 10.0,
+            amplitude: 1.0,
+            timestep: 0.001,
+            kn: 5200.0,
+            gamman: 5.2,
+            viscosity: 1.0,
+            velocity: 1.0,
+        }
+    }
+}
+
+pub fn convert(u: &Units, v: &Values) -> Converted {
     Converted {
-        period: period * u.time,
-        frequency: 1.0 / (period * u.time),
-        amplitude: amplitude * u.length,
-        timestep: dt * u.time,
-        kn: kn * u.stiffness(),
-        gamman: gn * u.damping(),
-        viscosity: mu * u.viscosity(),
-        viscosity_report: mu * u.report_viscosity_factor(),
-        velocity: v * u.velocity(),
+        period: v.period * u.time,
+        frequency: 1.0 / (v.period * u.time),
+        amplitude: v.amplitude * u.length,
+        timestep: v.timestep * u.time,
+        kn: v.kn * u.stiffness(),
+        gamman: v.gamman * u.damping(),
+        viscosity: v.viscosity * u.viscosity(),
+        viscosity_report: v.viscosity * u.report_viscosity_factor(),
+        velocity: v.velocity * u.velocity(),
     }
 }
 
@@ -215,7 +232,16 @@ pub fn run(args: &[String]) -> Result<String> {
     }
     let u = Units::new(d, rho, g);
     let c = convert(
-        &u, vals[0], vals[1], vals[2], vals[3], vals[4], vals[5], vals[6],
+        &u,
+        &Values {
+            period: vals[0],
+            amplitude: vals[1],
+            timestep: vals[2],
+            kn: vals[3],
+            gamman: vals[4],
+            viscosity: vals[5],
+            velocity: vals[6],
+        },
     );
     let mut s = String::new();
     s.push_str(&format!(
