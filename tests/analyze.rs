@@ -228,6 +228,20 @@ fn msd_of_a_drifting_lattice_through_the_periodic_sides() {
         for r in &fits {
             assert!((f(r, "alpha") - 2.0).abs() < 1e-9, "{r:?}");
         }
+        // --com: the drift is the centre of mass's: nothing is left
+        let (ok, so, se) = sable(&[
+            "analyze",
+            "msd",
+            dir.join(name).to_str().unwrap(),
+            "--com",
+            "--out",
+            out.to_str().unwrap(),
+            "--no-plots",
+        ]);
+        assert!(ok && so.contains("centre of mass subtracted"), "{so}\n{se}");
+        for r in &csv(&out.join("msd.csv")) {
+            assert!(f(r, "msd").abs() < 1e-20, "{r:?}");
+        }
     }
 }
 

@@ -45,6 +45,9 @@ Options
                      first frame only (LAMMPS compute msd)
   --fit A:B          lags (periods) of the log-log fit for α and of D (default: 1 to half
                      the run)
+  --com              subtract the drift of the pile's centre of mass between t and t+τ (as
+                     LAMMPS's compute msd ... com yes): a pile sliding as a whole on the floor
+                     adds |drift|² to every layer
   --at P             the lag (periods) of the scalings (200, the report's)
   --nmax N           the top layer for the depth scaling (n_max - n)<dqm²> (fig. 5.27);
                      default: the layer of the highest bead at the first frame
@@ -75,7 +78,7 @@ const VALUED: &[&str] = &[
     "--nmax",
     "--out",
 ];
-const FLAGS: &[&str] = &["--no-plots"];
+const FLAGS: &[&str] = &["--no-plots", "--com"];
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Lags {
@@ -100,6 +103,8 @@ pub struct Options {
     pub amplitude: Option<f64>,
     pub lags: Lags,
     pub origins: Origins,
+    /// subtract the displacement of the pile's centre of mass (LAMMPS's `compute msd ... com yes`)
+    pub com: bool,
 }
 
 impl Default for Options {
@@ -112,6 +117,7 @@ impl Default for Options {
             amplitude: None,
             lags: Lags::Report,
             origins: Origins::Tau,
+            com: false,
         }
     }
 }
@@ -238,6 +244,23 @@ pub fn compute(fr: &Frames, clock: &Clock, o: &Options) -> Result<Vec<Curve>> {
         }
     };
     let step_of_lag = |lag: f64| (lag * ps).round() as i64;
+    // the centre of mass of all beads (equal masses) per frame, for --com
+    let com: Vec<[f64; 3]> = if o.com {
+        fr.pos
+            .par_iter()
+            .map(|p| {
+                let mut c = [0.0; 3];
+                for q in p {
+                    for d in 0..3 {
+                        c[d] += q[d];
+                    }
+                }
+                c.map(|v| v / p.len() as f64)
+            })
+            .collect()
+    } else {
+        vec![[0.0; 3]; fr.len()]
+    };
     // per lag: per slot [sx, sy, sz], pairs, origins
     type Acc = (Vec<[f64; 3]>, Vec<usize>, usize);
     let per_lag: Vec<Acc> = lags
@@ -268,7 +291,12 @@ pub fn compute(fr: &Frames, clock: &Clock, o: &Options) -> Result<Vec<Curve>> {
                     continue;
                 };
                 norig += 1;
-                let dzf = zfloor(fr.steps[f1]) - zfloor(fr.steps[f0]);
+                let dc = [
+                    com[f1][0] - com[f0][0],
+                    com[f1][1] - com[f0][1],
+                    com[f1][2] - com[f0][2],
+                ];
+                let dzf = zfloor(fr.steps[f1]) - zfloor(fr.steps[f0]) + dc[2];
                 let (p0, p1) = (&fr.pos[f0], &fr.pos[f1]);
                 if layered {
                     let ls = &layer_slot[f0];
@@ -278,8 +306,8 @@ pub fn compute(fr: &Frames, clock: &Clock, o: &Options) -> Result<Vec<Curve>> {
                             continue;
                         }
                         let s = s as usize;
-                        let dx = p1[i][0] - p0[i][0];
-                        let dy = p1[i][1] - p0[i][1];
+                        let dx = p1[i][0] - p0[i][0] - dc[0];
+                        let dy = p1[i][1] - p0[i][1] - dc[1];
                         let dz = p1[i][2] - p0[i][2] - dzf;
                         sums[s][0] += dx * dx;
                         sums[s][1] += dy * dy;
@@ -289,8 +317,8 @@ pub fn compute(fr: &Frames, clock: &Clock, o: &Options) -> Result<Vec<Curve>> {
                 } else {
                     let mut a = [0.0f64; 3];
                     for i in 0..n {
-                        let dx = p1[i][0] - p0[i][0];
-                        let dy = p1[i][1] - p0[i][1];
+                        let dx = p1[i][0] - p0[i][0] - dc[0];
+                        let dy = p1[i][1] - p0[i][1] - dc[1];
                         let dz = p1[i][2] - p0[i][2] - dzf;
                         a[0] += dx * dx;
                         a[1] += dy * dy;
@@ -377,6 +405,7 @@ fn parse_opts(a: &Args) -> Result<Options> {
         diameter: a.num("--diameter", 1.0)?,
         floor: a.num("--floor", 0.0)?,
         amplitude: a.opt_num("--amplitude")?,
+        com: a.has("--com"),
         ..Options::default()
     };
     if o.diameter <= 0.0 {
@@ -495,7 +524,7 @@ fn run(args: &[String]) -> Result<()> {
             None => top_layer(&fr, 0, o.floor, o.diameter),
         };
         println!(
-            "{name}: <dqm²> over {} ({}), origins {}, lags {}; read {:.1} s, computed {:.1} s",
+            "{name}: <dqm²> over {} ({}), origins {}, lags {}{}; read {:.1} s, computed {:.1} s",
             dims_name(o.dims),
             if ndims == 3 { "eq. 5.11" } else { "eq. 5.14" },
             match o.origins {
@@ -507,6 +536,11 @@ fn run(args: &[String]) -> Result<()> {
                 Lags::Report => "of eq. 5.16".to_string(),
                 Lags::All => "every period".to_string(),
                 Lags::List(_) => "as listed".to_string(),
+            },
+            if o.com {
+                ", the drift of the centre of mass subtracted (--com)"
+            } else {
+                ""
             },
             t_read,
             t0.elapsed().as_secs_f64() - t_read

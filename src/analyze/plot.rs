@@ -163,14 +163,102 @@ pub fn figure(stem: &Path, fig: &Figure) -> Result<Vec<String>> {
     let svg = stem.with_extension("svg");
     let size = (900, 640);
     {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        dispatch(root, fig).map_err(|e| Diag::new(format!("{}: {e}", png.display())))?;
+        // drawn into memory and encoded here: adaptive row filters and the best zlib level make
+        // the files about a third of plotters' own encoding (figures go into the docs)
+        let mut buf = vec![255u8; size.0 as usize * size.1 as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+            dispatch(root, fig).map_err(|e| Diag::new(format!("{}: {e}", png.display())))?;
+        }
+        write_png(&png, size.0, size.1, &buf)?;
     }
     {
         let root = SVGBackend::new(&svg, size).into_drawing_area();
         dispatch(root, fig).map_err(|e| Diag::new(format!("{}: {e}", svg.display())))?;
     }
     Ok(vec![png.display().to_string(), svg.display().to_string()])
+}
+
+/// An 8-bit RGB PNG: each row filtered by the filter (None, Sub, Up, Average, Paeth) of least
+/// absolute sum, the usual heuristic, then deflated at the best level.
+fn write_png(path: &Path, w: u32, h: u32, rgb: &[u8]) -> Result<()> {
+    let stride = w as usize * 3;
+    let mut raw = Vec::with_capacity((stride + 1) * h as usize);
+    let zero = vec![0u8; stride];
+    let mut cand = vec![0u8; stride];
+    let mut best = vec![0u8; stride];
+    for y in 0..h as usize {
+        let row = &rgb[y * stride..(y + 1) * stride];
+        let up = if y == 0 {
+            &zero[..]
+        } else {
+            &rgb[(y - 1) * stride..y * stride]
+        };
+        let mut best_f = 0u8;
+        let mut best_score = u64::MAX;
+        for f in 0..5u8 {
+            for i in 0..stride {
+                let a = if i >= 3 { row[i - 3] } else { 0 };
+                let b = up[i];
+                let c = if i >= 3 { up[i - 3] } else { 0 };
+                let pred = match f {
+                    0 => 0,
+                    1 => a,
+                    2 => b,
+                    3 => ((a as u16 + b as u16) / 2) as u8,
+                    _ => {
+                        let p = a as i16 + b as i16 - c as i16;
+                        let (pa, pb, pc) = (
+                            (p - a as i16).abs(),
+                            (p - b as i16).abs(),
+                            (p - c as i16).abs(),
+                        );
+                        if pa <= pb && pa <= pc {
+                            a
+                        } else if pb <= pc {
+                            b
+                        } else {
+                            c
+                        }
+                    }
+                };
+                cand[i] = row[i].wrapping_sub(pred);
+            }
+            let score: u64 = cand.iter().map(|&v| (v as i8).unsigned_abs() as u64).sum();
+            if score < best_score {
+                best_score = score;
+                best_f = f;
+                best.copy_from_slice(&cand);
+            }
+        }
+        raw.push(best_f);
+        raw.extend_from_slice(&best);
+    }
+    let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::best());
+    z.write_all(&raw)
+        .map_err(|e| Diag::new(format!("{}: {e}", path.display())))?;
+    let idat = z
+        .finish()
+        .map_err(|e| Diag::new(format!("{}: {e}", path.display())))?;
+    let mut out = vec![0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a];
+    let mut chunk = |kind: &[u8; 4], data: &[u8]| {
+        out.extend_from_slice(&(data.len() as u32).to_be_bytes());
+        let mut crc = crc32fast::Hasher::new();
+        crc.update(kind);
+        crc.update(data);
+        out.extend_from_slice(kind);
+        out.extend_from_slice(data);
+        out.extend_from_slice(&crc.finalize().to_be_bytes());
+    };
+    let mut ihdr = Vec::new();
+    ihdr.extend_from_slice(&w.to_be_bytes());
+    ihdr.extend_from_slice(&h.to_be_bytes());
+    ihdr.extend_from_slice(&[8, 2, 0, 0, 0]); // 8 bits, RGB, deflate, adaptive filters, no interlace
+    chunk(b"IHDR", &ihdr);
+    chunk(b"IDAT", &idat);
+    chunk(b"IEND", &[]);
+    std::fs::write(path, out)
+        .map_err(|e| Diag::new(format!("cannot write {}: {e}", path.display())))
 }
 
 fn dispatch<DB: DrawingBackend>(
