@@ -318,10 +318,11 @@ fn run(args: &[String]) -> Result<()> {
     }
     let d = a.num("--diameter", 1.0)?;
     let floor = a.num("--floor", 0.0)?;
-    let bins = a.num("--bins", 60.0)? as usize;
-    if bins < 2 {
-        return Err(Diag::new("--bins must be at least 2"));
+    let bins = a.num("--bins", 60.0)?;
+    if !(2.0..=1e6).contains(&bins) {
+        return Err(Diag::new("--bins must be from 2 to 1,000,000"));
     }
+    let bins = bins as usize;
     let layers = frames::parse_layers(a.get("--layers").unwrap_or("all"))?;
     let out = a.out_dir("displacement-out")?;
     let fr = frames::load(&a.runs[0].patterns)?;
@@ -345,7 +346,7 @@ fn run(args: &[String]) -> Result<()> {
         .unwrap_or(1);
     let wanted: Vec<Option<i64>> = match &layers {
         Layers::All => vec![None],
-        Layers::Each => (1..=top).map(Some).collect(),
+        Layers::Each => (1..=top.clamp(1, 100_000)).map(Some).collect(),
         Layers::List(v) => v.iter().map(|&n| Some(n)).collect(),
     };
     let mut samples: Vec<(Vec<f64>, Vec<f64>)> = vec![(Vec::new(), Vec::new()); wanted.len()];
@@ -483,14 +484,14 @@ fn run(args: &[String]) -> Result<()> {
                 s.push(Series::new(
                     format!("Gauss σ = {}", fmt_g(g.sigma)),
                     xs.iter().map(|&x| (x, g.pdf(x))).collect(),
-                    Kind::Line,
+                    Kind::Curve,
                 ));
             }
             if let Some(t) = t {
                 s.push(Series::new(
                     format!("Student σ = {}, ν = {:.2}", fmt_g(t.sigma), t.nu),
                     xs.iter().map(|&x| (x, t.pdf(x))).collect(),
-                    Kind::Line,
+                    Kind::Curve,
                 ));
             }
             fit_fig = Some(Figure {

@@ -616,10 +616,13 @@ pub fn parse_layers(v: &str) -> Result<Layers> {
             if a < 1 || b < a {
                 return Err(bad());
             }
+            if b > 100_000 {
+                return Err(bad());
+            }
             out.extend(a..=b);
         } else {
             let n: i64 = part.trim().parse().map_err(|_| bad())?;
-            if n < 1 {
+            if !(1..=100_000).contains(&n) {
                 return Err(bad());
             }
             out.push(n);

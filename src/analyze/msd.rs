@@ -190,7 +190,7 @@ pub fn compute(fr: &Frames, clock: &Clock, o: &Options) -> Result<Vec<Curve>> {
         Lags::List(v) => v.iter().copied().filter(|&l| l <= max_lag + 1e-9).collect(),
     };
     // which layers: slot 0 the whole pile or each wanted layer
-    let nmax = top_layer(fr, 0, o.floor, o.diameter).max(1);
+    let nmax = top_layer(fr, 0, o.floor, o.diameter).clamp(1, 100_000);
     let wanted: Vec<Option<i64>> = match &o.layers {
         Layers::All => vec![None],
         Layers::Each => (1..=nmax).map(Some).collect(),
@@ -270,6 +270,10 @@ pub fn compute(fr: &Frames, clock: &Clock, o: &Options) -> Result<Vec<Curve>> {
             let mut sums = vec![[0.0f64; 3]; nslots];
             let mut cnt = vec![0usize; nslots];
             let mut norig = 0;
+            if dl < 1 {
+                // a lag shorter than one step: nothing to pair
+                return (sums, cnt, norig);
+            }
             // origins: eq. 5.17 (every τ from the first frame), every frame, or the first
             let origins: Vec<usize> = match o.origins {
                 Origins::First => vec![0],
@@ -834,7 +838,7 @@ fn run(args: &[String]) -> Result<()> {
                         Series::new(
                             format!("linear fit, R = {rr:.3}"),
                             vec![(n0, c0 + b * n0), (n1, c0 + b * n1)],
-                            Kind::Line,
+                            Kind::Curve,
                         ),
                     ],
                 };

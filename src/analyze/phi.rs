@@ -221,8 +221,10 @@ fn run(args: &[String]) -> Result<()> {
     }
     let floor = a.num("--floor", 0.0)?;
     let nsl = a.num("--slices", 3000.0)?;
-    if nsl < 1.0 || nsl.fract() != 0.0 {
-        return Err(Diag::new("--slices must be a positive whole number"));
+    if !(1.0..=1e7).contains(&nsl) || nsl.fract() != 0.0 {
+        return Err(Diag::new(
+            "--slices must be a whole number from 1 to 10,000,000",
+        ));
     }
     let nsl = nsl as usize;
     let bottom = a.num("--bottom", 10.0)?;

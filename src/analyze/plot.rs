@@ -43,7 +43,11 @@ pub fn num(x: f64) -> String {
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
+    /// a data line, 1 pixel wide (wider lines get spikes at sharp turns in the bitmap backend,
+    /// where it miters the joins of a noisy path)
     Line,
+    /// a smooth curve (a fit), 2 pixels wide
+    Curve,
     Points,
     LinePoints,
     /// a thin dashed-looking grey line (guides: slopes, averages)
@@ -326,8 +330,8 @@ where
             c
         };
         let anno = match s.kind {
-            Kind::Line | Kind::Guide => {
-                let w = if s.kind == Kind::Guide { 1 } else { 2 };
+            Kind::Line | Kind::Guide | Kind::Curve => {
+                let w = if s.kind == Kind::Curve { 2 } else { 1 };
                 chart
                     .draw_series(LineSeries::new(pts.clone(), c.stroke_width(w)))
                     .map_err(e)?
