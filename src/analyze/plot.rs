@@ -303,8 +303,13 @@ where
         .y_label_area_size(78)
         .build_cartesian_2d(x, y)
         .map_err(e)?;
+    let label = |v: &f64| tick(*v);
     chart
         .configure_mesh()
+        .x_labels(if fig.logx { 8 } else { 10 })
+        .y_labels(if fig.logy { 8 } else { 10 })
+        .x_label_formatter(&label)
+        .y_label_formatter(&label)
         .x_desc(&fig.xlabel)
         .y_desc(&fig.ylabel)
         .label_style(("sans-serif", 15))
@@ -372,6 +377,28 @@ where
     }
     root.present().map_err(e)?;
     Ok(())
+}
+
+/// A tick label: short, no trailing zeros, exponent form for very small or large values.
+fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e5).contains(&a) {
+        let s = format!("{v:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        if s == "-0" {
+            "0".into()
+        } else {
+            s.to_string()
+        }
+    } else {
+        let s = format!("{v:.2e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        format!("{m}e{e}")
+    }
 }
 
 /// Least-squares straight line through points: (slope, intercept, r).
