@@ -245,6 +245,63 @@ fn msd_of_a_drifting_lattice_through_the_periodic_sides() {
     }
 }
 
+/// One gzip file per frame through a `*` pattern, as the report's deck writes them: the files are
+/// read in step order whatever their names sort as (dump_900 before dump_1000), and give the same
+/// table as one file holding every frame.
+#[test]
+fn msd_reads_a_pattern_of_one_file_per_frame() {
+    let dir = fresh_dir("analyze-pattern");
+    let mut rng = Rng(11);
+    let l = 8.0;
+    let mut pos = vec![(0..100)
+        .map(|_| {
+            [
+                rng.uniform() * l,
+                rng.uniform() * l,
+                0.5 + rng.uniform() * 4.0,
+            ]
+        })
+        .collect::<Vec<[f64; 3]>>()];
+    for _ in 1..15 {
+        let mut p = pos.last().unwrap().clone();
+        for q in p.iter_mut() {
+            q[0] += 0.3 * rng.gauss();
+            q[1] += 0.3 * rng.gauss();
+        }
+        pos.push(p);
+    }
+    let steps: Vec<i64> = (0..15).map(|k| k * 100).collect();
+    write_dump(&dir.join("all.txt"), &steps, &pos, l, false);
+    std::fs::create_dir_all(dir.join("dump")).unwrap();
+    for (k, st) in steps.iter().enumerate() {
+        let name = dir.join("dump").join(format!("dump_vib_{st}.gz"));
+        write_dump(&name, &[*st], std::slice::from_ref(&pos[k]), l, false);
+    }
+    let mut tables = Vec::new();
+    for src in [dir.join("all.txt"), dir.join("dump").join("dump_vib_*.gz")] {
+        let out = dir.join(format!("out{}", tables.len()));
+        let (ok, so, se) = sable(&[
+            "analyze",
+            "msd",
+            src.to_str().unwrap(),
+            "--lags",
+            "all",
+            "--origins",
+            "frame",
+            "--layers",
+            "each",
+            "--out",
+            out.to_str().unwrap(),
+            "--no-plots",
+        ]);
+        assert!(ok, "{so}\n{se}");
+        assert!(so.contains("15 frames (steps 0..1400)"), "{so}");
+        tables.push(std::fs::read_to_string(out.join("msd.csv")).unwrap());
+    }
+    assert_eq!(tables[0], tables[1]);
+    assert!(tables[0].lines().count() > 14);
+}
+
 /// Bad input names the file and line.
 #[test]
 fn msd_bad_input_names_file_and_line() {
