@@ -4,6 +4,12 @@
 //! One table lists the analyses (as [`crate::commands`] lists the deck's commands); each takes
 //! the words after its name and returns the process exit status.
 
+pub mod displacement;
+pub mod frames;
+pub mod msd;
+pub mod phi;
+pub mod plot;
+pub mod units;
 pub mod voronoi;
 
 /// An analysis: its name after `sable analyze`, one line of help, its entry point.
@@ -14,11 +20,33 @@ pub struct Analysis {
 }
 
 /// The analyses, in the order of the report's chapter 5.
-pub const ANALYSES: &[Analysis] = &[Analysis {
-    name: "voronoi",
-    about: voronoi::ABOUT,
-    main: voronoi::main,
-}];
+pub const ANALYSES: &[Analysis] = &[
+    Analysis {
+        name: "phi",
+        about: "volume fraction profile, bulk average, against time, steady state (§5.1)",
+        main: phi::main,
+    },
+    Analysis {
+        name: "voronoi",
+        about: voronoi::ABOUT,
+        main: voronoi::main,
+    },
+    Analysis {
+        name: "displacement",
+        about: "distributions of δx, δxy per layer, Gaussian and Student's t fits (§5.3.1)",
+        main: displacement::main,
+    },
+    Analysis {
+        name: "trajectory",
+        about: "paths of chosen beads, unwrapped (§5.3.2)",
+        main: displacement::trajectory_main,
+    },
+    Analysis {
+        name: "msd",
+        about: "mean square displacement per layer, slope and D, scalings (§5.4)",
+        main: msd::main,
+    },
+];
 
 /// Entry point: the arguments after `sable analyze`.
 pub fn main(args: &[String]) -> i32 {
