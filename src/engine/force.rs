@@ -93,10 +93,12 @@ impl PairSlots {
     }
 }
 
-/// Clear forces and torques (LAMMPS `Verlet::force_clear`).
-pub fn clear(atoms: &mut Atoms, rotation: bool) {
-    atoms.f.fill(Default::default());
-    if rotation {
+/// Clear forces and torques (LAMMPS `Verlet::force_clear`), those the pair loop did not write.
+pub fn clear(atoms: &mut Atoms, rotation: bool, written: Written) {
+    if !written.force {
+        atoms.f.fill(Default::default());
+    }
+    if rotation && !written.torque {
         atoms.torque.fill(Default::default());
     }
 }
@@ -120,7 +122,10 @@ enum Kernel {
     Hooke,
 }
 
-/// Accumulate pair forces into `atoms.f` and `atoms.torque` (which the caller has cleared).
+/// Pair forces into `atoms.f` and `atoms.torque`. Returns which of the two it wrote for every
+/// atom (the gather assigns the sums, which equals adding them to cleared arrays: a sum that
+/// starts at +0.0 is never -0.0); the caller clears the others (LAMMPS `force_clear`) and runs
+/// the fixes' `post_force` after.
 /// `update` is false on the setup force call: the shear history is then not incremented
 /// (LAMMPS `shearupdate`). `virial` asks for the pair virial (global and/or per atom), only on
 /// the steps whose output reads it.
@@ -131,8 +136,10 @@ pub fn pair_compute(
     dt: f64,
     update: bool,
     virial: Virial<'_>,
-) {
-    let Some((law, p)) = plan.pair else { return };
+) -> Written {
+    let Some((law, p)) = plan.pair else {
+        return Written::default();
+    };
     let rot = plan.omega;
     let kernel = if !plan.pair_tangential {
         Kernel::Lanes(LaneLaw::NormalOnly {
@@ -148,7 +155,7 @@ pub fn pair_compute(
     let torques = plan.rotation && plan.pair_tangential;
     let npairs = nl.npairs();
     if nl.offsets.len() < atoms.len() + 1 {
-        return; // no list yet (no atoms when it was built)
+        return Written::default(); // no list yet (no atoms when it was built)
     }
     let slots = &mut nl.slots;
     // neighbor builds size the slots (PairSlots::all_live); should they not, every pair counts
@@ -220,6 +227,17 @@ pub fn pair_compute(
     if virial.wanted() {
         tally_virial(nl, atoms, virial);
     }
+    Written {
+        force: true,
+        torque: torques,
+    }
+}
+
+/// Which per-atom arrays [`pair_compute`] wrote in full.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Written {
+    pub force: bool,
+    pub torque: bool,
 }
 
 /// `gran/hooke` (tangential damping without history) through the scalar kernel.
@@ -282,14 +300,15 @@ fn gather(nl: &NeighList, atoms: &mut Atoms, torques: bool) {
                     tz -= ra * q[2];
                 }
             }
-            fa.x += sx;
-            fa.y += sy;
-            fa.z += sz;
+            // (the arrays are not cleared first: see pair_compute)
+            fa.x = sx;
+            fa.y = sy;
+            fa.z = sz;
             if torques {
                 let ta = &mut t[da];
-                ta.x += tx;
-                ta.y += ty;
-                ta.z += tz;
+                ta.x = tx;
+                ta.y = ty;
+                ta.z = tz;
             }
         }
     };

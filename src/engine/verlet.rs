@@ -149,7 +149,6 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
 /// Forces at the current positions. `update` false in setup.
 fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     let t = Instant::now();
-    crate::engine::force::clear(&mut sim.atoms, plan.rotation);
     // virials only on the steps whose output reads them
     let mut virial = [0.0; 6];
     let want_virial = crate::io::thermo::needs_virial(sim);
@@ -158,7 +157,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     } else {
         None
     };
-    crate::engine::force::pair_compute(
+    let written = crate::engine::force::pair_compute(
         plan,
         &mut sim.neigh,
         &mut sim.atoms,
@@ -169,6 +168,8 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
             peratom: vatom.as_deref_mut(),
         },
     );
+    // LAMMPS's force_clear, for what the pair loop did not write
+    crate::engine::force::clear(&mut sim.atoms, plan.rotation, written);
     sim.virial = want_virial.then_some(virial);
     sim.vatom = vatom;
     let t1 = Instant::now();
@@ -343,9 +344,15 @@ fn check_stable(sim: &Sim) -> Result<()> {
         let finite = (v.x + v.y + v.z + x.x + x.y + x.z).is_finite();
         !finite || (r > 0.0 && v.norm() * dt > r)
     };
-    let first = if crate::threads::split(a.len(), 4096) {
+    // the first bad atom: chunks scanned in parallel, the lowest index kept (rayon's
+    // `find_first` checks a shared flag at every item, which cost a tenth of a 2-thread step)
+    const CHUNK: usize = 4096;
+    let first = if crate::threads::split(a.len(), CHUNK) {
         use rayon::prelude::*;
-        (0..a.len()).into_par_iter().find_first(|&i| bad(i))
+        (0..a.len().div_ceil(CHUNK))
+            .into_par_iter()
+            .filter_map(|c| (c * CHUNK..((c + 1) * CHUNK).min(a.len())).find(|&i| bad(i)))
+            .min()
     } else {
         (0..a.len()).find(|&i| bad(i))
     };
