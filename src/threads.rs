@@ -51,6 +51,16 @@ pub fn split(n: usize, chunk: usize) -> bool {
     n > chunk && rayon::current_thread_index().is_some() && rayon::current_num_threads() > 1
 }
 
+/// The length of the chunks `n` items are split into by the parallel loops: one contiguous
+/// share per thread (at least `min`), so that in every pass of every step each thread works on
+/// the same atoms and the same part of the list (rayon's first half stays with the thread that
+/// splits, the other is taken by the other thread), which then stay in its own core's caches:
+/// 4-6 % faster with 2 threads than 8 shares per thread (measured on the vibrated pile).
+/// Results never depend on the split.
+pub fn chunk_len(n: usize, min: usize) -> usize {
+    n.div_ceil(rayon::current_num_threads().max(1)).max(min)
+}
+
 /// Runs `f` on a worker of the pool (or here, without a pool).
 pub fn run_in_pool<R>(f: impl FnOnce() -> R) -> R {
     match POOL.get().and_then(|p| p.as_ref()) {

@@ -187,12 +187,13 @@ pub fn pair_compute(
             None => &mut [],
         };
         let has_hist = !hist_rest.is_empty();
-        let mut items = Vec::with_capacity(npairs.div_ceil(PAIR_CHUNK));
+        let pair_chunk = crate::threads::chunk_len(npairs, PAIR_CHUNK);
+        let mut items = Vec::with_capacity(npairs.div_ceil(pair_chunk));
         let chunks = slots
             .slot
-            .chunks_mut(PAIR_CHUNK)
-            .zip(slots.f[1..].chunks_mut(PAIR_CHUNK))
-            .zip(slots.tor[1..].chunks_mut(PAIR_CHUNK));
+            .chunks_mut(pair_chunk)
+            .zip(slots.f[1..].chunks_mut(pair_chunk))
+            .zip(slots.tor[1..].chunks_mut(pair_chunk));
         for (c, ((touch, f), tor)) in chunks.enumerate() {
             let h = if has_hist {
                 let (a, b) = std::mem::take(&mut hist_rest).split_at_mut(touch.len());
@@ -201,7 +202,7 @@ pub fn pair_compute(
             } else {
                 None
             };
-            items.push((c * PAIR_CHUNK, touch, f, tor, h));
+            items.push((c * pair_chunk, touch, f, tor, h));
         }
         let work = |(base, touch, f, tor, h): Chunk<'_>| {
             let mut h = h;
@@ -315,15 +316,16 @@ fn gather(nl: &NeighList, atoms: &mut Atoms, torques: bool) {
     let f = &mut atoms.f;
     let t = &mut atoms.torque;
     if crate::threads::split(n, ATOM_CHUNK) {
+        let chunk = crate::threads::chunk_len(n, ATOM_CHUNK);
         if torques {
-            f.par_chunks_mut(ATOM_CHUNK)
-                .zip(t.par_chunks_mut(ATOM_CHUNK))
+            f.par_chunks_mut(chunk)
+                .zip(t.par_chunks_mut(chunk))
                 .enumerate()
-                .for_each(|(c, (f, t))| body(c * ATOM_CHUNK, f, t));
+                .for_each(|(c, (f, t))| body(c * chunk, f, t));
         } else {
-            f.par_chunks_mut(ATOM_CHUNK)
+            f.par_chunks_mut(chunk)
                 .enumerate()
-                .for_each(|(c, f)| body(c * ATOM_CHUNK, f, &mut []));
+                .for_each(|(c, f)| body(c * chunk, f, &mut []));
         }
     } else if torques {
         body(0, f, t);

@@ -307,7 +307,12 @@ impl NeighList {
             let trigger = 0.25 * self.skin * self.skin;
             let far = |(x, h): (&V3, &V3)| (x - h).norm_squared() > trigger;
             let moved = if crate::threads::split(atoms.len(), 4096) {
-                atoms.x.par_iter().zip(&self.xhold).any(far)
+                let chunk = crate::threads::chunk_len(atoms.len(), 4096);
+                atoms
+                    .x
+                    .par_chunks(chunk)
+                    .zip(self.xhold.par_chunks(chunk))
+                    .any(|(x, h)| x.iter().zip(h).any(far))
             } else {
                 atoms.x.iter().zip(&self.xhold).any(far)
             };

@@ -346,12 +346,13 @@ fn check_stable(sim: &Sim) -> Result<()> {
     };
     // the first bad atom: chunks scanned in parallel, the lowest index kept (rayon's
     // `find_first` checks a shared flag at every item, which cost a tenth of a 2-thread step)
-    const CHUNK: usize = 4096;
-    let first = if crate::threads::split(a.len(), CHUNK) {
+    const MIN_CHUNK: usize = 4096;
+    let first = if crate::threads::split(a.len(), MIN_CHUNK) {
         use rayon::prelude::*;
-        (0..a.len().div_ceil(CHUNK))
+        let chunk = crate::threads::chunk_len(a.len(), MIN_CHUNK);
+        (0..a.len().div_ceil(chunk))
             .into_par_iter()
-            .filter_map(|c| (c * CHUNK..((c + 1) * CHUNK).min(a.len())).find(|&i| bad(i)))
+            .filter_map(|c| (c * chunk..((c + 1) * chunk).min(a.len())).find(|&i| bad(i)))
             .min()
     } else {
         (0..a.len()).find(|&i| bad(i))

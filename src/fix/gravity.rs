@@ -70,13 +70,14 @@ impl Gravity {
                 f.z += m * az;
             }
         };
-        const CHUNK: usize = 2048;
+        const MIN_CHUNK: usize = 2048;
         let f = &mut atoms.f;
-        if crate::threads::split(f.len(), CHUNK) {
+        if crate::threads::split(f.len(), MIN_CHUNK) {
+            let chunk = crate::threads::chunk_len(f.len(), MIN_CHUNK);
             use rayon::prelude::*;
-            f.par_chunks_mut(CHUNK)
+            f.par_chunks_mut(chunk)
                 .enumerate()
-                .for_each(|(c, f)| body(c * CHUNK, f));
+                .for_each(|(c, f)| body(c * chunk, f));
         } else {
             body(0, f);
         }

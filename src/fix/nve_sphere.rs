@@ -125,16 +125,17 @@ impl NveSphere {
                 }
             }
         };
-        const CHUNK: usize = 2048;
+        const MIN_CHUNK: usize = 2048;
         let n = atoms.v.len();
         let (x, v, w) = (&mut atoms.x, &mut atoms.v, &mut atoms.omega);
-        if crate::threads::split(n, CHUNK) {
+        if crate::threads::split(n, MIN_CHUNK) {
+            let chunk = crate::threads::chunk_len(n, MIN_CHUNK);
             use rayon::prelude::*;
-            x.par_chunks_mut(CHUNK)
-                .zip(v.par_chunks_mut(CHUNK))
-                .zip(w.par_chunks_mut(CHUNK))
+            x.par_chunks_mut(chunk)
+                .zip(v.par_chunks_mut(chunk))
+                .zip(w.par_chunks_mut(chunk))
                 .enumerate()
-                .for_each(|(c, ((x, v), w))| body(c * CHUNK, x, v, w));
+                .for_each(|(c, ((x, v), w))| body(c * chunk, x, v, w));
         } else {
             body(0, x, v, w);
         }

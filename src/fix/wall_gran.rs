@@ -264,31 +264,31 @@ impl WallGran {
         };
         // atom by atom, each independent: split in chunks across threads; the first atom
         // through the wall (lowest index) is the one reported
-        const CHUNK: usize = 1024;
         let n = atoms.len();
+        let chunk = crate::threads::chunk_len(n, 1024);
         let f = &mut atoms.f;
         let t = &mut atoms.torque;
         let mut hists: Vec<Option<&mut [f64]>> = match history {
-            Some(h) => h.chunks_mut(3 * CHUNK).map(Some).collect(),
-            None => (0..n.div_ceil(CHUNK)).map(|_| None).collect(),
+            Some(h) => h.chunks_mut(3 * chunk).map(Some).collect(),
+            None => (0..n.div_ceil(chunk)).map(|_| None).collect(),
         };
-        if crate::threads::split(n, CHUNK) {
+        if crate::threads::split(n, 1024) {
             use rayon::prelude::*;
-            f.par_chunks_mut(CHUNK)
-                .zip(t.par_chunks_mut(CHUNK))
+            f.par_chunks_mut(chunk)
+                .zip(t.par_chunks_mut(chunk))
                 .zip(hists.par_iter_mut())
                 .enumerate()
                 .filter_map(|(c, ((f, t), h))| {
-                    self.contacts(&ctx, c * CHUNK, f, t, h.as_deref_mut())
+                    self.contacts(&ctx, c * chunk, f, t, h.as_deref_mut())
                 })
                 .min_by_key(|c| c.index)
         } else {
-            f.chunks_mut(CHUNK)
-                .zip(t.chunks_mut(CHUNK))
+            f.chunks_mut(chunk)
+                .zip(t.chunks_mut(chunk))
                 .zip(hists.iter_mut())
                 .enumerate()
                 .filter_map(|(c, ((f, t), h))| {
-                    self.contacts(&ctx, c * CHUNK, f, t, h.as_deref_mut())
+                    self.contacts(&ctx, c * chunk, f, t, h.as_deref_mut())
                 })
                 .min_by_key(|c| c.index)
         }
