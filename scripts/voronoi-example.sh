@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The example figures of docs/analysis-voronoi.md, from a reduced run of the report's vibration:
+# The example figures of docs/analysis.md (Voronoi section), from a reduced run of the report's vibration:
 # the 10,000-bead pile of the report's pour (made by scripts/bench-vibrate.sh, or PILE) vibrated
 # 5 periods at T = 10 with amplitudes A = 1, 2, 3 (the report's deck in.vibrate with its wiggle,
 # dump period and run length changed), one snapshot per period; then
