@@ -18,6 +18,8 @@ pub struct Plan {
     pub pair_tangential: bool,
     /// keep per-pair shear history
     pub pair_history: bool,
+    /// the group of `fix freeze` (0: none): contacts with its beads take the other bead's mass
+    pub freeze_bit: u32,
     /// compute torques and integrate angular velocity
     pub rotation: bool,
     /// contacts read angular velocity: it is integrated, or some bead spins (its spin then stays
@@ -80,6 +82,12 @@ impl Plan {
             ));
         }
         for f in sim.fixes.values() {
+            if let FixKind::Freeze(_) = &f.kind {
+                notes.push(format!(
+                    "fix {} freeze: group {} held still; its contacts take the other bead's mass as effective mass",
+                    f.id, f.group
+                ));
+            }
             if let FixKind::WallGran(w) = &f.kind {
                 if w.frictionless() {
                     notes.push(format!(
@@ -117,6 +125,11 @@ impl Plan {
             pair_history,
             rotation,
             omega,
+            freeze_bit: sim
+                .fixes
+                .values()
+                .find(|f| matches!(f.kind, FixKind::Freeze(_)))
+                .map_or(0, |f| f.groupbit),
             skin: choose_skin(sim).0,
             notes,
         }

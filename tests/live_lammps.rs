@@ -280,3 +280,54 @@ fn fix_nve_keeps_spins_and_computes_dumped_torques_as_lammps() {
     }
     assert!(torque_seen, "the deck should make torques");
 }
+
+#[test]
+fn fix_freeze_floor_of_beads_as_lammps() {
+    // frozen beads hold still (zero force and torque under nve/sphere) and a contact with one
+    // takes the grain's mass as its effective mass; LAMMPS evaluates the pairs that cross the
+    // periodic sides twice (newton off, ghost atoms), which after 2,000 steps of a chaotic pile
+    // differs from sable's single evaluation in the last bits: 1e-9 of each column's scale
+    let deck = std::fs::read_to_string(root().join("tests/live/freeze.in")).unwrap();
+    let Some((l, s)) = both("freeze", &deck, &["data.freeze"]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let frames = |dir: &std::path::Path| {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .filter(|n| n.starts_with("freeze.") && n.ends_with(".dump"))
+            .collect();
+        names.sort();
+        names
+            .iter()
+            .flat_map(|n| sable::io::dump_read::read_custom(dir.join(n).to_str().unwrap()).unwrap())
+            .collect::<Vec<_>>()
+    };
+    let (fl, fs) = (frames(&l.dir), frames(&s.dir));
+    assert_eq!(fl.len(), 17, "frames 0..4000 every 250");
+    let cols = [
+        "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz", "fx", "fy", "fz",
+    ];
+    let d = compare_frames(&fl, &fs, &cols);
+    assert!(d.worst_rel < 1e-9, "{} ({})", d.worst_rel, d.where_);
+    // the floor (ids 1-36) never moved and carries no force; grains reached it
+    let first = fs[0].by_id().unwrap();
+    let mut touched = false;
+    for f in &fs {
+        let (kx, kz, kf) = (
+            f.col("x").unwrap(),
+            f.col("z").unwrap(),
+            f.col("fz").unwrap(),
+        );
+        for (id, r) in f.by_id().unwrap() {
+            if id <= 36 {
+                assert_eq!(r[kx], first[&id][kx], "frozen bead {id} moved");
+                assert_eq!(r[kf], 0.0, "frozen bead {id} has a force");
+            } else {
+                touched |= r[kz] < 1.0;
+            }
+        }
+    }
+    assert!(touched, "no grain reached the frozen floor");
+}

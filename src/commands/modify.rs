@@ -31,6 +31,21 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
             fix::nve_sphere::NveSphere::parse(&rest, sim.dimension).map_err(in_style)?,
         ),
         "nve" => FixKind::Nve(fix::nve_sphere::Nve::parse(&rest).map_err(in_style)?),
+        "freeze" => {
+            // LAMMPS: "More than one fix freeze" (the pair styles read one freeze group)
+            if let Some(other) = sim
+                .fixes
+                .values()
+                .find(|f| matches!(f.kind, FixKind::Freeze(_)) && f.id != id)
+            {
+                return Err(Diag::new(format!(
+                    "more than one fix freeze: fix {} already freezes group {} (the granular pair styles take one frozen group)",
+                    other.id, other.group
+                ))
+                .word(id));
+            }
+            FixKind::Freeze(fix::freeze::Freeze::parse(&rest).map_err(in_style)?)
+        }
         "gravity" => FixKind::Gravity(fix::gravity::Gravity::parse(&rest).map_err(in_style)?),
         "wall/gran" => {
             let w = fix::wall_gran::WallGran::parse(&rest, sim.pair.as_ref(), &header, sim.step)

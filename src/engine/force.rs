@@ -181,6 +181,8 @@ pub fn pair_compute(
             shift: &nl.shift,
             shift_vec: &nl.shift_vec,
             rotation: rot,
+            mask: &atoms.mask,
+            freeze_bit: plan.freeze_bit,
         };
         let mut hist_rest: &mut [[f64; 3]] = match nl.history.as_mut() {
             Some(h) => h.as_mut_slice(),

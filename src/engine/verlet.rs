@@ -180,6 +180,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     for f in sim.fixes.values_mut() {
         match &mut f.kind {
             FixKind::Gravity(g) => g.post_force(&mut sim.atoms, f.groupbit),
+            FixKind::Freeze(z) => z.post_force(&mut sim.atoms, f.groupbit),
             FixKind::WallGran(w) => {
                 let key = format!("fix:{}", f.id);
                 let atoms = &mut sim.atoms;

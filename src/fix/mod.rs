@@ -2,6 +2,7 @@
 //! LAMMPS's order (`Verlet::run`: initial_integrate, pre_exchange on rebuild steps, post_force,
 //! final_integrate).
 
+pub mod freeze;
 pub mod granular;
 pub mod gravity;
 pub mod nve_sphere;
@@ -16,6 +17,7 @@ use std::sync::OnceLock;
 pub enum FixKind {
     NveSphere(nve_sphere::NveSphere),
     Nve(nve_sphere::Nve),
+    Freeze(freeze::Freeze),
     Gravity(gravity::Gravity),
     WallGran(Box<wall_gran::WallGran>),
     Pour(Box<pour::PourFix>),
@@ -63,6 +65,11 @@ pub fn styles() -> &'static IndexMap<&'static str, FixSpec> {
                 name: "nve",
                 summary: "velocity-Verlet for position and velocity (angular velocity kept as it is)",
                 usage: "fix ID group nve",
+            },
+            FixSpec {
+                name: "freeze",
+                summary: "beads held still: zero force and torque; contacts with them use the other bead's mass",
+                usage: "fix ID group freeze",
             },
             FixSpec {
                 name: "gravity",
@@ -157,7 +164,6 @@ pub const NOT_YET: &[&str] = &[
     "ffl",
     "filter/corotate",
     "flow/gauss",
-    "freeze",
     "gcmc",
     "gjf",
     "gld",

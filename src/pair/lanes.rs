@@ -40,6 +40,10 @@ pub struct Contacts<'a> {
     pub shift_vec: &'a [[f64; 3]; 27],
     /// omega is read (else taken as zero, as LAMMPS's omega is without `nve/sphere`)
     pub rotation: bool,
+    /// per-atom group bits, and the group of `fix freeze` (0 for none): a contact with a frozen
+    /// bead takes the other bead's mass as its effective mass (LAMMPS `freeze_group_bit`)
+    pub mask: &'a [u32],
+    pub freeze_bit: u32,
 }
 
 impl Contacts<'_> {
@@ -61,6 +65,22 @@ impl Contacts<'_> {
         )
     }
 
+    /// LAMMPS's effective mass of a pair: `mi mj / (mi + mj)`, or the other bead's mass when
+    /// one is frozen (j's test last, as LAMMPS: with both frozen it is `mi`).
+    #[inline(always)]
+    pub fn meff(&self, i: usize, j: usize, mi: f64, mj: f64) -> f64 {
+        let mut meff = mi * mj / (mi + mj);
+        if self.freeze_bit != 0 {
+            if self.mask[i] & self.freeze_bit != 0 {
+                meff = mj;
+            }
+            if self.mask[j] & self.freeze_bit != 0 {
+                meff = mi;
+            }
+        }
+        meff
+    }
+
     /// The two bodies of listed pair `k` for the scalar kernels.
     pub fn bodies(&self, k: usize) -> Bodies {
         let (i, j, del) = self.del(k);
@@ -80,7 +100,7 @@ impl Contacts<'_> {
             vj: [vj.x, vj.y, vj.z],
             omegai: [wi.x, wi.y, wi.z],
             omegaj: [wj.x, wj.y, wj.z],
-            meff: mi * mj / (mi + mj),
+            meff: self.meff(i, j, mi, mj),
         }
     }
 }
@@ -259,7 +279,7 @@ fn evaluate_generic(
                 vr: [vi.x - vj.x, vi.y - vj.y, vi.z - vj.z],
                 wi: [wi.x, wi.y, wi.z],
                 wj: [wj.x, wj.y, wj.z],
-                meff: mi * mj / (mi + mj),
+                meff: ctx.meff(i, j, mi, mj),
                 shear,
             }
         }
@@ -485,7 +505,9 @@ mod tests {
                 _ => [0.05 * rnd(), 0.05 * rnd(), -0.05 * rnd()],
             })
             .collect();
-        for rotation in [true, false] {
+        // some beads frozen (group bit 2): their contacts take the other bead's mass
+        let mask: Vec<u32> = (0..2 * n).map(|i| if i % 7 == 3 { 3 } else { 1 }).collect();
+        for (rotation, freeze_bit) in [(true, 0), (false, 0), (true, 2)] {
             let ctx = Contacts {
                 x: &x,
                 v: &v,
@@ -497,6 +519,8 @@ mod tests {
                 shift: &shift,
                 shift_vec: &shift_vec,
                 rotation,
+                mask: &mask,
+                freeze_bit,
             };
             let ks: Vec<u32> = (0..n as u32).collect();
             for law in [

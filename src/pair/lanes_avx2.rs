@@ -74,6 +74,9 @@ struct Lane {
     radj: f64,
     mi: f64,
     mj: f64,
+    /// i, j frozen (`fix freeze`): all ones or zero, as a blend mask
+    frozen_i: i64,
+    frozen_j: i64,
 }
 
 /// The contacts `ks` of the chunk starting at `base` (see `lanes::evaluate`).
@@ -149,6 +152,8 @@ pub unsafe fn history(
                 radj,
                 mi: *ctx.rmass.get_unchecked(i),
                 mj: *ctx.rmass.get_unchecked(j),
+                frozen_i: -((*ctx.mask.get_unchecked(i) & ctx.freeze_bit != 0) as i64),
+                frozen_j: -((*ctx.mask.get_unchecked(j) & ctx.freeze_bit != 0) as i64),
             }
         };
         let ls = [lane(0), lane(1), lane(2), lane(3)];
@@ -166,7 +171,24 @@ pub unsafe fn history(
             _mm256_add_pd(_mm256_mul_pd(delx, delx), _mm256_mul_pd(dely, dely)),
             _mm256_mul_pd(delz, delz),
         );
-        let meff = _mm256_div_pd(_mm256_mul_pd(mi, mj), _mm256_add_pd(mi, mj));
+        let mut meff = _mm256_div_pd(_mm256_mul_pd(mi, mj), _mm256_add_pd(mi, mj));
+        if ctx.freeze_bit != 0 {
+            // a frozen bead: the other's mass (j's test last, as LAMMPS)
+            let fi = _mm256_castsi256_pd(_mm256_set_epi64x(
+                ls[3].frozen_i,
+                ls[2].frozen_i,
+                ls[1].frozen_i,
+                ls[0].frozen_i,
+            ));
+            let fj = _mm256_castsi256_pd(_mm256_set_epi64x(
+                ls[3].frozen_j,
+                ls[2].frozen_j,
+                ls[1].frozen_j,
+                ls[0].frozen_j,
+            ));
+            meff = _mm256_blendv_pd(meff, mj, fi);
+            meff = _mm256_blendv_pd(meff, mi, fj);
+        }
         let r = _mm256_sqrt_pd(rsq);
         let rinv = _mm256_div_pd(one, r);
         let rsqinv = _mm256_div_pd(one, rsq);
