@@ -331,3 +331,47 @@ fn fix_freeze_floor_of_beads_as_lammps() {
     }
     assert!(touched, "no grain reached the frozen floor");
 }
+
+#[test]
+fn neigh_modify_exclude_type_and_group_as_lammps() {
+    let text = std::fs::read_to_string(root().join("tests/live/exclude.in")).unwrap();
+    for (name, rule) in [
+        ("exclude-type", "exclude type 1 2"),
+        ("exclude-group", "exclude group two one"),
+    ] {
+        let deck = text.replace("EXCLUDE", rule);
+        let Some((l, s)) = both(name, &deck, &["data.collide"]) else {
+            return;
+        };
+        assert!(
+            l.ok && s.ok,
+            "{rule}: {}\n{}\n{}",
+            l.stderr,
+            s.stdout,
+            s.stderr
+        );
+        let mut names: Vec<String> = std::fs::read_dir(&l.dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .filter(|n| n.starts_with("exclude.") && n.ends_with(".dump"))
+            .collect();
+        names.sort();
+        assert_eq!(names.len(), 11, "{names:?}");
+        for n in &names {
+            let a = std::fs::read_to_string(l.dir.join(n)).unwrap();
+            let b = std::fs::read_to_string(s.dir.join(n))
+                .unwrap_or_else(|_| panic!("sable wrote no {n}"));
+            assert_eq!(b, a, "{rule}: {n}");
+        }
+        // they went through each other: bead 1 (from the left) ends right of bead 2, moving on
+        let last =
+            sable::io::dump_read::read_custom(s.dir.join("exclude.2000.dump").to_str().unwrap())
+                .unwrap();
+        let rows = last[0].by_id().unwrap();
+        let kx = last[0].col("x").unwrap();
+        assert!(
+            rows[&1][kx] > rows[&2][kx] + 0.85,
+            "{rule}: the beads did not pass through"
+        );
+    }
+}

@@ -120,6 +120,17 @@ impl<'a> Args<'a> {
         Ok(v)
     }
 
+    /// An integer in `lo..=hi`.
+    pub fn int_range(&self, i: usize, lo: i64, hi: i64, what: &str) -> Result<i64> {
+        let v = self.int(i, what)?;
+        if v < lo || v > hi {
+            return Err(
+                Diag::new(format!("expected {what} from {lo} to {hi}")).word(self.word(i, what)?)
+            );
+        }
+        Ok(v)
+    }
+
     /// `yes`/`no`
     pub fn yes_no(&self, i: usize, what: &str) -> Result<bool> {
         match self.word(i, what)? {

@@ -88,7 +88,42 @@ pub fn neigh_modify(sim: &mut Sim, a: &Args) -> Result<()> {
                 a.yes_no(k + 1, "cluster")?;
                 k += 2;
             }
-            w @ ("exclude" | "include" | "collection/type" | "collection/interval") => {
+            "exclude" => {
+                use crate::engine::neighbor::Exclude;
+                match a.word(k + 1, "type, group, molecule/intra, molecule/inter or none")? {
+                    "type" => {
+                        let ntypes = sim.ntypes as i64;
+                        let m = a.int_range(k + 2, 1, ntypes, "an atom type")? as i32;
+                        let n = a.int_range(k + 3, 1, ntypes, "an atom type")? as i32;
+                        s.exclude.push(Exclude::Type(m, n));
+                        k += 4;
+                    }
+                    "group" => {
+                        let g1 = a.word(k + 2, "a group ID")?.to_string();
+                        let g2 = a.word(k + 3, "a group ID")?.to_string();
+                        let (b1, b2) = (sim.groups.require(&g1)?, sim.groups.require(&g2)?);
+                        s.exclude.push(Exclude::Group(b1, b2));
+                        k += 4;
+                    }
+                    "none" => {
+                        s.exclude.clear();
+                        k += 2;
+                    }
+                    w @ ("molecule/intra" | "molecule/inter") => {
+                        return Err(Diag::new(
+                            "sable's atoms have no molecule IDs (atom_style sphere): expected type, group or none",
+                        )
+                        .word(w))
+                    }
+                    _ => {
+                        return Err(a.unknown_keyword(
+                            k + 1,
+                            &["type", "group", "molecule/intra", "molecule/inter", "none"],
+                        ))
+                    }
+                }
+            }
+            w @ ("include" | "collection/type" | "collection/interval") => {
                 return Err(
                     Diag::new("sable does not support this neigh_modify keyword yet").word(w),
                 )

@@ -82,6 +82,28 @@ pub struct NeighSettings {
     pub every: i64,
     pub check: bool,
     pub once: bool,
+    /// `neigh_modify exclude`: pairs left out of the list
+    pub exclude: Vec<Exclude>,
+}
+
+/// One `neigh_modify exclude` rule (doc `neigh_modify.rst`): the pairs it matches are never
+/// listed, so they never interact.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Exclude {
+    /// `exclude type M N`: an atom of type M with one of type N (either order)
+    Type(i32, i32),
+    /// `exclude group G1 G2`: an atom of G1 with one of G2 (either order), as group bits
+    Group(u32, u32),
+}
+
+impl Exclude {
+    #[inline]
+    fn matches(&self, ti: i32, tj: i32, mi: u32, mj: u32) -> bool {
+        match *self {
+            Exclude::Type(a, b) => (ti == a && tj == b) || (ti == b && tj == a),
+            Exclude::Group(a, b) => (mi & a != 0 && mj & b != 0) || (mi & b != 0 && mj & a != 0),
+        }
+    }
 }
 
 impl Default for NeighSettings {
@@ -93,6 +115,7 @@ impl Default for NeighSettings {
             every: 1,
             check: true,
             once: false,
+            exclude: Vec::new(),
         }
     }
 }
@@ -333,6 +356,7 @@ impl NeighList {
         domain: &Domain,
         skin: f64,
         with_history: bool,
+        exclude: &[Exclude],
     ) -> Result<()> {
         let n = atoms.len();
         let rmax = atoms.radius.iter().copied().fold(0.0, f64::max);
@@ -472,6 +496,21 @@ impl NeighList {
                     row::<true>(&grid, &ctx, i, &mut js, &mut sh, &mut len);
                 } else {
                     row::<false>(&grid, &ctx, i, &mut js, &mut sh, &mut len);
+                }
+                if !exclude.is_empty() {
+                    // neigh_modify exclude: drop the row's excluded pairs, keeping the order
+                    let (ti, mi) = (atoms.type_[i], atoms.mask[i]);
+                    let mut kept = before;
+                    for m in before..len {
+                        let j = js[m] as usize;
+                        let (tj, mj) = (atoms.type_[j], atoms.mask[j]);
+                        if !exclude.iter().any(|e| e.matches(ti, tj, mi, mj)) {
+                            js[kept] = js[m];
+                            sh[kept] = sh[m];
+                            kept += 1;
+                        }
+                    }
+                    len = kept;
                 }
                 cnt.push((len - before) as u32);
             }
@@ -718,7 +757,7 @@ mod tests {
         }
         let mut a = atoms(&pos);
         let mut nl = NeighList::default();
-        nl.build(&a, &d, 0.2, true).unwrap();
+        nl.build(&a, &d, 0.2, true, &[]).unwrap();
         let mut got: Vec<(i64, i64)> = (0..a.len())
             .flat_map(|i| {
                 let nl = &nl;
@@ -744,7 +783,7 @@ mod tests {
         }
         let perm: Vec<usize> = (0..a.len()).rev().collect();
         a.permute(&perm);
-        nl.build(&a, &d, 0.2, true).unwrap();
+        nl.build(&a, &d, 0.2, true, &[]).unwrap();
         let h = nl.history.as_ref().unwrap();
         for i in 0..a.len() {
             for k in nl.offsets[i] as usize..nl.offsets[i + 1] as usize {
@@ -760,7 +799,7 @@ mod tests {
         let d = Domain::new([0.0; 3], [2.0; 3], b);
         let a = atoms(&[[0.5, 0.5, 0.5]]);
         let mut nl = NeighList::default();
-        assert!(nl.build(&a, &d, 0.2, false).is_err());
+        assert!(nl.build(&a, &d, 0.2, false, &[]).is_err());
     }
 
     /// The build as it was before the binned stencils (the reference the list must equal).
@@ -1091,7 +1130,7 @@ mod tests {
         let mut old = NeighList::default();
         let mut rng = Rng(99);
         for step in 0..4 {
-            new.build(&a, d, skin, true).unwrap();
+            new.build(&a, d, skin, true, &[]).unwrap();
             reference_build(&mut old, &a, d, skin, true).unwrap();
             assert_same(&new, &old, &format!("{what}, step {step}"));
             assert!(!new.j.is_empty(), "{what}: no pairs");

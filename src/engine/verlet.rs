@@ -140,8 +140,13 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
     let t1 = Instant::now();
     sim.timers.comm += (t1 - t).as_secs_f64();
     let domain = sim.domain.as_ref().unwrap();
-    sim.neigh
-        .build(&sim.atoms, domain, plan.skin, plan.pair_history)?;
+    sim.neigh.build(
+        &sim.atoms,
+        domain,
+        plan.skin,
+        plan.pair_history,
+        &sim.neigh_settings.exclude,
+    )?;
     sim.timers.neigh += t1.elapsed().as_secs_f64();
     Ok(())
 }
