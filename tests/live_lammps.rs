@@ -339,7 +339,8 @@ fn neigh_modify_exclude_type_and_group_as_lammps() {
         ("exclude-type", "exclude type 1 2"),
         ("exclude-group", "exclude group two one"),
     ] {
-        let deck = text.replace("EXCLUDE", rule);
+        assert!(text.contains("exclude type 1 2"));
+        let deck = text.replace("exclude type 1 2", rule);
         let Some((l, s)) = both(name, &deck, &["data.collide"]) else {
             return;
         };
