@@ -329,24 +329,6 @@ fn msd_bad_input_names_file_and_line() {
     assert!(!ok && se.contains("no file matches"), "{se}");
 }
 
-/// LAMMPS, or None (skip) when it cannot be installed outside CI (as tests/live_lammps.rs).
-fn lammps() -> Option<std::path::PathBuf> {
-    let ok = Command::new(root().join("scripts/install-lammps.sh"))
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if ok {
-        return Some(root().join("scripts/lmp"));
-    }
-    if std::env::var("CI").as_deref() == Ok("true") {
-        panic!(
-            "LAMMPS is needed for this test and could not be installed (scripts/install-lammps.sh)"
-        );
-    }
-    eprintln!("LAMMPS not available: test skipped");
-    None
-}
-
 /// The whole group's <dqm²> from LAMMPS's own dump equals LAMMPS's `compute msd` on the same run
 /// (tests/analyze/in.msd: 300 beads on a vibrated floor, crossing the periodic sides; dump every
 /// 100 steps with ix iy iz, printed with %.17g; compute msd printed with %.16g by fix ave/time).

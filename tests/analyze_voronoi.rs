@@ -183,24 +183,6 @@ fn lattice_through_the_command() {
     assert!(w < 1e-12, "moved beads: worst relative error {w:e}");
 }
 
-/// The LAMMPS wrapper, or None (skip) when LAMMPS cannot be installed outside CI.
-fn lammps() -> Option<std::path::PathBuf> {
-    let ok = Command::new(root().join("scripts/install-lammps.sh"))
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if ok {
-        return Some(root().join("scripts/lmp"));
-    }
-    if std::env::var("CI").as_deref() == Ok("true") {
-        panic!(
-            "LAMMPS is needed for this test and could not be installed (scripts/install-lammps.sh)"
-        );
-    }
-    eprintln!("LAMMPS not available: test skipped");
-    None
-}
-
 /// 300 random beads in a box periodic in x and y; z bounded by the box (fixed, or shrink-wrapped
 /// as the report's `p p fm`). The ghost cutoff (4 D) covers every cell.
 fn deck(zb: &str) -> String {

@@ -6,24 +6,6 @@ mod common;
 use common::*;
 use std::process::Command;
 
-/// The LAMMPS wrapper, or None (skip) when LAMMPS cannot be installed outside CI.
-fn lammps() -> Option<std::path::PathBuf> {
-    let ok = Command::new(root().join("scripts/install-lammps.sh"))
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if ok {
-        return Some(root().join("scripts/lmp"));
-    }
-    if std::env::var("CI").as_deref() == Ok("true") {
-        panic!(
-            "LAMMPS is needed for this test and could not be installed (scripts/install-lammps.sh)"
-        );
-    }
-    eprintln!("LAMMPS not available: test skipped");
-    None
-}
-
 /// Run `deck` (text) with files in a fresh folder, through LAMMPS and through sable.
 fn both(name: &str, deck: &str, files: &[&str]) -> Option<(Run, Run)> {
     let lmp = lammps()?;

@@ -629,24 +629,6 @@ fn command_line_stdout_o_and_check() {
 // ---------------------------------------------------------------------------------------------
 // (d) translated decks run on LAMMPS
 
-/// The LAMMPS wrapper, or None (skip) when LAMMPS cannot be installed outside CI.
-fn lammps() -> Option<PathBuf> {
-    let ok = Command::new(root().join("scripts/install-lammps.sh"))
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
-    if ok {
-        return Some(root().join("scripts/lmp"));
-    }
-    if std::env::var("CI").as_deref() == Ok("true") {
-        panic!(
-            "LAMMPS is needed for this test and could not be installed (scripts/install-lammps.sh)"
-        );
-    }
-    eprintln!("LAMMPS not available: test skipped");
-    None
-}
-
 /// Every `run N` becomes `run 10` (`run N upto`: 10 steps past the current one).
 fn shorten(deck: &str) -> String {
     let mut step = 0i64;

@@ -8,24 +8,12 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "bench"))
+from common import SECTIONS, read_env, secs  # noqa: E402
+
 WORK = sys.argv[1]
-SECTIONS = ["Pair", "Neigh", "Comm", "Output", "Modify", "Other"]
 TARGET_RATIO = 1.5
 ROOM = 0.5  # "room to spare": peak RSS of the largest pile under this share of the memory
-
-
-def read_env(path):
-    env = {}
-    for line in open(path):
-        if "=" in line:
-            k, v = line.rstrip("\n").split("=", 1)
-            env[k] = v
-    return env
-
-
-def secs(t):
-    p = [float(x) for x in t.split(":")]
-    return p[-1] + 60 * p[-2] + (3600 * p[-3] if len(p) > 2 else 0)
 
 
 def parse_log(path):

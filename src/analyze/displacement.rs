@@ -13,6 +13,8 @@
 
 use super::frames::{self, fmt_g, layer_of, Args, Clock, Frames, Layers};
 use super::plot::{self, num, Figure, Kind, Series};
+/// ln Γ (the Voronoi gamma fits' own), for eq. 5.9
+pub use crate::analyze::voronoi::gamma::ln_gamma;
 use crate::error::{Diag, Result};
 
 pub const HELP: &str = "usage: sable analyze displacement [options] DUMP...
@@ -58,32 +60,6 @@ const VALUED: &[&str] = &[
     "--out",
 ];
 const FLAGS: &[&str] = &["--no-plots", "--pool"];
-
-/// ln Γ(x), x > 0 (Lanczos, g = 7, 9 terms: 1e-15 relative).
-pub fn ln_gamma(x: f64) -> f64 {
-    const C: [f64; 9] = [
-        0.999_999_999_999_809_9,
-        676.520_368_121_885_1,
-        -1_259.139_216_722_402_8,
-        771.323_428_777_653_1,
-        -176.615_029_162_140_6,
-        12.507_343_278_686_905,
-        -0.138_571_095_265_720_12,
-        9.984_369_578_019_572e-6,
-        1.505_632_735_149_311_6e-7,
-    ];
-    if x < 0.5 {
-        let pi = std::f64::consts::PI;
-        return (pi / (pi * x).sin()).ln() - ln_gamma(1.0 - x);
-    }
-    let x = x - 1.0;
-    let mut a = C[0];
-    let t = x + 7.5;
-    for (i, c) in C.iter().enumerate().skip(1) {
-        a += c / (x + i as f64);
-    }
-    0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + a.ln()
-}
 
 /// A fitted Gaussian.
 #[derive(Clone, Copy, Debug)]
@@ -261,14 +237,7 @@ pub fn histogram(x: &[f64], bins: usize, lo: f64, hi: f64) -> Vec<(f64, f64)> {
 }
 
 pub fn main(args: &[String]) -> i32 {
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        print!("{HELP}");
-        return 0;
-    }
-    match run(args) {
-        Ok(()) => 0,
-        Err(e) => frames::fail("displacement", e),
-    }
+    frames::entry("displacement", HELP, args, run)
 }
 
 /// The (origin, end) frame pairs of the interval options.
@@ -558,14 +527,7 @@ const TVALUED: &[&str] = &[
 ];
 
 pub fn trajectory_main(args: &[String]) -> i32 {
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        print!("{HELP}");
-        return 0;
-    }
-    match trajectory(args) {
-        Ok(()) => 0,
-        Err(e) => frames::fail("trajectory", e),
-    }
+    frames::entry("trajectory", HELP, args, trajectory)
 }
 
 fn trajectory(args: &[String]) -> Result<()> {

@@ -637,6 +637,19 @@ pub fn layer_of(z: f64, floor: f64, diameter: f64) -> i64 {
 }
 
 /// Print a diagnostic and give the exit status of bad input.
+/// The entry point of an analysis: `--help` prints `help`, else `run`, an error is reported as
+/// [`fail`] does.
+pub fn entry(who: &str, help: &str, args: &[String], run: fn(&[String]) -> Result<()>) -> i32 {
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        print!("{help}");
+        return 0;
+    }
+    match run(args) {
+        Ok(()) => 0,
+        Err(e) => fail(who, e),
+    }
+}
+
 pub fn fail(who: &str, e: Diag) -> i32 {
     eprintln!("sable analyze {who}: {e}");
     1

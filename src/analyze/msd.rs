@@ -479,14 +479,7 @@ fn layer_name(l: Option<i64>) -> String {
 
 /// Entry point: `sable analyze msd ...`.
 pub fn main(args: &[String]) -> i32 {
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        print!("{HELP}");
-        return 0;
-    }
-    match run(args) {
-        Ok(()) => 0,
-        Err(e) => frames::fail("msd", e),
-    }
+    frames::entry("msd", HELP, args, run)
 }
 
 struct RunResult {

@@ -188,14 +188,7 @@ struct RunPhi {
 }
 
 pub fn main(args: &[String]) -> i32 {
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        print!("{HELP}");
-        return 0;
-    }
-    match run(args) {
-        Ok(()) => 0,
-        Err(e) => frames::fail("phi", e),
-    }
+    frames::entry("phi", HELP, args, run)
 }
 
 /// Per-frame profiles of a run on one slice grid.

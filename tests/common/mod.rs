@@ -173,3 +173,22 @@ pub fn assert_same_text(a: &str, b: &str, what: &str, name_a: &str, name_b: &str
         );
     }
 }
+
+/// The LAMMPS wrapper (scripts/lmp, installed by scripts/install-lammps.sh when missing), or
+/// None (skip) when LAMMPS cannot be installed outside CI; under CI=true the test fails instead.
+pub fn lammps() -> Option<PathBuf> {
+    let ok = Command::new(root().join("scripts/install-lammps.sh"))
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if ok {
+        return Some(root().join("scripts/lmp"));
+    }
+    if std::env::var("CI").as_deref() == Ok("true") {
+        panic!(
+            "LAMMPS is needed for this test and could not be installed (scripts/install-lammps.sh)"
+        );
+    }
+    eprintln!("LAMMPS not available: test skipped");
+    None
+}
