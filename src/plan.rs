@@ -26,6 +26,15 @@ pub struct Plan {
     /// as it is, as under LAMMPS's `fix nve`, and still enters the contact velocity)
     pub omega: bool,
     pub skin: f64,
+    /// `pair lubricate` (alone or in a hybrid), None without it or when its settings are
+    /// refused (the run's checks then give the error)
+    pub lubricate: Option<crate::pair::lubricate::LubPlan>,
+    /// pairs left out of the granular list: `neigh_modify exclude`, and in a plain hybrid the
+    /// type pairs assigned to another sub-style
+    pub gran_exclude: Vec<crate::engine::neighbor::Exclude>,
+    /// pairs left out of the lubrication list: `neigh_modify exclude` and the type pairs
+    /// lubricate is not assigned to
+    pub lub_exclude: Vec<crate::engine::neighbor::Exclude>,
     /// what is computed and what is left out, and why
     pub notes: Vec<String>,
 }
@@ -119,7 +128,74 @@ impl Plan {
                 }
             }
         }
+        let lubricate = crate::pair::lubricate::plan(sim).ok().flatten();
+        let mut gran_exclude = sim.neigh_settings.exclude.clone();
+        let mut lub_exclude = sim.neigh_settings.exclude.clone();
+        let nt = sim.ntypes;
+        if let (Some(_), Some(g)) = (&sim.pair_hybrid, &sim.pair) {
+            for i in 1..=nt {
+                for j in i..=nt {
+                    if !g
+                        .coeff_set
+                        .get(i)
+                        .and_then(|r| r.get(j))
+                        .copied()
+                        .unwrap_or(false)
+                    {
+                        gran_exclude
+                            .push(crate::engine::neighbor::Exclude::Type(i as i32, j as i32));
+                    }
+                }
+            }
+        }
+        if let Some(lp) = &lubricate {
+            for i in 1..=nt {
+                for j in i..=nt {
+                    if !lp.on[(i - 1) * nt + j - 1] {
+                        lub_exclude
+                            .push(crate::engine::neighbor::Exclude::Type(i as i32, j as i32));
+                    }
+                }
+            }
+            let l = sim.lubricate.as_ref().unwrap();
+            let (vol, what) = crate::pair::lubricate::fluid_volume(sim, sim.step);
+            let vol_p =
+                sim.atoms.len() as f64 * (4.0 / 3.0) * std::f64::consts::PI * lp.rad.powi(3);
+            let phi = if vol > 0.0 { vol_p / vol } else { 0.0 };
+            let (r0, rt0) = l.isotropic(lp.rad, phi);
+            notes.push(format!(
+                "pair lubricate: mu {}, bead radius {}, pair terms {} (cutinner/cutoff per type pair), {}",
+                l.mu,
+                lp.rad,
+                if !l.flag_hi {
+                    "off".to_string()
+                } else if l.flaglog {
+                    "squeeze 1/h + log, shear and pump (flaglog 1)".to_string()
+                } else {
+                    "squeeze 1/h only (flaglog 0)".to_string()
+                },
+                if l.flagfld {
+                    format!(
+                        "isotropic FLD drag R0 = {}, RT0 = {} at volume fraction {phi:.4} ({} beads in {what}, volume {}{}), fluid {}",
+                        g6(r0),
+                        g6(rt0),
+                        sim.atoms.len(),
+                        g6(vol),
+                        if l.flag_vf { "" } else { "; flagVF 0: correction off" },
+                        match &l.frame {
+                            crate::pair::lubricate::FluidFrame::Lab => "at rest in the lab frame (as LAMMPS)".to_string(),
+                            crate::pair::lubricate::FluidFrame::Wall(id) => format!("moving with the wall of fix {id}"),
+                        }
+                    )
+                } else {
+                    "no isotropic FLD terms (flagfld 0)".to_string()
+                }
+            ));
+        }
         Plan {
+            lubricate,
+            gran_exclude,
+            lub_exclude,
             pair,
             pair_tangential,
             pair_history,
@@ -191,4 +267,9 @@ pub fn choose_skin(sim: &Sim) -> (f64, Option<String>) {
     } else {
         (default, None)
     }
+}
+
+/// `%.6g`, for the notes
+fn g6(v: f64) -> String {
+    crate::input::expr::c_format("%.6g", v).unwrap_or_default()
 }

@@ -56,7 +56,14 @@ pub struct Sim {
     pub natoms: u64,
     pub groups: Groups,
     pub regions: IndexMap<String, Region>,
+    /// the granular pair style (alone, or a sub-style of a hybrid)
     pub pair: Option<Pair>,
+    /// `pair_style lubricate` (alone, or a sub-style of a hybrid)
+    pub lubricate: Option<crate::pair::lubricate::Lubricate>,
+    /// `pair_style hybrid` / `hybrid/overlay`: its sub-styles
+    pub pair_hybrid: Option<crate::pair::Hybrid>,
+    /// the list of the lubricated pairs (cutoff + skin), rebuilt with the granular one
+    pub neigh_lub: NeighList,
     pub neigh_settings: NeighSettings,
     pub neigh: NeighList,
     /// `atom_modify sort` and the sort schedule (LAMMPS `Atom::sort`)
@@ -126,6 +133,9 @@ impl Sim {
             groups: Groups::default(),
             regions: IndexMap::new(),
             pair: None,
+            lubricate: None,
+            pair_hybrid: None,
+            neigh_lub: NeighList::default(),
             neigh_settings: NeighSettings::default(),
             neigh: NeighList::default(),
             sort: AtomSort::default(),

@@ -358,3 +358,86 @@ fn neigh_modify_exclude_type_and_group_as_lammps() {
         );
     }
 }
+
+#[test]
+fn pair_lubricate_forces_and_torques_as_lammps() {
+    // 64 beads with random velocities and spins (tests/live/data.lub), at gaps from overlap to
+    // beyond the cutoff, across the periodic sides: lubricate alone with each of its flags, with
+    // per-type cutoffs, and under hybrid and hybrid/overlay with gran/hooke/history. sable sums
+    // the pairs in another order than LAMMPS (and evaluates each pair once where LAMMPS, with
+    // newton off, evaluates the pairs across periodic sides twice): the forces and torques agree
+    // to 1e-9 of each column's largest value, at step 0 and after 40 steps
+    let deck = std::fs::read_to_string(root().join("tests/live/lubricate.in")).unwrap();
+    let cases: [(&str, &str, &str); 7] = [
+        ("log-fld", "lubricate 1.5 1 1 1.01 1.5", "* *"),
+        ("nolog", "lubricate 2.0 0 1 1.05 1.6", "* *"),
+        (
+            "nofld",
+            "lubricate 2.0 1 0 1.05 1.6",
+            "1 1 1.02 1.4\npair_coeff 2 2 1.1 1.8",
+        ),
+        ("fld-only-novf", "lubricate 2.0 0 1 1.05 1.6 0 0", "* *"),
+        ("hi-vf", "lubricate 0.7 1 1 1.03 1.45 1 1", "* *"),
+        (
+            "overlay",
+            "hybrid/overlay gran/hooke/history 2000 NULL 50 NULL 0.5 1 lubricate 1.5 1 1 1.01 1.5",
+            "* * gran/hooke/history\npair_coeff 1 1 lubricate",
+        ),
+        (
+            "hybrid",
+            "hybrid gran/hooke/history 2000 NULL 50 NULL 0.5 1 lubricate 1.5 1 1 1.01 1.5",
+            "* * gran/hooke/history\npair_coeff 1 1 lubricate",
+        ),
+    ];
+    for (name, style, coeff) in cases {
+        let d = deck
+            .replace(
+                "pair_style      lubricate 1.5 1 1 1.01 1.5",
+                &format!("pair_style {style}"),
+            )
+            .replace("pair_coeff      * *", &format!("pair_coeff {coeff}"));
+        assert!(
+            d.contains(style),
+            "{name}: the deck's pair_style line changed"
+        );
+        let Some((l, s)) = both(&format!("lub-{name}"), &d, &["data.lub"]) else {
+            return;
+        };
+        assert!(
+            l.ok && s.ok,
+            "{name}: {}\n{}\n{}",
+            l.stderr,
+            s.stdout,
+            s.stderr
+        );
+        let frames = |dir: &std::path::Path| {
+            (0..=40)
+                .step_by(10)
+                .map(|k| {
+                    sable::io::dump_read::read_custom(
+                        dir.join(format!("lub.{k}.dump")).to_str().unwrap(),
+                    )
+                    .unwrap()
+                    .remove(0)
+                })
+                .collect::<Vec<_>>()
+        };
+        let (fl, fs) = (frames(&l.dir), frames(&s.dir));
+        let cols = [
+            "x", "vx", "vz", "omegay", "fx", "fy", "fz", "tqx", "tqy", "tqz",
+        ];
+        let diff = compare_frames(&fl, &fs, &cols);
+        assert!(
+            diff.worst_rel < 1e-9,
+            "{name}: {} ({})",
+            diff.worst_rel,
+            diff.where_
+        );
+        // the forces are not trivial: lubrication changed them from the start
+        let f0 = fs[0].col("fx").unwrap();
+        assert!(
+            fs[0].rows.iter().any(|r| r[f0].abs() > 1e-3),
+            "{name}: no force at step 0"
+        );
+    }
+}

@@ -54,6 +54,14 @@ impl<'a> Args<'a> {
             ..*self
         }
     }
+    /// Words `k..end`.
+    pub fn slice(&self, k: usize, end: usize) -> Args<'a> {
+        let end = end.min(self.w.len());
+        Args {
+            w: &self.w[k.min(end)..end],
+            ..*self
+        }
+    }
     pub fn has(&self, i: usize) -> bool {
         i < self.w.len()
     }

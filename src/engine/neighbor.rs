@@ -197,6 +197,8 @@ struct PairCtx<'a> {
     /// outside the box)
     per_pair: [bool; 3],
     shift_vec: &'a [[f64; 3]; 27],
+    /// the list's fixed cutoff, None for a size list
+    fixed: Option<f64>,
 }
 
 /// The pairs (j > i) of atom i, appended at `js[*len..]`, `sh[*len..]` (the vectors are grown
@@ -265,7 +267,11 @@ fn row<const PER_PAIR: bool>(
                         [d0, d1, d2] = del;
                     }
                     let rsq = d0 * d0 + d1 * d1 + d2 * d2;
-                    let cutij = ri + p[3] + c.skin;
+                    // a size list (granular: r_i + r_j) or a fixed cutoff (lubricate)
+                    let cutij = match c.fixed {
+                        None => ri + p[3] + c.skin,
+                        Some(cf) => cf + c.skin,
+                    };
                     if (jj > iu) & (rsq <= cutij * cutij) {
                         js[n] = jj;
                         sh[n] = s;
@@ -309,6 +315,9 @@ pub struct NeighList {
     pub jpairs: Vec<u32>,
     /// per-pair results of the force passes (engine::force)
     pub slots: crate::engine::force::PairSlots,
+    /// a list of the pairs closer than this cutoff + skin (a pair style with a cutoff, such
+    /// as lubricate), instead of r_i + r_j + skin (the granular styles' size list)
+    pub fixed_cut: Option<f64>,
 }
 
 impl NeighList {
@@ -360,16 +369,24 @@ impl NeighList {
     ) -> Result<()> {
         let n = atoms.len();
         let rmax = atoms.radius.iter().copied().fold(0.0, f64::max);
-        let cut = (2.0 * rmax + skin).max(1e-300);
+        let cut = match self.fixed_cut {
+            None => 2.0 * rmax + skin,
+            Some(c) => c + skin,
+        }
+        .max(1e-300);
         let prd = domain.prd();
         for d in 0..3 {
             if domain.periodic(d) && prd[d] < 2.0 * cut {
                 return Err(Diag::new(format!(
                     "the periodic box length {} along {} is less than twice the neighbor cutoff \
-                     {cut} (largest diameter + skin): sable needs at least two cutoffs per \
-                     periodic length",
+                     {cut} ({} + skin): sable needs at least two cutoffs per periodic length",
                     prd[d],
-                    ["x", "y", "z"][d]
+                    ["x", "y", "z"][d],
+                    if self.fixed_cut.is_some() {
+                        "pair cutoff"
+                    } else {
+                        "largest diameter"
+                    }
                 )));
             }
         }
@@ -481,6 +498,7 @@ impl NeighList {
             half: [0.5 * prd.x, 0.5 * prd.y, 0.5 * prd.z],
             per_pair,
             shift_vec: &self.shift_vec,
+            fixed: self.fixed_cut,
         };
         let any_per_pair = per_pair.iter().any(|&b| b);
         // the pairs of atoms lo..hi, in the order the serial loop finds them

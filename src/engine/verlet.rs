@@ -109,17 +109,12 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
 
 /// LAMMPS `init()` checks that a user can act on.
 fn check(sim: &mut Sim) -> Result<()> {
-    if let Some(p) = &sim.pair {
-        if !p.all_set(sim.ntypes) {
-            return Err(Diag::new(
-                "not all pair coefficients are set: add 'pair_coeff * *'",
-            ));
-        }
-        if !sim.comm_vel {
-            sim.note_once(
-                "LAMMPS stops here (granular pair styles need 'comm_modify vel yes'); sable does not need ghost velocities and goes on",
-            );
-        }
+    crate::pair::check_coeffs(sim)?;
+    crate::pair::lubricate::plan(sim)?;
+    if (sim.pair.is_some() || sim.lubricate.is_some()) && !sim.comm_vel {
+        sim.note_once(
+            "LAMMPS stops here (granular and lubricate pair styles need 'comm_modify vel yes'); sable does not need ghost velocities and goes on",
+        );
     }
     if sim.dt <= 0.0 {
         return Err(Diag::new("the time step must be positive"));
@@ -145,8 +140,14 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
         domain,
         plan.skin,
         plan.pair_history,
-        &sim.neigh_settings.exclude,
+        &plan.gran_exclude,
     )?;
+    if let Some(lp) = &plan.lubricate {
+        // lubricate's own list (LAMMPS: the sub-style's list in a hybrid), on the same steps
+        sim.neigh_lub.fixed_cut = Some(lp.cutmax);
+        sim.neigh_lub
+            .build(&sim.atoms, domain, plan.skin, false, &plan.lub_exclude)?;
+    }
     sim.timers.neigh += t1.elapsed().as_secs_f64();
     Ok(())
 }
@@ -175,6 +176,19 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     );
     // LAMMPS's force_clear, for what the pair loop did not write
     crate::engine::force::clear(&mut sim.atoms, plan.rotation, written);
+    // pair lubricate after the granular style (hybrid/overlay's order of sub-styles)
+    if let Some(lp) = &plan.lubricate {
+        let st = crate::pair::lubricate::step_inputs(sim, lp, sim.step);
+        crate::pair::lubricate::compute(
+            lp,
+            &st,
+            &sim.neigh_lub,
+            &mut sim.atoms,
+            plan.rotation,
+            want_virial.then_some(&mut virial),
+            vatom.as_deref_mut(),
+        );
+    }
     sim.virial = want_virial.then_some(virial);
     sim.vatom = vatom;
     let t1 = Instant::now();

@@ -402,10 +402,14 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     }
     let pair = if r.u8()? == 1 {
         let style = r.str()?;
-        let law = pair_styles()
-            .get(style.as_str())
-            .ok_or_else(|| Diag::new(format!("unknown pair style {style} in restart file")))?
-            .law;
+        let law = match pair_styles().get(style.as_str()).map(|s| s.kind) {
+            Some(crate::pair::PairKind::Gran(law)) => law,
+            _ => {
+                return Err(Diag::new(format!(
+                    "unknown pair style {style} in restart file"
+                )))
+            }
+        };
         let kn = r.f64()?;
         let kt = r.f64()?;
         let gamman = r.f64()?;

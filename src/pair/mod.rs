@@ -2,6 +2,7 @@
 
 pub mod gran;
 pub mod lanes;
+pub mod lubricate;
 
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
@@ -33,9 +34,20 @@ pub struct Pair {
     pub coeff_set: Vec<Vec<bool>>,
 }
 
+/// What a pair style is: a granular contact law, lubrication, or a hybrid of sub-styles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PairKind {
+    Gran(GranLaw),
+    Lubricate,
+    /// `hybrid` (each type pair takes one sub-style) or `hybrid/overlay` (the sub-styles add)
+    Hybrid {
+        overlay: bool,
+    },
+}
+
 pub struct PairSpec {
     pub name: &'static str,
-    pub law: GranLaw,
+    pub kind: PairKind,
     pub summary: &'static str,
 }
 
@@ -47,18 +59,33 @@ pub fn styles() -> &'static IndexMap<&'static str, PairSpec> {
         for s in [
             PairSpec {
                 name: "gran/hooke",
-                law: GranLaw::Hooke,
+                kind: PairKind::Gran(GranLaw::Hooke),
                 summary: "Hookean contact, tangential damping only (no shear history)",
             },
             PairSpec {
                 name: "gran/hooke/history",
-                law: GranLaw::HookeHistory,
+                kind: PairKind::Gran(GranLaw::HookeHistory),
                 summary: "Hookean contact with tangential shear history (Cundall-Strack spring)",
             },
             PairSpec {
                 name: "gran/hertz/history",
-                law: GranLaw::HertzHistory,
+                kind: PairKind::Gran(GranLaw::HertzHistory),
                 summary: "Hertzian contact with tangential shear history",
+            },
+            PairSpec {
+                name: "lubricate",
+                kind: PairKind::Lubricate,
+                summary: "hydrodynamic lubrication in a viscous fluid (Ball-Melrose pair terms, FLD isotropic drag)",
+            },
+            PairSpec {
+                name: "hybrid",
+                kind: PairKind::Hybrid { overlay: false },
+                summary: "several pair styles, each type pair assigned one of them by pair_coeff",
+            },
+            PairSpec {
+                name: "hybrid/overlay",
+                kind: PairKind::Hybrid { overlay: true },
+                summary: "several pair styles added on the type pairs pair_coeff assigns them",
             },
         ] {
             m.insert(s.name, s);
@@ -167,9 +194,7 @@ pub const NOT_YET: &[&str] = &[
     "hbond/dreiding/morse/angleoffset",
     "hdnnp",
     "hippo",
-    "hybrid",
     "hybrid/molecular",
-    "hybrid/overlay",
     "hybrid/scaled",
     "ilp/graphene/hbn",
     "ilp/tmd",
@@ -247,7 +272,6 @@ pub const NOT_YET: &[&str] = &[
     "lj/switch3/coulgauss/long",
     "lj96/cut",
     "local/density",
-    "lubricate",
     "lubricate/poly",
     "lubricateU",
     "lubricateU/poly",
@@ -374,24 +398,9 @@ impl Pair {
     /// gamma_n/2, dampflag 0 turns tangential damping off whatever gamma_t says.
     pub fn from_style(a: &Args, ntypes: usize) -> Result<Pair> {
         let name = a.word(0, "a pair style")?;
-        let spec = match styles().get(name) {
-            Some(s) => s,
-            None => {
-                if NOT_YET.contains(&name) {
-                    return Err(Diag::new("sable does not support this pair style yet")
-                        .word(name)
-                        .help("see docs/commands.md for what is supported"));
-                }
-                let mut d = Diag::new(format!(
-                    "unknown pair style: expected one of {}",
-                    styles().keys().copied().collect::<Vec<_>>().join(", ")
-                ))
-                .word(name);
-                if let Some(h) = crate::error::did_you_mean(name, styles().keys().copied()) {
-                    d = d.help(h);
-                }
-                return Err(d);
-            }
+        let spec = spec_of(name)?;
+        let PairKind::Gran(law) = spec.kind else {
+            return Err(Diag::new("expected a granular pair style (gran/...)").word(name));
         };
         let s = a.from(1);
         s.count(
@@ -410,7 +419,7 @@ impl Pair {
         };
         Ok(Pair {
             style: spec.name.to_string(),
-            law: spec.law,
+            law,
             p,
             coeff_set: vec![vec![false; ntypes + 1]; ntypes + 1],
         })
@@ -438,6 +447,13 @@ impl Pair {
         Ok(())
     }
 
+    /// Grow the table to `ntypes` (a pair style defined before the box).
+    pub fn fit(&mut self, ntypes: usize) {
+        if self.coeff_set.len() < ntypes + 1 {
+            self.coeff_set = vec![vec![false; ntypes + 1]; ntypes + 1];
+        }
+    }
+
     /// Every type pair has coefficients (LAMMPS: "All pair coeffs are not set").
     pub fn all_set(&self, ntypes: usize) -> bool {
         (1..=ntypes).all(|i| {
@@ -448,6 +464,206 @@ impl Pair {
             })
         })
     }
+}
+
+/// The table entry of a style name, or an error that says whether LAMMPS has it.
+pub fn spec_of(name: &str) -> Result<&'static PairSpec> {
+    match styles().get(name) {
+        Some(s) => Ok(s),
+        None => {
+            if NOT_YET.contains(&name) {
+                return Err(Diag::new("sable does not support this pair style yet")
+                    .word(name)
+                    .help("see docs/commands.md for what is supported"));
+            }
+            let mut d = Diag::new(format!(
+                "unknown pair style: expected one of {}",
+                styles().keys().copied().collect::<Vec<_>>().join(", ")
+            ))
+            .word(name);
+            if let Some(h) = crate::error::did_you_mean(name, styles().keys().copied()) {
+                d = d.help(h);
+            }
+            Err(d)
+        }
+    }
+}
+
+/// `pair_style hybrid` or `hybrid/overlay`: the sub-styles in the order written (LAMMPS
+/// computes them in this order).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Hybrid {
+    pub overlay: bool,
+    pub subs: Vec<String>,
+}
+
+impl Hybrid {
+    pub fn name(&self) -> &'static str {
+        if self.overlay {
+            "hybrid/overlay"
+        } else {
+            "hybrid"
+        }
+    }
+}
+
+/// What one `pair_style` command defines.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PairStyles {
+    /// the granular style (alone or as a sub-style)
+    pub gran: Option<Pair>,
+    pub lub: Option<lubricate::Lubricate>,
+    pub hybrid: Option<Hybrid>,
+    /// LAMMPS's warnings on these settings
+    pub warnings: Vec<String>,
+}
+
+impl PairStyles {
+    /// Parse the words after `pair_style` (LAMMPS `PairHybrid::settings` for a hybrid: a word
+    /// that names a pair style starts the next sub-style's arguments).
+    pub fn parse(a: &Args, ntypes: usize) -> Result<PairStyles> {
+        let name = a.word(0, "a pair style")?;
+        let spec = spec_of(name)?;
+        let mut out = PairStyles {
+            gran: None,
+            lub: None,
+            hybrid: None,
+            warnings: Vec::new(),
+        };
+        let add = |out: &mut PairStyles, sub: &Args| -> Result<()> {
+            let name = sub.word(0, "a pair style")?;
+            match spec_of(name)?.kind {
+                PairKind::Gran(_) => {
+                    if out.gran.is_some() {
+                        return Err(
+                            Diag::new("sable takes one granular sub-style in a hybrid").word(name)
+                        );
+                    }
+                    out.gran = Some(Pair::from_style(sub, ntypes)?);
+                }
+                PairKind::Lubricate => {
+                    if out.lub.is_some() {
+                        return Err(Diag::new("sable takes lubricate once in a hybrid").word(name));
+                    }
+                    let (l, w) = lubricate::Lubricate::parse(&sub.from(1), ntypes)?;
+                    out.lub = Some(l);
+                    out.warnings.extend(w);
+                }
+                PairKind::Hybrid { .. } => {
+                    return Err(
+                        Diag::new("a hybrid pair style cannot hold another hybrid").word(name)
+                    )
+                }
+            }
+            Ok(())
+        };
+        match spec.kind {
+            PairKind::Hybrid { overlay } => {
+                // sub-styles start at the words that name a pair style
+                let starts: Vec<usize> = (1..a.len())
+                    .filter(|&k| {
+                        let w = a.get(k).unwrap_or("");
+                        styles().contains_key(w) || NOT_YET.contains(&w)
+                    })
+                    .collect();
+                if starts.first() != Some(&1) {
+                    return Err(Diag::new(format!(
+                        "pair_style {name}: expected the sub-styles and their arguments ({})",
+                        "gran/hooke/history Kn ... lubricate mu ..."
+                    ))
+                    .word(a.get(1).unwrap_or("(nothing)").to_string()));
+                }
+                let mut subs = Vec::new();
+                for (m, &k) in starts.iter().enumerate() {
+                    let end = starts.get(m + 1).copied().unwrap_or(a.len());
+                    let sub = a.slice(k, end);
+                    subs.push(sub.word(0, "a pair style")?.to_string());
+                    add(&mut out, &sub)?;
+                }
+                out.hybrid = Some(Hybrid { overlay, subs });
+            }
+            _ => add(&mut out, a)?,
+        }
+        Ok(out)
+    }
+
+    /// The style's name as LAMMPS prints it (`hybrid/overlay`, `lubricate`, `gran/hooke`).
+    pub fn name(&self) -> String {
+        if let Some(h) = &self.hybrid {
+            h.name().to_string()
+        } else if let Some(g) = &self.gran {
+            g.style.clone()
+        } else {
+            "lubricate".to_string()
+        }
+    }
+}
+
+/// Before a run: every type pair has a style (LAMMPS `Pair::init`, "All pair coeffs are not
+/// set"), and in a hybrid every sub-style is used ("Pair hybrid sub-style ... is not used").
+pub fn check_coeffs(sim: &crate::sim::Sim) -> Result<()> {
+    let nt = sim.ntypes;
+    let gran = |i: usize, j: usize| {
+        sim.pair
+            .as_ref()
+            .is_some_and(|p| p.coeff_set.get(i).and_then(|r| r.get(j)) == Some(&true))
+    };
+    let lub = |i: usize, j: usize| {
+        sim.lubricate
+            .as_ref()
+            .is_some_and(|l| l.set.get(i).and_then(|r| r.get(j)) == Some(&true))
+    };
+    if let Some(h) = &sim.pair_hybrid {
+        for i in 1..=nt {
+            for j in i..=nt {
+                if !gran(i, j) && !lub(i, j) {
+                    return Err(Diag::new(format!(
+                        "not all pair coefficients are set: type pair {i} {j} has no sub-style of pair_style {}",
+                        h.name()
+                    ))
+                    .help(format!("add 'pair_coeff {i} {j} STYLE' or 'pair_coeff {i} {j} none'")));
+                }
+            }
+        }
+        for sub in &h.subs {
+            let used = (1..=nt).any(|i| {
+                (i..=nt).any(|j| {
+                    if sub == "lubricate" {
+                        lub(i, j)
+                    } else {
+                        gran(i, j)
+                    }
+                })
+            });
+            if !used {
+                return Err(Diag::new(format!(
+                    "pair hybrid sub-style {sub} is not used: no pair_coeff assigns it a type pair{}",
+                    if h.overlay {
+                        ""
+                    } else {
+                        " (with plain hybrid, a later pair_coeff on the same types replaces it: hybrid/overlay adds the styles)"
+                    }
+                ))
+                .word(sub.clone()));
+            }
+        }
+        return Ok(());
+    }
+    if sim.pair.as_ref().is_some_and(|p| !p.all_set(nt)) {
+        return Err(Diag::new(
+            "not all pair coefficients are set: add 'pair_coeff * *'",
+        ));
+    }
+    if sim.lubricate.is_some() {
+        // LAMMPS mixes the cutoffs of I J from I I and J J: those must be set
+        if let Some(i) = (1..=nt).find(|&i| !lub(i, i)) {
+            return Err(Diag::new(format!(
+                "not all pair coefficients are set: pair_coeff {i} {i} is missing"
+            ))
+            .help("add 'pair_coeff * *'"));
+        }
+    }
+    Ok(())
 }
 
 /// LAMMPS `utils::bounds` for atom types: `3`, `*`, `2*`, `*4`, `2*4`.

@@ -1,0 +1,588 @@
+//! `pair_style lubricate mu flaglog flagfld cutinner cutoff [flagHI flagVF]`: hydrodynamic
+//! lubrication between spheres in a Newtonian fluid (LAMMPS `src/COLLOID/pair_lubricate.cpp`,
+//! doc `pair_lubricate.rst`; Ball and Melrose, Physica A 247 (1997) 444).
+//!
+//! What it adds, per step (LAMMPS's order: for each atom i of the style's list, its isotropic
+//! term, then its pairs):
+//! - **FLD isotropic part** (`flagfld`): F_i = -R0 (v_i - u), T_i = -RT0 w_i, with the fluid
+//!   velocity u = 0 (LAMMPS: the fluid is at rest in the lab frame) unless sable's `fluid FIXID`
+//!   keyword makes it move with a wall; R0 = 6 pi mu a c_F(phi), RT0 = 8 pi mu a^3 c_T(phi), the
+//!   volume-fraction polynomials of `init_style` (flaglog 0: c_F = 1 + 2.16 phi, c_T = 1;
+//!   flaglog 1: c_F = 1 + 2.725 phi - 6.583 phi^2, c_T = 1 + 0.749 phi - 2.469 phi^2).
+//! - **pair part** (`flagHI`), for each pair closer than `cutoff`: the gap h = r - 2a (r below
+//!   `cutinner` counts as `cutinner`), xi = h / a, the velocities of the surfaces at the point of
+//!   closest approach x_l = -a del / r, and the resistances
+//!   a_sq = 6 pi mu a (1/(4 xi) + 9/40 ln(1/xi)) on the normal relative velocity (squeeze),
+//!   a_sh = 6 pi mu a (1/6) ln(1/xi) on the tangential one (shear), a_pu = 8 pi mu a^3 (3/160)
+//!   ln(1/xi) on the tangential part of w_i - w_j (pump); without `flaglog` only the 1/(4 xi)
+//!   term. The force is -F on i and +F on j, the shear gives both the torque -(x_l x F), the
+//!   pump -a_pu w_t on i and +a_pu w_t on j. No energy; the virial is del (x) F_i.
+//!
+//! Units: LAMMPS multiplies by `force->vxmu2f`, 1 in the lj and si units (the only ones sable
+//! has), so it is left out.
+//!
+//! Where sable differs from LAMMPS 2025 (docs/lubricate.md):
+//! - the bead radius is checked positive: LAMMPS's `radius_consistency` gives -1 for a type
+//!   with no atoms, which with one type and an empty box (beads still to be poured) makes R0
+//!   negative: anti-drag. sable takes the radius of the beads present, else of `fix pour`;
+//! - the volume fraction follows the number of beads (LAMMPS fixes it at the start of the run),
+//!   and the fluid volume is the container's: the box cut by `fix wall/gran` planes, cylinders
+//!   and regions (LAMMPS accepts no granular wall with this style and cuts the box by `FixWall`
+//!   planes only).
+
+use crate::commands::args::Args;
+use crate::error::{Diag, Result};
+use std::f64::consts::PI;
+
+/// The fluid's velocity in the isotropic FLD term.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FluidFrame {
+    /// at rest in the lab frame (LAMMPS)
+    Lab,
+    /// moving with the wall of this fix (its wiggle velocity): a fluid carried by its container
+    Wall(String),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lubricate {
+    /// dynamic viscosity
+    pub mu: f64,
+    pub flaglog: bool,
+    pub flagfld: bool,
+    pub cut_inner_global: f64,
+    pub cut_global: f64,
+    pub flag_hi: bool,
+    pub flag_vf: bool,
+    /// per type pair (1-based, both triangles after [`Lubricate::init`]): inner cutoff, cutoff
+    pub cut_inner: Vec<Vec<f64>>,
+    pub cut: Vec<Vec<f64>>,
+    /// `pair_coeff` set this type pair (upper triangle)
+    pub set: Vec<Vec<bool>>,
+    pub frame: FluidFrame,
+}
+
+/// The style's words, for messages.
+pub const USAGE: &str =
+    "lubricate mu flaglog flagfld cutinner cutoff [flagHI flagVF] [fluid lab|FIXID]";
+
+impl Lubricate {
+    /// LAMMPS `PairLubricate::settings`: exactly 5 or 7 numbers; flagHI and flagVF default to 1;
+    /// the log terms need the 1/r terms (flaglog 1 with flagHI 0: a warning, flagHI set to 1).
+    /// sable's own keyword `fluid lab|FIXID` may follow. Returns the style and its warnings.
+    pub fn parse(a: &Args, ntypes: usize) -> Result<(Lubricate, Vec<String>)> {
+        // the numbers end where the keyword starts
+        let nnum = (0..a.len())
+            .find(|&k| a.get(k) == Some("fluid"))
+            .unwrap_or(a.len());
+        if nnum != 5 && nnum != 7 {
+            return Err(Diag::new(format!(
+                "pair_style lubricate takes 5 or 7 numbers ({USAGE}), found {nnum}"
+            ))
+            .word(a.joined()));
+        }
+        let mu = a.non_negative(0, "mu (the fluid's dynamic viscosity)")?;
+        let flag = |k: usize, what: &str| -> Result<bool> { Ok(a.int(k, what)? != 0) };
+        let flaglog = flag(1, "flaglog (0 or 1: the log terms)")?;
+        let flagfld = flag(2, "flagfld (0 or 1: the isotropic FLD terms)")?;
+        let cut_inner_global = a.positive(3, "cutinner (the smallest centre distance)")?;
+        let cut_global = a.positive(4, "cutoff (the largest centre distance)")?;
+        let (mut flag_hi, flag_vf) = if nnum == 7 {
+            (
+                flag(5, "flagHI (0 or 1: the pair terms)")?,
+                flag(6, "flagVF (0 or 1: the volume-fraction correction)")?,
+            )
+        } else {
+            (true, true)
+        };
+        let mut warnings = Vec::new();
+        if flaglog && !flag_hi {
+            warnings.push(
+                "pair lubricate: the log terms need the 1/r terms: flagHI set to 1 (as LAMMPS)"
+                    .to_string(),
+            );
+            flag_hi = true;
+        }
+        let mut frame = FluidFrame::Lab;
+        let mut k = nnum;
+        while k < a.len() {
+            match a.word(k, "a keyword")? {
+                "fluid" => {
+                    let w = a.word(k + 1, "the fluid's frame: lab, or the ID of a wall fix")?;
+                    frame = if w == "lab" {
+                        FluidFrame::Lab
+                    } else {
+                        FluidFrame::Wall(w.to_string())
+                    };
+                    k += 2;
+                }
+                _ => return Err(a.unknown_keyword(k, &["fluid"])),
+            }
+        }
+        let n = ntypes + 1;
+        Ok((
+            Lubricate {
+                mu,
+                flaglog,
+                flagfld,
+                cut_inner_global,
+                cut_global,
+                flag_hi,
+                flag_vf,
+                cut_inner: vec![vec![cut_inner_global; n]; n],
+                cut: vec![vec![cut_global; n]; n],
+                set: vec![vec![false; n]; n],
+                frame,
+            },
+            warnings,
+        ))
+    }
+
+    /// The same style again (LAMMPS `settings` on an allocated style): new globals, and the
+    /// type pairs already set take the new global cutoffs.
+    pub fn reset_settings(&mut self, new: Lubricate) {
+        let set = std::mem::take(&mut self.set);
+        let (ci, c) = (new.cut_inner_global, new.cut_global);
+        *self = Lubricate { set, ..new };
+        let n = self.set.len();
+        self.cut_inner = vec![vec![ci; n]; n];
+        self.cut = vec![vec![c; n]; n];
+    }
+
+    /// `pair_coeff I J [cutinner cutoff]` (LAMMPS `PairLubricate::coeff`); `args` are the
+    /// words after I J (and after the sub-style name in a hybrid).
+    pub fn coeff(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        a: &Args,
+    ) -> Result<usize> {
+        let (ci, c) = match a.len() {
+            0 => (self.cut_inner_global, self.cut_global),
+            2 => (a.positive(0, "cutinner")?, a.positive(1, "cutoff")?),
+            _ => {
+                return Err(Diag::new(
+                    "pair_coeff I J for lubricate takes no coefficient or two: cutinner cutoff",
+                )
+                .word(a.joined()))
+            }
+        };
+        let mut count = 0;
+        for i in ilo..=ihi {
+            for j in jlo.max(i)..=jhi {
+                self.cut_inner[i][j] = ci;
+                self.cut[i][j] = c;
+                self.set[i][j] = true;
+                count += 1;
+            }
+        }
+        Ok(count)
+    }
+
+    /// Grow the tables to `ntypes` (a pair style defined before the box).
+    pub fn fit(&mut self, ntypes: usize) {
+        let n = ntypes + 1;
+        if self.set.len() < n {
+            let (ci, c) = (self.cut_inner_global, self.cut_global);
+            self.cut_inner = vec![vec![ci; n]; n];
+            self.cut = vec![vec![c; n]; n];
+            self.set = vec![vec![false; n]; n];
+        }
+    }
+
+    /// LAMMPS `init_one`: a type pair not set takes the geometric mixture of the two types'
+    /// own cutoffs (`mix_distance` with the default `pair_modify mix geometric`).
+    pub fn init_one(&self, i: usize, j: usize) -> (f64, f64) {
+        let (i, j) = (i.min(j), i.max(j));
+        if self.set[i][j] {
+            (self.cut_inner[i][j], self.cut[i][j])
+        } else {
+            (
+                (self.cut_inner[i][i] * self.cut_inner[j][j]).sqrt(),
+                (self.cut[i][i] * self.cut[j][j]).sqrt(),
+            )
+        }
+    }
+
+    /// The isotropic FLD resistances (R0, RT0) for radius `a` and volume fraction `phi`
+    /// (`init_style`; RS0 only enters the stress under `fix deform`, which sable does not have).
+    pub fn isotropic(&self, a: f64, phi: f64) -> (f64, f64) {
+        let mu = self.mu;
+        let phi = if self.flag_vf { phi } else { 0.0 };
+        if !self.flaglog {
+            (
+                6.0 * PI * mu * a * (1.0 + 2.16 * phi),
+                8.0 * PI * mu * a.powi(3),
+            )
+        } else {
+            (
+                6.0 * PI * mu * a * (1.0 + 2.725 * phi - 6.583 * phi * phi),
+                8.0 * PI * mu * a.powi(3) * (1.0 + 0.749 * phi - 2.469 * phi * phi),
+            )
+        }
+    }
+}
+
+/// Everything the pair loop needs, fixed for a run (the volume fraction may change per step).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LubPlan {
+    pub mu: f64,
+    pub flaglog: bool,
+    pub flagfld: bool,
+    pub flag_hi: bool,
+    /// the beads' radius (monodisperse)
+    pub rad: f64,
+    /// per type pair (0-based, ntypes x ntypes, row-major): cutoff^2, cutinner, and whether
+    /// lubricate acts on the pair (hybrid assignment)
+    pub ntypes: usize,
+    pub cutsq: Vec<f64>,
+    pub cut_inner: Vec<f64>,
+    pub on: Vec<bool>,
+    /// per type (0-based): the type has a lubricated pair, so its atoms are in the style's list
+    /// and get the isotropic terms (LAMMPS hybrid skip lists: `iskip`)
+    pub in_list: Vec<bool>,
+    /// the list cutoff (largest cutoff of an active pair)
+    pub cutmax: f64,
+}
+
+/// Per-step inputs of the lubricate loop.
+pub struct LubStep {
+    /// R0 and RT0 of this step (volume fraction of this step)
+    pub r0: f64,
+    pub rt0: f64,
+    /// the fluid's velocity
+    pub u: [f64; 3],
+}
+
+impl LubPlan {
+    #[inline]
+    pub fn pair_index(&self, ti: i32, tj: i32) -> usize {
+        (ti as usize - 1) * self.ntypes + tj as usize - 1
+    }
+}
+
+/// The resistances of one pair at centre distance `r` (LAMMPS's `h_sep` rule): a_sq, a_sh,
+/// a_pu (the last two zero without the log terms).
+#[inline]
+pub fn resistances(mu: f64, radi: f64, r: f64, cut_inner: f64, flaglog: bool) -> (f64, f64, f64) {
+    let h = if r < cut_inner { cut_inner } else { r } - 2.0 * radi;
+    let xi = h / radi;
+    if flaglog {
+        let l = (1.0 / xi).ln();
+        (
+            6.0 * PI * mu * radi * (1.0 / 4.0 / xi + 9.0 / 40.0 * l),
+            6.0 * PI * mu * radi * (1.0 / 6.0 * l),
+            8.0 * PI * mu * radi.powi(3) * (3.0 / 160.0 * l),
+        )
+    } else {
+        (6.0 * PI * mu * radi * (1.0 / 4.0 / xi), 0.0, 0.0)
+    }
+}
+
+/// The bead radius lubricate works with: the one radius of the atoms present and of the beads
+/// `fix pour` will insert (LAMMPS requires one radius for every type, `radius_consistency`).
+/// None when there are no atoms and no pour (nothing to lubricate).
+pub fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
+    use crate::fix::pour::core::PourDiameter;
+    use crate::fix::FixKind;
+    let mut seen: Option<(f64, String)> = None;
+    let check = |seen: &mut Option<(f64, String)>, r: f64, what: String| -> Result<()> {
+        match seen {
+            None => *seen = Some((r, what)),
+            Some((r0, w0)) if *r0 != r => {
+                return Err(Diag::new(format!(
+                    "pair lubricate needs beads of one radius (LAMMPS: monodisperse particles): {w0} has radius {r0}, {what} has radius {r}"
+                )))
+            }
+            _ => {}
+        }
+        Ok(())
+    };
+    for (i, &r) in sim.atoms.radius.iter().enumerate() {
+        if seen.as_ref().is_some_and(|(r0, _)| *r0 == r) {
+            continue;
+        }
+        check(&mut seen, r, format!("atom {}", sim.atoms.tag[i]))?;
+    }
+    for f in sim.fixes.values() {
+        if let FixKind::Pour(p) = &f.kind {
+            match &p.params.diam {
+                PourDiameter::One(d) => check(&mut seen, 0.5 * d, format!("fix {} pour", f.id))?,
+                PourDiameter::Range(lo, hi) if lo == hi => {
+                    check(&mut seen, 0.5 * lo, format!("fix {} pour", f.id))?
+                }
+                _ => {
+                    return Err(Diag::new(format!(
+                        "pair lubricate needs beads of one radius (LAMMPS: monodisperse particles): fix {} pours several diameters",
+                        f.id
+                    ))
+                    .word(f.id.clone()))
+                }
+            }
+        }
+    }
+    match seen {
+        Some((r, what)) if r <= 0.0 => Err(Diag::new(format!(
+            "pair lubricate needs beads of positive radius: {what} has radius {r}"
+        ))),
+        s => Ok(s.map(|(r, _)| r)),
+    }
+}
+
+/// The fluid's volume: the box, cut by the positions of the `fix wall/gran` planes at `step`
+/// (LAMMPS cuts the box by its `FixWall` planes, `init_style`). Also says what it is.
+pub fn fluid_volume(sim: &crate::sim::Sim, step: i64) -> (f64, String) {
+    use crate::fix::wall_gran::WallGeom;
+    use crate::fix::FixKind;
+    let Some(d) = sim.domain.as_ref() else {
+        return (0.0, "no box".into());
+    };
+    let mut lo = d.boxlo;
+    let mut hi = d.boxhi;
+    let mut cuts = Vec::new();
+    for f in sim.fixes.values() {
+        if let FixKind::WallGran(w) = &f.kind {
+            let (wlo, whi, _) = w.wall_state(step, sim.dt);
+            match w.geom {
+                WallGeom::Plane { dim, .. } => {
+                    if wlo > lo[dim] && wlo < hi[dim] {
+                        lo[dim] = wlo;
+                    }
+                    if whi < hi[dim] && whi > lo[dim] {
+                        hi[dim] = whi;
+                    }
+                    cuts.push(format!("fix {}", f.id));
+                }
+            }
+        }
+    }
+    let v = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    let what = if cuts.is_empty() {
+        "the box".to_string()
+    } else {
+        format!("the box cut by the walls of {}", cuts.join(", "))
+    };
+    (v, what)
+}
+
+/// The run's lubrication plan, or None without `pair lubricate`.
+pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
+    let Some(l) = &sim.lubricate else {
+        return Ok(None);
+    };
+    let nt = sim.ntypes;
+    let mut on = vec![false; nt * nt];
+    let mut cutsq = vec![0.0; nt * nt];
+    let mut cut_inner = vec![0.0; nt * nt];
+    let mut cutmax: f64 = 0.0;
+    let mut lf = l.clone();
+    lf.fit(nt);
+    for i in 1..=nt {
+        for j in 1..=nt {
+            let (a, b) = (i.min(j), i.max(j));
+            let active = if sim.pair_hybrid.is_some() {
+                lf.set[a][b]
+            } else {
+                // alone: every type pair, unset ones mixed from the diagonal (init_one)
+                true
+            };
+            let (ci, c) = lf.init_one(a, b);
+            let k = (i - 1) * nt + (j - 1);
+            on[k] = active;
+            cutsq[k] = c * c;
+            cut_inner[k] = ci;
+            if active {
+                cutmax = cutmax.max(c);
+            }
+        }
+    }
+    let in_list = (0..nt).map(|i| (0..nt).any(|j| on[i * nt + j])).collect();
+    let rad = bead_radius(sim)?.unwrap_or(0.0);
+    if let FluidFrame::Wall(id) = &l.frame {
+        match sim.fixes.get(id).map(|f| &f.kind) {
+            Some(crate::fix::FixKind::WallGran(_)) => {}
+            _ => {
+                return Err(Diag::new(
+                    "pair lubricate 'fluid': expected lab or the ID of a fix wall/gran",
+                )
+                .word(id.clone()))
+            }
+        }
+    }
+    Ok(Some(LubPlan {
+        mu: l.mu,
+        flaglog: l.flaglog,
+        flagfld: l.flagfld,
+        flag_hi: l.flag_hi,
+        rad,
+        ntypes: nt,
+        cutsq,
+        cut_inner,
+        on,
+        in_list,
+        cutmax,
+    }))
+}
+
+/// The per-step constants: the volume fraction of this step's beads in this step's fluid
+/// volume, R0 and RT0, the fluid's velocity.
+pub fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
+    let l = sim.lubricate.as_ref().expect("lubricate");
+    let (vol, _) = fluid_volume(sim, step);
+    let vol_p = sim.atoms.len() as f64 * (4.0 / 3.0) * PI * lp.rad.powi(3);
+    let phi = if vol > 0.0 { vol_p / vol } else { 0.0 };
+    let (r0, rt0) = l.isotropic(lp.rad, phi);
+    let mut u = [0.0; 3];
+    if let FluidFrame::Wall(id) = &l.frame {
+        if let Some(crate::fix::FixKind::WallGran(w)) = sim.fixes.get(id).map(|f| &f.kind) {
+            u = w.wall_state(step, sim.dt).2;
+        }
+    }
+    LubStep { r0, rt0, u }
+}
+
+/// The lubrication forces and torques, added to `atoms.f` and `atoms.torque` (LAMMPS
+/// `PairLubricate::compute`, one pass over the list's rows in atom order). `torques`: the run
+/// integrates rotation. `virial`: xx yy zz xy xz yz, global and per atom.
+pub fn compute(
+    lp: &LubPlan,
+    st: &LubStep,
+    nl: &crate::engine::neighbor::NeighList,
+    atoms: &mut crate::atoms::Atoms,
+    torques: bool,
+    mut virial: Option<&mut [f64; 6]>,
+    mut vatom: Option<&mut [[f64; 6]]>,
+) {
+    let n = atoms.len();
+    let listed = nl.offsets.len() == n + 1;
+    let (mu, flaglog) = (lp.mu, lp.flaglog);
+    let crate::atoms::Atoms {
+        x,
+        v,
+        omega,
+        radius,
+        type_,
+        f,
+        torque,
+        ..
+    } = atoms;
+    for i in 0..n {
+        let ti = type_[i];
+        if !lp.in_list[ti as usize - 1] {
+            continue;
+        }
+        let wi = omega[i];
+        if lp.flagfld {
+            let vi = v[i];
+            f[i].x -= st.r0 * (vi.x - st.u[0]);
+            f[i].y -= st.r0 * (vi.y - st.u[1]);
+            f[i].z -= st.r0 * (vi.z - st.u[2]);
+            if torques {
+                torque[i].x -= st.rt0 * wi.x;
+                torque[i].y -= st.rt0 * wi.y;
+                torque[i].z -= st.rt0 * wi.z;
+            }
+        }
+        if !lp.flag_hi || !listed {
+            continue;
+        }
+        let xi = x[i];
+        let radi = radius[i];
+        let row = ti as usize - 1;
+        for k in nl.offsets[i] as usize..nl.offsets[i + 1] as usize {
+            let j = nl.j[k] as usize;
+            let p = row * lp.ntypes + type_[j] as usize - 1;
+            if !lp.on[p] {
+                continue;
+            }
+            let s = nl.shift_vec[nl.shift[k] as usize];
+            let xj = x[j];
+            let del = [
+                xi.x - (xj.x + s[0]),
+                xi.y - (xj.y + s[1]),
+                xi.z - (xj.z + s[2]),
+            ];
+            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+            if rsq >= lp.cutsq[p] {
+                continue;
+            }
+            let r = rsq.sqrt();
+            let wj = omega[j];
+            // the point of closest approach on i, from its centre
+            let xl = [-del[0] / r * radi, -del[1] / r * radi, -del[2] / r * radi];
+            // surface velocities there: v + w x xl on i, v - w x xl on j
+            let (vi, vj) = (v[i], v[j]);
+            let vsi = [
+                vi.x + (wi.y * xl[2] - wi.z * xl[1]),
+                vi.y + (wi.z * xl[0] - wi.x * xl[2]),
+                vi.z + (wi.x * xl[1] - wi.y * xl[0]),
+            ];
+            let vsj = [
+                vj.x - (wj.y * xl[2] - wj.z * xl[1]),
+                vj.y - (wj.z * xl[0] - wj.x * xl[2]),
+                vj.z - (wj.x * xl[1] - wj.y * xl[0]),
+            ];
+            let (a_sq, a_sh, a_pu) = resistances(mu, radi, r, lp.cut_inner[p], flaglog);
+            let vr = [vsi[0] - vsj[0], vsi[1] - vsj[1], vsi[2] - vsj[2]];
+            let vnnr = (vr[0] * del[0] + vr[1] * del[1] + vr[2] * del[2]) / r;
+            let vn = [vnnr * del[0] / r, vnnr * del[1] / r, vnnr * del[2] / r];
+            let mut fp = [a_sq * vn[0], a_sq * vn[1], a_sq * vn[2]];
+            if flaglog {
+                for d in 0..3 {
+                    fp[d] += a_sh * (vr[d] - vn[d]);
+                }
+            }
+            f[i].x -= fp[0];
+            f[i].y -= fp[1];
+            f[i].z -= fp[2];
+            f[j].x += fp[0];
+            f[j].y += fp[1];
+            f[j].z += fp[2];
+            if flaglog && torques {
+                // the shear force's torque, the same on both beads
+                let t = [
+                    xl[1] * fp[2] - xl[2] * fp[1],
+                    xl[2] * fp[0] - xl[0] * fp[2],
+                    xl[0] * fp[1] - xl[1] * fp[0],
+                ];
+                // pump: the tangential part of w_i - w_j
+                let dw = [wi.x - wj.x, wi.y - wj.y, wi.z - wj.z];
+                let wdotn = (dw[0] * del[0] + dw[1] * del[1] + dw[2] * del[2]) / r;
+                let tp = [
+                    a_pu * (dw[0] - wdotn * del[0] / r),
+                    a_pu * (dw[1] - wdotn * del[1] / r),
+                    a_pu * (dw[2] - wdotn * del[2] / r),
+                ];
+                torque[i].x -= t[0] + tp[0];
+                torque[i].y -= t[1] + tp[1];
+                torque[i].z -= t[2] + tp[2];
+                torque[j].x += tp[0] - t[0];
+                torque[j].y += tp[1] - t[1];
+                torque[j].z += tp[2] - t[2];
+            }
+            if virial.is_some() || vatom.is_some() {
+                // LAMMPS ev_tally_xyz with the force on i, -F
+                let w = [
+                    -del[0] * fp[0],
+                    -del[1] * fp[1],
+                    -del[2] * fp[2],
+                    -del[0] * fp[1],
+                    -del[0] * fp[2],
+                    -del[1] * fp[2],
+                ];
+                if let Some(g) = virial.as_deref_mut() {
+                    for m in 0..6 {
+                        g[m] += w[m];
+                    }
+                }
+                if let Some(va) = vatom.as_deref_mut() {
+                    for m in 0..6 {
+                        va[i][m] += 0.5 * w[m];
+                        va[j][m] += 0.5 * w[m];
+                    }
+                }
+            }
+        }
+    }
+}
