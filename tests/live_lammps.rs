@@ -441,3 +441,59 @@ fn pair_lubricate_forces_and_torques_as_lammps() {
         );
     }
 }
+
+#[test]
+fn lubricate_before_pour_drags_in_sable_and_pushes_in_lammps() {
+    // tests/live/lub_pour.in: 20 beads poured into an empty box where pair lubricate (mu = 1)
+    // is already set. LAMMPS takes the radius as -1, R0 < 0: the beads accelerate, its kinetic
+    // energy explodes and the beads leave the box. sable uses the poured beads' radius: every
+    // bead settles at the Stokes speed m g / R0 with R0 = 6 pi mu a (1 + 2.725 phi - 6.583
+    // phi^2), phi the beads' volume over the box's, to 1e-9
+    let deck = std::fs::read_to_string(root().join("tests/live/lub_pour.in")).unwrap();
+    let Some((l, s)) = both("lub-pour", &deck, &[]) else {
+        return;
+    };
+    assert!(s.ok, "{}\n{}", s.stdout, s.stderr);
+    let ke = |out: &str| -> Vec<(i64, f64)> {
+        let mut v = Vec::new();
+        let mut on = false;
+        for line in out.lines() {
+            let w: Vec<&str> = line.split_whitespace().collect();
+            if w.first() == Some(&"Step") {
+                on = true;
+                continue;
+            }
+            if on && w.len() == 3 {
+                if let (Ok(a), Ok(k)) = (w[1].parse::<i64>(), w[2].parse::<f64>()) {
+                    v.push((a, k));
+                    continue;
+                }
+            }
+            on = false;
+        }
+        v
+    };
+    let (kl, ks) = (ke(&l.stdout), ke(&s.stdout));
+    // LAMMPS: by step 200 the kinetic energy is far above what falling 2000 steps could give
+    // (m g h < 20 * 0.53 * 10), and beads are lost
+    assert!(
+        kl.iter().any(|&(n, k)| n < 20 || k > 1e3),
+        "LAMMPS no longer shows the anti-drag: {kl:?}"
+    );
+    assert_eq!(ks.last().unwrap().0, 20, "sable lost beads: {ks:?}");
+    let f = &sable::io::dump_read::read_custom(s.dir.join("pour.2000.dump").to_str().unwrap())
+        .unwrap()[0];
+    let (m, a, mu) = (std::f64::consts::PI / 6.0, 0.5, 1.0);
+    let phi = 20.0 * m / (10.0 * 10.0 * 50.0);
+    let r0 = 6.0 * std::f64::consts::PI * mu * a * (1.0 + 2.725 * phi - 6.583 * phi * phi);
+    let vt = -m * 1.0 / r0;
+    let kz = f.col("vz").unwrap();
+    assert_eq!(f.rows.len(), 20);
+    for r in &f.rows {
+        assert!(
+            ((r[kz] - vt) / vt).abs() < 1e-9,
+            "vz {} against {vt}",
+            r[kz]
+        );
+    }
+}

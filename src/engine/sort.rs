@@ -158,8 +158,13 @@ pub fn permutation(x: &[V3], bins: &Bins) -> Option<Vec<usize>> {
 /// types, among the atoms at the start of the run and the beads the first `fix pour` will
 /// insert, plus the skin; 0 without a pair style or without any radius.
 pub fn cutneighmax(sim: &Sim) -> f64 {
+    // pair lubricate: its largest cutoff (LAMMPS: the largest cutforce of all pair styles)
+    let lub = crate::pair::lubricate::plan(sim)
+        .ok()
+        .flatten()
+        .map_or(0.0, |p| p.cutmax + sim.skin());
     if sim.pair.is_none() {
-        return 0.0;
+        return lub;
     }
     let rmax_atoms = sim.atoms.radius.iter().copied().fold(0.0, f64::max);
     // `modify->find_fix_by_style("^pour")`: the first pour fix only
@@ -176,9 +181,9 @@ pub fn cutneighmax(sim: &Sim) -> f64 {
     let cut = r + r;
     let cutoff = (cut * cut).sqrt();
     if cutoff > 0.0 {
-        cutoff + sim.skin()
+        (cutoff + sim.skin()).max(lub)
     } else {
-        0.0
+        lub
     }
 }
 
