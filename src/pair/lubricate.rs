@@ -256,27 +256,21 @@ pub struct LubStep {
 }
 
 impl LubPlan {
+    /// cutoff^2 when every lubricated type pair has the same one
+    pub fn uniform_cutsq(&self) -> Option<f64> {
+        let mut it = self
+            .on
+            .iter()
+            .zip(&self.cutsq)
+            .filter(|(o, _)| **o)
+            .map(|(_, c)| *c);
+        let first = it.next()?;
+        it.all(|c| c == first).then_some(first)
+    }
+
     #[inline]
     pub fn pair_index(&self, ti: i32, tj: i32) -> usize {
         (ti as usize - 1) * self.ntypes + tj as usize - 1
-    }
-}
-
-/// The resistances of one pair at centre distance `r` (LAMMPS's `h_sep` rule): a_sq, a_sh,
-/// a_pu (the last two zero without the log terms).
-#[inline]
-pub fn resistances(mu: f64, radi: f64, r: f64, cut_inner: f64, flaglog: bool) -> (f64, f64, f64) {
-    let h = if r < cut_inner { cut_inner } else { r } - 2.0 * radi;
-    let xi = h / radi;
-    if flaglog {
-        let l = (1.0 / xi).ln();
-        (
-            6.0 * PI * mu * radi * (1.0 / 4.0 / xi + 9.0 / 40.0 * l),
-            6.0 * PI * mu * radi * (1.0 / 6.0 * l),
-            8.0 * PI * mu * radi.powi(3) * (3.0 / 160.0 * l),
-        )
-    } else {
-        (6.0 * PI * mu * radi * (1.0 / 4.0 / xi), 0.0, 0.0)
     }
 }
 
@@ -443,8 +437,9 @@ pub fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
 }
 
 /// The lubrication forces and torques, added to `atoms.f` and `atoms.torque` (LAMMPS
-/// `PairLubricate::compute`, one pass over the list's rows in atom order). `torques`: the run
-/// integrates rotation. `virial`: xx yy zz xy xz yz, global and per atom.
+/// `PairLubricate::compute`): the isotropic terms of every atom of the style's list, then the
+/// pairs of the list four at a time ([`crate::pair::lubricate_lanes`]), added in list order.
+/// `torques`: the run integrates rotation. `virial`: xx yy zz xy xz yz, global and per atom.
 pub fn compute(
     lp: &LubPlan,
     st: &LubStep,
@@ -454,9 +449,8 @@ pub fn compute(
     mut virial: Option<&mut [f64; 6]>,
     mut vatom: Option<&mut [[f64; 6]]>,
 ) {
+    use crate::pair::lubricate_lanes::{kernel, Group, Out, LANES};
     let n = atoms.len();
-    let listed = nl.offsets.len() == n + 1;
-    let (mu, flaglog) = (lp.mu, lp.flaglog);
     let crate::atoms::Atoms {
         x,
         v,
@@ -467,14 +461,12 @@ pub fn compute(
         torque,
         ..
     } = atoms;
-    for i in 0..n {
-        let ti = type_[i];
-        if !lp.in_list[ti as usize - 1] {
-            continue;
-        }
-        let wi = omega[i];
-        if lp.flagfld {
-            let vi = v[i];
+    if lp.flagfld {
+        for i in 0..n {
+            if !lp.in_list[type_[i] as usize - 1] {
+                continue;
+            }
+            let (vi, wi) = (v[i], omega[i]);
             f[i].x -= st.r0 * (vi.x - st.u[0]);
             f[i].y -= st.r0 * (vi.y - st.u[1]);
             f[i].z -= st.r0 * (vi.z - st.u[2]);
@@ -484,102 +476,129 @@ pub fn compute(
                 torque[i].z -= st.rt0 * wi.z;
             }
         }
-        if !lp.flag_hi || !listed {
-            continue;
-        }
-        let xi = x[i];
-        let radi = radius[i];
-        let row = ti as usize - 1;
-        for k in nl.offsets[i] as usize..nl.offsets[i + 1] as usize {
-            let j = nl.j[k] as usize;
-            let p = row * lp.ntypes + type_[j] as usize - 1;
-            if !lp.on[p] {
-                continue;
-            }
+    }
+    if !lp.flag_hi || nl.offsets.len() != n + 1 {
+        return;
+    }
+    let (mu, flaglog) = (lp.mu, lp.flaglog);
+    let with_torque = flaglog && torques;
+    // pass 1: the listed pairs inside their cutoff, found without a branch (about 60 % of the
+    // list is inside, in no predictable order); the list holds only lubricated type pairs
+    // (plan.lub_exclude)
+    let np = nl.npairs();
+    let mut ks: Vec<u32> = vec![0; np];
+    let mut m = 0;
+    if let Some(cutsq) = lp.uniform_cutsq() {
+        for k in 0..np {
+            let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
             let s = nl.shift_vec[nl.shift[k] as usize];
-            let xj = x[j];
-            let del = [
-                xi.x - (xj.x + s[0]),
-                xi.y - (xj.y + s[1]),
-                xi.z - (xj.z + s[2]),
-            ];
-            let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
-            if rsq >= lp.cutsq[p] {
-                continue;
-            }
-            let r = rsq.sqrt();
-            let wj = omega[j];
-            // the point of closest approach on i, from its centre
-            let xl = [-del[0] / r * radi, -del[1] / r * radi, -del[2] / r * radi];
-            // surface velocities there: v + w x xl on i, v - w x xl on j
-            let (vi, vj) = (v[i], v[j]);
-            let vsi = [
-                vi.x + (wi.y * xl[2] - wi.z * xl[1]),
-                vi.y + (wi.z * xl[0] - wi.x * xl[2]),
-                vi.z + (wi.x * xl[1] - wi.y * xl[0]),
-            ];
-            let vsj = [
-                vj.x - (wj.y * xl[2] - wj.z * xl[1]),
-                vj.y - (wj.z * xl[0] - wj.x * xl[2]),
-                vj.z - (wj.x * xl[1] - wj.y * xl[0]),
-            ];
-            let (a_sq, a_sh, a_pu) = resistances(mu, radi, r, lp.cut_inner[p], flaglog);
-            let vr = [vsi[0] - vsj[0], vsi[1] - vsj[1], vsi[2] - vsj[2]];
-            let vnnr = (vr[0] * del[0] + vr[1] * del[1] + vr[2] * del[2]) / r;
-            let vn = [vnnr * del[0] / r, vnnr * del[1] / r, vnnr * del[2] / r];
-            let mut fp = [a_sq * vn[0], a_sq * vn[1], a_sq * vn[2]];
-            if flaglog {
+            let (xi, xj) = (x[i], x[j]);
+            let d0 = xi.x - (xj.x + s[0]);
+            let d1 = xi.y - (xj.y + s[1]);
+            let d2 = xi.z - (xj.z + s[2]);
+            let rsq = d0 * d0 + d1 * d1 + d2 * d2;
+            ks[m] = k as u32;
+            m += (rsq < cutsq) as usize;
+        }
+    } else {
+        for k in 0..np {
+            let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
+            let p = lp.pair_index(type_[i], type_[j]);
+            let s = nl.shift_vec[nl.shift[k] as usize];
+            let (xi, xj) = (x[i], x[j]);
+            let d0 = xi.x - (xj.x + s[0]);
+            let d1 = xi.y - (xj.y + s[1]);
+            let d2 = xi.z - (xj.z + s[2]);
+            let rsq = d0 * d0 + d1 * d1 + d2 * d2;
+            ks[m] = k as u32;
+            m += (lp.on[p] && rsq < lp.cutsq[p]) as usize;
+        }
+    }
+    ks.truncate(m);
+    // pass 2: groups of four pairs, in batches, then their sums in list order
+    const BATCH: usize = 64;
+    let mut groups = vec![Group::default(); BATCH];
+    let mut outs = vec![Out::default(); BATCH];
+    for batch in ks.chunks(BATCH * LANES) {
+        let ng = batch.len().div_ceil(LANES);
+        for (gi, four) in batch.chunks(LANES).enumerate() {
+            let g = &mut groups[gi];
+            for l in 0..LANES {
+                // the idle lanes of the last group repeat its first pair
+                let k = four[if l < four.len() { l } else { 0 }] as usize;
+                let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
+                let s = nl.shift_vec[nl.shift[k] as usize];
+                let (xi, xj) = (x[i], x[j]);
+                let del = [
+                    xi.x - (xj.x + s[0]),
+                    xi.y - (xj.y + s[1]),
+                    xi.z - (xj.z + s[2]),
+                ];
+                let (vi, vj, wi, wj) = (v[i], v[j], omega[i], omega[j]);
                 for d in 0..3 {
-                    fp[d] += a_sh * (vr[d] - vn[d]);
+                    g.del[d][l] = del[d];
                 }
+                g.rsq[l] = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+                g.dv[0][l] = vi.x - vj.x;
+                g.dv[1][l] = vi.y - vj.y;
+                g.dv[2][l] = vi.z - vj.z;
+                g.ws[0][l] = wi.x + wj.x;
+                g.ws[1][l] = wi.y + wj.y;
+                g.ws[2][l] = wi.z + wj.z;
+                g.dw[0][l] = wi.x - wj.x;
+                g.dw[1][l] = wi.y - wj.y;
+                g.dw[2][l] = wi.z - wj.z;
+                let radi = radius[i];
+                g.radi[l] = radi;
+                g.inv_radi[l] = 1.0 / radi;
+                g.cut_inner[l] = lp.cut_inner[lp.pair_index(type_[i], type_[j])];
+                // the resistances' prefactors (LAMMPS: 6 pi mu a, 8 pi mu a^3 3/160)
+                g.c_sq[l] = 6.0 * PI * mu * radi;
+                g.c_pu[l] = 8.0 * PI * mu * radi * radi * radi * (3.0 / 160.0);
             }
-            f[i].x -= fp[0];
-            f[i].y -= fp[1];
-            f[i].z -= fp[2];
-            f[j].x += fp[0];
-            f[j].y += fp[1];
-            f[j].z += fp[2];
-            if flaglog && torques {
-                // the shear force's torque, the same on both beads
-                let t = [
-                    xl[1] * fp[2] - xl[2] * fp[1],
-                    xl[2] * fp[0] - xl[0] * fp[2],
-                    xl[0] * fp[1] - xl[1] * fp[0],
-                ];
-                // pump: the tangential part of w_i - w_j
-                let dw = [wi.x - wj.x, wi.y - wj.y, wi.z - wj.z];
-                let wdotn = (dw[0] * del[0] + dw[1] * del[1] + dw[2] * del[2]) / r;
-                let tp = [
-                    a_pu * (dw[0] - wdotn * del[0] / r),
-                    a_pu * (dw[1] - wdotn * del[1] / r),
-                    a_pu * (dw[2] - wdotn * del[2] / r),
-                ];
-                torque[i].x -= t[0] + tp[0];
-                torque[i].y -= t[1] + tp[1];
-                torque[i].z -= t[2] + tp[2];
-                torque[j].x += tp[0] - t[0];
-                torque[j].y += tp[1] - t[1];
-                torque[j].z += tp[2] - t[2];
-            }
-            if virial.is_some() || vatom.is_some() {
-                // LAMMPS ev_tally_xyz with the force on i, -F
-                let w = [
-                    -del[0] * fp[0],
-                    -del[1] * fp[1],
-                    -del[2] * fp[2],
-                    -del[0] * fp[1],
-                    -del[0] * fp[2],
-                    -del[1] * fp[2],
-                ];
-                if let Some(g) = virial.as_deref_mut() {
-                    for m in 0..6 {
-                        g[m] += w[m];
+        }
+        kernel(&groups[..ng], flaglog, &mut outs[..ng]);
+        for (gi, four) in batch.chunks(LANES).enumerate() {
+            let (g, out) = (&groups[gi], &outs[gi]);
+            for (l, &k) in four.iter().enumerate() {
+                let k = k as usize;
+                let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
+                let fp = [out.f[0][l], out.f[1][l], out.f[2][l]];
+                f[i].x -= fp[0];
+                f[i].y -= fp[1];
+                f[i].z -= fp[2];
+                f[j].x += fp[0];
+                f[j].y += fp[1];
+                f[j].z += fp[2];
+                if with_torque {
+                    torque[i].x += out.ti[0][l];
+                    torque[i].y += out.ti[1][l];
+                    torque[i].z += out.ti[2][l];
+                    torque[j].x += out.tj[0][l];
+                    torque[j].y += out.tj[1][l];
+                    torque[j].z += out.tj[2][l];
+                }
+                if virial.is_some() || vatom.is_some() {
+                    // LAMMPS ev_tally_xyz with the force on i, -F
+                    let del = [g.del[0][l], g.del[1][l], g.del[2][l]];
+                    let w = [
+                        -del[0] * fp[0],
+                        -del[1] * fp[1],
+                        -del[2] * fp[2],
+                        -del[0] * fp[1],
+                        -del[0] * fp[2],
+                        -del[1] * fp[2],
+                    ];
+                    if let Some(gv) = virial.as_deref_mut() {
+                        for q in 0..6 {
+                            gv[q] += w[q];
+                        }
                     }
-                }
-                if let Some(va) = vatom.as_deref_mut() {
-                    for m in 0..6 {
-                        va[i][m] += 0.5 * w[m];
-                        va[j][m] += 0.5 * w[m];
+                    if let Some(va) = vatom.as_deref_mut() {
+                        for q in 0..6 {
+                            va[i][q] += 0.5 * w[q];
+                            va[j][q] += 0.5 * w[q];
+                        }
                     }
                 }
             }

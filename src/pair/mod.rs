@@ -3,6 +3,7 @@
 pub mod gran;
 pub mod lanes;
 pub mod lubricate;
+pub mod lubricate_lanes;
 
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
