@@ -299,6 +299,10 @@ pub fn analyse(sim: &Sim) -> Report {
             }
         }
     }
+    if let Some(l) = lubrication_stability(sim, &b) {
+        lines.extend(l.0);
+        warnings.extend(l.1);
+    }
     // overlaps (report annex A)
     if let (Some(g), Some(wall)) = (g, cs.iter().find(|c| c.what.starts_with("bead-wall"))) {
         if let Some(dom) = &sim.domain {
@@ -352,4 +356,91 @@ pub fn analyse(sim: &Sim) -> Report {
         }
     }
     Report { lines, warnings }
+}
+
+/// The largest stable time step with `pair lubricate`. Its forces are linear in the velocities:
+/// under velocity Verlet (forces from the half-step velocities) a damping rate lambda is stable
+/// for lambda dt < 2. A bead's rates sum its isotropic drag R0/m and, per neighbour at the inner
+/// cutoff, 2 a_sq/m (the squeeze resistance there, on the relative velocity of two beads of
+/// mass m): with z such neighbours lambda <= (R0 + 2 z a_sq)/m (Gershgorin's bound on the
+/// resistance matrix, reached in a regular cluster). For z = 1 (two beads) it is exact.
+pub fn lubrication_stability(sim: &Sim, b: &Bead) -> Option<(Vec<String>, Vec<String>)> {
+    let l = sim.lubricate.as_ref()?;
+    let lp = crate::pair::lubricate::plan(sim).ok()??;
+    let mut lines = Vec::new();
+    let mut warnings = Vec::new();
+    let a = 0.5 * b.d;
+    let m = b.m;
+    // the smallest inner cutoff among the lubricated type pairs gives the stiffest pair
+    let ci = lp
+        .on
+        .iter()
+        .zip(&lp.cut_inner)
+        .filter(|(o, _)| **o)
+        .map(|(_, c)| *c)
+        .fold(f64::INFINITY, f64::min);
+    if !ci.is_finite() {
+        return None;
+    }
+    let (vol, _) = crate::pair::lubricate::fluid_volume(sim, sim.step);
+    let n = b.count.max(sim.atoms.len() as f64);
+    let phi = if vol > 0.0 {
+        n * (4.0 / 3.0) * PI * a.powi(3) / vol
+    } else {
+        0.0
+    };
+    let (r0, _) = l.isotropic(a, phi);
+    let r0 = if l.flagfld { r0 } else { 0.0 };
+    let xi = (ci - 2.0 * a) / a;
+    if xi <= 0.0 {
+        warnings.push(format!(
+            "pair lubricate: cutinner {} is not beyond the bead diameter {}: the gap at the inner cutoff is {} and the squeeze resistance 1/h is infinite or negative; LAMMPS's decks use cutinner a little above the diameter (e.g. 1.05 d)",
+            fmt(ci),
+            fmt(b.d),
+            fmt(ci - 2.0 * a)
+        ));
+        return Some((lines, warnings));
+    }
+    let a_sq = if l.flag_hi {
+        let lg = if l.flaglog { (1.0 / xi).ln() } else { 0.0 };
+        6.0 * PI * l.mu * a * (1.0 / 4.0 / xi + if l.flaglog { 9.0 / 40.0 * lg } else { 0.0 })
+    } else {
+        0.0
+    };
+    let dt_max = |z: f64| 2.0 * m / (r0 + 2.0 * z * a_sq);
+    let dt = sim.dt;
+    lines.push(format!(
+        "lubrication: mu = {}, squeeze resistance at the inner cutoff {} (gap {} = {} a) a_sq = {}, isotropic drag R0 = {} (volume fraction {})",
+        fmt(l.mu),
+        fmt(ci),
+        fmt(ci - 2.0 * a),
+        fmt(xi),
+        fmt(a_sq),
+        fmt(r0),
+        fmt(phi)
+    ));
+    if a_sq + r0 > 0.0 {
+        lines.push(format!(
+            "  largest stable dt (velocity Verlet, rates (R0 + 2 z a_sq)/m): {} with 6 neighbours at the inner cutoff (a settled pile), {} for one pair, {} for 12; this deck's dt = {}",
+            fmt(dt_max(6.0)),
+            fmt(dt_max(1.0)),
+            fmt(dt_max(12.0)),
+            fmt(dt)
+        ));
+        if dt >= dt_max(1.0) {
+            warnings.push(format!(
+                "pair lubricate: dt = {} is beyond the stability limit {} of two beads at the inner cutoff (2 m / (R0 + 2 a_sq)): the run will blow up; lower dt or raise cutinner",
+                fmt(dt),
+                fmt(dt_max(1.0))
+            ));
+        } else if dt >= dt_max(6.0) {
+            warnings.push(format!(
+                "pair lubricate: dt = {} is beyond {}, the stability limit of a bead with 6 neighbours at the inner cutoff: a dense pile may blow up; use dt < {} or raise cutinner",
+                fmt(dt),
+                fmt(dt_max(6.0)),
+                fmt(dt_max(6.0))
+            ));
+        }
+    }
+    Some((lines, warnings))
 }

@@ -82,6 +82,8 @@ pub struct Sim {
     pub out: Output,
     pub timers: Timers,
     pub started: Instant,
+    /// start of the current run's loop (thermo `cpu`: seconds since, 0 at the setup output)
+    pub loop_started: Option<Instant>,
     /// the command being executed, for run-time error messages
     pub current: Option<(Origin, String)>,
     /// one-line notes already printed (legacy forms, chosen defaults), printed once each
@@ -152,6 +154,7 @@ impl Sim {
             out,
             timers: Timers::default(),
             started: Instant::now(),
+            loop_started: None,
             current: None,
             notes_done: Default::default(),
             create_dirs: true,

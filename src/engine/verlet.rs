@@ -71,6 +71,7 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         setup(sim, &plan)?;
         sim.timers = Default::default();
         let t0 = Instant::now();
+        sim.loop_started = Some(t0);
         let mut progress = Progress::new(sim.step, nsteps);
         let mut guard = EnergyGuard::new(sim);
         for _ in 0..nsteps {

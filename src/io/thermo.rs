@@ -452,7 +452,12 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                 "elaplong" => Val::Int(sim.step - sim.run_first),
                 "dt" => Val::Float(sim.dt),
                 "time" => Val::Float(sim.time()),
-                "cpu" => Val::Float(0.0),
+                // LAMMPS: wall time since the start of the run's loop (0 at its setup output)
+                "cpu" => Val::Float(if sim.step == sim.run_first {
+                    0.0
+                } else {
+                    sim.loop_started.map_or(0.0, |t| t.elapsed().as_secs_f64())
+                }),
                 "atoms" => Val::Int(sim.atoms.len() as i64),
                 "temp" => {
                     let t = sim.thermo.temp.clone();
