@@ -88,7 +88,7 @@ impl Lubricate {
         let cut_global = a.positive(4, "cutoff (the largest centre distance)")?;
         let (mut flag_hi, flag_vf) = if nnum == 7 {
             (
-                flag(5, "flagHI (0 or 1: the pair terms)")?,
+                flag(5, "flagHI (0 or 1: the pair terms) or the keyword fluid")?,
                 flag(6, "flagVF (0 or 1: the volume-fraction correction)")?,
             )
         } else {
