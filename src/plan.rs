@@ -88,6 +88,27 @@ impl Plan {
                     f.id, f.group
                 ));
             }
+            if let FixKind::Move(m) = &f.kind {
+                let p = m.prescribed();
+                let free: Vec<&str> = ["x", "y", "z"]
+                    .iter()
+                    .zip(p)
+                    .filter(|(_, p)| !p)
+                    .map(|(c, _)| *c)
+                    .collect();
+                notes.push(format!(
+                    "fix {} move: group {} follows {} from step {}{}; spins kept as they are (LAMMPS turns beads only for rotate); energy input, so the run's energy watch is off",
+                    f.id,
+                    f.group,
+                    m.describe(),
+                    m.time_origin,
+                    if free.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({} integrated as fix nve)", free.join(", "))
+                    }
+                ));
+            }
             if let FixKind::WallGran(w) = &f.kind {
                 if w.frictionless() {
                     notes.push(format!(

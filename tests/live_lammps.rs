@@ -358,3 +358,104 @@ fn neigh_modify_exclude_type_and_group_as_lammps() {
         );
     }
 }
+
+/// The frames `prefix.*.dump` of a run folder, in step order.
+fn dump_frames(dir: &std::path::Path, prefix: &str) -> Vec<sable::io::dump_read::Frame> {
+    let mut names: Vec<(i64, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.starts_with(prefix) && n.ends_with(".dump"))
+        .map(|n| {
+            let step = n[prefix.len()..n.len() - 5].parse().unwrap();
+            (step, n)
+        })
+        .collect();
+    names.sort();
+    names
+        .iter()
+        .flat_map(|(_, n)| {
+            sable::io::dump_read::read_custom(dir.join(n).to_str().unwrap()).unwrap()
+        })
+        .collect()
+}
+
+#[test]
+fn fix_move_drives_a_frozen_floor_as_lammps() {
+    // tests/live/move.in: the frozen floor of freeze.in driven by fix move variable (z = A (1 -
+    // cos 2 PI t/T) and its velocity), then the same deck with a wiggle (x and z, the floor
+    // spinning: fix move leaves omega alone) and with a linear motion whose x crosses the
+    // periodic side. The floor must follow the formula to the bit; the grains agree to 1e-9 of
+    // each column's scale: LAMMPS evaluates the pairs across periodic sides twice (newton off,
+    // ghosts), which differs in the last bits and grows in the chaotic pile (measured worst:
+    // 5.6e-11 at step 5000 for variable, 5.3e-11 for linear; the wiggle, with faster impacts,
+    // would reach 2e-9 at step 5000, so that case stops at 4000: 1.5e-12)
+    let text = std::fs::read_to_string(root().join("tests/live/move.in")).unwrap();
+    let line = "fix mv floor move variable NULL NULL v_dzf NULL NULL v_vzf";
+    assert!(text.contains(line) && text.contains("run 5000"));
+    let wiggle = text
+        .replace(line, "fix mv floor move wiggle 0.3 NULL 0.5 2.0 units box")
+        .replace("run 5000", "set group floor omega 0.5 -1.0 2.0\nrun 4000");
+    let linear = text.replace(line, "fix mv floor move linear 0.2 NULL 0.1");
+    let cases: [(&str, &str, i64); 3] = [
+        ("move-variable", &text, 5000),
+        ("move-wiggle", &wiggle, 4000),
+        ("move-linear", &linear, 5000),
+    ];
+    for (name, deck, last) in cases {
+        let Some((l, s)) = both(name, deck, &["data.freeze"]) else {
+            return;
+        };
+        assert!(
+            l.ok && s.ok,
+            "{name}: {}\n{}\n{}",
+            l.stderr,
+            s.stdout,
+            s.stderr
+        );
+        // the same neighbor list builds: a floor bead set across a periodic side without being
+        // brought back near its old position (remap_near) would trigger a rebuild every step
+        let builds = |out: &str| {
+            out.lines()
+                .find(|l| l.starts_with("Neighbor list builds"))
+                .map(str::to_string)
+        };
+        assert_eq!(builds(&s.stdout), builds(&l.stdout), "{name}");
+        assert!(builds(&l.stdout).is_some());
+        let (fl, fs) = (dump_frames(&l.dir, "move."), dump_frames(&s.dir, "move."));
+        assert_eq!(
+            fl.len() as i64,
+            last / 500 + 1,
+            "{name}: frames 0..{last} every 500"
+        );
+        let cols = [
+            "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz", "fx", "fy", "fz",
+        ];
+        let d = compare_frames(&fl, &fs, &cols);
+        eprintln!("{name}: worst {:.3e} ({})", d.worst_rel, d.where_);
+        assert!(d.worst_rel < 1e-9, "{name}: {} ({})", d.worst_rel, d.where_);
+        // the floor (ids 1-36) is where the formula puts it, bit for bit as LAMMPS, and moved
+        let mut moved = false;
+        let mut touched = false;
+        for (a, b) in fl.iter().zip(&fs) {
+            let (ra, rb) = (a.by_id().unwrap(), b.by_id().unwrap());
+            let kz = a.col("z").unwrap();
+            for id in 1..=36 {
+                for c in cols {
+                    let k = a.col(c).unwrap();
+                    assert_eq!(
+                        ra[&id][k], rb[&id][k],
+                        "{name}: floor bead {id} {c} at step {}",
+                        a.step
+                    );
+                }
+                moved |= (ra[&id][kz] - 0.0).abs() > 0.05;
+            }
+            for (id, r) in &ra {
+                // a grain is in contact with the floor bead under it
+                touched |= *id > 36 && r[kz] < ra[&1][kz] + 1.0;
+            }
+        }
+        assert!(moved, "{name}: the floor did not move");
+        assert!(touched, "{name}: no grain reached the floor");
+    }
+}

@@ -63,6 +63,9 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
             }
             FixKind::WallGran(Box::new(w))
         }
+        "move" => FixKind::Move(Box::new(
+            fix::move_fix::Move::parse(&rest, sim).map_err(in_style)?,
+        )),
         "pour" => {
             let p = fix::pour::PourFix::parse(sim, &rest, groupbit, id).map_err(in_style)?;
             FixKind::Pour(Box::new(p))
@@ -111,6 +114,11 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     if has_array {
         crate::io::restart::claim_fix_array(sim, id, style);
         sim.atoms.extra_mut(&key, 3);
+    }
+    if style == "move" {
+        // xoriginal: the unwrapped positions now, unless a restart file gives them back
+        crate::fix::move_fix::store_xoriginal(sim, id);
+        crate::io::restart::claim_fix_array(sim, id, style);
     }
     crate::io::restart::claim_wall_origin(sim, id);
     Ok(())

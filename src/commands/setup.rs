@@ -539,6 +539,8 @@ pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
         });
         sim.natoms += 1;
         created = 1;
+        // a fix move whose group takes it (group all) gives it its original position
+        crate::fix::move_fix::new_atoms(sim, sim.atoms.len() - 1)?;
     }
     sim.out.line(&format!("Created {created} atoms"));
     if created == 0 {

@@ -1,11 +1,12 @@
 //! `run N`: LAMMPS's Verlet integrator loop (`src/verlet.cpp`), with the same order of operations
 //! per step so that fixes see the same state as in LAMMPS:
 //!
-//! 1. `step += 1`; initial integrate (first half-kick and drift)
+//! 1. `step += 1`; initial integrate in fix order (first half-kick and drift; `fix move` sets
+//!    the positions and velocities of its group)
 //! 2. neighbor decision (skin criterion, or forced by `fix pour` / a restart step); on a rebuild:
 //!    insertion (`pre_exchange`), periodic wrap, shrink-wrap, removal of lost atoms, list build
 //! 3. forces: clear, pair, then `post_force` fixes in input order (gravity, walls)
-//! 4. final integrate (second half-kick)
+//! 4. final integrate in fix order (second half-kick)
 //! 5. output: thermo, dumps, restart files
 //!
 //! Setup (before the first step) wraps atoms, builds the list and computes forces once without
@@ -124,6 +125,7 @@ fn check(sim: &mut Sim) -> Result<()> {
     if sim.dt <= 0.0 {
         return Err(Diag::new("the time step must be positive"));
     }
+    crate::fix::move_fix::check(sim)?;
     Ok(())
 }
 
@@ -291,12 +293,15 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
     sim.step += 1;
     let dt = sim.dt;
     let t = Instant::now();
-    for f in sim.fixes.values() {
+    for k in 0..sim.fixes.len() {
+        let f = &sim.fixes[k];
         match &f.kind {
             FixKind::NveSphere(n) => {
                 n.initial_integrate(&mut sim.atoms, f.groupbit, dt, plan.rotation)
             }
             FixKind::Nve(n) => n.initial_integrate(&mut sim.atoms, f.groupbit, dt),
+            // evaluates its variables, which read the whole state: takes `sim`
+            FixKind::Move(_) => crate::fix::move_fix::initial_integrate(sim, k)?,
             _ => {}
         }
     }
@@ -316,7 +321,9 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
     sim.timers.neigh += t.elapsed().as_secs_f64();
     if rebuild_now {
         let t = Instant::now();
+        let n0 = sim.atoms.len();
         crate::fix::pour::pre_exchange(sim)?;
+        crate::fix::move_fix::new_atoms(sim, n0)?;
         sim.timers.modify += t.elapsed().as_secs_f64();
         rebuild(sim, plan)?;
     }
@@ -328,6 +335,7 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
                 n.final_integrate(&mut sim.atoms, f.groupbit, dt, plan.rotation)
             }
             FixKind::Nve(n) => n.final_integrate(&mut sim.atoms, f.groupbit, dt),
+            FixKind::Move(m) => m.final_integrate(&mut sim.atoms, f.groupbit, dt),
             _ => {}
         }
     }
@@ -392,7 +400,7 @@ fn check_stable(sim: &Sim) -> Result<()> {
     Ok(())
 }
 
-/// Watches the mechanical energy of a run without energy input (no moving wall; insertions
+/// Watches the mechanical energy of a run without energy input (no moving wall, no fix move; insertions
 /// reset the reference): kinetic + rotational + gravitational energy above the lowest bead of
 /// the start. Without input it can only decrease (elastic energy >= 0, contacts dissipate),
 /// up to velocity Verlet's O((w0 dt)^2) error; a growth by more than 5% is an instability.
@@ -408,8 +416,10 @@ struct EnergyGuard {
 
 impl EnergyGuard {
     fn new(sim: &Sim) -> EnergyGuard {
+        // energy input: a moving wall, or atoms driven by fix move (work done on the grains)
         let input = sim.fixes.values().any(|f| match &f.kind {
             FixKind::WallGran(w) => w.motion().is_some(),
+            FixKind::Move(_) => true,
             _ => false,
         });
         let mut g = [0.0; 3];
@@ -475,7 +485,7 @@ impl EnergyGuard {
                 .map(|i| (i, a.v[i].norm()))
                 .fold((0, -1.0), |b, c| if c.1 > b.1 { c } else { b });
             return Err(Diag::new(format!(
-                "the run went unstable: the energy grew from {:.6e} to {:.6e} ({:+.1}%) between steps {} and {} with no input (no moving wall, no insertion); the fastest atom is {} at speed {:.4e}; {}",
+                "the run went unstable: the energy grew from {:.6e} to {:.6e} ({:+.1}%) between steps {} and {} with no input (no moving wall, no fix move, no insertion); the fastest atom is {} at speed {:.4e}; {}",
                 self.e0,
                 e,
                 100.0 * (e / self.e0 - 1.0),

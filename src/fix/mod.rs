@@ -5,6 +5,7 @@
 pub mod freeze;
 pub mod granular;
 pub mod gravity;
+pub mod move_fix;
 pub mod nve_sphere;
 pub mod pour;
 pub mod wall_gran;
@@ -21,6 +22,7 @@ pub enum FixKind {
     Gravity(gravity::Gravity),
     WallGran(Box<wall_gran::WallGran>),
     Pour(Box<pour::PourFix>),
+    Move(Box<move_fix::Move>),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -80,6 +82,11 @@ pub fn styles() -> &'static IndexMap<&'static str, FixSpec> {
                 name: "wall/gran",
                 summary: "frictional plane walls (2013 and 2025 syntax), wiggle and shear",
                 usage: "fix ID group wall/gran model params xplane|yplane|zplane lo hi [wiggle dim A T] [shear dim v]",
+            },
+            FixSpec {
+                name: "move",
+                summary: "prescribed motion of a group: linear, wiggle, or equal-style variables for displacement and velocity",
+                usage: "fix ID group move linear Vx Vy Vz | wiggle Ax Ay Az period | variable v_dx v_dy v_dz v_vx v_vy v_vz [units box|lattice]",
             },
             FixSpec {
                 name: "pour",
@@ -193,7 +200,6 @@ pub const NOT_YET: &[&str] = &[
     "mol/swap",
     "momentum",
     "momentum/chunk",
-    "move",
     "msst",
     "mvv/dpd",
     "mvv/edpd",

@@ -215,6 +215,24 @@ pub fn evaluate_equal(sim: &mut Sim, name: &str) -> Result<f64> {
         .map_err(|m| Diag::new(m).word(format!("v_{name}")))
 }
 
+/// Value of an equal-style variable as a fix reads it (LAMMPS `Variable::compute_equal`): the
+/// formula evaluated directly, without the `%.15g` text round trip that a `v_name` inside
+/// another formula goes through.
+pub fn compute_equal(sim: &mut Sim, name: &str) -> Result<f64> {
+    match sim.vars.map.get(name).cloned() {
+        Some(Var::Equal { text, expr }) => {
+            let mut c = Ctx { sim, depth: 0 };
+            expr.eval(&mut c).map_err(|e| formula_error(&text, &e))
+        }
+        Some(v) => Err(Diag::new(format!(
+            "expected an equal-style variable, not {}-style",
+            v.style()
+        ))
+        .word(format!("v_{name}"))),
+        None => Err(Diag::new("no variable with this name").word(format!("v_{name}"))),
+    }
+}
+
 /// The text a `$name` reference becomes.
 pub fn substitute_var(sim: &mut Sim, name: &str) -> Result<String> {
     match sim.vars.map.get(name).cloned() {

@@ -19,6 +19,10 @@ use crate::units::Units;
 const MAGIC: &[u8; 14] = b"SABLE-RESTART\n";
 pub const FORMAT_VERSION: u32 = 3;
 
+/// The motion text under which the time origin of a `fix move` is stored with the moving walls'
+/// (the format is unchanged: a fix move is an entry of that list).
+const MOVE_ORIGIN: &str = "fix move";
+
 /// Per-atom arrays and pair history read from a restart file, waiting for their owner.
 #[derive(Clone, Debug, Default)]
 pub struct Pending {
@@ -63,6 +67,9 @@ pub fn force_fingerprint(sim: &Sim) -> String {
         s.push_str(&format!("fix {};", f.text));
         if let crate::fix::FixKind::WallGran(w) = &f.kind {
             s.push_str(&format!("origin {};", w.time_origin));
+        }
+        if let crate::fix::FixKind::Move(m) = &f.kind {
+            s.push_str(&format!("origin {};", m.time_origin));
         }
     }
     s.push_str(&format!("dt {:?}", sim.dt.to_bits()));
@@ -231,6 +238,11 @@ fn body(sim: &Sim) -> Vec<u8> {
         .filter_map(|f| match &f.kind {
             crate::fix::FixKind::WallGran(wg) => {
                 wg.motion().map(|m| (f.id.clone(), m, wg.time_origin))
+            }
+            // fix move: LAMMPS writes its time origin to the file (write_restart) and a fix of
+            // the same ID and style takes it back
+            crate::fix::FixKind::Move(mv) => {
+                Some((f.id.clone(), MOVE_ORIGIN.to_string(), mv.time_origin))
             }
             _ => None,
         })
@@ -576,6 +588,23 @@ pub fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
 /// taken back, so that the resumed run is the same run. LAMMPS would restart the phase.
 pub fn claim_wall_origin(sim: &mut Sim, id: &str) {
     let Some(f) = sim.fixes.get(id) else { return };
+    if let crate::fix::FixKind::Move(_) = &f.kind {
+        // LAMMPS FixMove::restart: the time origin of the file, whatever the step now
+        if let Some(k) = sim
+            .pending
+            .wall_origins
+            .iter()
+            .position(|(i, m, _)| i == id && m == MOVE_ORIGIN)
+        {
+            let (_, _, t) = sim.pending.wall_origins.remove(k);
+            if let Some(f) = sim.fixes.get_mut(id) {
+                if let crate::fix::FixKind::Move(mv) = &mut f.kind {
+                    mv.time_origin = t;
+                }
+            }
+        }
+        return;
+    }
     let crate::fix::FixKind::WallGran(w) = &f.kind else {
         return;
     };
