@@ -144,3 +144,69 @@ fn a_signal_stops_the_run_with_a_restart_file_and_a_last_frame() {
         assert!(!e.unwrap().file_name().to_string_lossy().ends_with(".part"));
     }
 }
+
+#[test]
+fn fix_move_continues_from_a_restart_file() {
+    // tests/live/move.in (a floor driven by fix move variable) run 3000 steps straight, and
+    // 2000 steps, restart, 1000 more in a new process: the fix of the same ID and style takes
+    // back its original positions and time origin (LAMMPS restart_peratom, restart_global), so
+    // the floor goes on along z = A (1 - cos 2 PI t/T) and the two runs agree bit for bit
+    let dir = fresh_dir("restart-move");
+    std::fs::copy(
+        root().join("tests/live/data.freeze"),
+        dir.join("data.freeze"),
+    )
+    .unwrap();
+    let deck = std::fs::read_to_string(root().join("tests/live/move.in")).unwrap();
+    assert!(deck.contains("run 5000"));
+    let straight = deck
+        .replace(
+            "dump d all custom 500 move.*.dump",
+            "dump d all custom 3000 move.*.dump",
+        )
+        .replace("run 5000", "restart 2000 half.*\nrun 3000");
+    std::fs::write(dir.join("straight.in"), straight).unwrap();
+    let o = sable(&dir, "straight.in");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::rename(dir.join("move.3000.dump"), dir.join("straight.dump")).unwrap();
+    // the second deck: the settings the file does not hold, and the fixes again
+    let mut second = String::from("read_restart half.2000\n");
+    for l in deck.lines() {
+        let w = l.split_whitespace().next().unwrap_or("");
+        if [
+            "neighbor",
+            "neigh_modify",
+            "comm_modify",
+            "timestep",
+            "fix",
+            "variable",
+            "thermo",
+            "thermo_style",
+            "thermo_modify",
+            "dump",
+            "dump_modify",
+        ]
+        .contains(&w)
+        {
+            second.push_str(&l.replace("custom 500", "custom 1000"));
+            second.push('\n');
+        }
+    }
+    second.push_str("run 1000\n");
+    std::fs::write(dir.join("second.in"), second).unwrap();
+    let o = sable(&dir, "second.in");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.contains("fix style: move, fix ID: mv"), "{out}");
+    let a = std::fs::read_to_string(dir.join("straight.dump")).unwrap();
+    let b = std::fs::read_to_string(dir.join("move.3000.dump")).unwrap();
+    // the floor is at z = 1 - cos(2 PI 3/8) = 1.7071... (it would be elsewhere with the time
+    // origin or the original positions of the second deck)
+    let frames =
+        sable::io::dump_read::read_custom(dir.join("move.3000.dump").to_str().unwrap()).unwrap();
+    let kz = frames[0].col("z").unwrap();
+    let z1 = frames[0].by_id().unwrap()[&1][kz];
+    let want = 1.0 - (2.0 * std::f64::consts::PI * 3.0 / 8.0).cos();
+    assert!((z1 - want).abs() < 1e-12, "floor at {z1}, expected {want}");
+    assert!(a == b, "the restarted run differs from the straight run");
+}

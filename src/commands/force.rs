@@ -151,6 +151,17 @@ pub fn neigh_modify(sim: &mut Sim, a: &Args) -> Result<()> {
 pub fn timestep(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 1, "dt")?;
     let dt = a.positive(0, "the time step")?;
+    // LAMMPS FixMove::reset_dt, called once a run has been set up: the motion is a function of
+    // (step - time origin) dt, which a new dt would make jump (LAMMPS refuses even the same dt)
+    if sim.nruns > 0 {
+        if let Some(f) = sim.fixes.values().find(|f| f.style == "move") {
+            return Err(Diag::new(format!(
+                "cannot change the time step after a run while fix {} move is defined (LAMMPS: \"Resetting timestep size is not allowed with fix move\"); unfix it first",
+                f.id
+            ))
+            .word(a.w[0].text.clone()));
+        }
+    }
     // keep the elapsed time continuous (LAMMPS Update::update_time)
     sim.atime = sim.time();
     sim.atime_step = sim.step;
