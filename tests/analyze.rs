@@ -715,3 +715,201 @@ fn displacement_and_trajectory_command_lines() {
         f(last, "dx")
     );
 }
+
+/// Three layers of 16 beads, each layer moving as a block by its own vector per period (layer 1
+/// along x, layer 2 along y while rising and falling by 0.2, layer 3 along x and y with each bead
+/// also off by ±e in x per period, half one way and half the other). With lag k periods (xy):
+/// the plain <dqm²> of a layer is |d|² k² (+ e² k² in layer 3: the ± cross terms cancel);
+/// `--com layer` takes each layer's own mean motion out and leaves 0, and e² k² in layer 3;
+/// `--com pile` takes the mean of the whole pile, |d - d_pile|² k² (+ e² k²). The mean height of
+/// each layer per frame is its starting mean plus its known rise.
+fn layered_blocks() -> (frames::Frames, frames::Clock, [[f64; 3]; 3], f64, Vec<f64>) {
+    let d = [[0.3, 0.0, 0.0], [0.0, -0.25, 0.0], [0.15, 0.1, 0.0]];
+    let e = 0.05;
+    let rise = |f: usize| if f % 2 == 1 { 0.2 } else { 0.0 };
+    let mut base = Vec::new();
+    for l in 0..3 {
+        for i in 0..4 {
+            for j in 0..4 {
+                base.push((l, [i as f64 * 1.1, j as f64 * 1.1, l as f64 + 0.3]));
+            }
+        }
+    }
+    let nf = 21;
+    let pos: Vec<Vec<[f64; 3]>> = (0..nf)
+        .map(|f| {
+            base.iter()
+                .enumerate()
+                .map(|(k, (l, p))| {
+                    let t = f as f64;
+                    let mut q = [p[0] + d[*l][0] * t, p[1] + d[*l][1] * t, p[2]];
+                    if *l == 1 {
+                        q[2] += rise(f);
+                    }
+                    if *l == 2 {
+                        q[0] += if k % 2 == 0 { e } else { -e } * t;
+                    }
+                    q
+                })
+                .collect()
+        })
+        .collect();
+    let heights: Vec<f64> = (0..nf)
+        .flat_map(|f| (0..3).map(move |l| l as f64 + 0.3 + if l == 1 { rise(f) } else { 0.0 }))
+        .collect();
+    let steps: Vec<i64> = (0..nf as i64).map(|k| k * 1000).collect();
+    let fr = frames::from_positions(
+        steps,
+        pos,
+        [0.0; 3],
+        [100.0, 100.0, 100.0],
+        [true, true, false],
+    );
+    let clock = frames::Clock {
+        dt: 0.001,
+        period_steps: 1000.0,
+        from_dump_interval: true,
+    };
+    (fr, clock, d, e, heights)
+}
+
+#[test]
+fn msd_without_the_drift_of_each_layer_and_the_mean_height_of_each_layer() {
+    let (fr, clock, d, e, heights) = layered_blocks();
+    let pile = [
+        (d[0][0] + d[1][0] + d[2][0]) / 3.0,
+        (d[0][1] + d[1][1] + d[2][1]) / 3.0,
+    ];
+    let norm2 = |v: [f64; 2]| v[0] * v[0] + v[1] * v[1];
+    for com in [msd::Com::No, msd::Com::Layer, msd::Com::Pile] {
+        let o = msd::Options {
+            layers: Layers::Each,
+            lags: Lags::All,
+            origins: Origins::Frame,
+            com,
+            ..msd::Options::default()
+        };
+        let curves = msd::compute(&fr, &clock, &o).unwrap();
+        assert_eq!(curves.len(), 3, "{com:?}: three layers");
+        for c in &curves {
+            let l = (c.layer.unwrap() - 1) as usize;
+            let spread = if l == 2 { e * e } else { 0.0 };
+            let per = match com {
+                msd::Com::No => norm2([d[l][0], d[l][1]]) + spread,
+                msd::Com::Layer => spread,
+                msd::Com::Pile => norm2([d[l][0] - pile[0], d[l][1] - pile[1]]) + spread,
+            };
+            assert_eq!(c.points.len(), 20, "{com:?}: lags 1..20");
+            for p in &c.points {
+                let want = per * p.lag * p.lag;
+                assert!(
+                    (p.msd - want).abs() < 1e-12 * want.max(1.0),
+                    "{com:?} layer {}: lag {}: {} want {want}",
+                    l + 1,
+                    p.lag,
+                    p.msd
+                );
+                assert_eq!(p.pairs % 16, 0);
+            }
+        }
+    }
+    // the plain MSD of layer 1 is |d|² τ² = 0.09 τ², and removing its drift leaves exactly 0
+    let o = msd::Options {
+        layers: Layers::List(vec![1]),
+        lags: Lags::All,
+        com: msd::Com::Layer,
+        ..msd::Options::default()
+    };
+    let c = msd::compute(&fr, &clock, &o).unwrap();
+    assert!(
+        c[0].points.iter().all(|p| p.msd.abs() < 1e-24),
+        "{:?}",
+        c[0]
+    );
+    // mean heights: layers at the first frame, one row per layer and frame
+    let o = msd::Options {
+        layers: Layers::Each,
+        ..msd::Options::default()
+    };
+    let h = msd::heights(&fr, &clock, &o);
+    assert_eq!(h.len(), 3 * 21);
+    for r in &h {
+        let l = (r.layer.unwrap() - 1) as usize;
+        let f = (r.step / 1000) as usize;
+        assert_eq!(r.beads, 16);
+        assert!((r.periods - f as f64).abs() < 1e-12);
+        assert!(
+            (r.mean_z - heights[3 * f + l]).abs() < 1e-12,
+            "layer {} frame {f}: {} want {}",
+            l + 1,
+            r.mean_z,
+            heights[3 * f + l]
+        );
+    }
+    // the whole pile (--layers all): its mean height
+    let h = msd::heights(&fr, &clock, &msd::Options::default());
+    assert_eq!(h.len(), 21);
+    assert!(
+        (h[1].mean_z - (0.3 + 1.5 + 2.3) / 3.0).abs() < 1e-12,
+        "{:?}",
+        h[1]
+    );
+}
+
+#[test]
+fn msd_com_layer_on_the_command_line_and_height_csv() {
+    let (fr, _, _, e, heights) = layered_blocks();
+    let dir = fresh_dir("analyze-com-layer");
+    write_dump(&dir.join("blocks.txt"), &fr.steps, &fr.pos, 100.0, true);
+    let p = dir.join("blocks.txt");
+    for (words, spread3) in [
+        (vec!["--com", "layer"], e * e),
+        (vec!["--com=layer"], e * e),
+        (vec!["--com"], -1.0),
+        (vec!["--com", "pile"], -1.0),
+    ] {
+        let out = dir.join("out");
+        let mut args = vec!["analyze", "msd", "--layers", "each", "--lags", "all"];
+        args.extend(words.iter());
+        args.extend([
+            p.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--no-plots",
+        ]);
+        let (ok, so, se) = sable(&args);
+        assert!(ok, "{words:?}: {so}\n{se}");
+        let rows = csv(&out.join("msd.csv"));
+        assert_eq!(rows.len(), 3 * 20, "{words:?}");
+        if spread3 >= 0.0 {
+            assert!(so.contains("each layer's own centre of mass"), "{so}");
+            for r in &rows {
+                let t = f(r, "lag_periods");
+                let want = if r["layer"] == "3" {
+                    spread3 * t * t
+                } else {
+                    0.0
+                };
+                assert!((f(r, "msd") - want).abs() < 1e-9, "{words:?} {r:?}");
+            }
+        } else {
+            assert!(so.contains("the pile's centre of mass"), "{so}");
+        }
+        let h = csv(&out.join("height.csv"));
+        assert_eq!(h.len(), 3 * 21);
+        for r in &h {
+            let (l, fr_) = (
+                r["layer"].parse::<usize>().unwrap() - 1,
+                f(r, "step") as usize / 1000,
+            );
+            assert!(
+                (f(r, "mean_z") - heights[3 * fr_ + l]).abs() < 1e-9,
+                "{r:?}"
+            );
+            assert_eq!(f(r, "beads") as usize, 16);
+            assert!((f(r, "time_periods") - fr_ as f64).abs() < 1e-12);
+        }
+    }
+    let (ok, _, se) = sable(&["analyze", "msd", "--com=layers", p.to_str().unwrap()]);
+    assert!(!ok && se.contains("expected pile or layer"), "{se}");
+}

@@ -9,6 +9,12 @@
 //! origins are every τ (eq. 5.17, the report's choice: no displacement counted twice) or every
 //! frame (more statistics at the same cost per pair), or the first frame only (as LAMMPS's
 //! `compute msd`). Positions are unwrapped (src/analyze/frames.rs says how).
+//!
+//! A drift can be taken out of the displacements: the whole pile's centre of mass (`--com`, as
+//! LAMMPS's `compute msd ... com yes`) or each layer's own (`--com layer`: the mean displacement
+//! of the layer's beads between t and t+τ, so a layer moving as a block gives 0). [`heights`]
+//! gives the mean z of each layer's beads per frame, the layers taken at the first frame
+//! (height.csv), to follow a layer's height next to its MSD.
 
 use super::frames::{self, fmt_g, layer_of, Args, Clock, Frames, Layers};
 use super::plot::{self, linear_fit, num, Figure, Kind, Series};
@@ -45,9 +51,15 @@ Options
                      first frame only (LAMMPS compute msd)
   --fit A:B          lags (periods) of the log-log fit for α and of D (default: 1 to half
                      the run)
-  --com              subtract the drift of the pile's centre of mass between t and t+τ (as
-                     LAMMPS's compute msd ... com yes): a pile sliding as a whole on the floor
-                     adds |drift|² to every layer
+  --com [pile|layer] subtract a drift between t and t+τ. pile (what --com alone means):
+                     the drift of the whole pile's centre of mass (as LAMMPS's compute msd
+                     ... com yes), taken from every bead: a pile sliding as a whole on the
+                     floor adds |drift|² to every layer. layer: the drift of each layer's own
+                     centre of mass (the beads of the layer at t), taken from its beads: what
+                     is left is the spread of the layer about its own mean motion, so a layer
+                     that slides or rises as a block gives 0, whatever the rest of the pile
+                     does (with --dims ..z the floor's motion is then taken out too, with or
+                     without --amplitude)
   --at P             the lag (periods) of the scalings (200, the report's)
   --nmax N           the top layer for the depth scaling (n_max - n)<dqm²> (fig. 5.27);
                      default: the layer of the highest bead at the first frame
@@ -55,7 +67,9 @@ Options
   --no-plots         tables only
 
 Outputs (in DIR): msd.csv (run, layer, lag, time, <dqm²> and its x, y, z parts, pairs),
-fits.csv (α, D per run and layer), msd.png/.svg (log-log, figs. 5.18-5.21, 5.25); with
+fits.csv (α, D per run and layer), msd.png/.svg (log-log, figs. 5.18-5.21, 5.25);
+height.csv (run, layer, step, time in periods, mean z of the layer's beads, their number;
+the layer of a bead taken at the first frame, as the report's layers) and height.png; with
 several labelled runs scaling.csv and scaling_{A,T,Af2,Af_sq}.png/.svg (figs. 5.22-5.24);
 with several layers depth.csv, depth.png (fig. 5.26) and depth_scaled.png (fig. 5.27).
 
@@ -78,7 +92,18 @@ const VALUED: &[&str] = &[
     "--nmax",
     "--out",
 ];
-const FLAGS: &[&str] = &["--no-plots", "--com"];
+const FLAGS: &[&str] = &["--no-plots", "--com", "--com-layer"];
+
+/// Which drift `--com` takes out of the displacements.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Com {
+    /// none (the default)
+    No,
+    /// the whole pile's centre of mass (`--com`, `--com pile`; LAMMPS `compute msd ... com yes`)
+    Pile,
+    /// each layer's own centre of mass, the layer's beads at the time origin (`--com layer`)
+    Layer,
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Lags {
@@ -103,8 +128,8 @@ pub struct Options {
     pub amplitude: Option<f64>,
     pub lags: Lags,
     pub origins: Origins,
-    /// subtract the displacement of the pile's centre of mass (LAMMPS's `compute msd ... com yes`)
-    pub com: bool,
+    /// the drift subtracted from the displacements
+    pub com: Com,
 }
 
 impl Default for Options {
@@ -117,7 +142,7 @@ impl Default for Options {
             amplitude: None,
             lags: Lags::Report,
             origins: Origins::Tau,
-            com: false,
+            com: Com::No,
         }
     }
 }
@@ -245,7 +270,7 @@ pub fn compute(fr: &Frames, clock: &Clock, o: &Options) -> Result<Vec<Curve>> {
     };
     let step_of_lag = |lag: f64| (lag * ps).round() as i64;
     // the centre of mass of all beads (equal masses) per frame, for --com
-    let com: Vec<[f64; 3]> = if o.com {
+    let com: Vec<[f64; 3]> = if o.com == Com::Pile {
         fr.pos
             .par_iter()
             .map(|p| {
@@ -302,7 +327,42 @@ pub fn compute(fr: &Frames, clock: &Clock, o: &Options) -> Result<Vec<Curve>> {
                 ];
                 let dzf = zfloor(fr.steps[f1]) - zfloor(fr.steps[f0]) + dc[2];
                 let (p0, p1) = (&fr.pos[f0], &fr.pos[f1]);
-                if layered {
+                if o.com == Com::Layer {
+                    // each slot's own mean displacement first (the beads of the slot at f0),
+                    // then the spread about it: two passes, no cancellation of a large drift
+                    let ls = if layered { Some(&layer_slot[f0]) } else { None };
+                    let slot = |i: usize| ls.map_or(0, |ls| ls[i]);
+                    let mut mean = vec![[0.0f64; 3]; nslots];
+                    let mut m = vec![0usize; nslots];
+                    for i in 0..n {
+                        let s = slot(i);
+                        if s == u32::MAX {
+                            continue;
+                        }
+                        let s = s as usize;
+                        for d in 0..3 {
+                            mean[s][d] += p1[i][d] - p0[i][d];
+                        }
+                        m[s] += 1;
+                    }
+                    for s in 0..nslots {
+                        if m[s] > 0 {
+                            mean[s] = mean[s].map(|v| v / m[s] as f64);
+                        }
+                    }
+                    for i in 0..n {
+                        let s = slot(i);
+                        if s == u32::MAX {
+                            continue;
+                        }
+                        let s = s as usize;
+                        for d in 0..3 {
+                            let dd = p1[i][d] - p0[i][d] - mean[s][d];
+                            sums[s][d] += dd * dd;
+                        }
+                        cnt[s] += 1;
+                    }
+                } else if layered {
                     let ls = &layer_slot[f0];
                     for i in 0..n {
                         let s = ls[i];
@@ -409,7 +469,13 @@ fn parse_opts(a: &Args) -> Result<Options> {
         diameter: a.num("--diameter", 1.0)?,
         floor: a.num("--floor", 0.0)?,
         amplitude: a.opt_num("--amplitude")?,
-        com: a.has("--com"),
+        com: if a.has("--com-layer") {
+            Com::Layer
+        } else if a.has("--com") {
+            Com::Pile
+        } else {
+            Com::No
+        },
         ..Options::default()
     };
     if o.diameter <= 0.0 {
@@ -490,8 +556,98 @@ struct RunResult {
     nmax: i64,
 }
 
+/// `--com layer`, `--com pile`, `--com=layer`, `--com=pile` as the flags the parser knows
+/// (`--com-layer`, `--com`): `--com` alone stays a flag, so `--com DUMP` still reads DUMP.
+fn com_words(args: &[String]) -> Result<Vec<String>> {
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < args.len() {
+        let w = args[i].as_str();
+        let value = match w.strip_prefix("--com=") {
+            Some(v) => Some(v),
+            None if w == "--com" => match args.get(i + 1).map(|s| s.as_str()) {
+                Some(v @ ("layer" | "pile")) => {
+                    i += 1;
+                    Some(v)
+                }
+                _ => None,
+            },
+            None => None,
+        };
+        match (w, value) {
+            (_, Some("layer")) => out.push("--com-layer".to_string()),
+            (_, Some("pile")) => out.push("--com".to_string()),
+            (_, Some(v)) => {
+                return Err(Diag::new(format!(
+                    "sable analyze msd: --com: expected pile or layer, not '{v}'"
+                )))
+            }
+            _ => out.push(w.to_string()),
+        }
+        i += 1;
+    }
+    Ok(out)
+}
+
+/// A layer's points of a figure (None: the whole pile).
+type LayerPoints = (Option<i64>, Vec<(f64, f64)>);
+
+/// The mean height of each layer per frame (a bead's layer taken at the first frame).
+#[derive(Clone, Debug)]
+pub struct Height {
+    /// None: the whole pile
+    pub layer: Option<i64>,
+    pub step: i64,
+    /// (step - first step) / period
+    pub periods: f64,
+    /// mean z of the layer's beads (unwrapped, in the dump's coordinates)
+    pub mean_z: f64,
+    pub beads: usize,
+}
+
+/// The mean z per frame of the beads of each layer of `o.layers`, the layers taken at the first
+/// frame (the report's layers: a bead stays in the layer it started in). A layer with no bead
+/// at the first frame gives no rows.
+pub fn heights(fr: &Frames, clock: &Clock, o: &Options) -> Vec<Height> {
+    if fr.is_empty() {
+        return Vec::new();
+    }
+    let n = fr.natoms();
+    let layer0: Vec<i64> = (0..n)
+        .map(|i| layer_of(fr.wrapped(0, i)[2], o.floor, o.diameter))
+        .collect();
+    let nmax = top_layer(fr, 0, o.floor, o.diameter).clamp(1, 100_000);
+    let wanted: Vec<Option<i64>> = match &o.layers {
+        Layers::All => vec![None],
+        Layers::Each => (1..=nmax).map(Some).collect(),
+        Layers::List(v) => v.iter().map(|&n| Some(n)).collect(),
+    };
+    let step0 = fr.steps[0];
+    let mut out = Vec::new();
+    for w in wanted {
+        let members: Vec<usize> = (0..n)
+            .filter(|&i| w.is_none_or(|l| layer0[i] == l))
+            .collect();
+        if members.is_empty() {
+            continue;
+        }
+        for f in 0..fr.len() {
+            let z: f64 = members.iter().map(|&i| fr.pos[f][i][2]).sum();
+            out.push(Height {
+                layer: w,
+                step: fr.steps[f],
+                periods: (fr.steps[f] - step0) as f64 / clock.period_steps,
+                mean_z: z / members.len() as f64,
+                beads: members.len(),
+            });
+        }
+    }
+    out
+}
+
 fn run(args: &[String]) -> Result<()> {
-    let a = Args::parse(args, VALUED, FLAGS, "msd")?;
+    let args = com_words(args)?;
+    let a = Args::parse(&args, VALUED, FLAGS, "msd")?;
     if a.runs.is_empty() {
         return Err(Diag::new(
             "no dump given (sable analyze msd --help)".to_string(),
@@ -504,6 +660,8 @@ fn run(args: &[String]) -> Result<()> {
     let mut results = Vec::new();
     let mut rows = Vec::new();
     let mut fit_rows = Vec::new();
+    let mut height_rows = Vec::new();
+    let mut height_series = Vec::new();
     for (k, r) in a.runs.iter().enumerate() {
         let t0 = std::time::Instant::now();
         let fr = frames::load(&r.patterns)?;
@@ -516,6 +674,30 @@ fn run(args: &[String]) -> Result<()> {
         }
         println!("{name}: {}", clock.describe());
         let curves = compute(&fr, &clock, &o)?;
+        let hs = heights(&fr, &clock, &o);
+        let mut by_layer: Vec<LayerPoints> = Vec::new();
+        for h in &hs {
+            height_rows.push(vec![
+                name.clone(),
+                layer_name(h.layer),
+                h.step.to_string(),
+                num(h.periods),
+                num(h.mean_z),
+                h.beads.to_string(),
+            ]);
+            match by_layer.last_mut() {
+                Some((l, pts)) if *l == h.layer => pts.push((h.periods, h.mean_z)),
+                _ => by_layer.push((h.layer, vec![(h.periods, h.mean_z)])),
+            }
+        }
+        for (l, pts) in by_layer {
+            let label = if a.runs.len() > 1 {
+                format!("{name} n={}", layer_name(l))
+            } else {
+                format!("n={}", layer_name(l))
+            };
+            height_series.push(Series::new(label, pts, Kind::Line));
+        }
         let nmax = match a.opt_num("--nmax")? {
             Some(v) => v as i64,
             None => top_layer(&fr, 0, o.floor, o.diameter),
@@ -534,10 +716,11 @@ fn run(args: &[String]) -> Result<()> {
                 Lags::All => "every period".to_string(),
                 Lags::List(_) => "as listed".to_string(),
             },
-            if o.com {
-                ", the drift of the centre of mass subtracted (--com)"
-            } else {
-                ""
+            match o.com {
+                Com::No => "",
+                Com::Pile => ", the drift of the pile's centre of mass subtracted (--com pile)",
+                Com::Layer =>
+                    ", the drift of each layer's own centre of mass subtracted (--com layer)",
             },
             t_read,
             t0.elapsed().as_secs_f64() - t_read
@@ -638,11 +821,28 @@ fn run(args: &[String]) -> Result<()> {
         ],
         &fit_rows,
     )?;
+    plot::write_csv(
+        &out.join("height.csv"),
+        &["run", "layer", "step", "time_periods", "mean_z", "beads"],
+        &height_rows,
+    )?;
     let mut written = vec![
         out.join("msd.csv").display().to_string(),
         out.join("fits.csv").display().to_string(),
+        out.join("height.csv").display().to_string(),
     ];
     let plots = !a.has("--no-plots");
+    if plots && !height_series.is_empty() {
+        let fig = Figure {
+            title: "Mean height of each layer's beads (layers at the first frame)".into(),
+            xlabel: "time (periods)".into(),
+            ylabel: "mean z (diameters)".into(),
+            logx: false,
+            logy: false,
+            series: height_series,
+        };
+        written.extend(plot::figure(&out.join("height"), &fig)?);
+    }
     let ylab = format!("<dqm²> ({}, diameters²)", dims_name(o.dims));
     if plots {
         let mut fig = Figure {
