@@ -108,6 +108,21 @@ impl Plan {
                         format!(" ({} integrated as fix nve)", free.join(", "))
                     }
                 ));
+                // LAMMPS's doc: atoms of fix move should not be integrated by another fix too
+                for g in sim.fixes.values() {
+                    if matches!(g.kind, FixKind::NveSphere(_) | FixKind::Nve(_))
+                        && sim
+                            .atoms
+                            .mask
+                            .iter()
+                            .any(|m| m & f.groupbit != 0 && m & g.groupbit != 0)
+                    {
+                        notes.push(format!(
+                            "fix {} move: atoms of group {} are also integrated by fix {} {} (group {}): they move twice per step, as in LAMMPS",
+                            f.id, f.group, g.id, g.style, g.group
+                        ));
+                    }
+                }
             }
             if let FixKind::WallGran(w) = &f.kind {
                 if w.frictionless() {

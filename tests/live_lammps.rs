@@ -388,7 +388,8 @@ fn fix_move_drives_a_frozen_floor_as_lammps() {
     // each column's scale: LAMMPS evaluates the pairs across periodic sides twice (newton off,
     // ghosts), which differs in the last bits and grows in the chaotic pile (measured worst:
     // 5.6e-11 at step 5000 for variable, 5.3e-11 for linear; the wiggle, with faster impacts,
-    // would reach 2e-9 at step 5000, so that case stops at 4000: 1.5e-12)
+    // would reach 2e-9 at step 5000, so that case stops at 4000: 1.5e-12; the displacement-only
+    // and velocity-only variable cases, 3000 steps: 4e-14 and 4e-12)
     let text = std::fs::read_to_string(root().join("tests/live/move.in")).unwrap();
     let line = "fix mv floor move variable NULL NULL v_dzf NULL NULL v_vzf";
     assert!(text.contains(line) && text.contains("run 5000"));
@@ -396,10 +397,26 @@ fn fix_move_drives_a_frozen_floor_as_lammps() {
         .replace(line, "fix mv floor move wiggle 0.3 NULL 0.5 2.0 units box")
         .replace("run 5000", "set group floor omega 0.5 -1.0 2.0\nrun 4000");
     let linear = text.replace(line, "fix mv floor move linear 0.2 NULL 0.1");
-    let cases: [(&str, &str, i64); 3] = [
+    // LAMMPS's combinations: a displacement variable alone places the floor and leaves its
+    // velocity (zero here); a velocity variable alone sets it and drifts with it
+    let placed = text
+        .replace(
+            line,
+            "fix mv floor move variable NULL NULL v_dzf NULL NULL NULL",
+        )
+        .replace("run 5000", "run 3000");
+    let driven = text
+        .replace(
+            line,
+            "fix mv floor move variable NULL NULL NULL NULL NULL v_vzf",
+        )
+        .replace("run 5000", "run 3000");
+    let cases: [(&str, &str, i64); 5] = [
         ("move-variable", &text, 5000),
         ("move-wiggle", &wiggle, 4000),
         ("move-linear", &linear, 5000),
+        ("move-placed", &placed, 3000),
+        ("move-driven", &driven, 3000),
     ];
     for (name, deck, last) in cases {
         let Some((l, s)) = both(name, deck, &["data.freeze"]) else {

@@ -119,6 +119,17 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
         // xoriginal: the unwrapped positions now, unless a restart file gives them back
         crate::fix::move_fix::store_xoriginal(sim, id);
         crate::io::restart::claim_fix_array(sim, id, style);
+        // an array of another shape (a damaged or foreign file) is not taken
+        let n = sim.atoms.len();
+        if sim
+            .atoms
+            .extra
+            .iter()
+            .any(|e| e.owner == key && (e.width != 3 || e.data.len() != 3 * n))
+        {
+            sim.atoms.remove_extra(&key);
+            crate::fix::move_fix::store_xoriginal(sim, id);
+        }
     }
     crate::io::restart::claim_wall_origin(sim, id);
     Ok(())
