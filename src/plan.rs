@@ -97,6 +97,42 @@ impl Plan {
                     f.id, f.group
                 ));
             }
+            if let FixKind::Move(m) = &f.kind {
+                let p = m.prescribed();
+                let free: Vec<&str> = ["x", "y", "z"]
+                    .iter()
+                    .zip(p)
+                    .filter(|(_, p)| !p)
+                    .map(|(c, _)| *c)
+                    .collect();
+                notes.push(format!(
+                    "fix {} move: group {} follows {} from step {}{}; spins kept as they are (LAMMPS turns beads only for rotate); energy input, so the run's energy watch is off",
+                    f.id,
+                    f.group,
+                    m.describe(),
+                    m.time_origin,
+                    if free.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({} integrated as fix nve)", free.join(", "))
+                    }
+                ));
+                // LAMMPS's doc: atoms of fix move should not be integrated by another fix too
+                for g in sim.fixes.values() {
+                    if matches!(g.kind, FixKind::NveSphere(_) | FixKind::Nve(_))
+                        && sim
+                            .atoms
+                            .mask
+                            .iter()
+                            .any(|m| m & f.groupbit != 0 && m & g.groupbit != 0)
+                    {
+                        notes.push(format!(
+                            "fix {} move: atoms of group {} are also integrated by fix {} {} (group {}): they move twice per step, as in LAMMPS",
+                            f.id, f.group, g.id, g.style, g.group
+                        ));
+                    }
+                }
+            }
             if let FixKind::WallGran(w) = &f.kind {
                 if w.frictionless() {
                     notes.push(format!(
