@@ -46,8 +46,10 @@ pub struct Out {
 /// |s| <= 0.1716, the series cut after s^23 (its next term is below 1e-18 of the sum).
 #[inline(always)]
 pub fn ln(x: f64) -> f64 {
-    const LN2_HI: f64 = 6.931_471_803_691_238_2e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    // ln 2 split in a head with trailing zero bits (e * LN2_HI is exact) and the rest
+    // (fdlibm's ln2_hi, ln2_lo)
+    const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+    const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
     let bits = x.to_bits();
     // the biased exponent as a double, without an integer conversion (2^52 + e - 2^52)
     let ebits = (bits >> 52) | 0x4330_0000_0000_0000;
