@@ -210,3 +210,63 @@ fn fix_move_continues_from_a_restart_file() {
     assert!((z1 - want).abs() < 1e-12, "floor at {z1}, expected {want}");
     assert!(a == b, "the restarted run differs from the straight run");
 }
+
+#[test]
+fn lubricate_and_hybrid_survive_a_restart_file() {
+    // 64 spinning beads under hybrid/overlay gran/hooke/history + lubricate with per-type
+    // cutoffs: 20 steps and a restart file, then 20 more after read_restart without any
+    // pair_style: the pair styles come back from the file, bit for bit the run of the same
+    // restart file with the pair_style and pair_coeff lines given again. (Against the straight
+    // 40-step run it agrees to 1e-3 only: the resumed setup recomputes the forces, which for
+    // lubrication depend on the velocities, from the full-step ones; restart-format.md, item 11)
+    let data = root().join("tests/live/data.lub");
+    let head = "units lj\natom_style sphere\nboundary p p f\ncomm_modify vel yes\n";
+    let pair = "neighbor 0.3 bin\n\
+        pair_style hybrid/overlay gran/hooke/history 2000 NULL 50 NULL 0.5 1 lubricate 1.5 1 1 1.01 1.5\n\
+        pair_coeff * * gran/hooke/history\npair_coeff 1 1 lubricate 1.02 1.45\n";
+    let tail = "fix int all nve/sphere\ntimestep 0.0005\n";
+    let dump = "dump d all custom 20 end.*.dump id x y z vx vy vz omegax omegay omegaz\n\
+                dump_modify d format float %.17g\n";
+    let straight = format!("{head}read_data data.lub\n{pair}{tail}{dump}run 40\n");
+    let first =
+        format!("{head}read_data data.lub\n{pair}{tail}run 20\nwrite_restart lub.restart\n");
+    let second = format!("{head}read_restart lub.restart\n{tail}{dump}run 20\n");
+    let again = format!("{head}read_restart lub.restart\n{pair}{tail}{dump}run 20\n");
+    let dir = fresh_dir("restart-lub-decks");
+    for (n, d) in [
+        ("straight.in", &straight),
+        ("first.in", &first),
+        ("second.in", &second),
+        ("again.in", &again),
+    ] {
+        std::fs::write(dir.join(n), d).unwrap();
+    }
+    let a = run_sable(
+        "restart-lub-a",
+        &dir.join("straight.in"),
+        &[data.clone()],
+        &[],
+    );
+    assert!(a.ok, "{}\n{}", a.stdout, a.stderr);
+    let b = run_sable("restart-lub-b", &dir.join("first.in"), &[data], &[]);
+    assert!(b.ok, "{}\n{}", b.stdout, b.stderr);
+    let file = [b.dir.join("lub.restart")];
+    let c = run_sable("restart-lub-c", &dir.join("second.in"), &file, &[]);
+    assert!(c.ok, "{}\n{}", c.stdout, c.stderr);
+    assert!(
+        c.stdout
+            .contains("restoring pair style hybrid/overlay (gran/hooke/history, lubricate)"),
+        "{}",
+        c.stdout
+    );
+    let e = run_sable("restart-lub-again", &dir.join("again.in"), &file, &[]);
+    assert!(e.ok, "{}\n{}", e.stdout, e.stderr);
+    let cols = [
+        "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz",
+    ];
+    let (fc, fe) = (c.frames("end.40.dump"), e.frames("end.40.dump"));
+    let d = compare_frames(&fe, &fc, &cols);
+    assert!(d.worst_rel == 0.0, "{} ({})", d.worst_rel, d.where_);
+    let d = compare_frames(&a.frames("end.40.dump"), &fc, &cols);
+    assert!(d.worst_rel < 1e-3, "{} ({})", d.worst_rel, d.where_);
+}

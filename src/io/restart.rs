@@ -17,7 +17,7 @@ use crate::sim::Sim;
 use crate::units::Units;
 
 const MAGIC: &[u8; 14] = b"SABLE-RESTART\n";
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 
 /// The motion text under which the time origin of a `fix move` is stored with the moving walls'
 /// (the format is unchanged: a fix move is an entry of that list).
@@ -62,6 +62,12 @@ pub fn force_fingerprint(sim: &Sim) -> String {
     let mut s = String::new();
     if let Some(p) = &sim.pair {
         s.push_str(&format!("pair {} {:?} {:?};", p.style, p.p, p.coeff_set));
+    }
+    if let Some(l) = &sim.lubricate {
+        s.push_str(&format!("lubricate {l:?};"));
+    }
+    if let Some(h) = &sim.pair_hybrid {
+        s.push_str(&format!("hybrid {h:?};"));
     }
     for f in sim.fixes.values() {
         s.push_str(&format!("fix {};", f.text));
@@ -184,6 +190,39 @@ fn body(sim: &Sim) -> Vec<u8> {
                     w.u8(b as u8);
                 }
             }
+        }
+    }
+    // pair lubricate and the hybrid (format 4)
+    match &sim.lubricate {
+        None => w.u8(0),
+        Some(l) => {
+            w.u8(1);
+            for v in [l.mu, l.cut_inner_global, l.cut_global] {
+                w.f64(v);
+            }
+            for b in [l.flaglog, l.flagfld, l.flag_hi, l.flag_vf] {
+                w.u8(b as u8);
+            }
+            w.str(match &l.frame {
+                crate::pair::lubricate::FluidFrame::Lab => "",
+                crate::pair::lubricate::FluidFrame::Wall(id) => id,
+            });
+            w.u64(l.set.len() as u64);
+            for i in 0..l.set.len() {
+                for j in 0..l.set.len() {
+                    w.u8(l.set[i][j] as u8);
+                    w.f64(l.cut_inner[i][j]);
+                    w.f64(l.cut[i][j]);
+                }
+            }
+        }
+    }
+    match &sim.pair_hybrid {
+        None => w.u8(0),
+        Some(h) => {
+            w.u8(1);
+            w.u8(h.overlay as u8);
+            w.str(&h.subs.join(" "));
         }
     }
     let a = &sim.atoms;
@@ -453,6 +492,48 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     } else {
         None
     };
+    let lubricate = if r.u8()? == 1 {
+        let (mu, cut_inner_global, cut_global) = (r.f64()?, r.f64()?, r.f64()?);
+        let (flaglog, flagfld, flag_hi, flag_vf) =
+            (r.u8()? != 0, r.u8()? != 0, r.u8()? != 0, r.u8()? != 0);
+        let frame = match r.str()? {
+            s if s.is_empty() => crate::pair::lubricate::FluidFrame::Lab,
+            s => crate::pair::lubricate::FluidFrame::Wall(s),
+        };
+        let m = r.len(1 << 16)?;
+        let mut set = vec![vec![false; m]; m];
+        let mut cut_inner = vec![vec![0.0; m]; m];
+        let mut cut = vec![vec![0.0; m]; m];
+        for i in 0..m {
+            for j in 0..m {
+                set[i][j] = r.u8()? != 0;
+                cut_inner[i][j] = r.f64()?;
+                cut[i][j] = r.f64()?;
+            }
+        }
+        Some(crate::pair::lubricate::Lubricate {
+            mu,
+            flaglog,
+            flagfld,
+            cut_inner_global,
+            cut_global,
+            flag_hi,
+            flag_vf,
+            cut_inner,
+            cut,
+            set,
+            frame,
+        })
+    } else {
+        None
+    };
+    let hybrid = if r.u8()? == 1 {
+        let overlay = r.u8()? != 0;
+        let subs = r.str()?.split(' ').map(str::to_string).collect();
+        Some(crate::pair::Hybrid { overlay, subs })
+    } else {
+        None
+    };
     let natoms = r.len(1 << 34)?;
     let mut atoms = crate::atoms::Atoms::default();
     for _ in 0..natoms {
@@ -559,6 +640,19 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
             .line(&format!("  restoring pair style {} from restart", p.style));
     }
     sim.pair = pair;
+    if let Some(h) = &hybrid {
+        sim.out.line(&format!(
+            "  restoring pair style {} ({}) from restart",
+            h.name(),
+            h.subs.join(", ")
+        ));
+    } else if lubricate.is_some() {
+        sim.out
+            .line("  restoring pair style lubricate from restart");
+    }
+    sim.lubricate = lubricate;
+    sim.pair_hybrid = hybrid;
+    sim.neigh_lub = Default::default();
     sim.atoms = atoms;
     sim.natoms = natoms as u64;
     sim.out.line(&format!("  {natoms} atoms"));
