@@ -268,6 +268,18 @@ impl LubPlan {
         it.all(|c| c == first).then_some(first)
     }
 
+    /// cutinner when every lubricated type pair has the same one
+    pub fn uniform_cut_inner(&self) -> Option<f64> {
+        let mut it = self
+            .on
+            .iter()
+            .zip(&self.cut_inner)
+            .filter(|(o, _)| **o)
+            .map(|(_, c)| *c);
+        let first = it.next()?;
+        it.all(|c| c == first).then_some(first)
+    }
+
     #[inline]
     pub fn pair_index(&self, ti: i32, tj: i32) -> usize {
         (ti as usize - 1) * self.ntypes + tj as usize - 1
@@ -455,7 +467,6 @@ pub fn compute(
         x,
         v,
         omega,
-        radius,
         type_,
         f,
         torque,
@@ -515,6 +526,12 @@ pub fn compute(
         }
     }
     ks.truncate(m);
+    // the resistances' prefactors (LAMMPS: 6 pi mu a, 8 pi mu a^3 3/160)
+    let radi = lp.rad;
+    let inv_radi = 1.0 / radi;
+    let c_sq = 6.0 * PI * mu * radi;
+    let c_pu = 8.0 * PI * mu * radi * radi * radi * (3.0 / 160.0);
+    let cut_inner_all = lp.uniform_cut_inner();
     // pass 2: groups of four pairs, in batches, then their sums in list order
     const BATCH: usize = 64;
     let mut groups = vec![Group::default(); BATCH];
@@ -548,13 +565,15 @@ pub fn compute(
                 g.dw[0][l] = wi.x - wj.x;
                 g.dw[1][l] = wi.y - wj.y;
                 g.dw[2][l] = wi.z - wj.z;
-                let radi = radius[i];
+                // (one radius for all: bead_radius checked it; LAMMPS reads radius[i], the same)
                 g.radi[l] = radi;
-                g.inv_radi[l] = 1.0 / radi;
-                g.cut_inner[l] = lp.cut_inner[lp.pair_index(type_[i], type_[j])];
-                // the resistances' prefactors (LAMMPS: 6 pi mu a, 8 pi mu a^3 3/160)
-                g.c_sq[l] = 6.0 * PI * mu * radi;
-                g.c_pu[l] = 8.0 * PI * mu * radi * radi * radi * (3.0 / 160.0);
+                g.inv_radi[l] = inv_radi;
+                g.cut_inner[l] = match cut_inner_all {
+                    Some(c) => c,
+                    None => lp.cut_inner[lp.pair_index(type_[i], type_[j])],
+                };
+                g.c_sq[l] = c_sq;
+                g.c_pu[l] = c_pu;
             }
         }
         kernel(&groups[..ng], flaglog, &mut outs[..ng]);

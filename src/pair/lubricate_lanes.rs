@@ -46,20 +46,32 @@ pub struct Out {
 /// |s| <= 0.1716, the series cut after s^23 (its next term is below 1e-18 of the sum).
 #[inline(always)]
 pub fn ln(x: f64) -> f64 {
+    let (e, m) = ln_reduce(x);
+    ln_finish(e, m, 1.0 / (m + 1.0))
+}
+
+/// x = 2^e m, m in [sqrt(1/2), sqrt(2)): (e, m), without branches or integer conversions.
+#[inline(always)]
+fn ln_reduce(x: f64) -> (f64, f64) {
+    let bits = x.to_bits();
+    // the biased exponent as a double (2^52 + e - 2^52)
+    let ebits = (bits >> 52) | 0x4330_0000_0000_0000;
+    let e = f64::from_bits(ebits) - 4_503_599_627_370_496.0 - 1023.0;
+    // the mantissa in [1, 2)
+    let m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
+    let big = m > std::f64::consts::SQRT_2;
+    (if big { e + 1.0 } else { e }, if big { 0.5 * m } else { m })
+}
+
+/// ln(2^e m) given `inv_m1` = 1 / (m + 1) (the caller may share one division among several
+/// reciprocals).
+#[inline(always)]
+fn ln_finish(e: f64, m: f64, inv_m1: f64) -> f64 {
     // ln 2 split in a head with trailing zero bits (e * LN2_HI is exact) and the rest
     // (fdlibm's ln2_hi, ln2_lo)
     const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
     const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
-    let bits = x.to_bits();
-    // the biased exponent as a double, without an integer conversion (2^52 + e - 2^52)
-    let ebits = (bits >> 52) | 0x4330_0000_0000_0000;
-    let mut e = f64::from_bits(ebits) - 4_503_599_627_370_496.0 - 1023.0;
-    // the mantissa in [1, 2)
-    let mut m = f64::from_bits((bits & 0x000f_ffff_ffff_ffff) | 0x3ff0_0000_0000_0000);
-    let big = m > std::f64::consts::SQRT_2;
-    m = if big { 0.5 * m } else { m };
-    e = if big { e + 1.0 } else { e };
-    let s = (m - 1.0) / (m + 1.0);
+    let s = (m - 1.0) * inv_m1;
     let s2 = s * s;
     // 1 + s2/3 + s2^2/5 + ... + s2^11/23, by Horner
     let mut p = 1.0 / 23.0;
@@ -78,9 +90,10 @@ fn kernel_body(g: &Group, flaglog: bool, out: &mut Out) {
     let mut xl = [[0.0; LANES]; 3];
     let mut inv_r = [0.0; LANES];
     let mut xi = [0.0; LANES];
+    let mut inv_xi = [0.0; LANES];
+    let mut lg = [0.0; LANES];
     for l in 0..LANES {
         let r = g.rsq[l].sqrt();
-        inv_r[l] = 1.0 / r;
         // the gap, at least cutinner - 2a, in units of a (LAMMPS's h_sep / radi)
         let rr = if r < g.cut_inner[l] {
             g.cut_inner[l]
@@ -88,6 +101,20 @@ fn kernel_body(g: &Group, flaglog: bool, out: &mut Out) {
             r
         };
         xi[l] = (rr - 2.0 * g.radi[l]) * g.inv_radi[l];
+        // one division for the reciprocals of r, xi and (with the log) m + 1, the divider
+        // being the slowest unit here: 1/a = q b c for q = 1/(a b c)
+        if flaglog {
+            let (e, m) = ln_reduce(xi[l]);
+            let m1 = m + 1.0;
+            let q = 1.0 / (r * xi[l] * m1);
+            inv_r[l] = q * xi[l] * m1;
+            inv_xi[l] = q * r * m1;
+            lg[l] = -ln_finish(e, m, q * r * xi[l]);
+        } else {
+            let q = 1.0 / (r * xi[l]);
+            inv_r[l] = q * xi[l];
+            inv_xi[l] = q * r;
+        }
     }
     for d in 0..3 {
         for l in 0..LANES {
@@ -109,7 +136,7 @@ fn kernel_body(g: &Group, flaglog: bool, out: &mut Out) {
     }
     if !flaglog {
         for l in 0..LANES {
-            let a_sq = g.c_sq[l] * (0.25 / xi[l]);
+            let a_sq = g.c_sq[l] * (0.25 * inv_xi[l]);
             for d in 0..3 {
                 out.f[d][l] = a_sq * vnnr[l] * nv[d][l];
                 out.ti[d][l] = 0.0;
@@ -118,17 +145,13 @@ fn kernel_body(g: &Group, flaglog: bool, out: &mut Out) {
         }
         return;
     }
-    let mut lg = [0.0; LANES];
-    for l in 0..LANES {
-        lg[l] = -ln(xi[l]);
-    }
     let mut wdotn = [0.0; LANES];
     for l in 0..LANES {
         wdotn[l] = g.dw[0][l] * nv[0][l] + g.dw[1][l] * nv[1][l] + g.dw[2][l] * nv[2][l];
     }
     for l in 0..LANES {
         // squeeze, shear, pump resistances (Ball-Melrose, with the log terms)
-        let a_sq = g.c_sq[l] * (0.25 / xi[l] + (9.0 / 40.0) * lg[l]);
+        let a_sq = g.c_sq[l] * (0.25 * inv_xi[l] + (9.0 / 40.0) * lg[l]);
         let a_sh = g.c_sq[l] * (lg[l] * (1.0 / 6.0));
         let a_pu = g.c_pu[l] * lg[l];
         let mut fp = [0.0; 3];
