@@ -244,7 +244,7 @@ fn lubricate_and_hybrid_survive_a_restart_file() {
     let a = run_sable(
         "restart-lub-a",
         &dir.join("straight.in"),
-        &[data.clone()],
+        std::slice::from_ref(&data),
         &[],
     );
     assert!(a.ok, "{}\n{}", a.stdout, a.stderr);
