@@ -615,3 +615,62 @@ fn fix_move_drives_a_frozen_floor_as_lammps() {
         assert!(touched, "{name}: no grain reached the floor");
     }
 }
+
+#[test]
+fn lubricated_vibration_with_walls_of_beads_as_lammps() {
+    // the report's fluid experiment with walls of frozen beads, the form LAMMPS 2025 runs
+    // (reference/lammps/lubricate/in.lubricate_frozen: 1000 grains, 1018 wall beads, the floor
+    // driven by fix move, hybrid/overlay gran/hooke/history + lubricate mu = 1): two periods
+    // (16,000 steps). The viscous pile is not chaotic, so round-off does not grow: every grain's
+    // position and velocity agree to 1e-9 of the column's scale at both periods
+    let Some(lmp) = lammps() else { return };
+    let src = root().join("reference/lammps/lubricate");
+    let mut dirs = Vec::new();
+    for who in ["lammps", "sable"] {
+        let dir = fresh_dir(&format!("live-lubricate-frozen-{who}"));
+        for f in ["in.lubricate_frozen", "vibpile.data"] {
+            std::fs::copy(src.join(f), dir.join(f)).unwrap();
+        }
+        let bin = if who == "lammps" {
+            lmp.clone()
+        } else {
+            std::path::PathBuf::from(env!("CARGO_BIN_EXE_sable"))
+        };
+        let o = Command::new(bin)
+            .args([
+                "-in",
+                "in.lubricate_frozen",
+                "-var",
+                "nper",
+                "2",
+                "-log",
+                "log.lammps",
+            ])
+            .env("OMP_NUM_THREADS", "1")
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{who}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        dirs.push(dir);
+    }
+    let read = |d: &std::path::Path| {
+        sable::io::dump_read::read_custom(d.join("vib.dump").to_str().unwrap()).unwrap()
+    };
+    let (fl, fs) = (read(&dirs[0]), read(&dirs[1]));
+    assert_eq!(fl.len(), 3, "frames at periods 0, 1, 2");
+    let d = compare_frames(&fl, &fs, &["x", "y", "z", "vx", "vy", "vz"]);
+    assert!(d.worst_rel < 1e-9, "{} ({})", d.worst_rel, d.where_);
+    // the floor did shake the pile: the grains moved
+    let z0 = fs[0].col("z").unwrap();
+    let moved = fs[0]
+        .rows
+        .iter()
+        .zip(&fs[2].rows)
+        .map(|(a, b)| (a[z0] - b[z0]).abs())
+        .fold(0.0, f64::max);
+    assert!(moved > 0.5, "largest vertical displacement {moved}");
+}
