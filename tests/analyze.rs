@@ -41,13 +41,74 @@ fn csv(path: &std::path::Path) -> Vec<std::collections::HashMap<String, String>>
     let mut lines = text.lines();
     let head: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
     lines
-        .map(|l| {
-            head.iter()
-                .cloned()
-                .zip(l.split(',').map(String::from))
+        .map(|l| head.iter().cloned().zip(csv_fields(l)).collect())
+        .collect()
+}
+
+/// The fields of one CSV line (RFC 4180 quotes: run labels hold commas).
+fn csv_fields(l: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    let mut quoted = false;
+    let mut chars = l.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                cur.push('"');
+                chars.next();
+            }
+            '"' => quoted = !quoted,
+            ',' if !quoted => out.push(std::mem::take(&mut cur)),
+            c => cur.push(c),
+        }
+    }
+    out.push(cur);
+    out
+}
+
+#[test]
+fn run_labels_with_commas_stay_one_csv_field() {
+    // two labelled runs (labels KEY=VALUE,... hold commas): each CSV row keeps its label in one
+    // field, so the columns after it are where the header says (a lattice drifting by 0.3 per
+    // frame: msd = 0.09 lag^2 in each run)
+    let dir = fresh_dir("analyze-labels");
+    let base: Vec<[f64; 3]> = (0..16)
+        .map(|i| [(i % 4) as f64 + 0.5, (i / 4) as f64 + 0.5, 0.5])
+        .collect();
+    let steps: Vec<i64> = (0..5).map(|k| k * 1000).collect();
+    let pos: Vec<Vec<[f64; 3]>> = (0..5)
+        .map(|t| {
+            base.iter()
+                .map(|p| [p[0] + 0.3 * t as f64, p[1], p[2]])
                 .collect()
         })
-        .collect()
+        .collect();
+    write_dump(&dir.join("d.txt"), &steps, &pos, 8.0, true);
+    let d = dir.join("d.txt");
+    let out = dir.join("out");
+    let (ok, so, se) = sable(&[
+        "analyze",
+        "msd",
+        "--run",
+        "A=1,T=10",
+        d.to_str().unwrap(),
+        "--run",
+        "A=2,T=10",
+        d.to_str().unwrap(),
+        "--lags",
+        "all",
+        "--out",
+        out.to_str().unwrap(),
+        "--no-plots",
+    ]);
+    assert!(ok, "{so}\n{se}");
+    let rows = csv(&out.join("msd.csv"));
+    assert_eq!(rows.len(), 2 * 4);
+    for r in &rows {
+        assert!(r["run"] == "A=1,T=10" || r["run"] == "A=2,T=10", "{r:?}");
+        let t = f(r, "lag_periods");
+        assert!((f(r, "msd") - 0.09 * t * t).abs() < 1e-12, "{r:?}");
+    }
 }
 
 fn f(r: &std::collections::HashMap<String, String>, k: &str) -> f64 {

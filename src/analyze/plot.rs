@@ -20,7 +20,18 @@ pub fn write_csv(path: &Path, header: &[&str], rows: &[Vec<String>]) -> Result<(
     let mut s = header.join(",");
     s.push('\n');
     for r in rows {
-        s.push_str(&r.join(","));
+        // RFC 4180: a field holding a comma or a quote is quoted (run labels are KEY=VALUE,...)
+        let fields: Vec<String> = r
+            .iter()
+            .map(|f| {
+                if f.contains(',') || f.contains('"') {
+                    format!("\"{}\"", f.replace('"', "\"\""))
+                } else {
+                    f.clone()
+                }
+            })
+            .collect();
+        s.push_str(&fields.join(","));
         s.push('\n');
     }
     let mut f = std::fs::File::create(path)
