@@ -96,6 +96,21 @@ impl Plan {
                     ));
                 }
             }
+            if let FixKind::WallGranRegion(w) = &f.kind {
+                if w.frictionless() {
+                    notes.push(format!(
+                        "fix {} wall/gran/region: xmu = 0: wall shear history and tangential force left out",
+                        f.id
+                    ));
+                }
+                notes.push(format!(
+                    "fix {} wall/gran/region: the surface of region {} ({}, side {}) is a wall, with contact history per face",
+                    f.id,
+                    w.region_id,
+                    w.region.style,
+                    if w.region.inside { "in" } else { "out" }
+                ));
+            }
         }
         let kept = kept();
         if kept.len() == ITEMS.len() {

@@ -101,8 +101,13 @@ pub fn contacts(sim: &Sim, b: &Bead) -> Vec<Contact> {
         });
     }
     for f in sim.fixes.values() {
-        if let FixKind::WallGran(w) = &f.kind {
-            let (kn, gamman, hertz) = match &w.law {
+        let law = match &f.kind {
+            FixKind::WallGran(w) => &w.law,
+            FixKind::WallGranRegion(w) => &w.law,
+            _ => continue,
+        };
+        {
+            let (kn, gamman, hertz) = match law {
                 WallLaw::Legacy { law, p } => (p.kn, p.gamman, *law == GranLaw::HertzHistory),
                 WallLaw::Granular(g) => {
                     let (k, hz) = match g.normal {

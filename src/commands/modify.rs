@@ -63,6 +63,27 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
             }
             FixKind::WallGran(Box::new(w))
         }
+        "wall/gran/region" => {
+            let w = fix::wall_gran_region::WallGranRegion::parse(
+                &rest,
+                sim.pair.as_ref(),
+                &header,
+                &sim.regions,
+            )
+            .map_err(in_style)?;
+            if let Some(m) = &w.modern_form {
+                sim.note_once(&format!(
+                    "legacy 'fix {header} wall/gran/region {}' (model from the pair style) means '{m}' in LAMMPS 2025",
+                    rest.joined()
+                ));
+            }
+            if let fix::wall_gran::WallLaw::Granular(m) = &w.law {
+                if let Some(n) = m.note() {
+                    sim.note_once(&n);
+                }
+            }
+            FixKind::WallGranRegion(Box::new(w))
+        }
         "pour" => {
             let p = fix::pour::PourFix::parse(sim, &rest, groupbit, id).map_err(in_style)?;
             FixKind::Pour(Box::new(p))
@@ -105,12 +126,20 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     };
     // per-atom arrays: created now (zero), or kept if the fix is being replaced by one of the
     // same ID and style, or restored from a restart file (LAMMPS: same ID and style)
-    let has_array = matches!(&f.kind, FixKind::WallGran(w) if w.has_history());
+    let width = match &f.kind {
+        FixKind::WallGran(w) if w.has_history() => Some(3),
+        FixKind::WallGranRegion(w) if w.has_history() => Some(fix::wall_gran_region::WIDTH),
+        _ => None,
+    };
     let key = f.extra_key();
     sim.fixes.insert(id.to_string(), f);
-    if has_array {
+    if let Some(width) = width {
         crate::io::restart::claim_fix_array(sim, id, style);
-        sim.atoms.extra_mut(&key, 3);
+        // an array of another width (a restart file of another sable) starts again from zero
+        if sim.atoms.extra(&key).is_some_and(|e| e.width != width) {
+            sim.atoms.remove_extra(&key);
+        }
+        sim.atoms.extra_mut(&key, width);
     }
     crate::io::restart::claim_wall_origin(sim, id);
     Ok(())

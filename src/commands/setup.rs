@@ -320,7 +320,7 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
     if sim.regions.contains_key(id) {
         return Err(Diag::new("a region with this ID already exists").word(id));
     }
-    let (shape, nargs, style) = match style {
+    let (shape, (inside, open), style) = match style {
         "block" => {
             let mut lo = [0.0; 3];
             let mut hi = [0.0; 3];
@@ -332,7 +332,13 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
                 (hi[d], scale_hi[d]) = coord(sim, a, 3 + 2 * d, d, true, names[2 * d + 1])?;
             }
             // keywords, then lattice scaling of the numeric bounds
-            let (inside, lattice_units) = region_keywords(a, 8)?;
+            let (inside, lattice_units, open) = region_keywords(a, 8)?;
+            if let Some(k) = open.iter().position(|&o| o) {
+                return Err(Diag::new(
+                    "sable supports open faces on cylinder regions only (a block with open faces is not implemented yet)",
+                )
+                .word(format!("open {}", k + 1)));
+            }
             if lattice_units {
                 let s = sim.lattice.spacing;
                 for d in 0..3 {
@@ -358,10 +364,10 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
                     )));
                 }
             }
-            (Shape::Block { lo, hi }, inside, "block")
+            (Shape::Block { lo, hi }, (inside, [false; 6]), "block")
         }
+        "cylinder" => region_cylinder(sim, a)?,
         s if [
-            "cylinder",
             "sphere",
             "prism",
             "cone",
@@ -372,11 +378,12 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
         ]
         .contains(&s) =>
         {
-            return Err(
-                Diag::new("sable does not support this region style yet (block only)").word(s),
+            return Err(Diag::new(
+                "sable does not support this region style yet (block and cylinder only)",
             )
+            .word(s))
         }
-        _ => return Err(a.unknown_keyword(1, &["block"])),
+        _ => return Err(a.unknown_keyword(1, &["block", "cylinder"])),
     };
     sim.regions.insert(
         id.to_string(),
@@ -384,16 +391,19 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
             id: id.to_string(),
             style,
             shape,
-            inside: nargs,
+            inside,
+            open,
         },
     );
     Ok(())
 }
 
-/// `side in|out`, `units box|lattice` (default lattice, as LAMMPS), `open`/`move` not yet.
-fn region_keywords(a: &Args, mut k: usize) -> Result<(bool, bool)> {
+/// `side in|out`, `units box|lattice` (default lattice, as LAMMPS), `open N` (any number of
+/// times, N in 1..6; region.rst), `move`/`rotate` not yet. Returns (side in, lattice, open faces).
+fn region_keywords(a: &Args, mut k: usize) -> Result<(bool, bool, [bool; 6])> {
     let mut inside = true;
     let mut lattice = true;
+    let mut open = [false; 6];
     while k < a.len() {
         match a.word(k, "a keyword")? {
             "side" => {
@@ -404,13 +414,100 @@ fn region_keywords(a: &Args, mut k: usize) -> Result<(bool, bool)> {
                 lattice = a.choice(k + 1, "units", &["box", "lattice"])? == "lattice";
                 k += 2;
             }
-            w @ ("move" | "rotate" | "open") => {
-                return Err(Diag::new("sable does not support this region keyword yet").word(w))
+            "open" => {
+                let f = a.int(k + 1, "the number of the open face (1 to 6)")?;
+                if !(1..=6).contains(&f) {
+                    return Err(Diag::new("expected the number of the open face, 1 to 6")
+                        .word(a.w[k + 1].text.clone()));
+                }
+                open[f as usize - 1] = true;
+                k += 2;
             }
-            _ => return Err(a.unknown_keyword(k, &["side", "units"])),
+            w @ ("move" | "rotate") => {
+                return Err(Diag::new(
+                    "sable does not support this region keyword yet (regions are static)",
+                )
+                .word(w))
+            }
+            _ => return Err(a.unknown_keyword(k, &["side", "units", "open"])),
         }
     }
-    Ok((inside, lattice))
+    Ok((inside, lattice, open))
+}
+
+/// `region ID cylinder dim c1 c2 radius lo hi [keywords]` (LAMMPS `region_cylinder.cpp`): c1 and
+/// c2 are scaled by the lattice spacings of the two dimensions across the axis, the radius by
+/// the x spacing (y for an x axis), lo and hi by the axis's spacing; INF and EDGE as for a block.
+/// A parsed region: shape, (side in, open faces), style name.
+type RegionParts = (Shape, (bool, [bool; 6]), &'static str);
+
+fn region_cylinder(sim: &Sim, a: &Args) -> Result<RegionParts> {
+    let dw = a.word(2, "the cylinder axis x, y or z")?;
+    let axis = match dw {
+        "x" => 0,
+        "y" => 1,
+        "z" => 2,
+        _ => {
+            return Err(Diag::new(
+                "expected the cylinder axis x, y or z (LAMMPS: Illegal region cylinder axis)",
+            )
+            .word(dw))
+        }
+    };
+    let (d1, d2) = Shape::across(axis);
+    let names = ["x", "y", "z"];
+    let num = |i: usize, what: String| -> Result<f64> {
+        let w = a.word(i, &what)?;
+        if w.starts_with("v_") {
+            return Err(Diag::new(
+                "sable does not support variable cylinder dimensions yet: expected a number",
+            )
+            .word(w));
+        }
+        a.f64(i, &what)
+    };
+    let mut c1 = num(3, format!("the centre's {} coordinate c1", names[d1]))?;
+    let mut c2 = num(4, format!("the centre's {} coordinate c2", names[d2]))?;
+    let mut radius = num(5, "the cylinder radius".to_string())?;
+    let (mut lo, scale_lo) = coord(sim, a, 6, axis, false, "lo (the lower end along the axis)")?;
+    let (mut hi, scale_hi) = coord(sim, a, 7, axis, true, "hi (the upper end along the axis)")?;
+    let (inside, lattice_units, open) = region_keywords(a, 8)?;
+    if let Some(k) = open.iter().skip(3).position(|&o| o) {
+        return Err(Diag::new(
+            "a cylinder has faces 1 (lo cap), 2 (hi cap) and 3 (side) only (LAMMPS: Illegal region cylinder open face)",
+        )
+        .word(format!("open {}", k + 4)));
+    }
+    if lattice_units {
+        let s = sim.lattice.spacing;
+        c1 *= s[d1];
+        c2 *= s[d2];
+        radius *= if axis == 0 { s[1] } else { s[0] };
+        if scale_lo {
+            lo *= s[axis];
+        }
+        if scale_hi {
+            hi *= s[axis];
+        }
+    }
+    if radius <= 0.0 {
+        return Err(Diag::new(
+            "expected a cylinder radius > 0 (LAMMPS: Illegal radius in region cylinder command)",
+        )
+        .word(a.w[5].text.clone()));
+    }
+    Ok((
+        Shape::Cylinder {
+            axis,
+            c1,
+            c2,
+            radius,
+            lo,
+            hi,
+        },
+        (inside, open),
+        "cylinder",
+    ))
 }
 
 pub fn create_box(sim: &mut Sim, a: &Args) -> Result<()> {
@@ -432,7 +529,13 @@ pub fn create_box(sim: &mut Sim, a: &Args) -> Result<()> {
             return Err(a.unknown_keyword(k, &["extra/bond/per/atom", "extra/special/per/atom"]));
         }
     }
-    let Shape::Block { lo, hi } = r.shape;
+    // LAMMPS create_box: the region's extent (a region without one is refused)
+    let Some((lo, hi)) = r.bbox() else {
+        return Err(Diag::new(
+            "create_box needs a region with a bounding box (a side out cylinder has none)",
+        )
+        .word(rid));
+    };
     for d in 0..3 {
         if hi[d] - lo[d] >= 1.0e19 {
             return Err(

@@ -213,6 +213,27 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
                     crossed = crossed.or(c.map(|c| (f.id.clone(), c)));
                 }
             }
+            FixKind::WallGranRegion(w) => {
+                let key = format!("fix:{}", f.id);
+                let atoms = &mut sim.atoms;
+                let r = if w.has_history() {
+                    let k = atoms
+                        .extra
+                        .iter()
+                        .position(|e| e.owner == key)
+                        .expect("wall/gran/region history array");
+                    let mut h = std::mem::take(&mut atoms.extra[k].data);
+                    let r = w.post_force(atoms, f.groupbit, Some(&mut h), dt, update, plan.omega);
+                    atoms.extra[k].data = h;
+                    r
+                } else {
+                    w.post_force(atoms, f.groupbit, None, dt, update, plan.omega)
+                };
+                if let Err(e) = r {
+                    sim.timers.modify += t1.elapsed().as_secs_f64();
+                    return Err(e.at_step(step));
+                }
+            }
             _ => {}
         }
     }
@@ -270,6 +291,7 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
         c.count_dof(&sim.atoms);
     }
     crate::fix::pour::setup_run(sim)?;
+    crate::fix::wall_gran_region::setup_run(sim)?;
     rebuild(sim, plan)?;
     // LAMMPS counts builds and dangerous builds per run, the setup build excluded
     sim.neigh.nbuilds = 0;

@@ -323,8 +323,21 @@ impl GranularModel {
     /// docs/lammps-semantics/granular.md 3.1). `c.radj` is the wall's radius term (0 for planes);
     /// Reff = R_i for a plane.
     pub fn wall_contact(&self, c: &Bodies, h: &mut [f64; 3], update: bool, dt: f64) -> Effect {
+        self.wall_contact_at(c, c.rsq.sqrt(), h, update, dt)
+    }
+
+    /// [`wall_contact`](Self::wall_contact) at the contact distance `r`: sqrt(rsq) for a plane or
+    /// `zcylinder` wall, the region's own distance for `wall/gran/region` (LAMMPS 2025
+    /// `GranularModel::calculate_forces` takes r as given for WALLREGION contacts).
+    pub fn wall_contact_at(
+        &self,
+        c: &Bodies,
+        r: f64,
+        h: &mut [f64; 3],
+        update: bool,
+        dt: f64,
+    ) -> Effect {
         let d = c.del;
-        let r = c.rsq.sqrt();
         let rinv = 1.0 / r;
         let radsum = c.radi;
         let reff = if c.radj == 0.0 {

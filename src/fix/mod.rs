@@ -8,6 +8,7 @@ pub mod gravity;
 pub mod nve_sphere;
 pub mod pour;
 pub mod wall_gran;
+pub mod wall_gran_region;
 
 use crate::error::Origin;
 use indexmap::IndexMap;
@@ -20,6 +21,7 @@ pub enum FixKind {
     Freeze(freeze::Freeze),
     Gravity(gravity::Gravity),
     WallGran(Box<wall_gran::WallGran>),
+    WallGranRegion(Box<wall_gran_region::WallGranRegion>),
     Pour(Box<pour::PourFix>),
 }
 
@@ -78,8 +80,13 @@ pub fn styles() -> &'static IndexMap<&'static str, FixSpec> {
             },
             FixSpec {
                 name: "wall/gran",
-                summary: "frictional plane walls (2013 and 2025 syntax), wiggle and shear",
-                usage: "fix ID group wall/gran model params xplane|yplane|zplane lo hi [wiggle dim A T] [shear dim v]",
+                summary: "frictional plane and z-cylinder walls (2013 and 2025 syntax), wiggle and shear",
+                usage: "fix ID group wall/gran model params xplane|yplane|zplane lo hi | zcylinder R [wiggle dim A T] [shear dim v]",
+            },
+            FixSpec {
+                name: "wall/gran/region",
+                summary: "the surface of a static block or cylinder region as a frictional wall (2013 and 2025 syntax), per-face contact history",
+                usage: "fix ID group wall/gran/region model params region RID",
             },
             FixSpec {
                 name: "pour",
@@ -351,7 +358,6 @@ pub const NOT_YET: &[&str] = &[
     "wall/colloid",
     "wall/ees",
     "wall/flow",
-    "wall/gran/region",
     "wall/harmonic",
     "wall/lepton",
     "wall/lj1043",

@@ -244,6 +244,26 @@ impl PourFix {
                     has_bbox: r.inside,
                     dynamic: false,
                 },
+                // LAMMPS RegCylinder: a bounding box for side in only
+                Shape::Cylinder {
+                    axis,
+                    c1,
+                    c2,
+                    radius,
+                    lo,
+                    hi,
+                } => RegionInfo {
+                    shape: RegionShape::Cylinder {
+                        axis: ['x', 'y', 'z'][*axis],
+                        c1: *c1,
+                        c2: *c2,
+                        radius: *radius,
+                        lo: *lo,
+                        hi: *hi,
+                    },
+                    has_bbox: r.inside,
+                    dynamic: false,
+                },
             })
         };
         let params = PourParams::parse(&refs, sim.ntypes as i32, &lookup).map_err(Diag::new)?;

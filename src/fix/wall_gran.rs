@@ -19,7 +19,7 @@ use crate::atoms::{Atoms, V3};
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
 use crate::fix::granular::GranularModel;
-use crate::pair::gran::{self, Bodies, GranParams};
+use crate::pair::gran::{self, Bodies, Effect, GranParams};
 use crate::pair::{GranLaw, Pair};
 
 /// LAMMPS's `BIG` for a NULL wall position
@@ -33,10 +33,76 @@ pub enum WallLaw {
     Granular(GranularModel),
 }
 
+impl WallLaw {
+    /// One bead-wall contact, shared by `fix wall/gran` and `fix wall/gran/region`. `c` has the
+    /// wall as body j with `radj = 0`; `r` is the contact distance (LAMMPS 2025's region walls
+    /// give it directly, the others sqrt(rsq)); `rwall` the wall's curvature term (0 flat, -2R
+    /// inside a cylinder, +2R outside: the 2013 Hertz wall scales by sqrt(overlap R rwall /
+    /// (rwall + R)), and LAMMPS 2025 makes it `radj`, so that R_eff = R rwall / (R + rwall)).
+    /// `h` the contact's history when the law keeps one.
+    #[allow(clippy::too_many_arguments)]
+    pub fn contact(
+        &self,
+        c: &Bodies,
+        r: f64,
+        rwall: f64,
+        frictionless: bool,
+        h: Option<&mut [f64; 3]>,
+        update: bool,
+        dt: f64,
+    ) -> Effect {
+        match self {
+            // frictionless flat wall: the normal force alone (the Hertz wall keeps the full
+            // kernel: its factor is sqrt(overlap * radius), not the pair form)
+            WallLaw::Legacy { law, p } if frictionless && *law != GranLaw::HertzHistory => {
+                gran::normal_only(p, c, c.radi, false)
+            }
+            WallLaw::Legacy { law, p } => {
+                let mut none = [0.0; 3];
+                match law {
+                    GranLaw::Hooke => gran::hooke(p, c, c.radi),
+                    GranLaw::HookeHistory => {
+                        gran::hooke_history(p, c, c.radi, h.unwrap_or(&mut none), update, dt)
+                    }
+                    GranLaw::HertzHistory => gran::hertz_history(
+                        p,
+                        c,
+                        c.radi,
+                        Some(rwall),
+                        h.unwrap_or(&mut none),
+                        update,
+                        dt,
+                    ),
+                }
+            }
+            WallLaw::Granular(m) => {
+                let mut none = [0.0; 3];
+                let mut cj = *c;
+                cj.radj = rwall;
+                m.wall_contact_at(&cj, r, h.unwrap_or(&mut none), update, dt)
+            }
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum WallGeom {
     /// dim 0/1/2, lo and hi positions (NULL: -BIG/+BIG)
     Plane { dim: usize, lo: f64, hi: f64 },
+    /// `zcylinder R`: a cylinder of radius R around the z axis through x = y = 0, acting on
+    /// beads inside and outside it (fix_wall_gran.rst)
+    ZCylinder { radius: f64 },
+}
+
+impl WallGeom {
+    /// LAMMPS's `wallstyle` number, compared with the wiggle axis: a plane moves only when it
+    /// wiggles along its own normal; the cylinder (style 3) never moves, its velocity does.
+    fn wallstyle(&self) -> usize {
+        match self {
+            WallGeom::Plane { dim, .. } => *dim,
+            WallGeom::ZCylinder { .. } => 3,
+        }
+    }
 }
 
 /// A bead found on the far side of a wall plane (it went through).
@@ -77,59 +143,61 @@ fn dim_of(w: &str) -> Option<usize> {
     }
 }
 
-const WALLSTYLES: &[&str] = &["xplane", "yplane", "zplane"];
+const WALLSTYLES: &[&str] = &["xplane", "yplane", "zplane", "zcylinder", "region"];
 
 impl WallGran {
     /// Parse everything after `wall/gran`. `pair` is the current pair style (the legacy form
     /// takes its law from it); `header` is `ID group` for the modern-form message.
     pub fn parse(a: &Args, pair: Option<&Pair>, header: &str, step: i64) -> Result<WallGran> {
-        let first = a.word(
-            0,
-            "a wall model (hooke, hooke/history, hertz/history, granular) or Kn",
-        )?;
-        let (law, rest, modern_form) = if crate::commands::args::parse_f64(first).is_some() {
-            // 2013: Kn Kt gamma_n gamma_t xmu dampflag, law from the pair style
-            let pair = pair.ok_or_else(|| {
-                Diag::new(
-                    "the 2013 form of fix wall/gran (numbers right after wall/gran) takes its \
-                     contact model from the pair style, and no pair style is defined yet",
-                )
-                .word(first)
-                .help("put pair_style gran/... before this fix, or use the 2025 form 'wall/gran hooke/history Kn Kt ...'")
-            })?;
-            let p = legacy_params(a, pair)?;
-            let rest = a.from(6);
-            let wall_text = rest.joined();
-            let modern = modern_wall_gran(header, pair.law, &p, &wall_text);
-            (WallLaw::Legacy { law: pair.law, p }, rest, Some(modern))
-        } else {
-            let (model, used) = GranularModel::parse_wall_model(a)?;
-            (WallLaw::Granular(model), a.from(used), None)
-        };
+        let (law, rest, modern_form) = parse_law(a, pair, header, "wall/gran")?;
+        Self::parse_wall(law, rest, modern_form, step)
+    }
+
+    /// The wall style and keywords, after the law.
+    fn parse_wall(
+        law: WallLaw,
+        rest: Args,
+        modern_form: Option<String>,
+        step: i64,
+    ) -> Result<WallGran> {
         // wall style
         let ws = rest.choice(0, "a wall style", WALLSTYLES)?;
-        let dim = ["xplane", "yplane", "zplane"]
-            .iter()
-            .position(|s| *s == ws)
-            .unwrap();
-        let lo = rest.f64_or_null(1, "the lower wall position (or NULL)")?;
-        let hi = rest.f64_or_null(2, "the upper wall position (or NULL)")?;
-        if let (Some(l), Some(h)) = (lo, hi) {
-            if l > h {
-                return Err(
-                    Diag::new("the lower wall is above the upper wall: expected lo <= hi")
-                        .word(format!("{} {}", rest.w[1].text, rest.w[2].text)),
-                );
+        let (geom, mut k) = match ws {
+            "zcylinder" => {
+                let radius = rest.positive(1, "the cylinder radius")?;
+                (WallGeom::ZCylinder { radius }, 2)
             }
-        }
-        let geom = WallGeom::Plane {
-            dim,
-            lo: lo.unwrap_or(-BIG),
-            hi: hi.unwrap_or(BIG),
+            "region" => {
+                return Err(Diag::new(
+                    "the region wall is fix wall/gran/region: write 'fix ID group wall/gran/region MODEL ... region RID'",
+                )
+                .word("region"))
+            }
+            _ => {
+                let dim = ["xplane", "yplane", "zplane"]
+                    .iter()
+                    .position(|s| *s == ws)
+                    .unwrap();
+                let lo = rest.f64_or_null(1, "the lower wall position (or NULL)")?;
+                let hi = rest.f64_or_null(2, "the upper wall position (or NULL)")?;
+                if let (Some(l), Some(h)) = (lo, hi) {
+                    if l > h {
+                        return Err(Diag::new(
+                            "the lower wall is above the upper wall: expected lo <= hi",
+                        )
+                        .word(format!("{} {}", rest.w[1].text, rest.w[2].text)));
+                    }
+                }
+                let geom = WallGeom::Plane {
+                    dim,
+                    lo: lo.unwrap_or(-BIG),
+                    hi: hi.unwrap_or(BIG),
+                };
+                (geom, 3)
+            }
         };
         let mut wiggle = None;
         let mut shear = None;
-        let mut k = 3;
         while k < rest.len() {
             match rest.word(k, "a keyword")? {
                 "wiggle" => {
@@ -167,12 +235,35 @@ impl WallGran {
         if wiggle.is_some() && shear.is_some() {
             return Err(Diag::new("cannot wiggle and shear the same wall").word("shear"));
         }
-        if let Some((d, _)) = shear {
-            if d == dim {
-                return Err(
-                    Diag::new("a plane wall cannot be sheared along its own normal")
-                        .word(["x", "y", "z"][d]),
-                );
+        match geom {
+            WallGeom::Plane { dim, .. } => {
+                if let Some((d, _)) = shear {
+                    if d == dim {
+                        return Err(Diag::new(
+                            "a plane wall cannot be sheared along its own normal",
+                        )
+                        .word(["x", "y", "z"][d]));
+                    }
+                }
+            }
+            WallGeom::ZCylinder { .. } => {
+                // LAMMPS: Invalid wiggle direction for fix wall/gran
+                if let Some(w) = wiggle {
+                    if w.dim != 2 {
+                        return Err(Diag::new(
+                            "a zcylinder wall wiggles along z only (LAMMPS: Invalid wiggle direction for fix wall/gran)",
+                        )
+                        .word(["x", "y", "z"][w.dim]));
+                    }
+                }
+                if let Some((d, _)) = shear {
+                    if d != 2 {
+                        return Err(Diag::new(
+                            "sable does not support a rotating zcylinder (shear x or y) yet: LAMMPS 2025 adds each bead's rotation velocity to the wall velocity of the next ones; shear z is supported",
+                        )
+                        .word(["x", "y", "z"][d]));
+                    }
+                }
             }
         }
         Ok(WallGran {
@@ -212,14 +303,17 @@ impl WallGran {
 
     /// Wall positions and velocity at `step` (LAMMPS `FixWallGran::post_force` preamble).
     pub fn wall_state(&self, step: i64, dt: f64) -> (f64, f64, [f64; 3]) {
-        let WallGeom::Plane { dim, lo, hi } = self.geom;
+        let (lo, hi) = match self.geom {
+            WallGeom::Plane { lo, hi, .. } => (lo, hi),
+            WallGeom::ZCylinder { .. } => (0.0, 0.0),
+        };
         let mut wlo = lo;
         let mut whi = hi;
         let mut vwall = [0.0; 3];
         if let Some(w) = self.wiggle {
             let omega = 2.0 * std::f64::consts::PI / w.period;
             let arg = omega * (step - self.time_origin) as f64 * dt;
-            if w.dim == dim {
+            if w.dim == self.geom.wallstyle() {
                 wlo = lo + w.amplitude - w.amplitude * arg.cos();
                 whi = hi + w.amplitude - w.amplitude * arg.cos();
             }
@@ -245,7 +339,7 @@ impl WallGran {
         rotate: bool,
     ) -> Option<Crossed> {
         let (wlo, whi, vwall) = self.wall_state(step, dt);
-        let WallGeom::Plane { dim, .. } = self.geom;
+        let dim = self.geom.wallstyle();
         let ctx = WallCtx {
             x: &atoms.x,
             v: &atoms.v,
@@ -311,22 +405,47 @@ impl WallGran {
             if w.mask[i] & w.groupbit == 0 {
                 continue;
             }
-            let xi = w.x[i][dim];
-            let del1 = xi - wlo;
-            let del2 = whi - xi;
-            let d = if del1 < del2 { del1 } else { -del2 };
-            // a centre on the far side of the plane: the bead went through the wall
-            if (del1 < 0.0 || del2 < 0.0) && crossed.is_none() {
-                crossed = Some(Crossed {
-                    index: i,
-                    wall: if del1 < 0.0 { wlo } else { whi },
-                    dim,
-                });
-            }
-            let mut del = [0.0; 3];
-            del[dim] = d;
-            let rsq = d * d;
             let radius = w.radius[i];
+            // del: from the wall's nearest point to the centre; rwall: the wall's curvature term
+            let (del, rsq, rwall) = match self.geom {
+                WallGeom::Plane { .. } => {
+                    let xi = w.x[i][dim];
+                    let del1 = xi - wlo;
+                    let del2 = whi - xi;
+                    let d = if del1 < del2 { del1 } else { -del2 };
+                    // a centre on the far side of the plane: the bead went through the wall
+                    if (del1 < 0.0 || del2 < 0.0) && crossed.is_none() {
+                        crossed = Some(Crossed {
+                            index: i,
+                            wall: if del1 < 0.0 { wlo } else { whi },
+                            dim,
+                        });
+                    }
+                    let mut del = [0.0; 3];
+                    del[dim] = d;
+                    (del, d * d, 0.0)
+                }
+                WallGeom::ZCylinder { radius: cylradius } => {
+                    // LAMMPS FixWallGran::post_force, ZCYLINDER: the normal runs from the axis;
+                    // beyond reach, a distance of R along z (never a contact)
+                    let (x, y) = (w.x[i].x, w.x[i].y);
+                    let delxy = (x * x + y * y).sqrt();
+                    let delr = cylradius - delxy;
+                    let (del, rwall) = if delr > radius {
+                        ([0.0, 0.0, cylradius], 0.0)
+                    } else {
+                        // rwall = -2 R_c inside the cylinder (concave), +2 R_c outside
+                        let rwall = if delxy < cylradius {
+                            -2.0 * cylradius
+                        } else {
+                            2.0 * cylradius
+                        };
+                        ([-delr / delxy * x, -delr / delxy * y, 0.0], rwall)
+                    };
+                    let rsq = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+                    (del, rsq, rwall)
+                }
+            };
             let h: Option<&mut [f64; 3]> = hist
                 .as_deref_mut()
                 .map(|h| (&mut h[3 * di..3 * di + 3]).try_into().unwrap());
@@ -352,35 +471,9 @@ impl WallGran {
                 omegaj: [0.0; 3],
                 meff: w.rmass[i],
             };
-            let e = match &self.law {
-                // frictionless flat wall: the normal force alone (the Hertz wall keeps the full
-                // kernel: its factor is sqrt(overlap * radius), not the pair form)
-                WallLaw::Legacy { law, p } if frictionless && *law != GranLaw::HertzHistory => {
-                    gran::normal_only(p, &c, radius, false)
-                }
-                WallLaw::Legacy { law, p } => {
-                    let mut none = [0.0; 3];
-                    match law {
-                        GranLaw::Hooke => gran::hooke(p, &c, radius),
-                        GranLaw::HookeHistory => {
-                            gran::hooke_history(p, &c, radius, h.unwrap_or(&mut none), update, dt)
-                        }
-                        GranLaw::HertzHistory => gran::hertz_history(
-                            p,
-                            &c,
-                            radius,
-                            true,
-                            h.unwrap_or(&mut none),
-                            update,
-                            dt,
-                        ),
-                    }
-                }
-                WallLaw::Granular(m) => {
-                    let mut none = [0.0; 3];
-                    m.wall_contact(&c, h.unwrap_or(&mut none), update, dt)
-                }
-            };
+            let e = self
+                .law
+                .contact(&c, rsq.sqrt(), rwall, frictionless, h, update, dt);
             let f = &mut fs[di];
             f.x += e.f[0];
             f.y += e.f[1];
@@ -392,6 +485,41 @@ impl WallGran {
         }
         crossed
     }
+}
+
+/// The contact law of `fix wall/gran` and `fix wall/gran/region` (`style`): the 2013 form
+/// (numbers right after the style, law from the pair style) or the 2025 form. Returns the law,
+/// the words after it (the wall), and for the 2013 form its 2025 line.
+pub fn parse_law<'a>(
+    a: &Args<'a>,
+    pair: Option<&Pair>,
+    header: &str,
+    style: &str,
+) -> Result<(WallLaw, Args<'a>, Option<String>)> {
+    let first = a.word(
+        0,
+        "a wall model (hooke, hooke/history, hertz/history, granular) or Kn",
+    )?;
+    let (law, rest, modern) = if crate::commands::args::parse_f64(first).is_some() {
+        // 2013: Kn Kt gamma_n gamma_t xmu dampflag, law from the pair style
+        let pair = pair.ok_or_else(|| {
+                Diag::new(
+                    "the 2013 form of fix wall/gran (numbers right after wall/gran) takes its \
+                     contact model from the pair style, and no pair style is defined yet",
+                )
+                .word(first)
+                .help("put pair_style gran/... before this fix, or use the 2025 form 'wall/gran hooke/history Kn Kt ...'")
+            })?;
+        let p = legacy_params(a, pair)?;
+        let rest = a.from(6);
+        let wall_text = rest.joined();
+        let modern = modern_wall_gran_style(header, style, pair.law, &p, &wall_text);
+        (WallLaw::Legacy { law: pair.law, p }, rest, Some(modern))
+    } else {
+        let (model, used) = GranularModel::parse_wall_model(a)?;
+        (WallLaw::Granular(model), a.from(used), None)
+    };
+    Ok((law, rest, modern))
 }
 
 /// What the wall contacts read: the atom columns and the wall's state on this step.
@@ -426,6 +554,17 @@ fn legacy_params(a: &Args, pair: &Pair) -> Result<GranParams> {
 /// Shared by the one-line note of the 2013 form and `sable translate`; where this line is not
 /// the 2013 law, [`modern_wall_gran_inexact`] says why.
 pub fn modern_wall_gran(header: &str, law: GranLaw, p: &GranParams, wall: &str) -> String {
+    modern_wall_gran_style(header, "wall/gran", law, p, wall)
+}
+
+/// [`modern_wall_gran`] for `style` wall/gran or wall/gran/region.
+pub fn modern_wall_gran_style(
+    header: &str,
+    style: &str,
+    law: GranLaw,
+    p: &GranParams,
+    wall: &str,
+) -> String {
     let xgammat = if p.gamman > 0.0 {
         p.gammat / p.gamman
     } else {
@@ -445,7 +584,7 @@ pub fn modern_wall_gran(header: &str, law: GranLaw, p: &GranParams, wall: &str) 
             p.kn, p.gamman, p.kt, xgammat, p.xmu
         ),
     };
-    format!("fix {header} wall/gran {model} {wall}")
+    format!("fix {header} {style} {model} {wall}")
 }
 
 /// Why the line of [`modern_wall_gran`] does not compute exactly the 2013 law sable computes for

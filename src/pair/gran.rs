@@ -277,7 +277,7 @@ pub fn hertz_history(
     p: &GranParams,
     c: &Bodies,
     radsum: f64,
-    wall: bool,
+    rwall: Option<f64>,
     shear: &mut [f64; 3],
     update: bool,
     dt: f64,
@@ -288,8 +288,13 @@ pub fn hertz_history(
     let (vnnr, vtr) = contact_kinematics(c, rinv, rsqinv);
     let damp = c.meff * p.gamman * vnnr * rsqinv;
     let mut ccel = p.kn * (radsum - r) * rinv - damp;
-    let polyhertz = if wall {
-        ((radsum - r) * c.radi).sqrt()
+    let polyhertz = if let Some(rwall) = rwall {
+        // a wall: flat (rwall = 0) or curved, as the 2013 FixWallGran::hertz_history
+        if rwall == 0.0 {
+            ((radsum - r) * c.radi).sqrt()
+        } else {
+            ((radsum - r) * c.radi * rwall / (rwall + c.radi)).sqrt()
+        }
     } else {
         ((radsum - r) * c.radi * c.radj / radsum).sqrt()
     };
@@ -383,7 +388,7 @@ mod tests {
         let mut s2 = [0.0; 3];
         let c = head_on(0.0);
         let h = hooke_history(&p, &c, 1.0, &mut s1, true, 1e-3);
-        let z = hertz_history(&p, &c, 1.0, false, &mut s2, true, 1e-3);
+        let z = hertz_history(&p, &c, 1.0, None, &mut s2, true, 1e-3);
         let factor = (0.01f64 * 0.25).sqrt();
         assert!((z.f[2] - h.f[2] * factor).abs() < 1e-12);
     }

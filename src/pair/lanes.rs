@@ -450,7 +450,7 @@ pub fn scalar(
         LaneLaw::NormalOnly { hertz } => gran::normal_only(p, c, radsum, hertz),
         LaneLaw::History { hertz: false } => gran::hooke_history(p, c, radsum, shear, true, dt),
         LaneLaw::History { hertz: true } => {
-            gran::hertz_history(p, c, radsum, false, shear, true, dt)
+            gran::hertz_history(p, c, radsum, None, shear, true, dt)
         }
     }
 }

@@ -1,0 +1,279 @@
+//! `fix wall/gran/region`: the surface of a region as a frictional granular wall (doc
+//! `fix_wall_gran_region.rst`; LAMMPS `src/GRANULAR/fix_wall_gran_region.cpp`).
+//!
+//! The contact laws are those of `fix wall/gran` ([`WallLaw`], 2013 and 2025 syntax), applied to
+//! every point of the region's surface a bead touches ([`Region::surface`]): the inner faces of
+//! a `side in` region (a bead may touch several at once, e.g. the floor and the side of a
+//! cylinder), the nearest outer point of a `side out` one. A bead is considered only while its
+//! centre is in the region (`Region::match`; with an `open` face every bead is).
+//!
+//! Contact history, as LAMMPS keeps it: per bead, the number of wall contacts, the face
+//! (`iwall`) of each, and 3 values per contact; a contact keeps its history as long as the bead
+//! keeps touching the same face, whatever the other faces do, and across neighbor rebuilds (it
+//! is a per-atom array, sorted and saved in restart files with the atoms).
+//!
+//! The region must be static: LAMMPS refuses `wiggle` and `shear` here ("Cannot wiggle or shear
+//! with fix wall/gran/region"); a moving wall is a region with `move`/`rotate`, which sable does
+//! not support yet.
+
+use crate::atoms::Atoms;
+use crate::commands::args::Args;
+use crate::domain::{Contact, Region, CMAX};
+use crate::error::{Diag, Result};
+use crate::fix::wall_gran::{self, WallLaw};
+use crate::pair::gran::Bodies;
+use crate::pair::Pair;
+
+/// Contacts kept per bead: the largest `tmax` of the region styles (a block's corner, inside).
+pub const TMAX: usize = 3;
+/// Values per bead of the history array: ncontact, walls[TMAX], history[TMAX][3] (LAMMPS's
+/// `ncontact`, `walls`, `history_many`).
+pub const WIDTH: usize = 1 + TMAX + 3 * TMAX;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct WallGranRegion {
+    pub law: WallLaw,
+    /// the region's ID; the region itself is looked up again at every run (LAMMPS `init`)
+    pub region_id: String,
+    pub region: Region,
+    /// the 2025 line of a 2013 line, to report
+    pub modern_form: Option<String>,
+}
+
+impl WallGranRegion {
+    /// Parse everything after `wall/gran/region`: the law as `fix wall/gran`, then
+    /// `region RID`. `regions` are the regions defined so far.
+    pub fn parse(
+        a: &Args,
+        pair: Option<&Pair>,
+        header: &str,
+        regions: &indexmap::IndexMap<String, Region>,
+    ) -> Result<WallGranRegion> {
+        let (law, rest, modern_form) = wall_gran::parse_law(a, pair, header, "wall/gran/region")?;
+        let w = rest.word(0, "the wall style 'region' (then the region ID)")?;
+        if w != "region" {
+            if ["xplane", "yplane", "zplane", "zcylinder"].contains(&w) {
+                return Err(Diag::new(format!(
+                    "fix wall/gran/region takes 'region RID'; a {w} wall is fix wall/gran"
+                ))
+                .word(w));
+            }
+            return Err(rest.unknown_keyword(0, &["region"]));
+        }
+        let rid = rest.word(1, "a region ID")?;
+        let region = lookup(regions, rid)?;
+        if rest.len() > 2 {
+            return Err(match rest.word(2, "a keyword")? {
+                w @ ("wiggle" | "shear") => Diag::new(
+                    "LAMMPS: Cannot wiggle or shear with fix wall/gran/region; a moving region wall is a region with 'move' or 'rotate', which sable does not support yet",
+                )
+                .word(w),
+                w @ ("contacts" | "temperature") => Diag::new(
+                    "sable does not support this fix wall/gran/region keyword yet",
+                )
+                .word(w),
+                _ => rest.unknown_keyword(2, &["wiggle", "shear", "contacts"]),
+            });
+        }
+        Ok(WallGranRegion {
+            law,
+            region_id: rid.to_string(),
+            region,
+            modern_form,
+        })
+    }
+
+    /// Does this wall keep contact history?
+    pub fn has_history(&self) -> bool {
+        match &self.law {
+            WallLaw::Legacy { law, .. } => law.has_history() && !self.frictionless(),
+            WallLaw::Granular(m) => m.has_history(),
+        }
+    }
+
+    /// A 2013-law wall with xmu = 0 (as [`wall_gran::WallGran::frictionless`]).
+    pub fn frictionless(&self) -> bool {
+        matches!(&self.law, WallLaw::Legacy { p, .. } if p.xmu == 0.0) && !crate::plan::keep("wall")
+    }
+
+    /// The region again, as it is at the start of a run (LAMMPS `FixWallGranRegion::init`:
+    /// "Region ID for fix wall/gran/region does not exist" if it was deleted).
+    pub fn refresh(&mut self, regions: &indexmap::IndexMap<String, Region>) -> Result<()> {
+        self.region = lookup(regions, &self.region_id)?;
+        Ok(())
+    }
+
+    /// Forces and torques of the region's surface on the atoms of the group (LAMMPS
+    /// `FixWallGranRegion::post_force`, static region: the wall velocity is zero). `history` is
+    /// the per-atom array of [`WIDTH`] values when the law keeps history; `update` is false
+    /// during setup. Errs if a bead touches more faces than the region allows.
+    #[allow(clippy::too_many_arguments)]
+    pub fn post_force(
+        &self,
+        atoms: &mut Atoms,
+        groupbit: u32,
+        mut history: Option<&mut [f64]>,
+        dt: f64,
+        update: bool,
+        rotate: bool,
+    ) -> Result<()> {
+        let region = &self.region;
+        let tmax = region.tmax();
+        let frictionless = self.frictionless();
+        let legacy = matches!(self.law, WallLaw::Legacy { .. });
+        let mut contact = [Contact::default(); CMAX];
+        for i in 0..atoms.len() {
+            if atoms.mask[i] & groupbit == 0 {
+                continue;
+            }
+            let x = atoms.x[i];
+            if !region.contains(&x) {
+                continue;
+            }
+            let radius = atoms.radius[i];
+            let nc = region.surface(&x, radius, &mut contact);
+            if nc > tmax {
+                return Err(Diag::new(format!(
+                    "atom {} touches {nc} faces of region {} at once, more than the {tmax} a bead can (LAMMPS: Too many wall/gran/region contacts for one particle): the region is too small for its beads",
+                    atoms.tag[i], region.id
+                )));
+            }
+            // LAMMPS's history maintenance: c2r[] maps to the history slots
+            let mut c2r = [0usize; TMAX];
+            if let Some(h) = history.as_deref_mut() {
+                let h = &mut h[WIDTH * i..WIDTH * (i + 1)];
+                if nc == 0 {
+                    h[0] = 0.0;
+                    continue;
+                }
+                if nc == 1 {
+                    c2r[0] = 0;
+                    let iwall = contact[0].iwall as f64;
+                    if h[0] == 0.0 {
+                        h[0] = 1.0;
+                        h[1] = iwall;
+                        h[1 + TMAX..1 + TMAX + 3].fill(0.0);
+                    } else if h[0] > 1.0 || iwall != h[1] {
+                        update_contacts(h, &contact[..nc], &mut c2r);
+                    }
+                } else {
+                    update_contacts(h, &contact[..nc], &mut c2r);
+                }
+            }
+            for (ic, ct) in contact.iter().enumerate().take(nc) {
+                let slot = 1 + TMAX + 3 * c2r[ic];
+                let rsq = ct.r * ct.r;
+                // LAMMPS 2025 GranularModel::check_contact (WALLREGION): touching if
+                // r^2 < R^2; the 2013 law takes every contact the region reports
+                if !legacy && rsq >= radius * radius {
+                    if let Some(h) = history.as_deref_mut() {
+                        h[WIDTH * i + slot..WIDTH * i + slot + 3].fill(0.0);
+                    }
+                    continue;
+                }
+                let om = if rotate {
+                    atoms.omega[i]
+                } else {
+                    Default::default()
+                };
+                let c = Bodies {
+                    del: ct.del,
+                    rsq,
+                    radi: radius,
+                    radj: 0.0,
+                    vi: [atoms.v[i].x, atoms.v[i].y, atoms.v[i].z],
+                    vj: [0.0; 3],
+                    omegai: [om.x, om.y, om.z],
+                    omegaj: [0.0; 3],
+                    meff: atoms.rmass[i],
+                };
+                let h: Option<&mut [f64; 3]> = history.as_deref_mut().map(|h| {
+                    (&mut h[WIDTH * i + slot..WIDTH * i + slot + 3])
+                        .try_into()
+                        .unwrap()
+                });
+                let e = self
+                    .law
+                    .contact(&c, ct.r, ct.radius, frictionless, h, update, dt);
+                let f = &mut atoms.f[i];
+                f.x += e.f[0];
+                f.y += e.f[1];
+                f.z += e.f[2];
+                let t = &mut atoms.torque[i];
+                t.x -= radius * e.tor[0];
+                t.y -= radius * e.tor[1];
+                t.z -= radius * e.tor[2];
+            }
+        }
+        Ok(())
+    }
+}
+
+fn lookup(regions: &indexmap::IndexMap<String, Region>, rid: &str) -> Result<Region> {
+    regions.get(rid).cloned().ok_or_else(|| {
+        let known: Vec<&str> = regions.keys().map(|s| s.as_str()).collect();
+        let mut d = Diag::new(format!(
+            "no region with this ID for fix wall/gran/region (LAMMPS: Region {rid} for fix wall/gran/region does not exist){}",
+            if known.is_empty() {
+                String::new()
+            } else {
+                format!(": defined regions are {}", known.join(", "))
+            }
+        ))
+        .word(rid);
+        if let Some(h) = crate::error::did_you_mean(rid, known.iter().copied()) {
+            d = d.help(h);
+        }
+        d
+    })
+}
+
+/// LAMMPS `FixWallGranRegion::update_contacts` on one bead's history `h` (layout of [`WIDTH`]):
+/// drop the stored contacts whose face is no longer touched (the last one is moved into the
+/// gap), add the new faces with zero history, and fill `c2r`. LAMMPS writes the slot of an old
+/// contact as `c2r[slot] = contact` but reads `c2r[contact]`; with at most two contacts the map
+/// is its own inverse, and sable keeps LAMMPS's assignment so that three agree too.
+fn update_contacts(h: &mut [f64], contacts: &[Contact], c2r: &mut [usize; TMAX]) {
+    let walls = |h: &[f64], m: usize| h[1 + m];
+    let mut iold = 0;
+    while iold < h[0] as usize {
+        let w = walls(h, iold);
+        if !contacts.iter().any(|c| c.iwall as f64 == w) {
+            let ilast = h[0] as usize - 1;
+            let (a, b) = (1 + TMAX + 3 * iold, 1 + TMAX + 3 * ilast);
+            for j in 0..3 {
+                h[a + j] = h[b + j];
+            }
+            h[1 + iold] = h[1 + ilast];
+            h[0] -= 1.0;
+        } else {
+            iold += 1;
+        }
+    }
+    let nold = h[0] as usize;
+    for (inew, c) in contacts.iter().enumerate() {
+        let iwall = c.iwall as f64;
+        match (0..nold).find(|&m| walls(h, m) == iwall) {
+            Some(m) => c2r[m] = inew,
+            None => {
+                let iadd = h[0] as usize;
+                c2r[iadd] = inew;
+                h[1 + TMAX + 3 * iadd..1 + TMAX + 3 * iadd + 3].fill(0.0);
+                h[1 + iadd] = iwall;
+                h[0] += 1.0;
+            }
+        }
+    }
+}
+
+/// Run setup: every `wall/gran/region` fix takes its region as it is now.
+pub fn setup_run(sim: &mut crate::sim::Sim) -> Result<()> {
+    let regions = &sim.regions;
+    for f in sim.fixes.values_mut() {
+        if let crate::fix::FixKind::WallGranRegion(w) = &mut f.kind {
+            w.refresh(regions)
+                .map_err(|e| e.in_command(&f.origin, "fix wall/gran/region"))?;
+        }
+    }
+    Ok(())
+}
