@@ -8,10 +8,25 @@ use std::process::Command;
 
 /// Run `deck` (text) with files in a fresh folder, through LAMMPS and through sable.
 fn both(name: &str, deck: &str, files: &[&str]) -> Option<(Run, Run)> {
+    both_decks(name, deck, deck, files)
+}
+
+/// [`both`] with a deck for each: `lammps_deck` on LAMMPS, `sable_deck` on sable.
+fn both_decks(
+    name: &str,
+    lammps_deck: &str,
+    sable_deck: &str,
+    files: &[&str],
+) -> Option<(Run, Run)> {
     let lmp = lammps()?;
     let mut out = Vec::new();
     for who in ["lammps", "sable"] {
         let dir = fresh_dir(&format!("live-{name}-{who}"));
+        let deck = if who == "lammps" {
+            lammps_deck
+        } else {
+            sable_deck
+        };
         std::fs::write(dir.join("in.deck"), deck).unwrap();
         for f in files {
             std::fs::copy(root().join("tests/live").join(f), dir.join(f)).unwrap();
@@ -357,4 +372,205 @@ fn neigh_modify_exclude_type_and_group_as_lammps() {
             "{rule}: the beads did not pass through"
         );
     }
+}
+
+/// The frames of the dumps `prefix*.dump` of a run folder, in step order.
+fn dump_frames(dir: &std::path::Path, prefix: &str) -> Vec<sable::io::dump_read::Frame> {
+    let mut names: Vec<(i64, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .filter_map(|e| {
+            let n = e.unwrap().file_name().to_string_lossy().to_string();
+            let step = n
+                .strip_prefix(prefix)?
+                .strip_suffix(".dump")?
+                .parse()
+                .ok()?;
+            Some((step, n))
+        })
+        .collect();
+    names.sort();
+    names
+        .iter()
+        .flat_map(|(_, n)| {
+            sable::io::dump_read::read_custom(dir.join(n).to_str().unwrap()).unwrap()
+        })
+        .collect()
+}
+
+const GEOM_COLUMNS: [&str; 12] = [
+    "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz", "fx", "fy", "fz",
+];
+
+/// Run a deck of tests/live (for sable with `sable_edit` applied) on both, compare every frame
+/// `prefix*.dump` up to step `upto` (the same atoms, each column within `tol` of its scale;
+/// `beads` at the end) and give sable's frames for the deck's own checks.
+fn region_wall_case(
+    deck: &str,
+    prefix: &str,
+    frames: usize,
+    beads: usize,
+    tol: f64,
+    upto: i64,
+    sable_edit: &dyn Fn(&str) -> String,
+) -> Option<Vec<sable::io::dump_read::Frame>> {
+    let text = std::fs::read_to_string(root().join("tests/live").join(deck)).unwrap();
+    let (l, s) = both_decks(deck.trim_end_matches(".in"), &text, &sable_edit(&text), &[])?;
+    assert!(
+        l.ok && s.ok,
+        "{deck}: {}\n{}\n{}",
+        l.stderr,
+        s.stdout,
+        s.stderr
+    );
+    let (fl, fs) = (dump_frames(&l.dir, prefix), dump_frames(&s.dir, prefix));
+    assert_eq!(fl.len(), frames, "{deck}: frames");
+    assert_eq!(fs.len(), frames, "{deck}: sable's frames");
+    // the same atoms in every frame: the pours inserted the same beads
+    let early = |f: &[sable::io::dump_read::Frame]| -> Vec<sable::io::dump_read::Frame> {
+        f.iter().filter(|f| f.step <= upto).cloned().collect()
+    };
+    let d = compare_frames(&early(&fl), &early(&fs), &GEOM_COLUMNS);
+    eprintln!(
+        "{deck}: worst relative difference {:.3e} ({})",
+        d.worst_rel, d.where_
+    );
+    assert!(d.worst_rel < tol, "{deck}: {} ({})", d.worst_rel, d.where_);
+    let last = fs.last().unwrap();
+    assert_eq!(last.rows.len(), beads, "{deck}: beads at the end");
+    Some(fs)
+}
+
+/// Over all frames: beads whose distance to the z axis is within their radius of `r`, and those
+/// of them also within their radius of the floor z = `floor`.
+fn touching_cylinder(frames: &[sable::io::dump_read::Frame], r: f64, floor: f64) -> (usize, usize) {
+    let (mut side, mut rim) = (0, 0);
+    for f in frames {
+        let k = |c: &str| f.col(c).unwrap();
+        let (kr, kx, ky, kz) = (k("radius"), k("x"), k("y"), k("z"));
+        for row in &f.rows {
+            let rxy = row[kx].hypot(row[ky]);
+            if (r - rxy).abs() < row[kr] {
+                side += 1;
+                if row[kz] - floor < row[kr] {
+                    rim += 1;
+                }
+            }
+        }
+    }
+    (side, rim)
+}
+
+#[test]
+fn pour_into_a_cylinder_region_inside_a_region_cup_as_lammps() {
+    // fix pour into a z cylinder region (LAMMPS's random draws for a disc), the side of an
+    // open-ended cylinder region as wall (fix wall/gran/region, 2025 hooke/history) and a
+    // zplane floor: byte-identical dumps to step 6500; from then on a bead-bead contact sum
+    // differs from LAMMPS in its last bit (as in the plane-walled pour, where the first such
+    // bit appears at step 6752) and the pile's chaos grows it: 1.2e-11 at step 7500
+    let Some(fs) = region_wall_case("pour_cylinder.in", "cyl.", 16, 142, 1e-9, 7500, &|t| {
+        t.to_string()
+    }) else {
+        return;
+    };
+    let (side, _) = touching_cylinder(&fs, 3.0, 0.0);
+    assert!(side > 20, "the cup's side was touched {side} times");
+}
+
+#[test]
+fn cup_with_a_floor_two_contacts_per_bead_hertz_as_lammps() {
+    // a cylinder region open at the top: beads rolling and sliding around the rim touch the
+    // side and the bottom cap at once (two contacts, each with its history: the floor's comes
+    // first, then the side's, which LAMMPS's update_contacts keys by face); hertz/history's
+    // curved wall (R_eff = R rwall / (R + rwall), rwall = -2 R_cup): byte-identical dumps
+    let Some(fs) = region_wall_case("cup_hertz.in", "cup.", 25, 7, 1e-12, 6000, &|t| {
+        t.to_string()
+    }) else {
+        return;
+    };
+    let (side, rim) = touching_cylinder(&fs, 3.0, 0.0);
+    assert!(rim > 20, "side {side}, rim {rim}");
+}
+
+#[test]
+fn box_and_post_region_walls_granular_model_as_lammps() {
+    // a side in block (floor and four sides; edges and corners: two or three contacts) and a
+    // side out cylinder (its convex side, rwall = +2 R, and its flat top) as walls, the LAMMPS
+    // 2025 granular Hertz model with friction; first bead-bead bit at step 4701, 1.3e-10 at 7500
+    let Some(fs) = region_wall_case("box_post.in", "box.", 16, 150, 1e-9, 7500, &|t| {
+        t.to_string()
+    }) else {
+        return;
+    };
+    let (post, _) = touching_cylinder(&fs, 1.0, 0.0);
+    assert!(post > 0, "nothing touched the post");
+}
+
+#[test]
+fn zcylinder_wall_wiggling_along_z_as_lammps() {
+    // fix wall/gran hertz/history zcylinder 3 wiggle z: contact normal from the axis, rwall =
+    // -2 R inside, the wall's velocity along z (its position does not move); byte-identical
+    // to step 6500, 3.6e-11 at step 8000
+    let Some(fs) = region_wall_case("zcylinder_wiggle.in", "zcyl.", 17, 142, 1e-9, 8000, &|t| {
+        t.to_string()
+    }) else {
+        return;
+    };
+    let (side, _) = touching_cylinder(&fs, 3.0, 0.0);
+    assert!(side > 20, "the cylinder was touched {side} times");
+}
+
+/// Over all frames of the `region_flat_faces.in` bin (x, y in [-2.5, 2.5], floor z = 0): beads
+/// within their radius of two faces, and of three (a corner).
+fn in_edges_and_corners(frames: &[sable::io::dump_read::Frame]) -> (usize, usize) {
+    let (mut edge, mut corner) = (0, 0);
+    for f in frames {
+        let k = |c: &str| f.col(c).unwrap();
+        for row in &f.rows {
+            let r = row[k("radius")];
+            let near = [
+                2.5 - row[k("x")].abs() < r,
+                2.5 - row[k("y")].abs() < r,
+                row[k("z")] < r,
+            ];
+            let n = near.iter().filter(|&&b| b).count();
+            edge += usize::from(n >= 2);
+            corner += usize::from(n == 3);
+        }
+    }
+    (edge, corner)
+}
+
+#[test]
+fn block_region_wall_edges_and_corners_as_lammps() {
+    // a side in block under a tilted gravity: beads slide along the sides into a corner, with
+    // two and then three contacts (the floor's, then the sides' as they come: LAMMPS's slot
+    // order, kept by sable), the 2025 granular hooke line: byte-identical dumps
+    let Some(fs) = region_wall_case("region_flat_faces.in", "old.", 25, 5, 1e-13, 6000, &|t| {
+        t.to_string()
+    }) else {
+        return;
+    };
+    let (edge, corner) = in_edges_and_corners(&fs);
+    assert!(edge > 5 && corner > 0, "edges {edge}, corners {corner}");
+}
+
+#[test]
+fn region_wall_in_2013_form_as_its_lammps_2025_line() {
+    // sable runs the 2013 form (numbers right after wall/gran/region: the pair style's law, the
+    // 2013 kernels, which take sqrt(r^2) where LAMMPS 2025 takes the region's r, and round in
+    // another order), LAMMPS the 2025 line sable's note gives for it, on the deck of the test
+    // above: the same law, 2.3e-16 at step 250, 3.2e-11 at step 5000 (until then compared);
+    // at step 6000 the two laws part (0.13), one of them taking a slip the other does not
+    let modern = "granular hooke 5200 50 tangential linear_history 1485.7142857142858 0 0.5 \
+                  damping mass_velocity";
+    let edit = |t: &str| {
+        assert!(t.contains(modern));
+        t.replace(modern, "5200 NULL 50 NULL 0.5 0")
+    };
+    let Some(fs) = region_wall_case("region_flat_faces.in", "old.", 25, 5, 1e-9, 5000, &edit)
+    else {
+        return;
+    };
+    let (edge, _) = in_edges_and_corners(&fs);
+    assert!(edge > 5, "edges {edge}");
 }
