@@ -687,4 +687,110 @@ mod tests {
         assert_eq!(parse_boundary_word("pf"), None);
         assert_eq!(parse_boundary_word("x"), None);
     }
+
+    fn cylinder(axis: usize, inside: bool, open: [bool; 6]) -> Region {
+        Region {
+            id: "c".into(),
+            style: "cylinder",
+            shape: Shape::Cylinder {
+                axis,
+                c1: 1.0,
+                c2: -1.0,
+                radius: 2.0,
+                lo: 0.0,
+                hi: 10.0,
+            },
+            inside,
+            open,
+        }
+    }
+
+    #[test]
+    fn cylinder_inside_counts_its_surface_for_any_axis() {
+        // z axis through (1, -1): the side and the caps are inside (RegCylinder::inside)
+        let z = cylinder(2, true, [false; 6]);
+        assert!(z.contains(&V3::new(3.0, -1.0, 5.0)));
+        assert!(z.contains(&V3::new(1.0, -1.0, 10.0)));
+        assert!(!z.contains(&V3::new(3.0001, -1.0, 5.0)));
+        assert!(!z.contains(&V3::new(1.0, -1.0, -0.1)));
+        // x axis: c1, c2 are y, z
+        let x = cylinder(0, true, [false; 6]);
+        assert!(x.contains(&V3::new(5.0, 1.0, -1.0)));
+        assert!(!x.contains(&V3::new(5.0, -1.0, 1.0)));
+        // side out is the complement, but the surface itself matches neither way
+        let out = cylinder(2, false, [false; 6]);
+        assert!(out.contains(&V3::new(9.0, 0.0, 5.0)));
+        assert!(!out.contains(&V3::new(3.0, -1.0, 5.0)));
+        // an open face: every point matches (Region::match with openflag)
+        let open = cylinder(2, true, [false, true, false, false, false, false]);
+        assert!(open.contains(&V3::new(50.0, 0.0, 50.0)));
+        assert_eq!(z.bbox(), Some(([-1.0, -3.0, 0.0], [3.0, 1.0, 10.0])));
+        assert_eq!(out.bbox(), None);
+        assert_eq!((z.tmax(), out.tmax()), (2, 1));
+    }
+
+    #[test]
+    fn cylinder_surface_inside_at_the_rim_gives_side_then_cap() {
+        let z = cylinder(2, true, [false; 6]);
+        let mut c = [Contact::default(); CMAX];
+        // 0.3 from the side, 0.4 above the floor, radius 0.5: two contacts
+        let n = z.surface(&V3::new(1.0 + 1.7, -1.0, 0.4), 0.5, &mut c);
+        assert_eq!(n, 2);
+        assert_eq!((c[0].iwall, c[1].iwall), (2, 0));
+        assert!((c[0].r - 0.3).abs() < 1e-15 && c[0].radius == -4.0);
+        // from the side's point to the centre: towards the axis
+        assert!((c[0].del[0] + 0.3).abs() < 1e-15 && c[0].del[1] == 0.0 && c[0].del[2] == 0.0);
+        assert_eq!((c[1].r, c[1].del, c[1].radius), (0.4, [0.0, 0.0, 0.4], 0.0));
+        // the floor open: the side alone
+        let o = cylinder(2, true, [true, false, false, false, false, false]);
+        assert_eq!(o.surface(&V3::new(2.7, -1.0, 0.4), 0.5, &mut c), 1);
+        assert_eq!(c[0].iwall, 2);
+        // on the axis: no contact with the side (LAMMPS's r > 0 test)
+        assert_eq!(z.surface(&V3::new(1.0, -1.0, 5.0), 3.0, &mut c), 0);
+    }
+
+    #[test]
+    fn cylinder_surface_outside_side_is_convex_and_the_cap_flat() {
+        let out = cylinder(2, false, [false; 6]);
+        let mut c = [Contact::default(); CMAX];
+        // 0.2 beyond the side at mid height
+        assert_eq!(out.surface(&V3::new(3.2, -1.0, 5.0), 0.5, &mut c), 1);
+        assert!((c[0].r - 0.2).abs() < 1e-15 && c[0].radius == 4.0 && c[0].iwall == 0);
+        // above the top cap, over the disc
+        assert_eq!(out.surface(&V3::new(1.5, -1.0, 10.3), 0.5, &mut c), 1);
+        assert!((c[0].r - 0.3).abs() < 1e-14 && c[0].radius == 0.0);
+        assert!((c[0].del[2] - 0.3).abs() < 1e-14);
+        // beyond the rim: the nearest point is the edge
+        assert_eq!(out.surface(&V3::new(3.3, -1.0, 10.4), 0.6, &mut c), 1);
+        assert!((c[0].r - 0.5).abs() < 1e-14);
+        // too far
+        assert_eq!(out.surface(&V3::new(3.6, -1.0, 5.0), 0.5, &mut c), 0);
+    }
+
+    #[test]
+    fn block_surface_inside_a_corner_gives_three_faces() {
+        let b = Region {
+            id: "b".into(),
+            style: "block",
+            shape: Shape::Block {
+                lo: [0.0; 3],
+                hi: [4.0; 3],
+            },
+            inside: true,
+            open: [false; 6],
+        };
+        let mut c = [Contact::default(); CMAX];
+        let n = b.surface(&V3::new(0.3, 3.8, 0.4), 0.5, &mut c);
+        assert_eq!(n, 3);
+        assert_eq!((c[0].iwall, c[1].iwall, c[2].iwall), (0, 3, 4));
+        assert_eq!(c[1].del, [0.0, -(4.0 - 3.8), 0.0]);
+        assert_eq!(b.tmax(), 3);
+        // outside a block: one contact, the nearest point (an edge here)
+        let out = Region {
+            inside: false,
+            ..b.clone()
+        };
+        assert_eq!(out.surface(&V3::new(4.3, 4.4, 2.0), 0.6, &mut c), 1);
+        assert!((c[0].r - 0.5).abs() < 1e-14 && c[0].radius == 0.0);
+    }
 }

@@ -50,6 +50,19 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
         "wall/gran" => {
             let w = fix::wall_gran::WallGran::parse(&rest, sim.pair.as_ref(), &header, sim.step)
                 .map_err(in_style)?;
+            if let fix::wall_gran::WallGeom::ZCylinder { .. } = w.geom {
+                // LAMMPS: Cannot use wall in periodic dimension
+                if let Some(d) = &sim.domain {
+                    if d.periodic(0) || d.periodic(1) {
+                        return Err(in_style(
+                            Diag::new(
+                                "a zcylinder wall needs x and y non-periodic (LAMMPS: Cannot use wall in periodic dimension)",
+                            )
+                            .word("zcylinder"),
+                        ));
+                    }
+                }
+            }
             if let Some(m) = &w.modern_form {
                 sim.note_once(&format!(
                     "legacy 'fix {header} wall/gran {}' (model from the pair style) means '{m}' in LAMMPS 2025",
