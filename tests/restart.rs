@@ -144,3 +144,48 @@ fn a_signal_stops_the_run_with_a_restart_file_and_a_last_frame() {
         assert!(!e.unwrap().file_name().to_string_lossy().ends_with(".part"));
     }
 }
+
+/// The forces of the cup of tests/live/cup_hertz.in (beads around the rim of a cylinder region
+/// wall, each touching its side and its floor): they follow a box and its atoms, from the deck
+/// or from a restart file.
+const CUP_FORCES: &str = "neighbor 0.2 bin
+neigh_modify delay 0
+fix 1 all nve/sphere
+fix 2 all gravity 1 vector 0 0 -1
+region cup cylinder z 0 0 3.0 0.0 9 units box open 2
+fix cupw all wall/gran/region hertz/history 5200 NULL 5.2 NULL 0.5 0 region cup
+";
+
+#[test]
+fn restart_keeps_the_contact_history_of_a_region_wall() {
+    let dir = fresh_dir("restart-region-wall");
+    let live = std::fs::read_to_string(root().join("tests/live/cup_hertz.in")).unwrap();
+    // the box, the beads and the pair style of the live deck
+    let start: String = live
+        .lines()
+        .take_while(|l| !l.starts_with("neighbor"))
+        .chain(
+            live.lines()
+                .filter(|l| l.starts_with("pair_") || l.starts_with("timestep")),
+        )
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let end = "write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz fx fy fz modify sort id format float %.17g\n";
+    let straight = format!("{start}{CUP_FORCES}restart 2000 half.*\nrun 4000\n{end}");
+    let second = format!("read_restart half.2000\n{CUP_FORCES}run 2000\n{end}");
+    std::fs::write(dir.join("straight.in"), straight).unwrap();
+    std::fs::write(dir.join("second.in"), second).unwrap();
+    let o = sable(&dir, "straight.in");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::rename(dir.join("final.dump"), dir.join("straight.dump")).unwrap();
+    let o = sable(&dir, "second.in");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        out.contains("fix style: wall/gran/region, fix ID: cupw"),
+        "{out}"
+    );
+    let a = std::fs::read(dir.join("straight.dump")).unwrap();
+    let b = std::fs::read(dir.join("final.dump")).unwrap();
+    assert!(a == b, "the restarted run differs from the straight run");
+}
