@@ -767,3 +767,24 @@ fn translated_decks_run_on_lammps() {
     }
     assert!(ran >= 12, "{ran} decks run");
 }
+
+#[test]
+fn the_2013_region_wall_becomes_its_2025_line_as_sable_notes_it() {
+    let deck = format!(
+        "{}fix w all wall/gran/region 5200 NULL 5.2 NULL 0.5 0 region slab\n",
+        prelude(HOOKE_HISTORY)
+    );
+    let t = tr(&deck);
+    let modern = "fix w all wall/gran/region granular hooke 5200 5.2 tangential linear_history \
+                  1485.7142857142858 0 0.5 damping mass_velocity region slab";
+    assert_eq!(t.changes.len(), 1);
+    assert_eq!(t.changes[0].new, modern);
+    // exact on flat faces only: said once
+    assert!(
+        t.warnings.iter().any(|w| w.contains("curved face")),
+        "{:?}",
+        t.warnings
+    );
+    assert!(sable_output(&deck).contains(&format!("means '{modern}'")));
+    sable_output(&t.text);
+}

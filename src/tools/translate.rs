@@ -111,6 +111,7 @@ enum Legacy {
     ComputeModify,
     StressAtom,
     WallGran,
+    WallGranRegion,
     Pour,
 }
 
@@ -142,6 +143,10 @@ fn legacy_kind(w: &[&str]) -> Option<Legacy> {
             .get(4)
             .filter(|k| number_or_dollar(k))
             .map(|_| Legacy::WallGran),
+        ("fix", Some("wall/gran/region")) => w
+            .get(4)
+            .filter(|k| number_or_dollar(k))
+            .map(|_| Legacy::WallGranRegion),
         ("fix", Some("pour")) => {
             let rest = &w[4..];
             let k = rest.iter().position(|x| *x == "diam")?;
@@ -276,7 +281,7 @@ fn command(
                 compute::modern_stress_atom(w[1], w[2], &a.from(1).joined())
             }
         }
-        Legacy::WallGran => {
+        Legacy::WallGran | Legacy::WallGranRegion => {
             let pair = match &st.pair {
                 PairState::Known(p) => Some(p.as_ref()),
                 // WallGran::parse gives sable's error
@@ -293,17 +298,30 @@ fn command(
                 }
             };
             let header = format!("{} {}", w[1], w[2]);
-            let wall = WallGran::parse(&args(w[0], &words[4..], origin), pair, &header, 0)
-                .map_err(|e| e.in_command(origin, "fix wall/gran"))?;
-            if let WallLaw::Legacy { law, p } = &wall.law {
+            let a = args(w[0], &words[4..], origin);
+            let (law, modern) = if kind == Legacy::WallGran {
+                let wall = WallGran::parse(&a, pair, &header, 0)
+                    .map_err(|e| e.in_command(origin, "fix wall/gran"))?;
+                (wall.law, wall.modern_form)
+            } else {
+                // the law as wall/gran's; the region is the deck's business
+                let (law, _, modern) = wall_gran::parse_law(&a, pair, &header, "wall/gran/region")
+                    .map_err(|e| e.in_command(origin, "fix wall/gran/region"))?;
+                if let WallLaw::Legacy { .. } = law {
+                    t.warnings.push(format!(
+                        "{origin}: on a curved face of the region (a cylinder's side) the LAMMPS 2025 line is not the 2013 law: the 2013 law projects the shear history on the tangent plane, the 2025 line rotates it (the same on flat faces)"
+                    ));
+                }
+                (law, modern)
+            };
+            if let WallLaw::Legacy { law, p } = &law {
                 if let Some(why) = wall_gran::modern_wall_gran_inexact(*law, p) {
                     t.warnings.push(format!(
                         "{origin}: the LAMMPS 2025 line does not reproduce the 2013 physics exactly: {why}"
                     ));
                 }
             }
-            wall.modern_form
-                .expect("a 2013 wall/gran has a modern form")
+            modern.expect("a 2013 wall/gran has a modern form")
         }
         Legacy::Pour => {
             let a = args(w[0], &words[4..], origin);
