@@ -392,4 +392,29 @@ mod tests {
         let factor = (0.01f64 * 0.25).sqrt();
         assert!((z.f[2] - h.f[2] * factor).abs() < 1e-12);
     }
+
+    #[test]
+    fn hertz_wall_takes_the_curvature_of_a_curved_wall() {
+        // a bead of radius 0.5 pressed 0.01 into a wall: flat, inside a cylinder of radius 3
+        // (rwall = -6: concave, a larger contact), outside it (rwall = +6: convex, smaller)
+        let p = params();
+        let c = Bodies {
+            del: [0.0, 0.0, 0.49],
+            rsq: 0.49 * 0.49,
+            radj: 0.0,
+            meff: 0.5,
+            ..head_on(0.0)
+        };
+        let fz =
+            |rwall: f64| hertz_history(&p, &c, 0.5, Some(rwall), &mut [0.0; 3], true, 1e-3).f[2];
+        let flat = fz(0.0);
+        let hertz = 5200.0 * 0.01 * (0.01f64 * 0.5).sqrt();
+        assert!((flat - hertz).abs() < 1e-14 * hertz, "{flat} {hertz}");
+        // sqrt(overlap R rwall / (rwall + R)) in place of sqrt(overlap R)
+        for rwall in [-6.0, 6.0] {
+            let expect = flat * (rwall / (rwall + 0.5f64)).sqrt();
+            assert!((fz(rwall) - expect).abs() < 1e-14 * flat, "{rwall}");
+        }
+        assert!(fz(-6.0) > flat && fz(6.0) < flat);
+    }
 }
