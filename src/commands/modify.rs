@@ -16,6 +16,10 @@ fn check_id(id: &str, what: &str) -> Result<()> {
     Ok(())
 }
 
+/// What the note of a 2013 wall adds for a curved wall (fix_wall_gran.rst: the 2025 models; the
+/// 2013 kernels project the shear history on the tangent plane, LAMMPS 2025 rotates it).
+const CURVED: &str = " on flat faces; on the curved one the 2013 law (computed) projects the shear history on the tangent plane where the 2025 line rotates it";
+
 pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     let id = a.word(0, "a fix ID")?;
     check_id(id, "fix")?;
@@ -64,9 +68,11 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
                 }
             }
             if let Some(m) = &w.modern_form {
+                let curved = matches!(w.geom, fix::wall_gran::WallGeom::ZCylinder { .. });
                 sim.note_once(&format!(
-                    "legacy 'fix {header} wall/gran {}' (model from the pair style) means '{m}' in LAMMPS 2025",
-                    rest.joined()
+                    "legacy 'fix {header} wall/gran {}' (model from the pair style) means '{m}' in LAMMPS 2025{}",
+                    rest.joined(),
+                    if curved { CURVED } else { "" }
                 ));
             }
             if let fix::wall_gran::WallLaw::Granular(m) = &w.law {
@@ -85,9 +91,11 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
             )
             .map_err(in_style)?;
             if let Some(m) = &w.modern_form {
+                let curved = matches!(w.region.shape, crate::domain::Shape::Cylinder { .. });
                 sim.note_once(&format!(
-                    "legacy 'fix {header} wall/gran/region {}' (model from the pair style) means '{m}' in LAMMPS 2025",
-                    rest.joined()
+                    "legacy 'fix {header} wall/gran/region {}' (model from the pair style) means '{m}' in LAMMPS 2025{}",
+                    rest.joined(),
+                    if curved { CURVED } else { "" }
                 ));
             }
             if let fix::wall_gran::WallLaw::Granular(m) = &w.law {

@@ -302,6 +302,13 @@ fn command(
             let (law, modern) = if kind == Legacy::WallGran {
                 let wall = WallGran::parse(&a, pair, &header, 0)
                     .map_err(|e| e.in_command(origin, "fix wall/gran"))?;
+                if let (WallLaw::Legacy { .. }, wall_gran::WallGeom::ZCylinder { .. }) =
+                    (&wall.law, wall.geom)
+                {
+                    t.warnings.push(format!(
+                        "{origin}: on the curved zcylinder wall the LAMMPS 2025 line is not the 2013 law: the 2013 law projects the shear history on the tangent plane, the 2025 line rotates it"
+                    ));
+                }
                 (wall.law, wall.modern_form)
             } else {
                 // the law as wall/gran's; the region is the deck's business
