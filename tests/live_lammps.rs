@@ -574,3 +574,23 @@ fn region_wall_in_2013_form_as_its_lammps_2025_line() {
     let (edge, _) = in_edges_and_corners(&fs);
     assert!(edge > 5, "edges {edge}");
 }
+
+#[test]
+fn region_cylinder_inside_as_lammps() {
+    // group region on a grid of points, many on the surfaces: axes x, y, z, side out, an open
+    // face, INF and EDGE ends, units lattice; the "N atoms in group" lines
+    let deck = std::fs::read_to_string(root().join("tests/live/region_cylinder.in")).unwrap();
+    let Some((l, s)) = both("region-cylinder", &deck, &["data.grid"]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let groups = |out: &str| -> Vec<String> {
+        out.lines()
+            .filter(|x| x.contains("atoms in group"))
+            .map(|x| x.trim().to_string())
+            .collect()
+    };
+    let (a, b) = (groups(&l.stdout), groups(&s.stdout));
+    assert_eq!(a.len(), 6, "{}", l.stdout);
+    assert_eq!(b, a);
+}

@@ -469,6 +469,15 @@ fn region_cylinder(sim: &Sim, a: &Args) -> Result<RegionParts> {
     let mut c1 = num(3, format!("the centre's {} coordinate c1", names[d1]))?;
     let mut c2 = num(4, format!("the centre's {} coordinate c2", names[d2]))?;
     let mut radius = num(5, "the cylinder radius".to_string())?;
+    // LAMMPS's cylinder takes INF (-BIG for lo) and EDGE for its ends, not -INF or +INF
+    for i in [6, 7] {
+        if let Some(w @ ("-INF" | "+INF")) = a.get(i) {
+            return Err(Diag::new(
+                "expected a number, INF or EDGE: the ends of a LAMMPS cylinder take INF (infinite on that side), not a signed INF",
+            )
+            .word(w));
+        }
+    }
     let (mut lo, scale_lo) = coord(sim, a, 6, axis, false, "lo (the lower end along the axis)")?;
     let (mut hi, scale_hi) = coord(sim, a, 7, axis, true, "hi (the upper end along the axis)")?;
     let (inside, lattice_units, open) = region_keywords(a, 8)?;
