@@ -594,3 +594,27 @@ fn region_cylinder_inside_as_lammps() {
     assert_eq!(a.len(), 6, "{}", l.stdout);
     assert_eq!(b, a);
 }
+
+#[test]
+fn region_walls_along_x_and_y_as_lammps() {
+    // a horizontal pipe (cylinder region along x, closed: side and caps) and a bar across its
+    // bottom (side out cylinder along y), hertz/history: byte-identical dumps
+    let Some(fs) = region_wall_case("pipe.in", "pipe.", 121, 5, 1e-12, 6000, &|t| t.to_string())
+    else {
+        return;
+    };
+    let (mut side, mut cap, mut bar) = (0, 0, 0);
+    for f in &fs {
+        let k = |c: &str| f.col(c).unwrap();
+        for row in &f.rows {
+            let (r, x, y, z) = (row[k("radius")], row[k("x")], row[k("y")], row[k("z")]);
+            side += usize::from(2.0 - y.hypot(z) < r);
+            cap += usize::from(4.0 - x.abs() < r);
+            bar += usize::from((x - 0.5).hypot(z + 2.0) - 0.6 < r);
+        }
+    }
+    assert!(
+        side > 20 && cap > 0 && bar > 0,
+        "side {side}, cap {cap}, bar {bar}"
+    );
+}
