@@ -618,3 +618,27 @@ fn region_walls_along_x_and_y_as_lammps() {
         "side {side}, cap {cap}, bar {bar}"
     );
 }
+
+#[test]
+fn zcylinder_wall_from_outside_as_lammps() {
+    // beads rolling on the floor into a zcylinder post of radius 1 from outside (rwall = +2R)
+    // and one bead inside it (-2R), the 2025 granular Hertz model: byte-identical dumps
+    let Some(fs) = region_wall_case("zcylinder_post.in", "post.", 101, 5, 1e-12, 5000, &|t| {
+        t.to_string()
+    }) else {
+        return;
+    };
+    let (mut outside, mut inside) = (0, 0);
+    for f in &fs {
+        let k = |c: &str| f.col(c).unwrap();
+        for row in &f.rows {
+            let (r, rxy) = (row[k("radius")], row[k("x")].hypot(row[k("y")]));
+            outside += usize::from(rxy > 1.0 && rxy - 1.0 < r);
+            inside += usize::from(rxy < 1.0 && 1.0 - rxy < r);
+        }
+    }
+    assert!(
+        outside > 0 && inside > 0,
+        "outside {outside}, inside {inside}"
+    );
+}
