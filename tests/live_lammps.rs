@@ -374,18 +374,154 @@ fn neigh_modify_exclude_type_and_group_as_lammps() {
     }
 }
 
-/// The frames of the dumps `prefix*.dump` of a run folder, in step order.
+#[test]
+fn pair_lubricate_forces_and_torques_as_lammps() {
+    // 64 beads with random velocities and spins (tests/live/data.lub), at gaps from overlap to
+    // beyond the cutoff, across the periodic sides: lubricate alone with each of its flags, with
+    // per-type cutoffs, and under hybrid and hybrid/overlay with gran/hooke/history. sable sums
+    // the pairs in another order than LAMMPS (and evaluates each pair once where LAMMPS, with
+    // newton off, evaluates the pairs across periodic sides twice): the forces and torques agree
+    // to 1e-9 of each column's largest value, at step 0 and after 40 steps
+    let deck = std::fs::read_to_string(root().join("tests/live/lubricate.in")).unwrap();
+    let cases: [(&str, &str, &str); 7] = [
+        ("log-fld", "lubricate 1.5 1 1 1.01 1.5", "* *"),
+        ("nolog", "lubricate 2.0 0 1 1.05 1.6", "* *"),
+        (
+            "nofld",
+            "lubricate 2.0 1 0 1.05 1.6",
+            "1 1 1.02 1.4\npair_coeff 2 2 1.1 1.8",
+        ),
+        ("fld-only-novf", "lubricate 2.0 0 1 1.05 1.6 0 0", "* *"),
+        ("hi-vf", "lubricate 0.7 1 1 1.03 1.45 1 1", "* *"),
+        (
+            "overlay",
+            "hybrid/overlay gran/hooke/history 2000 NULL 50 NULL 0.5 1 lubricate 1.5 1 1 1.01 1.5",
+            "* * gran/hooke/history\npair_coeff 1 1 lubricate",
+        ),
+        (
+            "hybrid",
+            "hybrid gran/hooke/history 2000 NULL 50 NULL 0.5 1 lubricate 1.5 1 1 1.01 1.5",
+            "* * gran/hooke/history\npair_coeff 1 1 lubricate",
+        ),
+    ];
+    for (name, style, coeff) in cases {
+        let d = deck
+            .replace(
+                "pair_style      lubricate 1.5 1 1 1.01 1.5",
+                &format!("pair_style {style}"),
+            )
+            .replace("pair_coeff      * *", &format!("pair_coeff {coeff}"));
+        assert!(
+            d.contains(style),
+            "{name}: the deck's pair_style line changed"
+        );
+        let Some((l, s)) = both(&format!("lub-{name}"), &d, &["data.lub"]) else {
+            return;
+        };
+        assert!(
+            l.ok && s.ok,
+            "{name}: {}\n{}\n{}",
+            l.stderr,
+            s.stdout,
+            s.stderr
+        );
+        let frames = |dir: &std::path::Path| {
+            (0..=40)
+                .step_by(10)
+                .map(|k| {
+                    sable::io::dump_read::read_custom(
+                        dir.join(format!("lub.{k}.dump")).to_str().unwrap(),
+                    )
+                    .unwrap()
+                    .remove(0)
+                })
+                .collect::<Vec<_>>()
+        };
+        let (fl, fs) = (frames(&l.dir), frames(&s.dir));
+        let cols = [
+            "x", "vx", "vz", "omegay", "fx", "fy", "fz", "tqx", "tqy", "tqz",
+        ];
+        let diff = compare_frames(&fl, &fs, &cols);
+        assert!(
+            diff.worst_rel < 1e-9,
+            "{name}: {} ({})",
+            diff.worst_rel,
+            diff.where_
+        );
+        // the forces are not trivial: lubrication changed them from the start
+        let f0 = fs[0].col("fx").unwrap();
+        assert!(
+            fs[0].rows.iter().any(|r| r[f0].abs() > 1e-3),
+            "{name}: no force at step 0"
+        );
+    }
+}
+
+#[test]
+fn lubricate_before_pour_drags_in_sable_and_pushes_in_lammps() {
+    // tests/live/lub_pour.in: 20 beads poured into an empty box where pair lubricate (mu = 1)
+    // is already set. LAMMPS takes the radius as -1, R0 < 0: the beads accelerate, its kinetic
+    // energy explodes and the beads leave the box. sable uses the poured beads' radius: every
+    // bead settles at the Stokes speed m g / R0 with R0 = 6 pi mu a (1 + 2.725 phi - 6.583
+    // phi^2), phi the beads' volume over the box's, to 1e-9
+    let deck = std::fs::read_to_string(root().join("tests/live/lub_pour.in")).unwrap();
+    let Some((l, s)) = both("lub-pour", &deck, &[]) else {
+        return;
+    };
+    assert!(s.ok, "{}\n{}", s.stdout, s.stderr);
+    let ke = |out: &str| -> Vec<(i64, f64)> {
+        let mut v = Vec::new();
+        let mut on = false;
+        for line in out.lines() {
+            let w: Vec<&str> = line.split_whitespace().collect();
+            if w.first() == Some(&"Step") {
+                on = true;
+                continue;
+            }
+            if on && w.len() == 3 {
+                if let (Ok(a), Ok(k)) = (w[1].parse::<i64>(), w[2].parse::<f64>()) {
+                    v.push((a, k));
+                    continue;
+                }
+            }
+            on = false;
+        }
+        v
+    };
+    let (kl, ks) = (ke(&l.stdout), ke(&s.stdout));
+    // LAMMPS: by step 200 the kinetic energy is far above what falling 2000 steps could give
+    // (m g h < 20 * 0.53 * 10), and beads are lost
+    assert!(
+        kl.iter().any(|&(n, k)| n < 20 || k > 1e3),
+        "LAMMPS no longer shows the anti-drag: {kl:?}"
+    );
+    assert_eq!(ks.last().unwrap().0, 20, "sable lost beads: {ks:?}");
+    let f = &sable::io::dump_read::read_custom(s.dir.join("pour.2000.dump").to_str().unwrap())
+        .unwrap()[0];
+    let (m, a, mu) = (std::f64::consts::PI / 6.0, 0.5, 1.0);
+    let phi = 20.0 * m / (10.0 * 10.0 * 50.0);
+    let r0 = 6.0 * std::f64::consts::PI * mu * a * (1.0 + 2.725 * phi - 6.583 * phi * phi);
+    let vt = -m * 1.0 / r0;
+    let kz = f.col("vz").unwrap();
+    assert_eq!(f.rows.len(), 20);
+    for r in &f.rows {
+        assert!(
+            ((r[kz] - vt) / vt).abs() < 1e-9,
+            "vz {} against {vt}",
+            r[kz]
+        );
+    }
+}
+
+/// The frames `prefix.*.dump` of a run folder, in step order.
 fn dump_frames(dir: &std::path::Path, prefix: &str) -> Vec<sable::io::dump_read::Frame> {
     let mut names: Vec<(i64, String)> = std::fs::read_dir(dir)
         .unwrap()
-        .filter_map(|e| {
-            let n = e.unwrap().file_name().to_string_lossy().to_string();
-            let step = n
-                .strip_prefix(prefix)?
-                .strip_suffix(".dump")?
-                .parse()
-                .ok()?;
-            Some((step, n))
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.starts_with(prefix) && n.ends_with(".dump"))
+        .map(|n| {
+            let step = n[prefix.len()..n.len() - 5].parse().unwrap();
+            (step, n)
         })
         .collect();
     names.sort();
@@ -395,6 +531,104 @@ fn dump_frames(dir: &std::path::Path, prefix: &str) -> Vec<sable::io::dump_read:
             sable::io::dump_read::read_custom(dir.join(n).to_str().unwrap()).unwrap()
         })
         .collect()
+}
+
+#[test]
+fn fix_move_drives_a_frozen_floor_as_lammps() {
+    // tests/live/move.in: the frozen floor of freeze.in driven by fix move variable (z = A (1 -
+    // cos 2 PI t/T) and its velocity), then the same deck with a wiggle (x and z, the floor
+    // spinning: fix move leaves omega alone) and with a linear motion whose x crosses the
+    // periodic side. The floor must follow the formula to the bit; the grains agree to 1e-9 of
+    // each column's scale: LAMMPS evaluates the pairs across periodic sides twice (newton off,
+    // ghosts), which differs in the last bits and grows in the chaotic pile (measured worst:
+    // 5.6e-11 at step 5000 for variable, 5.3e-11 for linear; the wiggle, with faster impacts,
+    // would reach 2e-9 at step 5000, so that case stops at 4000: 1.5e-12; the displacement-only
+    // and velocity-only variable cases, 3000 steps: 4e-14 and 4e-12)
+    let text = std::fs::read_to_string(root().join("tests/live/move.in")).unwrap();
+    let line = "fix mv floor move variable NULL NULL v_dzf NULL NULL v_vzf";
+    assert!(text.contains(line) && text.contains("run 5000"));
+    let wiggle = text
+        .replace(line, "fix mv floor move wiggle 0.3 NULL 0.5 2.0 units box")
+        .replace("run 5000", "set group floor omega 0.5 -1.0 2.0\nrun 4000");
+    let linear = text.replace(line, "fix mv floor move linear 0.2 NULL 0.1");
+    // LAMMPS's combinations: a displacement variable alone places the floor and leaves its
+    // velocity (zero here); a velocity variable alone sets it and drifts with it
+    let placed = text
+        .replace(
+            line,
+            "fix mv floor move variable NULL NULL v_dzf NULL NULL NULL",
+        )
+        .replace("run 5000", "run 3000");
+    let driven = text
+        .replace(
+            line,
+            "fix mv floor move variable NULL NULL NULL NULL NULL v_vzf",
+        )
+        .replace("run 5000", "run 3000");
+    let cases: [(&str, &str, i64); 5] = [
+        ("move-variable", &text, 5000),
+        ("move-wiggle", &wiggle, 4000),
+        ("move-linear", &linear, 5000),
+        ("move-placed", &placed, 3000),
+        ("move-driven", &driven, 3000),
+    ];
+    for (name, deck, last) in cases {
+        let Some((l, s)) = both(name, deck, &["data.freeze"]) else {
+            return;
+        };
+        assert!(
+            l.ok && s.ok,
+            "{name}: {}\n{}\n{}",
+            l.stderr,
+            s.stdout,
+            s.stderr
+        );
+        // the same neighbor list builds: a floor bead set across a periodic side without being
+        // brought back near its old position (remap_near) would trigger a rebuild every step
+        let builds = |out: &str| {
+            out.lines()
+                .find(|l| l.starts_with("Neighbor list builds"))
+                .map(str::to_string)
+        };
+        assert_eq!(builds(&s.stdout), builds(&l.stdout), "{name}");
+        assert!(builds(&l.stdout).is_some());
+        let (fl, fs) = (dump_frames(&l.dir, "move."), dump_frames(&s.dir, "move."));
+        assert_eq!(
+            fl.len() as i64,
+            last / 500 + 1,
+            "{name}: frames 0..{last} every 500"
+        );
+        let cols = [
+            "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz", "fx", "fy", "fz",
+        ];
+        let d = compare_frames(&fl, &fs, &cols);
+        eprintln!("{name}: worst {:.3e} ({})", d.worst_rel, d.where_);
+        assert!(d.worst_rel < 1e-9, "{name}: {} ({})", d.worst_rel, d.where_);
+        // the floor (ids 1-36) is where the formula puts it, bit for bit as LAMMPS, and moved
+        let mut moved = false;
+        let mut touched = false;
+        for (a, b) in fl.iter().zip(&fs) {
+            let (ra, rb) = (a.by_id().unwrap(), b.by_id().unwrap());
+            let kz = a.col("z").unwrap();
+            for id in 1..=36 {
+                for c in cols {
+                    let k = a.col(c).unwrap();
+                    assert_eq!(
+                        ra[&id][k], rb[&id][k],
+                        "{name}: floor bead {id} {c} at step {}",
+                        a.step
+                    );
+                }
+                moved |= (ra[&id][kz] - 0.0).abs() > 0.05;
+            }
+            for (id, r) in &ra {
+                // a grain is in contact with the floor bead under it
+                touched |= *id > 36 && r[kz] < ra[&1][kz] + 1.0;
+            }
+        }
+        assert!(moved, "{name}: the floor did not move");
+        assert!(touched, "{name}: no grain reached the floor");
+    }
 }
 
 const GEOM_COLUMNS: [&str; 12] = [

@@ -189,3 +189,129 @@ fn restart_keeps_the_contact_history_of_a_region_wall() {
     let b = std::fs::read(dir.join("final.dump")).unwrap();
     assert!(a == b, "the restarted run differs from the straight run");
 }
+
+#[test]
+fn fix_move_continues_from_a_restart_file() {
+    // tests/live/move.in (a floor driven by fix move variable) run 3000 steps straight, and
+    // 2000 steps, restart, 1000 more in a new process: the fix of the same ID and style takes
+    // back its original positions and time origin (LAMMPS restart_peratom, restart_global), so
+    // the floor goes on along z = A (1 - cos 2 PI t/T) and the two runs agree bit for bit
+    let dir = fresh_dir("restart-move");
+    std::fs::copy(
+        root().join("tests/live/data.freeze"),
+        dir.join("data.freeze"),
+    )
+    .unwrap();
+    let deck = std::fs::read_to_string(root().join("tests/live/move.in")).unwrap();
+    assert!(deck.contains("run 5000"));
+    let straight = deck
+        .replace(
+            "dump d all custom 500 move.*.dump",
+            "dump d all custom 3000 move.*.dump",
+        )
+        .replace("run 5000", "restart 2000 half.*\nrun 3000");
+    std::fs::write(dir.join("straight.in"), straight).unwrap();
+    let o = sable(&dir, "straight.in");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::rename(dir.join("move.3000.dump"), dir.join("straight.dump")).unwrap();
+    // the second deck: the settings the file does not hold, and the fixes again
+    let mut second = String::from("read_restart half.2000\n");
+    for l in deck.lines() {
+        let w = l.split_whitespace().next().unwrap_or("");
+        if [
+            "neighbor",
+            "neigh_modify",
+            "comm_modify",
+            "timestep",
+            "fix",
+            "variable",
+            "thermo",
+            "thermo_style",
+            "thermo_modify",
+            "dump",
+            "dump_modify",
+        ]
+        .contains(&w)
+        {
+            second.push_str(&l.replace("custom 500", "custom 1000"));
+            second.push('\n');
+        }
+    }
+    second.push_str("run 1000\n");
+    std::fs::write(dir.join("second.in"), second).unwrap();
+    let o = sable(&dir, "second.in");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.contains("fix style: move, fix ID: mv"), "{out}");
+    let a = std::fs::read_to_string(dir.join("straight.dump")).unwrap();
+    let b = std::fs::read_to_string(dir.join("move.3000.dump")).unwrap();
+    // the floor is at z = 1 - cos(2 PI 3/8) = 1.7071... (it would be elsewhere with the time
+    // origin or the original positions of the second deck)
+    let frames =
+        sable::io::dump_read::read_custom(dir.join("move.3000.dump").to_str().unwrap()).unwrap();
+    let kz = frames[0].col("z").unwrap();
+    let z1 = frames[0].by_id().unwrap()[&1][kz];
+    let want = 1.0 - (2.0 * std::f64::consts::PI * 3.0 / 8.0).cos();
+    assert!((z1 - want).abs() < 1e-12, "floor at {z1}, expected {want}");
+    assert!(a == b, "the restarted run differs from the straight run");
+}
+
+#[test]
+fn lubricate_and_hybrid_survive_a_restart_file() {
+    // 64 spinning beads under hybrid/overlay gran/hooke/history + lubricate with per-type
+    // cutoffs: 20 steps and a restart file, then 20 more after read_restart without any
+    // pair_style: the pair styles come back from the file, bit for bit the run of the same
+    // restart file with the pair_style and pair_coeff lines given again. (Against the straight
+    // 40-step run it agrees to 1e-3 only: the resumed setup recomputes the forces, which for
+    // lubrication depend on the velocities, from the full-step ones; restart-format.md, item 11)
+    let data = root().join("tests/live/data.lub");
+    let head = "units lj\natom_style sphere\nboundary p p f\ncomm_modify vel yes\n";
+    let pair = "neighbor 0.3 bin\n\
+        pair_style hybrid/overlay gran/hooke/history 2000 NULL 50 NULL 0.5 1 lubricate 1.5 1 1 1.01 1.5\n\
+        pair_coeff * * gran/hooke/history\npair_coeff 1 1 lubricate 1.02 1.45\n";
+    let tail = "fix int all nve/sphere\ntimestep 0.0005\n";
+    let dump = "dump d all custom 20 end.*.dump id x y z vx vy vz omegax omegay omegaz\n\
+                dump_modify d format float %.17g\n";
+    let straight = format!("{head}read_data data.lub\n{pair}{tail}{dump}run 40\n");
+    let first =
+        format!("{head}read_data data.lub\n{pair}{tail}run 20\nwrite_restart lub.restart\n");
+    let second = format!("{head}read_restart lub.restart\n{tail}{dump}run 20\n");
+    let again = format!("{head}read_restart lub.restart\n{pair}{tail}{dump}run 20\n");
+    let dir = fresh_dir("restart-lub-decks");
+    for (n, d) in [
+        ("straight.in", &straight),
+        ("first.in", &first),
+        ("second.in", &second),
+        ("again.in", &again),
+    ] {
+        std::fs::write(dir.join(n), d).unwrap();
+    }
+    let a = run_sable(
+        "restart-lub-a",
+        &dir.join("straight.in"),
+        std::slice::from_ref(&data),
+        &[],
+    );
+    assert!(a.ok, "{}\n{}", a.stdout, a.stderr);
+    let b = run_sable("restart-lub-b", &dir.join("first.in"), &[data], &[]);
+    assert!(b.ok, "{}\n{}", b.stdout, b.stderr);
+    let file = [b.dir.join("lub.restart")];
+    let c = run_sable("restart-lub-c", &dir.join("second.in"), &file, &[]);
+    assert!(c.ok, "{}\n{}", c.stdout, c.stderr);
+    assert!(
+        c.stdout
+            .contains("restoring pair style hybrid/overlay (gran/hooke/history, lubricate)"),
+        "{}",
+        c.stdout
+    );
+    let e = run_sable("restart-lub-again", &dir.join("again.in"), &file, &[]);
+    assert!(e.ok, "{}\n{}", e.stdout, e.stderr);
+    let cols = [
+        "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz",
+    ];
+    let (fc, fe) = (c.frames("end.40.dump"), e.frames("end.40.dump"));
+    let d = compare_frames(&fe, &fc, &cols);
+    assert!(d.worst_rel == 0.0, "{} ({})", d.worst_rel, d.where_);
+    let d = compare_frames(&a.frames("end.40.dump"), &fc, &cols);
+    assert!(d.worst_rel < 1e-3, "{} ({})", d.worst_rel, d.where_);
+}

@@ -5,6 +5,7 @@
 pub mod freeze;
 pub mod granular;
 pub mod gravity;
+pub mod move_fix;
 pub mod nve_sphere;
 pub mod pour;
 pub mod wall_gran;
@@ -23,6 +24,7 @@ pub enum FixKind {
     WallGran(Box<wall_gran::WallGran>),
     WallGranRegion(Box<wall_gran_region::WallGranRegion>),
     Pour(Box<pour::PourFix>),
+    Move(Box<move_fix::Move>),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -87,6 +89,11 @@ pub fn styles() -> &'static IndexMap<&'static str, FixSpec> {
                 name: "wall/gran/region",
                 summary: "the surface of a static block or cylinder region as a frictional wall (2013 and 2025 syntax), per-face contact history",
                 usage: "fix ID group wall/gran/region model params region RID",
+            },
+            FixSpec {
+                name: "move",
+                summary: "prescribed motion of a group: linear, wiggle, or equal-style variables for displacement and velocity",
+                usage: "fix ID group move linear Vx Vy Vz | wiggle Ax Ay Az period | variable v_dx v_dy v_dz v_vx v_vy v_vz [units box|lattice]",
             },
             FixSpec {
                 name: "pour",
@@ -200,7 +207,6 @@ pub const NOT_YET: &[&str] = &[
     "mol/swap",
     "momentum",
     "momentum/chunk",
-    "move",
     "msst",
     "mvv/dpd",
     "mvv/edpd",
