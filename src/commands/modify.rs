@@ -16,6 +16,10 @@ fn check_id(id: &str, what: &str) -> Result<()> {
     Ok(())
 }
 
+/// What the note of a 2013 wall adds for a curved wall (fix_wall_gran.rst: the 2025 models; the
+/// 2013 kernels project the shear history on the tangent plane, LAMMPS 2025 rotates it).
+const CURVED: &str = " on flat faces; on the curved one the 2013 law (computed) projects the shear history on the tangent plane where the 2025 line rotates it";
+
 pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     let id = a.word(0, "a fix ID")?;
     check_id(id, "fix")?;
@@ -50,10 +54,25 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
         "wall/gran" => {
             let w = fix::wall_gran::WallGran::parse(&rest, sim.pair.as_ref(), &header, sim.step)
                 .map_err(in_style)?;
+            if let fix::wall_gran::WallGeom::ZCylinder { .. } = w.geom {
+                // LAMMPS: Cannot use wall in periodic dimension
+                if let Some(d) = &sim.domain {
+                    if d.periodic(0) || d.periodic(1) {
+                        return Err(in_style(
+                            Diag::new(
+                                "a zcylinder wall needs x and y non-periodic (LAMMPS: Cannot use wall in periodic dimension)",
+                            )
+                            .word("zcylinder"),
+                        ));
+                    }
+                }
+            }
             if let Some(m) = &w.modern_form {
+                let curved = matches!(w.geom, fix::wall_gran::WallGeom::ZCylinder { .. });
                 sim.note_once(&format!(
-                    "legacy 'fix {header} wall/gran {}' (model from the pair style) means '{m}' in LAMMPS 2025",
-                    rest.joined()
+                    "legacy 'fix {header} wall/gran {}' (model from the pair style) means '{m}' in LAMMPS 2025{}",
+                    rest.joined(),
+                    if curved { CURVED } else { "" }
                 ));
             }
             if let fix::wall_gran::WallLaw::Granular(m) = &w.law {
@@ -62,6 +81,29 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
                 }
             }
             FixKind::WallGran(Box::new(w))
+        }
+        "wall/gran/region" => {
+            let w = fix::wall_gran_region::WallGranRegion::parse(
+                &rest,
+                sim.pair.as_ref(),
+                &header,
+                &sim.regions,
+            )
+            .map_err(in_style)?;
+            if let Some(m) = &w.modern_form {
+                let curved = matches!(w.region.shape, crate::domain::Shape::Cylinder { .. });
+                sim.note_once(&format!(
+                    "legacy 'fix {header} wall/gran/region {}' (model from the pair style) means '{m}' in LAMMPS 2025{}",
+                    rest.joined(),
+                    if curved { CURVED } else { "" }
+                ));
+            }
+            if let fix::wall_gran::WallLaw::Granular(m) = &w.law {
+                if let Some(n) = m.note() {
+                    sim.note_once(&n);
+                }
+            }
+            FixKind::WallGranRegion(Box::new(w))
         }
         "move" => FixKind::Move(Box::new(
             fix::move_fix::Move::parse(&rest, sim).map_err(in_style)?,
@@ -108,12 +150,20 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     };
     // per-atom arrays: created now (zero), or kept if the fix is being replaced by one of the
     // same ID and style, or restored from a restart file (LAMMPS: same ID and style)
-    let has_array = matches!(&f.kind, FixKind::WallGran(w) if w.has_history());
+    let width = match &f.kind {
+        FixKind::WallGran(w) if w.has_history() => Some(3),
+        FixKind::WallGranRegion(w) if w.has_history() => Some(fix::wall_gran_region::WIDTH),
+        _ => None,
+    };
     let key = f.extra_key();
     sim.fixes.insert(id.to_string(), f);
-    if has_array {
+    if let Some(width) = width {
         crate::io::restart::claim_fix_array(sim, id, style);
-        sim.atoms.extra_mut(&key, 3);
+        // an array of another width (a restart file of another sable) starts again from zero
+        if sim.atoms.extra(&key).is_some_and(|e| e.width != width) {
+            sim.atoms.remove_extra(&key);
+        }
+        sim.atoms.extra_mut(&key, width);
     }
     if style == "move" {
         // xoriginal: the unwrapped positions now, unless a restart file gives them back

@@ -360,6 +360,8 @@ pub fn fluid_volume(sim: &crate::sim::Sim, step: i64) -> (f64, String) {
                     }
                     cuts.push(format!("fix {}", f.id));
                 }
+                // a zcylinder wall does not cut the box here (it is no FixWall plane)
+                WallGeom::ZCylinder { .. } => {}
             }
         }
     }
