@@ -148,3 +148,46 @@ fn stability_limit_of_a_lubricated_pair_is_where_sable_check_puts_it() {
         "above the limit: vx {grown}"
     );
 }
+
+#[test]
+fn volume_fraction_uses_the_cylinder_of_the_walls() {
+    // the same settling inside granular cylinders of radius 4 on the z axis, closed by
+    // wall/gran planes at z = -30 and 8: the fluid's volume is pi 4^2 x 38; once with
+    // `wall/gran ... zcylinder 4`, once with `wall/gran/region` on a cylinder region (whose caps
+    // at -35 and 9 lie beyond the planes). The beads settle at m g / R0 with that volume
+    // fraction, to 1e-9
+    let m = PI / 6.0;
+    let phi = 20.0 * m / (PI * 16.0 * 38.0);
+    let r0 = 6.0 * PI * 0.5 * (1.0 + 2.725 * phi - 6.583 * phi * phi);
+    let vt = -m / r0;
+    for (name, wall) in [
+        (
+            "zcylinder",
+            "fix side all wall/gran hooke/history 2000 NULL 50 NULL 0.5 1 zcylinder 4.0\n",
+        ),
+        (
+            "region",
+            "region cyl cylinder z 0 0 4.0 -35 9 units box\n\
+             fix side all wall/gran/region hooke/history 2000 NULL 50 NULL 0.5 1 region cyl\n",
+        ),
+    ] {
+        let deck = format!(
+            "units lj\natom_style sphere\nboundary f f f\ncomm_modify vel yes\n\
+             region box block -5 5 -5 5 -40 10 units box\ncreate_box 1 box\nneighbor 0.3 bin\n\
+             pair_style lubricate 1.0 1 1 1.01 1.5\npair_coeff * *\ntimestep 0.001\n\
+             fix grav all gravity 1.0 vector 0 0 -1\nfix int all nve/sphere\n\
+             fix walls all wall/gran hooke/history 2000 NULL 50 NULL 0.5 1 zplane -30 8\n{wall}\
+             region ins cylinder z 0 0 3 0 7 units box\n\
+             fix ins all pour 20 1 4767548 vol 0.1 50 diam one 1.0 dens 1.0 1.0 region ins\n\
+             dump d all custom 2000 d.dump id vz\ndump_modify d format float %.17g\nrun 2000\n"
+        );
+        let r = run(&format!("cylinder-{name}"), &deck, &[]);
+        assert!(r.ok, "{name}: {}\n{}", r.stdout, r.stderr);
+        assert!(r.stdout.contains("a cylinder of radius 4"), "{}", r.stdout);
+        let vz = last(&r, "d.dump", "vz");
+        assert_eq!(vz.len(), 20, "{name}");
+        for v in vz {
+            assert!(((v - vt) / vt).abs() < 1e-9, "{name}: vz {v} against {vt}");
+        }
+    }
+}

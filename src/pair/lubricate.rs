@@ -336,9 +336,13 @@ pub fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
     }
 }
 
-/// The fluid's volume: the box, cut by the positions of the `fix wall/gran` planes at `step`
-/// (LAMMPS cuts the box by its `FixWall` planes, `init_style`). Also says what it is.
+/// The fluid's volume, the container's: the box, cut by the positions of the `fix wall/gran`
+/// planes at `step`; a cylinder wall (`wall/gran ... zcylinder R`, or `wall/gran/region` on a
+/// cylinder region with the beads inside) makes the cross-section across its axis pi R^2, and a
+/// region wall's extent (block faces, cylinder caps) cuts the box too. (LAMMPS cuts the box by
+/// the planes of its one `FixWall`, `PairLubricate::init_style`.) Also says what it is.
 pub fn fluid_volume(sim: &crate::sim::Sim, step: i64) -> (f64, String) {
+    use crate::domain::Shape;
     use crate::fix::wall_gran::WallGeom;
     use crate::fix::FixKind;
     let Some(d) = sim.domain.as_ref() else {
@@ -346,30 +350,70 @@ pub fn fluid_volume(sim: &crate::sim::Sim, step: i64) -> (f64, String) {
     };
     let mut lo = d.boxlo;
     let mut hi = d.boxhi;
-    let mut cuts = Vec::new();
+    let mut cut = |dim: usize, a: f64, b: f64| {
+        if a > lo[dim] && a < hi[dim] {
+            lo[dim] = a;
+        }
+        if b < hi[dim] && b > lo[dim] {
+            hi[dim] = b;
+        }
+    };
+    // (axis, radius) of the narrowest cylinder wall
+    let mut cylinder: Option<(usize, f64)> = None;
+    let mut walls = Vec::new();
     for f in sim.fixes.values() {
-        if let FixKind::WallGran(w) = &f.kind {
-            let (wlo, whi, _) = w.wall_state(step, sim.dt);
-            match w.geom {
-                WallGeom::Plane { dim, .. } => {
-                    if wlo > lo[dim] && wlo < hi[dim] {
-                        lo[dim] = wlo;
+        match &f.kind {
+            FixKind::WallGran(w) => {
+                let (wlo, whi, _) = w.wall_state(step, sim.dt);
+                match w.geom {
+                    WallGeom::Plane { dim, .. } => cut(dim, wlo, whi),
+                    WallGeom::ZCylinder { radius } => {
+                        if cylinder.is_none_or(|(_, r)| radius < r) {
+                            cylinder = Some((2, radius));
+                        }
                     }
-                    if whi < hi[dim] && whi > lo[dim] {
-                        hi[dim] = whi;
-                    }
-                    cuts.push(format!("fix {}", f.id));
                 }
-                // a zcylinder wall does not cut the box here (it is no FixWall plane)
-                WallGeom::ZCylinder { .. } => {}
+                walls.push(format!("fix {}", f.id));
             }
+            FixKind::WallGranRegion(w) if w.region.inside => {
+                match w.region.shape {
+                    Shape::Block { lo: blo, hi: bhi } => {
+                        for k in 0..3 {
+                            cut(k, blo[k], bhi[k]);
+                        }
+                    }
+                    Shape::Cylinder {
+                        axis,
+                        radius,
+                        lo: clo,
+                        hi: chi,
+                        ..
+                    } => {
+                        cut(axis, clo, chi);
+                        if cylinder.is_none_or(|(_, r)| radius < r) {
+                            cylinder = Some((axis, radius));
+                        }
+                    }
+                }
+                walls.push(format!("fix {}", f.id));
+            }
+            _ => {}
         }
     }
-    let v = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
-    let what = if cuts.is_empty() {
-        "the box".to_string()
+    let ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+    let (v, shape) = match cylinder {
+        Some((axis, r)) => {
+            let (a, b) = Shape::across(axis);
+            // (a cylinder wider than the box: the box's cross-section)
+            let area = (PI * r * r).min(ext[a] * ext[b]);
+            (area * ext[axis], format!("a cylinder of radius {r}"))
+        }
+        None => (ext[0] * ext[1] * ext[2], "the box".to_string()),
+    };
+    let what = if walls.is_empty() {
+        shape
     } else {
-        format!("the box cut by the walls of {}", cuts.join(", "))
+        format!("{shape} cut by the walls of {}", walls.join(", "))
     };
     (v, what)
 }
