@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue 7, point 6: time per step with lubrication, sable against LAMMPS 22 Jul 2025 on the
-# deck both can run (reference/lammps/lubricate/in.lubricate_frozen: 1000 grains, 1018 frozen
+# deck both can run (reference/lammps/lubricate_frozen/in.lubricate_frozen: 1000 grains, 1018 frozen
 # wall beads, hybrid/overlay gran/hooke/history + lubricate mu = 1, the floor driven by
 # fix move), one period (8000 steps) by default, one thread each, then two threads each
 # (sable: OMP_NUM_THREADS=2; LAMMPS: -sf omp -pk omp 2). Each case runs REPS times,
@@ -15,7 +15,7 @@ REPS="${3:-2}"
 mkdir -p "$WORK"
 cargo build --release --manifest-path "$ROOT/Cargo.toml" >/dev/null 2>&1
 "$ROOT/scripts/install-lammps.sh" >/dev/null
-REF="$ROOT/reference/lammps/lubricate"
+REF="$ROOT/reference/lammps/lubricate_frozen"
 SABLE="$ROOT/target/release/sable"
 
 loop_time() { grep "^Loop time" "$1" | tail -1 | awk '{print $4}'; }
@@ -48,7 +48,7 @@ done
 {
     echo "# Lubrication benchmark: $(date -u +%F) on $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
     echo
-    echo "reference/lammps/lubricate/in.lubricate_frozen, $NPER period(s) = $((NPER * 8000)) steps, fastest of $REPS; sable $(git -C "$ROOT" rev-parse --short HEAD), LAMMPS 22 Jul 2025"
+    echo "reference/lammps/lubricate_frozen/in.lubricate_frozen, $NPER period(s) = $((NPER * 8000)) steps, fastest of $REPS; sable $(git -C "$ROOT" rev-parse --short HEAD), LAMMPS 22 Jul 2025"
     echo
     echo "| run | loop time (s) | ms/step |"
     echo "|---|---|---|"

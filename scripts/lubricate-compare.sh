@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue 7, point 4: sable against LAMMPS 22 Jul 2025 on the lubricated vibration with walls of
-# frozen beads (reference/lammps/lubricate/in.lubricate_frozen, mu = 1), three realizations
+# frozen beads (reference/lammps/lubricate_frozen/in.lubricate_frozen, mu = 1), three realizations
 # each (the vx of grain 500 set to 0, 1e-6, 2e-6), PERIODS periods; then, per period, the MSD
 # of layers 5, 6, 7 (the middle of the 12-diameter bed) in xyz, xy and z, with the layer's
 # drift removed, and its mean height (sable analyze msd, layers of one diameter from the
@@ -12,7 +12,7 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 WORK="${1:-$ROOT/out/lubricate-compare}"
 NPER="${2:-20}"
-REF="$ROOT/reference/lammps/lubricate"
+REF="$ROOT/reference/lammps/lubricate_frozen"
 mkdir -p "$WORK"
 cargo build --release --manifest-path "$ROOT/Cargo.toml" >/dev/null 2>&1
 "$ROOT/scripts/install-lammps.sh" >/dev/null

@@ -4,7 +4,7 @@
 # each, taken at the first frame), split into x+y and z, with the layer's own drift removed,
 # and the layer's mean height, per period.
 #   scripts/lubricate-sweep.sh [WORKDIR] [PERIODS] [DECK]
-# DECK: frozen (default; reference/lammps/lubricate/in.lubricate_frozen, walls of frozen beads,
+# DECK: frozen (default; reference/lammps/lubricate_frozen/in.lubricate_frozen, walls of frozen beads,
 # which LAMMPS also runs) or wallgran (reference/decks/report/in.lubricate, the report's
 # granular walls). The three viscosities run at once (one thread each). 100 periods: about an
 # hour on this machine's two cores.
@@ -16,7 +16,7 @@ DECK="${3:-frozen}"
 mkdir -p "$WORK"
 cargo build --release --manifest-path "$ROOT/Cargo.toml" >/dev/null 2>&1
 SABLE="$ROOT/target/release/sable"
-REF="$ROOT/reference/lammps/lubricate"
+REF="$ROOT/reference/lammps/lubricate_frozen"
 export OMP_NUM_THREADS=1
 if [[ "${ANALYZE_ONLY:-0}" != 1 ]]; then
     for mu in 0 1 3; do

@@ -634,12 +634,12 @@ fn fix_move_drives_a_frozen_floor_as_lammps() {
 #[test]
 fn lubricated_vibration_with_walls_of_beads_as_lammps() {
     // the report's fluid experiment with walls of frozen beads, the form LAMMPS 2025 runs
-    // (reference/lammps/lubricate/in.lubricate_frozen: 1000 grains, 1018 wall beads, the floor
+    // (reference/lammps/lubricate_frozen/in.lubricate_frozen: 1000 grains, 1018 wall beads, the floor
     // driven by fix move, hybrid/overlay gran/hooke/history + lubricate mu = 1): two periods
     // (16,000 steps). The viscous pile is not chaotic, so round-off does not grow: every grain's
     // position and velocity agree to 1e-9 of the column's scale at both periods
     let Some(lmp) = lammps() else { return };
-    let src = root().join("reference/lammps/lubricate");
+    let src = root().join("reference/lammps/lubricate_frozen");
     let mut dirs = Vec::new();
     for who in ["lammps", "sable"] {
         let dir = fresh_dir(&format!("live-lubricate-frozen-{who}"));

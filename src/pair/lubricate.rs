@@ -578,6 +578,22 @@ pub fn compute(
     let c_sq = 6.0 * PI * mu * radi;
     let c_pu = 8.0 * PI * mu * radi * radi * radi * (3.0 / 160.0);
     let cut_inner_all = lp.uniform_cut_inner();
+    // the running sums of the current row's atom i
+    let mut cur_i = usize::MAX;
+    let mut acc = [0.0f64; 6];
+    let flush =
+        |i: usize, acc: &[f64; 6], f: &mut [crate::atoms::V3], torque: &mut [crate::atoms::V3]| {
+            if i != usize::MAX {
+                f[i].x += acc[0];
+                f[i].y += acc[1];
+                f[i].z += acc[2];
+                if with_torque {
+                    torque[i].x += acc[3];
+                    torque[i].y += acc[4];
+                    torque[i].z += acc[5];
+                }
+            }
+        };
     // pass 2: groups of four pairs, in batches, then their sums in list order
     const BATCH: usize = 64;
     let mut groups = vec![Group::default(); BATCH];
@@ -629,16 +645,23 @@ pub fn compute(
                 let k = k as usize;
                 let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
                 let fp = [out.f[0][l], out.f[1][l], out.f[2][l]];
-                f[i].x -= fp[0];
-                f[i].y -= fp[1];
-                f[i].z -= fp[2];
+                // i's sums stay in registers along its row (LAMMPS's fxtmp): adding to f[i]
+                // in memory pair after pair waits on the previous store each time
+                if i != cur_i {
+                    flush(cur_i, &acc, f, torque);
+                    cur_i = i;
+                    acc = [0.0; 6];
+                }
+                acc[0] -= fp[0];
+                acc[1] -= fp[1];
+                acc[2] -= fp[2];
                 f[j].x += fp[0];
                 f[j].y += fp[1];
                 f[j].z += fp[2];
                 if with_torque {
-                    torque[i].x += out.ti[0][l];
-                    torque[i].y += out.ti[1][l];
-                    torque[i].z += out.ti[2][l];
+                    acc[3] += out.ti[0][l];
+                    acc[4] += out.ti[1][l];
+                    acc[5] += out.ti[2][l];
                     torque[j].x += out.tj[0][l];
                     torque[j].y += out.tj[1][l];
                     torque[j].z += out.tj[2][l];
@@ -669,4 +692,5 @@ pub fn compute(
             }
         }
     }
+    flush(cur_i, &acc, f, torque);
 }

@@ -47,7 +47,7 @@ for kr in range(6):
         walls.append((3, 1.0, 1.0, r * math.cos(th), r * math.sin(th), -0.5, None))
 every = beads + walls
 out = [
-    "sable reference/lammps/lubricate: grains (type 1) and walls of beads (types 2 side, 3 floor)",
+    "sable reference/lammps/lubricate_frozen: grains (type 1) and walls of beads (types 2 side, 3 floor)",
     "",
     f"{len(every)} atoms",
     "3 atom types",
