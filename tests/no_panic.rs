@@ -184,7 +184,11 @@ fn tame(lines: Vec<String>, rng: &mut Rng) -> String {
         {
             continue;
         }
-        if first == "run" && w.len() > 1 && w[1].parse::<u64>().is_ok_and(|n| n > 3) {
+        // (a run whose length is a variable, `run ${nrun}`, is shortened too)
+        if first == "run"
+            && w.len() > 1
+            && (w[1].parse::<u64>().is_ok_and(|n| n > 3) || w[1].contains('$'))
+        {
             w[1] = if rng.below(2) == 0 { "0" } else { "3" };
             out.push(w.join(" "));
             continue;
