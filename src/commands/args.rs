@@ -73,14 +73,14 @@ impl<'a> Args<'a> {
     /// do not know the words before them: the message then names no position, the command or
     /// style in front of it says where.)
     pub fn word(&self, i: usize, what: &str) -> Result<&'a str> {
-        self.get(i).ok_or_else(|| {
-            if i == 0 {
-                Diag::new(format!("missing argument: expected {what}"))
-            } else {
-                let after = &self.w[i - 1].text;
-                Diag::new(format!("missing argument after '{after}': expected {what}"))
-            }
-        })
+        self.get(i)
+            .ok_or_else(|| match self.w.get(i.wrapping_sub(1)).or(self.w.last()) {
+                None => Diag::new(format!("missing argument: expected {what}")),
+                Some(after) => Diag::new(format!(
+                    "missing argument after '{}': expected {what}",
+                    after.text
+                )),
+            })
     }
 
     pub fn f64(&self, i: usize, what: &str) -> Result<f64> {

@@ -56,6 +56,8 @@ pub fn pair_coeff(sim: &mut Sim, a: &Args) -> Result<()> {
         ));
     }
     if let Some(h) = sim.pair_hybrid.clone() {
+        let (ilo, ihi) = type_bounds(a.word(0, "atom type I")?, n)?;
+        let (jlo, jhi) = type_bounds(a.word(1, "atom type J")?, n)?;
         let style = a.word(
             2,
             &format!(
@@ -64,8 +66,6 @@ pub fn pair_coeff(sim: &mut Sim, a: &Args) -> Result<()> {
                 h.subs.join(", ")
             ),
         )?;
-        let (ilo, ihi) = type_bounds(a.word(0, "atom type I")?, n)?;
-        let (jlo, jhi) = type_bounds(a.word(1, "atom type J")?, n)?;
         if style != "none" && !h.subs.iter().any(|s| s == style) {
             return Err(Diag::new(format!(
                 "expected a sub-style of pair_style {}: one of {}, or none",
