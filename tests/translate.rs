@@ -715,6 +715,30 @@ fn translated_decks_run_on_lammps() {
         let name = deck.file_name().unwrap().to_string_lossy().to_string();
         let from = deck.parent().unwrap();
         let t = translate_file(&deck);
+        if let Some(msg) = &t.lammps_refuses {
+            // a deck LAMMPS 2025 refuses (granular walls with pair lubricate): it stops with the
+            // error sable names
+            let dir = fresh_dir(&format!("translate-lammps-refused-{name}"));
+            // (its data files named relative to the deck's folder)
+            let text = shorten(&t.text).replace(
+                "../../lammps/",
+                &format!("{}/", root().join("reference/lammps").display()),
+            );
+            std::fs::write(dir.join(&name), text).unwrap();
+            for e in std::fs::read_dir(from).unwrap() {
+                let p = e.unwrap().path();
+                let f = p.file_name().unwrap().to_string_lossy().to_string();
+                if f.starts_with("data.") {
+                    std::fs::copy(&p, dir.join(&f)).unwrap();
+                }
+            }
+            let (ok, log) = run_lammps(&lmp, &dir, &name);
+            assert!(
+                !ok && log.contains(msg.as_str()),
+                "{name}: expected '{msg}':\n{log}"
+            );
+            continue;
+        }
         let variants: Vec<(String, String)> = if t.text.contains("POLICY") {
             ["warn", "ignore"]
                 .iter()

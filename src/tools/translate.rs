@@ -75,6 +75,9 @@ pub struct Translation {
     pub includes: Vec<String>,
     /// the restart files read by `read_restart`, as written
     pub restart_files: Vec<String>,
+    /// the error LAMMPS 2025 stops this deck with, when sable knows it refuses the deck
+    /// (granular walls with pair lubricate)
+    pub lammps_refuses: Option<String>,
 }
 
 impl Translation {
@@ -204,6 +207,29 @@ pub fn translate_text(name: &str, text: &str) -> Result<Translation> {
                 });
             }
         }
+    }
+    // LAMMPS 2025's pair lubricate accepts one wall fix, a FixWall (PairLubricate::init_style):
+    // granular walls stop the deck; sable runs it
+    let (mut lub, mut walls) = (false, 0);
+    for l in &lines {
+        let code = l.text.split('#').next().unwrap_or("");
+        let w: Vec<&str> = code.split_whitespace().collect();
+        match w.first() {
+            Some(&"pair_style") => lub = w.contains(&"lubricate"),
+            Some(&"fix") if w.get(3).is_some_and(|s| s.starts_with("wall")) => walls += 1,
+            _ => {}
+        }
+    }
+    if lub && walls > 0 {
+        let msg = if walls > 1 {
+            "Cannot use multiple fix wall commands with pair lubricate"
+        } else {
+            "is not compatible with pair lubricate"
+        };
+        t.notes.push(format!(
+            "{name}: LAMMPS 2025 stops this deck (\"{msg}\"): its pair lubricate takes no granular wall; sable runs it (docs/lubricate.md), and reference/lammps/lubricate_frozen has the same experiment with walls of frozen beads, which LAMMPS runs"
+        ));
+        t.lammps_refuses = Some(msg.to_string());
     }
     Ok(t)
 }
@@ -365,8 +391,15 @@ fn follow_state(
                     "the pair style at {origin} holds '$' references, which sable translate does not evaluate"
                 ))
             } else {
-                match Pair::from_style(&args(w[0], &words[1..], origin), 0) {
-                    Ok(p) => PairState::Known(Box::new(p)),
+                // (a hybrid's granular sub-style is the one a 2013 wall takes)
+                match crate::pair::PairStyles::parse(&args(w[0], &words[1..], origin), 0) {
+                    Ok(crate::pair::PairStyles { gran: Some(p), .. }) => {
+                        PairState::Known(Box::new(p))
+                    }
+                    Ok(_) => PairState::Invalid(
+                        crate::error::Diag::new("the pair style has no granular style")
+                            .in_command(origin, "pair_style"),
+                    ),
                     Err(e) => PairState::Invalid(e.in_command(origin, "pair_style")),
                 }
             };
