@@ -210,9 +210,7 @@ impl Plan {
             }
             let l = sim.lubricate.as_ref().unwrap();
             let (vol, what) = crate::pair::lubricate::fluid_volume(sim, sim.step);
-            let vol_p =
-                sim.atoms.len() as f64 * (4.0 / 3.0) * std::f64::consts::PI * lp.rad.powi(3);
-            let phi = if vol > 0.0 { vol_p / vol } else { 0.0 };
+            let phi = crate::pair::lubricate::volume_fraction(sim.atoms.len() as f64, lp.rad, vol);
             let (r0, rt0) = l.isotropic(lp.rad, phi);
             notes.push(format!(
                 "pair lubricate: mu {}, bead radius {}, pair terms {} (cutinner/cutoff per type pair), {}",

@@ -387,13 +387,9 @@ pub fn lubrication_stability(sim: &Sim, b: &Bead) -> Option<(Vec<String>, Vec<St
     if !ci.is_finite() {
         return None;
     }
-    let (vol, _) = crate::pair::lubricate::fluid_volume(sim, sim.step);
+    let vol = crate::pair::lubricate::fluid_volume_only(sim, sim.step);
     let n = b.count.max(sim.atoms.len() as f64);
-    let phi = if vol > 0.0 {
-        n * (4.0 / 3.0) * PI * a.powi(3) / vol
-    } else {
-        0.0
-    };
+    let phi = crate::pair::lubricate::volume_fraction(n, a, vol);
     let (r0, _) = l.isotropic(a, phi);
     let r0 = if l.flagfld { r0 } else { 0.0 };
     let xi = (ci - 2.0 * a) / a;

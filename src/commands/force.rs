@@ -94,6 +94,9 @@ pub fn pair_coeff(sim: &mut Sim, a: &Args) -> Result<()> {
         if let Some(g) = sim.pair.as_mut() {
             g.fit(n);
         }
+        if let Some(l) = sim.lubricate.as_mut() {
+            l.fit(n);
+        }
         for i in ilo..=ihi {
             for j in jlo.max(i)..=jhi {
                 if let Some(g) = sim.pair.as_mut() {
@@ -104,7 +107,6 @@ pub fn pair_coeff(sim: &mut Sim, a: &Args) -> Result<()> {
                     }
                 }
                 if let Some(l) = sim.lubricate.as_mut() {
-                    l.fit(n);
                     if !is_lub && (!h.overlay || style == "none") {
                         l.set[i][j] = false;
                     }

@@ -258,22 +258,20 @@ pub struct LubStep {
 impl LubPlan {
     /// cutoff^2 when every lubricated type pair has the same one
     pub fn uniform_cutsq(&self) -> Option<f64> {
-        let mut it = self
-            .on
-            .iter()
-            .zip(&self.cutsq)
-            .filter(|(o, _)| **o)
-            .map(|(_, c)| *c);
-        let first = it.next()?;
-        it.all(|c| c == first).then_some(first)
+        self.uniform(&self.cutsq)
     }
 
     /// cutinner when every lubricated type pair has the same one
     pub fn uniform_cut_inner(&self) -> Option<f64> {
+        self.uniform(&self.cut_inner)
+    }
+
+    /// The value of a per-type-pair table over the lubricated pairs, when it is one value.
+    fn uniform(&self, table: &[f64]) -> Option<f64> {
         let mut it = self
             .on
             .iter()
-            .zip(&self.cut_inner)
+            .zip(table)
             .filter(|(o, _)| **o)
             .map(|(_, c)| *c);
         let first = it.next()?;
@@ -342,6 +340,16 @@ pub fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
 /// region wall's extent (block faces, cylinder caps) cuts the box too. (LAMMPS cuts the box by
 /// the planes of its one `FixWall`, `PairLubricate::init_style`.) Also says what it is.
 pub fn fluid_volume(sim: &crate::sim::Sim, step: i64) -> (f64, String) {
+    container(sim, step, true)
+}
+
+/// The volume of [`fluid_volume`] alone (every step: no text built).
+pub fn fluid_volume_only(sim: &crate::sim::Sim, step: i64) -> f64 {
+    container(sim, step, false).0
+}
+
+/// The container's volume, and when `describe` what it is.
+fn container(sim: &crate::sim::Sim, step: i64, describe: bool) -> (f64, String) {
     use crate::domain::Shape;
     use crate::fix::wall_gran::WallGeom;
     use crate::fix::FixKind;
@@ -373,7 +381,9 @@ pub fn fluid_volume(sim: &crate::sim::Sim, step: i64) -> (f64, String) {
                         }
                     }
                 }
-                walls.push(format!("fix {}", f.id));
+                if describe {
+                    walls.push(format!("fix {}", f.id));
+                }
             }
             FixKind::WallGranRegion(w) if w.region.inside => {
                 match w.region.shape {
@@ -395,20 +405,28 @@ pub fn fluid_volume(sim: &crate::sim::Sim, step: i64) -> (f64, String) {
                         }
                     }
                 }
-                walls.push(format!("fix {}", f.id));
+                if describe {
+                    walls.push(format!("fix {}", f.id));
+                }
             }
             _ => {}
         }
     }
     let ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-    let (v, shape) = match cylinder {
+    let v = match cylinder {
         Some((axis, r)) => {
             let (a, b) = Shape::across(axis);
             // (a cylinder wider than the box: the box's cross-section)
-            let area = (PI * r * r).min(ext[a] * ext[b]);
-            (area * ext[axis], format!("a cylinder of radius {r}"))
+            (PI * r * r).min(ext[a] * ext[b]) * ext[axis]
         }
-        None => (ext[0] * ext[1] * ext[2], "the box".to_string()),
+        None => ext[0] * ext[1] * ext[2],
+    };
+    if !describe {
+        return (v, String::new());
+    }
+    let shape = match cylinder {
+        Some((_, r)) => format!("a cylinder of radius {r}"),
+        None => "the box".to_string(),
     };
     let what = if walls.is_empty() {
         shape
@@ -481,10 +499,8 @@ pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
 /// volume, R0 and RT0, the fluid's velocity.
 pub fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
     let l = sim.lubricate.as_ref().expect("lubricate");
-    let (vol, _) = fluid_volume(sim, step);
-    let vol_p = sim.atoms.len() as f64 * (4.0 / 3.0) * PI * lp.rad.powi(3);
-    let phi = if vol > 0.0 { vol_p / vol } else { 0.0 };
-    let (r0, rt0) = l.isotropic(lp.rad, phi);
+    let vol = fluid_volume_only(sim, step);
+    let (r0, rt0) = l.isotropic(lp.rad, volume_fraction(sim.atoms.len() as f64, lp.rad, vol));
     let mut u = [0.0; 3];
     if let FluidFrame::Wall(id) = &l.frame {
         if let Some(crate::fix::FixKind::WallGran(w)) = sim.fixes.get(id).map(|f| &f.kind) {
@@ -492,6 +508,16 @@ pub fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
         }
     }
     LubStep { r0, rt0, u }
+}
+
+/// The volume fraction of `n` beads of radius `rad` in the fluid volume `vol` (LAMMPS:
+/// natoms (4/3) pi a^3 / vol_T), 0 without a volume.
+pub fn volume_fraction(n: f64, rad: f64, vol: f64) -> f64 {
+    if vol > 0.0 {
+        n * (4.0 / 3.0) * PI * rad.powi(3) / vol
+    } else {
+        0.0
+    }
 }
 
 /// The lubrication forces and torques, added to `atoms.f` and `atoms.torque` (LAMMPS
