@@ -569,7 +569,10 @@ pub fn compute(
     // list is inside, in no predictable order); the list holds only lubricated type pairs
     // (plan.lub_exclude)
     let np = nl.npairs();
-    let mut ks: Vec<u32> = vec![0; np];
+    // (the buffer of the pairs found is kept between steps)
+    let mut ks = KS.with(|c| std::mem::take(&mut *c.borrow_mut()));
+    ks.clear();
+    ks.resize(np, 0);
     let mut m = 0;
     if let Some(cutsq) = lp.uniform_cutsq() {
         for k in 0..np {
@@ -622,8 +625,8 @@ pub fn compute(
         };
     // pass 2: groups of four pairs, in batches, then their sums in list order
     const BATCH: usize = 64;
-    let mut groups = vec![Group::default(); BATCH];
-    let mut outs = vec![Out::default(); BATCH];
+    let mut groups = [Group::default(); BATCH];
+    let mut outs = [Out::default(); BATCH];
     for batch in ks.chunks(BATCH * LANES) {
         let ng = batch.len().div_ceil(LANES);
         for (gi, four) in batch.chunks(LANES).enumerate() {
@@ -719,4 +722,10 @@ pub fn compute(
         }
     }
     flush(cur_i, &acc, f, torque);
+    KS.with(|c| *c.borrow_mut() = ks);
+}
+
+thread_local! {
+    /// [`compute`]'s list of the pairs inside their cutoff, reused from step to step
+    static KS: std::cell::RefCell<Vec<u32>> = const { std::cell::RefCell::new(Vec::new()) };
 }
