@@ -7,15 +7,20 @@
 # DECK: frozen (default; reference/lammps/lubricate_frozen/in.lubricate_frozen, walls of frozen beads,
 # which LAMMPS also runs) or wallgran (reference/decks/report/in.lubricate, the report's
 # granular walls). The three viscosities run at once (one thread each). 100 periods: about an
-# hour on this machine's two cores.
+# hour on two cores; 500 periods: about 3 hours on two cores (2 GHz Xeon). NICE=19 runs them
+# at the lowest priority.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 WORK="${1:-$ROOT/out/lubricate-sweep}"
 NPER="${2:-100}"
 DECK="${3:-frozen}"
 mkdir -p "$WORK"
-cargo build --release --manifest-path "$ROOT/Cargo.toml" >/dev/null 2>&1
-SABLE="$ROOT/target/release/sable"
+# SABLE: a sable binary to use (a copy, so that a rebuild during the hours of the run does not
+# change it); by default the release build, built here
+if [[ -z "${SABLE:-}" ]]; then
+    cargo build --release --manifest-path "$ROOT/Cargo.toml" >/dev/null 2>&1
+    SABLE="$ROOT/target/release/sable"
+fi
 REF="$ROOT/reference/lammps/lubricate_frozen"
 export OMP_NUM_THREADS=1
 if [[ "${ANALYZE_ONLY:-0}" != 1 ]]; then
@@ -24,11 +29,11 @@ if [[ "${ANALYZE_ONLY:-0}" != 1 ]]; then
         rm -rf "$d"; mkdir -p "$d"
         if [[ $DECK == frozen ]]; then
             cp "$REF/in.lubricate_frozen" "$REF/vibpile.data" "$d/"
-            ( cd "$d" && "$SABLE" -in in.lubricate_frozen -var mu "$mu" -var nper "$NPER" \
+            ( cd "$d" && nice -n "${NICE:-0}" "$SABLE" -in in.lubricate_frozen -var mu "$mu" -var nper "$NPER" \
                 -log log.lammps > stdout.txt 2>&1 ) &
         else
             cp "$ROOT/reference/decks/report/in.lubricate" "$REF/pile.data" "$d/"
-            ( cd "$d" && "$SABLE" -in in.lubricate -var mu "$mu" -var nper "$NPER" \
+            ( cd "$d" && nice -n "${NICE:-0}" "$SABLE" -in in.lubricate -var mu "$mu" -var nper "$NPER" \
                 -var pile pile.data -log log.lammps > stdout.txt 2>&1 ) &
         fi
     done
