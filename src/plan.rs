@@ -160,7 +160,7 @@ impl Plan {
         let kept = kept();
         if kept.len() == ITEMS.len() {
             notes.push(
-                "SABLE_PLAN=all: everything computed (tangential forces, history, torques, per-atom stress every step, wall history), to measure what the plan saves"
+                "SABLE_PLAN=all: everything computed (tangential forces, history, torques, per-atom stress every step, wall history, lubrication with mu 0), to measure what the plan saves"
                     .into(),
             );
         } else if !kept.is_empty() {
@@ -241,6 +241,19 @@ impl Plan {
                 }
             ));
         }
+        // mu = 0: every lubrication force and torque is 6 pi mu a (...) = 0 (pair terms and
+        // FLD drag alike), so neither they nor their neighbor list are computed; adding the
+        // zeros would change no bit of the forces (a sum is never -0.0)
+        let lubricate = match lubricate {
+            Some(lp) if lp.mu == 0.0 && !keep("lubricate") => {
+                notes.push(
+                    "pair lubricate: mu 0, so every lubrication force and torque is zero: not computed, no list for it"
+                        .into(),
+                );
+                None
+            }
+            other => other,
+        };
         Plan {
             lubricate,
             gran_exclude,
@@ -262,11 +275,12 @@ impl Plan {
 }
 
 /// What the plan may leave out, by the names `SABLE_PLAN` takes.
-pub const ITEMS: &[&str] = &["tangential", "rotation", "stress", "wall"];
+pub const ITEMS: &[&str] = &["tangential", "rotation", "stress", "wall", "lubricate"];
 
 /// `SABLE_PLAN=all` in the environment: compute everything the plan would leave out; or a comma
 /// list of [`ITEMS`] to compute (`SABLE_PLAN=stress`): pair tangential force and history,
-/// torques, per-atom stress on every step, frictionless-wall history. For the benchmark of
+/// torques, per-atom stress on every step, frictionless-wall history, lubrication at mu = 0.
+/// For the benchmark of
 /// what leaving each out saves (scripts/bench.sh, docs/performance.md); results are the same.
 pub fn keep(item: &str) -> bool {
     static LIST: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();

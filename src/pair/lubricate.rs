@@ -522,7 +522,7 @@ pub fn volume_fraction(n: f64, rad: f64, vol: f64) -> f64 {
 
 /// The lubrication forces and torques, added to `atoms.f` and `atoms.torque` (LAMMPS
 /// `PairLubricate::compute`): the isotropic terms of every atom of the style's list, then the
-/// pairs of the list four at a time ([`crate::pair::lubricate_lanes`]), added in list order.
+/// pairs of the list eight at a time ([`crate::pair::lubricate_lanes`]), added in list order.
 /// `torques`: the run integrates rotation. `virial`: xx yy zz xy xz yz, global and per atom.
 pub fn compute(
     lp: &LubPlan,
@@ -533,7 +533,7 @@ pub fn compute(
     mut virial: Option<&mut [f64; 6]>,
     mut vatom: Option<&mut [[f64; 6]]>,
 ) {
-    use crate::pair::lubricate_lanes::{kernel, Group, Out, LANES};
+    use crate::pair::lubricate_lanes::{kernel, Consts, Group, Out, LANES};
     let n = atoms.len();
     let crate::atoms::Atoms {
         x,
@@ -601,11 +601,25 @@ pub fn compute(
         }
     }
     ks.truncate(m);
+    // pad to whole groups with the last pair (the kernel computes the padding lanes, the
+    // sums below skip them)
+    if m > 0 {
+        let last = ks[m - 1];
+        ks.resize(m.next_multiple_of(LANES), last);
+    }
+    // every index in the list is below n (the list was built for these atoms: offsets.len()
+    // is n + 1, checked above); the loops below index without bounds checks on that ground
+    debug_assert!(nl.j.iter().all(|&j| (j as usize) < n));
+    debug_assert!(nl.pi.iter().all(|&i| (i as usize) < n));
+    debug_assert!(nl.shift.iter().all(|&s| (s as usize) < 27));
     // the resistances' prefactors (LAMMPS: 6 pi mu a, 8 pi mu a^3 3/160)
     let radi = lp.rad;
-    let inv_radi = 1.0 / radi;
-    let c_sq = 6.0 * PI * mu * radi;
-    let c_pu = 8.0 * PI * mu * radi * radi * radi * (3.0 / 160.0);
+    let consts = Consts {
+        radi,
+        inv_radi: 1.0 / radi,
+        c_sq: 6.0 * PI * mu * radi,
+        c_pu: 8.0 * PI * mu * radi * radi * radi * (3.0 / 160.0),
+    };
     let cut_inner_all = lp.uniform_cut_inner();
     // the running sums of the current row's atom i
     let mut cur_i = usize::MAX;
@@ -623,30 +637,40 @@ pub fn compute(
                 }
             }
         };
-    // pass 2: groups of four pairs, in batches, then their sums in list order
-    const BATCH: usize = 64;
+    // pass 2: groups of LANES pairs, in batches, then their sums in list order
+    const BATCH: usize = 32;
     let mut groups = [Group::default(); BATCH];
     let mut outs = [Out::default(); BATCH];
-    for batch in ks.chunks(BATCH * LANES) {
-        let ng = batch.len().div_ceil(LANES);
-        for (gi, four) in batch.chunks(LANES).enumerate() {
+    let mut ij = [(0u32, 0u32); BATCH * LANES];
+    for (bi, batch) in ks.chunks(BATCH * LANES).enumerate() {
+        let ng = batch.len() / LANES;
+        for (gi, lanes) in batch.chunks_exact(LANES).enumerate() {
             let g = &mut groups[gi];
-            for l in 0..LANES {
-                // the idle lanes of the last group repeat its first pair
-                let k = four[if l < four.len() { l } else { 0 }] as usize;
-                let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
-                let s = nl.shift_vec[nl.shift[k] as usize];
-                let (xi, xj) = (x[i], x[j]);
-                let del = [
-                    xi.x - (xj.x + s[0]),
-                    xi.y - (xj.y + s[1]),
-                    xi.z - (xj.z + s[2]),
-                ];
-                let (vi, vj, wi, wj) = (v[i], v[j], omega[i], omega[j]);
-                for d in 0..3 {
-                    g.del[d][l] = del[d];
-                }
-                g.rsq[l] = del[0] * del[0] + del[1] * del[1] + del[2] * del[2];
+            for (l, &k) in lanes.iter().enumerate() {
+                let k = k as usize;
+                // SAFETY: k < npairs (ks holds list indices), i, j < n and shift < 27 (above)
+                let (i, j, s, xi, xj, vi, vj, wi, wj) = unsafe {
+                    let i = *nl.pi.get_unchecked(k) as usize;
+                    let j = *nl.j.get_unchecked(k) as usize;
+                    let s = *nl
+                        .shift_vec
+                        .get_unchecked(*nl.shift.get_unchecked(k) as usize);
+                    (
+                        i,
+                        j,
+                        s,
+                        x.get_unchecked(i),
+                        x.get_unchecked(j),
+                        v.get_unchecked(i),
+                        v.get_unchecked(j),
+                        omega.get_unchecked(i),
+                        omega.get_unchecked(j),
+                    )
+                };
+                ij[gi * LANES + l] = (i as u32, j as u32);
+                g.del[0][l] = xi.x - (xj.x + s[0]);
+                g.del[1][l] = xi.y - (xj.y + s[1]);
+                g.del[2][l] = xi.z - (xj.z + s[2]);
                 g.dv[0][l] = vi.x - vj.x;
                 g.dv[1][l] = vi.y - vj.y;
                 g.dv[2][l] = vi.z - vj.z;
@@ -656,66 +680,66 @@ pub fn compute(
                 g.dw[0][l] = wi.x - wj.x;
                 g.dw[1][l] = wi.y - wj.y;
                 g.dw[2][l] = wi.z - wj.z;
-                // (one radius for all: bead_radius checked it; LAMMPS reads radius[i], the same)
-                g.radi[l] = radi;
-                g.inv_radi[l] = inv_radi;
                 g.cut_inner[l] = match cut_inner_all {
                     Some(c) => c,
                     None => lp.cut_inner[lp.pair_index(type_[i], type_[j])],
                 };
-                g.c_sq[l] = c_sq;
-                g.c_pu[l] = c_pu;
             }
         }
-        kernel(&groups[..ng], flaglog, &mut outs[..ng]);
-        for (gi, four) in batch.chunks(LANES).enumerate() {
-            let (g, out) = (&groups[gi], &outs[gi]);
-            for (l, &k) in four.iter().enumerate() {
-                let k = k as usize;
-                let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
-                let fp = [out.f[0][l], out.f[1][l], out.f[2][l]];
-                // i's sums stay in registers along its row (LAMMPS's fxtmp): adding to f[i]
-                // in memory pair after pair waits on the previous store each time
-                if i != cur_i {
-                    flush(cur_i, &acc, f, torque);
-                    cur_i = i;
-                    acc = [0.0; 6];
-                }
-                acc[0] -= fp[0];
-                acc[1] -= fp[1];
-                acc[2] -= fp[2];
-                f[j].x += fp[0];
-                f[j].y += fp[1];
-                f[j].z += fp[2];
-                if with_torque {
-                    acc[3] += out.ti[0][l];
-                    acc[4] += out.ti[1][l];
-                    acc[5] += out.ti[2][l];
-                    torque[j].x += out.tj[0][l];
-                    torque[j].y += out.tj[1][l];
-                    torque[j].z += out.tj[2][l];
-                }
-                if virial.is_some() || vatom.is_some() {
-                    // LAMMPS ev_tally_xyz with the force on i, -F
-                    let del = [g.del[0][l], g.del[1][l], g.del[2][l]];
-                    let w = [
-                        -del[0] * fp[0],
-                        -del[1] * fp[1],
-                        -del[2] * fp[2],
-                        -del[0] * fp[1],
-                        -del[0] * fp[2],
-                        -del[1] * fp[2],
-                    ];
-                    if let Some(gv) = virial.as_deref_mut() {
-                        for q in 0..6 {
-                            gv[q] += w[q];
-                        }
+        kernel(&groups[..ng], &consts, flaglog, &mut outs[..ng]);
+        // the real pairs of this batch (not the padding)
+        let nreal = (m - bi * BATCH * LANES).min(BATCH * LANES);
+        for (q, &(i, j)) in ij[..nreal].iter().enumerate() {
+            let (gi, l) = (q / LANES, q % LANES);
+            let (i, j) = (i as usize, j as usize);
+            let out = &outs[gi];
+            let fp = [out.f[0][l], out.f[1][l], out.f[2][l]];
+            // i's sums stay in registers along its row (LAMMPS's fxtmp): adding to f[i] in
+            // memory pair after pair waits on the previous store each time
+            if i != cur_i {
+                flush(cur_i, &acc, f, torque);
+                cur_i = i;
+                acc = [0.0; 6];
+            }
+            acc[0] -= fp[0];
+            acc[1] -= fp[1];
+            acc[2] -= fp[2];
+            // SAFETY: j < n (above)
+            let fj = unsafe { f.get_unchecked_mut(j) };
+            fj.x += fp[0];
+            fj.y += fp[1];
+            fj.z += fp[2];
+            if with_torque {
+                acc[3] += out.ti[0][l];
+                acc[4] += out.ti[1][l];
+                acc[5] += out.ti[2][l];
+                // SAFETY: j < n (above)
+                let tj = unsafe { torque.get_unchecked_mut(j) };
+                tj.x += out.tj[0][l];
+                tj.y += out.tj[1][l];
+                tj.z += out.tj[2][l];
+            }
+            if virial.is_some() || vatom.is_some() {
+                // LAMMPS ev_tally_xyz with the force on i, -F
+                let g = &groups[gi];
+                let del = [g.del[0][l], g.del[1][l], g.del[2][l]];
+                let w = [
+                    -del[0] * fp[0],
+                    -del[1] * fp[1],
+                    -del[2] * fp[2],
+                    -del[0] * fp[1],
+                    -del[0] * fp[2],
+                    -del[1] * fp[2],
+                ];
+                if let Some(gv) = virial.as_deref_mut() {
+                    for q in 0..6 {
+                        gv[q] += w[q];
                     }
-                    if let Some(va) = vatom.as_deref_mut() {
-                        for q in 0..6 {
-                            va[i][q] += 0.5 * w[q];
-                            va[j][q] += 0.5 * w[q];
-                        }
+                }
+                if let Some(va) = vatom.as_deref_mut() {
+                    for q in 0..6 {
+                        va[i][q] += 0.5 * w[q];
+                        va[j][q] += 0.5 * w[q];
                     }
                 }
             }

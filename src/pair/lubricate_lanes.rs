@@ -1,36 +1,44 @@
-//! The pair part of `pair lubricate`, four pairs at a time.
+//! The pair part of `pair lubricate`, eight pairs at a time.
 //!
 //! Why: a pair costs a square root, two divisions and a logarithm, one after the other; one
-//! pair at a time the core waits on them (about 50 ns per pair on this machine, the time of
-//! LAMMPS's loop). Four independent pairs in the lanes of 256-bit registers wait once for four.
-//! The kernel is written as plain loops over four lanes, which the compiler turns into AVX2
-//! instructions inside [`kernel_avx2`] (chosen at run time) and into SSE2 pairs elsewhere; the
-//! logarithm is [`ln`], written so that it vectorizes too.
+//! pair at a time the core waits on them (about 50 ns per pair, the time of LAMMPS's loop).
+//! Independent pairs in the lanes of vector registers wait once for all. The kernel is written
+//! as plain loops over eight lanes, which the compiler turns into pairs of 256-bit AVX2
+//! instructions inside [`kernel_avx2`] (chosen at run time) and SSE2 elsewhere; the logarithm
+//! is [`ln`], written so that it vectorizes too. Eight lanes rather than four: two independent
+//! chains per operation keep the units busy (1.55 s against 1.70 s for 2,000 steps).
 //!
 //! The arithmetic is LAMMPS's (`PairLubricate::compute`) with one reciprocal of r where LAMMPS
 //! divides by r nine times, and fused multiply-adds where the compiler chooses them: results
 //! agree with LAMMPS to about 1e-15 relative, not to the bit (tests/live_lammps.rs checks 1e-9).
 
-pub const LANES: usize = 4;
+pub const LANES: usize = 8;
 type L = [f64; LANES];
 
-/// One group of pairs, gathered (lanes past the group's count repeat a valid pair).
+/// One group of pairs, gathered (lanes past the group's count repeat a valid pair). Only what
+/// differs from pair to pair: the constants of the step are in [`Consts`].
 #[derive(Clone, Copy, Default)]
 pub struct Group {
     /// x_i - x_j (with j's periodic image)
     pub del: [L; 3],
-    pub rsq: L,
     /// v_i - v_j, w_i + w_j, w_i - w_j
     pub dv: [L; 3],
     pub ws: [L; 3],
     pub dw: [L; 3],
-    /// radius of i and its inverse, cutinner of the type pair
-    pub radi: L,
-    pub inv_radi: L,
+    /// cutinner of the type pair
     pub cut_inner: L,
-    /// 6 pi mu a_i and 8 pi mu a_i^3 (3/160)
-    pub c_sq: L,
-    pub c_pu: L,
+}
+
+/// What is the same for every pair: one bead radius (`bead_radius` checks it), so one set of
+/// prefactors.
+#[derive(Clone, Copy, Default)]
+pub struct Consts {
+    /// radius and its inverse
+    pub radi: f64,
+    pub inv_radi: f64,
+    /// 6 pi mu a and 8 pi mu a^3 (3/160)
+    pub c_sq: f64,
+    pub c_pu: f64,
 }
 
 /// What a group gives: the force F (i gets -F, j gets +F), and the torques of i and of j.
@@ -85,7 +93,7 @@ fn ln_finish(e: f64, m: f64, inv_m1: f64) -> f64 {
 /// The group's forces and torques. `flaglog`: the log terms (shear, pump); without them only
 /// the 1/h squeeze term and no torque.
 #[inline(always)]
-fn kernel_body(g: &Group, flaglog: bool, out: &mut Out) {
+fn kernel_body(g: &Group, c: &Consts, flaglog: bool, out: &mut Out) {
     let mut nv = [[0.0; LANES]; 3];
     let mut xl = [[0.0; LANES]; 3];
     let mut inv_r = [0.0; LANES];
@@ -93,14 +101,15 @@ fn kernel_body(g: &Group, flaglog: bool, out: &mut Out) {
     let mut inv_xi = [0.0; LANES];
     let mut lg = [0.0; LANES];
     for l in 0..LANES {
-        let r = g.rsq[l].sqrt();
+        let rsq = g.del[0][l] * g.del[0][l] + g.del[1][l] * g.del[1][l] + g.del[2][l] * g.del[2][l];
+        let r = rsq.sqrt();
         // the gap, at least cutinner - 2a, in units of a (LAMMPS's h_sep / radi)
         let rr = if r < g.cut_inner[l] {
             g.cut_inner[l]
         } else {
             r
         };
-        xi[l] = (rr - 2.0 * g.radi[l]) * g.inv_radi[l];
+        xi[l] = (rr - 2.0 * c.radi) * c.inv_radi;
         // one division for the reciprocals of r, xi and (with the log) m + 1, the divider
         // being the slowest unit here: 1/a = q b c for q = 1/(a b c)
         if flaglog {
@@ -120,7 +129,7 @@ fn kernel_body(g: &Group, flaglog: bool, out: &mut Out) {
         for l in 0..LANES {
             nv[d][l] = g.del[d][l] * inv_r[l];
             // the point of closest approach on i, from its centre
-            xl[d][l] = -nv[d][l] * g.radi[l];
+            xl[d][l] = -nv[d][l] * c.radi;
         }
     }
     // relative velocity of the surfaces there: (v_i + w_i x xl) - (v_j - w_j x xl)
@@ -136,7 +145,7 @@ fn kernel_body(g: &Group, flaglog: bool, out: &mut Out) {
     }
     if !flaglog {
         for l in 0..LANES {
-            let a_sq = g.c_sq[l] * (0.25 * inv_xi[l]);
+            let a_sq = c.c_sq * (0.25 * inv_xi[l]);
             for d in 0..3 {
                 out.f[d][l] = a_sq * vnnr[l] * nv[d][l];
                 out.ti[d][l] = 0.0;
@@ -151,9 +160,9 @@ fn kernel_body(g: &Group, flaglog: bool, out: &mut Out) {
     }
     for l in 0..LANES {
         // squeeze, shear, pump resistances (Ball-Melrose, with the log terms)
-        let a_sq = g.c_sq[l] * (0.25 * inv_xi[l] + (9.0 / 40.0) * lg[l]);
-        let a_sh = g.c_sq[l] * (lg[l] * (1.0 / 6.0));
-        let a_pu = g.c_pu[l] * lg[l];
+        let a_sq = c.c_sq * (0.25 * inv_xi[l] + (9.0 / 40.0) * lg[l]);
+        let a_sh = c.c_sq * (lg[l] * (1.0 / 6.0));
+        let a_pu = c.c_pu * lg[l];
         let mut fp = [0.0; 3];
         for d in 0..3 {
             let vn = vnnr[l] * nv[d][l];
@@ -176,25 +185,27 @@ fn kernel_body(g: &Group, flaglog: bool, out: &mut Out) {
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-unsafe fn kernel_avx2(g: &[Group], flaglog: bool, out: &mut [Out]) {
+unsafe fn kernel_avx2(g: &[Group], c: &Consts, flaglog: bool, out: &mut [Out]) {
     for (g, o) in g.iter().zip(out.iter_mut()) {
-        kernel_body(g, flaglog, o)
+        kernel_body(g, c, flaglog, o)
     }
 }
 
 /// The kernel over a batch of groups (independent: the core overlaps their long operations),
-/// with AVX2 where the processor has it.
-pub fn kernel(g: &[Group], flaglog: bool, out: &mut [Out]) {
+/// with AVX2 where the processor has it. (AVX-512, one register for the eight lanes, was
+/// slower on a Xeon that has it: 1.67 s against 1.55 s for 2,000 steps of the frozen-bead
+/// deck, the clock slowing down for 512-bit work.)
+pub fn kernel(g: &[Group], c: &Consts, flaglog: bool, out: &mut [Out]) {
     #[cfg(target_arch = "x86_64")]
     {
         if has_avx2() {
             // SAFETY: the processor has AVX2 and FMA (checked once)
-            unsafe { kernel_avx2(g, flaglog, out) };
+            unsafe { kernel_avx2(g, c, flaglog, out) };
             return;
         }
     }
     for (g, o) in g.iter().zip(out.iter_mut()) {
-        kernel_body(g, flaglog, o)
+        kernel_body(g, c, flaglog, o)
     }
 }
 
