@@ -80,6 +80,44 @@ fn one_two_and_four_threads_give_the_same_bytes() {
     }
 }
 
+/// The pile in a viscous fluid (`hybrid/overlay` with `lubricate`): the lubrication pairs run
+/// on threads once more than 1,024 of them are inside the cutoff (here about 9,000), with the
+/// per-atom stress and the pressure read, so that both virial paths run too.
+fn lubricated_deck() -> String {
+    "units si\natom_style sphere\nboundary p p fm\nnewton off\ncomm_modify vel yes\n\
+     read_data pile.data\nneighbor 0.2 bin\nneigh_modify delay 0\n\
+     pair_style hybrid/overlay gran/hooke/history 5200 NULL 5.2 NULL 0.5 0 lubricate 1.0 1 1 1.05 1.5\n\
+     pair_coeff * * gran/hooke/history\npair_coeff * * lubricate\n\
+     timestep 0.001\nfix 1 all nve/sphere\nfix 2 all gravity 1 vector 0 0 -1\n\
+     fix zlower all wall/gran 5200 NULL 5.2 NULL 0.5 0 zplane 0.0 2000.0 wiggle z 0.3 0.5\n\
+     compute s all stress/atom NULL virial\n\
+     thermo_style custom step atoms ke press\nthermo 100\n\
+     thermo_modify norm no format float %.17g\n\
+     dump d all custom 100 d.dump id x y z vx vy vz omegax omegay omegaz fx fy fz c_s[1] c_s[6]\n\
+     dump_modify d sort id format float %.17g\nrun 300\n"
+        .to_string()
+}
+
+#[test]
+fn lubrication_on_one_and_two_threads_gives_the_same_bytes() {
+    let text = lubricated_deck();
+    let (one, log1) = run("threads-lub-1", &text, 1);
+    assert!(one.lines().count() > 4 * 2000, "four frames of 2,000 beads");
+    let (two, log2) = run("threads-lub-2", &text, 2);
+    assert_same_text(&one, &two, "lubricated pile", "1 thread", "2 threads");
+    // the pressure (the global virial, lubrication included) too
+    let press = |log: &str| -> Vec<String> {
+        log.lines()
+            .filter(|l| {
+                l.split_whitespace().count() == 4 && l.trim_start().starts_with(char::is_numeric)
+            })
+            .map(str::to_string)
+            .collect()
+    };
+    assert_eq!(press(&log1).len(), 4, "{log1}");
+    assert_eq!(press(&log1), press(&log2));
+}
+
 #[test]
 fn skin_changes_rebuilds_not_physics() {
     let (a, la) = run("skin-0.2", &deck(0.2, true), 2);

@@ -224,7 +224,7 @@ pub fn pair_compute(
     }
 
     // pass 2: gather, atom by atom, in list order
-    gather(nl, atoms, torques);
+    gather(nl, atoms, torques, plan.freeze_bit);
 
     // pass 3: virial, in list order
     if virial.wanted() {
@@ -266,13 +266,25 @@ fn hooke_scalar(
 /// where it is `j`, with smaller `k`; then its own range as `i`), from a zero start as the
 /// serial loop after `force_clear`. The slots of open pairs are zero, and adding +0.0 to a sum
 /// that starts at +0.0 changes no bit (the sum is never -0.0).
-fn gather(nl: &NeighList, atoms: &mut Atoms, torques: bool) {
+/// The atoms of `fix freeze` (`freeze_bit`) get zero without the sum: the fix sets their force
+/// and torque to zero at its `post_force`, and nothing before it reads them (the other
+/// `post_force` fixes and lubricate only add; sable does not provide the fix's vector of the
+/// force before zeroing). On the frozen-bead deck of the fluid study half the atoms are walls.
+fn gather(nl: &NeighList, atoms: &mut Atoms, torques: bool, freeze_bit: u32) {
     let slots = &nl.slots;
     let radius = &atoms.radius;
+    let mask = &atoms.mask;
     let n = atoms.len();
     let body = |a0: usize, f: &mut [crate::atoms::V3], t: &mut [crate::atoms::V3]| {
         for (da, fa) in f.iter_mut().enumerate() {
             let a = a0 + da;
+            if mask[a] & freeze_bit != 0 {
+                *fa = Default::default();
+                if torques {
+                    t[da] = Default::default();
+                }
+                continue;
+            }
             let (mut sx, mut sy, mut sz) = (0.0, 0.0, 0.0);
             let (mut tx, mut ty, mut tz) = (0.0, 0.0, 0.0);
             let ra = radius[a];

@@ -522,7 +522,8 @@ pub fn volume_fraction(n: f64, rad: f64, vol: f64) -> f64 {
 
 /// The lubrication forces and torques, added to `atoms.f` and `atoms.torque` (LAMMPS
 /// `PairLubricate::compute`): the isotropic terms of every atom of the style's list, then the
-/// pairs of the list eight at a time ([`crate::pair::lubricate_lanes`]), added in list order.
+/// pairs of the list eight at a time ([`crate::pair::lubricate_lanes`]), added in list order;
+/// on several threads through per-pair slots ([`pairs_parallel`]), with the same bits.
 /// `torques`: the run integrates rotation. `virial`: xx yy zz xy xz yz, global and per atom.
 pub fn compute(
     lp: &LubPlan,
@@ -637,6 +638,23 @@ pub fn compute(
                 }
             }
         };
+    let src = Source {
+        nl,
+        x,
+        v,
+        omega,
+        type_,
+        lp,
+        cut_inner_all,
+    };
+    if crate::threads::split(m, PAR_PAIRS) {
+        pairs_parallel(&src, &ks, m, &consts, flaglog, with_torque, f, torque);
+        if virial.is_some() || vatom.is_some() {
+            tally_parallel(&src, &ks[..m], virial, vatom);
+        }
+        KS.with(|c| *c.borrow_mut() = ks);
+        return;
+    }
     // pass 2: groups of LANES pairs, in batches, then their sums in list order
     const BATCH: usize = 32;
     let mut groups = [Group::default(); BATCH];
@@ -645,46 +663,9 @@ pub fn compute(
     for (bi, batch) in ks.chunks(BATCH * LANES).enumerate() {
         let ng = batch.len() / LANES;
         for (gi, lanes) in batch.chunks_exact(LANES).enumerate() {
-            let g = &mut groups[gi];
-            for (l, &k) in lanes.iter().enumerate() {
-                let k = k as usize;
-                // SAFETY: k < npairs (ks holds list indices), i, j < n and shift < 27 (above)
-                let (i, j, s, xi, xj, vi, vj, wi, wj) = unsafe {
-                    let i = *nl.pi.get_unchecked(k) as usize;
-                    let j = *nl.j.get_unchecked(k) as usize;
-                    let s = *nl
-                        .shift_vec
-                        .get_unchecked(*nl.shift.get_unchecked(k) as usize);
-                    (
-                        i,
-                        j,
-                        s,
-                        x.get_unchecked(i),
-                        x.get_unchecked(j),
-                        v.get_unchecked(i),
-                        v.get_unchecked(j),
-                        omega.get_unchecked(i),
-                        omega.get_unchecked(j),
-                    )
-                };
-                ij[gi * LANES + l] = (i as u32, j as u32);
-                g.del[0][l] = xi.x - (xj.x + s[0]);
-                g.del[1][l] = xi.y - (xj.y + s[1]);
-                g.del[2][l] = xi.z - (xj.z + s[2]);
-                g.dv[0][l] = vi.x - vj.x;
-                g.dv[1][l] = vi.y - vj.y;
-                g.dv[2][l] = vi.z - vj.z;
-                g.ws[0][l] = wi.x + wj.x;
-                g.ws[1][l] = wi.y + wj.y;
-                g.ws[2][l] = wi.z + wj.z;
-                g.dw[0][l] = wi.x - wj.x;
-                g.dw[1][l] = wi.y - wj.y;
-                g.dw[2][l] = wi.z - wj.z;
-                g.cut_inner[l] = match cut_inner_all {
-                    Some(c) => c,
-                    None => lp.cut_inner[lp.pair_index(type_[i], type_[j])],
-                };
-            }
+            let (i, j) = fill(&mut groups[gi], lanes, &src);
+            ij[gi * LANES..(gi + 1) * LANES]
+                .copy_from_slice(&std::array::from_fn::<_, LANES, _>(|l| (i[l], j[l])));
         }
         kernel(&groups[..ng], &consts, flaglog, &mut outs[..ng]);
         // the real pairs of this batch (not the padding)
@@ -749,7 +730,260 @@ pub fn compute(
     KS.with(|c| *c.borrow_mut() = ks);
 }
 
+/// Where [`fill`] reads a pair's data.
+struct Source<'a> {
+    nl: &'a crate::engine::neighbor::NeighList,
+    x: &'a [crate::atoms::V3],
+    v: &'a [crate::atoms::V3],
+    omega: &'a [crate::atoms::V3],
+    type_: &'a [i32],
+    lp: &'a LubPlan,
+    cut_inner_all: Option<f64>,
+}
+
+/// Gathers the pairs `lanes` (list indices) into `g`; returns their i and j.
+#[inline(always)]
+fn fill(
+    g: &mut crate::pair::lubricate_lanes::Group,
+    lanes: &[u32],
+    src: &Source<'_>,
+) -> (
+    [u32; crate::pair::lubricate_lanes::LANES],
+    [u32; crate::pair::lubricate_lanes::LANES],
+) {
+    use crate::pair::lubricate_lanes::LANES;
+    let Source {
+        nl, x, v, omega, ..
+    } = *src;
+    let mut is = [0u32; LANES];
+    let mut js = [0u32; LANES];
+    for (l, &k) in lanes.iter().enumerate().take(LANES) {
+        let k = k as usize;
+        // SAFETY: k < npairs (the lanes hold list indices), i, j < n and shift < 27 (the
+        // list was built for these atoms: checked by compute)
+        let (i, j, s, xi, xj, vi, vj, wi, wj) = unsafe {
+            let i = *nl.pi.get_unchecked(k) as usize;
+            let j = *nl.j.get_unchecked(k) as usize;
+            let s = *nl
+                .shift_vec
+                .get_unchecked(*nl.shift.get_unchecked(k) as usize);
+            (
+                i,
+                j,
+                s,
+                x.get_unchecked(i),
+                x.get_unchecked(j),
+                v.get_unchecked(i),
+                v.get_unchecked(j),
+                omega.get_unchecked(i),
+                omega.get_unchecked(j),
+            )
+        };
+        is[l] = i as u32;
+        js[l] = j as u32;
+        g.del[0][l] = xi.x - (xj.x + s[0]);
+        g.del[1][l] = xi.y - (xj.y + s[1]);
+        g.del[2][l] = xi.z - (xj.z + s[2]);
+        g.dv[0][l] = vi.x - vj.x;
+        g.dv[1][l] = vi.y - vj.y;
+        g.dv[2][l] = vi.z - vj.z;
+        g.ws[0][l] = wi.x + wj.x;
+        g.ws[1][l] = wi.y + wj.y;
+        g.ws[2][l] = wi.z + wj.z;
+        g.dw[0][l] = wi.x - wj.x;
+        g.dw[1][l] = wi.y - wj.y;
+        g.dw[2][l] = wi.z - wj.z;
+        g.cut_inner[l] = match src.cut_inner_all {
+            Some(c) => c,
+            None => src.lp.cut_inner[src.lp.pair_index(src.type_[i], src.type_[j])],
+        };
+    }
+    (is, js)
+}
+
+/// Pairs found inside the cutoff per work item of the threaded path (and the least for
+/// threads to be worth their start).
+const PAR_PAIRS: usize = 1024;
+
+/// The pair terms on several threads, with the same bits as the serial loop of [`compute`]:
+/// the groups are evaluated in parallel chunks into one slot per pair, then each atom adds its
+/// slots in the serial loop's order (as j, the rows before its own in list order, added to
+/// f one by one; then its own row summed from zero and added once, LAMMPS's fxtmp), in
+/// parallel chunks of atoms.
+#[allow(clippy::too_many_arguments)]
+fn pairs_parallel(
+    src: &Source<'_>,
+    ks: &[u32],
+    m: usize,
+    consts: &crate::pair::lubricate_lanes::Consts,
+    flaglog: bool,
+    with_torque: bool,
+    f: &mut [crate::atoms::V3],
+    torque: &mut [crate::atoms::V3],
+) {
+    use crate::pair::lubricate_lanes::{kernel, Group, Out, LANES};
+    use rayon::prelude::*;
+    let nl = src.nl;
+    let mut sc = SLOTS.with(|c| std::mem::take(&mut *c.borrow_mut()));
+    // pair q of the compacted list is lane q % LANES of outs[q / LANES]; slot[k] = q + 1 for a
+    // list pair k inside the cutoff, 0 outside
+    sc.outs.clear();
+    sc.outs.resize(ks.len() / LANES, Out::default());
+    sc.slot.clear();
+    sc.slot.resize(nl.npairs(), 0);
+    for (q, &k) in ks[..m].iter().enumerate() {
+        sc.slot[k as usize] = q as u32 + 1;
+    }
+    let groups_per_item = crate::threads::chunk_len(ks.len() / LANES, PAR_PAIRS / LANES);
+    sc.outs
+        .par_chunks_mut(groups_per_item)
+        .zip(ks.par_chunks(groups_per_item * LANES))
+        .for_each(|(outs, ks)| {
+            const BATCH: usize = 32;
+            let mut groups = [Group::default(); BATCH];
+            for (outs, ks) in outs.chunks_mut(BATCH).zip(ks.chunks(BATCH * LANES)) {
+                for (g, lanes) in groups.iter_mut().zip(ks.chunks_exact(LANES)) {
+                    fill(g, lanes, src);
+                }
+                kernel(&groups[..outs.len()], consts, flaglog, outs);
+            }
+        });
+    let (outs, slot) = (&sc.outs, &sc.slot);
+    let get = |s: u32, what: usize| {
+        let q = s as usize - 1;
+        let o = &outs[q / LANES];
+        let l = q % LANES;
+        let a = match what {
+            0 => &o.f,
+            1 => &o.ti,
+            _ => &o.tj,
+        };
+        [a[0][l], a[1][l], a[2][l]]
+    };
+    let body = |a0: usize, f: &mut [crate::atoms::V3], t: &mut [crate::atoms::V3]| {
+        for (da, fa) in f.iter_mut().enumerate() {
+            let a = a0 + da;
+            let js = &nl.jpairs[nl.jpairs_off[a] as usize..nl.jpairs_off[a + 1] as usize];
+            let row = nl.offsets[a] as usize..nl.offsets[a + 1] as usize;
+            // as j: f[j] += F, torque[j] += tj, pair by pair
+            for &k in js {
+                let s = slot[k as usize];
+                if s != 0 {
+                    let fp = get(s, 0);
+                    fa.x += fp[0];
+                    fa.y += fp[1];
+                    fa.z += fp[2];
+                    if with_torque {
+                        let tj = get(s, 2);
+                        t[da].x += tj[0];
+                        t[da].y += tj[1];
+                        t[da].z += tj[2];
+                    }
+                }
+            }
+            // as i: the row's sums from zero, added once
+            let mut acc = [0.0f64; 6];
+            let mut any = false;
+            for k in row {
+                let s = slot[k];
+                if s != 0 {
+                    any = true;
+                    let fp = get(s, 0);
+                    acc[0] -= fp[0];
+                    acc[1] -= fp[1];
+                    acc[2] -= fp[2];
+                    if with_torque {
+                        let ti = get(s, 1);
+                        acc[3] += ti[0];
+                        acc[4] += ti[1];
+                        acc[5] += ti[2];
+                    }
+                }
+            }
+            if any {
+                fa.x += acc[0];
+                fa.y += acc[1];
+                fa.z += acc[2];
+                if with_torque {
+                    t[da].x += acc[3];
+                    t[da].y += acc[4];
+                    t[da].z += acc[5];
+                }
+            }
+        }
+    };
+    let n = f.len();
+    let chunk = crate::threads::chunk_len(n, 256);
+    if with_torque {
+        f.par_chunks_mut(chunk)
+            .zip(torque.par_chunks_mut(chunk))
+            .enumerate()
+            .for_each(|(c, (f, t))| body(c * chunk, f, t));
+    } else {
+        f.par_chunks_mut(chunk)
+            .enumerate()
+            .for_each(|(c, f)| body(c * chunk, f, &mut []));
+    }
+    SLOTS.with(|c| *c.borrow_mut() = sc);
+}
+
+/// The virial of the threaded path, in list order, from the slots (LAMMPS ev_tally_xyz with
+/// the force on i, -F), as the serial loop sums it.
+fn tally_parallel(
+    src: &Source<'_>,
+    ks: &[u32],
+    mut virial: Option<&mut [f64; 6]>,
+    mut vatom: Option<&mut [[f64; 6]]>,
+) {
+    use crate::pair::lubricate_lanes::LANES;
+    SLOTS.with(|c| {
+        let sc = c.borrow();
+        let nl = src.nl;
+        for (q, &k) in ks.iter().enumerate() {
+            let k = k as usize;
+            let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
+            let sv = nl.shift_vec[nl.shift[k] as usize];
+            let (xi, xj) = (src.x[i], src.x[j]);
+            let del = [
+                xi.x - (xj.x + sv[0]),
+                xi.y - (xj.y + sv[1]),
+                xi.z - (xj.z + sv[2]),
+            ];
+            let o = &sc.outs[q / LANES];
+            let l = q % LANES;
+            let fp = [o.f[0][l], o.f[1][l], o.f[2][l]];
+            let w = [
+                -del[0] * fp[0],
+                -del[1] * fp[1],
+                -del[2] * fp[2],
+                -del[0] * fp[1],
+                -del[0] * fp[2],
+                -del[1] * fp[2],
+            ];
+            if let Some(gv) = virial.as_deref_mut() {
+                for q in 0..6 {
+                    gv[q] += w[q];
+                }
+            }
+            if let Some(va) = vatom.as_deref_mut() {
+                for q in 0..6 {
+                    va[i][q] += 0.5 * w[q];
+                    va[j][q] += 0.5 * w[q];
+                }
+            }
+        }
+    });
+}
+
+/// The slots of [`pairs_parallel`], kept between steps.
+#[derive(Default)]
+struct Slots {
+    outs: Vec<crate::pair::lubricate_lanes::Out>,
+    slot: Vec<u32>,
+}
+
 thread_local! {
+    static SLOTS: std::cell::RefCell<Slots> = std::cell::RefCell::new(Slots::default());
     /// [`compute`]'s list of the pairs inside their cutoff, reused from step to step
     static KS: std::cell::RefCell<Vec<u32>> = const { std::cell::RefCell::new(Vec::new()) };
 }
