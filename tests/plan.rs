@@ -83,3 +83,26 @@ fn fix_nve_leaves_out_torques_with_the_same_results() {
     let (all, _) = run("plan-nve-all", &text, true);
     same(&plan, &all, "fix nve");
 }
+
+#[test]
+fn lubricate_at_zero_viscosity_is_left_out_with_the_same_results() {
+    // mu = 0: every lubrication term is zero (pair terms and FLD drag), so the plan computes
+    // none; the dump (forces and per-atom stress included) must be the same bytes as with the
+    // zeros computed and added (SABLE_PLAN=all). (The deck without lubricate agrees only to
+    // round-off: lubricate's larger cutoff makes the atom sort's bins larger, as LAMMPS's
+    // cutneighmax does, so the atoms and the sums come in another order.)
+    let text = deck(0.5).replace(
+        "pair_style gran/hooke/history 5200 NULL 5.2 NULL 0.5 0\npair_coeff * *\n",
+        "pair_style hybrid/overlay gran/hooke/history 5200 NULL 5.2 NULL 0.5 0 lubricate 0.0 1 1 1.05 1.5\n\
+         pair_coeff * * gran/hooke/history\npair_coeff * * lubricate\n",
+    );
+    assert!(text.contains("lubricate 0.0"));
+    let (plan, out) = run("plan-lub0", &text, false);
+    assert!(
+        out.contains("mu 0, so every lubrication force and torque is zero: not computed"),
+        "{out}"
+    );
+    let (all, out_all) = run("plan-lub0-all", &text, true);
+    assert!(!out_all.contains("not computed, no list"), "{out_all}");
+    same(&plan, &all, "lubricate mu 0");
+}
