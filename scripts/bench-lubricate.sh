@@ -58,7 +58,9 @@ done
 {
     echo "# Lubrication benchmark: $(date -u +%F) on $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"
     echo
-    echo "reference/lammps/lubricate_frozen/in.lubricate_frozen, $NPER period(s) = $((NPER * 8000)) steps, fastest of $REPS; sable $(git -C "$ROOT" rev-parse --short HEAD), LAMMPS 22 Jul 2025"
+    echo "reference/lammps/lubricate_frozen/in.lubricate_frozen, $NPER period(s) = $(python3 -c "print(round($NPER * 8000))") steps, fastest of $REPS; sable $(git -C "$ROOT" rev-parse --short HEAD), LAMMPS 22 Jul 2025"
+    echo
+    echo "Each log's Section table (Pair, Neigh, Modify) is in WORKDIR/CASE/log.lammps."
     echo
     echo "| run | loop time (s) | ms/step |"
     echo "|---|---|---|"
