@@ -6,7 +6,7 @@
 //! as plain loops over eight lanes, which the compiler turns into pairs of 256-bit AVX2
 //! instructions inside [`kernel_avx2`] (chosen at run time) and SSE2 elsewhere; the logarithm
 //! is [`ln`], written so that it vectorizes too. Eight lanes rather than four: two independent
-//! chains per operation keep the units busy (1.55 s against 1.70 s for 2,000 steps).
+//! chains per operation keep the units busy (about 10 % less time per step, docs/lubricate.md).
 //!
 //! The arithmetic is LAMMPS's (`PairLubricate::compute`) with one reciprocal of r where LAMMPS
 //! divides by r nine times, and fused multiply-adds where the compiler chooses them: results
@@ -192,9 +192,9 @@ unsafe fn kernel_avx2(g: &[Group], c: &Consts, flaglog: bool, out: &mut [Out]) {
 }
 
 /// The kernel over a batch of groups (independent: the core overlaps their long operations),
-/// with AVX2 where the processor has it. (AVX-512, one register for the eight lanes, was
-/// slower on a Xeon that has it: 1.67 s against 1.55 s for 2,000 steps of the frozen-bead
-/// deck, the clock slowing down for 512-bit work.)
+/// with AVX2 where the processor has it. (AVX-512, one register for the eight lanes, was not
+/// faster on a Xeon that has it: 1.67 to 1.79 s against 1.43 to 1.71 s for 2,000 steps of the
+/// frozen-bead deck.)
 pub fn kernel(g: &[Group], c: &Consts, flaglog: bool, out: &mut [Out]) {
     #[cfg(target_arch = "x86_64")]
     {
