@@ -704,25 +704,7 @@ pub fn compute(
                 // LAMMPS ev_tally_xyz with the force on i, -F
                 let g = &groups[gi];
                 let del = [g.del[0][l], g.del[1][l], g.del[2][l]];
-                let w = [
-                    -del[0] * fp[0],
-                    -del[1] * fp[1],
-                    -del[2] * fp[2],
-                    -del[0] * fp[1],
-                    -del[0] * fp[2],
-                    -del[1] * fp[2],
-                ];
-                if let Some(gv) = virial.as_deref_mut() {
-                    for q in 0..6 {
-                        gv[q] += w[q];
-                    }
-                }
-                if let Some(va) = vatom.as_deref_mut() {
-                    for q in 0..6 {
-                        va[i][q] += 0.5 * w[q];
-                        va[j][q] += 0.5 * w[q];
-                    }
-                }
+                tally(del, fp, i, j, virial.as_deref_mut(), vatom.as_deref_mut());
             }
         }
     }
@@ -952,27 +934,41 @@ fn tally_parallel(
             let o = &sc.outs[q / LANES];
             let l = q % LANES;
             let fp = [o.f[0][l], o.f[1][l], o.f[2][l]];
-            let w = [
-                -del[0] * fp[0],
-                -del[1] * fp[1],
-                -del[2] * fp[2],
-                -del[0] * fp[1],
-                -del[0] * fp[2],
-                -del[1] * fp[2],
-            ];
-            if let Some(gv) = virial.as_deref_mut() {
-                for q in 0..6 {
-                    gv[q] += w[q];
-                }
-            }
-            if let Some(va) = vatom.as_deref_mut() {
-                for q in 0..6 {
-                    va[i][q] += 0.5 * w[q];
-                    va[j][q] += 0.5 * w[q];
-                }
-            }
+            tally(del, fp, i, j, virial.as_deref_mut(), vatom.as_deref_mut());
         }
     });
+}
+
+/// One pair's virial (LAMMPS ev_tally_xyz with the force on i, -F): xx yy zz xy xz yz into the
+/// global sum and half to each atom.
+#[inline]
+fn tally(
+    del: [f64; 3],
+    fp: [f64; 3],
+    i: usize,
+    j: usize,
+    virial: Option<&mut [f64; 6]>,
+    vatom: Option<&mut [[f64; 6]]>,
+) {
+    let w = [
+        -del[0] * fp[0],
+        -del[1] * fp[1],
+        -del[2] * fp[2],
+        -del[0] * fp[1],
+        -del[0] * fp[2],
+        -del[1] * fp[2],
+    ];
+    if let Some(gv) = virial {
+        for q in 0..6 {
+            gv[q] += w[q];
+        }
+    }
+    if let Some(va) = vatom {
+        for q in 0..6 {
+            va[i][q] += 0.5 * w[q];
+            va[j][q] += 0.5 * w[q];
+        }
+    }
 }
 
 /// The slots of [`pairs_parallel`], kept between steps.
