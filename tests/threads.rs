@@ -84,18 +84,13 @@ fn one_two_and_four_threads_give_the_same_bytes() {
 /// on threads once more than 1,024 of them are inside the cutoff (here about 9,000), with the
 /// per-atom stress and the pressure read, so that both virial paths run too.
 fn lubricated_deck() -> String {
-    "units si\natom_style sphere\nboundary p p fm\nnewton off\ncomm_modify vel yes\n\
-     read_data pile.data\nneighbor 0.2 bin\nneigh_modify delay 0\n\
-     pair_style hybrid/overlay gran/hooke/history 5200 NULL 5.2 NULL 0.5 0 lubricate 1.0 1 1 1.05 1.5\n\
-     pair_coeff * * gran/hooke/history\npair_coeff * * lubricate\n\
-     timestep 0.001\nfix 1 all nve/sphere\nfix 2 all gravity 1 vector 0 0 -1\n\
-     fix zlower all wall/gran 5200 NULL 5.2 NULL 0.5 0 zplane 0.0 2000.0 wiggle z 0.3 0.5\n\
-     compute s all stress/atom NULL virial\n\
-     thermo_style custom step atoms ke press\nthermo 100\n\
-     thermo_modify norm no format float %.17g\n\
-     dump d all custom 100 d.dump id x y z vx vy vz omegax omegay omegaz fx fy fz c_s[1] c_s[6]\n\
-     dump_modify d sort id format float %.17g\nrun 300\n"
-        .to_string()
+    let text = deck(0.2, true).replace(
+        "pair_style gran/hooke/history 5200 NULL 5.2 NULL 0.5 0\npair_coeff * *\n",
+        "pair_style hybrid/overlay gran/hooke/history 5200 NULL 5.2 NULL 0.5 0 lubricate 1.0 1 1 1.05 1.5\n\
+         pair_coeff * * gran/hooke/history\npair_coeff * * lubricate\n",
+    );
+    assert!(text.contains("lubricate 1.0"));
+    text
 }
 
 #[test]
