@@ -34,6 +34,8 @@ pub struct Diag {
     pub help: Option<String>,
     /// The timestep for errors raised while running.
     pub step: Option<i64>,
+    /// The `include` commands that led to the file of `origin`, innermost first.
+    pub included_from: Vec<Origin>,
 }
 
 pub type Result<T, E = Diag> = std::result::Result<T, E>;
@@ -47,6 +49,7 @@ impl Diag {
             message: message.into(),
             help: None,
             step: None,
+            included_from: Vec::new(),
         }
     }
     pub fn word(mut self, w: impl Into<String>) -> Diag {
@@ -91,6 +94,10 @@ impl fmt::Display for Diag {
         write!(f, "{}", self.message)?;
         if let Some(h) = &self.help {
             write!(f, " ({h})")?;
+        }
+        // the include chain, innermost first, as compilers print it
+        for o in &self.included_from {
+            write!(f, "\n  included from {o}: include")?;
         }
         Ok(())
     }

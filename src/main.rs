@@ -197,6 +197,11 @@ fn main() -> ExitCode {
     }
     sable::io::dump::close_all(&mut sim);
     match result {
+        Ok(()) if sim.control.quit.is_some() => {
+            // LAMMPS `quit N` ends at once with status N, without the wall-time line
+            sim.out.flush();
+            ExitCode::from(sim.control.quit.unwrap_or(0).clamp(0, 255) as u8)
+        }
         Ok(()) => {
             let t = sim.started.elapsed().as_secs();
             sim.out.line(&format!(

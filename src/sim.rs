@@ -114,6 +114,8 @@ pub struct Sim {
     pub vatom: Option<Vec<[f64; 6]>>,
     /// per-atom fix data read from a restart file, waiting for its fix
     pub pending: crate::io::restart::Pending,
+    /// the input reader's state: jumps, labels, `next`, `quit`
+    pub control: crate::input::Control,
 }
 
 impl Sim {
@@ -170,6 +172,7 @@ impl Sim {
             check_mode: false,
             check_bead: None,
             vatom: None,
+            control: Default::default(),
         };
         s.add_default_computes();
         s

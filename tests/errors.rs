@@ -1,7 +1,8 @@
 //! Every deck in `tests/bad/` is wrong in one place. The line right under the faulty line starts
 //! with `#^ ` and holds a piece of the expected message (a trailing `&`, which a deck testing
 //! continuation at the end of the file needs, is not part of it). Each deck is run through the
-//! `sable` binary in a fresh folder, with the `data.*` files it names; the run must fail without
+//! `sable` binary in a fresh folder, with the other files of tests/bad it names (data files,
+//! included files); the run must fail without
 //! a panic and report `ERROR:`, `DECK:LINE:` of the faulty line and the expected text.
 
 use std::path::{Path, PathBuf};
@@ -35,10 +36,10 @@ fn expectation(deck: &str) -> Result<Expect, String> {
     }
 }
 
-/// The `data.*` files of `dir` that the deck names.
+/// The files of `dir` that the deck names (data files, included files), other than decks.
 fn data_files(deck: &str, dir: &Path) -> Vec<PathBuf> {
     deck.split_whitespace()
-        .filter(|w| w.starts_with("data."))
+        .filter(|w| !w.ends_with(".in") && !w.contains('/'))
         .map(|w| dir.join(w))
         .filter(|p| p.is_file())
         .collect()

@@ -76,7 +76,13 @@ pub fn print(sim: &mut Sim, a: &Args) -> Result<()> {
 pub fn include(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 1, "FILE")?;
     let f = a.word(0, "a file name")?.to_string();
-    crate::input::run_file(sim, &f)
+    // an error inside the included file names its own file and line, then this include
+    crate::input::run_file(sim, &f).map_err(|mut e| {
+        if e.origin.is_some() {
+            e.included_from.push(a.origin.clone());
+        }
+        e
+    })
 }
 
 pub fn echo(sim: &mut Sim, a: &Args) -> Result<()> {
@@ -182,4 +188,245 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
         return crate::tools::check::report_run(sim, &spec);
     }
     crate::engine::verlet::run(sim, &spec)
+}
+
+/// `label ID`: a place `jump FILE ID` can go to. Reached in the normal flow, it does nothing
+/// (the search of a jump for its label is done by the reader, [`crate::input::run_source`]).
+pub fn label(_sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(1, 1, "ID")?;
+    Ok(())
+}
+
+/// `jump FILE [LABEL]` (doc `jump.rst`): go on reading at the start of FILE (`SELF`: the file
+/// being read), or at `label LABEL` in it. Skipped once after a `next` ran out of values.
+pub fn jump(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(1, 2, "FILE [LABEL]")?;
+    if sim.control.jump_skip {
+        sim.control.jump_skip = false;
+        return Ok(());
+    }
+    let target = match a.word(0, "SELF or a file name")? {
+        "SELF" => crate::input::Target::SelfFile,
+        f => {
+            if !std::path::Path::new(f).is_file() {
+                return Err(Diag::new("cannot open this input file: it does not exist")
+                    .word(f)
+                    .help("SELF jumps within the file being read"));
+            }
+            crate::input::Target::File(f.to_string())
+        }
+    };
+    crate::input::Control::check_progress(sim, a.origin)?;
+    if let Some(l) = a.get(1) {
+        sim.control.label = Some((l.to_string(), a.origin.clone()));
+    }
+    sim.control.pending_jump = Some(target);
+    Ok(())
+}
+
+/// `next V1 V2 ...` (doc `next.rst`): each variable to its next value; when one has none
+/// left, it is deleted and the next `jump` is skipped.
+pub fn next(sim: &mut Sim, a: &Args) -> Result<()> {
+    if a.is_empty() {
+        return Err(Diag::new(
+            "next needs the names of the variables to move on",
+        ));
+    }
+    let names: Vec<&str> = a.w.iter().map(|w| w.text.as_str()).collect();
+    let mut notes = Vec::new();
+    let done = sim.vars.next(&names, &mut notes)?;
+    for n in notes {
+        sim.out.line(&n);
+    }
+    if done {
+        sim.control.jump_skip = true;
+    }
+    Ok(())
+}
+
+/// `if BOOLEAN then CMD... [elif BOOLEAN CMD...]... [else CMD...]` (doc `if.rst`, LAMMPS
+/// `Input::ifthenelse`): the Boolean is substituted (it is quoted, so the line's
+/// substitution left it alone) and evaluated; the commands of the first true branch run one
+/// after the other, each substituted when it runs.
+pub fn if_then(sim: &mut Sim, a: &Args) -> Result<()> {
+    if a.len() < 3 {
+        return Err(Diag::new(
+            "if needs a Boolean, then, and at least one command: if \"BOOLEAN\" then \"CMD\" ...",
+        ));
+    }
+    if a.get(1) != Some("then") {
+        return Err(Diag::new("expected 'then' after the Boolean").word(a.w[1].text.clone()));
+    }
+    let words: Vec<&str> = a.w.iter().map(|w| w.text.as_str()).collect();
+    // (LAMMPS compares the words with their quotes removed: a quoted "else" is the keyword)
+    let is_kw = |k: usize| words[k] == "elif" || words[k] == "else";
+    // the branches: (condition, first command, one past the last)
+    let mut k = 2;
+    let mut cond: Option<&str> = Some(words[0]);
+    loop {
+        let first = k;
+        while k < words.len() && !is_kw(k) {
+            k += 1;
+        }
+        if first == k {
+            return Err(Diag::new("a branch of this if has no command").word(
+                words
+                    .get(k)
+                    .map(|s| s.to_string())
+                    .unwrap_or_else(|| words[k - 1].to_string()),
+            ));
+        }
+        let take = match cond {
+            None => true,
+            Some(b) => {
+                let text = substitute_all(sim, b)?;
+                crate::input::boolean::evaluate(&text).map_err(|m| Diag::new(m).word(text))? != 0.0
+            }
+        };
+        if take {
+            return run_commands(sim, a, &words[first..k]);
+        }
+        if k == words.len() {
+            return Ok(());
+        }
+        if words[k] == "elif" {
+            let b = words
+                .get(k + 1)
+                .ok_or_else(|| Diag::new("elif needs a Boolean and commands").word("elif"))?;
+            cond = Some(b);
+            k += 2;
+        } else {
+            cond = None;
+            k += 1;
+        }
+    }
+}
+
+/// The commands of a taken `if` branch, as LAMMPS `Input::one` runs them: each echoed,
+/// substituted and executed; while a `jump` among them looks for its label, only `label`
+/// commands are looked at.
+fn run_commands(sim: &mut Sim, a: &Args, cmds: &[&str]) -> Result<()> {
+    for c in cmds {
+        if sim.control.quit.is_some() {
+            break;
+        }
+        let l = lexer::LogicalLine {
+            origin: a.origin.clone(),
+            text: c.to_string(),
+            swallowed_line: None,
+        };
+        if sim.control.label.is_some() {
+            crate::input::seek_label(sim, &l)?;
+            continue;
+        }
+        crate::input::execute_line(sim, &l)?;
+    }
+    Ok(())
+}
+
+/// `quit [STATUS]`: stop reading input; sable exits with STATUS (0).
+pub fn quit(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(0, 1, "[STATUS]")?;
+    let status = match a.get(0) {
+        None => 0,
+        Some(_) => a.int_min(0, 0, "the exit status")? as i32,
+    };
+    sim.control.quit = Some(status);
+    Ok(())
+}
+
+/// `clear` (LAMMPS `Input::clear`): everything is deleted (box, atoms, styles, fixes,
+/// computes, dumps, groups, regions, the step count) except the variables, the reader's
+/// state, the log and echo settings and the command-line settings.
+pub fn clear(sim: &mut Sim, a: &Args) -> Result<()> {
+    a.count(0, 0, "nothing")?;
+    crate::io::dump::close_all(sim);
+    let out = std::mem::take(&mut sim.out);
+    let mut fresh = Sim::new(out);
+    std::mem::swap(&mut fresh.vars, &mut sim.vars);
+    std::mem::swap(&mut fresh.control, &mut sim.control);
+    std::mem::swap(&mut fresh.notes_done, &mut sim.notes_done);
+    fresh.started = sim.started;
+    fresh.nthreads = sim.nthreads;
+    fresh.max_run_steps = sim.max_run_steps;
+    fresh.check_mode = sim.check_mode;
+    fresh.create_dirs = sim.create_dirs;
+    *sim = fresh;
+    Ok(())
+}
+
+/// `shell CMD ARGS` (doc `shell.rst`): the file-system commands LAMMPS runs itself (cd,
+/// mkdir, rm, rmdir, mv, putenv). A failure is a warning, as in LAMMPS. sable runs no other
+/// program: LAMMPS would hand anything else to the system shell.
+pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
+    let cmd = a.word(0, "a shell command (cd, mkdir, rm, rmdir, mv, putenv)")?;
+    let args: Vec<&str> = a.w[1..].iter().map(|w| w.text.as_str()).collect();
+    let need = |n: usize, what: &str| -> Result<()> {
+        if args.len() < n {
+            Err(Diag::new(format!("shell {cmd} needs {what}")).word(cmd))
+        } else {
+            Ok(())
+        }
+    };
+    let mut failures = Vec::new();
+    match cmd {
+        "cd" => {
+            a.count(2, 2, "cd DIR")?;
+            if let Err(e) = std::env::set_current_dir(args[0]) {
+                failures.push((args[0].to_string(), e));
+            }
+        }
+        "mkdir" => {
+            need(1, "at least one folder")?;
+            for d in &args {
+                if let Err(e) = std::fs::create_dir_all(d) {
+                    failures.push((d.to_string(), e));
+                }
+            }
+        }
+        "rm" => {
+            need(1, "at least one file")?;
+            for f in &args {
+                if let Err(e) = std::fs::remove_file(f) {
+                    failures.push((f.to_string(), e));
+                }
+            }
+        }
+        "rmdir" => {
+            need(1, "at least one folder")?;
+            for d in &args {
+                if let Err(e) = std::fs::remove_dir(d) {
+                    failures.push((d.to_string(), e));
+                }
+            }
+        }
+        "mv" => {
+            a.count(3, 3, "mv OLD NEW")?;
+            if let Err(e) = std::fs::rename(args[0], args[1]) {
+                failures.push((args[0].to_string(), e));
+            }
+        }
+        "putenv" => {
+            need(1, "at least one NAME=VALUE")?;
+            for kv in &args {
+                let (k, v) = kv.split_once('=').unwrap_or((kv, ""));
+                if k.is_empty() || k.contains('\0') || v.contains('\0') {
+                    return Err(Diag::new("expected NAME=VALUE").word(*kv));
+                }
+                // SAFETY: sable's threads are rayon workers, which do not read the environment
+                // while input commands run
+                unsafe { std::env::set_var(k, v) };
+            }
+        }
+        other => {
+            return Err(Diag::new(
+                "sable runs no other program: shell takes cd, mkdir, rm, rmdir, mv or putenv",
+            )
+            .word(other))
+        }
+    }
+    for (what, e) in failures {
+        sim.warn(&format!("shell {cmd} {what} failed: {e}"));
+    }
+    Ok(())
 }

@@ -318,16 +318,10 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "variable",
                 control::variable,
                 false,
-                Partial("index equal string delete"),
+                Partial("all but atom, atomfile, vector, python"),
                 "variables"
             ),
-            cmd!(
-                "print",
-                control::print,
-                false,
-                Partial("screen, file, append"),
-                "print text"
-            ),
+            cmd!("print", control::print, false, Done, "print text"),
             cmd!(
                 "include",
                 control::include,
@@ -336,6 +330,49 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "read another input file"
             ),
             cmd!("echo", control::echo, false, Done, "echo commands"),
+            cmd!(
+                "label",
+                control::label,
+                false,
+                Done,
+                "a place a jump can go to"
+            ),
+            cmd!(
+                "jump",
+                control::jump,
+                false,
+                Done,
+                "read on from a label, or another file (SELF: this one)"
+            ),
+            cmd!(
+                "next",
+                control::next,
+                false,
+                Done,
+                "next value of index, loop, universe, uloop, file variables"
+            ),
+            cmd!(
+                "if",
+                control::if_then,
+                false,
+                Done,
+                "if BOOLEAN then CMDS [elif BOOLEAN CMDS ...] [else CMDS]"
+            ),
+            cmd!("quit", control::quit, false, Done, "stop reading input"),
+            cmd!(
+                "clear",
+                control::clear,
+                false,
+                Done,
+                "delete the simulation; keep variables"
+            ),
+            cmd!(
+                "shell",
+                control::shell,
+                false,
+                Partial("cd, mkdir, rm, rmdir, mv, putenv; no other program"),
+                "file-system commands"
+            ),
             cmd!("log", control::log, false, Done, "switch the log file"),
             cmd!(
                 "run",
@@ -361,7 +398,6 @@ pub const NOT_YET: &[&str] = &[
     "bond_style",
     "bond_write",
     "change_box",
-    "clear",
     "comm_style",
     "create_bonds",
     "delete_atoms",
@@ -377,15 +413,12 @@ pub const NOT_YET: &[&str] = &[
     "geturl",
     "group2ndx",
     "hyper",
-    "if",
     "improper_coeff",
     "improper_style",
     "info",
-    "jump",
     "kim",
     "kspace_modify",
     "kspace_style",
-    "label",
     "labelmap",
     "mdi",
     "min_modify",
@@ -395,7 +428,6 @@ pub const NOT_YET: &[&str] = &[
     "ndx2group",
     "neb",
     "neb/spin",
-    "next",
     "pair_modify",
     "pair_write",
     "partition",
@@ -403,7 +435,6 @@ pub const NOT_YET: &[&str] = &[
     "prd",
     "processors",
     "python",
-    "quit",
     "read_dump",
     "region2vmd",
     "replicate",
@@ -413,7 +444,6 @@ pub const NOT_YET: &[&str] = &[
     "reset_ids",
     "reset_mol_ids",
     "run_style",
-    "shell",
     "special_bonds",
     "suffix",
     "tad",
@@ -460,5 +490,8 @@ pub fn execute(sim: &mut Sim, origin: &Origin, words: &[Word]) -> Result<()> {
         origin,
     };
     sim.current = Some((origin.clone(), name.to_string()));
+    if !crate::input::CONTROL_COMMANDS.contains(&name) {
+        sim.control.activity += 1;
+    }
     (spec.handler)(sim, &args).map_err(|e| e.in_command(origin, name))
 }

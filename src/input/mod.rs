@@ -1,45 +1,152 @@
 //! Reading and executing decks: the lexical rules in [`lexer`], variables in [`variables`],
-//! formulas in [`expr`].
+//! formulas in [`expr`], and the reader that `jump`, `label`, `next`, `if`, `include` and
+//! `quit` steer ([`Control`], LAMMPS `Input::file`).
 
+pub mod boolean;
 pub mod expr;
 pub mod lexer;
 pub mod variables;
 
-use crate::error::{Diag, Result};
+use crate::error::{Diag, Origin, Result};
 use crate::sim::Sim;
 use lexer::{DollarRef, LogicalLine};
+use std::collections::HashMap;
 use std::sync::Arc;
 
 /// How deep `include` may nest (a file that includes itself would otherwise overflow the stack).
 const MAX_INCLUDE_DEPTH: usize = 64;
 
-thread_local! {
-    static DEPTH: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+/// Commands that only steer the input or print: a loop made of them alone, coming back to the
+/// same `jump` with every variable as it was, can never end ([`Control::check_progress`]).
+pub const CONTROL_COMMANDS: &[&str] = &[
+    "variable", "next", "jump", "label", "if", "print", "echo", "log", "include", "shell",
+];
+
+/// Where a `jump` goes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Target {
+    /// `jump SELF`: the start of the file being read
+    SelfFile,
+    /// `jump FILE`: another file, read in place of the current one (as LAMMPS)
+    File(String),
+}
+
+/// The reader's state between commands (LAMMPS `Input`: `label_active`, `labelstr`,
+/// `jump_skip`, `ifthenelse_flag`).
+#[derive(Debug, Default)]
+pub struct Control {
+    /// `jump ... LABEL` is looking for `label LABEL`: commands are skipped, without `$`
+    /// substitution, until it is found (the jump's origin is kept for the error when it is not)
+    pub label: Option<(String, Origin)>,
+    /// `next` ran out of values: the next `jump` is skipped, which ends the loop
+    pub jump_skip: bool,
+    /// a `jump` executed by the current line (inside an `if` too): applied once the line is done
+    pub pending_jump: Option<Target>,
+    /// `quit`: no more commands are read; the exit status
+    pub quit: Option<i32>,
+    /// `include` depth
+    pub depth: usize,
+    /// how many commands other than [`CONTROL_COMMANDS`] have run
+    pub activity: u64,
+    /// the state at the last execution of each `jump` (by its file and line)
+    pub seen: HashMap<(Arc<str>, usize), u64>,
+}
+
+impl Control {
+    /// A `jump` is about to loop back: if the state (every variable, the step, the atoms, the
+    /// count of commands that did something) is the one of this jump's previous execution, the
+    /// loop between them has changed nothing and will repeat for ever.
+    pub fn check_progress(sim: &mut Sim, origin: &Origin) -> Result<()> {
+        use std::hash::Hasher;
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        sim.vars.fingerprint(&mut h);
+        h.write_i64(sim.step);
+        h.write_usize(sim.atoms.len());
+        h.write_u64(sim.control.activity);
+        let fp = h.finish();
+        let key = (origin.file.clone(), origin.line);
+        if sim.control.seen.insert(key, fp) == Some(fp) {
+            return Err(Diag::new(
+                "this jump comes back with nothing changed since it last ran (no variable moved on, no command did anything): the loop would never end",
+            )
+            .help("a loop needs 'next' on its index or loop variable before the jump"));
+        }
+        Ok(())
+    }
 }
 
 /// Run every command of a file (`-in FILE`, `include FILE`).
 pub fn run_file(sim: &mut Sim, path: &str) -> Result<()> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Diag::new(format!("cannot read the input file: {e}")).word(path))?;
-    let depth = DEPTH.get();
-    if depth >= MAX_INCLUDE_DEPTH {
+    let text = read_deck(path)?;
+    if sim.control.depth >= MAX_INCLUDE_DEPTH {
         return Err(Diag::new(format!(
             "input files nested more than {MAX_INCLUDE_DEPTH} deep: does this file include itself?"
         ))
         .word(path));
     }
-    DEPTH.set(depth + 1);
+    sim.control.depth += 1;
     let r = run_source(sim, path, &text);
-    DEPTH.set(depth);
+    sim.control.depth -= 1;
     r
 }
 
-/// Run every command of a deck given as text, named `name` in messages.
+fn read_deck(path: &str) -> Result<String> {
+    std::fs::read_to_string(path)
+        .map_err(|e| Diag::new(format!("cannot read the input file: {e}")).word(path))
+}
+
+/// Run every command of a deck given as text, named `name` in messages. The file is read as
+/// LAMMPS reads it: line after line, `jump` moving the reading point (or replacing the file),
+/// `label` ending the search of a `jump` for it.
 pub fn run_source(sim: &mut Sim, name: &str, text: &str) -> Result<()> {
-    let file: Arc<str> = Arc::from(name);
-    let lines = lexer::logical_lines(&file, text)?;
-    for l in &lines {
+    let mut file: Arc<str> = Arc::from(name);
+    let mut lines = lexer::logical_lines(&file, text)?;
+    let mut pos = 0;
+    loop {
+        if sim.control.quit.is_some() {
+            return Ok(());
+        }
+        let Some(l) = lines.get(pos) else {
+            if let Some((label, origin)) = sim.control.label.take() {
+                return Err(Diag::new(format!(
+                    "label {label} was not found in {file} (a jump looks for its label from the start of the file to its end)"
+                ))
+                .word(label)
+                .in_command(&origin, "jump"));
+            }
+            return Ok(());
+        };
+        pos += 1;
+        if sim.control.label.is_some() {
+            seek_label(sim, l)?;
+            continue;
+        }
         execute_line(sim, l)?;
+        if let Some(t) = sim.control.pending_jump.take() {
+            if let Target::File(path) = t {
+                let text = read_deck(&path).map_err(|d| d.in_command(&l.origin, "jump"))?;
+                file = Arc::from(path.as_str());
+                lines = lexer::logical_lines(&file, &text)?;
+            }
+            pos = 0;
+        }
+    }
+}
+
+/// While a `jump` looks for its label: is this line `label LABEL`? (LAMMPS parses skipped
+/// lines without substituting variables, which may not be defined yet.)
+pub(crate) fn seek_label(sim: &mut Sim, l: &LogicalLine) -> Result<()> {
+    let text = lexer::strip_comment(&l.text);
+    let ctx = |d: Diag| Diag {
+        origin: Some(l.origin.clone()),
+        ..d
+    };
+    let words = lexer::split_words(text).map_err(ctx)?;
+    if words.first().is_some_and(|w| w.text == "label") {
+        let found = words.get(1).map(|w| w.text.as_str());
+        if sim.control.label.as_ref().map(|(s, _)| s.as_str()) == found {
+            sim.control.label = None;
+        }
     }
     Ok(())
 }

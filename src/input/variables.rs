@@ -1,5 +1,9 @@
-//! `variable`: named values and formulas (doc `variable.rst`), and how `$x`, `${name}` and
-//! `$(expr)` are substituted (doc `Commands_parse.rst` rule 3).
+//! `variable`: named values and formulas (doc `variable.rst`, LAMMPS `Variable::set`,
+//! `Variable::next`, `Variable::retrieve`), and how `$x`, `${name}` and `$(expr)` are substituted
+//! (doc `Commands_parse.rst` rule 3).
+//!
+//! sable runs one partition, as LAMMPS without `-partition`: a `world` variable takes exactly
+//! one value, `universe` and `uloop` step through their values as `index` and `loop` do.
 
 use super::expr::{self, Expr, ExprContext};
 use crate::error::{Diag, Result};
@@ -8,20 +12,76 @@ use indexmap::IndexMap;
 
 #[derive(Clone, Debug)]
 pub enum Var {
-    /// `index`: a list of strings, the current one at `which`
-    Index { values: Vec<String>, which: usize },
+    /// `index` (and `universe`, one partition): a list of strings, the current one at `which`
+    Index {
+        values: Vec<String>,
+        which: usize,
+        universe: bool,
+    },
+    /// `loop N1 N2 [pad]` (and `uloop N [pad]`): the value is `which + 1`, up to `last`;
+    /// `pad` is the width of `last` in digits, or 0
+    Loop {
+        which: i64,
+        last: i64,
+        pad: usize,
+        universe: bool,
+    },
+    /// `world`: one value per partition, so one value here
+    World(String),
     /// `string`
     Str(String),
+    /// `getenv NAME`: the environment variable, read at each use ("" when it is not set)
+    Getenv(String),
+    /// `file PATH`: the file's values (the first word of each line that is not blank or a
+    /// comment), the current one at `which`
+    File {
+        path: String,
+        values: Vec<String>,
+        which: usize,
+    },
+    /// `format NAME FMT`: the equal-style variable NAME printed with the C format FMT
+    Format { var: String, fmt: String },
     /// `equal`: a formula evaluated when used
     Equal { text: String, expr: Expr },
+    /// `internal` and `timer`: a number (`timer`: the wall-clock time when it was set)
+    Internal { value: f64, timer: bool },
 }
 
 impl Var {
     pub fn style(&self) -> &'static str {
         match self {
-            Var::Index { .. } => "index",
+            Var::Index {
+                universe: false, ..
+            } => "index",
+            Var::Index { universe: true, .. } => "universe",
+            Var::Loop {
+                universe: false, ..
+            } => "loop",
+            Var::Loop { universe: true, .. } => "uloop",
+            Var::World(_) => "world",
             Var::Str(_) => "string",
+            Var::Getenv(_) => "getenv",
+            Var::File { .. } => "file",
+            Var::Format { .. } => "format",
             Var::Equal { .. } => "equal",
+            Var::Internal { timer: false, .. } => "internal",
+            Var::Internal { timer: true, .. } => "timer",
+        }
+    }
+
+    /// The state that `next` and redefinition change, for the never-ending-loop check of
+    /// `jump` ([`crate::input::Control`]).
+    fn fingerprint(&self, h: &mut impl std::hash::Hasher) {
+        use std::hash::Hash;
+        self.style().hash(h);
+        match self {
+            Var::Index { values, which, .. } => (values, which).hash(h),
+            Var::Loop { which, last, .. } => (which, last).hash(h),
+            Var::World(s) | Var::Str(s) | Var::Getenv(s) => s.hash(h),
+            Var::File { path, which, .. } => (path, which).hash(h),
+            Var::Format { var, fmt } => (var, fmt).hash(h),
+            Var::Equal { text, .. } => text.hash(h),
+            Var::Internal { value, .. } => value.to_bits().hash(h),
         }
     }
 }
@@ -32,9 +92,12 @@ pub struct Variables {
 }
 
 /// Styles LAMMPS has that sable does not implement yet.
-pub const NOT_YET: &[&str] = &[
-    "loop", "world", "universe", "uloop", "getenv", "file", "atomfile", "format", "atom", "vector",
-    "python", "timer", "internal",
+pub const NOT_YET: &[&str] = &["atomfile", "atom", "vector", "python"];
+
+/// Every style of the `variable` command, as sable lists them.
+pub const STYLES: &[&str] = &[
+    "index", "loop", "world", "universe", "uloop", "string", "getenv", "file", "format", "equal",
+    "internal", "timer", "delete",
 ];
 
 fn check_name(name: &str) -> Result<()> {
@@ -46,27 +109,76 @@ fn check_name(name: &str) -> Result<()> {
     Ok(())
 }
 
+/// An integer argument of `loop`/`uloop`.
+fn loop_int(w: &str) -> Result<i64> {
+    w.parse::<i64>()
+        .map_err(|_| Diag::new("expected an integer (the loop bound)").word(w))
+}
+
+/// The values of a `file` variable: each line with its comment (`#` to the end of the line)
+/// removed and its ends trimmed, blank lines skipped (LAMMPS `VarReader::read_scalar`: a line
+/// `two words` is the one value "two words").
+fn file_values(path: &str) -> Result<Vec<String>> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        Diag::new(format!(
+            "cannot open the file of a file-style variable: {e}"
+        ))
+        .word(path)
+    })?;
+    Ok(text
+        .lines()
+        .map(|l| l.split('#').next().unwrap_or("").trim())
+        .filter(|l| !l.is_empty())
+        .map(str::to_string)
+        .collect())
+}
+
 impl Variables {
     /// `-var NAME v1 v2 ...` from the command line: an index variable defined before the deck,
     /// which the deck's own `variable NAME index ...` then does not override (as LAMMPS).
     pub fn set_index(&mut self, name: &str, values: Vec<String>) -> Result<()> {
         check_name(name)?;
-        self.map
-            .insert(name.to_string(), Var::Index { values, which: 0 });
+        self.map.insert(
+            name.to_string(),
+            Var::Index {
+                values,
+                which: 0,
+                universe: false,
+            },
+        );
         Ok(())
     }
 
-    /// `variable NAME style args...`
+    /// A hash of every variable's name, style and state.
+    pub fn fingerprint(&self, h: &mut impl std::hash::Hasher) {
+        use std::hash::Hash;
+        for (k, v) in &self.map {
+            k.hash(h);
+            v.fingerprint(h);
+        }
+    }
+
+    /// `variable NAME style args...`, with LAMMPS's rules for a name that exists: `index`,
+    /// `loop`, `world`, `universe`, `uloop` and `file` leave it as it is (so that `-var` and
+    /// the first pass of a loop win); the other styles replace a variable of their own style
+    /// and refuse one of another style.
     pub fn define(&mut self, name: &str, style: &str, args: &[String]) -> Result<()> {
         check_name(name)?;
         if style == "delete" {
-            self.map
-                .shift_remove(name)
-                .ok_or_else(|| Diag::new("no variable with this name").word(name))?;
+            if !args.is_empty() {
+                return Err(Diag::new("variable NAME delete takes nothing more").word(&args[0]));
+            }
+            // LAMMPS: deleting a variable that does not exist is not an error
+            self.map.shift_remove(name);
+            return Ok(());
+        }
+        let keep_existing = ["index", "loop", "world", "universe", "uloop", "file"];
+        if keep_existing.contains(&style) && self.map.contains_key(name) {
             return Ok(());
         }
         if let Some(old) = self.map.get(name) {
-            if old.style() != style {
+            let same = old.style() == style;
+            if !same {
                 return Err(Diag::new(format!(
                     "variable {name} exists with style {}: it cannot be redefined with style {style} (delete it first)",
                     old.style()
@@ -74,24 +186,123 @@ impl Variables {
                 .word(style));
             }
         }
-        match style {
-            "index" => {
+        let one = |what: &str| -> Result<&String> {
+            match args {
+                [a] => Ok(a),
+                [] => Err(Diag::new(format!("variable {style} needs {what}"))),
+                [_, extra, ..] => Err(Diag::new(format!(
+                    "variable {style} takes one value, {what} (quote it if it has spaces)"
+                ))
+                .word(extra)),
+            }
+        };
+        let var = match style {
+            "index" | "universe" => {
                 if args.is_empty() {
-                    return Err(Diag::new("variable index needs at least one value"));
+                    return Err(Diag::new(format!("variable {style} needs at least one value")));
                 }
-                // an index variable that exists (e.g. from -var) is left alone
-                self.map.entry(name.to_string()).or_insert(Var::Index {
+                Var::Index {
                     values: args.to_vec(),
                     which: 0,
-                });
-            }
-            "string" => {
-                if args.len() != 1 {
-                    return Err(Diag::new(
-                        "variable string takes one value (quote it if it has spaces)",
-                    ));
+                    universe: style == "universe",
                 }
-                self.map.insert(name.to_string(), Var::Str(args[0].clone()));
+            }
+            "loop" | "uloop" => {
+                let pad_at = args.iter().position(|a| a == "pad");
+                let nums = &args[..pad_at.unwrap_or(args.len())];
+                if let Some(p) = pad_at {
+                    if p + 1 != args.len() {
+                        return Err(Diag::new("pad comes last").word(&args[p + 1]));
+                    }
+                }
+                let max = if style == "loop" { 2 } else { 1 };
+                let (first, last) = match nums {
+                    [n] => (1, loop_int(n)?),
+                    [a, b] if max == 2 => (loop_int(a)?, loop_int(b)?),
+                    [] => {
+                        return Err(Diag::new(format!(
+                            "variable {style} needs the number of values: {style} N{} [pad]",
+                            if max == 2 { " or loop N1 N2" } else { "" }
+                        )))
+                    }
+                    _ => {
+                        return Err(Diag::new(format!(
+                            "too many values: expected {style} N{} [pad]",
+                            if max == 2 { " or loop N1 N2" } else { "" }
+                        ))
+                        .word(&nums[max]))
+                    }
+                };
+                if nums.len() == 1 && last <= 0 {
+                    return Err(Diag::new("expected a loop count of 1 or more").word(&nums[0]));
+                }
+                if first > last || last < 0 {
+                    return Err(Diag::new(format!(
+                        "the first value {first} is above the last {last}: expected N1 <= N2"
+                    ))
+                    .word(&nums[0]));
+                }
+                Var::Loop {
+                    which: first - 1,
+                    last,
+                    pad: if pad_at.is_some() {
+                        last.to_string().len()
+                    } else {
+                        0
+                    },
+                    universe: style == "uloop",
+                }
+            }
+            "world" => {
+                if args.len() != 1 {
+                    return Err(Diag::new(format!(
+                        "a world variable takes one value per partition, and sable runs one partition: expected 1 value, found {}",
+                        args.len()
+                    ))
+                    .word(args.get(1).cloned().unwrap_or_default()));
+                }
+                Var::World(args[0].clone())
+            }
+            "string" => Var::Str(one("its text")?.clone()),
+            "getenv" => Var::Getenv(one("the name of an environment variable")?.clone()),
+            "file" => {
+                let path = one("a file name")?.clone();
+                let values = file_values(&path)?;
+                if values.is_empty() {
+                    return Err(Diag::new("the file holds no value (only blank lines and comments)").word(path));
+                }
+                Var::File {
+                    path,
+                    values,
+                    which: 0,
+                }
+            }
+            "format" => {
+                let (var, fmt) = match args {
+                    [v, f] => (v, f),
+                    _ => {
+                        return Err(Diag::new(
+                            "variable format takes two values: the name of an equal-style variable and a format such as %.3f",
+                        ))
+                    }
+                };
+                match self.map.get(var.as_str()) {
+                    None => return Err(Diag::new("no variable with this name").word(var)),
+                    Some(Var::Equal { .. } | Var::Internal { .. }) => {}
+                    Some(v) => {
+                        return Err(Diag::new(format!(
+                            "a format variable prints an equal-style variable, not a {}-style one",
+                            v.style()
+                        ))
+                        .word(var))
+                    }
+                }
+                expr::check_format_variable(fmt)
+                    .map_err(|e| Diag::new(e.message).word(fmt))?;
+                Var::Format {
+                    var: var.clone(),
+                    fmt: fmt.clone(),
+                }
             }
             "equal" => {
                 if args.is_empty() {
@@ -99,27 +310,135 @@ impl Variables {
                 }
                 let text = args.join(" ");
                 let e = expr::parse(&text).map_err(|e| formula_error(&text, &e))?;
-                self.map
-                    .insert(name.to_string(), Var::Equal { text, expr: e });
+                Var::Equal { text, expr: e }
+            }
+            "internal" => {
+                let w = one("a number")?;
+                let value = w
+                    .parse::<f64>()
+                    .map_err(|_| Diag::new("expected a number").word(w))?;
+                Var::Internal {
+                    value,
+                    timer: false,
+                }
+            }
+            "timer" => {
+                if let Some(w) = args.first() {
+                    return Err(Diag::new("variable timer takes no value").word(w));
+                }
+                let value = std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map(|d| d.as_secs_f64())
+                    .unwrap_or(0.0);
+                Var::Internal { value, timer: true }
             }
             s if NOT_YET.contains(&s) => {
                 return Err(Diag::new(
-                    "sable does not support this variable style yet (index, string, equal)",
+                    "sable does not support this variable style yet (it needs per-atom or vector formulas)",
                 )
                 .word(s))
             }
             s => {
-                let valid = ["index", "string", "equal", "delete"];
-                let mut d =
-                    Diag::new("unknown variable style: expected index, string, equal or delete")
-                        .word(s);
-                if let Some(h) = crate::error::did_you_mean(s, valid.iter().copied()) {
+                let mut d = Diag::new(format!(
+                    "unknown variable style: expected one of {}",
+                    STYLES.join(", ")
+                ))
+                .word(s);
+                if let Some(h) = crate::error::did_you_mean(s, STYLES.iter().copied()) {
                     d = d.help(h);
                 }
                 return Err(d);
             }
-        }
+        };
+        self.map.insert(name.to_string(), var);
         Ok(())
+    }
+
+    /// `next NAME...` (LAMMPS `Variable::next`): moves each variable to its next value.
+    /// Returns true when one of them had no value left: that variable is deleted (so that it
+    /// can be defined again) and the next `jump` is to be skipped, which ends a loop.
+    /// The universe styles print LAMMPS's "Increment via next" line, returned in `notes`.
+    pub fn next(&mut self, names: &[&str], notes: &mut Vec<String>) -> Result<bool> {
+        if names.is_empty() {
+            return Err(Diag::new("next needs at least one variable name"));
+        }
+        let mut first_style = None;
+        for (k, n) in names.iter().enumerate() {
+            let Some(v) = self.map.get(*n) else {
+                let mut d = Diag::new("no variable with this name").word(*n);
+                if let Some(h) = crate::error::did_you_mean(n, self.map.keys().map(|s| s.as_str()))
+                {
+                    d = d.help(h);
+                }
+                return Err(d);
+            };
+            if names[..k].contains(n) {
+                return Err(Diag::new("this variable is listed twice").word(*n));
+            }
+            let s = v.style();
+            let universe = |s: &str| s == "universe" || s == "uloop";
+            match first_style {
+                None => first_style = Some(s),
+                Some(f) if f == s || (universe(f) && universe(s)) => {}
+                Some(f) => {
+                    return Err(Diag::new(format!(
+                        "all variables of a next command must have the same style: {} is {f}-style, {n} is {s}-style",
+                        names[0]
+                    ))
+                    .word(*n))
+                }
+            }
+            if !matches!(v, Var::Index { .. } | Var::Loop { .. } | Var::File { .. }) {
+                return Err(Diag::new(format!(
+                    "next steps index, loop, universe, uloop and file variables, not {s}-style ones"
+                ))
+                .word(*n));
+            }
+        }
+        let mut exhausted = false;
+        for n in names {
+            let done = match self.map.get_mut(*n).expect("checked above") {
+                Var::Index {
+                    values,
+                    which,
+                    universe,
+                } => {
+                    *which += 1;
+                    if *universe {
+                        notes.push(format!(
+                            "Increment via next: value {} on partition 0",
+                            *which + 1
+                        ));
+                    }
+                    *which >= values.len()
+                }
+                Var::Loop {
+                    which,
+                    last,
+                    universe,
+                    ..
+                } => {
+                    *which += 1;
+                    if *universe {
+                        notes.push(format!(
+                            "Increment via next: value {} on partition 0",
+                            *which + 1
+                        ));
+                    }
+                    *which >= *last
+                }
+                Var::File { values, which, .. } => {
+                    *which += 1;
+                    *which >= values.len()
+                }
+                _ => unreachable!("styles checked above"),
+            };
+            if done {
+                exhausted = true;
+                self.map.shift_remove(*n);
+            }
+        }
+        Ok(exhausted)
     }
 }
 
@@ -127,7 +446,62 @@ pub fn formula_error(text: &str, e: &expr::ExprError) -> Diag {
     Diag::new(format!("in formula '{text}': {}", e.message)).word(e.word.clone())
 }
 
-/// The context formulas are evaluated in: thermo keywords, variables, computes of `sim`.
+/// How deep variables may refer to variables (a variable that refers to itself would
+/// otherwise overflow the stack; LAMMPS: "has a circular dependency").
+const MAX_DEPTH: usize = 64;
+
+/// The text of a variable (LAMMPS `Variable::retrieve`): `None` when there is no variable
+/// of that name. Equal-style values are printed with `%.15g`, as LAMMPS prints them.
+fn retrieve(sim: &mut Sim, name: &str, depth: usize) -> Result<Option<String>, String> {
+    if depth > MAX_DEPTH {
+        return Err(format!(
+            "variable {name} refers to itself (a circular dependency)"
+        ));
+    }
+    let Some(v) = sim.vars.map.get(name).cloned() else {
+        return Ok(None);
+    };
+    let c_format = |f: &str, x: f64| expr::c_format(f, x).map_err(|e| e.message);
+    Ok(Some(match v {
+        Var::Index { values, which, .. } => values[which].clone(),
+        Var::Loop { which, pad, .. } => format!("{:0>pad$}", which + 1),
+        Var::World(s) | Var::Str(s) => s,
+        Var::Getenv(n) => std::env::var(&n).unwrap_or_default(),
+        Var::File { values, which, .. } => values[which].clone(),
+        Var::Format { var, fmt } => {
+            let x = equal_value(sim, &var, depth + 1)?;
+            c_format(&fmt, x)?
+        }
+        Var::Equal { .. } | Var::Internal { .. } => {
+            let x = equal_value(sim, name, depth)?;
+            c_format("%.15g", x)?
+        }
+    }))
+}
+
+/// The value of an equal-style (or internal) variable as LAMMPS's `compute_equal` gives it:
+/// the formula evaluated, with no text round trip.
+fn equal_value(sim: &mut Sim, name: &str, depth: usize) -> Result<f64, String> {
+    match sim.vars.map.get(name).cloned() {
+        Some(Var::Equal { text, expr }) => {
+            let mut c = Ctx {
+                sim,
+                depth: depth + 1,
+            };
+            expr.eval(&mut c)
+                .map_err(|e| format!("variable {name}: in formula '{text}': {}", e.message))
+        }
+        Some(Var::Internal { value, .. }) => Ok(value),
+        Some(v) => Err(format!(
+            "variable {name} is {}-style, not equal-style",
+            v.style()
+        )),
+        None => Err(format!("no variable named {name}")),
+    }
+}
+
+/// The context formulas are evaluated in: thermo keywords, variables, computes and groups of
+/// `sim`.
 struct Ctx<'a> {
     sim: &'a mut Sim,
     depth: usize,
@@ -137,29 +511,14 @@ impl ExprContext for Ctx<'_> {
     fn thermo(&mut self, keyword: &str) -> Option<std::result::Result<f64, String>> {
         crate::io::thermo::keyword_value(self.sim, keyword).map(|r| r.map_err(|d| d.message))
     }
+    /// `v_name`: LAMMPS reads every variable through its text (`retrieve`, then `atof`),
+    /// so an equal-style value carries the 15 digits of `%.15g`.
     fn variable(&mut self, name: &str) -> std::result::Result<f64, String> {
-        if self.depth > 64 {
-            return Err(format!(
-                "variable {name} refers to itself (recursion too deep)"
-            ));
-        }
-        match self.sim.vars.map.get(name).cloned() {
+        match retrieve(self.sim, name, self.depth + 1)? {
             None => Err(format!("no variable named {name}")),
-            Some(Var::Equal { expr, .. }) => {
-                let mut c = Ctx {
-                    sim: self.sim,
-                    depth: self.depth + 1,
-                };
-                let v = expr.eval(&mut c).map_err(|e| e.message)?;
-                // LAMMPS passes v_name through text with %.15g
-                Ok(expr::equal_style_round_trip(v))
-            }
-            Some(Var::Index { values, which }) => values[which]
-                .parse()
-                .map_err(|_| format!("variable {name} is not numeric: '{}'", values[which])),
-            Some(Var::Str(s)) => s
-                .parse()
-                .map_err(|_| format!("variable {name} is not numeric: '{s}'")),
+            Some(s) => s.trim().parse().map_err(|_| {
+                format!("variable {name} is not numeric: '{s}' (a formula needs a number)")
+            }),
         }
     }
     fn atom_value(&mut self, name: &str, atom: u64) -> std::result::Result<f64, String> {
@@ -199,6 +558,21 @@ impl ExprContext for Ctx<'_> {
         crate::io::thermo::compute_scalar(self.sim, id, index.map(|i| i as usize))
             .map_err(|d| d.message)
     }
+    fn group_function(
+        &mut self,
+        func: &str,
+        args: &[&str],
+    ) -> Option<std::result::Result<f64, String>> {
+        Some(crate::group::function(self.sim, func, args, None))
+    }
+    fn region_function(
+        &mut self,
+        func: &str,
+        args: &[&str],
+        region: &str,
+    ) -> Option<std::result::Result<f64, String>> {
+        Some(crate::group::function(self.sim, func, args, Some(region)))
+    }
 }
 
 /// Evaluate a formula text now (immediate `$(...)`).
@@ -208,7 +582,7 @@ pub fn evaluate_text(sim: &mut Sim, text: &str) -> Result<f64> {
     e.eval(&mut c).map_err(|e| formula_error(text, &e))
 }
 
-/// Value of an equal-style (or numeric) variable.
+/// Value of a variable read as a number (as `v_name` in a formula).
 pub fn evaluate_equal(sim: &mut Sim, name: &str) -> Result<f64> {
     let mut c = Ctx { sim, depth: 0 };
     c.variable(name)
@@ -219,10 +593,9 @@ pub fn evaluate_equal(sim: &mut Sim, name: &str) -> Result<f64> {
 /// formula evaluated directly, without the `%.15g` text round trip that a `v_name` inside
 /// another formula goes through.
 pub fn compute_equal(sim: &mut Sim, name: &str) -> Result<f64> {
-    match sim.vars.map.get(name).cloned() {
-        Some(Var::Equal { text, expr }) => {
-            let mut c = Ctx { sim, depth: 0 };
-            expr.eval(&mut c).map_err(|e| formula_error(&text, &e))
+    match sim.vars.map.get(name) {
+        Some(Var::Equal { .. } | Var::Internal { .. }) => {
+            equal_value(sim, name, 0).map_err(|m| Diag::new(m).word(format!("v_{name}")))
         }
         Some(v) => Err(Diag::new(format!(
             "expected an equal-style variable, not {}-style",
@@ -235,8 +608,10 @@ pub fn compute_equal(sim: &mut Sim, name: &str) -> Result<f64> {
 
 /// The text a `$name` reference becomes.
 pub fn substitute_var(sim: &mut Sim, name: &str) -> Result<String> {
-    match sim.vars.map.get(name).cloned() {
-        None => {
+    match retrieve(sim, name, 0) {
+        Ok(Some(s)) => Ok(s),
+        Err(m) => Err(Diag::new(m).word(format!("${{{name}}}"))),
+        Ok(None) => {
             let mut d = Diag::new(
                 "no variable with this name: define it with the variable command before this line",
             )
@@ -247,13 +622,6 @@ pub fn substitute_var(sim: &mut Sim, name: &str) -> Result<String> {
                 d = d.help(h);
             }
             Err(d)
-        }
-        Some(Var::Index { values, which }) => Ok(values[which].clone()),
-        Some(Var::Str(s)) => Ok(s),
-        Some(Var::Equal { text, expr }) => {
-            let mut c = Ctx { sim, depth: 0 };
-            let v = expr.eval(&mut c).map_err(|e| formula_error(&text, &e))?;
-            expr::c_format("%.15g", v).map_err(|e| Diag::new(e.message))
         }
     }
 }
