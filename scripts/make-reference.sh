@@ -24,6 +24,7 @@ ALL_CASES=(
     wall_drop_legacy wall_drop_legacy_spin wall_drop_modern wall_xplane
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
+    control_flow loop_amplitudes
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -295,6 +296,35 @@ measured from the positions read (the compute is defined at step 0).
 Thermo every 10 steps: step atoms ke c_1 (%.17g).
 EOT
         ;;
+    control_flow)
+        cat <<'EOT'
+Issue 8, point 1: the LAMMPS input language of a campaign deck, with no dynamics. Every line
+the deck prints goes to `prints.txt` (`print ... append prints.txt screen no`), which the test
+compares with sable's byte for byte. Covered: `loop` with `pad`, `index` over words, nested
+loops ended by `next` (which skips the next `jump`), `jump SELF label` backward and forward,
+`if` / `elif` / `else` with numbers, words, `&& || |^ !` and parentheses, `file` (data.values:
+comments, blank lines, a line of two words), `format`, `getenv` (the run sets
+SABLE_CONTROL_FLOW_TEST=hello), `world`, `universe` and `uloop` stepped together by one `next`,
+a `string` redefined with an immediate inside, immediate `$(...)` with and without formats,
+math functions and constants, the group and region functions (count, mass, xcm, vcm, bound,
+gyration, ke, angmom, inertia, omega) on three atoms made with `create_atoms single` and `set`,
+atom values `x[2]` (with `atom_modify map array`, which LAMMPS needs for them), `clear` keeping
+the variables, `variable delete` of a variable that is gone, a command name held in a
+variable. The first line, `shell rm prints.txt`, warns when there is nothing to remove.
+EOT
+        ;;
+    loop_amplitudes)
+        cat <<'EOT'
+Issue 8, point 4: a campaign deck that loops over three floor amplitudes (A = 0.5, 1.0, 1.5)
+with `variable A index`, `label`, `clear`, `next A` and `jump SELF`. Each pass is vib_small's
+deck on the 2,000-bead pile of ../make_pile/pile.data (`wall/gran granular hooke ... zplane 0.0
+2000.0 wiggle z ${A} 6.3`, gran/hooke/history 5200 NULL 5.2 NULL 0.5 0, gravity 1, nve/sphere,
+dt 0.001) for 1260 steps (a fifth of a period), and writes its own dump set
+`dump_A${A}_*.gz` every 315 steps (id x y z vx vy vz, sorted, %.17g), then prints ke, the
+highest bead (`bound(all,zmax)`) and the step. The same three passes written out one by one
+are tests/decks/loop_amplitudes/in.A*.
+EOT
+        ;;
     *) die "no description for $1" ;;
     esac
 }
@@ -306,7 +336,7 @@ is_slow() { local c; for c in "${SLOW_CASES[@]}"; do [[ $c == "$1" ]] && return 
 # it comes earlier in ALL_CASES).
 needs_file() {
     case "$1" in
-    vib_small|stress_frame) echo make_pile/pile.data ;;
+    vib_small|stress_frame|loop_amplitudes) echo make_pile/pile.data ;;
     esac
 }
 
@@ -326,12 +356,13 @@ run_case() {
     started="$(date -u '+%Y-%m-%d %H:%M:%S UTC')"
     (
         cd "$dir"
-        OMP_NUM_THREADS=1 /usr/bin/time -v -o time-v.txt \
+        # control_flow prints this variable through a getenv-style variable
+        SABLE_CONTROL_FLOW_TEST=hello OMP_NUM_THREADS=1 /usr/bin/time -v -o time-v.txt \
             "$LMP" -in "in.$c" -log log.lammps -screen none
     ) || rc=$?
     {
         echo "date: $started"
-        echo "command: cd reference/lammps/$c && OMP_NUM_THREADS=1 ../../../scripts/lmp -in in.$c -log log.lammps -screen none"
+        echo "command: cd reference/lammps/$c && SABLE_CONTROL_FLOW_TEST=hello OMP_NUM_THREADS=1 ../../../scripts/lmp -in in.$c -log log.lammps -screen none"
         echo "timed with: /usr/bin/time -v -o time-v.txt (output kept in time-v.txt)"
         echo "host: $(nproc) cores, $(uname -sr)"
     } > "$dir/run-info.txt"

@@ -648,6 +648,29 @@ def stress_frame(case, d):
     final_thermo(d)
 
 
+def control_flow(case, d):
+    lines = open(os.path.join(d, "prints.txt")).read().splitlines()
+    print(f"`prints.txt`: {len(lines)} lines, the deck's whole output (compared byte for byte):")
+    print()
+    print("```")
+    for l in lines:
+        print(l)
+    print("```")
+
+
+def loop_amplitudes(case, d):
+    prints = log_lines(os.path.join(d, "log.lammps"), r"^amplitude ")
+    print("The print line of each pass (ke, highest bead, steps of the pass):")
+    print()
+    for l in prints:
+        print(f"- `{l}`")
+    print()
+    for amp in ("0.5", "1.0", "1.5"):
+        step, _, rows = read_dump(os.path.join(d, f"dump_A{amp}_1260.gz"))[-1]
+        zmax = max(r["z"] for r in rows)
+        print(f"- `dump_A{amp}_1260.gz`: step {step}, {len(rows)} beads, highest z {zmax:.6f}")
+
+
 HANDLERS = {
     "collide_hooke_history": collide,
     "collide_hooke": collide,
@@ -667,6 +690,8 @@ HANDLERS = {
     "make_pile": make_pile,
     "vib_small": vib_small,
     "stress_frame": stress_frame,
+    "control_flow": control_flow,
+    "loop_amplitudes": loop_amplitudes,
 }
 
 
