@@ -24,7 +24,7 @@ ALL_CASES=(
     wall_drop_legacy wall_drop_legacy_spin wall_drop_modern wall_xplane
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
-    control_flow loop_amplitudes
+    control_flow loop_amplitudes velocity_create
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -325,6 +325,19 @@ highest bead (`bound(all,zmax)`) and the step. The same three passes written out
 are tests/decks/loop_amplitudes/in.A*.
 EOT
         ;;
+    velocity_create)
+        cat <<'EOT'
+Issue 8, point 2: the `velocity` command on the 2,000-bead pile of ../make_pile/pile.data (IDs
+1..2000, per-atom masses), `units lj`: `create` with `loop all` (the default: one draw triplet
+per atom ID), `loop geom` (the generator reset from each position) and `loop local` (100
+warm-up draws), `dist uniform` and `gaussian`, `mom yes/no`, `rot yes`, `sum yes`, `temp ID` of
+another group; then `scale`, `ramp` (with `sum yes`, `units box`), `zero angular` and `zero
+linear`. `dump.N_*`: the velocities after each step (write_dump, id vx vy vz, sorted, %.17g);
+`prints.txt`: the temperature 2 ke / (3N - 3) after each (LAMMPS refuses the thermo keyword temp
+and computes in formulas before a run), and the centre-of-mass velocity and the angular momentum
+of group low at the end (zero to round-off). The test compares both byte for byte.
+EOT
+        ;;
     *) die "no description for $1" ;;
     esac
 }
@@ -336,7 +349,7 @@ is_slow() { local c; for c in "${SLOW_CASES[@]}"; do [[ $c == "$1" ]] && return 
 # it comes earlier in ALL_CASES).
 needs_file() {
     case "$1" in
-    vib_small|stress_frame|loop_amplitudes) echo make_pile/pile.data ;;
+    vib_small|stress_frame|loop_amplitudes|velocity_create) echo make_pile/pile.data ;;
     esac
 }
 

@@ -692,6 +692,7 @@ HANDLERS = {
     "stress_frame": stress_frame,
     "control_flow": control_flow,
     "loop_amplitudes": loop_amplitudes,
+    "velocity_create": control_flow,
 }
 
 

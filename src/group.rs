@@ -67,6 +67,125 @@ impl Groups {
     }
 }
 
+/// The atoms of a group (and region) with LAMMPS's `Group` sums over them, in atom order:
+/// `mass`, `xcm`, `vcm`, `angmom`, `inertia`, `omega` (used by the formula functions and by
+/// `velocity ... mom/rot`, `zero`).
+pub struct Members<'a> {
+    sim: &'a crate::sim::Sim,
+    pub index: Vec<usize>,
+}
+
+impl<'a> Members<'a> {
+    pub fn of(sim: &'a crate::sim::Sim, bit: u32, region: Option<&crate::domain::Region>) -> Self {
+        let a = &sim.atoms;
+        let index = (0..a.len())
+            .filter(|&i| a.mask[i] & bit != 0 && region.is_none_or(|r| r.contains(&a.x[i])))
+            .collect();
+        Members { sim, index }
+    }
+    /// Position with the image flags applied (LAMMPS `Domain::unmap`).
+    pub fn unwrapped(&self, i: usize) -> crate::atoms::V3 {
+        let a = &self.sim.atoms;
+        match &self.sim.domain {
+            Some(d) => d.unmap(&a.x[i], &a.image[i]),
+            None => a.x[i],
+        }
+    }
+    pub fn mass(&self) -> f64 {
+        self.index.iter().map(|&i| self.sim.atoms.rmass[i]).sum()
+    }
+    /// Centre of mass of the unwrapped positions (zero for no mass, as LAMMPS leaves it).
+    pub fn xcm(&self, masstotal: f64) -> crate::atoms::V3 {
+        let mut s = crate::atoms::V3::zeros();
+        for &i in &self.index {
+            s += self.sim.atoms.rmass[i] * self.unwrapped(i);
+        }
+        if masstotal > 0.0 {
+            s / masstotal
+        } else {
+            s
+        }
+    }
+    pub fn vcm(&self, masstotal: f64) -> crate::atoms::V3 {
+        let a = &self.sim.atoms;
+        let mut p = crate::atoms::V3::zeros();
+        for &i in &self.index {
+            p += a.v[i] * a.rmass[i];
+        }
+        if masstotal > 0.0 {
+            p / masstotal
+        } else {
+            p
+        }
+    }
+    /// Angular momentum about `c`.
+    pub fn angmom(&self, c: crate::atoms::V3) -> crate::atoms::V3 {
+        let a = &self.sim.atoms;
+        let mut l = crate::atoms::V3::zeros();
+        for &i in &self.index {
+            l += a.rmass[i] * (self.unwrapped(i) - c).cross(&a.v[i]);
+        }
+        l
+    }
+    /// Inertia tensor about `c` (point masses, as LAMMPS's `Group::inertia`).
+    pub fn inertia(&self, c: crate::atoms::V3) -> [[f64; 3]; 3] {
+        let mut t = [[0.0; 3]; 3];
+        for &i in &self.index {
+            let d = self.unwrapped(i) - c;
+            let m = self.sim.atoms.rmass[i];
+            t[0][0] += m * (d.y * d.y + d.z * d.z);
+            t[1][1] += m * (d.x * d.x + d.z * d.z);
+            t[2][2] += m * (d.x * d.x + d.y * d.y);
+            t[0][1] -= m * d.x * d.y;
+            t[1][2] -= m * d.y * d.z;
+            t[0][2] -= m * d.x * d.z;
+        }
+        t[1][0] = t[0][1];
+        t[2][1] = t[1][2];
+        t[2][0] = t[0][2];
+        t
+    }
+}
+
+/// Angular velocity from angular momentum and inertia (LAMMPS `Group::omega`: the inverse by
+/// cofactors over the determinant). A singular tensor (all atoms on a line or at a point,
+/// determinant <= 1e-6), which LAMMPS treats through its principal axes, is an error here.
+pub fn omega(
+    l: crate::atoms::V3,
+    t: &[[f64; 3]; 3],
+) -> std::result::Result<crate::atoms::V3, String> {
+    let det =
+        t[0][0] * t[1][1] * t[2][2] + t[0][1] * t[1][2] * t[2][0] + t[0][2] * t[1][0] * t[2][1]
+            - t[0][0] * t[1][2] * t[2][1]
+            - t[0][1] * t[1][0] * t[2][2]
+            - t[2][0] * t[1][1] * t[0][2];
+    if det <= 1.0e-6 {
+        return Err(
+            "the group's inertia tensor is singular (its atoms on a line or at a point), which sable does not handle yet".into(),
+        );
+    }
+    let mut inv = [[0.0; 3]; 3];
+    inv[0][0] = t[1][1] * t[2][2] - t[1][2] * t[2][1];
+    inv[0][1] = -(t[0][1] * t[2][2] - t[0][2] * t[2][1]);
+    inv[0][2] = t[0][1] * t[1][2] - t[0][2] * t[1][1];
+    inv[1][0] = -(t[1][0] * t[2][2] - t[1][2] * t[2][0]);
+    inv[1][1] = t[0][0] * t[2][2] - t[0][2] * t[2][0];
+    inv[1][2] = -(t[0][0] * t[1][2] - t[0][2] * t[1][0]);
+    inv[2][0] = t[1][0] * t[2][1] - t[1][1] * t[2][0];
+    inv[2][1] = -(t[0][0] * t[2][1] - t[0][1] * t[2][0]);
+    inv[2][2] = t[0][0] * t[1][1] - t[0][1] * t[1][0];
+    for row in &mut inv {
+        for v in row {
+            *v /= det;
+        }
+    }
+    Ok(crate::atoms::V3::new(
+        inv[0][0] * l.x + inv[0][1] * l.y + inv[0][2] * l.z,
+        inv[1][0] * l.x + inv[1][1] * l.y + inv[1][2] * l.z,
+        inv[2][0] * l.x + inv[2][1] * l.y + inv[2][2] * l.z,
+    ))
+}
+
 /// The group and region functions of formulas (doc `variable.rst`, "Group and Region
 /// Functions"; LAMMPS `Group::count`, `mass`, `xcm`, `vcm`, `fcm`, `bounds`, `gyration`, `ke`,
 /// `angmom`, `torque`, `inertia`, `omega`): `args` is `[group]` or `[group, dim]`, the
@@ -97,77 +216,26 @@ pub fn function(
                 .ok_or_else(|| format!("region {r} in a formula does not exist"))?,
         ),
     };
+    let g = Members::of(sim, bit, reg);
     let a = &sim.atoms;
-    let members: Vec<usize> = (0..a.len())
-        .filter(|&i| a.mask[i] & bit != 0 && reg.is_none_or(|r| r.contains(&a.x[i])))
-        .collect();
     let dim = args.get(1).copied().unwrap_or("");
     let axis = |d: &str| match d.as_bytes().first() {
         Some(b'x') => 0,
         Some(b'y') => 1,
         _ => 2,
     };
-    let unwrapped = |i: usize| match &sim.domain {
-        Some(d) => d.unmap(&a.x[i], &a.image[i]),
-        None => a.x[i],
-    };
-    let masstotal: f64 = members.iter().map(|&i| a.rmass[i]).sum();
-    let xcm = || -> V3 {
-        let mut s = V3::zeros();
-        for &i in &members {
-            s += a.rmass[i] * unwrapped(i);
-        }
-        if masstotal > 0.0 {
-            s / masstotal
-        } else {
-            s
-        }
-    };
-    let inertia = |c: V3| -> [[f64; 3]; 3] {
-        let mut t = [[0.0; 3]; 3];
-        for &i in &members {
-            let d = unwrapped(i) - c;
-            let m = a.rmass[i];
-            t[0][0] += m * (d.y * d.y + d.z * d.z);
-            t[1][1] += m * (d.x * d.x + d.z * d.z);
-            t[2][2] += m * (d.x * d.x + d.y * d.y);
-            t[0][1] -= m * d.x * d.y;
-            t[1][2] -= m * d.y * d.z;
-            t[0][2] -= m * d.x * d.z;
-        }
-        t[1][0] = t[0][1];
-        t[2][1] = t[1][2];
-        t[2][0] = t[0][2];
-        t
-    };
-    let angmom = |c: V3| -> V3 {
-        let mut l = V3::zeros();
-        for &i in &members {
-            l += a.rmass[i] * (unwrapped(i) - c).cross(&a.v[i]);
-        }
-        l
-    };
+    let masstotal = g.mass();
     Ok(match func {
-        "count" => members.len() as f64,
+        "count" => g.index.len() as f64,
         "mass" => masstotal,
         "charge" => return Err("atom_style sphere has no charge".into()),
-        "xcm" => xcm()[axis(dim)],
-        "vcm" => {
-            let mut p = V3::zeros();
-            for &i in &members {
-                p += a.rmass[i] * a.v[i];
-            }
-            if masstotal > 0.0 {
-                p[axis(dim)] / masstotal
-            } else {
-                0.0
-            }
-        }
-        "fcm" => members.iter().map(|&i| a.f[i][axis(dim)]).sum(),
+        "xcm" => g.xcm(masstotal)[axis(dim)],
+        "vcm" => g.vcm(masstotal)[axis(dim)],
+        "fcm" => g.index.iter().map(|&i| a.f[i][axis(dim)]).sum(),
         "bound" => {
             // LAMMPS starts from +-1e20: an empty group gives xmin = 1e20, xmax = -1e20
             let k = axis(dim);
-            let xs = members.iter().map(|&i| a.x[i][k]);
+            let xs = g.index.iter().map(|&i| a.x[i][k]);
             if dim.ends_with("min") {
                 xs.fold(1.0e20, f64::min)
             } else {
@@ -175,10 +243,11 @@ pub fn function(
             }
         }
         "gyration" => {
-            let c = xcm();
-            let s: f64 = members
+            let c = g.xcm(masstotal);
+            let s: f64 = g
+                .index
                 .iter()
-                .map(|&i| a.rmass[i] * (unwrapped(i) - c).norm_squared())
+                .map(|&i| (g.unwrapped(i) - c).norm_squared() * a.rmass[i])
                 .sum();
             if masstotal > 0.0 {
                 (s / masstotal).sqrt()
@@ -187,39 +256,33 @@ pub fn function(
             }
         }
         "ke" => {
-            let s: f64 = members
+            let s: f64 = g
+                .index
                 .iter()
-                .map(|&i| a.rmass[i] * a.v[i].norm_squared())
+                .map(|&i| a.v[i].norm_squared() * a.rmass[i])
                 .sum();
             // mvv2e = 1 in lj and si, the unit systems sable supports
             0.5 * s
         }
-        "angmom" => angmom(xcm())[axis(dim)],
+        "angmom" => g.angmom(g.xcm(masstotal))[axis(dim)],
         "torque" => {
-            let c = xcm();
+            let c = g.xcm(masstotal);
             let mut t = V3::zeros();
-            for &i in &members {
-                t += (unwrapped(i) - c).cross(&a.f[i]);
+            for &i in &g.index {
+                t += (g.unwrapped(i) - c).cross(&a.f[i]);
             }
             t[axis(dim)]
         }
         "inertia" => {
-            let t = inertia(xcm());
+            let t = g.inertia(g.xcm(masstotal));
             let b = dim.as_bytes();
             let ax = |c: u8| (c - b'x') as usize;
             t[ax(b[0])][ax(b[1])]
         }
         "omega" => {
-            let c = xcm();
-            let i3 = nalgebra::Matrix3::from_fn(|r, k| inertia(c)[r][k]);
-            let det = i3.determinant();
-            if det <= 1.0e-6 {
-                return Err(format!(
-                    "omega() of group {gname}: its inertia tensor is singular (a point, a line or a plane of atoms), which sable does not handle yet"
-                ));
-            }
-            let inv = i3.try_inverse().ok_or("singular inertia tensor")?;
-            (inv * angmom(c))[axis(dim)]
+            let c = g.xcm(masstotal);
+            omega(g.angmom(c), &g.inertia(c))
+                .map_err(|m| format!("omega() of group {gname}: {m}"))?[axis(dim)]
         }
         other => return Err(format!("group function {other}() is not known to sable")),
     })

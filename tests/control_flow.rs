@@ -163,3 +163,29 @@ fn loop_deck_agrees_with_lammps() {
     assert_eq!(theirs.len(), 3);
     assert_eq!(prints(&r.log()), theirs);
 }
+
+// Point 2: velocity create (loop all, local, geom; uniform, gaussian; mom, rot, sum, temp),
+// scale, ramp, zero linear and angular give LAMMPS's velocities to the bit: the same seed draws
+// the same numbers from the same generator in the same order.
+#[test]
+fn velocity_commands_give_lammps_velocities_to_the_bit() {
+    let case = reference("velocity_create");
+    let r = run_in(
+        "velocity_create",
+        "velocity_create",
+        &case.join("in.velocity_create"),
+        &[],
+    );
+    let mut n = 0;
+    for e in std::fs::read_dir(&case).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().to_string();
+        if name.starts_with("dump.") || name == "prints.txt" {
+            let theirs = std::fs::read_to_string(case.join(&name)).unwrap();
+            let ours = std::fs::read_to_string(r.dir.join(&name))
+                .unwrap_or_else(|e| panic!("sable wrote no {name}: {e}"));
+            assert_same_text(&theirs, &ours, &name, "LAMMPS", "sable");
+            n += 1;
+        }
+    }
+    assert_eq!(n, 7, "6 dumps and prints.txt");
+}

@@ -8,6 +8,7 @@ mod force;
 pub(crate) mod modify;
 mod output;
 pub(crate) mod setup;
+mod velocity;
 
 use crate::error::{did_you_mean, Diag, Origin, Result};
 use crate::input::lexer::Word;
@@ -160,13 +161,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 Partial("diameter density mass omega vx vy vz type"),
                 "per-atom values"
             ),
-            cmd!(
-                "velocity",
-                setup::velocity,
-                true,
-                Partial("set, zero"),
-                "velocities"
-            ),
+            cmd!("velocity", setup::velocity, true, Done, "velocities"),
             cmd!(
                 "group",
                 setup::group,

@@ -994,33 +994,10 @@ pub fn velocity(sim: &mut Sim, a: &Args) -> Result<()> {
             }
             Ok(())
         }
-        "zero" => {
-            let what = a.choice(2, "linear or angular", &["linear", "angular"])?;
-            if what == "angular" {
-                return Err(
-                    Diag::new("sable does not support velocity zero angular yet").word(what),
-                );
-            }
-            let (mut p, mut m) = (V3::zeros(), 0.0);
-            for i in 0..sim.atoms.len() {
-                if sim.atoms.mask[i] & bit != 0 {
-                    p += sim.atoms.v[i] * sim.atoms.rmass[i];
-                    m += sim.atoms.rmass[i];
-                }
-            }
-            if m > 0.0 {
-                let vcm = p / m;
-                for i in 0..sim.atoms.len() {
-                    if sim.atoms.mask[i] & bit != 0 {
-                        sim.atoms.v[i] -= vcm;
-                    }
-                }
-            }
-            Ok(())
-        }
-        "create" | "scale" | "ramp" => {
-            Err(Diag::new("sable does not support this velocity style yet").word(style))
-        }
+        "zero" => super::velocity::zero(sim, a, bit),
+        "create" => super::velocity::create(sim, a, bit),
+        "scale" => super::velocity::scale(sim, a, bit),
+        "ramp" => super::velocity::ramp(sim, a, bit),
         _ => Err(a.unknown_keyword(1, &["set", "zero", "create", "scale", "ramp"])),
     }
 }

@@ -555,6 +555,12 @@ impl ExprContext for Ctx<'_> {
         })
     }
     fn compute(&mut self, id: &str, index: Option<u64>) -> std::result::Result<f64, String> {
+        // computes are set up by a run (the temperature counts its degrees of freedom then)
+        if !self.sim.running && self.sim.nruns == 0 {
+            return Err(format!(
+                "compute {id} in a formula before the first run: computes are set up by a run (LAMMPS: Variable formula compute cannot be invoked before initialization by a run)"
+            ));
+        }
         crate::io::thermo::compute_scalar(self.sim, id, index.map(|i| i as usize))
             .map_err(|d| d.message)
     }

@@ -794,6 +794,16 @@ pub fn keyword_value(sim: &mut Sim, kw: &str) -> Option<Result<f64>> {
         )
         .word(kw)));
     }
+    // The temperature compute counts its degrees of freedom when a run sets it up: before the
+    // first run LAMMPS refuses these keywords in formulas ("Thermo keyword in variable requires
+    // thermo to use/init temp"), where sable would otherwise give 0.
+    if !sim.running && sim.nruns == 0 && matches!(k.0, "temp" | "ke" | "etotal" | "press") {
+        return Some(Err(Diag::new(format!(
+            "thermo keyword {} in a formula before the first run: the temperature compute is set up by a run (LAMMPS refuses it too); use ke(group) or a compute",
+            k.0
+        ))
+        .word(kw)));
+    }
     Some(value(sim, &Col::Keyword(k.0)).map(|v| match v {
         Val::Int(i) => i as f64,
         Val::Float(f) => f,
