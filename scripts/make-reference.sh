@@ -24,7 +24,7 @@ ALL_CASES=(
     wall_drop_legacy wall_drop_legacy_spin wall_drop_modern wall_xplane
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
-    control_flow loop_amplitudes velocity_create
+    control_flow loop_amplitudes velocity_create create_random create_lattice
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -336,6 +336,29 @@ linear`. `dump.N_*`: the velocities after each step (write_dump, id vx vy vz, so
 `prints.txt`: the temperature 2 ke / (3N - 3) after each (LAMMPS refuses the thermo keyword temp
 and computes in formulas before a run), and the centre-of-mass velocity and the angular momentum
 of group low at the end (zero to round-off). The test compares both byte for byte.
+EOT
+        ;;
+    create_random)
+        cat <<'EOT'
+Issue 8, point 2: `create_atoms random` filling a box 10 x 10 x 20 (periodic in x and y, units
+si) four times: 300 atoms anywhere (no overlap test), 200 in a bottom slab 1.0 apart (`units
+box`, `maxtry 50`), 150 in a cylinder 0.9 apart (`maxtry 20`; `units lattice` with lattice none
+1: the same), 100 outside a cylinder (`side out`: the region's bounding box is not used) 1.0
+apart with the default maxtry (1000 in LAMMPS's code; its doc page says 10). The slab and the
+cylinder fill up: LAMMPS warns that it inserted 194 of 200 and 139 of 150. `dump.atoms`: every
+atom (id type x y z, sorted, %.17g); the test compares it byte for byte.
+EOT
+        ;;
+    create_lattice)
+        cat <<'EOT'
+Issue 8, point 2: `lattice` and `create_atoms box/region`, five cases separated by `clear`:
+fcc in lj units (scale = reduced density 0.8) filling a periodic box of 4 x 4 x 4 cells with two
+basis atoms of type 2; hcp in si units (a = 1.1) with `origin` and `orient x 1 1 0 orient y -1 1
+0` inside a cylinder region of a fixed box; sc with `spacing 1.2 1.0 1.5` in a block region
+`side out` (periodic x and y); `custom` with a1 a2 a3 and two basis atoms (lj density 0.6);
+bcc then diamond (with origin) into two slabs of one box. One dump per case (id type x y z,
+sorted, %.17g) and the spacings (`xlat ylat zlat`) in prints.txt; the test compares them byte
+for byte.
 EOT
         ;;
     *) die "no description for $1" ;;

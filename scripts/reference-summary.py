@@ -693,6 +693,8 @@ HANDLERS = {
     "control_flow": control_flow,
     "loop_amplitudes": loop_amplitudes,
     "velocity_create": control_flow,
+    "create_random": lambda c, d: print("Atoms created:", sum(1 for _ in read_dump(os.path.join(d, "dump.atoms"))[-1][2])),
+    "create_lattice": control_flow,
 }
 
 

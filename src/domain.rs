@@ -3,7 +3,6 @@
 //! (`lattice.rst`), and regions (`region.rst`).
 
 use crate::atoms::{Atoms, V3};
-use crate::error::{Diag, Result};
 
 /// One face of the box (LAMMPS `boundary` letters).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -221,63 +220,7 @@ impl Domain {
     }
 }
 
-/// The `lattice` command, as far as `units lattice` needs it: the spacings.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Lattice {
-    pub style: String,
-    pub scale: f64,
-    pub spacing: [f64; 3],
-}
-
-impl Default for Lattice {
-    /// LAMMPS starts with `lattice none 1.0`.
-    fn default() -> Self {
-        Lattice {
-            style: "none".into(),
-            scale: 1.0,
-            spacing: [1.0; 3],
-        }
-    }
-}
-
-impl Lattice {
-    /// Basis atoms per unit cell of the cubic lattices.
-    pub fn basis_count(style: &str) -> Option<usize> {
-        Some(match style {
-            "sc" => 1,
-            "bcc" => 2,
-            "fcc" => 4,
-            "diamond" => 8,
-            _ => return None,
-        })
-    }
-    /// In `units lj` the scale is a reduced density and the cubic cell edge is (nbasis/rho)^(1/3);
-    /// in every other unit system it is the edge itself (lattice.rst).
-    pub fn new(style: &str, scale: f64, lj_units: bool) -> Result<Lattice> {
-        if scale <= 0.0 {
-            return Err(Diag::new("the lattice scale must be positive").word(scale.to_string()));
-        }
-        let a = if style == "none" {
-            scale
-        } else {
-            let n = Lattice::basis_count(style).ok_or_else(|| {
-                Diag::new("expected a lattice style: none, sc, bcc, fcc or diamond")
-                    .word(style)
-                    .help("other lattice styles are not supported yet")
-            })?;
-            if lj_units {
-                (n as f64 / scale).powf(1.0 / 3.0)
-            } else {
-                scale
-            }
-        };
-        Ok(Lattice {
-            style: style.into(),
-            scale,
-            spacing: [a; 3],
-        })
-    }
-}
+pub use crate::lattice::Lattice;
 
 /// A region's geometry, already in box units.
 #[derive(Clone, Debug, PartialEq)]

@@ -22,6 +22,7 @@ pub mod fix;
 pub mod group;
 pub mod input;
 pub mod io;
+pub mod lattice;
 pub mod pair;
 pub mod plan;
 pub mod random;

@@ -189,3 +189,44 @@ fn velocity_commands_give_lammps_velocities_to_the_bit() {
     }
     assert_eq!(n, 7, "6 dumps and prints.txt");
 }
+
+/// Runs a reference case's deck with sable and compares every `dump.*` file and `prints.txt`
+/// of the case folder with sable's, byte for byte; returns how many files were compared.
+fn same_files_as_lammps(case_name: &str) -> usize {
+    let case = reference(case_name);
+    let r = run_in(
+        case_name,
+        case_name,
+        &case.join(format!("in.{case_name}")),
+        &[],
+    );
+    let mut n = 0;
+    let mut names: Vec<String> = std::fs::read_dir(&case)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|f| f.starts_with("dump.") || f == "prints.txt")
+        .collect();
+    names.sort();
+    for name in names {
+        let theirs = std::fs::read_to_string(case.join(&name)).unwrap();
+        let ours = std::fs::read_to_string(r.dir.join(&name))
+            .unwrap_or_else(|e| panic!("sable wrote no {name}: {e}"));
+        assert_same_text(&theirs, &ours, &name, "LAMMPS", "sable");
+        n += 1;
+    }
+    n
+}
+
+// Point 2: create_atoms random (region bounding box, overlap with minimum image, maxtry, side
+// out regions): the same atoms as LAMMPS, to the bit.
+#[test]
+fn create_atoms_random_places_lammps_atoms() {
+    assert_eq!(same_files_as_lammps("create_random"), 1);
+}
+
+// Point 2: lattice (fcc/hcp/sc/custom/bcc/diamond, lj and si scales, origin, orient, spacing,
+// a1 a2 a3, basis) and create_atoms box/region (basis types): LAMMPS's sites to the bit.
+#[test]
+fn lattices_and_create_atoms_box_region_place_lammps_atoms() {
+    assert_eq!(same_files_as_lammps("create_lattice"), 6);
+}

@@ -270,18 +270,84 @@ pub fn package(sim: &mut Sim, a: &Args) -> Result<()> {
 pub fn lattice(sim: &mut Sim, a: &Args) -> Result<()> {
     let style = a.word(0, "a lattice style")?;
     let scale = a.positive(1, "the lattice scale")?;
-    if a.len() > 2 {
-        return Err(Diag::new(
-            "sable does not support lattice keywords yet (orient, origin, spacing, basis)",
-        )
-        .word(a.w[2].text.clone()));
+    if style == "none" && a.len() > 2 {
+        return Err(Diag::new("lattice none takes only its scale").word(a.w[2].text.clone()));
     }
-    sim.lattice = Lattice::new(style, scale, sim.units == Units::Lj)?;
-    let s = sim.lattice.spacing;
-    sim.out.line(&format!(
-        "Lattice spacing in x,y,z = {} {} {}",
-        s[0], s[1], s[2]
-    ));
+    let mut o = crate::lattice::LatticeArgs::new();
+    let three = |k: usize, what: &str| -> Result<[f64; 3]> {
+        Ok([a.f64(k, what)?, a.f64(k + 1, what)?, a.f64(k + 2, what)?])
+    };
+    let fraction = |v: [f64; 3], k: usize, what: &str| -> Result<[f64; 3]> {
+        for (d, x) in v.iter().enumerate() {
+            if !(0.0..1.0).contains(x) {
+                return Err(Diag::new(format!(
+                    "{what} coordinates are fractions of the cell: expected 0 <= x < 1"
+                ))
+                .word(a.w[k + d].text.clone()));
+            }
+        }
+        Ok(v)
+    };
+    let mut k = 2;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "origin" => {
+                o.origin = Some(fraction(
+                    three(k + 1, "an origin coordinate")?,
+                    k + 1,
+                    "origin",
+                )?);
+                k += 4;
+            }
+            "orient" => {
+                let d = match a.choice(k + 1, "the orient dimension", &["x", "y", "z"])? {
+                    "x" => 0,
+                    "y" => 1,
+                    _ => 2,
+                };
+                for c in 0..3 {
+                    o.orient[d][c] = a.int(k + 2 + c, "an integer orient component")?;
+                }
+                k += 5;
+            }
+            "spacing" => {
+                o.spacing = Some(three(k + 1, "a lattice spacing")?);
+                k += 4;
+            }
+            w @ ("a1" | "a2" | "a3") => {
+                let i = (w.as_bytes()[1] - b'1') as usize;
+                o.a[i] = Some(three(k + 1, "a primitive vector component")?);
+                k += 4;
+            }
+            "basis" => {
+                o.basis.push(fraction(
+                    three(k + 1, "a basis coordinate")?,
+                    k + 1,
+                    "basis",
+                )?);
+                k += 4;
+            }
+            "triclinic/general" => {
+                return Err(Diag::new("sable has no triclinic boxes").word("triclinic/general"))
+            }
+            _ => {
+                return Err(a.unknown_keyword(
+                    k,
+                    &["origin", "orient", "spacing", "a1", "a2", "a3", "basis"],
+                ))
+            }
+        }
+    }
+    sim.lattice = Lattice::new(style, scale, sim.units == Units::Lj, sim.dimension, &o)?;
+    if style != "none" {
+        // LAMMPS prints {:.8}: 8 significant digits
+        let mut line = String::from("Lattice spacing in x,y,z =");
+        for v in sim.lattice.spacing {
+            line.push(' ');
+            crate::io::cfmt::push_g(&mut line, v, 8);
+        }
+        sim.out.line(&line);
+    }
     Ok(())
 }
 
@@ -570,15 +636,18 @@ pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
                 .word(a.w[0].text.clone()),
         );
     }
-    let style = a.word(1, "a style (single)")?;
+    let style = a.word(1, "a style (single, random)")?;
+    if style == "random" {
+        return create_atoms_random(sim, a, t as i32);
+    }
+    if style == "box" || style == "region" {
+        return create_atoms_lattice(sim, a, t as i32, style == "region");
+    }
     if style != "single" {
-        if ["box", "region", "random", "mesh"].contains(&style) {
-            return Err(Diag::new(format!(
-                "sable does not support create_atoms {style} yet: expected single"
-            ))
-            .word(style));
+        if style == "mesh" {
+            return Err(Diag::new("sable does not support create_atoms mesh yet").word(style));
         }
-        return Err(a.unknown_keyword(1, &["single", "box", "region", "random"]));
+        return Err(a.unknown_keyword(1, &["single", "random", "box", "region"]));
     }
     let mut p = V3::new(a.f64(2, "x")?, a.f64(3, "y")?, a.f64(4, "z")?);
     let mut lattice_units = true;
@@ -635,28 +704,266 @@ pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
     let inside = (0..3).all(|k| p[k] >= d.boxlo[k] && p[k] < d.boxhi[k]);
     let mut created = 0;
     if inside {
-        // atom_style sphere defaults: diameter 1, density 1
-        let radius = 0.5;
-        let rmass = 4.0 * std::f64::consts::PI / 3.0 * radius * radius * radius;
-        let tag = sim.atoms.max_tag() + 1;
-        sim.atoms.push(NewAtom {
-            tag,
-            type_: t as i32,
-            x: p,
-            v: V3::zeros(),
-            omega: V3::zeros(),
-            radius,
-            rmass,
-            image,
-        });
-        sim.natoms += 1;
+        add_default_atom(sim, t as i32, p, image)?;
         created = 1;
-        // a fix move whose group takes it (group all) gives it its original position
-        crate::fix::move_fix::new_atoms(sim, sim.atoms.len() - 1)?;
     }
     sim.out.line(&format!("Created {created} atoms"));
     if created == 0 {
         sim.warn("create_atoms single: the point is outside the box, no atom created (use remap yes for periodic dimensions)");
+    }
+    Ok(())
+}
+
+/// One atom of atom_style sphere with LAMMPS's defaults (diameter 1, density 1, at rest), the
+/// next atom ID (LAMMPS `tag_extend`: above the largest).
+fn add_default_atom(sim: &mut Sim, type_: i32, x: V3, image: [i32; 3]) -> Result<()> {
+    let radius = 0.5;
+    let rmass = 4.0 * std::f64::consts::PI / 3.0 * radius * radius * radius;
+    let tag = sim.atoms.max_tag() + 1;
+    sim.atoms.push(NewAtom {
+        tag,
+        type_,
+        x,
+        v: V3::zeros(),
+        omega: V3::zeros(),
+        radius,
+        rmass,
+        image,
+    });
+    sim.natoms += 1;
+    // a fix move whose group takes it (group all) gives it its original position
+    crate::fix::move_fix::new_atoms(sim, sim.atoms.len() - 1)
+}
+
+/// `create_atoms TYPE box|region RID [basis M TYPE]... [units ...]` (LAMMPS
+/// `CreateAtoms::add_lattice` and `loop_lattice`): every lattice site in the box (in the
+/// region), looping k, j, i over the cells whose lattice-space bounding box covers the box
+/// (cut to an inside region's bounding box) and m over the basis; a periodic side keeps one of
+/// two images on the boundary (the box is shifted down by 1e-6 of its length on the low side,
+/// 2e-6 on the high side, as LAMMPS's).
+fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) -> Result<()> {
+    let lat = sim.lattice.clone();
+    if lat.basis.is_empty() {
+        return Err(Diag::new(
+            "create_atoms box and region place atoms on the lattice, and there is none: use the lattice command first",
+        ));
+    }
+    let region = if with_region {
+        let r = a.word(2, "a region ID")?;
+        Some(
+            sim.regions
+                .get(r)
+                .ok_or_else(|| Diag::new("no region with this ID").word(r))?
+                .clone(),
+        )
+    } else {
+        None
+    };
+    let mut basistype = vec![type_; lat.basis.len()];
+    let mut k = if with_region { 3 } else { 2 };
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "basis" => {
+                let m = a.int_range(k + 1, 1, lat.basis.len() as i64, "a basis atom")?;
+                let t = a.int_range(k + 2, 1, sim.ntypes as i64, "an atom type")?;
+                basistype[m as usize - 1] = t as i32;
+                k += 3;
+            }
+            // units only scales single and random positions and overlap
+            "units" => {
+                a.choice(k + 1, "units", &["box", "lattice"])?;
+                k += 2;
+            }
+            w @ ("mol" | "ratio" | "subset" | "var" | "set" | "rotate" | "remap" | "overlap"
+            | "maxtry") => {
+                return Err(Diag::new(format!(
+                    "sable does not support this create_atoms keyword with {} yet",
+                    a.w[1].text
+                ))
+                .word(w))
+            }
+            _ => return Err(a.unknown_keyword(k, &["basis", "units"])),
+        }
+    }
+    let d = sim.domain()?.clone();
+    const EPSILON: f64 = 1.0e-6;
+    let (mut sublo, mut subhi) = (d.boxlo, d.boxhi);
+    for k in 0..3 {
+        if d.periodic(k) {
+            let eps = (d.boxhi[k] - d.boxlo[k]) * EPSILON;
+            sublo[k] -= eps;
+            subhi[k] -= 2.0 * eps;
+        }
+    }
+    let (mut blo, mut bhi) = (d.boxlo, d.boxhi);
+    if let Some((rlo, rhi)) = region.as_ref().filter(|r| r.inside).and_then(|r| r.bbox()) {
+        for k in 0..3 {
+            if rlo[k] > blo[k] {
+                blo[k] = if rlo[k] > bhi[k] { bhi[k] } else { rlo[k] };
+            }
+            if rhi[k] < bhi[k] {
+                bhi[k] = if rhi[k] < blo[k] { blo[k] } else { rhi[k] };
+            }
+        }
+    }
+    let (mut lmin, mut lmax) = ([1.0e30f64; 3], [-1.0e30f64; 3]);
+    for c in 0..8 {
+        let p = [
+            if c & 1 == 0 { blo[0] } else { bhi[0] },
+            if c & 2 == 0 { blo[1] } else { bhi[1] },
+            if c & 4 == 0 { blo[2] } else { bhi[2] },
+        ];
+        let q = lat.box2lattice(p);
+        for k in 0..3 {
+            lmin[k] = q[k].min(lmin[k]);
+            lmax[k] = q[k].max(lmax[k]);
+        }
+    }
+    // C's static_cast<int> truncates toward zero: one more cell below a negative minimum
+    let lo: Vec<i64> = (0..3)
+        .map(|k| lmin[k] as i64 - 1 - (lmin[k] < 0.0) as i64)
+        .collect();
+    let hi: Vec<i64> = (0..3).map(|k| lmax[k] as i64 + 1).collect();
+    let ncells =
+        (0..3).map(|k| (hi[k] - lo[k] + 1) as f64).product::<f64>() * lat.basis.len() as f64;
+    if ncells > 2.0e9 {
+        return Err(Diag::new(format!(
+            "the box holds about {ncells:.3e} lattice sites: too many (LAMMPS: Create_atoms lattice size overflow)"
+        )));
+    }
+    let first = sim.atoms.len();
+    for kk in lo[2]..=hi[2] {
+        for j in lo[1]..=hi[1] {
+            for i in lo[0]..=hi[0] {
+                for (m, b) in lat.basis.iter().enumerate() {
+                    let x = lat.lattice2box([i as f64 + b[0], j as f64 + b[1], kk as f64 + b[2]]);
+                    let xv = V3::new(x[0], x[1], x[2]);
+                    if region.as_ref().is_some_and(|r| !r.contains(&xv)) {
+                        continue;
+                    }
+                    if (0..3).any(|k| x[k] < sublo[k] || x[k] >= subhi[k]) {
+                        continue;
+                    }
+                    add_default_atom(sim, basistype[m], xv, [0; 3])?;
+                }
+            }
+        }
+    }
+    sim.out
+        .line(&format!("Created {} atoms", sim.atoms.len() - first));
+    Ok(())
+}
+
+/// `create_atoms TYPE random N SEED REGION|NULL [overlap D] [maxtry M] [units box|lattice]`
+/// (LAMMPS `CreateAtoms::add_random`): Park-Miller with LAMMPS's seed and 30 warm-up draws;
+/// each atom up to `maxtry` (1000, LAMMPS's code; its doc says 10) tries of x, y, z uniform in the box (cut to the region's
+/// bounding box when it is an inside region), accepted if inside the region and, with
+/// `overlap`, farther than D (times the lattice spacing with units lattice) from every atom,
+/// those just created included (minimum image across periodic sides).
+fn create_atoms_random(sim: &mut Sim, a: &Args, type_: i32) -> Result<()> {
+    let n = a.int_min(2, 0, "the number of atoms")?;
+    let seed = a.int(3, "the random seed")?;
+    if seed <= 0 || seed > i32::MAX as i64 {
+        return Err(
+            Diag::new("the seed must be a positive 32-bit integer").word(a.w[3].text.clone())
+        );
+    }
+    let rname = a.word(4, "a region ID or NULL")?;
+    let region = if rname == "NULL" {
+        None
+    } else {
+        Some(
+            sim.regions
+                .get(rname)
+                .ok_or_else(|| Diag::new("no region with this ID").word(rname))?
+                .clone(),
+        )
+    };
+    // maxtry: 1000 in LAMMPS's code (create_atoms.cpp DEFAULT_MAXTRY), though its doc page says 10
+    let (mut overlap, mut maxtry, mut lattice_units) = (None, 1000, true);
+    let mut k = 5;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "overlap" => {
+                let d = a.f64(k + 1, "the overlap distance")?;
+                if d <= 0.0 {
+                    return Err(
+                        Diag::new("expected an overlap distance > 0").word(a.w[k + 1].text.clone())
+                    );
+                }
+                overlap = Some(d);
+            }
+            "maxtry" => maxtry = a.int_min(k + 1, 1, "the number of tries")?,
+            "units" => lattice_units = a.choice(k + 1, "units", &["box", "lattice"])? == "lattice",
+            w @ ("mol" | "basis" | "ratio" | "subset" | "var" | "set" | "rotate" | "remap") => {
+                return Err(Diag::new(
+                    "sable does not support this create_atoms keyword with random yet",
+                )
+                .word(w))
+            }
+            _ => return Err(a.unknown_keyword(k, &["overlap", "maxtry", "units"])),
+        }
+        k += 2;
+    }
+    let odistsq = overlap.map(|d| {
+        let d = if lattice_units {
+            d * sim.lattice.spacing[0]
+        } else {
+            d
+        };
+        d * d
+    });
+    let d = sim.domain()?.clone();
+    let (mut lo, mut hi) = (d.boxlo, d.boxhi);
+    if let Some((rlo, rhi)) = region.as_ref().filter(|r| r.inside).and_then(|r| r.bbox()) {
+        for k in 0..3 {
+            lo[k] = lo[k].max(rlo[k]);
+            hi[k] = hi[k].min(rhi[k]);
+        }
+    }
+    if (0..3).any(|k| lo[k] > hi[k]) {
+        return Err(Diag::new("the region does not overlap the box (LAMMPS: No overlap of box and region for create_atoms)").word(rname));
+    }
+    let mut r = crate::random::park::RanPark::new(seed as i32).map_err(Diag::new)?;
+    for _ in 0..30 {
+        r.uniform();
+    }
+    let first = sim.atoms.len();
+    let mut ninsert = 0;
+    for _ in 0..n {
+        let mut placed = None;
+        for _ in 0..maxtry {
+            let x = V3::new(
+                lo[0] + r.uniform() * (hi[0] - lo[0]),
+                lo[1] + r.uniform() * (hi[1] - lo[1]),
+                lo[2] + r.uniform() * (hi[2] - lo[2]),
+            );
+            if region.as_ref().is_some_and(|reg| !reg.contains(&x)) {
+                continue;
+            }
+            if let Some(o) = odistsq {
+                let close = sim.atoms.x.iter().any(|xi| {
+                    let mut del = x - xi;
+                    d.minimum_image(&mut del);
+                    del.x * del.x + del.y * del.y + del.z * del.z < o
+                });
+                if close {
+                    continue;
+                }
+            }
+            placed = Some(x);
+            break;
+        }
+        let Some(x) = placed else { continue };
+        ninsert += 1;
+        if (0..3).all(|k| x[k] >= d.boxlo[k] && x[k] < d.boxhi[k]) {
+            add_default_atom(sim, type_, x, [0; 3])?;
+        }
+    }
+    sim.out
+        .line(&format!("Created {} atoms", sim.atoms.len() - first));
+    if ninsert < n {
+        sim.warn(&format!("Only inserted {ninsert} particles out of {n}"));
     }
     Ok(())
 }
@@ -940,6 +1247,11 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
 pub fn velocity(sim: &mut Sim, a: &Args) -> Result<()> {
     let g = a.word(0, "a group ID")?;
     let bit = sim.groups.require(g)?;
+    if sim.atoms.is_empty() {
+        return Err(Diag::new(
+            "velocity needs atoms: none exist yet (LAMMPS: Velocity command with no atoms existing)",
+        ));
+    }
     let style = a.word(1, "a velocity style (set, zero)")?;
     match style {
         "set" => {
