@@ -25,6 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
+    deck_build
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -359,6 +360,21 @@ basis atoms of type 2; hcp in si units (a = 1.1) with `origin` and `orient x 1 1
 bcc then diamond (with origin) into two slabs of one box. One dump per case (id type x y z,
 sorted, %.17g) and the spacings (`xlat ylat zlat`) in prints.txt; the test compares them byte
 for byte.
+EOT
+        ;;
+    deck_build)
+        cat <<'EOT'
+Issue 8, point 2: building a pile as a deck from the LAMMPS world does, in a box periodic in x
+and y, fixed in z (units si): 720 beads on an fcc lattice (a = 1.6); `displace_atoms random 0.3
+0.3 0.2` (the generator reset from each position) and `move 0.75 -0.4 0` (remapped into the
+periodic box); `delete_atoms overlap 1.0 all all` (LAMMPS first loses the beads the random
+shake put below z = 0, then deletes in atom order over a full list, with the tag rule across
+periodic sides; 524 deleted); `delete_atoms region` (a vertical cylinder); `delete_atoms group
+... compress no`; `set type/fraction 2 0.3` (the generator reset from each position), then
+diameters and densities by type. The deck needs a pair style for delete_atoms overlap in
+LAMMPS (its neighbor list) and `comm_modify vel yes` for that pair style. A dump after each
+stage (id type x y z ix iy iz, the last with diameter and mass, sorted, %.17g); the test
+compares them byte for byte.
 EOT
         ;;
     *) die "no description for $1" ;;

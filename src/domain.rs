@@ -143,6 +143,39 @@ impl Domain {
         }
     }
 
+    /// Bring a point into the periodic box, any number of box lengths away, updating its image
+    /// flags (LAMMPS `Domain::remap`, orthogonal box).
+    pub fn remap(&self, x: &mut V3, image: &mut [i32; 3]) {
+        for d in 0..3 {
+            if !self.periodic(d) || !x[d].is_finite() {
+                continue;
+            }
+            let (lo, hi) = (self.boxlo[d], self.boxhi[d]);
+            let prd = hi - lo;
+            // one box length at a time, as LAMMPS; a point a billion lengths away is left where
+            // it is (it would take that long) and is lost at the next run's setup
+            let lengths = ((x[d] - lo) / prd).floor();
+            if lengths.abs() > 1.0e9 {
+                continue;
+            }
+            // far away (LAMMPS would loop a length at a time for as long as it takes): all
+            // but the last lengths at once, then the loop below as LAMMPS's
+            if lengths.abs() > 1000.0 {
+                x[d] -= lengths * prd;
+                image[d] = image[d].saturating_add(lengths as i32);
+            }
+            while x[d] < lo {
+                x[d] += prd;
+                image[d] -= 1;
+            }
+            while x[d] >= hi {
+                x[d] -= prd;
+                image[d] += 1;
+            }
+            x[d] = x[d].max(lo);
+        }
+    }
+
     /// Shrink-wrap non-periodic `s`/`m` faces to the atoms (LAMMPS `Domain::reset_box`).
     pub fn reset_box(&mut self, atoms: &Atoms) {
         if !self.shrink_wrapped() || atoms.is_empty() {

@@ -45,7 +45,17 @@ pub fn banner() -> String {
 
 /// Run a deck given as text, capturing all output; for tests and library users.
 pub fn run_deck_text(name: &str, text: &str) -> (Sim, Result<()>) {
+    run_deck_text_with_budget(name, text, None)
+}
+
+/// [`run_deck_text`] stopping with an error after `budget` commands, each run cut to 10 steps
+/// (for made-up decks, whose loops may never end and whose runs may be long).
+pub fn run_deck_text_with_budget(name: &str, text: &str, budget: Option<u64>) -> (Sim, Result<()>) {
     let mut sim = Sim::new(io::output::Output::capturing());
+    sim.control.budget = budget;
+    if budget.is_some() {
+        sim.max_run_steps = Some(10);
+    }
     let r = input::run_source(&mut sim, name, text);
     io::dump::close_all(&mut sim);
     (sim, r)

@@ -230,3 +230,10 @@ fn create_atoms_random_places_lammps_atoms() {
 fn lattices_and_create_atoms_box_region_place_lammps_atoms() {
     assert_eq!(same_files_as_lammps("create_lattice"), 6);
 }
+
+// Point 2: displace_atoms random/move, delete_atoms overlap/region/group (compress yes/no),
+// set type/fraction: LAMMPS's atoms, IDs and types to the bit after each stage.
+#[test]
+fn deck_building_commands_give_lammps_atoms() {
+    assert_eq!(same_files_as_lammps("deck_build"), 7);
+}

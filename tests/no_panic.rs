@@ -231,7 +231,9 @@ fn mutated_decks_never_panic() {
             s.spawn(|| {
                 while let Some((name, text)) = mutants.get(next.fetch_add(1, Ordering::Relaxed)) {
                     let r = catch_unwind(AssertUnwindSafe(|| {
-                        let _ = sable::run_deck_text(name, text);
+                        // a mutant may loop for ever (a loop with a run in it whose next was
+                        // removed): a budget of commands stops it
+                        let _ = sable::run_deck_text_with_budget(name, text, Some(20_000));
                     }));
                     if let Err(p) = r {
                         let msg = p

@@ -163,6 +163,20 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!("velocity", setup::velocity, true, Done, "velocities"),
             cmd!(
+                "delete_atoms",
+                setup::delete_atoms,
+                true,
+                Partial("group, region, overlap; compress"),
+                "delete atoms"
+            ),
+            cmd!(
+                "displace_atoms",
+                setup::displace_atoms,
+                true,
+                Partial("move, random; units"),
+                "move atoms"
+            ),
+            cmd!(
                 "group",
                 setup::group,
                 true,
@@ -395,13 +409,11 @@ pub const NOT_YET: &[&str] = &[
     "change_box",
     "comm_style",
     "create_bonds",
-    "delete_atoms",
     "delete_bonds",
     "dielectric",
     "dihedral_coeff",
     "dihedral_style",
     "dihedral_write",
-    "displace_atoms",
     "dynamical_matrix",
     "fitpod",
     "fix_modify",
@@ -487,6 +499,13 @@ pub fn execute(sim: &mut Sim, origin: &Origin, words: &[Word]) -> Result<()> {
     sim.current = Some((origin.clone(), name.to_string()));
     if !crate::input::CONTROL_COMMANDS.contains(&name) {
         sim.control.activity += 1;
+    }
+    sim.control.executed += 1;
+    if let Some(b) = sim.control.budget.filter(|&b| sim.control.executed > b) {
+        return Err(Diag::new(format!(
+            "more than {b} commands executed: the command budget of this run is spent (a loop that never ends?)"
+        ))
+        .in_command(origin, name));
     }
     (spec.handler)(sim, &args).map_err(|e| e.in_command(origin, name))
 }

@@ -1218,6 +1218,28 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
                 }
                 k += 2;
             }
+            "type/fraction" => {
+                // LAMMPS Set: the generator reset from each selected atom's position, the atom
+                // takes the type when its draw is below the fraction
+                let t = a.int_range(k + 1, 1, sim.ntypes as i64, "an atom type")?;
+                let frac = a.f64(k + 2, "the fraction")?;
+                if !(0.0..=1.0).contains(&frac) {
+                    return Err(
+                        Diag::new("expected a fraction in 0..1").word(a.w[k + 2].text.clone())
+                    );
+                }
+                let seed = a.int_range(k + 3, 1, i32::MAX as i64, "a positive random seed")?;
+                let mut r = crate::random::park::RanPark::new(1).map_err(Diag::new)?;
+                for i in (0..n).filter(|&i| sel[i]) {
+                    let x = at.x[i];
+                    r.reset_coord(seed as i32, [x.x, x.y, x.z]);
+                    if r.uniform() >= frac {
+                        continue;
+                    }
+                    at.type_[i] = t as i32;
+                }
+                k += 4;
+            }
             "image" => {
                 let im = [
                     a.int(k + 1, "image x")?,
@@ -1312,4 +1334,223 @@ pub fn velocity(sim: &mut Sim, a: &Args) -> Result<()> {
         "ramp" => super::velocity::ramp(sim, a, bit),
         _ => Err(a.unknown_keyword(1, &["set", "zero", "create", "scale", "ramp"])),
     }
+}
+
+/// LAMMPS's order after deleting atoms (`DeleteAtoms`: each deleted atom's slot takes the last
+/// atom): the surviving atoms' old indices in their new order.
+fn lammps_delete_order(dead: &[bool]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..dead.len()).collect();
+    let (mut i, mut n) = (0, dead.len());
+    while i < n {
+        if dead[idx[i]] {
+            idx[i] = idx[n - 1];
+            n -= 1;
+        } else {
+            i += 1;
+        }
+    }
+    idx.truncate(n);
+    idx
+}
+
+/// `delete_atoms group G | region R | overlap CUT G1 G2 [compress yes|no]` (doc
+/// `delete_atoms.rst`, LAMMPS `DeleteAtoms`): the atoms go in LAMMPS's order (a deleted atom's
+/// slot takes the last atom); with `compress yes` (the default) the IDs become 1..N in that
+/// order, as LAMMPS's `tag_extend`. Renumbered IDs no longer match the contact history, which
+/// is cleared (LAMMPS would look the old IDs up).
+pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
+    let style = a.choice(
+        0,
+        "group, region or overlap",
+        &[
+            "group", "region", "overlap", "porosity", "variable", "random", "partial",
+        ],
+    )?;
+    let n0 = sim.atoms.len();
+    let mut n = n0;
+    let (dead, mut k): (Vec<bool>, usize) = match style {
+        "group" => {
+            let b = sim.groups.require(a.word(1, "a group ID")?)?;
+            (sim.atoms.mask.iter().map(|m| m & b != 0).collect(), 2)
+        }
+        "region" => {
+            let r = sim.region(a.word(1, "a region ID")?)?;
+            (sim.atoms.x.iter().map(|p| r.contains(p)).collect(), 2)
+        }
+        "overlap" => {
+            let cut = a.positive(1, "the cutoff distance")?;
+            let b1 = sim
+                .groups
+                .require(a.word(2, "the group of atoms to delete")?)?;
+            let b2 = sim
+                .groups
+                .require(a.word(3, "the group of atoms to test against")?)?;
+            let d = sim.domain()?.clone();
+            // LAMMPS sets up the system first (pbc, then exchange): an atom outside a fixed
+            // face is lost there, its slot taken by the last atom, and counts as deleted
+            d.pbc(&mut sim.atoms);
+            if let Some(keep) = d.keep_mask(&sim.atoms) {
+                let lost: Vec<bool> = keep.iter().map(|k| !k).collect();
+                let order = lammps_delete_order(&lost);
+                sim.warn(&format!(
+                    "delete_atoms overlap: {} atoms outside the fixed box faces are lost (as LAMMPS loses them)",
+                    n - order.len()
+                ));
+                sim.atoms.permute(&order);
+                n = sim.atoms.len();
+            }
+            // LAMMPS `delete_overlap`, over a full neighbor list in atom order: atom i of
+            // group 1 goes if an atom j of group 2 is closer than the cutoff and, when j is an
+            // atom of the box, j has not gone already; when the pair is close only across a
+            // periodic side (j a ghost image in LAMMPS), i stays if it is also in group 2, j in
+            // group 1 and i's ID is the larger. The distance is taken from the lower ID to the
+            // higher, as LAMMPS takes it. (O(N^2): decks delete overlaps once, at build time.)
+            let at = &sim.atoms;
+            let mut dead = vec![false; n];
+            let cutsq = cut * cut;
+            let rsq = |i: usize, j: usize, image: bool| {
+                let (a, b) = if at.tag[i] < at.tag[j] {
+                    (i, j)
+                } else {
+                    (j, i)
+                };
+                let mut del = at.x[a] - at.x[b];
+                if image {
+                    d.minimum_image(&mut del);
+                }
+                del.x * del.x + del.y * del.y + del.z * del.z
+            };
+            for i in 0..n {
+                if at.mask[i] & b1 == 0 {
+                    continue;
+                }
+                for j in 0..n {
+                    if j == i || at.mask[j] & b2 == 0 {
+                        continue;
+                    }
+                    let owned = rsq(i, j, false) < cutsq;
+                    if !owned && rsq(i, j, true) >= cutsq {
+                        continue;
+                    }
+                    if owned {
+                        if dead[j] {
+                            continue;
+                        }
+                    } else if at.mask[i] & b2 != 0 && at.mask[j] & b1 != 0 && at.tag[i] > at.tag[j]
+                    {
+                        continue;
+                    }
+                    dead[i] = true;
+                    break;
+                }
+            }
+            (dead, 4)
+        }
+        s => {
+            return Err(Diag::new(format!(
+                "sable does not support delete_atoms {s} yet (group, region, overlap)"
+            ))
+            .word(s))
+        }
+    };
+    let mut compress = true;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "compress" => compress = a.yes_no(k + 1, "compress")?,
+            w @ ("bond" | "mol") => {
+                return Err(Diag::new("sable has no bonds or molecules").word(w))
+            }
+            _ => return Err(a.unknown_keyword(k, &["compress"])),
+        }
+        k += 2;
+    }
+    let order = lammps_delete_order(&dead);
+    let ndel = n0 - order.len();
+    sim.atoms.permute(&order);
+    if compress {
+        for (i, t) in sim.atoms.tag.iter_mut().enumerate() {
+            *t = i as i64 + 1;
+        }
+        if ndel > 0 {
+            sim.neigh = Default::default();
+            sim.neigh_lub = Default::default();
+        }
+    }
+    sim.natoms = sim.atoms.len() as u64;
+    sim.out.line(&format!(
+        "Deleted {ndel} atoms, new total = {}",
+        sim.atoms.len()
+    ));
+    Ok(())
+}
+
+/// `displace_atoms G move dx dy dz | random dx dy dz seed [units box|lattice]` (doc
+/// `displace_atoms.rst`, LAMMPS `DisplaceAtoms`): `random` resets the generator from each atom's
+/// position and moves it by dx (2u - 1) per dimension; then every atom is brought back into the
+/// periodic box (LAMMPS `Domain::remap`, any number of box lengths).
+pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
+    let bit = sim.groups.require(a.word(0, "a group ID")?)?;
+    let style = a.choice(1, "move or random", &["move", "random", "ramp", "rotate"])?;
+    let nargs = match style {
+        "move" => 5,
+        "random" => 6,
+        s => {
+            return Err(Diag::new(format!(
+                "sable does not support displace_atoms {s} yet (move, random)"
+            ))
+            .word(s))
+        }
+    };
+    let mut lattice_units = true;
+    let mut k = nargs;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "units" => lattice_units = a.choice(k + 1, "units", &["box", "lattice"])? == "lattice",
+            _ => return Err(a.unknown_keyword(k, &["units"])),
+        }
+        k += 2;
+    }
+    let s = if lattice_units {
+        sim.lattice.spacing
+    } else {
+        [1.0; 3]
+    };
+    let mut del = [0.0; 3];
+    for (dim, v) in del.iter_mut().enumerate() {
+        let w = a.word(2 + dim, "a displacement")?;
+        if w.starts_with("v_") {
+            return Err(
+                Diag::new("sable does not support variables in displace_atoms yet").word(w),
+            );
+        }
+        *v = s[dim] * a.f64(2 + dim, "a displacement")?;
+    }
+    let at = &mut sim.atoms;
+    if style == "move" {
+        for i in 0..at.len() {
+            if at.mask[i] & bit != 0 {
+                at.x[i].x += del[0];
+                at.x[i].y += del[1];
+                at.x[i].z += del[2];
+            }
+        }
+    } else {
+        let seed = a.int_range(5, 1, i32::MAX as i64, "a positive random seed")?;
+        let mut r = crate::random::park::RanPark::new(seed as i32).map_err(Diag::new)?;
+        for i in 0..at.len() {
+            if at.mask[i] & bit != 0 {
+                let x = at.x[i];
+                r.reset_coord(seed as i32, [x.x, x.y, x.z]);
+                at.x[i].x += del[0] * 2.0 * (r.uniform() - 0.5);
+                at.x[i].y += del[1] * 2.0 * (r.uniform() - 0.5);
+                at.x[i].z += del[2] * 2.0 * (r.uniform() - 0.5);
+            }
+        }
+    }
+    let d = sim.domain()?.clone();
+    for i in 0..sim.atoms.len() {
+        let (x, im) = (&mut sim.atoms.x[i], &mut sim.atoms.image[i]);
+        d.remap(x, im);
+    }
+    Ok(())
 }

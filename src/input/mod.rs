@@ -48,6 +48,12 @@ pub struct Control {
     pub depth: usize,
     /// how many commands other than [`CONTROL_COMMANDS`] have run
     pub activity: u64,
+    /// how many commands have run
+    pub executed: u64,
+    /// at most this many commands (None: no limit): the tests that run made-up decks set it,
+    /// since a loop that does something on each pass (a run, a create_atoms) and never ends is
+    /// a valid deck, which only a budget can stop
+    pub budget: Option<u64>,
     /// the state at the last execution of each `jump` (by its file and line)
     pub seen: HashMap<(Arc<str>, usize), u64>,
 }
