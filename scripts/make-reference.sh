@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build
+    deck_build regions
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -375,6 +375,17 @@ diameters and densities by type. The deck needs a pair style for delete_atoms ov
 LAMMPS (its neighbor list) and `comm_modify vel yes` for that pair style. A dump after each
 stage (id type x y z ix iy iz, the last with diameter and mass, sorted, %.17g); the test
 compares them byte for byte.
+EOT
+        ;;
+    regions)
+        cat <<'EOT'
+Issue 8, point 2: the region styles sphere, plane, union and intersect (side in and out, units
+lattice and box) as a granular deck uses them: `create_atoms region` on an sc lattice in the
+intersection of a sphere and a half-space and in a spherical shell (a sphere intersected with
+the outside of a smaller one); `create_atoms random` in a sphere (its bounding box) and in the
+outside of a union (no bounding box) with overlap; `group region`, `set region`, `delete_atoms
+region`; count(all,REGION) in formulas. A dump per stage (id type x y z, sorted, %.17g) and the
+counts in prints.txt; the test compares them byte for byte.
 EOT
         ;;
     *) die "no description for $1" ;;

@@ -695,6 +695,7 @@ HANDLERS = {
     "velocity_create": control_flow,
     "create_random": lambda c, d: print("Atoms created:", sum(1 for _ in read_dump(os.path.join(d, "dump.atoms"))[-1][2])),
     "create_lattice": control_flow,
+    "regions": control_flow,
     "deck_build": lambda c, d: print("\n".join(l.rstrip() for l in open(os.path.join(d, "log.lammps")) if l.startswith(("Created ", "Deleted ")))),
 }
 

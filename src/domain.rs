@@ -273,6 +273,21 @@ pub enum Shape {
         lo: f64,
         hi: f64,
     },
+    /// `sphere x y z radius` (LAMMPS `region_sphere.cpp`)
+    Sphere {
+        c: [f64; 3],
+        radius: f64,
+    },
+    /// `plane px py pz nx ny nz`: the half-space on the normal's side of the point (LAMMPS
+    /// `region_plane.cpp`; the normal unit length)
+    Plane {
+        p: [f64; 3],
+        n: [f64; 3],
+    },
+    /// `union N ID...`: a point any of the regions matches (LAMMPS `region_union.cpp`)
+    Union(Vec<Region>),
+    /// `intersect N ID...`: a point all of the regions match (`region_intersect.cpp`)
+    Intersect(Vec<Region>),
 }
 
 impl Shape {
@@ -337,7 +352,20 @@ impl Region {
                 let dist = (del1 * del1 + del2 * del2).sqrt();
                 dist <= *radius && p[*axis] >= *lo && p[*axis] <= *hi
             }
+            Shape::Sphere { c, radius } => {
+                let (dx, dy, dz) = (p[0] - c[0], p[1] - c[1], p[2] - c[2]);
+                (dx * dx + dy * dy + dz * dz).sqrt() <= *radius
+            }
+            Shape::Plane { p: q, n } => {
+                (p[0] - q[0]) * n[0] + (p[1] - q[1]) * n[1] + (p[2] - q[2]) * n[2] >= 0.0
+            }
+            Shape::Union(rs) => rs.iter().any(|r| r.contains(p)),
+            Shape::Intersect(rs) => rs.iter().all(|r| r.contains(p)),
         }
+    }
+    /// Walls (`fix wall/gran/region`) and `fix pour` take these shapes only.
+    pub fn is_block_or_cylinder(&self) -> bool {
+        matches!(self.shape, Shape::Block { .. } | Shape::Cylinder { .. })
     }
     /// Any `open` face (LAMMPS `openflag`)?
     pub fn openflag(&self) -> bool {
@@ -353,8 +381,46 @@ impl Region {
     }
     /// Bounding box of the `side in` volume (the extent LAMMPS gives a region with `bboxflag`).
     pub fn bbox(&self) -> Option<([f64; 3], [f64; 3])> {
+        if !self.inside {
+            return None;
+        }
         match &self.shape {
             Shape::Block { lo, hi } => Some((*lo, *hi)),
+            Shape::Sphere { c, radius } => Some((
+                [c[0] - radius, c[1] - radius, c[2] - radius],
+                [c[0] + radius, c[1] + radius, c[2] + radius],
+            )),
+            Shape::Plane { .. } => None,
+            // LAMMPS RegUnion: a box only when every region has one, around all of them
+            Shape::Union(rs) => {
+                let boxes: Option<Vec<_>> = rs.iter().map(|r| r.bbox()).collect();
+                let boxes = boxes?;
+                let mut lo = [f64::INFINITY; 3];
+                let mut hi = [f64::NEG_INFINITY; 3];
+                for (l, h) in boxes {
+                    for k in 0..3 {
+                        lo[k] = lo[k].min(l[k]);
+                        hi[k] = hi[k].max(h[k]);
+                    }
+                }
+                Some((lo, hi))
+            }
+            // RegIntersect: the overlap of the boxes of the regions that have one
+            Shape::Intersect(rs) => {
+                let boxes: Vec<_> = rs.iter().filter_map(|r| r.bbox()).collect();
+                if boxes.is_empty() {
+                    return None;
+                }
+                let mut lo = [f64::NEG_INFINITY; 3];
+                let mut hi = [f64::INFINITY; 3];
+                for (l, h) in boxes {
+                    for k in 0..3 {
+                        lo[k] = lo[k].max(l[k]);
+                        hi[k] = hi[k].min(h[k]);
+                    }
+                }
+                Some((lo, hi))
+            }
             Shape::Cylinder {
                 axis,
                 c1,
@@ -482,6 +548,8 @@ impl Region {
                     face(out, &mut n, ax, delta, -1.0, 1);
                 }
             }
+            // walls and pour take blocks and cylinders only (checked when they are defined)
+            _ => return 0,
         }
         n
     }
@@ -586,6 +654,8 @@ impl Region {
                     }
                 }
             }
+            // walls and pour take blocks and cylinders only (checked when they are defined)
+            _ => return 0,
         }
         // LAMMPS Region::add_contact
         let del = [x[0] - p[0], x[1] - p[1], x[2] - p[2]];

@@ -237,3 +237,10 @@ fn lattices_and_create_atoms_box_region_place_lammps_atoms() {
 fn deck_building_commands_give_lammps_atoms() {
     assert_eq!(same_files_as_lammps("deck_build"), 7);
 }
+
+// Point 2: region sphere, plane, union and intersect (sides, units, bounding boxes) in
+// create_atoms region and random, group, set and delete_atoms, count(): LAMMPS's atoms.
+#[test]
+fn region_styles_select_lammps_atoms() {
+    assert_eq!(same_files_as_lammps("regions"), 4);
+}

@@ -123,7 +123,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "region",
                 setup::region,
                 false,
-                Partial("block"),
+                Partial("block cylinder sphere plane union intersect"),
                 "geometric region"
             ),
             cmd!(

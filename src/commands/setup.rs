@@ -433,23 +433,71 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
             (Shape::Block { lo, hi }, (inside, [false; 6]), "block")
         }
         "cylinder" => region_cylinder(sim, a)?,
-        s if [
-            "sphere",
-            "prism",
-            "cone",
-            "plane",
-            "union",
-            "intersect",
-            "ellipsoid",
-        ]
-        .contains(&s) =>
-        {
+        "sphere" => {
+            // LAMMPS RegSphere: the centre scaled by the lattice spacings, the radius by x's
+            let (inside, lattice_units, open) = region_keywords(a, 6)?;
+            no_open(&open)?;
+            let s = if lattice_units { sim.lattice.spacing } else { [1.0; 3] };
+            let c = [
+                s[0] * a.f64(2, "the centre x")?,
+                s[1] * a.f64(3, "the centre y")?,
+                s[2] * a.f64(4, "the centre z")?,
+            ];
+            let radius = s[0] * a.non_negative(5, "the radius")?;
+            (Shape::Sphere { c, radius }, (inside, [false; 6]), "sphere")
+        }
+        "plane" => {
+            // LAMMPS RegPlane: point and normal scaled by the lattice spacings, the normal
+            // then made unit length
+            let (inside, lattice_units, open) = region_keywords(a, 8)?;
+            no_open(&open)?;
+            let s = if lattice_units { sim.lattice.spacing } else { [1.0; 3] };
+            let mut p = [0.0; 3];
+            let mut n = [0.0; 3];
+            for k in 0..3 {
+                p[k] = s[k] * a.f64(2 + k, "a point coordinate")?;
+                n[k] = s[k] * a.f64(5 + k, "a normal component")?;
+            }
+            let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+            if len == 0.0 {
+                return Err(Diag::new("the plane's normal has zero length")
+                    .word(format!("{} {} {}", a.w[5].text, a.w[6].text, a.w[7].text)));
+            }
+            for v in &mut n {
+                *v /= len;
+            }
+            (Shape::Plane { p, n }, (inside, [false; 6]), "plane")
+        }
+        "union" | "intersect" => {
+            let count = a.int_min(2, 1, "the number of regions")? as usize;
+            let mut subs = Vec::with_capacity(count);
+            for k in 0..count {
+                let rid = a.word(3 + k, "a region ID")?;
+                if rid == id {
+                    return Err(Diag::new("a region cannot contain itself").word(rid));
+                }
+                subs.push(sim.region(rid)?.clone());
+            }
+            let (inside, _, open) = region_keywords(a, 3 + count)?;
+            no_open(&open)?;
+            if style == "union" {
+                (Shape::Union(subs), (inside, [false; 6]), "union")
+            } else {
+                (Shape::Intersect(subs), (inside, [false; 6]), "intersect")
+            }
+        }
+        s if ["prism", "cone", "ellipsoid"].contains(&s) => {
             return Err(Diag::new(
-                "sable does not support this region style yet (block and cylinder only)",
+                "sable does not support this region style yet (block, cylinder, sphere, plane, union, intersect)",
             )
             .word(s))
         }
-        _ => return Err(a.unknown_keyword(1, &["block", "cylinder"])),
+        _ => {
+            return Err(a.unknown_keyword(
+                1,
+                &["block", "cylinder", "sphere", "plane", "union", "intersect"],
+            ))
+        }
     };
     sim.regions.insert(
         id.to_string(),
@@ -462,6 +510,17 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
         },
     );
     Ok(())
+}
+
+/// Open faces: sable has them on cylinders only.
+fn no_open(open: &[bool; 6]) -> Result<()> {
+    match open.iter().position(|&o| o) {
+        Some(k) => Err(
+            Diag::new("sable supports open faces on cylinder regions only")
+                .word(format!("open {}", k + 1)),
+        ),
+        None => Ok(()),
+    }
 }
 
 /// `side in|out`, `units box|lattice` (default lattice, as LAMMPS), `open N` (any number of

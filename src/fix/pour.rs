@@ -264,6 +264,11 @@ impl PourFix {
                     has_bbox: r.inside,
                     dynamic: false,
                 },
+                _ => RegionInfo {
+                    shape: RegionShape::Other(r.style.to_string()),
+                    has_bbox: r.bbox().is_some(),
+                    dynamic: false,
+                },
             })
         };
         let params = PourParams::parse(&refs, sim.ntypes as i32, &lookup).map_err(Diag::new)?;

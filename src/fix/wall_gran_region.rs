@@ -62,6 +62,13 @@ impl WallGranRegion {
         }
         let rid = rest.word(1, "a region ID")?;
         let region = lookup(regions, rid)?;
+        if !region.is_block_or_cylinder() {
+            return Err(Diag::new(format!(
+                "sable's wall/gran/region takes a block or a cylinder region, not a {} region yet",
+                region.style
+            ))
+            .word(rid));
+        }
         if rest.len() > 2 {
             return Err(match rest.word(2, "a keyword")? {
                 w @ ("wiggle" | "shear") => Diag::new(

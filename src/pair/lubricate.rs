@@ -404,6 +404,8 @@ fn container(sim: &crate::sim::Sim, step: i64, describe: bool) -> (f64, String) 
                             cylinder = Some((axis, radius));
                         }
                     }
+                    // (a wall region is a block or a cylinder: fix wall/gran/region refuses others)
+                    _ => {}
                 }
                 if describe {
                     walls.push(format!("fix {}", f.id));
