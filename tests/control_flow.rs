@@ -6,47 +6,6 @@ mod common;
 use common::*;
 use sable::io::dump_read::{read_custom, Frame};
 use std::path::Path;
-use std::process::Command;
-
-/// Runs `deck` (a file of `case_dir`, with the data files next to it) with sable in a fresh
-/// folder `name/<case>`, whose sibling `make_pile/` holds the settled pile.
-fn run_in(name: &str, case: &str, deck: &Path, extra: &[&Path]) -> Run {
-    let top = fresh_dir(name);
-    let dir = top.join(case);
-    let pile = top.join("make_pile");
-    std::fs::create_dir_all(&dir).unwrap();
-    std::fs::create_dir_all(&pile).unwrap();
-    std::fs::copy(
-        reference("make_pile").join("pile.data"),
-        pile.join("pile.data"),
-    )
-    .unwrap();
-    let deck_name = deck.file_name().unwrap();
-    std::fs::copy(deck, dir.join(deck_name)).unwrap();
-    for f in extra {
-        std::fs::copy(f, dir.join(f.file_name().unwrap())).unwrap();
-    }
-    let o = Command::new(env!("CARGO_BIN_EXE_sable"))
-        .arg("-in")
-        .arg(deck_name)
-        .args(["-log", "log.lammps"])
-        .env("SABLE_CONTROL_FLOW_TEST", "hello")
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let r = Run {
-        dir,
-        stdout: String::from_utf8_lossy(&o.stdout).to_string(),
-        stderr: String::from_utf8_lossy(&o.stderr).to_string(),
-        ok: o.status.success(),
-    };
-    assert!(
-        r.ok,
-        "sable failed on {deck:?}:\n{}\n{}",
-        r.stdout, r.stderr
-    );
-    r
-}
 
 // Point 1: every line the control-flow deck prints is LAMMPS's, byte for byte (loops with pad,
 // nested loops, jumps forward and backward, if/elif/else on numbers and words, file, format,
@@ -55,7 +14,7 @@ fn run_in(name: &str, case: &str, deck: &Path, extra: &[&Path]) -> Run {
 #[test]
 fn control_flow_deck_prints_what_lammps_prints() {
     let case = reference("control_flow");
-    let r = run_in(
+    let r = run_beside_pile(
         "control_flow",
         "control_flow",
         &case.join("in.control_flow"),
@@ -89,7 +48,7 @@ fn dump_text(dir: &Path, amp: &str, step: i64) -> String {
 #[test]
 fn loop_deck_gives_the_dumps_of_its_unrolled_decks() {
     let case = reference("loop_amplitudes");
-    let looped = run_in(
+    let looped = run_beside_pile(
         "loop_amplitudes",
         "loop_amplitudes",
         &case.join("in.loop_amplitudes"),
@@ -97,7 +56,7 @@ fn loop_deck_gives_the_dumps_of_its_unrolled_decks() {
     );
     let decks = root().join("tests/decks/loop_amplitudes");
     for amp in AMPLITUDES {
-        let one = run_in(
+        let one = run_beside_pile(
             &format!("loop_unrolled_{amp}"),
             "loop_amplitudes",
             &decks.join(format!("in.A{amp}")),
@@ -129,7 +88,7 @@ fn loop_deck_gives_the_dumps_of_its_unrolled_decks() {
 #[test]
 fn loop_deck_agrees_with_lammps() {
     let case = reference("loop_amplitudes");
-    let r = run_in(
+    let r = run_beside_pile(
         "loop_amplitudes_vs_lammps",
         "loop_amplitudes",
         &case.join("in.loop_amplitudes"),
@@ -170,7 +129,7 @@ fn loop_deck_agrees_with_lammps() {
 #[test]
 fn velocity_commands_give_lammps_velocities_to_the_bit() {
     let case = reference("velocity_create");
-    let r = run_in(
+    let r = run_beside_pile(
         "velocity_create",
         "velocity_create",
         &case.join("in.velocity_create"),
@@ -194,7 +153,7 @@ fn velocity_commands_give_lammps_velocities_to_the_bit() {
 /// of the case folder with sable's, byte for byte; returns how many files were compared.
 fn same_files_as_lammps(case_name: &str) -> usize {
     let case = reference(case_name);
-    let r = run_in(
+    let r = run_beside_pile(
         case_name,
         case_name,
         &case.join(format!("in.{case_name}")),

@@ -46,29 +46,12 @@ fn bead_on_a_floor_wiggling_sideways_and_sheared() {
 
 /// Run a case whose deck reads `../make_pile/pile.data`.
 fn run_on_pile(case: &str) -> Run {
-    let dir = fresh_dir(&format!("ref-{case}"));
-    let pile = dir.parent().unwrap().join("make_pile");
-    std::fs::create_dir_all(&pile).unwrap();
-    std::fs::copy(
-        reference("make_pile").join("pile.data"),
-        pile.join("pile.data"),
+    run_beside_pile(
+        &format!("ref-{case}"),
+        case,
+        &reference(case).join(format!("in.{case}")),
+        &[],
     )
-    .unwrap();
-    let deck = format!("in.{case}");
-    std::fs::copy(reference(case).join(&deck), dir.join(&deck)).unwrap();
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_sable"))
-        .args(["-in", &deck, "-log", "log.lammps"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let r = Run {
-        dir,
-        stdout: String::from_utf8_lossy(&o.stdout).to_string(),
-        stderr: String::from_utf8_lossy(&o.stderr).to_string(),
-        ok: o.status.success(),
-    };
-    assert!(r.ok, "{}\n{}", r.stdout, r.stderr);
-    r
 }
 
 // 6c: compute stress/atom (virial, and with the kinetic term) and displace/atom on a settled

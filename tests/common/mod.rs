@@ -67,6 +67,48 @@ pub fn run_sable(name: &str, deck: &Path, files: &[PathBuf], extra_args: &[&str]
     }
 }
 
+/// Runs `deck` with sable (`-log log.lammps`) in a fresh folder `name/<case>` whose sibling
+/// `make_pile/` holds the settled pile of reference/lammps/make_pile, as the decks that read
+/// `../make_pile/pile.data` expect; `extra` files are copied next to the deck. Panics unless
+/// sable succeeds. (SABLE_CONTROL_FLOW_TEST=hello is set for the control_flow deck's getenv.)
+pub fn run_beside_pile(name: &str, case: &str, deck: &Path, extra: &[&Path]) -> Run {
+    let top = fresh_dir(name);
+    let dir = top.join(case);
+    let pile = top.join("make_pile");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::create_dir_all(&pile).unwrap();
+    std::fs::copy(
+        reference("make_pile").join("pile.data"),
+        pile.join("pile.data"),
+    )
+    .unwrap();
+    let deck_name = deck.file_name().unwrap();
+    std::fs::copy(deck, dir.join(deck_name)).unwrap();
+    for f in extra {
+        std::fs::copy(f, dir.join(f.file_name().unwrap())).unwrap();
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_sable"))
+        .arg("-in")
+        .arg(deck_name)
+        .args(["-log", "log.lammps"])
+        .env("SABLE_CONTROL_FLOW_TEST", "hello")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let r = Run {
+        dir,
+        stdout: String::from_utf8_lossy(&o.stdout).to_string(),
+        stderr: String::from_utf8_lossy(&o.stderr).to_string(),
+        ok: o.status.success(),
+    };
+    assert!(
+        r.ok,
+        "sable failed on {deck:?}:\n{}\n{}",
+        r.stdout, r.stderr
+    );
+    r
+}
+
 /// Run a LAMMPS reference deck (case folder `reference/lammps/<case>`, deck `in.<case>` and its
 /// data files) through sable, unchanged.
 pub fn run_reference_deck(case: &str) -> Run {
