@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The test command of the README and of CI: installs the reference LAMMPS (venv V/, git-ignored)
-# when it is missing, then runs the whole test suite in release mode.
+# when it is missing, then runs the whole test suite, optimized (profile ci in Cargo.toml).
 #   scripts/test.sh [cargo test arguments...]
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -12,4 +12,5 @@ if ! "$ROOT/scripts/install-lammps.sh" >/dev/null; then
     fi
     echo "test.sh: LAMMPS could not be installed; tests that need it will skip (they fail under CI=true)" >&2
 fi
-exec cargo test --release "$@"
+# the ci profile: release optimization without LTO, so that the test binaries build fast
+exec cargo test --profile ci "$@"
