@@ -158,9 +158,9 @@ impl Domain {
             if lengths.abs() > 1.0e9 {
                 continue;
             }
-            // far away (LAMMPS would loop a length at a time for as long as it takes): all
-            // but the last lengths at once, then the loop below as LAMMPS's
-            if lengths.abs() > 1000.0 {
+            // over a million lengths away (LAMMPS would loop a length at a time for as long
+            // as it takes): all of them at once; nearer, the loop below, as LAMMPS's
+            if lengths.abs() > 1.0e6 {
                 x[d] -= lengths * prd;
                 image[d] = image[d].saturating_add(lengths as i32);
             }

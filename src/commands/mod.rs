@@ -161,7 +161,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 Partial("diameter density mass omega vx vy vz type"),
                 "per-atom values"
             ),
-            cmd!("velocity", setup::velocity, true, Done, "velocities"),
+            cmd!("velocity", velocity::velocity, true, Done, "velocities"),
             cmd!(
                 "delete_atoms",
                 setup::delete_atoms,

@@ -749,16 +749,9 @@ pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
                     ))
                     .word(a.w[2 + k].text.clone()));
                 }
-                while p[k] < d.boxlo[k] {
-                    p[k] += l;
-                    image[k] -= 1;
-                }
-                while p[k] >= d.boxhi[k] {
-                    p[k] -= l;
-                    image[k] += 1;
-                }
             }
         }
+        d.remap(&mut p, &mut image);
     }
     let inside = (0..3).all(|k| p[k] >= d.boxlo[k] && p[k] < d.boxhi[k]);
     let mut created = 0;
@@ -1323,76 +1316,6 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
         sim.out.line(&format!("  {count} settings made for {kw}"));
     }
     Ok(())
-}
-
-pub fn velocity(sim: &mut Sim, a: &Args) -> Result<()> {
-    let g = a.word(0, "a group ID")?;
-    let bit = sim.groups.require(g)?;
-    if sim.atoms.is_empty() {
-        return Err(Diag::new(
-            "velocity needs atoms: none exist yet (LAMMPS: Velocity command with no atoms existing)",
-        ));
-    }
-    let style = a.word(1, "a velocity style (set, zero)")?;
-    match style {
-        "set" => {
-            let mut comp = [None; 3];
-            for d in 0..3 {
-                let w = a.word(2 + d, "a velocity component or NULL")?;
-                if w.starts_with("v_") {
-                    return Err(
-                        Diag::new("sable does not support variables in velocity set yet").word(w),
-                    );
-                }
-                comp[d] = a.f64_or_null(2 + d, "a velocity component")?;
-            }
-            let mut lattice_units = true;
-            let mut sum = false;
-            let mut k = 5;
-            while k < a.len() {
-                match a.word(k, "a keyword")? {
-                    "units" => {
-                        lattice_units = a.choice(k + 1, "units", &["box", "lattice"])? == "lattice";
-                        k += 2;
-                    }
-                    "sum" => {
-                        sum = a.yes_no(k + 1, "sum")?;
-                        k += 2;
-                    }
-                    w @ ("dist" | "mom" | "rot" | "temp" | "bias" | "loop" | "rigid") => {
-                        return Err(Diag::new("this keyword is not used by velocity set").word(w))
-                    }
-                    _ => return Err(a.unknown_keyword(k, &["units", "sum"])),
-                }
-            }
-            let s = if lattice_units {
-                sim.lattice.spacing
-            } else {
-                [1.0; 3]
-            };
-            for i in 0..sim.atoms.len() {
-                if sim.atoms.mask[i] & bit == 0 {
-                    continue;
-                }
-                for d in 0..3 {
-                    if let Some(v) = comp[d] {
-                        let v = v * s[d];
-                        if sum {
-                            sim.atoms.v[i][d] += v;
-                        } else {
-                            sim.atoms.v[i][d] = v;
-                        }
-                    }
-                }
-            }
-            Ok(())
-        }
-        "zero" => super::velocity::zero(sim, a, bit),
-        "create" => super::velocity::create(sim, a, bit),
-        "scale" => super::velocity::scale(sim, a, bit),
-        "ramp" => super::velocity::ramp(sim, a, bit),
-        _ => Err(a.unknown_keyword(1, &["set", "zero", "create", "scale", "ramp"])),
-    }
 }
 
 /// LAMMPS's order after deleting atoms (`DeleteAtoms`: each deleted atom's slot takes the last

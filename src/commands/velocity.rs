@@ -90,7 +90,6 @@ fn options(sim: &Sim, a: &Args, from: usize) -> Result<Options> {
             }
             _ => return Err(a.unknown_keyword(k, KEYWORDS)),
         }
-        a.word(k + 1, "a value")?;
         k += 2;
     }
     Ok(o)
@@ -108,12 +107,12 @@ fn temperature(sim: &mut Sim, bit: u32, temp: &Option<String>) -> Result<f64> {
     }
     let n = sim.atoms.mask.iter().filter(|&&m| m & bit != 0).count();
     let dof = 3.0 * n as f64 - 3.0;
-    let tfactor = if dof > 0.0 {
-        1.0 / (dof * sim.units.boltz())
-    } else {
-        0.0
-    };
-    Ok(crate::compute::sum_mv2(&sim.atoms, bit) * tfactor)
+    Ok(crate::compute::temperature(
+        &sim.atoms,
+        bit,
+        dof,
+        sim.units.boltz(),
+    ))
 }
 
 fn rescale(sim: &mut Sim, bit: u32, t_old: f64, t_new: f64) -> Result<()> {
@@ -170,8 +169,79 @@ fn zero_rotation(sim: &mut Sim, bit: u32) -> Result<()> {
     Ok(())
 }
 
+pub fn velocity(sim: &mut Sim, a: &Args) -> Result<()> {
+    let g = a.word(0, "a group ID")?;
+    let bit = sim.groups.require(g)?;
+    if sim.atoms.is_empty() {
+        return Err(Diag::new(
+            "velocity needs atoms: none exist yet (LAMMPS: Velocity command with no atoms existing)",
+        ));
+    }
+    let style = a.word(1, "a velocity style (set, zero)")?;
+    match style {
+        "set" => set(sim, a, bit),
+        "zero" => zero(sim, a, bit),
+        "create" => create(sim, a, bit),
+        "scale" => scale(sim, a, bit),
+        "ramp" => ramp(sim, a, bit),
+        _ => Err(a.unknown_keyword(1, &["set", "zero", "create", "scale", "ramp"])),
+    }
+}
+
+/// `velocity G set vx vy vz [units] [sum]`: NULL leaves a component as it is.
+fn set(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
+    let mut comp = [None; 3];
+    for d in 0..3 {
+        let w = a.word(2 + d, "a velocity component or NULL")?;
+        if w.starts_with("v_") {
+            return Err(Diag::new("sable does not support variables in velocity set yet").word(w));
+        }
+        comp[d] = a.f64_or_null(2 + d, "a velocity component")?;
+    }
+    let mut lattice_units = true;
+    let mut sum = false;
+    let mut k = 5;
+    while k < a.len() {
+        match a.word(k, "a keyword")? {
+            "units" => {
+                lattice_units = a.choice(k + 1, "units", &["box", "lattice"])? == "lattice";
+                k += 2;
+            }
+            "sum" => {
+                sum = a.yes_no(k + 1, "sum")?;
+                k += 2;
+            }
+            w @ ("dist" | "mom" | "rot" | "temp" | "bias" | "loop" | "rigid") => {
+                return Err(Diag::new("this keyword is not used by velocity set").word(w))
+            }
+            _ => return Err(a.unknown_keyword(k, &["units", "sum"])),
+        }
+    }
+    let s = if lattice_units {
+        sim.lattice.spacing
+    } else {
+        [1.0; 3]
+    };
+    for i in 0..sim.atoms.len() {
+        if sim.atoms.mask[i] & bit == 0 {
+            continue;
+        }
+        for d in 0..3 {
+            if let Some(v) = comp[d] {
+                let v = v * s[d];
+                if sum {
+                    sim.atoms.v[i][d] += v;
+                } else {
+                    sim.atoms.v[i][d] = v;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// `velocity G create T SEED [keywords]`.
-pub fn create(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
+fn create(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
     let t_desired = a.f64(2, "the temperature")?;
     let seed = a.int(3, "the random seed")?;
     if seed <= 0 || seed > i32::MAX as i64 {
@@ -258,7 +328,7 @@ pub fn create(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
 }
 
 /// `velocity G scale T`.
-pub fn scale(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
+fn scale(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
     let t_desired = a.f64(2, "the temperature")?;
     let o = options(sim, a, 3)?;
     let t = temperature(sim, bit, &o.temp)?;
@@ -266,7 +336,7 @@ pub fn scale(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
 }
 
 /// `velocity G ramp vdim vlo vhi dim clo chi`.
-pub fn ramp(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
+fn ramp(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
     let vdim = match a.choice(2, "the velocity component", &["vx", "vy", "vz"])? {
         "vx" => 0,
         "vy" => 1,
@@ -303,7 +373,7 @@ pub fn ramp(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
 }
 
 /// `velocity G zero linear|angular`.
-pub fn zero(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
+fn zero(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
     let what = a.choice(2, "linear or angular", &["linear", "angular"])?;
     options(sim, a, 3)?;
     if what == "linear" {

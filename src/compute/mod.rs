@@ -422,6 +422,12 @@ impl Compute {
     }
 }
 
+/// LAMMPS `ComputeTemp::compute_scalar`: sum m v^2 / (dof kB), 0 with no degree of freedom.
+pub fn temperature(atoms: &Atoms, groupbit: u32, dof: f64, boltz: f64) -> f64 {
+    let tfactor = if dof > 0.0 { 1.0 / (dof * boltz) } else { 0.0 };
+    sum_mv2(atoms, groupbit) * tfactor
+}
+
 /// sum m v^2 over the group (twice the kinetic energy, mvv2e = 1)
 pub fn sum_mv2(atoms: &Atoms, groupbit: u32) -> f64 {
     let mut t = 0.0;

@@ -372,12 +372,7 @@ pub fn compute_scalar(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64
                 let n = atoms.mask.iter().filter(|&&m| m & g != 0).count();
                 *dof = 3.0 * n as f64 - *extra_dof;
             }
-            let tfactor = if *dof > 0.0 {
-                1.0 / (*dof * sim.units.boltz())
-            } else {
-                0.0
-            };
-            compute::sum_mv2(atoms, g) * tfactor
+            compute::temperature(atoms, g, *dof, sim.units.boltz())
         }
         ComputeKind::Ke => 0.5 * compute::sum_mv2(atoms, g),
         ComputeKind::ErotateSphere => compute::erotate_sphere(atoms, g),

@@ -44,9 +44,8 @@ pub fn fresh_dir(name: &str) -> PathBuf {
     d
 }
 
-/// Copy `files` into a fresh folder and run `sable -in deck` there.
-pub fn run_sable(name: &str, deck: &Path, files: &[PathBuf], extra_args: &[&str]) -> Run {
-    let dir = fresh_dir(name);
+/// Copy `deck` and `files` into `dir` and run `sable -in deck` there.
+fn run_in_dir(dir: PathBuf, deck: &Path, files: &[&Path], extra_args: &[&str]) -> Run {
     let deck_name = deck.file_name().unwrap();
     std::fs::copy(deck, dir.join(deck_name)).unwrap();
     for f in files {
@@ -56,6 +55,8 @@ pub fn run_sable(name: &str, deck: &Path, files: &[PathBuf], extra_args: &[&str]
         .arg("-in")
         .arg(deck_name)
         .args(extra_args)
+        // the control_flow deck prints it through a getenv-style variable
+        .env("SABLE_CONTROL_FLOW_TEST", "hello")
         .current_dir(&dir)
         .output()
         .expect("run sable");
@@ -67,10 +68,16 @@ pub fn run_sable(name: &str, deck: &Path, files: &[PathBuf], extra_args: &[&str]
     }
 }
 
+/// Copy `files` into a fresh folder and run `sable -in deck` there.
+pub fn run_sable(name: &str, deck: &Path, files: &[PathBuf], extra_args: &[&str]) -> Run {
+    let files: Vec<&Path> = files.iter().map(|f| f.as_path()).collect();
+    run_in_dir(fresh_dir(name), deck, &files, extra_args)
+}
+
 /// Runs `deck` with sable (`-log log.lammps`) in a fresh folder `name/<case>` whose sibling
 /// `make_pile/` holds the settled pile of reference/lammps/make_pile, as the decks that read
 /// `../make_pile/pile.data` expect; `extra` files are copied next to the deck. Panics unless
-/// sable succeeds. (SABLE_CONTROL_FLOW_TEST=hello is set for the control_flow deck's getenv.)
+/// sable succeeds.
 pub fn run_beside_pile(name: &str, case: &str, deck: &Path, extra: &[&Path]) -> Run {
     let top = fresh_dir(name);
     let dir = top.join(case);
@@ -82,25 +89,7 @@ pub fn run_beside_pile(name: &str, case: &str, deck: &Path, extra: &[&Path]) -> 
         pile.join("pile.data"),
     )
     .unwrap();
-    let deck_name = deck.file_name().unwrap();
-    std::fs::copy(deck, dir.join(deck_name)).unwrap();
-    for f in extra {
-        std::fs::copy(f, dir.join(f.file_name().unwrap())).unwrap();
-    }
-    let o = Command::new(env!("CARGO_BIN_EXE_sable"))
-        .arg("-in")
-        .arg(deck_name)
-        .args(["-log", "log.lammps"])
-        .env("SABLE_CONTROL_FLOW_TEST", "hello")
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let r = Run {
-        dir,
-        stdout: String::from_utf8_lossy(&o.stdout).to_string(),
-        stderr: String::from_utf8_lossy(&o.stderr).to_string(),
-        ok: o.status.success(),
-    };
+    let r = run_in_dir(dir, deck, extra, &["-log", "log.lammps"]);
     assert!(
         r.ok,
         "sable failed on {deck:?}:\n{}\n{}",
