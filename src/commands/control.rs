@@ -20,7 +20,8 @@ pub fn variable(sim: &mut Sim, a: &Args) -> Result<()> {
 }
 
 /// Command-side substitution of `$` references in an argument whose quotes were removed.
-fn substitute_all(sim: &mut Sim, text: &str) -> Result<String> {
+/// `$name` and `$(formula)` of `text` substituted now (print, fix print).
+pub(crate) fn substitute_all(sim: &mut Sim, text: &str) -> Result<String> {
     lexer::substitute(text, |r| match r {
         DollarRef::Var(n) => variables::substitute_var(sim, n),
         DollarRef::Immediate { expr, format } => {

@@ -10,6 +10,8 @@ mod output;
 pub(crate) mod setup;
 mod velocity;
 
+pub(crate) use control::substitute_all;
+
 use crate::error::{did_you_mean, Diag, Origin, Result};
 use crate::input::lexer::Word;
 use crate::sim::Sim;

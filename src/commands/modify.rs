@@ -112,6 +112,18 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
             let p = fix::pour::PourFix::parse(sim, &rest, groupbit, id).map_err(in_style)?;
             FixKind::Pour(Box::new(p))
         }
+        "ave/time" => FixKind::AveTime(Box::new(
+            fix::ave_time::AveTime::parse(sim, &rest, id).map_err(in_style)?,
+        )),
+        "ave/chunk" => FixKind::AveChunk(Box::new(
+            fix::ave_chunk::AveChunk::parse(sim, &rest, id, group).map_err(in_style)?,
+        )),
+        "ave/atom" => FixKind::AveAtom(Box::new(
+            fix::ave_atom::AveAtom::parse(sim, &rest).map_err(in_style)?,
+        )),
+        "print" => FixKind::Print(Box::new(
+            fix::print::Print::parse(sim, &rest, id).map_err(in_style)?,
+        )),
         s => {
             if fix::NOT_YET.contains(&s) {
                 return Err(Diag::new("sable does not support this fix style yet")
@@ -156,7 +168,16 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
         _ => None,
     };
     let key = f.extra_key();
+    // fix ave/atom: its per-atom averages start at zero (LAMMPS keeps none in restart files)
+    let averages = match &f.kind {
+        FixKind::AveAtom(a) => Some(a.values.len()),
+        _ => None,
+    };
     sim.fixes.insert(id.to_string(), f);
+    if let Some(nv) = averages {
+        sim.atoms.remove_extra(&key);
+        sim.atoms.extra_mut(&key, nv);
+    }
     if let Some(width) = width {
         crate::io::restart::claim_fix_array(sim, id, style);
         // an array of another width (a restart file of another sable) starts again from zero
@@ -254,7 +275,25 @@ pub fn compute(sim: &mut Sim, a: &Args) -> Result<()> {
             e.data[3 * i..3 * i + 3].copy_from_slice(u);
         }
     }
+    let mut c = c;
+    // what the LAMMPS constructors check and set up at definition
+    let in_style = |e: Diag| e.in_command(a.origin, &format!("compute {}", c.style));
+    match &mut c.kind {
+        ComputeKind::Reduce(r) => r.resolve(sim).map_err(in_style)?,
+        ComputeKind::CoordAtom(co) => {
+            sim.groups.require(&co.group2).map_err(in_style)?;
+            co.resolve(sim.ntypes).map_err(in_style)?;
+        }
+        ComputeKind::ContactAtom { group2 } => {
+            sim.groups.require(group2).map_err(in_style)?;
+        }
+        _ => {}
+    }
+    let is_msd = matches!(c.kind, ComputeKind::Msd(_));
     sim.computes.insert(id.to_string(), c);
+    if is_msd {
+        crate::compute::msd::store_reference(sim, id)?;
+    }
     Ok(())
 }
 

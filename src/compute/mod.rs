@@ -4,6 +4,14 @@
 //! `thermo_pe` (pe), which thermo output uses; sable does the same so that `compute_modify
 //! thermo_temp ...` works as in LAMMPS.
 
+pub mod attr;
+pub mod cells;
+pub mod chunk_atom;
+pub mod eval;
+pub mod msd;
+pub mod neighbors;
+pub mod reduce;
+
 use crate::atoms::Atoms;
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
@@ -36,6 +44,31 @@ pub enum ComputeKind {
     },
     /// `displace/atom`: displacement from the position when the compute was defined (4 values)
     DisplaceAtom,
+    /// `msd [com yes]`: mean square displacement, a global vector of 4
+    Msd(msd::Msd),
+    /// `com`: centre of mass of the group, a global vector of 3 (`masstotal` from the run setup)
+    Com { masstotal: f64 },
+    /// `reduce MODE inputs...`
+    Reduce(Box<reduce::Reduce>),
+    /// `property/atom attributes...`
+    PropertyAtom { attrs: Vec<attr::Attr> },
+    /// `contact/atom [group2]`
+    ContactAtom { group2: String },
+    /// `coord/atom cutoff Rc [group G2] [types...]`
+    CoordAtom(Box<neighbors::CoordAtom>),
+    /// `chunk/atom bin/1d ...`
+    ChunkAtom(Box<chunk_atom::ChunkAtom>),
+}
+
+/// What a compute gives its readers (LAMMPS's `scalar_flag`, `size_vector`,
+/// `size_peratom_cols`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shape {
+    pub scalar: bool,
+    /// length of the global vector, 0 for none
+    pub vector: usize,
+    /// per-atom values: Some(0) a per-atom vector, Some(n) n columns, None none
+    pub peratom: Option<usize>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -102,6 +135,48 @@ pub fn styles() -> &'static IndexMap<&'static str, ComputeSpec> {
                 scalar: false,
                 peratom_cols: 4,
             },
+            ComputeSpec {
+                name: "msd",
+                summary: "mean square displacement from the positions at definition, global vector <dx2> <dy2> <dz2> <dr2>; `com yes` removes the drift of the group",
+                scalar: false,
+                peratom_cols: 0,
+            },
+            ComputeSpec {
+                name: "com",
+                summary: "centre of mass of the group (unwrapped), global vector of 3",
+                scalar: false,
+                peratom_cols: 0,
+            },
+            ComputeSpec {
+                name: "reduce",
+                summary: "sum, min, max, ave, sumsq, avesq, sumabs or aveabs over the group of x..fz, per-atom computes and fixes; a scalar for one input, else a vector",
+                scalar: true,
+                peratom_cols: 0,
+            },
+            ComputeSpec {
+                name: "property/atom",
+                summary: "per-atom attributes (id type mass x xu ix vx fx radius diameter omegax tqx ...): a vector for one, else columns",
+                scalar: false,
+                peratom_cols: 0,
+            },
+            ComputeSpec {
+                name: "contact/atom",
+                summary: "per-atom number of touching beads (distance <= sum of radii), optionally of a second group",
+                scalar: false,
+                peratom_cols: 0,
+            },
+            ComputeSpec {
+                name: "coord/atom",
+                summary: "per-atom number of neighbours closer than a cutoff (cutoff style), by type range and second group",
+                scalar: false,
+                peratom_cols: 0,
+            },
+            ComputeSpec {
+                name: "chunk/atom",
+                summary: "per-atom chunk index: bin/1d layers along x, y or z (for fix ave/chunk)",
+                scalar: false,
+                peratom_cols: 0,
+            },
         ] {
             m.insert(s.name, s);
         }
@@ -127,16 +202,12 @@ pub const NOT_YET: &[&str] = &[
     "born/matrix",
     "centro/atom",
     "centroid/stress/atom",
-    "chunk/atom",
     "chunk/spread/atom",
     "cluster/atom",
     "cna/atom",
     "cnp/atom",
-    "com",
     "com/chunk",
     "composition/atom",
-    "contact/atom",
-    "coord/atom",
     "count/type",
     "damage/atom",
     "dihedral",
@@ -182,7 +253,6 @@ pub const NOT_YET: &[&str] = &[
     "ke/rigid",
     "mliap",
     "momentum",
-    "msd",
     "msd/chunk",
     "msd/nongauss",
     "nbond/atom",
@@ -202,7 +272,6 @@ pub const NOT_YET: &[&str] = &[
     "pressure/alchemy",
     "pressure/cylinder",
     "pressure/uef",
-    "property/atom",
     "property/chunk",
     "property/grid",
     "property/local",
@@ -210,7 +279,6 @@ pub const NOT_YET: &[&str] = &[
     "rattlers/atom",
     "rdf",
     "reaxff/atom",
-    "reduce",
     "reduce/chunk",
     "reduce/region",
     "rheo/property/atom",
@@ -379,6 +447,45 @@ impl Compute {
                 s.count(0, 0, "ID group displace/atom")?;
                 ComputeKind::DisplaceAtom
             }
+            "msd" => ComputeKind::Msd(msd::Msd::parse(&s)?),
+            "com" => {
+                s.count(0, 0, "ID group com")?;
+                ComputeKind::Com { masstotal: 0.0 }
+            }
+            "reduce" => ComputeKind::Reduce(Box::new(reduce::Reduce::parse(&s)?)),
+            "property/atom" => {
+                if s.is_empty() {
+                    return Err(Diag::new(
+                        "expected at least one attribute (id, x, vx, radius ...)",
+                    ));
+                }
+                let mut attrs = Vec::new();
+                for k in 0..s.len() {
+                    let w = s.word(k, "an attribute")?;
+                    match attr::Attr::parse(w) {
+                        Some(a) if !matches!(a, attr::Attr::Element) => attrs.push(a),
+                        _ if attr::NOT_IN_SPHERE.contains(&w) => {
+                            return Err(Diag::new("atom_style sphere has no such per-atom property (LAMMPS: Compute property/atom for atom property that isn't allocated)").word(w))
+                        }
+                        _ => {
+                            let mut d = Diag::new("expected a per-atom attribute (id type mass x y z xu ix vx fx radius diameter omegax tqx ...)").word(w);
+                            if let Some(h) = crate::error::did_you_mean(w, attr::NAMES.iter().copied()) {
+                                d = d.help(h);
+                            }
+                            return Err(d);
+                        }
+                    }
+                }
+                ComputeKind::PropertyAtom { attrs }
+            }
+            "contact/atom" => {
+                s.count(0, 1, "ID group contact/atom [group2-ID]")?;
+                ComputeKind::ContactAtom {
+                    group2: s.get(0).unwrap_or("all").to_string(),
+                }
+            }
+            "coord/atom" => ComputeKind::CoordAtom(Box::new(neighbors::CoordAtom::parse(&s)?)),
+            "chunk/atom" => ComputeKind::ChunkAtom(Box::new(chunk_atom::ChunkAtom::parse(&s)?)),
             other => {
                 if NOT_YET.contains(&other) {
                     return Err(Diag::new("sable does not support this compute style yet")
@@ -407,6 +514,22 @@ impl Compute {
 
     pub fn spec(&self) -> &'static ComputeSpec {
         &styles()[self.style.as_str()]
+    }
+
+    /// What this compute gives its readers.
+    pub fn shape(&self) -> Shape {
+        eval::shape(&self.kind)
+    }
+
+    /// An extensive global value (thermo divides it by the atom count under `thermo_modify norm
+    /// yes`): energies, and the sums of `compute reduce` (LAMMPS `extscalar`, `extvector`).
+    pub fn extensive(&self) -> bool {
+        use reduce::Mode::*;
+        match &self.kind {
+            ComputeKind::Ke | ComputeKind::ErotateSphere | ComputeKind::Pe => true,
+            ComputeKind::Reduce(r) => matches!(r.mode, Sum | SumSq | SumAbs),
+            _ => false,
+        }
     }
 
     /// Count degrees of freedom for `temp` (LAMMPS `ComputeTemp::dof_compute`: 3 N - extra).

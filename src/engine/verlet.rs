@@ -304,9 +304,9 @@ fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
 
 fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     crate::io::thermo::print_setup(sim, plan);
-    for c in sim.computes.values_mut() {
-        c.count_dof(&sim.atoms);
-    }
+    crate::compute::eval::init_all(sim);
+    crate::fix::check_compatible(sim)?;
+    crate::fix::init_output_fixes(sim);
     crate::fix::pour::setup_run(sim)?;
     crate::fix::wall_gran_region::setup_run(sim)?;
     rebuild(sim, plan)?;
@@ -322,6 +322,8 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     } else {
         forces(sim, plan, false)?;
     }
+    // LAMMPS Modify::setup: the output fixes sample (and write) at a run's first step
+    crate::fix::end_of_step(sim)?;
     crate::io::thermo::setup_output(sim)?;
     Ok(())
 }
@@ -378,6 +380,9 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
     }
     sim.timers.modify += t.elapsed().as_secs_f64();
     check_stable(sim)?;
+    let t = Instant::now();
+    crate::fix::end_of_step(sim)?;
+    sim.timers.modify += t.elapsed().as_secs_f64();
     let t = Instant::now();
     crate::io::thermo::step_output(sim)?;
     sim.timers.output += t.elapsed().as_secs_f64();

@@ -2,12 +2,17 @@
 //! LAMMPS's order (`Verlet::run`: initial_integrate, pre_exchange on rebuild steps, post_force,
 //! final_integrate).
 
+pub mod ave_atom;
+pub mod ave_chunk;
+pub mod ave_time;
+pub mod every;
 pub mod freeze;
 pub mod granular;
 pub mod gravity;
 pub mod move_fix;
 pub mod nve_sphere;
 pub mod pour;
+pub mod print;
 pub mod wall_gran;
 pub mod wall_gran_region;
 
@@ -25,6 +30,10 @@ pub enum FixKind {
     WallGranRegion(Box<wall_gran_region::WallGranRegion>),
     Pour(Box<pour::PourFix>),
     Move(Box<move_fix::Move>),
+    AveTime(Box<ave_time::AveTime>),
+    AveChunk(Box<ave_chunk::AveChunk>),
+    AveAtom(Box<ave_atom::AveAtom>),
+    Print(Box<print::Print>),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -100,6 +109,26 @@ pub fn styles() -> &'static IndexMap<&'static str, FixSpec> {
                 summary: "pour granular particles into a region, LAMMPS's random stream",
                 usage: "fix ID group pour N type seed keyword values ...",
             },
+            FixSpec {
+                name: "ave/time",
+                summary: "time averages of global values (computes, fixes, equal-style variables) to a file and to f_ID; mode scalar or vector, ave one/running/window",
+                usage: "fix ID group ave/time Nevery Nrepeat Nfreq c_ID c_ID[i] f_ID v_name ... [mode scalar|vector] [ave one|running|window M] [start S] [file F] [format F] [title1 T]",
+            },
+            FixSpec {
+                name: "ave/chunk",
+                summary: "per-chunk (layer) averages of per-atom values over a compute chunk/atom, to a file; norm all/sample/none, ave one/running/window",
+                usage: "fix ID group ave/chunk Nevery Nrepeat Nfreq chunkID vx ... density/number density/mass mass temp c_ID f_ID [norm all|sample|none] [ave ...] [adof N] [cdof N] [file F] [format F] [title1 T]",
+            },
+            FixSpec {
+                name: "ave/atom",
+                summary: "per-atom time averages (x..fz, per-atom computes and fixes), read as f_ID by dumps and compute reduce",
+                usage: "fix ID group ave/atom Nevery Nrepeat Nfreq x vx fx c_ID c_ID[i] f_ID ...",
+            },
+            FixSpec {
+                name: "print",
+                summary: "print a text with its variables and formulas substituted every N steps, to screen and file",
+                usage: "fix ID group print N \"text\" [file F | append F] [screen yes|no] [title T]",
+            },
         ] {
             m.insert(s.name, s);
         }
@@ -124,15 +153,12 @@ pub const NOT_YET: &[&str] = &[
     "append/atoms",
     "atc",
     "atom/swap",
-    "ave/atom",
-    "ave/chunk",
     "ave/correlate",
     "ave/correlate/long",
     "ave/grid",
     "ave/histo",
     "ave/histo/weight",
     "ave/moments",
-    "ave/time",
     "aveforce",
     "balance",
     "bocs",
@@ -275,7 +301,6 @@ pub const NOT_YET: &[&str] = &[
     "precession/spin",
     "press/berendsen",
     "press/langevin",
-    "print",
     "propel/self",
     "property/atom",
     "python/invoke",
@@ -379,3 +404,253 @@ pub const NOT_YET: &[&str] = &[
     "wall/table",
     "widom",
 ];
+
+/// Create (truncate) an output file of a fix and write its header (LAMMPS opens the file and
+/// writes the header when the fix is defined).
+pub fn create_output_file(
+    sim: &mut crate::sim::Sim,
+    path: &str,
+    header: &str,
+    what: &str,
+) -> crate::error::Result<()> {
+    if sim.check_mode {
+        return Ok(());
+    }
+    crate::io::dump::ensure_parent_dir(sim, path, what)?;
+    std::fs::write(path, header).map_err(|e| {
+        crate::error::Diag::new(format!("cannot open the {what} file: {e}")).word(path)
+    })
+}
+
+/// Append one output to a fix's file (opened and closed each time: outputs are rare, and
+/// nothing stays in a buffer if the run stops).
+pub fn append_output(path: &str, text: &str) -> crate::error::Result<()> {
+    use std::io::Write;
+    std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .and_then(|mut f| f.write_all(text.as_bytes()))
+        .map_err(|e| {
+            crate::error::Diag::new(format!("cannot write the output file: {e}")).word(path)
+        })
+}
+
+fn find<'a>(sim: &'a crate::sim::Sim, id: &str) -> crate::error::Result<&'a Fix> {
+    sim.fixes.get(id).ok_or_else(|| {
+        let mut d = crate::error::Diag::new("no fix with this ID").word(id);
+        if let Some(h) = crate::error::did_you_mean(id, sim.fixes.keys().map(|s| s.as_str())) {
+            d = d.help(h);
+        }
+        d
+    })
+}
+
+/// Per-atom columns of fix `id` (0: a per-atom vector), or an error when it has none.
+pub fn peratom_columns(sim: &crate::sim::Sim, id: &str) -> crate::error::Result<usize> {
+    let f = find(sim, id)?;
+    match &f.kind {
+        FixKind::AveAtom(a) => Ok(a.ncols()),
+        _ => Err(crate::error::Diag::new(format!(
+            "fix {id} ({}) gives no per-atom values",
+            f.style
+        ))),
+    }
+}
+
+/// The per-atom values of fix `id` (`fix ave/atom`: its last average). LAMMPS lets only
+/// readers on multiples of Nfreq read it (between, the array holds partial sums).
+pub fn peratom(
+    sim: &mut crate::sim::Sim,
+    id: &str,
+) -> crate::error::Result<crate::compute::eval::PerAtom> {
+    let f = find(sim, id)?;
+    let ncols = peratom_columns(sim, id)?;
+    if let FixKind::AveAtom(a) = &f.kind {
+        if sim.running && sim.step % a.every.nfreq != 0 {
+            return Err(crate::error::Diag::new(format!(
+                "fix {id} (ave/atom) is read on step {}, not a multiple of its Nfreq {} (LAMMPS: not computed at compatible time)",
+                sim.step, a.every.nfreq
+            ))
+            .word(id));
+        }
+    }
+    let n = sim.atoms.len();
+    let width = ncols.max(1);
+    let data = match sim.atoms.extra(&f.extra_key()) {
+        Some(e) if e.data.len() == n * width => e.data.clone(),
+        _ => vec![0.0; n * width],
+    };
+    Ok(crate::compute::eval::PerAtom { ncols, data })
+}
+
+/// (global scalar?, global vector length) of fix `id`.
+pub fn global_shape(sim: &crate::sim::Sim, id: &str) -> crate::error::Result<(bool, usize)> {
+    let f = find(sim, id)?;
+    Ok(match &f.kind {
+        FixKind::Pour(_) => (true, 0),
+        FixKind::AveTime(t) => t.shape(),
+        _ => (false, 0),
+    })
+}
+
+/// `f_ID` (None) or `f_ID[i]` (0-based): a fix's global scalar or vector element. `fix pour`
+/// gives the beads inserted so far; `fix ave/time` its last average (0 before the first).
+pub fn global(
+    sim: &mut crate::sim::Sim,
+    id: &str,
+    idx: Option<usize>,
+) -> crate::error::Result<f64> {
+    use crate::error::Diag;
+    let f = find(sim, id)?;
+    let (scalar, vector) = global_shape(sim, id)?;
+    let word = match idx {
+        None => format!("f_{id}"),
+        Some(i) => format!("f_{id}[{}]", i + 1),
+    };
+    match idx {
+        None if !scalar => {
+            return Err(Diag::new(if vector > 0 {
+                format!("fix {id} ({}) gives a global vector of {vector}: write f_{id}[1] .. f_{id}[{vector}]", f.style)
+            } else {
+                format!("fix {id} ({}) computes no global scalar", f.style)
+            })
+            .word(word))
+        }
+        Some(i) if i >= vector => {
+            return Err(Diag::new(if vector > 0 {
+                format!("fix {id} ({}) has a global vector of {vector}: index {} is beyond it", f.style, i + 1)
+            } else {
+                format!("fix {id} ({}) has no global vector", f.style)
+            })
+            .word(word))
+        }
+        _ => {}
+    }
+    Ok(match &f.kind {
+        FixKind::Pour(p) => p.pour.as_ref().map_or(0.0, |p| p.inserted() as f64),
+        FixKind::AveTime(t) => t.global(idx),
+        _ => unreachable!("global_shape lists the fixes with global values"),
+    })
+}
+
+/// Whether `f_ID` / `f_ID[i]` is extensive (thermo divides it by the atom count under `norm
+/// yes`): `fix ave/time` inherits it from its inputs.
+pub fn extensive(sim: &crate::sim::Sim, id: &str, idx: Option<usize>) -> bool {
+    match sim.fixes.get(id).map(|f| &f.kind) {
+        Some(FixKind::AveTime(t)) => {
+            let k = if t.vector_mode { 0 } else { idx.unwrap_or(0) };
+            match t.inputs.get(k) {
+                Some(ave_time::Input::Compute(c, _)) => {
+                    sim.computes.get(c).is_some_and(|c| c.extensive())
+                }
+                Some(ave_time::Input::Fix(f, i)) if f != id => extensive(sim, f, *i),
+                _ => false,
+            }
+        }
+        _ => false,
+    }
+}
+
+/// Run setup for the output fixes (LAMMPS `init`): schedules left behind start again.
+pub fn init_output_fixes(sim: &mut crate::sim::Sim) {
+    let step = sim.step;
+    for f in sim.fixes.values_mut() {
+        match &mut f.kind {
+            FixKind::AveTime(t) => t.every.init(step),
+            FixKind::AveChunk(t) => t.every.init(step),
+            FixKind::AveAtom(t) => t.every.init(step),
+            FixKind::Print(p) => p.init(step),
+            _ => {}
+        }
+    }
+}
+
+/// `Modify::end_of_step` (after final_integrate, before output), and the fixes' `setup`, which
+/// LAMMPS's output fixes make an end_of_step call: every output fix in definition order.
+pub fn end_of_step(sim: &mut crate::sim::Sim) -> crate::error::Result<()> {
+    for k in 0..sim.fixes.len() {
+        let f = &mut sim.fixes[k];
+        let (id, bit) = (f.id.clone(), f.groupbit);
+        // the fix's state is taken out while it reads the rest of the deck, then put back
+        match &mut f.kind {
+            FixKind::AveTime(b) => {
+                let mut st = std::mem::take(&mut **b);
+                let r = st.end_of_step(sim);
+                if let FixKind::AveTime(b) = &mut sim.fixes[k].kind {
+                    **b = st;
+                }
+                r?
+            }
+            FixKind::AveChunk(b) => {
+                let mut st = std::mem::take(&mut **b);
+                let r = st.end_of_step(sim, bit);
+                if let FixKind::AveChunk(b) = &mut sim.fixes[k].kind {
+                    **b = st;
+                }
+                r?
+            }
+            FixKind::AveAtom(b) => {
+                let mut st = std::mem::take(&mut **b);
+                let r = st.end_of_step(sim, &id, bit);
+                if let FixKind::AveAtom(b) = &mut sim.fixes[k].kind {
+                    **b = st;
+                }
+                r?
+            }
+            FixKind::Print(b) => {
+                let mut st = std::mem::take(&mut **b);
+                let r = st.end_of_step(sim);
+                if let FixKind::Print(b) = &mut sim.fixes[k].kind {
+                    **b = st;
+                }
+                r?
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// LAMMPS's checks at run setup that readers of averaged values read them on the steps they are
+/// made: "Thermo and fix not computed at compatible times", "Dump custom and fix not computed at
+/// compatible times".
+pub fn check_compatible(sim: &crate::sim::Sim) -> crate::error::Result<()> {
+    use crate::error::Diag;
+    let nfreq = |id: &str| match sim.fixes.get(id).map(|f| &f.kind) {
+        Some(FixKind::AveTime(t)) => Some(t.every.nfreq),
+        Some(FixKind::AveAtom(t)) => Some(t.every.nfreq),
+        _ => None,
+    };
+    for (_, c) in &sim.thermo.cols {
+        if let crate::io::thermo::Col::Fix(id, _) = c {
+            if let Some(n) = nfreq(id) {
+                if sim.thermo.every > 0 && sim.thermo.every % n != 0 {
+                    return Err(Diag::new(format!(
+                        "thermo every {} steps reads fix {id}, which averages every {n} steps: make the thermo interval a multiple of {n} (LAMMPS: Thermo and fix {id} not computed at compatible times)",
+                        sim.thermo.every
+                    ))
+                    .word(format!("f_{id}")));
+                }
+            }
+        }
+    }
+    for d in sim.dumps.values() {
+        if let crate::io::dump::Style::Custom(cols) = &d.style {
+            for (name, c) in cols {
+                if let crate::io::dump::Column::Fix(id, _) = c {
+                    if let Some(n) = nfreq(id) {
+                        if d.every % n != 0 {
+                            return Err(Diag::new(format!(
+                                "dump {} every {} steps reads fix {id}, which averages every {n} steps: make the dump interval a multiple of {n} (LAMMPS: Dump custom and fix not computed at compatible times)",
+                                d.id, d.every
+                            ))
+                            .word(name.clone()));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(())
+}

@@ -561,8 +561,63 @@ impl ExprContext for Ctx<'_> {
                 "compute {id} in a formula before the first run: computes are set up by a run (LAMMPS: Variable formula compute cannot be invoked before initialization by a run)"
             ));
         }
-        crate::io::thermo::compute_scalar(self.sim, id, index.map(|i| i as usize))
+        if index == Some(0) {
+            return Err(format!("c_{id}[0]: indices start at 1"));
+        }
+        // LAMMPS: c_ID[i] of a compute with no global vector but per-atom values is atom i's
+        let shape = self.sim.computes.get(id).map(|c| c.shape());
+        if let (Some(i), Some(sh)) = (index, shape) {
+            if sh.vector == 0 && sh.peratom.is_some() {
+                return self.compute_peratom(id, i, None);
+            }
+        }
+        crate::compute::eval::global(self.sim, id, index.map(|i| i as usize - 1))
             .map_err(|d| d.message)
+    }
+    /// `c_ID[atom]` / `c_ID[atom][col]` of a per-atom compute: the value of the atom with that
+    /// ID (0 for an ID that does not exist, as LAMMPS).
+    fn compute_peratom(
+        &mut self,
+        id: &str,
+        atom: u64,
+        col: Option<u64>,
+    ) -> std::result::Result<f64, String> {
+        if !self.sim.running && self.sim.nruns == 0 {
+            return Err(format!(
+                "compute {id} in a formula before the first run: computes are set up by a run (LAMMPS: Variable formula compute cannot be invoked before initialization by a run)"
+            ));
+        }
+        if col == Some(0) {
+            return Err(format!("c_{id}[{atom}][0]: columns start at 1"));
+        }
+        let v = crate::compute::eval::peratom(self.sim, id).map_err(|d| d.message)?;
+        let ncols = v.ncols;
+        match (col, ncols) {
+            (None, n) if n > 0 => {
+                return Err(format!(
+                    "compute {id} has {n} per-atom columns: write c_{id}[{atom}][1] .. [{n}]"
+                ))
+            }
+            (Some(_), 0) => {
+                return Err(format!(
+                    "compute {id} gives a per-atom vector: write c_{id}[{atom}]"
+                ))
+            }
+            (Some(c), n) if c as usize > n => {
+                return Err(format!("compute {id} has {n} per-atom columns"))
+            }
+            _ => {}
+        }
+        match self.sim.atoms.tag.iter().position(|&t| t == atom as i64) {
+            Some(i) => Ok(v.get(i, col.map(|c| c as usize - 1))),
+            None => Ok(0.0),
+        }
+    }
+    fn fix(&mut self, id: &str, index: Option<u64>) -> std::result::Result<f64, String> {
+        if index == Some(0) {
+            return Err(format!("f_{id}[0]: indices start at 1"));
+        }
+        crate::fix::global(self.sim, id, index.map(|i| i as usize - 1)).map_err(|d| d.message)
     }
     fn group_function(
         &mut self,

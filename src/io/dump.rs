@@ -5,6 +5,7 @@
 //! a killed run never leaves a truncated file that looks whole.
 
 use crate::commands::args::Args;
+use crate::compute::attr::Attr;
 use crate::compute::ComputeKind;
 use crate::error::{Diag, Result};
 use crate::input::expr::c_format;
@@ -14,120 +15,48 @@ use flate2::Compression;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 
-#[derive(Clone, Debug, PartialEq)]
-pub enum Column {
-    Id,
-    Type,
-    Proc,
-    Procp1,
-    Element,
-    Mass,
-    /// x y z (component 0..2), as stored (possibly just outside the periodic box between rebuilds)
-    X(usize),
-    /// xs ys zs: scaled
-    Xs(usize),
-    /// xu yu zu: unwrapped
-    Xu(usize),
-    /// xsu ysu zsu
-    Xsu(usize),
-    /// ix iy iz
-    Image(usize),
-    V(usize),
-    F(usize),
-    Radius,
-    Diameter,
-    Omega(usize),
-    Torque(usize),
-    /// per-atom compute value: id, column (0-based; None for a per-atom vector)
-    Compute(String, Option<usize>),
+/// What a `dump custom` column shows: an attribute, a per-atom compute or a per-atom fix.
+pub type Column = crate::compute::eval::PerAtomRef;
+
+fn is_int(c: &Column) -> bool {
+    matches!(c, Column::Attr(a) if a.is_int())
 }
 
-impl Column {
-    fn is_int(&self) -> bool {
-        matches!(
-            self,
-            Column::Id | Column::Type | Column::Proc | Column::Procp1 | Column::Image(_)
-        )
+/// One word of `dump custom` into its columns (`c_ID[*]` gives one per column, named
+/// `c_ID[1]` ... as LAMMPS's header names them).
+fn parse_columns(sim: &Sim, w: &str) -> Result<Vec<(String, Column)>> {
+    if crate::compute::attr::NOT_IN_SPHERE.contains(&w) {
+        return Err(Diag::new("atom_style sphere has no such per-atom property (LAMMPS: Dumping an atom property that isn't allocated)").word(w));
     }
-}
-
-const KEYWORDS: &[&str] = &[
-    "id", "type", "proc", "procp1", "element", "mass", "x", "y", "z", "xs", "ys", "zs", "xu", "yu",
-    "zu", "xsu", "ysu", "zsu", "ix", "iy", "iz", "vx", "vy", "vz", "fx", "fy", "fz", "radius",
-    "diameter", "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz",
-];
-
-fn parse_column(sim: &Sim, w: &str) -> Result<Column> {
-    let xyz = |c: char| (c as u8 - b'x') as usize;
-    let last = w.chars().last().unwrap_or(' ');
-    Ok(match w {
-        "id" => Column::Id,
-        "type" => Column::Type,
-        "proc" => Column::Proc,
-        "procp1" => Column::Procp1,
-        "element" => Column::Element,
-        "mass" => Column::Mass,
-        "x" | "y" | "z" => Column::X(xyz(last)),
-        "xs" | "ys" | "zs" => Column::Xs(xyz(w.chars().next().unwrap())),
-        "xu" | "yu" | "zu" => Column::Xu(xyz(w.chars().next().unwrap())),
-        "xsu" | "ysu" | "zsu" => Column::Xsu(xyz(w.chars().next().unwrap())),
-        "ix" | "iy" | "iz" => Column::Image(xyz(last)),
-        "vx" | "vy" | "vz" => Column::V(xyz(last)),
-        "fx" | "fy" | "fz" => Column::F(xyz(last)),
-        "radius" => Column::Radius,
-        "diameter" => Column::Diameter,
-        "omegax" | "omegay" | "omegaz" => Column::Omega(xyz(last)),
-        "tqx" | "tqy" | "tqz" => Column::Torque(xyz(last)),
-        "mol" | "q" | "mux" | "muy" | "muz" | "mu" | "angmomx" | "angmomy" | "angmomz" => {
-            return Err(Diag::new("atom_style sphere has no such per-atom property (LAMMPS: Dumping an atom property that isn't allocated)").word(w))
+    if w.starts_with("v_") || w.starts_with("i_") || w.starts_with("d_") {
+        return Err(Diag::new("sable does not support this dump column yet (atom-style variables and custom properties)").word(w));
+    }
+    if crate::compute::attr::Attr::parse(w).is_none()
+        && !w.starts_with("c_")
+        && !w.starts_with("f_")
+    {
+        let mut d = Diag::new("unknown dump custom column").word(w);
+        if let Some(h) = crate::error::did_you_mean(w, crate::compute::attr::NAMES.iter().copied())
+        {
+            d = d.help(h);
         }
-        _ if w.starts_with("c_") => {
-            let rest = &w[2..];
-            let (id, col) = match rest.find('[') {
-                None => (rest, None),
-                Some(k) => {
-                    let inner = rest[k + 1..]
-                        .strip_suffix(']')
-                        .ok_or_else(|| Diag::new("expected c_ID[index] with a closing bracket").word(w))?;
-                    let i: usize = inner
-                        .parse()
-                        .ok()
-                        .filter(|&i| i >= 1)
-                        .ok_or_else(|| Diag::new("expected a positive column index in brackets").word(w))?;
-                    (&rest[..k], Some(i - 1))
+        return Err(d);
+    }
+    let refs = crate::compute::eval::parse_peratom_ref(sim, w)?;
+    let base = &w[..w.find('[').unwrap_or(w.len())];
+    let wild = w.ends_with("[*]");
+    Ok(refs
+        .into_iter()
+        .map(|r| {
+            let name = match (&r, wild) {
+                (Column::Compute(_, Some(k)) | Column::Fix(_, Some(k)), true) => {
+                    format!("{base}[{}]", k + 1)
                 }
+                _ => w.to_string(),
             };
-            let c = sim.computes.get(id).ok_or_else(|| {
-                let mut d = Diag::new("no compute with this ID").word(w);
-                if let Some(h) = crate::error::did_you_mean(id, sim.computes.keys().map(|s| s.as_str())) {
-                    d = d.help(h);
-                }
-                d
-            })?;
-            let ncols = c.spec().peratom_cols;
-            if ncols == 0 {
-                return Err(Diag::new(format!("compute {id} ({}) has no per-atom values", c.style)).word(w));
-            }
-            match col {
-                None => return Err(Diag::new(format!("compute {id} has {ncols} per-atom columns: write c_{id}[1] .. c_{id}[{ncols}]")).word(w)),
-                Some(k) if k >= ncols => {
-                    return Err(Diag::new(format!("compute {id} has {ncols} per-atom columns")).word(w))
-                }
-                _ => {}
-            }
-            Column::Compute(id.to_string(), col)
-        }
-        _ if w.starts_with("v_") || w.starts_with("f_") || w.starts_with("i_") || w.starts_with("d_") => {
-            return Err(Diag::new("sable does not support this dump column yet").word(w))
-        }
-        _ => {
-            let mut d = Diag::new("unknown dump custom column").word(w);
-            if let Some(h) = crate::error::did_you_mean(w, KEYWORDS.iter().copied()) {
-                d = d.help(h);
-            }
-            return Err(d);
-        }
-    })
+            (name, r)
+        })
+        .collect())
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -268,7 +197,7 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
             let mut cols = Vec::new();
             for k in 5..a.len() {
                 let w = a.word(k, "a column")?;
-                cols.push((w.to_string(), parse_column(sim, w)?));
+                cols.extend(parse_columns(sim, w)?);
             }
             Style::Custom(cols)
         }
@@ -576,15 +505,12 @@ fn check_finite(sim: &Sim) -> Result<()> {
 }
 
 /// Rows of a snapshot: (atom index, formatted text).
-fn snapshot_text(sim: &Sim, d: &Dump) -> Result<String> {
+fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String> {
     let atoms = &sim.atoms;
     let dom = sim.domain()?;
     let mut sel: Vec<usize> = (0..atoms.len())
         .filter(|&i| atoms.mask[i] & d.groupbit != 0)
         .collect();
-    let prd = dom.prd();
-    // per-atom compute values needed by columns
-    let disp_ref = |id: &str| atoms.extra(&format!("compute:{id}")).map(|e| &e.data);
     // stress/atom computes read by this dump: group bit, kinetic term, pair term
     let mut stress = std::collections::HashMap::new();
     for c in sim.computes.values() {
@@ -607,25 +533,7 @@ fn snapshot_text(sim: &Sim, d: &Dump) -> Result<String> {
     }
     let value = |i: usize, c: &Column| -> f64 {
         match c {
-            Column::Id => atoms.tag[i] as f64,
-            Column::Type => atoms.type_[i] as f64,
-            Column::Proc => 0.0,
-            Column::Procp1 => 1.0,
-            Column::Element => 0.0,
-            Column::Mass => atoms.rmass[i],
-            Column::X(k) => atoms.x[i][*k],
-            Column::Xs(k) => (atoms.x[i][*k] - dom.boxlo[*k]) / prd[*k],
-            Column::Xu(k) => atoms.x[i][*k] + atoms.image[i][*k] as f64 * prd[*k],
-            Column::Xsu(k) => {
-                (atoms.x[i][*k] - dom.boxlo[*k]) / prd[*k] + atoms.image[i][*k] as f64
-            }
-            Column::Image(k) => atoms.image[i][*k] as f64,
-            Column::V(k) => atoms.v[i][*k],
-            Column::F(k) => atoms.f[i][*k],
-            Column::Radius => atoms.radius[i],
-            Column::Diameter => 2.0 * atoms.radius[i],
-            Column::Omega(k) => atoms.omega[i][*k],
-            Column::Torque(k) => atoms.torque[i][*k],
+            Column::Attr(a) => a.value(atoms, dom, i),
             Column::Compute(id, col) if stress.contains_key(id.as_str()) => {
                 // LAMMPS ComputeStressAtom: -(pair virial + m v_a v_b), stress times volume
                 let (bit, ke, pair) = stress[id.as_str()];
@@ -644,19 +552,17 @@ fn snapshot_text(sim: &Sim, d: &Dump) -> Result<String> {
                 }
                 -s
             }
-            Column::Compute(id, col) => {
-                let r = disp_ref(id).expect("displace/atom reference");
-                let u = dom.unmap(&atoms.x[i], &atoms.image[i]);
-                let dd = [u.x - r[3 * i], u.y - r[3 * i + 1], u.z - r[3 * i + 2]];
-                match col.unwrap_or(0) {
-                    k @ 0..=2 => dd[k],
-                    _ => (dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2]).sqrt(),
-                }
-            }
+            Column::Compute(id, col) => peratom[&(true, id.clone())].get(i, *col),
+            Column::Fix(id, col) => peratom[&(false, id.clone())].get(i, *col),
         }
     };
     let cols: Vec<Column> = match &d.style {
-        Style::Xyz => vec![Column::Type, Column::X(0), Column::X(1), Column::X(2)],
+        Style::Xyz => vec![
+            Column::Attr(Attr::Type),
+            Column::Attr(Attr::X(0)),
+            Column::Attr(Attr::X(1)),
+            Column::Attr(Attr::X(2)),
+        ],
         Style::Custom(c) => c.iter().map(|(_, c)| c.clone()).collect(),
     };
     match d.sort {
@@ -704,14 +610,14 @@ fn snapshot_text(sim: &Sim, d: &Dump) -> Result<String> {
             d.format_col[k]
                 .clone()
                 .or_else(|| {
-                    if c.is_int() {
+                    if is_int(c) {
                         d.format_int.clone()
                     } else {
                         d.format_float.clone()
                     }
                 })
                 .or_else(|| d.format_line.as_ref().and_then(|l| l.get(k).cloned()))
-                .unwrap_or_else(|| if c.is_int() { "%d".into() } else { "%g".into() })
+                .unwrap_or_else(|| if is_int(c) { "%d".into() } else { "%g".into() })
         })
         .collect();
     let gprec: Vec<Option<usize>> = formats
@@ -723,7 +629,9 @@ fn snapshot_text(sim: &Sim, d: &Dump) -> Result<String> {
             if k > 0 {
                 s.push(' ');
             }
-            if *c == Column::Element || (d.style == Style::Xyz && k == 0 && !d.element.is_empty()) {
+            if *c == Column::Attr(Attr::Element)
+                || (d.style == Style::Xyz && k == 0 && !d.element.is_empty())
+            {
                 let t = atoms.type_[i] as usize;
                 s.push_str(d.element.get(t - 1).map(|x| x.as_str()).unwrap_or("C"));
                 continue;
@@ -753,10 +661,49 @@ pub fn fmt_g(v: f64) -> String {
     c_format("%g", v).unwrap_or_default()
 }
 
+/// The per-atom compute (`true`) and fix (`false`) values a snapshot reads, by ID.
+type PerAtomValues = std::collections::HashMap<(bool, String), crate::compute::eval::PerAtom>;
+
+/// Evaluate the per-atom computes and fixes the columns of dump `id` read (stress/atom, which
+/// reads the virial of the force call, is read in place).
+fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
+    let mut wanted = Vec::new();
+    if let Style::Custom(cols) = &sim.dumps[id].style {
+        for (_, c) in cols {
+            match c {
+                Column::Compute(cid, _)
+                    if !matches!(
+                        sim.computes.get(cid).map(|c| &c.kind),
+                        Some(ComputeKind::StressAtom { .. })
+                    ) =>
+                {
+                    wanted.push((true, cid.clone()))
+                }
+                Column::Fix(fid, _) => wanted.push((false, fid.clone())),
+                _ => {}
+            }
+        }
+    }
+    let mut m = PerAtomValues::new();
+    for key in wanted {
+        if m.contains_key(&key) {
+            continue;
+        }
+        let v = if key.0 {
+            crate::compute::eval::peratom(sim, &key.1)?
+        } else {
+            crate::fix::peratom(sim, &key.1)?
+        };
+        m.insert(key, v);
+    }
+    Ok(m)
+}
+
 fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
+    let peratom = peratom_values(sim, id)?;
     let text = {
         let d = &sim.dumps[id];
-        snapshot_text(sim, d)?
+        snapshot_text(sim, d, &peratom)?
     };
     let step = sim.step;
     let d = sim.dumps.get_mut(id).unwrap();
@@ -825,7 +772,9 @@ pub fn close_all(sim: &mut Sim) {
 /// nothing integrates angular velocity.
 pub fn reads_torque(sim: &Sim) -> bool {
     sim.dumps.values().any(|d| match &d.style {
-        Style::Custom(cols) => cols.iter().any(|(_, c)| matches!(c, Column::Torque(_))),
+        Style::Custom(cols) => cols
+            .iter()
+            .any(|(_, c)| matches!(c, Column::Attr(Attr::Torque(_)))),
         _ => false,
     })
 }

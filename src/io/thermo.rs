@@ -27,8 +27,8 @@ pub enum Col {
     Compute(String, Option<usize>),
     /// `v_name`
     Variable(String),
-    /// `f_ID`: a fix's global scalar
-    Fix(String),
+    /// `f_ID` or `f_ID[i]` (1-based): a fix's global scalar or vector element
+    Fix(String, Option<usize>),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -137,11 +137,9 @@ pub fn parse_col(w: &str) -> Result<Col> {
         }
         return Ok(Col::Variable(rest.to_string()));
     }
-    if let Some(id) = w.strip_prefix("f_") {
-        if id.contains('[') {
-            return Err(Diag::new("sable's fixes have no global vectors yet").word(w));
-        }
-        return Ok(Col::Fix(id.to_string()));
+    if let Some(rest) = w.strip_prefix("f_") {
+        let (id, idx) = split_index(rest, w)?;
+        return Ok(Col::Fix(id.to_string(), idx));
     }
     keyword(w).map(|k| Col::Keyword(k.0)).ok_or_else(|| {
         let mut d =
@@ -405,21 +403,6 @@ pub fn needs_virial(sim: &Sim) -> bool {
         || sim.step == sim.run_last)
 }
 
-/// A fix's global scalar: `fix pour` gives the number of beads inserted so far (intensive).
-pub fn fix_scalar(sim: &Sim, id: &str) -> Result<f64> {
-    let f = sim
-        .fixes
-        .get(id)
-        .ok_or_else(|| Diag::new("no fix with this ID").word(format!("f_{id}")))?;
-    match &f.kind {
-        crate::fix::FixKind::Pour(p) => Ok(p.pour.as_ref().map_or(0.0, |p| p.inserted() as f64)),
-        _ => Err(
-            Diag::new(format!("fix {id} ({}) computes no global scalar", f.style))
-                .word(format!("f_{id}")),
-        ),
-    }
-}
-
 fn temp_dof(sim: &Sim) -> f64 {
     match sim.computes.get(&sim.thermo.temp).map(|c| &c.kind) {
         Some(ComputeKind::Temp { dof, .. }) => *dof,
@@ -515,15 +498,19 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
             }
         }
         Col::Compute(id, idx) => {
-            let v = compute_scalar(sim, id, *idx)?;
-            let extensive = matches!(
-                sim.computes.get(id).map(|c| &c.kind),
-                Some(ComputeKind::Ke | ComputeKind::ErotateSphere | ComputeKind::Pe)
-            );
+            let v = crate::compute::eval::global(sim, id, idx.map(|i| i - 1))?;
+            let extensive = sim.computes.get(id).is_some_and(|c| c.extensive());
             Val::Float(if extensive { nrm(v) } else { v })
         }
         Col::Variable(name) => Val::Float(crate::input::variables::evaluate_equal(sim, name)?),
-        Col::Fix(id) => Val::Float(fix_scalar(sim, id)?),
+        Col::Fix(id, idx) => {
+            let v = crate::fix::global(sim, id, idx.map(|i| i - 1))?;
+            Val::Float(if crate::fix::extensive(sim, id, idx.map(|i| i - 1)) {
+                nrm(v)
+            } else {
+                v
+            })
+        }
     })
 }
 

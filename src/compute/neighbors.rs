@@ -1,0 +1,139 @@
+//! Per-atom neighbour counts: `compute contact/atom` (doc `compute_contact_atom.rst`, LAMMPS
+//! `ComputeContactAtom`) and `compute coord/atom cutoff` (doc `compute_coord_atom.rst`, LAMMPS
+//! `ComputeCoordAtom`), from the pairs of [`super::cells::for_each_pair_within`].
+
+use crate::commands::args::Args;
+use crate::error::{Diag, Result};
+use crate::sim::Sim;
+
+/// `coord/atom cutoff Rc [group G2] [typeN ...]`: one count per type range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoordAtom {
+    pub cutoff: f64,
+    /// the second group (`group G2`; default all): only its atoms are counted as neighbours
+    pub group2: String,
+    /// inclusive type ranges, one column each; written `*` (all types) by default
+    pub ranges: Vec<(String, Option<(i32, i32)>)>,
+}
+
+impl CoordAtom {
+    pub fn parse(s: &Args) -> Result<CoordAtom> {
+        match s.word(0, "a coordination style: cutoff")? {
+            "cutoff" => {}
+            "orientorder" => {
+                return Err(Diag::new(
+                    "sable does not support coord/atom orientorder yet (it needs compute orientorder/atom)",
+                )
+                .word("orientorder"))
+            }
+            _ => return Err(s.unknown_keyword(0, &["cutoff", "orientorder"])),
+        }
+        let cutoff = s.positive(1, "the cutoff distance")?;
+        let mut k = 2;
+        let mut group2 = "all".to_string();
+        if s.get(k) == Some("group") {
+            group2 = s.word(k + 1, "the ID of the second group")?.to_string();
+            k += 2;
+        }
+        let mut ranges = Vec::new();
+        while k < s.len() {
+            let w = s.word(k, "an atom type or range (1, 2*3, *)")?;
+            ranges.push((w.to_string(), None));
+            k += 1;
+        }
+        if ranges.is_empty() {
+            ranges.push(("*".to_string(), None));
+        }
+        Ok(CoordAtom {
+            cutoff,
+            group2,
+            ranges,
+        })
+    }
+
+    /// The type ranges against the number of types (LAMMPS `utils::bounds`).
+    pub fn resolve(&mut self, ntypes: usize) -> Result<()> {
+        for (w, r) in &mut self.ranges {
+            let (lo, hi) = crate::pair::type_bounds(w, ntypes)?;
+            *r = Some((lo as i32, hi as i32));
+        }
+        Ok(())
+    }
+}
+
+fn group2_bit(sim: &Sim, name: &str) -> Result<u32> {
+    sim.groups.require(name)
+}
+
+/// `ComputeContactAtom::compute_peratom`: for each atom of the group, the number of atoms of
+/// `group2` it touches (distance not above the sum of the radii). Each pair counts for both atoms.
+pub fn contact_atom(sim: &Sim, bit: u32, group2: &str) -> Result<Vec<f64>> {
+    let bit2 = group2_bit(sim, group2)?;
+    let a = &sim.atoms;
+    let d = sim.domain()?;
+    let maxrad = a.radius.iter().copied().fold(0.0, f64::max);
+    let mut count = vec![0.0; a.len()];
+    // a touching pair is closer than 2 maxrad; nudged up so that exact touching is found
+    let cut = 2.0 * maxrad * (1.0 + 1e-12) + f64::MIN_POSITIVE;
+    super::cells::for_each_pair_within(d, &a.x, cut, |i, j, rsq| {
+        let radsum = a.radius[i] + a.radius[j];
+        if rsq <= radsum * radsum {
+            if a.mask[i] & bit != 0 && a.mask[j] & bit2 != 0 {
+                count[i] += 1.0;
+            }
+            if a.mask[j] & bit != 0 && a.mask[i] & bit2 != 0 {
+                count[j] += 1.0;
+            }
+        }
+    });
+    Ok(count)
+}
+
+/// The force cutoff of the granular pair styles (LAMMPS `PairGranHookeHistory::init_one`: the
+/// sum of the two largest radii, poured beads included).
+fn pair_cutforce(sim: &Sim) -> Option<f64> {
+    sim.pair.as_ref()?;
+    let mut maxrad = sim.atoms.radius.iter().copied().fold(0.0, f64::max);
+    for f in sim.fixes.values() {
+        if let crate::fix::FixKind::Pour(p) = &f.kind {
+            maxrad = maxrad.max(p.max_radius());
+        }
+    }
+    Some(2.0 * maxrad)
+}
+
+/// `ComputeCoordAtom::compute_peratom` (cstyle cutoff): for each atom of the group, the number
+/// of atoms of `group2` with a type in each range closer than the cutoff (strictly).
+pub fn coord_atom(sim: &Sim, bit: u32, c: &CoordAtom) -> Result<Vec<f64>> {
+    // LAMMPS ComputeCoordAtom::init: a pair style, and a cutoff within its force cutoff
+    let cutforce = pair_cutforce(sim).ok_or_else(|| {
+        Diag::new("compute coord/atom needs a pair style (LAMMPS: Compute coord/atom requires a pair style be defined)")
+    })?;
+    if c.cutoff > cutforce {
+        return Err(Diag::new(format!(
+            "compute coord/atom: the cutoff {} is longer than the pair style's force cutoff {} (LAMMPS: Compute coord/atom cutoff is longer than pairwise cutoff)",
+            c.cutoff, cutforce
+        )));
+    }
+    let bit2 = group2_bit(sim, &c.group2)?;
+    let a = &sim.atoms;
+    let d = sim.domain()?;
+    let ncol = c.ranges.len();
+    let ranges: Vec<(i32, i32)> = c
+        .ranges
+        .iter()
+        .map(|(_, r)| r.unwrap_or((1, sim.ntypes as i32)))
+        .collect();
+    let mut count = vec![0.0; a.len() * ncol];
+    super::cells::for_each_pair_within(d, &a.x, c.cutoff, |i, j, _| {
+        for (k, &(lo, hi)) in ranges.iter().enumerate() {
+            if a.mask[i] & bit != 0 && a.mask[j] & bit2 != 0 && (lo..=hi).contains(&a.type_[j]) {
+                count[i * ncol + k] += 1.0;
+            }
+            if a.mask[j] & bit != 0 && a.mask[i] & bit2 != 0 && (lo..=hi).contains(&a.type_[i]) {
+                count[j * ncol + k] += 1.0;
+            }
+        }
+    });
+    Ok(count)
+}

@@ -1,0 +1,326 @@
+//! `fix ID group ave/time Nevery Nrepeat Nfreq value1 ... [mode scalar|vector] [ave one|running|
+//! window M] [start S] [file F] [format F] [title1 T] [title2 T] [title3 T]` (doc
+//! `fix_ave_time.rst`, LAMMPS `FixAveTime`): time averages of global values (`c_ID`, `c_ID[i]`,
+//! `f_ID`, `f_ID[i]`, `v_name`), written to a file and read back as `f_ID` / `f_ID[i]`.
+//!
+//! File (LAMMPS 2025's text): `# Time-averaged data for fix ID`, then `# TimeStep v1 v2 ...`
+//! (mode scalar) or `# TimeStep Number-of-rows` and `# Row v1 ...` (mode vector); each output is
+//! the step followed by `format` (default " %g") for each value, or in mode vector a line
+//! `step nrows` and one line per row, its 1-based index then the values.
+
+use super::every::{parse_ave, Across, Ave, Every};
+use crate::commands::args::Args;
+use crate::error::{Diag, Result};
+use crate::input::expr::c_format;
+use crate::sim::Sim;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Input {
+    /// a compute's global scalar (None) or vector element (0-based); in mode vector, None is
+    /// the whole global vector
+    Compute(String, Option<usize>),
+    Fix(String, Option<usize>),
+    /// an equal-style variable
+    Var(String),
+}
+
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct AveTime {
+    pub every: Every,
+    pub ave: Ave,
+    pub vector_mode: bool,
+    pub inputs: Vec<Input>,
+    /// the value words after wildcard expansion, for the file header
+    pub names: Vec<String>,
+    pub file: Option<String>,
+    pub format: String,
+    /// sums of the current window (mode vector: row-major, nrows x inputs)
+    pub sum: Vec<f64>,
+    pub nrows: usize,
+    pub across: Across,
+    /// the last written averages (what f_ID reads; None before the first output)
+    pub last: Option<Vec<f64>>,
+}
+
+pub const KEYWORDS: &[&str] = &[
+    "mode",
+    "ave",
+    "start",
+    "file",
+    "format",
+    "title1",
+    "title2",
+    "title3",
+    "off",
+    "overwrite",
+    "append",
+];
+
+impl AveTime {
+    pub fn parse(sim: &mut Sim, a: &Args, id: &str) -> Result<AveTime> {
+        let mut every = Every::parse(a, sim.step)?;
+        let mut words = Vec::new();
+        let mut k = 3;
+        while let Some(w) = a.get(k) {
+            if w.starts_with("c_") || w.starts_with("f_") || w.starts_with("v_") {
+                words.push(w.to_string());
+                k += 1;
+            } else {
+                break;
+            }
+        }
+        if words.is_empty() {
+            return Err(Diag::new(
+                "expected values after Nevery Nrepeat Nfreq: c_ID, c_ID[i], f_ID, f_ID[i] or v_name (LAMMPS: No values from computes, fixes, or variables used in fix ave/time command)",
+            ));
+        }
+        let mut t = AveTime {
+            format: " %g".into(),
+            ..Default::default()
+        };
+        let mut titles: [Option<String>; 3] = [None, None, None];
+        while k < a.len() {
+            match a.word(k, "a keyword")? {
+                "mode" => {
+                    t.vector_mode = a.choice(k + 1, "mode", &["scalar", "vector"])? == "vector";
+                    k += 2;
+                }
+                "ave" => {
+                    let (ave, n) = parse_ave(a, k + 1)?;
+                    t.ave = ave;
+                    k += 1 + n;
+                }
+                "start" => {
+                    every.start = a.int_min(k + 1, 0, "the start step")?;
+                    every.nvalid = every.nextvalid(sim.step);
+                    k += 2;
+                }
+                "file" => {
+                    t.file = Some(a.word(k + 1, "a file name")?.to_string());
+                    k += 2;
+                }
+                "format" => {
+                    let f = a.word(k + 1, "a C format for one value, such as ' %.6g'")?;
+                    c_format(f, 1.0).map_err(|e| Diag::new(e.message).word(f))?;
+                    t.format = f.to_string();
+                    k += 2;
+                }
+                w @ ("title1" | "title2" | "title3") => {
+                    let i = (w.as_bytes()[5] - b'1') as usize;
+                    titles[i] = Some(a.word(k + 1, "a title line")?.to_string());
+                    k += 2;
+                }
+                w @ ("off" | "overwrite" | "append") => {
+                    return Err(
+                        Diag::new(format!("sable does not support fix ave/time {w} yet")).word(w),
+                    )
+                }
+                _ => return Err(a.unknown_keyword(k, KEYWORDS)),
+            }
+        }
+        t.every = every;
+        // inputs, with c_ID[*] expanded as LAMMPS does (in mode scalar: the vector's elements)
+        for w in &words {
+            let (prefix, body) = w.split_at(2);
+            if prefix == "v_" {
+                if body.contains('[') {
+                    return Err(
+                        Diag::new("sable does not support vector-style variables yet").word(w),
+                    );
+                }
+                match sim.vars.map.get(body) {
+                    Some(
+                        crate::input::variables::Var::Equal { .. }
+                        | crate::input::variables::Var::Internal { .. },
+                    ) => {}
+                    Some(v) => {
+                        return Err(Diag::new(format!(
+                            "fix ave/time reads equal-style variables, and this one is {}-style",
+                            v.style()
+                        ))
+                        .word(w))
+                    }
+                    None => return Err(Diag::new("no variable with this name").word(w)),
+                }
+                t.inputs.push(Input::Var(body.to_string()));
+                t.names.push(w.clone());
+                continue;
+            }
+            let (id, idx) = crate::compute::eval::split_ref(body).map_err(|d| d.word(w))?;
+            let (scalar, vector) = global_shape(sim, prefix == "c_", id).map_err(|d| d.word(w))?;
+            let mut push = |i: Option<usize>, name: String| {
+                t.inputs.push(if prefix == "c_" {
+                    Input::Compute(id.to_string(), i)
+                } else {
+                    Input::Fix(id.to_string(), i)
+                });
+                t.names.push(name);
+            };
+            match (t.vector_mode, idx) {
+                (false, None) if scalar => push(None, w.clone()),
+                (false, None) => {
+                    return Err(Diag::new(format!(
+                        "{id} gives no global scalar{}",
+                        if vector > 0 { format!(": write {w}[1] .. {w}[{vector}], or mode vector") } else { String::new() }
+                    ))
+                    .word(w))
+                }
+                (false, Some(None)) => {
+                    for i in 0..vector {
+                        push(Some(i), format!("{prefix}{id}[{}]", i + 1));
+                    }
+                }
+                (false, Some(Some(i))) if i < vector => push(Some(i), w.clone()),
+                (false, Some(Some(i))) => {
+                    return Err(Diag::new(format!(
+                        "{id} has a global vector of {vector}: index {} is beyond it",
+                        i + 1
+                    ))
+                    .word(w))
+                }
+                (true, None) if vector > 0 => {
+                    if t.nrows != 0 && t.nrows != vector {
+                        return Err(Diag::new(format!(
+                            "in mode vector every value must have the same length ({} and {vector})",
+                            t.nrows
+                        ))
+                        .word(w));
+                    }
+                    t.nrows = vector;
+                    push(None, w.clone());
+                }
+                (true, _) => {
+                    return Err(Diag::new(
+                        "in mode vector sable reads whole global vectors (c_ID, f_ID); global arrays are not supported yet",
+                    )
+                    .word(w))
+                }
+            }
+        }
+        if t.vector_mode && t.inputs.iter().any(|i| matches!(i, Input::Var(_))) {
+            return Err(Diag::new(
+                "in mode vector the values are global vectors, not equal-style variables",
+            ));
+        }
+        if let Some(f) = &t.file {
+            let mut head = String::new();
+            let title = |i: usize, dflt: String| titles[i].clone().unwrap_or(dflt);
+            head += &title(0, format!("# Time-averaged data for fix {id}"));
+            head.push('\n');
+            if t.vector_mode {
+                head += &title(1, "# TimeStep Number-of-rows".into());
+                head.push('\n');
+                head += &title(2, format!("# Row {}", t.names.join(" ")));
+            } else {
+                head += &title(1, format!("# TimeStep {}", t.names.join(" ")));
+            }
+            head.push('\n');
+            super::create_output_file(sim, f, &head, "fix ave/time")?;
+        }
+        Ok(t)
+    }
+
+    /// The value of input `k` now (row `row` in mode vector).
+    fn value(sim: &mut Sim, input: &Input, row: Option<usize>) -> Result<f64> {
+        match input {
+            Input::Compute(id, i) => crate::compute::eval::global(sim, id, row.or(*i)),
+            Input::Fix(id, i) => super::global(sim, id, row.or(*i)),
+            Input::Var(name) => crate::input::variables::compute_equal(sim, name),
+        }
+    }
+
+    /// `FixAveTime::end_of_step` (also called at run setup).
+    pub fn end_of_step(&mut self, sim: &mut Sim) -> Result<()> {
+        let Some(s) = self.every.due(sim.step, "ave/time")? else {
+            return Ok(());
+        };
+        let width = if self.vector_mode {
+            self.nrows * self.inputs.len()
+        } else {
+            self.inputs.len()
+        };
+        if s.first || self.sum.len() != width {
+            self.sum = vec![0.0; width];
+        }
+        let n = self.inputs.len();
+        for k in 0..n {
+            if self.vector_mode {
+                for r in 0..self.nrows {
+                    self.sum[r * n + k] += Self::value(sim, &self.inputs[k], Some(r))?;
+                }
+            } else {
+                self.sum[k] += Self::value(sim, &self.inputs[k], None)?;
+            }
+        }
+        if !s.last {
+            return Ok(());
+        }
+        let one: Vec<f64> = self
+            .sum
+            .iter()
+            .map(|v| v / self.every.nrepeat as f64)
+            .collect();
+        let (out, _) = self.across.add(self.ave, one);
+        if let Some(f) = &self.file {
+            let mut text = String::new();
+            if self.vector_mode {
+                text += &format!("{} {}\n", sim.step, self.nrows);
+                for r in 0..self.nrows {
+                    text += &(r + 1).to_string();
+                    for k in 0..n {
+                        text += &self.fmt(out[r * n + k])?;
+                    }
+                    text.push('\n');
+                }
+            } else {
+                text += &sim.step.to_string();
+                for v in &out {
+                    text += &self.fmt(*v)?;
+                }
+                text.push('\n');
+            }
+            super::append_output(f, &text)?;
+        }
+        self.last = Some(out);
+        Ok(())
+    }
+
+    fn fmt(&self, v: f64) -> Result<String> {
+        c_format(&self.format, v).map_err(|e| Diag::new(e.message).word(self.format.clone()))
+    }
+
+    /// `f_ID` (None) or `f_ID[i]`: the last average, 0 before the first (as LAMMPS).
+    pub fn global(&self, idx: Option<usize>) -> f64 {
+        let k = idx.unwrap_or(0);
+        match &self.last {
+            None => 0.0,
+            Some(v) if self.vector_mode => v.get(k * self.inputs.len()).copied().unwrap_or(0.0),
+            Some(v) => v.get(k).copied().unwrap_or(0.0),
+        }
+    }
+
+    /// (scalar?, vector length) of what `f_ID` gives.
+    pub fn shape(&self) -> (bool, usize) {
+        if self.vector_mode {
+            (false, self.nrows)
+        } else if self.inputs.len() == 1 {
+            (true, 0)
+        } else {
+            (false, self.inputs.len())
+        }
+    }
+}
+
+/// (has a global scalar, global vector length) of compute (`compute` true) or fix `id`.
+fn global_shape(sim: &Sim, compute: bool, id: &str) -> Result<(bool, usize)> {
+    if compute {
+        let c = sim
+            .computes
+            .get(id)
+            .ok_or_else(|| Diag::new("no compute with this ID"))?;
+        let s = c.shape();
+        Ok((s.scalar, s.vector))
+    } else {
+        super::global_shape(sim, id)
+    }
+}

@@ -1,0 +1,96 @@
+//! `fix ID group print N "text" [file F | append F] [screen yes|no] [title T]` (doc
+//! `fix_print.rst`, LAMMPS `FixPrint`): the text, with its `$name` and `$(formula)` substituted
+//! at that step, every N steps; also at a run's setup when the step is a multiple of N. Quote
+//! the text so that the reader leaves its `$` for the fix. The file starts with the line
+//! `# Fix print output for fix ID` (or the title).
+
+use crate::commands::args::Args;
+use crate::error::{Diag, Result};
+use crate::sim::Sim;
+
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Print {
+    pub nevery: i64,
+    pub text: String,
+    pub file: Option<String>,
+    pub screen: bool,
+    pub next_print: i64,
+}
+
+impl Print {
+    pub fn parse(sim: &mut Sim, a: &Args, id: &str) -> Result<Print> {
+        if a.get(0).is_some_and(|w| w.starts_with("v_")) {
+            return Err(Diag::new(
+                "sable does not support fix print with a variable for the next step yet (give N)",
+            )
+            .word(a.w[0].text.clone()));
+        }
+        let nevery = a.int_min(0, 1, "N, the steps between prints")?;
+        let text = a.word(1, "the text to print (quote it)")?.to_string();
+        let mut p = Print {
+            nevery,
+            text,
+            file: None,
+            screen: true,
+            next_print: 0,
+        };
+        let mut title = None;
+        let mut append = false;
+        let mut k = 2;
+        while k < a.len() {
+            match a.word(k, "a keyword")? {
+                w @ ("file" | "append") => {
+                    p.file = Some(a.word(k + 1, "a file name")?.to_string());
+                    append = w == "append";
+                    k += 2;
+                }
+                "screen" => {
+                    p.screen = a.yes_no(k + 1, "screen")?;
+                    k += 2;
+                }
+                "title" => {
+                    title = Some(a.word(k + 1, "a title line")?.to_string());
+                    k += 2;
+                }
+                _ => return Err(a.unknown_keyword(k, &["file", "append", "screen", "title"])),
+            }
+        }
+        if let Some(f) = &p.file {
+            let head = format!(
+                "{}\n",
+                title.unwrap_or_else(|| format!("# Fix print output for fix {id}"))
+            );
+            if append {
+                super::append_output(f, &head)?;
+            } else {
+                super::create_output_file(sim, f, &head, "fix print")?;
+            }
+        }
+        Ok(p)
+    }
+
+    /// Run setup (`FixPrint::init`): the next print is this step if it is a multiple of N.
+    pub fn init(&mut self, step: i64) {
+        self.next_print = if step % self.nevery == 0 {
+            step
+        } else {
+            (step / self.nevery) * self.nevery + self.nevery
+        };
+    }
+
+    /// `FixPrint::end_of_step` (also called at run setup).
+    pub fn end_of_step(&mut self, sim: &mut Sim) -> Result<()> {
+        if sim.step != self.next_print {
+            return Ok(());
+        }
+        let text = crate::commands::substitute_all(sim, &self.text)?;
+        if self.screen {
+            sim.out.line(&text);
+        }
+        if let Some(f) = &self.file {
+            super::append_output(f, &format!("{text}\n"))?;
+        }
+        self.next_print = (sim.step / self.nevery) * self.nevery + self.nevery;
+        Ok(())
+    }
+}
