@@ -132,13 +132,14 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    // subcommands: sable translate | compare | check ...
+    // subcommands: sable translate | compare | check | analyze | units | commands ...
     let sub: Option<fn(&[String]) -> i32> = match args.first().map(|s| s.as_str()) {
         Some("translate") => Some(sable::tools::translate::main),
         Some("compare") => Some(sable::tools::compare::main),
         Some("check") => Some(sable::tools::check::main),
         Some("analyze") => Some(sable::analyze::main),
         Some("units") => Some(sable::analyze::units::main),
+        Some("commands") => Some(sable::commands::doc::main),
         _ => None,
     };
     if let Some(f) = sub {

@@ -1,9 +1,11 @@
-//! The command table: every input command sable accepts, in one place, with its status and the
-//! function that executes it. A command that LAMMPS has but sable does not gets "not supported
-//! yet", anything else "unknown command" with the closest valid name.
+//! The command table: every input command sable accepts, in one place, with its status, the
+//! function that executes it and its notes (docs/commands.md is generated from it: [`doc`]). A
+//! command that LAMMPS has but sable does not gets "not supported yet", anything else "unknown
+//! command" with the closest valid name.
 
 pub mod args;
 mod control;
+pub mod doc;
 mod force;
 pub(crate) mod modify;
 mod output;
@@ -21,11 +23,23 @@ pub type Handler = fn(&mut Sim, &Args) -> Result<()>;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Status {
+    /// as LAMMPS 22 Jul 2025
     Done,
-    /// accepted, with the listed parts missing
-    Partial(&'static str),
+    /// the parts the notes list work; the rest gives "sable does not support ... yet"
+    Partial,
     /// a 2013 command: accepted, with the modern form it stands for
     Legacy(&'static str),
+}
+
+impl Status {
+    /// The word docs/commands.md shows.
+    pub fn word(self) -> &'static str {
+        match self {
+            Status::Done => "done",
+            Status::Partial => "partial",
+            Status::Legacy(_) => "legacy",
+        }
+    }
 }
 
 pub struct CommandSpec {
@@ -34,17 +48,22 @@ pub struct CommandSpec {
     /// needs a simulation box (after create_box / read_data / read_restart)
     pub needs_box: bool,
     pub status: Status,
+    /// what the command does, in a few words
     pub summary: &'static str,
+    /// what sable accepts and how it differs from LAMMPS: the notes of docs/commands.md,
+    /// which `sable commands --markdown` writes from this table ([`doc`])
+    pub notes: &'static str,
 }
 
 macro_rules! cmd {
-    ($name:expr, $h:path, $box:expr, $status:expr, $summary:expr) => {
+    ($name:expr, $h:path, $box:expr, $status:expr, $summary:expr, $notes:expr) => {
         CommandSpec {
             name: $name,
             handler: $h,
             needs_box: $box,
             status: $status,
             summary: $summary,
+            notes: $notes,
         }
     };
 }
@@ -59,203 +78,290 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "units",
                 setup::units,
                 false,
-                Partial("lj and si only"),
-                "unit system"
+                Partial,
+                "unit system",
+                "`lj`, `si`"
             ),
             cmd!(
                 "atom_style",
                 setup::atom_style,
                 false,
-                Partial("sphere only"),
-                "per-atom attributes"
+                Partial,
+                "per-atom attributes",
+                "`sphere`"
             ),
             cmd!(
                 "dimension",
                 setup::dimension,
                 false,
-                Partial("3 only"),
-                "2d or 3d"
+                Partial,
+                "2d or 3d",
+                "3"
             ),
-            cmd!("boundary", setup::boundary, false, Done, "p f s m per face"),
+            cmd!(
+                "boundary",
+                setup::boundary,
+                false,
+                Done,
+                "boundary conditions of each face of the box",
+                "`p f s m`, one or two letters per dimension"
+            ),
             cmd!(
                 "newton",
                 setup::newton,
                 false,
                 Done,
-                "accepted; sable computes each pair once"
+                "Newton's third law across processors, on or off",
+                "accepted; sable evaluates each pair once either way"
             ),
             cmd!(
                 "communicate",
                 setup::communicate,
                 false,
                 Legacy("comm_modify mode single vel yes"),
-                "2013 name of comm_modify"
+                "2013 name of comm_modify",
+                ""
             ),
             cmd!(
                 "comm_modify",
                 setup::comm_modify,
                 false,
-                Partial("mode single, vel, cutoff"),
-                "communication settings"
+                Partial,
+                "communication settings",
+                "`mode`, `vel`, `cutoff`, `group` accepted (no ghost atoms in sable)"
             ),
             cmd!(
                 "atom_modify",
                 setup::atom_modify,
                 false,
-                Partial("map, sort accepted"),
-                "atom map and sorting"
+                Partial,
+                "atom map and sorting",
+                "`map`, `first`, `id` accepted (`first` GROUP turns sorting off, as LAMMPS); `sort \
+                Nfreq binsize` done as LAMMPS's `Atom::sort` (default 1000 0: at each setup and on \
+                the first rebuild at or after every 1000th step, bins of half the neighbor cutoff \
+                over the box, stable within a bin), so unsorted dumps list atoms in LAMMPS's \
+                order; `sort 0 0` turns it off"
             ),
             cmd!(
                 "package",
                 setup::package,
                 false,
-                Partial("omp: the number of threads; other packages ignored"),
-                "accelerator package settings"
+                Partial,
+                "accelerator package settings",
+                "`package omp N`: the number of threads (0: `OMP_NUM_THREADS`, else every core), \
+                as `-pk omp N` on the command line; other packages (`gpu`, `kokkos`, `intel`, \
+                `opt`) and the omp keywords are accepted and ignored: sable has one engine, \
+                threaded by itself. Results do not depend on the number of threads"
             ),
             cmd!(
                 "lattice",
                 setup::lattice,
                 false,
-                Partial("none sc bcc fcc diamond, spacing only"),
-                "lattice for units lattice"
+                Done,
+                "lattice of points for create_atoms and units lattice",
+                "every style (`none sc bcc fcc hcp diamond sq sq2 hex custom`), `origin`, \
+                `orient`, `spacing`, `a1 a2 a3`, `basis`; the scale a reduced density in lj units, \
+                the lattice constant otherwise; LAMMPS's transforms operation for operation \
+                (reference/lammps/create_lattice: the same sites to the bit); not \
+                `triclinic/general` (sable has no triclinic box)"
             ),
             cmd!(
                 "region",
                 setup::region,
                 false,
-                Partial("block cylinder sphere plane union intersect"),
-                "geometric region"
+                Partial,
+                "geometric region",
+                "`block`, `sphere x y z R`, `plane px py pz nx ny nz` (the normal's side; scaled \
+                by the lattice, then unit length), `union N IDs`, `intersect N IDs` (any / all of \
+                the regions match, each with its own side; a bounding box when LAMMPS has one: \
+                reference/lammps/regions, the same atoms to the bit) and `cylinder dim c1 c2 \
+                radius lo hi` (axis `x y z`; lo/hi a number, `INF` or `EDGE`, as LAMMPS: not \
+                `-INF`), `side in/out`, `units box/lattice`, `open 1|2|3` (cylinders only: lo cap, \
+                hi cap, side; a region with an open face matches every point and serves as a wall, \
+                as LAMMPS); `region ID delete`; no `prism`, `cone`, `ellipsoid`, no \
+                `move`/`rotate`, no variables; walls and `fix pour` take blocks and cylinders"
             ),
             cmd!(
                 "create_box",
                 setup::create_box,
                 false,
                 Done,
-                "simulation box from a region"
+                "simulation box from a region",
+                ""
             ),
             cmd!(
                 "create_atoms",
                 setup::create_atoms,
                 true,
-                Partial("single"),
-                "create atoms"
+                Partial,
+                "create atoms",
+                "`single` (`units`, `remap`); `box` and `region` on the lattice as LAMMPS's \
+                `add_lattice` (loop order, region bounding box, the 1e-6 shift of periodic sides; \
+                `basis M TYPE`); `random N SEED REGION|NULL` with `overlap`, `maxtry` (default \
+                1000, as LAMMPS's code; its doc says 10), `units` (LAMMPS's generator, 30 warm-up \
+                draws: the same atoms to the bit). New atoms: diameter 1, density 1. Not yet: \
+                `mesh`, `mol`, `var`/`set`, `ratio`/`subset`, `rotate`"
             ),
             cmd!(
                 "read_data",
                 crate::io::data::read_data_cmd,
                 false,
-                Partial("atom_style sphere"),
-                "atoms from a data file"
+                Partial,
+                "atoms from a data file",
+                "atom_style sphere: header, `Atoms`, `Velocities`"
             ),
             cmd!(
                 "write_data",
                 crate::io::data::write_data_cmd,
                 true,
-                Partial("atom_style sphere"),
-                "atoms to a data file"
+                Partial,
+                "atoms to a data file",
+                "atom_style sphere, with `Velocities`"
             ),
             cmd!(
                 "set",
                 setup::set,
                 true,
-                Partial("diameter density mass omega vx vy vz type"),
-                "per-atom values"
+                Partial,
+                "per-atom values",
+                "`atom type group region` with `diameter density mass omega vx vy vz x y z type \
+                image`; `type/fraction T F SEED` (the generator reset from each position, as \
+                LAMMPS)"
             ),
-            cmd!("velocity", velocity::velocity, true, Done, "velocities"),
+            cmd!(
+                "velocity",
+                velocity::velocity,
+                true,
+                Done,
+                "set, scale or ramp velocities",
+                "`create` (LAMMPS's generator and draw order: `loop all` one triplet per atom ID \
+                1..N, `loop local` after 100 warm-up draws, `loop geom` reset from each position; \
+                `dist uniform/gaussian`, `mom`, `rot`, `sum`, `temp ID`), `set` (with `units`, \
+                `sum`), `scale`, `ramp` (`sum`, `units`), `zero linear/angular`: velocities equal \
+                to LAMMPS's to the bit (reference/lammps/velocity_create); `bias yes` and `rigid` \
+                refused (no biased temperature computes, no rigid bodies)"
+            ),
             cmd!(
                 "delete_atoms",
                 setup::delete_atoms,
                 true,
-                Partial("group, region, overlap; compress"),
-                "delete atoms"
+                Partial,
+                "delete atoms",
+                "`group`, `region`, `overlap CUT G1 G2` (LAMMPS's rules: atom order, a full list, \
+                the ID rule across periodic sides; atoms outside a fixed face are lost first, as \
+                LAMMPS's set-up loses them), `compress yes/no` (yes: IDs 1..N in LAMMPS's order \
+                after deletion; the contact history is then cleared); atoms deleted in LAMMPS's \
+                order (the last atom takes a deleted atom's slot). Not yet: `porosity`, `random`, \
+                `variable`, `partial`"
             ),
             cmd!(
                 "displace_atoms",
                 setup::displace_atoms,
                 true,
-                Partial("move, random; units"),
-                "move atoms"
+                Partial,
+                "move atoms",
+                "`move`, `random` (the generator reset from each position), `units`; atoms brought \
+                back into the periodic box at once however far they went. Not yet: `ramp`, \
+                `rotate`, variables"
             ),
             cmd!(
                 "group",
                 setup::group,
                 true,
-                Partial("id type region delete clear"),
-                "named sets of atoms"
+                Partial,
+                "named sets of atoms",
+                "`region`, `type`, `id` (lists, ranges, comparisons), `empty`, `delete`, `clear`"
             ),
             cmd!(
                 "mass",
                 setup::mass,
                 true,
                 Done,
-                "refused for atom_style sphere (per-atom mass)"
+                "per-type mass",
+                "refused for atom_style sphere, as LAMMPS (per-atom mass)"
             ),
             // --- force field, neighbors, time
             cmd!(
                 "pair_style",
                 force::pair_style,
                 false,
-                Partial("gran/hooke gran/hooke/history gran/hertz/history"),
-                "pairwise interaction"
+                Partial,
+                "pairwise interaction",
+                "`gran/hooke`, `gran/hooke/history`, `gran/hertz/history` (with `limit_damping`), \
+                `lubricate`, `hybrid` and `hybrid/overlay` of these (one granular style, lubricate \
+                once)"
             ),
             cmd!(
                 "pair_coeff",
                 force::pair_coeff,
                 true,
                 Done,
-                "per type pair coefficients"
+                "per type pair coefficients",
+                "type pairs (`* *`, ranges); `lubricate`: optional `cutinner cutoff`; in a hybrid \
+                `pair_coeff I J STYLE [args]` or `none` (plain `hybrid`: the type pair takes this \
+                style alone; `hybrid/overlay`: it is added)"
             ),
             cmd!(
                 "neighbor",
                 force::neighbor,
                 false,
                 Done,
-                "skin and build style"
+                "skin and build style",
+                "skin and style (`bin`; `nsq`/`multi` built as bin)"
             ),
             cmd!(
                 "neigh_modify",
                 force::neigh_modify,
                 false,
-                Partial("delay every check once"),
-                "neighbor rebuild rules"
+                Partial,
+                "neighbor rebuild rules",
+                "`delay every check once page one binsize cluster`; `exclude type M N`, `exclude \
+                group G1 G2`, `exclude none` (pairs left out of the list, in LAMMPS's order \
+                otherwise); `exclude molecule/...` refused (no molecule IDs); `include`, \
+                `collection/...` not yet"
             ),
-            cmd!("timestep", force::timestep, false, Done, "time step"),
+            cmd!("timestep", force::timestep, false, Done, "time step", ""),
             cmd!(
                 "reset_timestep",
                 force::reset_timestep,
                 true,
                 Done,
-                "set the step counter"
+                "set the step counter",
+                "`time` keyword; refused with a fix pour defined, as LAMMPS"
             ),
             // --- fixes and computes
             cmd!(
                 "fix",
                 modify::fix,
                 true,
-                Partial("see fix styles"),
-                "operations applied during the run"
+                Partial,
+                "operations applied during the run",
+                "see fix styles"
             ),
-            cmd!("unfix", modify::unfix, false, Done, "delete a fix"),
+            cmd!("unfix", modify::unfix, false, Done, "delete a fix", ""),
             cmd!(
                 "compute",
                 modify::compute,
                 true,
-                Partial("see compute styles"),
-                "computed quantities"
+                Partial,
+                "computed quantities",
+                "see compute styles"
             ),
             cmd!(
                 "uncompute",
                 modify::uncompute,
                 false,
                 Done,
-                "delete a compute"
+                "delete a compute",
+                ""
             ),
             cmd!(
                 "compute_modify",
                 modify::compute_modify,
                 false,
-                Partial("dynamic/dof, extra/dof (and 2013 dynamic)"),
-                "compute settings"
+                Partial,
+                "compute settings",
+                "`dynamic/dof`, `extra/dof` (and the 2013 `dynamic`, `extra`)"
             ),
             // --- output
             cmd!(
@@ -263,132 +369,186 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 output::thermo,
                 false,
                 Done,
-                "thermo output interval"
+                "thermo output interval",
+                ""
             ),
             cmd!(
                 "thermo_style",
                 output::thermo_style,
                 false,
-                Partial("custom, one"),
-                "thermo columns"
+                Partial,
+                "thermo columns",
+                "`one`, `custom` (keywords below)"
             ),
             cmd!(
                 "thermo_modify",
                 output::thermo_modify,
                 false,
-                Partial("norm lost flush format temp"),
-                "thermo options"
+                Partial,
+                "thermo options",
+                "`norm lost flush format temp line warn lost/bond`"
             ),
             cmd!(
                 "dump",
                 output::dump,
                 true,
-                Partial("xyz custom"),
-                "per-atom output"
+                Partial,
+                "per-atom output",
+                "`xyz`, `custom`; `.gz`; `*` for one file per snapshot"
             ),
             cmd!(
                 "dump_modify",
                 output::dump_modify,
                 false,
-                Partial("sort format first every element"),
-                "dump options"
+                Partial,
+                "dump options",
+                "`sort format first every element append flush pad skip`"
             ),
-            cmd!("undump", output::undump, false, Done, "delete a dump"),
+            cmd!("undump", output::undump, false, Done, "delete a dump", ""),
             cmd!(
                 "write_dump",
                 crate::io::dump::write_dump,
                 true,
                 Done,
-                "write one dump snapshot now"
+                "write one dump snapshot now",
+                "with `modify` keywords"
             ),
             cmd!(
                 "restart",
                 output::restart,
                 false,
                 Done,
-                "periodic restart files"
+                "periodic restart files",
+                "`restart N root` (`*` or `.step` appended), `restart N f1 f2`, `restart 0`"
             ),
             cmd!(
                 "write_restart",
                 output::write_restart,
                 true,
                 Done,
-                "write a restart file now"
+                "write a restart file now",
+                "sable's own format (docs/restart-format.md)"
             ),
             cmd!(
                 "read_restart",
                 crate::io::restart::read_restart_cmd,
                 false,
                 Done,
-                "state from a restart file"
+                "state from a restart file",
+                "sable restart files; `*` picks the latest step"
             ),
             // --- control
             cmd!(
                 "variable",
                 control::variable,
                 false,
-                Partial("all but atom, atomfile, vector, python"),
-                "variables"
+                Partial,
+                "variables",
+                "`index`, `loop` (with `pad`), `world` (one value: sable runs one partition), \
+                `universe`, `uloop` (as `index` and `loop` on one partition, with LAMMPS's \
+                `Increment via next` line), `string`, `getenv`, `file`, `format`, `equal` (the \
+                full formula language: src/input/expr.rs), `internal`, `timer`, `delete`; LAMMPS's \
+                rules for an existing name (index, loop, world, universe, uloop, file: left as \
+                they are, so `-var` wins; the others replace their own style and refuse another). \
+                Group and region functions (`count mass xcm vcm fcm bound gyration ke angmom \
+                torque inertia omega`) as LAMMPS's `Group`. Not yet: `atom`, `atomfile`, `vector`, \
+                `python`; `random()`/`normal()` in formulas"
             ),
-            cmd!("print", control::print, false, Done, "print text"),
+            cmd!(
+                "print",
+                control::print,
+                false,
+                Done,
+                "print text",
+                "`file`, `append`, `screen`, `universe`"
+            ),
             cmd!(
                 "include",
                 control::include,
                 false,
                 Done,
-                "read another input file"
+                "read another input file",
+                ""
             ),
-            cmd!("echo", control::echo, false, Done, "echo commands"),
+            cmd!("echo", control::echo, false, Done, "echo commands", ""),
             cmd!(
                 "label",
                 control::label,
                 false,
                 Done,
-                "a place a jump can go to"
+                "a place a jump can go to",
+                ""
             ),
             cmd!(
                 "jump",
                 control::jump,
                 false,
                 Done,
-                "read on from a label, or another file (SELF: this one)"
+                "read on from a label, or another file (SELF: this one)",
+                "`SELF` or a file, with a label (searched from the start of the file, without `$` \
+                substitution, as LAMMPS); skipped once after `next` ran out of values; a jump that \
+                comes back with nothing changed since it last ran (no variable moved on, no \
+                command other than the control commands) is an error: the loop would never end"
             ),
             cmd!(
                 "next",
                 control::next,
                 false,
                 Done,
-                "next value of index, loop, universe, uloop, file variables"
+                "next value of index, loop, universe, uloop, file variables",
+                "`index loop universe uloop file` variables, several at once (same style); a \
+                variable with no value left is deleted and the next `jump` skipped"
             ),
             cmd!(
                 "if",
                 control::if_then,
                 false,
                 Done,
-                "if BOOLEAN then CMDS [elif BOOLEAN CMDS ...] [else CMDS]"
+                "if BOOLEAN then CMDS [elif BOOLEAN CMDS ...] [else CMDS]",
+                "`then`, `elif`, `else`; the Boolean as LAMMPS's (`== != < <= > >= && || |^ !`, \
+                parentheses, words compared with `==`/`!=`); commands substituted when they run"
             ),
-            cmd!("quit", control::quit, false, Done, "stop reading input"),
+            cmd!(
+                "quit",
+                control::quit,
+                false,
+                Done,
+                "stop reading input",
+                "with an exit status"
+            ),
             cmd!(
                 "clear",
                 control::clear,
                 false,
                 Done,
-                "delete the simulation; keep variables"
+                "delete the simulation; keep variables",
+                "everything but the variables, the log and the reader's state"
             ),
             cmd!(
                 "shell",
                 control::shell,
                 false,
-                Partial("cd, mkdir, rm, rmdir, mv, putenv; no other program"),
-                "file-system commands"
+                Partial,
+                "file-system commands",
+                "`cd mkdir rm rmdir mv putenv` (a failure is a warning, as LAMMPS); no other \
+                program is run"
             ),
-            cmd!("log", control::log, false, Done, "switch the log file"),
+            cmd!(
+                "log",
+                control::log,
+                false,
+                Done,
+                "switch the log file",
+                "with `append`"
+            ),
             cmd!(
                 "run",
                 control::run,
                 true,
-                Partial("N, upto"),
-                "run the dynamics"
+                Partial,
+                "run the dynamics",
+                "`N`, `upto`, `start`, `stop`, `post`; `pre no` accepted (sable always does the \
+                full setup: same physics to round-off); `every` not yet"
             ),
         ];
         list.into_iter().map(|c| (c.name, c)).collect()

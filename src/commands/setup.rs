@@ -69,7 +69,7 @@ pub fn atom_style(sim: &mut Sim, a: &Args) -> Result<()> {
 }
 
 /// LAMMPS atom styles other than sphere.
-const ATOM_STYLES_NOT_YET: &[&str] = &[
+pub(crate) const ATOM_STYLES_NOT_YET: &[&str] = &[
     "amoeba",
     "angle",
     "atomic",

@@ -51,7 +51,8 @@ impl Column {
     }
 }
 
-const KEYWORDS: &[&str] = &[
+/// The columns of `dump custom`.
+pub const KEYWORDS: &[&str] = &[
     "id", "type", "proc", "procp1", "element", "mass", "x", "y", "z", "xs", "ys", "zs", "xu", "yu",
     "zu", "xsu", "ysu", "zsu", "ix", "iy", "iz", "vx", "vy", "vz", "fx", "fy", "fz", "radius",
     "diameter", "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz",

@@ -1,0 +1,535 @@
+//! docs/commands.md, written from the tables: the command table ([`super::table`], with each
+//! command's status, summary and notes), the style tables of pair, fix and compute with the notes
+//! below ([`PAIR_STYLES`], [`FIX_STYLES`], [`COMPUTE_STYLES`]), the dump columns, the thermo
+//! keywords and the lists of what sable does not have yet. `sable commands --markdown` prints it;
+//! tests/docs.rs fails when docs/commands.md differs (`SABLE_BLESS=1 cargo test --test docs`
+//! rewrites it).
+
+use super::Status::{self, Done, Partial};
+use std::fmt::Write;
+
+/// The status and notes of one style of a style table (pair, fix, compute): what docs/commands.md
+/// says of it beside the table's summary. Kept here, one entry per style of the table, so that
+/// the style tables stay as they are; tests/docs.rs checks that both list the same names.
+pub struct StyleDoc {
+    pub name: &'static str,
+    pub status: Status,
+    pub notes: &'static str,
+}
+
+/// The notes of each pair style of [`crate::pair::styles`].
+pub const PAIR_STYLES: &[StyleDoc] = &[
+    StyleDoc {
+        name: "gran/hooke",
+        status: Done,
+        notes: "`Kn Kt gamma_n gamma_t xmu dampflag [limit_damping]`",
+    },
+    StyleDoc {
+        name: "gran/hooke/history",
+        status: Done,
+        notes: "shear history per contact, carried across neighbor rebuilds by atom ids",
+    },
+    StyleDoc {
+        name: "gran/hertz/history",
+        status: Done,
+        notes: "",
+    },
+    StyleDoc {
+        name: "lubricate",
+        status: Done,
+        notes: "`mu flaglog flagfld cutinner cutoff [flagHI flagVF]` as LAMMPS (COLLOID package), \
+        forces and torques to 1e-13 of LAMMPS; units lj and si (`vxmu2f` = 1); no `fix deform` \
+        streaming (sable has no fix deform); sable adds `fluid lab|FIXID` (the fluid at rest, or \
+        moving with a `wall/gran` wall) and runs with granular walls, which LAMMPS refuses: see \
+        docs/lubricate.md",
+    },
+    StyleDoc {
+        name: "hybrid",
+        status: Done,
+        notes: "sub-styles as above; each type pair one style",
+    },
+    StyleDoc {
+        name: "hybrid/overlay",
+        status: Done,
+        notes: "sub-styles as above, added in the order written",
+    },
+];
+
+/// The notes of each fix style of [`crate::fix::styles`].
+pub const FIX_STYLES: &[StyleDoc] = &[
+    StyleDoc {
+        name: "nve/sphere",
+        status: Done,
+        notes: "`disc` (2d only: refused)",
+    },
+    StyleDoc {
+        name: "freeze",
+        status: Partial,
+        notes: "no arguments; force and torque of the group zeroed at `post_force` (fix order), \
+        contacts with a frozen bead take the other bead's mass (LAMMPS `freeze_group_bit`), one \
+        `fix freeze` per deck; its global vector (`f_ID[1..3]`, the force before zeroing) not yet",
+    },
+    StyleDoc {
+        name: "nve",
+        status: Done,
+        notes:
+            "no arguments; moves the beads without turning them (angular velocity kept as it is \
+        and read by the contacts; torques computed only when a dump writes them)",
+    },
+    StyleDoc {
+        name: "gravity",
+        status: Done,
+        notes: "`vector`, `spherical`, `chute`",
+    },
+    StyleDoc {
+        name: "move",
+        status: Partial,
+        notes: "styles `linear Vx Vy Vz`, `wiggle Ax Ay Az period`, `variable v_dx v_dy v_dz v_vx \
+        v_vy v_vz` (equal-style variables, evaluated once per step at `initial_integrate`), any \
+        component `NULL` (integrated as `fix nve`), `units box|lattice` (default lattice, ignored \
+        by `variable`). Positions from the unwrapped positions stored at definition (`xoriginal`) \
+        and the time origin (the step of the fix), velocities set, brought near the old position \
+        across periodic sides (`remap_near`); `variable` with a displacement and no velocity \
+        variable places the atom and leaves its velocity, with a velocity and no displacement \
+        variable sets the velocity and drifts with it. Angular velocity is never touched (LAMMPS \
+        turns beads only for `rotate`). With `fix freeze` on the same atoms: a moving wall of \
+        beads. `xoriginal` and the time origin are kept in restart files; atoms created later in \
+        the group get their original position (`set_arrays`; an error for `variable`, as LAMMPS). \
+        Not yet: `rotate`, `transrot`, atom-style variables, the per-atom array `f_ID[1..3]`",
+    },
+    StyleDoc {
+        name: "wall/gran",
+        status: Partial,
+        notes: "2013 form (model from the pair style) and 2025 forms `hooke`, `hooke/history`, \
+        `hertz/history`, `granular` (normal `hooke hertz hertz/material`, damping `velocity \
+        mass_velocity viscoelastic tsuji`, tangential `linear_nohistory linear_history`, \
+        `limit_damping`); walls `xplane yplane zplane` (lo, hi or NULL) and `zcylinder R` (around \
+        the z axis, on beads inside and outside; the Hertz laws take the curvature rwall = -2R \
+        inside, +2R outside); `wiggle dim A T` (`z` only for `zcylinder`, whose velocity moves, \
+        not its position), `shear dim v` (`z` only for `zcylinder`: LAMMPS 2025 adds each bead's \
+        rotation velocity of a rotating cylinder to the next beads', not reproduced)",
+    },
+    StyleDoc {
+        name: "wall/gran/region",
+        status: Partial,
+        notes: "the contact laws of `wall/gran` (2013 and 2025 forms) on the surface of a static \
+        `block` or `cylinder` region, `side in` (every inner face a bead touches, up to 3 at once \
+        for a block, 2 for a cylinder) or `side out` (the nearest outer point); contact history \
+        per face, kept across neighbor rebuilds and in restart files, in LAMMPS's slot order \
+        (`update_contacts`); the 2013 law on a curved face projects the shear history where the \
+        2025 line rotates it, so the printed 2025 line is exact on flat faces only; \
+        `wiggle`/`shear` refused (LAMMPS too), `region ... move` not yet, `contacts`/`temperature` \
+        not yet",
+    },
+    StyleDoc {
+        name: "pour",
+        status: Partial,
+        notes: "`region` (block, or z `cylinder` with LAMMPS's draws in its disc), `diam \
+        one/range/poly` (and the 2013 `diam LO HI`), `dens`, `vol`, `rate`, `vel`, `id`, `ignore`; \
+        global scalar `f_ID` = beads inserted",
+    },
+];
+
+/// The notes of each compute style of [`crate::compute::styles`].
+pub const COMPUTE_STYLES: &[StyleDoc] = &[
+    StyleDoc {
+        name: "temp",
+        status: Done,
+        notes: "`thermo_temp` exists by default; `dynamic/dof`",
+    },
+    StyleDoc {
+        name: "pe",
+        status: Done,
+        notes: "",
+    },
+    StyleDoc {
+        name: "pressure",
+        status: Done,
+        notes: "scalar; the pair virial is summed only on the steps that print it",
+    },
+    StyleDoc {
+        name: "ke",
+        status: Done,
+        notes: "",
+    },
+    StyleDoc {
+        name: "erotate/sphere",
+        status: Done,
+        notes: "1/2 I w^2, I = 0.4 m R^2",
+    },
+    StyleDoc {
+        name: "stress/atom",
+        status: Partial,
+        notes: "accepted in both forms; its values are not computed yet",
+    },
+    StyleDoc {
+        name: "displace/atom",
+        status: Done,
+        notes: "dx dy dz |d| from the position when defined (or at insertion)",
+    },
+];
+
+const INTRO: &str = "\
+# Commands, styles and keywords
+
+Everything sable accepts, with its status and the LAMMPS 22 Jul 2025 form. This file is written
+by `sable commands --markdown` from sable's tables (the command table in `src/commands/mod.rs`,
+the style notes in `src/commands/doc.rs`, the style tables of `src/pair/`, `src/fix/`,
+`src/compute/`): edit those, not this file. `tests/docs.rs` fails when the file differs from
+them; `SABLE_BLESS=1 cargo test --test docs` rewrites it.
+
+Status: **done** = as LAMMPS 2025; **partial** = the part listed works, the rest gives an error
+saying sable does not support it yet; **legacy** = a LAMMPS 2013 form, accepted and reported in one
+line with the 2025 form it stands for. A LAMMPS command or style sable does not implement gives
+\"sable does not support this ... yet\" (the last section lists them); a word LAMMPS does not know
+gives \"unknown ...\" with the closest valid name.
+";
+
+/// The 2013 forms and `sable translate` (prose: the forms are options of several commands).
+const LEGACY: &str = "\
+| 2013 form (report's decks) | LAMMPS 2025 form sable reports and computes |
+|---|---|
+| `communicate single vel yes` | `comm_modify mode single vel yes` |
+| `fix ID g wall/gran Kn Kt gn gt xmu damp zplane lo hi ...` (model from the pair style) | with `gran/hooke/history`: `fix ID g wall/gran granular hooke Kn gn tangential linear_history Kt gt/gn xmu damping mass_velocity zplane lo hi ...` (the 2013 law: the pair law with the wall as second body, meff = bead mass); with `gran/hooke`: `granular hooke Kn gn tangential linear_nohistory gt/gn xmu damping mass_velocity`; with `gran/hertz/history`: the 2013 Hertz law (sable computes the 2013 law; the printed 2025 line is the nearest form). The same for `fix ID g wall/gran/region Kn Kt gn gt xmu damp region RID`, where the 2025 line is the 2013 law on flat faces only (on a cylinder's side the 2013 law projects the shear history on the tangent plane, the 2025 line rotates it) |
+| `fix ID g pour N t seed diam LO HI ...` | `diam range LO HI` (`diam one D` when LO = HI); `dens LO HI` unchanged. Same random stream as LAMMPS 2025 for the modern form. |
+| `compute_modify thermo_temp dynamic yes` | `compute_modify thermo_temp dynamic/dof yes` |
+| `compute ID g stress/atom virial` (no temperature ID) | `compute ID g stress/atom NULL virial` |
+
+The 2025 named wall models (`wall/gran hooke/history Kn Kt gn gt xmu damp ...`) are computed as
+LAMMPS 2025 computes them, which is not the 2013 law (the tangential spring is scaled by
+sqrt(overlap R)); sable says so in one line.
+
+### `sable translate`
+
+    sable translate DECK [-o OUT] [--check]
+
+Writes DECK in LAMMPS 22 Jul 2025 syntax to standard output (or to the file OUT). Each 2013 form
+of the table above becomes the 2025 form, with the same text as sable's one-line note for it
+(the builders are shared with the command handlers). Two more 2013 forms are translated that
+sable reads without a note: `compute_modify ... extra N` becomes `extra/dof N`, and
+`stress/atom` with no keyword becomes `stress/atom NULL`. Everything else is copied byte for
+byte: comments, blank lines, `&` continuations, spacing, line ends.
+
+A rewritten command:
+- keeps its trailing comment;
+- gets the line `# sable translate: was '<old command>'` before it;
+- keeps its continuation lines as written when their words are unchanged (the wall of a
+  `wall/gran ... &` line).
+
+A 2013 `wall/gran` takes its model from the `pair_style` defined before it, as in sable's engine.
+The translator follows `pair_style` lines in file order, including those of `include`d files,
+which it reads for that purpose only.
+
+Messages go to standard error:
+- **WARNING** when the 2025 line does not compute exactly the 2013 physics. This happens for a
+  wall under `gran/hertz/history`, for gamma_n = 0 with gamma_t > 0, and for `limit_damping` on
+  the pair style. It also happens for every translated `fix pour`: the same seed gives the beads
+  of LAMMPS 2025 and of sable, not those of LAMMPS 2013.
+- **WARNING** for each included file: it is not translated, so run `sable translate` on it too.
+- **WARNING** for a legacy command that is left as written, so translate it by hand. This
+  happens when it holds `$` references (the translator does not evaluate variables), or when a
+  2013 wall takes its pair style from a restart file.
+- **note** for what LAMMPS needs beside the deck:
+  - the folders the deck writes into, which LAMMPS does not create;
+  - the restart files it reads, which must be written by LAMMPS, not by sable.
+
+Deck errors are reported as sable reports them (file:line, command, word, expectation), and
+nothing is written. `--check` writes nothing and lists each line that would change as
+`file:line: 'old' -> 'new'`.
+
+Exit status:
+- 0: done;
+- 1: a deck error, a legacy command left as written, or (with `--check`) anything to change;
+- 2: a usage error.
+
+`tests/translate.rs` checks every form against sable's note. It also checks that every deck of
+`reference/decks/`, `tests/decks/` and `tests/live/`, once translated and cut to `run 10`, runs
+on LAMMPS 22 Jul 2025 with no ERROR. A deck that reads a restart file gets one first from a tiny
+LAMMPS deck.
+";
+
+const DUMP_AFTER: &str = "and `c_ID[k]` of per-atom computes. Default formats `%d` and `%g`, as \
+LAMMPS; `dump_modify format float %.17g` for exact values.";
+
+const THERMO_AFTER: &str = "`c_ID`, `v_name`, `f_ID`. Formats as LAMMPS 2025 (`% -14.8g`, `%10d`).";
+
+const COMMAND_LINE: &str = "\
+`-in`, `-var`, `-log`, `-screen none`, `-echo`, `-stop-after N`; `-pk omp N` sets the number of threads (as `OMP_NUM_THREADS`; `-pk` of other packages is ignored); `-nocite`, `-sf` accepted and ignored.
+
+`sable commands` lists the commands and styles with their status; `sable commands --markdown`
+prints this file.
+";
+
+/// A table row: `|` in cells escaped (GitHub ends a cell at a bare `|`, even inside
+/// backquotes).
+fn row(out: &mut String, cells: &[&str]) {
+    for c in cells {
+        out.push('|');
+        if !c.is_empty() {
+            out.push(' ');
+            out.push_str(&c.replace('|', "\\|"));
+        }
+        out.push(' ');
+    }
+    out.push_str("|\n");
+}
+
+/// A paragraph wrapped at 100 columns (at spaces; a code span may run over a line end).
+fn wrap(text: &str) -> String {
+    let mut out = String::new();
+    let mut col = 0;
+    for w in text.split(' ') {
+        if col > 0 && col + 1 + w.len() > 100 {
+            out.push('\n');
+            col = 0;
+        } else if col > 0 {
+            out.push(' ');
+            col += 1;
+        }
+        out.push_str(w);
+        col += w.len();
+    }
+    out
+}
+
+/// `a`, `b`, `c`
+fn names<'a>(list: impl IntoIterator<Item = &'a str>) -> String {
+    list.into_iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn style_notes<'a>(docs: &'a [StyleDoc], name: &str) -> Option<&'a StyleDoc> {
+    docs.iter().find(|d| d.name == name)
+}
+
+/// One row of a style table; a style with no entry in the notes is shown as such (and
+/// [`problems`] reports it).
+fn style_row(out: &mut String, docs: &[StyleDoc], name: &str, what: &str) {
+    let (status, notes) = match style_notes(docs, name) {
+        Some(d) => (d.status.word(), d.notes),
+        None => ("?", "(no notes yet in src/commands/doc.rs)"),
+    };
+    row(out, &[&format!("`{name}`"), status, what, notes]);
+}
+
+/// One style table (its kind, its (name, summary) pairs) and the notes of its styles here.
+struct StyleTable {
+    kind: &'static str,
+    notes_const: &'static str,
+    styles: Vec<(&'static str, &'static str)>,
+    docs: &'static [StyleDoc],
+}
+
+fn style_tables() -> [StyleTable; 3] {
+    [
+        StyleTable {
+            kind: "pair",
+            notes_const: "PAIR_STYLES",
+            styles: crate::pair::styles()
+                .values()
+                .map(|s| (s.name, s.summary))
+                .collect(),
+            docs: PAIR_STYLES,
+        },
+        StyleTable {
+            kind: "fix",
+            notes_const: "FIX_STYLES",
+            styles: crate::fix::styles()
+                .values()
+                .map(|s| (s.name, s.summary))
+                .collect(),
+            docs: FIX_STYLES,
+        },
+        StyleTable {
+            kind: "compute",
+            notes_const: "COMPUTE_STYLES",
+            styles: crate::compute::styles()
+                .values()
+                .map(|s| (s.name, s.summary))
+                .collect(),
+            docs: COMPUTE_STYLES,
+        },
+    ]
+}
+
+/// What is wrong between the style tables and their notes here: a style with no notes, notes of
+/// a style that does not exist, a legacy status. Empty when all is well.
+pub fn problems() -> Vec<String> {
+    let mut p = Vec::new();
+    for t in style_tables() {
+        let (kind, konst, docs) = (t.kind, t.notes_const, t.docs);
+        let names: Vec<&str> = t.styles.iter().map(|s| s.0).collect();
+        for n in &names {
+            if style_notes(docs, n).is_none() {
+                p.push(format!(
+                    "{kind} style '{n}' has no entry in {konst} (src/commands/doc.rs): add its status and notes"
+                ));
+            }
+        }
+        for d in docs {
+            if !names.contains(&d.name) {
+                p.push(format!(
+                    "{konst} (src/commands/doc.rs) has notes for '{}', which is not a {kind} style of sable's table",
+                    d.name
+                ));
+            }
+            if let Status::Legacy(_) = d.status {
+                p.push(format!(
+                    "{konst}: '{}' is a style, not a legacy command",
+                    d.name
+                ));
+            }
+        }
+    }
+    p
+}
+
+/// The whole of docs/commands.md.
+pub fn commands_markdown() -> String {
+    let mut o = String::new();
+    o.push_str(INTRO);
+    o.push_str("\n## Legacy (2013) forms\n\n");
+    o.push_str(LEGACY);
+
+    o.push_str("\n## Commands\n\n");
+    o.push_str("| command | status | what it does | notes |\n|---|---|---|---|\n");
+    for c in super::table().values() {
+        let notes = match c.status {
+            Status::Legacy(modern) if c.notes.is_empty() => {
+                format!("2013 form of `{modern}` (see Legacy (2013) forms)")
+            }
+            Status::Legacy(modern) => {
+                format!(
+                    "2013 form of `{modern}` (see Legacy (2013) forms); {}",
+                    c.notes
+                )
+            }
+            _ => c.notes.to_string(),
+        };
+        row(
+            &mut o,
+            &[&format!("`{}`", c.name), c.status.word(), c.summary, &notes],
+        );
+    }
+
+    o.push_str("\n## Pair styles\n\n");
+    o.push_str("| style | status | what it does | notes |\n|---|---|---|---|\n");
+    for s in crate::pair::styles().values() {
+        style_row(&mut o, PAIR_STYLES, s.name, s.summary);
+    }
+
+    o.push_str("\n## Fix styles\n\n");
+    o.push_str("| style | status | what it does | notes |\n|---|---|---|---|\n");
+    for s in crate::fix::styles().values() {
+        style_row(
+            &mut o,
+            FIX_STYLES,
+            s.name,
+            &if s.usage.is_empty() {
+                s.summary.to_string()
+            } else {
+                format!("{}: `{}`", s.summary, s.usage)
+            },
+        );
+    }
+
+    o.push_str("\n## Compute styles\n\n");
+    o.push_str("| style | status | what it does | notes |\n|---|---|---|---|\n");
+    for s in crate::compute::styles().values() {
+        let mut out = Vec::new();
+        if s.scalar {
+            out.push("global scalar".to_string());
+        }
+        if s.peratom_cols > 0 {
+            out.push(format!("per-atom, {} columns", s.peratom_cols));
+        }
+        let what = if out.is_empty() {
+            s.summary.to_string()
+        } else {
+            format!("{}; {}", s.summary, out.join("; "))
+        };
+        style_row(&mut o, COMPUTE_STYLES, s.name, &what);
+    }
+
+    o.push_str("\n## Dump styles and columns\n\n");
+    let text = format!(
+        "`xyz` (sorted by id, `dump_modify element`), `custom` with the columns `{}` {DUMP_AFTER}",
+        crate::io::dump::KEYWORDS.join(" ")
+    );
+    o.push_str(&wrap(&text));
+    o.push('\n');
+
+    o.push_str("\n## Thermo keywords\n\n");
+    let kw: Vec<&str> = crate::io::thermo::KEYWORDS.iter().map(|k| k.0).collect();
+    o.push_str(&wrap(&format!("`{}`, {THERMO_AFTER}", kw.join(" "))));
+    o.push('\n');
+
+    o.push_str("\n## Command line\n\n");
+    o.push_str(COMMAND_LINE);
+
+    o.push_str("\n## What sable does not have yet\n\n");
+    o.push_str(&wrap(
+        "LAMMPS 22 Jul 2025 has these; sable gives \"sable does not support this ... yet\" for each \
+(the lists are in the code beside each table).",
+    ));
+    o.push('\n');
+    let not_yet: [(&str, &[&str]); 7] = [
+        ("Commands", super::NOT_YET),
+        ("Pair styles", crate::pair::NOT_YET),
+        ("Fix styles", crate::fix::NOT_YET),
+        ("Compute styles", crate::compute::NOT_YET),
+        ("Variable styles", crate::input::variables::NOT_YET),
+        ("Unit systems", crate::units::NOT_YET),
+        ("Atom styles", super::setup::ATOM_STYLES_NOT_YET),
+    ];
+    for (what, list) in not_yet {
+        o.push('\n');
+        let text = format!(
+            "**{what}** ({}): {}.",
+            list.len(),
+            names(list.iter().copied())
+        );
+        o.push_str(&wrap(&text));
+        o.push('\n');
+    }
+    o
+}
+
+const USAGE: &str = "usage: sable commands [--markdown]
+  lists every command and style sable accepts, with its status;
+  --markdown: prints docs/commands.md (generated from the same tables)";
+
+/// `sable commands [--markdown]`.
+pub fn main(args: &[String]) -> i32 {
+    match args {
+        [] => {
+            let mut o = String::new();
+            for c in super::table().values() {
+                writeln!(o, "{:<16} {:<8} {}", c.name, c.status.word(), c.summary).unwrap();
+            }
+            for t in style_tables() {
+                writeln!(o, "\n{} styles:", t.kind).unwrap();
+                for (name, summary) in t.styles {
+                    let st = style_notes(t.docs, name).map_or("?", |d| d.status.word());
+                    writeln!(o, "{name:<20} {st:<8} {summary}").unwrap();
+                }
+            }
+            print!("{o}");
+            0
+        }
+        [m] if m == "--markdown" => {
+            print!("{}", commands_markdown());
+            0
+        }
+        [h] if h == "-h" || h == "--help" => {
+            println!("{USAGE}");
+            0
+        }
+        _ => {
+            eprintln!("{USAGE}");
+            2
+        }
+    }
+}
