@@ -83,9 +83,6 @@ pub struct Compute {
 pub struct ComputeSpec {
     pub name: &'static str,
     pub summary: &'static str,
-    /// global scalar, global vector length, per-atom columns
-    pub scalar: bool,
-    pub peratom_cols: usize,
 }
 
 pub fn styles() -> &'static IndexMap<&'static str, ComputeSpec> {
@@ -95,87 +92,59 @@ pub fn styles() -> &'static IndexMap<&'static str, ComputeSpec> {
         for s in [
             ComputeSpec {
                 name: "temp",
-                summary: "kinetic temperature",
-                scalar: true,
-                peratom_cols: 0,
+                summary: "kinetic temperature, global scalar",
             },
             ComputeSpec {
                 name: "pe",
-                summary: "potential energy (0 for granular pair styles)",
-                scalar: true,
-                peratom_cols: 0,
+                summary: "potential energy (0 for granular pair styles), global scalar",
             },
             ComputeSpec {
                 name: "pressure",
-                summary: "pressure from a temperature compute",
-                scalar: true,
-                peratom_cols: 0,
+                summary: "pressure from a temperature compute, global scalar",
             },
             ComputeSpec {
                 name: "ke",
-                summary: "translational kinetic energy",
-                scalar: true,
-                peratom_cols: 0,
+                summary: "translational kinetic energy, global scalar (extensive)",
             },
             ComputeSpec {
                 name: "erotate/sphere",
-                summary: "rotational kinetic energy of spheres",
-                scalar: true,
-                peratom_cols: 0,
+                summary: "rotational kinetic energy of spheres, global scalar (extensive)",
             },
             ComputeSpec {
                 name: "stress/atom",
-                summary: "per-atom stress times volume (xx yy zz xy xz yz)",
-                scalar: false,
-                peratom_cols: 6,
+                summary: "per-atom stress times volume, 6 columns (xx yy zz xy xz yz)",
             },
             ComputeSpec {
                 name: "displace/atom",
-                summary: "per-atom displacement (dx dy dz |d|)",
-                scalar: false,
-                peratom_cols: 4,
+                summary: "per-atom displacement, 4 columns (dx dy dz |d|)",
             },
             ComputeSpec {
                 name: "msd",
                 summary: "mean square displacement from the positions at definition, global vector <dx2> <dy2> <dz2> <dr2>; `com yes` removes the drift of the group",
-                scalar: false,
-                peratom_cols: 0,
             },
             ComputeSpec {
                 name: "com",
                 summary: "centre of mass of the group (unwrapped), global vector of 3",
-                scalar: false,
-                peratom_cols: 0,
             },
             ComputeSpec {
                 name: "reduce",
                 summary: "sum, min, max, ave, sumsq, avesq, sumabs or aveabs over the group of x..fz, per-atom computes and fixes; a scalar for one input, else a vector",
-                scalar: true,
-                peratom_cols: 0,
             },
             ComputeSpec {
                 name: "property/atom",
                 summary: "per-atom attributes (id type mass x xu ix vx fx radius diameter omegax tqx ...): a vector for one, else columns",
-                scalar: false,
-                peratom_cols: 0,
             },
             ComputeSpec {
                 name: "contact/atom",
                 summary: "per-atom number of touching beads (distance <= sum of radii), optionally of a second group",
-                scalar: false,
-                peratom_cols: 0,
             },
             ComputeSpec {
                 name: "coord/atom",
                 summary: "per-atom number of neighbours closer than a cutoff (cutoff style), by type range and second group",
-                scalar: false,
-                peratom_cols: 0,
             },
             ComputeSpec {
                 name: "chunk/atom",
-                summary: "per-atom chunk index: bin/1d layers along x, y or z (for fix ave/chunk)",
-                scalar: false,
-                peratom_cols: 0,
+                summary: "per-atom chunk index (bin/1d layers along x, y or z, or the atom type) for fix ave/chunk; the number of chunks as a global scalar",
             },
         ] {
             m.insert(s.name, s);
