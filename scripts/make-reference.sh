@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build regions
+    deck_build regions analysis
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -388,6 +388,21 @@ region`; count(all,REGION) in formulas. A dump per stage (id type x y z, sorted,
 counts in prints.txt; the test compares them byte for byte.
 EOT
         ;;
+    analysis)
+        cat <<'EOT'
+Issue 8, point 3: what the team's decks compute and print, on the 2,000-bead pile of
+../make_pile/pile.data on the wiggling floor (A = 1.0, T = 6.3, 1260 steps). Computes msd (all,
+`com yes`, the group of the beads below z = 3), com, reduce (max, ave, sumabs, and ave of an
+ave/atom column), property/atom (id radius xu zu vz, dumped as `c_prop[*]`), contact/atom (all,
+and with a second group), coord/atom (cutoff 1.0; cutoff 0.98 in the low group), chunk/atom
+bin/1d (`z lower 1.0`, and `z center 2.0` with `bound z 1.0 12.0`); fixes ave/chunk (norm all,
+ave one: density/number vz temp c_cont c_prop[5]; norm sample, ave running, format: density/mass
+c_coord), ave/time (mode scalar with a variable; mode vector), print (formulas reading computes),
+ave/atom (vz and c_cont) read by the dump and by compute reduce; thermo reading them all.
+Outputs: layers.txt, slabs.txt, avt.txt, avv.txt, print.txt, dump_<step>.gz (every 315 steps,
+sorted, %.17g), the thermo lines in log.lammps (%.17g).
+EOT
+        ;;
     *) die "no description for $1" ;;
     esac
 }
@@ -399,7 +414,7 @@ is_slow() { local c; for c in "${SLOW_CASES[@]}"; do [[ $c == "$1" ]] && return 
 # it comes earlier in ALL_CASES).
 needs_file() {
     case "$1" in
-    vib_small|stress_frame|loop_amplitudes|velocity_create) echo make_pile/pile.data ;;
+    vib_small|stress_frame|loop_amplitudes|velocity_create|analysis) echo make_pile/pile.data ;;
     esac
 }
 

@@ -671,6 +671,23 @@ def loop_amplitudes(case, d):
         print(f"- `dump_A{amp}_1260.gz`: step {step}, {len(rows)} beads, highest z {zmax:.6f}")
 
 
+def analysis(case, d):
+    for f in ("avt.txt", "avv.txt", "print.txt"):
+        lines = open(os.path.join(d, f)).read().splitlines()
+        print(f"`{f}` ({len(lines)} lines):")
+        print()
+        print("```")
+        for l in lines:
+            print(l)
+        print("```")
+        print()
+    for f in ("layers.txt", "slabs.txt"):
+        lines = open(os.path.join(d, f)).read().splitlines()
+        blocks = [l for l in lines if l and not l.startswith(("#", " "))]
+        print(f"- `{f}`: {len(blocks)} outputs; block lines: " + "; ".join(f"`{b}`" for b in blocks))
+    final_thermo(d)
+
+
 HANDLERS = {
     "collide_hooke_history": collide,
     "collide_hooke": collide,
@@ -696,6 +713,7 @@ HANDLERS = {
     "create_random": lambda c, d: print("Atoms created:", sum(1 for _ in read_dump(os.path.join(d, "dump.atoms"))[-1][2])),
     "create_lattice": control_flow,
     "regions": control_flow,
+    "analysis": analysis,
     "deck_build": lambda c, d: print("\n".join(l.rstrip() for l in open(os.path.join(d, "log.lammps")) if l.startswith(("Created ", "Deleted ")))),
 }
 

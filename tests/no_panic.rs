@@ -205,6 +205,15 @@ fn mutated_decks_never_panic() {
     let _ = std::fs::remove_dir_all(&scratch);
     std::fs::create_dir_all(&scratch).unwrap();
     std::env::set_current_dir(&scratch).unwrap();
+    // the decks that read the settled pile (`../make_pile/pile.data`) find it, so that their
+    // mutants run their analysis commands instead of stopping at read_data
+    let pile = scratch.parent().unwrap().join("make_pile");
+    std::fs::create_dir_all(&pile).unwrap();
+    std::fs::copy(
+        root().join("reference/lammps/make_pile/pile.data"),
+        pile.join("pile.data"),
+    )
+    .unwrap();
 
     let mut rng = Rng(0x9E37_79B9_7F4A_7C15);
     let mut mutants = Vec::new();

@@ -23,6 +23,28 @@ impl PerAtom {
     pub fn get(&self, i: usize, col: Option<usize>) -> f64 {
         self.data[i * self.width() + col.unwrap_or(0)]
     }
+    /// These values, if column `col` (as resolved when the reader was defined) still exists: a
+    /// compute or fix redefined since with fewer columns is an error, not a wrong read.
+    pub fn checked(self, id: &str, col: Option<usize>) -> Result<PerAtom> {
+        let ok = match col {
+            None => self.ncols == 0,
+            Some(c) => c < self.ncols,
+        };
+        if ok {
+            Ok(self)
+        } else {
+            Err(Diag::new(format!(
+                "{id} has changed since this command read it: it now gives {}",
+                if self.ncols == 0 {
+                    "a per-atom vector".to_string()
+                } else {
+                    format!("{} per-atom columns", self.ncols)
+                }
+            ))
+            .word(id))
+        }
+    }
+
     /// One column as a vector over atoms.
     pub fn column(&self, col: Option<usize>) -> Vec<f64> {
         let w = self.width();
@@ -121,8 +143,10 @@ pub fn peratom_values(sim: &mut Sim, r: &PerAtomRef) -> Result<Vec<f64>> {
                 .map(|i| a.value(&sim.atoms, d, i))
                 .collect()
         }
-        PerAtomRef::Compute(id, col) => peratom(sim, id)?.column(*col),
-        PerAtomRef::Fix(id, col) => crate::fix::peratom(sim, id)?.column(*col),
+        PerAtomRef::Compute(id, col) => peratom(sim, id)?.checked(id, *col)?.column(*col),
+        PerAtomRef::Fix(id, col) => crate::fix::peratom(sim, id)?
+            .checked(id, *col)?
+            .column(*col),
     })
 }
 
@@ -180,10 +204,15 @@ pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
         ComputeKind::DisplaceAtom => {
             let d = sim.domain()?;
             let a = &sim.atoms;
-            let r = &a
-                .extra(&format!("compute:{id}"))
-                .expect("displace/atom reference")
-                .data;
+            let r = match a.extra(&format!("compute:{id}")) {
+                Some(e) if e.data.len() == 3 * n => &e.data,
+                _ => {
+                    return Err(Diag::new(
+                        "compute displace/atom has lost its reference positions: define it again",
+                    )
+                    .word(id))
+                }
+            };
             for i in 0..n {
                 if a.mask[i] & bit != 0 {
                     let u = d.unmap(&a.x[i], &a.image[i]);
@@ -216,7 +245,7 @@ pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
 
 /// Global scalar (`idx` None) or element `idx` (0-based) of the global vector of compute `id`.
 pub fn global(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64> {
-    let c = find(sim, id)?;
+    let c = find(sim, id).map_err(|d| d.word(format!("c_{id}")))?;
     let shape = c.shape();
     let what = |c: &super::Compute| format!("compute {id} ({})", c.style);
     match idx {

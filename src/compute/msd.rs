@@ -98,10 +98,15 @@ pub fn vector(sim: &Sim, id: &str, groupbit: u32, m: &Msd) -> Result<[f64; 4]> {
         crate::atoms::V3::zeros()
     };
     let a = &sim.atoms;
-    let r = &a
-        .extra(&format!("compute:{id}"))
-        .expect("compute msd reference positions")
-        .data;
+    let r = match a.extra(&format!("compute:{id}")) {
+        Some(e) if e.data.len() == 3 * a.len() => &e.data,
+        _ => {
+            return Err(crate::error::Diag::new(
+                "compute msd has lost its reference positions (the atoms were replaced since it was defined): define it again",
+            )
+            .word(id))
+        }
+    };
     let mut s = [0.0; 4];
     for &i in &members.index {
         let u = d.unmap(&a.x[i], &a.image[i]);

@@ -37,7 +37,7 @@ impl Every {
         let nevery = a.int_min(0, 1, "Nevery (a positive step count)")?;
         let nrepeat = a.int_min(1, 1, "Nrepeat (a positive sample count)")?;
         let nfreq = a.int_min(2, 1, "Nfreq (a positive step count)")?;
-        if nfreq % nevery != 0 || nrepeat * nevery > nfreq {
+        if nfreq % nevery != 0 || nrepeat.checked_mul(nevery).is_none_or(|m| m > nfreq) {
             return Err(Diag::new(format!(
                 "inconsistent Nevery/Nrepeat/Nfreq {nevery} {nrepeat} {nfreq}: Nfreq must be a multiple of Nevery and at least Nrepeat x Nevery"
             ))
@@ -58,9 +58,13 @@ impl Every {
 
     /// LAMMPS `FixAveTime::nextvalid`.
     pub fn nextvalid(&self, step: i64) -> i64 {
-        let mut nvalid = (step / self.nfreq) * self.nfreq + self.nfreq;
-        while nvalid < self.start {
-            nvalid += self.nfreq;
+        // (saturating: a step count near the i64 limit never wraps around)
+        let mut nvalid = (step / self.nfreq)
+            .saturating_mul(self.nfreq)
+            .saturating_add(self.nfreq);
+        if nvalid < self.start {
+            let k = (self.start - nvalid).saturating_add(self.nfreq - 1) / self.nfreq;
+            nvalid = nvalid.saturating_add(k.saturating_mul(self.nfreq));
         }
         if nvalid - self.nfreq == step && self.nrepeat == 1 {
             nvalid = step;
@@ -68,7 +72,7 @@ impl Every {
             nvalid -= (self.nrepeat - 1) * self.nevery;
         }
         if nvalid < step {
-            nvalid += self.nfreq;
+            nvalid = nvalid.saturating_add(self.nfreq);
         }
         nvalid
     }
@@ -96,11 +100,11 @@ impl Every {
         let first = self.irepeat == 0;
         self.irepeat += 1;
         if self.irepeat < self.nrepeat {
-            self.nvalid += self.nevery;
+            self.nvalid = self.nvalid.saturating_add(self.nevery);
             return Ok(Some(Sample { first, last: false }));
         }
         self.irepeat = 0;
-        self.nvalid = step + self.nfreq - (self.nrepeat - 1) * self.nevery;
+        self.nvalid = step.saturating_add(self.nfreq) - (self.nrepeat - 1) * self.nevery;
         Ok(Some(Sample { first, last: true }))
     }
 }

@@ -74,7 +74,9 @@ impl Print {
         self.next_print = if step % self.nevery == 0 {
             step
         } else {
-            (step / self.nevery) * self.nevery + self.nevery
+            (step / self.nevery)
+                .saturating_mul(self.nevery)
+                .saturating_add(self.nevery)
         };
     }
 
@@ -90,7 +92,9 @@ impl Print {
         if let Some(f) = &self.file {
             super::append_output(f, &format!("{text}\n"))?;
         }
-        self.next_print = (sim.step / self.nevery) * self.nevery + self.nevery;
+        self.next_print = (sim.step / self.nevery)
+            .saturating_mul(self.nevery)
+            .saturating_add(self.nevery);
         Ok(())
     }
 }

@@ -696,6 +696,17 @@ fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
         };
         m.insert(key, v);
     }
+    // a compute or fix redefined since the dump was defined may have fewer columns now
+    if let Style::Custom(cols) = &sim.dumps[id].style {
+        for (_, c) in cols {
+            if let Column::Compute(cid, col) | Column::Fix(cid, col) = c {
+                let key = (matches!(c, Column::Compute(..)), cid.clone());
+                if let Some(v) = m.remove(&key) {
+                    m.insert(key, v.checked(cid, *col)?);
+                }
+            }
+        }
+    }
     Ok(m)
 }
 
