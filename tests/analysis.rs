@@ -92,7 +92,8 @@ fn ave_chunk_layers_are_lammps_layers() {
 
 // fix ave/time in mode scalar (msd with and without drift, msd of a group, com, reduce max, an
 // equal-style variable; 5 samples per output) and mode vector (two msd vectors, Nrepeat 1 so
-// step 0 is written too), and fix print with formulas reading computes.
+// step 0 is written too), and fix print with formulas reading computes, one atom's value of an
+// atom-style variable (v_ek[7]), and random() and normal() (LAMMPS's RanMars stream).
 #[test]
 fn ave_time_and_print_are_lammps_files() {
     compare_file("avt.txt");
@@ -100,8 +101,9 @@ fn ave_time_and_print_are_lammps_files() {
     compare_file("print.txt");
 }
 
-// The thermo lines: msd, com, reduce (max, ave, sumabs, and ave of a fix ave/atom column), f_ of
-// fix ave/time, and the mean contact and coordination counts, at steps 0 .. 1260.
+// The thermo lines: msd, com, reduce (max, ave, sumabs, ave of a fix ave/atom column, sums of
+// atom-style variables), f_ of fix ave/time, and the mean contact and coordination counts, at
+// steps 0 .. 1260.
 #[test]
 fn thermo_columns_are_lammps_columns() {
     let pick = |log: &str| -> String {
@@ -128,8 +130,9 @@ fn thermo_columns_are_lammps_columns() {
 }
 
 // The dumps: property/atom columns through c_prop[*], contacts (all, and with the low group),
-// coordination (with and without a second group), the two chunk indices and the ave/atom
-// averages. The counts and chunk indices must be equal (a difference of one is far above the
+// coordination (with and without a second group), the two chunk indices, the ave/atom
+// averages, and three atom-style variables (per-atom vectors; a per-atom compute with gmask and
+// rmask; another atom-style variable with a comparison). The counts and chunk indices must be equal (a difference of one is far above the
 // tolerance); the floats within 1e-6 of each column's largest magnitude.
 #[test]
 fn dumps_of_per_atom_computes_are_lammps_dumps() {

@@ -140,15 +140,15 @@ pub const FIX_STYLES: &[StyleDoc] = &[
         name: "ave/chunk",
         status: Partial,
         notes: "values `vx vy vz fx fy fz density/number density/mass mass temp c_ID c_ID[i] \
-        c_ID[*] f_ID`; `norm all|sample|none`, `ave one|running|window M`, `adof`, `cdof`, \
-        `file`, `format`, `title1..3`; chunks laid out at each window's first sample; `bias`, \
-        `overwrite`, `append` and atom-style variables not yet",
+        c_ID[*] f_ID v_name` (atom-style); `norm all|sample|none`, `ave one|running|window M`, \
+        `adof`, `cdof`, `file`, `format`, `title1..3`; chunks laid out at each window's first \
+        sample; `bias`, `overwrite`, `append` not yet",
     },
     StyleDoc {
         name: "ave/atom",
         status: Partial,
-        notes: "values `x y z vx vy vz fx fy fz c_ID c_ID[i] c_ID[*] f_ID`; readers (dumps, \
-        reduce) on multiples of Nfreq only, as LAMMPS; atom-style variables not yet",
+        notes: "values `x y z vx vy vz fx fy fz c_ID c_ID[i] c_ID[*] f_ID v_name` (atom-style); \
+        readers (dumps, reduce) on multiples of Nfreq only, as LAMMPS",
     },
     StyleDoc {
         name: "print",
@@ -214,9 +214,9 @@ pub const COMPUTE_STYLES: &[StyleDoc] = &[
         name: "reduce",
         status: Partial,
         notes: "modes `sum min max ave sumsq avesq sumabs aveabs`; inputs `x y z vx vy vz fx fy \
-        fz`, `c_ID`, `c_ID[i]`, `c_ID[*]`, `f_ID`, `f_ID[i]` of per-atom computes and fixes; the \
-        sums are extensive (thermo `norm yes` divides them); `minabs maxabs`, `replace`, `inputs \
-        local` and atom-style variables not yet",
+        fz`, `c_ID`, `c_ID[i]`, `c_ID[*]`, `f_ID`, `f_ID[i]` of per-atom computes and fixes, \
+        `v_name` of atom-style variables; the sums are extensive (thermo `norm yes` divides \
+        them); `minabs maxabs`, `replace`, `inputs local` not yet",
     },
     StyleDoc {
         name: "property/atom",
@@ -327,7 +327,7 @@ LAMMPS deck.
 
 const DUMP_AFTER: &str =
     "and `c_ID`, `c_ID[k]`, `c_ID[*]` of per-atom computes, `f_ID`, `f_ID[k]` \
-of per-atom fixes (`fix ave/atom`, on multiples of its Nfreq). Default formats `%d` and `%g`, as \
+of per-atom fixes (`fix ave/atom`, on multiples of its Nfreq), `v_name` of atom-style variables. Default formats `%d` and `%g`, as \
 LAMMPS; `dump_modify format float %.17g` for exact values.";
 
 const THERMO_AFTER: &str = "`c_ID` (global scalar), `c_ID[i]` (global vector element: msd, com, \

@@ -453,8 +453,12 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 rules for an existing name (index, loop, world, universe, uloop, file: left as \
                 they are, so `-var` wins; the others replace their own style and refuse another). \
                 Group and region functions (`count mass xcm vcm fcm bound gyration ke angmom \
-                torque inertia omega`) as LAMMPS's `Group`. Not yet: `atom`, `atomfile`, `vector`, \
-                `python`; `random()`/`normal()` in formulas"
+                torque inertia omega`) as LAMMPS's `Group`. `atom`: a formula per atom (x ... fz, \
+                mass, radius, type, id, per-atom computes and fixes, gmask/rmask/grmask, other \
+                atom-style variables), read as `v_name` by dump custom, compute reduce, fix \
+                ave/chunk and ave/atom, and as `v_name[ID]` in formulas. `random()` and \
+                `normal()` with LAMMPS's RanMars stream (created by the first call's seed). Not \
+                yet: `atomfile`, `vector`, `python`"
             ),
             cmd!(
                 "print",

@@ -285,7 +285,7 @@ fn setup_bins(sim: &Sim, c: &ChunkAtom) -> Result<Bins> {
     let nbins = ((binhi - binlo) * inv + 0.5).floor();
     // a bin count that would not fit in memory is a mistake in delta or the units
     const MAX_BINS: f64 = 1.0e7;
-    if !(nbins <= MAX_BINS) {
+    if nbins.is_nan() || nbins > MAX_BINS {
         return Err(Diag::new(format!(
             "{} bins of width {delta} along the box: more than sable allows ({MAX_BINS:e}); check delta and the units (lattice by default)",
             if nbins.is_finite() { format!("{nbins:e}") } else { "too many".into() }

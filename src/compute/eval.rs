@@ -61,6 +61,8 @@ pub enum PerAtomRef {
     Attr(super::attr::Attr),
     Compute(String, Option<usize>),
     Fix(String, Option<usize>),
+    /// `v_name`: an atom-style variable
+    Var(String),
 }
 
 /// `c_ID`, `c_ID[3]`, `c_ID[*]` into (ID, index): None = no brackets, Some(None) = `*`.
@@ -88,11 +90,32 @@ pub fn parse_peratom_ref(sim: &Sim, w: &str) -> Result<Vec<PerAtomRef>> {
     if let Some(a) = super::attr::Attr::parse(w) {
         return Ok(vec![PerAtomRef::Attr(a)]);
     }
+    if let Some(name) = w.strip_prefix("v_") {
+        // an atom-style variable; checked when it is read, as LAMMPS does at run setup (a deck
+        // may define it after the command that reads it)
+        if name.contains('[') {
+            return Err(Diag::new(
+                "v_name[i] would read an atomfile-style variable, which sable does not support yet",
+            )
+            .word(w));
+        }
+        if let Some(v) = sim.vars.map.get(name) {
+            if !matches!(v, crate::input::variables::Var::Atom { .. }) {
+                return Err(Diag::new(format!(
+                    "variable {name} is {}-style: per-atom values need an atom-style variable",
+                    v.style()
+                ))
+                .word(w));
+            }
+        }
+        return Ok(vec![PerAtomRef::Var(name.to_string())]);
+    }
     let is_compute = w.starts_with("c_");
     if !is_compute && !w.starts_with("f_") {
-        return Err(
-            Diag::new("expected a per-atom value: an attribute (x, vx ...), c_ID or f_ID").word(w),
-        );
+        return Err(Diag::new(
+            "expected a per-atom value: an attribute (x, vx ...), c_ID, f_ID or v_name",
+        )
+        .word(w));
     }
     let (id, idx) = split_ref(&w[2..]).map_err(|d| d.word(w))?;
     let cols = if is_compute {
@@ -147,6 +170,7 @@ pub fn peratom_values(sim: &mut Sim, r: &PerAtomRef) -> Result<Vec<f64>> {
         PerAtomRef::Fix(id, col) => crate::fix::peratom(sim, id)?
             .checked(id, *col)?
             .column(*col),
+        PerAtomRef::Var(name) => crate::input::variables::compute_atom(sim, name)?,
     })
 }
 

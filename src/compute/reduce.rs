@@ -4,7 +4,8 @@
 //! vector, in input order.
 //!
 //! Inputs: `x y z vx vy vz fx fy fz`, `c_ID` / `c_ID[i]` / `c_ID[*]` of a per-atom compute,
-//! `f_ID` / `f_ID[i]` / `f_ID[*]` of a per-atom fix (`fix ave/atom`). Modes: `sum min max ave
+//! `f_ID` / `f_ID[i]` / `f_ID[*]` of a per-atom fix (`fix ave/atom`), `v_name` of an atom-style
+//! variable. Modes: `sum min max ave
 //! sumsq avesq sumabs aveabs`; the averages divide by the group's atom count (nothing is divided
 //! for an empty group, and min/max of no atom are LAMMPS's +-1e20).
 
@@ -57,21 +58,15 @@ impl Reduce {
             let w = s.word(k, "an input")?;
             match w {
                 "replace" | "inputs" => {
-                    return Err(Diag::new(format!(
-                        "sable does not support compute reduce {w} yet"
-                    ))
-                    .word(w))
+                    return Err(
+                        Diag::new(format!("sable does not support compute reduce {w} yet")).word(w),
+                    )
                 }
                 "x" | "y" | "z" | "vx" | "vy" | "vz" | "fx" | "fy" | "fz" => {}
                 _ if w.starts_with("c_") || w.starts_with("f_") => {
                     super::eval::split_ref(&w[2..]).map_err(|d| d.word(w))?;
                 }
-                _ if w.starts_with("v_") => {
-                    return Err(Diag::new(
-                        "sable does not support atom-style variables yet (compute reduce reads per-atom values)",
-                    )
-                    .word(w))
-                }
+                _ if w.starts_with("v_") => {}
                 _ => {
                     let mut d = Diag::new(
                         "expected an input: x y z vx vy vz fx fy fz, c_ID, c_ID[i], f_ID or f_ID[i]",

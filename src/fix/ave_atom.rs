@@ -27,13 +27,7 @@ impl AveAtom {
             let w = a.word(k, "a per-atom value")?;
             match w {
                 "x" | "y" | "z" | "vx" | "vy" | "vz" | "fx" | "fy" | "fz" => {}
-                _ if w.starts_with("c_") || w.starts_with("f_") => {}
-                _ if w.starts_with("v_") => {
-                    return Err(Diag::new(
-                        "sable does not support atom-style variables yet (fix ave/atom reads per-atom values)",
-                    )
-                    .word(w))
-                }
+                _ if w.starts_with("c_") || w.starts_with("f_") || w.starts_with("v_") => {}
                 _ => {
                     return Err(Diag::new(
                         "expected a per-atom value: x y z vx vy vz fx fy fz, c_ID, c_ID[i], f_ID or f_ID[i]",

@@ -112,7 +112,7 @@ impl AveChunk {
                 "density/mass" => Value::DensityMass,
                 "mass" => Value::Mass,
                 "temp" => Value::Temp,
-                _ if w.starts_with("c_") || w.starts_with("f_") => {
+                _ if w.starts_with("c_") || w.starts_with("f_") || w.starts_with("v_") => {
                     let refs = crate::compute::eval::parse_peratom_ref(sim, w)?;
                     let base = &w[..w.find('[').unwrap_or(w.len())];
                     let wild = w.ends_with("[*]");
@@ -128,12 +128,6 @@ impl AveChunk {
                     }
                     k += 1;
                     continue;
-                }
-                _ if w.starts_with("v_") => {
-                    return Err(Diag::new(
-                        "sable does not support atom-style variables yet (fix ave/chunk reads per-atom values)",
-                    )
-                    .word(w))
                 }
                 "x" | "y" | "z" => {
                     return Err(Diag::new(

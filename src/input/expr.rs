@@ -1785,6 +1785,20 @@ pub trait ExprContext {
         Err("normal() needs the random-number generator, which is not available here".into())
     }
 
+    /// In an atom-style evaluation, the current atom's `x`, `vx`, `mass` ...; None outside one
+    /// (the evaluator then says the name is per-atom).
+    fn atom_vector(&mut self, name: &str) -> Option<Result<f64, String>> {
+        let _ = name;
+        None
+    }
+
+    /// In an atom-style evaluation, gmask(group) / rmask(region) / grmask(group,region) of the
+    /// current atom (1 or 0); None outside one.
+    fn mask(&mut self, group: Option<&str>, region: Option<&str>) -> Option<Result<f64, String>> {
+        let _ = (group, region);
+        None
+    }
+
     /// The timestep state for the time-dependent functions.
     fn step_info(&mut self) -> Option<StepInfo> {
         None
@@ -2023,7 +2037,14 @@ fn eval_node(n: &Node, text: &str, ctx: &mut dyn ExprContext) -> Result<f64, Exp
                 format!("{func}() returns a vector: it cannot be used in an equal-style formula"),
             ))
         }
-        NodeKind::Mask { func, .. } => {
+        NodeKind::Mask {
+            func,
+            group,
+            region,
+        } => {
+            if let Some(r) = ctx.mask(group.as_deref(), region.as_deref()) {
+                return lift(r);
+            }
             let name = match func {
                 MaskFn::Group => "gmask",
                 MaskFn::Region => "rmask",
@@ -2091,7 +2112,10 @@ fn eval_node(n: &Node, text: &str, ctx: &mut dyn ExprContext) -> Result<f64, Exp
             let id = resolve_index(atom, n, text, ctx)?;
             lift(ctx.atom_value(name, id))?
         }
-        NodeKind::AtomVector(name) => return Err(per_atom_error(n, text, name)),
+        NodeKind::AtomVector(name) => match ctx.atom_vector(name) {
+            Some(r) => lift(r)?,
+            None => return Err(per_atom_error(n, text, name)),
+        },
         NodeKind::CustomAtom { name, indices } => {
             let ix = resolve_indices(indices, n, text, ctx)?;
             match indices.len() {

@@ -43,6 +43,10 @@ pub enum Var {
     Format { var: String, fmt: String },
     /// `equal`: a formula evaluated when used
     Equal { text: String, expr: Expr },
+    /// `atom`: a formula evaluated for each atom (per-atom vectors x, vx, mass ..., per-atom
+    /// computes and fixes, gmask/rmask); read by dumps, compute reduce, fix ave/* as `v_name`,
+    /// and in formulas as `v_name[ID]`
+    Atom { text: String, expr: Expr },
     /// `internal` and `timer`: a number (`timer`: the wall-clock time when it was set)
     Internal { value: f64, timer: bool },
 }
@@ -64,6 +68,7 @@ impl Var {
             Var::File { .. } => "file",
             Var::Format { .. } => "format",
             Var::Equal { .. } => "equal",
+            Var::Atom { .. } => "atom",
             Var::Internal { timer: false, .. } => "internal",
             Var::Internal { timer: true, .. } => "timer",
         }
@@ -80,7 +85,7 @@ impl Var {
             Var::World(s) | Var::Str(s) | Var::Getenv(s) => s.hash(h),
             Var::File { path, which, .. } => (path, which).hash(h),
             Var::Format { var, fmt } => (var, fmt).hash(h),
-            Var::Equal { text, .. } => text.hash(h),
+            Var::Equal { text, .. } | Var::Atom { text, .. } => text.hash(h),
             Var::Internal { value, .. } => value.to_bits().hash(h),
         }
     }
@@ -89,15 +94,18 @@ impl Var {
 #[derive(Clone, Debug, Default)]
 pub struct Variables {
     pub map: IndexMap<String, Var>,
+    /// the generator of `random()` and `normal()` in formulas, created by the first call with
+    /// its seed (LAMMPS `Variable::randomequal`; it lives with the variables, through `clear`)
+    pub random_equal: Option<crate::random::mars::RanMars>,
 }
 
 /// Styles LAMMPS has that sable does not implement yet.
-pub const NOT_YET: &[&str] = &["atomfile", "atom", "vector", "python"];
+pub const NOT_YET: &[&str] = &["atomfile", "vector", "python"];
 
 /// Every style of the `variable` command, as sable lists them.
 pub const STYLES: &[&str] = &[
     "index", "loop", "world", "universe", "uloop", "string", "getenv", "file", "format", "equal",
-    "internal", "timer", "delete",
+    "atom", "internal", "timer", "delete",
 ];
 
 fn check_name(name: &str) -> Result<()> {
@@ -312,6 +320,14 @@ impl Variables {
                 let e = expr::parse(&text).map_err(|e| formula_error(&text, &e))?;
                 Var::Equal { text, expr: e }
             }
+            "atom" => {
+                if args.is_empty() {
+                    return Err(Diag::new("variable atom needs a formula"));
+                }
+                let text = args.join(" ");
+                let e = expr::parse(&text).map_err(|e| formula_error(&text, &e))?;
+                Var::Atom { text, expr: e }
+            }
             "internal" => {
                 let w = one("a number")?;
                 let value = w
@@ -476,6 +492,11 @@ fn retrieve(sim: &mut Sim, name: &str, depth: usize) -> Result<Option<String>, S
             let x = equal_value(sim, name, depth)?;
             c_format("%.15g", x)?
         }
+        Var::Atom { .. } => {
+            return Err(format!(
+                "variable {name} is atom-style: it has one value per atom, not a text or a number (read it as v_{name}[ID], or through a dump, compute reduce or fix ave/*)"
+            ))
+        }
     }))
 }
 
@@ -484,10 +505,7 @@ fn retrieve(sim: &mut Sim, name: &str, depth: usize) -> Result<Option<String>, S
 fn equal_value(sim: &mut Sim, name: &str, depth: usize) -> Result<f64, String> {
     match sim.vars.map.get(name).cloned() {
         Some(Var::Equal { text, expr }) => {
-            let mut c = Ctx {
-                sim,
-                depth: depth + 1,
-            };
+            let mut c = Ctx::new(sim, depth + 1);
             expr.eval(&mut c)
                 .map_err(|e| format!("variable {name}: in formula '{text}': {}", e.message))
         }
@@ -500,11 +518,124 @@ fn equal_value(sim: &mut Sim, name: &str, depth: usize) -> Result<f64, String> {
     }
 }
 
+/// The values of atom-style variable `name` for every atom (LAMMPS `Variable::compute_atom`):
+/// its formula evaluated once per atom, the per-atom computes and fixes it reads evaluated once.
+fn atom_values(sim: &mut Sim, name: &str, depth: usize) -> Result<Vec<f64>, String> {
+    let (text, e) = match sim.vars.map.get(name) {
+        Some(Var::Atom { text, expr }) => (text.clone(), expr.clone()),
+        Some(v) => {
+            return Err(format!(
+                "variable {name} is {}-style, not atom-style (per-atom values need an atom-style variable)",
+                v.style()
+            ))
+        }
+        None => return Err(format!("no variable named {name}")),
+    };
+    let n = sim.atoms.len();
+    let mut c = Ctx::new(sim, depth + 1);
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        c.atom = Some(i);
+        out.push(
+            e.eval(&mut c)
+                .map_err(|e| format!("variable {name}: in formula '{text}': {}", e.message))?,
+        );
+    }
+    Ok(out)
+}
+
+/// The per-atom values of atom-style variable `name` now, as dumps, compute reduce and fix
+/// ave/* read `v_name`.
+pub fn compute_atom(sim: &mut Sim, name: &str) -> Result<Vec<f64>> {
+    atom_values(sim, name, 0).map_err(|m| Diag::new(m).word(format!("v_{name}")))
+}
+
 /// The context formulas are evaluated in: thermo keywords, variables, computes and groups of
 /// `sim`.
 struct Ctx<'a> {
     sim: &'a mut Sim,
     depth: usize,
+    /// the atom (index) of an atom-style evaluation
+    atom: Option<usize>,
+    /// per-atom computes (true) and fixes (false) read by an atom-style evaluation, evaluated
+    /// once for all atoms
+    peratom: std::collections::HashMap<(bool, String), crate::compute::eval::PerAtom>,
+    /// atom-style variables read by an atom-style evaluation
+    atomvars: std::collections::HashMap<String, Vec<f64>>,
+}
+
+impl<'a> Ctx<'a> {
+    fn new(sim: &'a mut Sim, depth: usize) -> Ctx<'a> {
+        Ctx {
+            sim,
+            depth,
+            atom: None,
+            peratom: Default::default(),
+            atomvars: Default::default(),
+        }
+    }
+
+    /// Column `col` (1-based; None: the per-atom vector) of per-atom compute (`compute`) or fix
+    /// `id` at atom `i`.
+    fn peratom_at(
+        &mut self,
+        compute: bool,
+        id: &str,
+        i: usize,
+        col: Option<u64>,
+    ) -> std::result::Result<f64, String> {
+        let key = (compute, id.to_string());
+        if !self.peratom.contains_key(&key) {
+            let v = if compute {
+                crate::compute::eval::peratom(self.sim, id)
+            } else {
+                crate::fix::peratom(self.sim, id)
+            }
+            .map_err(|d| d.message)?;
+            self.peratom.insert(key.clone(), v);
+        }
+        let v = &self.peratom[&key];
+        let p = if compute { "c" } else { "f" };
+        match (col, v.ncols) {
+            (None, 0) => Ok(v.get(i, None)),
+            (None, n) => Err(format!(
+                "{p}_{id} has {n} per-atom columns: write {p}_{id}[1] .. {p}_{id}[{n}]"
+            )),
+            (Some(_), 0) => Err(format!(
+                "{p}_{id} is a per-atom vector: write it without an index"
+            )),
+            (Some(c), n) if c == 0 || c as usize > n => {
+                Err(format!("{p}_{id} has {n} per-atom columns"))
+            }
+            (Some(c), _) => Ok(v.get(i, Some(c as usize - 1))),
+        }
+    }
+
+    /// The values of atom-style variable `name` for every atom, once per evaluation.
+    fn atom_variable(&mut self, name: &str) -> std::result::Result<&Vec<f64>, String> {
+        if !self.atomvars.contains_key(name) {
+            if self.depth > MAX_DEPTH {
+                return Err(format!(
+                    "variable {name} refers to itself (a circular dependency)"
+                ));
+            }
+            let v = atom_values(self.sim, name, self.depth + 1)?;
+            self.atomvars.insert(name.to_string(), v);
+        }
+        Ok(&self.atomvars[name])
+    }
+
+    /// LAMMPS creates the generator at the first random() or normal() with that call's seed and
+    /// ignores the seeds of later calls.
+    fn random_equal(
+        &mut self,
+        seed: i32,
+    ) -> std::result::Result<&mut crate::random::mars::RanMars, String> {
+        if self.sim.vars.random_equal.is_none() {
+            self.sim.vars.random_equal = Some(crate::random::mars::RanMars::new(seed)?);
+        }
+        Ok(self.sim.vars.random_equal.as_mut().unwrap())
+    }
 }
 
 impl ExprContext for Ctx<'_> {
@@ -514,6 +645,14 @@ impl ExprContext for Ctx<'_> {
     /// `v_name`: LAMMPS reads every variable through its text (`retrieve`, then `atof`),
     /// so an equal-style value carries the 15 digits of `%.15g`.
     fn variable(&mut self, name: &str) -> std::result::Result<f64, String> {
+        if matches!(self.sim.vars.map.get(name), Some(Var::Atom { .. })) {
+            return match self.atom {
+                Some(i) => Ok(self.atom_variable(name)?[i]),
+                None => Err(format!(
+                    "variable {name} is atom-style (one value per atom): write v_{name}[ID] for one atom's value"
+                )),
+            };
+        }
         match retrieve(self.sim, name, self.depth + 1)? {
             None => Err(format!("no variable named {name}")),
             Some(s) => s.trim().parse().map_err(|_| {
@@ -543,6 +682,70 @@ impl ExprContext for Ctx<'_> {
             _ => return Err(format!("atom_style sphere has no per-atom '{name}'")),
         })
     }
+    /// `v_name[ID]` of an atom-style variable: the value of the atom with that ID (0 for an ID
+    /// that does not exist, as LAMMPS).
+    fn variable_vector_element(
+        &mut self,
+        name: &str,
+        index: u64,
+    ) -> std::result::Result<f64, String> {
+        match self.sim.vars.map.get(name) {
+            Some(Var::Atom { .. }) => {
+                let i = self.sim.atoms.tag.iter().position(|&t| t == index as i64);
+                let v = self.atom_variable(name)?;
+                Ok(i.map_or(0.0, |i| v[i]))
+            }
+            Some(v) => Err(format!(
+                "variable {name} is {}-style: v_{name}[i] reads an atom-style variable (sable has no vector-style variables yet)",
+                v.style()
+            )),
+            None => Err(format!("no variable named {name}")),
+        }
+    }
+    fn atom_vector(&mut self, name: &str) -> Option<std::result::Result<f64, String>> {
+        let i = self.atom?;
+        let a = &self.sim.atoms;
+        Some(Ok(match name {
+            "id" => a.tag[i] as f64,
+            "type" => a.type_[i] as f64,
+            "mass" => a.rmass[i],
+            "radius" => a.radius[i],
+            "x" | "y" | "z" => a.x[i][(name.as_bytes()[0] - b'x') as usize],
+            "vx" | "vy" | "vz" => a.v[i][(name.as_bytes()[1] - b'x') as usize],
+            "fx" | "fy" | "fz" => a.f[i][(name.as_bytes()[1] - b'x') as usize],
+            _ => return Some(Err(format!("atom_style sphere has no per-atom '{name}'"))),
+        }))
+    }
+    fn mask(
+        &mut self,
+        group: Option<&str>,
+        region: Option<&str>,
+    ) -> Option<std::result::Result<f64, String>> {
+        let i = self.atom?;
+        let inside = (|| -> std::result::Result<bool, String> {
+            let mut ok = true;
+            if let Some(g) = group {
+                let bit = self.sim.groups.require(g).map_err(|d| d.message)?;
+                ok &= self.sim.atoms.mask[i] & bit != 0;
+            }
+            if let Some(r) = region {
+                let reg = self
+                    .sim
+                    .regions
+                    .get(r)
+                    .ok_or_else(|| format!("no region named {r}"))?;
+                ok &= reg.contains(&self.sim.atoms.x[i]);
+            }
+            Ok(ok)
+        })();
+        Some(inside.map(|b| if b { 1.0 } else { 0.0 }))
+    }
+    fn random_uniform(&mut self, seed: i32) -> std::result::Result<f64, String> {
+        Ok(self.random_equal(seed)?.uniform())
+    }
+    fn random_normal(&mut self, seed: i32) -> std::result::Result<f64, String> {
+        Ok(self.random_equal(seed)?.gaussian())
+    }
     fn step_info(&mut self) -> Option<expr::StepInfo> {
         let s = &self.sim;
         Some(expr::StepInfo {
@@ -564,8 +767,17 @@ impl ExprContext for Ctx<'_> {
         if index == Some(0) {
             return Err(format!("c_{id}[0]: indices start at 1"));
         }
-        // LAMMPS: c_ID[i] of a compute with no global vector but per-atom values is atom i's
         let shape = self.sim.computes.get(id).map(|c| c.shape());
+        // in an atom-style formula c_ID / c_ID[k] of a per-atom compute is the current atom's
+        if let (Some(i), Some(sh)) = (self.atom, shape) {
+            if sh.peratom.is_some()
+                && !(index.is_none() && sh.scalar)
+                && !(index.is_some() && sh.vector > 0)
+            {
+                return self.peratom_at(true, id, i, index);
+            }
+        }
+        // LAMMPS: c_ID[i] of a compute with no global vector but per-atom values is atom i's
         if let (Some(i), Some(sh)) = (index, shape) {
             if sh.vector == 0 && sh.peratom.is_some() {
                 return self.compute_peratom(id, i, None);
@@ -614,6 +826,11 @@ impl ExprContext for Ctx<'_> {
         }
     }
     fn fix(&mut self, id: &str, index: Option<u64>) -> std::result::Result<f64, String> {
+        if let Some(i) = self.atom {
+            if crate::fix::peratom_columns(self.sim, id).is_ok() {
+                return self.peratom_at(false, id, i, index);
+            }
+        }
         if index == Some(0) {
             return Err(format!("f_{id}[0]: indices start at 1"));
         }
@@ -639,13 +856,13 @@ impl ExprContext for Ctx<'_> {
 /// Evaluate a formula text now (immediate `$(...)`).
 pub fn evaluate_text(sim: &mut Sim, text: &str) -> Result<f64> {
     let e = expr::parse(text).map_err(|e| formula_error(text, &e))?;
-    let mut c = Ctx { sim, depth: 0 };
+    let mut c = Ctx::new(sim, 0);
     e.eval(&mut c).map_err(|e| formula_error(text, &e))
 }
 
 /// Value of a variable read as a number (as `v_name` in a formula).
 pub fn evaluate_equal(sim: &mut Sim, name: &str) -> Result<f64> {
-    let mut c = Ctx { sim, depth: 0 };
+    let mut c = Ctx::new(sim, 0);
     c.variable(name)
         .map_err(|m| Diag::new(m).word(format!("v_{name}")))
 }

@@ -28,12 +28,16 @@ fn parse_columns(sim: &Sim, w: &str) -> Result<Vec<(String, Column)>> {
     if crate::compute::attr::NOT_IN_SPHERE.contains(&w) {
         return Err(Diag::new("atom_style sphere has no such per-atom property (LAMMPS: Dumping an atom property that isn't allocated)").word(w));
     }
-    if w.starts_with("v_") || w.starts_with("i_") || w.starts_with("d_") {
-        return Err(Diag::new("sable does not support this dump column yet (atom-style variables and custom properties)").word(w));
+    if w.starts_with("i_") || w.starts_with("d_") {
+        return Err(Diag::new(
+            "sable does not support this dump column yet (custom per-atom properties)",
+        )
+        .word(w));
     }
     if crate::compute::attr::Attr::parse(w).is_none()
         && !w.starts_with("c_")
         && !w.starts_with("f_")
+        && !w.starts_with("v_")
     {
         let mut d = Diag::new("unknown dump custom column").word(w);
         if let Some(h) = crate::error::did_you_mean(w, crate::compute::attr::NAMES.iter().copied())
@@ -552,8 +556,9 @@ fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String>
                 }
                 -s
             }
-            Column::Compute(id, col) => peratom[&(true, id.clone())].get(i, *col),
-            Column::Fix(id, col) => peratom[&(false, id.clone())].get(i, *col),
+            Column::Compute(id, col) => peratom[&('c', id.clone())].get(i, *col),
+            Column::Fix(id, col) => peratom[&('f', id.clone())].get(i, *col),
+            Column::Var(name) => peratom[&('v', name.clone())].get(i, None),
         }
     };
     let cols: Vec<Column> = match &d.style {
@@ -661,8 +666,9 @@ pub fn fmt_g(v: f64) -> String {
     c_format("%g", v).unwrap_or_default()
 }
 
-/// The per-atom compute (`true`) and fix (`false`) values a snapshot reads, by ID.
-type PerAtomValues = std::collections::HashMap<(bool, String), crate::compute::eval::PerAtom>;
+/// The per-atom compute (`'c'`), fix (`'f'`) and atom-style variable (`'v'`) values a snapshot
+/// reads, by ID or name.
+type PerAtomValues = std::collections::HashMap<(char, String), crate::compute::eval::PerAtom>;
 
 /// Evaluate the per-atom computes and fixes the columns of dump `id` read (stress/atom, which
 /// reads the virial of the force call, is read in place).
@@ -677,9 +683,10 @@ fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
                         Some(ComputeKind::StressAtom { .. })
                     ) =>
                 {
-                    wanted.push((true, cid.clone()))
+                    wanted.push(('c', cid.clone()))
                 }
-                Column::Fix(fid, _) => wanted.push((false, fid.clone())),
+                Column::Fix(fid, _) => wanted.push(('f', fid.clone())),
+                Column::Var(name) => wanted.push(('v', name.clone())),
                 _ => {}
             }
         }
@@ -689,10 +696,13 @@ fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
         if m.contains_key(&key) {
             continue;
         }
-        let v = if key.0 {
-            crate::compute::eval::peratom(sim, &key.1)?
-        } else {
-            crate::fix::peratom(sim, &key.1)?
+        let v = match key.0 {
+            'c' => crate::compute::eval::peratom(sim, &key.1)?,
+            'f' => crate::fix::peratom(sim, &key.1)?,
+            _ => crate::compute::eval::PerAtom {
+                ncols: 0,
+                data: crate::input::variables::compute_atom(sim, &key.1)?,
+            },
         };
         m.insert(key, v);
     }
@@ -700,7 +710,14 @@ fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
     if let Style::Custom(cols) = &sim.dumps[id].style {
         for (_, c) in cols {
             if let Column::Compute(cid, col) | Column::Fix(cid, col) = c {
-                let key = (matches!(c, Column::Compute(..)), cid.clone());
+                let key = (
+                    if matches!(c, Column::Compute(..)) {
+                        'c'
+                    } else {
+                        'f'
+                    },
+                    cid.clone(),
+                );
                 if let Some(v) = m.remove(&key) {
                     m.insert(key, v.checked(cid, *col)?);
                 }

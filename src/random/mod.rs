@@ -1,3 +1,4 @@
 //! LAMMPS's random number generators, re-written so that the same seed gives the same beads.
 
+pub mod mars;
 pub mod park;

@@ -1,0 +1,101 @@
+//! LAMMPS's `RanMars` (Marsaglia's RANMAR, `src/random_mars.cpp`): the generator of the
+//! `random()` and `normal()` functions of equal-style formulas (one per deck, created with the
+//! seed of the first call; doc `variable.rst`, "Math functions").
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RanMars {
+    u: [f64; 98],
+    i97: usize,
+    j97: usize,
+    c: f64,
+    cd: f64,
+    cm: f64,
+    /// the second Gaussian deviate of the last pair, kept for the next call
+    second: Option<f64>,
+}
+
+impl RanMars {
+    /// LAMMPS: "Invalid seed for Marsaglia random # generator" unless 0 < seed <= 900000000.
+    pub fn new(seed: i32) -> Result<RanMars, String> {
+        if seed <= 0 || seed > 900_000_000 {
+            return Err(format!(
+                "invalid seed {seed} for the Marsaglia generator: expected 1 .. 900000000"
+            ));
+        }
+        let mut u = [0.0; 98];
+        let ij = (seed - 1) / 30082;
+        let kl = (seed - 1) - 30082 * ij;
+        let (mut i, mut j) = ((ij / 177) % 177 + 2, ij % 177 + 2);
+        let (mut k, mut l) = ((kl / 169) % 178 + 1, kl % 169);
+        for slot in u.iter_mut().skip(1) {
+            let mut s = 0.0;
+            let mut t = 0.5;
+            for _ in 0..24 {
+                let m = ((i * j) % 179) * k % 179;
+                i = j;
+                j = k;
+                k = m;
+                l = (53 * l + 1) % 169;
+                if (l * m) % 64 >= 32 {
+                    s += t;
+                }
+                t *= 0.5;
+            }
+            *slot = s;
+        }
+        let mut r = RanMars {
+            u,
+            i97: 97,
+            j97: 33,
+            c: 362436.0 / 16777216.0,
+            cd: 7654321.0 / 16777216.0,
+            cm: 16777213.0 / 16777216.0,
+            second: None,
+        };
+        r.uniform();
+        Ok(r)
+    }
+
+    /// A uniform deviate in [0, 1).
+    pub fn uniform(&mut self) -> f64 {
+        let mut uni = self.u[self.i97] - self.u[self.j97];
+        if uni < 0.0 {
+            uni += 1.0;
+        }
+        self.u[self.i97] = uni;
+        self.i97 -= 1;
+        if self.i97 == 0 {
+            self.i97 = 97;
+        }
+        self.j97 -= 1;
+        if self.j97 == 0 {
+            self.j97 = 97;
+        }
+        self.c -= self.cd;
+        if self.c < 0.0 {
+            self.c += self.cm;
+        }
+        uni -= self.c;
+        if uni < 0.0 {
+            uni += 1.0;
+        }
+        uni
+    }
+
+    /// A standard Gaussian deviate (polar Box-Muller, two per pair of accepted draws).
+    pub fn gaussian(&mut self) -> f64 {
+        if let Some(s) = self.second.take() {
+            return s;
+        }
+        loop {
+            let v1 = 2.0 * self.uniform() - 1.0;
+            let v2 = 2.0 * self.uniform() - 1.0;
+            let rsq = v1 * v1 + v2 * v2;
+            if rsq < 1.0 && rsq != 0.0 {
+                let fac = (-2.0 * rsq.ln() / rsq).sqrt();
+                self.second = Some(v1 * fac);
+                return v2 * fac;
+            }
+        }
+    }
+}
