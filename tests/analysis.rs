@@ -173,3 +173,106 @@ fn dumps_of_per_atom_computes_are_lammps_dumps() {
     }
     eprintln!("dumps: largest relative difference from LAMMPS {worst:.2e}");
 }
+
+/// A dump local's header lines and its rows by pair.
+type PairRows = (
+    Vec<String>,
+    std::collections::BTreeMap<(i64, i64), Vec<f64>>,
+);
+
+/// The rows of a `dump local` of `index c_plid[1] c_plid[2] c_pl[*]` by pair (lower ID first,
+/// the vector columns' signs flipped for a pair written the other way round), and the header.
+fn pair_rows(path: &std::path::Path) -> PairRows {
+    use std::io::Read;
+    let mut text = String::new();
+    flate2::read::GzDecoder::new(
+        std::fs::File::open(path).unwrap_or_else(|e| panic!("{path:?}: {e}")),
+    )
+    .read_to_string(&mut text)
+    .unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    let n: usize = lines[3].parse().unwrap();
+    assert_eq!(lines.len(), 9 + n, "{path:?}: NUMBER OF ENTRIES");
+    let mut rows = std::collections::BTreeMap::new();
+    for (k, l) in lines[9..].iter().enumerate() {
+        assert!(
+            l.ends_with(' '),
+            "dump local rows end with a space, as LAMMPS's"
+        );
+        let v: Vec<f64> = l.split_whitespace().map(|w| w.parse().unwrap()).collect();
+        assert_eq!(v[0] as usize, k + 1, "index column");
+        let (a, b) = (v[1] as i64, v[2] as i64);
+        // dist force fx fy fz fs1 fs2 fs3 |fs| vn1 vn2 vn3 vt1 vt2 vt3
+        let mut vals = v[3..].to_vec();
+        if a > b {
+            for c in [2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14] {
+                vals[c] = -vals[c];
+            }
+        }
+        rows.insert((a.min(b), a.max(b)), vals);
+    }
+    (lines[..9].iter().map(|s| s.to_string()).collect(), rows)
+}
+
+// compute pair/local (dist, force, fx fy fz and the 10 extra values of gran/hooke/history's
+// single(): tangential force from the stored shear, normal and tangential relative velocities)
+// with property/local patom1 patom2, in a dump local. The same pairs as LAMMPS (rows matched by
+// their atom IDs: the row order follows each code's neighbor binning). A pair across a periodic
+// side is compared on its distance only: LAMMPS computes its velocity terms with the ghost
+// atom's velocity as last communicated, in the middle of the step (v at t + dt/2), while its
+// owned atom has the velocity of the step's end; sable uses the end-of-step velocities of both
+// (docs/analysis.md). Every other value within 1e-6 of its column's largest magnitude.
+#[test]
+fn pair_local_rows_are_lammps_rows() {
+    let mut worst: f64 = 0.0;
+    for step in [0, 630, 1260] {
+        let f = format!("pairs_{step}.gz");
+        let (ha, a) = pair_rows(&reference("analysis").join(&f));
+        let (hb, b) = pair_rows(&run().dir.join(&f));
+        assert_eq!(ha, hb, "{f}: header");
+        assert_eq!(
+            a.keys().collect::<Vec<_>>(),
+            b.keys().collect::<Vec<_>>(),
+            "{f}: the listed pairs"
+        );
+        assert!(a.len() > 5000, "{f}: {} pairs", a.len());
+        let lammps = sable::io::dump_read::read_custom(
+            reference("analysis")
+                .join(format!("dump_{step}.gz"))
+                .to_str()
+                .unwrap(),
+        )
+        .unwrap();
+        let x = lammps[0].by_id().unwrap();
+        let kx = lammps[0].col("x").unwrap();
+        let ky = lammps[0].col("y").unwrap();
+        let crosses = |i: i64, j: i64| {
+            (x[&i][kx] - x[&j][kx]).abs() > 5.0 || (x[&i][ky] - x[&j][ky]).abs() > 5.0
+        };
+        let scale: Vec<f64> = (0..15)
+            .map(|c| a.values().map(|v| v[c].abs()).fold(1e-300, f64::max))
+            .collect();
+        let mut ncross = 0;
+        for (k, va) in &a {
+            let vb = &b[k];
+            let cols = if crosses(k.0, k.1) {
+                ncross += 1;
+                0..1
+            } else {
+                0..15
+            };
+            for c in cols {
+                let rel = (va[c] - vb[c]).abs() / scale[c];
+                assert!(
+                    rel <= TOL,
+                    "{f} pair {k:?} column {c}: {} vs {}",
+                    va[c],
+                    vb[c]
+                );
+                worst = worst.max(rel);
+            }
+        }
+        assert!(ncross > 100, "{f}: {ncross} pairs across a periodic side");
+    }
+    eprintln!("pair/local: largest relative difference from LAMMPS {worst:.2e}");
+}

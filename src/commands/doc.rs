@@ -237,6 +237,21 @@ pub const COMPUTE_STYLES: &[StyleDoc] = &[
         requires; `orientorder` not yet",
     },
     StyleDoc {
+        name: "pair/local",
+        status: Partial,
+        notes: "`dist eng force fx fy fz p1..p10`, `cutoff type|radius`, on the granular styles \
+        (their single(): the normal force `ccel`, the tangential force from the stored shear, not \
+        rotated); rows sorted by the pair's atom IDs (LAMMPS's follow its binning); a pair across \
+        a periodic side uses both atoms' end-of-step velocities, where LAMMPS uses its ghost's \
+        mid-step velocity; lubricate and hybrid not yet",
+    },
+    StyleDoc {
+        name: "property/local",
+        status: Partial,
+        notes: "`patom1 patom2 ptype1 ptype2`, `cutoff type|radius`: the rows of pair/local; \
+        bond, angle, dihedral and improper properties do not apply (no bonds)",
+    },
+    StyleDoc {
         name: "chunk/atom",
         status: Partial,
         notes: "`bin/1d dim lower|center|upper|coord delta` with `units box|lattice` (default \

@@ -395,8 +395,10 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 output::dump,
                 true,
                 Partial,
-                "per-atom output",
-                "`xyz`, `custom`; `.gz`; `*` for one file per snapshot"
+                "per-atom and per-pair output",
+                "`xyz`, `custom`, `local` (`index` and the columns of pair/local and \
+                property/local, LAMMPS's ENTRIES format with a space after each value); `.gz`; \
+                `*` for one file per snapshot"
             ),
             cmd!(
                 "dump_modify",

@@ -325,6 +325,7 @@ pub fn shape(kind: &ComputeKind) -> Shape {
         scalar: s,
         vector: 0,
         peratom: None,
+        local: None,
     };
     match kind {
         ComputeKind::Temp { .. }
@@ -333,19 +334,24 @@ pub fn shape(kind: &ComputeKind) -> Shape {
         | ComputeKind::Ke
         | ComputeKind::ErotateSphere => scalar(true),
         ComputeKind::Msd(_) => Shape {
-            scalar: false,
             vector: 4,
-            peratom: None,
+            ..scalar(false)
         },
         ComputeKind::Com { .. } => Shape {
-            scalar: false,
             vector: 3,
-            peratom: None,
+            ..scalar(false)
         },
         ComputeKind::Reduce(r) => Shape {
-            scalar: r.len() == 1,
             vector: if r.len() == 1 { 0 } else { r.len() },
-            peratom: None,
+            ..scalar(r.len() == 1)
+        },
+        ComputeKind::PairLocal { values, .. } => Shape {
+            local: Some(if values.len() == 1 { 0 } else { values.len() }),
+            ..scalar(false)
+        },
+        ComputeKind::PropertyLocal { values, .. } => Shape {
+            local: Some(if values.len() == 1 { 0 } else { values.len() }),
+            ..scalar(false)
         },
         ComputeKind::StressAtom { .. } => Shape {
             peratom: Some(6),
@@ -377,6 +383,32 @@ pub fn shape(kind: &ComputeKind) -> Shape {
             ..scalar(false)
         },
     }
+}
+
+/// Local values of compute `id` now: one row per pair, `ncols` columns (0: a local vector).
+pub fn local(sim: &mut Sim, id: &str) -> Result<PerAtom> {
+    let c = find(sim, id)?;
+    let bit = c.groupbit;
+    let ncols = match c.shape().local {
+        Some(n) => n,
+        None => {
+            return Err(Diag::new(format!(
+                "compute {id} ({}) computes no local values (dump local reads pair/local and property/local)",
+                c.style
+            ))
+            .word(id))
+        }
+    };
+    let data = match &c.kind {
+        ComputeKind::PairLocal { values, radius } => {
+            super::local::pair_local(sim, bit, values, *radius)?
+        }
+        ComputeKind::PropertyLocal { values, radius } => {
+            super::local::property_local(sim, bit, values, *radius)?
+        }
+        _ => unreachable!("shape() lists the local computes"),
+    };
+    Ok(PerAtom { ncols, data })
 }
 
 /// Run setup (LAMMPS `Compute::init`): counts of degrees of freedom, group counts and masses.

@@ -8,6 +8,7 @@ pub mod attr;
 pub mod cells;
 pub mod chunk_atom;
 pub mod eval;
+pub mod local;
 pub mod msd;
 pub mod neighbors;
 pub mod reduce;
@@ -58,6 +59,16 @@ pub enum ComputeKind {
     CoordAtom(Box<neighbors::CoordAtom>),
     /// `chunk/atom bin/1d ...`
     ChunkAtom(Box<chunk_atom::ChunkAtom>),
+    /// `pair/local values... [cutoff type|radius]`: one row per pair
+    PairLocal {
+        values: Vec<local::PairValue>,
+        radius: bool,
+    },
+    /// `property/local patom1 patom2 ptype1 ptype2 [cutoff type|radius]`
+    PropertyLocal {
+        values: Vec<local::PropertyValue>,
+        radius: bool,
+    },
 }
 
 /// What a compute gives its readers (LAMMPS's `scalar_flag`, `size_vector`,
@@ -69,6 +80,8 @@ pub struct Shape {
     pub vector: usize,
     /// per-atom values: Some(0) a per-atom vector, Some(n) n columns, None none
     pub peratom: Option<usize>,
+    /// local values (a row per pair): Some(0) a local vector, Some(n) n columns, None none
+    pub local: Option<usize>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -141,6 +154,14 @@ pub fn styles() -> &'static IndexMap<&'static str, ComputeSpec> {
             ComputeSpec {
                 name: "coord/atom",
                 summary: "per-atom number of neighbours closer than a cutoff (cutoff style), by type range and second group",
+            },
+            ComputeSpec {
+                name: "pair/local",
+                summary: "one row per pair closer than the pair cutoff: dist, eng, force, fx fy fz, p1..p10 of the granular single() (fs1 fs2 fs3 |fs| vn1 vn2 vn3 vt1 vt2 vt3); a local vector or array for dump local",
+            },
+            ComputeSpec {
+                name: "property/local",
+                summary: "the atom IDs and types (patom1 patom2 ptype1 ptype2) of the rows of pair/local, for dump local",
             },
             ComputeSpec {
                 name: "chunk/atom",
@@ -229,7 +250,6 @@ pub const NOT_YET: &[&str] = &[
     "orientorder/atom",
     "pace",
     "pair",
-    "pair/local",
     "pe/atom",
     "pe/mol/tally",
     "pe/tally",
@@ -243,7 +263,6 @@ pub const NOT_YET: &[&str] = &[
     "pressure/uef",
     "property/chunk",
     "property/grid",
-    "property/local",
     "ptm/atom",
     "rattlers/atom",
     "rdf",
@@ -455,6 +474,14 @@ impl Compute {
             }
             "coord/atom" => ComputeKind::CoordAtom(Box::new(neighbors::CoordAtom::parse(&s)?)),
             "chunk/atom" => ComputeKind::ChunkAtom(Box::new(chunk_atom::ChunkAtom::parse(&s)?)),
+            "pair/local" => {
+                let (values, radius) = local::parse_pair(&s)?;
+                ComputeKind::PairLocal { values, radius }
+            }
+            "property/local" => {
+                let (values, radius) = local::parse_property(&s)?;
+                ComputeKind::PropertyLocal { values, radius }
+            }
             other => {
                 if NOT_YET.contains(&other) {
                     return Err(Diag::new("sable does not support this compute style yet")

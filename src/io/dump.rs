@@ -67,6 +67,15 @@ fn parse_columns(sim: &Sim, w: &str) -> Result<Vec<(String, Column)>> {
 pub enum Style {
     Xyz,
     Custom(Vec<(String, Column)>),
+    /// `dump local`: rows of local computes (pair/local, property/local)
+    Local(Vec<(String, LocalColumn)>),
+}
+
+/// A `dump local` column: `index` (1..N) or a local compute's vector or column (0-based).
+#[derive(Clone, Debug, PartialEq)]
+pub enum LocalColumn {
+    Index,
+    Compute(String, Option<usize>),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -121,6 +130,7 @@ impl Dump {
         match &self.style {
             Style::Xyz => 4,
             Style::Custom(c) => c.len(),
+            Style::Local(c) => c.len(),
         }
     }
     fn file_for(&self, step: i64) -> String {
@@ -205,18 +215,38 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
             }
             Style::Custom(cols)
         }
+        "local" => {
+            if a.len() < 6 {
+                return Err(Diag::new(
+                    "dump local needs at least one column after the file name: index, c_ID, c_ID[i]",
+                ));
+            }
+            let mut cols = Vec::new();
+            for k in 5..a.len() {
+                let w = a.word(k, "a column: index, c_ID or c_ID[i]")?;
+                cols.extend(parse_local_columns(sim, w)?);
+            }
+            if !cols
+                .iter()
+                .any(|(_, c)| matches!(c, LocalColumn::Compute(..)))
+            {
+                return Err(Diag::new(
+                    "dump local needs at least one c_ID column (LAMMPS: Dump local attributes contain no compute or fix)",
+                ));
+            }
+            Style::Local(cols)
+        }
         s if [
-            "atom", "cfg", "dcd", "xtc", "local", "grid", "image", "movie", "netcdf", "h5md",
-            "yaml",
+            "atom", "cfg", "dcd", "xtc", "grid", "image", "movie", "netcdf", "h5md", "yaml",
         ]
         .contains(&s) =>
         {
             return Err(Diag::new(
-                "sable does not support this dump style yet (xyz and custom only)",
+                "sable does not support this dump style yet (xyz, custom and local only)",
             )
             .word(s))
         }
-        _ => return Err(a.unknown_keyword(2, &["xyz", "custom"])),
+        _ => return Err(a.unknown_keyword(2, &["xyz", "custom", "local"])),
     };
     ensure_parent_dir(sim, &file, &format!("dump {id}"))?;
     let sort = if style == Style::Xyz {
@@ -227,6 +257,7 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
     let ncols = match &style {
         Style::Xyz => 4,
         Style::Custom(c) => c.len(),
+        Style::Local(c) => c.len(),
     };
     sim.dumps.insert(
         id.to_string(),
@@ -508,6 +539,148 @@ fn check_finite(sim: &Sim) -> Result<()> {
     Ok(())
 }
 
+/// One word of `dump local` into its columns (`c_ID[*]` gives one per column).
+fn parse_local_columns(sim: &Sim, w: &str) -> Result<Vec<(String, LocalColumn)>> {
+    if w == "index" {
+        return Ok(vec![(w.to_string(), LocalColumn::Index)]);
+    }
+    let Some(body) = w.strip_prefix("c_") else {
+        return Err(Diag::new(if w.starts_with("f_") {
+            "sable's fixes give no local values: dump local reads index and c_ID of local computes"
+        } else {
+            "expected a dump local column: index, c_ID or c_ID[i] of a local compute"
+        })
+        .word(w));
+    };
+    let (id, idx) = crate::compute::eval::split_ref(body).map_err(|d| d.word(w))?;
+    let c = sim
+        .computes
+        .get(id)
+        .ok_or_else(|| Diag::new("no compute with this ID").word(w))?;
+    let n = c.shape().local.ok_or_else(|| {
+        Diag::new(format!(
+            "compute {id} ({}) computes no local values (pair/local and property/local do)",
+            c.style
+        ))
+        .word(w)
+    })?;
+    let base = format!("c_{id}");
+    Ok(match (idx, n) {
+        (None, 0) => vec![(w.to_string(), LocalColumn::Compute(id.to_string(), None))],
+        (None, n) => {
+            return Err(Diag::new(format!(
+                "compute {id} has {n} local columns: write {base}[1] .. {base}[{n}] or {base}[*]"
+            ))
+            .word(w))
+        }
+        (Some(_), 0) => {
+            return Err(Diag::new(format!(
+                "compute {id} gives a local vector: write it without brackets"
+            ))
+            .word(w))
+        }
+        (Some(None), n) => (0..n)
+            .map(|k| {
+                (
+                    format!("{base}[{}]", k + 1),
+                    LocalColumn::Compute(id.to_string(), Some(k)),
+                )
+            })
+            .collect(),
+        (Some(Some(k)), n) if k >= n => {
+            return Err(Diag::new(format!("compute {id} has {n} local columns")).word(w))
+        }
+        (Some(Some(k)), _) => vec![(w.to_string(), LocalColumn::Compute(id.to_string(), Some(k)))],
+    })
+}
+
+/// A `dump local` snapshot (LAMMPS `DumpLocal`): the header with `ITEM: NUMBER OF ENTRIES` and
+/// `ITEM: ENTRIES`, then a row per pair, each value followed by one space (`%d` for the index,
+/// `%g` for compute values unless dump_modify says otherwise).
+fn local_text(sim: &mut Sim, id: &str) -> Result<String> {
+    let cols = match &sim.dumps[id].style {
+        Style::Local(c) => c.clone(),
+        _ => unreachable!("a local dump"),
+    };
+    let mut values: std::collections::HashMap<String, crate::compute::eval::PerAtom> =
+        Default::default();
+    let mut nrows: Option<usize> = None;
+    for (name, c) in &cols {
+        if let LocalColumn::Compute(cid, col) = c {
+            if !values.contains_key(cid) {
+                let v = crate::compute::eval::local(sim, cid)?;
+                let n = v.data.len() / v.width();
+                if nrows.is_some_and(|m| m != n) {
+                    return Err(Diag::new(
+                        "the local computes of this dump give different numbers of rows (LAMMPS: Dump local count is not consistent across input fields)",
+                    )
+                    .word(name.clone()));
+                }
+                nrows = Some(n);
+                values.insert(cid.clone(), v);
+            }
+            let v = &values[cid];
+            if col.is_some_and(|k| k >= v.ncols.max(1)) || (col.is_none() && v.ncols > 0) {
+                return Err(Diag::new(format!(
+                    "compute {cid} has changed since the dump was defined"
+                ))
+                .word(name.clone()));
+            }
+        }
+    }
+    let nrows = nrows.unwrap_or(0);
+    let d = &sim.dumps[id];
+    let dom = sim.domain()?;
+    let mut s = format!(
+        "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ENTRIES\n{nrows}\nITEM: BOX BOUNDS {}\n",
+        sim.step,
+        dom.boundary_string()
+    );
+    for k in 0..3 {
+        s.push_str(&format!(
+            "{} {}\n",
+            fmt_e16(dom.boxlo[k]),
+            fmt_e16(dom.boxhi[k])
+        ));
+    }
+    let names: Vec<&str> = cols.iter().map(|(w, _)| w.as_str()).collect();
+    s.push_str(&format!("ITEM: ENTRIES {}\n", names.join(" ")));
+    let formats: Vec<String> = cols
+        .iter()
+        .enumerate()
+        .map(|(k, (_, c))| {
+            let int = *c == LocalColumn::Index;
+            d.format_col[k]
+                .clone()
+                .or_else(|| {
+                    if int {
+                        d.format_int.clone()
+                    } else {
+                        d.format_float.clone()
+                    }
+                })
+                .or_else(|| d.format_line.as_ref().and_then(|l| l.get(k).cloned()))
+                .unwrap_or_else(|| if int { "%d".into() } else { "%g".into() })
+        })
+        .collect();
+    for row in 0..nrows {
+        for (k, (_, c)) in cols.iter().enumerate() {
+            let v = match c {
+                LocalColumn::Index => (row + 1) as f64,
+                LocalColumn::Compute(cid, col) => values[cid].get(row, *col),
+            };
+            if formats[k] == "%d" {
+                s.push_str(&(v as i64).to_string());
+            } else {
+                s.push_str(&c_format(&formats[k], v).map_err(|e| Diag::new(e.message))?);
+            }
+            s.push(' ');
+        }
+        s.push('\n');
+    }
+    Ok(s)
+}
+
 /// Rows of a snapshot: (atom index, formatted text).
 fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String> {
     let atoms = &sim.atoms;
@@ -569,6 +742,7 @@ fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String>
             Column::Attr(Attr::X(2)),
         ],
         Style::Custom(c) => c.iter().map(|(_, c)| c.clone()).collect(),
+        Style::Local(_) => unreachable!("dump local is written by local_text"),
     };
     match d.sort {
         Sort::Off => {}
@@ -590,6 +764,7 @@ fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String>
         Style::Xyz => {
             s.push_str(&format!("{}\n Atoms. Timestep: {}\n", sel.len(), sim.step));
         }
+        Style::Local(_) => unreachable!("dump local is written by local_text"),
         Style::Custom(c) => {
             s.push_str(&format!(
                 "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n",
@@ -728,8 +903,10 @@ fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
 }
 
 fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
-    let peratom = peratom_values(sim, id)?;
-    let text = {
+    let text = if matches!(sim.dumps[id].style, Style::Local(_)) {
+        local_text(sim, id)?
+    } else {
+        let peratom = peratom_values(sim, id)?;
         let d = &sim.dumps[id];
         snapshot_text(sim, d, &peratom)?
     };

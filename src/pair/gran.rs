@@ -313,6 +313,90 @@ pub fn hertz_history(
     }
 }
 
+/// LAMMPS's `single()` of the granular pair styles (`PairGranHookeHistory::single`,
+/// `PairGranHooke::single`, `PairGranHertzHistory::single`), which `compute pair/local` reads:
+/// `fforce` (the normal force over r, `ccel`) and the 10 extra values `fs1 fs2 fs3 |fs| vn1 vn2
+/// vn3 vt1 vt2 vt3` (tangential force, normal and tangential relative velocities without the
+/// rotation term). The stored shear is read as it is, neither rotated nor updated. A pair not in
+/// contact gives zeros.
+pub fn single(
+    law: super::GranLaw,
+    p: &GranParams,
+    c: &Bodies,
+    shear: [f64; 3],
+) -> (f64, [f64; 10]) {
+    let radsum = c.radi + c.radj;
+    if c.rsq >= radsum * radsum {
+        return (0.0, [0.0; 10]);
+    }
+    let [delx, dely, delz] = c.del;
+    let r = c.rsq.sqrt();
+    let rinv = 1.0 / r;
+    let rsqinv = 1.0 / c.rsq;
+    let vr = [c.vi[0] - c.vj[0], c.vi[1] - c.vj[1], c.vi[2] - c.vj[2]];
+    let vnnr = vr[0] * delx + vr[1] * dely + vr[2] * delz;
+    let vn = [
+        delx * vnnr * rsqinv,
+        dely * vnnr * rsqinv,
+        delz * vnnr * rsqinv,
+    ];
+    let vt = [vr[0] - vn[0], vr[1] - vn[1], vr[2] - vn[2]];
+    let (_, vtr) = contact_kinematics(c, rinv, rsqinv);
+    let damp = c.meff * p.gamman * vnnr * rsqinv;
+    let mut ccel = p.kn * (radsum - r) * rinv - damp;
+    let polyhertz = if law == super::GranLaw::HertzHistory {
+        let h = ((radsum - r) * c.radi * c.radj / radsum).sqrt();
+        ccel *= h;
+        h
+    } else {
+        1.0
+    };
+    if p.limit_damping && ccel < 0.0 {
+        ccel = 0.0;
+    }
+    let fnorm = p.xmu * (ccel * r).abs();
+    let (fs1, fs2, fs3, fs) = match law {
+        super::GranLaw::Hooke => {
+            let vrel = (vtr[0] * vtr[0] + vtr[1] * vtr[1] + vtr[2] * vtr[2]).sqrt();
+            let fsd = c.meff * p.gammat * vrel;
+            let ft = if vrel != 0.0 {
+                fnorm.min(fsd) / vrel
+            } else {
+                0.0
+            };
+            let f = [-ft * vtr[0], -ft * vtr[1], -ft * vtr[2]];
+            (
+                f[0],
+                f[1],
+                f[2],
+                (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt(),
+            )
+        }
+        _ => {
+            let shrmag = (shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]).sqrt();
+            let mut f1 = -polyhertz * (p.kt * shear[0] + c.meff * p.gammat * vtr[0]);
+            let mut f2 = -polyhertz * (p.kt * shear[1] + c.meff * p.gammat * vtr[1]);
+            let mut f3 = -polyhertz * (p.kt * shear[2] + c.meff * p.gammat * vtr[2]);
+            let mut fs = (f1 * f1 + f2 * f2 + f3 * f3).sqrt();
+            if fs > fnorm {
+                if shrmag != 0.0 {
+                    f1 *= fnorm / fs;
+                    f2 *= fnorm / fs;
+                    f3 *= fnorm / fs;
+                    fs *= fnorm / fs;
+                } else {
+                    (f1, f2, f3, fs) = (0.0, 0.0, 0.0, 0.0);
+                }
+            }
+            (f1, f2, f3, fs)
+        }
+    };
+    (
+        ccel,
+        [fs1, fs2, fs3, fs, vn[0], vn[1], vn[2], vt[0], vt[1], vt[2]],
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
