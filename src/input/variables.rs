@@ -702,6 +702,44 @@ impl ExprContext for Ctx<'_> {
             None => Err(format!("no variable named {name}")),
         }
     }
+    /// `sum(c_ID)`, `max(f_ID)` ...: the whole global vector of a compute or fix.
+    fn global_vector(
+        &mut self,
+        source: &expr::VectorSource,
+    ) -> std::result::Result<Vec<f64>, String> {
+        match source {
+            expr::VectorSource::Compute { id, column: None } => {
+                let n = self
+                    .sim
+                    .computes
+                    .get(id)
+                    .ok_or_else(|| format!("no compute with the ID {id}"))?
+                    .shape()
+                    .vector;
+                if n == 0 {
+                    return Err(format!("compute {id} has no global vector"));
+                }
+                (0..n)
+                    .map(|k| crate::compute::eval::global(self.sim, id, Some(k)).map_err(|d| d.message))
+                    .collect()
+            }
+            expr::VectorSource::Fix { id, column: None } => {
+                let (_, n) = crate::fix::global_shape(self.sim, id).map_err(|d| d.message)?;
+                if n == 0 {
+                    return Err(format!("fix {id} has no global vector"));
+                }
+                (0..n)
+                    .map(|k| crate::fix::global(self.sim, id, Some(k)).map_err(|d| d.message))
+                    .collect()
+            }
+            expr::VectorSource::Compute { id, .. } | expr::VectorSource::Fix { id, .. } => Err(format!(
+                "{id}[N] would be a column of a global array, which sable's computes and fixes do not have"
+            )),
+            expr::VectorSource::Variable { name } => Err(format!(
+                "v_{name}: sable has no vector-style variables yet"
+            )),
+        }
+    }
     fn atom_vector(&mut self, name: &str) -> Option<std::result::Result<f64, String>> {
         let i = self.atom?;
         let a = &self.sim.atoms;
