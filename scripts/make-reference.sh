@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build regions analysis
+    deck_build regions regions_move analysis
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -386,6 +386,16 @@ the outside of a smaller one); `create_atoms random` in a sphere (its bounding b
 outside of a union (no bounding box) with overlap; `group region`, `set region`, `delete_atoms
 region`; count(all,REGION) in formulas. A dump per stage (id type x y z, sorted, %.17g) and the
 counts in prints.txt; the test compares them byte for byte.
+EOT
+        ;;
+    regions_move)
+        cat <<'EOT'
+Issue 8, point 2: region prism (tilts, INF bounds, side out, lattice and box units) and moving
+regions (`move` with NULL components, `rotate` about a point and axis, both, a rotated
+cylinder) driven by equal-style variables that change between commands, in create_atoms
+(lattice, and random in the prism's bounding box and in a moving region), group, set,
+delete_atoms and count(). A dump per stage (id type x y z, sorted, %.17g) and the counts in
+prints.txt; tests/control_flow.rs compares them byte for byte.
 EOT
         ;;
     analysis)

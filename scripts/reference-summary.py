@@ -713,6 +713,7 @@ HANDLERS = {
     "create_random": lambda c, d: print("Atoms created:", sum(1 for _ in read_dump(os.path.join(d, "dump.atoms"))[-1][2])),
     "create_lattice": control_flow,
     "regions": control_flow,
+    "regions_move": control_flow,
     "analysis": analysis,
     "deck_build": lambda c, d: print("\n".join(l.rstrip() for l in open(os.path.join(d, "log.lammps")) if l.startswith(("Created ", "Deleted ")))),
 }

@@ -284,6 +284,15 @@ pub enum Shape {
         p: [f64; 3],
         n: [f64; 3],
     },
+    /// `prism xlo xhi ylo yhi zlo zhi xy xz yz` (LAMMPS `region_prism.cpp`): the parallelepiped
+    /// on the edges a = (xhi-xlo, 0, 0), b = (xy, yhi-ylo, 0), c = (xz, yz, zhi-zlo) from `lo`;
+    /// `hinv` the upper triangle of the inverse of the edge matrix (h00 h01 h02 h11 h12 h22 order)
+    Prism {
+        lo: [f64; 3],
+        hi: [f64; 3],
+        tilt: [f64; 3],
+        hinv: [f64; 6],
+    },
     /// `union N ID...`: a point any of the regions matches (LAMMPS `region_union.cpp`)
     Union(Vec<Region>),
     /// `intersect N ID...`: a point all of the regions match (`region_intersect.cpp`)
@@ -331,6 +340,61 @@ pub struct Region {
     pub inside: bool,
     /// `open N` faces (LAMMPS `open_faces`, face N at index N-1); cylinders only in sable
     pub open: [bool; 6],
+    /// `move` / `rotate`: a region that moves with equal-style variables (LAMMPS `dynamic`)
+    pub motion: Option<Box<Motion>>,
+}
+
+/// `move v_x v_y v_z` and `rotate v_theta Px Py Pz Rx Ry Rz` (doc `region.rst`; LAMMPS
+/// `Region::options`, `pretransform`, `inverse_transform`, `rotate`). The variables are
+/// evaluated once per command that uses the region ([`crate::sim::Sim::prematch_region`]), and a
+/// point matches when its inverse transform (displacement removed, then rotated back by theta
+/// about the point P and unit axis R) is inside the unmoved shape.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion {
+    /// the displacement variables of `move` (None: NULL, or no `move`)
+    pub dvar: [Option<String>; 3],
+    /// the angle variable of `rotate` (radians, as LAMMPS passes it to sin and cos)
+    pub theta_var: Option<String>,
+    /// the rotation point, lattice-scaled, and the unit axis
+    pub point: [f64; 3],
+    pub runit: [f64; 3],
+    /// the values of the last evaluation
+    pub d: [f64; 3],
+    pub theta: f64,
+}
+
+impl Motion {
+    /// LAMMPS `Region::rotate`: x rotated by `angle` about the point and the unit axis, split
+    /// into the part along the axis and the part across it, in LAMMPS's order of operations.
+    fn rotate(&self, x: &mut V3, angle: f64) {
+        let (sine, cosine) = (angle.sin(), angle.cos());
+        let (p, r) = (self.point, self.runit);
+        let d = [x[0] - p[0], x[1] - p[1], x[2] - p[2]];
+        let x0dotr = d[0] * r[0] + d[1] * r[1] + d[2] * r[2];
+        let c = [x0dotr * r[0], x0dotr * r[1], x0dotr * r[2]];
+        let a = [d[0] - c[0], d[1] - c[1], d[2] - c[2]];
+        let b = [
+            r[1] * a[2] - r[2] * a[1],
+            r[2] * a[0] - r[0] * a[2],
+            r[0] * a[1] - r[1] * a[0],
+        ];
+        for k in 0..3 {
+            let disp = a[k] * cosine + b[k] * sine;
+            x[k] = p[k] + c[k] + disp;
+        }
+    }
+
+    /// LAMMPS `Region::inverse_transform`: the displacement removed, then rotated back.
+    pub fn inverse(&self, p: &V3) -> V3 {
+        let mut x = *p;
+        x[0] -= self.d[0];
+        x[1] -= self.d[1];
+        x[2] -= self.d[2];
+        if self.theta_var.is_some() {
+            self.rotate(&mut x, -self.theta);
+        }
+        x
+    }
 }
 
 impl Region {
@@ -359,6 +423,14 @@ impl Region {
             Shape::Plane { p: q, n } => {
                 (p[0] - q[0]) * n[0] + (p[1] - q[1]) * n[1] + (p[2] - q[2]) * n[2] >= 0.0
             }
+            Shape::Prism { lo, hinv, .. } => {
+                // LAMMPS RegPrism::inside: reduced coordinates, each within [0, 1]
+                let (dx, dy, dz) = (p[0] - lo[0], p[1] - lo[1], p[2] - lo[2]);
+                let a = hinv[0] * dx + hinv[1] * dy + hinv[2] * dz;
+                let b = hinv[3] * dy + hinv[4] * dz;
+                let c = hinv[5] * dz;
+                (0.0..=1.0).contains(&a) && (0.0..=1.0).contains(&b) && (0.0..=1.0).contains(&c)
+            }
             Shape::Union(rs) => rs.iter().any(|r| r.contains(p)),
             Shape::Intersect(rs) => rs.iter().all(|r| r.contains(p)),
         }
@@ -377,14 +449,29 @@ impl Region {
         if self.openflag() {
             return true;
         }
-        self.inside_shape(p) == self.inside
+        match &self.motion {
+            Some(m) => self.inside_shape(&m.inverse(p)) == self.inside,
+            None => self.inside_shape(p) == self.inside,
+        }
     }
     /// Bounding box of the `side in` volume (the extent LAMMPS gives a region with `bboxflag`).
+    /// A moving region has none in sable (the whole box is searched).
     pub fn bbox(&self) -> Option<([f64; 3], [f64; 3])> {
-        if !self.inside {
+        if !self.inside || self.motion.is_some() {
             return None;
         }
         match &self.shape {
+            // LAMMPS RegPrism: the lower corner shifted by the tilts that reach below it
+            Shape::Prism { lo, hi, tilt, .. } => {
+                let [xy, xz, yz] = *tilt;
+                let mut xlo = lo[0].min(lo[0] + xy);
+                xlo = xlo.min(xlo + xz);
+                let ylo = lo[1].min(lo[1] + yz);
+                let mut xhi = hi[0].max(hi[0] + xy);
+                xhi = xhi.max(xhi + xz);
+                let yhi = hi[1].max(hi[1] + yz);
+                Some(([xlo, ylo, lo[2]], [xhi, yhi, hi[2]]))
+            }
             Shape::Block { lo, hi } => Some((*lo, *hi)),
             Shape::Sphere { c, radius } => Some((
                 [c[0] - radius, c[1] - radius, c[2] - radius],
@@ -748,6 +835,7 @@ mod tests {
             },
             inside,
             open,
+            motion: None,
         }
     }
 
@@ -824,6 +912,7 @@ mod tests {
             },
             inside: true,
             open: [false; 6],
+            motion: None,
         };
         let mut c = [Contact::default(); CMAX];
         let n = b.surface(&V3::new(0.3, 3.8, 0.4), 0.5, &mut c);

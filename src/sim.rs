@@ -249,6 +249,29 @@ impl Sim {
         }
     }
 
+    /// LAMMPS `Region::prematch`: a moving region's variables evaluated now, for the command
+    /// about to match atoms against it (a static region is left as it is).
+    pub fn prematch_region(&mut self, id: &str) -> Result<()> {
+        let Some(m) = self.regions.get(id).and_then(|r| r.motion.clone()) else {
+            return Ok(());
+        };
+        let mut d = [0.0; 3];
+        for (k, v) in m.dvar.iter().enumerate() {
+            if let Some(name) = v {
+                d[k] = crate::input::variables::compute_equal(self, name)?;
+            }
+        }
+        let theta = match &m.theta_var {
+            Some(name) => crate::input::variables::compute_equal(self, name)?,
+            None => 0.0,
+        };
+        if let Some(mm) = self.regions.get_mut(id).and_then(|r| r.motion.as_mut()) {
+            mm.d = d;
+            mm.theta = theta;
+        }
+        Ok(())
+    }
+
     pub fn region(&self, id: &str) -> Result<&Region> {
         self.regions.get(id).ok_or_else(|| {
             let mut d = Diag::new(format!(

@@ -203,3 +203,11 @@ fn deck_building_commands_give_lammps_atoms() {
 fn region_styles_select_lammps_atoms() {
     assert_eq!(same_files_as_lammps("regions"), 4);
 }
+
+// Point 2: region prism (tilts, INF bounds, side out) and regions that move and rotate with
+// equal-style variables changed between commands, in create_atoms (lattice and random),
+// group, set, delete_atoms and count(): LAMMPS's atoms and counts, to the bit.
+#[test]
+fn prism_and_moving_regions_select_lammps_atoms() {
+    assert_eq!(same_files_as_lammps("regions_move"), 4);
+}

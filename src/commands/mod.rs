@@ -180,8 +180,16 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 radius lo hi` (axis `x y z`; lo/hi a number, `INF` or `EDGE`, as LAMMPS: not \
                 `-INF`), `side in/out`, `units box/lattice`, `open 1|2|3` (cylinders only: lo cap, \
                 hi cap, side; a region with an open face matches every point and serves as a wall, \
-                as LAMMPS); `region ID delete`; no `prism`, `cone`, `ellipsoid`, no \
-                `move`/`rotate`, no variables; walls and `fix pour` take blocks and cylinders"
+                as LAMMPS); `prism xlo xhi ylo yhi zlo zhi xy xz yz` (LAMMPS's inverse edge \
+                matrix and bounding box; a tilt refused along an infinite dimension); `move v_x \
+                v_y v_z` (NULL allowed) and `rotate v_theta Px Py Pz Rx Ry Rz` (radians, about P and \
+                the unit axis) with equal-style variables evaluated when a command uses the region \
+                (create_atoms, group, set, delete_atoms, count() and the other region functions, \
+                rmask): reference/lammps/regions_move, the same atoms to the bit; a moving region \
+                has no bounding box, so create_atoms random in one draws in the whole box, as \
+                LAMMPS does there; `region ID delete`. Not yet: `cone`, `ellipsoid`, \
+                variable shapes, moving regions in a union/intersect or as walls; walls and `fix \
+                pour` take static blocks and cylinders"
             ),
             cmd!(
                 "create_box",

@@ -486,19 +486,42 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
                 (Shape::Intersect(subs), (inside, [false; 6]), "intersect")
             }
         }
-        s if ["prism", "cone", "ellipsoid"].contains(&s) => {
+        "prism" => region_prism(sim, a)?,
+        s if ["cone", "ellipsoid"].contains(&s) => {
             return Err(Diag::new(
-                "sable does not support this region style yet (block, cylinder, sphere, plane, union, intersect)",
+                "sable does not support this region style yet (block, cylinder, sphere, plane, prism, union, intersect)",
             )
             .word(s))
         }
         _ => {
             return Err(a.unknown_keyword(
                 1,
-                &["block", "cylinder", "sphere", "plane", "union", "intersect"],
+                &["block", "cylinder", "sphere", "plane", "prism", "union", "intersect"],
             ))
         }
     };
+    // where the keywords start, for each style
+    let first_keyword = match style {
+        "sphere" => 6,
+        "prism" => 11,
+        "union" | "intersect" => 3 + a.int(2, "the number of regions").unwrap_or(0).max(0) as usize,
+        _ => 8,
+    };
+    let motion = region_motion(sim, a, first_keyword)?;
+    if let Shape::Union(rs) | Shape::Intersect(rs) = &shape {
+        if motion.is_some() {
+            return Err(Diag::new(
+                "a union or intersect region cannot move (LAMMPS: Region union or intersect cannot be dynamic)",
+            )
+            .word(style));
+        }
+        if let Some(r) = rs.iter().find(|r| r.motion.is_some()) {
+            return Err(Diag::new(
+                "sable does not support a moving region inside a union or intersect yet",
+            )
+            .word(r.id.clone()));
+        }
+    }
     sim.regions.insert(
         id.to_string(),
         Region {
@@ -507,6 +530,7 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
             shape,
             inside,
             open,
+            motion,
         },
     );
     Ok(())
@@ -548,16 +572,176 @@ fn region_keywords(a: &Args, mut k: usize) -> Result<(bool, bool, [bool; 6])> {
                 open[f as usize - 1] = true;
                 k += 2;
             }
-            w @ ("move" | "rotate") => {
-                return Err(Diag::new(
-                    "sable does not support this region keyword yet (regions are static)",
-                )
-                .word(w))
-            }
-            _ => return Err(a.unknown_keyword(k, &["side", "units", "open"])),
+            // read by region_motion
+            "move" => k += 4,
+            "rotate" => k += 8,
+            _ => return Err(a.unknown_keyword(k, &["side", "units", "open", "move", "rotate"])),
         }
     }
     Ok((inside, lattice, open))
+}
+
+/// The `move v_x v_y v_z` and `rotate v_theta Px Py Pz Rx Ry Rz` keywords of a region (LAMMPS
+/// `Region::options`): displacement components `NULL` or `v_name`, the angle `v_name`, the point
+/// scaled by the lattice spacings under `units lattice` (the displacements are not), the axis
+/// made unit length. None for a static region.
+fn region_motion(sim: &Sim, a: &Args, mut k: usize) -> Result<Option<Box<crate::domain::Motion>>> {
+    let var = |k: usize, null_ok: bool, what: &str| -> Result<Option<String>> {
+        let w = a.word(k, what)?;
+        if null_ok && w == "NULL" {
+            return Ok(None);
+        }
+        match w.strip_prefix("v_") {
+            Some(n) if !n.is_empty() => Ok(Some(n.to_string())),
+            _ => Err(Diag::new(format!(
+                "expected {what}: v_name of an equal-style variable{}",
+                if null_ok { " or NULL" } else { "" }
+            ))
+            .word(w)),
+        }
+    };
+    let mut m = crate::domain::Motion {
+        dvar: [None, None, None],
+        theta_var: None,
+        point: [0.0; 3],
+        runit: [0.0; 3],
+        d: [0.0; 3],
+        theta: 0.0,
+    };
+    let mut dynamic = false;
+    let mut lattice = true;
+    // the keywords, from the first one (region_keywords has checked the others)
+    while k < a.len() {
+        match a.w[k].text.as_str() {
+            "units" => {
+                lattice = a.get(k + 1) == Some("lattice");
+                k += 2;
+            }
+            "side" | "open" => k += 2,
+            "move" => {
+                for d in 0..3 {
+                    m.dvar[d] = var(k + 1 + d, true, "a displacement variable")?;
+                }
+                dynamic = true;
+                k += 4;
+            }
+            "rotate" => {
+                m.theta_var = var(k + 1, false, "an angle variable (radians)")?;
+                for d in 0..3 {
+                    m.point[d] = a.f64(k + 2 + d, "the rotation point")?;
+                    m.runit[d] = a.f64(k + 5 + d, "the rotation axis")?;
+                }
+                let len = m.runit.iter().map(|v| v * v).sum::<f64>().sqrt();
+                if len == 0.0 {
+                    return Err(Diag::new(
+                        "the rotation axis has zero length (LAMMPS: Region cannot have 0 length rotation vector)",
+                    )
+                    .word(format!("{} {} {}", a.w[k + 5].text, a.w[k + 6].text, a.w[k + 7].text)));
+                }
+                for v in &mut m.runit {
+                    *v /= len;
+                }
+                dynamic = true;
+                k += 8;
+            }
+            _ => break,
+        }
+    }
+    if !dynamic {
+        return Ok(None);
+    }
+    if lattice {
+        for d in 0..3 {
+            m.point[d] *= sim.lattice.spacing[d];
+        }
+    }
+    Ok(Some(Box::new(m)))
+}
+
+/// `region ID prism xlo xhi ylo yhi zlo zhi xy xz yz [keywords]` (LAMMPS `region_prism.cpp`):
+/// bounds as a block's (INF, EDGE; INF is 1e200 here), tilts plain numbers scaled by the x
+/// spacing (xy, xz) and the y spacing (yz); a tilt is refused along a dimension infinite at both
+/// ends; the inverse of the edge matrix as LAMMPS computes it.
+fn region_prism(sim: &Sim, a: &Args) -> Result<RegionParts> {
+    const PRISM_BIG: f64 = 1.0e200;
+    let names = ["xlo", "xhi", "ylo", "yhi", "zlo", "zhi"];
+    let (inside, lattice_units, open) = region_keywords(a, 11)?;
+    no_open(&open)?;
+    let s = if lattice_units {
+        sim.lattice.spacing
+    } else {
+        [1.0; 3]
+    };
+    let mut lo = [0.0; 3];
+    let mut hi = [0.0; 3];
+    for d in 0..3 {
+        for (k, out) in [(2 + 2 * d, &mut lo[d]), (3 + 2 * d, &mut hi[d])] {
+            let (v, scaled) = coord(sim, a, k, d, k % 2 == 1, names[k - 2])?;
+            *out = if !scaled {
+                // INF is LAMMPS's prism BIG (EDGE is the box face, unscaled)
+                if v.abs() == 1.0e20 {
+                    v.signum() * PRISM_BIG
+                } else {
+                    v
+                }
+            } else {
+                s[d] * v
+            };
+        }
+    }
+    let xy = s[0] * a.f64(8, "the xy tilt")?;
+    let xz = s[0] * a.f64(9, "the xz tilt")?;
+    let yz = s[1] * a.f64(10, "the yz tilt")?;
+    for d in 0..3 {
+        if lo[d] >= hi[d] {
+            return Err(Diag::new(format!(
+                "expected {} < {} (LAMMPS: Illegal region prism {}: {} >= {}: {})",
+                names[2 * d],
+                names[2 * d + 1],
+                names[2 * d],
+                lo[d],
+                names[2 * d + 1],
+                hi[d]
+            ))
+            .word(format!("{} {}", a.w[2 + 2 * d].text, a.w[3 + 2 * d].text)));
+        }
+    }
+    let infinite = |d: usize| lo[d] == -PRISM_BIG && hi[d] == PRISM_BIG;
+    for (tilt, word, dims, name) in [
+        (xy, 8, [0, 1], "xy"),
+        (xz, 9, [0, 2], "xz"),
+        (yz, 10, [1, 2], "yz"),
+    ] {
+        for d in dims {
+            if tilt != 0.0 && infinite(d) {
+                return Err(Diag::new(format!(
+                    "a non-zero {name} tilt needs a finite {} size (LAMMPS: Illegal region prism non-zero {name} tilt with infinite {} size)",
+                    ["x", "y", "z"][d],
+                    ["x", "y", "z"][d]
+                ))
+                .word(a.w[word].text.clone()));
+            }
+        }
+    }
+    let (h00, h01, h02, h11, h12, h22) = (hi[0] - lo[0], xy, xz, hi[1] - lo[1], yz, hi[2] - lo[2]);
+    let hinv = [
+        1.0 / h00,
+        -h01 / (h00 * h11),
+        (h01 * h12 - h02 * h11) / (h00 * h11 * h22),
+        1.0 / h11,
+        -h12 / (h11 * h22),
+        1.0 / h22,
+    ];
+    Ok((
+        Shape::Prism {
+            lo,
+            hi,
+            tilt: [xy, xz, yz],
+            hinv,
+        },
+        (inside, [false; 6]),
+        "prism",
+    ))
 }
 
 /// `region ID cylinder dim c1 c2 radius lo hi [keywords]` (LAMMPS `region_cylinder.cpp`): c1 and
@@ -802,6 +986,7 @@ fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) 
     }
     let region = if with_region {
         let r = a.word(2, "a region ID")?;
+        sim.prematch_region(r)?;
         Some(
             sim.regions
                 .get(r)
@@ -924,6 +1109,7 @@ fn create_atoms_random(sim: &mut Sim, a: &Args, type_: i32) -> Result<()> {
     let region = if rname == "NULL" {
         None
     } else {
+        sim.prematch_region(rname)?;
         Some(
             sim.regions
                 .get(rname)
@@ -1102,7 +1288,10 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "region" => {
             a.count(3, 3, "ID region REGION-ID")?;
-            let r = sim.region(a.word(2, "a region ID")?)?;
+            let rid = a.word(2, "a region ID")?;
+            sim.region(rid)?;
+            sim.prematch_region(rid)?;
+            let r = sim.region(rid)?;
             sim.atoms.x.iter().map(|p| r.contains(p)).collect()
         }
         "type" => {
@@ -1166,6 +1355,8 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
             sim.atoms.mask.iter().map(|m| m & b != 0).collect()
         }
         "region" => {
+            sim.region(id)?;
+            sim.prematch_region(id)?;
             let r = sim.region(id)?;
             sim.atoms.x.iter().map(|p| r.contains(p)).collect()
         }
@@ -1356,7 +1547,10 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             (sim.atoms.mask.iter().map(|m| m & b != 0).collect(), 2)
         }
         "region" => {
-            let r = sim.region(a.word(1, "a region ID")?)?;
+            let rid = a.word(1, "a region ID")?;
+            sim.region(rid)?;
+            sim.prematch_region(rid)?;
+            let r = sim.region(rid)?;
             (sim.atoms.x.iter().map(|p| r.contains(p)).collect(), 2)
         }
         "overlap" => {

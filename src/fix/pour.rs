@@ -86,6 +86,12 @@ pub fn check_words(sim: Option<&Sim>, a: &Args, last_region: Option<&str>) -> Re
                 let rid = a.word(i + 1, "a region ID")?;
                 if let Some(sim) = sim {
                     let r = sim.region(rid)?;
+                    if r.motion.is_some() {
+                        return Err(Diag::new(
+                            "fix pour needs a static region (LAMMPS: Fix pour region cannot be dynamic)",
+                        )
+                        .word(r.id.clone()));
+                    }
                     if !r.inside {
                         return Err(Diag::new(
                             "fix pour needs a region with side in (inserting outside a region is not possible)",

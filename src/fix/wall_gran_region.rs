@@ -217,6 +217,12 @@ impl WallGranRegion {
 }
 
 fn lookup(regions: &indexmap::IndexMap<String, Region>, rid: &str) -> Result<Region> {
+    if regions.get(rid).is_some_and(|r| r.motion.is_some()) {
+        return Err(Diag::new(
+            "sable does not support a moving region (move/rotate) as a granular wall yet",
+        )
+        .word(rid));
+    }
     regions.get(rid).cloned().ok_or_else(|| {
         let known: Vec<&str> = regions.keys().map(|s| s.as_str()).collect();
         let mut d = Diag::new(format!(

@@ -531,6 +531,17 @@ fn atom_values(sim: &mut Sim, name: &str, depth: usize) -> Result<Vec<f64>, Stri
         }
         None => return Err(format!("no variable named {name}")),
     };
+    // rmask/grmask: the moving regions take their place now, once for all atoms (LAMMPS
+    // prematches them when the formula is read)
+    let ids: Vec<String> = sim
+        .regions
+        .iter()
+        .filter(|(_, r)| r.motion.is_some())
+        .map(|(id, _)| id.clone())
+        .collect();
+    for id in ids {
+        sim.prematch_region(&id).map_err(|d| d.message)?;
+    }
     let n = sim.atoms.len();
     let mut c = Ctx::new(sim, depth + 1);
     let mut out = Vec::with_capacity(n);
@@ -887,6 +898,12 @@ impl ExprContext for Ctx<'_> {
         args: &[&str],
         region: &str,
     ) -> Option<std::result::Result<f64, String>> {
+        // LAMMPS's region functions prematch the region (a moving one takes its place now)
+        if self.sim.regions.contains_key(region) {
+            if let Err(d) = self.sim.prematch_region(region) {
+                return Some(Err(d.message));
+            }
+        }
         Some(crate::group::function(self.sim, func, args, Some(region)))
     }
 }
