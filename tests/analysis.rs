@@ -92,12 +92,15 @@ fn ave_chunk_layers_are_lammps_layers() {
 
 // fix ave/time in mode scalar (msd with and without drift, msd of a group, com, reduce max, an
 // equal-style variable; 5 samples per output) and mode vector (two msd vectors, Nrepeat 1 so
-// step 0 is written too), and fix print with formulas reading computes, one atom's value of an
+// step 0 is written too; with a vector-style variable over two compute vectors), the elements of
+// vector-style variables (a list, a formula) and a sum() of one, and fix print with formulas
+// reading computes, one atom's value of an
 // atom-style variable (v_ek[7]), and random() and normal() (LAMMPS's RanMars stream).
 #[test]
 fn ave_time_and_print_are_lammps_files() {
     compare_file("avt.txt");
     compare_file("avv.txt");
+    compare_file("avvl.txt");
     compare_file("print.txt");
 }
 

@@ -467,8 +467,11 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 mass, radius, type, id, per-atom computes and fixes, gmask/rmask/grmask, other \
                 atom-style variables), read as `v_name` by dump custom, compute reduce, fix \
                 ave/chunk and ave/atom, and as `v_name[ID]` in formulas. `random()` and \
-                `normal()` with LAMMPS's RanMars stream (created by the first call's seed). Not \
-                yet: `atomfile`, `vector`, `python`"
+                `normal()` with LAMMPS's RanMars stream (created by the first call's seed). \
+                `vector`: a list `[1,2,3]` or a formula element by element over compute, fix and \
+                vector-variable vectors, read as `v_name[i]` (formulas, thermo, fix ave/time), \
+                `sum(v_name)` ..., `${name}` (`[v1,v2,...]`, %.15g each, as LAMMPS), whole in fix \
+                ave/time mode vector. Not yet: `atomfile`, `python`"
             ),
             cmd!(
                 "print",

@@ -22,6 +22,10 @@ pub enum Input {
     Fix(String, Option<usize>),
     /// an equal-style variable
     Var(String),
+    /// element i (1-based) of a vector-style variable
+    VarElement(String, usize),
+    /// a whole vector-style variable (mode vector)
+    VarVector(String),
 }
 
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -123,26 +127,32 @@ impl AveTime {
         for w in &words {
             let (prefix, body) = w.split_at(2);
             if prefix == "v_" {
-                if body.contains('[') {
-                    return Err(
-                        Diag::new("sable does not support vector-style variables yet").word(w),
-                    );
-                }
-                match sim.vars.map.get(body) {
-                    Some(
-                        crate::input::variables::Var::Equal { .. }
-                        | crate::input::variables::Var::Internal { .. },
-                    ) => {}
-                    Some(v) => {
+                use crate::input::variables::Var;
+                let (name, idx) = crate::compute::eval::split_ref(body).map_err(|d| d.word(w))?;
+                let input = match (sim.vars.map.get(name), idx, t.vector_mode) {
+                    (Some(Var::Equal { .. } | Var::Internal { .. }), None, false) => {
+                        Input::Var(name.to_string())
+                    }
+                    (Some(Var::Vector { .. }), Some(Some(i)), false) => {
+                        Input::VarElement(name.to_string(), i + 1)
+                    }
+                    (Some(Var::Vector { .. }), None, true) => Input::VarVector(name.to_string()),
+                    (Some(Var::Vector { .. }), _, false) => {
                         return Err(Diag::new(format!(
-                            "fix ave/time reads equal-style variables, and this one is {}-style",
+                            "v_{name} is vector-style: write v_{name}[i] for one element, or use mode vector"
+                        ))
+                        .word(w))
+                    }
+                    (Some(v), _, _) => {
+                        return Err(Diag::new(format!(
+                            "fix ave/time reads equal-style variables (and vector-style ones: v_name[i], or mode vector), and this one is {}-style",
                             v.style()
                         ))
                         .word(w))
                     }
-                    None => return Err(Diag::new("no variable with this name").word(w)),
-                }
-                t.inputs.push(Input::Var(body.to_string()));
+                    (None, _, _) => return Err(Diag::new("no variable with this name").word(w)),
+                };
+                t.inputs.push(input);
                 t.names.push(w.clone());
                 continue;
             }
@@ -197,7 +207,11 @@ impl AveTime {
                 }
             }
         }
-        if t.vector_mode && t.inputs.iter().any(|i| matches!(i, Input::Var(_))) {
+        if t.vector_mode
+            && t.inputs
+                .iter()
+                .any(|i| matches!(i, Input::Var(_) | Input::VarElement(..)))
+        {
             return Err(Diag::new(
                 "in mode vector the values are global vectors, not equal-style variables",
             ));
@@ -226,6 +240,20 @@ impl AveTime {
             Input::Compute(id, i) => crate::compute::eval::global(sim, id, row.or(*i)),
             Input::Fix(id, i) => super::global(sim, id, row.or(*i)),
             Input::Var(name) => crate::input::variables::compute_equal(sim, name),
+            Input::VarElement(name, i) => {
+                crate::input::variables::evaluate_text(sim, &format!("v_{name}[{i}]"))
+            }
+            Input::VarVector(name) => {
+                let v = crate::input::variables::compute_vector(sim, name)?;
+                let r = row.unwrap_or(0);
+                v.get(r).copied().ok_or_else(|| {
+                    Diag::new(format!(
+                        "v_{name} has {} elements where the other values of mode vector have more",
+                        v.len()
+                    ))
+                    .word(format!("v_{name}"))
+                })
+            }
         }
     }
 
@@ -234,6 +262,17 @@ impl AveTime {
         let Some(s) = self.every.due(sim.step, "ave/time")? else {
             return Ok(());
         };
+        // a vector-style variable's length is known when it is first evaluated
+        if self.vector_mode && self.nrows == 0 {
+            if let Some(Input::VarVector(name)) = self
+                .inputs
+                .iter()
+                .find(|i| matches!(i, Input::VarVector(_)))
+                .cloned()
+            {
+                self.nrows = crate::input::variables::compute_vector(sim, &name)?.len();
+            }
+        }
         let width = if self.vector_mode {
             self.nrows * self.inputs.len()
         } else {

@@ -47,6 +47,14 @@ pub enum Var {
     /// computes and fixes, gmask/rmask); read by dumps, compute reduce, fix ave/* as `v_name`,
     /// and in formulas as `v_name[ID]`
     Atom { text: String, expr: Expr },
+    /// `vector`: a list `[1,2,3]`, or a formula evaluated element by element over the global
+    /// vectors it reads (c_ID, f_ID, other vector variables), the scalars in it the same for
+    /// every element; read as `v_name[i]`, `sum(v_name)` ..., by thermo and fix ave/time
+    Vector {
+        text: String,
+        expr: Option<Expr>,
+        values: Option<Vec<f64>>,
+    },
     /// `internal` and `timer`: a number (`timer`: the wall-clock time when it was set)
     Internal { value: f64, timer: bool },
 }
@@ -69,6 +77,7 @@ impl Var {
             Var::Format { .. } => "format",
             Var::Equal { .. } => "equal",
             Var::Atom { .. } => "atom",
+            Var::Vector { .. } => "vector",
             Var::Internal { timer: false, .. } => "internal",
             Var::Internal { timer: true, .. } => "timer",
         }
@@ -85,7 +94,9 @@ impl Var {
             Var::World(s) | Var::Str(s) | Var::Getenv(s) => s.hash(h),
             Var::File { path, which, .. } => (path, which).hash(h),
             Var::Format { var, fmt } => (var, fmt).hash(h),
-            Var::Equal { text, .. } | Var::Atom { text, .. } => text.hash(h),
+            Var::Equal { text, .. } | Var::Atom { text, .. } | Var::Vector { text, .. } => {
+                text.hash(h)
+            }
             Var::Internal { value, .. } => value.to_bits().hash(h),
         }
     }
@@ -100,12 +111,12 @@ pub struct Variables {
 }
 
 /// Styles LAMMPS has that sable does not implement yet.
-pub const NOT_YET: &[&str] = &["atomfile", "vector", "python"];
+pub const NOT_YET: &[&str] = &["atomfile", "python"];
 
 /// Every style of the `variable` command, as sable lists them.
 pub const STYLES: &[&str] = &[
     "index", "loop", "world", "universe", "uloop", "string", "getenv", "file", "format", "equal",
-    "atom", "internal", "timer", "delete",
+    "atom", "vector", "internal", "timer", "delete",
 ];
 
 fn check_name(name: &str) -> Result<()> {
@@ -320,6 +331,34 @@ impl Variables {
                 let e = expr::parse(&text).map_err(|e| formula_error(&text, &e))?;
                 Var::Equal { text, expr: e }
             }
+            "vector" => {
+                if args.is_empty() {
+                    return Err(Diag::new("variable vector needs a formula or a list [1,2,3]"));
+                }
+                let text = args.join(" ");
+                let t = text.trim();
+                if let Some(inner) = t.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+                    // LAMMPS: the elements of a list are numbers
+                    let mut values = Vec::new();
+                    for w in inner.split(',') {
+                        values.push(w.trim().parse::<f64>().map_err(|_| {
+                            Diag::new("expected a number in the list [v1,v2,...]").word(w.trim())
+                        })?);
+                    }
+                    Var::Vector {
+                        text,
+                        expr: None,
+                        values: Some(values),
+                    }
+                } else {
+                    let e = expr::parse(&text).map_err(|e| formula_error(&text, &e))?;
+                    Var::Vector {
+                        text,
+                        expr: Some(e),
+                        values: None,
+                    }
+                }
+            }
             "atom" => {
                 if args.is_empty() {
                     return Err(Diag::new("variable atom needs a formula"));
@@ -497,6 +536,12 @@ fn retrieve(sim: &mut Sim, name: &str, depth: usize) -> Result<Option<String>, S
                 "variable {name} is atom-style: it has one value per atom, not a text or a number (read it as v_{name}[ID], or through a dump, compute reduce or fix ave/*)"
             ))
         }
+        // LAMMPS: the elements in brackets, each with %.15g
+        Var::Vector { .. } => {
+            let v = vector_values(sim, name, depth)?;
+            let parts: Result<Vec<String>, String> = v.iter().map(|x| c_format("%.15g", *x)).collect();
+            format!("[{}]", parts?.join(","))
+        }
     }))
 }
 
@@ -555,6 +600,51 @@ fn atom_values(sim: &mut Sim, name: &str, depth: usize) -> Result<Vec<f64>, Stri
     Ok(out)
 }
 
+/// The elements of vector-style variable `name` (LAMMPS `Variable::compute_vector`): a list
+/// as given, or the formula evaluated for each element of the global vectors it reads (one
+/// element when it reads none).
+fn vector_values(sim: &mut Sim, name: &str, depth: usize) -> Result<Vec<f64>, String> {
+    if depth > MAX_DEPTH {
+        return Err(format!(
+            "variable {name} refers to itself (a circular dependency)"
+        ));
+    }
+    let (text, e) = match sim.vars.map.get(name) {
+        Some(Var::Vector {
+            values: Some(v), ..
+        }) => return Ok(v.clone()),
+        Some(Var::Vector {
+            text,
+            expr: Some(e),
+            ..
+        }) => (text.clone(), e.clone()),
+        Some(v) => {
+            return Err(format!(
+                "variable {name} is {}-style, not vector-style",
+                v.style()
+            ))
+        }
+        None => return Err(format!("no variable named {name}")),
+    };
+    let mut c = Ctx::new(sim, depth + 1);
+    let fail = |e: expr::ExprError| format!("variable {name}: in formula '{text}': {}", e.message);
+    c.element = Some((0, None));
+    let first = e.eval(&mut c).map_err(fail)?;
+    let n = c.element.and_then(|(_, len)| len).unwrap_or(1);
+    let mut out = Vec::with_capacity(n);
+    out.push(first);
+    for k in 1..n {
+        c.element = Some((k, Some(n)));
+        out.push(e.eval(&mut c).map_err(fail)?);
+    }
+    Ok(out)
+}
+
+/// The elements of vector-style variable `name` now (thermo `v_name[i]`, fix ave/time).
+pub fn compute_vector(sim: &mut Sim, name: &str) -> Result<Vec<f64>> {
+    vector_values(sim, name, 0).map_err(|m| Diag::new(m).word(format!("v_{name}")))
+}
+
 /// The per-atom values of atom-style variable `name` now, as dumps, compute reduce and fix
 /// ave/* read `v_name`.
 pub fn compute_atom(sim: &mut Sim, name: &str) -> Result<Vec<f64>> {
@@ -573,6 +663,10 @@ struct Ctx<'a> {
     peratom: std::collections::HashMap<(bool, String), crate::compute::eval::PerAtom>,
     /// atom-style variables read by an atom-style evaluation
     atomvars: std::collections::HashMap<String, Vec<f64>>,
+    /// the element of a vector-style evaluation, and the vector length found so far
+    element: Option<(usize, Option<usize>)>,
+    /// vector-style variables read by a vector-style evaluation
+    vectors: std::collections::HashMap<String, Vec<f64>>,
 }
 
 impl<'a> Ctx<'a> {
@@ -583,7 +677,27 @@ impl<'a> Ctx<'a> {
             atom: None,
             peratom: Default::default(),
             atomvars: Default::default(),
+            element: None,
+            vectors: Default::default(),
         }
+    }
+
+    /// In a vector-style evaluation, element k of a global vector of length `n`: the first
+    /// vector read sets the length, and every other must have it.
+    fn element_of(&mut self, what: &str, n: usize) -> std::result::Result<Option<usize>, String> {
+        let Some((k, len)) = self.element else {
+            return Ok(None);
+        };
+        match len {
+            None => self.element = Some((k, Some(n))),
+            Some(m) if m != n => {
+                return Err(format!(
+                    "{what} has {n} elements where the formula's other vectors have {m} (LAMMPS: vector lengths must match)"
+                ))
+            }
+            _ => {}
+        }
+        Ok(Some(k))
     }
 
     /// Column `col` (1-based; None: the per-atom vector) of per-atom compute (`compute`) or fix
@@ -664,6 +778,20 @@ impl ExprContext for Ctx<'_> {
                 )),
             };
         }
+        if matches!(self.sim.vars.map.get(name), Some(Var::Vector { .. })) {
+            if self.element.is_none() {
+                return Err(format!(
+                    "variable {name} is vector-style: write v_{name}[i] for one element"
+                ));
+            }
+            if !self.vectors.contains_key(name) {
+                let v = vector_values(self.sim, name, self.depth + 1)?;
+                self.vectors.insert(name.to_string(), v);
+            }
+            let n = self.vectors[name].len();
+            let k = self.element_of(&format!("v_{name}"), n)?.unwrap();
+            return Ok(self.vectors[name][k]);
+        }
         match retrieve(self.sim, name, self.depth + 1)? {
             None => Err(format!("no variable named {name}")),
             Some(s) => s.trim().parse().map_err(|_| {
@@ -706,8 +834,18 @@ impl ExprContext for Ctx<'_> {
                 let v = self.atom_variable(name)?;
                 Ok(i.map_or(0.0, |i| v[i]))
             }
+            Some(Var::Vector { .. }) => {
+                let v = vector_values(self.sim, name, self.depth + 1)?;
+                match (index as usize).checked_sub(1).and_then(|i| v.get(i)) {
+                    Some(x) => Ok(*x),
+                    None => Err(format!(
+                        "v_{name}[{index}]: the vector has {} elements (indices start at 1)",
+                        v.len()
+                    )),
+                }
+            }
             Some(v) => Err(format!(
-                "variable {name} is {}-style: v_{name}[i] reads an atom-style variable (sable has no vector-style variables yet)",
+                "variable {name} is {}-style: v_{name}[i] reads an atom-style or vector-style variable",
                 v.style()
             )),
             None => Err(format!("no variable named {name}")),
@@ -746,9 +884,7 @@ impl ExprContext for Ctx<'_> {
             expr::VectorSource::Compute { id, .. } | expr::VectorSource::Fix { id, .. } => Err(format!(
                 "{id}[N] would be a column of a global array, which sable's computes and fixes do not have"
             )),
-            expr::VectorSource::Variable { name } => Err(format!(
-                "v_{name}: sable has no vector-style variables yet"
-            )),
+            expr::VectorSource::Variable { name } => vector_values(self.sim, name, self.depth + 1),
         }
     }
     fn atom_vector(&mut self, name: &str) -> Option<std::result::Result<f64, String>> {
@@ -817,6 +953,15 @@ impl ExprContext for Ctx<'_> {
             return Err(format!("c_{id}[0]: indices start at 1"));
         }
         let shape = self.sim.computes.get(id).map(|c| c.shape());
+        // in a vector-style formula c_ID of a compute with a global vector is its element
+        if let (None, Some(sh)) = (index, shape) {
+            if sh.vector > 0 && !sh.scalar {
+                if let Some(k) = self.element_of(&format!("c_{id}"), sh.vector)? {
+                    return crate::compute::eval::global(self.sim, id, Some(k))
+                        .map_err(|d| d.message);
+                }
+            }
+        }
         // in an atom-style formula c_ID / c_ID[k] of a per-atom compute is the current atom's
         if let (Some(i), Some(sh)) = (self.atom, shape) {
             if sh.peratom.is_some()
@@ -875,6 +1020,14 @@ impl ExprContext for Ctx<'_> {
         }
     }
     fn fix(&mut self, id: &str, index: Option<u64>) -> std::result::Result<f64, String> {
+        if index.is_none() && self.element.is_some() {
+            if let Ok((false, n)) = crate::fix::global_shape(self.sim, id) {
+                if n > 0 {
+                    let k = self.element_of(&format!("f_{id}"), n)?.unwrap();
+                    return crate::fix::global(self.sim, id, Some(k)).map_err(|d| d.message);
+                }
+            }
+        }
         if let Some(i) = self.atom {
             if crate::fix::peratom_columns(self.sim, id).is_ok() {
                 return self.peratom_at(false, id, i, index);

@@ -27,6 +27,9 @@ pub enum Col {
     Compute(String, Option<usize>),
     /// `v_name`
     Variable(String),
+    /// `v_name[i]` (1-based): an element of a vector-style variable, or atom i's value of an
+    /// atom-style one
+    VariableElement(String, usize),
     /// `f_ID` or `f_ID[i]` (1-based): a fix's global scalar or vector element
     Fix(String, Option<usize>),
 }
@@ -130,12 +133,10 @@ pub fn parse_col(w: &str) -> Result<Col> {
         return Ok(Col::Compute(id.to_string(), idx));
     }
     if let Some(rest) = w.strip_prefix("v_") {
-        if rest.contains('[') {
-            return Err(
-                Diag::new("sable does not support vector-style variables in thermo yet").word(w),
-            );
-        }
-        return Ok(Col::Variable(rest.to_string()));
+        return Ok(match split_index(rest, w)? {
+            (name, None) => Col::Variable(name.to_string()),
+            (name, Some(i)) => Col::VariableElement(name.to_string(), i),
+        });
     }
     if let Some(rest) = w.strip_prefix("f_") {
         let (id, idx) = split_index(rest, w)?;
@@ -503,6 +504,10 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
             Val::Float(if extensive { nrm(v) } else { v })
         }
         Col::Variable(name) => Val::Float(crate::input::variables::evaluate_equal(sim, name)?),
+        Col::VariableElement(name, i) => Val::Float(crate::input::variables::evaluate_text(
+            sim,
+            &format!("v_{name}[{i}]"),
+        )?),
         Col::Fix(id, idx) => {
             let v = crate::fix::global(sim, id, idx.map(|i| i - 1))?;
             Val::Float(if crate::fix::extensive(sim, id, idx.map(|i| i - 1)) {
