@@ -571,7 +571,7 @@ pub fn init_output_fixes(sim: &mut crate::sim::Sim) {
 pub fn end_of_step(sim: &mut crate::sim::Sim) -> crate::error::Result<()> {
     for k in 0..sim.fixes.len() {
         let f = &mut sim.fixes[k];
-        let (id, bit) = (f.id.clone(), f.groupbit);
+        let bit = f.groupbit;
         // the fix's state is taken out while it reads the rest of the deck, then put back
         match &mut f.kind {
             FixKind::AveTime(b) => {
@@ -592,6 +592,7 @@ pub fn end_of_step(sim: &mut crate::sim::Sim) -> crate::error::Result<()> {
             }
             FixKind::AveAtom(b) => {
                 let mut st = std::mem::take(&mut **b);
+                let id = sim.fixes[k].id.clone();
                 let r = st.end_of_step(sim, &id, bit);
                 if let FixKind::AveAtom(b) = &mut sim.fixes[k].kind {
                     **b = st;
