@@ -11,7 +11,7 @@
 //! File (LAMMPS 2025's text): three header lines, then for each output `step nchunk total` and a
 //! row per chunk `  index coord count values...` (`%d %g %g`, values in `format`, " %g").
 
-use super::every::{parse_ave, Across, Ave, Every};
+use super::every::{Across, Every, Output};
 use crate::commands::args::Args;
 use crate::compute::eval::PerAtomRef;
 use crate::error::{Diag, Result};
@@ -44,11 +44,10 @@ pub struct AveChunk {
     pub values: Vec<Value>,
     pub names: Vec<String>,
     pub norm: Norm,
-    pub ave: Ave,
+    /// `ave`, `file`, `format`, `title1..3`
+    pub out: Output,
     pub adof: f64,
     pub cdof: f64,
-    pub file: Option<String>,
-    pub format: String,
     /// the window: chunk layout, per-chunk counts and value sums (chunk-major)
     pub window: Option<Window>,
     pub across: Across,
@@ -99,7 +98,6 @@ impl AveChunk {
         let mut t = AveChunk {
             every,
             chunk: chunk.to_string(),
-            format: " %g".into(),
             adof: sim.dimension as f64,
             ..Default::default()
         };
@@ -146,8 +144,11 @@ impl AveChunk {
                 "expected values after the chunk compute: vx vy vz fx fy fz density/number density/mass mass temp c_ID f_ID",
             ));
         }
-        let mut titles: [Option<String>; 3] = [None, None, None];
         while k < a.len() {
+            if let Some(n) = t.out.keyword(a, k)? {
+                k += n;
+                continue;
+            }
             match a.word(k, "a keyword")? {
                 "norm" => {
                     t.norm = match a.choice(k + 1, "norm", &["all", "sample", "none"])? {
@@ -157,32 +158,12 @@ impl AveChunk {
                     };
                     k += 2;
                 }
-                "ave" => {
-                    let (ave, n) = parse_ave(a, k + 1)?;
-                    t.ave = ave;
-                    k += 1 + n;
-                }
                 "adof" => {
                     t.adof = a.non_negative(k + 1, "the degrees of freedom per atom")?;
                     k += 2;
                 }
                 "cdof" => {
                     t.cdof = a.non_negative(k + 1, "the degrees of freedom per chunk")?;
-                    k += 2;
-                }
-                "file" => {
-                    t.file = Some(a.word(k + 1, "a file name")?.to_string());
-                    k += 2;
-                }
-                "format" => {
-                    let f = a.word(k + 1, "a C format for one value, such as ' %.6g'")?;
-                    c_format(f, 1.0).map_err(|e| Diag::new(e.message).word(f))?;
-                    t.format = f.to_string();
-                    k += 2;
-                }
-                w @ ("title1" | "title2" | "title3") => {
-                    let i = (w.as_bytes()[5] - b'1') as usize;
-                    titles[i] = Some(a.word(k + 1, "a title line")?.to_string());
                     k += 2;
                 }
                 w @ ("bias" | "append" | "overwrite") => {
@@ -200,7 +181,7 @@ impl AveChunk {
                 }
             }
         }
-        if let Some(f) = &t.file {
+        if let Some(f) = &t.out.file {
             let coords = matches!(
                 sim.computes.get(chunk).map(|c| &c.kind),
                 Some(crate::compute::ComputeKind::ChunkAtom(c)) if matches!(c.style, crate::compute::chunk_atom::Style::Bin1d { .. })
@@ -216,7 +197,7 @@ impl AveChunk {
             ];
             let mut head = String::new();
             for (i, l) in lines.into_iter().enumerate() {
-                head += titles[i].as_deref().unwrap_or(&l);
+                head += &t.out.title(i, l);
                 head.push('\n');
             }
             super::create_output_file(sim, f, &head, "fix ave/chunk")?;
@@ -349,8 +330,8 @@ impl AveChunk {
                 };
             }
         }
-        let (out, sums) = self.across.add(self.ave, one);
-        if let Some(f) = &self.file {
+        let (out, sums) = self.across.add(self.out.ave, one);
+        if let Some(f) = &self.out.file {
             // LAMMPS's Total-count: the counts summed over the outputs averaged, not divided
             let total: f64 = (0..nchunk).map(|m| sums[m * (nv + 1)]).sum();
             let mut text = format!("{} {} {}\n", sim.step, nchunk, total);
@@ -361,8 +342,8 @@ impl AveChunk {
                 }
                 text += &c_format(" %g", out[m * (nv + 1)]).unwrap_or_default();
                 for j in 0..nv {
-                    text += &c_format(&self.format, out[m * (nv + 1) + 1 + j])
-                        .map_err(|e| Diag::new(e.message).word(self.format.clone()))?;
+                    text += &c_format(&self.out.format, out[m * (nv + 1) + 1 + j])
+                        .map_err(|e| Diag::new(e.message).word(self.out.format.clone()))?;
                 }
                 text.push('\n');
             }

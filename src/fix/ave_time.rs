@@ -8,7 +8,7 @@
 //! the step followed by `format` (default " %g") for each value, or in mode vector a line
 //! `step nrows` and one line per row, its 1-based index then the values.
 
-use super::every::{parse_ave, Across, Ave, Every};
+use super::every::{Across, Every, Output};
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
 use crate::input::expr::c_format;
@@ -31,13 +31,12 @@ pub enum Input {
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct AveTime {
     pub every: Every,
-    pub ave: Ave,
+    /// `ave`, `file`, `format`, `title1..3`
+    pub out: Output,
     pub vector_mode: bool,
     pub inputs: Vec<Input>,
     /// the value words after wildcard expansion, for the file header
     pub names: Vec<String>,
-    pub file: Option<String>,
-    pub format: String,
     /// sums of the current window (mode vector: row-major, nrows x inputs)
     pub sum: Vec<f64>,
     pub nrows: usize,
@@ -79,39 +78,21 @@ impl AveTime {
             ));
         }
         let mut t = AveTime {
-            format: " %g".into(),
             ..Default::default()
         };
-        let mut titles: [Option<String>; 3] = [None, None, None];
         while k < a.len() {
+            if let Some(n) = t.out.keyword(a, k)? {
+                k += n;
+                continue;
+            }
             match a.word(k, "a keyword")? {
                 "mode" => {
                     t.vector_mode = a.choice(k + 1, "mode", &["scalar", "vector"])? == "vector";
                     k += 2;
                 }
-                "ave" => {
-                    let (ave, n) = parse_ave(a, k + 1)?;
-                    t.ave = ave;
-                    k += 1 + n;
-                }
                 "start" => {
                     every.start = a.int_min(k + 1, 0, "the start step")?;
                     every.nvalid = every.nextvalid(sim.step);
-                    k += 2;
-                }
-                "file" => {
-                    t.file = Some(a.word(k + 1, "a file name")?.to_string());
-                    k += 2;
-                }
-                "format" => {
-                    let f = a.word(k + 1, "a C format for one value, such as ' %.6g'")?;
-                    c_format(f, 1.0).map_err(|e| Diag::new(e.message).word(f))?;
-                    t.format = f.to_string();
-                    k += 2;
-                }
-                w @ ("title1" | "title2" | "title3") => {
-                    let i = (w.as_bytes()[5] - b'1') as usize;
-                    titles[i] = Some(a.word(k + 1, "a title line")?.to_string());
                     k += 2;
                 }
                 w @ ("off" | "overwrite" | "append") => {
@@ -216,9 +197,9 @@ impl AveTime {
                 "in mode vector the values are global vectors, not equal-style variables",
             ));
         }
-        if let Some(f) = &t.file {
+        if let Some(f) = &t.out.file {
             let mut head = String::new();
-            let title = |i: usize, dflt: String| titles[i].clone().unwrap_or(dflt);
+            let title = |i: usize, dflt: String| t.out.title(i, dflt);
             head += &title(0, format!("# Time-averaged data for fix {id}"));
             head.push('\n');
             if t.vector_mode {
@@ -299,8 +280,8 @@ impl AveTime {
             .iter()
             .map(|v| v / self.every.nrepeat as f64)
             .collect();
-        let (out, _) = self.across.add(self.ave, one);
-        if let Some(f) = &self.file {
+        let (out, _) = self.across.add(self.out.ave, one);
+        if let Some(f) = &self.out.file {
             let mut text = String::new();
             if self.vector_mode {
                 text += &format!("{} {}\n", sim.step, self.nrows);
@@ -325,7 +306,8 @@ impl AveTime {
     }
 
     fn fmt(&self, v: f64) -> Result<String> {
-        c_format(&self.format, v).map_err(|e| Diag::new(e.message).word(self.format.clone()))
+        c_format(&self.out.format, v)
+            .map_err(|e| Diag::new(e.message).word(self.out.format.clone()))
     }
 
     /// `f_ID` (None) or `f_ID[i]`: the last average, 0 before the first (as LAMMPS).

@@ -43,6 +43,11 @@ impl Every {
             ))
             .word(a.w[2].text.clone()));
         }
+        Ok(Every::new(nevery, nrepeat, nfreq, step))
+    }
+
+    /// A schedule defined at `step` (its first sample at `nextvalid`).
+    pub fn new(nevery: i64, nrepeat: i64, nfreq: i64, step: i64) -> Every {
         let mut e = Every {
             nevery,
             nrepeat,
@@ -53,7 +58,7 @@ impl Every {
             irepeat: 0,
         };
         e.nvalid = e.nextvalid(step);
-        Ok(e)
+        e
     }
 
     /// LAMMPS `FixAveTime::nextvalid`.
@@ -130,6 +135,61 @@ pub fn parse_ave(a: &Args, k: usize) -> Result<(Ave, usize)> {
     })
 }
 
+/// The output keywords `fix ave/time` and `fix ave/chunk` share: `ave one|running|window M`,
+/// `file F`, `format F` (one value's C format, " %g" by default, used as written), `title1..3`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Output {
+    pub ave: Ave,
+    pub file: Option<String>,
+    pub format: String,
+    pub titles: [Option<String>; 3],
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            ave: Ave::One,
+            file: None,
+            format: " %g".into(),
+            titles: [None, None, None],
+        }
+    }
+}
+
+impl Output {
+    /// Read the keyword at `a[k]` if it is one of these; gives the number of words it took.
+    pub fn keyword(&mut self, a: &Args, k: usize) -> Result<Option<usize>> {
+        Ok(Some(match a.word(k, "a keyword")? {
+            "ave" => {
+                let (ave, n) = parse_ave(a, k + 1)?;
+                self.ave = ave;
+                1 + n
+            }
+            "file" => {
+                self.file = Some(a.word(k + 1, "a file name")?.to_string());
+                2
+            }
+            "format" => {
+                let f = a.word(k + 1, "a C format for one value, such as ' %.6g'")?;
+                crate::input::expr::c_format(f, 1.0).map_err(|e| Diag::new(e.message).word(f))?;
+                self.format = f.to_string();
+                2
+            }
+            w @ ("title1" | "title2" | "title3") => {
+                let i = (w.as_bytes()[5] - b'1') as usize;
+                self.titles[i] = Some(a.word(k + 1, "a title line")?.to_string());
+                2
+            }
+            _ => return Ok(None),
+        }))
+    }
+
+    /// Header line `i` (0..3): the title given, or LAMMPS's default.
+    pub fn title(&self, i: usize, default: String) -> String {
+        self.titles[i].clone().unwrap_or(default)
+    }
+}
+
 /// The averages over Nfreq outputs that `ave running` and `ave window M` write.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Across {
@@ -185,17 +245,7 @@ mod tests {
     use super::*;
 
     fn every(nevery: i64, nrepeat: i64, nfreq: i64, step: i64) -> Every {
-        let mut e = Every {
-            nevery,
-            nrepeat,
-            nfreq,
-            start: 0,
-            nvalid: 0,
-            nvalid_last: -1,
-            irepeat: 0,
-        };
-        e.nvalid = e.nextvalid(step);
-        e
+        Every::new(nevery, nrepeat, nfreq, step)
     }
 
     fn samples(mut e: Every, upto: i64) -> Vec<(i64, bool)> {

@@ -205,6 +205,15 @@ impl Variables {
                 .word(style));
             }
         }
+        // the words of an equal-, atom- or vector-style formula, parsed
+        let formula = || -> Result<(String, Expr)> {
+            if args.is_empty() {
+                return Err(Diag::new(format!("variable {style} needs a formula")));
+            }
+            let text = args.join(" ");
+            let e = expr::parse(&text).map_err(|e| formula_error(&text, &e))?;
+            Ok((text, e))
+        };
         let one = |what: &str| -> Result<&String> {
             match args {
                 [a] => Ok(a),
@@ -324,12 +333,8 @@ impl Variables {
                 }
             }
             "equal" => {
-                if args.is_empty() {
-                    return Err(Diag::new("variable equal needs a formula"));
-                }
-                let text = args.join(" ");
-                let e = expr::parse(&text).map_err(|e| formula_error(&text, &e))?;
-                Var::Equal { text, expr: e }
+                let (text, expr) = formula()?;
+                Var::Equal { text, expr }
             }
             "vector" => {
                 if args.is_empty() {
@@ -351,7 +356,7 @@ impl Variables {
                         values: Some(values),
                     }
                 } else {
-                    let e = expr::parse(&text).map_err(|e| formula_error(&text, &e))?;
+                    let (text, e) = formula()?;
                     Var::Vector {
                         text,
                         expr: Some(e),
@@ -360,12 +365,8 @@ impl Variables {
                 }
             }
             "atom" => {
-                if args.is_empty() {
-                    return Err(Diag::new("variable atom needs a formula"));
-                }
-                let text = args.join(" ");
-                let e = expr::parse(&text).map_err(|e| formula_error(&text, &e))?;
-                Var::Atom { text, expr: e }
+                let (text, expr) = formula()?;
+                Var::Atom { text, expr }
             }
             "internal" => {
                 let w = one("a number")?;
