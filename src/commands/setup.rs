@@ -1580,10 +1580,22 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             // atom of the box, j has not gone already; when the pair is close only across a
             // periodic side (j a ghost image in LAMMPS), i stays if it is also in group 2, j in
             // group 1 and i's ID is the larger. The distance is taken from the lower ID to the
-            // higher, as LAMMPS takes it. (O(N^2): decks delete overlaps once, at build time.)
+            // higher, as LAMMPS takes it. Whether i goes depends only on which j qualify, not
+            // on their order, so the candidates j come from a cell list (every pair within a
+            // cutoff padded by 1e-9, the exact test below decides).
             let at = &sim.atoms;
             let mut dead = vec![false; n];
             let cutsq = cut * cut;
+            let mut near: Vec<Vec<usize>> = vec![Vec::new(); n];
+            crate::compute::cells::for_each_pair_within(
+                &d,
+                &at.x,
+                cut * (1.0 + 1e-9),
+                |i, j, _| {
+                    near[i].push(j);
+                    near[j].push(i);
+                },
+            );
             let rsq = |i: usize, j: usize, image: bool| {
                 let (a, b) = if at.tag[i] < at.tag[j] {
                     (i, j)
@@ -1600,8 +1612,8 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
                 if at.mask[i] & b1 == 0 {
                     continue;
                 }
-                for j in 0..n {
-                    if j == i || at.mask[j] & b2 == 0 {
+                for &j in &near[i] {
+                    if at.mask[j] & b2 == 0 {
                         continue;
                     }
                     let owned = rsq(i, j, false) < cutsq;
