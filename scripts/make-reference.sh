@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build regions regions_move analysis
+    deck_build deck_edit regions regions_move analysis
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -375,6 +375,19 @@ diameters and densities by type. The deck needs a pair style for delete_atoms ov
 LAMMPS (its neighbor list) and `comm_modify vel yes` for that pair style. A dump after each
 stage (id type x y z ix iy iz, the last with diameter and mass, sorted, %.17g); the test
 compares them byte for byte.
+EOT
+        ;;
+    deck_edit)
+        cat <<'EOT'
+Issue 8, point 2 (the rest of displace_atoms and delete_atoms): 960 beads on an sc lattice in a
+box periodic in x and y, fixed in z; `displace_atoms ramp` (two, box and lattice units),
+`rotate` about a vertical axis and about a tilted one (unwrapped positions, remapped into the
+periodic box with image flags), `move` by an equal-style and an atom-style variable; then
+`delete_atoms random fraction 0.2 no` in a region, `fraction 0.35 yes` in a group (`compress
+no`), `count 57 no`, `variable` (an atom-style Boolean) and `fraction 0.5 no` in a sphere (the
+modern form of the 2013 `porosity`, which LAMMPS 2025 refuses; tests/control_flow.rs also runs
+the deck with the 2013 line on sable). A dump per stage (id type x y z ix iy iz, sorted, %.17g)
+and the atom counts in prints.txt; the test compares them byte for byte.
 EOT
         ;;
     regions)

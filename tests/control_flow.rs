@@ -211,3 +211,39 @@ fn region_styles_select_lammps_atoms() {
 fn prism_and_moving_regions_select_lammps_atoms() {
     assert_eq!(same_files_as_lammps("regions_move"), 4);
 }
+
+// Point 2: displace_atoms ramp, rotate (vertical and tilted axes, image flags) and move by
+// equal- and atom-style variables; delete_atoms random fraction (per-atom draws and exact),
+// count (select_subset), variable: LAMMPS's atoms, IDs and image flags to the bit.
+#[test]
+fn displace_and_random_delete_give_lammps_atoms() {
+    assert_eq!(same_files_as_lammps("deck_edit"), 11);
+}
+
+// The 2013 `delete_atoms porosity R F SEED`, which LAMMPS 2025 refuses, deletes the atoms its
+// 2025 form `random fraction F no all R SEED` deletes in LAMMPS 2025 (the deck's last stage),
+// and sable says which form it stands for.
+#[test]
+fn legacy_porosity_deletes_the_atoms_of_its_modern_form() {
+    let case = reference("deck_edit");
+    let deck = std::fs::read_to_string(case.join("in.deck_edit")).unwrap();
+    let modern = "delete_atoms    random fraction 0.5 no all ball 90210";
+    assert!(deck.contains(modern), "the deck's last stage changed");
+    let legacy = deck.replace(modern, "delete_atoms    porosity ball 0.5 90210");
+    let path = fresh_dir("deck_edit_porosity_deck").join("in.porosity");
+    std::fs::write(&path, legacy).unwrap();
+    let r = run_sable("deck_edit_porosity", &path, &[], &[]);
+    let dir = r.dir.clone();
+    assert!(r.ok, "{}\n{}", r.stdout, r.stderr);
+    assert!(
+        format!("{}{}", r.stdout, r.stderr).contains(
+            "legacy 'delete_atoms porosity ball 0.5 90210' means 'delete_atoms random fraction 0.5 no all ball 90210' in LAMMPS 2025"
+        ),
+        "{}\n{}",
+        r.stdout,
+        r.stderr
+    );
+    let theirs = std::fs::read_to_string(case.join("dump.10_ball")).unwrap();
+    let ours = std::fs::read_to_string(dir.join("dump.10_ball")).unwrap();
+    assert_same_text(&theirs, &ours, "dump.10_ball", "LAMMPS", "sable");
+}

@@ -261,6 +261,13 @@ const TEMPLATES: &[&str] = &[
     "region mv sphere 2 2 2 1 move v_x NULL NULL",
     "region rt block 0 2 0 2 0 2 rotate v_x 1 1 1 0 0 1",
     "thermo_style custom step c_r f_t v_w[2] c_cm[3]",
+    "displace_atoms all ramp x 0 1 z 0 4 units box",
+    "displace_atoms all rotate 3 3 3 0 0 1 45 units box",
+    "displace_atoms all move v_x v_v 0",
+    "delete_atoms random fraction 0.3 yes all NULL 99",
+    "delete_atoms random count 5 no all box 99",
+    "delete_atoms variable v",
+    "delete_atoms porosity box 0.2 77",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

@@ -292,6 +292,24 @@ fn stress_atom_without_temperature_gets_null() {
 }
 
 #[test]
+fn delete_atoms_porosity_becomes_random_fraction() {
+    let p = format!(
+        "{}lattice sc 2.0\ncreate_atoms 1 box\nregion ball sphere 0 0 20 6 units box\n",
+        prelude(HOOKE_HISTORY)
+    );
+    check_form(
+        &p,
+        "delete_atoms porosity ball 0.4 8081",
+        "delete_atoms random fraction 0.4 no all ball 8081",
+    );
+    check_form(
+        &p,
+        "delete_atoms porosity ball 0.4 8081 compress no",
+        "delete_atoms random fraction 0.4 no all ball 8081 compress no",
+    );
+}
+
+#[test]
 fn every_form_of_the_table_is_covered() {
     // the 2013 forms named in the first column of docs/commands.md's legacy table
     let doc = std::fs::read_to_string(root().join("docs/commands.md")).unwrap();
@@ -309,6 +327,7 @@ fn every_form_of_the_table_is_covered() {
         "| `fix ID g pour",
         "| `compute_modify",
         "| `compute ID g stress/atom",
+        "| `delete_atoms porosity",
     ];
     assert_eq!(table.len(), starts.len(), "{table:#?}");
     for (row, s) in table.iter().zip(starts) {

@@ -286,6 +286,7 @@ const LEGACY: &str = "\
 | `fix ID g pour N t seed diam LO HI ...` | `diam range LO HI` (`diam one D` when LO = HI); `dens LO HI` unchanged. Same random stream as LAMMPS 2025 for the modern form. |
 | `compute_modify thermo_temp dynamic yes` | `compute_modify thermo_temp dynamic/dof yes` |
 | `compute ID g stress/atom virial` (no temperature ID) | `compute ID g stress/atom NULL virial` |
+| `delete_atoms porosity REGION F SEED` (2025 removed it) | `delete_atoms random fraction F no all REGION SEED` (the same draws: one per atom of the region, in atom order) |
 
 The 2025 named wall models (`wall/gran hooke/history Kn Kt gn gt xmu damp ...`) are computed as
 LAMMPS 2025 computes them, which is not the 2013 law (the tangential spring is scaled by

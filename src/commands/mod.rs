@@ -259,20 +259,28 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "delete atoms",
                 "`group`, `region`, `overlap CUT G1 G2` (LAMMPS's rules: atom order, a full list, \
                 the ID rule across periodic sides; atoms outside a fixed face are lost first, as \
-                LAMMPS's set-up loses them), `compress yes/no` (yes: IDs 1..N in LAMMPS's order \
-                after deletion; the contact history is then cleared); atoms deleted in LAMMPS's \
-                order (the last atom takes a deleted atom's slot). Not yet: `porosity`, `random`, \
-                `variable`, `partial`"
+                LAMMPS's set-up loses them; candidates from a cell list: 30,000 beads in 0.5 s), \
+                `random fraction F yes|no` and `random count N yes|no` with a group, a region or \
+                NULL and a seed (LAMMPS's generator and its `select_subset` for exact counts), \
+                `variable V` (atom-style, nonzero deletes), the 2013 `porosity R F SEED` (legacy: \
+                `random fraction F no all R SEED`), `compress yes/no` (yes: IDs 1..N in LAMMPS's \
+                order after deletion; the contact history is then cleared); atoms deleted in \
+                LAMMPS's order (the last atom takes a deleted atom's slot): \
+                reference/lammps/deck_build and deck_edit, the same atoms to the bit. Not yet: \
+                `condense`, `bond`/`mol` (no molecules)"
             ),
             cmd!(
                 "displace_atoms",
                 setup::displace_atoms,
                 true,
-                Partial,
+                Done,
                 "move atoms",
-                "`move`, `random` (the generator reset from each position), `units`; atoms brought \
-                back into the periodic box at once however far they went. Not yet: `ramp`, \
-                `rotate`, variables"
+                "`move` (numbers, equal- or atom-style `v_` variables, a dimension at a time as \
+                LAMMPS), `ramp`, `random` (the generator reset from each position), `rotate` \
+                (degrees, right-hand rule, on unwrapped positions; spins are not turned, as LAMMPS \
+                does not turn them), `units`; atoms brought back into the periodic box at once \
+                however far they went: reference/lammps/deck_build and deck_edit, the same atoms \
+                to the bit"
             ),
             cmd!(
                 "group",

@@ -1526,6 +1526,82 @@ fn lammps_delete_order(dead: &[bool]) -> Vec<usize> {
     idx
 }
 
+/// The LAMMPS 2025 form of the 2013 `delete_atoms porosity REGION FRACTION SEED [keywords]`
+/// (2025 removed it): `delete_atoms random fraction FRACTION no all REGION SEED`, the same draws
+/// (one per atom of the region, in atom order, from `RanMars(seed)`). Shared by the handler's
+/// one-line note and `sable translate`.
+pub fn modern_porosity(a: &Args) -> Result<String> {
+    let rid = a.word(1, "a region ID")?;
+    let fraction = a.word(2, "the fraction of atoms to delete")?;
+    a.f64(2, "the fraction of atoms to delete")?;
+    let seed = a.word(3, "a random seed")?;
+    a.int_range(3, 1, 900_000_000, "a random seed (1 to 900000000)")?;
+    let rest = a.from(4).joined();
+    Ok(format!(
+        "delete_atoms random fraction {fraction} no all {rid} {seed}{}{rest}",
+        if rest.is_empty() { "" } else { " " }
+    ))
+}
+
+/// `delete_atoms random fraction F yes|no | count N yes|no  G  R|NULL  SEED` (doc
+/// `delete_atoms.rst`, LAMMPS `DeleteAtoms::delete_random`): the eligible atoms are those of
+/// group G inside region R. `fraction F no` draws once per eligible atom (deleted when u <= F);
+/// `fraction F yes` deletes exactly floor(F n) of them and `count N` exactly N (more than n:
+/// a warning, or with `yes` an error), chosen by LAMMPS's `select_subset`, so that the same seed
+/// deletes the same atoms.
+fn delete_random(sim: &mut Sim, a: &Args) -> Result<Vec<bool>> {
+    let style = a.choice(1, "fraction or count", &["fraction", "count"])?;
+    let (fraction, count, flag) = if style == "fraction" {
+        let f = a.f64(2, "a fraction from 0 to 1")?;
+        if !(0.0..=1.0).contains(&f) {
+            return Err(Diag::new("expected a fraction from 0 to 1").word(a.word(2, "a fraction")?));
+        }
+        (f, 0, a.yes_no(3, "exact")?)
+    } else {
+        let n = a.int_range(2, 0, i64::MAX, "a number of atoms (0 or more)")?;
+        (0.0, n as u64, a.yes_no(3, "error")?)
+    };
+    let bit = sim.groups.require(a.word(4, "a group ID")?)?;
+    let rid = a.word(5, "a region ID or NULL")?;
+    let seed = a.int_range(6, 1, 900_000_000, "a random seed (1 to 900000000)")?;
+    let region = if rid == "NULL" {
+        None
+    } else {
+        sim.region(rid)?;
+        sim.prematch_region(rid)?;
+        Some(sim.region(rid)?)
+    };
+    let mut rng = crate::random::mars::RanMars::new(seed as i32).map_err(Diag::new)?;
+    let at = &sim.atoms;
+    let eligible: Vec<bool> = (0..at.len())
+        .map(|i| at.mask[i] & bit != 0 && region.is_none_or(|r| r.contains(&at.x[i])))
+        .collect();
+    if style == "fraction" && !flag {
+        return Ok(eligible
+            .iter()
+            .map(|&e| e && rng.uniform() <= fraction)
+            .collect());
+    }
+    let n = eligible.iter().filter(|&&e| e).count();
+    let target = if style == "fraction" {
+        (fraction * n as f64) as usize
+    } else if count > n as u64 {
+        let msg = format!("delete_atoms count of {count} exceeds the number of eligible atoms {n}");
+        if flag {
+            return Err(Diag::new(msg).word(a.word(2, "")?));
+        }
+        sim.warn(&msg);
+        n
+    } else {
+        count as usize
+    };
+    let mut chosen = rng.select_subset(target, n).into_iter();
+    Ok(eligible
+        .iter()
+        .map(|&e| e && chosen.next().unwrap_or(false))
+        .collect())
+}
+
 /// `delete_atoms group G | region R | overlap CUT G1 G2 [compress yes|no]` (doc
 /// `delete_atoms.rst`, LAMMPS `DeleteAtoms`): the atoms go in LAMMPS's order (a deleted atom's
 /// slot takes the last atom); with `compress yes` (the default) the IDs become 1..N in that
@@ -1534,9 +1610,9 @@ fn lammps_delete_order(dead: &[bool]) -> Vec<usize> {
 pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
     let style = a.choice(
         0,
-        "group, region or overlap",
+        "group, region, overlap, random or variable",
         &[
-            "group", "region", "overlap", "porosity", "variable", "random", "partial",
+            "group", "region", "overlap", "random", "variable", "porosity",
         ],
     )?;
     let n0 = sim.atoms.len();
@@ -1634,12 +1710,41 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             }
             (dead, 4)
         }
-        s => {
-            return Err(Diag::new(format!(
-                "sable does not support delete_atoms {s} yet (group, region, overlap)"
-            ))
-            .word(s))
+        "random" => (delete_random(sim, a)?, 7),
+        "porosity" => {
+            let modern = modern_porosity(a)?;
+            sim.note_once(&format!(
+                "legacy 'delete_atoms {}' means '{modern}' in LAMMPS 2025",
+                a.joined()
+            ));
+            let rid = a.word(1, "a region ID")?;
+            sim.region(rid)?;
+            sim.prematch_region(rid)?;
+            let r = sim.region(rid)?;
+            let fraction = a.f64(2, "the fraction of atoms to delete")?;
+            let seed = a.int_range(3, 1, 900_000_000, "a random seed (1 to 900000000)")?;
+            let mut rng = crate::random::mars::RanMars::new(seed as i32).map_err(Diag::new)?;
+            // LAMMPS 2013 delete_porosity: a draw for each atom in the region, in atom order
+            let dead = sim
+                .atoms
+                .x
+                .iter()
+                .map(|p| r.contains(p) && rng.uniform() <= fraction)
+                .collect();
+            (dead, 4)
         }
+        "variable" => {
+            let w = a.word(1, "an atom-style variable name")?;
+            if !matches!(
+                sim.vars.map.get(w),
+                Some(crate::input::variables::Var::Atom { .. })
+            ) {
+                return Err(Diag::new("expected the name of an atom-style variable").word(w));
+            }
+            let v = crate::input::variables::compute_atom(sim, w)?;
+            (v.iter().map(|&f| f != 0.0).collect(), 2)
+        }
+        _ => unreachable!("delete_atoms styles are checked by choice above"),
     };
     let mut compress = true;
     while k < a.len() {
@@ -1672,23 +1777,36 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
-/// `displace_atoms G move dx dy dz | random dx dy dz seed [units box|lattice]` (doc
-/// `displace_atoms.rst`, LAMMPS `DisplaceAtoms`): `random` resets the generator from each atom's
-/// position and moves it by dx (2u - 1) per dimension; then every atom is brought back into the
-/// periodic box (LAMMPS `Domain::remap`, any number of box lengths).
+/// `displace_atoms G move dx dy dz | ramp ddim dlo dhi dim clo chi | random dx dy dz seed |
+/// rotate Px Py Pz Rx Ry Rz theta [units box|lattice]` (doc `displace_atoms.rst`, LAMMPS
+/// `DisplaceAtoms`):
+/// - `move`: each of dx dy dz a number or `v_name` (equal-style: one shift; atom-style: one per
+///   atom), applied a dimension at a time as LAMMPS does, so that the variable for y sees the
+///   atoms already moved in x;
+/// - `ramp`: the shift along `ddim` goes from dlo to dhi as the coordinate along `dim` goes from
+///   clo to chi, clamped outside;
+/// - `random`: the generator is reset from each atom's position, then dx (2u - 1) per dimension;
+/// - `rotate`: right-hand rule by theta degrees about the axis R through P, on the unwrapped
+///   position (image flags reset to 0). Spins are not rotated (LAMMPS rotates only quaternions
+///   and line angles, which spheres do not have);
+///
+/// then every atom is brought back into the periodic box (LAMMPS `Domain::remap`, any number of
+/// box lengths).
 pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
     let bit = sim.groups.require(a.word(0, "a group ID")?)?;
-    let style = a.choice(1, "move or random", &["move", "random", "ramp", "rotate"])?;
-    let nargs = match style {
-        "move" => 5,
-        "random" => 6,
-        s => {
-            return Err(Diag::new(format!(
-                "sable does not support displace_atoms {s} yet (move, random)"
-            ))
-            .word(s))
-        }
+    let style = a.choice(
+        1,
+        "move, ramp, random or rotate",
+        &["move", "ramp", "random", "rotate"],
+    )?;
+    let (nargs, last) = match style {
+        "move" => (5, "dz"),
+        "ramp" => (8, "the high coordinate"),
+        "random" => (6, "a random seed"),
+        _ => (9, "the rotation angle in degrees"),
     };
+    // a short command fails here, before any atom moves
+    a.word(nargs - 1, last)?;
     let mut lattice_units = true;
     let mut k = nargs;
     while k < a.len() {
@@ -1703,35 +1821,131 @@ pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
     } else {
         [1.0; 3]
     };
-    let mut del = [0.0; 3];
-    for (dim, v) in del.iter_mut().enumerate() {
-        let w = a.word(2 + dim, "a displacement")?;
-        if w.starts_with("v_") {
-            return Err(
-                Diag::new("sable does not support variables in displace_atoms yet").word(w),
-            );
-        }
-        *v = s[dim] * a.f64(2 + dim, "a displacement")?;
-    }
-    let at = &mut sim.atoms;
-    if style == "move" {
-        for i in 0..at.len() {
-            if at.mask[i] & bit != 0 {
-                at.x[i].x += del[0];
-                at.x[i].y += del[1];
-                at.x[i].z += del[2];
+    let dim_of = |i: usize| -> Result<usize> {
+        Ok(match a.choice(i, "a dimension", &["x", "y", "z"])? {
+            "x" => 0,
+            "y" => 1,
+            _ => 2,
+        })
+    };
+    match style {
+        "move" => {
+            for dim in 0..3 {
+                let w = a.word(2 + dim, "a displacement")?;
+                if let Some(name) = w.strip_prefix("v_") {
+                    use crate::input::variables::Var;
+                    let per_atom = match sim.vars.map.get(name) {
+                        Some(Var::Atom { .. }) => true,
+                        Some(Var::Equal { .. } | Var::Internal { .. }) => false,
+                        Some(v) => {
+                            return Err(Diag::new(format!(
+                                "expected an equal- or atom-style variable, not {}-style",
+                                v.style()
+                            ))
+                            .word(w))
+                        }
+                        None => return Err(Diag::new("no variable with this name").word(w)),
+                    };
+                    let shifts = if per_atom {
+                        crate::input::variables::compute_atom(sim, name)?
+                    } else {
+                        vec![crate::input::variables::compute_equal(sim, name)?; sim.atoms.len()]
+                    };
+                    let at = &mut sim.atoms;
+                    for (i, dx) in shifts.iter().enumerate().take(at.len()) {
+                        if at.mask[i] & bit != 0 {
+                            at.x[i][dim] += s[dim] * dx;
+                        }
+                    }
+                } else {
+                    let delta = s[dim] * a.f64(2 + dim, "a displacement")?;
+                    let at = &mut sim.atoms;
+                    for i in 0..at.len() {
+                        if at.mask[i] & bit != 0 {
+                            at.x[i][dim] += delta;
+                        }
+                    }
+                }
             }
         }
-    } else {
-        let seed = a.int_range(5, 1, i32::MAX as i64, "a positive random seed")?;
-        let mut r = crate::random::park::RanPark::new(seed as i32).map_err(Diag::new)?;
-        for i in 0..at.len() {
-            if at.mask[i] & bit != 0 {
-                let x = at.x[i];
-                r.reset_coord(seed as i32, [x.x, x.y, x.z]);
-                at.x[i].x += del[0] * 2.0 * (r.uniform() - 0.5);
-                at.x[i].y += del[1] * 2.0 * (r.uniform() - 0.5);
-                at.x[i].z += del[2] * 2.0 * (r.uniform() - 0.5);
+        "ramp" => {
+            let ddim = dim_of(2)?;
+            let (dlo, dhi) = (
+                s[ddim] * a.f64(3, "the low displacement")?,
+                s[ddim] * a.f64(4, "the high displacement")?,
+            );
+            let cdim = dim_of(5)?;
+            let (clo, chi) = (
+                s[cdim] * a.f64(6, "the low coordinate")?,
+                s[cdim] * a.f64(7, "the high coordinate")?,
+            );
+            let at = &mut sim.atoms;
+            for i in 0..at.len() {
+                if at.mask[i] & bit != 0 {
+                    // LAMMPS's MAX(f, 0) then MIN(f, 1), written as its macros are (a NaN
+                    // fraction, when clo = chi, becomes 0)
+                    let f = (at.x[i][cdim] - clo) / (chi - clo);
+                    let f = if f > 0.0 { f } else { 0.0 };
+                    let f = if f < 1.0 { f } else { 1.0 };
+                    at.x[i][ddim] += dlo + f * (dhi - dlo);
+                }
+            }
+        }
+        "random" => {
+            let mut del = [0.0; 3];
+            for (dim, v) in del.iter_mut().enumerate() {
+                *v = s[dim] * a.f64(2 + dim, "a displacement")?;
+            }
+            let seed = a.int_range(5, 1, i32::MAX as i64, "a positive random seed")?;
+            let mut r = crate::random::park::RanPark::new(seed as i32).map_err(Diag::new)?;
+            let at = &mut sim.atoms;
+            for i in 0..at.len() {
+                if at.mask[i] & bit != 0 {
+                    let x = at.x[i];
+                    r.reset_coord(seed as i32, [x.x, x.y, x.z]);
+                    at.x[i].x += del[0] * 2.0 * (r.uniform() - 0.5);
+                    at.x[i].y += del[1] * 2.0 * (r.uniform() - 0.5);
+                    at.x[i].z += del[2] * 2.0 * (r.uniform() - 0.5);
+                }
+            }
+        }
+        _ => {
+            let mut p = [0.0; 3];
+            let mut axis = [0.0; 3];
+            for d in 0..3 {
+                p[d] = s[d] * a.f64(2 + d, "a coordinate of the rotation point")?;
+                axis[d] = a.f64(5 + d, "a component of the rotation axis")?;
+            }
+            let theta = a.f64(8, "the rotation angle in degrees")?;
+            let len = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
+            if len == 0.0 || !len.is_finite() {
+                return Err(Diag::new("the rotation axis has zero length").word(a.word(5, "")?));
+            }
+            let r = [axis[0] / len, axis[1] / len, axis[2] / len];
+            let angle = std::f64::consts::PI / 180.0 * theta;
+            let (cosine, sine) = (angle.cos(), angle.sin());
+            let d = sim.domain()?.clone();
+            let at = &mut sim.atoms;
+            for i in 0..at.len() {
+                if at.mask[i] & bit == 0 {
+                    continue;
+                }
+                // X = P + C + A cos(theta) + B sin(theta): C the projection of X - P on R,
+                // A the rest, B = R x A (the comment block of LAMMPS's rotate)
+                let x = d.unmap(&at.x[i], &at.image[i]);
+                at.image[i] = [0; 3];
+                let dv = [x.x - p[0], x.y - p[1], x.z - p[2]];
+                let ddotr = dv[0] * r[0] + dv[1] * r[1] + dv[2] * r[2];
+                let c = [ddotr * r[0], ddotr * r[1], ddotr * r[2]];
+                let av = [dv[0] - c[0], dv[1] - c[1], dv[2] - c[2]];
+                let b = [
+                    r[1] * av[2] - r[2] * av[1],
+                    r[2] * av[0] - r[0] * av[2],
+                    r[0] * av[1] - r[1] * av[0],
+                ];
+                for k in 0..3 {
+                    at.x[i][k] = p[k] + c[k] + (av[k] * cosine + b[k] * sine);
+                }
             }
         }
     }

@@ -82,6 +82,48 @@ impl RanMars {
         uni
     }
 
+    /// Mark `target` of `n` items at random (LAMMPS `RanMars::select_subset`, one process):
+    /// passes over an "active" set flip each item with probability `thresh` = the flips still
+    /// wanted over the set's size, clamped to [0.01, 0.99]; a pass adds marks while there are
+    /// too few and removes them while there are too many. Each pass walks only the items of the
+    /// set it flips from, and the next pass's sets are made of the items of that walk, in walk
+    /// order, as LAMMPS's linked lists are; so the same seed marks the same items as LAMMPS.
+    /// `target` must be at most `n`.
+    pub fn select_subset(&mut self, target: usize, n: usize) -> Vec<bool> {
+        let target = target.min(n);
+        let mut mark = vec![false; n];
+        // the two active sets: [0] unmarked items a pass may add, [1] marked items it may remove
+        let mut active: [Vec<usize>; 2] = [(0..n).collect(), Vec::new()];
+        let mut nmark = 0usize;
+        while nmark != target {
+            let add = target > nmark;
+            let set = usize::from(!add);
+            let want = if add { target - nmark } else { nmark - target };
+            if active[set].is_empty() {
+                // cannot happen with target <= n (a pass that overshoots leaves the items it
+                // flipped to walk back); stop rather than loop for ever as LAMMPS would
+                break;
+            }
+            let thresh = (want as f64 / active[set].len() as f64).clamp(0.01, 0.99);
+            let mut next: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
+            let mut nflip = 0;
+            for &i in &active[set] {
+                if self.uniform() < thresh {
+                    mark[i] = add;
+                    nflip += 1;
+                }
+                next[usize::from(mark[i])].push(i);
+            }
+            active = next;
+            if add {
+                nmark += nflip;
+            } else {
+                nmark -= nflip;
+            }
+        }
+        mark
+    }
+
     /// A standard Gaussian deviate (polar Box-Muller, two per pair of accepted draws).
     pub fn gaussian(&mut self) -> f64 {
         if let Some(s) = self.second.take() {
@@ -95,6 +137,25 @@ impl RanMars {
                 let fac = (-2.0 * rsq.ln() / rsq).sqrt();
                 self.second = Some(v1 * fac);
                 return v2 * fac;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    // select_subset ends with exactly the target marked, for small and large sets, targets
+    // near 0, near n and in between (the passes that add and those that remove), and n = 0.
+    #[test]
+    fn select_subset_marks_exactly_the_target() {
+        let mut r = RanMars::new(4321).unwrap();
+        for n in [0usize, 1, 2, 7, 100, 1000, 5000] {
+            for target in [0, 1, n / 3, n / 2, n.saturating_sub(1), n] {
+                let m = r.select_subset(target, n);
+                assert_eq!(m.len(), n);
+                assert_eq!(m.iter().filter(|&&b| b).count(), target.min(n), "n {n}");
             }
         }
     }

@@ -116,6 +116,7 @@ enum Legacy {
     WallGran,
     WallGranRegion,
     Pour,
+    Porosity,
 }
 
 /// Is `w` a number, or a `$` reference that could be one?
@@ -126,6 +127,7 @@ fn number_or_dollar(w: &str) -> bool {
 fn legacy_kind(w: &[&str]) -> Option<Legacy> {
     match (w[0], w.get(3).copied()) {
         ("communicate", _) => Some(Legacy::Communicate),
+        ("delete_atoms", _) if w.get(1) == Some(&"porosity") => Some(Legacy::Porosity),
         ("compute_modify", _) => w
             .iter()
             .skip(2)
@@ -294,6 +296,8 @@ fn command(
     let new = match kind {
         Legacy::Communicate => setup::modern_communicate(&args(w[0], &words[1..], origin))
             .map_err(|e| e.in_command(origin, "communicate"))?,
+        Legacy::Porosity => setup::modern_porosity(&args(w[0], &words[1..], origin))
+            .map_err(|e| e.in_command(origin, "delete_atoms"))?,
         Legacy::ComputeModify => modify::modern_compute_modify(&args(w[0], &words[1..], origin))
             .map_err(|e| e.in_command(origin, "compute_modify"))?,
         Legacy::StressAtom => {
