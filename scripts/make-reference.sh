@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build deck_edit regions regions_move analysis
+    deck_build deck_edit regions regions_move regions_cone analysis
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -409,6 +409,17 @@ cylinder) driven by equal-style variables that change between commands, in creat
 (lattice, and random in the prism's bounding box and in a moving region), group, set,
 delete_atoms and count(). A dump per stage (id type x y z, sorted, %.17g) and the counts in
 prints.txt; tests/control_flow.rs compares them byte for byte.
+EOT
+        ;;
+    regions_cone)
+        cat <<'EOT'
+Issue 8, point 2: the region styles cone and ellipsoid: a hopper-like cone along z (box units),
+a cone along x in lattice units, a cone from EDGE to EDGE, a cone side out, an ellipsoid in
+box units and one in lattice units, in create_atoms region and random (the regions' bounding
+boxes, overlap), group region, set region, delete_atoms region and count(); and a cone written
+`EDGE 6` whose hi LAMMPS 2025 reads as the box edge (its code tests lo's word for EDGE; sable
+reads it the same way and warns). A dump per stage (id type x y z, sorted, %.17g) and the counts
+in prints.txt; tests/control_flow.rs compares them byte for byte.
 EOT
         ;;
     analysis)

@@ -293,6 +293,22 @@ pub enum Shape {
         tilt: [f64; 3],
         hinv: [f64; 6],
     },
+    /// `cone dim c1 c2 radlo radhi lo hi` (LAMMPS `region_cone.cpp`): the axis and centre as a
+    /// cylinder's; the radius goes linearly from `radlo` at `lo` to `radhi` at `hi`.
+    Cone {
+        axis: usize,
+        c1: f64,
+        c2: f64,
+        radlo: f64,
+        radhi: f64,
+        lo: f64,
+        hi: f64,
+    },
+    /// `ellipsoid x y z a b c` (LAMMPS `region_ellipsoid.cpp`): semi-axes a, b, c along x, y, z.
+    Ellipsoid {
+        c: [f64; 3],
+        abc: [f64; 3],
+    },
     /// `union N ID...`: a point any of the regions matches (LAMMPS `region_union.cpp`)
     Union(Vec<Region>),
     /// `intersect N ID...`: a point all of the regions match (`region_intersect.cpp`)
@@ -420,6 +436,32 @@ impl Region {
                 let (dx, dy, dz) = (p[0] - c[0], p[1] - c[1], p[2] - c[2]);
                 (dx * dx + dy * dy + dz * dz).sqrt() <= *radius
             }
+            Shape::Cone {
+                axis,
+                c1,
+                c2,
+                radlo,
+                radhi,
+                lo,
+                hi,
+            } => {
+                // RegCone::inside, operation for operation
+                let (a, b) = Shape::across(*axis);
+                let del1 = p[a] - c1;
+                let del2 = p[b] - c2;
+                let dist = (del1 * del1 + del2 * del2).sqrt();
+                let x = p[*axis];
+                let current = radlo + (x - lo) * (radhi - radlo) / (hi - lo);
+                dist <= current && x >= *lo && x <= *hi
+            }
+            Shape::Ellipsoid { c, abc: [a, b, cc] } => {
+                // RegEllipsoid::inside (3d): (bc dx)^2 + (ac dy)^2 + (ab dz)^2 <= (abc)^2
+                let delx = b * cc * (p[0] - c[0]);
+                let dely = a * cc * (p[1] - c[1]);
+                let delz = a * b * (p[2] - c[2]);
+                let r = delx * delx + dely * dely + delz * delz;
+                r <= a * a * b * b * cc * cc
+            }
             Shape::Plane { p: q, n } => {
                 (p[0] - q[0]) * n[0] + (p[1] - q[1]) * n[1] + (p[2] - q[2]) * n[2] >= 0.0
             }
@@ -478,6 +520,30 @@ impl Region {
                 [c[0] + radius, c[1] + radius, c[2] + radius],
             )),
             Shape::Plane { .. } => None,
+            Shape::Cone {
+                axis,
+                c1,
+                c2,
+                radlo,
+                radhi,
+                lo,
+                hi,
+            } => {
+                let maxr = if radlo > radhi { *radlo } else { *radhi };
+                let (a, b) = Shape::across(*axis);
+                let (mut blo, mut bhi) = ([0.0; 3], [0.0; 3]);
+                blo[*axis] = *lo;
+                bhi[*axis] = *hi;
+                blo[a] = c1 - maxr;
+                bhi[a] = c1 + maxr;
+                blo[b] = c2 - maxr;
+                bhi[b] = c2 + maxr;
+                Some((blo, bhi))
+            }
+            Shape::Ellipsoid { c, abc } => Some((
+                [c[0] - abc[0], c[1] - abc[1], c[2] - abc[2]],
+                [c[0] + abc[0], c[1] + abc[1], c[2] + abc[2]],
+            )),
             // LAMMPS RegUnion: a box only when every region has one, around all of them
             Shape::Union(rs) => {
                 let boxes: Option<Vec<_>> = rs.iter().map(|r| r.bbox()).collect();

@@ -212,6 +212,14 @@ fn prism_and_moving_regions_select_lammps_atoms() {
     assert_eq!(same_files_as_lammps("regions_move"), 4);
 }
 
+// Point 2: region cone (three axes' worth of scaling, EDGE, side out, LAMMPS's reading of hi
+// after lo EDGE) and ellipsoid (box and lattice units) in create_atoms region and random,
+// group, set, delete_atoms and count(): LAMMPS's atoms and counts, to the bit.
+#[test]
+fn cone_and_ellipsoid_regions_select_lammps_atoms() {
+    assert_eq!(same_files_as_lammps("regions_cone"), 5);
+}
+
 // Point 2: displace_atoms ramp, rotate (vertical and tilted axes, image flags) and move by
 // equal- and atom-style variables; delete_atoms random fraction (per-atom draws and exact),
 // count (select_subset), variable: LAMMPS's atoms, IDs and image flags to the bit.

@@ -268,6 +268,9 @@ const TEMPLATES: &[&str] = &[
     "delete_atoms random count 5 no all box 99",
     "delete_atoms variable v",
     "delete_atoms porosity box 0.2 77",
+    "region k cone z 3 3 0.5 2 EDGE 4 units box",
+    "region k2 cone y 3 3 1 0 0 INF side out",
+    "region el ellipsoid 3 3 3 2 1 0.5 units box",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

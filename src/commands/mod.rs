@@ -187,9 +187,13 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 (create_atoms, group, set, delete_atoms, count() and the other region functions, \
                 rmask): reference/lammps/regions_move, the same atoms to the bit; a moving region \
                 has no bounding box, so create_atoms random in one draws in the whole box, as \
-                LAMMPS does there; `region ID delete`. Not yet: `cone`, `ellipsoid`, \
-                variable shapes, moving regions in a union/intersect or as walls; walls and `fix \
-                pour` take static blocks and cylinders"
+                LAMMPS does there; `cone dim c1 c2 radlo radhi lo hi` (scaled as a cylinder; \
+                after lo `INF`/`EDGE`, hi is the box edge whatever number is written, and an `INF` \
+                hi along y is the box edge, as LAMMPS 2025 reads them: sable warns) and \
+                `ellipsoid x y z a b c`: reference/lammps/regions_cone, the same atoms to the bit; \
+                `region ID delete`. Not yet: variable shapes (`v_` in sphere, cylinder, cone, \
+                ellipsoid), open faces of cones, moving regions in a union/intersect or as walls; \
+                walls and `fix pour` take static blocks and cylinders"
             ),
             cmd!(
                 "create_box",

@@ -437,7 +437,11 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
             // LAMMPS RegSphere: the centre scaled by the lattice spacings, the radius by x's
             let (inside, lattice_units, open) = region_keywords(a, 6)?;
             no_open(&open)?;
-            let s = if lattice_units { sim.lattice.spacing } else { [1.0; 3] };
+            let s = if lattice_units {
+                sim.lattice.spacing
+            } else {
+                [1.0; 3]
+            };
             let c = [
                 s[0] * a.f64(2, "the centre x")?,
                 s[1] * a.f64(3, "the centre y")?,
@@ -451,7 +455,11 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
             // then made unit length
             let (inside, lattice_units, open) = region_keywords(a, 8)?;
             no_open(&open)?;
-            let s = if lattice_units { sim.lattice.spacing } else { [1.0; 3] };
+            let s = if lattice_units {
+                sim.lattice.spacing
+            } else {
+                [1.0; 3]
+            };
             let mut p = [0.0; 3];
             let mut n = [0.0; 3];
             for k in 0..3 {
@@ -487,22 +495,68 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
             }
         }
         "prism" => region_prism(sim, a)?,
-        s if ["cone", "ellipsoid"].contains(&s) => {
-            return Err(Diag::new(
-                "sable does not support this region style yet (block, cylinder, sphere, plane, prism, union, intersect)",
+        "cone" => region_cone(sim, a)?,
+        "ellipsoid" => {
+            // LAMMPS RegEllipsoid: centre and semi-axes scaled by the x, y, z spacings
+            let (inside, lattice_units, open) = region_keywords(a, 8)?;
+            no_open(&open)?;
+            let s = if lattice_units {
+                sim.lattice.spacing
+            } else {
+                [1.0; 3]
+            };
+            let mut c = [0.0; 3];
+            let mut abc = [0.0; 3];
+            let names = ["x", "y", "z"];
+            for k in 0..3 {
+                for (i, what) in [(2 + k, "centre"), (5 + k, "semi-axis")] {
+                    let w = a.word(i, "a number")?;
+                    if w.starts_with("v_") {
+                        return Err(Diag::new(
+                            "sable does not support variable ellipsoid dimensions yet: expected a number",
+                        )
+                        .word(w));
+                    }
+                    let v = s[k] * a.f64(i, &format!("the {what}'s {}", names[k]))?;
+                    if what == "centre" {
+                        c[k] = v;
+                    } else if v < 0.0 {
+                        return Err(Diag::new(
+                            "expected a semi-axis >= 0 (LAMMPS: Illegal region ellipsoid command)",
+                        )
+                        .word(w));
+                    } else {
+                        abc[k] = v;
+                    }
+                }
+            }
+            (
+                Shape::Ellipsoid { c, abc },
+                (inside, [false; 6]),
+                "ellipsoid",
             )
-            .word(s))
         }
         _ => {
             return Err(a.unknown_keyword(
                 1,
-                &["block", "cylinder", "sphere", "plane", "prism", "union", "intersect"],
+                &[
+                    "block",
+                    "cylinder",
+                    "cone",
+                    "sphere",
+                    "ellipsoid",
+                    "plane",
+                    "prism",
+                    "union",
+                    "intersect",
+                ],
             ))
         }
     };
     // where the keywords start, for each style
     let first_keyword = match style {
         "sphere" => 6,
+        "cone" => 9,
         "prism" => 11,
         "union" | "intersect" => 3 + a.int(2, "the number of regions").unwrap_or(0).max(0) as usize,
         _ => 8,
@@ -741,6 +795,118 @@ fn region_prism(sim: &Sim, a: &Args) -> Result<RegionParts> {
         },
         (inside, [false; 6]),
         "prism",
+    ))
+}
+
+/// `region ID cone dim c1 c2 radlo radhi lo hi [keywords]` (LAMMPS `region_cone.cpp`): scaled as
+/// a cylinder (the radii by the x spacing, y for an x axis). The ends as LAMMPS 2025 reads them:
+/// lo a number, `INF` or `EDGE`; hi a number, or `INF`/`EDGE` — but once lo is `INF` or `EDGE`,
+/// LAMMPS takes hi from the box edge (or `INF`) whatever number is written (its code tests lo's
+/// word for EDGE), and along y it takes an `INF` hi as the box edge: sable reads them the same
+/// way and warns where the number written is not the one used.
+fn region_cone(sim: &mut Sim, a: &Args) -> Result<RegionParts> {
+    let dw = a.word(2, "the cone axis x, y or z")?;
+    let axis = match dw {
+        "x" => 0,
+        "y" => 1,
+        "z" => 2,
+        _ => {
+            return Err(Diag::new(
+                "expected the cone axis x, y or z (LAMMPS: Illegal region cone axis)",
+            )
+            .word(dw))
+        }
+    };
+    let (d1, d2) = Shape::across(axis);
+    let names = ["x", "y", "z"];
+    let num = |i: usize, what: String| -> Result<f64> {
+        let w = a.word(i, &what)?;
+        if w.starts_with("v_") {
+            return Err(Diag::new("expected a number (cones have no variable dimensions)").word(w));
+        }
+        a.f64(i, &what)
+    };
+    let (inside, lattice_units, open) = region_keywords(a, 9)?;
+    no_open(&open)?;
+    let s = if lattice_units {
+        sim.lattice.spacing
+    } else {
+        [1.0; 3]
+    };
+    let rs = if axis == 0 { s[1] } else { s[0] };
+    let c1 = s[d1] * num(3, format!("the centre's {} coordinate c1", names[d1]))?;
+    let c2 = s[d2] * num(4, format!("the centre's {} coordinate c2", names[d2]))?;
+    let radlo = rs * num(5, "the radius at lo".to_string())?;
+    let radhi = rs * num(6, "the radius at hi".to_string())?;
+    const BIG: f64 = 1.0e20;
+    let (wlo, whi) = (
+        a.word(7, "lo (a number, INF or EDGE)")?,
+        a.word(8, "hi (a number, INF or EDGE)")?,
+    );
+    let edge = |hi: bool, w: &str| -> Result<f64> {
+        let d = sim.domain.as_ref().ok_or_else(|| {
+            Diag::new("INF and EDGE need a simulation box: define the box first or give a number")
+                .word(w)
+        })?;
+        Ok(if hi { d.boxhi[axis] } else { d.boxlo[axis] })
+    };
+    let lo = match wlo {
+        "INF" => {
+            edge(false, wlo)?;
+            -BIG
+        }
+        "EDGE" => edge(false, wlo)?,
+        _ => s[axis] * num(7, "lo (a number, INF or EDGE)".to_string())?,
+    };
+    let hi = if whi == "INF" || wlo == "EDGE" {
+        let box_hi = edge(true, whi)?;
+        let v = if whi == "INF" && axis != 1 {
+            BIG
+        } else {
+            box_hi
+        };
+        if whi != "INF" && whi != "EDGE" {
+            sim.warn(&format!(
+                "region cone: hi {whi} is read as the box edge {v}, as LAMMPS 2025 reads it after lo EDGE"
+            ));
+        } else if whi == "INF" && axis == 1 {
+            sim.warn(&format!(
+                "region cone: hi INF along y is read as the box edge {v}, as LAMMPS 2025 reads it"
+            ));
+        }
+        v
+    } else if whi == "EDGE" {
+        return Err(Diag::new(
+            "LAMMPS 2025's region cone takes hi EDGE only after lo INF or EDGE (it reports \"Expected floating point parameter\"): write the box edge as a number",
+        )
+        .word(whi));
+    } else {
+        s[axis] * num(8, "hi (a number, INF or EDGE)".to_string())?
+    };
+    if radlo < 0.0 || radhi < 0.0 || (radlo == 0.0 && radhi == 0.0) {
+        return Err(Diag::new(
+            "expected radii >= 0, not both 0 (LAMMPS: Illegal radius in region cone command)",
+        )
+        .word(format!("{} {}", a.w[5].text, a.w[6].text)));
+    }
+    if hi == lo {
+        return Err(Diag::new(
+            "expected lo != hi (LAMMPS: Illegal cone length in region cone command)",
+        )
+        .word(format!("{wlo} {whi}")));
+    }
+    Ok((
+        Shape::Cone {
+            axis,
+            c1,
+            c2,
+            radlo,
+            radhi,
+            lo,
+            hi,
+        },
+        (inside, open),
+        "cone",
     ))
 }
 
