@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build deck_edit regions regions_move regions_cone analysis
+    deck_build deck_edit regions regions_move regions_cone atomfile analysis
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -420,6 +420,16 @@ boxes, overlap), group region, set region, delete_atoms region and count(); and 
 `EDGE 6` whose hi LAMMPS 2025 reads as the box edge (its code tests lo's word for EDGE; sable
 reads it the same way and warns). A dump per stage (id type x y z, sorted, %.17g) and the counts
 in prints.txt; tests/control_flow.rs compares them byte for byte.
+EOT
+        ;;
+    atomfile)
+        cat <<'EOT'
+Issue 8, point 1 (variable atomfile): 72 atoms on an sc lattice; the deck writes its own file of
+per-atom values (three sets, comments, a blank line between sets), reads it with `variable a
+atomfile`, and reads it through `v_a[ID]`, an atom-style formula on it, dumps and `compute reduce
+sum`; `next a` reads the next set; after `delete_atoms group ... compress yes` the values follow
+the renumbered atoms; a `label`/`next`/`jump` loop ends when the sets are exhausted. Dumps (id x
+and the values, sorted, %.17g) and prints.txt; tests/control_flow.rs compares them byte for byte.
 EOT
         ;;
     analysis)

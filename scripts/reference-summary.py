@@ -716,6 +716,7 @@ HANDLERS = {
     "regions_move": control_flow,
     "deck_edit": control_flow,
     "regions_cone": control_flow,
+    "atomfile": control_flow,
     "analysis": analysis,
     "deck_build": lambda c, d: print("\n".join(l.rstrip() for l in open(os.path.join(d, "log.lammps")) if l.startswith(("Created ", "Deleted ")))),
 }

@@ -212,6 +212,13 @@ fn prism_and_moving_regions_select_lammps_atoms() {
     assert_eq!(same_files_as_lammps("regions_move"), 4);
 }
 
+// Point 1: variable atomfile (sets with comments, v_a[ID], formulas, dumps, compute reduce,
+// next, values that follow renumbered atoms, a loop until the sets run out): LAMMPS's values.
+#[test]
+fn atomfile_variables_give_lammps_values() {
+    assert_eq!(same_files_as_lammps("atomfile"), 4);
+}
+
 // Point 2: region cone (three axes' worth of scaling, EDGE, side out, LAMMPS's reading of hi
 // after lo EDGE) and ellipsoid (box and lattice units) in create_atoms region and random,
 // group, set, delete_atoms and count(): LAMMPS's atoms and counts, to the bit.

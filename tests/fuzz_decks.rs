@@ -271,6 +271,11 @@ const TEMPLATES: &[&str] = &[
     "region k cone z 3 3 0.5 2 EDGE 4 units box",
     "region k2 cone y 3 3 1 0 0 INF side out",
     "region el ellipsoid 3 3 3 2 1 0.5 units box",
+    "print \"2\" file af.fz screen no",
+    "print \"1 0.5\" append af.fz screen no",
+    "variable af atomfile af.fz",
+    "next af",
+    "variable tw atom v_af*2",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

@@ -16,7 +16,22 @@ pub fn variable(sim: &mut Sim, a: &Args) -> Result<()> {
         // string variables substitute their own argument (LAMMPS Variable::set)
         values[0] = substitute_all(sim, &values[0])?;
     }
-    sim.vars.define(name, style, &values)
+    let existed = sim.vars.map.contains_key(name);
+    sim.vars.define(name, style, &values)?;
+    if style == "atomfile" && !existed {
+        if sim.domain.is_none() {
+            sim.vars.map.shift_remove(name);
+            return Err(Diag::new(
+                "an atomfile-style variable needs the atoms: define the box and the atoms first",
+            )
+            .word(style));
+        }
+        if let Err(e) = variables::atomfile_apply(sim, name) {
+            sim.vars.map.shift_remove(name);
+            return Err(e);
+        }
+    }
+    Ok(())
 }
 
 /// Command-side substitution of `$` references in an argument whose quotes were removed.
@@ -236,6 +251,12 @@ pub fn next(sim: &mut Sim, a: &Args) -> Result<()> {
     let names: Vec<&str> = a.w.iter().map(|w| w.text.as_str()).collect();
     let mut notes = Vec::new();
     let done = sim.vars.next(&names, &mut notes)?;
+    // atomfile variables that moved on read their next set onto the atoms now
+    for n in &names {
+        if matches!(sim.vars.map.get(*n), Some(variables::Var::AtomFile { .. })) {
+            variables::atomfile_apply(sim, n)?;
+        }
+    }
     for n in notes {
         sim.out.line(&n);
     }

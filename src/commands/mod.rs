@@ -483,7 +483,10 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 `vector`: a list `[1,2,3]` or a formula element by element over compute, fix and \
                 vector-variable vectors, read as `v_name[i]` (formulas, thermo, fix ave/time), \
                 `sum(v_name)` ..., `${name}` (`[v1,v2,...]`, %.15g each, as LAMMPS), whole in fix \
-                ave/time mode vector. Not yet: `atomfile`, `python`"
+                ave/time mode vector. `atomfile`: per-atom values read set by set (a count \
+                line, then `ID value` lines), kept with the atoms (they follow renumbering), \
+                read like an atom-style variable; `next` reads the next set \
+                (reference/lammps/atomfile, identical). Not yet: `python`"
             ),
             cmd!(
                 "print",

@@ -1901,10 +1901,12 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "variable" => {
             let w = a.word(1, "an atom-style variable name")?;
-            if !matches!(
-                sim.vars.map.get(w),
-                Some(crate::input::variables::Var::Atom { .. })
-            ) {
+            if !sim
+                .vars
+                .map
+                .get(w)
+                .is_some_and(crate::input::variables::Var::is_per_atom)
+            {
                 return Err(Diag::new("expected the name of an atom-style variable").word(w));
             }
             let v = crate::input::variables::compute_atom(sim, w)?;
@@ -2001,7 +2003,7 @@ pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
                 if let Some(name) = w.strip_prefix("v_") {
                     use crate::input::variables::Var;
                     let per_atom = match sim.vars.map.get(name) {
-                        Some(Var::Atom { .. }) => true,
+                        Some(Var::Atom { .. } | Var::AtomFile { .. }) => true,
                         Some(Var::Equal { .. } | Var::Internal { .. }) => false,
                         Some(v) => {
                             return Err(Diag::new(format!(

@@ -100,7 +100,7 @@ pub fn parse_peratom_ref(sim: &Sim, w: &str) -> Result<Vec<PerAtomRef>> {
             .word(w));
         }
         if let Some(v) = sim.vars.map.get(name) {
-            if !matches!(v, crate::input::variables::Var::Atom { .. }) {
+            if !v.is_per_atom() {
                 return Err(Diag::new(format!(
                     "variable {name} is {}-style: per-atom values need an atom-style variable",
                     v.style()

@@ -39,6 +39,18 @@ pub enum Var {
         values: Vec<String>,
         which: usize,
     },
+    /// `atomfile PATH`: per-atom values read from the file (doc `variable.rst`, LAMMPS
+    /// `VarReader::read_peratom`), set by set: a line with the count N, then N lines `ID value`
+    /// (comments allowed, no blank line inside a set); atoms not listed get 0. The values of
+    /// the current set live with the atoms (`Atoms::extra`, owner `variable:NAME`), as LAMMPS's
+    /// fix STORE keeps them: they follow atoms through sorting and renumbering, and atoms made
+    /// later have 0. `next` reads the next set. A set that cannot be read is kept as its
+    /// error, given when the deck reaches it.
+    AtomFile {
+        path: String,
+        sets: Vec<AtomFileSet>,
+        which: usize,
+    },
     /// `format NAME FMT`: the equal-style variable NAME printed with the C format FMT
     Format { var: String, fmt: String },
     /// `equal`: a formula evaluated when used
@@ -60,6 +72,11 @@ pub enum Var {
 }
 
 impl Var {
+    /// Atom-style and atomfile-style variables have one value per atom.
+    pub fn is_per_atom(&self) -> bool {
+        matches!(self, Var::Atom { .. } | Var::AtomFile { .. })
+    }
+
     pub fn style(&self) -> &'static str {
         match self {
             Var::Index {
@@ -74,6 +91,7 @@ impl Var {
             Var::Str(_) => "string",
             Var::Getenv(_) => "getenv",
             Var::File { .. } => "file",
+            Var::AtomFile { .. } => "atomfile",
             Var::Format { .. } => "format",
             Var::Equal { .. } => "equal",
             Var::Atom { .. } => "atom",
@@ -92,7 +110,9 @@ impl Var {
             Var::Index { values, which, .. } => (values, which).hash(h),
             Var::Loop { which, last, .. } => (which, last).hash(h),
             Var::World(s) | Var::Str(s) | Var::Getenv(s) => s.hash(h),
-            Var::File { path, which, .. } => (path, which).hash(h),
+            Var::File { path, which, .. } | Var::AtomFile { path, which, .. } => {
+                (path, which).hash(h)
+            }
             Var::Format { var, fmt } => (var, fmt).hash(h),
             Var::Equal { text, .. } | Var::Atom { text, .. } | Var::Vector { text, .. } => {
                 text.hash(h)
@@ -111,12 +131,12 @@ pub struct Variables {
 }
 
 /// Styles LAMMPS has that sable does not implement yet.
-pub const NOT_YET: &[&str] = &["atomfile", "python"];
+pub const NOT_YET: &[&str] = &["python"];
 
 /// Every style of the `variable` command, as sable lists them.
 pub const STYLES: &[&str] = &[
-    "index", "loop", "world", "universe", "uloop", "string", "getenv", "file", "format", "equal",
-    "atom", "vector", "internal", "timer", "delete",
+    "index", "loop", "world", "universe", "uloop", "string", "getenv", "file", "atomfile",
+    "format", "equal", "atom", "vector", "internal", "timer", "delete",
 ];
 
 fn check_name(name: &str) -> Result<()> {
@@ -150,6 +170,113 @@ fn file_values(path: &str) -> Result<Vec<String>> {
         .filter(|l| !l.is_empty())
         .map(str::to_string)
         .collect())
+}
+
+/// One set of an atomfile: (atom ID, value, line in the file) for each line, or why the set
+/// cannot be read.
+pub type AtomFileSet = std::result::Result<Vec<(i64, f64, usize)>, String>;
+
+/// The sets of an atomfile-style variable's file (LAMMPS `VarReader::read_peratom`): each a
+/// count line (the first line that is not blank once its comment is cut), then that many lines
+/// `ID value`. Reading stops at the first set that cannot be read, which is kept as its error.
+fn atomfile_sets(path: &str) -> Result<Vec<AtomFileSet>> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        Diag::new(format!(
+            "cannot open the file of an atomfile-style variable: {e}"
+        ))
+        .word(path)
+    })?;
+    let lines: Vec<&str> = text.lines().collect();
+    let cut = |l: &str| l.split('#').next().unwrap_or("").trim().to_string();
+    let mut sets = Vec::new();
+    let mut k = 0;
+    loop {
+        while k < lines.len() && cut(lines[k]).is_empty() {
+            k += 1;
+        }
+        if k >= lines.len() {
+            break;
+        }
+        let head = cut(lines[k]);
+        let count = match head.split_whitespace().next().map(str::parse::<u64>) {
+            Some(Ok(n)) => n as usize,
+            _ => {
+                sets.push(Err(format!(
+                    "{path}:{}: expected the number of lines of the next set of values, found '{head}'",
+                    k + 1
+                )));
+                break;
+            }
+        };
+        k += 1;
+        let mut set = Vec::with_capacity(count.min(1 << 20));
+        let mut bad = None;
+        for j in 0..count {
+            let Some(l) = lines.get(k + j) else {
+                bad = Some(format!(
+                    "{path}: the file ends after {j} of the {count} lines of a set"
+                ));
+                break;
+            };
+            let t = cut(l);
+            let mut w = t.split_whitespace();
+            match (
+                w.next().and_then(|x| x.parse::<i64>().ok()),
+                w.next().and_then(crate::commands::args::parse_f64),
+            ) {
+                (Some(id), Some(v)) => set.push((id, v, k + j + 1)),
+                _ => {
+                    bad = Some(format!(
+                        "{path}:{}: expected 'atom-ID value', found '{}'",
+                        k + j + 1,
+                        l.trim()
+                    ));
+                    break;
+                }
+            }
+        }
+        match bad {
+            Some(m) => {
+                sets.push(Err(m));
+                break;
+            }
+            None => sets.push(Ok(set)),
+        }
+        k += count;
+    }
+    Ok(sets)
+}
+
+/// Puts the current set of atomfile-style variable `name` on the atoms (LAMMPS
+/// `read_peratom`: every atom 0, then each listed ID its value; an ID above the largest is an
+/// error). Called when the variable is defined and after each `next`.
+pub fn atomfile_apply(sim: &mut Sim, name: &str) -> Result<()> {
+    let Some(Var::AtomFile { sets, which, .. }) = sim.vars.map.get(name) else {
+        return Ok(());
+    };
+    let set = sets[*which].clone().map_err(|m| Diag::new(m).word(name))?;
+    let max = sim.atoms.max_tag();
+    let index: std::collections::HashMap<i64, usize> = sim
+        .atoms
+        .tag
+        .iter()
+        .enumerate()
+        .map(|(i, &t)| (t, i))
+        .collect();
+    let e = sim.atoms.extra_mut(&format!("variable:{name}"), 1);
+    e.data.iter_mut().for_each(|v| *v = 0.0);
+    for (id, v, line) in set {
+        if id <= 0 || id > max {
+            return Err(Diag::new(format!(
+                "line {line} of the file: atom ID {id} is not an atom ID (1 to {max}; LAMMPS: Invalid atom ID in variable file)"
+            ))
+            .word(name));
+        }
+        if let Some(&i) = index.get(&id) {
+            e.data[i] = v;
+        }
+    }
+    Ok(())
 }
 
 impl Variables {
@@ -191,7 +318,9 @@ impl Variables {
             self.map.shift_remove(name);
             return Ok(());
         }
-        let keep_existing = ["index", "loop", "world", "universe", "uloop", "file"];
+        let keep_existing = [
+            "index", "loop", "world", "universe", "uloop", "file", "atomfile",
+        ];
         if keep_existing.contains(&style) && self.map.contains_key(name) {
             return Ok(());
         }
@@ -305,6 +434,21 @@ impl Variables {
                     which: 0,
                 }
             }
+            "atomfile" => {
+                let path = one("a file name")?.clone();
+                let sets = atomfile_sets(&path)?;
+                if sets.is_empty() {
+                    return Err(Diag::new(
+                        "the file holds no set of values (only blank lines and comments)",
+                    )
+                    .word(path));
+                }
+                Var::AtomFile {
+                    path,
+                    sets,
+                    which: 0,
+                }
+            }
             "format" => {
                 let (var, fmt) = match args {
                     [v, f] => (v, f),
@@ -390,7 +534,7 @@ impl Variables {
             }
             s if NOT_YET.contains(&s) => {
                 return Err(Diag::new(
-                    "sable does not support this variable style yet (it needs per-atom or vector formulas)",
+                    "sable does not support this variable style yet (sable runs no Python: write the function as an equal- or atom-style formula)",
                 )
                 .word(s))
             }
@@ -444,9 +588,12 @@ impl Variables {
                     .word(*n))
                 }
             }
-            if !matches!(v, Var::Index { .. } | Var::Loop { .. } | Var::File { .. }) {
+            if !matches!(
+                v,
+                Var::Index { .. } | Var::Loop { .. } | Var::File { .. } | Var::AtomFile { .. }
+            ) {
                 return Err(Diag::new(format!(
-                    "next steps index, loop, universe, uloop and file variables, not {s}-style ones"
+                    "next steps index, loop, universe, uloop, file and atomfile variables, not {s}-style ones"
                 ))
                 .word(*n));
             }
@@ -486,6 +633,10 @@ impl Variables {
                 Var::File { values, which, .. } => {
                     *which += 1;
                     *which >= values.len()
+                }
+                Var::AtomFile { sets, which, .. } => {
+                    *which += 1;
+                    *which >= sets.len()
                 }
                 _ => unreachable!("styles checked above"),
             };
@@ -532,7 +683,7 @@ fn retrieve(sim: &mut Sim, name: &str, depth: usize) -> Result<Option<String>, S
             let x = equal_value(sim, name, depth)?;
             c_format("%.15g", x)?
         }
-        Var::Atom { .. } => {
+        Var::Atom { .. } | Var::AtomFile { .. } => {
             return Err(format!(
                 "variable {name} is atom-style: it has one value per atom, not a text or a number (read it as v_{name}[ID], or through a dump, compute reduce or fix ave/*)"
             ))
@@ -569,6 +720,13 @@ fn equal_value(sim: &mut Sim, name: &str, depth: usize) -> Result<f64, String> {
 fn atom_values(sim: &mut Sim, name: &str, depth: usize) -> Result<Vec<f64>, String> {
     let (text, e) = match sim.vars.map.get(name) {
         Some(Var::Atom { text, expr }) => (text.clone(), expr.clone()),
+        Some(Var::AtomFile { .. }) => {
+            let n = sim.atoms.len();
+            return Ok(match sim.atoms.extra(&format!("variable:{name}")) {
+                Some(e) if e.data.len() == n => e.data.clone(),
+                _ => vec![0.0; n],
+            });
+        }
         Some(v) => {
             return Err(format!(
                 "variable {name} is {}-style, not atom-style (per-atom values need an atom-style variable)",
@@ -771,7 +929,7 @@ impl ExprContext for Ctx<'_> {
     /// `v_name`: LAMMPS reads every variable through its text (`retrieve`, then `atof`),
     /// so an equal-style value carries the 15 digits of `%.15g`.
     fn variable(&mut self, name: &str) -> std::result::Result<f64, String> {
-        if matches!(self.sim.vars.map.get(name), Some(Var::Atom { .. })) {
+        if self.sim.vars.map.get(name).is_some_and(Var::is_per_atom) {
             return match self.atom {
                 Some(i) => Ok(self.atom_variable(name)?[i]),
                 None => Err(format!(
@@ -830,7 +988,7 @@ impl ExprContext for Ctx<'_> {
         index: u64,
     ) -> std::result::Result<f64, String> {
         match self.sim.vars.map.get(name) {
-            Some(Var::Atom { .. }) => {
+            Some(Var::Atom { .. } | Var::AtomFile { .. }) => {
                 let i = self.sim.atoms.tag.iter().position(|&t| t == index as i64);
                 let v = self.atom_variable(name)?;
                 Ok(i.map_or(0.0, |i| v[i]))
