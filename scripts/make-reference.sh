@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build deck_edit regions regions_move regions_cone atomfile analysis
+    deck_build deck_edit regions regions_move regions_cone atomfile msd_average analysis
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -430,6 +430,16 @@ atomfile`, and reads it through `v_a[ID]`, an atom-style formula on it, dumps an
 sum`; `next a` reads the next set; after `delete_atoms group ... compress yes` the values follow
 the renumbered atoms; a `label`/`next`/`jump` loop ends when the sets are exhausted. Dumps (id x
 and the values, sorted, %.17g) and prints.txt; tests/control_flow.rs compares them byte for byte.
+EOT
+        ;;
+    msd_average)
+        cat <<'EOT'
+Issue 8, point 3 (compute msd average yes): three beads at constant speeds crossing periodic
+sides; compute msd average yes, alone and with com yes, next to the plain msd, read by thermo
+(every 3 steps), fix ave/time (every step: dump.avt) and fix print (every 4 steps: prints.txt),
+over two runs. LAMMPS moves the running-average reference once per reader of a step and again
+at each run's set-up, so the values depend on who reads them when; sable does the same. The
+test compares dump.avt and prints.txt byte for byte (%.17g).
 EOT
         ;;
     analysis)

@@ -70,6 +70,12 @@ pub struct Sim {
     pub sort: AtomSort,
     pub dt: f64,
     pub step: i64,
+    /// Counts the readers of computes (each thermo line, dump frame, averaging or print fix
+    /// invocation, command): LAMMPS clears its computes' "invoked" flags at the start of each
+    /// such reader (`Modify::clearstep_compute`), so a compute read twice by one reader is
+    /// computed once and read by two readers twice. Computes with a state that changes when they
+    /// are computed (`msd average yes`) key their cached value on it.
+    pub read_epoch: u64,
     /// elapsed time at `atime_step` (LAMMPS `update->atime`, `atimestep`)
     pub atime: f64,
     pub atime_step: i64,
@@ -145,6 +151,7 @@ impl Sim {
             sort: AtomSort::default(),
             dt: units.default_dt(),
             step: 0,
+            read_epoch: 0,
             atime: 0.0,
             atime_step: 0,
             fixes: IndexMap::new(),

@@ -84,6 +84,26 @@ fn compare_file(f: &str) -> f64 {
 // fix ave/chunk, norm all and ave one: 201 layers of 1 d along z, with density/number, vz, temp,
 // the contact count and a property/atom column; and slabs of 2 d around the centre within
 // `bound z 1.0 12.0` (the beads outside discarded), norm sample, ave running, a format.
+// compute msd average yes (and with com yes) read by thermo, fix ave/time and fix print over two
+// runs: the running-average reference moves as LAMMPS moves it (once per reader, again at each
+// run set-up), to the bit.
+#[test]
+fn msd_average_is_lammps_msd_average() {
+    let case = reference("msd_average");
+    let r = run_sable(
+        "msd_average",
+        &case.join("in.msd_average"),
+        &[],
+        &["-log", "log.lammps"],
+    );
+    assert!(r.ok, "{}\n{}", r.stdout, r.stderr);
+    for f in ["dump.avt", "prints.txt"] {
+        let theirs = std::fs::read_to_string(case.join(f)).unwrap();
+        let ours = std::fs::read_to_string(r.dir.join(f)).unwrap();
+        assert_same_text(&theirs, &ours, f, "LAMMPS", "sable");
+    }
+}
+
 #[test]
 fn ave_chunk_layers_are_lammps_layers() {
     compare_file("layers.txt");

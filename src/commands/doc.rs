@@ -200,10 +200,12 @@ pub const COMPUTE_STYLES: &[StyleDoc] = &[
     },
     StyleDoc {
         name: "msd",
-        status: Partial,
+        status: Done,
         notes: "`com yes|no`; reference = unwrapped positions at definition (less the group's \
-        centre of mass with `com yes`), count and mass of the group at run setup; `average yes` \
-        not yet",
+        centre of mass with `com yes`), count and mass of the group at run setup; `average yes`: \
+        the reference is the running average of the positions, moved once per reader (thermo \
+        line, dump frame, fix invocation) as LAMMPS moves it: reference/lammps/msd_average, \
+        identical",
     },
     StyleDoc {
         name: "com",

@@ -701,5 +701,6 @@ pub fn execute(sim: &mut Sim, origin: &Origin, words: &[Word]) -> Result<()> {
         ))
         .in_command(origin, name));
     }
+    sim.read_epoch += 1;
     (spec.handler)(sim, &args).map_err(|e| e.in_command(origin, name))
 }

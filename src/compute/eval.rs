@@ -303,7 +303,7 @@ pub fn global(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64> {
     }
     let bit = c.groupbit;
     match c.kind.clone() {
-        ComputeKind::Msd(m) => Ok(super::msd::vector(sim, id, bit, &m)?[idx.unwrap()]),
+        ComputeKind::Msd(_) => Ok(super::msd::evaluate(sim, id)?[idx.unwrap()]),
         ComputeKind::Com { masstotal } => {
             let m = crate::group::Members::of(sim, bit, None);
             Ok(m.xcm(masstotal)[idx.unwrap()])

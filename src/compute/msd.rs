@@ -8,6 +8,15 @@
 //! and its centre of mass now from the current positions, so that a drift of the whole group
 //! does not count. The average is over the group's atom count taken when a run is set up
 //! (`ComputeMSD::init`), as is the group's mass for `com yes`.
+//!
+//! With `average yes` the reference is the running average of the positions the compute has
+//! seen: at each evaluation the reference first takes in the current (unwrapped, com-removed)
+//! position, ref = (ref n + x) / (n + 1), n counting evaluations from 1 at definition, and the
+//! displacement is then taken from the updated reference (what LAMMPS 22 Jul 2025 prints: with
+//! beads at constant speed v the first steps give (2/3 v)^2, (1.25 v)^2, (1.8 v)^2 ...). As in
+//! LAMMPS the reference moves once per reader (a thermo line, a dump frame, a fix ave/time or
+//! print invocation: [`crate::sim::Sim::read_epoch`]), however many of its values that reader
+//! takes, so two readers on one step move it twice.
 
 use crate::commands::args::Args;
 use crate::error::Result;
@@ -17,6 +26,12 @@ use crate::sim::Sim;
 #[derive(Clone, Debug, PartialEq)]
 pub struct Msd {
     pub com: bool,
+    /// `average yes`
+    pub average: bool,
+    /// evaluations taken into the running average (LAMMPS `naverage`, 1 at definition)
+    pub naverage: f64,
+    /// `average yes`: the reader ([`Sim::read_epoch`]) of the last evaluation and its value
+    pub last: Option<(u64, [f64; 4])>,
     /// group atom count and mass at the last run setup (LAMMPS `nmsd`, `masstotal`)
     pub nmsd: usize,
     pub masstotal: f64,
@@ -25,24 +40,21 @@ pub struct Msd {
 impl Msd {
     pub fn parse(s: &Args) -> Result<Msd> {
         let mut com = false;
+        let mut average = false;
         let mut k = 0;
         while k < s.len() {
             match s.word(k, "a keyword: com or average")? {
                 "com" => com = s.yes_no(k + 1, "com")?,
-                "average" => {
-                    if s.yes_no(k + 1, "average")? {
-                        return Err(crate::error::Diag::new(
-                            "sable does not support compute msd average yes yet (displacements from the time-averaged position)",
-                        )
-                        .word("average"));
-                    }
-                }
+                "average" => average = s.yes_no(k + 1, "average")?,
                 _ => return Err(s.unknown_keyword(k, &["com", "average"])),
             }
             k += 2;
         }
         Ok(Msd {
             com,
+            average,
+            naverage: 1.0,
+            last: None,
             nmsd: 0,
             masstotal: 0.0,
         })
@@ -83,13 +95,88 @@ pub fn store_reference(sim: &mut Sim, id: &str) -> Result<()> {
 
 /// `ComputeMSD::init`: the group's count and mass.
 pub fn init(sim: &Sim, groupbit: u32, m: &mut Msd) {
+    m.last = None;
     let members = Members::of(sim, groupbit, None);
     m.nmsd = members.index.len();
     m.masstotal = members.mass();
 }
 
-/// `ComputeMSD::compute_vector`.
-pub fn vector(sim: &Sim, id: &str, groupbit: u32, m: &Msd) -> Result<[f64; 4]> {
+/// `ComputeMSD::compute_vector` for compute `id`; with `average yes` the running-average
+/// reference moves on (once per step: a second reader of the same step gets the same value).
+pub fn evaluate(sim: &mut Sim, id: &str) -> Result<[f64; 4]> {
+    let c = &sim.computes[id];
+    let (bit, m) = match &c.kind {
+        super::ComputeKind::Msd(m) => (c.groupbit, m.clone()),
+        _ => unreachable!("evaluate is called for msd computes"),
+    };
+    if !m.average {
+        return vector(sim, id, bit, &m);
+    }
+    if let Some((epoch, v)) = m.last {
+        if epoch == sim.read_epoch {
+            return Ok(v);
+        }
+    }
+    let d = sim.domain()?.clone();
+    let members = Members::of(sim, bit, None);
+    let cm = if m.com {
+        members.xcm(m.masstotal)
+    } else {
+        crate::atoms::V3::zeros()
+    };
+    let owner = format!("compute:{id}");
+    let n = sim.atoms.len();
+    if sim
+        .atoms
+        .extra(&owner)
+        .is_none_or(|e| e.data.len() != 3 * n)
+    {
+        return Err(lost_reference(id));
+    }
+    let index = members.index.clone();
+    drop(members);
+    let (x, image) = (sim.atoms.x.clone(), sim.atoms.image.clone());
+    let r = &mut sim.atoms.extra_mut(&owner, 3).data;
+    let navfac = 1.0 / (m.naverage + 1.0);
+    let mut s = [0.0; 4];
+    for &i in &index {
+        let u = d.unmap(&x[i], &image[i]);
+        let xt = [u.x - cm.x, u.y - cm.y, u.z - cm.z];
+        let mut del = [0.0; 3];
+        for k in 0..3 {
+            r[3 * i + k] = (r[3 * i + k] * m.naverage + xt[k]) * navfac;
+            del[k] = xt[k] - r[3 * i + k];
+        }
+        let [dx, dy, dz] = del;
+        s[0] += dx * dx;
+        s[1] += dy * dy;
+        s[2] += dz * dz;
+        s[3] += dx * dx + dy * dy + dz * dz;
+    }
+    if m.nmsd > 0 {
+        for v in &mut s {
+            *v /= m.nmsd as f64;
+        }
+    }
+    let epoch = sim.read_epoch;
+    if let Some(c) = sim.computes.get_mut(id) {
+        if let super::ComputeKind::Msd(mm) = &mut c.kind {
+            mm.naverage += 1.0;
+            mm.last = Some((epoch, s));
+        }
+    }
+    Ok(s)
+}
+
+fn lost_reference(id: &str) -> crate::error::Diag {
+    crate::error::Diag::new(
+        "compute msd has lost its reference positions (the atoms were replaced since it was defined): define it again",
+    )
+    .word(id)
+}
+
+/// The mean square displacement from the fixed reference (`average no`).
+fn vector(sim: &Sim, id: &str, groupbit: u32, m: &Msd) -> Result<[f64; 4]> {
     let d = sim.domain()?;
     let members = Members::of(sim, groupbit, None);
     let cm = if m.com {
@@ -100,12 +187,7 @@ pub fn vector(sim: &Sim, id: &str, groupbit: u32, m: &Msd) -> Result<[f64; 4]> {
     let a = &sim.atoms;
     let r = match a.extra(&format!("compute:{id}")) {
         Some(e) if e.data.len() == 3 * a.len() => &e.data,
-        _ => {
-            return Err(crate::error::Diag::new(
-                "compute msd has lost its reference positions (the atoms were replaced since it was defined): define it again",
-            )
-            .word(id))
-        }
+        _ => return Err(lost_reference(id)),
     };
     let mut s = [0.0; 4];
     for &i in &members.index {

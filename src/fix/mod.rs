@@ -570,6 +570,7 @@ pub fn init_output_fixes(sim: &mut crate::sim::Sim) {
 /// LAMMPS's output fixes make an end_of_step call: every output fix in definition order.
 pub fn end_of_step(sim: &mut crate::sim::Sim) -> crate::error::Result<()> {
     for k in 0..sim.fixes.len() {
+        sim.read_epoch += 1;
         let f = &mut sim.fixes[k];
         let bit = f.groupbit;
         // the fix's state is taken out while it reads the rest of the deck, then put back

@@ -903,6 +903,7 @@ fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
 }
 
 fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
+    sim.read_epoch += 1;
     let text = if matches!(sim.dumps[id].style, Style::Local(_)) {
         local_text(sim, id)?
     } else {

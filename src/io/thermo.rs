@@ -541,6 +541,7 @@ fn header(t: &Thermo) -> String {
 
 /// One thermo line (and the lost-atom check LAMMPS does first).
 pub fn line(sim: &mut Sim) -> Result<String> {
+    sim.read_epoch += 1;
     lost_check(sim)?;
     let cols = sim.thermo.cols.clone();
     let mut out = String::new();
