@@ -453,7 +453,8 @@ bin/1d (`z lower 1.0`, and `z center 2.0` with `bound z 1.0 12.0`); fixes ave/ch
 ave one: density/number vz temp c_cont c_prop[5]; norm sample, ave running, format: density/mass
 c_coord), ave/time (mode scalar with a variable; mode vector), print (formulas reading computes),
 ave/atom (vz and c_cont) read by the dump and by compute reduce; thermo reading them all.
-Outputs: layers.txt, slabs.txt, avt.txt, avv.txt, print.txt, dump_<step>.gz (every 315 steps,
+bin/2d (x, z) and bin/3d (z, y, x, with a bound and discard yes) chunks in ave/chunk. Outputs:
+layers.txt, slabs.txt, map.txt, bricks.txt, avt.txt, avv.txt, print.txt, dump_<step>.gz (every 315 steps,
 sorted, %.17g), the thermo lines in log.lammps (%.17g).
 EOT
         ;;

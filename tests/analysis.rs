@@ -81,9 +81,6 @@ fn compare_file(f: &str) -> f64 {
     w
 }
 
-// fix ave/chunk, norm all and ave one: 201 layers of 1 d along z, with density/number, vz, temp,
-// the contact count and a property/atom column; and slabs of 2 d around the centre within
-// `bound z 1.0 12.0` (the beads outside discarded), norm sample, ave running, a format.
 // compute msd average yes (and with com yes) read by thermo, fix ave/time and fix print over two
 // runs: the running-average reference moves as LAMMPS moves it (once per reader, again at each
 // run set-up), to the bit.
@@ -104,10 +101,17 @@ fn msd_average_is_lammps_msd_average() {
     }
 }
 
+// fix ave/chunk, norm all and ave one: 201 layers of 1 d along z, with density/number, vz, temp,
+// the contact count and a property/atom column; and slabs of 2 d around the centre within
+// `bound z 1.0 12.0` (the beads outside discarded), norm sample, ave running, a format.
+// bin/2d (x and z: a map of the convection) and bin/3d (bricks, with a bound in z and a given
+// origin) chunks: the same chunks, coordinates and values.
 #[test]
 fn ave_chunk_layers_are_lammps_layers() {
     compare_file("layers.txt");
     compare_file("slabs.txt");
+    compare_file("map.txt");
+    compare_file("bricks.txt");
 }
 
 // fix ave/time in mode scalar (msd with and without drift, msd of a group, com, reduce max, an

@@ -276,6 +276,10 @@ const TEMPLATES: &[&str] = &[
     "variable af atomfile af.fz",
     "next af",
     "variable tw atom v_af*2",
+    "compute k2 all chunk/atom bin/2d x lower 1 z lower 0.5 units box",
+    "compute k3 all chunk/atom bin/3d x 0.5 2 y center 1 z upper 3 bound z 0 4 discard no",
+    "fix c2 all ave/chunk 1 2 2 k2 vx vz density/number file map.fz",
+    "compute ma all msd average yes com yes",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

@@ -256,10 +256,12 @@ pub const COMPUTE_STYLES: &[StyleDoc] = &[
     StyleDoc {
         name: "chunk/atom",
         status: Partial,
-        notes: "`bin/1d dim lower|center|upper|coord delta` with `units box|lattice` (default \
-        lattice, as LAMMPS), `bound`, `discard mixed|yes|no`, `nchunk once|every`; `type`; \
-        bin/2d, bin/3d, bin/sphere, bin/cylinder, molecule, compress, region, limit, units \
-        reduced not yet",
+        notes: "`bin/1d dim lower|center|upper|coord delta`, and `bin/2d`, `bin/3d` with two or \
+        three such triples (the first dimension varies slowest; Coord1..Coord3 in fix \
+        ave/chunk), with `units box|lattice` (default lattice, as LAMMPS), `bound` per \
+        dimension, `discard mixed|yes|no`, `nchunk once|every`; `type`: reference/lammps/analysis \
+        (layers, slabs, an x-z map, bricks), identical; bin/sphere, bin/cylinder, molecule, \
+        compress, region, limit, units reduced not yet",
     },
 ];
 

@@ -1,4 +1,5 @@
-//! `compute ID group chunk/atom bin/1d dim origin delta [keywords]` and `chunk/atom type` (doc
+//! `compute ID group chunk/atom bin/1d dim origin delta [keywords]` (and `bin/2d`, `bin/3d` with
+//! two or three `dim origin delta` triples) and `chunk/atom type` (doc
 //! `compute_chunk_atom.rst`, LAMMPS `ComputeChunkAtom`): the chunk of each atom, 1..N, or 0 for
 //! an atom in no chunk. The report's layers are `bin/1d z lower 1.0`: slabs along z whose
 //! averages `fix ave/chunk` writes.
@@ -10,6 +11,8 @@
 //! bound is the box edge and dropped when it is a given coordinate; an atom beyond the last bin is
 //! dropped (LAMMPS's test of the upper flag is always true there). `units lattice` (LAMMPS's
 //! default) scales delta, a numeric origin and bounds by the lattice spacing (1 without a lattice).
+//! With two or three dimensions each is binned so (`atom2bin2d`, `atom2bin3d`), and the chunk is
+//! i1 n2 n3 + i2 n3 + i3 + 1: the first dimension given varies slowest.
 
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
@@ -36,13 +39,18 @@ pub enum Units {
     Box,
 }
 
+/// One `dim origin delta` triple of a bin style.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BinSpec {
+    pub dim: usize,
+    pub origin: Origin,
+    pub delta: f64,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Style {
-    Bin1d {
-        dim: usize,
-        origin: Origin,
-        delta: f64,
-    },
+    /// `bin/1d`, `bin/2d`, `bin/3d`: one triple per dimension, in the order given
+    Bin(Vec<BinSpec>),
     Type,
 }
 
@@ -50,8 +58,8 @@ pub enum Style {
 pub struct ChunkAtom {
     pub style: Style,
     pub units: Units,
-    /// `bound dim lo hi`: None = the box edge
-    pub bound: (Option<f64>, Option<f64>),
+    /// `bound dim lo hi` for x, y, z: None = the box edge
+    pub bound: [(Option<f64>, Option<f64>); 3],
     pub discard: Discard,
     /// `nchunk once` given: the bins are laid out once, at the first use
     pub nchunk_once: bool,
@@ -61,23 +69,38 @@ pub struct ChunkAtom {
 
 /// Bins along one dimension, in box units.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Bins {
+pub struct Layer {
     pub dim: usize,
     pub offset: f64,
     pub delta: f64,
     pub nbins: usize,
-    /// the box volume times delta / box length: the same for every bin, a partial last one too
-    pub volume: f64,
     /// whether the low bound is a given coordinate (an atom below it is dropped)
     pub low_given: bool,
+}
+
+/// The bins of a bin style: one [`Layer`] per dimension, in the order given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Bins {
+    pub layers: Vec<Layer>,
+    /// the box volume times delta / box length for each dimension: the same for every bin, a
+    /// partial last one too
+    pub volume: f64,
+}
+
+impl Bins {
+    pub fn nchunk(&self) -> usize {
+        self.layers.iter().map(|l| l.nbins).product()
+    }
 }
 
 /// What `fix ave/chunk` needs besides the chunk of each atom.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {
     pub nchunk: usize,
-    /// the centre of each bin (Coord1), None for styles without coordinates
+    /// the centre of each bin (Coord1, Coord2, Coord3: `ncoord` per chunk, chunk-major), None for
+    /// styles without coordinates
     pub coord: Option<Vec<f64>>,
+    pub ncoord: usize,
     /// the volume of a bin (for density/number and density/mass)
     pub volume: Option<f64>,
     /// the bins (bin styles)
@@ -93,30 +116,38 @@ fn lattice_scale(sim: &Sim, units: Units, dim: usize) -> f64 {
 
 impl ChunkAtom {
     pub fn parse(s: &Args) -> Result<ChunkAtom> {
-        let styles = ["bin/1d", "type"];
-        let style_word = s.word(0, "a chunk style: bin/1d or type")?;
+        let styles = ["bin/1d", "bin/2d", "bin/3d", "type"];
+        let style_word = s.word(0, "a chunk style: bin/1d, bin/2d, bin/3d or type")?;
         let (style, mut k) = match style_word {
-            "bin/1d" => {
-                let dim = match s.choice(1, "a dimension", &["x", "y", "z"])? {
-                    "x" => 0,
-                    "y" => 1,
-                    _ => 2,
-                };
-                let origin = match s.word(2, "an origin: lower, center, upper or a coordinate")? {
-                    "lower" => Origin::Lower,
-                    "center" => Origin::Center,
-                    "upper" => Origin::Upper,
-                    _ => {
-                        Origin::Coord(s.f64(2, "an origin: lower, center, upper or a coordinate")?)
+            "bin/1d" | "bin/2d" | "bin/3d" => {
+                let ndim = (style_word.as_bytes()[4] - b'0') as usize;
+                let mut specs: Vec<BinSpec> = Vec::with_capacity(ndim);
+                for j in 0..ndim {
+                    let k0 = 1 + 3 * j;
+                    let w = s.choice(k0, "a dimension", &["x", "y", "z"])?;
+                    let dim = (w.as_bytes()[0] - b'x') as usize;
+                    if specs.iter().any(|b| b.dim == dim) {
+                        return Err(Diag::new(
+                            "a dimension is binned twice (LAMMPS: Cannot use compute chunk/atom bin/2d or bin/3d with repeated dimensions)",
+                        )
+                        .word(w));
                     }
-                };
-                let delta = s.positive(3, "the bin width delta")?;
-                (Style::Bin1d { dim, origin, delta }, 4)
+                    let what = "an origin: lower, center, upper or a coordinate";
+                    let origin = match s.word(k0 + 1, what)? {
+                        "lower" => Origin::Lower,
+                        "center" => Origin::Center,
+                        "upper" => Origin::Upper,
+                        _ => Origin::Coord(s.f64(k0 + 1, what)?),
+                    };
+                    let delta = s.positive(k0 + 2, "the bin width delta")?;
+                    specs.push(BinSpec { dim, origin, delta });
+                }
+                (Style::Bin(specs), 1 + 3 * ndim)
             }
             "type" => (Style::Type, 1),
-            "bin/2d" | "bin/3d" | "bin/sphere" | "bin/cylinder" | "molecule" => {
+            "bin/sphere" | "bin/cylinder" | "molecule" => {
                 return Err(Diag::new(
-                    "sable does not support this chunk style yet (bin/1d and type are done)",
+                    "sable does not support this chunk style yet (bin/1d, bin/2d, bin/3d and type are done)",
                 )
                 .word(style_word))
             }
@@ -134,7 +165,7 @@ impl ChunkAtom {
         let mut c = ChunkAtom {
             style,
             units: Units::Lattice,
-            bound: (None, None),
+            bound: [(None, None); 3],
             discard: Discard::Mixed,
             nchunk_once: false,
             frozen: None,
@@ -161,13 +192,14 @@ impl ChunkAtom {
                     k += 2;
                 }
                 "bound" => {
-                    let Style::Bin1d { dim, .. } = c.style else {
+                    let Style::Bin(specs) = &c.style else {
                         return Err(Diag::new("bound applies to bin styles only").word("bound"));
                     };
                     let d = s.choice(k + 1, "a dimension", &["x", "y", "z"])?;
-                    if (d.as_bytes()[0] - b'x') as usize != dim {
+                    let dim = (d.as_bytes()[0] - b'x') as usize;
+                    if !specs.iter().any(|b| b.dim == dim) {
                         return Err(Diag::new(
-                            "the bound dimension is not the bin dimension (sable bins along one dimension)",
+                            "the bound dimension is not one of the binned dimensions (it would have no effect)",
                         )
                         .word(d));
                     }
@@ -179,7 +211,7 @@ impl ChunkAtom {
                         "upper" => None,
                         _ => Some(s.f64(k + 3, "a high bound: upper or a coordinate")?),
                     };
-                    c.bound = (lo, hi);
+                    c.bound[dim] = (lo, hi);
                     k += 4;
                 }
                 "discard" => {
@@ -235,18 +267,39 @@ impl ChunkAtom {
     }
 }
 
-/// `ComputeChunkAtom::setup_xyz_bins` for one dimension.
+/// `ComputeChunkAtom::setup_xyz_bins`: the layers of every binned dimension and the volume of a
+/// bin.
 fn setup_bins(sim: &Sim, c: &ChunkAtom) -> Result<Bins> {
-    let Style::Bin1d { dim, origin, delta } = c.style else {
+    let Style::Bin(specs) = &c.style else {
         unreachable!("bins of a bin style")
     };
     let d = sim.domain()?;
+    let mut volume = d.volume();
+    let mut layers = Vec::with_capacity(specs.len());
+    for b in specs {
+        let l = setup_layer(sim, c, b)?;
+        volume *= l.delta / d.prd()[l.dim];
+        layers.push(l);
+    }
+    let total = layers.iter().map(|l| l.nbins as f64).product::<f64>();
+    const MAX_CHUNKS: f64 = 1.0e7;
+    if total > MAX_CHUNKS {
+        return Err(Diag::new(format!(
+            "{total:e} bins in all: more than sable allows ({MAX_CHUNKS:e}); check the widths and the units (lattice by default)"
+        )));
+    }
+    Ok(Bins { layers, volume })
+}
+
+/// The bins along one dimension (the per-dimension part of `setup_xyz_bins`).
+fn setup_layer(sim: &Sim, c: &ChunkAtom, b: &BinSpec) -> Result<Layer> {
+    let BinSpec { dim, origin, delta } = *b;
+    let d = sim.domain()?;
     let scale = lattice_scale(sim, c.units, dim);
-    let prd = d.prd()[dim];
     let (boxlo, boxhi) = (d.boxlo[dim], d.boxhi[dim]);
     let delta = delta * scale;
-    let lo = c.bound.0.map_or(boxlo, |v| v * scale);
-    let hi = c.bound.1.map_or(boxhi, |v| v * scale);
+    let lo = c.bound[dim].0.map_or(boxlo, |v| v * scale);
+    let hi = c.bound[dim].1.map_or(boxhi, |v| v * scale);
     let inv = 1.0 / delta;
     let org = match origin {
         Origin::Lower => lo,
@@ -292,13 +345,12 @@ fn setup_bins(sim: &Sim, c: &ChunkAtom) -> Result<Bins> {
         )));
     }
     let nbins = nbins as usize;
-    Ok(Bins {
+    Ok(Layer {
         dim,
         offset: binlo,
         delta,
         nbins,
-        volume: d.volume() * delta / prd,
-        low_given: c.bound.0.is_some(),
+        low_given: c.bound[dim].0.is_some(),
     })
 }
 
@@ -329,12 +381,13 @@ pub fn assign_in(
             let layout = Layout {
                 nchunk: sim.ntypes,
                 coord: None,
+                ncoord: 0,
                 volume: None,
                 bins: None,
             };
             Ok((ids, layout))
         }
-        Style::Bin1d { .. } => {
+        Style::Bin(_) => {
             let bins = match (given, &c.frozen) {
                 (Some(b), _) | (None, Some(b)) => b.clone(),
                 (None, None) => setup_bins(sim, c)?,
@@ -348,54 +401,68 @@ pub fn assign_in(
             }
             let a = &sim.atoms;
             let d = sim.domain()?;
-            let k = bins.dim;
-            let periodic = d.periodic(k);
-            let prd = d.prd()[k];
-            let inv = 1.0 / bins.delta;
-            for i in 0..n {
+            'atoms: for i in 0..n {
                 if a.mask[i] & bit == 0 {
                     continue;
                 }
-                let mut x = a.x[i][k];
-                if periodic {
-                    if x < d.boxlo[k] {
-                        x += prd;
+                let mut chunk = 0usize;
+                for l in &bins.layers {
+                    let k = l.dim;
+                    let mut x = a.x[i][k];
+                    if d.periodic(k) {
+                        let prd = d.prd()[k];
+                        if x < d.boxlo[k] {
+                            x += prd;
+                        }
+                        if x >= d.boxhi[k] {
+                            x -= prd;
+                        }
                     }
-                    if x >= d.boxhi[k] {
-                        x -= prd;
+                    let mut ibin = ((x - l.offset) * (1.0 / l.delta)) as i64;
+                    if x < l.offset {
+                        ibin -= 1;
                     }
-                }
-                let mut ibin = ((x - bins.offset) * inv) as i64;
-                if x < bins.offset {
-                    ibin -= 1;
-                }
-                let last = bins.nbins as i64 - 1;
-                let ibin = match c.discard {
-                    Discard::Mixed => {
-                        if ibin < 0 && !bins.low_given {
-                            0
-                        } else if ibin < 0 || ibin > last {
-                            continue;
-                        } else {
+                    let last = l.nbins as i64 - 1;
+                    let ibin = match c.discard {
+                        Discard::Mixed => {
+                            if ibin < 0 && !l.low_given {
+                                0
+                            } else if ibin < 0 || ibin > last {
+                                continue 'atoms;
+                            } else {
+                                ibin
+                            }
+                        }
+                        Discard::No => ibin.clamp(0, last.max(0)),
+                        Discard::Yes => {
+                            if ibin < 0 || ibin > last {
+                                continue 'atoms;
+                            }
                             ibin
                         }
-                    }
-                    Discard::No => ibin.clamp(0, last.max(0)),
-                    Discard::Yes => {
-                        if ibin < 0 || ibin > last {
-                            continue;
-                        }
-                        ibin
-                    }
-                };
-                ids[i] = ibin as usize + 1;
+                    };
+                    chunk = chunk * l.nbins + ibin as usize;
+                }
+                ids[i] = chunk + 1;
             }
-            let coord = (0..bins.nbins)
-                .map(|m| bins.offset + (m as f64 + 0.5) * bins.delta)
-                .collect();
+            // the centres, the first dimension varying slowest (setup_xyz_bins)
+            let nchunk = bins.nchunk();
+            let ncoord = bins.layers.len();
+            let mut coord = Vec::with_capacity(nchunk * ncoord);
+            for m in 0..nchunk {
+                let mut rest = m;
+                let mut c = vec![0.0; ncoord];
+                for (j, l) in bins.layers.iter().enumerate().rev() {
+                    let i = rest % l.nbins.max(1);
+                    rest /= l.nbins.max(1);
+                    c[j] = l.offset + (i as f64 + 0.5) * l.delta;
+                }
+                coord.extend(c);
+            }
             let layout = Layout {
-                nchunk: bins.nbins,
+                nchunk,
                 coord: Some(coord),
+                ncoord,
                 volume: Some(bins.volume),
                 bins: Some(bins),
             };

@@ -182,18 +182,18 @@ impl AveChunk {
             }
         }
         if let Some(f) = &t.out.file {
-            let coords = matches!(
-                sim.computes.get(chunk).map(|c| &c.kind),
-                Some(crate::compute::ComputeKind::ChunkAtom(c)) if matches!(c.style, crate::compute::chunk_atom::Style::Bin1d { .. })
-            );
+            let ncoord = match sim.computes.get(chunk).map(|c| &c.kind) {
+                Some(crate::compute::ComputeKind::ChunkAtom(c)) => match &c.style {
+                    crate::compute::chunk_atom::Style::Bin(specs) => specs.len(),
+                    _ => 0,
+                },
+                _ => 0,
+            };
+            let coords: String = (1..=ncoord).map(|j| format!("Coord{j} ")).collect();
             let lines = [
                 format!("# Chunk-averaged data for fix {id} and group {group}"),
                 "# Timestep Number-of-chunks Total-count".to_string(),
-                format!(
-                    "# Chunk {}Ncount {}",
-                    if coords { "Coord1 " } else { "" },
-                    t.names.join(" ")
-                ),
+                format!("# Chunk {coords}Ncount {}", t.names.join(" ")),
             ];
             let mut head = String::new();
             for (i, l) in lines.into_iter().enumerate() {
@@ -338,7 +338,10 @@ impl AveChunk {
             for m in 0..nchunk {
                 text += &format!("  {}", m + 1);
                 if let Some(coord) = &w.layout.coord {
-                    text += &c_format(" %g", coord[m]).unwrap_or_default();
+                    let nc = w.layout.ncoord;
+                    for c in &coord[m * nc..(m + 1) * nc] {
+                        text += &c_format(" %g", *c).unwrap_or_default();
+                    }
                 }
                 text += &c_format(" %g", out[m * (nv + 1)]).unwrap_or_default();
                 for j in 0..nv {
