@@ -280,6 +280,8 @@ const TEMPLATES: &[&str] = &[
     "compute k3 all chunk/atom bin/3d x 0.5 2 y center 1 z upper 3 bound z 0 4 discard no",
     "fix c2 all ave/chunk 1 2 2 k2 vx vz density/number file map.fz",
     "compute ma all msd average yes com yes",
+    "compute rr all reduce max vz z x replace 2 1 replace 3 1",
+    "compute rx all reduce maxabs vx c_d[4] inputs peratom",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

@@ -6,8 +6,14 @@
 //! Inputs: `x y z vx vy vz fx fy fz`, `c_ID` / `c_ID[i]` / `c_ID[*]` of a per-atom compute,
 //! `f_ID` / `f_ID[i]` / `f_ID[*]` of a per-atom fix (`fix ave/atom`), `v_name` of an atom-style
 //! variable. Modes: `sum min max ave
-//! sumsq avesq sumabs aveabs`; the averages divide by the group's atom count (nothing is divided
-//! for an empty group, and min/max of no atom are LAMMPS's +-1e20).
+//! sumsq avesq sumabs aveabs maxabs`; the averages divide by the group's atom count (nothing is
+//! divided for an empty group, and min/max of no atom are LAMMPS's +-1e20). `maxabs` is the
+//! largest |value|. `minabs` is refused: LAMMPS 22 Jul 2025 gives 1e20 for it whatever the values
+//! (checked: vx = -5, 2, 3 gives 1e+20), so no deck can rely on it.
+//!
+//! `replace vec1 vec2` (min and max modes): input vec1 reports its own value at the atom where
+//! input vec2 has its min or max (the first such atom in atom order). `inputs peratom` is the
+//! default and the only kind sable reduces.
 
 use super::eval::PerAtomRef;
 use crate::commands::args::Args;
@@ -24,10 +30,11 @@ pub enum Mode {
     AveSq,
     SumAbs,
     AveAbs,
+    MaxAbs,
 }
 
 pub const MODES: &[&str] = &[
-    "sum", "min", "max", "ave", "sumsq", "avesq", "sumabs", "aveabs",
+    "sum", "min", "max", "ave", "sumsq", "avesq", "sumabs", "aveabs", "minabs", "maxabs",
 ];
 
 /// LAMMPS `ComputeReduce`'s starting values for min and max
@@ -39,6 +46,8 @@ pub struct Reduce {
     pub inputs: Vec<PerAtomRef>,
     /// the words as written, for `c_ID[*]` expansion at run setup
     pub words: Vec<String>,
+    /// `replace vec1 vec2` pairs, 0-based input indices into the expanded inputs
+    pub replace: Vec<(usize, usize)>,
 }
 
 impl Reduce {
@@ -51,16 +60,54 @@ impl Reduce {
             "sumsq" => Mode::SumSq,
             "avesq" => Mode::AveSq,
             "sumabs" => Mode::SumAbs,
-            _ => Mode::AveAbs,
+            "aveabs" => Mode::AveAbs,
+            "maxabs" => Mode::MaxAbs,
+            _ => {
+                return Err(Diag::new(
+                    "compute reduce minabs gives 1e20 whatever the values in LAMMPS 22 Jul 2025, so sable refuses it: reduce an atom-style variable abs(...) with min instead",
+                )
+                .word("minabs"))
+            }
         };
         let mut words = Vec::new();
-        for k in 1..s.len() {
+        let mut replace_words = Vec::new();
+        let mut k = 1;
+        while k < s.len() {
             let w = s.word(k, "an input")?;
             match w {
-                "replace" | "inputs" => {
-                    return Err(
-                        Diag::new(format!("sable does not support compute reduce {w} yet")).word(w),
+                "replace" => {
+                    if !matches!(mode, Mode::Min | Mode::Max) {
+                        return Err(Diag::new(
+                            "replace needs the min or max mode (LAMMPS: Compute reduce replace requires min or max mode)",
+                        )
+                        .word(w));
+                    }
+                    let a = s.int_min(
+                        k + 1,
+                        1,
+                        "vec1, the input whose value is replaced (1, 2, ...)",
+                    )?;
+                    let b =
+                        s.int_min(k + 2, 1, "vec2, the input whose min or max picks the atom")?;
+                    replace_words.push((a as usize, b as usize, k + 1));
+                    k += 3;
+                    continue;
+                }
+                "inputs" => {
+                    if s.choice(k + 1, "inputs", &["peratom", "local"])? == "local" {
+                        return Err(Diag::new(
+                            "sable does not support compute reduce inputs local yet (per-atom inputs only)",
+                        )
+                        .word("local"));
+                    }
+                    k += 2;
+                    continue;
+                }
+                _ if !replace_words.is_empty() => {
+                    return Err(Diag::new(
+                        "expected a keyword (replace, inputs) after replace: the inputs come first",
                     )
+                    .word(w))
                 }
                 "x" | "y" | "z" | "vx" | "vy" | "vz" | "fx" | "fy" | "fz" => {}
                 _ if w.starts_with("c_") || w.starts_with("f_") => {
@@ -82,6 +129,29 @@ impl Reduce {
                 }
             }
             words.push(w.to_string());
+            k += 1;
+        }
+        let mut replace = Vec::new();
+        for (a, b, at) in replace_words {
+            // checked against the inputs as written; wildcards expand later, as in LAMMPS the
+            // indices count the expanded inputs (checked again when they are resolved)
+            if a == b {
+                return Err(Diag::new(
+                    "replace needs two different inputs (LAMMPS: Illegal compute reduce replace)",
+                )
+                .word(s.w[at].text.clone()));
+            }
+            replace.push((a - 1, b - 1));
+        }
+        for (i, (a, b)) in replace.iter().enumerate() {
+            if replace.iter().skip(i + 1).any(|(c, _)| c == a)
+                || replace.iter().any(|(c, _)| c == b)
+            {
+                return Err(Diag::new(
+                    "an input is replaced twice, or the input that picks the atom is itself replaced (LAMMPS: Invalid replace values in compute reduce)",
+                )
+                .word(format!("replace {} {}", a + 1, b + 1)));
+            }
         }
         if words.is_empty() {
             return Err(Diag::new(
@@ -92,6 +162,7 @@ impl Reduce {
             mode,
             inputs: Vec::new(),
             words,
+            replace,
         })
     }
 
@@ -101,6 +172,19 @@ impl Reduce {
         let mut inputs = Vec::new();
         for w in &self.words {
             inputs.extend(super::eval::parse_peratom_ref(sim, w)?);
+        }
+        if let Some((a, b)) = self
+            .replace
+            .iter()
+            .find(|(a, b)| *a >= inputs.len() || *b >= inputs.len())
+        {
+            return Err(Diag::new(format!(
+                "replace {} {}: the compute has {} inputs",
+                a + 1,
+                b + 1,
+                inputs.len()
+            ))
+            .word("replace"));
         }
         self.inputs = inputs;
         Ok(())
@@ -117,10 +201,14 @@ impl Reduce {
 /// `ComputeReduce::compute_vector` (or `compute_scalar` with one input).
 pub fn evaluate(sim: &mut Sim, groupbit: u32, r: &Reduce) -> Result<Vec<f64>> {
     let mut out = Vec::with_capacity(r.inputs.len());
+    // the atom of each input's min or max (for replace)
+    let mut at: Vec<Option<usize>> = Vec::with_capacity(r.inputs.len());
+    let mut all_values: Vec<Vec<f64>> = Vec::new();
     for input in &r.inputs {
         let values = super::eval::peratom_values(sim, input)?;
         let atoms = &sim.atoms;
         let mut n = 0usize;
+        let mut index = None;
         let mut acc = match r.mode {
             Mode::Min => BIG,
             Mode::Max => -BIG,
@@ -135,14 +223,34 @@ pub fn evaluate(sim: &mut Sim, groupbit: u32, r: &Reduce) -> Result<Vec<f64>> {
                 Mode::Sum | Mode::Ave => acc += v,
                 Mode::SumSq | Mode::AveSq => acc += v * v,
                 Mode::SumAbs | Mode::AveAbs => acc += v.abs(),
-                Mode::Min => acc = acc.min(v),
-                Mode::Max => acc = acc.max(v),
+                Mode::MaxAbs => acc = acc.max(v.abs()),
+                Mode::Min => {
+                    if v < acc {
+                        acc = v;
+                        index = Some(i);
+                    }
+                }
+                Mode::Max => {
+                    if v > acc {
+                        acc = v;
+                        index = Some(i);
+                    }
+                }
             }
         }
         if matches!(r.mode, Mode::Ave | Mode::AveSq | Mode::AveAbs) && n > 0 {
             acc /= n as f64;
         }
         out.push(acc);
+        at.push(index);
+        if !r.replace.is_empty() {
+            all_values.push(values);
+        }
+    }
+    for &(a, b) in &r.replace {
+        if let Some(i) = at[b] {
+            out[a] = all_values[a][i];
+        }
     }
     Ok(out)
 }
