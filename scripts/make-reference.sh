@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build deck_edit regions regions_move regions_cone atomfile msd_average analysis
+    deck_build deck_edit regions regions_move regions_cone atomfile msd_average ave_outputs analysis
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -440,6 +440,15 @@ sides; compute msd average yes, alone and with com yes, next to the plain msd, r
 over two runs. LAMMPS moves the running-average reference once per reader of a step and again
 at each run's set-up, so the values depend on who reads them when; sable does the same. The
 test compares dump.avt and prints.txt byte for byte (%.17g).
+EOT
+        ;;
+    ave_outputs)
+        cat <<'EOT'
+Issue 8, point 3 (output keywords of fix ave/time and fix ave/chunk): two beads at constant
+speeds; fix ave/time `off` under `ave running` and `ave window 2` (LAMMPS's running window
+total: add the new output, subtract the oldest), `overwrite`, `append` to a file a print
+started and a fix ave/chunk appends to as well (headers in the order LAMMPS writes them);
+fix ave/chunk `ave running overwrite`. Every dump.* file and prints.txt byte for byte.
 EOT
         ;;
     analysis)

@@ -718,6 +718,7 @@ HANDLERS = {
     "regions_cone": control_flow,
     "atomfile": control_flow,
     "msd_average": control_flow,
+    "ave_outputs": control_flow,
     "analysis": analysis,
     "deck_build": lambda c, d: print("\n".join(l.rstrip() for l in open(os.path.join(d, "log.lammps")) if l.startswith(("Created ", "Deleted ")))),
 }

@@ -86,6 +86,31 @@ fn compare_file(f: &str) -> f64 {
 // run set-up), to the bit.
 #[test]
 fn msd_average_is_lammps_msd_average() {
+    msd_average_case();
+}
+
+// fix ave/time off, overwrite, append, ave window; fix ave/chunk ave running overwrite, append
+// into the file a print and a fix ave/time write too: LAMMPS's files byte for byte.
+#[test]
+fn ave_output_keywords_write_lammps_files() {
+    let case = reference("ave_outputs");
+    let r = run_sable("ave_outputs", &case.join("in.ave_outputs"), &[], &[]);
+    assert!(r.ok, "{}\n{}", r.stdout, r.stderr);
+    let mut n = 0;
+    for e in std::fs::read_dir(&case).unwrap() {
+        let f = e.unwrap().file_name().to_string_lossy().to_string();
+        if f.starts_with("dump.") || f == "prints.txt" {
+            let theirs = std::fs::read_to_string(case.join(&f)).unwrap();
+            let ours = std::fs::read_to_string(r.dir.join(&f))
+                .unwrap_or_else(|e| panic!("sable wrote no {f}: {e}"));
+            assert_same_text(&theirs, &ours, &f, "LAMMPS", "sable");
+            n += 1;
+        }
+    }
+    assert_eq!(n, 5);
+}
+
+fn msd_average_case() {
     let case = reference("msd_average");
     let r = run_sable(
         "msd_average",

@@ -282,6 +282,9 @@ const TEMPLATES: &[&str] = &[
     "compute ma all msd average yes com yes",
     "compute rr all reduce max vz z x replace 2 1 replace 3 1",
     "compute rx all reduce maxabs vx c_d[4] inputs peratom",
+    "fix to all ave/time 1 2 2 c_1 v_x off 2 ave running overwrite file avo.fz",
+    "fix ta all ave/time 1 2 4 c_1 ave window 3 append avo.fz",
+    "fix co all ave/chunk 1 2 2 k vz ave running overwrite append cho.fz",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

@@ -133,16 +133,19 @@ pub const FIX_STYLES: &[StyleDoc] = &[
         status: Partial,
         notes: "LAMMPS's Nevery/Nrepeat/Nfreq schedule and file text; `mode scalar` (wildcards \
         expanded) and `mode vector` on global vectors; `ave one|running|window M`, `start`, \
-        `file`, `format`, `title1..3`; read as `f_ID`, `f_ID[i]` (0 before the first average); \
-        `off`, `overwrite`, global arrays not yet",
+        `file`, `append`, `overwrite` (with ave running), `off M`, `format`, `title1..3` (the \
+        header written at the first output, as LAMMPS; reference/lammps/ave_outputs, identical); \
+        read as `f_ID`, `f_ID[i]` (0 before the first average); global arrays not yet",
     },
     StyleDoc {
         name: "ave/chunk",
         status: Partial,
         notes: "values `vx vy vz fx fy fz density/number density/mass mass temp c_ID c_ID[i] \
         c_ID[*] f_ID v_name` (atom-style); `norm all|sample|none`, `ave one|running|window M`, \
-        `adof`, `cdof`, `file`, `format`, `title1..3`; chunks laid out at each window's first \
-        sample; `bias`, `overwrite`, `append` not yet",
+        `adof`, `cdof`, `file`, `append`, `overwrite` (with ave running), `format`, `title1..3`; \
+        chunks laid out at each window's first sample; LAMMPS refuses two ave/chunk fixes that \
+        use one chunk compute with different `ave` settings, sable lets each keep its own \
+        windows; `bias` not yet",
     },
     StyleDoc {
         name: "ave/atom",

@@ -166,9 +166,9 @@ impl AveChunk {
                     t.cdof = a.non_negative(k + 1, "the degrees of freedom per chunk")?;
                     k += 2;
                 }
-                w @ ("bias" | "append" | "overwrite") => {
+                "bias" => {
                     return Err(
-                        Diag::new(format!("sable does not support fix ave/chunk {w} yet")).word(w),
+                        Diag::new("sable does not support fix ave/chunk bias yet").word("bias")
                     )
                 }
                 _ => {
@@ -181,7 +181,8 @@ impl AveChunk {
                 }
             }
         }
-        if let Some(f) = &t.out.file {
+        t.out.check("ave/chunk")?;
+        if t.out.file.is_some() {
             let ncoord = match sim.computes.get(chunk).map(|c| &c.kind) {
                 Some(crate::compute::ComputeKind::ChunkAtom(c)) => match &c.style {
                     crate::compute::chunk_atom::Style::Bin(specs) => specs.len(),
@@ -200,7 +201,7 @@ impl AveChunk {
                 head += &t.out.title(i, l);
                 head.push('\n');
             }
-            super::create_output_file(sim, f, &head, "fix ave/chunk")?;
+            t.out.open(sim, &head, "fix ave/chunk")?;
         }
         Ok(t)
     }
@@ -331,7 +332,7 @@ impl AveChunk {
             }
         }
         let (out, sums) = self.across.add(self.out.ave, one);
-        if let Some(f) = &self.out.file {
+        if self.out.file.is_some() {
             // LAMMPS's Total-count: the counts summed over the outputs averaged, not divided
             let total: f64 = (0..nchunk).map(|m| sums[m * (nv + 1)]).sum();
             let mut text = format!("{} {} {}\n", sim.step, nchunk, total);
@@ -350,7 +351,7 @@ impl AveChunk {
                 }
                 text.push('\n');
             }
-            super::append_output(f, &text)?;
+            self.out.write(&text)?;
         }
         Ok(())
     }

@@ -43,6 +43,10 @@ pub struct AveTime {
     pub across: Across,
     /// the last written averages (what f_ID reads; None before the first output)
     pub last: Option<Vec<f64>>,
+    /// `off M`: the inputs (0-based, after wildcard expansion) given as they are, not averaged
+    pub off: Vec<usize>,
+    /// the file header, written at the first output as LAMMPS writes it (None once written)
+    pub header: Option<String>,
 }
 
 pub const KEYWORDS: &[&str] = &[
@@ -80,6 +84,7 @@ impl AveTime {
         let mut t = AveTime {
             ..Default::default()
         };
+        let mut off_words = Vec::new();
         while k < a.len() {
             if let Some(n) = t.out.keyword(a, k)? {
                 k += n;
@@ -95,10 +100,11 @@ impl AveTime {
                     every.nvalid = every.nextvalid(sim.step);
                     k += 2;
                 }
-                w @ ("off" | "overwrite" | "append") => {
-                    return Err(
-                        Diag::new(format!("sable does not support fix ave/time {w} yet")).word(w),
-                    )
+                "off" => {
+                    let m =
+                        a.int_min(k + 1, 1, "the number of a value not to average (1, 2, ...)")?;
+                    off_words.push((m as usize, k + 1));
+                    k += 2;
                 }
                 _ => return Err(a.unknown_keyword(k, KEYWORDS)),
             }
@@ -197,7 +203,18 @@ impl AveTime {
                 "in mode vector the values are global vectors, not equal-style variables",
             ));
         }
-        if let Some(f) = &t.out.file {
+        t.out.check("ave/time")?;
+        for (m, at) in off_words {
+            if m > t.inputs.len() {
+                return Err(Diag::new(format!(
+                    "off {m}: fix ave/time has {} values (LAMMPS: Invalid fix ave/time off column)",
+                    t.inputs.len()
+                ))
+                .word(a.w[at].text.clone()));
+            }
+            t.off.push(m - 1);
+        }
+        if t.out.file.is_some() {
             let mut head = String::new();
             let title = |i: usize, dflt: String| t.out.title(i, dflt);
             head += &title(0, format!("# Time-averaged data for fix {id}"));
@@ -210,7 +227,9 @@ impl AveTime {
                 head += &title(1, format!("# TimeStep {}", t.names.join(" ")));
             }
             head.push('\n');
-            super::create_output_file(sim, f, &head, "fix ave/time")?;
+            // the file is started now, its header written with the first output (LAMMPS)
+            t.out.open(sim, "", "fix ave/time")?;
+            t.header = Some(head);
         }
         Ok(t)
     }
@@ -264,24 +283,53 @@ impl AveTime {
         }
         let n = self.inputs.len();
         for k in 0..n {
+            // an `off` value is the last sample, not a sum
+            let off = self.off.contains(&k);
             if self.vector_mode {
                 for r in 0..self.nrows {
-                    self.sum[r * n + k] += Self::value(sim, &self.inputs[k], Some(r))?;
+                    let v = Self::value(sim, &self.inputs[k], Some(r))?;
+                    let s = &mut self.sum[r * n + k];
+                    *s = if off { v } else { *s + v };
                 }
             } else {
-                self.sum[k] += Self::value(sim, &self.inputs[k], None)?;
+                let v = Self::value(sim, &self.inputs[k], None)?;
+                let s = &mut self.sum[k];
+                *s = if off { v } else { *s + v };
             }
         }
         if !s.last {
             return Ok(());
         }
+        let is_off = |j: usize| self.off.contains(&(j % n));
         let one: Vec<f64> = self
             .sum
             .iter()
-            .map(|v| v / self.every.nrepeat as f64)
+            .enumerate()
+            .map(|(j, v)| {
+                if is_off(j) {
+                    *v
+                } else {
+                    v / self.every.nrepeat as f64
+                }
+            })
             .collect();
-        let (out, _) = self.across.add(self.out.ave, one);
-        if let Some(f) = &self.out.file {
+        let (mut out, _) = self.across.add(self.out.ave, one.clone());
+        for (j, o) in out.iter_mut().enumerate() {
+            if is_off(j) {
+                *o = one[j];
+            }
+        }
+        if let Some(head) = self.header.take() {
+            self.out.write(&head)?;
+            // overwrite rewrites what follows the header
+            self.out.filepos = self
+                .out
+                .file
+                .as_ref()
+                .and_then(|f| std::fs::metadata(f).ok())
+                .map(|m| m.len());
+        }
+        if self.out.file.is_some() {
             let mut text = String::new();
             if self.vector_mode {
                 text += &format!("{} {}\n", sim.step, self.nrows);
@@ -299,7 +347,7 @@ impl AveTime {
                 }
                 text.push('\n');
             }
-            super::append_output(f, &text)?;
+            self.out.write(&text)?;
         }
         self.last = Some(out);
         Ok(())

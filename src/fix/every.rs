@@ -6,6 +6,7 @@
 
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::sim::Sim;
 
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Every {
@@ -136,13 +137,19 @@ pub fn parse_ave(a: &Args, k: usize) -> Result<(Ave, usize)> {
 }
 
 /// The output keywords `fix ave/time` and `fix ave/chunk` share: `ave one|running|window M`,
-/// `file F`, `format F` (one value's C format, " %g" by default, used as written), `title1..3`.
+/// `file F` or `append F` (the file is added to, header included, as LAMMPS does), `overwrite`
+/// (with `ave running`: the file holds its header and the latest output only), `format F` (one
+/// value's C format, " %g" by default, used as written), `title1..3`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Output {
     pub ave: Ave,
     pub file: Option<String>,
+    pub append: bool,
+    pub overwrite: bool,
     pub format: String,
     pub titles: [Option<String>; 3],
+    /// the file's length once its header is written: where `overwrite` writes each output
+    pub filepos: Option<u64>,
 }
 
 impl Default for Output {
@@ -150,8 +157,11 @@ impl Default for Output {
         Output {
             ave: Ave::One,
             file: None,
+            append: false,
+            overwrite: false,
             format: " %g".into(),
             titles: [None, None, None],
+            filepos: None,
         }
     }
 }
@@ -165,9 +175,14 @@ impl Output {
                 self.ave = ave;
                 1 + n
             }
-            "file" => {
+            w @ ("file" | "append") => {
                 self.file = Some(a.word(k + 1, "a file name")?.to_string());
+                self.append = w == "append";
                 2
+            }
+            "overwrite" => {
+                self.overwrite = true;
+                1
             }
             "format" => {
                 let f = a.word(k + 1, "a C format for one value, such as ' %.6g'")?;
@@ -188,6 +203,59 @@ impl Output {
     pub fn title(&self, i: usize, default: String) -> String {
         self.titles[i].clone().unwrap_or(default)
     }
+
+    /// LAMMPS: "Fix ave/time overwrite keyword requires ave running setting" (and ave/chunk).
+    pub fn check(&self, fix: &str) -> Result<()> {
+        if self.overwrite && self.ave != Ave::Running {
+            return Err(Diag::new(format!(
+                "overwrite needs ave running (LAMMPS: Fix {fix} overwrite keyword requires ave running setting)"
+            ))
+            .word("overwrite"));
+        }
+        Ok(())
+    }
+
+    /// Start the file: truncated (or, with `append`, kept) and the header written.
+    pub fn open(&mut self, sim: &mut Sim, header: &str, what: &str) -> Result<()> {
+        let Some(f) = self.file.clone() else {
+            return Ok(());
+        };
+        if self.append {
+            if sim.check_mode {
+                return Ok(());
+            }
+            crate::io::dump::ensure_parent_dir(sim, &f, what)?;
+            super::append_output(&f, header)?;
+        } else {
+            super::create_output_file(sim, &f, header, what)?;
+        }
+        self.filepos = std::fs::metadata(&f).ok().map(|m| m.len());
+        Ok(())
+    }
+
+    /// Write one output: appended, or with `overwrite` in place of the previous one.
+    pub fn write(&self, text: &str) -> Result<()> {
+        let Some(f) = &self.file else {
+            return Ok(());
+        };
+        match (self.overwrite, self.filepos) {
+            (true, Some(pos)) => {
+                use std::io::{Seek, SeekFrom, Write};
+                std::fs::OpenOptions::new()
+                    .write(true)
+                    .open(f)
+                    .and_then(|mut h| {
+                        h.set_len(pos)?;
+                        h.seek(SeekFrom::Start(pos))?;
+                        h.write_all(text.as_bytes())
+                    })
+                    .map_err(|e| {
+                        Diag::new(format!("cannot write the output file: {e}")).word(f.clone())
+                    })
+            }
+            _ => super::append_output(f, text),
+        }
+    }
 }
 
 /// The averages over Nfreq outputs that `ave running` and `ave window M` write.
@@ -195,6 +263,8 @@ impl Output {
 pub struct Across {
     /// the last outputs (window) or their sum (running: one entry)
     pub kept: std::collections::VecDeque<Vec<f64>>,
+    /// window: the running total of the outputs in the window
+    pub total: Vec<f64>,
     pub norm: usize,
 }
 
@@ -219,22 +289,26 @@ impl Across {
                 (avg, total.clone())
             }
             Ave::Window(m) => {
-                if self.kept.front().is_some_and(|v| v.len() != one.len()) {
+                // LAMMPS keeps a running total: the new output added, then the one leaving the
+                // window subtracted (FixAveTime/FixAveChunk::end_of_step), in that order
+                if self.total.len() != one.len() {
                     self.kept.clear();
+                    self.total = vec![0.0; one.len()];
                 }
-                self.kept.push_back(one);
-                if self.kept.len() > m {
-                    self.kept.pop_front();
-                }
-                let n = self.kept.len();
-                let mut total = vec![0.0; self.kept[0].len()];
-                for v in &self.kept {
-                    for (t, x) in total.iter_mut().zip(v) {
-                        *t += x;
+                let full = self.kept.len() == m;
+                for (j, t) in self.total.iter_mut().enumerate() {
+                    *t += one[j];
+                    if full {
+                        *t -= self.kept[0][j];
                     }
                 }
-                let avg = total.iter().map(|t| t / n as f64).collect();
-                (avg, total)
+                if full {
+                    self.kept.pop_front();
+                }
+                self.kept.push_back(one);
+                let n = self.kept.len();
+                let avg = self.total.iter().map(|t| t / n as f64).collect();
+                (avg, self.total.clone())
             }
         }
     }
