@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build deck_edit regions regions_move regions_cone atomfile msd_average ave_outputs analysis
+    deck_build deck_edit regions regions_move regions_cone atomfile msd_average ave_outputs chunk_shells analysis
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -449,6 +449,16 @@ speeds; fix ave/time `off` under `ave running` and `ave window 2` (LAMMPS's runn
 total: add the new output, subtract the oldest), `overwrite`, `append` to a file a print
 started and a fix ave/chunk appends to as well (headers in the order LAMMPS writes them);
 fix ave/chunk `ave running overwrite`. Every dump.* file and prints.txt byte for byte.
+EOT
+        ;;
+    chunk_shells)
+        cat <<'EOT'
+Issue 8, point 3 (chunk/atom bin/sphere and bin/cylinder): 3,240 beads on an sc lattice, random
+velocities; spherical shells (box and lattice units; pbc yes with discard yes) and cylindrical
+shells times layers along the axis (z in box units; x in lattice units, where LAMMPS scales the
+axis bins but not the axis position and radii; y from the centre with pbc yes and discard yes),
+read by fix ave/chunk with density/number, density/mass and velocities. The test compares the
+six files byte for byte.
 EOT
         ;;
     analysis)

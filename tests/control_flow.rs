@@ -219,6 +219,13 @@ fn atomfile_variables_give_lammps_values() {
     assert_eq!(same_files_as_lammps("atomfile"), 4);
 }
 
+// Point 3: chunk/atom bin/sphere and bin/cylinder (units, pbc, discard, shell volumes) in fix
+// ave/chunk: LAMMPS's files byte for byte.
+#[test]
+fn spherical_and_cylindrical_shells_are_lammps_chunks() {
+    assert_eq!(same_files_as_lammps("chunk_shells"), 6);
+}
+
 // Point 2: region cone (three axes' worth of scaling, EDGE, side out, LAMMPS's reading of hi
 // after lo EDGE) and ellipsoid (box and lattice units) in create_atoms region and random,
 // group, set, delete_atoms and count(): LAMMPS's atoms and counts, to the bit.

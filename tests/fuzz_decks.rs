@@ -285,6 +285,9 @@ const TEMPLATES: &[&str] = &[
     "fix to all ave/time 1 2 2 c_1 v_x off 2 ave running overwrite file avo.fz",
     "fix ta all ave/time 1 2 4 c_1 ave window 3 append avo.fz",
     "fix co all ave/chunk 1 2 2 k vz ave running overwrite append cho.fz",
+    "compute ks all chunk/atom bin/sphere 3 3 3 0 3 4 pbc yes",
+    "compute kc all chunk/atom bin/cylinder z lower 1 3 3 0.5 2.5 3 discard yes",
+    "fix cs all ave/chunk 1 1 1 ks density/mass vx file sph.fz",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

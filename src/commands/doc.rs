@@ -265,8 +265,12 @@ pub const COMPUTE_STYLES: &[StyleDoc] = &[
         three such triples (the first dimension varies slowest; Coord1..Coord3 in fix \
         ave/chunk), with `units box|lattice` (default lattice, as LAMMPS), `bound` per \
         dimension, `discard mixed|yes|no`, `nchunk once|every`; `type`: reference/lammps/analysis \
-        (layers, slabs, an x-z map, bricks), identical; bin/sphere, bin/cylinder, molecule, \
-        compress, region, limit, units reduced not yet",
+        (layers, slabs, an x-z map, bricks), identical. `bin/sphere x y z rmin rmax n` and \
+        `bin/cylinder dim origin delta c1 c2 rmin rmax n` (shells, times layers along the axis; \
+        `pbc yes`; each shell's own volume for densities; with units lattice LAMMPS scales a \
+        cylinder's axis bins but not its axis position and radii, and sable says so): \
+        reference/lammps/chunk_shells, identical. molecule, compress, region, limit, units \
+        reduced not yet",
     },
 ];
 

@@ -47,10 +47,39 @@ pub struct BinSpec {
     pub delta: f64,
 }
 
+/// The radial part of `bin/sphere` and `bin/cylinder`: centre (x y z; a cylinder uses the two
+/// coordinates across its axis), radii from `rmin` to `rmax` in `n` shells, `pbc yes` for the
+/// distance by minimum image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Radial {
+    pub c: [f64; 3],
+    pub rmin: f64,
+    pub rmax: f64,
+    pub n: usize,
+}
+
+impl Radial {
+    /// Inner and outer radius of shell `i` (LAMMPS: the last one ends at rmax exactly).
+    fn shell(&self, i: usize) -> (f64, f64) {
+        let w = self.rmax - self.rmin;
+        let rlo = self.rmin + i as f64 * w / self.n as f64;
+        let mut rhi = self.rmin + (i + 1) as f64 * w / self.n as f64;
+        if i == self.n - 1 {
+            rhi = self.rmax;
+        }
+        (rlo, rhi)
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Style {
     /// `bin/1d`, `bin/2d`, `bin/3d`: one triple per dimension, in the order given
     Bin(Vec<BinSpec>),
+    /// `bin/sphere xorig yorig zorig rmin rmax nsbin`: spherical shells
+    Sphere(Radial),
+    /// `bin/cylinder dim origin delta c1 c2 rmin rmax ncbin`: layers along the axis times
+    /// cylindrical shells (chunk = radial bin x axial count + axial bin + 1)
+    Cylinder(BinSpec, Radial),
     Type,
 }
 
@@ -61,6 +90,8 @@ pub struct ChunkAtom {
     /// `bound dim lo hi` for x, y, z: None = the box edge
     pub bound: [(Option<f64>, Option<f64>); 3],
     pub discard: Discard,
+    /// `pbc yes`: distances to a sphere's centre or a cylinder's axis by minimum image
+    pub pbc: bool,
     /// `nchunk once` given: the bins are laid out once, at the first use
     pub nchunk_once: bool,
     /// the bins of `nchunk once`, after the first use
@@ -103,6 +134,8 @@ pub struct Layout {
     pub ncoord: usize,
     /// the volume of a bin (for density/number and density/mass)
     pub volume: Option<f64>,
+    /// the volume of each chunk when they differ (spherical and cylindrical shells)
+    pub volumes: Option<Vec<f64>>,
     /// the bins (bin styles)
     pub bins: Option<Bins>,
 }
@@ -144,10 +177,36 @@ impl ChunkAtom {
                 }
                 (Style::Bin(specs), 1 + 3 * ndim)
             }
+            "bin/sphere" => {
+                let mut c = [0.0; 3];
+                for (k, v) in c.iter_mut().enumerate() {
+                    *v = s.f64(1 + k, "the sphere's centre x y z")?;
+                }
+                let r = radial(s, 4, c)?;
+                (Style::Sphere(r), 7)
+            }
+            "bin/cylinder" => {
+                let w = s.choice(1, "the cylinder axis", &["x", "y", "z"])?;
+                let dim = (w.as_bytes()[0] - b'x') as usize;
+                let what = "an origin: lower, center, upper or a coordinate";
+                let origin = match s.word(2, what)? {
+                    "lower" => Origin::Lower,
+                    "center" => Origin::Center,
+                    "upper" => Origin::Upper,
+                    _ => Origin::Coord(s.f64(2, what)?),
+                };
+                let delta = s.positive(3, "the bin width delta along the axis")?;
+                let (a, b) = crate::domain::Shape::across(dim);
+                let mut c = [0.0; 3];
+                c[a] = s.f64(4, "the axis position c1")?;
+                c[b] = s.f64(5, "the axis position c2")?;
+                let r = radial(s, 6, c)?;
+                (Style::Cylinder(BinSpec { dim, origin, delta }, r), 9)
+            }
             "type" => (Style::Type, 1),
-            "bin/sphere" | "bin/cylinder" | "molecule" => {
+            "molecule" => {
                 return Err(Diag::new(
-                    "sable does not support this chunk style yet (bin/1d, bin/2d, bin/3d and type are done)",
+                    "sable has no molecules: chunk/atom molecule needs a molecular atom style",
                 )
                 .word(style_word))
             }
@@ -166,6 +225,7 @@ impl ChunkAtom {
             style,
             units: Units::Lattice,
             bound: [(None, None); 3],
+            pbc: false,
             discard: Discard::Mixed,
             nchunk_once: false,
             frozen: None,
@@ -192,12 +252,19 @@ impl ChunkAtom {
                     k += 2;
                 }
                 "bound" => {
-                    let Style::Bin(specs) = &c.style else {
-                        return Err(Diag::new("bound applies to bin styles only").word("bound"));
+                    let dims: Vec<usize> = match &c.style {
+                        Style::Bin(specs) => specs.iter().map(|b| b.dim).collect(),
+                        Style::Cylinder(b, _) => vec![b.dim],
+                        _ => {
+                            return Err(Diag::new(
+                                "bound applies to the styles with layers (bin/1d, bin/2d, bin/3d, bin/cylinder)",
+                            )
+                            .word("bound"))
+                        }
                     };
                     let d = s.choice(k + 1, "a dimension", &["x", "y", "z"])?;
                     let dim = (d.as_bytes()[0] - b'x') as usize;
-                    if !specs.iter().any(|b| b.dim == dim) {
+                    if !dims.contains(&dim) {
                         return Err(Diag::new(
                             "the bound dimension is not one of the binned dimensions (it would have no effect)",
                         )
@@ -234,7 +301,11 @@ impl ChunkAtom {
                     c.nchunk_once = s.choice(k + 1, "nchunk", &["once", "every"])? == "once";
                     k += 2;
                 }
-                "compress" | "pbc" => {
+                "pbc" => {
+                    c.pbc = s.yes_no(k + 1, "pbc")?;
+                    k += 2;
+                }
+                "compress" => {
                     if s.yes_no(k + 1, s.w[k].text.as_str())? {
                         return Err(Diag::new(format!(
                             "sable does not support chunk/atom {} yes yet",
@@ -267,16 +338,47 @@ impl ChunkAtom {
     }
 }
 
+/// The radii of `bin/sphere` and `bin/cylinder` from word `k`: rmin rmax n (LAMMPS: rmin >= 0,
+/// rmin < rmax, n >= 1).
+fn radial(s: &Args, k: usize, c: [f64; 3]) -> Result<Radial> {
+    let rmin = s.non_negative(k, "the inner radius rmin")?;
+    let rmax = s.f64(k + 1, "the outer radius rmax")?;
+    if rmax.is_nan() || rmax <= rmin {
+        return Err(
+            Diag::new("expected rmax > rmin (LAMMPS: Illegal compute chunk/atom command)")
+                .word(s.w[k + 1].text.clone()),
+        );
+    }
+    let n = s.int_range(k + 2, 1, 10_000_000, "the number of shells (1 or more)")? as usize;
+    Ok(Radial { c, rmin, rmax, n })
+}
+
+/// The shell of radius `r` (LAMMPS: discard mixed and no clamp it into the shells, yes drops
+/// it outside).
+fn radial_bin(r: f64, rad: &Radial, inv: f64, discard: Discard) -> Option<usize> {
+    let mut bin = ((r - rad.rmin) * inv) as i64;
+    if r < rad.rmin {
+        bin -= 1;
+    }
+    let last = rad.n as i64 - 1;
+    match discard {
+        Discard::Mixed | Discard::No => Some(bin.clamp(0, last) as usize),
+        Discard::Yes => (0..=last).contains(&bin).then_some(bin as usize),
+    }
+}
+
 /// `ComputeChunkAtom::setup_xyz_bins`: the layers of every binned dimension and the volume of a
 /// bin.
 fn setup_bins(sim: &Sim, c: &ChunkAtom) -> Result<Bins> {
-    let Style::Bin(specs) = &c.style else {
-        unreachable!("bins of a bin style")
+    let specs = match &c.style {
+        Style::Bin(specs) => specs.clone(),
+        Style::Cylinder(b, _) => vec![*b],
+        _ => unreachable!("bins of a bin style"),
     };
     let d = sim.domain()?;
     let mut volume = d.volume();
     let mut layers = Vec::with_capacity(specs.len());
-    for b in specs {
+    for b in &specs {
         let l = setup_layer(sim, c, b)?;
         volume *= l.delta / d.prd()[l.dim];
         layers.push(l);
@@ -383,6 +485,7 @@ pub fn assign_in(
                 coord: None,
                 ncoord: 0,
                 volume: None,
+                volumes: None,
                 bins: None,
             };
             Ok((ids, layout))
@@ -464,6 +567,159 @@ pub fn assign_in(
                 coord: Some(coord),
                 ncoord,
                 volume: Some(bins.volume),
+                volumes: None,
+                bins: Some(bins),
+            };
+            Ok((ids, layout))
+        }
+        Style::Sphere(r0) => {
+            // units lattice: the centre by each dimension's spacing, the radii by x's
+            let sc = [0, 1, 2].map(|k| lattice_scale(sim, c.units, k));
+            let r = Radial {
+                c: [r0.c[0] * sc[0], r0.c[1] * sc[1], r0.c[2] * sc[2]],
+                rmin: r0.rmin * sc[0],
+                rmax: r0.rmax * sc[0],
+                n: r0.n,
+            };
+            let d = sim.domain()?;
+            let (prd, half) = (d.prd(), d.prd() * 0.5);
+            let inv = r.n as f64 / (r.rmax - r.rmin);
+            for i in 0..n {
+                if a.mask[i] & bit == 0 {
+                    continue;
+                }
+                // LAMMPS's atom2binsphere remaps y and z on x's tests (its code compares
+                // xremap for all three): kept, so that the shells hold LAMMPS's atoms
+                let x = a.x[i];
+                let mut p = [x.x, x.y, x.z];
+                for k in 0..3 {
+                    if d.periodic(k) {
+                        if x.x < d.boxlo[k] {
+                            p[k] += prd[k];
+                        }
+                        if x.x >= d.boxhi[k] {
+                            p[k] -= prd[k];
+                        }
+                    }
+                }
+                let mut del = [p[0] - r.c[0], p[1] - r.c[1], p[2] - r.c[2]];
+                if c.pbc {
+                    for k in 0..3 {
+                        if d.periodic(k) && del[k].abs() > half[k] {
+                            del[k] += if del[k] < 0.0 { prd[k] } else { -prd[k] };
+                        }
+                    }
+                }
+                let rr = (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt();
+                let Some(bin) = radial_bin(rr, &r, inv, c.discard) else {
+                    continue;
+                };
+                ids[i] = bin + 1;
+            }
+            let coord = (0..r.n)
+                .map(|m| {
+                    let (lo, hi) = r.shell(m);
+                    0.5 * (lo + hi)
+                })
+                .collect();
+            let volumes = (0..r.n)
+                .map(|m| {
+                    let (lo, hi) = r.shell(m);
+                    let f = 4.0 / 3.0 * std::f64::consts::PI;
+                    f * hi * hi * hi - f * lo * lo * lo
+                })
+                .collect();
+            let layout = Layout {
+                nchunk: r.n,
+                coord: Some(coord),
+                ncoord: 1,
+                volume: None,
+                volumes: Some(volumes),
+                bins: None,
+            };
+            Ok((ids, layout))
+        }
+        Style::Cylinder(b, r) => {
+            // the layers along the axis first (atom2bin1d), then the shells around it. With
+            // units lattice LAMMPS 22 Jul 2025 scales the axis bins but not the axis position
+            // and radii (its constructor's branch for them is never reached): the same here
+            let (a1, a2) = crate::domain::Shape::across(b.dim);
+            if c.units == Units::Lattice
+                && (lattice_scale(sim, c.units, a1) != 1.0
+                    || lattice_scale(sim, c.units, a2) != 1.0)
+            {
+                sim.note_once(
+                    "chunk/atom bin/cylinder with units lattice: the axis position and radii are read in box units, as LAMMPS 22 Jul 2025 reads them (only the bins along the axis are scaled by the lattice)",
+                );
+            }
+            let bins = match (given, &c.frozen) {
+                (Some(b), _) | (None, Some(b)) => b.clone(),
+                (None, None) => setup_bins(sim, c)?,
+            };
+            if c.nchunk_once && c.frozen.is_none() {
+                if let Some(super::ComputeKind::ChunkAtom(ch)) =
+                    sim.computes.get_mut(id).map(|c| &mut c.kind)
+                {
+                    ch.frozen = Some(bins.clone());
+                }
+            }
+            let one_d = ChunkAtom {
+                style: Style::Bin(vec![b]),
+                ..c.clone()
+            };
+            let (axial, _) = assign_in(sim, id, bit, &one_d, Some(&bins))?;
+            let a = &sim.atoms;
+            let d = sim.domain()?;
+            let (prd, half) = (d.prd(), d.prd() * 0.5);
+            let (c1, c2) = crate::domain::Shape::across(b.dim);
+            let ncplane = bins.nchunk();
+            let inv = r.n as f64 / (r.rmax - r.rmin);
+            for i in 0..n {
+                if axial[i] == 0 {
+                    continue;
+                }
+                let kbin = axial[i] - 1;
+                let mut dd = [0.0; 2];
+                for (j, k) in [c1, c2].into_iter().enumerate() {
+                    let mut x = a.x[i][k];
+                    if d.periodic(k) {
+                        if x < d.boxlo[k] {
+                            x += prd[k];
+                        }
+                        if x >= d.boxhi[k] {
+                            x -= prd[k];
+                        }
+                    }
+                    dd[j] = x - r.c[k];
+                    if c.pbc && d.periodic(k) && dd[j].abs() > half[k] {
+                        dd[j] += if dd[j] < 0.0 { prd[k] } else { -prd[k] };
+                    }
+                }
+                let rr = (dd[0] * dd[0] + dd[1] * dd[1]).sqrt();
+                let Some(rbin) = radial_bin(rr, &r, inv, c.discard) else {
+                    continue;
+                };
+                ids[i] = rbin * ncplane + kbin + 1;
+            }
+            let l = &bins.layers[0];
+            let slab = l.delta;
+            let mut coord = Vec::with_capacity(2 * r.n * ncplane);
+            let mut volumes = Vec::with_capacity(r.n * ncplane);
+            for m in 0..r.n {
+                let (lo, hi) = r.shell(m);
+                let area = std::f64::consts::PI * hi * hi - std::f64::consts::PI * lo * lo;
+                for j in 0..ncplane {
+                    coord.push(0.5 * (lo + hi));
+                    coord.push(l.offset + (j as f64 + 0.5) * l.delta);
+                    volumes.push(area * slab);
+                }
+            }
+            let layout = Layout {
+                nchunk: r.n * ncplane,
+                coord: Some(coord),
+                ncoord: 2,
+                volume: None,
+                volumes: Some(volumes),
                 bins: Some(bins),
             };
             Ok((ids, layout))

@@ -141,7 +141,7 @@ pub fn styles() -> &'static IndexMap<&'static str, ComputeSpec> {
             },
             ComputeSpec {
                 name: "reduce",
-                summary: "sum, min, max, ave, sumsq, avesq, sumabs or aveabs over the group of x..fz, per-atom computes and fixes; a scalar for one input, else a vector",
+                summary: "sum, min, max, ave, sumsq, avesq, sumabs, aveabs or maxabs over the group of x..fz, per-atom computes, fixes and atom-style variables; a scalar for one input, else a vector",
             },
             ComputeSpec {
                 name: "property/atom",
@@ -165,7 +165,7 @@ pub fn styles() -> &'static IndexMap<&'static str, ComputeSpec> {
             },
             ComputeSpec {
                 name: "chunk/atom",
-                summary: "per-atom chunk index (bin/1d layers along x, y or z, or the atom type) for fix ave/chunk; the number of chunks as a global scalar",
+                summary: "per-atom chunk index (bins along one, two or three of x, y, z: layers, maps, bricks; spherical or cylindrical shells; or the atom type) for fix ave/chunk; the number of chunks as a global scalar",
             },
         ] {
             m.insert(s.name, s);

@@ -186,7 +186,9 @@ impl AveChunk {
             let ncoord = match sim.computes.get(chunk).map(|c| &c.kind) {
                 Some(crate::compute::ComputeKind::ChunkAtom(c)) => match &c.style {
                     crate::compute::chunk_atom::Style::Bin(specs) => specs.len(),
-                    _ => 0,
+                    crate::compute::chunk_atom::Style::Sphere(_) => 1,
+                    crate::compute::chunk_atom::Style::Cylinder(..) => 2,
+                    crate::compute::chunk_atom::Style::Type => 0,
                 },
                 _ => 0,
             };
@@ -270,7 +272,9 @@ impl AveChunk {
                 };
             }
         }
-        let volume = w.layout.volume.unwrap_or(0.0);
+        let vols = w.layout.volumes.clone();
+        let vscalar = w.layout.volume.unwrap_or(0.0);
+        let volume_of = |m: usize| vols.as_ref().map_or(vscalar, |v| v[m]);
         let boltz = sim.units.boltz();
         match self.norm {
             Norm::Sample => {
@@ -282,7 +286,7 @@ impl AveChunk {
                     for (j, v) in self.values.iter().enumerate() {
                         let x = sum[m * nv + j];
                         w.sum[m * nv + j] += match v {
-                            Value::DensityNumber | Value::DensityMass => x / volume,
+                            Value::DensityNumber | Value::DensityMass => x / volume_of(m),
                             Value::Temp => x / ((self.cdof + self.adof * count[m]) * boltz),
                             _ => x / count[m],
                         };
@@ -313,7 +317,7 @@ impl AveChunk {
                 one[m * (nv + 1) + 1 + j] = match self.norm {
                     Norm::Sample => x / nrep,
                     Norm::None => match v {
-                        Value::DensityNumber | Value::DensityMass => x / volume / nrep,
+                        Value::DensityNumber | Value::DensityMass => x / volume_of(m) / nrep,
                         Value::Temp if c > 0.0 => x / ((nrep * self.cdof + self.adof * c) * boltz),
                         _ => x / nrep,
                     },
@@ -322,7 +326,9 @@ impl AveChunk {
                             0.0
                         } else {
                             match v {
-                                Value::DensityNumber | Value::DensityMass => x / volume / nrep,
+                                Value::DensityNumber | Value::DensityMass => {
+                                    x / volume_of(m) / nrep
+                                }
                                 Value::Temp => x / ((nrep * self.cdof + self.adof * c) * boltz),
                                 _ => x / c,
                             }
