@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build deck_edit regions regions_move regions_cone atomfile msd_average ave_outputs chunk_shells analysis
+    deck_build deck_edit regions regions_move regions_cone atomfile msd_average ave_outputs chunk_shells create_subset analysis
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -459,6 +459,16 @@ shells times layers along the axis (z in box units; x in lattice units, where LA
 axis bins but not the axis position and radii; y from the centre with pbc yes and discard yes),
 read by fix ave/chunk with density/number, density/mass and velocities. The test compares the
 six files byte for byte.
+EOT
+        ;;
+    create_subset)
+        cat <<'EOT'
+Issue 8, point 2 (create_atoms subset, ratio, var, set): an fcc lattice (a = 1.5) in a box
+periodic in x and y; `create_atoms box subset 300 SEED` (LAMMPS's RanMars select_subset over
+the sites in loop order), `create_atoms region ratio 0.4 SEED basis 2 3` on the top slab, and
+`create_atoms region var V set x X set z Z` (internal variables set to each site, an
+equal-style test of a sine-shaped surface). A dump per stage (id type x y z, sorted, %.17g) and
+the count in prints.txt; the test compares them byte for byte.
 EOT
         ;;
     analysis)

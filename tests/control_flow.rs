@@ -226,6 +226,13 @@ fn spherical_and_cylindrical_shells_are_lammps_chunks() {
     assert_eq!(same_files_as_lammps("chunk_shells"), 6);
 }
 
+// Point 2: create_atoms subset and ratio (LAMMPS's select_subset over the lattice sites), var
+// with set on internal variables: LAMMPS's atoms to the bit.
+#[test]
+fn create_atoms_subset_ratio_and_var_place_lammps_atoms() {
+    assert_eq!(same_files_as_lammps("create_subset"), 4);
+}
+
 // Point 2: region cone (three axes' worth of scaling, EDGE, side out, LAMMPS's reading of hi
 // after lo EDGE) and ellipsoid (box and lattice units) in create_atoms region and random,
 // group, set, delete_atoms and count(): LAMMPS's atoms and counts, to the bit.

@@ -288,6 +288,10 @@ const TEMPLATES: &[&str] = &[
     "compute ks all chunk/atom bin/sphere 3 3 3 0 3 4 pbc yes",
     "compute kc all chunk/atom bin/cylinder z lower 1 3 3 0.5 2.5 3 discard yes",
     "fix cs all ave/chunk 1 1 1 ks density/mass vx file sph.fz",
+    "create_atoms 1 box subset 5 77",
+    "create_atoms 1 region box ratio 0.3 77 basis 1 1",
+    "variable ix internal 0",
+    "create_atoms 1 box var x set x ix",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

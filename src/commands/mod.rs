@@ -214,7 +214,10 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 `basis M TYPE`); `random N SEED REGION|NULL` with `overlap`, `maxtry` (default \
                 1000, as LAMMPS's code; its doc says 10), `units` (LAMMPS's generator, 30 warm-up \
                 draws: the same atoms to the bit). New atoms: diameter 1, density 1. Not yet: \
-                `mesh`, `mol`, `var`/`set`, `ratio`/`subset`, `rotate`"
+                `mesh`, `mol`, `rotate`. `subset N SEED` and `ratio F SEED` (LAMMPS's RanMars \
+                select_subset over the sites in loop order), `var V` with `set x|y|z INTERNAL` \
+                (each site tested by an equal-style variable) with box and region: \
+                reference/lammps/create_subset, the same atoms to the bit"
             ),
             cmd!(
                 "read_data",

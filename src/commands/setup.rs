@@ -1164,8 +1164,61 @@ fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) 
     };
     let mut basistype = vec![type_; lat.basis.len()];
     let mut k = if with_region { 3 } else { 2 };
+    // `subset N seed` / `ratio F seed`: (count or fraction, seed)
+    let mut subset: Option<(Option<u64>, f64, i64)> = None;
+    let mut var: Option<String> = None;
+    let mut set_vars: [Option<String>; 3] = [None, None, None];
     while k < a.len() {
         match a.word(k, "a keyword")? {
+            "subset" => {
+                let n = a.int_min(k + 1, 0, "the number of lattice sites to fill")? as u64;
+                let seed = a.int_range(k + 2, 1, 900_000_000, "a random seed (1 to 900000000)")?;
+                subset = Some((Some(n), 0.0, seed));
+                k += 3;
+            }
+            "ratio" => {
+                let f = a.f64(k + 1, "the fraction of lattice sites to fill")?;
+                if !(0.0..=1.0).contains(&f) {
+                    return Err(Diag::new(
+                        "expected a fraction from 0 to 1 (LAMMPS: Illegal create_atoms command)",
+                    )
+                    .word(a.w[k + 1].text.clone()));
+                }
+                let seed = a.int_range(k + 2, 1, 900_000_000, "a random seed (1 to 900000000)")?;
+                subset = Some((None, f, seed));
+                k += 3;
+            }
+            "var" => {
+                let v = a.word(k + 1, "the name of an equal-style variable")?;
+                match sim.vars.map.get(v) {
+                    Some(crate::input::variables::Var::Equal { .. }) => {}
+                    Some(other) => {
+                        return Err(Diag::new(format!(
+                            "create_atoms var needs an equal-style variable, not a {}-style one",
+                            other.style()
+                        ))
+                        .word(v))
+                    }
+                    None => return Err(Diag::new("no variable with this name").word(v)),
+                }
+                var = Some(v.to_string());
+                k += 2;
+            }
+            "set" => {
+                let dim = a.choice(k + 1, "x, y or z", &["x", "y", "z"])?;
+                let v = a.word(k + 2, "the name of an internal-style variable")?;
+                if !matches!(
+                    sim.vars.map.get(v),
+                    Some(crate::input::variables::Var::Internal { timer: false, .. })
+                ) {
+                    return Err(Diag::new(
+                        "create_atoms set needs an internal-style variable (variable NAME internal 0)",
+                    )
+                    .word(v));
+                }
+                set_vars[(dim.as_bytes()[0] - b'x') as usize] = Some(v.to_string());
+                k += 3;
+            }
             "basis" => {
                 let m = a.int_range(k + 1, 1, lat.basis.len() as i64, "a basis atom")?;
                 let t = a.int_range(k + 2, 1, sim.ntypes as i64, "an atom type")?;
@@ -1177,16 +1230,25 @@ fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) 
                 a.choice(k + 1, "units", &["box", "lattice"])?;
                 k += 2;
             }
-            w @ ("mol" | "ratio" | "subset" | "var" | "set" | "rotate" | "remap" | "overlap"
-            | "maxtry") => {
+            w @ ("mol" | "rotate" | "remap" | "overlap" | "maxtry") => {
                 return Err(Diag::new(format!(
                     "sable does not support this create_atoms keyword with {} yet",
                     a.w[1].text
                 ))
                 .word(w))
             }
-            _ => return Err(a.unknown_keyword(k, &["basis", "units"])),
+            _ => {
+                return Err(
+                    a.unknown_keyword(k, &["basis", "units", "subset", "ratio", "var", "set"])
+                )
+            }
         }
+    }
+    if set_vars.iter().any(|v| v.is_some()) && var.is_none() {
+        return Err(Diag::new(
+            "create_atoms set needs var (LAMMPS: Cannot use create_atoms set unless var is used)",
+        )
+        .word("set"));
     }
     let d = sim.domain()?.clone();
     const EPSILON: f64 = 1.0e-6;
@@ -1235,6 +1297,9 @@ fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) 
         )));
     }
     let first = sim.atoms.len();
+    // the sites that pass, in LAMMPS's loop order (loop_lattice): then all of them, or the
+    // subset LAMMPS's select_subset picks (RanMars seeded with the given seed)
+    let mut sites: Vec<(i32, V3)> = Vec::new();
     for kk in lo[2]..=hi[2] {
         for j in lo[1]..=hi[1] {
             for i in lo[0]..=hi[0] {
@@ -1244,12 +1309,52 @@ fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) 
                     if region.as_ref().is_some_and(|r| !r.contains(&xv)) {
                         continue;
                     }
+                    if let Some(v) = &var {
+                        // CreateAtoms::vartest: the internal variables take the site, then the
+                        // equal-style variable decides (0: no atom)
+                        for (d, name) in set_vars.iter().enumerate() {
+                            if let Some(name) = name {
+                                if let Some(crate::input::variables::Var::Internal {
+                                    value, ..
+                                }) = sim.vars.map.get_mut(name)
+                                {
+                                    *value = x[d];
+                                }
+                            }
+                        }
+                        if crate::input::variables::compute_equal(sim, v)? == 0.0 {
+                            continue;
+                        }
+                    }
                     if (0..3).any(|k| x[k] < sublo[k] || x[k] >= subhi[k]) {
                         continue;
                     }
-                    add_default_atom(sim, basistype[m], xv, [0; 3])?;
+                    sites.push((basistype[m], xv));
                 }
             }
+        }
+    }
+    let chosen = match subset {
+        None => vec![true; sites.len()],
+        Some((count, frac, seed)) => {
+            let nlatt = sites.len();
+            let n = match count {
+                Some(n) => n as usize,
+                None => (frac * nlatt as f64) as usize,
+            };
+            if n > nlatt {
+                return Err(Diag::new(format!(
+                    "subset {n} is more than the {nlatt} lattice sites (LAMMPS: Create_atoms subset size > # of lattice sites)"
+                ))
+                .word("subset"));
+            }
+            let mut r = crate::random::mars::RanMars::new(seed as i32).map_err(Diag::new)?;
+            r.select_subset(n, nlatt)
+        }
+    };
+    for ((t, xv), keep) in sites.into_iter().zip(chosen) {
+        if keep {
+            add_default_atom(sim, t, xv, [0; 3])?;
         }
     }
     sim.out
