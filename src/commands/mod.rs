@@ -274,7 +274,8 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 order after deletion; the contact history is then cleared); atoms deleted in \
                 LAMMPS's order (the last atom takes a deleted atom's slot): \
                 reference/lammps/deck_build and deck_edit, the same atoms to the bit. Not yet: \
-                `condense`, `bond`/`mol` (no molecules)"
+                `bond`/`mol` (no molecules); `condense` is newer than LAMMPS 22 Jul 2025, which \
+                refuses it, and so does sable"
             ),
             cmd!(
                 "displace_atoms",
