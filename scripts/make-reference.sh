@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build deck_edit regions regions_move regions_cone atomfile msd_average ave_outputs chunk_shells create_subset analysis
+    deck_build deck_edit regions regions_move regions_cone atomfile msd_average ave_outputs chunk_shells create_subset set_values analysis
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -469,6 +469,16 @@ the sites in loop order), `create_atoms region ratio 0.4 SEED basis 2 3` on the 
 `create_atoms region var V set x X set z Z` (internal variables set to each site, an
 equal-style test of a sine-shaped surface). A dump per stage (id type x y z, sorted, %.17g) and
 the count in prints.txt; the test compares them byte for byte.
+EOT
+        ;;
+    set_values)
+        cat <<'EOT'
+Issue 8, point 2 (set with atom-style variables, type/ratio, type/subset): 120 beads on an sc
+lattice; `set group all diameter v_d density v_rho` (random() in an atom-style variable:
+polydisperse beads; density by height), `omega v_w 0 v_w`, `vz v_w`, `type v_t`, then
+`type/ratio 3 0.25 SEED` and `type/subset 3 7 SEED` (LAMMPS's RanMars select_subset in atom
+order). One dump (id type x y z diameter mass omegax omegaz vz, sorted, %.17g) and prints.txt;
+the test compares them byte for byte.
 EOT
         ;;
     analysis)

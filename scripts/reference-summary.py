@@ -720,6 +720,7 @@ HANDLERS = {
     "msd_average": control_flow,
     "ave_outputs": control_flow,
     "create_subset": control_flow,
+    "set_values": control_flow,
     "chunk_shells": lambda c, d: print("\n".join(f"{f}: {sum(1 for l in open(os.path.join(d, f)) if l.startswith('  '))} chunks" for f in sorted(os.listdir(d)) if f.startswith("dump."))),
     "analysis": analysis,
     "deck_build": lambda c, d: print("\n".join(l.rstrip() for l in open(os.path.join(d, "log.lammps")) if l.startswith(("Created ", "Deleted ")))),

@@ -233,6 +233,13 @@ fn create_atoms_subset_ratio_and_var_place_lammps_atoms() {
     assert_eq!(same_files_as_lammps("create_subset"), 4);
 }
 
+// Point 2: set with atom-style variables (diameter from random(), density, omega, vz, type)
+// and type/ratio, type/subset: LAMMPS's beads to the bit.
+#[test]
+fn set_with_variables_and_exact_subsets_gives_lammps_beads() {
+    assert_eq!(same_files_as_lammps("set_values"), 2);
+}
+
 // Point 2: region cone (three axes' worth of scaling, EDGE, side out, LAMMPS's reading of hi
 // after lo EDGE) and ellipsoid (box and lattice units) in create_atoms region and random,
 // group, set, delete_atoms and count(): LAMMPS's atoms and counts, to the bit.

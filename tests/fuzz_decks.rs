@@ -292,6 +292,9 @@ const TEMPLATES: &[&str] = &[
     "create_atoms 1 region box ratio 0.3 77 basis 1 1",
     "variable ix internal 0",
     "create_atoms 1 box var x set x ix",
+    "set group all diameter v_v density v_v",
+    "set type 1 type/ratio 2 0.5 77",
+    "set group all type/subset 2 3 77 omega v_v 0 1",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

@@ -242,8 +242,12 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 Partial,
                 "per-atom values",
                 "`atom type group region` with `diameter density mass omega vx vy vz x y z type \
-                image`; `type/fraction T F SEED` (the generator reset from each position, as \
-                LAMMPS)"
+                image`, each number of the first ten may be `v_name` of an atom-style variable \
+                (evaluated for every atom first, as LAMMPS's varparse); `type/fraction T F SEED` \
+                (the generator reset from each position, as LAMMPS), `type/ratio T F SEED` and \
+                `type/subset T N SEED` (exactly floor(F n) or N of the selected atoms, LAMMPS's \
+                RanMars select_subset): reference/lammps/set_values and deck_build, the same \
+                beads to the bit. Not yet: the other atom styles' keywords"
             ),
             cmd!(
                 "velocity",

@@ -1661,21 +1661,77 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
     let count = sel.iter().filter(|&&s| s).count();
     while k < a.len() {
         let kw = a.word(k, "a keyword")?;
+        // LAMMPS Set::varparse: a value written v_name is an atom-style variable, evaluated
+        // for every atom before the keyword sets anything
+        let nvals = match kw {
+            "diameter" | "density" | "mass" | "vx" | "vy" | "vz" | "x" | "y" | "z" | "type" => 1,
+            "omega" => 3,
+            _ => 0,
+        };
+        let mut vars: [Option<Vec<f64>>; 3] = [None, None, None];
+        for (j, slot) in vars.iter_mut().enumerate().take(nvals) {
+            if let Some(name) = a.get(k + 1 + j).and_then(|w| w.strip_prefix("v_")) {
+                let w = a.word(k + 1 + j, "a value")?;
+                if !sim
+                    .vars
+                    .map
+                    .get(name)
+                    .is_some_and(crate::input::variables::Var::is_per_atom)
+                {
+                    return Err(Diag::new(
+                        "set takes a number or v_name of an atom-style variable here",
+                    )
+                    .word(w));
+                }
+                *slot = Some(crate::input::variables::compute_atom(sim, name)?);
+            }
+        }
+        // the value of argument j for atom i: the variable's, or the number written
+        let num = |j: usize, what: &str| -> Result<Option<f64>> {
+            if vars[j].is_some() {
+                return Ok(None);
+            }
+            a.f64(k + 1 + j, what).map(Some)
+        };
+        let pick = |j: usize, c: Option<f64>, i: usize| -> f64 {
+            c.unwrap_or_else(|| vars[j].as_ref().map_or(0.0, |v| v[i]))
+        };
         let at = &mut sim.atoms;
+        // LAMMPS counts the atoms changed for the type/* keywords, the atoms selected otherwise
+        let mut made = count;
         match kw {
             "diameter" => {
-                let d = a.non_negative(k + 1, "the diameter")?;
+                let d = num(0, "the diameter")?;
                 for i in (0..n).filter(|&i| sel[i]) {
-                    at.radius[i] = 0.5 * d;
+                    let v = pick(0, d, i);
+                    if v.is_nan() || v < 0.0 {
+                        return Err(Diag::new(format!(
+                            "diameter {v} for atom {} (LAMMPS: Invalid diameter in set command)",
+                            at.tag[i]
+                        ))
+                        .word(a.w[k + 1].text.clone()));
+                    }
+                    at.radius[i] = 0.5 * v;
                 }
                 k += 2;
             }
             "density" | "density/disc" => {
-                let rho = a.positive(k + 1, "the density")?;
                 if kw == "density/disc" {
                     return Err(Diag::new("density/disc is for 2d simulations").word(kw));
                 }
+                let rho0 = num(0, "the density")?;
+                if rho0.is_some() {
+                    a.positive(k + 1, "the density")?;
+                }
                 for i in (0..n).filter(|&i| sel[i]) {
+                    let rho = pick(0, rho0, i);
+                    if rho.is_nan() || rho <= 0.0 {
+                        return Err(Diag::new(format!(
+                            "density {rho} for atom {} (LAMMPS: Invalid density in set command)",
+                            at.tag[i]
+                        ))
+                        .word(a.w[k + 1].text.clone()));
+                    }
                     let r = at.radius[i];
                     // LAMMPS Set: finite-size sphere: mass = 4 pi/3 r^3 rho; point: mass = rho
                     at.rmass[i] = if r > 0.0 {
@@ -1687,30 +1743,38 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
                 k += 2;
             }
             "mass" => {
-                let m = a.positive(k + 1, "the mass")?;
+                let m0 = num(0, "the mass")?;
+                if m0.is_some() {
+                    a.positive(k + 1, "the mass")?;
+                }
                 for i in (0..n).filter(|&i| sel[i]) {
+                    let m = pick(0, m0, i);
+                    if m.is_nan() || m <= 0.0 {
+                        return Err(Diag::new(format!(
+                            "mass {m} for atom {} (LAMMPS: Invalid mass in set command)",
+                            at.tag[i]
+                        ))
+                        .word(a.w[k + 1].text.clone()));
+                    }
                     at.rmass[i] = m;
                 }
                 k += 2;
             }
             "omega" => {
-                let w = V3::new(
-                    a.f64(k + 1, "omega x")?,
-                    a.f64(k + 2, "omega y")?,
-                    a.f64(k + 3, "omega z")?,
-                );
+                let w = [num(0, "omega x")?, num(1, "omega y")?, num(2, "omega z")?];
                 for i in (0..n).filter(|&i| sel[i]) {
-                    at.omega[i] = w;
+                    at.omega[i] = V3::new(pick(0, w[0], i), pick(1, w[1], i), pick(2, w[2], i));
                 }
                 k += 4;
             }
             "vx" | "vy" | "vz" | "x" | "y" | "z" => {
-                let v = a.f64(k + 1, kw)?;
+                let v0 = num(0, kw)?;
                 let c = ["x", "y", "z"]
                     .iter()
                     .position(|s| kw.ends_with(s))
                     .unwrap();
                 for i in (0..n).filter(|&i| sel[i]) {
+                    let v = pick(0, v0, i);
                     if kw.starts_with('v') {
                         at.v[i][c] = v;
                     } else {
@@ -1720,17 +1784,58 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
                 k += 2;
             }
             "type" => {
-                let t = a.int(k + 1, "an atom type")?;
-                if t < 1 || t as usize > sim.ntypes {
-                    return Err(
-                        Diag::new(format!("expected an atom type in 1..{}", sim.ntypes))
-                            .word(a.w[k + 1].text.clone()),
-                    );
-                }
+                let t0 = if vars[0].is_some() {
+                    None
+                } else {
+                    Some(a.int(k + 1, "an atom type")? as f64)
+                };
                 for i in (0..n).filter(|&i| sel[i]) {
+                    // LAMMPS: a variable's value truncated to an integer type
+                    let t = pick(0, t0, i) as i64;
+                    if t < 1 || t as usize > sim.ntypes {
+                        return Err(Diag::new(format!(
+                            "expected an atom type in 1..{}, found {t} (LAMMPS: Invalid value in set command)",
+                            sim.ntypes
+                        ))
+                        .word(a.w[k + 1].text.clone()));
+                    }
                     at.type_[i] = t as i32;
                 }
                 k += 2;
+            }
+            "type/ratio" | "type/subset" => {
+                // LAMMPS Set: exactly floor(fraction x eligible) or N of the selected atoms
+                // take the type, chosen by RanMars(seed) select_subset in atom order
+                let t = a.int_range(k + 1, 1, sim.ntypes as i64, "an atom type")?;
+                let target = if kw == "type/ratio" {
+                    let f = a.f64(k + 2, "the fraction")?;
+                    if !(0.0..=1.0).contains(&f) {
+                        return Err(
+                            Diag::new("expected a fraction in 0..1").word(a.w[k + 2].text.clone())
+                        );
+                    }
+                    (f * count as f64) as usize
+                } else {
+                    let m = a.int_min(k + 2, 0, "the number of atoms")? as usize;
+                    if m > count {
+                        return Err(Diag::new(format!(
+                            "type/subset {m} is more than the {count} atoms selected (LAMMPS: Set type/subset value exceeds eligible atoms)"
+                        ))
+                        .word(a.w[k + 2].text.clone()));
+                    }
+                    m
+                };
+                let seed = a.int_range(k + 3, 1, 900_000_000, "a random seed (1 to 900000000)")?;
+                let mut r = crate::random::mars::RanMars::new(seed as i32).map_err(Diag::new)?;
+                let mut flag = r.select_subset(target, count).into_iter();
+                made = 0;
+                for i in (0..n).filter(|&i| sel[i]) {
+                    if flag.next().unwrap_or(false) {
+                        at.type_[i] = t as i32;
+                        made += 1;
+                    }
+                }
+                k += 4;
             }
             "type/fraction" => {
                 // LAMMPS Set: the generator reset from each selected atom's position, the atom
@@ -1744,6 +1849,7 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
                 }
                 let seed = a.int_range(k + 3, 1, i32::MAX as i64, "a positive random seed")?;
                 let mut r = crate::random::park::RanPark::new(1).map_err(Diag::new)?;
+                made = 0;
                 for i in (0..n).filter(|&i| sel[i]) {
                     let x = at.x[i];
                     r.reset_coord(seed as i32, [x.x, x.y, x.z]);
@@ -1751,6 +1857,7 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
                         continue;
                     }
                     at.type_[i] = t as i32;
+                    made += 1;
                 }
                 k += 4;
             }
@@ -1769,13 +1876,26 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
                 return Err(a.unknown_keyword(
                     k,
                     &[
-                        "diameter", "density", "mass", "omega", "vx", "vy", "vz", "x", "y", "z",
-                        "type", "image",
+                        "diameter",
+                        "density",
+                        "mass",
+                        "omega",
+                        "vx",
+                        "vy",
+                        "vz",
+                        "x",
+                        "y",
+                        "z",
+                        "type",
+                        "type/fraction",
+                        "type/ratio",
+                        "type/subset",
+                        "image",
                     ],
                 ))
             }
         }
-        sim.out.line(&format!("  {count} settings made for {kw}"));
+        sim.out.line(&format!("  {made} settings made for {kw}"));
     }
     Ok(())
 }
