@@ -237,6 +237,15 @@ impl Domain {
         for k in 0..3 {
             if self.periodic(k) {
                 let half = 0.5 * p[k];
+                // an infinite separation stays as it is; one over a million box lengths is
+                // brought near at once (the loop below would take as many passes); nearer,
+                // the loop as LAMMPS's, to the bit
+                if !d[k].is_finite() {
+                    continue;
+                }
+                if d[k].abs() > 1.0e6 * p[k] {
+                    d[k] -= p[k] * (d[k] / p[k]).round();
+                }
                 if d[k].abs() > half {
                     if d[k] < 0.0 {
                         while d[k] < -half {
@@ -993,5 +1002,25 @@ mod tests {
         };
         assert_eq!(out.surface(&V3::new(4.3, 4.4, 2.0), 0.6, &mut c), 1);
         assert!((c[0].r - 0.5).abs() < 1e-14 && c[0].radius == 0.0);
+    }
+
+    // Far and infinite separations (a bead a bad deck threw away) end at once: the image within
+    // half a box for a far one, an infinite one left as it is (the fuzz test found
+    // delete_atoms overlap looping here on such a bead, a box length per pass).
+    #[test]
+    fn minimum_image_of_far_and_infinite_separations_ends() {
+        let (p, f) = (Bound::Periodic, Bound::Fixed);
+        let dom = Domain::new([0.0; 3], [6.0, 4.0, 10.0], [[p, p], [p, p], [f, f]]);
+        let mut d = V3::new(1.0e300, -3.0e17, 5.0e300);
+        dom.minimum_image(&mut d);
+        assert!(d.x.abs() <= 3.0 && d.y.abs() <= 2.0, "{d:?}");
+        assert_eq!(d.z, 5.0e300, "a fixed dimension is left alone");
+        let mut d = V3::new(f64::INFINITY, f64::NAN, 1.0);
+        dom.minimum_image(&mut d);
+        assert!(d.x.is_infinite() && d.y.is_nan());
+        // near separations are LAMMPS's loop, to the bit
+        let mut d = V3::new(7.5, -2.5, 0.0);
+        dom.minimum_image(&mut d);
+        assert_eq!((d.x, d.y), (7.5 - 6.0, -2.5 + 4.0));
     }
 }

@@ -438,6 +438,24 @@ fn generated_decks_never_panic_or_hang() {
     let ncorpus = corpus.len();
 
     let start = Instant::now();
+    // a deck that never ends would hang the test, and CI with it: a watchdog prints the deck
+    // that runs past 60 s and ends the process with a failure
+    let current: std::sync::Arc<std::sync::Mutex<(Instant, String)>> =
+        std::sync::Arc::new(std::sync::Mutex::new((Instant::now(), String::new())));
+    {
+        let current = current.clone();
+        std::thread::spawn(move || loop {
+            std::thread::sleep(Duration::from_secs(1));
+            let (since, deck) = current
+                .lock()
+                .map(|g| g.clone())
+                .unwrap_or_else(|e| e.into_inner().clone());
+            if !deck.is_empty() && since.elapsed() > Duration::from_secs(60) {
+                eprintln!("--- a deck has run for over 60 s (a hang):\n{deck}");
+                std::process::exit(101);
+            }
+        });
+    }
     let mut rng = Rng(0x5AB1_E000_0000_0008);
     let mut kinds: HashSet<String> = HashSet::new();
     let mut failures = Vec::new();
@@ -455,6 +473,9 @@ fn generated_decks_never_panic_or_hang() {
         };
         n += 1;
         let t = Instant::now();
+        if let Ok(mut g) = current.lock() {
+            *g = (t, deck.clone());
+        }
         let r = catch_unwind(AssertUnwindSafe(|| {
             // the message only (the error's size does not matter here)
             sable::run_deck_text_with_budget(&name, &deck, Some(5_000))

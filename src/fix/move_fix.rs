@@ -414,6 +414,9 @@ pub fn remap_near(domain: &Domain, xnew: &mut V3, xold: &V3) {
             continue;
         }
         let (p, half) = (prd[d], 0.5 * prd[d]);
+        if !(xnew[d] - xold[d]).is_finite() {
+            continue;
+        }
         if xnew[d] - xold[d] > p {
             let n = ((xnew[d] - xold[d]) / p) as i64;
             xnew[d] -= n as f64 * p;

@@ -1291,6 +1291,14 @@ impl Domain {
     fn minimum_image(&self, d: &mut [f64; 3]) {
         for (k, dk) in d.iter_mut().enumerate() {
             if self.periodic[k] {
+                // an infinite or far separation (an atom thrown out by a bad deck) would loop
+                // for ever: leave the first, bring the second near at once
+                if !dk.is_finite() {
+                    continue;
+                }
+                if dk.abs() > 32.0 * self.half[k] {
+                    *dk -= self.prd[k] * (*dk / self.prd[k]).round();
+                }
                 while dk.abs() > self.half[k] {
                     if *dk < 0.0 {
                         *dk += self.prd[k];
