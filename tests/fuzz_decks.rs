@@ -295,6 +295,9 @@ const TEMPLATES: &[&str] = &[
     "set group all diameter v_v density v_v",
     "set type 1 type/ratio 2 0.5 77",
     "set group all type/subset 2 3 77 omega v_v 0 1",
+    "compute pl all pair/local dist force",
+    "compute gl all reduce max c_pl[1] c_pl[2] replace 2 1 inputs local",
+    "displace_atoms all move 1e300 -1e300 0 units box",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

@@ -221,9 +221,11 @@ pub const COMPUTE_STYLES: &[StyleDoc] = &[
         notes: "modes `sum min max ave sumsq avesq sumabs aveabs maxabs`; inputs `x y z vx vy vz \
         fx fy fz`, `c_ID`, `c_ID[i]`, `c_ID[*]`, `f_ID`, `f_ID[i]` of per-atom computes and \
         fixes, `v_name` of atom-style variables; `replace vec1 vec2` (min/max: vec1's value at \
-        vec2's extreme atom); `inputs peratom`; the sums are extensive (thermo `norm yes` \
-        divides them). `minabs` refused: LAMMPS 22 Jul 2025 gives 1e20 for it whatever the \
-        values. `inputs local` not yet",
+        vec2's extreme atom); `inputs peratom`, and `inputs local` over the rows of pair/local \
+        and property/local (`c_ID`, `c_ID[i]`, `c_ID[*]`; every row, whatever the group: the \
+        closest pair, the mean pair distance in reference/lammps/analysis); the sums are \
+        extensive (thermo `norm yes` divides them). `minabs` refused: LAMMPS 22 Jul 2025 gives \
+        1e20 for it whatever the values",
     },
     StyleDoc {
         name: "property/atom",

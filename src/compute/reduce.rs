@@ -13,7 +13,9 @@
 //!
 //! `replace vec1 vec2` (min and max modes): input vec1 reports its own value at the atom where
 //! input vec2 has its min or max (the first such atom in atom order). `inputs peratom` is the
-//! default and the only kind sable reduces.
+//! default; `inputs local` reduces the rows of local computes instead (`c_ID`, `c_ID[i]`,
+//! `c_ID[*]` of pair/local or property/local: the largest contact force, the mean overlap ...),
+//! every row counted whatever the group, as LAMMPS does.
 
 use super::eval::PerAtomRef;
 use crate::commands::args::Args;
@@ -48,6 +50,9 @@ pub struct Reduce {
     pub words: Vec<String>,
     /// `replace vec1 vec2` pairs, 0-based input indices into the expanded inputs
     pub replace: Vec<(usize, usize)>,
+    /// `inputs local`: the inputs are columns of local computes (ID, column; None = a vector)
+    pub local: bool,
+    pub local_inputs: Vec<(String, Option<usize>)>,
 }
 
 impl Reduce {
@@ -71,6 +76,7 @@ impl Reduce {
         };
         let mut words = Vec::new();
         let mut replace_words = Vec::new();
+        let mut local = false;
         let mut k = 1;
         while k < s.len() {
             let w = s.word(k, "an input")?;
@@ -94,12 +100,7 @@ impl Reduce {
                     continue;
                 }
                 "inputs" => {
-                    if s.choice(k + 1, "inputs", &["peratom", "local"])? == "local" {
-                        return Err(Diag::new(
-                            "sable does not support compute reduce inputs local yet (per-atom inputs only)",
-                        )
-                        .word("local"));
-                    }
+                    local = s.choice(k + 1, "inputs", &["peratom", "local"])? == "local";
                     k += 2;
                     continue;
                 }
@@ -158,17 +159,82 @@ impl Reduce {
                 "expected at least one input after the mode (x, vx, c_ID, f_ID ...)",
             ));
         }
+        if local {
+            if let Some(w) = words.iter().find(|w| !w.starts_with("c_")) {
+                return Err(Diag::new(
+                    "with inputs local every input is c_ID or c_ID[i] of a local compute (pair/local, property/local) (LAMMPS: Compute reduce inputs must be all local)",
+                )
+                .word(w.clone()));
+            }
+        }
         Ok(Reduce {
             mode,
             inputs: Vec::new(),
             words,
             replace,
+            local,
+            local_inputs: Vec::new(),
         })
     }
 
     /// Resolve the inputs against the computes and fixes that exist now (at definition, as
     /// LAMMPS's constructor expands wildcards and checks the IDs).
     pub fn resolve(&mut self, sim: &Sim) -> Result<()> {
+        if self.local {
+            let mut li = Vec::new();
+            for w in &self.words {
+                let (id, idx) = super::eval::split_ref(&w[2..]).map_err(|d| d.word(w.clone()))?;
+                let c = sim
+                    .computes
+                    .get(id)
+                    .ok_or_else(|| Diag::new("no compute with this ID").word(w.clone()))?;
+                let Some(ncols) = c.shape().local else {
+                    return Err(Diag::new(format!(
+                        "compute {id} ({}) computes no local values (LAMMPS: Compute reduce compute does not calculate local values)",
+                        c.style
+                    ))
+                    .word(w.clone()));
+                };
+                match idx {
+                    None if ncols == 0 => li.push((id.to_string(), None)),
+                    None => {
+                        return Err(Diag::new(format!(
+                            "compute {id} gives {ncols} local columns: write {w}[i] or {w}[*]"
+                        ))
+                        .word(w.clone()))
+                    }
+                    Some(None) => {
+                        for j in 0..ncols.max(1) {
+                            li.push((id.to_string(), (ncols > 0).then_some(j)));
+                        }
+                    }
+                    Some(Some(j)) if ncols > 0 && j < ncols => li.push((id.to_string(), Some(j))),
+                    Some(Some(j)) => {
+                        return Err(Diag::new(format!(
+                            "compute {id} gives {} local column(s): index {} is beyond them",
+                            ncols.max(1),
+                            j + 1
+                        ))
+                        .word(w.clone()))
+                    }
+                }
+            }
+            if let Some((a, b)) = self
+                .replace
+                .iter()
+                .find(|(a, b)| *a >= li.len() || *b >= li.len())
+            {
+                return Err(Diag::new(format!(
+                    "replace {} {}: the compute has {} inputs",
+                    a + 1,
+                    b + 1,
+                    li.len()
+                ))
+                .word("replace"));
+            }
+            self.local_inputs = li;
+            return Ok(());
+        }
         let mut inputs = Vec::new();
         for w in &self.words {
             inputs.extend(super::eval::parse_peratom_ref(sim, w)?);
@@ -191,21 +257,41 @@ impl Reduce {
     }
 
     pub fn len(&self) -> usize {
-        self.inputs.len()
+        if self.local {
+            self.local_inputs.len()
+        } else {
+            self.inputs.len()
+        }
     }
     pub fn is_empty(&self) -> bool {
-        self.inputs.is_empty()
+        self.len() == 0
     }
 }
 
 /// `ComputeReduce::compute_vector` (or `compute_scalar` with one input).
 pub fn evaluate(sim: &mut Sim, groupbit: u32, r: &Reduce) -> Result<Vec<f64>> {
-    let mut out = Vec::with_capacity(r.inputs.len());
-    // the atom of each input's min or max (for replace)
-    let mut at: Vec<Option<usize>> = Vec::with_capacity(r.inputs.len());
+    let mut out = Vec::with_capacity(r.len());
+    // the atom (or row) of each input's min or max (for replace)
+    let mut at: Vec<Option<usize>> = Vec::with_capacity(r.len());
     let mut all_values: Vec<Vec<f64>> = Vec::new();
-    for input in &r.inputs {
-        let values = super::eval::peratom_values(sim, input)?;
+    // local computes evaluated once each, however many of their columns are read
+    let mut tables: std::collections::HashMap<String, super::eval::PerAtom> = Default::default();
+    for m in 0..r.len() {
+        let (values, every_row) = if r.local {
+            let (id, col) = &r.local_inputs[m];
+            if !tables.contains_key(id) {
+                let t = super::eval::local(sim, id)?;
+                tables.insert(id.clone(), t);
+            }
+            let t = &tables[id];
+            let rows = t.data.len() / t.width();
+            (
+                (0..rows).map(|i| t.get(i, *col)).collect::<Vec<f64>>(),
+                true,
+            )
+        } else {
+            (super::eval::peratom_values(sim, &r.inputs[m])?, false)
+        };
         let atoms = &sim.atoms;
         let mut n = 0usize;
         let mut index = None;
@@ -215,7 +301,7 @@ pub fn evaluate(sim: &mut Sim, groupbit: u32, r: &Reduce) -> Result<Vec<f64>> {
             _ => 0.0,
         };
         for (i, &v) in values.iter().enumerate() {
-            if atoms.mask[i] & groupbit == 0 {
+            if !every_row && atoms.mask[i] & groupbit == 0 {
                 continue;
             }
             n += 1;
