@@ -283,6 +283,20 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
                 for d in 0..3 {
                     if domain.periodic(d) {
                         let l = bhi[d] - blo[d];
+                        // into the periodic box a length at a time, as LAMMPS; over a million
+                        // lengths away all at once, and a billion or more (or not a number) is
+                        // an error: the loop would not end
+                        let lengths = ((x[d] - blo[d]) / l).floor();
+                        if !lengths.is_finite() || lengths.abs() > 1.0e9 {
+                            return Err(err_at(&path, ln, format!(
+                                "atom {tag} is at {} = {:e}, too far outside the periodic box to be put back in it",
+                                ["x", "y", "z"][d], x[d]
+                            )));
+                        }
+                        if lengths.abs() > 1.0e6 {
+                            x[d] -= lengths * l;
+                            image[d] = image[d].saturating_add(lengths as i32);
+                        }
                         while x[d] < blo[d] {
                             x[d] += l;
                             image[d] -= 1;
