@@ -462,6 +462,23 @@ pub fn assign(sim: &mut Sim, id: &str, bit: u32, c: &ChunkAtom) -> Result<(Vec<u
     assign_in(sim, id, bit, c, None)
 }
 
+/// The bins to assign into: those given (a window's first sample), those kept by `nchunk once`,
+/// or new ones; the first ones laid out are kept in the compute under `nchunk once`.
+fn layout_bins(sim: &mut Sim, id: &str, c: &ChunkAtom, given: Option<&Bins>) -> Result<Bins> {
+    let bins = match (given, &c.frozen) {
+        (Some(b), _) | (None, Some(b)) => b.clone(),
+        (None, None) => setup_bins(sim, c)?,
+    };
+    if c.nchunk_once && c.frozen.is_none() {
+        if let Some(super::ComputeKind::ChunkAtom(ch)) =
+            sim.computes.get_mut(id).map(|c| &mut c.kind)
+        {
+            ch.frozen = Some(bins.clone());
+        }
+    }
+    Ok(bins)
+}
+
 /// [`assign`] into given bins (`fix ave/chunk` keeps the bins of a window's first sample).
 pub fn assign_in(
     sim: &mut Sim,
@@ -491,17 +508,7 @@ pub fn assign_in(
             Ok((ids, layout))
         }
         Style::Bin(_) => {
-            let bins = match (given, &c.frozen) {
-                (Some(b), _) | (None, Some(b)) => b.clone(),
-                (None, None) => setup_bins(sim, c)?,
-            };
-            if c.nchunk_once && c.frozen.is_none() {
-                if let Some(super::ComputeKind::ChunkAtom(ch)) =
-                    sim.computes.get_mut(id).map(|c| &mut c.kind)
-                {
-                    ch.frozen = Some(bins.clone());
-                }
-            }
+            let bins = layout_bins(sim, id, c, given)?;
             let a = &sim.atoms;
             let d = sim.domain()?;
             'atoms: for i in 0..n {
@@ -652,17 +659,7 @@ pub fn assign_in(
                     "chunk/atom bin/cylinder with units lattice: the axis position and radii are read in box units, as LAMMPS 22 Jul 2025 reads them (only the bins along the axis are scaled by the lattice)",
                 );
             }
-            let bins = match (given, &c.frozen) {
-                (Some(b), _) | (None, Some(b)) => b.clone(),
-                (None, None) => setup_bins(sim, c)?,
-            };
-            if c.nchunk_once && c.frozen.is_none() {
-                if let Some(super::ComputeKind::ChunkAtom(ch)) =
-                    sim.computes.get_mut(id).map(|c| &mut c.kind)
-                {
-                    ch.frozen = Some(bins.clone());
-                }
-            }
+            let bins = layout_bins(sim, id, c, given)?;
             let one_d = ChunkAtom {
                 style: Style::Bin(vec![b]),
                 ..c.clone()

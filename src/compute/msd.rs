@@ -148,16 +148,9 @@ pub fn evaluate(sim: &mut Sim, id: &str) -> Result<[f64; 4]> {
             del[k] = xt[k] - r[3 * i + k];
         }
         let [dx, dy, dz] = del;
-        s[0] += dx * dx;
-        s[1] += dy * dy;
-        s[2] += dz * dz;
-        s[3] += dx * dx + dy * dy + dz * dz;
+        tally(&mut s, dx, dy, dz);
     }
-    if m.nmsd > 0 {
-        for v in &mut s {
-            *v /= m.nmsd as f64;
-        }
-    }
+    per_atom(&mut s, m.nmsd);
     let epoch = sim.read_epoch;
     if let Some(c) = sim.computes.get_mut(id) {
         if let super::ComputeKind::Msd(mm) = &mut c.kind {
@@ -195,15 +188,25 @@ fn vector(sim: &Sim, id: &str, groupbit: u32, m: &Msd) -> Result<[f64; 4]> {
         let dx = u.x - cm.x - r[3 * i];
         let dy = u.y - cm.y - r[3 * i + 1];
         let dz = u.z - cm.z - r[3 * i + 2];
-        s[0] += dx * dx;
-        s[1] += dy * dy;
-        s[2] += dz * dz;
-        s[3] += dx * dx + dy * dy + dz * dz;
+        tally(&mut s, dx, dy, dz);
     }
-    if m.nmsd > 0 {
-        for v in &mut s {
-            *v /= m.nmsd as f64;
+    per_atom(&mut s, m.nmsd);
+    Ok(s)
+}
+
+/// One atom's displacement added to the sums <dx^2> <dy^2> <dz^2> <dr^2>.
+fn tally(s: &mut [f64; 4], dx: f64, dy: f64, dz: f64) {
+    s[0] += dx * dx;
+    s[1] += dy * dy;
+    s[2] += dz * dz;
+    s[3] += dx * dx + dy * dy + dz * dz;
+}
+
+/// The sums over the group's atom count at run setup (nothing divided for an empty group).
+fn per_atom(s: &mut [f64; 4], nmsd: usize) {
+    if nmsd > 0 {
+        for v in s.iter_mut() {
+            *v /= nmsd as f64;
         }
     }
-    Ok(s)
 }
