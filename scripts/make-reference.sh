@@ -25,7 +25,7 @@ ALL_CASES=(
     pour_ranges pour_small pour_full
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
-    deck_build deck_edit regions regions_move regions_cone atomfile msd_average ave_outputs chunk_shells create_subset set_values analysis
+    deck_build deck_edit regions regions_move regions_cone atomfile msd_average ave_outputs chunk_shells create_subset set_values analysis readers
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -497,6 +497,29 @@ layers.txt, slabs.txt, map.txt, bricks.txt, avt.txt, avv.txt, print.txt, dump_<s
 sorted, %.17g), the thermo lines in log.lammps (%.17g).
 EOT
         ;;
+    readers)
+        cat <<'EOT'
+Every path a result is read through, on the quantities a run computes only when something reads
+them (issue 17, point 1). The settled pile of `../make_pile/pile.data` (2,000 beads, `boundary p p
+fm`) on a floor wiggling along x (`wall/gran granular hooke 5200 5.2 tangential linear_history
+1485.7142857142858 0 0.5 damping mass_velocity zplane 0.0 2000.0 wiggle x 0.2 0.5`), gran/hooke/history
+5200 NULL 5.2 NULL 0.5 0, gravity 1, dt 0.001, 600 steps, integrated by `fix nve`: nothing
+integrates rotation, so the torques are needed only because the deck reads them. Thermo has no
+`press` column.
+- torques through `compute property/atom tqx tqy tqz`: dumped (`c_tq[*]`), summed by `compute
+  reduce sum` (three inputs) and `sumabs` (one input) for thermo and fix print;
+- the per-atom virial of `compute stress/atom NULL virial` through `compute reduce sum`, an
+  equal-style variable P = -(sum of the diagonal)/(3 V), `fix ave/atom 10 5 100 c_s[3]` (dumped),
+  `fix ave/time 10 5 100 c_thermo_press v_P` (avt.txt) and `fix print 50` (print.txt: every 50
+  steps, so half of its lines fall between thermo steps);
+- the pair virial through `compute pressure` (`c_thermo_press`) in a variable in thermo, in fix
+  ave/time and in fix print.
+`dump.readers.gz` every 200 steps: id x y z fx fy fz c_tq[1..3] c_s[3] f_avs, sorted, %.17g.
+LAMMPS 22 Jul 2025 refuses the thermo keyword `press` in a variable when thermo does not print
+it, hence `c_thermo_press`; and gives wrong values for `compute reduce sumabs` and `aveabs` with
+several inputs (sumabs: values near 1e-319; aveabs: the sum), hence `sum` for three inputs.
+EOT
+        ;;
     *) die "no description for $1" ;;
     esac
 }
@@ -508,7 +531,7 @@ is_slow() { local c; for c in "${SLOW_CASES[@]}"; do [[ $c == "$1" ]] && return 
 # it comes earlier in ALL_CASES).
 needs_file() {
     case "$1" in
-    vib_small|stress_frame|loop_amplitudes|velocity_create|analysis) echo make_pile/pile.data ;;
+    vib_small|stress_frame|loop_amplitudes|velocity_create|analysis|readers) echo make_pile/pile.data ;;
     esac
 }
 

@@ -648,6 +648,17 @@ def stress_frame(case, d):
     final_thermo(d)
 
 
+def readers(case, d):
+    snaps = read_dump(os.path.join(d, "dump.readers.gz"))
+    for step, box, rows in snaps:
+        tq = max(math.sqrt(sum(r["c_tq[%d]" % k] ** 2 for k in (1, 2, 3))) for r in rows)
+        print("- step %d: largest |torque| %.6g (0 in a run that left torques out), sum of c_s[3] %.12g"
+              % (step, tq, sum(r["c_s[3]"] for r in rows)))
+    for f in ("print.txt", "avt.txt"):
+        lines = [l for l in open(os.path.join(d, f)).read().splitlines() if not l.startswith("#")]
+        print(f"- `{f}`: {len(lines)} rows, the last: `{lines[-1]}`")
+
+
 def control_flow(case, d):
     lines = open(os.path.join(d, "prints.txt")).read().splitlines()
     print(f"`prints.txt`: {len(lines)} lines, the deck's whole output (compared byte for byte):")
@@ -723,6 +734,7 @@ HANDLERS = {
     "set_values": control_flow,
     "chunk_shells": lambda c, d: print("\n".join(f"{f}: {sum(1 for l in open(os.path.join(d, f)) if l.startswith('  '))} chunks" for f in sorted(os.listdir(d)) if f.startswith("dump."))),
     "analysis": analysis,
+    "readers": readers,
     "deck_build": lambda c, d: print("\n".join(l.rstrip() for l in open(os.path.join(d, "log.lammps")) if l.startswith(("Created ", "Deleted ")))),
 }
 

@@ -17,9 +17,11 @@ struct Cli {
     stop_after: Option<i64>,
     /// -pk omp N
     threads: Option<usize>,
+    /// -stability stop|warn|off
+    stability: sable::engine::stability::Mode,
 }
 
-const USAGE: &str = "usage: sable [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo none|screen|log|both] [-nocite] [-sf STYLE] [-pk STYLE ARGS] [-stop-after STEPS]";
+const USAGE: &str = "usage: sable [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo none|screen|log|both] [-nocite] [-sf STYLE] [-pk STYLE ARGS] [-stop-after STEPS] [-stability stop|warn|off]";
 
 fn parse_cli(args: &[String]) -> Result<Cli, String> {
     let mut c = Cli {
@@ -31,6 +33,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
         notes: Vec::new(),
         stop_after: None,
         threads: None,
+        stability: Default::default(),
     };
     let mut i = 0;
     let need = |i: usize, what: &str| -> Result<String, String> {
@@ -85,6 +88,13 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
                     Some(n.parse().ok().filter(|&v: &i64| v >= 0).ok_or_else(|| {
                         format!("-stop-after takes a number of steps, not '{n}'")
                     })?);
+                i += 2;
+            }
+            "-stability" => {
+                let w = need(i, "stop, warn or off")?;
+                c.stability = sable::engine::stability::Mode::parse(&w).ok_or_else(|| {
+                    format!("-stability takes stop, warn or off, not '{w}'\n{USAGE}")
+                })?;
                 i += 2;
             }
             "-sf" | "-suffix" => {
@@ -165,6 +175,7 @@ fn main() -> ExitCode {
     }
     let mut sim = Sim::new(out);
     sim.max_run_steps = cli.stop_after;
+    sim.stability = cli.stability;
     if let Some(n) = cli.threads {
         sim.nthreads = n;
     }

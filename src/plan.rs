@@ -5,6 +5,8 @@
 //! history, torques and rotation are needed, and the engine allocates and computes only that.
 //! `sable check` prints it; every left-out item says why.
 
+pub mod readers;
+
 use crate::fix::FixKind;
 use crate::pair::gran::GranParams;
 use crate::pair::GranLaw;
@@ -35,6 +37,9 @@ pub struct Plan {
     /// pairs left out of the lubrication list: `neigh_modify exclude` and the type pairs
     /// lubricate is not assigned to
     pub lub_exclude: Vec<crate::engine::neighbor::Exclude>,
+    /// every reader of results (thermo, dumps, fix ave/*, fix print) and what it needs: the
+    /// torques, and on which steps the virials are summed
+    pub readers: readers::Readers,
     /// what is computed and what is left out, and why
     pub notes: Vec<String>,
 }
@@ -73,7 +78,30 @@ impl Plan {
             .values()
             .any(|f| matches!(f.kind, FixKind::NveSphere(_)));
         // (`fix nve` moves the beads without turning them)
-        let rotation = integrates_omega || crate::io::dump::reads_torque(sim) || keep("rotation");
+        let readers = readers::Readers::new(sim);
+        let torque_readers: Vec<String> = readers
+            .list
+            .iter()
+            .filter(|(_, n)| n.torque)
+            .map(|(r, _)| r.to_string())
+            .collect();
+        let rotation = integrates_omega || !torque_readers.is_empty() || keep("rotation");
+        if !integrates_omega && !torque_readers.is_empty() {
+            notes.push(format!(
+                "rotation: no fix integrates angular velocity, but {} read torques: torques computed",
+                torque_readers.join(", ")
+            ));
+        }
+        for (r, n) in &readers.list {
+            // (thermo's `press` column, in LAMMPS's default thermo style, goes unsaid)
+            if n.vatom || n.virial && *r != readers::Reader::Thermo {
+                let what: Vec<&str> = n.names().into_iter().filter(|w| *w != "torques").collect();
+                notes.push(format!(
+                    "{r} reads {}: summed on its output steps",
+                    what.join(" and ")
+                ));
+            }
+        }
         let spins = sim
             .atoms
             .omega
@@ -82,7 +110,7 @@ impl Plan {
         let omega = rotation || spins;
         if !rotation {
             notes.push(format!(
-                "rotation: no fix integrates angular velocity and no dump writes torques: torques left out{}",
+                "rotation: no fix integrates angular velocity and nothing reads torques: torques left out{}",
                 if spins {
                     " (the beads' spins stay as they are and enter the contact velocities)"
                 } else {
@@ -255,6 +283,7 @@ impl Plan {
             other => other,
         };
         Plan {
+            readers,
             lubricate,
             gran_exclude,
             lub_exclude,

@@ -109,6 +109,8 @@ pub struct Sim {
     pub max_run_steps: Option<i64>,
     /// the run was stopped by a signal
     pub interrupted: bool,
+    /// `-stability stop|warn|off`: what the run's stability checks do (engine::stability)
+    pub stability: crate::engine::stability::Mode,
     /// `sable check`: commands are validated and recorded, `run` prints the plan instead of
     /// running, nothing is written
     pub check_mode: bool,
@@ -176,6 +178,7 @@ impl Sim {
             virial: None,
             max_run_steps: None,
             interrupted: false,
+            stability: Default::default(),
             check_mode: false,
             check_bead: None,
             vatom: None,

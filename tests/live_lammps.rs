@@ -935,3 +935,63 @@ fn zcylinder_wall_from_outside_as_lammps() {
         "outside {outside}, inside {inside}"
     );
 }
+
+#[test]
+fn torques_read_through_computes_under_lubricate_as_lammps() {
+    // tests/decks/torque_readers.in: gran/hooke/history and pair lubricate, fix nve (nothing
+    // integrates rotation), the torques read only through compute property/atom (a dump, compute
+    // reduce in thermo and in fix ave/time, an atom-style variable): the torques are computed
+    // and agree with LAMMPS's to 1e-9 of each column's largest value (issue 17, point 1)
+    let deck = std::fs::read_to_string(root().join("tests/decks/torque_readers.in")).unwrap();
+    let Some((l, s)) = both("torque-readers", &deck, &[]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let frames = |dir: &std::path::Path| {
+        (0..=100)
+            .step_by(20)
+            .map(|k| {
+                sable::io::dump_read::read_custom(
+                    dir.join(format!("tq.{k}.dump")).to_str().unwrap(),
+                )
+                .unwrap()
+                .remove(0)
+            })
+            .collect::<Vec<_>>()
+    };
+    let (fl, fs) = (frames(&l.dir), frames(&s.dir));
+    let diff = compare_frames(&fl, &fs, &["c_tq[1]", "c_tq[2]", "c_tq[3]", "v_tqa"]);
+    assert_eq!(diff.frames, 6);
+    assert!(
+        diff.worst_rel < 1e-9,
+        "{} ({})",
+        diff.worst_rel,
+        diff.where_
+    );
+    let k = fs[5].col("v_tqa").unwrap();
+    assert!(
+        fs[5].rows.iter().any(|r| r[k] > 0.1),
+        "the torques are not trivial"
+    );
+    let thermo = |t: &str| -> Vec<Vec<f64>> {
+        screen_lines(t)
+            .iter()
+            .filter(|l| l.split_whitespace().all(|w| w.parse::<f64>().is_ok()))
+            .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
+            .collect()
+    };
+    let (tl, ts) = (thermo(&l.stdout), thermo(&s.stdout));
+    assert_eq!(tl.len(), 6, "{}", l.stdout);
+    assert_eq!(tl.len(), ts.len());
+    for c in 1..tl[0].len() {
+        let scale = tl.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
+        for (a, b) in tl.iter().zip(&ts) {
+            assert!(
+                (a[c] - b[c]).abs() <= 1e-9 * scale,
+                "thermo column {c}: {} against {}",
+                a[c],
+                b[c]
+            );
+        }
+    }
+}

@@ -176,7 +176,9 @@ pub const COMPUTE_STYLES: &[StyleDoc] = &[
     StyleDoc {
         name: "pressure",
         status: Done,
-        notes: "scalar; the pair virial is summed only on the steps that print it",
+        notes: "scalar; the pair virial is summed only on the steps where a reader reads it \
+        (thermo, dumps, fix ave/*, fix print, through variables at any depth: plan::readers); a \
+        read on another step is refused, as LAMMPS refuses it",
     },
     StyleDoc {
         name: "ke",
@@ -193,8 +195,10 @@ pub const COMPUTE_STYLES: &[StyleDoc] = &[
         status: Partial,
         notes:
             "both forms (2013 keywords without a temperature ID); ke, pair and fix (walls) terms; \
-        read by `dump custom` (the per-atom virial is summed on its dump steps), not by reduce or \
-        fix ave/*",
+        read by every reader (dump custom, compute reduce, atom-style variables, fix ave/atom and \
+        ave/chunk, through thermo, fix ave/time and fix print): the per-atom virial is summed on \
+        the steps where its readers read, as LAMMPS's `addstep_compute`; against LAMMPS in \
+        reference/lammps/readers",
     },
     StyleDoc {
         name: "displace/atom",
@@ -225,7 +229,10 @@ pub const COMPUTE_STYLES: &[StyleDoc] = &[
         and property/local (`c_ID`, `c_ID[i]`, `c_ID[*]`; every row, whatever the group: the \
         closest pair, the mean pair distance in reference/lammps/analysis); the sums are \
         extensive (thermo `norm yes` divides them). `minabs` refused: LAMMPS 22 Jul 2025 gives \
-        1e20 for it whatever the values",
+        1e20 for it whatever the values. With several inputs LAMMPS 22 Jul 2025 also gets \
+        `sumabs` wrong (values near 1e-319) and `aveabs` (the sum, not divided by the count), \
+        where sable gives the sums and averages of one input each (measured: \
+        reference/lammps/readers/SOURCE.md)",
     },
     StyleDoc {
         name: "property/atom",
@@ -367,7 +374,7 @@ as LAMMPS requires), `v_name`; extensive values (ke, reduce sums) divided by the
 `thermo_modify norm yes`. Formats as LAMMPS 2025 (`% -14.8g`, `%10d`).";
 
 const COMMAND_LINE: &str = "\
-`-in`, `-var`, `-log`, `-screen none`, `-echo`, `-stop-after N`; `-pk omp N` sets the number of threads (as `OMP_NUM_THREADS`; `-pk` of other packages is ignored); `-nocite`, `-sf` accepted and ignored.
+`-in`, `-var`, `-log`, `-screen none`, `-echo`, `-stop-after N`, `-stability stop|warn|off` (the run's stability checks: docs/design.md); `-pk omp N` sets the number of threads (as `OMP_NUM_THREADS`; `-pk` of other packages is ignored); `-nocite`, `-sf` accepted and ignored.
 
 `sable commands` lists the commands and styles with their status; `sable commands --markdown`
 prints this file.

@@ -228,15 +228,14 @@ pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
         ComputeKind::DisplaceAtom => {
             let d = sim.domain()?;
             let a = &sim.atoms;
-            let r = match a.extra(&format!("compute:{id}")) {
-                Some(e) if e.data.len() == 3 * n => &e.data,
-                _ => {
-                    return Err(Diag::new(
+            let r =
+                match a.extra(&format!("compute:{id}")) {
+                    Some(e) if e.data.len() == 3 * n => &e.data,
+                    _ => return Err(Diag::new(
                         "compute displace/atom has lost its reference positions: define it again",
                     )
-                    .word(id))
-                }
-            };
+                    .word(id)),
+                };
             for i in 0..n {
                 if a.mask[i] & bit != 0 {
                     let u = d.unmap(&a.x[i], &a.image[i]);
@@ -256,11 +255,36 @@ pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
             let (ids, _) = super::chunk_atom::assign(sim, id, bit, ch)?;
             data = ids.iter().map(|&k| k as f64).collect();
         }
-        ComputeKind::StressAtom { .. } => {
-            return Err(Diag::new(
-                "compute stress/atom values are read by dump custom only in sable (not by reduce or fix ave/*)",
-            )
-            .word(id))
+        ComputeKind::StressAtom { ke, pair, .. } => {
+            // LAMMPS ComputeStressAtom::compute_peratom: -(pair virial + m v_a v_b), a stress
+            // times a volume, in the order xx yy zz xy xz yz. The per-atom virial is summed by
+            // the force call of the steps its readers read (plan::readers).
+            let a = &sim.atoms;
+            let vatom = sim.vatom.as_deref().filter(|v| v.len() == n);
+            if *pair && vatom.is_none() {
+                return Err(Diag::new(format!(
+                    "the per-atom virial of compute {id} (stress/atom) was not computed at step {}: it is summed on the steps where a dump, thermo, fix ave/* or fix print reads it, and this read is none of them (LAMMPS stops too: 'Per-atom virial was not tallied on needed timestep')",
+                    sim.step
+                ))
+                .word(id));
+            }
+            const AB: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+            for i in 0..n {
+                if a.mask[i] & bit == 0 {
+                    continue;
+                }
+                for (k, &(p, q)) in AB.iter().enumerate() {
+                    let mut s = 0.0;
+                    if let (true, Some(va)) = (*pair, vatom) {
+                        s += va[i][k];
+                    }
+                    if *ke {
+                        let v = a.v[i];
+                        s += a.rmass[i] * v[p] * v[q];
+                    }
+                    data[i * 6 + k] = -s;
+                }
+            }
         }
         _ => unreachable!("shape() lists the per-atom computes"),
     }

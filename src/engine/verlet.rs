@@ -74,10 +74,9 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         let t0 = Instant::now();
         sim.loop_started = Some(t0);
         let mut progress = Progress::new(sim.step, nsteps);
-        let mut guard = EnergyGuard::new(sim);
+        let mut checks = crate::engine::stability::Checks::new(sim, &plan);
         for _ in 0..nsteps {
-            step(sim, &plan)?;
-            guard.check(sim)?;
+            step(sim, &plan, &mut checks)?;
             progress.tick(sim.step);
             if stop.load(Ordering::Relaxed) {
                 progress.done();
@@ -158,10 +157,12 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
 /// Forces at the current positions. `update` false in setup.
 fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     let t = Instant::now();
-    // virials only on the steps whose output reads them
+    // virials only on the steps where a reader reads them (every reader at the setup, where
+    // the contact history is not updated)
     let mut virial = [0.0; 6];
-    let want_virial = crate::io::thermo::needs_virial(sim);
-    let mut vatom = if crate::io::dump::needs_peratom_virial(sim) || crate::plan::keep("stress") {
+    let due = plan.readers.due(sim, !update);
+    let want_virial = due.virial;
+    let mut vatom = if due.vatom || crate::plan::keep("stress") {
         Some(vec![[0.0; 6]; sim.atoms.len()])
     } else {
         None
@@ -280,7 +281,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
 /// Why a bead goes through a wall: the impact overlap v sqrt(m/kn) exceeds its radius (report
 /// annex A: kn too soft), or the time step is too large.
 fn through_wall_cause(sim: &Sim) -> String {
-    let cause = likely_cause(sim);
+    let cause = crate::engine::stability::likely_cause(sim);
     if cause.contains("stability limit") || cause.contains("damping is too strong") {
         return cause;
     }
@@ -316,7 +317,8 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     if crate::io::restart::resume_forces(sim) {
         sim.note_once("the run continues from the restart file with its forces (same settings): the resumed run is the run that wrote it");
         // the output of this step may still need virials
-        if crate::io::thermo::needs_virial(sim) || crate::io::dump::needs_peratom_virial(sim) {
+        let due = plan.readers.due(sim, true);
+        if due.virial || due.vatom {
             forces_virial_only(sim, plan);
         }
     } else {
@@ -328,7 +330,7 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     Ok(())
 }
 
-fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
+fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Checks) -> Result<()> {
     sim.step += 1;
     let dt = sim.dt;
     let t = Instant::now();
@@ -379,7 +381,7 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
         }
     }
     sim.timers.modify += t.elapsed().as_secs_f64();
-    check_stable(sim)?;
+    checks.after_step(sim, plan)?;
     let t = Instant::now();
     crate::fix::end_of_step(sim)?;
     sim.timers.modify += t.elapsed().as_secs_f64();
@@ -387,199 +389,6 @@ fn step(sim: &mut Sim, plan: &Plan) -> Result<()> {
     crate::io::thermo::step_output(sim)?;
     sim.timers.output += t.elapsed().as_secs_f64();
     Ok(())
-}
-
-/// A run that goes unstable stops at once with a clear message instead of writing NaN: every
-/// step, each atom must have a finite position and velocity and must not move more than its
-/// radius in one step (beyond that, contacts are crossed rather than resolved).
-fn check_stable(sim: &Sim) -> Result<()> {
-    let dt = sim.dt;
-    let a = &sim.atoms;
-    let bad = |i: usize| {
-        let (v, x, r) = (a.v[i], a.x[i], a.radius[i]);
-        let finite = (v.x + v.y + v.z + x.x + x.y + x.z).is_finite();
-        !finite || (r > 0.0 && v.norm() * dt > r)
-    };
-    // the first bad atom: chunks scanned in parallel, the lowest index kept (rayon's
-    // `find_first` checks a shared flag at every item, which cost a tenth of a 2-thread step)
-    const MIN_CHUNK: usize = 4096;
-    let first = if crate::threads::split(a.len(), MIN_CHUNK) {
-        use rayon::prelude::*;
-        let chunk = crate::threads::chunk_len(a.len(), MIN_CHUNK);
-        (0..a.len().div_ceil(chunk))
-            .into_par_iter()
-            .filter_map(|c| (c * chunk..((c + 1) * chunk).min(a.len())).find(|&i| bad(i)))
-            .min()
-    } else {
-        (0..a.len()).find(|&i| bad(i))
-    };
-    if let Some(i) = first {
-        let v = sim.atoms.v[i];
-        let x = sim.atoms.x[i];
-        let r = sim.atoms.radius[i];
-        let finite = (v.x + v.y + v.z + x.x + x.y + x.z).is_finite();
-        let step_len = v.norm() * dt;
-        let what = if finite {
-            format!(
-                "moved {} in one step, more than its radius {} (speed {})",
-                crate::input::expr::c_format("%.4g", step_len).unwrap_or_default(),
-                r,
-                crate::input::expr::c_format("%.4g", v.norm()).unwrap_or_default()
-            )
-        } else {
-            "has a non-finite position or velocity".to_string()
-        };
-        return Err(Diag::new(format!(
-            "the run went unstable: atom {} {what} at x = ({:.6}, {:.6}, {:.6}); {}",
-            sim.atoms.tag[i],
-            x.x,
-            x.y,
-            x.z,
-            likely_cause(sim)
-        ))
-        .at_step(sim.step));
-    }
-    Ok(())
-}
-
-/// Watches the mechanical energy of a run without energy input (no moving wall, no fix move; insertions
-/// reset the reference): kinetic + rotational + gravitational energy above the lowest bead of
-/// the start. Without input it can only decrease (elastic energy >= 0, contacts dissipate),
-/// up to velocity Verlet's O((w0 dt)^2) error; a growth by more than 5% is an instability.
-struct EnergyGuard {
-    on: bool,
-    g: [f64; 3],
-    /// reference potential: min over atoms of -m g.x per unit mass, at the start
-    e0: f64,
-    pe_min: f64,
-    natoms: usize,
-    since: i64,
-}
-
-impl EnergyGuard {
-    fn new(sim: &Sim) -> EnergyGuard {
-        // energy input: a moving wall, or atoms driven by fix move (work done on the grains)
-        let input = sim.fixes.values().any(|f| match &f.kind {
-            FixKind::WallGran(w) => w.motion().is_some(),
-            FixKind::Move(_) => true,
-            _ => false,
-        });
-        let mut g = [0.0; 3];
-        for f in sim.fixes.values() {
-            if let FixKind::Gravity(gr) = &f.kind {
-                for k in 0..3 {
-                    g[k] += gr.acc[k];
-                }
-            }
-        }
-        let mut e = EnergyGuard {
-            on: !input,
-            g,
-            e0: 0.0,
-            pe_min: 0.0,
-            natoms: 0,
-            since: sim.step,
-        };
-        e.reset(sim);
-        e
-    }
-    fn potential(&self, x: &crate::atoms::V3) -> f64 {
-        -(self.g[0] * x.x + self.g[1] * x.y + self.g[2] * x.z)
-    }
-    fn energy(&self, sim: &Sim) -> f64 {
-        let a = &sim.atoms;
-        let mut e = 0.0;
-        for i in 0..a.len() {
-            let (v, w, r, m) = (a.v[i], a.omega[i], a.radius[i], a.rmass[i]);
-            e += 0.5 * m * v.norm_squared()
-                + 0.2 * m * r * r * w.norm_squared()
-                + m * (self.potential(&a.x[i]) - self.pe_min);
-        }
-        e
-    }
-    fn reset(&mut self, sim: &Sim) {
-        self.pe_min = sim
-            .atoms
-            .x
-            .iter()
-            .map(|x| self.potential(x))
-            .fold(f64::INFINITY, f64::min);
-        if !self.pe_min.is_finite() {
-            self.pe_min = 0.0;
-        }
-        self.e0 = self.energy(sim);
-        self.natoms = sim.atoms.len();
-        self.since = sim.step;
-    }
-    fn check(&mut self, sim: &Sim) -> Result<()> {
-        if !self.on || sim.step % 100 != 0 {
-            return Ok(());
-        }
-        if sim.atoms.len() != self.natoms {
-            // beads inserted or lost: a new reference
-            self.reset(sim);
-            return Ok(());
-        }
-        let e = self.energy(sim);
-        if e > 1.05 * self.e0 + 1e-12 {
-            let a = &sim.atoms;
-            let (i, _) = (0..a.len())
-                .map(|i| (i, a.v[i].norm()))
-                .fold((0, -1.0), |b, c| if c.1 > b.1 { c } else { b });
-            return Err(Diag::new(format!(
-                "the run went unstable: the energy grew from {:.6e} to {:.6e} ({:+.1}%) between steps {} and {} with no input (no moving wall, no fix move, no insertion); the fastest atom is {} at speed {:.4e}; {}",
-                self.e0,
-                e,
-                100.0 * (e / self.e0 - 1.0),
-                self.since,
-                sim.step,
-                a.tag[i],
-                a.v[i].norm(),
-                likely_cause(sim)
-            ))
-            .at_step(sim.step));
-        }
-        Ok(())
-    }
-}
-
-/// The likely cause of a blow-up, from the contact models (src/scales.rs).
-fn likely_cause(sim: &Sim) -> String {
-    let Some(b) = crate::scales::bead(sim) else {
-        return "the time step is probably too large".into();
-    };
-    for c in crate::scales::contacts(sim, &b) {
-        let w0 = c.w0();
-        if sim.dt >= 0.5 * 2.0 / w0 {
-            return format!(
-                "likely cause: dt = {} is {:.0}% of the stability limit 2/sqrt(kn/meff) = {:.3e} of the {} contact (kn = {}): a contact lasts only {:.1} steps; lower dt below {:.3e}",
-                sim.dt,
-                100.0 * sim.dt * w0 / 2.0,
-                2.0 / w0,
-                c.what,
-                c.kn,
-                c.contact_time().map_or(0.0, |t| t / sim.dt),
-                0.1 * std::f64::consts::PI / w0
-            );
-        }
-        if sim.dt >= 2.0 / w0 {
-            return format!(
-                "likely cause: dt = {} is beyond the stability limit 2/sqrt(kn/meff) = {:.3e} of the {} contact (kn = {}): lower dt below {:.3e}",
-                sim.dt, 2.0 / w0, c.what, c.kn, 0.1 * std::f64::consts::PI / w0
-            );
-        }
-        if c.gamman * sim.dt >= 1.0 {
-            return format!(
-                "likely cause: gamma_n * dt = {:.3} for the {} contact: the damping is too strong for dt (keep gamma_n dt well below 1)",
-                c.gamman * sim.dt,
-                c.what
-            );
-        }
-    }
-    format!(
-        "likely cause: the time step ({}) is too large for the contact stiffness, or a contact overlaps more than a radius (see 'sable check' for the time scales)",
-        sim.dt
-    )
 }
 
 /// Stop on a signal: a restart file and a last frame of every dump at this step, then an error

@@ -6,7 +6,6 @@
 
 use crate::commands::args::Args;
 use crate::compute::attr::Attr;
-use crate::compute::ComputeKind;
 use crate::error::{Diag, Result};
 use crate::input::expr::c_format;
 use crate::sim::Sim;
@@ -132,6 +131,12 @@ impl Dump {
             Style::Custom(c) => c.len(),
             Style::Local(c) => c.len(),
         }
+    }
+    /// Whether this dump writes a snapshot at `step`: a multiple of its interval not written
+    /// yet, or, at a run's setup, its first snapshot under `dump_modify first yes`.
+    pub fn due_at(&self, step: i64, setup: bool) -> bool {
+        (step % self.every == 0 && self.last_step != Some(step))
+            || (setup && self.first && self.last_step.is_none())
     }
     fn file_for(&self, step: i64) -> String {
         if self.pad > 0 {
@@ -453,10 +458,7 @@ pub fn write_due(sim: &mut Sim, setup: bool) -> Result<()> {
     let ids: Vec<String> = sim
         .dumps
         .values()
-        .filter(|d| {
-            (step % d.every == 0 && d.last_step != Some(step))
-                || (setup && d.first && d.last_step.is_none())
-        })
+        .filter(|d| d.due_at(step, setup))
         .map(|d| d.id.clone())
         .collect();
     for id in ids {
@@ -525,18 +527,10 @@ pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
 
 /// Never write NaN into a dump: stop with a clear message instead.
 fn check_finite(sim: &Sim) -> Result<()> {
-    for i in 0..sim.atoms.len() {
-        let (x, v) = (sim.atoms.x[i], sim.atoms.v[i]);
-        if !(x.x + x.y + x.z + v.x + v.y + v.z).is_finite() {
-            return Err(Diag::new(format!(
-                "the run went unstable: atom {} has a non-finite position or velocity (no dump written); \
-                 the time step ({}) is probably too large for the contact stiffness",
-                sim.atoms.tag[i], sim.dt
-            ))
-            .at_step(sim.step));
-        }
+    match crate::engine::stability::non_finite(sim) {
+        Some(e) => Err(e),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// One word of `dump local` into its columns (`c_ID[*]` gives one per column).
@@ -688,47 +682,9 @@ fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String>
     let mut sel: Vec<usize> = (0..atoms.len())
         .filter(|&i| atoms.mask[i] & d.groupbit != 0)
         .collect();
-    // stress/atom computes read by this dump: group bit, kinetic term, pair term
-    let mut stress = std::collections::HashMap::new();
-    for c in sim.computes.values() {
-        if let ComputeKind::StressAtom { ke, pair, .. } = c.kind {
-            stress.insert(c.id.as_str(), (c.groupbit, ke, pair));
-        }
-    }
-    let reads_stress = match &d.style {
-        Style::Custom(cols) => cols
-            .iter()
-            .any(|(_, c)| matches!(c, Column::Compute(id, _) if stress.contains_key(id.as_str()))),
-        _ => false,
-    };
-    let vatom = sim.vatom.as_deref().filter(|v| v.len() == atoms.len());
-    if reads_stress && vatom.is_none() && stress.values().any(|s| s.2) {
-        return Err(Diag::new(
-            "compute stress/atom values exist only on the dump steps of a run (the per-atom virial is summed then)",
-        )
-        .word(d.id.clone()));
-    }
     let value = |i: usize, c: &Column| -> f64 {
         match c {
             Column::Attr(a) => a.value(atoms, dom, i),
-            Column::Compute(id, col) if stress.contains_key(id.as_str()) => {
-                // LAMMPS ComputeStressAtom: -(pair virial + m v_a v_b), stress times volume
-                let (bit, ke, pair) = stress[id.as_str()];
-                if atoms.mask[i] & bit == 0 {
-                    return 0.0;
-                }
-                let k = col.unwrap_or(0);
-                let mut s = 0.0;
-                if pair {
-                    s += vatom.map_or(0.0, |va| va[i][k]);
-                }
-                if ke {
-                    let v = atoms.v[i];
-                    let (a, b) = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)][k];
-                    s += atoms.rmass[i] * v[a] * v[b];
-                }
-                -s
-            }
             Column::Compute(id, col) => peratom[&('c', id.clone())].get(i, *col),
             Column::Fix(id, col) => peratom[&('f', id.clone())].get(i, *col),
             Column::Var(name) => peratom[&('v', name.clone())].get(i, None),
@@ -845,21 +801,13 @@ pub fn fmt_g(v: f64) -> String {
 /// reads, by ID or name.
 type PerAtomValues = std::collections::HashMap<(char, String), crate::compute::eval::PerAtom>;
 
-/// Evaluate the per-atom computes and fixes the columns of dump `id` read (stress/atom, which
-/// reads the virial of the force call, is read in place).
+/// Evaluate the per-atom computes and fixes the columns of dump `id` read.
 fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
     let mut wanted = Vec::new();
     if let Style::Custom(cols) = &sim.dumps[id].style {
         for (_, c) in cols {
             match c {
-                Column::Compute(cid, _)
-                    if !matches!(
-                        sim.computes.get(cid).map(|c| &c.kind),
-                        Some(ComputeKind::StressAtom { .. })
-                    ) =>
-                {
-                    wanted.push(('c', cid.clone()))
-                }
+                Column::Compute(cid, _) => wanted.push(('c', cid.clone())),
                 Column::Fix(fid, _) => wanted.push(('f', fid.clone())),
                 Column::Var(name) => wanted.push(('v', name.clone())),
                 _ => {}
@@ -976,29 +924,6 @@ pub fn close_all(sim: &mut Sim) {
 /// the pair loop, so it is only summed when it is written.
 /// Whether any dump writes torques (`tqx tqy tqz`): then the pair loop computes them even when
 /// nothing integrates angular velocity.
-pub fn reads_torque(sim: &Sim) -> bool {
-    sim.dumps.values().any(|d| match &d.style {
-        Style::Custom(cols) => cols
-            .iter()
-            .any(|(_, c)| matches!(c, Column::Attr(Attr::Torque(_)))),
-        _ => false,
-    })
-}
-
-pub fn needs_peratom_virial(sim: &Sim) -> bool {
-    let step = sim.step;
-    sim.dumps.values().any(|d| {
-        let due = (step % d.every == 0 && d.last_step != Some(step)) || (d.first && d.last_step.is_none());
-        due && match &d.style {
-            Style::Custom(cols) => cols.iter().any(|(_, c)| {
-                matches!(c, Column::Compute(id, _)
-                    if matches!(sim.computes.get(id).map(|c| &c.kind), Some(ComputeKind::StressAtom { pair: true, .. })))
-            }),
-            _ => false,
-        }
-    })
-}
-
 /// A frame of every dump at the current step, if not written yet (a run stopped by a signal).
 /// Returns the files written.
 pub fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {

@@ -343,8 +343,11 @@ pub fn compute_scalar(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64
             _ => 0.0,
         };
         let w = sim.virial.ok_or_else(|| {
-            Diag::new("the pressure is only computed on thermo output steps")
-                .word(format!("c_{id}"))
+            Diag::new(format!(
+                "the pair virial of compute {id} (pressure) was not computed at step {}: it is summed on the steps where thermo, a dump, fix ave/* or fix print reads it, and this read is none of them (LAMMPS stops too: 'Virial was not tallied on needed timestep')",
+                sim.step
+            ))
+            .word(format!("c_{id}"))
         })?;
         let v = sim.domain()?.volume();
         return Ok((dof * sim.units.boltz() * t + w[0] + w[1] + w[2]) / 3.0 / v);
@@ -385,23 +388,6 @@ pub fn compute_scalar(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64
             .word(format!("c_{id}")))
         }
     })
-}
-
-/// Does the output of this step read the pressure (so the force call must sum the virial)?
-pub fn needs_virial(sim: &Sim) -> bool {
-    let t = &sim.thermo;
-    let uses = t.cols.iter().any(|(_, c)| match c {
-        Col::Keyword(k) => *k == "press",
-        Col::Compute(id, _) => matches!(
-            sim.computes.get(id).map(|c| &c.kind),
-            Some(ComputeKind::Pressure { .. })
-        ),
-        _ => false,
-    });
-    uses && (!sim.running
-        || sim.step == sim.run_first
-        || (t.every > 0 && sim.step % t.every == 0)
-        || sim.step == sim.run_last)
 }
 
 fn temp_dof(sim: &Sim) -> f64 {

@@ -1,0 +1,424 @@
+//! What the readers of a run's results need from the force computation.
+//!
+//! The plan leaves out what nothing reads: torques when nothing integrates rotation, the pair
+//! virial on steps without output, the per-atom virial of `compute stress/atom`. A value that a
+//! deck reads must then be computed whatever path it is read through: a dump column, a compute
+//! read by a dump, a thermo keyword or column, a variable (at any depth), `fix ave/*`, `fix
+//! print`, `compute reduce`. This module walks every reader down to the quantities it reads.
+//!
+//! LAMMPS does the same at run time: each reader that invoked a compute with a time flag
+//! (pressure, stress/atom) registers its next output step (`Modify::addstep_compute`), and
+//! `Integrate::ev_set` tallies the virial on the steps some compute asked for. sable decides
+//! from the deck before the run: what each reader needs ([`Needs`]), and at each step, which
+//! readers read on it ([`Readers::due`]).
+
+use crate::compute::eval::PerAtomRef;
+use crate::compute::ComputeKind;
+use crate::fix::FixKind;
+use crate::input::expr::{Expr, Index, Node, NodeKind, VectorSource};
+use crate::input::variables::Var;
+use crate::io::dump::{LocalColumn, Style};
+use crate::io::thermo::Col;
+use crate::sim::Sim;
+use std::collections::HashMap;
+
+/// What a reader needs that the force computation may otherwise leave out.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Needs {
+    /// per-atom torques (`tqx tqy tqz`): every step of the run, as they are a step's sum
+    pub torque: bool,
+    /// the global pair virial (`press`, `compute pressure`) on the steps the reader reads
+    pub virial: bool,
+    /// the per-atom pair virial (`compute stress/atom`) on the steps the reader reads
+    pub vatom: bool,
+}
+
+impl Needs {
+    fn or(&mut self, o: Needs) {
+        self.torque |= o.torque;
+        self.virial |= o.virial;
+        self.vatom |= o.vatom;
+    }
+    pub fn any(&self) -> bool {
+        self.torque || self.virial || self.vatom
+    }
+    /// The quantities, by name, for the plan's notes.
+    pub fn names(&self) -> Vec<&'static str> {
+        let mut v = Vec::new();
+        if self.torque {
+            v.push("torques");
+        }
+        if self.virial {
+            v.push("the pair virial");
+        }
+        if self.vatom {
+            v.push("the per-atom virial");
+        }
+        v
+    }
+}
+
+/// A reader of results, and when it reads.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Reader {
+    /// the thermo output (its columns), on thermo steps
+    Thermo,
+    /// a dump, on its output steps
+    Dump(String),
+    /// a fix that reads on its own schedule (ave/time, ave/chunk, ave/atom, print)
+    Fix(String),
+}
+
+/// Every reader of the deck and what it needs, decided at the start of a run.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Readers {
+    pub list: Vec<(Reader, Needs)>,
+}
+
+impl Readers {
+    pub fn new(sim: &Sim) -> Readers {
+        let mut list = Vec::new();
+        let mut w = Walk::new(sim);
+        let mut thermo = Needs::default();
+        for (_, c) in &sim.thermo.cols {
+            thermo.or(w.thermo_col(c));
+        }
+        list.push((Reader::Thermo, thermo));
+        for d in sim.dumps.values() {
+            let mut n = Needs::default();
+            match &d.style {
+                Style::Xyz => {}
+                Style::Custom(cols) => {
+                    for (_, c) in cols {
+                        n.or(w.peratom_ref(c));
+                    }
+                }
+                Style::Local(cols) => {
+                    for (_, c) in cols {
+                        if let LocalColumn::Compute(id, _) = c {
+                            n.or(w.compute(id));
+                        }
+                    }
+                }
+            }
+            // `dump_modify skip v_name` is read on the dump's steps
+            if let Some(v) = &d.skip {
+                n.or(w.variable(v));
+            }
+            list.push((Reader::Dump(d.id.clone()), n));
+        }
+        for f in sim.fixes.values() {
+            let n = match &f.kind {
+                FixKind::AveTime(a) => {
+                    let mut n = Needs::default();
+                    for i in &a.inputs {
+                        n.or(w.ave_time_input(i));
+                    }
+                    n
+                }
+                FixKind::AveAtom(a) => {
+                    let mut n = Needs::default();
+                    for r in &a.values {
+                        n.or(w.peratom_ref(r));
+                    }
+                    n
+                }
+                FixKind::AveChunk(a) => {
+                    let mut n = w.compute(&a.chunk);
+                    for v in &a.values {
+                        if let crate::fix::ave_chunk::Value::PerAtom(r) = v {
+                            n.or(w.peratom_ref(r));
+                        }
+                    }
+                    n
+                }
+                FixKind::Print(p) => w.text(&p.text),
+                _ => continue,
+            };
+            list.push((Reader::Fix(f.id.clone()), n));
+        }
+        Readers { list }
+    }
+
+    /// What the readers need over the whole run.
+    pub fn all(&self) -> Needs {
+        let mut n = Needs::default();
+        for (_, r) in &self.list {
+            n.or(*r);
+        }
+        n
+    }
+
+    /// What the readers that read at the current step need (the forces of this step are
+    /// about to be computed; the readers run after them, at the end of the step). At the run's
+    /// setup every reader counts: each may write its first output there.
+    pub fn due(&self, sim: &Sim, setup: bool) -> Needs {
+        let mut n = Needs::default();
+        for (r, need) in &self.list {
+            if !(need.virial || need.vatom) || n.virial && n.vatom {
+                continue;
+            }
+            if setup || reads_at(sim, r) {
+                n.virial |= need.virial;
+                n.vatom |= need.vatom;
+            }
+        }
+        n
+    }
+}
+
+/// Does reader `r` read at the current step?
+fn reads_at(sim: &Sim, r: &Reader) -> bool {
+    let step = sim.step;
+    match r {
+        Reader::Thermo => {
+            let t = &sim.thermo;
+            !sim.running
+                || step == sim.run_first
+                || (t.every > 0 && step % t.every == 0)
+                || step == sim.run_last
+        }
+        Reader::Dump(id) => sim.dumps.get(id).is_some_and(|d| d.due_at(step, false)),
+        Reader::Fix(id) => match sim.fixes.get(id).map(|f| &f.kind) {
+            Some(FixKind::AveTime(a)) => a.every.nvalid == step,
+            Some(FixKind::AveAtom(a)) => a.every.nvalid == step,
+            Some(FixKind::AveChunk(a)) => a.every.nvalid == step,
+            Some(FixKind::Print(p)) => p.next_print == step,
+            _ => false,
+        },
+    }
+}
+
+/// A walk from readers down to the quantities they read, through computes and variables. What
+/// a compute or variable needs is found once and remembered (a variable that reads itself is
+/// the formula evaluator's error to give: the walk stops there).
+struct Walk<'a> {
+    sim: &'a Sim,
+    known: HashMap<(char, String), Needs>,
+}
+
+impl<'a> Walk<'a> {
+    fn new(sim: &'a Sim) -> Walk<'a> {
+        Walk {
+            sim,
+            known: HashMap::new(),
+        }
+    }
+
+    fn thermo_col(&mut self, c: &Col) -> Needs {
+        match c {
+            Col::Keyword(k) => keyword(k),
+            Col::Compute(id, _) => self.compute(id),
+            Col::Variable(name) | Col::VariableElement(name, _) => self.variable(name),
+            Col::Fix(..) => Needs::default(),
+        }
+    }
+
+    fn ave_time_input(&mut self, i: &crate::fix::ave_time::Input) -> Needs {
+        use crate::fix::ave_time::Input;
+        match i {
+            Input::Compute(id, _) => self.compute(id),
+            Input::Var(n) | Input::VarElement(n, _) | Input::VarVector(n) => self.variable(n),
+            Input::Fix(..) => Needs::default(),
+        }
+    }
+
+    fn peratom_ref(&mut self, r: &PerAtomRef) -> Needs {
+        match r {
+            PerAtomRef::Attr(a) => Needs {
+                torque: matches!(a, crate::compute::attr::Attr::Torque(_)),
+                ..Needs::default()
+            },
+            PerAtomRef::Compute(id, _) => self.compute(id),
+            PerAtomRef::Var(name) => self.variable(name),
+            // a fix's per-atom values are what it stored when it ran (fix ave/atom is a
+            // reader of its own)
+            PerAtomRef::Fix(..) => Needs::default(),
+        }
+    }
+
+    fn compute(&mut self, id: &str) -> Needs {
+        let key = ('c', id.to_string());
+        if let Some(n) = self.known.get(&key) {
+            return *n;
+        }
+        self.known.insert(key.clone(), Needs::default());
+        let n = self.compute_uncached(id);
+        self.known.insert(key, n);
+        n
+    }
+
+    fn compute_uncached(&mut self, id: &str) -> Needs {
+        let Some(c) = self.sim.computes.get(id) else {
+            return Needs::default();
+        };
+        match &c.kind {
+            ComputeKind::Pressure { temp } => {
+                let mut n = Needs {
+                    virial: true,
+                    ..Needs::default()
+                };
+                n.or(self.compute(temp));
+                n
+            }
+            ComputeKind::StressAtom { pair, .. } => Needs {
+                vatom: *pair,
+                ..Needs::default()
+            },
+            ComputeKind::PropertyAtom { attrs } => Needs {
+                torque: attrs
+                    .iter()
+                    .any(|a| matches!(a, crate::compute::attr::Attr::Torque(_))),
+                ..Needs::default()
+            },
+            ComputeKind::Reduce(r) => {
+                let mut n = Needs::default();
+                for i in &r.inputs {
+                    n.or(self.peratom_ref(i));
+                }
+                for (id, _) in &r.local_inputs {
+                    n.or(self.compute(id));
+                }
+                n
+            }
+            ComputeKind::Temp { .. }
+            | ComputeKind::Pe
+            | ComputeKind::Ke
+            | ComputeKind::ErotateSphere
+            | ComputeKind::DisplaceAtom
+            | ComputeKind::Msd(_)
+            | ComputeKind::Com { .. }
+            | ComputeKind::ContactAtom { .. }
+            | ComputeKind::CoordAtom(_)
+            | ComputeKind::ChunkAtom(_)
+            | ComputeKind::PairLocal { .. }
+            | ComputeKind::PropertyLocal { .. } => Needs::default(),
+        }
+    }
+
+    fn variable(&mut self, name: &str) -> Needs {
+        let key = ('v', name.to_string());
+        if let Some(n) = self.known.get(&key) {
+            return *n;
+        }
+        self.known.insert(key.clone(), Needs::default());
+        let n = self.variable_uncached(name);
+        self.known.insert(key, n);
+        n
+    }
+
+    fn variable_uncached(&mut self, name: &str) -> Needs {
+        match self.sim.vars.map.get(name) {
+            Some(Var::Equal { expr, .. }) | Some(Var::Atom { expr, .. }) => self.expr(expr),
+            Some(Var::Vector {
+                expr: Some(expr), ..
+            }) => self.expr(expr),
+            Some(Var::Format { var, .. }) => {
+                let var = var.clone();
+                self.variable(&var)
+            }
+            // strings, indexes, loops, files: text, substituted when the deck reads them
+            Some(Var::Str(s)) | Some(Var::World(s)) => self.text(s),
+            _ => Needs::default(),
+        }
+    }
+
+    /// A text with `$name`, `${name}` and `$(formula)` in it (fix print, string variables).
+    fn text(&mut self, text: &str) -> Needs {
+        let mut names = Vec::new();
+        let mut formulas = Vec::new();
+        let _ = crate::input::lexer::substitute(text, |r| {
+            match r {
+                crate::input::lexer::DollarRef::Var(n) => names.push(n.to_string()),
+                crate::input::lexer::DollarRef::Immediate { expr, .. } => {
+                    formulas.push(expr.to_string())
+                }
+            }
+            Ok(String::new())
+        });
+        let mut n = Needs::default();
+        for v in names {
+            n.or(self.variable(&v));
+        }
+        for f in formulas {
+            if let Ok(e) = crate::input::expr::parse(&f) {
+                n.or(self.expr(&e));
+            }
+        }
+        n
+    }
+
+    fn expr(&mut self, e: &Expr) -> Needs {
+        let mut n = Needs::default();
+        self.node(e.root(), &mut n);
+        n
+    }
+
+    fn node(&mut self, node: &Node, n: &mut Needs) {
+        match &node.kind {
+            NodeKind::Thermo(k) => n.or(keyword(k)),
+            NodeKind::Paren(a) | NodeKind::Unary(_, a) => self.node(a, n),
+            NodeKind::Binary { lhs, rhs, .. } => {
+                self.node(lhs, n);
+                self.node(rhs, n);
+            }
+            NodeKind::Math(_, args) => {
+                for a in args {
+                    self.node(a, n);
+                }
+            }
+            NodeKind::Reduce { source, .. } | NodeKind::VectorValued { source, .. } => match source
+            {
+                VectorSource::Compute { id, .. } => n.or(self.compute(id)),
+                VectorSource::Variable { name } => n.or(self.variable(name)),
+                VectorSource::Fix { .. } => {}
+            },
+            NodeKind::Compute { id, indices, .. } => {
+                n.or(self.compute(id));
+                self.indices(indices, n);
+            }
+            NodeKind::Fix { indices, .. } | NodeKind::CustomAtom { indices, .. } => {
+                self.indices(indices, n)
+            }
+            NodeKind::Variable { name, index } => {
+                n.or(self.variable(name));
+                if let Some(i) = index {
+                    self.indices(std::slice::from_ref(i), n);
+                }
+            }
+            NodeKind::AtomValue { atom, .. } => self.indices(std::slice::from_ref(atom), n),
+            NodeKind::Number(_)
+            | NodeKind::Version
+            | NodeKind::Group { .. }
+            | NodeKind::Mask { .. }
+            | NodeKind::Special { .. }
+            | NodeKind::AtomVector(_) => {}
+        }
+    }
+
+    fn indices(&mut self, idx: &[Index], n: &mut Needs) {
+        for i in idx {
+            if let Index::Variable(v) = i {
+                n.or(self.variable(v));
+            }
+        }
+    }
+}
+
+/// What a thermo keyword reads: `press` is `thermo_press`, the pair virial.
+fn keyword(k: &str) -> Needs {
+    Needs {
+        virial: k == "press",
+        ..Needs::default()
+    }
+}
+
+impl std::fmt::Display for Reader {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Reader::Thermo => write!(f, "thermo"),
+            Reader::Dump(id) => write!(f, "dump {id}"),
+            Reader::Fix(id) => write!(f, "fix {id}"),
+        }
+    }
+}
