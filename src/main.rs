@@ -17,9 +17,11 @@ struct Cli {
     stop_after: Option<i64>,
     /// -pk omp N
     threads: Option<usize>,
+    /// -progress N: seconds between progress lines when standard error is not a terminal
+    progress: Option<u64>,
 }
 
-const USAGE: &str = "usage: sable [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo none|screen|log|both] [-nocite] [-sf STYLE] [-pk STYLE ARGS] [-stop-after STEPS]";
+const USAGE: &str = "usage: sable [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo none|screen|log|both] [-nocite] [-sf STYLE] [-pk STYLE ARGS] [-stop-after STEPS] [-progress SECONDS]";
 
 fn parse_cli(args: &[String]) -> Result<Cli, String> {
     let mut c = Cli {
@@ -31,6 +33,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
         notes: Vec::new(),
         stop_after: None,
         threads: None,
+        progress: None,
     };
     let mut i = 0;
     let need = |i: usize, what: &str| -> Result<String, String> {
@@ -85,6 +88,13 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
                     Some(n.parse().ok().filter(|&v: &i64| v >= 0).ok_or_else(|| {
                         format!("-stop-after takes a number of steps, not '{n}'")
                     })?);
+                i += 2;
+            }
+            "-progress" => {
+                let n = need(i, "a number of seconds")?;
+                c.progress = Some(n.parse().map_err(|_| {
+                    format!("-progress takes a number of seconds between progress lines (0: none), not '{n}'")
+                })?);
                 i += 2;
             }
             "-sf" | "-suffix" => {
@@ -148,10 +158,41 @@ fn main() -> ExitCode {
     let cli = match parse_cli(&args) {
         Ok(c) => c,
         Err(m) => {
-            eprintln!("{m}");
+            say(&m);
             return ExitCode::from(2);
         }
     };
+    // SIGINT (Ctrl-C), SIGTERM and SIGHUP (a closed terminal or ssh session): the run stops at
+    // a step it can be resumed from, with a restart file; a second signal stops it at the end
+    // of the current step. No signal ends the process in the middle of a write: the handler
+    // only records it (docs/running-the-report.md).
+    for sig in [
+        signal_hook::consts::SIGINT,
+        signal_hook::consts::SIGTERM,
+        signal_hook::consts::SIGHUP,
+    ] {
+        // SAFETY: the handler only stores to atomics, which is async-signal-safe
+        let _ = unsafe {
+            signal_hook::low_level::register(sig, move || sable::engine::verlet::on_signal(sig))
+        };
+    }
+    if let Some(n) = cli.progress {
+        sable::engine::verlet::set_progress_interval(n);
+    }
+    sable::io::files::set_owner(cli.input.as_deref().unwrap_or("<stdin>"));
+    sable::io::files::enable_locks();
+    let code = run(&cli);
+    sable::io::files::release_locks();
+    code
+}
+
+/// A line on standard error that never panics (after SIGHUP the terminal is gone).
+fn say(m: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "{m}");
+}
+
+fn run(cli: &Cli) -> ExitCode {
     let mut out = Output::default();
     if cli.screen {
         out.screen = Some(Box::new(std::io::stdout()));
@@ -159,7 +200,7 @@ fn main() -> ExitCode {
     out.echo = cli.echo;
     if let Some(l) = &cli.log {
         if let Err(e) = out.open_log(l, false) {
-            eprintln!("ERROR: cannot open the log file {l}: {e}");
+            say(&format!("ERROR: cannot open the log file {l}: {e}"));
             return ExitCode::from(1);
         }
     }
@@ -167,12 +208,6 @@ fn main() -> ExitCode {
     sim.max_run_steps = cli.stop_after;
     if let Some(n) = cli.threads {
         sim.nthreads = n;
-    }
-    // SIGINT/SIGTERM: stop at the end of the step, with a restart file (a second signal kills)
-    let flag = sable::engine::verlet::stop_flag();
-    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        let _ = signal_hook::flag::register_conditional_shutdown(sig, 130, flag.clone());
-        let _ = signal_hook::flag::register(sig, flag.clone());
     }
     sim.out.line(&sable::banner());
     for n in &cli.notes {
@@ -196,8 +231,18 @@ fn main() -> ExitCode {
             }
         };
     }
-    sable::io::dump::close_all(&mut sim);
-    match result {
+    // a signal during the last command, after the last run
+    if result.is_ok() && sim.control.quit.is_none() {
+        result = sable::engine::verlet::check_signal(&mut sim);
+    }
+    // every file of many frames gets its final name, cut back to its last whole frame
+    let closing = sable::io::dump::close_all(&mut sim);
+    if let (Ok(()), Some(e)) = (&result, closing.first()) {
+        result = Err(e.clone());
+    }
+    let signal = sable::engine::verlet::signal_received().filter(|_| sim.interrupted);
+    let ok = result.is_ok();
+    let code = match result {
         Ok(()) if sim.control.quit.is_some() => {
             // LAMMPS `quit N` ends at once with status N, without the wall-time line
             sim.out.flush();
@@ -221,8 +266,24 @@ fn main() -> ExitCode {
                 let _ = writeln!(w, "{msg}");
             }
             sim.out.flush();
-            eprintln!("{msg}");
-            ExitCode::from(if sim.interrupted { 130 } else { 1 })
+            say(&msg);
+            // a run stopped by a signal exits as the signal would have: 128 + its number
+            // (130 SIGINT, 143 SIGTERM, 129 SIGHUP), as shells report it
+            ExitCode::from(match signal {
+                Some(s) => (128 + s).clamp(0, 255) as u8,
+                None => 1,
+            })
+        }
+    };
+    for e in closing.iter().skip(1) {
+        say(&e.to_string());
+    }
+    if let Some(e) = &sim.out.log_error {
+        say(&format!("sable: {e}: the log is incomplete"));
+        if ok {
+            // the thermo record is lost: not a success
+            return ExitCode::from(1);
         }
     }
+    code
 }

@@ -107,7 +107,7 @@ fn a_signal_stops_the_run_with_a_restart_file_and_a_last_frame() {
     let e = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{e}");
     assert!(
-        e.contains("interrupted by a signal at the end of step"),
+        e.contains("interrupted by SIGINT at the end of step"),
         "{e}"
     );
     // the restart file it names reads back, and the last frame it names exists
@@ -115,13 +115,13 @@ fn a_signal_stops_the_run_with_a_restart_file_and_a_last_frame() {
         .split("restart file ")
         .nth(1)
         .unwrap()
-        .split(';')
+        .split(' ')
         .next()
         .unwrap()
         .trim()
         .to_string();
     let frame = e
-        .split("last dump frames in ")
+        .split("off the dumps' step grids, in ")
         .nth(1)
         .unwrap()
         .split(';')

@@ -426,7 +426,9 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "per-atom and per-pair output",
                 "`xyz`, `custom`, `local` (`index` and the columns of pair/local and \
                 property/local, LAMMPS's ENTRIES format with a space after each value); `.gz`; \
-                `*` for one file per snapshot"
+                `*` for one file per snapshot; a file of many frames is `FILE.part` until its \
+                dump closes, and a run resumed from a restart file continues the files \
+                (docs/running-the-report.md)"
             ),
             cmd!(
                 "dump_modify",

@@ -17,15 +17,78 @@ use crate::fix::FixKind;
 use crate::plan::Plan;
 use crate::sim::Sim;
 use std::io::{IsTerminal, Write};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, OnceLock};
+use std::sync::atomic::{AtomicI32, AtomicU64, AtomicUsize, Ordering};
 use std::time::Instant;
 
-/// Set by SIGINT/SIGTERM (registered by the command-line program): the run stops at the end of
-/// the current step, writes a restart file and a last dump frame, and says where they are.
-pub fn stop_flag() -> Arc<AtomicBool> {
-    static F: OnceLock<Arc<AtomicBool>> = OnceLock::new();
-    F.get_or_init(|| Arc::new(AtomicBool::new(false))).clone()
+/// The signals that stop a run (SIGINT, SIGTERM, SIGHUP), as the command-line program's
+/// handlers record them: the first one's number and how many came. Handlers only store here
+/// (async-signal-safe); the run loop and the input reader look at it.
+pub struct Signals {
+    pub first: AtomicI32,
+    pub count: AtomicUsize,
+}
+
+pub fn signals() -> &'static Signals {
+    static S: Signals = Signals {
+        first: AtomicI32::new(0),
+        count: AtomicUsize::new(0),
+    };
+    &S
+}
+
+/// Record a signal (called from the signal handler: atomics only).
+pub fn on_signal(sig: i32) {
+    let s = signals();
+    let _ = s
+        .first
+        .compare_exchange(0, sig, Ordering::SeqCst, Ordering::SeqCst);
+    s.count.fetch_add(1, Ordering::SeqCst);
+}
+
+/// The first stopping signal received, if any.
+pub fn signal_received() -> Option<i32> {
+    match signals().first.load(Ordering::SeqCst) {
+        0 => None,
+        s => Some(s),
+    }
+}
+
+/// `SIGINT`, `SIGTERM`, `SIGHUP` or `signal N`.
+pub fn signal_name(sig: i32) -> String {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    match sig {
+        SIGHUP => "SIGHUP".into(),
+        SIGINT => "SIGINT".into(),
+        SIGTERM => "SIGTERM".into(),
+        n => format!("signal {n}"),
+    }
+}
+
+/// Seconds between progress lines when standard error is not a terminal (`-progress N`; 0:
+/// none).
+static PROGRESS_EVERY: AtomicU64 = AtomicU64::new(60);
+
+pub fn set_progress_interval(seconds: u64) {
+    PROGRESS_EVERY.store(seconds, Ordering::Relaxed);
+}
+
+/// Between commands: a signal that came outside a run stops the deck here, with a restart
+/// file of the state when there is one.
+pub fn check_signal(sim: &mut Sim) -> Result<()> {
+    if sim.interrupted || sim.check_mode {
+        return Ok(());
+    }
+    let Some(sig) = signal_received() else {
+        return Ok(());
+    };
+    if sim.domain.is_some() {
+        return Err(interrupt(sim, sig, Resumable::BetweenCommands));
+    }
+    sim.interrupted = true;
+    Err(Diag::new(format!(
+        "stopped by {} before this command (no box yet: nothing to save)",
+        signal_name(sig)
+    )))
 }
 
 /// The `run` command's options.
@@ -67,24 +130,41 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         _ => spec.nsteps,
     };
     sim.run_last = sim.step + nsteps;
-    let stop = stop_flag();
     let r = crate::threads::run_in_pool(|| -> Result<f64> {
         setup(sim, &plan)?;
         sim.timers = Default::default();
         let t0 = Instant::now();
         sim.loop_started = Some(t0);
-        let mut progress = Progress::new(sim.step, nsteps);
+        let mut progress = Progress::new(sim, nsteps);
         let mut guard = EnergyGuard::new(sim);
-        for _ in 0..nsteps {
-            step(sim, &plan)?;
-            guard.check(sim)?;
-            progress.tick(sim.step);
-            if stop.load(Ordering::Relaxed) {
-                progress.done();
-                return Err(interrupt(sim));
+        let mut stopping: Option<Stopping> = None;
+        let r = (|| {
+            for _ in 0..nsteps {
+                let (builds, next_sort) = (sim.neigh.nbuilds, sim.sort.next);
+                step(sim, &plan)?;
+                guard.check(sim)?;
+                progress.tick(sim);
+                if let Some(sig) = signal_received() {
+                    let st = stopping.get_or_insert_with(|| Stopping::start(sim, sig));
+                    // a step that rebuilt the lists and sorted the atoms is one a restart file
+                    // continues bit for bit: the resumed run's setup does the same
+                    let exact = sim.neigh.nbuilds != builds
+                        && (sim.sort.freq <= 0 || sim.sort.next != next_sort);
+                    let hurry = signals().count.load(Ordering::SeqCst) > 1;
+                    if exact || hurry || st.expired(sim) || sim.step == sim.run_last {
+                        let how = if exact {
+                            Resumable::Exact
+                        } else {
+                            Resumable::Close
+                        };
+                        return Err(interrupt(sim, sig, how));
+                    }
+                }
             }
-        }
-        progress.done();
+            Ok(())
+        })();
+        progress.done(sim);
+        r?;
         Ok(t0.elapsed().as_secs_f64())
     });
     sim.running = false;
@@ -582,9 +662,54 @@ fn likely_cause(sim: &Sim) -> String {
     )
 }
 
-/// Stop on a signal: a restart file and a last frame of every dump at this step, then an error
-/// that says where they are.
-fn interrupt(sim: &mut Sim) -> Diag {
+/// How a restart file written on a signal continues the run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Resumable {
+    /// written at a step where the lists were rebuilt and the atoms sorted: bit for bit
+    Exact,
+    /// elsewhere in a run: the same physics, round-off apart
+    Close,
+    /// between two commands
+    BetweenCommands,
+}
+
+/// A run told to stop: it goes on to the next step that rebuilds the neighbor lists and sorts
+/// the atoms, so that the restart file continues it bit for bit, for at most `max_steps` steps
+/// or `max_secs` seconds; a second signal stops it at the end of the current step.
+struct Stopping {
+    since_step: i64,
+    since: Instant,
+    max_steps: i64,
+}
+
+impl Stopping {
+    const MAX_SECS: f64 = 10.0;
+    fn start(sim: &mut Sim, sig: i32) -> Stopping {
+        let max_steps = (2 * sim.sort.freq).max(1000);
+        sim.out.line(&format!(
+            "sable: {} at step {}: the run stops at the next step that rebuilds the neighbor lists and sorts the atoms (at most {max_steps} steps or {} s from now), so that it can be resumed bit for bit; a second signal stops it at the end of the current step",
+            signal_name(sig),
+            sim.step,
+            Self::MAX_SECS
+        ));
+        sim.out.flush_log();
+        Stopping {
+            since_step: sim.step,
+            since: Instant::now(),
+            max_steps,
+        }
+    }
+    fn expired(&self, sim: &Sim) -> bool {
+        sim.step - self.since_step >= self.max_steps
+            || self.since.elapsed().as_secs_f64() >= Self::MAX_SECS
+    }
+}
+
+/// Stop on a signal: a restart file and a last frame of every dump at this step (each in a file
+/// of its own, outside the dump's series), then an error that says where they are and how to
+/// resume.
+fn interrupt(sim: &mut Sim, sig: i32, how: Resumable) -> Diag {
+    sim.interrupted = true;
     let step = sim.step;
     let path = match &sim.restart {
         Some(r) => r.roots[r.toggle % r.roots.len()].replace('*', &step.to_string()),
@@ -592,71 +717,190 @@ fn interrupt(sim: &mut Sim) -> Diag {
     };
     let mut said = Vec::new();
     match crate::io::restart::write_file(sim, &path) {
-        Ok(()) => said.push(format!("restart file {path}")),
+        Ok(()) => said.push(format!(
+            "restart file {path} ({})",
+            match how {
+                Resumable::Exact => "a run resumed from it continues this one bit for bit",
+                Resumable::Close =>
+                    "stopped before a sorting list rebuild: a run resumed from it continues this one to round-off",
+                Resumable::BetweenCommands => "the state between two commands",
+            }
+        )),
         Err(e) => said.push(format!("no restart file ({})", e.message)),
     }
     match crate::io::dump::write_last_frames(sim) {
-        Ok(files) if !files.is_empty() => {
-            said.push(format!("last dump frames in {}", files.join(", ")))
-        }
+        Ok(files) if !files.is_empty() => said.push(format!(
+            "the frames of this step, off the dumps' step grids, in {}",
+            files.join(", ")
+        )),
         Ok(_) => {}
         Err(e) => said.push(format!("no last dump frame ({})", e.message)),
     }
-    sim.interrupted = true;
     sim.out.flush();
     Diag::new(format!(
-        "interrupted by a signal at the end of step {step}: {}; resume with 'read_restart {path}'",
+        "interrupted by {} at the end of step {step}: {}; resume with 'read_restart {path}' and the deck's settings, dumps and 'run N upto' (docs/running-the-report.md)",
+        signal_name(sig),
         said.join("; ")
     ))
     .at_step(step)
 }
 
-/// The progress line on standard error (only when it is a terminal): step, percent, speed, time
-/// left.
+/// The recent speed of a run: steps per second over the last `window` seconds (the speed of a
+/// pour falls as beads come in: the time left is counted at the recent speed, not the mean).
+#[derive(Clone, Debug)]
+pub struct RecentRate {
+    window: f64,
+    /// (seconds since the start, step)
+    samples: std::collections::VecDeque<(f64, i64)>,
+}
+
+impl RecentRate {
+    pub fn new(window: f64) -> RecentRate {
+        RecentRate {
+            window,
+            samples: Default::default(),
+        }
+    }
+    pub fn add(&mut self, t: f64, step: i64) {
+        self.samples.push_back((t, step));
+        // keep one sample at or before the window's start
+        while self.samples.len() > 2 && self.samples[1].0 <= t - self.window {
+            self.samples.pop_front();
+        }
+    }
+    /// Steps per second over the window, once two samples are apart.
+    pub fn rate(&self) -> Option<f64> {
+        let (&(t0, s0), &(t1, s1)) = (self.samples.front()?, self.samples.back()?);
+        (t1 > t0).then(|| (s1 - s0) as f64 / (t1 - t0))
+    }
+    /// Seconds to reach `last` at the recent rate.
+    pub fn left(&self, last: i64) -> Option<f64> {
+        let &(_, s) = self.samples.back()?;
+        let r = self.rate().filter(|&r| r > 0.0)?;
+        Some((last - s).max(0) as f64 / r)
+    }
+}
+
+/// Progress of a run on standard error: on a terminal a progress line (indicatif), cleared
+/// before each screen line (src/io/output.rs); otherwise (batch, nohup) one line every
+/// `-progress N` seconds (60 by default). Both give the step, the percent done, the recent
+/// speed and the time left at that speed.
 struct Progress {
-    on: bool,
+    bar: Option<indicatif::ProgressBar>,
+    /// seconds between lines when not on a terminal (0: none)
+    every: f64,
     start_step: i64,
-    total: i64,
+    last_step: i64,
     t0: Instant,
-    last: Instant,
+    next: f64,
+    rate: RecentRate,
 }
 
 impl Progress {
-    fn new(start_step: i64, total: i64) -> Progress {
-        let now = Instant::now();
+    fn new(sim: &mut Sim, total: i64) -> Progress {
+        let tty = std::io::stderr().is_terminal();
+        let every = PROGRESS_EVERY.load(Ordering::Relaxed) as f64;
+        let bar = (tty && total > 0 && !sim.check_mode).then(|| {
+            let b = indicatif::ProgressBar::with_draw_target(
+                Some(total as u64),
+                indicatif::ProgressDrawTarget::stderr(),
+            );
+            // one row whatever the terminal's width: the message is cut to what is left
+            if let Ok(st) =
+                indicatif::ProgressStyle::with_template("[{bar:20}] {percent:>3}% {wide_msg}")
+            {
+                b.set_style(st.progress_chars("=> "));
+            }
+            b
+        });
+        if let Some(b) = &bar {
+            sim.out.progress = Some(b.clone());
+        }
+        let window = if tty { 30.0 } else { every.max(10.0) };
+        let mut rate = RecentRate::new(window);
+        rate.add(0.0, sim.step);
         Progress {
-            on: std::io::stderr().is_terminal() && total > 0,
-            start_step,
-            total,
-            t0: now,
-            last: now,
+            bar,
+            every: if tty || total <= 0 { 0.0 } else { every },
+            start_step: sim.step,
+            last_step: sim.step + total,
+            t0: Instant::now(),
+            next: every,
+            rate,
         }
     }
-    fn tick(&mut self, step: i64) {
-        if !self.on || step % 16 != 0 {
-            return;
-        }
-        let now = Instant::now();
-        if (now - self.last).as_secs_f64() < 0.5 {
-            return;
-        }
-        self.last = now;
-        let done = step - self.start_step;
-        let rate = done as f64 / (now - self.t0).as_secs_f64().max(1e-9);
-        let left = ((self.total - done) as f64 / rate.max(1e-9)) as u64;
-        let _ = write!(
-            std::io::stderr(),
-            "\rstep {step} ({:.1}%), {rate:.0} steps/s, {}:{:02}:{:02} left   ",
-            100.0 * done as f64 / self.total as f64,
-            left / 3600,
-            (left / 60) % 60,
-            left % 60
-        );
+    fn text(&self, step: i64) -> String {
+        let rate = self.rate.rate().map_or("-".into(), |r| {
+            crate::input::expr::c_format("%.4g", r).unwrap_or_default()
+        });
+        let left = self
+            .rate
+            .left(self.last_step)
+            .map_or("-".into(), |s| crate::io::files::hms(s.round() as u64));
+        format!(
+            "step {step} of {}, {rate} steps/s, {left} left",
+            self.last_step
+        )
     }
-    fn done(&mut self) {
-        if self.on {
-            let _ = writeln!(std::io::stderr());
-            self.on = false;
+    fn tick(&mut self, sim: &Sim) {
+        if (self.bar.is_none() && self.every <= 0.0) || sim.step % 16 != 0 {
+            return;
         }
+        let t = self.t0.elapsed().as_secs_f64();
+        if let Some(b) = &self.bar {
+            if self
+                .rate
+                .samples
+                .back()
+                .is_some_and(|&(t1, _)| t - t1 >= 0.25)
+            {
+                self.rate.add(t, sim.step);
+                b.set_position((sim.step - self.start_step) as u64);
+                b.set_message(self.text(sim.step));
+            }
+        } else if t >= self.next {
+            self.rate.add(t, sim.step);
+            self.next = t + self.every;
+            let done = 100.0 * (sim.step - self.start_step) as f64
+                / (self.last_step - self.start_step).max(1) as f64;
+            let _ = writeln!(
+                std::io::stderr(),
+                "sable: {} ({done:.1}% of this run, {} elapsed)",
+                self.text(sim.step),
+                crate::io::files::hms(t as u64)
+            );
+        }
+    }
+    fn done(&mut self, sim: &mut Sim) {
+        if let Some(b) = self.bar.take() {
+            b.finish_and_clear();
+            sim.out.progress = None;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RecentRate;
+
+    /// A run that slows down (a pour: 1000 steps/s for 60 s, then 100 steps/s): the time left
+    /// follows the recent speed within one window, where the mean speed would be 5x off.
+    #[test]
+    fn time_left_comes_from_the_recent_speed() {
+        let mut r = RecentRate::new(30.0);
+        let mut step = 0;
+        for k in 0..=120 {
+            let t = k as f64;
+            r.add(t, step);
+            step += if k < 60 { 1000 } else { 100 };
+        }
+        let last = step + 100 * 1000;
+        // the last 30 s ran at 100 steps/s
+        assert!((r.rate().unwrap() - 100.0).abs() < 1e-9, "{:?}", r.rate());
+        let left = r.left(last).unwrap();
+        assert!((left - 1001.0).abs() < 1e-6, "{left}");
+        // the mean speed (66,000 steps in 120 s) would say 182 s
+        let mean_left = (last - 66_000) as f64 / (66_000.0 / 120.0);
+        assert!(mean_left < left / 5.0, "{mean_left}");
     }
 }

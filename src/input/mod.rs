@@ -127,6 +127,8 @@ pub fn run_source(sim: &mut Sim, name: &str, text: &str) -> Result<()> {
             seek_label(sim, l)?;
             continue;
         }
+        // a signal that came between runs stops the deck before its next command
+        crate::engine::verlet::check_signal(sim)?;
         execute_line(sim, l)?;
         if let Some(t) = sim.control.pending_jump.take() {
             if let Target::File(path) = t {

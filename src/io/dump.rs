@@ -1,8 +1,12 @@
 //! `dump xyz` and `dump custom`, text or gzip, one file or one file per snapshot (`*`), in LAMMPS
 //! 2025's formats (docs/lammps-semantics/runtime.md section 4).
 //!
-//! Files written once per snapshot go to a temporary name first and are renamed when complete, so
-//! a killed run never leaves a truncated file that looks whole.
+//! No file is ever seen half-written under its final name (src/io/files.rs): a file per snapshot
+//! is written to `NAME.part` and renamed when complete; a file of many frames is `NAME.part`
+//! while the dump is open and renamed at its close (src/io/frames.rs). A run resumed from a
+//! restart file written while a dump wrote its files continues them: the frames already there
+//! are kept and no frame is written twice. The frame written when a signal stops a run is off
+//! the dump's step grid: it goes to a file of its own, `NAME.interrupted`, outside the series.
 
 use crate::commands::args::Args;
 use crate::compute::attr::Attr;
@@ -12,8 +16,7 @@ use crate::input::expr::c_format;
 use crate::sim::Sim;
 use flate2::write::GzEncoder;
 use flate2::Compression;
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 
 /// What a `dump custom` column shows: an attribute, a per-atom compute or a per-atom fix.
 pub type Column = crate::compute::eval::PerAtomRef;
@@ -105,8 +108,10 @@ pub struct Dump {
     pub pad: usize,
     /// `dump_modify skip v_name`: skip a snapshot when the variable is non-zero
     pub skip: Option<String>,
-    /// open writer of a single-file dump
-    pub writer: Option<Box<dyn Write + Send>>,
+    /// the open file of a dump of many frames
+    pub frames: Option<crate::io::frames::FrameFile>,
+    /// this run continues the dump's files (decided when it first writes): see [`continues`]
+    pub resume: Option<bool>,
 }
 
 impl std::fmt::Debug for Dump {
@@ -248,7 +253,22 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         _ => return Err(a.unknown_keyword(2, &["xyz", "custom", "local"])),
     };
+    if let Some(other) = sim
+        .dumps
+        .values()
+        .find(|d| crate::io::files::same_path(&d.file, &file))
+    {
+        return Err(Diag::new(format!(
+            "dump {} writes this file already: two dumps in one file would mix their frames",
+            other.id
+        ))
+        .word(file));
+    }
     ensure_parent_dir(sim, &file, &format!("dump {id}"))?;
+    // a second run writing the same files is refused, naming the first
+    if !sim.check_mode && id != WRITE_DUMP_ID {
+        crate::io::files::lock_output(&file).map_err(|m| Diag::new(m).word(file.clone()))?;
+    }
     let sort = if style == Style::Xyz {
         Sort::Id
     } else {
@@ -279,7 +299,8 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
             append: false,
             pad: 0,
             skip: None,
-            writer: None,
+            frames: None,
+            resume: None,
         },
     );
     Ok(())
@@ -292,10 +313,7 @@ pub fn undump(sim: &mut Sim, a: &Args) -> Result<()> {
         .dumps
         .shift_remove(id)
         .ok_or_else(|| Diag::new("no dump with this ID").word(id))?;
-    if let Some(w) = d.writer.as_mut() {
-        w.flush()?;
-    }
-    Ok(())
+    close(&mut d)
 }
 
 pub fn dump_modify(sim: &mut Sim, a: &Args) -> Result<()> {
@@ -488,7 +506,7 @@ pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
             "usage: write_dump group style file [columns] [modify keyword values]",
         ));
     }
-    let id = "__write_dump__";
+    let id = WRITE_DUMP_ID;
     let mut words = vec![w(id), a.w[0].clone(), a.w[1].clone(), w("1")];
     words.extend_from_slice(&a.w[2..m]);
     dump(
@@ -516,12 +534,13 @@ pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
         write_one(sim, id)
     })();
     if let Some(mut d) = sim.dumps.shift_remove(id) {
-        if let Some(wr) = d.writer.as_mut() {
-            wr.flush()?;
-        }
+        close(&mut d)?;
     }
     r
 }
+
+/// The ID of the dump `write_dump` defines for its one snapshot.
+const WRITE_DUMP_ID: &str = "__write_dump__";
 
 /// Never write NaN into a dump: stop with a clear message instead.
 fn check_finite(sim: &Sim) -> Result<()> {
@@ -902,73 +921,146 @@ fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
     Ok(m)
 }
 
-fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
+/// The text of dump `id`'s snapshot at this step.
+fn frame_text(sim: &mut Sim, id: &str) -> Result<String> {
     sim.read_epoch += 1;
-    let text = if matches!(sim.dumps[id].style, Style::Local(_)) {
-        local_text(sim, id)?
+    if matches!(sim.dumps[id].style, Style::Local(_)) {
+        local_text(sim, id)
     } else {
         let peratom = peratom_values(sim, id)?;
         let d = &sim.dumps[id];
-        snapshot_text(sim, d, &peratom)?
-    };
+        snapshot_text(sim, d, &peratom)
+    }
+}
+
+/// Does this run continue the files of dump `id`? Yes when the state was read from a restart
+/// file written while a dump wrote the same file (the file is listed in it), and the step
+/// count goes on from that file's step (no `reset_timestep` back): a resumed run. Then the
+/// frames already there are kept and none is written twice. Otherwise the files are written
+/// anew, as LAMMPS does.
+fn continues(sim: &mut Sim, id: &str) -> bool {
+    if let Some(r) = sim.dumps[id].resume {
+        return r;
+    }
+    let file = sim.dumps[id].file.clone();
+    let listed = sim
+        .pending
+        .dumps
+        .iter()
+        .any(|f| crate::io::files::same_path(f, &file));
+    let r = listed && sim.step >= sim.pending.step;
+    sim.dumps.get_mut(id).unwrap().resume = Some(r);
+    r
+}
+
+fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
     let step = sim.step;
-    let d = sim.dumps.get_mut(id).unwrap();
+    let resume = continues(sim, id);
+    let d = &sim.dumps[id];
     if d.per_snapshot() {
         let path = d.file_for(step);
-        write_whole_file(&path, text.as_bytes(), d.gz())
-            .map_err(|e| Diag::new(format!("cannot write dump file: {e}")).word(path.clone()))?;
-    } else {
-        if d.writer.is_none() {
-            let f = std::fs::OpenOptions::new()
-                .create(true)
-                .write(true)
-                .append(d.append)
-                .truncate(!d.append)
-                .open(&d.file)
-                .map_err(|e| {
-                    Diag::new(format!("cannot open dump file: {e}")).word(d.file.clone())
-                })?;
-            d.writer = Some(if d.gz() {
-                Box::new(GzEncoder::new(BufWriter::new(f), Compression::fast()))
-            } else {
-                Box::new(BufWriter::new(f))
-            });
+        if resume && std::path::Path::new(&path).exists() {
+            // a resumed run: the run that wrote the restart file wrote this frame already
+            sim.note_once(&format!(
+                "dump {id}: the run continues from the restart file; frame files of {} that are already there are kept, not written again",
+                d.file
+            ));
+            sim.dumps.get_mut(id).unwrap().last_step = Some(step);
+            return Ok(());
         }
-        let w = d.writer.as_mut().unwrap();
-        w.write_all(text.as_bytes())
-            .and_then(|_| w.flush())
-            .map_err(|e| Diag::new(format!("cannot write dump file: {e}")).word(d.file.clone()))?;
+        let gz = d.gz();
+        let text = frame_text(sim, id)?;
+        write_whole_file(&path, text.as_bytes(), gz)
+            .map_err(|e| Diag::new(format!("cannot write dump file: {e}")).word(path.clone()))?;
+        sim.dumps.get_mut(id).unwrap().last_step = Some(step);
+        return Ok(());
+    }
+    if d.frames.is_none() {
+        let how = if resume {
+            crate::io::frames::Continue::Resume
+        } else if d.append {
+            crate::io::frames::Continue::Append
+        } else {
+            crate::io::frames::Continue::No
+        };
+        let f = crate::io::frames::FrameFile::open(&d.file, d.gz(), how)
+            .map_err(|e| Diag::new(format!("cannot open dump file: {e}")).word(d.file.clone()))?;
+        if !f.opened.is_empty() {
+            let what = if resume {
+                format!(
+                    "the run continues from the restart file, so dump {id} {}; it writes the frames after step {}",
+                    f.opened,
+                    f.last_step.map_or("-".into(), |s| s.to_string())
+                )
+            } else {
+                format!("dump {id} {}", f.opened)
+            };
+            sim.note_once(&what);
+        }
+        sim.dumps.get_mut(id).unwrap().frames = Some(f);
+    }
+    let d = &sim.dumps[id];
+    let f = d.frames.as_ref().unwrap();
+    if resume && f.last_step.is_some_and(|l| step <= l) {
+        // already in the file, from the run that wrote the restart file
+        sim.dumps.get_mut(id).unwrap().last_step = Some(step);
+        return Ok(());
+    }
+    let text = frame_text(sim, id)?;
+    let d = sim.dumps.get_mut(id).unwrap();
+    let f = d.frames.as_mut().unwrap();
+    if let Err(e) = f.write_frame(step, text.as_bytes()) {
+        let kept = match f.last_step {
+            Some(l) => format!(
+                "its {} whole frames, up to step {l}, are kept in {}",
+                f.frames, d.file
+            ),
+            None => format!("{} holds no frame", d.file),
+        };
+        let file = d.file.clone();
+        // close now: the file gets its final name with its whole frames, and a full disk gets
+        // the space of the cut frame back (for the log's last lines)
+        let _ = close(d);
+        return Err(Diag::new(format!("cannot write dump file: {e}; {kept}")).word(file));
     }
     d.last_step = Some(step);
     Ok(())
 }
 
-/// Write a complete file through a temporary name and rename it (never a truncated file).
+/// Write a complete file through a temporary name and rename it (never a truncated file; no
+/// `.part` left when writing fails).
 pub fn write_whole_file(path: &str, data: &[u8], gz: bool) -> std::io::Result<()> {
-    let tmp = format!("{path}.part");
-    {
-        let f = File::create(&tmp)?;
+    crate::io::files::write_atomic(path, |w| {
         if gz {
-            let mut e = GzEncoder::new(BufWriter::new(f), Compression::fast());
+            let mut e = GzEncoder::new(w, Compression::fast());
             e.write_all(data)?;
-            e.finish()?.flush()?;
+            e.finish()?;
+            Ok(())
         } else {
-            let mut w = BufWriter::new(f);
-            w.write_all(data)?;
-            w.flush()?;
+            w.write_all(data)
         }
-    }
-    std::fs::rename(&tmp, path)
+    })
 }
 
-/// Close every single-file dump (finishing gzip streams).
-pub fn close_all(sim: &mut Sim) {
+/// Close a dump's file of many frames: cut back to its last whole frame, renamed to its name.
+fn close(d: &mut Dump) -> Result<()> {
+    if let Some(mut f) = d.frames.take() {
+        f.close()
+            .map_err(|e| Diag::new(format!("cannot close dump file: {e}")).word(d.file.clone()))?;
+    }
+    Ok(())
+}
+
+/// Close every dump (at the end of the deck, on an error or a signal): each file of many frames
+/// gets its final name. Returns the errors.
+pub fn close_all(sim: &mut Sim) -> Vec<Diag> {
+    let mut errs = Vec::new();
     for d in sim.dumps.values_mut() {
-        if let Some(mut w) = d.writer.take() {
-            let _ = w.flush();
-            drop(w);
+        if let Err(e) = close(d) {
+            errs.push(e);
         }
     }
+    errs
 }
 
 /// Does a dump written at this step read a `compute stress/atom` with a pair term (so the force
@@ -999,8 +1091,19 @@ pub fn needs_peratom_virial(sim: &Sim) -> bool {
     })
 }
 
-/// A frame of every dump at the current step, if not written yet (a run stopped by a signal).
-/// Returns the files written.
+/// The file of the frame written when a signal stops a run at `step`: off the dump's step
+/// grid, so outside its series (`dump_vib_*.gz` does not match `dump_vib_1234.gz.interrupted`)
+/// and not in its file of many frames.
+pub fn interrupted_name(d: &Dump, step: i64) -> String {
+    if d.per_snapshot() {
+        format!("{}.interrupted", d.file_for(step))
+    } else {
+        format!("{}.{step}.interrupted", d.file)
+    }
+}
+
+/// A frame of every dump at the current step, if not written yet (a run stopped by a signal),
+/// each in a file of its own ([`interrupted_name`]). Returns the files written.
 pub fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
     let step = sim.step;
     let ids: Vec<String> = sim
@@ -1012,13 +1115,12 @@ pub fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
     let mut files = Vec::new();
     for id in ids {
         check_finite(sim)?;
-        write_one(sim, &id)?;
+        let text = frame_text(sim, &id)?;
         let d = &sim.dumps[&id];
-        files.push(if d.per_snapshot() {
-            d.file_for(step)
-        } else {
-            d.file.clone()
-        });
+        let path = interrupted_name(d, step);
+        write_whole_file(&path, text.as_bytes(), d.gz())
+            .map_err(|e| Diag::new(format!("cannot write dump file: {e}")).word(path.clone()))?;
+        files.push(path);
     }
     Ok(files)
 }

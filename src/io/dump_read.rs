@@ -29,10 +29,11 @@ impl Frame {
     }
 }
 
-/// Read the whole text of a file, gunzipping `.gz` (also multi-member gzip).
+/// Read the whole text of a file, gunzipping gzip (recognised by its first bytes, whatever the
+/// name: `x.gz.part`, `x.gz.1234.interrupted`; also multi-member gzip).
 pub fn read_text(path: &str) -> Result<String> {
     let bytes = std::fs::read(path).map_err(|e| Diag::new(format!("cannot read {path}: {e}")))?;
-    if path.ends_with(".gz") {
+    if bytes.starts_with(&[0x1f, 0x8b]) {
         let mut s = String::new();
         flate2::read::MultiGzDecoder::new(&bytes[..])
             .read_to_string(&mut s)

@@ -4,6 +4,8 @@ pub mod cfmt;
 pub mod data;
 pub mod dump;
 pub mod dump_read;
+pub mod files;
+pub mod frames;
 pub mod output;
 pub mod restart;
 pub mod thermo;

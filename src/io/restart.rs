@@ -17,7 +17,9 @@ use crate::sim::Sim;
 use crate::units::Units;
 
 const MAGIC: &[u8; 14] = b"SABLE-RESTART\n";
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
+/// The oldest format still read (4 has no list of dump files).
+const OLDEST_READ: u32 = 4;
 
 /// The motion text under which the time origin of a `fix move` is stored with the moving walls'
 /// (the format is unchanged: a fix move is an entry of that list).
@@ -35,6 +37,9 @@ pub struct Pending {
     pub forces: Option<(String, Vec<[f64; 6]>)>,
     /// checksum of the atoms as read (a command that changes them voids the stored forces)
     pub atoms_crc: u32,
+    /// the files (as the deck wrote them) of the dumps defined when the file was written: a
+    /// run resumed from it continues these files instead of replacing them (format 5)
+    pub dumps: Vec<String>,
 }
 
 /// Checksum of everything forces depend on per atom.
@@ -303,6 +308,17 @@ fn body(sim: &Sim) -> Vec<u8> {
             w.f64(v.z);
         }
     }
+    // the dump files being written (format 5): a run resumed from this file continues them
+    let dumps: Vec<&str> = sim
+        .dumps
+        .values()
+        .filter(|d| d.id != "__write_dump__")
+        .map(|d| d.file.as_str())
+        .collect();
+    w.u64(dumps.len() as u64);
+    for f in dumps {
+        w.str(f);
+    }
     w.0
 }
 
@@ -396,9 +412,9 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
         p: MAGIC.len(),
     };
     let version = r.u32()?;
-    if version != FORMAT_VERSION {
+    if !(OLDEST_READ..=FORMAT_VERSION).contains(&version) {
         return Err(Diag::new(format!(
-            "restart format version {version}; this sable reads version {FORMAT_VERSION}"
+            "restart format version {version}; this sable reads versions {OLDEST_READ} to {FORMAT_VERSION}"
         )));
     }
     let n = r.u64()? as usize;
@@ -604,6 +620,12 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
         ft.push(v);
     }
     pending.forces = Some((fp, ft));
+    if version >= 5 {
+        let nd = r.len(1 << 20)?;
+        for _ in 0..nd {
+            pending.dumps.push(r.str()?);
+        }
+    }
     if r.p != b.len() {
         return Err(Diag::new("the restart file has unexpected trailing data"));
     }

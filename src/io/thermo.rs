@@ -633,6 +633,7 @@ pub fn setup_output(sim: &mut Sim) -> Result<()> {
     sim.out.line(&h);
     let l = line(sim)?;
     sim.out.line(&l);
+    sim.out.flush_log();
     Ok(())
 }
 
@@ -648,6 +649,9 @@ pub fn step_output(sim: &mut Sim) -> Result<()> {
     if (every > 0 && sim.step % every == 0) || sim.step == sim.run_last {
         let l = line(sim)?;
         sim.out.line(&l);
+        // the log is flushed at every thermo line (a run killed outright keeps its log up to
+        // there); `thermo_modify flush yes` also flushes the screen
+        sim.out.flush_log();
         if sim.thermo.flush {
             sim.out.flush();
         }
