@@ -362,7 +362,9 @@ pub fn quit(sim: &mut Sim, a: &Args) -> Result<()> {
 /// state, the log and echo settings and the command-line settings.
 pub fn clear(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(0, 0, "nothing")?;
-    crate::io::dump::close_all(sim);
+    if let Some(e) = crate::io::dump::close_all(sim).into_iter().next() {
+        return Err(e);
+    }
     let out = std::mem::take(&mut sim.out);
     let mut fresh = Sim::new(out);
     std::mem::swap(&mut fresh.vars, &mut sim.vars);

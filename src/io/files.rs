@@ -132,7 +132,7 @@ pub fn lock_output(path: &str) -> Result<bool, String> {
     let lock = lock_name(path);
     let key = lock_key(&lock);
     let mut held = HELD.lock().unwrap_or_else(|e| e.into_inner());
-    if held.iter().any(|h| lock_key(&h.lock) == key) {
+    if held.iter().any(|h| h.lock == key) {
         return Ok(true);
     }
     // a run that ends removes its lock file; one that opened it just before may then hold a
@@ -181,7 +181,11 @@ pub fn lock_output(path: &str) -> Result<bool, String> {
         let _ = f.rewind();
         let _ = f.write_all(text.as_bytes());
         let _ = f.flush();
-        held.push(Held { lock, _file: f });
+        // kept by its absolute name: `shell cd` may change the folder before the end
+        held.push(Held {
+            lock: key,
+            _file: f,
+        });
         return Ok(true);
     }
     Ok(false)

@@ -36,6 +36,8 @@ pub struct Scan {
     /// bytes of the file up to the end of its last whole frame (gzip: of its last whole member)
     pub whole_len: u64,
     pub len: u64,
+    /// gzip (by its first bytes)
+    pub gz: bool,
 }
 
 /// Counts the bytes a reader gives.
@@ -161,6 +163,7 @@ pub fn scan(path: &str) -> io::Result<Scan> {
         }
     };
     let gz = r.fill_buf()?.starts_with(&[0x1f, 0x8b]);
+    s.gz = gz;
     if !gz {
         let mut text = Vec::new();
         r.read_to_end(&mut text)?;
@@ -234,6 +237,19 @@ impl FrameFile {
         let mut sc = Scan::default();
         if let Some(src) = &keep {
             sc = scan(src)?;
+            // what cannot be continued is left alone, not cut to nothing
+            if sc.len > 0 && sc.frames == 0 {
+                return Err(io::Error::other(format!(
+                    "{src} holds no whole dump frame, so it cannot be continued: move it away or give the dump another file name"
+                )));
+            }
+            if sc.len > 0 && sc.gz != gz {
+                return Err(io::Error::other(format!(
+                    "{src} is {}, the dump writes {}: move it away or give the dump another file name",
+                    if sc.gz { "gzip" } else { "text" },
+                    if gz { "gzip (.gz)" } else { "text" }
+                )));
+            }
             if src != &part {
                 std::fs::copy(path, &part)?;
             }
@@ -338,6 +354,24 @@ mod tests {
         let custom = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp fm\n0 1\n0 1\n0 1\nITEM: ATOMS id x\n1 0.5\n";
         assert_eq!(frames_of(custom.as_bytes()), vec![(5, custom.len())]);
         assert_eq!(frames_of(&custom.as_bytes()[..custom.len() - 1]), vec![]);
+    }
+
+    /// A file that holds no frame is not cut to nothing when a dump would continue it: the
+    /// dump refuses, and the file stays as it was.
+    #[test]
+    fn a_file_without_frames_is_not_continued() {
+        let d = std::env::temp_dir().join(format!("sable-frames-junk-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        let p = d.join("notes.txt").to_string_lossy().to_string();
+        std::fs::write(&p, "my notes, not a dump\n").unwrap();
+        let e = FrameFile::open(&p, false, Continue::Append).err().unwrap();
+        assert!(e.to_string().contains("holds no whole dump frame"), "{e}");
+        assert_eq!(
+            std::fs::read_to_string(&p).unwrap(),
+            "my notes, not a dump\n"
+        );
+        assert!(!std::path::Path::new(&crate::io::files::part_name(&p)).exists());
     }
 
     /// A gzip file of one member per frame, its last member cut: the scan keeps the whole
