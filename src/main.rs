@@ -236,9 +236,9 @@ fn run(cli: &Cli) -> ExitCode {
         result = sable::engine::verlet::check_signal(&mut sim);
     }
     // every file of many frames gets its final name, cut back to its last whole frame
-    let closing = sable::io::dump::close_all(&mut sim);
-    if let (Ok(()), Some(e)) = (&result, closing.first()) {
-        result = Err(e.clone());
+    let mut closing = sable::io::dump::close_all(&mut sim);
+    if result.is_ok() && !closing.is_empty() {
+        result = Err(closing.remove(0));
     }
     let signal = sable::engine::verlet::signal_received().filter(|_| sim.interrupted);
     let ok = result.is_ok();
@@ -275,7 +275,7 @@ fn run(cli: &Cli) -> ExitCode {
             })
         }
     };
-    for e in closing.iter().skip(1) {
+    for e in &closing {
         say(&e.to_string());
     }
     if let Some(e) = &sim.out.log_error {

@@ -540,7 +540,7 @@ pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
 }
 
 /// The ID of the dump `write_dump` defines for its one snapshot.
-const WRITE_DUMP_ID: &str = "__write_dump__";
+pub const WRITE_DUMP_ID: &str = "__write_dump__";
 
 /// Never write NaN into a dump: stop with a clear message instead.
 fn check_finite(sim: &Sim) -> Result<()> {

@@ -312,7 +312,7 @@ fn body(sim: &Sim) -> Vec<u8> {
     let dumps: Vec<&str> = sim
         .dumps
         .values()
-        .filter(|d| d.id != "__write_dump__")
+        .filter(|d| d.id != crate::io::dump::WRITE_DUMP_ID)
         .map(|d| d.file.as_str())
         .collect();
     w.u64(dumps.len() as u64);
