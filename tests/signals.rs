@@ -665,14 +665,20 @@ fn on_a_terminal_thermo_lines_are_not_glued_to_the_progress_line() {
 #[test]
 fn a_second_run_in_the_same_folder_is_refused_naming_the_first() {
     let dir = pile_dir("signals-two-runs");
+    let print = r#"fix p all print 1000 "step $(step)" file steps.txt screen no"#;
     std::fs::write(
         dir.join("vib.in"),
-        vib_deck("pile.restart", "", "100000000"),
+        vib_deck("pile.restart", print, "100000000"),
     )
     .unwrap();
     std::fs::write(dir.join("other.in"), vib_deck("pile.restart", "", "2000")).unwrap();
+    std::fs::write(
+        dir.join("print.in"),
+        vib_deck("pile.restart", print, "2000"),
+    )
+    .unwrap();
     let mut first = spawn(&dir, "vib.in", &["-log", "log.lammps"]);
-    wait_for(&dir.join("log.lammps"), "thermo step 3000", |l| {
+    wait_for(&dir.join("log.lammps"), "thermo step 5000", |l| {
         last_thermo_step(l) >= 5000
     });
     // the same log: refused before it is touched
@@ -700,6 +706,18 @@ fn a_second_run_in_the_same_folder_is_refused_naming_the_first() {
     assert_eq!(o.status.code(), Some(1), "{e}");
     assert!(
         e.contains("another sable run is writing dump/dump_vib_*.gz") && e.contains(&pid),
+        "{e}"
+    );
+    // a fix's output file, before any dump
+    let o = Command::new(SABLE)
+        .args(["-in", "print.in", "-log", "print.log"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{e}");
+    assert!(
+        e.contains("another sable run is writing steps.txt") && e.contains(&pid),
         "{e}"
     );
     // the first run's log still grows, and ends whole

@@ -225,6 +225,7 @@ impl Output {
                 return Ok(());
             }
             crate::io::dump::ensure_parent_dir(sim, &f, what)?;
+            super::lock_output_file(sim, &f)?;
             super::append_output(&f, header)?;
         } else {
             super::create_output_file(sim, &f, header, what)?;

@@ -9,7 +9,8 @@
 //!   deck, an error, a signal): see [`crate::io::dump`].
 //! - Devices and pipes (`/dev/stdout`, `/dev/full`, a FIFO) are written in place: they cannot be
 //!   renamed.
-//! - Every output a run declares (the log, each dump, the `restart` files) is locked for the run
+//! - Every output a run declares (the log, each dump, the `restart` files, the files of output
+//!   fixes) is locked for the run
 //!   with a lock file beside it, `.NAME.lock`, holding the pid, deck and folder of the run
 //!   ([`lock_output`]). The lock is an advisory `flock`, which the system lets go when the
 //!   process ends, however it ends: a lock file left by a killed run is taken over.
