@@ -291,7 +291,10 @@ fn every_reader_of_torques_and_virials_matches_lammps() {
         "x", "y", "z", "fx", "fy", "fz", "c_tq[1]", "c_tq[2]", "c_tq[3]", "c_s[3]", "f_avs",
     ];
     let l = sable::io::dump_read::read_custom(
-        reference("readers").join("dump.readers.gz").to_str().unwrap(),
+        reference("readers")
+            .join("dump.readers.gz")
+            .to_str()
+            .unwrap(),
     )
     .unwrap();
     let s = r.frames("dump.readers.gz");
