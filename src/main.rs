@@ -1,6 +1,8 @@
 //! The `sable` command line, following LAMMPS's: `sable -in FILE [-var NAME VALUE ...]
 //! [-log FILE|none] [-screen none] [-echo none|screen|log|both]`; without `-in` the deck is read
-//! from standard input.
+//! from standard input. LAMMPS's single-dash options are parsed here by hand (clap does not
+//! model `-var NAME V1 V2`); the subcommands (`sable check|translate|compare|analyze|units|
+//! commands`) parse their own options, and `sable --help` lists them all.
 
 use sable::io::output::{Echo, Output};
 use sable::{Diag, Sim};
@@ -17,6 +19,8 @@ struct Cli {
     stop_after: Option<i64>,
     /// -pk omp N
     threads: Option<usize>,
+    /// -h, -help, --help: print the help and stop
+    help: bool,
 }
 
 const USAGE: &str = "usage: sable [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo none|screen|log|both] [-nocite] [-sf STYLE] [-pk STYLE ARGS] [-stop-after STEPS]";
@@ -31,6 +35,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
         notes: Vec::new(),
         stop_after: None,
         threads: None,
+        help: false,
     };
     let mut i = 0;
     let need = |i: usize, what: &str| -> Result<String, String> {
@@ -123,27 +128,121 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
                 }
                 i = j;
             }
-            "-h" | "-help" | "--help" => return Err(USAGE.into()),
+            "-h" | "-help" | "--help" => {
+                c.help = true;
+                i += 1;
+            }
+            w if i == 0 && !w.starts_with('-') => {
+                let names = SUBCOMMANDS.iter().map(|s| s.0).chain(["help"]);
+                let near = sable::error::closest(w, names)
+                    .map(|n| format!(" (did you mean 'sable {n}'?)"))
+                    .unwrap_or_default();
+                return Err(format!(
+                    "unknown subcommand '{w}'{near}: sable --help lists them; a deck is run with sable -in FILE\n{USAGE}"
+                ));
+            }
             w => return Err(format!("unknown command-line option '{w}'\n{USAGE}")),
         }
     }
     Ok(c)
 }
 
+/// A subcommand: its name, one line of help, its entry point (the words after its name; returns
+/// the exit status).
+type Sub = (&'static str, &'static str, fn(&[String]) -> i32);
+
+/// The subcommands, as `sable --help` lists them.
+const SUBCOMMANDS: &[Sub] = &[
+    (
+        "check",
+        "read and validate a deck, run nothing: the plan, time scales, restitution, warnings",
+        sable::tools::check::main,
+    ),
+    (
+        "translate",
+        "write a deck in LAMMPS 22 Jul 2025 syntax (--check: list the lines that would change)",
+        sable::tools::translate::main,
+    ),
+    (
+        "compare",
+        "compare two dumps frame by frame and column by column, exit status by a tolerance",
+        sable::tools::compare::main,
+    ),
+    (
+        "analyze",
+        "the report's chapter 5 on dumps: phi, voronoi, displacement, trajectory, msd",
+        sable::analyze::main,
+    ),
+    (
+        "units",
+        "the report's dimensionless units in SI (§4.2.2)",
+        sable::analyze::units::main,
+    ),
+    (
+        "commands",
+        "list every command and style sable accepts, with its status",
+        sable::commands::doc::main,
+    ),
+];
+
+/// `sable --help`: the run's options and the subcommands.
+fn help() -> String {
+    let mut s = format!(
+        "{}: runs LAMMPS input decks for granular matter on its own DEM engine.
+
+usage: sable [-in FILE] [-var NAME VALUE ...] [-log FILE|none] [-screen none] [-echo ...] ...
+       sable SUBCOMMAND [options]      (sable SUBCOMMAND --help for its own)
+
+Running a deck (LAMMPS's command-line options; without -in the deck is read from standard input):
+  -in, -i FILE              the input deck
+  -var, -v NAME VALUE ...   set an index variable (as the deck's variable NAME index VALUE ...)
+  -log, -l FILE|none        the log file [default: log.lammps]
+  -screen, -sc none         write nothing to the screen
+  -echo, -e none|screen|log|both   echo the deck's commands [default: log]
+  -nocite, -nc              accepted (sable writes no citation file)
+  -sf STYLE                 accepted and ignored (sable has one engine)
+  -pk omp N                 the number of threads (0: OMP_NUM_THREADS, else every core); other
+                            -pk packages are accepted and ignored
+  -stop-after STEPS         end every run after at most STEPS steps (a quick look at a long deck)
+  -h, -help, --help         this text
+
+Subcommands:
+",
+        format_args!("sable {}", env!("CARGO_PKG_VERSION"))
+    );
+    for (name, about, _) in SUBCOMMANDS {
+        s.push_str(&format!("  {name:<10} {about}\n"));
+    }
+    s.push_str("  help SUB   the help of a subcommand (as sable SUB --help)\n");
+    s
+}
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    // subcommands: sable translate | compare | check | analyze | units | commands ...
-    let sub: Option<fn(&[String]) -> i32> = match args.first().map(|s| s.as_str()) {
-        Some("translate") => Some(sable::tools::translate::main),
-        Some("compare") => Some(sable::tools::compare::main),
-        Some("check") => Some(sable::tools::check::main),
-        Some("analyze") => Some(sable::analyze::main),
-        Some("units") => Some(sable::analyze::units::main),
-        Some("commands") => Some(sable::commands::doc::main),
-        _ => None,
-    };
-    if let Some(f) = sub {
-        return ExitCode::from(f(&args[1..]).clamp(0, 255) as u8);
+    // subcommands: sable translate | compare | check | analyze | units | commands | help ...
+    if let Some(first) = args.first() {
+        if let Some((_, _, f)) = SUBCOMMANDS.iter().find(|s| s.0 == first) {
+            return ExitCode::from(f(&args[1..]).clamp(0, 255) as u8);
+        }
+        if first == "help" {
+            return match args.get(1) {
+                None => {
+                    print!("{}", help());
+                    ExitCode::SUCCESS
+                }
+                Some(sub) => match SUBCOMMANDS.iter().find(|s| s.0 == sub) {
+                    Some((_, _, f)) => {
+                        let mut rest: Vec<String> = args[2..].to_vec();
+                        rest.push("--help".into());
+                        ExitCode::from(f(&rest).clamp(0, 255) as u8)
+                    }
+                    None => {
+                        eprintln!("sable help: no subcommand '{sub}' (sable --help lists them)");
+                        ExitCode::from(2)
+                    }
+                },
+            };
+        }
     }
     let cli = match parse_cli(&args) {
         Ok(c) => c,
@@ -152,6 +251,10 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
+    if cli.help {
+        print!("{}", help());
+        return ExitCode::SUCCESS;
+    }
     let mut out = Output::default();
     if cli.screen {
         out.screen = Some(Box::new(std::io::stdout()));

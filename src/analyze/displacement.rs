@@ -11,55 +11,84 @@
 //! criterion AIC = 2k - 2 ln L (k = 2 and 3 parameters): the lower wins, so the t must earn its
 //! third parameter.
 
-use super::frames::{self, fmt_g, layer_of, Args, Clock, Frames, Layers};
+use super::cli;
+use super::frames::{self, fmt_g, layer_of, Args, Clock, Frames, Layers, LoadOptions};
 use super::plot::{self, num, Figure, Kind, Series};
 /// ln Γ (the Voronoi gamma fits' own), for eq. 5.9
 pub use crate::analyze::voronoi::gamma::ln_gamma;
 use crate::error::{Diag, Result};
 
-pub const HELP: &str = "usage: sable analyze displacement [options] DUMP...
-
-Distributions of the displacements δx and δxy = √(δx²+δy²) of the report's §5.3.1 over an
-interval, per layer (the layer at the start), with Gaussian and Student's t fits of δx
-(eq. 5.9), their parameters, and which fits better (figs. 5.10-5.12).
-
-Options
-  --from P         start of the interval, in periods from the first frame (0)
-  --interval P     its length in periods (default: to the last frame)
-  --pool           pool every interval [P0 + kP, P0 + (k+1)P] of the run (more statistics)
-  --layers L       all (default), each, N, A:B or A,B,C (layer n: thickness D, n = 1 at the
-                   floor)
-  --diameter D (1)  --floor Z (0)  --period T (the dump interval)  --timestep DT (0.001)
-  --bins N         histogram bins (60)
-  --out DIR        (displacement-out)
-  --no-plots
-
-Outputs: histograms.csv (layer, quantity dx|dxy, bin centre, density, the two fitted
-densities for dx), fits.csv (per layer: beads, ⟨δx⟩, the Gaussian's μ σ, the t's μ σ ν,
-ln L and AIC of each, the better one, ⟨δxy⟩ as in the insert of fig. 5.10), dx.png, dxy.png
+/// The command line of `sable analyze displacement`.
+pub fn command() -> clap::Command {
+    let c = cli::dumps_command(
+        "displacement",
+        "Distributions of the displacements δx and δxy = √(δx²+δy²) of the report's §5.3.1 \
+         over an interval, per layer (the layer at the start), with Gaussian and Student's t \
+         fits of δx (eq. 5.9), their parameters, and which fits better (figs. 5.10-5.12).",
+        "displacement-out",
+        "Outputs: histograms.csv (layer, quantity dx|dxy, bin centre, density, the two fitted \
+densities for dx), fits.csv (per layer: beads, ⟨δx⟩, the Gaussian's μ σ, the t's μ σ ν, ln L \
+and AIC of each, the better one, ⟨δxy⟩ as in the insert of fig. 5.10), dx.png, dxy.png \
 (figs. 5.11, 5.10), dx_fit.png (fig. 5.12, first layer, log scale).
 
-  sable analyze trajectory [options] ID... DUMP...
-The paths of beads (by id) unwrapped, relative to their start: trajectory.csv and
-trajectory_xy.png (fig. 5.14), trajectory_z.png (z against time, fig. 5.13).
-  --ids A,B,C      the ids (or as the first words)
-  --pick-layers L  one bead per layer of L (5,25,45): the one nearest the box's axis at the
-                   first frame (fig. 5.13: beads at three heights)
-  --diameter D --floor Z --period T --timestep DT --out DIR (trajectory-out) --no-plots
-";
+Example: sable analyze displacement 'dump/dump_vib_*.gz' --interval 10 --pool --layers 5,10,15",
+    );
+    cli::geometry_args(c)
+        .arg(cli::opt(
+            "label",
+            "NAME",
+            "the run's name in the outputs [default: the dumps' file name]",
+        ))
+        .arg(cli::opt(
+            "from",
+            "P",
+            "start of the interval, in periods from the first frame [default: 0]",
+        ))
+        .arg(cli::opt(
+            "interval",
+            "P",
+            "its length in periods [default: to the last frame]",
+        ))
+        .arg(cli::flag(
+            "pool",
+            "pool every interval [P0 + kP, P0 + (k+1)P] of the run (more statistics)",
+        ))
+        .arg(cli::opt(
+            "layers",
+            "L",
+            "all (the whole pile, default), each, N, A:B or A,B,C (layer n: thickness D, n = 1 \
+             at the floor)",
+        ))
+        .arg(cli::opt("bins", "N", "histogram bins [default: 60]"))
+}
 
-const VALUED: &[&str] = &[
-    "--from",
-    "--interval",
-    "--layers",
-    "--diameter",
-    "--floor",
-    "--period",
-    "--timestep",
-    "--bins",
-    "--out",
-];
-const FLAGS: &[&str] = &["--no-plots", "--pool"];
+/// The command line of `sable analyze trajectory`.
+pub fn trajectory_command() -> clap::Command {
+    let c = cli::dumps_command(
+        "trajectory",
+        "The paths of chosen beads (by id), unwrapped, relative to their start (report §5.3.2, \
+         figs. 5.13-5.14). The ids are the first words (sable analyze trajectory 12 40 \
+         DUMP...), or --ids, or --pick-layers.",
+        "trajectory-out",
+        "Outputs: trajectory.csv (id, step, period, x y z unwrapped, the displacement from the \
+start), trajectory_xy.png (fig. 5.14), trajectory_z.png (z against time, fig. 5.13).
+
+Example: sable analyze trajectory --pick-layers 5,25,45 'dump/dump_vib_*.gz'",
+    );
+    cli::geometry_args(c)
+        .arg(cli::opt(
+            "label",
+            "NAME",
+            "the run's name in the outputs [default: the dumps' file name]",
+        ))
+        .arg(cli::opt("ids", "A,B,C", "the ids of the beads"))
+        .arg(cli::opt(
+            "pick-layers",
+            "L",
+            "one bead per layer of L (5,25,45): the one nearest the box's axis at the first \
+             frame (fig. 5.13: beads at three heights)",
+        ))
+}
 
 /// A fitted Gaussian.
 #[derive(Clone, Copy, Debug)]
@@ -218,6 +247,30 @@ pub fn fit_student(x: &[f64]) -> Option<StudentT> {
     })
 }
 
+/// The range of a histogram of `x`: from the smallest to the largest value, unless a few
+/// outliers would squeeze the data into a few of the bins: then the central 99.9% of the
+/// values widened by 5 times its width on each side. Returns (lo, hi, values outside).
+pub fn histogram_range(x: &[f64]) -> (f64, f64, usize) {
+    let mut s: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
+    if s.is_empty() {
+        return (-0.5, 0.5, 0);
+    }
+    s.sort_by(f64::total_cmp);
+    let (lo, hi) = (s[0], s[s.len() - 1]);
+    if hi <= lo {
+        return (lo - 0.5, hi + 0.5, 0);
+    }
+    let q = |p: f64| s[((s.len() - 1) as f64 * p).round() as usize];
+    let (a, b) = (q(0.0005), q(0.9995));
+    let w = b - a;
+    if w > 0.0 && hi - lo > 11.0 * w {
+        let (a, b) = ((a - 5.0 * w).max(lo), (b + 5.0 * w).min(hi));
+        let out = s.iter().filter(|&&v| v < a || v > b).count();
+        return (a, b, out);
+    }
+    (lo, hi, 0)
+}
+
 /// A histogram as a density: (bin centres, densities).
 pub fn histogram(x: &[f64], bins: usize, lo: f64, hi: f64) -> Vec<(f64, f64)> {
     let w = (hi - lo) / bins as f64;
@@ -237,7 +290,7 @@ pub fn histogram(x: &[f64], bins: usize, lo: f64, hi: f64) -> Vec<(f64, f64)> {
 }
 
 pub fn main(args: &[String]) -> i32 {
-    frames::entry("displacement", HELP, args, run)
+    frames::entry(command(), "displacement-out", args, run)
 }
 
 /// The (origin, end) frame pairs of the interval options.
@@ -278,13 +331,8 @@ fn pairs(a: &Args, fr: &Frames, clock: &Clock) -> Result<Vec<(usize, usize)>> {
     Ok(v)
 }
 
-fn run(args: &[String]) -> Result<()> {
-    let a = Args::parse(args, VALUED, FLAGS, "displacement")?;
-    if a.runs.len() != 1 {
-        return Err(Diag::new(
-            "give the dumps of one run (sable analyze displacement --help)",
-        ));
-    }
+fn run(a: &Args) -> Result<()> {
+    let run = a.one_run("displacement")?;
     let d = a.num("--diameter", 1.0)?;
     let floor = a.num("--floor", 0.0)?;
     let bins = a.num("--bins", 60.0)?;
@@ -293,15 +341,12 @@ fn run(args: &[String]) -> Result<()> {
     }
     let bins = bins as usize;
     let layers = frames::parse_layers(a.get("--layers").unwrap_or("all"))?;
-    let out = a.out_dir("displacement-out")?;
-    let fr = frames::load(&a.runs[0].patterns)?;
-    let clock = Clock::of(&a, &fr)?;
-    println!("{}", fr.summary());
-    for n in &fr.notes {
-        println!("note: {n}");
-    }
+    let out = a.out_path("displacement-out");
+    let fr = frames::load_with(&run.patterns, &LoadOptions::of(a)?)?;
+    let clock = Clock::of(a, &fr)?;
+    frames::tell("displacement", "", &fr);
     println!("{}", clock.describe());
-    let pr = pairs(&a, &fr, &clock)?;
+    let pr = pairs(a, &fr, &clock)?;
     println!(
         "interval: {} pair(s) of frames, {} periods each (steps {}..{} first)",
         pr.len(),
@@ -337,17 +382,21 @@ fn run(args: &[String]) -> Result<()> {
     let mut frows = Vec::new();
     let mut fig_dx = Figure {
         title: "Distribution of δx (fig. 5.11)".into(),
-        xlabel: "δx (diameters)".into(),
-        ylabel: "P(δx)".into(),
+        xlabel: "δx (D)".into(),
+        ylabel: "P(δx) (1/D)".into(),
         logy: true,
         ..Figure::default()
     };
     let mut fig_dxy = Figure {
         title: "Distribution of δxy (fig. 5.10)".into(),
-        xlabel: "δxy (diameters)".into(),
-        ylabel: "P(δxy)".into(),
+        xlabel: "δxy (D)".into(),
+        ylabel: "P(δxy) (1/D)".into(),
         ..Figure::default()
     };
+    if wanted.len() > plot::LEGEND_MAX {
+        fig_dx.colorbar = Some("layer n".into());
+        fig_dxy.colorbar = Some("layer n".into());
+    }
     let mut fit_fig: Option<Figure> = None;
     for (k, w) in wanted.iter().enumerate() {
         let (dx, dxy) = &samples[k];
@@ -357,13 +406,16 @@ fn run(args: &[String]) -> Result<()> {
         }
         let g = fit_gauss(dx);
         let t = fit_student(dx);
-        let lo = dx.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = dx.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let (lo, hi) = if hi > lo {
-            (lo, hi)
-        } else {
-            (lo - 0.5, hi + 0.5)
-        };
+        let (lo, hi, outside) = histogram_range(dx);
+        if outside > 0 {
+            println!(
+                "layer {}: {outside} of {} δx beyond the histogram's range {}..{} (more than 5 times the central 99.9% from it: outliers, counted in the fits and the density's normalisation)",
+                lname(*w),
+                dx.len(),
+                fmt_g(lo),
+                fmt_g(hi)
+            );
+        }
         let h = histogram(dx, bins, lo, hi);
         for &(x, p) in &h {
             hrows.push(vec![
@@ -375,7 +427,7 @@ fn run(args: &[String]) -> Result<()> {
                 t.map(|t| num(t.pdf(x))).unwrap_or_default(),
             ]);
         }
-        let hxy_hi = dxy.iter().copied().fold(0.0, f64::max).max(1e-12);
+        let hxy_hi = histogram_range(dxy).1.max(1e-12);
         let hxy = histogram(dxy, bins, 0.0, hxy_hi);
         for &(x, p) in &hxy {
             hrows.push(vec![
@@ -433,40 +485,63 @@ fn run(args: &[String]) -> Result<()> {
             t.map(|t| num(t.aic())).unwrap_or_default(),
             better.into(),
         ]);
-        let label = format!("n={}", lname(*w));
-        fig_dx
-            .series
-            .push(Series::new(label.clone(), h.clone(), Kind::LinePoints));
-        fig_dxy
-            .series
-            .push(Series::new(label, hxy, Kind::LinePoints));
+        let label = match w {
+            Some(n) => format!("layer {n}"),
+            None => format!("{}, all layers", run.name(0)),
+        };
+        let (a, b) = (
+            Series::new(label.clone(), h.clone(), Kind::LinePoints),
+            Series::new(label, hxy, Kind::LinePoints),
+        );
+        // many ordered layers: a colour map and a colour bar, not a palette and a legend
+        let (a, b) = match w {
+            Some(n) if wanted.len() > plot::LEGEND_MAX => {
+                (a.valued(*n as f64), b.valued(*n as f64))
+            }
+            _ => (a, b),
+        };
+        fig_dx.series.push(a);
+        fig_dxy.series.push(b);
         if fit_fig.is_none() {
             let xs: Vec<f64> = (0..400)
                 .map(|i| lo + (hi - lo) * i as f64 / 399.0)
                 .collect();
+            // the fitted densities down to a tenth of the smallest density one bead makes in a
+            // bin: below that the curves say nothing the data can show (a Gaussian's tail
+            // reaches 1e-300 within the range of a few outliers)
+            let floor = 0.1 / (dx.len() as f64 * (hi - lo) / bins as f64);
+            let curve = |f: &dyn Fn(f64) -> f64| -> Vec<(f64, f64)> {
+                xs.iter()
+                    .map(|&x| (x, f(x)))
+                    .map(|(x, p)| (x, if p >= floor { p } else { f64::NAN }))
+                    .collect()
+            };
             let mut s = vec![Series::new(
-                format!("δx, layer {}", lname(*w)),
+                match w {
+                    Some(n) => format!("δx, layer {n}"),
+                    None => format!("δx, {}", run.name(0)),
+                },
                 h.iter().copied().filter(|p| p.1 > 0.0).collect(),
                 Kind::Points,
             )];
             if let Some(g) = g {
                 s.push(Series::new(
                     format!("Gauss σ = {}", fmt_g(g.sigma)),
-                    xs.iter().map(|&x| (x, g.pdf(x))).collect(),
+                    curve(&|x| g.pdf(x)),
                     Kind::Curve,
                 ));
             }
             if let Some(t) = t {
                 s.push(Series::new(
                     format!("Student σ = {}, ν = {:.2}", fmt_g(t.sigma), t.nu),
-                    xs.iter().map(|&x| (x, t.pdf(x))).collect(),
+                    curve(&|x| t.pdf(x)),
                     Kind::Curve,
                 ));
             }
             fit_fig = Some(Figure {
                 title: "δx with Gaussian and Student's t fits (fig. 5.12, eq. 5.9)".into(),
-                xlabel: "δx (diameters)".into(),
-                ylabel: "P(δx)".into(),
+                xlabel: "δx (D)".into(),
+                ylabel: "P(δx) (1/D)".into(),
                 logy: true,
                 series: s,
                 ..Figure::default()
@@ -516,36 +591,20 @@ fn run(args: &[String]) -> Result<()> {
 // ---------------------------------------------------------------------------------------------
 // sable analyze trajectory
 
-const TVALUED: &[&str] = &[
-    "--ids",
-    "--pick-layers",
-    "--diameter",
-    "--floor",
-    "--period",
-    "--timestep",
-    "--out",
-];
-
 pub fn trajectory_main(args: &[String]) -> i32 {
-    frames::entry("trajectory", HELP, args, trajectory)
+    frames::entry(trajectory_command(), "trajectory-out", args, trajectory)
 }
 
-fn trajectory(args: &[String]) -> Result<()> {
+fn trajectory(a: &Args) -> Result<()> {
     // leading whole numbers that are not files are bead ids
     let mut ids: Vec<i64> = Vec::new();
-    let mut rest = Vec::new();
-    for w in args {
+    let mut dumps = Vec::new();
+    for w in &a.words {
         match w.parse::<i64>() {
-            Ok(id)
-                if rest.iter().all(|r: &String| r.starts_with("--"))
-                    && !std::path::Path::new(w).exists() =>
-            {
-                ids.push(id)
-            }
-            _ => rest.push(w.clone()),
+            Ok(id) if dumps.is_empty() && !std::path::Path::new(w).exists() => ids.push(id),
+            _ => dumps.push(w.clone()),
         }
     }
-    let a = Args::parse(&rest, TVALUED, &["--no-plots"], "trajectory")?;
     if let Some(v) = a.get("--ids") {
         for w in v.split(',') {
             ids.push(w.trim().parse().map_err(|_| {
@@ -553,17 +612,15 @@ fn trajectory(args: &[String]) -> Result<()> {
             })?);
         }
     }
-    if a.runs.len() != 1 {
-        return Err(Diag::new(
-            "give the dumps of one run (sable analyze trajectory --help)",
-        ));
+    if dumps.is_empty() {
+        return Err(Diag::new("no dump given (sable analyze trajectory --help)"));
     }
     let d = a.num("--diameter", 1.0)?;
     let floor = a.num("--floor", 0.0)?;
-    let out = a.out_dir("trajectory-out")?;
-    let fr = frames::load(&a.runs[0].patterns)?;
-    let clock = Clock::of(&a, &fr)?;
-    println!("{}", fr.summary());
+    let out = a.out_path("trajectory-out");
+    let fr = frames::load_with(&dumps, &LoadOptions::of(a)?)?;
+    let clock = Clock::of(a, &fr)?;
+    frames::tell("trajectory", "", &fr);
     println!("{}", clock.describe());
     if let Some(v) = a.get("--pick-layers") {
         let Layers::List(ls) = frames::parse_layers(v)? else {
@@ -652,8 +709,8 @@ fn trajectory(args: &[String]) -> Result<()> {
             &out.join("trajectory_xy"),
             &Figure {
                 title: "Trajectories in x, y from the start (fig. 5.14)".into(),
-                xlabel: "x - x0 (diameters)".into(),
-                ylabel: "y - y0 (diameters)".into(),
+                xlabel: "x − x₀ (D)".into(),
+                ylabel: "y − y₀ (D)".into(),
                 series: xy,
                 ..Figure::default()
             },
@@ -662,8 +719,8 @@ fn trajectory(args: &[String]) -> Result<()> {
             &out.join("trajectory_z"),
             &Figure {
                 title: "Height against time (fig. 5.13)".into(),
-                xlabel: "time (periods)".into(),
-                ylabel: "z (diameters)".into(),
+                xlabel: "time (periods T)".into(),
+                ylabel: "z (D)".into(),
                 series: zt,
                 ..Figure::default()
             },

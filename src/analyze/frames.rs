@@ -13,7 +13,7 @@
 //! milliseconds to gunzip and parse and a full run has 1,000 of them.
 
 use crate::error::{Diag, Result};
-use crate::io::dump_read::{DumpReader, Snapshot};
+use crate::io::dump_read::{DumpKind, DumpReader, Snapshot};
 use rayon::prelude::*;
 use std::collections::HashMap;
 
@@ -68,10 +68,16 @@ pub struct Frames {
     pub unwrap: Unwrap,
     /// things the user should know (atoms dropped, duplicate steps ...)
     pub notes: Vec<String>,
+    /// frames left out (off the step grid), each naming its file and step: printed as warnings
+    pub warnings: Vec<String>,
+    /// where the box of dumps without one (dump xyz) was taken from, None when they had it
+    pub box_source: Option<String>,
 }
 
 /// One frame as read: step, box, and (id, position, image) per atom.
 struct Raw {
+    /// a dump xyz frame (ids are row ranks)
+    xyz: bool,
     file: String,
     step: i64,
     lo: [f64; 3],
@@ -108,12 +114,28 @@ fn position_columns(s: &Snapshot) -> Result<([usize; 3], bool, bool)> {
     )))
 }
 
-fn raw_of(s: Snapshot) -> Result<Raw> {
+fn raw_of(mut s: Snapshot, fallback: Option<&BoxInfo>) -> Result<Raw> {
     if !s.has_box {
-        return Err(Diag::new(format!(
-            "{}:{}: the snapshot has no orthogonal box (a dump xyz or a general triclinic box): the analyses need the box of a dump custom",
-            s.path, s.line
-        )));
+        match (s.kind, fallback) {
+            (DumpKind::Xyz, Some(b)) => {
+                s.lo = b.lo;
+                s.hi = b.hi;
+                s.boundary = b.boundary.clone();
+                s.has_box = true;
+            }
+            (DumpKind::Xyz, None) => {
+                return Err(Diag::new(format!(
+                    "{}:{}: a dump xyz snapshot has no box, and no box was found for it: give --box XLO XHI YLO YHI ZLO ZHI, or --box-from the run's log, data or restart file",
+                    s.path, s.line
+                )))
+            }
+            _ => {
+                return Err(Diag::new(format!(
+                    "{}:{}: a general triclinic box: the analyses handle orthogonal boxes only",
+                    s.path, s.line
+                )))
+            }
+        }
     }
     if s.tilt.is_some() {
         return Err(Diag::new(format!(
@@ -121,12 +143,17 @@ fn raw_of(s: Snapshot) -> Result<Raw> {
             s.path, s.line
         )));
     }
-    let idc = s.numeric_col("id").ok_or_else(|| {
-        Diag::new(format!(
-            "{}:{}: the snapshot has no 'id' column: beads are followed from frame to frame by their id (dump custom ... id x y z)",
-            s.path, s.line
-        ))
-    })?;
+    // dump xyz has no ids: LAMMPS (and sable) write it sorted by id, so the k-th row of a frame
+    // is the bead of the k-th smallest id; right while no bead is lost (load() says so)
+    let idc = match s.kind {
+        DumpKind::Xyz => None,
+        _ => Some(s.numeric_col("id").ok_or_else(|| {
+            Diag::new(format!(
+                "{}:{}: the snapshot has no 'id' column: beads are followed from frame to frame by their id (dump custom ... id x y z)",
+                s.path, s.line
+            ))
+        })?),
+    };
     let (pc, scaled, unwrapped) = position_columns(&s)?;
     let img: Option<[usize; 3]> = match (
         s.numeric_col("ix"),
@@ -145,7 +172,10 @@ fn raw_of(s: Snapshot) -> Result<Raw> {
     let mut ids = Vec::with_capacity(n);
     let mut x = Vec::with_capacity(n);
     for r in 0..n {
-        let id = s.value(r, idc);
+        let id = match idc {
+            Some(c) => s.value(r, c),
+            None => (r + 1) as f64,
+        };
         if id.fract() != 0.0 || !id.is_finite() {
             return Err(Diag::new(format!(
                 "{}:{}: the id '{id}' is not an integer",
@@ -182,6 +212,7 @@ fn raw_of(s: Snapshot) -> Result<Raw> {
         Unwrap::NotPeriodic
     };
     Ok(Raw {
+        xyz: s.kind == DumpKind::Xyz,
         file: s.path.clone(),
         step: s.step,
         lo: s.lo,
@@ -193,21 +224,331 @@ fn raw_of(s: Snapshot) -> Result<Raw> {
     })
 }
 
-/// The files of the arguments (files or patterns with `*`), in the order given.
+/// The files of the arguments, in the order given: a file; a folder (its files, in natural
+/// order: dump_9 before dump_10); or a pattern with `*` in the file name, quoted (expanded here,
+/// in the order of the number '*' stands for) or already expanded by the shell.
 pub fn expand(patterns: &[String]) -> Result<Vec<String>> {
     let mut files = Vec::new();
     for p in patterns {
-        files.extend(crate::tools::compare::resolve(p)?);
+        let path = std::path::Path::new(p);
+        if path.is_dir() {
+            let mut v: Vec<String> = std::fs::read_dir(path)
+                .map_err(|e| Diag::new(format!("cannot read the folder {p}: {e}")))?
+                .filter_map(|e| e.ok())
+                .filter(|e| e.path().is_file())
+                .map(|e| e.path().to_string_lossy().to_string())
+                .collect();
+            v.sort_by_key(|f| natural_key(f));
+            if v.is_empty() {
+                return Err(Diag::new(format!("the folder {p} has no file")));
+            }
+            files.extend(v);
+            continue;
+        }
+        let found = crate::tools::compare::resolve(p)?;
+        if found.len() == 1 && !std::path::Path::new(&found[0]).exists() {
+            return Err(Diag::new(format!("{p}: no such file")));
+        }
+        files.extend(found);
     }
     Ok(files)
 }
 
+/// Sort key with digit runs compared as numbers (dump_9 before dump_10).
+pub fn natural_key(s: &str) -> Vec<(String, u128)> {
+    let mut out = Vec::new();
+    let mut text = String::new();
+    let mut digits = String::new();
+    for c in s.chars() {
+        if c.is_ascii_digit() {
+            digits.push(c);
+        } else {
+            if !digits.is_empty() {
+                out.push((
+                    std::mem::take(&mut text),
+                    digits.parse().unwrap_or(u128::MAX),
+                ));
+                digits.clear();
+            }
+            text.push(c);
+        }
+    }
+    out.push((text, digits.parse().unwrap_or(0)));
+    out
+}
+
+/// How to read a run: the box of dumps without one, and whether frames off the grid are kept.
+#[derive(Clone, Debug, Default)]
+pub struct LoadOptions {
+    /// `--box`: xlo xhi ylo yhi zlo zhi
+    pub bounds: Option<[f64; 6]>,
+    /// `--boundary`: the three words of LAMMPS's boundary command
+    pub boundary: Option<[String; 3]>,
+    /// `--box-from FILE`
+    pub box_from: Option<String>,
+    /// `--all-frames`
+    pub all_frames: bool,
+}
+
+impl LoadOptions {
+    pub fn of(a: &Args) -> Result<LoadOptions> {
+        let bounds = match a.get("--box") {
+            None => None,
+            Some(v) => {
+                let n: Vec<f64> = v.split_whitespace().filter_map(parse_num).collect();
+                if n.len() != 6 || n[1] <= n[0] || n[3] <= n[2] || n[5] <= n[4] {
+                    return Err(Diag::new(format!(
+                        "--box: expected six numbers XLO XHI YLO YHI ZLO ZHI with each lo below its hi, not '{v}'"
+                    )));
+                }
+                Some([n[0], n[1], n[2], n[3], n[4], n[5]])
+            }
+        };
+        let boundary = match a.get("--boundary") {
+            None => None,
+            Some(v) => Some(parse_boundary(v).ok_or_else(|| {
+                Diag::new(format!(
+                    "--boundary: expected three words of p f s m as LAMMPS's boundary command (p p fm), not '{v}'"
+                ))
+            })?),
+        };
+        Ok(LoadOptions {
+            bounds,
+            boundary,
+            box_from: a.get("--box-from").map(String::from),
+            all_frames: a.has("--all-frames"),
+        })
+    }
+}
+
+fn parse_boundary(v: &str) -> Option<[String; 3]> {
+    let w: Vec<&str> = v.split_whitespace().collect();
+    let ok = |s: &str| {
+        !s.is_empty()
+            && s.len() <= 2
+            && s.chars().all(|c| "pfsm".contains(c))
+            && (s == "p" || !s.contains('p'))
+    };
+    (w.len() == 3 && w.iter().all(|s| ok(s))).then(|| [w[0].into(), w[1].into(), w[2].into()])
+}
+
+/// A box for dumps that have none, and where it came from.
+#[derive(Clone, Debug)]
+pub struct BoxInfo {
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    /// per dimension as in a dump's BOX BOUNDS: `pp`, `ff`, `fm` ...
+    pub boundary: Vec<String>,
+    /// one line for the user: the file (and line) it was read from
+    pub source: String,
+}
+
+/// `p` -> `pp`, `fm` -> `fm`, `f` -> `ff`: a dump's per-dimension boundary words.
+fn dump_boundary(w: &str) -> String {
+    match w.len() {
+        1 => format!("{w}{w}"),
+        _ => w.to_string(),
+    }
+}
+
+/// The box of dumps without one (dump xyz): `--box`, else `--box-from FILE`, else the log of
+/// the run found beside the dump (`log.lammps` in its folder, or one or two folders up, where
+/// the deck ran when it dumps into ./dump/).
+pub fn find_box(o: &LoadOptions, dump: &str) -> Result<BoxInfo> {
+    let with_boundary = |mut b: BoxInfo| {
+        if let Some(w) = &o.boundary {
+            b.boundary = w.iter().map(|w| dump_boundary(w)).collect();
+        }
+        b
+    };
+    if let Some(n) = o.bounds {
+        let b = BoxInfo {
+            lo: [n[0], n[2], n[4]],
+            hi: [n[1], n[3], n[5]],
+            boundary: vec!["pp".into(), "pp".into(), "ff".into()],
+            source: "--box".into(),
+        };
+        return Ok(with_boundary(b));
+    }
+    if let Some(f) = &o.box_from {
+        return box_of_file(f).map(with_boundary);
+    }
+    let dir = std::path::Path::new(dump)
+        .parent()
+        .map(|p| p.to_path_buf())
+        .unwrap_or_default();
+    let mut tried = Vec::new();
+    let mut d = Some(dir.as_path());
+    for _ in 0..3 {
+        let Some(here) = d else { break };
+        let log = if here.as_os_str().is_empty() {
+            std::path::PathBuf::from("log.lammps")
+        } else {
+            here.join("log.lammps")
+        };
+        if log.is_file() {
+            return box_of_file(&log.display().to_string()).map(with_boundary);
+        }
+        tried.push(log.display().to_string());
+        d = here.parent();
+    }
+    Err(Diag::new(format!(
+        "{dump}: a dump xyz has no box, and no log.lammps of its run was found ({}): give --box XLO XHI YLO YHI ZLO ZHI [--boundary p p fm], or --box-from the run's log, data or restart file",
+        tried.join(", ")
+    )))
+}
+
+/// The box of a LAMMPS log (its last `orthogonal box = (...) to (...)` line, and the last
+/// `boundary` command echoed before it), data file (`xlo xhi` ... header lines) or sable
+/// restart file (docs/restart-format.md).
+pub fn box_of_file(path: &str) -> Result<BoxInfo> {
+    let bytes = std::fs::read(path).map_err(|e| Diag::new(format!("cannot read {path}: {e}")))?;
+    if bytes.starts_with(b"SABLE-RESTART\n") {
+        return box_of_restart(path, &bytes);
+    }
+    let text = String::from_utf8_lossy(&bytes);
+    let nums = |s: &str| -> Vec<f64> {
+        s.split(|c: char| c.is_whitespace() || c == '(' || c == ')' || c == ',')
+            .filter_map(|w| w.parse::<f64>().ok())
+            .collect()
+    };
+    // a log: "Created orthogonal box = (-10 -10 -0.5) to (10 10 200)", read_data's and
+    // read_restart's "  orthogonal box = (...) to (...)"
+    let mut found: Option<(usize, [f64; 6])> = None;
+    let mut boundary: Option<(usize, [String; 3])> = None;
+    let mut boundary_at_box = None;
+    for (k, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if let Some(rest) = t.strip_prefix("boundary") {
+            let rest = rest.split('#').next().unwrap_or("");
+            if let Some(b) = parse_boundary(rest) {
+                boundary = Some((k + 1, b));
+            }
+        }
+        if let Some(i) = t.find("orthogonal box = (") {
+            let v = nums(&t[i + "orthogonal box = ".len()..]);
+            if v.len() == 6 {
+                found = Some((k + 1, [v[0], v[3], v[1], v[4], v[2], v[5]]));
+                boundary_at_box = boundary.clone();
+            }
+        }
+    }
+    if let Some((line, n)) = found {
+        let (bnd, said) = match boundary_at_box {
+            Some((bl, b)) => (
+                b.iter().map(|w| dump_boundary(w)).collect::<Vec<_>>(),
+                format!("boundary {} of line {bl}", b.join(" ")),
+            ),
+            None => (
+                vec!["pp".into(), "pp".into(), "ff".into()],
+                "no boundary command in the log: taken as p p f (--boundary to say otherwise)"
+                    .to_string(),
+            ),
+        };
+        let shrink = bnd.iter().any(|w| w.contains('s') || w.contains('m'));
+        return Ok(BoxInfo {
+            lo: [n[0], n[2], n[4]],
+            hi: [n[1], n[3], n[5]],
+            boundary: bnd,
+            source: format!(
+                "{path} line {line}; {said}{}",
+                if shrink {
+                    " (a shrink-wrapped side moves during the run: its bounds are the log's, at that line)"
+                } else {
+                    ""
+                }
+            ),
+        });
+    }
+    // a data file: "xlo xhi" header lines
+    let mut b = [f64::NAN; 6];
+    for line in text.lines().take(200) {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        for (d, (lo, hi)) in [("xlo", "xhi"), ("ylo", "yhi"), ("zlo", "zhi")]
+            .iter()
+            .enumerate()
+        {
+            if w.len() >= 4 && w[2] == *lo && w[3] == *hi {
+                if let (Ok(a), Ok(c)) = (w[0].parse::<f64>(), w[1].parse::<f64>()) {
+                    b[2 * d] = a;
+                    b[2 * d + 1] = c;
+                }
+            }
+        }
+    }
+    if b.iter().all(|v| v.is_finite()) {
+        return Ok(BoxInfo {
+            lo: [b[0], b[2], b[4]],
+            hi: [b[1], b[3], b[5]],
+            // a data file does not say the boundary: the report's
+            boundary: vec!["pp".into(), "pp".into(), "ff".into()],
+            source: format!("{path} (data file; its boundary is not in it: taken as p p f, --boundary to say otherwise)"),
+        });
+    }
+    Err(Diag::new(format!(
+        "{path}: no box in it (expected a LAMMPS log with an 'orthogonal box = (...) to (...)' line, a data file with xlo xhi lines, or a sable restart file)"
+    )))
+}
+
+/// The boundary and box of a sable restart file's header (docs/restart-format.md, items 1-3).
+fn box_of_restart(path: &str, b: &[u8]) -> Result<BoxInfo> {
+    let bad = || {
+        Diag::new(format!(
+            "{path}: a damaged sable restart file (its header is cut)"
+        ))
+    };
+    let mut at = 14 + 4 + 8;
+    let mut take = |n: usize| -> Result<&[u8]> {
+        let s = b.get(at..at + n).ok_or_else(bad)?;
+        at += n;
+        Ok(s)
+    };
+    for _ in 0..3 {
+        let len = u64::from_le_bytes(take(8)?.try_into().map_err(|_| bad())?) as usize;
+        if len > 1 << 20 {
+            return Err(bad());
+        }
+        take(len)?;
+    }
+    take(8)?;
+    let letters: Vec<char> = take(6)?.iter().map(|&c| c as char).collect();
+    let mut f = [0.0; 6];
+    for v in f.iter_mut() {
+        *v = f64::from_le_bytes(take(8)?.try_into().map_err(|_| bad())?);
+    }
+    let boundary: Vec<String> = (0..3)
+        .map(|d| format!("{}{}", letters[2 * d], letters[2 * d + 1]))
+        .collect();
+    Ok(BoxInfo {
+        lo: [f[0], f[1], f[2]],
+        hi: [f[3], f[4], f[5]],
+        source: format!("{path} (restart file; boundary {})", boundary.join(" ")),
+        boundary,
+    })
+}
+
 /// Read a run: every snapshot of the files (or patterns), atoms by id, positions unwrapped.
 pub fn load(patterns: &[String]) -> Result<Frames> {
+    load_with(patterns, &LoadOptions::default())
+}
+
+/// Read a run as [`load`], with the box of dumps without one and the step grid of `o`.
+pub fn load_with(patterns: &[String], o: &LoadOptions) -> Result<Frames> {
     let files = expand(patterns)?;
     if files.is_empty() {
         return Err(Diag::new("no dump file given"));
     }
+    // dumps without a box (dump xyz): the box is found once, from the first file
+    let first_has_box = match DumpReader::open(&files[0])?.next_snapshot()? {
+        Some(s) => s.has_box || s.kind != DumpKind::Xyz,
+        None => true,
+    };
+    let fallback = if first_has_box {
+        None
+    } else {
+        Some(find_box(o, &files[0])?)
+    };
+    let fb = fallback.as_ref();
     // one task per file: each file is gunzipped and parsed by one thread
     let per_file: Vec<Result<Vec<Raw>>> = files
         .par_iter()
@@ -215,7 +556,7 @@ pub fn load(patterns: &[String]) -> Result<Frames> {
             let mut r = DumpReader::open(f)?;
             let mut v = Vec::new();
             while let Some(s) = r.next_snapshot()? {
-                v.push(raw_of(s)?);
+                v.push(raw_of(s, fb)?);
             }
             if v.is_empty() {
                 return Err(Diag::new(format!("{f}: no snapshot in the file")));
@@ -227,11 +568,67 @@ pub fn load(patterns: &[String]) -> Result<Frames> {
     for r in per_file {
         raws.extend(r?);
     }
-    assemble(raws)
+    let mut fr = assemble(raws, o.all_frames)?;
+    fr.box_source = fallback.map(|b| {
+        format!(
+            "box of the dump xyz: ({} {} {}) to ({} {} {}), boundary {}, from {}",
+            fmt_g(b.lo[0]),
+            fmt_g(b.lo[1]),
+            fmt_g(b.lo[2]),
+            fmt_g(b.hi[0]),
+            fmt_g(b.hi[1]),
+            fmt_g(b.hi[2]),
+            b.boundary.join(" "),
+            b.source
+        )
+    });
+    Ok(fr)
 }
 
-fn assemble(mut raws: Vec<Raw>) -> Result<Frames> {
+/// The step grid of a series of frames: the most common spacing between successive steps and,
+/// on it, the most common phase (step mod spacing), so that a run resumed from a Ctrl-C frame
+/// is judged by its regular frames. None (every frame on the grid) unless the spacing is seen
+/// at least twice. `steps` in any order.
+pub fn step_grid(steps: &[i64]) -> Option<(i64, i64)> {
+    let mut sorted = steps.to_vec();
+    sorted.sort_unstable();
+    sorted.dedup();
+    if sorted.len() < 3 {
+        return None;
+    }
+    let mut count: HashMap<i64, usize> = HashMap::new();
+    for w in sorted.windows(2) {
+        *count.entry(w[1] - w[0]).or_insert(0) += 1;
+    }
+    // the most common spacing; among equals the smallest (a missing frame doubles a spacing)
+    let (&d, &n) = count
+        .iter()
+        .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))?;
+    if n < 2 || d <= 0 {
+        return None;
+    }
+    let mut phase: HashMap<i64, usize> = HashMap::new();
+    for s in &sorted {
+        *phase.entry(s.rem_euclid(d)).or_insert(0) += 1;
+    }
+    let r = phase
+        .iter()
+        .max_by(|a, b| a.1.cmp(b.1).then(b.0.cmp(a.0)))
+        .map(|(&r, _)| r)?;
+    Some((d, r))
+}
+
+/// Which frames are on the step grid of the series ([`step_grid`]).
+pub fn on_grid(steps: &[i64]) -> Vec<bool> {
+    match step_grid(steps) {
+        Some((d, r)) => steps.iter().map(|s| s.rem_euclid(d) == r).collect(),
+        None => vec![true; steps.len()],
+    }
+}
+
+fn assemble(mut raws: Vec<Raw>, all_frames: bool) -> Result<Frames> {
     let mut notes = Vec::new();
+    let mut warnings = Vec::new();
     raws.sort_by_key(|r| r.step); // stable: a step written twice keeps its first write first
     let before = raws.len();
     raws.dedup_by_key(|r| r.step);
@@ -240,6 +637,54 @@ fn assemble(mut raws: Vec<Raw>) -> Result<Frames> {
             "{} snapshot(s) of a step already read were left out (a step written twice: the first write is kept)",
             before - raws.len()
         ));
+    }
+    // a frame written when the run was interrupted (Ctrl-C writes one last frame of every dump)
+    // is off the dumps' step grid: left out, so that no lag or interval mixes it in
+    let steps: Vec<i64> = raws.iter().map(|r| r.step).collect();
+    let on = on_grid(&steps);
+    if on.iter().any(|&g| !g) {
+        let grid = step_grid(&steps).map_or(0, |g| g.0);
+        let mut kept = Vec::with_capacity(raws.len());
+        for (k, r) in raws.into_iter().enumerate() {
+            if !on[k] {
+                if all_frames {
+                    notes.push(format!(
+                        "{} step {}: off the step grid of the other frames (every {grid} steps), kept (--all-frames)",
+                        r.file, r.step
+                    ));
+                    kept.push(r);
+                } else {
+                    warnings.push(format!(
+                        "{} step {}: left out, off the step grid of the other frames (every {grid} steps): a frame written when a run was interrupted? (--all-frames keeps it)",
+                        r.file, r.step
+                    ));
+                }
+            } else {
+                kept.push(r);
+            }
+        }
+        raws = kept;
+    }
+    // frames with no bead (a pour's first dump): nothing to follow
+    let empty = raws.iter().filter(|r| r.ids.is_empty()).count();
+    if empty > 0 && empty < raws.len() {
+        notes.push(format!(
+            "{empty} frame(s) without any bead left out (steps {})",
+            raws.iter()
+                .filter(|r| r.ids.is_empty())
+                .map(|r| r.step.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        raws.retain(|r| !r.ids.is_empty());
+    }
+    if raws.is_empty() {
+        return Err(Diag::new("no frame left to analyse"));
+    }
+    if raws[0].xyz {
+        notes.push(
+            "dump xyz has no atom ids: a bead is its rank in each frame (dump xyz is written sorted by id), right while no bead is lost between frames".into(),
+        );
     }
     let how = raws[0].how;
     if let Some(r) = raws.iter().find(|r| r.how != how) {
@@ -335,6 +780,8 @@ fn assemble(mut raws: Vec<Raw>) -> Result<Frames> {
         periodic,
         unwrap: how,
         notes,
+        warnings,
+        box_source: None,
     })
 }
 
@@ -415,6 +862,8 @@ pub fn from_positions(
         periodic,
         unwrap: Unwrap::Unwrapped,
         notes: Vec::new(),
+        warnings: Vec::new(),
+        box_source: None,
     }
 }
 
@@ -441,15 +890,52 @@ impl RunArg {
             }
         })
     }
+    /// The run's name in tables and legends: its label, else the dumps' file name without
+    /// its extension and step (`dump_vib_*.gz` and `dump_vib_6300.gz` give `dump_vib`), with
+    /// the folder when the file name says nothing more (`vib_A1/dump`).
     pub fn name(&self, k: usize) -> String {
-        self.label.clone().unwrap_or_else(|| {
-            if k == 0 {
-                "run".into()
-            } else {
-                format!("run{}", k + 1)
-            }
-        })
+        if let Some(l) = &self.label {
+            return l.clone();
+        }
+        let stem = self
+            .patterns
+            .first()
+            .map(|p| file_stem(p))
+            .unwrap_or_default();
+        if stem.is_empty() {
+            format!("run {}", k + 1)
+        } else {
+            stem
+        }
     }
+}
+
+/// A dump's name without folder, `.gz`, extension and trailing step or `*`.
+pub fn file_stem(p: &str) -> String {
+    let path = std::path::Path::new(p.trim_end_matches('/'));
+    let name = path
+        .file_name()
+        .map(|f| f.to_string_lossy().to_string())
+        .unwrap_or_default();
+    let mut n = name.trim_end_matches(".gz").to_string();
+    if let Some((head, ext)) = n.rsplit_once('.') {
+        if !head.is_empty() && !ext.is_empty() && ext.chars().all(|c| c.is_ascii_alphabetic()) {
+            n = head.to_string();
+        }
+    }
+    let n = n
+        .trim_end_matches(|c: char| c.is_ascii_digit() || c == '*')
+        .trim_end_matches(['_', '.', '-'])
+        .to_string();
+    if n.is_empty() {
+        // dump/0001.gz: the folder's name
+        return path
+            .parent()
+            .and_then(|d| d.file_name())
+            .map(|f| f.to_string_lossy().to_string())
+            .unwrap_or_default();
+    }
+    n
 }
 
 /// A parsed command line.
@@ -463,78 +949,6 @@ pub struct Args {
 }
 
 impl Args {
-    /// Parse `args`: `valued` options take the next word, `flags` none; `--run LABEL` starts a
-    /// new run; other words are dumps (or, with `words_first`, the leading numbers are words).
-    pub fn parse(args: &[String], valued: &[&str], flags: &[&str], who: &str) -> Result<Args> {
-        let mut a = Args::default();
-        let mut cur = RunArg::default();
-        let mut i = 0;
-        while i < args.len() {
-            let w = args[i].as_str();
-            if w == "--run" {
-                let label = args.get(i + 1).ok_or_else(|| {
-                    Diag::new(format!(
-                        "sable analyze {who}: --run needs a label (like A=1,T=10) and then the dumps of that run"
-                    ))
-                })?;
-                if !cur.patterns.is_empty() || cur.label.is_some() {
-                    a.runs.push(std::mem::take(&mut cur));
-                }
-                cur.label = Some(label.clone());
-                i += 2;
-                continue;
-            }
-            if let Some(opt) = w.strip_prefix("--") {
-                let (name, inline) = match opt.split_once('=') {
-                    Some((n, v)) => (n, Some(v.to_string())),
-                    None => (opt, None),
-                };
-                let full = format!("--{name}");
-                if valued.contains(&full.as_str()) {
-                    let v = match inline {
-                        Some(v) => v,
-                        None => {
-                            i += 1;
-                            args.get(i).cloned().ok_or_else(|| {
-                                Diag::new(format!("sable analyze {who}: {full} needs a value"))
-                            })?
-                        }
-                    };
-                    a.opts.insert(full, v);
-                } else if flags.contains(&full.as_str()) {
-                    a.flags.push(full);
-                } else {
-                    let all: Vec<&str> = valued
-                        .iter()
-                        .chain(flags.iter())
-                        .copied()
-                        .chain(["--run", "--help"])
-                        .collect();
-                    let near = crate::error::closest(&full, all.iter().copied());
-                    return Err(Diag::new(format!(
-                        "sable analyze {who}: unknown option '{full}'{} (sable analyze {who} --help)",
-                        near.map(|n| format!(" (did you mean '{n}'?)"))
-                            .unwrap_or_default()
-                    )));
-                }
-            } else {
-                cur.patterns.push(w.to_string());
-            }
-            i += 1;
-        }
-        if !cur.patterns.is_empty() || cur.label.is_some() {
-            a.runs.push(cur);
-        }
-        for (k, r) in a.runs.iter().enumerate() {
-            if r.patterns.is_empty() {
-                return Err(Diag::new(format!(
-                    "sable analyze {who}: the run '{}' has no dump file",
-                    r.name(k)
-                )));
-            }
-        }
-        Ok(a)
-    }
     pub fn has(&self, flag: &str) -> bool {
         self.flags.iter().any(|f| f == flag)
     }
@@ -555,16 +969,38 @@ impl Args {
             Some(_) => self.num(opt, 0.0).map(Some),
         }
     }
-    /// The output folder (created).
-    pub fn out_dir(&self, default: &str) -> Result<std::path::PathBuf> {
-        let d = std::path::PathBuf::from(self.get("--out").unwrap_or(default));
-        std::fs::create_dir_all(&d).map_err(|e| {
-            Diag::new(format!(
-                "cannot create the output folder {}: {e}",
-                d.display()
-            ))
-        })?;
-        Ok(d)
+    /// The output folder (`--out`, else `default`). It is made when the first output is
+    /// written ([`super::plot::write_csv`], [`super::plot::figure`]), so that a failed analysis
+    /// leaves no empty folder behind.
+    pub fn out_path(&self, default: &str) -> std::path::PathBuf {
+        std::path::PathBuf::from(self.get("--out").unwrap_or(default))
+    }
+    /// The one run of an analysis that takes one.
+    pub fn one_run(&self, who: &str) -> Result<&RunArg> {
+        match self.runs.as_slice() {
+            [r] => Ok(r),
+            [] => Err(Diag::new(format!(
+                "no dump given (sable analyze {who} --help)"
+            ))),
+            _ => Err(Diag::new(format!(
+                "give the dumps of one run (sable analyze {who} --help)"
+            ))),
+        }
+    }
+}
+
+/// Print what the user should know of a run's frames: the summary, the box of dumps without
+/// one (standard output), notes, and frames left out (standard error, as warnings).
+pub fn tell(who: &str, prefix: &str, fr: &Frames) {
+    println!("{prefix}{}", fr.summary());
+    if let Some(b) = &fr.box_source {
+        println!("{prefix}{b}");
+    }
+    for n in &fr.notes {
+        println!("{prefix}note: {n}");
+    }
+    for w in &fr.warnings {
+        eprintln!("sable analyze {who}: warning: {w}");
     }
 }
 
@@ -636,17 +1072,32 @@ pub fn layer_of(z: f64, floor: f64, diameter: f64) -> i64 {
     ((z - floor) / diameter).floor() as i64 + 1
 }
 
-/// Print a diagnostic and give the exit status of bad input.
-/// The entry point of an analysis: `--help` prints `help`, else `run`, an error is reported as
-/// [`fail`] does.
-pub fn entry(who: &str, help: &str, args: &[String], run: fn(&[String]) -> Result<()>) -> i32 {
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        print!("{help}");
-        return 0;
-    }
-    match run(args) {
+/// The entry point of an analysis: its command line parsed by `cmd` (`--help` prints the help
+/// and gives 0, a bad command line 2), then `run`; an error of `run` is reported as [`fail`]
+/// does (1), and an output folder it made and left empty is removed.
+pub fn entry(
+    cmd: clap::Command,
+    default_out: &str,
+    args: &[String],
+    run: fn(&Args) -> Result<()>,
+) -> i32 {
+    let who = cmd.get_name().to_string();
+    let a = match super::cli::parse(&cmd, args) {
+        Ok(Some(a)) => a,
+        Ok(None) => return 0,
+        Err(code) => return code,
+    };
+    let out = a.out_path(default_out);
+    let existed = out.exists();
+    match run(&a) {
         Ok(()) => 0,
-        Err(e) => fail(who, e),
+        Err(e) => {
+            if !existed && out.is_dir() {
+                // only an empty folder: what the failed run wrote is kept
+                let _ = std::fs::remove_dir(&out);
+            }
+            fail(&who, e)
+        }
     }
 }
 

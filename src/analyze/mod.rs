@@ -4,6 +4,7 @@
 //! One table lists the analyses (as [`crate::commands`] lists the deck's commands); each takes
 //! the words after its name and returns the process exit status.
 
+pub mod cli;
 pub mod displacement;
 pub mod frames;
 pub mod msd;
@@ -51,7 +52,9 @@ pub const ANALYSES: &[Analysis] = &[
 /// Entry point: the arguments after `sable analyze`.
 pub fn main(args: &[String]) -> i32 {
     let usage = || {
-        let mut s = String::from("usage: sable analyze ANALYSIS [options] DUMP...\nanalyses:\n");
+        let mut s = String::from(
+            "usage: sable analyze ANALYSIS [options] DUMP...\n\nDUMP: dump files, folders of them, or patterns with '*' (quoted or expanded by\nthe shell). Every analysis takes --out DIR, --no-plots, --box, --all-frames.\n\nanalyses:\n",
+        );
         for a in ANALYSES {
             s.push_str(&format!("  {:<14} {}\n", a.name, a.about));
         }
@@ -59,14 +62,24 @@ pub fn main(args: &[String]) -> i32 {
         s
     };
     match args.first().map(|s| s.as_str()) {
-        None | Some("-h") | Some("--help") | Some("help") => {
+        None => {
+            eprint!("{}", usage());
+            2
+        }
+        Some("-h") | Some("--help") => {
             print!("{}", usage());
-            if args.is_empty() {
-                2
-            } else {
+            0
+        }
+        Some("help") => match args
+            .get(1)
+            .and_then(|n| ANALYSES.iter().find(|a| a.name == n))
+        {
+            Some(a) => (a.main)(&["--help".to_string()]),
+            None => {
+                print!("{}", usage());
                 0
             }
-        }
+        },
         Some(name) => match ANALYSES.iter().find(|a| a.name == name) {
             Some(a) => (a.main)(&args[1..]),
             None => {

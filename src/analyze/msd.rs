@@ -16,83 +16,100 @@
 //! gives the mean z of each layer's beads per frame, the layers taken at the first frame
 //! (height.csv), to follow a layer's height next to its MSD.
 
-use super::frames::{self, fmt_g, layer_of, Args, Clock, Frames, Layers};
+use super::cli;
+use super::frames::{self, fmt_g, layer_of, Args, Clock, Frames, Layers, LoadOptions};
 use super::plot::{self, linear_fit, num, Figure, Kind, Series};
 use crate::error::{Diag, Result};
 use rayon::prelude::*;
 
-pub const HELP: &str = "usage: sable analyze msd [options] DUMP...
-       sable analyze msd [options] --run A=1,T=10 DUMP... --run A=2,T=10 DUMP...
+/// The command line of `sable analyze msd`.
+pub fn command() -> clap::Command {
+    let c = cli::dumps_command(
+        "msd",
+        "The mean square displacement ⟨dqm²⟩ of the report's §5.4 (eqs. 5.11-5.17), per layer, \
+         with its log-log slope α and diffusion coefficient D, and the scalings over several \
+         runs (figs. 5.18-5.27).",
+        "msd-out",
+        "Positions: with ix iy iz in the dump they are unwrapped exactly, without them by the \
+minimum image between frames (said in the output).
 
-The mean square displacement <dqm²> of the report's §5.4 (eqs. 5.11-5.17), per layer.
+Outputs (in DIR): msd.csv (run, layer, lag, time, ⟨dqm²⟩ and its x, y, z parts, pairs), \
+fits.csv (α, D per run and layer), msd.png/.svg (log-log, figs. 5.18-5.21, 5.25); height.csv \
+(run, layer, step, time in periods, mean z of the layer's beads, their number; the layer of a \
+bead taken at the first frame, as the report's layers) and height.png; with several labelled \
+runs scaling.csv and scaling_{A,T,Af2,Af_sq}.png/.svg (figs. 5.22-5.24); with several layers \
+depth.csv, depth.png (fig. 5.26) and depth_scaled.png (fig. 5.27).
 
-DUMP     dump custom files, text or gzip, or patterns with '*' (quote them: 'dump_vib_*.gz'),
-         with id and x y z (or xu yu zu, xs ys zs); with ix iy iz the positions are
-         unwrapped exactly, without them by the minimum image between frames (said in the
-         output).
---run LABEL DUMP...   several runs at once, each labelled KEY=VALUE,... ; A= (amplitude, in
-         diameters) and T= (period, time units) give the report's scalings (figs. 5.22-5.24)
-
-Options
-  --diameter D       bead diameter (1): the layer thickness and the length unit
-  --floor Z          height of the floor at the dumps (0: the report dumps when the floor is
-                     at its lowest, eq. 4.1)
-  --layers L         all (the whole pile, default), each (every layer), N, A:B or A,B,C;
-                     layer n has thickness D, n = 1 at the floor, a bead's layer is taken at
-                     the time origin (report §5.4.2)
-  --dims xy|xyz|x|y|z  components summed (xy, the report's choice, §5.4.3)
-  --amplitude A      with --dims ..z: subtract the floor's height A(1-cos(2πt/T)) (eq. 4.1)
-                     at each dump (not needed when dumps are at whole periods)
-  --period T         the vibration period in time units (default: the interval between
-                     dumps, as the report dumps once per period); lags are in periods
-  --timestep DT      (0.001, the report's)
-  --lags report|all|L1,L2,...   eq. 5.16's schedule (default), every lag, or a list (periods)
-  --origins tau|frame|first     origins every τ (eq. 5.17, default), every frame, or the
-                     first frame only (LAMMPS compute msd)
-  --fit A:B          lags (periods) of the log-log fit for α and of D (default: 1 to half
-                     the run)
-  --com [pile|layer] subtract a drift between t and t+τ. pile (what --com alone means):
-                     the drift of the whole pile's centre of mass (as LAMMPS's compute msd
-                     ... com yes), taken from every bead: a pile sliding as a whole on the
-                     floor adds |drift|² to every layer. layer: the drift of each layer's own
-                     centre of mass (the beads of the layer at t), taken from its beads: what
-                     is left is the spread of the layer about its own mean motion, so a layer
-                     that slides or rises as a block gives 0, whatever the rest of the pile
-                     does (with --dims ..z the floor's motion is then taken out too, with or
-                     without --amplitude)
-  --at P             the lag (periods) of the scalings (200, the report's)
-  --nmax N           the top layer for the depth scaling (n_max - n)<dqm²> (fig. 5.27);
-                     default: the layer of the highest bead at the first frame
-  --out DIR          output folder (msd-out)
-  --no-plots         tables only
-
-Outputs (in DIR): msd.csv (run, layer, lag, time, <dqm²> and its x, y, z parts, pairs),
-fits.csv (α, D per run and layer), msd.png/.svg (log-log, figs. 5.18-5.21, 5.25);
-height.csv (run, layer, step, time in periods, mean z of the layer's beads, their number;
-the layer of a bead taken at the first frame, as the report's layers) and height.png; with
-several labelled runs scaling.csv and scaling_{A,T,Af2,Af_sq}.png/.svg (figs. 5.22-5.24);
-with several layers depth.csv, depth.png (fig. 5.26) and depth_scaled.png (fig. 5.27).
-
-D is the slope of a straight-line fit <dqm²> = 2 d D t + c over the fit range (d components:
+D is the slope of a straight-line fit ⟨dqm²⟩ = 2 d D t + c over the fit range (d components: \
 eq. 5.12 with α = 1 gives 6Dt in 3D, 4Dt in x,y), in diameters² per time unit √(D/g).
-";
 
-const VALUED: &[&str] = &[
-    "--diameter",
-    "--floor",
-    "--layers",
-    "--dims",
-    "--amplitude",
-    "--period",
-    "--timestep",
-    "--lags",
-    "--origins",
-    "--fit",
-    "--at",
-    "--nmax",
-    "--out",
-];
-const FLAGS: &[&str] = &["--no-plots", "--com", "--com-layer"];
+Examples: sable analyze msd 'dump/dump_vib_*.gz' --layers 3:15 --fit 1:20 --com
+          sable analyze msd --run A=1,T=10 'A1/dump_vib_*.gz' --run A=2,T=10 'A2/dump_vib_*.gz'",
+    );
+    cli::runs_args(cli::geometry_args(c))
+        .arg(cli::opt(
+            "layers",
+            "L",
+            "all (the whole pile, default), each (every layer), N, A:B or A,B,C; layer n has \
+             thickness D, n = 1 at the floor, a bead's layer is taken at the time origin \
+             (report §5.4.2)",
+        ))
+        .arg(cli::opt(
+            "dims",
+            "xy|xyz|x|y|z",
+            "components summed [default: xy, the report's choice, §5.4.3]",
+        ))
+        .arg(cli::opt(
+            "amplitude",
+            "A",
+            "with --dims ..z: subtract the floor's height A(1-cos(2πt/T)) (eq. 4.1) at each \
+             dump (not needed when dumps are at whole periods)",
+        ))
+        .arg(cli::opt(
+            "lags",
+            "report|all|L1,L2,..",
+            "eq. 5.16's schedule (default), every lag, or a list (periods)",
+        ))
+        .arg(cli::opt(
+            "origins",
+            "tau|frame|first",
+            "origins every τ (eq. 5.17, default), every frame, or the first frame only (as \
+             LAMMPS's compute msd)",
+        ))
+        .arg(cli::opt(
+            "fit",
+            "A:B",
+            "lags (periods) of the log-log fit for α and of D [default: 1 to half the run]",
+        ))
+        .arg(
+            clap::Arg::new("com")
+                .long("com")
+                .value_name("pile|layer")
+                .num_args(0..=1)
+                .require_equals(true)
+                .default_missing_value("pile")
+                .value_parser(["pile", "layer"])
+                .help(
+                    "subtract a drift between t and t+τ. pile (--com alone): the drift of the \
+                     whole pile's centre of mass (as LAMMPS's compute msd ... com yes), a pile \
+                     sliding on the floor otherwise adds |drift|² to every layer. layer: the \
+                     drift of each layer's own centre of mass (the beads of the layer at t), so \
+                     a layer moving as a block gives 0 (with --dims ..z the floor's motion is \
+                     then taken out too)",
+                ),
+        )
+        .arg(cli::opt(
+            "at",
+            "P",
+            "the lag (periods) of the scalings [default: 200, the report's]",
+        ))
+        .arg(cli::opt(
+            "nmax",
+            "N",
+            "the top layer for the depth scaling (n_max - n)⟨dqm²⟩ (fig. 5.27) [default: the \
+             layer of the highest bead at the first frame]",
+        ))
+}
 
 /// Which drift `--com` takes out of the displacements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -469,12 +486,10 @@ fn parse_opts(a: &Args) -> Result<Options> {
         diameter: a.num("--diameter", 1.0)?,
         floor: a.num("--floor", 0.0)?,
         amplitude: a.opt_num("--amplitude")?,
-        com: if a.has("--com-layer") {
-            Com::Layer
-        } else if a.has("--com") {
-            Com::Pile
-        } else {
-            Com::No
+        com: match a.get("--com") {
+            Some("layer") => Com::Layer,
+            Some(_) => Com::Pile,
+            None => Com::No,
         },
         ..Options::default()
     };
@@ -545,7 +560,12 @@ fn layer_name(l: Option<i64>) -> String {
 
 /// Entry point: `sable analyze msd ...`.
 pub fn main(args: &[String]) -> i32 {
-    frames::entry("msd", HELP, args, run)
+    // `--com layer` (a space, as a physicist writes it) is `--com=layer`: --com alone stays a
+    // flag, so that `--com DUMP` still reads DUMP
+    match com_words(args) {
+        Ok(w) => frames::entry(command(), "msd-out", &w, run),
+        Err(e) => frames::fail("msd", e),
+    }
 }
 
 struct RunResult {
@@ -556,8 +576,8 @@ struct RunResult {
     nmax: i64,
 }
 
-/// `--com layer`, `--com pile`, `--com=layer`, `--com=pile` as the flags the parser knows
-/// (`--com-layer`, `--com`): `--com` alone stays a flag, so `--com DUMP` still reads DUMP.
+/// `--com layer`, `--com pile`, `--com=layer`, `--com=pile` as `--com=layer` or `--com=pile`:
+/// `--com` alone stays as it is (pile), so `--com DUMP` still reads DUMP.
 fn com_words(args: &[String]) -> Result<Vec<String>> {
     let mut out = Vec::new();
     let mut i = 0;
@@ -575,8 +595,8 @@ fn com_words(args: &[String]) -> Result<Vec<String>> {
             None => None,
         };
         match (w, value) {
-            (_, Some("layer")) => out.push("--com-layer".to_string()),
-            (_, Some("pile")) => out.push("--com".to_string()),
+            (_, Some("layer")) => out.push("--com=layer".to_string()),
+            (_, Some("pile")) => out.push("--com=pile".to_string()),
             (_, Some(v)) => {
                 return Err(Diag::new(format!(
                     "sable analyze msd: --com: expected pile or layer, not '{v}'"
@@ -645,16 +665,15 @@ pub fn heights(fr: &Frames, clock: &Clock, o: &Options) -> Vec<Height> {
     out
 }
 
-fn run(args: &[String]) -> Result<()> {
-    let args = com_words(args)?;
-    let a = Args::parse(&args, VALUED, FLAGS, "msd")?;
+fn run(a: &Args) -> Result<()> {
     if a.runs.is_empty() {
         return Err(Diag::new(
             "no dump given (sable analyze msd --help)".to_string(),
         ));
     }
-    let o = parse_opts(&a)?;
-    let out = a.out_dir("msd-out")?;
+    let o = parse_opts(a)?;
+    let out = a.out_path("msd-out");
+    let load = LoadOptions::of(a)?;
     let at = a.num("--at", 200.0)?;
     let ndims = o.dims.iter().filter(|&&b| b).count();
     let mut results = Vec::new();
@@ -664,14 +683,11 @@ fn run(args: &[String]) -> Result<()> {
     let mut height_series = Vec::new();
     for (k, r) in a.runs.iter().enumerate() {
         let t0 = std::time::Instant::now();
-        let fr = frames::load(&r.patterns)?;
+        let fr = frames::load_with(&r.patterns, &load)?;
         let t_read = t0.elapsed().as_secs_f64();
-        let clock = Clock::of(&a, &fr)?;
+        let clock = Clock::of(a, &fr)?;
         let name = r.name(k);
-        println!("{name}: {}", fr.summary());
-        for n in &fr.notes {
-            println!("{name}: note: {n}");
-        }
+        frames::tell("msd", &format!("{name}: "), &fr);
         println!("{name}: {}", clock.describe());
         let curves = compute(&fr, &clock, &o)?;
         let hs = heights(&fr, &clock, &o);
@@ -691,12 +707,7 @@ fn run(args: &[String]) -> Result<()> {
             }
         }
         for (l, pts) in by_layer {
-            let label = if a.runs.len() > 1 {
-                format!("{name} n={}", layer_name(l))
-            } else {
-                format!("n={}", layer_name(l))
-            };
-            height_series.push(Series::new(label, pts, Kind::Line));
+            height_series.push(series_of(&name, a.runs.len(), l, pts, Kind::Line));
         }
         let nmax = match a.opt_num("--nmax")? {
             Some(v) => v as i64,
@@ -835,38 +846,38 @@ fn run(args: &[String]) -> Result<()> {
     if plots && !height_series.is_empty() {
         let fig = Figure {
             title: "Mean height of each layer's beads (layers at the first frame)".into(),
-            xlabel: "time (periods)".into(),
-            ylabel: "mean z (diameters)".into(),
-            logx: false,
-            logy: false,
+            xlabel: "time (periods T)".into(),
+            ylabel: "mean z (D)".into(),
+            colorbar: colour_bar(&height_series),
             series: height_series,
+            ..Figure::default()
         };
         written.extend(plot::figure(&out.join("height"), &fig)?);
     }
-    let ylab = format!("<dqm²> ({}, diameters²)", dims_name(o.dims));
+    let ylab = format!("⟨dqm²⟩ in {} (D²)", dims_name(o.dims));
     if plots {
         let mut fig = Figure {
             title: "Mean square displacement".into(),
-            xlabel: "lag τ (periods)".into(),
+            xlabel: "lag τ (periods T)".into(),
             ylabel: ylab.clone(),
             logx: true,
             logy: true,
             series: Vec::new(),
+            colorbar: None,
+            ..Figure::default()
         };
         for r in &results {
             for c in &r.curves {
-                let label = if results.len() > 1 {
-                    format!("{} n={}", r.name, layer_name(c.layer))
-                } else {
-                    format!("n={}", layer_name(c.layer))
-                };
-                fig.series.push(Series::new(
-                    label,
+                fig.series.push(series_of(
+                    &r.name,
+                    results.len(),
+                    c.layer,
                     c.points.iter().map(|p| (p.lag, p.msd)).collect(),
                     Kind::LinePoints,
                 ));
             }
         }
+        fig.colorbar = colour_bar(&fig.series);
         // a guide of slope 1 (diffusion) through the first curve's first point
         if let Some(p) = results
             .first()
@@ -968,6 +979,8 @@ fn run(args: &[String]) -> Result<()> {
                     logx: true,
                     logy: true,
                     series: vec![Series::new("", p, Kind::LinePoints)],
+                    colorbar: None,
+                    ..Figure::default()
                 };
                 written.extend(plot::figure(&out.join(stem), &fig)?);
             }
@@ -1024,8 +1037,6 @@ fn run(args: &[String]) -> Result<()> {
                     title: format!("<dqm²> at period {} against layer (fig. 5.26)", fmt_g(used)),
                     xlabel: "layer n".into(),
                     ylabel: ylab.clone(),
-                    logx: false,
-                    logy: false,
                     series: vec![
                         Series::new("", at_pts.clone(), Kind::Points),
                         Series::new(
@@ -1034,6 +1045,8 @@ fn run(args: &[String]) -> Result<()> {
                             Kind::Curve,
                         ),
                     ],
+                    colorbar: None,
+                    ..Figure::default()
                 };
                 written.extend(plot::figure(&out.join(&stem), &fig)?);
             }
@@ -1041,16 +1054,18 @@ fn run(args: &[String]) -> Result<()> {
         if plots {
             let fig = Figure {
                 title: format!("(n_max - n) <dqm²>, n_max = {} (fig. 5.27)", r.nmax),
-                xlabel: "lag τ (periods)".into(),
-                ylabel: "(n_max - n) <dqm²>".into(),
+                xlabel: "lag τ (periods T)".into(),
+                ylabel: "(n_max − n) ⟨dqm²⟩ (D²)".into(),
                 logx: true,
                 logy: true,
                 series: layered
                     .iter()
                     .map(|c| {
                         let n = c.layer.unwrap();
-                        Series::new(
-                            format!("n={n}"),
+                        series_of(
+                            &r.name,
+                            1,
+                            Some(n),
                             c.points
                                 .iter()
                                 .map(|p| (p.lag, (r.nmax - n) as f64 * p.msd))
@@ -1059,6 +1074,12 @@ fn run(args: &[String]) -> Result<()> {
                         )
                     })
                     .collect(),
+                colorbar: None,
+                ..Figure::default()
+            };
+            let fig = Figure {
+                colorbar: colour_bar(&fig.series),
+                ..fig
             };
             written.extend(plot::figure(
                 &out.join(format!("depth_scaled{suffix}")),
@@ -1068,6 +1089,35 @@ fn run(args: &[String]) -> Result<()> {
     }
     println!("written: {}", written.join(" "));
     Ok(())
+}
+
+/// The series of a layer's curve: labelled by the layer (and the run, with several runs);
+/// a layer of a single run carries its number, for a colour map ([`colour_bar`]).
+fn series_of(
+    run: &str,
+    runs: usize,
+    layer: Option<i64>,
+    pts: Vec<(f64, f64)>,
+    kind: Kind,
+) -> Series {
+    let label = match (layer, runs > 1) {
+        (Some(n), false) => format!("layer {n}"),
+        (Some(n), true) => format!("{run}, layer {n}"),
+        (None, _) => run.to_string(),
+    };
+    let s = Series::new(label, pts, kind);
+    match layer {
+        Some(n) if runs == 1 => s.valued(n as f64),
+        _ => s,
+    }
+}
+
+/// Layers of one run are ordered: more than [`plot::LEGEND_MAX`] of them are coloured by a
+/// colour map with a colour bar (22 layers would cycle a 10-colour palette, their legend
+/// would fill the figure); fewer keep distinct colours and a legend.
+fn colour_bar(series: &[Series]) -> Option<String> {
+    (series.iter().filter(|s| s.value.is_some()).count() > plot::LEGEND_MAX)
+        .then(|| "layer n".to_string())
 }
 
 fn sanitize(s: &str) -> String {

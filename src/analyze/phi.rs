@@ -12,59 +12,63 @@
 //! The bulk value leaves out the bottom 10 diameters (the floor orders the first layers, fig.
 //! 5.4) and the surface; the report's Φ = Σ Φ_h (§5.1.3) is this mean over the slices kept.
 
-use super::frames::{self, fmt_g, Args, Clock, Frames};
+use super::cli;
+use super::frames::{self, fmt_g, Args, Clock, Frames, LoadOptions};
 use super::plot::{self, num, Figure, Kind, Series};
 use crate::error::{Diag, Result};
 use rayon::prelude::*;
 
-pub const HELP: &str = "usage: sable analyze phi [options] DUMP...
-       sable analyze phi [options] --run A=1.5 DUMP... --run A=2 DUMP...
+/// The command line of `sable analyze phi`.
+pub fn command() -> clap::Command {
+    let c = cli::dumps_command(
+        "phi",
+        "The volume fraction of the report's §5.1: the profile Φ_h through horizontal slices \
+         (eqs. 5.2-5.6, the exact disc cut by each slice), the bulk average, and Φ against \
+         time with a steady-state test.",
+        "phi-out",
+        "Steady state: Φ is steady from the earliest frame (tried at every 5% of the run, up to \
+its half) after which a straight-line fit of Φ against time drifts, over that window, by \
+less than the scatter of Φ about the line (its standard deviation): Φ no longer drifts, \
+within its noise. The output states the start, Φ's mean and scatter there, or that no such \
+window exists.
 
-The volume fraction of the report's §5.1: the profile Φ_h through horizontal slices (eqs.
-5.2-5.6, the exact disc cut by each slice), the bulk average, and Φ against time with a
-steady-state test.
+Outputs (in DIR): profile.csv (height, Φ_h averaged over the frames, of the first and of the \
+last frame), phi_time.csv (per frame: step, period, bulk Φ, surface height), \
+profile.png/.svg (fig. 5.4), phi_time.png/.svg (fig. 5.5).
 
-DUMP     dump custom files (text or gzip) or patterns with '*' (quoted), with x y z
---run LABEL DUMP...   several runs in one figure (fig. 5.5: one curve per amplitude)
-
-Options
-  --diameter D     bead diameter (1)
-  --floor Z        height of the floor (0)
-  --slices N       number of slices from the floor to the top of the pile (3000, the report's)
-  --top Z          top of the slices (default: the highest bead top over the frames)
-  --bottom B       diameters above the floor left out of the bulk average (10, §5.1.2)
-  --surface S      diameters below the surface left out of the bulk average (2); the
-                   surface is the highest slice where Φ_h is still half the pile's median
-  --bulk A:B       the heights of the bulk average, instead of --bottom/--surface
-  --period T       the vibration period in time units (default: the interval between
-                   dumps); times are in periods
-  --timestep DT    (0.001)
-  --out DIR        output folder (phi-out)
-  --no-plots       tables only
-
-Steady state: Φ is steady from the earliest frame (tried at every 5% of the run, up to its
-half) after which a straight-line fit of Φ against time drifts, over that window, by less
-than the scatter of Φ about the line (its standard deviation): Φ no longer drifts, within its
-noise. The output states the start, Φ's mean and scatter there, or that no such window exists.
-
-Outputs (in DIR): profile.csv (height, Φ_h averaged over the frames, of the first and of the
-last frame), phi_time.csv (per frame: step, period, bulk Φ, surface height), profile.png/.svg
-(fig. 5.4), phi_time.png/.svg (fig. 5.5).
-";
-
-const VALUED: &[&str] = &[
-    "--diameter",
-    "--floor",
-    "--slices",
-    "--top",
-    "--bottom",
-    "--surface",
-    "--bulk",
-    "--period",
-    "--timestep",
-    "--out",
-];
-const FLAGS: &[&str] = &["--no-plots"];
+Example: sable analyze phi --run A=1.5 'vib_A1.5/dump/dump_vib_*.gz' --run A=2 'vib_A2/dump/dump_vib_*.gz'",
+    );
+    cli::runs_args(cli::geometry_args(c))
+        .arg(cli::opt(
+            "slices",
+            "N",
+            "number of slices from the floor to the top of the pile [default: 3000, the report's]",
+        ))
+        .arg(cli::opt(
+            "top",
+            "Z",
+            "top of the slices [default: the highest bead's top over the frames]",
+        ))
+        .arg(cli::opt(
+            "bottom",
+            "B",
+            "diameters above the floor left out of the bulk average [default: 10, §5.1.2]",
+        ))
+        .arg(cli::opt(
+            "surface",
+            "S",
+            "diameters below the surface left out of the bulk average [default: 2]; the \
+             surface is the highest slice where Φ_h is still half the pile's median",
+        ))
+        .arg(
+            cli::opt(
+                "bulk",
+                "A:B",
+                "the heights of the bulk average, instead of --bottom/--surface",
+            )
+            .allow_hyphen_values(true),
+        )
+}
 
 /// Φ_h at the centres of `n` slices between `z0` and `z1` (eqs. 5.2-5.6).
 pub fn profile(zs: &[f64], radius: f64, area: f64, z0: f64, z1: f64, n: usize) -> Vec<f64> {
@@ -188,7 +192,7 @@ struct RunPhi {
 }
 
 pub fn main(args: &[String]) -> i32 {
-    frames::entry("phi", HELP, args, run)
+    frames::entry(command(), "phi-out", args, run)
 }
 
 /// Per-frame profiles of a run on one slice grid.
@@ -203,8 +207,7 @@ pub fn profiles(fr: &Frames, d: f64, z0: f64, z1: f64, n: usize) -> Vec<Vec<f64>
         .collect()
 }
 
-fn run(args: &[String]) -> Result<()> {
-    let a = Args::parse(args, VALUED, FLAGS, "phi")?;
+fn run(a: &Args) -> Result<()> {
     if a.runs.is_empty() {
         return Err(Diag::new("no dump given (sable analyze phi --help)"));
     }
@@ -226,18 +229,16 @@ fn run(args: &[String]) -> Result<()> {
         Some(v) => Some(frames::parse_range(v, "--bulk")?),
         None => None,
     };
-    let out = a.out_dir("phi-out")?;
+    let out = a.out_path("phi-out");
+    let lo = LoadOptions::of(a)?;
     let mut runs = Vec::new();
     let mut prow = Vec::new();
     let mut trow = Vec::new();
     for (k, r) in a.runs.iter().enumerate() {
         let name = r.name(k);
-        let fr = frames::load(&r.patterns)?;
-        let clock = Clock::of(&a, &fr)?;
-        println!("{name}: {}", fr.summary());
-        for n in &fr.notes {
-            println!("{name}: note: {n}");
-        }
+        let fr = frames::load_with(&r.patterns, &lo)?;
+        let clock = Clock::of(a, &fr)?;
+        frames::tell("phi", &format!("{name}: "), &fr);
         let top = match a.opt_num("--top")? {
             Some(t) => t,
             None => {
@@ -375,8 +376,8 @@ fn run(args: &[String]) -> Result<()> {
     if !a.has("--no-plots") {
         let fig = Figure {
             title: "Volume fraction against height (fig. 5.4)".into(),
-            xlabel: "height (diameters)".into(),
-            ylabel: "Φ_h (averaged over the frames)".into(),
+            xlabel: "height above the floor z (D)".into(),
+            ylabel: "volume fraction Φ_h, mean over the frames".into(),
             series: runs
                 .iter()
                 .map(|r| {
@@ -392,8 +393,8 @@ fn run(args: &[String]) -> Result<()> {
         written.extend(plot::figure(&out.join("profile"), &fig)?);
         let fig = Figure {
             title: "Bulk volume fraction against time (fig. 5.5)".into(),
-            xlabel: "time (periods)".into(),
-            ylabel: "Φ".into(),
+            xlabel: "time (periods T)".into(),
+            ylabel: "bulk volume fraction Φ".into(),
             series: runs
                 .iter()
                 .map(|r| {

@@ -11,20 +11,57 @@
 
 use crate::error::{Diag, Result};
 
-pub const HELP: &str = "usage: sable units [--diameter D] [--density RHO] [--g G] [values]
-
-The report's conversion between its dimensionless units and SI (§4.2.2, eq. 4.2: G = G*·Ψ):
-unit of length D, of time √(D/g), of mass ρD³ (the decks set D = ρ = g = 1).
-
-  --diameter D    bead diameter in metres, or with a unit: 100um, 0.1mm (default 100um,
-                  the report's example)
-  --density RHO   bead density in kg/m³ (2400, glass)
-  --g G           gravity in m/s² (9.81)
-
-Values to convert (dimensionless; the report's by default):
-  --period T (10)  --amplitude A (1)  --timestep DT (0.001)  --kn KN (5200)
-  --gamman GN (5.2)  --viscosity MU (1)  --velocity V (1)
-";
+/// The command line of `sable units`.
+pub fn command() -> clap::Command {
+    use crate::analyze::cli::opt;
+    clap::Command::new("units")
+        .bin_name("sable units")
+        .disable_version_flag(true)
+        .about(
+            "The report's conversion between its dimensionless units and SI (§4.2.2, eq. 4.2: \
+             G = G*·Ψ): unit of length D, of time √(D/g), of mass ρD³ (the decks set D = ρ = g \
+             = 1).",
+        )
+        .arg(opt(
+            "diameter",
+            "D",
+            "bead diameter in metres, or with a unit: 100um, 0.1mm [default: 100um, the report's \
+             example]",
+        ))
+        .arg(opt(
+            "density",
+            "RHO",
+            "bead density in kg/m³ [default: 2400, glass]",
+        ))
+        .arg(opt("g", "G", "gravity in m/s² [default: 9.81]"))
+        .arg(opt(
+            "period",
+            "T",
+            "a dimensionless period to convert [default: 10]",
+        ))
+        .arg(opt(
+            "amplitude",
+            "A",
+            "a dimensionless amplitude [default: 1]",
+        ))
+        .arg(opt(
+            "timestep",
+            "DT",
+            "a dimensionless timestep [default: 0.001]",
+        ))
+        .arg(opt("kn", "KN", "a dimensionless kn [default: 5200]"))
+        .arg(opt("gamman", "GN", "a dimensionless γn [default: 5.2]"))
+        .arg(opt(
+            "viscosity",
+            "MU",
+            "a dimensionless viscosity [default: 1]",
+        ))
+        .arg(opt(
+            "velocity",
+            "V",
+            "a dimensionless velocity [default: 1]",
+        ))
+}
 
 /// A length with an optional unit suffix, in metres.
 pub fn parse_length(s: &str) -> Option<f64> {
@@ -147,11 +184,12 @@ fn g3(x: f64) -> String {
 }
 
 pub fn main(args: &[String]) -> i32 {
-    if args.iter().any(|a| a == "--help" || a == "-h") {
-        print!("{HELP}");
-        return 0;
-    }
-    match run(args) {
+    let a = match crate::analyze::cli::parse(&command(), args) {
+        Ok(Some(a)) => a,
+        Ok(None) => return 0,
+        Err(code) => return code,
+    };
+    match table(&a) {
         Ok(s) => {
             print!("{s}");
             0
@@ -165,6 +203,13 @@ pub fn main(args: &[String]) -> i32 {
 
 /// The table printed by `sable units` for these arguments.
 pub fn run(args: &[String]) -> Result<String> {
+    match crate::analyze::cli::parse(&command(), args) {
+        Ok(Some(a)) => table(&a),
+        _ => Err(Diag::new("bad command line (sable units --help)")),
+    }
+}
+
+fn table(a: &crate::analyze::frames::Args) -> Result<String> {
     let mut d = 100e-6;
     let mut rho = 2400.0;
     let mut g = 9.81;
@@ -178,42 +223,11 @@ pub fn run(args: &[String]) -> Result<String> {
         "--viscosity",
         "--velocity",
     ];
-    let mut i = 0;
-    while i < args.len() {
-        let w = args[i].as_str();
-        let (key, inline) = match w.split_once('=') {
-            Some((k, v)) if k.starts_with("--") => (k, Some(v.to_string())),
-            _ => (w, None),
-        };
-        let known = ["--diameter", "--density", "--g"]
-            .iter()
-            .chain(names.iter())
-            .any(|k| *k == key);
-        if !known {
-            let all: Vec<&str> = ["--diameter", "--density", "--g"]
-                .iter()
-                .chain(names.iter())
-                .copied()
-                .collect();
-            let near = crate::error::closest(key, all.iter().copied());
-            return Err(Diag::new(format!(
-                "unknown option '{key}'{} (sable units --help)",
-                near.map(|n| format!(" (did you mean '{n}'?)"))
-                    .unwrap_or_default()
-            )));
-        }
-        let v = match inline {
-            Some(v) => v,
-            None => {
-                i += 1;
-                args.get(i)
-                    .cloned()
-                    .ok_or_else(|| Diag::new(format!("{key} needs a value")))?
-            }
-        };
+    for (key, v) in &a.opts {
+        let key = key.as_str();
         let bad = || Diag::new(format!("{key}: expected a positive number, not '{v}'"));
         let x = if key == "--diameter" {
-            parse_length(&v).ok_or_else(bad)?
+            parse_length(v).ok_or_else(bad)?
         } else {
             v.trim().parse::<f64>().map_err(|_| bad())?
         };
@@ -226,9 +240,11 @@ pub fn run(args: &[String]) -> Result<String> {
             "--diameter" => d = x,
             "--density" => rho = x,
             "--g" => g = x,
-            k => vals[names.iter().position(|n| *n == k).unwrap()] = x,
+            k => match names.iter().position(|n| *n == k) {
+                Some(i) => vals[i] = x,
+                None => return Err(Diag::new(format!("unknown option {k}"))),
+            },
         }
-        i += 1;
     }
     let u = Units::new(d, rho, g);
     let c = convert(

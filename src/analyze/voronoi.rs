@@ -29,43 +29,98 @@ pub fn vmin_dodecahedron() -> f64 {
     (15.0 + 7.0 * s5) / 4.0 * a * a * a
 }
 
-const USAGE: &str = "\
-usage: sable analyze voronoi [options] DUMP|FOLDER...
+/// The command line of `sable analyze voronoi`.
+pub fn command() -> clap::Command {
+    use super::cli::{flag, opt};
+    super::cli::dumps_command(
+        "voronoi",
+        "The Voronoi volume of each bead (voro++, as LAMMPS's compute voronoi/atom), periodic \
+         where the dump's box is periodic; Aste's u = (V - Vmin)/(<V> - Vmin); fits of the \
+         k-gamma of Aste P(u) = k^k/G(k) u^(k-1) e^(-ku) and of the gamma law of the report \
+         (eq. 5.7) f(u) = u^(a-1) e^(-u/b) / (b^a G(a)).",
+        "voronoi",
+        "A FOLDER stands for the dump files in it (files that are not dumps with a box are \
+skipped, with a note).
 
-The Voronoi volume of each bead (voro++, as LAMMPS's compute voronoi/atom), periodic where the
-dump's box is periodic; Aste's u = (V - Vmin)/(<V> - Vmin); fits of the k-gamma of Aste
-P(u) = k^k/G(k) u^(k-1) e^(-ku) and of the gamma law of the report (eq. 5.7)
-f(u) = u^(a-1) e^(-u/b) / (b^a G(a)). A FOLDER stands for the dump files in it.
-
-options:
-  -o, --out DIR       output folder (default: voronoi)
-  --diameter D        bead diameter (default: from a radius or diameter column, else 1)
-  --vmin V            Vmin in D^3 (default: 0.6938, the regular dodecahedron of Aste)
-  --bottom H          leave out beads less than H diameters above the floor (default: 10)
-  --top H             leave out beads less than H diameters below the free surface (default: 3)
-  --floor Z           floor height (default: lowest bead's z - D/2)
-  --surface Z         free surface height (default: mean z of the highest Lx*Ly/D^2 beads + D/2)
-  --all               keep every bead (no layer left out)
-  --walls beads|box   non-periodic bounds of the container: planes tangent to the outermost
-                      beads (default), or the dump's box (as LAMMPS's compute voronoi/atom)
-  --radical           radical (Laguerre) tessellation with the beads' radii (needs a radius or
-                      diameter column)
-  --from STEP         skip snapshots before STEP
-  --to STEP           skip snapshots after STEP
-  --every N           keep one snapshot in N (after --from/--to)
-  --bins N            histogram bins (default: 60)
-  --umax U            histogram range 0..U (default: 3)
-  --series            each DUMP or FOLDER argument is its own series (figure 5.9); otherwise all
-                      snapshots are pooled into one
-  --labels A,B,...    labels of the series (default: the file or folder names)
-  --no-cells          do not write the per-bead table cells.csv
-  --no-plot           do not draw the figures
-  --font FILE         TrueType font for the figures' text (default: DejaVuSans if found)
-
-outputs in DIR: cells.csv (series, step, id, z, V, u, kept), histogram.csv (densities and fitted
-laws), summary.csv (per series: beads kept, <V>, Vmin, fits with their standard errors),
-voronoi.png and voronoi.svg; the summary is also printed.
-";
+Outputs in DIR: cells.csv (series, step, id, z, V, u, kept), histogram.csv (densities and \
+fitted laws), summary.csv (per series: beads kept, <V>, Vmin, fits with their standard \
+errors), voronoi.png and voronoi.svg; the summary is also printed.",
+    )
+    .arg(opt(
+        "diameter",
+        "D",
+        "bead diameter [default: from a radius or diameter column, else 1]",
+    ))
+    .arg(opt(
+        "vmin",
+        "V",
+        "Vmin in D^3 [default: 0.6938, the regular dodecahedron of Aste]",
+    ))
+    .arg(opt(
+        "bottom",
+        "H",
+        "leave out beads less than H diameters above the floor [default: 10]",
+    ))
+    .arg(opt(
+        "top",
+        "H",
+        "leave out beads less than H diameters below the free surface [default: 3]",
+    ))
+    .arg(opt(
+        "floor",
+        "Z",
+        "floor height [default: lowest bead's z - D/2]",
+    ))
+    .arg(opt(
+        "surface",
+        "Z",
+        "free surface height [default: mean z of the highest Lx*Ly/D^2 beads + D/2]",
+    ))
+    .arg(flag("all", "keep every bead (no layer left out)"))
+    .arg(opt(
+        "walls",
+        "beads|box",
+        "non-periodic bounds of the container: planes tangent to the outermost beads \
+         (default), or the dump's box (as LAMMPS's compute voronoi/atom)",
+    ))
+    .arg(flag(
+        "radical",
+        "radical (Laguerre) tessellation with the beads' radii (needs a radius or diameter \
+         column)",
+    ))
+    .arg(opt(
+        "from",
+        "STEP",
+        "skip snapshots before STEP (a step, not periods)",
+    ))
+    .arg(opt("to", "STEP", "skip snapshots after STEP"))
+    .arg(opt(
+        "every",
+        "N",
+        "keep one snapshot in N (after --from/--to)",
+    ))
+    .arg(opt("bins", "N", "histogram bins [default: 60]"))
+    .arg(opt("umax", "U", "histogram range 0..U [default: 3]"))
+    .arg(flag(
+        "series",
+        "each DUMP or FOLDER argument is its own series (figure 5.9); otherwise all snapshots \
+         are pooled into one",
+    ))
+    .arg(opt(
+        "labels",
+        "A,B,...",
+        "labels of the series [default: the file or folder names]",
+    ))
+    .arg(flag(
+        "no-cells",
+        "do not write the per-bead table cells.csv",
+    ))
+    .arg(opt(
+        "font",
+        "FILE",
+        "TrueType font for the figures' text [default: DejaVuSans if found]",
+    ))
+}
 
 /// Bounds of the container along a non-periodic dimension.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -99,42 +154,24 @@ struct Options {
     plot: bool,
     font: Option<String>,
     inputs: Vec<String>,
+    /// the box of dumps without one, frames off the step grid
+    load: super::frames::LoadOptions,
 }
 
-fn parse(args: &[String]) -> Result<Option<Options>> {
-    let mut o = Options {
-        out: "voronoi".into(),
-        diameter: None,
-        vmin: vmin_dodecahedron(),
-        bottom: 10.0,
-        top: 3.0,
-        floor: None,
-        surface: None,
-        all: false,
-        walls: Walls::Beads,
-        radical: false,
-        from: None,
-        to: None,
-        every: 1,
-        bins: 60,
-        umax: 3.0,
-        series: false,
-        labels: None,
-        cells: true,
-        plot: true,
-        font: None,
-        inputs: Vec::new(),
-    };
-    let mut i = 0;
-    let value = |i: &mut usize, name: &str| -> Result<String> {
-        *i += 1;
-        args.get(*i)
-            .cloned()
-            .ok_or_else(|| Diag::new(format!("option {name} needs a value")).help("see --help"))
-    };
-    fn num<T: std::str::FromStr>(s: &str, name: &str, what: &str) -> Result<T> {
-        s.parse()
-            .map_err(|_| Diag::new(format!("option {name}: expected {what}, not '{s}'")))
+fn parse(a: &super::frames::Args) -> Result<Options> {
+    fn num<T: std::str::FromStr>(
+        a: &super::frames::Args,
+        name: &str,
+        what: &str,
+    ) -> Result<Option<T>> {
+        match a.get(name) {
+            None => Ok(None),
+            Some(s) => s
+                .trim()
+                .parse()
+                .map(Some)
+                .map_err(|_| Diag::new(format!("option {name}: expected {what}, not '{s}'"))),
+        }
     }
     fn positive(x: f64, name: &str) -> Result<f64> {
         if x.is_finite() && x > 0.0 {
@@ -154,96 +191,49 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
             )))
         }
     }
-    while i < args.len() {
-        let a = args[i].as_str();
-        match a {
-            "-h" | "--help" => {
-                print!("{USAGE}");
-                return Ok(None);
+    let f = |name: &str| num::<f64>(a, name, "a number");
+    let o = Options {
+        out: a.get("--out").unwrap_or("voronoi").to_string(),
+        diameter: f("--diameter")?
+            .map(|x| positive(x, "--diameter"))
+            .transpose()?,
+        vmin: non_negative(f("--vmin")?.unwrap_or_else(vmin_dodecahedron), "--vmin")?,
+        bottom: non_negative(f("--bottom")?.unwrap_or(10.0), "--bottom")?,
+        top: non_negative(f("--top")?.unwrap_or(3.0), "--top")?,
+        floor: num(a, "--floor", "a height")?,
+        surface: num(a, "--surface", "a height")?,
+        all: a.has("--all"),
+        walls: match a.get("--walls") {
+            None | Some("beads") => Walls::Beads,
+            Some("box") => Walls::Box,
+            Some(w) => {
+                return Err(Diag::new(format!(
+                    "option --walls: expected 'beads' or 'box', not '{w}'"
+                )))
             }
-            "-o" | "--out" => o.out = value(&mut i, a)?,
-            "--diameter" => {
-                o.diameter = Some(positive(num(&value(&mut i, a)?, a, "a number")?, a)?)
-            }
-            "--vmin" => o.vmin = non_negative(num(&value(&mut i, a)?, a, "a number")?, a)?,
-            "--bottom" => o.bottom = non_negative(num(&value(&mut i, a)?, a, "a number")?, a)?,
-            "--top" => o.top = non_negative(num(&value(&mut i, a)?, a, "a number")?, a)?,
-            "--floor" => o.floor = Some(num(&value(&mut i, a)?, a, "a height")?),
-            "--surface" => o.surface = Some(num(&value(&mut i, a)?, a, "a height")?),
-            "--all" => o.all = true,
-            "--walls" => {
-                o.walls = match value(&mut i, a)?.as_str() {
-                    "beads" => Walls::Beads,
-                    "box" => Walls::Box,
-                    w => {
-                        return Err(Diag::new(format!(
-                            "option --walls: expected 'beads' or 'box', not '{w}'"
-                        )))
-                    }
-                }
-            }
-            "--radical" => o.radical = true,
-            "--from" => o.from = Some(num(&value(&mut i, a)?, a, "a step")?),
-            "--to" => o.to = Some(num(&value(&mut i, a)?, a, "a step")?),
-            "--every" => {
-                o.every = num(&value(&mut i, a)?, a, "a count >= 1")?;
-                if o.every == 0 {
-                    return Err(Diag::new("option --every: expected a count >= 1, not 0"));
-                }
-            }
-            "--bins" => {
-                o.bins = num(&value(&mut i, a)?, a, "a count >= 2")?;
-                if o.bins < 2 {
-                    return Err(Diag::new("option --bins: expected a count >= 2"));
-                }
-            }
-            "--umax" => o.umax = positive(num(&value(&mut i, a)?, a, "a number")?, a)?,
-            "--series" => o.series = true,
-            "--labels" => {
-                o.labels = Some(
-                    value(&mut i, a)?
-                        .split(',')
-                        .map(|s| s.trim().to_string())
-                        .collect(),
-                )
-            }
-            "--no-cells" => o.cells = false,
-            "--no-plot" => o.plot = false,
-            "--font" => o.font = Some(value(&mut i, a)?),
-            _ if a.starts_with('-') && a.len() > 1 => {
-                let known = [
-                    "--out",
-                    "--diameter",
-                    "--vmin",
-                    "--bottom",
-                    "--top",
-                    "--floor",
-                    "--surface",
-                    "--all",
-                    "--walls",
-                    "--radical",
-                    "--from",
-                    "--to",
-                    "--every",
-                    "--bins",
-                    "--umax",
-                    "--series",
-                    "--labels",
-                    "--no-cells",
-                    "--no-plot",
-                    "--font",
-                    "--help",
-                ];
-                let mut d = Diag::new(format!("unknown option '{a}'"));
-                if let Some(n) = crate::error::closest(a, known.iter().copied()) {
-                    d = d.help(format!("did you mean '{n}'?"));
-                }
-                return Err(d);
-            }
-            _ => o.inputs.push(a.to_string()),
-        }
-        i += 1;
-    }
+        },
+        radical: a.has("--radical"),
+        from: num(a, "--from", "a step")?,
+        to: num(a, "--to", "a step")?,
+        every: match num::<usize>(a, "--every", "a count >= 1")? {
+            Some(0) => return Err(Diag::new("option --every: expected a count >= 1, not 0")),
+            v => v.unwrap_or(1),
+        },
+        bins: match num::<usize>(a, "--bins", "a count >= 2")? {
+            Some(b) if b < 2 => return Err(Diag::new("option --bins: expected a count >= 2")),
+            v => v.unwrap_or(60),
+        },
+        umax: positive(f("--umax")?.unwrap_or(3.0), "--umax")?,
+        series: a.has("--series"),
+        labels: a
+            .get("--labels")
+            .map(|v| v.split(',').map(|s| s.trim().to_string()).collect()),
+        cells: !a.has("--no-cells"),
+        plot: !a.has("--no-plots"),
+        font: a.get("--font").map(String::from),
+        inputs: a.words.clone(),
+        load: super::frames::LoadOptions::of(a)?,
+    };
     if o.inputs.is_empty() {
         return Err(Diag::new("no dump file given").help("sable analyze voronoi --help"));
     }
@@ -256,7 +246,7 @@ fn parse(args: &[String]) -> Result<Option<Options>> {
             )));
         }
     }
-    Ok(Some(o))
+    Ok(o)
 }
 
 /// Voronoi cell volumes of points in an orthogonal box: `periodic` per dimension, else the
@@ -340,6 +330,8 @@ pub fn cell_volumes(
 
 /// The cells of one snapshot.
 struct FrameCells {
+    /// the file it was read from
+    file: String,
     step: i64,
     id: Vec<i64>,
     z: Vec<f64>,
@@ -375,10 +367,10 @@ fn column(s: &Snapshot, names: &[&str]) -> Option<(usize, &'static str)> {
 /// Also returns the bead diameter and the time spent in voro++ (seconds).
 fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
     let at = |m: String| Diag::new(format!("{}:{}: {m}", s.path, s.line));
-    if s.kind != DumpKind::Custom || !s.has_box {
+    if !s.has_box {
         return Err(at(
-            "this snapshot has no orthogonal box (dump xyz or general triclinic): the Voronoi \
-             analysis needs a dump custom with its box"
+            "this snapshot has no orthogonal box (a dump xyz without --box, or a general \
+             triclinic box): the Voronoi analysis needs the box"
                 .into(),
         ));
     }
@@ -388,12 +380,16 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
                 .into(),
         ));
     }
-    let id = s.numeric_col("id").ok_or_else(|| {
-        at(format!(
-            "expected an id column (columns: {})",
-            s.columns.join(" ")
-        ))
-    })?;
+    // dump xyz has no ids: its rows are written sorted by id, so the rank stands for the id
+    let id = match s.kind {
+        DumpKind::Xyz => None,
+        _ => Some(s.numeric_col("id").ok_or_else(|| {
+            at(format!(
+                "expected an id column (columns: {})",
+                s.columns.join(" ")
+            ))
+        })?),
+    };
     let mut xyz = [(0usize, ""); 3];
     for (d, names) in [["x", "xu", "xs"], ["y", "yu", "ys"], ["z", "zu", "zs"]]
         .iter()
@@ -424,7 +420,7 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
                 s.row_line(r)
             ))
         };
-        let i = s.value(r, id);
+        let i = id.map_or((r + 1) as f64, |c| s.value(r, c));
         if !i.is_finite() || i.fract() != 0.0 {
             return Err(bad("an integer atom id", i));
         }
@@ -530,6 +526,7 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
     };
     Ok((
         FrameCells {
+            file: s.path.clone(),
             step: s.step,
             id: ids,
             z,
@@ -541,46 +538,14 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
     ))
 }
 
-/// Dump files of an argument: the file, or the files of a folder in natural order.
+/// Dump files of an argument: the file, the files of a folder in natural order (marked: files
+/// in it that are not dumps are skipped), or the files of a pattern with '*'.
 fn expand(arg: &str) -> Result<Vec<(String, bool)>> {
-    let p = std::path::Path::new(arg);
-    if !p.is_dir() {
-        return Ok(vec![(arg.to_string(), false)]);
-    }
-    let mut files: Vec<String> = std::fs::read_dir(p)
-        .map_err(|e| Diag::new(format!("cannot read folder {arg}: {e}")))?
-        .filter_map(|e| e.ok())
-        .filter(|e| e.path().is_file())
-        .map(|e| e.path().to_string_lossy().to_string())
-        .collect();
-    files.sort_by_key(|f| natural_key(f));
-    if files.is_empty() {
-        return Err(Diag::new(format!("folder {arg} has no file")));
-    }
-    Ok(files.into_iter().map(|f| (f, true)).collect())
-}
-
-/// Sort key with digit runs compared as numbers (dump_9 before dump_10).
-fn natural_key(s: &str) -> Vec<(String, u128)> {
-    let mut out = Vec::new();
-    let mut text = String::new();
-    let mut digits = String::new();
-    for c in s.chars() {
-        if c.is_ascii_digit() {
-            digits.push(c);
-        } else {
-            if !digits.is_empty() {
-                out.push((
-                    std::mem::take(&mut text),
-                    digits.parse().unwrap_or(u128::MAX),
-                ));
-                digits.clear();
-            }
-            text.push(c);
-        }
-    }
-    out.push((text, digits.parse().unwrap_or(0)));
-    out
+    let in_folder = std::path::Path::new(arg).is_dir();
+    Ok(super::frames::expand(&[arg.to_string()])?
+        .into_iter()
+        .map(|f| (f, in_folder))
+        .collect())
 }
 
 /// Read and tessellate the snapshots of the arguments of one series.
@@ -593,6 +558,7 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
     let mut tess = 0.0;
     let threads = crate::threads::ensure(crate::threads::from_environment());
     let mut batch: Vec<Snapshot> = Vec::new();
+    let mut fallback: Option<super::frames::BoxInfo> = None;
     let mut flush = |batch: &mut Vec<Snapshot>| -> Result<()> {
         let done: Vec<Result<(FrameCells, f64, f64)>> = if threads > 1 && batch.len() > 1 {
             use rayon::prelude::*;
@@ -631,6 +597,30 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
                     break;
                 }
                 first = false;
+                let mut snap = snap;
+                if snap.kind == DumpKind::Xyz && !snap.has_box {
+                    if fallback.is_none() {
+                        let b = super::frames::find_box(&o.load, &path)?;
+                        println!(
+                            "box of the dump xyz: ({} {} {}) to ({} {} {}), boundary {}, from {}",
+                            b.lo[0],
+                            b.lo[1],
+                            b.lo[2],
+                            b.hi[0],
+                            b.hi[1],
+                            b.hi[2],
+                            b.boundary.join(" "),
+                            b.source
+                        );
+                        fallback = Some(b);
+                    }
+                    if let Some(b) = &fallback {
+                        snap.lo = b.lo;
+                        snap.hi = b.hi;
+                        snap.boundary = b.boundary.clone();
+                        snap.has_box = true;
+                    }
+                }
                 if o.from.is_some_and(|f| snap.step < f) || o.to.is_some_and(|t| snap.step > t) {
                     continue;
                 }
@@ -646,6 +636,23 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
         }
     }
     flush(&mut batch)?;
+    // frames off the step grid of the series (a frame written at Ctrl-C): left out, warned
+    let steps: Vec<i64> = frames.iter().map(|f| f.step).collect();
+    let on = super::frames::on_grid(&steps);
+    if !o.load.all_frames && on.iter().any(|&g| !g) {
+        let mut k = 0;
+        frames.retain(|f| {
+            let keep = on[k];
+            if !keep {
+                eprintln!(
+                    "sable analyze voronoi: warning: {} step {}: left out, off the step grid of the other snapshots: a frame written when a run was interrupted? (--all-frames keeps it)",
+                    f.file, f.step
+                );
+            }
+            k += 1;
+            keep
+        });
+    }
     if frames.is_empty() {
         return Err(Diag::new(format!(
             "series {label}: no snapshot selected in {}",
@@ -842,6 +849,7 @@ fn fmt_est(e: Option<Estimate>) -> (String, String) {
 }
 
 fn create(path: &std::path::Path) -> Result<std::io::BufWriter<std::fs::File>> {
+    crate::analyze::plot::ensure_dir(path)?;
     std::fs::File::create(path)
         .map(std::io::BufWriter::new)
         .map_err(|e| Diag::new(format!("cannot write {}: {e}", path.display())))
@@ -859,6 +867,7 @@ fn run(o: &Options) -> Result<()> {
             .map(|(i, a)| {
                 let label = match &o.labels {
                     Some(l) => l[i].clone(),
+                    None if a.contains('*') => super::frames::file_stem(a),
                     None => std::path::Path::new(a.trim_end_matches('/'))
                         .file_name()
                         .map(|f| f.to_string_lossy().to_string())
@@ -872,33 +881,38 @@ fn run(o: &Options) -> Result<()> {
             .labels
             .as_ref()
             .map(|l| l[0].clone())
-            .unwrap_or_else(|| "all".into());
+            .unwrap_or_else(|| super::frames::file_stem(&o.inputs[0]));
         vec![(label, o.inputs.clone())]
     };
+    // the folder and cells.csv are made once the first series is read: a failed analysis
+    // leaves no empty folder
     let dir = std::path::Path::new(&o.out);
-    std::fs::create_dir_all(dir)
-        .map_err(|e| Diag::new(format!("cannot create folder {}: {e}", o.out)))?;
     let mut all = Vec::new();
     let cells_path = dir.join("cells.csv");
-    let mut cells = if o.cells {
-        let mut w = create(&cells_path)?;
-        writeln!(w, "series,step,id,z,V,u,kept").map_err(write_err(&cells_path))?;
-        Some(w)
-    } else {
-        None
-    };
+    let mut cells = None;
     for (label, args) in groups {
         let t = std::time::Instant::now();
         let series = read_series(label, &args, o)?;
         let elapsed = t.elapsed().as_secs_f64();
         let (st, us) = stats(&series, o)?;
+        if o.cells && cells.is_none() {
+            let mut w = create(&cells_path)?;
+            writeln!(w, "series,step,id,z,V,u,kept").map_err(write_err(&cells_path))?;
+            cells = Some(w);
+        }
         if let Some(w) = cells.as_mut() {
             for (f, u) in series.frames.iter().zip(&us) {
                 for i in 0..f.v.len() {
                     writeln!(
                         w,
                         "{},{},{},{},{:.17e},{:.17e},{}",
-                        series.label, f.step, f.id[i], f.z[i], f.v[i], u[i], f.kept[i] as u8
+                        series.label,
+                        f.step,
+                        f.id[i],
+                        crate::analyze::plot::num(f.z[i]),
+                        f.v[i],
+                        u[i],
+                        f.kept[i] as u8
                     )
                     .map_err(write_err(&cells_path))?;
                 }
@@ -1052,14 +1066,5 @@ fn print_summary(s: &Stats) {
 
 /// Entry point: the words after `sable analyze voronoi`.
 pub fn main(args: &[String]) -> i32 {
-    match parse(args).and_then(|o| match o {
-        Some(o) => run(&o),
-        None => Ok(()),
-    }) {
-        Ok(()) => 0,
-        Err(e) => {
-            eprintln!("sable analyze voronoi: {e}");
-            1
-        }
-    }
+    super::frames::entry(command(), "voronoi", args, |a| run(&parse(a)?))
 }

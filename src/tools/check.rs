@@ -11,7 +11,27 @@ use crate::sim::Sim;
 
 const USAGE: &str = "usage: sable check DECK [-var NAME VALUE ...]";
 
+const HELP: &str = "usage: sable check DECK [-var NAME VALUE ...]
+
+Reads and validates the whole deck as a run would, runs nothing and writes nothing. At each
+run it prints the plan (styles, what will be computed, what is left out and why) and the time
+scales of the contact models (contact time, restitution, overlaps under gravity), with
+warnings where the report's rules are broken. Exit status 0 when the deck is valid, 1 when it
+is not (the error names file, line, command and word), 2 for a bad command line.
+
+  DECK                     the input deck
+  -var, -v NAME VALUE ...  set an index variable, as sable -var (LAMMPS's -var)
+  -h, --help               this text
+";
+
 pub fn main(args: &[String]) -> i32 {
+    if args
+        .iter()
+        .any(|a| matches!(a.as_str(), "-h" | "-help" | "--help"))
+    {
+        print!("{HELP}");
+        return 0;
+    }
     let Some(deck) = args.first().filter(|a| !a.starts_with('-')) else {
         eprintln!("{USAGE}");
         return 2;
