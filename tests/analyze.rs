@@ -351,6 +351,8 @@ fn msd_reads_a_pattern_of_one_file_per_frame() {
             "frame",
             "--layers",
             "each",
+            "--label",
+            "r",
             "--out",
             out.to_str().unwrap(),
             "--no-plots",
@@ -385,7 +387,11 @@ fn msd_bad_input_names_file_and_line() {
     let (ok, _, se) = sable(&["analyze", "msd", "--lags", "sometimes", p.to_str().unwrap()]);
     assert!(!ok && se.contains("--lags"), "{se}");
     let (ok, _, se) = sable(&["analyze", "msd", "--layer", "3", p.to_str().unwrap()]);
-    assert!(!ok && se.contains("did you mean '--layers'"), "{se}");
+    // clap's suggestion
+    assert!(
+        !ok && se.contains("similar argument exists: '--layers'"),
+        "{se}"
+    );
     let (ok, _, se) = sable(&["analyze", "msd", dir.join("none_*.gz").to_str().unwrap()]);
     assert!(!ok && se.contains("no file matches"), "{se}");
 }
@@ -648,7 +654,10 @@ fn units_worked_example_of_the_report() {
         assert!(so.contains(s), "missing {s} in\n{so}");
     }
     let (ok, _, se) = sable(&["units", "--diametre", "1mm"]);
-    assert!(!ok && se.contains("did you mean '--diameter'"), "{se}");
+    assert!(
+        !ok && se.contains("similar argument exists: '--diameter'"),
+        "{se}"
+    );
 }
 
 /// The fits of §5.3.1: samples of Student's t (ν = 4, σ = 0.02) give back ν within 10% and σ

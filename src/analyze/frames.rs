@@ -228,7 +228,16 @@ fn raw_of(mut s: Snapshot, fallback: Option<&BoxInfo>) -> Result<Raw> {
 /// order: dump_9 before dump_10); or a pattern with `*` in the file name, quoted (expanded here,
 /// in the order of the number '*' stands for) or already expanded by the shell.
 pub fn expand(patterns: &[String]) -> Result<Vec<String>> {
+    expand_noted(patterns).map(|(f, _)| f)
+}
+
+/// [`expand`], and notes on the files of folders left out: a folder of the report's run holds
+/// the `dump custom` frames and the deck's `dump xyz` (xyz_vib.gz) side by side; its `dump
+/// custom` files are read, the others (dump xyz, logs, restart files) named and left out. A
+/// folder of `dump xyz` files only is read whole.
+pub fn expand_noted(patterns: &[String]) -> Result<(Vec<String>, Vec<String>)> {
     let mut files = Vec::new();
+    let mut notes = Vec::new();
     for p in patterns {
         let path = std::path::Path::new(p);
         if path.is_dir() {
@@ -239,6 +248,20 @@ pub fn expand(patterns: &[String]) -> Result<Vec<String>> {
                 .map(|e| e.path().to_string_lossy().to_string())
                 .collect();
             v.sort_by_key(|f| natural_key(f));
+            let custom: Vec<String> = v.iter().filter(|f| starts_custom(f)).cloned().collect();
+            if !custom.is_empty() && custom.len() < v.len() {
+                let left: Vec<&str> = v
+                    .iter()
+                    .filter(|f| !custom.contains(f))
+                    .map(|f| f.as_str())
+                    .collect();
+                notes.push(format!(
+                    "in the folder {p}, {} file(s) that are not dump custom left out: {}",
+                    left.len(),
+                    left.join(" ")
+                ));
+                v = custom;
+            }
             if v.is_empty() {
                 return Err(Diag::new(format!("the folder {p} has no file")));
             }
@@ -251,7 +274,30 @@ pub fn expand(patterns: &[String]) -> Result<Vec<String>> {
         }
         files.extend(found);
     }
-    Ok(files)
+    Ok((files, notes))
+}
+
+/// Whether a file begins as a `dump custom` (or `dump atom`) file does, `ITEM: TIMESTEP`,
+/// gzipped or not: its first bytes only are read.
+fn starts_custom(path: &str) -> bool {
+    use std::io::{BufRead, Read};
+    let Ok(f) = std::fs::File::open(path) else {
+        return false;
+    };
+    let mut r = std::io::BufReader::new(f);
+    let gz = r
+        .fill_buf()
+        .map(|b| b.starts_with(&[0x1f, 0x8b]))
+        .unwrap_or(false);
+    let mut head = Vec::with_capacity(14);
+    let _ = if gz {
+        flate2::read::MultiGzDecoder::new(r)
+            .take(14)
+            .read_to_end(&mut head)
+    } else {
+        r.take(14).read_to_end(&mut head)
+    };
+    head.starts_with(b"ITEM: TIMESTEP")
 }
 
 /// Sort key with digit runs compared as numbers (dump_9 before dump_10).
@@ -534,7 +580,7 @@ pub fn load(patterns: &[String]) -> Result<Frames> {
 
 /// Read a run as [`load`], with the box of dumps without one and the step grid of `o`.
 pub fn load_with(patterns: &[String], o: &LoadOptions) -> Result<Frames> {
-    let files = expand(patterns)?;
+    let (files, folder_notes) = expand_noted(patterns)?;
     if files.is_empty() {
         return Err(Diag::new("no dump file given"));
     }
@@ -569,6 +615,7 @@ pub fn load_with(patterns: &[String], o: &LoadOptions) -> Result<Frames> {
         raws.extend(r?);
     }
     let mut fr = assemble(raws, o.all_frames)?;
+    fr.notes.splice(0..0, folder_notes);
     fr.box_source = fallback.map(|b| {
         format!(
             "box of the dump xyz: ({} {} {}) to ({} {} {}), boundary {}, from {}",

@@ -72,13 +72,16 @@ pub fn num(x: f64) -> String {
     }
     // Rust's `{:e}` is the shortest text that reads back to x: its digits are the precision
     let e = format!("{x:e}");
-    let mant = e.split('e').next().unwrap_or("");
-    let digits = mant
-        .chars()
-        .filter(|c| c.is_ascii_digit())
-        .count()
-        .clamp(1, 17);
-    crate::io::cfmt::push_g(&mut s, x, digits);
+    let (mant, exp) = e.split_once('e').unwrap_or((&e, "0"));
+    let exp: i32 = exp.parse().unwrap_or(0);
+    let digits = mant.chars().filter(|c| c.is_ascii_digit()).count();
+    // %g writes an integer such as 10 in plain form only with a precision of its digits
+    let p = if (0..17).contains(&exp) {
+        digits.max(exp as usize + 1)
+    } else {
+        digits
+    };
+    crate::io::cfmt::push_g(&mut s, x, p.clamp(1, 17));
     s
 }
 

@@ -542,10 +542,11 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
 /// in it that are not dumps are skipped), or the files of a pattern with '*'.
 fn expand(arg: &str) -> Result<Vec<(String, bool)>> {
     let in_folder = std::path::Path::new(arg).is_dir();
-    Ok(super::frames::expand(&[arg.to_string()])?
-        .into_iter()
-        .map(|f| (f, in_folder))
-        .collect())
+    let (files, notes) = super::frames::expand_noted(&[arg.to_string()])?;
+    for n in notes {
+        eprintln!("sable analyze voronoi: {n}");
+    }
+    Ok(files.into_iter().map(|f| (f, in_folder)).collect())
 }
 
 /// Read and tessellate the snapshots of the arguments of one series.
@@ -636,6 +637,9 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
         }
     }
     flush(&mut batch)?;
+    // in step order, whatever the order of the files (a shell sorts dump_vib_12600 before
+    // dump_vib_6300): the pooled sums are then the same for a pattern and its expansion
+    frames.sort_by_key(|f| f.step);
     // frames off the step grid of the series (a frame written at Ctrl-C): left out, warned
     let steps: Vec<i64> = frames.iter().map(|f| f.step).collect();
     let on = super::frames::on_grid(&steps);
