@@ -453,6 +453,23 @@ run 6000
         std::fs::read_to_string(out.join("profile.csv")).unwrap(),
         std::fs::read_to_string(out2.join("profile.csv")).unwrap()
     );
+    // voronoi reads it too (the beads of the last frames, all kept)
+    let (code, so3, se) = sable(&[
+        "analyze",
+        "voronoi",
+        xyz.to_str().unwrap(),
+        "--from",
+        "5000",
+        "--all",
+        "--no-plots",
+        "--out",
+        dir.join("voronoi").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{so3}{se}");
+    assert!(
+        so3.contains("box of the dump xyz") && so3.contains("log.lammps line"),
+        "{so3}"
+    );
     // without the log, the error says what to give
     std::fs::remove_file(dir.join("log.lammps")).unwrap();
     let (code, _, se) = sable(&["analyze", "msd", xyz.to_str().unwrap(), "--no-plots"]);

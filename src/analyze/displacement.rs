@@ -489,9 +489,15 @@ fn run(a: &Args) -> Result<()> {
             Some(n) => format!("layer {n}"),
             None => format!("{}, all layers", run.name(0)),
         };
+        // many layers: lines only, 60 markers a layer would hide one another
+        let kind = if wanted.len() > plot::LEGEND_MAX {
+            Kind::Line
+        } else {
+            Kind::LinePoints
+        };
         let (a, b) = (
-            Series::new(label.clone(), h.clone(), Kind::LinePoints),
-            Series::new(label, hxy, Kind::LinePoints),
+            Series::new(label.clone(), h.clone(), kind),
+            Series::new(label, hxy, kind),
         );
         // many ordered layers: a colour map and a colour bar, not a palette and a legend
         let (a, b) = match w {

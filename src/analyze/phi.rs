@@ -376,7 +376,7 @@ fn run(a: &Args) -> Result<()> {
     if !a.has("--no-plots") {
         let fig = Figure {
             title: "Volume fraction against height (fig. 5.4)".into(),
-            xlabel: "height above the floor z (D)".into(),
+            xlabel: "height z (D)".into(),
             ylabel: "volume fraction Φ_h, mean over the frames".into(),
             series: runs
                 .iter()

@@ -667,6 +667,11 @@ fn draw<DB: DrawingBackend>(
                 chart
                     .draw_series(seg.iter().map(|&p| Circle::new(p, 3, c.filled())))
                     .map_err(e)?;
+            } else if seg.len() == 1 {
+                // a point between two gaps: a line of one point draws nothing
+                chart
+                    .draw_series(seg.iter().map(|&p| Circle::new(p, 2, c.filled())))
+                    .map_err(e)?;
             }
         }
     }
