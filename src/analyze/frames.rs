@@ -616,6 +616,10 @@ pub fn load_with(patterns: &[String], o: &LoadOptions) -> Result<Frames> {
     }
     let mut fr = assemble(raws, o.all_frames)?;
     fr.notes.splice(0..0, folder_notes);
+    if fallback.is_none() && (o.bounds.is_some() || o.box_from.is_some()) {
+        fr.notes
+            .push("--box / --box-from not used: the dumps have their own box".into());
+    }
     fr.box_source = fallback.map(|b| {
         format!(
             "box of the dump xyz: ({} {} {}) to ({} {} {}), boundary {}, from {}",
