@@ -108,6 +108,8 @@ pub struct Series {
     /// the ordered value the series stands for (a layer number): with [`Figure::colorbar`] its
     /// colour is taken from a continuous colour map by this value
     pub value: Option<f64>,
+    /// a colour of its own (a fit drawn in the colour of its data)
+    pub colour: Option<(u8, u8, u8)>,
 }
 
 impl Series {
@@ -117,7 +119,13 @@ impl Series {
             pts,
             kind,
             value: None,
+            colour: None,
         }
+    }
+    /// Draw the series in this colour (see [`palette`]).
+    pub fn coloured(mut self, c: (u8, u8, u8)) -> Series {
+        self.colour = Some(c);
+        self
     }
     /// The series stands for `v` of an ordered set (layer `v`): coloured by the colour map.
     pub fn valued(mut self, v: f64) -> Series {
@@ -161,6 +169,11 @@ const COLORS: [(u8, u8, u8); 10] = [
     (23, 190, 207),
 ];
 
+/// The k-th colour of the palette of unordered series.
+pub fn palette(k: usize) -> (u8, u8, u8) {
+    COLORS[k % COLORS.len()]
+}
+
 /// Viridis (van der Walt and Smith's colour map of matplotlib: perceptually uniform, readable in
 /// grey and by colour-blind readers) at t in [0, 1], from nine of its colours.
 pub fn viridis(t: f64) -> (u8, u8, u8) {
@@ -198,6 +211,7 @@ pub fn colours(fig: &Figure) -> Vec<(u8, u8, u8)> {
     fig.series
         .iter()
         .map(|s| match (s.kind, s.value, &fig.colorbar) {
+            _ if s.colour.is_some() => s.colour.unwrap_or_default(),
             (Kind::Guide, _, _) => (90, 90, 90),
             (_, Some(v), Some(_)) => viridis(VIRIDIS_TOP * unit(v, vmin, vmax)),
             _ => {

@@ -25,7 +25,9 @@ pub fn draw(dir: &Path, all: &[Stats], umax: f64, font: Option<&str>) -> Result<
             .collect()
     };
     let mut series = Vec::new();
-    for s in all {
+    for (i, s) in all.iter().enumerate() {
+        // a series' histogram and its fit in one colour
+        let c = fig::palette(i);
         let bins = s.hist.len().max(1);
         let width = umax / bins as f64;
         let label = if all.len() == 1 {
@@ -33,32 +35,41 @@ pub fn draw(dir: &Path, all: &[Stats], umax: f64, font: Option<&str>) -> Result<
         } else {
             s.label.clone()
         };
-        series.push(Series::new(
-            label,
-            s.hist
-                .iter()
-                .enumerate()
-                .map(|(b, &h)| ((b as f64 + 0.5) * width, h))
-                .collect(),
-            Kind::Points,
-        ));
+        series.push(
+            Series::new(
+                label,
+                s.hist
+                    .iter()
+                    .enumerate()
+                    .map(|(b, &h)| ((b as f64 + 0.5) * width, h))
+                    .collect(),
+                Kind::Points,
+            )
+            .coloured(c),
+        );
         if let Some(k) = s.k_mle {
-            series.push(Series::new(
-                format!("k-gamma (ML): k = {:.2} ± {:.2}", k.value, k.error),
-                curve(&|u| gamma::k_gamma_pdf(k.value, u)),
-                Kind::Curve,
-            ));
+            series.push(
+                Series::new(
+                    format!("k-gamma (ML): k = {:.2} ± {:.2}", k.value, k.error),
+                    curve(&|u| gamma::k_gamma_pdf(k.value, u)),
+                    Kind::Curve,
+                )
+                .coloured(c),
+            );
         }
         if all.len() == 1 {
             if let Some((a, b)) = s.ab_lsq {
-                series.push(Series::new(
-                    format!(
-                        "gamma, eq. 5.7 (LS): a = {:.2} ± {:.2}, b = {:.4} ± {:.4}",
-                        a.value, a.error, b.value, b.error
-                    ),
-                    curve(&|u| gamma::gamma_pdf(a.value, b.value, u)),
-                    Kind::Dashed,
-                ));
+                series.push(
+                    Series::new(
+                        format!(
+                            "gamma, eq. 5.7 (LS): a = {:.2} ± {:.2}, b = {:.4} ± {:.4}",
+                            a.value, a.error, b.value, b.error
+                        ),
+                        curve(&|u| gamma::gamma_pdf(a.value, b.value, u)),
+                        Kind::Dashed,
+                    )
+                    .coloured((60, 60, 60)),
+                );
             }
         }
     }
