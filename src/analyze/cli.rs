@@ -105,7 +105,8 @@ pub fn geometry_args(cmd: Command) -> Command {
     .arg(opt(
         "floor",
         "Z",
-        "height of the floor at the dumps [default: 0]",
+        "height of the floor at the dumps [default: 0: the report dumps when the floor is at \
+         its lowest, eq. 4.1]",
     ))
     .arg(opt(
         "period",

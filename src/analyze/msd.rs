@@ -90,7 +90,8 @@ Examples: sable analyze msd 'dump/dump_vib_*.gz' --layers 3:15 --fit 1:20 --com
                 .default_missing_value("pile")
                 .value_parser(["pile", "layer"])
                 .help(
-                    "subtract a drift between t and t+τ. pile (--com alone): the drift of the \
+                    "subtract a drift between t and t+τ (--com pile and --com layer are read \
+                     too). pile (--com alone): the drift of the \
                      whole pile's centre of mass (as LAMMPS's compute msd ... com yes), a pile \
                      sliding on the floor otherwise adds |drift|² to every layer. layer: the \
                      drift of each layer's own centre of mass (the beads of the layer at t), so \
