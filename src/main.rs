@@ -248,6 +248,14 @@ fn main() -> ExitCode {
     // subcommands: sable translate | compare | check | analyze | units | commands | help ...
     if let Some(first) = args.first() {
         if let Some((_, _, f)) = SUBCOMMANDS.iter().find(|s| s.0 == first) {
+            // Rust ignores SIGPIPE, so that printing to a closed pipe panics: the tools take
+            // back the default, and `sable analyze ... | head` ends quietly when head does.
+            // (A run keeps ignoring it: a closed screen must not kill it without its restart
+            // file.)
+            // SAFETY: setting a signal's disposition to its default before any thread starts
+            unsafe {
+                libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+            }
             return ExitCode::from(f(&args[1..]).clamp(0, 255) as u8);
         }
         if first == "help" {
