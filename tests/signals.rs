@@ -731,7 +731,9 @@ fn a_second_run_in_the_same_folder_is_refused_naming_the_first() {
     for n in &names {
         frame_steps(&dir.join("dump").join(n));
     }
-    // a run killed outright leaves its lock files; the next run takes them over
+    // a run killed outright leaves its lock files; the next run takes them over (the first
+    // run's log goes first, so that the wait below reads the new run's)
+    std::fs::remove_file(dir.join("log.lammps")).unwrap();
     let mut killed = spawn(&dir, "vib.in", &["-log", "log.lammps"]);
     wait_for(&dir.join("log.lammps"), "thermo step 5000", |l| {
         last_thermo_step(l) >= 5000
