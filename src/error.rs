@@ -76,6 +76,36 @@ impl Diag {
     }
 }
 
+/// A run of non-space characters longer than this is cut in an error (a 1 MB word, a formula
+/// of a million characters): the message stays readable and its line short.
+pub const LONG_WORD: usize = 100;
+/// How much of a cut word is kept.
+pub const CUT_TO: usize = 60;
+
+/// `s` with every run of non-space characters longer than [`LONG_WORD`] cut to its first
+/// [`CUT_TO`] characters, followed by `...` and its length.
+pub fn cut_long_words(s: &str) -> std::borrow::Cow<'_, str> {
+    let long = |t: &str| t.len() > LONG_WORD && t.chars().count() > LONG_WORD;
+    if !s.split(char::is_whitespace).any(long) {
+        return std::borrow::Cow::Borrowed(s);
+    }
+    let mut out = String::new();
+    for seg in s.split_inclusive(char::is_whitespace) {
+        let t = seg.trim_end_matches(|c: char| c.is_whitespace());
+        if long(t) {
+            // a closing quote and colon after the word stay
+            let tail = t.len() - t.trim_end_matches(['\'', '"', ':', ',', ')']).len();
+            let tail = &t[t.len() - tail.min(3)..];
+            out.extend(t.chars().take(CUT_TO));
+            out.push_str(&format!("... ({} characters){tail}", t.chars().count()));
+            out.push_str(&seg[t.len()..]);
+        } else {
+            out.push_str(seg);
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
 impl fmt::Display for Diag {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "ERROR: ")?;
@@ -89,11 +119,11 @@ impl fmt::Display for Diag {
             write!(f, "at step {s}: ")?;
         }
         if let Some(w) = &self.word {
-            write!(f, "'{w}': ")?;
+            write!(f, "'{}': ", cut_long_words(w))?;
         }
-        write!(f, "{}", self.message)?;
+        write!(f, "{}", cut_long_words(&self.message))?;
         if let Some(h) = &self.help {
-            write!(f, " ({h})")?;
+            write!(f, " ({})", cut_long_words(h))?;
         }
         // the include chain, innermost first, as compilers print it
         for o in &self.included_from {
@@ -113,8 +143,13 @@ impl From<std::io::Error> for Diag {
 
 /// The closest candidate by edit distance, if it is close enough to be a plausible typo.
 pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    // the edit distance costs len(word) x len(candidate): a huge word (a 1 MB line) is no typo
+    const MAX: usize = 64;
+    if word.len() > MAX {
+        return None;
+    }
     let mut best: Option<(&str, f64)> = None;
-    for c in candidates {
+    for c in candidates.into_iter().filter(|c| c.len() <= MAX) {
         let score = strsim::normalized_damerau_levenshtein(word, c);
         // prefix matches ("reg" for "region") count as close
         let score = if c.starts_with(word) && word.len() >= 2 {
@@ -135,4 +170,27 @@ pub fn did_you_mean<'a>(
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<String> {
     closest(word, candidates).map(|c| format!("did you mean '{c}'?"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_words_are_cut_in_errors() {
+        let w = "x".repeat(1_000_000);
+        let d = Diag::new(format!("in formula '{w}': no such name")).word(w.clone());
+        let s = d.to_string();
+        let cut = format!("{}... (1000000 characters)", "x".repeat(CUT_TO));
+        // the quoted formula is one run: its quote and 59 characters are kept
+        let f = format!("'{}... (1000003 characters)':", "x".repeat(CUT_TO - 1));
+        assert_eq!(s, format!("ERROR: '{cut}': in formula {f} no such name"));
+        // short words and paths are left alone
+        let d = Diag::new("cannot read it").word("/a/path/of/some/length/in.deck");
+        assert_eq!(
+            d.to_string(),
+            "ERROR: '/a/path/of/some/length/in.deck': cannot read it"
+        );
+        assert!(closest(&w, ["xxx"]).is_none());
+    }
 }

@@ -131,7 +131,21 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    // an argument that is not UTF-8 (a Latin-1 -var value) is an error naming it, not a panic
+    let mut args: Vec<String> = Vec::new();
+    for (k, a) in std::env::args_os().skip(1).enumerate() {
+        match a.into_string() {
+            Ok(s) => args.push(s),
+            Err(a) => {
+                eprintln!(
+                    "ERROR: command-line argument {} ('{}') is not UTF-8 text: write it in UTF-8",
+                    k + 1,
+                    a.to_string_lossy()
+                );
+                return ExitCode::from(2);
+            }
+        }
+    }
     // subcommands: sable translate | compare | check | analyze | units | commands ...
     let sub: Option<fn(&[String]) -> i32> = match args.first().map(|s| s.as_str()) {
         Some("translate") => Some(sable::tools::translate::main),
@@ -188,9 +202,13 @@ fn main() -> ExitCode {
         result = match &cli.input {
             Some(f) => sable::input::run_file(&mut sim, f),
             None => {
-                let mut s = String::new();
-                match std::io::stdin().read_to_string(&mut s) {
-                    Ok(_) => sable::input::run_source(&mut sim, "<stdin>", &s),
+                // bytes, as a deck file (src/input/text.rs)
+                let mut b = Vec::new();
+                match std::io::stdin().read_to_end(&mut b) {
+                    Ok(_) => match sable::input::text::decode("<stdin>", &b) {
+                        Ok(t) => sable::input::run_text(&mut sim, "<stdin>", &t),
+                        Err(e) => Err(e),
+                    },
                     Err(e) => Err(Diag::new(format!("cannot read standard input: {e}"))),
                 }
             }

@@ -59,7 +59,8 @@ fn every_bad_deck_fails_with_its_message_at_its_line() {
     let mut failures = Vec::new();
     for deck in &decks {
         let name = deck.file_name().unwrap().to_string_lossy().to_string();
-        let text = std::fs::read_to_string(deck).unwrap();
+        // bytes: some decks hold Latin-1 or binary bytes on purpose
+        let text = String::from_utf8_lossy(&std::fs::read(deck).unwrap()).to_string();
         let exp = match expectation(&text) {
             Ok(e) => e,
             Err(m) => {

@@ -55,7 +55,8 @@ fn files(dir: &Path, keep: impl Fn(&str) -> bool) -> Vec<PathBuf> {
 /// mutants run elsewhere.
 fn seed(path: &Path, count: usize) -> Seed {
     let dir = path.parent().unwrap();
-    let text = std::fs::read_to_string(path).unwrap();
+    // bytes: some bad decks hold Latin-1 bytes on purpose
+    let text = String::from_utf8_lossy(&std::fs::read(path).unwrap()).to_string();
     let text = text
         .lines()
         .map(|l| {

@@ -335,7 +335,7 @@ fn run_commands(sim: &mut Sim, a: &Args, cmds: &[&str]) -> Result<()> {
         let l = lexer::LogicalLine {
             origin: a.origin.clone(),
             text: c.to_string(),
-            swallowed_line: None,
+            ..Default::default()
         };
         if sim.control.label.is_some() {
             crate::input::seek_label(sim, &l)?;

@@ -1608,11 +1608,19 @@ fn edit_distance(a: &str, b: &str) -> usize {
 }
 
 fn closest_ok(word: &str, cand: &str) -> bool {
+    if word.len() > 64 {
+        return false;
+    }
     let limit = if word.chars().count() <= 3 { 1 } else { 2 };
     edit_distance(&word.to_ascii_lowercase(), &cand.to_ascii_lowercase()) <= limit
 }
 
 fn closest<'c>(word: &str, cands: impl Iterator<Item = &'c str>) -> Option<&'c str> {
+    // no name is that long: a huge word (a 1 MB line) is no typo, and the distance would cost
+    // its length times each candidate's
+    if word.len() > 64 {
+        return None;
+    }
     let lw = word.to_ascii_lowercase();
     let mut best: Option<(usize, &str)> = None;
     for c in cands {

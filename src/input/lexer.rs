@@ -7,6 +7,7 @@
 //! file is read, because variables change as the deck runs (as in LAMMPS's `Input::parse`).
 
 use crate::error::{Diag, Origin, Result};
+pub use crate::input::text::Bad;
 use nom::branch::alt;
 use nom::bytes::complete::{tag, take_till1, take_until, take_while};
 use nom::character::complete::{anychar, char};
@@ -16,30 +17,54 @@ use nom::{IResult, Parser};
 use std::sync::Arc;
 
 /// One command as read from the file: its text still raw (comments, `$`, quotes all present).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct LogicalLine {
     pub origin: Origin,
     pub text: String,
     /// a comment ended with `&`, so (as in LAMMPS) the next line became part of the comment
     pub swallowed_line: Option<usize>,
+    /// the bytes of the file that are not text, at their offsets in `text`: allowed in the
+    /// comment, an error anywhere else ([`check_bytes`], src/input/text.rs)
+    pub bad: Vec<Bad>,
 }
 
 /// Cut a deck into logical lines.
 pub fn logical_lines(file: &Arc<str>, src: &str) -> Result<Vec<LogicalLine>> {
+    logical_lines_marked(file, src, &[])
+}
+
+/// Cut a decoded deck into logical lines, each with the bytes of `bad` that fall in it
+/// ([`crate::input::text::decode`]).
+pub fn logical_lines_marked(file: &Arc<str>, src: &str, bad: &[Bad]) -> Result<Vec<LogicalLine>> {
     let mut out = Vec::new();
     let mut cur = String::new();
+    let mut cur_bad = Vec::new();
+    let mut bad = bad.iter().peekable();
     let mut start_line = 0usize;
     let mut open = false; // are we inside a continued command?
     let mut swallowed = None;
-    for (i, raw) in src.lines().enumerate() {
+    let mut offset = 0usize; // of this physical line in `src`
+    for (i, raw) in src.split_inclusive('\n').enumerate() {
+        let line_start = offset;
+        offset += raw.len();
+        let raw = raw.strip_suffix('\n').unwrap_or(raw);
         let line = raw.strip_suffix('\r').unwrap_or(raw);
         if !open {
             start_line = i + 1;
             cur.clear();
+            cur_bad.clear();
         }
         if open && triple_quotes_open(&cur) {
             // inside a triple-quoted argument, line breaks are kept (rule 6)
             cur.push('\n');
+        }
+        while let Some(b) = bad.next_if(|b| b.at < offset) {
+            if b.at - line_start < line.len() {
+                cur_bad.push(Bad {
+                    at: cur.len() + b.at - line_start,
+                    ..*b
+                });
+            }
         }
         cur.push_str(line);
         if triple_quotes_open(&cur) {
@@ -67,6 +92,7 @@ pub fn logical_lines(file: &Arc<str>, src: &str) -> Result<Vec<LogicalLine>> {
             },
             text: std::mem::take(&mut cur),
             swallowed_line: swallowed.take(),
+            bad: std::mem::take(&mut cur_bad),
         });
     }
     if open {
@@ -160,6 +186,30 @@ pub fn strip_comment(s: &str) -> &str {
         }
     });
     &s[..cut]
+}
+
+/// A byte that is not text in the part of `l` that is executed (`code`, its text without the
+/// comment) is an error naming its line (which may be a continuation line of the command), its
+/// column and the word it is in.
+pub fn check_bytes(l: &LogicalLine, code: &str) -> Result<()> {
+    let Some(b) = l.bad.iter().find(|b| b.at < code.len()) else {
+        return Ok(());
+    };
+    let word_start = code[..b.at].rfind(char::is_whitespace).map_or(0, |k| {
+        k + code[k..].chars().next().map_or(1, char::len_utf8)
+    });
+    let word_end = code[b.at..]
+        .find(char::is_whitespace)
+        .map_or(code.len(), |k| b.at + k);
+    // the byte's own line (a continuation line of the command, maybe), and its column
+    Err(Diag {
+        origin: Some(Origin {
+            line: b.line,
+            ..l.origin.clone()
+        }),
+        ..crate::input::text::bad_byte_error(b)
+            .word(code[word_start..word_end].trim_matches(['"', '\'']))
+    })
 }
 
 /// A `$` reference found in a line (rule 3).
@@ -298,11 +348,12 @@ pub fn split_words(s: &str) -> Result<Vec<Word>> {
         if starts_quote {
             match word_quoted(rest) {
                 Ok((r, w)) => {
-                    if r.chars().next().is_some_and(|c| !c.is_whitespace()) {
+                    if let Some(c) = r.chars().next().filter(|c| !c.is_whitespace()) {
+                        // the quoted word and the character after it (which may be multi-byte)
                         return Err(Diag::new(
                             "a closing quote must be followed by a space or the end of the line",
                         )
-                        .word(&rest[..rest.len() - r.len() + 1]));
+                        .word(&rest[..rest.len() - r.len() + c.len_utf8()]));
                     }
                     words.push(Word {
                         text: w.to_string(),
@@ -405,5 +456,8 @@ mod tests {
         assert!(w[1].quoted && !w[3].quoted);
         assert!(split_words("print \"a b").is_err());
         assert!(split_words("print \"a\"b").is_err());
+        // a multi-byte character right after the closing quote (a panic before)
+        let e = split_words("print \"a\"\u{e9}t\u{e9}").unwrap_err();
+        assert_eq!(e.word.as_deref(), Some("\"a\"\u{e9}"));
     }
 }

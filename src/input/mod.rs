@@ -5,6 +5,7 @@
 pub mod boolean;
 pub mod expr;
 pub mod lexer;
+pub mod text;
 pub mod variables;
 
 use crate::error::{Diag, Origin, Result};
@@ -91,22 +92,35 @@ pub fn run_file(sim: &mut Sim, path: &str) -> Result<()> {
         .word(path));
     }
     sim.control.depth += 1;
-    let r = run_source(sim, path, &text);
+    let r = run_text(sim, path, &text);
     sim.control.depth -= 1;
     r
 }
 
-fn read_deck(path: &str) -> Result<String> {
-    std::fs::read_to_string(path)
-        .map_err(|e| Diag::new(format!("cannot read the input file: {e}")).word(path))
+/// A deck's bytes, decoded as src/input/text.rs says (any byte in a comment, a binary file
+/// refused).
+pub fn read_deck(path: &str) -> Result<text::Text> {
+    text::read(path, "cannot read the input file")
 }
 
-/// Run every command of a deck given as text, named `name` in messages. The file is read as
-/// LAMMPS reads it: line after line, `jump` moving the reading point (or replacing the file),
-/// `label` ending the search of a `jump` for it.
+/// Run every command of a deck given as text, named `name` in messages.
 pub fn run_source(sim: &mut Sim, name: &str, text: &str) -> Result<()> {
+    run_text(
+        sim,
+        name,
+        &text::Text {
+            text: text.to_string(),
+            bad: Vec::new(),
+        },
+    )
+}
+
+/// Run every command of a decoded deck, named `name` in messages. The file is read as LAMMPS
+/// reads it: line after line, `jump` moving the reading point (or replacing the file), `label`
+/// ending the search of a `jump` for it.
+pub fn run_text(sim: &mut Sim, name: &str, text: &text::Text) -> Result<()> {
     let mut file: Arc<str> = Arc::from(name);
-    let mut lines = lexer::logical_lines(&file, text)?;
+    let mut lines = lexer::logical_lines_marked(&file, &text.text, &text.bad)?;
     let mut pos = 0;
     loop {
         if sim.control.quit.is_some() {
@@ -132,7 +146,7 @@ pub fn run_source(sim: &mut Sim, name: &str, text: &str) -> Result<()> {
             if let Target::File(path) = t {
                 let text = read_deck(&path).map_err(|d| d.in_command(&l.origin, "jump"))?;
                 file = Arc::from(path.as_str());
-                lines = lexer::logical_lines(&file, &text)?;
+                lines = lexer::logical_lines_marked(&file, &text.text, &text.bad)?;
             }
             pos = 0;
         }
@@ -167,6 +181,7 @@ pub fn execute_line(sim: &mut Sim, l: &LogicalLine) -> Result<()> {
         ));
     }
     let text = lexer::strip_comment(&l.text);
+    lexer::check_bytes(l, text)?;
     let ctx = |d: Diag| Diag {
         origin: Some(l.origin.clone()),
         ..d

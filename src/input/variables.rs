@@ -158,14 +158,10 @@ fn loop_int(w: &str) -> Result<i64> {
 /// removed and its ends trimmed, blank lines skipped (LAMMPS `VarReader::read_scalar`: a line
 /// `two words` is the one value "two words").
 fn file_values(path: &str) -> Result<Vec<String>> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        Diag::new(format!(
-            "cannot open the file of a file-style variable: {e}"
-        ))
-        .word(path)
-    })?;
-    Ok(text
-        .lines()
+    let text = crate::input::text::read(path, "cannot open the file of a file-style variable")?;
+    let lines = crate::input::text::commented_lines(path, &text, 0)?;
+    Ok(lines
+        .iter()
         .map(|l| l.split('#').next().unwrap_or("").trim())
         .filter(|l| !l.is_empty())
         .map(str::to_string)
@@ -180,13 +176,10 @@ pub type AtomFileSet = std::result::Result<Vec<(i64, f64, usize)>, String>;
 /// count line (the first line that is not blank once its comment is cut), then that many lines
 /// `ID value`. Reading stops at the first set that cannot be read, which is kept as its error.
 fn atomfile_sets(path: &str) -> Result<Vec<AtomFileSet>> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        Diag::new(format!(
-            "cannot open the file of an atomfile-style variable: {e}"
-        ))
-        .word(path)
-    })?;
-    let lines: Vec<&str> = text.lines().collect();
+    let text =
+        crate::input::text::read(path, "cannot open the file of an atomfile-style variable")?;
+    let lines = crate::input::text::commented_lines(path, &text, 0)?;
+    let lines: Vec<&str> = lines.iter().map(|l| l.as_str()).collect();
     let cut = |l: &str| l.split('#').next().unwrap_or("").trim().to_string();
     let mut sets = Vec::new();
     let mut k = 0;

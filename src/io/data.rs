@@ -43,10 +43,11 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     if sim.atom_style.is_none() {
         sim.atom_style = Some("sphere".into());
     }
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| Diag::new(format!("cannot read the data file: {e}")).word(path.clone()))?;
+    // as LAMMPS: the title line and the comments may hold any byte, the rest must be text
+    let text = crate::input::text::read(&path, "cannot read the data file")?;
+    let lines = crate::input::text::commented_lines(&path, &text, 1)?;
+    let lines: Vec<&str> = lines.iter().map(|l| l.as_str()).collect();
     sim.out.line("Reading data file ...");
-    let lines: Vec<&str> = text.lines().collect();
     let mut natoms: Option<usize> = None;
     let mut ntypes: Option<usize> = None;
     let mut lo = [None; 3];
@@ -162,6 +163,8 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     let mut vel_read = 0usize;
     // (the header's count is not trusted for the allocation: a file may announce more than it has)
     let mut new_atoms: Vec<NewAtom> = Vec::with_capacity(natoms.min(lines.len()));
+    // the file line of each atom, for the error on a duplicate id
+    let mut atom_lines: Vec<usize> = Vec::with_capacity(natoms.min(lines.len()));
     let mut vels: Vec<(i64, [f64; 6], usize)> = Vec::new();
     while i < lines.len() {
         let l = lines[i].trim();
@@ -315,6 +318,7 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
                 } else {
                     dens
                 };
+                atom_lines.push(ln);
                 new_atoms.push(NewAtom {
                     tag,
                     type_: ty as i32,
@@ -355,10 +359,18 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
             format!("the header announces {natoms} atoms but the file has {atoms_read}"),
         ));
     }
-    let mut seen = std::collections::HashSet::new();
-    for a in &new_atoms {
-        if !seen.insert(a.tag) {
-            return Err(err_at(&path, 1, format!("duplicate atom id {}", a.tag)));
+    // LAMMPS: "Duplicate atom IDs exist"; here with the lines of both
+    let mut seen = std::collections::HashMap::new();
+    for (a, &ln) in new_atoms.iter().zip(&atom_lines) {
+        if let Some(first) = seen.insert(a.tag, ln) {
+            return Err(err_at(
+                &path,
+                ln,
+                format!(
+                    "duplicate atom id {}: line {first} has it already (LAMMPS: Duplicate atom IDs exist)",
+                    a.tag
+                ),
+            ));
         }
     }
     let mut index = std::collections::HashMap::new();

@@ -448,7 +448,7 @@ fn follow_state(
                 return;
             }
             if let Some(p) = found {
-                if let Ok(text) = std::fs::read_to_string(&p) {
+                if let Ok(text) = crate::input::read_deck(&p.to_string_lossy()).map(|t| t.text) {
                     let name: Arc<str> = Arc::from(p.to_string_lossy().as_ref());
                     if let Ok(lines) = lexer::logical_lines(&name, &text) {
                         for l in &lines {
@@ -650,13 +650,11 @@ pub fn main(args: &[String]) -> i32 {
         eprintln!("--check writes nothing: it takes no -o\n{USAGE}");
         return 2;
     }
-    let text = match std::fs::read_to_string(&deck) {
-        Ok(s) => s,
+    // bytes as a run reads them (src/input/text.rs); a Latin-1 byte comes out as UTF-8
+    let text = match crate::input::read_deck(&deck) {
+        Ok(t) => t.text,
         Err(e) => {
-            eprintln!(
-                "{}",
-                Diag::new(format!("cannot read the input file: {e}")).word(deck.as_str())
-            );
+            eprintln!("{e}");
             return 1;
         }
     };

@@ -1,0 +1,241 @@
+//! Reading the text files of a deck (the deck itself, `include`, `jump FILE`, standard input,
+//! file and atomfile variables, data files) as bytes, as LAMMPS does (`fgets`, no decoding).
+//!
+//! LAMMPS has no encoding: it strips a comment (`#` outside quotes) before it looks at the bytes,
+//! so a Latin-1 accent in a comment is never seen; since 2020 it replaces the non-ASCII UTF-8
+//! characters it knows a lookalike for and drops the others with the warning "Detected non-ASCII
+//! characters in input" (`Input::parse`, `utils::utf8_subst`), so `units l\xe9j` silently runs
+//! as `units lj`. sable keeps the first rule and refuses the second: a byte that is not text
+//! (part of no UTF-8 character, or a control character) is allowed in a comment and is an error
+//! naming its file, line and column anywhere else, where it would change what a word means.
+//! A file with a NUL byte is not a text file at all (a restart or gzip file, a UTF-16 text):
+//! it is refused whole, naming the first line that holds a byte that is not text.
+//!
+//! The decoded text shows a non-UTF-8 byte as the Windows-1252 character it stands for (a
+//! superset of Latin-1, the encodings of French text written before UTF-8), so that the echo
+//! of a comment in the log reads as its author wrote it; where the bytes were is kept aside.
+
+use crate::error::{Diag, Result};
+
+/// A byte that is not text, at byte offset `at` of the decoded text.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Bad {
+    pub at: usize,
+    pub byte: u8,
+    /// its line in the file and its column (in characters), from 1
+    pub line: usize,
+    pub column: usize,
+}
+
+/// A file's text, with the places of the bytes that are not text.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Text {
+    pub text: String,
+    pub bad: Vec<Bad>,
+}
+
+/// Windows-1252 at 0x80..0x9F (the WHATWG table); None where it is undefined. 0xA0..0xFF are
+/// Latin-1, which is Unicode's first 256 code points.
+const CP1252_80: [Option<char>; 32] = [
+    Some('\u{20AC}'),
+    None,
+    Some('\u{201A}'),
+    Some('\u{0192}'),
+    Some('\u{201E}'),
+    Some('\u{2026}'),
+    Some('\u{2020}'),
+    Some('\u{2021}'),
+    Some('\u{02C6}'),
+    Some('\u{2030}'),
+    Some('\u{0160}'),
+    Some('\u{2039}'),
+    Some('\u{0152}'),
+    None,
+    Some('\u{017D}'),
+    None,
+    None,
+    Some('\u{2018}'),
+    Some('\u{2019}'),
+    Some('\u{201C}'),
+    Some('\u{201D}'),
+    Some('\u{2022}'),
+    Some('\u{2013}'),
+    Some('\u{2014}'),
+    Some('\u{02DC}'),
+    Some('\u{2122}'),
+    Some('\u{0161}'),
+    Some('\u{203A}'),
+    Some('\u{0153}'),
+    None,
+    Some('\u{017E}'),
+    Some('\u{0178}'),
+];
+
+/// The character a non-UTF-8 byte stands for in Windows-1252 / Latin-1.
+fn cp1252(b: u8) -> Option<char> {
+    match b {
+        0x80..=0x9F => CP1252_80[(b - 0x80) as usize],
+        0xA0..=0xFF => Some(b as char),
+        _ => None,
+    }
+}
+
+/// A control character that has no place in a word (whitespace ones are word separators).
+fn is_control(b: u8) -> bool {
+    matches!(b, 0x00..=0x08 | 0x0E..=0x1F | 0x7F)
+}
+
+/// Decode a file's bytes. `name` names the file in the error for a binary file.
+pub fn decode(name: &str, bytes: &[u8]) -> Result<Text> {
+    // a UTF-8 byte order mark (Windows editors write one) is not part of the first command
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let mut text = String::with_capacity(bytes.len());
+    let mut bad = Vec::new();
+    let mut line = 1usize;
+    let mut line_start = 0usize; // where the line starts in `text`
+    let column = |text: &str, at: usize, start: usize| text[start..at].chars().count() + 1;
+    for chunk in bytes.utf8_chunks() {
+        for c in chunk.valid().chars() {
+            if c.is_ascii() && is_control(c as u8) {
+                bad.push(Bad {
+                    at: text.len(),
+                    byte: c as u8,
+                    line,
+                    column: column(&text, text.len(), line_start),
+                });
+            }
+            text.push(c);
+            if c == '\n' {
+                line += 1;
+                line_start = text.len();
+            }
+        }
+        for &b in chunk.invalid() {
+            bad.push(Bad {
+                at: text.len(),
+                byte: b,
+                line,
+                column: column(&text, text.len(), line_start),
+            });
+            text.push(cp1252(b).unwrap_or(char::REPLACEMENT_CHARACTER));
+        }
+    }
+    if let Some(nul) = bad.iter().position(|b| b.byte == 0) {
+        let count = bad.iter().filter(|b| b.byte == 0).count();
+        let utf16 = bytes.starts_with(b"\xFF\xFE") || bytes.starts_with(b"\xFE\xFF");
+        return Err(Diag::new(format!(
+            "{name}:{}: this is not a text file: it holds {count} NUL byte{} (the first on line {}){}",
+            bad[0].line,
+            if count == 1 { "" } else { "s" },
+            bad[nul].line,
+            if utf16 {
+                "; it looks like UTF-16 text: save it as UTF-8"
+            } else {
+                "; is it a restart, dump.gz or other binary file?"
+            }
+        )));
+    }
+    Ok(Text { text, bad })
+}
+
+/// Read and decode a file; `cannot` starts the error when it cannot be read ("cannot read the
+/// input file").
+pub fn read(path: &str, cannot: &str) -> Result<Text> {
+    let bytes = std::fs::read(path).map_err(|e| Diag::new(format!("{cannot}: {e}")).word(path))?;
+    decode(path, &bytes)
+}
+
+/// The error for a byte that is not text, outside a comment: its column and what to do (the
+/// caller names the file and line).
+pub fn bad_byte_error(b: &Bad) -> Diag {
+    let what = if is_control(b.byte) {
+        format!("control character 0x{:02X}", b.byte)
+    } else {
+        match cp1252(b.byte) {
+            Some(c) => format!(
+                "byte 0x{:02X} is not UTF-8 text (it is '{c}' in Latin-1/Windows-1252)",
+                b.byte
+            ),
+            None => format!("byte 0x{:02X} is not UTF-8 text", b.byte),
+        }
+    };
+    Diag::new(format!(
+        "column {}: {what}; outside comments the file must be UTF-8 (as in LAMMPS, a comment may hold any byte)",
+        b.column
+    ))
+    .help("convert the file with 'iconv -f latin1 -t utf-8 FILE > NEW', or remove the character")
+}
+
+/// The lines of a file whose comments run from `#` to the end of the line (data files, file and
+/// atomfile variables): each line as text, or the error for a byte that is not text before its
+/// `#`. The first `skip` lines (a data file's title) may hold anything but NUL.
+pub fn commented_lines(name: &str, t: &Text, skip: usize) -> Result<Vec<String>> {
+    let mut out = Vec::new();
+    let mut bad = t.bad.iter().peekable();
+    let mut start = 0usize;
+    for (i, raw) in t.text.split_inclusive('\n').enumerate() {
+        let end = start + raw.len();
+        let l = raw.strip_suffix('\n').unwrap_or(raw);
+        let l = l.strip_suffix('\r').unwrap_or(l);
+        let cut = l.find('#').unwrap_or(l.len());
+        while let Some(b) = bad.next_if(|b| b.at < end) {
+            if i >= skip && b.at - start < cut {
+                let d = bad_byte_error(b);
+                return Err(Diag {
+                    message: format!("{name}:{}: {}", b.line, d.message),
+                    ..d
+                });
+            }
+        }
+        out.push(l.to_string());
+        start = end;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn latin1_bytes_are_decoded_and_located() {
+        let t = decode("f", b"# caf\xe9\nunits lj\nprint \xe9t\xe9\n").unwrap();
+        assert_eq!(t.text, "# caf\u{e9}\nunits lj\nprint \u{e9}t\u{e9}\n");
+        let at: Vec<_> = t
+            .bad
+            .iter()
+            .map(|b| (b.at, b.byte, b.line, b.column))
+            .collect();
+        assert_eq!(at, [(5, 0xE9, 1, 6), (23, 0xE9, 3, 7), (26, 0xE9, 3, 9)]);
+        // valid UTF-8 is kept as it is, with nothing to report
+        let t = decode("f", "print \"\u{e9}t\u{e9} \u{153}\"\n".as_bytes()).unwrap();
+        assert!(t.bad.is_empty());
+        // Windows-1252's oe ligature, and a byte order mark
+        let t = decode("f", b"\xEF\xBB\xBFc\x9cur\n").unwrap();
+        assert_eq!(t.text, "c\u{153}ur\n");
+    }
+
+    #[test]
+    fn a_file_with_nul_bytes_is_refused_at_its_first_bad_line() {
+        let e = decode("x.bin", b"text\nmore\n\x7fELF\x02\x00\x00\n").unwrap_err();
+        assert!(e
+            .message
+            .starts_with("x.bin:3: this is not a text file: it holds 2 NUL bytes"));
+        let e = decode("u16", b"\xFF\xFEu\x00n\x00").unwrap_err();
+        assert!(e.message.contains("UTF-16"), "{}", e.message);
+    }
+
+    #[test]
+    fn commented_lines_allow_anything_in_comments_and_the_title() {
+        let t = decode("d", b"titre \xe9\x01\n 2 atoms # d\xe9j\xe0\n").unwrap();
+        let l = commented_lines("d", &t, 1).unwrap();
+        assert_eq!(l[1], " 2 atoms # d\u{e9}j\u{e0}");
+        let t = decode("d", b"titre\n 2 at\xf4ms\n").unwrap();
+        let e = commented_lines("d", &t, 1).unwrap_err();
+        assert!(
+            e.message.starts_with("d:2: column 6: byte 0xF4"),
+            "{}",
+            e.message
+        );
+    }
+}
