@@ -386,6 +386,8 @@ pub struct Motion {
     /// the values of the last evaluation
     pub d: [f64; 3],
     pub theta: f64,
+    /// the `region` command that made it move (for errors naming it)
+    pub origin: crate::error::Origin,
 }
 
 impl Motion {

@@ -1,5 +1,6 @@
 //! Decks as users have them: French decks of 2013 with Latin-1 accents in their comments (and in
-//! their data and variable files), binary files given as text, words of a megabyte.
+//! their data and variable files), binary files given as text, words of a megabyte, and a quick
+//! look with `-stop-after` that must be possible to continue.
 
 mod common;
 use common::*;
@@ -186,6 +187,55 @@ fn a_megabyte_word_is_cut_in_errors() {
         // the word's first 60 characters (after a quote or `${`, which count)
         assert!(e.contains(&format!("{}...", "x".repeat(57))), "{name}: {e}");
     }
+}
+
+/// `-stop-after N` writes a restart file where it cut the run, and says so: continued from it
+/// in a new process, the run ends as the deck with its run split at that step (bit for bit).
+#[test]
+fn stop_after_leaves_a_restart_file_to_continue_from() {
+    let dir = fresh_dir("stop-after");
+    for f in ["walls.in", "pile.in"] {
+        std::fs::copy(root().join("tests/decks/restart").join(f), dir.join(f)).unwrap();
+    }
+    let o = sable(&dir, &["-in", "pile.in", "-log", "none"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dump = "write_dump all custom final.dump id x y z vx vy vz omegax omegay omegaz \
+                modify sort id format float %.17g\n";
+    let deck =
+        |runs: &str, from: &str| format!("read_restart {from}\ninclude walls.in\n{runs}{dump}");
+    std::fs::write(dir.join("in.long"), deck("run 6000\n", "pile.restart")).unwrap();
+    std::fs::write(
+        dir.join("in.split"),
+        deck("run 3000\nrun 3000\n", "pile.restart"),
+    )
+    .unwrap();
+    // pile.in ends at step 3000: the quick look stops at 6000
+    let o = sable(
+        &dir,
+        &["-in", "in.long", "-log", "none", "-stop-after", "3000"],
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let file = "sable-stop-after.6000.restart";
+    assert!(
+        out.contains(&format!(
+            "the run stopped at step 6000, 3000 steps before its end; restart file {file}"
+        )),
+        "{out}"
+    );
+    assert!(dir.join(file).is_file());
+    std::fs::write(dir.join("in.more"), deck("run 3000\n", file)).unwrap();
+    let o = sable(&dir, &["-in", "in.more", "-log", "none"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let continued = std::fs::read(dir.join("final.dump")).unwrap();
+    let o = sable(&dir, &["-in", "in.split", "-log", "none"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let split = std::fs::read(dir.join("final.dump")).unwrap();
+    assert!(continued.len() > 5000);
+    assert!(
+        continued == split,
+        "the continued run differs from the split run"
+    );
 }
 
 /// A command-line argument that is not UTF-8 (a Latin-1 `-var` value typed in a Latin-1

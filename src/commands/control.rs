@@ -203,7 +203,35 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
     if sim.check_mode {
         return crate::tools::check::report_run(sim, &spec);
     }
-    crate::engine::verlet::run(sim, &spec)
+    let cut = sim.max_run_steps.filter(|&m| m < spec.nsteps);
+    crate::engine::verlet::run(sim, &spec)?;
+    if let Some(m) = cut {
+        stop_after_restart(sim, m, spec.nsteps - m);
+    }
+    Ok(())
+}
+
+/// `-stop-after N` cut a run short: a restart file where it stopped, as a run stopped by a
+/// signal writes one (src/engine/verlet.rs `interrupt`: under the deck's `restart` name, else
+/// `sable-stop-after.STEP.restart`), so that the quick look can be continued. A file that cannot
+/// be written is a warning: the run itself went well.
+fn stop_after_restart(sim: &mut Sim, done: i64, left: i64) {
+    let step = sim.step;
+    let path = match &sim.restart {
+        Some(r) => r.roots[r.toggle % r.roots.len()].replace('*', &step.to_string()),
+        None => format!("sable-stop-after.{step}.restart"),
+    };
+    let r = crate::io::dump::ensure_parent_dir(sim, &path, "the restart file")
+        .and_then(|()| crate::io::restart::write_file(sim, &path));
+    match r {
+        Ok(()) => sim.out.line(&format!(
+            "sable: -stop-after {done}: the run stopped at step {step}, {left} steps before its end; restart file {path} (go on with 'read_restart {path}', the deck's settings and 'run {left}')"
+        )),
+        Err(e) => sim.warn(&format!(
+            "-stop-after {done}: the run stopped at step {step} but its restart file {path} could not be written: {}",
+            e.message
+        )),
+    }
 }
 
 /// `label ID`: a place `jump FILE ID` can go to. Reached in the normal flow, it does nothing

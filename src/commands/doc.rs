@@ -367,7 +367,7 @@ as LAMMPS requires), `v_name`; extensive values (ke, reduce sums) divided by the
 `thermo_modify norm yes`. Formats as LAMMPS 2025 (`% -14.8g`, `%10d`).";
 
 const COMMAND_LINE: &str = "\
-`-in`, `-var`, `-log`, `-screen none`, `-echo`, `-stop-after N`; `-pk omp N` sets the number of threads (as `OMP_NUM_THREADS`; `-pk` of other packages is ignored); `-nocite`, `-sf` accepted and ignored.
+`-in`, `-var`, `-log`, `-screen none`, `-echo`, `-stop-after N` (each run stops after N steps and leaves a restart file where it stopped, under the deck's `restart` name or `sable-stop-after.STEP.restart`, to go on from); `-pk omp N` sets the number of threads (as `OMP_NUM_THREADS`; `-pk` of other packages is ignored); `-nocite`, `-sf` accepted and ignored.
 
 `sable commands` lists the commands and styles with their status; `sable commands --markdown`
 prints this file.

@@ -661,6 +661,7 @@ fn region_motion(sim: &Sim, a: &Args, mut k: usize) -> Result<Option<Box<crate::
         runit: [0.0; 3],
         d: [0.0; 3],
         theta: 0.0,
+        origin: a.origin.clone(),
     };
     let mut dynamic = false;
     let mut lattice = true;

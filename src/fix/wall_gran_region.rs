@@ -217,10 +217,17 @@ impl WallGranRegion {
 }
 
 fn lookup(regions: &indexmap::IndexMap<String, Region>, rid: &str) -> Result<Region> {
-    if regions.get(rid).is_some_and(|r| r.motion.is_some()) {
-        return Err(Diag::new(
-            "sable does not support a moving region (move/rotate) as a granular wall yet",
-        )
+    // the error is the fix's (its line comes first); the region's line says which one moves
+    if let Some(m) = regions.get(rid).and_then(|r| r.motion.as_ref()) {
+        return Err(Diag::new(format!(
+            "region {rid} moves ({}: region {rid} ... {}): sable does not support a moving region as a granular wall yet",
+            m.origin,
+            match (m.dvar.iter().any(|v| v.is_some()), m.theta_var.is_some()) {
+                (true, true) => "move ... rotate ...",
+                (false, true) => "rotate ...",
+                _ => "move ...",
+            }
+        ))
         .word(rid));
     }
     regions.get(rid).cloned().ok_or_else(|| {
