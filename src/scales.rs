@@ -7,7 +7,14 @@
 //! Linear (Hooke) contact with LAMMPS's damping `F = kn d - meff gamma_n v`: the overlap obeys
 //! `d'' + gamma_n d' + (kn/meff) d = 0`, so `w0 = sqrt(kn/meff)`, `w_d = sqrt(w0^2 - gamma_n^2/4)`,
 //! contact time `t_c = pi / w_d`, normal restitution `e = exp(-gamma_n/2 * t_c)`; over-damped when
-//! `gamma_n/2 >= w0`. Velocity Verlet is stable for `dt < 2 / w0`.
+//! `gamma_n/2 >= w0`. Velocity Verlet is stable for `dt < 2 / w0`. LAMMPS's `meff` is
+//! `m_i m_j / (m_i + m_j)` for two beads (`pair_gran_hooke.cpp`) and `m_i` against a wall
+//! (`fix_wall_gran.cpp`): on unequal beads the contact time grows and `e` falls with `meff`, so
+//! both are given for the lightest and the heaviest pair that the deck's beads can form
+//! ([`Extremes`]), and the stability and resolution warnings are those of the lightest.
+//!
+//! The report's rule of a factor 10 between time scales ([`Report::rules`]) is advice for
+//! choosing a model: `sable check` prints it; a run only says, once, that the check has some.
 
 use crate::fix::granular::{Damping, Normal};
 use crate::fix::pour::core::{PourDiameter, PourRegion};
@@ -57,8 +64,99 @@ pub fn bead(sim: &Sim) -> Option<Bead> {
     if d > 0.0 && m > 0.0 {
         return Some(Bead { d, m, count: n });
     }
-    // `sable check` creates no atoms: the beads of an earlier run stand for them
+    // `sable check` pours no beads: those of an earlier run's fix pour stand for them
     sim.check_bead.clone()
+}
+
+/// The lightest and heaviest pairs of beads the deck can form, from its atoms and from what its
+/// `fix pour`s will insert (the ends of their diameter and density ranges), and the lightest and
+/// heaviest single bead (against a wall): `light_pair[0]` and `heavy_pair[1]`. (mass, diameter),
+/// the lighter bead of each pair first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Extremes {
+    pub light_pair: [(f64, f64); 2],
+    pub heavy_pair: [(f64, f64); 2],
+}
+
+impl Extremes {
+    /// Are the beads all alike (one mass)?
+    pub fn equal(&self) -> bool {
+        let ms = [
+            self.light_pair[0].0,
+            self.light_pair[1].0,
+            self.heavy_pair[0].0,
+            self.heavy_pair[1].0,
+        ];
+        let (lo, hi) = ms
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), &m| (a.min(m), b.max(m)));
+        hi - lo <= 1e-12 * hi
+    }
+}
+
+pub fn extremes(sim: &Sim) -> Option<Extremes> {
+    // (mass, diameter, how many): the atoms by kind, then the ends of each pour's ranges
+    let mut kinds: Vec<(f64, f64, f64)> = Vec::new();
+    let a = &sim.atoms;
+    let mut by_kind: std::collections::BTreeMap<(u64, u64), f64> = Default::default();
+    for i in 0..a.len() {
+        *by_kind
+            .entry((a.rmass[i].to_bits(), a.radius[i].to_bits()))
+            .or_default() += 1.0;
+    }
+    for ((m, r), n) in by_kind {
+        kinds.push((f64::from_bits(m), 2.0 * f64::from_bits(r), n));
+    }
+    for f in sim.fixes.values() {
+        if let FixKind::Pour(p) = &f.kind {
+            let left = (p.params.n_insert - p.pour.as_ref().map_or(0, |q| q.inserted())) as f64;
+            if left <= 0.0 {
+                continue;
+            }
+            let (dlo, dhi) = match &p.params.diam {
+                PourDiameter::One(x) => (*x, *x),
+                PourDiameter::Range(lo, hi) => (*lo, *hi),
+                PourDiameter::Poly(v) => v
+                    .iter()
+                    .filter(|(_, f)| *f > 0.0)
+                    .fold((f64::INFINITY, 0.0f64), |(a, b), (d, _)| {
+                        (a.min(*d), b.max(*d))
+                    }),
+            };
+            let mass = |d: f64, rho: f64| PI / 6.0 * d * d * d * rho;
+            // a range of sizes reaches its ends as closely as one likes: each end pairs with
+            // itself
+            kinds.push((mass(dlo, p.params.dens.0), dlo, left));
+            kinds.push((mass(dhi, p.params.dens.1), dhi, left));
+        }
+    }
+    kinds.retain(|k| k.0 > 0.0 && k.0.is_finite());
+    if kinds.is_empty() {
+        return None;
+    }
+    kinds.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // the two lightest beads: the lightest kind with itself if it has two, else with the next
+    // (lighter first)
+    let pair = |ks: &[(f64, f64, f64)]| {
+        let a = (ks[0].0, ks[0].1);
+        if ks[0].2 >= 2.0 || ks.len() == 1 {
+            [a, a]
+        } else {
+            let b = (ks[1].0, ks[1].1);
+            if b.0 < a.0 {
+                [b, a]
+            } else {
+                [a, b]
+            }
+        }
+    };
+    let light_pair = pair(&kinds);
+    kinds.reverse();
+    let heavy_pair = pair(&kinds);
+    Some(Extremes {
+        light_pair,
+        heavy_pair,
+    })
 }
 
 /// One linear contact: pair (meff = m/2) or wall (meff = m).
@@ -87,16 +185,47 @@ impl Contact {
     }
 }
 
-/// The contact models of the deck, as linear contacts (Hertz: see `hertz`, evaluated at the
-/// overlap of a bead resting under its own weight).
-pub fn contacts(sim: &Sim, b: &Bead) -> Vec<Contact> {
+/// A contact model of the deck: its stiffness and damping, for any bead.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub what: String,
+    pub kn: f64,
+    /// gamma_n, or (damping `velocity` of the granular wall, not scaled by meff) damp
+    pub gamman: f64,
+    pub per_mass: bool,
+    pub wall: bool,
+    pub hertz: bool,
+}
+
+impl Model {
+    /// The contact of two beads of masses `m1`, `m2` (a wall: `m2` is ignored).
+    pub fn between(&self, m1: f64, m2: f64) -> Contact {
+        let meff = if self.wall { m1 } else { m1 * m2 / (m1 + m2) };
+        Contact {
+            what: self.what.clone(),
+            kn: self.kn,
+            // damping `velocity` is not scaled by meff: express it as gamma_n = damp/m
+            gamman: if self.per_mass {
+                self.gamman / m1
+            } else {
+                self.gamman
+            },
+            meff,
+            hertz: self.hertz,
+        }
+    }
+}
+
+/// The contact models of the deck (Hertz ones marked: see `hertz`).
+pub fn models(sim: &Sim) -> Vec<Model> {
     let mut v = Vec::new();
     if let Some(p) = &sim.pair {
-        v.push(Contact {
+        v.push(Model {
             what: format!("bead-bead ({})", p.style),
             kn: p.p.kn,
             gamman: p.p.gamman,
-            meff: b.m / 2.0,
+            per_mass: false,
+            wall: false,
             hertz: p.law == GranLaw::HertzHistory,
         });
     }
@@ -106,38 +235,42 @@ pub fn contacts(sim: &Sim, b: &Bead) -> Vec<Contact> {
             FixKind::WallGranRegion(w) => &w.law,
             _ => continue,
         };
-        {
-            let (kn, gamman, hertz) = match law {
-                WallLaw::Legacy { law, p } => (p.kn, p.gamman, *law == GranLaw::HertzHistory),
-                WallLaw::Granular(g) => {
-                    let (k, hz) = match g.normal {
-                        Normal::Hooke { k } => (k, false),
-                        Normal::Hertz { k } => (k, true),
-                    };
-                    // damping `velocity` is not scaled by meff: express it as gamma_n = damp/m
-                    let gn = match g.damping {
-                        Damping::Velocity => g.damp / b.m,
-                        _ => g.damp,
-                    };
-                    (k, gn, hz)
-                }
-            };
-            v.push(Contact {
-                what: format!("bead-wall (fix {})", f.id),
-                kn,
-                gamman,
-                meff: b.m,
-                hertz,
-            });
-        }
+        let (kn, gamman, per_mass, hertz) = match law {
+            WallLaw::Legacy { law, p } => (p.kn, p.gamman, false, *law == GranLaw::HertzHistory),
+            WallLaw::Granular(g) => {
+                let (k, hz) = match g.normal {
+                    Normal::Hooke { k } => (k, false),
+                    Normal::Hertz { k } => (k, true),
+                };
+                (k, g.damp, g.damping == Damping::Velocity, hz)
+            }
+        };
+        v.push(Model {
+            what: format!("bead-wall (fix {})", f.id),
+            kn,
+            gamman,
+            per_mass,
+            wall: true,
+            hertz,
+        });
     }
     v
+}
+
+/// The contact models of the deck, as linear contacts of the typical bead `b` (Hertz: see
+/// `hertz`, evaluated at the overlap of a bead resting under its own weight).
+pub fn contacts(sim: &Sim, b: &Bead) -> Vec<Contact> {
+    models(sim).iter().map(|m| m.between(b.m, b.m)).collect()
 }
 
 /// The analysis as text lines and warnings.
 pub struct Report {
     pub lines: Vec<String>,
+    /// what may spoil or stop a run (instability, no rebound, a bead through the floor)
     pub warnings: Vec<String>,
+    /// the report's factor 10 between time scales (table 4.1) where it is not kept: advice,
+    /// printed by `sable check`
+    pub rules: Vec<String>,
 }
 
 fn g_of(sim: &Sim) -> Option<f64> {
@@ -161,10 +294,12 @@ fn fmt(v: f64) -> String {
 pub fn analyse(sim: &Sim) -> Report {
     let mut lines = Vec::new();
     let mut warnings = Vec::new();
+    let mut rules = Vec::new();
     let Some(b) = bead(sim) else {
         return Report {
             lines: vec!["no beads yet (no atoms, no fix pour): no time scales".into()],
             warnings,
+            rules,
         };
     };
     let g = g_of(sim);
@@ -203,6 +338,7 @@ pub fn analyse(sim: &Sim) -> Report {
         }
     }
     let cs = contacts(sim, &b);
+    let ext = extremes(sim).filter(|e| !e.equal());
     // report table 4.1, with the first contact model for the damping and contact times
     let mut scales: Vec<(&str, f64)> = Vec::new();
     if let Some(t) = period {
@@ -217,8 +353,19 @@ pub fn analyse(sim: &Sim) -> Report {
         if c.gamman > 0.0 {
             scales.push(("damping time m/gamma_n (report)", b.m / c.gamman));
         }
-        if let Some(t) = c.contact_time() {
-            scales.push(("contact time pi/w_d (bead-bead)", t));
+        // on unequal beads the shortest contact, of the lightest pair: the one dt must resolve
+        let lightest = ext.as_ref().and_then(|e| {
+            let m = models(sim).into_iter().next().filter(|m| !m.wall)?;
+            m.between(e.light_pair[0].0, e.light_pair[1].0)
+                .contact_time()
+        });
+        match lightest {
+            Some(t) => scales.push(("contact time pi/w_d (lightest pair)", t)),
+            None => {
+                if let Some(t) = c.contact_time() {
+                    scales.push(("contact time pi/w_d (bead-bead)", t));
+                }
+            }
         }
     }
     scales.push(("time step dt", dt));
@@ -232,7 +379,7 @@ pub fn analyse(sim: &Sim) -> Report {
         ));
         if let Some(r) = ratio {
             if r < 10.0 {
-                warnings.push(format!(
+                rules.push(format!(
                     "{name} ({}) is only {} times the {} ({}): the report keeps a factor 10 between time scales",
                     fmt(*v),
                     fmt(r),
@@ -242,66 +389,78 @@ pub fn analyse(sim: &Sim) -> Report {
             }
         }
     }
-    // restitution, stability, resolution
-    for c in &cs {
-        if c.hertz {
+    // restitution, stability, resolution: of the typical bead's contact when the beads are
+    // alike, else of the lightest and the heaviest pair (or bead, against a wall)
+    if let Some(e) = &ext {
+        let d = |p: &[(f64, f64); 2]| {
+            if p[0] == p[1] {
+                format!("two beads of d = {}, m = {}", fmt(p[0].1), fmt(p[0].0))
+            } else {
+                format!(
+                    "d = {} and {}, m = {} and {}",
+                    fmt(p[0].1),
+                    fmt(p[1].1),
+                    fmt(p[0].0),
+                    fmt(p[1].0)
+                )
+            }
+        };
+        if e.light_pair == e.heavy_pair {
             lines.push(format!(
-                "{}: Hertzian, kn = {}: contact time and restitution depend on the impact speed (not estimated)",
-                c.what,
-                fmt(c.kn)
+                "unequal beads: the one pair is {}",
+                d(&e.light_pair)
             ));
-            continue;
+        } else {
+            lines.push(format!(
+                "unequal beads: the lightest pair is {}, the heaviest {}",
+                d(&e.light_pair),
+                d(&e.heavy_pair)
+            ));
         }
-        let w0 = c.w0();
-        match (c.contact_time(), c.restitution()) {
-            (Some(tc), Some(e)) => lines.push(format!(
-                "{}: kn = {}, gamma_n = {}, meff = {}: contact time {} ({} steps), restitution e = {}",
-                c.what,
-                fmt(c.kn),
-                fmt(c.gamman),
-                fmt(c.meff),
-                fmt(tc),
-                fmt(tc / dt),
-                fmt(e)
-            )),
-            _ => {
-                lines.push(format!("{}: over-damped (gamma_n/2 = {} >= w0 = {}): no rebound", c.what, fmt(c.gamman / 2.0), fmt(w0)));
+    }
+    for model in models(sim) {
+        let cases: Vec<Contact> = match &ext {
+            None => vec![model.between(b.m, b.m)],
+            Some(e) => {
+                let (l, h) = if model.wall {
+                    // a wall meets one bead: the lightest and the heaviest there are
+                    ([e.light_pair[0].0; 2], [e.heavy_pair[1].0; 2])
+                } else {
+                    (
+                        [e.light_pair[0].0, e.light_pair[1].0],
+                        [e.heavy_pair[0].0, e.heavy_pair[1].0],
+                    )
+                };
+                let mut v = vec![model.between(l[0], l[1])];
+                v[0].what = format!(
+                    "{}, {}",
+                    model.what,
+                    if model.wall {
+                        "lightest bead"
+                    } else {
+                        "lightest pair"
+                    }
+                );
+                if h != l {
+                    let mut c = model.between(h[0], h[1]);
+                    c.what = format!(
+                        "{}, {}",
+                        model.what,
+                        if model.wall {
+                            "heaviest bead"
+                        } else {
+                            "heaviest pair"
+                        }
+                    );
+                    v.push(c);
+                } else if !model.wall {
+                    v[0].what = format!("{}, the one pair", model.what);
+                }
+                v
             }
-        }
-        if c.overdamped() {
-            warnings.push(format!(
-                "{}: over-damped contact (gamma_n/2 = {} >= sqrt(kn/meff) = {}): beads do not rebound; lower gamma_n below {}",
-                c.what,
-                fmt(c.gamman / 2.0),
-                fmt(w0),
-                fmt(2.0 * w0)
-            ));
-        }
-        if c.gamman * dt >= 1.0 {
-            warnings.push(format!(
-                "{}: gamma_n * dt = {} >= 1: the damping itself is not resolved by the time step (velocity Verlet needs gamma_n dt well below 2)",
-                c.what,
-                fmt(c.gamman * dt)
-            ));
-        }
-        if dt >= 2.0 / w0 {
-            warnings.push(format!(
-                "{}: dt = {} is beyond the stability limit 2/sqrt(kn/meff) = {} of velocity Verlet: the run will blow up",
-                c.what,
-                fmt(dt),
-                fmt(2.0 / w0)
-            ));
-        } else if let Some(tc) = c.contact_time() {
-            if tc / dt < 10.0 {
-                warnings.push(format!(
-                    "{}: a contact lasts only {} steps (contact time {}, dt {}): restitution and forces are poorly resolved; use dt <= {}",
-                    c.what,
-                    fmt(tc / dt),
-                    fmt(tc),
-                    fmt(dt),
-                    fmt(tc / 20.0)
-                ));
-            }
+        };
+        for c in &cases {
+            contact_lines(c, dt, &mut lines, &mut warnings);
         }
     }
     if let Some(l) = lubrication_stability(sim, &b) {
@@ -360,7 +519,80 @@ pub fn analyse(sim: &Sim) -> Report {
             }
         }
     }
-    Report { lines, warnings }
+    Report {
+        lines,
+        warnings,
+        rules,
+    }
+}
+
+/// The lines and warnings of one linear contact: contact time, restitution, over-damping, the
+/// stability and resolution of velocity Verlet at `dt`.
+fn contact_lines(c: &Contact, dt: f64, lines: &mut Vec<String>, warnings: &mut Vec<String>) {
+    if c.hertz {
+        lines.push(format!(
+            "{}: Hertzian, kn = {}: contact time and restitution depend on the impact speed (not estimated)",
+            c.what,
+            fmt(c.kn)
+        ));
+        return;
+    }
+    let w0 = c.w0();
+    match (c.contact_time(), c.restitution()) {
+        (Some(tc), Some(e)) => lines.push(format!(
+            "{}: kn = {}, gamma_n = {}, meff = {}: contact time {} ({} steps), restitution e = {}",
+            c.what,
+            fmt(c.kn),
+            fmt(c.gamman),
+            fmt(c.meff),
+            fmt(tc),
+            fmt(tc / dt),
+            fmt(e)
+        )),
+        _ => {
+            lines.push(format!(
+                "{}: over-damped (gamma_n/2 = {} >= w0 = {}): no rebound",
+                c.what,
+                fmt(c.gamman / 2.0),
+                fmt(w0)
+            ));
+        }
+    }
+    if c.overdamped() {
+        warnings.push(format!(
+            "{}: over-damped contact (gamma_n/2 = {} >= sqrt(kn/meff) = {}): beads do not rebound; lower gamma_n below {}",
+            c.what,
+            fmt(c.gamman / 2.0),
+            fmt(w0),
+            fmt(2.0 * w0)
+        ));
+    }
+    if c.gamman * dt >= 1.0 {
+        warnings.push(format!(
+            "{}: gamma_n * dt = {} >= 1: the damping itself is not resolved by the time step (velocity Verlet needs gamma_n dt well below 2)",
+            c.what,
+            fmt(c.gamman * dt)
+        ));
+    }
+    if dt >= 2.0 / w0 {
+        warnings.push(format!(
+            "{}: dt = {} is beyond the stability limit 2/sqrt(kn/meff) = {} of velocity Verlet: the run will blow up",
+            c.what,
+            fmt(dt),
+            fmt(2.0 / w0)
+        ));
+    } else if let Some(tc) = c.contact_time() {
+        if tc / dt < 10.0 {
+            warnings.push(format!(
+                "{}: a contact lasts only {} steps (contact time {}, dt {}): restitution and forces are poorly resolved; use dt <= {}",
+                c.what,
+                fmt(tc / dt),
+                fmt(tc),
+                fmt(dt),
+                fmt(tc / 20.0)
+            ));
+        }
+    }
 }
 
 /// The largest stable time step with `pair lubricate`. Its forces are linear in the velocities:

@@ -4,6 +4,8 @@
 //! `sable` binary in a fresh folder, with the other files of tests/bad it names (data files,
 //! included files); the run must fail without
 //! a panic and report `ERROR:`, `DECK:LINE:` of the faulty line and the expected text.
+//! `sable check` must refuse each deck with the same error line as the run (check and run share
+//! their validation: src/engine/verlet.rs `start`), and write no file.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -45,6 +47,58 @@ fn data_files(deck: &str, dir: &Path) -> Vec<PathBuf> {
         .collect()
 }
 
+/// `sable check DECK` in `dir`: its output, and whether it wrote, changed or removed a file.
+struct Check {
+    out: std::process::Output,
+    files_changed: bool,
+}
+
+fn listing(dir: &Path) -> Vec<(PathBuf, u64)> {
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            (e.path(), e.metadata().map_or(0, |m| m.len()))
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+fn check(dir: &Path, name: &str) -> Check {
+    let before = listing(dir);
+    let out = Command::new(env!("CARGO_BIN_EXE_sable"))
+        .args(["check", name])
+        .current_dir(dir)
+        .output()
+        .expect("run sable check");
+    Check {
+        out,
+        files_changed: listing(dir) != before,
+    }
+}
+
+/// Why `sable check` does not agree with the run's error, if it does not.
+fn check_disagrees(c: &Check, run_stderr: &str) -> Option<String> {
+    let err = String::from_utf8_lossy(&c.out.stderr);
+    let first_error = |s: &str| {
+        s.lines()
+            .find(|l| l.starts_with("ERROR:"))
+            .map(str::to_string)
+    };
+    if c.files_changed {
+        return Some("sable check changed the folder's files".into());
+    }
+    if c.out.status.code() != Some(1) || first_error(&err) != first_error(run_stderr) {
+        return Some(format!(
+            "sable check says otherwise (exit {:?}): {}",
+            c.out.status.code(),
+            err.trim_end()
+        ));
+    }
+    None
+}
+
 #[test]
 fn every_bad_deck_fails_with_its_message_at_its_line() {
     let bad = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/bad");
@@ -75,6 +129,7 @@ fn every_bad_deck_fails_with_its_message_at_its_line() {
         for f in data_files(&text, &bad) {
             std::fs::copy(&f, dir.join(f.file_name().unwrap())).unwrap();
         }
+        let chk = check(&dir, &name);
         let out = Command::new(env!("CARGO_BIN_EXE_sable"))
             .args(["-in", &name, "-log", "none"])
             .current_dir(&dir)
@@ -97,6 +152,10 @@ fn every_bad_deck_fails_with_its_message_at_its_line() {
         }
         if !stderr.contains(&exp.text) {
             wrong.push(format!("no '{}'", exp.text));
+        }
+        // `sable check` of the same deck, run first: the same first error line, no file written
+        if let Some(w) = check_disagrees(&chk, &stderr) {
+            wrong.push(w);
         }
         if !wrong.is_empty() {
             failures.push(format!(

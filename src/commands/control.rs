@@ -77,6 +77,10 @@ pub fn print(sim: &mut Sim, a: &Args) -> Result<()> {
     }
     if let Some((f, append)) = file {
         use std::io::Write;
+        // `sable check` keeps it for the deck's readers, writing nothing (src/io/scratch.rs)
+        if crate::io::scratch::write(&f, format!("{text}\n").as_bytes(), append) {
+            return Ok(());
+        }
         let mut h = std::fs::OpenOptions::new()
             .create(true)
             .write(true)
@@ -120,6 +124,10 @@ pub fn log(sim: &mut Sim, a: &Args) -> Result<()> {
         Some("append") => true,
         Some(_) => return Err(a.unknown_keyword(1, &["append"])),
     };
+    if sim.check_mode {
+        // its output stays on the screen
+        return not_run(sim, "log");
+    }
     sim.out.flush();
     sim.out.log = None;
     if f != "none" {
@@ -252,7 +260,7 @@ pub fn jump(sim: &mut Sim, a: &Args) -> Result<()> {
     let target = match a.word(0, "SELF or a file name")? {
         "SELF" => crate::input::Target::SelfFile,
         f => {
-            if !std::path::Path::new(f).is_file() {
+            if !crate::io::scratch::exists(f) {
                 return Err(Diag::new("cannot open this input file: it does not exist")
                     .word(f)
                     .help("SELF jumps within the file being read"));
@@ -408,6 +416,14 @@ pub fn clear(sim: &mut Sim, a: &Args) -> Result<()> {
 /// `shell CMD ARGS` (doc `shell.rst`): the file-system commands LAMMPS runs itself (cd,
 /// mkdir, rm, rmdir, mv, putenv). A failure is a warning, as in LAMMPS. sable runs no other
 /// program: LAMMPS would hand anything else to the system shell.
+/// `sable check` changes no file: a command that would is validated, then not run, with a note.
+fn not_run(sim: &mut Sim, what: &str) -> Result<()> {
+    sim.note_once(&format!(
+        "check: '{what}' is not run (sable check changes no file)"
+    ));
+    Ok(())
+}
+
 pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
     let cmd = a.word(0, "a shell command (cd, mkdir, rm, rmdir, mv, putenv)")?;
     let args: Vec<&str> = a.w[1..].iter().map(|w| w.text.as_str()).collect();
@@ -419,6 +435,8 @@ pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
         }
     };
     let mut failures = Vec::new();
+    // `sable check` changes no file (cd and putenv change what the deck reads: they run)
+    let dry = sim.check_mode && matches!(cmd, "mkdir" | "rm" | "rmdir" | "mv");
     match cmd {
         "cd" => {
             a.count(2, 2, "cd DIR")?;
@@ -428,6 +446,9 @@ pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "mkdir" => {
             need(1, "at least one folder")?;
+            if dry {
+                return not_run(sim, &format!("shell {cmd}"));
+            }
             for d in &args {
                 if let Err(e) = std::fs::create_dir_all(d) {
                     failures.push((d.to_string(), e));
@@ -436,6 +457,9 @@ pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "rm" => {
             need(1, "at least one file")?;
+            if dry {
+                return not_run(sim, &format!("shell {cmd}"));
+            }
             for f in &args {
                 if let Err(e) = std::fs::remove_file(f) {
                     failures.push((f.to_string(), e));
@@ -444,6 +468,9 @@ pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "rmdir" => {
             need(1, "at least one folder")?;
+            if dry {
+                return not_run(sim, &format!("shell {cmd}"));
+            }
             for d in &args {
                 if let Err(e) = std::fs::remove_dir(d) {
                     failures.push((d.to_string(), e));
@@ -452,6 +479,9 @@ pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "mv" => {
             a.count(3, 3, "mv OLD NEW")?;
+            if dry {
+                return not_run(sim, &format!("shell {cmd}"));
+            }
             if let Err(e) = std::fs::rename(args[0], args[1]) {
                 failures.push((args[0].to_string(), e));
             }

@@ -76,9 +76,6 @@ pub fn write_restart(sim: &mut Sim, a: &Args) -> Result<()> {
         }
     }
     let path = f.replace('*', &sim.step.to_string());
-    if sim.check_mode {
-        return Ok(());
-    }
     crate::io::dump::ensure_parent_dir(sim, &path, "the restart file")?;
     crate::io::restart::write_file(sim, &path)
 }

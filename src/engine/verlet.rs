@@ -44,6 +44,52 @@ pub struct RunSpec {
 
 pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     let plan = Plan::new(sim);
+    let nsteps = start(sim, spec, &plan)?;
+    let stop = stop_flag();
+    let r = crate::threads::run_in_pool(|| -> Result<f64> {
+        sim.timers = Default::default();
+        let t0 = Instant::now();
+        sim.loop_started = Some(t0);
+        let mut progress = Progress::new(sim.step, nsteps);
+        let mut guard = EnergyGuard::new(sim);
+        for _ in 0..nsteps {
+            step(sim, &plan)?;
+            guard.check(sim)?;
+            progress.tick(sim.step);
+            if stop.load(Ordering::Relaxed) {
+                progress.done();
+                return Err(interrupt(sim));
+            }
+        }
+        progress.done();
+        Ok(t0.elapsed().as_secs_f64())
+    });
+    end(sim);
+    let loop_time = r?;
+    if spec.post {
+        crate::io::thermo::finish_run(sim, &plan, nsteps, loop_time);
+    } else {
+        // `run ... post no`: the Loop time line only
+        let line = format!(
+            "Loop time of {} on {} procs for {} steps with {} atoms\n",
+            crate::input::expr::c_format("%.6g", loop_time).unwrap_or_default(),
+            1,
+            nsteps,
+            sim.atoms.len()
+        );
+        sim.out.line(&line);
+    }
+    sim.nruns += 1;
+    Ok(())
+}
+
+/// What a run does before its first step: LAMMPS's `init()` checks of the deck ([`check`]) and
+/// `setup()` (fix pour's insertion plan and region, the walls' regions, the output fixes, the
+/// neighbor list, the forces, the outputs of the first step, which evaluate every thermo
+/// keyword, dump column and variable they read). `sable check` goes through here too, writing no
+/// file (src/tools/check.rs), so that a deck the run refuses before its first step is refused by
+/// `sable check` with the same error. Gives the number of steps to run (`-stop-after`).
+pub fn start(sim: &mut Sim, spec: &RunSpec, plan: &Plan) -> Result<i64> {
     check(sim)?;
     let threads = crate::threads::ensure(sim.nthreads);
     if threads != sim.nthreads {
@@ -67,46 +113,19 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         _ => spec.nsteps,
     };
     sim.run_last = sim.step + nsteps;
-    let stop = stop_flag();
-    let r = crate::threads::run_in_pool(|| -> Result<f64> {
-        setup(sim, &plan)?;
-        sim.timers = Default::default();
-        let t0 = Instant::now();
-        sim.loop_started = Some(t0);
-        let mut progress = Progress::new(sim.step, nsteps);
-        let mut guard = EnergyGuard::new(sim);
-        for _ in 0..nsteps {
-            step(sim, &plan)?;
-            guard.check(sim)?;
-            progress.tick(sim.step);
-            if stop.load(Ordering::Relaxed) {
-                progress.done();
-                return Err(interrupt(sim));
-            }
-        }
-        progress.done();
-        Ok(t0.elapsed().as_secs_f64())
-    });
+    let r = crate::threads::run_in_pool(|| setup(sim, plan));
+    if r.is_err() {
+        end(sim);
+    }
+    r.map(|()| nsteps)
+}
+
+/// The end of a run, or of its check: not running any more, and the elapsed steps folded into
+/// the simulated time (LAMMPS Update::update_time).
+pub fn end(sim: &mut Sim) {
     sim.running = false;
-    // fold the elapsed steps into the simulated time (LAMMPS Update::update_time)
     sim.atime = sim.time();
     sim.atime_step = sim.step;
-    let loop_time = r?;
-    if spec.post {
-        crate::io::thermo::finish_run(sim, &plan, nsteps, loop_time);
-    } else {
-        // `run ... post no`: the Loop time line only
-        let line = format!(
-            "Loop time of {} on {} procs for {} steps with {} atoms\n",
-            crate::input::expr::c_format("%.6g", loop_time).unwrap_or_default(),
-            1,
-            nsteps,
-            sim.atoms.len()
-        );
-        sim.out.line(&line);
-    }
-    sim.nruns += 1;
-    Ok(())
 }
 
 /// LAMMPS `init()` checks that a user can act on.

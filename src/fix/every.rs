@@ -221,9 +221,6 @@ impl Output {
             return Ok(());
         };
         if self.append {
-            if sim.check_mode {
-                return Ok(());
-            }
             crate::io::dump::ensure_parent_dir(sim, &f, what)?;
             super::append_output(&f, header)?;
         } else {

@@ -413,7 +413,8 @@ pub fn create_output_file(
     header: &str,
     what: &str,
 ) -> crate::error::Result<()> {
-    if sim.check_mode {
+    // `sable check` keeps it for the deck's readers, writing nothing (src/io/scratch.rs)
+    if crate::io::scratch::write(path, header.as_bytes(), false) {
         return Ok(());
     }
     crate::io::dump::ensure_parent_dir(sim, path, what)?;
@@ -426,6 +427,9 @@ pub fn create_output_file(
 /// nothing stays in a buffer if the run stops).
 pub fn append_output(path: &str, text: &str) -> crate::error::Result<()> {
     use std::io::Write;
+    if crate::io::scratch::write(path, text.as_bytes(), true) {
+        return Ok(());
+    }
     std::fs::OpenOptions::new()
         .create(true)
         .append(true)

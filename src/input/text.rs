@@ -141,6 +141,10 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<Text> {
 /// Read and decode a file; `cannot` starts the error when it cannot be read ("cannot read the
 /// input file").
 pub fn read(path: &str, cannot: &str) -> Result<Text> {
+    // what `sable check` would have written, if the deck wrote it (src/io/scratch.rs)
+    if let Some(b) = crate::io::scratch::read(path) {
+        return decode(path, &b);
+    }
     let bytes = std::fs::read(path).map_err(|e| Diag::new(format!("{cannot}: {e}")).word(path))?;
     decode(path, &bytes)
 }

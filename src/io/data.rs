@@ -422,9 +422,6 @@ pub fn write_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
             }
         }
     }
-    if sim.check_mode {
-        return Ok(());
-    }
     // LAMMPS wraps atoms (pbc + shrink-wrap) before writing
     let d = sim.domain.as_mut().unwrap();
     d.pbc(&mut sim.atoms);

@@ -473,9 +473,7 @@ pub fn write_due(sim: &mut Sim, setup: bool) -> Result<()> {
 
 /// `write_dump group style file args [modify keyword values ...]`: one snapshot now.
 pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
-    if sim.check_mode {
-        return Ok(());
-    }
+    // in `sable check` the snapshot is made (its errors are the run's) but not written
     use crate::input::lexer::Word;
     let w = |s: &str| Word {
         text: s.to_string(),
@@ -913,6 +911,11 @@ fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
     };
     let step = sim.step;
     let d = sim.dumps.get_mut(id).unwrap();
+    if sim.check_mode {
+        // `sable check` evaluates the snapshot (its errors are the run's) and writes nothing
+        d.last_step = Some(step);
+        return Ok(());
+    }
     if d.per_snapshot() {
         let path = d.file_for(step);
         write_whole_file(&path, text.as_bytes(), d.gz())
@@ -945,6 +948,10 @@ fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
 
 /// Write a complete file through a temporary name and rename it (never a truncated file).
 pub fn write_whole_file(path: &str, data: &[u8], gz: bool) -> std::io::Result<()> {
+    // `sable check` keeps it for the deck's readers, writing nothing (src/io/scratch.rs)
+    if crate::io::scratch::write(path, data, false) {
+        return Ok(());
+    }
     let tmp = format!("{path}.part");
     {
         let f = File::create(&tmp)?;

@@ -6,4 +6,5 @@ pub mod dump;
 pub mod dump_read;
 pub mod output;
 pub mod restart;
+pub mod scratch;
 pub mod thermo;

@@ -376,8 +376,13 @@ pub fn read_restart_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
             "read_restart must come before the box exists (no create_box/read_data before it)",
         ));
     }
-    let bytes = std::fs::read(&path)
-        .map_err(|e| Diag::new(format!("cannot read the restart file: {e}")).word(path.clone()))?;
+    let bytes = match crate::io::scratch::read(&path) {
+        // a file this deck wrote, in `sable check` (src/io/scratch.rs)
+        Some(b) => b,
+        None => std::fs::read(&path).map_err(|e| {
+            Diag::new(format!("cannot read the restart file: {e}")).word(path.clone())
+        })?,
+    };
     read_bytes(sim, &bytes).map_err(|d| Diag {
         word: Some(path.clone()),
         ..d

@@ -605,10 +605,22 @@ pub fn print_setup(sim: &mut Sim, plan: &Plan) {
     if let (_, Some(note)) = crate::plan::choose_skin(sim) {
         sim.note_once(&note);
     }
-    for w in crate::scales::analyse(sim).warnings {
+    let r = crate::scales::analyse(sim);
+    for w in r.warnings {
         sim.warn_once(&w);
     }
-    if sim.nruns == 0 {
+    // the report's factor 10 between time scales is advice for choosing the model: `sable
+    // check` lists where it is not kept, a run says so once (src/scales.rs)
+    if !r.rules.is_empty() && !sim.check_mode {
+        let deck = sim
+            .current
+            .as_ref()
+            .map_or("DECK".to_string(), |(o, _)| o.file.to_string());
+        sim.note_once(&format!(
+            "the time scales of this deck are not a factor 10 apart everywhere (the report's table 4.1): 'sable check {deck}' says where"
+        ));
+    }
+    if sim.nruns == 0 && !sim.check_mode {
         for n in &plan.notes {
             sim.out.line(&format!("sable plan: {n}"));
         }

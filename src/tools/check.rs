@@ -1,7 +1,11 @@
-//! `sable check DECK [-var NAME VALUE ...]`: reads and validates the whole deck, runs nothing
+//! `sable check DECK [-var NAME VALUE ...]`: reads and validates the whole deck, makes no step
 //! and writes nothing. At each `run` it prints the plan (styles, what will be computed, what is
 //! left out and why) and the time scales, restitution and overlaps of the contact models
-//! (src/scales.rs), with warnings where the report's rules are broken.
+//! (src/scales.rs), with warnings where the report's rules are broken; then it starts the run
+//! as the run does ([`crate::engine::verlet::start`]: the run's checks, its setup, the outputs
+//! of its first step), so that check and run refuse the same decks with the same error
+//! (docs/input-language.md lists what that start checks). What the deck writes is kept in memory
+//! for the deck's own readers (src/io/scratch.rs), never written.
 
 use crate::engine::verlet::RunSpec;
 use crate::error::Result;
@@ -23,6 +27,8 @@ pub fn main(args: &[String]) -> i32 {
     };
     let mut sim = Sim::new(out);
     sim.check_mode = true;
+    // what the deck writes is kept in memory for its own readers (src/io/scratch.rs)
+    crate::io::scratch::enable();
     let mut i = 1;
     while i < args.len() {
         match args[i].as_str() {
@@ -71,7 +77,10 @@ pub fn main(args: &[String]) -> i32 {
     }
 }
 
-/// What `run` does in check mode: the plan and the time scales of this run.
+/// What `run` does in check mode: the plan and the time scales of this run, then the run's own
+/// start ([`crate::engine::verlet::start`]: its checks, its setup and the outputs of its first
+/// step, no file written), so that a deck the run refuses before its first step is refused
+/// here with the same error; no step is made.
 pub fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     let (origin, _) = sim.current.clone().unwrap_or_default();
     let plan = Plan::new(sim);
@@ -103,12 +112,15 @@ pub fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     for l in &r.lines {
         sim.out.line(l);
     }
-    for w in &r.warnings {
+    for w in r.warnings.iter().chain(&r.rules) {
         sim.warn_once(w);
     }
-    // the state after the run is not known: keep the step counter as if it ran, and the beads
-    // it would have made
+    crate::engine::verlet::start(sim, spec, &plan)?;
+    // the state after the run is not known: the step counter, the clock and the count of runs
+    // go on as if it ran, and the beads it would have made are remembered
     sim.step += spec.nsteps;
+    crate::engine::verlet::end(sim);
+    sim.nruns += 1;
     if let Some(b) = crate::scales::bead(sim) {
         sim.check_bead = Some(b);
     }
