@@ -2,10 +2,11 @@
 //! file and atomfile variables, data files) as bytes, as LAMMPS does (`fgets`, no decoding).
 //!
 //! LAMMPS has no encoding: it strips a comment (`#` outside quotes) before it looks at the bytes,
-//! so a Latin-1 accent in a comment is never seen; since 2020 it replaces the non-ASCII UTF-8
-//! characters it knows a lookalike for and drops the others with the warning "Detected non-ASCII
-//! characters in input" (`Input::parse`, `utils::utf8_subst`), so `units l\xe9j` silently runs
-//! as `units lj`. sable keeps the first rule and refuses the second: a byte that is not text
+//! so a Latin-1 accent in a comment is never seen; then (22 Jul 2025, `Input::parse`,
+//! `utils::utf8_subst`) it replaces the non-ASCII UTF-8 characters it knows a lookalike for and
+//! drops or garbles the other non-ASCII bytes, with one warning ("Detected non-ASCII characters
+//! in input"), so `units l\xe9j` runs as `units lj`. sable keeps the first rule and refuses the
+//! second: a byte that is not text
 //! (part of no UTF-8 character, or a control character) is allowed in a comment and is an error
 //! naming its file, line and column anywhere else, where it would change what a word means.
 //! A file with a NUL byte is not a text file at all (a restart or gzip file, a UTF-16 text):
@@ -92,22 +93,25 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<Text> {
     let mut text = String::with_capacity(bytes.len());
     let mut bad = Vec::new();
     let mut line = 1usize;
-    let mut line_start = 0usize; // where the line starts in `text`
-    let column = |text: &str, at: usize, start: usize| text[start..at].chars().count() + 1;
+    let mut column = 1usize; // of the next character, on `line`
     for chunk in bytes.utf8_chunks() {
         for c in chunk.valid().chars() {
+            if c == '\0' {
+                return Err(not_text(name, bytes, &bad, line));
+            }
             if c.is_ascii() && is_control(c as u8) {
                 bad.push(Bad {
                     at: text.len(),
                     byte: c as u8,
                     line,
-                    column: column(&text, text.len(), line_start),
+                    column,
                 });
             }
             text.push(c);
+            column += 1;
             if c == '\n' {
                 line += 1;
-                line_start = text.len();
+                column = 1;
             }
         }
         for &b in chunk.invalid() {
@@ -115,27 +119,41 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<Text> {
                 at: text.len(),
                 byte: b,
                 line,
-                column: column(&text, text.len(), line_start),
+                column,
             });
             text.push(cp1252(b).unwrap_or(char::REPLACEMENT_CHARACTER));
+            column += 1;
+        }
+        // mostly not text (a French text has a few accents in a hundred characters): binary
+        if bad.len() >= 1000 && 4 * bad.len() > text.len() {
+            return Err(not_text(name, bytes, &bad, 0));
         }
     }
-    if let Some(nul) = bad.iter().position(|b| b.byte == 0) {
-        let count = bad.iter().filter(|b| b.byte == 0).count();
-        let utf16 = bytes.starts_with(b"\xFF\xFE") || bytes.starts_with(b"\xFE\xFF");
-        return Err(Diag::new(format!(
-            "{name}:{}: this is not a text file: it holds {count} NUL byte{} (the first on line {}){}",
-            bad[0].line,
-            if count == 1 { "" } else { "s" },
-            bad[nul].line,
-            if utf16 {
-                "; it looks like UTF-16 text: save it as UTF-8"
-            } else {
-                "; is it a restart, dump.gz or other binary file?"
-            }
-        )));
-    }
     Ok(Text { text, bad })
+}
+
+/// The error for a file with a NUL byte (first met on line `nul_line`), or mostly not text
+/// (`nul_line` 0): it names the first line holding a byte that is not text.
+fn not_text(name: &str, bytes: &[u8], bad: &[Bad], nul_line: usize) -> Diag {
+    let count = bytes.iter().filter(|&&b| b == 0).count();
+    let utf16 = bytes.starts_with(b"\xFF\xFE") || bytes.starts_with(b"\xFE\xFF");
+    let what = if nul_line > 0 {
+        format!(
+            "it holds {count} NUL byte{} (the first on line {nul_line})",
+            if count == 1 { "" } else { "s" }
+        )
+    } else {
+        format!("{} of its first bytes are not text", bad.len())
+    };
+    Diag::new(format!(
+        "{name}:{}: this is not a text file: {what}{}",
+        bad.first().map_or(nul_line, |b| b.line),
+        if utf16 {
+            "; it looks like UTF-16 text: save it as UTF-8"
+        } else {
+            "; is it a restart, dump.gz or other binary file?"
+        }
+    ))
 }
 
 /// Read and decode a file; `cannot` starts the error when it cannot be read ("cannot read the
@@ -227,6 +245,18 @@ mod tests {
             .starts_with("x.bin:3: this is not a text file: it holds 2 NUL bytes"));
         let e = decode("u16", b"\xFF\xFEu\x00n\x00").unwrap_err();
         assert!(e.message.contains("UTF-16"), "{}", e.message);
+        // no NUL, but mostly bytes that are not text
+        let mut junk = b"a title\n".to_vec();
+        junk.extend((0..8000u32).map(|k| 0x80 + (k % 100) as u8));
+        let e = decode("junk", &junk).unwrap_err();
+        assert_eq!(
+            e.message,
+            "junk:2: this is not a text file: 1000 of its first bytes are not text; is it a restart, dump.gz or other binary file?"
+        );
+        // a long Latin-1 text is text
+        let fr =
+            b"une ligne \xe9crite en fran\xe7ais, avec ses accents \xe0 et l\xe0\n".repeat(200);
+        assert_eq!(decode("fr", &fr).unwrap().bad.len(), 800);
     }
 
     #[test]
