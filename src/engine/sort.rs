@@ -205,7 +205,10 @@ pub fn at_rebuild(sim: &mut Sim) -> Result<()> {
         if b == 0.0 {
             // for good, as LAMMPS (its sortfreq becomes 0)
             sim.sort.freq = 0;
-            sim.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
+            // (`sable check` pours no beads: with none, the cutoff of the run's is not known)
+            if !(sim.check_mode && sim.atoms.is_empty()) {
+                sim.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
+            }
             return Ok(());
         }
         sim.sort.run_binsize = b;
