@@ -223,7 +223,8 @@ Running a deck (LAMMPS's command-line options; without -in the deck is read from
   -sf STYLE                 accepted and ignored (sable has one engine)
   -pk omp N                 the number of threads (0: OMP_NUM_THREADS, else every core); other
                             -pk packages are accepted and ignored
-  -stop-after STEPS         end every run after at most STEPS steps (a quick look at a long deck)
+  -stop-after STEPS         end every run after at most STEPS steps (a quick look at a long deck),
+                            with a restart file to go on from
   -stability stop|warn|off  the run's stability checks [default: stop]: stop on a non-finite
                             value, a bead moving farther than its radius in a step, or an energy
                             gain the time step explains; warn: only warn on a bead moving too
@@ -244,7 +245,21 @@ Subcommands:
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    // an argument that is not UTF-8 (a Latin-1 -var value) is an error naming it, not a panic
+    let mut args: Vec<String> = Vec::new();
+    for (k, a) in std::env::args_os().skip(1).enumerate() {
+        match a.into_string() {
+            Ok(s) => args.push(s),
+            Err(a) => {
+                eprintln!(
+                    "ERROR: command-line argument {} ('{}') is not UTF-8 text: write it in UTF-8",
+                    k + 1,
+                    a.to_string_lossy()
+                );
+                return ExitCode::from(2);
+            }
+        }
+    }
     // subcommands: sable translate | compare | check | analyze | units | commands | help ...
     if let Some(first) = args.first() {
         if let Some((_, _, f)) = SUBCOMMANDS.iter().find(|s| s.0 == first) {
@@ -351,9 +366,13 @@ fn run(cli: &Cli) -> ExitCode {
         result = match &cli.input {
             Some(f) => sable::input::run_file(&mut sim, f),
             None => {
-                let mut s = String::new();
-                match std::io::stdin().read_to_string(&mut s) {
-                    Ok(_) => sable::input::run_source(&mut sim, "<stdin>", &s),
+                // bytes, as a deck file (src/input/text.rs)
+                let mut b = Vec::new();
+                match std::io::stdin().read_to_end(&mut b) {
+                    Ok(_) => match sable::input::text::decode("<stdin>", &b) {
+                        Ok(t) => sable::input::run_text(&mut sim, "<stdin>", &t),
+                        Err(e) => Err(e),
+                    },
                     Err(e) => Err(Diag::new(format!("cannot read standard input: {e}"))),
                 }
             }

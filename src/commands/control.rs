@@ -77,6 +77,10 @@ pub fn print(sim: &mut Sim, a: &Args) -> Result<()> {
     }
     if let Some((f, append)) = file {
         use std::io::Write;
+        // `sable check` keeps it for the deck's readers, writing nothing (src/io/scratch.rs)
+        if crate::io::scratch::write(&f, format!("{text}\n").as_bytes(), append) {
+            return Ok(());
+        }
         let mut h = std::fs::OpenOptions::new()
             .create(true)
             .write(true)
@@ -120,6 +124,10 @@ pub fn log(sim: &mut Sim, a: &Args) -> Result<()> {
         Some("append") => true,
         Some(_) => return Err(a.unknown_keyword(1, &["append"])),
     };
+    if sim.check_mode {
+        // its output stays on the screen
+        return not_run(sim, "log");
+    }
     sim.out.flush();
     sim.out.log = None;
     if f != "none" {
@@ -203,7 +211,35 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
     if sim.check_mode {
         return crate::tools::check::report_run(sim, &spec);
     }
-    crate::engine::verlet::run(sim, &spec)
+    let cut = sim.max_run_steps.filter(|&m| m < spec.nsteps);
+    crate::engine::verlet::run(sim, &spec)?;
+    if let Some(m) = cut {
+        stop_after_restart(sim, m, spec.nsteps - m);
+    }
+    Ok(())
+}
+
+/// `-stop-after N` cut a run short: a restart file where it stopped, as a run stopped by a
+/// signal writes one (src/engine/verlet.rs `interrupt`: under the deck's `restart` name, else
+/// `sable-stop-after.STEP.restart`), so that the quick look can be continued. A file that cannot
+/// be written is a warning: the run itself went well.
+fn stop_after_restart(sim: &mut Sim, done: i64, left: i64) {
+    let step = sim.step;
+    let path = match &sim.restart {
+        Some(r) => r.roots[r.toggle % r.roots.len()].replace('*', &step.to_string()),
+        None => format!("sable-stop-after.{step}.restart"),
+    };
+    let r = crate::io::dump::ensure_parent_dir(sim, &path, "the restart file")
+        .and_then(|()| crate::io::restart::write_file(sim, &path));
+    match r {
+        Ok(()) => sim.out.line(&format!(
+            "sable: -stop-after {done}: the run stopped at step {step}, {left} steps before its end; restart file {path} (go on with 'read_restart {path}', the deck's settings and 'run {left}')"
+        )),
+        Err(e) => sim.warn(&format!(
+            "-stop-after {done}: the run stopped at step {step} but its restart file {path} could not be written: {}",
+            e.message
+        )),
+    }
 }
 
 /// `label ID`: a place `jump FILE ID` can go to. Reached in the normal flow, it does nothing
@@ -224,7 +260,7 @@ pub fn jump(sim: &mut Sim, a: &Args) -> Result<()> {
     let target = match a.word(0, "SELF or a file name")? {
         "SELF" => crate::input::Target::SelfFile,
         f => {
-            if !std::path::Path::new(f).is_file() {
+            if !crate::io::scratch::exists(f) {
                 return Err(Diag::new("cannot open this input file: it does not exist")
                     .word(f)
                     .help("SELF jumps within the file being read"));
@@ -335,7 +371,7 @@ fn run_commands(sim: &mut Sim, a: &Args, cmds: &[&str]) -> Result<()> {
         let l = lexer::LogicalLine {
             origin: a.origin.clone(),
             text: c.to_string(),
-            swallowed_line: None,
+            ..Default::default()
         };
         if sim.control.label.is_some() {
             crate::input::seek_label(sim, &l)?;
@@ -382,6 +418,14 @@ pub fn clear(sim: &mut Sim, a: &Args) -> Result<()> {
 /// `shell CMD ARGS` (doc `shell.rst`): the file-system commands LAMMPS runs itself (cd,
 /// mkdir, rm, rmdir, mv, putenv). A failure is a warning, as in LAMMPS. sable runs no other
 /// program: LAMMPS would hand anything else to the system shell.
+/// `sable check` changes no file: a command that would is validated, then not run, with a note.
+fn not_run(sim: &mut Sim, what: &str) -> Result<()> {
+    sim.note_once(&format!(
+        "check: '{what}' is not run (sable check changes no file)"
+    ));
+    Ok(())
+}
+
 pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
     let cmd = a.word(0, "a shell command (cd, mkdir, rm, rmdir, mv, putenv)")?;
     let args: Vec<&str> = a.w[1..].iter().map(|w| w.text.as_str()).collect();
@@ -393,6 +437,8 @@ pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
         }
     };
     let mut failures = Vec::new();
+    // `sable check` changes no file (cd and putenv change what the deck reads: they run)
+    let dry = sim.check_mode && matches!(cmd, "mkdir" | "rm" | "rmdir" | "mv");
     match cmd {
         "cd" => {
             a.count(2, 2, "cd DIR")?;
@@ -402,6 +448,9 @@ pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "mkdir" => {
             need(1, "at least one folder")?;
+            if dry {
+                return not_run(sim, &format!("shell {cmd}"));
+            }
             for d in &args {
                 if let Err(e) = std::fs::create_dir_all(d) {
                     failures.push((d.to_string(), e));
@@ -410,6 +459,9 @@ pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "rm" => {
             need(1, "at least one file")?;
+            if dry {
+                return not_run(sim, &format!("shell {cmd}"));
+            }
             for f in &args {
                 if let Err(e) = std::fs::remove_file(f) {
                     failures.push((f.to_string(), e));
@@ -418,6 +470,9 @@ pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "rmdir" => {
             need(1, "at least one folder")?;
+            if dry {
+                return not_run(sim, &format!("shell {cmd}"));
+            }
             for d in &args {
                 if let Err(e) = std::fs::remove_dir(d) {
                     failures.push((d.to_string(), e));
@@ -426,6 +481,9 @@ pub fn shell(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "mv" => {
             a.count(3, 3, "mv OLD NEW")?;
+            if dry {
+                return not_run(sim, &format!("shell {cmd}"));
+            }
             if let Err(e) = std::fs::rename(args[0], args[1]) {
                 failures.push((args[0].to_string(), e));
             }

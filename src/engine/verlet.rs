@@ -107,31 +107,8 @@ pub struct RunSpec {
 
 pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     let plan = Plan::new(sim);
-    check(sim)?;
-    let threads = crate::threads::ensure(sim.nthreads);
-    if threads != sim.nthreads {
-        sim.note_once(&format!(
-            "{} threads asked for; sable keeps the {threads} of its first run",
-            sim.nthreads
-        ));
-        sim.nthreads = threads;
-    }
-    sim.run_first = sim.step;
-    sim.run_last = sim.step + spec.nsteps;
-    sim.running = true;
-    let nsteps = match sim.max_run_steps {
-        Some(m) if m < spec.nsteps => {
-            sim.note_once(&format!(
-                "-stop-after {m}: each run stops after {m} steps (this one asks for {})",
-                spec.nsteps
-            ));
-            m
-        }
-        _ => spec.nsteps,
-    };
-    sim.run_last = sim.step + nsteps;
+    let nsteps = start(sim, spec, &plan)?;
     let r = crate::threads::run_in_pool(|| -> Result<f64> {
-        setup(sim, &plan)?;
         sim.timers = Default::default();
         let t0 = Instant::now();
         sim.loop_started = Some(t0);
@@ -166,10 +143,7 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         r?;
         Ok(t0.elapsed().as_secs_f64())
     });
-    sim.running = false;
-    // fold the elapsed steps into the simulated time (LAMMPS Update::update_time)
-    sim.atime = sim.time();
-    sim.atime_step = sim.step;
+    end(sim);
     let loop_time = r?;
     if spec.post {
         crate::io::thermo::finish_run(sim, &plan, nsteps, loop_time);
@@ -186,6 +160,51 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     }
     sim.nruns += 1;
     Ok(())
+}
+
+/// What a run does before its first step: LAMMPS's `init()` checks of the deck ([`check`]) and
+/// `setup()` (fix pour's insertion plan and region, the walls' regions, the output fixes, the
+/// neighbor list, the forces, the outputs of the first step, which evaluate every thermo
+/// keyword, dump column and variable they read). `sable check` goes through here too, writing no
+/// file (src/tools/check.rs), so that a deck the run refuses before its first step is refused by
+/// `sable check` with the same error. Gives the number of steps to run (`-stop-after`).
+pub fn start(sim: &mut Sim, spec: &RunSpec, plan: &Plan) -> Result<i64> {
+    check(sim)?;
+    let threads = crate::threads::ensure(sim.nthreads);
+    if threads != sim.nthreads {
+        sim.note_once(&format!(
+            "{} threads asked for; sable keeps the {threads} of its first run",
+            sim.nthreads
+        ));
+        sim.nthreads = threads;
+    }
+    sim.run_first = sim.step;
+    sim.run_last = sim.step + spec.nsteps;
+    sim.running = true;
+    let nsteps = match sim.max_run_steps {
+        Some(m) if m < spec.nsteps => {
+            sim.note_once(&format!(
+                "-stop-after {m}: each run stops after {m} steps (this one asks for {})",
+                spec.nsteps
+            ));
+            m
+        }
+        _ => spec.nsteps,
+    };
+    sim.run_last = sim.step + nsteps;
+    let r = crate::threads::run_in_pool(|| setup(sim, plan));
+    if r.is_err() {
+        end(sim);
+    }
+    r.map(|()| nsteps)
+}
+
+/// The end of a run, or of its check: not running any more, and the elapsed steps folded into
+/// the simulated time (LAMMPS Update::update_time).
+pub fn end(sim: &mut Sim) {
+    sim.running = false;
+    sim.atime = sim.time();
+    sim.atime_step = sim.step;
 }
 
 /// LAMMPS `init()` checks that a user can act on.

@@ -493,9 +493,7 @@ pub fn write_due(sim: &mut Sim, setup: bool) -> Result<()> {
 
 /// `write_dump group style file args [modify keyword values ...]`: one snapshot now.
 pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
-    if sim.check_mode {
-        return Ok(());
-    }
+    // in `sable check` the snapshot is made (its errors are the run's) but not written
     use crate::input::lexer::Word;
     let w = |s: &str| Word {
         text: s.to_string(),
@@ -903,6 +901,11 @@ fn continues(sim: &mut Sim, id: &str) -> bool {
 
 fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
     let step = sim.step;
+    if sim.check_mode {
+        // `sable check` evaluates the snapshot (its errors are the run's) and writes nothing
+        sim.dumps.get_mut(id).unwrap().last_step = Some(step);
+        return Ok(());
+    }
     let resume = continues(sim, id);
     let d = &sim.dumps[id];
     if d.per_snapshot() {
@@ -978,6 +981,10 @@ fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
 /// Write a complete file through a temporary name and rename it (never a truncated file; no
 /// `.part` left when writing fails).
 pub fn write_whole_file(path: &str, data: &[u8], gz: bool) -> std::io::Result<()> {
+    // `sable check` keeps it for the deck's readers, writing nothing (src/io/scratch.rs)
+    if crate::io::scratch::write(path, data, false) {
+        return Ok(());
+    }
     crate::io::files::write_atomic(path, |w| {
         if gz {
             let mut e = GzEncoder::new(w, Compression::fast());

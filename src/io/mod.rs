@@ -8,4 +8,5 @@ pub mod files;
 pub mod frames;
 pub mod output;
 pub mod restart;
+pub mod scratch;
 pub mod thermo;
