@@ -450,7 +450,8 @@ pub fn likely_cause(sim: &Sim) -> String {
 
 /// The time step as the cause, when it is: at least half the stability limit 2/sqrt(kn/meff)
 /// of a contact (a contact then lasts fewer than about three steps, and velocity Verlet gains
-/// energy from it), or a damping gamma_n dt >= 1.
+/// energy from it), a damping gamma_n dt >= 1, or beyond the stability limit of the
+/// lubrication drag.
 fn dt_cause(sim: &Sim) -> Option<String> {
     let b = crate::scales::bead(sim)?;
     for c in crate::scales::contacts(sim, &b) {
@@ -479,6 +480,16 @@ fn dt_cause(sim: &Sim) -> Option<String> {
                 c.gamman * sim.dt,
                 c.what
             ));
+        }
+    }
+    // the explicit integration of the lubrication drag, stable for dt below 2 m / (R0 + 2 z
+    // a_sq) (src/scales.rs)
+    if let Some((_, warnings)) = crate::scales::lubrication_stability(sim, &b) {
+        if let Some(w) = warnings
+            .iter()
+            .find(|w| w.starts_with("pair lubricate: dt ="))
+        {
+            return Some(format!("likely cause: {w}"));
         }
     }
     None

@@ -903,6 +903,7 @@ fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
     let step = sim.step;
     if sim.check_mode {
         // `sable check` evaluates the snapshot (its errors are the run's) and writes nothing
+        frame_text(sim, id)?;
         sim.dumps.get_mut(id).unwrap().last_step = Some(step);
         return Ok(());
     }
