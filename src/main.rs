@@ -227,8 +227,8 @@ Running a deck (LAMMPS's command-line options; without -in the deck is read from
                             with a restart file to go on from
   -stability stop|warn|off  the run's stability checks [default: stop]: stop on a non-finite
                             value, a bead moving farther than its radius in a step, or an energy
-                            gain the time step explains; warn: only warn on a bead moving too
-                            far; off: check nothing, as LAMMPS
+                            gain the time step explains; warn: only warn on those two (a
+                            non-finite value still stops); off: check nothing, as LAMMPS
   -progress SECONDS         seconds between progress lines when standard error is not a
                             terminal [default: 60; 0: none]
   -h, -help, --help         this text

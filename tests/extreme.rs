@@ -1,10 +1,9 @@
 //! Stiff and extreme cases (issue 4, point 5): the ranges of the report's annex A (kn 350 to
 //! 1e6, gamma_n 0.52 to 100), the report's resonance (A = 3), a short period (T = 3), and time
 //! steps at the stability limit and beyond. Each run either finishes with physically consistent
-//! results (no energy gained without input, no bead through the floor, no NaN), or finishes
-//! having warned that its energy grew and why (a time step near the stability limit: issue 17,
-//! point 2, only a non-finite value or a bead moving farther than its radius stops a run), or
-//! stops with a message naming the step, the atom, what happened and the likely cause.
+//! results (no energy gained without input, no bead through the floor, no NaN) or stops with a
+//! message naming the step, the atom, what happened and the likely cause (issue 17, point 2: an
+//! energy gain stops a run only when the time step explains it).
 
 mod common;
 use common::*;
@@ -110,31 +109,20 @@ fn consistent(o: &Outcome, input: bool) -> String {
     }
     if !input {
         // without input, kinetic + potential energy never exceeds its start (elastic energy >= 0),
-        // but for velocity Verlet's error, O((w0 dt)^2) of the energy in contacts: 1% allowed;
-        // beyond, the run must have said so, naming the time step as the cause
+        // but for velocity Verlet's error, O((w0 dt)^2) of the energy in contacts: 1% allowed
+        // (a gain the time step explains stops the run; one it does not is only a warning)
         let e0 = energy(&o.frames[0]);
-        let warned = o.screen.contains("WARNING: the mechanical energy grew")
-            && o.screen.contains("likely cause: dt");
         for f in &o.frames {
             let e = energy(f);
             assert!(
-                e <= e0 + 0.01 * e0.abs() || warned,
-                "energy grew from {e0} to {e} at step {} without a warning naming dt:\n{}",
+                e <= e0 + 0.01 * e0.abs(),
+                "energy grew from {e0} to {e} at step {}:\n{}",
                 f.step,
                 o.screen
             );
         }
         let last = energy(o.frames.last().unwrap());
-        return format!(
-            "finished, energy {:.4} -> {:.4}{}",
-            e0,
-            last,
-            if warned {
-                " (warned: the energy grew)"
-            } else {
-                ""
-            }
-        );
+        return format!("finished, energy {:.4} -> {:.4}", e0, last);
     }
     "finished".into()
 }

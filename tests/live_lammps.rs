@@ -995,3 +995,89 @@ fn torques_read_through_computes_under_lubricate_as_lammps() {
         }
     }
 }
+
+#[test]
+fn torques_read_by_fix_move_and_after_the_run_as_lammps() {
+    // tests/decks/torque_move.in: fix nve, the torques of a colliding pair read by a fix move
+    // variable in the middle of each step (it moves a third bead) and, after the run, by
+    // write_dump and print: the same numbers as LAMMPS, to 1e-12 of each column's largest value
+    // (issue 17, point 1: sable once gave zeros there)
+    let deck = std::fs::read_to_string(root().join("tests/decks/torque_move.in")).unwrap();
+    let Some((l, s)) = both("torque-move", &deck, &[]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let read = |dir: &std::path::Path, f: &str| {
+        sable::io::dump_read::read_custom(dir.join(f).to_str().unwrap()).unwrap()
+    };
+    let d = compare_frames(
+        &read(&l.dir, "after.dump"),
+        &read(&s.dir, "after.dump"),
+        &["tqz"],
+    );
+    assert!(
+        d.frames == 1 && d.worst_rel < 1e-12,
+        "{} ({})",
+        d.worst_rel,
+        d.where_
+    );
+    let (ml, ms) = (read(&l.dir, "mover.dump"), read(&s.dir, "mover.dump"));
+    assert_eq!(ml.len(), 31);
+    let d = compare_frames(&ml, &ms, &["x"]);
+    assert!(d.worst_rel < 1e-12, "{} ({})", d.worst_rel, d.where_);
+    let x = ms.last().unwrap();
+    assert!(
+        (x.rows[0][x.col("x").unwrap()] - 3.0).abs() > 0.01,
+        "the torques moved bead 3"
+    );
+    let line = |t: &str| {
+        t.lines()
+            .find(|l| l.starts_with("after the run"))
+            .map(str::to_string)
+            .unwrap_or_default()
+    };
+    assert_eq!(line(&l.stdout), line(&s.stdout));
+    let printed: f64 = line(&s.stdout)
+        .rsplit(' ')
+        .next()
+        .and_then(|w| w.parse().ok())
+        .unwrap_or(0.0);
+    assert!(printed.abs() > 1.0, "{}", line(&s.stdout));
+}
+
+#[test]
+fn flow_down_a_periodic_chute_as_lammps() {
+    // tests/decks/chute_periodic.in: gravity tilted along the periodic x axis does work for
+    // 12,000 steps (the second run of LAMMPS's examples/pour does the same), which sable's old
+    // energy guard took for an instability. Both codes run to the end; the kinetic energy
+    // agrees to the printed digits (1e-7) while the flow is laminar (up to step 5,000), then the
+    // trajectories part at round-off and it agrees to 3 % (measured: 1.9 % at step 12,000)
+    let deck = std::fs::read_to_string(root().join("tests/decks/chute_periodic.in")).unwrap();
+    let Some((l, s)) = both("chute-periodic", &deck, &[]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let rows = |t: &str| -> Vec<Vec<f64>> {
+        screen_lines(t)
+            .iter()
+            .filter(|l| l.split_whitespace().all(|w| w.parse::<f64>().is_ok()))
+            .map(|l| l.split_whitespace().map(|w| w.parse().unwrap()).collect())
+            .collect()
+    };
+    let (rl, rs) = (rows(&l.stdout), rows(&s.stdout));
+    assert_eq!(rl.len(), 13, "{}", l.stdout);
+    assert_eq!(rl.len(), rs.len());
+    for (a, b) in rl.iter().zip(&rs) {
+        assert_eq!(a[0], b[0]);
+        let rel = (a[2] - b[2]).abs() / a[2];
+        let tol = if a[0] <= 5000.0 { 1e-7 } else { 0.03 };
+        assert!(
+            rel <= tol,
+            "step {}: ke {} against LAMMPS {}",
+            a[0],
+            b[2],
+            a[2]
+        );
+    }
+    assert!(rl.last().unwrap()[2] > 10.0 * rl[0][2], "gravity did work");
+}

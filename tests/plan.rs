@@ -1,4 +1,5 @@
-//! What the plan leaves out changes no result (issue 5, point 4): a frictionless deck (xmu = 0
+//! What the plan leaves out changes no result (issue 5, point 4; issue 17, point 1: whatever reads
+//! it, through any path, at the end of this file): a frictionless deck (xmu = 0
 //! for the pair and the wall: no tangential force, no shear history, no pair torques, no wall
 //! history) and a deck dumping per-atom stress every 100 steps (stress computed on those steps
 //! only) give the same bytes as with `SABLE_PLAN=all`, which computes everything on every step.

@@ -187,3 +187,27 @@ fn fresh_dir_path(name: &str) -> std::path::PathBuf {
         .join("runs")
         .join(name)
 }
+
+#[test]
+fn a_start_overlap_is_not_blamed_for_another_bead() {
+    // beads 1 and 2 start 25 % into each other; bead 3, far away, is thrown at a speed that
+    // crosses its radius in one step: the start is not the cause of that
+    let deck = pair_deck(0.75, 2000.0, 1e-4, 100).replace(
+        "set type 1 diameter 1.0\n",
+        "create_atoms 1 single 5 5 5 units box\nset type 1 diameter 1.0\nset atom 3 vx 1e4\n",
+    );
+    let (ok, screen) = run("stability-other-bead", &deck, &[]);
+    assert!(!ok, "{screen}");
+    assert!(screen.contains("atom 3 moved"), "{screen}");
+    assert!(!screen.contains("bad start"), "{screen}");
+}
+
+#[test]
+fn clear_keeps_the_stability_option() {
+    // -stability off survives `clear` at the top of a deck: the run beyond the limit finishes
+    let m = std::f64::consts::PI / 6.0;
+    let dt = 3.0 * 2.0 / (2000.0f64 / (m / 2.0)).sqrt();
+    let deck = format!("clear\n{}", pair_deck(0.95, 2000.0, dt, 200));
+    let (ok, off) = run("stability-clear-off", &deck, &["-stability", "off"]);
+    assert!(ok, "{off}");
+}

@@ -409,6 +409,7 @@ pub fn clear(sim: &mut Sim, a: &Args) -> Result<()> {
     fresh.started = sim.started;
     fresh.nthreads = sim.nthreads;
     fresh.max_run_steps = sim.max_run_steps;
+    fresh.stability = sim.stability;
     fresh.check_mode = sim.check_mode;
     fresh.create_dirs = sim.create_dirs;
     *sim = fresh;

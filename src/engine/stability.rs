@@ -50,6 +50,10 @@ struct StartOverlap {
     tags: (i64, i64),
     dist: f64,
     contact: f64,
+    /// the last step at which a blow-up of one of the two beads is put down to this start:
+    /// ten times the pair's release time pi sqrt(meff/kn) after it (the overlap is spent by
+    /// then); for two beads at one point, the whole run
+    until: i64,
 }
 
 /// What the checks of one run keep: the bad overlaps at its start, the energy watch.
@@ -68,12 +72,33 @@ impl Checks {
     /// At the end of a run's setup (the neighbor list built, the setup forces computed).
     pub fn new(sim: &Sim, plan: &Plan) -> Checks {
         let mut start = Vec::new();
+        let a = &sim.atoms;
         for_each_touching(sim, |_, i, j, dist, contact| {
-            if contact - dist > DEEP_OVERLAP * contact {
+            if dist <= 1e-9 * contact {
                 start.push(StartOverlap {
-                    tags: (sim.atoms.tag[i], sim.atoms.tag[j]),
+                    tags: (a.tag[i], a.tag[j]),
                     dist,
                     contact,
+                    until: i64::MAX,
+                });
+            } else if contact - dist > DEEP_OVERLAP * contact {
+                // beads that overlap exert no force without a pair style: no cause then
+                let Some((law, p)) = plan.pair else {
+                    return;
+                };
+                let meff = a.rmass[i] * a.rmass[j] / (a.rmass[i] + a.rmass[j]);
+                let mut kn = p.kn;
+                if law == crate::pair::GranLaw::HertzHistory {
+                    kn *= ((contact - dist) * a.radius[i] * a.radius[j] / contact).sqrt();
+                }
+                let release = std::f64::consts::PI * (meff / kn).sqrt();
+                start.push(StartOverlap {
+                    tags: (a.tag[i], a.tag[j]),
+                    dist,
+                    contact,
+                    until: sim
+                        .step
+                        .saturating_add((10.0 * release / sim.dt).ceil().min(1e15) as i64),
                 });
             }
         });
@@ -130,22 +155,28 @@ impl Checks {
         )
     }
 
+    /// The true cause, in this order: two beads started at one point (nothing else then
+    /// matters); a time step beyond a contact's stability limit; a deep overlap at the start
+    /// of one of this bead's pairs, while its elastic energy is being released; the other time
+    /// step causes; a fix move that sets this bead; else what to look for.
     fn cause(&self, sim: &Sim, i: usize) -> String {
         let tag = sim.atoms.tag[i];
-        // a bad start explains any blow-up of its beads; the deepest pair holding this bead,
-        // else the deepest pair (its beads may have thrown this one)
-        let pair = self
-            .start
-            .iter()
-            .find(|p| p.tags.0 == tag || p.tags.1 == tag)
-            .or(self.start.first());
-        if let Some(p) = pair {
-            if p.dist <= 1e-9 * p.contact {
-                return format!(
-                    "cause: a bad start, not the time step: atoms {} and {} started at the same point (distance {}), where the contact has no direction and the force is kn times the whole contact distance {}; move or delete one of them (e.g. delete_atoms overlap)",
-                    p.tags.0, p.tags.1, g4(p.dist), g4(p.contact)
-                );
-            }
+        let mine = |p: &&StartOverlap| (p.tags.0 == tag || p.tags.1 == tag) && sim.step <= p.until;
+        if let Some(p) = self.start.iter().filter(mine).find(|p| p.until == i64::MAX) {
+            return format!(
+                "cause: a bad start, not the time step: atoms {} and {} started at the same point (distance {}), where the contact has no direction and the force is kn times the whole contact distance {}; move or delete one of them (e.g. delete_atoms overlap)",
+                p.tags.0, p.tags.1, g4(p.dist), g4(p.contact)
+            );
+        }
+        let dt = dt_cause(sim);
+        if let Some(c) = dt
+            .as_ref()
+            .filter(|c| c.contains("is beyond the stability limit"))
+        {
+            return c.clone();
+        }
+        if let Some(p) = self.start.iter().find(mine) {
+            let deep = self.start.iter().filter(mine).count();
             return format!(
                 "cause: a bad start, not the time step: atoms {} and {} started {:.0}% into each other (centres {} apart for a contact at {}), and their elastic energy, about kn delta^2/2, threw them apart; create the beads apart or remove the overlaps (delete_atoms overlap){}",
                 p.tags.0,
@@ -153,12 +184,15 @@ impl Checks {
                 100.0 * (1.0 - p.dist / p.contact),
                 g4(p.dist),
                 g4(p.contact),
-                if self.start.len() > 1 {
-                    format!(" ({} pairs overlapped that deeply at the start)", self.start.len())
+                if deep > 1 {
+                    format!(" ({deep} pairs of this bead overlapped that deeply at the start)")
                 } else {
                     String::new()
                 }
             );
+        }
+        if let Some(c) = dt {
+            return c;
         }
         if !is_finite(sim, i) {
             if let Some(f) = sim.fixes.values().find(|f| {
@@ -212,7 +246,12 @@ pub fn non_finite(sim: &Sim) -> Option<Diag> {
 }
 
 fn is_finite(sim: &Sim, i: usize) -> bool {
-    let (v, x) = (sim.atoms.v[i], sim.atoms.x[i]);
+    finite(&sim.atoms, i)
+}
+
+/// Atom `i`'s position and velocity are finite numbers.
+fn finite(a: &crate::atoms::Atoms, i: usize) -> bool {
+    let (v, x) = (a.v[i], a.x[i]);
     (v.x + v.y + v.z + x.x + x.y + x.z).is_finite()
 }
 
@@ -220,11 +259,8 @@ fn is_finite(sim: &Sim, i: usize) -> bool {
 fn first_bad_atom(sim: &Sim) -> Option<usize> {
     let dt = sim.dt;
     let a = &sim.atoms;
-    let bad = |i: usize| {
-        let (v, x, r) = (a.v[i], a.x[i], a.radius[i]);
-        let finite = (v.x + v.y + v.z + x.x + x.y + x.z).is_finite();
-        !finite || (r > 0.0 && v.norm() * dt > r)
-    };
+    // (on the atoms alone: Sim is not Sync)
+    let bad = |i: usize| !finite(a, i) || (a.radius[i] > 0.0 && a.v[i].norm() * dt > a.radius[i]);
     // chunks scanned in parallel, the lowest index kept (rayon's `find_first` checks a shared
     // flag at every item, which cost a tenth of a 2-thread step)
     const MIN_CHUNK: usize = 4096;
@@ -269,7 +305,8 @@ fn for_each_touching(sim: &Sim, mut f: impl FnMut(usize, usize, usize, f64, f64)
 /// work it does) and the elastic energy of the bead-bead contacts (normal springs, Hooke
 /// kn delta^2/2 or Hertz 2/5 kn sqrt(R*) delta^(5/2), and the tangential springs of the shear
 /// history). Without input it can only decrease, up to velocity Verlet's O((w0 dt)^2) error;
-/// a growth by more than 5 % is reported once, as a warning.
+/// a growth by more than 5 % stops the run when the time step explains it, and is otherwise
+/// reported once, as a warning ([`EnergyWatch::check`]).
 struct EnergyWatch {
     /// why it is off, None when on
     off: Option<String>,
@@ -452,7 +489,7 @@ pub fn likely_cause(sim: &Sim) -> String {
 /// of a contact (a contact then lasts fewer than about three steps, and velocity Verlet gains
 /// energy from it), a damping gamma_n dt >= 1, or beyond the stability limit of the
 /// lubrication drag.
-fn dt_cause(sim: &Sim) -> Option<String> {
+pub fn dt_cause(sim: &Sim) -> Option<String> {
     let b = crate::scales::bead(sim)?;
     for c in crate::scales::contacts(sim, &b) {
         let w0 = c.w0();

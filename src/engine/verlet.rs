@@ -7,7 +7,8 @@
 //!    insertion (`pre_exchange`), periodic wrap, shrink-wrap, removal of lost atoms, list build
 //! 3. forces: clear, pair, then `post_force` fixes in input order (gravity, walls)
 //! 4. final integrate in fix order (second half-kick)
-//! 5. output: thermo, dumps, restart files
+//! 5. the stability checks (src/engine/stability.rs), the `end_of_step` fixes (ave/*, print),
+//!    then output: thermo, dumps, restart files
 //!
 //! Setup (before the first step) wraps atoms, builds the list and computes forces once without
 //! updating contact history, then writes the step-0 output.
@@ -256,6 +257,19 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
 /// Forces at the current positions. `update` false in setup.
 fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     let t = Instant::now();
+    // torques on a run's last step (and on every step once a signal asked the run to stop)
+    // even when nothing in the run reads them: what comes after the run (write_dump, print, the
+    // next run's first output) may, and LAMMPS's pair styles always compute them
+    let with_torques;
+    let plan = if !plan.rotation && (sim.step == sim.run_last || signal_received().is_some()) {
+        with_torques = Plan {
+            rotation: true,
+            ..plan.clone()
+        };
+        &with_torques
+    } else {
+        plan
+    };
     // virials only on the steps where a reader reads them (every reader at the setup, where
     // the contact history is not updated)
     let mut virial = [0.0; 6];
@@ -380,8 +394,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
 /// Why a bead goes through a wall: the impact overlap v sqrt(m/kn) exceeds its radius (report
 /// annex A: kn too soft), or the time step is too large.
 fn through_wall_cause(sim: &Sim) -> String {
-    let cause = crate::engine::stability::likely_cause(sim);
-    if cause.contains("stability limit") || cause.contains("damping is too strong") {
+    if let Some(cause) = crate::engine::stability::dt_cause(sim) {
         return cause;
     }
     "likely cause: the wall is too soft for the impact speed (the overlap at impact is about v sqrt(m/kn); report annex A: below kn ~ 350 beads sink through the floor) or dt is too large; see 'sable check'".to_string()

@@ -67,12 +67,18 @@ pub enum Reader {
     Dump(String),
     /// a fix that reads on its own schedule (ave/time, ave/chunk, ave/atom, print)
     Fix(String),
+    /// what is read on every step: the variables of `fix move variable` and of moving regions
+    /// (evaluated in the middle of a step, they read the values of the step before)
+    EveryStep(String),
 }
 
 /// Every reader of the deck and what it needs, decided at the start of a run.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Readers {
     pub list: Vec<(Reader, Needs)>,
+    /// what the computes of the deck need: computed on the last step of a run (and on every
+    /// step once a signal asked the run to stop), for whatever reads them between runs
+    pub after: Needs,
 }
 
 impl Readers {
@@ -133,11 +139,36 @@ impl Readers {
                     n
                 }
                 FixKind::Print(p) => w.text(&p.text),
+                FixKind::Move(m) => {
+                    if let crate::fix::move_fix::MoveStyle::Variable { d, v } = &m.style {
+                        let mut n = Needs::default();
+                        for name in d.iter().chain(v).flatten() {
+                            n.or(w.variable(name));
+                        }
+                        list.push((Reader::EveryStep(format!("fix {}", f.id)), n));
+                    }
+                    continue;
+                }
                 _ => continue,
             };
             list.push((Reader::Fix(f.id.clone()), n));
         }
-        Readers { list }
+        for r in sim.regions.values() {
+            if let Some(m) = &r.motion {
+                let mut n = Needs::default();
+                for name in m.dvar.iter().chain(std::iter::once(&m.theta_var)).flatten() {
+                    n.or(w.variable(name));
+                }
+                list.push((Reader::EveryStep(format!("region {}", r.id)), n));
+            }
+        }
+        // what the commands after a run may read (print, variables, write_dump, if): the
+        // state of its last step, with every quantity a compute of the deck can ask for
+        let mut after = Needs::default();
+        for c in sim.computes.values() {
+            after.or(w.compute(&c.id));
+        }
+        Readers { list, after }
     }
 
     /// What the readers need over the whole run.
@@ -151,9 +182,14 @@ impl Readers {
 
     /// What the readers that read at the current step need (the forces of this step are
     /// about to be computed; the readers run after them, at the end of the step). At the run's
-    /// setup every reader counts: each may write its first output there.
+    /// setup every reader counts: each may write its first output there. On the run's last
+    /// step, and on every step after a stopping signal (the run stops at a step not known in
+    /// advance, and writes a frame of every dump there), what any compute needs counts too.
     pub fn due(&self, sim: &Sim, setup: bool) -> Needs {
         let mut n = Needs::default();
+        if sim.step == sim.run_last || crate::engine::verlet::signal_received().is_some() {
+            n.or(self.after);
+        }
         for (r, need) in &self.list {
             if !(need.virial || need.vatom) || n.virial && n.vatom {
                 continue;
@@ -186,6 +222,7 @@ fn reads_at(sim: &Sim, r: &Reader) -> bool {
             Some(FixKind::Print(p)) => p.next_print == step,
             _ => false,
         },
+        Reader::EveryStep(_) => true,
     }
 }
 
@@ -238,12 +275,18 @@ impl<'a> Walk<'a> {
     }
 
     fn compute(&mut self, id: &str) -> Needs {
-        let key = ('c', id.to_string());
+        self.memo('c', id, Self::compute_uncached)
+    }
+
+    /// What `f` finds for the compute or variable `name`, found once; while it is being found a
+    /// second visit (a variable that reads itself) finds nothing.
+    fn memo(&mut self, kind: char, name: &str, f: fn(&mut Self, &str) -> Needs) -> Needs {
+        let key = (kind, name.to_string());
         if let Some(n) = self.known.get(&key) {
             return *n;
         }
         self.known.insert(key.clone(), Needs::default());
-        let n = self.compute_uncached(id);
+        let n = f(self, name);
         self.known.insert(key, n);
         n
     }
@@ -297,14 +340,7 @@ impl<'a> Walk<'a> {
     }
 
     fn variable(&mut self, name: &str) -> Needs {
-        let key = ('v', name.to_string());
-        if let Some(n) = self.known.get(&key) {
-            return *n;
-        }
-        self.known.insert(key.clone(), Needs::default());
-        let n = self.variable_uncached(name);
-        self.known.insert(key, n);
-        n
+        self.memo('v', name, Self::variable_uncached)
     }
 
     fn variable_uncached(&mut self, name: &str) -> Needs {
@@ -419,6 +455,7 @@ impl std::fmt::Display for Reader {
             Reader::Thermo => write!(f, "thermo"),
             Reader::Dump(id) => write!(f, "dump {id}"),
             Reader::Fix(id) => write!(f, "fix {id}"),
+            Reader::EveryStep(what) => write!(f, "{what}"),
         }
     }
 }
