@@ -382,7 +382,8 @@ fn run(cli: &Cli) -> ExitCode {
     if result.is_ok() && sim.control.quit.is_none() {
         result = sable::engine::verlet::check_signal(&mut sim);
     }
-    // every file of many frames gets its final name, cut back to its last whole frame
+    // every file of many frames gets its final name, cut back to its last whole frame; each
+    // file that cannot is said in the log and on standard error, after the deck's own error
     let mut closing = sable::io::dump::close_all(&mut sim);
     if result.is_ok() && !closing.is_empty() {
         result = Err(closing.remove(0));
@@ -411,6 +412,9 @@ fn run(cli: &Cli) -> ExitCode {
             if let Some(w) = &mut sim.out.log {
                 use std::io::Write;
                 let _ = writeln!(w, "{msg}");
+                for c in &closing {
+                    let _ = writeln!(w, "{c}");
+                }
             }
             sim.out.flush();
             say(&msg);

@@ -315,3 +315,125 @@ fn lubricate_and_hybrid_survive_a_restart_file() {
     let d = compare_frames(&a.frames("end.40.dump"), &fc, &cols);
     assert!(d.worst_rel < 1e-3, "{} ({})", d.worst_rel, d.where_);
 }
+
+/// The steps of the frames of a dump text file, checking that it ends on a whole frame.
+fn steps_of(p: &std::path::Path) -> Vec<i64> {
+    let text = std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let frames = sable::io::frames::frames_of(&text);
+    assert_eq!(
+        frames.last().map_or(0, |f| f.1),
+        text.len(),
+        "{}",
+        p.display()
+    );
+    frames.iter().map(|f| f.0).collect()
+}
+
+/// A dump continues its file after `read_restart` only when it is the dump that was writing it
+/// when the file was written (the restart file stores each dump's command): another deck that
+/// reads the file without `reset_timestep` and writes another dump to the same file name
+/// replaces the file, as LAMMPS does; so does a dump defined again after `undump`, after the
+/// first run of a resumed deck.
+#[test]
+fn only_the_dump_that_wrote_a_file_continues_it_after_read_restart() {
+    let dir = setup("restart-dump-command");
+    // the run that writes d.xyz (steps 3000 to 4000) and a restart file at its end
+    std::fs::write(
+        dir.join("first.in"),
+        "read_restart pile.restart\ninclude walls.in\ndump 1 all xyz 100 d.xyz\nrun 1000\nwrite_restart r.restart\n",
+    )
+    .unwrap();
+    let first = |dir: &std::path::Path| {
+        let o = sable(dir, "first.in");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let steps: Vec<i64> = (30..=40).map(|k| k * 100).collect();
+        assert_eq!(steps_of(&dir.join("d.xyz")), steps);
+    };
+    let range = |a: i64, b: i64| (a / 100..=b / 100).map(|k| k * 100).collect::<Vec<_>>();
+    first(&dir);
+    // another dump in the same file: the file is written anew, with a warning
+    std::fs::write(
+        dir.join("other.in"),
+        "read_restart r.restart\ninclude walls.in\ndump 2 all custom 100 d.xyz id x y z\nrun 500\n",
+    )
+    .unwrap();
+    let o = sable(&dir, "other.in");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(steps_of(&dir.join("d.xyz")), range(4000, 4500), "{out}");
+    assert!(
+        std::fs::read_to_string(dir.join("d.xyz"))
+            .unwrap()
+            .starts_with("ITEM: TIMESTEP"),
+        "xyz frames of the first run are left in d.xyz"
+    );
+    assert!(
+        out.contains("WARNING: dump 2 writes d.xyz")
+            && out.contains("'dump 1 all xyz 100 d.xyz'")
+            && out.contains("written anew"),
+        "{out}"
+    );
+    // the same dump continues the file; defined again after undump, it writes it anew
+    first(&dir);
+    std::fs::write(
+        dir.join("again.in"),
+        "read_restart r.restart\ninclude walls.in\ndump 1 all xyz 100 d.xyz\nrun 500\nundump 1\ndump 1 all xyz 100 d.xyz\nrun 500\n",
+    )
+    .unwrap();
+    let o = sable(&dir, "again.in");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        out.contains("so dump 1 keeps the 11 frames of d.xyz"),
+        "{out}"
+    );
+    assert_eq!(steps_of(&dir.join("d.xyz")), range(4500, 5000), "{out}");
+}
+
+/// A restart file of format version 4 (no list of dumps) is still read: the file of
+/// tests/decks/restart/pile.in with its (empty) dump list taken off, version 4, its length and
+/// checksum made again. Its dumps are written anew.
+#[test]
+fn a_version_4_restart_file_is_still_read() {
+    let dir = setup("restart-v4");
+    let good = std::fs::read(dir.join("pile.restart")).unwrap();
+    let magic = b"SABLE-RESTART\n".len();
+    assert_eq!(
+        u32::from_le_bytes(good[magic..magic + 4].try_into().unwrap()),
+        5
+    );
+    let n = u64::from_le_bytes(good[magic + 4..magic + 12].try_into().unwrap()) as usize;
+    let body = &good[magic + 12..magic + 12 + n];
+    // pile.in defines no dump: its list is one u64 0 at the end of the body
+    assert_eq!(&body[n - 8..], &[0u8; 8]);
+    let body = &body[..n - 8];
+    let mut v4 = good[..magic].to_vec();
+    v4.extend_from_slice(&4u32.to_le_bytes());
+    v4.extend_from_slice(&(body.len() as u64).to_le_bytes());
+    v4.extend_from_slice(body);
+    v4.extend_from_slice(&crc32fast::hash(body).to_le_bytes());
+    std::fs::write(dir.join("four.restart"), v4).unwrap();
+    std::fs::write(
+        dir.join("four.in"),
+        "read_restart four.restart\ninclude walls.in\nrun 100\nwrite_dump all custom four.dump id x y z vx vy vz modify sort id format float %.17g\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("five.in"),
+        "read_restart pile.restart\ninclude walls.in\nrun 100\nwrite_dump all custom five.dump id x y z vx vy vz modify sort id format float %.17g\n",
+    )
+    .unwrap();
+    for d in ["four.in", "five.in"] {
+        let o = sable(&dir, d);
+        assert!(
+            o.status.success(),
+            "{d}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+    assert!(
+        std::fs::read(dir.join("four.dump")).unwrap()
+            == std::fs::read(dir.join("five.dump")).unwrap(),
+        "the version 4 file does not continue as the version 5 file"
+    );
+}

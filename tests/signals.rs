@@ -447,17 +447,23 @@ fn check_whole_after_signal(dir: &Path, name: &str) {
 
 /// Point 7: a second SIGINT soon after the first hurries the stop (the run stops at the end of
 /// the step it is in, instead of going on to a sorting rebuild) and cuts nothing: every file is
-/// still whole. On 4,096 beads, so that the stop takes long enough for the second signal to
-/// come during it.
+/// still whole. On 4,096 beads, sorted every 4,000 steps, so that the stop the first signal
+/// asks for is a few seconds away and the second signal comes well before it: the run must
+/// stop before the next sorting step, and its restart file say that it continues the run to
+/// round-off only (a run that ignored the second signal would stop at the sorting step, bit for
+/// bit).
 #[test]
 fn a_second_sigint_hurries_the_stop_and_truncates_nothing() {
+    const SORT: i64 = 4000;
     let dir = fresh_dir("signals-double");
     std::fs::write(
         dir.join("big.in"),
-        "atom_style sphere
+        format!(
+            "atom_style sphere
 boundary p p fm
 newton off
 comm_modify vel yes
+atom_modify sort {SORT} 0.0
 region box block 0 16 0 16 -0.5 40 units box
 create_box 1 box
 lattice sc 1.0
@@ -477,13 +483,20 @@ thermo 100
 dump id all custom 200 dump/dump_*.gz id type x y z vx vy vz
 dump 1 all xyz 500 dump/all.xyz.gz
 run 100000000
-",
+"
+        ),
     )
     .unwrap();
     let mut child = spawn(&dir, "big.in", &["-log", "log.lammps"]);
-    wait_for(&dir.join("log.lammps"), "thermo step 300", |l| {
-        last_thermo_step(l) >= 300
-    });
+    // the first signal just after a sorting step, so that the next one is far
+    wait_for(
+        &dir.join("log.lammps"),
+        "a thermo step just past a sorting step",
+        |l| {
+            let s = last_thermo_step(l);
+            s >= 300 && (100..=800).contains(&(s % SORT))
+        },
+    );
     kill(&child, "-INT");
     // the first signal is seen at the end of a step; the second comes while the run goes on
     // to its stopping step (two signals sent at once would be delivered as one)
@@ -495,11 +508,25 @@ run 100000000
         .status();
     assert_eq!(child.wait().unwrap().code(), Some(130));
     let e = read(&dir.join("big_in.stderr"));
+    let step_after = |text: &str, key: &str| -> i64 {
+        text.split(key)
+            .nth(1)
+            .and_then(|r| r.split(|c: char| !c.is_ascii_digit()).next())
+            .and_then(|n| n.parse().ok())
+            .unwrap_or_else(|| panic!("no '{key}N' in:\n{text}"))
+    };
+    let log = read(&dir.join("log.lammps"));
+    let first = step_after(&log, "sable: SIGINT at step ");
+    let stop = step_after(&e, "interrupted by SIGINT at the end of step ");
+    let next_sort = (first / SORT + 1) * SORT;
     assert!(
-        e.contains("interrupted by SIGINT at the end of step"),
+        stop >= first && stop < next_sort,
+        "the first SIGINT came at step {first}, the run stopped at {stop}: not before the next sorting step {next_sort}, so the second SIGINT did not hurry it\n{e}"
+    );
+    assert!(
+        e.contains("stopped before a sorting list rebuild: a run resumed from it continues this one to round-off"),
         "{e}"
     );
-    let log = read(&dir.join("log.lammps"));
     assert!(log
         .lines()
         .last()
@@ -753,7 +780,9 @@ fn a_second_run_in_the_same_folder_is_refused_naming_the_first() {
 /// Point 9 on a real full disk: a 200 kB tmpfs holding the log and the dumps. The error names
 /// the file, no `.part` file is left, the log ends with the message (the space of the cut
 /// frame is given back first), the file of many frames keeps its whole frames under its name.
-/// Needs the right to mount (root, as CI); skipped with a message otherwise.
+/// Needs the right to mount (root, as CI): run as root with `CI=true` (the CI job), a tmpfs that
+/// cannot be mounted fails the test, so that the test cannot stop running unseen; elsewhere it
+/// is skipped with a message.
 #[test]
 fn a_full_disk_names_the_file_leaves_no_part_file_and_the_log_gets_the_message() {
     let base = pile_dir("signals-full");
@@ -770,10 +799,18 @@ fn a_full_disk_names_the_file_leaves_no_part_file_and_the_log_gets_the_message()
         ])
         .output();
     if !m.as_ref().is_ok_and(|m| m.status.success()) {
+        let why = m
+            .map(|m| String::from_utf8_lossy(&m.stderr).trim().to_string())
+            .unwrap_or_else(|e| e.to_string());
+        // SAFETY: geteuid has no preconditions and cannot fail
+        let root = unsafe { libc::geteuid() } == 0;
+        let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+        assert!(
+            !(root && ci),
+            "as root in CI a small tmpfs must mount, for the real full-disk test: {why}"
+        );
         eprintln!(
-            "skipped: cannot mount a small tmpfs here ({}); the /dev/full test still runs",
-            m.map(|m| String::from_utf8_lossy(&m.stderr).trim().to_string())
-                .unwrap_or_else(|e| e.to_string())
+            "skipped: cannot mount a small tmpfs here ({why}); the /dev/full test still runs"
         );
         return;
     }
@@ -903,4 +940,203 @@ fn dev_full_errors_name_the_file() {
     );
     assert!(is_char_device(&full));
     assert!(!Path::new(&format!("{full}.part")).exists());
+}
+
+/// At a stop on a signal, a dump whose frame of the stop step cannot be made does not cost the
+/// other dumps theirs: each writes its own and the message names the one that failed. Here
+/// the failing dump reads a `fix ave/atom` that LAMMPS lets be read only on multiples of its
+/// Nfreq (9973: the run starts at step 3000, the signal comes after step 5000 and the run stops
+/// within 2000 steps of it, so before step 9973), defined before a dump whose frame can be
+/// made. Also: the restart
+/// file of the stop goes under the deck's `restart` name even when its folder was removed
+/// during the run (it is made again, as `-stop-after` does).
+#[test]
+fn a_dump_that_cannot_make_its_stop_frame_does_not_cost_the_others_theirs() {
+    let dir = pile_dir("signals-last-frames");
+    std::fs::write(
+        dir.join("vib.in"),
+        "read_restart pile.restart
+include walls.in
+thermo 1000
+restart 1000000 rst/vib.*
+fix ave all ave/atom 1 1 9973 vx
+dump a all custom 9973 dump/ave.txt id f_ave
+dump 1 all xyz 100000 dump/x.xyz
+run 100000000
+",
+    )
+    .unwrap();
+    let mut child = spawn(&dir, "vib.in", &["-log", "log.lammps"]);
+    wait_for(&dir.join("log.lammps"), "thermo step 5000", |l| {
+        last_thermo_step(l) >= 5000
+    });
+    std::fs::remove_dir_all(dir.join("rst")).unwrap();
+    kill(&child, "-INT");
+    assert_eq!(child.wait().unwrap().code(), Some(130));
+    let e = read(&dir.join("vib_in.stderr"));
+    let stop: i64 = e
+        .split("at the end of step ")
+        .nth(1)
+        .and_then(|r| r.split(':').next())
+        .and_then(|n| n.parse().ok())
+        .unwrap_or_else(|| panic!("no stop step in:\n{e}"));
+    assert_ne!(stop % 9973, 0, "the run stopped on a step of dump a: {e}");
+    // the failing dump is named with its reason
+    assert!(
+        e.contains("dump a: fix ave (ave/atom) is read on step"),
+        "{e}"
+    );
+    // the dump after it wrote its frame of the stop step, whole
+    let f = dir.join(format!("dump/x.xyz.{stop}.interrupted"));
+    assert_eq!(frame_steps(&f), vec![stop], "{e}");
+    assert!(e.contains(&format!("dump/x.xyz.{stop}.interrupted")), "{e}");
+    // the restart file, in the folder made again
+    assert_eq!(restart_named(&e), format!("rst/vib.{stop}"), "{e}");
+    assert!(dir.join(format!("rst/vib.{stop}")).is_file(), "{e}");
+}
+
+/// A deck that fails with files of many frames still open: each file that cannot get its
+/// final name at the close (here its name is taken by a folder) is reported in the log, not
+/// only on standard error, and its frames stay in its `.part` file. The same when the deck
+/// itself went well: every close error reaches the log, not only the first.
+#[test]
+fn every_dump_close_error_reaches_the_log() {
+    let dir = pile_dir("signals-close-errors");
+    let deck = |tail: &str| {
+        format!(
+            "read_restart pile.restart
+include walls.in
+dump 1 all xyz 100 a.xyz
+dump 2 all xyz 100 b.xyz
+run 200
+shell mkdir a.xyz b.xyz
+{tail}"
+        )
+    };
+    std::fs::write(dir.join("fail.in"), deck("no_such_command 1\n")).unwrap();
+    std::fs::write(dir.join("ok.in"), deck("")).unwrap();
+    for (name, deck) in [("fail", "fail.in"), ("ok", "ok.in")] {
+        for d in ["a.xyz", "b.xyz"] {
+            let _ = std::fs::remove_dir(dir.join(d));
+        }
+        let log = format!("{name}.log");
+        let o = Command::new(SABLE)
+            .args(["-in", deck, "-log", &log])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{name}: {e}");
+        let log = read(&dir.join(&log));
+        if name == "fail" {
+            assert!(log.contains("no_such_command"), "{name}: {log}");
+        }
+        for f in ["a.xyz", "b.xyz"] {
+            let said = format!("'{f}': cannot close dump file");
+            assert!(e.contains(&said), "{name}: {said} not on stderr:\n{e}");
+            assert!(log.contains(&said), "{name}: {said} not in the log:\n{log}");
+            assert_eq!(
+                frame_steps(&dir.join(format!("{f}.part"))),
+                vec![3000, 3100, 3200],
+                "{name}: {f}.part"
+            );
+        }
+    }
+}
+
+/// Files are synced to the disk before they get their final name (after a power loss a file
+/// renamed before its data reached the disk can be empty under its final name): under strace,
+/// every rename of `NAME.part` to `NAME` (a restart file, a snapshot dump, a file of many
+/// frames) comes after an fsync of that file. Skipped without strace.
+#[test]
+fn every_file_is_synced_before_it_gets_its_final_name() {
+    if Command::new("strace").arg("-V").output().is_err() {
+        eprintln!("skipped: no strace to see the system calls");
+        return;
+    }
+    let dir = pile_dir("signals-fsync");
+    std::fs::write(
+        dir.join("sync.in"),
+        "read_restart pile.restart
+include walls.in
+dump s all xyz 100 snap.*.xyz
+dump m all xyz 100 many.xyz.gz
+run 200
+write_restart end.restart
+",
+    )
+    .unwrap();
+    let o = Command::new("strace")
+        .args([
+            "-f",
+            "-o",
+            "trace.txt",
+            "-e",
+            "trace=openat,open,creat,fsync,fdatasync,rename,renameat,renameat2",
+            SABLE,
+            "-in",
+            "sync.in",
+            "-log",
+            "none",
+        ])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let trace = read(&dir.join("trace.txt"));
+    // the path each open descriptor names, and the .part files synced since they were opened
+    let mut fds: std::collections::HashMap<String, String> = Default::default();
+    let mut synced: std::collections::HashSet<String> = Default::default();
+    let mut renamed = Vec::new();
+    let quoted = |l: &str, k: usize| l.split('"').nth(2 * k + 1).unwrap_or("").to_string();
+    for l in trace.lines() {
+        // `PID  call(...) = result` (strace -f -o)
+        let l = l.split_once(' ').map_or(l, |(pid, rest)| {
+            if pid.chars().all(|c| c.is_ascii_digit()) {
+                rest.trim_start()
+            } else {
+                l
+            }
+        });
+        let ret = l.rsplit("= ").next().unwrap_or("").trim();
+        if l.starts_with("openat(") || l.starts_with("open(") || l.starts_with("creat(") {
+            let path = quoted(l, 0);
+            if let Ok(fd) = ret.split(' ').next().unwrap_or("").parse::<i64>() {
+                synced.remove(&path);
+                fds.insert(fd.to_string(), path);
+            }
+        } else if l.starts_with("fsync(") || l.starts_with("fdatasync(") {
+            let fd = l.split(['(', ')']).nth(1).unwrap_or("").to_string();
+            if ret == "0" {
+                if let Some(p) = fds.get(&fd) {
+                    synced.insert(p.clone());
+                }
+            }
+        } else if l.starts_with("rename") && ret == "0" {
+            let (from, to) = (quoted(l, 0), quoted(l, 1));
+            if from.ends_with(".part") {
+                let part: Vec<&str> = trace
+                    .lines()
+                    .filter(|l| l.contains(".part") || l.contains("sync("))
+                    .collect();
+                assert!(
+                    synced.contains(&from),
+                    "{from} was renamed to {to} without an fsync since it was opened:\n{}",
+                    part.join("\n")
+                );
+                renamed.push(to);
+            }
+        }
+    }
+    for f in [
+        "snap.3000.xyz",
+        "snap.3200.xyz",
+        "many.xyz.gz",
+        "end.restart",
+    ] {
+        assert!(
+            renamed.iter().any(|r| r == f),
+            "no rename to {f} seen: {renamed:?}"
+        );
+    }
 }

@@ -220,18 +220,13 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
 }
 
 /// `-stop-after N` cut a run short: a restart file where it stopped, as a run stopped by a
-/// signal writes one (src/engine/verlet.rs `interrupt`: under the deck's `restart` name, else
+/// signal writes one ([`crate::io::restart::stop_file`]: under the deck's `restart` name, else
 /// `sable-stop-after.STEP.restart`), so that the quick look can be continued. A file that cannot
 /// be written is a warning: the run itself went well.
 fn stop_after_restart(sim: &mut Sim, done: i64, left: i64) {
     let step = sim.step;
-    let path = match &sim.restart {
-        Some(r) => r.roots[r.toggle % r.roots.len()].replace('*', &step.to_string()),
-        None => format!("sable-stop-after.{step}.restart"),
-    };
-    let r = crate::io::dump::ensure_parent_dir(sim, &path, "the restart file")
-        .and_then(|()| crate::io::restart::write_file(sim, &path));
-    match r {
+    let path = crate::io::restart::stop_file(sim, "stop-after");
+    match crate::io::restart::write_file(sim, &path) {
         Ok(()) => sim.out.line(&format!(
             "sable: -stop-after {done}: the run stopped at step {step}, {left} steps before its end; restart file {path} (go on with 'read_restart {path}', the deck's settings and 'run {left}')"
         )),

@@ -52,9 +52,7 @@ pub fn restart(sim: &mut Sim, a: &Args) -> Result<()> {
     }
     for r in roots.clone() {
         crate::io::dump::ensure_parent_dir(sim, &r, "restart files")?;
-        if !sim.check_mode {
-            crate::io::files::lock_output(&r).map_err(|m| Diag::new(m).word(r.clone()))?;
-        }
+        crate::io::files::lock_for_run(sim, &r)?;
     }
     sim.restart = Some(RestartSettings {
         every: n,

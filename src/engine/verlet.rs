@@ -539,10 +539,7 @@ impl Stopping {
 fn interrupt(sim: &mut Sim, sig: i32, how: Resumable) -> Diag {
     sim.interrupted = true;
     let step = sim.step;
-    let path = match &sim.restart {
-        Some(r) => r.roots[r.toggle % r.roots.len()].replace('*', &step.to_string()),
-        None => format!("sable-interrupted.{step}.restart"),
-    };
+    let path = crate::io::restart::stop_file(sim, "interrupted");
     let mut said = Vec::new();
     match crate::io::restart::write_file(sim, &path) {
         Ok(()) => said.push(format!(

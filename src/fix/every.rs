@@ -222,7 +222,7 @@ impl Output {
         };
         if self.append {
             crate::io::dump::ensure_parent_dir(sim, &f, what)?;
-            super::lock_output_file(sim, &f)?;
+            crate::io::files::lock_for_run(sim, &f)?;
             super::append_output(&f, header)?;
         } else {
             super::create_output_file(sim, &f, header, what)?;

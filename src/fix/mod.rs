@@ -418,20 +418,10 @@ pub fn create_output_file(
         return Ok(());
     }
     crate::io::dump::ensure_parent_dir(sim, path, what)?;
-    lock_output_file(sim, path)?;
+    crate::io::files::lock_for_run(sim, path)?;
     std::fs::write(path, header).map_err(|e| {
         crate::error::Diag::new(format!("cannot open the {what} file: {e}")).word(path)
     })
-}
-
-/// Refuse a fix's output file that another live sable run writes (src/io/files.rs).
-pub fn lock_output_file(sim: &crate::sim::Sim, path: &str) -> crate::error::Result<()> {
-    if sim.check_mode {
-        return Ok(());
-    }
-    crate::io::files::lock_output(path)
-        .map(|_| ())
-        .map_err(|m| crate::error::Diag::new(m).word(path))
 }
 
 /// Append one output to a fix's file (opened and closed each time: outputs are rare, and

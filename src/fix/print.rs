@@ -61,7 +61,7 @@ impl Print {
                 title.unwrap_or_else(|| format!("# Fix print output for fix {id}"))
             );
             if append {
-                super::lock_output_file(sim, f)?;
+                crate::io::files::lock_for_run(sim, f)?;
                 super::append_output(f, &head)?;
             } else {
                 super::create_output_file(sim, f, &head, "fix print")?;

@@ -4,8 +4,9 @@
 //! No file is ever seen half-written under its final name (src/io/files.rs): a file per snapshot
 //! is written to `NAME.part` and renamed when complete; a file of many frames is `NAME.part`
 //! while the dump is open and renamed at its close (src/io/frames.rs). A run resumed from a
-//! restart file written while a dump wrote its files continues them: the frames already there
-//! are kept and no frame is written twice. The frame written when a signal stops a run is off
+//! restart file written while a dump wrote its files continues them, when it is the same dump
+//! (the same command, stored in the file): the frames already there are kept and no frame is
+//! written twice ([`continues`]). The frame written when a signal stops a run is off
 //! the dump's step grid: it goes to a file of its own, `NAME.interrupted`, outside the series.
 
 use crate::commands::args::Args;
@@ -111,6 +112,11 @@ pub struct Dump {
     pub frames: Option<crate::io::frames::FrameFile>,
     /// this run continues the dump's files (decided when it first writes): see [`continues`]
     pub resume: Option<bool>,
+    /// the command that defined it, the words after `dump` (stored in restart files: only the
+    /// same dump continues a file after `read_restart`)
+    pub command: String,
+    /// the number of runs done when it was defined
+    pub runs_before: usize,
 }
 
 impl std::fmt::Debug for Dump {
@@ -271,8 +277,8 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
     }
     ensure_parent_dir(sim, &file, &format!("dump {id}"))?;
     // a second run writing the same files is refused, naming the first
-    if !sim.check_mode && id != WRITE_DUMP_ID {
-        crate::io::files::lock_output(&file).map_err(|m| Diag::new(m).word(file.clone()))?;
+    if id != WRITE_DUMP_ID {
+        crate::io::files::lock_for_run(sim, &file)?;
     }
     let sort = if style == Style::Xyz {
         Sort::Id
@@ -306,6 +312,8 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
             skip: None,
             frames: None,
             resume: None,
+            command: a.joined(),
+            runs_before: sim.nruns,
         },
     );
     Ok(())
@@ -879,22 +887,38 @@ fn frame_text(sim: &mut Sim, id: &str) -> Result<String> {
     }
 }
 
-/// Does this run continue the files of dump `id`? Yes when the state was read from a restart
-/// file written while a dump wrote the same file (the file is listed in it), and the step
-/// count goes on from that file's step (no `reset_timestep` back): a resumed run. Then the
-/// frames already there are kept and none is written twice. Otherwise the files are written
-/// anew, as LAMMPS does.
+/// Does this run continue the files of dump `id`? Yes when it is a resumed run of the dump
+/// that was writing them: the state was read from a restart file written while a dump wrote
+/// the same file with the same command (the restart file lists both), this dump was defined
+/// before the first run after `read_restart` (a dump defined again after `undump`, later in
+/// the deck, starts its file anew), and the step count goes on from the file's step (no
+/// `reset_timestep` back). Then the frames already there are kept and none is written twice.
+/// Otherwise the files are written anew, as LAMMPS does; a listed file written anew by another
+/// dump command gets a warning, since its frames are replaced.
 fn continues(sim: &mut Sim, id: &str) -> bool {
     if let Some(r) = sim.dumps[id].resume {
         return r;
     }
-    let file = sim.dumps[id].file.clone();
+    let d = &sim.dumps[id];
     let listed = sim
         .pending
         .dumps
         .iter()
-        .any(|f| crate::io::files::same_path(f, &file));
-    let r = listed && sim.step >= sim.pending.step;
+        .find(|(f, _)| crate::io::files::same_path(f, &d.file))
+        .map(|(_, c)| c.clone());
+    let goes_on = sim.step >= sim.pending.step && d.runs_before == sim.pending.runs;
+    let r = match listed {
+        Some(c) if goes_on && c == d.command => true,
+        Some(c) if goes_on => {
+            let w = format!(
+                "dump {id} writes {}, which the restart file lists as written by 'dump {c}'; this one is 'dump {}', so the file is written anew, as LAMMPS does (give the dump its command as before to continue the file, or another file name to keep it)",
+                d.file, d.command
+            );
+            sim.warn(&w);
+            false
+        }
+        _ => false,
+    };
     sim.dumps.get_mut(id).unwrap().resume = Some(r);
     r
 }
@@ -1031,7 +1055,9 @@ pub fn interrupted_name(d: &Dump, step: i64) -> String {
 }
 
 /// A frame of every dump at the current step, if not written yet (a run stopped by a signal),
-/// each in a file of its own ([`interrupted_name`]). Returns the files written.
+/// each in a file of its own ([`interrupted_name`]). Returns the files written. A dump whose
+/// frame cannot be made or written does not cost the others theirs: each goes on, and the
+/// error names every dump that failed, with its reason, and the files the others wrote.
 pub fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
     let step = sim.step;
     let ids: Vec<String> = sim
@@ -1040,15 +1066,35 @@ pub fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
         .filter(|d| d.last_step != Some(step))
         .map(|d| d.id.clone())
         .collect();
-    let mut files = Vec::new();
-    for id in ids {
-        check_finite(sim)?;
-        let text = frame_text(sim, &id)?;
-        let d = &sim.dumps[&id];
-        let path = interrupted_name(d, step);
-        write_whole_file(&path, text.as_bytes(), d.gz())
-            .map_err(|e| Diag::new(format!("cannot write dump file: {e}")).word(path.clone()))?;
-        files.push(path);
+    if ids.is_empty() {
+        return Ok(Vec::new());
     }
-    Ok(files)
+    // never NaN in a dump: this stops every dump alike
+    check_finite(sim)?;
+    let mut files = Vec::new();
+    let mut failed = Vec::new();
+    for id in ids {
+        let r = frame_text(sim, &id).and_then(|text| {
+            let d = &sim.dumps[&id];
+            let path = interrupted_name(d, step);
+            write_whole_file(&path, text.as_bytes(), d.gz())
+                .map_err(|e| Diag::new(format!("cannot write dump file {path}: {e}")))?;
+            Ok(path)
+        });
+        match r {
+            Ok(path) => files.push(path),
+            Err(e) => failed.push(format!("dump {id}: {}", e.message)),
+        }
+    }
+    if failed.is_empty() {
+        return Ok(files);
+    }
+    let mut m = failed.join("; ");
+    if !files.is_empty() {
+        m.push_str(&format!(
+            "; the frames of this step of the other dumps, off their step grids, are in {}",
+            files.join(", ")
+        ));
+    }
+    Err(Diag::new(m))
 }

@@ -2,11 +2,14 @@
 //! never write at once.
 //!
 //! - A whole file (a restart file, a data file, one snapshot of a `dump ... file.*`) is written
-//!   to `NAME.part` and renamed to `NAME` when complete ([`write_atomic`]); if writing fails (a
-//!   full disk) the `.part` file is removed, which also gives its space back to the log.
+//!   to `NAME.part`, synced to the disk and renamed to `NAME` when complete ([`write_atomic`]);
+//!   if writing fails (a full disk) the `.part` file is removed, which also gives its space back
+//!   to the log. (The sync comes before the rename: a file renamed before its data reached the
+//!   disk can be empty under its final name after a power loss. The folder is not synced: after
+//!   a power loss `NAME` may still be the file before, never a cut one.)
 //! - A file of many frames (a `dump` without `*`) is written to `NAME.part` for as long as the
-//!   dump is open, one whole frame at a time, and renamed at its close (`undump`, the end of the
-//!   deck, an error, a signal): see [`crate::io::dump`].
+//!   dump is open, one whole frame at a time, and synced and renamed at its close (`undump`, the
+//!   end of the deck, an error, a signal): see [`crate::io::frames`].
 //! - Devices and pipes (`/dev/stdout`, `/dev/full`, a FIFO) are written in place: they cannot be
 //!   renamed.
 //! - Every output a run declares (the log, each dump, the `restart` files, the files of output
@@ -31,8 +34,8 @@ pub fn is_special(path: &str) -> bool {
     std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
-/// Write a whole file: through `path.part`, renamed to `path` when complete. On an error the
-/// `.part` file is removed and `path` is left as it was.
+/// Write a whole file: through `path.part`, synced to the disk and renamed to `path` when
+/// complete. On an error the `.part` file is removed and `path` is left as it was.
 pub fn write_atomic(
     path: &str,
     write: impl FnOnce(&mut BufWriter<File>) -> io::Result<()>,
@@ -46,7 +49,9 @@ pub fn write_atomic(
     let r = (|| {
         let mut w = BufWriter::new(File::create(&tmp)?);
         write(&mut w)?;
-        w.into_inner().map_err(|e| e.into_error())?;
+        // on the disk before it gets its name: after a power loss a file renamed before its
+        // data reached the disk can be empty under its final name
+        w.into_inner().map_err(|e| e.into_error())?.sync_all()?;
         std::fs::rename(&tmp, path)
     })();
     if r.is_err() {
@@ -118,6 +123,17 @@ static LOCKING: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::n
 /// Lock the outputs of this process from now on (the command-line program).
 pub fn enable_locks() {
     LOCKING.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Lock the output `path` of a deck for its run ([`lock_output`]), as an error naming the file
+/// and the live run that writes it. `sable check` writes nothing, so locks nothing.
+pub fn lock_for_run(sim: &crate::sim::Sim, path: &str) -> crate::error::Result<()> {
+    if sim.check_mode {
+        return Ok(());
+    }
+    lock_output(path)
+        .map(|_| ())
+        .map_err(|m| crate::error::Diag::new(m).word(path))
 }
 
 /// Lock the output `path` for this process, or say which live run writes it. Ok(false): the

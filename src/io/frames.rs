@@ -6,9 +6,12 @@
 //!   zcat, Python's gzip module and LAMMPS's `read_dump` read as one stream; LAMMPS's own
 //!   `dump_modify append yes` on a `.gz` file makes the same kind of file);
 //! - at its close the file is cut back to its last whole frame, if a write failed half-way,
-//!   and renamed to `FILE`;
+//!   synced to the disk and renamed to `FILE`;
+//! - a file that the dump continues (see [`Continue`]) is renamed to `FILE.part` when the dump
+//!   opens, not copied (no second copy on the disk, nothing for a full disk to cut), and found
+//!   by [`scan`], which reads it as a stream (a dump of many GB in little memory);
 //! - a run killed outright (SIGKILL, power loss) leaves its frames in `FILE.part`; the next run
-//!   that continues the file (a resumed run, see [`Continue`]) takes them back from there.
+//!   that continues the file (a resumed run, or one that appends) takes them back from there.
 
 use flate2::write::GzEncoder;
 use flate2::Compression;
@@ -62,65 +65,140 @@ impl<R: BufRead> BufRead for Counting<R> {
     }
 }
 
-/// The frames of a dump text: (step, byte offset of the frame's end) for each whole frame, in
-/// file order. Frames are LAMMPS's: `xyz` (a count line, a comment line with `Timestep: N`, N
-/// lines) or the `ITEM:` frames of custom, atom and local dumps. Reading stops at the first line
-/// that does not continue a frame, or at a frame cut short.
-pub fn frames_of(text: &[u8]) -> Vec<(i64, usize)> {
-    let mut out = Vec::new();
-    let mut p = 0;
-    // one line without its newline; None when no whole line is left
-    let line = |p: &mut usize| -> Option<&[u8]> {
-        let rest = &text[*p..];
-        let k = rest.iter().position(|&c| c == b'\n')?;
-        *p += k + 1;
-        Some(&rest[..k])
-    };
-    let num = |l: &[u8]| -> Option<i64> { std::str::from_utf8(l).ok()?.trim().parse().ok() };
-    'frames: while p < text.len() {
-        let Some(first) = line(&mut p) else { break };
+/// The longest line a dump frame may hold: a line longer than this (a file that is not a
+/// dump, a tail of zeros left by a crash) ends the frames, and is never held whole in memory.
+const MAX_LINE: usize = 1 << 20;
+
+/// One line of a dump text, as [`Lines`] reads it.
+enum Line<'a> {
+    /// a whole line, without its newline
+    Whole(&'a [u8]),
+    /// the end of the text, right after a newline (or an empty text)
+    End,
+    /// the text ends inside a line, or a line is longer than [`MAX_LINE`]
+    Cut,
+}
+
+/// The lines of a text read from a stream, one at a time, counting the bytes read.
+struct Lines<R> {
+    r: R,
+    /// bytes of the text up to the end of the last line given
+    pos: u64,
+    line: Vec<u8>,
+}
+
+impl<R: BufRead> Lines<R> {
+    fn new(r: R) -> Lines<R> {
+        Lines {
+            r,
+            pos: 0,
+            line: Vec::new(),
+        }
+    }
+
+    fn next(&mut self) -> io::Result<Line<'_>> {
+        self.line.clear();
+        loop {
+            let buf = self.r.fill_buf()?;
+            if buf.is_empty() {
+                return Ok(if self.line.is_empty() {
+                    Line::End
+                } else {
+                    Line::Cut
+                });
+            }
+            let (take, done) = match buf.iter().position(|&c| c == b'\n') {
+                Some(k) => (k, true),
+                None => (buf.len(), false),
+            };
+            if self.line.len() + take > MAX_LINE {
+                return Ok(Line::Cut);
+            }
+            self.line.extend_from_slice(&buf[..take]);
+            let used = take + done as usize;
+            self.r.consume(used);
+            self.pos += used as u64;
+            if done {
+                return Ok(Line::Whole(&self.line));
+            }
+        }
+    }
+
+    /// The next whole line, or None (the frame in hand is cut short).
+    fn whole(&mut self) -> io::Result<Option<&[u8]>> {
+        Ok(match self.next()? {
+            Line::Whole(l) => Some(l),
+            _ => None,
+        })
+    }
+}
+
+fn num(l: &[u8]) -> Option<i64> {
+    std::str::from_utf8(l).ok()?.trim().parse().ok()
+}
+
+/// Read the frames of a dump text: `frame(step, end)` for each whole frame, in file order, with
+/// the byte offset of its end. Frames are LAMMPS's: `xyz` (a count line, a comment line with
+/// `Timestep: N`, N lines) or the `ITEM:` frames of custom, atom and local dumps. Reading
+/// stops at the first line that does not continue a frame, or at a frame cut short. Returns
+/// whether the text ends right after its last whole frame. The text is read line by line: a
+/// dump of many GB is scanned in little memory.
+fn read_frames<R: BufRead>(
+    lines: &mut Lines<R>,
+    mut frame: impl FnMut(i64, u64),
+) -> io::Result<bool> {
+    loop {
+        let first = match lines.next()? {
+            Line::Whole(l) => l,
+            Line::End => return Ok(true),
+            Line::Cut => return Ok(false),
+        };
         if first.starts_with(b"ITEM: TIMESTEP") {
-            let Some(step) = line(&mut p).and_then(num) else {
-                break;
+            let Some(step) = lines.whole()?.and_then(num) else {
+                return Ok(false);
             };
             let mut n: Option<i64> = None;
             loop {
-                let Some(item) = line(&mut p) else {
-                    break 'frames;
+                let Some(item) = lines.whole()? else {
+                    return Ok(false);
                 };
                 if item.starts_with(b"ITEM: NUMBER OF") {
-                    n = line(&mut p).and_then(num);
+                    n = lines.whole()?.and_then(num);
                     if n.is_none() {
-                        break 'frames;
+                        return Ok(false);
                     }
                 } else if item.starts_with(b"ITEM: BOX BOUNDS") {
                     for _ in 0..3 {
-                        if line(&mut p).is_none() {
-                            break 'frames;
+                        if lines.whole()?.is_none() {
+                            return Ok(false);
                         }
                     }
                 } else if item.starts_with(b"ITEM: ATOMS") || item.starts_with(b"ITEM: ENTRIES") {
-                    let Some(n) = n else { break 'frames };
+                    let Some(n) = n else { return Ok(false) };
                     for _ in 0..n {
-                        if line(&mut p).is_none() {
-                            break 'frames;
+                        if lines.whole()?.is_none() {
+                            return Ok(false);
                         }
                     }
-                    out.push((step, p));
-                    continue 'frames;
+                    frame(step, lines.pos);
+                    break;
                 } else if item.starts_with(b"ITEM:") {
                     // ITEM: UNITS, ITEM: TIME: one value line
-                    if line(&mut p).is_none() {
-                        break 'frames;
+                    if lines.whole()?.is_none() {
+                        return Ok(false);
                     }
                 } else {
-                    break 'frames;
+                    return Ok(false);
                 }
             }
         } else {
             // xyz
-            let Some(n) = num(first) else { break };
-            let Some(comment) = line(&mut p) else { break };
+            let Some(n) = num(first) else {
+                return Ok(false);
+            };
+            let Some(comment) = lines.whole()? else {
+                return Ok(false);
+            };
             let c = String::from_utf8_lossy(comment);
             let Some(step) = c
                 .split("Timestep:")
@@ -128,22 +206,40 @@ pub fn frames_of(text: &[u8]) -> Vec<(i64, usize)> {
                 .and_then(|s| s.split_whitespace().next())
                 .and_then(|s| s.parse().ok())
             else {
-                break;
+                return Ok(false);
             };
             for _ in 0..n {
-                if line(&mut p).is_none() {
-                    break 'frames;
+                if lines.whole()?.is_none() {
+                    return Ok(false);
                 }
             }
-            out.push((step, p));
+            frame(step, lines.pos);
         }
     }
+}
+
+/// The frames of a dump text: (step, byte offset of the frame's end) for each whole frame, in
+/// file order (see [`read_frames`]).
+pub fn frames_of(text: &[u8]) -> Vec<(i64, usize)> {
+    let mut out = Vec::new();
+    let mut lines = Lines::new(text);
+    // a slice gives no read error
+    let _ = read_frames(&mut lines, |step, end| out.push((step, end as usize)));
     out
 }
 
-/// The whole frames of an existing dump file (gzip recognised by its first bytes). A gzip file
-/// is read member by member: a member that does not decode, or whose text does not end on a
-/// frame's end, ends the whole part.
+/// Does this read error say that a gzip member is cut or damaged (not that the file could not
+/// be read)?
+fn bad_gzip(e: &io::Error) -> bool {
+    matches!(
+        e.kind(),
+        io::ErrorKind::InvalidData | io::ErrorKind::InvalidInput | io::ErrorKind::UnexpectedEof
+    )
+}
+
+/// The whole frames of an existing dump file (gzip recognised by its first bytes), read as a
+/// stream. A gzip file is read member by member: a member that does not decode, or whose text
+/// does not end on a frame's end, ends the whole part.
 pub fn scan(path: &str) -> io::Result<Scan> {
     let f = File::open(path)?;
     let len = f.metadata()?.len();
@@ -155,36 +251,45 @@ pub fn scan(path: &str) -> io::Result<Scan> {
         len,
         ..Scan::default()
     };
-    let add = |s: &mut Scan, frames: &[(i64, usize)]| {
-        for &(step, _) in frames {
-            s.frames += 1;
-            s.first_step.get_or_insert(step);
-            s.last_step = Some(step);
-        }
-    };
     let gz = r.fill_buf()?.starts_with(&[0x1f, 0x8b]);
     s.gz = gz;
     if !gz {
-        let mut text = Vec::new();
-        r.read_to_end(&mut text)?;
-        let fr = frames_of(&text);
-        add(&mut s, &fr);
-        s.whole_len = fr.last().map_or(0, |&(_, e)| e as u64);
+        read_frames(&mut Lines::new(&mut r), |step, end| {
+            s.frames += 1;
+            s.first_step.get_or_insert(step);
+            s.last_step = Some(step);
+            s.whole_len = end;
+        })?;
         return Ok(s);
     }
     loop {
         if r.fill_buf()?.is_empty() {
             break;
         }
-        let mut text = Vec::new();
-        let ok = flate2::bufread::GzDecoder::new(&mut r)
-            .read_to_end(&mut text)
-            .is_ok();
-        let fr = frames_of(&text);
-        if !ok || fr.last().map_or(0, |&(_, e)| e) != text.len() || fr.is_empty() {
+        // the frames of this member, kept if it decodes whole and ends on a frame's end
+        let (mut n, mut first, mut last) = (0usize, None, None);
+        let mut lines = Lines::new(BufReader::with_capacity(
+            1 << 16,
+            flate2::bufread::GzDecoder::new(&mut r),
+        ));
+        let whole = match read_frames(&mut lines, |step, _| {
+            n += 1;
+            first.get_or_insert(step);
+            last = Some(step);
+        }) {
+            Ok(clean) => clean && n > 0,
+            Err(e) if bad_gzip(&e) => false,
+            Err(e) => return Err(e),
+        };
+        drop(lines);
+        if !whole {
             break;
         }
-        add(&mut s, &fr);
+        s.frames += n;
+        if s.first_step.is_none() {
+            s.first_step = first;
+        }
+        s.last_step = last;
         s.whole_len = r.n;
     }
     Ok(s)
@@ -225,17 +330,20 @@ impl FrameFile {
             });
         }
         let left = std::path::Path::new(&part).exists();
+        let exists = std::path::Path::new(path).exists();
         let mut opened = String::new();
         // the file whose frames are kept: a .part left by a killed run holds the frames the
-        // file had plus the ones written until the kill
+        // file had plus the ones written until the kill (a file continued is moved to its
+        // .part name for as long as the dump is open: after a kill its frames are there only)
         let keep = match how {
             Continue::No => None,
             Continue::Resume if left => Some(part.clone()),
-            _ if std::path::Path::new(path).exists() => Some(path.to_string()),
+            Continue::Append if left && !exists => Some(part.clone()),
+            _ if exists => Some(path.to_string()),
             _ => None,
         };
         let mut sc = Scan::default();
-        if let Some(src) = &keep {
+        let file = if let Some(src) = &keep {
             sc = scan(src)?;
             // what cannot be continued is left alone, not cut to nothing
             if sc.len > 0 && sc.frames == 0 {
@@ -250,11 +358,26 @@ impl FrameFile {
                     if gz { "gzip (.gz)" } else { "text" }
                 )));
             }
-            if src != &part {
-                std::fs::copy(path, &part)?;
+            // the file itself becomes the .part (a rename: no copy, which would take twice the
+            // disk and could be cut by a full disk); it gets its name back at the close, or
+            // at once if it cannot be opened here
+            let moved = src != &part;
+            if moved {
+                std::fs::rename(path, &part)?;
             }
-            let f = OpenOptions::new().write(true).open(&part)?;
-            f.set_len(sc.whole_len)?;
+            let f = OpenOptions::new()
+                .append(true)
+                .open(&part)
+                .and_then(|f| f.set_len(sc.whole_len).map(|()| f));
+            let f = match f {
+                Ok(f) => f,
+                Err(e) => {
+                    if moved {
+                        let _ = std::fs::rename(&part, path);
+                    }
+                    return Err(e);
+                }
+            };
             opened = match (sc.first_step, sc.last_step) {
                 (Some(a), Some(b)) => {
                     format!("keeps the {} frames of {src} (steps {a} to {b})", sc.frames)
@@ -267,12 +390,16 @@ impl FrameFile {
                     sc.len - sc.whole_len
                 ));
             }
-        } else if left {
-            opened = format!("replaces {part}, left by a run that was killed");
-        }
-        let file = if keep.is_some() {
-            OpenOptions::new().append(true).open(&part)?
+            if moved && left {
+                opened.push_str(&format!(
+                    "; it replaces {part}, left by a run that was killed"
+                ));
+            }
+            f
         } else {
+            if left {
+                opened = format!("replaces {part}, left by a run that was killed");
+            }
             File::create(&part)?
         };
         Ok(FrameFile {
@@ -317,7 +444,8 @@ impl FrameFile {
         }
     }
 
-    /// Cut back to the last whole frame and rename to the final name.
+    /// Cut back to the last whole frame, sync to the disk and rename to the final name. On an
+    /// error the frames stay in the `.part` file, and the error says so.
     pub fn close(&mut self) -> io::Result<()> {
         let Some(f) = self.file.take() else {
             return Ok(());
@@ -325,11 +453,18 @@ impl FrameFile {
         if self.part == self.path {
             return Ok(());
         }
-        if f.metadata().is_ok_and(|m| m.len() > self.whole) {
-            f.set_len(self.whole)?;
-        }
-        drop(f);
-        std::fs::rename(&self.part, &self.path)
+        let (part, path, whole) = (&self.part, &self.path, self.whole);
+        let r = (move || {
+            if f.metadata().is_ok_and(|m| m.len() > whole) {
+                f.set_len(whole)?;
+            }
+            // on the disk before it gets its name: after a power loss a file renamed first
+            // could be empty under its final name
+            f.sync_all()?;
+            drop(f);
+            std::fs::rename(part, path)
+        })();
+        r.map_err(|e| io::Error::new(e.kind(), format!("{e}; its frames are kept in {part}")))
     }
 }
 
@@ -409,5 +544,127 @@ mod tests {
             .unwrap();
         let expect: String = [0, 10, 20, 30].iter().map(|&s| frame(s)).collect();
         assert_eq!(text, expect);
+    }
+
+    fn tmp(name: &str) -> std::path::PathBuf {
+        let d = std::env::temp_dir().join(format!("sable-frames-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
+    fn xyz(s: i64) -> String {
+        format!("1\n Atoms. Timestep: {s}\n1 {s} 0 0\n")
+    }
+
+    /// Continuing a file moves it to its `.part` name (the same file: no copy, which would
+    /// need twice the disk and leave a cut `.part` on a full disk); a run killed while it
+    /// appends leaves its frames in the `.part` only, and the next run that appends takes them
+    /// from there.
+    #[test]
+    fn continuing_a_file_moves_it_instead_of_copying_it() {
+        use std::os::unix::fs::MetadataExt;
+        let d = tmp("move");
+        let p = d.join("x.xyz").to_string_lossy().to_string();
+        let part = crate::io::files::part_name(&p);
+        std::fs::write(&p, format!("{}{}", xyz(0), xyz(10))).unwrap();
+        let ino = std::fs::metadata(&p).unwrap().ino();
+        for how in [Continue::Append, Continue::Resume] {
+            let mut f = FrameFile::open(&p, false, how).unwrap();
+            assert_eq!(std::fs::metadata(&part).unwrap().ino(), ino, "{how:?}");
+            assert!(!std::path::Path::new(&p).exists(), "{how:?}");
+            f.close().unwrap();
+            assert_eq!(std::fs::metadata(&p).unwrap().ino(), ino, "{how:?}");
+        }
+        // killed while appending
+        let mut f = FrameFile::open(&p, false, Continue::Append).unwrap();
+        f.write_frame(20, xyz(20).as_bytes()).unwrap();
+        std::mem::forget(f);
+        assert!(!std::path::Path::new(&p).exists());
+        let mut g = FrameFile::open(&p, false, Continue::Append).unwrap();
+        assert_eq!((g.frames, g.last_step), (3, Some(20)), "{}", g.opened);
+        g.write_frame(30, xyz(30).as_bytes()).unwrap();
+        g.close().unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert_eq!(text, [0, 10, 20, 30].map(xyz).concat());
+        assert!(!std::path::Path::new(&part).exists());
+    }
+
+    /// The peak resident memory of this process, in kB (Linux).
+    fn peak_kb() -> u64 {
+        std::fs::read_to_string("/proc/self/status")
+            .unwrap_or_default()
+            .lines()
+            .find_map(|l| l.strip_prefix("VmHWM:"))
+            .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+            .unwrap_or(0)
+    }
+
+    /// Scanning a dump to continue it reads it as a stream, whatever its size: a text dump
+    /// with 512 MB of zeros after its frame (a sparse file: what a crash can leave), and a
+    /// gzip dump of one 256 MB member (as gzip makes of a whole dump file), each scanned in a
+    /// process of its own ([`scan_in_a_child`]) whose peak memory stays under 64 MB.
+    #[test]
+    fn a_large_dump_is_scanned_in_bounded_memory() {
+        let d = tmp("big");
+        let text = d.join("zeros.xyz");
+        std::fs::write(&text, xyz(0)).unwrap();
+        let f = OpenOptions::new().write(true).open(&text).unwrap();
+        f.set_len(xyz(0).len() as u64 + (512 << 20)).unwrap();
+        drop(f);
+        let gz = d.join("one.xyz.gz");
+        let mut e = GzEncoder::new(File::create(&gz).unwrap(), Compression::fast());
+        let frame = format!(
+            "1000\n Atoms. Timestep: 0\n{}",
+            "1 0.5 0.5 0.5\n".repeat(1000)
+        );
+        let n = (256 << 20) / frame.len();
+        for _ in 0..n {
+            e.write_all(frame.as_bytes()).unwrap();
+        }
+        e.finish().unwrap();
+        for (p, frames) in [(&text, 1), (&gz, n)] {
+            let o = std::process::Command::new(std::env::current_exe().unwrap())
+                .args([
+                    "--exact",
+                    "io::frames::tests::scan_in_a_child",
+                    "--ignored",
+                    "--nocapture",
+                    "--test-threads",
+                    "1",
+                ])
+                .env("SABLE_SCAN", p)
+                .output()
+                .unwrap();
+            let out = String::from_utf8_lossy(&o.stdout);
+            assert!(
+                o.status.success(),
+                "{out}{}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            let line = out
+                .lines()
+                .find_map(|l| l.split("scan: ").nth(1))
+                .unwrap_or_else(|| panic!("{out}"));
+            let w: Vec<u64> = line.split(' ').map(|v| v.parse().unwrap()).collect();
+            assert_eq!(w[0], frames as u64, "{}", p.display());
+            assert!(
+                w[1] < 64 << 10,
+                "{}: a peak of {} MB to scan it",
+                p.display(),
+                w[1] >> 10
+            );
+        }
+        let _ = std::fs::remove_dir_all(&d);
+    }
+
+    /// Run by [`a_large_dump_is_scanned_in_bounded_memory`] in a process of its own: scans
+    /// the file `SABLE_SCAN` and prints its frames and the peak memory.
+    #[test]
+    #[ignore = "run in a child process by a_large_dump_is_scanned_in_bounded_memory"]
+    fn scan_in_a_child() {
+        let p = std::env::var("SABLE_SCAN").unwrap();
+        let s = scan(&p).unwrap();
+        println!("scan: {} {}", s.frames, peak_kb());
     }
 }

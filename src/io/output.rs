@@ -112,14 +112,6 @@ impl Output {
         }
     }
 
-    pub fn write_both(&mut self, s: &str) {
-        self.put_screen(&[s.as_bytes()]);
-        self.put_log(&[s.as_bytes()]);
-        if let Some(c) = &mut self.capture {
-            c.push_str(s);
-        }
-    }
-
     /// A line to the screen only (warnings LAMMPS also puts in the log go through `line`).
     pub fn screen_line(&mut self, s: &str) {
         self.put_screen(&[s.as_bytes(), b"\n"]);

@@ -5,7 +5,8 @@
 //! step, atoms, groups, the pair style with its coefficients and the contact history of pairs, and
 //! the per-atom arrays of fixes (the wall contact history of `fix wall/gran`), which are given back
 //! to a fix defined later with the same ID and style. Fixes, computes, dumps, thermo and neighbor
-//! settings are not stored: the deck gives them again.
+//! settings are not stored: the deck gives them again. (The file and command of each dump are
+//! listed, so that a resumed run knows which dumps continue their files.)
 
 use crate::atoms::{ExtraArray, NewAtom, V3};
 use crate::commands::args::Args;
@@ -37,9 +38,13 @@ pub struct Pending {
     pub forces: Option<(String, Vec<[f64; 6]>)>,
     /// checksum of the atoms as read (a command that changes them voids the stored forces)
     pub atoms_crc: u32,
-    /// the files (as the deck wrote them) of the dumps defined when the file was written: a
-    /// run resumed from it continues these files instead of replacing them (format 5)
-    pub dumps: Vec<String>,
+    /// the dumps defined when the file was written: (file as the deck wrote it, the command's
+    /// words after `dump`). The same dump in a run resumed from the file continues its file
+    /// instead of replacing it (format 5)
+    pub dumps: Vec<(String, String)>,
+    /// the number of runs done when the file was read: only dumps defined before the first run
+    /// after it has ended continue their files
+    pub runs: usize,
 }
 
 /// Checksum of everything forces depend on per atom.
@@ -308,16 +313,17 @@ fn body(sim: &Sim) -> Vec<u8> {
             w.f64(v.z);
         }
     }
-    // the dump files being written (format 5): a run resumed from this file continues them
-    let dumps: Vec<&str> = sim
+    // the dumps writing their files (format 5), each with its command: the same dump in a run
+    // resumed from this file continues its file
+    let dumps: Vec<&crate::io::dump::Dump> = sim
         .dumps
         .values()
         .filter(|d| d.id != crate::io::dump::WRITE_DUMP_ID)
-        .map(|d| d.file.as_str())
         .collect();
     w.u64(dumps.len() as u64);
-    for f in dumps {
-        w.str(f);
+    for d in dumps {
+        w.str(&d.file);
+        w.str(&d.command);
     }
     w.0
 }
@@ -338,6 +344,20 @@ pub fn write_file(sim: &mut Sim, path: &str) -> Result<()> {
     out.extend_from_slice(&crc32fast::hash(&b).to_le_bytes());
     crate::io::dump::write_whole_file(path, &out, false)
         .map_err(|e| Diag::new(format!("cannot write the restart file: {e}")).word(path))
+}
+
+/// The restart file of a run stopped before its end, by a signal (`why` = "interrupted") or by
+/// `-stop-after` ("stop-after"): the deck's `restart` name at this step (the file a resumed
+/// run looks for), else `sable-WHY.STEP.restart`. Its folder is made again if it was removed
+/// during the run; if that fails, the write's error names the file.
+pub fn stop_file(sim: &mut Sim, why: &str) -> String {
+    let step = sim.step;
+    let path = match &sim.restart {
+        Some(r) => r.roots[r.toggle % r.roots.len()].replace('*', &step.to_string()),
+        None => format!("sable-{why}.{step}.restart"),
+    };
+    let _ = crate::io::dump::ensure_parent_dir(sim, &path, "the restart file");
+    path
 }
 
 /// `restart N root`: the file of this step.
@@ -628,7 +648,9 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     if version >= 5 {
         let nd = r.len(1 << 20)?;
         for _ in 0..nd {
-            pending.dumps.push(r.str()?);
+            let file = r.str()?;
+            let command = r.str()?;
+            pending.dumps.push((file, command));
         }
     }
     if r.p != b.len() {
@@ -686,6 +708,7 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     sim.neigh = Default::default();
     sim.neigh.restored = hist;
     pending.atoms_crc = atoms_crc(&sim.atoms);
+    pending.runs = sim.nruns;
     sim.pending = pending;
     Ok(())
 }
