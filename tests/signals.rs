@@ -1047,10 +1047,15 @@ shell mkdir a.xyz b.xyz
 /// Files are synced to the disk before they get their final name (after a power loss a file
 /// renamed before its data reached the disk can be empty under its final name): under strace,
 /// every rename of `NAME.part` to `NAME` (a restart file, a snapshot dump, a file of many
-/// frames) comes after an fsync of that file. Skipped without strace.
+/// frames) comes after an fsync of that file. Skipped without strace, except under CI=true.
 #[test]
 fn every_file_is_synced_before_it_gets_its_final_name() {
     if Command::new("strace").arg("-V").output().is_err() {
+        // (the machines of this project have Debian's strace; CI must run this check)
+        assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "CI=true and no strace: install Debian's strace"
+        );
         eprintln!("skipped: no strace to see the system calls");
         return;
     }
