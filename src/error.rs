@@ -81,11 +81,30 @@ impl Diag {
 pub const LONG_WORD: usize = 100;
 /// How much of a cut word is kept.
 pub const CUT_TO: usize = 60;
+/// The longest path Linux takes (PATH_MAX): a path, or a file with its line
+/// (`/runs/.../dump_vib_6300.gz:11:`), up to this long is no pasted line but where the error
+/// is, and is never cut.
+pub const PATH_MAX: usize = 4096;
+
+/// Whether a word of an error is a path or a `file:line:` location (quotes and punctuation
+/// around it aside), short enough to be one.
+fn is_location(t: &str) -> bool {
+    if t.len() > PATH_MAX {
+        return false;
+    }
+    let core = t.trim_matches(['\'', '"', '(', ')', ',', ';', '.']);
+    let numbered = core
+        .trim_end_matches(':')
+        .rsplit_once(':')
+        .is_some_and(|(_, n)| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()));
+    core.contains('/') || numbered
+}
 
 /// `s` with every run of non-space characters longer than [`LONG_WORD`] cut to its first
-/// [`CUT_TO`] characters, followed by `...` and its length.
+/// [`CUT_TO`] characters, followed by `...` and its length; paths and `file:line:` locations
+/// ([`is_location`]) are left whole, so that an error still says where it is.
 pub fn cut_long_words(s: &str) -> std::borrow::Cow<'_, str> {
-    let long = |t: &str| t.len() > LONG_WORD && t.chars().count() > LONG_WORD;
+    let long = |t: &str| t.len() > LONG_WORD && t.chars().count() > LONG_WORD && !is_location(t);
     if !s.split(char::is_whitespace).any(long) {
         return std::borrow::Cow::Borrowed(s);
     }
@@ -192,5 +211,33 @@ mod tests {
             "ERROR: '/a/path/of/some/length/in.deck': cannot read it"
         );
         assert!(closest(&w, ["xxx"]).is_none());
+    }
+
+    /// A long path and its line are never cut, in the message or as the word: an analysis error
+    /// puts `{path}:{line}:` in its message, and a 130-character path lost its file and line.
+    #[test]
+    fn paths_and_their_lines_stay_whole_in_errors() {
+        let path = format!(
+            "/work/{}/dump/dump_vib_6300.gz",
+            "runs-of-the-report".repeat(6)
+        );
+        assert!(path.len() > LONG_WORD);
+        let d = Diag::new(format!("{path}:11: expected a number, not 'two'"));
+        assert_eq!(
+            d.to_string(),
+            format!("ERROR: {path}:11: expected a number, not 'two'")
+        );
+        let d = Diag::new(format!("cannot read {path}: no such file")).help(path.clone());
+        assert!(d.to_string().contains(&format!("{path}:")), "{d}");
+        assert!(d.to_string().ends_with(&format!("({path})")), "{d}");
+        let d = Diag::new("cannot read it").word(path.clone());
+        assert_eq!(d.to_string(), format!("ERROR: '{path}': cannot read it"));
+        // a path-like word of a megabyte (a formula full of '/') is still cut
+        let huge = "a/".repeat(500_000);
+        let d = Diag::new(format!("in formula '{huge}': bad"));
+        assert!(d.to_string().len() < 200, "{} bytes", d.to_string().len());
+        // so is a long word that is no path, unquoted in a message
+        let d = Diag::new(format!("unknown style {}", "y".repeat(300)));
+        assert!(d.to_string().contains("(300 characters)"), "{d}");
     }
 }
