@@ -11,7 +11,8 @@
 //! `m_i m_j / (m_i + m_j)` for two beads (`pair_gran_hooke.cpp`) and `m_i` against a wall
 //! (`fix_wall_gran.cpp`): on unequal beads the contact time grows and `e` falls with `meff`, so
 //! both are given for the lightest and the heaviest pair that the deck's beads can form
-//! ([`Extremes`]), and the stability and resolution warnings are those of the lightest.
+//! ([`Extremes`]), and the stability, damping and resolution warnings are checked for each of
+//! the two (the lightest pair has the shortest contact: it is the one that limits dt).
 //!
 //! The report's rule of a factor 10 between time scales ([`Report::rules`]) is advice for
 //! choosing a model: `sable check` prints it; a run only says, once, that the check has some.

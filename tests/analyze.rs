@@ -980,6 +980,15 @@ fn msd_com_layer_on_the_command_line_and_height_csv() {
             assert!((f(r, "time_periods") - fr_ as f64).abs() < 1e-12);
         }
     }
-    let (ok, _, se) = sable(&["analyze", "msd", "--com=layers", p.to_str().unwrap()]);
-    assert!(!ok && se.contains("expected pile or layer"), "{se}");
+    // a bad value is clap's bad command line, with the values it takes
+    let o = Command::new(env!("CARGO_BIN_EXE_sable"))
+        .args(["analyze", "msd", "--com=layers", p.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let se = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{se}");
+    assert!(
+        se.contains("'layers'") && se.contains("pile, layer"),
+        "{se}"
+    );
 }

@@ -2,7 +2,8 @@
 //! their help (so `--help` lists exactly what the parser accepts), and the options every
 //! analysis of dumps has are declared once here, under one name each: the dumps (files,
 //! folders, or patterns with `*` quoted or expanded by the shell), `--out`, `--no-plots`, the
-//! box of a dump without one (`--box`, `--boundary`, `--box-from`), `--all-frames`, `--label`.
+//! box of a dump without one (`--box`, `--boundary`, `--box-from`), `--all-frames`, and in
+//! [`runs_args`] `--run LABEL DUMP...` and `--label`.
 //!
 //! The parsed line is handed to the analysis as [`super::frames::Args`] (options by their long
 //! name), so that the analyses read it as they did before clap.
@@ -95,24 +96,40 @@ pub fn dumps_command(
         ))
 }
 
-/// The options of analyses that place beads in layers and time in periods.
+/// The options of analyses that place beads in layers and time in periods: `--diameter`
+/// ([`diameter_arg`]), `--floor` ([`floor_arg`]), `--period` and `--timestep` ([`time_args`]).
 pub fn geometry_args(cmd: Command) -> Command {
-    cmd.arg(opt(
+    time_args(cmd.arg(diameter_arg()).arg(floor_arg()))
+}
+
+/// `--diameter D`: the bead diameter in the dump's length unit, the unit of every length the
+/// analyses write (frames.rs, `Frames::in_diameters`).
+pub fn diameter_arg() -> Arg {
+    opt(
         "diameter",
         "D",
-        "bead diameter: the layer thickness and the length unit [default: 1]",
-    ))
-    .arg(opt(
+        "bead diameter, in the dump's length unit: the layer thickness, and the unit of every \
+         length written (tables, figures, printed values) [default: 1]",
+    )
+}
+
+/// `--floor Z`, the same for every analysis.
+pub fn floor_arg() -> Arg {
+    opt(
         "floor",
         "Z",
-        "height of the floor at the dumps [default: 0: the report dumps when the floor is at \
-         its lowest, eq. 4.1]",
-    ))
-    .arg(opt(
+        "height of the floor at the dumps, in the dump's length unit [default: 0: the report \
+         dumps when the floor is at its lowest, eq. 4.1]",
+    )
+}
+
+/// `--period T` and `--timestep DT`: times in periods.
+pub fn time_args(cmd: Command) -> Command {
+    cmd.arg(opt(
         "period",
         "T",
         "the vibration period in time units; times are in periods [default: the interval \
-         between dumps, as the report dumps once per period]",
+         between dumps (the spacing of their steps), as the report dumps once per period]",
     ))
     .arg(opt(
         "timestep",
@@ -121,8 +138,18 @@ pub fn geometry_args(cmd: Command) -> Command {
     ))
 }
 
-/// `--run LABEL DUMP...` (several runs in one analysis) and `--label` (the name of a single
-/// run in tables and legends).
+/// `--label NAME`: the name of a single run in the tables and legends.
+pub fn label_arg() -> Arg {
+    opt(
+        "label",
+        "NAME",
+        "the name of the run in the tables and legends [default: the dumps' file name without \
+         its step and extension]",
+    )
+}
+
+/// `--run LABEL DUMP...` (a run, one of several in one analysis) and `--label` (the name of
+/// a single run), the same for every analysis.
 pub fn runs_args(cmd: Command) -> Command {
     cmd.arg(
         Arg::new("run")
@@ -131,16 +158,11 @@ pub fn runs_args(cmd: Command) -> Command {
             .action(ArgAction::Append)
             .value_names(["LABEL", "DUMP"])
             .help(
-                "a run of several: its label (KEY=VALUE,...: A= amplitude and T= period are \
-                 read by the scalings) and its dumps; repeat for each run",
+                "a run: its label (KEY=VALUE,...: A= amplitude and T= period are read by the \
+                 scalings of msd) and its dumps; repeat for each run",
             ),
     )
-    .arg(opt(
-        "label",
-        "NAME",
-        "the name of a single run in the tables and legends [default: the dumps' file name \
-         without its step and extension]",
-    ))
+    .arg(label_arg())
 }
 
 /// Parse an analysis' command line. Ok(None): `--help` was printed (exit 0); Err: the exit
@@ -179,7 +201,7 @@ pub fn parse(cmd: &Command, args: &[String]) -> Result<Option<Args>, i32> {
             }
         } else if let Some(v) = m.get_many::<String>(id) {
             let v: Vec<&str> = v.map(|s| s.as_str()).collect();
-            a.opts.insert(key, v.join(" "));
+            a.opts.push((key, v.join(" ")));
         }
     }
     let dumps: Vec<String> = m
@@ -189,7 +211,7 @@ pub fn parse(cmd: &Command, args: &[String]) -> Result<Option<Args>, i32> {
     a.words = dumps.clone();
     if !dumps.is_empty() {
         a.runs.push(RunArg {
-            label: a.opts.get("--label").cloned(),
+            label: a.get("--label").map(String::from),
             patterns: dumps,
         });
     }

@@ -29,16 +29,14 @@ pub fn command() -> clap::Command {
         "Outputs: histograms.csv (layer, quantity dx|dxy, bin centre, density, the two fitted \
 densities for dx), fits.csv (per layer: beads, ⟨δx⟩, the Gaussian's μ σ, the t's μ σ ν, ln L \
 and AIC of each, the better one, ⟨δxy⟩ as in the insert of fig. 5.10), dx.png, dxy.png \
-(figs. 5.11, 5.10), dx_fit.png (fig. 5.12, first layer, log scale).
+(figs. 5.11, 5.10), dx_fit.png (fig. 5.12, first layer, log scale). Both tables name the run \
+in their first column. Lengths are in diameters (--diameter).
 
-Example: sable analyze displacement 'dump/dump_vib_*.gz' --interval 10 --pool --layers 5,10,15",
+Example:
+  sable analyze displacement 'dump/dump_vib_*.gz' --interval 10 --pool \\
+                             --layers 5,10,15",
     );
-    cli::geometry_args(c)
-        .arg(cli::opt(
-            "label",
-            "NAME",
-            "the run's name in the outputs [default: the dumps' file name]",
-        ))
+    cli::runs_args(cli::geometry_args(c))
         .arg(cli::opt(
             "from",
             "P",
@@ -70,17 +68,14 @@ pub fn trajectory_command() -> clap::Command {
          figs. 5.13-5.14). The ids are the first words (sable analyze trajectory 12 40 \
          DUMP...), or --ids, or --pick-layers.",
         "trajectory-out",
-        "Outputs: trajectory.csv (id, step, period, x y z unwrapped, the displacement from the \
-start), trajectory_xy.png (fig. 5.14), trajectory_z.png (z against time, fig. 5.13).
+        "Outputs: trajectory.csv (run, id, step, period, x y z unwrapped, the displacement from \
+the start, in diameters), trajectory_xy.png (fig. 5.14, x and y at one scale, each path from \
+its start to a dot at its end), trajectory_z.png (z against time, fig. 5.13).
 
-Example: sable analyze trajectory --pick-layers 5,25,45 'dump/dump_vib_*.gz'",
+Example:
+  sable analyze trajectory --pick-layers 5,25,45 'dump/dump_vib_*.gz'",
     );
-    cli::geometry_args(c)
-        .arg(cli::opt(
-            "label",
-            "NAME",
-            "the run's name in the outputs [default: the dumps' file name]",
-        ))
+    cli::runs_args(cli::geometry_args(c))
         .arg(cli::opt("ids", "A,B,C", "the ids of the beads"))
         .arg(cli::opt(
             "pick-layers",
@@ -194,16 +189,42 @@ fn t_em(x: &[f64], nu: f64, mut mu: f64, mut sigma: f64) -> (f64, f64) {
     (mu, sigma)
 }
 
-/// Maximum-likelihood Student's t: ν searched in [0.3, 1000] (log scale).
+/// The range of ν searched by [`fit_student`].
+pub const NU_MIN: f64 = 0.3;
+pub const NU_MAX: f64 = 1000.0;
+
+impl StudentT {
+    /// ν ran to an end of its search range: above, the data have no heavier tails than a
+    /// Gaussian's (the t tends to the Gaussian as ν grows); below, tails heavier than any t's.
+    pub fn at_bound(&self) -> Option<f64> {
+        if self.nu > 0.99 * NU_MAX {
+            Some(NU_MAX)
+        } else if self.nu < 1.01 * NU_MIN {
+            Some(NU_MIN)
+        } else {
+            None
+        }
+    }
+    /// ν for the outputs: `ν = 3.21`, or at its bound, said as such.
+    pub fn nu_text(&self, digits: usize) -> String {
+        match self.at_bound() {
+            Some(b) if b == NU_MAX => format!("ν at its bound {b} (the Gaussian limit)"),
+            Some(b) => format!("ν at its bound {b}"),
+            None => format!("ν = {:.digits$}", self.nu),
+        }
+    }
+}
+
+/// Maximum-likelihood Student's t: ν searched in [NU_MIN, NU_MAX] = [0.3, 1000] (log scale).
 pub fn fit_student(x: &[f64]) -> Option<StudentT> {
     if x.len() < 3 {
         return None;
     }
     let mut s: Vec<f64> = x.to_vec();
-    s.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    s.sort_by(f64::total_cmp);
     let med = s[s.len() / 2];
     let mut dev: Vec<f64> = s.iter().map(|v| (v - med).abs()).collect();
-    dev.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    dev.sort_by(f64::total_cmp);
     let mad = 1.4826 * dev[dev.len() / 2];
     let sigma0 = if mad > 0.0 {
         mad
@@ -216,7 +237,7 @@ pub fn fit_student(x: &[f64]) -> Option<StudentT> {
         (t_ln_l(x, m, sg, nu), m, sg)
     };
     // golden section on ln ν (maximising ln L)
-    let (mut a, mut b) = (0.3f64.ln(), 1000f64.ln());
+    let (mut a, mut b) = (NU_MIN.ln(), NU_MAX.ln());
     let r = (5f64.sqrt() - 1.0) / 2.0;
     let mut c = b - r * (b - a);
     let mut d = a + r * (b - a);
@@ -300,7 +321,12 @@ fn pairs(a: &Args, fr: &Frames, clock: &Clock) -> Result<Vec<(usize, usize)>> {
     let last = *fr.steps.last().unwrap();
     let len = match a.opt_num("--interval")? {
         Some(p) if p > 0.0 => (p * clock.period_steps).round() as i64,
-        Some(_) => return Err(Diag::new("--interval must be positive")),
+        Some(_) => {
+            return Err(frames::usage(format!(
+                "--interval: expected a positive number of periods, not '{}'",
+                a.get("--interval").unwrap_or_default()
+            )))
+        }
         None => last - s0,
     };
     let mut v = Vec::new();
@@ -333,16 +359,23 @@ fn pairs(a: &Args, fr: &Frames, clock: &Clock) -> Result<Vec<(usize, usize)>> {
 
 fn run(a: &Args) -> Result<()> {
     let run = a.one_run("displacement")?;
-    let d = a.num("--diameter", 1.0)?;
-    let floor = a.num("--floor", 0.0)?;
+    // lengths in diameters: the frames are divided by --diameter as they are read
+    let unit = frames::diameter(a)?;
+    let d = 1.0;
+    let floor = a.num("--floor", 0.0)? / unit;
     let bins = a.num("--bins", 60.0)?;
-    if !(2.0..=1e6).contains(&bins) {
-        return Err(Diag::new("--bins must be from 2 to 1,000,000"));
+    if !(2.0..=1e6).contains(&bins) || bins.fract() != 0.0 {
+        return Err(frames::usage(format!(
+            "--bins: expected a whole number from 2 to 1,000,000, not '{}'",
+            a.get("--bins").unwrap_or_default()
+        )));
     }
     let bins = bins as usize;
     let layers = frames::parse_layers(a.get("--layers").unwrap_or("all"))?;
     let out = a.out_path("displacement-out");
-    let fr = frames::load_with(&run.patterns, &LoadOptions::of(a)?)?;
+    let load = LoadOptions::of(a)?;
+    let mut fr = frames::load_with(&run.patterns, &load)?;
+    fr.in_diameters(unit);
     let clock = Clock::of(a, &fr)?;
     frames::tell("displacement", "", &fr);
     println!("{}", clock.describe());
@@ -378,6 +411,7 @@ fn run(a: &Args) -> Result<()> {
         }
     }
     let lname = |w: Option<i64>| w.map(|n| n.to_string()).unwrap_or_else(|| "all".into());
+    let rname = run.name(0);
     let mut hrows = Vec::new();
     let mut frows = Vec::new();
     let mut fig_dx = Figure {
@@ -419,6 +453,7 @@ fn run(a: &Args) -> Result<()> {
         let h = histogram(dx, bins, lo, hi);
         for &(x, p) in &h {
             hrows.push(vec![
+                rname.clone(),
                 lname(*w),
                 "dx".into(),
                 num(x),
@@ -431,6 +466,7 @@ fn run(a: &Args) -> Result<()> {
         let hxy = histogram(dxy, bins, 0.0, hxy_hi);
         for &(x, p) in &hxy {
             hrows.push(vec![
+                rname.clone(),
                 lname(*w),
                 "dxy".into(),
                 num(x),
@@ -453,7 +489,7 @@ fn run(a: &Args) -> Result<()> {
         };
         if let (Some(g), Some(t)) = (g, t) {
             println!(
-                "layer {}: {} beads, <δx> = {}, <δxy> = {}; Gauss μ = {} σ = {} (AIC {:.1}); Student μ = {} σ = {} ν = {:.3} (AIC {:.1}): {} fits better (ΔAIC = {:.1})",
+                "layer {}: {} beads, <δx> = {}, <δxy> = {}; Gauss μ = {} σ = {} (AIC {:.1}); Student μ = {} σ = {} {} (AIC {:.1}): {} fits better (ΔAIC = {:.1})",
                 lname(*w),
                 dx.len(),
                 fmt_g(mean_dx),
@@ -463,13 +499,14 @@ fn run(a: &Args) -> Result<()> {
                 g.aic(),
                 fmt_g(t.mu),
                 fmt_g(t.sigma),
-                t.nu,
+                t.nu_text(3),
                 t.aic(),
                 if better == "student" { "Student's t" } else { "the Gaussian" },
                 (g.aic() - t.aic()).abs()
             );
         }
         frows.push(vec![
+            rname.clone(),
             lname(*w),
             dx.len().to_string(),
             num(mean_dx),
@@ -539,7 +576,7 @@ fn run(a: &Args) -> Result<()> {
             }
             if let Some(t) = t {
                 s.push(Series::new(
-                    format!("Student σ = {}, ν = {:.2}", fmt_g(t.sigma), t.nu),
+                    format!("Student σ = {}, {}", fmt_g(t.sigma), t.nu_text(2)),
                     curve(&|x| t.pdf(x)),
                     Kind::Curve,
                 ));
@@ -556,12 +593,15 @@ fn run(a: &Args) -> Result<()> {
     }
     plot::write_csv(
         &out.join("histograms.csv"),
-        &["layer", "quantity", "bin", "density", "gauss", "student"],
+        &[
+            "run", "layer", "quantity", "bin", "density", "gauss", "student",
+        ],
         &hrows,
     )?;
     plot::write_csv(
         &out.join("fits.csv"),
         &[
+            "run",
             "layer",
             "beads",
             "mean_dx",
@@ -602,7 +642,7 @@ pub fn trajectory_main(args: &[String]) -> i32 {
 }
 
 fn trajectory(a: &Args) -> Result<()> {
-    // leading whole numbers that are not files are bead ids
+    // leading whole numbers that are not files are bead ids, the other words the dumps
     let mut ids: Vec<i64> = Vec::new();
     let mut dumps = Vec::new();
     for w in &a.words {
@@ -614,36 +654,69 @@ fn trajectory(a: &Args) -> Result<()> {
     if let Some(v) = a.get("--ids") {
         for w in v.split(',') {
             ids.push(w.trim().parse().map_err(|_| {
-                Diag::new(format!("--ids: expected bead ids like 12,40,7, not '{v}'"))
+                frames::usage(format!("--ids: expected bead ids like 12,40,7, not '{v}'"))
             })?);
         }
     }
-    if dumps.is_empty() {
-        return Err(Diag::new("no dump given (sable analyze trajectory --help)"));
+    // the run: the dumps after the ids, or one --run (cli::parse made the words a run too)
+    let mut runs: Vec<frames::RunArg> = Vec::new();
+    if !dumps.is_empty() {
+        runs.push(frames::RunArg {
+            label: a.get("--label").map(String::from),
+            patterns: dumps,
+        });
     }
-    let d = a.num("--diameter", 1.0)?;
-    let floor = a.num("--floor", 0.0)?;
+    runs.extend(
+        a.runs
+            .iter()
+            .skip(usize::from(!a.words.is_empty()))
+            .cloned(),
+    );
+    let run = match runs.as_slice() {
+        [r] => r.clone(),
+        [] => return Err(frames::usage("no dump given")),
+        _ => return Err(frames::usage(
+            "sable analyze trajectory reads the dumps of one run (one --run, or the dumps alone)",
+        )),
+    };
+    let name = run.name(0);
+    // lengths in diameters: the frames are divided by --diameter as they are read
+    let unit = frames::diameter(a)?;
+    let d = 1.0;
+    let floor = a.num("--floor", 0.0)? / unit;
+    let picks = match a.get("--pick-layers") {
+        None => None,
+        Some(v) => match frames::parse_layers(v)? {
+            Layers::List(ls) => Some(ls),
+            _ => {
+                return Err(frames::usage(format!(
+                    "--pick-layers: give layers, like 5,25,45, not '{v}'"
+                )))
+            }
+        },
+    };
+    if ids.is_empty() && picks.is_none() {
+        return Err(frames::usage(
+            "no bead chosen: give ids (sable analyze trajectory 12 40 DUMP...), --ids or --pick-layers",
+        ));
+    }
     let out = a.out_path("trajectory-out");
-    let fr = frames::load_with(&dumps, &LoadOptions::of(a)?)?;
+    let mut fr = frames::load_with(&run.patterns, &LoadOptions::of(a)?)?;
+    fr.in_diameters(unit);
     let clock = Clock::of(a, &fr)?;
     frames::tell("trajectory", "", &fr);
     println!("{}", clock.describe());
-    if let Some(v) = a.get("--pick-layers") {
-        let Layers::List(ls) = frames::parse_layers(v)? else {
-            return Err(Diag::new("--pick-layers: give layers, like 5,25,45"));
-        };
+    if let Some(ls) = picks {
         let cx = (fr.lo[0][0] + fr.hi[0][0]) / 2.0;
         let cy = (fr.lo[0][1] + fr.hi[0][1]) / 2.0;
         for n in ls {
+            let r = |k: usize| {
+                let p = fr.wrapped(0, k);
+                (p[0] - cx).powi(2) + (p[1] - cy).powi(2)
+            };
             let best = (0..fr.natoms())
                 .filter(|&i| layer_of(fr.wrapped(0, i)[2], floor, d) == n)
-                .min_by(|&i, &j| {
-                    let r = |k: usize| {
-                        let p = fr.wrapped(0, k);
-                        (p[0] - cx).powi(2) + (p[1] - cy).powi(2)
-                    };
-                    r(i).partial_cmp(&r(j)).unwrap()
-                });
+                .min_by(|&i, &j| r(i).total_cmp(&r(j)));
             match best {
                 Some(i) => {
                     println!("layer {n}: bead {} (nearest the box's axis)", fr.ids[i]);
@@ -655,13 +728,14 @@ fn trajectory(a: &Args) -> Result<()> {
     }
     if ids.is_empty() {
         return Err(Diag::new(
-            "no bead chosen: give ids (sable analyze trajectory 12 40 DUMP...) or --pick-layers",
+            "no bead in the layers of --pick-layers at the first frame",
         ));
     }
     let mut rows = Vec::new();
     let mut xy = Vec::new();
+    let mut ends = Vec::new();
     let mut zt = Vec::new();
-    for id in &ids {
+    for (k, id) in ids.iter().enumerate() {
         let i = fr.ids.binary_search(id).map_err(|_| {
             Diag::new(format!(
                 "bead {id} is not in every frame of the dumps (ids {}..{})",
@@ -676,6 +750,7 @@ fn trajectory(a: &Args) -> Result<()> {
             let p = fr.pos[f][i];
             let t = clock.periods(fr.steps[f], fr.steps[0]);
             rows.push(vec![
+                name.clone(),
                 id.to_string(),
                 fr.steps[f].to_string(),
                 num(t),
@@ -694,19 +769,35 @@ fn trajectory(a: &Args) -> Result<()> {
             .map(|q| (q.0 * q.0 + q.1 * q.1).sqrt())
             .fold(0.0, f64::max);
         let last = path[path.len() - 1];
+        let layer = layer_of(fr.wrapped(0, i)[2], floor, d);
         println!(
-            "bead {id}: layer {} at the start; moved δx = {}, δy = {} (furthest {} from its start)",
-            layer_of(p0[2], floor, d),
+            "bead {id}: layer {layer} at the start; moved δx = {}, δy = {} (furthest {} from its start)",
             fmt_g(last.0),
             fmt_g(last.1),
             fmt_g(span)
         );
-        xy.push(Series::new(format!("bead {id}"), path, Kind::Line));
-        zt.push(Series::new(format!("bead {id}"), zs, Kind::Line));
+        // each bead in its colour, its end a dot of that colour
+        let c = plot::palette(k);
+        let label = format!("bead {id}, layer {layer}");
+        xy.push(Series::new(label.clone(), path, Kind::Line).coloured(c));
+        ends.push(Series::new("", vec![last], Kind::Points).coloured(c));
+        zt.push(Series::new(label, zs, Kind::Line).coloured(c));
     }
+    // every path starts at (0, 0): one black dot
+    xy.extend(ends);
+    xy.push(
+        Series::new(
+            "start (0, 0); each path ends at a dot of its colour",
+            vec![(0.0, 0.0)],
+            Kind::Points,
+        )
+        .coloured((0, 0, 0)),
+    );
     plot::write_csv(
         &out.join("trajectory.csv"),
-        &["id", "step", "period", "x", "y", "z", "dx", "dy", "dz"],
+        &[
+            "run", "id", "step", "period", "x", "y", "z", "dx", "dy", "dz",
+        ],
         &rows,
     )?;
     let mut written = vec![out.join("trajectory.csv").display().to_string()];
@@ -714,17 +805,18 @@ fn trajectory(a: &Args) -> Result<()> {
         written.extend(plot::figure(
             &out.join("trajectory_xy"),
             &Figure {
-                title: "Trajectories in x, y from the start (fig. 5.14)".into(),
+                title: format!("Trajectories in x, y from the start, {name} (fig. 5.14)"),
                 xlabel: "x − x₀ (D)".into(),
                 ylabel: "y − y₀ (D)".into(),
                 series: xy,
+                equal_scales: true,
                 ..Figure::default()
             },
         )?);
         written.extend(plot::figure(
             &out.join("trajectory_z"),
             &Figure {
-                title: "Height against time (fig. 5.13)".into(),
+                title: format!("Height against time, {name} (fig. 5.13)"),
                 xlabel: "time (periods T)".into(),
                 ylabel: "z (D)".into(),
                 series: zt,

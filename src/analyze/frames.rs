@@ -231,13 +231,16 @@ pub fn expand(patterns: &[String]) -> Result<Vec<String>> {
     expand_noted(patterns).map(|(f, _)| f)
 }
 
-/// [`expand`], and notes on the files of folders left out: a folder of the report's run holds
-/// the `dump custom` frames and the deck's `dump xyz` (xyz_vib.gz) side by side; its `dump
-/// custom` files are read, the others (dump xyz, logs, restart files) named and left out. A
-/// folder of `dump xyz` files only is read whole.
+/// [`expand`], and notes on the files left out. A folder of the report's run holds the `dump
+/// custom` frames and the deck's `dump xyz` (xyz_vib.gz) side by side: its `dump custom` files
+/// are read, the others (dump xyz, logs, restart files) named and left out; a folder without
+/// `dump custom` files is read for its `dump xyz` files (the pour deck's). A file a run is still
+/// writing (`NAME.part`, src/io/files.rs: a dump is renamed when whole) is left out wherever it
+/// comes from, with a note: it ends in the middle of a frame.
 pub fn expand_noted(patterns: &[String]) -> Result<(Vec<String>, Vec<String>)> {
     let mut files = Vec::new();
     let mut notes = Vec::new();
+    let mut open = Vec::new();
     for p in patterns {
         let path = std::path::Path::new(p);
         if path.is_dir() {
@@ -248,56 +251,96 @@ pub fn expand_noted(patterns: &[String]) -> Result<(Vec<String>, Vec<String>)> {
                 .map(|e| e.path().to_string_lossy().to_string())
                 .collect();
             v.sort_by_key(|f| natural_key(f));
-            let custom: Vec<String> = v.iter().filter(|f| starts_custom(f)).cloned().collect();
-            if !custom.is_empty() && custom.len() < v.len() {
-                let left: Vec<&str> = v
-                    .iter()
-                    .filter(|f| !custom.contains(f))
-                    .map(|f| f.as_str())
-                    .collect();
+            let (part, v): (Vec<String>, Vec<String>) = v.into_iter().partition(|f| is_part(f));
+            open.extend(part);
+            let kinds: Vec<Option<DumpKind>> = v.iter().map(|f| sniff(f)).collect();
+            let want = if kinds.contains(&Some(DumpKind::Custom)) {
+                DumpKind::Custom
+            } else {
+                DumpKind::Xyz
+            };
+            let (keep, left): (Vec<_>, Vec<_>) = v
+                .into_iter()
+                .zip(kinds)
+                .partition(|(_, k)| *k == Some(want));
+            if keep.is_empty() {
+                return Err(Diag::new(format!(
+                    "the folder {p} has no dump file (dump custom or dump xyz){}",
+                    if open.is_empty() {
+                        String::new()
+                    } else {
+                        format!(", only dumps a run is writing: {}", open.join(" "))
+                    }
+                )));
+            }
+            if !left.is_empty() {
+                let names: Vec<&str> = left.iter().map(|(f, _)| f.as_str()).collect();
                 notes.push(format!(
-                    "in the folder {p}, {} file(s) that are not dump custom left out: {}",
-                    left.len(),
-                    left.join(" ")
+                    "in the folder {p}, {} file(s) that are not {} left out: {}",
+                    names.len(),
+                    want.name(),
+                    names.join(" ")
                 ));
-                v = custom;
             }
-            if v.is_empty() {
-                return Err(Diag::new(format!("the folder {p} has no file")));
-            }
-            files.extend(v);
+            files.extend(keep.into_iter().map(|(f, _)| f));
             continue;
         }
         let found = crate::tools::compare::resolve(p)?;
         if found.len() == 1 && !std::path::Path::new(&found[0]).exists() {
             return Err(Diag::new(format!("{p}: no such file")));
         }
+        let (part, found): (Vec<String>, Vec<String>) = found.into_iter().partition(|f| is_part(f));
+        open.extend(part);
         files.extend(found);
+    }
+    if !open.is_empty() {
+        if files.is_empty() {
+            return Err(Diag::new(format!(
+                "no whole dump file: {} is still being written by a run (NAME.part is renamed NAME when whole)",
+                open.join(" ")
+            )));
+        }
+        notes.push(format!(
+            "{} file(s) a run is still writing left out (NAME.part is renamed NAME when whole): {}",
+            open.len(),
+            open.join(" ")
+        ));
     }
     Ok((files, notes))
 }
 
-/// Whether a file begins as a `dump custom` (or `dump atom`) file does, `ITEM: TIMESTEP`,
-/// gzipped or not: its first bytes only are read.
-fn starts_custom(path: &str) -> bool {
+/// A file a run is still writing: sable writes every file as `NAME.part` and renames it `NAME`
+/// when it is whole (src/io/files.rs).
+fn is_part(path: &str) -> bool {
+    path.ends_with(".part")
+}
+
+/// What a file begins as, gzipped or not, from its first bytes: a `dump custom` (or `dump
+/// atom`) file, `ITEM: TIMESTEP`; a `dump xyz` file, a first line holding the atom count; or
+/// neither (None: a log, a deck, a restart file).
+pub fn sniff(path: &str) -> Option<DumpKind> {
     use std::io::{BufRead, Read};
-    let Ok(f) = std::fs::File::open(path) else {
-        return false;
-    };
+    let f = std::fs::File::open(path).ok()?;
     let mut r = std::io::BufReader::new(f);
     let gz = r
         .fill_buf()
         .map(|b| b.starts_with(&[0x1f, 0x8b]))
         .unwrap_or(false);
-    let mut head = Vec::with_capacity(14);
+    let mut head = Vec::with_capacity(64);
     let _ = if gz {
         flate2::read::MultiGzDecoder::new(r)
-            .take(14)
+            .take(64)
             .read_to_end(&mut head)
     } else {
-        r.take(14).read_to_end(&mut head)
+        r.take(64).read_to_end(&mut head)
     };
-    head.starts_with(b"ITEM: TIMESTEP")
+    if head.starts_with(b"ITEM: TIMESTEP") {
+        return Some(DumpKind::Custom);
+    }
+    let first = head.split(|&b| b == b'\n').next()?;
+    let count = std::str::from_utf8(first).ok()?.trim();
+    (head.contains(&b'\n') && !count.is_empty() && count.parse::<u64>().is_ok())
+        .then_some(DumpKind::Xyz)
 }
 
 /// Sort key with digit runs compared as numbers (dump_9 before dump_10).
@@ -343,7 +386,7 @@ impl LoadOptions {
             Some(v) => {
                 let n: Vec<f64> = v.split_whitespace().filter_map(parse_num).collect();
                 if n.len() != 6 || n[1] <= n[0] || n[3] <= n[2] || n[5] <= n[4] {
-                    return Err(Diag::new(format!(
+                    return Err(usage(format!(
                         "--box: expected six numbers XLO XHI YLO YHI ZLO ZHI with each lo below its hi, not '{v}'"
                     )));
                 }
@@ -353,7 +396,7 @@ impl LoadOptions {
         let boundary = match a.get("--boundary") {
             None => None,
             Some(v) => Some(parse_boundary(v).ok_or_else(|| {
-                Diag::new(format!(
+                usage(format!(
                     "--boundary: expected three words of p f s m as LAMMPS's boundary command (p p fm), not '{v}'"
                 ))
             })?),
@@ -388,6 +431,24 @@ pub struct BoxInfo {
     /// one line for the user: the file (and line) it was read from
     pub source: String,
 }
+
+impl BoxInfo {
+    /// The line every analysis prints for it: `box of the dump xyz: (lo) to (hi), boundary
+    /// ..., from SOURCE`.
+    pub fn describe(&self) -> String {
+        let v = |x: &[f64; 3]| x.map(fmt_g).join(" ");
+        format!(
+            "box of the dump xyz: ({}) to ({}), boundary {}, from {}",
+            v(&self.lo),
+            v(&self.hi),
+            self.boundary.join(" "),
+            self.source
+        )
+    }
+}
+
+/// The note of an analysis given `--box` or `--box-from` for dumps that have their own box.
+pub const BOX_NOT_USED: &str = "--box / --box-from not used: the dumps have their own box";
 
 /// `p` -> `pp`, `fm` -> `fm`, `f` -> `ff`: a dump's per-dimension boundary words.
 fn dump_boundary(w: &str) -> String {
@@ -536,39 +597,24 @@ pub fn box_of_file(path: &str) -> Result<BoxInfo> {
     )))
 }
 
-/// The boundary and box of a sable restart file's header (docs/restart-format.md, items 1-3).
+/// The boundary and box of a sable restart file's header (docs/restart-format.md, items 1-3),
+/// the file checked whole first (magic, version, length, checksum) as `read_restart` checks it.
 fn box_of_restart(path: &str, b: &[u8]) -> Result<BoxInfo> {
-    let bad = || {
-        Diag::new(format!(
-            "{path}: a damaged sable restart file (its header is cut)"
-        ))
-    };
-    let mut at = 14 + 4 + 8;
-    let mut take = |n: usize| -> Result<&[u8]> {
-        let s = b.get(at..at + n).ok_or_else(bad)?;
-        at += n;
-        Ok(s)
-    };
-    for _ in 0..3 {
-        let len = u64::from_le_bytes(take(8)?.try_into().map_err(|_| bad())?) as usize;
-        if len > 1 << 20 {
-            return Err(bad());
-        }
-        take(len)?;
-    }
-    take(8)?;
-    let letters: Vec<char> = take(6)?.iter().map(|&c| c as char).collect();
-    let mut f = [0.0; 6];
-    for v in f.iter_mut() {
-        *v = f64::from_le_bytes(take(8)?.try_into().map_err(|_| bad())?);
-    }
-    let boundary: Vec<String> = (0..3)
-        .map(|d| format!("{}{}", letters[2 * d], letters[2 * d + 1]))
+    let h = crate::io::restart::read_header(b)
+        .map_err(|e| Diag::new(format!("{path}: {}", e.message)))?;
+    let boundary: Vec<String> = h
+        .boundary
+        .iter()
+        .map(|s| format!("{}{}", s[0], s[1]))
         .collect();
     Ok(BoxInfo {
-        lo: [f[0], f[1], f[2]],
-        hi: [f[3], f[4], f[5]],
-        source: format!("{path} (restart file; boundary {})", boundary.join(" ")),
+        lo: h.boxlo,
+        hi: h.boxhi,
+        source: format!(
+            "{path} (restart file of step {}; boundary {})",
+            h.step,
+            boundary.join(" ")
+        ),
         boundary,
     })
 }
@@ -617,22 +663,9 @@ pub fn load_with(patterns: &[String], o: &LoadOptions) -> Result<Frames> {
     let mut fr = assemble(raws, o.all_frames)?;
     fr.notes.splice(0..0, folder_notes);
     if fallback.is_none() && (o.bounds.is_some() || o.box_from.is_some()) {
-        fr.notes
-            .push("--box / --box-from not used: the dumps have their own box".into());
+        fr.notes.push(BOX_NOT_USED.into());
     }
-    fr.box_source = fallback.map(|b| {
-        format!(
-            "box of the dump xyz: ({} {} {}) to ({} {} {}), boundary {}, from {}",
-            fmt_g(b.lo[0]),
-            fmt_g(b.lo[1]),
-            fmt_g(b.lo[2]),
-            fmt_g(b.hi[0]),
-            fmt_g(b.hi[1]),
-            fmt_g(b.hi[2]),
-            b.boundary.join(" "),
-            b.source
-        )
-    });
+    fr.box_source = fallback.map(|b| b.describe());
     Ok(fr)
 }
 
@@ -677,6 +710,35 @@ pub fn on_grid(steps: &[i64]) -> Vec<bool> {
     }
 }
 
+/// Which frames of a series, `(file, step)` in step order, are kept: those on its step grid
+/// ([`on_grid`]), or every one with `--all-frames`; with the notes (frames off the grid kept)
+/// and the warnings (frames left out) naming each one's file and step.
+pub fn grid_filter(
+    frames: &[(&str, i64)],
+    all_frames: bool,
+) -> (Vec<bool>, Vec<String>, Vec<String>) {
+    let steps: Vec<i64> = frames.iter().map(|f| f.1).collect();
+    let on = on_grid(&steps);
+    let grid = step_grid(&steps).map_or(0, |g| g.0);
+    let (mut notes, mut warnings) = (Vec::new(), Vec::new());
+    for (&(file, step), &g) in frames.iter().zip(&on) {
+        if g {
+            continue;
+        }
+        if all_frames {
+            notes.push(format!(
+                "{file} step {step}: off the step grid of the other frames (every {grid} steps), kept (--all-frames)"
+            ));
+        } else {
+            warnings.push(format!(
+                "{file} step {step}: left out, off the step grid of the other frames (every {grid} steps): a frame written when a run was interrupted? (--all-frames keeps it)"
+            ));
+        }
+    }
+    let keep = on.iter().map(|&g| g || all_frames).collect();
+    (keep, notes, warnings)
+}
+
 fn assemble(mut raws: Vec<Raw>, all_frames: bool) -> Result<Frames> {
     let mut notes = Vec::new();
     let mut warnings = Vec::new();
@@ -691,31 +753,15 @@ fn assemble(mut raws: Vec<Raw>, all_frames: bool) -> Result<Frames> {
     }
     // a frame written when the run was interrupted (Ctrl-C writes one last frame of every dump)
     // is off the dumps' step grid: left out, so that no lag or interval mixes it in
-    let steps: Vec<i64> = raws.iter().map(|r| r.step).collect();
-    let on = on_grid(&steps);
-    if on.iter().any(|&g| !g) {
-        let grid = step_grid(&steps).map_or(0, |g| g.0);
-        let mut kept = Vec::with_capacity(raws.len());
-        for (k, r) in raws.into_iter().enumerate() {
-            if !on[k] {
-                if all_frames {
-                    notes.push(format!(
-                        "{} step {}: off the step grid of the other frames (every {grid} steps), kept (--all-frames)",
-                        r.file, r.step
-                    ));
-                    kept.push(r);
-                } else {
-                    warnings.push(format!(
-                        "{} step {}: left out, off the step grid of the other frames (every {grid} steps): a frame written when a run was interrupted? (--all-frames keeps it)",
-                        r.file, r.step
-                    ));
-                }
-            } else {
-                kept.push(r);
-            }
-        }
-        raws = kept;
-    }
+    let which: Vec<(&str, i64)> = raws.iter().map(|r| (r.file.as_str(), r.step)).collect();
+    let (on, n, w) = grid_filter(&which, all_frames);
+    notes.extend(n);
+    warnings.extend(w);
+    let mut k = 0;
+    raws.retain(|_| {
+        k += 1;
+        on[k - 1]
+    });
     // frames with no bead (a pour's first dump): nothing to follow
     let empty = raws.iter().filter(|r| r.ids.is_empty()).count();
     if empty > 0 && empty < raws.len() {
@@ -930,12 +976,13 @@ pub struct RunArg {
 }
 
 impl RunArg {
-    /// `KEY=VALUE` of the label (`A=1,T=10`), as a number.
+    /// `KEY=VALUE` of the label (`A=1,T=10`), as a finite number (`A=nan` and `A=inf` are
+    /// none: a scaling cannot place them).
     pub fn param(&self, key: &str) -> Option<f64> {
         self.label.as_ref()?.split([',', ' ']).find_map(|kv| {
             let (k, v) = kv.split_once('=')?;
             if k.trim() == key {
-                v.trim().parse().ok()
+                parse_num(v)
             } else {
                 None
             }
@@ -992,7 +1039,8 @@ pub fn file_stem(p: &str) -> String {
 /// A parsed command line.
 #[derive(Debug, Default)]
 pub struct Args {
-    pub opts: HashMap<String, String>,
+    /// options with a value, by long name (`--fit`), in the order of the command's declaration
+    pub opts: Vec<(String, String)>,
     pub flags: Vec<String>,
     pub runs: Vec<RunArg>,
     /// positional words (for analyses that take other things than dumps, like bead ids)
@@ -1004,20 +1052,36 @@ impl Args {
         self.flags.iter().any(|f| f == flag)
     }
     pub fn get(&self, opt: &str) -> Option<&str> {
-        self.opts.get(opt).map(|s| s.as_str())
+        self.opts
+            .iter()
+            .find(|(k, _)| k == opt)
+            .map(|(_, v)| v.as_str())
     }
-    /// A number option.
+    /// A number option (a bad one is a bad command line: [`usage`]).
     pub fn num(&self, opt: &str, default: f64) -> Result<f64> {
         match self.get(opt) {
             None => Ok(default),
-            Some(v) => parse_num(v)
-                .ok_or_else(|| Diag::new(format!("{opt}: expected a number, not '{v}'"))),
+            Some(v) => {
+                parse_num(v).ok_or_else(|| usage(format!("{opt}: expected a number, not '{v}'")))
+            }
         }
     }
     pub fn opt_num(&self, opt: &str) -> Result<Option<f64>> {
         match self.get(opt) {
             None => Ok(None),
             Some(_) => self.num(opt, 0.0).map(Some),
+        }
+    }
+    /// A number option that must be above zero.
+    pub fn positive(&self, opt: &str, default: f64) -> Result<f64> {
+        let x = self.num(opt, default)?;
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(usage(format!(
+                "{opt}: expected a positive number, not '{}'",
+                self.get(opt).unwrap_or_default()
+            )))
         }
     }
     /// The output folder (`--out`, else `default`). It is made when the first output is
@@ -1030,14 +1094,45 @@ impl Args {
     pub fn one_run(&self, who: &str) -> Result<&RunArg> {
         match self.runs.as_slice() {
             [r] => Ok(r),
-            [] => Err(Diag::new(format!(
-                "no dump given (sable analyze {who} --help)"
-            ))),
-            _ => Err(Diag::new(format!(
-                "give the dumps of one run (sable analyze {who} --help)"
+            [] => Err(usage("no dump given")),
+            _ => Err(usage(format!(
+                "sable analyze {who} reads the dumps of one run (one --run, or the dumps alone)"
             ))),
         }
     }
+}
+
+/// `--diameter D` (1 by default): the bead diameter, the unit of every length the analyses
+/// write ([`Frames::in_diameters`]).
+pub fn diameter(a: &Args) -> Result<f64> {
+    a.positive("--diameter", 1.0)
+}
+
+impl Frames {
+    /// Every position and box in units of the bead diameter `d`: the analyses write lengths in
+    /// diameters, as the report's figures are (its decks set D = 1, where this changes nothing).
+    pub fn in_diameters(&mut self, d: f64) {
+        if d == 1.0 {
+            return;
+        }
+        for f in self.pos.iter_mut() {
+            for p in f.iter_mut() {
+                *p = p.map(|v| v / d);
+            }
+        }
+        for b in self.lo.iter_mut().chain(self.hi.iter_mut()) {
+            *b = b.map(|v| v / d);
+        }
+    }
+}
+
+/// The help of an error that is a bad command line: [`entry`] exits with status 2 for it, as
+/// clap does for its own errors, and points to the analysis' `--help`.
+const USAGE: &str = "\u{1}usage";
+
+/// A bad command line (a bad option value, a missing dump): exit status 2.
+pub fn usage(message: impl Into<String>) -> Diag {
+    Diag::new(message).help(USAGE)
 }
 
 /// Print what the user should know of a run's frames: the summary, the box of dumps without
@@ -1059,21 +1154,29 @@ pub fn parse_num(v: &str) -> Option<f64> {
     v.trim().parse::<f64>().ok().filter(|x| x.is_finite())
 }
 
-/// `A:B` as two numbers (either may be empty: None).
+/// `A:B` as two numbers (either may be empty: None), A not above B.
 pub fn parse_range(v: &str, opt: &str) -> Result<(Option<f64>, Option<f64>)> {
     let (a, b) = v
         .split_once(':')
-        .ok_or_else(|| Diag::new(format!("{opt}: expected a range A:B, not '{v}'")))?;
+        .ok_or_else(|| usage(format!("{opt}: expected a range A:B, not '{v}'")))?;
     let p = |s: &str| -> Result<Option<f64>> {
         if s.trim().is_empty() {
             Ok(None)
         } else {
             parse_num(s)
                 .map(Some)
-                .ok_or_else(|| Diag::new(format!("{opt}: '{s}' in '{v}' is not a number")))
+                .ok_or_else(|| usage(format!("{opt}: '{s}' in '{v}' is not a number")))
         }
     };
-    Ok((p(a)?, p(b)?))
+    let (a, b) = (p(a)?, p(b)?);
+    if let (Some(x), Some(y)) = (a, b) {
+        if x > y {
+            return Err(usage(format!(
+                "{opt}: the range '{v}' runs backwards: expected A:B with A <= B"
+            )));
+        }
+    }
+    Ok((a, b))
 }
 
 /// The layers of `--layers`: `all` (the whole pile, None), `each`, `N`, `A:B`, `A,B,C`.
@@ -1086,7 +1189,7 @@ pub enum Layers {
 
 pub fn parse_layers(v: &str) -> Result<Layers> {
     let bad = || {
-        Diag::new(format!(
+        usage(format!(
             "--layers: expected all, each, a layer N (1 at the floor), a range A:B or a list A,B,C, not '{v}'"
         ))
     };
@@ -1125,7 +1228,8 @@ pub fn layer_of(z: f64, floor: f64, diameter: f64) -> i64 {
 
 /// The entry point of an analysis: its command line parsed by `cmd` (`--help` prints the help
 /// and gives 0, a bad command line 2), then `run`; an error of `run` is reported as [`fail`]
-/// does (1), and an output folder it made and left empty is removed.
+/// does (1, or 2 for a bad option value: [`usage`]), and an output folder it made and left
+/// empty is removed.
 pub fn entry(
     cmd: clap::Command,
     default_out: &str,
@@ -1152,9 +1256,19 @@ pub fn entry(
     }
 }
 
-pub fn fail(who: &str, e: Diag) -> i32 {
+/// Report an analysis' error on standard error; the exit status: 2 for a bad command line
+/// ([`usage`], with a pointer to the analysis' `--help`), 1 otherwise.
+pub fn fail(who: &str, mut e: Diag) -> i32 {
+    let bad_line = e.help.as_deref() == Some(USAGE);
+    if bad_line {
+        e.help = Some(format!("sable analyze {who} --help"));
+    }
     eprintln!("sable analyze {who}: {e}");
-    1
+    if bad_line {
+        2
+    } else {
+        1
+    }
 }
 
 /// The clock of a run: the timestep and the steps of one vibration period. The report expresses
@@ -1171,34 +1285,50 @@ impl Clock {
     /// From `--timestep` (default the report's 0.001) and `--period T` (in time units; default:
     /// the interval between dumps, since the report dumps once per period).
     pub fn of(a: &Args, f: &Frames) -> Result<Clock> {
-        let dt = a.num("--timestep", 0.001)?;
-        if dt <= 0.0 {
-            return Err(Diag::new("--timestep must be positive"));
-        }
-        match a.opt_num("--period")? {
-            Some(t) if t > 0.0 => Ok(Clock {
+        Clock::of_steps(a, &f.steps)
+    }
+
+    /// [`Clock::of`] for the steps of a series of snapshots (in any order). The interval
+    /// between dumps is the spacing of their step grid ([`step_grid`]), so that a frame off the
+    /// grid kept by `--all-frames` (a Ctrl-C frame 937 steps after the first) does not set it;
+    /// without a grid (too few frames) the dumps' even spacing, else the largest spacing (a
+    /// frame written between two regular ones splits a spacing in two), said as a guess.
+    pub fn of_steps(a: &Args, steps: &[i64]) -> Result<Clock> {
+        let dt = a.positive("--timestep", 0.001)?;
+        let period = match a.opt_num("--period")? {
+            Some(t) if t <= 0.0 => {
+                return Err(usage(format!(
+                    "--period: expected a positive time, not '{}'",
+                    a.get("--period").unwrap_or_default()
+                )))
+            }
+            t => t,
+        };
+        Ok(Clock::new(dt, period, steps))
+    }
+
+    /// The clock of timestep `dt` and period `period` (time units), else the interval between
+    /// the dumps of `steps` ([`Clock::of_steps`]).
+    pub fn new(dt: f64, period: Option<f64>, steps: &[i64]) -> Clock {
+        if let Some(t) = period {
+            return Clock {
                 dt,
                 period_steps: t / dt,
                 from_dump_interval: false,
-            }),
-            Some(_) => Err(Diag::new("--period must be positive")),
-            None => {
-                let iv = f
-                    .interval()
-                    .or_else(|| (f.len() >= 2).then(|| f.steps[1] - f.steps[0]));
-                match iv {
-                    Some(iv) if iv > 0 => Ok(Clock {
-                        dt,
-                        period_steps: iv as f64,
-                        from_dump_interval: true,
-                    }),
-                    _ => Ok(Clock {
-                        dt,
-                        period_steps: 1.0,
-                        from_dump_interval: true,
-                    }),
-                }
-            }
+            };
+        }
+        let mut sorted = steps.to_vec();
+        sorted.sort_unstable();
+        sorted.dedup();
+        let spacing = step_grid(&sorted)
+            .map(|g| g.0)
+            .or_else(|| sorted.windows(2).map(|w| w[1] - w[0]).max())
+            .filter(|&d| d > 0)
+            .unwrap_or(1);
+        Clock {
+            dt,
+            period_steps: spacing as f64,
+            from_dump_interval: true,
         }
     }
     /// The period in time units.
@@ -1214,9 +1344,9 @@ impl Clock {
             "period T = {} ({} steps of dt = {}){}",
             fmt_g(self.period()),
             fmt_g(self.period_steps),
-            self.dt,
+            fmt_g(self.dt),
             if self.from_dump_interval {
-                ", taken as the interval between dumps (the report dumps once per period; --period T to say otherwise)"
+                ", taken as the interval between dumps (the spacing of their step grid, or their largest spacing when they have none: the report dumps once per period; --period T to say otherwise)"
             } else {
                 ""
             }
@@ -1224,26 +1354,26 @@ impl Clock {
     }
 }
 
-/// A number in the shortest of plain and exponent forms, 6 significant digits.
+/// A number in the shortest of plain and exponent forms, 6 significant digits, trailing zeros
+/// trimmed (`0.125`, `7.7636e-4`, `1e7`).
 pub fn fmt_g(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return format!("{x}");
     }
-    let a = x.abs();
-    if (1e-3..1e6).contains(&a) {
-        let s = format!("{:.6}", x);
-        let digits = 6 - (a.log10().floor() as i32 + 1);
-        let s = if digits >= 0 {
-            format!("{:.*}", digits.max(0) as usize, x)
-        } else {
-            s
-        };
+    let trim = |s: &str| {
         if s.contains('.') {
             s.trim_end_matches('0').trim_end_matches('.').to_string()
         } else {
-            s
+            s.to_string()
         }
+    };
+    let a = x.abs();
+    if (1e-3..1e6).contains(&a) {
+        let digits = (6 - (a.log10().floor() as i32 + 1)).max(0) as usize;
+        trim(&format!("{x:.digits$}"))
     } else {
-        format!("{:.5e}", x)
+        let e = format!("{x:.5e}");
+        let (m, p) = e.split_once('e').unwrap_or((&e, "0"));
+        format!("{}e{p}", trim(m))
     }
 }

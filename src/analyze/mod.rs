@@ -53,7 +53,7 @@ pub const ANALYSES: &[Analysis] = &[
 pub fn main(args: &[String]) -> i32 {
     let usage = || {
         let mut s = String::from(
-            "usage: sable analyze ANALYSIS [options] DUMP...\n\nDUMP: dump files, folders of them, or patterns with '*' (quoted or expanded by\nthe shell). Every analysis takes --out DIR, --no-plots, --box, --all-frames.\n\nanalyses:\n",
+            "usage: sable analyze ANALYSIS [options] DUMP...\n\nDUMP: dump files, folders of them, or patterns with '*' (quoted or expanded by\nthe shell). Every analysis takes --run LABEL DUMP..., --label, --out DIR,\n--no-plots, --box, --all-frames, --diameter (the unit of the lengths written).\n\nanalyses:\n",
         );
         for a in ANALYSES {
             s.push_str(&format!("  {:<14} {}\n", a.name, a.about));

@@ -43,8 +43,10 @@ depth.csv, depth.png (fig. 5.26) and depth_scaled.png (fig. 5.27).
 D is the slope of a straight-line fit ⟨dqm²⟩ = 2 d D t + c over the fit range (d components: \
 eq. 5.12 with α = 1 gives 6Dt in 3D, 4Dt in x,y), in diameters² per time unit √(D/g).
 
-Examples: sable analyze msd 'dump/dump_vib_*.gz' --layers 3:15 --fit 1:20 --com
-          sable analyze msd --run A=1,T=10 'A1/dump_vib_*.gz' --run A=2,T=10 'A2/dump_vib_*.gz'",
+Examples:
+  sable analyze msd 'dump/dump_vib_*.gz' --layers 3:15 --fit 1:20 --com
+  sable analyze msd --run A=1,T=10 'A1/dump_vib_*.gz' \\
+                    --run A=2,T=10 'A2/dump_vib_*.gz'",
     );
     cli::runs_args(cli::geometry_args(c))
         .arg(cli::opt(
@@ -79,7 +81,8 @@ Examples: sable analyze msd 'dump/dump_vib_*.gz' --layers 3:15 --fit 1:20 --com
         .arg(cli::opt(
             "fit",
             "A:B",
-            "lags (periods) of the log-log fit for α and of D [default: 1 to half the run]",
+            "lags (periods) of the log-log fit for α and of D, A <= B [default: 1 to half the \
+             run's length, whatever lags --lags computes]",
         ))
         .arg(
             clap::Arg::new("com")
@@ -482,11 +485,15 @@ pub fn fit(c: &Curve, from: f64, to: f64, ndims: usize) -> Option<Fit> {
     })
 }
 
+/// The options of the command line, lengths in diameters: the frames are divided by
+/// `--diameter` as they are read ([`Frames::in_diameters`]), so the layers are one unit thick
+/// and `--floor` and `--amplitude` (in the dump's unit) are divided too.
 fn parse_opts(a: &Args) -> Result<Options> {
+    let d = frames::diameter(a)?;
     let mut o = Options {
-        diameter: a.num("--diameter", 1.0)?,
-        floor: a.num("--floor", 0.0)?,
-        amplitude: a.opt_num("--amplitude")?,
+        diameter: 1.0,
+        floor: a.num("--floor", 0.0)? / d,
+        amplitude: a.opt_num("--amplitude")?.map(|x| x / d),
         com: match a.get("--com") {
             Some("layer") => Com::Layer,
             Some(_) => Com::Pile,
@@ -494,9 +501,6 @@ fn parse_opts(a: &Args) -> Result<Options> {
         },
         ..Options::default()
     };
-    if o.diameter <= 0.0 {
-        return Err(Diag::new("--diameter must be positive"));
-    }
     if let Some(l) = a.get("--layers") {
         o.layers = frames::parse_layers(l)?;
     }
@@ -508,7 +512,7 @@ fn parse_opts(a: &Args) -> Result<Options> {
             "y" => [false, true, false],
             "z" => [false, false, true],
             _ => {
-                return Err(Diag::new(format!(
+                return Err(frames::usage(format!(
                     "--dims: expected xy, xyz, x, y or z, not '{d}'"
                 )))
             }
@@ -523,7 +527,7 @@ fn parse_opts(a: &Args) -> Result<Options> {
                 match v {
                     Some(v) if v.iter().all(|&x| x > 0.0) => Lags::List(v),
                     _ => {
-                        return Err(Diag::new(format!(
+                        return Err(frames::usage(format!(
                             "--lags: expected report, all or a list of lags in periods (1,2,5), not '{l}'"
                         )))
                     }
@@ -537,7 +541,7 @@ fn parse_opts(a: &Args) -> Result<Options> {
             "frame" => Origins::Frame,
             "first" => Origins::First,
             _ => {
-                return Err(Diag::new(format!(
+                return Err(frames::usage(format!(
                     "--origins: expected tau, frame or first, not '{l}'"
                 )))
             }
@@ -563,10 +567,7 @@ fn layer_name(l: Option<i64>) -> String {
 pub fn main(args: &[String]) -> i32 {
     // `--com layer` (a space, as a physicist writes it) is `--com=layer`: --com alone stays a
     // flag, so that `--com DUMP` still reads DUMP
-    match com_words(args) {
-        Ok(w) => frames::entry(command(), "msd-out", &w, run),
-        Err(e) => frames::fail("msd", e),
-    }
+    frames::entry(command(), "msd-out", &com_words(args), run)
 }
 
 struct RunResult {
@@ -577,37 +578,24 @@ struct RunResult {
     nmax: i64,
 }
 
-/// `--com layer`, `--com pile`, `--com=layer`, `--com=pile` as `--com=layer` or `--com=pile`:
-/// `--com` alone stays as it is (pile), so `--com DUMP` still reads DUMP.
-fn com_words(args: &[String]) -> Result<Vec<String>> {
+/// `--com layer` and `--com pile` as `--com=layer` and `--com=pile`: `--com` alone stays as it
+/// is (pile), so `--com DUMP` still reads DUMP; any other `--com=VALUE` is left to clap, which
+/// refuses it as a bad command line (exit status 2).
+fn com_words(args: &[String]) -> Vec<String> {
     let mut out = Vec::new();
     let mut i = 0;
     while i < args.len() {
         let w = args[i].as_str();
-        let value = match w.strip_prefix("--com=") {
-            Some(v) => Some(v),
-            None if w == "--com" => match args.get(i + 1).map(|s| s.as_str()) {
-                Some(v @ ("layer" | "pile")) => {
-                    i += 1;
-                    Some(v)
-                }
-                _ => None,
-            },
-            None => None,
-        };
-        match (w, value) {
-            (_, Some("layer")) => out.push("--com=layer".to_string()),
-            (_, Some("pile")) => out.push("--com=pile".to_string()),
-            (_, Some(v)) => {
-                return Err(Diag::new(format!(
-                    "sable analyze msd: --com: expected pile or layer, not '{v}'"
-                )))
+        match (w, args.get(i + 1).map(|s| s.as_str())) {
+            ("--com", Some(v @ ("layer" | "pile"))) => {
+                out.push(format!("--com={v}"));
+                i += 1;
             }
             _ => out.push(w.to_string()),
         }
         i += 1;
     }
-    Ok(out)
+    out
 }
 
 /// A layer's points of a figure (None: the whole pile).
@@ -668,14 +656,33 @@ pub fn heights(fr: &Frames, clock: &Clock, o: &Options) -> Vec<Height> {
 
 fn run(a: &Args) -> Result<()> {
     if a.runs.is_empty() {
-        return Err(Diag::new(
-            "no dump given (sable analyze msd --help)".to_string(),
-        ));
+        return Err(frames::usage("no dump given"));
     }
     let o = parse_opts(a)?;
+    let d = frames::diameter(a)?;
     let out = a.out_path("msd-out");
     let load = LoadOptions::of(a)?;
-    let at = a.num("--at", 200.0)?;
+    let at = a.positive("--at", 200.0)?;
+    let (fit_from, fit_to) = match a.get("--fit") {
+        Some(v) => frames::parse_range(v, "--fit")?,
+        None => (None, None),
+    };
+    if fit_from.is_some_and(|x| x < 0.0) {
+        return Err(frames::usage(format!(
+            "--fit: lags are periods from 0 up, not '{}'",
+            a.get("--fit").unwrap_or_default()
+        )));
+    }
+    let nmax = match a.opt_num("--nmax")? {
+        None => None,
+        Some(v) if v.fract() == 0.0 && (1.0..=100_000.0).contains(&v) => Some(v as i64),
+        Some(_) => {
+            return Err(frames::usage(format!(
+                "--nmax: expected a layer number from 1 to 100000, not '{}'",
+                a.get("--nmax").unwrap_or_default()
+            )))
+        }
+    };
     let ndims = o.dims.iter().filter(|&&b| b).count();
     let mut results = Vec::new();
     let mut rows = Vec::new();
@@ -684,7 +691,8 @@ fn run(a: &Args) -> Result<()> {
     let mut height_series = Vec::new();
     for (k, r) in a.runs.iter().enumerate() {
         let t0 = std::time::Instant::now();
-        let fr = frames::load_with(&r.patterns, &load)?;
+        let mut fr = frames::load_with(&r.patterns, &load)?;
+        fr.in_diameters(d);
         let t_read = t0.elapsed().as_secs_f64();
         let clock = Clock::of(a, &fr)?;
         let name = r.name(k);
@@ -710,10 +718,7 @@ fn run(a: &Args) -> Result<()> {
         for (l, pts) in by_layer {
             height_series.push(series_of(&name, a.runs.len(), l, pts, Kind::Line));
         }
-        let nmax = match a.opt_num("--nmax")? {
-            Some(v) => v as i64,
-            None => top_layer(&fr, 0, o.floor, o.diameter),
-        };
+        let nmax = nmax.unwrap_or_else(|| top_layer(&fr, 0, o.floor, o.diameter));
         println!(
             "{name}: <dqm²> over {} ({}), origins {}, lags {}{}; read {:.1} s, computed {:.1} s",
             dims_name(o.dims),
@@ -737,16 +742,10 @@ fn run(a: &Args) -> Result<()> {
             t_read,
             t0.elapsed().as_secs_f64() - t_read
         );
-        let max_lag = curves
-            .iter()
-            .flat_map(|c| c.points.iter().map(|p| p.lag))
-            .fold(0.0, f64::max);
-        let (f_a, f_b) = match a.get("--fit") {
-            Some(v) => frames::parse_range(v, "--fit")?,
-            None => (None, None),
-        };
-        let from = f_a.unwrap_or(1.0);
-        let to = f_b.unwrap_or((max_lag / 2.0).max(from));
+        // the fit's default range: lags 1 to half the run, whatever lags the schedule has
+        let span = clock.periods(fr.steps[fr.len() - 1], fr.steps[0]);
+        let from = fit_from.unwrap_or(1.0);
+        let to = fit_to.unwrap_or((span / 2.0).max(from));
         for c in &curves {
             for p in &c.points {
                 rows.push(vec![
@@ -901,7 +900,7 @@ fn run(a: &Args) -> Result<()> {
     let value_at = |c: &Curve| -> Option<(f64, f64)> {
         c.points
             .iter()
-            .min_by(|p, q| (p.lag - at).abs().partial_cmp(&(q.lag - at).abs()).unwrap())
+            .min_by(|p, q| (p.lag - at).abs().total_cmp(&(q.lag - at).abs()))
             .map(|p| (p.lag, p.msd))
     };
     // scalings over runs (figs. 5.22-5.24): the first curve of each run
@@ -972,7 +971,7 @@ fn run(a: &Args) -> Result<()> {
                 if p.len() < 2 {
                     continue;
                 }
-                p.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap());
+                p.sort_by(|a, b| a.0.total_cmp(&b.0));
                 let fig = Figure {
                     title: format!("<dqm²> at period {} ({which})", fmt_g(used_s)),
                     xlabel: xl.to_string(),

@@ -36,7 +36,9 @@ Outputs (in DIR): profile.csv (height, Φ_h averaged over the frames, of the fir
 last frame), phi_time.csv (per frame: step, period, bulk Φ, surface height), \
 profile.png/.svg (fig. 5.4), phi_time.png/.svg (fig. 5.5).
 
-Example: sable analyze phi --run A=1.5 'vib_A1.5/dump/dump_vib_*.gz' --run A=2 'vib_A2/dump/dump_vib_*.gz'",
+Example:
+  sable analyze phi --run A=1.5 'vib_A1.5/dump/dump_vib_*.gz' \\
+                    --run A=2 'vib_A2/dump/dump_vib_*.gz'",
     );
     cli::runs_args(cli::geometry_args(c))
         .arg(cli::opt(
@@ -47,7 +49,8 @@ Example: sable analyze phi --run A=1.5 'vib_A1.5/dump/dump_vib_*.gz' --run A=2 '
         .arg(cli::opt(
             "top",
             "Z",
-            "top of the slices [default: the highest bead's top over the frames]",
+            "top of the slices, in the dump's length unit [default: the highest bead's top over \
+             the frames]",
         ))
         .arg(cli::opt(
             "bottom",
@@ -64,7 +67,8 @@ Example: sable analyze phi --run A=1.5 'vib_A1.5/dump/dump_vib_*.gz' --run A=2 '
             cli::opt(
                 "bulk",
                 "A:B",
-                "the heights of the bulk average, instead of --bottom/--surface",
+                "the heights of the bulk average, in the dump's length unit, instead of \
+                 --bottom/--surface",
             )
             .allow_hyphen_values(true),
         )
@@ -115,7 +119,7 @@ pub fn surface(z: &[f64], phi: &[f64], above: f64) -> f64 {
     if v.is_empty() {
         return z.first().copied().unwrap_or(0.0);
     }
-    v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    v.sort_by(f64::total_cmp);
     let half = v[v.len() / 2] / 2.0;
     z.iter()
         .zip(phi)
@@ -209,26 +213,31 @@ pub fn profiles(fr: &Frames, d: f64, z0: f64, z1: f64, n: usize) -> Vec<Vec<f64>
 
 fn run(a: &Args) -> Result<()> {
     if a.runs.is_empty() {
-        return Err(Diag::new("no dump given (sable analyze phi --help)"));
+        return Err(frames::usage("no dump given"));
     }
-    let d = a.num("--diameter", 1.0)?;
-    if d <= 0.0 {
-        return Err(Diag::new("--diameter must be positive"));
-    }
-    let floor = a.num("--floor", 0.0)?;
+    // lengths in diameters: the frames are divided by --diameter as they are read, and so are
+    // the heights given in the dump's unit (--floor, --top, --bulk)
+    let unit = frames::diameter(a)?;
+    let d = 1.0;
+    let floor = a.num("--floor", 0.0)? / unit;
     let nsl = a.num("--slices", 3000.0)?;
     if !(1.0..=1e7).contains(&nsl) || nsl.fract() != 0.0 {
-        return Err(Diag::new(
-            "--slices must be a whole number from 1 to 10,000,000",
-        ));
+        return Err(frames::usage(format!(
+            "--slices: expected a whole number from 1 to 10,000,000, not '{}'",
+            a.get("--slices").unwrap_or_default()
+        )));
     }
     let nsl = nsl as usize;
     let bottom = a.num("--bottom", 10.0)?;
     let surf_cut = a.num("--surface", 2.0)?;
     let bulk = match a.get("--bulk") {
-        Some(v) => Some(frames::parse_range(v, "--bulk")?),
+        Some(v) => {
+            let (x, y) = frames::parse_range(v, "--bulk")?;
+            Some((x.map(|x| x / unit), y.map(|y| y / unit)))
+        }
         None => None,
     };
+    let top_given = a.opt_num("--top")?.map(|t| t / unit);
     let out = a.out_path("phi-out");
     let lo = LoadOptions::of(a)?;
     let mut runs = Vec::new();
@@ -236,10 +245,11 @@ fn run(a: &Args) -> Result<()> {
     let mut trow = Vec::new();
     for (k, r) in a.runs.iter().enumerate() {
         let name = r.name(k);
-        let fr = frames::load_with(&r.patterns, &lo)?;
+        let mut fr = frames::load_with(&r.patterns, &lo)?;
+        fr.in_diameters(unit);
         let clock = Clock::of(a, &fr)?;
         frames::tell("phi", &format!("{name}: "), &fr);
-        let top = match a.opt_num("--top")? {
+        let top = match top_given {
             Some(t) => t,
             None => {
                 let mut m = f64::NEG_INFINITY;
@@ -253,7 +263,9 @@ fn run(a: &Args) -> Result<()> {
         };
         if top <= floor {
             return Err(Diag::new(format!(
-                "the top of the slices ({top}) is not above the floor ({floor})"
+                "the top of the slices ({} D) is not above the floor ({} D): --top, --floor",
+                fmt_g(top),
+                fmt_g(floor)
             )));
         }
         let z = heights(floor, top, nsl);

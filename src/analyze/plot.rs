@@ -150,6 +150,9 @@ pub struct Figure {
     pub xlim: Option<(f64, f64)>,
     /// the bottom of a linear y axis (0 for a density), instead of the data's with a margin
     pub ymin: Option<f64>,
+    /// one scale on both (linear) axes, a diameter as long along x as along y: a path in the
+    /// plane (a trajectory) keeps its shape
+    pub equal_scales: bool,
 }
 
 /// The most series a legend lists; ordered series beyond that get a colour bar instead.
@@ -250,32 +253,57 @@ pub fn use_font(path: &str) -> Result<()> {
     Ok(())
 }
 
+/// The TrueType files tried for the figures' text, in order: `--font` (voronoi), `$SABLE_FONT`,
+/// DejaVu Sans and Liberation Sans where Debian, Fedora and Arch install them, Arial on macOS,
+/// and last the sans-serif font fontconfig names (`fc-match`), where it is installed.
+fn font_candidates() -> Vec<String> {
+    let mut candidates: Vec<String> = Vec::new();
+    if let Some(p) = FONT_FILE.get() {
+        candidates.push(p.clone());
+    }
+    if let Ok(p) = std::env::var("SABLE_FONT") {
+        candidates.push(p);
+    }
+    candidates.extend(
+        [
+            "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+            "/usr/share/fonts/TTF/DejaVuSans.ttf",
+            "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+            "/usr/share/fonts/dejavu-sans-fonts/DejaVuSans.ttf",
+            "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+            "/usr/share/fonts/liberation-sans/LiberationSans-Regular.ttf",
+            "/Library/Fonts/Arial.ttf",
+            "/System/Library/Fonts/Supplemental/Arial.ttf",
+        ]
+        .iter()
+        .map(|s| s.to_string()),
+    );
+    if let Ok(o) = std::process::Command::new("fc-match")
+        .args(["--format=%{file}", "sans-serif:style=Regular"])
+        .stderr(std::process::Stdio::null())
+        .output()
+    {
+        let f = String::from_utf8_lossy(&o.stdout).trim().to_string();
+        if o.status.success() && (f.ends_with(".ttf") || f.ends_with(".otf")) {
+            candidates.push(f);
+        }
+    }
+    candidates
+}
+
+/// The font file the figures are drawn with, None when no candidate exists (the figures are
+/// then left out).
+pub fn font_path() -> Option<String> {
+    font_candidates()
+        .into_iter()
+        .find(|c| Path::new(c).is_file())
+}
+
 /// The font, registered once; Err says why figures cannot be drawn.
 fn font() -> std::result::Result<(), String> {
     static DONE: OnceLock<std::result::Result<(), String>> = OnceLock::new();
     DONE.get_or_init(|| {
-        let mut candidates: Vec<String> = Vec::new();
-        if let Some(p) = FONT_FILE.get() {
-            candidates.push(p.clone());
-        }
-        if let Ok(p) = std::env::var("SABLE_FONT") {
-            candidates.push(p);
-        }
-        candidates.extend(
-            [
-                "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-                "/usr/share/fonts/TTF/DejaVuSans.ttf",
-                "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-                "/usr/share/fonts/dejavu-sans-fonts/DejaVuSans.ttf",
-                "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-                "/usr/share/fonts/liberation-sans/LiberationSans-Regular.ttf",
-                "/Library/Fonts/Arial.ttf",
-                "/System/Library/Fonts/Supplemental/Arial.ttf",
-            ]
-            .iter()
-            .map(|s| s.to_string()),
-        );
-        for c in &candidates {
+        for c in &font_candidates() {
             if let Ok(bytes) = std::fs::read(c) {
                 let font: &'static [u8] = Box::leak(bytes.into_boxed_slice());
                 if register_font("sans-serif", FontStyle::Normal, font).is_ok() {
@@ -534,6 +562,18 @@ fn superscript(k: i64) -> String {
         .collect()
 }
 
+/// Both axes widened about their middle to one scale, in axis units per pixel, for a plotting
+/// area of `w` x `h` pixels: the larger of the two scales, so that all the data still show.
+pub fn equal_scales(x: &Axis, y: &Axis, w: u32, h: u32) -> (Axis, Axis) {
+    let (w, h) = (f64::from(w.max(1)), f64::from(h.max(1)));
+    let u = ((x.hi - x.lo) / w).max((y.hi - y.lo) / h);
+    let widen = |a: &Axis, px: f64| {
+        let (m, half) = (0.5 * (a.lo + a.hi), 0.5 * u * px);
+        Axis::exact(m - half, m + half)
+    };
+    (widen(x, w), widen(y, h))
+}
+
 /// The pieces of a series' line on these axes: a point that cannot be drawn (an empty bin on a
 /// log axis, NaN) ends a piece, so that no line is drawn across it.
 pub fn segments(pts: &[(f64, f64)], x: &Axis, y: &Axis) -> Vec<Vec<(f64, f64)>> {
@@ -565,8 +605,8 @@ pub fn figure(stem: &Path, fig: &Figure) -> Result<Vec<String>> {
     let svg = stem.with_extension("svg");
     ensure_dir(&png)?;
     {
-        // drawn into memory and encoded here: adaptive row filters and the best zlib level make
-        // the files about a third of plotters' own encoding (figures go into the docs)
+        // drawn into memory and encoded by write_png: adaptive row filters and the best
+        // compression (figures go into the docs)
         let mut buf = vec![255u8; SIZE.0 as usize * SIZE.1 as usize * 3];
         {
             let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
@@ -635,15 +675,28 @@ fn draw<DB: DrawingBackend>(
     let body = root.titled(&fig.title, (FONT, 24)).map_err(e)?;
     let (w, _) = body.dim_in_pixel();
     let (main, side) = body.split_horizontally(w.saturating_sub(panel));
+    let builder = || {
+        let mut b = ChartBuilder::on(&main);
+        b.margin(12)
+            .margin_right(24)
+            .x_label_area_size(64)
+            .y_label_area_size(100);
+        b
+    };
+    let (xa, ya) = if fig.equal_scales && !fig.logx && !fig.logy {
+        // the plotting area's size, from a chart that draws nothing
+        let probe = builder()
+            .build_cartesian_2d(0f64..1f64, 0f64..1f64)
+            .map_err(e)?;
+        let (px, py) = probe.plotting_area().get_pixel_range();
+        let (pw, ph) = ((px.end - px.start).max(1), (py.end - py.start).max(1));
+        equal_scales(&xa, &ya, pw as u32, ph as u32)
+    } else {
+        (xa, ya)
+    };
     let xr = AxisCoord::of(&xa);
     let yr = AxisCoord::of(&ya);
-    let mut chart = ChartBuilder::on(&main)
-        .margin(12)
-        .margin_right(24)
-        .x_label_area_size(64)
-        .y_label_area_size(100)
-        .build_cartesian_2d(xr, yr)
-        .map_err(e)?;
+    let mut chart = builder().build_cartesian_2d(xr, yr).map_err(e)?;
     let xl = |v: &f64| xa.label(*v);
     let yl = |v: &f64| ya.label(*v);
     chart
@@ -873,86 +926,23 @@ fn colour_bar<DB: DrawingBackend>(
     Ok(())
 }
 
-/// An 8-bit RGB PNG: each row filtered by the filter (None, Sub, Up, Average, Paeth) of least
-/// absolute sum, the usual heuristic, then deflated at the best level.
+/// An 8-bit RGB PNG by the `png` crate (the one plotters' own encoder goes through), with
+/// adaptive row filters and its best compression: the figures go into the docs.
 fn write_png(path: &Path, w: u32, h: u32, rgb: &[u8]) -> Result<()> {
-    let stride = w as usize * 3;
-    let mut raw = Vec::with_capacity((stride + 1) * h as usize);
-    let zero = vec![0u8; stride];
-    let mut cand = vec![0u8; stride];
-    let mut best = vec![0u8; stride];
-    for y in 0..h as usize {
-        let row = &rgb[y * stride..(y + 1) * stride];
-        let up = if y == 0 {
-            &zero[..]
-        } else {
-            &rgb[(y - 1) * stride..y * stride]
-        };
-        let mut best_f = 0u8;
-        let mut best_score = u64::MAX;
-        for f in 0..5u8 {
-            for i in 0..stride {
-                let a = if i >= 3 { row[i - 3] } else { 0 };
-                let b = up[i];
-                let c = if i >= 3 { up[i - 3] } else { 0 };
-                let pred = match f {
-                    0 => 0,
-                    1 => a,
-                    2 => b,
-                    3 => ((a as u16 + b as u16) / 2) as u8,
-                    _ => {
-                        let p = a as i16 + b as i16 - c as i16;
-                        let (pa, pb, pc) = (
-                            (p - a as i16).abs(),
-                            (p - b as i16).abs(),
-                            (p - c as i16).abs(),
-                        );
-                        if pa <= pb && pa <= pc {
-                            a
-                        } else if pb <= pc {
-                            b
-                        } else {
-                            c
-                        }
-                    }
-                };
-                cand[i] = row[i].wrapping_sub(pred);
-            }
-            let score: u64 = cand.iter().map(|&v| (v as i8).unsigned_abs() as u64).sum();
-            if score < best_score {
-                best_score = score;
-                best_f = f;
-                best.copy_from_slice(&cand);
-            }
-        }
-        raw.push(best_f);
-        raw.extend_from_slice(&best);
+    let err =
+        |e: &dyn std::fmt::Display| Diag::new(format!("cannot write {}: {e}", path.display()));
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_compression(png::Compression::Best);
+        enc.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+        let mut wr = enc.write_header().map_err(|e| err(&e))?;
+        wr.write_image_data(rgb).map_err(|e| err(&e))?;
+        wr.finish().map_err(|e| err(&e))?;
     }
-    let mut z = flate2::write::ZlibEncoder::new(Vec::new(), flate2::Compression::best());
-    z.write_all(&raw)
-        .map_err(|e| Diag::new(format!("{}: {e}", path.display())))?;
-    let idat = z
-        .finish()
-        .map_err(|e| Diag::new(format!("{}: {e}", path.display())))?;
-    let mut out = vec![0x89, b'P', b'N', b'G', 0x0d, 0x0a, 0x1a, 0x0a];
-    let mut chunk = |kind: &[u8; 4], data: &[u8]| {
-        out.extend_from_slice(&(data.len() as u32).to_be_bytes());
-        let mut crc = crc32fast::Hasher::new();
-        crc.update(kind);
-        crc.update(data);
-        out.extend_from_slice(kind);
-        out.extend_from_slice(data);
-        out.extend_from_slice(&crc.finalize().to_be_bytes());
-    };
-    let mut ihdr = Vec::new();
-    ihdr.extend_from_slice(&w.to_be_bytes());
-    ihdr.extend_from_slice(&h.to_be_bytes());
-    ihdr.extend_from_slice(&[8, 2, 0, 0, 0]); // 8 bits, RGB, deflate, adaptive filters, no interlace
-    chunk(b"IHDR", &ihdr);
-    chunk(b"IDAT", &idat);
-    chunk(b"IEND", &[]);
-    std::fs::write(path, out)
-        .map_err(|e| Diag::new(format!("cannot write {}: {e}", path.display())))
+    std::fs::write(path, out).map_err(|e| err(&e))
 }
 
 /// Least-squares straight line through points: (slope, intercept, r).

@@ -11,6 +11,7 @@
 pub mod gamma;
 mod plot;
 
+use crate::analyze::plot::num;
 use crate::error::{Diag, Result};
 use crate::io::dump_read::{DumpKind, DumpReader, Snapshot};
 use gamma::Estimate;
@@ -32,94 +33,102 @@ pub fn vmin_dodecahedron() -> f64 {
 /// The command line of `sable analyze voronoi`.
 pub fn command() -> clap::Command {
     use super::cli::{flag, opt};
-    super::cli::dumps_command(
+    let c = super::cli::dumps_command(
         "voronoi",
         "The Voronoi volume of each bead (voro++, as LAMMPS's compute voronoi/atom), periodic \
          where the dump's box is periodic; Aste's u = (V - Vmin)/(<V> - Vmin); fits of the \
          k-gamma of Aste P(u) = k^k/G(k) u^(k-1) e^(-ku) and of the gamma law of the report \
          (eq. 5.7) f(u) = u^(a-1) e^(-u/b) / (b^a G(a)).",
         "voronoi",
-        "A FOLDER stands for the dump files in it (files that are not dumps with a box are \
-skipped, with a note).
+        "A FOLDER stands for the dump files in it, as for every analysis. The snapshots of a \
+series are taken in step order, those off the dumps' step grid left out (--all-frames), then \
+selected by --from/--to (periods) or --from-step/--to-step, then one in --every.
 
 Outputs in DIR: cells.csv (series, step, id, z, V, u, kept), histogram.csv (densities and \
 fitted laws), summary.csv (per series: beads kept, <V>, Vmin, fits with their standard \
-errors), voronoi.png and voronoi.svg; the summary is also printed.",
+errors), voronoi.png and voronoi.svg; the summary is also printed.
+
+Examples:
+  sable analyze voronoi 'dump/dump_vib_*.gz' --from 10 --every 10
+  sable analyze voronoi --run 'A = 1' A1/dump --run 'A = 2' A2/dump",
     )
     .arg(opt(
         "diameter",
         "D",
         "bead diameter [default: from a radius or diameter column, else 1]",
     ))
-    .arg(opt(
-        "vmin",
-        "V",
-        "Vmin in D^3 [default: 0.6938, the regular dodecahedron of Aste]",
-    ))
-    .arg(opt(
-        "bottom",
-        "H",
-        "leave out beads less than H diameters above the floor [default: 10]",
-    ))
-    .arg(opt(
-        "top",
-        "H",
-        "leave out beads less than H diameters below the free surface [default: 3]",
-    ))
-    .arg(opt(
-        "floor",
-        "Z",
-        "floor height [default: lowest bead's z - D/2]",
-    ))
-    .arg(opt(
-        "surface",
-        "Z",
-        "free surface height [default: mean z of the highest Lx*Ly/D^2 beads + D/2]",
-    ))
-    .arg(flag("all", "keep every bead (no layer left out)"))
-    .arg(opt(
-        "walls",
-        "beads|box",
-        "non-periodic bounds of the container: planes tangent to the outermost beads \
-         (default), or the dump's box (as LAMMPS's compute voronoi/atom)",
-    ))
-    .arg(flag(
-        "radical",
-        "radical (Laguerre) tessellation with the beads' radii (needs a radius or diameter \
-         column)",
-    ))
-    .arg(opt(
-        "from",
-        "STEP",
-        "skip snapshots before STEP (a step, not periods)",
-    ))
-    .arg(opt("to", "STEP", "skip snapshots after STEP"))
-    .arg(opt(
-        "every",
-        "N",
-        "keep one snapshot in N (after --from/--to)",
-    ))
-    .arg(opt("bins", "N", "histogram bins [default: 60]"))
-    .arg(opt("umax", "U", "histogram range 0..U [default: 3]"))
-    .arg(flag(
-        "series",
-        "each DUMP or FOLDER argument is its own series (figure 5.9); otherwise all snapshots \
-         are pooled into one",
-    ))
-    .arg(opt(
-        "labels",
-        "A,B,...",
-        "labels of the series [default: the file or folder names]",
-    ))
-    .arg(flag(
-        "no-cells",
-        "do not write the per-bead table cells.csv",
-    ))
-    .arg(opt(
-        "font",
-        "FILE",
-        "TrueType font for the figures' text [default: DejaVuSans if found]",
-    ))
+    .arg(super::cli::floor_arg());
+    super::cli::runs_args(super::cli::time_args(c))
+        .arg(opt(
+            "vmin",
+            "V",
+            "Vmin in D^3 [default: 0.6938, the regular dodecahedron of Aste]",
+        ))
+        .arg(opt(
+            "bottom",
+            "H",
+            "leave out beads less than H diameters above the floor [default: 10]",
+        ))
+        .arg(opt(
+            "top",
+            "H",
+            "leave out beads less than H diameters below the free surface [default: 3]",
+        ))
+        .arg(opt(
+            "surface",
+            "Z",
+            "free surface height [default: mean z of the highest Lx*Ly/D^2 beads + D/2]",
+        ))
+        .arg(flag("all", "keep every bead (no layer left out)"))
+        .arg(opt(
+            "walls",
+            "beads|box",
+            "non-periodic bounds of the container: planes tangent to the outermost beads \
+             (default), or the dump's box (as LAMMPS's compute voronoi/atom)",
+        ))
+        .arg(flag(
+            "radical",
+            "radical (Laguerre) tessellation with the beads' radii (needs a radius or diameter \
+             column)",
+        ))
+        .arg(opt(
+            "from",
+            "P",
+            "skip snapshots before period P from the first one (as displacement's --from)",
+        ))
+        .arg(opt(
+            "to",
+            "P",
+            "skip snapshots after period P from the first one",
+        ))
+        .arg(opt("from-step", "STEP", "skip snapshots before this step"))
+        .arg(opt("to-step", "STEP", "skip snapshots after this step"))
+        .arg(opt(
+            "every",
+            "N",
+            "keep one snapshot in N, in step order (after --from/--to)",
+        ))
+        .arg(opt("bins", "N", "histogram bins [default: 60]"))
+        .arg(opt("umax", "U", "histogram range 0..U [default: 3]"))
+        .arg(flag(
+            "series",
+            "each DUMP or FOLDER argument is its own series (figure 5.9), as --run LABEL \
+             DUMP... for each; otherwise all snapshots are pooled into one",
+        ))
+        .arg(opt(
+            "labels",
+            "A,B,...",
+            "with --series, the labels of the series [default: the file or folder names]",
+        ))
+        .arg(flag(
+            "no-cells",
+            "do not write the per-bead table cells.csv",
+        ))
+        .arg(opt(
+            "font",
+            "FILE",
+            "TrueType font for the figures' text [default: DejaVuSans if found]",
+        ))
 }
 
 /// Bounds of the container along a non-periodic dimension.
@@ -138,27 +147,34 @@ struct Options {
     vmin: f64,
     bottom: f64,
     top: f64,
-    floor: Option<f64>,
+    /// in the dump's unit, 0 by default as for every analysis
+    floor: f64,
     surface: Option<f64>,
     all: bool,
     walls: Walls,
     radical: bool,
-    from: Option<i64>,
-    to: Option<i64>,
+    /// --from/--to in periods from the first snapshot, --from-step/--to-step in steps
+    from: Option<f64>,
+    to: Option<f64>,
+    from_step: Option<i64>,
+    to_step: Option<i64>,
     every: usize,
+    /// --timestep and --period, for the periods of --from/--to
+    dt: f64,
+    period: Option<f64>,
     bins: usize,
     umax: f64,
-    series: bool,
-    labels: Option<Vec<String>>,
     cells: bool,
     plot: bool,
     font: Option<String>,
-    inputs: Vec<String>,
+    /// the series: label, dumps
+    groups: Vec<(String, Vec<String>)>,
     /// the box of dumps without one, frames off the step grid
     load: super::frames::LoadOptions,
 }
 
 fn parse(a: &super::frames::Args) -> Result<Options> {
+    use super::frames::usage;
     fn num<T: std::str::FromStr>(
         a: &super::frames::Args,
         name: &str,
@@ -170,15 +186,15 @@ fn parse(a: &super::frames::Args) -> Result<Options> {
                 .trim()
                 .parse()
                 .map(Some)
-                .map_err(|_| Diag::new(format!("option {name}: expected {what}, not '{s}'"))),
+                .map_err(|_| usage(format!("{name}: expected {what}, not '{s}'"))),
         }
     }
     fn positive(x: f64, name: &str) -> Result<f64> {
         if x.is_finite() && x > 0.0 {
             Ok(x)
         } else {
-            Err(Diag::new(format!(
-                "option {name}: expected a positive number, not {x}"
+            Err(usage(format!(
+                "{name}: expected a positive number, not {x}"
             )))
         }
     }
@@ -186,12 +202,11 @@ fn parse(a: &super::frames::Args) -> Result<Options> {
         if x.is_finite() && x >= 0.0 {
             Ok(x)
         } else {
-            Err(Diag::new(format!(
-                "option {name}: expected a number >= 0, not {x}"
-            )))
+            Err(usage(format!("{name}: expected a number >= 0, not {x}")))
         }
     }
     let f = |name: &str| num::<f64>(a, name, "a number");
+    let clock = super::frames::Clock::of_steps(a, &[])?;
     let o = Options {
         out: a.get("--out").unwrap_or("voronoi").to_string(),
         diameter: f("--diameter")?
@@ -200,53 +215,107 @@ fn parse(a: &super::frames::Args) -> Result<Options> {
         vmin: non_negative(f("--vmin")?.unwrap_or_else(vmin_dodecahedron), "--vmin")?,
         bottom: non_negative(f("--bottom")?.unwrap_or(10.0), "--bottom")?,
         top: non_negative(f("--top")?.unwrap_or(3.0), "--top")?,
-        floor: num(a, "--floor", "a height")?,
-        surface: num(a, "--surface", "a height")?,
+        floor: a.num("--floor", 0.0)?,
+        surface: a.opt_num("--surface")?,
         all: a.has("--all"),
         walls: match a.get("--walls") {
             None | Some("beads") => Walls::Beads,
             Some("box") => Walls::Box,
             Some(w) => {
-                return Err(Diag::new(format!(
-                    "option --walls: expected 'beads' or 'box', not '{w}'"
+                return Err(usage(format!(
+                    "--walls: expected 'beads' or 'box', not '{w}'"
                 )))
             }
         },
         radical: a.has("--radical"),
-        from: num(a, "--from", "a step")?,
-        to: num(a, "--to", "a step")?,
+        from: a.opt_num("--from")?,
+        to: a.opt_num("--to")?,
+        from_step: num(a, "--from-step", "a step")?,
+        to_step: num(a, "--to-step", "a step")?,
         every: match num::<usize>(a, "--every", "a count >= 1")? {
-            Some(0) => return Err(Diag::new("option --every: expected a count >= 1, not 0")),
+            Some(0) => return Err(usage("--every: expected a count >= 1, not 0")),
             v => v.unwrap_or(1),
         },
+        dt: clock.dt,
+        period: (!clock.from_dump_interval).then(|| clock.period()),
         bins: match num::<usize>(a, "--bins", "a count >= 2")? {
-            Some(b) if b < 2 => return Err(Diag::new("option --bins: expected a count >= 2")),
+            Some(b) if b < 2 => {
+                return Err(usage(format!("--bins: expected a count >= 2, not {b}")))
+            }
             v => v.unwrap_or(60),
         },
         umax: positive(f("--umax")?.unwrap_or(3.0), "--umax")?,
-        series: a.has("--series"),
-        labels: a
-            .get("--labels")
-            .map(|v| v.split(',').map(|s| s.trim().to_string()).collect()),
         cells: !a.has("--no-cells"),
         plot: !a.has("--no-plots"),
         font: a.get("--font").map(String::from),
-        inputs: a.words.clone(),
+        groups: groups(a)?,
         load: super::frames::LoadOptions::of(a)?,
     };
-    if o.inputs.is_empty() {
-        return Err(Diag::new("no dump file given").help("sable analyze voronoi --help"));
-    }
-    if let Some(l) = &o.labels {
-        let n = if o.series { o.inputs.len() } else { 1 };
-        if l.len() != n {
-            return Err(Diag::new(format!(
-                "option --labels: {} label(s) for {n} series",
-                l.len()
-            )));
-        }
-    }
     Ok(o)
+}
+
+/// The series of the command line: the dumps given alone, pooled into one (named by `--label`)
+/// or, with `--series`, one per argument (named by `--labels`); then one per `--run LABEL
+/// DUMP...`, as every analysis takes its runs.
+fn groups(a: &super::frames::Args) -> Result<Vec<(String, Vec<String>)>> {
+    use super::frames::{usage, RunArg};
+    let words = &a.words;
+    let labels: Option<Vec<String>> = a
+        .get("--labels")
+        .map(|v| v.split(',').map(|s| s.trim().to_string()).collect());
+    let mut out = Vec::new();
+    if a.has("--series") && !words.is_empty() {
+        if a.get("--label").is_some() {
+            return Err(usage(
+                "--label names a single series: with --series, give --labels A,B,...",
+            ));
+        }
+        if let Some(l) = &labels {
+            if l.len() != words.len() {
+                return Err(usage(format!(
+                    "--labels: {} label(s) for {} series",
+                    l.len(),
+                    words.len()
+                )));
+            }
+        }
+        for (i, w) in words.iter().enumerate() {
+            let label = match &labels {
+                Some(l) => l[i].clone(),
+                None if w.contains('*') => super::frames::file_stem(w),
+                None => std::path::Path::new(w.trim_end_matches('/'))
+                    .file_name()
+                    .map(|f| f.to_string_lossy().to_string())
+                    .unwrap_or_else(|| w.clone()),
+            };
+            out.push((label, vec![w.clone()]));
+        }
+    } else if !words.is_empty() {
+        let label = match (a.get("--label"), &labels) {
+            (Some(l), _) => Some(l.to_string()),
+            (None, Some(l)) if l.len() == 1 => Some(l[0].clone()),
+            (None, Some(l)) => {
+                return Err(usage(format!(
+                    "--labels: {} label(s) for 1 series (--series makes each dump its own)",
+                    l.len()
+                )))
+            }
+            (None, None) => None,
+        };
+        let run = RunArg {
+            label,
+            patterns: words.clone(),
+        };
+        out.push((run.name(0), words.clone()));
+    }
+    // cli::parse made the words a run of their own, first
+    for r in a.runs.iter().skip(usize::from(!words.is_empty())) {
+        out.push((r.label.clone().unwrap_or_default(), r.patterns.clone()));
+    }
+    if out.is_empty() {
+        return Err(usage("no dump given"));
+    }
+    Ok(out)
 }
 
 /// Voronoi cell volumes of points in an orthogonal box: `periodic` per dimension, else the
@@ -330,8 +399,6 @@ pub fn cell_volumes(
 
 /// The cells of one snapshot.
 struct FrameCells {
-    /// the file it was read from
-    file: String,
     step: i64,
     id: Vec<i64>,
     z: Vec<f64>,
@@ -504,8 +571,7 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
     let kept = if o.all || n == 0 {
         v.iter().map(|x| !x.is_nan()).collect()
     } else {
-        let zmin = z.iter().copied().fold(f64::INFINITY, f64::min);
-        let floor = o.floor.unwrap_or(zmin - diameter / 2.0);
+        let floor = o.floor;
         let surface = o.surface.unwrap_or_else(|| {
             // one layer: Lx Ly / D² beads
             let layer = if periodic[0] && periodic[1] {
@@ -526,7 +592,6 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
     };
     Ok((
         FrameCells {
-            file: s.path.clone(),
             step: s.step,
             id: ids,
             z,
@@ -538,31 +603,133 @@ fn frame_cells(s: &Snapshot, o: &Options) -> Result<(FrameCells, f64, f64)> {
     ))
 }
 
-/// Dump files of an argument: the file, the files of a folder in natural order (marked: files
-/// in it that are not dumps are skipped), or the files of a pattern with '*'.
-fn expand(arg: &str) -> Result<Vec<(String, bool)>> {
-    let in_folder = std::path::Path::new(arg).is_dir();
-    let (files, notes) = super::frames::expand_noted(&[arg.to_string()])?;
-    for n in notes {
-        eprintln!("sable analyze voronoi: {n}");
-    }
-    Ok(files.into_iter().map(|f| (f, in_folder)).collect())
+/// A snapshot as first read: its step, where it is (file, rank in the file), and whether it is
+/// a dump xyz without a box.
+#[derive(Clone, Copy, Debug)]
+struct Head {
+    step: i64,
+    file: usize,
+    rank: usize,
+    no_box: bool,
 }
 
-/// Read and tessellate the snapshots of the arguments of one series.
-/// Snapshots are tessellated in batches, one snapshot per thread (`OMP_NUM_THREADS`, else every
-/// core); results keep the snapshots' order.
+/// Read and tessellate the snapshots of the dumps of one series. The dumps are read twice: once
+/// for their steps (every file, one file per thread), so that the snapshots are put in step
+/// order, those off the step grid left out, and `--from`/`--to`/`--every` applied to that
+/// order, whatever the order of the files (a shell sorts dump_vib_12600 before dump_vib_6300);
+/// then for the selected snapshots, tessellated in batches, one snapshot per thread
+/// (`OMP_NUM_THREADS`, else every core). Parsing a snapshot costs a tenth of tessellating it.
 fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
+    use rayon::prelude::*;
+    let (files, notes) = super::frames::expand_noted(args)?;
+    for n in notes {
+        println!("note: {n}");
+    }
+    let threads = crate::threads::ensure(crate::threads::from_environment());
+    let heads: Vec<Result<Vec<Head>>> = crate::threads::run_in_pool(|| {
+        files
+            .par_iter()
+            .enumerate()
+            .map(|(k, f)| {
+                let mut r = DumpReader::open(f)?;
+                let mut v = Vec::new();
+                while let Some(s) = r.next_snapshot()? {
+                    v.push(Head {
+                        step: s.step,
+                        file: k,
+                        rank: v.len(),
+                        no_box: s.kind == DumpKind::Xyz && !s.has_box,
+                    });
+                }
+                if v.is_empty() {
+                    return Err(Diag::new(format!("{f}: no snapshot in the file")));
+                }
+                Ok(v)
+            })
+            .collect()
+    });
+    let mut all = Vec::new();
+    for h in heads {
+        all.extend(h?);
+    }
+    // in step order (stable: a step written twice keeps its first write, as every analysis)
+    all.sort_by_key(|h| h.step);
+    let before = all.len();
+    all.dedup_by_key(|h| h.step);
+    if all.len() < before {
+        println!(
+            "note: {} snapshot(s) of a step already read were left out (a step written twice: the first write is kept)",
+            before - all.len()
+        );
+    }
+    // snapshots off the step grid of the series (a frame written at Ctrl-C)
+    let which: Vec<(&str, i64)> = all
+        .iter()
+        .map(|h| (files[h.file].as_str(), h.step))
+        .collect();
+    let (on, grid_notes, warnings) = super::frames::grid_filter(&which, o.load.all_frames);
+    for n in grid_notes {
+        println!("note: {n}");
+    }
+    for w in warnings {
+        eprintln!("sable analyze voronoi: warning: {w}");
+    }
+    let all: Vec<Head> = all
+        .into_iter()
+        .zip(on)
+        .filter(|(_, g)| *g)
+        .map(|(h, _)| h)
+        .collect();
+    // --from/--to in periods from the first snapshot, --from-step/--to-step, then --every
+    let steps: Vec<i64> = all.iter().map(|h| h.step).collect();
+    let clock = super::frames::Clock::new(o.dt, o.period, &steps);
+    let step0 = steps.first().copied().unwrap_or(0);
+    if o.from.is_some() || o.to.is_some() {
+        println!("series {label}: {}", clock.describe());
+    }
+    let eps = 1e-9;
+    let selected: Vec<Head> = all
+        .into_iter()
+        .filter(|h| {
+            let p = clock.periods(h.step, step0);
+            o.from.is_none_or(|f| p >= f - eps)
+                && o.to.is_none_or(|t| p <= t + eps)
+                && o.from_step.is_none_or(|f| h.step >= f)
+                && o.to_step.is_none_or(|t| h.step <= t)
+        })
+        .enumerate()
+        .filter(|(k, _)| k.is_multiple_of(o.every))
+        .map(|(_, h)| h)
+        .collect();
+    if selected.is_empty() {
+        return Err(Diag::new(format!(
+            "series {label}: no snapshot selected in {} (--from, --to, --from-step, --to-step)",
+            args.join(" ")
+        )));
+    }
+    // the box of dumps without one (dump xyz), found once
+    let fallback = match selected.iter().find(|h| h.no_box) {
+        Some(h) => {
+            let b = super::frames::find_box(&o.load, &files[h.file])?;
+            println!("{}", b.describe());
+            Some(b)
+        }
+        None => None,
+    };
+    if fallback.is_none() && (o.load.bounds.is_some() || o.load.box_from.is_some()) {
+        println!("note: {}", super::frames::BOX_NOT_USED);
+    }
+    // the second reading: the selected snapshots, file by file
+    let mut wanted: Vec<Vec<usize>> = vec![Vec::new(); files.len()];
+    for h in &selected {
+        wanted[h.file].push(h.rank);
+    }
     let mut frames = Vec::new();
     let mut diameter = None;
-    let mut rank = 0usize;
     let mut tess = 0.0;
-    let threads = crate::threads::ensure(crate::threads::from_environment());
     let mut batch: Vec<Snapshot> = Vec::new();
-    let mut fallback: Option<super::frames::BoxInfo> = None;
     let mut flush = |batch: &mut Vec<Snapshot>| -> Result<()> {
         let done: Vec<Result<(FrameCells, f64, f64)>> = if threads > 1 && batch.len() > 1 {
-            use rayon::prelude::*;
             crate::threads::run_in_pool(|| batch.par_iter().map(|s| frame_cells(s, o)).collect())
         } else {
             batch.iter().map(|s| frame_cells(s, o)).collect()
@@ -576,93 +743,38 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
         }
         Ok(())
     };
-    for arg in args {
-        for (path, in_folder) in expand(arg)? {
-            let mut r = DumpReader::open(&path)?;
-            let mut first = true;
-            loop {
-                let snap = match r.next_snapshot() {
-                    Ok(Some(s)) => s,
-                    Ok(None) => break,
-                    Err(e) if first && in_folder => {
-                        eprintln!("sable analyze voronoi: skipped {path} (not a dump: {e})");
-                        break;
-                    }
-                    Err(e) => return Err(e),
-                };
-                if first && in_folder && (snap.kind != DumpKind::Custom || !snap.has_box) {
-                    eprintln!(
-                        "sable analyze voronoi: skipped {path} ({} without a box)",
-                        snap.kind.name()
-                    );
-                    break;
-                }
-                first = false;
-                let mut snap = snap;
-                if snap.kind == DumpKind::Xyz && !snap.has_box {
-                    if fallback.is_none() {
-                        let b = super::frames::find_box(&o.load, &path)?;
-                        println!(
-                            "box of the dump xyz: ({} {} {}) to ({} {} {}), boundary {}, from {}",
-                            b.lo[0],
-                            b.lo[1],
-                            b.lo[2],
-                            b.hi[0],
-                            b.hi[1],
-                            b.hi[2],
-                            b.boundary.join(" "),
-                            b.source
-                        );
-                        fallback = Some(b);
-                    }
-                    if let Some(b) = &fallback {
-                        snap.lo = b.lo;
-                        snap.hi = b.hi;
-                        snap.boundary = b.boundary.clone();
-                        snap.has_box = true;
-                    }
-                }
-                if o.from.is_some_and(|f| snap.step < f) || o.to.is_some_and(|t| snap.step > t) {
-                    continue;
-                }
-                rank += 1;
-                if !(rank - 1).is_multiple_of(o.every) {
-                    continue;
+    for (k, ranks) in wanted.iter_mut().enumerate() {
+        if ranks.is_empty() {
+            continue;
+        }
+        ranks.sort_unstable();
+        let mut r = DumpReader::open(&files[k])?;
+        let mut rank = 0;
+        let mut next = 0;
+        while next < ranks.len() {
+            let Some(mut snap) = r.next_snapshot()? else {
+                break;
+            };
+            if rank == ranks[next] {
+                next += 1;
+                if let (true, Some(b)) = (snap.kind == DumpKind::Xyz && !snap.has_box, &fallback) {
+                    snap.lo = b.lo;
+                    snap.hi = b.hi;
+                    snap.boundary = b.boundary.clone();
+                    snap.has_box = true;
                 }
                 batch.push(snap);
                 if batch.len() >= 2 * threads {
                     flush(&mut batch)?;
                 }
             }
+            rank += 1;
         }
     }
     flush(&mut batch)?;
-    // in step order, whatever the order of the files (a shell sorts dump_vib_12600 before
-    // dump_vib_6300): the pooled sums are then the same for a pattern and its expansion
+    // in step order, whatever the order of the files: the pooled sums are then the same for a
+    // pattern and its expansion
     frames.sort_by_key(|f| f.step);
-    // frames off the step grid of the series (a frame written at Ctrl-C): left out, warned
-    let steps: Vec<i64> = frames.iter().map(|f| f.step).collect();
-    let on = super::frames::on_grid(&steps);
-    if !o.load.all_frames && on.iter().any(|&g| !g) {
-        let mut k = 0;
-        frames.retain(|f| {
-            let keep = on[k];
-            if !keep {
-                eprintln!(
-                    "sable analyze voronoi: warning: {} step {}: left out, off the step grid of the other snapshots: a frame written when a run was interrupted? (--all-frames keeps it)",
-                    f.file, f.step
-                );
-            }
-            k += 1;
-            keep
-        });
-    }
-    if frames.is_empty() {
-        return Err(Diag::new(format!(
-            "series {label}: no snapshot selected in {}",
-            args.join(" ")
-        )));
-    }
     Ok(Series {
         label,
         frames,
@@ -710,9 +822,10 @@ fn stats(s: &Series, o: &Options) -> Result<(Stats, Vec<Vec<f64>>)> {
     let beads = s.frames.iter().map(|f| f.v.len()).sum();
     if kept.is_empty() {
         return Err(Diag::new(format!(
-            "series {}: no bead kept (the pile is thinner than --bottom + --top = {} D; \
-             use smaller values or --all)",
+            "series {}: no bead kept (the pile, above the floor at z = {}, is thinner than \
+             --bottom + --top = {} D; use smaller values, --floor, or --all)",
             s.label,
+            o.floor,
             o.bottom + o.top
         )));
     }
@@ -845,10 +958,22 @@ fn stats(s: &Series, o: &Options) -> Result<(Stats, Vec<Vec<f64>>)> {
     ))
 }
 
+/// An estimate and its standard error as table fields (empty when there is no fit, as NaN
+/// is in every table).
 fn fmt_est(e: Option<Estimate>) -> (String, String) {
     match e {
-        Some(e) => (format!("{:.6}", e.value), format!("{:.6}", e.error)),
-        None => ("nan".into(), "nan".into()),
+        Some(e) => (num(e.value), num(e.error)),
+        None => (String::new(), String::new()),
+    }
+}
+
+/// A label as one CSV field (RFC 4180: quoted when it holds a comma or a quote), as
+/// plot::write_csv writes it.
+fn csv_field(s: &str) -> String {
+    if s.contains(',') || s.contains('"') {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
     }
 }
 
@@ -864,30 +989,7 @@ fn write_err(path: &std::path::Path) -> impl Fn(std::io::Error) -> Diag + '_ {
 }
 
 fn run(o: &Options) -> Result<()> {
-    let groups: Vec<(String, Vec<String>)> = if o.series {
-        o.inputs
-            .iter()
-            .enumerate()
-            .map(|(i, a)| {
-                let label = match &o.labels {
-                    Some(l) => l[i].clone(),
-                    None if a.contains('*') => super::frames::file_stem(a),
-                    None => std::path::Path::new(a.trim_end_matches('/'))
-                        .file_name()
-                        .map(|f| f.to_string_lossy().to_string())
-                        .unwrap_or_else(|| a.clone()),
-                };
-                (label, vec![a.clone()])
-            })
-            .collect()
-    } else {
-        let label = o
-            .labels
-            .as_ref()
-            .map(|l| l[0].clone())
-            .unwrap_or_else(|| super::frames::file_stem(&o.inputs[0]));
-        vec![(label, o.inputs.clone())]
-    };
+    let groups = o.groups.clone();
     // the folder and cells.csv are made once the first series is read: a failed analysis
     // leaves no empty folder
     let dir = std::path::Path::new(&o.out);
@@ -909,13 +1011,13 @@ fn run(o: &Options) -> Result<()> {
                 for i in 0..f.v.len() {
                     writeln!(
                         w,
-                        "{},{},{},{},{:.17e},{:.17e},{}",
-                        series.label,
+                        "{},{},{},{},{},{},{}",
+                        csv_field(&series.label),
                         f.step,
                         f.id[i],
-                        crate::analyze::plot::num(f.z[i]),
-                        f.v[i],
-                        u[i],
+                        num(f.z[i]),
+                        num(f.v[i]),
+                        num(u[i]),
                         f.kept[i] as u8
                     )
                     .map_err(write_err(&cells_path))?;
@@ -954,29 +1056,29 @@ fn write_histogram(path: &std::path::Path, all: &[Stats], o: &Options) -> Result
     let e = write_err(path);
     let mut head = String::from("u_lo,u_hi,u");
     for s in all {
-        let l = &s.label;
-        head.push_str(&format!(
-            ",{l}:density,{l}:k_gamma_mle,{l}:k_gamma_lsq,{l}:gamma_lsq"
-        ));
+        for c in ["density", "k_gamma_mle", "k_gamma_lsq", "gamma_lsq"] {
+            head.push(',');
+            head.push_str(&csv_field(&format!("{}:{c}", s.label)));
+        }
     }
     writeln!(w, "{head}").map_err(&e)?;
     let width = o.umax / o.bins as f64;
     for b in 0..o.bins {
         let (lo, hi) = (b as f64 * width, (b + 1) as f64 * width);
         let c = 0.5 * (lo + hi);
-        let mut line = format!("{lo},{hi},{c}");
+        let mut line = format!("{},{},{}", num(lo), num(hi), num(c));
         for s in all {
             let f = |k: Option<Estimate>| {
-                k.map(|k| format!("{:.9e}", gamma::k_gamma_bin(k.value, lo, hi)))
-                    .unwrap_or_else(|| "nan".into())
+                k.map(|k| num(gamma::k_gamma_bin(k.value, lo, hi)))
+                    .unwrap_or_default()
             };
             let g = s
                 .ab_lsq
-                .map(|(a, b)| format!("{:.9e}", gamma::gamma_bin(a.value, b.value, lo, hi)))
-                .unwrap_or_else(|| "nan".into());
+                .map(|(a, b)| num(gamma::gamma_bin(a.value, b.value, lo, hi)))
+                .unwrap_or_default();
             line.push_str(&format!(
-                ",{:.9e},{},{},{}",
-                s.hist[b],
+                ",{},{},{},{}",
+                num(s.hist[b]),
                 f(s.k_mle),
                 f(s.k_lsq),
                 g
@@ -1006,23 +1108,23 @@ fn write_summary(path: &std::path::Path, all: &[Stats]) -> Result<()> {
         let (bl, ble) = fmt_est(s.ab_lsq.map(|x| x.1));
         writeln!(
             w,
-            "{},{},{},{},{},{:.6},{:.9},{:.9},{:.9},{},{k},{ke},{a},{ae},{b},{be},{kl},{kle},\
-             {al},{ale},{bl},{ble},{:.6},{:.6},{},{:.6},{:.6}",
-            s.label,
+            "{},{},{},{},{},{},{},{},{},{},{k},{ke},{a},{ae},{b},{be},{kl},{kle},\
+             {al},{ale},{bl},{ble},{},{},{},{},{}",
+            csv_field(&s.label),
             s.frames,
             s.beads,
             s.kept,
-            s.diameter,
-            s.vmin_d3,
-            s.vmin,
-            s.mean_v,
-            s.std_v,
+            num(s.diameter),
+            num(s.vmin_d3),
+            num(s.vmin),
+            num(s.mean_v),
+            num(s.std_v),
             s.nonpositive,
-            s.ks,
-            s.r2,
+            num(s.ks),
+            num(s.r2),
             s.k_snapshots.0,
-            s.k_snapshots.1,
-            s.k_snapshots.2
+            num(s.k_snapshots.1),
+            num(s.k_snapshots.2)
         )
         .map_err(&e)?;
     }

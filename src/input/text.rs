@@ -124,7 +124,9 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<Text> {
             text.push(cp1252(b).unwrap_or(char::REPLACEMENT_CHARACTER));
             column += 1;
         }
-        // mostly not text (a French text has a few accents in a hundred characters): binary
+        // mostly not text: 1000 bytes that are not text, more than a quarter of the text
+        // decoded so far (its UTF-8 length, in which a replaced byte counts two or three), is
+        // a binary file; a French text has a few accents in a hundred characters
         if bad.len() >= 1000 && 4 * bad.len() > text.len() {
             return Err(not_text(name, bytes, &bad, 0));
         }

@@ -406,7 +406,26 @@ pub fn read_restart_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
-fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
+/// The header of a restart file (docs/restart-format.md, body items 1-4), read without a
+/// simulation: for `sable analyze` (the box of a `dump xyz` written by the run).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Header {
+    pub version: u32,
+    /// the sable version that wrote it
+    pub written_by: String,
+    pub units: String,
+    pub atom_style: String,
+    pub dimension: u64,
+    /// per dimension, the letters of its lower and upper side (`p`, `f`, `s`, `m`)
+    pub boundary: [[char; 2]; 3],
+    pub boxlo: [f64; 3],
+    pub boxhi: [f64; 3],
+    pub step: i64,
+}
+
+/// The checked body of a restart file: its magic, format version, length and CRC-32 as
+/// `read_restart` checks them (a truncated or damaged file is refused, never read as whole).
+fn checked_body(bytes: &[u8]) -> Result<(u32, &[u8])> {
     if bytes.len() < MAGIC.len() + 12 || &bytes[..MAGIC.len()] != MAGIC {
         return Err(Diag::new(
             "not a sable restart file (LAMMPS binary restart files cannot be read: convert with 'lmp -restart2data' and use read_data)",
@@ -424,7 +443,7 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     }
     let n = r.u64()? as usize;
     let start = r.p;
-    if start + n + 4 != bytes.len() {
+    if start.checked_add(n).and_then(|e| e.checked_add(4)) != Some(bytes.len()) {
         return Err(Diag::new(
             "the restart file is damaged or truncated (its length does not match its header)",
         ));
@@ -434,6 +453,53 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     if crc32fast::hash(b) != crc {
         return Err(Diag::new("the restart file is damaged (checksum mismatch)"));
     }
+    Ok((version, b))
+}
+
+/// The header of a restart file's bytes, the whole file checked first as `read_restart` does.
+pub fn read_header(bytes: &[u8]) -> Result<Header> {
+    let (version, b) = checked_body(bytes)?;
+    let mut r = R { b, p: 0 };
+    let written_by = r.str()?;
+    let units = r.str()?;
+    let atom_style = r.str()?;
+    let dimension = r.u64()?;
+    let mut boundary = [['p'; 2]; 3];
+    for d in boundary.iter_mut() {
+        for s in d.iter_mut() {
+            let c = r.u8()? as char;
+            if Bound::from_letter(c).is_none() {
+                return Err(Diag::new("bad boundary in restart file"));
+            }
+            *s = c;
+        }
+    }
+    let mut boxlo = [0.0; 3];
+    let mut boxhi = [0.0; 3];
+    for v in boxlo.iter_mut().chain(boxhi.iter_mut()) {
+        *v = r.f64()?;
+    }
+    // minlo, minhi, small (item 3), the number of types (item 4), then the step
+    for _ in 0..9 {
+        r.f64()?;
+    }
+    r.u64()?;
+    let step = r.i64()?;
+    Ok(Header {
+        version,
+        written_by,
+        units,
+        atom_style,
+        dimension,
+        boundary,
+        boxlo,
+        boxhi,
+        step,
+    })
+}
+
+fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
+    let (version, b) = checked_body(bytes)?;
     let mut r = R { b, p: 0 };
     let written_by = r.str()?;
     let units = match r.str()?.as_str() {

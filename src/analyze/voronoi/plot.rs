@@ -33,7 +33,7 @@ pub fn draw(dir: &Path, all: &[Stats], umax: f64, font: Option<&str>) -> Result<
         let label = if all.len() == 1 {
             format!("histogram ({} bins)", s.hist.len())
         } else {
-            s.label.clone()
+            format!("{}: histogram", s.label)
         };
         series.push(
             Series::new(
@@ -48,9 +48,19 @@ pub fn draw(dir: &Path, all: &[Stats], umax: f64, font: Option<&str>) -> Result<
             .coloured(c),
         );
         if let Some(k) = s.k_mle {
+            // with several series, each fit names its series: the legend is read without the
+            // colours
+            let label = if all.len() == 1 {
+                format!("k-gamma (ML): k = {:.2} ± {:.2}", k.value, k.error)
+            } else {
+                format!(
+                    "{}: k = {:.2} ± {:.2} (k-gamma, ML)",
+                    s.label, k.value, k.error
+                )
+            };
             series.push(
                 Series::new(
-                    format!("k-gamma (ML): k = {:.2} ± {:.2}", k.value, k.error),
+                    label,
                     curve(&|u| gamma::k_gamma_pdf(k.value, u)),
                     Kind::Curve,
                 )
