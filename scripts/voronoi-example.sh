@@ -32,8 +32,9 @@ for A in 1 2 3; do
     fi
 done
 mkdir -p "$ROOT/docs/analysis"
-"$SABLE" analyze voronoi --from 10000 -o "$WORK/pile" "$WORK/A1/dump"
+# the snapshots from one period after the start (--from is in periods, as for every analysis)
+"$SABLE" analyze voronoi --from 1 -o "$WORK/pile" "$WORK/A1/dump"
 cp "$WORK/pile/voronoi.png" "$ROOT/docs/analysis/voronoi-pile.png"
-"$SABLE" analyze voronoi --from 10000 --series --labels "A = 1,A = 2,A = 3" \
-    -o "$WORK/amplitudes" "$WORK/A1/dump" "$WORK/A2/dump" "$WORK/A3/dump"
+"$SABLE" analyze voronoi --from 1 -o "$WORK/amplitudes" \
+    --run "A = 1" "$WORK/A1/dump" --run "A = 2" "$WORK/A2/dump" --run "A = 3" "$WORK/A3/dump"
 cp "$WORK/amplitudes/voronoi.png" "$ROOT/docs/analysis/voronoi-amplitudes.png"

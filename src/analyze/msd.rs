@@ -609,7 +609,8 @@ pub struct Height {
     pub step: i64,
     /// (step - first step) / period
     pub periods: f64,
-    /// mean z of the layer's beads (unwrapped, in the dump's coordinates)
+    /// mean z of the layer's beads (unwrapped, in the coordinates of the frames: diameters from the
+    /// command line)
     pub mean_z: f64,
     pub beads: usize,
 }

@@ -255,7 +255,8 @@ pub fn use_font(path: &str) -> Result<()> {
 
 /// The TrueType files tried for the figures' text, in order: `--font` (voronoi), `$SABLE_FONT`,
 /// DejaVu Sans and Liberation Sans where Debian, Fedora and Arch install them, Arial on macOS,
-/// and last the sans-serif font fontconfig names (`fc-match`), where it is installed.
+/// and last, when none of those is there, the sans-serif font fontconfig names (`fc-match`),
+/// where it is installed.
 fn font_candidates() -> Vec<String> {
     let mut candidates: Vec<String> = Vec::new();
     if let Some(p) = FONT_FILE.get() {
@@ -278,6 +279,9 @@ fn font_candidates() -> Vec<String> {
         .iter()
         .map(|s| s.to_string()),
     );
+    if candidates.iter().any(|c| Path::new(c).is_file()) {
+        return candidates;
+    }
     if let Ok(o) = std::process::Command::new("fc-match")
         .args(["--format=%{file}", "sans-serif:style=Regular"])
         .stderr(std::process::Stdio::null())

@@ -55,7 +55,8 @@ Examples:
     .arg(opt(
         "diameter",
         "D",
-        "bead diameter [default: from a radius or diameter column, else 1]",
+        "bead diameter, in the dump's length unit [default: from a radius or diameter column, \
+         else 1]",
     ))
     .arg(super::cli::floor_arg());
     super::cli::runs_args(super::cli::time_args(c))
