@@ -22,12 +22,7 @@ fn pile_dir(name: &str) -> PathBuf {
     for f in ["walls.in", "pile.in"] {
         std::fs::copy(root().join("tests/decks/restart").join(f), dir.join(f)).unwrap();
     }
-    let o = Command::new(SABLE)
-        .args(["-in", "pile.in", "-log", "none"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    sable_ok(&dir, &["-in", "pile.in", "-log", "none"]);
     dir
 }
 
@@ -79,6 +74,35 @@ fn spawn(dir: &Path, deck: &str, args: &[&str]) -> Running {
             .spawn()
             .unwrap(),
     )
+}
+
+/// Run `sable ARGS` in `dir` to its end; it must succeed. Its standard output.
+fn sable_ok(dir: &Path, args: &[&str]) -> String {
+    let o = Command::new(SABLE)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(
+        o.status.success(),
+        "sable {args:?} in {dir:?}: {out}{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    out
+}
+
+/// Run `sable ARGS` in `dir` to its end; it must stop on an error (exit status 1). Its standard
+/// error.
+fn sable_fails(dir: &Path, args: &[&str]) -> String {
+    let o = Command::new(SABLE)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr).to_string();
+    assert_eq!(o.status.code(), Some(1), "sable {args:?} in {dir:?}: {e}");
+    e
 }
 
 fn read(p: &Path) -> String {
@@ -225,17 +249,7 @@ fn resuming_after_ctrl_c_keeps_every_frame_once_and_continues_bit_for_bit() {
         vib_deck(&rst, "", &format!("{end} upto")),
     )
     .unwrap();
-    let o = Command::new(SABLE)
-        .args(["-in", "resume.in", "-log", "log.resume"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let out = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        o.status.success(),
-        "{out}{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let out = sable_ok(&dir, &["-in", "resume.in", "-log", "log.resume"]);
     assert!(out.contains("so dump 1 keeps the"), "{out}");
 
     // the same run without a stop
@@ -249,12 +263,7 @@ fn resuming_after_ctrl_c_keeps_every_frame_once_and_continues_bit_for_bit() {
         vib_deck("pile.restart", "", &format!("{end} upto")),
     )
     .unwrap();
-    let o = Command::new(SABLE)
-        .args(["-in", "vib.in", "-log", "none"])
-        .current_dir(&straight)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    sable_ok(&straight, &["-in", "vib.in", "-log", "none"]);
 
     assert!(
         std::fs::read(dir.join("final.dump")).unwrap()
@@ -327,17 +336,7 @@ fn a_killed_run_leaves_part_files_that_a_resumed_run_takes_back() {
         vib_deck("rst.*", RESTART_EVERY, &format!("{end} upto")),
     )
     .unwrap();
-    let o = Command::new(SABLE)
-        .args(["-in", "resume.in", "-log", "log.resume"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let out = String::from_utf8_lossy(&o.stdout);
-    assert!(
-        o.status.success(),
-        "{out}{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let out = sable_ok(&dir, &["-in", "resume.in", "-log", "log.resume"]);
     assert!(out.contains("dump/xyz_vib.gz.part"), "{out}");
     assert!(!dir.join("dump/xyz_vib.gz.part").exists());
 
@@ -352,12 +351,7 @@ fn a_killed_run_leaves_part_files_that_a_resumed_run_takes_back() {
         vib_deck("pile.restart", RESTART_EVERY, &format!("{end} upto")),
     )
     .unwrap();
-    let o = Command::new(SABLE)
-        .args(["-in", "vib.in", "-log", "none"])
-        .current_dir(&straight)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    sable_ok(&straight, &["-in", "vib.in", "-log", "none"]);
     for f in ["final.dump", "dump/xyz_vib.gz", "dump/vib.txt"] {
         assert!(
             std::fs::read(dir.join(f)).unwrap() == std::fs::read(straight.join(f)).unwrap(),
@@ -709,13 +703,7 @@ fn a_second_run_in_the_same_folder_is_refused_naming_the_first() {
         last_thermo_step(l) >= 5000
     });
     // the same log: refused before it is touched
-    let o = Command::new(SABLE)
-        .args(["-in", "other.in"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{e}");
+    let e = sable_fails(&dir, &["-in", "other.in"]);
     let pid = first.id().to_string();
     assert!(
         e.contains("another sable run is writing log.lammps")
@@ -724,25 +712,13 @@ fn a_second_run_in_the_same_folder_is_refused_naming_the_first() {
         "{e}"
     );
     // another log, the same dumps: refused at the dump, naming the run
-    let o = Command::new(SABLE)
-        .args(["-in", "other.in", "-log", "other.log"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{e}");
+    let e = sable_fails(&dir, &["-in", "other.in", "-log", "other.log"]);
     assert!(
         e.contains("another sable run is writing dump/dump_vib_*.gz") && e.contains(&pid),
         "{e}"
     );
     // a fix's output file, before any dump
-    let o = Command::new(SABLE)
-        .args(["-in", "print.in", "-log", "print.log"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{e}");
+    let e = sable_fails(&dir, &["-in", "print.in", "-log", "print.log"]);
     assert!(
         e.contains("another sable run is writing steps.txt") && e.contains(&pid),
         "{e}"
@@ -768,12 +744,7 @@ fn a_second_run_in_the_same_folder_is_refused_naming_the_first() {
     kill(&killed, "-KILL");
     let _ = killed.wait();
     assert!(dir.join(".log.lammps.lock").exists());
-    let o = Command::new(SABLE)
-        .args(["-in", "other.in"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    sable_ok(&dir, &["-in", "other.in"]);
     assert!(!dir.join(".log.lammps.lock").exists());
 }
 
@@ -825,13 +796,7 @@ fn a_full_disk_names_the_file_leaves_no_part_file_and_the_log_gets_the_message()
         std::fs::copy(base.join(f), mnt.join(f)).unwrap();
     }
     std::fs::write(mnt.join("vib.in"), vib_deck("pile.restart", "", "1000000")).unwrap();
-    let o = Command::new(SABLE)
-        .args(["-in", "vib.in", "-log", "log.lammps"])
-        .current_dir(&mnt)
-        .output()
-        .unwrap();
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{e}");
+    let e = sable_fails(&mnt, &["-in", "vib.in", "-log", "log.lammps"]);
     assert!(
         e.contains("No space left on device") && e.contains("dump/"),
         "{e}"
@@ -885,13 +850,7 @@ fn dev_full_errors_name_the_file() {
         ),
     )
     .unwrap();
-    let o = Command::new(SABLE)
-        .args(["-in", "d.in", "-log", "log.lammps"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{e}");
+    let e = sable_fails(&dir, &["-in", "d.in", "-log", "log.lammps"]);
     assert!(
         e.contains(&full) && e.contains("No space left on device"),
         "{e}"
@@ -904,13 +863,7 @@ fn dev_full_errors_name_the_file() {
         format!("read_restart pile.restart\nwrite_restart {full}\n"),
     )
     .unwrap();
-    let o = Command::new(SABLE)
-        .args(["-in", "r.in", "-log", "none"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{e}");
+    let e = sable_fails(&dir, &["-in", "r.in", "-log", "none"]);
     assert!(
         e.contains(&full) && e.contains("cannot write the restart file"),
         "{e}"
@@ -925,13 +878,7 @@ fn dev_full_errors_name_the_file() {
         "read_restart pile.restart\ninclude walls.in\nthermo 100\nrun 2000\n",
     )
     .unwrap();
-    let o = Command::new(SABLE)
-        .args(["-in", "l.in", "-log", &full])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    let e = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(1), "{e}");
+    let e = sable_fails(&dir, &["-in", "l.in", "-log", &full]);
     assert!(
         e.contains(&format!(
             "cannot write the log file {full}: No space left on device"
