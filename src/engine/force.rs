@@ -355,14 +355,7 @@ fn tally_virial(nl: &NeighList, atoms: &Atoms, mut virial: Virial<'_>) {
         if slots.slot[k] == 0 {
             continue;
         }
-        let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
-        let s = nl.shift_vec[nl.shift[k] as usize];
-        let (xi, xj) = (atoms.x[i], atoms.x[j]);
-        let del = [
-            xi.x - (xj.x + s[0]),
-            xi.y - (xj.y + s[1]),
-            xi.z - (xj.z + s[2]),
-        ];
+        let (i, j, del) = nl.del(k, &atoms.x);
         let e = slots.f[k + 1];
         let w = [
             del[0] * e[0],

@@ -325,6 +325,24 @@ impl NeighList {
         self.j.len()
     }
 
+    /// Pair `k`'s atoms i and j and `del = x_i - x_j` (LAMMPS's `delx dely delz`), with j at
+    /// its near periodic image: `x_j + shift`, in that order of operations.
+    #[inline(always)]
+    pub fn del(&self, k: usize, x: &[V3]) -> (usize, usize, [f64; 3]) {
+        let (i, j) = (self.pi[k] as usize, self.j[k] as usize);
+        let s = self.shift_vec[self.shift[k] as usize];
+        let (xi, xj) = (x[i], x[j]);
+        (
+            i,
+            j,
+            [
+                xi.x - (xj.x + s[0]),
+                xi.y - (xj.y + s[1]),
+                xi.z - (xj.z + s[2]),
+            ],
+        )
+    }
+
     /// LAMMPS `Neighbor::decide` without the forced cases (handled by the caller): counts `ago`
     /// and applies delay/every/check.
     pub fn decide(&mut self, s: &NeighSettings, atoms: &Atoms) -> bool {

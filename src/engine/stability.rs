@@ -284,14 +284,7 @@ fn for_each_touching(sim: &Sim, mut f: impl FnMut(usize, usize, usize, f64, f64)
         return;
     }
     for k in 0..nl.npairs() {
-        let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
-        let s = nl.shift_vec[nl.shift[k] as usize];
-        let (xi, xj) = (a.x[i], a.x[j]);
-        let d = [
-            xi.x - (xj.x + s[0]),
-            xi.y - (xj.y + s[1]),
-            xi.z - (xj.z + s[2]),
-        ];
+        let (i, j, d) = nl.del(k, &a.x);
         let dist = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         let contact = a.radius[i] + a.radius[j];
         if dist < contact {

@@ -579,25 +579,15 @@ pub fn compute(
     let mut m = 0;
     if let Some(cutsq) = lp.uniform_cutsq() {
         for k in 0..np {
-            let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
-            let s = nl.shift_vec[nl.shift[k] as usize];
-            let (xi, xj) = (x[i], x[j]);
-            let d0 = xi.x - (xj.x + s[0]);
-            let d1 = xi.y - (xj.y + s[1]);
-            let d2 = xi.z - (xj.z + s[2]);
+            let (_, _, [d0, d1, d2]) = nl.del(k, x);
             let rsq = d0 * d0 + d1 * d1 + d2 * d2;
             ks[m] = k as u32;
             m += (rsq < cutsq) as usize;
         }
     } else {
         for k in 0..np {
-            let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
+            let (i, j, [d0, d1, d2]) = nl.del(k, x);
             let p = lp.pair_index(type_[i], type_[j]);
-            let s = nl.shift_vec[nl.shift[k] as usize];
-            let (xi, xj) = (x[i], x[j]);
-            let d0 = xi.x - (xj.x + s[0]);
-            let d1 = xi.y - (xj.y + s[1]);
-            let d2 = xi.z - (xj.z + s[2]);
             let rsq = d0 * d0 + d1 * d1 + d2 * d2;
             ks[m] = k as u32;
             m += (lp.on[p] && rsq < lp.cutsq[p]) as usize;
@@ -925,14 +915,7 @@ fn tally_parallel(
         let nl = src.nl;
         for (q, &k) in ks.iter().enumerate() {
             let k = k as usize;
-            let (i, j) = (nl.pi[k] as usize, nl.j[k] as usize);
-            let sv = nl.shift_vec[nl.shift[k] as usize];
-            let (xi, xj) = (src.x[i], src.x[j]);
-            let del = [
-                xi.x - (xj.x + sv[0]),
-                xi.y - (xj.y + sv[1]),
-                xi.z - (xj.z + sv[2]),
-            ];
+            let (i, j, del) = nl.del(k, src.x);
             let o = &sc.outs[q / LANES];
             let l = q % LANES;
             let fp = [o.f[0][l], o.f[1][l], o.f[2][l]];
