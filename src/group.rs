@@ -77,7 +77,7 @@ pub struct Members<'a> {
 
 impl<'a> Members<'a> {
     pub fn of(sim: &'a crate::sim::Sim, bit: u32, region: Option<&crate::domain::Region>) -> Self {
-        let a = &sim.atoms;
+        let a = &sim.sys.atoms;
         let index = (0..a.len())
             .filter(|&i| a.mask[i] & bit != 0 && region.is_none_or(|r| r.contains(&a.x[i])))
             .collect();
@@ -85,20 +85,23 @@ impl<'a> Members<'a> {
     }
     /// Position with the image flags applied (LAMMPS `Domain::unmap`).
     pub fn unwrapped(&self, i: usize) -> crate::atoms::V3 {
-        let a = &self.sim.atoms;
-        match &self.sim.domain {
+        let a = &self.sim.sys.atoms;
+        match &self.sim.sys.domain {
             Some(d) => d.unmap(&a.x[i], &a.image[i]),
             None => a.x[i],
         }
     }
     pub fn mass(&self) -> f64 {
-        self.index.iter().map(|&i| self.sim.atoms.rmass[i]).sum()
+        self.index
+            .iter()
+            .map(|&i| self.sim.sys.atoms.rmass[i])
+            .sum()
     }
     /// Centre of mass of the unwrapped positions (zero for no mass, as LAMMPS leaves it).
     pub fn xcm(&self, masstotal: f64) -> crate::atoms::V3 {
         let mut s = crate::atoms::V3::zeros();
         for &i in &self.index {
-            s += self.sim.atoms.rmass[i] * self.unwrapped(i);
+            s += self.sim.sys.atoms.rmass[i] * self.unwrapped(i);
         }
         if masstotal > 0.0 {
             s / masstotal
@@ -107,7 +110,7 @@ impl<'a> Members<'a> {
         }
     }
     pub fn vcm(&self, masstotal: f64) -> crate::atoms::V3 {
-        let a = &self.sim.atoms;
+        let a = &self.sim.sys.atoms;
         let mut p = crate::atoms::V3::zeros();
         for &i in &self.index {
             p += a.v[i] * a.rmass[i];
@@ -120,7 +123,7 @@ impl<'a> Members<'a> {
     }
     /// Angular momentum about `c`.
     pub fn angmom(&self, c: crate::atoms::V3) -> crate::atoms::V3 {
-        let a = &self.sim.atoms;
+        let a = &self.sim.sys.atoms;
         let mut l = crate::atoms::V3::zeros();
         for &i in &self.index {
             l += a.rmass[i] * (self.unwrapped(i) - c).cross(&a.v[i]);
@@ -132,7 +135,7 @@ impl<'a> Members<'a> {
         let mut t = [[0.0; 3]; 3];
         for &i in &self.index {
             let d = self.unwrapped(i) - c;
-            let m = self.sim.atoms.rmass[i];
+            let m = self.sim.sys.atoms.rmass[i];
             t[0][0] += m * (d.y * d.y + d.z * d.z);
             t[1][1] += m * (d.x * d.x + d.z * d.z);
             t[2][2] += m * (d.x * d.x + d.y * d.y);
@@ -198,7 +201,7 @@ pub fn function(
     region: Option<&str>,
 ) -> std::result::Result<f64, String> {
     use crate::atoms::V3;
-    if sim.domain.is_none() {
+    if sim.sys.domain.is_none() {
         return Err(format!(
             "{func}() needs the simulation box: define it first (LAMMPS: Variable evaluation before simulation box is defined)"
         ));
@@ -217,7 +220,7 @@ pub fn function(
         ),
     };
     let g = Members::of(sim, bit, reg);
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     let dim = args.get(1).copied().unwrap_or("");
     let axis = |d: &str| match d.as_bytes().first() {
         Some(b'x') => 0,

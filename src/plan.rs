@@ -103,6 +103,7 @@ impl Plan {
             }
         }
         let spins = sim
+            .sys
             .atoms
             .omega
             .iter()
@@ -149,6 +150,7 @@ impl Plan {
                 for g in sim.fixes.values() {
                     if matches!(g.kind, FixKind::NveSphere(_) | FixKind::Nve(_))
                         && sim
+                            .sys
                             .atoms
                             .mask
                             .iter()
@@ -208,8 +210,8 @@ impl Plan {
             }
         }
         let lubricate = crate::pair::lubricate::plan(sim).ok().flatten();
-        let mut gran_exclude = sim.neigh_settings.exclude.clone();
-        let mut lub_exclude = sim.neigh_settings.exclude.clone();
+        let mut gran_exclude = sim.sys.neigh_settings.exclude.clone();
+        let mut lub_exclude = sim.sys.neigh_settings.exclude.clone();
         let nt = sim.ntypes;
         if let (Some(_), Some(g)) = (&sim.pair_hybrid, &sim.pair) {
             for i in 1..=nt {
@@ -237,8 +239,9 @@ impl Plan {
                 }
             }
             let l = sim.lubricate.as_ref().unwrap();
-            let (vol, what) = crate::pair::lubricate::fluid_volume(sim, sim.step);
-            let phi = crate::pair::lubricate::volume_fraction(sim.atoms.len() as f64, lp.rad, vol);
+            let (vol, what) = crate::pair::lubricate::fluid_volume(sim, sim.sys.step);
+            let phi =
+                crate::pair::lubricate::volume_fraction(sim.sys.atoms.len() as f64, lp.rad, vol);
             let (r0, rt0) = l.isotropic(lp.rad, phi);
             notes.push(format!(
                 "pair lubricate: mu {}, bead radius {}, pair terms {} (cutinner/cutoff per type pair), {}",
@@ -256,7 +259,7 @@ impl Plan {
                         "isotropic FLD drag R0 = {}, RT0 = {} at volume fraction {phi:.4} ({} beads in {what}, volume {}{}), fluid {}",
                         g6(r0),
                         g6(rt0),
-                        sim.atoms.len(),
+                        sim.sys.atoms.len(),
                         g6(vol),
                         if l.flag_vf { "" } else { "; flagVF 0: correction off" },
                         match &l.frame {
@@ -332,11 +335,11 @@ fn kept() -> Vec<&'static str> {
 /// the skin changes how often the list is rebuilt, never which contacts are found.
 /// Returns the skin and, when sable chose it, the reason.
 pub fn choose_skin(sim: &Sim) -> (f64, Option<String>) {
-    if let Some(s) = sim.neigh_settings.skin {
+    if let Some(s) = sim.sys.neigh_settings.skin {
         return (s, None);
     }
     let default = sim.units.default_skin();
-    let rmax_atoms = sim.atoms.radius.iter().copied().fold(0.0, f64::max);
+    let rmax_atoms = sim.sys.atoms.radius.iter().copied().fold(0.0, f64::max);
     let rmax_pour = sim
         .fixes
         .values()

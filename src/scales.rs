@@ -35,7 +35,7 @@ pub struct Bead {
 }
 
 pub fn bead(sim: &Sim) -> Option<Bead> {
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     let mut n = a.len() as f64;
     let (mut d, mut m) = if a.is_empty() {
         (0.0, 0.0)
@@ -98,7 +98,7 @@ impl Extremes {
 pub fn extremes(sim: &Sim) -> Option<Extremes> {
     // (mass, diameter, how many): the atoms by kind, then the ends of each pour's ranges
     let mut kinds: Vec<(f64, f64, f64)> = Vec::new();
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     let mut by_kind: std::collections::BTreeMap<(u64, u64), f64> = Default::default();
     for i in 0..a.len() {
         *by_kind
@@ -304,13 +304,13 @@ pub fn analyse(sim: &Sim) -> Report {
         };
     };
     let g = g_of(sim);
-    let dt = sim.dt;
+    let dt = sim.sys.dt;
     lines.push(format!(
         "typical bead: d = {}, m = {} ({} beads{})",
         fmt(b.d),
         fmt(b.m),
         b.count,
-        if sim.atoms.is_empty() {
+        if sim.sys.atoms.is_empty() {
             ", from fix pour"
         } else {
             ""
@@ -470,7 +470,7 @@ pub fn analyse(sim: &Sim) -> Report {
     }
     // overlaps (report annex A)
     if let (Some(g), Some(wall)) = (g, cs.iter().find(|c| c.what.starts_with("bead-wall"))) {
-        if let Some(dom) = &sim.domain {
+        if let Some(dom) = &sim.sys.domain {
             let p = dom.prd();
             let area = p.x * p.y;
             // beads of the bottom layer: a dense layer covers ~80% of the floor
@@ -620,8 +620,8 @@ pub fn lubrication_stability(sim: &Sim, b: &Bead) -> Option<(Vec<String>, Vec<St
     if !ci.is_finite() {
         return None;
     }
-    let vol = crate::pair::lubricate::fluid_volume_only(sim, sim.step);
-    let n = b.count.max(sim.atoms.len() as f64);
+    let vol = crate::pair::lubricate::fluid_volume_only(sim, sim.sys.step);
+    let n = b.count.max(sim.sys.atoms.len() as f64);
     let phi = crate::pair::lubricate::volume_fraction(n, a, vol);
     let (r0, _) = l.isotropic(a, phi);
     let r0 = if l.flagfld { r0 } else { 0.0 };
@@ -642,7 +642,7 @@ pub fn lubrication_stability(sim: &Sim, b: &Bead) -> Option<(Vec<String>, Vec<St
         0.0
     };
     let dt_max = |z: f64| 2.0 * m / (r0 + 2.0 * z * a_sq);
-    let dt = sim.dt;
+    let dt = sim.sys.dt;
     lines.push(format!(
         "lubrication: mu = {}, squeeze resistance at the inner cutoff {} (gap {} = {} a) a_sq = {}, isotropic drag R0 = {} (volume fraction {})",
         fmt(l.mu),

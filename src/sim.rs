@@ -4,11 +4,8 @@
 //! Commands validate their arguments and record settings here; nothing heavy happens until a
 //! `run`, when [`crate::plan::Plan`] decides what the engine must compute.
 
-use crate::atoms::Atoms;
 use crate::compute::{Compute, ComputeKind};
 use crate::domain::{Bound, Boundary, Domain, Lattice, Region};
-use crate::engine::neighbor::{NeighList, NeighSettings};
-use crate::engine::sort::AtomSort;
 use crate::error::{Diag, Origin, Result};
 use crate::fix::Fix;
 use crate::group::Groups;
@@ -41,6 +38,8 @@ pub struct Timers {
 }
 
 pub struct Sim {
+    /// what the engine steps: atoms, box, neighbor lists, sort, step and time
+    pub sys: crate::engine::system::System,
     pub units: Units,
     pub units_set: bool,
     pub atom_style: Option<String>,
@@ -48,12 +47,8 @@ pub struct Sim {
     pub boundary: Boundary,
     pub newton_pair: bool,
     pub comm_vel: bool,
-    pub domain: Option<Domain>,
     pub lattice: Lattice,
     pub ntypes: usize,
-    pub atoms: Atoms,
-    /// LAMMPS `atom->natoms`: the count thermo compares with to detect lost atoms
-    pub natoms: u64,
     pub groups: Groups,
     pub regions: IndexMap<String, Region>,
     /// the granular pair style (alone, or a sub-style of a hybrid)
@@ -62,23 +57,12 @@ pub struct Sim {
     pub lubricate: Option<crate::pair::lubricate::Lubricate>,
     /// `pair_style hybrid` / `hybrid/overlay`: its sub-styles
     pub pair_hybrid: Option<crate::pair::Hybrid>,
-    /// the list of the lubricated pairs (cutoff + skin), rebuilt with the granular one
-    pub neigh_lub: NeighList,
-    pub neigh_settings: NeighSettings,
-    pub neigh: NeighList,
-    /// `atom_modify sort` and the sort schedule (LAMMPS `Atom::sort`)
-    pub sort: AtomSort,
-    pub dt: f64,
-    pub step: i64,
     /// Counts the readers of computes (each thermo line, dump frame, averaging or print fix
     /// invocation, command): LAMMPS clears its computes' "invoked" flags at the start of each
     /// such reader (`Modify::clearstep_compute`), so a compute read twice by one reader is
     /// computed once and read by two readers twice. Computes with a state that changes when they
     /// are computed (`msd average yes`) key their cached value on it.
     pub read_epoch: u64,
-    /// elapsed time at `atime_step` (LAMMPS `update->atime`, `atimestep`)
-    pub atime: f64,
-    pub atime_step: i64,
     pub fixes: IndexMap<String, Fix>,
     pub computes: IndexMap<String, Compute>,
     pub dumps: IndexMap<String, Dump>,
@@ -130,6 +114,10 @@ impl Sim {
     pub fn new(out: Output) -> Sim {
         let units = Units::Lj;
         let mut s = Sim {
+            sys: crate::engine::system::System {
+                dt: units.default_dt(),
+                ..Default::default()
+            },
             units,
             units_set: false,
             atom_style: None,
@@ -137,25 +125,14 @@ impl Sim {
             boundary: [[Bound::Periodic; 2]; 3],
             newton_pair: true,
             comm_vel: false,
-            domain: None,
             lattice: Lattice::default(),
             ntypes: 0,
-            atoms: Atoms::default(),
-            natoms: 0,
             groups: Groups::default(),
             regions: IndexMap::new(),
             pair: None,
             lubricate: None,
             pair_hybrid: None,
-            neigh_lub: NeighList::default(),
-            neigh_settings: NeighSettings::default(),
-            neigh: NeighList::default(),
-            sort: AtomSort::default(),
-            dt: units.default_dt(),
-            step: 0,
             read_epoch: 0,
-            atime: 0.0,
-            atime_step: 0,
             fixes: IndexMap::new(),
             computes: IndexMap::new(),
             dumps: IndexMap::new(),
@@ -224,19 +201,18 @@ impl Sim {
     }
 
     pub fn domain(&self) -> Result<&Domain> {
-        self.domain
-            .as_ref()
-            .ok_or_else(|| Diag::new("this command needs a simulation box: use create_box, read_data or read_restart first"))
+        self.sys.domain()
     }
 
     /// elapsed simulated time (thermo keyword `time`)
     pub fn time(&self) -> f64 {
-        self.atime + (self.step - self.atime_step) as f64 * self.dt
+        self.sys.time()
     }
 
     /// The skin the engine uses: the deck's, else LAMMPS's default for the units.
     pub fn skin(&self) -> f64 {
-        self.neigh_settings
+        self.sys
+            .neigh_settings
             .skin
             .unwrap_or(self.units.default_skin())
     }

@@ -19,7 +19,7 @@ pub fn variable(sim: &mut Sim, a: &Args) -> Result<()> {
     let existed = sim.vars.map.contains_key(name);
     sim.vars.define(name, style, &values)?;
     if style == "atomfile" && !existed {
-        if sim.domain.is_none() {
+        if sim.sys.domain.is_none() {
             sim.vars.map.shift_remove(name);
             return Err(Diag::new(
                 "an atomfile-style variable needs the atoms: define the box and the atoms first",
@@ -150,13 +150,13 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
     while k < a.len() {
         match a.word(k, "a keyword")? {
             "upto" => {
-                if n < sim.step {
+                if n < sim.sys.step {
                     return Err(Diag::new(format!(
                         "run {n} upto: the current step {} is already past {n}",
-                        sim.step
+                        sim.sys.step
                     )));
                 }
-                spec.nsteps = n - sim.step;
+                spec.nsteps = n - sim.sys.step;
                 k += 1;
             }
             "start" => {
@@ -183,28 +183,30 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
             }
         }
     }
-    if let Some(s) = spec.start.filter(|&s| s > sim.step) {
+    if let Some(s) = spec.start.filter(|&s| s > sim.sys.step) {
         return Err(Diag::new(format!(
             "the start step {s} is after the first step of the run ({}): expected start <= {}",
-            sim.step, sim.step
+            sim.sys.step, sim.sys.step
         ))
         .word(s.to_string()));
     }
-    if let Some(s) = spec
-        .stop
-        .filter(|&s| sim.step.checked_add(spec.nsteps).is_some_and(|end| s < end))
-    {
+    if let Some(s) = spec.stop.filter(|&s| {
+        sim.sys
+            .step
+            .checked_add(spec.nsteps)
+            .is_some_and(|end| s < end)
+    }) {
         return Err(Diag::new(format!(
             "the stop step {s} is before the last step of the run ({}): expected stop >= {}",
-            sim.step + spec.nsteps,
-            sim.step + spec.nsteps
+            sim.sys.step + spec.nsteps,
+            sim.sys.step + spec.nsteps
         ))
         .word(s.to_string()));
     }
-    if sim.step.checked_add(spec.nsteps).is_none() {
+    if sim.sys.step.checked_add(spec.nsteps).is_none() {
         return Err(Diag::new(format!(
             "too many timesteps: step {} + {} steps is past the largest step number 2^63-1 (LAMMPS: Too many timesteps)",
-            sim.step, spec.nsteps
+            sim.sys.step, spec.nsteps
         ))
         .word(a.w[0].text.clone()));
     }
@@ -224,7 +226,7 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
 /// `sable-stop-after.STEP.restart`), so that the quick look can be continued. A file that cannot
 /// be written is a warning: the run itself went well.
 fn stop_after_restart(sim: &mut Sim, done: i64, left: i64) {
-    let step = sim.step;
+    let step = sim.sys.step;
     let path = crate::io::restart::stop_file(sim, "stop-after");
     match crate::io::restart::write_file(sim, &path) {
         Ok(()) => sim.out.line(&format!(

@@ -38,9 +38,9 @@ pub fn pair_style(sim: &mut Sim, a: &Args) -> Result<()> {
         sim.pair = new.gran;
         sim.lubricate = new.lub;
         sim.pair_hybrid = new.hybrid;
-        sim.neigh.history = None;
-        sim.neigh.built = false;
-        sim.neigh_lub = Default::default();
+        sim.sys.neigh.history = None;
+        sim.sys.neigh.built = false;
+        sim.sys.neigh_lub = Default::default();
     }
     Ok(())
 }
@@ -141,7 +141,7 @@ pub fn neighbor(sim: &mut Sim, a: &Args) -> Result<()> {
             "neighbor style {style} is built as 'bin' (same pairs, faster)"
         ));
     }
-    sim.neigh_settings.skin = Some(skin);
+    sim.sys.neigh_settings.skin = Some(skin);
     Ok(())
 }
 
@@ -151,7 +151,7 @@ pub fn neigh_modify(sim: &mut Sim, a: &Args) -> Result<()> {
             "expected keywords: delay, every, check, once, ...",
         ));
     }
-    let s = &mut sim.neigh_settings;
+    let s = &mut sim.sys.neigh_settings;
     let mut k = 0;
     while k < a.len() {
         match a.word(k, "a keyword")? {
@@ -258,9 +258,9 @@ pub fn timestep(sim: &mut Sim, a: &Args) -> Result<()> {
         }
     }
     // keep the elapsed time continuous (LAMMPS Update::update_time)
-    sim.atime = sim.time();
-    sim.atime_step = sim.step;
-    sim.dt = dt;
+    sim.sys.atime = sim.time();
+    sim.sys.atime_step = sim.sys.step;
+    sim.sys.dt = dt;
     Ok(())
 }
 
@@ -283,10 +283,10 @@ pub fn reset_timestep(sim: &mut Sim, a: &Args) -> Result<()> {
             f.id, f.style
         )));
     }
-    sim.step = n;
-    sim.atime_step = n;
+    sim.sys.step = n;
+    sim.sys.atime_step = n;
     if let Some(t) = time {
-        sim.atime = t;
+        sim.sys.atime = t;
     }
     Ok(())
 }

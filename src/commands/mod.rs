@@ -689,7 +689,7 @@ pub fn execute(sim: &mut Sim, origin: &Origin, words: &[Word]) -> Result<()> {
             });
         }
     };
-    if spec.needs_box && sim.domain.is_none() {
+    if spec.needs_box && sim.sys.domain.is_none() {
         return Err(Diag::new(
             "this command needs a simulation box: use create_box, read_data or read_restart first",
         )

@@ -52,11 +52,12 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "gravity" => FixKind::Gravity(fix::gravity::Gravity::parse(&rest).map_err(in_style)?),
         "wall/gran" => {
-            let w = fix::wall_gran::WallGran::parse(&rest, sim.pair.as_ref(), &header, sim.step)
-                .map_err(in_style)?;
+            let w =
+                fix::wall_gran::WallGran::parse(&rest, sim.pair.as_ref(), &header, sim.sys.step)
+                    .map_err(in_style)?;
             if let fix::wall_gran::WallGeom::ZCylinder { .. } = w.geom {
                 // LAMMPS: Cannot use wall in periodic dimension
-                if let Some(d) = &sim.domain {
+                if let Some(d) = &sim.sys.domain {
                     if d.periodic(0) || d.periodic(1) {
                         return Err(in_style(
                             Diag::new(
@@ -175,30 +176,31 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     };
     sim.fixes.insert(id.to_string(), f);
     if let Some(nv) = averages {
-        sim.atoms.remove_extra(&key);
-        sim.atoms.extra_mut(&key, nv);
+        sim.sys.atoms.remove_extra(&key);
+        sim.sys.atoms.extra_mut(&key, nv);
     }
     if let Some(width) = width {
         crate::io::restart::claim_fix_array(sim, id, style);
         // an array of another width (a restart file of another sable) starts again from zero
-        if sim.atoms.extra(&key).is_some_and(|e| e.width != width) {
-            sim.atoms.remove_extra(&key);
+        if sim.sys.atoms.extra(&key).is_some_and(|e| e.width != width) {
+            sim.sys.atoms.remove_extra(&key);
         }
-        sim.atoms.extra_mut(&key, width);
+        sim.sys.atoms.extra_mut(&key, width);
     }
     if style == "move" {
         // xoriginal: the unwrapped positions now, unless a restart file gives them back
         crate::fix::move_fix::store_xoriginal(sim, id);
         crate::io::restart::claim_fix_array(sim, id, style);
         // an array of another shape (a damaged or foreign file) is not taken
-        let n = sim.atoms.len();
+        let n = sim.sys.atoms.len();
         if sim
+            .sys
             .atoms
             .extra
             .iter()
             .any(|e| e.owner == key && (e.width != 3 || e.data.len() != 3 * n))
         {
-            sim.atoms.remove_extra(&key);
+            sim.sys.atoms.remove_extra(&key);
             crate::fix::move_fix::store_xoriginal(sim, id);
         }
     }
@@ -216,7 +218,7 @@ pub fn unfix(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         d
     })?;
-    sim.atoms.remove_extra(&f.extra_key());
+    sim.sys.atoms.remove_extra(&f.extra_key());
     Ok(())
 }
 
@@ -263,14 +265,14 @@ pub fn compute(sim: &mut Sim, a: &Args) -> Result<()> {
     if matches!(c.kind, ComputeKind::DisplaceAtom) {
         // reference: the unwrapped position now (LAMMPS ComputeDisplaceAtom constructor)
         let key = format!("compute:{id}");
-        let d = sim.domain()?.clone();
-        let xu: Vec<[f64; 3]> = (0..sim.atoms.len())
+        let d = sim.sys.domain()?.clone();
+        let xu: Vec<[f64; 3]> = (0..sim.sys.atoms.len())
             .map(|i| {
-                let u = d.unmap(&sim.atoms.x[i], &sim.atoms.image[i]);
+                let u = d.unmap(&sim.sys.atoms.x[i], &sim.sys.atoms.image[i]);
                 [u.x, u.y, u.z]
             })
             .collect();
-        let e = sim.atoms.extra_mut(&key, 3);
+        let e = sim.sys.atoms.extra_mut(&key, 3);
         for (i, u) in xu.iter().enumerate() {
             e.data[3 * i..3 * i + 3].copy_from_slice(u);
         }
@@ -303,7 +305,7 @@ pub fn uncompute(sim: &mut Sim, a: &Args) -> Result<()> {
     sim.computes
         .shift_remove(id)
         .ok_or_else(|| Diag::new("no compute with this ID").word(id))?;
-    sim.atoms.remove_extra(&format!("compute:{id}"));
+    sim.sys.atoms.remove_extra(&format!("compute:{id}"));
     Ok(())
 }
 

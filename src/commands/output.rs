@@ -76,7 +76,7 @@ pub fn write_restart(sim: &mut Sim, a: &Args) -> Result<()> {
             _ => return Err(a.unknown_keyword(k, &["noinit"])),
         }
     }
-    let path = f.replace('*', &sim.step.to_string());
+    let path = f.replace('*', &sim.sys.step.to_string());
     crate::io::dump::ensure_parent_dir(sim, &path, "the restart file")?;
     crate::io::restart::write_file(sim, &path)
 }

@@ -8,12 +8,12 @@ use crate::sim::Sim;
 use crate::units::Units;
 
 fn no_box_yet(sim: &Sim, what: &str) -> Result<()> {
-    if sim.domain.is_some() && what == "create_box" {
+    if sim.sys.domain.is_some() && what == "create_box" {
         return Err(Diag::new(
             "the simulation box already exists (create_box, read_data and read_restart create it once)",
         ));
     }
-    if sim.domain.is_some() {
+    if sim.sys.domain.is_some() {
         return Err(Diag::new(format!(
             "{what} must come before the simulation box is created (create_box, read_data, read_restart)"
         )));
@@ -37,7 +37,7 @@ pub fn units(sim: &mut Sim, a: &Args) -> Result<()> {
     };
     sim.units = u;
     sim.units_set = true;
-    sim.dt = u.default_dt();
+    sim.sys.dt = u.default_dt();
     Ok(())
 }
 
@@ -212,22 +212,22 @@ pub fn atom_modify(sim: &mut Sim, a: &Args) -> Result<()> {
                 // neighbor cutoff), used by the spatial sort (src/engine/sort.rs)
                 let freq = a.int_min(k + 1, 0, "the sort frequency")?;
                 let binsize = a.non_negative(k + 2, "the sort bin size")?;
-                if sim.sort.first_group {
+                if sim.sys.sort.first_group {
                     return Err(Diag::new(
                         "atom_modify sort and first options cannot be used together (as in LAMMPS)",
                     )
                     .word(a.w[k].text.clone()));
                 }
-                sim.sort.freq = freq;
-                sim.sort.binsize = binsize;
+                sim.sys.sort.freq = freq;
+                sim.sys.sort.binsize = binsize;
                 k += 3;
             }
             "first" => {
                 // accepted, no reordering; a group other than `all` turns sorting off, as LAMMPS
                 let g = a.word(k + 1, "a group ID")?;
-                sim.sort.first_group = g != "all";
-                if sim.sort.first_group {
-                    sim.sort.freq = 0;
+                sim.sys.sort.first_group = g != "all";
+                if sim.sys.sort.first_group {
+                    sim.sys.sort.freq = 0;
                 }
                 k += 2;
             }
@@ -359,7 +359,7 @@ fn coord(sim: &Sim, a: &Args, i: usize, dim: usize, hi: bool, what: &str) -> Res
         "INF" | "+INF" => Ok((if hi { BIG } else { -BIG }, false)),
         "-INF" => Ok((-BIG, false)),
         "EDGE" => {
-            let d = sim.domain.as_ref().ok_or_else(|| {
+            let d = sim.sys.domain.as_ref().ok_or_else(|| {
                 Diag::new("EDGE needs a simulation box: define the box first or give a number")
                     .word(w)
             })?;
@@ -845,7 +845,7 @@ fn region_cone(sim: &mut Sim, a: &Args) -> Result<RegionParts> {
         a.word(8, "hi (a number, INF or EDGE)")?,
     );
     let edge = |hi: bool, w: &str| -> Result<f64> {
-        let d = sim.domain.as_ref().ok_or_else(|| {
+        let d = sim.sys.domain.as_ref().ok_or_else(|| {
             Diag::new("INF and EDGE need a simulation box: define the box first or give a number")
                 .word(w)
         })?;
@@ -1029,7 +1029,7 @@ pub fn create_box(sim: &mut Sim, a: &Args) -> Result<()> {
             );
         }
     }
-    sim.domain = Some(Domain::new(lo, hi, sim.boundary));
+    sim.sys.domain = Some(Domain::new(lo, hi, sim.boundary));
     sim.ntypes = n;
     sim.out.line(&format!(
         "Created orthogonal box = ({} {} {}) to ({} {} {})",
@@ -1086,7 +1086,7 @@ pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
         let s = sim.lattice.spacing;
         p = V3::new(p.x * s[0], p.y * s[1], p.z * s[2]);
     }
-    let d = sim.domain()?.clone();
+    let d = sim.sys.domain()?.clone();
     let mut image = [0; 3];
     if remap {
         for k in 0..3 {
@@ -1122,8 +1122,8 @@ pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
 fn add_default_atom(sim: &mut Sim, type_: i32, x: V3, image: [i32; 3]) -> Result<()> {
     let radius = 0.5;
     let rmass = 4.0 * std::f64::consts::PI / 3.0 * radius * radius * radius;
-    let tag = sim.atoms.max_tag() + 1;
-    sim.atoms.push(NewAtom {
+    let tag = sim.sys.atoms.max_tag() + 1;
+    sim.sys.atoms.push(NewAtom {
         tag,
         type_,
         x,
@@ -1133,9 +1133,9 @@ fn add_default_atom(sim: &mut Sim, type_: i32, x: V3, image: [i32; 3]) -> Result
         rmass,
         image,
     });
-    sim.natoms += 1;
+    sim.sys.natoms += 1;
     // a fix move whose group takes it (group all) gives it its original position
-    crate::fix::move_fix::new_atoms(sim, sim.atoms.len() - 1)
+    crate::fix::move_fix::new_atoms(sim, sim.sys.atoms.len() - 1)
 }
 
 /// `create_atoms TYPE box|region RID [basis M TYPE]... [units ...]` (LAMMPS
@@ -1251,7 +1251,7 @@ fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) 
         )
         .word("set"));
     }
-    let d = sim.domain()?.clone();
+    let d = sim.sys.domain()?.clone();
     const EPSILON: f64 = 1.0e-6;
     let (mut sublo, mut subhi) = (d.boxlo, d.boxhi);
     for k in 0..3 {
@@ -1297,7 +1297,7 @@ fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) 
             "the box holds about {ncells:.3e} lattice sites: too many (LAMMPS: Create_atoms lattice size overflow)"
         )));
     }
-    let first = sim.atoms.len();
+    let first = sim.sys.atoms.len();
     // the sites that pass, in LAMMPS's loop order (loop_lattice): then all of them, or the
     // subset LAMMPS's select_subset picks (RanMars seeded with the given seed)
     let mut sites: Vec<(i32, V3)> = Vec::new();
@@ -1359,7 +1359,7 @@ fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) 
         }
     }
     sim.out
-        .line(&format!("Created {} atoms", sim.atoms.len() - first));
+        .line(&format!("Created {} atoms", sim.sys.atoms.len() - first));
     Ok(())
 }
 
@@ -1423,7 +1423,7 @@ fn create_atoms_random(sim: &mut Sim, a: &Args, type_: i32) -> Result<()> {
         };
         d * d
     });
-    let d = sim.domain()?.clone();
+    let d = sim.sys.domain()?.clone();
     let (mut lo, mut hi) = (d.boxlo, d.boxhi);
     if let Some((rlo, rhi)) = region.as_ref().filter(|r| r.inside).and_then(|r| r.bbox()) {
         for k in 0..3 {
@@ -1438,7 +1438,7 @@ fn create_atoms_random(sim: &mut Sim, a: &Args, type_: i32) -> Result<()> {
     for _ in 0..30 {
         r.uniform();
     }
-    let first = sim.atoms.len();
+    let first = sim.sys.atoms.len();
     let mut ninsert = 0;
     for _ in 0..n {
         let mut placed = None;
@@ -1452,7 +1452,7 @@ fn create_atoms_random(sim: &mut Sim, a: &Args, type_: i32) -> Result<()> {
                 continue;
             }
             if let Some(o) = odistsq {
-                let close = sim.atoms.x.iter().any(|xi| {
+                let close = sim.sys.atoms.x.iter().any(|xi| {
                     let mut del = x - xi;
                     d.minimum_image(&mut del);
                     del.x * del.x + del.y * del.y + del.z * del.z < o
@@ -1471,7 +1471,7 @@ fn create_atoms_random(sim: &mut Sim, a: &Args, type_: i32) -> Result<()> {
         }
     }
     sim.out
-        .line(&format!("Created {} atoms", sim.atoms.len() - first));
+        .line(&format!("Created {} atoms", sim.sys.atoms.len() - first));
     if ninsert < n {
         sim.warn(&format!("Only inserted {ninsert} particles out of {n}"));
     }
@@ -1546,14 +1546,14 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
     let sel: Vec<bool> = match style {
         "delete" => {
             let b = sim.groups.delete(id)?;
-            for m in &mut sim.atoms.mask {
+            for m in &mut sim.sys.atoms.mask {
                 *m &= !b;
             }
             return Ok(());
         }
         "clear" => {
             let b = sim.groups.require(id)?;
-            for m in &mut sim.atoms.mask {
+            for m in &mut sim.sys.atoms.mask {
                 *m &= !b;
             }
             return Ok(());
@@ -1564,17 +1564,17 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
             sim.region(rid)?;
             sim.prematch_region(rid)?;
             let r = sim.region(rid)?;
-            sim.atoms.x.iter().map(|p| r.contains(p)).collect()
+            sim.sys.atoms.x.iter().map(|p| r.contains(p)).collect()
         }
         "type" => {
-            let t: Vec<i64> = sim.atoms.type_.iter().map(|&t| t as i64).collect();
+            let t: Vec<i64> = sim.sys.atoms.type_.iter().map(|&t| t as i64).collect();
             select_by(&t, a, 2, "atom type", sim.ntypes as i64)?
         }
         "id" => {
-            let max = sim.atoms.max_tag();
-            select_by(&sim.atoms.tag.clone(), a, 2, "atom id", max)?
+            let max = sim.sys.atoms.max_tag();
+            select_by(&sim.sys.atoms.tag.clone(), a, 2, "atom id", max)?
         }
-        "empty" => vec![false; sim.atoms.len()],
+        "empty" => vec![false; sim.sys.atoms.len()],
         s if [
             "subtract",
             "union",
@@ -1595,7 +1595,7 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
     };
     let bit = sim.groups.find_or_create(id)?;
     let mut n = 0;
-    for (m, s) in sim.atoms.mask.iter_mut().zip(&sel) {
+    for (m, s) in sim.sys.atoms.mask.iter_mut().zip(&sel) {
         if *s {
             *m |= bit;
         }
@@ -1620,21 +1620,21 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
         &["atom", "type", "group", "region"],
     )?;
     let id = a.word(1, "an ID or range")?;
-    let n = sim.atoms.len();
+    let n = sim.sys.atoms.len();
     let sel: Vec<bool> = match style {
         "group" => {
             let b = sim.groups.require(id)?;
-            sim.atoms.mask.iter().map(|m| m & b != 0).collect()
+            sim.sys.atoms.mask.iter().map(|m| m & b != 0).collect()
         }
         "region" => {
             sim.region(id)?;
             sim.prematch_region(id)?;
             let r = sim.region(id)?;
-            sim.atoms.x.iter().map(|p| r.contains(p)).collect()
+            sim.sys.atoms.x.iter().map(|p| r.contains(p)).collect()
         }
         "atom" | "type" => {
             let max = if style == "atom" {
-                sim.atoms.max_tag()
+                sim.sys.atoms.max_tag()
             } else {
                 sim.ntypes as i64
             };
@@ -1644,9 +1644,9 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
             (0..n)
                 .map(|i| {
                     let v = if style == "atom" {
-                        sim.atoms.tag[i]
+                        sim.sys.atoms.tag[i]
                     } else {
-                        sim.atoms.type_[i] as i64
+                        sim.sys.atoms.type_[i] as i64
                     };
                     v >= lo && v <= hi
                 })
@@ -1697,7 +1697,7 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
         let pick = |j: usize, c: Option<f64>, i: usize| -> f64 {
             c.unwrap_or_else(|| vars[j].as_ref().map_or(0.0, |v| v[i]))
         };
-        let at = &mut sim.atoms;
+        let at = &mut sim.sys.atoms;
         // LAMMPS counts the atoms changed for the type/* keywords, the atoms selected otherwise
         let mut made = count;
         match kw {
@@ -1964,7 +1964,7 @@ fn delete_random(sim: &mut Sim, a: &Args) -> Result<Vec<bool>> {
         Some(sim.region(rid)?)
     };
     let mut rng = crate::random::mars::RanMars::new(seed as i32).map_err(Diag::new)?;
-    let at = &sim.atoms;
+    let at = &sim.sys.atoms;
     let eligible: Vec<bool> = (0..at.len())
         .map(|i| at.mask[i] & bit != 0 && region.is_none_or(|r| r.contains(&at.x[i])))
         .collect();
@@ -2007,19 +2007,19 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             "group", "region", "overlap", "random", "variable", "porosity",
         ],
     )?;
-    let n0 = sim.atoms.len();
+    let n0 = sim.sys.atoms.len();
     let mut n = n0;
     let (dead, mut k): (Vec<bool>, usize) = match style {
         "group" => {
             let b = sim.groups.require(a.word(1, "a group ID")?)?;
-            (sim.atoms.mask.iter().map(|m| m & b != 0).collect(), 2)
+            (sim.sys.atoms.mask.iter().map(|m| m & b != 0).collect(), 2)
         }
         "region" => {
             let rid = a.word(1, "a region ID")?;
             sim.region(rid)?;
             sim.prematch_region(rid)?;
             let r = sim.region(rid)?;
-            (sim.atoms.x.iter().map(|p| r.contains(p)).collect(), 2)
+            (sim.sys.atoms.x.iter().map(|p| r.contains(p)).collect(), 2)
         }
         "overlap" => {
             let cut = a.positive(1, "the cutoff distance")?;
@@ -2029,19 +2029,19 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             let b2 = sim
                 .groups
                 .require(a.word(3, "the group of atoms to test against")?)?;
-            let d = sim.domain()?.clone();
+            let d = sim.sys.domain()?.clone();
             // LAMMPS sets up the system first (pbc, then exchange): an atom outside a fixed
             // face is lost there, its slot taken by the last atom, and counts as deleted
-            d.pbc(&mut sim.atoms);
-            if let Some(keep) = d.keep_mask(&sim.atoms) {
+            d.pbc(&mut sim.sys.atoms);
+            if let Some(keep) = d.keep_mask(&sim.sys.atoms) {
                 let lost: Vec<bool> = keep.iter().map(|k| !k).collect();
                 let order = lammps_delete_order(&lost);
                 sim.warn(&format!(
                     "delete_atoms overlap: {} atoms outside the fixed box faces are lost (as LAMMPS loses them)",
                     n - order.len()
                 ));
-                sim.atoms.permute(&order);
-                n = sim.atoms.len();
+                sim.sys.atoms.permute(&order);
+                n = sim.sys.atoms.len();
             }
             // LAMMPS `delete_overlap`, over a full neighbor list in atom order: atom i of
             // group 1 goes if an atom j of group 2 is closer than the cutoff and, when j is an
@@ -2051,7 +2051,7 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             // higher, as LAMMPS takes it. Whether i goes depends only on which j qualify, not
             // on their order, so the candidates j come from a cell list (every pair within a
             // cutoff padded by 1e-9, the exact test below decides).
-            let at = &sim.atoms;
+            let at = &sim.sys.atoms;
             let mut dead = vec![false; n];
             let cutsq = cut * cut;
             let mut near: Vec<Vec<usize>> = vec![Vec::new(); n];
@@ -2118,6 +2118,7 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             let mut rng = crate::random::mars::RanMars::new(seed as i32).map_err(Diag::new)?;
             // LAMMPS 2013 delete_porosity: a draw for each atom in the region, in atom order
             let dead = sim
+                .sys
                 .atoms
                 .x
                 .iter()
@@ -2153,20 +2154,20 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
     }
     let order = lammps_delete_order(&dead);
     let ndel = n0 - order.len();
-    sim.atoms.permute(&order);
+    sim.sys.atoms.permute(&order);
     if compress {
-        for (i, t) in sim.atoms.tag.iter_mut().enumerate() {
+        for (i, t) in sim.sys.atoms.tag.iter_mut().enumerate() {
             *t = i as i64 + 1;
         }
         if ndel > 0 {
-            sim.neigh = Default::default();
-            sim.neigh_lub = Default::default();
+            sim.sys.neigh = Default::default();
+            sim.sys.neigh_lub = Default::default();
         }
     }
-    sim.natoms = sim.atoms.len() as u64;
+    sim.sys.natoms = sim.sys.atoms.len() as u64;
     sim.out.line(&format!(
         "Deleted {ndel} atoms, new total = {}",
-        sim.atoms.len()
+        sim.sys.atoms.len()
     ));
     Ok(())
 }
@@ -2243,9 +2244,12 @@ pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
                     let shifts = if per_atom {
                         crate::input::variables::compute_atom(sim, name)?
                     } else {
-                        vec![crate::input::variables::compute_equal(sim, name)?; sim.atoms.len()]
+                        vec![
+                            crate::input::variables::compute_equal(sim, name)?;
+                            sim.sys.atoms.len()
+                        ]
                     };
-                    let at = &mut sim.atoms;
+                    let at = &mut sim.sys.atoms;
                     for (i, dx) in shifts.iter().enumerate().take(at.len()) {
                         if at.mask[i] & bit != 0 {
                             at.x[i][dim] += s[dim] * dx;
@@ -2253,7 +2257,7 @@ pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
                     }
                 } else {
                     let delta = s[dim] * a.f64(2 + dim, "a displacement")?;
-                    let at = &mut sim.atoms;
+                    let at = &mut sim.sys.atoms;
                     for i in 0..at.len() {
                         if at.mask[i] & bit != 0 {
                             at.x[i][dim] += delta;
@@ -2273,7 +2277,7 @@ pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
                 s[cdim] * a.f64(6, "the low coordinate")?,
                 s[cdim] * a.f64(7, "the high coordinate")?,
             );
-            let at = &mut sim.atoms;
+            let at = &mut sim.sys.atoms;
             for i in 0..at.len() {
                 if at.mask[i] & bit != 0 {
                     // LAMMPS's MAX(f, 0) then MIN(f, 1), written as its macros are (a NaN
@@ -2292,7 +2296,7 @@ pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             }
             let seed = a.int_range(5, 1, i32::MAX as i64, "a positive random seed")?;
             let mut r = crate::random::park::RanPark::new(seed as i32).map_err(Diag::new)?;
-            let at = &mut sim.atoms;
+            let at = &mut sim.sys.atoms;
             for i in 0..at.len() {
                 if at.mask[i] & bit != 0 {
                     let x = at.x[i];
@@ -2318,8 +2322,8 @@ pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             let r = [axis[0] / len, axis[1] / len, axis[2] / len];
             let angle = std::f64::consts::PI / 180.0 * theta;
             let (cosine, sine) = (angle.cos(), angle.sin());
-            let d = sim.domain()?.clone();
-            let at = &mut sim.atoms;
+            let d = sim.sys.domain()?.clone();
+            let at = &mut sim.sys.atoms;
             for i in 0..at.len() {
                 if at.mask[i] & bit == 0 {
                     continue;
@@ -2343,9 +2347,9 @@ pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             }
         }
     }
-    let d = sim.domain()?.clone();
-    for i in 0..sim.atoms.len() {
-        let (x, im) = (&mut sim.atoms.x[i], &mut sim.atoms.image[i]);
+    let d = sim.sys.domain()?.clone();
+    for i in 0..sim.sys.atoms.len() {
+        let (x, im) = (&mut sim.sys.atoms.x[i], &mut sim.sys.atoms.image[i]);
         d.remap(x, im);
     }
     Ok(())

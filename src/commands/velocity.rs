@@ -100,15 +100,15 @@ fn options(sim: &Sim, a: &Args, from: usize) -> Result<Options> {
 fn temperature(sim: &mut Sim, bit: u32, temp: &Option<String>) -> Result<f64> {
     if let Some(id) = temp {
         if let Some(c) = sim.computes.get_mut(id) {
-            let atoms = &sim.atoms;
+            let atoms = &sim.sys.atoms;
             c.count_dof(atoms);
         }
         return crate::io::thermo::compute_scalar(sim, id, None);
     }
-    let n = sim.atoms.mask.iter().filter(|&&m| m & bit != 0).count();
+    let n = sim.sys.atoms.mask.iter().filter(|&&m| m & bit != 0).count();
     let dof = 3.0 * n as f64 - 3.0;
     Ok(crate::compute::temperature(
-        &sim.atoms,
+        &sim.sys.atoms,
         bit,
         dof,
         sim.units.boltz(),
@@ -122,9 +122,9 @@ fn rescale(sim: &mut Sim, bit: u32, t_old: f64, t_new: f64) -> Result<()> {
         ));
     }
     let factor = (t_new / t_old).sqrt();
-    for i in 0..sim.atoms.len() {
-        if sim.atoms.mask[i] & bit != 0 {
-            sim.atoms.v[i] *= factor;
+    for i in 0..sim.sys.atoms.len() {
+        if sim.sys.atoms.mask[i] & bit != 0 {
+            sim.sys.atoms.v[i] *= factor;
         }
     }
     Ok(())
@@ -141,7 +141,7 @@ fn zero_momentum(sim: &mut Sim, bit: u32) -> Result<()> {
     let vcm = g.vcm(g.mass());
     let idx = g.index;
     for i in idx {
-        let v = &mut sim.atoms.v[i];
+        let v = &mut sim.sys.atoms.v[i];
         v.x -= vcm.x;
         v.y -= vcm.y;
         v.z -= vcm.z;
@@ -161,7 +161,7 @@ fn zero_rotation(sim: &mut Sim, bit: u32) -> Result<()> {
     let w = omega(g.angmom(xcm), &g.inertia(xcm)).map_err(Diag::new)?;
     let d: Vec<(usize, V3)> = g.index.iter().map(|&i| (i, g.unwrapped(i) - xcm)).collect();
     for (i, d) in d {
-        let v = &mut sim.atoms.v[i];
+        let v = &mut sim.sys.atoms.v[i];
         v.x -= w.y * d.z - w.z * d.y;
         v.y -= w.z * d.x - w.x * d.z;
         v.z -= w.x * d.y - w.y * d.x;
@@ -172,7 +172,7 @@ fn zero_rotation(sim: &mut Sim, bit: u32) -> Result<()> {
 pub fn velocity(sim: &mut Sim, a: &Args) -> Result<()> {
     let g = a.word(0, "a group ID")?;
     let bit = sim.groups.require(g)?;
-    if sim.atoms.is_empty() {
+    if sim.sys.atoms.is_empty() {
         return Err(Diag::new(
             "velocity needs atoms: none exist yet (LAMMPS: Velocity command with no atoms existing)",
         ));
@@ -222,17 +222,17 @@ fn set(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
     } else {
         [1.0; 3]
     };
-    for i in 0..sim.atoms.len() {
-        if sim.atoms.mask[i] & bit == 0 {
+    for i in 0..sim.sys.atoms.len() {
+        if sim.sys.atoms.mask[i] & bit == 0 {
             continue;
         }
         for d in 0..3 {
             if let Some(v) = comp[d] {
                 let v = v * s[d];
                 if sum {
-                    sim.atoms.v[i][d] += v;
+                    sim.sys.atoms.v[i][d] += v;
                 } else {
-                    sim.atoms.v[i][d] = v;
+                    sim.sys.atoms.v[i][d] = v;
                 }
             }
         }
@@ -250,7 +250,7 @@ fn create(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
         );
     }
     let o = options(sim, a, 4)?;
-    let vhold: Option<Vec<V3>> = o.sum.then(|| sim.atoms.v.clone());
+    let vhold: Option<Vec<V3>> = o.sum.then(|| sim.sys.atoms.v.clone());
     let draw = |r: &mut RanPark| -> [f64; 3] {
         if o.gaussian {
             [r.gaussian(), r.gaussian(), r.gaussian()]
@@ -258,7 +258,7 @@ fn create(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
             [r.uniform() - 0.5, r.uniform() - 0.5, r.uniform() - 0.5]
         }
     };
-    let atoms = &mut sim.atoms;
+    let atoms = &mut sim.sys.atoms;
     let set = |atoms: &mut crate::atoms::Atoms, i: usize, v: [f64; 3]| {
         let factor = 1.0 / atoms.rmass[i].sqrt();
         atoms.v[i] = V3::new(v[0] * factor, v[1] * factor, v[2] * factor);
@@ -319,8 +319,8 @@ fn create(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
     rescale(sim, bit, t, t_desired)?;
     if let Some(old) = vhold {
         for (i, vo) in old.iter().enumerate() {
-            if sim.atoms.mask[i] & bit != 0 {
-                sim.atoms.v[i] += vo;
+            if sim.sys.atoms.mask[i] & bit != 0 {
+                sim.sys.atoms.v[i] += vo;
             }
         }
     }
@@ -358,14 +358,14 @@ fn ramp(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
         s[cdim] * a.f64(6, "the low coordinate")?,
         s[cdim] * a.f64(7, "the high coordinate")?,
     );
-    for i in 0..sim.atoms.len() {
-        if sim.atoms.mask[i] & bit != 0 {
-            let fraction = ((sim.atoms.x[i][cdim] - clo) / (chi - clo)).clamp(0.0, 1.0);
+    for i in 0..sim.sys.atoms.len() {
+        if sim.sys.atoms.mask[i] & bit != 0 {
+            let fraction = ((sim.sys.atoms.x[i][cdim] - clo) / (chi - clo)).clamp(0.0, 1.0);
             let vramp = vlo + fraction * (vhi - vlo);
             if o.sum {
-                sim.atoms.v[i][vdim] += vramp;
+                sim.sys.atoms.v[i][vdim] += vramp;
             } else {
-                sim.atoms.v[i][vdim] = vramp;
+                sim.sys.atoms.v[i][vdim] = vramp;
             }
         }
     }

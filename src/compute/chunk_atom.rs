@@ -375,7 +375,7 @@ fn setup_bins(sim: &Sim, c: &ChunkAtom) -> Result<Bins> {
         Style::Cylinder(b, _) => vec![*b],
         _ => unreachable!("bins of a bin style"),
     };
-    let d = sim.domain()?;
+    let d = sim.sys.domain()?;
     let mut volume = d.volume();
     let mut layers = Vec::with_capacity(specs.len());
     for b in &specs {
@@ -396,7 +396,7 @@ fn setup_bins(sim: &Sim, c: &ChunkAtom) -> Result<Bins> {
 /// The bins along one dimension (the per-dimension part of `setup_xyz_bins`).
 fn setup_layer(sim: &Sim, c: &ChunkAtom, b: &BinSpec) -> Result<Layer> {
     let BinSpec { dim, origin, delta } = *b;
-    let d = sim.domain()?;
+    let d = sim.sys.domain()?;
     let scale = lattice_scale(sim, c.units, dim);
     let (boxlo, boxhi) = (d.boxlo[dim], d.boxhi[dim]);
     let delta = delta * scale;
@@ -487,7 +487,7 @@ pub fn assign_in(
     c: &ChunkAtom,
     given: Option<&Bins>,
 ) -> Result<(Vec<usize>, Layout)> {
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     let n = a.len();
     let mut ids = vec![0usize; n];
     match c.style {
@@ -509,8 +509,8 @@ pub fn assign_in(
         }
         Style::Bin(_) => {
             let bins = layout_bins(sim, id, c, given)?;
-            let a = &sim.atoms;
-            let d = sim.domain()?;
+            let a = &sim.sys.atoms;
+            let d = sim.sys.domain()?;
             'atoms: for i in 0..n {
                 if a.mask[i] & bit == 0 {
                     continue;
@@ -588,7 +588,7 @@ pub fn assign_in(
                 rmax: r0.rmax * sc[0],
                 n: r0.n,
             };
-            let d = sim.domain()?;
+            let d = sim.sys.domain()?;
             let (prd, half) = (d.prd(), d.prd() * 0.5);
             let inv = r.n as f64 / (r.rmax - r.rmin);
             for i in 0..n {
@@ -665,8 +665,8 @@ pub fn assign_in(
                 ..c.clone()
             };
             let (axial, _) = assign_in(sim, id, bit, &one_d, Some(&bins))?;
-            let a = &sim.atoms;
-            let d = sim.domain()?;
+            let a = &sim.sys.atoms;
+            let d = sim.sys.domain()?;
             let (prd, half) = (d.prd(), d.prd() * 0.5);
             let (c1, c2) = crate::domain::Shape::across(b.dim);
             let ncplane = bins.nchunk();

@@ -161,9 +161,9 @@ pub fn parse_peratom_ref(sim: &Sim, w: &str) -> Result<Vec<PerAtomRef>> {
 pub fn peratom_values(sim: &mut Sim, r: &PerAtomRef) -> Result<Vec<f64>> {
     Ok(match r {
         PerAtomRef::Attr(a) => {
-            let d = sim.domain()?;
-            (0..sim.atoms.len())
-                .map(|i| a.value(&sim.atoms, d, i))
+            let d = sim.sys.domain()?;
+            (0..sim.sys.atoms.len())
+                .map(|i| a.value(&sim.sys.atoms, d, i))
                 .collect()
         }
         PerAtomRef::Compute(id, col) => peratom(sim, id)?.checked(id, *col)?.column(*col),
@@ -200,7 +200,7 @@ pub fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
 /// Per-atom values of compute `id` now (atoms out of its group get 0, as in LAMMPS).
 pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
     let c = find(sim, id)?.clone();
-    let n = sim.atoms.len();
+    let n = sim.sys.atoms.len();
     let bit = c.groupbit;
     let ncols = match c.shape().peratom {
         Some(k) => k,
@@ -216,18 +216,18 @@ pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
     let mut data = vec![0.0; n * width];
     match &c.kind {
         ComputeKind::PropertyAtom { attrs } => {
-            let d = sim.domain()?;
+            let d = sim.sys.domain()?;
             for i in 0..n {
-                if sim.atoms.mask[i] & bit != 0 {
+                if sim.sys.atoms.mask[i] & bit != 0 {
                     for (k, a) in attrs.iter().enumerate() {
-                        data[i * width + k] = a.value(&sim.atoms, d, i);
+                        data[i * width + k] = a.value(&sim.sys.atoms, d, i);
                     }
                 }
             }
         }
         ComputeKind::DisplaceAtom => {
-            let d = sim.domain()?;
-            let a = &sim.atoms;
+            let d = sim.sys.domain()?;
+            let a = &sim.sys.atoms;
             let r =
                 match a.extra(&format!("compute:{id}")) {
                     Some(e) if e.data.len() == 3 * n => &e.data,
@@ -259,12 +259,12 @@ pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
             // LAMMPS ComputeStressAtom::compute_peratom: -(pair virial + m v_a v_b), a stress
             // times a volume, in the order xx yy zz xy xz yz. The per-atom virial is summed by
             // the force call of the steps its readers read (plan::readers).
-            let a = &sim.atoms;
+            let a = &sim.sys.atoms;
             let vatom = sim.vatom.as_deref().filter(|v| v.len() == n);
             if *pair && vatom.is_none() {
                 return Err(Diag::new(format!(
                     "the per-atom virial of compute {id} (stress/atom) was not computed at step {}: it is summed on the steps where a dump, thermo, fix ave/* or fix print reads it, and this read is none of them (LAMMPS stops too: 'Per-atom virial was not tallied on needed timestep')",
-                    sim.step
+                    sim.sys.step
                 ))
                 .word(id));
             }
@@ -441,7 +441,7 @@ pub fn init_all(sim: &mut Sim) {
     for id in ids {
         let mut c = sim.computes[&id].clone();
         match &mut c.kind {
-            ComputeKind::Temp { .. } => c.count_dof(&sim.atoms),
+            ComputeKind::Temp { .. } => c.count_dof(&sim.sys.atoms),
             ComputeKind::Msd(m) => super::msd::init(sim, c.groupbit, m),
             ComputeKind::Com { masstotal } => {
                 *masstotal = crate::group::Members::of(sim, c.groupbit, None).mass()

@@ -127,8 +127,8 @@ fn pairs(sim: &Sim, bit: u32, radius: bool) -> Result<Vec<Row>> {
             "a pair local compute needs a granular pair style (LAMMPS: No pair style is defined for compute pair/local)",
         ));
     }
-    let a = &sim.atoms;
-    let d = sim.domain()?;
+    let a = &sim.sys.atoms;
+    let d = sim.sys.domain()?;
     // the largest radius of each type (the granular styles' maxrad_dynamic), poured beads too
     let mut maxrad = vec![0.0f64; sim.ntypes + 1];
     for i in 0..a.len() {
@@ -168,7 +168,7 @@ fn pairs(sim: &Sim, bit: u32, radius: bool) -> Result<Vec<Row>> {
 pub fn pair_local(sim: &Sim, bit: u32, values: &[PairValue], radius: bool) -> Result<Vec<f64>> {
     let rows = pairs(sim, bit, radius)?;
     let p = sim.pair.as_ref().expect("checked by pairs()");
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     let freeze = sim
         .fixes
         .values()
@@ -177,7 +177,7 @@ pub fn pair_local(sim: &Sim, bit: u32, values: &[PairValue], radius: bool) -> Re
     // the shear history of each listed pair, by atom IDs (the engine's list, as LAMMPS's
     // single() reads the history of the pair style's own list)
     let mut shear: std::collections::HashMap<(i64, i64), [f64; 3]> = Default::default();
-    for (ti, tj, s) in sim.neigh.history_by_tags() {
+    for (ti, tj, s) in sim.sys.neigh.history_by_tags() {
         shear.insert((ti, tj), s);
     }
     let needs_single = values.iter().any(|v| *v != PairValue::Dist);
@@ -238,7 +238,7 @@ pub fn property_local(
     radius: bool,
 ) -> Result<Vec<f64>> {
     let rows = pairs(sim, bit, radius)?;
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     let mut out = Vec::with_capacity(rows.len() * values.len());
     for (i, j, _, _) in rows {
         for v in values {

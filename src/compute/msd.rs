@@ -69,14 +69,14 @@ pub fn store_reference(sim: &mut Sim, id: &str) -> Result<()> {
         super::ComputeKind::Msd(m) => (c.groupbit, m.com),
         _ => return Ok(()),
     };
-    let d = sim.domain()?.clone();
+    let d = sim.sys.domain()?.clone();
     let cm = if com {
         let m = Members::of(sim, bit, None);
         m.xcm(m.mass())
     } else {
         crate::atoms::V3::zeros()
     };
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     let refs: Vec<[f64; 3]> = (0..a.len())
         .map(|i| {
             if a.mask[i] & bit == 0 {
@@ -86,7 +86,7 @@ pub fn store_reference(sim: &mut Sim, id: &str) -> Result<()> {
             [u.x, u.y, u.z]
         })
         .collect();
-    let e = sim.atoms.extra_mut(&format!("compute:{id}"), 3);
+    let e = sim.sys.atoms.extra_mut(&format!("compute:{id}"), 3);
     for (i, u) in refs.iter().enumerate() {
         e.data[3 * i..3 * i + 3].copy_from_slice(u);
     }
@@ -117,7 +117,7 @@ pub fn evaluate(sim: &mut Sim, id: &str) -> Result<[f64; 4]> {
             return Ok(v);
         }
     }
-    let d = sim.domain()?.clone();
+    let d = sim.sys.domain()?.clone();
     let members = Members::of(sim, bit, None);
     let cm = if m.com {
         members.xcm(m.masstotal)
@@ -125,8 +125,9 @@ pub fn evaluate(sim: &mut Sim, id: &str) -> Result<[f64; 4]> {
         crate::atoms::V3::zeros()
     };
     let owner = format!("compute:{id}");
-    let n = sim.atoms.len();
+    let n = sim.sys.atoms.len();
     if sim
+        .sys
         .atoms
         .extra(&owner)
         .is_none_or(|e| e.data.len() != 3 * n)
@@ -135,8 +136,8 @@ pub fn evaluate(sim: &mut Sim, id: &str) -> Result<[f64; 4]> {
     }
     let index = members.index.clone();
     drop(members);
-    let (x, image) = (sim.atoms.x.clone(), sim.atoms.image.clone());
-    let r = &mut sim.atoms.extra_mut(&owner, 3).data;
+    let (x, image) = (sim.sys.atoms.x.clone(), sim.sys.atoms.image.clone());
+    let r = &mut sim.sys.atoms.extra_mut(&owner, 3).data;
     let navfac = 1.0 / (m.naverage + 1.0);
     let mut s = [0.0; 4];
     for &i in &index {
@@ -170,14 +171,14 @@ fn lost_reference(id: &str) -> crate::error::Diag {
 
 /// The mean square displacement from the fixed reference (`average no`).
 fn vector(sim: &Sim, id: &str, groupbit: u32, m: &Msd) -> Result<[f64; 4]> {
-    let d = sim.domain()?;
+    let d = sim.sys.domain()?;
     let members = Members::of(sim, groupbit, None);
     let cm = if m.com {
         members.xcm(m.masstotal)
     } else {
         crate::atoms::V3::zeros()
     };
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     let r = match a.extra(&format!("compute:{id}")) {
         Some(e) if e.data.len() == 3 * a.len() => &e.data,
         _ => return Err(lost_reference(id)),

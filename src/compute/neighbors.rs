@@ -69,8 +69,8 @@ fn group2_bit(sim: &Sim, name: &str) -> Result<u32> {
 /// `group2` it touches (distance not above the sum of the radii). Each pair counts for both atoms.
 pub fn contact_atom(sim: &Sim, bit: u32, group2: &str) -> Result<Vec<f64>> {
     let bit2 = group2_bit(sim, group2)?;
-    let a = &sim.atoms;
-    let d = sim.domain()?;
+    let a = &sim.sys.atoms;
+    let d = sim.sys.domain()?;
     let maxrad = a.radius.iter().copied().fold(0.0, f64::max);
     let mut count = vec![0.0; a.len()];
     // a touching pair is closer than 2 maxrad; nudged up so that exact touching is found
@@ -93,7 +93,7 @@ pub fn contact_atom(sim: &Sim, bit: u32, group2: &str) -> Result<Vec<f64>> {
 /// sum of the two largest radii, poured beads included).
 fn pair_cutforce(sim: &Sim) -> Option<f64> {
     sim.pair.as_ref()?;
-    let mut maxrad = sim.atoms.radius.iter().copied().fold(0.0, f64::max);
+    let mut maxrad = sim.sys.atoms.radius.iter().copied().fold(0.0, f64::max);
     for f in sim.fixes.values() {
         if let crate::fix::FixKind::Pour(p) = &f.kind {
             maxrad = maxrad.max(p.max_radius());
@@ -116,8 +116,8 @@ pub fn coord_atom(sim: &Sim, bit: u32, c: &CoordAtom) -> Result<Vec<f64>> {
         )));
     }
     let bit2 = group2_bit(sim, &c.group2)?;
-    let a = &sim.atoms;
-    let d = sim.domain()?;
+    let a = &sim.sys.atoms;
+    let d = sim.sys.domain()?;
     let ncol = c.ranges.len();
     let ranges: Vec<(i32, i32)> = c
         .ranges

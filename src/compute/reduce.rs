@@ -292,7 +292,7 @@ pub fn evaluate(sim: &mut Sim, groupbit: u32, r: &Reduce) -> Result<Vec<f64>> {
         } else {
             (super::eval::peratom_values(sim, &r.inputs[m])?, false)
         };
-        let atoms = &sim.atoms;
+        let atoms = &sim.sys.atoms;
         let mut n = 0usize;
         let mut index = None;
         let mut acc = match r.mode {

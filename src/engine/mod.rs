@@ -5,4 +5,5 @@ pub mod force;
 pub mod neighbor;
 pub mod sort;
 pub mod stability;
+pub mod system;
 pub mod verlet;

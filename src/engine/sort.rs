@@ -166,7 +166,7 @@ pub fn cutneighmax(sim: &Sim) -> f64 {
     if sim.pair.is_none() {
         return lub;
     }
-    let rmax_atoms = sim.atoms.radius.iter().copied().fold(0.0, f64::max);
+    let rmax_atoms = sim.sys.atoms.radius.iter().copied().fold(0.0, f64::max);
     // `modify->find_fix_by_style("^pour")`: the first pour fix only
     let rmax_pour = sim
         .fixes
@@ -192,27 +192,27 @@ pub fn cutneighmax(sim: &Sim) -> f64 {
 /// `comm->borders()`). At the setup of a run (its first rebuild) it fixes the bin size and
 /// sorts; later it sorts once the step has reached `next`.
 pub fn at_rebuild(sim: &mut Sim) -> Result<()> {
-    if sim.sort.freq <= 0 {
+    if sim.sys.sort.freq <= 0 {
         return Ok(());
     }
-    if sim.step == sim.run_first {
+    if sim.sys.step == sim.run_first {
         // Atom::setup -> setup_sort_bins
-        let b = if sim.sort.binsize > 0.0 {
-            sim.sort.binsize
+        let b = if sim.sys.sort.binsize > 0.0 {
+            sim.sys.sort.binsize
         } else {
             0.5 * cutneighmax(sim)
         };
         if b == 0.0 {
             // for good, as LAMMPS (its sortfreq becomes 0)
-            sim.sort.freq = 0;
+            sim.sys.sort.freq = 0;
             // (`sable check` pours no beads: with none, the cutoff of the run's is not known)
-            if !(sim.check_mode && sim.atoms.is_empty()) {
+            if !(sim.check_mode && sim.sys.atoms.is_empty()) {
                 sim.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
             }
             return Ok(());
         }
-        sim.sort.run_binsize = b;
-    } else if sim.step < sim.sort.next {
+        sim.sys.sort.run_binsize = b;
+    } else if sim.sys.step < sim.sys.sort.next {
         return Ok(());
     }
     sort(sim)
@@ -225,20 +225,20 @@ pub fn next_step(step: i64, freq: i64) -> i64 {
 
 /// LAMMPS `Atom::sort`: set the next step, then reorder the atoms by bin.
 fn sort(sim: &mut Sim) -> Result<()> {
-    sim.sort.next = next_step(sim.step, sim.sort.freq);
-    let Some(d) = sim.domain.as_ref() else {
+    sim.sys.sort.next = next_step(sim.sys.step, sim.sys.sort.freq);
+    let Some(d) = sim.sys.domain.as_ref() else {
         return Ok(());
     };
     // the bins follow the box (LAMMPS re-does them at each sort when the box changes, else they
     // are those of the setup, over the same box)
-    let bins = Bins::new(d.boxlo, d.boxhi, sim.sort.run_binsize, sim.dimension)?;
+    let bins = Bins::new(d.boxlo, d.boxhi, sim.sys.sort.run_binsize, sim.dimension)?;
     if bins.count() == 1 {
         return Ok(());
     }
-    let Some(perm) = permutation(&sim.atoms.x, &bins) else {
+    let Some(perm) = permutation(&sim.sys.atoms.x, &bins) else {
         return Ok(());
     };
-    sim.atoms.permute(&perm);
+    sim.sys.atoms.permute(&perm);
     // per-atom fix data from a restart file not yet claimed by its fix moves with the atoms too
     // (LAMMPS keeps it in atom->extra, which Atom::sort copies along)
     let n = perm.len();

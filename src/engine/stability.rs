@@ -72,7 +72,7 @@ impl Checks {
     /// At the end of a run's setup (the neighbor list built, the setup forces computed).
     pub fn new(sim: &Sim, plan: &Plan) -> Checks {
         let mut start = Vec::new();
-        let a = &sim.atoms;
+        let a = &sim.sys.atoms;
         for_each_touching(sim, |_, i, j, dist, contact| {
             if dist <= 1e-9 * contact {
                 start.push(StartOverlap {
@@ -97,8 +97,9 @@ impl Checks {
                     dist,
                     contact,
                     until: sim
+                        .sys
                         .step
-                        .saturating_add((10.0 * release / sim.dt).ceil().min(1e15) as i64),
+                        .saturating_add((10.0 * release / sim.sys.dt).ceil().min(1e15) as i64),
                 });
             }
         });
@@ -129,13 +130,13 @@ impl Checks {
                     sim.warn_once(&msg);
                 }
             } else {
-                return Err(Diag::new(self.message(sim, i)).at_step(sim.step));
+                return Err(Diag::new(self.message(sim, i)).at_step(sim.sys.step));
             }
         }
         match self.energy.check(sim, plan) {
             Some(Verdict::Warn(w)) => sim.warn_once(&w),
             Some(Verdict::Stop(m)) if self.mode == Mode::Stop => {
-                return Err(Diag::new(m).at_step(sim.step))
+                return Err(Diag::new(m).at_step(sim.sys.step))
             }
             Some(Verdict::Stop(m)) => {
                 self.energy.warned = true;
@@ -160,8 +161,9 @@ impl Checks {
     /// of one of this bead's pairs, while its elastic energy is being released; the other time
     /// step causes; a fix move that sets this bead; else what to look for.
     fn cause(&self, sim: &Sim, i: usize) -> String {
-        let tag = sim.atoms.tag[i];
-        let mine = |p: &&StartOverlap| (p.tags.0 == tag || p.tags.1 == tag) && sim.step <= p.until;
+        let tag = sim.sys.atoms.tag[i];
+        let mine =
+            |p: &&StartOverlap| (p.tags.0 == tag || p.tags.1 == tag) && sim.sys.step <= p.until;
         if let Some(p) = self.start.iter().filter(mine).find(|p| p.until == i64::MAX) {
             return format!(
                 "cause: a bad start, not the time step: atoms {} and {} started at the same point (distance {}), where the contact has no direction and the force is kn times the whole contact distance {}; move or delete one of them (e.g. delete_atoms overlap)",
@@ -196,7 +198,7 @@ impl Checks {
         }
         if !is_finite(sim, i) {
             if let Some(f) = sim.fixes.values().find(|f| {
-                matches!(&f.kind, FixKind::Move(_)) && sim.atoms.mask[i] & f.groupbit != 0
+                matches!(&f.kind, FixKind::Move(_)) && sim.sys.atoms.mask[i] & f.groupbit != 0
             }) {
                 return format!(
                     "likely cause: the motion of fix {} move, which sets this atom's position and velocity (a variable of it not finite at this step?)",
@@ -210,12 +212,12 @@ impl Checks {
 
 /// What went wrong with atom `i`, in words.
 fn what_happened(sim: &Sim, i: usize) -> String {
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     let (v, x, r) = (a.v[i], a.x[i], a.radius[i]);
     let what = if is_finite(sim, i) {
         format!(
             "moved {} in one step, more than its radius {} (speed {})",
-            g4(v.norm() * sim.dt),
+            g4(v.norm() * sim.sys.dt),
             r,
             g4(v.norm())
         )
@@ -234,19 +236,19 @@ pub fn non_finite(sim: &Sim) -> Option<Diag> {
     if sim.stability == Mode::Off {
         return None;
     }
-    let i = (0..sim.atoms.len()).find(|&i| !is_finite(sim, i))?;
+    let i = (0..sim.sys.atoms.len()).find(|&i| !is_finite(sim, i))?;
     Some(
         Diag::new(format!(
             "the run went unstable: {} (no dump written); {}",
             what_happened(sim, i),
             likely_cause(sim)
         ))
-        .at_step(sim.step),
+        .at_step(sim.sys.step),
     )
 }
 
 fn is_finite(sim: &Sim, i: usize) -> bool {
-    finite(&sim.atoms, i)
+    finite(&sim.sys.atoms, i)
 }
 
 /// Atom `i`'s position and velocity are finite numbers.
@@ -257,8 +259,8 @@ fn finite(a: &crate::atoms::Atoms, i: usize) -> bool {
 
 /// The first atom that is not finite or moved farther than its radius in this step.
 fn first_bad_atom(sim: &Sim) -> Option<usize> {
-    let dt = sim.dt;
-    let a = &sim.atoms;
+    let dt = sim.sys.dt;
+    let a = &sim.sys.atoms;
     // (on the atoms alone: Sim is not Sync)
     let bad = |i: usize| !finite(a, i) || (a.radius[i] > 0.0 && a.v[i].norm() * dt > a.radius[i]);
     // chunks scanned in parallel, the lowest index kept (rayon's `find_first` checks a shared
@@ -279,7 +281,7 @@ fn first_bad_atom(sim: &Sim) -> Option<usize> {
 /// Every pair of the granular neighbor list whose beads touch: (pair index, i, j, centre
 /// distance, r_i + r_j). Nothing when the list does not match the atoms (no list yet).
 fn for_each_touching(sim: &Sim, mut f: impl FnMut(usize, usize, usize, f64, f64)) {
-    let (nl, a) = (&sim.neigh, &sim.atoms);
+    let (nl, a) = (&sim.sys.neigh, &sim.sys.atoms);
     if nl.offsets.len() != a.len() + 1 || nl.pi.len() != nl.npairs() {
         return;
     }
@@ -348,7 +350,7 @@ impl EnergyWatch {
             e0: 0.0,
             pe_min: 0.0,
             natoms: 0,
-            since: sim.step,
+            since: sim.sys.step,
             warned: false,
         };
         e.reset(sim, plan);
@@ -356,9 +358,9 @@ impl EnergyWatch {
     }
 
     fn unwrapped(sim: &Sim, i: usize) -> crate::atoms::V3 {
-        match &sim.domain {
-            Some(d) => d.unmap(&sim.atoms.x[i], &sim.atoms.image[i]),
-            None => sim.atoms.x[i],
+        match &sim.sys.domain {
+            Some(d) => d.unmap(&sim.sys.atoms.x[i], &sim.sys.atoms.image[i]),
+            None => sim.sys.atoms.x[i],
         }
     }
 
@@ -367,7 +369,7 @@ impl EnergyWatch {
     }
 
     fn energy(&self, sim: &Sim, plan: &Plan) -> f64 {
-        let a = &sim.atoms;
+        let a = &sim.sys.atoms;
         let mut e = 0.0;
         for i in 0..a.len() {
             let (v, w, r, m) = (a.v[i], a.omega[i], a.radius[i], a.rmass[i]);
@@ -379,25 +381,25 @@ impl EnergyWatch {
     }
 
     fn reset(&mut self, sim: &Sim, plan: &Plan) {
-        self.pe_min = (0..sim.atoms.len())
+        self.pe_min = (0..sim.sys.atoms.len())
             .map(|i| self.potential(&Self::unwrapped(sim, i)))
             .fold(f64::INFINITY, f64::min);
         if !self.pe_min.is_finite() {
             self.pe_min = 0.0;
         }
         self.e0 = self.energy(sim, plan);
-        self.natoms = sim.atoms.len();
-        self.since = sim.step;
+        self.natoms = sim.sys.atoms.len();
+        self.since = sim.sys.step;
     }
 
     /// Every 100 steps: whether the energy grew. It stops the run only when the time step
     /// explains the growth (a run with dt at half its stability limit or beyond is not fine);
     /// otherwise it warns, once.
     fn check(&mut self, sim: &Sim, plan: &Plan) -> Option<Verdict> {
-        if self.off.is_some() || self.warned || sim.step % 100 != 0 {
+        if self.off.is_some() || self.warned || sim.sys.step % 100 != 0 {
             return None;
         }
-        if sim.atoms.len() != self.natoms {
+        if sim.sys.atoms.len() != self.natoms {
             // beads inserted or lost: a new reference
             self.reset(sim, plan);
             return None;
@@ -406,7 +408,7 @@ impl EnergyWatch {
         if e.is_nan() || e <= 1.05 * self.e0 + 1e-12 {
             return None;
         }
-        let a = &sim.atoms;
+        let a = &sim.sys.atoms;
         let (i, _) = (0..a.len())
             .map(|i| (i, a.v[i].norm()))
             .fold((0, -1.0), |b, c| if c.1 > b.1 { c } else { b });
@@ -416,7 +418,7 @@ impl EnergyWatch {
             e,
             100.0 * (e / self.e0 - 1.0),
             self.since,
-            sim.step,
+            sim.sys.step,
             a.tag[i],
             a.v[i].norm()
         );
@@ -447,11 +449,12 @@ fn elastic_energy(sim: &Sim, plan: &Plan) -> f64 {
     };
     let hertz = law == crate::pair::GranLaw::HertzHistory;
     let hist = sim
+        .sys
         .neigh
         .history
         .as_ref()
-        .filter(|h| h.len() == sim.neigh.npairs());
-    let r = &sim.atoms.radius;
+        .filter(|h| h.len() == sim.sys.neigh.npairs());
+    let r = &sim.sys.atoms.radius;
     let mut e = 0.0;
     for_each_touching(sim, |k, i, j, dist, contact| {
         let delta = contact - dist;
@@ -474,7 +477,7 @@ fn elastic_energy(sim: &Sim, plan: &Plan) -> f64 {
 pub fn likely_cause(sim: &Sim) -> String {
     dt_cause(sim).unwrap_or_else(|| format!(
         "the time step ({}) is within the stability limits of the contacts ('sable check' gives the time scales): look for a force that grows without bound (a wall too soft for the impact, so that beads sink into it; a fix moving atoms too fast; beads inserted into each other)",
-        sim.dt
+        sim.sys.dt
     ))
 }
 
@@ -486,28 +489,28 @@ pub fn dt_cause(sim: &Sim) -> Option<String> {
     let b = crate::scales::bead(sim)?;
     for c in crate::scales::contacts(sim, &b) {
         let w0 = c.w0();
-        if sim.dt >= 2.0 / w0 {
+        if sim.sys.dt >= 2.0 / w0 {
             return Some(format!(
                 "likely cause: dt = {} is beyond the stability limit 2/sqrt(kn/meff) = {:.3e} of the {} contact (kn = {}): lower dt below {:.3e}",
-                sim.dt, 2.0 / w0, c.what, c.kn, 0.1 * std::f64::consts::PI / w0
+                sim.sys.dt, 2.0 / w0, c.what, c.kn, 0.1 * std::f64::consts::PI / w0
             ));
         }
-        if sim.dt >= 0.5 * 2.0 / w0 {
+        if sim.sys.dt >= 0.5 * 2.0 / w0 {
             return Some(format!(
                 "likely cause: dt = {} is {:.0}% of the stability limit 2/sqrt(kn/meff) = {:.3e} of the {} contact (kn = {}): a contact lasts only {:.1} steps; lower dt below {:.3e}",
-                sim.dt,
-                100.0 * sim.dt * w0 / 2.0,
+                sim.sys.dt,
+                100.0 * sim.sys.dt * w0 / 2.0,
                 2.0 / w0,
                 c.what,
                 c.kn,
-                c.contact_time().map_or(0.0, |t| t / sim.dt),
+                c.contact_time().map_or(0.0, |t| t / sim.sys.dt),
                 0.1 * std::f64::consts::PI / w0
             ));
         }
-        if c.gamman * sim.dt >= 1.0 {
+        if c.gamman * sim.sys.dt >= 1.0 {
             return Some(format!(
                 "likely cause: gamma_n * dt = {:.3} for the {} contact: the damping is too strong for dt (keep gamma_n dt well below 1)",
-                c.gamman * sim.dt,
+                c.gamman * sim.sys.dt,
                 c.what
             ));
         }

@@ -82,7 +82,7 @@ pub fn check_signal(sim: &mut Sim) -> Result<()> {
     let Some(sig) = signal_received() else {
         return Ok(());
     };
-    if sim.domain.is_some() {
+    if sim.sys.domain.is_some() {
         return Err(interrupt(sim, sig, Resumable::BetweenCommands));
     }
     sim.interrupted = true;
@@ -118,17 +118,17 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         let mut stopping: Option<Stopping> = None;
         let r = (|| {
             for _ in 0..nsteps {
-                let (builds, next_sort) = (sim.neigh.nbuilds, sim.sort.next);
+                let (builds, next_sort) = (sim.sys.neigh.nbuilds, sim.sys.sort.next);
                 step(sim, &plan, &mut checks)?;
                 progress.tick(sim);
                 if let Some(sig) = signal_received() {
                     let st = stopping.get_or_insert_with(|| Stopping::start(sim, sig));
                     // a step that rebuilt the lists and sorted the atoms is one a restart file
                     // continues bit for bit: the resumed run's setup does the same
-                    let exact = sim.neigh.nbuilds != builds
-                        && (sim.sort.freq <= 0 || sim.sort.next != next_sort);
+                    let exact = sim.sys.neigh.nbuilds != builds
+                        && (sim.sys.sort.freq <= 0 || sim.sys.sort.next != next_sort);
                     let hurry = signals().count.load(Ordering::SeqCst) > 1;
-                    if exact || hurry || st.expired(sim) || sim.step == sim.run_last {
+                    if exact || hurry || st.expired(sim) || sim.sys.step == sim.run_last {
                         let how = if exact {
                             Resumable::Exact
                         } else {
@@ -155,7 +155,7 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
             crate::input::expr::c_format("%.6g", loop_time).unwrap_or_default(),
             1,
             nsteps,
-            sim.atoms.len()
+            sim.sys.atoms.len()
         );
         sim.out.line(&line);
     }
@@ -179,8 +179,8 @@ pub fn start(sim: &mut Sim, spec: &RunSpec, plan: &Plan) -> Result<i64> {
         ));
         sim.nthreads = threads;
     }
-    sim.run_first = sim.step;
-    sim.run_last = sim.step + spec.nsteps;
+    sim.run_first = sim.sys.step;
+    sim.run_last = sim.sys.step + spec.nsteps;
     sim.running = true;
     let nsteps = match sim.max_run_steps {
         Some(m) if m < spec.nsteps => {
@@ -192,7 +192,7 @@ pub fn start(sim: &mut Sim, spec: &RunSpec, plan: &Plan) -> Result<i64> {
         }
         _ => spec.nsteps,
     };
-    sim.run_last = sim.step + nsteps;
+    sim.run_last = sim.sys.step + nsteps;
     let r = crate::threads::run_in_pool(|| setup(sim, plan));
     if r.is_err() {
         end(sim);
@@ -204,8 +204,8 @@ pub fn start(sim: &mut Sim, spec: &RunSpec, plan: &Plan) -> Result<i64> {
 /// the simulated time (LAMMPS Update::update_time).
 pub fn end(sim: &mut Sim) {
     sim.running = false;
-    sim.atime = sim.time();
-    sim.atime_step = sim.step;
+    sim.sys.atime = sim.time();
+    sim.sys.atime_step = sim.sys.step;
 }
 
 /// LAMMPS `init()` checks that a user can act on.
@@ -217,7 +217,7 @@ fn check(sim: &mut Sim) -> Result<()> {
             "LAMMPS stops here (granular and lubricate pair styles need 'comm_modify vel yes'); sable does not need ghost velocities and goes on",
         );
     }
-    if sim.dt <= 0.0 {
+    if sim.sys.dt <= 0.0 {
         return Err(Diag::new("the time step must be positive"));
     }
     crate::fix::move_fix::check(sim)?;
@@ -226,19 +226,19 @@ fn check(sim: &mut Sim) -> Result<()> {
 
 fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
     let t = Instant::now();
-    let domain = sim.domain.as_mut().expect("run needs a box");
-    domain.pbc(&mut sim.atoms);
-    domain.reset_box(&sim.atoms);
-    if let Some(keep) = domain.keep_mask(&sim.atoms) {
-        sim.atoms.retain(&keep);
+    let domain = sim.sys.domain.as_mut().expect("run needs a box");
+    domain.pbc(&mut sim.sys.atoms);
+    domain.reset_box(&sim.sys.atoms);
+    if let Some(keep) = domain.keep_mask(&sim.sys.atoms) {
+        sim.sys.atoms.retain(&keep);
     }
     // spatial sort at setup and from the due step on (LAMMPS: after exchange, before borders)
     crate::engine::sort::at_rebuild(sim)?;
     let t1 = Instant::now();
     sim.timers.comm += (t1 - t).as_secs_f64();
-    let domain = sim.domain.as_ref().unwrap();
-    sim.neigh.build(
-        &sim.atoms,
+    let domain = sim.sys.domain.as_ref().unwrap();
+    sim.sys.neigh.build(
+        &sim.sys.atoms,
         domain,
         plan.skin,
         plan.pair_history,
@@ -246,9 +246,10 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
     )?;
     if let Some(lp) = &plan.lubricate {
         // lubricate's own list (LAMMPS: the sub-style's list in a hybrid), on the same steps
-        sim.neigh_lub.fixed_cut = Some(lp.cutmax);
-        sim.neigh_lub
-            .build(&sim.atoms, domain, plan.skin, false, &plan.lub_exclude)?;
+        sim.sys.neigh_lub.fixed_cut = Some(lp.cutmax);
+        sim.sys
+            .neigh_lub
+            .build(&sim.sys.atoms, domain, plan.skin, false, &plan.lub_exclude)?;
     }
     sim.timers.neigh += t1.elapsed().as_secs_f64();
     Ok(())
@@ -261,7 +262,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     // even when nothing in the run reads them: what comes after the run (write_dump, print, the
     // next run's first output) may, and LAMMPS's pair styles always compute them
     let with_torques;
-    let plan = if !plan.rotation && (sim.step == sim.run_last || signal_received().is_some()) {
+    let plan = if !plan.rotation && (sim.sys.step == sim.run_last || signal_received().is_some()) {
         with_torques = Plan {
             rotation: true,
             ..plan.clone()
@@ -276,15 +277,15 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     let due = plan.readers.due(sim, !update);
     let want_virial = due.virial;
     let mut vatom = if due.vatom || crate::plan::keep("stress") {
-        Some(vec![[0.0; 6]; sim.atoms.len()])
+        Some(vec![[0.0; 6]; sim.sys.atoms.len()])
     } else {
         None
     };
     let written = crate::engine::force::pair_compute(
         plan,
-        &mut sim.neigh,
-        &mut sim.atoms,
-        sim.dt,
+        &mut sim.sys.neigh,
+        &mut sim.sys.atoms,
+        sim.sys.dt,
         update,
         crate::engine::force::Virial {
             global: want_virial.then_some(&mut virial),
@@ -292,15 +293,15 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
         },
     );
     // LAMMPS's force_clear, for what the pair loop did not write
-    crate::engine::force::clear(&mut sim.atoms, plan.rotation, written);
+    crate::engine::force::clear(&mut sim.sys.atoms, plan.rotation, written);
     // pair lubricate after the granular style (hybrid/overlay's order of sub-styles)
     if let Some(lp) = &plan.lubricate {
-        let st = crate::pair::lubricate::step_inputs(sim, lp, sim.step);
+        let st = crate::pair::lubricate::step_inputs(sim, lp, sim.sys.step);
         crate::pair::lubricate::compute(
             lp,
             &st,
-            &sim.neigh_lub,
-            &mut sim.atoms,
+            &sim.sys.neigh_lub,
+            &mut sim.sys.atoms,
             plan.rotation,
             want_virial.then_some(&mut virial),
             vatom.as_deref_mut(),
@@ -310,16 +311,16 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     sim.vatom = vatom;
     let t1 = Instant::now();
     sim.timers.pair += (t1 - t).as_secs_f64();
-    let step = sim.step;
-    let dt = sim.dt;
+    let step = sim.sys.step;
+    let dt = sim.sys.dt;
     let mut crossed = None;
     for f in sim.fixes.values_mut() {
         match &mut f.kind {
-            FixKind::Gravity(g) => g.post_force(&mut sim.atoms, f.groupbit),
-            FixKind::Freeze(z) => z.post_force(&mut sim.atoms, f.groupbit),
+            FixKind::Gravity(g) => g.post_force(&mut sim.sys.atoms, f.groupbit),
+            FixKind::Freeze(z) => z.post_force(&mut sim.sys.atoms, f.groupbit),
             FixKind::WallGran(w) => {
                 let key = format!("fix:{}", f.id);
-                let atoms = &mut sim.atoms;
+                let atoms = &mut sim.sys.atoms;
                 if w.has_history() {
                     // take the history column out while the wall works on the atoms
                     let k = atoms
@@ -346,7 +347,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
             }
             FixKind::WallGranRegion(w) => {
                 let key = format!("fix:{}", f.id);
-                let atoms = &mut sim.atoms;
+                let atoms = &mut sim.sys.atoms;
                 let r = if w.has_history() {
                     let k = atoms
                         .extra
@@ -373,11 +374,11 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
         None => Ok(()),
         Some((id, c)) => {
             let i = c.index;
-            let x = sim.atoms.x[i];
-            let v = sim.atoms.v[i];
+            let x = sim.sys.atoms.x[i];
+            let v = sim.sys.atoms.v[i];
             Err(Diag::new(format!(
                 "atom {} went through the wall of fix {id}: its centre is at {} = {:.6} beyond the wall at {:.6} (velocity ({:.4}, {:.4}, {:.4})); {}",
-                sim.atoms.tag[i],
+                sim.sys.atoms.tag[i],
                 ["x", "y", "z"][c.dim],
                 x[c.dim],
                 c.wall,
@@ -386,7 +387,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
                 v.z,
                 through_wall_cause(sim)
             ))
-            .at_step(sim.step))
+            .at_step(sim.sys.step))
         }
     }
 }
@@ -403,16 +404,16 @@ fn through_wall_cause(sim: &Sim) -> String {
 /// Virials at the setup of a resumed run, without touching the forces or the contact history:
 /// a force call on copies.
 fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
-    let (f, t) = (sim.atoms.f.clone(), sim.atoms.torque.clone());
-    let hist = sim.neigh.history.clone();
-    let slots = sim.neigh.slots.clone();
-    let walls: Vec<_> = sim.atoms.extra.clone();
+    let (f, t) = (sim.sys.atoms.f.clone(), sim.sys.atoms.torque.clone());
+    let hist = sim.sys.neigh.history.clone();
+    let slots = sim.sys.neigh.slots.clone();
+    let walls: Vec<_> = sim.sys.atoms.extra.clone();
     let _ = forces(sim, plan, false);
-    sim.atoms.f = f;
-    sim.atoms.torque = t;
-    sim.neigh.history = hist;
-    sim.neigh.slots = slots;
-    sim.atoms.extra = walls;
+    sim.sys.atoms.f = f;
+    sim.sys.atoms.torque = t;
+    sim.sys.neigh.history = hist;
+    sim.sys.neigh.slots = slots;
+    sim.sys.atoms.extra = walls;
 }
 
 fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
@@ -424,8 +425,8 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     crate::fix::wall_gran_region::setup_run(sim)?;
     rebuild(sim, plan)?;
     // LAMMPS counts builds and dangerous builds per run, the setup build excluded
-    sim.neigh.nbuilds = 0;
-    sim.neigh.ndanger = 0;
+    sim.sys.neigh.nbuilds = 0;
+    sim.sys.neigh.ndanger = 0;
     if crate::io::restart::resume_forces(sim) {
         sim.note_once("the run continues from the restart file with its forces (same settings): the resumed run is the run that wrote it");
         // the output of this step may still need virials
@@ -443,16 +444,16 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
 }
 
 fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Checks) -> Result<()> {
-    sim.step += 1;
-    let dt = sim.dt;
+    sim.sys.step += 1;
+    let dt = sim.sys.dt;
     let t = Instant::now();
     for k in 0..sim.fixes.len() {
         let f = &sim.fixes[k];
         match &f.kind {
             FixKind::NveSphere(n) => {
-                n.initial_integrate(&mut sim.atoms, f.groupbit, dt, plan.rotation)
+                n.initial_integrate(&mut sim.sys.atoms, f.groupbit, dt, plan.rotation)
             }
-            FixKind::Nve(n) => n.initial_integrate(&mut sim.atoms, f.groupbit, dt),
+            FixKind::Nve(n) => n.initial_integrate(&mut sim.sys.atoms, f.groupbit, dt),
             // evaluates its variables, which read the whole state: takes `sim`
             FixKind::Move(_) => crate::fix::move_fix::initial_integrate(sim, k)?,
             _ => {}
@@ -464,17 +465,21 @@ fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Check
     let forced = sim
         .fixes
         .values()
-        .any(|f| matches!(&f.kind, FixKind::Pour(p) if p.next_step() == Some(sim.step)))
+        .any(|f| matches!(&f.kind, FixKind::Pour(p) if p.next_step() == Some(sim.sys.step)))
         || sim
             .restart
             .as_ref()
-            .is_some_and(|r| sim.step % r.every == 0);
+            .is_some_and(|r| sim.sys.step % r.every == 0);
     let t = Instant::now();
-    let rebuild_now = forced || sim.neigh.decide(&sim.neigh_settings, &sim.atoms);
+    let rebuild_now = forced
+        || sim
+            .sys
+            .neigh
+            .decide(&sim.sys.neigh_settings, &sim.sys.atoms);
     sim.timers.neigh += t.elapsed().as_secs_f64();
     if rebuild_now {
         let t = Instant::now();
-        let n0 = sim.atoms.len();
+        let n0 = sim.sys.atoms.len();
         crate::fix::pour::pre_exchange(sim)?;
         crate::fix::move_fix::new_atoms(sim, n0)?;
         sim.timers.modify += t.elapsed().as_secs_f64();
@@ -485,10 +490,10 @@ fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Check
     for f in sim.fixes.values() {
         match &f.kind {
             FixKind::NveSphere(n) => {
-                n.final_integrate(&mut sim.atoms, f.groupbit, dt, plan.rotation)
+                n.final_integrate(&mut sim.sys.atoms, f.groupbit, dt, plan.rotation)
             }
-            FixKind::Nve(n) => n.final_integrate(&mut sim.atoms, f.groupbit, dt),
-            FixKind::Move(m) => m.final_integrate(&mut sim.atoms, f.groupbit, dt),
+            FixKind::Nve(n) => n.final_integrate(&mut sim.sys.atoms, f.groupbit, dt),
+            FixKind::Move(m) => m.final_integrate(&mut sim.sys.atoms, f.groupbit, dt),
             _ => {}
         }
     }
@@ -526,22 +531,22 @@ struct Stopping {
 impl Stopping {
     const MAX_SECS: f64 = 10.0;
     fn start(sim: &mut Sim, sig: i32) -> Stopping {
-        let max_steps = (2 * sim.sort.freq).max(1000);
+        let max_steps = (2 * sim.sys.sort.freq).max(1000);
         sim.out.line(&format!(
             "sable: {} at step {}: the run stops at the next step that rebuilds the neighbor lists and sorts the atoms (at most {max_steps} steps or {} s from now), so that it can be resumed bit for bit; a second signal stops it at the end of the current step",
             signal_name(sig),
-            sim.step,
+            sim.sys.step,
             Self::MAX_SECS
         ));
         sim.out.flush_log();
         Stopping {
-            since_step: sim.step,
+            since_step: sim.sys.step,
             since: Instant::now(),
             max_steps,
         }
     }
     fn expired(&self, sim: &Sim) -> bool {
-        sim.step - self.since_step >= self.max_steps
+        sim.sys.step - self.since_step >= self.max_steps
             || self.since.elapsed().as_secs_f64() >= Self::MAX_SECS
     }
 }
@@ -551,7 +556,7 @@ impl Stopping {
 /// resume.
 fn interrupt(sim: &mut Sim, sig: i32, how: Resumable) -> Diag {
     sim.interrupted = true;
-    let step = sim.step;
+    let step = sim.sys.step;
     let path = crate::io::restart::stop_file(sim, "interrupted");
     let mut said = Vec::new();
     match crate::io::restart::write_file(sim, &path) {
@@ -656,12 +661,12 @@ impl Progress {
         }
         let window = if tty { 30.0 } else { every.max(10.0) };
         let mut rate = RecentRate::new(window);
-        rate.add(0.0, sim.step);
+        rate.add(0.0, sim.sys.step);
         Progress {
             bar,
             every: if tty || total <= 0 { 0.0 } else { every },
-            start_step: sim.step,
-            last_step: sim.step + total,
+            start_step: sim.sys.step,
+            last_step: sim.sys.step + total,
             t0: Instant::now(),
             next: every,
             rate,
@@ -681,7 +686,7 @@ impl Progress {
         )
     }
     fn tick(&mut self, sim: &Sim) {
-        if (self.bar.is_none() && self.every <= 0.0) || sim.step % 16 != 0 {
+        if (self.bar.is_none() && self.every <= 0.0) || sim.sys.step % 16 != 0 {
             return;
         }
         let t = self.t0.elapsed().as_secs_f64();
@@ -692,19 +697,19 @@ impl Progress {
                 .back()
                 .is_some_and(|&(t1, _)| t - t1 >= 0.25)
             {
-                self.rate.add(t, sim.step);
-                b.set_position((sim.step - self.start_step) as u64);
-                b.set_message(self.text(sim.step));
+                self.rate.add(t, sim.sys.step);
+                b.set_position((sim.sys.step - self.start_step) as u64);
+                b.set_message(self.text(sim.sys.step));
             }
         } else if t >= self.next {
-            self.rate.add(t, sim.step);
+            self.rate.add(t, sim.sys.step);
             self.next = t + self.every;
-            let done = 100.0 * (sim.step - self.start_step) as f64
+            let done = 100.0 * (sim.sys.step - self.start_step) as f64
                 / (self.last_step - self.start_step).max(1) as f64;
             let _ = writeln!(
                 std::io::stderr(),
                 "sable: {} ({done:.1}% of this run, {} elapsed)",
-                self.text(sim.step),
+                self.text(sim.sys.step),
                 crate::io::files::hms(t as u64)
             );
         }

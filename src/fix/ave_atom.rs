@@ -21,7 +21,7 @@ pub struct AveAtom {
 
 impl AveAtom {
     pub fn parse(sim: &Sim, a: &Args) -> Result<AveAtom> {
-        let every = Every::parse(a, sim.step)?;
+        let every = Every::parse(a, sim.sys.step)?;
         let mut values = Vec::new();
         for k in 3..a.len() {
             let w = a.word(k, "a per-atom value")?;
@@ -56,7 +56,7 @@ impl AveAtom {
 
     /// `FixAveAtom::end_of_step` (also called at run setup).
     pub fn end_of_step(&mut self, sim: &mut Sim, id: &str, groupbit: u32) -> Result<()> {
-        let Some(s) = self.every.due(sim.step, "ave/atom")? else {
+        let Some(s) = self.every.due(sim.sys.step, "ave/atom")? else {
             return Ok(());
         };
         let nv = self.values.len();
@@ -65,9 +65,9 @@ impl AveAtom {
             cols.push(crate::compute::eval::peratom_values(sim, v)?);
         }
         let key = format!("fix:{id}");
-        let n = sim.atoms.len();
-        let mask = sim.atoms.mask.clone();
-        let e = sim.atoms.extra_mut(&key, nv);
+        let n = sim.sys.atoms.len();
+        let mask = sim.sys.atoms.mask.clone();
+        let e = sim.sys.atoms.extra_mut(&key, nv);
         if s.first {
             e.data.iter_mut().for_each(|x| *x = 0.0);
         }

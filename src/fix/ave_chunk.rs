@@ -77,7 +77,7 @@ pub const KEYWORDS: &[&str] = &[
 
 impl AveChunk {
     pub fn parse(sim: &mut Sim, a: &Args, id: &str, group: &str) -> Result<AveChunk> {
-        let every = Every::parse(a, sim.step)?;
+        let every = Every::parse(a, sim.sys.step)?;
         let chunk = a.word(3, "the ID of a compute chunk/atom")?;
         match sim.computes.get(chunk).map(|c| &c.kind) {
             Some(crate::compute::ComputeKind::ChunkAtom(_)) => {}
@@ -210,7 +210,7 @@ impl AveChunk {
 
     /// `FixAveChunk::end_of_step` (also called at run setup).
     pub fn end_of_step(&mut self, sim: &mut Sim, groupbit: u32) -> Result<()> {
-        let Some(s) = self.every.due(sim.step, "ave/chunk")? else {
+        let Some(s) = self.every.due(sim.sys.step, "ave/chunk")? else {
             return Ok(());
         };
         let cid = self.chunk.clone();
@@ -252,7 +252,7 @@ impl AveChunk {
         }
         let w = self.window.as_mut().unwrap();
         let nchunk = w.count.len();
-        let a = &sim.atoms;
+        let a = &sim.sys.atoms;
         let mut count = vec![0.0; nchunk];
         let mut sum = vec![0.0; nchunk * nv];
         for (i, &c) in ids.iter().enumerate() {
@@ -341,7 +341,7 @@ impl AveChunk {
         if self.out.file.is_some() {
             // LAMMPS's Total-count: the counts summed over the outputs averaged, not divided
             let total: f64 = (0..nchunk).map(|m| sums[m * (nv + 1)]).sum();
-            let mut text = format!("{} {} {}\n", sim.step, nchunk, total);
+            let mut text = format!("{} {} {}\n", sim.sys.step, nchunk, total);
             for m in 0..nchunk {
                 text += &format!("  {}", m + 1);
                 if let Some(coord) = &w.layout.coord {

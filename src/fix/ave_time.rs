@@ -65,7 +65,7 @@ pub const KEYWORDS: &[&str] = &[
 
 impl AveTime {
     pub fn parse(sim: &mut Sim, a: &Args, id: &str) -> Result<AveTime> {
-        let mut every = Every::parse(a, sim.step)?;
+        let mut every = Every::parse(a, sim.sys.step)?;
         let mut words = Vec::new();
         let mut k = 3;
         while let Some(w) = a.get(k) {
@@ -97,7 +97,7 @@ impl AveTime {
                 }
                 "start" => {
                     every.start = a.int_min(k + 1, 0, "the start step")?;
-                    every.nvalid = every.nextvalid(sim.step);
+                    every.nvalid = every.nextvalid(sim.sys.step);
                     k += 2;
                 }
                 "off" => {
@@ -259,7 +259,7 @@ impl AveTime {
 
     /// `FixAveTime::end_of_step` (also called at run setup).
     pub fn end_of_step(&mut self, sim: &mut Sim) -> Result<()> {
-        let Some(s) = self.every.due(sim.step, "ave/time")? else {
+        let Some(s) = self.every.due(sim.sys.step, "ave/time")? else {
             return Ok(());
         };
         // a vector-style variable's length is known when it is first evaluated
@@ -332,7 +332,7 @@ impl AveTime {
         if self.out.file.is_some() {
             let mut text = String::new();
             if self.vector_mode {
-                text += &format!("{} {}\n", sim.step, self.nrows);
+                text += &format!("{} {}\n", sim.sys.step, self.nrows);
                 for r in 0..self.nrows {
                     text += &(r + 1).to_string();
                     for k in 0..n {
@@ -341,7 +341,7 @@ impl AveTime {
                     text.push('\n');
                 }
             } else {
-                text += &sim.step.to_string();
+                text += &sim.sys.step.to_string();
                 for v in &out {
                     text += &self.fmt(*v)?;
                 }

@@ -472,17 +472,17 @@ pub fn peratom(
     let f = find(sim, id)?;
     let ncols = peratom_columns(sim, id)?;
     if let FixKind::AveAtom(a) = &f.kind {
-        if sim.running && sim.step % a.every.nfreq != 0 {
+        if sim.running && sim.sys.step % a.every.nfreq != 0 {
             return Err(crate::error::Diag::new(format!(
                 "fix {id} (ave/atom) is read on step {}, not a multiple of its Nfreq {} (LAMMPS: not computed at compatible time)",
-                sim.step, a.every.nfreq
+                sim.sys.step, a.every.nfreq
             ))
             .word(id));
         }
     }
-    let n = sim.atoms.len();
+    let n = sim.sys.atoms.len();
     let width = ncols.max(1);
-    let data = match sim.atoms.extra(&f.extra_key()) {
+    let data = match sim.sys.atoms.extra(&f.extra_key()) {
         Some(e) if e.data.len() == n * width => e.data.clone(),
         _ => vec![0.0; n * width],
     };
@@ -559,7 +559,7 @@ pub fn extensive(sim: &crate::sim::Sim, id: &str, idx: Option<usize>) -> bool {
 
 /// Run setup for the output fixes (LAMMPS `init`): schedules left behind start again.
 pub fn init_output_fixes(sim: &mut crate::sim::Sim) {
-    let step = sim.step;
+    let step = sim.sys.step;
     for f in sim.fixes.values_mut() {
         match &mut f.kind {
             FixKind::AveTime(t) => t.every.init(step),

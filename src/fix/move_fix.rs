@@ -199,7 +199,7 @@ impl Move {
         }
         Ok(Move {
             style,
-            time_origin: sim.step,
+            time_origin: sim.sys.step,
         })
     }
 
@@ -494,24 +494,24 @@ pub fn initial_integrate(sim: &mut Sim, k: usize) -> Result<()> {
             }
         }
     }
-    let (step, dt) = (sim.step, sim.dt);
+    let (step, dt) = (sim.sys.step, sim.sys.dt);
     let f = &sim.fixes[k];
     let crate::fix::FixKind::Move(m) = &f.kind else {
         return Ok(());
     };
     let key = f.extra_key();
-    let Some(e) = sim.atoms.extra.iter().position(|e| e.owner == key) else {
+    let Some(e) = sim.sys.atoms.extra.iter().position(|e| e.owner == key) else {
         return Ok(());
     };
-    let xo = std::mem::take(&mut sim.atoms.extra[e].data);
-    let domain = sim.domain.as_ref().expect("run needs a box");
-    m.initial_integrate(&mut sim.atoms, f.groupbit, &xo, domain, step, dt, &vals);
-    sim.atoms.extra[e].data = xo;
+    let xo = std::mem::take(&mut sim.sys.atoms.extra[e].data);
+    let domain = sim.sys.domain.as_ref().expect("run needs a box");
+    m.initial_integrate(&mut sim.sys.atoms, f.groupbit, &xo, domain, step, dt, &vals);
+    sim.sys.atoms.extra[e].data = xo;
     Ok(())
 }
 
 fn eval(sim: &mut Sim, name: &str, origin: &crate::error::Origin) -> Result<f64> {
-    let step = sim.step;
+    let step = sim.sys.step;
     crate::input::variables::compute_equal(sim, name)
         .map_err(|e| e.in_command(origin, "fix move").at_step(step))
 }
@@ -520,10 +520,10 @@ fn eval(sim: &mut Sim, name: &str, origin: &crate::error::Origin) -> Result<f64>
 pub fn store_xoriginal(sim: &mut Sim, id: &str) {
     let Some(f) = sim.fixes.get(id) else { return };
     let (key, groupbit) = (f.extra_key(), f.groupbit);
-    let Some(domain) = sim.domain.clone() else {
+    let Some(domain) = sim.sys.domain.clone() else {
         return;
     };
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     let xo: Vec<V3> = (0..a.len())
         .map(|i| {
             if a.mask[i] & groupbit != 0 {
@@ -533,7 +533,7 @@ pub fn store_xoriginal(sim: &mut Sim, id: &str) {
             }
         })
         .collect();
-    let e = sim.atoms.extra_mut(&key, 3);
+    let e = sim.sys.atoms.extra_mut(&key, 3);
     for (i, u) in xo.iter().enumerate() {
         e.data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);
     }
@@ -542,36 +542,36 @@ pub fn store_xoriginal(sim: &mut Sim, id: &str) {
 /// Atoms `first..` were just created (`fix pour`, `create_atoms`): each fix move gives those of
 /// its group their `xoriginal` (LAMMPS `set_arrays`).
 pub fn new_atoms(sim: &mut Sim, first: usize) -> Result<()> {
-    if first >= sim.atoms.len() {
+    if first >= sim.sys.atoms.len() {
         return Ok(());
     }
-    let Some(domain) = sim.domain.clone() else {
+    let Some(domain) = sim.sys.domain.clone() else {
         return Ok(());
     };
-    let (step, dt) = (sim.step, sim.dt);
+    let (step, dt) = (sim.sys.step, sim.sys.dt);
     for f in sim.fixes.values() {
         let crate::fix::FixKind::Move(m) = &f.kind else {
             continue;
         };
         let key = f.extra_key();
-        let Some(e) = sim.atoms.extra.iter().position(|e| e.owner == key) else {
+        let Some(e) = sim.sys.atoms.extra.iter().position(|e| e.owner == key) else {
             continue;
         };
-        for i in first..sim.atoms.len() {
-            if sim.atoms.mask[i] & f.groupbit == 0 {
+        for i in first..sim.sys.atoms.len() {
+            if sim.sys.atoms.mask[i] & f.groupbit == 0 {
                 continue;
             }
             let u = m
-                .set_arrays(&sim.atoms.x[i], &sim.atoms.image[i], &domain, step, dt)
+                .set_arrays(&sim.sys.atoms.x[i], &sim.sys.atoms.image[i], &domain, step, dt)
                 .ok_or_else(|| {
                     Diag::new(format!(
                         "atom {} is created in group {} of fix {} move variable after the fix was defined: LAMMPS cannot add atoms to fix move variable",
-                        sim.atoms.tag[i], f.group, f.id
+                        sim.sys.atoms.tag[i], f.group, f.id
                     ))
                     .in_command(&f.origin, "fix move")
                     .at_step(step)
                 })?;
-            sim.atoms.extra[e].data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);
+            sim.sys.atoms.extra[e].data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);
         }
     }
     Ok(())

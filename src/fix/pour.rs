@@ -284,7 +284,7 @@ impl PourFix {
         Ok(PourFix {
             params,
             pour: None,
-            defined_step: sim.step,
+            defined_step: sim.sys.step,
             groupbit,
             info_printed: false,
         })
@@ -350,9 +350,9 @@ pub fn setup_run(sim: &mut Sim) -> Result<()> {
         return Ok(());
     }
     let g = gravity(sim)?;
-    let d = sim.domain()?.clone();
+    let d = sim.sys.domain()?.clone();
     let periodic = [d.periodic(0), d.periodic(1), d.periodic(2)];
-    let (step, dt, maxtag) = (sim.step, sim.dt, sim.atoms.max_tag());
+    let (step, dt, maxtag) = (sim.sys.step, sim.sys.dt, sim.sys.atoms.max_tag());
     let mut lines = Vec::new();
     for id in ids {
         let f = sim.fixes.get_mut(&id).unwrap();
@@ -391,7 +391,7 @@ pub fn setup_run(sim: &mut Sim) -> Result<()> {
 
 /// Insertion events due at this step (LAMMPS `FixPour::pre_exchange`), before the periodic wrap.
 pub fn pre_exchange(sim: &mut Sim) -> Result<()> {
-    let step = sim.step;
+    let step = sim.sys.step;
     let due: Vec<String> = sim
         .fixes
         .values()
@@ -399,20 +399,20 @@ pub fn pre_exchange(sim: &mut Sim) -> Result<()> {
         .map(|f| f.id.clone())
         .collect();
     for id in due {
-        let d = sim.domain()?.clone();
-        let xs: Vec<[f64; 3]> = sim.atoms.x.iter().map(|p| [p.x, p.y, p.z]).collect();
-        let maxtag = sim.atoms.max_tag();
+        let d = sim.sys.domain()?.clone();
+        let xs: Vec<[f64; 3]> = sim.sys.atoms.x.iter().map(|p| [p.x, p.y, p.z]).collect();
+        let maxtag = sim.sys.atoms.max_tag();
         let f = sim.fixes.get_mut(&id).unwrap();
         let FixKind::Pour(p) = &mut f.kind else {
             unreachable!()
         };
         let groupbit = p.groupbit;
         let pour = p.pour.as_mut().expect("pour set up at run setup");
-        let ins = pour.insert(step, &xs, &sim.atoms.radius, d.boxlo, d.boxhi);
+        let ins = pour.insert(step, &xs, &sim.sys.atoms.radius, d.boxlo, d.boxhi);
         let base = pour.id_base(maxtag);
-        let first_new = sim.atoms.len();
+        let first_new = sim.sys.atoms.len();
         for b in &ins.beads {
-            sim.atoms.push(NewAtom {
+            sim.sys.atoms.push(NewAtom {
                 tag: base + b.seq as i64 + 1,
                 type_: b.atom_type,
                 x: V3::new(b.x[0], b.x[1], b.x[2]),
@@ -423,11 +423,11 @@ pub fn pre_exchange(sim: &mut Sim) -> Result<()> {
                 image: [0; 3],
             });
         }
-        let n = sim.atoms.len();
+        let n = sim.sys.atoms.len();
         for i in first_new..n {
-            sim.atoms.mask[i] |= groupbit;
+            sim.sys.atoms.mask[i] |= groupbit;
         }
-        sim.natoms += ins.beads.len() as u64;
+        sim.sys.natoms += ins.beads.len() as u64;
         init_new_atoms(sim, first_new);
         if let Some(w) = ins.warning {
             sim.warn(&w);
@@ -439,7 +439,9 @@ pub fn pre_exchange(sim: &mut Sim) -> Result<()> {
 /// Per-atom arrays of computes that start from the atom's creation (compute displace/atom: the
 /// reference is the position at insertion, as LAMMPS's `set_arrays`).
 pub fn init_new_atoms(sim: &mut Sim, first: usize) {
-    let Some(d) = sim.domain.clone() else { return };
+    let Some(d) = sim.sys.domain.clone() else {
+        return;
+    };
     let keys: Vec<String> = sim
         .computes
         .values()
@@ -447,11 +449,11 @@ pub fn init_new_atoms(sim: &mut Sim, first: usize) {
         .map(|c| format!("compute:{}", c.id))
         .collect();
     for key in keys {
-        let n = sim.atoms.len();
+        let n = sim.sys.atoms.len();
         let xu: Vec<V3> = (first..n)
-            .map(|i| d.unmap(&sim.atoms.x[i], &sim.atoms.image[i]))
+            .map(|i| d.unmap(&sim.sys.atoms.x[i], &sim.sys.atoms.image[i]))
             .collect();
-        let e = sim.atoms.extra_mut(&key, 3);
+        let e = sim.sys.atoms.extra_mut(&key, 3);
         for (k, u) in xu.iter().enumerate() {
             let i = first + k;
             e.data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);

@@ -83,7 +83,7 @@ impl Print {
 
     /// `FixPrint::end_of_step` (also called at run setup).
     pub fn end_of_step(&mut self, sim: &mut Sim) -> Result<()> {
-        if sim.step != self.next_print {
+        if sim.sys.step != self.next_print {
             return Ok(());
         }
         let text = crate::commands::substitute_all(sim, &self.text)?;
@@ -93,7 +93,7 @@ impl Print {
         if let Some(f) = &self.file {
             super::append_output(f, &format!("{text}\n"))?;
         }
-        self.next_print = (sim.step / self.nevery)
+        self.next_print = (sim.sys.step / self.nevery)
             .saturating_mul(self.nevery)
             .saturating_add(self.nevery);
         Ok(())

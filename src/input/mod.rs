@@ -67,8 +67,8 @@ impl Control {
         use std::hash::Hasher;
         let mut h = std::collections::hash_map::DefaultHasher::new();
         sim.vars.fingerprint(&mut h);
-        h.write_i64(sim.step);
-        h.write_usize(sim.atoms.len());
+        h.write_i64(sim.sys.step);
+        h.write_usize(sim.sys.atoms.len());
         h.write_u64(sim.control.activity);
         let fp = h.finish();
         let key = (origin.file.clone(), origin.line);

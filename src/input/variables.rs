@@ -248,15 +248,16 @@ pub fn atomfile_apply(sim: &mut Sim, name: &str) -> Result<()> {
         return Ok(());
     };
     let set = sets[*which].clone().map_err(|m| Diag::new(m).word(name))?;
-    let max = sim.atoms.max_tag();
+    let max = sim.sys.atoms.max_tag();
     let index: std::collections::HashMap<i64, usize> = sim
+        .sys
         .atoms
         .tag
         .iter()
         .enumerate()
         .map(|(i, &t)| (t, i))
         .collect();
-    let e = sim.atoms.extra_mut(&format!("variable:{name}"), 1);
+    let e = sim.sys.atoms.extra_mut(&format!("variable:{name}"), 1);
     e.data.iter_mut().for_each(|v| *v = 0.0);
     for (id, v, line) in set {
         if id <= 0 || id > max {
@@ -714,8 +715,8 @@ fn atom_values(sim: &mut Sim, name: &str, depth: usize) -> Result<Vec<f64>, Stri
     let (text, e) = match sim.vars.map.get(name) {
         Some(Var::Atom { text, expr }) => (text.clone(), expr.clone()),
         Some(Var::AtomFile { .. }) => {
-            let n = sim.atoms.len();
-            return Ok(match sim.atoms.extra(&format!("variable:{name}")) {
+            let n = sim.sys.atoms.len();
+            return Ok(match sim.sys.atoms.extra(&format!("variable:{name}")) {
                 Some(e) if e.data.len() == n => e.data.clone(),
                 _ => vec![0.0; n],
             });
@@ -739,7 +740,7 @@ fn atom_values(sim: &mut Sim, name: &str, depth: usize) -> Result<Vec<f64>, Stri
     for id in ids {
         sim.prematch_region(&id).map_err(|d| d.message)?;
     }
-    let n = sim.atoms.len();
+    let n = sim.sys.atoms.len();
     let mut c = Ctx::new(sim, depth + 1);
     let mut out = Vec::with_capacity(n);
     for i in 0..n {
@@ -952,7 +953,7 @@ impl ExprContext for Ctx<'_> {
         }
     }
     fn atom_value(&mut self, name: &str, atom: u64) -> std::result::Result<f64, String> {
-        let a = &self.sim.atoms;
+        let a = &self.sim.sys.atoms;
         let max = a.max_tag();
         if atom as i64 > max {
             return Err(format!(
@@ -982,7 +983,7 @@ impl ExprContext for Ctx<'_> {
     ) -> std::result::Result<f64, String> {
         match self.sim.vars.map.get(name) {
             Some(Var::Atom { .. } | Var::AtomFile { .. }) => {
-                let i = self.sim.atoms.tag.iter().position(|&t| t == index as i64);
+                let i = self.sim.sys.atoms.tag.iter().position(|&t| t == index as i64);
                 let v = self.atom_variable(name)?;
                 Ok(i.map_or(0.0, |i| v[i]))
             }
@@ -1041,7 +1042,7 @@ impl ExprContext for Ctx<'_> {
     }
     fn atom_vector(&mut self, name: &str) -> Option<std::result::Result<f64, String>> {
         let i = self.atom?;
-        let a = &self.sim.atoms;
+        let a = &self.sim.sys.atoms;
         Some(Ok(match name {
             "id" => a.tag[i] as f64,
             "type" => a.type_[i] as f64,
@@ -1063,7 +1064,7 @@ impl ExprContext for Ctx<'_> {
             let mut ok = true;
             if let Some(g) = group {
                 let bit = self.sim.groups.require(g).map_err(|d| d.message)?;
-                ok &= self.sim.atoms.mask[i] & bit != 0;
+                ok &= self.sim.sys.atoms.mask[i] & bit != 0;
             }
             if let Some(r) = region {
                 let reg = self
@@ -1071,7 +1072,7 @@ impl ExprContext for Ctx<'_> {
                     .regions
                     .get(r)
                     .ok_or_else(|| format!("no region named {r}"))?;
-                ok &= reg.contains(&self.sim.atoms.x[i]);
+                ok &= reg.contains(&self.sim.sys.atoms.x[i]);
             }
             Ok(ok)
         })();
@@ -1086,11 +1087,11 @@ impl ExprContext for Ctx<'_> {
     fn step_info(&mut self) -> Option<expr::StepInfo> {
         let s = &self.sim;
         Some(expr::StepInfo {
-            step: s.step,
+            step: s.sys.step,
             begin: s.run_first,
             end: s.run_last,
             running: s.running,
-            dt: s.dt,
+            dt: s.sys.dt,
             dt_reset: false,
         })
     }
@@ -1166,7 +1167,14 @@ impl ExprContext for Ctx<'_> {
             }
             _ => {}
         }
-        match self.sim.atoms.tag.iter().position(|&t| t == atom as i64) {
+        match self
+            .sim
+            .sys
+            .atoms
+            .tag
+            .iter()
+            .position(|&t| t == atom as i64)
+        {
             Some(i) => Ok(v.get(i, col.map(|c| c as usize - 1))),
             None => Ok(0.0),
         }

@@ -35,7 +35,7 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
         )
         .word(a.w[1].text.clone()));
     }
-    if sim.domain.is_some() {
+    if sim.sys.domain.is_some() {
         return Err(Diag::new(
             "read_data into an existing box (add append/merge) is not supported yet",
         ));
@@ -388,12 +388,12 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
         new_atoms[k].v = V3::new(v[0], v[1], v[2]);
         new_atoms[k].omega = V3::new(v[3], v[4], v[5]);
     }
-    sim.domain = Some(domain);
+    sim.sys.domain = Some(domain);
     sim.ntypes = ntypes;
     for a in new_atoms {
-        sim.atoms.push(a);
+        sim.sys.atoms.push(a);
     }
-    sim.natoms = sim.atoms.len() as u64;
+    sim.sys.natoms = sim.sys.atoms.len() as u64;
     sim.out.line("  reading atoms ...");
     sim.out.line(&format!("  {atoms_read} atoms"));
     if vel_read > 0 {
@@ -406,7 +406,7 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
 pub fn write_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     let path = a
         .word(0, "a data file name")?
-        .replace('*', &sim.step.to_string());
+        .replace('*', &sim.sys.step.to_string());
     for k in 1..a.len() {
         match a.word(k, "a keyword")? {
             "nocoeff" | "nofix" | "nolabelmap" => {}
@@ -423,17 +423,17 @@ pub fn write_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
         }
     }
     // LAMMPS wraps atoms (pbc + shrink-wrap) before writing
-    let d = sim.domain.as_mut().unwrap();
-    d.pbc(&mut sim.atoms);
-    d.reset_box(&sim.atoms);
-    let d = sim.domain.clone().unwrap();
+    let d = sim.sys.domain.as_mut().unwrap();
+    d.pbc(&mut sim.sys.atoms);
+    d.reset_box(&sim.sys.atoms);
+    let d = sim.sys.domain.clone().unwrap();
     crate::io::dump::ensure_parent_dir(sim, &path, "the data file")?;
-    let at = &sim.atoms;
+    let at = &sim.sys.atoms;
     let mut s = String::new();
     s.push_str(&format!(
         "LAMMPS data file via write_data, sable {}, timestep = {}, units = {}\n\n",
         env!("CARGO_PKG_VERSION"),
-        sim.step,
+        sim.sys.step,
         sim.units.name()
     ));
     s.push_str(&format!(

@@ -480,7 +480,7 @@ pub fn dump_modify(sim: &mut Sim, a: &Args) -> Result<()> {
 /// Write every dump that is due at this step. `setup`: the call at the start of a run (where
 /// `dump_modify first yes` also counts).
 pub fn write_due(sim: &mut Sim, setup: bool) -> Result<()> {
-    let step = sim.step;
+    let step = sim.sys.step;
     let ids: Vec<String> = sim
         .dumps
         .values()
@@ -649,10 +649,10 @@ fn local_text(sim: &mut Sim, id: &str) -> Result<String> {
     }
     let nrows = nrows.unwrap_or(0);
     let d = &sim.dumps[id];
-    let dom = sim.domain()?;
+    let dom = sim.sys.domain()?;
     let mut s = format!(
         "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ENTRIES\n{nrows}\nITEM: BOX BOUNDS {}\n",
-        sim.step,
+        sim.sys.step,
         dom.boundary_string()
     );
     for k in 0..3 {
@@ -702,8 +702,8 @@ fn local_text(sim: &mut Sim, id: &str) -> Result<String> {
 
 /// Rows of a snapshot: (atom index, formatted text).
 fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String> {
-    let atoms = &sim.atoms;
-    let dom = sim.domain()?;
+    let atoms = &sim.sys.atoms;
+    let dom = sim.sys.domain()?;
     let mut sel: Vec<usize> = (0..atoms.len())
         .filter(|&i| atoms.mask[i] & d.groupbit != 0)
         .collect();
@@ -743,13 +743,17 @@ fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String>
     let mut s = String::with_capacity(64 + sel.len() * 16 * cols.len());
     match &d.style {
         Style::Xyz => {
-            s.push_str(&format!("{}\n Atoms. Timestep: {}\n", sel.len(), sim.step));
+            s.push_str(&format!(
+                "{}\n Atoms. Timestep: {}\n",
+                sel.len(),
+                sim.sys.step
+            ));
         }
         Style::Local(_) => unreachable!("dump local is written by local_text"),
         Style::Custom(c) => {
             s.push_str(&format!(
                 "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n",
-                sim.step,
+                sim.sys.step,
                 sel.len()
             ));
             s.push_str(&format!("ITEM: BOX BOUNDS {}\n", dom.boundary_string()));
@@ -906,7 +910,7 @@ fn continues(sim: &mut Sim, id: &str) -> bool {
         .iter()
         .find(|(f, _)| crate::io::files::same_path(f, &d.file))
         .map(|(_, c)| c.clone());
-    let goes_on = sim.step >= sim.pending.step && d.runs_before == sim.pending.runs;
+    let goes_on = sim.sys.step >= sim.pending.step && d.runs_before == sim.pending.runs;
     let r = match listed {
         Some(c) if goes_on && c == d.command => true,
         Some(c) if goes_on => {
@@ -924,7 +928,7 @@ fn continues(sim: &mut Sim, id: &str) -> bool {
 }
 
 fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
-    let step = sim.step;
+    let step = sim.sys.step;
     if sim.check_mode {
         // `sable check` evaluates the snapshot (its errors are the run's) and writes nothing
         frame_text(sim, id)?;
@@ -1059,7 +1063,7 @@ pub fn interrupted_name(d: &Dump, step: i64) -> String {
 /// frame cannot be made or written does not cost the others theirs: each goes on, and the
 /// error names every dump that failed, with its reason, and the files the others wrote.
 pub fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
-    let step = sim.step;
+    let step = sim.sys.step;
     let ids: Vec<String> = sim
         .dumps
         .values()

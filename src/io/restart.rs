@@ -88,7 +88,7 @@ pub fn force_fingerprint(sim: &Sim) -> String {
             s.push_str(&format!("origin {};", m.time_origin));
         }
     }
-    s.push_str(&format!("dt {:?}", sim.dt.to_bits()));
+    s.push_str(&format!("dt {:?}", sim.sys.dt.to_bits()));
     s
 }
 
@@ -159,7 +159,7 @@ impl R<'_> {
 
 fn body(sim: &Sim) -> Vec<u8> {
     let mut w = W(Vec::new());
-    let d = sim.domain.as_ref().expect("box");
+    let d = sim.sys.domain.as_ref().expect("box");
     w.str(env!("CARGO_PKG_VERSION"));
     w.str(sim.units.name());
     w.str(sim.atom_style.as_deref().unwrap_or("sphere"));
@@ -175,10 +175,10 @@ fn body(sim: &Sim) -> Vec<u8> {
         }
     }
     w.u64(sim.ntypes as u64);
-    w.i64(sim.step);
-    w.f64(sim.dt);
-    w.f64(sim.atime);
-    w.i64(sim.atime_step);
+    w.i64(sim.sys.step);
+    w.f64(sim.sys.dt);
+    w.f64(sim.sys.atime);
+    w.i64(sim.sys.atime_step);
     w.u8(sim.comm_vel as u8);
     w.u8(sim.newton_pair as u8);
     for n in &sim.groups.names {
@@ -235,7 +235,7 @@ fn body(sim: &Sim) -> Vec<u8> {
             w.str(&h.subs.join(" "));
         }
     }
-    let a = &sim.atoms;
+    let a = &sim.sys.atoms;
     w.u64(a.len() as u64);
     for i in 0..a.len() {
         w.i64(a.tag[i]);
@@ -270,7 +270,7 @@ fn body(sim: &Sim) -> Vec<u8> {
             w.f64(v);
         }
     }
-    let h = sim.neigh.history_by_tags();
+    let h = sim.sys.neigh.history_by_tags();
     w.u64(h.len() as u64);
     for (ti, tj, s) in h {
         w.i64(ti);
@@ -331,8 +331,8 @@ fn body(sim: &Sim) -> Vec<u8> {
 /// Write a restart file at `path` (through a temporary name).
 pub fn write_file(sim: &mut Sim, path: &str) -> Result<()> {
     // LAMMPS wraps atoms into the box before writing
-    if let Some(d) = sim.domain.as_mut() {
-        d.pbc(&mut sim.atoms);
+    if let Some(d) = sim.sys.domain.as_mut() {
+        d.pbc(&mut sim.sys.atoms);
     }
     // pair history is written by atom ids (history_by_tags), whatever the atom order
     let b = body(sim);
@@ -351,7 +351,7 @@ pub fn write_file(sim: &mut Sim, path: &str) -> Result<()> {
 /// run looks for), else `sable-WHY.STEP.restart`. Its folder is made again if it was removed
 /// during the run; if that fails, the write's error names the file.
 pub fn stop_file(sim: &mut Sim, why: &str) -> String {
-    let step = sim.step;
+    let step = sim.sys.step;
     let path = match &sim.restart {
         Some(r) => r.roots[r.toggle % r.roots.len()].replace('*', &step.to_string()),
         None => format!("sable-{why}.{step}.restart"),
@@ -370,7 +370,7 @@ pub fn write_periodic(sim: &mut Sim) -> Result<()> {
     } else {
         r.roots[0].clone()
     };
-    let path = root.replace('*', &sim.step.to_string());
+    let path = root.replace('*', &sim.sys.step.to_string());
     write_file(sim, &path)
 }
 
@@ -407,7 +407,7 @@ fn resolve_star(pattern: &str) -> Result<String> {
 pub fn read_restart_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 2, "FILE [remap]")?;
     let path = resolve_star(a.word(0, "a restart file name")?)?;
-    if sim.domain.is_some() {
+    if sim.sys.domain.is_some() {
         return Err(Diag::new(
             "read_restart must come before the box exists (no create_box/read_data before it)",
         ));
@@ -741,12 +741,12 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
         "  orthogonal box = ({} {} {}) to ({} {} {})",
         d.boxlo[0], d.boxlo[1], d.boxlo[2], d.boxhi[0], d.boxhi[1], d.boxhi[2]
     ));
-    sim.domain = Some(d);
+    sim.sys.domain = Some(d);
     sim.ntypes = ntypes;
-    sim.step = step;
-    sim.dt = dt;
-    sim.atime = atime;
-    sim.atime_step = atime_step;
+    sim.sys.step = step;
+    sim.sys.dt = dt;
+    sim.sys.atime = atime;
+    sim.sys.atime_step = atime_step;
     sim.comm_vel = comm_vel;
     sim.newton_pair = newton;
     sim.groups.names = groups;
@@ -767,13 +767,13 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     }
     sim.lubricate = lubricate;
     sim.pair_hybrid = hybrid;
-    sim.neigh_lub = Default::default();
-    sim.atoms = atoms;
-    sim.natoms = natoms as u64;
+    sim.sys.neigh_lub = Default::default();
+    sim.sys.atoms = atoms;
+    sim.sys.natoms = natoms as u64;
     sim.out.line(&format!("  {natoms} atoms"));
-    sim.neigh = Default::default();
-    sim.neigh.restored = hist;
-    pending.atoms_crc = atoms_crc(&sim.atoms);
+    sim.sys.neigh = Default::default();
+    sim.sys.neigh.restored = hist;
+    pending.atoms_crc = atoms_crc(&sim.sys.atoms);
     pending.runs = sim.nruns;
     sim.pending = pending;
     Ok(())
@@ -789,8 +789,8 @@ pub fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
         .position(|(i, s, _)| i == id && s == style)
     {
         let (_, _, arr) = sim.pending.fix_arrays.remove(k);
-        sim.atoms.remove_extra(&arr.owner);
-        sim.atoms.extra.push(arr);
+        sim.sys.atoms.remove_extra(&arr.owner);
+        sim.sys.atoms.extra.push(arr);
         sim.out
             .line("Resetting peratom fix info from restart file:");
         sim.out.line(&format!("  fix style: {style}, fix ID: {id}"));
@@ -823,7 +823,7 @@ pub fn claim_wall_origin(sim: &mut Sim, id: &str) {
         return;
     };
     let Some(m) = w.motion() else { return };
-    if sim.step != sim.pending.step {
+    if sim.sys.step != sim.pending.step {
         return;
     }
     if let Some(k) = sim
@@ -837,7 +837,7 @@ pub fn claim_wall_origin(sim: &mut Sim, id: &str) {
             if let crate::fix::FixKind::WallGran(w) = &mut f.kind {
                 if w.time_origin != t {
                     w.time_origin = t;
-                    let step = sim.step;
+                    let step = sim.sys.step;
                     sim.note_once(&format!(
                         "fix {id}: the wall motion continues from the restart file (time origin step {t}); LAMMPS would restart it at step {step}"
                     ));
@@ -854,16 +854,16 @@ pub fn resume_forces(sim: &mut Sim) -> bool {
     let Some((fp, ft)) = sim.pending.forces.take() else {
         return false;
     };
-    if sim.step != sim.pending.step
-        || ft.len() != sim.atoms.len()
+    if sim.sys.step != sim.pending.step
+        || ft.len() != sim.sys.atoms.len()
         || fp != force_fingerprint(sim)
-        || atoms_crc(&sim.atoms) != sim.pending.atoms_crc
+        || atoms_crc(&sim.sys.atoms) != sim.pending.atoms_crc
     {
         return false;
     }
     for (i, v) in ft.iter().enumerate() {
-        sim.atoms.f[i] = crate::atoms::V3::new(v[0], v[1], v[2]);
-        sim.atoms.torque[i] = crate::atoms::V3::new(v[3], v[4], v[5]);
+        sim.sys.atoms.f[i] = crate::atoms::V3::new(v[0], v[1], v[2]);
+        sim.sys.atoms.torque[i] = crate::atoms::V3::new(v[3], v[4], v[5]);
     }
     true
 }

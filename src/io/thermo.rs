@@ -345,11 +345,11 @@ pub fn compute_scalar(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64
         let w = sim.virial.ok_or_else(|| {
             Diag::new(format!(
                 "the pair virial of compute {id} (pressure) was not computed at step {}: it is summed on the steps where thermo, a dump, fix ave/* or fix print reads it, and this read is none of them (LAMMPS stops too: 'Virial was not tallied on needed timestep')",
-                sim.step
+                sim.sys.step
             ))
             .word(format!("c_{id}"))
         })?;
-        let v = sim.domain()?.volume();
+        let v = sim.sys.domain()?.volume();
         return Ok((dof * sim.units.boltz() * t + w[0] + w[1] + w[2]) / 3.0 / v);
     }
     let c = sim
@@ -362,7 +362,7 @@ pub fn compute_scalar(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64
                 .word(format!("c_{id}")),
         );
     }
-    let atoms = &sim.atoms;
+    let atoms = &sim.sys.atoms;
     let g = c.groupbit;
     Ok(match &mut c.kind {
         ComputeKind::Temp {
@@ -398,32 +398,32 @@ fn temp_dof(sim: &Sim) -> f64 {
 }
 
 fn norm_on(sim: &Sim) -> bool {
-    let n = sim.atoms.len();
+    let n = sim.sys.atoms.len();
     n > 0 && sim.thermo.norm.unwrap_or(sim.units.default_norm())
 }
 
 fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
     let norm = norm_on(sim);
-    let natoms = sim.atoms.len() as f64;
+    let natoms = sim.sys.atoms.len() as f64;
     let nrm = |v: f64| if norm { v / natoms } else { v };
     Ok(match col {
         Col::Keyword(k) => {
-            let d = sim.domain.clone();
+            let d = sim.sys.domain.clone();
             let d = d.as_ref();
             let box_ = |f: &dyn Fn(&crate::domain::Domain) -> f64| d.map(f).unwrap_or(0.0);
             match *k {
-                "step" => Val::Int(sim.step),
-                "elapsed" => Val::Int(sim.step - sim.run_first),
-                "elaplong" => Val::Int(sim.step - sim.run_first),
-                "dt" => Val::Float(sim.dt),
+                "step" => Val::Int(sim.sys.step),
+                "elapsed" => Val::Int(sim.sys.step - sim.run_first),
+                "elaplong" => Val::Int(sim.sys.step - sim.run_first),
+                "dt" => Val::Float(sim.sys.dt),
                 "time" => Val::Float(sim.time()),
                 // LAMMPS: wall time since the start of the run's loop (0 at its setup output)
-                "cpu" => Val::Float(if sim.step == sim.run_first {
+                "cpu" => Val::Float(if sim.sys.step == sim.run_first {
                     0.0
                 } else {
                     sim.loop_started.map_or(0.0, |t| t.elapsed().as_secs_f64())
                 }),
-                "atoms" => Val::Int(sim.atoms.len() as i64),
+                "atoms" => Val::Int(sim.sys.atoms.len() as i64),
                 "temp" => {
                     let t = sim.thermo.temp.clone();
                     Val::Float(compute_scalar(sim, &t, None)?)
@@ -446,7 +446,7 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                 "press" => Val::Float(compute_scalar(sim, "thermo_press", None)?),
                 "vol" => Val::Float(box_(&|d| d.volume())),
                 "density" => {
-                    let m: f64 = sim.atoms.rmass.iter().sum();
+                    let m: f64 = sim.sys.atoms.rmass.iter().sum();
                     Val::Float(box_(&|d| m / d.volume()))
                 }
                 "lx" | "ly" | "lz" => {
@@ -465,22 +465,24 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                     Val::Float(sim.lattice.spacing[(k.as_bytes()[0] - b'x') as usize])
                 }
                 "fmax" => Val::Float(
-                    sim.atoms
+                    sim.sys
+                        .atoms
                         .f
                         .iter()
                         .map(|f| f.abs().max())
                         .fold(0.0, f64::max),
                 ),
                 "fnorm" => Val::Float(
-                    sim.atoms
+                    sim.sys
+                        .atoms
                         .f
                         .iter()
                         .map(|f| f.norm_squared())
                         .sum::<f64>()
                         .sqrt(),
                 ),
-                "nbuild" => Val::Int(sim.neigh.nbuilds as i64),
-                "ndanger" => Val::Int(sim.neigh.ndanger as i64),
+                "nbuild" => Val::Int(sim.sys.neigh.nbuilds as i64),
+                "ndanger" => Val::Int(sim.sys.neigh.ndanger as i64),
                 _ => unreachable!("keyword table"),
             }
         }
@@ -562,8 +564,8 @@ pub fn line(sim: &mut Sim) -> Result<String> {
 
 /// LAMMPS `Thermo::lost_check`: compare the atom count with the expected one.
 fn lost_check(sim: &mut Sim) -> Result<()> {
-    let now = sim.atoms.len() as u64;
-    if now == sim.natoms {
+    let now = sim.sys.atoms.len() as u64;
+    if now == sim.sys.natoms {
         return Ok(());
     }
     match sim.thermo.lost {
@@ -571,18 +573,18 @@ fn lost_check(sim: &mut Sim) -> Result<()> {
         Lost::Error => {
             return Err(Diag::new(format!(
                 "Lost atoms: original {} current {} (atoms left through a fixed boundary; use thermo_modify lost ignore|warn to go on)",
-                sim.natoms, now
+                sim.sys.natoms, now
             ))
-            .at_step(sim.step))
+            .at_step(sim.sys.step))
         }
         Lost::Warn => {
             if !sim.thermo.lost_warned {
-                sim.warn(&format!("Lost atoms: original {} current {}", sim.natoms, now));
+                sim.warn(&format!("Lost atoms: original {} current {}", sim.sys.natoms, now));
                 sim.thermo.lost_warned = true;
             }
         }
     }
-    sim.natoms = now;
+    sim.sys.natoms = now;
     Ok(())
 }
 
@@ -615,9 +617,9 @@ pub fn print_setup(sim: &mut Sim, plan: &Plan) {
     sim.out
         .screen_line(&format!("  Unit style    : {}", sim.units.name()));
     sim.out
-        .screen_line(&format!("  Current step  : {}", sim.step));
+        .screen_line(&format!("  Current step  : {}", sim.sys.step));
     sim.out
-        .screen_line(&format!("  Time step     : {}", sim.dt));
+        .screen_line(&format!("  Time step     : {}", sim.sys.dt));
 }
 
 /// Output at setup: dumps (if the step is a multiple), then the thermo header and first line.
@@ -639,12 +641,12 @@ pub fn setup_output(sim: &mut Sim) -> Result<()> {
 pub fn step_output(sim: &mut Sim) -> Result<()> {
     crate::io::dump::write_due(sim, false)?;
     if let Some(r) = &sim.restart {
-        if sim.step % r.every == 0 {
+        if sim.sys.step % r.every == 0 {
             crate::io::restart::write_periodic(sim)?;
         }
     }
     let every = sim.thermo.every;
-    if (every > 0 && sim.step % every == 0) || sim.step == sim.run_last {
+    if (every > 0 && sim.sys.step % every == 0) || sim.sys.step == sim.run_last {
         let l = line(sim)?;
         sim.out.line(&l);
         // the log is flushed at every thermo line (a run killed outright keeps its log up to
@@ -658,12 +660,12 @@ pub fn step_output(sim: &mut Sim) -> Result<()> {
 }
 
 fn memory_mb(sim: &Sim) -> f64 {
-    let n = sim.atoms.len() as f64;
+    let n = sim.sys.atoms.len() as f64;
     let per_atom = 8.0 * (3.0 * 6.0 + 2.0) + 4.0 * 5.0 + 8.0;
-    let pairs = sim.neigh.npairs() as f64
+    let pairs = sim.sys.neigh.npairs() as f64
         * (4.0
             + 1.0
-            + if sim.neigh.history.is_some() {
+            + if sim.sys.neigh.history.is_some() {
                 24.0
             } else {
                 0.0
@@ -673,7 +675,7 @@ fn memory_mb(sim: &Sim) -> f64 {
 
 /// The end-of-run summary (LAMMPS `Finish::end`).
 pub fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f64) {
-    let natoms = sim.atoms.len();
+    let natoms = sim.sys.atoms.len();
     let o = &mut sim.out;
     o.line(&format!(
         "Loop time of {} on {} procs for {} steps with {} atoms",
@@ -685,7 +687,7 @@ pub fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f64) {
     o.line("");
     if sim.units == crate::units::Units::Lj && nsteps > 0 && loop_time > 0.0 {
         let tps = nsteps as f64 / loop_time;
-        let tau_day = 86400.0 * tps * sim.dt;
+        let tau_day = 86400.0 * tps * sim.sys.dt;
         let rate = tps * natoms as f64;
         let (r, p) = if rate >= 1e9 {
             (rate / 1e9, "G")
@@ -734,7 +736,7 @@ pub fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f64) {
         100.0 * other / total
     ));
     o.line("");
-    let npairs = sim.neigh.npairs();
+    let npairs = sim.sys.neigh.npairs();
     o.line(&format!("Total # of neighbors = {npairs}"));
     if natoms > 0 {
         o.line(&format!(
@@ -742,9 +744,9 @@ pub fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f64) {
             c_format("%.8g", npairs as f64 / natoms as f64).unwrap_or_default()
         ));
     }
-    o.line(&format!("Neighbor list builds = {}", sim.neigh.nbuilds));
-    if sim.neigh_settings.check {
-        o.line(&format!("Dangerous builds = {}", sim.neigh.ndanger));
+    o.line(&format!("Neighbor list builds = {}", sim.sys.neigh.nbuilds));
+    if sim.sys.neigh_settings.check {
+        o.line(&format!("Dangerous builds = {}", sim.sys.neigh.ndanger));
     } else {
         o.line("Dangerous builds not checked");
     }
@@ -776,7 +778,7 @@ pub fn thermo_every(sim: &mut Sim, a: &Args) -> Result<()> {
 /// output is (LAMMPS `Thermo::evaluate_keyword`).
 pub fn keyword_value(sim: &mut Sim, kw: &str) -> Option<Result<f64>> {
     let k = keyword(kw)?;
-    if sim.domain.is_none()
+    if sim.sys.domain.is_none()
         && !matches!(k.0, "step" | "dt" | "time" | "elapsed" | "elaplong" | "cpu")
     {
         return Some(Err(Diag::new(

@@ -303,11 +303,11 @@ pub fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
         }
         Ok(())
     };
-    for (i, &r) in sim.atoms.radius.iter().enumerate() {
+    for (i, &r) in sim.sys.atoms.radius.iter().enumerate() {
         if seen.as_ref().is_some_and(|(r0, _)| *r0 == r) {
             continue;
         }
-        check(&mut seen, r, format!("atom {}", sim.atoms.tag[i]))?;
+        check(&mut seen, r, format!("atom {}", sim.sys.atoms.tag[i]))?;
     }
     for f in sim.fixes.values() {
         if let FixKind::Pour(p) = &f.kind {
@@ -353,7 +353,7 @@ fn container(sim: &crate::sim::Sim, step: i64, describe: bool) -> (f64, String) 
     use crate::domain::Shape;
     use crate::fix::wall_gran::WallGeom;
     use crate::fix::FixKind;
-    let Some(d) = sim.domain.as_ref() else {
+    let Some(d) = sim.sys.domain.as_ref() else {
         return (0.0, "no box".into());
     };
     let mut lo = d.boxlo;
@@ -372,7 +372,7 @@ fn container(sim: &crate::sim::Sim, step: i64, describe: bool) -> (f64, String) 
     for f in sim.fixes.values() {
         match &f.kind {
             FixKind::WallGran(w) => {
-                let (wlo, whi, _) = w.wall_state(step, sim.dt);
+                let (wlo, whi, _) = w.wall_state(step, sim.sys.dt);
                 match w.geom {
                     WallGeom::Plane { dim, .. } => cut(dim, wlo, whi),
                     WallGeom::ZCylinder { radius } => {
@@ -502,11 +502,14 @@ pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
 pub fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
     let l = sim.lubricate.as_ref().expect("lubricate");
     let vol = fluid_volume_only(sim, step);
-    let (r0, rt0) = l.isotropic(lp.rad, volume_fraction(sim.atoms.len() as f64, lp.rad, vol));
+    let (r0, rt0) = l.isotropic(
+        lp.rad,
+        volume_fraction(sim.sys.atoms.len() as f64, lp.rad, vol),
+    );
     let mut u = [0.0; 3];
     if let FluidFrame::Wall(id) = &l.frame {
         if let Some(crate::fix::FixKind::WallGran(w)) = sim.fixes.get(id).map(|f| &f.kind) {
-            u = w.wall_state(step, sim.dt).2;
+            u = w.wall_state(step, sim.sys.dt).2;
         }
     }
     LubStep { r0, rt0, u }

@@ -187,7 +187,7 @@ impl Readers {
     /// advance, and writes a frame of every dump there), what any compute needs counts too.
     pub fn due(&self, sim: &Sim, setup: bool) -> Needs {
         let mut n = Needs::default();
-        if sim.step == sim.run_last || crate::engine::verlet::signal_received().is_some() {
+        if sim.sys.step == sim.run_last || crate::engine::verlet::signal_received().is_some() {
             n.or(self.after);
         }
         for (r, need) in &self.list {
@@ -205,7 +205,7 @@ impl Readers {
 
 /// Does reader `r` read at the current step?
 fn reads_at(sim: &Sim, r: &Reader) -> bool {
-    let step = sim.step;
+    let step = sim.sys.step;
     match r {
         Reader::Thermo => {
             let t = &sim.thermo;

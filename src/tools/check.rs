@@ -109,8 +109,8 @@ pub fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     o.line(&format!(
         "== run {} at {origin} (steps {} to {}) ==",
         spec.nsteps,
-        sim.step,
-        sim.step + spec.nsteps
+        sim.sys.step,
+        sim.sys.step + spec.nsteps
     ));
     if let Some(p) = &sim.pair {
         o.line(&format!(
@@ -138,7 +138,7 @@ pub fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     crate::engine::verlet::start(sim, spec, &plan)?;
     // the state after the run is not known: the step counter, the clock and the count of runs
     // go on as if it ran, and the beads it would have made are remembered
-    sim.step += spec.nsteps;
+    sim.sys.step += spec.nsteps;
     crate::engine::verlet::end(sim);
     sim.nruns += 1;
     if let Some(b) = crate::scales::bead(sim) {
