@@ -231,35 +231,60 @@ impl Domain {
         )
     }
 
-    /// Minimum-image convention in periodic dimensions.
+    /// The minimum image of the separation `d` in the periodic dimensions (LAMMPS
+    /// `Domain::minimum_image`): [`minimum_image`] with this box's flags and lengths.
     pub fn minimum_image(&self, d: &mut V3) {
         let p = self.prd();
-        for k in 0..3 {
-            if self.periodic(k) {
-                let half = 0.5 * p[k];
-                // an infinite separation stays as it is; one over a million box lengths is
-                // brought near at once (the loop below would take as many passes); nearer,
-                // the loop as LAMMPS's, to the bit
-                if !d[k].is_finite() {
-                    continue;
-                }
-                if d[k].abs() > 1.0e6 * p[k] {
-                    d[k] -= p[k] * (d[k] / p[k]).round();
-                }
-                if d[k].abs() > half {
-                    if d[k] < 0.0 {
-                        while d[k] < -half {
-                            d[k] += p[k];
-                        }
-                    } else {
-                        while d[k] > half {
-                            d[k] -= p[k];
-                        }
-                    }
-                }
-            }
+        minimum_image(self.periodic_flags(), [p.x, p.y, p.z], d);
+    }
+
+    /// Which dimensions are periodic, x y z.
+    pub fn periodic_flags(&self) -> [bool; 3] {
+        [self.periodic(0), self.periodic(1), self.periodic(2)]
+    }
+}
+
+/// LAMMPS's `MAXIMGCOUNT` (`domain.cpp`): `Domain::minimum_image` stops the run ("Atoms have
+/// moved too far apart") on a separation over this many box lengths.
+const MAX_IMAGE_COUNT: f64 = 16.0;
+
+/// The minimum image of the separation `d` in the dimensions flagged `periodic`, `prd` the box
+/// lengths (LAMMPS `Domain::minimum_image`, orthogonal box). The one minimum image of sable:
+/// [`Domain::minimum_image`] is this one with the box's flags and lengths, and code that keeps
+/// only those (fix pour's overlap search, the cell pairs of the computes) calls it directly.
+pub fn minimum_image(
+    periodic: [bool; 3],
+    prd: [f64; 3],
+    d: &mut impl std::ops::IndexMut<usize, Output = f64>,
+) {
+    for k in 0..3 {
+        if periodic[k] {
+            d[k] = minimum_image_1d(d[k], prd[k]);
         }
     }
+}
+
+/// One dimension of [`minimum_image`]: the image of the separation `d` within half of the period
+/// `p`, by LAMMPS's loop, a period per pass, to the bit. An infinite separation (or not a
+/// number) stays as it is; one over 16 periods (where LAMMPS stops, see [`MAX_IMAGE_COUNT`]: a
+/// bead a bad deck threw away) is first brought near at once, as the loop would take as many
+/// passes as periods.
+pub fn minimum_image_1d(mut d: f64, p: f64) -> f64 {
+    if !d.is_finite() {
+        return d;
+    }
+    if d.abs() > MAX_IMAGE_COUNT * p {
+        d -= p * (d / p).round();
+    }
+    let half = 0.5 * p;
+    while d.abs() > half {
+        if d < 0.0 {
+            d += p;
+        } else {
+            d -= p;
+        }
+    }
+    d
 }
 
 pub use crate::lattice::Lattice;

@@ -351,7 +351,6 @@ pub fn setup_run(sim: &mut Sim) -> Result<()> {
     }
     let g = gravity(sim)?;
     let d = sim.domain()?.clone();
-    let periodic = [d.periodic(0), d.periodic(1), d.periodic(2)];
     let (step, dt, maxtag) = (sim.step, sim.dt, sim.atoms.max_tag());
     let mut lines = Vec::new();
     for id in ids {
@@ -361,18 +360,10 @@ pub fn setup_run(sim: &mut Sim) -> Result<()> {
         };
         match &p.pour {
             None => {
-                let mut pour = Pour::new(
-                    p.params.clone(),
-                    p.defined_step,
-                    dt,
-                    g,
-                    d.boxlo,
-                    d.boxhi,
-                    periodic,
-                )
-                .map_err(|m| {
-                    setup_error(m, &p.params.region_id).in_command(&f.origin, "fix pour")
-                })?;
+                let mut pour =
+                    Pour::new(p.params.clone(), p.defined_step, dt, g, &d).map_err(|m| {
+                        setup_error(m, &p.params.region_id).in_command(&f.origin, "fix pour")
+                    })?;
                 pour.set_initial_max_id(maxtag);
                 lines.push(pour.info_line().to_string());
                 p.pour = Some(pour);
@@ -408,7 +399,7 @@ pub fn pre_exchange(sim: &mut Sim) -> Result<()> {
         };
         let groupbit = p.groupbit;
         let pour = p.pour.as_mut().expect("pour set up at run setup");
-        let ins = pour.insert(step, &xs, &sim.atoms.radius, d.boxlo, d.boxhi);
+        let ins = pour.insert(step, &xs, &sim.atoms.radius, &d);
         let base = pour.id_base(maxtag);
         let first_new = sim.atoms.len();
         for b in &ins.beads {

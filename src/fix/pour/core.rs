@@ -52,6 +52,8 @@
 //! Beads accepted but not created (see `Insertion::not_created`) still use
 //! up their IDs, as in LAMMPS.
 
+use crate::atoms::V3;
+use crate::domain::{minimum_image, Domain};
 use crate::random::park::{RanPark, RanParkState};
 
 /// 4*pi/3 as LAMMPS's `MathConst::MY_4PI3` literal 4.18879020478639098461
@@ -779,7 +781,6 @@ pub struct Pour {
     rc: f64,
     grav: f64,
     dt: f64,
-    periodic: [bool; 3],
     nper: i32,
     nfreq: i32,
     nfinal: i32,
@@ -794,9 +795,9 @@ impl Pour {
     /// Sets the fix up as LAMMPS does at the first run setup after its
     /// definition.  `definition_step` is the timestep then (LAMMPS forbids
     /// `reset_timestep` while a fix pour exists, so it is the step at which
-    /// the fix was defined); `dt` the timestep size then.  `box_lo/hi` and
-    /// `periodic` describe the simulation box (LAMMPS checks the region
-    /// against the box when the fix is defined).
+    /// the fix was defined); `dt` the timestep size then; `dom` the
+    /// simulation box (LAMMPS checks the region against the box when the
+    /// fix is defined).
     ///
     /// Errors, as LAMMPS: region outside the box, zero beads per event,
     /// gravity not along -z.  In addition (sable only) a gravity magnitude
@@ -807,11 +808,10 @@ impl Pour {
         definition_step: i64,
         dt: f64,
         gravity: impl Into<PourGravity>,
-        box_lo: [f64; 3],
-        box_hi: [f64; 3],
-        periodic: [bool; 3],
+        dom: &Domain,
     ) -> Result<Pour, String> {
         let gravity = gravity.into();
+        let (box_lo, box_hi) = (dom.boxlo, dom.boxhi);
 
         // region geometry and its containment in the box
         let (cyl, xlo, xhi, ylo, yhi, zlo, zhi, xc, yc, rc) = match params.region {
@@ -932,7 +932,6 @@ impl Pour {
             rc,
             grav,
             dt,
-            periodic,
             nper,
             nfreq,
             nfinal,
@@ -1057,14 +1056,13 @@ impl Pour {
     /// is the scheduled step; call it on every step (a missed scheduled
     /// step stalls the pour, as it would in LAMMPS).  `existing_x` are the positions of all atoms
     /// at that point of the step (drifted, not yet wrapped into the periodic
-    /// box) and `existing_radius` their radii; `box_lo/hi` the current box.
+    /// box) and `existing_radius` their radii; `dom` the current box.
     pub fn insert(
         &mut self,
         step: i64,
         existing_x: &[[f64; 3]],
         existing_radius: &[f64],
-        box_lo: [f64; 3],
-        box_hi: [f64; 3],
+        dom: &Domain,
     ) -> Insertion {
         assert_eq!(existing_x.len(), existing_radius.len());
         if self.next_step <= 0 || self.next_step != step {
@@ -1084,12 +1082,12 @@ impl Pour {
         let lo_current = self.zlo + shift;
         let hi_current = self.zhi + shift;
 
-        let dom = Domain::new(box_lo, box_hi, self.periodic);
+        let (box_lo, box_hi) = (dom.boxlo, dom.boxhi);
 
         // existing atoms that could touch a new bead
-        let mut near = NearList::new(self.radius_max, &dom);
+        let mut near = NearList::new(self.radius_max, dom);
         for (x, &r) in existing_x.iter().zip(existing_radius) {
-            if self.could_overlap(x, r, lo_current, hi_current, &dom) {
+            if self.could_overlap(x, r, lo_current, hi_current, dom) {
                 near.push(*x, r);
             }
         }
@@ -1112,7 +1110,7 @@ impl Pour {
             while attempt < maxiter {
                 attempt += 1;
                 let c = self.random_xy(h);
-                if !near.overlaps(c, radtmp, &dom) {
+                if !near.overlaps(c, radtmp) {
                     placed = Some(c);
                     break;
                 }
@@ -1191,24 +1189,24 @@ impl Pour {
     ) -> bool {
         let delta = r + self.radius_max;
         if !self.cyl {
-            if dom.outside(0, x[0], self.xlo - delta, self.xhi + delta) {
+            if outside(dom, 0, x[0], self.xlo - delta, self.xhi + delta) {
                 return false;
             }
-            if dom.outside(1, x[1], self.ylo - delta, self.yhi + delta) {
+            if outside(dom, 1, x[1], self.ylo - delta, self.yhi + delta) {
                 return false;
             }
-            if dom.outside(2, x[2], lo_current - delta, hi_current + delta) {
+            if outside(dom, 2, x[2], lo_current - delta, hi_current + delta) {
                 return false;
             }
         } else {
-            let mut d = [x[0] - self.xc, x[1] - self.yc, 0.0];
+            let mut d = V3::new(x[0] - self.xc, x[1] - self.yc, 0.0);
             dom.minimum_image(&mut d);
             let rsq = d[0] * d[0] + d[1] * d[1];
             let rr = self.rc + delta;
             if rsq > rr * rr {
                 return false;
             }
-            if dom.outside(2, x[2], lo_current - delta, hi_current + delta) {
+            if outside(dom, 2, x[2], lo_current - delta, hi_current + delta) {
                 return false;
             }
         }
@@ -1262,71 +1260,26 @@ fn sample_radius(sizes: &Sizes, rng: &mut RanPark) -> f64 {
 }
 
 // ---------------------------------------------------------------------------
-// Periodic box helpers (LAMMPS Domain::minimum_image and FixPour::outside)
+// Periodic box helper (LAMMPS FixPour::outside)
 // ---------------------------------------------------------------------------
 
-struct Domain {
-    lo: [f64; 3],
-    hi: [f64; 3],
-    prd: [f64; 3],
-    half: [f64; 3],
-    periodic: [bool; 3],
-}
-
-impl Domain {
-    fn new(lo: [f64; 3], hi: [f64; 3], periodic: [bool; 3]) -> Self {
-        let prd = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
-        Domain {
-            lo,
-            hi,
-            prd,
-            half: [0.5 * prd[0], 0.5 * prd[1], 0.5 * prd[2]],
-            periodic,
-        }
+/// True if `value` lies outside [lo, hi] along `dim`, where in a
+/// periodic dimension the interval may wrap around the box.
+fn outside(dom: &Domain, dim: usize, value: f64, lo: f64, hi: f64) -> bool {
+    let outside_range = value < lo || value > hi;
+    if !outside_range || !dom.periodic(dim) {
+        return outside_range;
     }
-
-    /// Shortest periodic image of a separation (orthogonal box).  LAMMPS
-    /// 2025 loops while the component exceeds half the period (and aborts
-    /// beyond 16 periods, which cannot happen for atoms near the box).
-    fn minimum_image(&self, d: &mut [f64; 3]) {
-        for (k, dk) in d.iter_mut().enumerate() {
-            if self.periodic[k] {
-                // an infinite or far separation (an atom thrown out by a bad deck) would loop
-                // for ever: leave the first, bring the second near at once
-                if !dk.is_finite() {
-                    continue;
-                }
-                if dk.abs() > 32.0 * self.half[k] {
-                    *dk -= self.prd[k] * (*dk / self.prd[k]).round();
-                }
-                while dk.abs() > self.half[k] {
-                    if *dk < 0.0 {
-                        *dk += self.prd[k];
-                    } else {
-                        *dk -= self.prd[k];
-                    }
-                }
-            }
-        }
-    }
-
-    /// True if `value` lies outside [lo, hi] along `dim`, where in a
-    /// periodic dimension the interval may wrap around the box.
-    fn outside(&self, dim: usize, value: f64, lo: f64, hi: f64) -> bool {
-        let outside_range = value < lo || value > hi;
-        if !outside_range || !self.periodic[dim] {
-            return outside_range;
-        }
-        let (boxlo, boxhi, prd) = (self.lo[dim], self.hi[dim], self.prd[dim]);
-        if (lo < boxlo && hi > boxhi) || (hi - lo) > prd {
-            false
-        } else if lo < boxlo {
-            value > hi && value < lo + prd
-        } else if hi > boxhi {
-            value < lo && value > hi - prd
-        } else {
-            true
-        }
+    let (boxlo, boxhi) = (dom.boxlo[dim], dom.boxhi[dim]);
+    let prd = boxhi - boxlo;
+    if (lo < boxlo && hi > boxhi) || (hi - lo) > prd {
+        false
+    } else if lo < boxlo {
+        value > hi && value < lo + prd
+    } else if hi > boxhi {
+        value < lo && value > hi - prd
+    } else {
+        true
     }
 }
 
@@ -1376,16 +1329,17 @@ impl Grid {
 
 impl NearList {
     fn new(rmax_new: f64, dom: &Domain) -> Self {
+        let prd = dom.prd();
         NearList {
             x: Vec::new(),
             r: Vec::new(),
             always: Vec::new(),
             grid: None,
             rmax_new,
-            box_lo: dom.lo,
-            box_hi: dom.hi,
-            prd: dom.prd,
-            periodic: dom.periodic,
+            box_lo: dom.boxlo,
+            box_hi: dom.boxhi,
+            prd: [prd.x, prd.y, prd.z],
+            periodic: dom.periodic_flags(),
         }
     }
 
@@ -1497,21 +1451,21 @@ impl NearList {
 
     /// The LAMMPS overlap predicate for one pair.
     #[inline]
-    fn hit(&self, j: usize, c: [f64; 3], rad: f64, dom: &Domain) -> bool {
+    fn hit(&self, j: usize, c: [f64; 3], rad: f64) -> bool {
         let mut d = [
             c[0] - self.x[j][0],
             c[1] - self.x[j][1],
             c[2] - self.x[j][2],
         ];
-        dom.minimum_image(&mut d);
+        minimum_image(self.periodic, self.prd, &mut d);
         let rsq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         let radsum = rad + self.r[j];
         rsq <= radsum * radsum
     }
 
-    fn overlaps(&self, c: [f64; 3], rad: f64, dom: &Domain) -> bool {
+    fn overlaps(&self, c: [f64; 3], rad: f64) -> bool {
         for &j in &self.always {
-            if self.hit(j, c, rad, dom) {
+            if self.hit(j, c, rad) {
                 return true;
             }
         }
@@ -1560,7 +1514,7 @@ impl NearList {
                             let row = (iz * g.n[1] + iy) * g.n[0];
                             for ix in lo[0]..=hi[0] {
                                 for &j in &g.cells[(row + ix) as usize] {
-                                    if self.hit(j as usize, c, rad, dom) {
+                                    if self.hit(j as usize, c, rad) {
                                         return true;
                                     }
                                 }
@@ -1575,8 +1529,8 @@ impl NearList {
 
     /// Plain LAMMPS loop over every bead (reference for tests).
     #[cfg(test)]
-    fn overlaps_brute(&self, c: [f64; 3], rad: f64, dom: &Domain) -> bool {
-        (0..self.x.len()).any(|j| self.hit(j, c, rad, dom))
+    fn overlaps_brute(&self, c: [f64; 3], rad: f64) -> bool {
+        (0..self.x.len()).any(|j| self.hit(j, c, rad))
     }
 }
 
@@ -1656,6 +1610,7 @@ fn fmt_g(v: f64) -> String {
 #[allow(clippy::excessive_precision, clippy::neg_multiply)]
 mod tests {
     use super::*;
+    use crate::domain::Bound;
 
     fn slab() -> PourRegion {
         PourRegion::Block {
@@ -1666,6 +1621,22 @@ mod tests {
     const BLO: [f64; 3] = [-10.0, -10.0, -0.5];
     const BHI: [f64; 3] = [10.0, 10.0, 200.0];
     const PER: [bool; 3] = [true, true, false];
+
+    /// A box periodic where `per` says, fixed elsewhere.
+    fn boxed(lo: [f64; 3], hi: [f64; 3], per: [bool; 3]) -> Domain {
+        let b = per.map(|p| {
+            if p {
+                [Bound::Periodic; 2]
+            } else {
+                [Bound::Fixed; 2]
+            }
+        });
+        Domain::new(lo, hi, b)
+    }
+
+    fn report_box() -> Domain {
+        boxed(BLO, BHI, PER)
+    }
 
     fn report_params() -> PourParams {
         let mut p = PourParams::with_defaults(10000, 1, 300719, "slab", slab());
@@ -1736,7 +1707,7 @@ mod tests {
 
     #[test]
     fn report_schedule() {
-        let pour = Pour::new(report_params(), 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap();
+        let pour = Pour::new(report_params(), 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap();
         assert_eq!(pour.nper(), 9096);
         assert_eq!(pour.nfreq(), 9899);
         assert_eq!(pour.next_insertion_step(), Some(1));
@@ -1753,13 +1724,13 @@ mod tests {
     fn schedule_variants_seen_in_lammps() {
         // values printed by LAMMPS 22 Jul 2025 for the same settings
         let p = parse("100 1 5 region slab").unwrap();
-        let pour = Pour::new(p.clone(), 0, 0.002, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap();
+        let pour = Pour::new(p.clone(), 0, 0.002, [0.0, 0.0, -1.0], &report_box()).unwrap();
         assert_eq!(
             pour.info_line(),
             "Particle insertion: 7580 every 4950 steps, 100 by step 1"
         );
         let p2 = parse("5000 1 5 region slab vol 0.01 10").unwrap();
-        let pour = Pour::new(p2, 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap();
+        let pour = Pour::new(p2, 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap();
         assert_eq!(
             pour.info_line(),
             "Particle insertion: 303 every 9899 steps, 5000 by step 158385"
@@ -1771,23 +1742,21 @@ mod tests {
             hi: [9.0, 0.25, 199.0],
         };
         p3.diam = PourDiameter::One(2.0);
-        let pour = Pour::new(p3, 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap();
+        let pour = Pour::new(p3, 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap();
         assert_eq!(pour.nper(), 105);
     }
 
     #[test]
     fn gravity_checks() {
         let p = report_params();
-        let e = Pour::new(p.clone(), 0, 0.001, [0.0, 0.0, 1.0], BLO, BHI, PER).unwrap_err();
+        let e = Pour::new(p.clone(), 0, 0.001, [0.0, 0.0, 1.0], &report_box()).unwrap_err();
         assert_eq!(e, "Gravity must point in -z to use with fix pour in 3d");
         let e = Pour::new(
             p.clone(),
             0,
             0.001,
             PourGravity::from_fix_vector(-1.0, [0.0, 0.0, 1.0]),
-            BLO,
-            BHI,
-            PER,
+            &report_box(),
         );
         assert!(e.is_err());
         assert!(Pour::new(
@@ -1795,9 +1764,7 @@ mod tests {
             0,
             0.001,
             PourGravity::from_fix_vector(1.0, [0.001, 0.0, -1.0]),
-            BLO,
-            BHI,
-            PER
+            &report_box()
         )
         .is_ok());
         let e = Pour::new(
@@ -1805,15 +1772,13 @@ mod tests {
             0,
             0.001,
             PourGravity::from_fix_vector(1.0, [0.0015, 0.0, -1.0]),
-            BLO,
-            BHI,
-            PER,
+            &report_box(),
         );
         assert_eq!(
             e.unwrap_err(),
             "Gravity must point in -z to use with fix pour in 3d"
         );
-        let pour = Pour::new(p, 0, 0.001, [0.0, 0.0, -9.81], BLO, BHI, PER).unwrap();
+        let pour = Pour::new(p, 0, 0.001, [0.0, 0.0, -9.81], &report_box()).unwrap();
         assert!(pour.recheck([0.0, 0.0, -9.81]).is_ok());
         assert_eq!(
             pour.recheck([0.0, 0.0, -9.8]).unwrap_err(),
@@ -1829,13 +1794,13 @@ mod tests {
             hi: [9.0, 9.0, 199.0],
         };
         assert_eq!(
-            Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap_err(),
+            Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap_err(),
             "Insertion region extends outside simulation box"
         );
         let mut p = report_params();
         p.vol_fraction = 1e-5;
         assert_eq!(
-            Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap_err(),
+            Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap_err(),
             "Fix pour insertion count per timestep is 0"
         );
     }
@@ -1956,8 +1921,8 @@ mod tests {
         // replay the documented draw order with a bare generator
         let mut p = report_params();
         p.n_insert = 3;
-        let mut pour = Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap();
-        let ins = pour.insert(1, &[], &[], BLO, BHI);
+        let mut pour = Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap();
+        let ins = pour.insert(1, &[], &[], &report_box());
         let mut r = RanPark::new(300719).unwrap();
         for _ in 0..30 {
             r.uniform();
@@ -1978,15 +1943,15 @@ mod tests {
         assert_eq!(ins.accepted, 3);
         assert_eq!(pour.next_insertion_step(), None);
         // not an insertion step any more
-        assert!(!pour.insert(2, &[], &[], BLO, BHI).performed);
+        assert!(!pour.insert(2, &[], &[], &report_box()).performed);
     }
 
     #[test]
     fn first_beads_match_lammps_dumps() {
         // first bead of two LAMMPS 22 Jul 2025 runs (dump at step 1)
         let mut pour =
-            Pour::new(report_params(), 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap();
-        let ins = pour.insert(1, &[], &[], BLO, BHI);
+            Pour::new(report_params(), 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap();
+        let ins = pour.insert(1, &[], &[], &report_box());
         assert_eq!(ins.accepted, 2073);
         assert_eq!(
             ins.beads[1].x,
@@ -2001,12 +1966,12 @@ mod tests {
             "4000 1 777 region slab diam poly 3 0.6 0.3 1.0 0.5 1.4 0.2 dens 0.5 1.5 vol 0.25 80",
         )
         .unwrap();
-        let mut pour = Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap();
+        let mut pour = Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap();
         assert_eq!(
             pour.info_line(),
             "Particle insertion: 6806 every 9899 steps, 4000 by step 1"
         );
-        let ins = pour.insert(1, &[], &[], BLO, BHI);
+        let ins = pour.insert(1, &[], &[], &report_box());
         assert_eq!(ins.accepted, 1634);
         let b = &ins.beads[0];
         assert_eq!(
@@ -2028,10 +1993,10 @@ mod tests {
         p.vol_fraction = 0.01;
         p.max_attempt = 10;
         p.n_insert = 5000;
-        let mut pour = Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap();
+        let mut pour = Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap();
         assert_eq!(pour.nper(), 303);
         pour.setup_run(0);
-        let a = pour.insert(1, &[], &[], BLO, BHI);
+        let a = pour.insert(1, &[], &[], &report_box());
         assert!(a.performed && a.accepted == 303);
         assert_eq!(pour.next_insertion_step(), Some(1 + 9899));
         // a new run at step 3 inserts at step 4
@@ -2044,39 +2009,39 @@ mod tests {
         let mut p = report_params();
         p.n_insert = 40;
         p.vol_fraction = 0.001;
-        let mut a = Pour::new(p.clone(), 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap();
-        let first = a.insert(1, &[], &[], BLO, BHI);
+        let mut a = Pour::new(p.clone(), 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap();
+        let first = a.insert(1, &[], &[], &report_box());
         let st = a.state();
         let txt = st.to_text();
-        let mut b = Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], BLO, BHI, PER).unwrap();
+        let mut b = Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], &report_box()).unwrap();
         b.restore_state(&PourState::from_text(&txt).unwrap())
             .unwrap();
         let step = a.next_insertion_step().unwrap();
         let xs: Vec<[f64; 3]> = first.beads.iter().map(|b| b.x).collect();
         let rs: Vec<f64> = first.beads.iter().map(|b| b.radius).collect();
-        let ia = a.insert(step, &xs, &rs, BLO, BHI);
-        let ib = b.insert(step, &xs, &rs, BLO, BHI);
+        let ia = a.insert(step, &xs, &rs, &report_box());
+        let ib = b.insert(step, &xs, &rs, &report_box());
         assert_eq!(ia, ib);
         assert_eq!(a.state(), b.state());
     }
 
     #[test]
     fn outside_wraps_in_periodic_dims() {
-        let d = Domain::new([-10.0; 3], [10.0; 3], [true, false, true]);
+        let d = boxed([-10.0; 3], [10.0; 3], [true, false, true]);
         // plain interval
-        assert!(!d.outside(0, 0.0, -1.0, 1.0));
-        assert!(d.outside(0, 5.0, -1.0, 1.0));
+        assert!(!outside(&d, 0, 0.0, -1.0, 1.0));
+        assert!(outside(&d, 0, 5.0, -1.0, 1.0));
         // interval sticking out below: [-10.5, 0] wraps to include (9.5, 10]
-        assert!(!d.outside(0, 9.7, -10.5, 0.0));
-        assert!(d.outside(0, 9.3, -10.5, 0.0));
+        assert!(!outside(&d, 0, 9.7, -10.5, 0.0));
+        assert!(outside(&d, 0, 9.3, -10.5, 0.0));
         // non-periodic: no wrap
-        assert!(d.outside(1, 9.7, -10.5, 0.0));
+        assert!(outside(&d, 1, 9.7, -10.5, 0.0));
         // above
-        assert!(!d.outside(2, -9.7, 0.0, 10.5));
+        assert!(!outside(&d, 2, -9.7, 0.0, 10.5));
         // covering everything
-        assert!(!d.outside(0, 3.0, -11.0, 11.0));
+        assert!(!outside(&d, 0, 3.0, -11.0, 11.0));
         let mut v = [19.0, 19.0, -11.0];
-        d.minimum_image(&mut v);
+        minimum_image(d.periodic_flags(), [20.0; 3], &mut v);
         assert_eq!(v, [-1.0, 19.0, 9.0]);
     }
 
@@ -2086,23 +2051,14 @@ mod tests {
         let mut r = RanPark::new(2024).unwrap();
         for case in 0..6 {
             let per = [case % 2 == 0, case % 3 == 0, false];
-            let dom = Domain::new([-5.0, -5.0, 0.0], [5.0, 5.0, 20.0], per);
+            let dom = boxed([-5.0, -5.0, 0.0], [5.0, 5.0, 20.0], per);
             let mut p = report_params();
             p.region = PourRegion::Block {
                 lo: [-5.0, -5.0, 5.0],
                 hi: [5.0, 5.0, 15.0],
             };
             p.diam = PourDiameter::Range(0.4, 1.2);
-            let pour = Pour::new(
-                p,
-                0,
-                0.001,
-                [0.0, 0.0, -1.0],
-                [-5.0, -5.0, 0.0],
-                [5.0, 5.0, 20.0],
-                per,
-            )
-            .unwrap();
+            let pour = Pour::new(p, 0, 0.001, [0.0, 0.0, -1.0], &dom).unwrap();
             let mut near = NearList::new(pour.max_radius(), &dom);
             for _ in 0..300 {
                 let x = [
@@ -2125,11 +2081,8 @@ mod tests {
                     5.0 + 10.0 * r.uniform(),
                 ];
                 let rad = 0.2 + 0.4 * r.uniform();
-                assert_eq!(
-                    near.overlaps(c, rad, &dom),
-                    near.overlaps_brute(c, rad, &dom)
-                );
-                if r.uniform() < 0.05 && !near.overlaps(c, rad, &dom) {
+                assert_eq!(near.overlaps(c, rad), near.overlaps_brute(c, rad));
+                if r.uniform() < 0.05 && !near.overlaps(c, rad) {
                     near.add(c, rad);
                 }
             }
