@@ -591,7 +591,7 @@ pub fn commands_markdown() -> String {
         ("Compute styles", crate::compute::NOT_YET),
         ("Variable styles", crate::input::variables::NOT_YET),
         ("Unit systems", crate::units::NOT_YET),
-        ("Atom styles", super::setup::ATOM_STYLES_NOT_YET),
+        ("Atom styles", super::settings::ATOM_STYLES_NOT_YET),
     ];
     for (what, list) in not_yet {
         o.push('\n');

@@ -5,11 +5,20 @@
 
 pub mod args;
 mod control;
+mod create_atoms;
+mod create_box;
+pub(crate) mod delete_atoms;
+mod displace_atoms;
 pub mod doc;
 mod force;
+mod group;
+mod lattice;
+mod mass;
 pub(crate) mod modify;
 mod output;
-pub(crate) mod setup;
+mod region;
+mod set;
+pub(crate) mod settings;
 mod velocity;
 
 pub(crate) use control::substitute_all;
@@ -78,7 +87,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             // --- setup: units, box, atoms
             cmd!(
                 "units",
-                setup::units,
+                settings::units,
                 false,
                 Partial,
                 "unit system",
@@ -86,7 +95,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "atom_style",
-                setup::atom_style,
+                settings::atom_style,
                 false,
                 Partial,
                 "per-atom attributes",
@@ -94,7 +103,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "dimension",
-                setup::dimension,
+                settings::dimension,
                 false,
                 Partial,
                 "2d or 3d",
@@ -102,7 +111,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "boundary",
-                setup::boundary,
+                settings::boundary,
                 false,
                 Done,
                 "boundary conditions of each face of the box",
@@ -110,7 +119,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "newton",
-                setup::newton,
+                settings::newton,
                 false,
                 Done,
                 "Newton's third law across processors, on or off",
@@ -118,7 +127,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "communicate",
-                setup::communicate,
+                settings::communicate,
                 false,
                 Legacy("comm_modify mode single vel yes"),
                 "2013 name of comm_modify",
@@ -126,7 +135,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "comm_modify",
-                setup::comm_modify,
+                settings::comm_modify,
                 false,
                 Partial,
                 "communication settings",
@@ -134,7 +143,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "atom_modify",
-                setup::atom_modify,
+                settings::atom_modify,
                 false,
                 Partial,
                 "atom map and sorting",
@@ -146,7 +155,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "package",
-                setup::package,
+                settings::package,
                 false,
                 Partial,
                 "accelerator package settings",
@@ -157,7 +166,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "lattice",
-                setup::lattice,
+                lattice::lattice,
                 false,
                 Done,
                 "lattice of points for create_atoms and units lattice",
@@ -169,7 +178,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "region",
-                setup::region,
+                region::region,
                 false,
                 Partial,
                 "geometric region",
@@ -197,7 +206,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "create_box",
-                setup::create_box,
+                create_box::create_box,
                 false,
                 Done,
                 "simulation box from a region",
@@ -205,7 +214,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "create_atoms",
-                setup::create_atoms,
+                create_atoms::create_atoms,
                 true,
                 Partial,
                 "create atoms",
@@ -237,7 +246,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "set",
-                setup::set,
+                set::set,
                 true,
                 Partial,
                 "per-atom values",
@@ -264,7 +273,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "delete_atoms",
-                setup::delete_atoms,
+                delete_atoms::delete_atoms,
                 true,
                 Partial,
                 "delete atoms",
@@ -283,7 +292,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "displace_atoms",
-                setup::displace_atoms,
+                displace_atoms::displace_atoms,
                 true,
                 Done,
                 "move atoms",
@@ -296,7 +305,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "group",
-                setup::group,
+                group::group,
                 true,
                 Partial,
                 "named sets of atoms",
@@ -304,7 +313,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "mass",
-                setup::mass,
+                mass::mass,
                 true,
                 Done,
                 "per-type mass",

@@ -2,7 +2,7 @@
 //!
 //! Every 2013 form sable accepts (docs/commands.md, "Legacy (2013) forms") is replaced by the
 //! 2025 form sable's one-line note names for it; the builders of those forms are shared with the
-//! command handlers ([`setup::modern_communicate`], [`wall_gran::modern_wall_gran`],
+//! command handlers ([`settings::modern_communicate`], [`wall_gran::modern_wall_gran`],
 //! [`pour::modern_pour_words`], [`modify::modern_compute_modify`],
 //! [`compute::modern_stress_atom`]), so the translation and the note cannot disagree. Everything
 //! else is copied byte for byte: comments, blank lines, `&` continuations, spacing, line ends.
@@ -20,7 +20,7 @@
 //! comes from a restart file cannot be translated (warning). Such lines make the exit status 1.
 
 use crate::commands::args::{parse_f64, Args};
-use crate::commands::{modify, setup};
+use crate::commands::{delete_atoms, modify, settings};
 use crate::compute::{self, Compute};
 use crate::error::{Diag, Origin, Result};
 use crate::fix::pour;
@@ -294,9 +294,9 @@ fn command(
         );
     }
     let new = match kind {
-        Legacy::Communicate => setup::modern_communicate(&args(w[0], &words[1..], origin))
+        Legacy::Communicate => settings::modern_communicate(&args(w[0], &words[1..], origin))
             .map_err(|e| e.in_command(origin, "communicate"))?,
-        Legacy::Porosity => setup::modern_porosity(&args(w[0], &words[1..], origin))
+        Legacy::Porosity => delete_atoms::modern_porosity(&args(w[0], &words[1..], origin))
             .map_err(|e| e.in_command(origin, "delete_atoms"))?,
         Legacy::ComputeModify => modify::modern_compute_modify(&args(w[0], &words[1..], origin))
             .map_err(|e| e.in_command(origin, "compute_modify"))?,
