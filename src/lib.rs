@@ -25,6 +25,7 @@ pub mod io;
 pub mod lattice;
 pub mod pair;
 pub mod plan;
+pub mod printf;
 pub mod random;
 pub mod scales;
 pub mod sim;

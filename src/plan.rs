@@ -363,5 +363,5 @@ pub fn choose_skin(sim: &Sim) -> (f64, Option<String>) {
 
 /// `%.6g`, for the notes
 fn g6(v: f64) -> String {
-    crate::input::expr::c_format("%.6g", v).unwrap_or_default()
+    crate::printf::c_format("%.6g", v).unwrap_or_default()
 }

@@ -289,7 +289,7 @@ fn g_of(sim: &Sim) -> Option<f64> {
 }
 
 fn fmt(v: f64) -> String {
-    crate::input::expr::c_format("%.4g", v).unwrap_or_default()
+    crate::printf::c_format("%.4g", v).unwrap_or_default()
 }
 
 pub fn analyse(sim: &Sim) -> Report {

@@ -37,14 +37,14 @@ fn check_of_the_report_pour_deck() {
     assert!(
         out.contains(&format!(
             "restitution e = {}",
-            sable::input::expr::c_format("%.4g", e).unwrap()
+            sable::printf::c_format("%.4g", e).unwrap()
         )),
         "{out}"
     );
     assert!(
         out.contains(&format!(
             "contact time {}",
-            sable::input::expr::c_format("%.4g", tc).unwrap()
+            sable::printf::c_format("%.4g", tc).unwrap()
         )),
         "{out}"
     );
@@ -216,7 +216,7 @@ fn check_gives_the_contacts_of_the_lightest_and_heaviest_pairs() {
     };
     let (tc, e) = contact(m1 * m2 / (m1 + m2));
     assert!((e - 0.760).abs() < 5e-4 && (contact((m1 + m2) / 4.0).1 - 0.7574).abs() < 5e-5);
-    let g = |v: f64| sable::input::expr::c_format("%.4g", v).unwrap();
+    let g = |v: f64| sable::printf::c_format("%.4g", v).unwrap();
     let (ok, out, err) = check(&dir.join("in.two"), &dir);
     assert!(ok, "{err}");
     let line = format!(

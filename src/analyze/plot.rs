@@ -67,7 +67,7 @@ pub fn num(x: f64) -> String {
     }
     let mut s = String::new();
     if !x.is_finite() || x == 0.0 {
-        crate::io::cfmt::push_g(&mut s, x, 6);
+        crate::printf::push_g(&mut s, x, 6);
         return s;
     }
     // Rust's `{:e}` is the shortest text that reads back to x: its digits are the precision
@@ -81,7 +81,7 @@ pub fn num(x: f64) -> String {
     } else {
         digits
     };
-    crate::io::cfmt::push_g(&mut s, x, p.clamp(1, 17));
+    crate::printf::push_g(&mut s, x, p.clamp(1, 17));
     s
 }
 

@@ -344,7 +344,7 @@ pub fn lattice(sim: &mut Sim, a: &Args) -> Result<()> {
         let mut line = String::from("Lattice spacing in x,y,z =");
         for v in sim.lattice.spacing {
             line.push(' ');
-            crate::io::cfmt::push_g(&mut line, v, 8);
+            crate::printf::push_g(&mut line, v, 8);
         }
         sim.out.line(&line);
     }

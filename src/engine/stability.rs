@@ -527,5 +527,5 @@ pub fn dt_cause(sim: &Sim) -> Option<String> {
 
 /// `%.4g`
 fn g4(v: f64) -> String {
-    crate::input::expr::c_format("%.4g", v).unwrap_or_default()
+    crate::printf::c_format("%.4g", v).unwrap_or_default()
 }

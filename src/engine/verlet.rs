@@ -152,7 +152,7 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         // `run ... post no`: the Loop time line only
         let line = format!(
             "Loop time of {} on {} procs for {} steps with {} atoms\n",
-            crate::input::expr::c_format("%.6g", loop_time).unwrap_or_default(),
+            crate::printf::c_format("%.6g", loop_time).unwrap_or_default(),
             1,
             nsteps,
             sim.atoms.len()
@@ -669,7 +669,7 @@ impl Progress {
     }
     fn text(&self, step: i64) -> String {
         let rate = self.rate.rate().map_or("-".into(), |r| {
-            crate::input::expr::c_format("%.4g", r).unwrap_or_default()
+            crate::printf::c_format("%.4g", r).unwrap_or_default()
         });
         let left = self
             .rate

@@ -15,7 +15,7 @@ use super::every::{Across, Every, Output};
 use crate::commands::args::Args;
 use crate::compute::eval::PerAtomRef;
 use crate::error::{Diag, Result};
-use crate::input::expr::c_format;
+use crate::printf::c_format;
 use crate::sim::Sim;
 
 #[derive(Clone, Debug, PartialEq)]

@@ -186,7 +186,7 @@ impl Output {
             }
             "format" => {
                 let f = a.word(k + 1, "a C format for one value, such as ' %.6g'")?;
-                crate::input::expr::c_format(f, 1.0).map_err(|e| Diag::new(e.message).word(f))?;
+                crate::printf::c_format(f, 1.0).map_err(|e| Diag::new(e.message).word(f))?;
                 self.format = f.to_string();
                 2
             }

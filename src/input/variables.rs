@@ -661,7 +661,7 @@ fn retrieve(sim: &mut Sim, name: &str, depth: usize) -> Result<Option<String>, S
     let Some(v) = sim.vars.map.get(name).cloned() else {
         return Ok(None);
     };
-    let c_format = |f: &str, x: f64| expr::c_format(f, x).map_err(|e| e.message);
+    let c_format = |f: &str, x: f64| crate::printf::c_format(f, x).map_err(|e| e.message);
     Ok(Some(match v {
         Var::Index { values, which, .. } => values[which].clone(),
         Var::Loop { which, pad, .. } => format!("{:0>pad$}", which + 1),

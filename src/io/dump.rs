@@ -12,7 +12,7 @@
 use crate::commands::args::Args;
 use crate::compute::attr::Attr;
 use crate::error::{Diag, Result};
-use crate::input::expr::c_format;
+use crate::printf::c_format;
 use crate::sim::Sim;
 use flate2::write::GzEncoder;
 use flate2::Compression;
@@ -781,10 +781,7 @@ fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String>
                 .unwrap_or_else(|| if is_int(c) { "%d".into() } else { "%g".into() })
         })
         .collect();
-    let gprec: Vec<Option<usize>> = formats
-        .iter()
-        .map(|f| crate::io::cfmt::plain_g(f))
-        .collect();
+    let gprec: Vec<Option<usize>> = formats.iter().map(|f| crate::printf::plain_g(f)).collect();
     for &i in &sel {
         for (k, c) in cols.iter().enumerate() {
             if k > 0 {
@@ -800,7 +797,7 @@ fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String>
             let v = value(i, c);
             let f = &formats[k];
             if let Some(p) = gprec[k] {
-                crate::io::cfmt::push_g(&mut s, v, p);
+                crate::printf::push_g(&mut s, v, p);
             } else if f == "%d" {
                 s.push_str(&(v as i64).to_string());
             } else {

@@ -1,6 +1,5 @@
 //! Input and output files: thermo and log lines, dumps, data files, restart files.
 
-pub mod cfmt;
 pub mod data;
 pub mod dump;
 pub mod dump_read;

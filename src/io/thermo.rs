@@ -7,8 +7,8 @@
 use crate::commands::args::Args;
 use crate::compute::{self, ComputeKind};
 use crate::error::{Diag, Result};
-use crate::input::expr::c_format;
 use crate::plan::Plan;
+use crate::printf::c_format;
 use crate::sim::Sim;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

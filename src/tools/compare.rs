@@ -1500,7 +1500,7 @@ fn list_some(v: &[i64], n: usize) -> String {
 /// Short form for the table: C's `%.4g`.
 fn short(v: f64) -> String {
     let mut s = String::new();
-    crate::io::cfmt::push_g(&mut s, v, 4);
+    crate::printf::push_g(&mut s, v, 4);
     s
 }
 
