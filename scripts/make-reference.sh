@@ -26,6 +26,7 @@ ALL_CASES=(
     vib_bead vib_bead_x vib_bead_shear make_pile vib_small stress_frame
     control_flow loop_amplitudes velocity_create create_random create_lattice
     deck_build deck_edit regions regions_move regions_cone atomfile msd_average ave_outputs chunk_shells create_subset set_values analysis readers
+    temp_sphere viscous addforce setforce
 )
 SLOW_CASES=(pour_small pour_full make_pile vib_small)
 
@@ -519,6 +520,68 @@ LAMMPS 22 Jul 2025 refuses the thermo keyword `press` in a variable when thermo 
 it, hence `c_thermo_press`; and gives wrong values for `compute reduce sumabs` and `aveabs` with
 several inputs (sumabs: values near 1e-319; aveabs: the sum), hence `sum` for three inputs.
 EOT
+        ;;
+    temp_sphere|viscous|addforce|setforce)
+        cat <<'EOT'
+27 beads (`data.beads`: d = 1.0 / 0.8 / 0.9 and density 1 / 1 / 2 for types 1 / 2 / 3, the type
+cycling with the id) on a 3 x 3 x 3 grid of spacing 1.1 jittered by +-0.04, in a periodic box 3.3
+on a side (`boundary p p p`, -1.65..1.65), random velocities (+-1 per component) and spins (+-3 or
++-4), `units si`, `newton off`, `comm_modify mode single vel yes`, `neighbor 0.2 bin`, `neigh_modify
+delay 0`, `pair_style gran/hooke/history 5200 NULL 5.2 NULL 0.5 1`, `fix nve/sphere`, dt = 5e-4.
+The beads collide a few at a time. Thermo `norm no` unless said, %.17g; dumps sorted by id, %.17g.
+The notes on the style (hook, order, outputs, rounding) are in ../NEW-STYLES-NOTES.md.
+EOT
+        case "$1" in
+        temp_sphere) cat <<'EOT'
+
+`compute temp/sphere` (dof all: 6 per bead minus extra/dof 3), `temp/sphere dof rotate` (3 per
+bead; dof rotate sets extra/dof to 0), a group's temp/sphere (type 2) with `compute_modify
+extra/dof 0`, plain `compute temp` (3 per bead minus 3) and erotate/sphere, 1000 steps; then
+`delete_atoms` of ids 1 2 3 (compress yes: the ids become 1..24), `compute_modify Trot extra/dof
+3` and 200 steps more: the degrees of freedom are counted again at the run's setup.
+`thermo_modify temp T` makes thermo's temp the temp/sphere compute, and ke = T * (dof/2) kB, i.e.
+the translational plus rotational kinetic energy, and press's kinetic term dof kB T / (3V) too.
+Thermo every 10 steps: step atoms temp ke etotal press c_T c_Trot c_Tp c_Ts c_rot c_T[1..6]
+c_Trot[1] c_Trot[4]. `dump.beads` every 100 steps: id type radius mass x y z vx vy vz omegax
+omegay omegaz (step 1000 only once, with 27 atoms: the second run does not dump its first step
+again). Units si: kB = 1.3806504e-23, so temperatures are ~1e22.
+EOT
+            ;;
+        viscous) cat <<'EOT'
+
+`fix 3 damped viscous 2.0 scale 1 0.5 scale 2 7.0 scale 2 3.0` on the group `damped` (ids 4..27;
+ids 1..3 are `free`): gamma = 1.0, 6.0, 2.0 for types 1, 2, 3 (the second `scale 2` replaces the
+first: factors multiply gamma, not each other), after `fix 2 all gravity 1.0 vector 0 0 -1`, 2000
+steps. The beads fall through the periodic z and approach their terminal speeds m g / gamma.
+Thermo every 10 steps: step atoms ke c_rot. `dump.viscous` every 100 steps: id type mass x y z vx
+vy vz fx fy fz (f after all fixes: pair + gravity - gamma v, where v is the half-step velocity
+the fix saw, not the dumped one).
+EOT
+            ;;
+        addforce) cat <<'EOT'
+
+Three fixes on the three types: `fix push A addforce 0.3 0.0 -0.2` with `fix_modify push energy
+yes` (so pe = f_push), `fix wave B addforce v_fx 0.05 0.0` with `variable fx equal
+0.1*sin(step*0.01)`, and `fix kick C addforce 0.0 0.1 0.0 every 3` (added on steps divisible by 3
+only; in between, f_kick and f_kick[1..3] keep the values of the last step it acted on), 1000
+steps; then `thermo_modify norm yes` and 100 steps more (scalar and vector are extensive: divided
+by the 27 atoms; v_fx is not). Thermo every 10 steps: step atoms ke pe f_push f_push[1..3] f_wave
+f_wave[1..3] f_kick f_kick[1..3] v_fx. `dump.addforce` every 50 steps: id type x y z ix iy iz vx vy
+vz fx fy fz.
+EOT
+            ;;
+        setforce) cat <<'EOT'
+
+`fix freeze freeze setforce 0.0 0.0 0.0` on ids 5 14 23 (type 2, a column at x = y = 0 through
+the periodic z, started at rest: they never move, but spin), `fix hold hold setforce 0.0 NULL
+v_fz` on the other type-2 beads with `variable fz equal -0.3*cos(step*0.02)`, between `fix 2 all
+gravity 1.0 vector 0 0 -1` (defined before: f_freeze and f_hold include the weight) and `fix visc
+all viscous 1.0` (defined after: it adds -gamma v to the forces that setforce set), 1000 steps.
+Thermo every 10 steps: step atoms ke f_freeze[1..3] f_hold[1..3] v_fz. `dump.setforce` every 50
+steps: id type mass x y z vx vy vz fx fy fz omegax omegay omegaz.
+EOT
+            ;;
+        esac
         ;;
     *) die "no description for $1" ;;
     esac

@@ -699,6 +699,233 @@ def analysis(case, d):
     final_thermo(d)
 
 
+# ----------------------------------------------------------------- new styles (temp/sphere, viscous, addforce, setforce)
+KB_SI = 1.3806504e-23   # force->boltz of units si in LAMMPS 2025 (CODATA 2006; mvv2e = 1)
+DT_BEADS = 5e-4         # timestep of the four decks
+G_BEADS = 1.0           # gravity of viscous and setforce
+
+
+def thermo_rows(d):
+    """Thermo rows of every run as dicts {column: float}, in log order (a run's first row repeats
+    the previous run's last step)."""
+    out = []
+    for cols, rows in read_log(os.path.join(d, "log.lammps")):
+        out.append([{c: float(v) for c, v in zip(cols, r)} for r in rows])
+    return out
+
+
+def rel(a, b):
+    return abs(a - b) / max(abs(a), abs(b), 1e-300)
+
+
+def pbc_contacts(rows, box):
+    """ids of the atoms that overlap another (centre distance < r_i + r_j, minimum image)."""
+    L = [box[k][1] - box[k][0] for k in range(3)]
+    touching = set()
+    deepest = 0.0
+    for i in range(len(rows)):
+        a = rows[i]
+        for j in range(i + 1, len(rows)):
+            b = rows[j]
+            dv = [a[c] - b[c] for c in "xyz"]
+            dv = [dv[k] - L[k] * round(dv[k] / L[k]) for k in range(3)]
+            gap = norm(dv) - a["radius"] - b["radius"]
+            if gap < 0:
+                touching.add(int(a["id"]))
+                touching.add(int(b["id"]))
+                deepest = max(deepest, -gap)
+    return touching, deepest
+
+
+def temp_sphere(case, d):
+    runs = thermo_rows(d)
+    snaps = read_dump(os.path.join(d, "dump.beads"))
+    print("Every dump step's thermo recomputed from the dump (v, omega, mass, radius; kB = %s, I = 0.4 m r^2),"
+          " with the degrees of freedom LAMMPS counts (N atoms, Ns of type 2):" % KB_SI)
+    print()
+    print("- c_T (temp/sphere, dof all): 6N - 3 (extra/dof 3); c_Trot (dof rotate): 3N - 0 in run 1"
+          " (dof rotate sets extra/dof to 0), 3N - 3 in run 2 (compute_modify extra/dof 3);"
+          " c_Tp (temp): 3N - 3; c_Ts (temp/sphere of the type-2 group, extra/dof 0): 6Ns;"
+          " temp = c_T and ke = 1/2 sum(m v^2 + I w^2) through thermo_modify temp T")
+    print()
+    print("| step | N | dof T / Trot / Tp / Ts | max relative difference of temp, ke, c_T, c_Trot, c_Tp, c_Ts, c_T[1..6], c_Trot[1], c_Trot[4] |")
+    print("|---|---|---|---|")
+    worst = 0.0
+    for step, box, rows in snaps:
+        k = 0 if step <= 1000 else 1
+        th = [r for r in runs[k] if int(r["Step"]) == step][0]
+        n = len(rows)
+        small = [r for r in rows if int(r["type"]) == 2]
+        dof_t, dof_rot, dof_p, dof_s = 6 * n - 3, 3 * n - (3 if k else 0), 3 * n - 3, 6 * len(small)
+
+        def tr(r):
+            return r["mass"] * (r["vx"] ** 2 + r["vy"] ** 2 + r["vz"] ** 2)
+
+        def ro(r):
+            return 0.4 * r["mass"] * r["radius"] ** 2 * (r["omegax"] ** 2 + r["omegay"] ** 2 + r["omegaz"] ** 2)
+        tsum = sum(tr(r) + ro(r) for r in rows)
+        want = {
+            "Temp": tsum / (dof_t * KB_SI),
+            "KinEng": 0.5 * tsum,
+            "c_T": tsum / (dof_t * KB_SI),
+            "c_Trot": sum(ro(r) for r in rows) / (dof_rot * KB_SI),
+            "c_Tp": sum(tr(r) for r in rows) / (dof_p * KB_SI),
+            "c_Ts": sum(tr(r) + ro(r) for r in small) / (dof_s * KB_SI),
+        }
+        for idx, (p, q) in enumerate([("x", "x"), ("y", "y"), ("z", "z"), ("x", "y"), ("x", "z"), ("y", "z")], 1):
+            want["c_T[%d]" % idx] = sum(r["mass"] * r["v" + p] * r["v" + q]
+                                        + 0.4 * r["mass"] * r["radius"] ** 2 * r["omega" + p] * r["omega" + q] for r in rows)
+        want["c_Trot[1]"] = sum(0.4 * r["mass"] * r["radius"] ** 2 * r["omegax"] ** 2 for r in rows)
+        want["c_Trot[4]"] = sum(0.4 * r["mass"] * r["radius"] ** 2 * r["omegax"] * r["omegay"] for r in rows)
+        m = max(rel(th[c], v) for c, v in want.items())
+        worst = max(worst, m)
+        print("| %d | %d | %d / %d / %d / %d | %.2e |" % (step, n, dof_t, dof_rot, dof_p, dof_s, m))
+    print()
+    print("- largest relative difference: %.2e (sums in another order: a few ulps)" % worst)
+    contacts = [(s, len(pbc_contacts(rows, box)[0])) for s, box, rows in snaps]
+    print("- atoms in contact at the dump steps: " + ", ".join("%d: %d" % c for c in contacts))
+    thermo(d)
+
+
+def viscous(case, d):
+    snaps = read_dump(os.path.join(d, "dump.viscous"))
+    gamma = {1: 2.0 * 0.5, 2: 2.0 * 3.0, 3: 2.0}
+    print("Check of the dumped forces of the atoms touching nobody (pair force zero): f = -m g z"
+          " - gamma_type v_half for the group `damped` (ids 4..27), f = -m g z for `free` (ids 1..3),"
+          " where v_half = v - (dt/2) f/m is the velocity the fix saw (after the first half-kick;"
+          " the dump has the velocity after the second). gamma_type = 1.0, 6.0, 2.0 for types 1, 2, 3.")
+    print()
+    print("| step | atoms in contact | checked (damped / free) | max abs residual |")
+    print("|---|---|---|---|")
+    for step, box, rows in snaps:
+        for r in rows:
+            r["radius"] = {1: 0.5, 2: 0.4, 3: 0.45}[int(r["type"])]
+        touching, _ = pbc_contacts(rows, box)
+        res = 0.0
+        nd = nf = 0
+        for r in rows:
+            i = int(r["id"])
+            if i in touching:
+                continue
+            m = r["mass"]
+            f = [r["fx"], r["fy"], r["fz"]]
+            if step == 0:
+                vh = [r["vx"], r["vy"], r["vz"]]     # setup: the fix sees the initial velocity
+            else:
+                vh = [r["v" + c] - 0.5 * DT_BEADS * f[k] / m for k, c in enumerate("xyz")]
+            want = [0.0, 0.0, -m * G_BEADS]
+            if i > 3:
+                want = [want[k] - gamma[int(r["type"])] * vh[k] for k in range(3)]
+                nd += 1
+            else:
+                nf += 1
+            res = max(res, max(abs(f[k] - want[k]) for k in range(3)))
+        print("| %d | %d | %d / %d | %.3g |" % (step, len(touching), nd, nf, res))
+    print()
+    step, box, rows = snaps[-1]
+    for t in (1, 2, 3):
+        sel = [r for r in rows if int(r["type"]) == t and int(r["id"]) > 3]
+        m = sel[0]["mass"]
+        print("- step %d, type %d (m = %.6g, gamma %g): mean vz of the damped atoms %.6g; terminal -m g/gamma = %.6g"
+              % (step, t, m, gamma[t], sum(r["vz"] for r in sel) / len(sel), -m * G_BEADS / gamma[t]))
+    print("- step %d, free atoms 1..3: vz = %s" % (step, ", ".join("%.6g" % r["vz"] for r in rows if int(r["id"]) <= 3)))
+    thermo(d)
+
+
+def addforce(case, d):
+    snaps = read_dump(os.path.join(d, "dump.addforce"))
+    runs = thermo_rows(d)
+    th = {int(r["Step"]): r for r in runs[0]}
+    fixes = {"push": (1, lambda s: (0.3, 0.0, -0.2), 1), "wave": (2, lambda s: (0.1 * math.sin(s * 0.01), 0.05, 0.0), 1),
+             "kick": (3, lambda s: (0.0, 0.1, 0.0), 3)}
+    print("Each fix's scalar and vector recomputed at the dump steps from the dump (unwrapped x = x + i L;"
+          " pair force of the group = sum of the dumped f minus n F): scalar = -sum(F . x_unwrapped), vector ="
+          " sum of the group's force before the fix adds F. `kick` (every 3) adds its force only on steps"
+          " divisible by 3; on the others the dumped f has no kick and the thermo shows the values of the"
+          " last step it acted on.")
+    print()
+    print("| step | fix | applied | scalar (thermo) | recomputed | vector (thermo) | recomputed |")
+    print("|---|---|---|---|---|---|---|")
+    worst_e = worst_v = 0.0
+    for step, box, rows in snaps:
+        if step not in th:
+            continue                     # run 2 (norm yes)
+        L = [box[k][1] - box[k][0] for k in range(3)]
+        for name, (t, F, every) in fixes.items():
+            sel = [r for r in rows if int(r["type"]) == t]
+            on = step % every == 0
+            Fs = F(step) if on else (0.0, 0.0, 0.0)
+            xu = [[r[c] + r["i" + c] * L[k] for k, c in enumerate("xyz")] for r in sel]
+            e = -sum(sum(Fs[k] * u[k] for k in range(3)) for u in xu)
+            vec = [sum(r["f" + c] for r in sel) - len(sel) * Fs[k] for k, c in enumerate("xyz")]
+            tv = [th[step]["f_%s[%d]" % (name, k)] for k in (1, 2, 3)]
+            if on:
+                worst_e = max(worst_e, abs(th[step]["f_" + name] - e))
+                worst_v = max(worst_v, max(abs(tv[k] - vec[k]) for k in range(3)))
+            if step > 300 and step != 1000:
+                continue
+            if on:
+                print("| %d | %s | yes | %s | %s | %s | %s |" % (step, name, g(th[step]["f_" + name]), g(e),
+                      " ".join(g(v) for v in tv), " ".join("%.12g" % v for v in vec)))
+            else:
+                print("| %d | %s | no | %s | (stale) | %s | (stale) |" % (step, name, g(th[step]["f_" + name]),
+                      " ".join(g(v) for v in tv)))
+    print()
+    print("- (table: dump steps up to 300 and 1000) over all dump steps of run 1 where the fix acted: largest"
+          " abs difference scalar %.3g, vector %.3g (sums in another order)" % (worst_e, worst_v))
+    last1 = runs[0][-1]
+    first2 = runs[1][0]
+    print("- run 2 (`thermo_modify norm yes`), step %d: f_push %s = %s / 27; v_fx %s unchanged"
+          % (int(first2["Step"]), g(first2["f_push"]), g(last1["f_push"]), g(first2["v_fx"])))
+    print("- pe = f_push (fix_modify push energy yes; granular pairs have no energy): %s"
+          % all(r["PotEng"] == r["f_push"] for run in runs for r in run))
+    thermo(d)
+
+
+def setforce(case, d):
+    snaps = read_dump(os.path.join(d, "dump.setforce"))
+    runs = thermo_rows(d)
+    th = {int(r["Step"]): r for r in runs[0]}
+    freeze = {5, 14, 23}
+    print("Checks on the dump: the frozen beads (ids 5 14 23, at rest, `setforce 0.0 0.0 0.0`, then"
+          " viscous 1.0 adds -1.0*0) keep f = 0 and v = 0 exactly and never move; the held beads (the other"
+          " type-2 atoms, `setforce 0.0 NULL v_fz`, v_fz = -0.3 cos(0.02 step)) have fx = -1.0 vx_half and"
+          " fz = v_fz - 1.0 vz_half (viscous is defined after setforce; at step 0 the fix sees the initial v),"
+          " fy their own pair + viscous force.")
+    print()
+    print("| step | frozen: max abs f, v | held: max abs residual of fx, fz | f_freeze[1..3] | f_hold[1..3] |")
+    print("|---|---|---|---|---|")
+    x0 = {int(r["id"]): (r["x"], r["y"], r["z"]) for r in snaps[0][2]}
+    moved = 0.0
+    for step, box, rows in snaps:
+        fz_var = -0.3 * math.cos(step * 0.02)
+        fr = 0.0
+        hr = 0.0
+        for r in rows:
+            i = int(r["id"])
+            if i in freeze:
+                fr = max(fr, max(abs(r[c]) for c in ("fx", "fy", "fz", "vx", "vy", "vz")))
+                moved = max(moved, max(abs(r[c] - x0[i][k]) for k, c in enumerate("xyz")))
+            elif int(r["type"]) == 2:
+                m = r["mass"]
+                vh = {c: r["v" + c] - (0.0 if step == 0 else 0.5 * DT_BEADS * r["f" + c] / m) for c in "xz"}
+                hr = max(hr, abs(r["fx"] + 1.0 * vh["x"]), abs(r["fz"] - (fz_var - 1.0 * vh["z"])))
+        print("| %d | %.3g | %.3g | %s | %s |" % (step, fr, hr, " ".join(g(th[step]["f_freeze[%d]" % k]) for k in (1, 2, 3)),
+                                                " ".join(g(th[step]["f_hold[%d]" % k]) for k in (1, 2, 3))))
+    print()
+    print("- largest displacement of a frozen bead: %.3g" % moved)
+    for name, n in (("freeze", 3), ("hold", 6)):
+        w = -n * math.pi / 6 * 0.8 ** 3 * G_BEADS
+        hit = [int(r["Step"]) for r in runs[0]
+               if abs(r["f_%s[3]" % name] - w) > 1e-9 or abs(r["f_%s[1]" % name]) > 1e-9 or abs(r["f_%s[2]" % name]) > 1e-9]
+        print("- thermo steps where the group `%s` is touched (its force before setforce is not its weight): %s"
+              % (name, " ".join(map(str, hit)) or "none"))
+    m2 = math.pi / 6 * 0.8 ** 3
+    print("- with no contact on the group, f_freeze[3] = -3 m2 g = %s and f_hold[3] = -6 m2 g = %s (m2 = pi/6 0.8^3)"
+          % (g(-3 * m2 * G_BEADS), g(-6 * m2 * G_BEADS)))
+    thermo(d)
+
+
 HANDLERS = {
     "collide_hooke_history": collide,
     "collide_hooke": collide,
@@ -736,6 +963,10 @@ HANDLERS = {
     "analysis": analysis,
     "readers": readers,
     "deck_build": lambda c, d: print("\n".join(l.rstrip() for l in open(os.path.join(d, "log.lammps")) if l.startswith(("Created ", "Deleted ")))),
+    "temp_sphere": temp_sphere,
+    "viscous": viscous,
+    "addforce": addforce,
+    "setforce": setforce,
 }
 
 
