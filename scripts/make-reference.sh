@@ -529,7 +529,7 @@ on a side (`boundary p p p`, -1.65..1.65), random velocities (+-1 per component)
 +-4), `units si`, `newton off`, `comm_modify mode single vel yes`, `neighbor 0.2 bin`, `neigh_modify
 delay 0`, `pair_style gran/hooke/history 5200 NULL 5.2 NULL 0.5 1`, `fix nve/sphere`, dt = 5e-4.
 The beads collide a few at a time. Thermo `norm no` unless said, %.17g; dumps sorted by id, %.17g.
-The notes on the style (hook, order, outputs, rounding) are in ../NEW-STYLES-NOTES.md.
+The notes on the style (hook, order, outputs, rounding) are in ../../new-styles-notes.md.
 EOT
         case "$1" in
         temp_sphere) cat <<'EOT'
