@@ -11,14 +11,34 @@ use nalgebra::Vector3;
 
 pub type V3 = Vector3<f64>;
 
+/// The handle of a per-atom column of a fix or compute: what [`Atoms::register_column`]
+/// returns and what the style reaches its column by (LAMMPS's `grow_arrays` / `atom->add_callback`
+/// pair, where the fix keeps a pointer to its own array).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct ColumnId(u32);
+
 /// A per-atom array owned by a fix or compute, moved with the atoms.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ExtraArray {
-    /// `fix:<ID>` or `compute:<ID>`: who owns it.
+    /// the handle of this column
+    pub id: ColumnId,
+    /// `fix:<ID>` or `compute:<ID>`: who owns it (the name restart files keep it by).
     pub owner: String,
     /// values per atom
     pub width: usize,
     pub data: Vec<f64>,
+}
+
+impl ExtraArray {
+    /// A column not yet in any [`Atoms`] (read from a restart file before its fix exists).
+    pub fn detached(owner: String, width: usize, data: Vec<f64>) -> ExtraArray {
+        ExtraArray {
+            id: ColumnId(0),
+            owner,
+            width,
+            data,
+        }
+    }
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -37,6 +57,8 @@ pub struct Atoms {
     /// periodic image counts (LAMMPS `image` flags)
     pub image: Vec<[i32; 3]>,
     pub extra: Vec<ExtraArray>,
+    /// the handle the next new column gets
+    next_column: u32,
 }
 
 /// What a new atom needs; everything else starts at zero.
@@ -155,12 +177,58 @@ impl Atoms {
             );
             return &mut self.extra[k];
         }
+        let id = self.new_column_id();
         self.extra.push(ExtraArray {
+            id,
             owner: owner.to_string(),
             width,
             data: vec![0.0; n * width],
         });
         self.extra.last_mut().unwrap()
+    }
+
+    fn new_column_id(&mut self) -> ColumnId {
+        self.next_column += 1;
+        ColumnId(self.next_column)
+    }
+
+    /// The column of `owner` (created, zeroed, if missing; kept if a restart file or a fix of
+    /// the same ID left it): its handle.
+    pub fn register_column(&mut self, owner: &str, width: usize) -> ColumnId {
+        self.extra_mut(owner, width).id
+    }
+
+    /// A column read from a restart file ([`ExtraArray::detached`]), in place of any column of
+    /// the same owner.
+    pub fn adopt_column(&mut self, mut arr: ExtraArray) -> ColumnId {
+        self.remove_extra(&arr.owner);
+        arr.id = self.new_column_id();
+        let id = arr.id;
+        self.extra.push(arr);
+        id
+    }
+
+    /// The column of handle `id`.
+    pub fn column(&self, id: ColumnId) -> Option<&ExtraArray> {
+        self.extra.iter().find(|e| e.id == id)
+    }
+
+    pub fn column_mut(&mut self, id: ColumnId) -> Option<&mut ExtraArray> {
+        self.extra.iter_mut().find(|e| e.id == id)
+    }
+
+    /// The values of column `id`, taken out while a style works on them beside the atoms (put
+    /// them back with [`Atoms::put_column`]); empty if there is no such column.
+    pub fn take_column(&mut self, id: ColumnId) -> Vec<f64> {
+        self.column_mut(id)
+            .map(|e| std::mem::take(&mut e.data))
+            .unwrap_or_default()
+    }
+
+    pub fn put_column(&mut self, id: ColumnId, data: Vec<f64>) {
+        if let Some(e) = self.column_mut(id) {
+            e.data = data;
+        }
     }
 
     pub fn extra(&self, owner: &str) -> Option<&ExtraArray> {

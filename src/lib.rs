@@ -29,6 +29,7 @@ pub mod printf;
 pub mod random;
 pub mod scales;
 pub mod sim;
+pub mod style;
 pub mod threads;
 pub mod tools;
 pub mod units;

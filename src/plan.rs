@@ -7,7 +7,6 @@
 
 pub mod readers;
 
-use crate::fix::FixKind;
 use crate::pair::gran::GranParams;
 use crate::pair::GranLaw;
 use crate::sim::Sim;
@@ -42,6 +41,8 @@ pub struct Plan {
     pub readers: readers::Readers,
     /// what is computed and what is left out, and why
     pub notes: Vec<String>,
+    /// the fixes of each hook, in definition order (LAMMPS `Modify::list_init`)
+    pub hooks: crate::fix::HookLists,
 }
 
 impl Plan {
@@ -73,10 +74,7 @@ impl Plan {
                 notes.push("pair: normal force, tangential damping (no history), torques".into());
             }
         }
-        let integrates_omega = sim
-            .fixes
-            .values()
-            .any(|f| matches!(f.kind, FixKind::NveSphere(_)));
+        let integrates_omega = sim.fixes.values().any(|f| f.state.integrates_omega());
         // (`fix nve` moves the beads without turning them)
         let readers = readers::Readers::new(sim);
         let torque_readers: Vec<String> = readers
@@ -120,35 +118,12 @@ impl Plan {
             ));
         }
         for f in sim.fixes.values() {
-            if let FixKind::Freeze(_) = &f.kind {
-                notes.push(format!(
-                    "fix {} freeze: group {} held still; its contacts take the other bead's mass as effective mass",
-                    f.id, f.group
-                ));
-            }
-            if let FixKind::Move(m) = &f.kind {
-                let p = m.prescribed();
-                let free: Vec<&str> = ["x", "y", "z"]
-                    .iter()
-                    .zip(p)
-                    .filter(|(_, p)| !p)
-                    .map(|(c, _)| *c)
-                    .collect();
-                notes.push(format!(
-                    "fix {} move: group {} follows {} from step {}{}; spins kept as they are (LAMMPS turns beads only for rotate); energy input, so the run's energy watch is off",
-                    f.id,
-                    f.group,
-                    m.describe(),
-                    m.time_origin,
-                    if free.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" ({} integrated as fix nve)", free.join(", "))
-                    }
-                ));
-                // LAMMPS's doc: atoms of fix move should not be integrated by another fix too
+            notes.extend(f.state.plan_notes(&f.info));
+            // LAMMPS's doc: atoms of fix move should not be integrated by another fix too
+            if f.state.prescribes_motion() {
                 for g in sim.fixes.values() {
-                    if matches!(g.kind, FixKind::NveSphere(_) | FixKind::Nve(_))
+                    if g.id != f.id
+                        && g.state.time_integrate()
                         && sim
                             .sys
                             .atoms
@@ -157,34 +132,11 @@ impl Plan {
                             .any(|m| m & f.groupbit != 0 && m & g.groupbit != 0)
                     {
                         notes.push(format!(
-                            "fix {} move: atoms of group {} are also integrated by fix {} {} (group {}): they move twice per step, as in LAMMPS",
-                            f.id, f.group, g.id, g.style, g.group
+                            "fix {} {}: atoms of group {} are also integrated by fix {} {} (group {}): they move twice per step, as in LAMMPS",
+                            f.id, f.style, f.group, g.id, g.style, g.group
                         ));
                     }
                 }
-            }
-            if let FixKind::WallGran(w) = &f.kind {
-                if w.frictionless() {
-                    notes.push(format!(
-                        "fix {} wall/gran: xmu = 0: wall shear history and tangential force left out",
-                        f.id
-                    ));
-                }
-            }
-            if let FixKind::WallGranRegion(w) = &f.kind {
-                if w.frictionless() {
-                    notes.push(format!(
-                        "fix {} wall/gran/region: xmu = 0: wall shear history and tangential force left out",
-                        f.id
-                    ));
-                }
-                notes.push(format!(
-                    "fix {} wall/gran/region: the surface of region {} ({}, side {}) is a wall, with contact history per face",
-                    f.id,
-                    w.region_id,
-                    w.region.style,
-                    if w.region.inside { "in" } else { "out" }
-                ));
             }
         }
         let kept = kept();
@@ -295,11 +247,8 @@ impl Plan {
             pair_history,
             rotation,
             omega,
-            freeze_bit: sim
-                .fixes
-                .values()
-                .find(|f| matches!(f.kind, FixKind::Freeze(_)))
-                .map_or(0, |f| f.groupbit),
+            freeze_bit: crate::fix::freeze_bit(sim),
+            hooks: crate::fix::HookLists::new(&sim.fixes),
             skin: choose_skin(sim).0,
             notes,
         }
@@ -343,10 +292,7 @@ pub fn choose_skin(sim: &Sim) -> (f64, Option<String>) {
     let rmax_pour = sim
         .fixes
         .values()
-        .filter_map(|f| match &f.kind {
-            FixKind::Pour(p) => Some(p.max_radius()),
-            _ => None,
-        })
+        .filter_map(|f| f.state.max_insert_radius())
         .fold(0.0, f64::max);
     let auto = 0.2 * rmax_atoms.max(rmax_pour);
     if auto > default {

@@ -19,8 +19,10 @@
 
 use crate::fix::granular::{Damping, Normal};
 use crate::fix::pour::core::{PourDiameter, PourRegion};
+use crate::fix::pour::PourFix;
+use crate::fix::wall_gran::WallGran;
 use crate::fix::wall_gran::WallLaw;
-use crate::fix::FixKind;
+use crate::fix::wall_gran_region::WallGranRegion;
 use crate::pair::GranLaw;
 use crate::sim::Sim;
 use std::f64::consts::PI;
@@ -46,7 +48,7 @@ pub fn bead(sim: &Sim) -> Option<Bead> {
         )
     };
     for f in sim.fixes.values() {
-        if let FixKind::Pour(p) = &f.kind {
+        if let Some(p) = f.as_style::<PourFix>() {
             let pd = match &p.params.diam {
                 PourDiameter::One(x) => *x,
                 PourDiameter::Range(lo, hi) => 0.5 * (lo + hi),
@@ -109,7 +111,7 @@ pub fn extremes(sim: &Sim) -> Option<Extremes> {
         kinds.push((f64::from_bits(m), 2.0 * f64::from_bits(r), n));
     }
     for f in sim.fixes.values() {
-        if let FixKind::Pour(p) = &f.kind {
+        if let Some(p) = f.as_style::<PourFix>() {
             let left = (p.params.n_insert - p.pour.as_ref().map_or(0, |q| q.inserted())) as f64;
             if left <= 0.0 {
                 continue;
@@ -231,10 +233,12 @@ pub fn models(sim: &Sim) -> Vec<Model> {
         });
     }
     for f in sim.fixes.values() {
-        let law = match &f.kind {
-            FixKind::WallGran(w) => &w.law,
-            FixKind::WallGranRegion(w) => &w.law,
-            _ => continue,
+        let law = if let Some(w) = f.as_style::<WallGran>() {
+            &w.law
+        } else if let Some(w) = f.as_style::<WallGranRegion>() {
+            &w.law
+        } else {
+            continue;
         };
         let (kn, gamman, per_mass, hertz) = match law {
             WallLaw::Legacy { law, p } => (p.kn, p.gamman, false, *law == GranLaw::HertzHistory),
@@ -275,16 +279,8 @@ pub struct Report {
 }
 
 fn g_of(sim: &Sim) -> Option<f64> {
-    let mut acc = [0.0; 3];
-    let mut any = false;
-    for f in sim.fixes.values() {
-        if let FixKind::Gravity(g) = &f.kind {
-            any = true;
-            for k in 0..3 {
-                acc[k] += g.acc[k];
-            }
-        }
-    }
+    let any = sim.fixes.values().any(|f| f.state.gravity().is_some());
+    let acc = crate::fix::total_gravity(sim);
     any.then(|| (acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]).sqrt())
 }
 
@@ -319,7 +315,7 @@ pub fn analyse(sim: &Sim) -> Report {
     // the vibration
     let mut period = None;
     for f in sim.fixes.values() {
-        if let FixKind::WallGran(w) = &f.kind {
+        if let Some(w) = f.as_style::<WallGran>() {
             if let Some(wg) = w.wiggle {
                 period = Some(wg.period);
                 let om = 2.0 * PI / wg.period;
@@ -494,7 +490,7 @@ pub fn analyse(sim: &Sim) -> Report {
             }
             // impact of poured beads (undamped estimate v sqrt(m/kn))
             for fx in sim.fixes.values() {
-                if let FixKind::Pour(pp) = &fx.kind {
+                if let Some(pp) = fx.as_style::<PourFix>() {
                     let top = match &pp.params.region {
                         PourRegion::Block { hi, .. } => hi[2],
                         PourRegion::ZCylinder { hi, .. } => *hi,

@@ -1,6 +1,7 @@
 //! docs/commands.md, written from the tables: the command table ([`super::table`], with each
 //! command's status, summary and notes), the style tables of pair, fix and compute with the notes
-//! below ([`PAIR_STYLES`], [`FIX_STYLES`], [`COMPUTE_STYLES`]), the dump columns, the thermo
+//! below ([`PAIR_STYLES`], [`COMPUTE_STYLES`]; a fix style's are in its table entry, next to its
+//! code), the dump columns, the thermo
 //! keywords and the lists of what sable does not have yet. `sable commands --markdown` prints it;
 //! tests/docs.rs fails when docs/commands.md differs (`SABLE_BLESS=1 cargo test --test docs`
 //! rewrites it).
@@ -11,6 +12,7 @@ use std::fmt::Write;
 /// The status and notes of one style of a style table (pair, fix, compute): what docs/commands.md
 /// says of it beside the table's summary. Kept here, one entry per style of the table, so that
 /// the style tables stay as they are; tests/docs.rs checks that both list the same names.
+#[derive(Clone, Copy)]
 pub struct StyleDoc {
     pub name: &'static str,
     pub status: Status,
@@ -52,112 +54,6 @@ pub const PAIR_STYLES: &[StyleDoc] = &[
         name: "hybrid/overlay",
         status: Done,
         notes: "sub-styles as above, added in the order written",
-    },
-];
-
-/// The notes of each fix style of [`crate::fix::styles`].
-pub const FIX_STYLES: &[StyleDoc] = &[
-    StyleDoc {
-        name: "nve/sphere",
-        status: Done,
-        notes: "`disc` (2d only: refused)",
-    },
-    StyleDoc {
-        name: "freeze",
-        status: Partial,
-        notes: "no arguments; force and torque of the group zeroed at `post_force` (fix order), \
-        contacts with a frozen bead take the other bead's mass (LAMMPS `freeze_group_bit`), one \
-        `fix freeze` per deck; its global vector (`f_ID[1..3]`, the force before zeroing) not yet",
-    },
-    StyleDoc {
-        name: "nve",
-        status: Done,
-        notes:
-            "no arguments; moves the beads without turning them (angular velocity kept as it is \
-        and read by the contacts; torques computed only when a dump writes them)",
-    },
-    StyleDoc {
-        name: "gravity",
-        status: Done,
-        notes: "`vector`, `spherical`, `chute`",
-    },
-    StyleDoc {
-        name: "move",
-        status: Partial,
-        notes: "styles `linear Vx Vy Vz`, `wiggle Ax Ay Az period`, `variable v_dx v_dy v_dz v_vx \
-        v_vy v_vz` (equal-style variables, evaluated once per step at `initial_integrate`), any \
-        component `NULL` (integrated as `fix nve`), `units box|lattice` (default lattice, ignored \
-        by `variable`). Positions from the unwrapped positions stored at definition (`xoriginal`) \
-        and the time origin (the step of the fix), velocities set, brought near the old position \
-        across periodic sides (`remap_near`); `variable` with a displacement and no velocity \
-        variable places the atom and leaves its velocity, with a velocity and no displacement \
-        variable sets the velocity and drifts with it. Angular velocity is never touched (LAMMPS \
-        turns beads only for `rotate`). With `fix freeze` on the same atoms: a moving wall of \
-        beads. `xoriginal` and the time origin are kept in restart files; atoms created later in \
-        the group get their original position (`set_arrays`; an error for `variable`, as LAMMPS). \
-        Not yet: `rotate`, `transrot`, atom-style variables, the per-atom array `f_ID[1..3]`",
-    },
-    StyleDoc {
-        name: "wall/gran",
-        status: Partial,
-        notes: "2013 form (model from the pair style) and 2025 forms `hooke`, `hooke/history`, \
-        `hertz/history`, `granular` (normal `hooke hertz hertz/material`, damping `velocity \
-        mass_velocity viscoelastic tsuji`, tangential `linear_nohistory linear_history`, \
-        `limit_damping`); walls `xplane yplane zplane` (lo, hi or NULL) and `zcylinder R` (around \
-        the z axis, on beads inside and outside; the Hertz laws take the curvature rwall = -2R \
-        inside, +2R outside); `wiggle dim A T` (`z` only for `zcylinder`, whose velocity moves, \
-        not its position), `shear dim v` (`z` only for `zcylinder`: LAMMPS 2025 adds each bead's \
-        rotation velocity of a rotating cylinder to the next beads', not reproduced)",
-    },
-    StyleDoc {
-        name: "wall/gran/region",
-        status: Partial,
-        notes: "the contact laws of `wall/gran` (2013 and 2025 forms) on the surface of a static \
-        `block` or `cylinder` region, `side in` (every inner face a bead touches, up to 3 at once \
-        for a block, 2 for a cylinder) or `side out` (the nearest outer point); contact history \
-        per face, kept across neighbor rebuilds and in restart files, in LAMMPS's slot order \
-        (`update_contacts`); the 2013 law on a curved face projects the shear history where the \
-        2025 line rotates it, so the printed 2025 line is exact on flat faces only; \
-        `wiggle`/`shear` refused (LAMMPS too), `region ... move` not yet, `contacts`/`temperature` \
-        not yet",
-    },
-    StyleDoc {
-        name: "pour",
-        status: Partial,
-        notes: "`region` (block, or z `cylinder` with LAMMPS's draws in its disc), `diam \
-        one/range/poly` (and the 2013 `diam LO HI`), `dens`, `vol`, `rate`, `vel`, `id`, `ignore`; \
-        global scalar `f_ID` = beads inserted",
-    },
-    StyleDoc {
-        name: "ave/time",
-        status: Partial,
-        notes: "LAMMPS's Nevery/Nrepeat/Nfreq schedule and file text; `mode scalar` (wildcards \
-        expanded) and `mode vector` on global vectors; `ave one|running|window M`, `start`, \
-        `file`, `append`, `overwrite` (with ave running), `off M`, `format`, `title1..3` (the \
-        header written at the first output, as LAMMPS; reference/lammps/ave_outputs, identical); \
-        read as `f_ID`, `f_ID[i]` (0 before the first average); global arrays not yet",
-    },
-    StyleDoc {
-        name: "ave/chunk",
-        status: Partial,
-        notes: "values `vx vy vz fx fy fz density/number density/mass mass temp c_ID c_ID[i] \
-        c_ID[*] f_ID v_name` (atom-style); `norm all|sample|none`, `ave one|running|window M`, \
-        `adof`, `cdof`, `file`, `append`, `overwrite` (with ave running), `format`, `title1..3`; \
-        chunks laid out at each window's first sample; LAMMPS refuses two ave/chunk fixes that \
-        use one chunk compute with different `ave` settings, sable lets each keep its own \
-        windows; `bias` not yet",
-    },
-    StyleDoc {
-        name: "ave/atom",
-        status: Partial,
-        notes: "values `x y z vx vy vz fx fy fz c_ID c_ID[i] c_ID[*] f_ID v_name` (atom-style); \
-        readers (dumps, reduce) on multiples of Nfreq only, as LAMMPS",
-    },
-    StyleDoc {
-        name: "print",
-        status: Partial,
-        notes: "`file`, `append`, `screen`, `title`; prints at a run's setup too, as LAMMPS; \
-        the next step from a variable (`v_name` for N) not yet",
     },
 ];
 
@@ -420,6 +316,18 @@ fn names<'a>(list: impl IntoIterator<Item = &'a str>) -> String {
         .join(", ")
 }
 
+/// The status and notes of the fix styles, from their entries.
+fn fix_docs() -> Vec<StyleDoc> {
+    crate::fix::styles()
+        .values()
+        .map(|e| StyleDoc {
+            name: e.info.name,
+            status: e.info.status,
+            notes: e.info.notes,
+        })
+        .collect()
+}
+
 fn style_notes<'a>(docs: &'a [StyleDoc], name: &str) -> Option<&'a StyleDoc> {
     docs.iter().find(|d| d.name == name)
 }
@@ -439,7 +347,7 @@ struct StyleTable {
     kind: &'static str,
     notes_const: &'static str,
     styles: Vec<(&'static str, &'static str)>,
-    docs: &'static [StyleDoc],
+    docs: Vec<StyleDoc>,
 }
 
 fn style_tables() -> [StyleTable; 3] {
@@ -451,16 +359,17 @@ fn style_tables() -> [StyleTable; 3] {
                 .values()
                 .map(|s| (s.name, s.summary))
                 .collect(),
-            docs: PAIR_STYLES,
+            docs: PAIR_STYLES.to_vec(),
         },
         StyleTable {
             kind: "fix",
-            notes_const: "FIX_STYLES",
+            // (a fix style's notes are in its table entry, next to its code)
+            notes_const: "the style's ENTRY",
             styles: crate::fix::styles()
                 .values()
-                .map(|s| (s.name, s.summary))
+                .map(|e| (e.info.name, e.info.summary))
                 .collect(),
-            docs: FIX_STYLES,
+            docs: fix_docs(),
         },
         StyleTable {
             kind: "compute",
@@ -469,7 +378,7 @@ fn style_tables() -> [StyleTable; 3] {
                 .values()
                 .map(|s| (s.name, s.summary))
                 .collect(),
-            docs: COMPUTE_STYLES,
+            docs: COMPUTE_STYLES.to_vec(),
         },
     ]
 }
@@ -479,7 +388,7 @@ fn style_tables() -> [StyleTable; 3] {
 pub fn problems() -> Vec<String> {
     let mut p = Vec::new();
     for t in style_tables() {
-        let (kind, konst, docs) = (t.kind, t.notes_const, t.docs);
+        let (kind, konst, docs) = (t.kind, t.notes_const, &t.docs);
         let names: Vec<&str> = t.styles.iter().map(|s| s.0).collect();
         for n in &names {
             if style_notes(docs, n).is_none() {
@@ -542,10 +451,12 @@ pub fn commands_markdown() -> String {
 
     o.push_str("\n## Fix styles\n\n");
     o.push_str("| style | status | what it does | notes |\n|---|---|---|---|\n");
-    for s in crate::fix::styles().values() {
+    let fix_docs = fix_docs();
+    for e in crate::fix::styles().values() {
+        let s = &e.info;
         style_row(
             &mut o,
-            FIX_STYLES,
+            &fix_docs,
             s.name,
             &if s.usage.is_empty() {
                 s.summary.to_string()
@@ -621,7 +532,7 @@ pub fn main(args: &[String]) -> i32 {
             for t in style_tables() {
                 writeln!(o, "\n{} styles:", t.kind).unwrap();
                 for (name, summary) in t.styles {
-                    let st = style_notes(t.docs, name).map_or("?", |d| d.status.word());
+                    let st = style_notes(&t.docs, name).map_or("?", |d| d.status.word());
                     writeln!(o, "{name:<20} {st:<8} {summary}").unwrap();
                 }
             }

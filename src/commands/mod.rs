@@ -32,26 +32,7 @@ use std::sync::OnceLock;
 
 pub type Handler = fn(&mut Sim, &Args) -> Result<()>;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Status {
-    /// as LAMMPS 22 Jul 2025
-    Done,
-    /// the parts the notes list work; the rest gives "sable does not support ... yet"
-    Partial,
-    /// a 2013 command: accepted, with the modern form it stands for
-    Legacy(&'static str),
-}
-
-impl Status {
-    /// The word docs/commands.md shows.
-    pub fn word(self) -> &'static str {
-        match self {
-            Status::Done => "done",
-            Status::Partial => "partial",
-            Status::Legacy(_) => "legacy",
-        }
-    }
-}
+pub use crate::style::Status;
 
 pub struct CommandSpec {
     pub name: &'static str,

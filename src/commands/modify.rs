@@ -3,7 +3,7 @@
 use super::args::Args;
 use crate::compute::{Compute, ComputeKind};
 use crate::error::{Diag, Result};
-use crate::fix::{self, Fix, FixKind};
+use crate::fix::{self, Fix};
 use crate::sim::Sim;
 
 fn check_id(id: &str, what: &str) -> Result<()> {
@@ -16,10 +16,6 @@ fn check_id(id: &str, what: &str) -> Result<()> {
     Ok(())
 }
 
-/// What the note of a 2013 wall adds for a curved wall (fix_wall_gran.rst: the 2025 models; the
-/// 2013 kernels project the shear history on the tangent plane, LAMMPS 2025 rotates it).
-const CURVED: &str = " on flat faces; on the curved one the 2013 law (computed) projects the shear history on the tangent plane where the 2025 line rotates it";
-
 pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     let id = a.word(0, "a fix ID")?;
     check_id(id, "fix")?;
@@ -28,120 +24,32 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     let style = a.word(2, "a fix style")?;
     let rest = a.from(3);
     let header = format!("{id} {group}");
-    // errors in the arguments of a known style name the style: "fix pour: ..."
-    let in_style = |e: Diag| e.in_command(a.origin, &format!("fix {style}"));
-    let kind = match style {
-        "nve/sphere" => FixKind::NveSphere(
-            fix::nve_sphere::NveSphere::parse(&rest, sim.dimension).map_err(in_style)?,
-        ),
-        "nve" => FixKind::Nve(fix::nve_sphere::Nve::parse(&rest).map_err(in_style)?),
-        "freeze" => {
-            // LAMMPS: "More than one fix freeze" (the pair styles read one freeze group)
-            if let Some(other) = sim
-                .fixes
-                .values()
-                .find(|f| matches!(f.kind, FixKind::Freeze(_)) && f.id != id)
-            {
-                return Err(Diag::new(format!(
-                    "more than one fix freeze: fix {} already freezes group {} (the granular pair styles take one frozen group)",
-                    other.id, other.group
-                ))
-                .word(id));
-            }
-            FixKind::Freeze(fix::freeze::Freeze::parse(&rest).map_err(in_style)?)
+    let Some(entry) = fix::styles().get(style) else {
+        if fix::NOT_YET.contains(&style) {
+            return Err(Diag::new("sable does not support this fix style yet")
+                .word(style)
+                .help("see docs/commands.md"));
         }
-        "gravity" => FixKind::Gravity(fix::gravity::Gravity::parse(&rest).map_err(in_style)?),
-        "wall/gran" => {
-            let w =
-                fix::wall_gran::WallGran::parse(&rest, sim.pair.as_ref(), &header, sim.sys.step)
-                    .map_err(in_style)?;
-            if let fix::wall_gran::WallGeom::ZCylinder { .. } = w.geom {
-                // LAMMPS: Cannot use wall in periodic dimension
-                if let Some(d) = &sim.sys.domain {
-                    if d.periodic(0) || d.periodic(1) {
-                        return Err(in_style(
-                            Diag::new(
-                                "a zcylinder wall needs x and y non-periodic (LAMMPS: Cannot use wall in periodic dimension)",
-                            )
-                            .word("zcylinder"),
-                        ));
-                    }
-                }
-            }
-            if let Some(m) = &w.modern_form {
-                let curved = matches!(w.geom, fix::wall_gran::WallGeom::ZCylinder { .. });
-                sim.note_once(&format!(
-                    "legacy 'fix {header} wall/gran {}' (model from the pair style) means '{m}' in LAMMPS 2025{}",
-                    rest.joined(),
-                    if curved { CURVED } else { "" }
-                ));
-            }
-            if let fix::wall_gran::WallLaw::Granular(m) = &w.law {
-                if let Some(n) = m.note() {
-                    sim.note_once(&n);
-                }
-            }
-            FixKind::WallGran(Box::new(w))
+        let mut d = Diag::new(format!(
+            "unknown fix style: expected one of {}",
+            fix::styles().keys().copied().collect::<Vec<_>>().join(", ")
+        ))
+        .word(style);
+        if let Some(h) = crate::error::did_you_mean(style, fix::styles().keys().copied()) {
+            d = d.help(h);
         }
-        "wall/gran/region" => {
-            let w = fix::wall_gran_region::WallGranRegion::parse(
-                &rest,
-                sim.pair.as_ref(),
-                &header,
-                &sim.regions,
-            )
-            .map_err(in_style)?;
-            if let Some(m) = &w.modern_form {
-                let curved = matches!(w.region.shape, crate::domain::Shape::Cylinder { .. });
-                sim.note_once(&format!(
-                    "legacy 'fix {header} wall/gran/region {}' (model from the pair style) means '{m}' in LAMMPS 2025{}",
-                    rest.joined(),
-                    if curved { CURVED } else { "" }
-                ));
-            }
-            if let fix::wall_gran::WallLaw::Granular(m) = &w.law {
-                if let Some(n) = m.note() {
-                    sim.note_once(&n);
-                }
-            }
-            FixKind::WallGranRegion(Box::new(w))
-        }
-        "move" => FixKind::Move(Box::new(
-            fix::move_fix::Move::parse(&rest, sim).map_err(in_style)?,
-        )),
-        "pour" => {
-            let p = fix::pour::PourFix::parse(sim, &rest, groupbit, id).map_err(in_style)?;
-            FixKind::Pour(Box::new(p))
-        }
-        "ave/time" => FixKind::AveTime(Box::new(
-            fix::ave_time::AveTime::parse(sim, &rest, id).map_err(in_style)?,
-        )),
-        "ave/chunk" => FixKind::AveChunk(Box::new(
-            fix::ave_chunk::AveChunk::parse(sim, &rest, id, group).map_err(in_style)?,
-        )),
-        "ave/atom" => FixKind::AveAtom(Box::new(
-            fix::ave_atom::AveAtom::parse(sim, &rest).map_err(in_style)?,
-        )),
-        "print" => FixKind::Print(Box::new(
-            fix::print::Print::parse(sim, &rest, id).map_err(in_style)?,
-        )),
-        s => {
-            if fix::NOT_YET.contains(&s) {
-                return Err(Diag::new("sable does not support this fix style yet")
-                    .word(s)
-                    .help("see docs/commands.md"));
-            }
-            let mut d = Diag::new(format!(
-                "unknown fix style: expected one of {}",
-                fix::styles().keys().copied().collect::<Vec<_>>().join(", ")
-            ))
-            .word(s);
-            if let Some(h) = crate::error::did_you_mean(s, fix::styles().keys().copied()) {
-                d = d.help(h);
-            }
-            return Err(d);
-        }
+        return Err(d);
     };
+    // errors in the arguments of a known style name the style: "fix pour: ..."
+    let fa = fix::FixArgs {
+        id,
+        group,
+        groupbit,
+        args: &rest,
+        header: &header,
+    };
+    let state =
+        (entry.create)(sim, &fa).map_err(|e| e.in_command(a.origin, &format!("fix {style}")))?;
     if let Some(old) = sim.fixes.get(id) {
         if old.style != style {
             return Err(Diag::new(format!(
@@ -153,55 +61,54 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     }
     let (origin, _) = sim.current.clone().unwrap_or_default();
     let f = Fix {
-        id: id.to_string(),
-        group: group.to_string(),
-        groupbit,
-        style: style.to_string(),
-        kind,
-        origin,
-        text: a.joined(),
-    };
-    // per-atom arrays: created now (zero), or kept if the fix is being replaced by one of the
-    // same ID and style, or restored from a restart file (LAMMPS: same ID and style)
-    let width = match &f.kind {
-        FixKind::WallGran(w) if w.has_history() => Some(3),
-        FixKind::WallGranRegion(w) if w.has_history() => Some(fix::wall_gran_region::WIDTH),
-        _ => None,
+        info: fix::FixInfo {
+            id: id.to_string(),
+            group: group.to_string(),
+            groupbit,
+            style: style.to_string(),
+            origin,
+            text: a.joined(),
+            column: None,
+        },
+        state,
     };
     let key = f.extra_key();
-    // fix ave/atom: its per-atom averages start at zero (LAMMPS keeps none in restart files)
-    let averages = match &f.kind {
-        FixKind::AveAtom(a) => Some(a.values.len()),
-        _ => None,
-    };
+    let spec = f.state.column();
     sim.fixes.insert(id.to_string(), f);
-    if let Some(nv) = averages {
-        sim.sys.atoms.remove_extra(&key);
-        sim.sys.atoms.extra_mut(&key, nv);
-    }
-    if let Some(width) = width {
-        crate::io::restart::claim_fix_array(sim, id, style);
-        // an array of another width (a restart file of another sable) starts again from zero
-        if sim.sys.atoms.extra(&key).is_some_and(|e| e.width != width) {
+    // its per-atom column: kept if the fix is being replaced by one of the same ID and style,
+    // else created now and filled ([`fix::FixStyle::init_column`]); then a restart file's
+    // column of a fix of the same ID and style takes its place (LAMMPS: same ID and style)
+    if let Some(spec) = spec {
+        let shaped = |sim: &Sim| {
+            let n = sim.sys.atoms.len();
+            sim.sys
+                .atoms
+                .extra(&key)
+                .is_some_and(|e| e.width == spec.width && e.data.len() == spec.width * n)
+        };
+        let fill = |sim: &mut Sim| {
+            if !shaped(sim) {
+                sim.sys.atoms.remove_extra(&key);
+            }
+            let col = sim.sys.atoms.register_column(&key, spec.width);
+            let f = sim.fixes.get_mut(id).expect("just inserted");
+            f.column = Some(col);
+            let c = fix::StepCtx::new(sim.sys.step, sim.sys.dt, f.groupbit, Some(col));
+            f.state.init_column(&mut sim.sys, &c);
+        };
+        if !spec.restart {
             sim.sys.atoms.remove_extra(&key);
         }
-        sim.sys.atoms.extra_mut(&key, width);
-    }
-    if style == "move" {
-        // xoriginal: the unwrapped positions now, unless a restart file gives them back
-        crate::fix::move_fix::store_xoriginal(sim, id);
-        crate::io::restart::claim_fix_array(sim, id, style);
-        // an array of another shape (a damaged or foreign file) is not taken
-        let n = sim.sys.atoms.len();
-        if sim
-            .sys
-            .atoms
-            .extra
-            .iter()
-            .any(|e| e.owner == key && (e.width != 3 || e.data.len() != 3 * n))
-        {
-            sim.sys.atoms.remove_extra(&key);
-            crate::fix::move_fix::store_xoriginal(sim, id);
+        fill(sim);
+        if spec.restart {
+            crate::io::restart::claim_fix_array(sim, id, style);
+            // an array of another shape (a restart file of another sable, a damaged file) is
+            // not taken
+            if shaped(sim) {
+                sim.fixes[id].column = sim.sys.atoms.extra(&key).map(|e| e.id);
+            } else {
+                fill(sim);
+            }
         }
     }
     crate::io::restart::claim_wall_origin(sim, id);

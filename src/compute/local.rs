@@ -136,7 +136,8 @@ fn pairs(sim: &Sim, bit: u32, radius: bool) -> Result<Vec<Row>> {
         maxrad[t] = maxrad[t].max(a.radius[i]);
     }
     for f in sim.fixes.values() {
-        if let crate::fix::FixKind::Pour(p) = &f.kind {
+        // (LAMMPS: `extract("radius", itype)` of the pour fix)
+        if let Some(p) = f.as_style::<crate::fix::pour::PourFix>() {
             let t = (p.params.atom_type.max(0) as usize).min(sim.ntypes);
             maxrad[t] = maxrad[t].max(p.max_radius());
         }
@@ -169,11 +170,7 @@ pub fn pair_local(sim: &Sim, bit: u32, values: &[PairValue], radius: bool) -> Re
     let rows = pairs(sim, bit, radius)?;
     let p = sim.pair.as_ref().expect("checked by pairs()");
     let a = &sim.sys.atoms;
-    let freeze = sim
-        .fixes
-        .values()
-        .find(|f| matches!(f.kind, crate::fix::FixKind::Freeze(_)))
-        .map_or(0, |f| f.groupbit);
+    let freeze = crate::fix::freeze_bit(sim);
     // the shear history of each listed pair, by atom IDs (the engine's list, as LAMMPS's
     // single() reads the history of the pair style's own list)
     let mut shear: std::collections::HashMap<(i64, i64), [f64; 3]> = Default::default();

@@ -571,3 +571,28 @@ pub fn erotate_sphere(atoms: &Atoms, groupbit: u32) -> f64 {
     }
     e * 0.5 * 0.4
 }
+
+/// Per-atom arrays of computes that start from the atom's creation (compute displace/atom: the
+/// reference is the position at insertion, as LAMMPS's `set_arrays`).
+pub fn set_arrays(sim: &mut crate::sim::Sim, first: usize) {
+    let Some(d) = sim.sys.domain.clone() else {
+        return;
+    };
+    let keys: Vec<String> = sim
+        .computes
+        .values()
+        .filter(|c| matches!(c.kind, crate::compute::ComputeKind::DisplaceAtom))
+        .map(|c| format!("compute:{}", c.id))
+        .collect();
+    for key in keys {
+        let n = sim.sys.atoms.len();
+        let xu: Vec<crate::atoms::V3> = (first..n)
+            .map(|i| d.unmap(&sim.sys.atoms.x[i], &sim.sys.atoms.image[i]))
+            .collect();
+        let e = sim.sys.atoms.extra_mut(&key, 3);
+        for (k, u) in xu.iter().enumerate() {
+            let i = first + k;
+            e.data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);
+        }
+    }
+}

@@ -95,8 +95,8 @@ fn pair_cutforce(sim: &Sim) -> Option<f64> {
     sim.pair.as_ref()?;
     let mut maxrad = sim.sys.atoms.radius.iter().copied().fold(0.0, f64::max);
     for f in sim.fixes.values() {
-        if let crate::fix::FixKind::Pour(p) = &f.kind {
-            maxrad = maxrad.max(p.max_radius());
+        if let Some(r) = f.state.max_insert_radius() {
+            maxrad = maxrad.max(r);
         }
     }
     Some(2.0 * maxrad)

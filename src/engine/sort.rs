@@ -18,7 +18,6 @@
 
 use crate::atoms::V3;
 use crate::error::{Diag, Result};
-use crate::fix::FixKind;
 use crate::sim::Sim;
 
 /// LAMMPS's default sort frequency (`Atom::Atom`: `sortfreq = 1000`).
@@ -168,14 +167,7 @@ pub fn cutneighmax(sim: &Sim) -> f64 {
     }
     let rmax_atoms = sim.sys.atoms.radius.iter().copied().fold(0.0, f64::max);
     // `modify->find_fix_by_style("^pour")`: the first pour fix only
-    let rmax_pour = sim
-        .fixes
-        .values()
-        .find_map(|f| match &f.kind {
-            FixKind::Pour(p) => Some(p.max_radius()),
-            _ => None,
-        })
-        .unwrap_or(0.0);
+    let rmax_pour = crate::fix::first_insert_radius(sim).unwrap_or(0.0);
     let r = rmax_atoms.max(rmax_pour);
     // Pair::init keeps cutsq = cut*cut, Neighbor::init takes its square root
     let cut = r + r;

@@ -19,7 +19,6 @@
 //! anything), `off` checks nothing, as LAMMPS, and lets dumps write NaN.
 
 use crate::error::{Diag, Result};
-use crate::fix::FixKind;
 use crate::plan::Plan;
 use crate::sim::Sim;
 
@@ -197,9 +196,11 @@ impl Checks {
             return c;
         }
         if !is_finite(sim, i) {
-            if let Some(f) = sim.fixes.values().find(|f| {
-                matches!(&f.kind, FixKind::Move(_)) && sim.sys.atoms.mask[i] & f.groupbit != 0
-            }) {
+            if let Some(f) = sim
+                .fixes
+                .values()
+                .find(|f| f.state.prescribes_motion() && sim.sys.atoms.mask[i] & f.groupbit != 0)
+            {
                 return format!(
                     "likely cause: the motion of fix {} move, which sets this atom's position and velocity (a variable of it not finite at this step?)",
                     f.id
@@ -318,12 +319,8 @@ impl EnergyWatch {
         // energy input: a moving wall, atoms driven by fix move, a fluid that moves with a wall
         let mut off = None;
         for f in sim.fixes.values() {
-            match &f.kind {
-                FixKind::WallGran(w) if w.motion().is_some() => {
-                    off = Some(format!("the wall of fix {} moves", f.id))
-                }
-                FixKind::Move(_) => off = Some(format!("fix {} move drives atoms", f.id)),
-                _ => {}
+            if let Some(why) = f.state.energy_input(&f.id) {
+                off = Some(why);
             }
         }
         if let Some(l) = &sim.lubricate {
@@ -336,14 +333,7 @@ impl EnergyWatch {
         if sim.stability == Mode::Off {
             off = Some("-stability off".into());
         }
-        let mut g = [0.0; 3];
-        for f in sim.fixes.values() {
-            if let FixKind::Gravity(gr) = &f.kind {
-                for k in 0..3 {
-                    g[k] += gr.acc[k];
-                }
-            }
-        }
+        let g = crate::fix::total_gravity(sim);
         let mut e = EnergyWatch {
             off,
             g,

@@ -14,7 +14,7 @@
 //! updating contact history, then writes the step-0 output.
 
 use crate::error::{Diag, Result};
-use crate::fix::FixKind;
+use crate::fix::StepCtx;
 use crate::plan::Plan;
 use crate::sim::Sim;
 use std::io::{IsTerminal, Write};
@@ -220,7 +220,9 @@ fn check(sim: &mut Sim) -> Result<()> {
     if sim.sys.dt <= 0.0 {
         return Err(Diag::new("the time step must be positive"));
     }
-    crate::fix::move_fix::check(sim)?;
+    for f in sim.fixes.values() {
+        f.state.init(sim, &f.info)?;
+    }
     Ok(())
 }
 
@@ -311,62 +313,16 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     sim.vatom = vatom;
     let t1 = Instant::now();
     sim.timers.pair += (t1 - t).as_secs_f64();
-    let step = sim.sys.step;
-    let dt = sim.sys.dt;
+    // the post_force fixes in definition order (gravity, freeze, walls)
     let mut crossed = None;
-    for f in sim.fixes.values_mut() {
-        match &mut f.kind {
-            FixKind::Gravity(g) => g.post_force(&mut sim.sys.atoms, f.groupbit),
-            FixKind::Freeze(z) => z.post_force(&mut sim.sys.atoms, f.groupbit),
-            FixKind::WallGran(w) => {
-                let key = format!("fix:{}", f.id);
-                let atoms = &mut sim.sys.atoms;
-                if w.has_history() {
-                    // take the history column out while the wall works on the atoms
-                    let k = atoms
-                        .extra
-                        .iter()
-                        .position(|e| e.owner == key)
-                        .expect("wall history array");
-                    let mut h = std::mem::take(&mut atoms.extra[k].data);
-                    let c = w.post_force(
-                        atoms,
-                        f.groupbit,
-                        Some(&mut h),
-                        step,
-                        dt,
-                        update,
-                        plan.omega,
-                    );
-                    crossed = crossed.or(c.map(|c| (f.id.clone(), c)));
-                    atoms.extra[k].data = h;
-                } else {
-                    let c = w.post_force(atoms, f.groupbit, None, step, dt, update, plan.omega);
-                    crossed = crossed.or(c.map(|c| (f.id.clone(), c)));
-                }
-            }
-            FixKind::WallGranRegion(w) => {
-                let key = format!("fix:{}", f.id);
-                let atoms = &mut sim.sys.atoms;
-                let r = if w.has_history() {
-                    let k = atoms
-                        .extra
-                        .iter()
-                        .position(|e| e.owner == key)
-                        .expect("wall/gran/region history array");
-                    let mut h = std::mem::take(&mut atoms.extra[k].data);
-                    let r = w.post_force(atoms, f.groupbit, Some(&mut h), dt, update, plan.omega);
-                    atoms.extra[k].data = h;
-                    r
-                } else {
-                    w.post_force(atoms, f.groupbit, None, dt, update, plan.omega)
-                };
-                if let Err(e) = r {
-                    sim.timers.modify += t1.elapsed().as_secs_f64();
-                    return Err(e.at_step(step));
-                }
-            }
-            _ => {}
+    for &k in &plan.hooks.post_force {
+        let mut c = hook_ctx(sim, plan, k, update);
+        let r = prepare(sim, k, crate::fix::mask::POST_FORCE)
+            .and_then(|()| sim.fixes[k].state.post_force(&mut sim.sys, &mut c));
+        crossed = crossed.or(c.crossed.map(|c| (sim.fixes[k].id.clone(), c)));
+        if let Err(e) = r {
+            sim.timers.modify += t1.elapsed().as_secs_f64();
+            return Err(e);
         }
     }
     sim.timers.modify += t1.elapsed().as_secs_f64();
@@ -389,6 +345,26 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
             ))
             .at_step(sim.sys.step))
         }
+    }
+}
+
+/// Fix `k` evaluates the deck's values its hook `hook` uses, if it reads any
+/// ([`crate::fix::mask::PREPARE`]).
+fn prepare(sim: &mut Sim, k: usize, hook: u32) -> Result<()> {
+    if !sim.fixes[k].has(crate::fix::mask::PREPARE) {
+        return Ok(());
+    }
+    crate::fix::with_fix(sim, k, |st, sim, f| st.prepare(sim, f, hook))
+}
+
+/// The context of a hook of fix `k` at this step.
+fn hook_ctx(sim: &Sim, plan: &Plan, k: usize, update: bool) -> StepCtx {
+    let f = &sim.fixes[k];
+    StepCtx {
+        update,
+        rotation: plan.rotation,
+        omega: plan.omega,
+        ..StepCtx::new(sim.sys.step, sim.sys.dt, f.groupbit, f.column)
     }
 }
 
@@ -420,9 +396,7 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     crate::io::thermo::print_setup(sim, plan);
     crate::compute::eval::init_all(sim);
     crate::fix::check_compatible(sim)?;
-    crate::fix::init_output_fixes(sim);
-    crate::fix::pour::setup_run(sim)?;
-    crate::fix::wall_gran_region::setup_run(sim)?;
+    crate::fix::setup_run(sim)?;
     rebuild(sim, plan)?;
     // LAMMPS counts builds and dangerous builds per run, the setup build excluded
     sim.sys.neigh.nbuilds = 0;
@@ -438,38 +412,28 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
         forces(sim, plan, false)?;
     }
     // LAMMPS Modify::setup: the output fixes sample (and write) at a run's first step
-    crate::fix::end_of_step(sim)?;
+    crate::fix::end_of_step(sim, &plan.hooks.end_of_step)?;
     crate::io::thermo::setup_output(sim)?;
     Ok(())
 }
 
 fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Checks) -> Result<()> {
     sim.sys.step += 1;
-    let dt = sim.sys.dt;
     let t = Instant::now();
-    for k in 0..sim.fixes.len() {
-        let f = &sim.fixes[k];
-        match &f.kind {
-            FixKind::NveSphere(n) => {
-                n.initial_integrate(&mut sim.sys.atoms, f.groupbit, dt, plan.rotation)
-            }
-            FixKind::Nve(n) => n.initial_integrate(&mut sim.sys.atoms, f.groupbit, dt),
-            // evaluates its variables, which read the whole state: takes `sim`
-            FixKind::Move(_) => crate::fix::move_fix::initial_integrate(sim, k)?,
-            _ => {}
-        }
+    for &k in &plan.hooks.initial_integrate {
+        prepare(sim, k, crate::fix::mask::INITIAL_INTEGRATE)?;
+        let mut c = hook_ctx(sim, plan, k, true);
+        sim.fixes[k].state.initial_integrate(&mut sim.sys, &mut c)?;
     }
     sim.timers.modify += t.elapsed().as_secs_f64();
 
     // neighbor decision: forced by an insertion or a restart step, else the skin criterion
+    let step = sim.sys.step;
     let forced = sim
         .fixes
         .values()
-        .any(|f| matches!(&f.kind, FixKind::Pour(p) if p.next_step() == Some(sim.sys.step)))
-        || sim
-            .restart
-            .as_ref()
-            .is_some_and(|r| sim.sys.step % r.every == 0);
+        .any(|f| f.state.next_reneighbor() == Some(step))
+        || sim.restart.as_ref().is_some_and(|r| step % r.every == 0);
     let t = Instant::now();
     let rebuild_now = forced
         || sim
@@ -479,28 +443,31 @@ fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Check
     sim.timers.neigh += t.elapsed().as_secs_f64();
     if rebuild_now {
         let t = Instant::now();
-        let n0 = sim.sys.atoms.len();
-        crate::fix::pour::pre_exchange(sim)?;
-        crate::fix::move_fix::new_atoms(sim, n0)?;
+        for &k in &plan.hooks.pre_exchange {
+            let mut c = hook_ctx(sim, plan, k, true);
+            let first = sim.fixes[k].state.pre_exchange(&mut sim.sys, &mut c)?;
+            for w in &c.warnings {
+                sim.warn(w);
+            }
+            if let Some(first) = first {
+                // the new atoms' per-atom arrays (LAMMPS `Modify::create_attribute`)
+                crate::compute::set_arrays(sim, first);
+                crate::fix::set_arrays(sim, first)?;
+            }
+        }
         sim.timers.modify += t.elapsed().as_secs_f64();
         rebuild(sim, plan)?;
     }
     forces(sim, plan, true)?;
     let t = Instant::now();
-    for f in sim.fixes.values() {
-        match &f.kind {
-            FixKind::NveSphere(n) => {
-                n.final_integrate(&mut sim.sys.atoms, f.groupbit, dt, plan.rotation)
-            }
-            FixKind::Nve(n) => n.final_integrate(&mut sim.sys.atoms, f.groupbit, dt),
-            FixKind::Move(m) => m.final_integrate(&mut sim.sys.atoms, f.groupbit, dt),
-            _ => {}
-        }
+    for &k in &plan.hooks.final_integrate {
+        let mut c = hook_ctx(sim, plan, k, true);
+        sim.fixes[k].state.final_integrate(&mut sim.sys, &mut c)?;
     }
     sim.timers.modify += t.elapsed().as_secs_f64();
     checks.after_step(sim, plan)?;
     let t = Instant::now();
-    crate::fix::end_of_step(sim)?;
+    crate::fix::end_of_step(sim, &plan.hooks.end_of_step)?;
     sim.timers.modify += t.elapsed().as_secs_f64();
     let t = Instant::now();
     crate::io::thermo::step_output(sim)?;

@@ -11,7 +11,25 @@ use super::every::Every;
 use crate::commands::args::Args;
 use crate::compute::eval::PerAtomRef;
 use crate::error::{Diag, Result};
+use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
 use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "ave/atom",
+        status: Status::Partial,
+        summary: "per-atom time averages (x..fz, per-atom computes and fixes), read as f_ID by dumps and compute reduce",
+        usage: "fix ID group ave/atom Nevery Nrepeat Nfreq x vx fx c_ID c_ID[i] f_ID ...",
+        notes: "values `x y z vx vy vz fx fy fz c_ID c_ID[i] c_ID[*] f_ID v_name` (atom-style); \
+        readers (dumps, reduce) on multiples of Nfreq only, as LAMMPS",
+    },
+    create,
+};
+
+fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(AveAtom::parse(sim, f.args)?))
+}
 
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct AveAtom {
@@ -55,7 +73,8 @@ impl AveAtom {
     }
 
     /// `FixAveAtom::end_of_step` (also called at run setup).
-    pub fn end_of_step(&mut self, sim: &mut Sim, id: &str, groupbit: u32) -> Result<()> {
+    fn sample(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+        let groupbit = f.groupbit;
         let Some(s) = self.every.due(sim.sys.step, "ave/atom")? else {
             return Ok(());
         };
@@ -64,10 +83,12 @@ impl AveAtom {
         for v in &self.values {
             cols.push(crate::compute::eval::peratom_values(sim, v)?);
         }
-        let key = format!("fix:{id}");
         let n = sim.sys.atoms.len();
         let mask = sim.sys.atoms.mask.clone();
-        let e = sim.sys.atoms.extra_mut(&key, nv);
+        let e = f
+            .column
+            .and_then(|c| sim.sys.atoms.column_mut(c))
+            .expect("fix ave/atom registers its column at definition");
         if s.first {
             e.data.iter_mut().for_each(|x| *x = 0.0);
         }
@@ -90,5 +111,41 @@ impl AveAtom {
             }
         }
         Ok(())
+    }
+}
+
+impl FixStyle for AveAtom {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        mask::END_OF_STEP
+    }
+    fn setup_run(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+        self.every.init(sim.sys.step);
+        Ok(())
+    }
+    fn end_of_step(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+        self.sample(sim, f)
+    }
+    /// Its averages, which start at zero (LAMMPS keeps none in restart files).
+    fn column(&self) -> Option<ColumnSpec> {
+        Some(ColumnSpec {
+            width: self.values.len(),
+            restart: false,
+        })
+    }
+    fn peratom_columns(&self) -> Option<usize> {
+        Some(self.ncols())
+    }
+    fn nfreq(&self) -> Option<i64> {
+        Some(self.every.nfreq)
+    }
+    fn acts_on(&self, step: i64) -> bool {
+        self.every.nvalid == step
+    }
+    fn reads(&self) -> Option<(ReadsWhen, Vec<Reads<'_>>)> {
+        Some((
+            ReadsWhen::ItsSteps,
+            self.values.iter().map(Reads::PerAtom).collect(),
+        ))
     }
 }

@@ -15,8 +15,30 @@ use super::every::{Across, Every, Output};
 use crate::commands::args::Args;
 use crate::compute::eval::PerAtomRef;
 use crate::error::{Diag, Result};
+use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
 use crate::printf::c_format;
 use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "ave/chunk",
+        status: Status::Partial,
+        summary: "per-chunk (layer) averages of per-atom values over a compute chunk/atom, to a file; norm all/sample/none, ave one/running/window",
+        usage: "fix ID group ave/chunk Nevery Nrepeat Nfreq chunkID vx ... density/number density/mass mass temp c_ID f_ID [norm all|sample|none] [ave ...] [adof N] [cdof N] [file F] [format F] [title1 T]",
+        notes: "values `vx vy vz fx fy fz density/number density/mass mass temp c_ID c_ID[i] \
+        c_ID[*] f_ID v_name` (atom-style); `norm all|sample|none`, `ave one|running|window M`, \
+        `adof`, `cdof`, `file`, `append`, `overwrite` (with ave running), `format`, `title1..3`; \
+        chunks laid out at each window's first sample; LAMMPS refuses two ave/chunk fixes that \
+        use one chunk compute with different `ave` settings, sable lets each keep its own \
+        windows; `bias` not yet",
+    },
+    create,
+};
+
+fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(AveChunk::parse(sim, f.args, f.id, f.group)?))
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
@@ -209,7 +231,7 @@ impl AveChunk {
     }
 
     /// `FixAveChunk::end_of_step` (also called at run setup).
-    pub fn end_of_step(&mut self, sim: &mut Sim, groupbit: u32) -> Result<()> {
+    fn sample(&mut self, sim: &mut Sim, groupbit: u32) -> Result<()> {
         let Some(s) = self.every.due(sim.sys.step, "ave/chunk")? else {
             return Ok(());
         };
@@ -360,5 +382,31 @@ impl AveChunk {
             self.out.write(&text)?;
         }
         Ok(())
+    }
+}
+
+impl FixStyle for AveChunk {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        mask::END_OF_STEP
+    }
+    fn setup_run(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+        self.every.init(sim.sys.step);
+        Ok(())
+    }
+    fn end_of_step(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+        self.sample(sim, f.groupbit)
+    }
+    fn acts_on(&self, step: i64) -> bool {
+        self.every.nvalid == step
+    }
+    fn reads(&self) -> Option<(ReadsWhen, Vec<Reads<'_>>)> {
+        let mut r = vec![Reads::Compute(&self.chunk)];
+        for v in &self.values {
+            if let Value::PerAtom(p) = v {
+                r.push(Reads::PerAtom(p));
+            }
+        }
+        Some((ReadsWhen::ItsSteps, r))
     }
 }

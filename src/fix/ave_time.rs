@@ -11,8 +11,29 @@
 use super::every::{Across, Every, Output};
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
 use crate::printf::c_format;
 use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "ave/time",
+        status: Status::Partial,
+        summary: "time averages of global values (computes, fixes, equal-style variables) to a file and to f_ID; mode scalar or vector, ave one/running/window",
+        usage: "fix ID group ave/time Nevery Nrepeat Nfreq c_ID c_ID[i] f_ID v_name ... [mode scalar|vector] [ave one|running|window M] [start S] [file F] [format F] [title1 T]",
+        notes: "LAMMPS's Nevery/Nrepeat/Nfreq schedule and file text; `mode scalar` (wildcards \
+        expanded) and `mode vector` on global vectors; `ave one|running|window M`, `start`, \
+        `file`, `append`, `overwrite` (with ave running), `off M`, `format`, `title1..3` (the \
+        header written at the first output, as LAMMPS; reference/lammps/ave_outputs, identical); \
+        read as `f_ID`, `f_ID[i]` (0 before the first average); global arrays not yet",
+    },
+    create,
+};
+
+fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(AveTime::parse(sim, f.args, f.id)?))
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum Input {
@@ -377,6 +398,56 @@ impl AveTime {
         } else {
             (false, self.inputs.len())
         }
+    }
+}
+
+impl FixStyle for AveTime {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        mask::END_OF_STEP
+    }
+    fn setup_run(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+        self.every.init(sim.sys.step);
+        Ok(())
+    }
+    fn end_of_step(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+        AveTime::end_of_step(self, sim)
+    }
+    fn global_shape(&self) -> (bool, usize) {
+        self.shape()
+    }
+    fn global(&self, idx: Option<usize>) -> f64 {
+        AveTime::global(self, idx)
+    }
+    /// Inherited from its input (LAMMPS `FixAveTime`: `extlist` from the computes and fixes).
+    fn extensive(&self, sim: &Sim, id: &str, idx: Option<usize>) -> bool {
+        let k = if self.vector_mode {
+            0
+        } else {
+            idx.unwrap_or(0)
+        };
+        match self.inputs.get(k) {
+            Some(Input::Compute(c, _)) => sim.computes.get(c).is_some_and(|c| c.extensive()),
+            Some(Input::Fix(f, i)) if f != id => super::extensive(sim, f, *i),
+            _ => false,
+        }
+    }
+    fn nfreq(&self) -> Option<i64> {
+        Some(self.every.nfreq)
+    }
+    fn acts_on(&self, step: i64) -> bool {
+        self.every.nvalid == step
+    }
+    fn reads(&self) -> Option<(ReadsWhen, Vec<Reads<'_>>)> {
+        let r = self.inputs.iter().filter_map(|i| match i {
+            Input::Compute(id, _) => Some(Reads::Compute(id)),
+            Input::Var(n) | Input::VarElement(n, _) | Input::VarVector(n) => {
+                Some(Reads::Variable(n))
+            }
+            // a fix's values are what it stored when it ran
+            Input::Fix(..) => None,
+        });
+        Some((ReadsWhen::ItsSteps, r.collect()))
     }
 }
 

@@ -10,7 +10,41 @@
 
 use crate::atoms::Atoms;
 use crate::commands::args::Args;
+use crate::engine::system::System;
 use crate::error::{Diag, Result};
+use crate::fix::{mask, FixArgs, FixEntry, FixStyle, StepCtx};
+use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "freeze",
+        status: Status::Partial,
+        summary:
+            "beads held still: zero force and torque; contacts with them use the other bead's mass",
+        usage: "fix ID group freeze",
+        notes: "no arguments; force and torque of the group zeroed at `post_force` (fix order), \
+        contacts with a frozen bead take the other bead's mass (LAMMPS `freeze_group_bit`), one \
+        `fix freeze` per deck; its global vector (`f_ID[1..3]`, the force before zeroing) not yet",
+    },
+    create,
+};
+
+fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    // LAMMPS: "More than one fix freeze" (the pair styles read one freeze group)
+    if let Some(other) = sim
+        .fixes
+        .values()
+        .find(|o| o.state.freezes() && o.id != f.id)
+    {
+        return Err(Diag::new(format!(
+            "more than one fix freeze: fix {} already freezes group {} (the granular pair styles take one frozen group)",
+            other.id, other.group
+        ))
+        .word(f.id));
+    }
+    Ok(Box::new(Freeze::parse(f.args)?))
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Freeze;
@@ -26,7 +60,7 @@ impl Freeze {
     }
 
     /// f = 0 and torque = 0 for the group's atoms.
-    pub fn post_force(&self, atoms: &mut Atoms, groupbit: u32) {
+    fn zero(&self, atoms: &mut Atoms, groupbit: u32) {
         let Atoms {
             mask, f, torque, ..
         } = atoms;
@@ -36,5 +70,25 @@ impl Freeze {
                 *t = Default::default();
             }
         }
+    }
+}
+
+impl FixStyle for Freeze {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        mask::POST_FORCE
+    }
+    fn post_force(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
+        self.zero(&mut sys.atoms, c.groupbit);
+        Ok(())
+    }
+    fn freezes(&self) -> bool {
+        true
+    }
+    fn plan_notes(&self, f: &crate::fix::FixInfo) -> Vec<String> {
+        vec![format!(
+            "fix {} freeze: group {} held still; its contacts take the other bead's mass as effective mass",
+            f.id, f.group
+        )]
     }
 }

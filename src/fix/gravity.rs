@@ -4,7 +4,26 @@
 
 use crate::atoms::Atoms;
 use crate::commands::args::Args;
+use crate::engine::system::System;
 use crate::error::{Diag, Result};
+use crate::fix::{mask, FixArgs, FixEntry, FixStyle, StepCtx};
+use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "gravity",
+        status: Status::Done,
+        summary: "gravitational force m g",
+        usage: "fix ID group gravity magnitude vector x y z | spherical phi theta | chute angle",
+        notes: "`vector`, `spherical`, `chute`",
+    },
+    create,
+};
+
+fn create(_sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(Gravity::parse(f.args)?))
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Gravity {
@@ -55,7 +74,7 @@ impl Gravity {
     }
 
     /// f += m g, atom by atom (independent: split across threads in chunks).
-    pub fn post_force(&self, atoms: &mut Atoms, groupbit: u32) {
+    pub fn add(&self, atoms: &mut Atoms, groupbit: u32) {
         let [ax, ay, az] = self.acc;
         let (mask, rmass) = (&atoms.mask, &atoms.rmass);
         let body = |i0: usize, f: &mut [crate::atoms::V3]| {
@@ -81,6 +100,20 @@ impl Gravity {
         } else {
             body(0, f);
         }
+    }
+}
+
+impl FixStyle for Gravity {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        mask::POST_FORCE
+    }
+    fn post_force(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
+        self.add(&mut sys.atoms, c.groupbit);
+        Ok(())
+    }
+    fn gravity(&self) -> Option<[f64; 3]> {
+        Some(self.acc)
     }
 }
 

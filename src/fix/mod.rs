@@ -1,6 +1,10 @@
-//! `fix`: the styles sable implements, in one table, and the per-step hooks the engine calls in
-//! LAMMPS's order (`Verlet::run`: initial_integrate, pre_exchange on rebuild steps, post_force,
-//! final_integrate).
+//! `fix`: the fix styles, each in its own file with its table entry ([`FixEntry`]), the trait
+//! every style implements ([`FixStyle`]: LAMMPS's `Fix` base class) and the per-hook lists the
+//! engine calls in LAMMPS's order (`Verlet::run`: initial_integrate, pre_exchange on rebuild
+//! steps, post_force, final_integrate, end_of_step), as LAMMPS's `Modify::list_init` builds
+//! them from each fix's `setmask`. The engine never names a style: it calls the hooks a fix's
+//! mask lists and asks its capabilities (integrates time, adds energy, next step it inserts on,
+//! largest radius it inserts, frozen group, restart state).
 
 pub mod ave_atom;
 pub mod ave_chunk;
@@ -10,130 +14,480 @@ pub mod freeze;
 pub mod granular;
 pub mod gravity;
 pub mod move_fix;
+pub mod nve;
 pub mod nve_sphere;
 pub mod pour;
 pub mod print;
 pub mod wall_gran;
 pub mod wall_gran_region;
 
-use crate::error::Origin;
+use crate::atoms::ColumnId;
+use crate::commands::args::Args;
+use crate::compute::eval::PerAtomRef;
+use crate::engine::system::System;
+use crate::error::{Diag, Origin, Result};
+use crate::sim::Sim;
+use crate::style::StyleInfo;
 use indexmap::IndexMap;
+use std::any::Any;
 use std::sync::OnceLock;
 
-#[derive(Clone, Debug, PartialEq)]
-pub enum FixKind {
-    NveSphere(nve_sphere::NveSphere),
-    Nve(nve_sphere::Nve),
-    Freeze(freeze::Freeze),
-    Gravity(gravity::Gravity),
-    WallGran(Box<wall_gran::WallGran>),
-    WallGranRegion(Box<wall_gran_region::WallGranRegion>),
-    Pour(Box<pour::PourFix>),
-    Move(Box<move_fix::Move>),
-    AveTime(Box<ave_time::AveTime>),
-    AveChunk(Box<ave_chunk::AveChunk>),
-    AveAtom(Box<ave_atom::AveAtom>),
-    Print(Box<print::Print>),
+/// The hooks a fix asks to be called at (LAMMPS `FixConst`, returned by `Fix::setmask`).
+pub mod mask {
+    pub const INITIAL_INTEGRATE: u32 = 1 << 0;
+    pub const PRE_EXCHANGE: u32 = 1 << 1;
+    pub const POST_FORCE: u32 = 1 << 2;
+    pub const FINAL_INTEGRATE: u32 = 1 << 3;
+    pub const END_OF_STEP: u32 = 1 << 4;
+    /// sable's own: `prepare` (evaluate the deck's variables) before each of its hooks
+    pub const PREPARE: u32 = 1 << 5;
 }
 
+/// The table entry of a fix style, next to its code in the style's file: its documentation
+/// and its constructor (LAMMPS's `FixStyle(name, class)` macro).
+pub struct FixEntry {
+    pub info: StyleInfo,
+    /// Parse the words after the style name: the fix's state, or an error naming the word.
+    pub create: fn(&mut Sim, &FixArgs) -> Result<Box<dyn FixStyle>>,
+}
+
+/// What a fix constructor is given beside the deck: the fix's ID and group, and the words
+/// after the style name.
+pub struct FixArgs<'a> {
+    pub id: &'a str,
+    pub group: &'a str,
+    pub groupbit: u32,
+    /// the words after the style name
+    pub args: &'a Args<'a>,
+    /// `fix ID group style`, as written (for the modern form of a legacy command)
+    pub header: &'a str,
+}
+
+/// Every fix style of sable, in the order of docs/commands.md.
+const ENTRIES: &[&FixEntry] = &[
+    &nve_sphere::ENTRY,
+    &nve::ENTRY,
+    &freeze::ENTRY,
+    &gravity::ENTRY,
+    &wall_gran::ENTRY,
+    &wall_gran_region::ENTRY,
+    &move_fix::ENTRY,
+    &pour::ENTRY,
+    &ave_time::ENTRY,
+    &ave_chunk::ENTRY,
+    &ave_atom::ENTRY,
+    &print::ENTRY,
+];
+
+/// The fix styles by name, gathered from the entries of their files.
+pub fn styles() -> &'static IndexMap<&'static str, &'static FixEntry> {
+    static T: OnceLock<IndexMap<&'static str, &'static FixEntry>> = OnceLock::new();
+    T.get_or_init(|| ENTRIES.iter().map(|e| (e.info.name, *e)).collect())
+}
+
+/// The per-step values a hook is given: LAMMPS's `update->ntimestep`, `update->dt`, the fix's
+/// group bit and per-atom column, and what the plan decided for the step.
+pub struct StepCtx {
+    pub step: i64,
+    pub dt: f64,
+    pub groupbit: u32,
+    /// the fix's per-atom column, if it registered one ([`FixStyle::column`])
+    pub column: Option<ColumnId>,
+    /// false on the setup force call (no history increment, as LAMMPS's `setup` with
+    /// `history_update = 0`)
+    pub update: bool,
+    /// torques and angular velocities are integrated (the plan's `rotation`)
+    pub rotation: bool,
+    /// angular velocity enters the contacts (the plan's `omega`)
+    pub omega: bool,
+    /// set by a wall when an atom's centre went through it: the engine stops the run and names
+    /// the cause
+    pub crossed: Option<Crossing>,
+    /// warnings to print once the hook is done
+    pub warnings: Vec<String>,
+}
+
+impl StepCtx {
+    /// The context of a hook call outside the Verlet step (definition, run setup, new atoms):
+    /// everything computed, no history increment.
+    pub fn new(step: i64, dt: f64, groupbit: u32, column: Option<ColumnId>) -> StepCtx {
+        StepCtx {
+            step,
+            dt,
+            groupbit,
+            column,
+            update: false,
+            rotation: true,
+            omega: true,
+            crossed: None,
+            warnings: Vec::new(),
+        }
+    }
+}
+
+/// An atom whose centre went through a wall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Crossing {
+    /// the atom's index
+    pub index: usize,
+    /// the dimension of the wall's normal
+    pub dim: usize,
+    /// where the wall is along it
+    pub wall: f64,
+}
+
+/// A per-atom column a fix keeps (LAMMPS `grow_arrays` with `restart_peratom`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ColumnSpec {
+    /// values per atom
+    pub width: usize,
+    /// kept in restart files and taken back by a fix of the same ID and style; otherwise
+    /// (fix ave/atom) the column starts at zero at each definition
+    pub restart: bool,
+}
+
+/// A fix's global state in a restart file (LAMMPS `Fix::write_restart`): the time origin of a
+/// moving wall or of `fix move`, under a key that says what it is the origin of.
 #[derive(Clone, Debug, PartialEq)]
+pub struct RestartState {
+    pub key: String,
+    pub time_origin: i64,
+}
+
+/// What a fix reads of the deck when it acts, for the plan (which quantities must be computed
+/// on which steps).
+pub enum Reads<'a> {
+    Compute(&'a str),
+    Variable(&'a str),
+    PerAtom(&'a PerAtomRef),
+    /// text with `$name` and `$(formula)` substitutions
+    Text(&'a str),
+}
+
+/// When a fix reads what [`FixStyle::reads`] lists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReadsWhen {
+    /// on the steps it acts on ([`FixStyle::acts_on`]): an output fix
+    ItsSteps,
+    /// on every step (fix move's variables)
+    EveryStep,
+}
+
+/// A fix style: its hooks (called when its [`FixStyle::setmask`] lists them, in definition
+/// order) and its capabilities, with defaults meaning "does nothing of the kind". The hooks
+/// the engine calls work on the [`System`]; the few that read the deck (variables, computes,
+/// regions, other fixes: run setup, `prepare`, `end_of_step`) take the [`Sim`], with this fix
+/// taken out of it while they run.
+pub trait FixStyle: std::fmt::Debug + Send + Sync + 'static {
+    fn clone_box(&self) -> Box<dyn FixStyle>;
+    fn as_any(&self) -> &dyn Any;
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+
+    /// The hooks this fix is called at ([`mask`]).
+    fn setmask(&self) -> u32;
+
+    // --- hooks, in the order of a step
+
+    /// The run's checks, before its plan (LAMMPS `Fix::init` errors a user can act on).
+    fn init(&self, _sim: &Sim, _f: &FixInfo) -> Result<()> {
+        Ok(())
+    }
+
+    /// Run setup (LAMMPS `init` and `setup`), with the deck: schedules start again, regions
+    /// and gravity are taken as they are now.
+    fn setup_run(&mut self, _sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+        Ok(())
+    }
+    /// Right before its hook `hook` ([`mask`]), with the deck: evaluate the variables the hook
+    /// uses, as LAMMPS evaluates them inside the hook (the state as the fixes before this one
+    /// left it). Called when its mask has [`mask::PREPARE`].
+    fn prepare(&mut self, _sim: &mut Sim, _f: &FixInfo, _hook: u32) -> Result<()> {
+        Ok(())
+    }
+    fn initial_integrate(&mut self, _sys: &mut System, _c: &mut StepCtx) -> Result<()> {
+        Ok(())
+    }
+    /// On a rebuild step, before the periodic wrap: insert atoms (fix pour). Returns the index
+    /// of the first new atom, if it created any.
+    fn pre_exchange(&mut self, _sys: &mut System, _c: &mut StepCtx) -> Result<Option<usize>> {
+        Ok(None)
+    }
+    fn post_force(&mut self, _sys: &mut System, _c: &mut StepCtx) -> Result<()> {
+        Ok(())
+    }
+    fn final_integrate(&mut self, _sys: &mut System, _c: &mut StepCtx) -> Result<()> {
+        Ok(())
+    }
+    /// After final_integrate, before output, with the deck (the output fixes sample, average
+    /// and write); also called at run setup, as LAMMPS's output fixes do in `setup`.
+    fn end_of_step(&mut self, _sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+        Ok(())
+    }
+    /// Atoms `first..` were just created (LAMMPS `set_arrays`): give them their column values.
+    fn set_arrays(
+        &self,
+        _sys: &mut System,
+        _c: &StepCtx,
+        _first: usize,
+        _f: &FixInfo,
+    ) -> Result<()> {
+        Ok(())
+    }
+
+    // --- capabilities
+
+    /// Integrates positions and velocities (LAMMPS `time_integrate`).
+    fn time_integrate(&self) -> bool {
+        false
+    }
+    /// Integrates angular velocity too (so the plan computes torques).
+    fn integrates_omega(&self) -> bool {
+        false
+    }
+    /// Sets the positions and velocities of its atoms (a motion prescribed, not integrated).
+    fn prescribes_motion(&self) -> bool {
+        false
+    }
+    /// Puts energy into the system (a moving wall, a prescribed motion): why the run's energy
+    /// watch is off.
+    fn energy_input(&self, _id: &str) -> Option<String> {
+        None
+    }
+    /// The acceleration it adds to every atom of its group (fix gravity).
+    fn gravity(&self) -> Option<[f64; 3]> {
+        None
+    }
+    /// Holds its group still; the granular pairs take the other bead's mass as effective mass
+    /// (LAMMPS `freeze_group_bit`).
+    fn freezes(&self) -> bool {
+        false
+    }
+    /// The next step it must rebuild the neighbor lists on (LAMMPS `next_reneighbor`).
+    fn next_reneighbor(&self) -> Option<i64> {
+        None
+    }
+    /// The largest radius of the atoms it will insert (LAMMPS `extract("radius")` of fix pour).
+    fn max_insert_radius(&self) -> Option<f64> {
+        None
+    }
+    /// The per-atom column it keeps.
+    fn column(&self) -> Option<ColumnSpec> {
+        None
+    }
+    /// Fill its column for the atoms there are when it is defined (fix move: `xoriginal`);
+    /// zero by default.
+    fn init_column(&self, _sys: &mut System, _c: &StepCtx) {}
+    /// Its time origin (the step its motion starts from), for the restart compatibility check.
+    fn time_origin(&self) -> Option<i64> {
+        None
+    }
+    /// What it keeps in restart files.
+    fn restart_state(&self) -> Option<RestartState> {
+        None
+    }
+    /// Take back the state of a restart file (`same_step`: the run resumes on the file's step):
+    /// whether it took it, and a note for the log.
+    fn restart(
+        &mut self,
+        _state: &RestartState,
+        _same_step: bool,
+        _step: i64,
+        _id: &str,
+    ) -> (bool, Option<String>) {
+        (false, None)
+    }
+    /// (global scalar?, global vector length): what `f_ID` and `f_ID[i]` read.
+    fn global_shape(&self) -> (bool, usize) {
+        (false, 0)
+    }
+    /// The global scalar (None) or vector element (0-based).
+    fn global(&self, _idx: Option<usize>) -> f64 {
+        0.0
+    }
+    /// Whether `f_ID[i]` is extensive (thermo divides it by the atom count under `norm yes`).
+    fn extensive(&self, _sim: &Sim, _id: &str, _idx: Option<usize>) -> bool {
+        false
+    }
+    /// Per-atom columns it gives readers (0: a per-atom vector), if any.
+    fn peratom_columns(&self) -> Option<usize> {
+        None
+    }
+    /// The interval its averages are made on: readers must read on its multiples.
+    fn nfreq(&self) -> Option<i64> {
+        None
+    }
+    /// Whether it acts (samples, writes) on `step`.
+    fn acts_on(&self, _step: i64) -> bool {
+        false
+    }
+    /// What it reads of the deck, and when.
+    fn reads(&self) -> Option<(ReadsWhen, Vec<Reads<'_>>)> {
+        None
+    }
+    /// What the plan says of it (`sable check`, the log).
+    fn plan_notes(&self, _f: &FixInfo) -> Vec<String> {
+        Vec::new()
+    }
+}
+
+impl Clone for Box<dyn FixStyle> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// The `clone_box`, `as_any` and `as_any_mut` of a style that is `Clone`.
+#[macro_export]
+macro_rules! fix_style_boilerplate {
+    () => {
+        fn clone_box(&self) -> Box<dyn $crate::fix::FixStyle> {
+            Box::new(self.clone())
+        }
+        fn as_any(&self) -> &dyn std::any::Any {
+            self
+        }
+        fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+            self
+        }
+    };
+}
+
+/// A fix as the deck defined it: who it is (ID, group, style, where) and its style's state.
+#[derive(Clone, Debug)]
 pub struct Fix {
+    pub info: FixInfo,
+    /// the style's state and hooks
+    pub state: Box<dyn FixStyle>,
+}
+
+/// The identity of a fix, what its hooks may name in messages.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FixInfo {
     pub id: String,
     pub group: String,
     pub groupbit: u32,
     pub style: String,
-    pub kind: FixKind,
     pub origin: Origin,
     /// the command's words after `fix` (for restart files: whether a resumed run has the same
     /// forces as the run that wrote the file)
     pub text: String,
+    /// its per-atom column, once registered
+    pub column: Option<ColumnId>,
 }
 
-impl Fix {
-    /// The key of this fix's per-atom arrays in [`crate::atoms::Atoms::extra`].
-    pub fn extra_key(&self) -> String {
-        format!("fix:{}", self.id)
+impl std::ops::Deref for Fix {
+    type Target = FixInfo;
+    fn deref(&self) -> &FixInfo {
+        &self.info
     }
 }
 
-pub struct FixSpec {
-    pub name: &'static str,
-    pub summary: &'static str,
-    /// the 2025 syntax, for docs
-    pub usage: &'static str,
+impl std::ops::DerefMut for Fix {
+    fn deref_mut(&mut self) -> &mut FixInfo {
+        &mut self.info
+    }
 }
 
-/// Every fix style sable implements.
-pub fn styles() -> &'static IndexMap<&'static str, FixSpec> {
-    static T: OnceLock<IndexMap<&'static str, FixSpec>> = OnceLock::new();
-    T.get_or_init(|| {
-        let mut m = IndexMap::new();
-        for s in [
-            FixSpec {
-                name: "nve/sphere",
-                summary: "velocity-Verlet for position, velocity and angular velocity",
-                usage: "fix ID group nve/sphere [disc]",
-            },
-            FixSpec {
-                name: "nve",
-                summary: "velocity-Verlet for position and velocity (angular velocity kept as it is)",
-                usage: "fix ID group nve",
-            },
-            FixSpec {
-                name: "freeze",
-                summary: "beads held still: zero force and torque; contacts with them use the other bead's mass",
-                usage: "fix ID group freeze",
-            },
-            FixSpec {
-                name: "gravity",
-                summary: "gravitational force m g",
-                usage: "fix ID group gravity magnitude vector x y z | spherical phi theta | chute angle",
-            },
-            FixSpec {
-                name: "wall/gran",
-                summary: "frictional plane and z-cylinder walls (2013 and 2025 syntax), wiggle and shear",
-                usage: "fix ID group wall/gran model params xplane|yplane|zplane lo hi | zcylinder R [wiggle dim A T] [shear dim v]",
-            },
-            FixSpec {
-                name: "wall/gran/region",
-                summary: "the surface of a static block or cylinder region as a frictional wall (2013 and 2025 syntax), per-face contact history",
-                usage: "fix ID group wall/gran/region model params region RID",
-            },
-            FixSpec {
-                name: "move",
-                summary: "prescribed motion of a group: linear, wiggle, or equal-style variables for displacement and velocity",
-                usage: "fix ID group move linear Vx Vy Vz | wiggle Ax Ay Az period | variable v_dx v_dy v_dz v_vx v_vy v_vz [units box|lattice]",
-            },
-            FixSpec {
-                name: "pour",
-                summary: "pour granular particles into a region, LAMMPS's random stream",
-                usage: "fix ID group pour N type seed keyword values ...",
-            },
-            FixSpec {
-                name: "ave/time",
-                summary: "time averages of global values (computes, fixes, equal-style variables) to a file and to f_ID; mode scalar or vector, ave one/running/window",
-                usage: "fix ID group ave/time Nevery Nrepeat Nfreq c_ID c_ID[i] f_ID v_name ... [mode scalar|vector] [ave one|running|window M] [start S] [file F] [format F] [title1 T]",
-            },
-            FixSpec {
-                name: "ave/chunk",
-                summary: "per-chunk (layer) averages of per-atom values over a compute chunk/atom, to a file; norm all/sample/none, ave one/running/window",
-                usage: "fix ID group ave/chunk Nevery Nrepeat Nfreq chunkID vx ... density/number density/mass mass temp c_ID f_ID [norm all|sample|none] [ave ...] [adof N] [cdof N] [file F] [format F] [title1 T]",
-            },
-            FixSpec {
-                name: "ave/atom",
-                summary: "per-atom time averages (x..fz, per-atom computes and fixes), read as f_ID by dumps and compute reduce",
-                usage: "fix ID group ave/atom Nevery Nrepeat Nfreq x vx fx c_ID c_ID[i] f_ID ...",
-            },
-            FixSpec {
-                name: "print",
-                summary: "print a text with its variables and formulas substituted every N steps, to screen and file",
-                usage: "fix ID group print N \"text\" [file F | append F] [screen yes|no] [title T]",
-            },
-        ] {
-            m.insert(s.name, s);
+impl Fix {
+    /// The key of this fix's per-atom arrays in [`crate::atoms::Atoms::extra`] (the name
+    /// restart files keep them by).
+    pub fn extra_key(&self) -> String {
+        format!("fix:{}", self.id)
+    }
+
+    /// The style's state as its own type, for the few places that read one style's settings
+    /// (pair lubricate and its walls, `sable check`'s scales).
+    pub fn as_style<T: 'static>(&self) -> Option<&T> {
+        self.state.as_any().downcast_ref()
+    }
+
+    pub fn as_style_mut<T: 'static>(&mut self) -> Option<&mut T> {
+        self.state.as_any_mut().downcast_mut()
+    }
+
+    pub fn has(&self, hook: u32) -> bool {
+        self.state.setmask() & hook != 0
+    }
+}
+
+/// A style with no hooks: what stands in a fix's place while one of its deck hooks runs.
+#[derive(Clone, Debug)]
+struct Taken;
+
+impl FixStyle for Taken {
+    fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        0
+    }
+}
+
+/// Run `hook` on fix `k` with the deck, the fix taken out of it meanwhile (as LAMMPS's fixes
+/// read the rest of the deck through the `LAMMPS` pointer).
+pub fn with_fix<R>(
+    sim: &mut Sim,
+    k: usize,
+    hook: impl FnOnce(&mut dyn FixStyle, &mut Sim, &FixInfo) -> Result<R>,
+) -> Result<R> {
+    let mut state = std::mem::replace(&mut sim.fixes[k].state, Box::new(Taken));
+    let info = sim.fixes[k].info.clone();
+    let r = hook(state.as_mut(), sim, &info);
+    sim.fixes[k].state = state;
+    r
+}
+
+/// The indices of the fixes whose mask has `hook`, in definition order (LAMMPS
+/// `Modify::list_init`).
+pub fn hook_list(fixes: &IndexMap<String, Fix>, hook: u32) -> Vec<usize> {
+    (0..fixes.len()).filter(|&k| fixes[k].has(hook)).collect()
+}
+
+/// The per-hook lists of a run (LAMMPS `Modify::init`: `list_initial_integrate`, ...).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct HookLists {
+    pub initial_integrate: Vec<usize>,
+    pub pre_exchange: Vec<usize>,
+    pub post_force: Vec<usize>,
+    pub final_integrate: Vec<usize>,
+    pub end_of_step: Vec<usize>,
+}
+
+impl HookLists {
+    pub fn new(fixes: &IndexMap<String, Fix>) -> HookLists {
+        HookLists {
+            initial_integrate: hook_list(fixes, mask::INITIAL_INTEGRATE),
+            pre_exchange: hook_list(fixes, mask::PRE_EXCHANGE),
+            post_force: hook_list(fixes, mask::POST_FORCE),
+            final_integrate: hook_list(fixes, mask::FINAL_INTEGRATE),
+            end_of_step: hook_list(fixes, mask::END_OF_STEP),
         }
-        m
-    })
+    }
+}
+
+/// The group bit of the fix that freezes atoms (0: none).
+pub fn freeze_bit(sim: &Sim) -> u32 {
+    sim.fixes
+        .values()
+        .find(|f| f.state.freezes())
+        .map_or(0, |f| f.groupbit)
+}
+
+/// The largest radius the first inserting fix will insert (LAMMPS
+/// `modify->find_fix_by_style("^pour")`: the first pour fix only).
+pub fn first_insert_radius(sim: &Sim) -> Option<f64> {
+    sim.fixes.values().find_map(|f| f.state.max_insert_radius())
+}
+
+/// The total gravity of the deck's fixes.
+pub fn total_gravity(sim: &Sim) -> [f64; 3] {
+    let mut g = [0.0; 3];
+    for f in sim.fixes.values() {
+        if let Some(a) = f.state.gravity() {
+            for k in 0..3 {
+                g[k] += a[k];
+            }
+        }
+    }
+    g
 }
 
 /// Fix styles LAMMPS has that sable does not implement yet.
@@ -441,7 +795,7 @@ pub fn append_output(path: &str, text: &str) -> crate::error::Result<()> {
         })
 }
 
-fn find<'a>(sim: &'a crate::sim::Sim, id: &str) -> crate::error::Result<&'a Fix> {
+fn find<'a>(sim: &'a Sim, id: &str) -> Result<&'a Fix> {
     sim.fixes.get(id).ok_or_else(|| {
         let mut d = crate::error::Diag::new("no fix with this ID").word(id);
         if let Some(h) = crate::error::did_you_mean(id, sim.fixes.keys().map(|s| s.as_str())) {
@@ -452,37 +806,30 @@ fn find<'a>(sim: &'a crate::sim::Sim, id: &str) -> crate::error::Result<&'a Fix>
 }
 
 /// Per-atom columns of fix `id` (0: a per-atom vector), or an error when it has none.
-pub fn peratom_columns(sim: &crate::sim::Sim, id: &str) -> crate::error::Result<usize> {
+pub fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
     let f = find(sim, id)?;
-    match &f.kind {
-        FixKind::AveAtom(a) => Ok(a.ncols()),
-        _ => Err(crate::error::Diag::new(format!(
-            "fix {id} ({}) gives no per-atom values",
-            f.style
-        ))),
-    }
+    f.state
+        .peratom_columns()
+        .ok_or_else(|| Diag::new(format!("fix {id} ({}) gives no per-atom values", f.style)))
 }
 
 /// The per-atom values of fix `id` (`fix ave/atom`: its last average). LAMMPS lets only
 /// readers on multiples of Nfreq read it (between, the array holds partial sums).
-pub fn peratom(
-    sim: &mut crate::sim::Sim,
-    id: &str,
-) -> crate::error::Result<crate::compute::eval::PerAtom> {
-    let f = find(sim, id)?;
+pub fn peratom(sim: &mut Sim, id: &str) -> Result<crate::compute::eval::PerAtom> {
     let ncols = peratom_columns(sim, id)?;
-    if let FixKind::AveAtom(a) = &f.kind {
-        if sim.running && sim.sys.step % a.every.nfreq != 0 {
-            return Err(crate::error::Diag::new(format!(
-                "fix {id} (ave/atom) is read on step {}, not a multiple of its Nfreq {} (LAMMPS: not computed at compatible time)",
-                sim.sys.step, a.every.nfreq
+    let f = find(sim, id)?;
+    if let Some(nfreq) = f.state.nfreq() {
+        if sim.running && sim.sys.step % nfreq != 0 {
+            return Err(Diag::new(format!(
+                "fix {id} ({}) is read on step {}, not a multiple of its Nfreq {nfreq} (LAMMPS: not computed at compatible time)",
+                f.style, sim.sys.step
             ))
             .word(id));
         }
     }
     let n = sim.sys.atoms.len();
     let width = ncols.max(1);
-    let data = match sim.sys.atoms.extra(&f.extra_key()) {
+    let data = match f.column.and_then(|c| sim.sys.atoms.column(c)) {
         Some(e) if e.data.len() == n * width => e.data.clone(),
         _ => vec![0.0; n * width],
     };
@@ -490,25 +837,15 @@ pub fn peratom(
 }
 
 /// (global scalar?, global vector length) of fix `id`.
-pub fn global_shape(sim: &crate::sim::Sim, id: &str) -> crate::error::Result<(bool, usize)> {
-    let f = find(sim, id)?;
-    Ok(match &f.kind {
-        FixKind::Pour(_) => (true, 0),
-        FixKind::AveTime(t) => t.shape(),
-        _ => (false, 0),
-    })
+pub fn global_shape(sim: &Sim, id: &str) -> Result<(bool, usize)> {
+    Ok(find(sim, id)?.state.global_shape())
 }
 
 /// `f_ID` (None) or `f_ID[i]` (0-based): a fix's global scalar or vector element. `fix pour`
 /// gives the beads inserted so far; `fix ave/time` its last average (0 before the first).
-pub fn global(
-    sim: &mut crate::sim::Sim,
-    id: &str,
-    idx: Option<usize>,
-) -> crate::error::Result<f64> {
-    use crate::error::Diag;
+pub fn global(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64> {
     let f = find(sim, id)?;
-    let (scalar, vector) = global_shape(sim, id)?;
+    let (scalar, vector) = f.state.global_shape();
     let word = match idx {
         None => format!("f_{id}"),
         Some(i) => format!("f_{id}[{}]", i + 1),
@@ -532,89 +869,47 @@ pub fn global(
         }
         _ => {}
     }
-    Ok(match &f.kind {
-        FixKind::Pour(p) => p.pour.as_ref().map_or(0.0, |p| p.inserted() as f64),
-        FixKind::AveTime(t) => t.global(idx),
-        _ => unreachable!("global_shape lists the fixes with global values"),
-    })
+    Ok(f.state.global(idx))
 }
 
 /// Whether `f_ID` / `f_ID[i]` is extensive (thermo divides it by the atom count under `norm
 /// yes`): `fix ave/time` inherits it from its inputs.
-pub fn extensive(sim: &crate::sim::Sim, id: &str, idx: Option<usize>) -> bool {
-    match sim.fixes.get(id).map(|f| &f.kind) {
-        Some(FixKind::AveTime(t)) => {
-            let k = if t.vector_mode { 0 } else { idx.unwrap_or(0) };
-            match t.inputs.get(k) {
-                Some(ave_time::Input::Compute(c, _)) => {
-                    sim.computes.get(c).is_some_and(|c| c.extensive())
-                }
-                Some(ave_time::Input::Fix(f, i)) if f != id => extensive(sim, f, *i),
-                _ => false,
-            }
-        }
-        _ => false,
-    }
+pub fn extensive(sim: &Sim, id: &str, idx: Option<usize>) -> bool {
+    sim.fixes
+        .get(id)
+        .is_some_and(|f| f.state.extensive(sim, id, idx))
 }
 
-/// Run setup for the output fixes (LAMMPS `init`): schedules left behind start again.
-pub fn init_output_fixes(sim: &mut crate::sim::Sim) {
-    let step = sim.sys.step;
-    for f in sim.fixes.values_mut() {
-        match &mut f.kind {
-            FixKind::AveTime(t) => t.every.init(step),
-            FixKind::AveChunk(t) => t.every.init(step),
-            FixKind::AveAtom(t) => t.every.init(step),
-            FixKind::Print(p) => p.init(step),
-            _ => {}
-        }
+/// Run setup of every fix, in definition order (LAMMPS `Modify::init` and `setup`): schedules
+/// left behind start again, inserting fixes take the box and gravity, region walls their
+/// region as it is now.
+pub fn setup_run(sim: &mut Sim) -> Result<()> {
+    for k in 0..sim.fixes.len() {
+        with_fix(sim, k, |st, sim, f| st.setup_run(sim, f))?;
     }
+    Ok(())
 }
 
 /// `Modify::end_of_step` (after final_integrate, before output), and the fixes' `setup`, which
-/// LAMMPS's output fixes make an end_of_step call: every output fix in definition order.
-pub fn end_of_step(sim: &mut crate::sim::Sim) -> crate::error::Result<()> {
-    for k in 0..sim.fixes.len() {
+/// LAMMPS's output fixes make an end_of_step call: every fix of the list, in definition order.
+pub fn end_of_step(sim: &mut Sim, list: &[usize]) -> Result<()> {
+    for &k in list {
         sim.read_epoch += 1;
-        let f = &mut sim.fixes[k];
-        let bit = f.groupbit;
-        // the fix's state is taken out while it reads the rest of the deck, then put back
-        match &mut f.kind {
-            FixKind::AveTime(b) => {
-                let mut st = std::mem::take(&mut **b);
-                let r = st.end_of_step(sim);
-                if let FixKind::AveTime(b) = &mut sim.fixes[k].kind {
-                    **b = st;
-                }
-                r?
-            }
-            FixKind::AveChunk(b) => {
-                let mut st = std::mem::take(&mut **b);
-                let r = st.end_of_step(sim, bit);
-                if let FixKind::AveChunk(b) = &mut sim.fixes[k].kind {
-                    **b = st;
-                }
-                r?
-            }
-            FixKind::AveAtom(b) => {
-                let mut st = std::mem::take(&mut **b);
-                let id = sim.fixes[k].id.clone();
-                let r = st.end_of_step(sim, &id, bit);
-                if let FixKind::AveAtom(b) = &mut sim.fixes[k].kind {
-                    **b = st;
-                }
-                r?
-            }
-            FixKind::Print(b) => {
-                let mut st = std::mem::take(&mut **b);
-                let r = st.end_of_step(sim);
-                if let FixKind::Print(b) = &mut sim.fixes[k].kind {
-                    **b = st;
-                }
-                r?
-            }
-            _ => {}
-        }
+        with_fix(sim, k, |st, sim, f| st.end_of_step(sim, f))?;
+    }
+    Ok(())
+}
+
+/// Atoms `first..` were just created (`fix pour`, `create_atoms`): every fix gives them their
+/// column values (LAMMPS `Modify::create_attribute` / `set_arrays`).
+pub fn set_arrays(sim: &mut Sim, first: usize) -> Result<()> {
+    if first >= sim.sys.atoms.len() {
+        return Ok(());
+    }
+    let (step, dt) = (sim.sys.step, sim.sys.dt);
+    for f in sim.fixes.values() {
+        let c = StepCtx::new(step, dt, f.groupbit, f.column);
+        f.state.set_arrays(&mut sim.sys, &c, first, &f.info)?;
     }
     Ok(())
 }
@@ -624,11 +919,7 @@ pub fn end_of_step(sim: &mut crate::sim::Sim) -> crate::error::Result<()> {
 /// compatible times".
 pub fn check_compatible(sim: &crate::sim::Sim) -> crate::error::Result<()> {
     use crate::error::Diag;
-    let nfreq = |id: &str| match sim.fixes.get(id).map(|f| &f.kind) {
-        Some(FixKind::AveTime(t)) => Some(t.every.nfreq),
-        Some(FixKind::AveAtom(t)) => Some(t.every.nfreq),
-        _ => None,
-    };
+    let nfreq = |id: &str| sim.fixes.get(id).and_then(|f| f.state.nfreq());
     for (_, c) in &sim.thermo.cols {
         if let crate::io::thermo::Col::Fix(id, _) = c {
             if let Some(n) = nfreq(id) {

@@ -35,8 +35,42 @@
 use crate::atoms::{Atoms, V3};
 use crate::commands::args::Args;
 use crate::domain::Domain;
+use crate::engine::system::System;
 use crate::error::{Diag, Result};
+use crate::fix::{
+    mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen, RestartState, StepCtx,
+};
 use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "move",
+        status: Status::Partial,
+        summary: "prescribed motion of a group: linear, wiggle, or equal-style variables for displacement and velocity",
+        usage: "fix ID group move linear Vx Vy Vz | wiggle Ax Ay Az period | variable v_dx v_dy v_dz v_vx v_vy v_vz [units box|lattice]",
+        notes: "styles `linear Vx Vy Vz`, `wiggle Ax Ay Az period`, `variable v_dx v_dy v_dz v_vx \
+        v_vy v_vz` (equal-style variables, evaluated once per step at `initial_integrate`), any \
+        component `NULL` (integrated as `fix nve`), `units box|lattice` (default lattice, ignored \
+        by `variable`). Positions from the unwrapped positions stored at definition (`xoriginal`) \
+        and the time origin (the step of the fix), velocities set, brought near the old position \
+        across periodic sides (`remap_near`); `variable` with a displacement and no velocity \
+        variable places the atom and leaves its velocity, with a velocity and no displacement \
+        variable sets the velocity and drifts with it. Angular velocity is never touched (LAMMPS \
+        turns beads only for `rotate`). With `fix freeze` on the same atoms: a moving wall of \
+        beads. `xoriginal` and the time origin are kept in restart files; atoms created later in \
+        the group get their original position (`set_arrays`; an error for `variable`, as LAMMPS). \
+        Not yet: `rotate`, `transrot`, atom-style variables, the per-atom array `f_ID[1..3]`",
+    },
+    create,
+};
+
+fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(Move::parse(f.args, sim)?))
+}
+
+/// The key of fix move's time origin in restart files.
+const MOVE_ORIGIN: &str = "fix move";
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum MoveStyle {
@@ -60,10 +94,12 @@ pub struct Move {
     pub style: MoveStyle,
     /// the step the fix was defined (or restored from a restart file)
     pub time_origin: i64,
+    /// the variables evaluated for this step (`prepare`)
+    values: Values,
 }
 
 /// The values of the variables of a `variable` style at this step (None: NULL).
-#[derive(Clone, Copy, Debug, Default)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Values {
     pub d: [Option<f64>; 3],
     pub v: [Option<f64>; 3],
@@ -200,6 +236,7 @@ impl Move {
         Ok(Move {
             style,
             time_origin: sim.sys.step,
+            values: Values::default(),
         })
     }
 
@@ -261,7 +298,7 @@ impl Move {
     /// `xoriginal` of atom `i` created at `step` (LAMMPS `set_arrays`): its unwrapped position,
     /// moved back to the time origin for `linear` and `wiggle`. None for `variable` after the
     /// time origin.
-    pub fn set_arrays(
+    pub fn xoriginal_of(
         &self,
         x: &V3,
         image: &[i32; 3],
@@ -300,7 +337,7 @@ impl Move {
     /// The first half of the step for the group's atoms (LAMMPS `FixMove::initial_integrate`).
     /// `xoriginal`: the fix's per-atom array (3 per atom); `vals`: the variables at this step.
     #[allow(clippy::too_many_arguments)]
-    pub fn initial_integrate(
+    pub fn first_half(
         &self,
         atoms: &mut Atoms,
         groupbit: u32,
@@ -384,7 +421,7 @@ impl Move {
     }
 
     /// The second half kick, for the components the fix does not prescribe.
-    pub fn final_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
+    pub fn second_half(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
         let p = self.prescribed();
         if p.iter().all(|&b| b) {
             return;
@@ -434,13 +471,19 @@ pub fn remap_near(domain: &Domain, xnew: &mut V3, xold: &V3) {
     }
 }
 
-/// The run's checks (LAMMPS `FixMove::init`): each variable exists and is equal-style.
-pub fn check(sim: &Sim) -> Result<()> {
-    for f in sim.fixes.values() {
-        let crate::fix::FixKind::Move(m) = &f.kind else {
-            continue;
+impl FixStyle for Move {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        let prepare = match self.style {
+            MoveStyle::Variable { .. } => mask::PREPARE,
+            _ => 0,
         };
-        for (name, what) in m.variables() {
+        mask::INITIAL_INTEGRATE | mask::FINAL_INTEGRATE | prepare
+    }
+
+    /// The run's checks (LAMMPS `FixMove::init`): each variable exists and is equal-style.
+    fn init(&self, sim: &Sim, f: &FixInfo) -> Result<()> {
+        for (name, what) in self.variables() {
             let word = format!("v_{name}");
             match sim.vars.map.get(&name) {
                 None => {
@@ -466,113 +509,169 @@ pub fn check(sim: &Sim) -> Result<()> {
                 Some(_) => {}
             }
         }
+        Ok(())
     }
-    Ok(())
-}
 
-/// `initial_integrate` of the fix at index `k` of `sim.fixes`: the variables evaluated at this
-/// step, then the atoms moved.
-pub fn initial_integrate(sim: &mut Sim, k: usize) -> Result<()> {
-    let mut vals = Values::default();
-    let (names, origin) = {
-        let f = &sim.fixes[k];
-        let crate::fix::FixKind::Move(m) = &f.kind else {
+    /// The variables at this step, evaluated as LAMMPS's `initial_integrate` does (the step
+    /// already advanced, the state as the fixes before this one left it).
+    fn prepare(&mut self, sim: &mut Sim, f: &FixInfo, hook: u32) -> Result<()> {
+        let MoveStyle::Variable { d, v } = &self.style else {
             return Ok(());
         };
-        match &m.style {
-            MoveStyle::Variable { d, v } => (Some((d.clone(), v.clone())), f.origin.clone()),
-            _ => (None, f.origin.clone()),
+        if hook != mask::INITIAL_INTEGRATE {
+            return Ok(());
         }
-    };
-    if let Some((d, v)) = names {
+        let step = sim.sys.step;
+        let mut eval = |name: &Option<String>| -> Result<Option<f64>> {
+            name.as_ref()
+                .map(|n| {
+                    crate::input::variables::compute_equal(sim, n)
+                        .map_err(|e| e.in_command(&f.origin, "fix move").at_step(step))
+                })
+                .transpose()
+        };
+        let mut vals = Values::default();
         for c in 0..3 {
-            if let Some(n) = &d[c] {
-                vals.d[c] = Some(eval(sim, n, &origin)?);
-            }
-            if let Some(n) = &v[c] {
-                vals.v[c] = Some(eval(sim, n, &origin)?);
-            }
+            vals.d[c] = eval(&d[c])?;
+            vals.v[c] = eval(&v[c])?;
         }
+        self.values = vals;
+        Ok(())
     }
-    let (step, dt) = (sim.sys.step, sim.sys.dt);
-    let f = &sim.fixes[k];
-    let crate::fix::FixKind::Move(m) = &f.kind else {
-        return Ok(());
-    };
-    let key = f.extra_key();
-    let Some(e) = sim.sys.atoms.extra.iter().position(|e| e.owner == key) else {
-        return Ok(());
-    };
-    let xo = std::mem::take(&mut sim.sys.atoms.extra[e].data);
-    let domain = sim.sys.domain.as_ref().expect("run needs a box");
-    m.initial_integrate(&mut sim.sys.atoms, f.groupbit, &xo, domain, step, dt, &vals);
-    sim.sys.atoms.extra[e].data = xo;
-    Ok(())
-}
 
-fn eval(sim: &mut Sim, name: &str, origin: &crate::error::Origin) -> Result<f64> {
-    let step = sim.sys.step;
-    crate::input::variables::compute_equal(sim, name)
-        .map_err(|e| e.in_command(origin, "fix move").at_step(step))
-}
-
-/// At definition: the unwrapped positions of the group's atoms now (zero for the others).
-pub fn store_xoriginal(sim: &mut Sim, id: &str) {
-    let Some(f) = sim.fixes.get(id) else { return };
-    let (key, groupbit) = (f.extra_key(), f.groupbit);
-    let Some(domain) = sim.sys.domain.clone() else {
-        return;
-    };
-    let a = &sim.sys.atoms;
-    let xo: Vec<V3> = (0..a.len())
-        .map(|i| {
-            if a.mask[i] & groupbit != 0 {
-                domain.unmap(&a.x[i], &a.image[i])
-            } else {
-                V3::zeros()
-            }
-        })
-        .collect();
-    let e = sim.sys.atoms.extra_mut(&key, 3);
-    for (i, u) in xo.iter().enumerate() {
-        e.data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);
-    }
-}
-
-/// Atoms `first..` were just created (`fix pour`, `create_atoms`): each fix move gives those of
-/// its group their `xoriginal` (LAMMPS `set_arrays`).
-pub fn new_atoms(sim: &mut Sim, first: usize) -> Result<()> {
-    if first >= sim.sys.atoms.len() {
-        return Ok(());
-    }
-    let Some(domain) = sim.sys.domain.clone() else {
-        return Ok(());
-    };
-    let (step, dt) = (sim.sys.step, sim.sys.dt);
-    for f in sim.fixes.values() {
-        let crate::fix::FixKind::Move(m) = &f.kind else {
-            continue;
+    fn initial_integrate(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
+        let Some(col) = c.column else {
+            return Ok(());
         };
-        let key = f.extra_key();
-        let Some(e) = sim.sys.atoms.extra.iter().position(|e| e.owner == key) else {
-            continue;
+        let xo = sys.atoms.take_column(col);
+        let domain = sys.domain.as_ref().expect("run needs a box");
+        self.first_half(
+            &mut sys.atoms,
+            c.groupbit,
+            &xo,
+            domain,
+            c.step,
+            c.dt,
+            &self.values,
+        );
+        sys.atoms.put_column(col, xo);
+        Ok(())
+    }
+
+    fn final_integrate(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
+        self.second_half(&mut sys.atoms, c.groupbit, c.dt);
+        Ok(())
+    }
+
+    /// Atoms `first..` of the group get their `xoriginal` (LAMMPS `set_arrays`).
+    fn set_arrays(&self, sys: &mut System, c: &StepCtx, first: usize, f: &FixInfo) -> Result<()> {
+        let (Some(col), Some(domain)) = (c.column, sys.domain.clone()) else {
+            return Ok(());
         };
-        for i in first..sim.sys.atoms.len() {
-            if sim.sys.atoms.mask[i] & f.groupbit == 0 {
+        for i in first..sys.atoms.len() {
+            if sys.atoms.mask[i] & c.groupbit == 0 {
                 continue;
             }
-            let u = m
-                .set_arrays(&sim.sys.atoms.x[i], &sim.sys.atoms.image[i], &domain, step, dt)
+            let u = self
+                .xoriginal_of(&sys.atoms.x[i], &sys.atoms.image[i], &domain, c.step, c.dt)
                 .ok_or_else(|| {
                     Diag::new(format!(
                         "atom {} is created in group {} of fix {} move variable after the fix was defined: LAMMPS cannot add atoms to fix move variable",
-                        sim.sys.atoms.tag[i], f.group, f.id
+                        sys.atoms.tag[i], f.group, f.id
                     ))
                     .in_command(&f.origin, "fix move")
-                    .at_step(step)
+                    .at_step(c.step)
                 })?;
-            sim.sys.atoms.extra[e].data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);
+            if let Some(e) = sys.atoms.column_mut(col) {
+                e.data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);
+            }
+        }
+        Ok(())
+    }
+
+    fn time_integrate(&self) -> bool {
+        true
+    }
+    fn prescribes_motion(&self) -> bool {
+        true
+    }
+    fn energy_input(&self, id: &str) -> Option<String> {
+        Some(format!("fix {id} move drives atoms"))
+    }
+    /// `xoriginal`, kept in restart files.
+    fn column(&self) -> Option<ColumnSpec> {
+        Some(ColumnSpec {
+            width: 3,
+            restart: true,
+        })
+    }
+    /// At definition: the unwrapped positions of the group's atoms now (zero for the others).
+    fn init_column(&self, sys: &mut System, c: &StepCtx) {
+        let (Some(col), Some(domain)) = (c.column, sys.domain.clone()) else {
+            return;
+        };
+        let a = &sys.atoms;
+        let xo: Vec<V3> = (0..a.len())
+            .map(|i| {
+                if a.mask[i] & c.groupbit != 0 {
+                    domain.unmap(&a.x[i], &a.image[i])
+                } else {
+                    V3::zeros()
+                }
+            })
+            .collect();
+        if let Some(e) = sys.atoms.column_mut(col) {
+            for (i, u) in xo.iter().enumerate() {
+                e.data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);
+            }
         }
     }
-    Ok(())
+    fn time_origin(&self) -> Option<i64> {
+        Some(self.time_origin)
+    }
+    /// LAMMPS writes its time origin to the file (`write_restart`).
+    fn restart_state(&self) -> Option<RestartState> {
+        Some(RestartState {
+            key: MOVE_ORIGIN.to_string(),
+            time_origin: self.time_origin,
+        })
+    }
+    /// LAMMPS `FixMove::restart`: the time origin of the file, whatever the step now.
+    fn restart(
+        &mut self,
+        st: &RestartState,
+        _same_step: bool,
+        _step: i64,
+        _id: &str,
+    ) -> (bool, Option<String>) {
+        self.time_origin = st.time_origin;
+        (true, None)
+    }
+    fn reads(&self) -> Option<(ReadsWhen, Vec<Reads<'_>>)> {
+        let MoveStyle::Variable { d, v } = &self.style else {
+            return None;
+        };
+        let names = d.iter().chain(v).flatten().map(|n| Reads::Variable(n));
+        Some((ReadsWhen::EveryStep, names.collect()))
+    }
+    fn plan_notes(&self, f: &FixInfo) -> Vec<String> {
+        let free: Vec<&str> = XYZ
+            .iter()
+            .zip(self.prescribed())
+            .filter(|(_, p)| !p)
+            .map(|(c, _)| *c)
+            .collect();
+        vec![format!(
+            "fix {} move: group {} follows {} from step {}{}; spins kept as they are (LAMMPS turns beads only for rotate); energy input, so the run's energy watch is off",
+            f.id,
+            f.group,
+            self.describe(),
+            self.time_origin,
+            if free.is_empty() {
+                String::new()
+            } else {
+                format!(" ({} integrated as fix nve)", free.join(", "))
+            }
+        )]
+    }
 }

@@ -1,7 +1,5 @@
 //! `fix nve/sphere`: velocity-Verlet for translation and rotation of finite-size spheres
-//! (doc `fix_nve_sphere.rst`, LAMMPS `src/fix_nve_sphere.cpp`); `fix nve`, its translation part
-//! alone (doc `fix_nve.rst`, `src/fix_nve.cpp`: the same kicks and drift with `dtfm = dtf /
-//! rmass`; angular velocity is left as it is).
+//! (doc `fix_nve_sphere.rst`, LAMMPS `src/fix_nve_sphere.cpp`).
 //!
 //! Initial half: v += dt/2 F/m, x += dt v, omega += dt/2 T/I. Final half: the two kicks again.
 //! I = 0.4 m R^2 for a solid sphere (`disc`: 0.5 m R^2, 2-d only). The divisions are written as
@@ -9,7 +7,26 @@
 
 use crate::atoms::{Atoms, V3};
 use crate::commands::args::Args;
+use crate::engine::system::System;
 use crate::error::{Diag, Result};
+use crate::fix::{mask, FixArgs, FixEntry, FixStyle, StepCtx};
+use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "nve/sphere",
+        status: Status::Done,
+        summary: "velocity-Verlet for position, velocity and angular velocity",
+        usage: "fix ID group nve/sphere [disc]",
+        notes: "`disc` (2d only: refused)",
+    },
+    create,
+};
+
+fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(NveSphere::parse(f.args, sim.dimension)?))
+}
 
 /// Moment of inertia factor of a solid sphere.
 pub const INERTIA_SPHERE: f64 = 0.4;
@@ -17,33 +34,6 @@ pub const INERTIA_SPHERE: f64 = 0.4;
 #[derive(Clone, Debug, PartialEq)]
 pub struct NveSphere {
     pub inertia: f64,
-}
-
-/// `fix nve`: translation only.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Nve;
-
-impl Nve {
-    pub fn parse(a: &Args) -> Result<Nve> {
-        if !a.is_empty() {
-            return Err(
-                Diag::new("fix nve takes no arguments after the style").word(a.word(0, "")?)
-            );
-        }
-        Ok(Nve)
-    }
-    pub fn initial_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
-        NveSphere {
-            inertia: INERTIA_SPHERE,
-        }
-        .each(atoms, groupbit, dt, false, true);
-    }
-    pub fn final_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
-        NveSphere {
-            inertia: INERTIA_SPHERE,
-        }
-        .each(atoms, groupbit, dt, false, false);
-    }
 }
 
 impl NveSphere {
@@ -74,21 +64,17 @@ impl NveSphere {
         Ok(NveSphere { inertia })
     }
 
-    /// First half: kick, then drift x += dt v (LAMMPS kicks v, drifts x, then kicks omega; the
-    /// omega kick does not depend on x, so the order is the same computation).
-    pub fn initial_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, rotate: bool) {
-        self.each(atoms, groupbit, dt, rotate, true);
-    }
-
-    /// Second half: kick.
-    pub fn final_integrate(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, rotate: bool) {
-        self.each(atoms, groupbit, dt, rotate, false);
-    }
-
     /// Atom by atom (independent: split across threads in chunks). The half-kick of atom i is
     /// v += dtf/m F, omega += dtf/(I/(m R^2)) T / (m R^2), with LAMMPS's divisions (`dtfm = dtf /
     /// m`, `dtirotate = dtfrotate / (R^2 m)`).
-    fn each(&self, atoms: &mut Atoms, groupbit: u32, dt: f64, rotate: bool, drift: bool) {
+    pub(crate) fn each(
+        &self,
+        atoms: &mut Atoms,
+        groupbit: u32,
+        dt: f64,
+        rotate: bool,
+        drift: bool,
+    ) {
         let dtf = 0.5 * dt; // ftm2v = 1 in the unit systems sable supports
         let dtfrotate = dtf / self.inertia;
         let (mask, rmass, radius, f, torque) = (
@@ -139,5 +125,29 @@ impl NveSphere {
         } else {
             body(0, x, v, w);
         }
+    }
+}
+
+impl FixStyle for NveSphere {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        mask::INITIAL_INTEGRATE | mask::FINAL_INTEGRATE
+    }
+    /// First half: kick, then drift x += dt v (LAMMPS kicks v, drifts x, then kicks omega; the
+    /// omega kick does not depend on x, so the order is the same computation).
+    fn initial_integrate(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
+        self.each(&mut sys.atoms, c.groupbit, c.dt, c.rotation, true);
+        Ok(())
+    }
+    /// Second half: kick.
+    fn final_integrate(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
+        self.each(&mut sys.atoms, c.groupbit, c.dt, c.rotation, false);
+        Ok(())
+    }
+    fn time_integrate(&self) -> bool {
+        true
+    }
+    fn integrates_omega(&self) -> bool {
+        true
     }
 }

@@ -9,9 +9,28 @@ use self::core::{Pour, PourGravity, PourParams, RegionInfo, RegionShape};
 use crate::atoms::{NewAtom, V3};
 use crate::commands::args::{parse_f64, Args};
 use crate::domain::Shape;
+use crate::engine::system::System;
 use crate::error::{Diag, Result};
-use crate::fix::FixKind;
+use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx};
 use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "pour",
+        status: Status::Partial,
+        summary: "pour granular particles into a region, LAMMPS's random stream",
+        usage: "fix ID group pour N type seed keyword values ...",
+        notes: "`region` (block, or z `cylinder` with LAMMPS's draws in its disc), `diam \
+        one/range/poly` (and the 2013 `diam LO HI`), `dens`, `vol`, `rate`, `vel`, `id`, `ignore`; \
+        global scalar `f_ID` = beads inserted",
+    },
+    create,
+};
+
+fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(PourFix::parse(sim, f.args, f.groupbit, f.id)?))
+}
 
 #[derive(Clone, Debug)]
 pub struct PourFix {
@@ -301,13 +320,11 @@ impl PourFix {
 
 /// The (single, constant) gravity fix pour needs.
 fn gravity(sim: &Sim) -> Result<PourGravity> {
+    // LAMMPS: `modify->find_fix_by_style("^gravity")`, whose magnitude and direction it reads
     let gs: Vec<_> = sim
         .fixes
         .values()
-        .filter_map(|f| match &f.kind {
-            FixKind::Gravity(g) => Some(g),
-            _ => None,
-        })
+        .filter_map(|f| f.as_style::<crate::fix::gravity::Gravity>())
         .collect();
     match gs.as_slice() {
         [g] => Ok(PourGravity {
@@ -337,73 +354,53 @@ fn setup_error(m: String, region: &str) -> Diag {
     }
 }
 
-/// Run setup: build the schedule at the first run (LAMMPS computes it then) and move the next
-/// event to the first step of this run (LAMMPS `setup_pre_exchange`).
-pub fn setup_run(sim: &mut Sim) -> Result<()> {
-    let ids: Vec<String> = sim
-        .fixes
-        .values()
-        .filter(|f| matches!(f.kind, FixKind::Pour(_)))
-        .map(|f| f.id.clone())
-        .collect();
-    if ids.is_empty() {
-        return Ok(());
+impl FixStyle for PourFix {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        mask::PRE_EXCHANGE
     }
-    let g = gravity(sim)?;
-    let d = sim.domain()?.clone();
-    let (step, dt, maxtag) = (sim.sys.step, sim.sys.dt, sim.sys.atoms.max_tag());
-    let mut lines = Vec::new();
-    for id in ids {
-        let f = sim.fixes.get_mut(&id).unwrap();
-        let FixKind::Pour(p) = &mut f.kind else {
-            unreachable!()
-        };
-        match &p.pour {
+
+    /// Run setup: build the schedule at the first run (LAMMPS computes it then) and move the
+    /// next event to the first step of this run (LAMMPS `setup_pre_exchange`).
+    fn setup_run(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+        // (LAMMPS checks at the run: the error names the run command)
+        let g = gravity(sim)?;
+        let d = sim.sys.domain()?.clone();
+        let (step, dt, maxtag) = (sim.sys.step, sim.sys.dt, sim.sys.atoms.max_tag());
+        match &self.pour {
             None => {
-                let mut pour =
-                    Pour::new(p.params.clone(), p.defined_step, dt, g, &d).map_err(|m| {
-                        setup_error(m, &p.params.region_id).in_command(&f.origin, "fix pour")
+                let mut pour = Pour::new(self.params.clone(), self.defined_step, dt, g, &d)
+                    .map_err(|m| {
+                        setup_error(m, &self.params.region_id).in_command(&f.origin, "fix pour")
                     })?;
                 pour.set_initial_max_id(maxtag);
-                lines.push(pour.info_line().to_string());
-                p.pour = Some(pour);
+                sim.out.line(pour.info_line());
+                self.pour = Some(pour);
             }
             Some(pour) => pour
                 .recheck(g)
                 .map_err(|m| Diag::new(m).in_command(&f.origin, "fix pour"))?,
         }
-        p.pour.as_mut().unwrap().setup_run(step);
+        self.pour.as_mut().unwrap().setup_run(step);
+        Ok(())
     }
-    for l in lines {
-        sim.out.line(&l);
-    }
-    Ok(())
-}
 
-/// Insertion events due at this step (LAMMPS `FixPour::pre_exchange`), before the periodic wrap.
-pub fn pre_exchange(sim: &mut Sim) -> Result<()> {
-    let step = sim.sys.step;
-    let due: Vec<String> = sim
-        .fixes
-        .values()
-        .filter(|f| matches!(&f.kind, FixKind::Pour(p) if p.next_step() == Some(step)))
-        .map(|f| f.id.clone())
-        .collect();
-    for id in due {
-        let d = sim.sys.domain()?.clone();
-        let xs: Vec<[f64; 3]> = sim.sys.atoms.x.iter().map(|p| [p.x, p.y, p.z]).collect();
-        let maxtag = sim.sys.atoms.max_tag();
-        let f = sim.fixes.get_mut(&id).unwrap();
-        let FixKind::Pour(p) = &mut f.kind else {
-            unreachable!()
-        };
-        let groupbit = p.groupbit;
-        let pour = p.pour.as_mut().expect("pour set up at run setup");
-        let ins = pour.insert(step, &xs, &sim.sys.atoms.radius, &d);
+    /// The insertion event due at this step (LAMMPS `FixPour::pre_exchange`), before the
+    /// periodic wrap.
+    fn pre_exchange(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<Option<usize>> {
+        if self.next_step() != Some(c.step) {
+            return Ok(None);
+        }
+        let d = sys.domain()?.clone();
+        let xs: Vec<[f64; 3]> = sys.atoms.x.iter().map(|p| [p.x, p.y, p.z]).collect();
+        let maxtag = sys.atoms.max_tag();
+        let groupbit = self.groupbit;
+        let pour = self.pour.as_mut().expect("pour set up at run setup");
+        let ins = pour.insert(c.step, &xs, &sys.atoms.radius, &d);
         let base = pour.id_base(maxtag);
-        let first_new = sim.sys.atoms.len();
+        let first_new = sys.atoms.len();
         for b in &ins.beads {
-            sim.sys.atoms.push(NewAtom {
+            sys.atoms.push(NewAtom {
                 tag: base + b.seq as i64 + 1,
                 type_: b.atom_type,
                 x: V3::new(b.x[0], b.x[1], b.x[2]),
@@ -414,40 +411,26 @@ pub fn pre_exchange(sim: &mut Sim) -> Result<()> {
                 image: [0; 3],
             });
         }
-        let n = sim.sys.atoms.len();
+        let n = sys.atoms.len();
         for i in first_new..n {
-            sim.sys.atoms.mask[i] |= groupbit;
+            sys.atoms.mask[i] |= groupbit;
         }
-        sim.sys.natoms += ins.beads.len() as u64;
-        init_new_atoms(sim, first_new);
-        if let Some(w) = ins.warning {
-            sim.warn(&w);
-        }
+        sys.natoms += ins.beads.len() as u64;
+        c.warnings.extend(ins.warning);
+        Ok((n > first_new).then_some(first_new))
     }
-    Ok(())
-}
 
-/// Per-atom arrays of computes that start from the atom's creation (compute displace/atom: the
-/// reference is the position at insertion, as LAMMPS's `set_arrays`).
-pub fn init_new_atoms(sim: &mut Sim, first: usize) {
-    let Some(d) = sim.sys.domain.clone() else {
-        return;
-    };
-    let keys: Vec<String> = sim
-        .computes
-        .values()
-        .filter(|c| matches!(c.kind, crate::compute::ComputeKind::DisplaceAtom))
-        .map(|c| format!("compute:{}", c.id))
-        .collect();
-    for key in keys {
-        let n = sim.sys.atoms.len();
-        let xu: Vec<V3> = (first..n)
-            .map(|i| d.unmap(&sim.sys.atoms.x[i], &sim.sys.atoms.image[i]))
-            .collect();
-        let e = sim.sys.atoms.extra_mut(&key, 3);
-        for (k, u) in xu.iter().enumerate() {
-            let i = first + k;
-            e.data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);
-        }
+    fn next_reneighbor(&self) -> Option<i64> {
+        self.next_step()
+    }
+    fn max_insert_radius(&self) -> Option<f64> {
+        Some(self.max_radius())
+    }
+    /// `f_ID`: the beads inserted so far.
+    fn global_shape(&self) -> (bool, usize) {
+        (true, 0)
+    }
+    fn global(&self, _idx: Option<usize>) -> f64 {
+        self.pour.as_ref().map_or(0.0, |p| p.inserted() as f64)
     }
 }

@@ -6,7 +6,25 @@
 
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
 use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "print",
+        status: Status::Partial,
+        summary: "print a text with its variables and formulas substituted every N steps, to screen and file",
+        usage: "fix ID group print N \"text\" [file F | append F] [screen yes|no] [title T]",
+        notes: "`file`, `append`, `screen`, `title`; prints at a run's setup too, as LAMMPS; \
+        the next step from a variable (`v_name` for N) not yet",
+    },
+    create,
+};
+
+fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(Print::parse(sim, f.args, f.id)?))
+}
 
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Print {
@@ -71,7 +89,7 @@ impl Print {
     }
 
     /// Run setup (`FixPrint::init`): the next print is this step if it is a multiple of N.
-    pub fn init(&mut self, step: i64) {
+    fn init_schedule(&mut self, step: i64) {
         self.next_print = if step % self.nevery == 0 {
             step
         } else {
@@ -82,7 +100,7 @@ impl Print {
     }
 
     /// `FixPrint::end_of_step` (also called at run setup).
-    pub fn end_of_step(&mut self, sim: &mut Sim) -> Result<()> {
+    fn write(&mut self, sim: &mut Sim) -> Result<()> {
         if sim.sys.step != self.next_print {
             return Ok(());
         }
@@ -97,5 +115,25 @@ impl Print {
             .saturating_mul(self.nevery)
             .saturating_add(self.nevery);
         Ok(())
+    }
+}
+
+impl FixStyle for Print {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        mask::END_OF_STEP
+    }
+    fn setup_run(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+        self.init_schedule(sim.sys.step);
+        Ok(())
+    }
+    fn end_of_step(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+        self.write(sim)
+    }
+    fn acts_on(&self, step: i64) -> bool {
+        self.next_print == step
+    }
+    fn reads(&self) -> Option<(ReadsWhen, Vec<Reads<'_>>)> {
+        Some((ReadsWhen::ItsSteps, vec![Reads::Text(&self.text)]))
     }
 }

@@ -17,10 +17,66 @@
 
 use crate::atoms::{Atoms, V3};
 use crate::commands::args::Args;
+use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::granular::GranularModel;
+use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, RestartState, StepCtx};
 use crate::pair::gran::{self, Bodies, Effect, GranParams};
 use crate::pair::{GranLaw, Pair};
+use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "wall/gran",
+        status: Status::Partial,
+        summary: "frictional plane and z-cylinder walls (2013 and 2025 syntax), wiggle and shear",
+        usage: "fix ID group wall/gran model params xplane|yplane|zplane lo hi | zcylinder R [wiggle dim A T] [shear dim v]",
+        notes: "2013 form (model from the pair style) and 2025 forms `hooke`, `hooke/history`, \
+        `hertz/history`, `granular` (normal `hooke hertz hertz/material`, damping `velocity \
+        mass_velocity viscoelastic tsuji`, tangential `linear_nohistory linear_history`, \
+        `limit_damping`); walls `xplane yplane zplane` (lo, hi or NULL) and `zcylinder R` (around \
+        the z axis, on beads inside and outside; the Hertz laws take the curvature rwall = -2R \
+        inside, +2R outside); `wiggle dim A T` (`z` only for `zcylinder`, whose velocity moves, \
+        not its position), `shear dim v` (`z` only for `zcylinder`: LAMMPS 2025 adds each bead's \
+        rotation velocity of a rotating cylinder to the next beads', not reproduced)",
+    },
+    create,
+};
+
+/// What the note of a 2013 wall adds for a curved wall (fix_wall_gran.rst: the 2025 models; the
+/// 2013 kernels project the shear history on the tangent plane, LAMMPS 2025 rotates it).
+pub const CURVED: &str = " on flat faces; on the curved one the 2013 law (computed) projects the shear history on the tangent plane where the 2025 line rotates it";
+
+fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    let w = WallGran::parse(f.args, sim.pair.as_ref(), f.header, sim.sys.step)?;
+    if let WallGeom::ZCylinder { .. } = w.geom {
+        // LAMMPS: Cannot use wall in periodic dimension
+        if let Some(d) = &sim.sys.domain {
+            if d.periodic(0) || d.periodic(1) {
+                return Err(Diag::new(
+                    "a zcylinder wall needs x and y non-periodic (LAMMPS: Cannot use wall in periodic dimension)",
+                )
+                .word("zcylinder"));
+            }
+        }
+    }
+    if let Some(m) = &w.modern_form {
+        let curved = matches!(w.geom, WallGeom::ZCylinder { .. });
+        sim.note_once(&format!(
+            "legacy 'fix {} wall/gran {}' (model from the pair style) means '{m}' in LAMMPS 2025{}",
+            f.header,
+            f.args.joined(),
+            if curved { CURVED } else { "" }
+        ));
+    }
+    if let WallLaw::Granular(m) = &w.law {
+        if let Some(n) = m.note() {
+            sim.note_once(&n);
+        }
+    }
+    Ok(Box::new(w))
+}
 
 /// LAMMPS's `BIG` for a NULL wall position
 const BIG: f64 = 1.0e20;
@@ -328,7 +384,7 @@ impl WallGran {
     /// (3 per atom) when the law keeps history; `update` is false during setup (no history
     /// increment on the setup force call, as LAMMPS).
     #[allow(clippy::too_many_arguments)]
-    pub fn post_force(
+    pub fn forces(
         &self,
         atoms: &mut Atoms,
         groupbit: u32,
@@ -484,6 +540,95 @@ impl WallGran {
             t.z -= radius * e.tor[2];
         }
         crossed
+    }
+}
+
+impl FixStyle for WallGran {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        mask::POST_FORCE
+    }
+    fn post_force(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
+        let atoms = &mut sys.atoms;
+        let crossed = match c.column.filter(|_| self.has_history()) {
+            Some(col) => {
+                // the history column taken out while the wall works on the atoms
+                let mut h = atoms.take_column(col);
+                let r = self.forces(
+                    atoms,
+                    c.groupbit,
+                    Some(&mut h),
+                    c.step,
+                    c.dt,
+                    c.update,
+                    c.omega,
+                );
+                atoms.put_column(col, h);
+                r
+            }
+            None => self.forces(atoms, c.groupbit, None, c.step, c.dt, c.update, c.omega),
+        };
+        if let Some(x) = crossed {
+            c.crossed = c.crossed.or(Some(crate::fix::Crossing {
+                index: x.index,
+                dim: x.dim,
+                wall: x.wall,
+            }));
+        }
+        Ok(())
+    }
+    fn energy_input(&self, id: &str) -> Option<String> {
+        self.motion().map(|_| format!("the wall of fix {id} moves"))
+    }
+    fn column(&self) -> Option<ColumnSpec> {
+        self.has_history().then_some(ColumnSpec {
+            width: 3,
+            restart: true,
+        })
+    }
+    fn time_origin(&self) -> Option<i64> {
+        Some(self.time_origin)
+    }
+    /// A moving wall keeps its time origin in the restart file, under its motion.
+    fn restart_state(&self) -> Option<RestartState> {
+        self.motion().map(|key| RestartState {
+            key,
+            time_origin: self.time_origin,
+        })
+    }
+    /// A moving wall defined right after `read_restart` (same ID, same motion, no
+    /// `reset_timestep`) continues from the file's time origin; LAMMPS would restart it.
+    fn restart(
+        &mut self,
+        st: &RestartState,
+        same_step: bool,
+        step: i64,
+        id: &str,
+    ) -> (bool, Option<String>) {
+        if !same_step {
+            return (false, None);
+        }
+        if self.time_origin == st.time_origin {
+            return (true, None);
+        }
+        self.time_origin = st.time_origin;
+        (
+            true,
+            Some(format!(
+                "fix {id}: the wall motion continues from the restart file (time origin step {}); LAMMPS would restart it at step {step}",
+                st.time_origin
+            )),
+        )
+    }
+    fn plan_notes(&self, f: &FixInfo) -> Vec<String> {
+        if self.frictionless() {
+            vec![format!(
+                "fix {} wall/gran: xmu = 0: wall shear history and tangential force left out",
+                f.id
+            )]
+        } else {
+            Vec::new()
+        }
     }
 }
 

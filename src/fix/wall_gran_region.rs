@@ -19,10 +19,51 @@
 use crate::atoms::Atoms;
 use crate::commands::args::Args;
 use crate::domain::{Contact, Region, CMAX};
+use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::wall_gran::{self, WallLaw};
+use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx};
 use crate::pair::gran::Bodies;
 use crate::pair::Pair;
+use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: FixEntry = FixEntry {
+    info: StyleInfo {
+        name: "wall/gran/region",
+        status: Status::Partial,
+        summary: "the surface of a static block or cylinder region as a frictional wall (2013 and 2025 syntax), per-face contact history",
+        usage: "fix ID group wall/gran/region model params region RID",
+        notes: "the contact laws of `wall/gran` (2013 and 2025 forms) on the surface of a static \
+        `block` or `cylinder` region, `side in` (every inner face a bead touches, up to 3 at once \
+        for a block, 2 for a cylinder) or `side out` (the nearest outer point); contact history \
+        per face, kept across neighbor rebuilds and in restart files, in LAMMPS's slot order \
+        (`update_contacts`); the 2013 law on a curved face projects the shear history where the \
+        2025 line rotates it, so the printed 2025 line is exact on flat faces only; \
+        `wiggle`/`shear` refused (LAMMPS too), `region ... move` not yet, `contacts`/`temperature` \
+        not yet",
+    },
+    create,
+};
+
+fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    let w = WallGranRegion::parse(f.args, sim.pair.as_ref(), f.header, &sim.regions)?;
+    if let Some(m) = &w.modern_form {
+        let curved = matches!(w.region.shape, crate::domain::Shape::Cylinder { .. });
+        sim.note_once(&format!(
+            "legacy 'fix {} wall/gran/region {}' (model from the pair style) means '{m}' in LAMMPS 2025{}",
+            f.header,
+            f.args.joined(),
+            if curved { wall_gran::CURVED } else { "" }
+        ));
+    }
+    if let WallLaw::Granular(m) = &w.law {
+        if let Some(n) = m.note() {
+            sim.note_once(&n);
+        }
+    }
+    Ok(Box::new(w))
+}
 
 /// Contacts kept per bead: the largest `tmax` of the region styles (a block's corner, inside).
 pub const TMAX: usize = 3;
@@ -115,7 +156,7 @@ impl WallGranRegion {
     /// the per-atom array of [`WIDTH`] values when the law keeps history; `update` is false
     /// during setup. Errs if a bead touches more faces than the region allows.
     #[allow(clippy::too_many_arguments)]
-    pub fn post_force(
+    pub fn forces(
         &self,
         atoms: &mut Atoms,
         groupbit: u32,
@@ -286,14 +327,44 @@ fn update_contacts(h: &mut [f64], contacts: &[Contact], c2r: &mut [usize; TMAX])
     }
 }
 
-/// Run setup: every `wall/gran/region` fix takes its region as it is now.
-pub fn setup_run(sim: &mut crate::sim::Sim) -> Result<()> {
-    let regions = &sim.regions;
-    for f in sim.fixes.values_mut() {
-        if let crate::fix::FixKind::WallGranRegion(w) = &mut f.kind {
-            w.refresh(regions)
-                .map_err(|e| e.in_command(&f.origin, "fix wall/gran/region"))?;
+impl FixStyle for WallGranRegion {
+    crate::fix_style_boilerplate!();
+    fn setmask(&self) -> u32 {
+        mask::POST_FORCE
+    }
+    /// Run setup: the region as it is now.
+    fn setup_run(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+        self.refresh(&sim.regions)
+            .map_err(|e| e.in_command(&f.origin, "fix wall/gran/region"))
+    }
+    fn post_force(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
+        let atoms = &mut sys.atoms;
+        let r = match c.column.filter(|_| self.has_history()) {
+            Some(col) => {
+                // the history column taken out while the wall works on the atoms
+                let mut h = atoms.take_column(col);
+                let r = self.forces(atoms, c.groupbit, Some(&mut h), c.dt, c.update, c.omega);
+                atoms.put_column(col, h);
+                r
+            }
+            None => self.forces(atoms, c.groupbit, None, c.dt, c.update, c.omega),
+        };
+        r.map_err(|e| e.at_step(c.step))
+    }
+    fn column(&self) -> Option<ColumnSpec> {
+        self.has_history().then_some(ColumnSpec {
+            width: WIDTH,
+            restart: true,
+        })
+    }
+    fn plan_notes(&self, f: &FixInfo) -> Vec<String> {
+        if self.frictionless() {
+            vec![format!(
+                "fix {} wall/gran/region: xmu = 0: wall shear history and tangential force left out",
+                f.id
+            )]
+        } else {
+            Vec::new()
         }
     }
-    Ok(())
 }

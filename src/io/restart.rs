@@ -22,10 +22,6 @@ pub const FORMAT_VERSION: u32 = 5;
 /// The oldest format still read (4 has no list of dump files).
 const OLDEST_READ: u32 = 4;
 
-/// The motion text under which the time origin of a `fix move` is stored with the moving walls'
-/// (the format is unchanged: a fix move is an entry of that list).
-const MOVE_ORIGIN: &str = "fix move";
-
 /// Per-atom arrays and pair history read from a restart file, waiting for their owner.
 #[derive(Clone, Debug, Default)]
 pub struct Pending {
@@ -81,11 +77,8 @@ pub fn force_fingerprint(sim: &Sim) -> String {
     }
     for f in sim.fixes.values() {
         s.push_str(&format!("fix {};", f.text));
-        if let crate::fix::FixKind::WallGran(w) = &f.kind {
-            s.push_str(&format!("origin {};", w.time_origin));
-        }
-        if let crate::fix::FixKind::Move(m) = &f.kind {
-            s.push_str(&format!("origin {};", m.time_origin));
+        if let Some(t) = f.state.time_origin() {
+            s.push_str(&format!("origin {t};"));
         }
     }
     s.push_str(&format!("dt {:?}", sim.sys.dt.to_bits()));
@@ -284,16 +277,12 @@ fn body(sim: &Sim) -> Vec<u8> {
     let walls: Vec<(String, String, i64)> = sim
         .fixes
         .values()
-        .filter_map(|f| match &f.kind {
-            crate::fix::FixKind::WallGran(wg) => {
-                wg.motion().map(|m| (f.id.clone(), m, wg.time_origin))
-            }
-            // fix move: LAMMPS writes its time origin to the file (write_restart) and a fix of
-            // the same ID and style takes it back
-            crate::fix::FixKind::Move(mv) => {
-                Some((f.id.clone(), MOVE_ORIGIN.to_string(), mv.time_origin))
-            }
-            _ => None,
+        // a moving wall's time origin; fix move's (LAMMPS writes it to the file in
+        // write_restart, and a fix of the same ID and style takes it back)
+        .filter_map(|f| {
+            f.state
+                .restart_state()
+                .map(|st| (f.id.clone(), st.key, st.time_origin))
         })
         .collect();
     w.u64(walls.len() as u64);
@@ -679,11 +668,7 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
         pending.fix_arrays.push((
             id.clone(),
             fstyle,
-            ExtraArray {
-                owner: format!("fix:{id}"),
-                width,
-                data,
-            },
+            ExtraArray::detached(format!("fix:{id}"), width, data),
         ));
     }
     let nh = r.len(1 << 34)?;
@@ -789,8 +774,7 @@ pub fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
         .position(|(i, s, _)| i == id && s == style)
     {
         let (_, _, arr) = sim.pending.fix_arrays.remove(k);
-        sim.sys.atoms.remove_extra(&arr.owner);
-        sim.sys.atoms.extra.push(arr);
+        sim.sys.atoms.adopt_column(arr);
         sim.out
             .line("Resetting peratom fix info from restart file:");
         sim.out.line(&format!("  fix style: {style}, fix ID: {id}"));
@@ -802,48 +786,31 @@ pub fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
 /// taken back, so that the resumed run is the same run. LAMMPS would restart the phase.
 pub fn claim_wall_origin(sim: &mut Sim, id: &str) {
     let Some(f) = sim.fixes.get(id) else { return };
-    if let crate::fix::FixKind::Move(_) = &f.kind {
-        // LAMMPS FixMove::restart: the time origin of the file, whatever the step now
-        if let Some(k) = sim
-            .pending
-            .wall_origins
-            .iter()
-            .position(|(i, m, _)| i == id && m == MOVE_ORIGIN)
-        {
-            let (_, _, t) = sim.pending.wall_origins.remove(k);
-            if let Some(f) = sim.fixes.get_mut(id) {
-                if let crate::fix::FixKind::Move(mv) = &mut f.kind {
-                    mv.time_origin = t;
-                }
-            }
-        }
-        return;
-    }
-    let crate::fix::FixKind::WallGran(w) = &f.kind else {
+    let Some(mine) = f.state.restart_state() else {
         return;
     };
-    let Some(m) = w.motion() else { return };
-    if sim.sys.step != sim.pending.step {
-        return;
-    }
-    if let Some(k) = sim
+    let Some(k) = sim
         .pending
         .wall_origins
         .iter()
-        .position(|(i, mm, _)| i == id && *mm == m)
-    {
-        let (_, _, t) = sim.pending.wall_origins.remove(k);
-        if let Some(f) = sim.fixes.get_mut(id) {
-            if let crate::fix::FixKind::WallGran(w) = &mut f.kind {
-                if w.time_origin != t {
-                    w.time_origin = t;
-                    let step = sim.sys.step;
-                    sim.note_once(&format!(
-                        "fix {id}: the wall motion continues from the restart file (time origin step {t}); LAMMPS would restart it at step {step}"
-                    ));
-                }
-            }
-        }
+        .position(|(i, m, _)| i == id && *m == mine.key)
+    else {
+        return;
+    };
+    let st = crate::fix::RestartState {
+        key: mine.key,
+        time_origin: sim.pending.wall_origins[k].2,
+    };
+    let (same_step, step) = (sim.sys.step == sim.pending.step, sim.sys.step);
+    let Some(f) = sim.fixes.get_mut(id) else {
+        return;
+    };
+    let (taken, note) = f.state.restart(&st, same_step, step, id);
+    if taken {
+        sim.pending.wall_origins.remove(k);
+    }
+    if let Some(n) = note {
+        sim.note_once(&n);
     }
 }
 

@@ -289,7 +289,6 @@ impl LubPlan {
 /// None when there are no atoms and no pour (nothing to lubricate).
 pub fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
     use crate::fix::pour::core::PourDiameter;
-    use crate::fix::FixKind;
     let mut seen: Option<(f64, String)> = None;
     let check = |seen: &mut Option<(f64, String)>, r: f64, what: String| -> Result<()> {
         match seen {
@@ -310,7 +309,7 @@ pub fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
         check(&mut seen, r, format!("atom {}", sim.sys.atoms.tag[i]))?;
     }
     for f in sim.fixes.values() {
-        if let FixKind::Pour(p) = &f.kind {
+        if let Some(p) = f.as_style::<crate::fix::pour::PourFix>() {
             match &p.params.diam {
                 PourDiameter::One(d) => check(&mut seen, 0.5 * d, format!("fix {} pour", f.id))?,
                 PourDiameter::Range(lo, hi) if lo == hi => {
@@ -351,8 +350,8 @@ pub fn fluid_volume_only(sim: &crate::sim::Sim, step: i64) -> f64 {
 /// The container's volume, and when `describe` what it is.
 fn container(sim: &crate::sim::Sim, step: i64, describe: bool) -> (f64, String) {
     use crate::domain::Shape;
-    use crate::fix::wall_gran::WallGeom;
-    use crate::fix::FixKind;
+    use crate::fix::wall_gran::{WallGeom, WallGran};
+    use crate::fix::wall_gran_region::WallGranRegion;
     let Some(d) = sim.sys.domain.as_ref() else {
         return (0.0, "no box".into());
     };
@@ -370,48 +369,47 @@ fn container(sim: &crate::sim::Sim, step: i64, describe: bool) -> (f64, String) 
     let mut cylinder: Option<(usize, f64)> = None;
     let mut walls = Vec::new();
     for f in sim.fixes.values() {
-        match &f.kind {
-            FixKind::WallGran(w) => {
-                let (wlo, whi, _) = w.wall_state(step, sim.sys.dt);
-                match w.geom {
-                    WallGeom::Plane { dim, .. } => cut(dim, wlo, whi),
-                    WallGeom::ZCylinder { radius } => {
-                        if cylinder.is_none_or(|(_, r)| radius < r) {
-                            cylinder = Some((2, radius));
-                        }
+        // the container: the planes and cylinders of the walls, the faces of a region wall
+        let wall = f.as_style::<WallGran>();
+        let region_wall = f.as_style::<WallGranRegion>().filter(|w| w.region.inside);
+        if let Some(w) = wall {
+            let (wlo, whi, _) = w.wall_state(step, sim.sys.dt);
+            match w.geom {
+                WallGeom::Plane { dim, .. } => cut(dim, wlo, whi),
+                WallGeom::ZCylinder { radius } => {
+                    if cylinder.is_none_or(|(_, r)| radius < r) {
+                        cylinder = Some((2, radius));
                     }
-                }
-                if describe {
-                    walls.push(format!("fix {}", f.id));
                 }
             }
-            FixKind::WallGranRegion(w) if w.region.inside => {
-                match w.region.shape {
-                    Shape::Block { lo: blo, hi: bhi } => {
-                        for k in 0..3 {
-                            cut(k, blo[k], bhi[k]);
-                        }
-                    }
-                    Shape::Cylinder {
-                        axis,
-                        radius,
-                        lo: clo,
-                        hi: chi,
-                        ..
-                    } => {
-                        cut(axis, clo, chi);
-                        if cylinder.is_none_or(|(_, r)| radius < r) {
-                            cylinder = Some((axis, radius));
-                        }
-                    }
-                    // (a wall region is a block or a cylinder: fix wall/gran/region refuses others)
-                    _ => {}
-                }
-                if describe {
-                    walls.push(format!("fix {}", f.id));
-                }
+            if describe {
+                walls.push(format!("fix {}", f.id));
             }
-            _ => {}
+        } else if let Some(w) = region_wall {
+            match w.region.shape {
+                Shape::Block { lo: blo, hi: bhi } => {
+                    for k in 0..3 {
+                        cut(k, blo[k], bhi[k]);
+                    }
+                }
+                Shape::Cylinder {
+                    axis,
+                    radius,
+                    lo: clo,
+                    hi: chi,
+                    ..
+                } => {
+                    cut(axis, clo, chi);
+                    if cylinder.is_none_or(|(_, r)| radius < r) {
+                        cylinder = Some((axis, radius));
+                    }
+                }
+                // (a wall region is a block or a cylinder: fix wall/gran/region refuses others)
+                _ => {}
+            }
+            if describe {
+                walls.push(format!("fix {}", f.id));
+            }
         }
     }
     let ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
@@ -472,9 +470,13 @@ pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
     let in_list = (0..nt).map(|i| (0..nt).any(|j| on[i * nt + j])).collect();
     let rad = bead_radius(sim)?.unwrap_or(0.0);
     if let FluidFrame::Wall(id) = &l.frame {
-        match sim.fixes.get(id).map(|f| &f.kind) {
-            Some(crate::fix::FixKind::WallGran(_)) => {}
-            _ => {
+        match sim
+            .fixes
+            .get(id)
+            .and_then(|f| f.as_style::<crate::fix::wall_gran::WallGran>())
+        {
+            Some(_) => {}
+            None => {
                 return Err(Diag::new(
                     "pair lubricate 'fluid': expected lab or the ID of a fix wall/gran",
                 )
@@ -508,7 +510,11 @@ pub fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
     );
     let mut u = [0.0; 3];
     if let FluidFrame::Wall(id) = &l.frame {
-        if let Some(crate::fix::FixKind::WallGran(w)) = sim.fixes.get(id).map(|f| &f.kind) {
+        if let Some(w) = sim
+            .fixes
+            .get(id)
+            .and_then(|f| f.as_style::<crate::fix::wall_gran::WallGran>())
+        {
             u = w.wall_state(step, sim.sys.dt).2;
         }
     }

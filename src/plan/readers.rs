@@ -14,7 +14,6 @@
 
 use crate::compute::eval::PerAtomRef;
 use crate::compute::ComputeKind;
-use crate::fix::FixKind;
 use crate::input::expr::{Expr, Index, Node, NodeKind, VectorSource};
 use crate::input::variables::Var;
 use crate::io::dump::{LocalColumn, Style};
@@ -114,44 +113,23 @@ impl Readers {
             list.push((Reader::Dump(d.id.clone()), n));
         }
         for f in sim.fixes.values() {
-            let n = match &f.kind {
-                FixKind::AveTime(a) => {
-                    let mut n = Needs::default();
-                    for i in &a.inputs {
-                        n.or(w.ave_time_input(i));
-                    }
-                    n
-                }
-                FixKind::AveAtom(a) => {
-                    let mut n = Needs::default();
-                    for r in &a.values {
-                        n.or(w.peratom_ref(r));
-                    }
-                    n
-                }
-                FixKind::AveChunk(a) => {
-                    let mut n = w.compute(&a.chunk);
-                    for v in &a.values {
-                        if let crate::fix::ave_chunk::Value::PerAtom(r) = v {
-                            n.or(w.peratom_ref(r));
-                        }
-                    }
-                    n
-                }
-                FixKind::Print(p) => w.text(&p.text),
-                FixKind::Move(m) => {
-                    if let crate::fix::move_fix::MoveStyle::Variable { d, v } = &m.style {
-                        let mut n = Needs::default();
-                        for name in d.iter().chain(v).flatten() {
-                            n.or(w.variable(name));
-                        }
-                        list.push((Reader::EveryStep(format!("fix {}", f.id)), n));
-                    }
-                    continue;
-                }
-                _ => continue,
+            let Some((when, reads)) = f.state.reads() else {
+                continue;
             };
-            list.push((Reader::Fix(f.id.clone()), n));
+            let mut n = Needs::default();
+            for r in reads {
+                n.or(match r {
+                    crate::fix::Reads::Compute(id) => w.compute(id),
+                    crate::fix::Reads::Variable(name) => w.variable(name),
+                    crate::fix::Reads::PerAtom(r) => w.peratom_ref(r),
+                    crate::fix::Reads::Text(t) => w.text(t),
+                });
+            }
+            let reader = match when {
+                crate::fix::ReadsWhen::ItsSteps => Reader::Fix(f.id.clone()),
+                crate::fix::ReadsWhen::EveryStep => Reader::EveryStep(format!("fix {}", f.id)),
+            };
+            list.push((reader, n));
         }
         for r in sim.regions.values() {
             if let Some(m) = &r.motion {
@@ -215,13 +193,7 @@ fn reads_at(sim: &Sim, r: &Reader) -> bool {
                 || step == sim.run_last
         }
         Reader::Dump(id) => sim.dumps.get(id).is_some_and(|d| d.due_at(step, false)),
-        Reader::Fix(id) => match sim.fixes.get(id).map(|f| &f.kind) {
-            Some(FixKind::AveTime(a)) => a.every.nvalid == step,
-            Some(FixKind::AveAtom(a)) => a.every.nvalid == step,
-            Some(FixKind::AveChunk(a)) => a.every.nvalid == step,
-            Some(FixKind::Print(p)) => p.next_print == step,
-            _ => false,
-        },
+        Reader::Fix(id) => sim.fixes.get(id).is_some_and(|f| f.state.acts_on(step)),
         Reader::EveryStep(_) => true,
     }
 }
@@ -248,15 +220,6 @@ impl<'a> Walk<'a> {
             Col::Compute(id, _) => self.compute(id),
             Col::Variable(name) | Col::VariableElement(name, _) => self.variable(name),
             Col::Fix(..) => Needs::default(),
-        }
-    }
-
-    fn ave_time_input(&mut self, i: &crate::fix::ave_time::Input) -> Needs {
-        use crate::fix::ave_time::Input;
-        match i {
-            Input::Compute(id, _) => self.compute(id),
-            Input::Var(n) | Input::VarElement(n, _) | Input::VarVector(n) => self.variable(n),
-            Input::Fix(..) => Needs::default(),
         }
     }
 
