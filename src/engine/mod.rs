@@ -1,8 +1,12 @@
-//! The DEM engine: neighbor list, pair forces, spatial sort of the atoms, and the
-//! velocity-Verlet run loop.
+//! The DEM engine: the state it steps ([`system`]), the neighbor lists, the pair forces, the
+//! spatial sort of the atoms, and the velocity-Verlet run loop ([`verlet`]) with, apart from
+//! it, the stability checks ([`stability`]), the signals that stop a run ([`signals`]) and the
+//! progress line ([`progress`]).
 
 pub mod force;
 pub mod neighbor;
+pub mod progress;
+pub mod signals;
 pub mod sort;
 pub mod stability;
 pub mod system;

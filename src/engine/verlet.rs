@@ -1,96 +1,31 @@
 //! `run N`: LAMMPS's Verlet integrator loop (`src/verlet.cpp`), with the same order of operations
-//! per step so that fixes see the same state as in LAMMPS:
+//! per step so that fixes see the same state as in LAMMPS. The fixes are called through the
+//! plan's per-hook lists, in definition order (LAMMPS `Modify::initial_integrate`, ...); the
+//! loop names no style:
 //!
-//! 1. `step += 1`; initial integrate in fix order (first half-kick and drift; `fix move` sets
-//!    the positions and velocities of its group)
-//! 2. neighbor decision (skin criterion, or forced by `fix pour` / a restart step); on a rebuild:
-//!    insertion (`pre_exchange`), periodic wrap, shrink-wrap, removal of lost atoms, list build
-//! 3. forces: clear, pair, then `post_force` fixes in input order (gravity, walls)
-//! 4. final integrate in fix order (second half-kick)
-//! 5. the stability checks (src/engine/stability.rs), the `end_of_step` fixes (ave/*, print),
-//!    then output: thermo, dumps, restart files
+//! 1. `step += 1`; the `initial_integrate` fixes (first half-kick and drift; a prescribed
+//!    motion sets the positions and velocities of its group)
+//! 2. neighbor decision (skin criterion, or forced by a fix's `next_reneighbor` / a restart
+//!    step); on a rebuild: the `pre_exchange` fixes (insertion) and the new atoms' per-atom
+//!    arrays, periodic wrap, shrink-wrap, removal of lost atoms, list build
+//! 3. forces: clear, pair, then the `post_force` fixes (gravity, walls)
+//! 4. the `final_integrate` fixes (second half-kick)
+//! 5. the stability checks ([`crate::engine::stability`]), the `end_of_step` fixes (ave/*,
+//!    print), then output: thermo, dumps, restart files
 //!
 //! Setup (before the first step) wraps atoms, builds the list and computes forces once without
-//! updating contact history, then writes the step-0 output.
+//! updating contact history, then writes the step-0 output. A signal stops the run at a step a
+//! restart file continues bit for bit ([`crate::engine::signals`]); the progress line is
+//! [`crate::engine::progress`].
 
+use crate::engine::progress::Progress;
+use crate::engine::signals::{interrupt, signal_received, signals, Resumable, Stopping};
 use crate::error::{Diag, Result};
 use crate::fix::StepCtx;
 use crate::plan::Plan;
 use crate::sim::Sim;
-use std::io::{IsTerminal, Write};
-use std::sync::atomic::{AtomicI32, AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::Ordering;
 use std::time::Instant;
-
-/// The signals that stop a run (SIGINT, SIGTERM, SIGHUP), as the command-line program's
-/// handlers record them: the first one's number and how many came. Handlers only store here
-/// (async-signal-safe); the run loop and the input reader look at it.
-pub struct Signals {
-    pub first: AtomicI32,
-    pub count: AtomicUsize,
-}
-
-pub fn signals() -> &'static Signals {
-    static S: Signals = Signals {
-        first: AtomicI32::new(0),
-        count: AtomicUsize::new(0),
-    };
-    &S
-}
-
-/// Record a signal (called from the signal handler: atomics only).
-pub fn on_signal(sig: i32) {
-    let s = signals();
-    let _ = s
-        .first
-        .compare_exchange(0, sig, Ordering::SeqCst, Ordering::SeqCst);
-    s.count.fetch_add(1, Ordering::SeqCst);
-}
-
-/// The first stopping signal received, if any.
-pub fn signal_received() -> Option<i32> {
-    match signals().first.load(Ordering::SeqCst) {
-        0 => None,
-        s => Some(s),
-    }
-}
-
-/// `SIGINT`, `SIGTERM`, `SIGHUP` or `signal N`.
-pub fn signal_name(sig: i32) -> String {
-    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
-    match sig {
-        SIGHUP => "SIGHUP".into(),
-        SIGINT => "SIGINT".into(),
-        SIGTERM => "SIGTERM".into(),
-        n => format!("signal {n}"),
-    }
-}
-
-/// Seconds between progress lines when standard error is not a terminal (`-progress N`; 0:
-/// none).
-static PROGRESS_EVERY: AtomicU64 = AtomicU64::new(60);
-
-pub fn set_progress_interval(seconds: u64) {
-    PROGRESS_EVERY.store(seconds, Ordering::Relaxed);
-}
-
-/// Between commands: a signal that came outside a run stops the deck here, with a restart
-/// file of the state when there is one.
-pub fn check_signal(sim: &mut Sim) -> Result<()> {
-    if sim.interrupted || sim.check_mode {
-        return Ok(());
-    }
-    let Some(sig) = signal_received() else {
-        return Ok(());
-    };
-    if sim.sys.domain.is_some() {
-        return Err(interrupt(sim, sig, Resumable::BetweenCommands));
-    }
-    sim.interrupted = true;
-    Err(Diag::new(format!(
-        "stopped by {} before this command (no box yet: nothing to save)",
-        signal_name(sig)
-    )))
-}
 
 /// The `run` command's options.
 #[derive(Clone, Debug, Default)]
@@ -473,244 +408,4 @@ fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Check
     crate::io::thermo::step_output(sim)?;
     sim.timers.output += t.elapsed().as_secs_f64();
     Ok(())
-}
-
-/// How a restart file written on a signal continues the run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Resumable {
-    /// written at a step where the lists were rebuilt and the atoms sorted: bit for bit
-    Exact,
-    /// elsewhere in a run: the same physics, round-off apart
-    Close,
-    /// between two commands
-    BetweenCommands,
-}
-
-/// A run told to stop: it goes on to the next step that rebuilds the neighbor lists and sorts
-/// the atoms, so that the restart file continues it bit for bit, for at most `max_steps` steps
-/// or `max_secs` seconds; a second signal stops it at the end of the current step.
-struct Stopping {
-    since_step: i64,
-    since: Instant,
-    max_steps: i64,
-}
-
-impl Stopping {
-    const MAX_SECS: f64 = 10.0;
-    fn start(sim: &mut Sim, sig: i32) -> Stopping {
-        let max_steps = (2 * sim.sys.sort.freq).max(1000);
-        sim.out.line(&format!(
-            "sable: {} at step {}: the run stops at the next step that rebuilds the neighbor lists and sorts the atoms (at most {max_steps} steps or {} s from now), so that it can be resumed bit for bit; a second signal stops it at the end of the current step",
-            signal_name(sig),
-            sim.sys.step,
-            Self::MAX_SECS
-        ));
-        sim.out.flush_log();
-        Stopping {
-            since_step: sim.sys.step,
-            since: Instant::now(),
-            max_steps,
-        }
-    }
-    fn expired(&self, sim: &Sim) -> bool {
-        sim.sys.step - self.since_step >= self.max_steps
-            || self.since.elapsed().as_secs_f64() >= Self::MAX_SECS
-    }
-}
-
-/// Stop on a signal: a restart file and a last frame of every dump at this step (each in a file
-/// of its own, outside the dump's series), then an error that says where they are and how to
-/// resume.
-fn interrupt(sim: &mut Sim, sig: i32, how: Resumable) -> Diag {
-    sim.interrupted = true;
-    let step = sim.sys.step;
-    let path = crate::io::restart::stop_file(sim, "interrupted");
-    let mut said = Vec::new();
-    match crate::io::restart::write_file(sim, &path) {
-        Ok(()) => said.push(format!(
-            "restart file {path} ({})",
-            match how {
-                Resumable::Exact => "a run resumed from it continues this one bit for bit",
-                Resumable::Close =>
-                    "stopped before a sorting list rebuild: a run resumed from it continues this one to round-off",
-                Resumable::BetweenCommands => "the state between two commands",
-            }
-        )),
-        Err(e) => said.push(format!("no restart file ({})", e.message)),
-    }
-    match crate::io::dump::write_last_frames(sim) {
-        Ok(files) if !files.is_empty() => said.push(format!(
-            "the frames of this step, off the dumps' step grids, in {}",
-            files.join(", ")
-        )),
-        Ok(_) => {}
-        Err(e) => said.push(format!("no last dump frame ({})", e.message)),
-    }
-    sim.out.flush();
-    Diag::new(format!(
-        "interrupted by {} at the end of step {step}: {}; resume with 'read_restart {path}' and the deck's settings, dumps and 'run N upto' (docs/running-the-report.md)",
-        signal_name(sig),
-        said.join("; ")
-    ))
-    .at_step(step)
-}
-
-/// The recent speed of a run: steps per second over the last `window` seconds (the speed of a
-/// pour falls as beads come in: the time left is counted at the recent speed, not the mean).
-#[derive(Clone, Debug)]
-pub struct RecentRate {
-    window: f64,
-    /// (seconds since the start, step)
-    samples: std::collections::VecDeque<(f64, i64)>,
-}
-
-impl RecentRate {
-    pub fn new(window: f64) -> RecentRate {
-        RecentRate {
-            window,
-            samples: Default::default(),
-        }
-    }
-    pub fn add(&mut self, t: f64, step: i64) {
-        self.samples.push_back((t, step));
-        // keep one sample at or before the window's start
-        while self.samples.len() > 2 && self.samples[1].0 <= t - self.window {
-            self.samples.pop_front();
-        }
-    }
-    /// Steps per second over the window, once two samples are apart.
-    pub fn rate(&self) -> Option<f64> {
-        let (&(t0, s0), &(t1, s1)) = (self.samples.front()?, self.samples.back()?);
-        (t1 > t0).then(|| (s1 - s0) as f64 / (t1 - t0))
-    }
-    /// Seconds to reach `last` at the recent rate.
-    pub fn left(&self, last: i64) -> Option<f64> {
-        let &(_, s) = self.samples.back()?;
-        let r = self.rate().filter(|&r| r > 0.0)?;
-        Some((last - s).max(0) as f64 / r)
-    }
-}
-
-/// Progress of a run on standard error: on a terminal a progress line (indicatif), cleared
-/// before each screen line (src/io/output.rs); otherwise (batch, nohup) one line every
-/// `-progress N` seconds (60 by default). Both give the step, the percent done, the recent
-/// speed and the time left at that speed.
-struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-    /// seconds between lines when not on a terminal (0: none)
-    every: f64,
-    start_step: i64,
-    last_step: i64,
-    t0: Instant,
-    next: f64,
-    rate: RecentRate,
-}
-
-impl Progress {
-    fn new(sim: &mut Sim, total: i64) -> Progress {
-        let tty = std::io::stderr().is_terminal();
-        let every = PROGRESS_EVERY.load(Ordering::Relaxed) as f64;
-        let bar = (tty && total > 0 && !sim.check_mode).then(|| {
-            let b = indicatif::ProgressBar::with_draw_target(
-                Some(total as u64),
-                indicatif::ProgressDrawTarget::stderr(),
-            );
-            // one row whatever the terminal's width: the message is cut to what is left
-            if let Ok(st) =
-                indicatif::ProgressStyle::with_template("[{bar:20}] {percent:>3}% {wide_msg}")
-            {
-                b.set_style(st.progress_chars("=> "));
-            }
-            b
-        });
-        if let Some(b) = &bar {
-            sim.out.progress = Some(b.clone());
-        }
-        let window = if tty { 30.0 } else { every.max(10.0) };
-        let mut rate = RecentRate::new(window);
-        rate.add(0.0, sim.sys.step);
-        Progress {
-            bar,
-            every: if tty || total <= 0 { 0.0 } else { every },
-            start_step: sim.sys.step,
-            last_step: sim.sys.step + total,
-            t0: Instant::now(),
-            next: every,
-            rate,
-        }
-    }
-    fn text(&self, step: i64) -> String {
-        let rate = self.rate.rate().map_or("-".into(), |r| {
-            crate::printf::c_format("%.4g", r).unwrap_or_default()
-        });
-        let left = self
-            .rate
-            .left(self.last_step)
-            .map_or("-".into(), |s| crate::io::files::hms(s.round() as u64));
-        format!(
-            "step {step} of {}, {rate} steps/s, {left} left",
-            self.last_step
-        )
-    }
-    fn tick(&mut self, sim: &Sim) {
-        if (self.bar.is_none() && self.every <= 0.0) || sim.sys.step % 16 != 0 {
-            return;
-        }
-        let t = self.t0.elapsed().as_secs_f64();
-        if let Some(b) = &self.bar {
-            if self
-                .rate
-                .samples
-                .back()
-                .is_some_and(|&(t1, _)| t - t1 >= 0.25)
-            {
-                self.rate.add(t, sim.sys.step);
-                b.set_position((sim.sys.step - self.start_step) as u64);
-                b.set_message(self.text(sim.sys.step));
-            }
-        } else if t >= self.next {
-            self.rate.add(t, sim.sys.step);
-            self.next = t + self.every;
-            let done = 100.0 * (sim.sys.step - self.start_step) as f64
-                / (self.last_step - self.start_step).max(1) as f64;
-            let _ = writeln!(
-                std::io::stderr(),
-                "sable: {} ({done:.1}% of this run, {} elapsed)",
-                self.text(sim.sys.step),
-                crate::io::files::hms(t as u64)
-            );
-        }
-    }
-    fn done(&mut self, sim: &mut Sim) {
-        if let Some(b) = self.bar.take() {
-            b.finish_and_clear();
-            sim.out.progress = None;
-        }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::RecentRate;
-
-    /// A run that slows down (a pour: 1000 steps/s for 60 s, then 100 steps/s): the time left
-    /// follows the recent speed within one window, where the mean speed would be 5x off.
-    #[test]
-    fn time_left_comes_from_the_recent_speed() {
-        let mut r = RecentRate::new(30.0);
-        let mut step = 0;
-        for k in 0..=120 {
-            let t = k as f64;
-            r.add(t, step);
-            step += if k < 60 { 1000 } else { 100 };
-        }
-        let last = step + 100 * 1000;
-        // the last 30 s ran at 100 steps/s
-        assert!((r.rate().unwrap() - 100.0).abs() < 1e-9, "{:?}", r.rate());
-        let left = r.left(last).unwrap();
-        assert!((left - 1001.0).abs() < 1e-6, "{left}");
-        // the mean speed (66,000 steps in 120 s) would say 182 s
-        let mean_left = (last - 66_000) as f64 / (66_000.0 / 120.0);
-        assert!(mean_left < left / 5.0, "{mean_left}");
-    }
 }

@@ -142,7 +142,7 @@ pub fn run_text(sim: &mut Sim, name: &str, text: &text::Text) -> Result<()> {
             continue;
         }
         // a signal that came between runs stops the deck before its next command
-        crate::engine::verlet::check_signal(sim)?;
+        crate::engine::signals::check_signal(sim)?;
         execute_line(sim, l)?;
         if let Some(t) = sim.control.pending_jump.take() {
             if let Target::File(path) = t {
