@@ -1,8 +1,8 @@
 //! Control commands: variable, print, include, echo, log, run.
 
-use super::args::Args;
 use crate::engine::verlet::RunSpec;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::input::lexer::{self, DollarRef};
 use crate::input::variables;
 use crate::io::output::Echo;

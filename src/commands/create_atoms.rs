@@ -1,9 +1,9 @@
 //! `create_atoms` (doc `create_atoms.rst`, LAMMPS `src/create_atoms.cpp`): `single`, `box` and
 //! `region` on the lattice, `random`.
 
-use super::args::Args;
 use crate::atoms::{NewAtom, V3};
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {

@@ -1,9 +1,9 @@
 //! `create_box` (doc `create_box.rst`): the simulation box from a region.
 
-use super::args::Args;
 use super::settings::no_box_yet;
 use crate::domain::Domain;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 pub fn create_box(sim: &mut Sim, a: &Args) -> Result<()> {

@@ -1,8 +1,8 @@
 //! `delete_atoms` (doc `delete_atoms.rst`, LAMMPS `src/delete_atoms.cpp`): `group`, `region`,
 //! `overlap`, `random`, `variable` and the 2013 `porosity`.
 
-use super::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 /// LAMMPS's order after deleting atoms (`DeleteAtoms`: each deleted atom's slot takes the last

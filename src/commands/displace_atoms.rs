@@ -1,8 +1,8 @@
 //! `displace_atoms` (doc `displace_atoms.rst`, LAMMPS `src/displace_atoms.cpp`): `move`,
 //! `ramp`, `random`, `rotate`.
 
-use super::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 /// `displace_atoms G move dx dy dz | ramp ddim dlo dhi dim clo chi | random dx dy dz seed |

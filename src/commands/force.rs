@@ -1,8 +1,8 @@
 //! Force field, neighbor lists and time: pair_style, pair_coeff, neighbor, neigh_modify,
 //! timestep, reset_timestep.
 
-use super::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::pair::{type_bounds, PairStyles};
 use crate::sim::Sim;
 

@@ -1,8 +1,8 @@
 //! `group` (doc `group.rst`): `region`, `type`, `id`, `empty`, `delete`, `clear`; the id/type
 //! ranges it reads are shared with `set`.
 
-use super::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 /// Parse `a`, `a:b`, `a*b`, `*`, `a:b:c` as LAMMPS's id/type ranges.

@@ -1,9 +1,9 @@
 //! `lattice` (doc `lattice.rst`, LAMMPS `src/lattice.cpp`): the command's words; the lattice
 //! itself is `crate::lattice`.
 
-use super::args::Args;
 use crate::domain::Lattice;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::units::Units;
 

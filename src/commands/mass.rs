@@ -1,7 +1,7 @@
 //! `mass` (doc `mass.rst`): refused, as LAMMPS refuses it for atom_style sphere.
 
-use super::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 pub fn mass(_sim: &mut Sim, _a: &Args) -> Result<()> {

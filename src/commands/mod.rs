@@ -3,7 +3,8 @@
 //! command that LAMMPS has but sable does not gets "not supported yet", anything else "unknown
 //! command" with the closest valid name.
 
-pub mod args;
+/// (the argument accessors are the input language's: [`crate::input::args`])
+pub use crate::input::args;
 mod control;
 mod create_atoms;
 mod create_box;

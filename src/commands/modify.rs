@@ -1,9 +1,9 @@
 //! fix, unfix, compute, uncompute, compute_modify.
 
-use super::args::Args;
 use crate::compute::{Compute, ComputeKind};
 use crate::error::{Diag, Result};
 use crate::fix::{self, Fix};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 fn check_id(id: &str, what: &str) -> Result<()> {

@@ -1,8 +1,8 @@
 //! Output commands: thermo, thermo_style, thermo_modify, dump, dump_modify, undump, restart,
 //! write_restart. The work is in `crate::io`.
 
-use super::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::{RestartSettings, Sim};
 
 pub fn thermo(sim: &mut Sim, a: &Args) -> Result<()> {

@@ -2,9 +2,9 @@
 //! `intersect`, `cylinder`, `prism`, `cone`, `ellipsoid`, `delete`, and the keywords `side`,
 //! `units`, `open`, `move`, `rotate`.
 
-use super::args::{parse_f64, Args};
 use crate::domain::{Region, Shape};
 use crate::error::{Diag, Result};
+use crate::input::args::{parse_f64, Args};
 use crate::sim::Sim;
 
 /// A region coordinate: number, INF/-INF, or EDGE (the box face; needs a box).

@@ -1,10 +1,10 @@
 //! `set` (doc `set.rst`, LAMMPS `src/set.cpp`): per-atom values of the atoms an atom, type,
 //! group or region selects.
 
-use super::args::Args;
 use super::group::int_range;
 use crate::atoms::V3;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {

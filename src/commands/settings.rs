@@ -3,9 +3,9 @@
 //! `units.rst`, `atom_style.rst`, `dimension.rst`, `boundary.rst`, `newton.rst`,
 //! `comm_modify.rst`, `atom_modify.rst`, `package.rst`).
 
-use super::args::Args;
 use crate::domain::parse_boundary_word;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::units::Units;
 

@@ -4,10 +4,10 @@
 //! group's atoms in memory order after 100 warm-up draws; `loop geom`: the generator reset from
 //! each atom's position), so the same seed gives LAMMPS's velocities.
 
-use super::args::Args;
 use crate::atoms::V3;
 use crate::error::{Diag, Result};
 use crate::group::{omega, Members};
+use crate::input::args::Args;
 use crate::random::park::RanPark;
 use crate::sim::Sim;
 

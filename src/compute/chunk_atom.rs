@@ -14,8 +14,8 @@
 //! With two or three dimensions each is binned so (`atom2bin2d`, `atom2bin3d`), and the chunk is
 //! i1 n2 n3 + i2 n3 + i3 + 1: the first dimension given varies slowest.
 
-use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -9,8 +9,8 @@
 //! neighbor binning), and which atom of a pair is `i` too: a comparison with LAMMPS matches rows
 //! by `patom1 patom2` and flips the sign of the vector columns of swapped pairs.
 
-use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -14,8 +14,8 @@ pub mod neighbors;
 pub mod reduce;
 
 use crate::atoms::Atoms;
-use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use indexmap::IndexMap;
 use std::sync::OnceLock;
 

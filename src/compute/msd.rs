@@ -18,9 +18,9 @@
 //! print invocation: [`crate::sim::Sim::read_epoch`]), however many of its values that reader
 //! takes, so two readers on one step move it twice.
 
-use crate::commands::args::Args;
 use crate::error::Result;
 use crate::group::Members;
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 #[derive(Clone, Debug, PartialEq)]

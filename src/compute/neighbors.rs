@@ -2,8 +2,8 @@
 //! `ComputeContactAtom`) and `compute coord/atom cutoff` (doc `compute_coord_atom.rst`, LAMMPS
 //! `ComputeCoordAtom`), from the pairs of [`super::cells::for_each_pair_within`].
 
-use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 /// `coord/atom cutoff Rc [group G2] [typeN ...]`: one count per type range.

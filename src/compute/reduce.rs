@@ -18,8 +18,8 @@
 //! every row counted whatever the group, as LAMMPS does.
 
 use super::eval::PerAtomRef;
-use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

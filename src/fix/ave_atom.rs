@@ -8,10 +8,10 @@
 //! ([`crate::atoms::Atoms::extra`], `fix:<ID>`); atoms out of the group keep 0.
 
 use super::every::Every;
-use crate::commands::args::Args;
 use crate::compute::eval::PerAtomRef;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 

@@ -12,10 +12,10 @@
 //! row per chunk `  index coord count values...` (`%d %g %g`, values in `format`, " %g").
 
 use super::every::{Across, Every, Output};
-use crate::commands::args::Args;
 use crate::compute::eval::PerAtomRef;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
+use crate::input::args::Args;
 use crate::printf::c_format;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};

@@ -9,9 +9,9 @@
 //! `step nrows` and one line per row, its 1-based index then the values.
 
 use super::every::{Across, Every, Output};
-use crate::commands::args::Args;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
+use crate::input::args::Args;
 use crate::printf::c_format;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};

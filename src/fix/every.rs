@@ -4,8 +4,8 @@
 //! `nextvalid`: for t = 0, Nevery 10, Nrepeat 5, Nfreq 100, samples at 60 .. 100; with Nrepeat 1
 //! the current step itself when it is a multiple of Nfreq (so a run's setup writes step 0).
 
-use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 
 #[derive(Clone, Debug, PartialEq, Default)]

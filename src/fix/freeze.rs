@@ -9,10 +9,10 @@
 //! group before it is zeroed) is not provided yet.
 
 use crate::atoms::Atoms;
-use crate::commands::args::Args;
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixStyle, StepCtx};
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 

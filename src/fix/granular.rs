@@ -10,8 +10,8 @@
 //! mindlin_classic + viscoelastic. The `*_classic` tangential models scale the spring by the
 //! contact radius a = sqrt(overlap * R), which the 2013 law (and the pair styles) do not.
 
-use crate::commands::args::{parse_f64, Args};
 use crate::error::{Diag, Result};
+use crate::input::args::{parse_f64, Args};
 use crate::pair::gran::{Bodies, Effect, GranParams};
 
 #[derive(Clone, Copy, Debug, PartialEq)]

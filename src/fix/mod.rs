@@ -22,10 +22,10 @@ pub mod wall_gran;
 pub mod wall_gran_region;
 
 use crate::atoms::ColumnId;
-use crate::commands::args::Args;
 use crate::compute::eval::PerAtomRef;
 use crate::engine::system::System;
 use crate::error::{Diag, Origin, Result};
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::StyleInfo;
 use indexmap::IndexMap;

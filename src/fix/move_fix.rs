@@ -33,13 +33,13 @@
 //!   after `read_restart` continues the motion (LAMMPS `restart_global`, `restart_peratom`).
 
 use crate::atoms::{Atoms, V3};
-use crate::commands::args::Args;
 use crate::domain::Domain;
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::{
     mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen, RestartState, StepCtx,
 };
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 

@@ -2,11 +2,11 @@
 //! `src/fix_nve.cpp`): the translation half of `fix nve/sphere`, the same kicks and drift with
 //! `dtfm = dtf / rmass`; angular velocity is left as it is.
 
-use crate::commands::args::Args;
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::nve_sphere::{NveSphere, INERTIA_SPHERE};
 use crate::fix::{mask, FixArgs, FixEntry, FixStyle, StepCtx};
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 

@@ -6,10 +6,10 @@
 //! LAMMPS writes them (`dtfm = dtf / m`, `dtirotate = dtfrotate / (R^2 m)`) to agree to the bit.
 
 use crate::atoms::{Atoms, V3};
-use crate::commands::args::Args;
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixStyle, StepCtx};
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 

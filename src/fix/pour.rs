@@ -7,11 +7,11 @@ pub mod core;
 
 use self::core::{Pour, PourGravity, PourParams, RegionInfo, RegionShape};
 use crate::atoms::{NewAtom, V3};
-use crate::commands::args::{parse_f64, Args};
 use crate::domain::Shape;
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx};
+use crate::input::args::{parse_f64, Args};
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 

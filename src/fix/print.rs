@@ -4,9 +4,9 @@
 //! the text so that the reader leaves its `$` for the fix. The file starts with the line
 //! `# Fix print output for fix ID` (or the title).
 
-use crate::commands::args::Args;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 

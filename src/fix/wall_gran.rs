@@ -16,11 +16,11 @@
 //! from the step the fix was defined (report eq. 4.1); `shear dim v` gives it a velocity.
 
 use crate::atoms::{Atoms, V3};
-use crate::commands::args::Args;
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::granular::GranularModel;
 use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, RestartState, StepCtx};
+use crate::input::args::Args;
 use crate::pair::gran::{self, Bodies, Effect, GranParams};
 use crate::pair::{GranLaw, Pair};
 use crate::sim::Sim;
@@ -645,7 +645,7 @@ pub fn parse_law<'a>(
         0,
         "a wall model (hooke, hooke/history, hertz/history, granular) or Kn",
     )?;
-    let (law, rest, modern) = if crate::commands::args::parse_f64(first).is_some() {
+    let (law, rest, modern) = if crate::input::args::parse_f64(first).is_some() {
         // 2013: Kn Kt gamma_n gamma_t xmu dampflag, law from the pair style
         let pair = pair.ok_or_else(|| {
                 Diag::new(

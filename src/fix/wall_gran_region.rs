@@ -17,12 +17,12 @@
 //! not support yet.
 
 use crate::atoms::Atoms;
-use crate::commands::args::Args;
 use crate::domain::{Contact, Region, CMAX};
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::wall_gran::{self, WallLaw};
 use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx};
+use crate::input::args::Args;
 use crate::pair::gran::Bodies;
 use crate::pair::Pair;
 use crate::sim::Sim;

@@ -2,6 +2,7 @@
 //! formulas in [`expr`], and the reader that `jump`, `label`, `next`, `if`, `include` and
 //! `quit` steer ([`Control`], LAMMPS `Input::file`).
 
+pub mod args;
 pub mod boolean;
 pub mod expr;
 pub mod lexer;

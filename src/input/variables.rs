@@ -215,7 +215,7 @@ fn atomfile_sets(path: &str) -> Result<Vec<AtomFileSet>> {
             let mut w = t.split_whitespace();
             match (
                 w.next().and_then(|x| x.parse::<i64>().ok()),
-                w.next().and_then(crate::commands::args::parse_f64),
+                w.next().and_then(crate::input::args::parse_f64),
             ) {
                 (Some(id), Some(v)) => set.push((id, v, k + j + 1)),
                 _ => {

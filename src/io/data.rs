@@ -5,9 +5,9 @@
 //! density column holds the mass when the diameter is 0). Velocities lines: `id vx vy vz wx wy wz`.
 
 use crate::atoms::{NewAtom, V3};
-use crate::commands::args::{parse_f64, parse_i64, Args};
 use crate::domain::Domain;
 use crate::error::{Diag, Result};
+use crate::input::args::{parse_f64, parse_i64, Args};
 use crate::sim::Sim;
 
 /// An error at a line of the data file. The deck's file and line (of the read_data command) come

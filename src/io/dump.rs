@@ -9,9 +9,9 @@
 //! written twice ([`continues`]). The frame written when a signal stops a run is off
 //! the dump's step grid: it goes to a file of its own, `NAME.interrupted`, outside the series.
 
-use crate::commands::args::Args;
 use crate::compute::attr::Attr;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::printf::c_format;
 use crate::sim::Sim;
 use flate2::write::GzEncoder;

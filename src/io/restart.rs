@@ -9,9 +9,9 @@
 //! listed, so that a resumed run knows which dumps continue their files.)
 
 use crate::atoms::{ExtraArray, NewAtom, V3};
-use crate::commands::args::Args;
 use crate::domain::{Bound, Domain};
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::pair::gran::GranParams;
 use crate::pair::{styles as pair_styles, Pair};
 use crate::sim::Sim;

@@ -4,9 +4,9 @@
 //! Columns: floats `% -14.8g`, integers `%10d`, each followed by one space (integers by two),
 //! the last column's trailing blank removed; headers centred in 14 (floats) or 11 (integers).
 
-use crate::commands::args::Args;
 use crate::compute::{self, ComputeKind};
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use crate::plan::Plan;
 use crate::printf::c_format;
 use crate::sim::Sim;

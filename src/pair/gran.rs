@@ -33,7 +33,7 @@ impl GranParams {
     /// `PairGranHookeHistory::settings`, `GranularModel::define_classic_model`): Kt NULL is
     /// `Kn*2/7` (in that order of operations), gamma_t NULL is `gamma_n/2`, dampflag 0 sets
     /// gamma_t to 0 whatever was given. `limit_damping` is left off for the caller to set.
-    pub fn parse(a: &crate::commands::args::Args) -> crate::error::Result<GranParams> {
+    pub fn parse(a: &crate::input::args::Args) -> crate::error::Result<GranParams> {
         use crate::error::Diag;
         let kn = a.non_negative(0, "Kn (normal stiffness)")?;
         let kt = a.f64_or_null(1, "Kt (tangential stiffness) or NULL")?;

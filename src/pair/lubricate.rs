@@ -30,8 +30,8 @@
 //!   and regions (LAMMPS accepts no granular wall with this style and cuts the box by `FixWall`
 //!   planes only).
 
-use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use std::f64::consts::PI;
 
 /// The fluid's velocity in the isotropic FLD term.

@@ -5,8 +5,8 @@ pub mod lanes;
 pub mod lubricate;
 pub mod lubricate_lanes;
 
-use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::input::args::Args;
 use gran::GranParams;
 use indexmap::IndexMap;
 use std::sync::OnceLock;

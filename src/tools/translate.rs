@@ -19,12 +19,12 @@
 //! holding a `$` reference is left unchanged with a warning, and a 2013 wall whose pair style
 //! comes from a restart file cannot be translated (warning). Such lines make the exit status 1.
 
-use crate::commands::args::{parse_f64, Args};
 use crate::commands::{delete_atoms, modify, settings};
 use crate::compute::{self, Compute};
 use crate::error::{Diag, Origin, Result};
 use crate::fix::pour;
 use crate::fix::wall_gran::{self, WallGran, WallLaw};
+use crate::input::args::{parse_f64, Args};
 use crate::input::lexer::{self, LogicalLine, Word};
 use crate::pair::Pair;
 use std::io::Write;
