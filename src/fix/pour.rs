@@ -4,6 +4,7 @@
 //! (parsing, the 2013 `diam LO HI` form) and to the engine (insertion in `pre_exchange`).
 
 pub mod core;
+pub mod params;
 
 use self::core::{Pour, PourGravity, PourParams, RegionInfo, RegionShape};
 use crate::atoms::{NewAtom, V3};
