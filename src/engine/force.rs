@@ -17,9 +17,8 @@
 
 use crate::atoms::Atoms;
 use crate::engine::neighbor::NeighList;
-use crate::pair::gran::{self, Bodies, GranParams};
+use crate::pair::gran::{self, Bodies, GranLaw, GranParams};
 use crate::pair::lanes::{self, Contacts, LaneLaw};
-use crate::pair::GranLaw;
 use crate::plan::Plan;
 use rayon::prelude::*;
 

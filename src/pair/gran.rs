@@ -13,6 +13,20 @@
 //! A wall (`fix wall/gran` in its 2013 form) is the same law with body `j` the wall: `radj = 0` in
 //! the rotation term and in `radsum`, `v_j` the wall velocity, `meff = m_i`.
 
+/// Which contact law a granular pair style evaluates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GranLaw {
+    Hooke,
+    HookeHistory,
+    HertzHistory,
+}
+
+impl GranLaw {
+    pub fn has_history(self) -> bool {
+        !matches!(self, GranLaw::Hooke)
+    }
+}
+
 /// Coefficients shared by the three granular pair styles (`pair_style gran/* Kn Kt gamma_n
 /// gamma_t xmu dampflag [limit_damping]`).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -319,12 +333,7 @@ pub fn hertz_history(
 /// vn3 vt1 vt2 vt3` (tangential force, normal and tangential relative velocities without the
 /// rotation term). The stored shear is read as it is, neither rotated nor updated. A pair not in
 /// contact gives zeros.
-pub fn single(
-    law: super::GranLaw,
-    p: &GranParams,
-    c: &Bodies,
-    shear: [f64; 3],
-) -> (f64, [f64; 10]) {
+pub fn single(law: GranLaw, p: &GranParams, c: &Bodies, shear: [f64; 3]) -> (f64, [f64; 10]) {
     let radsum = c.radi + c.radj;
     if c.rsq >= radsum * radsum {
         return (0.0, [0.0; 10]);
@@ -344,7 +353,7 @@ pub fn single(
     let (_, vtr) = contact_kinematics(c, rinv, rsqinv);
     let damp = c.meff * p.gamman * vnnr * rsqinv;
     let mut ccel = p.kn * (radsum - r) * rinv - damp;
-    let polyhertz = if law == super::GranLaw::HertzHistory {
+    let polyhertz = if law == GranLaw::HertzHistory {
         let h = ((radsum - r) * c.radi * c.radj / radsum).sqrt();
         ccel *= h;
         h
@@ -356,7 +365,7 @@ pub fn single(
     }
     let fnorm = p.xmu * (ccel * r).abs();
     let (fs1, fs2, fs3, fs) = match law {
-        super::GranLaw::Hooke => {
+        GranLaw::Hooke => {
             let vrel = (vtr[0] * vtr[0] + vtr[1] * vtr[1] + vtr[2] * vtr[2]).sqrt();
             let fsd = c.meff * p.gammat * vrel;
             let ft = if vrel != 0.0 {

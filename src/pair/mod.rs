@@ -11,19 +11,7 @@ use gran::GranParams;
 use indexmap::IndexMap;
 use std::sync::OnceLock;
 
-/// Which contact law a granular pair style evaluates.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum GranLaw {
-    Hooke,
-    HookeHistory,
-    HertzHistory,
-}
-
-impl GranLaw {
-    pub fn has_history(self) -> bool {
-        !matches!(self, GranLaw::Hooke)
-    }
-}
+pub use gran::GranLaw;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pair {
