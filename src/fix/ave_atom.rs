@@ -115,7 +115,6 @@ impl AveAtom {
 }
 
 impl FixStyle for AveAtom {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::END_OF_STEP
     }

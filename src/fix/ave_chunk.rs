@@ -386,7 +386,6 @@ impl AveChunk {
 }
 
 impl FixStyle for AveChunk {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::END_OF_STEP
     }

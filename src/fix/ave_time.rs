@@ -402,7 +402,6 @@ impl AveTime {
 }
 
 impl FixStyle for AveTime {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::END_OF_STEP
     }

@@ -74,7 +74,6 @@ impl Freeze {
 }
 
 impl FixStyle for Freeze {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::POST_FORCE
     }

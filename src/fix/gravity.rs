@@ -104,7 +104,6 @@ impl Gravity {
 }
 
 impl FixStyle for Gravity {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::POST_FORCE
     }

@@ -178,11 +178,7 @@ pub enum ReadsWhen {
 /// the engine calls work on the [`System`]; the few that read the deck (variables, computes,
 /// regions, other fixes: run setup, `prepare`, `end_of_step`) take the [`Sim`], with this fix
 /// taken out of it while they run.
-pub trait FixStyle: std::fmt::Debug + Send + Sync + 'static {
-    fn clone_box(&self) -> Box<dyn FixStyle>;
-    fn as_any(&self) -> &dyn Any;
-    fn as_any_mut(&mut self) -> &mut dyn Any;
-
+pub trait FixStyle: FixBase + std::fmt::Debug + Send + Sync + 'static {
     /// The hooks this fix is called at ([`mask`]).
     fn setmask(&self) -> u32;
 
@@ -330,26 +326,30 @@ pub trait FixStyle: std::fmt::Debug + Send + Sync + 'static {
     }
 }
 
+/// What every fix style has without writing it: a copy of itself and its own type (for
+/// [`Fix::as_style`]), given to every `FixStyle` that is `Clone`.
+pub trait FixBase {
+    fn clone_box(&self) -> Box<dyn FixStyle>;
+    fn as_any(&self) -> &dyn Any;
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+}
+
+impl<T: FixStyle + Clone> FixBase for T {
+    fn clone_box(&self) -> Box<dyn FixStyle> {
+        Box::new(self.clone())
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
 impl Clone for Box<dyn FixStyle> {
     fn clone(&self) -> Self {
         self.clone_box()
     }
-}
-
-/// The `clone_box`, `as_any` and `as_any_mut` of a style that is `Clone`.
-#[macro_export]
-macro_rules! fix_style_boilerplate {
-    () => {
-        fn clone_box(&self) -> Box<dyn $crate::fix::FixStyle> {
-            Box::new(self.clone())
-        }
-        fn as_any(&self) -> &dyn std::any::Any {
-            self
-        }
-        fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-            self
-        }
-    };
 }
 
 /// A fix as the deck defined it: who it is (ID, group, style, where) and its style's state.
@@ -415,7 +415,6 @@ impl Fix {
 struct Taken;
 
 impl FixStyle for Taken {
-    fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         0
     }

@@ -472,7 +472,6 @@ pub fn remap_near(domain: &Domain, xnew: &mut V3, xold: &V3) {
 }
 
 impl FixStyle for Move {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         let prepare = match self.style {
             MoveStyle::Variable { .. } => mask::PREPARE,

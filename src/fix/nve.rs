@@ -50,7 +50,6 @@ impl Nve {
 }
 
 impl FixStyle for Nve {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::INITIAL_INTEGRATE | mask::FINAL_INTEGRATE
     }

@@ -129,7 +129,6 @@ impl NveSphere {
 }
 
 impl FixStyle for NveSphere {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::INITIAL_INTEGRATE | mask::FINAL_INTEGRATE
     }

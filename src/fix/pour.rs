@@ -356,7 +356,6 @@ fn setup_error(m: String, region: &str) -> Diag {
 }
 
 impl FixStyle for PourFix {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::PRE_EXCHANGE
     }

@@ -119,7 +119,6 @@ impl Print {
 }
 
 impl FixStyle for Print {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::END_OF_STEP
     }

@@ -544,7 +544,6 @@ impl WallGran {
 }
 
 impl FixStyle for WallGran {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::POST_FORCE
     }

@@ -328,7 +328,6 @@ fn update_contacts(h: &mut [f64], contacts: &[Contact], c2r: &mut [usize; TMAX])
 }
 
 impl FixStyle for WallGranRegion {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::POST_FORCE
     }
