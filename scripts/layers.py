@@ -32,16 +32,20 @@ kept out of the graph; the edges that only test code adds are counted separately
 An edge A -> B means that file A names something whose deepest *file* module is B:
   * `use` trees: `use crate::a::{b, c::{self, d as e}, f::*};`, multi-line, with `self`, `as`,
     globs, `pub use`, and paths starting with crate, $crate, self, super(::super...), a
-    workspace crate name (`use sable::...` in the binary), a child module, or a name imported
-    by an earlier `use` (uniform paths);
+    workspace crate name (`use sable::...` in the binary, `sable_core::...` anywhere), a child
+    module, or a name imported by an earlier `use` (uniform paths);
   * paths in code: `crate::a::b::f(..)`, `super::x::Y`, `child::f()`, and paths through
     imported names (`use crate::io; ... io::thermo::f()` is an edge to src/io/thermo.rs, not
     to src/io/mod.rs). A `use` of a module counts only through the uses of the name it brings
     in (an edge to the module's own file only if the name is used as `m::item` with `item`
     defined there, or if the name is never used).
 Resolution stops at the deepest module that exists (inline modules map to their file); items
-re-exported with `pub use` are not followed (crate::Sim is src/lib.rs, not src/sim.rs).
-`mod x;` declarations are not edges. Self edges are dropped.
+re-exported with `pub use` are not followed (crate::Sim is src/lib.rs, not src/sim.rs). Whole
+modules re-exported with `pub use` are: `pub use sable_core::{error, threads};` in src/lib.rs
+and `pub use sable_analysis as analyze;` make `crate::error::Diag` an edge to
+crates/sable-core/src/error.rs and `sable::analyze::main` one to crates/sable-analysis/src/lib.rs.
+Such a `pub use`, which stands where a `mod x;` stood, is no edge itself, nor are `mod x;`
+declarations. Self edges are dropped.
 
 The layer map (scripts/layers.txt)
 ----------------------------------
@@ -370,6 +374,8 @@ class Tree:
         self.lib_names = {c.name: c.cid for c in crates if c.is_lib}
         self.modules = {}  # (cid, path) -> rel
         self.children = defaultdict(set)  # (cid, path) -> {child names}
+        # module re-exports: (cid, path) -> the (cid, path) of the module a `pub use` names there
+        self.reexports = {}
         self.notes = []
         for c in crates:
             self.walk(c.cid, (), c.root_file, False)
@@ -435,8 +441,27 @@ class Tree:
                 continue
             self.walk(cid, path + nest + (name,), target.replace(os.sep, "/"), t)
 
+    def canon(self, cid, path):
+        """(cid, path) with its module prefix followed through module re-exports (`pub use
+        sable_core::error;` in src/lib.rs makes (sable, error, Diag) (sable_core, error, Diag))."""
+        path = tuple(path)
+        for _hop in range(16):  # a re-export of a re-export..., and no endless loop
+            for k in range(1, len(path) + 1):
+                key = (cid, path[:k])
+                if key in self.modules:
+                    continue
+                if key in self.reexports:
+                    tcid, tpath = self.reexports[key]
+                    cid, path = tcid, tuple(tpath) + path[k:]
+                    break
+                return cid, path
+            else:
+                return cid, path
+        return cid, path
+
     def file_of(self, cid, path):
         """The file of the deepest existing module named by the absolute path (cid, path)."""
+        cid, path = self.canon(cid, path)
         best = self.modules.get((cid, ()))
         for k in range(1, len(path) + 1):
             r = self.modules.get((cid, tuple(path[:k])))
@@ -446,7 +471,7 @@ class Tree:
         return best
 
     def is_module(self, cid, path):
-        return (cid, tuple(path)) in self.modules
+        return self.canon(cid, path) in self.modules
 
 
 # ----------------------------------------------------------------------------------------------
@@ -567,6 +592,24 @@ def code_paths(code):
             yield m.start(), m
 
 
+RE_PUB_BEFORE = re.compile(r"pub(\s*\([^)]*\))?\s*$")
+
+
+def use_items(f):
+    """The `use` items of file f: [(start, end, leaves, in test code, is `pub use`)]."""
+    code = f.code
+    uses = []
+    for m in RE_USE.finditer(code):
+        if uses and m.start() < uses[-1][1]:
+            continue
+        if m.start() > 0 and code[m.start() - 1] in "$:.":
+            continue
+        leaves, end = parse_use(code, m.end())
+        is_pub = bool(RE_PUB_BEFORE.search(code[max(0, m.start() - 40) : m.start()]))
+        uses.append((m.start(), end, leaves, in_regions(m.start(), f.tests), is_pub))
+    return uses
+
+
 class Resolver:
     def __init__(self, tree):
         self.tree = tree
@@ -611,7 +654,7 @@ class Resolver:
             while k < len(segs) and segs[k] == "super":
                 path = path[:-1]
                 k += 1
-        return cid, tuple(path) + tuple(x for x in segs[k:] if x not in ("self",))
+        return self.tree.canon(cid, tuple(path) + tuple(x for x in segs[k:] if x not in ("self",)))
 
 
 def module_at(f, pos):
@@ -625,8 +668,42 @@ class Graph:
         self.edges = defaultdict(set)  # non-test: rel -> {rel}
         self.test_edges = defaultdict(set)  # edges seen in test code
         self.refs = defaultdict(list)  # (a, b) -> [line] for non-test edges
+        self.uses = {rel: use_items(f) for rel, f in tree.files.items()}
+        self.find_reexports()
         for rel in sorted(tree.files):
             self.scan(tree.files[rel])
+
+    def find_reexports(self):
+        """Record every `pub use` (outside test code) that names a whole module, e.g.
+        `pub use sable_core::{error, threads};`, `pub use sable_analysis as analyze;`: the name
+        becomes a child module of the module holding the `use`, standing for the module it names
+        (Tree.reexports). A few rounds, for re-exports of re-exports."""
+        tree = self.tree
+        for _round in range(4):
+            added = False
+            for rel in sorted(tree.files):
+                f = tree.files[rel]
+                if f.test_only:
+                    continue
+                for start, end, leaves, is_test, is_pub in self.uses[rel]:
+                    if not is_pub or is_test:
+                        continue
+                    mp = module_at(f, start)
+                    for segs, alias in leaves:
+                        if alias in ("*", "_"):
+                            continue
+                        r = self.res.absolute(f, segs, mp, {}, [])
+                        if r is None or not tree.is_module(*r):
+                            continue
+                        name = alias or (r[1][-1] if r[1] else segs[-1])
+                        key = (f.crate, mp + (name,))
+                        if key in tree.modules or tree.reexports.get(key) == r:
+                            continue
+                        tree.reexports[key] = r
+                        tree.children[(f.crate, mp)].add(name)
+                        added = True
+            if not added:
+                break
 
     def add(self, f, target, pos, is_test):
         if target is None or target == f.rel:
@@ -640,14 +717,8 @@ class Graph:
     def scan(self, f):
         tree = self.tree
         code = f.code
-        uses = []  # (start, end, leaves, is_test)
-        for m in RE_USE.finditer(code):
-            if uses and m.start() < uses[-1][1]:
-                continue
-            if m.start() > 0 and code[m.start() - 1] in "$:.":
-                continue
-            leaves, end = parse_use(code, m.end())
-            uses.append((m.start(), end, leaves, in_regions(m.start(), f.tests)))
+        uses = [u[:4] for u in self.uses[f.rel]]  # (start, end, leaves, is_test)
+        is_pub_use = {u[0]: u[4] for u in self.uses[f.rel]}
         # aliases: the names each `use` brings in, resolved to absolute paths; the uses of a
         # test region apply to test code only
         scopes = {False: ({}, []), True: ({}, [])}
@@ -656,9 +727,6 @@ class Graph:
         for start, end, leaves, is_test in uses:
             for segs, alias in leaves:
                 pending.append((start, segs, alias, is_test))
-        is_pub_use = {}
-        for start, end, leaves, is_test in uses:
-            is_pub_use[start] = bool(re.search(r"pub(\s*\([^)]*\))?\s*$", code[max(0, start - 40) : start]))
         for _round in range(3):
             left = []
             for start, segs, alias, is_test in pending:
@@ -679,7 +747,9 @@ class Graph:
                 if name and name != "_":
                     for s in scope_sets:
                         scopes[s][0][name] = (cid, path)
-                if tree.is_module(cid, path) and not is_pub_use[start] and name and name != "_":
+                if tree.is_module(cid, path) and is_pub_use[start] and not is_test:
+                    pass  # a module re-export (find_reexports): like `mod x;`, not an edge
+                elif tree.is_module(cid, path) and not is_pub_use[start] and name and name != "_":
                     module_aliases.setdefault(name, (start, cid, path, is_test))
                 else:
                     self.add(f, tree.file_of(cid, path), start, is_test)
