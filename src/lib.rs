@@ -12,26 +12,22 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod analyze;
-pub mod atoms;
 pub mod commands;
 pub mod compute;
-pub mod domain;
 pub mod engine;
-pub mod error;
 pub mod fix;
 pub mod group;
 pub mod input;
 pub mod io;
-pub mod lattice;
 pub mod pair;
 pub mod plan;
-pub mod printf;
-pub mod random;
 pub mod scales;
 pub mod sim;
-pub mod threads;
 pub mod tools;
-pub mod units;
+
+// The primitives every layer uses, a crate of its own below this one so that the compiler refuses
+// them an upward import (issue 18): crates/sable-core, re-exported under their old paths.
+pub use sable_core::{atoms, domain, error, lattice, printf, random, threads, units};
 
 pub use error::{Diag, Result};
 pub use sim::Sim;

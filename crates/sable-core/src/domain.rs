@@ -396,7 +396,7 @@ pub struct Region {
 
 /// `move v_x v_y v_z` and `rotate v_theta Px Py Pz Rx Ry Rz` (doc `region.rst`; LAMMPS
 /// `Region::options`, `pretransform`, `inverse_transform`, `rotate`). The variables are
-/// evaluated once per command that uses the region ([`crate::sim::Sim::prematch_region`]), and a
+/// evaluated once per command that uses the region (`sable::sim::Sim::prematch_region`), and a
 /// point matches when its inverse transform (displacement removed, then rotated back by theta
 /// about the point P and unit axis R) is inside the unmoved shape.
 #[derive(Clone, Debug, PartialEq)]
