@@ -285,7 +285,7 @@ pub fn expand_noted(patterns: &[String]) -> Result<(Vec<String>, Vec<String>)> {
             files.extend(keep.into_iter().map(|(f, _)| f));
             continue;
         }
-        let found = crate::tools::compare::resolve(p)?;
+        let found = sable_core::patterns::resolve(p)?;
         if found.len() == 1 && !std::path::Path::new(&found[0]).exists() {
             return Err(Diag::new(format!("{p}: no such file")));
         }
@@ -600,7 +600,7 @@ pub fn box_of_file(path: &str) -> Result<BoxInfo> {
 /// The boundary and box of a sable restart file's header (docs/restart-format.md, items 1-3),
 /// the file checked whole first (magic, version, length, checksum) as `read_restart` checks it.
 fn box_of_restart(path: &str, b: &[u8]) -> Result<BoxInfo> {
-    let h = crate::io::restart::read_header(b)
+    let h = sable_core::restart_header::read_header(b)
         .map_err(|e| Diag::new(format!("{path}: {}", e.message)))?;
     let boundary: Vec<String> = h
         .boundary

@@ -16,11 +16,8 @@ use crate::pair::gran::GranParams;
 use crate::pair::{styles as pair_styles, Pair};
 use crate::sim::Sim;
 use crate::units::Units;
-
-const MAGIC: &[u8; 14] = b"SABLE-RESTART\n";
-pub const FORMAT_VERSION: u32 = 5;
-/// The oldest format still read (4 has no list of dump files).
-const OLDEST_READ: u32 = 4;
+use sable_core::restart_header::{checked_body, Reader, MAGIC};
+pub use sable_core::restart_header::{read_header, Header, FORMAT_VERSION};
 
 /// The motion text under which the time origin of a `fix move` is stored with the moving walls'
 /// (the format is unchanged: a fix move is an entry of that list).
@@ -112,48 +109,6 @@ impl W {
     fn str(&mut self, s: &str) {
         self.u64(s.len() as u64);
         self.0.extend_from_slice(s.as_bytes());
-    }
-}
-
-struct R<'a> {
-    b: &'a [u8],
-    p: usize,
-}
-impl R<'_> {
-    fn take(&mut self, n: usize) -> Result<&[u8]> {
-        if self.p + n > self.b.len() {
-            return Err(Diag::new("the restart file ends too early (truncated?)"));
-        }
-        let s = &self.b[self.p..self.p + n];
-        self.p += n;
-        Ok(s)
-    }
-    fn u8(&mut self) -> Result<u8> {
-        Ok(self.take(1)?[0])
-    }
-    fn u32(&mut self) -> Result<u32> {
-        Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap()))
-    }
-    fn u64(&mut self) -> Result<u64> {
-        Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
-    }
-    fn i64(&mut self) -> Result<i64> {
-        Ok(i64::from_le_bytes(self.take(8)?.try_into().unwrap()))
-    }
-    fn f64(&mut self) -> Result<f64> {
-        Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
-    }
-    fn len(&mut self, max: usize) -> Result<usize> {
-        let n = self.u64()? as usize;
-        if n > max {
-            return Err(Diag::new("the restart file is damaged (impossible length)"));
-        }
-        Ok(n)
-    }
-    fn str(&mut self) -> Result<String> {
-        let n = self.len(1 << 20)?;
-        String::from_utf8(self.take(n)?.to_vec())
-            .map_err(|_| Diag::new("the restart file is damaged (bad text)"))
     }
 }
 
@@ -426,101 +381,9 @@ pub fn read_restart_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
-/// The header of a restart file (docs/restart-format.md, body items 1-4), read without a
-/// simulation: for `sable analyze` (the box of a `dump xyz` written by the run).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Header {
-    pub version: u32,
-    /// the sable version that wrote it
-    pub written_by: String,
-    pub units: String,
-    pub atom_style: String,
-    pub dimension: u64,
-    /// per dimension, the letters of its lower and upper side (`p`, `f`, `s`, `m`)
-    pub boundary: [[char; 2]; 3],
-    pub boxlo: [f64; 3],
-    pub boxhi: [f64; 3],
-    pub step: i64,
-}
-
-/// The checked body of a restart file: its magic, format version, length and CRC-32 as
-/// `read_restart` checks them (a truncated or damaged file is refused, never read as whole).
-fn checked_body(bytes: &[u8]) -> Result<(u32, &[u8])> {
-    if bytes.len() < MAGIC.len() + 12 || &bytes[..MAGIC.len()] != MAGIC {
-        return Err(Diag::new(
-            "not a sable restart file (LAMMPS binary restart files cannot be read: convert with 'lmp -restart2data' and use read_data)",
-        ));
-    }
-    let mut r = R {
-        b: bytes,
-        p: MAGIC.len(),
-    };
-    let version = r.u32()?;
-    if !(OLDEST_READ..=FORMAT_VERSION).contains(&version) {
-        return Err(Diag::new(format!(
-            "restart format version {version}; this sable reads versions {OLDEST_READ} to {FORMAT_VERSION}"
-        )));
-    }
-    let n = r.u64()? as usize;
-    let start = r.p;
-    if start.checked_add(n).and_then(|e| e.checked_add(4)) != Some(bytes.len()) {
-        return Err(Diag::new(
-            "the restart file is damaged or truncated (its length does not match its header)",
-        ));
-    }
-    let b = &bytes[start..start + n];
-    let crc = u32::from_le_bytes(bytes[start + n..].try_into().unwrap());
-    if crc32fast::hash(b) != crc {
-        return Err(Diag::new("the restart file is damaged (checksum mismatch)"));
-    }
-    Ok((version, b))
-}
-
-/// The header of a restart file's bytes, the whole file checked first as `read_restart` does.
-pub fn read_header(bytes: &[u8]) -> Result<Header> {
-    let (version, b) = checked_body(bytes)?;
-    let mut r = R { b, p: 0 };
-    let written_by = r.str()?;
-    let units = r.str()?;
-    let atom_style = r.str()?;
-    let dimension = r.u64()?;
-    let mut boundary = [['p'; 2]; 3];
-    for d in boundary.iter_mut() {
-        for s in d.iter_mut() {
-            let c = r.u8()? as char;
-            if Bound::from_letter(c).is_none() {
-                return Err(Diag::new("bad boundary in restart file"));
-            }
-            *s = c;
-        }
-    }
-    let mut boxlo = [0.0; 3];
-    let mut boxhi = [0.0; 3];
-    for v in boxlo.iter_mut().chain(boxhi.iter_mut()) {
-        *v = r.f64()?;
-    }
-    // minlo, minhi, small (item 3), the number of types (item 4), then the step
-    for _ in 0..9 {
-        r.f64()?;
-    }
-    r.u64()?;
-    let step = r.i64()?;
-    Ok(Header {
-        version,
-        written_by,
-        units,
-        atom_style,
-        dimension,
-        boundary,
-        boxlo,
-        boxhi,
-        step,
-    })
-}
-
 fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     let (version, b) = checked_body(bytes)?;
-    let mut r = R { b, p: 0 };
+    let mut r = Reader::new(b);
     let written_by = r.str()?;
     let units = match r.str()?.as_str() {
         "lj" => Units::Lj,
@@ -719,7 +582,7 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
             pending.dumps.push((file, command));
         }
     }
-    if r.p != b.len() {
+    if !r.at_end() {
         return Err(Diag::new("the restart file has unexpected trailing data"));
     }
     // apply

@@ -1,5 +1,5 @@
 //! The bottom layer of sable (issue 18): the data and primitives every other layer uses, and the
-//! reader of LAMMPS dumps `sable analyze` needs, with nothing above them. A crate of its own so that the
+//! file readers `sable analyze` needs, with nothing above them. A crate of its own so that the
 //! compiler refuses an import of anything above (the deck, the engine, the styles, the tools).
 //!
 //! The root crate `sable` re-exports these modules under their old paths (`sable::error`,
@@ -16,7 +16,9 @@ pub mod domain;
 pub mod dump_read;
 pub mod error;
 pub mod lattice;
+pub mod patterns;
 pub mod printf;
 pub mod random;
+pub mod restart_header;
 pub mod threads;
 pub mod units;
