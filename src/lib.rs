@@ -11,7 +11,6 @@
 // Component loops `for d in 0..3` index several arrays at once; iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
-pub mod analyze;
 pub mod commands;
 pub mod compute;
 pub mod engine;
@@ -25,8 +24,10 @@ pub mod scales;
 pub mod sim;
 pub mod tools;
 
-// The primitives every layer uses, a crate of its own below this one so that the compiler refuses
-// them an upward import (issue 18): crates/sable-core, re-exported under their old paths.
+// The layers below and beside this crate, each a crate of its own so that the compiler refuses an
+// upward import (issue 18): the primitives (crates/sable-core) and `sable analyze`
+// (crates/sable-analysis, on the primitives only). Re-exported under their old paths.
+pub use sable_analysis as analyze;
 pub use sable_core::{atoms, domain, error, lattice, printf, random, threads, units};
 
 pub use error::{Diag, Result};

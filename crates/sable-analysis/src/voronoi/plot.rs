@@ -2,11 +2,11 @@
 //! distribution of the Voronoi volumes, one marker per histogram bin, with the fitted k-gamma
 //! (maximum likelihood, solid line) of each series, and for a single series also the
 //! least-squares gamma law of eq. 5.7 (dashed). Drawn as PNG and SVG by the analyses' common
-//! figure code (src/analyze/plot.rs: axes, ticks, legend beside the data).
+//! figure code (crates/sable-analysis/src/plot.rs: axes, ticks, legend beside the data).
 
 use super::{gamma, Stats};
-use crate::analyze::plot::{self as fig, Figure, Kind, Series};
-use crate::error::Result;
+use crate::plot::{self as fig, Figure, Kind, Series};
+use sable_core::error::Result;
 use std::path::Path;
 
 /// Draw voronoi.png and voronoi.svg in `dir`; returns the files written (none without a font,

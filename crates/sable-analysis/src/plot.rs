@@ -6,12 +6,12 @@
 //! other systems install them. Without a font the tables are still written and the figures are
 //! left out, which the output says.
 
-use crate::error::{Diag, Result};
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle};
+use sable_core::error::{Diag, Result};
 use std::io::Write;
 use std::path::Path;
 use std::sync::OnceLock;
@@ -67,7 +67,7 @@ pub fn num(x: f64) -> String {
     }
     let mut s = String::new();
     if !x.is_finite() || x == 0.0 {
-        crate::printf::push_g(&mut s, x, 6);
+        sable_core::printf::push_g(&mut s, x, 6);
         return s;
     }
     // Rust's `{:e}` is the shortest text that reads back to x: its digits are the precision
@@ -81,7 +81,7 @@ pub fn num(x: f64) -> String {
     } else {
         digits
     };
-    crate::printf::push_g(&mut s, x, p.clamp(1, 17));
+    sable_core::printf::push_g(&mut s, x, p.clamp(1, 17));
     s
 }
 

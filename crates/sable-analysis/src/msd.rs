@@ -8,7 +8,7 @@
 //! Lags follow eq. 5.16 (dτ = 10^floor(log10 τ): 1..10, 20..100, 200..1000) or every lag; the
 //! origins are every τ (eq. 5.17, the report's choice: no displacement counted twice) or every
 //! frame (more statistics at the same cost per pair), or the first frame only (as LAMMPS's
-//! `compute msd`). Positions are unwrapped (src/analyze/frames.rs says how).
+//! `compute msd`). Positions are unwrapped (crates/sable-analysis/src/frames.rs says how).
 //!
 //! A drift can be taken out of the displacements: the whole pile's centre of mass (`--com`, as
 //! LAMMPS's `compute msd ... com yes`) or each layer's own (`--com layer`: the mean displacement
@@ -19,8 +19,8 @@
 use super::cli;
 use super::frames::{self, fmt_g, layer_of, Args, Clock, Frames, Layers, LoadOptions};
 use super::plot::{self, linear_fit, num, Figure, Kind, Series};
-use crate::error::{Diag, Result};
 use rayon::prelude::*;
+use sable_core::error::{Diag, Result};
 
 /// The command line of `sable analyze msd`.
 pub fn command() -> clap::Command {

@@ -1,8 +1,18 @@
 //! `sable analyze`: the report's chapter 5 on dumps (volume fraction, Voronoi volumes,
 //! displacement statistics, mean square displacement), each as CSV tables and PNG/SVG figures.
 //!
-//! One table lists the analyses (as [`crate::commands`] lists the deck's commands); each takes
+//! One table lists the analyses (as `sable::commands` lists the deck's commands); each takes
 //! the words after its name and returns the process exit status.
+//!
+//! A crate of its own on the primitives only (crates/sable-core: errors, printf, threads, the
+//! readers of dumps and restart headers), so that the compiler refuses an import of the deck,
+//! the engine or the tools (issue 18). The root crate re-exports it as `sable::analyze`.
+
+// Errors are `Diag` values carrying file, line, command, word and help: large, but only on the
+// cold path (hot loops never return `Result`), so boxing them would buy nothing.
+#![allow(clippy::result_large_err)]
+// Component loops `for d in 0..3` index several arrays at once; iterators would hide that.
+#![allow(clippy::needless_range_loop)]
 
 pub mod cli;
 pub mod displacement;
@@ -84,7 +94,7 @@ pub fn main(args: &[String]) -> i32 {
             Some(a) => (a.main)(&args[1..]),
             None => {
                 let names: Vec<&str> = ANALYSES.iter().map(|a| a.name).collect();
-                let near = crate::error::closest(name, names.iter().copied());
+                let near = sable_core::error::closest(name, names.iter().copied());
                 eprintln!(
                     "sable analyze: unknown analysis '{name}'{}\n{}",
                     near.map(|n| format!(" (did you mean '{n}'?)"))

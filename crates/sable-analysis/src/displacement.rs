@@ -15,8 +15,8 @@ use super::cli;
 use super::frames::{self, fmt_g, layer_of, Args, Clock, Frames, Layers, LoadOptions};
 use super::plot::{self, num, Figure, Kind, Series};
 /// ln Γ (the Voronoi gamma fits' own), for eq. 5.9
-pub use crate::analyze::voronoi::gamma::ln_gamma;
-use crate::error::{Diag, Result};
+pub use crate::voronoi::gamma::ln_gamma;
+use sable_core::error::{Diag, Result};
 
 /// The command line of `sable analyze displacement`.
 pub fn command() -> clap::Command {

@@ -12,9 +12,9 @@
 //! Files are read in parallel (one file per task), since one frame of 10,000 beads takes tens of
 //! milliseconds to gunzip and parse and a full run has 1,000 of them.
 
-use crate::error::{Diag, Result};
-use crate::io::dump_read::{DumpKind, DumpReader, Snapshot};
 use rayon::prelude::*;
+use sable_core::dump_read::{DumpKind, DumpReader, Snapshot};
+use sable_core::error::{Diag, Result};
 use std::collections::HashMap;
 
 /// How the unwrapped positions were obtained.

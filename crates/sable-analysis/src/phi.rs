@@ -15,8 +15,8 @@
 use super::cli;
 use super::frames::{self, fmt_g, Args, Clock, Frames, LoadOptions};
 use super::plot::{self, num, Figure, Kind, Series};
-use crate::error::{Diag, Result};
 use rayon::prelude::*;
+use sable_core::error::{Diag, Result};
 
 /// The command line of `sable analyze phi`.
 pub fn command() -> clap::Command {

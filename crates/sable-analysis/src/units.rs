@@ -9,11 +9,11 @@
 //! 1.27e-9 kg (it is 1.257e-9), and its viscosity factor ρV/(D√(D/g)) = 3.9e-3 kg/(m s) (eq.
 //! 5.18) takes the bead's mass ρV as the mass unit, π/6 of the deck's ρD³.
 
-use crate::error::{Diag, Result};
+use sable_core::error::{Diag, Result};
 
 /// The command line of `sable units`.
 pub fn command() -> clap::Command {
-    use crate::analyze::cli::opt;
+    use crate::cli::opt;
     clap::Command::new("units")
         .bin_name("sable units")
         .disable_version_flag(true)
@@ -184,7 +184,7 @@ fn g3(x: f64) -> String {
 }
 
 pub fn main(args: &[String]) -> i32 {
-    let a = match crate::analyze::cli::parse(&command(), args) {
+    let a = match crate::cli::parse(&command(), args) {
         Ok(Some(a)) => a,
         Ok(None) => return 0,
         Err(code) => return code,
@@ -203,13 +203,13 @@ pub fn main(args: &[String]) -> i32 {
 
 /// The table printed by `sable units` for these arguments.
 pub fn run(args: &[String]) -> Result<String> {
-    match crate::analyze::cli::parse(&command(), args) {
+    match crate::cli::parse(&command(), args) {
         Ok(Some(a)) => table(&a),
         _ => Err(Diag::new("bad command line (sable units --help)")),
     }
 }
 
-fn table(a: &crate::analyze::frames::Args) -> Result<String> {
+fn table(a: &crate::frames::Args) -> Result<String> {
     let mut d = 100e-6;
     let mut rho = 2400.0;
     let mut g = 9.81;

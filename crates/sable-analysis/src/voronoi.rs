@@ -11,10 +11,10 @@
 pub mod gamma;
 mod plot;
 
-use crate::analyze::plot::num;
-use crate::error::{Diag, Result};
-use crate::io::dump_read::{DumpKind, DumpReader, Snapshot};
+use crate::plot::num;
 use gamma::Estimate;
+use sable_core::dump_read::{DumpKind, DumpReader, Snapshot};
+use sable_core::error::{Diag, Result};
 use std::io::Write;
 use voro_rs::prelude::*;
 
@@ -626,8 +626,8 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
     for n in notes {
         println!("note: {n}");
     }
-    let threads = crate::threads::ensure(crate::threads::from_environment());
-    let heads: Vec<Result<Vec<Head>>> = crate::threads::run_in_pool(|| {
+    let threads = sable_core::threads::ensure(sable_core::threads::from_environment());
+    let heads: Vec<Result<Vec<Head>>> = sable_core::threads::run_in_pool(|| {
         files
             .par_iter()
             .enumerate()
@@ -731,7 +731,9 @@ fn read_series(label: String, args: &[String], o: &Options) -> Result<Series> {
     let mut batch: Vec<Snapshot> = Vec::new();
     let mut flush = |batch: &mut Vec<Snapshot>| -> Result<()> {
         let done: Vec<Result<(FrameCells, f64, f64)>> = if threads > 1 && batch.len() > 1 {
-            crate::threads::run_in_pool(|| batch.par_iter().map(|s| frame_cells(s, o)).collect())
+            sable_core::threads::run_in_pool(|| {
+                batch.par_iter().map(|s| frame_cells(s, o)).collect()
+            })
         } else {
             batch.iter().map(|s| frame_cells(s, o)).collect()
         };
@@ -979,7 +981,7 @@ fn csv_field(s: &str) -> String {
 }
 
 fn create(path: &std::path::Path) -> Result<std::io::BufWriter<std::fs::File>> {
-    crate::analyze::plot::ensure_dir(path)?;
+    crate::plot::ensure_dir(path)?;
     std::fs::File::create(path)
         .map(std::io::BufWriter::new)
         .map_err(|e| Diag::new(format!("cannot write {}: {e}", path.display())))
