@@ -11,28 +11,24 @@
 // Component loops `for d in 0..3` index several arrays at once; iterators would hide that.
 #![allow(clippy::needless_range_loop)]
 
-pub mod analyze;
-pub mod atoms;
 pub mod commands;
 pub mod compute;
-pub mod domain;
 pub mod engine;
-pub mod error;
 pub mod fix;
 pub mod group;
 pub mod input;
 pub mod io;
-pub mod lattice;
 pub mod pair;
 pub mod plan;
-pub mod printf;
-pub mod random;
 pub mod scales;
 pub mod sim;
-pub mod style;
-pub mod threads;
 pub mod tools;
-pub mod units;
+
+// The layers below and beside this crate, each a crate of its own so that the compiler refuses an
+// upward import (issue 18): the primitives (crates/sable-core) and `sable analyze`
+// (crates/sable-analysis, on the primitives only). Re-exported under their old paths.
+pub use sable_analysis as analyze;
+pub use sable_core::{atoms, domain, error, lattice, printf, random, style, threads, units};
 
 pub use error::{Diag, Result};
 pub use sim::Sim;
