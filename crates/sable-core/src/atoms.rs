@@ -9,6 +9,7 @@
 
 use nalgebra::Vector3;
 
+/// A 3-vector of `f64` (nalgebra's `Vector3`): positions, velocities, forces, ... of the columns.
 pub type V3 = Vector3<f64>;
 
 /// The handle of a per-atom column of a fix or compute: what [`Atoms::register_column`]
@@ -26,6 +27,7 @@ pub struct ExtraArray {
     pub owner: String,
     /// values per atom
     pub width: usize,
+    /// `width` values per atom, atom after atom (atom `i` at `i * width .. (i + 1) * width`)
     pub data: Vec<f64>,
 }
 
@@ -41,21 +43,36 @@ impl ExtraArray {
     }
 }
 
+/// Every atom of the simulation, one column per quantity of LAMMPS's `atom_style sphere`
+/// (LAMMPS `Atom`): atom `i` is entry `i` of every column, the per-atom arrays of [`Atoms::extra`]
+/// included.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Atoms {
+    /// atom IDs (LAMMPS `tag`): what dumps, restart files and [`Atoms::tag_map`] know atoms by
     pub tag: Vec<i64>,
+    /// atom types, 1 to the number of types (LAMMPS `type`)
     pub type_: Vec<i32>,
     /// group membership bits; bit 0 is group `all`
     pub mask: Vec<u32>,
+    /// positions (wrapped into the periodic box by [`crate::domain::Domain::pbc`] on
+    /// reneighboring steps)
     pub x: Vec<V3>,
+    /// velocities
     pub v: Vec<V3>,
+    /// forces
     pub f: Vec<V3>,
+    /// angular velocities (LAMMPS `omega`)
     pub omega: Vec<V3>,
+    /// torques
     pub torque: Vec<V3>,
+    /// radii
     pub radius: Vec<f64>,
+    /// per-atom masses (LAMMPS `rmass`)
     pub rmass: Vec<f64>,
     /// periodic image counts (LAMMPS `image` flags)
     pub image: Vec<[i32; 3]>,
+    /// the per-atom arrays of fixes and computes, kept in step with the atoms by [`Atoms::push`],
+    /// [`Atoms::retain`] and [`Atoms::permute`]
     pub extra: Vec<ExtraArray>,
     /// the handle the next new column gets
     next_column: u32,
@@ -64,24 +81,36 @@ pub struct Atoms {
 /// What a new atom needs; everything else starts at zero.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NewAtom {
+    /// atom ID
     pub tag: i64,
+    /// atom type
     pub type_: i32,
+    /// position
     pub x: V3,
+    /// velocity
     pub v: V3,
+    /// angular velocity
     pub omega: V3,
+    /// radius
     pub radius: f64,
+    /// per-atom mass (`rmass`)
     pub rmass: f64,
+    /// image flags
     pub image: [i32; 3],
 }
 
 impl Atoms {
+    /// The number of atoms.
     pub fn len(&self) -> usize {
         self.tag.len()
     }
+    /// No atoms?
     pub fn is_empty(&self) -> bool {
         self.tag.is_empty()
     }
 
+    /// Append an atom: in group `all` only (mask 1), force and torque zero, and zeros in every
+    /// per-atom array of [`Atoms::extra`].
     pub fn push(&mut self, a: NewAtom) {
         self.tag.push(a.tag);
         self.type_.push(a.type_);
@@ -99,6 +128,7 @@ impl Atoms {
         }
     }
 
+    /// The largest atom ID, 0 with no atoms (new atoms are numbered from it).
     pub fn max_tag(&self) -> i64 {
         self.tag.iter().copied().max().unwrap_or(0)
     }
@@ -213,6 +243,7 @@ impl Atoms {
         self.extra.iter().find(|e| e.id == id)
     }
 
+    /// The column of handle `id`, to change.
     pub fn column_mut(&mut self, id: ColumnId) -> Option<&mut ExtraArray> {
         self.extra.iter_mut().find(|e| e.id == id)
     }
@@ -225,16 +256,20 @@ impl Atoms {
             .unwrap_or_default()
     }
 
+    /// Put back the values of column `id` taken with [`Atoms::take_column`]; nothing if there is
+    /// no such column.
     pub fn put_column(&mut self, id: ColumnId, data: Vec<f64>) {
         if let Some(e) = self.column_mut(id) {
             e.data = data;
         }
     }
 
+    /// The per-atom array of `owner` (`fix:<ID>`, `compute:<ID>`), if there is one.
     pub fn extra(&self, owner: &str) -> Option<&ExtraArray> {
         self.extra.iter().find(|e| e.owner == owner)
     }
 
+    /// Drop the per-atom array of `owner`, if any (`unfix`, `uncompute`, a fix defined again).
     pub fn remove_extra(&mut self, owner: &str) {
         self.extra.retain(|e| e.owner != owner);
     }

@@ -18,6 +18,7 @@ pub enum Bound {
 }
 
 impl Bound {
+    /// The letter of this face in `boundary` (and in dump headers and restart files).
     pub fn letter(self) -> char {
         match self {
             Bound::Periodic => 'p',
@@ -26,6 +27,7 @@ impl Bound {
             Bound::ShrinkMin => 'm',
         }
     }
+    /// The face of a `boundary` letter; None for any other character.
     pub fn from_letter(c: char) -> Option<Bound> {
         Some(match c {
             'p' => Bound::Periodic,
@@ -40,6 +42,9 @@ impl Bound {
 /// The `boundary` setting: [dim][lo, hi].
 pub type Boundary = [[Bound; 2]; 3];
 
+/// One word of the `boundary` command (LAMMPS `Domain::set_boundary`): one letter for both
+/// faces, two for the lower and upper one. None for any other letter or length, and for a
+/// dimension periodic on one side only (LAMMPS: "Both sides of boundary must be periodic").
 pub fn parse_boundary_word(w: &str) -> Option<[Bound; 2]> {
     let c: Vec<char> = w.chars().collect();
     match c.as_slice() {
@@ -62,19 +67,27 @@ pub fn parse_boundary_word(w: &str) -> Option<[Bound; 2]> {
 /// initial box length beyond the outermost atom.
 const SHRINK_SMALL: f64 = 1.0e-4;
 
+/// The simulation box (LAMMPS `Domain`, orthogonal boxes only): its bounds, its faces and what
+/// shrink-wrapping keeps of the initial box.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Domain {
+    /// the lower corner (LAMMPS `boxlo`)
     pub boxlo: [f64; 3],
+    /// the upper corner (LAMMPS `boxhi`)
     pub boxhi: [f64; 3],
+    /// the faces, as the `boundary` command set them
     pub boundary: Boundary,
     /// initial bounds: the minimum extent of `m` faces
     pub minlo: [f64; 3],
+    /// as `minlo`, the upper side
     pub minhi: [f64; 3],
     /// shrink-wrap margin per dimension, fixed when the box is created
     pub small: [f64; 3],
 }
 
 impl Domain {
+    /// A box of these bounds and faces: the `m` minima are these bounds, the shrink-wrap margins
+    /// 1e-4 of each length (LAMMPS `SMALL` in `Domain::set_initial_box`).
     pub fn new(boxlo: [f64; 3], boxhi: [f64; 3], boundary: Boundary) -> Domain {
         let mut small = [0.0; 3];
         for d in 0..3 {
@@ -89,9 +102,11 @@ impl Domain {
             small,
         }
     }
+    /// Is dimension `d` (0, 1, 2 for x, y, z) periodic?
     pub fn periodic(&self, d: usize) -> bool {
         self.boundary[d][0] == Bound::Periodic
     }
+    /// The box lengths, `boxhi - boxlo` (LAMMPS `prd`).
     pub fn prd(&self) -> V3 {
         V3::new(
             self.boxhi[0] - self.boxlo[0],
@@ -99,6 +114,7 @@ impl Domain {
             self.boxhi[2] - self.boxlo[2],
         )
     }
+    /// The product of the three box lengths.
     pub fn volume(&self) -> f64 {
         let p = self.prd();
         p.x * p.y * p.z
@@ -266,7 +282,7 @@ pub fn minimum_image(
 
 /// One dimension of [`minimum_image`]: the image of the separation `d` within half of the period
 /// `p`, by LAMMPS's loop, a period per pass, to the bit. An infinite separation (or not a
-/// number) stays as it is; one over 16 periods (where LAMMPS stops, see [`MAX_IMAGE_COUNT`]: a
+/// number) stays as it is; one over 16 periods (where LAMMPS stops, see `MAX_IMAGE_COUNT`: a
 /// bead a bad deck threw away) is first brought near at once, as the loop would take as many
 /// passes as periods.
 pub fn minimum_image_1d(mut d: f64, p: f64) -> f64 {
@@ -292,55 +308,81 @@ pub use crate::lattice::Lattice;
 /// A region's geometry, already in box units.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
+    /// `block xlo xhi ylo yhi zlo zhi` (LAMMPS `region_block.cpp`)
     Block {
+        /// the lower corner, `xlo ylo zlo`
         lo: [f64; 3],
+        /// the upper corner, `xhi yhi zhi`
         hi: [f64; 3],
     },
     /// `cylinder dim c1 c2 radius lo hi` (LAMMPS `region_cylinder.cpp`): `axis` 0/1/2 for x/y/z;
     /// `c1`, `c2` the centre in the two other dimensions, in increasing order (y z for an x axis,
     /// x z for y, x y for z); `lo`, `hi` the extent along the axis.
     Cylinder {
+        /// the axis: 0, 1, 2 for x, y, z
         axis: usize,
+        /// the centre in the first dimension across the axis ([`Shape::across`])
         c1: f64,
+        /// the centre in the second dimension across the axis
         c2: f64,
+        /// the radius
         radius: f64,
+        /// the lower end along the axis
         lo: f64,
+        /// the upper end along the axis
         hi: f64,
     },
     /// `sphere x y z radius` (LAMMPS `region_sphere.cpp`)
     Sphere {
+        /// the centre
         c: [f64; 3],
+        /// the radius
         radius: f64,
     },
     /// `plane px py pz nx ny nz`: the half-space on the normal's side of the point (LAMMPS
     /// `region_plane.cpp`; the normal unit length)
     Plane {
+        /// the point
         p: [f64; 3],
+        /// the normal, of unit length
         n: [f64; 3],
     },
     /// `prism xlo xhi ylo yhi zlo zhi xy xz yz` (LAMMPS `region_prism.cpp`): the parallelepiped
     /// on the edges a = (xhi-xlo, 0, 0), b = (xy, yhi-ylo, 0), c = (xz, yz, zhi-zlo) from `lo`;
     /// `hinv` the upper triangle of the inverse of the edge matrix (h00 h01 h02 h11 h12 h22 order)
     Prism {
+        /// `xlo ylo zlo`
         lo: [f64; 3],
+        /// `xhi yhi zhi`
         hi: [f64; 3],
+        /// the tilts `xy xz yz`
         tilt: [f64; 3],
+        /// the inverse of the edge matrix, upper triangle (h00 h01 h02 h11 h12 h22)
         hinv: [f64; 6],
     },
     /// `cone dim c1 c2 radlo radhi lo hi` (LAMMPS `region_cone.cpp`): the axis and centre as a
     /// cylinder's; the radius goes linearly from `radlo` at `lo` to `radhi` at `hi`.
     Cone {
+        /// the axis: 0, 1, 2 for x, y, z
         axis: usize,
+        /// the centre in the first dimension across the axis ([`Shape::across`])
         c1: f64,
+        /// the centre in the second dimension across the axis
         c2: f64,
+        /// the radius at `lo`
         radlo: f64,
+        /// the radius at `hi`
         radhi: f64,
+        /// the lower end along the axis
         lo: f64,
+        /// the upper end along the axis
         hi: f64,
     },
     /// `ellipsoid x y z a b c` (LAMMPS `region_ellipsoid.cpp`): semi-axes a, b, c along x, y, z.
     Ellipsoid {
+        /// the centre
         c: [f64; 3],
+        /// the semi-axes a, b, c
         abc: [f64; 3],
     },
     /// `union N ID...`: a point any of the regions matches (LAMMPS `region_union.cpp`)
@@ -381,10 +423,14 @@ pub struct Contact {
 /// Most contacts a region can report for one sphere (LAMMPS `cmax`: 6 faces of a block).
 pub const CMAX: usize = 6;
 
+/// A region of the `region` command (doc `region.rst`, LAMMPS `Region`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Region {
+    /// the region ID
     pub id: String,
+    /// the style word (`block`, `cylinder`, `union`, ...)
     pub style: &'static str,
+    /// the geometry
     pub shape: Shape,
     /// `side in` (default) or `side out`
     pub inside: bool,
@@ -405,11 +451,13 @@ pub struct Motion {
     pub dvar: [Option<String>; 3],
     /// the angle variable of `rotate` (radians, as LAMMPS passes it to sin and cos)
     pub theta_var: Option<String>,
-    /// the rotation point, lattice-scaled, and the unit axis
+    /// the rotation point P, scaled by the lattice spacings under `units lattice`
     pub point: [f64; 3],
+    /// the rotation axis R, made unit length
     pub runit: [f64; 3],
-    /// the values of the last evaluation
+    /// the displacement of the last evaluation (0 for a NULL component)
     pub d: [f64; 3],
+    /// the angle of the last evaluation (0 without `rotate`)
     pub theta: f64,
     /// the `region` command that made it move (for errors naming it)
     pub origin: crate::error::Origin,

@@ -5,18 +5,25 @@ use crate::error::{Diag, Result};
 use std::collections::BTreeMap;
 use std::io::Read;
 
+/// One snapshot of a `dump custom` file, as [`read_custom`] reads it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Frame {
+    /// the `ITEM: TIMESTEP` value
     pub step: i64,
+    /// the words after `ITEM: BOX BOUNDS` (`pp pp fm`)
     pub boundary: String,
+    /// the first number of each box bounds line (of a triclinic box: the bounding box)
     pub lo: [f64; 3],
+    /// the second number of each box bounds line
     pub hi: [f64; 3],
+    /// the column names of `ITEM: ATOMS`
     pub columns: Vec<String>,
     /// rows as read, in file order
     pub rows: Vec<Vec<f64>>,
 }
 
 impl Frame {
+    /// The index in each row of the column `name`, if the dump has it.
     pub fn col(&self, name: &str) -> Option<usize> {
         self.columns.iter().position(|c| c == name)
     }
@@ -173,6 +180,7 @@ pub enum DumpKind {
 }
 
 impl DumpKind {
+    /// The dump style, as messages name it.
     pub fn name(self) -> &'static str {
         match self {
             DumpKind::Custom => "dump custom",
@@ -189,7 +197,9 @@ pub const TEXT_COLUMNS: &[&str] = &["element", "type", "typelabel"];
 pub struct Snapshot {
     /// the file it comes from
     pub path: String,
+    /// the kind of that file
     pub kind: DumpKind,
+    /// the `ITEM: TIMESTEP` value, or the `Timestep:` of a `dump xyz` comment line
     pub step: i64,
     /// false for a `dump xyz` snapshot whose comment line names no timestep: `step` is then the
     /// snapshot's rank in its file (0, 1, ...)
@@ -201,13 +211,17 @@ pub struct Snapshot {
     pub has_box: bool,
     /// the box (for a triclinic box: its edges, not the bounding box of the header)
     pub lo: [f64; 3],
+    /// as `lo`, the upper side
     pub hi: [f64; 3],
     /// `xy xz yz` of a triclinic box
     pub tilt: Option<[f64; 3]>,
+    /// the column names of `ITEM: ATOMS` (`type x y z` for `dump xyz`)
     pub columns: Vec<String>,
     /// per column: some value was a word (stored as NaN)
     pub text: Vec<bool>,
+    /// the number of atom rows
     pub natoms: usize,
+    /// `natoms` rows of one value per column, in file order (NaN for a word)
     pub values: Vec<f64>,
     /// line of the snapshot's first line (1-based)
     pub line: usize,
@@ -216,6 +230,7 @@ pub struct Snapshot {
 }
 
 impl Snapshot {
+    /// The index of the column `name`, if the dump has it.
     pub fn col(&self, name: &str) -> Option<usize> {
         self.columns.iter().position(|c| c == name)
     }
@@ -223,6 +238,7 @@ impl Snapshot {
     pub fn numeric_col(&self, name: &str) -> Option<usize> {
         self.col(name).filter(|&k| !self.text[k])
     }
+    /// The value of atom row `row` (0-based, in file order) in column `col`.
     pub fn value(&self, row: usize, col: usize) -> f64 {
         self.values[row * self.columns.len() + col]
     }
@@ -291,6 +307,7 @@ impl DumpReader {
         })
     }
 
+    /// The path the file was opened by.
     pub fn path(&self) -> &str {
         &self.path
     }

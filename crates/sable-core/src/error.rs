@@ -10,7 +10,9 @@ use std::sync::Arc;
 /// Where a command came from: the deck file and the line of its first physical line.
 #[derive(Clone, Debug, PartialEq, Eq, Default)]
 pub struct Origin {
+    /// the deck file, as messages name it
     pub file: Arc<str>,
+    /// the line number, from 1
     pub line: usize,
 }
 
@@ -20,6 +22,9 @@ impl fmt::Display for Origin {
     }
 }
 
+/// An error as sable reports it. `Display` writes
+/// `ERROR: file:line: command: at step N: 'word': message (help)`, each part only if known, then
+/// one `included from` line per `include`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diag {
     /// File and line of the command; `None` for errors outside any deck (command line, I/O).
@@ -38,9 +43,11 @@ pub struct Diag {
     pub included_from: Vec<Origin>,
 }
 
+/// sable's `Result`: the error is a [`Diag`].
 pub type Result<T, E = Diag> = std::result::Result<T, E>;
 
 impl Diag {
+    /// An error with its message only, every other field empty.
     pub fn new(message: impl Into<String>) -> Diag {
         Diag {
             origin: None,
@@ -52,14 +59,17 @@ impl Diag {
             included_from: Vec::new(),
         }
     }
+    /// With the offending word.
     pub fn word(mut self, w: impl Into<String>) -> Diag {
         self.word = Some(w.into());
         self
     }
+    /// With a suggestion.
     pub fn help(mut self, h: impl Into<String>) -> Diag {
         self.help = Some(h.into());
         self
     }
+    /// With the timestep of a run-time error.
     pub fn at_step(mut self, step: i64) -> Diag {
         self.step = Some(step);
         self
@@ -102,7 +112,7 @@ fn is_location(t: &str) -> bool {
 
 /// `s` with every run of non-space characters longer than [`LONG_WORD`] cut to its first
 /// [`CUT_TO`] characters, followed by `...` and its length; paths and `file:line:` locations
-/// ([`is_location`]) are left whole, so that an error still says where it is.
+/// (`is_location`) are left whole, so that an error still says where it is.
 pub fn cut_long_words(s: &str) -> std::borrow::Cow<'_, str> {
     let long = |t: &str| t.len() > LONG_WORD && t.chars().count() > LONG_WORD && !is_location(t);
     if !s.split(char::is_whitespace).any(long) {

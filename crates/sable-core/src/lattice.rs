@@ -10,8 +10,11 @@ pub const STYLES: &[&str] = &[
     "none", "sc", "bcc", "fcc", "hcp", "diamond", "sq", "sq2", "hex", "custom",
 ];
 
+/// The lattice the last `lattice` command defined (LAMMPS `Lattice`), with its transforms
+/// between lattice and box coordinates.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Lattice {
+    /// the style word, one of [`STYLES`]
     pub style: String,
     /// the lattice constant in box units (in lj, from the reduced density)
     pub scale: f64,
@@ -19,6 +22,7 @@ pub struct Lattice {
     pub spacing: [f64; 3],
     /// basis atoms in fractions of the unit cell
     pub basis: Vec<[f64; 3]>,
+    /// `origin x y z`, in lattice spacings: [`Lattice::lattice2box`] adds `spacing * origin`
     pub origin: [f64; 3],
     primitive: [[f64; 3]; 3],
     priminv: [[f64; 3]; 3],
@@ -58,14 +62,21 @@ fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 /// What the `lattice` command gives, parsed (`orient` defaults to x y z: [`LatticeArgs::new`]).
 #[derive(Clone, Debug)]
 pub struct LatticeArgs {
+    /// `origin x y z`, fractions of a spacing (None: 0 0 0)
     pub origin: Option<[f64; 3]>,
+    /// `orient x|y|z i j k`: the lattice directions along the box x, y, z axes
     pub orient: [[i64; 3]; 3],
+    /// `spacing dx dy dz`, multiplied by the scale (None: the box extent of the unit cell)
     pub spacing: Option<[f64; 3]>,
+    /// `a1`, `a2`, `a3`: the primitive vectors of `lattice custom` (None: the style's own, unit
+    /// vectors for custom)
     pub a: [Option<[f64; 3]>; 3],
+    /// the `basis x y z` atoms of `lattice custom`, in fractions of the unit cell
     pub basis: Vec<[f64; 3]>,
 }
 
 impl LatticeArgs {
+    /// No keyword given: `orient x 1 0 0 orient y 0 1 0 orient z 0 0 1`, nothing else.
     pub fn new() -> Self {
         LatticeArgs {
             origin: None,

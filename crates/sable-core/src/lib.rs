@@ -10,6 +10,8 @@
 #![allow(clippy::result_large_err)]
 // Component loops `for d in 0..3` index several arrays at once; iterators would hide that.
 #![allow(clippy::needless_range_loop)]
+// Every public item says what it is (issue 18, point 7).
+#![warn(missing_docs)]
 
 pub mod atoms;
 pub mod domain;

@@ -36,21 +36,27 @@ impl<'a> Reader<'a> {
         self.p += n;
         Ok(s)
     }
+    /// The next `u8`.
     pub fn u8(&mut self) -> Result<u8> {
         Ok(self.take(1)?[0])
     }
+    /// The next `u32`.
     pub fn u32(&mut self) -> Result<u32> {
         Ok(u32::from_le_bytes(self.take(4)?.try_into().unwrap()))
     }
+    /// The next `u64`.
     pub fn u64(&mut self) -> Result<u64> {
         Ok(u64::from_le_bytes(self.take(8)?.try_into().unwrap()))
     }
+    /// The next `i64`.
     pub fn i64(&mut self) -> Result<i64> {
         Ok(i64::from_le_bytes(self.take(8)?.try_into().unwrap()))
     }
+    /// The next `f64`.
     pub fn f64(&mut self) -> Result<f64> {
         Ok(f64::from_le_bytes(self.take(8)?.try_into().unwrap()))
     }
+    /// The next `u64` as a count or length; over `max` the file is damaged.
     pub fn len(&mut self, max: usize) -> Result<usize> {
         let n = self.u64()? as usize;
         if n > max {
@@ -58,6 +64,7 @@ impl<'a> Reader<'a> {
         }
         Ok(n)
     }
+    /// The next `str`: a `u64` byte length (at most 1 MiB), then that many bytes of UTF-8.
     pub fn str(&mut self) -> Result<String> {
         let n = self.len(1 << 20)?;
         String::from_utf8(self.take(n)?.to_vec())
@@ -69,16 +76,23 @@ impl<'a> Reader<'a> {
 /// simulation: for `sable analyze` (the box of a `dump xyz` written by the run).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Header {
+    /// the format version of the file (4 to [`FORMAT_VERSION`])
     pub version: u32,
     /// the sable version that wrote it
     pub written_by: String,
+    /// the `units` style (`lj`, `si`)
     pub units: String,
+    /// the `atom_style` (`sphere` if the deck gave none)
     pub atom_style: String,
+    /// the `dimension`, 2 or 3
     pub dimension: u64,
     /// per dimension, the letters of its lower and upper side (`p`, `f`, `s`, `m`)
     pub boundary: [[char; 2]; 3],
+    /// the lower corner of the box
     pub boxlo: [f64; 3],
+    /// the upper corner of the box
     pub boxhi: [f64; 3],
+    /// the timestep the file was written at
     pub step: i64,
 }
 

@@ -31,6 +31,7 @@ impl Status {
 pub struct StyleInfo {
     /// the style name, as in the deck (`nve/sphere`)
     pub name: &'static str,
+    /// how much of it sable implements
     pub status: Status,
     /// what it does, in a few words
     pub summary: &'static str,

@@ -2,13 +2,17 @@
 //! sable supports `lj` and `si`; granular decks use one of them (the report uses `si` with
 //! dimensionless values: d = 1, rho = 1, g = 1).
 
+/// The `units` style of a deck.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Units {
+    /// `lj`: reduced units (Boltzmann constant 1)
     Lj,
+    /// `si`: kilograms, metres, seconds
     Si,
 }
 
 impl Units {
+    /// The word of the `units` command.
     pub fn name(self) -> &'static str {
         match self {
             Units::Lj => "lj",

@@ -2,6 +2,9 @@
 //! `random()` and `normal()` functions of equal-style formulas (one per deck, created with the
 //! seed of the first call; doc `variable.rst`, "Math functions").
 
+/// Marsaglia's RANMAR with the arithmetic of LAMMPS's `RanMars`, so that a seed gives LAMMPS's
+/// numbers: the equal-style `random()` and `normal()`, and the random picks of `create_atoms`,
+/// `delete_atoms` and `set`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RanMars {
     u: [f64; 98],
