@@ -4,7 +4,7 @@
 //! Commands validate their arguments and record settings here; nothing heavy happens until a
 //! `run`, when [`crate::plan::Plan`] decides what the engine must compute.
 
-use crate::compute::{Compute, ComputeKind};
+use crate::compute::Compute;
 use crate::domain::{Bound, Boundary, Domain, Lattice, Region};
 use crate::error::{Diag, Origin, Result};
 use crate::fix::Fix;
@@ -167,36 +167,8 @@ impl Sim {
 
     /// LAMMPS creates `thermo_temp`, `thermo_press` and `thermo_pe` with the Output class.
     pub fn add_default_computes(&mut self) {
-        let defaults = [
-            (
-                "thermo_temp",
-                "temp",
-                ComputeKind::Temp {
-                    dynamic: false,
-                    extra_dof: 3.0,
-                    dof: 0.0,
-                },
-            ),
-            (
-                "thermo_press",
-                "pressure",
-                ComputeKind::Pressure {
-                    temp: "thermo_temp".into(),
-                },
-            ),
-            ("thermo_pe", "pe", ComputeKind::Pe),
-        ];
-        for (id, style, kind) in defaults {
-            self.computes.insert(
-                id.to_string(),
-                Compute {
-                    id: id.to_string(),
-                    group: "all".into(),
-                    groupbit: 1,
-                    style: style.to_string(),
-                    kind,
-                },
-            );
+        for c in crate::compute::defaults() {
+            self.computes.insert(c.id.clone(), c);
         }
     }
 

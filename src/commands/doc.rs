@@ -1,12 +1,12 @@
 //! docs/commands.md, written from the tables: the command table ([`super::table`], with each
-//! command's status, summary and notes), the style tables of pair, fix and compute with the notes
-//! below ([`PAIR_STYLES`], [`COMPUTE_STYLES`]; a fix style's are in its table entry, next to its
-//! code), the dump columns, the thermo
-//! keywords and the lists of what sable does not have yet. `sable commands --markdown` prints it;
+//! command's status, summary and notes), the style tables of pair, fix and compute with their
+//! notes (a pair style's below, in [`PAIR_STYLES`]; a fix or compute style's in its table entry,
+//! next to its code), the dump columns, the thermo keywords and the lists of what sable does not
+//! have yet. `sable commands --markdown` prints it;
 //! tests/docs.rs fails when docs/commands.md differs (`SABLE_BLESS=1 cargo test --test docs`
 //! rewrites it).
 
-use super::Status::{self, Done, Partial};
+use super::Status::{self, Done};
 use std::fmt::Write;
 
 /// The status and notes of one style of a style table (pair, fix, compute): what docs/commands.md
@@ -54,128 +54,6 @@ pub const PAIR_STYLES: &[StyleDoc] = &[
         name: "hybrid/overlay",
         status: Done,
         notes: "sub-styles as above, added in the order written",
-    },
-];
-
-/// The notes of each compute style of [`crate::compute::styles`].
-pub const COMPUTE_STYLES: &[StyleDoc] = &[
-    StyleDoc {
-        name: "temp",
-        status: Done,
-        notes: "`thermo_temp` exists by default; `dynamic/dof`",
-    },
-    StyleDoc {
-        name: "pe",
-        status: Done,
-        notes: "",
-    },
-    StyleDoc {
-        name: "pressure",
-        status: Done,
-        notes: "scalar; the pair virial is summed only on the steps where a reader reads it \
-        (thermo, dumps, fix ave/*, fix print, through variables at any depth: plan::readers); a \
-        read on another step is refused, as LAMMPS refuses it",
-    },
-    StyleDoc {
-        name: "ke",
-        status: Done,
-        notes: "",
-    },
-    StyleDoc {
-        name: "erotate/sphere",
-        status: Done,
-        notes: "1/2 I w^2, I = 0.4 m R^2",
-    },
-    StyleDoc {
-        name: "stress/atom",
-        status: Partial,
-        notes:
-            "both forms (2013 keywords without a temperature ID); ke, pair and fix (walls) terms; \
-        read by every reader (dump custom, compute reduce, atom-style variables, fix ave/atom and \
-        ave/chunk, through thermo, fix ave/time and fix print): the per-atom virial is summed on \
-        the steps where its readers read, as LAMMPS's `addstep_compute`; against LAMMPS in \
-        reference/lammps/readers",
-    },
-    StyleDoc {
-        name: "displace/atom",
-        status: Done,
-        notes: "dx dy dz |d| from the position when defined (or at insertion)",
-    },
-    StyleDoc {
-        name: "msd",
-        status: Done,
-        notes: "`com yes|no`; reference = unwrapped positions at definition (less the group's \
-        centre of mass with `com yes`), count and mass of the group at run setup; `average yes`: \
-        the reference is the running average of the positions, moved once per reader (thermo \
-        line, dump frame, fix invocation) as LAMMPS moves it: reference/lammps/msd_average, \
-        identical",
-    },
-    StyleDoc {
-        name: "com",
-        status: Done,
-        notes: "mass from the run setup, as LAMMPS",
-    },
-    StyleDoc {
-        name: "reduce",
-        status: Partial,
-        notes: "modes `sum min max ave sumsq avesq sumabs aveabs maxabs`; inputs `x y z vx vy vz \
-        fx fy fz`, `c_ID`, `c_ID[i]`, `c_ID[*]`, `f_ID`, `f_ID[i]` of per-atom computes and \
-        fixes, `v_name` of atom-style variables; `replace vec1 vec2` (min/max: vec1's value at \
-        vec2's extreme atom); `inputs peratom`, and `inputs local` over the rows of pair/local \
-        and property/local (`c_ID`, `c_ID[i]`, `c_ID[*]`; every row, whatever the group: the \
-        closest pair, the mean pair distance in reference/lammps/analysis); the sums are \
-        extensive (thermo `norm yes` divides them). `minabs` refused: LAMMPS 22 Jul 2025 gives \
-        1e20 for it whatever the values. With several inputs LAMMPS 22 Jul 2025 also gets \
-        `sumabs` wrong (values near 1e-319) and `aveabs` (the sum, not divided by the count), \
-        where sable gives the sums and averages of one input each (measured: \
-        reference/lammps/readers/SOURCE.md)",
-    },
-    StyleDoc {
-        name: "property/atom",
-        status: Partial,
-        notes: "the attributes of atom_style sphere: `id type mass x y z xs ys zs xu yu zu ix iy \
-        iz vx vy vz fx fy fz radius diameter omegax omegay omegaz tqx tqy tqz proc`",
-    },
-    StyleDoc {
-        name: "contact/atom",
-        status: Done,
-        notes: "distance <= sum of radii (LAMMPS's test); optional second group",
-    },
-    StyleDoc {
-        name: "coord/atom",
-        status: Partial,
-        notes: "`cutoff Rc [group G2] [type ranges ...]` (one column per range), distance < Rc, \
-        Rc within the granular force cutoff (the sum of the two largest radii) as LAMMPS \
-        requires; `orientorder` not yet",
-    },
-    StyleDoc {
-        name: "pair/local",
-        status: Partial,
-        notes: "`dist eng force fx fy fz p1..p10`, `cutoff type|radius`, on the granular styles \
-        (their single(): the normal force `ccel`, the tangential force from the stored shear, not \
-        rotated); rows sorted by the pair's atom IDs (LAMMPS's follow its binning); a pair across \
-        a periodic side uses both atoms' end-of-step velocities, where LAMMPS uses its ghost's \
-        mid-step velocity; lubricate and hybrid not yet",
-    },
-    StyleDoc {
-        name: "property/local",
-        status: Partial,
-        notes: "`patom1 patom2 ptype1 ptype2`, `cutoff type|radius`: the rows of pair/local; \
-        bond, angle, dihedral and improper properties do not apply (no bonds)",
-    },
-    StyleDoc {
-        name: "chunk/atom",
-        status: Partial,
-        notes: "`bin/1d dim lower|center|upper|coord delta`, and `bin/2d`, `bin/3d` with two or \
-        three such triples (the first dimension varies slowest; Coord1..Coord3 in fix \
-        ave/chunk), with `units box|lattice` (default lattice, as LAMMPS), `bound` per \
-        dimension, `discard mixed|yes|no`, `nchunk once|every`; `type`: reference/lammps/analysis \
-        (layers, slabs, an x-z map, bricks), identical. `bin/sphere x y z rmin rmax n` and \
-        `bin/cylinder dim origin delta c1 c2 rmin rmax n` (shells, times layers along the axis; \
-        `pbc yes`; each shell's own volume for densities; with units lattice LAMMPS scales a \
-        cylinder's axis bins but not its axis position and radii, and sable says so): \
-        reference/lammps/chunk_shells, identical. molecule, compress, region, limit, units \
-        reduced not yet",
     },
 ];
 
@@ -316,16 +194,25 @@ fn names<'a>(list: impl IntoIterator<Item = &'a str>) -> String {
         .join(", ")
 }
 
-/// The status and notes of the fix styles, from their entries.
-fn fix_docs() -> Vec<StyleDoc> {
-    crate::fix::styles()
-        .values()
-        .map(|e| StyleDoc {
-            name: e.info.name,
-            status: e.info.status,
-            notes: e.info.notes,
+/// The status and notes of styles, from their entries.
+fn entry_docs<'a>(infos: impl Iterator<Item = &'a crate::style::StyleInfo>) -> Vec<StyleDoc> {
+    infos
+        .map(|s| StyleDoc {
+            name: s.name,
+            status: s.status,
+            notes: s.notes,
         })
         .collect()
+}
+
+/// The status and notes of the fix styles, from their entries.
+fn fix_docs() -> Vec<StyleDoc> {
+    entry_docs(crate::fix::styles().values().map(|e| &e.info))
+}
+
+/// The status and notes of the compute styles, from their entries.
+fn compute_docs() -> Vec<StyleDoc> {
+    entry_docs(crate::compute::styles().values().map(|e| &e.info))
 }
 
 fn style_notes<'a>(docs: &'a [StyleDoc], name: &str) -> Option<&'a StyleDoc> {
@@ -373,12 +260,13 @@ fn style_tables() -> [StyleTable; 3] {
         },
         StyleTable {
             kind: "compute",
-            notes_const: "COMPUTE_STYLES",
+            // (a compute style's notes are in its table entry, next to its code)
+            notes_const: "the style's ENTRY",
             styles: crate::compute::styles()
                 .values()
-                .map(|s| (s.name, s.summary))
+                .map(|e| (e.info.name, e.info.summary))
                 .collect(),
-            docs: COMPUTE_STYLES.to_vec(),
+            docs: compute_docs(),
         },
     ]
 }
@@ -468,9 +356,10 @@ pub fn commands_markdown() -> String {
 
     o.push_str("\n## Compute styles\n\n");
     o.push_str("| style | status | what it does | notes |\n|---|---|---|---|\n");
-    for s in crate::compute::styles().values() {
-        let what = s.summary;
-        style_row(&mut o, COMPUTE_STYLES, s.name, what);
+    // (the summary only: the compute table has never shown the usage lines of the entries)
+    let compute_docs = compute_docs();
+    for e in crate::compute::styles().values() {
+        style_row(&mut o, &compute_docs, e.info.name, e.info.summary);
     }
 
     o.push_str("\n## Dump styles and columns\n\n");

@@ -1,7 +1,7 @@
 //! fix, unfix, compute, uncompute, compute_modify.
 
 use super::args::Args;
-use crate::compute::{Compute, ComputeKind};
+use crate::compute::Compute;
 use crate::error::{Diag, Result};
 use crate::fix::{self, Fix};
 use crate::sim::Sim;
@@ -139,80 +139,19 @@ pub fn compute(sim: &mut Sim, a: &Args) -> Result<()> {
             Diag::new("a compute with this ID already exists (use uncompute first)").word(id),
         );
     }
-    let mut notes = Vec::new();
-    let c =
-        Compute::parse(id, group, groupbit, &a.from(2), &mut |s| notes.push(s)).map_err(|e| {
-            // errors in the arguments of a known style name the style: "compute stress/atom: ..."
-            match a.get(2) {
-                Some(s) if crate::compute::styles().contains_key(s) => {
-                    e.in_command(a.origin, &format!("compute {s}"))
-                }
-                _ => e,
-            }
-        })?;
-    for n in notes {
-        sim.note_once(&n);
-    }
-    if let ComputeKind::StressAtom { temp: Some(t), .. } = &c.kind {
-        if !sim.computes.contains_key(t) {
-            return Err(Diag::new(
-                "no compute with this ID (the temperature compute of stress/atom)",
-            )
-            .word(t.clone()));
-        }
-    }
-    if let ComputeKind::Pressure { temp } = &c.kind {
-        if !sim.computes.contains_key(temp) {
-            return Err(
-                Diag::new("no compute with this ID (the temperature compute of pressure)")
-                    .word(temp.clone()),
-            );
-        }
-    }
-    if matches!(c.kind, ComputeKind::DisplaceAtom) {
-        // reference: the unwrapped position now (LAMMPS ComputeDisplaceAtom constructor)
-        let key = format!("compute:{id}");
-        let d = sim.sys.domain()?.clone();
-        let xu: Vec<[f64; 3]> = (0..sim.sys.atoms.len())
-            .map(|i| {
-                let u = d.unmap(&sim.sys.atoms.x[i], &sim.sys.atoms.image[i]);
-                [u.x, u.y, u.z]
-            })
-            .collect();
-        let e = sim.sys.atoms.extra_mut(&key, 3);
-        for (i, u) in xu.iter().enumerate() {
-            e.data[3 * i..3 * i + 3].copy_from_slice(u);
-        }
-    }
-    let mut c = c;
-    // what the LAMMPS constructors check and set up at definition
-    let in_style = |e: Diag| e.in_command(a.origin, &format!("compute {}", c.style));
-    match &mut c.kind {
-        ComputeKind::Reduce(r) => r.resolve(sim).map_err(in_style)?,
-        ComputeKind::CoordAtom(co) => {
-            sim.groups.require(&co.group2).map_err(in_style)?;
-            co.resolve(sim.ntypes).map_err(in_style)?;
-        }
-        ComputeKind::ContactAtom { group2 } => {
-            sim.groups.require(group2).map_err(in_style)?;
-        }
-        _ => {}
-    }
-    let is_msd = matches!(c.kind, ComputeKind::Msd(_));
+    let c = Compute::create(sim, id, group, groupbit, &a.from(2))?;
     sim.computes.insert(id.to_string(), c);
-    if is_msd {
-        crate::compute::msd::store_reference(sim, id)?;
-    }
     Ok(())
 }
 
 pub fn uncompute(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 1, "ID")?;
     let id = a.word(0, "a compute ID")?;
-    sim.computes
+    let c = sim
+        .computes
         .shift_remove(id)
         .ok_or_else(|| Diag::new("no compute with this ID").word(id))?;
-    sim.sys.atoms.remove_extra(&format!("compute:{id}"));
+    sim.sys.atoms.remove_extra(&c.extra_key());
     Ok(())
 }
 
@@ -235,9 +174,10 @@ pub fn compute_modify(sim: &mut Sim, a: &Args) -> Result<()> {
     while k < a.len() {
         let kw = a.word(k, "a keyword")?;
         let c = sim.computes.get_mut(id).unwrap();
-        match (kw, &mut c.kind) {
-            ("dynamic/dof" | "dynamic", ComputeKind::Temp { dynamic, .. }) => {
-                *dynamic = a.yes_no(k + 1, kw)?;
+        let style = c.style.clone();
+        match (kw, c.state.dof_settings()) {
+            ("dynamic/dof" | "dynamic", Some(d)) => {
+                d.dynamic = a.yes_no(k + 1, kw)?;
                 if kw == "dynamic" {
                     let v = a.w[k + 1].text.as_str();
                     note = Some(format!(
@@ -247,14 +187,13 @@ pub fn compute_modify(sim: &mut Sim, a: &Args) -> Result<()> {
                 }
                 k += 2;
             }
-            ("extra/dof" | "extra", ComputeKind::Temp { extra_dof, .. }) => {
-                *extra_dof = a.f64(k + 1, "the extra degrees of freedom")?;
+            ("extra/dof" | "extra", Some(d)) => {
+                d.extra_dof = a.f64(k + 1, "the extra degrees of freedom")?;
                 k += 2;
             }
-            ("dynamic/dof" | "dynamic" | "extra/dof" | "extra", _) => {
+            ("dynamic/dof" | "dynamic" | "extra/dof" | "extra", None) => {
                 return Err(Diag::new(format!(
-                    "compute {id} (style {}) has no degrees of freedom to modify",
-                    c.style
+                    "compute {id} (style {style}) has no degrees of freedom to modify"
                 ))
                 .word(kw))
             }

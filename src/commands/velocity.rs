@@ -56,15 +56,7 @@ fn options(sim: &Sim, a: &Args, from: usize) -> Result<Options> {
             "rot" => o.rot = a.yes_no(k + 1, "rot")?,
             "temp" => {
                 let id = a.word(k + 1, "a temperature compute ID")?;
-                match sim.computes.get(id) {
-                    Some(c) if matches!(c.kind, crate::compute::ComputeKind::Temp { .. }) => {}
-                    Some(_) => {
-                        return Err(
-                            Diag::new("this compute does not compute a temperature").word(id)
-                        )
-                    }
-                    None => return Err(Diag::new("no compute with this ID").word(id)),
-                }
+                crate::compute::eval::require_temperature(sim, id)?;
                 o.temp = Some(id.to_string());
             }
             "bias" => {
@@ -99,11 +91,9 @@ fn options(sim: &Sim, a: &Args, from: usize) -> Result<Options> {
 /// dof = 3 N - 3), or of the compute named by `temp`.
 fn temperature(sim: &mut Sim, bit: u32, temp: &Option<String>) -> Result<f64> {
     if let Some(id) = temp {
-        if let Some(c) = sim.computes.get_mut(id) {
-            let atoms = &sim.sys.atoms;
-            c.count_dof(atoms);
-        }
-        return crate::io::thermo::compute_scalar(sim, id, None);
+        // LAMMPS Velocity: temperature->init(), setup(), then compute_scalar()
+        crate::compute::eval::init(sim, id)?;
+        return crate::compute::eval::scalar(sim, id);
     }
     let n = sim.sys.atoms.mask.iter().filter(|&&m| m & bit != 0).count();
     let dof = 3.0 * n as f64 - 3.0;

@@ -14,9 +14,35 @@
 //! With two or three dimensions each is binned so (`atom2bin2d`, `atom2bin3d`), and the chunk is
 //! i1 n2 n3 + i2 n3 + i3 + 1: the first dimension given varies slowest.
 
+use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
 use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: ComputeEntry = ComputeEntry {
+    info: StyleInfo {
+        name: "chunk/atom",
+        status: Status::Partial,
+        summary: "per-atom chunk index (bins along one, two or three of x, y, z: layers, maps, bricks; spherical or cylindrical shells; or the atom type) for fix ave/chunk; the number of chunks as a global scalar",
+        usage: "compute ID group chunk/atom bin/1d|bin/2d|bin/3d|bin/sphere|bin/cylinder|type args [units box|lattice] [bound dim lo hi] [discard mixed|yes|no] [nchunk once|every] [pbc yes|no]",
+        notes: "`bin/1d dim lower|center|upper|coord delta`, and `bin/2d`, `bin/3d` with two or \
+        three such triples (the first dimension varies slowest; Coord1..Coord3 in fix \
+        ave/chunk), with `units box|lattice` (default lattice, as LAMMPS), `bound` per \
+        dimension, `discard mixed|yes|no`, `nchunk once|every`; `type`: reference/lammps/analysis \
+        (layers, slabs, an x-z map, bricks), identical. `bin/sphere x y z rmin rmax n` and \
+        `bin/cylinder dim origin delta c1 c2 rmin rmax n` (shells, times layers along the axis; \
+        `pbc yes`; each shell's own volume for densities; with units lattice LAMMPS scales a \
+        cylinder's axis bins but not its axis position and radii, and sable says so): \
+        reference/lammps/chunk_shells, identical. molecule, compress, region, limit, units \
+        reduced not yet",
+    },
+    create,
+};
+
+fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+    Ok(Box::new(ChunkAtom::parse(c.args)?))
+}
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Origin {
@@ -456,35 +482,42 @@ fn setup_layer(sim: &Sim, c: &ChunkAtom, b: &BinSpec) -> Result<Layer> {
     })
 }
 
-/// The chunk of every atom (0: none) and the layout, for compute `id` of group `bit`. The bins
-/// of `nchunk once` are kept in the compute after the first call.
-pub fn assign(sim: &mut Sim, id: &str, bit: u32, c: &ChunkAtom) -> Result<(Vec<usize>, Layout)> {
-    assign_in(sim, id, bit, c, None)
+/// The chunk of every atom (0: none) and the layout, for chunk/atom `c` of group `bit`. The
+/// bins of `nchunk once` are kept in `c` after the first call.
+pub fn assign(sim: &mut Sim, bit: u32, c: &mut ChunkAtom) -> Result<(Vec<usize>, Layout)> {
+    assign_in(sim, bit, c, None)
 }
 
 /// The bins to assign into: those given (a window's first sample), those kept by `nchunk once`,
-/// or new ones; the first ones laid out are kept in the compute under `nchunk once`.
-fn layout_bins(sim: &mut Sim, id: &str, c: &ChunkAtom, given: Option<&Bins>) -> Result<Bins> {
+/// or new ones; the first ones laid out are kept in `c` under `nchunk once`.
+fn layout_bins(sim: &Sim, c: &mut ChunkAtom, given: Option<&Bins>) -> Result<Bins> {
     let bins = match (given, &c.frozen) {
         (Some(b), _) | (None, Some(b)) => b.clone(),
         (None, None) => setup_bins(sim, c)?,
     };
     if c.nchunk_once && c.frozen.is_none() {
-        if let Some(super::ComputeKind::ChunkAtom(ch)) =
-            sim.computes.get_mut(id).map(|c| &mut c.kind)
-        {
-            ch.frozen = Some(bins.clone());
-        }
+        c.frozen = Some(bins.clone());
     }
     Ok(bins)
+}
+
+/// The chunks of chunk/atom compute `id` now, into the bins given (`fix ave/chunk` keeps the
+/// bins of a window's first sample), for the commands that read chunks.
+pub fn assign_of(sim: &mut Sim, id: &str, given: Option<&Bins>) -> Result<(Vec<usize>, Layout)> {
+    super::with_compute(sim, id, |st, sim, c| {
+        let ch = st
+            .as_any_mut()
+            .downcast_mut::<ChunkAtom>()
+            .ok_or_else(|| Diag::new("this compute is not a chunk/atom compute").word(id))?;
+        assign_in(sim, c.groupbit, ch, given)
+    })
 }
 
 /// [`assign`] into given bins (`fix ave/chunk` keeps the bins of a window's first sample).
 pub fn assign_in(
     sim: &mut Sim,
-    id: &str,
     bit: u32,
-    c: &ChunkAtom,
+    c: &mut ChunkAtom,
     given: Option<&Bins>,
 ) -> Result<(Vec<usize>, Layout)> {
     let a = &sim.sys.atoms;
@@ -508,7 +541,7 @@ pub fn assign_in(
             Ok((ids, layout))
         }
         Style::Bin(_) => {
-            let bins = layout_bins(sim, id, c, given)?;
+            let bins = layout_bins(sim, c, given)?;
             let a = &sim.sys.atoms;
             let d = sim.sys.domain()?;
             'atoms: for i in 0..n {
@@ -659,12 +692,12 @@ pub fn assign_in(
                     "chunk/atom bin/cylinder with units lattice: the axis position and radii are read in box units, as LAMMPS 22 Jul 2025 reads them (only the bins along the axis are scaled by the lattice)",
                 );
             }
-            let bins = layout_bins(sim, id, c, given)?;
-            let one_d = ChunkAtom {
+            let bins = layout_bins(sim, c, given)?;
+            let mut one_d = ChunkAtom {
                 style: Style::Bin(vec![b]),
                 ..c.clone()
             };
-            let (axial, _) = assign_in(sim, id, bit, &one_d, Some(&bins))?;
+            let (axial, _) = assign_in(sim, bit, &mut one_d, Some(&bins))?;
             let a = &sim.sys.atoms;
             let d = sim.sys.domain()?;
             let (prd, half) = (d.prd(), d.prd() * 0.5);
@@ -721,5 +754,36 @@ pub fn assign_in(
             };
             Ok((ids, layout))
         }
+    }
+}
+
+impl ChunkAtom {
+    /// The coordinates `fix ave/chunk` writes per chunk (Coord1 ..): one per binned dimension,
+    /// the radius of a shell, both for a cylinder's, none for `type`.
+    pub fn ncoord(&self) -> usize {
+        match &self.style {
+            Style::Bin(specs) => specs.len(),
+            Style::Sphere(_) => 1,
+            Style::Cylinder(..) => 2,
+            Style::Type => 0,
+        }
+    }
+}
+
+impl ComputeStyle for ChunkAtom {
+    crate::compute_style_boilerplate!();
+    /// The per-atom chunk index, and the number of chunks as a scalar.
+    fn shape(&self) -> Shape {
+        Shape {
+            peratom: Some(0),
+            ..Shape::scalar(true)
+        }
+    }
+    fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
+        Ok(assign(sim, c.groupbit, self)?.1.nchunk as f64)
+    }
+    fn compute_peratom(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+        let (ids, _) = assign(sim, c.groupbit, self)?;
+        Ok(ids.iter().map(|&k| k as f64).collect())
     }
 }

@@ -1,9 +1,10 @@
-//! Evaluating computes when something reads them (LAMMPS "invokes" a compute for its consumer:
-//! thermo, a formula, a dump, `compute reduce`, `fix ave/*`). sable's computes keep no cached
-//! value: each read computes from the current state, which is what LAMMPS's invocation on the
-//! current step gives.
+//! The compute layer: evaluating computes when something reads them (LAMMPS "invokes" a
+//! compute for its consumer: thermo, a formula, a dump, `compute reduce`, `fix ave/*`), by ID,
+//! through the [`super::ComputeStyle`] of the compute. sable's computes keep no cached value:
+//! each read computes from the current state, which is what LAMMPS's invocation on the current
+//! step gives.
 
-use super::{ComputeKind, Shape};
+use super::with_compute;
 use crate::error::{Diag, Result};
 use crate::sim::Sim;
 
@@ -199,9 +200,7 @@ pub fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
 
 /// Per-atom values of compute `id` now (atoms out of its group get 0, as in LAMMPS).
 pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
-    let c = find(sim, id)?.clone();
-    let n = sim.sys.atoms.len();
-    let bit = c.groupbit;
+    let c = find(sim, id)?;
     let ncols = match c.shape().peratom {
         Some(k) => k,
         None => {
@@ -212,82 +211,7 @@ pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
             .word(id))
         }
     };
-    let width = ncols.max(1);
-    let mut data = vec![0.0; n * width];
-    match &c.kind {
-        ComputeKind::PropertyAtom { attrs } => {
-            let d = sim.sys.domain()?;
-            for i in 0..n {
-                if sim.sys.atoms.mask[i] & bit != 0 {
-                    for (k, a) in attrs.iter().enumerate() {
-                        data[i * width + k] = a.value(&sim.sys.atoms, d, i);
-                    }
-                }
-            }
-        }
-        ComputeKind::DisplaceAtom => {
-            let d = sim.sys.domain()?;
-            let a = &sim.sys.atoms;
-            let r =
-                match a.extra(&format!("compute:{id}")) {
-                    Some(e) if e.data.len() == 3 * n => &e.data,
-                    _ => return Err(Diag::new(
-                        "compute displace/atom has lost its reference positions: define it again",
-                    )
-                    .word(id)),
-                };
-            for i in 0..n {
-                if a.mask[i] & bit != 0 {
-                    let u = d.unmap(&a.x[i], &a.image[i]);
-                    let dd = [u.x - r[3 * i], u.y - r[3 * i + 1], u.z - r[3 * i + 2]];
-                    data[4 * i..4 * i + 3].copy_from_slice(&dd);
-                    data[4 * i + 3] = (dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2]).sqrt();
-                }
-            }
-        }
-        ComputeKind::ContactAtom { group2 } => {
-            data = super::neighbors::contact_atom(sim, bit, group2)?;
-        }
-        ComputeKind::CoordAtom(co) => {
-            data = super::neighbors::coord_atom(sim, bit, co)?;
-        }
-        ComputeKind::ChunkAtom(ch) => {
-            let (ids, _) = super::chunk_atom::assign(sim, id, bit, ch)?;
-            data = ids.iter().map(|&k| k as f64).collect();
-        }
-        ComputeKind::StressAtom { ke, pair, .. } => {
-            // LAMMPS ComputeStressAtom::compute_peratom: -(pair virial + m v_a v_b), a stress
-            // times a volume, in the order xx yy zz xy xz yz. The per-atom virial is summed by
-            // the force call of the steps its readers read (plan::readers).
-            let a = &sim.sys.atoms;
-            let vatom = sim.vatom.as_deref().filter(|v| v.len() == n);
-            if *pair && vatom.is_none() {
-                return Err(Diag::new(format!(
-                    "the per-atom virial of compute {id} (stress/atom) was not computed at step {}: it is summed on the steps where a dump, thermo, fix ave/* or fix print reads it, and this read is none of them (LAMMPS stops too: 'Per-atom virial was not tallied on needed timestep')",
-                    sim.sys.step
-                ))
-                .word(id));
-            }
-            const AB: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
-            for i in 0..n {
-                if a.mask[i] & bit == 0 {
-                    continue;
-                }
-                for (k, &(p, q)) in AB.iter().enumerate() {
-                    let mut s = 0.0;
-                    if let (true, Some(va)) = (*pair, vatom) {
-                        s += va[i][k];
-                    }
-                    if *ke {
-                        let v = a.v[i];
-                        s += a.rmass[i] * v[p] * v[q];
-                    }
-                    data[i * 6 + k] = -s;
-                }
-            }
-        }
-        _ => unreachable!("shape() lists the per-atom computes"),
-    }
+    let data = with_compute(sim, id, |st, sim, c| st.compute_peratom(sim, c))?;
     Ok(PerAtom { ncols, data })
 }
 
@@ -325,94 +249,48 @@ pub fn global(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64> {
         }
         _ => {}
     }
-    let bit = c.groupbit;
-    match c.kind.clone() {
-        ComputeKind::Msd(_) => Ok(super::msd::evaluate(sim, id)?[idx.unwrap()]),
-        ComputeKind::Com { masstotal } => {
-            let m = crate::group::Members::of(sim, bit, None);
-            Ok(m.xcm(masstotal)[idx.unwrap()])
-        }
-        ComputeKind::Reduce(r) => {
-            let v = super::reduce::evaluate(sim, bit, &r)?;
-            Ok(v[idx.unwrap_or(0)])
-        }
-        ComputeKind::ChunkAtom(ch) => {
-            Ok(super::chunk_atom::assign(sim, id, bit, &ch)?.1.nchunk as f64)
-        }
-        _ => crate::io::thermo::compute_scalar(sim, id, idx),
+    match idx {
+        None => with_compute(sim, id, |st, sim, c| st.compute_scalar(sim, c)),
+        Some(k) => Ok(with_compute(sim, id, |st, sim, c| st.compute_vector(sim, c))?[k]),
     }
 }
 
-/// The shape of every compute kind: what consumers may read.
-pub fn shape(kind: &ComputeKind) -> Shape {
-    let scalar = |s| Shape {
-        scalar: s,
-        vector: 0,
-        peratom: None,
-        local: None,
-    };
-    match kind {
-        ComputeKind::Temp { .. }
-        | ComputeKind::Pe
-        | ComputeKind::Pressure { .. }
-        | ComputeKind::Ke
-        | ComputeKind::ErotateSphere => scalar(true),
-        ComputeKind::Msd(_) => Shape {
-            vector: 4,
-            ..scalar(false)
-        },
-        ComputeKind::Com { .. } => Shape {
-            vector: 3,
-            ..scalar(false)
-        },
-        ComputeKind::Reduce(r) => Shape {
-            vector: if r.len() == 1 { 0 } else { r.len() },
-            ..scalar(r.len() == 1)
-        },
-        ComputeKind::PairLocal { values, .. } => Shape {
-            local: Some(if values.len() == 1 { 0 } else { values.len() }),
-            ..scalar(false)
-        },
-        ComputeKind::PropertyLocal { values, .. } => Shape {
-            local: Some(if values.len() == 1 { 0 } else { values.len() }),
-            ..scalar(false)
-        },
-        ComputeKind::StressAtom { .. } => Shape {
-            peratom: Some(6),
-            ..scalar(false)
-        },
-        ComputeKind::DisplaceAtom => Shape {
-            peratom: Some(4),
-            ..scalar(false)
-        },
-        ComputeKind::PropertyAtom { attrs } => Shape {
-            peratom: Some(if attrs.len() == 1 { 0 } else { attrs.len() }),
-            ..scalar(false)
-        },
-        ComputeKind::ContactAtom { .. } => Shape {
-            peratom: Some(0),
-            ..scalar(false)
-        },
-        // the per-atom chunk index, and the number of chunks as a scalar
-        ComputeKind::ChunkAtom(_) => Shape {
-            peratom: Some(0),
-            ..scalar(true)
-        },
-        ComputeKind::CoordAtom(c) => Shape {
-            peratom: Some(if c.ranges.len() == 1 {
-                0
-            } else {
-                c.ranges.len()
-            }),
-            ..scalar(false)
-        },
+/// The global scalar of compute `id` (LAMMPS `compute_scalar`), as thermo's `temp`, `ke` and
+/// `press`, a pressure's temperature and `velocity` read it.
+pub fn scalar(sim: &mut Sim, id: &str) -> Result<f64> {
+    let c = sim
+        .computes
+        .get(id)
+        .ok_or_else(|| Diag::new("no compute with this ID").word(format!("c_{id}")))?;
+    if !c.shape().scalar {
+        return Err(Diag::new(format!(
+            "compute {id} ({}) computes per-atom values, not a scalar",
+            c.style
+        ))
+        .word(format!("c_{id}")));
+    }
+    with_compute(sim, id, |st, sim, c| st.compute_scalar(sim, c))
+}
+
+/// The degrees of freedom of temperature compute `id` as last counted (0 for a compute that
+/// is none): thermo's `ke`, a pressure's kinetic term.
+pub fn dof(sim: &Sim, id: &str) -> f64 {
+    sim.computes.get(id).map_or(0.0, |c| c.state.dof())
+}
+
+/// Whether compute `id` computes a temperature (LAMMPS `tempflag`): `thermo_modify temp`,
+/// `velocity temp`. The error names the word: no such compute, or not a temperature.
+pub fn require_temperature(sim: &Sim, id: &str) -> Result<()> {
+    match sim.computes.get(id) {
+        Some(c) if c.state.tempflag() => Ok(()),
+        Some(_) => Err(Diag::new("this compute does not compute a temperature").word(id)),
+        None => Err(Diag::new("no compute with this ID").word(id)),
     }
 }
 
 /// Local values of compute `id` now: one row per pair, `ncols` columns (0: a local vector).
 pub fn local(sim: &mut Sim, id: &str) -> Result<PerAtom> {
     let c = find(sim, id)?;
-    let bit = c.groupbit;
     let ncols = match c.shape().local {
         Some(n) => n,
         None => {
@@ -423,31 +301,21 @@ pub fn local(sim: &mut Sim, id: &str) -> Result<PerAtom> {
             .word(id))
         }
     };
-    let data = match &c.kind {
-        ComputeKind::PairLocal { values, radius } => {
-            super::local::pair_local(sim, bit, values, *radius)?
-        }
-        ComputeKind::PropertyLocal { values, radius } => {
-            super::local::property_local(sim, bit, values, *radius)?
-        }
-        _ => unreachable!("shape() lists the local computes"),
-    };
+    let data = with_compute(sim, id, |st, sim, c| st.compute_local(sim, c))?;
     Ok(PerAtom { ncols, data })
 }
 
-/// Run setup (LAMMPS `Compute::init`): counts of degrees of freedom, group counts and masses.
-pub fn init_all(sim: &mut Sim) {
+/// Run setup of compute `id` (LAMMPS `Compute::init` and `setup`): counts of degrees of
+/// freedom, group counts and masses. `velocity` sets up its temperature compute so.
+pub fn init(sim: &mut Sim, id: &str) -> Result<()> {
+    with_compute(sim, id, |st, sim, c| st.init(sim, c))
+}
+
+/// Run setup of every compute, in definition order.
+pub fn init_all(sim: &mut Sim) -> Result<()> {
     let ids: Vec<String> = sim.computes.keys().cloned().collect();
     for id in ids {
-        let mut c = sim.computes[&id].clone();
-        match &mut c.kind {
-            ComputeKind::Temp { .. } => c.count_dof(&sim.sys.atoms),
-            ComputeKind::Msd(m) => super::msd::init(sim, c.groupbit, m),
-            ComputeKind::Com { masstotal } => {
-                *masstotal = crate::group::Members::of(sim, c.groupbit, None).mass()
-            }
-            _ => continue,
-        }
-        sim.computes[&id] = c;
+        init(sim, &id)?;
     }
+    Ok(())
 }

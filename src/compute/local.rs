@@ -1,6 +1,7 @@
-//! Local computes, one row per pair of atoms: `compute pair/local` (doc `compute_pair_local.rst`,
-//! LAMMPS `ComputePairLocal`) and `compute property/local patom1 patom2 ptype1 ptype2` (doc
-//! `compute_property_local.rst`), written by `dump local`.
+//! The rows of the local computes, one per pair of atoms, which `dump local` writes: `compute
+//! pair/local` (doc `compute_pair_local.rst`, LAMMPS `ComputePairLocal`; its style in
+//! [`super::pair_local`]) and `compute property/local patom1 patom2 ptype1 ptype2` (doc
+//! `compute_property_local.rst`; [`super::property_local`]).
 //!
 //! The rows are the pairs of atoms both in the group closer than the pair cutoff (`cutoff type`,
 //! the default: the granular force cutoff, the sum of the two types' largest radii) or than the

@@ -1,4 +1,9 @@
-//! `compute`: the styles sable implements, in one table, and their evaluation.
+//! `compute`: the compute styles, each in its own file with its table entry ([`ComputeEntry`]),
+//! the trait every style implements ([`ComputeStyle`]: LAMMPS's `Compute` base class) and the
+//! compute layer ([`eval`]) that thermo, formulas, dumps, `fix ave/*`, `compute reduce` and the
+//! plan call to read a compute by its ID, without naming its style: its shape flags, its
+//! scalar, vector, per-atom and local values, its degrees of freedom, its run setup, what it
+//! needs the force computation to sum.
 //!
 //! LAMMPS creates three computes at start, `thermo_temp` (temp), `thermo_press` (pressure) and
 //! `thermo_pe` (pe), which thermo output uses; sable does the same so that `compute_modify
@@ -7,72 +12,108 @@
 pub mod attr;
 pub mod cells;
 pub mod chunk_atom;
+pub mod com;
+pub mod contact_atom;
+pub mod coord_atom;
+pub mod displace_atom;
+pub mod erotate_sphere;
 pub mod eval;
+pub mod ke;
 pub mod local;
 pub mod msd;
-pub mod neighbors;
+pub mod pair_local;
+pub mod pe;
+pub mod pressure;
+pub mod property_atom;
+pub mod property_local;
 pub mod reduce;
+pub mod stress_atom;
+pub mod temp;
 
 use crate::atoms::Atoms;
 use crate::commands::args::Args;
-use crate::error::{Diag, Result};
+use crate::engine::system::System;
+use crate::error::{Diag, Origin, Result};
+use crate::fix::Reads;
+use crate::plan::readers::Needs;
+use crate::sim::Sim;
+use crate::style::StyleInfo;
 use indexmap::IndexMap;
+use std::any::Any;
 use std::sync::OnceLock;
 
-#[derive(Clone, Debug, PartialEq)]
-pub enum ComputeKind {
-    /// `temp`: kinetic temperature. `dynamic`: recount the degrees of freedom at every
-    /// evaluation (`compute_modify dynamic/dof yes`); otherwise they are counted at run setup.
-    Temp {
-        dynamic: bool,
-        extra_dof: f64,
-        dof: f64,
-    },
-    /// `pe`: potential energy (granular pair styles have none: 0)
-    Pe,
-    /// `pressure TEMP-ID`
-    Pressure { temp: String },
-    /// `ke`: translational kinetic energy of the group
-    Ke,
-    /// `erotate/sphere`: rotational kinetic energy 1/2 I w^2, I = 0.4 m R^2
-    ErotateSphere,
-    /// `stress/atom TEMP-ID virial`: per-atom stress times volume (6 values)
-    StressAtom {
-        temp: Option<String>,
-        ke: bool,
-        pair: bool,
-        fix: bool,
-    },
-    /// `displace/atom`: displacement from the position when the compute was defined (4 values)
-    DisplaceAtom,
-    /// `msd [com yes]`: mean square displacement, a global vector of 4
-    Msd(msd::Msd),
-    /// `com`: centre of mass of the group, a global vector of 3 (`masstotal` from the run setup)
-    Com { masstotal: f64 },
-    /// `reduce MODE inputs...`
-    Reduce(Box<reduce::Reduce>),
-    /// `property/atom attributes...`
-    PropertyAtom { attrs: Vec<attr::Attr> },
-    /// `contact/atom [group2]`
-    ContactAtom { group2: String },
-    /// `coord/atom cutoff Rc [group G2] [types...]`
-    CoordAtom(Box<neighbors::CoordAtom>),
-    /// `chunk/atom bin/1d ...`
-    ChunkAtom(Box<chunk_atom::ChunkAtom>),
-    /// `pair/local values... [cutoff type|radius]`: one row per pair
-    PairLocal {
-        values: Vec<local::PairValue>,
-        radius: bool,
-    },
-    /// `property/local patom1 patom2 ptype1 ptype2 [cutoff type|radius]`
-    PropertyLocal {
-        values: Vec<local::PropertyValue>,
-        radius: bool,
-    },
+pub use stress_atom::{modern_stress_atom, STRESS_ATOM_KEYWORDS};
+
+/// The table entry of a compute style, next to its code in the style's file: its documentation
+/// and its constructor (LAMMPS's `ComputeStyle(name, class)` macro).
+pub struct ComputeEntry {
+    pub info: StyleInfo,
+    /// Parse the words after the style name and do what LAMMPS's constructor does with the
+    /// deck (check the IDs it names, store reference positions): the compute's state, or an
+    /// error naming the word.
+    pub create: fn(&mut Sim, &ComputeArgs) -> Result<Box<dyn ComputeStyle>>,
+}
+
+/// What a compute constructor is given beside the deck: the compute's ID and group, and the
+/// words after the style name.
+pub struct ComputeArgs<'a> {
+    pub id: &'a str,
+    pub group: &'a str,
+    pub groupbit: u32,
+    /// the words after the style name
+    pub args: &'a Args<'a>,
+    /// where the command is, for [`ComputeArgs::plain`]
+    pub origin: &'a Origin,
+}
+
+impl ComputeArgs<'_> {
+    /// An error of the deck rather than of the style's words (a compute it names does not
+    /// exist, there is no box): given under `compute`, where errors of the words are given under
+    /// `compute STYLE`.
+    pub fn plain(&self, e: Diag) -> Diag {
+        e.in_command(self.origin, "compute")
+    }
+
+    /// The owner name of its per-atom column in [`crate::atoms::Atoms::extra`].
+    pub fn extra_key(&self) -> String {
+        column_owner(self.id)
+    }
+}
+
+/// The owner name of the per-atom column of compute `id` (displace/atom, msd: their reference
+/// positions) in [`crate::atoms::Atoms::extra`]; the style reaches it by the handle it got.
+pub fn column_owner(id: &str) -> String {
+    format!("compute:{id}")
+}
+
+/// Every compute style of sable, in the order of docs/commands.md.
+const ENTRIES: &[&ComputeEntry] = &[
+    &temp::ENTRY,
+    &pe::ENTRY,
+    &pressure::ENTRY,
+    &ke::ENTRY,
+    &erotate_sphere::ENTRY,
+    &stress_atom::ENTRY,
+    &displace_atom::ENTRY,
+    &msd::ENTRY,
+    &com::ENTRY,
+    &reduce::ENTRY,
+    &property_atom::ENTRY,
+    &contact_atom::ENTRY,
+    &coord_atom::ENTRY,
+    &pair_local::ENTRY,
+    &property_local::ENTRY,
+    &chunk_atom::ENTRY,
+];
+
+/// The compute styles by name, gathered from the entries of their files.
+pub fn styles() -> &'static IndexMap<&'static str, &'static ComputeEntry> {
+    static T: OnceLock<IndexMap<&'static str, &'static ComputeEntry>> = OnceLock::new();
+    T.get_or_init(|| ENTRIES.iter().map(|e| (e.info.name, *e)).collect())
 }
 
 /// What a compute gives its readers (LAMMPS's `scalar_flag`, `size_vector`,
-/// `size_peratom_cols`).
+/// `size_peratom_cols`, `size_local_cols`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Shape {
     pub scalar: bool,
@@ -84,94 +125,358 @@ pub struct Shape {
     pub local: Option<usize>,
 }
 
-#[derive(Clone, Debug, PartialEq)]
+impl Shape {
+    /// A global scalar only (`scalar` true) or nothing yet (false): the base the styles add to.
+    pub const fn scalar(scalar: bool) -> Shape {
+        Shape {
+            scalar,
+            vector: 0,
+            peratom: None,
+            local: None,
+        }
+    }
+
+    /// Columns of `n` values: a vector (0) for one, else `n` columns.
+    pub const fn columns(n: usize) -> usize {
+        if n == 1 {
+            0
+        } else {
+            n
+        }
+    }
+}
+
+/// The `compute_modify` settings of a compute that counts degrees of freedom (LAMMPS
+/// `Compute::extra_dof`, `dynamic_user`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DofSettings {
+    /// `extra/dof N`: removed from the count (LAMMPS's default: the dimension, 3)
+    pub extra_dof: f64,
+    /// `dynamic/dof yes`: the count is made again at every evaluation, not only at run setup
+    pub dynamic: bool,
+}
+
+impl Default for DofSettings {
+    fn default() -> Self {
+        DofSettings {
+            extra_dof: 3.0,
+            dynamic: false,
+        }
+    }
+}
+
+/// A compute style: its shape flags and the values it computes when a reader invokes it, with
+/// defaults meaning "gives nothing of the kind". The evaluations take the [`Sim`] (a compute
+/// reads atoms, the box, the neighbour pairs, other computes and variables), with this compute
+/// taken out of it while they run ([`with_compute`]); the compute layer ([`eval`]) checks the
+/// shape before it calls them.
+pub trait ComputeStyle: std::fmt::Debug + Send + Sync + 'static {
+    fn clone_box(&self) -> Box<dyn ComputeStyle>;
+    fn as_any(&self) -> &dyn Any;
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+
+    // --- what it gives
+
+    /// What its readers may read (LAMMPS `scalar_flag`, `size_vector`, `size_peratom_cols`,
+    /// `local_flag`).
+    fn shape(&self) -> Shape;
+    /// Its global scalar (`idx` None) or vector element `idx` is extensive: thermo divides it by
+    /// the atom count under `thermo_modify norm yes` (LAMMPS `extscalar`, `extvector`).
+    fn extensive(&self, _idx: Option<usize>) -> bool {
+        false
+    }
+    /// It computes a temperature: `thermo_modify temp`, `velocity temp` and `compute
+    /// pressure` may use it (LAMMPS `tempflag`).
+    fn tempflag(&self) -> bool {
+        false
+    }
+    /// The degrees of freedom of a temperature compute, as last counted (LAMMPS `dof`): the
+    /// kinetic energy of thermo `ke` and the kinetic term of a pressure.
+    fn dof(&self) -> f64 {
+        0.0
+    }
+    /// Its `compute_modify extra/dof` and `dynamic/dof` settings, if it counts degrees of
+    /// freedom.
+    fn dof_settings(&mut self) -> Option<&mut DofSettings> {
+        None
+    }
+
+    // --- run setup and new atoms
+
+    /// Run setup (LAMMPS `init` and `setup`): count degrees of freedom, group atoms and masses;
+    /// an error stops the run before it starts.
+    fn init(&mut self, _sim: &Sim, _c: &ComputeInfo) -> Result<()> {
+        Ok(())
+    }
+    /// Atoms `first..` were just created (LAMMPS `set_arrays`): give them their column values.
+    fn set_arrays(&self, _sys: &mut System, _c: &ComputeInfo, _first: usize) {}
+
+    // --- evaluation, when a reader invokes it
+
+    fn compute_scalar(&mut self, _sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
+        Err(c.gives_no("global scalar"))
+    }
+    /// The whole global vector.
+    fn compute_vector(&mut self, _sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+        Err(c.gives_no("global vector"))
+    }
+    /// The per-atom values, atom-major, `max(1, columns)` per atom (atoms out of the group 0).
+    fn compute_peratom(&mut self, _sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+        Err(c.gives_no("per-atom values"))
+    }
+    /// The local values, row-major, `max(1, columns)` per row.
+    fn compute_local(&mut self, _sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+        Err(c.gives_no("local values"))
+    }
+
+    // --- for the plan
+
+    /// What it needs the force computation to sum (torques, the pair virial, the per-atom
+    /// virial), beside what the quantities it [`reads`](ComputeStyle::reads) need.
+    fn needs(&self) -> Needs {
+        Needs::default()
+    }
+    /// What else of the deck it reads when it is evaluated (its temperature compute, its
+    /// inputs).
+    fn reads(&self) -> Vec<Reads<'_>> {
+        Vec::new()
+    }
+}
+
+impl Clone for Box<dyn ComputeStyle> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// The `clone_box`, `as_any` and `as_any_mut` of a style that is `Clone`.
+#[macro_export]
+macro_rules! compute_style_boilerplate {
+    () => {
+        fn clone_box(&self) -> Box<dyn $crate::compute::ComputeStyle> {
+            Box::new(self.clone())
+        }
+        fn as_any(&self) -> &dyn std::any::Any {
+            self
+        }
+        fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
+            self
+        }
+    };
+}
+
+/// A compute as the deck defined it: who it is (ID, group, style) and its style's state.
+#[derive(Clone, Debug)]
 pub struct Compute {
+    pub info: ComputeInfo,
+    /// the style's state and evaluations
+    pub state: Box<dyn ComputeStyle>,
+}
+
+/// The identity of a compute, what its evaluations may name in messages.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ComputeInfo {
     pub id: String,
     pub group: String,
     pub groupbit: u32,
     pub style: String,
-    pub kind: ComputeKind,
 }
 
-pub struct ComputeSpec {
-    pub name: &'static str,
-    pub summary: &'static str,
+impl ComputeInfo {
+    /// The owner name of its per-atom column in [`crate::atoms::Atoms::extra`] (uncompute
+    /// removes it by that name).
+    pub fn extra_key(&self) -> String {
+        column_owner(&self.id)
+    }
+
+    fn gives_no(&self, what: &str) -> Diag {
+        Diag::new(format!(
+            "compute {} ({}) computes no {what}",
+            self.id, self.style
+        ))
+        .word(self.id.clone())
+    }
 }
 
-pub fn styles() -> &'static IndexMap<&'static str, ComputeSpec> {
-    static T: OnceLock<IndexMap<&'static str, ComputeSpec>> = OnceLock::new();
-    T.get_or_init(|| {
-        let mut m = IndexMap::new();
-        for s in [
-            ComputeSpec {
-                name: "temp",
-                summary: "kinetic temperature, global scalar",
+impl std::ops::Deref for Compute {
+    type Target = ComputeInfo;
+    fn deref(&self) -> &ComputeInfo {
+        &self.info
+    }
+}
+
+impl Compute {
+    /// Create `compute ID group style args` from its table entry (`a`: the words from the style
+    /// on); errors in the words of a known style name the style: "compute stress/atom: ...".
+    pub fn create(
+        sim: &mut Sim,
+        id: &str,
+        group: &str,
+        groupbit: u32,
+        a: &Args,
+    ) -> Result<Compute> {
+        let style = a.word(0, "a compute style")?;
+        let entry = entry(style)?;
+        let ca = ComputeArgs {
+            id,
+            group,
+            groupbit,
+            args: &a.from(1),
+            origin: a.origin,
+        };
+        let state = (entry.create)(sim, &ca)
+            .map_err(|e| e.in_command(a.origin, &format!("compute {style}")))?;
+        Ok(Compute {
+            info: ComputeInfo {
+                id: id.to_string(),
+                group: group.to_string(),
+                groupbit,
+                style: style.to_string(),
             },
-            ComputeSpec {
-                name: "pe",
-                summary: "potential energy (0 for granular pair styles), global scalar",
-            },
-            ComputeSpec {
-                name: "pressure",
-                summary: "pressure from a temperature compute, global scalar",
-            },
-            ComputeSpec {
-                name: "ke",
-                summary: "translational kinetic energy, global scalar (extensive)",
-            },
-            ComputeSpec {
-                name: "erotate/sphere",
-                summary: "rotational kinetic energy of spheres, global scalar (extensive)",
-            },
-            ComputeSpec {
-                name: "stress/atom",
-                summary: "per-atom stress times volume, 6 columns (xx yy zz xy xz yz)",
-            },
-            ComputeSpec {
-                name: "displace/atom",
-                summary: "per-atom displacement, 4 columns (dx dy dz |d|)",
-            },
-            ComputeSpec {
-                name: "msd",
-                summary: "mean square displacement from the positions at definition, global vector <dx2> <dy2> <dz2> <dr2>; `com yes` removes the drift of the group",
-            },
-            ComputeSpec {
-                name: "com",
-                summary: "centre of mass of the group (unwrapped), global vector of 3",
-            },
-            ComputeSpec {
-                name: "reduce",
-                summary: "sum, min, max, ave, sumsq, avesq, sumabs, aveabs or maxabs over the group of x..fz, per-atom computes, fixes and atom-style variables; a scalar for one input, else a vector",
-            },
-            ComputeSpec {
-                name: "property/atom",
-                summary: "per-atom attributes (id type mass x xu ix vx fx radius diameter omegax tqx ...): a vector for one, else columns",
-            },
-            ComputeSpec {
-                name: "contact/atom",
-                summary: "per-atom number of touching beads (distance <= sum of radii), optionally of a second group",
-            },
-            ComputeSpec {
-                name: "coord/atom",
-                summary: "per-atom number of neighbours closer than a cutoff (cutoff style), by type range and second group",
-            },
-            ComputeSpec {
-                name: "pair/local",
-                summary: "one row per pair closer than the pair cutoff: dist, eng, force, fx fy fz, p1..p10 of the granular single() (fs1 fs2 fs3 |fs| vn1 vn2 vn3 vt1 vt2 vt3); a local vector or array for dump local",
-            },
-            ComputeSpec {
-                name: "property/local",
-                summary: "the atom IDs and types (patom1 patom2 ptype1 ptype2) of the rows of pair/local, for dump local",
-            },
-            ComputeSpec {
-                name: "chunk/atom",
-                summary: "per-atom chunk index (bins along one, two or three of x, y, z: layers, maps, bricks; spherical or cylindrical shells; or the atom type) for fix ave/chunk; the number of chunks as a global scalar",
-            },
-        ] {
-            m.insert(s.name, s);
+            state,
+        })
+    }
+
+    /// What this compute gives its readers.
+    pub fn shape(&self) -> Shape {
+        self.state.shape()
+    }
+
+    /// An extensive global scalar (`idx` None) or vector element (thermo divides it by the atom
+    /// count under `thermo_modify norm yes`): energies, and the sums of `compute reduce`
+    /// (LAMMPS `extscalar`, `extvector`).
+    pub fn extensive(&self, idx: Option<usize>) -> bool {
+        self.state.extensive(idx)
+    }
+
+    /// The style's state as its own type, for the few places that read one style's settings
+    /// (`fix ave/chunk` reading its chunk/atom compute).
+    pub fn as_style<T: 'static>(&self) -> Option<&T> {
+        self.state.as_any().downcast_ref()
+    }
+
+    pub fn as_style_mut<T: 'static>(&mut self) -> Option<&mut T> {
+        self.state.as_any_mut().downcast_mut()
+    }
+}
+
+/// The computes LAMMPS creates at start (with its Output class), which thermo output uses:
+/// `thermo_temp` (temp), `thermo_press` (pressure on thermo_temp) and `thermo_pe` (pe), on
+/// group `all`.
+pub fn defaults() -> [Compute; 3] {
+    let make = |id: &str, style: &str, state: Box<dyn ComputeStyle>| Compute {
+        info: ComputeInfo {
+            id: id.to_string(),
+            group: "all".into(),
+            groupbit: 1,
+            style: style.to_string(),
+        },
+        state,
+    };
+    [
+        make("thermo_temp", "temp", Box::<temp::Temp>::default()),
+        make(
+            "thermo_press",
+            "pressure",
+            Box::new(pressure::Pressure::new("thermo_temp")),
+        ),
+        make("thermo_pe", "pe", Box::new(pe::Pe)),
+    ]
+}
+
+/// The entry of compute style `style`, or the error LAMMPS users get for a style sable does not
+/// have ("does not support ... yet") or does not know (with the closest name).
+pub fn entry(style: &str) -> Result<&'static ComputeEntry> {
+    if let Some(e) = styles().get(style) {
+        return Ok(e);
+    }
+    if NOT_YET.contains(&style) {
+        return Err(Diag::new("sable does not support this compute style yet")
+            .word(style)
+            .help("see docs/commands.md"));
+    }
+    let mut d = Diag::new(format!(
+        "unknown compute style: expected one of {}",
+        styles().keys().copied().collect::<Vec<_>>().join(", ")
+    ))
+    .word(style);
+    if let Some(h) = crate::error::did_you_mean(style, styles().keys().copied()) {
+        d = d.help(h);
+    }
+    Err(d)
+}
+
+/// A style with nothing: what stands in a compute's place while it is evaluated (its shape
+/// kept, so that what its readers checked still holds).
+#[derive(Clone, Debug)]
+struct Taken(Shape);
+
+impl ComputeStyle for Taken {
+    compute_style_boilerplate!();
+    fn shape(&self) -> Shape {
+        self.0
+    }
+}
+
+/// Run `f` on compute `id` with the deck, the compute taken out of it meanwhile (as LAMMPS's
+/// computes read the rest of the deck through the `LAMMPS` pointer); a compute that reads
+/// itself (through a variable) is an error, not an endless loop.
+pub fn with_compute<R>(
+    sim: &mut Sim,
+    id: &str,
+    f: impl FnOnce(&mut dyn ComputeStyle, &mut Sim, &ComputeInfo) -> Result<R>,
+) -> Result<R> {
+    let Some(c) = sim.computes.get_mut(id) else {
+        return Err(Diag::new("no compute with this ID").word(id));
+    };
+    if c.state.as_any().is::<Taken>() {
+        return Err(Diag::new(format!(
+            "compute {id} reads itself (through the values it is computed from)"
+        ))
+        .word(id));
+    }
+    let shape = c.state.shape();
+    let mut state = std::mem::replace(&mut c.state, Box::new(Taken(shape)));
+    let info = c.info.clone();
+    let r = f(state.as_mut(), sim, &info);
+    if let Some(c) = sim.computes.get_mut(id) {
+        c.state = state;
+    }
+    r
+}
+
+/// Per-atom columns of computes that start from the atom's creation (compute displace/atom: the
+/// reference is the position at insertion, as LAMMPS's `set_arrays`).
+pub fn set_arrays(sim: &mut Sim, first: usize) {
+    if sim.sys.domain.is_none() {
+        return;
+    }
+    for c in sim.computes.values() {
+        c.state.set_arrays(&mut sim.sys, &c.info, first);
+    }
+}
+
+/// LAMMPS `ComputeTemp::compute_scalar`: sum m v^2 / (dof kB), 0 with no degree of freedom.
+pub fn temperature(atoms: &Atoms, groupbit: u32, dof: f64, boltz: f64) -> f64 {
+    let tfactor = if dof > 0.0 { 1.0 / (dof * boltz) } else { 0.0 };
+    sum_mv2(atoms, groupbit) * tfactor
+}
+
+/// sum m v^2 over the group (twice the kinetic energy, mvv2e = 1)
+pub fn sum_mv2(atoms: &Atoms, groupbit: u32) -> f64 {
+    let mut t = 0.0;
+    for i in 0..atoms.len() {
+        if atoms.mask[i] & groupbit != 0 {
+            let v = &atoms.v[i];
+            t += (v.x * v.x + v.y * v.y + v.z * v.z) * atoms.rmass[i];
         }
-        m
-    })
+    }
+    t
+}
+
+/// The atoms of the group (LAMMPS `group->count`).
+pub fn group_count(atoms: &Atoms, groupbit: u32) -> usize {
+    atoms.mask.iter().filter(|&&m| m & groupbit != 0).count()
 }
 
 /// Compute styles LAMMPS has that sable does not implement yet.
@@ -338,261 +643,3 @@ pub const NOT_YET: &[&str] = &[
     "voronoi/atom",
     "xrd",
 ];
-
-/// The LAMMPS 2025 form of the 2013 `compute ID group stress/atom KEYWORDS` (no temperature
-/// compute ID; `keywords`: the words after `stress/atom`): the ID `NULL` goes first. Shared by
-/// the one-line note of [`Compute::parse`] and `sable translate`.
-pub fn modern_stress_atom(id: &str, group: &str, keywords: &str) -> String {
-    let sep = if keywords.is_empty() { "" } else { " " };
-    format!("compute {id} {group} stress/atom NULL{sep}{keywords}")
-}
-
-/// The keywords of `compute stress/atom` (after the temperature compute ID in 2025; the first
-/// word in the 2013 form, which had no temperature compute ID).
-pub const STRESS_ATOM_KEYWORDS: &[&str] = &[
-    "ke", "pair", "bond", "angle", "dihedral", "improper", "kspace", "fix", "virial",
-];
-
-impl Compute {
-    /// Parse `compute ID group style args`; `warn` receives the one-line note for legacy forms.
-    pub fn parse(
-        id: &str,
-        group: &str,
-        groupbit: u32,
-        a: &Args,
-        warn: &mut dyn FnMut(String),
-    ) -> Result<Compute> {
-        let style = a.word(0, "a compute style")?;
-        let s = a.from(1);
-        let kind = match style {
-            "temp" => {
-                s.count(0, 0, "ID group temp")?;
-                ComputeKind::Temp {
-                    dynamic: false,
-                    extra_dof: 3.0,
-                    dof: 0.0,
-                }
-            }
-            "pe" => ComputeKind::Pe,
-            "pressure" => {
-                let t = s.word(0, "the ID of a temperature compute")?;
-                ComputeKind::Pressure {
-                    temp: t.to_string(),
-                }
-            }
-            "ke" => {
-                s.count(0, 0, "ID group ke")?;
-                ComputeKind::Ke
-            }
-            "erotate/sphere" => {
-                s.count(0, 0, "ID group erotate/sphere")?;
-                ComputeKind::ErotateSphere
-            }
-            "stress/atom" => {
-                // 2025: stress/atom TEMP-ID [ke pair fix virial ...]; 2013 also allowed the
-                // keywords without a temperature ID first.
-                let kw = STRESS_ATOM_KEYWORDS;
-                let (temp, rest) = match s.get(0) {
-                    None => {
-                        return Err(Diag::new(
-                            "expected a temperature compute ID (or NULL) and optional keywords",
-                        ))
-                    }
-                    Some(w) if kw.contains(&w) => {
-                        warn(format!(
-                            "legacy form 'compute {id} {group} stress/atom {}' means '{}' in LAMMPS 2025",
-                            s.joined(),
-                            modern_stress_atom(id, group, &s.joined())
-                        ));
-                        (None, s)
-                    }
-                    Some("NULL") => (None, s.from(1)),
-                    Some(w) => (Some(w.to_string()), s.from(1)),
-                };
-                let (mut ke, mut pair, mut fix) =
-                    (rest.is_empty(), rest.is_empty(), rest.is_empty());
-                for k in 0..rest.len() {
-                    match rest.word(k, "a keyword")? {
-                        "ke" => ke = true,
-                        "pair" => pair = true,
-                        "fix" => fix = true,
-                        "virial" => {
-                            pair = true;
-                            fix = true;
-                        }
-                        "bond" | "angle" | "dihedral" | "improper" | "kspace" => {}
-                        _ => return Err(rest.unknown_keyword(k, kw)),
-                    }
-                }
-                ComputeKind::StressAtom {
-                    temp,
-                    ke,
-                    pair,
-                    fix,
-                }
-            }
-            "displace/atom" => {
-                s.count(0, 0, "ID group displace/atom")?;
-                ComputeKind::DisplaceAtom
-            }
-            "msd" => ComputeKind::Msd(msd::Msd::parse(&s)?),
-            "com" => {
-                s.count(0, 0, "ID group com")?;
-                ComputeKind::Com { masstotal: 0.0 }
-            }
-            "reduce" => ComputeKind::Reduce(Box::new(reduce::Reduce::parse(&s)?)),
-            "property/atom" => {
-                if s.is_empty() {
-                    return Err(Diag::new(
-                        "expected at least one attribute (id, x, vx, radius ...)",
-                    ));
-                }
-                let mut attrs = Vec::new();
-                for k in 0..s.len() {
-                    let w = s.word(k, "an attribute")?;
-                    match attr::Attr::parse(w) {
-                        Some(a) if !matches!(a, attr::Attr::Element) => attrs.push(a),
-                        _ if attr::NOT_IN_SPHERE.contains(&w) => {
-                            return Err(Diag::new("atom_style sphere has no such per-atom property (LAMMPS: Compute property/atom for atom property that isn't allocated)").word(w))
-                        }
-                        _ => {
-                            let mut d = Diag::new("expected a per-atom attribute (id type mass x y z xu ix vx fx radius diameter omegax tqx ...)").word(w);
-                            if let Some(h) = crate::error::did_you_mean(w, attr::NAMES.iter().copied()) {
-                                d = d.help(h);
-                            }
-                            return Err(d);
-                        }
-                    }
-                }
-                ComputeKind::PropertyAtom { attrs }
-            }
-            "contact/atom" => {
-                s.count(0, 1, "ID group contact/atom [group2-ID]")?;
-                ComputeKind::ContactAtom {
-                    group2: s.get(0).unwrap_or("all").to_string(),
-                }
-            }
-            "coord/atom" => ComputeKind::CoordAtom(Box::new(neighbors::CoordAtom::parse(&s)?)),
-            "chunk/atom" => ComputeKind::ChunkAtom(Box::new(chunk_atom::ChunkAtom::parse(&s)?)),
-            "pair/local" => {
-                let (values, radius) = local::parse_pair(&s)?;
-                ComputeKind::PairLocal { values, radius }
-            }
-            "property/local" => {
-                let (values, radius) = local::parse_property(&s)?;
-                ComputeKind::PropertyLocal { values, radius }
-            }
-            other => {
-                if NOT_YET.contains(&other) {
-                    return Err(Diag::new("sable does not support this compute style yet")
-                        .word(other)
-                        .help("see docs/commands.md"));
-                }
-                let mut d = Diag::new(format!(
-                    "unknown compute style: expected one of {}",
-                    styles().keys().copied().collect::<Vec<_>>().join(", ")
-                ))
-                .word(other);
-                if let Some(h) = crate::error::did_you_mean(other, styles().keys().copied()) {
-                    d = d.help(h);
-                }
-                return Err(d);
-            }
-        };
-        Ok(Compute {
-            id: id.to_string(),
-            group: group.to_string(),
-            groupbit,
-            style: style.to_string(),
-            kind,
-        })
-    }
-
-    pub fn spec(&self) -> &'static ComputeSpec {
-        &styles()[self.style.as_str()]
-    }
-
-    /// What this compute gives its readers.
-    pub fn shape(&self) -> Shape {
-        eval::shape(&self.kind)
-    }
-
-    /// An extensive global value (thermo divides it by the atom count under `thermo_modify norm
-    /// yes`): energies, and the sums of `compute reduce` (LAMMPS `extscalar`, `extvector`).
-    pub fn extensive(&self) -> bool {
-        use reduce::Mode::*;
-        match &self.kind {
-            ComputeKind::Ke | ComputeKind::ErotateSphere | ComputeKind::Pe => true,
-            ComputeKind::Reduce(r) => matches!(r.mode, Sum | SumSq | SumAbs),
-            _ => false,
-        }
-    }
-
-    /// Count degrees of freedom for `temp` (LAMMPS `ComputeTemp::dof_compute`: 3 N - extra).
-    pub fn count_dof(&mut self, atoms: &Atoms) {
-        if let ComputeKind::Temp { extra_dof, dof, .. } = &mut self.kind {
-            let n = atoms
-                .mask
-                .iter()
-                .filter(|&&m| m & self.groupbit != 0)
-                .count();
-            *dof = 3.0 * n as f64 - *extra_dof;
-        }
-    }
-}
-
-/// LAMMPS `ComputeTemp::compute_scalar`: sum m v^2 / (dof kB), 0 with no degree of freedom.
-pub fn temperature(atoms: &Atoms, groupbit: u32, dof: f64, boltz: f64) -> f64 {
-    let tfactor = if dof > 0.0 { 1.0 / (dof * boltz) } else { 0.0 };
-    sum_mv2(atoms, groupbit) * tfactor
-}
-
-/// sum m v^2 over the group (twice the kinetic energy, mvv2e = 1)
-pub fn sum_mv2(atoms: &Atoms, groupbit: u32) -> f64 {
-    let mut t = 0.0;
-    for i in 0..atoms.len() {
-        if atoms.mask[i] & groupbit != 0 {
-            let v = &atoms.v[i];
-            t += (v.x * v.x + v.y * v.y + v.z * v.z) * atoms.rmass[i];
-        }
-    }
-    t
-}
-
-/// `erotate/sphere`: 1/2 * 0.4 * sum m R^2 w^2 (LAMMPS multiplies by INERTIA*0.5 at the end)
-pub fn erotate_sphere(atoms: &Atoms, groupbit: u32) -> f64 {
-    let mut e = 0.0;
-    for i in 0..atoms.len() {
-        if atoms.mask[i] & groupbit != 0 {
-            let w = &atoms.omega[i];
-            let r = atoms.radius[i];
-            e += (w.x * w.x + w.y * w.y + w.z * w.z) * r * r * atoms.rmass[i];
-        }
-    }
-    e * 0.5 * 0.4
-}
-
-/// Per-atom arrays of computes that start from the atom's creation (compute displace/atom: the
-/// reference is the position at insertion, as LAMMPS's `set_arrays`).
-pub fn set_arrays(sim: &mut crate::sim::Sim, first: usize) {
-    let Some(d) = sim.sys.domain.clone() else {
-        return;
-    };
-    let keys: Vec<String> = sim
-        .computes
-        .values()
-        .filter(|c| matches!(c.kind, crate::compute::ComputeKind::DisplaceAtom))
-        .map(|c| format!("compute:{}", c.id))
-        .collect();
-    for key in keys {
-        let n = sim.sys.atoms.len();
-        let xu: Vec<crate::atoms::V3> = (first..n)
-            .map(|i| d.unmap(&sim.sys.atoms.x[i], &sim.sys.atoms.image[i]))
-            .collect();
-        let e = sim.sys.atoms.extra_mut(&key, 3);
-        for (k, u) in xu.iter().enumerate() {
-            let i = first + k;
-            e.data[3 * i..3 * i + 3].copy_from_slice(&[u.x, u.y, u.z]);
-        }
-    }
-}

@@ -3,8 +3,8 @@
 //! when the compute was defined, a global vector of 4: <dx^2>, <dy^2>, <dz^2>, <dr^2>.
 //!
 //! The reference positions are the unwrapped positions at definition (LAMMPS stores them in a
-//! `fix STORE/ATOM`, which moves with the atoms; sable keeps them in [`crate::atoms::Atoms::extra`]
-//! under `compute:<ID>`). With `com yes` the group's centre of mass then is subtracted from them
+//! `fix STORE/ATOM`, which moves with the atoms; sable keeps them in a per-atom column of
+//! [`crate::atoms::Atoms::extra`], owner `compute:<ID>`, reached by its handle). With `com yes` the group's centre of mass then is subtracted from them
 //! and its centre of mass now from the current positions, so that a drift of the whole group
 //! does not count. The average is over the group's atom count taken when a run is set up
 //! (`ComputeMSD::init`), as is the group's mass for `com yes`.
@@ -18,10 +18,34 @@
 //! print invocation: [`crate::sim::Sim::read_epoch`]), however many of its values that reader
 //! takes, so two readers on one step move it twice.
 
+use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
+use crate::atoms::ColumnId;
 use crate::commands::args::Args;
 use crate::error::Result;
 use crate::group::Members;
 use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: ComputeEntry = ComputeEntry {
+    info: StyleInfo {
+        name: "msd",
+        status: Status::Done,
+        summary: "mean square displacement from the positions at definition, global vector <dx2> <dy2> <dz2> <dr2>; `com yes` removes the drift of the group",
+        usage: "compute ID group msd [com yes|no] [average yes|no]",
+        notes: "`com yes|no`; reference = unwrapped positions at definition (less the group's \
+        centre of mass with `com yes`), count and mass of the group at run setup; `average yes`: \
+        the reference is the running average of the positions, moved once per reader (thermo \
+        line, dump frame, fix invocation) as LAMMPS moves it: reference/lammps/msd_average, \
+        identical",
+    },
+    create,
+};
+
+fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+    let mut m = Msd::parse(c.args)?;
+    m.column = Some(store_reference(sim, c, m.com).map_err(|e| c.plain(e))?);
+    Ok(Box::new(m))
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Msd {
@@ -35,6 +59,8 @@ pub struct Msd {
     /// group atom count and mass at the last run setup (LAMMPS `nmsd`, `masstotal`)
     pub nmsd: usize,
     pub masstotal: f64,
+    /// the reference positions, 3 per atom
+    pub column: Option<ColumnId>,
 }
 
 impl Msd {
@@ -57,18 +83,119 @@ impl Msd {
             last: None,
             nmsd: 0,
             masstotal: 0.0,
+            column: None,
         })
+    }
+
+    /// `ComputeMSD::compute_vector`; with `average yes` the running-average reference moves on
+    /// (once per reader: a second read by the same reader gets the same value).
+    fn evaluate(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<[f64; 4]> {
+        let (id, bit) = (c.id.as_str(), c.groupbit);
+        if !self.average {
+            return self.vector(sim, id, bit);
+        }
+        if let Some((epoch, v)) = self.last {
+            if epoch == sim.read_epoch {
+                return Ok(v);
+            }
+        }
+        let d = sim.sys.domain()?.clone();
+        let members = Members::of(sim, bit, None);
+        let cm = if self.com {
+            members.xcm(self.masstotal)
+        } else {
+            crate::atoms::V3::zeros()
+        };
+        let n = sim.sys.atoms.len();
+        let col = self.reference(id)?;
+        if sim
+            .sys
+            .atoms
+            .column(col)
+            .is_none_or(|e| e.data.len() != 3 * n)
+        {
+            return Err(lost_reference(id));
+        }
+        let index = members.index.clone();
+        drop(members);
+        let a = &mut sim.sys.atoms;
+        let mut r = a.take_column(col);
+        let navfac = 1.0 / (self.naverage + 1.0);
+        let mut s = [0.0; 4];
+        for &i in &index {
+            let u = d.unmap(&a.x[i], &a.image[i]);
+            let xt = [u.x - cm.x, u.y - cm.y, u.z - cm.z];
+            let mut del = [0.0; 3];
+            for k in 0..3 {
+                r[3 * i + k] = (r[3 * i + k] * self.naverage + xt[k]) * navfac;
+                del[k] = xt[k] - r[3 * i + k];
+            }
+            let [dx, dy, dz] = del;
+            tally(&mut s, dx, dy, dz);
+        }
+        a.put_column(col, r);
+        per_atom(&mut s, self.nmsd);
+        self.naverage += 1.0;
+        self.last = Some((sim.read_epoch, s));
+        Ok(s)
+    }
+
+    fn reference(&self, id: &str) -> Result<ColumnId> {
+        self.column.ok_or_else(|| lost_reference(id))
+    }
+
+    /// The mean square displacement from the fixed reference (`average no`).
+    fn vector(&self, sim: &Sim, id: &str, groupbit: u32) -> Result<[f64; 4]> {
+        let d = sim.sys.domain()?;
+        let members = Members::of(sim, groupbit, None);
+        let cm = if self.com {
+            members.xcm(self.masstotal)
+        } else {
+            crate::atoms::V3::zeros()
+        };
+        let a = &sim.sys.atoms;
+        let r = match a.column(self.reference(id)?) {
+            Some(e) if e.data.len() == 3 * a.len() => &e.data,
+            _ => return Err(lost_reference(id)),
+        };
+        let mut s = [0.0; 4];
+        for &i in &members.index {
+            let u = d.unmap(&a.x[i], &a.image[i]);
+            let dx = u.x - cm.x - r[3 * i];
+            let dy = u.y - cm.y - r[3 * i + 1];
+            let dz = u.z - cm.z - r[3 * i + 2];
+            tally(&mut s, dx, dy, dz);
+        }
+        per_atom(&mut s, self.nmsd);
+        Ok(s)
+    }
+}
+
+impl ComputeStyle for Msd {
+    crate::compute_style_boilerplate!();
+    fn shape(&self) -> Shape {
+        Shape {
+            vector: 4,
+            ..Shape::scalar(false)
+        }
+    }
+    /// `ComputeMSD::init`: the group's count and mass.
+    fn init(&mut self, sim: &Sim, c: &ComputeInfo) -> Result<()> {
+        self.last = None;
+        let members = Members::of(sim, c.groupbit, None);
+        self.nmsd = members.index.len();
+        self.masstotal = members.mass();
+        Ok(())
+    }
+    fn compute_vector(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+        Ok(self.evaluate(sim, c)?.to_vec())
     }
 }
 
 /// The reference: unwrapped positions now, less the centre of mass with `com yes` (atoms out of
-/// the group get 0, as LAMMPS's constructor gives them).
-pub fn store_reference(sim: &mut Sim, id: &str) -> Result<()> {
-    let c = &sim.computes[id];
-    let (bit, com) = match &c.kind {
-        super::ComputeKind::Msd(m) => (c.groupbit, m.com),
-        _ => return Ok(()),
-    };
+/// the group get 0, as LAMMPS's constructor gives them), in a new column: its handle.
+fn store_reference(sim: &mut Sim, c: &ComputeArgs, com: bool) -> Result<ColumnId> {
+    let bit = c.groupbit;
     let d = sim.sys.domain()?.clone();
     let cm = if com {
         let m = Members::of(sim, bit, None);
@@ -86,80 +213,11 @@ pub fn store_reference(sim: &mut Sim, id: &str) -> Result<()> {
             [u.x, u.y, u.z]
         })
         .collect();
-    let e = sim.sys.atoms.extra_mut(&format!("compute:{id}"), 3);
+    let e = sim.sys.atoms.extra_mut(&c.extra_key(), 3);
     for (i, u) in refs.iter().enumerate() {
         e.data[3 * i..3 * i + 3].copy_from_slice(u);
     }
-    Ok(())
-}
-
-/// `ComputeMSD::init`: the group's count and mass.
-pub fn init(sim: &Sim, groupbit: u32, m: &mut Msd) {
-    m.last = None;
-    let members = Members::of(sim, groupbit, None);
-    m.nmsd = members.index.len();
-    m.masstotal = members.mass();
-}
-
-/// `ComputeMSD::compute_vector` for compute `id`; with `average yes` the running-average
-/// reference moves on (once per step: a second reader of the same step gets the same value).
-pub fn evaluate(sim: &mut Sim, id: &str) -> Result<[f64; 4]> {
-    let c = &sim.computes[id];
-    let (bit, m) = match &c.kind {
-        super::ComputeKind::Msd(m) => (c.groupbit, m.clone()),
-        _ => unreachable!("evaluate is called for msd computes"),
-    };
-    if !m.average {
-        return vector(sim, id, bit, &m);
-    }
-    if let Some((epoch, v)) = m.last {
-        if epoch == sim.read_epoch {
-            return Ok(v);
-        }
-    }
-    let d = sim.sys.domain()?.clone();
-    let members = Members::of(sim, bit, None);
-    let cm = if m.com {
-        members.xcm(m.masstotal)
-    } else {
-        crate::atoms::V3::zeros()
-    };
-    let owner = format!("compute:{id}");
-    let n = sim.sys.atoms.len();
-    if sim
-        .sys
-        .atoms
-        .extra(&owner)
-        .is_none_or(|e| e.data.len() != 3 * n)
-    {
-        return Err(lost_reference(id));
-    }
-    let index = members.index.clone();
-    drop(members);
-    let (x, image) = (sim.sys.atoms.x.clone(), sim.sys.atoms.image.clone());
-    let r = &mut sim.sys.atoms.extra_mut(&owner, 3).data;
-    let navfac = 1.0 / (m.naverage + 1.0);
-    let mut s = [0.0; 4];
-    for &i in &index {
-        let u = d.unmap(&x[i], &image[i]);
-        let xt = [u.x - cm.x, u.y - cm.y, u.z - cm.z];
-        let mut del = [0.0; 3];
-        for k in 0..3 {
-            r[3 * i + k] = (r[3 * i + k] * m.naverage + xt[k]) * navfac;
-            del[k] = xt[k] - r[3 * i + k];
-        }
-        let [dx, dy, dz] = del;
-        tally(&mut s, dx, dy, dz);
-    }
-    per_atom(&mut s, m.nmsd);
-    let epoch = sim.read_epoch;
-    if let Some(c) = sim.computes.get_mut(id) {
-        if let super::ComputeKind::Msd(mm) = &mut c.kind {
-            mm.naverage += 1.0;
-            mm.last = Some((epoch, s));
-        }
-    }
-    Ok(s)
+    Ok(e.id)
 }
 
 fn lost_reference(id: &str) -> crate::error::Diag {
@@ -167,32 +225,6 @@ fn lost_reference(id: &str) -> crate::error::Diag {
         "compute msd has lost its reference positions (the atoms were replaced since it was defined): define it again",
     )
     .word(id)
-}
-
-/// The mean square displacement from the fixed reference (`average no`).
-fn vector(sim: &Sim, id: &str, groupbit: u32, m: &Msd) -> Result<[f64; 4]> {
-    let d = sim.sys.domain()?;
-    let members = Members::of(sim, groupbit, None);
-    let cm = if m.com {
-        members.xcm(m.masstotal)
-    } else {
-        crate::atoms::V3::zeros()
-    };
-    let a = &sim.sys.atoms;
-    let r = match a.extra(&format!("compute:{id}")) {
-        Some(e) if e.data.len() == 3 * a.len() => &e.data,
-        _ => return Err(lost_reference(id)),
-    };
-    let mut s = [0.0; 4];
-    for &i in &members.index {
-        let u = d.unmap(&a.x[i], &a.image[i]);
-        let dx = u.x - cm.x - r[3 * i];
-        let dy = u.y - cm.y - r[3 * i + 1];
-        let dz = u.z - cm.z - r[3 * i + 2];
-        tally(&mut s, dx, dy, dz);
-    }
-    per_atom(&mut s, m.nmsd);
-    Ok(s)
 }
 
 /// One atom's displacement added to the sums <dx^2> <dy^2> <dz^2> <dr^2>.

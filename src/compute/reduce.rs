@@ -18,9 +18,41 @@
 //! every row counted whatever the group, as LAMMPS does.
 
 use super::eval::PerAtomRef;
+use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
+use crate::fix::Reads;
 use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: ComputeEntry = ComputeEntry {
+    info: StyleInfo {
+        name: "reduce",
+        status: Status::Partial,
+        summary: "sum, min, max, ave, sumsq, avesq, sumabs, aveabs or maxabs over the group of x..fz, per-atom computes, fixes and atom-style variables; a scalar for one input, else a vector",
+        usage: "compute ID group reduce mode input1 input2 ... [replace vec1 vec2] [inputs peratom|local]",
+        notes: "modes `sum min max ave sumsq avesq sumabs aveabs maxabs`; inputs `x y z vx vy vz \
+        fx fy fz`, `c_ID`, `c_ID[i]`, `c_ID[*]`, `f_ID`, `f_ID[i]` of per-atom computes and \
+        fixes, `v_name` of atom-style variables; `replace vec1 vec2` (min/max: vec1's value at \
+        vec2's extreme atom); `inputs peratom`, and `inputs local` over the rows of pair/local \
+        and property/local (`c_ID`, `c_ID[i]`, `c_ID[*]`; every row, whatever the group: the \
+        closest pair, the mean pair distance in reference/lammps/analysis); the sums are \
+        extensive (thermo `norm yes` divides them). `minabs` refused: LAMMPS 22 Jul 2025 gives \
+        1e20 for it whatever the values. With several inputs LAMMPS 22 Jul 2025 also gets \
+        `sumabs` wrong (values near 1e-319) and `aveabs` (the sum, not divided by the count), \
+        where sable gives the sums and averages of one input each (measured: \
+        reference/lammps/readers/SOURCE.md)",
+    },
+    create,
+};
+
+/// Parse, then resolve the inputs against the computes and fixes that exist now (as LAMMPS's
+/// constructor expands wildcards and checks the IDs).
+fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+    let mut r = Reduce::parse(c.args)?;
+    r.resolve(sim)?;
+    Ok(Box::new(r))
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
@@ -339,4 +371,29 @@ pub fn evaluate(sim: &mut Sim, groupbit: u32, r: &Reduce) -> Result<Vec<f64>> {
         }
     }
     Ok(out)
+}
+
+impl ComputeStyle for Reduce {
+    crate::compute_style_boilerplate!();
+    fn shape(&self) -> Shape {
+        Shape {
+            vector: if self.len() == 1 { 0 } else { self.len() },
+            ..Shape::scalar(self.len() == 1)
+        }
+    }
+    /// The sums are extensive (LAMMPS `extscalar`/`extvector` 1 for sum modes).
+    fn extensive(&self, _idx: Option<usize>) -> bool {
+        matches!(self.mode, Mode::Sum | Mode::SumSq | Mode::SumAbs)
+    }
+    fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
+        Ok(evaluate(sim, c.groupbit, self)?[0])
+    }
+    fn compute_vector(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+        evaluate(sim, c.groupbit, self)
+    }
+    fn reads(&self) -> Vec<Reads<'_>> {
+        let mut v: Vec<Reads> = self.inputs.iter().map(Reads::PerAtom).collect();
+        v.extend(self.local_inputs.iter().map(|(id, _)| Reads::Compute(id)));
+        v
+    }
 }

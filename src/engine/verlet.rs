@@ -394,7 +394,7 @@ fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
 
 fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     crate::io::thermo::print_setup(sim, plan);
-    crate::compute::eval::init_all(sim);
+    crate::compute::eval::init_all(sim)?;
     crate::fix::check_compatible(sim)?;
     crate::fix::setup_run(sim)?;
     rebuild(sim, plan)?;

@@ -13,6 +13,7 @@
 
 use super::every::{Across, Every, Output};
 use crate::commands::args::Args;
+use crate::compute::chunk_atom::ChunkAtom;
 use crate::compute::eval::PerAtomRef;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
@@ -101,8 +102,8 @@ impl AveChunk {
     pub fn parse(sim: &mut Sim, a: &Args, id: &str, group: &str) -> Result<AveChunk> {
         let every = Every::parse(a, sim.sys.step)?;
         let chunk = a.word(3, "the ID of a compute chunk/atom")?;
-        match sim.computes.get(chunk).map(|c| &c.kind) {
-            Some(crate::compute::ComputeKind::ChunkAtom(_)) => {}
+        match sim.computes.get(chunk) {
+            Some(c) if c.as_style::<ChunkAtom>().is_some() => {}
             Some(_) => {
                 return Err(Diag::new("this compute is not a chunk/atom compute").word(chunk))
             }
@@ -205,15 +206,11 @@ impl AveChunk {
         }
         t.out.check("ave/chunk")?;
         if t.out.file.is_some() {
-            let ncoord = match sim.computes.get(chunk).map(|c| &c.kind) {
-                Some(crate::compute::ComputeKind::ChunkAtom(c)) => match &c.style {
-                    crate::compute::chunk_atom::Style::Bin(specs) => specs.len(),
-                    crate::compute::chunk_atom::Style::Sphere(_) => 1,
-                    crate::compute::chunk_atom::Style::Cylinder(..) => 2,
-                    crate::compute::chunk_atom::Style::Type => 0,
-                },
-                _ => 0,
-            };
+            let ncoord = sim
+                .computes
+                .get(chunk)
+                .and_then(|c| c.as_style::<ChunkAtom>())
+                .map_or(0, ChunkAtom::ncoord);
             let coords: String = (1..=ncoord).map(|j| format!("Coord{j} ")).collect();
             let lines = [
                 format!("# Chunk-averaged data for fix {id} and group {group}"),
@@ -236,17 +233,15 @@ impl AveChunk {
             return Ok(());
         };
         let cid = self.chunk.clone();
-        let (cbit, ch) = match sim.computes.get(&cid) {
-            Some(c) => match &c.kind {
-                crate::compute::ComputeKind::ChunkAtom(ch) => (c.groupbit, (**ch).clone()),
-                _ => return Err(Diag::new("this compute is not a chunk/atom compute").word(cid)),
-            },
+        match sim.computes.get(&cid) {
+            Some(c) if c.as_style::<ChunkAtom>().is_some() => {}
+            Some(_) => return Err(Diag::new("this compute is not a chunk/atom compute").word(cid)),
             None => {
                 return Err(
                     Diag::new("the chunk/atom compute of fix ave/chunk was deleted").word(cid),
                 )
             }
-        };
+        }
         // the chunks are laid out at the window's first sample and kept through the window
         // (LAMMPS locks the chunk compute for the window)
         let fixed = if s.first {
@@ -254,8 +249,7 @@ impl AveChunk {
         } else {
             self.window.as_ref().and_then(|w| w.layout.bins.clone())
         };
-        let (ids, layout) =
-            crate::compute::chunk_atom::assign_in(sim, &cid, cbit, &ch, fixed.as_ref())?;
+        let (ids, layout) = crate::compute::chunk_atom::assign_of(sim, &cid, fixed.as_ref())?;
         let nv = self.values.len();
         if s.first || self.window.is_none() {
             self.window = Some(Window {

@@ -427,7 +427,11 @@ impl FixStyle for AveTime {
             idx.unwrap_or(0)
         };
         match self.inputs.get(k) {
-            Some(Input::Compute(c, _)) => sim.computes.get(c).is_some_and(|c| c.extensive()),
+            // a vector-mode input is read as a vector (extvector), else as written
+            Some(Input::Compute(c, i)) => {
+                let element = if self.vector_mode { Some(0) } else { *i };
+                sim.computes.get(c).is_some_and(|c| c.extensive(element))
+            }
             Some(Input::Fix(f, i)) if f != id => super::extensive(sim, f, *i),
             _ => false,
         }

@@ -5,7 +5,6 @@
 //! the last column's trailing blank removed; headers centred in 14 (floats) or 11 (integers).
 
 use crate::commands::args::Args;
-use crate::compute::{self, ComputeKind};
 use crate::error::{Diag, Result};
 use crate::plan::Plan;
 use crate::printf::c_format;
@@ -241,15 +240,7 @@ pub fn thermo_modify(sim: &mut Sim, a: &Args) -> Result<()> {
             }
             "temp" => {
                 let id = a.word(k + 1, "a temperature compute ID")?;
-                match sim.computes.get(id) {
-                    Some(c) if matches!(c.kind, ComputeKind::Temp { .. }) => {}
-                    Some(_) => {
-                        return Err(
-                            Diag::new("this compute does not compute a temperature").word(id)
-                        )
-                    }
-                    None => return Err(Diag::new("no compute with this ID").word(id)),
-                }
+                crate::compute::eval::require_temperature(sim, id)?;
                 sim.thermo.temp = id.to_string();
                 k += 2;
             }
@@ -326,75 +317,9 @@ enum Val {
     Float(f64),
 }
 
-/// Scalar value of a compute (LAMMPS `compute_scalar`), or element `idx` of its vector.
-pub fn compute_scalar(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64> {
-    if let Some(ComputeKind::Pressure { temp }) = sim.computes.get(id).map(|c| c.kind.clone()) {
-        if idx.is_some() {
-            return Err(
-                Diag::new("sable computes the scalar pressure only, not its tensor")
-                    .word(format!("c_{id}")),
-            );
-        }
-        // LAMMPS ComputePressure::compute_scalar: (dof kB T + tr W) / (3 V); walls and gravity
-        // add no virial
-        let t = compute_scalar(sim, &temp, None)?;
-        let dof = match sim.computes.get(&temp).map(|c| &c.kind) {
-            Some(ComputeKind::Temp { dof, .. }) => *dof,
-            _ => 0.0,
-        };
-        let w = sim.virial.ok_or_else(|| {
-            Diag::new(format!(
-                "the pair virial of compute {id} (pressure) was not computed at step {}: it is summed on the steps where thermo, a dump, fix ave/* or fix print reads it, and this read is none of them (LAMMPS stops too: 'Virial was not tallied on needed timestep')",
-                sim.sys.step
-            ))
-            .word(format!("c_{id}"))
-        })?;
-        let v = sim.sys.domain()?.volume();
-        return Ok((dof * sim.units.boltz() * t + w[0] + w[1] + w[2]) / 3.0 / v);
-    }
-    let c = sim
-        .computes
-        .get_mut(id)
-        .ok_or_else(|| Diag::new("no compute with this ID").word(format!("c_{id}")))?;
-    if idx.is_some() {
-        return Err(
-            Diag::new(format!("compute {id} ({}) has no global vector", c.style))
-                .word(format!("c_{id}")),
-        );
-    }
-    let atoms = &sim.sys.atoms;
-    let g = c.groupbit;
-    Ok(match &mut c.kind {
-        ComputeKind::Temp {
-            dynamic,
-            extra_dof,
-            dof,
-        } => {
-            if *dynamic {
-                let n = atoms.mask.iter().filter(|&&m| m & g != 0).count();
-                *dof = 3.0 * n as f64 - *extra_dof;
-            }
-            compute::temperature(atoms, g, *dof, sim.units.boltz())
-        }
-        ComputeKind::Ke => 0.5 * compute::sum_mv2(atoms, g),
-        ComputeKind::ErotateSphere => compute::erotate_sphere(atoms, g),
-        ComputeKind::Pe => 0.0,
-        ComputeKind::Pressure { .. } => unreachable!("handled above"),
-        _ => {
-            return Err(Diag::new(format!(
-                "compute {id} ({}) computes per-atom values, not a scalar",
-                c.style
-            ))
-            .word(format!("c_{id}")))
-        }
-    })
-}
-
+/// The degrees of freedom of the thermo temperature (thermo `ke`: T dof kB / 2).
 fn temp_dof(sim: &Sim) -> f64 {
-    match sim.computes.get(&sim.thermo.temp).map(|c| &c.kind) {
-        Some(ComputeKind::Temp { dof, .. }) => *dof,
-        _ => 0.0,
-    }
+    crate::compute::eval::dof(sim, &sim.thermo.temp)
 }
 
 fn norm_on(sim: &Sim) -> bool {
@@ -426,11 +351,11 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                 "atoms" => Val::Int(sim.sys.atoms.len() as i64),
                 "temp" => {
                     let t = sim.thermo.temp.clone();
-                    Val::Float(compute_scalar(sim, &t, None)?)
+                    Val::Float(crate::compute::eval::scalar(sim, &t)?)
                 }
                 "ke" => {
                     let t = sim.thermo.temp.clone();
-                    let temp = compute_scalar(sim, &t, None)?;
+                    let temp = crate::compute::eval::scalar(sim, &t)?;
                     let ke = temp * 0.5 * temp_dof(sim) * sim.units.boltz();
                     Val::Float(nrm(ke))
                 }
@@ -439,11 +364,11 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                 // etotal = pe + ke, and pe is 0
                 "etotal" => {
                     let t = sim.thermo.temp.clone();
-                    let temp = compute_scalar(sim, &t, None)?;
+                    let temp = crate::compute::eval::scalar(sim, &t)?;
                     let ke = temp * 0.5 * temp_dof(sim) * sim.units.boltz();
                     Val::Float(nrm(ke))
                 }
-                "press" => Val::Float(compute_scalar(sim, "thermo_press", None)?),
+                "press" => Val::Float(crate::compute::eval::scalar(sim, "thermo_press")?),
                 "vol" => Val::Float(box_(&|d| d.volume())),
                 "density" => {
                     let m: f64 = sim.sys.atoms.rmass.iter().sum();
@@ -488,7 +413,10 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
         }
         Col::Compute(id, idx) => {
             let v = crate::compute::eval::global(sim, id, idx.map(|i| i - 1))?;
-            let extensive = sim.computes.get(id).is_some_and(|c| c.extensive());
+            let extensive = sim
+                .computes
+                .get(id)
+                .is_some_and(|c| c.extensive(idx.map(|i| i - 1)));
             Val::Float(if extensive { nrm(v) } else { v })
         }
         Col::Variable(name) => Val::Float(crate::input::variables::evaluate_equal(sim, name)?),

@@ -13,7 +13,6 @@
 //! readers read on it ([`Readers::due`]).
 
 use crate::compute::eval::PerAtomRef;
-use crate::compute::ComputeKind;
 use crate::input::expr::{Expr, Index, Node, NodeKind, VectorSource};
 use crate::input::variables::Var;
 use crate::io::dump::{LocalColumn, Style};
@@ -117,13 +116,8 @@ impl Readers {
                 continue;
             };
             let mut n = Needs::default();
-            for r in reads {
-                n.or(match r {
-                    crate::fix::Reads::Compute(id) => w.compute(id),
-                    crate::fix::Reads::Variable(name) => w.variable(name),
-                    crate::fix::Reads::PerAtom(r) => w.peratom_ref(r),
-                    crate::fix::Reads::Text(t) => w.text(t),
-                });
+            for r in &reads {
+                n.or(w.reads(r));
             }
             let reader = match when {
                 crate::fix::ReadsWhen::ItsSteps => Reader::Fix(f.id.clone()),
@@ -258,47 +252,20 @@ impl<'a> Walk<'a> {
         let Some(c) = self.sim.computes.get(id) else {
             return Needs::default();
         };
-        match &c.kind {
-            ComputeKind::Pressure { temp } => {
-                let mut n = Needs {
-                    virial: true,
-                    ..Needs::default()
-                };
-                n.or(self.compute(temp));
-                n
-            }
-            ComputeKind::StressAtom { pair, .. } => Needs {
-                vatom: *pair,
-                ..Needs::default()
-            },
-            ComputeKind::PropertyAtom { attrs } => Needs {
-                torque: attrs
-                    .iter()
-                    .any(|a| matches!(a, crate::compute::attr::Attr::Torque(_))),
-                ..Needs::default()
-            },
-            ComputeKind::Reduce(r) => {
-                let mut n = Needs::default();
-                for i in &r.inputs {
-                    n.or(self.peratom_ref(i));
-                }
-                for (id, _) in &r.local_inputs {
-                    n.or(self.compute(id));
-                }
-                n
-            }
-            ComputeKind::Temp { .. }
-            | ComputeKind::Pe
-            | ComputeKind::Ke
-            | ComputeKind::ErotateSphere
-            | ComputeKind::DisplaceAtom
-            | ComputeKind::Msd(_)
-            | ComputeKind::Com { .. }
-            | ComputeKind::ContactAtom { .. }
-            | ComputeKind::CoordAtom(_)
-            | ComputeKind::ChunkAtom(_)
-            | ComputeKind::PairLocal { .. }
-            | ComputeKind::PropertyLocal { .. } => Needs::default(),
+        let mut n = c.state.needs();
+        for r in c.state.reads() {
+            n.or(self.reads(&r));
+        }
+        n
+    }
+
+    /// What a quantity a fix or compute reads needs.
+    fn reads(&mut self, r: &crate::fix::Reads) -> Needs {
+        match r {
+            crate::fix::Reads::Compute(id) => self.compute(id),
+            crate::fix::Reads::Variable(name) => self.variable(name),
+            crate::fix::Reads::PerAtom(r) => self.peratom_ref(r),
+            crate::fix::Reads::Text(t) => self.text(t),
         }
     }
 

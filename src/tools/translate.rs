@@ -21,7 +21,7 @@
 
 use crate::commands::args::{parse_f64, Args};
 use crate::commands::{delete_atoms, modify, settings};
-use crate::compute::{self, Compute};
+use crate::compute;
 use crate::error::{Diag, Origin, Result};
 use crate::fix::pour;
 use crate::fix::wall_gran::{self, WallGran, WallLaw};
@@ -306,7 +306,7 @@ fn command(
                 compute::modern_stress_atom(w[1], w[2], "")
             } else {
                 let a = args(w[0], &words[3..], origin);
-                Compute::parse(w[1], w[2], 1, &a, &mut |_| {})
+                compute::stress_atom::StressAtom::parse(w[1], w[2], &a.from(1), &mut |_| {})
                     .map_err(|e| e.in_command(origin, "compute stress/atom"))?;
                 compute::modern_stress_atom(w[1], w[2], &a.from(1).joined())
             }

@@ -1,10 +1,34 @@
-//! Per-atom neighbour counts: `compute contact/atom` (doc `compute_contact_atom.rst`, LAMMPS
-//! `ComputeContactAtom`) and `compute coord/atom cutoff` (doc `compute_coord_atom.rst`, LAMMPS
-//! `ComputeCoordAtom`), from the pairs of [`super::cells::for_each_pair_within`].
+//! `compute ID group coord/atom cutoff Rc [group G2] [types ...]` (doc `compute_coord_atom.rst`,
+//! LAMMPS `ComputeCoordAtom`): for each atom of the group, the number of atoms of the second
+//! group with a type in each range closer than the cutoff, one column per range, from the pairs
+//! of [`super::cells::for_each_pair_within`].
 
+use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::commands::args::Args;
 use crate::error::{Diag, Result};
 use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: ComputeEntry = ComputeEntry {
+    info: StyleInfo {
+        name: "coord/atom",
+        status: Status::Partial,
+        summary: "per-atom number of neighbours closer than a cutoff (cutoff style), by type range and second group",
+        usage: "compute ID group coord/atom cutoff Rc [group group2-ID] [typeN ...]",
+        notes: "`cutoff Rc [group G2] [type ranges ...]` (one column per range), distance < Rc, \
+        Rc within the granular force cutoff (the sum of the two largest radii) as LAMMPS \
+        requires; `orientorder` not yet",
+    },
+    create,
+};
+
+/// Parse, then check the second group and the type ranges (LAMMPS's constructor).
+fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+    let mut co = CoordAtom::parse(c.args)?;
+    sim.groups.require(&co.group2)?;
+    co.resolve(sim.ntypes)?;
+    Ok(Box::new(co))
+}
 
 /// `coord/atom cutoff Rc [group G2] [typeN ...]`: one count per type range.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,32 +85,17 @@ impl CoordAtom {
     }
 }
 
-fn group2_bit(sim: &Sim, name: &str) -> Result<u32> {
-    sim.groups.require(name)
-}
-
-/// `ComputeContactAtom::compute_peratom`: for each atom of the group, the number of atoms of
-/// `group2` it touches (distance not above the sum of the radii). Each pair counts for both atoms.
-pub fn contact_atom(sim: &Sim, bit: u32, group2: &str) -> Result<Vec<f64>> {
-    let bit2 = group2_bit(sim, group2)?;
-    let a = &sim.sys.atoms;
-    let d = sim.sys.domain()?;
-    let maxrad = a.radius.iter().copied().fold(0.0, f64::max);
-    let mut count = vec![0.0; a.len()];
-    // a touching pair is closer than 2 maxrad; nudged up so that exact touching is found
-    let cut = 2.0 * maxrad * (1.0 + 1e-12) + f64::MIN_POSITIVE;
-    super::cells::for_each_pair_within(d, &a.x, cut, |i, j, rsq| {
-        let radsum = a.radius[i] + a.radius[j];
-        if rsq <= radsum * radsum {
-            if a.mask[i] & bit != 0 && a.mask[j] & bit2 != 0 {
-                count[i] += 1.0;
-            }
-            if a.mask[j] & bit != 0 && a.mask[i] & bit2 != 0 {
-                count[j] += 1.0;
-            }
+impl ComputeStyle for CoordAtom {
+    crate::compute_style_boilerplate!();
+    fn shape(&self) -> Shape {
+        Shape {
+            peratom: Some(Shape::columns(self.ranges.len())),
+            ..Shape::scalar(false)
         }
-    });
-    Ok(count)
+    }
+    fn compute_peratom(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+        coord_atom(sim, c.groupbit, self)
+    }
 }
 
 /// The force cutoff of the granular pair styles (LAMMPS `PairGranHookeHistory::init_one`: the
@@ -115,7 +124,7 @@ pub fn coord_atom(sim: &Sim, bit: u32, c: &CoordAtom) -> Result<Vec<f64>> {
             c.cutoff, cutforce
         )));
     }
-    let bit2 = group2_bit(sim, &c.group2)?;
+    let bit2 = sim.groups.require(&c.group2)?;
     let a = &sim.sys.atoms;
     let d = sim.sys.domain()?;
     let ncol = c.ranges.len();

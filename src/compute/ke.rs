@@ -1,0 +1,39 @@
+//! `compute ID group ke` (doc `compute_ke.rst`, LAMMPS `ComputeKE`): the translational kinetic
+//! energy of the group, 1/2 sum m v^2.
+
+use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
+use crate::error::Result;
+use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: ComputeEntry = ComputeEntry {
+    info: StyleInfo {
+        name: "ke",
+        status: Status::Done,
+        summary: "translational kinetic energy, global scalar (extensive)",
+        usage: "compute ID group ke",
+        notes: "",
+    },
+    create,
+};
+
+fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+    c.args.count(0, 0, "ID group ke")?;
+    Ok(Box::new(Ke))
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ke;
+
+impl ComputeStyle for Ke {
+    crate::compute_style_boilerplate!();
+    fn shape(&self) -> Shape {
+        Shape::scalar(true)
+    }
+    fn extensive(&self, _idx: Option<usize>) -> bool {
+        true
+    }
+    fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
+        Ok(0.5 * super::sum_mv2(&sim.sys.atoms, c.groupbit))
+    }
+}

@@ -1,0 +1,70 @@
+//! `compute ID group temp` (doc `compute_temp.rst`, LAMMPS `ComputeTemp`): the kinetic
+//! temperature of the group, sum m v^2 / (dof kB), with dof = 3 N - extra/dof counted at run
+//! setup (`dof_compute`), or at every evaluation with `compute_modify dynamic/dof yes`.
+
+use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, DofSettings, Shape};
+use crate::error::Result;
+use crate::sim::Sim;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: ComputeEntry = ComputeEntry {
+    info: StyleInfo {
+        name: "temp",
+        status: Status::Done,
+        summary: "kinetic temperature, global scalar",
+        usage: "compute ID group temp",
+        notes: "`thermo_temp` exists by default; `dynamic/dof`",
+    },
+    create,
+};
+
+fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+    c.args.count(0, 0, "ID group temp")?;
+    Ok(Box::new(Temp::default()))
+}
+
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Temp {
+    pub settings: DofSettings,
+    /// the degrees of freedom of the last count
+    pub dof: f64,
+}
+
+impl Temp {
+    /// LAMMPS `ComputeTemp::dof_compute`: 3 N - extra.
+    fn count(&mut self, atoms: &crate::atoms::Atoms, groupbit: u32) {
+        let n = super::group_count(atoms, groupbit);
+        self.dof = 3.0 * n as f64 - self.settings.extra_dof;
+    }
+}
+
+impl ComputeStyle for Temp {
+    crate::compute_style_boilerplate!();
+    fn shape(&self) -> Shape {
+        Shape::scalar(true)
+    }
+    fn tempflag(&self) -> bool {
+        true
+    }
+    fn dof(&self) -> f64 {
+        self.dof
+    }
+    fn dof_settings(&mut self) -> Option<&mut DofSettings> {
+        Some(&mut self.settings)
+    }
+    fn init(&mut self, sim: &Sim, c: &ComputeInfo) -> Result<()> {
+        self.count(&sim.sys.atoms, c.groupbit);
+        Ok(())
+    }
+    fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
+        if self.settings.dynamic {
+            self.count(&sim.sys.atoms, c.groupbit);
+        }
+        Ok(super::temperature(
+            &sim.sys.atoms,
+            c.groupbit,
+            self.dof,
+            sim.units.boltz(),
+        ))
+    }
+}
