@@ -288,6 +288,24 @@ pub fn require_temperature(sim: &Sim, id: &str) -> Result<()> {
     }
 }
 
+/// Give the pressure compute `press` the temperature compute `temp` (LAMMPS
+/// `reset_extra_compute_fix`, as `thermo_modify temp` does to the thermo pressure); nothing if
+/// there is no compute `press`.
+pub fn reset_temperature(sim: &mut Sim, press: &str, temp: &str) -> Result<()> {
+    let Some(c) = sim.computes.get_mut(press) else {
+        return Ok(());
+    };
+    if c.state.reset_temperature(temp) {
+        Ok(())
+    } else {
+        Err(Diag::new(format!(
+            "compute {press} ({}) has no temperature compute to replace (LAMMPS: Compute does not allow an extra compute or fix to be reset)",
+            c.style
+        ))
+        .word(temp))
+    }
+}
+
 /// Local values of compute `id` now: one row per pair, `ncols` columns (0: a local vector).
 pub fn local(sim: &mut Sim, id: &str) -> Result<PerAtom> {
     let c = find(sim, id)?;

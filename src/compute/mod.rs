@@ -201,6 +201,12 @@ pub trait ComputeStyle: std::fmt::Debug + Send + Sync + 'static {
         None
     }
 
+    /// Take `id` as its temperature compute (LAMMPS `reset_extra_compute_fix`, which
+    /// `thermo_modify temp` calls on the thermo pressure): false if it has none.
+    fn reset_temperature(&mut self, _id: &str) -> bool {
+        false
+    }
+
     // --- run setup and new atoms
 
     /// Run setup (LAMMPS `init` and `setup`): count degrees of freedom, group atoms and masses;

@@ -54,8 +54,12 @@ impl ComputeStyle for Pressure {
     fn shape(&self) -> Shape {
         Shape::scalar(true)
     }
+    fn reset_temperature(&mut self, id: &str) -> bool {
+        self.temp = id.to_string();
+        true
+    }
     fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
-        // LAMMPS ComputePressure::compute_scalar: (dof kB T + tr W) / (3 V); walls and gravity
+        // LAMMPS ComputePressure::compute_scalar: (dof kB T + tr W) / 3 / V; walls and gravity
         // add no virial
         let t = super::eval::scalar(sim, &self.temp)?;
         let dof = super::eval::dof(sim, &self.temp);
@@ -67,8 +71,9 @@ impl ComputeStyle for Pressure {
             ))
             .word(format!("c_{id}"))
         })?;
-        let v = sim.sys.domain()?.volume();
-        Ok((dof * sim.units.boltz() * t + w[0] + w[1] + w[2]) / 3.0 / v)
+        // as LAMMPS rounds it: times the inverse volume (nktv2p = 1 in the units sable has)
+        let inv_volume = 1.0 / sim.sys.domain()?.volume();
+        Ok((dof * sim.units.boltz() * t + w[0] + w[1] + w[2]) / 3.0 * inv_volume)
     }
     fn needs(&self) -> Needs {
         Needs {

@@ -241,6 +241,12 @@ pub fn thermo_modify(sim: &mut Sim, a: &Args) -> Result<()> {
             "temp" => {
                 let id = a.word(k + 1, "a temperature compute ID")?;
                 crate::compute::eval::require_temperature(sim, id)?;
+                if sim.computes[id].groupbit != 1 {
+                    sim.warn("Temperature for thermo pressure is not for group all");
+                }
+                // LAMMPS Thermo::modify_params: the thermo pressure takes the new temperature
+                // too (its kinetic term), and keeps it after a later thermo_style
+                crate::compute::eval::reset_temperature(sim, "thermo_press", id)?;
                 sim.thermo.temp = id.to_string();
                 k += 2;
             }
