@@ -290,3 +290,127 @@ fn settled_small_pour_has_lammps_height_and_volume_fraction() {
         "xyz frames of steps 0 and 10000"
     );
 }
+
+/// The thermo runs of a log: for each `run`, its header's words and its rows as numbers.
+fn thermo_runs(log: &str) -> Vec<(Vec<String>, Vec<Vec<f64>>)> {
+    let mut runs: Vec<(Vec<String>, Vec<Vec<f64>>)> = Vec::new();
+    let mut on = false;
+    for l in log.lines() {
+        let w: Vec<&str> = l.split_whitespace().collect();
+        if w.first() == Some(&"Step") {
+            runs.push((w.iter().map(|s| s.to_string()).collect(), Vec::new()));
+            on = true;
+        } else if l.starts_with("Loop time") {
+            on = false;
+        } else if on && !w.is_empty() {
+            let row: Vec<f64> = w.iter().map(|x| x.parse().unwrap()).collect();
+            runs.last_mut().unwrap().1.push(row);
+        }
+    }
+    runs
+}
+
+/// The degrees of freedom the columns of one thermo row imply, whatever the trajectory (kB of
+/// units si, LAMMPS 2025): c_T from its tensor's trace (sum m v^2 + I w^2 = c_T dof kB), thermo
+/// ke from thermo temp (`thermo_modify temp T`: ke = T dof kB / 2), c_Trot from erotate/sphere
+/// (2 c_rot = c_Trot dof kB), c_Tp from the translational part of the trace.
+fn implied_dof(h: &[String], r: &[f64]) -> [f64; 4] {
+    const KB: f64 = 1.3806504e-23;
+    let c = |name: &str| r[h.iter().position(|x| x == name).unwrap()];
+    let trace = c("c_T[1]") + c("c_T[2]") + c("c_T[3]");
+    [
+        trace / (c("c_T") * KB),
+        c("KinEng") / (0.5 * c("Temp") * KB),
+        2.0 * c("c_rot") / (c("c_Trot") * KB),
+        (trace - 2.0 * c("c_rot")) / (c("c_Tp") * KB),
+    ]
+}
+
+// compute temp/sphere (dof all, dof rotate, of a group with compute_modify extra/dof 0) beside
+// compute temp and erotate/sphere, as the thermo temperature (thermo_modify temp: ke and the
+// pressure's kinetic term from its dof), 1000 steps, then delete_atoms of 3 beads (compress yes),
+// compute_modify extra/dof 3 on the rotational one and 200 steps more, against LAMMPS 22 Jul 2025.
+//
+// - Steps 0 to 240 (no bead touches two others yet): every column the same to the bit.
+// - The rest of the first run and the second run's first row (the setup after delete_atoms, where
+//   the degrees of freedom are counted again): every column within TOL_ROUND of its largest
+//   value in the run. From step 250 the pair forces on a bead with two contacts are summed in
+//   another order than LAMMPS's neighbor lists, so the states part by round-off (measured: 1.4e-14
+//   of a column's scale at most); a wrong count of degrees of freedom (1 in 159, 81, 78, 54) is
+//   3e-3 or more.
+// - The second run's later rows: the trajectories part within 10 steps, because of a contact
+//   across the delete_atoms (sable clears the contact history on `compress yes`; LAMMPS's follows
+//   the atoms' old slots), so only the degrees of freedom the columns imply are compared, on every
+//   row of both runs: the same integers as LAMMPS's (159/141 for c_T and thermo ke, 81/69 for
+//   c_Trot, 78/69 for c_Tp, to 1e-9).
+#[test]
+fn temp_sphere_thermo_columns_are_lammps_columns() {
+    const TOL_ROUND: f64 = 1e-12;
+    const SAME_TO_THE_BIT_UNTIL: f64 = 240.0;
+    let r = run_reference_deck("temp_sphere");
+    let ours = thermo_runs(&r.log());
+    let lammps =
+        thermo_runs(&std::fs::read_to_string(reference("temp_sphere").join("log.lammps")).unwrap());
+    assert_eq!(ours.len(), 2, "two runs");
+    assert_eq!(lammps.len(), 2);
+    let mut worst = vec![0.0f64; lammps[0].0.len()];
+    let mut bitwise = 0;
+    for (run, ((h, rows), (h_ours, rows_ours))) in lammps.iter().zip(&ours).enumerate() {
+        assert_eq!(h, h_ours, "thermo header of run {}", run + 1);
+        assert_eq!(
+            rows.len(),
+            rows_ours.len(),
+            "thermo rows of run {}",
+            run + 1
+        );
+        let scale: Vec<f64> = (0..h.len())
+            .map(|k| rows.iter().map(|r| r[k].abs()).fold(0.0, f64::max))
+            .collect();
+        for (i, (a, b)) in rows.iter().zip(rows_ours).enumerate() {
+            let step = a[0];
+            assert_eq!(a[..2], b[..2], "step and atom count, run {}", run + 1);
+            // the degrees of freedom, on every row
+            let (da, db) = (implied_dof(h, a), implied_dof(h, b));
+            for (k, (x, y)) in da.iter().zip(&db).enumerate() {
+                assert!(
+                    (x - x.round()).abs() < 1e-9 && (y - y.round()).abs() < 1e-9,
+                    "step {step}: degrees of freedom {k} not an integer: LAMMPS {x}, sable {y}"
+                );
+                assert_eq!(
+                    x.round(),
+                    y.round(),
+                    "step {step}: degrees of freedom {k} (c_T, ke, c_Trot, c_Tp): LAMMPS {x}, sable {y}"
+                );
+            }
+            // the values, where the states are the same up to round-off
+            if run == 1 && i > 0 {
+                continue;
+            }
+            if run == 0 && step <= SAME_TO_THE_BIT_UNTIL {
+                assert_eq!(a, b, "step {step}: not the same to the bit");
+                bitwise += 1;
+            }
+            for k in 0..h.len() {
+                let d = (a[k] - b[k]).abs() / scale[k].max(f64::MIN_POSITIVE);
+                worst[k] = worst[k].max(d);
+                assert!(
+                    d <= TOL_ROUND,
+                    "run {} step {step}, {}: LAMMPS {} sable {} ({d:.2e} of the column's scale)",
+                    run + 1,
+                    h[k],
+                    a[k],
+                    b[k]
+                );
+            }
+        }
+    }
+    assert_eq!(bitwise, 25, "rows of steps 0..240");
+    let h = &lammps[0].0;
+    let report: Vec<String> = (2..h.len())
+        .map(|k| format!("{} {:.1e}", h[k], worst[k]))
+        .collect();
+    eprintln!(
+        "temp_sphere: {bitwise} rows the same to the bit; largest difference of each column over run 1 and the setup of run 2, relative to its scale: {}",
+        report.join(", ")
+    );
+}

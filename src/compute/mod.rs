@@ -29,6 +29,7 @@ pub mod property_local;
 pub mod reduce;
 pub mod stress_atom;
 pub mod temp;
+pub mod temp_sphere;
 
 use crate::atoms::Atoms;
 use crate::commands::args::Args;
@@ -89,6 +90,7 @@ pub fn column_owner(id: &str) -> String {
 /// Every compute style of sable, in the order of docs/commands.md.
 const ENTRIES: &[&ComputeEntry] = &[
     &temp::ENTRY,
+    &temp_sphere::ENTRY,
     &pe::ENTRY,
     &pressure::ENTRY,
     &ke::ENTRY,
@@ -638,7 +640,6 @@ pub const NOT_YET: &[&str] = &[
     "temp/region",
     "temp/region/eff",
     "temp/rotate",
-    "temp/sphere",
     "temp/uef",
     "ti",
     "torque/chunk",
