@@ -18,6 +18,7 @@ pub mod nve;
 pub mod nve_sphere;
 pub mod pour;
 pub mod print;
+pub mod viscous;
 pub mod wall_gran;
 pub mod wall_gran_region;
 
@@ -69,6 +70,7 @@ const ENTRIES: &[&FixEntry] = &[
     &nve::ENTRY,
     &freeze::ENTRY,
     &gravity::ENTRY,
+    &viscous::ENTRY,
     &wall_gran::ENTRY,
     &wall_gran_region::ENTRY,
     &move_fix::ENTRY,
@@ -736,7 +738,6 @@ pub const NOT_YET: &[&str] = &[
     "tune/kspace",
     "vector",
     "viscosity",
-    "viscous",
     "viscous/sphere",
     "wall/body/polygon",
     "wall/body/polyhedron",

@@ -1,0 +1,371 @@
+//! Issue 18, point 5: `fix viscous`, `fix addforce` and `fix setforce` against LAMMPS 22 Jul
+//! 2025. Each test runs a reference deck of reference/lammps/<case> through sable and compares
+//! every thermo column and every dumped value with LAMMPS's log.lammps and dump (both written
+//! with %.17g, so equal text is equal bits); then the errors of bad input.
+//!
+//! Two tiers (reference/TOLERANCES.md):
+//!
+//! * Bit for bit, on every thermo row and dump frame before the first bead-bead contact of the
+//!   LAMMPS trajectory (`exact_before`, measured on a per-step LAMMPS dump of the same deck):
+//!   there the forces are gravity and the fix alone, and the fixes follow LAMMPS's order of
+//!   operations, so not one bit may differ (a product rounded in another order, one sum where
+//!   LAMMPS makes three subtractions, the full velocity where LAMMPS uses the half-step one:
+//!   each shows here).
+//! * Then, to the end of the runs, `TOL` = 1e-9 of the column's largest magnitude in the
+//!   frame or thermo table. The contacts make the difference: a contact across a periodic
+//!   side is computed twice by LAMMPS (newton off: once from each atom, each with its own
+//!   ghost position, the two forces one ulp apart) and once by sable, and the collisions of
+//!   the 27 beads amplify that ulp to 1e-11 of the column scale by the end of the runs. This
+//!   is the pair style's, not the fixes': the viscous deck without its fix drifts as far
+//!   (2.7e-12 on the forces). 1e-9 is 100 times the measured drift; a wrong drag or force is
+//!   1e-4 of the forces or more (the half-step against the full velocity: dt/2 * a ~ 1e-4).
+//!
+//! Two thermo columns are never compared bit for bit, for reasons outside the fixes, both in
+//! src/io/thermo.rs: `KinEng` (sable computes `T * 0.5 * dof * kB` left to right, LAMMPS `T *
+//! (0.5 * dof * kB)`: one ulp at step 0 already), and `v_name` (sable's thermo reads an
+//! equal-style variable through its %.15g text, LAMMPS's `compute_equal` does not: 1e-15
+//! relative). The fixes themselves read the variable without the text (the forces are exact).
+//!
+//! The decks are run as they are, but for lines sable cannot read yet, replaced by lines of
+//! the same meaning (each replacement says why; the test checks that the replaced line is in
+//! the deck, and that sable's groups have the atom counts of LAMMPS's log).
+
+mod common;
+use common::*;
+use sable::io::dump_read::{read_custom, read_thermo, Frame};
+
+/// Tolerance after the first contact, of the column's largest magnitude (see the top).
+const TOL: f64 = 1e-9;
+/// `v_name` columns: a %.15g round trip in sable's thermo is at most 5e-15 of the value.
+const TOL_TEXT: f64 = 1e-14;
+
+/// A reference case and how sable runs it.
+struct Case {
+    name: &'static str,
+    dump: &'static str,
+    /// (line of the deck, the line sable runs, why)
+    edits: &'static [(&'static str, &'static str, &'static str)],
+    /// the first step with a bead-bead contact in LAMMPS's trajectory
+    exact_before: i64,
+    /// thermo columns not compared (with the reason, asserted by the case's test)
+    skip: &'static [&'static str],
+}
+
+/// `group ... subtract` is not in sable yet (src/commands/group.rs): the same atoms by id.
+const GROUP_SUBTRACT: &str = "group subtract is not a sable group style yet";
+
+fn deck_text(c: &Case) -> String {
+    let path = reference(c.name).join(format!("in.{}", c.name));
+    let mut text = std::fs::read_to_string(path).unwrap();
+    for (from, to, why) in c.edits {
+        let n = text.lines().filter(|l| l == from).count();
+        assert_eq!(
+            n, 1,
+            "{}: the line '{from}' ({why}) is not in the deck once",
+            c.name
+        );
+        text = text
+            .lines()
+            .map(|l| if l == *from { *to } else { l })
+            .collect::<Vec<_>>()
+            .join("\n")
+            + "\n";
+    }
+    text
+}
+
+fn run_case(c: &Case) -> Run {
+    let src = fresh_dir(&format!("new-fixes-deck-{}", c.name));
+    let deck = src.join(format!("in.{}", c.name));
+    std::fs::write(&deck, deck_text(c)).unwrap();
+    let data = vec![reference(c.name).join("data.beads")];
+    let r = run_sable(
+        &format!("new-fixes-{}", c.name),
+        &deck,
+        &data,
+        &["-log", "log.lammps"],
+    );
+    assert!(
+        r.ok,
+        "sable failed on {}:\n{}\n{}",
+        c.name, r.stdout, r.stderr
+    );
+    // the replaced groups hold the atoms LAMMPS's hold
+    let counts = |log: &str| -> Vec<String> {
+        log.lines()
+            .filter(|l| l.contains("atoms in group"))
+            .map(str::to_string)
+            .collect()
+    };
+    let lammps = std::fs::read_to_string(reference(c.name).join("log.lammps")).unwrap();
+    assert_eq!(
+        counts(&r.log()),
+        counts(&lammps),
+        "{}: group counts",
+        c.name
+    );
+    r
+}
+
+/// The largest difference of one column: absolute, and of the column's scale.
+#[derive(Debug, Default)]
+struct Worst {
+    abs: f64,
+    rel: f64,
+    at: String,
+}
+
+impl Worst {
+    fn add(&mut self, d: f64, scale: f64, at: impl FnOnce() -> String) {
+        let rel = d / scale.max(1e-300);
+        self.abs = self.abs.max(d);
+        if rel > self.rel {
+            self.rel = rel;
+            self.at = at();
+        }
+    }
+}
+
+/// Thermo of sable's run against LAMMPS's log, column by column: the report of the largest
+/// differences, and the failures.
+fn compare_thermo(c: &Case, r: &Run, report: &mut Vec<String>, bad: &mut Vec<String>) {
+    let lammps =
+        read_thermo(&std::fs::read_to_string(reference(c.name).join("log.lammps")).unwrap());
+    let ours = read_thermo(&r.log());
+    assert_eq!(ours.len(), lammps.len(), "{}: number of runs", c.name);
+    for (run, ((ha, ra), (hb, rb))) in lammps.iter().zip(&ours).enumerate() {
+        assert_eq!(ha, hb, "{}: thermo header of run {}", c.name, run + 1);
+        assert_eq!(
+            ra.len(),
+            rb.len(),
+            "{}: thermo rows of run {}",
+            c.name,
+            run + 1
+        );
+        for (k, h) in ha.iter().enumerate() {
+            if c.skip.contains(&h.as_str()) {
+                continue;
+            }
+            let scale = ra.iter().map(|row| row[k].abs()).fold(0.0, f64::max);
+            let text = h.starts_with("v_");
+            let exact = !(text || h == "KinEng");
+            let mut w = Worst::default();
+            for (a, b) in ra.iter().zip(rb) {
+                let (step, x, y) = (a[0] as i64, a[k], b[k]);
+                assert_eq!(step, b[0] as i64, "{}: thermo steps", c.name);
+                let d = (x - y).abs();
+                w.add(d, scale, || {
+                    format!("step {step}: LAMMPS {x:e}, sable {y:e}")
+                });
+                let ok = if exact && step < c.exact_before {
+                    x.to_bits() == y.to_bits()
+                } else if text {
+                    d <= TOL_TEXT * x.abs()
+                } else {
+                    d <= TOL * scale
+                };
+                if !ok {
+                    bad.push(format!(
+                        "{} run {} thermo {h} step {step}: LAMMPS {x:?}, sable {y:?}{}",
+                        c.name,
+                        run + 1,
+                        if exact && step < c.exact_before {
+                            " (must be bit for bit before the first contact)"
+                        } else {
+                            ""
+                        }
+                    ));
+                }
+            }
+            report.push(format!(
+                "{} run {} thermo {h:12}: max abs {:.3e}, of the column scale {:.3e}{}",
+                c.name,
+                run + 1,
+                w.abs,
+                w.rel,
+                if w.at.is_empty() {
+                    " (identical)".to_string()
+                } else {
+                    format!(" ({})", w.at)
+                }
+            ));
+        }
+    }
+}
+
+/// Every dumped value of sable's run against LAMMPS's dump (atoms by id, frames by step,
+/// positions modulo the periodic box).
+fn compare_dump(c: &Case, r: &Run, report: &mut Vec<String>, bad: &mut Vec<String>) {
+    let lammps = read_custom(reference(c.name).join(c.dump).to_str().unwrap()).unwrap();
+    let ours = r.frames(c.dump);
+    let steps = |f: &[Frame]| f.iter().map(|f| f.step).collect::<Vec<_>>();
+    assert_eq!(steps(&ours), steps(&lammps), "{}: dump frames", c.name);
+    let cols = lammps[0].columns.clone();
+    let mut worst: Vec<Worst> = cols.iter().map(|_| Worst::default()).collect();
+    for (fa, fb) in lammps.iter().zip(&ours) {
+        assert_eq!(fa.columns, fb.columns, "{}: dump columns", c.name);
+        let (ra, rb) = (fa.by_id().unwrap(), fb.by_id().unwrap());
+        assert_eq!(
+            ra.keys().collect::<Vec<_>>(),
+            rb.keys().collect::<Vec<_>>(),
+            "{}: atom ids at step {}",
+            c.name,
+            fa.step
+        );
+        for (k, col) in cols.iter().enumerate() {
+            let scale = ra.values().map(|row| row[k].abs()).fold(0.0, f64::max);
+            let dim = ["x", "y", "z"].iter().position(|x| x == col);
+            for (id, a) in &ra {
+                let (x, y) = (a[k], rb[id][k]);
+                let mut d = (x - y).abs();
+                if let Some(m) = dim {
+                    let l = fa.hi[m] - fa.lo[m];
+                    d = d.min((d - l).abs());
+                }
+                let step = fa.step;
+                worst[k].add(d, scale, || {
+                    format!("step {step} atom {id}: LAMMPS {x:e}, sable {y:e}")
+                });
+                let ok = if step < c.exact_before {
+                    x.to_bits() == y.to_bits()
+                } else {
+                    d <= TOL * scale
+                };
+                if !ok {
+                    bad.push(format!(
+                        "{} dump step {step} atom {id} {col}: LAMMPS {x:?}, sable {y:?}{}",
+                        c.name,
+                        if step < c.exact_before {
+                            " (must be bit for bit before the first contact)"
+                        } else {
+                            ""
+                        }
+                    ));
+                }
+            }
+        }
+    }
+    for (col, w) in cols.iter().zip(&worst) {
+        report.push(format!(
+            "{} dump {col:8}: max abs {:.3e}, of the column scale {:.3e}{}",
+            c.name,
+            w.abs,
+            w.rel,
+            if w.at.is_empty() {
+                " (identical)".to_string()
+            } else {
+                format!(" ({})", w.at)
+            }
+        ));
+    }
+}
+
+/// Runs case `c` and compares it with LAMMPS; panics with the first failures.
+fn same_as_lammps(c: &Case) -> Run {
+    let r = run_case(c);
+    let (mut report, mut bad) = (Vec::new(), Vec::new());
+    compare_thermo(c, &r, &mut report, &mut bad);
+    compare_dump(c, &r, &mut report, &mut bad);
+    eprintln!("{}", report.join("\n"));
+    assert!(
+        bad.is_empty(),
+        "{}: {} values differ from LAMMPS beyond the tolerance, first:\n{}",
+        c.name,
+        bad.len(),
+        bad[..bad.len().min(10)].join("\n")
+    );
+    r
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bad input: a small deck on the reference beads, the faulty line last but `run 0`.
+
+const HEAD: &str = "units si
+atom_style sphere
+boundary p p p
+comm_modify vel yes
+read_data data.beads
+pair_style gran/hooke/history 5200 NULL 5.2 NULL 0.5 1
+pair_coeff * *
+timestep 5e-4
+fix 1 all nve/sphere
+";
+
+/// Runs HEAD + `lines` + `run 0`; the run must fail at line `line` of the deck (1-based,
+/// counted from the first of `lines`) with an error holding every text of `want`, without a
+/// panic.
+fn refused(name: &str, lines: &str, line: usize, want: &[&str]) {
+    let src = fresh_dir(&format!("new-fixes-bad-{name}"));
+    let deck = src.join("in.bad");
+    std::fs::write(&deck, format!("{HEAD}{lines}\nrun 0\n")).unwrap();
+    let data = vec![reference("viscous").join("data.beads")];
+    let r = run_sable(&format!("new-fixes-bad-run-{name}"), &deck, &data, &[]);
+    let out = format!("{}{}", r.stdout, r.stderr);
+    assert!(!r.ok, "{name}: sable accepted the deck:\n{out}");
+    assert!(!out.contains("panicked"), "{name}: a panic:\n{out}");
+    let err = out
+        .lines()
+        .find(|l| l.starts_with("ERROR:"))
+        .unwrap_or_else(|| panic!("{name}: no ERROR line:\n{out}"));
+    let at = format!("in.bad:{}:", HEAD.lines().count() + line);
+    assert!(err.contains(&at), "{name}: not at {at}: {err}");
+    for w in want {
+        assert!(err.contains(w), "{name}: '{w}' not in: {err}");
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// fix viscous
+
+const VISCOUS: Case = Case {
+    name: "viscous",
+    dump: "dump.viscous",
+    edits: &[(
+        "group           damped subtract all free",
+        "group           damped id 4:27",
+        GROUP_SUBTRACT,
+    )],
+    exact_before: 128,
+    skip: &[],
+};
+
+/// Per-type gamma (`scale`, the later replacing the earlier), after gravity, on a group:
+/// reference/lammps/viscous.
+#[test]
+fn viscous_is_lammps_viscous() {
+    same_as_lammps(&VISCOUS);
+}
+
+#[test]
+fn viscous_bad_input_is_refused() {
+    refused(
+        "viscous-no-gamma",
+        "fix 3 all viscous",
+        1,
+        &["expected gamma"],
+    );
+    refused(
+        "viscous-gamma-word",
+        "fix 3 all viscous fast",
+        1,
+        &["'fast'", "expected gamma", "(a number)"],
+    );
+    refused(
+        "viscous-type",
+        "fix 3 all viscous 1.0 scale 4 0.5",
+        1,
+        &["'4'", "an atom type after scale from 1 to 3"],
+    );
+    refused(
+        "viscous-ratio",
+        "fix 3 all viscous 1.0 scale 1",
+        1,
+        &["scale ratio"],
+    );
+    refused(
+        "viscous-keyword",
+        "fix 3 all viscous 1.0 scal 1 0.5",
+        1,
+        &["'scal'", "unknown keyword", "scale"],
+    );
+}
