@@ -128,10 +128,9 @@ impl Worst {
 
 /// Thermo of sable's run against LAMMPS's log, column by column: the report of the largest
 /// differences, and the failures.
-fn compare_thermo(c: &Case, r: &Run, report: &mut Vec<String>, bad: &mut Vec<String>) {
-    let lammps =
-        read_thermo(&std::fs::read_to_string(reference(c.name).join("log.lammps")).unwrap());
-    let ours = read_thermo(&r.log());
+fn compare_thermo(c: &Cmp, report: &mut Vec<String>, bad: &mut Vec<String>) {
+    let lammps = read_thermo(&std::fs::read_to_string(c.lammps.join("log.lammps")).unwrap());
+    let ours = read_thermo(&c.ours.log());
     assert_eq!(ours.len(), lammps.len(), "{}: number of runs", c.name);
     for (run, ((ha, ra), (hb, rb))) in lammps.iter().zip(&ours).enumerate() {
         assert_eq!(ha, hb, "{}: thermo header of run {}", c.name, run + 1);
@@ -195,9 +194,9 @@ fn compare_thermo(c: &Case, r: &Run, report: &mut Vec<String>, bad: &mut Vec<Str
 
 /// Every dumped value of sable's run against LAMMPS's dump (atoms by id, frames by step,
 /// positions modulo the periodic box).
-fn compare_dump(c: &Case, r: &Run, report: &mut Vec<String>, bad: &mut Vec<String>) {
-    let lammps = read_custom(reference(c.name).join(c.dump).to_str().unwrap()).unwrap();
-    let ours = r.frames(c.dump);
+fn compare_dump(c: &Cmp, report: &mut Vec<String>, bad: &mut Vec<String>) {
+    let lammps = read_custom(c.lammps.join(c.dump).to_str().unwrap()).unwrap();
+    let ours = c.ours.frames(c.dump);
     let steps = |f: &[Frame]| f.iter().map(|f| f.step).collect::<Vec<_>>();
     assert_eq!(steps(&ours), steps(&lammps), "{}: dump frames", c.name);
     let cols = lammps[0].columns.clone();
@@ -263,9 +262,32 @@ fn compare_dump(c: &Case, r: &Run, report: &mut Vec<String>, bad: &mut Vec<Strin
 /// Runs case `c` and compares it with LAMMPS; panics with the first failures.
 fn same_as_lammps(c: &Case) -> Run {
     let r = run_case(c);
+    compare(&Cmp {
+        name: c.name,
+        lammps: reference(c.name),
+        ours: &r,
+        dump: c.dump,
+        exact_before: c.exact_before,
+        skip: c.skip,
+    });
+    r
+}
+
+/// What is compared: sable's run `ours` against LAMMPS's log.lammps and dump in `lammps`.
+struct Cmp<'a> {
+    name: &'a str,
+    lammps: std::path::PathBuf,
+    ours: &'a Run,
+    dump: &'a str,
+    exact_before: i64,
+    skip: &'a [&'a str],
+}
+
+/// Thermo and dump of `c`; panics with the first failures.
+fn compare(c: &Cmp) {
     let (mut report, mut bad) = (Vec::new(), Vec::new());
-    compare_thermo(c, &r, &mut report, &mut bad);
-    compare_dump(c, &r, &mut report, &mut bad);
+    compare_thermo(c, &mut report, &mut bad);
+    compare_dump(c, &mut report, &mut bad);
     eprintln!("{}", report.join("\n"));
     assert!(
         bad.is_empty(),
@@ -274,8 +296,66 @@ fn same_as_lammps(c: &Case) -> Run {
         bad.len(),
         bad[..bad.len().min(10)].join("\n")
     );
-    r
 }
+
+/// Runs `deck` (text) through LAMMPS (scripts/lmp, as tests/live_lammps.rs: skipped when LAMMPS
+/// cannot be installed, a failure under CI=true) and through sable, in fresh folders with the
+/// beads of reference/lammps/`data_case`, and compares every value bit for bit: these decks
+/// are short enough that no two beads touch.
+fn live(name: &str, deck: &str, data_case: &str, dump: &str) {
+    let Some(lmp) = lammps() else { return };
+    let data = reference(data_case).join("data.beads");
+    let ldir = fresh_dir(&format!("new-fixes-live-{name}-lammps"));
+    std::fs::write(ldir.join("in.deck"), deck).unwrap();
+    std::fs::copy(&data, ldir.join("data.beads")).unwrap();
+    let o = std::process::Command::new(&lmp)
+        .args(["-in", "in.deck", "-log", "log.lammps", "-screen", "none"])
+        .env("OMP_NUM_THREADS", "1")
+        .current_dir(&ldir)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "LAMMPS failed on {name}:\n{}",
+        std::fs::read_to_string(ldir.join("log.lammps")).unwrap_or_default()
+    );
+    let src = fresh_dir(&format!("new-fixes-live-{name}-deck"));
+    std::fs::write(src.join("in.deck"), deck).unwrap();
+    let r = run_sable(
+        &format!("new-fixes-live-{name}-sable"),
+        &src.join("in.deck"),
+        &[data],
+        &["-log", "log.lammps"],
+    );
+    assert!(r.ok, "sable failed on {name}:\n{}\n{}", r.stdout, r.stderr);
+    compare(&Cmp {
+        name,
+        lammps: ldir,
+        ours: &r,
+        dump,
+        exact_before: i64::MAX,
+        skip: &[],
+    });
+}
+
+/// The settings of the reference decks, for the live decks.
+const LIVE_HEAD: &str = "units           si
+atom_style      sphere
+atom_modify     map array
+boundary        p p p
+newton          off
+comm_modify     mode single vel yes
+read_data       data.beads
+neighbor        0.2 bin
+neigh_modify    delay 0
+pair_style      gran/hooke/history 5200 NULL 5.2 NULL 0.5 1
+pair_coeff      * *
+timestep        5e-4
+group           A type 1
+group           B type 2
+group           C type 3
+fix             1 all nve/sphere
+";
 
 // ---------------------------------------------------------------------------------------------
 // Bad input: a small deck on the reference beads, the faulty line last but `run 0`.
@@ -367,5 +447,149 @@ fn viscous_bad_input_is_refused() {
         "fix 3 all viscous 1.0 scal 1 0.5",
         1,
         &["'scal'", "unknown keyword", "scale"],
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// fix addforce
+
+const ADDFORCE: Case = Case {
+    name: "addforce",
+    dump: "dump.addforce",
+    edits: &[(
+        "fix_modify      push energy yes",
+        "# fix_modify push energy yes: not in sable yet (thermo pe stays 0; see below)",
+        "fix_modify is not a sable command yet",
+    )],
+    exact_before: 116,
+    skip: &["PotEng"],
+};
+
+/// Numbers (with `fix_modify energy yes` in LAMMPS's deck), an equal-style variable, `every
+/// 3`, then `thermo_modify norm yes` (the scalar and vector extensive): reference/lammps/
+/// addforce.
+#[test]
+fn addforce_is_lammps_addforce() {
+    let r = same_as_lammps(&ADDFORCE);
+    // PotEng: LAMMPS's is f_push (fix_modify push energy yes, granular pairs have none);
+    // sable has no fix_modify yet, so its pe is 0, and the energy is read as f_push
+    let lammps =
+        read_thermo(&std::fs::read_to_string(reference("addforce").join("log.lammps")).unwrap());
+    for ((h, rows), (_, ours)) in lammps.iter().zip(read_thermo(&r.log())) {
+        let pe = h.iter().position(|c| c == "PotEng").unwrap();
+        let push = h.iter().position(|c| c == "f_push").unwrap();
+        for (a, b) in rows.iter().zip(&ours) {
+            assert_eq!(a[pe].to_bits(), a[push].to_bits(), "LAMMPS: pe = f_push");
+            assert_eq!(b[pe], 0.0, "sable: pe is 0 without fix_modify energy");
+        }
+    }
+}
+
+/// Atom-style variables for a component and for `energy`, an equal-style one, `every 2` and
+/// `every 3`, a static region and one that moves (region move v_dz), against LAMMPS run live:
+/// every value bit for bit.
+#[test]
+fn addforce_atom_variables_energy_and_regions_as_lammps() {
+    let deck = format!(
+        "{LIVE_HEAD}variable        ax atom 0.2*x-0.1*vy
+variable        ay equal 0.05*cos(step*0.03)
+variable        e atom -0.1*x*x-0.05*y
+variable        dz equal 0.5*sin(step*0.02)
+region          half block 0 1.65 -1.65 1.65 -1.65 1.65 units box
+region          slab block -1.65 1.65 -1.65 1.65 -0.5 0.5 move NULL NULL v_dz units box
+fix             a A addforce v_ax v_ay 0.1 energy v_e
+fix             b B addforce 0.2 -0.1 v_ax region half every 2
+fix             c C addforce v_ay 0.0 0.3 region slab every 3
+thermo_style    custom step atoms f_a f_a[1] f_a[2] f_a[3] f_b f_b[1] f_b[2] f_b[3] f_c f_c[1] f_c[2] f_c[3]
+thermo_modify   norm no format float %.17g
+thermo          5
+dump            1 all custom 5 dump.live id type x y z vx vy vz fx fy fz
+dump_modify     1 sort id format float %.17g
+run             100
+"
+    );
+    live("addforce", &deck, "addforce", "dump.live");
+}
+
+#[test]
+fn addforce_bad_input_is_refused() {
+    refused(
+        "addforce-null",
+        "fix 2 all addforce 1.0 NULL 0.0",
+        1,
+        &["'NULL'", "takes no NULL", "write 0"],
+    );
+    refused(
+        "addforce-missing",
+        "fix 2 all addforce 1.0 0.0",
+        1,
+        &["missing argument", "fz"],
+    );
+    refused(
+        "addforce-word",
+        "fix 2 all addforce 1.0 0.0 up",
+        1,
+        &["'up'", "fz", "a number, or v_name"],
+    );
+    refused(
+        "addforce-every",
+        "fix 2 all addforce 1.0 0.0 0.0 every 0",
+        1,
+        &["'0'", "every", ">= 1"],
+    );
+    refused(
+        "addforce-region",
+        "fix 2 all addforce 1.0 0.0 0.0 region nowhere",
+        1,
+        &["'nowhere'", "no region"],
+    );
+    refused(
+        "addforce-energy-word",
+        "fix 2 all addforce v_f 0.0 0.0 energy e",
+        1,
+        &["'e'", "v_name", "atom-style"],
+    );
+    refused(
+        "addforce-keyword",
+        "fix 2 all addforce 1.0 0.0 0.0 evry 2",
+        1,
+        &["'evry'", "unknown keyword", "every"],
+    );
+    // at the run (LAMMPS's init): the fix's line is named
+    refused(
+        "addforce-no-variable",
+        "fix 2 all addforce v_nope 0.0 0.0",
+        1,
+        &["'v_nope'", "no variable", "fx of fix addforce"],
+    );
+    refused(
+        "addforce-string-variable",
+        "variable s string abc\nfix 2 all addforce v_s 0.0 0.0",
+        2,
+        &["'v_s'", "equal- or atom-style", "not string-style"],
+    );
+    refused(
+        "addforce-energy-equal",
+        "variable f equal 1.0\nvariable e equal 0.0\nfix 2 all addforce v_f 0.0 0.0 energy v_e",
+        3,
+        &[
+            "'v_e'",
+            "energy of fix addforce",
+            "atom-style",
+            "not equal-style",
+        ],
+    );
+    refused(
+        "addforce-energy-constant",
+        "variable e atom 0.0\nfix 2 all addforce 1.0 0.0 0.0 energy v_e",
+        2,
+        &["'v_e'", "variable force only"],
+    );
+    // fix_modify energy yes: not in sable yet
+    refused(
+        "addforce-fix-modify",
+        "fix 2 all addforce 1.0 0.0 0.0\nfix_modify 2 energy yes",
+        2,
+        &["'fix_modify'", "does not support this LAMMPS command yet"],
     );
 }

@@ -6,6 +6,7 @@
 //! mask lists and asks its capabilities (integrates time, adds energy, next step it inserts on,
 //! largest radius it inserts, frozen group, restart state).
 
+pub mod addforce;
 pub mod ave_atom;
 pub mod ave_chunk;
 pub mod ave_time;
@@ -71,6 +72,7 @@ const ENTRIES: &[&FixEntry] = &[
     &freeze::ENTRY,
     &gravity::ENTRY,
     &viscous::ENTRY,
+    &addforce::ENTRY,
     &wall_gran::ENTRY,
     &wall_gran_region::ENTRY,
     &move_fix::ENTRY,
@@ -501,7 +503,6 @@ pub const NOT_YET: &[&str] = &[
     "adapt",
     "adapt/fep",
     "add/heat",
-    "addforce",
     "addtorque",
     "alchemy",
     "amoeba/bitorsion",
