@@ -593,3 +593,114 @@ fn addforce_bad_input_is_refused() {
         &["'fix_modify'", "does not support this LAMMPS command yet"],
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// fix setforce
+
+const SETFORCE: Case = Case {
+    name: "setforce",
+    dump: "dump.setforce",
+    edits: &[(
+        "group           hold subtract t2 freeze",
+        "group           hold id 2 8 11 17 20 26",
+        GROUP_SUBTRACT,
+    )],
+    exact_before: 141,
+    skip: &[],
+};
+
+/// `setforce 0.0 0.0 0.0` on beads at rest (they never move, but turn), `setforce 0.0 NULL
+/// v_fz` on others, between gravity (defined before: in the vectors) and viscous (defined
+/// after: added to the set force): reference/lammps/setforce.
+#[test]
+fn setforce_is_lammps_setforce() {
+    let r = same_as_lammps(&SETFORCE);
+    // the frozen column never moves and keeps f = v = 0 exactly, while it turns
+    let frames = r.frames("dump.setforce");
+    let first = frames[0].by_id().unwrap();
+    let col = |f: &Frame, c: &str| f.col(c).unwrap();
+    let mut turned = false;
+    for f in &frames {
+        for (id, row) in f.by_id().unwrap() {
+            if [5, 14, 23].contains(&id) {
+                for c in ["x", "y", "z"] {
+                    assert_eq!(row[col(f, c)], first[&id][col(f, c)], "atom {id} moved");
+                }
+                for c in ["vx", "vy", "vz", "fx", "fy", "fz"] {
+                    assert_eq!(row[col(f, c)], 0.0, "atom {id} {c} at step {}", f.step);
+                }
+                turned |= row[col(f, "omegax")] != first[&id][col(f, "omegax")];
+            }
+        }
+    }
+    assert!(
+        turned,
+        "contacts turn the frozen beads (setforce leaves torques)"
+    );
+}
+
+/// Atom- and equal-style variables, NULL, a static region and one that moves, with gravity
+/// before and viscous after, against LAMMPS run live: every value bit for bit.
+#[test]
+fn setforce_atom_variables_and_regions_as_lammps() {
+    let deck = format!(
+        "{LIVE_HEAD}variable        sx atom -0.5*vx+0.1*y
+variable        sz equal 0.2*sin(step*0.05)
+variable        dx equal 0.6*sin(step*0.02)
+region          right block 0 1.65 -1.65 1.65 -1.65 1.65 units box
+region          slab block -0.5 0.5 -1.65 1.65 -1.65 1.65 move v_dx NULL NULL units box
+fix             2 all gravity 1.0 vector 0 0 -1
+fix             a A setforce v_sx NULL v_sz
+fix             b B setforce 0.1 -0.2 NULL region right
+fix             c C setforce NULL v_sx 0.0 region slab
+fix             visc all viscous 0.5
+thermo_style    custom step atoms f_a[1] f_a[2] f_a[3] f_b[1] f_b[2] f_b[3] f_c[1] f_c[2] f_c[3]
+thermo_modify   norm no format float %.17g
+thermo          5
+dump            1 all custom 5 dump.live id type x y z vx vy vz fx fy fz omegax omegay omegaz
+dump_modify     1 sort id format float %.17g
+run             100
+"
+    );
+    live("setforce", &deck, "setforce", "dump.live");
+}
+
+#[test]
+fn setforce_bad_input_is_refused() {
+    refused(
+        "setforce-missing",
+        "fix 2 all setforce 0.0 NULL",
+        1,
+        &["missing argument", "fz"],
+    );
+    refused(
+        "setforce-word",
+        "fix 2 all setforce 0.0 NULL zero",
+        1,
+        &["'zero'", "fz", "a number, NULL, or v_name"],
+    );
+    refused(
+        "setforce-empty-name",
+        "fix 2 all setforce v_ 0.0 0.0",
+        1,
+        &["'v_'", "variable name is missing"],
+    );
+    refused(
+        "setforce-every",
+        "fix 2 all setforce 0.0 0.0 0.0 every 2",
+        1,
+        &["'every'", "only keyword is region"],
+    );
+    refused(
+        "setforce-region",
+        "fix 2 all setforce 0.0 0.0 0.0 region",
+        1,
+        &["missing argument", "region ID"],
+    );
+    refused(
+        "setforce-vector-variable",
+        "variable v vector [1,2,3]\nfix 2 all setforce NULL NULL v_v",
+        2,
+        &["'v_v'", "fz of fix setforce", "not vector-style"],
+    );
+}

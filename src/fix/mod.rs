@@ -19,6 +19,7 @@ pub mod nve;
 pub mod nve_sphere;
 pub mod pour;
 pub mod print;
+pub mod setforce;
 pub mod viscous;
 pub mod wall_gran;
 pub mod wall_gran_region;
@@ -73,6 +74,7 @@ const ENTRIES: &[&FixEntry] = &[
     &gravity::ENTRY,
     &viscous::ENTRY,
     &addforce::ENTRY,
+    &setforce::ENTRY,
     &wall_gran::ENTRY,
     &wall_gran_region::ENTRY,
     &move_fix::ENTRY,
@@ -700,7 +702,6 @@ pub const NOT_YET: &[&str] = &[
     "rx",
     "saed/vtk",
     "set",
-    "setforce",
     "setforce/spin",
     "sgcmc",
     "shake",
