@@ -6,6 +6,7 @@
 //! mask lists and asks its capabilities (integrates time, adds energy, next step it inserts on,
 //! largest radius it inserts, frozen group, restart state).
 
+pub mod addforce;
 pub mod ave_atom;
 pub mod ave_chunk;
 pub mod ave_time;
@@ -18,6 +19,8 @@ pub mod nve;
 pub mod nve_sphere;
 pub mod pour;
 pub mod print;
+pub mod setforce;
+pub mod viscous;
 pub mod wall_gran;
 pub mod wall_gran_region;
 
@@ -69,6 +72,9 @@ const ENTRIES: &[&FixEntry] = &[
     &nve::ENTRY,
     &freeze::ENTRY,
     &gravity::ENTRY,
+    &viscous::ENTRY,
+    &addforce::ENTRY,
+    &setforce::ENTRY,
     &wall_gran::ENTRY,
     &wall_gran_region::ENTRY,
     &move_fix::ENTRY,
@@ -498,7 +504,6 @@ pub const NOT_YET: &[&str] = &[
     "adapt",
     "adapt/fep",
     "add/heat",
-    "addforce",
     "addtorque",
     "alchemy",
     "amoeba/bitorsion",
@@ -696,7 +701,6 @@ pub const NOT_YET: &[&str] = &[
     "rx",
     "saed/vtk",
     "set",
-    "setforce",
     "setforce/spin",
     "sgcmc",
     "shake",
@@ -735,7 +739,6 @@ pub const NOT_YET: &[&str] = &[
     "tune/kspace",
     "vector",
     "viscosity",
-    "viscous",
     "viscous/sphere",
     "wall/body/polygon",
     "wall/body/polyhedron",
