@@ -32,11 +32,11 @@
 //!
 //! The helpers for components and their variables are shared with `fix setforce`.
 
-use crate::commands::args::Args;
 use crate::domain::Region;
 use crate::engine::system::System;
 use crate::error::{Diag, Origin, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen, StepCtx};
+use crate::input::args::Args;
 use crate::input::variables::Var;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
@@ -104,7 +104,7 @@ impl Comp {
             ))
             .word(w));
         }
-        crate::commands::args::parse_f64(w)
+        crate::input::args::parse_f64(w)
             .map(Comp::Const)
             .ok_or_else(|| {
                 Diag::new(format!(
@@ -402,7 +402,6 @@ impl AddForce {
 }
 
 impl FixStyle for AddForce {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         let prepare = if self.region.is_some() || self.variables().next().is_some() {
             mask::PREPARE

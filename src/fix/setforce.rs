@@ -26,11 +26,11 @@
 //! `minimize` and rRESPA (where LAMMPS zeroes the components at the inner levels) do not exist
 //! in sable. The component and variable helpers are those of `fix addforce`.
 
-use crate::commands::args::Args;
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::addforce::{var_style, Comp, RegionRef, Value, VarStyle};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen, StepCtx};
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
@@ -160,7 +160,6 @@ impl SetForce {
 }
 
 impl FixStyle for SetForce {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         let prepare = if self.region.is_some() || self.variables().next().is_some() {
             mask::PREPARE

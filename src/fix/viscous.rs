@@ -15,10 +15,10 @@
 //! the same bits until the first bead-bead contact, then within 1e-11 of each column's scale
 //! (the contacts' round-off, the same without the fix).
 
-use crate::commands::args::Args;
 use crate::engine::system::System;
 use crate::error::Result;
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx};
+use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
@@ -120,7 +120,6 @@ impl Viscous {
 }
 
 impl FixStyle for Viscous {
-    crate::fix_style_boilerplate!();
     fn setmask(&self) -> u32 {
         mask::POST_FORCE
     }
