@@ -3,8 +3,6 @@
 //! command that LAMMPS has but sable does not gets "not supported yet", anything else "unknown
 //! command" with the closest valid name.
 
-/// (the argument accessors are the input language's: [`crate::input::args`])
-pub use crate::input::args;
 mod control;
 mod create_atoms;
 mod create_box;
@@ -25,9 +23,9 @@ mod velocity;
 pub(crate) use control::substitute_all;
 
 use crate::error::{did_you_mean, Diag, Origin, Result};
+use crate::input::args::Args;
 use crate::input::lexer::Word;
 use crate::sim::Sim;
-use args::Args;
 use indexmap::IndexMap;
 use std::sync::OnceLock;
 

@@ -771,7 +771,6 @@ impl ChunkAtom {
 }
 
 impl ComputeStyle for ChunkAtom {
-    crate::compute_style_boilerplate!();
     /// The per-atom chunk index, and the number of chunks as a scalar.
     fn shape(&self) -> Shape {
         Shape {

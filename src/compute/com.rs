@@ -31,7 +31,6 @@ pub struct Com {
 }
 
 impl ComputeStyle for Com {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             vector: 3,

@@ -33,7 +33,6 @@ pub struct ContactAtom {
 }
 
 impl ComputeStyle for ContactAtom {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             peratom: Some(0),

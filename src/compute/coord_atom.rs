@@ -86,7 +86,6 @@ impl CoordAtom {
 }
 
 impl ComputeStyle for CoordAtom {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             peratom: Some(Shape::columns(self.ranges.len())),

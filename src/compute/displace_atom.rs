@@ -46,7 +46,6 @@ pub struct DisplaceAtom {
 }
 
 impl ComputeStyle for DisplaceAtom {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             peratom: Some(4),

@@ -41,7 +41,6 @@ pub fn erotate_sphere(atoms: &Atoms, groupbit: u32) -> f64 {
 }
 
 impl ComputeStyle for ErotateSphere {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape::scalar(true)
     }

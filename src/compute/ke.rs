@@ -26,7 +26,6 @@ fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 pub struct Ke;
 
 impl ComputeStyle for Ke {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape::scalar(true)
     }

@@ -172,11 +172,7 @@ impl Default for DofSettings {
 /// reads atoms, the box, the neighbour pairs, other computes and variables), with this compute
 /// taken out of it while they run ([`with_compute`]); the compute layer ([`eval`]) checks the
 /// shape before it calls them.
-pub trait ComputeStyle: std::fmt::Debug + Send + Sync + 'static {
-    fn clone_box(&self) -> Box<dyn ComputeStyle>;
-    fn as_any(&self) -> &dyn Any;
-    fn as_any_mut(&mut self) -> &mut dyn Any;
-
+pub trait ComputeStyle: ComputeBase + std::fmt::Debug + Send + Sync + 'static {
     // --- what it gives
 
     /// What its readers may read (LAMMPS `scalar_flag`, `size_vector`, `size_peratom_cols`,
@@ -258,19 +254,24 @@ impl Clone for Box<dyn ComputeStyle> {
 }
 
 /// The `clone_box`, `as_any` and `as_any_mut` of a style that is `Clone`.
-#[macro_export]
-macro_rules! compute_style_boilerplate {
-    () => {
-        fn clone_box(&self) -> Box<dyn $crate::compute::ComputeStyle> {
-            Box::new(self.clone())
-        }
-        fn as_any(&self) -> &dyn std::any::Any {
-            self
-        }
-        fn as_any_mut(&mut self) -> &mut dyn std::any::Any {
-            self
-        }
-    };
+/// What every compute style has without writing it: a copy of itself and its own type (for
+/// `as_style`), given to every `ComputeStyle` that is `Clone`.
+pub trait ComputeBase {
+    fn clone_box(&self) -> Box<dyn ComputeStyle>;
+    fn as_any(&self) -> &dyn Any;
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+}
+
+impl<T: ComputeStyle + Clone> ComputeBase for T {
+    fn clone_box(&self) -> Box<dyn ComputeStyle> {
+        Box::new(self.clone())
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
 }
 
 /// A compute as the deck defined it: who it is (ID, group, style) and its style's state.
@@ -420,7 +421,6 @@ pub fn entry(style: &str) -> Result<&'static ComputeEntry> {
 struct Taken(Shape);
 
 impl ComputeStyle for Taken {
-    compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         self.0
     }

@@ -172,7 +172,6 @@ impl Msd {
 }
 
 impl ComputeStyle for Msd {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             vector: 4,

@@ -36,7 +36,6 @@ pub struct PairLocal {
 }
 
 impl ComputeStyle for PairLocal {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             local: Some(Shape::columns(self.values.len())),

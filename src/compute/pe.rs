@@ -25,7 +25,6 @@ fn create(_sim: &mut Sim, _c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 pub struct Pe;
 
 impl ComputeStyle for Pe {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape::scalar(true)
     }

@@ -50,7 +50,6 @@ impl Pressure {
 }
 
 impl ComputeStyle for Pressure {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape::scalar(true)
     }

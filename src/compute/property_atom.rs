@@ -54,7 +54,6 @@ pub struct PropertyAtom {
 }
 
 impl ComputeStyle for PropertyAtom {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             peratom: Some(Shape::columns(self.attrs.len())),

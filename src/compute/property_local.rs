@@ -33,7 +33,6 @@ pub struct PropertyLocal {
 }
 
 impl ComputeStyle for PropertyLocal {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             local: Some(Shape::columns(self.values.len())),

@@ -374,7 +374,6 @@ pub fn evaluate(sim: &mut Sim, groupbit: u32, r: &Reduce) -> Result<Vec<f64>> {
 }
 
 impl ComputeStyle for Reduce {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             vector: if self.len() == 1 { 0 } else { self.len() },

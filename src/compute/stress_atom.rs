@@ -113,7 +113,6 @@ fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 impl ComputeStyle for StressAtom {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             peratom: Some(6),

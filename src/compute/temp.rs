@@ -39,7 +39,6 @@ impl Temp {
 }
 
 impl ComputeStyle for Temp {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape::scalar(true)
     }

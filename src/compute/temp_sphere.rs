@@ -120,7 +120,6 @@ impl TempSphere {
 }
 
 impl ComputeStyle for TempSphere {
-    crate::compute_style_boilerplate!();
     fn shape(&self) -> Shape {
         Shape {
             vector: 6,
