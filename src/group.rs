@@ -4,7 +4,7 @@
 
 use crate::error::{Diag, Result};
 
-pub const MAX_GROUPS: usize = 32;
+pub(crate) const MAX_GROUPS: usize = 32;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Groups {
@@ -29,7 +29,7 @@ impl Groups {
     }
 
     /// The bit of a group that must exist.
-    pub fn require(&self, name: &str) -> Result<u32> {
+    pub(crate) fn require(&self, name: &str) -> Result<u32> {
         self.bit(name).ok_or_else(|| {
             let known: Vec<&str> = self.names.iter().flatten().map(|s| s.as_str()).collect();
             let mut d = Diag::new(format!(
@@ -45,7 +45,7 @@ impl Groups {
     }
 
     /// The bit of `name`, creating the group if needed.
-    pub fn find_or_create(&mut self, name: &str) -> Result<u32> {
+    pub(crate) fn find_or_create(&mut self, name: &str) -> Result<u32> {
         if let Some(b) = self.bit(name) {
             return Ok(b);
         }
@@ -70,7 +70,7 @@ impl Groups {
 /// The atoms of a group (and region) with LAMMPS's `Group` sums over them, in atom order:
 /// `mass`, `xcm`, `vcm`, `angmom`, `inertia`, `omega` (used by the formula functions and by
 /// `velocity ... mom/rot`, `zero`).
-pub struct Members<'a> {
+pub(crate) struct Members<'a> {
     sim: &'a crate::sim::Sim,
     pub index: Vec<usize>,
 }
@@ -109,7 +109,7 @@ impl<'a> Members<'a> {
             s
         }
     }
-    pub fn vcm(&self, masstotal: f64) -> crate::atoms::V3 {
+    pub(crate) fn vcm(&self, masstotal: f64) -> crate::atoms::V3 {
         let a = &self.sim.sys.atoms;
         let mut p = crate::atoms::V3::zeros();
         for &i in &self.index {
@@ -122,7 +122,7 @@ impl<'a> Members<'a> {
         }
     }
     /// Angular momentum about `c`.
-    pub fn angmom(&self, c: crate::atoms::V3) -> crate::atoms::V3 {
+    pub(crate) fn angmom(&self, c: crate::atoms::V3) -> crate::atoms::V3 {
         let a = &self.sim.sys.atoms;
         let mut l = crate::atoms::V3::zeros();
         for &i in &self.index {
@@ -131,7 +131,7 @@ impl<'a> Members<'a> {
         l
     }
     /// Inertia tensor about `c` (point masses, as LAMMPS's `Group::inertia`).
-    pub fn inertia(&self, c: crate::atoms::V3) -> [[f64; 3]; 3] {
+    pub(crate) fn inertia(&self, c: crate::atoms::V3) -> [[f64; 3]; 3] {
         let mut t = [[0.0; 3]; 3];
         for &i in &self.index {
             let d = self.unwrapped(i) - c;

@@ -256,7 +256,7 @@ impl Plan {
 }
 
 /// What the plan may leave out, by the names `SABLE_PLAN` takes.
-pub const ITEMS: &[&str] = &["tangential", "rotation", "stress", "wall", "lubricate"];
+pub(crate) const ITEMS: &[&str] = &["tangential", "rotation", "stress", "wall", "lubricate"];
 
 /// `SABLE_PLAN=all` in the environment: compute everything the plan would leave out; or a comma
 /// list of [`ITEMS`] to compute (`SABLE_PLAN=stress`): pair tangential force and history,
@@ -283,7 +283,7 @@ fn kept() -> Vec<&'static str> {
 /// LAMMPS rebuild its list almost every step). Then sable uses a tenth of the largest diameter:
 /// the skin changes how often the list is rebuilt, never which contacts are found.
 /// Returns the skin and, when sable chose it, the reason.
-pub fn choose_skin(sim: &Sim) -> (f64, Option<String>) {
+pub(crate) fn choose_skin(sim: &Sim) -> (f64, Option<String>) {
     if let Some(s) = sim.sys.neigh_settings.skin {
         return (s, None);
     }

@@ -76,7 +76,7 @@ pub fn bead(sim: &Sim) -> Option<Bead> {
 /// heaviest single bead (against a wall): `light_pair[0]` and `heavy_pair[1]`. (mass, diameter),
 /// the lighter bead of each pair first.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Extremes {
+pub(crate) struct Extremes {
     pub light_pair: [(f64, f64); 2],
     pub heavy_pair: [(f64, f64); 2],
 }
@@ -97,7 +97,7 @@ impl Extremes {
     }
 }
 
-pub fn extremes(sim: &Sim) -> Option<Extremes> {
+pub(crate) fn extremes(sim: &Sim) -> Option<Extremes> {
     // (mass, diameter, how many): the atoms by kind, then the ends of each pour's ranges
     let mut kinds: Vec<(f64, f64, f64)> = Vec::new();
     let a = &sim.sys.atoms;
@@ -176,7 +176,7 @@ impl Contact {
     pub fn w0(&self) -> f64 {
         (self.kn / self.meff).sqrt()
     }
-    pub fn overdamped(&self) -> bool {
+    pub(crate) fn overdamped(&self) -> bool {
         0.5 * self.gamman >= self.w0()
     }
     pub fn contact_time(&self) -> Option<f64> {
@@ -598,7 +598,7 @@ fn contact_lines(c: &Contact, dt: f64, lines: &mut Vec<String>, warnings: &mut V
 /// cutoff, 2 a_sq/m (the squeeze resistance there, on the relative velocity of two beads of
 /// mass m): with z such neighbours lambda <= (R0 + 2 z a_sq)/m (Gershgorin's bound on the
 /// resistance matrix, reached in a regular cluster). For z = 1 (two beads) it is exact.
-pub fn lubrication_stability(sim: &Sim, b: &Bead) -> Option<(Vec<String>, Vec<String>)> {
+pub(crate) fn lubrication_stability(sim: &Sim, b: &Bead) -> Option<(Vec<String>, Vec<String>)> {
     let l = sim.lubricate.as_ref()?;
     let lp = crate::pair::lubricate::plan(sim).ok()??;
     let mut lines = Vec::new();

@@ -166,13 +166,13 @@ impl Sim {
     }
 
     /// LAMMPS creates `thermo_temp`, `thermo_press` and `thermo_pe` with the Output class.
-    pub fn add_default_computes(&mut self) {
+    pub(crate) fn add_default_computes(&mut self) {
         for c in crate::compute::defaults() {
             self.computes.insert(c.id.clone(), c);
         }
     }
 
-    pub fn domain(&self) -> Result<&Domain> {
+    pub(crate) fn domain(&self) -> Result<&Domain> {
         self.sys.domain()
     }
 
@@ -190,7 +190,7 @@ impl Sim {
     }
 
     /// Print a one-line note once per distinct text.
-    pub fn note_once(&mut self, text: &str) {
+    pub(crate) fn note_once(&mut self, text: &str) {
         if self.notes_done.insert(text.to_string()) {
             self.out.line(&format!("sable: {text}"));
         }
@@ -201,7 +201,7 @@ impl Sim {
     }
 
     /// A warning printed once per distinct text.
-    pub fn warn_once(&mut self, text: &str) {
+    pub(crate) fn warn_once(&mut self, text: &str) {
         if self.notes_done.insert(format!("W:{text}")) {
             self.out.warning(text);
         }
@@ -209,7 +209,7 @@ impl Sim {
 
     /// LAMMPS `Region::prematch`: a moving region's variables evaluated now, for the command
     /// about to match atoms against it (a static region is left as it is).
-    pub fn prematch_region(&mut self, id: &str) -> Result<()> {
+    pub(crate) fn prematch_region(&mut self, id: &str) -> Result<()> {
         let Some(m) = self.regions.get(id).and_then(|r| r.motion.clone()) else {
             return Ok(());
         };

@@ -303,7 +303,7 @@ pub fn next(sim: &mut Sim, a: &Args) -> Result<()> {
 /// `Input::ifthenelse`): the Boolean is substituted (it is quoted, so the line's
 /// substitution left it alone) and evaluated; the commands of the first true branch run one
 /// after the other, each substituted when it runs.
-pub fn if_then(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn if_then(sim: &mut Sim, a: &Args) -> Result<()> {
     if a.len() < 3 {
         return Err(Diag::new(
             "if needs a Boolean, then, and at least one command: if \"BOOLEAN\" then \"CMD\" ...",

@@ -26,7 +26,7 @@ fn lammps_delete_order(dead: &[bool]) -> Vec<usize> {
 /// (2025 removed it): `delete_atoms random fraction FRACTION no all REGION SEED`, the same draws
 /// (one per atom of the region, in atom order, from `RanMars(seed)`). Shared by the handler's
 /// one-line note and `sable translate`.
-pub fn modern_porosity(a: &Args) -> Result<String> {
+pub(crate) fn modern_porosity(a: &Args) -> Result<String> {
     let rid = a.word(1, "a region ID")?;
     let fraction = a.word(2, "the fraction of atoms to delete")?;
     a.f64(2, "the fraction of atoms to delete")?;

@@ -13,14 +13,14 @@ use std::fmt::Write;
 /// says of it beside the table's summary. Kept here, one entry per style of the table, so that
 /// the style tables stay as they are; tests/docs.rs checks that both list the same names.
 #[derive(Clone, Copy)]
-pub struct StyleDoc {
+pub(crate) struct StyleDoc {
     pub name: &'static str,
     pub status: Status,
     pub notes: &'static str,
 }
 
 /// The notes of each pair style of [`crate::pair::styles`].
-pub const PAIR_STYLES: &[StyleDoc] = &[
+pub(crate) const PAIR_STYLES: &[StyleDoc] = &[
     StyleDoc {
         name: "gran/hooke",
         status: Done,

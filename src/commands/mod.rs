@@ -29,7 +29,7 @@ use crate::sim::Sim;
 use indexmap::IndexMap;
 use std::sync::OnceLock;
 
-pub type Handler = fn(&mut Sim, &Args) -> Result<()>;
+pub(crate) type Handler = fn(&mut Sim, &Args) -> Result<()>;
 
 pub use crate::style::Status;
 
@@ -656,7 +656,7 @@ pub const NOT_YET: &[&str] = &[
 ];
 
 /// Execute one command given as words (the first is the command name).
-pub fn execute(sim: &mut Sim, origin: &Origin, words: &[Word]) -> Result<()> {
+pub(crate) fn execute(sim: &mut Sim, origin: &Origin, words: &[Word]) -> Result<()> {
     let name = words[0].text.as_str();
     let spec = match table().get(name) {
         Some(s) => s,

@@ -115,7 +115,7 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
-pub fn unfix(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn unfix(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 1, "ID")?;
     let id = a.word(0, "a fix ID")?;
     let f = sim.fixes.shift_remove(id).ok_or_else(|| {
@@ -144,7 +144,7 @@ pub fn compute(sim: &mut Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
-pub fn uncompute(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn uncompute(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 1, "ID")?;
     let id = a.word(0, "a compute ID")?;
     let c = sim
@@ -208,13 +208,13 @@ pub fn compute_modify(sim: &mut Sim, a: &Args) -> Result<()> {
 
 /// 2013 `compute_modify` keywords and their LAMMPS 2025 names (LAMMPS 2025 rejects the old ones:
 /// "Compute thermo_temp temp does not support compute_modify dynamic command").
-pub const LEGACY_COMPUTE_MODIFY: &[(&str, &str)] =
+pub(crate) const LEGACY_COMPUTE_MODIFY: &[(&str, &str)] =
     &[("dynamic", "dynamic/dof"), ("extra", "extra/dof")];
 
 /// `compute_modify ID KEYWORD VALUE ...` (`words`: the words after `compute_modify`) with every
 /// 2013 keyword renamed to its 2025 name. Shared by the note of [`compute_modify`] and
 /// `sable translate`.
-pub fn modern_compute_modify_words(words: &[&str]) -> String {
+pub(crate) fn modern_compute_modify_words(words: &[&str]) -> String {
     let mut out = vec!["compute_modify"];
     for (k, w) in words.iter().enumerate() {
         let renamed = if k % 2 == 1 {
@@ -233,7 +233,7 @@ pub fn modern_compute_modify_words(words: &[&str]) -> String {
 /// Check the keywords of `compute_modify` (`a`: the words after it) as [`compute_modify`] does,
 /// without the computes of a run (which `sable translate` does not have), and return the line in
 /// LAMMPS 2025 syntax.
-pub fn modern_compute_modify(a: &Args) -> Result<String> {
+pub(crate) fn modern_compute_modify(a: &Args) -> Result<String> {
     a.word(0, "a compute ID")?;
     if a.len() < 3 {
         return Err(Diag::new(

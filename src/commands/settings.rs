@@ -103,7 +103,7 @@ pub(crate) const ATOM_STYLES_NOT_YET: &[&str] = &[
     "wavepacket",
 ];
 
-pub fn dimension(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn dimension(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 1, "2|3")?;
     no_box_yet(sim, "dimension")?;
     match a.int(0, "the dimension")? {
@@ -169,7 +169,7 @@ fn comm_keywords(a: &Args, mut k: usize) -> Result<Option<bool>> {
 /// The LAMMPS 2025 form of the 2013 `communicate STYLE keywords...` (`a`: the words after
 /// `communicate`), checked as sable checks it: `comm_modify mode STYLE keywords...`. Shared by
 /// the `communicate` handler (its one-line note) and `sable translate`.
-pub fn modern_communicate(a: &Args) -> Result<String> {
+pub(crate) fn modern_communicate(a: &Args) -> Result<String> {
     let mode = a.choice(0, "the communication style", &["single", "multi"])?;
     comm_keywords(a, 1)?;
     let rest = a.from(1).joined();

@@ -33,7 +33,7 @@ pub enum Attr {
 }
 
 /// Every attribute name, in LAMMPS's documentation order.
-pub const NAMES: &[&str] = &[
+pub(crate) const NAMES: &[&str] = &[
     "id", "type", "proc", "procp1", "element", "mass", "x", "y", "z", "xs", "ys", "zs", "xu", "yu",
     "zu", "xsu", "ysu", "zsu", "ix", "iy", "iz", "vx", "vy", "vz", "fx", "fy", "fz", "radius",
     "diameter", "omegax", "omegay", "omegaz", "tqx", "tqy", "tqz",
@@ -41,7 +41,7 @@ pub const NAMES: &[&str] = &[
 
 /// LAMMPS attributes that `atom_style sphere` does not carry (LAMMPS: "Dumping an atom property
 /// that isn't allocated", "Compute property/atom for atom property that isn't allocated").
-pub const NOT_IN_SPHERE: &[&str] = &[
+pub(crate) const NOT_IN_SPHERE: &[&str] = &[
     "mol", "q", "mux", "muy", "muz", "mu", "angmomx", "angmomy", "angmomz",
 ];
 
@@ -73,7 +73,7 @@ impl Attr {
     }
 
     /// Written as an integer by dumps (`%d`).
-    pub fn is_int(&self) -> bool {
+    pub(crate) fn is_int(&self) -> bool {
         matches!(
             self,
             Attr::Id | Attr::Type | Attr::Proc | Attr::Procp1 | Attr::Image(_)

@@ -9,7 +9,7 @@ use crate::domain::Domain;
 /// Call `f(i, j, rsq)` once for every pair `i < j` (atom indices) whose minimum-image distance
 /// squared is below `cutoff^2`. A periodic box shorter than two cutoffs would hold two images
 /// of the same pair within the cutoff; this counts the nearest one (LAMMPS counts each image).
-pub fn for_each_pair_within(
+pub(crate) fn for_each_pair_within(
     dom: &Domain,
     x: &[V3],
     cutoff: f64,

@@ -20,7 +20,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "chunk/atom",
         status: Status::Partial,
@@ -53,7 +53,7 @@ pub enum Origin {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Discard {
+pub(crate) enum Discard {
     Mixed,
     Yes,
     No,
@@ -110,7 +110,7 @@ pub enum Style {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct ChunkAtom {
+pub(crate) struct ChunkAtom {
     pub style: Style,
     pub units: Units,
     /// `bound dim lo hi` for x, y, z: None = the box edge
@@ -137,7 +137,7 @@ pub struct Layer {
 
 /// The bins of a bin style: one [`Layer`] per dimension, in the order given.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Bins {
+pub(crate) struct Bins {
     pub layers: Vec<Layer>,
     /// the box volume times delta / box length for each dimension: the same for every bin, a
     /// partial last one too
@@ -145,14 +145,14 @@ pub struct Bins {
 }
 
 impl Bins {
-    pub fn nchunk(&self) -> usize {
+    pub(crate) fn nchunk(&self) -> usize {
         self.layers.iter().map(|l| l.nbins).product()
     }
 }
 
 /// What `fix ave/chunk` needs besides the chunk of each atom.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Layout {
+pub(crate) struct Layout {
     pub nchunk: usize,
     /// the centre of each bin (Coord1, Coord2, Coord3: `ncoord` per chunk, chunk-major), None for
     /// styles without coordinates
@@ -484,7 +484,7 @@ fn setup_layer(sim: &Sim, c: &ChunkAtom, b: &BinSpec) -> Result<Layer> {
 
 /// The chunk of every atom (0: none) and the layout, for chunk/atom `c` of group `bit`. The
 /// bins of `nchunk once` are kept in `c` after the first call.
-pub fn assign(sim: &mut Sim, bit: u32, c: &mut ChunkAtom) -> Result<(Vec<usize>, Layout)> {
+pub(crate) fn assign(sim: &mut Sim, bit: u32, c: &mut ChunkAtom) -> Result<(Vec<usize>, Layout)> {
     assign_in(sim, bit, c, None)
 }
 
@@ -503,7 +503,11 @@ fn layout_bins(sim: &Sim, c: &mut ChunkAtom, given: Option<&Bins>) -> Result<Bin
 
 /// The chunks of chunk/atom compute `id` now, into the bins given (`fix ave/chunk` keeps the
 /// bins of a window's first sample), for the commands that read chunks.
-pub fn assign_of(sim: &mut Sim, id: &str, given: Option<&Bins>) -> Result<(Vec<usize>, Layout)> {
+pub(crate) fn assign_of(
+    sim: &mut Sim,
+    id: &str,
+    given: Option<&Bins>,
+) -> Result<(Vec<usize>, Layout)> {
     super::with_compute(sim, id, |st, sim, c| {
         let ch = st
             .as_any_mut()
@@ -514,7 +518,7 @@ pub fn assign_of(sim: &mut Sim, id: &str, given: Option<&Bins>) -> Result<(Vec<u
 }
 
 /// [`assign`] into given bins (`fix ave/chunk` keeps the bins of a window's first sample).
-pub fn assign_in(
+pub(crate) fn assign_in(
     sim: &mut Sim,
     bit: u32,
     c: &mut ChunkAtom,
@@ -760,7 +764,7 @@ pub fn assign_in(
 impl ChunkAtom {
     /// The coordinates `fix ave/chunk` writes per chunk (Coord1 ..): one per binned dimension,
     /// the radius of a shell, both for a cylinder's, none for `type`.
-    pub fn ncoord(&self) -> usize {
+    pub(crate) fn ncoord(&self) -> usize {
         match &self.style {
             Style::Bin(specs) => specs.len(),
             Style::Sphere(_) => 1,

@@ -8,7 +8,7 @@ use crate::group::Members;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "com",
         status: Status::Done,

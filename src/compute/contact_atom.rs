@@ -7,7 +7,7 @@ use crate::error::Result;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "contact/atom",
         status: Status::Done,
@@ -27,7 +27,7 @@ fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct ContactAtom {
+pub(crate) struct ContactAtom {
     /// the second group: only its atoms are counted as contacts
     pub group2: String,
 }
@@ -46,7 +46,7 @@ impl ComputeStyle for ContactAtom {
 
 /// `ComputeContactAtom::compute_peratom`: for each atom of the group, the number of atoms of
 /// `group2` it touches (distance not above the sum of the radii). Each pair counts for both atoms.
-pub fn contact_atom(sim: &Sim, bit: u32, group2: &str) -> Result<Vec<f64>> {
+pub(crate) fn contact_atom(sim: &Sim, bit: u32, group2: &str) -> Result<Vec<f64>> {
     let bit2 = sim.groups.require(group2)?;
     let a = &sim.sys.atoms;
     let d = sim.sys.domain()?;

@@ -9,7 +9,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "coord/atom",
         status: Status::Partial,
@@ -32,7 +32,7 @@ fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 
 /// `coord/atom cutoff Rc [group G2] [typeN ...]`: one count per type range.
 #[derive(Clone, Debug, PartialEq)]
-pub struct CoordAtom {
+pub(crate) struct CoordAtom {
     pub cutoff: f64,
     /// the second group (`group G2`; default all): only its atoms are counted as neighbours
     pub group2: String,
@@ -76,7 +76,7 @@ impl CoordAtom {
     }
 
     /// The type ranges against the number of types (LAMMPS `utils::bounds`).
-    pub fn resolve(&mut self, ntypes: usize) -> Result<()> {
+    pub(crate) fn resolve(&mut self, ntypes: usize) -> Result<()> {
         for (w, r) in &mut self.ranges {
             let (lo, hi) = crate::pair::type_bounds(w, ntypes)?;
             *r = Some((lo as i32, hi as i32));
@@ -112,7 +112,7 @@ fn pair_cutforce(sim: &Sim) -> Option<f64> {
 
 /// `ComputeCoordAtom::compute_peratom` (cstyle cutoff): for each atom of the group, the number
 /// of atoms of `group2` with a type in each range closer than the cutoff (strictly).
-pub fn coord_atom(sim: &Sim, bit: u32, c: &CoordAtom) -> Result<Vec<f64>> {
+pub(crate) fn coord_atom(sim: &Sim, bit: u32, c: &CoordAtom) -> Result<Vec<f64>> {
     // LAMMPS ComputeCoordAtom::init: a pair style, and a cutoff within its force cutoff
     let cutforce = pair_cutforce(sim).ok_or_else(|| {
         Diag::new("compute coord/atom needs a pair style (LAMMPS: Compute coord/atom requires a pair style be defined)")

@@ -11,7 +11,7 @@ use crate::error::{Diag, Result};
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "displace/atom",
         status: Status::Done,
@@ -40,7 +40,7 @@ fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct DisplaceAtom {
+pub(crate) struct DisplaceAtom {
     /// the reference positions, 3 per atom
     pub column: ColumnId,
 }

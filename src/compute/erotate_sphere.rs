@@ -8,7 +8,7 @@ use crate::error::Result;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "erotate/sphere",
         status: Status::Done,
@@ -25,10 +25,10 @@ fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct ErotateSphere;
+pub(crate) struct ErotateSphere;
 
 /// 1/2 * 0.4 * sum m R^2 w^2 (LAMMPS multiplies by INERTIA*0.5 at the end)
-pub fn erotate_sphere(atoms: &Atoms, groupbit: u32) -> f64 {
+pub(crate) fn erotate_sphere(atoms: &Atoms, groupbit: u32) -> f64 {
     let mut e = 0.0;
     for i in 0..atoms.len() {
         if atoms.mask[i] & groupbit != 0 {

@@ -67,7 +67,7 @@ pub enum PerAtomRef {
 }
 
 /// `c_ID`, `c_ID[3]`, `c_ID[*]` into (ID, index): None = no brackets, Some(None) = `*`.
-pub fn split_ref(w: &str) -> Result<(&str, Option<Option<usize>>)> {
+pub(crate) fn split_ref(w: &str) -> Result<(&str, Option<Option<usize>>)> {
     match w.find('[') {
         None => Ok((w, None)),
         Some(k) => {
@@ -87,7 +87,7 @@ pub fn split_ref(w: &str) -> Result<(&str, Option<Option<usize>>)> {
 
 /// `c_ID`, `c_ID[i]`, `c_ID[*]`, `f_ID...` or an attribute name, checked against the computes and
 /// fixes that exist now; `[*]` gives every column, as LAMMPS's wildcard expansion.
-pub fn parse_peratom_ref(sim: &Sim, w: &str) -> Result<Vec<PerAtomRef>> {
+pub(crate) fn parse_peratom_ref(sim: &Sim, w: &str) -> Result<Vec<PerAtomRef>> {
     if let Some(a) = super::attr::Attr::parse(w) {
         return Ok(vec![PerAtomRef::Attr(a)]);
     }
@@ -159,7 +159,7 @@ pub fn parse_peratom_ref(sim: &Sim, w: &str) -> Result<Vec<PerAtomRef>> {
 }
 
 /// The values of a per-atom quantity now, one per atom.
-pub fn peratom_values(sim: &mut Sim, r: &PerAtomRef) -> Result<Vec<f64>> {
+pub(crate) fn peratom_values(sim: &mut Sim, r: &PerAtomRef) -> Result<Vec<f64>> {
     Ok(match r {
         PerAtomRef::Attr(a) => {
             let d = sim.sys.domain()?;
@@ -187,7 +187,7 @@ fn find<'a>(sim: &'a Sim, id: &str) -> Result<&'a super::Compute> {
 
 /// The number of per-atom columns of compute `id` (0 for a per-atom vector), or an error when it
 /// computes no per-atom values.
-pub fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
+pub(crate) fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
     let c = find(sim, id)?;
     match c.shape().peratom {
         Some(n) => Ok(n),
@@ -280,7 +280,7 @@ pub fn dof(sim: &Sim, id: &str) -> f64 {
 
 /// Whether compute `id` computes a temperature (LAMMPS `tempflag`): `thermo_modify temp`,
 /// `velocity temp`. The error names the word: no such compute, or not a temperature.
-pub fn require_temperature(sim: &Sim, id: &str) -> Result<()> {
+pub(crate) fn require_temperature(sim: &Sim, id: &str) -> Result<()> {
     match sim.computes.get(id) {
         Some(c) if c.state.tempflag() => Ok(()),
         Some(_) => Err(Diag::new("this compute does not compute a temperature").word(id)),
@@ -291,7 +291,7 @@ pub fn require_temperature(sim: &Sim, id: &str) -> Result<()> {
 /// Give the pressure compute `press` the temperature compute `temp` (LAMMPS
 /// `reset_extra_compute_fix`, as `thermo_modify temp` does to the thermo pressure); nothing if
 /// there is no compute `press`.
-pub fn reset_temperature(sim: &mut Sim, press: &str, temp: &str) -> Result<()> {
+pub(crate) fn reset_temperature(sim: &mut Sim, press: &str, temp: &str) -> Result<()> {
     let Some(c) = sim.computes.get_mut(press) else {
         return Ok(());
     };
@@ -330,7 +330,7 @@ pub fn init(sim: &mut Sim, id: &str) -> Result<()> {
 }
 
 /// Run setup of every compute, in definition order.
-pub fn init_all(sim: &mut Sim) -> Result<()> {
+pub(crate) fn init_all(sim: &mut Sim) -> Result<()> {
     let ids: Vec<String> = sim.computes.keys().cloned().collect();
     for id in ids {
         init(sim, &id)?;

@@ -6,7 +6,7 @@ use crate::error::Result;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "ke",
         status: Status::Done,
@@ -23,7 +23,7 @@ fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Ke;
+pub(crate) struct Ke;
 
 impl ComputeStyle for Ke {
     fn shape(&self) -> Shape {

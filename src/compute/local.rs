@@ -15,7 +15,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PairValue {
+pub(crate) enum PairValue {
     Dist,
     Eng,
     Force,
@@ -26,7 +26,7 @@ pub enum PairValue {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PropertyValue {
+pub(crate) enum PropertyValue {
     Patom1,
     Patom2,
     Ptype1,
@@ -34,9 +34,9 @@ pub enum PropertyValue {
 }
 
 /// The number of extra values of the granular styles' single() (LAMMPS `single_extra`).
-pub const GRAN_EXTRA: usize = 10;
+pub(crate) const GRAN_EXTRA: usize = 10;
 
-pub fn parse_pair(s: &Args) -> Result<(Vec<PairValue>, bool)> {
+pub(crate) fn parse_pair(s: &Args) -> Result<(Vec<PairValue>, bool)> {
     let mut values = Vec::new();
     let mut radius = false;
     let mut k = 0;
@@ -80,7 +80,7 @@ pub fn parse_pair(s: &Args) -> Result<(Vec<PairValue>, bool)> {
     Ok((values, radius))
 }
 
-pub fn parse_property(s: &Args) -> Result<(Vec<PropertyValue>, bool)> {
+pub(crate) fn parse_property(s: &Args) -> Result<(Vec<PropertyValue>, bool)> {
     let mut out = Vec::new();
     let mut radius = false;
     let mut k = 0;
@@ -167,7 +167,12 @@ fn pairs(sim: &Sim, bit: u32, radius: bool) -> Result<Vec<Row>> {
 }
 
 /// `compute pair/local`: one row per pair, `values.len()` columns.
-pub fn pair_local(sim: &Sim, bit: u32, values: &[PairValue], radius: bool) -> Result<Vec<f64>> {
+pub(crate) fn pair_local(
+    sim: &Sim,
+    bit: u32,
+    values: &[PairValue],
+    radius: bool,
+) -> Result<Vec<f64>> {
     let rows = pairs(sim, bit, radius)?;
     let p = sim.pair.as_ref().expect("checked by pairs()");
     let a = &sim.sys.atoms;
@@ -229,7 +234,7 @@ pub fn pair_local(sim: &Sim, bit: u32, values: &[PairValue], radius: bool) -> Re
 }
 
 /// `compute property/local`: the same rows as pair/local.
-pub fn property_local(
+pub(crate) fn property_local(
     sim: &Sim,
     bit: u32,
     values: &[PropertyValue],

@@ -76,14 +76,14 @@ impl ComputeArgs<'_> {
     }
 
     /// The owner name of its per-atom column in [`crate::atoms::Atoms::extra`].
-    pub fn extra_key(&self) -> String {
+    pub(crate) fn extra_key(&self) -> String {
         column_owner(self.id)
     }
 }
 
 /// The owner name of the per-atom column of compute `id` (displace/atom, msd: their reference
 /// positions) in [`crate::atoms::Atoms::extra`]; the style reaches it by the handle it got.
-pub fn column_owner(id: &str) -> String {
+pub(crate) fn column_owner(id: &str) -> String {
     format!("compute:{id}")
 }
 
@@ -294,7 +294,7 @@ pub struct ComputeInfo {
 impl ComputeInfo {
     /// The owner name of its per-atom column in [`crate::atoms::Atoms::extra`] (uncompute
     /// removes it by that name).
-    pub fn extra_key(&self) -> String {
+    pub(crate) fn extra_key(&self) -> String {
         column_owner(&self.id)
     }
 
@@ -360,7 +360,7 @@ impl Compute {
 
     /// The style's state as its own type, for the few places that read one style's settings
     /// (`fix ave/chunk` reading its chunk/atom compute).
-    pub fn as_style<T: 'static>(&self) -> Option<&T> {
+    pub(crate) fn as_style<T: 'static>(&self) -> Option<&T> {
         self.state.as_any().downcast_ref()
     }
 
@@ -429,7 +429,7 @@ impl ComputeStyle for Taken {
 /// Run `f` on compute `id` with the deck, the compute taken out of it meanwhile (as LAMMPS's
 /// computes read the rest of the deck through the `LAMMPS` pointer); a compute that reads
 /// itself (through a variable) is an error, not an endless loop.
-pub fn with_compute<R>(
+pub(crate) fn with_compute<R>(
     sim: &mut Sim,
     id: &str,
     f: impl FnOnce(&mut dyn ComputeStyle, &mut Sim, &ComputeInfo) -> Result<R>,
@@ -471,7 +471,7 @@ pub fn temperature(atoms: &Atoms, groupbit: u32, dof: f64, boltz: f64) -> f64 {
 }
 
 /// sum m v^2 over the group (twice the kinetic energy, mvv2e = 1)
-pub fn sum_mv2(atoms: &Atoms, groupbit: u32) -> f64 {
+pub(crate) fn sum_mv2(atoms: &Atoms, groupbit: u32) -> f64 {
     let mut t = 0.0;
     for i in 0..atoms.len() {
         if atoms.mask[i] & groupbit != 0 {
@@ -483,7 +483,7 @@ pub fn sum_mv2(atoms: &Atoms, groupbit: u32) -> f64 {
 }
 
 /// The atoms of the group (LAMMPS `group->count`).
-pub fn group_count(atoms: &Atoms, groupbit: u32) -> usize {
+pub(crate) fn group_count(atoms: &Atoms, groupbit: u32) -> usize {
     atoms.mask.iter().filter(|&&m| m & groupbit != 0).count()
 }
 

@@ -26,7 +26,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "msd",
         status: Status::Done,
@@ -48,7 +48,7 @@ fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Msd {
+pub(crate) struct Msd {
     pub com: bool,
     /// `average yes`
     pub average: bool,

@@ -6,7 +6,7 @@ use crate::error::Result;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "pe",
         status: Status::Done,
@@ -22,7 +22,7 @@ fn create(_sim: &mut Sim, _c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Pe;
+pub(crate) struct Pe;
 
 impl ComputeStyle for Pe {
     fn shape(&self) -> Shape {

@@ -9,7 +9,7 @@ use crate::plan::readers::Needs;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "pressure",
         status: Status::Done,
@@ -35,7 +35,7 @@ fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Pressure {
+pub(crate) struct Pressure {
     /// the temperature compute of the kinetic term
     pub temp: String,
 }

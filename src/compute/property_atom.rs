@@ -9,7 +9,7 @@ use crate::plan::readers::Needs;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "property/atom",
         status: Status::Partial,
@@ -49,7 +49,7 @@ fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct PropertyAtom {
+pub(crate) struct PropertyAtom {
     pub attrs: Vec<Attr>,
 }
 

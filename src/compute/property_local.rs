@@ -8,7 +8,7 @@ use crate::error::Result;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "property/local",
         status: Status::Partial,
@@ -26,7 +26,7 @@ fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct PropertyLocal {
+pub(crate) struct PropertyLocal {
     pub values: Vec<PropertyValue>,
     /// `cutoff radius`: pairs closer than the sum of their radii (else the type cutoff)
     pub radius: bool,

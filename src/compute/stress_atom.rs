@@ -10,7 +10,7 @@ use crate::plan::readers::Needs;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "stress/atom",
         status: Status::Partial,
@@ -41,7 +41,7 @@ pub const STRESS_ATOM_KEYWORDS: &[&str] = &[
 ];
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct StressAtom {
+pub(crate) struct StressAtom {
     pub temp: Option<String>,
     pub ke: bool,
     pub pair: bool,

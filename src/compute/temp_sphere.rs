@@ -27,7 +27,7 @@ use crate::error::{Diag, Result};
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: ComputeEntry = ComputeEntry {
+pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     info: StyleInfo {
         name: "temp/sphere",
         status: Status::Partial,
@@ -81,7 +81,7 @@ fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct TempSphere {
+pub(crate) struct TempSphere {
     /// `dof rotate`: the rotational degrees of freedom only
     pub rotate: bool,
     pub settings: DofSettings,

@@ -30,7 +30,7 @@ const ATOM_CHUNK: usize = 1024;
 /// Which virials the pair loop sums on this step (LAMMPS `vflag_global`, `vflag_atom`): the
 /// global one for a printed pressure, the per-atom one for a dumped `compute stress/atom`.
 #[derive(Default)]
-pub struct Virial<'a> {
+pub(crate) struct Virial<'a> {
     /// xx yy zz xy xz yz
     pub global: Option<&'a mut [f64; 6]>,
     pub peratom: Option<&'a mut [[f64; 6]]>,
@@ -69,7 +69,7 @@ impl PairSlots {
 
     /// Zero the stale history entries (open at the last force call) of the list these slots
     /// belong to.
-    pub fn zero_stale(&self, hist: &mut [[f64; 3]]) {
+    pub(crate) fn zero_stale(&self, hist: &mut [[f64; 3]]) {
         if self.slot.len() == hist.len() {
             for (h, &s) in hist.iter_mut().zip(&self.slot) {
                 if s == 0 {
@@ -82,7 +82,7 @@ impl PairSlots {
     /// A new list of `npairs`: every history entry is live; every force and torque slot is
     /// zero (classify zeroes those of the pairs found open at the first force call: they are,
     /// already).
-    pub fn all_live(&mut self, npairs: usize) {
+    pub(crate) fn all_live(&mut self, npairs: usize) {
         self.slot.clear();
         self.slot.resize(npairs, 1);
         for v in [&mut self.f, &mut self.tor] {
@@ -128,7 +128,7 @@ enum Kernel {
 /// `update` is false on the setup force call: the shear history is then not incremented
 /// (LAMMPS `shearupdate`). `virial` asks for the pair virial (global and/or per atom), only on
 /// the steps whose output reads it.
-pub fn pair_compute(
+pub(crate) fn pair_compute(
     plan: &Plan,
     nl: &mut NeighList,
     atoms: &mut Atoms,

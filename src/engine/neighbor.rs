@@ -321,14 +321,14 @@ pub struct NeighList {
 }
 
 impl NeighList {
-    pub fn npairs(&self) -> usize {
+    pub(crate) fn npairs(&self) -> usize {
         self.j.len()
     }
 
     /// Pair `k`'s atoms i and j and `del = x_i - x_j` (LAMMPS's `delx dely delz`), with j at
     /// its near periodic image: `x_j + shift`, in that order of operations.
     #[inline(always)]
-    pub fn del(&self, k: usize, x: &[V3]) -> (usize, usize, [f64; 3]) {
+    pub(crate) fn del(&self, k: usize, x: &[V3]) -> (usize, usize, [f64; 3]) {
         let (i, j) = (self.pi[k] as usize, self.j[k] as usize);
         let s = self.shift_vec[self.shift[k] as usize];
         let (xi, xj) = (x[i], x[j]);
@@ -345,7 +345,7 @@ impl NeighList {
 
     /// LAMMPS `Neighbor::decide` without the forced cases (handled by the caller): counts `ago`
     /// and applies delay/every/check.
-    pub fn decide(&mut self, s: &NeighSettings, atoms: &Atoms) -> bool {
+    pub(crate) fn decide(&mut self, s: &NeighSettings, atoms: &Atoms) -> bool {
         self.ago += 1;
         if self.ago >= s.delay && self.ago % s.every.max(1) == 0 {
             if s.once {
@@ -377,7 +377,7 @@ impl NeighList {
 
     /// Build the list for pairs closer than `r_i + r_j + skin`, carrying the shear history of
     /// pairs that were listed before by their atom ids.
-    pub fn build(
+    pub(crate) fn build(
         &mut self,
         atoms: &Atoms,
         domain: &Domain,
@@ -716,7 +716,7 @@ impl NeighList {
     }
 
     /// Contact history keyed by atom ids, as stored in restart files: (tag_i, tag_j, shear).
-    pub fn history_by_tags(&self) -> Vec<(i64, i64, [f64; 3])> {
+    pub(crate) fn history_by_tags(&self) -> Vec<(i64, i64, [f64; 3])> {
         let tags = &self.tag_hold;
         let mut out = Vec::new();
         if let Some(h) = &self.history {

@@ -17,7 +17,7 @@ pub fn set_progress_interval(seconds: u64) {
 /// The recent speed of a run: steps per second over the last `window` seconds (the speed of a
 /// pour falls as beads come in: the time left is counted at the recent speed, not the mean).
 #[derive(Clone, Debug)]
-pub struct RecentRate {
+pub(crate) struct RecentRate {
     window: f64,
     /// (seconds since the start, step)
     samples: std::collections::VecDeque<(f64, i64)>,
@@ -38,7 +38,7 @@ impl RecentRate {
         }
     }
     /// Steps per second over the window, once two samples are apart.
-    pub fn rate(&self) -> Option<f64> {
+    pub(crate) fn rate(&self) -> Option<f64> {
         let (&(t0, s0), &(t1, s1)) = (self.samples.front()?, self.samples.back()?);
         (t1 > t0).then(|| (s1 - s0) as f64 / (t1 - t0))
     }

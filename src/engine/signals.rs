@@ -43,7 +43,7 @@ pub fn signal_received() -> Option<i32> {
 }
 
 /// `SIGINT`, `SIGTERM`, `SIGHUP` or `signal N`.
-pub fn signal_name(sig: i32) -> String {
+pub(crate) fn signal_name(sig: i32) -> String {
     use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
     match sig {
         SIGHUP => "SIGHUP".into(),

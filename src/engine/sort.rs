@@ -21,7 +21,7 @@ use crate::error::{Diag, Result};
 use crate::sim::Sim;
 
 /// LAMMPS's default sort frequency (`Atom::Atom`: `sortfreq = 1000`).
-pub const DEFAULT_FREQ: i64 = 1000;
+pub(crate) const DEFAULT_FREQ: i64 = 1000;
 
 /// `atom_modify sort` and the state of the schedule (LAMMPS `Atom::sortfreq`, `userbinsize`,
 /// `nextsort`).
@@ -55,7 +55,7 @@ impl Default for AtomSort {
 
 /// The sort grid (LAMMPS `bboxlo`, `nbinx/y/z`, `bininvx/y/z`).
 #[derive(Clone, Debug, PartialEq)]
-pub struct Bins {
+pub(crate) struct Bins {
     pub lo: [f64; 3],
     pub n: [usize; 3],
     pub inv: [f64; 3],
@@ -120,7 +120,7 @@ fn too_many_bins(binsize: f64) -> Diag {
 /// The sorted order: `perm[k]` is the current index of the atom that goes to place `k`. Atoms
 /// go by increasing bin, and within a bin keep their current order (LAMMPS links each bin's
 /// atoms in increasing index). None when the order does not change.
-pub fn permutation(x: &[V3], bins: &Bins) -> Option<Vec<usize>> {
+pub(crate) fn permutation(x: &[V3], bins: &Bins) -> Option<Vec<usize>> {
     let n = x.len();
     let nbins = bins.count();
     let bin: Vec<usize> = x.iter().map(|p| bins.of(p)).collect();
@@ -183,7 +183,7 @@ pub fn cutneighmax(sim: &Sim) -> f64 {
 /// removal of lost atoms, before the list build (LAMMPS: between `comm->exchange()` and
 /// `comm->borders()`). At the setup of a run (its first rebuild) it fixes the bin size and
 /// sorts; later it sorts once the step has reached `next`.
-pub fn at_rebuild(sim: &mut Sim) -> Result<()> {
+pub(crate) fn at_rebuild(sim: &mut Sim) -> Result<()> {
     if sim.sys.sort.freq <= 0 {
         return Ok(());
     }

@@ -113,7 +113,7 @@ impl Checks {
     }
 
     /// After each step: every bead finite, none moved farther than its radius.
-    pub fn after_step(&mut self, sim: &mut Sim, plan: &Plan) -> Result<()> {
+    pub(crate) fn after_step(&mut self, sim: &mut Sim, plan: &Plan) -> Result<()> {
         if self.mode == Mode::Off {
             return Ok(());
         }
@@ -233,7 +233,7 @@ fn what_happened(sim: &Sim, i: usize) -> String {
 
 /// The error for a non-finite atom met outside a run's checks (a dump written between runs),
 /// with the same cause.
-pub fn non_finite(sim: &Sim) -> Option<Diag> {
+pub(crate) fn non_finite(sim: &Sim) -> Option<Diag> {
     if sim.stability == Mode::Off {
         return None;
     }
@@ -464,7 +464,7 @@ fn elastic_energy(sim: &Sim, plan: &Plan) -> f64 {
 
 /// The likely cause of a blow-up when the start does not explain it, from the contact models
 /// (src/scales.rs).
-pub fn likely_cause(sim: &Sim) -> String {
+pub(crate) fn likely_cause(sim: &Sim) -> String {
     dt_cause(sim).unwrap_or_else(|| format!(
         "the time step ({}) is within the stability limits of the contacts ('sable check' gives the time scales): look for a force that grows without bound (a wall too soft for the impact, so that beads sink into it; a fix moving atoms too fast; beads inserted into each other)",
         sim.sys.dt
@@ -475,7 +475,7 @@ pub fn likely_cause(sim: &Sim) -> String {
 /// of a contact (a contact then lasts fewer than about three steps, and velocity Verlet gains
 /// energy from it), a damping gamma_n dt >= 1, or beyond the stability limit of the
 /// lubrication drag.
-pub fn dt_cause(sim: &Sim) -> Option<String> {
+pub(crate) fn dt_cause(sim: &Sim) -> Option<String> {
     let b = crate::scales::bead(sim)?;
     for c in crate::scales::contacts(sim, &b) {
         let w0 = c.w0();

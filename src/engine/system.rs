@@ -37,7 +37,7 @@ pub struct System {
 
 impl System {
     /// The box, or the error a command that needs one gives before it exists.
-    pub fn domain(&self) -> Result<&Domain> {
+    pub(crate) fn domain(&self) -> Result<&Domain> {
         self.domain
             .as_ref()
             .ok_or_else(|| Diag::new("this command needs a simulation box: use create_box, read_data or read_restart first"))

@@ -41,7 +41,7 @@ use crate::input::variables::Var;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "addforce",
         status: Status::Partial,
@@ -72,7 +72,7 @@ const XYZ: [&str; 3] = ["x", "y", "z"];
 
 /// One force component of `fix addforce` or `fix setforce`.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Comp {
+pub(crate) enum Comp {
     /// `NULL` (setforce only): the component is left alone
     Null,
     Const(f64),
@@ -123,7 +123,7 @@ impl Comp {
     }
 
     /// As written: a number, `NULL` or `v_name`.
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         match self {
             Comp::Null => "NULL".into(),
             Comp::Const(v) => format!("{v}"),
@@ -134,7 +134,7 @@ impl Comp {
 
 /// How a variable of a force component is evaluated (LAMMPS `equalstyle` / `atomstyle`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum VarStyle {
+pub(crate) enum VarStyle {
     /// one value for all atoms (`equal`, `internal`)
     Equal,
     /// one value per atom (`atom`, `atomfile`)
@@ -143,7 +143,7 @@ pub enum VarStyle {
 
 /// The style of variable `name` read by fix `style` as `what` (LAMMPS `init`: it must exist and
 /// be equal- or atom-style; `atom_only` for addforce's `energy`).
-pub fn var_style(
+pub(crate) fn var_style(
     sim: &Sim,
     name: &str,
     what: &str,
@@ -184,7 +184,7 @@ pub fn var_style(
 
 /// The value of a component for atom `i`: its number, or its variable's value now.
 #[derive(Clone, Debug, Default, PartialEq)]
-pub enum Value {
+pub(crate) enum Value {
     #[default]
     None,
     One(f64),
@@ -201,7 +201,7 @@ impl Value {
     }
 
     /// Variable `name` of style `st` now (LAMMPS `compute_equal` / `compute_atom`).
-    pub fn eval(sim: &mut Sim, name: &str, st: VarStyle) -> Result<Value> {
+    pub(crate) fn eval(sim: &mut Sim, name: &str, st: VarStyle) -> Result<Value> {
         Ok(match st {
             VarStyle::Equal => Value::One(crate::input::variables::compute_equal(sim, name)?),
             VarStyle::Atom => Value::PerAtom(crate::input::variables::compute_atom(sim, name)?),
@@ -212,14 +212,14 @@ impl Value {
 /// `region R` of a force fix: the ID (checked at definition and at each run, as LAMMPS's
 /// constructor and `init`) and the region as it is when the fix acts (`prematch`).
 #[derive(Clone, Debug, PartialEq)]
-pub struct RegionRef {
+pub(crate) struct RegionRef {
     pub id: String,
     pub now: Option<Region>,
 }
 
 impl RegionRef {
     /// The region now, its motion evaluated (LAMMPS `region->prematch()`).
-    pub fn prematch(&mut self, sim: &mut Sim) -> Result<()> {
+    pub(crate) fn prematch(&mut self, sim: &mut Sim) -> Result<()> {
         sim.region(&self.id)?;
         sim.prematch_region(&self.id)?;
         self.now = Some(sim.region(&self.id)?.clone());
@@ -227,7 +227,7 @@ impl RegionRef {
     }
 
     /// Atom at `x` is outside (skipped). No region taken yet: every atom is outside.
-    pub fn excludes(r: &Option<RegionRef>, x: &crate::atoms::V3) -> bool {
+    pub(crate) fn excludes(r: &Option<RegionRef>, x: &crate::atoms::V3) -> bool {
         match r {
             None => false,
             Some(r) => r.now.as_ref().is_none_or(|g| !g.contains(x)),
@@ -236,7 +236,7 @@ impl RegionRef {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct AddForce {
+pub(crate) struct AddForce {
     pub comp: [Comp; 3],
     pub nevery: i64,
     pub region: Option<RegionRef>,

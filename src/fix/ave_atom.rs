@@ -15,7 +15,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "ave/atom",
         status: Status::Partial,
@@ -32,7 +32,7 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq, Default)]
-pub struct AveAtom {
+pub(crate) struct AveAtom {
     pub every: Every,
     pub values: Vec<PerAtomRef>,
 }
@@ -64,7 +64,7 @@ impl AveAtom {
     }
 
     /// 0 for a per-atom vector (one value), else the number of columns.
-    pub fn ncols(&self) -> usize {
+    pub(crate) fn ncols(&self) -> usize {
         if self.values.len() == 1 {
             0
         } else {

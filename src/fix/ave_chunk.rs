@@ -21,7 +21,7 @@ use crate::printf::c_format;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "ave/chunk",
         status: Status::Partial,
@@ -42,7 +42,7 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub enum Value {
+pub(crate) enum Value {
     V(usize),
     F(usize),
     DensityNumber,
@@ -53,7 +53,7 @@ pub enum Value {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Norm {
+pub(crate) enum Norm {
     #[default]
     All,
     Sample,
@@ -61,7 +61,7 @@ pub enum Norm {
 }
 
 #[derive(Clone, Debug, PartialEq, Default)]
-pub struct AveChunk {
+pub(crate) struct AveChunk {
     pub every: Every,
     pub chunk: String,
     pub values: Vec<Value>,
@@ -77,13 +77,13 @@ pub struct AveChunk {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Window {
+pub(crate) struct Window {
     pub layout: crate::compute::chunk_atom::Layout,
     pub count: Vec<f64>,
     pub sum: Vec<f64>,
 }
 
-pub const KEYWORDS: &[&str] = &[
+pub(crate) const KEYWORDS: &[&str] = &[
     "norm",
     "ave",
     "adof",

@@ -16,7 +16,7 @@ use crate::printf::c_format;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "ave/time",
         status: Status::Partial,
@@ -36,7 +36,7 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub enum Input {
+pub(crate) enum Input {
     /// a compute's global scalar (None) or vector element (0-based); in mode vector, None is
     /// the whole global vector
     Compute(String, Option<usize>),
@@ -50,7 +50,7 @@ pub enum Input {
 }
 
 #[derive(Clone, Debug, PartialEq, Default)]
-pub struct AveTime {
+pub(crate) struct AveTime {
     pub every: Every,
     /// `ave`, `file`, `format`, `title1..3`
     pub out: Output,
@@ -70,7 +70,7 @@ pub struct AveTime {
     pub header: Option<String>,
 }
 
-pub const KEYWORDS: &[&str] = &[
+pub(crate) const KEYWORDS: &[&str] = &[
     "mode",
     "ave",
     "start",
@@ -279,7 +279,7 @@ impl AveTime {
     }
 
     /// `FixAveTime::end_of_step` (also called at run setup).
-    pub fn end_of_step(&mut self, sim: &mut Sim) -> Result<()> {
+    pub(crate) fn end_of_step(&mut self, sim: &mut Sim) -> Result<()> {
         let Some(s) = self.every.due(sim.sys.step, "ave/time")? else {
             return Ok(());
         };

@@ -24,7 +24,7 @@ pub struct Every {
 
 /// Where a sample falls in its window.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Sample {
+pub(crate) struct Sample {
     /// the window's first sample: the sums start from zero
     pub first: bool,
     /// the window's last sample, on the multiple of Nfreq: the average is made and written
@@ -63,7 +63,7 @@ impl Every {
     }
 
     /// LAMMPS `FixAveTime::nextvalid`.
-    pub fn nextvalid(&self, step: i64) -> i64 {
+    pub(crate) fn nextvalid(&self, step: i64) -> i64 {
         // (saturating: a step count near the i64 limit never wraps around)
         let mut nvalid = (step / self.nfreq)
             .saturating_mul(self.nfreq)
@@ -92,7 +92,7 @@ impl Every {
     }
 
     /// Whether this step takes a sample, and where it falls in its window.
-    pub fn due(&mut self, step: i64, style: &str) -> Result<Option<Sample>> {
+    pub(crate) fn due(&mut self, step: i64, style: &str) -> Result<Option<Sample>> {
         if step < self.nvalid_last || step > self.nvalid {
             return Err(Diag::new(format!(
                 "invalid timestep reset for fix {style} (step {step}, next sample at {})",
@@ -125,7 +125,7 @@ pub enum Ave {
 }
 
 /// Parse `ave one|running|window M` at `a[k]` (the word after `ave`); returns it and the words used.
-pub fn parse_ave(a: &Args, k: usize) -> Result<(Ave, usize)> {
+pub(crate) fn parse_ave(a: &Args, k: usize) -> Result<(Ave, usize)> {
     Ok(match a.choice(k, "ave", &["one", "running", "window"])? {
         "one" => (Ave::One, 1),
         "running" => (Ave::Running, 1),
@@ -258,7 +258,7 @@ impl Output {
 
 /// The averages over Nfreq outputs that `ave running` and `ave window M` write.
 #[derive(Clone, Debug, PartialEq, Default)]
-pub struct Across {
+pub(crate) struct Across {
     /// the last outputs (window) or their sum (running: one entry)
     pub kept: std::collections::VecDeque<Vec<f64>>,
     /// window: the running total of the outputs in the window

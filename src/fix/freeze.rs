@@ -16,7 +16,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "freeze",
         status: Status::Partial,
@@ -47,7 +47,7 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Freeze;
+pub(crate) struct Freeze;
 
 impl Freeze {
     pub fn parse(a: &Args) -> Result<Freeze> {

@@ -10,7 +10,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "gravity",
         status: Status::Done,
@@ -26,7 +26,7 @@ fn create(_sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Gravity {
+pub(crate) struct Gravity {
     pub magnitude: f64,
     /// unit direction
     pub dir: [f64; 3],

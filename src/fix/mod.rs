@@ -37,13 +37,13 @@ use std::sync::OnceLock;
 
 /// The hooks a fix asks to be called at (LAMMPS `FixConst`, returned by `Fix::setmask`).
 pub mod mask {
-    pub const INITIAL_INTEGRATE: u32 = 1 << 0;
-    pub const PRE_EXCHANGE: u32 = 1 << 1;
-    pub const POST_FORCE: u32 = 1 << 2;
-    pub const FINAL_INTEGRATE: u32 = 1 << 3;
-    pub const END_OF_STEP: u32 = 1 << 4;
+    pub(crate) const INITIAL_INTEGRATE: u32 = 1 << 0;
+    pub(crate) const PRE_EXCHANGE: u32 = 1 << 1;
+    pub(crate) const POST_FORCE: u32 = 1 << 2;
+    pub(crate) const FINAL_INTEGRATE: u32 = 1 << 3;
+    pub(crate) const END_OF_STEP: u32 = 1 << 4;
     /// sable's own: `prepare` (evaluate the deck's variables) before each of its hooks
-    pub const PREPARE: u32 = 1 << 5;
+    pub(crate) const PREPARE: u32 = 1 << 5;
 }
 
 /// The table entry of a fix style, next to its code in the style's file: its documentation
@@ -397,13 +397,13 @@ impl std::ops::DerefMut for Fix {
 impl Fix {
     /// The key of this fix's per-atom arrays in [`crate::atoms::Atoms::extra`] (the name
     /// restart files keep them by).
-    pub fn extra_key(&self) -> String {
+    pub(crate) fn extra_key(&self) -> String {
         format!("fix:{}", self.id)
     }
 
     /// The style's state as its own type, for the few places that read one style's settings
     /// (pair lubricate and its walls, `sable check`'s scales).
-    pub fn as_style<T: 'static>(&self) -> Option<&T> {
+    pub(crate) fn as_style<T: 'static>(&self) -> Option<&T> {
         self.state.as_any().downcast_ref()
     }
 
@@ -428,7 +428,7 @@ impl FixStyle for Taken {
 
 /// Run `hook` on fix `k` with the deck, the fix taken out of it meanwhile (as LAMMPS's fixes
 /// read the rest of the deck through the `LAMMPS` pointer).
-pub fn with_fix<R>(
+pub(crate) fn with_fix<R>(
     sim: &mut Sim,
     k: usize,
     hook: impl FnOnce(&mut dyn FixStyle, &mut Sim, &FixInfo) -> Result<R>,
@@ -442,7 +442,7 @@ pub fn with_fix<R>(
 
 /// The indices of the fixes whose mask has `hook`, in definition order (LAMMPS
 /// `Modify::list_init`).
-pub fn hook_list(fixes: &IndexMap<String, Fix>, hook: u32) -> Vec<usize> {
+pub(crate) fn hook_list(fixes: &IndexMap<String, Fix>, hook: u32) -> Vec<usize> {
     (0..fixes.len()).filter(|&k| fixes[k].has(hook)).collect()
 }
 
@@ -469,7 +469,7 @@ impl HookLists {
 }
 
 /// The group bit of the fix that freezes atoms (0: none).
-pub fn freeze_bit(sim: &Sim) -> u32 {
+pub(crate) fn freeze_bit(sim: &Sim) -> u32 {
     sim.fixes
         .values()
         .find(|f| f.state.freezes())
@@ -478,12 +478,12 @@ pub fn freeze_bit(sim: &Sim) -> u32 {
 
 /// The largest radius the first inserting fix will insert (LAMMPS
 /// `modify->find_fix_by_style("^pour")`: the first pour fix only).
-pub fn first_insert_radius(sim: &Sim) -> Option<f64> {
+pub(crate) fn first_insert_radius(sim: &Sim) -> Option<f64> {
     sim.fixes.values().find_map(|f| f.state.max_insert_radius())
 }
 
 /// The total gravity of the deck's fixes.
-pub fn total_gravity(sim: &Sim) -> [f64; 3] {
+pub(crate) fn total_gravity(sim: &Sim) -> [f64; 3] {
     let mut g = [0.0; 3];
     for f in sim.fixes.values() {
         if let Some(a) = f.state.gravity() {
@@ -763,7 +763,7 @@ pub const NOT_YET: &[&str] = &[
 
 /// Create (truncate) an output file of a fix and write its header (LAMMPS opens the file and
 /// writes the header when the fix is defined).
-pub fn create_output_file(
+pub(crate) fn create_output_file(
     sim: &mut crate::sim::Sim,
     path: &str,
     header: &str,
@@ -782,7 +782,7 @@ pub fn create_output_file(
 
 /// Append one output to a fix's file (opened and closed each time: outputs are rare, and
 /// nothing stays in a buffer if the run stops).
-pub fn append_output(path: &str, text: &str) -> crate::error::Result<()> {
+pub(crate) fn append_output(path: &str, text: &str) -> crate::error::Result<()> {
     use std::io::Write;
     if crate::io::scratch::write(path, text.as_bytes(), true) {
         return Ok(());
@@ -808,7 +808,7 @@ fn find<'a>(sim: &'a Sim, id: &str) -> Result<&'a Fix> {
 }
 
 /// Per-atom columns of fix `id` (0: a per-atom vector), or an error when it has none.
-pub fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
+pub(crate) fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
     let f = find(sim, id)?;
     f.state
         .peratom_columns()
@@ -839,7 +839,7 @@ pub fn peratom(sim: &mut Sim, id: &str) -> Result<crate::compute::eval::PerAtom>
 }
 
 /// (global scalar?, global vector length) of fix `id`.
-pub fn global_shape(sim: &Sim, id: &str) -> Result<(bool, usize)> {
+pub(crate) fn global_shape(sim: &Sim, id: &str) -> Result<(bool, usize)> {
     Ok(find(sim, id)?.state.global_shape())
 }
 
@@ -885,7 +885,7 @@ pub fn extensive(sim: &Sim, id: &str, idx: Option<usize>) -> bool {
 /// Run setup of every fix, in definition order (LAMMPS `Modify::init` and `setup`): schedules
 /// left behind start again, inserting fixes take the box and gravity, region walls their
 /// region as it is now.
-pub fn setup_run(sim: &mut Sim) -> Result<()> {
+pub(crate) fn setup_run(sim: &mut Sim) -> Result<()> {
     for k in 0..sim.fixes.len() {
         with_fix(sim, k, |st, sim, f| st.setup_run(sim, f))?;
     }
@@ -894,7 +894,7 @@ pub fn setup_run(sim: &mut Sim) -> Result<()> {
 
 /// `Modify::end_of_step` (after final_integrate, before output), and the fixes' `setup`, which
 /// LAMMPS's output fixes make an end_of_step call: every fix of the list, in definition order.
-pub fn end_of_step(sim: &mut Sim, list: &[usize]) -> Result<()> {
+pub(crate) fn end_of_step(sim: &mut Sim, list: &[usize]) -> Result<()> {
     for &k in list {
         sim.read_epoch += 1;
         with_fix(sim, k, |st, sim, f| st.end_of_step(sim, f))?;
@@ -919,7 +919,7 @@ pub fn set_arrays(sim: &mut Sim, first: usize) -> Result<()> {
 /// LAMMPS's checks at run setup that readers of averaged values read them on the steps they are
 /// made: "Thermo and fix not computed at compatible times", "Dump custom and fix not computed at
 /// compatible times".
-pub fn check_compatible(sim: &crate::sim::Sim) -> crate::error::Result<()> {
+pub(crate) fn check_compatible(sim: &crate::sim::Sim) -> crate::error::Result<()> {
     use crate::error::Diag;
     let nfreq = |id: &str| sim.fixes.get(id).and_then(|f| f.state.nfreq());
     for (_, c) in &sim.thermo.cols {

@@ -43,7 +43,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "move",
         status: Status::Partial,
@@ -73,7 +73,7 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 const MOVE_ORIGIN: &str = "fix move";
 
 #[derive(Clone, Debug, PartialEq)]
-pub enum MoveStyle {
+pub(crate) enum MoveStyle {
     /// `linear Vx Vy Vz` (velocities already scaled by the lattice for `units lattice`)
     Linear { v: [Option<f64>; 3] },
     /// `wiggle Ax Ay Az period`; `omega_rotate = 2 PI / period`
@@ -90,7 +90,7 @@ pub enum MoveStyle {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Move {
+pub(crate) struct Move {
     pub style: MoveStyle,
     /// the step the fix was defined (or restored from a restart file)
     pub time_origin: i64,
@@ -241,7 +241,7 @@ impl Move {
     }
 
     /// Which components this fix sets (the others are integrated as `fix nve`).
-    pub fn prescribed(&self) -> [bool; 3] {
+    pub(crate) fn prescribed(&self) -> [bool; 3] {
         let mut p = [false; 3];
         for (d, pd) in p.iter_mut().enumerate() {
             *pd = match &self.style {
@@ -268,7 +268,7 @@ impl Move {
     }
 
     /// A one-line description for the plan's notes.
-    pub fn describe(&self) -> String {
+    pub(crate) fn describe(&self) -> String {
         let comp = |o: &[Option<f64>; 3]| {
             o.iter()
                 .map(|x| x.map_or("NULL".to_string(), |v| format!("{v}")))
@@ -298,7 +298,7 @@ impl Move {
     /// `xoriginal` of atom `i` created at `step` (LAMMPS `set_arrays`): its unwrapped position,
     /// moved back to the time origin for `linear` and `wiggle`. None for `variable` after the
     /// time origin.
-    pub fn xoriginal_of(
+    pub(crate) fn xoriginal_of(
         &self,
         x: &V3,
         image: &[i32; 3],
@@ -337,7 +337,7 @@ impl Move {
     /// The first half of the step for the group's atoms (LAMMPS `FixMove::initial_integrate`).
     /// `xoriginal`: the fix's per-atom array (3 per atom); `vals`: the variables at this step.
     #[allow(clippy::too_many_arguments)]
-    pub fn first_half(
+    pub(crate) fn first_half(
         &self,
         atoms: &mut Atoms,
         groupbit: u32,
@@ -421,7 +421,7 @@ impl Move {
     }
 
     /// The second half kick, for the components the fix does not prescribe.
-    pub fn second_half(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
+    pub(crate) fn second_half(&self, atoms: &mut Atoms, groupbit: u32, dt: f64) {
         let p = self.prescribed();
         if p.iter().all(|&b| b) {
             return;

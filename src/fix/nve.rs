@@ -10,7 +10,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "nve",
         status: Status::Done,
@@ -29,7 +29,7 @@ fn create(_sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 
 /// `fix nve`: translation only.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Nve;
+pub(crate) struct Nve;
 
 impl Nve {
     pub fn parse(a: &Args) -> Result<Nve> {

@@ -13,7 +13,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "nve/sphere",
         status: Status::Done,
@@ -29,10 +29,10 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 }
 
 /// Moment of inertia factor of a solid sphere.
-pub const INERTIA_SPHERE: f64 = 0.4;
+pub(crate) const INERTIA_SPHERE: f64 = 0.4;
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct NveSphere {
+pub(crate) struct NveSphere {
     pub inertia: f64,
 }
 

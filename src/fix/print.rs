@@ -10,7 +10,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "print",
         status: Status::Partial,
@@ -27,7 +27,7 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq, Default)]
-pub struct Print {
+pub(crate) struct Print {
     pub nevery: i64,
     pub text: String,
     pub file: Option<String>,

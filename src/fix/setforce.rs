@@ -34,7 +34,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "setforce",
         status: Status::Done,
@@ -61,7 +61,7 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 const XYZ: [&str; 3] = ["x", "y", "z"];
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct SetForce {
+pub(crate) struct SetForce {
     pub comp: [Comp; 3],
     pub region: Option<RegionRef>,
     /// the styles of the variables, found at each run's setup

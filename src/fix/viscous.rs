@@ -22,7 +22,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "viscous",
         status: Status::Done,
@@ -44,7 +44,7 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct Viscous {
+pub(crate) struct Viscous {
     /// the gamma of the command
     pub gamma_one: f64,
     /// gamma per type (index 0 unused), `gamma_one * ratio` for the scaled types
@@ -72,7 +72,7 @@ impl Viscous {
     }
 
     /// f -= gamma v for the group's atoms (LAMMPS `FixViscous::post_force`).
-    pub fn apply(&self, sys: &mut System, groupbit: u32) {
+    pub(crate) fn apply(&self, sys: &mut System, groupbit: u32) {
         let a = &mut sys.atoms;
         let (mask, type_, v) = (&a.mask, &a.type_, &a.v);
         let gamma = &self.gamma;

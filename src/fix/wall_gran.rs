@@ -26,7 +26,7 @@ use crate::pair::{GranLaw, Pair};
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "wall/gran",
         status: Status::Partial,
@@ -46,7 +46,7 @@ pub const ENTRY: FixEntry = FixEntry {
 
 /// What the note of a 2013 wall adds for a curved wall (fix_wall_gran.rst: the 2025 models; the
 /// 2013 kernels project the shear history on the tangent plane, LAMMPS 2025 rotates it).
-pub const CURVED: &str = " on flat faces; on the curved one the 2013 law (computed) projects the shear history on the tangent plane where the 2025 line rotates it";
+pub(crate) const CURVED: &str = " on flat faces; on the curved one the 2013 law (computed) projects the shear history on the tangent plane where the 2025 line rotates it";
 
 fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     let w = WallGran::parse(f.args, sim.pair.as_ref(), f.header, sim.sys.step)?;
@@ -82,7 +82,7 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 const BIG: f64 = 1.0e20;
 
 #[derive(Clone, Debug, PartialEq)]
-pub enum WallLaw {
+pub(crate) enum WallLaw {
     /// 2013 form: the pair law with the wall as body j
     Legacy { law: GranLaw, p: GranParams },
     /// 2025 `granular` form, or a 2025 named form mapped onto it
@@ -142,7 +142,7 @@ impl WallLaw {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum WallGeom {
+pub(crate) enum WallGeom {
     /// dim 0/1/2, lo and hi positions (NULL: -BIG/+BIG)
     Plane { dim: usize, lo: f64, hi: f64 },
     /// `zcylinder R`: a cylinder of radius R around the z axis through x = y = 0, acting on
@@ -163,7 +163,7 @@ impl WallGeom {
 
 /// A bead found on the far side of a wall plane (it went through).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Crossed {
+pub(crate) struct Crossed {
     pub index: usize,
     /// the plane's position and axis
     pub wall: f64,
@@ -171,14 +171,14 @@ pub struct Crossed {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Wiggle {
+pub(crate) struct Wiggle {
     pub dim: usize,
     pub amplitude: f64,
     pub period: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct WallGran {
+pub(crate) struct WallGran {
     pub law: WallLaw,
     pub geom: WallGeom,
     pub wiggle: Option<Wiggle>,
@@ -343,7 +343,7 @@ impl WallGran {
     }
 
     /// Does this wall keep per-atom contact history (3 values per atom)?
-    pub fn has_history(&self) -> bool {
+    pub(crate) fn has_history(&self) -> bool {
         match &self.law {
             WallLaw::Legacy { law, .. } => law.has_history() && !self.frictionless(),
             WallLaw::Granular(m) => m.has_history(),
@@ -358,7 +358,7 @@ impl WallGran {
     }
 
     /// Wall positions and velocity at `step` (LAMMPS `FixWallGran::post_force` preamble).
-    pub fn wall_state(&self, step: i64, dt: f64) -> (f64, f64, [f64; 3]) {
+    pub(crate) fn wall_state(&self, step: i64, dt: f64) -> (f64, f64, [f64; 3]) {
         let (lo, hi) = match self.geom {
             WallGeom::Plane { lo, hi, .. } => (lo, hi),
             WallGeom::ZCylinder { .. } => (0.0, 0.0),
@@ -634,7 +634,7 @@ impl FixStyle for WallGran {
 /// The contact law of `fix wall/gran` and `fix wall/gran/region` (`style`): the 2013 form
 /// (numbers right after the style, law from the pair style) or the 2025 form. Returns the law,
 /// the words after it (the wall), and for the 2013 form its 2025 line.
-pub fn parse_law<'a>(
+pub(crate) fn parse_law<'a>(
     a: &Args<'a>,
     pair: Option<&Pair>,
     header: &str,
@@ -702,7 +702,7 @@ pub fn modern_wall_gran(header: &str, law: GranLaw, p: &GranParams, wall: &str) 
 }
 
 /// [`modern_wall_gran`] for `style` wall/gran or wall/gran/region.
-pub fn modern_wall_gran_style(
+pub(crate) fn modern_wall_gran_style(
     header: &str,
     style: &str,
     law: GranLaw,
@@ -734,7 +734,7 @@ pub fn modern_wall_gran_style(
 /// Why the line of [`modern_wall_gran`] does not compute exactly the 2013 law sable computes for
 /// a 2013 wall, or None when it does (hooke and hooke/history with gamma_n > 0 and no
 /// `limit_damping`).
-pub fn modern_wall_gran_inexact(law: GranLaw, p: &GranParams) -> Option<String> {
+pub(crate) fn modern_wall_gran_inexact(law: GranLaw, p: &GranParams) -> Option<String> {
     let mut why = Vec::new();
     if law == GranLaw::HertzHistory {
         why.push(

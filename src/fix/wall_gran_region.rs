@@ -28,7 +28,7 @@ use crate::pair::Pair;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
-pub const ENTRY: FixEntry = FixEntry {
+pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "wall/gran/region",
         status: Status::Partial,
@@ -66,13 +66,13 @@ fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 }
 
 /// Contacts kept per bead: the largest `tmax` of the region styles (a block's corner, inside).
-pub const TMAX: usize = 3;
+pub(crate) const TMAX: usize = 3;
 /// Values per bead of the history array: ncontact, walls[TMAX], history[TMAX][3] (LAMMPS's
 /// `ncontact`, `walls`, `history_many`).
-pub const WIDTH: usize = 1 + TMAX + 3 * TMAX;
+pub(crate) const WIDTH: usize = 1 + TMAX + 3 * TMAX;
 
 #[derive(Clone, Debug, PartialEq)]
-pub struct WallGranRegion {
+pub(crate) struct WallGranRegion {
     pub law: WallLaw,
     /// the region's ID; the region itself is looked up again at every run (LAMMPS `init`)
     pub region_id: String,
@@ -132,7 +132,7 @@ impl WallGranRegion {
     }
 
     /// Does this wall keep contact history?
-    pub fn has_history(&self) -> bool {
+    pub(crate) fn has_history(&self) -> bool {
         match &self.law {
             WallLaw::Legacy { law, .. } => law.has_history() && !self.frictionless(),
             WallLaw::Granular(m) => m.has_history(),
@@ -146,7 +146,7 @@ impl WallGranRegion {
 
     /// The region again, as it is at the start of a run (LAMMPS `FixWallGranRegion::init`:
     /// "Region ID for fix wall/gran/region does not exist" if it was deleted).
-    pub fn refresh(&mut self, regions: &indexmap::IndexMap<String, Region>) -> Result<()> {
+    pub(crate) fn refresh(&mut self, regions: &indexmap::IndexMap<String, Region>) -> Result<()> {
         self.region = lookup(regions, &self.region_id)?;
         Ok(())
     }

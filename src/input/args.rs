@@ -17,7 +17,7 @@ pub struct Args<'a> {
 /// Parse a number the way LAMMPS's `utils::numeric` accepts it: optional sign, digits, optional
 /// fraction, optional exponent. Rejects `inf`, `nan`, `1.5x`, which Rust's parser would take or
 /// LAMMPS would reject.
-pub fn parse_f64(s: &str) -> Option<f64> {
+pub(crate) fn parse_f64(s: &str) -> Option<f64> {
     let b = s.as_bytes();
     if b.is_empty() {
         return None;
@@ -32,7 +32,7 @@ pub fn parse_f64(s: &str) -> Option<f64> {
 }
 
 /// An integer as LAMMPS's `utils::inumeric`/`bnumeric`: digits with an optional sign.
-pub fn parse_i64(s: &str) -> Option<i64> {
+pub(crate) fn parse_i64(s: &str) -> Option<i64> {
     let t = s.strip_prefix(['+', '-']).unwrap_or(s);
     if t.is_empty() || !t.bytes().all(|c| c.is_ascii_digit()) {
         return None;
@@ -89,7 +89,7 @@ impl<'a> Args<'a> {
     }
 
     /// A number or `NULL` (None).
-    pub fn f64_or_null(&self, i: usize, what: &str) -> Result<Option<f64>> {
+    pub(crate) fn f64_or_null(&self, i: usize, what: &str) -> Result<Option<f64>> {
         let s = self.word(i, what)?;
         if s == "NULL" {
             return Ok(None);
@@ -99,7 +99,7 @@ impl<'a> Args<'a> {
             .ok_or_else(|| Diag::new(format!("expected {what} (a number or NULL)")).word(s))
     }
 
-    pub fn positive(&self, i: usize, what: &str) -> Result<f64> {
+    pub(crate) fn positive(&self, i: usize, what: &str) -> Result<f64> {
         let v = self.f64(i, what)?;
         if v <= 0.0 {
             return Err(Diag::new(format!("expected {what} > 0")).word(self.w[i].text.clone()));
@@ -107,7 +107,7 @@ impl<'a> Args<'a> {
         Ok(v)
     }
 
-    pub fn non_negative(&self, i: usize, what: &str) -> Result<f64> {
+    pub(crate) fn non_negative(&self, i: usize, what: &str) -> Result<f64> {
         let v = self.f64(i, what)?;
         if v < 0.0 {
             return Err(Diag::new(format!("expected {what} >= 0")).word(self.w[i].text.clone()));
@@ -120,7 +120,7 @@ impl<'a> Args<'a> {
         parse_i64(s).ok_or_else(|| Diag::new(format!("expected {what} (an integer)")).word(s))
     }
 
-    pub fn int_min(&self, i: usize, min: i64, what: &str) -> Result<i64> {
+    pub(crate) fn int_min(&self, i: usize, min: i64, what: &str) -> Result<i64> {
         let v = self.int(i, what)?;
         if v < min {
             return Err(Diag::new(format!("expected {what} >= {min}")).word(self.w[i].text.clone()));
@@ -129,7 +129,7 @@ impl<'a> Args<'a> {
     }
 
     /// An integer in `lo..=hi`.
-    pub fn int_range(&self, i: usize, lo: i64, hi: i64, what: &str) -> Result<i64> {
+    pub(crate) fn int_range(&self, i: usize, lo: i64, hi: i64, what: &str) -> Result<i64> {
         let v = self.int(i, what)?;
         if v < lo || v > hi {
             return Err(
@@ -140,7 +140,7 @@ impl<'a> Args<'a> {
     }
 
     /// `yes`/`no`
-    pub fn yes_no(&self, i: usize, what: &str) -> Result<bool> {
+    pub(crate) fn yes_no(&self, i: usize, what: &str) -> Result<bool> {
         match self.word(i, what)? {
             "yes" => Ok(true),
             "no" => Ok(false),
@@ -149,7 +149,7 @@ impl<'a> Args<'a> {
     }
 
     /// Word `i` must be one of `choices`.
-    pub fn choice(&self, i: usize, what: &str, choices: &[&'a str]) -> Result<&'a str> {
+    pub(crate) fn choice(&self, i: usize, what: &str, choices: &[&'a str]) -> Result<&'a str> {
         let s = self.word(i, what)?;
         if choices.contains(&s) {
             return Ok(s);
@@ -162,7 +162,7 @@ impl<'a> Args<'a> {
     }
 
     /// An error for an unknown keyword at `i`, suggesting the closest of `valid`.
-    pub fn unknown_keyword(&self, i: usize, valid: &[&str]) -> Diag {
+    pub(crate) fn unknown_keyword(&self, i: usize, valid: &[&str]) -> Diag {
         let s = self.get(i).unwrap_or("");
         let mut d = Diag::new(format!(
             "unknown keyword: expected one of {}",
@@ -196,7 +196,7 @@ impl<'a> Args<'a> {
     }
 
     /// The words joined back (for messages and echo).
-    pub fn joined(&self) -> String {
+    pub(crate) fn joined(&self) -> String {
         self.w
             .iter()
             .map(|w| w.text.as_str())

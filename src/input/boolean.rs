@@ -59,7 +59,7 @@ fn syntax(what: &str) -> String {
 }
 
 /// Evaluates the Boolean `s`: 1.0 when true, 0.0 when false.
-pub fn evaluate(s: &str) -> Result<f64, String> {
+pub(crate) fn evaluate(s: &str) -> Result<f64, String> {
     eval_depth(s, 0)
 }
 

@@ -18,7 +18,7 @@ use std::sync::Arc;
 
 /// One command as read from the file: its text still raw (comments, `$`, quotes all present).
 #[derive(Clone, Debug, Default, PartialEq)]
-pub struct LogicalLine {
+pub(crate) struct LogicalLine {
     pub origin: Origin,
     pub text: String,
     /// a comment ended with `&`, so (as in LAMMPS) the next line became part of the comment
@@ -29,13 +29,17 @@ pub struct LogicalLine {
 }
 
 /// Cut a deck into logical lines.
-pub fn logical_lines(file: &Arc<str>, src: &str) -> Result<Vec<LogicalLine>> {
+pub(crate) fn logical_lines(file: &Arc<str>, src: &str) -> Result<Vec<LogicalLine>> {
     logical_lines_marked(file, src, &[])
 }
 
 /// Cut a decoded deck into logical lines, each with the bytes of `bad` that fall in it
 /// ([`crate::input::text::decode`]).
-pub fn logical_lines_marked(file: &Arc<str>, src: &str, bad: &[Bad]) -> Result<Vec<LogicalLine>> {
+pub(crate) fn logical_lines_marked(
+    file: &Arc<str>,
+    src: &str,
+    bad: &[Bad],
+) -> Result<Vec<LogicalLine>> {
     let mut out = Vec::new();
     let mut cur = String::new();
     let mut cur_bad = Vec::new();
@@ -175,7 +179,7 @@ fn scan_quotes(s: &str, mut f: impl FnMut(usize, Quote) -> bool) {
 }
 
 /// Rule 2: everything from the first `#` outside quotes is a comment.
-pub fn strip_comment(s: &str) -> &str {
+pub(crate) fn strip_comment(s: &str) -> &str {
     let mut cut = s.len();
     scan_quotes(s, |i, q| {
         if q == Quote::None && s.as_bytes()[i] == b'#' {
@@ -191,7 +195,7 @@ pub fn strip_comment(s: &str) -> &str {
 /// A byte that is not text in the part of `l` that is executed (`code`, its text without the
 /// comment) is an error naming its line (which may be a continuation line of the command), its
 /// column and the word it is in.
-pub fn check_bytes(l: &LogicalLine, code: &str) -> Result<()> {
+pub(crate) fn check_bytes(l: &LogicalLine, code: &str) -> Result<()> {
     let Some(b) = l.bad.iter().find(|b| b.at < code.len()) else {
         return Ok(());
     };
@@ -214,7 +218,7 @@ pub fn check_bytes(l: &LogicalLine, code: &str) -> Result<()> {
 
 /// A `$` reference found in a line (rule 3).
 #[derive(Clone, Debug, PartialEq)]
-pub enum DollarRef<'a> {
+pub(crate) enum DollarRef<'a> {
     /// `$x` or `${name}`
     Var(&'a str),
     /// `$(expr)` or `$(expr:%fmt)`
@@ -264,7 +268,7 @@ fn immediate(input: &str) -> IResult<&str, DollarRef<'_>> {
 
 /// Rule 3: replace every `$` reference outside quotes by what `resolve` returns for it.
 /// The replaced text is not scanned again (LAMMPS forbids nested `$`).
-pub fn substitute(
+pub(crate) fn substitute(
     s: &str,
     mut resolve: impl FnMut(&DollarRef<'_>) -> Result<String>,
 ) -> Result<String> {
@@ -340,7 +344,7 @@ fn word_bare(input: &str) -> IResult<&str, &str> {
 }
 
 /// Rules 4-6: split a (comment-stripped, substituted) line into words.
-pub fn split_words(s: &str) -> Result<Vec<Word>> {
+pub(crate) fn split_words(s: &str) -> Result<Vec<Word>> {
     let mut words = Vec::new();
     let mut rest = s.trim_start();
     while !rest.is_empty() {

@@ -20,7 +20,7 @@ const MAX_INCLUDE_DEPTH: usize = 64;
 
 /// Commands that only steer the input or print: a loop made of them alone, coming back to the
 /// same `jump` with every variable as it was, can never end ([`Control::check_progress`]).
-pub const CONTROL_COMMANDS: &[&str] = &[
+pub(crate) const CONTROL_COMMANDS: &[&str] = &[
     "variable", "next", "jump", "label", "if", "print", "echo", "log", "include", "shell",
 ];
 
@@ -64,7 +64,7 @@ impl Control {
     /// A `jump` is about to loop back: if the state (every variable, the step, the atoms, the
     /// count of commands that did something) is the one of this jump's previous execution, the
     /// loop between them has changed nothing and will repeat for ever.
-    pub fn check_progress(sim: &mut Sim, origin: &Origin) -> Result<()> {
+    pub(crate) fn check_progress(sim: &mut Sim, origin: &Origin) -> Result<()> {
         use std::hash::Hasher;
         let mut h = std::collections::hash_map::DefaultHasher::new();
         sim.vars.fingerprint(&mut h);
@@ -100,12 +100,12 @@ pub fn run_file(sim: &mut Sim, path: &str) -> Result<()> {
 
 /// A deck's bytes, decoded as src/input/text.rs says (any byte in a comment, a binary file
 /// refused).
-pub fn read_deck(path: &str) -> Result<text::Text> {
+pub(crate) fn read_deck(path: &str) -> Result<text::Text> {
     text::read(path, "cannot read the input file")
 }
 
 /// Run every command of a deck given as text, named `name` in messages.
-pub fn run_source(sim: &mut Sim, name: &str, text: &str) -> Result<()> {
+pub(crate) fn run_source(sim: &mut Sim, name: &str, text: &str) -> Result<()> {
     run_text(
         sim,
         name,
@@ -175,7 +175,7 @@ pub(crate) fn seek_label(sim: &mut Sim, l: &LogicalLine) -> Result<()> {
 }
 
 /// One command: echo, comment removal, `$` substitution, word split, dispatch.
-pub fn execute_line(sim: &mut Sim, l: &LogicalLine) -> Result<()> {
+pub(crate) fn execute_line(sim: &mut Sim, l: &LogicalLine) -> Result<()> {
     sim.out.echo_command(&l.text);
     if let Some(n) = l.swallowed_line {
         sim.warn(&format!(

@@ -171,7 +171,7 @@ pub fn read(path: &str, cannot: &str) -> Result<Text> {
 
 /// The error for a byte that is not text, outside a comment: its column and what to do (the
 /// caller names the file and line).
-pub fn bad_byte_error(b: &Bad) -> Diag {
+pub(crate) fn bad_byte_error(b: &Bad) -> Diag {
     let what = if is_control(b.byte) {
         format!("control character 0x{:02X}", b.byte)
     } else {
@@ -193,7 +193,7 @@ pub fn bad_byte_error(b: &Bad) -> Diag {
 /// The lines of a file whose comments run from `#` to the end of the line (data files, file and
 /// atomfile variables): each line as text, or the error for a byte that is not text before its
 /// `#`. The first `skip` lines (a data file's title) may hold anything but NUL.
-pub fn commented_lines(name: &str, t: &Text, skip: usize) -> Result<Vec<String>> {
+pub(crate) fn commented_lines(name: &str, t: &Text, skip: usize) -> Result<Vec<String>> {
     let mut out = Vec::new();
     let mut bad = t.bad.iter().peekable();
     let mut start = 0usize;

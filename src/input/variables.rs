@@ -73,7 +73,7 @@ pub enum Var {
 
 impl Var {
     /// Atom-style and atomfile-style variables have one value per atom.
-    pub fn is_per_atom(&self) -> bool {
+    pub(crate) fn is_per_atom(&self) -> bool {
         matches!(self, Var::Atom { .. } | Var::AtomFile { .. })
     }
 
@@ -170,7 +170,7 @@ fn file_values(path: &str) -> Result<Vec<String>> {
 
 /// One set of an atomfile: (atom ID, value, line in the file) for each line, or why the set
 /// cannot be read.
-pub type AtomFileSet = std::result::Result<Vec<(i64, f64, usize)>, String>;
+pub(crate) type AtomFileSet = std::result::Result<Vec<(i64, f64, usize)>, String>;
 
 /// The sets of an atomfile-style variable's file (LAMMPS `VarReader::read_peratom`): each a
 /// count line (the first line that is not blank once its comment is cut), then that many lines
@@ -243,7 +243,7 @@ fn atomfile_sets(path: &str) -> Result<Vec<AtomFileSet>> {
 /// Puts the current set of atomfile-style variable `name` on the atoms (LAMMPS
 /// `read_peratom`: every atom 0, then each listed ID its value; an ID above the largest is an
 /// error). Called when the variable is defined and after each `next`.
-pub fn atomfile_apply(sim: &mut Sim, name: &str) -> Result<()> {
+pub(crate) fn atomfile_apply(sim: &mut Sim, name: &str) -> Result<()> {
     let Some(Var::AtomFile { sets, which, .. }) = sim.vars.map.get(name) else {
         return Ok(());
     };
@@ -290,7 +290,7 @@ impl Variables {
     }
 
     /// A hash of every variable's name, style and state.
-    pub fn fingerprint(&self, h: &mut impl std::hash::Hasher) {
+    pub(crate) fn fingerprint(&self, h: &mut impl std::hash::Hasher) {
         use std::hash::Hash;
         for (k, v) in &self.map {
             k.hash(h);
@@ -302,7 +302,7 @@ impl Variables {
     /// `loop`, `world`, `universe`, `uloop` and `file` leave it as it is (so that `-var` and
     /// the first pass of a loop win); the other styles replace a variable of their own style
     /// and refuse one of another style.
-    pub fn define(&mut self, name: &str, style: &str, args: &[String]) -> Result<()> {
+    pub(crate) fn define(&mut self, name: &str, style: &str, args: &[String]) -> Result<()> {
         check_name(name)?;
         if style == "delete" {
             if !args.is_empty() {
@@ -643,7 +643,7 @@ impl Variables {
     }
 }
 
-pub fn formula_error(text: &str, e: &expr::ExprError) -> Diag {
+pub(crate) fn formula_error(text: &str, e: &expr::ExprError) -> Diag {
     Diag::new(format!("in formula '{text}': {}", e.message)).word(e.word.clone())
 }
 
@@ -794,13 +794,13 @@ fn vector_values(sim: &mut Sim, name: &str, depth: usize) -> Result<Vec<f64>, St
 }
 
 /// The elements of vector-style variable `name` now (thermo `v_name[i]`, fix ave/time).
-pub fn compute_vector(sim: &mut Sim, name: &str) -> Result<Vec<f64>> {
+pub(crate) fn compute_vector(sim: &mut Sim, name: &str) -> Result<Vec<f64>> {
     vector_values(sim, name, 0).map_err(|m| Diag::new(m).word(format!("v_{name}")))
 }
 
 /// The per-atom values of atom-style variable `name` now, as dumps, compute reduce and fix
 /// ave/* read `v_name`.
-pub fn compute_atom(sim: &mut Sim, name: &str) -> Result<Vec<f64>> {
+pub(crate) fn compute_atom(sim: &mut Sim, name: &str) -> Result<Vec<f64>> {
     atom_values(sim, name, 0).map_err(|m| Diag::new(m).word(format!("v_{name}")))
 }
 
@@ -1222,14 +1222,14 @@ impl ExprContext for Ctx<'_> {
 }
 
 /// Evaluate a formula text now (immediate `$(...)`).
-pub fn evaluate_text(sim: &mut Sim, text: &str) -> Result<f64> {
+pub(crate) fn evaluate_text(sim: &mut Sim, text: &str) -> Result<f64> {
     let e = expr::parse(text).map_err(|e| formula_error(text, &e))?;
     let mut c = Ctx::new(sim, 0);
     e.eval(&mut c).map_err(|e| formula_error(text, &e))
 }
 
 /// Value of a variable read as a number (as `v_name` in a formula).
-pub fn evaluate_equal(sim: &mut Sim, name: &str) -> Result<f64> {
+pub(crate) fn evaluate_equal(sim: &mut Sim, name: &str) -> Result<f64> {
     let mut c = Ctx::new(sim, 0);
     c.variable(name)
         .map_err(|m| Diag::new(m).word(format!("v_{name}")))
@@ -1253,7 +1253,7 @@ pub fn compute_equal(sim: &mut Sim, name: &str) -> Result<f64> {
 }
 
 /// The text a `$name` reference becomes.
-pub fn substitute_var(sim: &mut Sim, name: &str) -> Result<String> {
+pub(crate) fn substitute_var(sim: &mut Sim, name: &str) -> Result<String> {
     match retrieve(sim, name, 0) {
         Ok(Some(s)) => Ok(s),
         Err(m) => Err(Diag::new(m).word(format!("${{{name}}}"))),
@@ -1273,7 +1273,7 @@ pub fn substitute_var(sim: &mut Sim, name: &str) -> Result<String> {
 }
 
 /// The text `$(expr)` / `$(expr:fmt)` becomes.
-pub fn substitute_immediate(sim: &mut Sim, text: &str, fmt: Option<&str>) -> Result<String> {
+pub(crate) fn substitute_immediate(sim: &mut Sim, text: &str, fmt: Option<&str>) -> Result<String> {
     let v = evaluate_text(sim, text)?;
     expr::format_immediate(v, fmt).map_err(|e| Diag::new(e.message).word(e.word))
 }

@@ -27,7 +27,7 @@ pub fn shortest(v: f64) -> String {
     }
 }
 
-pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     let path = a.word(0, "a data file name")?.to_string();
     if a.len() > 1 {
         return Err(Diag::new(
@@ -403,7 +403,7 @@ pub fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
-pub fn write_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn write_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     let path = a
         .word(0, "a data file name")?
         .replace('*', &sim.sys.step.to_string());

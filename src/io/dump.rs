@@ -19,7 +19,7 @@ use flate2::Compression;
 use std::io::Write;
 
 /// What a `dump custom` column shows: an attribute, a per-atom compute or a per-atom fix.
-pub type Column = crate::compute::eval::PerAtomRef;
+pub(crate) type Column = crate::compute::eval::PerAtomRef;
 
 fn is_int(c: &Column) -> bool {
     matches!(c, Column::Attr(a) if a.is_int())
@@ -145,7 +145,7 @@ impl Dump {
     }
     /// Whether this dump writes a snapshot at `step`: a multiple of its interval not written
     /// yet, or, at a run's setup, its first snapshot under `dump_modify first yes`.
-    pub fn due_at(&self, step: i64, setup: bool) -> bool {
+    pub(crate) fn due_at(&self, step: i64, setup: bool) -> bool {
         (step % self.every == 0 && self.last_step != Some(step))
             || (setup && self.first && self.last_step.is_none())
     }
@@ -161,7 +161,7 @@ impl Dump {
 
 /// Check (and create, with a note) the folder a file will be written into. LAMMPS only finds a
 /// missing folder when it first writes there, which for a restart file can be hours into a run.
-pub fn ensure_parent_dir(sim: &mut Sim, path: &str, what: &str) -> Result<()> {
+pub(crate) fn ensure_parent_dir(sim: &mut Sim, path: &str, what: &str) -> Result<()> {
     if sim.check_mode {
         return Ok(());
     }
@@ -479,7 +479,7 @@ pub fn dump_modify(sim: &mut Sim, a: &Args) -> Result<()> {
 
 /// Write every dump that is due at this step. `setup`: the call at the start of a run (where
 /// `dump_modify first yes` also counts).
-pub fn write_due(sim: &mut Sim, setup: bool) -> Result<()> {
+pub(crate) fn write_due(sim: &mut Sim, setup: bool) -> Result<()> {
     let step = sim.sys.step;
     let ids: Vec<String> = sim
         .dumps
@@ -548,7 +548,7 @@ pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
 }
 
 /// The ID of the dump `write_dump` defines for its one snapshot.
-pub const WRITE_DUMP_ID: &str = "__write_dump__";
+pub(crate) const WRITE_DUMP_ID: &str = "__write_dump__";
 
 /// Never write NaN into a dump: stop with a clear message instead.
 fn check_finite(sim: &Sim) -> Result<()> {
@@ -1006,7 +1006,7 @@ fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
 
 /// Write a complete file through a temporary name and rename it (never a truncated file; no
 /// `.part` left when writing fails).
-pub fn write_whole_file(path: &str, data: &[u8], gz: bool) -> std::io::Result<()> {
+pub(crate) fn write_whole_file(path: &str, data: &[u8], gz: bool) -> std::io::Result<()> {
     // `sable check` keeps it for the deck's readers, writing nothing (src/io/scratch.rs)
     if crate::io::scratch::write(path, data, false) {
         return Ok(());
@@ -1047,7 +1047,7 @@ pub fn close_all(sim: &mut Sim) -> Vec<Diag> {
 /// The file of the frame written when a signal stops a run at `step`: off the dump's step
 /// grid, so outside its series (`dump_vib_*.gz` does not match `dump_vib_1234.gz.interrupted`)
 /// and not in its file of many frames.
-pub fn interrupted_name(d: &Dump, step: i64) -> String {
+pub(crate) fn interrupted_name(d: &Dump, step: i64) -> String {
     if d.per_snapshot() {
         format!("{}.interrupted", d.file_for(step))
     } else {
@@ -1059,7 +1059,7 @@ pub fn interrupted_name(d: &Dump, step: i64) -> String {
 /// each in a file of its own ([`interrupted_name`]). Returns the files written. A dump whose
 /// frame cannot be made or written does not cost the others theirs: each goes on, and the
 /// error names every dump that failed, with its reason, and the files the others wrote.
-pub fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
+pub(crate) fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
     let step = sim.sys.step;
     let ids: Vec<String> = sim
         .dumps

@@ -24,19 +24,19 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 /// The temporary name of `path` while it is written.
-pub fn part_name(path: &str) -> String {
+pub(crate) fn part_name(path: &str) -> String {
     format!("{path}.part")
 }
 
 /// Is `path` something other than a regular file or nothing (a device, a FIFO, a socket)?
 /// Those are written in place.
-pub fn is_special(path: &str) -> bool {
+pub(crate) fn is_special(path: &str) -> bool {
     std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir())
 }
 
 /// Write a whole file: through `path.part`, synced to the disk and renamed to `path` when
 /// complete. On an error the `.part` file is removed and `path` is left as it was.
-pub fn write_atomic(
+pub(crate) fn write_atomic(
     path: &str,
     write: impl FnOnce(&mut BufWriter<File>) -> io::Result<()>,
 ) -> io::Result<()> {
@@ -62,7 +62,7 @@ pub fn write_atomic(
 
 /// Do two paths as written in decks name the same file, relative to one folder (`./dump/x`
 /// and `dump/x` do)?
-pub fn same_path(a: &str, b: &str) -> bool {
+pub(crate) fn same_path(a: &str, b: &str) -> bool {
     fn norm(p: &str) -> Vec<std::path::Component<'_>> {
         Path::new(p)
             .components()
@@ -89,7 +89,7 @@ static HELD: Mutex<Vec<Held>> = Mutex::new(Vec::new());
 
 /// The lock file of an output: `.NAME.lock` in the output's folder (a pattern with `*` keeps
 /// its `*`: one lock for the whole series).
-pub fn lock_name(path: &str) -> PathBuf {
+pub(crate) fn lock_name(path: &str) -> PathBuf {
     let p = Path::new(path);
     let dir = p
         .parent()
@@ -127,7 +127,7 @@ pub fn enable_locks() {
 
 /// Lock the output `path` of a deck for its run ([`lock_output`]), as an error naming the file
 /// and the live run that writes it. `sable check` writes nothing, so locks nothing.
-pub fn lock_for_run(sim: &crate::sim::Sim, path: &str) -> crate::error::Result<()> {
+pub(crate) fn lock_for_run(sim: &crate::sim::Sim, path: &str) -> crate::error::Result<()> {
     if sim.check_mode {
         return Ok(());
     }
@@ -139,7 +139,7 @@ pub fn lock_for_run(sim: &crate::sim::Sim, path: &str) -> crate::error::Result<(
 /// Lock the output `path` for this process, or say which live run writes it. Ok(false): the
 /// folder takes no lock (read-only, or a file system without `flock`), or locks are off; the
 /// run goes on.
-pub fn lock_output(path: &str) -> Result<bool, String> {
+pub(crate) fn lock_output(path: &str) -> Result<bool, String> {
     if !LOCKING.load(std::sync::atomic::Ordering::Relaxed) {
         return Ok(false);
     }
@@ -240,7 +240,7 @@ fn describe(text: &str) -> String {
 }
 
 /// Seconds as `H:MM:SS`.
-pub fn hms(s: u64) -> String {
+pub(crate) fn hms(s: u64) -> String {
     format!("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60)
 }
 

@@ -415,7 +415,7 @@ impl FrameFile {
     }
 
     /// Append one whole frame. On an error the file is cut back to its last whole frame.
-    pub fn write_frame(&mut self, step: i64, text: &[u8]) -> io::Result<()> {
+    pub(crate) fn write_frame(&mut self, step: i64, text: &[u8]) -> io::Result<()> {
         let bytes;
         let data: &[u8] = if self.gz {
             let mut e = GzEncoder::new(Vec::with_capacity(text.len() / 3), Compression::fast());

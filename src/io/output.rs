@@ -47,7 +47,7 @@ impl Default for Output {
 
 impl Output {
     /// A sink that only captures (library use and tests).
-    pub fn capturing() -> Output {
+    pub(crate) fn capturing() -> Output {
         Output {
             capture: Some(String::new()),
             ..Output::default()
@@ -113,12 +113,12 @@ impl Output {
     }
 
     /// A line to the screen only (warnings LAMMPS also puts in the log go through `line`).
-    pub fn screen_line(&mut self, s: &str) {
+    pub(crate) fn screen_line(&mut self, s: &str) {
         self.put_screen(&[s.as_bytes(), b"\n"]);
     }
 
     /// Echo of an input command, as `-echo` / `echo` decide.
-    pub fn echo_command(&mut self, s: &str) {
+    pub(crate) fn echo_command(&mut self, s: &str) {
         let (scr, log) = match self.echo {
             Echo::None => (false, false),
             Echo::Screen => (true, false),
@@ -151,7 +151,7 @@ impl Output {
     }
 
     /// Flush the log (at each thermo line and on every way out).
-    pub fn flush_log(&mut self) {
+    pub(crate) fn flush_log(&mut self) {
         if let Some(w) = &mut self.log {
             if let Err(e) = w.flush() {
                 self.log_error.get_or_insert_with(|| {

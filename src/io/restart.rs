@@ -41,7 +41,7 @@ pub struct Pending {
 }
 
 /// Checksum of everything forces depend on per atom.
-pub fn atoms_crc(a: &crate::atoms::Atoms) -> u32 {
+pub(crate) fn atoms_crc(a: &crate::atoms::Atoms) -> u32 {
     let mut h = crc32fast::Hasher::new();
     for i in 0..a.len() {
         h.update(&a.tag[i].to_le_bytes());
@@ -61,7 +61,7 @@ pub fn atoms_crc(a: &crate::atoms::Atoms) -> u32 {
 /// What the forces depend on besides the atoms: pair style and coefficients, the fixes (in
 /// order, as written), the time step. Equal fingerprints: the forces of the file are the
 /// forces a new setup would compute, but for round-off and the half-step velocities.
-pub fn force_fingerprint(sim: &Sim) -> String {
+pub(crate) fn force_fingerprint(sim: &Sim) -> String {
     let mut s = String::new();
     if let Some(p) = &sim.pair {
         s.push_str(&format!("pair {} {:?} {:?};", p.style, p.p, p.coeff_set));
@@ -273,7 +273,7 @@ fn body(sim: &Sim) -> Vec<u8> {
 }
 
 /// Write a restart file at `path` (through a temporary name).
-pub fn write_file(sim: &mut Sim, path: &str) -> Result<()> {
+pub(crate) fn write_file(sim: &mut Sim, path: &str) -> Result<()> {
     // LAMMPS wraps atoms into the box before writing
     if let Some(d) = sim.sys.domain.as_mut() {
         d.pbc(&mut sim.sys.atoms);
@@ -294,7 +294,7 @@ pub fn write_file(sim: &mut Sim, path: &str) -> Result<()> {
 /// `-stop-after` ("stop-after"): the deck's `restart` name at this step (the file a resumed
 /// run looks for), else `sable-WHY.STEP.restart`. Its folder is made again if it was removed
 /// during the run; if that fails, the write's error names the file.
-pub fn stop_file(sim: &mut Sim, why: &str) -> String {
+pub(crate) fn stop_file(sim: &mut Sim, why: &str) -> String {
     let step = sim.sys.step;
     let path = match &sim.restart {
         Some(r) => r.roots[r.toggle % r.roots.len()].replace('*', &step.to_string()),
@@ -305,7 +305,7 @@ pub fn stop_file(sim: &mut Sim, why: &str) -> String {
 }
 
 /// `restart N root`: the file of this step.
-pub fn write_periodic(sim: &mut Sim) -> Result<()> {
+pub(crate) fn write_periodic(sim: &mut Sim) -> Result<()> {
     let r = sim.restart.as_mut().unwrap();
     let root = if r.roots.len() == 2 {
         let f = r.roots[r.toggle].clone();
@@ -348,7 +348,7 @@ fn resolve_star(pattern: &str) -> Result<String> {
         .ok_or_else(|| Diag::new("no restart file matches this pattern").word(pattern))
 }
 
-pub fn read_restart_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn read_restart_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 2, "FILE [remap]")?;
     let path = resolve_star(a.word(0, "a restart file name")?)?;
     if sim.sys.domain.is_some() {
@@ -629,7 +629,7 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
 
 /// A fix just defined takes back its per-atom array from the restart file, if one has the same
 /// ID and style (LAMMPS: "Resetting peratom fix info from restart file").
-pub fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
+pub(crate) fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
     if let Some(k) = sim
         .pending
         .fix_arrays
@@ -647,7 +647,7 @@ pub fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
 /// A moving wall defined right after `read_restart` (same ID, same motion, no `reset_timestep`
 /// in between) continues the wall motion of the run that wrote the file: its time origin is
 /// taken back, so that the resumed run is the same run. LAMMPS would restart the phase.
-pub fn claim_wall_origin(sim: &mut Sim, id: &str) {
+pub(crate) fn claim_wall_origin(sim: &mut Sim, id: &str) {
     let Some(f) = sim.fixes.get(id) else { return };
     let Some(mine) = f.state.restart_state() else {
         return;
@@ -680,7 +680,7 @@ pub fn claim_wall_origin(sim: &mut Sim, id: &str) {
 /// At the setup of a run that starts where a restart file left off, with the same force
 /// settings and the same atoms: put back the file's forces and torques instead of recomputing
 /// them, so that the resumed run is the run that wrote the file. Returns true if it did.
-pub fn resume_forces(sim: &mut Sim) -> bool {
+pub(crate) fn resume_forces(sim: &mut Sim) -> bool {
     let Some((fp, ft)) = sim.pending.forces.take() else {
         return false;
     };

@@ -11,7 +11,7 @@ use std::sync::Mutex;
 static FILES: Mutex<Option<HashMap<PathBuf, Vec<u8>>>> = Mutex::new(None);
 
 /// From now on (for the whole process: `sable check`), writes are kept here instead of on disk.
-pub fn enable() {
+pub(crate) fn enable() {
     let mut f = FILES.lock().unwrap_or_else(|e| e.into_inner());
     f.get_or_insert_with(HashMap::new);
 }

@@ -53,7 +53,7 @@ pub struct Thermo {
 }
 
 /// (keyword, header, integer?, extensive?)
-pub const KEYWORDS: &[(&str, &str, bool, bool)] = &[
+pub(crate) const KEYWORDS: &[(&str, &str, bool, bool)] = &[
     ("step", "Step", true, false),
     ("elapsed", "Elapsed", true, false),
     ("elaplong", "Elaplong", true, false),
@@ -126,7 +126,7 @@ fn keyword(k: &str) -> Option<(&'static str, &'static str, bool, bool)> {
 }
 
 /// Parse `c_ID`, `c_ID[i]`, `v_name`, or a keyword.
-pub fn parse_col(w: &str) -> Result<Col> {
+pub(crate) fn parse_col(w: &str) -> Result<Col> {
     if let Some(rest) = w.strip_prefix("c_") {
         let (id, idx) = split_index(rest, w)?;
         return Ok(Col::Compute(id.to_string(), idx));
@@ -523,7 +523,7 @@ fn lost_check(sim: &mut Sim) -> Result<()> {
 }
 
 /// The lines LAMMPS prints when a run starts.
-pub fn print_setup(sim: &mut Sim, plan: &Plan) {
+pub(crate) fn print_setup(sim: &mut Sim, plan: &Plan) {
     if let (_, Some(note)) = crate::plan::choose_skin(sim) {
         sim.note_once(&note);
     }
@@ -557,7 +557,7 @@ pub fn print_setup(sim: &mut Sim, plan: &Plan) {
 }
 
 /// Output at setup: dumps (if the step is a multiple), then the thermo header and first line.
-pub fn setup_output(sim: &mut Sim) -> Result<()> {
+pub(crate) fn setup_output(sim: &mut Sim) -> Result<()> {
     crate::io::dump::write_due(sim, true)?;
     let mem = memory_mb(sim);
     sim.out.line(&format!(
@@ -572,7 +572,7 @@ pub fn setup_output(sim: &mut Sim) -> Result<()> {
 }
 
 /// Output after a step: dumps, restart files, thermo (LAMMPS `Output::write` order).
-pub fn step_output(sim: &mut Sim) -> Result<()> {
+pub(crate) fn step_output(sim: &mut Sim) -> Result<()> {
     crate::io::dump::write_due(sim, false)?;
     if let Some(r) = &sim.restart {
         if sim.sys.step % r.every == 0 {
@@ -608,7 +608,7 @@ fn memory_mb(sim: &Sim) -> f64 {
 }
 
 /// The end-of-run summary (LAMMPS `Finish::end`).
-pub fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f64) {
+pub(crate) fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f64) {
     let natoms = sim.sys.atoms.len();
     let o = &mut sim.out;
     o.line(&format!(
@@ -698,7 +698,7 @@ fn fmt_g4(v: f64) -> String {
 }
 
 /// `thermo N`
-pub fn thermo_every(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn thermo_every(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 1, "N")?;
     let w = a.word(0, "the thermo interval")?;
     if w.starts_with("v_") {
@@ -710,7 +710,7 @@ pub fn thermo_every(sim: &mut Sim, a: &Args) -> Result<()> {
 
 /// A thermo keyword's current value, for formulas (`variable x equal ke`): normalised as thermo
 /// output is (LAMMPS `Thermo::evaluate_keyword`).
-pub fn keyword_value(sim: &mut Sim, kw: &str) -> Option<Result<f64>> {
+pub(crate) fn keyword_value(sim: &mut Sim, kw: &str) -> Option<Result<f64>> {
     let k = keyword(kw)?;
     if sim.sys.domain.is_none()
         && !matches!(k.0, "step" | "dt" | "time" | "elapsed" | "elaplong" | "cpu")

@@ -22,7 +22,7 @@ pub enum GranLaw {
 }
 
 impl GranLaw {
-    pub fn has_history(self) -> bool {
+    pub(crate) fn has_history(self) -> bool {
         !matches!(self, GranLaw::Hooke)
     }
 }
@@ -146,7 +146,7 @@ fn torque_of(del: [f64; 3], rinv: f64, fs: [f64; 3]) -> [f64; 3] {
 /// Normal force only (frictionless contacts): spring and damping, no history, no torque;
 /// `hertz` scales it by sqrt(overlap * reff) as gran/hertz/history.
 #[inline(always)]
-pub fn normal_only(p: &GranParams, c: &Bodies, radsum: f64, hertz: bool) -> Effect {
+pub(crate) fn normal_only(p: &GranParams, c: &Bodies, radsum: f64, hertz: bool) -> Effect {
     let r = c.rsq.sqrt();
     let rinv = 1.0 / r;
     let rsqinv = 1.0 / c.rsq;
@@ -255,7 +255,7 @@ fn tangential_history(
 /// `gran/hooke/history`: Hookean normal force with velocity damping; tangential spring on the
 /// accumulated shear displacement plus damping, Coulomb-limited.
 #[inline(always)]
-pub fn hooke_history(
+pub(crate) fn hooke_history(
     p: &GranParams,
     c: &Bodies,
     radsum: f64,
@@ -287,7 +287,7 @@ pub fn hooke_history(
 /// `sqrt(overlap * reff)`, `reff = radi*radj/radsum` for a pair, `radi` for a flat wall (`wall`),
 /// evaluated in LAMMPS's order: `sqrt((radsum-r)*radi*radj/radsum)`, `sqrt((radius-r)*radius)`.
 #[inline(always)]
-pub fn hertz_history(
+pub(crate) fn hertz_history(
     p: &GranParams,
     c: &Bodies,
     radsum: f64,

@@ -139,7 +139,7 @@ impl Lubricate {
 
     /// The same style again (LAMMPS `settings` on an allocated style): new globals, and the
     /// type pairs already set take the new global cutoffs.
-    pub fn reset_settings(&mut self, new: Lubricate) {
+    pub(crate) fn reset_settings(&mut self, new: Lubricate) {
         let set = std::mem::take(&mut self.set);
         let (ci, c) = (new.cut_inner_global, new.cut_global);
         *self = Lubricate { set, ..new };
@@ -193,7 +193,7 @@ impl Lubricate {
 
     /// LAMMPS `init_one`: a type pair not set takes the geometric mixture of the two types'
     /// own cutoffs (`mix_distance` with the default `pair_modify mix geometric`).
-    pub fn init_one(&self, i: usize, j: usize) -> (f64, f64) {
+    pub(crate) fn init_one(&self, i: usize, j: usize) -> (f64, f64) {
         let (i, j) = (i.min(j), i.max(j));
         if self.set[i][j] {
             (self.cut_inner[i][j], self.cut[i][j])
@@ -257,12 +257,12 @@ pub struct LubStep {
 
 impl LubPlan {
     /// cutoff^2 when every lubricated type pair has the same one
-    pub fn uniform_cutsq(&self) -> Option<f64> {
+    pub(crate) fn uniform_cutsq(&self) -> Option<f64> {
         self.uniform(&self.cutsq)
     }
 
     /// cutinner when every lubricated type pair has the same one
-    pub fn uniform_cut_inner(&self) -> Option<f64> {
+    pub(crate) fn uniform_cut_inner(&self) -> Option<f64> {
         self.uniform(&self.cut_inner)
     }
 
@@ -279,7 +279,7 @@ impl LubPlan {
     }
 
     #[inline]
-    pub fn pair_index(&self, ti: i32, tj: i32) -> usize {
+    pub(crate) fn pair_index(&self, ti: i32, tj: i32) -> usize {
         (ti as usize - 1) * self.ntypes + tj as usize - 1
     }
 }
@@ -287,7 +287,7 @@ impl LubPlan {
 /// The bead radius lubricate works with: the one radius of the atoms present and of the beads
 /// `fix pour` will insert (LAMMPS requires one radius for every type, `radius_consistency`).
 /// None when there are no atoms and no pour (nothing to lubricate).
-pub fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
+pub(crate) fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
     use crate::fix::pour::core::PourDiameter;
     let mut seen: Option<(f64, String)> = None;
     let check = |seen: &mut Option<(f64, String)>, r: f64, what: String| -> Result<()> {
@@ -338,12 +338,12 @@ pub fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
 /// cylinder region with the beads inside) makes the cross-section across its axis pi R^2, and a
 /// region wall's extent (block faces, cylinder caps) cuts the box too. (LAMMPS cuts the box by
 /// the planes of its one `FixWall`, `PairLubricate::init_style`.) Also says what it is.
-pub fn fluid_volume(sim: &crate::sim::Sim, step: i64) -> (f64, String) {
+pub(crate) fn fluid_volume(sim: &crate::sim::Sim, step: i64) -> (f64, String) {
     container(sim, step, true)
 }
 
 /// The volume of [`fluid_volume`] alone (every step: no text built).
-pub fn fluid_volume_only(sim: &crate::sim::Sim, step: i64) -> f64 {
+pub(crate) fn fluid_volume_only(sim: &crate::sim::Sim, step: i64) -> f64 {
     container(sim, step, false).0
 }
 
@@ -501,7 +501,7 @@ pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
 
 /// The per-step constants: the volume fraction of this step's beads in this step's fluid
 /// volume, R0 and RT0, the fluid's velocity.
-pub fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
+pub(crate) fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
     let l = sim.lubricate.as_ref().expect("lubricate");
     let vol = fluid_volume_only(sim, step);
     let (r0, rt0) = l.isotropic(
@@ -523,7 +523,7 @@ pub fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
 
 /// The volume fraction of `n` beads of radius `rad` in the fluid volume `vol` (LAMMPS:
 /// natoms (4/3) pi a^3 / vol_T), 0 without a volume.
-pub fn volume_fraction(n: f64, rad: f64, vol: f64) -> f64 {
+pub(crate) fn volume_fraction(n: f64, rad: f64, vol: f64) -> f64 {
     if vol > 0.0 {
         n * (4.0 / 3.0) * PI * rad.powi(3) / vol
     } else {

@@ -12,13 +12,13 @@
 //! divides by r nine times, and fused multiply-adds where the compiler chooses them: results
 //! agree with LAMMPS to about 1e-15 relative, not to the bit (tests/live_lammps.rs checks 1e-9).
 
-pub const LANES: usize = 8;
+pub(crate) const LANES: usize = 8;
 type L = [f64; LANES];
 
 /// One group of pairs, gathered (lanes past the group's count repeat a valid pair). Only what
 /// differs from pair to pair: the constants of the step are in [`Consts`].
 #[derive(Clone, Copy, Default)]
-pub struct Group {
+pub(crate) struct Group {
     /// x_i - x_j (with j's periodic image)
     pub del: [L; 3],
     /// v_i - v_j, w_i + w_j, w_i - w_j
@@ -32,7 +32,7 @@ pub struct Group {
 /// What is the same for every pair: one bead radius (`bead_radius` checks it), so one set of
 /// prefactors.
 #[derive(Clone, Copy, Default)]
-pub struct Consts {
+pub(crate) struct Consts {
     /// radius and its inverse
     pub radi: f64,
     pub inv_radi: f64,
@@ -195,7 +195,7 @@ unsafe fn kernel_avx2(g: &[Group], c: &Consts, flaglog: bool, out: &mut [Out]) {
 /// with AVX2 where the processor has it. (AVX-512, one register for the eight lanes, was not
 /// faster on a Xeon that has it: 1.67 to 1.79 s against 1.43 to 1.71 s for 2,000 steps of the
 /// frozen-bead deck.)
-pub fn kernel(g: &[Group], c: &Consts, flaglog: bool, out: &mut [Out]) {
+pub(crate) fn kernel(g: &[Group], c: &Consts, flaglog: bool, out: &mut [Out]) {
     #[cfg(target_arch = "x86_64")]
     {
         if has_avx2() {

@@ -157,7 +157,7 @@ impl Readers {
     /// setup every reader counts: each may write its first output there. On the run's last
     /// step, and on every step after a stopping signal (the run stops at a step not known in
     /// advance, and writes a frame of every dump there), what any compute needs counts too.
-    pub fn due(&self, sim: &Sim, setup: bool) -> Needs {
+    pub(crate) fn due(&self, sim: &Sim, setup: bool) -> Needs {
         let mut n = Needs::default();
         if sim.sys.step == sim.run_last || crate::engine::signals::signal_received().is_some() {
             n.or(self.after);

@@ -101,7 +101,7 @@ pub fn main(args: &[String]) -> i32 {
 /// start ([`crate::engine::verlet::start`]: its checks, its setup and the outputs of its first
 /// step, no file written), so that a deck the run refuses before its first step is refused
 /// here with the same error; no step is made.
-pub fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
+pub(crate) fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     let (origin, _) = sim.current.clone().unwrap_or_default();
     let plan = Plan::new(sim);
     let o = &mut sim.out;

@@ -57,7 +57,7 @@ impl BinaryOp {
         }
     }
 
-    pub fn symbol(self) -> &'static str {
+    pub(crate) fn symbol(self) -> &'static str {
         use BinaryOp::*;
         match self {
             Add => "+",
@@ -229,7 +229,7 @@ impl Expr {
     /// Like LAMMPS, a final result of -0 is reported as 0 (LAMMPS prints `$(0*-1)` and
     /// `$(-0)` as `0` and even `$(-0.0:%.3f)` as `0.000`), while inner values keep their sign
     /// (`atan2(-0,-1)` is -PI in LAMMPS too).
-    pub fn eval(&self, ctx: &mut dyn ExprContext) -> Result<f64, ExprError> {
+    pub(crate) fn eval(&self, ctx: &mut dyn ExprContext) -> Result<f64, ExprError> {
         let v = eval_node(&self.root, &self.text, ctx)?;
         Ok(if v == 0.0 { 0.0 } else { v })
     }

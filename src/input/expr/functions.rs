@@ -79,10 +79,10 @@ impl MathFn {
     pub fn name(self) -> &'static str {
         self.entry().0
     }
-    pub fn signature(self) -> &'static str {
+    pub(crate) fn signature(self) -> &'static str {
         self.entry().2
     }
-    pub fn arity(self) -> usize {
+    pub(crate) fn arity(self) -> usize {
         self.signature().matches(',').count() + 1
     }
 }
