@@ -470,7 +470,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "`index`, `loop` (with `pad`), `world` (one value: sable runs one partition), \
                 `universe`, `uloop` (as `index` and `loop` on one partition, with LAMMPS's \
                 `Increment via next` line), `string`, `getenv`, `file`, `format`, `equal` (the \
-                full formula language: src/input/expr.rs), `internal`, `timer`, `delete`; LAMMPS's \
+                full formula language: src/input/expr/), `internal`, `timer`, `delete`; LAMMPS's \
                 rules for an existing name (index, loop, world, universe, uloop, file: left as \
                 they are, so `-var` wins; the others replace their own style and refuse another). \
                 Group and region functions (`count mass xcm vcm fcm bound gyration ke angmom \
