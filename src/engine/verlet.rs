@@ -255,6 +255,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
         let r = prepare(sim, k, crate::fix::mask::POST_FORCE)
             .and_then(|()| sim.fixes[k].state.post_force(&mut sim.sys, &mut c));
         crossed = crossed.or(c.crossed.map(|c| (sim.fixes[k].id.clone(), c)));
+        warn_all(sim, &c);
         if let Err(e) = r {
             sim.timers.modify += t1.elapsed().as_secs_f64();
             return Err(e);
@@ -290,6 +291,13 @@ fn prepare(sim: &mut Sim, k: usize, hook: u32) -> Result<()> {
         return Ok(());
     }
     crate::fix::with_fix(sim, k, |st, sim, f| st.prepare(sim, f, hook))
+}
+
+/// The warnings a hook left in its context, printed once it is done.
+fn warn_all(sim: &mut Sim, c: &StepCtx) {
+    for w in &c.warnings {
+        sim.warn(w);
+    }
 }
 
 /// The context of a hook of fix `k` at this step.
@@ -358,7 +366,9 @@ fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Check
     for &k in &plan.hooks.initial_integrate {
         prepare(sim, k, crate::fix::mask::INITIAL_INTEGRATE)?;
         let mut c = hook_ctx(sim, plan, k, true);
-        sim.fixes[k].state.initial_integrate(&mut sim.sys, &mut c)?;
+        let r = sim.fixes[k].state.initial_integrate(&mut sim.sys, &mut c);
+        warn_all(sim, &c);
+        r?;
     }
     sim.timers.modify += t.elapsed().as_secs_f64();
 
@@ -380,10 +390,9 @@ fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Check
         let t = Instant::now();
         for &k in &plan.hooks.pre_exchange {
             let mut c = hook_ctx(sim, plan, k, true);
-            let first = sim.fixes[k].state.pre_exchange(&mut sim.sys, &mut c)?;
-            for w in &c.warnings {
-                sim.warn(w);
-            }
+            let first = sim.fixes[k].state.pre_exchange(&mut sim.sys, &mut c);
+            warn_all(sim, &c);
+            let first = first?;
             if let Some(first) = first {
                 // the new atoms' per-atom arrays (LAMMPS `Modify::create_attribute`)
                 crate::compute::set_arrays(sim, first);
@@ -397,7 +406,9 @@ fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Check
     let t = Instant::now();
     for &k in &plan.hooks.final_integrate {
         let mut c = hook_ctx(sim, plan, k, true);
-        sim.fixes[k].state.final_integrate(&mut sim.sys, &mut c)?;
+        let r = sim.fixes[k].state.final_integrate(&mut sim.sys, &mut c);
+        warn_all(sim, &c);
+        r?;
     }
     sim.timers.modify += t.elapsed().as_secs_f64();
     checks.after_step(sim, plan)?;
