@@ -51,9 +51,6 @@ struct Case {
     skip: &'static [&'static str],
 }
 
-/// `group ... subtract` is not in sable yet (src/commands/group.rs): the same atoms by id.
-const GROUP_SUBTRACT: &str = "group subtract is not a sable group style yet";
-
 fn deck_text(c: &Case) -> String {
     let path = reference(c.name).join(format!("in.{}", c.name));
     let mut text = std::fs::read_to_string(path).unwrap();
@@ -90,7 +87,7 @@ fn run_case(c: &Case) -> Run {
         "sable failed on {}:\n{}\n{}",
         c.name, r.stdout, r.stderr
     );
-    // the replaced groups hold the atoms LAMMPS's hold
+    // the groups hold the atoms LAMMPS's hold (`group ... subtract` in viscous and setforce)
     let counts = |log: &str| -> Vec<String> {
         log.lines()
             .filter(|l| l.contains("atoms in group"))
@@ -400,11 +397,7 @@ fn refused(name: &str, lines: &str, line: usize, want: &[&str]) {
 const VISCOUS: Case = Case {
     name: "viscous",
     dump: "dump.viscous",
-    edits: &[(
-        "group           damped subtract all free",
-        "group           damped id 4:27",
-        GROUP_SUBTRACT,
-    )],
+    edits: &[],
     exact_before: 128,
     skip: &[],
 };
@@ -600,11 +593,7 @@ fn addforce_bad_input_is_refused() {
 const SETFORCE: Case = Case {
     name: "setforce",
     dump: "dump.setforce",
-    edits: &[(
-        "group           hold subtract t2 freeze",
-        "group           hold id 2 8 11 17 20 26",
-        GROUP_SUBTRACT,
-    )],
+    edits: &[],
     exact_before: 141,
     skip: &[],
 };

@@ -69,7 +69,10 @@ fn select_by(values: &[i64], a: &Args, k: usize, what: &str, max: i64) -> Result
 
 pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
     let id = a.word(0, "a group ID")?;
-    let style = a.word(1, "a group style (region, type, id, delete, clear)")?;
+    let style = a.word(
+        1,
+        "a group style (region, type, id, subtract, union, intersect, delete, clear, empty)",
+    )?;
     let sel: Vec<bool> = match style {
         "delete" => {
             let b = sim.groups.delete(id)?;
@@ -102,34 +105,143 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
             select_by(&sim.sys.atoms.tag.clone(), a, 2, "atom id", max)?
         }
         "empty" => vec![false; sim.sys.atoms.len()],
-        s if [
-            "subtract",
-            "union",
-            "intersect",
-            "dynamic",
-            "static",
-            "molecule",
-            "variable",
-            "include",
-        ]
-        .contains(&s) =>
-        {
+        "subtract" | "union" | "intersect" => return combine(sim, a, id, style),
+        s if ["dynamic", "static", "molecule", "variable", "include"].contains(&s) => {
             return Err(Diag::new("sable does not support this group style yet").word(s))
         }
         _ => {
-            return Err(a.unknown_keyword(1, &["region", "type", "id", "delete", "clear", "empty"]))
+            return Err(a.unknown_keyword(
+                1,
+                &[
+                    "region",
+                    "type",
+                    "id",
+                    "delete",
+                    "clear",
+                    "empty",
+                    "subtract",
+                    "union",
+                    "intersect",
+                ],
+            ))
         }
     };
     let bit = sim.groups.find_or_create(id)?;
-    let mut n = 0;
     for (m, s) in sim.sys.atoms.mask.iter_mut().zip(&sel) {
         if *s {
             *m |= bit;
         }
-        if *m & bit != 0 {
-            n += 1;
+    }
+    report(sim, id, bit);
+    Ok(())
+}
+
+/// LAMMPS's line after a group command: the atoms now in the group.
+fn report(sim: &mut Sim, id: &str, bit: u32) {
+    let n = sim.sys.atoms.mask.iter().filter(|&&m| m & bit != 0).count();
+    sim.out.line(&format!("{n} atoms in group {id}"));
+}
+
+/// `group ID subtract|union|intersect G1 G2 ...` (LAMMPS `Group::assign`): the atoms of G1 less
+/// those of any later group are added to ID, and then every atom of a later group leaves ID,
+/// even one that was in it before (subtract, at least two groups); the atoms of any of the
+/// groups (union, at least one) or of all of them (intersect, at least two) are added to ID.
+fn combine(sim: &mut Sim, a: &Args, id: &str, style: &str) -> Result<()> {
+    let least = if style == "union" { 1 } else { 2 };
+    if a.len() < 2 + least {
+        return Err(Diag::new(format!(
+            "group {style} takes {least} group ID{} or more after the style",
+            if least > 1 { "s" } else { "" }
+        ))
+        .word(style));
+    }
+    // the group is found or made first, as LAMMPS does (so it may be one of the list)
+    let bit = sim.groups.find_or_create(id)?;
+    let mut bits = Vec::with_capacity(a.len() - 2);
+    for k in 2..a.len() {
+        bits.push(sim.groups.require(a.word(k, "a group ID")?)?);
+    }
+    let mask = &mut sim.sys.atoms.mask;
+    match style {
+        "subtract" => {
+            for m in mask.iter_mut() {
+                if *m & bits[0] != 0 {
+                    *m |= bit;
+                }
+            }
+            for &other in &bits[1..] {
+                for m in mask.iter_mut() {
+                    if *m & other != 0 {
+                        *m &= !bit;
+                    }
+                }
+            }
+        }
+        "union" => {
+            for m in mask.iter_mut() {
+                if bits.iter().any(|&b| *m & b != 0) {
+                    *m |= bit;
+                }
+            }
+        }
+        _ => {
+            for m in mask.iter_mut() {
+                if bits.iter().all(|&b| *m & b != 0) {
+                    *m |= bit;
+                }
+            }
         }
     }
-    sim.out.line(&format!("{n} atoms in group {id}"));
+    report(sim, id, bit);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    /// The group counts of `subtract`, `union` and `intersect` on ten atoms grouped by id, as
+    /// LAMMPS's `Group::assign` makes them (counted by hand).
+    #[test]
+    fn subtract_union_intersect() {
+        let deck = "units lj\natom_style sphere\nregion b block 0 10 0 1 0 1\ncreate_box 1 b\n\
+                    lattice sc 1.0\ncreate_atoms 1 box\n\
+                    group low id 1:5\ngroup even id 2:10:2\ngroup three id 3 6 9\n\
+                    group a subtract all low\n\
+                    group b subtract all low even\n\
+                    group c union low three\n\
+                    group d intersect low even\n\
+                    group e intersect low even three\n\
+                    group c2 id 10\ngroup c2 subtract all even\n";
+        let (sim, r) = crate::run_deck_text("groups.in", deck);
+        r.unwrap();
+        let count = |g: &str| {
+            let bit = sim.groups.require(g).unwrap();
+            sim.sys.atoms.mask.iter().filter(|&&m| m & bit != 0).count()
+        };
+        assert_eq!(sim.sys.atoms.len(), 10);
+        // 6..10
+        assert_eq!(count("a"), 5);
+        // 7, 9
+        assert_eq!(count("b"), 2);
+        // 1..5, 6, 9
+        assert_eq!(count("c"), 7);
+        // 2, 4
+        assert_eq!(count("d"), 2);
+        assert_eq!(count("e"), 0);
+        // 10 was in c2 and is even: subtract takes it out (odd atoms 1,3,5,7,9 stay)
+        assert_eq!(count("c2"), 5);
+    }
+
+    #[test]
+    fn a_combination_needs_its_groups() {
+        let deck = "units lj\natom_style sphere\nregion b block 0 2 0 1 0 1\ncreate_box 1 b\n\
+                    group a subtract all\n";
+        let (_, r) = crate::run_deck_text("groups.in", deck);
+        let e = r.unwrap_err();
+        assert!(e.message.contains("2 group IDs or more"), "{}", e.message);
+        let deck = "units lj\natom_style sphere\nregion b block 0 2 0 1 0 1\ncreate_box 1 b\n\
+                    group a union all nosuch\n";
+        let (_, r) = crate::run_deck_text("groups.in", deck);
+        let e = r.unwrap_err();
+        assert_eq!(e.word.as_deref(), Some("nosuch"), "{}", e.message);
+    }
 }

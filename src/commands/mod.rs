@@ -289,7 +289,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 true,
                 Partial,
                 "named sets of atoms",
-                "`region`, `type`, `id` (lists, ranges, comparisons), `empty`, `delete`, `clear`"
+                "`region`, `type`, `id` (lists, ranges, comparisons), `subtract`, `union`, `intersect` (as LAMMPS: subtract also takes the later groups' atoms out of a group that had them), `empty`, `delete`, `clear`; not yet `dynamic`, `static`, `variable`, `molecule`, `include`"
             ),
             cmd!(
                 "mass",
