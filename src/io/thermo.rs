@@ -362,7 +362,8 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                 "ke" => {
                     let t = sim.thermo.temp.clone();
                     let temp = crate::compute::eval::scalar(sim, &t)?;
-                    let ke = temp * 0.5 * temp_dof(sim) * sim.units.boltz();
+                    // LAMMPS Thermo::compute_ke: `ke *= 0.5 * dof * boltz`, the factor first
+                    let ke = temp * (0.5 * temp_dof(sim) * sim.units.boltz());
                     Val::Float(nrm(ke))
                 }
                 "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp"
@@ -371,7 +372,8 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                 "etotal" => {
                     let t = sim.thermo.temp.clone();
                     let temp = crate::compute::eval::scalar(sim, &t)?;
-                    let ke = temp * 0.5 * temp_dof(sim) * sim.units.boltz();
+                    // LAMMPS Thermo::compute_ke: `ke *= 0.5 * dof * boltz`, the factor first
+                    let ke = temp * (0.5 * temp_dof(sim) * sim.units.boltz());
                     Val::Float(nrm(ke))
                 }
                 "press" => Val::Float(crate::compute::eval::scalar(sim, "thermo_press")?),
