@@ -283,7 +283,7 @@ pub struct Compute {
 }
 
 /// The identity of a compute, what its evaluations may name in messages.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct ComputeInfo {
     pub id: String,
     pub group: String,
@@ -444,11 +444,13 @@ pub(crate) fn with_compute<R>(
         .word(id));
     }
     let shape = c.state.shape();
+    // state and identity moved out, not copied: this runs at every evaluation
     let mut state = std::mem::replace(&mut c.state, Box::new(Taken(shape)));
-    let info = c.info.clone();
+    let info = std::mem::take(&mut c.info);
     let r = f(state.as_mut(), sim, &info);
     if let Some(c) = sim.computes.get_mut(id) {
         c.state = state;
+        c.info = info;
     }
     r
 }

@@ -367,7 +367,7 @@ pub struct Fix {
 }
 
 /// The identity of a fix, what its hooks may name in messages.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct FixInfo {
     pub id: String,
     pub group: String,
@@ -433,10 +433,12 @@ pub(crate) fn with_fix<R>(
     k: usize,
     hook: impl FnOnce(&mut dyn FixStyle, &mut Sim, &FixInfo) -> Result<R>,
 ) -> Result<R> {
+    // state and identity moved out, not copied: this runs at every step for the output fixes
     let mut state = std::mem::replace(&mut sim.fixes[k].state, Box::new(Taken));
-    let info = sim.fixes[k].info.clone();
+    let info = std::mem::take(&mut sim.fixes[k].info);
     let r = hook(state.as_mut(), sim, &info);
     sim.fixes[k].state = state;
+    sim.fixes[k].info = info;
     r
 }
 
