@@ -48,7 +48,7 @@ pub struct Plan {
 impl Plan {
     pub fn new(sim: &Sim) -> Plan {
         let mut notes = Vec::new();
-        let pair = sim.pair.as_ref().map(|p| (p.law, p.p));
+        let pair = sim.gran().map(|p| (p.law, p.p));
         let mut pair_tangential = false;
         let mut pair_history = false;
         if let Some((law, p)) = pair {
@@ -62,7 +62,7 @@ impl Plan {
             if !pair_tangential {
                 notes.push(format!(
                     "pair {}: no tangential force (xmu = {}, gamma_t = {}): shear history and pair torques left out",
-                    sim.pair.as_ref().unwrap().style,
+                    sim.gran().unwrap().style,
                     p.xmu,
                     p.gammat
                 ));
@@ -165,16 +165,10 @@ impl Plan {
         let mut gran_exclude = sim.sys.neigh_settings.exclude.clone();
         let mut lub_exclude = sim.sys.neigh_settings.exclude.clone();
         let nt = sim.ntypes;
-        if let (Some(_), Some(g)) = (&sim.pair_hybrid, &sim.pair) {
+        if let (Some(_), Some(g)) = (sim.pair_hybrid(), sim.gran()) {
             for i in 1..=nt {
                 for j in i..=nt {
-                    if !g
-                        .coeff_set
-                        .get(i)
-                        .and_then(|r| r.get(j))
-                        .copied()
-                        .unwrap_or(false)
-                    {
+                    if !crate::pair::PairStyle::is_set(g, i, j) {
                         gran_exclude
                             .push(crate::engine::neighbor::Exclude::Type(i as i32, j as i32));
                     }
@@ -190,7 +184,7 @@ impl Plan {
                     }
                 }
             }
-            let l = sim.lubricate.as_ref().unwrap();
+            let l = sim.lub().unwrap();
             let (vol, what) = crate::pair::lubricate::fluid_volume(sim, sim.sys.step);
             let phi =
                 crate::pair::lubricate::volume_fraction(sim.sys.atoms.len() as f64, lp.rad, vol);

@@ -222,7 +222,7 @@ impl Model {
 /// The contact models of the deck (Hertz ones marked: see `hertz`).
 pub fn models(sim: &Sim) -> Vec<Model> {
     let mut v = Vec::new();
-    if let Some(p) = &sim.pair {
+    if let Some(p) = sim.gran() {
         v.push(Model {
             what: format!("bead-bead ({})", p.style),
             kn: p.p.kn,
@@ -599,7 +599,7 @@ fn contact_lines(c: &Contact, dt: f64, lines: &mut Vec<String>, warnings: &mut V
 /// mass m): with z such neighbours lambda <= (R0 + 2 z a_sq)/m (Gershgorin's bound on the
 /// resistance matrix, reached in a regular cluster). For z = 1 (two beads) it is exact.
 pub(crate) fn lubrication_stability(sim: &Sim, b: &Bead) -> Option<(Vec<String>, Vec<String>)> {
-    let l = sim.lubricate.as_ref()?;
+    let l = sim.lub()?;
     let lp = crate::pair::lubricate::plan(sim).ok()??;
     let mut lines = Vec::new();
     let mut warnings = Vec::new();

@@ -13,7 +13,7 @@ use crate::input::variables::Variables;
 use crate::io::dump::Dump;
 use crate::io::output::Output;
 use crate::io::thermo::Thermo;
-use crate::pair::Pair;
+use crate::pair::{GranPair, Hybrid, Lubricate, PairStyle};
 use crate::units::Units;
 use indexmap::IndexMap;
 use std::time::Instant;
@@ -51,12 +51,8 @@ pub struct Sim {
     pub ntypes: usize,
     pub groups: Groups,
     pub regions: IndexMap<String, Region>,
-    /// the granular pair style (alone, or a sub-style of a hybrid)
-    pub pair: Option<Pair>,
-    /// `pair_style lubricate` (alone, or a sub-style of a hybrid)
-    pub lubricate: Option<crate::pair::lubricate::Lubricate>,
-    /// `pair_style hybrid` / `hybrid/overlay`: its sub-styles
-    pub pair_hybrid: Option<crate::pair::Hybrid>,
+    /// the pair style (LAMMPS `force->pair`)
+    pub pair: Option<Box<dyn PairStyle>>,
     /// Counts the readers of computes (each thermo line, dump frame, averaging or print fix
     /// invocation, command): LAMMPS clears its computes' "invoked" flags at the start of each
     /// such reader (`Modify::clearstep_compute`), so a compute read twice by one reader is
@@ -111,6 +107,21 @@ pub struct Sim {
 }
 
 impl Sim {
+    /// The granular contact law of the pair style, alone or a hybrid's sub-style.
+    pub fn gran(&self) -> Option<&GranPair> {
+        self.pair.as_deref().and_then(|p| p.granular())
+    }
+
+    /// The pair style's lubrication, alone or a hybrid's sub-style.
+    pub fn lub(&self) -> Option<&Lubricate> {
+        self.pair.as_deref().and_then(|p| p.lubricate())
+    }
+
+    /// The pair style's sub-styles, if it is a hybrid.
+    pub fn pair_hybrid(&self) -> Option<&Hybrid> {
+        self.pair.as_deref().and_then(|p| p.hybrid())
+    }
+
     pub fn new(out: Output) -> Sim {
         let units = Units::Lj;
         let mut s = Sim {
@@ -130,8 +141,6 @@ impl Sim {
             groups: Groups::default(),
             regions: IndexMap::new(),
             pair: None,
-            lubricate: None,
-            pair_hybrid: None,
             read_epoch: 0,
             fixes: IndexMap::new(),
             computes: IndexMap::new(),

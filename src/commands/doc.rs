@@ -1,12 +1,12 @@
 //! docs/commands.md, written from the tables: the command table ([`super::table`], with each
 //! command's status, summary and notes), the style tables of pair, fix and compute with their
-//! notes (a pair style's below, in [`PAIR_STYLES`]; a fix or compute style's in its table entry,
+//! notes (each style's in its table entry,
 //! next to its code), the dump columns, the thermo keywords and the lists of what sable does not
 //! have yet. `sable commands --markdown` prints it;
 //! tests/docs.rs fails when docs/commands.md differs (`SABLE_BLESS=1 cargo test --test docs`
 //! rewrites it).
 
-use super::Status::{self, Done};
+use super::Status;
 use std::fmt::Write;
 
 /// The status and notes of one style of a style table (pair, fix, compute): what docs/commands.md
@@ -18,44 +18,6 @@ pub(crate) struct StyleDoc {
     pub status: Status,
     pub notes: &'static str,
 }
-
-/// The notes of each pair style of [`crate::pair::styles`].
-pub(crate) const PAIR_STYLES: &[StyleDoc] = &[
-    StyleDoc {
-        name: "gran/hooke",
-        status: Done,
-        notes: "`Kn Kt gamma_n gamma_t xmu dampflag [limit_damping]`",
-    },
-    StyleDoc {
-        name: "gran/hooke/history",
-        status: Done,
-        notes: "shear history per contact, carried across neighbor rebuilds by atom ids",
-    },
-    StyleDoc {
-        name: "gran/hertz/history",
-        status: Done,
-        notes: "",
-    },
-    StyleDoc {
-        name: "lubricate",
-        status: Done,
-        notes: "`mu flaglog flagfld cutinner cutoff [flagHI flagVF]` as LAMMPS (COLLOID package), \
-        forces and torques to 1e-13 of LAMMPS; units lj and si (`vxmu2f` = 1); no `fix deform` \
-        streaming (sable has no fix deform); sable adds `fluid lab|FIXID` (the fluid at rest, or \
-        moving with a `wall/gran` wall) and runs with granular walls, which LAMMPS refuses: see \
-        docs/lubricate.md",
-    },
-    StyleDoc {
-        name: "hybrid",
-        status: Done,
-        notes: "sub-styles as above; each type pair one style",
-    },
-    StyleDoc {
-        name: "hybrid/overlay",
-        status: Done,
-        notes: "sub-styles as above, added in the order written",
-    },
-];
 
 const INTRO: &str = "\
 # Commands, styles and keywords
@@ -205,6 +167,11 @@ fn entry_docs<'a>(infos: impl Iterator<Item = &'a crate::style::StyleInfo>) -> V
         .collect()
 }
 
+/// The status and notes of the pair styles, from their entries.
+fn pair_docs() -> Vec<StyleDoc> {
+    entry_docs(crate::pair::styles().values().map(|e| &e.info))
+}
+
 /// The status and notes of the fix styles, from their entries.
 fn fix_docs() -> Vec<StyleDoc> {
     entry_docs(crate::fix::styles().values().map(|e| &e.info))
@@ -241,12 +208,12 @@ fn style_tables() -> [StyleTable; 3] {
     [
         StyleTable {
             kind: "pair",
-            notes_const: "PAIR_STYLES",
+            notes_const: "the style's ENTRY",
             styles: crate::pair::styles()
                 .values()
-                .map(|s| (s.name, s.summary))
+                .map(|e| (e.info.name, e.info.summary))
                 .collect(),
-            docs: PAIR_STYLES.to_vec(),
+            docs: pair_docs(),
         },
         StyleTable {
             kind: "fix",
@@ -333,8 +300,9 @@ pub fn commands_markdown() -> String {
 
     o.push_str("\n## Pair styles\n\n");
     o.push_str("| style | status | what it does | notes |\n|---|---|---|---|\n");
+    let pair_docs = pair_docs();
     for s in crate::pair::styles().values() {
-        style_row(&mut o, PAIR_STYLES, s.name, s.summary);
+        style_row(&mut o, &pair_docs, s.info.name, s.info.summary);
     }
 
     o.push_str("\n## Fix styles\n\n");

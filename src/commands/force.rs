@@ -3,129 +3,43 @@
 
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
-use crate::pair::{type_bounds, PairStyles};
 use crate::sim::Sim;
 
+/// `pair_style NAME ...` (LAMMPS `Input::pair_style`): the same style again only re-reads its
+/// settings, keeping its coefficients and the contact history; another style replaces it, and
+/// its coefficients go with it.
 pub fn pair_style(sim: &mut Sim, a: &Args) -> Result<()> {
-    let new = PairStyles::parse(a, sim.ntypes)?;
-    for w in &new.warnings {
+    let name = a.word(0, "a pair style")?;
+    crate::pair::entry_of(name)?;
+    if let Some(p) = sim.pair.as_mut().filter(|p| p.style() == name) {
+        if let Some(warnings) = p.settings(&a.from(1), sim.ntypes)? {
+            for w in &warnings {
+                sim.warn(w);
+            }
+            return Ok(());
+        }
+    }
+    let (new, warnings) = crate::pair::create(a, sim.ntypes)?;
+    for w in &warnings {
         sim.warn(w);
     }
-    let same_gran_alone = new.hybrid.is_none()
-        && sim.pair_hybrid.is_none()
-        && sim.lubricate.is_none()
-        && matches!((&sim.pair, &new.gran), (Some(o), Some(n)) if o.style == n.style);
-    let same_lub_alone = new.hybrid.is_none()
-        && sim.pair_hybrid.is_none()
-        && sim.pair.is_none()
-        && new.gran.is_none()
-        && sim.lubricate.is_some()
-        && new.lub.is_some();
-    if same_gran_alone {
-        // LAMMPS: the same style again only re-reads the settings; coefficients and the
-        // contact history are kept (the 2013 vibration deck does this after read_restart).
-        let (old, n) = (sim.pair.as_mut().unwrap(), new.gran.unwrap());
-        old.law = n.law;
-        old.p = n.p;
-    } else if same_lub_alone {
-        // (LAMMPS `PairLubricate::settings`: the type pairs set take the new global cutoffs)
-        sim.lubricate
-            .as_mut()
-            .unwrap()
-            .reset_settings(new.lub.unwrap());
-    } else {
-        // a new style: LAMMPS deletes the old one, its coefficients with it
-        sim.pair = new.gran;
-        sim.lubricate = new.lub;
-        sim.pair_hybrid = new.hybrid;
-        sim.sys.neigh.history = None;
-        sim.sys.neigh.built = false;
-        sim.sys.neigh_lub = Default::default();
-    }
+    sim.pair = Some(new);
+    sim.sys.neigh.history = None;
+    sim.sys.neigh.built = false;
+    sim.sys.neigh_lub = Default::default();
     Ok(())
 }
 
-/// `pair_coeff I J [args]`, or in a hybrid `pair_coeff I J STYLE [args]` (LAMMPS
-/// `PairHybrid::coeff`: with plain `hybrid` the type pair is assigned to this sub-style alone,
-/// with `hybrid/overlay` it is added to those it has; `none` clears it).
+/// `pair_coeff I J [args]`, or in a hybrid `pair_coeff I J STYLE [args]` (the style's
+/// `coeff`).
 pub fn pair_coeff(sim: &mut Sim, a: &Args) -> Result<()> {
     let n = sim.ntypes;
-    if sim.pair.is_none() && sim.lubricate.is_none() {
+    let Some(p) = sim.pair.as_mut() else {
         return Err(Diag::new(
             "pair_coeff needs a pair style: use pair_style first",
         ));
-    }
-    if let Some(h) = sim.pair_hybrid.clone() {
-        let (ilo, ihi) = type_bounds(a.word(0, "atom type I")?, n)?;
-        let (jlo, jhi) = type_bounds(a.word(1, "atom type J")?, n)?;
-        let style = a.word(
-            2,
-            &format!(
-                "the sub-style of pair_style {}: one of {}, or none",
-                h.name(),
-                h.subs.join(", ")
-            ),
-        )?;
-        if style != "none" && !h.subs.iter().any(|s| s == style) {
-            return Err(Diag::new(format!(
-                "expected a sub-style of pair_style {}: one of {}, or none",
-                h.name(),
-                h.subs.join(", ")
-            ))
-            .word(style));
-        }
-        let is_gran = sim.pair.as_ref().is_some_and(|p| p.style == style);
-        let is_lub = style == "lubricate";
-        let rest = a.from(3);
-        // the sub-style's own checks first, then the hybrid bookkeeping
-        if is_gran {
-            rest.count(0, 0, "nothing after the granular sub-style's name")?;
-        }
-        if is_lub {
-            let l = sim.lubricate.as_mut().unwrap();
-            l.fit(n);
-            let count = l.coeff(ilo, ihi, jlo, jhi, &rest)?;
-            if count == 0 {
-                return Err(Diag::new("these type ranges select no pair I <= J").word(a.joined()));
-            }
-        } else if style == "none" {
-            rest.count(0, 0, "nothing after none")?;
-        }
-        if let Some(g) = sim.pair.as_mut() {
-            g.fit(n);
-        }
-        if let Some(l) = sim.lubricate.as_mut() {
-            l.fit(n);
-        }
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                if let Some(g) = sim.pair.as_mut() {
-                    if is_gran {
-                        g.coeff_set[i][j] = true;
-                    } else if !h.overlay || style == "none" {
-                        g.coeff_set[i][j] = false;
-                    }
-                }
-                if let Some(l) = sim.lubricate.as_mut() {
-                    if !is_lub && (!h.overlay || style == "none") {
-                        l.set[i][j] = false;
-                    }
-                }
-            }
-        }
-        return Ok(());
-    }
-    if let Some(p) = sim.pair.as_mut() {
-        return p.coeff(a, n);
-    }
-    let l = sim.lubricate.as_mut().unwrap();
-    l.fit(n);
-    let (ilo, ihi) = type_bounds(a.word(0, "atom type I")?, n)?;
-    let (jlo, jhi) = type_bounds(a.word(1, "atom type J")?, n)?;
-    if l.coeff(ilo, ihi, jlo, jhi, &a.from(2))? == 0 {
-        return Err(Diag::new("these type ranges select no pair I <= J").word(a.joined()));
-    }
-    Ok(())
+    };
+    p.coeff(a, n)
 }
 
 pub fn neighbor(sim: &mut Sim, a: &Args) -> Result<()> {

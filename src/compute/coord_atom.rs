@@ -100,7 +100,7 @@ impl ComputeStyle for CoordAtom {
 /// The force cutoff of the granular pair styles (LAMMPS `PairGranHookeHistory::init_one`: the
 /// sum of the two largest radii, poured beads included).
 fn pair_cutforce(sim: &Sim) -> Option<f64> {
-    sim.pair.as_ref()?;
+    sim.gran()?;
     let mut maxrad = sim.sys.atoms.radius.iter().copied().fold(0.0, f64::max);
     for f in sim.fixes.values() {
         if let Some(r) = f.state.max_insert_radius() {

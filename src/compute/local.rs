@@ -123,7 +123,7 @@ pub(crate) fn parse_property(s: &Args) -> Result<(Vec<PropertyValue>, bool)> {
 type Row = (usize, usize, [f64; 3], f64);
 
 fn pairs(sim: &Sim, bit: u32, radius: bool) -> Result<Vec<Row>> {
-    if sim.pair.is_none() {
+    if sim.gran().is_none() {
         return Err(Diag::new(
             "a pair local compute needs a granular pair style (LAMMPS: No pair style is defined for compute pair/local)",
         ));
@@ -174,7 +174,7 @@ pub(crate) fn pair_local(
     radius: bool,
 ) -> Result<Vec<f64>> {
     let rows = pairs(sim, bit, radius)?;
-    let p = sim.pair.as_ref().expect("checked by pairs()");
+    let p = sim.gran().expect("checked by pairs()");
     let a = &sim.sys.atoms;
     let freeze = crate::fix::freeze_bit(sim);
     // the shear history of each listed pair, by atom IDs (the engine's list, as LAMMPS's

@@ -162,7 +162,7 @@ pub fn cutneighmax(sim: &Sim) -> f64 {
         .ok()
         .flatten()
         .map_or(0.0, |p| p.cutmax + sim.skin());
-    if sim.pair.is_none() {
+    if sim.gran().is_none() {
         return lub;
     }
     let rmax_atoms = sim.sys.atoms.radius.iter().copied().fold(0.0, f64::max);

@@ -323,7 +323,7 @@ impl EnergyWatch {
                 off = Some(why);
             }
         }
-        if let Some(l) = &sim.lubricate {
+        if let Some(l) = sim.lub() {
             if let crate::pair::lubricate::FluidFrame::Wall(id) = &l.frame {
                 off = Some(format!(
                     "the lubricating fluid moves with the wall of fix {id}"

@@ -145,9 +145,11 @@ pub fn end(sim: &mut Sim) {
 
 /// LAMMPS `init()` checks that a user can act on.
 fn check(sim: &mut Sim) -> Result<()> {
-    crate::pair::check_coeffs(sim)?;
+    if let Some(p) = &sim.pair {
+        p.init(sim.ntypes)?;
+    }
     crate::pair::lubricate::plan(sim)?;
-    if (sim.pair.is_some() || sim.lubricate.is_some()) && !sim.comm_vel {
+    if sim.gran().is_some() && !sim.comm_vel {
         sim.note_once(
             "LAMMPS stops here (granular and lubricate pair styles need 'comm_modify vel yes'); sable does not need ghost velocities and goes on",
         );

@@ -22,7 +22,7 @@ use crate::fix::granular::GranularModel;
 use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, RestartState, StepCtx};
 use crate::input::args::Args;
 use crate::pair::gran::{self, Bodies, Effect, GranParams};
-use crate::pair::{GranLaw, Pair};
+use crate::pair::{GranLaw, GranPair};
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
@@ -49,7 +49,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
 pub(crate) const CURVED: &str = " on flat faces; on the curved one the 2013 law (computed) projects the shear history on the tangent plane where the 2025 line rotates it";
 
 fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
-    let w = WallGran::parse(f.args, sim.pair.as_ref(), f.header, sim.sys.step)?;
+    let w = WallGran::parse(f.args, sim.gran(), f.header, sim.sys.step)?;
     if let WallGeom::ZCylinder { .. } = w.geom {
         // LAMMPS: Cannot use wall in periodic dimension
         if let Some(d) = &sim.sys.domain {
@@ -204,7 +204,7 @@ const WALLSTYLES: &[&str] = &["xplane", "yplane", "zplane", "zcylinder", "region
 impl WallGran {
     /// Parse everything after `wall/gran`. `pair` is the current pair style (the legacy form
     /// takes its law from it); `header` is `ID group` for the modern-form message.
-    pub fn parse(a: &Args, pair: Option<&Pair>, header: &str, step: i64) -> Result<WallGran> {
+    pub fn parse(a: &Args, pair: Option<&GranPair>, header: &str, step: i64) -> Result<WallGran> {
         let (law, rest, modern_form) = parse_law(a, pair, header, "wall/gran")?;
         Self::parse_wall(law, rest, modern_form, step)
     }
@@ -636,7 +636,7 @@ impl FixStyle for WallGran {
 /// the words after it (the wall), and for the 2013 form its 2025 line.
 pub(crate) fn parse_law<'a>(
     a: &Args<'a>,
-    pair: Option<&Pair>,
+    pair: Option<&GranPair>,
     header: &str,
     style: &str,
 ) -> Result<(WallLaw, Args<'a>, Option<String>)> {
@@ -686,7 +686,7 @@ struct WallCtx<'a> {
 
 /// The six legacy numbers (the pair style's rules for NULL and dampflag, 2013
 /// `FixWallGran::FixWallGran`); `limit_damping` follows the pair style.
-fn legacy_params(a: &Args, pair: &Pair) -> Result<GranParams> {
+fn legacy_params(a: &Args, pair: &GranPair) -> Result<GranParams> {
     let mut p = GranParams::parse(a)?;
     p.limit_damping = pair.p.limit_damping;
     Ok(p)

@@ -24,7 +24,7 @@ use crate::fix::wall_gran::{self, WallLaw};
 use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx};
 use crate::input::args::Args;
 use crate::pair::gran::Bodies;
-use crate::pair::Pair;
+use crate::pair::GranPair;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
@@ -47,7 +47,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
 };
 
 fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
-    let w = WallGranRegion::parse(f.args, sim.pair.as_ref(), f.header, &sim.regions)?;
+    let w = WallGranRegion::parse(f.args, sim.gran(), f.header, &sim.regions)?;
     if let Some(m) = &w.modern_form {
         let curved = matches!(w.region.shape, crate::domain::Shape::Cylinder { .. });
         sim.note_once(&format!(
@@ -86,7 +86,7 @@ impl WallGranRegion {
     /// `region RID`. `regions` are the regions defined so far.
     pub fn parse(
         a: &Args,
-        pair: Option<&Pair>,
+        pair: Option<&GranPair>,
         header: &str,
         regions: &indexmap::IndexMap<String, Region>,
     ) -> Result<WallGranRegion> {

@@ -13,7 +13,7 @@ use crate::domain::{Bound, Domain};
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
 use crate::pair::gran::GranParams;
-use crate::pair::{styles as pair_styles, Pair};
+use crate::pair::{GranLaw, GranPair, Hybrid, PairStyle};
 use crate::sim::Sim;
 use crate::units::Units;
 use sable_core::restart_header::{checked_body, Reader, MAGIC};
@@ -63,14 +63,19 @@ pub(crate) fn atoms_crc(a: &crate::atoms::Atoms) -> u32 {
 /// forces a new setup would compute, but for round-off and the half-step velocities.
 pub(crate) fn force_fingerprint(sim: &Sim) -> String {
     let mut s = String::new();
-    if let Some(p) = &sim.pair {
+    if let Some(p) = sim.gran() {
         s.push_str(&format!("pair {} {:?} {:?};", p.style, p.p, p.coeff_set));
     }
-    if let Some(l) = &sim.lubricate {
+    if let Some(l) = sim.lub() {
         s.push_str(&format!("lubricate {l:?};"));
     }
-    if let Some(h) = &sim.pair_hybrid {
-        s.push_str(&format!("hybrid {h:?};"));
+    if let Some(h) = sim.pair_hybrid() {
+        // (the form of the format-4 files: the names of the sub-styles)
+        s.push_str(&format!(
+            "hybrid Hybrid {{ overlay: {}, subs: {:?} }};",
+            h.overlay,
+            h.sub_names()
+        ));
     }
     for f in sim.fixes.values() {
         s.push_str(&format!("fix {};", f.text));
@@ -132,7 +137,7 @@ fn body(sim: &Sim) -> Vec<u8> {
     for n in &sim.groups.names {
         w.str(n.as_deref().unwrap_or(""));
     }
-    match &sim.pair {
+    match sim.gran() {
         None => w.u8(0),
         Some(p) => {
             w.u8(1);
@@ -151,7 +156,7 @@ fn body(sim: &Sim) -> Vec<u8> {
         }
     }
     // pair lubricate and the hybrid (format 4)
-    match &sim.lubricate {
+    match sim.lub() {
         None => w.u8(0),
         Some(l) => {
             w.u8(1);
@@ -175,12 +180,12 @@ fn body(sim: &Sim) -> Vec<u8> {
             }
         }
     }
-    match &sim.pair_hybrid {
+    match sim.pair_hybrid() {
         None => w.u8(0),
         Some(h) => {
             w.u8(1);
             w.u8(h.overlay as u8);
-            w.str(&h.subs.join(" "));
+            w.str(&h.sub_names().join(" "));
         }
     }
     let a = &sim.sys.atoms;
@@ -412,9 +417,9 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     }
     let pair = if r.u8()? == 1 {
         let style = r.str()?;
-        let law = match pair_styles().get(style.as_str()).map(|s| s.kind) {
-            Some(crate::pair::PairKind::Gran(law)) => law,
-            _ => {
+        let law = match GranLaw::of_style(&style) {
+            Some(law) => law,
+            None => {
                 return Err(Diag::new(format!(
                     "unknown pair style {style} in restart file"
                 )))
@@ -434,7 +439,7 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
                 *c = r.u8()? != 0;
             }
         }
-        Some(Pair {
+        Some(GranPair {
             style,
             law,
             p: GranParams {
@@ -488,10 +493,58 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     };
     let hybrid = if r.u8()? == 1 {
         let overlay = r.u8()? != 0;
-        let subs = r.str()?.split(' ').map(str::to_string).collect();
-        Some(crate::pair::Hybrid { overlay, subs })
+        let subs: Vec<String> = r.str()?.split(' ').map(str::to_string).collect();
+        Some((overlay, subs))
     } else {
         None
+    };
+    // the pair style of the file: its granular sub-style and its lubrication, held by the
+    // hybrid when there is one, in the order of its sub-styles
+    let mut restoring = Vec::new();
+    if let Some(p) = &pair {
+        restoring.push(format!("  restoring pair style {} from restart", p.style));
+    }
+    let pair_style: Option<Box<dyn PairStyle>> = match hybrid {
+        None => {
+            if lubricate.is_some() {
+                restoring.push("  restoring pair style lubricate from restart".to_string());
+            }
+            match (pair, lubricate) {
+                (Some(g), None) => Some(Box::new(g)),
+                (None, Some(l)) => Some(Box::new(l)),
+                (None, None) => None,
+                (Some(_), Some(_)) => {
+                    return Err(Diag::new(
+                        "restart file: a granular style and lubricate without a hybrid",
+                    ))
+                }
+            }
+        }
+        Some((overlay, names)) => {
+            let (mut g, mut l) = (pair, lubricate);
+            let mut subs: Vec<Box<dyn PairStyle>> = Vec::new();
+            for n in &names {
+                let bad = || {
+                    Diag::new(format!(
+                        "restart file: hybrid sub-style {n} is not in the file"
+                    ))
+                };
+                if n == "lubricate" {
+                    subs.push(Box::new(l.take().ok_or_else(bad)?));
+                } else {
+                    subs.push(Box::new(
+                        g.take().filter(|g| g.style == *n).ok_or_else(bad)?,
+                    ));
+                }
+            }
+            let h = Hybrid { overlay, subs };
+            restoring.push(format!(
+                "  restoring pair style {} ({}) from restart",
+                h.name(),
+                names.join(", ")
+            ));
+            Some(Box::new(h))
+        }
     };
     let natoms = r.len(1 << 34)?;
     let mut atoms = crate::atoms::Atoms::default();
@@ -598,23 +651,10 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
     sim.comm_vel = comm_vel;
     sim.newton_pair = newton;
     sim.groups.names = groups;
-    if let Some(p) = &pair {
-        sim.out
-            .line(&format!("  restoring pair style {} from restart", p.style));
+    for line in &restoring {
+        sim.out.line(line);
     }
-    sim.pair = pair;
-    if let Some(h) = &hybrid {
-        sim.out.line(&format!(
-            "  restoring pair style {} ({}) from restart",
-            h.name(),
-            h.subs.join(", ")
-        ));
-    } else if lubricate.is_some() {
-        sim.out
-            .line("  restoring pair style lubricate from restart");
-    }
-    sim.lubricate = lubricate;
-    sim.pair_hybrid = hybrid;
+    sim.pair = pair_style;
     sim.sys.neigh_lub = Default::default();
     sim.sys.atoms = atoms;
     sim.sys.natoms = natoms as u64;

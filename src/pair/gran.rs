@@ -25,6 +25,22 @@ impl GranLaw {
     pub(crate) fn has_history(self) -> bool {
         !matches!(self, GranLaw::Hooke)
     }
+
+    /// The pair style that computes this law.
+    pub fn style(self) -> &'static str {
+        match self {
+            GranLaw::Hooke => "gran/hooke",
+            GranLaw::HookeHistory => "gran/hooke/history",
+            GranLaw::HertzHistory => "gran/hertz/history",
+        }
+    }
+
+    /// The law of a granular pair style's name (a restart file's).
+    pub fn of_style(name: &str) -> Option<GranLaw> {
+        [GranLaw::Hooke, GranLaw::HookeHistory, GranLaw::HertzHistory]
+            .into_iter()
+            .find(|l| l.style() == name)
+    }
 }
 
 /// Coefficients shared by the three granular pair styles (`pair_style gran/* Kn Kt gamma_n

@@ -30,8 +30,10 @@
 //!   and regions (LAMMPS accepts no granular wall with this style and cuts the box by `FixWall`
 //!   planes only).
 
+use super::{PairEntry, PairStyle};
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
+use crate::style::{Status, StyleInfo};
 use std::f64::consts::PI;
 
 /// The fluid's velocity in the isotropic FLD term.
@@ -148,49 +150,6 @@ impl Lubricate {
         self.cut = vec![vec![c; n]; n];
     }
 
-    /// `pair_coeff I J [cutinner cutoff]` (LAMMPS `PairLubricate::coeff`); `args` are the
-    /// words after I J (and after the sub-style name in a hybrid).
-    pub fn coeff(
-        &mut self,
-        ilo: usize,
-        ihi: usize,
-        jlo: usize,
-        jhi: usize,
-        a: &Args,
-    ) -> Result<usize> {
-        let (ci, c) = match a.len() {
-            0 => (self.cut_inner_global, self.cut_global),
-            2 => (a.positive(0, "cutinner")?, a.positive(1, "cutoff")?),
-            _ => {
-                return Err(Diag::new(
-                    "pair_coeff I J for lubricate takes no coefficient or two: cutinner cutoff",
-                )
-                .word(a.joined()))
-            }
-        };
-        let mut count = 0;
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                self.cut_inner[i][j] = ci;
-                self.cut[i][j] = c;
-                self.set[i][j] = true;
-                count += 1;
-            }
-        }
-        Ok(count)
-    }
-
-    /// Grow the tables to `ntypes` (a pair style defined before the box).
-    pub fn fit(&mut self, ntypes: usize) {
-        let n = ntypes + 1;
-        if self.set.len() < n {
-            let (ci, c) = (self.cut_inner_global, self.cut_global);
-            self.cut_inner = vec![vec![ci; n]; n];
-            self.cut = vec![vec![c; n]; n];
-            self.set = vec![vec![false; n]; n];
-        }
-    }
-
     /// LAMMPS `init_one`: a type pair not set takes the geometric mixture of the two types'
     /// own cutoffs (`mix_distance` with the default `pair_modify mix geometric`).
     pub(crate) fn init_one(&self, i: usize, j: usize) -> (f64, f64) {
@@ -221,6 +180,103 @@ impl Lubricate {
                 8.0 * PI * mu * a.powi(3) * (1.0 + 0.749 * phi - 2.469 * phi * phi),
             )
         }
+    }
+}
+
+pub const ENTRY: PairEntry = PairEntry {
+    info: StyleInfo {
+        name: "lubricate",
+        status: Status::Done,
+        summary: "hydrodynamic lubrication in a viscous fluid (Ball-Melrose pair terms, FLD isotropic drag)",
+        usage: "pair_style lubricate mu flaglog flagfld cutinner cutoff [flagHI flagVF] [fluid lab|FIXID]",
+        notes: "`mu flaglog flagfld cutinner cutoff [flagHI flagVF]` as LAMMPS (COLLOID package), \
+        forces and torques to 1e-13 of LAMMPS; units lj and si (`vxmu2f` = 1); no `fix deform` \
+        streaming (sable has no fix deform); sable adds `fluid lab|FIXID` (the fluid at rest, or \
+        moving with a `wall/gran` wall) and runs with granular walls, which LAMMPS refuses: see \
+        docs/lubricate.md",
+    },
+    create: |a, ntypes| {
+        let (l, w) = Lubricate::parse(a, ntypes)?;
+        Ok((Box::new(l), w))
+    },
+};
+
+impl PairStyle for Lubricate {
+    fn style(&self) -> &str {
+        "lubricate"
+    }
+
+    /// (LAMMPS `PairLubricate::settings`: the type pairs set take the new global cutoffs)
+    fn settings(&mut self, a: &Args, ntypes: usize) -> Result<Option<Vec<String>>> {
+        let (new, w) = Lubricate::parse(a, ntypes)?;
+        self.reset_settings(new);
+        Ok(Some(w))
+    }
+
+    /// `pair_coeff I J [cutinner cutoff]` (LAMMPS `PairLubricate::coeff`); `args` are the
+    /// words after I J (and after the sub-style name in a hybrid).
+    fn coeff_range(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        a: &Args,
+    ) -> Result<usize> {
+        let (ci, c) = match a.len() {
+            0 => (self.cut_inner_global, self.cut_global),
+            2 => (a.positive(0, "cutinner")?, a.positive(1, "cutoff")?),
+            _ => {
+                return Err(Diag::new(
+                    "pair_coeff I J for lubricate takes no coefficient or two: cutinner cutoff",
+                )
+                .word(a.joined()))
+            }
+        };
+        let mut count = 0;
+        for i in ilo..=ihi {
+            for j in jlo.max(i)..=jhi {
+                self.cut_inner[i][j] = ci;
+                self.cut[i][j] = c;
+                self.set[i][j] = true;
+                count += 1;
+            }
+        }
+        Ok(count)
+    }
+
+    /// Grow the tables to `ntypes` (a pair style defined before the box).
+    fn fit(&mut self, ntypes: usize) {
+        let n = ntypes + 1;
+        if self.set.len() < n {
+            let (ci, c) = (self.cut_inner_global, self.cut_global);
+            self.cut_inner = vec![vec![ci; n]; n];
+            self.cut = vec![vec![c; n]; n];
+            self.set = vec![vec![false; n]; n];
+        }
+    }
+
+    fn is_set(&self, i: usize, j: usize) -> bool {
+        self.set.get(i).and_then(|r| r.get(j)) == Some(&true)
+    }
+
+    fn unset(&mut self, i: usize, j: usize) {
+        self.set[i][j] = false;
+    }
+
+    /// LAMMPS mixes the cutoffs of I J from I I and J J: those must be set.
+    fn init(&self, ntypes: usize) -> Result<()> {
+        if let Some(i) = (1..=ntypes).find(|&i| !self.is_set(i, i)) {
+            return Err(Diag::new(format!(
+                "not all pair coefficients are set: pair_coeff {i} {i} is missing"
+            ))
+            .help("add 'pair_coeff * *'"));
+        }
+        Ok(())
+    }
+
+    fn lubricate(&self) -> Option<&Lubricate> {
+        Some(self)
     }
 }
 
@@ -438,7 +494,7 @@ fn container(sim: &crate::sim::Sim, step: i64, describe: bool) -> (f64, String) 
 
 /// The run's lubrication plan, or None without `pair lubricate`.
 pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
-    let Some(l) = &sim.lubricate else {
+    let Some(l) = sim.lub() else {
         return Ok(None);
     };
     let nt = sim.ntypes;
@@ -451,7 +507,7 @@ pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
     for i in 1..=nt {
         for j in 1..=nt {
             let (a, b) = (i.min(j), i.max(j));
-            let active = if sim.pair_hybrid.is_some() {
+            let active = if sim.pair_hybrid().is_some() {
                 lf.set[a][b]
             } else {
                 // alone: every type pair, unset ones mixed from the diagonal (init_one)
@@ -502,7 +558,7 @@ pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
 /// The per-step constants: the volume fraction of this step's beads in this step's fluid
 /// volume, R0 and RT0, the fluid's velocity.
 pub(crate) fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
-    let l = sim.lubricate.as_ref().expect("lubricate");
+    let l = sim.lub().expect("lubricate");
     let vol = fluid_volume_only(sim, step);
     let (r0, rt0) = l.isotropic(
         lp.rad,

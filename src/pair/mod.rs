@@ -1,86 +1,157 @@
-//! `pair_style` and `pair_coeff`: the style table and the granular pair styles' settings.
+//! Pair styles (LAMMPS `Pair`, src/pair.h): the [`PairStyle`] trait, the table gathered from
+//! each style's entry, and what they share.
+//!
+//! A pair style is one file: its struct, its `PairStyle` implementation (LAMMPS's `settings`,
+//! `coeff`, `init`) and `pub const ENTRY: PairEntry` (name, status, summary, usage, notes,
+//! constructor), listed once in [`ENTRIES`]. The engine asks a style for its capabilities, the
+//! contact law it computes ([`PairStyle::granular`], whose kernels in [`gran`] and [`lanes`]
+//! are generic over the law, as LIGGGHTS's `NormalModel<HOOKE>`) and its lubrication
+//! ([`PairStyle::lubricate`]); a hybrid answers for its sub-styles.
 
 pub mod gran;
+pub mod gran_hertz_history;
+pub mod gran_hooke;
+pub mod gran_hooke_history;
+pub mod hybrid;
 pub mod lanes;
 pub mod lubricate;
 pub mod lubricate_lanes;
 
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
-use gran::GranParams;
+use crate::style::StyleInfo;
 use indexmap::IndexMap;
 use std::sync::OnceLock;
 
 pub use gran::GranLaw;
+pub use gran_hooke_history::GranPair;
+pub use hybrid::Hybrid;
+pub use lubricate::Lubricate;
 
-#[derive(Clone, Debug, PartialEq)]
-pub struct Pair {
-    /// the style name as written (`gran/hooke/history`)
-    pub style: String,
-    pub law: GranLaw,
-    pub p: GranParams,
-    /// `pair_coeff` set for type pair (i, j), 1-based, upper triangle
-    pub coeff_set: Vec<Vec<bool>>,
+/// The table entry of a pair style, next to its code in the style's file (LAMMPS's
+/// `PairStyle(name, class)` macro).
+pub struct PairEntry {
+    pub info: StyleInfo,
+    /// LAMMPS `Force::new_pair` then `Pair::settings`: the words after the style name (for a
+    /// hybrid, its sub-styles and their words). Returns the style and LAMMPS's warnings.
+    pub create: fn(&Args, usize) -> Result<Created>,
 }
 
-/// What a pair style is: a granular contact law, lubrication, or a hybrid of sub-styles.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PairKind {
-    Gran(GranLaw),
-    Lubricate,
-    /// `hybrid` (each type pair takes one sub-style) or `hybrid/overlay` (the sub-styles add)
-    Hybrid {
-        overlay: bool,
-    },
+/// A new pair style and the warnings its settings gave.
+pub type Created = (Box<dyn PairStyle>, Vec<String>);
+
+/// Every pair style of sable, in the order of docs/commands.md.
+const ENTRIES: &[&PairEntry] = &[
+    &gran_hooke::ENTRY,
+    &gran_hooke_history::ENTRY,
+    &gran_hertz_history::ENTRY,
+    &lubricate::ENTRY,
+    &hybrid::ENTRY,
+    &hybrid::ENTRY_OVERLAY,
+];
+
+/// The pair styles by name, gathered from the entries of their files.
+pub fn styles() -> &'static IndexMap<&'static str, &'static PairEntry> {
+    static T: OnceLock<IndexMap<&'static str, &'static PairEntry>> = OnceLock::new();
+    T.get_or_init(|| ENTRIES.iter().map(|e| (e.info.name, *e)).collect())
 }
 
-pub struct PairSpec {
-    pub name: &'static str,
-    pub kind: PairKind,
-    pub summary: &'static str,
-}
+/// A pair style (LAMMPS `Pair`). The methods without a default are the ones every style has;
+/// the capabilities default to "not this kind".
+pub trait PairStyle: std::fmt::Debug + Send + Sync {
+    /// The style's name as LAMMPS prints it (`gran/hooke/history`, `hybrid/overlay`).
+    fn style(&self) -> &str;
 
-/// Every pair style sable implements. Other LAMMPS pair styles give "not supported yet".
-pub fn styles() -> &'static IndexMap<&'static str, PairSpec> {
-    static T: OnceLock<IndexMap<&'static str, PairSpec>> = OnceLock::new();
-    T.get_or_init(|| {
-        let mut m = IndexMap::new();
-        for s in [
-            PairSpec {
-                name: "gran/hooke",
-                kind: PairKind::Gran(GranLaw::Hooke),
-                summary: "Hookean contact, tangential damping only (no shear history)",
-            },
-            PairSpec {
-                name: "gran/hooke/history",
-                kind: PairKind::Gran(GranLaw::HookeHistory),
-                summary: "Hookean contact with tangential shear history (Cundall-Strack spring)",
-            },
-            PairSpec {
-                name: "gran/hertz/history",
-                kind: PairKind::Gran(GranLaw::HertzHistory),
-                summary: "Hertzian contact with tangential shear history",
-            },
-            PairSpec {
-                name: "lubricate",
-                kind: PairKind::Lubricate,
-                summary: "hydrodynamic lubrication in a viscous fluid (Ball-Melrose pair terms, FLD isotropic drag)",
-            },
-            PairSpec {
-                name: "hybrid",
-                kind: PairKind::Hybrid { overlay: false },
-                summary: "several pair styles, each type pair assigned one of them by pair_coeff",
-            },
-            PairSpec {
-                name: "hybrid/overlay",
-                kind: PairKind::Hybrid { overlay: true },
-                summary: "several pair styles added on the type pairs pair_coeff assigns them",
-            },
-        ] {
-            m.insert(s.name, s);
+    /// `pair_style` of this same style again (LAMMPS calls `settings` on the existing style):
+    /// the new settings, the coefficients kept. `Ok(None)`: this style is made anew instead.
+    fn settings(&mut self, _a: &Args, _ntypes: usize) -> Result<Option<Vec<String>>> {
+        Ok(None)
+    }
+
+    /// `pair_coeff I J ...` (LAMMPS `Pair::coeff`): `a` is every word after `pair_coeff`.
+    fn coeff(&mut self, a: &Args, ntypes: usize) -> Result<()> {
+        let (ilo, ihi) = type_bounds(a.word(0, "atom type I")?, ntypes)?;
+        let (jlo, jhi) = type_bounds(a.word(1, "atom type J")?, ntypes)?;
+        self.fit(ntypes);
+        if self.coeff_range(ilo, ihi, jlo, jhi, &a.from(2))? == 0 {
+            return Err(Diag::new("these type ranges select no pair I <= J").word(a.joined()));
         }
-        m
-    })
+        Ok(())
+    }
+
+    /// The coefficients `rest` (the words after I J, and after the sub-style's name in a
+    /// hybrid) for the type pairs `ilo..=ihi` x `jlo..=jhi` with I <= J. Returns how many
+    /// pairs were set.
+    fn coeff_range(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        rest: &Args,
+    ) -> Result<usize>;
+
+    /// Whether `pair_coeff` set the type pair `i <= j` (LAMMPS `setflag`).
+    fn is_set(&self, i: usize, j: usize) -> bool;
+
+    /// Clear the type pair `i <= j` (a plain hybrid gives it to another sub-style).
+    fn unset(&mut self, i: usize, j: usize);
+
+    /// Grow the per-type tables to `ntypes` (a pair style defined before the box).
+    fn fit(&mut self, ntypes: usize);
+
+    /// LAMMPS `Pair::init`: the checks before a run (every type pair has coefficients).
+    fn init(&self, ntypes: usize) -> Result<()>;
+
+    /// The granular contact law this style computes, alone or as a hybrid's sub-style (the
+    /// walls of `fix wall/gran` take it in its 2013 form).
+    fn granular(&self) -> Option<&GranPair> {
+        None
+    }
+
+    /// The lubrication this style computes, alone or as a hybrid's sub-style.
+    fn lubricate(&self) -> Option<&Lubricate> {
+        None
+    }
+
+    /// The sub-styles, for a hybrid.
+    fn hybrid(&self) -> Option<&Hybrid> {
+        None
+    }
+}
+
+/// The table entry of a style name, or an error that says whether LAMMPS has it.
+pub fn entry_of(name: &str) -> Result<&'static PairEntry> {
+    match styles().get(name) {
+        Some(s) => Ok(s),
+        None => {
+            if NOT_YET.contains(&name) {
+                return Err(Diag::new("sable does not support this pair style yet")
+                    .word(name)
+                    .help("see docs/commands.md for what is supported"));
+            }
+            let mut d = Diag::new(format!(
+                "unknown pair style: expected one of {}",
+                styles().keys().copied().collect::<Vec<_>>().join(", ")
+            ))
+            .word(name);
+            if let Some(h) = crate::error::did_you_mean(name, styles().keys().copied()) {
+                d = d.help(h);
+            }
+            Err(d)
+        }
+    }
+}
+
+/// `pair_style NAME ...`: the new style (LAMMPS `Force::create_pair` and `settings`).
+pub fn create(a: &Args, ntypes: usize) -> Result<Created> {
+    let name = a.word(0, "a pair style")?;
+    (entry_of(name)?.create)(&a.from(1), ntypes)
+}
+
+/// A per-type-pair table of `pair_coeff`'s flags (LAMMPS `setflag`), 1-based, upper triangle.
+pub(crate) fn flags(ntypes: usize) -> Vec<Vec<bool>> {
+    vec![vec![false; ntypes + 1]; ntypes + 1]
 }
 
 /// Pair styles LAMMPS has that sable does not implement yet (for a clear message).
@@ -380,280 +451,6 @@ pub const NOT_YET: &[&str] = &[
     "zbl",
     "zero",
 ];
-
-impl Pair {
-    /// `pair_style gran/* Kn Kt gamma_n gamma_t xmu dampflag [limit_damping]`
-    /// (LAMMPS `PairGranHookeHistory::settings`): Kt NULL means 2/7 Kn, gamma_t NULL means
-    /// gamma_n/2, dampflag 0 turns tangential damping off whatever gamma_t says.
-    pub fn from_style(a: &Args, ntypes: usize) -> Result<Pair> {
-        let name = a.word(0, "a pair style")?;
-        let spec = spec_of(name)?;
-        let PairKind::Gran(law) = spec.kind else {
-            return Err(Diag::new("expected a granular pair style (gran/...)").word(name));
-        };
-        let s = a.from(1);
-        s.count(
-            6,
-            7,
-            &format!(
-                "{} Kn Kt gamma_n gamma_t xmu dampflag [limit_damping]",
-                spec.name
-            ),
-        )?;
-        let mut p = GranParams::parse(&s)?;
-        p.limit_damping = match s.get(6) {
-            None => false,
-            Some("limit_damping") => true,
-            Some(_) => return Err(s.unknown_keyword(6, &["limit_damping"])),
-        };
-        Ok(Pair {
-            style: spec.name.to_string(),
-            law,
-            p,
-            coeff_set: vec![vec![false; ntypes + 1]; ntypes + 1],
-        })
-    }
-
-    /// `pair_coeff I J` for granular styles: no coefficients, only the type pairs (`*`, `n*`,
-    /// `*n`, `m*n` ranges as LAMMPS's `utils::bounds`).
-    pub fn coeff(&mut self, a: &Args, ntypes: usize) -> Result<()> {
-        a.count(2, 2, "I J (granular styles take no per-type coefficients)")?;
-        let (ilo, ihi) = type_bounds(a.word(0, "atom type I")?, ntypes)?;
-        let (jlo, jhi) = type_bounds(a.word(1, "atom type J")?, ntypes)?;
-        if self.coeff_set.len() < ntypes + 1 {
-            self.coeff_set = vec![vec![false; ntypes + 1]; ntypes + 1];
-        }
-        let mut count = 0;
-        for i in ilo..=ihi {
-            for j in jlo.max(i)..=jhi {
-                self.coeff_set[i][j] = true;
-                count += 1;
-            }
-        }
-        if count == 0 {
-            return Err(Diag::new("these type ranges select no pair I <= J").word(a.joined()));
-        }
-        Ok(())
-    }
-
-    /// Grow the table to `ntypes` (a pair style defined before the box).
-    pub fn fit(&mut self, ntypes: usize) {
-        if self.coeff_set.len() < ntypes + 1 {
-            self.coeff_set = vec![vec![false; ntypes + 1]; ntypes + 1];
-        }
-    }
-
-    /// Every type pair has coefficients (LAMMPS: "All pair coeffs are not set").
-    pub fn all_set(&self, ntypes: usize) -> bool {
-        (1..=ntypes).all(|i| {
-            (i..=ntypes).all(|j| {
-                self.coeff_set
-                    .get(i)
-                    .is_some_and(|r| r.get(j) == Some(&true))
-            })
-        })
-    }
-}
-
-/// The table entry of a style name, or an error that says whether LAMMPS has it.
-pub fn spec_of(name: &str) -> Result<&'static PairSpec> {
-    match styles().get(name) {
-        Some(s) => Ok(s),
-        None => {
-            if NOT_YET.contains(&name) {
-                return Err(Diag::new("sable does not support this pair style yet")
-                    .word(name)
-                    .help("see docs/commands.md for what is supported"));
-            }
-            let mut d = Diag::new(format!(
-                "unknown pair style: expected one of {}",
-                styles().keys().copied().collect::<Vec<_>>().join(", ")
-            ))
-            .word(name);
-            if let Some(h) = crate::error::did_you_mean(name, styles().keys().copied()) {
-                d = d.help(h);
-            }
-            Err(d)
-        }
-    }
-}
-
-/// `pair_style hybrid` or `hybrid/overlay`: the sub-styles in the order written (LAMMPS
-/// computes them in this order).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Hybrid {
-    pub overlay: bool,
-    pub subs: Vec<String>,
-}
-
-impl Hybrid {
-    pub fn name(&self) -> &'static str {
-        if self.overlay {
-            "hybrid/overlay"
-        } else {
-            "hybrid"
-        }
-    }
-}
-
-/// What one `pair_style` command defines.
-#[derive(Clone, Debug, PartialEq)]
-pub struct PairStyles {
-    /// the granular style (alone or as a sub-style)
-    pub gran: Option<Pair>,
-    pub lub: Option<lubricate::Lubricate>,
-    pub hybrid: Option<Hybrid>,
-    /// LAMMPS's warnings on these settings
-    pub warnings: Vec<String>,
-}
-
-impl PairStyles {
-    /// Parse the words after `pair_style` (LAMMPS `PairHybrid::settings` for a hybrid: a word
-    /// that names a pair style starts the next sub-style's arguments).
-    pub fn parse(a: &Args, ntypes: usize) -> Result<PairStyles> {
-        let name = a.word(0, "a pair style")?;
-        let spec = spec_of(name)?;
-        let mut out = PairStyles {
-            gran: None,
-            lub: None,
-            hybrid: None,
-            warnings: Vec::new(),
-        };
-        let add = |out: &mut PairStyles, sub: &Args| -> Result<()> {
-            let name = sub.word(0, "a pair style")?;
-            match spec_of(name)?.kind {
-                PairKind::Gran(_) => {
-                    if out.gran.is_some() {
-                        return Err(
-                            Diag::new("sable takes one granular sub-style in a hybrid").word(name)
-                        );
-                    }
-                    out.gran = Some(Pair::from_style(sub, ntypes)?);
-                }
-                PairKind::Lubricate => {
-                    if out.lub.is_some() {
-                        return Err(Diag::new("sable takes lubricate once in a hybrid").word(name));
-                    }
-                    let (l, w) = lubricate::Lubricate::parse(&sub.from(1), ntypes)?;
-                    out.lub = Some(l);
-                    out.warnings.extend(w);
-                }
-                PairKind::Hybrid { .. } => {
-                    return Err(
-                        Diag::new("a hybrid pair style cannot hold another hybrid").word(name)
-                    )
-                }
-            }
-            Ok(())
-        };
-        match spec.kind {
-            PairKind::Hybrid { overlay } => {
-                // sub-styles start at the words that name a pair style
-                let starts: Vec<usize> = (1..a.len())
-                    .filter(|&k| {
-                        let w = a.get(k).unwrap_or("");
-                        styles().contains_key(w) || NOT_YET.contains(&w)
-                    })
-                    .collect();
-                if starts.first() != Some(&1) {
-                    return Err(Diag::new(format!(
-                        "pair_style {name}: expected the sub-styles and their arguments ({})",
-                        "gran/hooke/history Kn ... lubricate mu ..."
-                    ))
-                    .word(a.get(1).unwrap_or("(nothing)").to_string()));
-                }
-                let mut subs = Vec::new();
-                for (m, &k) in starts.iter().enumerate() {
-                    let end = starts.get(m + 1).copied().unwrap_or(a.len());
-                    let sub = a.slice(k, end);
-                    subs.push(sub.word(0, "a pair style")?.to_string());
-                    add(&mut out, &sub)?;
-                }
-                out.hybrid = Some(Hybrid { overlay, subs });
-            }
-            _ => add(&mut out, a)?,
-        }
-        Ok(out)
-    }
-
-    /// The style's name as LAMMPS prints it (`hybrid/overlay`, `lubricate`, `gran/hooke`).
-    pub fn name(&self) -> String {
-        if let Some(h) = &self.hybrid {
-            h.name().to_string()
-        } else if let Some(g) = &self.gran {
-            g.style.clone()
-        } else {
-            "lubricate".to_string()
-        }
-    }
-}
-
-/// Before a run: every type pair has a style (LAMMPS `Pair::init`, "All pair coeffs are not
-/// set"), and in a hybrid every sub-style is used ("Pair hybrid sub-style ... is not used").
-pub fn check_coeffs(sim: &crate::sim::Sim) -> Result<()> {
-    let nt = sim.ntypes;
-    let gran = |i: usize, j: usize| {
-        sim.pair
-            .as_ref()
-            .is_some_and(|p| p.coeff_set.get(i).and_then(|r| r.get(j)) == Some(&true))
-    };
-    let lub = |i: usize, j: usize| {
-        sim.lubricate
-            .as_ref()
-            .is_some_and(|l| l.set.get(i).and_then(|r| r.get(j)) == Some(&true))
-    };
-    if let Some(h) = &sim.pair_hybrid {
-        for i in 1..=nt {
-            for j in i..=nt {
-                if !gran(i, j) && !lub(i, j) {
-                    return Err(Diag::new(format!(
-                        "not all pair coefficients are set: type pair {i} {j} has no sub-style of pair_style {}",
-                        h.name()
-                    ))
-                    .help(format!("add 'pair_coeff {i} {j} STYLE' or 'pair_coeff {i} {j} none'")));
-                }
-            }
-        }
-        for sub in &h.subs {
-            let used = (1..=nt).any(|i| {
-                (i..=nt).any(|j| {
-                    if sub == "lubricate" {
-                        lub(i, j)
-                    } else {
-                        gran(i, j)
-                    }
-                })
-            });
-            if !used {
-                return Err(Diag::new(format!(
-                    "pair hybrid sub-style {sub} is not used: no pair_coeff assigns it a type pair{}",
-                    if h.overlay {
-                        ""
-                    } else {
-                        " (with plain hybrid, a later pair_coeff on the same types replaces it: hybrid/overlay adds the styles)"
-                    }
-                ))
-                .word(sub.clone()));
-            }
-        }
-        return Ok(());
-    }
-    if sim.pair.as_ref().is_some_and(|p| !p.all_set(nt)) {
-        return Err(Diag::new(
-            "not all pair coefficients are set: add 'pair_coeff * *'",
-        ));
-    }
-    if sim.lubricate.is_some() {
-        // LAMMPS mixes the cutoffs of I J from I I and J J: those must be set
-        if let Some(i) = (1..=nt).find(|&i| !lub(i, i)) {
-            return Err(Diag::new(format!(
-                "not all pair coefficients are set: pair_coeff {i} {i} is missing"
-            ))
-            .help("add 'pair_coeff * *'"));
-        }
-    }
-    Ok(())
-}
 
 /// LAMMPS `utils::bounds` for atom types: `3`, `*`, `2*`, `*4`, `2*4`.
 pub fn type_bounds(s: &str, ntypes: usize) -> Result<(usize, usize)> {

@@ -26,7 +26,7 @@ use crate::fix::pour;
 use crate::fix::wall_gran::{self, WallGran, WallLaw};
 use crate::input::args::{parse_f64, Args};
 use crate::input::lexer::{self, LogicalLine, Word};
-use crate::pair::Pair;
+use crate::pair::GranPair;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -91,7 +91,7 @@ impl Translation {
 #[derive(Clone, Debug)]
 enum PairState {
     Undefined,
-    Known(Box<Pair>),
+    Known(Box<GranPair>),
     /// a pair_style line sable rejects: its error (reported if a 2013 wall needs it)
     Invalid(Diag),
     /// not known without running the deck; says why
@@ -396,9 +396,9 @@ fn follow_state(
                 ))
             } else {
                 // (a hybrid's granular sub-style is the one a 2013 wall takes)
-                match crate::pair::PairStyles::parse(&args(w[0], &words[1..], origin), 0) {
-                    Ok(crate::pair::PairStyles { gran: Some(p), .. }) => {
-                        PairState::Known(Box::new(p))
+                match crate::pair::create(&args(w[0], &words[1..], origin), 0) {
+                    Ok((p, _)) if p.granular().is_some() => {
+                        PairState::Known(Box::new(p.granular().unwrap().clone()))
                     }
                     Ok(_) => PairState::Invalid(
                         crate::error::Diag::new("the pair style has no granular style")

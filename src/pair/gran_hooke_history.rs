@@ -1,0 +1,142 @@
+//! `pair_style gran/hooke/history` (LAMMPS `PairGranHookeHistory`): Hookean contacts with a
+//! tangential spring carried per contact (the Cundall-Strack shear history). Its struct,
+//! [`GranPair`], is shared by `gran/hooke` and `gran/hertz/history`, as LAMMPS's two classes
+//! derive from this one; the contact mathematics is in [`super::gran`].
+
+use super::gran::{GranLaw, GranParams};
+use super::{flags, type_bounds, Created, PairEntry, PairStyle};
+use crate::error::{Diag, Result};
+use crate::input::args::Args;
+use crate::style::{Status, StyleInfo};
+
+pub const ENTRY: PairEntry = PairEntry {
+    info: StyleInfo {
+        name: "gran/hooke/history",
+        status: Status::Done,
+        summary: "Hookean contact with tangential shear history (Cundall-Strack spring)",
+        usage: "pair_style gran/hooke/history Kn Kt gamma_n gamma_t xmu dampflag [limit_damping]",
+        notes: "shear history per contact, carried across neighbor rebuilds by atom ids",
+    },
+    create: |a, ntypes| GranPair::create(GranLaw::HookeHistory, a, ntypes),
+};
+
+/// A granular pair style: its law, its coefficients, and the type pairs `pair_coeff` set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GranPair {
+    /// the style name as written (`gran/hooke/history`)
+    pub style: String,
+    pub law: GranLaw,
+    pub p: GranParams,
+    /// `pair_coeff` set for type pair (i, j), 1-based, upper triangle
+    pub coeff_set: Vec<Vec<bool>>,
+}
+
+impl GranPair {
+    /// `pair_style gran/* Kn Kt gamma_n gamma_t xmu dampflag [limit_damping]`
+    /// (LAMMPS `PairGranHookeHistory::settings`): Kt NULL means 2/7 Kn, gamma_t NULL means
+    /// gamma_n/2, dampflag 0 turns tangential damping off whatever gamma_t says. `a`: the words
+    /// after the style name.
+    pub fn parse(law: GranLaw, a: &Args, ntypes: usize) -> Result<GranPair> {
+        let style = law.style();
+        a.count(
+            6,
+            7,
+            &format!("{style} Kn Kt gamma_n gamma_t xmu dampflag [limit_damping]"),
+        )?;
+        let mut p = GranParams::parse(a)?;
+        p.limit_damping = match a.get(6) {
+            None => false,
+            Some("limit_damping") => true,
+            Some(_) => return Err(a.unknown_keyword(6, &["limit_damping"])),
+        };
+        Ok(GranPair {
+            style: style.to_string(),
+            law,
+            p,
+            coeff_set: flags(ntypes),
+        })
+    }
+
+    /// The constructor of the three granular entries.
+    pub(crate) fn create(law: GranLaw, a: &Args, ntypes: usize) -> Result<Created> {
+        Ok((Box::new(GranPair::parse(law, a, ntypes)?), Vec::new()))
+    }
+
+    /// Every type pair has coefficients (LAMMPS: "All pair coeffs are not set").
+    pub fn all_set(&self, ntypes: usize) -> bool {
+        (1..=ntypes).all(|i| (i..=ntypes).all(|j| self.is_set(i, j)))
+    }
+}
+
+impl PairStyle for GranPair {
+    fn style(&self) -> &str {
+        &self.style
+    }
+
+    /// The same style again re-reads the settings and keeps the coefficients and the contact
+    /// history (the 2013 vibration deck does this after read_restart).
+    fn settings(&mut self, a: &Args, ntypes: usize) -> Result<Option<Vec<String>>> {
+        let n = GranPair::parse(self.law, a, ntypes)?;
+        self.p = n.p;
+        Ok(Some(Vec::new()))
+    }
+
+    /// `pair_coeff I J`: no coefficients, only the type pairs (`*`, `n*`, `*n`, `m*n` ranges as
+    /// LAMMPS's `utils::bounds`).
+    fn coeff(&mut self, a: &Args, ntypes: usize) -> Result<()> {
+        a.count(2, 2, "I J (granular styles take no per-type coefficients)")?;
+        let (ilo, ihi) = type_bounds(a.word(0, "atom type I")?, ntypes)?;
+        let (jlo, jhi) = type_bounds(a.word(1, "atom type J")?, ntypes)?;
+        self.fit(ntypes);
+        if self.coeff_range(ilo, ihi, jlo, jhi, &a.from(2))? == 0 {
+            return Err(Diag::new("these type ranges select no pair I <= J").word(a.joined()));
+        }
+        Ok(())
+    }
+
+    fn coeff_range(
+        &mut self,
+        ilo: usize,
+        ihi: usize,
+        jlo: usize,
+        jhi: usize,
+        rest: &Args,
+    ) -> Result<usize> {
+        rest.count(0, 0, "nothing after the granular sub-style's name")?;
+        let mut count = 0;
+        for i in ilo..=ihi {
+            for j in jlo.max(i)..=jhi {
+                self.coeff_set[i][j] = true;
+                count += 1;
+            }
+        }
+        Ok(count)
+    }
+
+    fn is_set(&self, i: usize, j: usize) -> bool {
+        self.coeff_set.get(i).and_then(|r| r.get(j)) == Some(&true)
+    }
+
+    fn unset(&mut self, i: usize, j: usize) {
+        self.coeff_set[i][j] = false;
+    }
+
+    fn fit(&mut self, ntypes: usize) {
+        if self.coeff_set.len() < ntypes + 1 {
+            self.coeff_set = flags(ntypes);
+        }
+    }
+
+    fn init(&self, ntypes: usize) -> Result<()> {
+        if !self.all_set(ntypes) {
+            return Err(Diag::new(
+                "not all pair coefficients are set: add 'pair_coeff * *'",
+            ));
+        }
+        Ok(())
+    }
+
+    fn granular(&self) -> Option<&GranPair> {
+        Some(self)
+    }
+}
