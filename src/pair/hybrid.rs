@@ -238,10 +238,13 @@ mod tests {
     const BOX: &str = "units lj\natom_style sphere\nregion b block 0 5 0 5 0 5\ncreate_box 3 b\n";
     const SUBS: &str = "gran/hooke/history 2000 NULL 50 NULL 0.5 1 lubricate 1 1 1 1.05 1.5";
 
+    /// type pairs (I, J), I <= J
+    type Pairs = Vec<(usize, usize)>;
+
     /// The type pairs each sub-style has after the `pair_coeff` lines, as LAMMPS's
     /// `PairHybrid::coeff` assigns them (worked out by hand from its rules: plain hybrid gives a
     /// pair to one sub-style, overlay adds, `none` clears).
-    fn assigned(style: &str, coeffs: &str) -> (Vec<(usize, usize)>, Vec<(usize, usize)>) {
+    fn assigned(style: &str, coeffs: &str) -> (Pairs, Pairs) {
         let deck = format!("{BOX}pair_style {style} {SUBS}\n{coeffs}");
         let (sim, r) = crate::run_deck_text("hybrid.in", &deck);
         r.unwrap();
