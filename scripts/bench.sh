@@ -207,7 +207,7 @@ vib_lammps lammps-omp2-neigh0.2 2 1 omp
 
 # --- what the plan saves (issue 5, point 4) -----------------------------------------------------
 # sable 1T on sable's pile, one period: each deck variant as the plan runs it, then with one
-# left-out item computed anyway (SABLE_PLAN=ITEM, src/plan.rs): the ratio is what leaving it out
+# left-out item computed anyway (SABLE_PLAN=ITEM, src/run/plan.rs): the ratio is what leaving it out
 # saves. Variants: the deck as written (its `compute stress/atom` is read by nobody), frictionless
 # (xmu = 0 for the pair and the wall: no tangential force, shear history or torques; no wall
 # history), `fix nve` instead of `nve/sphere` (no torques; the pile's spins stay as they are).

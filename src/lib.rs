@@ -19,7 +19,7 @@ pub mod group;
 pub mod input;
 pub mod io;
 pub mod pair;
-pub mod plan;
+pub mod run;
 pub mod scales;
 pub mod sim;
 pub mod tools;

@@ -20,7 +20,7 @@ struct Cli {
     /// -pk omp N
     threads: Option<usize>,
     /// -stability stop|warn|off
-    stability: sable::engine::stability::Mode,
+    stability: sable::run::stability::Mode,
     /// -progress N: seconds between progress lines when standard error is not a terminal
     progress: Option<u64>,
     /// -h, -help, --help: print the help and stop
@@ -100,7 +100,7 @@ fn parse_cli(args: &[String]) -> Result<Cli, String> {
             }
             "-stability" => {
                 let w = need(i, "stop, warn or off")?;
-                c.stability = sable::engine::stability::Mode::parse(&w).ok_or_else(|| {
+                c.stability = sable::run::stability::Mode::parse(&w).ok_or_else(|| {
                     format!("-stability takes stop, warn or off, not '{w}'\n{USAGE}")
                 })?;
                 i += 2;
@@ -315,11 +315,11 @@ fn main() -> ExitCode {
     ] {
         // SAFETY: the handler only stores to atomics, which is async-signal-safe
         let _ = unsafe {
-            signal_hook::low_level::register(sig, move || sable::engine::signals::on_signal(sig))
+            signal_hook::low_level::register(sig, move || sable::run::signals::on_signal(sig))
         };
     }
     if let Some(n) = cli.progress {
-        sable::engine::progress::set_progress_interval(n);
+        sable::run::progress::set_progress_interval(n);
     }
     sable::io::files::set_owner(cli.input.as_deref().unwrap_or("<stdin>"));
     sable::io::files::enable_locks();
@@ -380,7 +380,7 @@ fn run(cli: &Cli) -> ExitCode {
     }
     // a signal during the last command, after the last run
     if result.is_ok() && sim.control.quit.is_none() {
-        result = sable::engine::signals::check_signal(&mut sim);
+        result = sable::run::signals::check_signal(&mut sim);
     }
     // every file of many frames gets its final name, cut back to its last whole frame; each
     // file that cannot is said in the log and on standard error, after the deck's own error
@@ -388,7 +388,7 @@ fn run(cli: &Cli) -> ExitCode {
     if result.is_ok() && !closing.is_empty() {
         result = Err(closing.remove(0));
     }
-    let signal = sable::engine::signals::signal_received().filter(|_| sim.interrupted);
+    let signal = sable::run::signals::signal_received().filter(|_| sim.interrupted);
     let ok = result.is_ok();
     let code = match result {
         Ok(()) if sim.control.quit.is_some() => {

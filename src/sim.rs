@@ -2,7 +2,7 @@
 //! `Atom`, `Force`, `Modify`, `Output`, `Update` and `Neighbor` parts).
 //!
 //! Commands validate their arguments and record settings here; nothing heavy happens until a
-//! `run`, when [`crate::plan::Plan`] decides what the engine must compute.
+//! `run`, when [`crate::run::plan::Plan`] decides what the engine must compute.
 
 use crate::compute::Compute;
 use crate::domain::{Bound, Boundary, Domain, Lattice, Region};
@@ -90,7 +90,7 @@ pub struct Sim {
     /// the run was stopped by a signal
     pub interrupted: bool,
     /// `-stability stop|warn|off`: what the run's stability checks do (engine::stability)
-    pub stability: crate::engine::stability::Mode,
+    pub stability: crate::run::stability::Mode,
     /// `sable check`: commands are validated and recorded, `run` prints the plan instead of
     /// running, nothing is written
     pub check_mode: bool,

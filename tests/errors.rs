@@ -5,7 +5,7 @@
 //! included files); the run must fail without
 //! a panic and report `ERROR:`, `DECK:LINE:` of the faulty line and the expected text.
 //! `sable check` must refuse each deck with the same error line as the run (check and run share
-//! their validation: src/engine/verlet.rs `start`), and write no file.
+//! their validation: src/run/verlet.rs `start`), and write no file.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

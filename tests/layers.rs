@@ -1,9 +1,9 @@
 //! The direction of the imports (docs/architecture.md): `scripts/layers.py --baseline` measures
 //! the file-level import graph against the layer map (scripts/layers.txt) and fails when a
 //! number of the ratchet grows (imports running up the layers, the largest import circle, the
-//! files in circles, files in no layer) beyond scripts/layers-baseline.json. The two crates of
-//! the workspace below the deck (crates/sable-core, crates/sable-analysis) are enforced by the
-//! compiler; this test holds the rest from getting worse.
+//! files in circles, files in no layer) beyond scripts/layers-baseline.json. The three crates of
+//! the workspace below the styles (crates/sable-core, crates/sable-engine, crates/sable-analysis)
+//! are enforced by the compiler; this test holds the rest from getting worse.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -61,8 +61,8 @@ fn no_import_runs_up_beyond_the_baseline() {
     );
 }
 
-/// The same check on a copy of the sources where the neighbor list imports the deck's `Sim`:
-/// one more upward import, which the check must refuse.
+/// The same check on a copy of the sources where a pair style imports the deck's `Sim`: one
+/// more upward import, which the check must refuse. (In the crates the compiler refuses it.)
 #[test]
 fn an_upward_import_is_refused() {
     let tmp = std::env::temp_dir().join(format!("sable-layers-{}", std::process::id()));
@@ -70,7 +70,7 @@ fn an_upward_import_is_refused() {
     for dir in ["src", "crates"] {
         copy_tree(&root().join(dir), &tmp.join(dir));
     }
-    let f = tmp.join("src/engine/neighbor.rs");
+    let f = tmp.join("src/pair/gran_hooke.rs");
     let text = std::fs::read_to_string(&f).unwrap();
     std::fs::write(&f, format!("use crate::sim::Sim;\n{text}")).unwrap();
     let r = layers(&tmp);
@@ -80,11 +80,11 @@ fn an_upward_import_is_refused() {
     };
     assert!(
         !ok,
-        "an import of src/sim.rs from src/engine/neighbor.rs passed:\n{}",
+        "an import of src/sim.rs from src/pair/gran_hooke.rs passed:\n{}",
         last_lines(&out)
     );
     assert!(
-        out.contains("src/engine/neighbor.rs -> src/sim.rs"),
+        out.contains("src/pair/gran_hooke.rs -> src/sim.rs"),
         "{}",
         last_lines(&out)
     );

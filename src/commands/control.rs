@@ -1,11 +1,11 @@
 //! Control commands: variable, print, include, echo, log, run.
 
-use crate::engine::verlet::RunSpec;
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
 use crate::input::lexer::{self, DollarRef};
 use crate::input::variables;
 use crate::io::output::Echo;
+use crate::run::verlet::RunSpec;
 use crate::sim::Sim;
 
 pub fn variable(sim: &mut Sim, a: &Args) -> Result<()> {
@@ -214,7 +214,7 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
         return crate::tools::check::report_run(sim, &spec);
     }
     let cut = sim.max_run_steps.filter(|&m| m < spec.nsteps);
-    crate::engine::verlet::run(sim, &spec)?;
+    crate::run::verlet::run(sim, &spec)?;
     if let Some(m) = cut {
         stop_after_restart(sim, m, spec.nsteps - m);
     }

@@ -36,7 +36,7 @@ use crate::engine::system::System;
 use crate::error::{Diag, Origin, Result};
 use crate::fix::Reads;
 use crate::input::args::Args;
-use crate::plan::readers::Needs;
+use crate::run::plan::readers::Needs;
 use crate::sim::Sim;
 use crate::style::StyleInfo;
 use indexmap::IndexMap;

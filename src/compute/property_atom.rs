@@ -5,7 +5,7 @@
 use super::attr::{self, Attr};
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::{Diag, Result};
-use crate::plan::readers::Needs;
+use crate::run::plan::readers::Needs;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 

@@ -6,7 +6,7 @@
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
-use crate::plan::readers::Needs;
+use crate::run::plan::readers::Needs;
 use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 

@@ -1,13 +1,5 @@
-//! The DEM engine: the state it steps ([`system`]), the neighbor lists, the pair forces, the
-//! spatial sort of the atoms, and the velocity-Verlet run loop ([`verlet`]) with, apart from
-//! it, the stability checks ([`stability`]), the signals that stop a run ([`signals`]) and the
-//! progress line ([`progress`]).
+//! The DEM engine, the crate sable-engine: the state it steps ([`system`]), the neighbor lists,
+//! the pair forces and the spatial sort of the atoms. The run loop that drives it is
+//! [`crate::run`].
 
-pub mod force;
-pub mod neighbor;
-pub mod progress;
-pub mod signals;
-pub mod sort;
-pub mod stability;
-pub mod system;
-pub mod verlet;
+pub use sable_engine::{force, neighbor, sort, system};

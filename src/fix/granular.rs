@@ -132,7 +132,7 @@ impl GranularModel {
                     gammat: gt,
                     xmu: mu,
                     ..
-                } = GranParams::parse(&s)?;
+                } = crate::pair::gran_hooke_history::parse_params(&s)?;
                 if gn == 0.0 {
                     return Err(Diag::new(
                         "gamma_n = 0 makes LAMMPS 2025 compute gamma_t/gamma_n = 0/0 (NaN \

@@ -354,7 +354,8 @@ impl WallGran {
     /// whatever the shear, so neither the history nor the tangential force is computed (unless
     /// `SABLE_PLAN=all` or `wall` asks for them, to measure what leaving them out saves).
     pub fn frictionless(&self) -> bool {
-        matches!(&self.law, WallLaw::Legacy { p, .. } if p.xmu == 0.0) && !crate::plan::keep("wall")
+        matches!(&self.law, WallLaw::Legacy { p, .. } if p.xmu == 0.0)
+            && !crate::run::plan::keep("wall")
     }
 
     /// Wall positions and velocity at `step` (LAMMPS `FixWallGran::post_force` preamble).
@@ -687,7 +688,7 @@ struct WallCtx<'a> {
 /// The six legacy numbers (the pair style's rules for NULL and dampflag, 2013
 /// `FixWallGran::FixWallGran`); `limit_damping` follows the pair style.
 fn legacy_params(a: &Args, pair: &GranPair) -> Result<GranParams> {
-    let mut p = GranParams::parse(a)?;
+    let mut p = crate::pair::gran_hooke_history::parse_params(a)?;
     p.limit_damping = pair.p.limit_damping;
     Ok(p)
 }

@@ -141,7 +141,8 @@ impl WallGranRegion {
 
     /// A 2013-law wall with xmu = 0 (as [`wall_gran::WallGran::frictionless`]).
     pub fn frictionless(&self) -> bool {
-        matches!(&self.law, WallLaw::Legacy { p, .. } if p.xmu == 0.0) && !crate::plan::keep("wall")
+        matches!(&self.law, WallLaw::Legacy { p, .. } if p.xmu == 0.0)
+            && !crate::run::plan::keep("wall")
     }
 
     /// The region again, as it is at the start of a run (LAMMPS `FixWallGranRegion::init`:

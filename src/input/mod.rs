@@ -143,7 +143,7 @@ pub fn run_text(sim: &mut Sim, name: &str, text: &text::Text) -> Result<()> {
             continue;
         }
         // a signal that came between runs stops the deck before its next command
-        crate::engine::signals::check_signal(sim)?;
+        crate::run::signals::check_signal(sim)?;
         execute_line(sim, l)?;
         if let Some(t) = sim.control.pending_jump.take() {
             if let Target::File(path) = t {

@@ -552,7 +552,7 @@ pub(crate) const WRITE_DUMP_ID: &str = "__write_dump__";
 
 /// Never write NaN into a dump: stop with a clear message instead.
 fn check_finite(sim: &Sim) -> Result<()> {
-    match crate::engine::stability::non_finite(sim) {
+    match crate::run::stability::non_finite(sim) {
         Some(e) => Err(e),
         None => Ok(()),
     }

@@ -6,8 +6,8 @@
 
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
-use crate::plan::Plan;
 use crate::printf::c_format;
+use crate::run::plan::Plan;
 use crate::sim::Sim;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -526,7 +526,7 @@ fn lost_check(sim: &mut Sim) -> Result<()> {
 
 /// The lines LAMMPS prints when a run starts.
 pub(crate) fn print_setup(sim: &mut Sim, plan: &Plan) {
-    if let (_, Some(note)) = crate::plan::choose_skin(sim) {
+    if let (_, Some(note)) = crate::run::plan::choose_skin(sim) {
         sim.note_once(&note);
     }
     let r = crate::scales::analyse(sim);

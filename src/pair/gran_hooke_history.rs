@@ -20,6 +20,45 @@ pub const ENTRY: PairEntry = PairEntry {
     create: |a, ntypes| GranPair::create(GranLaw::HookeHistory, a, ntypes),
 };
 
+/// The six numbers `Kn Kt gamma_n gamma_t xmu dampflag` shared by the granular pair styles
+/// and by `fix wall/gran` in its 2013 form and its named 2025 forms (LAMMPS
+/// `PairGranHookeHistory::settings`, `GranularModel::define_classic_model`): Kt NULL is
+/// `Kn*2/7` (in that order of operations), gamma_t NULL is `gamma_n/2`, dampflag 0 sets
+/// gamma_t to 0 whatever was given. `limit_damping` is left off for the caller to set.
+pub fn parse_params(a: &Args) -> Result<GranParams> {
+    let kn = a.non_negative(0, "Kn (normal stiffness)")?;
+    let kt = a.f64_or_null(1, "Kt (tangential stiffness) or NULL")?;
+    let gamman = a.non_negative(2, "gamma_n (normal damping)")?;
+    let gammat = a.f64_or_null(3, "gamma_t (tangential damping) or NULL")?;
+    let xmu = a.non_negative(4, "xmu (friction coefficient)")?;
+    if xmu > 10000.0 {
+        return Err(Diag::new("expected xmu <= 10000").word(a.w[4].text.clone()));
+    }
+    let dampflag = a.int(5, "dampflag (0 or 1)")?;
+    if !(0..=1).contains(&dampflag) {
+        return Err(Diag::new("expected dampflag 0 or 1").word(a.w[5].text.clone()));
+    }
+    let kt = kt.unwrap_or((kn * 2.0) / 7.0);
+    let gammat = if dampflag == 0 {
+        0.0
+    } else {
+        gammat.unwrap_or(0.5 * gamman)
+    };
+    if kt < 0.0 || gammat < 0.0 {
+        return Err(Diag::new("expected Kt >= 0 and gamma_t >= 0")
+            .word(format!("{} {}", a.w[1].text, a.w[3].text)));
+    }
+    Ok(GranParams {
+        kn,
+        kt,
+        gamman,
+        gammat,
+        xmu,
+        dampflag: dampflag as i32,
+        limit_damping: false,
+    })
+}
+
 /// A granular pair style: its law, its coefficients, and the type pairs `pair_coeff` set.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GranPair {
@@ -43,7 +82,7 @@ impl GranPair {
             7,
             &format!("{style} Kn Kt gamma_n gamma_t xmu dampflag [limit_damping]"),
         )?;
-        let mut p = GranParams::parse(a)?;
+        let mut p = parse_params(a)?;
         p.limit_damping = match a.get(6) {
             None => false,
             Some("limit_damping") => true,

@@ -8,14 +8,14 @@
 //! are generic over the law, as LIGGGHTS's `NormalModel<HOOKE>`) and its lubrication
 //! ([`PairStyle::lubricate`]); a hybrid answers for its sub-styles.
 
-pub mod gran;
 pub mod gran_hertz_history;
 pub mod gran_hooke;
 pub mod gran_hooke_history;
 pub mod hybrid;
-pub mod lanes;
 pub mod lubricate;
-pub mod lubricate_lanes;
+
+// the contact laws, in the crate sable-engine
+pub use sable_engine::physics::{gran, lanes, lubricate_lanes};
 
 use crate::error::{Diag, Result};
 use crate::input::args::Args;

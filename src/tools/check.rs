@@ -2,15 +2,15 @@
 //! and writes nothing. At each `run` it prints the plan (styles, what will be computed, what is
 //! left out and why) and the time scales, restitution and overlaps of the contact models
 //! (src/scales.rs), with warnings where the report's rules are broken; then it starts the run
-//! as the run does ([`crate::engine::verlet::start`]: the run's checks, its setup, the outputs
+//! as the run does ([`crate::run::verlet::start`]: the run's checks, its setup, the outputs
 //! of its first step), so that check and run refuse the same decks with the same error
 //! (docs/input-language.md lists what that start checks). What the deck writes is kept in memory
 //! for the deck's own readers (src/io/scratch.rs), never written.
 
-use crate::engine::verlet::RunSpec;
 use crate::error::Result;
 use crate::io::output::Output;
-use crate::plan::Plan;
+use crate::run::plan::Plan;
+use crate::run::verlet::RunSpec;
 use crate::sim::Sim;
 
 const USAGE: &str = "usage: sable check DECK [-var NAME VALUE ...]";
@@ -98,7 +98,7 @@ pub fn main(args: &[String]) -> i32 {
 }
 
 /// What `run` does in check mode: the plan and the time scales of this run, then the run's own
-/// start ([`crate::engine::verlet::start`]: its checks, its setup and the outputs of its first
+/// start ([`crate::run::verlet::start`]: its checks, its setup and the outputs of its first
 /// step, no file written), so that a deck the run refuses before its first step is refused
 /// here with the same error; no step is made.
 pub(crate) fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
@@ -122,7 +122,7 @@ pub(crate) fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         o.line(&format!("fix {} {} {}", f.id, f.group, f.style));
     }
     o.line(&format!("neighbor skin {}", plan.skin));
-    if let (_, Some(n)) = crate::plan::choose_skin(sim) {
+    if let (_, Some(n)) = crate::run::plan::choose_skin(sim) {
         sim.out.line(&format!("  ({n})"));
     }
     for n in &plan.notes {
@@ -135,11 +135,11 @@ pub(crate) fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     for w in r.warnings.iter().chain(&r.rules) {
         sim.warn_once(w);
     }
-    crate::engine::verlet::start(sim, spec, &plan)?;
+    crate::run::verlet::start(sim, spec, &plan)?;
     // the state after the run is not known: the step counter, the clock and the count of runs
     // go on as if it ran, and the beads it would have made are remembered
     sim.sys.step += spec.nsteps;
-    crate::engine::verlet::end(sim);
+    crate::run::verlet::end(sim);
     sim.nruns += 1;
     if let Some(b) = crate::scales::bead(sim) {
         sim.check_bead = Some(b);

@@ -22,7 +22,7 @@ pub enum GranLaw {
 }
 
 impl GranLaw {
-    pub(crate) fn has_history(self) -> bool {
+    pub fn has_history(self) -> bool {
         !matches!(self, GranLaw::Hooke)
     }
 
@@ -55,48 +55,6 @@ pub struct GranParams {
     pub dampflag: i32,
     /// `limit_damping`: the normal force is never attractive (clamped at zero).
     pub limit_damping: bool,
-}
-
-impl GranParams {
-    /// The six numbers `Kn Kt gamma_n gamma_t xmu dampflag` shared by the granular pair styles
-    /// and by `fix wall/gran` in its 2013 form and its named 2025 forms (LAMMPS
-    /// `PairGranHookeHistory::settings`, `GranularModel::define_classic_model`): Kt NULL is
-    /// `Kn*2/7` (in that order of operations), gamma_t NULL is `gamma_n/2`, dampflag 0 sets
-    /// gamma_t to 0 whatever was given. `limit_damping` is left off for the caller to set.
-    pub fn parse(a: &crate::input::args::Args) -> crate::error::Result<GranParams> {
-        use crate::error::Diag;
-        let kn = a.non_negative(0, "Kn (normal stiffness)")?;
-        let kt = a.f64_or_null(1, "Kt (tangential stiffness) or NULL")?;
-        let gamman = a.non_negative(2, "gamma_n (normal damping)")?;
-        let gammat = a.f64_or_null(3, "gamma_t (tangential damping) or NULL")?;
-        let xmu = a.non_negative(4, "xmu (friction coefficient)")?;
-        if xmu > 10000.0 {
-            return Err(Diag::new("expected xmu <= 10000").word(a.w[4].text.clone()));
-        }
-        let dampflag = a.int(5, "dampflag (0 or 1)")?;
-        if !(0..=1).contains(&dampflag) {
-            return Err(Diag::new("expected dampflag 0 or 1").word(a.w[5].text.clone()));
-        }
-        let kt = kt.unwrap_or((kn * 2.0) / 7.0);
-        let gammat = if dampflag == 0 {
-            0.0
-        } else {
-            gammat.unwrap_or(0.5 * gamman)
-        };
-        if kt < 0.0 || gammat < 0.0 {
-            return Err(Diag::new("expected Kt >= 0 and gamma_t >= 0")
-                .word(format!("{} {}", a.w[1].text, a.w[3].text)));
-        }
-        Ok(GranParams {
-            kn,
-            kt,
-            gamman,
-            gammat,
-            xmu,
-            dampflag: dampflag as i32,
-            limit_damping: false,
-        })
-    }
 }
 
 /// The two bodies of one contact. For a wall, `radj = 0`, `omegaj = 0`, `vj` = wall velocity.
@@ -162,7 +120,7 @@ fn torque_of(del: [f64; 3], rinv: f64, fs: [f64; 3]) -> [f64; 3] {
 /// Normal force only (frictionless contacts): spring and damping, no history, no torque;
 /// `hertz` scales it by sqrt(overlap * reff) as gran/hertz/history.
 #[inline(always)]
-pub(crate) fn normal_only(p: &GranParams, c: &Bodies, radsum: f64, hertz: bool) -> Effect {
+pub fn normal_only(p: &GranParams, c: &Bodies, radsum: f64, hertz: bool) -> Effect {
     let r = c.rsq.sqrt();
     let rinv = 1.0 / r;
     let rsqinv = 1.0 / c.rsq;
@@ -271,7 +229,7 @@ fn tangential_history(
 /// `gran/hooke/history`: Hookean normal force with velocity damping; tangential spring on the
 /// accumulated shear displacement plus damping, Coulomb-limited.
 #[inline(always)]
-pub(crate) fn hooke_history(
+pub fn hooke_history(
     p: &GranParams,
     c: &Bodies,
     radsum: f64,
@@ -303,7 +261,7 @@ pub(crate) fn hooke_history(
 /// `sqrt(overlap * reff)`, `reff = radi*radj/radsum` for a pair, `radi` for a flat wall (`wall`),
 /// evaluated in LAMMPS's order: `sqrt((radsum-r)*radi*radj/radsum)`, `sqrt((radius-r)*radius)`.
 #[inline(always)]
-pub(crate) fn hertz_history(
+pub fn hertz_history(
     p: &GranParams,
     c: &Bodies,
     radsum: f64,

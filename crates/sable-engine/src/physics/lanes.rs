@@ -1,6 +1,6 @@
 //! The granular contact laws over SIMD lanes: [`LANES`] contacts at a time, branch-free.
 //!
-//! The same arithmetic as the scalar kernels of [`crate::pair::gran`] (LAMMPS's order of
+//! The same arithmetic as the scalar kernels of [`crate::physics::gran`] (LAMMPS's order of
 //! operations, operation for operation; no fused multiply-add, which Rust never introduces on
 //! its own), written as loops over fixed-size arrays that the compiler turns into vector
 //! instructions; the branches of the scalar code (Coulomb limit, zero shear, `limit_damping`)
@@ -9,14 +9,14 @@
 //! elsewhere the same code runs on 128-bit SSE2 vectors.
 
 use crate::atoms::V3;
-use crate::pair::gran::{self, Bodies, GranParams};
+use crate::physics::gran::{self, Bodies, GranParams};
 
 #[cfg(target_arch = "x86_64")]
 #[path = "lanes_avx2.rs"]
 mod avx2;
 
 /// Contacts per group: four f64 fill an AVX2 register.
-pub(crate) const LANES: usize = 4;
+pub const LANES: usize = 4;
 
 /// Which lane kernel: the frictionless normal force (any granular law; `hertz` scales it), or a
 /// history law (`gran/hooke/history`, `gran/hertz/history` with `hertz`).
@@ -27,7 +27,7 @@ pub enum LaneLaw {
 }
 
 /// What the kernels read: atom columns and the list's pair columns.
-pub(crate) struct Contacts<'a> {
+pub struct Contacts<'a> {
     pub x: &'a [V3],
     pub v: &'a [V3],
     pub omega: &'a [V3],
@@ -82,7 +82,7 @@ impl Contacts<'_> {
     }
 
     /// The two bodies of listed pair `k` for the scalar kernels.
-    pub(crate) fn bodies(&self, k: usize) -> Bodies {
+    pub fn bodies(&self, k: usize) -> Bodies {
         let (i, j, del) = self.del(k);
         let (mi, mj) = (self.rmass[i], self.rmass[j]);
         let (vi, vj) = (self.v[i], self.v[j]);
@@ -115,7 +115,7 @@ impl Contacts<'_> {
 /// A pair that touched at the last force call and does not now gets its force and torque slots
 /// zeroed: so the slot of every open pair holds zeros and the per-atom gather reads a pair's slot
 /// directly, without going through `slot`.
-pub(crate) fn classify(
+pub fn classify(
     ctx: &Contacts<'_>,
     base: usize,
     slot: &mut [u32],
@@ -184,7 +184,7 @@ struct Group {
 /// `base`), writing each pair's force and torque slot and its shear history.
 // the chunk's slices are passed as they are split, not gathered in a struct
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn evaluate(
+pub fn evaluate(
     ctx: &Contacts<'_>,
     law: LaneLaw,
     p: &GranParams,

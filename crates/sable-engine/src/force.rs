@@ -4,7 +4,7 @@
 //! 1. **contacts**, in parallel over fixed chunks of the list: which listed pairs touch
 //!    (`rsq < radsum^2`; the shear history of the others is reset, as LAMMPS does), then the
 //!    contact law on the touching ones only, four at a time in SIMD lanes where the law has a
-//!    lane kernel ([`crate::pair::lanes`]). Each pair's force and torque go to its own slot.
+//!    lane kernel ([`crate::physics::lanes`]). Each pair's force and torque go to its own slot.
 //! 2. **gather**, in parallel over atoms: each atom sums the slots of its pairs in list order,
 //!    which is the order in which the one-loop scatter `f[i] += F; f[j] -= F` over the half list
 //!    adds them (the pairs where the atom is `j` come first: their `i` is smaller). So the
@@ -16,10 +16,9 @@
 //! LAMMPS's `newton off` double evaluation of ghost pairs is the same up to round-off).
 
 use crate::atoms::Atoms;
-use crate::engine::neighbor::NeighList;
-use crate::pair::gran::{self, Bodies, GranLaw, GranParams};
-use crate::pair::lanes::{self, Contacts, LaneLaw};
-use crate::plan::Plan;
+use crate::neighbor::NeighList;
+use crate::physics::gran::{self, Bodies, GranLaw, GranParams};
+use crate::physics::lanes::{self, Contacts, LaneLaw};
 use rayon::prelude::*;
 
 /// Pairs per work item of pass 1 and atoms per work item of pass 2: large enough that the
@@ -27,10 +26,27 @@ use rayon::prelude::*;
 const PAIR_CHUNK: usize = 2048;
 const ATOM_CHUNK: usize = 1024;
 
+/// What the run's plan decided for the pair loop (LAMMPS: the pair style's settings and the
+/// `newton`/`rotation` flags its `compute` reads), as plain values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// the contact law and its coefficients, None without a granular pair style
+    pub pair: Option<(GranLaw, GranParams)>,
+    /// compute the tangential (friction) part of the contacts
+    pub pair_tangential: bool,
+    /// torques are computed and angular velocities integrated
+    pub rotation: bool,
+    /// angular velocity enters the contact velocity
+    pub omega: bool,
+    /// the group bit of `fix freeze` (0: none): contacts with its beads take the other bead's
+    /// mass
+    pub freeze_bit: u32,
+}
+
 /// Which virials the pair loop sums on this step (LAMMPS `vflag_global`, `vflag_atom`): the
 /// global one for a printed pressure, the per-atom one for a dumped `compute stress/atom`.
 #[derive(Default)]
-pub(crate) struct Virial<'a> {
+pub struct Virial<'a> {
     /// xx yy zz xy xz yz
     pub global: Option<&'a mut [f64; 6]>,
     pub peratom: Option<&'a mut [[f64; 6]]>,
@@ -39,56 +55,6 @@ pub(crate) struct Virial<'a> {
 impl Virial<'_> {
     fn wanted(&self) -> bool {
         self.global.is_some() || self.peratom.is_some()
-    }
-}
-
-/// Per-pair results of pass 1, kept between steps to avoid reallocating.
-#[derive(Clone, Debug, Default)]
-pub struct PairSlots {
-    /// per listed pair k: `k + 1` where the pair touches on this step, else 0, the index of a
-    /// slot that stays zero (so the gather adds it without a branch: adding +0.0 to a sum that
-    /// starts at +0.0 changes no bit)
-    pub slot: Vec<u32>,
-    /// force on i, per slot: slot 0, and the slot `k + 1` of every pair `k` open at the last
-    /// force call, are zero (`lanes::classify` zeroes the slots of contacts that open); so the
-    /// gather reads `f[k + 1]` whether the pair touches or not
-    pub f: Vec<[f64; 3]>,
-    /// LAMMPS's `tor1..3`: the torque on i is `-radi * tor`, on j `-radj * tor`
-    pub tor: Vec<[f64; 3]>,
-}
-
-impl PairSlots {
-    /// Whether the shear history of pair `k` (of a list of `npairs`) is live: the pair touched
-    /// at the last force call, or no force call has run since the list was built. LAMMPS resets
-    /// the history of every open pair at every force call; sable resets it when the contact
-    /// forms again (`lanes::classify`), which gives the same values without rewriting the
-    /// history of every open pair on every step.
-    pub fn live(&self, k: usize, npairs: usize) -> bool {
-        self.slot.len() != npairs || self.slot[k] != 0
-    }
-
-    /// Zero the stale history entries (open at the last force call) of the list these slots
-    /// belong to.
-    pub(crate) fn zero_stale(&self, hist: &mut [[f64; 3]]) {
-        if self.slot.len() == hist.len() {
-            for (h, &s) in hist.iter_mut().zip(&self.slot) {
-                if s == 0 {
-                    *h = [0.0; 3];
-                }
-            }
-        }
-    }
-
-    /// A new list of `npairs`: every history entry is live; every force and torque slot is
-    /// zero (classify zeroes those of the pairs found open at the first force call: they are,
-    /// already).
-    pub(crate) fn all_live(&mut self, npairs: usize) {
-        self.slot.clear();
-        self.slot.resize(npairs, 1);
-        for v in [&mut self.f, &mut self.tor] {
-            v.clear();
-            v.resize(npairs + 1, [0.0; 3]);
-        }
     }
 }
 
@@ -128,8 +94,8 @@ enum Kernel {
 /// `update` is false on the setup force call: the shear history is then not incremented
 /// (LAMMPS `shearupdate`). `virial` asks for the pair virial (global and/or per atom), only on
 /// the steps whose output reads it.
-pub(crate) fn pair_compute(
-    plan: &Plan,
+pub fn pair_compute(
+    plan: &Params,
     nl: &mut NeighList,
     atoms: &mut Atoms,
     dt: f64,

@@ -4,7 +4,7 @@
 //! pair at a time the core waits on them (about 50 ns per pair, the time of LAMMPS's loop).
 //! Independent pairs in the lanes of vector registers wait once for all. The kernel is written
 //! as plain loops over eight lanes, which the compiler turns into pairs of 256-bit AVX2
-//! instructions inside [`kernel_avx2`] (chosen at run time) and SSE2 elsewhere; the logarithm
+//! instructions inside `kernel_avx2` (chosen at run time) and SSE2 elsewhere; the logarithm
 //! is [`ln`], written so that it vectorizes too. Eight lanes rather than four: two independent
 //! chains per operation keep the units busy (about 10 % less time per step, docs/lubricate.md).
 //!
@@ -12,13 +12,13 @@
 //! divides by r nine times, and fused multiply-adds where the compiler chooses them: results
 //! agree with LAMMPS to about 1e-15 relative, not to the bit (tests/live_lammps.rs checks 1e-9).
 
-pub(crate) const LANES: usize = 8;
+pub const LANES: usize = 8;
 type L = [f64; LANES];
 
 /// One group of pairs, gathered (lanes past the group's count repeat a valid pair). Only what
 /// differs from pair to pair: the constants of the step are in [`Consts`].
 #[derive(Clone, Copy, Default)]
-pub(crate) struct Group {
+pub struct Group {
     /// x_i - x_j (with j's periodic image)
     pub del: [L; 3],
     /// v_i - v_j, w_i + w_j, w_i - w_j
@@ -32,7 +32,7 @@ pub(crate) struct Group {
 /// What is the same for every pair: one bead radius (`bead_radius` checks it), so one set of
 /// prefactors.
 #[derive(Clone, Copy, Default)]
-pub(crate) struct Consts {
+pub struct Consts {
     /// radius and its inverse
     pub radi: f64,
     pub inv_radi: f64,
@@ -195,7 +195,7 @@ unsafe fn kernel_avx2(g: &[Group], c: &Consts, flaglog: bool, out: &mut [Out]) {
 /// with AVX2 where the processor has it. (AVX-512, one register for the eight lanes, was not
 /// faster on a Xeon that has it: 1.67 to 1.79 s against 1.43 to 1.71 s for 2,000 steps of the
 /// frozen-bead deck.)
-pub(crate) fn kernel(g: &[Group], c: &Consts, flaglog: bool, out: &mut [Out]) {
+pub fn kernel(g: &[Group], c: &Consts, flaglog: bool, out: &mut [Out]) {
     #[cfg(target_arch = "x86_64")]
     {
         if has_avx2() {

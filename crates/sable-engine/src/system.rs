@@ -1,13 +1,13 @@
 //! [`System`]: what the engine steps (LAMMPS's `Atom`, `Domain`, `Neighbor` and `Update` parts):
 //! the per-atom columns, the box, the neighbor lists, the sort schedule, the step and the time.
-//! The deck's other state (styles, outputs, variables, the reader) stays in
-//! [`crate::sim::Sim`], which owns one `System`.
+//! The deck's other state (styles, outputs, variables, the reader) stays in the root crate's
+//! `Sim`, which owns one `System`.
 
 use crate::atoms::Atoms;
 use crate::domain::Domain;
-use crate::engine::neighbor::{NeighList, NeighSettings};
-use crate::engine::sort::AtomSort;
 use crate::error::{Diag, Result};
+use crate::neighbor::{NeighList, NeighSettings};
+use crate::sort::AtomSort;
 
 /// The state the Verlet step works on.
 #[derive(Debug, Default)]
@@ -37,7 +37,7 @@ pub struct System {
 
 impl System {
     /// The box, or the error a command that needs one gives before it exists.
-    pub(crate) fn domain(&self) -> Result<&Domain> {
+    pub fn domain(&self) -> Result<&Domain> {
         self.domain
             .as_ref()
             .ok_or_else(|| Diag::new("this command needs a simulation box: use create_box, read_data or read_restart first"))

@@ -13,7 +13,7 @@
 #![cfg(target_arch = "x86_64")]
 
 use super::{Contacts, LANES};
-use crate::pair::gran::GranParams;
+use crate::physics::gran::GranParams;
 use std::arch::x86_64::*;
 
 /// `[x, y]` and `z` of a 3-vector

@@ -76,7 +76,7 @@ impl OldList<'_> {
 /// `neighbor SKIN bin` and `neigh_modify delay/every/check/once`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NeighSettings {
-    /// None: the default of the unit system (LAMMPS: 0.3 lj, 0.001 si), see [`effective_skin`]
+    /// None: the default of the unit system (LAMMPS: 0.3 lj, 0.001 si), see the run's `choose_skin`
     pub skin: Option<f64>,
     pub delay: i64,
     pub every: i64,
@@ -314,21 +314,21 @@ pub struct NeighList {
     pub jpairs_off: Vec<u32>,
     pub jpairs: Vec<u32>,
     /// per-pair results of the force passes (engine::force)
-    pub slots: crate::engine::force::PairSlots,
+    pub slots: PairSlots,
     /// a list of the pairs closer than this cutoff + skin (a pair style with a cutoff, such
     /// as lubricate), instead of r_i + r_j + skin (the granular styles' size list)
     pub fixed_cut: Option<f64>,
 }
 
 impl NeighList {
-    pub(crate) fn npairs(&self) -> usize {
+    pub fn npairs(&self) -> usize {
         self.j.len()
     }
 
     /// Pair `k`'s atoms i and j and `del = x_i - x_j` (LAMMPS's `delx dely delz`), with j at
     /// its near periodic image: `x_j + shift`, in that order of operations.
     #[inline(always)]
-    pub(crate) fn del(&self, k: usize, x: &[V3]) -> (usize, usize, [f64; 3]) {
+    pub fn del(&self, k: usize, x: &[V3]) -> (usize, usize, [f64; 3]) {
         let (i, j) = (self.pi[k] as usize, self.j[k] as usize);
         let s = self.shift_vec[self.shift[k] as usize];
         let (xi, xj) = (x[i], x[j]);
@@ -345,7 +345,7 @@ impl NeighList {
 
     /// LAMMPS `Neighbor::decide` without the forced cases (handled by the caller): counts `ago`
     /// and applies delay/every/check.
-    pub(crate) fn decide(&mut self, s: &NeighSettings, atoms: &Atoms) -> bool {
+    pub fn decide(&mut self, s: &NeighSettings, atoms: &Atoms) -> bool {
         self.ago += 1;
         if self.ago >= s.delay && self.ago % s.every.max(1) == 0 {
             if s.once {
@@ -377,7 +377,7 @@ impl NeighList {
 
     /// Build the list for pairs closer than `r_i + r_j + skin`, carrying the shear history of
     /// pairs that were listed before by their atom ids.
-    pub(crate) fn build(
+    pub fn build(
         &mut self,
         atoms: &Atoms,
         domain: &Domain,
@@ -716,7 +716,7 @@ impl NeighList {
     }
 
     /// Contact history keyed by atom ids, as stored in restart files: (tag_i, tag_j, shear).
-    pub(crate) fn history_by_tags(&self) -> Vec<(i64, i64, [f64; 3])> {
+    pub fn history_by_tags(&self) -> Vec<(i64, i64, [f64; 3])> {
         let tags = &self.tag_hold;
         let mut out = Vec::new();
         if let Some(h) = &self.history {
@@ -729,6 +729,56 @@ impl NeighList {
             }
         }
         out
+    }
+}
+
+/// Per-pair results of pass 1, kept between steps to avoid reallocating.
+#[derive(Clone, Debug, Default)]
+pub struct PairSlots {
+    /// per listed pair k: `k + 1` where the pair touches on this step, else 0, the index of a
+    /// slot that stays zero (so the gather adds it without a branch: adding +0.0 to a sum that
+    /// starts at +0.0 changes no bit)
+    pub slot: Vec<u32>,
+    /// force on i, per slot: slot 0, and the slot `k + 1` of every pair `k` open at the last
+    /// force call, are zero (`lanes::classify` zeroes the slots of contacts that open); so the
+    /// gather reads `f[k + 1]` whether the pair touches or not
+    pub f: Vec<[f64; 3]>,
+    /// LAMMPS's `tor1..3`: the torque on i is `-radi * tor`, on j `-radj * tor`
+    pub tor: Vec<[f64; 3]>,
+}
+
+impl PairSlots {
+    /// Whether the shear history of pair `k` (of a list of `npairs`) is live: the pair touched
+    /// at the last force call, or no force call has run since the list was built. LAMMPS resets
+    /// the history of every open pair at every force call; sable resets it when the contact
+    /// forms again (`lanes::classify`), which gives the same values without rewriting the
+    /// history of every open pair on every step.
+    pub fn live(&self, k: usize, npairs: usize) -> bool {
+        self.slot.len() != npairs || self.slot[k] != 0
+    }
+
+    /// Zero the stale history entries (open at the last force call) of the list these slots
+    /// belong to.
+    pub fn zero_stale(&self, hist: &mut [[f64; 3]]) {
+        if self.slot.len() == hist.len() {
+            for (h, &s) in hist.iter_mut().zip(&self.slot) {
+                if s == 0 {
+                    *h = [0.0; 3];
+                }
+            }
+        }
+    }
+
+    /// A new list of `npairs`: every history entry is live; every force and torque slot is
+    /// zero (classify zeroes those of the pairs found open at the first force call: they are,
+    /// already).
+    pub fn all_live(&mut self, npairs: usize) {
+        self.slot.clear();
+        self.slot.resize(npairs, 1);
+        for v in [&mut self.f, &mut self.tor] {
+            v.clear();
+            v.resize(npairs + 1, [0.0; 3]);
+        }
     }
 }
 

@@ -159,7 +159,7 @@ impl Readers {
     /// advance, and writes a frame of every dump there), what any compute needs counts too.
     pub(crate) fn due(&self, sim: &Sim, setup: bool) -> Needs {
         let mut n = Needs::default();
-        if sim.sys.step == sim.run_last || crate::engine::signals::signal_received().is_some() {
+        if sim.sys.step == sim.run_last || crate::run::signals::signal_received().is_some() {
             n.or(self.after);
         }
         for (r, need) in &self.list {

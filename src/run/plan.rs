@@ -249,6 +249,19 @@ impl Plan {
     }
 }
 
+impl Plan {
+    /// What the pair loop is given of the plan.
+    pub fn force_params(&self) -> crate::engine::force::Params {
+        crate::engine::force::Params {
+            pair: self.pair,
+            pair_tangential: self.pair_tangential,
+            rotation: self.rotation,
+            omega: self.omega,
+            freeze_bit: self.freeze_bit,
+        }
+    }
+}
+
 /// What the plan may leave out, by the names `SABLE_PLAN` takes.
 pub(crate) const ITEMS: &[&str] = &["tangential", "rotation", "stress", "wall", "lubricate"];
 

@@ -18,10 +18,10 @@
 
 use crate::atoms::V3;
 use crate::error::{Diag, Result};
-use crate::sim::Sim;
+use crate::system::System;
 
 /// LAMMPS's default sort frequency (`Atom::Atom`: `sortfreq = 1000`).
-pub(crate) const DEFAULT_FREQ: i64 = 1000;
+pub const DEFAULT_FREQ: i64 = 1000;
 
 /// `atom_modify sort` and the state of the schedule (LAMMPS `Atom::sortfreq`, `userbinsize`,
 /// `nextsort`).
@@ -38,7 +38,7 @@ pub struct AtomSort {
     pub first_group: bool,
     /// the bin size of the current run, fixed at its setup (LAMMPS computes it in
     /// `Atom::setup` from the neighbor cutoff of `Neighbor::init`, which holds for the run)
-    run_binsize: f64,
+    pub run_binsize: f64,
 }
 
 impl Default for AtomSort {
@@ -55,7 +55,7 @@ impl Default for AtomSort {
 
 /// The sort grid (LAMMPS `bboxlo`, `nbinx/y/z`, `bininvx/y/z`).
 #[derive(Clone, Debug, PartialEq)]
-pub(crate) struct Bins {
+pub struct Bins {
     pub lo: [f64; 3],
     pub n: [usize; 3],
     pub inv: [f64; 3],
@@ -120,7 +120,7 @@ fn too_many_bins(binsize: f64) -> Diag {
 /// The sorted order: `perm[k]` is the current index of the atom that goes to place `k`. Atoms
 /// go by increasing bin, and within a bin keep their current order (LAMMPS links each bin's
 /// atoms in increasing index). None when the order does not change.
-pub(crate) fn permutation(x: &[V3], bins: &Bins) -> Option<Vec<usize>> {
+pub fn permutation(x: &[V3], bins: &Bins) -> Option<Vec<usize>> {
     let n = x.len();
     let nbins = bins.count();
     let bin: Vec<usize> = x.iter().map(|p| bins.of(p)).collect();
@@ -152,99 +152,30 @@ pub(crate) fn permutation(x: &[V3], bins: &Bins) -> Option<Vec<usize>> {
     Some(perm)
 }
 
-/// LAMMPS's `neighbor->cutneighmax` for the granular pair styles (`Neighbor::init` over
-/// `PairGranHookeHistory::init_one`): per type pair, the sum of the largest radii of the two
-/// types, among the atoms at the start of the run and the beads the first `fix pour` will
-/// insert, plus the skin; 0 without a pair style or without any radius.
-pub fn cutneighmax(sim: &Sim) -> f64 {
-    // pair lubricate: its largest cutoff (LAMMPS: the largest cutforce of all pair styles)
-    let lub = crate::pair::lubricate::plan(sim)
-        .ok()
-        .flatten()
-        .map_or(0.0, |p| p.cutmax + sim.skin());
-    if sim.gran().is_none() {
-        return lub;
-    }
-    let rmax_atoms = sim.sys.atoms.radius.iter().copied().fold(0.0, f64::max);
-    // `modify->find_fix_by_style("^pour")`: the first pour fix only
-    let rmax_pour = crate::fix::first_insert_radius(sim).unwrap_or(0.0);
-    let r = rmax_atoms.max(rmax_pour);
-    // Pair::init keeps cutsq = cut*cut, Neighbor::init takes its square root
-    let cut = r + r;
-    let cutoff = (cut * cut).sqrt();
-    if cutoff > 0.0 {
-        (cutoff + sim.skin()).max(lub)
-    } else {
-        lub
-    }
-}
-
-/// Called at every neighbor-list rebuild, after the periodic wrap, the shrink-wrap and the
-/// removal of lost atoms, before the list build (LAMMPS: between `comm->exchange()` and
-/// `comm->borders()`). At the setup of a run (its first rebuild) it fixes the bin size and
-/// sorts; later it sorts once the step has reached `next`.
-pub(crate) fn at_rebuild(sim: &mut Sim) -> Result<()> {
-    if sim.sys.sort.freq <= 0 {
-        return Ok(());
-    }
-    if sim.sys.step == sim.run_first {
-        // Atom::setup -> setup_sort_bins
-        let b = if sim.sys.sort.binsize > 0.0 {
-            sim.sys.sort.binsize
-        } else {
-            0.5 * cutneighmax(sim)
-        };
-        if b == 0.0 {
-            // for good, as LAMMPS (its sortfreq becomes 0)
-            sim.sys.sort.freq = 0;
-            // (`sable check` pours no beads: with none, the cutoff of the run's is not known)
-            if !(sim.check_mode && sim.sys.atoms.is_empty()) {
-                sim.warn("No pairwise cutoff or binsize set. Atom sorting therefore disabled.");
-            }
-            return Ok(());
-        }
-        sim.sys.sort.run_binsize = b;
-    } else if sim.sys.step < sim.sys.sort.next {
-        return Ok(());
-    }
-    sort(sim)
-}
-
 /// The step from which rebuilds sort again after a sort at `step` (LAMMPS `Atom::sort`).
 pub fn next_step(step: i64, freq: i64) -> i64 {
     (step / freq) * freq + freq
 }
 
-/// LAMMPS `Atom::sort`: set the next step, then reorder the atoms by bin.
-fn sort(sim: &mut Sim) -> Result<()> {
-    sim.sys.sort.next = next_step(sim.sys.step, sim.sys.sort.freq);
-    let Some(d) = sim.sys.domain.as_ref() else {
-        return Ok(());
+/// LAMMPS `Atom::sort`: set the next step, then reorder the atoms by bin (of the bin size
+/// the run's setup fixed, [`AtomSort::run_binsize`]). Returns the permutation applied (atom
+/// `k` of the new order was atom `perm[k]`), for the caller's other per-atom data.
+pub fn sort(sys: &mut System, dimension: usize) -> Result<Option<Vec<usize>>> {
+    sys.sort.next = next_step(sys.step, sys.sort.freq);
+    let Some(d) = sys.domain.as_ref() else {
+        return Ok(None);
     };
     // the bins follow the box (LAMMPS re-does them at each sort when the box changes, else they
     // are those of the setup, over the same box)
-    let bins = Bins::new(d.boxlo, d.boxhi, sim.sys.sort.run_binsize, sim.dimension)?;
+    let bins = Bins::new(d.boxlo, d.boxhi, sys.sort.run_binsize, dimension)?;
     if bins.count() == 1 {
-        return Ok(());
+        return Ok(None);
     }
-    let Some(perm) = permutation(&sim.sys.atoms.x, &bins) else {
-        return Ok(());
+    let Some(perm) = permutation(&sys.atoms.x, &bins) else {
+        return Ok(None);
     };
-    sim.sys.atoms.permute(&perm);
-    // per-atom fix data from a restart file not yet claimed by its fix moves with the atoms too
-    // (LAMMPS keeps it in atom->extra, which Atom::sort copies along)
-    let n = perm.len();
-    for (_, _, e) in &mut sim.pending.fix_arrays {
-        let w = e.width;
-        if e.data.len() == n * w {
-            let old = std::mem::take(&mut e.data);
-            e.data = perm
-                .iter()
-                .flat_map(|&i| old[i * w..(i + 1) * w].iter().copied())
-                .collect();
-        }
-    }
-    Ok(())
+    sys.atoms.permute(&perm);
+    Ok(Some(perm))
 }
 
 #[cfg(test)]

@@ -10,19 +10,19 @@
 //!    arrays, periodic wrap, shrink-wrap, removal of lost atoms, list build
 //! 3. forces: clear, pair, then the `post_force` fixes (gravity, walls)
 //! 4. the `final_integrate` fixes (second half-kick)
-//! 5. the stability checks ([`crate::engine::stability`]), the `end_of_step` fixes (ave/*,
+//! 5. the stability checks ([`crate::run::stability`]), the `end_of_step` fixes (ave/*,
 //!    print), then output: thermo, dumps, restart files
 //!
 //! Setup (before the first step) wraps atoms, builds the list and computes forces once without
 //! updating contact history, then writes the step-0 output. A signal stops the run at a step a
-//! restart file continues bit for bit ([`crate::engine::signals`]); the progress line is
-//! [`crate::engine::progress`].
+//! restart file continues bit for bit ([`crate::run::signals`]); the progress line is
+//! [`crate::run::progress`].
 
-use crate::engine::progress::Progress;
-use crate::engine::signals::{interrupt, signal_received, signals, Resumable, Stopping};
 use crate::error::{Diag, Result};
 use crate::fix::StepCtx;
-use crate::plan::Plan;
+use crate::run::plan::Plan;
+use crate::run::progress::Progress;
+use crate::run::signals::{interrupt, signal_received, signals, Resumable, Stopping};
 use crate::sim::Sim;
 use std::sync::atomic::Ordering;
 use std::time::Instant;
@@ -49,7 +49,7 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         let t0 = Instant::now();
         sim.loop_started = Some(t0);
         let mut progress = Progress::new(sim, nsteps);
-        let mut checks = crate::engine::stability::Checks::new(sim, &plan);
+        let mut checks = crate::run::stability::Checks::new(sim, &plan);
         let mut stopping: Option<Stopping> = None;
         let r = (|| {
             for _ in 0..nsteps {
@@ -172,7 +172,7 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
         sim.sys.atoms.retain(&keep);
     }
     // spatial sort at setup and from the due step on (LAMMPS: after exchange, before borders)
-    crate::engine::sort::at_rebuild(sim)?;
+    crate::run::sort::at_rebuild(sim)?;
     let t1 = Instant::now();
     sim.timers.comm += (t1 - t).as_secs_f64();
     let domain = sim.sys.domain.as_ref().unwrap();
@@ -215,13 +215,13 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     let mut virial = [0.0; 6];
     let due = plan.readers.due(sim, !update);
     let want_virial = due.virial;
-    let mut vatom = if due.vatom || crate::plan::keep("stress") {
+    let mut vatom = if due.vatom || crate::run::plan::keep("stress") {
         Some(vec![[0.0; 6]; sim.sys.atoms.len()])
     } else {
         None
     };
     let written = crate::engine::force::pair_compute(
-        plan,
+        &plan.force_params(),
         &mut sim.sys.neigh,
         &mut sim.sys.atoms,
         sim.sys.dt,
@@ -316,7 +316,7 @@ fn hook_ctx(sim: &Sim, plan: &Plan, k: usize, update: bool) -> StepCtx {
 /// Why a bead goes through a wall: the impact overlap v sqrt(m/kn) exceeds its radius (report
 /// annex A: kn too soft), or the time step is too large.
 fn through_wall_cause(sim: &Sim) -> String {
-    if let Some(cause) = crate::engine::stability::dt_cause(sim) {
+    if let Some(cause) = crate::run::stability::dt_cause(sim) {
         return cause;
     }
     "likely cause: the wall is too soft for the impact speed (the overlap at impact is about v sqrt(m/kn); report annex A: below kn ~ 350 beads sink through the floor) or dt is too large; see 'sable check'".to_string()
@@ -362,7 +362,7 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     Ok(())
 }
 
-fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::engine::stability::Checks) -> Result<()> {
+fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::run::stability::Checks) -> Result<()> {
     sim.sys.step += 1;
     let t = Instant::now();
     for &k in &plan.hooks.initial_integrate {
