@@ -71,37 +71,44 @@ impl Groups {
 /// `mass`, `xcm`, `vcm`, `angmom`, `inertia`, `omega` (used by the formula functions and by
 /// `velocity ... mom/rot`, `zero`).
 pub(crate) struct Members<'a> {
-    sim: &'a crate::sim::Sim,
+    atoms: &'a crate::atoms::Atoms,
+    domain: Option<&'a crate::domain::Domain>,
     pub index: Vec<usize>,
 }
 
 impl<'a> Members<'a> {
-    pub fn of(sim: &'a crate::sim::Sim, bit: u32, region: Option<&crate::domain::Region>) -> Self {
-        let a = &sim.sys.atoms;
+    pub fn of(
+        atoms: &'a crate::atoms::Atoms,
+        domain: Option<&'a crate::domain::Domain>,
+        bit: u32,
+        region: Option<&crate::domain::Region>,
+    ) -> Self {
+        let a = atoms;
         let index = (0..a.len())
             .filter(|&i| a.mask[i] & bit != 0 && region.is_none_or(|r| r.contains(&a.x[i])))
             .collect();
-        Members { sim, index }
+        Members {
+            atoms,
+            domain,
+            index,
+        }
     }
     /// Position with the image flags applied (LAMMPS `Domain::unmap`).
     pub fn unwrapped(&self, i: usize) -> crate::atoms::V3 {
-        let a = &self.sim.sys.atoms;
-        match &self.sim.sys.domain {
+        let a = self.atoms;
+        match self.domain {
             Some(d) => d.unmap(&a.x[i], &a.image[i]),
             None => a.x[i],
         }
     }
     pub fn mass(&self) -> f64 {
-        self.index
-            .iter()
-            .map(|&i| self.sim.sys.atoms.rmass[i])
-            .sum()
+        self.index.iter().map(|&i| self.atoms.rmass[i]).sum()
     }
     /// Centre of mass of the unwrapped positions (zero for no mass, as LAMMPS leaves it).
     pub fn xcm(&self, masstotal: f64) -> crate::atoms::V3 {
         let mut s = crate::atoms::V3::zeros();
         for &i in &self.index {
-            s += self.sim.sys.atoms.rmass[i] * self.unwrapped(i);
+            s += self.atoms.rmass[i] * self.unwrapped(i);
         }
         if masstotal > 0.0 {
             s / masstotal
@@ -110,7 +117,7 @@ impl<'a> Members<'a> {
         }
     }
     pub(crate) fn vcm(&self, masstotal: f64) -> crate::atoms::V3 {
-        let a = &self.sim.sys.atoms;
+        let a = self.atoms;
         let mut p = crate::atoms::V3::zeros();
         for &i in &self.index {
             p += a.v[i] * a.rmass[i];
@@ -123,7 +130,7 @@ impl<'a> Members<'a> {
     }
     /// Angular momentum about `c`.
     pub(crate) fn angmom(&self, c: crate::atoms::V3) -> crate::atoms::V3 {
-        let a = &self.sim.sys.atoms;
+        let a = self.atoms;
         let mut l = crate::atoms::V3::zeros();
         for &i in &self.index {
             l += a.rmass[i] * (self.unwrapped(i) - c).cross(&a.v[i]);
@@ -135,7 +142,7 @@ impl<'a> Members<'a> {
         let mut t = [[0.0; 3]; 3];
         for &i in &self.index {
             let d = self.unwrapped(i) - c;
-            let m = self.sim.sys.atoms.rmass[i];
+            let m = self.atoms.rmass[i];
             t[0][0] += m * (d.y * d.y + d.z * d.z);
             t[1][1] += m * (d.x * d.x + d.z * d.z);
             t[2][2] += m * (d.x * d.x + d.y * d.y);
@@ -195,32 +202,34 @@ pub fn omega(
 /// dimension already checked by the parser; `region` restricts them to the atoms inside it.
 /// Centres of mass and the moments about them use unwrapped coordinates, as LAMMPS's.
 pub fn function(
-    sim: &crate::sim::Sim,
+    atoms: &crate::atoms::Atoms,
+    domain: Option<&crate::domain::Domain>,
+    groups: &Groups,
+    regions: &indexmap::IndexMap<String, crate::domain::Region>,
     func: &str,
     args: &[&str],
     region: Option<&str>,
 ) -> std::result::Result<f64, String> {
     use crate::atoms::V3;
-    if sim.sys.domain.is_none() {
+    if domain.is_none() {
         return Err(format!(
             "{func}() needs the simulation box: define it first (LAMMPS: Variable evaluation before simulation box is defined)"
         ));
     }
     let gname = args.first().copied().unwrap_or("");
-    let bit = sim
-        .groups
+    let bit = groups
         .bit(gname)
         .ok_or_else(|| format!("group {gname} in a formula does not exist"))?;
     let reg = match region {
         None => None,
         Some(r) => Some(
-            sim.regions
+            regions
                 .get(r)
                 .ok_or_else(|| format!("region {r} in a formula does not exist"))?,
         ),
     };
-    let g = Members::of(sim, bit, reg);
-    let a = &sim.sys.atoms;
+    let g = Members::of(atoms, domain, bit, reg);
+    let a = atoms;
     let dim = args.get(1).copied().unwrap_or("");
     let axis = |d: &str| match d.as_bytes().first() {
         Some(b'x') => 0,

@@ -122,7 +122,7 @@ fn rescale(sim: &mut Sim, bit: u32, t_old: f64, t_new: f64) -> Result<()> {
 
 /// LAMMPS `Velocity::zero_momentum`: v -= vcm.
 fn zero_momentum(sim: &mut Sim, bit: u32) -> Result<()> {
-    let g = Members::of(sim, bit, None);
+    let g = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), bit, None);
     if g.index.is_empty() {
         return Err(Diag::new(
             "the group has no atoms: its momentum cannot be zeroed",
@@ -141,7 +141,7 @@ fn zero_momentum(sim: &mut Sim, bit: u32) -> Result<()> {
 
 /// LAMMPS `Velocity::zero_rotation`: v -= w x r about the centre of mass.
 fn zero_rotation(sim: &mut Sim, bit: u32) -> Result<()> {
-    let g = Members::of(sim, bit, None);
+    let g = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), bit, None);
     if g.index.is_empty() {
         return Err(Diag::new(
             "the group has no atoms: its angular momentum cannot be zeroed",

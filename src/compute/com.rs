@@ -38,11 +38,12 @@ impl ComputeStyle for Com {
         }
     }
     fn init(&mut self, sim: &Sim, c: &ComputeInfo) -> Result<()> {
-        self.masstotal = Members::of(sim, c.groupbit, None).mass();
+        self.masstotal =
+            Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), c.groupbit, None).mass();
         Ok(())
     }
     fn compute_vector(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
-        let m = Members::of(sim, c.groupbit, None);
+        let m = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), c.groupbit, None);
         let x = m.xcm(self.masstotal);
         Ok(vec![x[0], x[1], x[2]])
     }

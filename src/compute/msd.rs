@@ -100,7 +100,7 @@ impl Msd {
             }
         }
         let d = sim.sys.domain()?.clone();
-        let members = Members::of(sim, bit, None);
+        let members = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), bit, None);
         let cm = if self.com {
             members.xcm(self.masstotal)
         } else {
@@ -147,7 +147,7 @@ impl Msd {
     /// The mean square displacement from the fixed reference (`average no`).
     fn vector(&self, sim: &Sim, id: &str, groupbit: u32) -> Result<[f64; 4]> {
         let d = sim.sys.domain()?;
-        let members = Members::of(sim, groupbit, None);
+        let members = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), groupbit, None);
         let cm = if self.com {
             members.xcm(self.masstotal)
         } else {
@@ -181,7 +181,7 @@ impl ComputeStyle for Msd {
     /// `ComputeMSD::init`: the group's count and mass.
     fn init(&mut self, sim: &Sim, c: &ComputeInfo) -> Result<()> {
         self.last = None;
-        let members = Members::of(sim, c.groupbit, None);
+        let members = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), c.groupbit, None);
         self.nmsd = members.index.len();
         self.masstotal = members.mass();
         Ok(())
@@ -197,7 +197,7 @@ fn store_reference(sim: &mut Sim, c: &ComputeArgs, com: bool) -> Result<ColumnId
     let bit = c.groupbit;
     let d = sim.sys.domain()?.clone();
     let cm = if com {
-        let m = Members::of(sim, bit, None);
+        let m = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), bit, None);
         m.xcm(m.mass())
     } else {
         crate::atoms::V3::zeros()

@@ -1203,7 +1203,15 @@ impl ExprContext for Ctx<'_> {
         func: &str,
         args: &[&str],
     ) -> Option<std::result::Result<f64, String>> {
-        Some(crate::group::function(self.sim, func, args, None))
+        Some(crate::group::function(
+            &self.sim.sys.atoms,
+            self.sim.sys.domain.as_ref(),
+            &self.sim.groups,
+            &self.sim.regions,
+            func,
+            args,
+            None,
+        ))
     }
     fn region_function(
         &mut self,
@@ -1217,7 +1225,15 @@ impl ExprContext for Ctx<'_> {
                 return Some(Err(d.message));
             }
         }
-        Some(crate::group::function(self.sim, func, args, Some(region)))
+        Some(crate::group::function(
+            &self.sim.sys.atoms,
+            self.sim.sys.domain.as_ref(),
+            &self.sim.groups,
+            &self.sim.regions,
+            func,
+            args,
+            Some(region),
+        ))
     }
 }
 
