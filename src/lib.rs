@@ -20,6 +20,7 @@ pub mod input;
 pub mod io;
 pub mod pair;
 pub mod plan;
+pub mod pointers;
 pub mod scales;
 pub mod sim;
 pub mod tools;

@@ -24,7 +24,7 @@ use crate::fix::wall_gran::WallGran;
 use crate::fix::wall_gran::WallLaw;
 use crate::fix::wall_gran_region::WallGranRegion;
 use crate::pair::GranLaw;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use std::f64::consts::PI;
 
 /// A typical bead of the deck: from its atoms, else from what `fix pour` will insert.
@@ -36,8 +36,8 @@ pub struct Bead {
     pub count: f64,
 }
 
-pub fn bead(sim: &Sim) -> Option<Bead> {
-    let a = &sim.sys.atoms;
+pub fn bead(sim: &dyn Pointers) -> Option<Bead> {
+    let a = &sim.sys().atoms;
     let mut n = a.len() as f64;
     let (mut d, mut m) = if a.is_empty() {
         (0.0, 0.0)
@@ -47,7 +47,7 @@ pub fn bead(sim: &Sim) -> Option<Bead> {
             a.rmass.iter().sum::<f64>() / n,
         )
     };
-    for f in sim.fixes.values() {
+    for f in sim.fixes().values() {
         if let Some(p) = f.as_style::<PourFix>() {
             let pd = match &p.params.diam {
                 PourDiameter::One(x) => *x,
@@ -68,7 +68,7 @@ pub fn bead(sim: &Sim) -> Option<Bead> {
         return Some(Bead { d, m, count: n });
     }
     // `sable check` pours no beads: those of an earlier run's fix pour stand for them
-    sim.check_bead.clone()
+    sim.check_bead()
 }
 
 /// The lightest and heaviest pairs of beads the deck can form, from its atoms and from what its
@@ -97,10 +97,10 @@ impl Extremes {
     }
 }
 
-pub(crate) fn extremes(sim: &Sim) -> Option<Extremes> {
+pub(crate) fn extremes(sim: &dyn Pointers) -> Option<Extremes> {
     // (mass, diameter, how many): the atoms by kind, then the ends of each pour's ranges
     let mut kinds: Vec<(f64, f64, f64)> = Vec::new();
-    let a = &sim.sys.atoms;
+    let a = &sim.sys().atoms;
     let mut by_kind: std::collections::BTreeMap<(u64, u64), f64> = Default::default();
     for i in 0..a.len() {
         *by_kind
@@ -110,7 +110,7 @@ pub(crate) fn extremes(sim: &Sim) -> Option<Extremes> {
     for ((m, r), n) in by_kind {
         kinds.push((f64::from_bits(m), 2.0 * f64::from_bits(r), n));
     }
-    for f in sim.fixes.values() {
+    for f in sim.fixes().values() {
         if let Some(p) = f.as_style::<PourFix>() {
             let left = (p.params.n_insert - p.pour.as_ref().map_or(0, |q| q.inserted())) as f64;
             if left <= 0.0 {
@@ -220,9 +220,9 @@ impl Model {
 }
 
 /// The contact models of the deck (Hertz ones marked: see `hertz`).
-pub fn models(sim: &Sim) -> Vec<Model> {
+pub fn models(sim: &dyn Pointers) -> Vec<Model> {
     let mut v = Vec::new();
-    if let Some(p) = &sim.pair {
+    if let Some(p) = sim.pair() {
         v.push(Model {
             what: format!("bead-bead ({})", p.style),
             kn: p.p.kn,
@@ -232,7 +232,7 @@ pub fn models(sim: &Sim) -> Vec<Model> {
             hertz: p.law == GranLaw::HertzHistory,
         });
     }
-    for f in sim.fixes.values() {
+    for f in sim.fixes().values() {
         let law = if let Some(w) = f.as_style::<WallGran>() {
             &w.law
         } else if let Some(w) = f.as_style::<WallGranRegion>() {
@@ -264,7 +264,7 @@ pub fn models(sim: &Sim) -> Vec<Model> {
 
 /// The contact models of the deck, as linear contacts of the typical bead `b` (Hertz: see
 /// `hertz`, evaluated at the overlap of a bead resting under its own weight).
-pub fn contacts(sim: &Sim, b: &Bead) -> Vec<Contact> {
+pub fn contacts(sim: &dyn Pointers, b: &Bead) -> Vec<Contact> {
     models(sim).iter().map(|m| m.between(b.m, b.m)).collect()
 }
 
@@ -278,8 +278,8 @@ pub struct Report {
     pub rules: Vec<String>,
 }
 
-fn g_of(sim: &Sim) -> Option<f64> {
-    let any = sim.fixes.values().any(|f| f.state.gravity().is_some());
+fn g_of(sim: &dyn Pointers) -> Option<f64> {
+    let any = sim.fixes().values().any(|f| f.state.gravity().is_some());
     let acc = crate::fix::total_gravity(sim);
     any.then(|| (acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]).sqrt())
 }
@@ -288,7 +288,7 @@ fn fmt(v: f64) -> String {
     crate::printf::c_format("%.4g", v).unwrap_or_default()
 }
 
-pub fn analyse(sim: &Sim) -> Report {
+pub fn analyse(sim: &dyn Pointers) -> Report {
     let mut lines = Vec::new();
     let mut warnings = Vec::new();
     let mut rules = Vec::new();
@@ -300,13 +300,13 @@ pub fn analyse(sim: &Sim) -> Report {
         };
     };
     let g = g_of(sim);
-    let dt = sim.sys.dt;
+    let dt = sim.sys().dt;
     lines.push(format!(
         "typical bead: d = {}, m = {} ({} beads{})",
         fmt(b.d),
         fmt(b.m),
         b.count,
-        if sim.sys.atoms.is_empty() {
+        if sim.sys().atoms.is_empty() {
             ", from fix pour"
         } else {
             ""
@@ -314,7 +314,7 @@ pub fn analyse(sim: &Sim) -> Report {
     ));
     // the vibration
     let mut period = None;
-    for f in sim.fixes.values() {
+    for f in sim.fixes().values() {
         if let Some(w) = f.as_style::<WallGran>() {
             if let Some(wg) = w.wiggle {
                 period = Some(wg.period);
@@ -466,7 +466,7 @@ pub fn analyse(sim: &Sim) -> Report {
     }
     // overlaps (report annex A)
     if let (Some(g), Some(wall)) = (g, cs.iter().find(|c| c.what.starts_with("bead-wall"))) {
-        if let Some(dom) = &sim.sys.domain {
+        if let Some(dom) = &sim.sys().domain {
             let p = dom.prd();
             let area = p.x * p.y;
             // beads of the bottom layer: a dense layer covers ~80% of the floor
@@ -489,7 +489,7 @@ pub fn analyse(sim: &Sim) -> Report {
                 ));
             }
             // impact of poured beads (undamped estimate v sqrt(m/kn))
-            for fx in sim.fixes.values() {
+            for fx in sim.fixes().values() {
                 if let Some(pp) = fx.as_style::<PourFix>() {
                     let top = match &pp.params.region {
                         PourRegion::Block { hi, .. } => hi[2],
@@ -598,8 +598,11 @@ fn contact_lines(c: &Contact, dt: f64, lines: &mut Vec<String>, warnings: &mut V
 /// cutoff, 2 a_sq/m (the squeeze resistance there, on the relative velocity of two beads of
 /// mass m): with z such neighbours lambda <= (R0 + 2 z a_sq)/m (Gershgorin's bound on the
 /// resistance matrix, reached in a regular cluster). For z = 1 (two beads) it is exact.
-pub(crate) fn lubrication_stability(sim: &Sim, b: &Bead) -> Option<(Vec<String>, Vec<String>)> {
-    let l = sim.lubricate.as_ref()?;
+pub(crate) fn lubrication_stability(
+    sim: &dyn Pointers,
+    b: &Bead,
+) -> Option<(Vec<String>, Vec<String>)> {
+    let l = sim.lubricate()?;
     let lp = crate::pair::lubricate::plan(sim).ok()??;
     let mut lines = Vec::new();
     let mut warnings = Vec::new();
@@ -616,8 +619,8 @@ pub(crate) fn lubrication_stability(sim: &Sim, b: &Bead) -> Option<(Vec<String>,
     if !ci.is_finite() {
         return None;
     }
-    let vol = crate::pair::lubricate::fluid_volume_only(sim, sim.sys.step);
-    let n = b.count.max(sim.sys.atoms.len() as f64);
+    let vol = crate::pair::lubricate::fluid_volume_only(sim, sim.sys().step);
+    let n = b.count.max(sim.sys().atoms.len() as f64);
     let phi = crate::pair::lubricate::volume_fraction(n, a, vol);
     let (r0, _) = l.isotropic(a, phi);
     let r0 = if l.flagfld { r0 } else { 0.0 };
@@ -638,7 +641,7 @@ pub(crate) fn lubrication_stability(sim: &Sim, b: &Bead) -> Option<(Vec<String>,
         0.0
     };
     let dt_max = |z: f64| 2.0 * m / (r0 + 2.0 * z * a_sq);
-    let dt = sim.sys.dt;
+    let dt = sim.sys().dt;
     lines.push(format!(
         "lubrication: mu = {}, squeeze resistance at the inner cutoff {} (gap {} = {} a) a_sq = {}, isotropic drag R0 = {} (volume fraction {})",
         fmt(l.mu),

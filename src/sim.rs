@@ -6,36 +6,27 @@
 
 use crate::compute::Compute;
 use crate::domain::{Bound, Boundary, Domain, Lattice, Region};
+use crate::engine::system::System;
 use crate::error::{Diag, Origin, Result};
 use crate::fix::Fix;
 use crate::group::Groups;
-use crate::input::variables::Variables;
+use crate::input::variables::{self, Variables};
 use crate::io::dump::Dump;
 use crate::io::output::Output;
+use crate::io::restart::Pending;
 use crate::io::thermo::Thermo;
-use crate::pair::Pair;
+use crate::io::OutputPointers;
+use crate::pair::lubricate::Lubricate;
+use crate::pair::{Hybrid, Pair};
+use crate::pointers::{Parts, Pointers};
+use crate::scales::Bead;
 use crate::units::Units;
 use indexmap::IndexMap;
 use std::time::Instant;
 
-/// `restart N root [root2]`
-#[derive(Clone, Debug, PartialEq)]
-pub struct RestartSettings {
-    pub every: i64,
-    pub roots: Vec<String>,
-    /// which of two toggled files comes next
-    pub toggle: usize,
-}
-
-/// Time spent per section, as LAMMPS's "MPI task timing breakdown".
-#[derive(Clone, Debug, Default)]
-pub struct Timers {
-    pub pair: f64,
-    pub neigh: f64,
-    pub comm: f64,
-    pub output: f64,
-    pub modify: f64,
-}
+// moved down to the layers that use them, kept here under their old paths
+pub use crate::engine::Timers;
+pub use crate::io::RestartSettings;
 
 pub struct Sim {
     /// what the engine steps: atoms, box, neighbor lists, sort, step and time
@@ -250,5 +241,211 @@ impl Sim {
             }
             d
         })
+    }
+}
+
+/// The styles reach the deck through [`Pointers`], as LAMMPS's styles reach the `LAMMPS`
+/// instance's parts through theirs.
+impl Pointers for Sim {
+    fn sys(&self) -> &System {
+        &self.sys
+    }
+    fn sys_mut(&mut self) -> &mut System {
+        &mut self.sys
+    }
+    fn units(&self) -> Units {
+        self.units
+    }
+    fn dimension(&self) -> usize {
+        self.dimension
+    }
+    fn ntypes(&self) -> usize {
+        self.ntypes
+    }
+    fn atom_style(&self) -> Option<&str> {
+        self.atom_style.as_deref()
+    }
+    fn boundary(&self) -> &Boundary {
+        &self.boundary
+    }
+    fn lattice(&self) -> &Lattice {
+        &self.lattice
+    }
+    fn groups(&self) -> &Groups {
+        &self.groups
+    }
+    fn regions(&self) -> &IndexMap<String, Region> {
+        &self.regions
+    }
+    fn region(&self, id: &str) -> Result<&Region> {
+        Sim::region(self, id)
+    }
+    fn prematch_region(&mut self, id: &str) -> Result<()> {
+        Sim::prematch_region(self, id)
+    }
+    fn pair(&self) -> Option<&Pair> {
+        self.pair.as_ref()
+    }
+    fn lubricate(&self) -> Option<&Lubricate> {
+        self.lubricate.as_ref()
+    }
+    fn pair_hybrid(&self) -> Option<&Hybrid> {
+        self.pair_hybrid.as_ref()
+    }
+    fn newton_pair(&self) -> bool {
+        self.newton_pair
+    }
+    fn comm_vel(&self) -> bool {
+        self.comm_vel
+    }
+    fn virial(&self) -> Option<[f64; 6]> {
+        self.virial
+    }
+    fn vatom(&self) -> Option<&[[f64; 6]]> {
+        self.vatom.as_deref()
+    }
+    fn fixes(&self) -> &IndexMap<String, Fix> {
+        &self.fixes
+    }
+    fn fixes_mut(&mut self) -> &mut IndexMap<String, Fix> {
+        &mut self.fixes
+    }
+    fn computes(&self) -> &IndexMap<String, Compute> {
+        &self.computes
+    }
+    fn computes_mut(&mut self) -> &mut IndexMap<String, Compute> {
+        &mut self.computes
+    }
+    fn read_epoch(&self) -> u64 {
+        self.read_epoch
+    }
+    fn next_read_epoch(&mut self) {
+        self.read_epoch += 1;
+    }
+    fn running(&self) -> bool {
+        self.running
+    }
+    fn nruns(&self) -> usize {
+        self.nruns
+    }
+    fn check_mode(&self) -> bool {
+        self.check_mode
+    }
+    fn check_bead(&self) -> Option<Bead> {
+        self.check_bead.clone()
+    }
+    fn create_dirs(&self) -> bool {
+        self.create_dirs
+    }
+    fn line(&mut self, text: &str) {
+        self.out.line(text);
+    }
+    fn note_once(&mut self, text: &str) {
+        Sim::note_once(self, text);
+    }
+    fn warn(&mut self, text: &str) {
+        Sim::warn(self, text);
+    }
+    fn warn_once(&mut self, text: &str) {
+        Sim::warn_once(self, text);
+    }
+    fn variable_style(&self, name: &str) -> Option<&'static str> {
+        self.vars.map.get(name).map(|v| v.style())
+    }
+    fn variable_names(&self) -> Vec<&str> {
+        self.vars.map.keys().map(|s| s.as_str()).collect()
+    }
+    fn compute_equal(&mut self, name: &str) -> Result<f64> {
+        variables::compute_equal(self, name)
+    }
+    fn compute_atom(&mut self, name: &str) -> Result<Vec<f64>> {
+        variables::compute_atom(self, name)
+    }
+    fn compute_vector(&mut self, name: &str) -> Result<Vec<f64>> {
+        variables::compute_vector(self, name)
+    }
+    fn evaluate_equal(&mut self, name: &str) -> Result<f64> {
+        variables::evaluate_equal(self, name)
+    }
+    fn evaluate_text(&mut self, text: &str) -> Result<f64> {
+        variables::evaluate_text(self, text)
+    }
+    fn substitute(&mut self, text: &str) -> Result<String> {
+        crate::commands::substitute_all(self, text)
+    }
+    fn parts(&mut self) -> Parts<'_> {
+        Parts {
+            sys: &mut self.sys,
+            units: &mut self.units,
+            units_set: &mut self.units_set,
+            atom_style: &mut self.atom_style,
+            dimension: &mut self.dimension,
+            boundary: &mut self.boundary,
+            newton_pair: &mut self.newton_pair,
+            comm_vel: &mut self.comm_vel,
+            ntypes: &mut self.ntypes,
+            groups: &mut self.groups,
+            regions: &mut self.regions,
+            pair: &mut self.pair,
+            lubricate: &mut self.lubricate,
+            pair_hybrid: &mut self.pair_hybrid,
+            fixes: &mut self.fixes,
+            computes: &mut self.computes,
+        }
+    }
+}
+
+/// The outputs reach the deck through [`OutputPointers`].
+impl OutputPointers for Sim {
+    fn out(&mut self) -> &mut Output {
+        &mut self.out
+    }
+    fn thermo(&self) -> &Thermo {
+        &self.thermo
+    }
+    fn thermo_mut(&mut self) -> &mut Thermo {
+        &mut self.thermo
+    }
+    fn dumps(&self) -> &IndexMap<String, Dump> {
+        &self.dumps
+    }
+    fn dumps_mut(&mut self) -> &mut IndexMap<String, Dump> {
+        &mut self.dumps
+    }
+    fn restart(&self) -> Option<&RestartSettings> {
+        self.restart.as_ref()
+    }
+    fn restart_mut(&mut self) -> Option<&mut RestartSettings> {
+        self.restart.as_mut()
+    }
+    fn pending(&self) -> &Pending {
+        &self.pending
+    }
+    fn pending_mut(&mut self) -> &mut Pending {
+        &mut self.pending
+    }
+    fn timers(&self) -> &Timers {
+        &self.timers
+    }
+    fn loop_started(&self) -> Option<Instant> {
+        self.loop_started
+    }
+    fn nthreads(&self) -> usize {
+        self.nthreads
+    }
+    fn run_first(&self) -> i64 {
+        self.run_first
+    }
+    fn run_last(&self) -> i64 {
+        self.run_last
+    }
+    fn current(&self) -> Option<&(Origin, String)> {
+        self.current.as_ref()
+    }
+    fn non_finite(&self) -> Option<Diag> {
+        crate::engine::stability::non_finite(self)
+    }
+    fn choose_skin(&self) -> (f64, Option<String>) {
+        crate::plan::choose_skin(self)
     }
 }

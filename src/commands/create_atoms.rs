@@ -103,7 +103,8 @@ fn add_default_atom(sim: &mut Sim, type_: i32, x: V3, image: [i32; 3]) -> Result
     });
     sim.sys.natoms += 1;
     // a fix move whose group takes it (group all) gives it its original position
-    crate::fix::set_arrays(sim, sim.sys.atoms.len() - 1)
+    let last = sim.sys.atoms.len() - 1;
+    crate::fix::set_arrays(sim, last)
 }
 
 /// `create_atoms TYPE box|region RID [basis M TYPE]... [units ...]` (LAMMPS

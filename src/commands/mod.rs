@@ -210,7 +210,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "read_data",
-                crate::io::data::read_data_cmd,
+                output::read_data,
                 false,
                 Partial,
                 "atoms from a data file",
@@ -218,7 +218,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "write_data",
-                crate::io::data::write_data_cmd,
+                output::write_data,
                 true,
                 Partial,
                 "atoms to a data file",
@@ -430,7 +430,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             cmd!("undump", output::undump, false, Done, "delete a dump", ""),
             cmd!(
                 "write_dump",
-                crate::io::dump::write_dump,
+                output::write_dump,
                 true,
                 Done,
                 "write one dump snapshot now",
@@ -454,7 +454,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             ),
             cmd!(
                 "read_restart",
-                crate::io::restart::read_restart_cmd,
+                output::read_restart,
                 false,
                 Done,
                 "state from a restart file",

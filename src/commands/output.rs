@@ -1,5 +1,6 @@
-//! Output commands: thermo, thermo_style, thermo_modify, dump, dump_modify, undump, restart,
-//! write_restart. The work is in `crate::io`.
+//! Output commands: thermo, thermo_style, thermo_modify, dump, dump_modify, undump, write_dump,
+//! restart, write_restart, read_restart, read_data, write_data. The work is in `crate::io`,
+//! which reaches the deck through `crate::io::OutputPointers`.
 
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
@@ -22,6 +23,18 @@ pub fn dump_modify(sim: &mut Sim, a: &Args) -> Result<()> {
 }
 pub fn undump(sim: &mut Sim, a: &Args) -> Result<()> {
     crate::io::dump::undump(sim, a)
+}
+pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
+    crate::io::dump::write_dump(sim, a)
+}
+pub fn read_restart(sim: &mut Sim, a: &Args) -> Result<()> {
+    crate::io::restart::read_restart_cmd(sim, a)
+}
+pub fn read_data(sim: &mut Sim, a: &Args) -> Result<()> {
+    crate::io::data::read_data_cmd(sim, a)
+}
+pub fn write_data(sim: &mut Sim, a: &Args) -> Result<()> {
+    crate::io::data::write_data_cmd(sim, a)
 }
 
 /// `restart 0`, `restart N root`, `restart N file1 file2` (LAMMPS appends `.*` to a root without
@@ -52,7 +65,7 @@ pub fn restart(sim: &mut Sim, a: &Args) -> Result<()> {
     }
     for r in roots.clone() {
         crate::io::dump::ensure_parent_dir(sim, &r, "restart files")?;
-        crate::io::files::lock_for_run(sim, &r)?;
+        crate::io::files::lock_for_run(sim.check_mode, &r)?;
     }
     sim.restart = Some(RestartSettings {
         every: n,

@@ -17,7 +17,7 @@
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -40,7 +40,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     Ok(Box::new(ChunkAtom::parse(c.args)?))
 }
 
@@ -166,9 +166,9 @@ pub(crate) struct Layout {
     pub bins: Option<Bins>,
 }
 
-fn lattice_scale(sim: &Sim, units: Units, dim: usize) -> f64 {
+fn lattice_scale(sim: &dyn Pointers, units: Units, dim: usize) -> f64 {
     match units {
-        Units::Lattice => sim.lattice.spacing[dim],
+        Units::Lattice => sim.lattice().spacing[dim],
         Units::Box => 1.0,
     }
 }
@@ -395,13 +395,13 @@ fn radial_bin(r: f64, rad: &Radial, inv: f64, discard: Discard) -> Option<usize>
 
 /// `ComputeChunkAtom::setup_xyz_bins`: the layers of every binned dimension and the volume of a
 /// bin.
-fn setup_bins(sim: &Sim, c: &ChunkAtom) -> Result<Bins> {
+fn setup_bins(sim: &dyn Pointers, c: &ChunkAtom) -> Result<Bins> {
     let specs = match &c.style {
         Style::Bin(specs) => specs.clone(),
         Style::Cylinder(b, _) => vec![*b],
         _ => unreachable!("bins of a bin style"),
     };
-    let d = sim.sys.domain()?;
+    let d = sim.sys().domain()?;
     let mut volume = d.volume();
     let mut layers = Vec::with_capacity(specs.len());
     for b in &specs {
@@ -420,9 +420,9 @@ fn setup_bins(sim: &Sim, c: &ChunkAtom) -> Result<Bins> {
 }
 
 /// The bins along one dimension (the per-dimension part of `setup_xyz_bins`).
-fn setup_layer(sim: &Sim, c: &ChunkAtom, b: &BinSpec) -> Result<Layer> {
+fn setup_layer(sim: &dyn Pointers, c: &ChunkAtom, b: &BinSpec) -> Result<Layer> {
     let BinSpec { dim, origin, delta } = *b;
-    let d = sim.sys.domain()?;
+    let d = sim.sys().domain()?;
     let scale = lattice_scale(sim, c.units, dim);
     let (boxlo, boxhi) = (d.boxlo[dim], d.boxhi[dim]);
     let delta = delta * scale;
@@ -484,13 +484,17 @@ fn setup_layer(sim: &Sim, c: &ChunkAtom, b: &BinSpec) -> Result<Layer> {
 
 /// The chunk of every atom (0: none) and the layout, for chunk/atom `c` of group `bit`. The
 /// bins of `nchunk once` are kept in `c` after the first call.
-pub(crate) fn assign(sim: &mut Sim, bit: u32, c: &mut ChunkAtom) -> Result<(Vec<usize>, Layout)> {
+pub(crate) fn assign(
+    sim: &mut dyn Pointers,
+    bit: u32,
+    c: &mut ChunkAtom,
+) -> Result<(Vec<usize>, Layout)> {
     assign_in(sim, bit, c, None)
 }
 
 /// The bins to assign into: those given (a window's first sample), those kept by `nchunk once`,
 /// or new ones; the first ones laid out are kept in `c` under `nchunk once`.
-fn layout_bins(sim: &Sim, c: &mut ChunkAtom, given: Option<&Bins>) -> Result<Bins> {
+fn layout_bins(sim: &dyn Pointers, c: &mut ChunkAtom, given: Option<&Bins>) -> Result<Bins> {
     let bins = match (given, &c.frozen) {
         (Some(b), _) | (None, Some(b)) => b.clone(),
         (None, None) => setup_bins(sim, c)?,
@@ -504,7 +508,7 @@ fn layout_bins(sim: &Sim, c: &mut ChunkAtom, given: Option<&Bins>) -> Result<Bin
 /// The chunks of chunk/atom compute `id` now, into the bins given (`fix ave/chunk` keeps the
 /// bins of a window's first sample), for the commands that read chunks.
 pub(crate) fn assign_of(
-    sim: &mut Sim,
+    sim: &mut dyn Pointers,
     id: &str,
     given: Option<&Bins>,
 ) -> Result<(Vec<usize>, Layout)> {
@@ -519,12 +523,12 @@ pub(crate) fn assign_of(
 
 /// [`assign`] into given bins (`fix ave/chunk` keeps the bins of a window's first sample).
 pub(crate) fn assign_in(
-    sim: &mut Sim,
+    sim: &mut dyn Pointers,
     bit: u32,
     c: &mut ChunkAtom,
     given: Option<&Bins>,
 ) -> Result<(Vec<usize>, Layout)> {
-    let a = &sim.sys.atoms;
+    let a = &sim.sys().atoms;
     let n = a.len();
     let mut ids = vec![0usize; n];
     match c.style {
@@ -535,7 +539,7 @@ pub(crate) fn assign_in(
                 }
             }
             let layout = Layout {
-                nchunk: sim.ntypes,
+                nchunk: sim.ntypes(),
                 coord: None,
                 ncoord: 0,
                 volume: None,
@@ -546,8 +550,8 @@ pub(crate) fn assign_in(
         }
         Style::Bin(_) => {
             let bins = layout_bins(sim, c, given)?;
-            let a = &sim.sys.atoms;
-            let d = sim.sys.domain()?;
+            let a = &sim.sys().atoms;
+            let d = sim.sys().domain()?;
             'atoms: for i in 0..n {
                 if a.mask[i] & bit == 0 {
                     continue;
@@ -625,7 +629,7 @@ pub(crate) fn assign_in(
                 rmax: r0.rmax * sc[0],
                 n: r0.n,
             };
-            let d = sim.sys.domain()?;
+            let d = sim.sys().domain()?;
             let (prd, half) = (d.prd(), d.prd() * 0.5);
             let inv = r.n as f64 / (r.rmax - r.rmin);
             for i in 0..n {
@@ -702,8 +706,8 @@ pub(crate) fn assign_in(
                 ..c.clone()
             };
             let (axial, _) = assign_in(sim, bit, &mut one_d, Some(&bins))?;
-            let a = &sim.sys.atoms;
-            let d = sim.sys.domain()?;
+            let a = &sim.sys().atoms;
+            let d = sim.sys().domain()?;
             let (prd, half) = (d.prd(), d.prd() * 0.5);
             let (c1, c2) = crate::domain::Shape::across(b.dim);
             let ncplane = bins.nchunk();
@@ -782,10 +786,10 @@ impl ComputeStyle for ChunkAtom {
             ..Shape::scalar(true)
         }
     }
-    fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
+    fn compute_scalar(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
         Ok(assign(sim, c.groupbit, self)?.1.nchunk as f64)
     }
-    fn compute_peratom(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_peratom(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         let (ids, _) = assign(sim, c.groupbit, self)?;
         Ok(ids.iter().map(|&k| k as f64).collect())
     }

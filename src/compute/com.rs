@@ -5,7 +5,7 @@
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::Result;
 use crate::group::Members;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -19,7 +19,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     c.args.count(0, 0, "ID group com")?;
     Ok(Box::new(Com { masstotal: 0.0 }))
 }
@@ -37,13 +37,23 @@ impl ComputeStyle for Com {
             ..Shape::scalar(false)
         }
     }
-    fn init(&mut self, sim: &Sim, c: &ComputeInfo) -> Result<()> {
-        self.masstotal =
-            Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), c.groupbit, None).mass();
+    fn init(&mut self, sim: &dyn Pointers, c: &ComputeInfo) -> Result<()> {
+        self.masstotal = Members::of(
+            &sim.sys().atoms,
+            sim.sys().domain.as_ref(),
+            c.groupbit,
+            None,
+        )
+        .mass();
         Ok(())
     }
-    fn compute_vector(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
-        let m = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), c.groupbit, None);
+    fn compute_vector(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
+        let m = Members::of(
+            &sim.sys().atoms,
+            sim.sys().domain.as_ref(),
+            c.groupbit,
+            None,
+        );
         let x = m.xcm(self.masstotal);
         Ok(vec![x[0], x[1], x[2]])
     }

@@ -4,7 +4,7 @@
 
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::Result;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -18,11 +18,11 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let s = c.args;
     s.count(0, 1, "ID group contact/atom [group2-ID]")?;
     let group2 = s.get(0).unwrap_or("all").to_string();
-    sim.groups.require(&group2)?;
+    sim.groups().require(&group2)?;
     Ok(Box::new(ContactAtom { group2 }))
 }
 
@@ -39,17 +39,17 @@ impl ComputeStyle for ContactAtom {
             ..Shape::scalar(false)
         }
     }
-    fn compute_peratom(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_peratom(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         contact_atom(sim, c.groupbit, &self.group2)
     }
 }
 
 /// `ComputeContactAtom::compute_peratom`: for each atom of the group, the number of atoms of
 /// `group2` it touches (distance not above the sum of the radii). Each pair counts for both atoms.
-pub(crate) fn contact_atom(sim: &Sim, bit: u32, group2: &str) -> Result<Vec<f64>> {
-    let bit2 = sim.groups.require(group2)?;
-    let a = &sim.sys.atoms;
-    let d = sim.sys.domain()?;
+pub(crate) fn contact_atom(sim: &dyn Pointers, bit: u32, group2: &str) -> Result<Vec<f64>> {
+    let bit2 = sim.groups().require(group2)?;
+    let a = &sim.sys().atoms;
+    let d = sim.sys().domain()?;
     let maxrad = a.radius.iter().copied().fold(0.0, f64::max);
     let mut count = vec![0.0; a.len()];
     // a touching pair is closer than 2 maxrad; nudged up so that exact touching is found

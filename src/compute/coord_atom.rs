@@ -6,7 +6,7 @@
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -23,10 +23,10 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
 };
 
 /// Parse, then check the second group and the type ranges (LAMMPS's constructor).
-fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let mut co = CoordAtom::parse(c.args)?;
-    sim.groups.require(&co.group2)?;
-    co.resolve(sim.ntypes)?;
+    sim.groups().require(&co.group2)?;
+    co.resolve(sim.ntypes())?;
     Ok(Box::new(co))
 }
 
@@ -92,17 +92,17 @@ impl ComputeStyle for CoordAtom {
             ..Shape::scalar(false)
         }
     }
-    fn compute_peratom(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_peratom(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         coord_atom(sim, c.groupbit, self)
     }
 }
 
 /// The force cutoff of the granular pair styles (LAMMPS `PairGranHookeHistory::init_one`: the
 /// sum of the two largest radii, poured beads included).
-fn pair_cutforce(sim: &Sim) -> Option<f64> {
-    sim.pair.as_ref()?;
-    let mut maxrad = sim.sys.atoms.radius.iter().copied().fold(0.0, f64::max);
-    for f in sim.fixes.values() {
+fn pair_cutforce(sim: &dyn Pointers) -> Option<f64> {
+    sim.pair()?;
+    let mut maxrad = sim.sys().atoms.radius.iter().copied().fold(0.0, f64::max);
+    for f in sim.fixes().values() {
         if let Some(r) = f.state.max_insert_radius() {
             maxrad = maxrad.max(r);
         }
@@ -112,7 +112,7 @@ fn pair_cutforce(sim: &Sim) -> Option<f64> {
 
 /// `ComputeCoordAtom::compute_peratom` (cstyle cutoff): for each atom of the group, the number
 /// of atoms of `group2` with a type in each range closer than the cutoff (strictly).
-pub(crate) fn coord_atom(sim: &Sim, bit: u32, c: &CoordAtom) -> Result<Vec<f64>> {
+pub(crate) fn coord_atom(sim: &dyn Pointers, bit: u32, c: &CoordAtom) -> Result<Vec<f64>> {
     // LAMMPS ComputeCoordAtom::init: a pair style, and a cutoff within its force cutoff
     let cutforce = pair_cutforce(sim).ok_or_else(|| {
         Diag::new("compute coord/atom needs a pair style (LAMMPS: Compute coord/atom requires a pair style be defined)")
@@ -123,14 +123,15 @@ pub(crate) fn coord_atom(sim: &Sim, bit: u32, c: &CoordAtom) -> Result<Vec<f64>>
             c.cutoff, cutforce
         )));
     }
-    let bit2 = sim.groups.require(&c.group2)?;
-    let a = &sim.sys.atoms;
-    let d = sim.sys.domain()?;
+    let bit2 = sim.groups().require(&c.group2)?;
+    let a = &sim.sys().atoms;
+    let d = sim.sys().domain()?;
     let ncol = c.ranges.len();
+    let ntypes = sim.ntypes() as i32;
     let ranges: Vec<(i32, i32)> = c
         .ranges
         .iter()
-        .map(|(_, r)| r.unwrap_or((1, sim.ntypes as i32)))
+        .map(|(_, r)| r.unwrap_or((1, ntypes)))
         .collect();
     let mut count = vec![0.0; a.len() * ncol];
     super::cells::for_each_pair_within(d, &a.x, c.cutoff, |i, j, _| {

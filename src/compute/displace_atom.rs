@@ -8,7 +8,7 @@ use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::atoms::ColumnId;
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -22,17 +22,18 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     c.args.count(0, 0, "ID group displace/atom")?;
     // reference: the unwrapped position now (LAMMPS ComputeDisplaceAtom constructor)
-    let d = sim.sys.domain().map_err(|e| c.plain(e))?.clone();
-    let xu: Vec<[f64; 3]> = (0..sim.sys.atoms.len())
+    let d = sim.sys().domain().map_err(|e| c.plain(e))?.clone();
+    let a = &sim.sys().atoms;
+    let xu: Vec<[f64; 3]> = (0..a.len())
         .map(|i| {
-            let u = d.unmap(&sim.sys.atoms.x[i], &sim.sys.atoms.image[i]);
+            let u = d.unmap(&a.x[i], &a.image[i]);
             [u.x, u.y, u.z]
         })
         .collect();
-    let e = sim.sys.atoms.extra_mut(&c.extra_key(), 3);
+    let e = sim.sys_mut().atoms.extra_mut(&c.extra_key(), 3);
     for (i, u) in xu.iter().enumerate() {
         e.data[3 * i..3 * i + 3].copy_from_slice(u);
     }
@@ -67,9 +68,9 @@ impl ComputeStyle for DisplaceAtom {
             }
         }
     }
-    fn compute_peratom(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
-        let d = sim.sys.domain()?;
-        let a = &sim.sys.atoms;
+    fn compute_peratom(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
+        let d = sim.sys().domain()?;
+        let a = &sim.sys().atoms;
         let n = a.len();
         let r = match a.column(self.column) {
             Some(e) if e.data.len() == 3 * n => &e.data,

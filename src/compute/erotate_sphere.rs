@@ -5,7 +5,7 @@
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::atoms::Atoms;
 use crate::error::Result;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -19,7 +19,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     c.args.count(0, 0, "ID group erotate/sphere")?;
     Ok(Box::new(ErotateSphere))
 }
@@ -47,7 +47,7 @@ impl ComputeStyle for ErotateSphere {
     fn extensive(&self, _idx: Option<usize>) -> bool {
         true
     }
-    fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
-        Ok(erotate_sphere(&sim.sys.atoms, c.groupbit))
+    fn compute_scalar(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
+        Ok(erotate_sphere(&sim.sys().atoms, c.groupbit))
     }
 }

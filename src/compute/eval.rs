@@ -6,7 +6,7 @@
 
 use super::with_compute;
 use crate::error::{Diag, Result};
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 
 /// Per-atom values, one row per atom in the current atom order: `ncols` 0 is a per-atom vector
 /// (one value per atom), otherwise an array of `ncols` columns.
@@ -87,7 +87,7 @@ pub(crate) fn split_ref(w: &str) -> Result<(&str, Option<Option<usize>>)> {
 
 /// `c_ID`, `c_ID[i]`, `c_ID[*]`, `f_ID...` or an attribute name, checked against the computes and
 /// fixes that exist now; `[*]` gives every column, as LAMMPS's wildcard expansion.
-pub(crate) fn parse_peratom_ref(sim: &Sim, w: &str) -> Result<Vec<PerAtomRef>> {
+pub(crate) fn parse_peratom_ref(sim: &dyn Pointers, w: &str) -> Result<Vec<PerAtomRef>> {
     if let Some(a) = super::attr::Attr::parse(w) {
         return Ok(vec![PerAtomRef::Attr(a)]);
     }
@@ -100,11 +100,10 @@ pub(crate) fn parse_peratom_ref(sim: &Sim, w: &str) -> Result<Vec<PerAtomRef>> {
             )
             .word(w));
         }
-        if let Some(v) = sim.vars.map.get(name) {
-            if !v.is_per_atom() {
+        if let Some(v) = sim.variable_style(name) {
+            if !crate::pointers::is_per_atom_style(v) {
                 return Err(Diag::new(format!(
-                    "variable {name} is {}-style: per-atom values need an atom-style variable",
-                    v.style()
+                    "variable {name} is {v}-style: per-atom values need an atom-style variable"
                 ))
                 .word(w));
             }
@@ -159,26 +158,27 @@ pub(crate) fn parse_peratom_ref(sim: &Sim, w: &str) -> Result<Vec<PerAtomRef>> {
 }
 
 /// The values of a per-atom quantity now, one per atom.
-pub(crate) fn peratom_values(sim: &mut Sim, r: &PerAtomRef) -> Result<Vec<f64>> {
+pub(crate) fn peratom_values(sim: &mut dyn Pointers, r: &PerAtomRef) -> Result<Vec<f64>> {
     Ok(match r {
         PerAtomRef::Attr(a) => {
-            let d = sim.sys.domain()?;
-            (0..sim.sys.atoms.len())
-                .map(|i| a.value(&sim.sys.atoms, d, i))
+            let sys = sim.sys();
+            let d = sys.domain()?;
+            (0..sys.atoms.len())
+                .map(|i| a.value(&sys.atoms, d, i))
                 .collect()
         }
         PerAtomRef::Compute(id, col) => peratom(sim, id)?.checked(id, *col)?.column(*col),
         PerAtomRef::Fix(id, col) => crate::fix::peratom(sim, id)?
             .checked(id, *col)?
             .column(*col),
-        PerAtomRef::Var(name) => crate::input::variables::compute_atom(sim, name)?,
+        PerAtomRef::Var(name) => sim.compute_atom(name)?,
     })
 }
 
-fn find<'a>(sim: &'a Sim, id: &str) -> Result<&'a super::Compute> {
-    sim.computes.get(id).ok_or_else(|| {
+fn find<'a>(sim: &'a dyn Pointers, id: &str) -> Result<&'a super::Compute> {
+    sim.computes().get(id).ok_or_else(|| {
         let mut d = Diag::new("no compute with this ID").word(id);
-        if let Some(h) = crate::error::did_you_mean(id, sim.computes.keys().map(|s| s.as_str())) {
+        if let Some(h) = crate::error::did_you_mean(id, sim.computes().keys().map(|s| s.as_str())) {
             d = d.help(h);
         }
         d
@@ -187,7 +187,7 @@ fn find<'a>(sim: &'a Sim, id: &str) -> Result<&'a super::Compute> {
 
 /// The number of per-atom columns of compute `id` (0 for a per-atom vector), or an error when it
 /// computes no per-atom values.
-pub(crate) fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
+pub(crate) fn peratom_columns(sim: &dyn Pointers, id: &str) -> Result<usize> {
     let c = find(sim, id)?;
     match c.shape().peratom {
         Some(n) => Ok(n),
@@ -199,7 +199,7 @@ pub(crate) fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
 }
 
 /// Per-atom values of compute `id` now (atoms out of its group get 0, as in LAMMPS).
-pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
+pub fn peratom(sim: &mut dyn Pointers, id: &str) -> Result<PerAtom> {
     let c = find(sim, id)?;
     let ncols = match c.shape().peratom {
         Some(k) => k,
@@ -216,7 +216,7 @@ pub fn peratom(sim: &mut Sim, id: &str) -> Result<PerAtom> {
 }
 
 /// Global scalar (`idx` None) or element `idx` (0-based) of the global vector of compute `id`.
-pub fn global(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64> {
+pub fn global(sim: &mut dyn Pointers, id: &str, idx: Option<usize>) -> Result<f64> {
     let c = find(sim, id).map_err(|d| d.word(format!("c_{id}")))?;
     let shape = c.shape();
     let what = |c: &super::Compute| format!("compute {id} ({})", c.style);
@@ -257,9 +257,9 @@ pub fn global(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64> {
 
 /// The global scalar of compute `id` (LAMMPS `compute_scalar`), as thermo's `temp`, `ke` and
 /// `press`, a pressure's temperature and `velocity` read it.
-pub fn scalar(sim: &mut Sim, id: &str) -> Result<f64> {
+pub fn scalar(sim: &mut dyn Pointers, id: &str) -> Result<f64> {
     let c = sim
-        .computes
+        .computes()
         .get(id)
         .ok_or_else(|| Diag::new("no compute with this ID").word(format!("c_{id}")))?;
     if !c.shape().scalar {
@@ -274,14 +274,14 @@ pub fn scalar(sim: &mut Sim, id: &str) -> Result<f64> {
 
 /// The degrees of freedom of temperature compute `id` as last counted (0 for a compute that
 /// is none): thermo's `ke`, a pressure's kinetic term.
-pub fn dof(sim: &Sim, id: &str) -> f64 {
-    sim.computes.get(id).map_or(0.0, |c| c.state.dof())
+pub fn dof(sim: &dyn Pointers, id: &str) -> f64 {
+    sim.computes().get(id).map_or(0.0, |c| c.state.dof())
 }
 
 /// Whether compute `id` computes a temperature (LAMMPS `tempflag`): `thermo_modify temp`,
 /// `velocity temp`. The error names the word: no such compute, or not a temperature.
-pub(crate) fn require_temperature(sim: &Sim, id: &str) -> Result<()> {
-    match sim.computes.get(id) {
+pub(crate) fn require_temperature(sim: &dyn Pointers, id: &str) -> Result<()> {
+    match sim.computes().get(id) {
         Some(c) if c.state.tempflag() => Ok(()),
         Some(_) => Err(Diag::new("this compute does not compute a temperature").word(id)),
         None => Err(Diag::new("no compute with this ID").word(id)),
@@ -291,8 +291,8 @@ pub(crate) fn require_temperature(sim: &Sim, id: &str) -> Result<()> {
 /// Give the pressure compute `press` the temperature compute `temp` (LAMMPS
 /// `reset_extra_compute_fix`, as `thermo_modify temp` does to the thermo pressure); nothing if
 /// there is no compute `press`.
-pub(crate) fn reset_temperature(sim: &mut Sim, press: &str, temp: &str) -> Result<()> {
-    let Some(c) = sim.computes.get_mut(press) else {
+pub(crate) fn reset_temperature(sim: &mut dyn Pointers, press: &str, temp: &str) -> Result<()> {
+    let Some(c) = sim.computes_mut().get_mut(press) else {
         return Ok(());
     };
     if c.state.reset_temperature(temp) {
@@ -307,7 +307,7 @@ pub(crate) fn reset_temperature(sim: &mut Sim, press: &str, temp: &str) -> Resul
 }
 
 /// Local values of compute `id` now: one row per pair, `ncols` columns (0: a local vector).
-pub fn local(sim: &mut Sim, id: &str) -> Result<PerAtom> {
+pub fn local(sim: &mut dyn Pointers, id: &str) -> Result<PerAtom> {
     let c = find(sim, id)?;
     let ncols = match c.shape().local {
         Some(n) => n,
@@ -325,13 +325,13 @@ pub fn local(sim: &mut Sim, id: &str) -> Result<PerAtom> {
 
 /// Run setup of compute `id` (LAMMPS `Compute::init` and `setup`): counts of degrees of
 /// freedom, group counts and masses. `velocity` sets up its temperature compute so.
-pub fn init(sim: &mut Sim, id: &str) -> Result<()> {
+pub fn init(sim: &mut dyn Pointers, id: &str) -> Result<()> {
     with_compute(sim, id, |st, sim, c| st.init(sim, c))
 }
 
 /// Run setup of every compute, in definition order.
-pub(crate) fn init_all(sim: &mut Sim) -> Result<()> {
-    let ids: Vec<String> = sim.computes.keys().cloned().collect();
+pub(crate) fn init_all(sim: &mut dyn Pointers) -> Result<()> {
+    let ids: Vec<String> = sim.computes().keys().cloned().collect();
     for id in ids {
         init(sim, &id)?;
     }

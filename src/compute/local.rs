@@ -12,7 +12,7 @@
 
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum PairValue {
@@ -122,24 +122,25 @@ pub(crate) fn parse_property(s: &Args) -> Result<(Vec<PropertyValue>, bool)> {
 /// A listed pair: atom indices i and j, del = x_i - x_j (minimum image), r^2.
 type Row = (usize, usize, [f64; 3], f64);
 
-fn pairs(sim: &Sim, bit: u32, radius: bool) -> Result<Vec<Row>> {
-    if sim.pair.is_none() {
+fn pairs(sim: &dyn Pointers, bit: u32, radius: bool) -> Result<Vec<Row>> {
+    if sim.pair().is_none() {
         return Err(Diag::new(
             "a pair local compute needs a granular pair style (LAMMPS: No pair style is defined for compute pair/local)",
         ));
     }
-    let a = &sim.sys.atoms;
-    let d = sim.sys.domain()?;
+    let a = &sim.sys().atoms;
+    let d = sim.sys().domain()?;
     // the largest radius of each type (the granular styles' maxrad_dynamic), poured beads too
-    let mut maxrad = vec![0.0f64; sim.ntypes + 1];
+    let ntypes = sim.ntypes();
+    let mut maxrad = vec![0.0f64; ntypes + 1];
     for i in 0..a.len() {
-        let t = (a.type_[i] as usize).min(sim.ntypes);
+        let t = (a.type_[i] as usize).min(ntypes);
         maxrad[t] = maxrad[t].max(a.radius[i]);
     }
-    for f in sim.fixes.values() {
+    for f in sim.fixes().values() {
         // (LAMMPS: `extract("radius", itype)` of the pour fix)
         if let Some(p) = f.as_style::<crate::fix::pour::PourFix>() {
-            let t = (p.params.atom_type.max(0) as usize).min(sim.ntypes);
+            let t = (p.params.atom_type.max(0) as usize).min(ntypes);
             maxrad[t] = maxrad[t].max(p.max_radius());
         }
     }
@@ -153,7 +154,7 @@ fn pairs(sim: &Sim, bit: u32, radius: bool) -> Result<Vec<Row>> {
             a.radius[i] + a.radius[j]
         } else {
             let (ti, tj) = (a.type_[i] as usize, a.type_[j] as usize);
-            maxrad[ti.min(sim.ntypes)] + maxrad[tj.min(sim.ntypes)]
+            maxrad[ti.min(ntypes)] + maxrad[tj.min(ntypes)]
         };
         if rsq < cut * cut {
             let mut del = a.x[i] - a.x[j];
@@ -168,19 +169,19 @@ fn pairs(sim: &Sim, bit: u32, radius: bool) -> Result<Vec<Row>> {
 
 /// `compute pair/local`: one row per pair, `values.len()` columns.
 pub(crate) fn pair_local(
-    sim: &Sim,
+    sim: &dyn Pointers,
     bit: u32,
     values: &[PairValue],
     radius: bool,
 ) -> Result<Vec<f64>> {
     let rows = pairs(sim, bit, radius)?;
-    let p = sim.pair.as_ref().expect("checked by pairs()");
-    let a = &sim.sys.atoms;
+    let p = sim.pair().expect("checked by pairs()");
+    let a = &sim.sys().atoms;
     let freeze = crate::fix::freeze_bit(sim);
     // the shear history of each listed pair, by atom IDs (the engine's list, as LAMMPS's
     // single() reads the history of the pair style's own list)
     let mut shear: std::collections::HashMap<(i64, i64), [f64; 3]> = Default::default();
-    for (ti, tj, s) in sim.sys.neigh.history_by_tags() {
+    for (ti, tj, s) in sim.sys().neigh.history_by_tags() {
         shear.insert((ti, tj), s);
     }
     let needs_single = values.iter().any(|v| *v != PairValue::Dist);
@@ -235,13 +236,13 @@ pub(crate) fn pair_local(
 
 /// `compute property/local`: the same rows as pair/local.
 pub(crate) fn property_local(
-    sim: &Sim,
+    sim: &dyn Pointers,
     bit: u32,
     values: &[PropertyValue],
     radius: bool,
 ) -> Result<Vec<f64>> {
     let rows = pairs(sim, bit, radius)?;
-    let a = &sim.sys.atoms;
+    let a = &sim.sys().atoms;
     let mut out = Vec::with_capacity(rows.len() * values.len());
     for (i, j, _, _) in rows {
         for v in values {

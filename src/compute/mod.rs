@@ -37,7 +37,7 @@ use crate::error::{Diag, Origin, Result};
 use crate::fix::Reads;
 use crate::input::args::Args;
 use crate::plan::readers::Needs;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::StyleInfo;
 use indexmap::IndexMap;
 use std::any::Any;
@@ -52,7 +52,7 @@ pub struct ComputeEntry {
     /// Parse the words after the style name and do what LAMMPS's constructor does with the
     /// deck (check the IDs it names, store reference positions): the compute's state, or an
     /// error naming the word.
-    pub create: fn(&mut Sim, &ComputeArgs) -> Result<Box<dyn ComputeStyle>>,
+    pub create: fn(&mut dyn Pointers, &ComputeArgs) -> Result<Box<dyn ComputeStyle>>,
 }
 
 /// What a compute constructor is given beside the deck: the compute's ID and group, and the
@@ -168,7 +168,8 @@ impl Default for DofSettings {
 }
 
 /// A compute style: its shape flags and the values it computes when a reader invokes it, with
-/// defaults meaning "gives nothing of the kind". The evaluations take the [`Sim`] (a compute
+/// defaults meaning "gives nothing of the kind". The evaluations take the deck as
+/// [`Pointers`] (a compute
 /// reads atoms, the box, the neighbour pairs, other computes and variables), with this compute
 /// taken out of it while they run ([`with_compute`]); the compute layer ([`eval`]) checks the
 /// shape before it calls them.
@@ -209,7 +210,7 @@ pub trait ComputeStyle: ComputeBase + std::fmt::Debug + Send + Sync + 'static {
 
     /// Run setup (LAMMPS `init` and `setup`): count degrees of freedom, group atoms and masses;
     /// an error stops the run before it starts.
-    fn init(&mut self, _sim: &Sim, _c: &ComputeInfo) -> Result<()> {
+    fn init(&mut self, _sim: &dyn Pointers, _c: &ComputeInfo) -> Result<()> {
         Ok(())
     }
     /// Atoms `first..` were just created (LAMMPS `set_arrays`): give them their column values.
@@ -217,19 +218,19 @@ pub trait ComputeStyle: ComputeBase + std::fmt::Debug + Send + Sync + 'static {
 
     // --- evaluation, when a reader invokes it
 
-    fn compute_scalar(&mut self, _sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
+    fn compute_scalar(&mut self, _sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
         Err(c.gives_no("global scalar"))
     }
     /// The whole global vector.
-    fn compute_vector(&mut self, _sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_vector(&mut self, _sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         Err(c.gives_no("global vector"))
     }
     /// The per-atom values, atom-major, `max(1, columns)` per atom (atoms out of the group 0).
-    fn compute_peratom(&mut self, _sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_peratom(&mut self, _sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         Err(c.gives_no("per-atom values"))
     }
     /// The local values, row-major, `max(1, columns)` per row.
-    fn compute_local(&mut self, _sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_local(&mut self, _sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         Err(c.gives_no("local values"))
     }
 
@@ -318,7 +319,7 @@ impl Compute {
     /// Create `compute ID group style args` from its table entry (`a`: the words from the style
     /// on); errors in the words of a known style name the style: "compute stress/atom: ...".
     pub fn create(
-        sim: &mut Sim,
+        sim: &mut dyn Pointers,
         id: &str,
         group: &str,
         groupbit: u32,
@@ -430,11 +431,11 @@ impl ComputeStyle for Taken {
 /// computes read the rest of the deck through the `LAMMPS` pointer); a compute that reads
 /// itself (through a variable) is an error, not an endless loop.
 pub(crate) fn with_compute<R>(
-    sim: &mut Sim,
+    sim: &mut dyn Pointers,
     id: &str,
-    f: impl FnOnce(&mut dyn ComputeStyle, &mut Sim, &ComputeInfo) -> Result<R>,
+    f: impl FnOnce(&mut dyn ComputeStyle, &mut dyn Pointers, &ComputeInfo) -> Result<R>,
 ) -> Result<R> {
-    let Some(c) = sim.computes.get_mut(id) else {
+    let Some(c) = sim.computes_mut().get_mut(id) else {
         return Err(Diag::new("no compute with this ID").word(id));
     };
     if c.state.as_any().is::<Taken>() {
@@ -448,7 +449,7 @@ pub(crate) fn with_compute<R>(
     let mut state = std::mem::replace(&mut c.state, Box::new(Taken(shape)));
     let info = std::mem::take(&mut c.info);
     let r = f(state.as_mut(), sim, &info);
-    if let Some(c) = sim.computes.get_mut(id) {
+    if let Some(c) = sim.computes_mut().get_mut(id) {
         c.state = state;
         c.info = info;
     }
@@ -457,12 +458,13 @@ pub(crate) fn with_compute<R>(
 
 /// Per-atom columns of computes that start from the atom's creation (compute displace/atom: the
 /// reference is the position at insertion, as LAMMPS's `set_arrays`).
-pub fn set_arrays(sim: &mut Sim, first: usize) {
-    if sim.sys.domain.is_none() {
+pub fn set_arrays(sim: &mut dyn Pointers, first: usize) {
+    if sim.sys().domain.is_none() {
         return;
     }
-    for c in sim.computes.values() {
-        c.state.set_arrays(&mut sim.sys, &c.info, first);
+    let p = sim.parts();
+    for c in p.computes.values() {
+        c.state.set_arrays(p.sys, &c.info, first);
     }
 }
 

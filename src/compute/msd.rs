@@ -15,7 +15,7 @@
 //! displacement is then taken from the updated reference (what LAMMPS 22 Jul 2025 prints: with
 //! beads at constant speed v the first steps give (2/3 v)^2, (1.25 v)^2, (1.8 v)^2 ...). As in
 //! LAMMPS the reference moves once per reader (a thermo line, a dump frame, a fix ave/time or
-//! print invocation: [`crate::sim::Sim::read_epoch`]), however many of its values that reader
+//! print invocation: [`crate::pointers::Pointers::read_epoch`]), however many of its values that reader
 //! takes, so two readers on one step move it twice.
 
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
@@ -23,7 +23,7 @@ use crate::atoms::ColumnId;
 use crate::error::Result;
 use crate::group::Members;
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -41,7 +41,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let mut m = Msd::parse(c.args)?;
     m.column = Some(store_reference(sim, c, m.com).map_err(|e| c.plain(e))?);
     Ok(Box::new(m))
@@ -54,7 +54,7 @@ pub(crate) struct Msd {
     pub average: bool,
     /// evaluations taken into the running average (LAMMPS `naverage`, 1 at definition)
     pub naverage: f64,
-    /// `average yes`: the reader ([`Sim::read_epoch`]) of the last evaluation and its value
+    /// `average yes`: the reader ([`Pointers::read_epoch`]) of the last evaluation and its value
     pub last: Option<(u64, [f64; 4])>,
     /// group atom count and mass at the last run setup (LAMMPS `nmsd`, `masstotal`)
     pub nmsd: usize,
@@ -89,27 +89,27 @@ impl Msd {
 
     /// `ComputeMSD::compute_vector`; with `average yes` the running-average reference moves on
     /// (once per reader: a second read by the same reader gets the same value).
-    fn evaluate(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<[f64; 4]> {
+    fn evaluate(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<[f64; 4]> {
         let (id, bit) = (c.id.as_str(), c.groupbit);
         if !self.average {
             return self.vector(sim, id, bit);
         }
         if let Some((epoch, v)) = self.last {
-            if epoch == sim.read_epoch {
+            if epoch == sim.read_epoch() {
                 return Ok(v);
             }
         }
-        let d = sim.sys.domain()?.clone();
-        let members = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), bit, None);
+        let d = sim.sys().domain()?.clone();
+        let members = Members::of(&sim.sys().atoms, sim.sys().domain.as_ref(), bit, None);
         let cm = if self.com {
             members.xcm(self.masstotal)
         } else {
             crate::atoms::V3::zeros()
         };
-        let n = sim.sys.atoms.len();
+        let n = sim.sys().atoms.len();
         let col = self.reference(id)?;
         if sim
-            .sys
+            .sys()
             .atoms
             .column(col)
             .is_none_or(|e| e.data.len() != 3 * n)
@@ -118,7 +118,7 @@ impl Msd {
         }
         let index = members.index.clone();
         drop(members);
-        let a = &mut sim.sys.atoms;
+        let a = &mut sim.sys_mut().atoms;
         let mut r = a.take_column(col);
         let navfac = 1.0 / (self.naverage + 1.0);
         let mut s = [0.0; 4];
@@ -136,7 +136,7 @@ impl Msd {
         a.put_column(col, r);
         per_atom(&mut s, self.nmsd);
         self.naverage += 1.0;
-        self.last = Some((sim.read_epoch, s));
+        self.last = Some((sim.read_epoch(), s));
         Ok(s)
     }
 
@@ -145,15 +145,15 @@ impl Msd {
     }
 
     /// The mean square displacement from the fixed reference (`average no`).
-    fn vector(&self, sim: &Sim, id: &str, groupbit: u32) -> Result<[f64; 4]> {
-        let d = sim.sys.domain()?;
-        let members = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), groupbit, None);
+    fn vector(&self, sim: &dyn Pointers, id: &str, groupbit: u32) -> Result<[f64; 4]> {
+        let d = sim.sys().domain()?;
+        let members = Members::of(&sim.sys().atoms, sim.sys().domain.as_ref(), groupbit, None);
         let cm = if self.com {
             members.xcm(self.masstotal)
         } else {
             crate::atoms::V3::zeros()
         };
-        let a = &sim.sys.atoms;
+        let a = &sim.sys().atoms;
         let r = match a.column(self.reference(id)?) {
             Some(e) if e.data.len() == 3 * a.len() => &e.data,
             _ => return Err(lost_reference(id)),
@@ -179,30 +179,35 @@ impl ComputeStyle for Msd {
         }
     }
     /// `ComputeMSD::init`: the group's count and mass.
-    fn init(&mut self, sim: &Sim, c: &ComputeInfo) -> Result<()> {
+    fn init(&mut self, sim: &dyn Pointers, c: &ComputeInfo) -> Result<()> {
         self.last = None;
-        let members = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), c.groupbit, None);
+        let members = Members::of(
+            &sim.sys().atoms,
+            sim.sys().domain.as_ref(),
+            c.groupbit,
+            None,
+        );
         self.nmsd = members.index.len();
         self.masstotal = members.mass();
         Ok(())
     }
-    fn compute_vector(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_vector(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         Ok(self.evaluate(sim, c)?.to_vec())
     }
 }
 
 /// The reference: unwrapped positions now, less the centre of mass with `com yes` (atoms out of
 /// the group get 0, as LAMMPS's constructor gives them), in a new column: its handle.
-fn store_reference(sim: &mut Sim, c: &ComputeArgs, com: bool) -> Result<ColumnId> {
+fn store_reference(sim: &mut dyn Pointers, c: &ComputeArgs, com: bool) -> Result<ColumnId> {
     let bit = c.groupbit;
-    let d = sim.sys.domain()?.clone();
+    let d = sim.sys().domain()?.clone();
     let cm = if com {
-        let m = Members::of(&sim.sys.atoms, sim.sys.domain.as_ref(), bit, None);
+        let m = Members::of(&sim.sys().atoms, sim.sys().domain.as_ref(), bit, None);
         m.xcm(m.mass())
     } else {
         crate::atoms::V3::zeros()
     };
-    let a = &sim.sys.atoms;
+    let a = &sim.sys().atoms;
     let refs: Vec<[f64; 3]> = (0..a.len())
         .map(|i| {
             if a.mask[i] & bit == 0 {
@@ -212,7 +217,7 @@ fn store_reference(sim: &mut Sim, c: &ComputeArgs, com: bool) -> Result<ColumnId
             [u.x, u.y, u.z]
         })
         .collect();
-    let e = sim.sys.atoms.extra_mut(&c.extra_key(), 3);
+    let e = sim.sys_mut().atoms.extra_mut(&c.extra_key(), 3);
     for (i, u) in refs.iter().enumerate() {
         e.data[3 * i..3 * i + 3].copy_from_slice(u);
     }

@@ -5,7 +5,7 @@
 use super::local::{self, PairValue};
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::Result;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -23,7 +23,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let (values, radius) = local::parse_pair(c.args)?;
     Ok(Box::new(PairLocal { values, radius }))
 }
@@ -42,7 +42,7 @@ impl ComputeStyle for PairLocal {
             ..Shape::scalar(false)
         }
     }
-    fn compute_local(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_local(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         local::pair_local(sim, c.groupbit, &self.values, self.radius)
     }
 }

@@ -3,7 +3,7 @@
 
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::Result;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -17,7 +17,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(_sim: &mut Sim, _c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(_sim: &mut dyn Pointers, _c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     Ok(Box::new(Pe))
 }
 
@@ -31,7 +31,7 @@ impl ComputeStyle for Pe {
     fn extensive(&self, _idx: Option<usize>) -> bool {
         true
     }
-    fn compute_scalar(&mut self, _sim: &mut Sim, _c: &ComputeInfo) -> Result<f64> {
+    fn compute_scalar(&mut self, _sim: &mut dyn Pointers, _c: &ComputeInfo) -> Result<f64> {
         Ok(0.0)
     }
 }

@@ -6,7 +6,7 @@ use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::{Diag, Result};
 use crate::fix::Reads;
 use crate::plan::readers::Needs;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -22,9 +22,9 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let temp = c.args.word(0, "the ID of a temperature compute")?;
-    if !sim.computes.contains_key(temp) {
+    if !sim.computes().contains_key(temp) {
         return Err(c.plain(
             Diag::new("no compute with this ID (the temperature compute of pressure)").word(temp),
         ));
@@ -57,22 +57,22 @@ impl ComputeStyle for Pressure {
         self.temp = id.to_string();
         true
     }
-    fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
+    fn compute_scalar(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
         // LAMMPS ComputePressure::compute_scalar: (dof kB T + tr W) / 3 / V; walls and gravity
         // add no virial
         let t = super::eval::scalar(sim, &self.temp)?;
         let dof = super::eval::dof(sim, &self.temp);
         let id = &c.id;
-        let w = sim.virial.ok_or_else(|| {
+        let w = sim.virial().ok_or_else(|| {
             Diag::new(format!(
                 "the pair virial of compute {id} (pressure) was not computed at step {}: it is summed on the steps where thermo, a dump, fix ave/* or fix print reads it, and this read is none of them (LAMMPS stops too: 'Virial was not tallied on needed timestep')",
-                sim.sys.step
+                sim.sys().step
             ))
             .word(format!("c_{id}"))
         })?;
         // as LAMMPS rounds it: times the inverse volume (nktv2p = 1 in the units sable has)
-        let inv_volume = 1.0 / sim.sys.domain()?.volume();
-        Ok((dof * sim.units.boltz() * t + w[0] + w[1] + w[2]) / 3.0 * inv_volume)
+        let inv_volume = 1.0 / sim.sys().domain()?.volume();
+        Ok((dof * sim.units().boltz() * t + w[0] + w[1] + w[2]) / 3.0 * inv_volume)
     }
     fn needs(&self) -> Needs {
         Needs {

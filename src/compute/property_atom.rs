@@ -6,7 +6,7 @@ use super::attr::{self, Attr};
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::{Diag, Result};
 use crate::plan::readers::Needs;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -21,7 +21,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let s = c.args;
     if s.is_empty() {
         return Err(Diag::new(
@@ -66,9 +66,9 @@ impl ComputeStyle for PropertyAtom {
             ..Needs::default()
         }
     }
-    fn compute_peratom(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
-        let d = sim.sys.domain()?;
-        let a = &sim.sys.atoms;
+    fn compute_peratom(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
+        let d = sim.sys().domain()?;
+        let a = &sim.sys().atoms;
         let n = a.len();
         let width = self.attrs.len();
         let mut data = vec![0.0; n * width];

@@ -5,7 +5,7 @@
 use super::local::{self, PropertyValue};
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::Result;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -20,7 +20,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let (values, radius) = local::parse_property(c.args)?;
     Ok(Box::new(PropertyLocal { values, radius }))
 }
@@ -39,7 +39,7 @@ impl ComputeStyle for PropertyLocal {
             ..Shape::scalar(false)
         }
     }
-    fn compute_local(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_local(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         local::property_local(sim, c.groupbit, &self.values, self.radius)
     }
 }

@@ -22,7 +22,7 @@ use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::{Diag, Result};
 use crate::fix::Reads;
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub const ENTRY: ComputeEntry = ComputeEntry {
@@ -48,7 +48,7 @@ pub const ENTRY: ComputeEntry = ComputeEntry {
 
 /// Parse, then resolve the inputs against the computes and fixes that exist now (as LAMMPS's
 /// constructor expands wildcards and checks the IDs).
-fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let mut r = Reduce::parse(c.args)?;
     r.resolve(sim)?;
     Ok(Box::new(r))
@@ -211,13 +211,13 @@ impl Reduce {
 
     /// Resolve the inputs against the computes and fixes that exist now (at definition, as
     /// LAMMPS's constructor expands wildcards and checks the IDs).
-    pub fn resolve(&mut self, sim: &Sim) -> Result<()> {
+    pub fn resolve(&mut self, sim: &dyn Pointers) -> Result<()> {
         if self.local {
             let mut li = Vec::new();
             for w in &self.words {
                 let (id, idx) = super::eval::split_ref(&w[2..]).map_err(|d| d.word(w.clone()))?;
                 let c = sim
-                    .computes
+                    .computes()
                     .get(id)
                     .ok_or_else(|| Diag::new("no compute with this ID").word(w.clone()))?;
                 let Some(ncols) = c.shape().local else {
@@ -301,7 +301,7 @@ impl Reduce {
 }
 
 /// `ComputeReduce::compute_vector` (or `compute_scalar` with one input).
-pub fn evaluate(sim: &mut Sim, groupbit: u32, r: &Reduce) -> Result<Vec<f64>> {
+pub fn evaluate(sim: &mut dyn Pointers, groupbit: u32, r: &Reduce) -> Result<Vec<f64>> {
     let mut out = Vec::with_capacity(r.len());
     // the atom (or row) of each input's min or max (for replace)
     let mut at: Vec<Option<usize>> = Vec::with_capacity(r.len());
@@ -324,7 +324,7 @@ pub fn evaluate(sim: &mut Sim, groupbit: u32, r: &Reduce) -> Result<Vec<f64>> {
         } else {
             (super::eval::peratom_values(sim, &r.inputs[m])?, false)
         };
-        let atoms = &sim.sys.atoms;
+        let atoms = &sim.sys().atoms;
         let mut n = 0usize;
         let mut index = None;
         let mut acc = match r.mode {
@@ -384,10 +384,10 @@ impl ComputeStyle for Reduce {
     fn extensive(&self, _idx: Option<usize>) -> bool {
         matches!(self.mode, Mode::Sum | Mode::SumSq | Mode::SumAbs)
     }
-    fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
+    fn compute_scalar(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
         Ok(evaluate(sim, c.groupbit, self)?[0])
     }
-    fn compute_vector(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_vector(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         evaluate(sim, c.groupbit, self)
     }
     fn reads(&self) -> Vec<Reads<'_>> {

@@ -7,7 +7,7 @@ use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, Shape};
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
 use crate::plan::readers::Needs;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -95,14 +95,14 @@ impl StressAtom {
     }
 }
 
-fn create(sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let mut notes = Vec::new();
     let s = StressAtom::parse(c.id, c.group, c.args, &mut |n| notes.push(n))?;
     for n in notes {
         sim.note_once(&n);
     }
     if let Some(t) = &s.temp {
-        if !sim.computes.contains_key(t) {
+        if !sim.computes().contains_key(t) {
             return Err(c.plain(
                 Diag::new("no compute with this ID (the temperature compute of stress/atom)")
                     .word(t.clone()),
@@ -125,18 +125,18 @@ impl ComputeStyle for StressAtom {
             ..Needs::default()
         }
     }
-    fn compute_peratom(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
+    fn compute_peratom(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
         // LAMMPS ComputeStressAtom::compute_peratom: -(pair virial + m v_a v_b), a stress
         // times a volume, in the order xx yy zz xy xz yz. The per-atom virial is summed by
         // the force call of the steps its readers read (plan::readers).
         let (id, bit) = (&c.id, c.groupbit);
-        let a = &sim.sys.atoms;
+        let a = &sim.sys().atoms;
         let n = a.len();
-        let vatom = sim.vatom.as_deref().filter(|v| v.len() == n);
+        let vatom = sim.vatom().filter(|v| v.len() == n);
         if self.pair && vatom.is_none() {
             return Err(Diag::new(format!(
                 "the per-atom virial of compute {id} (stress/atom) was not computed at step {}: it is summed on the steps where a dump, thermo, fix ave/* or fix print reads it, and this read is none of them (LAMMPS stops too: 'Per-atom virial was not tallied on needed timestep')",
-                sim.sys.step
+                sim.sys().step
             ))
             .word(id.clone()));
         }

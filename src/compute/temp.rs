@@ -4,7 +4,7 @@
 
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, DofSettings, Shape};
 use crate::error::Result;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -18,7 +18,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     c.args.count(0, 0, "ID group temp")?;
     Ok(Box::new(Temp::default()))
 }
@@ -51,19 +51,19 @@ impl ComputeStyle for Temp {
     fn dof_settings(&mut self) -> Option<&mut DofSettings> {
         Some(&mut self.settings)
     }
-    fn init(&mut self, sim: &Sim, c: &ComputeInfo) -> Result<()> {
-        self.count(&sim.sys.atoms, c.groupbit);
+    fn init(&mut self, sim: &dyn Pointers, c: &ComputeInfo) -> Result<()> {
+        self.count(&sim.sys().atoms, c.groupbit);
         Ok(())
     }
-    fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
+    fn compute_scalar(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
         if self.settings.dynamic {
-            self.count(&sim.sys.atoms, c.groupbit);
+            self.count(&sim.sys().atoms, c.groupbit);
         }
         Ok(super::temperature(
-            &sim.sys.atoms,
+            &sim.sys().atoms,
             c.groupbit,
             self.dof,
-            sim.units.boltz(),
+            sim.units().boltz(),
         ))
     }
 }

@@ -24,7 +24,7 @@
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, DofSettings, Shape};
 use crate::atoms::Atoms;
 use crate::error::{Diag, Result};
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
@@ -47,7 +47,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
 /// LAMMPS `INERTIA`: the moment of inertia of a solid sphere over m R^2.
 const INERTIA: f64 = 0.4;
 
-fn create(_sim: &mut Sim, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let s = c.args;
     let mut rotate = false;
     let mut k = 0;
@@ -139,11 +139,11 @@ impl ComputeStyle for TempSphere {
     fn dof_settings(&mut self) -> Option<&mut DofSettings> {
         Some(&mut self.settings)
     }
-    fn init(&mut self, sim: &Sim, c: &ComputeInfo) -> Result<()> {
-        self.count(&sim.sys.atoms, c)
+    fn init(&mut self, sim: &dyn Pointers, c: &ComputeInfo) -> Result<()> {
+        self.count(&sim.sys().atoms, c)
     }
-    fn compute_scalar(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<f64> {
-        let a = &sim.sys.atoms;
+    fn compute_scalar(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
+        let a = &sim.sys().atoms;
         let mut t = 0.0;
         for i in 0..a.len() {
             if a.mask[i] & c.groupbit == 0 {
@@ -156,18 +156,18 @@ impl ComputeStyle for TempSphere {
             t += (w.x * w.x + w.y * w.y + w.z * w.z) * INERTIA * m * r * r;
         }
         if self.settings.dynamic {
-            self.count(&sim.sys.atoms, c)?;
+            self.count(&sim.sys().atoms, c)?;
         }
         // tfactor = mvv2e / (dof kB), mvv2e = 1 in the units sable has
         let tfactor = if self.dof > 0.0 {
-            1.0 / (self.dof * sim.units.boltz())
+            1.0 / (self.dof * sim.units().boltz())
         } else {
             0.0
         };
         Ok(t * tfactor)
     }
-    fn compute_vector(&mut self, sim: &mut Sim, c: &ComputeInfo) -> Result<Vec<f64>> {
-        let a = &sim.sys.atoms;
+    fn compute_vector(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<Vec<f64>> {
+        let a = &sim.sys().atoms;
         let mut t = [0.0; 6];
         for i in 0..a.len() {
             if a.mask[i] & c.groupbit == 0 {

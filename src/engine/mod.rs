@@ -11,3 +11,13 @@ pub mod sort;
 pub mod stability;
 pub mod system;
 pub mod verlet;
+
+/// Time spent per section, as LAMMPS's "MPI task timing breakdown".
+#[derive(Clone, Debug, Default)]
+pub struct Timers {
+    pub pair: f64,
+    pub neigh: f64,
+    pub comm: f64,
+    pub output: f64,
+    pub modify: f64,
+}

@@ -338,7 +338,7 @@ fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
 fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     crate::io::thermo::print_setup(sim, plan);
     crate::compute::eval::init_all(sim)?;
-    crate::fix::check_compatible(sim)?;
+    crate::io::thermo::check_compatible(sim)?;
     crate::fix::setup_run(sim)?;
     rebuild(sim, plan)?;
     // LAMMPS counts builds and dangerous builds per run, the setup build excluded

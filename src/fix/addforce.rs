@@ -37,8 +37,7 @@ use crate::engine::system::System;
 use crate::error::{Diag, Origin, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen, StepCtx};
 use crate::input::args::Args;
-use crate::input::variables::Var;
-use crate::sim::Sim;
+use crate::pointers::{is_equal_style, is_per_atom_style, Pointers};
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -64,7 +63,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(AddForce::parse(f.args, sim)?))
 }
 
@@ -144,7 +143,7 @@ pub(crate) enum VarStyle {
 /// The style of variable `name` read by fix `style` as `what` (LAMMPS `init`: it must exist and
 /// be equal- or atom-style; `atom_only` for addforce's `energy`).
 pub(crate) fn var_style(
-    sim: &Sim,
+    sim: &dyn Pointers,
     name: &str,
     what: &str,
     style: &str,
@@ -158,24 +157,21 @@ pub(crate) fn var_style(
     } else {
         "an equal- or atom-style"
     };
-    match sim.vars.map.get(name) {
+    match sim.variable_style(name) {
         None => {
             let mut d = Diag::new(format!(
                 "no variable with this name ({what} of fix {style}): define it as {kind} variable"
             ))
             .word(word);
-            if let Some(h) =
-                crate::error::did_you_mean(name, sim.vars.map.keys().map(|s| s.as_str()))
-            {
+            if let Some(h) = crate::error::did_you_mean(name, sim.variable_names()) {
                 d = d.help(h);
             }
             Err(d.in_command(origin, &cmd))
         }
-        Some(v) if v.is_per_atom() => Ok(VarStyle::Atom),
-        Some(Var::Equal { .. } | Var::Internal { .. }) if !atom_only => Ok(VarStyle::Equal),
+        Some(v) if is_per_atom_style(v) => Ok(VarStyle::Atom),
+        Some(v) if is_equal_style(v) && !atom_only => Ok(VarStyle::Equal),
         Some(v) => Err(Diag::new(format!(
-            "{what} of fix {style} must be {kind} variable, not {}-style",
-            v.style()
+            "{what} of fix {style} must be {kind} variable, not {v}-style"
         ))
         .word(word)
         .in_command(origin, &cmd)),
@@ -201,10 +197,10 @@ impl Value {
     }
 
     /// Variable `name` of style `st` now (LAMMPS `compute_equal` / `compute_atom`).
-    pub(crate) fn eval(sim: &mut Sim, name: &str, st: VarStyle) -> Result<Value> {
+    pub(crate) fn eval(sim: &mut dyn Pointers, name: &str, st: VarStyle) -> Result<Value> {
         Ok(match st {
-            VarStyle::Equal => Value::One(crate::input::variables::compute_equal(sim, name)?),
-            VarStyle::Atom => Value::PerAtom(crate::input::variables::compute_atom(sim, name)?),
+            VarStyle::Equal => Value::One(sim.compute_equal(name)?),
+            VarStyle::Atom => Value::PerAtom(sim.compute_atom(name)?),
         })
     }
 }
@@ -219,7 +215,7 @@ pub(crate) struct RegionRef {
 
 impl RegionRef {
     /// The region now, its motion evaluated (LAMMPS `region->prematch()`).
-    pub(crate) fn prematch(&mut self, sim: &mut Sim) -> Result<()> {
+    pub(crate) fn prematch(&mut self, sim: &mut dyn Pointers) -> Result<()> {
         sim.region(&self.id)?;
         sim.prematch_region(&self.id)?;
         self.now = Some(sim.region(&self.id)?.clone());
@@ -252,7 +248,7 @@ pub(crate) struct AddForce {
 
 impl AddForce {
     /// `fx fy fz [every N] [region R] [energy v_e]` (the words after `addforce`).
-    pub fn parse(a: &Args, sim: &Sim) -> Result<AddForce> {
+    pub fn parse(a: &Args, sim: &dyn Pointers) -> Result<AddForce> {
         let comp = [
             Comp::parse(a, 0, 0, "addforce", false)?,
             Comp::parse(a, 1, 1, "addforce", false)?,
@@ -312,7 +308,7 @@ impl AddForce {
     }
 
     /// The styles of the variables (LAMMPS `FixAddForce::init`).
-    fn resolve(&self, sim: &Sim, f: &FixInfo) -> Result<[Option<VarStyle>; 4]> {
+    fn resolve(&self, sim: &dyn Pointers, f: &FixInfo) -> Result<[Option<VarStyle>; 4]> {
         let mut st = [None; 4];
         for d in 0..3 {
             if let Some(n) = self.comp[d].variable() {
@@ -413,19 +409,19 @@ impl FixStyle for AddForce {
 
     /// LAMMPS `FixAddForce::init`: the variables exist and have a style the fix takes, the
     /// region exists.
-    fn init(&self, sim: &Sim, f: &FixInfo) -> Result<()> {
+    fn init(&self, sim: &dyn Pointers, f: &FixInfo) -> Result<()> {
         self.resolve(sim, f).map(|_| ())
     }
 
-    fn setup_run(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+    fn setup_run(&mut self, sim: &mut dyn Pointers, f: &FixInfo) -> Result<()> {
         self.styles = self.resolve(sim, f)?;
         Ok(())
     }
 
     /// On the steps it acts on: the region now, then the variables (x, y, z, energy), as
     /// LAMMPS's `post_force` evaluates them.
-    fn prepare(&mut self, sim: &mut Sim, f: &FixInfo, hook: u32) -> Result<()> {
-        let step = sim.sys.step;
+    fn prepare(&mut self, sim: &mut dyn Pointers, f: &FixInfo, hook: u32) -> Result<()> {
+        let step = sim.sys().step;
         if hook != mask::POST_FORCE || !self.acts(step) {
             return Ok(());
         }
@@ -437,7 +433,7 @@ impl FixStyle for AddForce {
             return Ok(());
         }
         // LAMMPS clearstep_compute: the computes the formulas read are computed anew
-        sim.read_epoch += 1;
+        sim.next_read_epoch();
         let names: [Option<String>; 4] = [
             self.comp[0].variable().map(str::to_string),
             self.comp[1].variable().map(str::to_string),
@@ -473,7 +469,7 @@ impl FixStyle for AddForce {
             Some(i) => self.foriginal.get(i + 1).copied().unwrap_or(0.0),
         }
     }
-    fn extensive(&self, _sim: &Sim, _id: &str, _idx: Option<usize>) -> bool {
+    fn extensive(&self, _sim: &dyn Pointers, _id: &str, _idx: Option<usize>) -> bool {
         true
     }
     fn reads(&self) -> Option<(ReadsWhen, Vec<Reads<'_>>)> {

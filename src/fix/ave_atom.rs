@@ -12,7 +12,7 @@ use crate::compute::eval::PerAtomRef;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -27,7 +27,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(AveAtom::parse(sim, f.args)?))
 }
 
@@ -38,8 +38,8 @@ pub(crate) struct AveAtom {
 }
 
 impl AveAtom {
-    pub fn parse(sim: &Sim, a: &Args) -> Result<AveAtom> {
-        let every = Every::parse(a, sim.sys.step)?;
+    pub fn parse(sim: &dyn Pointers, a: &Args) -> Result<AveAtom> {
+        let every = Every::parse(a, sim.sys().step)?;
         let mut values = Vec::new();
         for k in 3..a.len() {
             let w = a.word(k, "a per-atom value")?;
@@ -73,9 +73,9 @@ impl AveAtom {
     }
 
     /// `FixAveAtom::end_of_step` (also called at run setup).
-    fn sample(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+    fn sample(&mut self, sim: &mut dyn Pointers, f: &FixInfo) -> Result<()> {
         let groupbit = f.groupbit;
-        let Some(s) = self.every.due(sim.sys.step, "ave/atom")? else {
+        let Some(s) = self.every.due(sim.sys().step, "ave/atom")? else {
             return Ok(());
         };
         let nv = self.values.len();
@@ -83,11 +83,11 @@ impl AveAtom {
         for v in &self.values {
             cols.push(crate::compute::eval::peratom_values(sim, v)?);
         }
-        let n = sim.sys.atoms.len();
-        let mask = sim.sys.atoms.mask.clone();
+        let n = sim.sys().atoms.len();
+        let mask = sim.sys().atoms.mask.clone();
         let e = f
             .column
-            .and_then(|c| sim.sys.atoms.column_mut(c))
+            .and_then(|c| sim.sys_mut().atoms.column_mut(c))
             .expect("fix ave/atom registers its column at definition");
         if s.first {
             e.data.iter_mut().for_each(|x| *x = 0.0);
@@ -118,11 +118,11 @@ impl FixStyle for AveAtom {
     fn setmask(&self) -> u32 {
         mask::END_OF_STEP
     }
-    fn setup_run(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
-        self.every.init(sim.sys.step);
+    fn setup_run(&mut self, sim: &mut dyn Pointers, _f: &FixInfo) -> Result<()> {
+        self.every.init(sim.sys().step);
         Ok(())
     }
-    fn end_of_step(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+    fn end_of_step(&mut self, sim: &mut dyn Pointers, f: &FixInfo) -> Result<()> {
         self.sample(sim, f)
     }
     /// Its averages, which start at zero (LAMMPS keeps none in restart files).

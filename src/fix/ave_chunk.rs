@@ -17,8 +17,8 @@ use crate::compute::eval::PerAtomRef;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
 use crate::input::args::Args;
+use crate::pointers::Pointers;
 use crate::printf::c_format;
-use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -37,7 +37,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(AveChunk::parse(sim, f.args, f.id, f.group)?))
 }
 
@@ -99,10 +99,10 @@ pub(crate) const KEYWORDS: &[&str] = &[
 ];
 
 impl AveChunk {
-    pub fn parse(sim: &mut Sim, a: &Args, id: &str, group: &str) -> Result<AveChunk> {
-        let every = Every::parse(a, sim.sys.step)?;
+    pub fn parse(sim: &mut dyn Pointers, a: &Args, id: &str, group: &str) -> Result<AveChunk> {
+        let every = Every::parse(a, sim.sys().step)?;
         let chunk = a.word(3, "the ID of a compute chunk/atom")?;
-        match sim.computes.get(chunk) {
+        match sim.computes().get(chunk) {
             Some(c) if c.as_style::<ChunkAtom>().is_some() => {}
             Some(_) => {
                 return Err(Diag::new("this compute is not a chunk/atom compute").word(chunk))
@@ -111,7 +111,7 @@ impl AveChunk {
                 let mut d = Diag::new("no compute with this ID (expected a chunk/atom compute)")
                     .word(chunk);
                 if let Some(h) =
-                    crate::error::did_you_mean(chunk, sim.computes.keys().map(|s| s.as_str()))
+                    crate::error::did_you_mean(chunk, sim.computes().keys().map(|s| s.as_str()))
                 {
                     d = d.help(h);
                 }
@@ -121,7 +121,7 @@ impl AveChunk {
         let mut t = AveChunk {
             every,
             chunk: chunk.to_string(),
-            adof: sim.dimension as f64,
+            adof: sim.dimension() as f64,
             ..Default::default()
         };
         let mut k = 4;
@@ -207,7 +207,7 @@ impl AveChunk {
         t.out.check("ave/chunk")?;
         if t.out.file.is_some() {
             let ncoord = sim
-                .computes
+                .computes()
                 .get(chunk)
                 .and_then(|c| c.as_style::<ChunkAtom>())
                 .map_or(0, ChunkAtom::ncoord);
@@ -228,12 +228,12 @@ impl AveChunk {
     }
 
     /// `FixAveChunk::end_of_step` (also called at run setup).
-    fn sample(&mut self, sim: &mut Sim, groupbit: u32) -> Result<()> {
-        let Some(s) = self.every.due(sim.sys.step, "ave/chunk")? else {
+    fn sample(&mut self, sim: &mut dyn Pointers, groupbit: u32) -> Result<()> {
+        let Some(s) = self.every.due(sim.sys().step, "ave/chunk")? else {
             return Ok(());
         };
         let cid = self.chunk.clone();
-        match sim.computes.get(&cid) {
+        match sim.computes().get(&cid) {
             Some(c) if c.as_style::<ChunkAtom>().is_some() => {}
             Some(_) => return Err(Diag::new("this compute is not a chunk/atom compute").word(cid)),
             None => {
@@ -268,7 +268,7 @@ impl AveChunk {
         }
         let w = self.window.as_mut().unwrap();
         let nchunk = w.count.len();
-        let a = &sim.sys.atoms;
+        let a = &sim.sys().atoms;
         let mut count = vec![0.0; nchunk];
         let mut sum = vec![0.0; nchunk * nv];
         for (i, &c) in ids.iter().enumerate() {
@@ -291,7 +291,7 @@ impl AveChunk {
         let vols = w.layout.volumes.clone();
         let vscalar = w.layout.volume.unwrap_or(0.0);
         let volume_of = |m: usize| vols.as_ref().map_or(vscalar, |v| v[m]);
-        let boltz = sim.units.boltz();
+        let boltz = sim.units().boltz();
         match self.norm {
             Norm::Sample => {
                 // each sample normalised, then the samples added
@@ -357,7 +357,7 @@ impl AveChunk {
         if self.out.file.is_some() {
             // LAMMPS's Total-count: the counts summed over the outputs averaged, not divided
             let total: f64 = (0..nchunk).map(|m| sums[m * (nv + 1)]).sum();
-            let mut text = format!("{} {} {}\n", sim.sys.step, nchunk, total);
+            let mut text = format!("{} {} {}\n", sim.sys().step, nchunk, total);
             for m in 0..nchunk {
                 text += &format!("  {}", m + 1);
                 if let Some(coord) = &w.layout.coord {
@@ -383,11 +383,11 @@ impl FixStyle for AveChunk {
     fn setmask(&self) -> u32 {
         mask::END_OF_STEP
     }
-    fn setup_run(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
-        self.every.init(sim.sys.step);
+    fn setup_run(&mut self, sim: &mut dyn Pointers, _f: &FixInfo) -> Result<()> {
+        self.every.init(sim.sys().step);
         Ok(())
     }
-    fn end_of_step(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+    fn end_of_step(&mut self, sim: &mut dyn Pointers, f: &FixInfo) -> Result<()> {
         self.sample(sim, f.groupbit)
     }
     fn acts_on(&self, step: i64) -> bool {

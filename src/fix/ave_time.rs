@@ -12,8 +12,8 @@ use super::every::{Across, Every, Output};
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
 use crate::input::args::Args;
+use crate::pointers::{is_equal_style, Pointers};
 use crate::printf::c_format;
-use crate::sim::Sim;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -31,7 +31,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(AveTime::parse(sim, f.args, f.id)?))
 }
 
@@ -85,8 +85,8 @@ pub(crate) const KEYWORDS: &[&str] = &[
 ];
 
 impl AveTime {
-    pub fn parse(sim: &mut Sim, a: &Args, id: &str) -> Result<AveTime> {
-        let mut every = Every::parse(a, sim.sys.step)?;
+    pub fn parse(sim: &mut dyn Pointers, a: &Args, id: &str) -> Result<AveTime> {
+        let mut every = Every::parse(a, sim.sys().step)?;
         let mut words = Vec::new();
         let mut k = 3;
         while let Some(w) = a.get(k) {
@@ -118,7 +118,7 @@ impl AveTime {
                 }
                 "start" => {
                     every.start = a.int_min(k + 1, 0, "the start step")?;
-                    every.nvalid = every.nextvalid(sim.sys.step);
+                    every.nvalid = every.nextvalid(sim.sys().step);
                     k += 2;
                 }
                 "off" => {
@@ -135,17 +135,14 @@ impl AveTime {
         for w in &words {
             let (prefix, body) = w.split_at(2);
             if prefix == "v_" {
-                use crate::input::variables::Var;
                 let (name, idx) = crate::compute::eval::split_ref(body).map_err(|d| d.word(w))?;
-                let input = match (sim.vars.map.get(name), idx, t.vector_mode) {
-                    (Some(Var::Equal { .. } | Var::Internal { .. }), None, false) => {
-                        Input::Var(name.to_string())
-                    }
-                    (Some(Var::Vector { .. }), Some(Some(i)), false) => {
+                let input = match (sim.variable_style(name), idx, t.vector_mode) {
+                    (Some(v), None, false) if is_equal_style(v) => Input::Var(name.to_string()),
+                    (Some("vector"), Some(Some(i)), false) => {
                         Input::VarElement(name.to_string(), i + 1)
                     }
-                    (Some(Var::Vector { .. }), None, true) => Input::VarVector(name.to_string()),
-                    (Some(Var::Vector { .. }), _, false) => {
+                    (Some("vector"), None, true) => Input::VarVector(name.to_string()),
+                    (Some("vector"), _, false) => {
                         return Err(Diag::new(format!(
                             "v_{name} is vector-style: write v_{name}[i] for one element, or use mode vector"
                         ))
@@ -153,8 +150,7 @@ impl AveTime {
                     }
                     (Some(v), _, _) => {
                         return Err(Diag::new(format!(
-                            "fix ave/time reads equal-style variables (and vector-style ones: v_name[i], or mode vector), and this one is {}-style",
-                            v.style()
+                            "fix ave/time reads equal-style variables (and vector-style ones: v_name[i], or mode vector), and this one is {v}-style"
                         ))
                         .word(w))
                     }
@@ -256,16 +252,14 @@ impl AveTime {
     }
 
     /// The value of input `k` now (row `row` in mode vector).
-    fn value(sim: &mut Sim, input: &Input, row: Option<usize>) -> Result<f64> {
+    fn value(sim: &mut dyn Pointers, input: &Input, row: Option<usize>) -> Result<f64> {
         match input {
             Input::Compute(id, i) => crate::compute::eval::global(sim, id, row.or(*i)),
             Input::Fix(id, i) => super::global(sim, id, row.or(*i)),
-            Input::Var(name) => crate::input::variables::compute_equal(sim, name),
-            Input::VarElement(name, i) => {
-                crate::input::variables::evaluate_text(sim, &format!("v_{name}[{i}]"))
-            }
+            Input::Var(name) => sim.compute_equal(name),
+            Input::VarElement(name, i) => sim.evaluate_text(&format!("v_{name}[{i}]")),
             Input::VarVector(name) => {
-                let v = crate::input::variables::compute_vector(sim, name)?;
+                let v = sim.compute_vector(name)?;
                 let r = row.unwrap_or(0);
                 v.get(r).copied().ok_or_else(|| {
                     Diag::new(format!(
@@ -279,8 +273,8 @@ impl AveTime {
     }
 
     /// `FixAveTime::end_of_step` (also called at run setup).
-    pub(crate) fn end_of_step(&mut self, sim: &mut Sim) -> Result<()> {
-        let Some(s) = self.every.due(sim.sys.step, "ave/time")? else {
+    pub(crate) fn end_of_step(&mut self, sim: &mut dyn Pointers) -> Result<()> {
+        let Some(s) = self.every.due(sim.sys().step, "ave/time")? else {
             return Ok(());
         };
         // a vector-style variable's length is known when it is first evaluated
@@ -291,7 +285,7 @@ impl AveTime {
                 .find(|i| matches!(i, Input::VarVector(_)))
                 .cloned()
             {
-                self.nrows = crate::input::variables::compute_vector(sim, &name)?.len();
+                self.nrows = sim.compute_vector(&name)?.len();
             }
         }
         let width = if self.vector_mode {
@@ -353,7 +347,7 @@ impl AveTime {
         if self.out.file.is_some() {
             let mut text = String::new();
             if self.vector_mode {
-                text += &format!("{} {}\n", sim.sys.step, self.nrows);
+                text += &format!("{} {}\n", sim.sys().step, self.nrows);
                 for r in 0..self.nrows {
                     text += &(r + 1).to_string();
                     for k in 0..n {
@@ -362,7 +356,7 @@ impl AveTime {
                     text.push('\n');
                 }
             } else {
-                text += &sim.sys.step.to_string();
+                text += &sim.sys().step.to_string();
                 for v in &out {
                     text += &self.fmt(*v)?;
                 }
@@ -405,11 +399,11 @@ impl FixStyle for AveTime {
     fn setmask(&self) -> u32 {
         mask::END_OF_STEP
     }
-    fn setup_run(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
-        self.every.init(sim.sys.step);
+    fn setup_run(&mut self, sim: &mut dyn Pointers, _f: &FixInfo) -> Result<()> {
+        self.every.init(sim.sys().step);
         Ok(())
     }
-    fn end_of_step(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+    fn end_of_step(&mut self, sim: &mut dyn Pointers, _f: &FixInfo) -> Result<()> {
         AveTime::end_of_step(self, sim)
     }
     fn global_shape(&self) -> (bool, usize) {
@@ -419,7 +413,7 @@ impl FixStyle for AveTime {
         AveTime::global(self, idx)
     }
     /// Inherited from its input (LAMMPS `FixAveTime`: `extlist` from the computes and fixes).
-    fn extensive(&self, sim: &Sim, id: &str, idx: Option<usize>) -> bool {
+    fn extensive(&self, sim: &dyn Pointers, id: &str, idx: Option<usize>) -> bool {
         let k = if self.vector_mode {
             0
         } else {
@@ -429,7 +423,7 @@ impl FixStyle for AveTime {
             // a vector-mode input is read as a vector (extvector), else as written
             Some(Input::Compute(c, i)) => {
                 let element = if self.vector_mode { Some(0) } else { *i };
-                sim.computes.get(c).is_some_and(|c| c.extensive(element))
+                sim.computes().get(c).is_some_and(|c| c.extensive(element))
             }
             Some(Input::Fix(f, i)) if f != id => super::extensive(sim, f, *i),
             _ => false,
@@ -455,10 +449,10 @@ impl FixStyle for AveTime {
 }
 
 /// (has a global scalar, global vector length) of compute (`compute` true) or fix `id`.
-fn global_shape(sim: &Sim, compute: bool, id: &str) -> Result<(bool, usize)> {
+fn global_shape(sim: &dyn Pointers, compute: bool, id: &str) -> Result<(bool, usize)> {
     if compute {
         let c = sim
-            .computes
+            .computes()
             .get(id)
             .ok_or_else(|| Diag::new("no compute with this ID"))?;
         let s = c.shape();

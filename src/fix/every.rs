@@ -6,7 +6,7 @@
 
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Every {
@@ -216,13 +216,13 @@ impl Output {
     }
 
     /// Start the file: truncated (or, with `append`, kept) and the header written.
-    pub fn open(&mut self, sim: &mut Sim, header: &str, what: &str) -> Result<()> {
+    pub fn open(&mut self, sim: &mut dyn Pointers, header: &str, what: &str) -> Result<()> {
         let Some(f) = self.file.clone() else {
             return Ok(());
         };
         if self.append {
             crate::io::dump::ensure_parent_dir(sim, &f, what)?;
-            crate::io::files::lock_for_run(sim, &f)?;
+            crate::io::files::lock_for_run(sim.check_mode(), &f)?;
             super::append_output(&f, header)?;
         } else {
             super::create_output_file(sim, &f, header, what)?;

@@ -13,7 +13,7 @@ use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixStyle, StepCtx};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -30,10 +30,10 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     // LAMMPS: "More than one fix freeze" (the pair styles read one freeze group)
     if let Some(other) = sim
-        .fixes
+        .fixes()
         .values()
         .find(|o| o.state.freezes() && o.id != f.id)
     {

@@ -7,7 +7,7 @@ use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixStyle, StepCtx};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -21,7 +21,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(_sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(_sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(Gravity::parse(f.args)?))
 }
 

@@ -29,7 +29,7 @@ use crate::compute::eval::PerAtomRef;
 use crate::engine::system::System;
 use crate::error::{Diag, Origin, Result};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::StyleInfo;
 use indexmap::IndexMap;
 use std::any::Any;
@@ -51,7 +51,7 @@ pub mod mask {
 pub struct FixEntry {
     pub info: StyleInfo,
     /// Parse the words after the style name: the fix's state, or an error naming the word.
-    pub create: fn(&mut Sim, &FixArgs) -> Result<Box<dyn FixStyle>>,
+    pub create: fn(&mut dyn Pointers, &FixArgs) -> Result<Box<dyn FixStyle>>,
 }
 
 /// What a fix constructor is given beside the deck: the fix's ID and group, and the words
@@ -182,8 +182,8 @@ pub enum ReadsWhen {
 /// A fix style: its hooks (called when its [`FixStyle::setmask`] lists them, in definition
 /// order) and its capabilities, with defaults meaning "does nothing of the kind". The hooks
 /// the engine calls work on the [`System`]; the few that read the deck (variables, computes,
-/// regions, other fixes: run setup, `prepare`, `end_of_step`) take the [`Sim`], with this fix
-/// taken out of it while they run.
+/// regions, other fixes: run setup, `prepare`, `end_of_step`) take the deck as
+/// [`Pointers`](crate::pointers::Pointers), with this fix taken out of it while they run.
 pub trait FixStyle: FixBase + std::fmt::Debug + Send + Sync + 'static {
     /// The hooks this fix is called at ([`mask`]).
     fn setmask(&self) -> u32;
@@ -191,19 +191,19 @@ pub trait FixStyle: FixBase + std::fmt::Debug + Send + Sync + 'static {
     // --- hooks, in the order of a step
 
     /// The run's checks, before its plan (LAMMPS `Fix::init` errors a user can act on).
-    fn init(&self, _sim: &Sim, _f: &FixInfo) -> Result<()> {
+    fn init(&self, _sim: &dyn Pointers, _f: &FixInfo) -> Result<()> {
         Ok(())
     }
 
     /// Run setup (LAMMPS `init` and `setup`), with the deck: schedules start again, regions
     /// and gravity are taken as they are now.
-    fn setup_run(&mut self, _sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+    fn setup_run(&mut self, _sim: &mut dyn Pointers, _f: &FixInfo) -> Result<()> {
         Ok(())
     }
     /// Right before its hook `hook` ([`mask`]), with the deck: evaluate the variables the hook
     /// uses, as LAMMPS evaluates them inside the hook (the state as the fixes before this one
     /// left it). Called when its mask has [`mask::PREPARE`].
-    fn prepare(&mut self, _sim: &mut Sim, _f: &FixInfo, _hook: u32) -> Result<()> {
+    fn prepare(&mut self, _sim: &mut dyn Pointers, _f: &FixInfo, _hook: u32) -> Result<()> {
         Ok(())
     }
     fn initial_integrate(&mut self, _sys: &mut System, _c: &mut StepCtx) -> Result<()> {
@@ -222,7 +222,7 @@ pub trait FixStyle: FixBase + std::fmt::Debug + Send + Sync + 'static {
     }
     /// After final_integrate, before output, with the deck (the output fixes sample, average
     /// and write); also called at run setup, as LAMMPS's output fixes do in `setup`.
-    fn end_of_step(&mut self, _sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+    fn end_of_step(&mut self, _sim: &mut dyn Pointers, _f: &FixInfo) -> Result<()> {
         Ok(())
     }
     /// Atoms `first..` were just created (LAMMPS `set_arrays`): give them their column values.
@@ -307,7 +307,7 @@ pub trait FixStyle: FixBase + std::fmt::Debug + Send + Sync + 'static {
         0.0
     }
     /// Whether `f_ID[i]` is extensive (thermo divides it by the atom count under `norm yes`).
-    fn extensive(&self, _sim: &Sim, _id: &str, _idx: Option<usize>) -> bool {
+    fn extensive(&self, _sim: &dyn Pointers, _id: &str, _idx: Option<usize>) -> bool {
         false
     }
     /// Per-atom columns it gives readers (0: a per-atom vector), if any.
@@ -429,16 +429,18 @@ impl FixStyle for Taken {
 /// Run `hook` on fix `k` with the deck, the fix taken out of it meanwhile (as LAMMPS's fixes
 /// read the rest of the deck through the `LAMMPS` pointer).
 pub(crate) fn with_fix<R>(
-    sim: &mut Sim,
+    sim: &mut dyn Pointers,
     k: usize,
-    hook: impl FnOnce(&mut dyn FixStyle, &mut Sim, &FixInfo) -> Result<R>,
+    hook: impl FnOnce(&mut dyn FixStyle, &mut dyn Pointers, &FixInfo) -> Result<R>,
 ) -> Result<R> {
     // state and identity moved out, not copied: this runs at every step for the output fixes
-    let mut state = std::mem::replace(&mut sim.fixes[k].state, Box::new(Taken));
-    let info = std::mem::take(&mut sim.fixes[k].info);
+    let fix = &mut sim.fixes_mut()[k];
+    let mut state = std::mem::replace(&mut fix.state, Box::new(Taken));
+    let info = std::mem::take(&mut fix.info);
     let r = hook(state.as_mut(), sim, &info);
-    sim.fixes[k].state = state;
-    sim.fixes[k].info = info;
+    let fix = &mut sim.fixes_mut()[k];
+    fix.state = state;
+    fix.info = info;
     r
 }
 
@@ -471,8 +473,8 @@ impl HookLists {
 }
 
 /// The group bit of the fix that freezes atoms (0: none).
-pub(crate) fn freeze_bit(sim: &Sim) -> u32 {
-    sim.fixes
+pub(crate) fn freeze_bit(sim: &dyn Pointers) -> u32 {
+    sim.fixes()
         .values()
         .find(|f| f.state.freezes())
         .map_or(0, |f| f.groupbit)
@@ -480,14 +482,16 @@ pub(crate) fn freeze_bit(sim: &Sim) -> u32 {
 
 /// The largest radius the first inserting fix will insert (LAMMPS
 /// `modify->find_fix_by_style("^pour")`: the first pour fix only).
-pub(crate) fn first_insert_radius(sim: &Sim) -> Option<f64> {
-    sim.fixes.values().find_map(|f| f.state.max_insert_radius())
+pub(crate) fn first_insert_radius(sim: &dyn Pointers) -> Option<f64> {
+    sim.fixes()
+        .values()
+        .find_map(|f| f.state.max_insert_radius())
 }
 
 /// The total gravity of the deck's fixes.
-pub(crate) fn total_gravity(sim: &Sim) -> [f64; 3] {
+pub(crate) fn total_gravity(sim: &dyn Pointers) -> [f64; 3] {
     let mut g = [0.0; 3];
-    for f in sim.fixes.values() {
+    for f in sim.fixes().values() {
         if let Some(a) = f.state.gravity() {
             for k in 0..3 {
                 g[k] += a[k];
@@ -766,7 +770,7 @@ pub const NOT_YET: &[&str] = &[
 /// Create (truncate) an output file of a fix and write its header (LAMMPS opens the file and
 /// writes the header when the fix is defined).
 pub(crate) fn create_output_file(
-    sim: &mut crate::sim::Sim,
+    sim: &mut dyn crate::pointers::Pointers,
     path: &str,
     header: &str,
     what: &str,
@@ -776,7 +780,7 @@ pub(crate) fn create_output_file(
         return Ok(());
     }
     crate::io::dump::ensure_parent_dir(sim, path, what)?;
-    crate::io::files::lock_for_run(sim, path)?;
+    crate::io::files::lock_for_run(sim.check_mode(), path)?;
     std::fs::write(path, header).map_err(|e| {
         crate::error::Diag::new(format!("cannot open the {what} file: {e}")).word(path)
     })
@@ -799,10 +803,10 @@ pub(crate) fn append_output(path: &str, text: &str) -> crate::error::Result<()> 
         })
 }
 
-fn find<'a>(sim: &'a Sim, id: &str) -> Result<&'a Fix> {
-    sim.fixes.get(id).ok_or_else(|| {
+fn find<'a>(sim: &'a dyn Pointers, id: &str) -> Result<&'a Fix> {
+    sim.fixes().get(id).ok_or_else(|| {
         let mut d = crate::error::Diag::new("no fix with this ID").word(id);
-        if let Some(h) = crate::error::did_you_mean(id, sim.fixes.keys().map(|s| s.as_str())) {
+        if let Some(h) = crate::error::did_you_mean(id, sim.fixes().keys().map(|s| s.as_str())) {
             d = d.help(h);
         }
         d
@@ -810,7 +814,7 @@ fn find<'a>(sim: &'a Sim, id: &str) -> Result<&'a Fix> {
 }
 
 /// Per-atom columns of fix `id` (0: a per-atom vector), or an error when it has none.
-pub(crate) fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
+pub(crate) fn peratom_columns(sim: &dyn Pointers, id: &str) -> Result<usize> {
     let f = find(sim, id)?;
     f.state
         .peratom_columns()
@@ -819,21 +823,21 @@ pub(crate) fn peratom_columns(sim: &Sim, id: &str) -> Result<usize> {
 
 /// The per-atom values of fix `id` (`fix ave/atom`: its last average). LAMMPS lets only
 /// readers on multiples of Nfreq read it (between, the array holds partial sums).
-pub fn peratom(sim: &mut Sim, id: &str) -> Result<crate::compute::eval::PerAtom> {
+pub fn peratom(sim: &mut dyn Pointers, id: &str) -> Result<crate::compute::eval::PerAtom> {
     let ncols = peratom_columns(sim, id)?;
     let f = find(sim, id)?;
     if let Some(nfreq) = f.state.nfreq() {
-        if sim.running && sim.sys.step % nfreq != 0 {
+        if sim.running() && sim.sys().step % nfreq != 0 {
             return Err(Diag::new(format!(
                 "fix {id} ({}) is read on step {}, not a multiple of its Nfreq {nfreq} (LAMMPS: not computed at compatible time)",
-                f.style, sim.sys.step
+                f.style, sim.sys().step
             ))
             .word(id));
         }
     }
-    let n = sim.sys.atoms.len();
+    let n = sim.sys().atoms.len();
     let width = ncols.max(1);
-    let data = match f.column.and_then(|c| sim.sys.atoms.column(c)) {
+    let data = match f.column.and_then(|c| sim.sys().atoms.column(c)) {
         Some(e) if e.data.len() == n * width => e.data.clone(),
         _ => vec![0.0; n * width],
     };
@@ -841,13 +845,13 @@ pub fn peratom(sim: &mut Sim, id: &str) -> Result<crate::compute::eval::PerAtom>
 }
 
 /// (global scalar?, global vector length) of fix `id`.
-pub(crate) fn global_shape(sim: &Sim, id: &str) -> Result<(bool, usize)> {
+pub(crate) fn global_shape(sim: &dyn Pointers, id: &str) -> Result<(bool, usize)> {
     Ok(find(sim, id)?.state.global_shape())
 }
 
 /// `f_ID` (None) or `f_ID[i]` (0-based): a fix's global scalar or vector element. `fix pour`
 /// gives the beads inserted so far; `fix ave/time` its last average (0 before the first).
-pub fn global(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64> {
+pub fn global(sim: &mut dyn Pointers, id: &str, idx: Option<usize>) -> Result<f64> {
     let f = find(sim, id)?;
     let (scalar, vector) = f.state.global_shape();
     let word = match idx {
@@ -878,8 +882,8 @@ pub fn global(sim: &mut Sim, id: &str, idx: Option<usize>) -> Result<f64> {
 
 /// Whether `f_ID` / `f_ID[i]` is extensive (thermo divides it by the atom count under `norm
 /// yes`): `fix ave/time` inherits it from its inputs.
-pub fn extensive(sim: &Sim, id: &str, idx: Option<usize>) -> bool {
-    sim.fixes
+pub fn extensive(sim: &dyn Pointers, id: &str, idx: Option<usize>) -> bool {
+    sim.fixes()
         .get(id)
         .is_some_and(|f| f.state.extensive(sim, id, idx))
 }
@@ -887,8 +891,8 @@ pub fn extensive(sim: &Sim, id: &str, idx: Option<usize>) -> bool {
 /// Run setup of every fix, in definition order (LAMMPS `Modify::init` and `setup`): schedules
 /// left behind start again, inserting fixes take the box and gravity, region walls their
 /// region as it is now.
-pub(crate) fn setup_run(sim: &mut Sim) -> Result<()> {
-    for k in 0..sim.fixes.len() {
+pub(crate) fn setup_run(sim: &mut dyn Pointers) -> Result<()> {
+    for k in 0..sim.fixes().len() {
         with_fix(sim, k, |st, sim, f| st.setup_run(sim, f))?;
     }
     Ok(())
@@ -896,9 +900,9 @@ pub(crate) fn setup_run(sim: &mut Sim) -> Result<()> {
 
 /// `Modify::end_of_step` (after final_integrate, before output), and the fixes' `setup`, which
 /// LAMMPS's output fixes make an end_of_step call: every fix of the list, in definition order.
-pub(crate) fn end_of_step(sim: &mut Sim, list: &[usize]) -> Result<()> {
+pub(crate) fn end_of_step(sim: &mut dyn Pointers, list: &[usize]) -> Result<()> {
     for &k in list {
-        sim.read_epoch += 1;
+        sim.next_read_epoch();
         with_fix(sim, k, |st, sim, f| st.end_of_step(sim, f))?;
     }
     Ok(())
@@ -906,53 +910,15 @@ pub(crate) fn end_of_step(sim: &mut Sim, list: &[usize]) -> Result<()> {
 
 /// Atoms `first..` were just created (`fix pour`, `create_atoms`): every fix gives them their
 /// column values (LAMMPS `Modify::create_attribute` / `set_arrays`).
-pub fn set_arrays(sim: &mut Sim, first: usize) -> Result<()> {
-    if first >= sim.sys.atoms.len() {
+pub fn set_arrays(sim: &mut dyn Pointers, first: usize) -> Result<()> {
+    if first >= sim.sys().atoms.len() {
         return Ok(());
     }
-    let (step, dt) = (sim.sys.step, sim.sys.dt);
-    for f in sim.fixes.values() {
+    let (step, dt) = (sim.sys().step, sim.sys().dt);
+    let p = sim.parts();
+    for f in p.fixes.values() {
         let c = StepCtx::new(step, dt, f.groupbit, f.column);
-        f.state.set_arrays(&mut sim.sys, &c, first, &f.info)?;
-    }
-    Ok(())
-}
-
-/// LAMMPS's checks at run setup that readers of averaged values read them on the steps they are
-/// made: "Thermo and fix not computed at compatible times", "Dump custom and fix not computed at
-/// compatible times".
-pub(crate) fn check_compatible(sim: &crate::sim::Sim) -> crate::error::Result<()> {
-    use crate::error::Diag;
-    let nfreq = |id: &str| sim.fixes.get(id).and_then(|f| f.state.nfreq());
-    for (_, c) in &sim.thermo.cols {
-        if let crate::io::thermo::Col::Fix(id, _) = c {
-            if let Some(n) = nfreq(id) {
-                if sim.thermo.every > 0 && sim.thermo.every % n != 0 {
-                    return Err(Diag::new(format!(
-                        "thermo every {} steps reads fix {id}, which averages every {n} steps: make the thermo interval a multiple of {n} (LAMMPS: Thermo and fix {id} not computed at compatible times)",
-                        sim.thermo.every
-                    ))
-                    .word(format!("f_{id}")));
-                }
-            }
-        }
-    }
-    for d in sim.dumps.values() {
-        if let crate::io::dump::Style::Custom(cols) = &d.style {
-            for (name, c) in cols {
-                if let crate::io::dump::Column::Fix(id, _) = c {
-                    if let Some(n) = nfreq(id) {
-                        if d.every % n != 0 {
-                            return Err(Diag::new(format!(
-                                "dump {} every {} steps reads fix {id}, which averages every {n} steps: make the dump interval a multiple of {n} (LAMMPS: Dump custom and fix not computed at compatible times)",
-                                d.id, d.every
-                            ))
-                            .word(name.clone()));
-                        }
-                    }
-                }
-            }
-        }
+        f.state.set_arrays(p.sys, &c, first, &f.info)?;
     }
     Ok(())
 }

@@ -40,7 +40,7 @@ use crate::fix::{
     mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen, RestartState, StepCtx,
 };
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -65,7 +65,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(Move::parse(f.args, sim)?))
 }
 
@@ -109,7 +109,7 @@ const XYZ: [&str; 3] = ["x", "y", "z"];
 
 impl Move {
     /// `fix ID group move STYLE args [units box|lattice]` (`a`: the words after `move`).
-    pub fn parse(a: &Args, sim: &Sim) -> Result<Move> {
+    pub fn parse(a: &Args, sim: &dyn Pointers) -> Result<Move> {
         let style = a.word(0, "a fix move style: linear, wiggle, variable or rotate")?;
         let (mut style, mut k) = match style {
             "linear" => {
@@ -199,7 +199,7 @@ impl Move {
             }
         }
         // 2-d: no motion out of the plane (LAMMPS "Fix move cannot set ... z motion for 2d")
-        if sim.dimension == 2 {
+        if sim.dimension() == 2 {
             let bad = match &style {
                 MoveStyle::Linear { v } => v[2].is_some_and(|z| z != 0.0),
                 MoveStyle::Wiggle { a, .. } => a[2].is_some_and(|z| z != 0.0),
@@ -214,7 +214,7 @@ impl Move {
         }
         // units lattice: velocities and amplitudes in lattice spacings (not for variable)
         if lattice {
-            let s = sim.lattice.spacing;
+            let s = sim.lattice().spacing;
             match &mut style {
                 MoveStyle::Linear { v } => {
                     for d in 0..3 {
@@ -235,7 +235,7 @@ impl Move {
         }
         Ok(Move {
             style,
-            time_origin: sim.sys.step,
+            time_origin: sim.sys().step,
             values: Values::default(),
         })
     }
@@ -481,26 +481,23 @@ impl FixStyle for Move {
     }
 
     /// The run's checks (LAMMPS `FixMove::init`): each variable exists and is equal-style.
-    fn init(&self, sim: &Sim, f: &FixInfo) -> Result<()> {
+    fn init(&self, sim: &dyn Pointers, f: &FixInfo) -> Result<()> {
         for (name, what) in self.variables() {
             let word = format!("v_{name}");
-            match sim.vars.map.get(&name) {
+            match sim.variable_style(&name) {
                 None => {
                     let mut d = Diag::new(format!(
                         "no variable with this name ({what} of fix move): define it with 'variable {name} equal ...'"
                     ))
                     .word(word);
-                    if let Some(h) =
-                        crate::error::did_you_mean(&name, sim.vars.map.keys().map(|s| s.as_str()))
-                    {
+                    if let Some(h) = crate::error::did_you_mean(&name, sim.variable_names()) {
                         d = d.help(h);
                     }
                     return Err(d.in_command(&f.origin, "fix move"));
                 }
-                Some(v) if v.style() != "equal" => {
+                Some(v) if v != "equal" => {
                     return Err(Diag::new(format!(
-                        "{what} of fix move must be an equal-style variable, not {}-style",
-                        v.style()
+                        "{what} of fix move must be an equal-style variable, not {v}-style"
                     ))
                     .word(word)
                     .in_command(&f.origin, "fix move"))
@@ -513,18 +510,18 @@ impl FixStyle for Move {
 
     /// The variables at this step, evaluated as LAMMPS's `initial_integrate` does (the step
     /// already advanced, the state as the fixes before this one left it).
-    fn prepare(&mut self, sim: &mut Sim, f: &FixInfo, hook: u32) -> Result<()> {
+    fn prepare(&mut self, sim: &mut dyn Pointers, f: &FixInfo, hook: u32) -> Result<()> {
         let MoveStyle::Variable { d, v } = &self.style else {
             return Ok(());
         };
         if hook != mask::INITIAL_INTEGRATE {
             return Ok(());
         }
-        let step = sim.sys.step;
+        let step = sim.sys().step;
         let mut eval = |name: &Option<String>| -> Result<Option<f64>> {
             name.as_ref()
                 .map(|n| {
-                    crate::input::variables::compute_equal(sim, n)
+                    sim.compute_equal(n)
                         .map_err(|e| e.in_command(&f.origin, "fix move").at_step(step))
                 })
                 .transpose()

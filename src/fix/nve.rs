@@ -7,7 +7,7 @@ use crate::error::{Diag, Result};
 use crate::fix::nve_sphere::{NveSphere, INERTIA_SPHERE};
 use crate::fix::{mask, FixArgs, FixEntry, FixStyle, StepCtx};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -23,7 +23,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(_sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(_sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(Nve::parse(f.args)?))
 }
 

@@ -10,7 +10,7 @@ use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixStyle, StepCtx};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -24,8 +24,8 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
-    Ok(Box::new(NveSphere::parse(f.args, sim.dimension)?))
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(NveSphere::parse(f.args, sim.dimension())?))
 }
 
 /// Moment of inertia factor of a solid sphere.

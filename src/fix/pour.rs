@@ -13,7 +13,7 @@ use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx};
 use crate::input::args::{parse_f64, Args};
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub const ENTRY: FixEntry = FixEntry {
@@ -29,7 +29,7 @@ pub const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(PourFix::parse(sim, f.args, f.groupbit, f.id)?))
 }
 
@@ -73,7 +73,7 @@ fn ordered(a: &Args, i: usize, lo: f64, hi: f64, what: &str) -> Result<()> {
 /// an error names the word and what was expected there. `sim`: the deck's state, for the atom
 /// type range and the region (None for `sable translate`, which checks the syntax only);
 /// `last_region`: the last region defined, for the help of a missing or cut `region` keyword.
-pub fn check_words(sim: Option<&Sim>, a: &Args, last_region: Option<&str>) -> Result<()> {
+pub fn check_words(sim: Option<&dyn Pointers>, a: &Args, last_region: Option<&str>) -> Result<()> {
     for (k, what) in [
         "N (the number of particles)",
         "the atom type",
@@ -88,7 +88,7 @@ pub fn check_words(sim: Option<&Sim>, a: &Args, last_region: Option<&str>) -> Re
         }
     }
     if let Some(sim) = sim {
-        let ntypes = sim.ntypes as i64;
+        let ntypes = sim.ntypes() as i64;
         if !(1..=ntypes).contains(&a.int(1, "the atom type")?) {
             return Err(Diag::new(format!("expected the atom type in 1..{ntypes}"))
                 .word(a.w[1].text.clone()));
@@ -244,8 +244,8 @@ pub fn modern_pour_words(words: &[String]) -> Result<Option<Vec<String>>> {
 }
 
 impl PourFix {
-    pub fn parse(sim: &mut Sim, a: &Args, groupbit: u32, id: &str) -> Result<PourFix> {
-        let last_region = sim.regions.keys().last().map(|s| s.as_str());
+    pub fn parse(sim: &mut dyn Pointers, a: &Args, groupbit: u32, id: &str) -> Result<PourFix> {
+        let last_region = sim.regions().keys().last().map(|s| s.as_str());
         check_words(Some(sim), a, last_region)?;
         let mut words: Vec<String> = a.w.iter().map(|w| w.text.clone()).collect();
         let mut legacy_note = None;
@@ -253,14 +253,14 @@ impl PourFix {
             let (before, modern_text) = (words.join(" "), modern.join(" "));
             legacy_note = Some(format!(
                 "legacy 'fix {id} {} pour {before}' (diam LO HI) means 'fix {id} {} pour {modern_text}' in LAMMPS 2025",
-                sim.groups.names[groupbit.trailing_zeros() as usize].as_deref().unwrap_or("all"),
-                sim.groups.names[groupbit.trailing_zeros() as usize].as_deref().unwrap_or("all"),
+                sim.groups().names[groupbit.trailing_zeros() as usize].as_deref().unwrap_or("all"),
+                sim.groups().names[groupbit.trailing_zeros() as usize].as_deref().unwrap_or("all"),
             ));
             words = modern;
         }
         let refs: Vec<&str> = words.iter().map(|s| s.as_str()).collect();
-        let lattice = sim.lattice.clone();
-        let regions = &sim.regions;
+        let lattice = sim.lattice().clone();
+        let regions = sim.regions();
         let lookup = |rid: &str| -> Option<RegionInfo> {
             let r = regions.get(rid)?;
             let _ = &lattice;
@@ -297,14 +297,14 @@ impl PourFix {
                 },
             })
         };
-        let params = PourParams::parse(&refs, sim.ntypes as i32, &lookup).map_err(Diag::new)?;
+        let params = PourParams::parse(&refs, sim.ntypes() as i32, &lookup).map_err(Diag::new)?;
         if let Some(n) = legacy_note {
             sim.note_once(&n);
         }
         Ok(PourFix {
             params,
             pour: None,
-            defined_step: sim.sys.step,
+            defined_step: sim.sys().step,
             groupbit,
             info_printed: false,
         })
@@ -320,10 +320,10 @@ impl PourFix {
 }
 
 /// The (single, constant) gravity fix pour needs.
-fn gravity(sim: &Sim) -> Result<PourGravity> {
+fn gravity(sim: &dyn Pointers) -> Result<PourGravity> {
     // LAMMPS: `modify->find_fix_by_style("^gravity")`, whose magnitude and direction it reads
     let gs: Vec<_> = sim
-        .fixes
+        .fixes()
         .values()
         .filter_map(|f| f.as_style::<crate::fix::gravity::Gravity>())
         .collect();
@@ -362,11 +362,11 @@ impl FixStyle for PourFix {
 
     /// Run setup: build the schedule at the first run (LAMMPS computes it then) and move the
     /// next event to the first step of this run (LAMMPS `setup_pre_exchange`).
-    fn setup_run(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+    fn setup_run(&mut self, sim: &mut dyn Pointers, f: &FixInfo) -> Result<()> {
         // (LAMMPS checks at the run: the error names the run command)
         let g = gravity(sim)?;
-        let d = sim.sys.domain()?.clone();
-        let (step, dt, maxtag) = (sim.sys.step, sim.sys.dt, sim.sys.atoms.max_tag());
+        let d = sim.sys().domain()?.clone();
+        let (step, dt, maxtag) = (sim.sys().step, sim.sys().dt, sim.sys().atoms.max_tag());
         match &self.pour {
             None => {
                 let mut pour = Pour::new(self.params.clone(), self.defined_step, dt, g, &d)
@@ -374,7 +374,7 @@ impl FixStyle for PourFix {
                         setup_error(m, &self.params.region_id).in_command(&f.origin, "fix pour")
                     })?;
                 pour.set_initial_max_id(maxtag);
-                sim.out.line(pour.info_line());
+                sim.line(pour.info_line());
                 self.pour = Some(pour);
             }
             Some(pour) => pour

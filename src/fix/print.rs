@@ -7,7 +7,7 @@
 use crate::error::{Diag, Result};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -22,7 +22,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(Print::parse(sim, f.args, f.id)?))
 }
 
@@ -36,7 +36,7 @@ pub(crate) struct Print {
 }
 
 impl Print {
-    pub fn parse(sim: &mut Sim, a: &Args, id: &str) -> Result<Print> {
+    pub fn parse(sim: &mut dyn Pointers, a: &Args, id: &str) -> Result<Print> {
         if a.get(0).is_some_and(|w| w.starts_with("v_")) {
             return Err(Diag::new(
                 "sable does not support fix print with a variable for the next step yet (give N)",
@@ -79,7 +79,7 @@ impl Print {
                 title.unwrap_or_else(|| format!("# Fix print output for fix {id}"))
             );
             if append {
-                crate::io::files::lock_for_run(sim, f)?;
+                crate::io::files::lock_for_run(sim.check_mode(), f)?;
                 super::append_output(f, &head)?;
             } else {
                 super::create_output_file(sim, f, &head, "fix print")?;
@@ -100,18 +100,18 @@ impl Print {
     }
 
     /// `FixPrint::end_of_step` (also called at run setup).
-    fn write(&mut self, sim: &mut Sim) -> Result<()> {
-        if sim.sys.step != self.next_print {
+    fn write(&mut self, sim: &mut dyn Pointers) -> Result<()> {
+        if sim.sys().step != self.next_print {
             return Ok(());
         }
-        let text = crate::commands::substitute_all(sim, &self.text)?;
+        let text = sim.substitute(&self.text)?;
         if self.screen {
-            sim.out.line(&text);
+            sim.line(&text);
         }
         if let Some(f) = &self.file {
             super::append_output(f, &format!("{text}\n"))?;
         }
-        self.next_print = (sim.sys.step / self.nevery)
+        self.next_print = (sim.sys().step / self.nevery)
             .saturating_mul(self.nevery)
             .saturating_add(self.nevery);
         Ok(())
@@ -122,11 +122,11 @@ impl FixStyle for Print {
     fn setmask(&self) -> u32 {
         mask::END_OF_STEP
     }
-    fn setup_run(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
-        self.init_schedule(sim.sys.step);
+    fn setup_run(&mut self, sim: &mut dyn Pointers, _f: &FixInfo) -> Result<()> {
+        self.init_schedule(sim.sys().step);
         Ok(())
     }
-    fn end_of_step(&mut self, sim: &mut Sim, _f: &FixInfo) -> Result<()> {
+    fn end_of_step(&mut self, sim: &mut dyn Pointers, _f: &FixInfo) -> Result<()> {
         self.write(sim)
     }
     fn acts_on(&self, step: i64) -> bool {

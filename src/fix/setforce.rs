@@ -31,7 +31,7 @@ use crate::error::{Diag, Result};
 use crate::fix::addforce::{var_style, Comp, RegionRef, Value, VarStyle};
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, Reads, ReadsWhen, StepCtx};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -54,7 +54,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(SetForce::parse(f.args, sim)?))
 }
 
@@ -74,7 +74,7 @@ pub(crate) struct SetForce {
 
 impl SetForce {
     /// `fx fy fz [region R]` (the words after `setforce`).
-    pub fn parse(a: &Args, sim: &Sim) -> Result<SetForce> {
+    pub fn parse(a: &Args, sim: &dyn Pointers) -> Result<SetForce> {
         let comp = [
             Comp::parse(a, 0, 0, "setforce", true)?,
             Comp::parse(a, 1, 1, "setforce", true)?,
@@ -116,7 +116,7 @@ impl SetForce {
     }
 
     /// The styles of the variables (LAMMPS `FixSetForce::init`).
-    fn resolve(&self, sim: &Sim, f: &FixInfo) -> Result<[Option<VarStyle>; 3]> {
+    fn resolve(&self, sim: &dyn Pointers, f: &FixInfo) -> Result<[Option<VarStyle>; 3]> {
         let mut st = [None; 3];
         for d in 0..3 {
             if let Some(n) = self.comp[d].variable() {
@@ -171,21 +171,21 @@ impl FixStyle for SetForce {
 
     /// LAMMPS `FixSetForce::init`: the variables exist and have a style the fix takes, the
     /// region exists.
-    fn init(&self, sim: &Sim, f: &FixInfo) -> Result<()> {
+    fn init(&self, sim: &dyn Pointers, f: &FixInfo) -> Result<()> {
         self.resolve(sim, f).map(|_| ())
     }
 
-    fn setup_run(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
+    fn setup_run(&mut self, sim: &mut dyn Pointers, f: &FixInfo) -> Result<()> {
         self.styles = self.resolve(sim, f)?;
         Ok(())
     }
 
     /// The region now, then the variables (x, y, z), as LAMMPS's `post_force` evaluates them.
-    fn prepare(&mut self, sim: &mut Sim, f: &FixInfo, hook: u32) -> Result<()> {
+    fn prepare(&mut self, sim: &mut dyn Pointers, f: &FixInfo, hook: u32) -> Result<()> {
         if hook != mask::POST_FORCE {
             return Ok(());
         }
-        let step = sim.sys.step;
+        let step = sim.sys().step;
         let ctx = |e: Diag| e.in_command(&f.origin, "fix setforce").at_step(step);
         if let Some(r) = &mut self.region {
             r.prematch(sim).map_err(ctx)?;
@@ -194,7 +194,7 @@ impl FixStyle for SetForce {
             return Ok(());
         }
         // LAMMPS clearstep_compute: the computes the formulas read are computed anew
-        sim.read_epoch += 1;
+        sim.next_read_epoch();
         for d in 0..3 {
             let name = self.comp[d].variable().map(str::to_string);
             self.values[d] = match (name, self.styles[d]) {
@@ -226,7 +226,7 @@ impl FixStyle for SetForce {
         idx.and_then(|i| self.foriginal.get(i).copied())
             .unwrap_or(0.0)
     }
-    fn extensive(&self, _sim: &Sim, _id: &str, _idx: Option<usize>) -> bool {
+    fn extensive(&self, _sim: &dyn Pointers, _id: &str, _idx: Option<usize>) -> bool {
         true
     }
     fn reads(&self) -> Option<(ReadsWhen, Vec<Reads<'_>>)> {

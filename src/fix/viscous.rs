@@ -19,7 +19,7 @@ use crate::engine::system::System;
 use crate::error::Result;
 use crate::fix::{mask, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx};
 use crate::input::args::Args;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -39,8 +39,8 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
-    Ok(Box::new(Viscous::parse(f.args, sim.ntypes)?))
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(Viscous::parse(f.args, sim.ntypes())?))
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -23,7 +23,7 @@ use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, Restart
 use crate::input::args::Args;
 use crate::pair::gran::{self, Bodies, Effect, GranParams};
 use crate::pair::{GranLaw, Pair};
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -48,11 +48,11 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
 /// 2013 kernels project the shear history on the tangent plane, LAMMPS 2025 rotates it).
 pub(crate) const CURVED: &str = " on flat faces; on the curved one the 2013 law (computed) projects the shear history on the tangent plane where the 2025 line rotates it";
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
-    let w = WallGran::parse(f.args, sim.pair.as_ref(), f.header, sim.sys.step)?;
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    let w = WallGran::parse(f.args, sim.pair(), f.header, sim.sys().step)?;
     if let WallGeom::ZCylinder { .. } = w.geom {
         // LAMMPS: Cannot use wall in periodic dimension
-        if let Some(d) = &sim.sys.domain {
+        if let Some(d) = &sim.sys().domain {
             if d.periodic(0) || d.periodic(1) {
                 return Err(Diag::new(
                     "a zcylinder wall needs x and y non-periodic (LAMMPS: Cannot use wall in periodic dimension)",

@@ -25,7 +25,7 @@ use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx
 use crate::input::args::Args;
 use crate::pair::gran::Bodies;
 use crate::pair::Pair;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -46,8 +46,8 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
-    let w = WallGranRegion::parse(f.args, sim.pair.as_ref(), f.header, &sim.regions)?;
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    let w = WallGranRegion::parse(f.args, sim.pair(), f.header, sim.regions())?;
     if let Some(m) = &w.modern_form {
         let curved = matches!(w.region.shape, crate::domain::Shape::Cylinder { .. });
         sim.note_once(&format!(
@@ -332,8 +332,8 @@ impl FixStyle for WallGranRegion {
         mask::POST_FORCE
     }
     /// Run setup: the region as it is now.
-    fn setup_run(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
-        self.refresh(&sim.regions)
+    fn setup_run(&mut self, sim: &mut dyn Pointers, f: &FixInfo) -> Result<()> {
+        self.refresh(sim.regions())
             .map_err(|e| e.in_command(&f.origin, "fix wall/gran/region"))
     }
     fn post_force(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {

@@ -8,7 +8,7 @@ use crate::atoms::{NewAtom, V3};
 use crate::domain::Domain;
 use crate::error::{Diag, Result};
 use crate::input::args::{parse_f64, parse_i64, Args};
-use crate::sim::Sim;
+use crate::io::OutputPointers;
 
 /// An error at a line of the data file. The deck's file and line (of the read_data command) come
 /// first, as for every command; the data file's place is the start of the message.
@@ -27,7 +27,7 @@ pub fn shortest(v: f64) -> String {
     }
 }
 
-pub(crate) fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn read_data_cmd(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     let path = a.word(0, "a data file name")?.to_string();
     if a.len() > 1 {
         return Err(Diag::new(
@@ -35,19 +35,19 @@ pub(crate) fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
         )
         .word(a.w[1].text.clone()));
     }
-    if sim.sys.domain.is_some() {
+    if sim.sys().domain.is_some() {
         return Err(Diag::new(
             "read_data into an existing box (add append/merge) is not supported yet",
         ));
     }
-    if sim.atom_style.is_none() {
-        sim.atom_style = Some("sphere".into());
+    if sim.atom_style().is_none() {
+        *sim.parts().atom_style = Some("sphere".into());
     }
     // as LAMMPS: the title line and the comments may hold any byte, the rest must be text
     let text = crate::input::text::read(&path, "cannot read the data file")?;
     let lines = crate::input::text::commented_lines(&path, &text, 1)?;
     let lines: Vec<&str> = lines.iter().map(|l| l.as_str()).collect();
-    sim.out.line("Reading data file ...");
+    sim.out().line("Reading data file ...");
     let mut natoms: Option<usize> = None;
     let mut ntypes: Option<usize> = None;
     let mut lo = [None; 3];
@@ -154,8 +154,8 @@ pub(crate) fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
             ));
         }
     }
-    let domain = Domain::new(blo, bhi, sim.boundary);
-    sim.out.line(&format!(
+    let domain = Domain::new(blo, bhi, *sim.boundary());
+    sim.out().line(&format!(
         "  orthogonal box = ({} {} {}) to ({} {} {})",
         blo[0], blo[1], blo[2], bhi[0], bhi[1], bhi[2]
     ));
@@ -388,25 +388,26 @@ pub(crate) fn read_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
         new_atoms[k].v = V3::new(v[0], v[1], v[2]);
         new_atoms[k].omega = V3::new(v[3], v[4], v[5]);
     }
-    sim.sys.domain = Some(domain);
-    sim.ntypes = ntypes;
+    sim.sys_mut().domain = Some(domain);
+    *sim.parts().ntypes = ntypes;
+    let atoms = &mut sim.sys_mut().atoms;
     for a in new_atoms {
-        sim.sys.atoms.push(a);
+        atoms.push(a);
     }
-    sim.sys.natoms = sim.sys.atoms.len() as u64;
-    sim.out.line("  reading atoms ...");
-    sim.out.line(&format!("  {atoms_read} atoms"));
+    sim.sys_mut().natoms = sim.sys().atoms.len() as u64;
+    sim.out().line("  reading atoms ...");
+    sim.out().line(&format!("  {atoms_read} atoms"));
     if vel_read > 0 {
-        sim.out.line("  reading velocities ...");
-        sim.out.line(&format!("  {vel_read} velocities"));
+        sim.out().line("  reading velocities ...");
+        sim.out().line(&format!("  {vel_read} velocities"));
     }
     Ok(())
 }
 
-pub(crate) fn write_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn write_data_cmd(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     let path = a
         .word(0, "a data file name")?
-        .replace('*', &sim.sys.step.to_string());
+        .replace('*', &sim.sys().step.to_string());
     for k in 1..a.len() {
         match a.word(k, "a keyword")? {
             "nocoeff" | "nofix" | "nolabelmap" => {}
@@ -423,23 +424,24 @@ pub(crate) fn write_data_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
         }
     }
     // LAMMPS wraps atoms (pbc + shrink-wrap) before writing
-    let d = sim.sys.domain.as_mut().unwrap();
-    d.pbc(&mut sim.sys.atoms);
-    d.reset_box(&sim.sys.atoms);
-    let d = sim.sys.domain.clone().unwrap();
+    let sys = sim.sys_mut();
+    let d = sys.domain.as_mut().unwrap();
+    d.pbc(&mut sys.atoms);
+    d.reset_box(&sys.atoms);
+    let d = sim.sys().domain.clone().unwrap();
     crate::io::dump::ensure_parent_dir(sim, &path, "the data file")?;
-    let at = &sim.sys.atoms;
+    let at = &sim.sys().atoms;
     let mut s = String::new();
     s.push_str(&format!(
         "LAMMPS data file via write_data, sable {}, timestep = {}, units = {}\n\n",
         env!("CARGO_PKG_VERSION"),
-        sim.sys.step,
-        sim.units.name()
+        sim.sys().step,
+        sim.units().name()
     ));
     s.push_str(&format!(
         "{} atoms\n{} atom types\n\n",
         at.len(),
-        sim.ntypes
+        sim.ntypes()
     ));
     for (k, n) in ["x", "y", "z"].iter().enumerate() {
         s.push_str(&format!(

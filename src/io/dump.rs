@@ -12,8 +12,8 @@
 use crate::compute::attr::Attr;
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
+use crate::io::OutputPointers;
 use crate::printf::c_format;
-use crate::sim::Sim;
 use flate2::write::GzEncoder;
 use flate2::Compression;
 use std::io::Write;
@@ -27,7 +27,7 @@ fn is_int(c: &Column) -> bool {
 
 /// One word of `dump custom` into its columns (`c_ID[*]` gives one per column, named
 /// `c_ID[1]` ... as LAMMPS's header names them).
-fn parse_columns(sim: &Sim, w: &str) -> Result<Vec<(String, Column)>> {
+fn parse_columns(sim: &dyn OutputPointers, w: &str) -> Result<Vec<(String, Column)>> {
     if crate::compute::attr::NOT_IN_SPHERE.contains(&w) {
         return Err(Diag::new("atom_style sphere has no such per-atom property (LAMMPS: Dumping an atom property that isn't allocated)").word(w));
     }
@@ -161,14 +161,18 @@ impl Dump {
 
 /// Check (and create, with a note) the folder a file will be written into. LAMMPS only finds a
 /// missing folder when it first writes there, which for a restart file can be hours into a run.
-pub(crate) fn ensure_parent_dir(sim: &mut Sim, path: &str, what: &str) -> Result<()> {
-    if sim.check_mode {
+pub(crate) fn ensure_parent_dir(
+    sim: &mut dyn crate::pointers::Pointers,
+    path: &str,
+    what: &str,
+) -> Result<()> {
+    if sim.check_mode() {
         return Ok(());
     }
     let p = std::path::Path::new(path);
     if let Some(dir) = p.parent() {
         if !dir.as_os_str().is_empty() && !dir.exists() {
-            if sim.create_dirs {
+            if sim.create_dirs() {
                 std::fs::create_dir_all(dir).map_err(|e| {
                     Diag::new(format!(
                         "cannot create the folder {} for {what}: {e}",
@@ -192,14 +196,14 @@ pub(crate) fn ensure_parent_dir(sim: &mut Sim, path: &str, what: &str) -> Result
     Ok(())
 }
 
-pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
+pub fn dump(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     let id = a.word(0, "a dump ID")?;
     let group = a.word(1, "a group ID")?;
-    let groupbit = sim.groups.require(group)?;
+    let groupbit = sim.groups().require(group)?;
     let style = a.word(2, "a dump style (xyz, custom)")?;
     let every = a.int_min(3, 1, "the dump interval N (steps)")?;
     let file = a.word(4, "a file name")?.to_string();
-    if sim.dumps.contains_key(id) {
+    if sim.dumps().contains_key(id) {
         return Err(Diag::new("a dump with this ID already exists (use undump first)").word(id));
     }
     if file.contains('%') {
@@ -265,7 +269,7 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
         _ => return Err(a.unknown_keyword(2, &["xyz", "custom", "local"])),
     };
     if let Some(other) = sim
-        .dumps
+        .dumps()
         .values()
         .find(|d| crate::io::files::same_path(&d.file, &file))
     {
@@ -278,7 +282,7 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
     ensure_parent_dir(sim, &file, &format!("dump {id}"))?;
     // a second run writing the same files is refused, naming the first
     if id != WRITE_DUMP_ID {
-        crate::io::files::lock_for_run(sim, &file)?;
+        crate::io::files::lock_for_run(sim.check_mode(), &file)?;
     }
     let sort = if style == Style::Xyz {
         Sort::Id
@@ -290,7 +294,8 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
         Style::Custom(c) => c.len(),
         Style::Local(c) => c.len(),
     };
-    sim.dumps.insert(
+    let runs_before = sim.nruns();
+    sim.dumps_mut().insert(
         id.to_string(),
         Dump {
             id: id.to_string(),
@@ -313,27 +318,27 @@ pub fn dump(sim: &mut Sim, a: &Args) -> Result<()> {
             frames: None,
             resume: None,
             command: a.joined(),
-            runs_before: sim.nruns,
+            runs_before,
         },
     );
     Ok(())
 }
 
-pub fn undump(sim: &mut Sim, a: &Args) -> Result<()> {
+pub fn undump(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     a.count(1, 1, "ID")?;
     let id = a.word(0, "a dump ID")?;
     let mut d = sim
-        .dumps
+        .dumps_mut()
         .shift_remove(id)
         .ok_or_else(|| Diag::new("no dump with this ID").word(id))?;
     close(&mut d)
 }
 
-pub fn dump_modify(sim: &mut Sim, a: &Args) -> Result<()> {
+pub fn dump_modify(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     let id = a.word(0, "a dump ID")?;
-    let ntypes = sim.ntypes;
+    let ntypes = sim.ntypes();
     let d = sim
-        .dumps
+        .dumps_mut()
         .get_mut(id)
         .ok_or_else(|| Diag::new("no dump with this ID").word(id))?;
     if a.len() < 2 {
@@ -479,17 +484,17 @@ pub fn dump_modify(sim: &mut Sim, a: &Args) -> Result<()> {
 
 /// Write every dump that is due at this step. `setup`: the call at the start of a run (where
 /// `dump_modify first yes` also counts).
-pub(crate) fn write_due(sim: &mut Sim, setup: bool) -> Result<()> {
-    let step = sim.sys.step;
+pub(crate) fn write_due(sim: &mut dyn OutputPointers, setup: bool) -> Result<()> {
+    let step = sim.sys().step;
     let ids: Vec<String> = sim
-        .dumps
+        .dumps()
         .values()
         .filter(|d| d.due_at(step, setup))
         .map(|d| d.id.clone())
         .collect();
     for id in ids {
-        if let Some(v) = sim.dumps[&id].skip.clone() {
-            if crate::input::variables::evaluate_equal(sim, &v)? != 0.0 {
+        if let Some(v) = sim.dumps()[&id].skip.clone() {
+            if sim.evaluate_equal(&v)? != 0.0 {
                 continue;
             }
         }
@@ -500,7 +505,7 @@ pub(crate) fn write_due(sim: &mut Sim, setup: bool) -> Result<()> {
 }
 
 /// `write_dump group style file args [modify keyword values ...]`: one snapshot now.
-pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
+pub fn write_dump(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     // in `sable check` the snapshot is made (its errors are the run's) but not written
     use crate::input::lexer::Word;
     let w = |s: &str| Word {
@@ -541,7 +546,7 @@ pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
         check_finite(sim)?;
         write_one(sim, id)
     })();
-    if let Some(mut d) = sim.dumps.shift_remove(id) {
+    if let Some(mut d) = sim.dumps_mut().shift_remove(id) {
         close(&mut d)?;
     }
     r
@@ -551,15 +556,15 @@ pub fn write_dump(sim: &mut Sim, a: &Args) -> Result<()> {
 pub(crate) const WRITE_DUMP_ID: &str = "__write_dump__";
 
 /// Never write NaN into a dump: stop with a clear message instead.
-fn check_finite(sim: &Sim) -> Result<()> {
-    match crate::engine::stability::non_finite(sim) {
+fn check_finite(sim: &dyn OutputPointers) -> Result<()> {
+    match sim.non_finite() {
         Some(e) => Err(e),
         None => Ok(()),
     }
 }
 
 /// One word of `dump local` into its columns (`c_ID[*]` gives one per column).
-fn parse_local_columns(sim: &Sim, w: &str) -> Result<Vec<(String, LocalColumn)>> {
+fn parse_local_columns(sim: &dyn OutputPointers, w: &str) -> Result<Vec<(String, LocalColumn)>> {
     if w == "index" {
         return Ok(vec![(w.to_string(), LocalColumn::Index)]);
     }
@@ -573,7 +578,7 @@ fn parse_local_columns(sim: &Sim, w: &str) -> Result<Vec<(String, LocalColumn)>>
     };
     let (id, idx) = crate::compute::eval::split_ref(body).map_err(|d| d.word(w))?;
     let c = sim
-        .computes
+        .computes()
         .get(id)
         .ok_or_else(|| Diag::new("no compute with this ID").word(w))?;
     let n = c.shape().local.ok_or_else(|| {
@@ -616,8 +621,8 @@ fn parse_local_columns(sim: &Sim, w: &str) -> Result<Vec<(String, LocalColumn)>>
 /// A `dump local` snapshot (LAMMPS `DumpLocal`): the header with `ITEM: NUMBER OF ENTRIES` and
 /// `ITEM: ENTRIES`, then a row per pair, each value followed by one space (`%d` for the index,
 /// `%g` for compute values unless dump_modify says otherwise).
-fn local_text(sim: &mut Sim, id: &str) -> Result<String> {
-    let cols = match &sim.dumps[id].style {
+fn local_text(sim: &mut dyn OutputPointers, id: &str) -> Result<String> {
+    let cols = match &sim.dumps()[id].style {
         Style::Local(c) => c.clone(),
         _ => unreachable!("a local dump"),
     };
@@ -648,11 +653,11 @@ fn local_text(sim: &mut Sim, id: &str) -> Result<String> {
         }
     }
     let nrows = nrows.unwrap_or(0);
-    let d = &sim.dumps[id];
-    let dom = sim.sys.domain()?;
+    let d = &sim.dumps()[id];
+    let dom = sim.sys().domain()?;
     let mut s = format!(
         "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ENTRIES\n{nrows}\nITEM: BOX BOUNDS {}\n",
-        sim.sys.step,
+        sim.sys().step,
         dom.boundary_string()
     );
     for k in 0..3 {
@@ -701,9 +706,9 @@ fn local_text(sim: &mut Sim, id: &str) -> Result<String> {
 }
 
 /// Rows of a snapshot: (atom index, formatted text).
-fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String> {
-    let atoms = &sim.sys.atoms;
-    let dom = sim.sys.domain()?;
+fn snapshot_text(sim: &dyn OutputPointers, d: &Dump, peratom: &PerAtomValues) -> Result<String> {
+    let atoms = &sim.sys().atoms;
+    let dom = sim.sys().domain()?;
     let mut sel: Vec<usize> = (0..atoms.len())
         .filter(|&i| atoms.mask[i] & d.groupbit != 0)
         .collect();
@@ -746,14 +751,14 @@ fn snapshot_text(sim: &Sim, d: &Dump, peratom: &PerAtomValues) -> Result<String>
             s.push_str(&format!(
                 "{}\n Atoms. Timestep: {}\n",
                 sel.len(),
-                sim.sys.step
+                sim.sys().step
             ));
         }
         Style::Local(_) => unreachable!("dump local is written by local_text"),
         Style::Custom(c) => {
             s.push_str(&format!(
                 "ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n",
-                sim.sys.step,
+                sim.sys().step,
                 sel.len()
             ));
             s.push_str(&format!("ITEM: BOX BOUNDS {}\n", dom.boundary_string()));
@@ -828,9 +833,9 @@ pub fn fmt_g(v: f64) -> String {
 type PerAtomValues = std::collections::HashMap<(char, String), crate::compute::eval::PerAtom>;
 
 /// Evaluate the per-atom computes and fixes the columns of dump `id` read.
-fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
+fn peratom_values(sim: &mut dyn OutputPointers, id: &str) -> Result<PerAtomValues> {
     let mut wanted = Vec::new();
-    if let Style::Custom(cols) = &sim.dumps[id].style {
+    if let Style::Custom(cols) = &sim.dumps()[id].style {
         for (_, c) in cols {
             match c {
                 Column::Compute(cid, _) => wanted.push(('c', cid.clone())),
@@ -850,13 +855,13 @@ fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
             'f' => crate::fix::peratom(sim, &key.1)?,
             _ => crate::compute::eval::PerAtom {
                 ncols: 0,
-                data: crate::input::variables::compute_atom(sim, &key.1)?,
+                data: sim.compute_atom(&key.1)?,
             },
         };
         m.insert(key, v);
     }
     // a compute or fix redefined since the dump was defined may have fewer columns now
-    if let Style::Custom(cols) = &sim.dumps[id].style {
+    if let Style::Custom(cols) = &sim.dumps()[id].style {
         for (_, c) in cols {
             if let Column::Compute(cid, col) | Column::Fix(cid, col) = c {
                 let key = (
@@ -877,13 +882,13 @@ fn peratom_values(sim: &mut Sim, id: &str) -> Result<PerAtomValues> {
 }
 
 /// The text of dump `id`'s snapshot at this step.
-fn frame_text(sim: &mut Sim, id: &str) -> Result<String> {
-    sim.read_epoch += 1;
-    if matches!(sim.dumps[id].style, Style::Local(_)) {
+fn frame_text(sim: &mut dyn OutputPointers, id: &str) -> Result<String> {
+    sim.next_read_epoch();
+    if matches!(sim.dumps()[id].style, Style::Local(_)) {
         local_text(sim, id)
     } else {
         let peratom = peratom_values(sim, id)?;
-        let d = &sim.dumps[id];
+        let d = &sim.dumps()[id];
         snapshot_text(sim, d, &peratom)
     }
 }
@@ -896,18 +901,18 @@ fn frame_text(sim: &mut Sim, id: &str) -> Result<String> {
 /// `reset_timestep` back). Then the frames already there are kept and none is written twice.
 /// Otherwise the files are written anew, as LAMMPS does; a listed file written anew by another
 /// dump command gets a warning, since its frames are replaced.
-fn continues(sim: &mut Sim, id: &str) -> bool {
-    if let Some(r) = sim.dumps[id].resume {
+fn continues(sim: &mut dyn OutputPointers, id: &str) -> bool {
+    if let Some(r) = sim.dumps()[id].resume {
         return r;
     }
-    let d = &sim.dumps[id];
+    let d = &sim.dumps()[id];
     let listed = sim
-        .pending
+        .pending()
         .dumps
         .iter()
         .find(|(f, _)| crate::io::files::same_path(f, &d.file))
         .map(|(_, c)| c.clone());
-    let goes_on = sim.sys.step >= sim.pending.step && d.runs_before == sim.pending.runs;
+    let goes_on = sim.sys().step >= sim.pending().step && d.runs_before == sim.pending().runs;
     let r = match listed {
         Some(c) if goes_on && c == d.command => true,
         Some(c) if goes_on => {
@@ -920,20 +925,20 @@ fn continues(sim: &mut Sim, id: &str) -> bool {
         }
         _ => false,
     };
-    sim.dumps.get_mut(id).unwrap().resume = Some(r);
+    sim.dumps_mut().get_mut(id).unwrap().resume = Some(r);
     r
 }
 
-fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
-    let step = sim.sys.step;
-    if sim.check_mode {
+fn write_one(sim: &mut dyn OutputPointers, id: &str) -> Result<()> {
+    let step = sim.sys().step;
+    if sim.check_mode() {
         // `sable check` evaluates the snapshot (its errors are the run's) and writes nothing
         frame_text(sim, id)?;
-        sim.dumps.get_mut(id).unwrap().last_step = Some(step);
+        sim.dumps_mut().get_mut(id).unwrap().last_step = Some(step);
         return Ok(());
     }
     let resume = continues(sim, id);
-    let d = &sim.dumps[id];
+    let d = &sim.dumps()[id];
     if d.per_snapshot() {
         let path = d.file_for(step);
         if resume && std::path::Path::new(&path).exists() {
@@ -942,14 +947,14 @@ fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
                 "dump {id}: the run continues from the restart file; frame files of {} that are already there are kept, not written again",
                 d.file
             ));
-            sim.dumps.get_mut(id).unwrap().last_step = Some(step);
+            sim.dumps_mut().get_mut(id).unwrap().last_step = Some(step);
             return Ok(());
         }
         let gz = d.gz();
         let text = frame_text(sim, id)?;
         write_whole_file(&path, text.as_bytes(), gz)
             .map_err(|e| Diag::new(format!("cannot write dump file: {e}")).word(path.clone()))?;
-        sim.dumps.get_mut(id).unwrap().last_step = Some(step);
+        sim.dumps_mut().get_mut(id).unwrap().last_step = Some(step);
         return Ok(());
     }
     if d.frames.is_none() {
@@ -974,17 +979,17 @@ fn write_one(sim: &mut Sim, id: &str) -> Result<()> {
             };
             sim.note_once(&what);
         }
-        sim.dumps.get_mut(id).unwrap().frames = Some(f);
+        sim.dumps_mut().get_mut(id).unwrap().frames = Some(f);
     }
-    let d = &sim.dumps[id];
+    let d = &sim.dumps()[id];
     let f = d.frames.as_ref().unwrap();
     if resume && f.last_step.is_some_and(|l| step <= l) {
         // already in the file, from the run that wrote the restart file
-        sim.dumps.get_mut(id).unwrap().last_step = Some(step);
+        sim.dumps_mut().get_mut(id).unwrap().last_step = Some(step);
         return Ok(());
     }
     let text = frame_text(sim, id)?;
-    let d = sim.dumps.get_mut(id).unwrap();
+    let d = sim.dumps_mut().get_mut(id).unwrap();
     let f = d.frames.as_mut().unwrap();
     if let Err(e) = f.write_frame(step, text.as_bytes()) {
         let kept = match f.last_step {
@@ -1034,9 +1039,9 @@ fn close(d: &mut Dump) -> Result<()> {
 
 /// Close every dump (at the end of the deck, on an error or a signal): each file of many frames
 /// gets its final name. Returns the errors.
-pub fn close_all(sim: &mut Sim) -> Vec<Diag> {
+pub fn close_all(sim: &mut dyn OutputPointers) -> Vec<Diag> {
     let mut errs = Vec::new();
-    for d in sim.dumps.values_mut() {
+    for d in sim.dumps_mut().values_mut() {
         if let Err(e) = close(d) {
             errs.push(e);
         }
@@ -1059,10 +1064,10 @@ pub(crate) fn interrupted_name(d: &Dump, step: i64) -> String {
 /// each in a file of its own ([`interrupted_name`]). Returns the files written. A dump whose
 /// frame cannot be made or written does not cost the others theirs: each goes on, and the
 /// error names every dump that failed, with its reason, and the files the others wrote.
-pub(crate) fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
-    let step = sim.sys.step;
+pub(crate) fn write_last_frames(sim: &mut dyn OutputPointers) -> Result<Vec<String>> {
+    let step = sim.sys().step;
     let ids: Vec<String> = sim
-        .dumps
+        .dumps()
         .values()
         .filter(|d| d.last_step != Some(step))
         .map(|d| d.id.clone())
@@ -1076,7 +1081,7 @@ pub(crate) fn write_last_frames(sim: &mut Sim) -> Result<Vec<String>> {
     let mut failed = Vec::new();
     for id in ids {
         let r = frame_text(sim, &id).and_then(|text| {
-            let d = &sim.dumps[&id];
+            let d = &sim.dumps()[&id];
             let path = interrupted_name(d, step);
             write_whole_file(&path, text.as_bytes(), d.gz())
                 .map_err(|e| Diag::new(format!("cannot write dump file {path}: {e}")))?;

@@ -126,9 +126,10 @@ pub fn enable_locks() {
 }
 
 /// Lock the output `path` of a deck for its run ([`lock_output`]), as an error naming the file
-/// and the live run that writes it. `sable check` writes nothing, so locks nothing.
-pub(crate) fn lock_for_run(sim: &crate::sim::Sim, path: &str) -> crate::error::Result<()> {
-    if sim.check_mode {
+/// and the live run that writes it. `sable check` (`check_mode`) writes nothing, so locks
+/// nothing.
+pub(crate) fn lock_for_run(check_mode: bool, path: &str) -> crate::error::Result<()> {
+    if check_mode {
         return Ok(());
     }
     lock_output(path)

@@ -12,9 +12,9 @@ use crate::atoms::{ExtraArray, NewAtom, V3};
 use crate::domain::{Bound, Domain};
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
+use crate::io::OutputPointers;
 use crate::pair::gran::GranParams;
 use crate::pair::{styles as pair_styles, Pair};
-use crate::sim::Sim;
 use crate::units::Units;
 use sable_core::restart_header::{checked_body, Reader, MAGIC};
 pub use sable_core::restart_header::{read_header, Header, FORMAT_VERSION};
@@ -61,24 +61,24 @@ pub(crate) fn atoms_crc(a: &crate::atoms::Atoms) -> u32 {
 /// What the forces depend on besides the atoms: pair style and coefficients, the fixes (in
 /// order, as written), the time step. Equal fingerprints: the forces of the file are the
 /// forces a new setup would compute, but for round-off and the half-step velocities.
-pub(crate) fn force_fingerprint(sim: &Sim) -> String {
+pub(crate) fn force_fingerprint(sim: &dyn OutputPointers) -> String {
     let mut s = String::new();
-    if let Some(p) = &sim.pair {
+    if let Some(p) = sim.pair() {
         s.push_str(&format!("pair {} {:?} {:?};", p.style, p.p, p.coeff_set));
     }
-    if let Some(l) = &sim.lubricate {
+    if let Some(l) = sim.lubricate() {
         s.push_str(&format!("lubricate {l:?};"));
     }
-    if let Some(h) = &sim.pair_hybrid {
+    if let Some(h) = sim.pair_hybrid() {
         s.push_str(&format!("hybrid {h:?};"));
     }
-    for f in sim.fixes.values() {
+    for f in sim.fixes().values() {
         s.push_str(&format!("fix {};", f.text));
         if let Some(t) = f.state.time_origin() {
             s.push_str(&format!("origin {t};"));
         }
     }
-    s.push_str(&format!("dt {:?}", sim.sys.dt.to_bits()));
+    s.push_str(&format!("dt {:?}", sim.sys().dt.to_bits()));
     s
 }
 
@@ -105,13 +105,13 @@ impl W {
     }
 }
 
-fn body(sim: &Sim) -> Vec<u8> {
+fn body(sim: &dyn OutputPointers) -> Vec<u8> {
     let mut w = W(Vec::new());
-    let d = sim.sys.domain.as_ref().expect("box");
+    let d = sim.sys().domain.as_ref().expect("box");
     w.str(env!("CARGO_PKG_VERSION"));
-    w.str(sim.units.name());
-    w.str(sim.atom_style.as_deref().unwrap_or("sphere"));
-    w.u64(sim.dimension as u64);
+    w.str(sim.units().name());
+    w.str(sim.atom_style().unwrap_or("sphere"));
+    w.u64(sim.dimension() as u64);
     for dim in 0..3 {
         for side in 0..2 {
             w.u8(d.boundary[dim][side].letter() as u8);
@@ -122,17 +122,17 @@ fn body(sim: &Sim) -> Vec<u8> {
             w.f64(v);
         }
     }
-    w.u64(sim.ntypes as u64);
-    w.i64(sim.sys.step);
-    w.f64(sim.sys.dt);
-    w.f64(sim.sys.atime);
-    w.i64(sim.sys.atime_step);
-    w.u8(sim.comm_vel as u8);
-    w.u8(sim.newton_pair as u8);
-    for n in &sim.groups.names {
+    w.u64(sim.ntypes() as u64);
+    w.i64(sim.sys().step);
+    w.f64(sim.sys().dt);
+    w.f64(sim.sys().atime);
+    w.i64(sim.sys().atime_step);
+    w.u8(sim.comm_vel() as u8);
+    w.u8(sim.newton_pair() as u8);
+    for n in &sim.groups().names {
         w.str(n.as_deref().unwrap_or(""));
     }
-    match &sim.pair {
+    match sim.pair() {
         None => w.u8(0),
         Some(p) => {
             w.u8(1);
@@ -151,7 +151,7 @@ fn body(sim: &Sim) -> Vec<u8> {
         }
     }
     // pair lubricate and the hybrid (format 4)
-    match &sim.lubricate {
+    match sim.lubricate() {
         None => w.u8(0),
         Some(l) => {
             w.u8(1);
@@ -175,7 +175,7 @@ fn body(sim: &Sim) -> Vec<u8> {
             }
         }
     }
-    match &sim.pair_hybrid {
+    match sim.pair_hybrid() {
         None => w.u8(0),
         Some(h) => {
             w.u8(1);
@@ -183,7 +183,7 @@ fn body(sim: &Sim) -> Vec<u8> {
             w.str(&h.subs.join(" "));
         }
     }
-    let a = &sim.sys.atoms;
+    let a = &sim.sys().atoms;
     w.u64(a.len() as u64);
     for i in 0..a.len() {
         w.i64(a.tag[i]);
@@ -206,7 +206,7 @@ fn body(sim: &Sim) -> Vec<u8> {
         .iter()
         .filter_map(|e| {
             let id = e.owner.strip_prefix("fix:")?;
-            sim.fixes.get(id).map(|f| (e, f.style.clone()))
+            sim.fixes().get(id).map(|f| (e, f.style.clone()))
         })
         .collect();
     w.u64(fixes.len() as u64);
@@ -218,7 +218,7 @@ fn body(sim: &Sim) -> Vec<u8> {
             w.f64(v);
         }
     }
-    let h = sim.sys.neigh.history_by_tags();
+    let h = sim.sys().neigh.history_by_tags();
     w.u64(h.len() as u64);
     for (ti, tj, s) in h {
         w.i64(ti);
@@ -230,7 +230,7 @@ fn body(sim: &Sim) -> Vec<u8> {
     // the time origin of moving walls (sable only: LAMMPS restarts a wiggle's phase at the step
     // the fix is defined again), so that a run resumed from this file is the same run
     let walls: Vec<(String, String, i64)> = sim
-        .fixes
+        .fixes()
         .values()
         // a moving wall's time origin; fix move's (LAMMPS writes it to the file in
         // write_restart, and a fix of the same ID and style takes it back)
@@ -260,7 +260,7 @@ fn body(sim: &Sim) -> Vec<u8> {
     // the dumps writing their files (format 5), each with its command: the same dump in a run
     // resumed from this file continues its file
     let dumps: Vec<&crate::io::dump::Dump> = sim
-        .dumps
+        .dumps()
         .values()
         .filter(|d| d.id != crate::io::dump::WRITE_DUMP_ID)
         .collect();
@@ -273,10 +273,11 @@ fn body(sim: &Sim) -> Vec<u8> {
 }
 
 /// Write a restart file at `path` (through a temporary name).
-pub(crate) fn write_file(sim: &mut Sim, path: &str) -> Result<()> {
+pub(crate) fn write_file(sim: &mut dyn OutputPointers, path: &str) -> Result<()> {
     // LAMMPS wraps atoms into the box before writing
-    if let Some(d) = sim.sys.domain.as_mut() {
-        d.pbc(&mut sim.sys.atoms);
+    let sys = sim.sys_mut();
+    if let Some(d) = sys.domain.as_mut() {
+        d.pbc(&mut sys.atoms);
     }
     // pair history is written by atom ids (history_by_tags), whatever the atom order
     let b = body(sim);
@@ -294,9 +295,9 @@ pub(crate) fn write_file(sim: &mut Sim, path: &str) -> Result<()> {
 /// `-stop-after` ("stop-after"): the deck's `restart` name at this step (the file a resumed
 /// run looks for), else `sable-WHY.STEP.restart`. Its folder is made again if it was removed
 /// during the run; if that fails, the write's error names the file.
-pub(crate) fn stop_file(sim: &mut Sim, why: &str) -> String {
-    let step = sim.sys.step;
-    let path = match &sim.restart {
+pub(crate) fn stop_file(sim: &mut dyn OutputPointers, why: &str) -> String {
+    let step = sim.sys().step;
+    let path = match sim.restart() {
         Some(r) => r.roots[r.toggle % r.roots.len()].replace('*', &step.to_string()),
         None => format!("sable-{why}.{step}.restart"),
     };
@@ -305,8 +306,8 @@ pub(crate) fn stop_file(sim: &mut Sim, why: &str) -> String {
 }
 
 /// `restart N root`: the file of this step.
-pub(crate) fn write_periodic(sim: &mut Sim) -> Result<()> {
-    let r = sim.restart.as_mut().unwrap();
+pub(crate) fn write_periodic(sim: &mut dyn OutputPointers) -> Result<()> {
+    let r = sim.restart_mut().unwrap();
     let root = if r.roots.len() == 2 {
         let f = r.roots[r.toggle].clone();
         r.toggle = 1 - r.toggle;
@@ -314,7 +315,7 @@ pub(crate) fn write_periodic(sim: &mut Sim) -> Result<()> {
     } else {
         r.roots[0].clone()
     };
-    let path = root.replace('*', &sim.sys.step.to_string());
+    let path = root.replace('*', &sim.sys().step.to_string());
     write_file(sim, &path)
 }
 
@@ -348,10 +349,10 @@ fn resolve_star(pattern: &str) -> Result<String> {
         .ok_or_else(|| Diag::new("no restart file matches this pattern").word(pattern))
 }
 
-pub(crate) fn read_restart_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn read_restart_cmd(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     a.count(1, 2, "FILE [remap]")?;
     let path = resolve_star(a.word(0, "a restart file name")?)?;
-    if sim.sys.domain.is_some() {
+    if sim.sys().domain.is_some() {
         return Err(Diag::new(
             "read_restart must come before the box exists (no create_box/read_data before it)",
         ));
@@ -370,7 +371,7 @@ pub(crate) fn read_restart_cmd(sim: &mut Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
-fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
+fn read_bytes(sim: &mut dyn OutputPointers, bytes: &[u8]) -> Result<()> {
     let (version, b) = checked_body(bytes)?;
     let mut r = Reader::new(b);
     let written_by = r.str()?;
@@ -571,89 +572,90 @@ fn read_bytes(sim: &mut Sim, bytes: &[u8]) -> Result<()> {
         return Err(Diag::new("the restart file has unexpected trailing data"));
     }
     // apply
-    sim.out.line("Reading restart file ...");
-    sim.out
+    sim.out().line("Reading restart file ...");
+    sim.out()
         .line(&format!("  restart file written by sable {written_by}"));
-    sim.units = units;
-    sim.units_set = true;
-    sim.atom_style = Some(style.clone());
-    sim.out
+    *sim.parts().units = units;
+    *sim.parts().units_set = true;
+    *sim.parts().atom_style = Some(style.clone());
+    sim.out()
         .line(&format!("  restoring atom style {style} from restart"));
-    sim.dimension = dim;
-    sim.boundary = boundary;
+    *sim.parts().dimension = dim;
+    *sim.parts().boundary = boundary;
     let mut d = Domain::new(arrs[0], arrs[1], boundary);
     d.minlo = arrs[2];
     d.minhi = arrs[3];
     d.small = arrs[4];
-    sim.out.line(&format!(
+    sim.out().line(&format!(
         "  orthogonal box = ({} {} {}) to ({} {} {})",
         d.boxlo[0], d.boxlo[1], d.boxlo[2], d.boxhi[0], d.boxhi[1], d.boxhi[2]
     ));
-    sim.sys.domain = Some(d);
-    sim.ntypes = ntypes;
-    sim.sys.step = step;
-    sim.sys.dt = dt;
-    sim.sys.atime = atime;
-    sim.sys.atime_step = atime_step;
-    sim.comm_vel = comm_vel;
-    sim.newton_pair = newton;
-    sim.groups.names = groups;
+    sim.sys_mut().domain = Some(d);
+    *sim.parts().ntypes = ntypes;
+    sim.sys_mut().step = step;
+    sim.sys_mut().dt = dt;
+    sim.sys_mut().atime = atime;
+    sim.sys_mut().atime_step = atime_step;
+    *sim.parts().comm_vel = comm_vel;
+    *sim.parts().newton_pair = newton;
+    sim.parts().groups.names = groups;
     if let Some(p) = &pair {
-        sim.out
+        sim.out()
             .line(&format!("  restoring pair style {} from restart", p.style));
     }
-    sim.pair = pair;
+    *sim.parts().pair = pair;
     if let Some(h) = &hybrid {
-        sim.out.line(&format!(
+        sim.out().line(&format!(
             "  restoring pair style {} ({}) from restart",
             h.name(),
             h.subs.join(", ")
         ));
     } else if lubricate.is_some() {
-        sim.out
+        sim.out()
             .line("  restoring pair style lubricate from restart");
     }
-    sim.lubricate = lubricate;
-    sim.pair_hybrid = hybrid;
-    sim.sys.neigh_lub = Default::default();
-    sim.sys.atoms = atoms;
-    sim.sys.natoms = natoms as u64;
-    sim.out.line(&format!("  {natoms} atoms"));
-    sim.sys.neigh = Default::default();
-    sim.sys.neigh.restored = hist;
-    pending.atoms_crc = atoms_crc(&sim.sys.atoms);
-    pending.runs = sim.nruns;
-    sim.pending = pending;
+    *sim.parts().lubricate = lubricate;
+    *sim.parts().pair_hybrid = hybrid;
+    sim.sys_mut().neigh_lub = Default::default();
+    sim.sys_mut().atoms = atoms;
+    sim.sys_mut().natoms = natoms as u64;
+    sim.out().line(&format!("  {natoms} atoms"));
+    sim.sys_mut().neigh = Default::default();
+    sim.sys_mut().neigh.restored = hist;
+    pending.atoms_crc = atoms_crc(&sim.sys().atoms);
+    pending.runs = sim.nruns();
+    *sim.pending_mut() = pending;
     Ok(())
 }
 
 /// A fix just defined takes back its per-atom array from the restart file, if one has the same
 /// ID and style (LAMMPS: "Resetting peratom fix info from restart file").
-pub(crate) fn claim_fix_array(sim: &mut Sim, id: &str, style: &str) {
+pub(crate) fn claim_fix_array(sim: &mut dyn OutputPointers, id: &str, style: &str) {
     if let Some(k) = sim
-        .pending
+        .pending()
         .fix_arrays
         .iter()
         .position(|(i, s, _)| i == id && s == style)
     {
-        let (_, _, arr) = sim.pending.fix_arrays.remove(k);
-        sim.sys.atoms.adopt_column(arr);
-        sim.out
+        let (_, _, arr) = sim.pending_mut().fix_arrays.remove(k);
+        sim.sys_mut().atoms.adopt_column(arr);
+        sim.out()
             .line("Resetting peratom fix info from restart file:");
-        sim.out.line(&format!("  fix style: {style}, fix ID: {id}"));
+        sim.out()
+            .line(&format!("  fix style: {style}, fix ID: {id}"));
     }
 }
 
 /// A moving wall defined right after `read_restart` (same ID, same motion, no `reset_timestep`
 /// in between) continues the wall motion of the run that wrote the file: its time origin is
 /// taken back, so that the resumed run is the same run. LAMMPS would restart the phase.
-pub(crate) fn claim_wall_origin(sim: &mut Sim, id: &str) {
-    let Some(f) = sim.fixes.get(id) else { return };
+pub(crate) fn claim_wall_origin(sim: &mut dyn OutputPointers, id: &str) {
+    let Some(f) = sim.fixes().get(id) else { return };
     let Some(mine) = f.state.restart_state() else {
         return;
     };
     let Some(k) = sim
-        .pending
+        .pending()
         .wall_origins
         .iter()
         .position(|(i, m, _)| i == id && *m == mine.key)
@@ -662,15 +664,15 @@ pub(crate) fn claim_wall_origin(sim: &mut Sim, id: &str) {
     };
     let st = crate::fix::RestartState {
         key: mine.key,
-        time_origin: sim.pending.wall_origins[k].2,
+        time_origin: sim.pending().wall_origins[k].2,
     };
-    let (same_step, step) = (sim.sys.step == sim.pending.step, sim.sys.step);
-    let Some(f) = sim.fixes.get_mut(id) else {
+    let (same_step, step) = (sim.sys().step == sim.pending().step, sim.sys().step);
+    let Some(f) = sim.fixes_mut().get_mut(id) else {
         return;
     };
     let (taken, note) = f.state.restart(&st, same_step, step, id);
     if taken {
-        sim.pending.wall_origins.remove(k);
+        sim.pending_mut().wall_origins.remove(k);
     }
     if let Some(n) = note {
         sim.note_once(&n);
@@ -680,20 +682,21 @@ pub(crate) fn claim_wall_origin(sim: &mut Sim, id: &str) {
 /// At the setup of a run that starts where a restart file left off, with the same force
 /// settings and the same atoms: put back the file's forces and torques instead of recomputing
 /// them, so that the resumed run is the run that wrote the file. Returns true if it did.
-pub(crate) fn resume_forces(sim: &mut Sim) -> bool {
-    let Some((fp, ft)) = sim.pending.forces.take() else {
+pub(crate) fn resume_forces(sim: &mut dyn OutputPointers) -> bool {
+    let Some((fp, ft)) = sim.pending_mut().forces.take() else {
         return false;
     };
-    if sim.sys.step != sim.pending.step
-        || ft.len() != sim.sys.atoms.len()
+    if sim.sys().step != sim.pending().step
+        || ft.len() != sim.sys().atoms.len()
         || fp != force_fingerprint(sim)
-        || atoms_crc(&sim.sys.atoms) != sim.pending.atoms_crc
+        || atoms_crc(&sim.sys().atoms) != sim.pending().atoms_crc
     {
         return false;
     }
+    let atoms = &mut sim.sys_mut().atoms;
     for (i, v) in ft.iter().enumerate() {
-        sim.sys.atoms.f[i] = crate::atoms::V3::new(v[0], v[1], v[2]);
-        sim.sys.atoms.torque[i] = crate::atoms::V3::new(v[3], v[4], v[5]);
+        atoms.f[i] = crate::atoms::V3::new(v[0], v[1], v[2]);
+        atoms.torque[i] = crate::atoms::V3::new(v[3], v[4], v[5]);
     }
     true
 }

@@ -6,9 +6,9 @@
 
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
+use crate::io::OutputPointers;
 use crate::plan::Plan;
 use crate::printf::c_format;
-use crate::sim::Sim;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Lost {
@@ -169,9 +169,9 @@ fn split_index<'a>(s: &'a str, whole: &str) -> Result<(&'a str, Option<usize>)> 
 
 /// `thermo_style custom ...` / `one`: a new Thermo, as LAMMPS (earlier thermo_modify settings
 /// are lost; the `thermo` interval is kept).
-pub fn thermo_style(sim: &mut Sim, a: &Args) -> Result<()> {
+pub fn thermo_style(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     let style = a.choice(0, "a thermo style", &["one", "custom", "multi", "yaml"])?;
-    let every = sim.thermo.every;
+    let every = sim.thermo().every;
     let mut t = Thermo {
         every,
         ..Thermo::default()
@@ -192,11 +192,11 @@ pub fn thermo_style(sim: &mut Sim, a: &Args) -> Result<()> {
     }
     t.style = style.to_string();
     t.format_col = vec![None; t.cols.len()];
-    sim.thermo = t;
+    *sim.thermo_mut() = t;
     Ok(())
 }
 
-pub fn thermo_modify(sim: &mut Sim, a: &Args) -> Result<()> {
+pub fn thermo_modify(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     if a.is_empty() {
         return Err(Diag::new(
             "expected keywords: norm, lost, flush, format, temp",
@@ -204,7 +204,7 @@ pub fn thermo_modify(sim: &mut Sim, a: &Args) -> Result<()> {
     }
     let mut k = 0;
     while k < a.len() {
-        let t = &mut sim.thermo;
+        let t = sim.thermo_mut();
         match a.word(k, "a keyword")? {
             "norm" => {
                 t.norm = Some(a.yes_no(k + 1, "norm")?);
@@ -241,13 +241,13 @@ pub fn thermo_modify(sim: &mut Sim, a: &Args) -> Result<()> {
             "temp" => {
                 let id = a.word(k + 1, "a temperature compute ID")?;
                 crate::compute::eval::require_temperature(sim, id)?;
-                if sim.computes[id].groupbit != 1 {
+                if sim.computes()[id].groupbit != 1 {
                     sim.warn("Temperature for thermo pressure is not for group all");
                 }
                 // LAMMPS Thermo::modify_params: the thermo pressure takes the new temperature
                 // too (its kinetic term), and keeps it after a later thermo_style
                 crate::compute::eval::reset_temperature(sim, "thermo_press", id)?;
-                sim.thermo.temp = id.to_string();
+                sim.thermo_mut().temp = id.to_string();
                 k += 2;
             }
             "format" => {
@@ -324,62 +324,63 @@ enum Val {
 }
 
 /// The degrees of freedom of the thermo temperature (thermo `ke`: T dof kB / 2).
-fn temp_dof(sim: &Sim) -> f64 {
-    crate::compute::eval::dof(sim, &sim.thermo.temp)
+fn temp_dof(sim: &dyn OutputPointers) -> f64 {
+    crate::compute::eval::dof(sim, &sim.thermo().temp)
 }
 
-fn norm_on(sim: &Sim) -> bool {
-    let n = sim.sys.atoms.len();
-    n > 0 && sim.thermo.norm.unwrap_or(sim.units.default_norm())
+fn norm_on(sim: &dyn OutputPointers) -> bool {
+    let n = sim.sys().atoms.len();
+    n > 0 && sim.thermo().norm.unwrap_or(sim.units().default_norm())
 }
 
-fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
+fn value(sim: &mut dyn OutputPointers, col: &Col) -> Result<Val> {
     let norm = norm_on(sim);
-    let natoms = sim.sys.atoms.len() as f64;
+    let natoms = sim.sys().atoms.len() as f64;
     let nrm = |v: f64| if norm { v / natoms } else { v };
     Ok(match col {
         Col::Keyword(k) => {
-            let d = sim.sys.domain.clone();
+            let d = sim.sys().domain.clone();
             let d = d.as_ref();
             let box_ = |f: &dyn Fn(&crate::domain::Domain) -> f64| d.map(f).unwrap_or(0.0);
             match *k {
-                "step" => Val::Int(sim.sys.step),
-                "elapsed" => Val::Int(sim.sys.step - sim.run_first),
-                "elaplong" => Val::Int(sim.sys.step - sim.run_first),
-                "dt" => Val::Float(sim.sys.dt),
-                "time" => Val::Float(sim.time()),
+                "step" => Val::Int(sim.sys().step),
+                "elapsed" => Val::Int(sim.sys().step - sim.run_first()),
+                "elaplong" => Val::Int(sim.sys().step - sim.run_first()),
+                "dt" => Val::Float(sim.sys().dt),
+                "time" => Val::Float(sim.sys().time()),
                 // LAMMPS: wall time since the start of the run's loop (0 at its setup output)
-                "cpu" => Val::Float(if sim.sys.step == sim.run_first {
+                "cpu" => Val::Float(if sim.sys().step == sim.run_first() {
                     0.0
                 } else {
-                    sim.loop_started.map_or(0.0, |t| t.elapsed().as_secs_f64())
+                    sim.loop_started()
+                        .map_or(0.0, |t| t.elapsed().as_secs_f64())
                 }),
-                "atoms" => Val::Int(sim.sys.atoms.len() as i64),
+                "atoms" => Val::Int(sim.sys().atoms.len() as i64),
                 "temp" => {
-                    let t = sim.thermo.temp.clone();
+                    let t = sim.thermo().temp.clone();
                     Val::Float(crate::compute::eval::scalar(sim, &t)?)
                 }
                 "ke" => {
-                    let t = sim.thermo.temp.clone();
+                    let t = sim.thermo().temp.clone();
                     let temp = crate::compute::eval::scalar(sim, &t)?;
                     // LAMMPS Thermo::compute_ke: `ke *= 0.5 * dof * boltz`, the factor first
-                    let ke = temp * (0.5 * temp_dof(sim) * sim.units.boltz());
+                    let ke = temp * (0.5 * temp_dof(sim) * sim.units().boltz());
                     Val::Float(nrm(ke))
                 }
                 "pe" | "evdwl" | "ecoul" | "epair" | "ebond" | "eangle" | "edihed" | "eimp"
                 | "emol" | "elong" | "etail" => Val::Float(0.0), // granular styles have no energy
                 // etotal = pe + ke, and pe is 0
                 "etotal" => {
-                    let t = sim.thermo.temp.clone();
+                    let t = sim.thermo().temp.clone();
                     let temp = crate::compute::eval::scalar(sim, &t)?;
                     // LAMMPS Thermo::compute_ke: `ke *= 0.5 * dof * boltz`, the factor first
-                    let ke = temp * (0.5 * temp_dof(sim) * sim.units.boltz());
+                    let ke = temp * (0.5 * temp_dof(sim) * sim.units().boltz());
                     Val::Float(nrm(ke))
                 }
                 "press" => Val::Float(crate::compute::eval::scalar(sim, "thermo_press")?),
                 "vol" => Val::Float(box_(&|d| d.volume())),
                 "density" => {
-                    let m: f64 = sim.sys.atoms.rmass.iter().sum();
+                    let m: f64 = sim.sys().atoms.rmass.iter().sum();
                     Val::Float(box_(&|d| m / d.volume()))
                 }
                 "lx" | "ly" | "lz" => {
@@ -395,10 +396,10 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                     Val::Float(box_(&|d| d.boxhi[i]))
                 }
                 "xlat" | "ylat" | "zlat" => {
-                    Val::Float(sim.lattice.spacing[(k.as_bytes()[0] - b'x') as usize])
+                    Val::Float(sim.lattice().spacing[(k.as_bytes()[0] - b'x') as usize])
                 }
                 "fmax" => Val::Float(
-                    sim.sys
+                    sim.sys()
                         .atoms
                         .f
                         .iter()
@@ -406,7 +407,7 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                         .fold(0.0, f64::max),
                 ),
                 "fnorm" => Val::Float(
-                    sim.sys
+                    sim.sys()
                         .atoms
                         .f
                         .iter()
@@ -414,24 +415,21 @@ fn value(sim: &mut Sim, col: &Col) -> Result<Val> {
                         .sum::<f64>()
                         .sqrt(),
                 ),
-                "nbuild" => Val::Int(sim.sys.neigh.nbuilds as i64),
-                "ndanger" => Val::Int(sim.sys.neigh.ndanger as i64),
+                "nbuild" => Val::Int(sim.sys().neigh.nbuilds as i64),
+                "ndanger" => Val::Int(sim.sys().neigh.ndanger as i64),
                 _ => unreachable!("keyword table"),
             }
         }
         Col::Compute(id, idx) => {
             let v = crate::compute::eval::global(sim, id, idx.map(|i| i - 1))?;
             let extensive = sim
-                .computes
+                .computes()
                 .get(id)
                 .is_some_and(|c| c.extensive(idx.map(|i| i - 1)));
             Val::Float(if extensive { nrm(v) } else { v })
         }
-        Col::Variable(name) => Val::Float(crate::input::variables::evaluate_equal(sim, name)?),
-        Col::VariableElement(name, i) => Val::Float(crate::input::variables::evaluate_text(
-            sim,
-            &format!("v_{name}[{i}]"),
-        )?),
+        Col::Variable(name) => Val::Float(sim.evaluate_equal(name)?),
+        Col::VariableElement(name, i) => Val::Float(sim.evaluate_text(&format!("v_{name}[{i}]"))?),
         Col::Fix(id, idx) => {
             let v = crate::fix::global(sim, id, idx.map(|i| i - 1))?;
             Val::Float(if crate::fix::extensive(sim, id, idx.map(|i| i - 1)) {
@@ -464,15 +462,15 @@ fn header(t: &Thermo) -> String {
 }
 
 /// One thermo line (and the lost-atom check LAMMPS does first).
-pub fn line(sim: &mut Sim) -> Result<String> {
-    sim.read_epoch += 1;
+pub fn line(sim: &mut dyn OutputPointers) -> Result<String> {
+    sim.next_read_epoch();
     lost_check(sim)?;
-    let cols = sim.thermo.cols.clone();
+    let cols = sim.thermo().cols.clone();
     let mut out = String::new();
     let n = cols.len();
     for (i, (_, c)) in cols.iter().enumerate() {
         let v = value(sim, c)?;
-        let t = &sim.thermo;
+        let t = sim.thermo();
         let user = t.format_col[i]
             .clone()
             .or_else(|| t.format_line.as_ref().and_then(|l| l.get(i).cloned()));
@@ -499,34 +497,74 @@ pub fn line(sim: &mut Sim) -> Result<String> {
 }
 
 /// LAMMPS `Thermo::lost_check`: compare the atom count with the expected one.
-fn lost_check(sim: &mut Sim) -> Result<()> {
-    let now = sim.sys.atoms.len() as u64;
-    if now == sim.sys.natoms {
+fn lost_check(sim: &mut dyn OutputPointers) -> Result<()> {
+    let now = sim.sys().atoms.len() as u64;
+    if now == sim.sys().natoms {
         return Ok(());
     }
-    match sim.thermo.lost {
+    match sim.thermo().lost {
         Lost::Ignore => {}
         Lost::Error => {
             return Err(Diag::new(format!(
                 "Lost atoms: original {} current {} (atoms left through a fixed boundary; use thermo_modify lost ignore|warn to go on)",
-                sim.sys.natoms, now
+                sim.sys().natoms, now
             ))
-            .at_step(sim.sys.step))
+            .at_step(sim.sys().step))
         }
         Lost::Warn => {
-            if !sim.thermo.lost_warned {
-                sim.warn(&format!("Lost atoms: original {} current {}", sim.sys.natoms, now));
-                sim.thermo.lost_warned = true;
+            if !sim.thermo().lost_warned {
+                sim.warn(&format!("Lost atoms: original {} current {}", sim.sys().natoms, now));
+                sim.thermo_mut().lost_warned = true;
             }
         }
     }
-    sim.sys.natoms = now;
+    sim.sys_mut().natoms = now;
+    Ok(())
+}
+
+/// LAMMPS's checks at run setup that readers of averaged values read them on the steps they are
+/// made: "Thermo and fix not computed at compatible times", "Dump custom and fix not computed at
+/// compatible times".
+pub(crate) fn check_compatible(sim: &dyn crate::io::OutputPointers) -> crate::error::Result<()> {
+    use crate::error::Diag;
+    let nfreq = |id: &str| sim.fixes().get(id).and_then(|f| f.state.nfreq());
+    let thermo = sim.thermo();
+    for (_, c) in &thermo.cols {
+        if let Col::Fix(id, _) = c {
+            if let Some(n) = nfreq(id) {
+                if thermo.every > 0 && thermo.every % n != 0 {
+                    return Err(Diag::new(format!(
+                        "thermo every {} steps reads fix {id}, which averages every {n} steps: make the thermo interval a multiple of {n} (LAMMPS: Thermo and fix {id} not computed at compatible times)",
+                        thermo.every
+                    ))
+                    .word(format!("f_{id}")));
+                }
+            }
+        }
+    }
+    for d in sim.dumps().values() {
+        if let crate::io::dump::Style::Custom(cols) = &d.style {
+            for (name, c) in cols {
+                if let crate::io::dump::Column::Fix(id, _) = c {
+                    if let Some(n) = nfreq(id) {
+                        if d.every % n != 0 {
+                            return Err(Diag::new(format!(
+                                "dump {} every {} steps reads fix {id}, which averages every {n} steps: make the dump interval a multiple of {n} (LAMMPS: Dump custom and fix not computed at compatible times)",
+                                d.id, d.every
+                            ))
+                            .word(name.clone()));
+                        }
+                    }
+                }
+            }
+        }
+    }
     Ok(())
 }
 
 /// The lines LAMMPS prints when a run starts.
-pub(crate) fn print_setup(sim: &mut Sim, plan: &Plan) {
-    if let (_, Some(note)) = crate::plan::choose_skin(sim) {
+pub(crate) fn print_setup(sim: &mut dyn OutputPointers, plan: &Plan) {
+    if let (_, Some(note)) = sim.choose_skin() {
         sim.note_once(&note);
     }
     let r = crate::scales::analyse(sim);
@@ -535,73 +573,71 @@ pub(crate) fn print_setup(sim: &mut Sim, plan: &Plan) {
     }
     // the report's factor 10 between time scales is advice for choosing the model: `sable
     // check` lists where it is not kept, a run says so once (src/scales.rs)
-    if !r.rules.is_empty() && !sim.check_mode {
+    if !r.rules.is_empty() && !sim.check_mode() {
         let deck = sim
-            .current
-            .as_ref()
+            .current()
             .map_or("DECK".to_string(), |(o, _)| o.file.to_string());
         sim.note_once(&format!(
             "the time scales of this deck are not a factor 10 apart everywhere (the report's table 4.1): 'sable check {deck}' says where"
         ));
     }
-    if sim.nruns == 0 && !sim.check_mode {
+    if sim.nruns() == 0 && !sim.check_mode() {
         for n in &plan.notes {
-            sim.out.line(&format!("sable plan: {n}"));
+            sim.out().line(&format!("sable plan: {n}"));
         }
     }
-    sim.out.screen_line("Setting up Verlet run ...");
-    sim.out
-        .screen_line(&format!("  Unit style    : {}", sim.units.name()));
-    sim.out
-        .screen_line(&format!("  Current step  : {}", sim.sys.step));
-    sim.out
-        .screen_line(&format!("  Time step     : {}", sim.sys.dt));
+    let (units, step, dt) = (sim.units(), sim.sys().step, sim.sys().dt);
+    let o = sim.out();
+    o.screen_line("Setting up Verlet run ...");
+    o.screen_line(&format!("  Unit style    : {}", units.name()));
+    o.screen_line(&format!("  Current step  : {step}"));
+    o.screen_line(&format!("  Time step     : {dt}"));
 }
 
 /// Output at setup: dumps (if the step is a multiple), then the thermo header and first line.
-pub(crate) fn setup_output(sim: &mut Sim) -> Result<()> {
+pub(crate) fn setup_output(sim: &mut dyn OutputPointers) -> Result<()> {
     crate::io::dump::write_due(sim, true)?;
     let mem = memory_mb(sim);
-    sim.out.line(&format!(
+    sim.out().line(&format!(
         "Per MPI rank memory allocation (min/avg/max) = {mem:.4} | {mem:.4} | {mem:.4} Mbytes"
     ));
-    let h = header(&sim.thermo);
-    sim.out.line(&h);
+    let h = header(sim.thermo());
+    sim.out().line(&h);
     let l = line(sim)?;
-    sim.out.line(&l);
-    sim.out.flush_log();
+    sim.out().line(&l);
+    sim.out().flush_log();
     Ok(())
 }
 
 /// Output after a step: dumps, restart files, thermo (LAMMPS `Output::write` order).
-pub(crate) fn step_output(sim: &mut Sim) -> Result<()> {
+pub(crate) fn step_output(sim: &mut dyn OutputPointers) -> Result<()> {
     crate::io::dump::write_due(sim, false)?;
-    if let Some(r) = &sim.restart {
-        if sim.sys.step % r.every == 0 {
+    if let Some(r) = sim.restart() {
+        if sim.sys().step % r.every == 0 {
             crate::io::restart::write_periodic(sim)?;
         }
     }
-    let every = sim.thermo.every;
-    if (every > 0 && sim.sys.step % every == 0) || sim.sys.step == sim.run_last {
+    let every = sim.thermo().every;
+    if (every > 0 && sim.sys().step % every == 0) || sim.sys().step == sim.run_last() {
         let l = line(sim)?;
-        sim.out.line(&l);
+        sim.out().line(&l);
         // the log is flushed at every thermo line (a run killed outright keeps its log up to
         // there); `thermo_modify flush yes` also flushes the screen
-        sim.out.flush_log();
-        if sim.thermo.flush {
-            sim.out.flush();
+        sim.out().flush_log();
+        if sim.thermo().flush {
+            sim.out().flush();
         }
     }
     Ok(())
 }
 
-fn memory_mb(sim: &Sim) -> f64 {
-    let n = sim.sys.atoms.len() as f64;
+fn memory_mb(sim: &dyn OutputPointers) -> f64 {
+    let n = sim.sys().atoms.len() as f64;
     let per_atom = 8.0 * (3.0 * 6.0 + 2.0) + 4.0 * 5.0 + 8.0;
-    let pairs = sim.sys.neigh.npairs() as f64
+    let pairs = sim.sys().neigh.npairs() as f64
         * (4.0
             + 1.0
-            + if sim.sys.neigh.history.is_some() {
+            + if sim.sys().neigh.history.is_some() {
                 24.0
             } else {
                 0.0
@@ -610,9 +646,22 @@ fn memory_mb(sim: &Sim) -> f64 {
 }
 
 /// The end-of-run summary (LAMMPS `Finish::end`).
-pub(crate) fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f64) {
-    let natoms = sim.sys.atoms.len();
-    let o = &mut sim.out;
+pub(crate) fn finish_run(sim: &mut dyn OutputPointers, _plan: &Plan, nsteps: i64, loop_time: f64) {
+    let natoms = sim.sys().atoms.len();
+    let (units, dt, nthreads, t) = (
+        sim.units(),
+        sim.sys().dt,
+        sim.nthreads(),
+        sim.timers().clone(),
+    );
+    let sys = sim.sys();
+    let (npairs, nbuilds, ndanger, check) = (
+        sys.neigh.npairs(),
+        sys.neigh.nbuilds,
+        sys.neigh.ndanger,
+        sys.neigh_settings.check,
+    );
+    let o = sim.out();
     o.line(&format!(
         "Loop time of {} on {} procs for {} steps with {} atoms",
         fmt_g6(loop_time),
@@ -621,9 +670,9 @@ pub(crate) fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f6
         natoms
     ));
     o.line("");
-    if sim.units == crate::units::Units::Lj && nsteps > 0 && loop_time > 0.0 {
+    if units == crate::units::Units::Lj && nsteps > 0 && loop_time > 0.0 {
         let tps = nsteps as f64 / loop_time;
-        let tau_day = 86400.0 * tps * sim.sys.dt;
+        let tau_day = 86400.0 * tps * dt;
         let rate = tps * natoms as f64;
         let (r, p) = if rate >= 1e9 {
             (rate / 1e9, "G")
@@ -639,14 +688,12 @@ pub(crate) fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f6
         ));
     }
     o.line(&format!(
-        "100.0% CPU use with 1 MPI tasks x {} OpenMP threads",
-        sim.nthreads
+        "100.0% CPU use with 1 MPI tasks x {nthreads} OpenMP threads"
     ));
     o.line("");
     o.line("MPI task timing breakdown:");
     o.line("Section |  min time  |  avg time  |  max time  |%varavg| %total");
     o.line("---------------------------------------------------------------");
-    let t = sim.timers.clone();
     let total = loop_time.max(1e-300);
     let rows = [
         ("Pair", t.pair),
@@ -672,7 +719,6 @@ pub(crate) fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f6
         100.0 * other / total
     ));
     o.line("");
-    let npairs = sim.sys.neigh.npairs();
     o.line(&format!("Total # of neighbors = {npairs}"));
     if natoms > 0 {
         o.line(&format!(
@@ -680,9 +726,9 @@ pub(crate) fn finish_run(sim: &mut Sim, _plan: &Plan, nsteps: i64, loop_time: f6
             c_format("%.8g", npairs as f64 / natoms as f64).unwrap_or_default()
         ));
     }
-    o.line(&format!("Neighbor list builds = {}", sim.sys.neigh.nbuilds));
-    if sim.sys.neigh_settings.check {
-        o.line(&format!("Dangerous builds = {}", sim.sys.neigh.ndanger));
+    o.line(&format!("Neighbor list builds = {nbuilds}"));
+    if check {
+        o.line(&format!("Dangerous builds = {ndanger}"));
     } else {
         o.line("Dangerous builds not checked");
     }
@@ -700,21 +746,21 @@ fn fmt_g4(v: f64) -> String {
 }
 
 /// `thermo N`
-pub(crate) fn thermo_every(sim: &mut Sim, a: &Args) -> Result<()> {
+pub(crate) fn thermo_every(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     a.count(1, 1, "N")?;
     let w = a.word(0, "the thermo interval")?;
     if w.starts_with("v_") {
         return Err(Diag::new("sable does not support a variable thermo interval yet").word(w));
     }
-    sim.thermo.every = a.int_min(0, 0, "the thermo interval (steps)")?;
+    sim.thermo_mut().every = a.int_min(0, 0, "the thermo interval (steps)")?;
     Ok(())
 }
 
 /// A thermo keyword's current value, for formulas (`variable x equal ke`): normalised as thermo
 /// output is (LAMMPS `Thermo::evaluate_keyword`).
-pub(crate) fn keyword_value(sim: &mut Sim, kw: &str) -> Option<Result<f64>> {
+pub(crate) fn keyword_value(sim: &mut dyn OutputPointers, kw: &str) -> Option<Result<f64>> {
     let k = keyword(kw)?;
-    if sim.sys.domain.is_none()
+    if sim.sys().domain.is_none()
         && !matches!(k.0, "step" | "dt" | "time" | "elapsed" | "elaplong" | "cpu")
     {
         return Some(Err(Diag::new(
@@ -725,7 +771,7 @@ pub(crate) fn keyword_value(sim: &mut Sim, kw: &str) -> Option<Result<f64>> {
     // The temperature compute counts its degrees of freedom when a run sets it up: before the
     // first run LAMMPS refuses these keywords in formulas ("Thermo keyword in variable requires
     // thermo to use/init temp"), where sable would otherwise give 0.
-    if !sim.running && sim.nruns == 0 && matches!(k.0, "temp" | "ke" | "etotal" | "press") {
+    if !sim.running() && sim.nruns() == 0 && matches!(k.0, "temp" | "ke" | "etotal" | "press") {
         return Some(Err(Diag::new(format!(
             "thermo keyword {} in a formula before the first run: the temperature compute is set up by a run (LAMMPS refuses it too); use ke(group) or a compute",
             k.0

@@ -287,7 +287,7 @@ impl LubPlan {
 /// The bead radius lubricate works with: the one radius of the atoms present and of the beads
 /// `fix pour` will insert (LAMMPS requires one radius for every type, `radius_consistency`).
 /// None when there are no atoms and no pour (nothing to lubricate).
-pub(crate) fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
+pub(crate) fn bead_radius(sim: &dyn crate::pointers::Pointers) -> Result<Option<f64>> {
     use crate::fix::pour::core::PourDiameter;
     let mut seen: Option<(f64, String)> = None;
     let check = |seen: &mut Option<(f64, String)>, r: f64, what: String| -> Result<()> {
@@ -302,13 +302,14 @@ pub(crate) fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
         }
         Ok(())
     };
-    for (i, &r) in sim.sys.atoms.radius.iter().enumerate() {
+    let a = &sim.sys().atoms;
+    for (i, &r) in a.radius.iter().enumerate() {
         if seen.as_ref().is_some_and(|(r0, _)| *r0 == r) {
             continue;
         }
-        check(&mut seen, r, format!("atom {}", sim.sys.atoms.tag[i]))?;
+        check(&mut seen, r, format!("atom {}", a.tag[i]))?;
     }
-    for f in sim.fixes.values() {
+    for f in sim.fixes().values() {
         if let Some(p) = f.as_style::<crate::fix::pour::PourFix>() {
             match &p.params.diam {
                 PourDiameter::One(d) => check(&mut seen, 0.5 * d, format!("fix {} pour", f.id))?,
@@ -338,21 +339,21 @@ pub(crate) fn bead_radius(sim: &crate::sim::Sim) -> Result<Option<f64>> {
 /// cylinder region with the beads inside) makes the cross-section across its axis pi R^2, and a
 /// region wall's extent (block faces, cylinder caps) cuts the box too. (LAMMPS cuts the box by
 /// the planes of its one `FixWall`, `PairLubricate::init_style`.) Also says what it is.
-pub(crate) fn fluid_volume(sim: &crate::sim::Sim, step: i64) -> (f64, String) {
+pub(crate) fn fluid_volume(sim: &dyn crate::pointers::Pointers, step: i64) -> (f64, String) {
     container(sim, step, true)
 }
 
 /// The volume of [`fluid_volume`] alone (every step: no text built).
-pub(crate) fn fluid_volume_only(sim: &crate::sim::Sim, step: i64) -> f64 {
+pub(crate) fn fluid_volume_only(sim: &dyn crate::pointers::Pointers, step: i64) -> f64 {
     container(sim, step, false).0
 }
 
 /// The container's volume, and when `describe` what it is.
-fn container(sim: &crate::sim::Sim, step: i64, describe: bool) -> (f64, String) {
+fn container(sim: &dyn crate::pointers::Pointers, step: i64, describe: bool) -> (f64, String) {
     use crate::domain::Shape;
     use crate::fix::wall_gran::{WallGeom, WallGran};
     use crate::fix::wall_gran_region::WallGranRegion;
-    let Some(d) = sim.sys.domain.as_ref() else {
+    let Some(d) = sim.sys().domain.as_ref() else {
         return (0.0, "no box".into());
     };
     let mut lo = d.boxlo;
@@ -368,12 +369,12 @@ fn container(sim: &crate::sim::Sim, step: i64, describe: bool) -> (f64, String) 
     // (axis, radius) of the narrowest cylinder wall
     let mut cylinder: Option<(usize, f64)> = None;
     let mut walls = Vec::new();
-    for f in sim.fixes.values() {
+    for f in sim.fixes().values() {
         // the container: the planes and cylinders of the walls, the faces of a region wall
         let wall = f.as_style::<WallGran>();
         let region_wall = f.as_style::<WallGranRegion>().filter(|w| w.region.inside);
         if let Some(w) = wall {
-            let (wlo, whi, _) = w.wall_state(step, sim.sys.dt);
+            let (wlo, whi, _) = w.wall_state(step, sim.sys().dt);
             match w.geom {
                 WallGeom::Plane { dim, .. } => cut(dim, wlo, whi),
                 WallGeom::ZCylinder { radius } => {
@@ -437,11 +438,11 @@ fn container(sim: &crate::sim::Sim, step: i64, describe: bool) -> (f64, String) 
 }
 
 /// The run's lubrication plan, or None without `pair lubricate`.
-pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
-    let Some(l) = &sim.lubricate else {
+pub fn plan(sim: &dyn crate::pointers::Pointers) -> Result<Option<LubPlan>> {
+    let Some(l) = sim.lubricate() else {
         return Ok(None);
     };
-    let nt = sim.ntypes;
+    let nt = sim.ntypes();
     let mut on = vec![false; nt * nt];
     let mut cutsq = vec![0.0; nt * nt];
     let mut cut_inner = vec![0.0; nt * nt];
@@ -451,7 +452,7 @@ pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
     for i in 1..=nt {
         for j in 1..=nt {
             let (a, b) = (i.min(j), i.max(j));
-            let active = if sim.pair_hybrid.is_some() {
+            let active = if sim.pair_hybrid().is_some() {
                 lf.set[a][b]
             } else {
                 // alone: every type pair, unset ones mixed from the diagonal (init_one)
@@ -471,7 +472,7 @@ pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
     let rad = bead_radius(sim)?.unwrap_or(0.0);
     if let FluidFrame::Wall(id) = &l.frame {
         match sim
-            .fixes
+            .fixes()
             .get(id)
             .and_then(|f| f.as_style::<crate::fix::wall_gran::WallGran>())
         {
@@ -501,21 +502,21 @@ pub fn plan(sim: &crate::sim::Sim) -> Result<Option<LubPlan>> {
 
 /// The per-step constants: the volume fraction of this step's beads in this step's fluid
 /// volume, R0 and RT0, the fluid's velocity.
-pub(crate) fn step_inputs(sim: &crate::sim::Sim, lp: &LubPlan, step: i64) -> LubStep {
-    let l = sim.lubricate.as_ref().expect("lubricate");
+pub(crate) fn step_inputs(sim: &dyn crate::pointers::Pointers, lp: &LubPlan, step: i64) -> LubStep {
+    let l = sim.lubricate().expect("lubricate");
     let vol = fluid_volume_only(sim, step);
     let (r0, rt0) = l.isotropic(
         lp.rad,
-        volume_fraction(sim.sys.atoms.len() as f64, lp.rad, vol),
+        volume_fraction(sim.sys().atoms.len() as f64, lp.rad, vol),
     );
     let mut u = [0.0; 3];
     if let FluidFrame::Wall(id) = &l.frame {
         if let Some(w) = sim
-            .fixes
+            .fixes()
             .get(id)
             .and_then(|f| f.as_style::<crate::fix::wall_gran::WallGran>())
         {
-            u = w.wall_state(step, sim.sys.dt).2;
+            u = w.wall_state(step, sim.sys().dt).2;
         }
     }
     LubStep { r0, rt0, u }

@@ -590,19 +590,19 @@ impl PairStyles {
 
 /// Before a run: every type pair has a style (LAMMPS `Pair::init`, "All pair coeffs are not
 /// set"), and in a hybrid every sub-style is used ("Pair hybrid sub-style ... is not used").
-pub fn check_coeffs(sim: &crate::sim::Sim) -> Result<()> {
-    let nt = sim.ntypes;
+pub fn check_coeffs(sim: &dyn crate::pointers::Pointers) -> Result<()> {
+    let nt = sim.ntypes();
     let gran = |i: usize, j: usize| {
-        sim.pair
+        sim.pair()
             .as_ref()
             .is_some_and(|p| p.coeff_set.get(i).and_then(|r| r.get(j)) == Some(&true))
     };
     let lub = |i: usize, j: usize| {
-        sim.lubricate
+        sim.lubricate()
             .as_ref()
             .is_some_and(|l| l.set.get(i).and_then(|r| r.get(j)) == Some(&true))
     };
-    if let Some(h) = &sim.pair_hybrid {
+    if let Some(h) = sim.pair_hybrid() {
         for i in 1..=nt {
             for j in i..=nt {
                 if !gran(i, j) && !lub(i, j) {
@@ -638,12 +638,12 @@ pub fn check_coeffs(sim: &crate::sim::Sim) -> Result<()> {
         }
         return Ok(());
     }
-    if sim.pair.as_ref().is_some_and(|p| !p.all_set(nt)) {
+    if sim.pair().is_some_and(|p| !p.all_set(nt)) {
         return Err(Diag::new(
             "not all pair coefficients are set: add 'pair_coeff * *'",
         ));
     }
-    if sim.lubricate.is_some() {
+    if sim.lubricate().is_some() {
         // LAMMPS mixes the cutoffs of I J from I I and J J: those must be set
         if let Some(i) = (1..=nt).find(|&i| !lub(i, i)) {
             return Err(Diag::new(format!(

@@ -1,0 +1,140 @@
+//! [`Pointers`]: what a style reaches of the deck (LAMMPS's `Pointers` class, src/pointers.h,
+//! which every style derives from to reach `atom`, `domain`, `force`, `modify`, `update`,
+//! `input->variable`).
+//!
+//! The deck ([`crate::sim::Sim`]) implements it; the styles (fixes, computes, pair styles) and
+//! the outputs take `&mut dyn Pointers` instead of the deck itself, so that nothing below the
+//! deck names it (issue 18): the dependency points from the deck down to this trait. Its
+//! methods are called at hook granularity (once per fix or compute and step), never per atom or
+//! per pair: a loop over atoms takes its columns once, before the loop.
+
+use crate::compute::Compute;
+use crate::domain::{Boundary, Lattice, Region};
+use crate::engine::system::System;
+use crate::error::Result;
+use crate::fix::Fix;
+use crate::group::Groups;
+use crate::pair::lubricate::Lubricate;
+use crate::pair::{Hybrid, Pair};
+use crate::scales::Bead;
+use crate::units::Units;
+use indexmap::IndexMap;
+
+/// The deck as a style sees it. Reads are methods; the few writes go through the `_mut`
+/// methods or [`Pointers::parts`] (several parts borrowed at once).
+pub trait Pointers {
+    // --- Atom, Domain, Update, Neighbor: what the engine steps
+
+    fn sys(&self) -> &System;
+    fn sys_mut(&mut self) -> &mut System;
+    fn units(&self) -> Units;
+    fn dimension(&self) -> usize;
+    /// the number of atom types (LAMMPS `atom->ntypes`)
+    fn ntypes(&self) -> usize;
+    fn atom_style(&self) -> Option<&str>;
+    fn boundary(&self) -> &Boundary;
+    fn lattice(&self) -> &Lattice;
+    fn groups(&self) -> &Groups;
+    fn regions(&self) -> &IndexMap<String, Region>;
+    /// Region `id`, or the error naming the defined ones.
+    fn region(&self, id: &str) -> Result<&Region>;
+    /// LAMMPS `Region::prematch`: a moving region's variables evaluated now.
+    fn prematch_region(&mut self, id: &str) -> Result<()>;
+
+    // --- Force
+
+    fn pair(&self) -> Option<&Pair>;
+    fn lubricate(&self) -> Option<&Lubricate>;
+    fn pair_hybrid(&self) -> Option<&Hybrid>;
+    fn newton_pair(&self) -> bool;
+    fn comm_vel(&self) -> bool;
+    /// pair virial (xx yy zz xy xz yz) of the current step, when output needed it
+    fn virial(&self) -> Option<[f64; 6]>;
+    /// per-atom pair virial of the current step, when a dumped stress/atom needs it
+    fn vatom(&self) -> Option<&[[f64; 6]]>;
+
+    // --- Modify
+
+    fn fixes(&self) -> &IndexMap<String, Fix>;
+    fn fixes_mut(&mut self) -> &mut IndexMap<String, Fix>;
+    fn computes(&self) -> &IndexMap<String, Compute>;
+    fn computes_mut(&mut self) -> &mut IndexMap<String, Compute>;
+    /// The count of the readers of computes so far (`Sim::read_epoch`).
+    fn read_epoch(&self) -> u64;
+    /// A new reader of computes starts (LAMMPS `Modify::clearstep_compute`).
+    fn next_read_epoch(&mut self);
+
+    // --- the run
+
+    fn running(&self) -> bool;
+    /// runs so far
+    fn nruns(&self) -> usize;
+    /// `sable check`: commands are validated and recorded, nothing is written
+    fn check_mode(&self) -> bool;
+    /// in check mode, the bead sample of the previous run
+    fn check_bead(&self) -> Option<Bead>;
+    /// make output folders that do not exist
+    fn create_dirs(&self) -> bool;
+
+    // --- messages (LAMMPS `utils::logmesg`, `Error::warning`)
+
+    /// A line on the screen and in the log.
+    fn line(&mut self, text: &str);
+    /// A one-line note, printed once per distinct text.
+    fn note_once(&mut self, text: &str);
+    fn warn(&mut self, text: &str);
+    /// A warning printed once per distinct text.
+    fn warn_once(&mut self, text: &str);
+
+    // --- Input and Variable
+
+    /// The style word of variable `name` (`equal`, `atom`, `vector`, ...), if it exists.
+    fn variable_style(&self, name: &str) -> Option<&'static str>;
+    /// The names of the variables, for suggestions.
+    fn variable_names(&self) -> Vec<&str>;
+    /// LAMMPS `Variable::compute_equal` of variable `name`.
+    fn compute_equal(&mut self, name: &str) -> Result<f64>;
+    /// LAMMPS `Variable::compute_atom`: one value per atom.
+    fn compute_atom(&mut self, name: &str) -> Result<Vec<f64>>;
+    /// LAMMPS `Variable::compute_vector`.
+    fn compute_vector(&mut self, name: &str) -> Result<Vec<f64>>;
+    /// An equal-style variable as thermo and dumps read it (`v_name`).
+    fn evaluate_equal(&mut self, name: &str) -> Result<f64>;
+    /// A formula as text (`v_name[i]` ...).
+    fn evaluate_text(&mut self, text: &str) -> Result<f64>;
+    /// Text with `$x`, `${name}` and `$(formula)` substituted (LAMMPS `Input::substitute`).
+    fn substitute(&mut self, text: &str) -> Result<String>;
+
+    /// Several parts at once, for code that writes one while it reads another.
+    fn parts(&mut self) -> Parts<'_>;
+}
+
+/// Disjoint borrows of the parts of the deck a style or an output writes.
+pub struct Parts<'a> {
+    pub sys: &'a mut System,
+    pub units: &'a mut Units,
+    pub units_set: &'a mut bool,
+    pub atom_style: &'a mut Option<String>,
+    pub dimension: &'a mut usize,
+    pub boundary: &'a mut Boundary,
+    pub newton_pair: &'a mut bool,
+    pub comm_vel: &'a mut bool,
+    pub ntypes: &'a mut usize,
+    pub groups: &'a mut Groups,
+    pub regions: &'a mut IndexMap<String, Region>,
+    pub pair: &'a mut Option<Pair>,
+    pub lubricate: &'a mut Option<Lubricate>,
+    pub pair_hybrid: &'a mut Option<Hybrid>,
+    pub fixes: &'a mut IndexMap<String, Fix>,
+    pub computes: &'a mut IndexMap<String, Compute>,
+}
+
+/// Equal-style as the styles that read a number take it (`equal`, `internal`, `timer`).
+pub fn is_equal_style(style: &str) -> bool {
+    matches!(style, "equal" | "internal" | "timer")
+}
+
+/// One value per atom (`atom`, `atomfile`).
+pub fn is_per_atom_style(style: &str) -> bool {
+    matches!(style, "atom" | "atomfile")
+}
