@@ -19,6 +19,7 @@ pub mod group;
 pub mod input;
 pub mod io;
 pub mod pair;
+pub mod pointers;
 pub mod run;
 pub mod scales;
 pub mod sim;
@@ -28,7 +29,9 @@ pub mod tools;
 // upward import (issue 18): the primitives (crates/sable-core) and `sable analyze`
 // (crates/sable-analysis, on the primitives only). Re-exported under their old paths.
 pub use sable_analysis as analyze;
-pub use sable_core::{atoms, domain, error, lattice, printf, random, style, threads, units};
+pub use sable_core::{
+    atoms, domain, error, files, lattice, printf, random, scratch, style, threads, units,
+};
 
 pub use error::{Diag, Result};
 pub use sim::Sim;

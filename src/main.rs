@@ -321,10 +321,10 @@ fn main() -> ExitCode {
     if let Some(n) = cli.progress {
         sable::run::progress::set_progress_interval(n);
     }
-    sable::io::files::set_owner(cli.input.as_deref().unwrap_or("<stdin>"));
-    sable::io::files::enable_locks();
+    sable::files::set_owner(cli.input.as_deref().unwrap_or("<stdin>"));
+    sable::files::enable_locks();
     let code = run(&cli);
-    sable::io::files::release_locks();
+    sable::files::release_locks();
     code
 }
 

@@ -78,7 +78,7 @@ pub fn print(sim: &mut Sim, a: &Args) -> Result<()> {
     if let Some((f, append)) = file {
         use std::io::Write;
         // `sable check` keeps it for the deck's readers, writing nothing (src/io/scratch.rs)
-        if crate::io::scratch::write(&f, format!("{text}\n").as_bytes(), append) {
+        if crate::scratch::write(&f, format!("{text}\n").as_bytes(), append) {
             return Ok(());
         }
         let mut h = std::fs::OpenOptions::new()
@@ -257,7 +257,7 @@ pub fn jump(sim: &mut Sim, a: &Args) -> Result<()> {
     let target = match a.word(0, "SELF or a file name")? {
         "SELF" => crate::input::Target::SelfFile,
         f => {
-            if !crate::io::scratch::exists(f) {
+            if !crate::scratch::exists(f) {
                 return Err(Diag::new("cannot open this input file: it does not exist")
                     .word(f)
                     .help("SELF jumps within the file being read"));

@@ -2,4 +2,5 @@
 //! the pair forces and the spatial sort of the atoms. The run loop that drives it is
 //! [`crate::run`].
 
+pub use sable_engine::timer::Timers;
 pub use sable_engine::{force, neighbor, sort, system};

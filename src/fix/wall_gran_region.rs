@@ -25,7 +25,7 @@ use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx
 use crate::input::args::Args;
 use crate::pair::gran::Bodies;
 use crate::pair::GranPair;
-use crate::sim::Sim;
+use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
 pub(crate) const ENTRY: FixEntry = FixEntry {
@@ -46,8 +46,8 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(sim: &mut Sim, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
-    let w = WallGranRegion::parse(f.args, sim.gran(), f.header, &sim.regions)?;
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    let w = WallGranRegion::parse(f.args, sim.gran(), f.header, sim.regions())?;
     if let Some(m) = &w.modern_form {
         let curved = matches!(w.region.shape, crate::domain::Shape::Cylinder { .. });
         sim.note_once(&format!(
@@ -142,7 +142,7 @@ impl WallGranRegion {
     /// A 2013-law wall with xmu = 0 (as [`wall_gran::WallGran::frictionless`]).
     pub fn frictionless(&self) -> bool {
         matches!(&self.law, WallLaw::Legacy { p, .. } if p.xmu == 0.0)
-            && !crate::run::plan::keep("wall")
+            && !crate::engine::force::keep("wall")
     }
 
     /// The region again, as it is at the start of a run (LAMMPS `FixWallGranRegion::init`:
@@ -333,8 +333,8 @@ impl FixStyle for WallGranRegion {
         mask::POST_FORCE
     }
     /// Run setup: the region as it is now.
-    fn setup_run(&mut self, sim: &mut Sim, f: &FixInfo) -> Result<()> {
-        self.refresh(&sim.regions)
+    fn setup_run(&mut self, sim: &mut dyn Pointers, f: &FixInfo) -> Result<()> {
+        self.refresh(sim.regions())
             .map_err(|e| e.in_command(&f.origin, "fix wall/gran/region"))
     }
     fn post_force(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {

@@ -162,7 +162,7 @@ fn not_text(name: &str, bytes: &[u8], bad: &[Bad], nul_line: usize) -> Diag {
 /// input file").
 pub fn read(path: &str, cannot: &str) -> Result<Text> {
     // what `sable check` would have written, if the deck wrote it (src/io/scratch.rs)
-    if let Some(b) = crate::io::scratch::read(path) {
+    if let Some(b) = crate::scratch::read(path) {
         return decode(path, &b);
     }
     let bytes = std::fs::read(path).map_err(|e| Diag::new(format!("{cannot}: {e}")).word(path))?;

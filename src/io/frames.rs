@@ -315,8 +315,8 @@ impl FrameFile {
     /// Open `path` for frames, keeping the frames of the file (or of a `.part` left by a killed
     /// run) when `how` says so.
     pub fn open(path: &str, gz: bool, how: Continue) -> io::Result<FrameFile> {
-        let part = crate::io::files::part_name(path);
-        if crate::io::files::is_special(path) {
+        let part = crate::files::part_name(path);
+        if crate::files::is_special(path) {
             let file = OpenOptions::new().write(true).open(path)?;
             return Ok(FrameFile {
                 path: path.to_string(),
@@ -506,7 +506,7 @@ mod tests {
             std::fs::read_to_string(&p).unwrap(),
             "my notes, not a dump\n"
         );
-        assert!(!std::path::Path::new(&crate::io::files::part_name(&p)).exists());
+        assert!(!std::path::Path::new(&crate::files::part_name(&p)).exists());
     }
 
     /// A gzip file of one member per frame, its last member cut: the scan keeps the whole
@@ -523,7 +523,7 @@ mod tests {
             f.write_frame(s, frame(s).as_bytes()).unwrap();
         }
         // a killed run: the .part is left with a half member
-        let part = crate::io::files::part_name(&p);
+        let part = crate::files::part_name(&p);
         f.file
             .take()
             .unwrap()
@@ -566,7 +566,7 @@ mod tests {
         use std::os::unix::fs::MetadataExt;
         let d = tmp("move");
         let p = d.join("x.xyz").to_string_lossy().to_string();
-        let part = crate::io::files::part_name(&p);
+        let part = crate::files::part_name(&p);
         std::fs::write(&p, format!("{}{}", xyz(0), xyz(10))).unwrap();
         let ino = std::fs::metadata(&p).unwrap().ino();
         for how in [Continue::Append, Continue::Resume] {

@@ -57,7 +57,7 @@ impl Output {
     /// Open (truncate, or append to) the log file, after locking it: a log another live run
     /// writes is refused, naming that run.
     pub fn open_log(&mut self, path: &str, append: bool) -> std::io::Result<()> {
-        crate::io::files::lock_output(path).map_err(std::io::Error::other)?;
+        crate::files::lock_output(path).map_err(std::io::Error::other)?;
         let f = std::fs::OpenOptions::new()
             .create(true)
             .write(true)

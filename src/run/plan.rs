@@ -262,23 +262,7 @@ impl Plan {
     }
 }
 
-/// What the plan may leave out, by the names `SABLE_PLAN` takes.
-pub(crate) const ITEMS: &[&str] = &["tangential", "rotation", "stress", "wall", "lubricate"];
-
-/// `SABLE_PLAN=all` in the environment: compute everything the plan would leave out; or a comma
-/// list of [`ITEMS`] to compute (`SABLE_PLAN=stress`): pair tangential force and history,
-/// torques, per-atom stress on every step, frictionless-wall history, lubrication at mu = 0.
-/// For the benchmark of
-/// what leaving each out saves (scripts/bench.sh, docs/performance.md); results are the same.
-pub fn keep(item: &str) -> bool {
-    static LIST: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
-    let list = LIST.get_or_init(|| match std::env::var("SABLE_PLAN") {
-        Ok(v) if v == "all" => ITEMS.iter().map(|s| s.to_string()).collect(),
-        Ok(v) => v.split(',').map(|s| s.trim().to_string()).collect(),
-        Err(_) => Vec::new(),
-    });
-    list.iter().any(|s| s == item)
-}
+pub use crate::engine::force::{keep, ITEMS};
 
 /// The items `SABLE_PLAN` asks to compute, for the plan's notes (empty when unset).
 fn kept() -> Vec<&'static str> {

@@ -105,7 +105,7 @@ impl Progress {
         let left = self
             .rate
             .left(self.last_step)
-            .map_or("-".into(), |s| crate::io::files::hms(s.round() as u64));
+            .map_or("-".into(), |s| crate::files::hms(s.round() as u64));
         format!(
             "step {step} of {}, {rate} steps/s, {left} left",
             self.last_step
@@ -136,7 +136,7 @@ impl Progress {
                 std::io::stderr(),
                 "sable: {} ({done:.1}% of this run, {} elapsed)",
                 self.text(sim.sys.step),
-                crate::io::files::hms(t as u64)
+                crate::files::hms(t as u64)
             );
         }
     }

@@ -82,7 +82,7 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     end(sim);
     let loop_time = r?;
     if spec.post {
-        crate::io::thermo::finish_run(sim, &plan, nsteps, loop_time);
+        crate::io::thermo::finish_run(sim, nsteps, loop_time);
     } else {
         // `run ... post no`: the Loop time line only
         let line = format!(
@@ -338,9 +338,9 @@ fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
 }
 
 fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
-    crate::io::thermo::print_setup(sim, plan);
+    crate::io::thermo::print_setup(sim, &plan.notes);
     crate::compute::eval::init_all(sim)?;
-    crate::fix::check_compatible(sim)?;
+    crate::io::thermo::check_compatible(sim)?;
     crate::fix::setup_run(sim)?;
     rebuild(sim, plan)?;
     // LAMMPS counts builds and dangerous builds per run, the setup build excluded

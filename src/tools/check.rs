@@ -48,7 +48,7 @@ pub fn main(args: &[String]) -> i32 {
     let mut sim = Sim::new(out);
     sim.check_mode = true;
     // what the deck writes is kept in memory for its own readers (src/io/scratch.rs)
-    crate::io::scratch::enable();
+    crate::scratch::enable();
     let mut i = 1;
     while i < args.len() {
         match args[i].as_str() {

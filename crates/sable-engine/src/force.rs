@@ -43,6 +43,62 @@ pub struct Params {
     pub freeze_bit: u32,
 }
 
+/// What a reader needs that the force computation may otherwise leave out.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Needs {
+    /// per-atom torques (`tqx tqy tqz`): every step of the run, as they are a step's sum
+    pub torque: bool,
+    /// the global pair virial (`press`, `compute pressure`) on the steps the reader reads
+    pub virial: bool,
+    /// the per-atom pair virial (`compute stress/atom`) on the steps the reader reads
+    pub vatom: bool,
+}
+
+impl Needs {
+    /// What either needs.
+    pub fn or(&mut self, o: Needs) {
+        self.torque |= o.torque;
+        self.virial |= o.virial;
+        self.vatom |= o.vatom;
+    }
+    /// Whether it needs anything.
+    pub fn any(&self) -> bool {
+        self.torque || self.virial || self.vatom
+    }
+    /// The quantities, by name, for the plan's notes.
+    pub fn names(&self) -> Vec<&'static str> {
+        let mut v = Vec::new();
+        if self.torque {
+            v.push("torques");
+        }
+        if self.virial {
+            v.push("the pair virial");
+        }
+        if self.vatom {
+            v.push("the per-atom virial");
+        }
+        v
+    }
+}
+
+/// What the plan may leave out, by the names `SABLE_PLAN` takes.
+pub const ITEMS: &[&str] = &["tangential", "rotation", "stress", "wall", "lubricate"];
+
+/// `SABLE_PLAN=all` in the environment: compute everything the plan would leave out; or a comma
+/// list of [`ITEMS`] to compute (`SABLE_PLAN=stress`): pair tangential force and history,
+/// torques, per-atom stress on every step, frictionless-wall history, lubrication at mu = 0.
+/// For the benchmark of
+/// what leaving each out saves (scripts/bench.sh, docs/performance.md); results are the same.
+pub fn keep(item: &str) -> bool {
+    static LIST: std::sync::OnceLock<Vec<String>> = std::sync::OnceLock::new();
+    let list = LIST.get_or_init(|| match std::env::var("SABLE_PLAN") {
+        Ok(v) if v == "all" => ITEMS.iter().map(|s| s.to_string()).collect(),
+        Ok(v) => v.split(',').map(|s| s.trim().to_string()).collect(),
+        Err(_) => Vec::new(),
+    });
+    list.iter().any(|s| s == item)
+}
+
 /// Which virials the pair loop sums on this step (LAMMPS `vflag_global`, `vflag_atom`): the
 /// global one for a printed pressure, the per-atom one for a dumped `compute stress/atom`.
 #[derive(Default)]

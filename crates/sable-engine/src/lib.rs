@@ -25,3 +25,4 @@ pub mod neighbor;
 pub mod physics;
 pub mod sort;
 pub mod system;
+pub mod timer;

@@ -20,41 +20,7 @@ use crate::io::thermo::Col;
 use crate::sim::Sim;
 use std::collections::HashMap;
 
-/// What a reader needs that the force computation may otherwise leave out.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Needs {
-    /// per-atom torques (`tqx tqy tqz`): every step of the run, as they are a step's sum
-    pub torque: bool,
-    /// the global pair virial (`press`, `compute pressure`) on the steps the reader reads
-    pub virial: bool,
-    /// the per-atom pair virial (`compute stress/atom`) on the steps the reader reads
-    pub vatom: bool,
-}
-
-impl Needs {
-    fn or(&mut self, o: Needs) {
-        self.torque |= o.torque;
-        self.virial |= o.virial;
-        self.vatom |= o.vatom;
-    }
-    pub fn any(&self) -> bool {
-        self.torque || self.virial || self.vatom
-    }
-    /// The quantities, by name, for the plan's notes.
-    pub fn names(&self) -> Vec<&'static str> {
-        let mut v = Vec::new();
-        if self.torque {
-            v.push("torques");
-        }
-        if self.virial {
-            v.push("the pair virial");
-        }
-        if self.vatom {
-            v.push("the per-atom virial");
-        }
-        v
-    }
-}
+pub use crate::engine::force::Needs;
 
 /// A reader of results, and when it reads.
 #[derive(Clone, Debug, PartialEq, Eq)]
