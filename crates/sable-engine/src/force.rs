@@ -103,8 +103,9 @@ pub fn keep(item: &str) -> bool {
 /// global one for a printed pressure, the per-atom one for a dumped `compute stress/atom`.
 #[derive(Default)]
 pub struct Virial<'a> {
-    /// xx yy zz xy xz yz
+    /// the global pair virial (LAMMPS `virial`), xx yy zz xy xz yz, added to
     pub global: Option<&'a mut [f64; 6]>,
+    /// the per-atom pair virial (LAMMPS `vatom`), per atom xx yy zz xy xz yz, added to
     pub peratom: Option<&'a mut [[f64; 6]]>,
 }
 
@@ -260,7 +261,9 @@ pub fn pair_compute(
 /// Which per-atom arrays [`pair_compute`] wrote in full.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Written {
+    /// `atoms.f` holds every atom's pair force (else the caller clears it)
     pub force: bool,
+    /// `atoms.torque` holds every atom's pair torque (else the caller clears it)
     pub torque: bool,
 }
 

@@ -9,17 +9,28 @@ use std::f64::consts::PI;
 /// Everything the pair loop needs, fixed for a run (the volume fraction may change per step).
 #[derive(Clone, Debug, PartialEq)]
 pub struct LubPlan {
+    /// the fluid's dynamic viscosity (LAMMPS `PairLubricate::mu`)
     pub mu: f64,
+    /// the log terms of the resistances (shear, pump, and squeeze's log part) and their torques
+    /// (LAMMPS `flaglog`); without them only the 1/h squeeze term
     pub flaglog: bool,
+    /// the isotropic FLD terms -R0 (v - u) and -RT0 w on the atoms of the style's list (LAMMPS
+    /// `flagfld`)
     pub flagfld: bool,
+    /// the pair terms over the style's list (LAMMPS `flagHI`); without them only the isotropic
+    /// ones
     pub flag_hi: bool,
     /// the beads' radius (monodisperse)
     pub rad: f64,
-    /// per type pair (0-based, ntypes x ntypes, row-major): cutoff^2, cutinner, and whether
-    /// lubricate acts on the pair (hybrid assignment)
+    /// the number of atom types: the per-type-pair tables below are ntypes x ntypes, 0-based,
+    /// row-major ([`LubPlan::pair_index`])
     pub ntypes: usize,
+    /// per type pair: the cutoff squared (LAMMPS `PairLubricate::cutsq`)
     pub cutsq: Vec<f64>,
+    /// per type pair: the inner cutoff, below which r counts as it (LAMMPS `cut_inner`)
     pub cut_inner: Vec<f64>,
+    /// per type pair: lubricate acts on the pair (alone: every pair; under `pair_style hybrid`:
+    /// the pairs `pair_coeff` assigned to it)
     pub on: Vec<bool>,
     /// per type (0-based): the type has a lubricated pair, so its atoms are in the style's list
     /// and get the isotropic terms (LAMMPS hybrid skip lists: `iskip`)
@@ -30,8 +41,11 @@ pub struct LubPlan {
 
 /// Per-step inputs of the lubricate loop.
 pub struct LubStep {
-    /// R0 and RT0 of this step (volume fraction of this step)
+    /// LAMMPS `R0`, the isotropic translational resistance 6 pi mu a c_F(phi), at this step's
+    /// volume fraction
     pub r0: f64,
+    /// LAMMPS `RT0`, the isotropic rotational resistance 8 pi mu a^3 c_T(phi), at this step's
+    /// volume fraction
     pub rt0: f64,
     /// the fluid's velocity
     pub u: [f64; 3],
@@ -60,6 +74,8 @@ impl LubPlan {
         it.all(|c| c == first).then_some(first)
     }
 
+    /// The index of the type pair (`ti`, `tj`), types 1-based, in the per-type-pair tables:
+    /// `(ti - 1) ntypes + tj - 1`.
     #[inline]
     pub fn pair_index(&self, ti: i32, tj: i32) -> usize {
         (ti as usize - 1) * self.ntypes + tj as usize - 1

@@ -78,9 +78,14 @@ impl OldList<'_> {
 pub struct NeighSettings {
     /// None: the default of the unit system (LAMMPS: 0.3 lj, 0.001 si), see the run's `choose_skin`
     pub skin: Option<f64>,
+    /// no build until this many steps since the last one (LAMMPS `neighbor->delay`)
     pub delay: i64,
+    /// a build considered only every this many steps (LAMMPS `neighbor->every`)
     pub every: i64,
+    /// build only when an atom has moved more than half the skin since the last build (LAMMPS
+    /// `neighbor->dist_check`)
     pub check: bool,
+    /// build only at the setup of a run, never during it (LAMMPS `neighbor->build_once`)
     pub once: bool,
     /// `neigh_modify exclude`: pairs left out of the list
     pub exclude: Vec<Exclude>,
@@ -284,11 +289,17 @@ fn row<const PER_PAIR: bool>(
     *len = n;
 }
 
+/// A half neighbor list (LAMMPS `NeighList`, built as `npair_half_size_bin_newtoff`): the pairs
+/// (i, j > i) in CSR rows by i, each with the periodic image of j, the per-pair shear history
+/// of `FixNeighHistory`, and the state of the skin criterion.
 #[derive(Clone, Debug, Default)]
 pub struct NeighList {
     /// pairs of atom i are `offsets[i]..offsets[i+1]` in `j` and `shift`
     pub offsets: Vec<u32>,
+    /// `j` of each listed pair (an atom index, above the pair's `i`: a half list)
     pub j: Vec<u32>,
+    /// per listed pair: the index in `shift_vec` of j's near periodic image,
+    /// `9 (sx + 1) + 3 (sy + 1) + (sz + 1)` for -1, 0, +1 box lengths along x, y, z
     pub shift: Vec<u8>,
     /// the vector added to x_j for each shift index
     pub shift_vec: [[f64; 3]; 27],
@@ -301,10 +312,16 @@ pub struct NeighList {
     pub tag_hold: Vec<i64>,
     /// steps since the last build (LAMMPS `ago`)
     pub ago: i64,
+    /// builds in the current run, its setup build excluded (LAMMPS `neighbor->ncalls`, thermo
+    /// `nbuild`)
     pub nbuilds: u64,
+    /// dangerous builds in the current run: an atom had moved more than half the skin on the
+    /// first step a build was allowed (LAMMPS `neighbor->ndanger`)
     pub ndanger: u64,
-    /// the skin and the largest radius the list was built for
+    /// the skin the list was built for
     pub skin: f64,
+    /// a build has run since the pair style was defined: only then does a build carry the
+    /// previous list's history
     pub built: bool,
     /// pair history read from a restart file, (tag_i, tag_j, shear), used at the next build
     pub restored: Vec<(i64, i64, [f64; 3])>,
@@ -312,6 +329,7 @@ pub struct NeighList {
     pub pi: Vec<u32>,
     /// the pairs where each atom is `j`, in list order: `jpairs[jpairs_off[a]..jpairs_off[a+1]]`
     pub jpairs_off: Vec<u32>,
+    /// the list indices of the pairs where each atom is `j`, grouped by atom (see `jpairs_off`)
     pub jpairs: Vec<u32>,
     /// per-pair results of the force passes (engine::force)
     pub slots: PairSlots,
@@ -321,6 +339,7 @@ pub struct NeighList {
 }
 
 impl NeighList {
+    /// The number of listed pairs (LAMMPS: the sum of `numneigh`).
     pub fn npairs(&self) -> usize {
         self.j.len()
     }

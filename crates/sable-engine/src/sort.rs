@@ -56,8 +56,11 @@ impl Default for AtomSort {
 /// The sort grid (LAMMPS `bboxlo`, `nbinx/y/z`, `bininvx/y/z`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Bins {
+    /// the grid's lower corner (LAMMPS `bboxlo`)
     pub lo: [f64; 3],
+    /// bins per dimension (LAMMPS `nbinx nbiny nbinz`)
     pub n: [usize; 3],
+    /// inverse bin lengths per dimension (LAMMPS `bininvx bininvy bininvz`)
     pub inv: [f64; 3],
 }
 
@@ -87,6 +90,7 @@ impl Bins {
         Ok(Bins { lo, n, inv })
     }
 
+    /// The number of bins (LAMMPS `nbins`).
     pub fn count(&self) -> usize {
         self.n[0] * self.n[1] * self.n[2]
     }

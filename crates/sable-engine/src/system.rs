@@ -30,8 +30,9 @@ pub struct System {
     pub dt: f64,
     /// the current step (LAMMPS `update->ntimestep`)
     pub step: i64,
-    /// elapsed time at `atime_step` (LAMMPS `update->atime`, `atimestep`)
+    /// elapsed time at `atime_step` (LAMMPS `update->atime`)
     pub atime: f64,
+    /// the step at which `atime` was last set (LAMMPS `update->atimestep`)
     pub atime_step: i64,
 }
 

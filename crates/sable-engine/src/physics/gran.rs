@@ -16,12 +16,17 @@
 /// Which contact law a granular pair style evaluates.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GranLaw {
+    /// `gran/hooke` (LAMMPS `PairGranHooke`): no shear history
     Hooke,
+    /// `gran/hooke/history` (LAMMPS `PairGranHookeHistory`)
     HookeHistory,
+    /// `gran/hertz/history` (LAMMPS `PairGranHertzHistory`)
     HertzHistory,
 }
 
 impl GranLaw {
+    /// Whether the law keeps a per-pair shear history (LAMMPS `Pair::history`): all but
+    /// `gran/hooke`.
     pub fn has_history(self) -> bool {
         !matches!(self, GranLaw::Hooke)
     }
@@ -47,11 +52,20 @@ impl GranLaw {
 /// gamma_t xmu dampflag [limit_damping]`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GranParams {
+    /// `Kn`, the normal elastic constant (LAMMPS `PairGranHookeHistory::kn`): force/distance,
+    /// pressure for Hertz
     pub kn: f64,
+    /// `Kt`, the tangential elastic constant (LAMMPS `kt`; NULL in the deck: Kn 2/7)
     pub kt: f64,
+    /// `gamma_n`, the normal damping (LAMMPS `gamman`): 1/time, 1/(time distance) for Hertz
     pub gamman: f64,
+    /// `gamma_t`, the tangential damping (LAMMPS `gammat`; NULL: gamma_n/2; 0 with dampflag 0)
     pub gammat: f64,
+    /// `xmu`, the friction coefficient: the tangential force is capped at `xmu` times the
+    /// normal force (LAMMPS `xmu`)
     pub xmu: f64,
+    /// `dampflag` as given, 0 or 1 (LAMMPS `dampflag`): 0 has already set `gammat` to 0; kept
+    /// for restart files
     pub dampflag: i32,
     /// `limit_damping`: the normal force is never attractive (clamped at zero).
     pub limit_damping: bool,
@@ -62,13 +76,22 @@ pub struct GranParams {
 pub struct Bodies {
     /// x_i - x_j
     pub del: [f64; 3],
+    /// |del|^2 (LAMMPS `rsq`)
     pub rsq: f64,
+    /// radius of i
     pub radi: f64,
+    /// radius of j (0 for a wall)
     pub radj: f64,
+    /// velocity of i
     pub vi: [f64; 3],
+    /// velocity of j (the wall's velocity)
     pub vj: [f64; 3],
+    /// angular velocity of i (zero when omega is not read)
     pub omegai: [f64; 3],
+    /// angular velocity of j (zero for a wall)
     pub omegaj: [f64; 3],
+    /// the effective mass (LAMMPS `meff`): mi mj / (mi + mj), the other bead's mass against a
+    /// frozen one, mi against a wall
     pub meff: f64,
 }
 
@@ -76,7 +99,9 @@ pub struct Bodies {
 /// `-radi * tor` and on `j` is `-radj * tor` (LAMMPS's `tor1..3`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Effect {
+    /// the force on i (LAMMPS `fx fy fz`); j gets minus it
     pub f: [f64; 3],
+    /// LAMMPS `tor1 tor2 tor3`: the torque on i is `-radi * tor`, on j `-radj * tor`
     pub tor: [f64; 3],
 }
 

@@ -22,27 +22,45 @@ pub const LANES: usize = 4;
 /// history law (`gran/hooke/history`, `gran/hertz/history` with `hertz`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LaneLaw {
-    NormalOnly { hertz: bool },
-    History { hertz: bool },
+    /// the normal force only, frictionless, no history ([`gran::normal_only`])
+    NormalOnly {
+        /// scaled by sqrt(overlap reff), as `gran/hertz/history`
+        hertz: bool,
+    },
+    /// a history law: [`gran::hooke_history`], or [`gran::hertz_history`] with `hertz`
+    History {
+        /// `gran/hertz/history` (else `gran/hooke/history`)
+        hertz: bool,
+    },
 }
 
 /// What the kernels read: atom columns and the list's pair columns.
 pub struct Contacts<'a> {
+    /// per-atom positions (LAMMPS `atom->x`)
     pub x: &'a [V3],
+    /// per-atom velocities (`atom->v`)
     pub v: &'a [V3],
+    /// per-atom angular velocities (`atom->omega`)
     pub omega: &'a [V3],
+    /// per-atom radii (`atom->radius`)
     pub radius: &'a [f64],
+    /// per-atom masses (`atom->rmass`)
     pub rmass: &'a [f64],
     /// i of each listed pair
     pub pi: &'a [u32],
+    /// j of each listed pair ([`crate::neighbor::NeighList::j`])
     pub j: &'a [u32],
+    /// per listed pair: the index of j's periodic image in `shift_vec`
     pub shift: &'a [u8],
+    /// the vector added to x_j for each image index
+    /// ([`crate::neighbor::NeighList::shift_vec`])
     pub shift_vec: &'a [[f64; 3]; 27],
     /// omega is read (else taken as zero, as LAMMPS's omega is without `nve/sphere`)
     pub rotation: bool,
-    /// per-atom group bits, and the group of `fix freeze` (0 for none): a contact with a frozen
-    /// bead takes the other bead's mass as its effective mass (LAMMPS `freeze_group_bit`)
+    /// per-atom group bits (LAMMPS `atom->mask`)
     pub mask: &'a [u32],
+    /// the group bit of `fix freeze` (0 for none): a contact with a frozen bead takes the other
+    /// bead's mass as its effective mass (LAMMPS `freeze_group_bit`)
     pub freeze_bit: u32,
 }
 

@@ -12,6 +12,7 @@
 //! divides by r nine times, and fused multiply-adds where the compiler chooses them: results
 //! agree with LAMMPS to about 1e-15 relative, not to the bit (tests/live_lammps.rs checks 1e-9).
 
+/// Pairs per group: eight f64, two AVX2 registers.
 pub const LANES: usize = 8;
 type L = [f64; LANES];
 
@@ -21,9 +22,11 @@ type L = [f64; LANES];
 pub struct Group {
     /// x_i - x_j (with j's periodic image)
     pub del: [L; 3],
-    /// v_i - v_j, w_i + w_j, w_i - w_j
+    /// v_i - v_j
     pub dv: [L; 3],
+    /// w_i + w_j (the rotation in the surfaces' relative velocity)
     pub ws: [L; 3],
+    /// w_i - w_j (the pump term's relative rotation)
     pub dw: [L; 3],
     /// cutinner of the type pair
     pub cut_inner: L,
@@ -33,19 +36,24 @@ pub struct Group {
 /// prefactors.
 #[derive(Clone, Copy, Default)]
 pub struct Consts {
-    /// radius and its inverse
+    /// the bead radius a (LAMMPS `radi`)
     pub radi: f64,
+    /// 1 / a
     pub inv_radi: f64,
-    /// 6 pi mu a and 8 pi mu a^3 (3/160)
+    /// 6 pi mu a: the prefactor of the squeeze and shear resistances a_sq, a_sh
     pub c_sq: f64,
+    /// 8 pi mu a^3 (3/160): the prefactor of the pump resistance a_pu
     pub c_pu: f64,
 }
 
 /// What a group gives: the force F (i gets -F, j gets +F), and the torques of i and of j.
 #[derive(Clone, Copy, Default)]
 pub struct Out {
+    /// the force F per component and lane: -F on i, +F on j
     pub f: [L; 3],
+    /// the torque on i
     pub ti: [L; 3],
+    /// the torque on j
     pub tj: [L; 3],
 }
 
