@@ -14,8 +14,10 @@ use crate::engine::system::System;
 use crate::error::Result;
 use crate::fix::Fix;
 use crate::group::Groups;
-use crate::pair::{GranPair, Hybrid, Lubricate, PairStyle};
-use crate::scales::Bead;
+use crate::pair::gran_hooke_history::GranPair;
+use crate::pair::hybrid::Hybrid;
+use crate::pair::lubricate::Lubricate;
+use crate::pair::PairStyle;
 use crate::units::Units;
 use indexmap::IndexMap;
 
@@ -46,15 +48,15 @@ pub trait Pointers {
     fn pair_style(&self) -> Option<&dyn PairStyle>;
     /// The granular contact law of the pair style, alone or a hybrid's sub-style.
     fn gran(&self) -> Option<&GranPair> {
-        self.pair_style().and_then(|p| p.granular())
+        self.pair_style().and_then(crate::pair::find)
     }
     /// The pair style's lubrication, alone or a hybrid's sub-style.
     fn lub(&self) -> Option<&Lubricate> {
-        self.pair_style().and_then(|p| p.lubricate())
+        self.pair_style().and_then(crate::pair::find)
     }
     /// The pair style's sub-styles, if it is a hybrid.
     fn pair_hybrid(&self) -> Option<&Hybrid> {
-        self.pair_style().and_then(|p| p.hybrid())
+        self.pair_style().and_then(crate::pair::find)
     }
     fn newton_pair(&self) -> bool;
     fn comm_vel(&self) -> bool;
@@ -182,4 +184,13 @@ pub(crate) fn ensure_parent_dir(
         }
     }
     Ok(())
+}
+
+/// A typical bead of the deck: from its atoms, else from what `fix pour` will insert.
+#[derive(Clone, Debug)]
+pub struct Bead {
+    pub d: f64,
+    pub m: f64,
+    /// atoms now plus atoms still to be poured
+    pub count: f64,
 }

@@ -24,17 +24,8 @@ use crate::fix::wall_gran::WallGran;
 use crate::fix::wall_gran::WallLaw;
 use crate::fix::wall_gran_region::WallGranRegion;
 use crate::pair::GranLaw;
-use crate::pointers::Pointers;
+use crate::pointers::{Bead, Pointers};
 use std::f64::consts::PI;
-
-/// A typical bead of the deck: from its atoms, else from what `fix pour` will insert.
-#[derive(Clone, Debug)]
-pub struct Bead {
-    pub d: f64,
-    pub m: f64,
-    /// atoms now plus atoms still to be poured
-    pub count: f64,
-}
 
 pub fn bead(sim: &dyn Pointers) -> Option<Bead> {
     let a = &sim.sys().atoms;
@@ -603,7 +594,7 @@ pub(crate) fn lubrication_stability(
     b: &Bead,
 ) -> Option<(Vec<String>, Vec<String>)> {
     let l = sim.lub()?;
-    let lp = crate::pair::lubricate::plan(sim).ok()??;
+    let lp = crate::pair::lubricate::init_style::plan(sim).ok()??;
     let mut lines = Vec::new();
     let mut warnings = Vec::new();
     let a = 0.5 * b.d;
@@ -619,7 +610,7 @@ pub(crate) fn lubrication_stability(
     if !ci.is_finite() {
         return None;
     }
-    let vol = crate::pair::lubricate::fluid_volume_only(sim, sim.sys().step);
+    let vol = crate::pair::lubricate::init_style::fluid_volume_only(sim, sim.sys().step);
     let n = b.count.max(sim.sys().atoms.len() as f64);
     let phi = crate::pair::lubricate::volume_fraction(n, a, vol);
     let (r0, _) = l.isotropic(a, phi);

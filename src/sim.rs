@@ -16,9 +16,12 @@ use crate::io::output::Output;
 use crate::io::restart::Pending;
 use crate::io::thermo::Thermo;
 use crate::io::OutputPointers;
-use crate::pair::{GranPair, Hybrid, Lubricate, PairStyle};
+use crate::pair::gran_hooke_history::GranPair;
+use crate::pair::hybrid::Hybrid;
+use crate::pair::lubricate::Lubricate;
+use crate::pair::PairStyle;
+use crate::pointers::Bead;
 use crate::pointers::{Parts, Pointers};
-use crate::scales::Bead;
 use crate::units::Units;
 use indexmap::IndexMap;
 use std::time::Instant;
@@ -85,7 +88,7 @@ pub struct Sim {
     /// running, nothing is written
     pub check_mode: bool,
     /// in check mode, the bead sample of the previous run (atoms are not created there)
-    pub check_bead: Option<crate::scales::Bead>,
+    pub check_bead: Option<Bead>,
     /// pair virial (xx yy zz xy xz yz) of the current step, when output needed it
     pub virial: Option<[f64; 6]>,
     /// per-atom pair virial of the current step, when a dumped stress/atom needs it
@@ -99,17 +102,17 @@ pub struct Sim {
 impl Sim {
     /// The granular contact law of the pair style, alone or a hybrid's sub-style.
     pub fn gran(&self) -> Option<&GranPair> {
-        self.pair.as_deref().and_then(|p| p.granular())
+        self.pair.as_deref().and_then(crate::pair::find)
     }
 
     /// The pair style's lubrication, alone or a hybrid's sub-style.
     pub fn lub(&self) -> Option<&Lubricate> {
-        self.pair.as_deref().and_then(|p| p.lubricate())
+        self.pair.as_deref().and_then(crate::pair::find)
     }
 
     /// The pair style's sub-styles, if it is a hybrid.
     pub fn pair_hybrid(&self) -> Option<&Hybrid> {
-        self.pair.as_deref().and_then(|p| p.hybrid())
+        self.pair.as_deref().and_then(crate::pair::find)
     }
 
     pub fn new(out: Output) -> Sim {
@@ -166,7 +169,7 @@ impl Sim {
 
     /// LAMMPS creates `thermo_temp`, `thermo_press` and `thermo_pe` with the Output class.
     pub(crate) fn add_default_computes(&mut self) {
-        for c in crate::compute::defaults() {
+        for c in crate::compute::table::defaults() {
             self.computes.insert(c.id.clone(), c);
         }
     }

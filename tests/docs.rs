@@ -56,9 +56,9 @@ fn every_command_and_style_is_documented() {
     let mut missing = Vec::new();
     let names = sable::commands::table()
         .keys()
-        .chain(sable::pair::styles().keys())
-        .chain(sable::fix::styles().keys())
-        .chain(sable::compute::styles().keys());
+        .chain(sable::pair::table::styles().keys())
+        .chain(sable::fix::table::styles().keys())
+        .chain(sable::compute::table::styles().keys());
     for n in names {
         if !doc.contains(&format!("`{n}`")) {
             missing.push(*n);

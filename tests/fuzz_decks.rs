@@ -302,9 +302,9 @@ const TEMPLATES: &[&str] = &[
 
 fn generated_deck(rng: &mut Rng) -> String {
     let commands: Vec<&str> = sable::commands::table().keys().copied().collect();
-    let pair: Vec<&str> = sable::pair::styles().keys().copied().collect();
-    let fix: Vec<&str> = sable::fix::styles().keys().copied().collect();
-    let compute: Vec<&str> = sable::compute::styles().keys().copied().collect();
+    let pair: Vec<&str> = sable::pair::table::styles().keys().copied().collect();
+    let fix: Vec<&str> = sable::fix::table::styles().keys().copied().collect();
+    let compute: Vec<&str> = sable::compute::table::styles().keys().copied().collect();
     let var = sable::input::variables::STYLES;
     let mut deck = String::from(rng.pick(PREFIXES));
     let word = |rng: &mut Rng| -> String {

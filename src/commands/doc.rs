@@ -169,17 +169,17 @@ fn entry_docs<'a>(infos: impl Iterator<Item = &'a crate::style::StyleInfo>) -> V
 
 /// The status and notes of the pair styles, from their entries.
 fn pair_docs() -> Vec<StyleDoc> {
-    entry_docs(crate::pair::styles().values().map(|e| &e.info))
+    entry_docs(crate::pair::table::styles().values().map(|e| &e.info))
 }
 
 /// The status and notes of the fix styles, from their entries.
 fn fix_docs() -> Vec<StyleDoc> {
-    entry_docs(crate::fix::styles().values().map(|e| &e.info))
+    entry_docs(crate::fix::table::styles().values().map(|e| &e.info))
 }
 
 /// The status and notes of the compute styles, from their entries.
 fn compute_docs() -> Vec<StyleDoc> {
-    entry_docs(crate::compute::styles().values().map(|e| &e.info))
+    entry_docs(crate::compute::table::styles().values().map(|e| &e.info))
 }
 
 fn style_notes<'a>(docs: &'a [StyleDoc], name: &str) -> Option<&'a StyleDoc> {
@@ -209,7 +209,7 @@ fn style_tables() -> [StyleTable; 3] {
         StyleTable {
             kind: "pair",
             notes_const: "the style's ENTRY",
-            styles: crate::pair::styles()
+            styles: crate::pair::table::styles()
                 .values()
                 .map(|e| (e.info.name, e.info.summary))
                 .collect(),
@@ -219,7 +219,7 @@ fn style_tables() -> [StyleTable; 3] {
             kind: "fix",
             // (a fix style's notes are in its table entry, next to its code)
             notes_const: "the style's ENTRY",
-            styles: crate::fix::styles()
+            styles: crate::fix::table::styles()
                 .values()
                 .map(|e| (e.info.name, e.info.summary))
                 .collect(),
@@ -229,7 +229,7 @@ fn style_tables() -> [StyleTable; 3] {
             kind: "compute",
             // (a compute style's notes are in its table entry, next to its code)
             notes_const: "the style's ENTRY",
-            styles: crate::compute::styles()
+            styles: crate::compute::table::styles()
                 .values()
                 .map(|e| (e.info.name, e.info.summary))
                 .collect(),
@@ -301,14 +301,14 @@ pub fn commands_markdown() -> String {
     o.push_str("\n## Pair styles\n\n");
     o.push_str("| style | status | what it does | notes |\n|---|---|---|---|\n");
     let pair_docs = pair_docs();
-    for s in crate::pair::styles().values() {
+    for s in crate::pair::table::styles().values() {
         style_row(&mut o, &pair_docs, s.info.name, s.info.summary);
     }
 
     o.push_str("\n## Fix styles\n\n");
     o.push_str("| style | status | what it does | notes |\n|---|---|---|---|\n");
     let fix_docs = fix_docs();
-    for e in crate::fix::styles().values() {
+    for e in crate::fix::table::styles().values() {
         let s = &e.info;
         style_row(
             &mut o,
@@ -326,7 +326,7 @@ pub fn commands_markdown() -> String {
     o.push_str("| style | status | what it does | notes |\n|---|---|---|---|\n");
     // (the summary only: the compute table has never shown the usage lines of the entries)
     let compute_docs = compute_docs();
-    for e in crate::compute::styles().values() {
+    for e in crate::compute::table::styles().values() {
         style_row(&mut o, &compute_docs, e.info.name, e.info.summary);
     }
 
@@ -354,9 +354,9 @@ pub fn commands_markdown() -> String {
     o.push('\n');
     let not_yet: [(&str, &[&str]); 7] = [
         ("Commands", super::NOT_YET),
-        ("Pair styles", crate::pair::NOT_YET),
-        ("Fix styles", crate::fix::NOT_YET),
-        ("Compute styles", crate::compute::NOT_YET),
+        ("Pair styles", crate::pair::table::NOT_YET),
+        ("Fix styles", crate::fix::table::NOT_YET),
+        ("Compute styles", crate::compute::table::NOT_YET),
         ("Variable styles", crate::input::variables::NOT_YET),
         ("Unit systems", crate::units::NOT_YET),
         ("Atom styles", super::settings::ATOM_STYLES_NOT_YET),

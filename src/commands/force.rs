@@ -10,7 +10,7 @@ use crate::sim::Sim;
 /// its coefficients go with it.
 pub fn pair_style(sim: &mut Sim, a: &Args) -> Result<()> {
     let name = a.word(0, "a pair style")?;
-    crate::pair::entry_of(name)?;
+    crate::pair::table::entry_of(name)?;
     if let Some(p) = sim.pair.as_mut().filter(|p| p.style() == name) {
         if let Some(warnings) = p.settings(&a.from(1), sim.ntypes)? {
             for w in &warnings {
@@ -19,7 +19,7 @@ pub fn pair_style(sim: &mut Sim, a: &Args) -> Result<()> {
             return Ok(());
         }
     }
-    let (new, warnings) = crate::pair::create(a, sim.ntypes)?;
+    let (new, warnings) = crate::pair::table::create(a, sim.ntypes)?;
     for w in &warnings {
         sim.warn(w);
     }

@@ -1,6 +1,5 @@
 //! fix, unfix, compute, uncompute, compute_modify.
 
-use crate::compute::Compute;
 use crate::error::{Diag, Result};
 use crate::fix::{self, Fix};
 use crate::input::args::Args;
@@ -24,18 +23,22 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     let style = a.word(2, "a fix style")?;
     let rest = a.from(3);
     let header = format!("{id} {group}");
-    let Some(entry) = fix::styles().get(style) else {
-        if fix::NOT_YET.contains(&style) {
+    let Some(entry) = fix::table::styles().get(style) else {
+        if fix::table::NOT_YET.contains(&style) {
             return Err(Diag::new("sable does not support this fix style yet")
                 .word(style)
                 .help("see docs/commands.md"));
         }
         let mut d = Diag::new(format!(
             "unknown fix style: expected one of {}",
-            fix::styles().keys().copied().collect::<Vec<_>>().join(", ")
+            fix::table::styles()
+                .keys()
+                .copied()
+                .collect::<Vec<_>>()
+                .join(", ")
         ))
         .word(style);
-        if let Some(h) = crate::error::did_you_mean(style, fix::styles().keys().copied()) {
+        if let Some(h) = crate::error::did_you_mean(style, fix::table::styles().keys().copied()) {
             d = d.help(h);
         }
         return Err(d);
@@ -139,7 +142,7 @@ pub fn compute(sim: &mut Sim, a: &Args) -> Result<()> {
             Diag::new("a compute with this ID already exists (use uncompute first)").word(id),
         );
     }
-    let c = Compute::create(sim, id, group, groupbit, &a.from(2))?;
+    let c = crate::compute::table::create(sim, id, group, groupbit, &a.from(2))?;
     sim.computes.insert(id.to_string(), c);
     Ok(())
 }

@@ -28,6 +28,7 @@ pub mod property_atom;
 pub mod property_local;
 pub mod reduce;
 pub mod stress_atom;
+pub mod table;
 pub mod temp;
 pub mod temp_sphere;
 
@@ -39,11 +40,7 @@ use crate::fix::Reads;
 use crate::input::args::Args;
 use crate::pointers::Pointers;
 use crate::style::StyleInfo;
-use indexmap::IndexMap;
 use std::any::Any;
-use std::sync::OnceLock;
-
-pub use stress_atom::{modern_stress_atom, STRESS_ATOM_KEYWORDS};
 
 /// The table entry of a compute style, next to its code in the style's file: its documentation
 /// and its constructor (LAMMPS's `ComputeStyle(name, class)` macro).
@@ -85,33 +82,6 @@ impl ComputeArgs<'_> {
 /// positions) in [`crate::atoms::Atoms::extra`]; the style reaches it by the handle it got.
 pub(crate) fn column_owner(id: &str) -> String {
     format!("compute:{id}")
-}
-
-/// Every compute style of sable, in the order of docs/commands.md.
-const ENTRIES: &[&ComputeEntry] = &[
-    &temp::ENTRY,
-    &temp_sphere::ENTRY,
-    &pe::ENTRY,
-    &pressure::ENTRY,
-    &ke::ENTRY,
-    &erotate_sphere::ENTRY,
-    &stress_atom::ENTRY,
-    &displace_atom::ENTRY,
-    &msd::ENTRY,
-    &com::ENTRY,
-    &reduce::ENTRY,
-    &property_atom::ENTRY,
-    &contact_atom::ENTRY,
-    &coord_atom::ENTRY,
-    &pair_local::ENTRY,
-    &property_local::ENTRY,
-    &chunk_atom::ENTRY,
-];
-
-/// The compute styles by name, gathered from the entries of their files.
-pub fn styles() -> &'static IndexMap<&'static str, &'static ComputeEntry> {
-    static T: OnceLock<IndexMap<&'static str, &'static ComputeEntry>> = OnceLock::new();
-    T.get_or_init(|| ENTRIES.iter().map(|e| (e.info.name, *e)).collect())
 }
 
 /// What a compute gives its readers (LAMMPS's `scalar_flag`, `size_vector`,
@@ -316,37 +286,6 @@ impl std::ops::Deref for Compute {
 }
 
 impl Compute {
-    /// Create `compute ID group style args` from its table entry (`a`: the words from the style
-    /// on); errors in the words of a known style name the style: "compute stress/atom: ...".
-    pub fn create(
-        sim: &mut dyn Pointers,
-        id: &str,
-        group: &str,
-        groupbit: u32,
-        a: &Args,
-    ) -> Result<Compute> {
-        let style = a.word(0, "a compute style")?;
-        let entry = entry(style)?;
-        let ca = ComputeArgs {
-            id,
-            group,
-            groupbit,
-            args: &a.from(1),
-            origin: a.origin,
-        };
-        let state = (entry.create)(sim, &ca)
-            .map_err(|e| e.in_command(a.origin, &format!("compute {style}")))?;
-        Ok(Compute {
-            info: ComputeInfo {
-                id: id.to_string(),
-                group: group.to_string(),
-                groupbit,
-                style: style.to_string(),
-            },
-            state,
-        })
-    }
-
     /// What this compute gives its readers.
     pub fn shape(&self) -> Shape {
         self.state.shape()
@@ -368,52 +307,6 @@ impl Compute {
     pub fn as_style_mut<T: 'static>(&mut self) -> Option<&mut T> {
         self.state.as_any_mut().downcast_mut()
     }
-}
-
-/// The computes LAMMPS creates at start (with its Output class), which thermo output uses:
-/// `thermo_temp` (temp), `thermo_press` (pressure on thermo_temp) and `thermo_pe` (pe), on
-/// group `all`.
-pub fn defaults() -> [Compute; 3] {
-    let make = |id: &str, style: &str, state: Box<dyn ComputeStyle>| Compute {
-        info: ComputeInfo {
-            id: id.to_string(),
-            group: "all".into(),
-            groupbit: 1,
-            style: style.to_string(),
-        },
-        state,
-    };
-    [
-        make("thermo_temp", "temp", Box::<temp::Temp>::default()),
-        make(
-            "thermo_press",
-            "pressure",
-            Box::new(pressure::Pressure::new("thermo_temp")),
-        ),
-        make("thermo_pe", "pe", Box::new(pe::Pe)),
-    ]
-}
-
-/// The entry of compute style `style`, or the error LAMMPS users get for a style sable does not
-/// have ("does not support ... yet") or does not know (with the closest name).
-pub fn entry(style: &str) -> Result<&'static ComputeEntry> {
-    if let Some(e) = styles().get(style) {
-        return Ok(e);
-    }
-    if NOT_YET.contains(&style) {
-        return Err(Diag::new("sable does not support this compute style yet")
-            .word(style)
-            .help("see docs/commands.md"));
-    }
-    let mut d = Diag::new(format!(
-        "unknown compute style: expected one of {}",
-        styles().keys().copied().collect::<Vec<_>>().join(", ")
-    ))
-    .word(style);
-    if let Some(h) = crate::error::did_you_mean(style, styles().keys().copied()) {
-        d = d.help(h);
-    }
-    Err(d)
 }
 
 /// A style with nothing: what stands in a compute's place while it is evaluated (its shape
@@ -490,167 +383,3 @@ pub(crate) fn sum_mv2(atoms: &Atoms, groupbit: u32) -> f64 {
 pub(crate) fn group_count(atoms: &Atoms, groupbit: u32) -> usize {
     atoms.mask.iter().filter(|&&m| m & groupbit != 0).count()
 }
-
-/// Compute styles LAMMPS has that sable does not implement yet.
-/// (LAMMPS 22 Jul 2025, from its documentation lists and `lmp -h`; accelerated variants such as
-/// `/omp` or `/kk` and styles LAMMPS itself has removed are left out.)
-pub const NOT_YET: &[&str] = &[
-    "ackland/atom",
-    "adf",
-    "aggregate/atom",
-    "angle",
-    "angle/local",
-    "angmom/chunk",
-    "ave/sphere/atom",
-    "basal/atom",
-    "body/local",
-    "bond",
-    "bond/local",
-    "born/matrix",
-    "centro/atom",
-    "centroid/stress/atom",
-    "chunk/spread/atom",
-    "cluster/atom",
-    "cna/atom",
-    "cnp/atom",
-    "com/chunk",
-    "composition/atom",
-    "count/type",
-    "damage/atom",
-    "dihedral",
-    "dihedral/local",
-    "dilatation/atom",
-    "dipole",
-    "dipole/chunk",
-    "dipole/tip4p",
-    "dipole/tip4p/chunk",
-    "dpd",
-    "dpd/atom",
-    "edpd/temp/atom",
-    "efield/atom",
-    "efield/wolf/atom",
-    "entropy/atom",
-    "erotate/asphere",
-    "erotate/rigid",
-    "erotate/sphere/atom",
-    "event/displace",
-    "fabric",
-    "fep",
-    "fep/ta",
-    "force/tally",
-    "fragment/atom",
-    "gaussian/grid/local",
-    "global/atom",
-    "group/group",
-    "gyration",
-    "gyration/chunk",
-    "gyration/shape",
-    "gyration/shape/chunk",
-    "heat/flux",
-    "heat/flux/tally",
-    "heat/flux/virial/tally",
-    "hexorder/atom",
-    "hma",
-    "improper",
-    "improper/local",
-    "inertia/chunk",
-    "ke/atom",
-    "ke/atom/eff",
-    "ke/eff",
-    "ke/rigid",
-    "mliap",
-    "momentum",
-    "msd/chunk",
-    "msd/nongauss",
-    "nbond/atom",
-    "omega/chunk",
-    "orientorder/atom",
-    "pace",
-    "pair",
-    "pe/atom",
-    "pe/mol/tally",
-    "pe/tally",
-    "plasticity/atom",
-    "pod/atom",
-    "pod/global",
-    "pod/local",
-    "podd/atom",
-    "pressure/alchemy",
-    "pressure/cylinder",
-    "pressure/uef",
-    "property/chunk",
-    "property/grid",
-    "ptm/atom",
-    "rattlers/atom",
-    "rdf",
-    "reaxff/atom",
-    "reduce/chunk",
-    "reduce/region",
-    "rheo/property/atom",
-    "rigid/local",
-    "saed",
-    "slcsa/atom",
-    "slice",
-    "smd/contact/radius",
-    "smd/damage",
-    "smd/hourglass/error",
-    "smd/internal/energy",
-    "smd/plastic/strain",
-    "smd/plastic/strain/rate",
-    "smd/rho",
-    "smd/tlsph/defgrad",
-    "smd/tlsph/dt",
-    "smd/tlsph/num/neighs",
-    "smd/tlsph/shape",
-    "smd/tlsph/strain",
-    "smd/tlsph/strain/rate",
-    "smd/tlsph/stress",
-    "smd/triangle/vertices",
-    "smd/ulsph/effm",
-    "smd/ulsph/num/neighs",
-    "smd/ulsph/strain",
-    "smd/ulsph/strain/rate",
-    "smd/ulsph/stress",
-    "smd/vol",
-    "sna/atom",
-    "sna/grid",
-    "sna/grid/local",
-    "snad/atom",
-    "snap",
-    "snav/atom",
-    "sph/e/atom",
-    "sph/rho/atom",
-    "sph/t/atom",
-    "spin",
-    "stress/cartesian",
-    "stress/cylinder",
-    "stress/mop",
-    "stress/mop/profile",
-    "stress/spherical",
-    "stress/tally",
-    "tdpd/cc/atom",
-    "temp/asphere",
-    "temp/body",
-    "temp/chunk",
-    "temp/com",
-    "temp/cs",
-    "temp/deform",
-    "temp/deform/eff",
-    "temp/drude",
-    "temp/eff",
-    "temp/partial",
-    "temp/profile",
-    "temp/ramp",
-    "temp/region",
-    "temp/region/eff",
-    "temp/rotate",
-    "temp/uef",
-    "ti",
-    "torque/chunk",
-    "vacf",
-    "vacf/chunk",
-    "vcm/chunk",
-    "viscosity/cos",
-    "voronoi/atom",
-    "xrd",
-];

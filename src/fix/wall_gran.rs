@@ -22,7 +22,8 @@ use crate::fix::granular::GranularModel;
 use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, RestartState, StepCtx};
 use crate::input::args::Args;
 use crate::pair::gran::{self, Bodies, Effect, GranParams};
-use crate::pair::{GranLaw, GranPair};
+use crate::pair::gran_hooke_history::GranPair;
+use crate::pair::GranLaw;
 use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 

@@ -24,7 +24,7 @@ use crate::fix::wall_gran::{self, WallLaw};
 use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx};
 use crate::input::args::Args;
 use crate::pair::gran::Bodies;
-use crate::pair::GranPair;
+use crate::pair::gran_hooke_history::GranPair;
 use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 

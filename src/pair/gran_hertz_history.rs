@@ -3,7 +3,8 @@
 //! struct is [`GranPair`], as LAMMPS's class derives from `PairGranHookeHistory`.
 
 use super::gran::GranLaw;
-use super::{GranPair, PairEntry};
+use super::gran_hooke_history::GranPair;
+use super::PairEntry;
 use crate::style::{Status, StyleInfo};
 
 pub const ENTRY: PairEntry = PairEntry {

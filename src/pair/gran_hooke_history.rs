@@ -175,7 +175,7 @@ impl PairStyle for GranPair {
         Ok(())
     }
 
-    fn granular(&self) -> Option<&GranPair> {
-        Some(self)
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 }

@@ -5,7 +5,11 @@
 //! granular law, then lubrication: the order of sub-styles LAMMPS's decks write).
 
 use super::{
-    entry_of, styles, type_bounds, Created, GranPair, Lubricate, PairEntry, PairStyle, NOT_YET,
+    find,
+    gran_hooke_history::GranPair,
+    lubricate::Lubricate,
+    table::{entry_of, styles, NOT_YET},
+    type_bounds, Created, PairEntry, PairStyle,
 };
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
@@ -87,10 +91,13 @@ impl Hybrid {
                 return Err(Diag::new("a hybrid pair style cannot hold another hybrid").word(sname));
             }
             let (s, w) = (entry.create)(&sub.from(1), ntypes)?;
-            if s.granular().is_some() && h.granular().is_some() {
+            let has = |t: fn(&dyn PairStyle) -> bool| {
+                t(s.as_ref()) && h.subs.iter().any(|o| t(o.as_ref()))
+            };
+            if has(|p| find::<GranPair>(p).is_some()) {
                 return Err(Diag::new("sable takes one granular sub-style in a hybrid").word(sname));
             }
-            if s.lubricate().is_some() && h.lubricate().is_some() {
+            if has(|p| find::<Lubricate>(p).is_some()) {
                 return Err(Diag::new("sable takes lubricate once in a hybrid").word(sname));
             }
             warnings.extend(w);
@@ -218,16 +225,12 @@ impl PairStyle for Hybrid {
         Ok(())
     }
 
-    fn granular(&self) -> Option<&GranPair> {
-        self.subs.iter().find_map(|s| s.granular())
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
     }
 
-    fn lubricate(&self) -> Option<&Lubricate> {
-        self.subs.iter().find_map(|s| s.lubricate())
-    }
-
-    fn hybrid(&self) -> Option<&Hybrid> {
-        Some(self)
+    fn subs(&self) -> &[Box<dyn PairStyle>] {
+        &self.subs
     }
 }
 

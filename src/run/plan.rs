@@ -161,7 +161,7 @@ impl Plan {
                 }
             }
         }
-        let lubricate = crate::pair::lubricate::plan(sim).ok().flatten();
+        let lubricate = crate::pair::lubricate::init_style::plan(sim).ok().flatten();
         let mut gran_exclude = sim.sys.neigh_settings.exclude.clone();
         let mut lub_exclude = sim.sys.neigh_settings.exclude.clone();
         let nt = sim.ntypes;
@@ -185,7 +185,7 @@ impl Plan {
                 }
             }
             let l = sim.lub().unwrap();
-            let (vol, what) = crate::pair::lubricate::fluid_volume(sim, sim.sys.step);
+            let (vol, what) = crate::pair::lubricate::init_style::fluid_volume(sim, sim.sys.step);
             let phi =
                 crate::pair::lubricate::volume_fraction(sim.sys.atoms.len() as f64, lp.rad, vol);
             let (r0, rt0) = l.isotropic(lp.rad, phi);

@@ -12,7 +12,7 @@ use crate::sim::Sim;
 /// insert, plus the skin; 0 without a pair style or without any radius.
 pub fn cutneighmax(sim: &Sim) -> f64 {
     // pair lubricate: its largest cutoff (LAMMPS: the largest cutforce of all pair styles)
-    let lub = crate::pair::lubricate::plan(sim)
+    let lub = crate::pair::lubricate::init_style::plan(sim)
         .ok()
         .flatten()
         .map_or(0.0, |p| p.cutmax + sim.skin());

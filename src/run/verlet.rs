@@ -148,7 +148,7 @@ fn check(sim: &mut Sim) -> Result<()> {
     if let Some(p) = &sim.pair {
         p.init(sim.ntypes)?;
     }
-    crate::pair::lubricate::plan(sim)?;
+    crate::pair::lubricate::init_style::plan(sim)?;
     if sim.gran().is_some() && !sim.comm_vel {
         sim.note_once(
             "LAMMPS stops here (granular and lubricate pair styles need 'comm_modify vel yes'); sable does not need ghost velocities and goes on",
@@ -235,7 +235,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     crate::engine::force::clear(&mut sim.sys.atoms, plan.rotation, written);
     // pair lubricate after the granular style (hybrid/overlay's order of sub-styles)
     if let Some(lp) = &plan.lubricate {
-        let st = crate::pair::lubricate::step_inputs(sim, lp, sim.sys.step);
+        let st = crate::pair::lubricate::init_style::step_inputs(sim, lp, sim.sys.step);
         crate::pair::lubricate::compute(
             lp,
             &st,

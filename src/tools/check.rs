@@ -112,7 +112,11 @@ pub(crate) fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         sim.sys.step,
         sim.sys.step + spec.nsteps
     ));
-    if let Some(p) = sim.pair.as_deref().and_then(|p| p.granular()) {
+    if let Some(p) = sim
+        .pair
+        .as_deref()
+        .and_then(crate::pair::find::<crate::pair::gran_hooke_history::GranPair>)
+    {
         o.line(&format!(
             "pair_style {}: kn {} kt {} gamma_n {} gamma_t {} xmu {}",
             p.style, p.p.kn, p.p.kt, p.p.gamman, p.p.gammat, p.p.xmu

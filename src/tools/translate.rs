@@ -4,7 +4,7 @@
 //! 2025 form sable's one-line note names for it; the builders of those forms are shared with the
 //! command handlers ([`settings::modern_communicate`], [`wall_gran::modern_wall_gran`],
 //! [`pour::modern_pour_words`], [`modify::modern_compute_modify`],
-//! [`compute::modern_stress_atom`]), so the translation and the note cannot disagree. Everything
+//! [`compute::stress_atom::modern_stress_atom`]), so the translation and the note cannot disagree. Everything
 //! else is copied byte for byte: comments, blank lines, `&` continuations, spacing, line ends.
 //! A rewritten command keeps its trailing comment, and the line before it says what it was:
 //! `# sable translate: was '<old command>'`. When the words on the continuation lines of a
@@ -26,7 +26,7 @@ use crate::fix::pour;
 use crate::fix::wall_gran::{self, WallGran, WallLaw};
 use crate::input::args::{parse_f64, Args};
 use crate::input::lexer::{self, LogicalLine, Word};
-use crate::pair::GranPair;
+use crate::pair::gran_hooke_history::GranPair;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -141,7 +141,7 @@ fn legacy_kind(w: &[&str]) -> Option<Legacy> {
         ("compute", Some("stress/atom")) => match w.get(4) {
             // 2013: no keyword meant every term; 2025 needs the temperature ID first
             None => Some(Legacy::StressAtom),
-            Some(k) => (k.contains('$') || compute::STRESS_ATOM_KEYWORDS.contains(k))
+            Some(k) => (k.contains('$') || compute::stress_atom::STRESS_ATOM_KEYWORDS.contains(k))
                 .then_some(Legacy::StressAtom),
         },
         ("fix", Some("wall/gran")) => w
@@ -303,12 +303,12 @@ fn command(
         Legacy::StressAtom => {
             if words.len() == 4 {
                 // 2013 `stress/atom` alone: every term, which 2025 writes `stress/atom NULL`
-                compute::modern_stress_atom(w[1], w[2], "")
+                compute::stress_atom::modern_stress_atom(w[1], w[2], "")
             } else {
                 let a = args(w[0], &words[3..], origin);
                 compute::stress_atom::StressAtom::parse(w[1], w[2], &a.from(1), &mut |_| {})
                     .map_err(|e| e.in_command(origin, "compute stress/atom"))?;
-                compute::modern_stress_atom(w[1], w[2], &a.from(1).joined())
+                compute::stress_atom::modern_stress_atom(w[1], w[2], &a.from(1).joined())
             }
         }
         Legacy::WallGran | Legacy::WallGranRegion => {
@@ -396,9 +396,11 @@ fn follow_state(
                 ))
             } else {
                 // (a hybrid's granular sub-style is the one a 2013 wall takes)
-                match crate::pair::create(&args(w[0], &words[1..], origin), 0) {
-                    Ok((p, _)) if p.granular().is_some() => {
-                        PairState::Known(Box::new(p.granular().unwrap().clone()))
+                match crate::pair::table::create(&args(w[0], &words[1..], origin), 0) {
+                    Ok((p, _)) if crate::pair::find::<GranPair>(p.as_ref()).is_some() => {
+                        PairState::Known(Box::new(
+                            crate::pair::find::<GranPair>(p.as_ref()).unwrap().clone(),
+                        ))
                     }
                     Ok(_) => PairState::Invalid(
                         crate::error::Diag::new("the pair style has no granular style")
