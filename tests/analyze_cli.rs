@@ -1109,8 +1109,8 @@ fn every_analysis_takes_the_same_options() {
 }
 
 /// A folder of a live run holds the dump being written under its temporary name
-/// (`dump_vib_25200.gz.part`, src/io/files.rs): it is left out with a note, not read as a
-/// broken gzip file.
+/// (`dump_vib_25200.gz.part`, crates/sable-core/src/files.rs): it is left out with a note, not read
+/// as a broken gzip file.
 #[test]
 fn a_live_run_s_part_files_are_left_out() {
     let dir = fresh_dir("analyze-part");

@@ -26,7 +26,7 @@ pub fn variable(sim: &mut Sim, a: &Args) -> Result<()> {
             )
             .word(style));
         }
-        if let Err(e) = variables::atomfile_apply(sim, name) {
+        if let Err(e) = variables::eval::atomfile_apply(sim, name) {
             sim.vars.map.shift_remove(name);
             return Err(e);
         }
@@ -38,9 +38,9 @@ pub fn variable(sim: &mut Sim, a: &Args) -> Result<()> {
 /// `$name` and `$(formula)` of `text` substituted now (print, fix print).
 pub(crate) fn substitute_all(sim: &mut Sim, text: &str) -> Result<String> {
     lexer::substitute(text, |r| match r {
-        DollarRef::Var(n) => variables::substitute_var(sim, n),
+        DollarRef::Var(n) => variables::eval::substitute_var(sim, n),
         DollarRef::Immediate { expr, format } => {
-            variables::substitute_immediate(sim, expr, *format)
+            variables::eval::substitute_immediate(sim, expr, *format)
         }
     })
 }
@@ -77,7 +77,8 @@ pub fn print(sim: &mut Sim, a: &Args) -> Result<()> {
     }
     if let Some((f, append)) = file {
         use std::io::Write;
-        // `sable check` keeps it for the deck's readers, writing nothing (src/io/scratch.rs)
+        // `sable check` keeps it for the deck's readers, writing nothing
+        // (crates/sable-core/src/scratch.rs)
         if crate::scratch::write(&f, format!("{text}\n").as_bytes(), append) {
             return Ok(());
         }
@@ -211,7 +212,7 @@ pub fn run(sim: &mut Sim, a: &Args) -> Result<()> {
         .word(a.w[0].text.clone()));
     }
     if sim.check_mode {
-        return crate::tools::check::report_run(sim, &spec);
+        return crate::run::check::report_run(sim, &spec);
     }
     let cut = sim.max_run_steps.filter(|&m| m < spec.nsteps);
     crate::run::verlet::run(sim, &spec)?;
@@ -255,17 +256,17 @@ pub fn jump(sim: &mut Sim, a: &Args) -> Result<()> {
         return Ok(());
     }
     let target = match a.word(0, "SELF or a file name")? {
-        "SELF" => crate::input::Target::SelfFile,
+        "SELF" => crate::input::control::Target::SelfFile,
         f => {
             if !crate::scratch::exists(f) {
                 return Err(Diag::new("cannot open this input file: it does not exist")
                     .word(f)
                     .help("SELF jumps within the file being read"));
             }
-            crate::input::Target::File(f.to_string())
+            crate::input::control::Target::File(f.to_string())
         }
     };
-    crate::input::Control::check_progress(sim, a.origin)?;
+    crate::input::control::Control::check_progress(sim, a.origin)?;
     if let Some(l) = a.get(1) {
         sim.control.label = Some((l.to_string(), a.origin.clone()));
     }
@@ -287,7 +288,7 @@ pub fn next(sim: &mut Sim, a: &Args) -> Result<()> {
     // atomfile variables that moved on read their next set onto the atoms now
     for n in &names {
         if matches!(sim.vars.map.get(*n), Some(variables::Var::AtomFile { .. })) {
-            variables::atomfile_apply(sim, n)?;
+            variables::eval::atomfile_apply(sim, n)?;
         }
     }
     for n in notes {

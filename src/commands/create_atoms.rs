@@ -292,7 +292,7 @@ fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) 
                                 }
                             }
                         }
-                        if crate::input::variables::compute_equal(sim, v)? == 0.0 {
+                        if crate::input::variables::eval::compute_equal(sim, v)? == 0.0 {
                             continue;
                         }
                     }

@@ -240,7 +240,7 @@ pub fn delete_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
             {
                 return Err(Diag::new("expected the name of an atom-style variable").word(w));
             }
-            let v = crate::input::variables::compute_atom(sim, w)?;
+            let v = crate::input::variables::eval::compute_atom(sim, w)?;
             (v.iter().map(|&f| f != 0.0).collect(), 2)
         }
         _ => unreachable!("delete_atoms styles are checked by choice above"),

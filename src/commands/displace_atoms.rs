@@ -75,10 +75,10 @@ pub fn displace_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
                         None => return Err(Diag::new("no variable with this name").word(w)),
                     };
                     let shifts = if per_atom {
-                        crate::input::variables::compute_atom(sim, name)?
+                        crate::input::variables::eval::compute_atom(sim, name)?
                     } else {
                         vec![
-                            crate::input::variables::compute_equal(sim, name)?;
+                            crate::input::variables::eval::compute_equal(sim, name)?;
                             sim.sys.atoms.len()
                         ]
                     };

@@ -78,7 +78,7 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
                     )
                     .word(w));
                 }
-                *slot = Some(crate::input::variables::compute_atom(sim, name)?);
+                *slot = Some(crate::input::variables::eval::compute_atom(sim, name)?);
             }
         }
         // the value of argument j for atom i: the variable's, or the number written

@@ -211,7 +211,7 @@ pub fn atom_modify(sim: &mut Sim, a: &Args) -> Result<()> {
             }
             "sort" => {
                 // LAMMPS Atom::modify_params: frequency (0: off) and bin size (0: half the
-                // neighbor cutoff), used by the spatial sort (src/engine/sort.rs)
+                // neighbor cutoff), used by the spatial sort (crates/sable-engine/src/sort.rs)
                 let freq = a.int_min(k + 1, 0, "the sort frequency")?;
                 let binsize = a.non_negative(k + 2, "the sort bin size")?;
                 if sim.sys.sort.first_group {

@@ -484,7 +484,8 @@ pub(crate) fn create_output_file(
     header: &str,
     what: &str,
 ) -> crate::error::Result<()> {
-    // `sable check` keeps it for the deck's readers, writing nothing (src/io/scratch.rs)
+    // `sable check` keeps it for the deck's readers, writing nothing
+    // (crates/sable-core/src/scratch.rs)
     if crate::scratch::write(path, header.as_bytes(), false) {
         return Ok(());
     }

@@ -4,15 +4,17 @@
 
 pub mod args;
 pub mod boolean;
+pub mod control;
 pub mod expr;
 pub mod lexer;
 pub mod text;
 pub mod variables;
 
+use control::{Control, Target};
+
 use crate::error::{Diag, Origin, Result};
 use crate::sim::Sim;
 use lexer::{DollarRef, LogicalLine};
-use std::collections::HashMap;
 use std::sync::Arc;
 
 /// How deep `include` may nest (a file that includes itself would otherwise overflow the stack).
@@ -23,42 +25,6 @@ const MAX_INCLUDE_DEPTH: usize = 64;
 pub(crate) const CONTROL_COMMANDS: &[&str] = &[
     "variable", "next", "jump", "label", "if", "print", "echo", "log", "include", "shell",
 ];
-
-/// Where a `jump` goes.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Target {
-    /// `jump SELF`: the start of the file being read
-    SelfFile,
-    /// `jump FILE`: another file, read in place of the current one (as LAMMPS)
-    File(String),
-}
-
-/// The reader's state between commands (LAMMPS `Input`: `label_active`, `labelstr`,
-/// `jump_skip`, `ifthenelse_flag`).
-#[derive(Debug, Default)]
-pub struct Control {
-    /// `jump ... LABEL` is looking for `label LABEL`: commands are skipped, without `$`
-    /// substitution, until it is found (the jump's origin is kept for the error when it is not)
-    pub label: Option<(String, Origin)>,
-    /// `next` ran out of values: the next `jump` is skipped, which ends the loop
-    pub jump_skip: bool,
-    /// a `jump` executed by the current line (inside an `if` too): applied once the line is done
-    pub pending_jump: Option<Target>,
-    /// `quit`: no more commands are read; the exit status
-    pub quit: Option<i32>,
-    /// `include` depth
-    pub depth: usize,
-    /// how many commands other than [`CONTROL_COMMANDS`] have run
-    pub activity: u64,
-    /// how many commands have run
-    pub executed: u64,
-    /// at most this many commands (None: no limit): the tests that run made-up decks set it,
-    /// since a loop that does something on each pass (a run, a create_atoms) and never ends is
-    /// a valid deck, which only a budget can stop
-    pub budget: Option<u64>,
-    /// the state at the last execution of each `jump` (by its file and line)
-    pub seen: HashMap<(Arc<str>, usize), u64>,
-}
 
 impl Control {
     /// A `jump` is about to loop back: if the state (every variable, the step, the atoms, the
@@ -190,9 +156,9 @@ pub(crate) fn execute_line(sim: &mut Sim, l: &LogicalLine) -> Result<()> {
         ..d
     };
     let substituted = lexer::substitute(text, |r| match r {
-        DollarRef::Var(name) => variables::substitute_var(sim, name),
+        DollarRef::Var(name) => variables::eval::substitute_var(sim, name),
         DollarRef::Immediate { expr, format } => {
-            variables::substitute_immediate(sim, expr, *format)
+            variables::eval::substitute_immediate(sim, expr, *format)
         }
     })
     .map_err(ctx)?;

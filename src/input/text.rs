@@ -161,7 +161,8 @@ fn not_text(name: &str, bytes: &[u8], bad: &[Bad], nul_line: usize) -> Diag {
 /// Read and decode a file; `cannot` starts the error when it cannot be read ("cannot read the
 /// input file").
 pub fn read(path: &str, cannot: &str) -> Result<Text> {
-    // what `sable check` would have written, if the deck wrote it (src/io/scratch.rs)
+    // what `sable check` would have written, if the deck wrote it
+    // (crates/sable-core/src/scratch.rs)
     if let Some(b) = crate::scratch::read(path) {
         return decode(path, &b);
     }

@@ -1,11 +1,11 @@
 //! `dump xyz` and `dump custom`, text or gzip, one file or one file per snapshot (`*`), in LAMMPS
 //! 2025's formats (docs/lammps-semantics/runtime.md section 4).
 //!
-//! No file is ever seen half-written under its final name (src/io/files.rs): a file per snapshot
-//! is written to `NAME.part` and renamed when complete; a file of many frames is `NAME.part`
-//! while the dump is open and renamed at its close (src/io/frames.rs). A run resumed from a
-//! restart file written while a dump wrote its files continues them, when it is the same dump
-//! (the same command, stored in the file): the frames already there are kept and no frame is
+//! No file is ever seen half-written under its final name (crates/sable-core/src/files.rs): a file
+//! per snapshot is written to `NAME.part` and renamed when complete; a file of many frames is
+//! `NAME.part` while the dump is open and renamed at its close (src/io/frames.rs). A run resumed
+//! from a restart file written while a dump wrote its files continues them, when it is the same
+//! dump (the same command, stored in the file): the frames already there are kept and no frame is
 //! written twice ([`continues`]). The frame written when a signal stops a run is off
 //! the dump's step grid: it goes to a file of its own, `NAME.interrupted`, outside the series.
 
@@ -975,7 +975,8 @@ fn write_one(sim: &mut dyn OutputPointers, id: &str) -> Result<()> {
 /// Write a complete file through a temporary name and rename it (never a truncated file; no
 /// `.part` left when writing fails).
 pub(crate) fn write_whole_file(path: &str, data: &[u8], gz: bool) -> std::io::Result<()> {
-    // `sable check` keeps it for the deck's readers, writing nothing (src/io/scratch.rs)
+    // `sable check` keeps it for the deck's readers, writing nothing
+    // (crates/sable-core/src/scratch.rs)
     if crate::scratch::write(path, data, false) {
         return Ok(());
     }

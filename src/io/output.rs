@@ -2,8 +2,8 @@
 //! as LAMMPS's `-screen`, `-log` and `-echo` options and the `log`/`echo` commands decide.
 //!
 //! The log is written in place (so that `tail -f log.lammps` follows a run), locked against a
-//! second run in the same folder (src/io/files.rs), and flushed at every thermo line and on
-//! every way out; a failed write to it (a full disk) is remembered and said at the end on
+//! second run in the same folder (crates/sable-core/src/files.rs), and flushed at every thermo line
+//! and on every way out; a failed write to it (a full disk) is remembered and said at the end on
 //! standard error. Screen lines clear the progress line first, when one is shown.
 
 use std::fs::File;

@@ -365,7 +365,7 @@ pub(crate) fn read_restart_cmd(sim: &mut dyn OutputPointers, a: &Args) -> Result
         ));
     }
     let bytes = match crate::scratch::read(&path) {
-        // a file this deck wrote, in `sable check` (src/io/scratch.rs)
+        // a file this deck wrote, in `sable check` (crates/sable-core/src/scratch.rs)
         Some(b) => b,
         None => std::fs::read(&path).map_err(|e| {
             Diag::new(format!("cannot read the restart file: {e}")).word(path.clone())

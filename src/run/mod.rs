@@ -4,6 +4,7 @@
 //! stop a run ([`signals`]), the progress line ([`progress`]) and when the atoms are sorted
 //! ([`sort`]). The engine it drives ([`crate::engine`]) names no style and no deck.
 
+pub mod check;
 pub mod plan;
 pub mod progress;
 pub mod signals;

@@ -22,25 +22,9 @@ use crate::error::{Diag, Result};
 use crate::run::plan::Plan;
 use crate::sim::Sim;
 
-/// `-stability stop|warn|off`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum Mode {
-    #[default]
-    Stop,
-    Warn,
-    Off,
-}
+pub mod mode;
 
-impl Mode {
-    pub fn parse(w: &str) -> Option<Mode> {
-        match w {
-            "stop" => Some(Mode::Stop),
-            "warn" => Some(Mode::Warn),
-            "off" => Some(Mode::Off),
-            _ => None,
-        }
-    }
-}
+pub use mode::Mode;
 
 /// A pair of beads that overlapped at the start of the run: (ids, centre distance, contact
 /// distance r_i + r_j).

@@ -4,13 +4,11 @@
 //! (src/scales.rs), with warnings where the report's rules are broken; then it starts the run
 //! as the run does ([`crate::run::verlet::start`]: the run's checks, its setup, the outputs
 //! of its first step), so that check and run refuse the same decks with the same error
-//! (docs/input-language.md lists what that start checks). What the deck writes is kept in memory
-//! for the deck's own readers (src/io/scratch.rs), never written.
+//! (docs/input-language.md lists what that start checks; the `run` of a check is
+//! [`crate::run::check`]). What the deck writes is kept in memory
+//! for the deck's own readers (crates/sable-core/src/scratch.rs), never written.
 
-use crate::error::Result;
 use crate::io::output::Output;
-use crate::run::plan::Plan;
-use crate::run::verlet::RunSpec;
 use crate::sim::Sim;
 
 const USAGE: &str = "usage: sable check DECK [-var NAME VALUE ...]";
@@ -47,7 +45,7 @@ pub fn main(args: &[String]) -> i32 {
     };
     let mut sim = Sim::new(out);
     sim.check_mode = true;
-    // what the deck writes is kept in memory for its own readers (src/io/scratch.rs)
+    // what the deck writes is kept in memory for its own readers (crates/sable-core/src/scratch.rs)
     crate::scratch::enable();
     let mut i = 1;
     while i < args.len() {
@@ -95,58 +93,4 @@ pub fn main(args: &[String]) -> i32 {
             1
         }
     }
-}
-
-/// What `run` does in check mode: the plan and the time scales of this run, then the run's own
-/// start ([`crate::run::verlet::start`]: its checks, its setup and the outputs of its first
-/// step, no file written), so that a deck the run refuses before its first step is refused
-/// here with the same error; no step is made.
-pub(crate) fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
-    let (origin, _) = sim.current.clone().unwrap_or_default();
-    let plan = Plan::new(sim);
-    let o = &mut sim.out;
-    o.line("");
-    o.line(&format!(
-        "== run {} at {origin} (steps {} to {}) ==",
-        spec.nsteps,
-        sim.sys.step,
-        sim.sys.step + spec.nsteps
-    ));
-    if let Some(p) = sim
-        .pair
-        .as_deref()
-        .and_then(crate::pair::find::<crate::pair::gran_hooke_history::GranPair>)
-    {
-        o.line(&format!(
-            "pair_style {}: kn {} kt {} gamma_n {} gamma_t {} xmu {}",
-            p.style, p.p.kn, p.p.kt, p.p.gamman, p.p.gammat, p.p.xmu
-        ));
-    }
-    for f in sim.fixes.values() {
-        o.line(&format!("fix {} {} {}", f.id, f.group, f.style));
-    }
-    o.line(&format!("neighbor skin {}", plan.skin));
-    if let (_, Some(n)) = crate::run::plan::choose_skin(sim) {
-        sim.out.line(&format!("  ({n})"));
-    }
-    for n in &plan.notes {
-        sim.out.line(&format!("plan: {n}"));
-    }
-    let r = crate::scales::analyse(sim);
-    for l in &r.lines {
-        sim.out.line(l);
-    }
-    for w in r.warnings.iter().chain(&r.rules) {
-        sim.warn_once(w);
-    }
-    crate::run::verlet::start(sim, spec, &plan)?;
-    // the state after the run is not known: the step counter, the clock and the count of runs
-    // go on as if it ran, and the beads it would have made are remembered
-    sim.sys.step += spec.nsteps;
-    crate::run::verlet::end(sim);
-    sim.nruns += 1;
-    if let Some(b) = crate::scales::bead(sim) {
-        sim.check_bead = Some(b);
-    }
-    Ok(())
 }

@@ -235,8 +235,8 @@ pub fn expand(patterns: &[String]) -> Result<Vec<String>> {
 /// custom` frames and the deck's `dump xyz` (xyz_vib.gz) side by side: its `dump custom` files
 /// are read, the others (dump xyz, logs, restart files) named and left out; a folder without
 /// `dump custom` files is read for its `dump xyz` files (the pour deck's). A file a run is still
-/// writing (`NAME.part`, src/io/files.rs: a dump is renamed when whole) is left out wherever it
-/// comes from, with a note: it ends in the middle of a frame.
+/// writing (`NAME.part`, crates/sable-core/src/files.rs: a dump is renamed when whole) is left out
+/// wherever it comes from, with a note: it ends in the middle of a frame.
 pub fn expand_noted(patterns: &[String]) -> Result<(Vec<String>, Vec<String>)> {
     let mut files = Vec::new();
     let mut notes = Vec::new();
@@ -310,7 +310,7 @@ pub fn expand_noted(patterns: &[String]) -> Result<(Vec<String>, Vec<String>)> {
 }
 
 /// A file a run is still writing: sable writes every file as `NAME.part` and renames it `NAME`
-/// when it is whole (src/io/files.rs).
+/// when it is whole (crates/sable-core/src/files.rs).
 fn is_part(path: &str) -> bool {
     path.ends_with(".part")
 }
