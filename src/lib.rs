@@ -2,8 +2,10 @@
 //!
 //! The pipeline follows LAMMPS: [`input`] reads a deck into commands; [`commands`] holds the one
 //! table of commands and validates each into the state of [`sim::Sim`]; at each `run`,
-//! [`plan::Plan`] decides what must be computed; [`engine`] runs LAMMPS's Verlet loop over the
-//! per-atom columns of [`atoms::Atoms`]; [`io`] writes thermo, dumps and restart files.
+//! [`run::plan::Plan`] decides what must be computed and [`run::verlet`] runs LAMMPS's Verlet
+//! loop: the styles' hooks ([`fix`], [`compute`], [`pair`]) and the [`engine`] (the crate
+//! sable-engine) over the per-atom columns of [`atoms::Atoms`]; [`io`] writes thermo, dumps and
+//! restart files. docs/architecture.md has the layers.
 
 // Errors are `Diag` values carrying file, line, command, word and help: large, but only on the
 // cold path (hot loops never return `Result`), so boxing them would buy nothing.

@@ -28,7 +28,7 @@ pub struct Control {
     pub quit: Option<i32>,
     /// `include` depth
     pub depth: usize,
-    /// how many commands other than [`CONTROL_COMMANDS`] have run
+    /// how many commands other than [`super::CONTROL_COMMANDS`] have run
     pub activity: u64,
     /// how many commands have run
     pub executed: u64,

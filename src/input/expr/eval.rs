@@ -129,7 +129,7 @@ pub trait ExprContext {
         None
     }
 
-    /// `x[123]`-style atom value: `name` is one of [`ATOM_VALUES`]. LAMMPS gives 0.0 for an
+    /// `x[123]`-style atom value: `name` is one of [`super::functions::ATOM_VALUES`]. LAMMPS gives 0.0 for an
     /// atom ID that does not exist, errors for an ID above the largest one ("Variable atom ID
     /// is too large") and without an atom map.
     fn atom_value(&mut self, name: &str, atom: u64) -> Result<f64, String> {
