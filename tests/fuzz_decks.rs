@@ -204,6 +204,8 @@ const TEMPLATES: &[&str] = &[
     "fix f all freeze",
     "dump d all custom 2 dump.fz id type x y z vx c_1",
     "dump_modify d sort id format float %.17g",
+    "dump a all atom 3 dump.atom.fz",
+    "dump_modify a scale no image yes",
     "thermo_style custom step atoms ke c_1 v_x",
     "thermo 1",
     "variable a loop 3",

@@ -182,6 +182,44 @@ fn dump_modify_first_every_element_as_lammps() {
     }
 }
 
+/// `dump atom` (LAMMPS `DumpAtom`): `id type xs ys zs` by default, `x y z` after `dump_modify
+/// scale no`, the image flags after `image yes` (beads that crossed the periodic sides), one
+/// file per snapshot and `write_dump ... atom`: every file the same bytes as LAMMPS's.
+#[test]
+fn dump_atom_as_lammps() {
+    let deck = std::fs::read_to_string(root().join("tests/live/dump_atom.in")).unwrap();
+    let Some((l, s)) = both("dump-atom", &deck, &[]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}", s.stdout, s.stderr);
+    let mut names: Vec<String> = std::fs::read_dir(&l.dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.ends_with(".dump"))
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 6, "{names:?}");
+    let b = std::fs::read_to_string(l.dir.join("b.dump")).unwrap();
+    assert!(
+        b.contains("ITEM: ATOMS id type x y z ix iy iz"),
+        "LAMMPS's header:\n{b}"
+    );
+    // the beads went through the periodic sides: some image flag is not 0
+    assert!(
+        b.lines()
+            .skip_while(|l| !l.starts_with("ITEM: ATOMS"))
+            .skip(1)
+            .any(|l| l.split_whitespace().skip(5).any(|w| w != "0")),
+        "no image flag moved:\n{b}"
+    );
+    for n in names {
+        let a = std::fs::read_to_string(l.dir.join(&n)).unwrap();
+        let b = std::fs::read_to_string(s.dir.join(&n))
+            .unwrap_or_else(|_| panic!("sable wrote no {n}"));
+        assert_eq!(b, a, "{n}");
+    }
+}
+
 /// The ids of a dump frame, in the order of the file.
 fn dump_ids(path: &std::path::Path) -> Vec<i64> {
     let text = std::fs::read_to_string(path).unwrap();

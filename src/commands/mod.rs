@@ -413,8 +413,9 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 true,
                 Partial,
                 "per-atom and per-pair output",
-                "`xyz`, `custom`, `local` (`index` and the columns of pair/local and \
-                property/local, LAMMPS's ENTRIES format with a space after each value); `.gz`; \
+                "`atom` (`id type xs ys zs`; `dump_modify scale`, `image`), `xyz`, `custom`, \
+                `local` (`index` and the columns of pair/local and property/local, LAMMPS's \
+                ENTRIES format with a space after each value); `.gz`; \
                 `*` for one file per snapshot; a file of many frames is `FILE.part` until its \
                 dump closes, and a run resumed from a restart file continues the files \
                 (docs/running-the-report.md)"
@@ -425,7 +426,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 false,
                 Partial,
                 "dump options",
-                "`sort format first every element append flush pad skip`"
+                "`sort format first every element append flush pad skip`, and `scale image` of a dump atom"
             ),
             cmd!("undump", output::undump, false, Done, "delete a dump", ""),
             cmd!(

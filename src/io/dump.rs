@@ -117,6 +117,51 @@ pub struct Dump {
     pub command: String,
     /// the number of runs done when it was defined
     pub runs_before: usize,
+    /// `dump atom`: its `scale` and `image` settings (its columns are those of a custom dump)
+    pub atom: Option<AtomOptions>,
+}
+
+/// The settings of a `dump atom` (LAMMPS `DumpAtom`: `scale_flag`, `image_flag`), which decide
+/// its columns: `id type xs ys zs` by default, `x y z` with `dump_modify scale no`, and
+/// `ix iy iz` after them with `image yes`. The values are written as a custom dump writes these
+/// columns (LAMMPS's `pack_scale_noimage` and `DumpCustom::pack_xs` compute `(x - boxlo) /
+/// xprd` alike, both with `%d` and `%g`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AtomOptions {
+    /// positions scaled to the box (`xs ys zs`)
+    pub scale: bool,
+    /// the image flags after the positions
+    pub image: bool,
+}
+
+impl Default for AtomOptions {
+    fn default() -> Self {
+        AtomOptions {
+            scale: true,
+            image: false,
+        }
+    }
+}
+
+impl AtomOptions {
+    /// The columns of a dump atom with these settings.
+    fn columns(&self) -> Vec<(String, Column)> {
+        let pos = if self.scale {
+            ["xs", "ys", "zs"]
+        } else {
+            ["x", "y", "z"]
+        };
+        let image: &[&str] = if self.image { &["ix", "iy", "iz"] } else { &[] };
+        ["id", "type"]
+            .iter()
+            .chain(&pos)
+            .chain(image)
+            .map(|w| {
+                let attr = crate::compute::attr::Attr::parse(w).expect("a per-atom attribute");
+                (w.to_string(), Column::Attr(attr))
+            })
+            .collect()
+    }
 }
 
 impl std::fmt::Debug for Dump {
@@ -163,7 +208,7 @@ pub fn dump(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
     let id = a.word(0, "a dump ID")?;
     let group = a.word(1, "a group ID")?;
     let groupbit = sim.groups().require(group)?;
-    let style = a.word(2, "a dump style (xyz, custom)")?;
+    let style = a.word(2, "a dump style (atom, xyz, custom, local)")?;
     let every = a.int_min(3, 1, "the dump interval N (steps)")?;
     let file = a.word(4, "a file name")?.to_string();
     if sim.dumps().contains_key(id) {
@@ -180,7 +225,14 @@ pub fn dump(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
             return Err(Diag::new("sable writes text and .gz dumps only").word(file));
         }
     }
+    let mut atom = None;
     let style = match style {
+        "atom" => {
+            a.count(5, 5, "ID group atom N file")?;
+            let o = AtomOptions::default();
+            atom = Some(o);
+            Style::Custom(o.columns())
+        }
         "xyz" => {
             a.count(5, 5, "ID group xyz N file")?;
             Style::Xyz
@@ -220,16 +272,16 @@ pub fn dump(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
             Style::Local(cols)
         }
         s if [
-            "atom", "cfg", "dcd", "xtc", "grid", "image", "movie", "netcdf", "h5md", "yaml",
+            "cfg", "dcd", "xtc", "grid", "image", "movie", "netcdf", "h5md", "yaml",
         ]
         .contains(&s) =>
         {
             return Err(Diag::new(
-                "sable does not support this dump style yet (xyz, custom and local only)",
+                "sable does not support this dump style yet (atom, xyz, custom and local only)",
             )
             .word(s))
         }
-        _ => return Err(a.unknown_keyword(2, &["xyz", "custom", "local"])),
+        _ => return Err(a.unknown_keyword(2, &["atom", "xyz", "custom", "local"])),
     };
     if let Some(other) = sim
         .dumps()
@@ -282,6 +334,7 @@ pub fn dump(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
             resume: None,
             command: a.joined(),
             runs_before,
+            atom,
         },
     );
     Ok(())
@@ -426,8 +479,27 @@ pub fn dump_modify(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
                 d.skip = Some(name.to_string());
                 k += 2;
             }
+            w @ ("scale" | "image") => {
+                // LAMMPS `DumpAtom::modify_param`: only a dump atom has them
+                let Some(mut o) = d.atom else {
+                    return Err(Diag::new(format!(
+                        "dump_modify {w} is a keyword of dump atom only (LAMMPS: Illegal dump_modify command)"
+                    ))
+                    .word(w));
+                };
+                let v = a.yes_no(k + 1, w)?;
+                if w == "scale" {
+                    o.scale = v;
+                } else {
+                    o.image = v;
+                }
+                d.atom = Some(o);
+                d.style = Style::Custom(o.columns());
+                d.format_col.resize(d.ncols(), None);
+                k += 2;
+            }
             w @ ("thresh" | "region" | "time" | "units" | "colname" | "delay" | "maxfiles"
-            | "header" | "scale" | "image" | "precision" | "buffer" | "refresh" | "pbc") => {
+            | "header" | "precision" | "buffer" | "refresh" | "pbc") => {
                 return Err(
                     Diag::new("sable does not support this dump_modify keyword yet").word(w),
                 )
@@ -437,6 +509,7 @@ pub fn dump_modify(sim: &mut dyn OutputPointers, a: &Args) -> Result<()> {
                     k,
                     &[
                         "sort", "format", "first", "every", "element", "append", "pad", "flush",
+                        "scale", "image",
                     ],
                 ))
             }
