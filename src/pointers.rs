@@ -140,12 +140,12 @@ pub struct Parts<'a> {
 }
 
 /// Equal-style as the styles that read a number take it (`equal`, `internal`, `timer`).
-pub fn is_equal_style(style: &str) -> bool {
+pub(crate) fn is_equal_style(style: &str) -> bool {
     matches!(style, "equal" | "internal" | "timer")
 }
 
 /// One value per atom (`atom`, `atomfile`).
-pub fn is_per_atom_style(style: &str) -> bool {
+pub(crate) fn is_per_atom_style(style: &str) -> bool {
     matches!(style, "atom" | "atomfile")
 }
 

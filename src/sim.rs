@@ -15,18 +15,15 @@ use crate::io::dump::Dump;
 use crate::io::output::Output;
 use crate::io::restart::Pending;
 use crate::io::thermo::Thermo;
-use crate::pair::gran_hooke_history::GranPair;
-use crate::pair::hybrid::Hybrid;
-use crate::pair::lubricate::Lubricate;
 use crate::pair::PairStyle;
 use crate::pointers::Bead;
 use crate::units::Units;
 use indexmap::IndexMap;
 use std::time::Instant;
 
-// moved down to the layers that use them, kept here under their old paths
 mod impls;
 
+// moved down to the layers that use them, kept here under their old paths
 pub use crate::engine::Timers;
 pub use crate::io::RestartSettings;
 
@@ -82,7 +79,7 @@ pub struct Sim {
     pub max_run_steps: Option<i64>,
     /// the run was stopped by a signal
     pub interrupted: bool,
-    /// `-stability stop|warn|off`: what the run's stability checks do (engine::stability)
+    /// `-stability stop|warn|off`: what the run's stability checks do (run::stability)
     pub stability: crate::run::stability::mode::Mode,
     /// `sable check`: commands are validated and recorded, `run` prints the plan instead of
     /// running, nothing is written
@@ -100,21 +97,6 @@ pub struct Sim {
 }
 
 impl Sim {
-    /// The granular contact law of the pair style, alone or a hybrid's sub-style.
-    pub fn gran(&self) -> Option<&GranPair> {
-        self.pair.as_deref().and_then(crate::pair::find)
-    }
-
-    /// The pair style's lubrication, alone or a hybrid's sub-style.
-    pub fn lub(&self) -> Option<&Lubricate> {
-        self.pair.as_deref().and_then(crate::pair::find)
-    }
-
-    /// The pair style's sub-styles, if it is a hybrid.
-    pub fn pair_hybrid(&self) -> Option<&Hybrid> {
-        self.pair.as_deref().and_then(crate::pair::find)
-    }
-
     pub fn new(out: Output) -> Sim {
         let units = Units::Lj;
         let mut s = Sim {

@@ -55,9 +55,9 @@ pub trait OutputPointers: Pointers {
     fn run_last(&self) -> i64;
     /// the command being executed, for messages
     fn current(&self) -> Option<&(crate::error::Origin, String)>;
-    /// The run's check for atoms that are not finite numbers (`engine::stability`), for the
+    /// The run's check for atoms that are not finite numbers (`run::stability`), for the
     /// outputs that would write them.
     fn non_finite(&self) -> Option<crate::error::Diag>;
-    /// The skin the plan chooses and, when it is not LAMMPS's default, why (`plan::choose_skin`).
+    /// The skin the plan chooses and, when it is not LAMMPS's default, why (`run::plan::choose_skin`).
     fn choose_skin(&self) -> (f64, Option<String>);
 }

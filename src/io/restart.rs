@@ -540,6 +540,12 @@ fn read_bytes(sim: &mut dyn OutputPointers, bytes: &[u8]) -> Result<()> {
                     ));
                 }
             }
+            if g.is_some() || l.is_some() {
+                return Err(Diag::new(format!(
+                    "restart file: a pair style that is not one of the hybrid's sub-styles ({})",
+                    names.join(", ")
+                )));
+            }
             let h = Hybrid { overlay, subs };
             restoring.push(format!(
                 "  restoring pair style {} ({}) from restart",

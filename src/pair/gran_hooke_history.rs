@@ -179,3 +179,41 @@ impl PairStyle for GranPair {
         self
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::pointers::Pointers;
+    const BOX: &str = "units lj\natom_style sphere\nregion b block 0 5 0 5 0 5\ncreate_box 3 b\n";
+
+    /// A `pair_style` of the same granular style again re-reads the settings and keeps the
+    /// coefficients (LAMMPS `Input::pair_style` calls `settings` on the existing style).
+    #[test]
+    fn the_same_style_again_keeps_the_coefficients() {
+        let deck = format!(
+            "{BOX}pair_style gran/hooke/history 2000 NULL 50 NULL 0.5 1\npair_coeff * *\n\
+             pair_style gran/hooke/history 3000 NULL 50 NULL 0.5 1\n"
+        );
+        let (sim, r) = crate::run_deck_text("again.in", &deck);
+        r.unwrap();
+        let g = sim.gran().unwrap();
+        assert_eq!(g.p.kn, 3000.0);
+        // Kt NULL: 2/7 of the new Kn
+        assert_eq!(g.p.kt, 3000.0 * 2.0 / 7.0);
+        assert!(g.all_set(3));
+    }
+
+    /// Another style replaces it, and its coefficients go with it ("All pair coeffs are not
+    /// set" at the run).
+    #[test]
+    fn another_style_drops_the_coefficients() {
+        let deck = format!(
+            "{BOX}pair_style gran/hooke/history 2000 NULL 50 NULL 0.5 1\npair_coeff * *\n\
+             pair_style gran/hertz/history 3000 NULL 50 NULL 0.5 1\n"
+        );
+        let (sim, r) = crate::run_deck_text("another.in", &deck);
+        r.unwrap();
+        let g = sim.gran().unwrap();
+        assert_eq!(g.style, "gran/hertz/history");
+        assert!(!g.all_set(3));
+    }
+}

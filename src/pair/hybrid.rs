@@ -7,9 +7,9 @@
 use super::{
     find,
     gran_hooke_history::GranPair,
-    lubricate::Lubricate,
+    lubricate::{self, Lubricate},
     table::{entry_of, styles, NOT_YET},
-    type_bounds, Created, PairEntry, PairStyle,
+    type_bounds, Created, GranLaw, PairEntry, PairStyle,
 };
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
@@ -41,7 +41,7 @@ pub const ENTRY_OVERLAY: PairEntry = PairEntry {
 #[derive(Debug)]
 pub struct Hybrid {
     pub overlay: bool,
-    pub subs: Vec<Box<dyn PairStyle>>,
+    pub(crate) subs: Vec<Box<dyn PairStyle>>,
 }
 
 impl Hybrid {
@@ -87,19 +87,18 @@ impl Hybrid {
             let sub = a.slice(k, end);
             let sname = sub.word(0, "a pair style")?;
             let entry = entry_of(sname)?;
-            if entry.info.name.starts_with("hybrid") {
+            // what sable's force passes take, checked before the sub-style's own words are
+            if std::ptr::eq(entry, &ENTRY) || std::ptr::eq(entry, &ENTRY_OVERLAY) {
                 return Err(Diag::new("a hybrid pair style cannot hold another hybrid").word(sname));
             }
-            let (s, w) = (entry.create)(&sub.from(1), ntypes)?;
-            let has = |t: fn(&dyn PairStyle) -> bool| {
-                t(s.as_ref()) && h.subs.iter().any(|o| t(o.as_ref()))
-            };
-            if has(|p| find::<GranPair>(p).is_some()) {
+            let has = |t: fn(&dyn PairStyle) -> bool| h.subs.iter().any(|o| t(o.as_ref()));
+            if GranLaw::of_style(sname).is_some() && has(|p| find::<GranPair>(p).is_some()) {
                 return Err(Diag::new("sable takes one granular sub-style in a hybrid").word(sname));
             }
-            if has(|p| find::<Lubricate>(p).is_some()) {
+            if std::ptr::eq(entry, &lubricate::ENTRY) && has(|p| find::<Lubricate>(p).is_some()) {
                 return Err(Diag::new("sable takes lubricate once in a hybrid").word(sname));
             }
+            let (s, w) = (entry.create)(&sub.from(1), ntypes)?;
             warnings.extend(w);
             h.subs.push(s);
         }
@@ -164,15 +163,17 @@ impl PairStyle for Hybrid {
         Ok(())
     }
 
+    /// Never called: a hybrid is no hybrid's sub-style ([`Hybrid::create`] refuses it), and its
+    /// own `pair_coeff` goes through [`PairStyle::coeff`] above.
     fn coeff_range(
         &mut self,
         _ilo: usize,
         _ihi: usize,
         _jlo: usize,
         _jhi: usize,
-        rest: &Args,
+        _rest: &Args,
     ) -> Result<usize> {
-        Err(Diag::new("a hybrid pair style cannot be a sub-style").word(rest.joined()))
+        unreachable!("a hybrid pair style is never a sub-style")
     }
 
     /// A type pair is set when one of the sub-styles has it.
@@ -237,6 +238,7 @@ impl PairStyle for Hybrid {
 #[cfg(test)]
 mod tests {
     use crate::pair::PairStyle;
+    use crate::pointers::Pointers;
 
     const BOX: &str = "units lj\natom_style sphere\nregion b block 0 5 0 5 0 5\ncreate_box 3 b\n";
     const SUBS: &str = "gran/hooke/history 2000 NULL 50 NULL 0.5 1 lubricate 1 1 1 1.05 1.5";
@@ -299,18 +301,5 @@ mod tests {
             "{}",
             e.message
         );
-    }
-
-    #[test]
-    fn the_same_style_again_keeps_the_coefficients() {
-        let deck = format!(
-            "{BOX}pair_style gran/hooke/history 2000 NULL 50 NULL 0.5 1\npair_coeff * *\n\
-             pair_style gran/hooke/history 3000 NULL 50 NULL 0.5 1\n"
-        );
-        let (sim, r) = crate::run_deck_text("again.in", &deck);
-        r.unwrap();
-        let g = sim.gran().unwrap();
-        assert_eq!(g.p.kn, 3000.0);
-        assert!(g.all_set(3));
     }
 }

@@ -59,7 +59,8 @@ pub struct Lubricate {
     pub cut_global: f64,
     pub flag_hi: bool,
     pub flag_vf: bool,
-    /// per type pair (1-based, both triangles after [`Lubricate::init`]): inner cutoff, cutoff
+    /// per type pair (1-based; `pair_coeff` sets the upper triangle, `init_one` mixes the
+    /// others): inner cutoff, cutoff
     pub cut_inner: Vec<Vec<f64>>,
     pub cut: Vec<Vec<f64>>,
     /// `pair_coeff` set this type pair (upper triangle)
@@ -281,5 +282,39 @@ impl PairStyle for Lubricate {
 
     fn as_any(&self) -> &dyn std::any::Any {
         self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::pair::PairStyle;
+    use crate::pointers::Pointers;
+
+    /// `pair_style lubricate` again (LAMMPS `PairLubricate::settings` on the existing style): the
+    /// new globals, and the type pairs already set keep being set, with the new global cutoffs.
+    #[test]
+    fn the_same_style_again_keeps_the_type_pairs_with_the_new_cutoffs() {
+        let deck = "units lj\natom_style sphere\nregion b block 0 5 0 5 0 5\ncreate_box 2 b\n\
+                    pair_style lubricate 1.0 1 1 1.05 1.5\npair_coeff 1 1 1.1 1.6\n\
+                    pair_style lubricate 2.0 1 1 1.02 1.4\n";
+        let (sim, r) = crate::run_deck_text("lub-again.in", deck);
+        r.unwrap();
+        let l = sim.lub().unwrap();
+        assert_eq!(l.mu, 2.0);
+        assert!(l.is_set(1, 1) && !l.is_set(1, 2) && !l.is_set(2, 2));
+        assert_eq!((l.cut_inner[1][1], l.cut[1][1]), (1.02, 1.4));
+    }
+
+    /// LAMMPS's granular and lubricate pair styles refuse to run without ghost velocities
+    /// (`comm_modify vel yes`); sable goes on and says so, for lubricate alone too.
+    #[test]
+    fn lubricate_alone_notes_the_ghost_velocities() {
+        let deck = "units lj\natom_style sphere\nregion b block 0 5 0 5 0 5\ncreate_box 1 b\n\
+                    create_atoms 1 single 1 1 1\nset type 1 diameter 1.0\n\
+                    pair_style lubricate 1.0 1 1 1.05 1.5\npair_coeff * *\nrun 0\n";
+        let (sim, r) = crate::run_deck_text("lub-comm.in", deck);
+        r.unwrap();
+        let out = sim.out.capture.unwrap_or_default();
+        assert!(out.contains("'comm_modify vel yes'"), "{out}");
     }
 }

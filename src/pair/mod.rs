@@ -37,7 +37,8 @@ pub struct PairEntry {
 pub type Created = (Box<dyn PairStyle>, Vec<String>);
 
 /// A pair style (LAMMPS `Pair`). The methods without a default are the ones every style has;
-/// the capabilities default to "not this kind".
+/// by default a repeated `pair_style` makes the style anew (`settings`), `pair_coeff I J args`
+/// takes the type ranges to [`PairStyle::coeff_range`], and a style has no sub-styles.
 pub trait PairStyle: std::fmt::Debug + Send + Sync {
     /// The style's name as LAMMPS prints it (`gran/hooke/history`, `hybrid/overlay`).
     fn style(&self) -> &str;

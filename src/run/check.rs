@@ -3,6 +3,7 @@
 //! made and nothing is written.
 
 use crate::error::Result;
+use crate::pointers::Pointers;
 use crate::run::plan::Plan;
 use crate::run::verlet::RunSpec;
 use crate::sim::Sim;
@@ -14,6 +15,15 @@ use crate::sim::Sim;
 pub(crate) fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     let (origin, _) = sim.current.clone().unwrap_or_default();
     let plan = Plan::new(sim);
+    let pair = sim
+        .gran()
+        .map(|p| (p.style.clone(), p.p))
+        .map(|(style, p)| {
+            format!(
+                "pair_style {style}: kn {} kt {} gamma_n {} gamma_t {} xmu {}",
+                p.kn, p.kt, p.gamman, p.gammat, p.xmu
+            )
+        });
     let o = &mut sim.out;
     o.line("");
     o.line(&format!(
@@ -22,15 +32,8 @@ pub(crate) fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         sim.sys.step,
         sim.sys.step + spec.nsteps
     ));
-    if let Some(p) = sim
-        .pair
-        .as_deref()
-        .and_then(crate::pair::find::<crate::pair::gran_hooke_history::GranPair>)
-    {
-        o.line(&format!(
-            "pair_style {}: kn {} kt {} gamma_n {} gamma_t {} xmu {}",
-            p.style, p.p.kn, p.p.kt, p.p.gamman, p.p.gammat, p.p.xmu
-        ));
+    if let Some(line) = &pair {
+        o.line(line);
     }
     for f in sim.fixes.values() {
         o.line(&format!("fix {} {} {}", f.id, f.group, f.style));

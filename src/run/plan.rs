@@ -9,6 +9,7 @@ pub mod readers;
 
 use crate::pair::gran::GranParams;
 use crate::pair::GranLaw;
+use crate::pointers::Pointers;
 use crate::sim::Sim;
 
 #[derive(Clone, Debug, PartialEq)]

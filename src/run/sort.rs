@@ -4,6 +4,7 @@
 //! The sort itself is [`crate::engine::sort`].
 
 use crate::error::Result;
+use crate::pointers::Pointers;
 use crate::sim::Sim;
 
 /// LAMMPS's `neighbor->cutneighmax` for the granular pair styles (`Neighbor::init` over

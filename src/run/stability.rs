@@ -19,6 +19,7 @@
 //! anything), `off` checks nothing, as LAMMPS, and lets dumps write NaN.
 
 use crate::error::{Diag, Result};
+use crate::pointers::Pointers;
 use crate::run::plan::Plan;
 use crate::sim::Sim;
 

@@ -149,7 +149,7 @@ fn check(sim: &mut Sim) -> Result<()> {
         p.init(sim.ntypes)?;
     }
     crate::pair::lubricate::init_style::plan(sim)?;
-    if sim.gran().is_some() && !sim.comm_vel {
+    if sim.pair.is_some() && !sim.comm_vel {
         sim.note_once(
             "LAMMPS stops here (granular and lubricate pair styles need 'comm_modify vel yes'); sable does not need ghost velocities and goes on",
         );

@@ -397,15 +397,13 @@ fn follow_state(
             } else {
                 // (a hybrid's granular sub-style is the one a 2013 wall takes)
                 match crate::pair::table::create(&args(w[0], &words[1..], origin), 0) {
-                    Ok((p, _)) if crate::pair::find::<GranPair>(p.as_ref()).is_some() => {
-                        PairState::Known(Box::new(
-                            crate::pair::find::<GranPair>(p.as_ref()).unwrap().clone(),
-                        ))
-                    }
-                    Ok(_) => PairState::Invalid(
-                        crate::error::Diag::new("the pair style has no granular style")
-                            .in_command(origin, "pair_style"),
-                    ),
+                    Ok((p, _)) => match crate::pair::find::<GranPair>(p.as_ref()) {
+                        Some(g) => PairState::Known(Box::new(g.clone())),
+                        None => PairState::Invalid(
+                            crate::error::Diag::new("the pair style has no granular style")
+                                .in_command(origin, "pair_style"),
+                        ),
+                    },
                     Err(e) => PairState::Invalid(e.in_command(origin, "pair_style")),
                 }
             };

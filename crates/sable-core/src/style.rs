@@ -2,7 +2,7 @@
 //! documentation sable writes from it): the name, how much of LAMMPS's style sable has, a
 //! summary, the 2025 usage line and the notes of docs/commands.md. A style's file holds its
 //! entry beside its code; the tables of `sable commands` and docs/commands.md are gathered
-//! from the entries (`fix::styles()`, `compute::styles()`, `pair::styles()`).
+//! from the entries (`fix::table::styles()`, `compute::table::styles()`, `pair::table::styles()`).
 
 /// How much of LAMMPS's command or style sable implements.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
