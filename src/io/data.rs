@@ -395,6 +395,12 @@ pub(crate) fn read_data_cmd(sim: &mut dyn OutputPointers, a: &Args) -> Result<()
         atoms.push(a);
     }
     sim.sys_mut().natoms = sim.sys().atoms.len() as u64;
+    // LAMMPS `ReadData::command`: a shrink-wrapped box is wrapped to the atoms read (what
+    // `replicate` and the box keywords of thermo and variables see before a run)
+    let sys = sim.sys_mut();
+    if let Some(d) = sys.domain.as_mut() {
+        d.reset_box(&sys.atoms);
+    }
     sim.out().line("  reading atoms ...");
     sim.out().line(&format!("  {atoms_read} atoms"));
     if vel_read > 0 {

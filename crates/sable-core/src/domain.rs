@@ -102,6 +102,24 @@ impl Domain {
             small,
         }
     }
+    /// LAMMPS `Domain::set_initial_box` with expandflag 1, on a box whose bounds were just set
+    /// (`replicate`): the shrink-wrap margins become 1e-4 of the lengths, `s` faces move out by
+    /// them and the `m` faces' minima become the bounds.
+    pub fn set_initial_box(&mut self) {
+        for d in 0..3 {
+            self.small[d] = SHRINK_SMALL * (self.boxhi[d] - self.boxlo[d]);
+            match self.boundary[d][0] {
+                Bound::Shrink => self.boxlo[d] -= self.small[d],
+                Bound::ShrinkMin => self.minlo[d] = self.boxlo[d],
+                _ => {}
+            }
+            match self.boundary[d][1] {
+                Bound::Shrink => self.boxhi[d] += self.small[d],
+                Bound::ShrinkMin => self.minhi[d] = self.boxhi[d],
+                _ => {}
+            }
+        }
+    }
     /// Is dimension `d` (0, 1, 2 for x, y, z) periodic?
     pub fn periodic(&self, d: usize) -> bool {
         self.boundary[d][0] == Bound::Periodic
