@@ -298,6 +298,8 @@ const TEMPLATES: &[&str] = &[
     "compute pl all pair/local dist force",
     "compute gl all reduce max c_pl[1] c_pl[2] replace 2 1 inputs local",
     "displace_atoms all move 1e300 -1e300 0 units box",
+    "replicate 2 1 1",
+    "replicate 1 2 1 bond/periodic",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

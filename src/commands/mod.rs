@@ -16,6 +16,7 @@ mod mass;
 pub(crate) mod modify;
 mod output;
 mod region;
+mod replicate;
 mod set;
 pub(crate) mod settings;
 mod velocity;
@@ -269,6 +270,27 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 reference/lammps/deck_build and deck_edit, the same atoms to the bit. Not yet: \
                 `bond`/`mol` (no molecules); `condense` is newer than LAMMPS 22 Jul 2025, which \
                 refuses it, and so does sable"
+            ),
+            cmd!(
+                "replicate",
+                replicate::replicate,
+                true,
+                Done,
+                "copy the system nx ny nz times into a larger box",
+                "`replicate nx ny nz [bbox|bond/periodic]` as LAMMPS 22 Jul 2025 on one process: \
+                the new box `boxlo + n L` (shrink-wrapped faces moved out by 1e-4 of the new \
+                lengths), the images in LAMMPS's order (x outermost, z innermost, the old atoms \
+                in order in each), IDs offset by `(iz ny nx + iy nx + ix) maxtag`, positions \
+                unwrapped by the image flags, shifted and wrapped into the new box with new \
+                image flags; type, groups, velocity, spin, radius and mass copied: \
+                tests/replicate.rs, the same dump and thermo as LAMMPS to every digit. `bbox` \
+                gives the same atoms (it only changes LAMMPS's split between processes); \
+                `bond/periodic` replicates the wrapped positions with image flags zeroed, as \
+                LAMMPS does (sable has no bonds for it to rebuild). Refused, as LAMMPS refuses \
+                them, with fixes or computes that store per-atom data (move, ave/atom, \
+                wall/gran, wall/gran/region, msd, displace/atom, an atomfile variable), with \
+                the pair contact history once a run has set it up, and with a restart file's \
+                per-atom fix data before a run"
             ),
             cmd!(
                 "displace_atoms",
@@ -637,7 +659,6 @@ pub const NOT_YET: &[&str] = &[
     "python",
     "read_dump",
     "region2vmd",
-    "replicate",
     "rerun",
     "reset_atom_ids",
     "reset_atoms",

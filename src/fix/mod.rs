@@ -251,6 +251,13 @@ pub trait FixStyle: FixBase + std::fmt::Debug + Send + Sync + 'static {
     fn column(&self) -> Option<ColumnSpec> {
         None
     }
+    /// Does it store per-atom quantities (LAMMPS: a fix registered with `Atom::add_callback`,
+    /// which `replicate` refuses)? Its column, if any; fix wall/gran and wall/gran/region say
+    /// yes even without one, as LAMMPS's register their per-atom arrays with or without a
+    /// contact history.
+    fn stores_peratom(&self) -> bool {
+        self.column().is_some()
+    }
     /// Fill its column for the atoms there are when it is defined (fix move: `xoriginal`);
     /// zero by default.
     fn init_column(&self, _sys: &mut System, _c: &StepCtx) {}

@@ -581,6 +581,11 @@ impl FixStyle for WallGran {
     fn energy_input(&self, id: &str) -> Option<String> {
         self.motion().map(|_| format!("the wall of fix {id} moves"))
     }
+    /// LAMMPS's FixWallGran registers its per-atom arrays whether or not the model keeps a
+    /// history (`replicate` refuses it either way: measured on LAMMPS 22 Jul 2025).
+    fn stores_peratom(&self) -> bool {
+        true
+    }
     fn column(&self) -> Option<ColumnSpec> {
         self.has_history().then_some(ColumnSpec {
             width: 3,

@@ -351,6 +351,11 @@ impl FixStyle for WallGranRegion {
         };
         r.map_err(|e| e.at_step(c.step))
     }
+    /// LAMMPS's FixWallGran registers its per-atom arrays whether or not the model keeps a
+    /// history (`replicate` refuses it either way: measured on LAMMPS 22 Jul 2025).
+    fn stores_peratom(&self) -> bool {
+        true
+    }
     fn column(&self) -> Option<ColumnSpec> {
         self.has_history().then_some(ColumnSpec {
             width: WIDTH,
