@@ -59,6 +59,8 @@ pub trait Pointers {
         self.pair_style().and_then(crate::pair::find)
     }
     fn newton_pair(&self) -> bool;
+    /// `comm_style tiled` (LAMMPS `comm->style == Comm::TILED`).
+    fn comm_tiled(&self) -> bool;
     fn comm_vel(&self) -> bool;
     /// pair virial (xx yy zz xy xz yz) of the current step, when output needed it
     fn virial(&self) -> Option<[f64; 6]>;

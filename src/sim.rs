@@ -37,6 +37,9 @@ pub struct Sim {
     pub boundary: Boundary,
     pub newton_pair: bool,
     pub comm_vel: bool,
+    /// `comm_style tiled` (LAMMPS `comm->style`): no effect on one process, but LAMMPS's tiled
+    /// communication refuses a contact history with newton on, and `rcb` balancing needs it
+    pub comm_tiled: bool,
     pub lattice: Lattice,
     pub ntypes: usize,
     pub groups: Groups,
@@ -111,6 +114,7 @@ impl Sim {
             boundary: [[Bound::Periodic; 2]; 3],
             newton_pair: true,
             comm_vel: false,
+            comm_tiled: false,
             lattice: Lattice::default(),
             ntypes: 0,
             groups: Groups::default(),

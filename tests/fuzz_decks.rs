@@ -196,6 +196,15 @@ const PREFIXES: &[&str] = &[
 /// so that it gets past its set-up and into the engine.
 const TEMPLATES: &[&str] = &[
     "run 5",
+    "processors * * 1 grid onelevel map xyz",
+    "processors 1 1 1 grid twolevel 1 * * 1 map cart/reorder file procs.fz",
+    "comm_style tiled",
+    "comm_style brick",
+    "balance 1.1 shift xy 10 1.1",
+    "balance 1.0 x uniform y uniform z uniform out balance.fz",
+    "balance 0.9 rcb sort yes old",
+    "fix b all balance 10 1.1 shift xyz 5 1.05",
+    "fix b all balance 0 0.5 rcb weight time 1.0 out fix_balance.fz",
     "run 3 upto",
     "fix w all wall/gran granular hooke 5200 5.2 tangential linear_history 1485.7 0 0.5 damping mass_velocity zplane 0 2000 wiggle z 1 6.3",
     "fix w all wall/gran 5200 NULL 5.2 NULL 0.5 0 zplane 0.0 2000.0",

@@ -1119,3 +1119,69 @@ fn flow_down_a_periodic_chute_as_lammps() {
     }
     assert!(rl.last().unwrap()[2] > 10.0 * rl[0][2], "gravity did work");
 }
+
+/// processors, comm_style, balance and fix balance on one process: the thermo table (with fix
+/// balance's scalar and vector), balance's lines and the `out` file as LAMMPS's; with newton on,
+/// LAMMPS's tiled communication stops the run at its first rebuild, and sable at the same row.
+#[test]
+fn decomposition_commands_as_lammps() {
+    let deck = std::fs::read_to_string(root().join("tests/live/parallel.in")).unwrap();
+    let Some((l, s)) = both("parallel", &deck, &[]) else {
+        return;
+    };
+    assert!(
+        l.ok && s.ok,
+        "sable\n{}\n{}\nLAMMPS\n{}\n{}",
+        s.stdout,
+        s.stderr,
+        l.stdout,
+        l.stderr
+    );
+    let table = |o: &str| -> Vec<String> {
+        screen_lines(o)
+            .into_iter()
+            .filter(|l| {
+                !l.starts_with("Loop") && !l.starts_with("ERROR") && !l.starts_with("Last input")
+            })
+            .collect()
+    };
+    assert_eq!(table(&s.stdout), table(&l.stdout));
+    assert!(table(&s.stdout).len() > 10);
+    // balance's lines on one process, the time left out
+    let stats = |o: &str| -> Vec<String> {
+        o.lines()
+            .filter(|l| {
+                l.starts_with("Balancing")
+                    || l.starts_with("  iteration")
+                    || l.starts_with("  initial/final")
+                    || l.contains(" cuts:")
+                    || l.starts_with(" rebalancing time:")
+            })
+            .map(|l| {
+                if l.starts_with(" rebalancing") {
+                    "time".to_string()
+                } else {
+                    l.to_string()
+                }
+            })
+            .collect()
+    };
+    assert_eq!(stats(&s.stdout), stats(&l.stdout));
+    let out = |r: &Run| std::fs::read_to_string(r.dir.join("balance.txt")).unwrap();
+    assert_eq!(out(&s), out(&l));
+    assert!(out(&s).matches("ITEM: CUBES").count() > 10);
+
+    let on = deck
+        .replace("newton off\n", "")
+        .replace("thermo 250", "thermo 10");
+    let Some((l, s)) = both("parallel-newton-on", &on, &[]) else {
+        return;
+    };
+    assert!(!l.ok && !s.ok);
+    assert_eq!(table(&s.stdout), table(&l.stdout));
+    let err = |r: &Run| {
+        format!("{}{}", r.stdout, r.stderr)
+            .contains("Reverse comm fix variable not yet supported by CommTiled")
+    };
+    assert!(err(&l) && err(&s), "{}\n{}", s.stdout, s.stderr);
+}

@@ -15,6 +15,7 @@ mod lattice;
 mod mass;
 pub(crate) mod modify;
 mod output;
+mod parallel;
 mod region;
 mod replicate;
 mod set;
@@ -97,6 +98,50 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 Done,
                 "boundary conditions of each face of the box",
                 "`p f s m`, one or two letters per dimension"
+            ),
+            cmd!(
+                "processors",
+                parallel::processors,
+                false,
+                Done,
+                "the grid of MPI processes",
+                "`Px Py Pz` (each `*` or a count, 0 meaning `*`) and `grid onelevel|twolevel Nc \
+                Cx Cy Cz|numa|custom file`, `map cart|cart/reorder|xyz|xzy|yxz|yzx|zxy|zyx`, `part`, \
+                `file`, checked as LAMMPS's `Comm::set_processors`; one process: a grid whose \
+                product is not 1 refused (LAMMPS: Specified processors != physical processors), \
+                as after the box; `part` refused (one partition); `grid numa` with a map other \
+                than `cart` refused. A one-time note: nothing changes on one process. LAMMPS \
+                refuses a twolevel grid of more than one core and an unreadable custom file when \
+                it makes the box: sable refuses them at this command; LAMMPS's `file` map (with \
+                the host name) is not written, nor the custom file read; 2d grids do not arise \
+                (sable is 3d)"
+            ),
+            cmd!(
+                "comm_style",
+                parallel::comm_style,
+                false,
+                Done,
+                "brick or tiled communication",
+                "`brick`, `tiled` (further words ignored, as LAMMPS); a one-time note: nothing \
+                changes on one process, except what LAMMPS does there too: `tiled` with a \
+                contact-history pair style and newton on stops the run at its first neighbor \
+                rebuild or at its end (LAMMPS: Reverse comm fix variable not yet supported by \
+                CommTiled); `balance rcb` and `fix balance rcb` need `tiled`"
+            ),
+            cmd!(
+                "balance",
+                parallel::balance,
+                true,
+                Done,
+                "static load balancing",
+                "`thresh` then `x|y|z uniform` (no cuts to give on one process), `shift dimstr \
+                Niter stopthresh`, `rcb` (with `comm_style tiled`), one style only, and `weight`, \
+                `sort`, `out`, `old`, checked as LAMMPS's `Balance::command` and `options`. On \
+                one process: LAMMPS's `Balancing ...` line; the atoms wrapped into the box and a \
+                shrink-wrapped box fitted to them, as LAMMPS; with thresh <= 1.0 (the imbalance \
+                of one process is 1.0) LAMMPS's statistics lines (iterations, loads, imbalance \
+                1 1, cuts 0 1) and the `out` file's one box; LAMMPS's `init()` output (its \
+                neighbor list summary) is not printed, nor the statistics with weights"
             ),
             cmd!(
                 "newton",
@@ -618,12 +663,10 @@ pub const NOT_YET: &[&str] = &[
     "angle_coeff",
     "angle_style",
     "angle_write",
-    "balance",
     "bond_coeff",
     "bond_style",
     "bond_write",
     "change_box",
-    "comm_style",
     "create_bonds",
     "delete_bonds",
     "dielectric",
@@ -656,7 +699,6 @@ pub const NOT_YET: &[&str] = &[
     "partition",
     "plugin",
     "prd",
-    "processors",
     "python",
     "read_dump",
     "region2vmd",

@@ -10,6 +10,7 @@ pub mod addforce;
 pub mod ave_atom;
 pub mod ave_chunk;
 pub mod ave_time;
+pub mod balance;
 pub mod every;
 pub mod freeze;
 pub mod granular;

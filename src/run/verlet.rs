@@ -77,6 +77,8 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         })();
         progress.done(sim);
         r?;
+        // LAMMPS `Modify::post_run`: the contact history's fix saves the history
+        tiled_history_refused(sim)?;
         Ok(t0.elapsed().as_secs_f64())
     });
     end(sim);
@@ -337,6 +339,25 @@ fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
     sim.sys.atoms.extra = walls;
 }
 
+/// Does the pair style keep a contact history (LAMMPS creates its fix NEIGH_HISTORY)?
+fn pair_history(p: &dyn crate::pair::PairStyle) -> bool {
+    p.style().ends_with("/history") || p.subs().iter().any(|s| pair_history(s.as_ref()))
+}
+
+/// LAMMPS's tiled communication cannot reverse-communicate a contact history (CommTiled has no
+/// `reverse_comm_variable`): with newton on, FixNeighHistory's `pre_exchange` stops the run at
+/// its first neighbor rebuild, and its `post_run` at its end.
+pub(crate) fn tiled_history_refused(sim: &Sim) -> Result<()> {
+    if sim.comm_tiled && sim.newton_pair && sim.pair.as_deref().is_some_and(pair_history) {
+        return Err(Diag::new(
+            "LAMMPS's comm_style tiled cannot carry the contact history with newton on (LAMMPS \
+             stops here: Reverse comm fix variable not yet supported by CommTiled)",
+        )
+        .help("newton off, or comm_style brick"));
+    }
+    Ok(())
+}
+
 fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     crate::io::thermo::print_setup(sim, &plan.notes);
     crate::compute::eval::init_all(sim)?;
@@ -389,6 +410,8 @@ fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::run::stability::Checks) 
             .decide(&sim.sys.neigh_settings, &sim.sys.atoms);
     sim.timers.neigh += t.elapsed().as_secs_f64();
     if rebuild_now {
+        // LAMMPS: the contact history's fix is the first pre_exchange to communicate
+        tiled_history_refused(sim)?;
         let t = Instant::now();
         for &k in &plan.hooks.pre_exchange {
             let mut c = hook_ctx(sim, plan, k, true);

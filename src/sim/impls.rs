@@ -81,6 +81,9 @@ impl Pointers for Sim {
     fn comm_vel(&self) -> bool {
         self.comm_vel
     }
+    fn comm_tiled(&self) -> bool {
+        self.comm_tiled
+    }
     fn virial(&self) -> Option<[f64; 6]> {
         self.virial
     }
