@@ -1177,11 +1177,16 @@ fn decomposition_commands_as_lammps() {
     let Some((l, s)) = both("parallel-newton-on", &on, &[]) else {
         return;
     };
-    assert!(!l.ok && !s.ok);
-    assert_eq!(table(&s.stdout), table(&l.stdout));
-    let err = |r: &Run| {
+    // LAMMPS stops at its first neighbor rebuild; sable, with no ghost atoms to communicate,
+    // goes on and says where LAMMPS would have stopped: the rows LAMMPS printed are sable's first
+    assert!(!l.ok, "{}", l.stdout);
+    assert!(s.ok, "{}\n{}", s.stdout, s.stderr);
+    let (ts, tl) = (table(&s.stdout), table(&l.stdout));
+    assert!(tl.len() > 1 && ts.len() > tl.len(), "{tl:?}\n{ts:?}");
+    assert_eq!(ts[..tl.len()], tl[..]);
+    let said = |r: &Run| {
         format!("{}{}", r.stdout, r.stderr)
             .contains("Reverse comm fix variable not yet supported by CommTiled")
     };
-    assert!(err(&l) && err(&s), "{}\n{}", s.stdout, s.stderr);
+    assert!(said(&l) && said(&s), "{}\n{}", s.stdout, s.stderr);
 }

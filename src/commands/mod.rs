@@ -123,10 +123,10 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 Done,
                 "brick or tiled communication",
                 "`brick`, `tiled` (further words ignored, as LAMMPS); a one-time note: nothing \
-                changes on one process, except what LAMMPS does there too: `tiled` with a \
-                contact-history pair style and newton on stops the run at its first neighbor \
-                rebuild or at its end (LAMMPS: Reverse comm fix variable not yet supported by \
-                CommTiled); `balance rcb` and `fix balance rcb` need `tiled`"
+                changes on one process. LAMMPS stops a run with `tiled`, a contact-history pair \
+                style and newton on at its first neighbor rebuild (Reverse comm fix variable not \
+                yet supported by CommTiled); sable, with no ghost atoms, goes on and says so. \
+                `balance rcb` and `fix balance rcb` need `tiled`"
             ),
             cmd!(
                 "balance",

@@ -20,6 +20,7 @@
 
 use crate::error::{Diag, Result};
 use crate::fix::StepCtx;
+use crate::pointers::Pointers;
 use crate::run::plan::Plan;
 use crate::run::progress::Progress;
 use crate::run::signals::{interrupt, signal_received, signals, Resumable, Stopping};
@@ -77,8 +78,6 @@ pub fn run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
         })();
         progress.done(sim);
         r?;
-        // LAMMPS `Modify::post_run`: the contact history's fix saves the history
-        tiled_history_refused(sim)?;
         Ok(t0.elapsed().as_secs_f64())
     });
     end(sim);
@@ -154,6 +153,14 @@ fn check(sim: &mut Sim) -> Result<()> {
     if sim.pair.is_some() && !sim.comm_vel {
         sim.note_once(
             "LAMMPS stops here (granular and lubricate pair styles need 'comm_modify vel yes'); sable does not need ghost velocities and goes on",
+        );
+    }
+    // LAMMPS's tiled communication cannot reverse-communicate a contact history (CommTiled
+    // has no `reverse_comm_variable`): with newton on, its FixNeighHistory stops the run at the
+    // first neighbor rebuild. sable has no ghost atoms to communicate: the run is sound.
+    if sim.comm_tiled && sim.newton_pair && sim.gran().is_some_and(|g| g.law.has_history()) {
+        sim.note_once(
+            "LAMMPS stops this run at its first neighbor rebuild (comm_style tiled with newton on cannot carry the contact history: Reverse comm fix variable not yet supported by CommTiled); sable has no ghost atoms and goes on",
         );
     }
     if sim.sys.dt <= 0.0 {
@@ -339,25 +346,6 @@ fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
     sim.sys.atoms.extra = walls;
 }
 
-/// Does the pair style keep a contact history (LAMMPS creates its fix NEIGH_HISTORY)?
-fn pair_history(p: &dyn crate::pair::PairStyle) -> bool {
-    p.style().ends_with("/history") || p.subs().iter().any(|s| pair_history(s.as_ref()))
-}
-
-/// LAMMPS's tiled communication cannot reverse-communicate a contact history (CommTiled has no
-/// `reverse_comm_variable`): with newton on, FixNeighHistory's `pre_exchange` stops the run at
-/// its first neighbor rebuild, and its `post_run` at its end.
-pub(crate) fn tiled_history_refused(sim: &Sim) -> Result<()> {
-    if sim.comm_tiled && sim.newton_pair && sim.pair.as_deref().is_some_and(pair_history) {
-        return Err(Diag::new(
-            "LAMMPS's comm_style tiled cannot carry the contact history with newton on (LAMMPS \
-             stops here: Reverse comm fix variable not yet supported by CommTiled)",
-        )
-        .help("newton off, or comm_style brick"));
-    }
-    Ok(())
-}
-
 fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     crate::io::thermo::print_setup(sim, &plan.notes);
     crate::compute::eval::init_all(sim)?;
@@ -410,8 +398,6 @@ fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::run::stability::Checks) 
             .decide(&sim.sys.neigh_settings, &sim.sys.atoms);
     sim.timers.neigh += t.elapsed().as_secs_f64();
     if rebuild_now {
-        // LAMMPS: the contact history's fix is the first pre_exchange to communicate
-        tiled_history_refused(sim)?;
         let t = Instant::now();
         for &k in &plan.hooks.pre_exchange {
             let mut c = hook_ctx(sim, plan, k, true);
