@@ -850,6 +850,88 @@ fn zcylinder_wall_wiggling_along_z_as_lammps() {
     assert!(side > 20, "the cylinder was touched {side} times");
 }
 
+/// Run a moving-region deck of tests/live on both: the thermo tables equal to every printed
+/// digit, and every dump `prefix*.dump` (`frames` of them) byte-identical to LAMMPS's. Gives
+/// sable's run and its frames.
+fn moving_region_case(
+    deck: &str,
+    prefix: &str,
+    frames: usize,
+) -> Option<(Run, Vec<sable::io::dump_read::Frame>)> {
+    let text = std::fs::read_to_string(root().join("tests/live").join(deck)).unwrap();
+    let (l, s) = both(deck.trim_end_matches(".in"), &text, &[])?;
+    assert!(
+        l.ok && s.ok,
+        "{deck}: {}\n{}\n{}",
+        l.stderr,
+        s.stdout,
+        s.stderr
+    );
+    let (tl, ts) = (screen_lines(&l.stdout), screen_lines(&s.stdout));
+    assert!(tl.len() > 40, "{deck}: {} thermo lines", tl.len());
+    assert_eq!(tl, ts, "{deck}: thermo");
+    let mut names: Vec<String> = std::fs::read_dir(&l.dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .filter(|n| n.starts_with(prefix) && n.ends_with(".dump"))
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), frames, "{deck}: LAMMPS's dumps");
+    for n in &names {
+        let a = std::fs::read_to_string(l.dir.join(n)).unwrap();
+        let b = std::fs::read_to_string(s.dir.join(n))
+            .unwrap_or_else(|_| panic!("{deck}: sable wrote no {n}"));
+        assert_same_text(&a, &b, n, "LAMMPS", "sable");
+    }
+    let fs = dump_frames(&s.dir, prefix);
+    Some((s, fs))
+}
+
+/// The largest |value| of column `c` over the frames.
+fn max_abs(frames: &[sable::io::dump_read::Frame], c: &str) -> f64 {
+    frames
+        .iter()
+        .flat_map(|f| {
+            let k = f.col(c).unwrap();
+            f.rows.iter().map(move |r| r[k].abs())
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn rotating_region_wall_hooke_history_as_lammps() {
+    // a block container swinging about z (region rotate v_theta), continued into a second run,
+    // then deleted and defined again rotating about 1 1 1: LAMMPS's wall velocity at each
+    // contact point (Region::set_velocity, velocity_contact), its history by face: thermo
+    // equal, dumps byte-identical over all 2500 steps
+    let Some((s, fs)) = moving_region_case("region_rotate.in", "rot.", 26) else {
+        return;
+    };
+    // the tilted rotation spins the beads about x
+    assert!(
+        max_abs(&fs, "omegax") > 0.1,
+        "omegax {}",
+        max_abs(&fs, "omegax")
+    );
+    assert!(
+        s.stdout
+            .contains("WARNING: Region properties for region container changed between runs, resetting its motion"),
+        "{}",
+        s.stdout
+    );
+}
+
+#[test]
+fn sliding_and_turning_region_wall_hooke_as_lammps() {
+    // a block container sliding along x (region move v_xm NULL NULL) under a hooke wall (no
+    // history), then defined again moving in x and y and rotating about z (the rotation point
+    // moves with it): thermo equal, dumps byte-identical over all 2000 steps
+    let Some((_, fs)) = moving_region_case("region_move.in", "mov.", 21) else {
+        return;
+    };
+    assert!(max_abs(&fs, "vx") > 0.3, "vx {}", max_abs(&fs, "vx"));
+}
+
 /// Over all frames of the `region_flat_faces.in` bin (x, y in [-2.5, 2.5], floor z = 0): beads
 /// within their radius of two faces, and of three (a corner).
 fn in_edges_and_corners(frames: &[sable::io::dump_read::Frame]) -> (usize, usize) {

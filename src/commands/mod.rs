@@ -182,8 +182,9 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 hi along y is the box edge, as LAMMPS 2025 reads them: sable warns) and \
                 `ellipsoid x y z a b c`: reference/lammps/regions_cone, the same atoms to the bit; \
                 `region ID delete`. Not yet: variable shapes (`v_` in sphere, cylinder, cone, \
-                ellipsoid), open faces of cones, moving regions in a union/intersect or as walls; \
-                walls and `fix pour` take static blocks and cylinders"
+                ellipsoid), open faces of cones, moving regions in a union/intersect; \
+                `fix wall/gran/region` takes blocks and cylinders, static or moving (its wall then \
+                moves with the region, as LAMMPS's), `fix pour` static ones"
             ),
             cmd!(
                 "create_box",

@@ -241,10 +241,14 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
             inside,
             open,
             motion,
+            serial: NEXT_SERIAL.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         },
     );
     Ok(())
 }
+
+/// The serial of the next region defined ([`Region::serial`]).
+static NEXT_SERIAL: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 /// Open faces: sable has them on cylinders only.
 fn no_open(open: &[bool; 6]) -> Result<()> {
@@ -315,6 +319,8 @@ fn region_motion(sim: &Sim, a: &Args, mut k: usize) -> Result<Option<Box<crate::
         theta_var: None,
         point: [0.0; 3],
         runit: [0.0; 3],
+        axis: [0.0; 3],
+        moves: false,
         d: [0.0; 3],
         theta: 0.0,
         origin: a.origin.clone(),
@@ -333,6 +339,7 @@ fn region_motion(sim: &Sim, a: &Args, mut k: usize) -> Result<Option<Box<crate::
                 for d in 0..3 {
                     m.dvar[d] = var(k + 1 + d, true, "a displacement variable")?;
                 }
+                m.moves = true;
                 dynamic = true;
                 k += 4;
             }
@@ -342,6 +349,7 @@ fn region_motion(sim: &Sim, a: &Args, mut k: usize) -> Result<Option<Box<crate::
                     m.point[d] = a.f64(k + 2 + d, "the rotation point")?;
                     m.runit[d] = a.f64(k + 5 + d, "the rotation axis")?;
                 }
+                m.axis = m.runit;
                 let len = m.runit.iter().map(|v| v * v).sum::<f64>().sqrt();
                 if len == 0.0 {
                     return Err(Diag::new(

@@ -12,12 +12,22 @@
 //! keeps touching the same face, whatever the other faces do, and across neighbor rebuilds (it
 //! is a per-atom array, sorted and saved in restart files with the atoms).
 //!
-//! The region must be static: LAMMPS refuses `wiggle` and `shear` here ("Cannot wiggle or shear
-//! with fix wall/gran/region"); a moving wall is a region with `move`/`rotate`, which sable does
-//! not support yet.
+//! LAMMPS refuses `wiggle` and `shear` here ("Cannot wiggle or shear with fix
+//! wall/gran/region"); a moving wall is a region with `move`/`rotate` (`Region::motion`). As
+//! LAMMPS's `post_force` does for a dynamic region: its variables are evaluated once per force
+//! call (`Region::prematch`, here in the fix's `prepare`), the wall's velocity is the difference
+//! of the displacement and the angle from the previous call over dt (`Region::set_velocity`,
+//! zero at step 0 and whenever the previous call was this step), and each contact takes the
+//! velocity of its point (`Region::velocity_contact`). A region deleted and defined again
+//! between runs is looked up again at the next run (`FixWallGranRegion::init`): LAMMPS warns
+//! and resets its motion (the previous displacement and angle to 0), and keeps the contact
+//! history, face by face. LAMMPS tells the regions apart by address, and a region defined right
+//! after its delete often takes the freed one (no warning then); sable warns at every
+//! redefinition ([`Region::serial`]). The motion is the same either way: a new region's
+//! previous displacement and angle are 0 from its constructor.
 
 use crate::atoms::Atoms;
-use crate::domain::{Contact, Region, CMAX};
+use crate::domain::{Contact, Motion, Region, CMAX};
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::wall_gran::{self, WallLaw};
@@ -32,16 +42,24 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "wall/gran/region",
         status: Status::Partial,
-        summary: "the surface of a static block or cylinder region as a frictional wall (2013 and 2025 syntax), per-face contact history",
+        summary: "the surface of a block or cylinder region, static or moving, as a frictional wall (2013 and 2025 syntax), per-face contact history",
         usage: "fix ID group wall/gran/region model params region RID",
-        notes: "the contact laws of `wall/gran` (2013 and 2025 forms) on the surface of a static \
+        notes: "the contact laws of `wall/gran` (2013 and 2025 forms) on the surface of a \
         `block` or `cylinder` region, `side in` (every inner face a bead touches, up to 3 at once \
         for a block, 2 for a cylinder) or `side out` (the nearest outer point); contact history \
         per face, kept across neighbor rebuilds and in restart files, in LAMMPS's slot order \
         (`update_contacts`); the 2013 law on a curved face projects the shear history where the \
         2025 line rotates it, so the printed 2025 line is exact on flat faces only; \
-        `wiggle`/`shear` refused (LAMMPS too), `region ... move` not yet, `contacts`/`temperature` \
-        not yet",
+        a region with `move`/`rotate` moves the wall: its velocity at each contact point is \
+        LAMMPS's (the displacement and angle differenced over dt, zero at a run's setup when the \
+        region continues; the angular velocity is the angle's rate times the axis as given, not \
+        made unit length, as LAMMPS's `set_velocity`); a region deleted and defined again between \
+        runs warns and resets its motion, and the contact history is kept (LAMMPS `init`; LAMMPS \
+        warns only when the new region's address differs from the old one's, which a region \
+        defined right after its delete often reuses: granregion.box warns once for its four \
+        redefinitions, sable four times; the motion is the same, a new region starts from rest); \
+        not kept in restart files (LAMMPS keeps the previous displacement there); \
+        `wiggle`/`shear` refused (LAMMPS too), `contacts`/`temperature` not yet",
     },
     create,
 };
@@ -79,6 +97,72 @@ pub(crate) struct WallGranRegion {
     pub region: Region,
     /// the 2025 line of a 2013 line, to report
     pub modern_form: Option<String>,
+    /// the motion of a moving region, as LAMMPS's `Region` keeps it
+    pub vel: RegionVel,
+}
+
+/// What LAMMPS's `Region` keeps of its motion for `set_velocity` and `velocity_contact`: the
+/// displacement and angle of the previous call (`prev`, reset to 0 by `reset_vel`), the step
+/// of the last call (`vel_timestep`, -1 at every run's init), the translational and angular
+/// velocities and the moved rotation point (`rpoint`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(crate) struct RegionVel {
+    prev: [f64; 4],
+    vel_timestep: Option<i64>,
+    v: [f64; 3],
+    omega: [f64; 3],
+    rpoint: [f64; 3],
+}
+
+impl RegionVel {
+    /// LAMMPS `Region::set_velocity` at `step`, after the variables of `m` were evaluated.
+    fn set(&mut self, m: &Motion, step: i64, dt: f64) {
+        if self.vel_timestep == Some(step) {
+            return;
+        }
+        self.vel_timestep = Some(step);
+        if m.moves {
+            for k in 0..3 {
+                self.v[k] = if step > 0 {
+                    (m.d[k] - self.prev[k]) / dt
+                } else {
+                    0.0
+                };
+                self.prev[k] = m.d[k];
+            }
+        }
+        if m.theta_var.is_some() {
+            for k in 0..3 {
+                self.rpoint[k] = m.point[k] + m.d[k];
+            }
+            if step > 0 {
+                let angvel = (m.theta - self.prev[3]) / dt;
+                for k in 0..3 {
+                    self.omega[k] = angvel * m.axis[k];
+                }
+            } else {
+                self.omega = [0.0; 3];
+            }
+            self.prev[3] = m.theta;
+        }
+    }
+
+    /// LAMMPS `Region::velocity_contact`: the wall's velocity at the contact point of a bead
+    /// at `x` (the point is `x - del`).
+    fn at(&self, m: &Motion, x: &[f64; 3], c: &Contact) -> [f64; 3] {
+        let mut vw = [0.0; 3];
+        if m.moves {
+            vw = self.v;
+        }
+        if m.theta_var.is_some() {
+            let xc = [x[0] - c.del[0], x[1] - c.del[1], x[2] - c.del[2]];
+            let (o, p) = (&self.omega, &self.rpoint);
+            vw[0] += o[1] * (xc[2] - p[2]) - o[2] * (xc[1] - p[1]);
+            vw[1] += o[2] * (xc[0] - p[0]) - o[0] * (xc[2] - p[2]);
+            vw[2] += o[0] * (xc[1] - p[1]) - o[1] * (xc[0] - p[0]);
+        }
+        vw
+    }
 }
 
 impl WallGranRegion {
@@ -103,17 +187,10 @@ impl WallGranRegion {
         }
         let rid = rest.word(1, "a region ID")?;
         let region = lookup(regions, rid)?;
-        if !region.is_block_or_cylinder() {
-            return Err(Diag::new(format!(
-                "sable's wall/gran/region takes a block or a cylinder region, not a {} region yet",
-                region.style
-            ))
-            .word(rid));
-        }
         if rest.len() > 2 {
             return Err(match rest.word(2, "a keyword")? {
                 w @ ("wiggle" | "shear") => Diag::new(
-                    "LAMMPS: Cannot wiggle or shear with fix wall/gran/region; a moving region wall is a region with 'move' or 'rotate', which sable does not support yet",
+                    "LAMMPS: Cannot wiggle or shear with fix wall/gran/region; a moving region wall is a region with 'move' or 'rotate'",
                 )
                 .word(w),
                 w @ ("contacts" | "temperature") => Diag::new(
@@ -128,6 +205,7 @@ impl WallGranRegion {
             region_id: rid.to_string(),
             region,
             modern_form,
+            vel: RegionVel::default(),
         })
     }
 
@@ -146,14 +224,24 @@ impl WallGranRegion {
     }
 
     /// The region again, as it is at the start of a run (LAMMPS `FixWallGranRegion::init`:
-    /// "Region ID for fix wall/gran/region does not exist" if it was deleted).
-    pub(crate) fn refresh(&mut self, regions: &indexmap::IndexMap<String, Region>) -> Result<()> {
-        self.region = lookup(regions, &self.region_id)?;
-        Ok(())
+    /// "Region ID for fix wall/gran/region does not exist" if it was deleted). Returns true
+    /// when it is another region than the last run's (deleted and defined again): its motion
+    /// starts again from rest (LAMMPS `reset_vel`). Every run starts its velocity bookkeeping
+    /// again (LAMMPS `Region::init`: `vel_timestep = -1`).
+    pub(crate) fn refresh(&mut self, regions: &indexmap::IndexMap<String, Region>) -> Result<bool> {
+        let region = lookup(regions, &self.region_id)?;
+        let changed = region.serial != self.region.serial;
+        self.region = region;
+        if changed {
+            self.vel.prev = [0.0; 4];
+        }
+        self.vel.vel_timestep = None;
+        Ok(changed)
     }
 
     /// Forces and torques of the region's surface on the atoms of the group (LAMMPS
-    /// `FixWallGranRegion::post_force`, static region: the wall velocity is zero). `history` is
+    /// `FixWallGranRegion::post_force`; the velocity of a moving region's wall was set for this
+    /// step, [`RegionVel::set`]). `history` is
     /// the per-atom array of [`WIDTH`] values when the law keeps history; `update` is false
     /// during setup. Errs if a bead touches more faces than the region allows.
     #[allow(clippy::too_many_arguments)]
@@ -220,6 +308,10 @@ impl WallGranRegion {
                     }
                     continue;
                 }
+                let vj = match &region.motion {
+                    Some(m) => self.vel.at(m, &[x.x, x.y, x.z], ct),
+                    None => [0.0; 3],
+                };
                 let om = if rotate {
                     atoms.omega[i]
                 } else {
@@ -231,7 +323,7 @@ impl WallGranRegion {
                     radi: radius,
                     radj: 0.0,
                     vi: [atoms.v[i].x, atoms.v[i].y, atoms.v[i].z],
-                    vj: [0.0; 3],
+                    vj,
                     omegai: [om.x, om.y, om.z],
                     omegaj: [0.0; 3],
                     meff: atoms.rmass[i],
@@ -259,16 +351,10 @@ impl WallGranRegion {
 }
 
 fn lookup(regions: &indexmap::IndexMap<String, Region>, rid: &str) -> Result<Region> {
-    // the error is the fix's (its line comes first); the region's line says which one moves
-    if let Some(m) = regions.get(rid).and_then(|r| r.motion.as_ref()) {
+    if let Some(r) = regions.get(rid).filter(|r| !r.is_block_or_cylinder()) {
         return Err(Diag::new(format!(
-            "region {rid} moves ({}: region {rid} ... {}): sable does not support a moving region as a granular wall yet",
-            m.origin,
-            match (m.dvar.iter().any(|v| v.is_some()), m.theta_var.is_some()) {
-                (true, true) => "move ... rotate ...",
-                (false, true) => "rotate ...",
-                _ => "move ...",
-            }
+            "sable's wall/gran/region takes a block or a cylinder region, not a {} region yet",
+            r.style
         ))
         .word(rid));
     }
@@ -330,14 +416,85 @@ fn update_contacts(h: &mut [f64], contacts: &[Contact], c2r: &mut [usize; TMAX])
 
 impl FixStyle for WallGranRegion {
     fn setmask(&self) -> u32 {
-        mask::POST_FORCE
+        mask::POST_FORCE | mask::PREPARE
     }
-    /// Run setup: the region as it is now.
+    /// The run's checks: the variables of a moving region exist and are equal-style (LAMMPS
+    /// `Region::init`: "Variable name for region does not exist", "Variable for region is not
+    /// equal style"), before the step evaluates them.
+    fn init(&self, sim: &dyn Pointers, f: &FixInfo) -> Result<()> {
+        let Some(m) = sim
+            .regions()
+            .get(&self.region_id)
+            .and_then(|r| r.motion.as_ref())
+        else {
+            return Ok(());
+        };
+        for name in m.dvar.iter().chain(std::iter::once(&m.theta_var)).flatten() {
+            let word = format!("v_{name}");
+            let style = sim.variable_style(name);
+            if style == Some("equal") {
+                continue;
+            }
+            let mut d = match style {
+                None => Diag::new(format!(
+                    "region {} of this wall moves with v_{name} ({}), and there is no variable {name} (LAMMPS: Variable name for region does not exist): define it with 'variable {name} equal ...'",
+                    self.region_id, m.origin
+                )),
+                Some(v) => Diag::new(format!(
+                    "region {} of this wall moves with v_{name} ({}), which is {v}-style, not equal-style (LAMMPS: Variable for region is not equal style)",
+                    self.region_id, m.origin
+                )),
+            }
+            .word(word);
+            if style.is_none() {
+                if let Some(h) = crate::error::did_you_mean(name, sim.variable_names()) {
+                    d = d.help(h);
+                }
+            }
+            return Err(d.in_command(&f.origin, "fix wall/gran/region"));
+        }
+        Ok(())
+    }
+    /// Run setup: the region as it is now; another region of the ID than the last run's warns
+    /// as LAMMPS does and resets its motion.
     fn setup_run(&mut self, sim: &mut dyn Pointers, f: &FixInfo) -> Result<()> {
-        self.refresh(sim.regions())
-            .map_err(|e| e.in_command(&f.origin, "fix wall/gran/region"))
+        let changed = self
+            .refresh(sim.regions())
+            .map_err(|e| e.in_command(&f.origin, "fix wall/gran/region"))?;
+        if changed {
+            sim.warn(&format!(
+                "Region properties for region {} changed between runs, resetting its motion",
+                self.region_id
+            ));
+        }
+        Ok(())
+    }
+    /// A moving region's variables at this force call (LAMMPS `Region::prematch` in
+    /// `post_force`), for the step to see as plain numbers.
+    fn prepare(&mut self, sim: &mut dyn Pointers, f: &FixInfo, hook: u32) -> Result<()> {
+        if hook != mask::POST_FORCE || self.region.motion.is_none() {
+            return Ok(());
+        }
+        let step = sim.sys().step;
+        sim.prematch_region(&self.region_id).map_err(|e| {
+            e.in_command(&f.origin, "fix wall/gran/region")
+                .at_step(step)
+        })?;
+        let now = sim
+            .region(&self.region_id)?
+            .motion
+            .as_ref()
+            .map(|m| (m.d, m.theta));
+        if let (Some(m), Some((d, theta))) = (self.region.motion.as_mut(), now) {
+            m.d = d;
+            m.theta = theta;
+        }
+        Ok(())
     }
     fn post_force(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
+        if let Some(m) = &self.region.motion {
+            self.vel.set(m, c.step, c.dt);
+        }
         let atoms = &mut sys.atoms;
         let r = match c.column.filter(|_| self.has_history()) {
             Some(col) => {
@@ -350,6 +507,14 @@ impl FixStyle for WallGranRegion {
             None => self.forces(atoms, c.groupbit, None, c.dt, c.update, c.omega),
         };
         r.map_err(|e| e.at_step(c.step))
+    }
+    fn energy_input(&self, id: &str) -> Option<String> {
+        self.region.motion.as_ref().map(|_| {
+            format!(
+                "the wall of fix {id} moves (region {} ... move/rotate)",
+                self.region_id
+            )
+        })
     }
     /// LAMMPS's FixWallGran registers its per-atom arrays whether or not the model keeps a
     /// history (`replicate` refuses it either way: measured on LAMMPS 22 Jul 2025).

@@ -456,6 +456,9 @@ pub struct Region {
     pub open: [bool; 6],
     /// `move` / `rotate`: a region that moves with equal-style variables (LAMMPS `dynamic`)
     pub motion: Option<Box<Motion>>,
+    /// which definition of the ID this is: a region deleted and defined again is another
+    /// region, as LAMMPS's `Region*` is another pointer (fix wall/gran/region resets its motion)
+    pub serial: u64,
 }
 
 /// `move v_x v_y v_z` and `rotate v_theta Px Py Pz Rx Ry Rz` (doc `region.rst`; LAMMPS
@@ -473,6 +476,11 @@ pub struct Motion {
     pub point: [f64; 3],
     /// the rotation axis R, made unit length
     pub runit: [f64; 3],
+    /// the rotation axis as given (LAMMPS `axis`: `Region::set_velocity` multiplies the angle's
+    /// rate by it, not by `runit`)
+    pub axis: [f64; 3],
+    /// `move` was given, even as three NULLs (LAMMPS `moveflag`)
+    pub moves: bool,
     /// the displacement of the last evaluation (0 for a NULL component)
     pub d: [f64; 3],
     /// the angle of the last evaluation (0 without `rotate`)
@@ -505,11 +513,28 @@ impl Motion {
     /// LAMMPS `Region::inverse_transform`: the displacement removed, then rotated back.
     pub fn inverse(&self, p: &V3) -> V3 {
         let mut x = *p;
-        x[0] -= self.d[0];
-        x[1] -= self.d[1];
-        x[2] -= self.d[2];
+        if self.moves {
+            x[0] -= self.d[0];
+            x[1] -= self.d[1];
+            x[2] -= self.d[2];
+        }
         if self.theta_var.is_some() {
             self.rotate(&mut x, -self.theta);
+        }
+        x
+    }
+
+    /// LAMMPS `Region::forward_transform`: rotated by theta about the unmoved point, then
+    /// displaced.
+    pub fn forward(&self, p: &V3) -> V3 {
+        let mut x = *p;
+        if self.theta_var.is_some() {
+            self.rotate(&mut x, self.theta);
+        }
+        if self.moves {
+            x[0] += self.d[0];
+            x[1] += self.d[1];
+            x[2] += self.d[2];
         }
         x
     }
@@ -710,9 +735,32 @@ impl Region {
     }
 
     /// The contacts of a sphere of radius `cutoff` centred at `x` with the region's surface
-    /// (LAMMPS `Region::surface`, static region): into `out`, returns how many. With an open
-    /// face both the exterior and the interior searches run, as LAMMPS does (one finds none).
+    /// (LAMMPS `Region::surface`): into `out`, returns how many. With an open face both the
+    /// exterior and the interior searches run, as LAMMPS does (one finds none). A moving region
+    /// finds them at the point moved back ([`Motion::inverse`]); a rotating one then moves each
+    /// contact point forward and takes `del` from it (`r` stays the unmoved distance, as in
+    /// LAMMPS).
     pub fn surface(&self, x: &V3, cutoff: f64, out: &mut [Contact; CMAX]) -> usize {
+        let Some(m) = &self.motion else {
+            return self.surface_unmoved(x, cutoff, out);
+        };
+        let xnear = m.inverse(x);
+        let n = self.surface_unmoved(&xnear, cutoff, out);
+        if m.theta_var.is_some() {
+            for c in out.iter_mut().take(n) {
+                let xs = m.forward(&V3::new(
+                    xnear[0] - c.del[0],
+                    xnear[1] - c.del[1],
+                    xnear[2] - c.del[2],
+                ));
+                c.del = [x[0] - xs[0], x[1] - xs[1], x[2] - xs[2]];
+            }
+        }
+        n
+    }
+
+    /// [`Region::surface`] of the unmoved shape.
+    fn surface_unmoved(&self, x: &V3, cutoff: f64, out: &mut [Contact; CMAX]) -> usize {
         let x = [x.x, x.y, x.z];
         if !self.openflag() {
             if self.inside {
@@ -1004,6 +1052,7 @@ mod tests {
             inside,
             open,
             motion: None,
+            serial: 0,
         }
     }
 
@@ -1070,6 +1119,52 @@ mod tests {
     }
 
     #[test]
+    fn rotated_block_surface_moves_the_contact_point_forward() {
+        // a block turned a quarter about z: a bead near its turned y-hi face touches it along
+        // +x in the box frame (LAMMPS Region::surface: inverse transform, then the contact
+        // point forward), r the unmoved distance
+        let m = Motion {
+            dvar: [None, None, None],
+            theta_var: Some("th".into()),
+            point: [0.0; 3],
+            runit: [0.0, 0.0, 1.0],
+            axis: [0.0, 0.0, 1.0],
+            moves: false,
+            d: [0.0; 3],
+            theta: std::f64::consts::FRAC_PI_2,
+            origin: crate::error::Origin {
+                file: "t".into(),
+                line: 1,
+            },
+        };
+        let b = Region {
+            id: "b".into(),
+            style: "block",
+            shape: Shape::Block {
+                lo: [0.0; 3],
+                hi: [4.0; 3],
+            },
+            inside: true,
+            open: [false; 6],
+            motion: Some(Box::new(m)),
+            serial: 0,
+        };
+        let x = V3::new(-3.8, 2.0, 2.0);
+        assert!(b.contains(&x));
+        let back = b
+            .motion
+            .as_ref()
+            .unwrap()
+            .forward(&b.motion.as_ref().unwrap().inverse(&x));
+        assert!((back - x).norm() < 1e-14);
+        let mut c = [Contact::default(); CMAX];
+        assert_eq!(b.surface(&x, 0.5, &mut c), 1);
+        assert_eq!(c[0].iwall, 3);
+        assert!((c[0].r - 0.2).abs() < 1e-12);
+        assert!((c[0].del[0] - 0.2).abs() < 1e-12 && c[0].del[1].abs() < 1e-12);
+    }
+
+    #[test]
     fn block_surface_inside_a_corner_gives_three_faces() {
         let b = Region {
             id: "b".into(),
@@ -1081,6 +1176,7 @@ mod tests {
             inside: true,
             open: [false; 6],
             motion: None,
+            serial: 0,
         };
         let mut c = [Contact::default(); CMAX];
         let n = b.surface(&V3::new(0.3, 3.8, 0.4), 0.5, &mut c);
