@@ -22,10 +22,11 @@ pub fn processors(sim: &mut Sim, a: &Args) -> Result<()> {
     let mut p = [0i64; 3];
     for (d, n) in p.iter_mut().enumerate() {
         if a.word(d, "a processor count")? != "*" {
-            *n = a.int_min(d, 0, "* or a processor count (0 means *)")?;
+            // (LAMMPS reads the counts as `int`)
+            *n = a.int_range(d, 0, i32::MAX as i64, "* or a processor count (0 means *)")?;
         }
     }
-    let product = p[0] * p[1] * p[2];
+    let product = p[0] as i128 * p[1] as i128 * p[2] as i128;
     if product != 0 && product != 1 {
         let d = (0..3).find(|&d| p[d] > 1).unwrap_or(0);
         return Err(Diag::new(format!(

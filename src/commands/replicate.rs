@@ -85,11 +85,15 @@ pub fn replicate(sim: &mut Sim, a: &Args) -> Result<()> {
 
     let natoms = sim.sys.natoms as i64;
     let maxtag = sim.sys.atoms.max_tag();
-    if maxtag as i128 + (nrep as i128 - 1) * natoms as i128 >= MAXTAGINT as i128 {
+    // LAMMPS checks maxtag + (nrep - 1) natoms; the offsets are multiples of maxtag, so with
+    // IDs that have gaps the largest new ID is nrep maxtag: both stay below LAMMPS's limit
+    let largest =
+        (maxtag as i128 + (nrep as i128 - 1) * natoms as i128).max(nrep as i128 * maxtag as i128);
+    if largest >= MAXTAGINT as i128 {
         return Err(Diag::new(format!(
-            "replicated system atom IDs are too big: up to {} (LAMMPS's IDs end at {MAXTAGINT})",
-            maxtag as i128 + (nrep as i128 - 1) * natoms as i128
-        )));
+            "replicated system atom IDs are too big: up to {largest} (LAMMPS's IDs end at {MAXTAGINT})"
+        ))
+        .help("renumber the atoms (reset_atoms id) or replicate fewer times"));
     }
 
     // not in LAMMPS, which would start allocating: a system that cannot fit in the memory
@@ -98,7 +102,8 @@ pub fn replicate(sim: &mut Sim, a: &Args) -> Result<()> {
     if let Some(avail) = available_memory().filter(|&m| need > m) {
         return Err(Diag::new(format!(
             "the replicated system of {} atoms needs about {:.1} GB, more than the {:.1} GB of \
-             memory available (sable's limit; LAMMPS has none)",
+             memory of this machine (sable's limit, so that it stops with this message rather \
+             than being killed; LAMMPS has none)",
             natoms as i128 * nrep as i128,
             need as f64 / 1e9,
             avail as f64 / 1e9
@@ -224,10 +229,11 @@ fn expected_bytes(natoms: i64, nrep: i64) -> u64 {
         .saturating_mul(400)
 }
 
-/// `MemAvailable` of /proc/meminfo in bytes, where there is one.
+/// `MemTotal` of /proc/meminfo in bytes, where there is one: the machine's memory, the same
+/// whatever else runs (`MemAvailable` would make the same deck pass or fail by the moment).
 fn available_memory() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;
-    let line = text.lines().find(|l| l.starts_with("MemAvailable:"))?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
     let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kb.saturating_mul(1024))
 }
