@@ -415,8 +415,15 @@ fn update_contacts(h: &mut [f64], contacts: &[Contact], c2r: &mut [usize; TMAX])
 }
 
 impl FixStyle for WallGranRegion {
+    /// `prepare` only for a moving region (its variables are evaluated before each force
+    /// call); the region is looked up again at each run's setup, before the first force call,
+    /// and the bit is read at each call, so a region that starts moving at a run is followed.
     fn setmask(&self) -> u32 {
-        mask::POST_FORCE | mask::PREPARE
+        if self.region.motion.is_some() {
+            mask::POST_FORCE | mask::PREPARE
+        } else {
+            mask::POST_FORCE
+        }
     }
     /// The run's checks: the variables of a moving region exist and are equal-style (LAMMPS
     /// `Region::init`: "Variable name for region does not exist", "Variable for region is not
