@@ -4,7 +4,7 @@
 //! derive from this one; the contact mathematics is in [`super::gran`].
 
 use super::gran::{GranLaw, GranParams};
-use super::{flags, type_bounds, Created, PairEntry, PairStyle};
+use super::{flags, Created, PairEntry, PairStyle};
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
 use crate::style::{Status, StyleInfo};
@@ -124,13 +124,7 @@ impl PairStyle for GranPair {
     /// LAMMPS's `utils::bounds`).
     fn coeff(&mut self, a: &Args, ntypes: usize) -> Result<()> {
         a.count(2, 2, "I J (granular styles take no per-type coefficients)")?;
-        let (ilo, ihi) = type_bounds(a.word(0, "atom type I")?, ntypes)?;
-        let (jlo, jhi) = type_bounds(a.word(1, "atom type J")?, ntypes)?;
-        self.fit(ntypes);
-        if self.coeff_range(ilo, ihi, jlo, jhi, &a.from(2))? == 0 {
-            return Err(Diag::new("these type ranges select no pair I <= J").word(a.joined()));
-        }
-        Ok(())
+        super::coeff_types(self, a, ntypes)
     }
 
     fn coeff_range(

@@ -51,13 +51,7 @@ pub trait PairStyle: std::fmt::Debug + Send + Sync {
 
     /// `pair_coeff I J ...` (LAMMPS `Pair::coeff`): `a` is every word after `pair_coeff`.
     fn coeff(&mut self, a: &Args, ntypes: usize) -> Result<()> {
-        let (ilo, ihi) = type_bounds(a.word(0, "atom type I")?, ntypes)?;
-        let (jlo, jhi) = type_bounds(a.word(1, "atom type J")?, ntypes)?;
-        self.fit(ntypes);
-        if self.coeff_range(ilo, ihi, jlo, jhi, &a.from(2))? == 0 {
-            return Err(Diag::new("these type ranges select no pair I <= J").word(a.joined()));
-        }
-        Ok(())
+        coeff_types(self, a, ntypes)
     }
 
     /// The coefficients `rest` (the words after I J, and after the sub-style's name in a
@@ -91,6 +85,18 @@ pub trait PairStyle: std::fmt::Debug + Send + Sync {
     fn subs(&self) -> &[Box<dyn PairStyle>] {
         &[]
     }
+}
+
+/// `pair_coeff I J rest`: the type ranges `I J` (LAMMPS `utils::bounds`) given to the style's
+/// [`PairStyle::coeff_range`] with the words after them; an error when they select no pair.
+pub(crate) fn coeff_types<P: PairStyle + ?Sized>(p: &mut P, a: &Args, ntypes: usize) -> Result<()> {
+    let (ilo, ihi) = type_bounds(a.word(0, "atom type I")?, ntypes)?;
+    let (jlo, jhi) = type_bounds(a.word(1, "atom type J")?, ntypes)?;
+    p.fit(ntypes);
+    if p.coeff_range(ilo, ihi, jlo, jhi, &a.from(2))? == 0 {
+        return Err(Diag::new("these type ranges select no pair I <= J").word(a.joined()));
+    }
+    Ok(())
 }
 
 /// The style of type `T` in `p`: `p` itself, or a hybrid's first sub-style of that type. How
