@@ -167,17 +167,30 @@ fn dump_modify_first_every_element_as_lammps() {
         return;
     };
     assert!(l.ok && s.ok, "{}\n{}", s.stdout, s.stderr);
-    let mut names: Vec<String> = std::fs::read_dir(&l.dir)
+    let names = files_of(&l, |n| {
+        n.ends_with(".xyz") || n.contains(".dump") || n.starts_with("late.")
+    });
+    assert!(names.len() >= 4, "{names:?}");
+    assert_same_files(&l, &s, &names);
+}
+
+/// The names of the files of `r`'s folder that `keep` keeps, sorted.
+fn files_of(r: &Run, keep: impl Fn(&str) -> bool) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(&r.dir)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-        .filter(|n| n.ends_with(".xyz") || n.contains(".dump") || n.starts_with("late."))
+        .filter(|n| keep(n))
         .collect();
     names.sort();
-    assert!(names.len() >= 4, "{names:?}");
+    names
+}
+
+/// Each of `names` in sable's folder has the bytes of LAMMPS's.
+fn assert_same_files(l: &Run, s: &Run, names: &[String]) {
     for n in names {
-        let a = std::fs::read_to_string(l.dir.join(&n)).unwrap();
-        let b = std::fs::read_to_string(s.dir.join(&n))
-            .unwrap_or_else(|_| panic!("sable wrote no {n}"));
+        let a = std::fs::read_to_string(l.dir.join(n)).unwrap();
+        let b =
+            std::fs::read_to_string(s.dir.join(n)).unwrap_or_else(|_| panic!("sable wrote no {n}"));
         assert_eq!(b, a, "{n}");
     }
 }
@@ -192,12 +205,7 @@ fn dump_atom_as_lammps() {
         return;
     };
     assert!(l.ok && s.ok, "{}\n{}", s.stdout, s.stderr);
-    let mut names: Vec<String> = std::fs::read_dir(&l.dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-        .filter(|n| n.ends_with(".dump"))
-        .collect();
-    names.sort();
+    let names = files_of(&l, |n| n.ends_with(".dump"));
     assert_eq!(names.len(), 6, "{names:?}");
     let b = std::fs::read_to_string(l.dir.join("b.dump")).unwrap();
     assert!(
@@ -212,12 +220,7 @@ fn dump_atom_as_lammps() {
             .any(|l| l.split_whitespace().skip(5).any(|w| w != "0")),
         "no image flag moved:\n{b}"
     );
-    for n in names {
-        let a = std::fs::read_to_string(l.dir.join(&n)).unwrap();
-        let b = std::fs::read_to_string(s.dir.join(&n))
-            .unwrap_or_else(|_| panic!("sable wrote no {n}"));
-        assert_eq!(b, a, "{n}");
-    }
+    assert_same_files(&l, &s, &names);
 }
 
 /// The ids of a dump frame, in the order of the file.
