@@ -15,15 +15,13 @@ use crate::sim::Sim;
 pub(crate) fn report_run(sim: &mut Sim, spec: &RunSpec) -> Result<()> {
     let (origin, _) = sim.current.clone().unwrap_or_default();
     let plan = Plan::new(sim);
-    let pair = sim
-        .gran()
-        .map(|p| (p.style.clone(), p.p))
-        .map(|(style, p)| {
-            format!(
-                "pair_style {style}: kn {} kt {} gamma_n {} gamma_t {} xmu {}",
-                p.kn, p.kt, p.gamman, p.gammat, p.xmu
-            )
-        });
+    let pair = sim.gran().map(|g| {
+        let p = &g.p;
+        format!(
+            "pair_style {}: kn {} kt {} gamma_n {} gamma_t {} xmu {}",
+            g.style, p.kn, p.kt, p.gamman, p.gammat, p.xmu
+        )
+    });
     let o = &mut sim.out;
     o.line("");
     o.line(&format!(
