@@ -24,24 +24,14 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     let rest = a.from(3);
     let header = format!("{id} {group}");
     let Some(entry) = fix::table::styles().get(style) else {
-        if fix::table::NOT_YET.contains(&style) {
-            return Err(Diag::new("sable does not support this fix style yet")
-                .word(style)
-                .help("see docs/commands.md"));
-        }
-        let mut d = Diag::new(format!(
-            "unknown fix style: expected one of {}",
-            fix::table::styles()
-                .keys()
-                .copied()
-                .collect::<Vec<_>>()
-                .join(", ")
-        ))
-        .word(style);
-        if let Some(h) = crate::error::did_you_mean(style, fix::table::styles().keys().copied()) {
-            d = d.help(h);
-        }
-        return Err(d);
+        let known: Vec<&str> = fix::table::styles().keys().copied().collect();
+        return Err(crate::style::unknown_style(
+            "fix",
+            style,
+            &known,
+            fix::table::NOT_YET,
+            "see docs/commands.md",
+        ));
     };
     // errors in the arguments of a known style name the style: "fix pour: ..."
     let fa = fix::FixArgs {

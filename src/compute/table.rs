@@ -4,7 +4,7 @@
 //! it; no style does.
 
 use super::*;
-use crate::error::{Diag, Result};
+use crate::error::Result;
 use indexmap::IndexMap;
 use std::sync::OnceLock;
 
@@ -62,23 +62,10 @@ pub fn defaults() -> [Compute; 3] {
 /// The entry of compute style `style`, or the error LAMMPS users get for a style sable does not
 /// have ("does not support ... yet") or does not know (with the closest name).
 pub fn entry(style: &str) -> Result<&'static ComputeEntry> {
-    if let Some(e) = styles().get(style) {
-        return Ok(e);
-    }
-    if NOT_YET.contains(&style) {
-        return Err(Diag::new("sable does not support this compute style yet")
-            .word(style)
-            .help("see docs/commands.md"));
-    }
-    let mut d = Diag::new(format!(
-        "unknown compute style: expected one of {}",
-        styles().keys().copied().collect::<Vec<_>>().join(", ")
-    ))
-    .word(style);
-    if let Some(h) = crate::error::did_you_mean(style, styles().keys().copied()) {
-        d = d.help(h);
-    }
-    Err(d)
+    styles().get(style).copied().ok_or_else(|| {
+        let known: Vec<&str> = styles().keys().copied().collect();
+        crate::style::unknown_style("compute", style, &known, NOT_YET, "see docs/commands.md")
+    })
 }
 
 /// Compute styles LAMMPS has that sable does not implement yet.

@@ -4,7 +4,7 @@
 //! sub-styles), `sable commands` and docs/commands.md read it.
 
 use super::*;
-use crate::error::{Diag, Result};
+use crate::error::Result;
 use crate::input::args::Args;
 use indexmap::IndexMap;
 use std::sync::OnceLock;
@@ -27,25 +27,16 @@ pub fn styles() -> &'static IndexMap<&'static str, &'static PairEntry> {
 
 /// The table entry of a style name, or an error that says whether LAMMPS has it.
 pub fn entry_of(name: &str) -> Result<&'static PairEntry> {
-    match styles().get(name) {
-        Some(s) => Ok(s),
-        None => {
-            if NOT_YET.contains(&name) {
-                return Err(Diag::new("sable does not support this pair style yet")
-                    .word(name)
-                    .help("see docs/commands.md for what is supported"));
-            }
-            let mut d = Diag::new(format!(
-                "unknown pair style: expected one of {}",
-                styles().keys().copied().collect::<Vec<_>>().join(", ")
-            ))
-            .word(name);
-            if let Some(h) = crate::error::did_you_mean(name, styles().keys().copied()) {
-                d = d.help(h);
-            }
-            Err(d)
-        }
-    }
+    styles().get(name).copied().ok_or_else(|| {
+        let known: Vec<&str> = styles().keys().copied().collect();
+        crate::style::unknown_style(
+            "pair",
+            name,
+            &known,
+            NOT_YET,
+            "see docs/commands.md for what is supported",
+        )
+    })
 }
 
 /// `pair_style NAME ...`: the new style (LAMMPS `Force::create_pair` and `settings`).

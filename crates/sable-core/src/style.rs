@@ -40,3 +40,30 @@ pub struct StyleInfo {
     /// what sable accepts and how it differs from LAMMPS
     pub notes: &'static str,
 }
+
+/// The error for a `kind` style `name` that is not in its table: one LAMMPS has and sable does
+/// not yet (in `not_yet`, with the help `see`), or an unknown one, listing the `known` names
+/// with the closest of them as help.
+pub fn unknown_style(
+    kind: &str,
+    name: &str,
+    known: &[&str],
+    not_yet: &[&str],
+    see: &str,
+) -> crate::error::Diag {
+    use crate::error::{did_you_mean, Diag};
+    if not_yet.contains(&name) {
+        return Diag::new(format!("sable does not support this {kind} style yet"))
+            .word(name)
+            .help(see);
+    }
+    let d = Diag::new(format!(
+        "unknown {kind} style: expected one of {}",
+        known.join(", ")
+    ))
+    .word(name);
+    match did_you_mean(name, known.iter().copied()) {
+        Some(h) => d.help(h),
+        None => d,
+    }
+}
