@@ -55,6 +55,12 @@ pub fn create_atoms(sim: &mut Sim, a: &Args) -> Result<()> {
         p = V3::new(p.x * s[0], p.y * s[1], p.z * s[2]);
     }
     let d = sim.domain()?.clone();
+    if d.dimension == 2 && p.z != 0.0 {
+        return Err(Diag::new(
+            "in 2d every atom sits at z = 0 (LAMMPS: Create_atoms single for 2d simulation requires z coord = 0.0)",
+        )
+        .word(a.w[4].text.clone()));
+    }
     let mut image = [0; 3];
     if remap {
         for k in 0..3 {
@@ -403,6 +409,7 @@ fn create_atoms_random(sim: &mut Sim, a: &Args, type_: i32) -> Result<()> {
     if (0..3).any(|k| lo[k] > hi[k]) {
         return Err(Diag::new("the region does not overlap the box (LAMMPS: No overlap of box and region for create_atoms)").word(rname));
     }
+    let zmid = d.boxlo[2] + 0.5 * (d.boxhi[2] - d.boxlo[2]);
     let mut r = crate::random::park::RanPark::new(seed as i32).map_err(Diag::new)?;
     for _ in 0..30 {
         r.uniform();
@@ -412,11 +419,15 @@ fn create_atoms_random(sim: &mut Sim, a: &Args, type_: i32) -> Result<()> {
     for _ in 0..n {
         let mut placed = None;
         for _ in 0..maxtry {
-            let x = V3::new(
+            let mut x = V3::new(
                 lo[0] + r.uniform() * (hi[0] - lo[0]),
                 lo[1] + r.uniform() * (hi[1] - lo[1]),
                 lo[2] + r.uniform() * (hi[2] - lo[2]),
             );
+            if d.dimension == 2 {
+                // LAMMPS add_random: the z draw is made, then the atom goes on the plane
+                x.z = zmid;
+            }
             if region.as_ref().is_some_and(|reg| !reg.contains(&x)) {
                 continue;
             }

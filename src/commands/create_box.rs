@@ -8,6 +8,11 @@ use crate::sim::Sim;
 
 pub fn create_box(sim: &mut Sim, a: &Args) -> Result<()> {
     no_box_yet(sim, "create_box")?;
+    if sim.dimension == 2 && sim.boundary[2][0] != crate::domain::Bound::Periodic {
+        return Err(Diag::new(
+            "a 2d simulation needs a periodic z: boundary ... p (LAMMPS: Cannot run 2d simulation with nonperiodic Z dimension)",
+        ));
+    }
     if sim.atom_style.is_none() {
         sim.atom_style = Some("sphere".into());
         sim.note_once("no atom_style given: using atom_style sphere");
@@ -40,7 +45,14 @@ pub fn create_box(sim: &mut Sim, a: &Args) -> Result<()> {
             );
         }
     }
-    sim.sys.domain = Some(Domain::new(lo, hi, sim.boundary));
+    if sim.dimension == 2 && (lo[2] >= 0.0 || hi[2] <= 0.0) {
+        return Err(Diag::new(format!(
+            "in 2d the box's z bounds must straddle 0, where every atom sits; region {rid} spans z {} to {} (LAMMPS: Create_box region zlo/zhi for 2d simulation must straddle 0.0)",
+            lo[2], hi[2]
+        ))
+        .word(rid));
+    }
+    sim.sys.domain = Some(Domain::new(lo, hi, sim.boundary).with_dimension(sim.dimension));
     sim.ntypes = n;
     sim.out.line(&format!(
         "Created orthogonal box = ({} {} {}) to ({} {} {})",

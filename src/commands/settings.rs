@@ -106,12 +106,18 @@ pub(crate) const ATOM_STYLES_NOT_YET: &[&str] = &[
 pub(crate) fn dimension(sim: &mut Sim, a: &Args) -> Result<()> {
     a.count(1, 1, "2|3")?;
     no_box_yet(sim, "dimension")?;
-    match a.int(0, "the dimension")? {
-        3 => Ok(()),
-        2 => Err(Diag::new("sable supports 3d simulations only").word("2")),
-        _ => Err(Diag::new("expected 2 or 3").word(a.w[0].text.clone())),
-    }?;
-    sim.dimension = 3;
+    // LAMMPS Domain: "Illegal simulation dimension" for anything but 2 or 3
+    let d = a.int(0, "the dimension")?;
+    if d != 2 && d != 3 {
+        return Err(Diag::new("expected 2 or 3").word(a.w[0].text.clone()));
+    }
+    sim.dimension = d as usize;
+    // LAMMPS Input::dimension: `reset_extra_dof` on every compute made before (thermo_temp)
+    for c in sim.computes.values_mut() {
+        if let Some(s) = c.state.dof_settings() {
+            s.extra_dof = d as f64;
+        }
+    }
     Ok(())
 }
 

@@ -96,7 +96,9 @@ fn temperature(sim: &mut Sim, bit: u32, temp: &Option<String>) -> Result<f64> {
         return crate::compute::eval::scalar(sim, id);
     }
     let n = sim.sys.atoms.mask.iter().filter(|&&m| m & bit != 0).count();
-    let dof = 3.0 * n as f64 - 3.0;
+    // the temp compute velocity makes (LAMMPS ComputeTemp::dof_compute): dim N - dim
+    let dim = sim.dimension as f64;
+    let dof = dim * n as f64 - dim;
     Ok(crate::compute::temperature(
         &sim.sys.atoms,
         bit,
@@ -248,10 +250,13 @@ fn create(sim: &mut Sim, a: &Args, bit: u32) -> Result<()> {
             [r.uniform() - 0.5, r.uniform() - 0.5, r.uniform() - 0.5]
         }
     };
+    // LAMMPS Velocity::create: the z draw is made (the random stream is the same) but a 2d
+    // run keeps vz = 0
+    let vz_kept = if sim.dimension == 2 { 0.0 } else { 1.0 };
     let atoms = &mut sim.sys.atoms;
     let set = |atoms: &mut crate::atoms::Atoms, i: usize, v: [f64; 3]| {
         let factor = 1.0 / atoms.rmass[i].sqrt();
-        atoms.v[i] = V3::new(v[0] * factor, v[1] * factor, v[2] * factor);
+        atoms.v[i] = V3::new(v[0] * factor, v[1] * factor, vz_kept * (v[2] * factor));
     };
     match o.loop_ {
         Loop::All => {

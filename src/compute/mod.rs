@@ -122,7 +122,7 @@ impl Shape {
 /// `Compute::extra_dof`, `dynamic_user`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DofSettings {
-    /// `extra/dof N`: removed from the count (LAMMPS's default: the dimension, 3)
+    /// `extra/dof N`: removed from the count (LAMMPS's default: the dimension)
     pub extra_dof: f64,
     /// `dynamic/dof yes`: the count is made again at every evaluation, not only at run setup
     pub dynamic: bool,
@@ -130,8 +130,16 @@ pub struct DofSettings {
 
 impl Default for DofSettings {
     fn default() -> Self {
+        DofSettings::for_dimension(3)
+    }
+}
+
+impl DofSettings {
+    /// LAMMPS `Compute::Compute` and `reset_extra_dof`: extra/dof is the dimension (the
+    /// `dimension` command resets it on the computes that exist, such as `thermo_temp`).
+    pub fn for_dimension(dimension: usize) -> DofSettings {
         DofSettings {
-            extra_dof: 3.0,
+            extra_dof: dimension as f64,
             dynamic: false,
         }
     }

@@ -72,6 +72,10 @@ impl ComputeStyle for Pressure {
         })?;
         // as LAMMPS rounds it: times the inverse volume (nktv2p = 1 in the units sable has)
         let inv_volume = 1.0 / sim.sys().domain()?.volume();
+        if sim.dimension() == 2 {
+            // 2d: the area, and the xx + yy trace over 2
+            return Ok((dof * sim.units().boltz() * t + w[0] + w[1]) / 2.0 * inv_volume);
+        }
         Ok((dof * sim.units().boltz() * t + w[0] + w[1] + w[2]) / 3.0 * inv_volume)
     }
     fn needs(&self) -> Needs {

@@ -1,5 +1,5 @@
 //! `compute ID group temp` (doc `compute_temp.rst`, LAMMPS `ComputeTemp`): the kinetic
-//! temperature of the group, sum m v^2 / (dof kB), with dof = 3 N - extra/dof counted at run
+//! temperature of the group, sum m v^2 / (dof kB), with dof = d N - extra/dof (d the dimension) counted at run
 //! setup (`dof_compute`), or at every evaluation with `compute_modify dynamic/dof yes`.
 
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, DofSettings, Shape};
@@ -18,9 +18,12 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
     create,
 };
 
-fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     c.args.count(0, 0, "ID group temp")?;
-    Ok(Box::new(Temp::default()))
+    Ok(Box::new(Temp {
+        settings: DofSettings::for_dimension(sim.dimension()),
+        dof: 0.0,
+    }))
 }
 
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -31,10 +34,10 @@ pub struct Temp {
 }
 
 impl Temp {
-    /// LAMMPS `ComputeTemp::dof_compute`: 3 N - extra.
-    fn count(&mut self, atoms: &crate::atoms::Atoms, groupbit: u32) {
+    /// LAMMPS `ComputeTemp::dof_compute`: dimension N - extra.
+    fn count(&mut self, atoms: &crate::atoms::Atoms, groupbit: u32, dimension: usize) {
         let n = super::group_count(atoms, groupbit);
-        self.dof = 3.0 * n as f64 - self.settings.extra_dof;
+        self.dof = dimension as f64 * n as f64 - self.settings.extra_dof;
     }
 }
 
@@ -52,12 +55,12 @@ impl ComputeStyle for Temp {
         Some(&mut self.settings)
     }
     fn init(&mut self, sim: &dyn Pointers, c: &ComputeInfo) -> Result<()> {
-        self.count(&sim.sys().atoms, c.groupbit);
+        self.count(&sim.sys().atoms, c.groupbit, sim.dimension());
         Ok(())
     }
     fn compute_scalar(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
         if self.settings.dynamic {
-            self.count(&sim.sys().atoms, c.groupbit);
+            self.count(&sim.sys().atoms, c.groupbit, sim.dimension());
         }
         Ok(super::temperature(
             &sim.sys().atoms,

@@ -5,7 +5,8 @@
 //!
 //! Degrees of freedom (`dof_compute`), counted at run setup, and at every evaluation with
 //! `compute_modify dynamic/dof yes`: per atom of the group 6 (`all`) or 3 (`rotate`) for a
-//! sphere, 3 or 0 for a point particle (radius 0); then less extra/dof, which is 3 by default
+//! sphere, 3 or 0 for a point particle (radius 0), in 2d 3 or 1 per disc and 2 or 0 per point;
+//! then less extra/dof, which is the dimension by default
 //! and 0 for `dof rotate` (LAMMPS 2025 sets it so in the constructor; a later `compute_modify
 //! extra/dof` replaces it in both modes), and less the fixes' (none of sable's fixes removes
 //! any). A negative count with atoms in the group is an error, as in LAMMPS.
@@ -47,7 +48,7 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
 /// LAMMPS `INERTIA`: the moment of inertia of a solid sphere over m R^2.
 const INERTIA: f64 = 0.4;
 
-fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
+fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let s = c.args;
     let mut rotate = false;
     let mut k = 0;
@@ -70,7 +71,7 @@ fn create(_sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeSty
     // LAMMPS: "when computing only the rotational temperature, do not remove DOFs for
     // translation as set by default"
     let settings = DofSettings {
-        extra_dof: if rotate { 0.0 } else { 3.0 },
+        extra_dof: if rotate { 0.0 } else { sim.dimension() as f64 },
         dynamic: false,
     };
     Ok(Box::new(TempSphere {
@@ -90,9 +91,9 @@ pub(crate) struct TempSphere {
 }
 
 impl TempSphere {
-    /// LAMMPS `ComputeTempSphere::dof_compute` (3d): 6 or 3 per sphere, 3 or 0 per point
-    /// particle, less extra/dof.
-    fn count(&mut self, atoms: &Atoms, c: &ComputeInfo) -> Result<()> {
+    /// LAMMPS `ComputeTempSphere::dof_compute`: in 3d 6 or 3 per sphere, 3 or 0 per point
+    /// particle; in 2d 3 or 1 per disc, 2 or 0 per point; less extra/dof.
+    fn count(&mut self, atoms: &Atoms, c: &ComputeInfo, dimension: usize) -> Result<()> {
         let mut count = 0usize;
         let mut natoms = 0usize;
         for i in 0..atoms.len() {
@@ -100,11 +101,14 @@ impl TempSphere {
                 continue;
             }
             natoms += 1;
-            count += match (atoms.radius[i] == 0.0, self.rotate) {
-                (true, false) => 3,
-                (true, true) => 0,
-                (false, false) => 6,
-                (false, true) => 3,
+            count += match (atoms.radius[i] == 0.0, self.rotate, dimension == 2) {
+                (true, false, false) => 3,
+                (true, true, _) => 0,
+                (false, false, false) => 6,
+                (false, true, false) => 3,
+                (true, false, true) => 2,
+                (false, false, true) => 3,
+                (false, true, true) => 1,
             };
         }
         self.dof = count as f64 - self.settings.extra_dof;
@@ -140,7 +144,7 @@ impl ComputeStyle for TempSphere {
         Some(&mut self.settings)
     }
     fn init(&mut self, sim: &dyn Pointers, c: &ComputeInfo) -> Result<()> {
-        self.count(&sim.sys().atoms, c)
+        self.count(&sim.sys().atoms, c, sim.dimension())
     }
     fn compute_scalar(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
         let a = &sim.sys().atoms;
@@ -156,7 +160,7 @@ impl ComputeStyle for TempSphere {
             t += (w.x * w.x + w.y * w.y + w.z * w.z) * INERTIA * m * r * r;
         }
         if self.settings.dynamic {
-            self.count(&sim.sys().atoms, c)?;
+            self.count(&sim.sys().atoms, c, sim.dimension())?;
         }
         // tfactor = mvv2e / (dof kB), mvv2e = 1 in the units sable has
         let tfactor = if self.dof > 0.0 {

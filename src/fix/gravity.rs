@@ -1,6 +1,7 @@
 //! `fix gravity`: a force m g on every atom of the group (doc `fix_gravity.rst`, LAMMPS
 //! `src/fix_gravity.cpp`). Styles `vector x y z` (direction normalised), `spherical phi theta`,
-//! `chute angle`; the acceleration is `magnitude * unit direction`.
+//! `chute angle`; the acceleration is `magnitude * unit direction`. In 2d the direction lies in
+//! the xy plane (LAMMPS `FixGravity::set_acceleration`).
 
 use crate::atoms::Atoms;
 use crate::engine::system::System;
@@ -21,8 +22,8 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-fn create(_sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
-    Ok(Box::new(Gravity::parse(f.args)?))
+fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
+    Ok(Box::new(Gravity::parse(f.args, sim.dimension())?))
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -35,7 +36,9 @@ pub(crate) struct Gravity {
 }
 
 impl Gravity {
-    pub fn parse(a: &Args) -> Result<Gravity> {
+    /// The direction as LAMMPS's `set_acceleration` makes it: in 2d from the x and y parts alone
+    /// (`spherical` and `chute` give (sin theta, cos theta, 0), `vector` normalises x y).
+    pub fn parse(a: &Args, dimension: usize) -> Result<Gravity> {
         let magnitude = a.f64(0, "the gravity magnitude")?;
         let style = a.choice(1, "a gravity style", &["vector", "spherical", "chute"])?;
         let deg = std::f64::consts::PI / 180.0;
@@ -47,23 +50,34 @@ impl Gravity {
                     a.f64(3, "y of the direction")?,
                     a.f64(4, "z of the direction")?,
                 );
-                let len = (x * x + y * y + z * z).sqrt();
-                if len == 0.0 {
-                    return Err(Diag::new("the gravity direction vector is zero")
+                if dimension == 2 {
+                    let len = (x * x + y * y).sqrt();
+                    if len == 0.0 {
+                        return Err(Diag::new(
+                            "the gravity direction has no x or y part: a 2d run uses only those (LAMMPS would give NaN forces)",
+                        )
                         .word(format!("{x} {y} {z}")));
+                    }
+                    [x / len, y / len, 0.0]
+                } else {
+                    let len = (x * x + y * y + z * z).sqrt();
+                    if len == 0.0 {
+                        return Err(Diag::new("the gravity direction vector is zero")
+                            .word(format!("{x} {y} {z}")));
+                    }
+                    [x / len, y / len, z / len]
                 }
-                [x / len, y / len, z / len]
             }
             "spherical" => {
                 a.count(4, 4, "ID group gravity magnitude spherical phi theta")?;
                 let phi = a.f64(2, "phi (degrees)")?;
                 let theta = a.f64(3, "theta (degrees)")?;
-                spherical(phi, theta, deg)
+                spherical(phi, theta, deg, dimension)
             }
             _ => {
                 a.count(3, 3, "ID group gravity magnitude chute angle")?;
                 let vert = a.f64(2, "the chute angle (degrees)")?;
-                spherical(0.0, 180.0 - vert, deg)
+                spherical(0.0, 180.0 - vert, deg, dimension)
             }
         };
         Ok(Gravity {
@@ -116,7 +130,10 @@ impl FixStyle for Gravity {
     }
 }
 
-fn spherical(phi: f64, theta: f64, deg: f64) -> [f64; 3] {
+fn spherical(phi: f64, theta: f64, deg: f64, dimension: usize) -> [f64; 3] {
+    if dimension == 2 {
+        return [(deg * theta).sin(), (deg * theta).cos(), 0.0];
+    }
     [
         (deg * theta).sin() * (deg * phi).cos(),
         (deg * theta).sin() * (deg * phi).sin(),

@@ -11,6 +11,7 @@ pub mod ave_atom;
 pub mod ave_chunk;
 pub mod ave_time;
 pub mod balance;
+pub mod enforce2d;
 pub mod every;
 pub mod freeze;
 pub mod granular;

@@ -73,7 +73,12 @@ fn ordered(a: &Args, i: usize, lo: f64, hi: f64, what: &str) -> Result<()> {
 /// an error names the word and what was expected there. `sim`: the deck's state, for the atom
 /// type range and the region (None for `sable translate`, which checks the syntax only);
 /// `last_region`: the last region defined, for the help of a missing or cut `region` keyword.
-pub fn check_words(sim: Option<&dyn Pointers>, a: &Args, last_region: Option<&str>) -> Result<()> {
+pub fn check_words(
+    sim: Option<&dyn Pointers>,
+    a: &Args,
+    last_region: Option<&str>,
+    dimension: usize,
+) -> Result<()> {
     for (k, what) in [
         "N (the number of particles)",
         "the atom type",
@@ -170,6 +175,14 @@ pub fn check_words(sim: Option<&dyn Pointers>, a: &Args, last_region: Option<&st
                 a.f64(i + 1, "the insertion rate")?;
                 i += 2;
             }
+            "vel" if dimension == 2 => {
+                // 2d: vxlo vxhi vy (the y speed at the top of the region)
+                let xlo = a.f64(i + 1, "vxlo")?;
+                let xhi = a.f64(i + 2, "vxhi")?;
+                ordered(a, i + 1, xlo, xhi, "vel vx")?;
+                a.f64(i + 3, "vy")?;
+                i += 4;
+            }
             "vel" => {
                 let xlo = a.f64(i + 1, "vxlo")?;
                 let xhi = a.f64(i + 2, "vxhi")?;
@@ -221,7 +234,7 @@ pub fn check_words(sim: Option<&dyn Pointers>, a: &Args, last_region: Option<&st
 /// gives (the two differ by one discarded random draw per bead, and neither reproduces the 2013
 /// random stream, whose draw order was different). Shared by the one-line note of
 /// [`PourFix::parse`] and `sable translate`.
-pub fn modern_pour_words(words: &[String]) -> Result<Option<Vec<String>>> {
+pub fn modern_pour_words(words: &[String], dimension: usize) -> Result<Option<Vec<String>>> {
     let Some(k) = words.iter().position(|w| w == "diam") else {
         return Ok(None);
     };
@@ -229,7 +242,7 @@ pub fn modern_pour_words(words: &[String]) -> Result<Option<Vec<String>>> {
         return Ok(None);
     }
     let before = words.join(" ");
-    let mut modern = core::modernize_legacy_pour(&before).map_err(Diag::new)?;
+    let mut modern = core::modernize_legacy_pour(&before, dimension).map_err(Diag::new)?;
     let num = |i: usize| words.get(i).and_then(|w| parse_f64(w));
     if let (Some(lo), Some(hi)) = (num(k + 1), num(k + 2)) {
         if lo == hi {
@@ -246,10 +259,10 @@ pub fn modern_pour_words(words: &[String]) -> Result<Option<Vec<String>>> {
 impl PourFix {
     pub fn parse(sim: &mut dyn Pointers, a: &Args, groupbit: u32, id: &str) -> Result<PourFix> {
         let last_region = sim.regions().keys().last().map(|s| s.as_str());
-        check_words(Some(sim), a, last_region)?;
+        check_words(Some(sim), a, last_region, sim.dimension())?;
         let mut words: Vec<String> = a.w.iter().map(|w| w.text.clone()).collect();
         let mut legacy_note = None;
-        if let Some(modern) = modern_pour_words(&words)? {
+        if let Some(modern) = modern_pour_words(&words, sim.dimension())? {
             let (before, modern_text) = (words.join(" "), modern.join(" "));
             legacy_note = Some(format!(
                 "legacy 'fix {id} {} pour {before}' (diam LO HI) means 'fix {id} {} pour {modern_text}' in LAMMPS 2025",
@@ -297,7 +310,7 @@ impl PourFix {
                 },
             })
         };
-        let params = PourParams::parse(&refs, sim.ntypes() as i32, &lookup).map_err(Diag::new)?;
+        let params = PourParams::parse(&refs, sim.ntypes() as i32, &lookup, sim.dimension()).map_err(Diag::new)?;
         if let Some(n) = legacy_note {
             sim.note_once(&n);
         }

@@ -154,7 +154,20 @@ pub(crate) fn read_data_cmd(sim: &mut dyn OutputPointers, a: &Args) -> Result<()
             ));
         }
     }
-    let domain = Domain::new(blo, bhi, *sim.boundary());
+    if sim.dimension() == 2 {
+        if sim.boundary()[2][0] != crate::domain::Bound::Periodic {
+            return Err(Diag::new(
+                "a 2d simulation needs a periodic z: boundary ... p (LAMMPS: Cannot run 2d simulation with nonperiodic Z dimension)",
+            ));
+        }
+        if blo[2] >= 0.0 || bhi[2] <= 0.0 {
+            return Err(err_at(&path, 1, format!(
+                "in 2d the box's z bounds must straddle 0, where every atom sits; the file gives {} {} zlo zhi (LAMMPS: Read_data zlo/zhi for 2d simulation must straddle 0.0)",
+                blo[2], bhi[2]
+            )));
+        }
+    }
+    let domain = Domain::new(blo, bhi, *sim.boundary()).with_dimension(sim.dimension());
     sim.out().line(&format!(
         "  orthogonal box = ({} {} {}) to ({} {} {})",
         blo[0], blo[1], blo[2], bhi[0], bhi[1], bhi[2]
@@ -277,6 +290,12 @@ pub(crate) fn read_data_cmd(sim: &mut dyn OutputPointers, a: &Args) -> Result<()
                     ));
                 }
                 let mut x = V3::new(num(4, "x")?, num(5, "y")?, num(6, "z")?);
+                if domain.dimension == 2 && x.z != 0.0 {
+                    return Err(err_at(&path, ln, format!(
+                        "atom {tag} has z = {}: in 2d every atom sits at z = 0 (LAMMPS: Read_data atom z coord is non-zero for 2d simulation)",
+                        x.z
+                    )));
+                }
                 let mut image = [0i32; 3];
                 if with_image {
                     for d in 0..3 {

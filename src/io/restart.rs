@@ -643,7 +643,7 @@ fn read_bytes(sim: &mut dyn OutputPointers, bytes: &[u8]) -> Result<()> {
         .line(&format!("  restoring atom style {style} from restart"));
     *sim.parts().dimension = dim;
     *sim.parts().boundary = boundary;
-    let mut d = Domain::new(arrs[0], arrs[1], boundary);
+    let mut d = Domain::new(arrs[0], arrs[1], boundary).with_dimension(dim);
     d.minlo = arrs[2];
     d.minhi = arrs[3];
     d.small = arrs[4];

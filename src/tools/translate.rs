@@ -103,6 +103,8 @@ struct State {
     pair: PairState,
     /// region IDs defined so far (for fix pour's help on a cut `region` keyword)
     regions: Vec<String>,
+    /// the `dimension` command's value (fix pour's `vel` takes 3 numbers in 2d, 5 in 3d)
+    dimension: usize,
     /// folders where an included file is looked for when it is not found from the current one
     deck_dir: Option<PathBuf>,
 }
@@ -191,6 +193,7 @@ pub fn translate_text(name: &str, text: &str) -> Result<Translation> {
     let mut st = State {
         pair: PairState::Undefined,
         regions: Vec::new(),
+        dimension: 3,
         deck_dir: Path::new(name).parent().map(|p| p.to_path_buf()),
     };
     let mut t = Translation::default();
@@ -363,9 +366,9 @@ fn command(
         Legacy::Pour => {
             let a = args(w[0], &words[4..], origin);
             let in_pour = |e: Diag| e.in_command(origin, "fix pour");
-            pour::check_words(None, &a, st.regions.last().map(|s| s.as_str())).map_err(in_pour)?;
+            pour::check_words(None, &a, st.regions.last().map(|s| s.as_str()), st.dimension).map_err(in_pour)?;
             let rest: Vec<String> = w[4..].iter().map(|s| s.to_string()).collect();
-            let modern = pour::modern_pour_words(&rest)
+            let modern = pour::modern_pour_words(&rest, st.dimension)
                 .map_err(in_pour)?
                 .expect("a 2013 diam has a modern form");
             t.warnings.push(format!(
@@ -411,6 +414,14 @@ fn follow_state(
         "clear" => {
             st.pair = PairState::Undefined;
             st.regions.clear();
+            st.dimension = 3;
+        }
+        "dimension" if w.len() > 1 => {
+            if w[1] == "2" {
+                st.dimension = 2;
+            } else if w[1] == "3" {
+                st.dimension = 3;
+            }
         }
         "region" if w.len() > 2 => {
             st.regions.retain(|r| r != w[1]);

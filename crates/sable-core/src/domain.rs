@@ -83,6 +83,10 @@ pub struct Domain {
     pub minhi: [f64; 3],
     /// shrink-wrap margin per dimension, fixed when the box is created
     pub small: [f64; 3],
+    /// 2 or 3 (LAMMPS `Domain::dimension`, set by the `dimension` command before the box). In
+    /// 2d z is periodic and every atom sits at z = 0: nothing interacts across z (LAMMPS makes
+    /// no ghost atoms in z, `Comm::setup` sets `maxneed[2] = 0`).
+    pub dimension: usize,
 }
 
 impl Domain {
@@ -100,7 +104,13 @@ impl Domain {
             minlo: boxlo,
             minhi: boxhi,
             small,
+            dimension: 3,
         }
+    }
+    /// The same box for a `dimension` 2 or 3 run.
+    pub fn with_dimension(mut self, dimension: usize) -> Domain {
+        self.dimension = dimension;
+        self
     }
     /// LAMMPS `Domain::set_initial_box` with expandflag 1, on a box whose bounds were just set
     /// (`replicate`): the shrink-wrap margins become 1e-4 of the lengths, `s` faces move out by
@@ -132,10 +142,15 @@ impl Domain {
             self.boxhi[2] - self.boxlo[2],
         )
     }
-    /// The product of the three box lengths.
+    /// The product of the three box lengths (of x and y in 2d).
     pub fn volume(&self) -> f64 {
         let p = self.prd();
-        p.x * p.y * p.z
+        // LAMMPS: thermo `vol`, the pressure and the chunk bins take the area in 2d
+        if self.dimension == 2 {
+            p.x * p.y
+        } else {
+            p.x * p.y * p.z
+        }
     }
     /// Any shrink-wrapped face? (LAMMPS `nonperiodic == 2`)
     pub fn shrink_wrapped(&self) -> bool {

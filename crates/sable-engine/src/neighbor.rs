@@ -412,8 +412,15 @@ impl NeighList {
         }
         .max(1e-300);
         let prd = domain.prd();
+        // in 2d nothing interacts across z (LAMMPS makes no ghosts in z): z is binned as a
+        // fixed dimension, one bin at the plane z = 0
+        let periodic = [
+            domain.periodic(0),
+            domain.periodic(1),
+            domain.periodic(2) && domain.dimension == 3,
+        ];
         for d in 0..3 {
-            if domain.periodic(d) && prd[d] < 2.0 * cut {
+            if periodic[d] && prd[d] < 2.0 * cut {
                 return Err(Diag::new(format!(
                     "the periodic box length {} along {} is less than twice the neighbor cutoff \
                      {cut} ({} + skin): sable needs at least two cutoffs per periodic length",
@@ -433,7 +440,6 @@ impl NeighList {
             let sz = (s % 3) as f64 - 1.0;
             *v = [sx * prd.x, sy * prd.y, sz * prd.z];
         }
-        let periodic = [domain.periodic(0), domain.periodic(1), domain.periodic(2)];
 
         // bins over the occupied region (periodic dims: the whole box)
         let mut amin = [f64::INFINITY; 3];

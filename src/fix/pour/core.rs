@@ -117,9 +117,14 @@ impl PourGravity {
         -self.magnitude * self.ftm2v
     }
 
-    fn check_direction(&self) -> Result<(), String> {
+    /// Fix pour drops beads along -z in 3d, along -y in 2d.
+    fn check_direction(&self, dim2: bool) -> Result<(), String> {
         let [x, y, z] = self.direction;
-        if x.abs() > EPSILON || y.abs() > EPSILON || (z + 1.0).abs() > EPSILON {
+        if dim2 {
+            if x.abs() > EPSILON || (y + 1.0).abs() > EPSILON || z.abs() > EPSILON {
+                return Err("Gravity must point in -y to use with fix pour in 2d".into());
+            }
+        } else if x.abs() > EPSILON || y.abs() > EPSILON || (z + 1.0).abs() > EPSILON {
             return Err("Gravity must point in -z to use with fix pour in 3d".into());
         }
         Ok(())
@@ -286,6 +291,8 @@ pub struct Pour {
     xc: f64,
     yc: f64,
     rc: f64,
+    /// a 2d run: beads fall along -y from the block's top in y, at z = 0
+    dim2: bool,
     grav: f64,
     dt: f64,
     nper: i32,
@@ -356,6 +363,9 @@ impl Pour {
             }
         };
 
+        // (a cylinder in 2d is refused by the parse)
+        let dim2 = dom.dimension == 2 && !cyl;
+
         // generator: seeded at definition, 30 draws thrown away
         let mut rng =
             RanPark::new(params.seed).map_err(|_| "Illegal fix pour command".to_string())?;
@@ -383,13 +393,20 @@ impl Pour {
 
         // steps between events: time for a bead released at the top with
         // speed vz to reach the bottom of the (possibly moving) region
-        let v_relative = params.vz - params.rate;
-        let delta = zhi - zlo;
+        // (in 2d: speed vy, along y)
+        let (v_relative, delta) = if dim2 {
+            (params.vy2 - params.rate, yhi - ylo)
+        } else {
+            (params.vz - params.rate, zhi - zlo)
+        };
         let t = (-v_relative - (v_relative * v_relative - 2.0 * grav * delta).sqrt()) / grav;
         let nfreq = (t / dt + 0.5) as i32;
 
         // beads per event from the volume fraction
-        let volume = if !cyl {
+        // (in 2d: areas, the region's rectangle and the largest disc)
+        let volume = if dim2 {
+            (xhi - xlo) * (yhi - ylo)
+        } else if !cyl {
             let mut dy = yhi - ylo;
             if dy < 2.0 * radius_max {
                 dy = 2.0 * radius_max;
@@ -399,11 +416,16 @@ impl Pour {
             MY_PI * rc * rc * (zhi - zlo)
         };
         let volume_one = match &sizes {
+            Sizes::One(_) | Sizes::Range(..) if dim2 => MY_PI * radius_max * radius_max,
             Sizes::One(_) | Sizes::Range(..) => MY_4PI3 * radius_max * radius_max * radius_max,
             Sizes::Poly(r, f) => {
                 let mut s = 0.0;
                 for k in 0..r.len() {
-                    s += (MY_4PI3 * r[k] * r[k] * r[k]) * f[k];
+                    s += if dim2 {
+                        (MY_PI * r[k] * r[k]) * f[k]
+                    } else {
+                        (MY_4PI3 * r[k] * r[k] * r[k]) * f[k]
+                    };
                 }
                 s
             }
@@ -421,7 +443,7 @@ impl Pour {
         );
 
         // LAMMPS prints the line above, then checks the direction
-        gravity.check_direction()?;
+        gravity.check_direction(dim2)?;
 
         Ok(Pour {
             rng,
@@ -437,6 +459,7 @@ impl Pour {
             xc,
             yc,
             rc,
+            dim2,
             grav,
             dt,
             nper,
@@ -515,7 +538,7 @@ impl Pour {
         if g.grav() != self.grav {
             return Err("Gravity changed since fix pour was created".into());
         }
-        g.check_direction()
+        g.check_direction(self.dim2)
     }
 
     /// LAMMPS refuses a `timestep` command with a fix pour once any run has
@@ -584,10 +607,13 @@ impl Pour {
             nnew = self.params.n_insert - self.ninserted;
         }
 
-        // current z extent of the (possibly moving) region
+        // current z extent (y in 2d) of the (possibly moving) region
         let shift = (step - self.nfirst) as f64 * self.dt * self.params.rate;
-        let lo_current = self.zlo + shift;
-        let hi_current = self.zhi + shift;
+        let (lo_current, hi_current) = if self.dim2 {
+            (self.ylo + shift, self.yhi + shift)
+        } else {
+            (self.zlo + shift, self.zhi + shift)
+        };
 
         let (box_lo, box_hi) = (dom.boxlo, dom.boxhi);
 
@@ -628,20 +654,26 @@ impl Pour {
             nsuccess += 1;
             near.add(coord, radtmp);
 
-            // velocity: random xy, z as if fallen from the region top
-            let vx = p.vx.0 + self.rng.uniform() * (p.vx.1 - p.vx.0);
-            let vy = p.vy.0 + self.rng.uniform() * (p.vy.1 - p.vy.0);
-            let vz = -(p.vz * p.vz + 2.0 * self.grav * (coord[2] - hi_current)).sqrt();
+            // velocity: random xy, z as if fallen from the region top (2d: random x, y as
+            // if fallen, vz = 0)
+            let (vx, vy, vz) = if self.dim2 {
+                let vx = p.vx.0 + self.rng.uniform() * (p.vx.1 - p.vx.0);
+                let vy = -(p.vy2 * p.vy2 + 2.0 * self.grav * (coord[1] - hi_current)).sqrt();
+                (vx, vy, 0.0)
+            } else {
+                let vx = p.vx.0 + self.rng.uniform() * (p.vx.1 - p.vx.0);
+                let vy = p.vy.0 + self.rng.uniform() * (p.vy.1 - p.vy.0);
+                let vz = -(p.vz * p.vz + 2.0 * self.grav * (coord[2] - hi_current)).sqrt();
+                (vx, vy, vz)
+            };
             // density: one draw even if lo == hi
             let dens = p.dens.0 + self.rng.uniform() * (p.dens.1 - p.dens.0);
 
-            // LAMMPS creates the atom only if inside the box, or above it
-            let inside_xy = coord[0] >= box_lo[0]
-                && coord[0] < box_hi[0]
-                && coord[1] >= box_lo[1]
-                && coord[1] < box_hi[1];
-            let created = inside_xy
-                && ((coord[2] >= box_lo[2] && coord[2] < box_hi[2]) || coord[2] >= box_hi[2]);
+            // LAMMPS creates the atom only if inside the box, or above it (along z, y in 2d)
+            let inside = |d: usize| coord[d] >= box_lo[d] && coord[d] < box_hi[d];
+            let up = if self.dim2 { 1 } else { 2 };
+            let created = (0..3).filter(|&d| d != up).all(inside)
+                && (inside(up) || coord[up] >= box_hi[up]);
             if created {
                 beads.push(PouredBead {
                     x: coord,
@@ -695,7 +727,14 @@ impl Pour {
         dom: &Domain,
     ) -> bool {
         let delta = r + self.radius_max;
-        if !self.cyl {
+        if self.dim2 {
+            if outside(dom, 0, x[0], self.xlo - delta, self.xhi + delta) {
+                return false;
+            }
+            if outside(dom, 1, x[1], lo_current - delta, hi_current + delta) {
+                return false;
+            }
+        } else if !self.cyl {
             if outside(dom, 0, x[0], self.xlo - delta, self.xhi + delta) {
                 return false;
             }
@@ -723,7 +762,11 @@ impl Pour {
     /// A random point at height h: uniform in the block's xy rectangle, or
     /// in the cylinder's disc by rejection from its bounding square.
     fn random_xy(&mut self, h: f64) -> [f64; 3] {
-        if !self.cyl {
+        if self.dim2 {
+            // 2d: uniform in x, at height h along y, on the plane z = 0
+            let x = self.xlo + self.rng.uniform() * (self.xhi - self.xlo);
+            [x, h, 0.0]
+        } else if !self.cyl {
             let x = self.xlo + self.rng.uniform() * (self.xhi - self.xlo);
             let y = self.ylo + self.rng.uniform() * (self.yhi - self.ylo);
             [x, y, h]
@@ -862,7 +905,12 @@ impl NearList {
     /// Sets up the grid over the region's bounding box widened by the
     /// existing beads' extent.
     fn build(&mut self, lo_current: f64, hi_current: f64, pour: &Pour) {
-        let (mut lo, mut hi) = if pour.cyl {
+        let (mut lo, mut hi) = if pour.dim2 {
+            (
+                [pour.xlo, lo_current, pour.zlo],
+                [pour.xhi, hi_current, pour.zhi],
+            )
+        } else if pour.cyl {
             (
                 [pour.xc - pour.rc, pour.yc - pour.rc, lo_current],
                 [pour.xc + pour.rc, pour.yc + pour.rc, hi_current],

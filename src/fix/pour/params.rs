@@ -98,10 +98,12 @@ pub struct PourParams {
     pub max_attempt: i32,
     /// `rate V`: speed of the insertion volume along z.
     pub rate: f64,
-    /// `vel vxlo vxhi vylo vyhi vz`.
+    /// `vel vxlo vxhi vylo vyhi vz` (3d), `vel vxlo vxhi vy` (2d).
     pub vx: (f64, f64),
     pub vy: (f64, f64),
     pub vz: f64,
+    /// the 2d form's `vy`: the y speed at the region top (LAMMPS `vy`, 0 in 3d)
+    pub vy2: f64,
     /// `id max|next`.
     pub id_mode: PourIdMode,
     /// `ignore`: skip line/tri particles in the overlap test; no effect with
@@ -132,6 +134,7 @@ impl PourParams {
             vx: (0.0, 0.0),
             vy: (0.0, 0.0),
             vz: 0.0,
+            vy2: 0.0,
             id_mode: PourIdMode::Max,
             ignore: false,
         }
@@ -147,6 +150,7 @@ impl PourParams {
         args: &[&str],
         ntypes: i32,
         region: &dyn Fn(&str) -> Option<RegionInfo>,
+        dimension: usize,
     ) -> Result<PourParams, String> {
         if args.len() < 3 {
             return Err("Illegal fix pour command".into());
@@ -163,7 +167,7 @@ impl PourParams {
         let mut vol_fraction = 0.25;
         let mut max_attempt = 50;
         let mut rate = 0.0;
-        let (mut vx, mut vy, mut vz) = ((0.0, 0.0), (0.0, 0.0), 0.0);
+        let (mut vx, mut vy, mut vz, mut vy2) = ((0.0, 0.0), (0.0, 0.0), 0.0, 0.0);
         let mut id_mode = PourIdMode::Max;
         let mut ignore = false;
         let mut reg: Option<(String, RegionInfo)> = None;
@@ -306,6 +310,22 @@ impl PourParams {
                     rate = num_arg(args[i + 1])?;
                     i += 2;
                 }
+                "vel" if dimension == 2 => {
+                    // LAMMPS 2d form: vxlo vxhi vy
+                    need(i, 4, "pour vel")?;
+                    let a = num_arg(args[i + 1])?;
+                    let b = num_arg(args[i + 2])?;
+                    vy2 = num_arg(args[i + 3])?;
+                    if a > b {
+                        return Err(format!(
+                            "Illegal fix pour velocities: {} exceeds {}",
+                            fmt_g(a),
+                            fmt_g(b)
+                        ));
+                    }
+                    vx = (a, b);
+                    i += 4;
+                }
                 "vel" => {
                     need(i, 6, "pour vel")?;
                     let a = num_arg(args[i + 1])?;
@@ -361,6 +381,9 @@ impl PourParams {
                 if axis != 'z' {
                     return Err("Must use a z-axis cylinder region with fix pour".into());
                 }
+                if dimension == 2 {
+                    return Err("Must use a block region with fix pour for 2d simulations".into());
+                }
                 PourRegion::ZCylinder {
                     center: [c1, c2],
                     radius,
@@ -393,6 +416,7 @@ impl PourParams {
             vx,
             vy,
             vz,
+            vy2,
             id_mode,
             ignore,
         })
@@ -425,7 +449,7 @@ impl PourParams {
 /// density, vx, vy), had no 30-draw warm-up, no minimum image in the
 /// overlap test and a y-extent floor of 1 instead of one diameter; the
 /// same seed therefore gives other beads in 2025.
-pub fn modernize_legacy_pour(line: &str) -> Result<String, String> {
+pub fn modernize_legacy_pour(line: &str, dimension: usize) -> Result<String, String> {
     let words: Vec<&str> = line.split_whitespace().collect();
     let start = if words.first() == Some(&"fix") {
         if words.len() < 4 || words[3] != "pour" {
@@ -489,7 +513,8 @@ pub fn modernize_legacy_pour(line: &str) -> Result<String, String> {
                 take(&mut out, &mut i, 2, kw)?
             }
             kw @ ("dens" | "vol") => take(&mut out, &mut i, 3, kw)?,
-            "vel" => take(&mut out, &mut i, 6, "vel")?,
+            // 2d: vxlo vxhi vy, as in 2025
+            "vel" => take(&mut out, &mut i, if dimension == 2 { 4 } else { 6 }, "vel")?,
             "ignore" => take(&mut out, &mut i, 1, "ignore")?,
             other => return Err(format!("Illegal fix pour command argument: {other}")),
         }

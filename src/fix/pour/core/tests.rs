@@ -83,7 +83,7 @@ fn regions(id: &str) -> Option<RegionInfo> {
 
 fn parse(s: &str) -> Result<PourParams, String> {
     let w: Vec<&str> = s.split_whitespace().collect();
-    PourParams::parse(&w, 1, &regions)
+    PourParams::parse(&w, 1, &regions, 3)
 }
 
 #[test]
@@ -286,27 +286,28 @@ fn parse_keywords_and_errors() {
 fn legacy_translation() {
     assert_eq!(
         modernize_legacy_pour(
-            "fix ins all pour 10000 1 300719 vol 0.3 100 diam 1 1 dens 1 1 region slab"
+            "fix ins all pour 10000 1 300719 vol 0.3 100 diam 1 1 dens 1 1 region slab",
+            3
         )
         .unwrap(),
         "fix ins all pour 10000 1 300719 vol 0.3 100 diam range 1 1 dens 1 1 region slab"
     );
     assert_eq!(
-        modernize_legacy_pour("10 1 5 diam 0.8 1.2").unwrap(),
+        modernize_legacy_pour("10 1 5 diam 0.8 1.2", 3).unwrap(),
         "10 1 5 diam range 0.8 1.2"
     );
     // already modern: unchanged
     let m = "10 1 5 region r diam poly 2 0.7 0.4 1.5 0.6 dens 1 2";
-    assert_eq!(modernize_legacy_pour(m).unwrap(), m);
+    assert_eq!(modernize_legacy_pour(m, 3).unwrap(), m);
     assert_eq!(
-        modernize_legacy_pour("10 1 5 region diam diam one 1").unwrap(),
+        modernize_legacy_pour("10 1 5 region diam diam one 1", 3).unwrap(),
         "10 1 5 region diam diam one 1"
     );
-    assert!(modernize_legacy_pour("10 1 5 diam 1").is_err());
-    assert!(modernize_legacy_pour("10 1 5 diam 2 1").is_err());
+    assert!(modernize_legacy_pour("10 1 5 diam 1", 3).is_err());
+    assert!(modernize_legacy_pour("10 1 5 diam 2 1", 3).is_err());
     // the translated line parses in 2025 syntax
     let t =
-        modernize_legacy_pour("10000 1 300719 region slab diam 1 1 vol 0.3 100 dens 1 1").unwrap();
+        modernize_legacy_pour("10000 1 300719 region slab diam 1 1 vol 0.3 100 dens 1 1", 3).unwrap();
     let p = parse(&t).unwrap();
     assert_eq!(p.diam, PourDiameter::Range(1.0, 1.0));
 }
