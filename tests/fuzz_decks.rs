@@ -189,6 +189,7 @@ const PREFIXES: &[&str] = &[
     "units si\natom_style sphere\nboundary p p fm\nregion box block 0 6 0 6 0 10\ncreate_box 2 box\ncreate_atoms 1 random 20 5 NULL\nvariable x equal 1.5\npair_style gran/hooke/history 5200 NULL 5.2 NULL 0.5 0\npair_coeff * *\nfix 1 all nve/sphere\nfix 2 all gravity 1 vector 0 0 -1\ncompute 1 all erotate/sphere\n",
     "units lj\natom_style sphere\nlattice fcc 0.8\nregion box block 0 3 0 3 0 3\ncreate_box 1 box\ncreate_atoms 1 box\nvelocity all create 1.0 87287\nvariable x equal 2\n",
     "variable x index 1 2 3\nlabel top\n",
+    "dimension 2\natom_style sphere\nboundary f fm p\nregion box block 0 20 0 20 -0.5 0.5\ncreate_box 2 box\ncreate_atoms 1 random 20 5 NULL\nvariable x equal 1.5\npair_style gran/hertz/history 4000 NULL 100 NULL 0.5 0\npair_coeff * *\nfix 1 all nve/sphere disc\nfix 2 all gravity 1 spherical 0 -180\nfix 3 all enforce2d\n",
     "",
 ];
 
@@ -311,6 +312,13 @@ const TEMPLATES: &[&str] = &[
     "displace_atoms all move 1e300 -1e300 0 units box",
     "replicate 2 1 1",
     "replicate 1 2 1 bond/periodic",
+    "fix p2 all pour 30 1 4767548 vol 0.3 10 diam range 0.5 1.0 vel -1 1 -0.5 region box",
+    "fix e all enforce2d",
+    "fix g all gravity 1 vector 1 -1 0",
+    "fix g all gravity 1 chute 20",
+    "create_atoms 2 single 5 5 0",
+    "compute ts all temp/sphere dof rotate",
+    "velocity all create 1.0 4928459 loop geom",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

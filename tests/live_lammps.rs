@@ -1275,3 +1275,118 @@ fn decomposition_commands_as_lammps() {
     };
     assert!(said(&l) && said(&s), "{}\n{}", s.stdout, s.stderr);
 }
+
+#[test]
+fn pour_2d_discs_as_lammps() {
+    // dimension 2: fix pour's 2d form (vel vxlo vxhi vy, beads dropped along -y at z = 0),
+    // gravity spherical 0 -180 (its x part is sin(pi) ~ 1e-16, as LAMMPS's), nve/sphere disc,
+    // enforce2d, wall/gran planes; thermo with temp/sphere's 2d dof and the 2d pressure. The
+    // thermo rows equal LAMMPS's to 15 digits through step 8000 of 10000, dumps within 1e-9
+    // (byte-identical through step 6000); then the pile's chaos parts them (1e-14 at 8500)
+    let text = std::fs::read_to_string(root().join("tests/live/pour_2d.in")).unwrap();
+    let Some((l, s)) = both("pour-2d", &text, &[]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let rows = |out: &str| -> Vec<String> {
+        screen_lines(out)
+            .into_iter()
+            .filter(|r| {
+                r.split_whitespace()
+                    .next()
+                    .and_then(|w| w.parse::<i64>().ok())
+                    .is_some_and(|n| n <= 8000)
+            })
+            .collect()
+    };
+    let (a, b) = (rows(&l.stdout), rows(&s.stdout));
+    assert_eq!(a.len(), 17, "{a:?}");
+    assert_eq!(b, a);
+    let (fl, fs) = (dump_frames(&l.dir, "p2d."), dump_frames(&s.dir, "p2d."));
+    assert_eq!((fl.len(), fs.len()), (21, 21));
+    let early = |f: &[sable::io::dump_read::Frame]| -> Vec<sable::io::dump_read::Frame> {
+        f.iter().filter(|f| f.step <= 8000).cloned().collect()
+    };
+    let d = compare_frames(&early(&fl), &early(&fs), &GEOM_COLUMNS);
+    assert!(d.worst_rel < 1e-9, "{} ({})", d.worst_rel, d.where_);
+    assert_eq!(fs.last().unwrap().rows.len(), 300);
+    // in the plane: z, vz and the in-plane spins stay 0; the discs spin about z
+    for c in ["z", "vz", "omegax", "omegay", "fz"] {
+        assert_eq!(max_abs(&fs, c), 0.0, "{c}");
+    }
+    assert!(
+        max_abs(&fs, "omegaz") > 0.1,
+        "omegaz {}",
+        max_abs(&fs, "omegaz")
+    );
+}
+
+#[test]
+fn setup_2d_commands_as_lammps() {
+    // 2d set-up: a hex lattice fills only the z = 0 plane of cells (LAMMPS add_lattice: klo =
+    // khi = 0), create_atoms random puts discs on the mid-plane, velocity create keeps vz = 0
+    // and scales with 2N - 2 degrees of freedom; then a periodic hertz/history run with the 2d
+    // pressure. Step 0 is equal to every printed digit; the run's periodic contacts are
+    // evaluated once by sable and twice by LAMMPS (newton off), which parts the last bits, so
+    // the rows agree to 1e-12 and the final atoms (by id) to 1e-9
+    let text = std::fs::read_to_string(root().join("tests/live/setup_2d.in")).unwrap();
+    let Some((l, s)) = both("setup-2d", &text, &[]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let rows = |out: &str| -> Vec<Vec<f64>> {
+        screen_lines(out)
+            .iter()
+            .filter_map(|r| {
+                let v: Vec<f64> = r
+                    .split_whitespace()
+                    .filter_map(|w| w.parse().ok())
+                    .collect();
+                (v.len() == 6).then_some(v)
+            })
+            .collect()
+    };
+    let (a, b) = (rows(&l.stdout), rows(&s.stdout));
+    assert_eq!(a.len(), 11, "{}", l.stdout);
+    assert_eq!(a[0], b[0], "step 0");
+    assert_eq!(a[0][1], 92.0, "72 lattice sites and 20 random discs");
+    for (x, y) in a.iter().zip(&b) {
+        for (p, q) in x.iter().zip(y) {
+            assert!((p - q).abs() <= 1e-12 * p.abs().max(1.0), "{x:?}\n{y:?}");
+        }
+    }
+    let atoms = |r: &Run| -> Vec<Vec<f64>> {
+        let t = std::fs::read_to_string(r.dir.join("out.data")).unwrap();
+        let mut v: Vec<Vec<f64>> = t
+            .split("Atoms # sphere")
+            .nth(1)
+            .unwrap()
+            .split("Velocities")
+            .next()
+            .unwrap()
+            .lines()
+            .filter_map(|l| {
+                let w: Vec<f64> = l
+                    .split_whitespace()
+                    .filter_map(|w| w.parse().ok())
+                    .collect();
+                (w.len() == 10).then_some(w)
+            })
+            .collect();
+        v.sort_by(|p, q| p[0].total_cmp(&q[0]));
+        v
+    };
+    let (da, db) = (atoms(&l), atoms(&s));
+    assert_eq!(da.len(), 92);
+    for (x, y) in da.iter().zip(&db) {
+        // id type diameter density x y z ix iy iz; z = 0 on the plane
+        assert_eq!(x[6], 0.0);
+        assert_eq!(
+            (x[0], x[1], x[2], x[7], x[8], x[9]),
+            (y[0], y[1], y[2], y[7], y[8], y[9])
+        );
+        for k in 3..7 {
+            assert!((x[k] - y[k]).abs() < 1e-9, "{x:?}\n{y:?}");
+        }
+    }
+}

@@ -261,10 +261,15 @@ fn create_atoms_lattice(sim: &mut Sim, a: &Args, type_: i32, with_region: bool) 
         }
     }
     // C's static_cast<int> truncates toward zero: one more cell below a negative minimum
-    let lo: Vec<i64> = (0..3)
+    let mut lo: Vec<i64> = (0..3)
         .map(|k| lmin[k] as i64 - 1 - (lmin[k] < 0.0) as i64)
         .collect();
-    let hi: Vec<i64> = (0..3).map(|k| lmax[k] as i64 + 1).collect();
+    let mut hi: Vec<i64> = (0..3).map(|k| lmax[k] as i64 + 1).collect();
+    if d.dimension == 2 {
+        // LAMMPS add_lattice: in 2d only the k = 0 plane of cells
+        lo[2] = 0;
+        hi[2] = 0;
+    }
     let ncells =
         (0..3).map(|k| (hi[k] - lo[k] + 1) as f64).product::<f64>() * lat.basis.len() as f64;
     if ncells > 2.0e9 {

@@ -87,9 +87,9 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "dimension",
                 settings::dimension,
                 false,
-                Partial,
+                Done,
                 "2d or 3d",
-                "3"
+                "`2` or `3`, before the box. In 2d, as LAMMPS: z must be periodic and its bounds straddle 0; atoms sit at z = 0 (create_atoms single and read_data refuse others, random puts them on the mid-plane, lattices fill the k = 0 plane); velocity create keeps vz = 0; temperatures count 2 (discs: 3) degrees of freedom per atom less 2; thermo vol and the pressure use the area; gravity and fix pour work in the xy plane (fix pour's `vel vxlo vxhi vy`); nothing interacts across z. `fix enforce2d` and `nve/sphere disc` for granular discs: tests/live/pour_2d.in and setup_2d.in against LAMMPS"
             ),
             cmd!(
                 "boundary",

@@ -29,8 +29,9 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
 
 fn create(_sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     if !f.args.is_empty() {
-        return Err(Diag::new("fix enforce2d takes no arguments after the style")
-            .word(f.args.word(0, "")?));
+        return Err(
+            Diag::new("fix enforce2d takes no arguments after the style").word(f.args.word(0, "")?),
+        );
     }
     Ok(Box::new(Enforce2d))
 }

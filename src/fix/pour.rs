@@ -310,7 +310,8 @@ impl PourFix {
                 },
             })
         };
-        let params = PourParams::parse(&refs, sim.ntypes() as i32, &lookup, sim.dimension()).map_err(Diag::new)?;
+        let params = PourParams::parse(&refs, sim.ntypes() as i32, &lookup, sim.dimension())
+            .map_err(Diag::new)?;
         if let Some(n) = legacy_note {
             sim.note_once(&n);
         }

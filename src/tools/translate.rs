@@ -366,7 +366,13 @@ fn command(
         Legacy::Pour => {
             let a = args(w[0], &words[4..], origin);
             let in_pour = |e: Diag| e.in_command(origin, "fix pour");
-            pour::check_words(None, &a, st.regions.last().map(|s| s.as_str()), st.dimension).map_err(in_pour)?;
+            pour::check_words(
+                None,
+                &a,
+                st.regions.last().map(|s| s.as_str()),
+                st.dimension,
+            )
+            .map_err(in_pour)?;
             let rest: Vec<String> = w[4..].iter().map(|s| s.to_string()).collect();
             let modern = pour::modern_pour_words(&rest, st.dimension)
                 .map_err(in_pour)?

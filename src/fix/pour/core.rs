@@ -672,8 +672,8 @@ impl Pour {
             // LAMMPS creates the atom only if inside the box, or above it (along z, y in 2d)
             let inside = |d: usize| coord[d] >= box_lo[d] && coord[d] < box_hi[d];
             let up = if self.dim2 { 1 } else { 2 };
-            let created = (0..3).filter(|&d| d != up).all(inside)
-                && (inside(up) || coord[up] >= box_hi[up]);
+            let created =
+                (0..3).filter(|&d| d != up).all(inside) && (inside(up) || coord[up] >= box_hi[up]);
             if created {
                 beads.push(PouredBead {
                     x: coord,

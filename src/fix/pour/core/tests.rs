@@ -306,8 +306,11 @@ fn legacy_translation() {
     assert!(modernize_legacy_pour("10 1 5 diam 1", 3).is_err());
     assert!(modernize_legacy_pour("10 1 5 diam 2 1", 3).is_err());
     // the translated line parses in 2025 syntax
-    let t =
-        modernize_legacy_pour("10000 1 300719 region slab diam 1 1 vol 0.3 100 dens 1 1", 3).unwrap();
+    let t = modernize_legacy_pour(
+        "10000 1 300719 region slab diam 1 1 vol 0.3 100 dens 1 1",
+        3,
+    )
+    .unwrap();
     let p = parse(&t).unwrap();
     assert_eq!(p.diam, PourDiameter::Range(1.0, 1.0));
 }
