@@ -319,6 +319,9 @@ const TEMPLATES: &[&str] = &[
     "create_atoms 2 single 5 5 0",
     "compute ts all temp/sphere dof rotate",
     "velocity all create 1.0 4928459 loop geom",
+    "neighbor 0.3 multi",
+    "neigh_modify collection/type 2 1 2",
+    "neigh_modify collection/interval 2 0.5 1.5",
 ];
 
 fn generated_deck(rng: &mut Rng) -> String {

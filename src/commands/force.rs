@@ -56,6 +56,7 @@ pub fn neighbor(sim: &mut Sim, a: &Args) -> Result<()> {
         ));
     }
     sim.sys.neigh_settings.skin = Some(skin);
+    sim.sys.neigh_settings.multi = style == "multi";
     Ok(())
 }
 
@@ -66,6 +67,7 @@ pub fn neigh_modify(sim: &mut Sim, a: &Args) -> Result<()> {
         ));
     }
     let s = &mut sim.sys.neigh_settings;
+    let mut note = None;
     let mut k = 0;
     while k < a.len() {
         match a.word(k, "a keyword")? {
@@ -132,7 +134,60 @@ pub fn neigh_modify(sim: &mut Sim, a: &Args) -> Result<()> {
                     }
                 }
             }
-            w @ ("include" | "collection/type" | "collection/interval") => {
+            w @ ("collection/type" | "collection/interval") => {
+                // LAMMPS Neighbor::modify_params: the collections of `neighbor multi`, checked as
+                // LAMMPS checks them; sable's size list gives the same pairs without them
+                if !s.multi {
+                    return Err(Diag::new(format!(
+                        "{w} needs 'neighbor SKIN multi' (LAMMPS: Cannot use {w} command without multi setting)"
+                    ))
+                    .word(w));
+                }
+                let n = a.int_min(k + 1, 1, "the number of collections")? as usize;
+                if w == "collection/type" {
+                    let ntypes = sim.ntypes;
+                    let mut owner = vec![None; ntypes + 1];
+                    for c in 0..n {
+                        let list = a.word(k + 2 + c, "a comma-separated list of atom types")?;
+                        for t in list.split(',') {
+                            let (lo, hi) =
+                                crate::pair::type_bounds(t, ntypes).map_err(|e| e.word(list))?;
+                            for o in &mut owner[lo..=hi] {
+                                if o.is_some() {
+                                    return Err(Diag::new(
+                                        "an atom type is in two collections (LAMMPS: Type specified more than once in collection/type command)",
+                                    )
+                                    .word(list));
+                                }
+                                *o = Some(c);
+                            }
+                        }
+                    }
+                    if let Some(t) = (1..=ntypes).find(|&t| owner[t].is_none()) {
+                        return Err(Diag::new(format!(
+                            "atom type {t} is in no collection (LAMMPS: Type missing in collection/type command)"
+                        ))
+                        .word(w));
+                    }
+                } else {
+                    let mut last = f64::NEG_INFINITY;
+                    for c in 0..n {
+                        let cut = a.positive(k + 2 + c, "a collection's upper cutoff")?;
+                        if cut < last {
+                            return Err(Diag::new(
+                                "the collections' cutoffs must increase (LAMMPS: Nonsequential interval cutoffs in collection/interval setting)",
+                            )
+                            .word(a.w[k + 2 + c].text.clone()));
+                        }
+                        last = cut;
+                    }
+                }
+                note = Some(format!(
+                    "neigh_modify {w}: LAMMPS's multi collections change how it bins atoms, not which pairs interact; sable's size list gives the same pairs"
+                ));
+                k += 2 + n;
+            }
+            w @ "include" => {
                 return Err(
                     Diag::new("sable does not support this neigh_modify keyword yet").word(w),
                 )
@@ -153,6 +208,9 @@ pub fn neigh_modify(sim: &mut Sim, a: &Args) -> Result<()> {
             "delay {} is not a multiple of every {}: expected a multiple (LAMMPS rule)",
             s.delay, s.every
         )));
+    }
+    if let Some(n) = note {
+        sim.note_once(&n);
     }
     Ok(())
 }

@@ -404,8 +404,10 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "neighbor rebuild rules",
                 "`delay every check once page one binsize cluster`; `exclude type M N`, `exclude \
                 group G1 G2`, `exclude none` (pairs left out of the list, in LAMMPS's order \
-                otherwise); `exclude molecule/...` refused (no molecule IDs); `include`, \
-                `collection/...` not yet"
+                otherwise); `exclude molecule/...` refused (no molecule IDs); `collection/type N \
+                list...` and `collection/interval N cut...` with `neighbor multi`, checked as \
+                LAMMPS checks them (each type in one collection, cutoffs increasing; the same \
+                pairs either way); `include` not yet"
             ),
             cmd!("timestep", force::timestep, false, Done, "time step", ""),
             cmd!(

@@ -54,6 +54,13 @@ pub fn atom_style(sim: &mut Sim, a: &Args) -> Result<()> {
             .word(s));
         }
         let mut d = Diag::new("unknown atom style: expected sphere").word(s);
+        if s == "granular" {
+            // LAMMPS decks before 2010 (examples/pour of 2008) call it so; LAMMPS 2025 refuses
+            // the name as well
+            return Err(d.help(
+                "atom_style granular is the pre-2010 name of atom_style sphere (with gran/hertzian and the old wall/gran words of those decks): write sphere",
+            ));
+        }
         let known = ATOM_STYLES_NOT_YET.iter().chain(&["sphere"]).copied();
         if let Some(h) = crate::error::did_you_mean(s, known) {
             d = d.help(h);

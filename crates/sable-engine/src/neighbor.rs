@@ -89,6 +89,10 @@ pub struct NeighSettings {
     pub once: bool,
     /// `neigh_modify exclude`: pairs left out of the list
     pub exclude: Vec<Exclude>,
+    /// `neighbor SKIN multi`: LAMMPS bins each collection of sizes apart; sable's size list
+    /// (r_i + r_j + skin per pair) gives the same pairs, and `neigh_modify collection/*` is
+    /// checked against it
+    pub multi: bool,
 }
 
 /// One `neigh_modify exclude` rule (doc `neigh_modify.rst`): the pairs it matches are never
@@ -121,6 +125,7 @@ impl Default for NeighSettings {
             check: true,
             once: false,
             exclude: Vec::new(),
+            multi: false,
         }
     }
 }
