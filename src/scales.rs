@@ -17,7 +17,7 @@
 //! The report's rule of a factor 10 between time scales ([`Report::rules`]) is advice for
 //! choosing a model: `sable check` prints it; a run only says, once, that the check has some.
 
-use crate::fix::granular::{Damping, Normal};
+use crate::engine::physics::granular::{DampingKind, NormalKind};
 use crate::fix::pour::core::{PourDiameter, PourRegion};
 use crate::fix::pour::PourFix;
 use crate::fix::wall_gran::WallGran;
@@ -234,11 +234,13 @@ pub fn models(sim: &dyn Pointers) -> Vec<Model> {
         let (kn, gamman, per_mass, hertz) = match law {
             WallLaw::Legacy { law, p } => (p.kn, p.gamman, false, *law == GranLaw::HertzHistory),
             WallLaw::Granular(g) => {
-                let (k, hz) = match g.normal {
-                    Normal::Hooke { k } => (k, false),
-                    Normal::Hertz { k } => (k, true),
-                };
-                (k, g.damp, g.damping == Damping::Velocity, hz)
+                let m = &g.model;
+                (
+                    m.normal_k(),
+                    m.normal_damp(),
+                    m.damping == DampingKind::Velocity,
+                    m.normal.kind != NormalKind::Hooke,
+                )
             }
         };
         v.push(Model {

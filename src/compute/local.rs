@@ -182,7 +182,7 @@ pub(crate) fn pair_local(
     // single() reads the history of the pair style's own list)
     let mut shear: std::collections::HashMap<(i64, i64), [f64; 3]> = Default::default();
     for (ti, tj, s) in sim.sys().neigh.history_by_tags() {
-        shear.insert((ti, tj), s);
+        shear.insert((ti, tj), [s[0], s[1], s[2]]);
     }
     let needs_single = values.iter().any(|v| *v != PairValue::Dist);
     let mut out = Vec::with_capacity(rows.len() * values.len());

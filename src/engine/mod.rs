@@ -3,4 +3,4 @@
 //! [`crate::run`].
 
 pub use sable_engine::timer::Timers;
-pub use sable_engine::{force, neighbor, sort, system};
+pub use sable_engine::{force, neighbor, physics, sort, system};

@@ -16,6 +16,7 @@
 //! from the step the fix was defined (report eq. 4.1); `shear dim v` gives it a velocity.
 
 use crate::atoms::{Atoms, V3};
+use crate::engine::physics::granular::Forces;
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::granular::GranularModel;
@@ -107,16 +108,26 @@ impl WallLaw {
         h: Option<&mut [f64; 3]>,
         update: bool,
         dt: f64,
-    ) -> Effect {
+    ) -> Forces {
+        // the 2013 law's torque on i is -R_i tor (LAMMPS `torque[i] -= radius*tor`)
+        let legacy = |e: Effect| Forces {
+            f: e.f,
+            ti: [
+                -(c.radi * e.tor[0]),
+                -(c.radi * e.tor[1]),
+                -(c.radi * e.tor[2]),
+            ],
+            tj: [0.0; 3],
+        };
         match self {
             // frictionless flat wall: the normal force alone (the Hertz wall keeps the full
             // kernel: its factor is sqrt(overlap * radius), not the pair form)
             WallLaw::Legacy { law, p } if frictionless && *law != GranLaw::HertzHistory => {
-                gran::normal_only(p, c, c.radi, false)
+                legacy(gran::normal_only(p, c, c.radi, false))
             }
             WallLaw::Legacy { law, p } => {
                 let mut none = [0.0; 3];
-                match law {
+                legacy(match law {
                     GranLaw::Hooke => gran::hooke(p, c, c.radi),
                     GranLaw::HookeHistory => {
                         gran::hooke_history(p, c, c.radi, h.unwrap_or(&mut none), update, dt)
@@ -130,7 +141,7 @@ impl WallLaw {
                         update,
                         dt,
                     ),
-                }
+                })
             }
             WallLaw::Granular(m) => {
                 let mut none = [0.0; 3];
@@ -537,9 +548,9 @@ impl WallGran {
             f.y += e.f[1];
             f.z += e.f[2];
             let t = &mut ts[di];
-            t.x -= radius * e.tor[0];
-            t.y -= radius * e.tor[1];
-            t.z -= radius * e.tor[2];
+            t.x += e.ti[0];
+            t.y += e.ti[1];
+            t.z += e.ti[2];
         }
         crossed
     }

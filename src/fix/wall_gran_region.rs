@@ -341,9 +341,9 @@ impl WallGranRegion {
                 f.y += e.f[1];
                 f.z += e.f[2];
                 let t = &mut atoms.torque[i];
-                t.x -= radius * e.tor[0];
-                t.y -= radius * e.tor[1];
-                t.z -= radius * e.tor[2];
+                t.x += e.ti[0];
+                t.y += e.ti[1];
+                t.z += e.ti[2];
             }
         }
         Ok(())

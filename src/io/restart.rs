@@ -601,7 +601,7 @@ fn read_bytes(sim: &mut dyn OutputPointers, bytes: &[u8]) -> Result<()> {
     for _ in 0..nh {
         let ti = r.i64()?;
         let tj = r.i64()?;
-        hist.push((ti, tj, [r.f64()?, r.f64()?, r.f64()?]));
+        hist.push((ti, tj, vec![r.f64()?, r.f64()?, r.f64()?]));
     }
     let nw = r.len(1 << 20)?;
     for _ in 0..nw {

@@ -11,6 +11,7 @@
 pub mod gran_hertz_history;
 pub mod gran_hooke;
 pub mod gran_hooke_history;
+pub mod granular;
 pub mod hybrid;
 pub mod lubricate;
 pub mod table;

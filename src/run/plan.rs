@@ -16,6 +16,9 @@ use crate::sim::Sim;
 pub struct Plan {
     /// the pair law and its coefficients, None without a pair style
     pub pair: Option<(GranLaw, GranParams)>,
+    /// `pair_style granular`'s models per type pair (alone or in a hybrid), None without it
+    /// or when its models are refused (the run's checks then give the error)
+    pub models: Option<std::sync::Arc<crate::engine::physics::granular::PairModels>>,
     /// compute the tangential (friction) part of pair contacts
     pub pair_tangential: bool,
     /// keep per-pair shear history
@@ -75,6 +78,25 @@ impl Plan {
                 notes.push("pair: normal force, tangential damping (no history), torques".into());
             }
         }
+        let models = sim
+            .pair
+            .as_deref()
+            .and_then(crate::pair::find::<crate::pair::granular::PairGranular>)
+            .and_then(|g| g.table(sim.ntypes).ok());
+        if let Some(t) = &models {
+            pair_history = t.width > 0;
+            notes.push(format!(
+                "pair granular: {} model(s) over the type pairs, {} history value(s) per contact{}",
+                t.models.len(),
+                t.width,
+                if t.models.iter().any(|m| m.beyond_contact()) {
+                    " (JKR: contacts hold to the pull-off distance)"
+                } else {
+                    ""
+                }
+            ));
+        }
+        let models = models.map(std::sync::Arc::new);
         let integrates_omega = sim.fixes.values().any(|f| f.state.integrates_omega());
         // (`fix nve` moves the beads without turning them)
         let readers = readers::Readers::new(sim);
@@ -238,6 +260,7 @@ impl Plan {
             gran_exclude,
             lub_exclude,
             pair,
+            models,
             pair_tangential,
             pair_history,
             rotation,

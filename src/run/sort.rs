@@ -17,7 +17,11 @@ pub fn cutneighmax(sim: &Sim) -> f64 {
         .ok()
         .flatten()
         .map_or(0.0, |p| p.cutmax + sim.skin());
-    if sim.gran().is_none() {
+    let granular = sim
+        .pair
+        .as_deref()
+        .and_then(crate::pair::find::<crate::pair::granular::PairGranular>);
+    if sim.gran().is_none() && granular.is_none() {
         return lub;
     }
     let rmax_atoms = sim.sys.atoms.radius.iter().copied().fold(0.0, f64::max);
@@ -25,7 +29,17 @@ pub fn cutneighmax(sim: &Sim) -> f64 {
     let rmax_pour = crate::fix::first_insert_radius(sim).unwrap_or(0.0);
     let r = rmax_atoms.max(rmax_pour);
     // Pair::init keeps cutsq = cut*cut, Neighbor::init takes its square root
-    let cut = r + r;
+    // pair granular: the JKR pull-off distance on top (LAMMPS init_one), the largest of the
+    // type pairs'
+    let pulloff = granular
+        .and_then(|g| g.table(sim.ntypes).ok())
+        .map_or(0.0, |t| {
+            t.models
+                .iter()
+                .map(|m| m.pulloff_distance(r, r))
+                .fold(0.0, f64::max)
+        });
+    let cut = r + r + pulloff;
     let cutoff = (cut * cut).sqrt();
     if cutoff > 0.0 {
         (cutoff + sim.skin()).max(lub)

@@ -185,6 +185,17 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
     let t1 = Instant::now();
     sim.timers.comm += (t1 - t).as_secs_f64();
     let domain = sim.sys.domain.as_ref().unwrap();
+    // pair_style granular keeps more history values per contact than the gran/* styles
+    let (blocks, flip) = match &plan.models {
+        Some(m) => (m.blocks().max(1), m.flip.clone()),
+        None => (1, Vec::new()),
+    };
+    if sim.sys.neigh.hist_blocks.max(1) != blocks {
+        // another layout: the history of the last run cannot be carried
+        sim.sys.neigh.history = None;
+    }
+    sim.sys.neigh.hist_blocks = blocks;
+    sim.sys.neigh.hist_flip = flip;
     sim.sys.neigh.build(
         &sim.sys.atoms,
         domain,
@@ -229,17 +240,29 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     } else {
         None
     };
-    let written = crate::engine::force::pair_compute(
-        &plan.force_params(),
-        &mut sim.sys.neigh,
-        &mut sim.sys.atoms,
-        sim.sys.dt,
-        update,
-        crate::engine::force::Virial {
-            global: want_virial.then_some(&mut virial),
-            peratom: vatom.as_deref_mut(),
-        },
-    );
+    let v = crate::engine::force::Virial {
+        global: want_virial.then_some(&mut virial),
+        peratom: vatom.as_deref_mut(),
+    };
+    let written = match &plan.models {
+        Some(m) => crate::engine::force::granular_compute(
+            m,
+            &plan.force_params(),
+            &mut sim.sys.neigh,
+            &mut sim.sys.atoms,
+            sim.sys.dt,
+            update,
+            v,
+        ),
+        None => crate::engine::force::pair_compute(
+            &plan.force_params(),
+            &mut sim.sys.neigh,
+            &mut sim.sys.atoms,
+            sim.sys.dt,
+            update,
+            v,
+        ),
+    };
     // LAMMPS's force_clear, for what the pair loop did not write
     crate::engine::force::clear(&mut sim.sys.atoms, plan.rotation, written);
     // pair lubricate after the granular style (hybrid/overlay's order of sub-styles)

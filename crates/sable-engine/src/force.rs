@@ -18,6 +18,7 @@
 use crate::atoms::Atoms;
 use crate::neighbor::NeighList;
 use crate::physics::gran::{self, Bodies, GranLaw, GranParams};
+use crate::physics::granular::PairModels;
 use crate::physics::lanes::{self, Contacts, LaneLaw};
 use rayon::prelude::*;
 
@@ -255,6 +256,218 @@ pub fn pair_compute(
     Written {
         force: true,
         torque: torques,
+    }
+}
+
+/// One work item of the `pair_style granular` pass: the first pair index, and the chunk's
+/// slices of the slot indices, forces, torques on i and on j, and history blocks.
+type ModelChunk<'a> = (
+    usize,
+    &'a mut [u32],
+    &'a mut [[f64; 3]],
+    &'a mut [[f64; 3]],
+    &'a mut [[f64; 3]],
+    &'a mut [[f64; 3]],
+);
+
+/// The force passes of `pair_style granular` (LAMMPS `PairGranular::compute`): as
+/// [`pair_compute`], with the contact of each pair given by its types' model (LAMMPS
+/// `GranularModel::check_contact` and `calculate_forces`), the history of `models.width`
+/// values per pair in `models.blocks()` blocks, and torques on i and j of their own. A JKR
+/// contact holds beyond touching while its touch flag (the history's last value) is set.
+pub fn granular_compute(
+    models: &PairModels,
+    plan: &Params,
+    nl: &mut NeighList,
+    atoms: &mut Atoms,
+    dt: f64,
+    update: bool,
+    virial: Virial<'_>,
+) -> Written {
+    if nl.offsets.len() < atoms.len() + 1 {
+        return Written::default();
+    }
+    let npairs = nl.npairs();
+    let nb = models.blocks();
+    let slots = &mut nl.slots;
+    if slots.slot.len() != npairs || slots.f.len() != npairs + 1 || slots.tor.len() != npairs + 1 {
+        slots.slot.resize(npairs, 1);
+        for v in [&mut slots.f, &mut slots.tor] {
+            v.clear();
+            v.resize(npairs + 1, [0.0; 3]);
+        }
+    }
+    if slots.tor_j.len() != npairs + 1 {
+        slots.tor_j.clear();
+        slots.tor_j.resize(npairs + 1, [0.0; 3]);
+    }
+    {
+        let ctx = Contacts {
+            x: &atoms.x,
+            v: &atoms.v,
+            omega: &atoms.omega,
+            radius: &atoms.radius,
+            rmass: &atoms.rmass,
+            pi: &nl.pi,
+            j: &nl.j,
+            shift: &nl.shift,
+            shift_vec: &nl.shift_vec,
+            rotation: plan.omega,
+            mask: &atoms.mask,
+            freeze_bit: plan.freeze_bit,
+        };
+        let types = &atoms.type_;
+        let mut hist_rest: &mut [[f64; 3]] = match nl.history.as_mut() {
+            Some(h) if nb > 0 && h.len() == npairs * nb => h.as_mut_slice(),
+            _ => &mut [],
+        };
+        let has_hist = !hist_rest.is_empty();
+        let pair_chunk = crate::threads::chunk_len(npairs, PAIR_CHUNK);
+        let mut items: Vec<ModelChunk<'_>> = Vec::with_capacity(npairs.div_ceil(pair_chunk));
+        let chunks = slots
+            .slot
+            .chunks_mut(pair_chunk)
+            .zip(slots.f[1..].chunks_mut(pair_chunk))
+            .zip(slots.tor[1..].chunks_mut(pair_chunk))
+            .zip(slots.tor_j[1..].chunks_mut(pair_chunk));
+        for (c, (((touch, f), ti), tj)) in chunks.enumerate() {
+            let h = if has_hist {
+                let (a, b) = std::mem::take(&mut hist_rest).split_at_mut(touch.len() * nb);
+                hist_rest = b;
+                a
+            } else {
+                &mut []
+            };
+            items.push((c * pair_chunk, touch, f, ti, tj, h));
+        }
+        let work = |(base, touch, f, ti, tj, h): ModelChunk<'_>| {
+            let mut none: [f64; 0] = [];
+            for (dk, t) in touch.iter_mut().enumerate() {
+                let k = base + dk;
+                let c = ctx.bodies(k);
+                let m = models.model(
+                    types[ctx.pi[k] as usize] as usize,
+                    types[ctx.j[k] as usize] as usize,
+                );
+                let hk: &mut [f64] = if has_hist {
+                    h[dk * nb..(dk + 1) * nb].as_flattened_mut()
+                } else {
+                    &mut none
+                };
+                let radsum = c.radi + c.radj;
+                let reff = c.radi * c.radj / radsum;
+                let was = *t != 0;
+                let beyond = m.beyond_contact() && has_hist;
+                let before = was && (!beyond || hk[m.hist.touch] != 0.0);
+                if !m.touch(c.rsq, radsum, reff, before) {
+                    *t = 0;
+                    if was {
+                        f[dk] = [0.0; 3];
+                        ti[dk] = [0.0; 3];
+                        tj[dk] = [0.0; 3];
+                    }
+                    continue;
+                }
+                if !was {
+                    // a contact forming: its history starts at zero (LAMMPS zeroes the history
+                    // of every open pair)
+                    hk.fill(0.0);
+                }
+                *t = k as u32 + 1;
+                if beyond {
+                    hk[m.hist.touch] = 1.0;
+                }
+                let e = m.calculate(&c, c.rsq.sqrt(), radsum, reff, hk, update, dt);
+                f[dk] = e.f;
+                ti[dk] = e.ti;
+                tj[dk] = e.tj;
+            }
+        };
+        if crate::threads::split(npairs, PAIR_CHUNK) {
+            items.into_par_iter().for_each(work);
+        } else {
+            items.into_iter().for_each(work);
+        }
+    }
+    let torques = plan.rotation;
+    gather_models(nl, atoms, torques, plan.freeze_bit);
+    if virial.wanted() {
+        tally_virial(nl, atoms, virial);
+    }
+    Written {
+        force: true,
+        torque: torques,
+    }
+}
+
+/// Pass 2 of [`granular_compute`]: as [`gather`], with the torques on i and j as the pairs give
+/// them (LAMMPS `torque[i] += torquesi`, `torque[j] += torquesj`).
+fn gather_models(nl: &NeighList, atoms: &mut Atoms, torques: bool, freeze_bit: u32) {
+    let slots = &nl.slots;
+    let mask = &atoms.mask;
+    let n = atoms.len();
+    let body = |a0: usize, f: &mut [crate::atoms::V3], t: &mut [crate::atoms::V3]| {
+        for (da, fa) in f.iter_mut().enumerate() {
+            let a = a0 + da;
+            if mask[a] & freeze_bit != 0 {
+                *fa = Default::default();
+                if torques {
+                    t[da] = Default::default();
+                }
+                continue;
+            }
+            let mut s = [0.0; 3];
+            let mut q = [0.0; 3];
+            let js = &nl.jpairs[nl.jpairs_off[a] as usize..nl.jpairs_off[a + 1] as usize];
+            for &k in js {
+                let k = k as usize + 1;
+                let e = slots.f[k];
+                for d in 0..3 {
+                    s[d] -= e[d];
+                }
+                if torques {
+                    let w = slots.tor_j[k];
+                    for d in 0..3 {
+                        q[d] += w[d];
+                    }
+                }
+            }
+            for k in nl.offsets[a] as usize + 1..nl.offsets[a + 1] as usize + 1 {
+                let e = slots.f[k];
+                for d in 0..3 {
+                    s[d] += e[d];
+                }
+                if torques {
+                    let w = slots.tor[k];
+                    for d in 0..3 {
+                        q[d] += w[d];
+                    }
+                }
+            }
+            *fa = crate::atoms::V3::new(s[0], s[1], s[2]);
+            if torques {
+                t[da] = crate::atoms::V3::new(q[0], q[1], q[2]);
+            }
+        }
+    };
+    let f = &mut atoms.f;
+    let t = &mut atoms.torque;
+    if crate::threads::split(n, ATOM_CHUNK) {
+        let chunk = crate::threads::chunk_len(n, ATOM_CHUNK);
+        if torques {
+            f.par_chunks_mut(chunk)
+                .zip(t.par_chunks_mut(chunk))
+                .enumerate()
+                .for_each(|(c, (f, t))| body(c * chunk, f, t));
+        } else {
+            f.par_chunks_mut(chunk)
+                .enumerate()
+                .for_each(|(c, f)| body(c * chunk, f, &mut []));
+        }
+    } else if torques {
+        body(0, f, t);
+    } else {
+        body(0, f, &mut []);
     }
 }
 

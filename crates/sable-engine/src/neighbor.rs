@@ -58,18 +58,44 @@ struct OldList<'a> {
 }
 
 impl OldList<'_> {
-    /// The shear of pair (ti, tj) in the old list, negated when it was listed as (tj, ti).
-    fn find(&self, ti: i64, tj: i64) -> Option<[f64; 3]> {
+    /// Pair (ti, tj) in the old list: its index, and whether it was listed as (tj, ti).
+    fn find_at(&self, ti: i64, tj: i64) -> Option<(usize, bool)> {
         let (oi, oj) = (self.index.get(ti)?, self.index.get(tj)?);
         let row = |a: usize, b: usize| {
             (self.offsets[a] as usize..self.offsets[a + 1] as usize)
                 .find(|&k| self.j[k] as usize == b)
-                .map(|k| self.h[k])
         };
-        if let Some(s) = row(oi, oj) {
-            return Some(s);
+        if let Some(k) = row(oi, oj) {
+            return Some((k, false));
         }
-        row(oj, oi).map(|s| [-s[0], -s[1], -s[2]])
+        row(oj, oi).map(|k| (k, true))
+    }
+
+    /// The shear of pair (ti, tj) in a list of one history block per pair, negated when it was
+    /// listed as (tj, ti).
+    #[cfg(test)]
+    fn find(&self, ti: i64, tj: i64) -> Option<[f64; 3]> {
+        self.find_at(ti, tj).map(|(k, flip)| {
+            let s = self.h[k];
+            if flip {
+                [-s[0], -s[1], -s[2]]
+            } else {
+                s
+            }
+        })
+    }
+}
+
+/// Copy the history `blocks` of an old pair into a new one, turned by `flip` (per value, the
+/// factor when the pair's owner changed: LAMMPS's `transfer_history`; empty: all -1).
+fn transfer(dst: &mut [[f64; 3]], src: &[[f64; 3]], flipped: bool, flip: &[f64]) {
+    dst.copy_from_slice(src);
+    if flipped {
+        for (b, d) in dst.iter_mut().enumerate() {
+            for (c, v) in d.iter_mut().enumerate() {
+                *v *= flip.get(3 * b + c).copied().unwrap_or(-1.0);
+            }
+        }
     }
 }
 
@@ -323,8 +349,9 @@ pub struct NeighList {
     /// a build has run since the pair style was defined: only then does a build carry the
     /// previous list's history
     pub built: bool,
-    /// pair history read from a restart file, (tag_i, tag_j, shear), used at the next build
-    pub restored: Vec<(i64, i64, [f64; 3])>,
+    /// pair history read from a restart file, (tag_i, tag_j, the history values), used at the
+    /// next build
+    pub restored: Vec<(i64, i64, Vec<f64>)>,
     /// `i` of each listed pair (the CSR row, for work split by pairs)
     pub pi: Vec<u32>,
     /// the pairs where each atom is `j`, in list order: `jpairs[jpairs_off[a]..jpairs_off[a+1]]`
@@ -336,12 +363,24 @@ pub struct NeighList {
     /// a list of the pairs closer than this cutoff + skin (a pair style with a cutoff, such
     /// as lubricate), instead of r_i + r_j + skin (the granular styles' size list)
     pub fixed_cut: Option<f64>,
+    /// history blocks of 3 values per pair (0 is taken as 1): pair k's history is
+    /// `history[k * blocks..(k + 1) * blocks]` (`pair_style granular` keeps more than the
+    /// 3 values of the gran/* styles)
+    pub hist_blocks: usize,
+    /// per history value, the factor it takes when the pair's owner changes (LAMMPS
+    /// `transfer_history_factor`); empty: all -1 (the shear displacement turns with the pair)
+    pub hist_flip: Vec<f64>,
 }
 
 impl NeighList {
     /// The number of listed pairs (LAMMPS: the sum of `numneigh`).
     pub fn npairs(&self) -> usize {
         self.j.len()
+    }
+
+    /// History blocks of 3 values per pair ([`NeighList::hist_blocks`], at least 1).
+    pub fn blocks(&self) -> usize {
+        self.hist_blocks.max(1)
     }
 
     /// Pair `k`'s atoms i and j and `del = x_i - x_j` (LAMMPS's `delx dely delz`), with j at
@@ -588,8 +627,9 @@ impl NeighList {
         let mut old_hist = self.history.take();
         // the history of pairs that were open at the last force call is stale (it is reset
         // lazily, when a contact forms: engine::force): zero it before carrying
+        let nb = self.blocks();
         if let Some(oh) = old_hist.as_mut() {
-            self.slots.zero_stale(oh);
+            self.slots.zero_stale(oh, nb);
         }
         self.offsets.reserve(n + 1);
         self.offsets.push(0);
@@ -633,9 +673,16 @@ impl NeighList {
 
         // carry the shear history of pairs listed before, found by atom ids
         self.history = if with_history {
-            let mut h = vec![[0.0; 3]; np];
+            let mut h = vec![[0.0; 3]; np * nb];
             let restored = std::mem::take(&mut self.restored);
-            if let (Some(oh), true) = (&old_hist, self.built) {
+            let flip = &self.hist_flip;
+            if let (Some(oh), true) = (
+                &old_hist,
+                self.built
+                    && old_hist
+                        .as_ref()
+                        .is_some_and(|o| o.len() == old_j.len() * nb),
+            ) {
                 const PAIRS: usize = 4096;
                 let (offsets, js, pi) = (&self.offsets, &self.j, &self.pi);
                 let index = TagIndex::new(&self.tag_hold);
@@ -650,7 +697,7 @@ impl NeighList {
                         let k0 = c * PAIRS;
                         let mut cur_i = usize::MAX;
                         let (mut o0, mut o1, mut at) = (0, 0, 0);
-                        for (dk, s) in hc.iter_mut().enumerate() {
+                        for (dk, s) in hc.chunks_mut(nb).enumerate() {
                             let k = k0 + dk;
                             let i = pi[k] as usize;
                             if i != cur_i {
@@ -666,15 +713,15 @@ impl NeighList {
                                 (o0..o1).find(|&q| old_j[q] == j)
                             };
                             if let Some(q) = hit {
-                                *s = oh[q];
+                                s.copy_from_slice(&oh[q * nb..(q + 1) * nb]);
                                 at = q + 1;
                             }
                         }
                     };
                     if crate::threads::split(np, PAIRS) {
-                        h.par_chunks_mut(PAIRS).enumerate().for_each(carry);
+                        h.par_chunks_mut(PAIRS * nb).enumerate().for_each(carry);
                     } else {
-                        h.chunks_mut(PAIRS).enumerate().for_each(carry);
+                        h.chunks_mut(PAIRS * nb).enumerate().for_each(carry);
                     }
                 } else {
                     let old = OldList {
@@ -686,34 +733,40 @@ impl NeighList {
                     let tags = &atoms.tag;
                     let carry = |(c, hc): (usize, &mut [[f64; 3]])| {
                         let k0 = c * PAIRS;
-                        for (dk, s) in hc.iter_mut().enumerate() {
+                        for (dk, s) in hc.chunks_mut(nb).enumerate() {
                             let k = k0 + dk;
                             let i = pi[k] as usize;
                             debug_assert!(k >= offsets[i] as usize);
-                            if let Some(v) = old.find(tags[i], tags[js[k] as usize]) {
-                                *s = v;
+                            if let Some((q, flipped)) = old.find_at(tags[i], tags[js[k] as usize]) {
+                                transfer(s, &old.h[q * nb..(q + 1) * nb], flipped, flip);
                             }
                         }
                     };
                     if crate::threads::split(np, PAIRS) {
-                        h.par_chunks_mut(PAIRS).enumerate().for_each(carry);
+                        h.par_chunks_mut(PAIRS * nb).enumerate().for_each(carry);
                     } else {
-                        h.chunks_mut(PAIRS).enumerate().for_each(carry);
+                        h.chunks_mut(PAIRS * nb).enumerate().for_each(carry);
                     }
                 }
             }
             if !restored.is_empty() {
-                let m: HashMap<(i64, i64), [f64; 3]> =
+                let m: HashMap<(i64, i64), Vec<f64>> =
                     restored.into_iter().map(|(a, b, s)| ((a, b), s)).collect();
+                let blocks = |s: &[f64]| -> Vec<[f64; 3]> {
+                    (0..nb)
+                        .map(|b| std::array::from_fn(|c| s.get(3 * b + c).copied().unwrap_or(0.0)))
+                        .collect()
+                };
                 for k in 0..np {
                     let (ti, tj) = (
                         atoms.tag[self.pi[k] as usize],
                         atoms.tag[self.j[k] as usize],
                     );
+                    let dst = &mut h[k * nb..(k + 1) * nb];
                     if let Some(s) = m.get(&(ti, tj)) {
-                        h[k] = *s;
+                        transfer(dst, &blocks(s), false, flip);
                     } else if let Some(s) = m.get(&(tj, ti)) {
-                        h[k] = [-s[0], -s[1], -s[2]];
+                        transfer(dst, &blocks(s), true, flip);
                     }
                 }
             }
@@ -734,15 +787,23 @@ impl NeighList {
         Ok(())
     }
 
-    /// Contact history keyed by atom ids, as stored in restart files: (tag_i, tag_j, shear).
-    pub fn history_by_tags(&self) -> Vec<(i64, i64, [f64; 3])> {
+    /// Contact history keyed by atom ids, as stored in restart files: (tag_i, tag_j, the
+    /// pair's history values, 3 per block).
+    pub fn history_by_tags(&self) -> Vec<(i64, i64, Vec<f64>)> {
         let tags = &self.tag_hold;
+        let nb = self.blocks();
         let mut out = Vec::new();
         if let Some(h) = &self.history {
+            let np = h.len() / nb;
             for i in 0..self.offsets.len().saturating_sub(1) {
                 for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
-                    if h[k] != [0.0; 3] && self.slots.live(k, h.len()) {
-                        out.push((tags[i], tags[self.j[k] as usize], h[k]));
+                    let hk = &h[k * nb..(k + 1) * nb];
+                    if hk.iter().any(|b| *b != [0.0; 3]) && self.slots.live(k, np) {
+                        out.push((
+                            tags[i],
+                            tags[self.j[k] as usize],
+                            hk.iter().flatten().copied().collect(),
+                        ));
                     }
                 }
             }
@@ -762,8 +823,12 @@ pub struct PairSlots {
     /// force call, are zero (`lanes::classify` zeroes the slots of contacts that open); so the
     /// gather reads `f[k + 1]` whether the pair touches or not
     pub f: Vec<[f64; 3]>,
-    /// LAMMPS's `tor1..3`: the torque on i is `-radi * tor`, on j `-radj * tor`
+    /// LAMMPS's `tor1..3`: the torque on i is `-radi * tor`, on j `-radj * tor` (for
+    /// `pair_style granular`: the torque on i itself)
     pub tor: Vec<[f64; 3]>,
+    /// `pair_style granular` only: the torque on j, per slot (its torques on i and j differ
+    /// by more than the lever arm: rolling and twisting)
+    pub tor_j: Vec<[f64; 3]>,
 }
 
 impl PairSlots {
@@ -778,11 +843,11 @@ impl PairSlots {
 
     /// Zero the stale history entries (open at the last force call) of the list these slots
     /// belong to.
-    pub fn zero_stale(&self, hist: &mut [[f64; 3]]) {
-        if self.slot.len() == hist.len() {
-            for (h, &s) in hist.iter_mut().zip(&self.slot) {
+    pub fn zero_stale(&self, hist: &mut [[f64; 3]], blocks: usize) {
+        if self.slot.len() * blocks == hist.len() {
+            for (h, &s) in hist.chunks_mut(blocks).zip(&self.slot) {
                 if s == 0 {
-                    *h = [0.0; 3];
+                    h.fill([0.0; 3]);
                 }
             }
         }
@@ -798,6 +863,8 @@ impl PairSlots {
             v.clear();
             v.resize(npairs + 1, [0.0; 3]);
         }
+        // sized by the pass that uses it
+        self.tor_j.clear();
     }
 }
 
@@ -1158,12 +1225,12 @@ mod tests {
                 }
             }
             if !restored.is_empty() {
-                let m: HashMap<(i64, i64), [f64; 3]> =
+                let m: HashMap<(i64, i64), Vec<f64>> =
                     restored.into_iter().map(|(a, b, s)| ((a, b), s)).collect();
                 for k in 0..np {
                     let (ti, tj) = (atoms.tag[nl.pi[k] as usize], atoms.tag[nl.j[k] as usize]);
                     if let Some(s) = m.get(&(ti, tj)) {
-                        h[k] = *s;
+                        h[k] = [s[0], s[1], s[2]];
                     } else if let Some(s) = m.get(&(tj, ti)) {
                         h[k] = [-s[0], -s[1], -s[2]];
                     }

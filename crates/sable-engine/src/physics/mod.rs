@@ -4,5 +4,6 @@
 //! no style, no deck: the engine's passes and the styles call them.
 
 pub mod gran;
+pub mod granular;
 pub mod lanes;
 pub mod lubricate_lanes;
