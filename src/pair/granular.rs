@@ -91,7 +91,7 @@ fn coeffs(a: &Args, k: usize, n: usize, name: &str, usage: &str) -> Result<[f64;
         } else {
             parse_f64(w).ok_or_else(|| {
                 Diag::new(format!(
-                    "expected coefficient {} of the {name} model ({usage}), a number",
+                    "the {name} model takes {n} coefficients ({usage}): expected coefficient {}, a number",
                     q + 1
                 ))
                 .word(w)
