@@ -304,3 +304,47 @@ fn jkr_contact_holds_to_the_pulloff_distance() {
         "the JKR contact should break beyond the pull-off distance"
     );
 }
+
+/// The contact history of pair granular (here 11 values: mindlin_rescale's 4, rolling's 3,
+/// twisting's 3 and the JKR touch flag) is written to restart files: a run resumed from the
+/// file written at step 10 of a 20-step run ends with the same forces, to the bit.
+#[test]
+fn a_resumed_run_continues_the_contact_history_exactly() {
+    let dir = fresh_dir("granular-restart");
+    std::fs::write(dir.join("data.beads"), beads()).unwrap();
+    let coeffs = "pair_coeff 1 1 jkr 1e6 5 0.3 200 tangential mindlin_rescale NULL 0.5 0.1 rolling sds 200 2 0.1 twisting marshall\n\
+                  pair_coeff 2 2 jkr 2e6 3 0.25 100 tangential mindlin_rescale NULL 0.3 0.2 rolling sds 100 1 0.2 twisting marshall";
+    let dump =
+        "write_dump all custom DUMP id fx fy fz tqx tqy tqz modify sort id format float %.17g\n";
+    let whole = deck(coeffs, 20)
+        .replace(
+            "dump d all custom 1 dump.t id fx fy fz tqx tqy tqz\n",
+            "restart 10 r.*\n",
+        )
+        .replace("dump_modify d sort id format float %.17g\n", "")
+        + &dump.replace("DUMP", "whole.dump");
+    let resumed = "read_restart r.10\nneighbor 0.1 bin\nneigh_modify delay 0 every 1 check no\n\
+                   pair_style granular\nfix 1 all nve/sphere\nrun 10\n"
+        .to_string()
+        + &dump.replace("DUMP", "resumed.dump");
+    for (f, text) in [("whole.in", &whole), ("resumed.in", &resumed)] {
+        std::fs::write(dir.join(f), text).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_sable"))
+            .args(["-in", f, "-log", "none"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let out = String::from_utf8_lossy(&o.stdout).to_string();
+        assert!(
+            o.status.success(),
+            "{f}: {out}{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        if f == "resumed.in" {
+            assert!(out.contains("restoring pair style granular"), "{out}");
+        }
+    }
+    let a = std::fs::read_to_string(dir.join("whole.dump")).unwrap();
+    let b = std::fs::read_to_string(dir.join("resumed.dump")).unwrap();
+    assert_eq!(a, b, "the resumed run's forces differ from the whole run's");
+}

@@ -400,13 +400,14 @@ fn a_version_4_restart_file_is_still_read() {
     let magic = b"SABLE-RESTART\n".len();
     assert_eq!(
         u32::from_le_bytes(good[magic..magic + 4].try_into().unwrap()),
-        5
+        6
     );
     let n = u64::from_le_bytes(good[magic + 4..magic + 12].try_into().unwrap()) as usize;
     let body = &good[magic + 12..magic + 12 + n];
-    // pile.in defines no dump: its list is one u64 0 at the end of the body
-    assert_eq!(&body[n - 8..], &[0u8; 8]);
-    let body = &body[..n - 8];
+    // pile.in defines no dump: its list is one u64 0 near the end of the body, followed by
+    // format 6's two items: no wider pair history (u64 0), no pair granular (u8 0)
+    assert_eq!(&body[n - 17..], &[0u8; 17]);
+    let body = &body[..n - 17];
     let mut v4 = good[..magic].to_vec();
     v4.extend_from_slice(&4u32.to_le_bytes());
     v4.extend_from_slice(&(body.len() as u64).to_le_bytes());

@@ -71,6 +71,12 @@ pub(crate) fn force_fingerprint(sim: &dyn OutputPointers) -> String {
     if let Some(l) = sim.lub() {
         s.push_str(&format!("lubricate {l:?};"));
     }
+    if let Some(g) = sim
+        .pair_style()
+        .and_then(crate::pair::find::<crate::pair::granular::PairGranular>)
+    {
+        s.push_str(&format!("granular {g:?};"));
+    }
     if let Some(h) = sim.pair_hybrid() {
         // (the form of the format-4 files: the names of the sub-styles)
         s.push_str(&format!(
@@ -226,6 +232,13 @@ fn body(sim: &dyn OutputPointers) -> Vec<u8> {
         }
     }
     let h = sim.sys().neigh.history_by_tags();
+    // the 3 values of the gran/* styles here; pair granular's wider history at the end (6)
+    let width = h.first().map_or(3, |e| e.2.len());
+    let (h, wide) = if width == 3 {
+        (h, Vec::new())
+    } else {
+        (Vec::new(), h)
+    };
     w.u64(h.len() as u64);
     for (ti, tj, s) in h {
         w.i64(ti);
@@ -276,7 +289,149 @@ fn body(sim: &dyn OutputPointers) -> Vec<u8> {
         w.str(&d.file);
         w.str(&d.command);
     }
+    // (format 6) pair history of another width than 3 (pair granular)
+    if wide.is_empty() {
+        w.u64(0);
+    } else {
+        w.u64(width as u64);
+        w.u64(wide.len() as u64);
+        for (ti, tj, s) in wide {
+            w.i64(ti);
+            w.i64(tj);
+            s.iter().for_each(|&v| w.f64(v));
+        }
+    }
+    // (format 6) pair granular, alone: its models (LAMMPS PairGranular::write_restart)
+    match sim
+        .pair_style()
+        .and_then(crate::pair::find::<crate::pair::granular::PairGranular>)
+        .filter(|_| sim.pair_hybrid().is_none())
+    {
+        None => w.u8(0),
+        Some(g) => {
+            w.u8(1);
+            w.f64(g.cutoff_global);
+            w.u64(g.defined.len() as u64);
+            for d in &g.defined {
+                let m = &d.model;
+                w.str(m.normal.kind.name());
+                m.normal.c.iter().for_each(|&v| w.f64(v));
+                w.str(m.damping.name());
+                w.str(m.tangential.kind.name());
+                m.tangential.c.iter().for_each(|&v| w.f64(v));
+                w.u8(m.rolling.is_some() as u8);
+                m.rolling.unwrap_or_default().iter().for_each(|&v| w.f64(v));
+                w.str(m.twisting.map_or("", |t| t.kind.name()));
+                m.twisting
+                    .map_or([0.0; 4], |t| t.c)
+                    .iter()
+                    .for_each(|&v| w.f64(v));
+                w.u8(m.limit_damping as u8);
+                w.f64(d.cutoff);
+                w.str(&d.words);
+            }
+            w.u64(g.index.len() as u64);
+            for row in &g.index {
+                for c in row {
+                    w.i64(c.map_or(-1, |m| m as i64));
+                }
+            }
+        }
+    }
     w.0
+}
+
+/// Pair granular as [`body`] writes it (format 6).
+fn read_granular(r: &mut Reader) -> Result<crate::pair::granular::PairGranular> {
+    use crate::engine::physics::granular::{
+        Coeffs, ContactKind, DampingKind, GranularModel, NormalKind, TangentialKind, TwistingKind,
+    };
+    let bad = |w: &str| Diag::new(format!("restart file: unknown granular sub-model {w}"));
+    let cutoff_global = r.f64()?;
+    let n = r.len(1 << 20)?;
+    let mut defined = Vec::with_capacity(n);
+    for _ in 0..n {
+        let nn = r.str()?;
+        let nk = NormalKind::ALL
+            .into_iter()
+            .find(|k| k.name() == nn)
+            .ok_or_else(|| bad(&nn))?;
+        let mut nc = [0.0; 4];
+        for v in nc.iter_mut() {
+            *v = r.f64()?;
+        }
+        let dn = r.str()?;
+        let dk = DampingKind::ALL
+            .into_iter()
+            .find(|k| k.name() == dn)
+            .ok_or_else(|| bad(&dn))?;
+        let tn = r.str()?;
+        let tk = TangentialKind::NAMED
+            .into_iter()
+            .find(|k| k.name() == tn)
+            .ok_or_else(|| bad(&tn))?;
+        let mut tc = [0.0; 4];
+        for v in tc.iter_mut() {
+            *v = r.f64()?;
+        }
+        let has_rolling = r.u8()? != 0;
+        let rc = [r.f64()?, r.f64()?, r.f64()?];
+        let wn = r.str()?;
+        let mut wc = [0.0; 4];
+        for v in wc.iter_mut() {
+            *v = r.f64()?;
+        }
+        let mut m = GranularModel::new(
+            Coeffs { kind: nk, c: nc },
+            dk,
+            Coeffs { kind: tk, c: tc },
+            ContactKind::Pair,
+        );
+        m.rolling = has_rolling.then_some(rc);
+        m.twisting = match wn.as_str() {
+            "" => None,
+            "marshall" => Some(Coeffs {
+                kind: TwistingKind::Marshall,
+                c: wc,
+            }),
+            "sds" => Some(Coeffs {
+                kind: TwistingKind::Sds,
+                c: wc,
+            }),
+            w => return Err(bad(w)),
+        };
+        m.limit_damping = r.u8()? != 0;
+        m.init()
+            .map_err(|e| Diag::new(format!("restart file: granular model: {e}")))?;
+        let cutoff = r.f64()?;
+        let words = r.str()?;
+        defined.push(crate::pair::granular::Defined {
+            model: m,
+            words,
+            cutoff,
+        });
+    }
+    let m = r.len(1 << 16)?;
+    let mut index = vec![vec![None; m]; m];
+    for row in index.iter_mut() {
+        for c in row.iter_mut() {
+            let v = r.i64()?;
+            *c = if v < 0 {
+                None
+            } else if (v as usize) < n {
+                Some(v as usize)
+            } else {
+                return Err(Diag::new(
+                    "restart file: a granular model index out of range",
+                ));
+            };
+        }
+    }
+    Ok(crate::pair::granular::PairGranular {
+        cutoff_global,
+        defined,
+        index,
+    })
 }
 
 /// Write a restart file at `path` (through a temporary name).
@@ -628,6 +783,32 @@ fn read_bytes(sim: &mut dyn OutputPointers, bytes: &[u8]) -> Result<()> {
             let command = r.str()?;
             pending.dumps.push((file, command));
         }
+    }
+    let mut pair_style = pair_style;
+    if version >= 6 {
+        let width = r.len(1 << 10)?;
+        if width > 0 {
+            let nw = r.len(1 << 34)?;
+            for _ in 0..nw {
+                let ti = r.i64()?;
+                let tj = r.i64()?;
+                let mut v = Vec::with_capacity(width);
+                for _ in 0..width {
+                    v.push(r.f64()?);
+                }
+                hist.push((ti, tj, v));
+            }
+        }
+    }
+    if version >= 6 && r.u8()? == 1 {
+        let g = read_granular(&mut r)?;
+        if pair_style.is_some() {
+            return Err(Diag::new(
+                "restart file: pair granular and another pair style without a hybrid",
+            ));
+        }
+        restoring.push("  restoring pair style granular from restart".to_string());
+        pair_style = Some(Box::new(g));
     }
     if !r.at_end() {
         return Err(Diag::new("the restart file has unexpected trailing data"));

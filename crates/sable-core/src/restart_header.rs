@@ -10,7 +10,7 @@ use crate::error::{Diag, Result};
 /// The first bytes of every sable restart file.
 pub const MAGIC: &[u8; 14] = b"SABLE-RESTART\n";
 /// The format version written.
-pub const FORMAT_VERSION: u32 = 5;
+pub const FORMAT_VERSION: u32 = 6;
 /// The oldest format still read (4 has no list of dump files).
 const OLDEST_READ: u32 = 4;
 
