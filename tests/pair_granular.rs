@@ -348,3 +348,90 @@ fn a_resumed_run_continues_the_contact_history_exactly() {
     let b = std::fs::read_to_string(dir.join("resumed.dump")).unwrap();
     assert_eq!(a, b, "the resumed run's forces differ from the whole run's");
 }
+
+/// Run `deck` with `data` as data.beads through LAMMPS alone; None without LAMMPS.
+fn lammps_only(name: &str, deck: &str, data: &str) -> Option<Run> {
+    let lmp = lammps()?;
+    let dir = fresh_dir(&format!("granular-{name}"));
+    std::fs::write(dir.join("in.deck"), deck).unwrap();
+    std::fs::write(dir.join("data.beads"), data).unwrap();
+    let o = Command::new(&lmp)
+        .args(["-in", "in.deck", "-log", "log.lammps"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let r = Run {
+        dir,
+        stdout: String::from_utf8_lossy(&o.stdout).to_string(),
+        stderr: String::from_utf8_lossy(&o.stderr).to_string(),
+        ok: o.status.success(),
+    };
+    assert!(r.ok, "LAMMPS failed on {name}:\n{}\n{}", r.stdout, r.stderr);
+    Some(r)
+}
+
+/// `sable translate --granular` writes gran/hooke, gran/hooke/history and gran/hertz/history
+/// as pair granular with the equivalent sub-models (pair_granular.rst): in LAMMPS, the
+/// translated deck's forces at the setup (`run 0`: no history yet) are the original's to 1e-12
+/// (round-off of the other order of operations); its torques are not, by the lever arm
+/// (granular: R - overlap/2, gran/*: R), which the test measures: the ratio of the two stays
+/// within the largest overlap over R of the set-up.
+#[test]
+fn translate_granular_gives_the_gran_styles_forces_in_lammps() {
+    let cases = [
+        (
+            "gran/hooke 1e4 NULL 5 NULL 0.1 1",
+            "hooke 10000 5 tangential linear_nohistory 0.5 0.1 damping mass_velocity",
+        ),
+        (
+            "gran/hooke/history 1e4 NULL 5 2 0.1 1 limit_damping",
+            "hooke 10000 5 tangential linear_history 2857.1428571428573 0.4 0.1 damping mass_velocity limit_damping",
+        ),
+        (
+            "gran/hertz/history 1e5 4e4 5 NULL 0.1 1",
+            "hertz 100000 5 tangential mindlin 40000 0.5 0.1 damping viscoelastic",
+        ),
+    ];
+    for (k, (style, words)) in cases.iter().enumerate() {
+        let original = deck("pair_coeff * *", 0)
+            .replace("pair_style granular", &format!("pair_style {style}"));
+        let t = sable::tools::translate::translate_text_with("in.deck", &original, true).unwrap();
+        assert!(
+            t.text.contains("pair_style granular\n")
+                && t.text.contains(&format!("pair_coeff * * {words}\n")),
+            "{style}: {}",
+            t.text
+        );
+        let Some(a) = lammps_only(&format!("tr{k}-gran"), &original, &beads()) else {
+            return;
+        };
+        let b = lammps_only(&format!("tr{k}-granular"), &t.text, &beads()).unwrap();
+        let (fa, fb) = (a.frames("dump.t"), b.frames("dump.t"));
+        let (ra, rb) = (fa[0].by_id().unwrap(), fb[0].by_id().unwrap());
+        let mut worst_f = 0.0f64;
+        for c in ["fx", "fy", "fz"] {
+            let (ka, kb) = (fa[0].col(c).unwrap(), fb[0].col(c).unwrap());
+            let cmax = ra.values().map(|r| r[ka].abs()).fold(0.0, f64::max);
+            assert!(cmax > 1.0, "{style}: no contact force");
+            for (id, r) in &ra {
+                let e = (r[ka] - rb[id][kb]).abs() / r[ka].abs().max(1e-3 * cmax);
+                worst_f = worst_f.max(e);
+            }
+        }
+        assert!(worst_f < 1e-12, "{style}: forces differ by {worst_f:e}");
+        let mut worst_t = 0.0f64;
+        for c in ["tqx", "tqy", "tqz"] {
+            let (ka, kb) = (fa[0].col(c).unwrap(), fb[0].col(c).unwrap());
+            let cmax = ra.values().map(|r| r[ka].abs()).fold(0.0, f64::max);
+            for (id, r) in &ra {
+                worst_t = worst_t.max((r[ka] - rb[id][kb]).abs() / cmax);
+            }
+        }
+        // overlaps up to ~0.15 of beads of radius >= 0.3: the lever arm differs by <= 25 %
+        assert!(
+            worst_t < 0.25,
+            "{style}: torques differ by {worst_t:e} of their scale"
+        );
+        eprintln!("{style}: forces {worst_f:.1e}, torques {worst_t:.1e} (lever arm)");
+    }
+}

@@ -314,6 +314,45 @@ pub fn parse_model(a: &Args, contact: ContactKind) -> Result<Parsed> {
     })
 }
 
+/// The `pair_coeff` words of `pair_style granular` equivalent to a `gran/*` style (doc
+/// `pair_granular.rst`: the classic styles as sub-models): `hooke` -> hooke + linear_nohistory +
+/// mass_velocity, `hooke/history` -> hooke + linear_history + mass_velocity, `hertz/history` ->
+/// hertz + mindlin + viscoelastic, with xt = gamma_t / gamma_n. The same forces but for round-off
+/// and the history's rotation (rescaled to its length in granular); the torques differ: the
+/// lever arm of granular is R - overlap/2, of gran/* R. None where there is no equivalent
+/// (gamma_n = 0 with tangential damping).
+pub fn equivalent_of_gran(
+    law: crate::pair::GranLaw,
+    p: &crate::pair::gran::GranParams,
+) -> Option<String> {
+    use crate::pair::GranLaw;
+    let xt = if p.gammat == 0.0 {
+        0.0
+    } else if p.gamman == 0.0 {
+        return None;
+    } else {
+        p.gammat / p.gamman
+    };
+    let mut s = match law {
+        GranLaw::Hooke => format!(
+            "hooke {} {} tangential linear_nohistory {xt} {} damping mass_velocity",
+            p.kn, p.gamman, p.xmu
+        ),
+        GranLaw::HookeHistory => format!(
+            "hooke {} {} tangential linear_history {} {xt} {} damping mass_velocity",
+            p.kn, p.gamman, p.kt, p.xmu
+        ),
+        GranLaw::HertzHistory => format!(
+            "hertz {} {} tangential mindlin {} {xt} {} damping viscoelastic",
+            p.kn, p.gamman, p.kt, p.xmu
+        ),
+    };
+    if p.limit_damping {
+        s.push_str(" limit_damping");
+    }
+    Some(s)
+}
+
 impl PairGranular {
     /// `pair_style granular [cutoff]`
     pub fn parse(a: &Args, ntypes: usize) -> Result<PairGranular> {

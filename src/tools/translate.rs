@@ -31,9 +31,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-const USAGE: &str = "usage: sable translate DECK [-o OUT] [--check]
+const USAGE: &str = "usage: sable translate DECK [-o OUT] [--check] [--granular]
   writes DECK in LAMMPS 22 Jul 2025 syntax to standard output (or OUT);
-  --check: write nothing, list the lines that would change, exit 1 if there are any";
+  --check: write nothing, list the lines that would change, exit 1 if there are any;
+  --granular: also write the pair styles gran/hooke, gran/hooke/history and gran/hertz/history
+  as pair_style granular with the equivalent sub-models (the same forces but for round-off and
+  the history's rotation; the torques' lever arm is R - overlap/2 instead of R)";
 
 /// How deep `include`d files are followed (for their pair styles).
 const MAX_INCLUDE_DEPTH: usize = 16;
@@ -185,6 +188,13 @@ fn folder_of(file: &str) -> Option<String> {
 
 /// Translate a deck given as text; `name` is used in messages and to find included files.
 pub fn translate_text(name: &str, text: &str) -> Result<Translation> {
+    translate_text_with(name, text, false)
+}
+
+/// [`translate_text`], and with `granular` the `gran/hooke`, `gran/hooke/history` and
+/// `gran/hertz/history` pair styles written as `pair_style granular` with the equivalent
+/// sub-models on each of their `pair_coeff` lines ([`crate::pair::granular::equivalent_of_gran`]).
+pub fn translate_text_with(name: &str, text: &str, granular: bool) -> Result<Translation> {
     let file: Arc<str> = Arc::from(name);
     let lines = lexer::logical_lines(&file, text)?;
     let phys: Vec<&str> = text.split_inclusive('\n').collect();
@@ -194,11 +204,18 @@ pub fn translate_text(name: &str, text: &str) -> Result<Translation> {
         deck_dir: Path::new(name).parent().map(|p| p.to_path_buf()),
     };
     let mut t = Translation::default();
+    // --granular: the sub-model words of the gran/* pair style in force
+    let mut gran_words: Option<String> = None;
     for (k, l) in lines.iter().enumerate() {
         let first = l.origin.line - 1;
         let end = lines.get(k + 1).map_or(phys.len(), |n| n.origin.line - 1);
         let raw = &phys[first..end];
-        match command(&mut st, &mut t, l, 0)? {
+        let r = command(&mut st, &mut t, l, 0)?;
+        let r = match r {
+            None if granular => granular_form(&st, &mut t, l, &mut gran_words),
+            r => r,
+        };
+        match r {
             None => t.text.extend(raw.iter().copied()),
             Some((old, new)) => {
                 t.text.push_str(&rewrite(l, raw, &old, &new));
@@ -234,6 +251,50 @@ pub fn translate_text(name: &str, text: &str) -> Result<Translation> {
         t.lammps_refuses = Some(msg.to_string());
     }
     Ok(t)
+}
+
+/// `--granular`: a `pair_style gran/*` line as `pair_style granular`, and the `pair_coeff`
+/// lines after it with the equivalent sub-models; `(old, new)` when the line is rewritten.
+fn granular_form(
+    st: &State,
+    t: &mut Translation,
+    l: &LogicalLine,
+    gran_words: &mut Option<String>,
+) -> Option<(String, String)> {
+    let cmd = lexer::strip_comment(&l.text);
+    let w: Vec<&str> = cmd.split_whitespace().collect();
+    let old = w.join(" ");
+    match w.first().copied() {
+        Some("pair_style") => {
+            *gran_words = None;
+            let g = match &st.pair {
+                PairState::Known(g) if w.get(1) == Some(&g.style.as_str()) => g,
+                _ => return None,
+            };
+            match crate::pair::granular::equivalent_of_gran(g.law, &g.p) {
+                Some(words) => {
+                    *gran_words = Some(words);
+                    Some((old, "pair_style granular".to_string()))
+                }
+                None => {
+                    t.warnings.push(format!(
+                        "{}: pair_style {} left as written: gamma_n = 0 with tangential damping has no pair granular equivalent",
+                        l.origin, g.style
+                    ));
+                    None
+                }
+            }
+        }
+        Some("pair_coeff") if w.len() == 3 && !cmd.contains('$') => {
+            let words = gran_words.as_ref()?;
+            Some((old, format!("pair_coeff {} {} {words}", w[1], w[2])))
+        }
+        Some("clear") => {
+            *gran_words = None;
+            None
+        }
+        _ => None,
+    }
 }
 
 /// One logical line: follow the deck's state, and return `(old, new)` when it is rewritten.
@@ -607,6 +668,7 @@ pub fn main(args: &[String]) -> i32 {
     let mut deck = None;
     let mut out = None;
     let mut check = false;
+    let mut granular = false;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -622,6 +684,10 @@ pub fn main(args: &[String]) -> i32 {
             },
             "--check" => {
                 check = true;
+                i += 1;
+            }
+            "--granular" => {
+                granular = true;
                 i += 1;
             }
             "-h" | "-help" | "--help" => {
@@ -658,7 +724,7 @@ pub fn main(args: &[String]) -> i32 {
             return 1;
         }
     };
-    let t = match translate_text(&deck, &text) {
+    let t = match translate_text_with(&deck, &text, granular) {
         Ok(t) => t,
         Err(e) => {
             eprintln!("{e}");
