@@ -88,7 +88,7 @@ pub(crate) enum WallLaw {
     /// 2013 form: the pair law with the wall as body j
     Legacy { law: GranLaw, p: GranParams },
     /// 2025 `granular` form, or a 2025 named form mapped onto it
-    Granular(GranularModel),
+    Granular(Box<GranularModel>),
 }
 
 impl WallLaw {
@@ -679,7 +679,7 @@ pub(crate) fn parse_law<'a>(
         (WallLaw::Legacy { law: pair.law, p }, rest, Some(modern))
     } else {
         let (model, used) = GranularModel::parse_wall_model(a)?;
-        (WallLaw::Granular(model), a.from(used), None)
+        (WallLaw::Granular(Box::new(model)), a.from(used), None)
     };
     Ok((law, rest, modern))
 }

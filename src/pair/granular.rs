@@ -262,8 +262,7 @@ pub fn parse_model(a: &Args, contact: ContactKind) -> Result<Parsed> {
                         "twisting",
                         "limit_damping",
                         "cutoff",
-                    ]
-                    .into_iter(),
+                    ],
                 ) {
                     d = d.help(h);
                 }
@@ -463,7 +462,7 @@ impl PairGranular {
         let model = table.model(i, j);
         if cut_type < 0.0 && self.cutoff_global < 0.0 {
             let (di, dj, fi, fj) = (dynamic[i], dynamic[j], frozen[i], frozen[j]);
-            if di > 0.0 && dj > 0.0 || di > 0.0 && fj > 0.0 || fi > 0.0 && dj > 0.0 {
+            if (di > 0.0 && (dj > 0.0 || fj > 0.0)) || (fi > 0.0 && dj > 0.0) {
                 let mut cutoff = di + dj;
                 if model.beyond_contact() {
                     cutoff += model.pulloff_distance(di, dj);

@@ -23,12 +23,20 @@ const FOURTHIRDS: f64 = 4.0 / 3.0;
 const TWOTHIRDS: f64 = 2.0 / 3.0;
 const PI: f64 = std::f64::consts::PI;
 const TWOPI: f64 = 2.0 * std::f64::consts::PI;
+// LAMMPS's literals, as written there (they round to the same doubles)
+#[allow(clippy::excessive_precision)]
 const JKRPREFIX: f64 = 1.2277228507842888; // cbrt(3 pi^2 / 16)
+#[allow(clippy::excessive_precision)]
 const PI27SQ: f64 = 266.479318829412648029; // 27 pi^2
+#[allow(clippy::excessive_precision)]
 const THREEROOT3: f64 = 5.19615242270663202362; // 3 sqrt(3)
+#[allow(clippy::excessive_precision)]
 const SIXROOT6: f64 = 14.69693845669906728801; // 6 sqrt(6)
+#[allow(clippy::excessive_precision)]
 const INVROOT6: f64 = 0.40824829046386307274; // 1 / sqrt(6)
+#[allow(clippy::excessive_precision)]
 const TWOROOTFIVEBYSIX: f64 = 1.82574185835055380345; // 2 sqrt(5/6)
+#[allow(clippy::excessive_precision)]
 const ROOTTHREEBYTWO: f64 = 1.22474487139158894067; // sqrt(3/2)
 
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
