@@ -439,50 +439,6 @@ impl PairGranular {
             flip,
         })
     }
-
-    /// LAMMPS `init_one`'s cutoff of type pair (i, j) from the largest radii of the dynamic and
-    /// frozen beads of each type (fix pour's counted as dynamic): the radii, plus the JKR
-    /// pull-off distance; the pair's or the global `cutoff` if given.
-    pub fn cutoff(
-        &self,
-        table: &PairModels,
-        i: usize,
-        j: usize,
-        dynamic: &[f64],
-        frozen: &[f64],
-    ) -> f64 {
-        let cut_type = match self.index[i.min(j)][i.max(j)] {
-            Some(m) => self.defined[m].cutoff,
-            None => {
-                let ci = self.model_of(i, i).map_or(-1.0, |d| d.cutoff);
-                let cj = self.model_of(j, j).map_or(-1.0, |d| d.cutoff);
-                ci.max(cj)
-            }
-        };
-        let model = table.model(i, j);
-        if cut_type < 0.0 && self.cutoff_global < 0.0 {
-            let (di, dj, fi, fj) = (dynamic[i], dynamic[j], frozen[i], frozen[j]);
-            if (di > 0.0 && (dj > 0.0 || fj > 0.0)) || (fi > 0.0 && dj > 0.0) {
-                let mut cutoff = di + dj;
-                if model.beyond_contact() {
-                    cutoff += model.pulloff_distance(di, dj);
-                    cutoff = cutoff.max(fi + dj + model.pulloff_distance(fi, dj));
-                    cutoff = cutoff.max(di + fj + model.pulloff_distance(di, fj));
-                }
-                cutoff
-            } else {
-                (1..dynamic.len())
-                    .map(|k| (2.0 * dynamic[k]).max(2.0 * frozen[k]))
-                    .fold(0.0, f64::max)
-            }
-        } else if cut_type > 0.0 {
-            cut_type
-        } else if self.cutoff_global > 0.0 {
-            self.cutoff_global
-        } else {
-            0.0
-        }
-    }
 }
 
 impl PairStyle for PairGranular {
