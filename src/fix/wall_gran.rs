@@ -16,6 +16,7 @@
 //! from the step the fix was defined (report eq. 4.1); `shear dim v` gives it a velocity.
 
 use crate::atoms::{Atoms, V3};
+use crate::engine::physics::granular::Forces;
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::granular::GranularModel;
@@ -34,9 +35,10 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
         summary: "frictional plane and z-cylinder walls (2013 and 2025 syntax), wiggle and shear",
         usage: "fix ID group wall/gran model params xplane|yplane|zplane lo hi | zcylinder R [wiggle dim A T] [shear dim v]",
         notes: "2013 form (model from the pair style) and 2025 forms `hooke`, `hooke/history`, \
-        `hertz/history`, `granular` (normal `hooke hertz hertz/material`, damping `velocity \
-        mass_velocity viscoelastic tsuji`, tangential `linear_nohistory linear_history`, \
-        `limit_damping`); walls `xplane yplane zplane` (lo, hi or NULL) and `zcylinder R` (around \
+        `hertz/history`, `granular` (the sub-models of pair granular: normal `hooke hertz \
+        hertz/material dmt`, damping `velocity mass_velocity viscoelastic tsuji \
+        coeff_restitution`, tangential `linear_nohistory linear_history mindlin mindlin/force`, \
+        `limit_damping`; not yet on walls: jkr, the rescaled Mindlin models, rolling, twisting); walls `xplane yplane zplane` (lo, hi or NULL) and `zcylinder R` (around \
         the z axis, on beads inside and outside; the Hertz laws take the curvature rwall = -2R \
         inside, +2R outside); `wiggle dim A T` (`z` only for `zcylinder`, whose velocity moves, \
         not its position), `shear dim v` (`z` only for `zcylinder`: LAMMPS 2025 adds each bead's \
@@ -87,7 +89,7 @@ pub(crate) enum WallLaw {
     /// 2013 form: the pair law with the wall as body j
     Legacy { law: GranLaw, p: GranParams },
     /// 2025 `granular` form, or a 2025 named form mapped onto it
-    Granular(GranularModel),
+    Granular(Box<GranularModel>),
 }
 
 impl WallLaw {
@@ -107,16 +109,26 @@ impl WallLaw {
         h: Option<&mut [f64; 3]>,
         update: bool,
         dt: f64,
-    ) -> Effect {
+    ) -> Forces {
+        // the 2013 law's torque on i is -R_i tor (LAMMPS `torque[i] -= radius*tor`)
+        let legacy = |e: Effect| Forces {
+            f: e.f,
+            ti: [
+                -(c.radi * e.tor[0]),
+                -(c.radi * e.tor[1]),
+                -(c.radi * e.tor[2]),
+            ],
+            tj: [0.0; 3],
+        };
         match self {
             // frictionless flat wall: the normal force alone (the Hertz wall keeps the full
             // kernel: its factor is sqrt(overlap * radius), not the pair form)
             WallLaw::Legacy { law, p } if frictionless && *law != GranLaw::HertzHistory => {
-                gran::normal_only(p, c, c.radi, false)
+                legacy(gran::normal_only(p, c, c.radi, false))
             }
             WallLaw::Legacy { law, p } => {
                 let mut none = [0.0; 3];
-                match law {
+                legacy(match law {
                     GranLaw::Hooke => gran::hooke(p, c, c.radi),
                     GranLaw::HookeHistory => {
                         gran::hooke_history(p, c, c.radi, h.unwrap_or(&mut none), update, dt)
@@ -130,7 +142,7 @@ impl WallLaw {
                         update,
                         dt,
                     ),
-                }
+                })
             }
             WallLaw::Granular(m) => {
                 let mut none = [0.0; 3];
@@ -537,9 +549,9 @@ impl WallGran {
             f.y += e.f[1];
             f.z += e.f[2];
             let t = &mut ts[di];
-            t.x -= radius * e.tor[0];
-            t.y -= radius * e.tor[1];
-            t.z -= radius * e.tor[2];
+            t.x += e.ti[0];
+            t.y += e.ti[1];
+            t.z += e.ti[2];
         }
         crossed
     }
@@ -668,7 +680,7 @@ pub(crate) fn parse_law<'a>(
         (WallLaw::Legacy { law: pair.law, p }, rest, Some(modern))
     } else {
         let (model, used) = GranularModel::parse_wall_model(a)?;
-        (WallLaw::Granular(model), a.from(used), None)
+        (WallLaw::Granular(Box::new(model)), a.from(used), None)
     };
     Ok((law, rest, modern))
 }
