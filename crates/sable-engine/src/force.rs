@@ -405,7 +405,6 @@ pub fn granular_compute(
 fn gather_models(nl: &NeighList, atoms: &mut Atoms, torques: bool, freeze_bit: u32) {
     let slots = &nl.slots;
     let mask = &atoms.mask;
-    let n = atoms.len();
     let body = |a0: usize, f: &mut [crate::atoms::V3], t: &mut [crate::atoms::V3]| {
         for (da, fa) in f.iter_mut().enumerate() {
             let a = a0 + da;
@@ -450,25 +449,7 @@ fn gather_models(nl: &NeighList, atoms: &mut Atoms, torques: bool, freeze_bit: u
             }
         }
     };
-    let f = &mut atoms.f;
-    let t = &mut atoms.torque;
-    if crate::threads::split(n, ATOM_CHUNK) {
-        let chunk = crate::threads::chunk_len(n, ATOM_CHUNK);
-        if torques {
-            f.par_chunks_mut(chunk)
-                .zip(t.par_chunks_mut(chunk))
-                .enumerate()
-                .for_each(|(c, (f, t))| body(c * chunk, f, t));
-        } else {
-            f.par_chunks_mut(chunk)
-                .enumerate()
-                .for_each(|(c, f)| body(c * chunk, f, &mut []));
-        }
-    } else if torques {
-        body(0, f, t);
-    } else {
-        body(0, f, &mut []);
-    }
+    per_atom_chunks(&mut atoms.f, &mut atoms.torque, torques, body);
 }
 
 /// Which per-atom arrays [`pair_compute`] wrote in full.
@@ -511,7 +492,6 @@ fn gather(nl: &NeighList, atoms: &mut Atoms, torques: bool, freeze_bit: u32) {
     let slots = &nl.slots;
     let radius = &atoms.radius;
     let mask = &atoms.mask;
-    let n = atoms.len();
     let body = |a0: usize, f: &mut [crate::atoms::V3], t: &mut [crate::atoms::V3]| {
         for (da, fa) in f.iter_mut().enumerate() {
             let a = a0 + da;
@@ -564,25 +544,7 @@ fn gather(nl: &NeighList, atoms: &mut Atoms, torques: bool, freeze_bit: u32) {
             }
         }
     };
-    let f = &mut atoms.f;
-    let t = &mut atoms.torque;
-    if crate::threads::split(n, ATOM_CHUNK) {
-        let chunk = crate::threads::chunk_len(n, ATOM_CHUNK);
-        if torques {
-            f.par_chunks_mut(chunk)
-                .zip(t.par_chunks_mut(chunk))
-                .enumerate()
-                .for_each(|(c, (f, t))| body(c * chunk, f, t));
-        } else {
-            f.par_chunks_mut(chunk)
-                .enumerate()
-                .for_each(|(c, f)| body(c * chunk, f, &mut []));
-        }
-    } else if torques {
-        body(0, f, t);
-    } else {
-        body(0, f, &mut []);
-    }
+    per_atom_chunks(&mut atoms.f, &mut atoms.torque, torques, body);
 }
 
 /// Pass 3: LAMMPS `ev_tally_xyz`: v = del (x) F for each touching pair, half to each atom.
@@ -613,5 +575,36 @@ fn tally_virial(nl: &NeighList, atoms: &Atoms, mut virial: Virial<'_>) {
                 va[j][m] += 0.5 * w[m];
             }
         }
+    }
+}
+
+/// Runs `body(first atom, forces, torques)` over the atoms in chunks of [`ATOM_CHUNK`], in
+/// parallel when the run has threads (each atom's sum is its own: the same bits either way);
+/// `torques` false passes empty torque slices.
+fn per_atom_chunks<F>(
+    f: &mut [crate::atoms::V3],
+    t: &mut [crate::atoms::V3],
+    torques: bool,
+    body: F,
+) where
+    F: Fn(usize, &mut [crate::atoms::V3], &mut [crate::atoms::V3]) + Sync,
+{
+    let n = f.len();
+    if crate::threads::split(n, ATOM_CHUNK) {
+        let chunk = crate::threads::chunk_len(n, ATOM_CHUNK);
+        if torques {
+            f.par_chunks_mut(chunk)
+                .zip(t.par_chunks_mut(chunk))
+                .enumerate()
+                .for_each(|(c, (f, t))| body(c * chunk, f, t));
+        } else {
+            f.par_chunks_mut(chunk)
+                .enumerate()
+                .for_each(|(c, f)| body(c * chunk, f, &mut []));
+        }
+    } else if torques {
+        body(0, f, t);
+    } else {
+        body(0, f, &mut []);
     }
 }
