@@ -41,6 +41,9 @@ pub trait Pointers {
     fn region(&self, id: &str) -> Result<&Region>;
     /// LAMMPS `Region::prematch`: a moving region's variables evaluated now.
     fn prematch_region(&mut self, id: &str) -> Result<()>;
+    /// Molecule template `id` (LAMMPS `atom->find_molecule`), or the error naming the defined
+    /// ones.
+    fn molecule(&self, id: &str) -> Result<std::sync::Arc<crate::molecule::Molecule>>;
 
     // --- Force
 

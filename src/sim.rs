@@ -44,6 +44,8 @@ pub struct Sim {
     pub ntypes: usize,
     pub groups: Groups,
     pub regions: IndexMap<String, Region>,
+    /// the molecule templates (LAMMPS `atom->molecules`), shared with the fixes that use them
+    pub molecules: IndexMap<String, std::sync::Arc<crate::molecule::Molecule>>,
     /// the pair style (LAMMPS `force->pair`)
     pub pair: Option<Box<dyn PairStyle>>,
     /// Counts the readers of computes (each thermo line, dump frame, averaging or print fix
@@ -118,6 +120,7 @@ impl Sim {
             lattice: Lattice::default(),
             ntypes: 0,
             groups: Groups::default(),
+            molecules: IndexMap::new(),
             regions: IndexMap::new(),
             pair: None,
             read_epoch: 0,

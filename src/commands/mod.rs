@@ -14,6 +14,7 @@ mod group;
 mod lattice;
 mod mass;
 pub(crate) mod modify;
+mod molecule;
 mod output;
 mod parallel;
 mod region;
@@ -360,6 +361,19 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 "`region`, `type`, `id` (lists, ranges, comparisons), `subtract`, `union`, `intersect` (as LAMMPS: subtract also takes the later groups' atoms out of a group that had them), `empty`, `delete`, `clear`; not yet `dynamic`, `static`, `variable`, `molecule`, `include`"
             ),
             cmd!(
+                "molecule",
+                molecule::molecule,
+                false,
+                Partial,
+                "molecule template for rigid bodies and fix pour",
+                "native format: a title, `N atoms` (and `0 bonds`, ...: no topology), `M mass`, \
+                `x y z com`, `ixx iyy izz ixy ixz iyz inertia`; sections `Coords`, `Types`, \
+                `Diameters`, `Masses`, `Molecules`; keywords `offset`, `toff` (atom types), \
+                `scale`. Center, molradius, mass, center of mass and inertia as LAMMPS's \
+                `Molecule` computes them; LAMMPS's summary lines. Not yet: JSON files, several \
+                files under one ID, type labels; bonds, charges, dipoles, bodies refused"
+            ),
+            cmd!(
                 "mass",
                 mass::mass,
                 true,
@@ -420,7 +434,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
             cmd!(
                 "fix",
                 modify::fix,
-                true,
+                false,
                 Partial,
                 "operations applied during the run",
                 "see fix styles"
@@ -691,7 +705,6 @@ pub const NOT_YET: &[&str] = &[
     "min_modify",
     "min_style",
     "minimize",
-    "molecule",
     "ndx2group",
     "neb",
     "neb/spin",

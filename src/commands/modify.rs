@@ -21,6 +21,13 @@ pub fn fix(sim: &mut Sim, a: &Args) -> Result<()> {
     let group = a.word(1, "a group ID")?;
     let groupbit = sim.groups.require(group)?;
     let style = a.word(2, "a fix style")?;
+    // LAMMPS allows fix property/atom before the box (it adds per-atom properties to the atom
+    // style); every other fix needs the box
+    if sim.sys.domain.is_none() && style != "property/atom" {
+        return Err(Diag::new(
+            "this command needs a simulation box: use create_box, read_data or read_restart first",
+        ));
+    }
     let rest = a.from(3);
     let header = format!("{id} {group}");
     let Some(entry) = fix::table::styles().get(style) else {

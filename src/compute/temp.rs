@@ -3,7 +3,7 @@
 //! setup (`dof_compute`), or at every evaluation with `compute_modify dynamic/dof yes`.
 
 use super::{ComputeArgs, ComputeEntry, ComputeInfo, ComputeStyle, DofSettings, Shape};
-use crate::error::Result;
+use crate::error::{Diag, Result};
 use crate::pointers::Pointers;
 use crate::style::{Status, StyleInfo};
 
@@ -23,6 +23,7 @@ fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyl
     Ok(Box::new(Temp {
         settings: DofSettings::for_dimension(sim.dimension()),
         dof: 0.0,
+        natoms: 0,
     }))
 }
 
@@ -31,13 +32,18 @@ pub struct Temp {
     pub settings: DofSettings,
     /// the degrees of freedom of the last count
     pub dof: f64,
+    /// the atoms of the last count
+    pub natoms: usize,
 }
 
 impl Temp {
     /// LAMMPS `ComputeTemp::dof_compute`: dimension N - extra.
-    fn count(&mut self, atoms: &crate::atoms::Atoms, groupbit: u32, dimension: usize) {
-        let n = super::group_count(atoms, groupbit);
-        self.dof = dimension as f64 * n as f64 - self.settings.extra_dof;
+    /// less the fixes' (rigid bodies: `fix_dof`).
+    fn count(&mut self, sim: &dyn Pointers, groupbit: u32) {
+        let n = super::group_count(&sim.sys().atoms, groupbit);
+        let fix_dof = crate::fix::fix_dof(sim, groupbit);
+        self.natoms = n;
+        self.dof = sim.dimension() as f64 * n as f64 - (self.settings.extra_dof + fix_dof);
     }
 }
 
@@ -55,12 +61,26 @@ impl ComputeStyle for Temp {
         Some(&mut self.settings)
     }
     fn init(&mut self, sim: &dyn Pointers, c: &ComputeInfo) -> Result<()> {
-        self.count(&sim.sys().atoms, c.groupbit, sim.dimension());
+        self.count(sim, c.groupbit);
         Ok(())
     }
     fn compute_scalar(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
         if self.settings.dynamic {
-            self.count(&sim.sys().atoms, c.groupbit, sim.dimension());
+            self.count(sim, c.groupbit);
+        }
+        if self.dof < 0.0 && self.natoms > 0 {
+            return Err(Diag::new(format!(
+                "compute {} (temp) has {} degrees of freedom for its {} atoms{} (LAMMPS: Temperature compute degrees of freedom < 0)",
+                c.id,
+                self.dof,
+                self.natoms,
+                if crate::fix::fix_dof(sim, c.groupbit) > 0.0 {
+                    ": the rigid bodies' constraints remove more than the 2 or 3 per atom it counts (fix rigid/small removes the spheres' rotations too): use compute temp/sphere, as LAMMPS's 2025 examples do (thermo_modify temp)"
+                } else {
+                    ""
+                }
+            ))
+            .word(c.id.clone()));
         }
         Ok(super::temperature(
             &sim.sys().atoms,

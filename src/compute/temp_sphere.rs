@@ -8,7 +8,7 @@
 //! sphere, 3 or 0 for a point particle (radius 0), in 2d 3 or 1 per disc and 2 or 0 per point;
 //! then less extra/dof, which is the dimension by default
 //! and 0 for `dof rotate` (LAMMPS 2025 sets it so in the constructor; a later `compute_modify
-//! extra/dof` replaces it in both modes), and less the fixes' (none of sable's fixes removes
+//! extra/dof` replaces it in both modes), and less the fixes' (fix rigid/small's constraints; before, none of sable's fixes removed
 //! any). A negative count with atoms in the group is an error, as in LAMMPS.
 //!
 //! Scalar: sum (v.v) m + (w.w) 0.4 m R R per atom, in atom order and with LAMMPS's grouping of
@@ -93,7 +93,13 @@ pub(crate) struct TempSphere {
 impl TempSphere {
     /// LAMMPS `ComputeTempSphere::dof_compute`: in 3d 6 or 3 per sphere, 3 or 0 per point
     /// particle; in 2d 3 or 1 per disc, 2 or 0 per point; less extra/dof.
-    fn count(&mut self, atoms: &Atoms, c: &ComputeInfo, dimension: usize) -> Result<()> {
+    fn count(
+        &mut self,
+        atoms: &Atoms,
+        c: &ComputeInfo,
+        dimension: usize,
+        fix_dof: f64,
+    ) -> Result<()> {
         let mut count = 0usize;
         let mut natoms = 0usize;
         for i in 0..atoms.len() {
@@ -111,7 +117,8 @@ impl TempSphere {
                 (false, true, true) => 1,
             };
         }
-        self.dof = count as f64 - self.settings.extra_dof;
+        // less the fixes' (rigid bodies: LAMMPS `fix_dof`)
+        self.dof = count as f64 - (self.settings.extra_dof + fix_dof);
         if self.dof < 0.0 && natoms > 0 {
             return Err(Diag::new(format!(
                 "compute {} (temp/sphere) has {} degrees of freedom for its {natoms} atoms: lower compute_modify extra/dof (LAMMPS: Temperature compute degrees of freedom < 0)",
@@ -144,7 +151,12 @@ impl ComputeStyle for TempSphere {
         Some(&mut self.settings)
     }
     fn init(&mut self, sim: &dyn Pointers, c: &ComputeInfo) -> Result<()> {
-        self.count(&sim.sys().atoms, c, sim.dimension())
+        self.count(
+            &sim.sys().atoms,
+            c,
+            sim.dimension(),
+            crate::fix::fix_dof(sim, c.groupbit),
+        )
     }
     fn compute_scalar(&mut self, sim: &mut dyn Pointers, c: &ComputeInfo) -> Result<f64> {
         let a = &sim.sys().atoms;
@@ -160,7 +172,12 @@ impl ComputeStyle for TempSphere {
             t += (w.x * w.x + w.y * w.y + w.z * w.z) * INERTIA * m * r * r;
         }
         if self.settings.dynamic {
-            self.count(&sim.sys().atoms, c, sim.dimension())?;
+            self.count(
+                &sim.sys().atoms,
+                c,
+                sim.dimension(),
+                crate::fix::fix_dof(sim, c.groupbit),
+            )?;
         }
         // tfactor = mvv2e / (dof kB), mvv2e = 1 in the units sable has
         let tfactor = if self.dof > 0.0 {

@@ -6,7 +6,9 @@
 //! the angular velocity and the torque, omega_x = omega_y = 0 and tau_x = tau_y = 0. A disc then
 //! only spins about z. The run's integrator does the rest: with fz = 0 and vz = 0 a bead at z = 0
 //! stays there. LAMMPS asks for the fix to come after the fixes that have their own 2d hook
-//! (`enforce2d_flag`: the rigid-body fixes, which sable does not have), and refuses it in 3d.
+//! (`enforce2d_flag`: fix rigid/small), and refuses it in 3d. LAMMPS's enforce2d then calls
+//! their hook; sable's rigid fix applies its own at its setup and final integration, where
+//! LAMMPS applies it too, which leaves the same bodies (nothing reads them in between).
 
 use crate::atoms::{Atoms, V3};
 use crate::engine::system::System;
@@ -70,6 +72,20 @@ impl FixStyle for Enforce2d {
                 "fix enforce2d is for 2d runs: this one is 3d (LAMMPS: Cannot use fix enforce2d with 3d simulation)",
             )
             .word(f.id.clone()));
+        }
+        // LAMMPS FixEnforce2D::init: the fixes with a 2d hook of their own (rigid bodies) come
+        // first, as enforce2d calls their hook after its own zeroing
+        let mut seen_self = false;
+        for g in sim.fixes().values() {
+            if g.id == f.id {
+                seen_self = true;
+            } else if seen_self && g.state.enforce2d_flag() {
+                return Err(Diag::new(format!(
+                    "fix {} must be defined after fix {} {} (LAMMPS: Fix enforce2d must be defined after fix {})",
+                    f.id, g.id, g.style, g.style
+                ))
+                .word(f.id.clone()));
+            }
         }
         Ok(())
     }

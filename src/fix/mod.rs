@@ -21,6 +21,8 @@ pub mod nve;
 pub mod nve_sphere;
 pub mod pour;
 pub mod print;
+pub mod property_atom;
+pub mod rigid_small;
 pub mod setforce;
 pub mod table;
 pub mod viscous;
@@ -46,6 +48,12 @@ pub mod mask {
     pub(crate) const END_OF_STEP: u32 = 1 << 4;
     /// sable's own: `prepare` (evaluate the deck's variables) before each of its hooks
     pub(crate) const PREPARE: u32 = 1 << 5;
+    /// LAMMPS `PRE_NEIGHBOR` (and `setup_pre_neighbor`): after the wrap and sort of a rebuild,
+    /// before the list build
+    pub(crate) const PRE_NEIGHBOR: u32 = 1 << 6;
+    /// a `setup` of its own at the run's setup force call (LAMMPS `Fix::setup`, called in fix
+    /// order with the other fixes' setup, which for the force fixes is their `post_force`)
+    pub(crate) const SETUP: u32 = 1 << 7;
 }
 
 /// The table entry of a fix style, next to its code in the style's file: its documentation
@@ -191,7 +199,25 @@ pub trait FixStyle: FixBase + std::fmt::Debug + Send + Sync + 'static {
     fn pre_exchange(&mut self, _sys: &mut System, _c: &mut StepCtx) -> Result<Option<usize>> {
         Ok(None)
     }
+    /// On a rebuild step after the wrap and the sort, before the list build (LAMMPS
+    /// `pre_neighbor`); `setup`: at the run's setup (LAMMPS `setup_pre_neighbor`).
+    fn pre_neighbor(&mut self, _sys: &mut System, _c: &mut StepCtx, _setup: bool) -> Result<()> {
+        Ok(())
+    }
+    /// At the run's setup, after the forces, in fix order among the `post_force` fixes' setup
+    /// calls (LAMMPS `Fix::setup`); mask [`mask::SETUP`].
+    fn setup(&mut self, _sys: &mut System, _c: &mut StepCtx) -> Result<()> {
+        Ok(())
+    }
     fn post_force(&mut self, _sys: &mut System, _c: &mut StepCtx) -> Result<()> {
+        Ok(())
+    }
+    /// A molecule an inserting fix has just created for this fix (LAMMPS `set_molecule`).
+    fn set_molecule(
+        &mut self,
+        _sys: &mut System,
+        _m: &crate::engine::system::NewMolecule,
+    ) -> Result<()> {
         Ok(())
     }
     fn final_integrate(&mut self, _sys: &mut System, _c: &mut StepCtx) -> Result<()> {
@@ -226,6 +252,20 @@ pub trait FixStyle: FixBase + std::fmt::Debug + Send + Sync + 'static {
     /// Sets the positions and velocities of its atoms (a motion prescribed, not integrated).
     fn prescribes_motion(&self) -> bool {
         false
+    }
+    /// The degrees of freedom it removes from the temperature of the atoms of `groupbit`
+    /// (LAMMPS `dof_flag` and `Fix::dof`): the constraints of rigid bodies.
+    fn dof(&self, _sys: &System, _groupbit: u32) -> f64 {
+        0.0
+    }
+    /// It has a 2d hook of its own that `fix enforce2d` must come after (LAMMPS
+    /// `enforce2d_flag`: the rigid-body fixes).
+    fn enforce2d_flag(&self) -> bool {
+        false
+    }
+    /// The molecule template it uses (LAMMPS `extract("onemol")`), by ID.
+    fn molecule_template(&self) -> Option<&str> {
+        None
     }
     /// Puts energy into the system (a moving wall, a prescribed motion): why the run's energy
     /// watch is off.
@@ -440,6 +480,10 @@ pub struct HookLists {
     pub initial_integrate: Vec<usize>,
     pub pre_exchange: Vec<usize>,
     pub post_force: Vec<usize>,
+    /// the fixes called at the setup force call, in fix order: `post_force` (their LAMMPS
+    /// `setup`) or `setup`
+    pub setup: Vec<usize>,
+    pub pre_neighbor: Vec<usize>,
     pub final_integrate: Vec<usize>,
     pub end_of_step: Vec<usize>,
 }
@@ -450,10 +494,22 @@ impl HookLists {
             initial_integrate: hook_list(fixes, mask::INITIAL_INTEGRATE),
             pre_exchange: hook_list(fixes, mask::PRE_EXCHANGE),
             post_force: hook_list(fixes, mask::POST_FORCE),
+            setup: hook_list(fixes, mask::POST_FORCE | mask::SETUP),
+            pre_neighbor: hook_list(fixes, mask::PRE_NEIGHBOR),
             final_integrate: hook_list(fixes, mask::FINAL_INTEGRATE),
             end_of_step: hook_list(fixes, mask::END_OF_STEP),
         }
     }
+}
+
+/// The degrees of freedom the fixes remove from a temperature of group `groupbit` (LAMMPS
+/// `Compute::adjust_dof_fix`).
+pub(crate) fn fix_dof(sim: &dyn Pointers, groupbit: u32) -> f64 {
+    let sys = sim.sys();
+    sim.fixes()
+        .values()
+        .map(|f| f.state.dof(sys, groupbit))
+        .sum()
 }
 
 /// The group bit of the fix that freezes atoms (0: none).

@@ -42,6 +42,10 @@ pub struct PourFix {
     pub groupbit: u32,
     /// the line printed once the schedule is known
     pub info_printed: bool,
+    /// the column of molecule IDs (`fix property/atom mol`), found at run setup
+    molcol: Option<crate::atoms::ColumnId>,
+    /// `id next`: the largest molecule ID so far
+    maxmol_next: Option<i64>,
 }
 
 impl PartialEq for PourFix {
@@ -92,9 +96,19 @@ pub fn check_words(
             return Err(Diag::new(format!("expected {what} below 2^31")).word(a.w[k].text.clone()));
         }
     }
+    let molecule_mode = (3..a.len()).any(|k| a.w[k].text == "mol");
     if let Some(sim) = sim {
         let ntypes = sim.ntypes() as i64;
-        if !(1..=ntypes).contains(&a.int(1, "the atom type")?) {
+        let t = a.int(1, "the atom type")?;
+        if molecule_mode {
+            // with mol, the type is an offset added to the template's types
+            if !(0..=ntypes).contains(&t) {
+                return Err(Diag::new(format!(
+                    "expected the atom type offset in 0..{ntypes} (with mol it is added to the template's types)"
+                ))
+                .word(a.w[1].text.clone()));
+            }
+        } else if !(1..=ntypes).contains(&t) {
             return Err(Diag::new(format!("expected the atom type in 1..{ntypes}"))
                 .word(a.w[1].text.clone()));
         }
@@ -198,9 +212,50 @@ pub fn check_words(
                 i += 2;
             }
             "ignore" => i += 1,
-            "mol" | "molfrac" | "rigid" | "shake" => {
+            "mol" => {
+                let mid = a.word(i + 1, "a molecule template ID")?;
+                if let Some(sim) = sim {
+                    let m = sim.molecule(mid)?;
+                    let t = a.int(1, "the atom type")?;
+                    if t + m.ntypes as i64 > sim.ntypes() as i64 {
+                        return Err(Diag::new(format!(
+                            "the template's types offset by {t} go beyond the box's {} atom types (LAMMPS: Invalid atom type in fix pour mol command)",
+                            sim.ntypes()
+                        ))
+                        .word(mid));
+                    }
+                }
+                i += 2;
+            }
+            "molfrac" => {
+                if !(3..i).any(|k| a.w[k].text == "mol") {
+                    return Err(Diag::new(
+                        "molfrac needs the mol keyword before it (LAMMPS: must specify mol keyword before molfrac)",
+                    )
+                    .word(kw));
+                }
+                let f = a.positive(i + 1, "the fraction of the template's molecule")?;
+                if (f - 1.0).abs() > 0.001 {
+                    return Err(Diag::new(
+                        "expected molfrac 1.0: sable's templates hold one molecule each, which every insertion takes (LAMMPS: Illegal fix pour command molfrac)",
+                    )
+                    .word(a.w[i + 1].text.clone()));
+                }
+                i += 2;
+            }
+            "rigid" => {
+                if !(3..a.len()).any(|k| a.w[k].text == "mol") {
+                    return Err(Diag::new(
+                        "rigid needs the mol keyword: only molecules can be rigid bodies (LAMMPS: Cannot use fix pour rigid and not molecule)",
+                    )
+                    .word(kw));
+                }
+                a.word(i + 1, "the ID of a fix rigid/small")?;
+                i += 2;
+            }
+            "shake" => {
                 return Err(Diag::new(
-                    "sable does not support this fix pour keyword yet (no molecules)",
+                    "fix pour shake is not supported: sable's molecules have no bonds to constrain",
                 )
                 .word(kw))
             }
@@ -310,8 +365,11 @@ impl PourFix {
                 },
             })
         };
-        let params = PourParams::parse(&refs, sim.ntypes() as i32, &lookup, sim.dimension())
+        let mut params = PourParams::parse(&refs, sim.ntypes() as i32, &lookup, sim.dimension())
             .map_err(Diag::new)?;
+        if let Some(mid) = &params.mol {
+            params.template = Some(sim.molecule(mid)?);
+        }
         if let Some(n) = legacy_note {
             sim.note_once(&n);
         }
@@ -321,6 +379,8 @@ impl PourFix {
             defined_step: sim.sys().step,
             groupbit,
             info_printed: false,
+            molcol: None,
+            maxmol_next: None,
         })
     }
 
@@ -328,9 +388,20 @@ impl PourFix {
         self.pour.as_ref().and_then(|p| p.next_insertion_step())
     }
 
+    /// The largest radius it inserts (LAMMPS `extract("radius")`): with `mol`, the template's
+    /// largest atom.
     pub fn max_radius(&self) -> f64 {
-        self.params.max_radius()
+        match &self.params.template {
+            Some(t) => (0..t.natoms()).map(|i| t.radius_of(i)).fold(0.0, f64::max),
+            None => self.params.max_radius(),
+        }
     }
+}
+
+/// The largest molecule ID (LAMMPS `FixPour::find_maxid`), 0 without molecule IDs.
+fn max_molecule(sys: &System, col: Option<crate::atoms::ColumnId>) -> i64 {
+    col.and_then(|c| sys.atoms.column(c))
+        .map_or(0, |e| e.data.iter().fold(0.0f64, |m, &v| m.max(v)) as i64)
 }
 
 /// The (single, constant) gravity fix pour needs.
@@ -396,6 +467,35 @@ impl FixStyle for PourFix {
                 .map_err(|m| Diag::new(m).in_command(&f.origin, "fix pour"))?,
         }
         self.pour.as_mut().unwrap().setup_run(step);
+        // molecule mode: the molecule IDs, and the rigid fix with the same template (LAMMPS
+        // FixPour::init)
+        if self.params.template.is_some() {
+            self.molcol = crate::fix::property_atom::molecule_column(sim);
+            if self.params.id_mode == crate::fix::pour::core::PourIdMode::Next
+                && self.maxmol_next.is_none()
+            {
+                self.maxmol_next = Some(max_molecule(sim.sys(), self.molcol));
+            }
+        }
+        if let Some(rid) = &self.params.rigid {
+            let Some(r) = sim.fixes().get(rid) else {
+                return Err(Diag::new(format!(
+                    "fix pour rigid {rid}: no fix with this ID (LAMMPS: Fix pour rigid fix {rid} does not exist)"
+                ))
+                .word(rid.clone())
+                .in_command(&f.origin, "fix pour"));
+            };
+            if r.state.molecule_template() != self.params.mol.as_deref() {
+                return Err(Diag::new(format!(
+                    "fix pour uses molecule template {} but fix {rid} ({}) uses {} (LAMMPS: Fix pour and fix rigid/small not using same molecule template ID)",
+                    self.params.mol.as_deref().unwrap_or("none"),
+                    r.style,
+                    r.state.molecule_template().unwrap_or("none")
+                ))
+                .word(rid.clone())
+                .in_command(&f.origin, "fix pour"));
+            }
+        }
         Ok(())
     }
 
@@ -413,7 +513,16 @@ impl FixStyle for PourFix {
         let ins = pour.insert(c.step, &xs, &sys.atoms.radius, &d);
         let base = pour.id_base(maxtag);
         let first_new = sys.atoms.len();
+        // molecule mode: the k-th molecule of the event takes the IDs after the largest so far
+        // (LAMMPS: maxmol + 1, or + the template's own IDs, then maxmol += their count)
+        let maxmol = match self.maxmol_next {
+            Some(m) => m,
+            None => max_molecule(sys, self.molcol),
+        };
+        let template = self.params.template.clone();
+        let mut firsts: Vec<Option<(usize, usize)>> = vec![None; ins.molecules.len()];
         for b in &ins.beads {
+            let i = sys.atoms.len();
             sys.atoms.push(NewAtom {
                 tag: base + b.seq as i64 + 1,
                 type_: b.atom_type,
@@ -422,12 +531,44 @@ impl FixStyle for PourFix {
                 omega: V3::new(b.omega[0], b.omega[1], b.omega[2]),
                 radius: b.radius,
                 rmass: b.rmass,
-                image: [0; 3],
+                image: b.image,
             });
+            if let (Some((k, m)), Some(t)) = (b.mol_atom, &template) {
+                firsts[k].get_or_insert((i, i)).1 = i + 1;
+                if let Some(e) = self.molcol.and_then(|c| sys.atoms.column_mut(c)) {
+                    let base_id = maxmol + k as i64 * t.nmolecules;
+                    e.data[i] = match &t.molecule {
+                        Some(ids) => (base_id + ids[m]) as f64,
+                        None => (base_id + 1) as f64,
+                    };
+                }
+            }
         }
         let n = sys.atoms.len();
         for i in first_new..n {
             sys.atoms.mask[i] |= groupbit;
+        }
+        if let Some(t) = &template {
+            if let Some(m) = self.maxmol_next.as_mut() {
+                *m += t.nmolecules * ins.molecules.len() as i64;
+            }
+            if let Some(rid) = &self.params.rigid {
+                for (m, first) in ins.molecules.iter().zip(&firsts) {
+                    // (a molecule none of whose atoms was created makes no body)
+                    let Some(&(first, end)) = first.as_ref() else {
+                        continue;
+                    };
+                    sys.new_molecules.push(crate::engine::system::NewMolecule {
+                        fix: rid.clone(),
+                        first,
+                        end,
+                        tagprev: base + m.first_seq as i64,
+                        xgeom: m.xgeom,
+                        vcm: m.v,
+                        quat: m.quat,
+                    });
+                }
+            }
         }
         sys.natoms += ins.beads.len() as u64;
         c.warnings.extend(ins.warning);

@@ -550,33 +550,17 @@ impl FixStyle for WallGran {
         mask::POST_FORCE
     }
     fn post_force(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
-        let atoms = &mut sys.atoms;
-        let crossed = match c.column.filter(|_| self.has_history()) {
-            Some(col) => {
-                // the history column taken out while the wall works on the atoms
-                let mut h = atoms.take_column(col);
-                let r = self.forces(
-                    atoms,
-                    c.groupbit,
-                    Some(&mut h),
-                    c.step,
-                    c.dt,
-                    c.update,
-                    c.omega,
-                );
-                atoms.put_column(col, h);
-                r
-            }
-            None => self.forces(atoms, c.groupbit, None, c.step, c.dt, c.update, c.omega),
-        };
-        if let Some(x) = crossed {
-            c.crossed = c.crossed.or(Some(crate::fix::Crossing {
-                index: x.index,
-                dim: x.dim,
-                wall: x.wall,
-            }));
+        // an atom of a rigid body meets the wall with its body's mass (LAMMPS `mass_rigid`):
+        // those masses stand in the mass column while the wall works
+        let bodies = sys.mass_rigid.len() == sys.atoms.len() && !sys.mass_rigid.is_empty();
+        if bodies {
+            std::mem::swap(&mut sys.atoms.rmass, &mut sys.mass_rigid);
         }
-        Ok(())
+        let r = self.post_force_masses(sys, c);
+        if bodies {
+            std::mem::swap(&mut sys.atoms.rmass, &mut sys.mass_rigid);
+        }
+        r
     }
     fn energy_input(&self, id: &str) -> Option<String> {
         self.motion().map(|_| format!("the wall of fix {id} moves"))
@@ -766,4 +750,37 @@ pub(crate) fn modern_wall_gran_inexact(law: GranLaw, p: &GranParams) -> Option<S
         );
     }
     (!why.is_empty()).then(|| why.join("; "))
+}
+
+impl WallGran {
+    /// [`FixStyle::post_force`] with the contact masses in place.
+    fn post_force_masses(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
+        let atoms = &mut sys.atoms;
+        let crossed = match c.column.filter(|_| self.has_history()) {
+            Some(col) => {
+                // the history column taken out while the wall works on the atoms
+                let mut h = atoms.take_column(col);
+                let r = self.forces(
+                    atoms,
+                    c.groupbit,
+                    Some(&mut h),
+                    c.step,
+                    c.dt,
+                    c.update,
+                    c.omega,
+                );
+                atoms.put_column(col, h);
+                r
+            }
+            None => self.forces(atoms, c.groupbit, None, c.step, c.dt, c.update, c.omega),
+        };
+        if let Some(x) = crossed {
+            c.crossed = c.crossed.or(Some(crate::fix::Crossing {
+                index: x.index,
+                dim: x.dim,
+                wall: x.wall,
+            }));
+        }
+        Ok(())
+    }
 }

@@ -502,6 +502,12 @@ impl FixStyle for WallGranRegion {
         if let Some(m) = &self.region.motion {
             self.vel.set(m, c.step, c.dt);
         }
+        // an atom of a rigid body meets the wall with its body's mass (LAMMPS `mass_rigid`):
+        // those masses stand in the mass column while the wall works
+        let bodies = sys.mass_rigid.len() == sys.atoms.len() && !sys.mass_rigid.is_empty();
+        if bodies {
+            std::mem::swap(&mut sys.atoms.rmass, &mut sys.mass_rigid);
+        }
         let atoms = &mut sys.atoms;
         let r = match c.column.filter(|_| self.has_history()) {
             Some(col) => {
@@ -513,6 +519,9 @@ impl FixStyle for WallGranRegion {
             }
             None => self.forces(atoms, c.groupbit, None, c.dt, c.update, c.omega),
         };
+        if bodies {
+            std::mem::swap(&mut sys.atoms.rmass, &mut sys.mass_rigid);
+        }
         r.map_err(|e| e.at_step(c.step))
     }
     fn energy_input(&self, id: &str) -> Option<String> {

@@ -172,7 +172,7 @@ fn check(sim: &mut Sim) -> Result<()> {
     Ok(())
 }
 
-fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
+fn rebuild(sim: &mut Sim, plan: &Plan, setup: bool) -> Result<()> {
     let t = Instant::now();
     let domain = sim.sys.domain.as_mut().expect("run needs a box");
     domain.pbc(&mut sim.sys.atoms);
@@ -182,6 +182,15 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
     }
     // spatial sort at setup and from the due step on (LAMMPS: after exchange, before borders)
     crate::run::sort::at_rebuild(sim)?;
+    // the pre_neighbor fixes (LAMMPS `Modify::pre_neighbor`, `setup_pre_neighbor` at setup):
+    // the rigid bodies find their atoms again and give the contacts their masses
+    sim.sys.mass_rigid.clear();
+    for &k in &plan.hooks.pre_neighbor {
+        let mut c = hook_ctx(sim, plan, k, !setup);
+        let r = sim.fixes[k].state.pre_neighbor(&mut sim.sys, &mut c, setup);
+        warn_all(sim, &c);
+        r?;
+    }
     let t1 = Instant::now();
     sim.timers.comm += (t1 - t).as_secs_f64();
     let domain = sim.sys.domain.as_ref().unwrap();
@@ -233,6 +242,7 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
         &plan.force_params(),
         &mut sim.sys.neigh,
         &mut sim.sys.atoms,
+        &sim.sys.mass_rigid,
         sim.sys.dt,
         update,
         crate::engine::force::Virial {
@@ -259,12 +269,23 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     sim.vatom = vatom;
     let t1 = Instant::now();
     sim.timers.pair += (t1 - t).as_secs_f64();
-    // the post_force fixes in definition order (gravity, freeze, walls)
+    // the post_force fixes in definition order (gravity, freeze, walls); at the setup, with the
+    // fixes that have a setup of their own (LAMMPS `Modify::setup`: every fix's `setup`, which
+    // for these is their `post_force`)
     let mut crossed = None;
-    for &k in &plan.hooks.post_force {
+    let list = if update {
+        &plan.hooks.post_force
+    } else {
+        &plan.hooks.setup
+    };
+    for &k in list {
         let mut c = hook_ctx(sim, plan, k, update);
-        let r = prepare(sim, k, crate::fix::mask::POST_FORCE)
-            .and_then(|()| sim.fixes[k].state.post_force(&mut sim.sys, &mut c));
+        let r = if sim.fixes[k].has(crate::fix::mask::POST_FORCE) {
+            prepare(sim, k, crate::fix::mask::POST_FORCE)
+                .and_then(|()| sim.fixes[k].state.post_force(&mut sim.sys, &mut c))
+        } else {
+            sim.fixes[k].state.setup(&mut sim.sys, &mut c)
+        };
         crossed = crossed.or(c.crossed.map(|c| (sim.fixes[k].id.clone(), c)));
         warn_all(sim, &c);
         if let Err(e) = r {
@@ -351,7 +372,12 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
     crate::compute::eval::init_all(sim)?;
     crate::io::thermo::check_compatible(sim)?;
     crate::fix::setup_run(sim)?;
-    rebuild(sim, plan)?;
+    rebuild(sim, plan, true)?;
+    if !plan.hooks.pre_neighbor.is_empty() {
+        // LAMMPS counts the degrees of freedom in the computes' setup, after the rigid bodies
+        // are set up (`Modify::setup`)
+        crate::compute::eval::init_all(sim)?;
+    }
     // LAMMPS counts builds and dangerous builds per run, the setup build excluded
     sim.sys.neigh.nbuilds = 0;
     sim.sys.neigh.ndanger = 0;
@@ -410,8 +436,19 @@ fn step(sim: &mut Sim, plan: &Plan, checks: &mut crate::run::stability::Checks) 
                 crate::fix::set_arrays(sim, first)?;
             }
         }
+        // molecules just inserted become rigid bodies (LAMMPS: fix pour calls the rigid fix's
+        // set_molecule)
+        for m in std::mem::take(&mut sim.sys.new_molecules) {
+            let Some(k) = sim.fixes.get_index_of(&m.fix) else {
+                return Err(Diag::new(format!(
+                    "no fix {} for the molecules of an insertion",
+                    m.fix
+                )));
+            };
+            sim.fixes[k].state.set_molecule(&mut sim.sys, &m)?;
+        }
         sim.timers.modify += t.elapsed().as_secs_f64();
-        rebuild(sim, plan)?;
+        rebuild(sim, plan, false)?;
     }
     forces(sim, plan, true)?;
     let t = Instant::now();

@@ -63,6 +63,20 @@ impl Pointers for Sim {
     fn groups(&self) -> &Groups {
         &self.groups
     }
+    fn molecule(&self, id: &str) -> Result<std::sync::Arc<crate::molecule::Molecule>> {
+        self.molecules.get(id).cloned().ok_or_else(|| {
+            let mut d = Diag::new(
+                "no molecule template with this ID (define it with the molecule command)",
+            )
+            .word(id);
+            if let Some(h) =
+                crate::error::did_you_mean(id, self.molecules.keys().map(|s| s.as_str()))
+            {
+                d = d.help(h);
+            }
+            d
+        })
+    }
     fn regions(&self) -> &IndexMap<String, Region> {
         &self.regions
     }

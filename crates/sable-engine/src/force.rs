@@ -147,7 +147,8 @@ enum Kernel {
 /// Pair forces into `atoms.f` and `atoms.torque`. Returns which of the two it wrote for every
 /// atom (the gather assigns the sums, which equals adding them to cleared arrays: a sum that
 /// starts at +0.0 is never -0.0); the caller clears the others (LAMMPS `force_clear`) and runs
-/// the fixes' `post_force` after.
+/// the fixes' `post_force` after. `mass_rigid`: the masses of the atoms in contacts, their rigid
+/// bodies' for the atoms in one ([`crate::system::System::mass_rigid`]; empty: `atoms.rmass`).
 /// `update` is false on the setup force call: the shear history is then not incremented
 /// (LAMMPS `shearupdate`). `virial` asks for the pair virial (global and/or per atom), only on
 /// the steps whose output reads it.
@@ -155,6 +156,7 @@ pub fn pair_compute(
     plan: &Params,
     nl: &mut NeighList,
     atoms: &mut Atoms,
+    mass_rigid: &[f64],
     dt: f64,
     update: bool,
     virial: Virial<'_>,
@@ -197,7 +199,13 @@ pub fn pair_compute(
             v: &atoms.v,
             omega: &atoms.omega,
             radius: &atoms.radius,
-            rmass: &atoms.rmass,
+            // the mass of an atom in a contact: its rigid body's, when it is in one (LAMMPS
+            // `mass_rigid`)
+            rmass: if mass_rigid.len() == atoms.len() {
+                mass_rigid
+            } else {
+                &atoms.rmass
+            },
             pi: &nl.pi,
             j: &nl.j,
             shift: &nl.shift,

@@ -34,6 +34,34 @@ pub struct System {
     pub atime: f64,
     /// the step at which `atime` was last set (LAMMPS `update->atimestep`)
     pub atime_step: i64,
+    /// the mass each atom has in a contact (LAMMPS's granular pair styles and fix wall/gran:
+    /// `rmass[i]`, or its rigid body's mass `mass_rigid[i]` when it is in one), set by a
+    /// rigid-body fix at each neighbor build; empty: the atoms' own masses
+    pub mass_rigid: Vec<f64>,
+    /// molecules an inserting fix has just created, for the rigid-body fix that owns them
+    /// (LAMMPS `FixRigidSmall::set_molecule`, which fix pour calls), taken by the run after the
+    /// insertion
+    pub new_molecules: Vec<NewMolecule>,
+}
+
+/// A molecule an inserting fix created from a template (LAMMPS `Fix::set_molecule`'s
+/// arguments).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NewMolecule {
+    /// the ID of the fix that makes it a rigid body
+    pub fix: String,
+    /// the index of its first atom (its atoms are `first..end`)
+    pub first: usize,
+    /// one past the index of its last atom
+    pub end: usize,
+    /// the atom ID before its first atom's (its atoms are `tagprev + 1 ..`)
+    pub tagprev: i64,
+    /// where its geometric center was put
+    pub xgeom: [f64; 3],
+    /// the velocity of its atoms
+    pub vcm: [f64; 3],
+    /// its rotation from the template (about the geometric center)
+    pub quat: [f64; 4],
 }
 
 impl System {

@@ -4,9 +4,12 @@
 //! bit.  Engine independent: the caller supplies the existing atoms and the
 //! box and receives the new beads.
 //!
-//! Scope: atom style sphere, 3-d, single atoms (no `mol`/`molfrac`/`rigid`/
-//! `shake`, which are rejected as unsupported), one MPI rank (the LAMMPS
-//! algorithm is rank-independent, so this equals any rank count).
+//! Scope: atom style sphere, 3-d and 2-d, single atoms or the molecules of
+//! one template (`mol`, LAMMPS's MOLECULE mode: a random rotation about the
+//! template's geometric center, every atom tested for overlap, each atom put
+//! back into the periodic box with its image flags; no density draw), one
+//! MPI rank (the LAMMPS algorithm is rank-independent, so this equals any
+//! rank count). `shake` is refused.
 //!
 //! The parameters (`PourParams`) are parsed in [`super::params`]; the random stream is
 //! LAMMPS's park generator (`crate::random::park`).
@@ -152,6 +155,25 @@ pub struct PouredBead {
     pub atom_type: i32,
     /// 0-based rank among the beads accepted in this event (ID offset).
     pub seq: usize,
+    /// image flags (a molecule's atom put back into the periodic box)
+    pub image: [i32; 3],
+    /// molecule mode: the molecule of the event it belongs to and the template
+    /// atom it is, 0-based
+    pub mol_atom: Option<(usize, usize)>,
+}
+
+/// One molecule of an event (molecule mode): what the rigid-body fix needs
+/// (LAMMPS `set_molecule`'s arguments).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PouredMolecule {
+    /// the position of its geometric center
+    pub xgeom: [f64; 3],
+    /// the velocity of its atoms
+    pub v: [f64; 3],
+    /// its rotation about the geometric center
+    pub quat: [f64; 4],
+    /// the `seq` of its first atom
+    pub first_seq: usize,
 }
 
 /// Result of one call to `Pour::insert`.
@@ -166,6 +188,8 @@ pub struct Insertion {
     pub accepted: i32,
     /// New beads to create, in LAMMPS's creation order.
     pub beads: Vec<PouredBead>,
+    /// The molecules accepted (molecule mode), in order.
+    pub molecules: Vec<PouredMolecule>,
     /// Accepted beads that LAMMPS does not create because their centre lies
     /// outside the current box (only possible if the box shrank below the
     /// region, e.g. shrink-wrapped boundaries).  LAMMPS still counts them
@@ -293,6 +317,11 @@ pub struct Pour {
     rc: f64,
     /// a 2d run: beads fall along -y from the block's top in y, at z = 0
     dim2: bool,
+    /// molecule mode: the template's farthest atom surface from its center
+    /// (LAMMPS `molradius_max`), the overlap margin of existing atoms
+    molradius_max: f64,
+    /// the largest radius of a new atom, for the overlap search
+    rmax_new: f64,
     grav: f64,
     dt: f64,
     nper: i32,
@@ -415,7 +444,18 @@ impl Pour {
         } else {
             MY_PI * rc * rc * (zhi - zlo)
         };
+        let molradius_max = params.template.as_ref().map_or(0.0, |m| m.molradius);
+        let rmax_new = match &params.template {
+            Some(m) => (0..m.natoms())
+                .map(|i| m.radius_of(i))
+                .fold(radius_max, f64::max),
+            None => radius_max,
+        };
         let volume_one = match &sizes {
+            _ if params.template.is_some() && dim2 => MY_PI * molradius_max * molradius_max,
+            _ if params.template.is_some() => {
+                MY_4PI3 * molradius_max * molradius_max * molradius_max
+            }
             Sizes::One(_) | Sizes::Range(..) if dim2 => MY_PI * radius_max * radius_max,
             Sizes::One(_) | Sizes::Range(..) => MY_4PI3 * radius_max * radius_max * radius_max,
             Sizes::Poly(r, f) => {
@@ -460,6 +500,8 @@ impl Pour {
             yc,
             rc,
             dim2,
+            molradius_max,
+            rmax_new,
             grav,
             dt,
             nper,
@@ -618,7 +660,7 @@ impl Pour {
         let (box_lo, box_hi) = (dom.boxlo, dom.boxhi);
 
         // existing atoms that could touch a new bead
-        let mut near = NearList::new(self.radius_max, dom);
+        let mut near = NearList::new(self.rmax_new, dom);
         for (x, &r) in existing_x.iter().zip(existing_radius) {
             if self.could_overlap(x, r, lo_current, hi_current, dom) {
                 near.push(*x, r);
@@ -634,6 +676,10 @@ impl Pour {
         let mut beads = Vec::new();
         let mut not_created = 0usize;
 
+        if let Some(t) = p.template.clone() {
+            return self
+                .insert_molecules(step, &t, nnew, near, n_near, lo_current, hi_current, dom);
+        }
         while nsuccess < nnew {
             let rn = self.rng.uniform();
             let h = hi_current - rn * rn * (hi_current - lo_current);
@@ -683,6 +729,8 @@ impl Pour {
                     rmass: 4.0 * MY_PI / 3.0 * radtmp * radtmp * radtmp * dens,
                     atom_type: p.atom_type,
                     seq,
+                    image: [0; 3],
+                    mol_atom: None,
                 });
             } else {
                 not_created += 1;
@@ -708,6 +756,142 @@ impl Pour {
             requested: nnew,
             accepted: nsuccess,
             beads,
+            molecules: Vec::new(),
+            not_created,
+            n_near,
+            attempts: attempt as i64,
+            warning,
+        }
+    }
+
+    /// The molecule mode of [`Pour::insert`] (LAMMPS `pre_exchange` with
+    /// `mode == MOLECULE`): per attempt a point at height h, the molfrac draw,
+    /// the rotation axis (3 draws in 3d; +z in 2d) and angle; every atom of
+    /// the turned molecule tested against the listed ones; per molecule the
+    /// velocity draws (no density: the template's masses).
+    #[allow(clippy::too_many_arguments)]
+    fn insert_molecules(
+        &mut self,
+        step: i64,
+        t: &crate::molecule::Molecule,
+        nnew: i32,
+        mut near: NearList,
+        n_near: usize,
+        lo_current: f64,
+        hi_current: f64,
+        dom: &Domain,
+    ) -> Insertion {
+        use crate::rigid_math as mx;
+        let p = self.params.clone();
+        let natom = t.natoms();
+        let maxiter = nnew.wrapping_mul(p.max_attempt);
+        let mut attempt: i32 = 0;
+        let mut nsuccess = 0;
+        let mut beads = Vec::new();
+        let mut molecules = Vec::new();
+        let mut not_created = 0usize;
+        let mut seq = 0usize;
+        let (box_lo, box_hi) = (dom.boxlo, dom.boxhi);
+        let up = if self.dim2 { 1 } else { 2 };
+        while nsuccess < nnew {
+            let rn = self.rng.uniform();
+            let h = hi_current - rn * rn * (hi_current - lo_current);
+            let mut placed = None;
+            while attempt < maxiter {
+                attempt += 1;
+                let coord = self.random_xy(h);
+                // which molecule of the template (one in sable): the draw is made
+                let rng = self.rng.uniform();
+                let mut imol = 0;
+                while imol + 1 < p.molfrac.len() && rng > p.molfrac[imol] {
+                    imol += 1;
+                }
+                let mut r = if self.dim2 {
+                    [0.0, 0.0, 1.0]
+                } else {
+                    [
+                        self.rng.uniform() - 0.5,
+                        self.rng.uniform() - 0.5,
+                        self.rng.uniform() - 0.5,
+                    ]
+                };
+                let theta = self.rng.uniform() * 2.0 * MY_PI;
+                mx::norm3(&mut r);
+                let quat = mx::axisangle_to_quat(&r, theta);
+                let rotmat = mx::quat_to_mat(&quat);
+                let mut coords = Vec::with_capacity(natom);
+                for i in 0..natom {
+                    let c = mx::matvec(&rotmat, &t.dx[i]);
+                    let mut x = V3::new(c[0] + coord[0], c[1] + coord[1], c[2] + coord[2]);
+                    let mut img = [0i32; 3];
+                    dom.remap(&mut x, &mut img);
+                    coords.push(([x.x, x.y, x.z], t.radius_of(i), img));
+                }
+                if !coords.iter().any(|(x, rad, _)| near.overlaps(*x, *rad)) {
+                    placed = Some((coord, quat, coords));
+                    break;
+                }
+            }
+            let Some((coord, quat, coords)) = placed else {
+                break;
+            };
+            nsuccess += 1;
+            for (x, rad, _) in &coords {
+                near.add(*x, *rad);
+            }
+            let v = if self.dim2 {
+                let vx = p.vx.0 + self.rng.uniform() * (p.vx.1 - p.vx.0);
+                let vy = -(p.vy2 * p.vy2 + 2.0 * self.grav * (coord[1] - hi_current)).sqrt();
+                [vx, vy, 0.0]
+            } else {
+                let vx = p.vx.0 + self.rng.uniform() * (p.vx.1 - p.vx.0);
+                let vy = p.vy.0 + self.rng.uniform() * (p.vy.1 - p.vy.0);
+                let vz = -(p.vz * p.vz + 2.0 * self.grav * (coord[2] - hi_current)).sqrt();
+                [vx, vy, vz]
+            };
+            molecules.push(PouredMolecule {
+                xgeom: coord,
+                v,
+                quat,
+                first_seq: seq,
+            });
+            for (m, (x, rad, img)) in coords.into_iter().enumerate() {
+                let inside = |d: usize| x[d] >= box_lo[d] && x[d] < box_hi[d];
+                let created =
+                    (0..3).filter(|&d| d != up).all(inside) && (inside(up) || x[up] >= box_hi[up]);
+                if created {
+                    beads.push(PouredBead {
+                        x,
+                        v,
+                        omega: [0.0; 3],
+                        radius: rad,
+                        rmass: t.mass_of(m),
+                        atom_type: p.atom_type + t.types[m],
+                        seq: seq + m,
+                        image: img,
+                        mol_atom: Some((molecules.len() - 1, m)),
+                    });
+                } else {
+                    not_created += 1;
+                }
+            }
+            seq += natom;
+        }
+        self.ninserted += nsuccess;
+        self.next_id_base += seq as i64;
+        let warning = (nsuccess < nnew).then(|| "Fewer insertions than requested".to_string());
+        if self.ninserted < self.params.n_insert {
+            self.next_step += self.nfreq as i64;
+        } else {
+            self.next_step = 0;
+        }
+        Insertion {
+            step,
+            performed: true,
+            requested: nnew,
+            accepted: nsuccess,
+            beads,
+            molecules,
             not_created,
             n_near,
             attempts: attempt as i64,
@@ -726,7 +910,11 @@ impl Pour {
         hi_current: f64,
         dom: &Domain,
     ) -> bool {
-        let delta = r + self.radius_max;
+        let delta = if self.params.template.is_some() {
+            r + self.molradius_max
+        } else {
+            r + self.radius_max
+        };
         if self.dim2 {
             if outside(dom, 0, x[0], self.xlo - delta, self.xhi + delta) {
                 return false;

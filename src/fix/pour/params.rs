@@ -109,6 +109,16 @@ pub struct PourParams {
     /// `ignore`: skip line/tri particles in the overlap test; no effect with
     /// atom style sphere, accepted and kept for completeness.
     pub ignore: bool,
+    /// `mol ID`: insert molecules of this template (LAMMPS MOLECULE mode); the
+    /// atom type is then an offset added to the template's types
+    pub mol: Option<String>,
+    /// `molfrac`: the cumulative fractions of the template's molecules (one
+    /// molecule per template in sable: `[1.0]`)
+    pub molfrac: Vec<f64>,
+    /// `rigid ID`: the fix rigid/small that makes each molecule a body
+    pub rigid: Option<String>,
+    /// the template of `mol`, set by the fix from the deck's molecules
+    pub template: Option<std::sync::Arc<crate::molecule::Molecule>>,
 }
 
 impl PourParams {
@@ -137,6 +147,10 @@ impl PourParams {
             vy2: 0.0,
             id_mode: PourIdMode::Max,
             ignore: false,
+            mol: None,
+            molfrac: Vec::new(),
+            rigid: None,
+            template: None,
         }
     }
 
@@ -171,8 +185,10 @@ impl PourParams {
         let mut id_mode = PourIdMode::Max;
         let mut ignore = false;
         let mut reg: Option<(String, RegionInfo)> = None;
-        let mut rigid = false;
+        let mut rigid: Option<String> = None;
         let mut shake = false;
+        let mut mol: Option<String> = None;
+        let mut molfrac: Vec<f64> = Vec::new();
 
         let need = |i: usize, n: usize, what: &str| -> Result<(), String> {
             if i + n > args.len() {
@@ -193,15 +209,31 @@ impl PourParams {
                     reg = Some((id.to_string(), info));
                     i += 2;
                 }
-                "mol" | "molfrac" => {
-                    return Err(format!(
-                        "fix pour keyword '{}' (molecule insertion) is not supported by sable",
-                        args[i]
-                    ));
+                "mol" => {
+                    need(i, 2, "pour mol")?;
+                    mol = Some(args[i + 1].to_string());
+                    // one molecule per template in sable (LAMMPS: nset of the template)
+                    molfrac = vec![1.0];
+                    i += 2;
+                }
+                "molfrac" => {
+                    if mol.is_none() {
+                        return Err(
+                            "Illegal fix pour command, must specify mol keyword before molfrac"
+                                .into(),
+                        );
+                    }
+                    need(i, 2, "pour molfrac")?;
+                    let f = num_arg(args[i + 1])?;
+                    if !(1.0 - EPSILON_MOLFRAC..=1.0 + EPSILON_MOLFRAC).contains(&f) {
+                        return Err(format!("Illegal fix pour command molfrac: {}", fmt_g(f)));
+                    }
+                    molfrac = vec![1.0];
+                    i += 2;
                 }
                 "rigid" => {
                     need(i, 2, "pour rigid")?;
-                    rigid = true;
+                    rigid = Some(args[i + 1].to_string());
                     i += 2;
                 }
                 "shake" => {
@@ -355,7 +387,7 @@ impl PourParams {
             }
         }
 
-        if atom_type <= 0 || atom_type > ntypes {
+        if mol.is_none() && (atom_type <= 0 || atom_type > ntypes) {
             return Err("Invalid atom type in fix pour command".into());
         }
         let (region_id, info) =
@@ -395,11 +427,14 @@ impl PourParams {
                 return Err("Must use a block or cylinder region with fix pour".into());
             }
         };
-        if rigid {
+        if rigid.is_some() && mol.is_none() {
             return Err("Cannot use fix pour rigid and not molecule".into());
         }
-        if shake {
+        if shake && mol.is_none() {
             return Err("Cannot use fix pour shake and not molecule".into());
+        }
+        if shake {
+            return Err("fix pour shake is not supported by sable (no bonds to constrain)".into());
         }
 
         Ok(PourParams {
@@ -419,6 +454,10 @@ impl PourParams {
             vy2,
             id_mode,
             ignore,
+            mol,
+            molfrac,
+            rigid,
+            template: None,
         })
     }
 
@@ -527,6 +566,9 @@ pub fn modernize_legacy_pour(line: &str, dimension: usize) -> Result<String, Str
 // ---------------------------------------------------------------------------
 
 /// LAMMPS `utils::numeric`: a decimal floating-point literal, else an error.
+/// The tolerance of a `molfrac` sum (LAMMPS `EPSILON` of fix pour).
+const EPSILON_MOLFRAC: f64 = 0.001;
+
 pub(super) fn num_arg(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(v) if is_double(s) => Ok(v),
