@@ -1390,3 +1390,109 @@ fn setup_2d_commands_as_lammps() {
         }
     }
 }
+
+/// The thermo rows (lines starting with a step number) of a screen output.
+fn thermo_rows(out: &str) -> Vec<String> {
+    screen_lines(out)
+        .into_iter()
+        .filter(|r| {
+            r.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<i64>().is_ok())
+        })
+        .collect()
+}
+
+#[test]
+fn rigid_bodies_poured_2d_as_lammps() {
+    // 2d: L-shaped bodies of five discs of two sizes and masses (molecule file of sable's own),
+    // poured with fix pour mol ... rigid (rotation about z, each atom tested for overlap),
+    // integrated by fix rigid/small molecule mol (body mass in the hertz/history contacts and
+    // walls, the spheres' spin from the body, its 2d hook), thermo ke from temp/sphere less
+    // the bodies' constraints; a second run sets the bodies up again from their atoms. Every
+    // thermo row (15 digits) of both runs and every dump file (15 digits, 11 frames through step
+    // 5000) are the bytes of LAMMPS's
+    let text = std::fs::read_to_string(root().join("tests/live/rigid_2d.in")).unwrap();
+    let Some((l, s)) = both("rigid-2d", &text, &["ell2d.mol"]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let (a, b) = (thermo_rows(&l.stdout), thermo_rows(&s.stdout));
+    assert_eq!(a.len(), 17 + 5, "{a:?}");
+    assert_eq!(b, a);
+    let names = files_of(&l, |n| n.starts_with("r2d.") && n.ends_with(".dump"));
+    assert_eq!(names.len(), 11);
+    assert_same_files(&l, &s, &names);
+    // the bodies were poured: 3 events of 7 bodies of 5 atoms
+    assert!(
+        a.last().unwrap().split_whitespace().nth(1) == Some("105"),
+        "{a:?}"
+    );
+    // the summary lines of the template and the fix, as LAMMPS prints them
+    for line in [
+        "  5 atoms with max type 2",
+        "  0 rigid bodies with 0 atoms",
+        "  2.2825424 = max distance from body owner to body atom",
+    ] {
+        assert!(l.stdout.contains(line), "LAMMPS: {line}\n{}", l.stdout);
+        assert!(s.stdout.contains(line), "sable: {line}\n{}", s.stdout);
+    }
+}
+
+#[test]
+fn rigid_bodies_poured_3d_as_lammps() {
+    // 3d: bodies of four spheres out of a plane, poured with random 3d rotations onto a
+    // hooke/history floor between side walls, fix rigid/small molecule mol, temp/sphere less 6
+    // per body kept; a second run sets them up again (reinit), then a new fix rigid/small makes
+    // the bodies again from the molecule IDs (owners by bounding-box center). Every thermo row
+    // (15 digits) of the three runs and every dump file (13 frames through step 6000) are the
+    // bytes of LAMMPS's
+    let text = std::fs::read_to_string(root().join("tests/live/rigid_3d.in")).unwrap();
+    let Some((l, s)) = both("rigid-3d", &text, &["bent3d.mol"]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let (a, b) = (thermo_rows(&l.stdout), thermo_rows(&s.stdout));
+    assert_eq!(a.len(), 17 + 5 + 5, "{a:?}");
+    assert_eq!(b, a);
+    let names = files_of(&l, |n| n.starts_with("r3d.") && n.ends_with(".dump"));
+    assert_eq!(names.len(), 13);
+    assert_same_files(&l, &s, &names);
+    for line in [
+        "  12 rigid bodies with 48 atoms",
+        "  1.3453624 = max distance from body owner to body atom",
+    ] {
+        assert!(l.stdout.contains(line), "LAMMPS: {line}");
+        assert!(s.stdout.contains(line), "sable: {line}");
+    }
+}
+
+#[test]
+fn pour_2d_molecule_example_as_lammps() {
+    // LAMMPS 22 Jul 2025's examples/pour/in.pour.2d.molecule, in a deck of sable's own with the
+    // same commands and numbers (the vshape molecule, 26 bodies every 3000 steps, hertz/history
+    // pair and walls, rigid/small, enforce2d, temp/sphere) for 6000 of its 25000 steps: thermo
+    // rows at 15 digits equal LAMMPS's
+    let deck =
+        "dimension 2\natom_style sphere\natom_modify map array\nboundary f fm p\nnewton off\n\
+        comm_modify vel yes cutoff 2.5\nfix prop all property/atom mol ghost yes\n\
+        region reg block 0 100 0 50 -0.5 0.5 units box\ncreate_box 1 reg\nneighbor 0.2 bin\n\
+        neigh_modify delay 0\npair_style gran/hertz/history 4000.0 NULL 100.0 NULL 0.5 0\n\
+        pair_coeff * *\ntimestep 0.001\nfix 2 all gravity 1.0 spherical 0.0 -180.0\n\
+        fix xwalls all wall/gran hertz/history 4000.0 NULL 100.0 NULL 0 1 xplane 0 100\n\
+        fix ywalls all wall/gran hertz/history 4000.0 NULL 100.0 NULL 0 1 yplane 0 NULL\n\
+        molecule object vshape.mol\nfix 3 all rigid/small molecule mol object\n\
+        region slab block 3.0 97.0 30 34.5 -0.5 0.5 units box\n\
+        fix ins all pour 500 0 4767548 vol 0.8 10 region slab mol object rigid 3\n\
+        fix 4 all enforce2d\ncompute 1 all erotate/sphere\ncompute Tsphere all temp/sphere\n\
+        thermo_style custom step atoms ke c_1 vol\n\
+        thermo_modify lost ignore norm no temp Tsphere format float %.15g\n\
+        compute_modify Tsphere dynamic/dof yes\nthermo 500\nrun 6000\n";
+    let Some((l, s)) = both("pour-2d-molecule", deck, &["vshape.mol"]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let (a, b) = (thermo_rows(&l.stdout), thermo_rows(&s.stdout));
+    assert_eq!(a.len(), 13, "{a:?}");
+    assert_eq!(b, a);
+}
