@@ -277,7 +277,13 @@ fn parse_keywords_and_errors() {
     for (s, msg) in cases {
         assert_eq!(parse(s).unwrap_err(), msg, "for '{s}'");
     }
-    assert!(parse("5 1 5 region slab mol foo")
+    // molecule mode: the params name the template (the fix resolves it), shake is refused
+    let p = parse("5 0 5 region slab mol foo rigid r").unwrap();
+    assert_eq!(
+        (p.mol.as_deref(), p.rigid.as_deref(), p.molfrac.as_slice()),
+        (Some("foo"), Some("r"), &[1.0][..])
+    );
+    assert!(parse("5 0 5 region slab mol foo shake s")
         .unwrap_err()
         .contains("not supported"));
 }
