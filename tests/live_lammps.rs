@@ -1468,27 +1468,28 @@ fn rigid_bodies_poured_3d_as_lammps() {
 }
 
 #[test]
-fn pour_2d_molecule_example_as_lammps() {
-    // LAMMPS 22 Jul 2025's examples/pour/in.pour.2d.molecule, in a deck of sable's own with the
-    // same commands and numbers (the vshape molecule, 26 bodies every 3000 steps, hertz/history
-    // pair and walls, rigid/small, enforce2d, temp/sphere) for 6000 of its 25000 steps: thermo
-    // rows at 15 digits equal LAMMPS's
+fn pour_2d_molecules_rigid_as_lammps() {
+    // what LAMMPS's examples/pour/in.pour.2d.molecule does, in a deck of sable's own (its own
+    // box, molecule, seed and stiffness): zigzag bodies of five discs poured in 2d with fix
+    // pour mol ... rigid, rigid/small, hertz/history pair and walls, enforce2d, temp/sphere
+    // with the bodies' degrees of freedom removed; 6000 steps: thermo rows at 15 digits equal
+    // LAMMPS's
     let deck =
         "dimension 2\natom_style sphere\natom_modify map array\nboundary f fm p\nnewton off\n\
         comm_modify vel yes cutoff 2.5\nfix prop all property/atom mol ghost yes\n\
-        region reg block 0 100 0 50 -0.5 0.5 units box\ncreate_box 1 reg\nneighbor 0.2 bin\n\
-        neigh_modify delay 0\npair_style gran/hertz/history 4000.0 NULL 100.0 NULL 0.5 0\n\
+        region reg block 0 80 0 40 -0.5 0.5 units box\ncreate_box 1 reg\nneighbor 0.2 bin\n\
+        neigh_modify delay 0\npair_style gran/hertz/history 3000.0 NULL 80.0 NULL 0.4 1\n\
         pair_coeff * *\ntimestep 0.001\nfix 2 all gravity 1.0 spherical 0.0 -180.0\n\
-        fix xwalls all wall/gran hertz/history 4000.0 NULL 100.0 NULL 0 1 xplane 0 100\n\
-        fix ywalls all wall/gran hertz/history 4000.0 NULL 100.0 NULL 0 1 yplane 0 NULL\n\
-        molecule object vshape.mol\nfix 3 all rigid/small molecule mol object\n\
-        region slab block 3.0 97.0 30 34.5 -0.5 0.5 units box\n\
-        fix ins all pour 500 0 4767548 vol 0.8 10 region slab mol object rigid 3\n\
+        fix xwalls all wall/gran hertz/history 3000.0 NULL 80.0 NULL 0 1 xplane 0 80\n\
+        fix ywalls all wall/gran hertz/history 3000.0 NULL 80.0 NULL 0 1 yplane 0 NULL\n\
+        molecule zig zigzag.mol\nfix 3 all rigid/small molecule mol zig\n\
+        region slab block 3.0 77.0 24 29.5 -0.5 0.5 units box\n\
+        fix ins all pour 300 0 8675309 vol 0.7 10 region slab mol zig rigid 3\n\
         fix 4 all enforce2d\ncompute 1 all erotate/sphere\ncompute Tsphere all temp/sphere\n\
         thermo_style custom step atoms ke c_1 vol\n\
         thermo_modify lost ignore norm no temp Tsphere format float %.15g\n\
         compute_modify Tsphere dynamic/dof yes\nthermo 500\nrun 6000\n";
-    let Some((l, s)) = both("pour-2d-molecule", deck, &["vshape.mol"]) else {
+    let Some((l, s)) = both("pour-2d-molecule", deck, &["zigzag.mol"]) else {
         return;
     };
     assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
