@@ -58,6 +58,8 @@ DECKS = [
 LEGACY = [
     ("examples/pour/in.pour (2013 form)", "pour", "in.pour", [], [], False),
     ("examples/pour/in.pour.2d (2013 form)", "pour", "in.pour.2d", [], [], False),
+    ("examples/pour/in.pour.2d.molecule (2013 form)", "pour", "in.pour.2d.molecule",
+     ["molecule.vshape"], [], False),
 ]
 
 
