@@ -3,6 +3,7 @@
 //! command that LAMMPS has but sable does not gets "not supported yet", anything else "unknown
 //! command" with the closest valid name.
 
+mod change_box;
 mod control;
 mod create_atoms;
 mod create_box;
@@ -339,6 +340,23 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 per-atom fix data before a run"
             ),
             cmd!(
+                "change_box",
+                change_box::change_box,
+                true,
+                Partial,
+                "change the box's size and faces",
+                "orthogonal boxes: `x|y|z final|delta|scale|volume`, `boundary`, `ortho`, \
+                `set`, `remap`, `units lattice|box`, applied in the order given as LAMMPS \
+                applies them (final and delta in lattice spacings whenever an x, y or z \
+                operation is there, as LAMMPS scales them; the box printed after each size \
+                change; image flags of a dimension made non-periodic reset with LAMMPS's \
+                warning; an m face's minimum becomes the box at the change); the atoms wrapped \
+                and the shrink-wrapped faces brought to them before and after: tests/live_lammps.rs \
+                `change_box_as_lammps`, the data files identical; an atom left outside a fixed \
+                face is lost at the next run, as on LAMMPS's one process. `xy`/`xz`/`yz` and \
+                `triclinic` refused: no triclinic boxes in sable"
+            ),
+            cmd!(
                 "displace_atoms",
                 displace_atoms::displace_atoms,
                 true,
@@ -667,7 +685,6 @@ pub const NOT_YET: &[&str] = &[
     "bond_coeff",
     "bond_style",
     "bond_write",
-    "change_box",
     "create_bonds",
     "delete_bonds",
     "dielectric",

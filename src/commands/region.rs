@@ -54,13 +54,8 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
                 (hi[d], scale_hi[d]) = coord(sim, a, 3 + 2 * d, d, true, names[2 * d + 1])?;
             }
             // keywords, then lattice scaling of the numeric bounds
+            // any of the six faces may be open (region.rst: 1 2 = xlo xhi, 3 4 = y, 5 6 = z)
             let (inside, lattice_units, open) = region_keywords(a, 8)?;
-            if let Some(k) = open.iter().position(|&o| o) {
-                return Err(Diag::new(
-                    "sable supports open faces on cylinder regions only (a block with open faces is not implemented yet)",
-                )
-                .word(format!("open {}", k + 1)));
-            }
             if lattice_units {
                 let s = sim.lattice.spacing;
                 for d in 0..3 {
@@ -86,7 +81,7 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
                     )));
                 }
             }
-            (Shape::Block { lo, hi }, (inside, [false; 6]), "block")
+            (Shape::Block { lo, hi }, (inside, open), "block")
         }
         "cylinder" => region_cylinder(sim, a)?,
         "sphere" => {
@@ -133,7 +128,8 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
             (Shape::Plane { p, n }, (inside, [false; 6]), "plane")
         }
         "union" | "intersect" => {
-            let count = a.int_min(2, 1, "the number of regions")? as usize;
+            // LAMMPS: at least 2 ("Illegal region union command")
+            let count = a.int_min(2, 2, "the number of regions (2 or more)")? as usize;
             let mut subs = Vec::with_capacity(count);
             for k in 0..count {
                 let rid = a.word(3 + k, "a region ID")?;
@@ -218,18 +214,13 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
         _ => 8,
     };
     let motion = region_motion(sim, a, first_keyword)?;
-    if let Shape::Union(rs) | Shape::Intersect(rs) = &shape {
+    // a moving region inside one is fine: it moves within it (LAMMPS RegUnion::pretransform)
+    if let Shape::Union(_) | Shape::Intersect(_) = &shape {
         if motion.is_some() {
             return Err(Diag::new(
                 "a union or intersect region cannot move (LAMMPS: Region union or intersect cannot be dynamic)",
             )
             .word(style));
-        }
-        if let Some(r) = rs.iter().find(|r| r.motion.is_some()) {
-            return Err(Diag::new(
-                "sable does not support a moving region inside a union or intersect yet",
-            )
-            .word(r.id.clone()));
         }
     }
     sim.regions.insert(
@@ -250,13 +241,13 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
 /// The serial of the next region defined ([`Region::serial`]).
 static NEXT_SERIAL: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
-/// Open faces: sable has them on cylinders only.
+/// Open faces: sable has them on blocks, cylinders and cones (region.rst).
 fn no_open(open: &[bool; 6]) -> Result<()> {
     match open.iter().position(|&o| o) {
-        Some(k) => Err(
-            Diag::new("sable supports open faces on cylinder regions only")
-                .word(format!("open {}", k + 1)),
-        ),
+        Some(k) => Err(Diag::new(
+            "sable supports open faces on block, cylinder and cone regions only",
+        )
+        .word(format!("open {}", k + 1))),
         None => Ok(()),
     }
 }
@@ -492,7 +483,13 @@ fn region_cone(sim: &mut Sim, a: &Args) -> Result<RegionParts> {
         a.f64(i, &what)
     };
     let (inside, lattice_units, open) = region_keywords(a, 9)?;
-    no_open(&open)?;
+    if let Some(k) = open.iter().skip(3).position(|&o| o) {
+        return Err(Diag::new(format!(
+            "a cone has faces 1 (lo end), 2 (hi end) and 3 (side) only (LAMMPS: Illegal region cone open face: {})",
+            k + 4
+        ))
+        .word(format!("open {}", k + 4)));
+    }
     let s = if lattice_units {
         sim.lattice.spacing
     } else {

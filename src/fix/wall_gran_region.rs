@@ -27,7 +27,7 @@
 //! previous displacement and angle are 0 from its constructor.
 
 use crate::atoms::Atoms;
-use crate::domain::{Contact, Motion, Region, CMAX};
+use crate::domain::{Contact, Motion, Region, Shape};
 use crate::engine::system::System;
 use crate::error::{Diag, Result};
 use crate::fix::wall_gran::{self, WallLaw};
@@ -67,7 +67,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
 fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     let w = WallGranRegion::parse(f.args, sim.gran(), f.header, sim.regions())?;
     if let Some(m) = &w.modern_form {
-        let curved = matches!(w.region.shape, crate::domain::Shape::Cylinder { .. });
+        let curved = curved(&w.region);
         sim.note_once(&format!(
             "legacy 'fix {} wall/gran/region {}' (model from the pair style) means '{m}' in LAMMPS 2025{}",
             f.header,
@@ -83,11 +83,21 @@ fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(w))
 }
 
-/// Contacts kept per bead: the largest `tmax` of the region styles (a block's corner, inside).
-pub(crate) const TMAX: usize = 3;
-/// Values per bead of the history array: ncontact, walls[TMAX], history[TMAX][3] (LAMMPS's
-/// `ncontact`, `walls`, `history_many`).
-pub(crate) const WIDTH: usize = 1 + TMAX + 3 * TMAX;
+/// Has the region a curved face (a cylinder's or a cone's side), where the 2013 and 2025 laws
+/// part?
+fn curved(r: &Region) -> bool {
+    match &r.shape {
+        Shape::Cylinder { .. } | Shape::Cone { .. } => true,
+        Shape::Union(rs) | Shape::Intersect(rs) => rs.iter().any(curved),
+        _ => false,
+    }
+}
+
+/// Values per bead of the history array for `tmax` contacts: ncontact, walls[tmax],
+/// history[tmax][3] (LAMMPS's `ncontact`, `walls`, `history_many`).
+pub(crate) const fn width(tmax: usize) -> usize {
+    1 + tmax + 3 * tmax
+}
 
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct WallGranRegion {
@@ -99,6 +109,9 @@ pub(crate) struct WallGranRegion {
     pub modern_form: Option<String>,
     /// the motion of a moving region, as LAMMPS's `Region` keeps it
     pub vel: RegionVel,
+    /// contacts kept per bead: the region's `tmax` when the fix was defined (LAMMPS sizes its
+    /// arrays then)
+    pub tmax: usize,
 }
 
 /// What LAMMPS's `Region` keeps of its motion for `set_velocity` and `velocity_contact`: the
@@ -203,6 +216,7 @@ impl WallGranRegion {
         Ok(WallGranRegion {
             law,
             region_id: rid.to_string(),
+            tmax: region.tmax(),
             region,
             modern_form,
             vel: RegionVel::default(),
@@ -230,6 +244,15 @@ impl WallGranRegion {
     /// again (LAMMPS `Region::init`: `vel_timestep = -1`).
     pub(crate) fn refresh(&mut self, regions: &indexmap::IndexMap<String, Region>) -> Result<bool> {
         let region = lookup(regions, &self.region_id)?;
+        if region.tmax() > self.tmax {
+            return Err(Diag::new(format!(
+                "region {} was defined again with more contacts per bead ({}) than when this fix was defined ({}): define the fix again after the region",
+                self.region_id,
+                region.tmax(),
+                self.tmax
+            ))
+            .word(self.region_id.clone()));
+        }
         let changed = region.serial != self.region.serial;
         self.region = region;
         if changed {
@@ -242,7 +265,7 @@ impl WallGranRegion {
     /// Forces and torques of the region's surface on the atoms of the group (LAMMPS
     /// `FixWallGranRegion::post_force`; the velocity of a moving region's wall was set for this
     /// step, [`RegionVel::set`]). `history` is
-    /// the per-atom array of [`WIDTH`] values when the law keeps history; `update` is false
+    /// the per-atom array of [`width`] values when the law keeps history; `update` is false
     /// during setup. Errs if a bead touches more faces than the region allows.
     #[allow(clippy::too_many_arguments)]
     pub fn forces(
@@ -256,9 +279,12 @@ impl WallGranRegion {
     ) -> Result<()> {
         let region = &self.region;
         let tmax = region.tmax();
+        let (hmax, width) = (self.tmax, width(self.tmax));
         let frictionless = self.frictionless();
         let legacy = matches!(self.law, WallLaw::Legacy { .. });
-        let mut contact = [Contact::default(); CMAX];
+        let mut contact = Vec::with_capacity(region.cmax());
+        // LAMMPS's c2r[]: the history slot of each contact
+        let mut c2r = vec![0usize; hmax];
         for i in 0..atoms.len() {
             if atoms.mask[i] & groupbit == 0 {
                 continue;
@@ -276,9 +302,9 @@ impl WallGranRegion {
                 )));
             }
             // LAMMPS's history maintenance: c2r[] maps to the history slots
-            let mut c2r = [0usize; TMAX];
+            c2r.fill(0);
             if let Some(h) = history.as_deref_mut() {
-                let h = &mut h[WIDTH * i..WIDTH * (i + 1)];
+                let h = &mut h[width * i..width * (i + 1)];
                 if nc == 0 {
                     h[0] = 0.0;
                     continue;
@@ -289,25 +315,29 @@ impl WallGranRegion {
                     if h[0] == 0.0 {
                         h[0] = 1.0;
                         h[1] = iwall;
-                        h[1 + TMAX..1 + TMAX + 3].fill(0.0);
+                        h[1 + hmax..1 + hmax + 3].fill(0.0);
                     } else if h[0] > 1.0 || iwall != h[1] {
-                        update_contacts(h, &contact[..nc], &mut c2r);
+                        update_contacts(h, hmax, &contact[..nc], &mut c2r);
                     }
                 } else {
-                    update_contacts(h, &contact[..nc], &mut c2r);
+                    update_contacts(h, hmax, &contact[..nc], &mut c2r);
                 }
             }
             for (ic, ct) in contact.iter().enumerate().take(nc) {
-                let slot = 1 + TMAX + 3 * c2r[ic];
+                let slot = 1 + hmax + 3 * c2r[ic];
                 let rsq = ct.r * ct.r;
                 // LAMMPS 2025 GranularModel::check_contact (WALLREGION): touching if
                 // r^2 < R^2; the 2013 law takes every contact the region reports
                 if !legacy && rsq >= radius * radius {
                     if let Some(h) = history.as_deref_mut() {
-                        h[WIDTH * i + slot..WIDTH * i + slot + 3].fill(0.0);
+                        h[width * i + slot..width * i + slot + 3].fill(0.0);
                     }
                     continue;
                 }
+                // a union's or intersect's contacts take its own velocity, which LAMMPS 22
+                // Jul 2025 never sets (Region::velocity_contact is not virtual there): a
+                // moving region inside one moves the wall's surface but gives its contacts no
+                // velocity (measured: a bead on a turning paddle of an intersect is not dragged)
                 let vj = match &region.motion {
                     Some(m) => self.vel.at(m, &[x.x, x.y, x.z], ct),
                     None => [0.0; 3],
@@ -329,7 +359,7 @@ impl WallGranRegion {
                     meff: atoms.rmass[i],
                 };
                 let h: Option<&mut [f64; 3]> = history.as_deref_mut().map(|h| {
-                    (&mut h[WIDTH * i + slot..WIDTH * i + slot + 3])
+                    (&mut h[width * i + slot..width * i + slot + 3])
                         .try_into()
                         .unwrap()
                 });
@@ -350,13 +380,43 @@ impl WallGranRegion {
     }
 }
 
+/// A union searched from outside: `side out`, or inside an intersect or union that is
+/// (LAMMPS flips the sub-regions' sides for an outer search).
+fn outer_union(r: &Region) -> Option<&Region> {
+    fn find(r: &Region, inside: bool) -> Option<&Region> {
+        match &r.shape {
+            Shape::Union(_) if !inside => Some(r),
+            Shape::Union(rs) | Shape::Intersect(rs) => rs
+                .iter()
+                .find_map(|s| find(s, if inside { s.inside } else { !s.inside })),
+            _ => None,
+        }
+    }
+    find(r, r.inside)
+}
+
 fn lookup(regions: &indexmap::IndexMap<String, Region>, rid: &str) -> Result<Region> {
-    if let Some(r) = regions.get(rid).filter(|r| !r.is_block_or_cylinder()) {
-        return Err(Diag::new(format!(
-            "sable's wall/gran/region takes a block or a cylinder region, not a {} region yet",
-            r.style
-        ))
-        .word(rid));
+    if let Some(r) = regions.get(rid) {
+        if let Some(u) = r.unsupported_wall() {
+            let inner = if u.id == rid {
+                String::new()
+            } else {
+                format!(" (region {rid} holds region {}, a {})", u.id, u.style)
+            };
+            return Err(Diag::new(format!(
+                "sable's wall/gran/region takes block, cylinder and cone regions and unions and intersects of them, not a {} region yet{inner}",
+                u.style
+            ))
+            .word(rid));
+        }
+        if let Some(u) = outer_union(r) {
+            return Err(Diag::new(format!(
+                "region {} is a union seen from outside (side out{}): LAMMPS 22 Jul 2025 gives such a wall no force (its RegUnion::surface_exterior stores 0 as the contact distance), so sable refuses it; an intersect of the regions with side out is the same surface",
+                u.id,
+                if u.id == rid { String::new() } else { format!(", inside region {rid}") }
+            ))
+            .word(rid));
+        }
     }
     regions.get(rid).cloned().ok_or_else(|| {
         let known: Vec<&str> = regions.keys().map(|s| s.as_str()).collect();
@@ -376,19 +436,20 @@ fn lookup(regions: &indexmap::IndexMap<String, Region>, rid: &str) -> Result<Reg
     })
 }
 
-/// LAMMPS `FixWallGranRegion::update_contacts` on one bead's history `h` (layout of [`WIDTH`]):
+/// LAMMPS `FixWallGranRegion::update_contacts` on one bead's history `h` (layout of [`width`]
+/// for `tmax` contacts):
 /// drop the stored contacts whose face is no longer touched (the last one is moved into the
 /// gap), add the new faces with zero history, and fill `c2r`. LAMMPS writes the slot of an old
 /// contact as `c2r[slot] = contact` but reads `c2r[contact]`; with at most two contacts the map
 /// is its own inverse, and sable keeps LAMMPS's assignment so that three agree too.
-fn update_contacts(h: &mut [f64], contacts: &[Contact], c2r: &mut [usize; TMAX]) {
+fn update_contacts(h: &mut [f64], tmax: usize, contacts: &[Contact], c2r: &mut [usize]) {
     let walls = |h: &[f64], m: usize| h[1 + m];
     let mut iold = 0;
     while iold < h[0] as usize {
         let w = walls(h, iold);
         if !contacts.iter().any(|c| c.iwall as f64 == w) {
             let ilast = h[0] as usize - 1;
-            let (a, b) = (1 + TMAX + 3 * iold, 1 + TMAX + 3 * ilast);
+            let (a, b) = (1 + tmax + 3 * iold, 1 + tmax + 3 * ilast);
             for j in 0..3 {
                 h[a + j] = h[b + j];
             }
@@ -406,7 +467,7 @@ fn update_contacts(h: &mut [f64], contacts: &[Contact], c2r: &mut [usize; TMAX])
             None => {
                 let iadd = h[0] as usize;
                 c2r[iadd] = inew;
-                h[1 + TMAX + 3 * iadd..1 + TMAX + 3 * iadd + 3].fill(0.0);
+                h[1 + tmax + 3 * iadd..1 + tmax + 3 * iadd + 3].fill(0.0);
                 h[1 + iadd] = iwall;
                 h[0] += 1.0;
             }
@@ -419,7 +480,7 @@ impl FixStyle for WallGranRegion {
     /// call); the region is looked up again at each run's setup, before the first force call,
     /// and the bit is read at each call, so a region that starts moving at a run is followed.
     fn setmask(&self) -> u32 {
-        if self.region.motion.is_some() {
+        if self.region.dynamic() {
             mask::POST_FORCE | mask::PREPARE
         } else {
             mask::POST_FORCE
@@ -429,20 +490,17 @@ impl FixStyle for WallGranRegion {
     /// `Region::init`: "Variable name for region does not exist", "Variable for region is not
     /// equal style"), before the step evaluates them.
     fn init(&self, sim: &dyn Pointers, f: &FixInfo) -> Result<()> {
-        let Some(m) = sim
-            .regions()
-            .get(&self.region_id)
-            .and_then(|r| r.motion.as_ref())
-        else {
+        let Some(r) = sim.regions().get(&self.region_id) else {
             return Ok(());
         };
-        for name in m.dvar.iter().chain(std::iter::once(&m.theta_var)).flatten() {
-            let word = format!("v_{name}");
-            let style = sim.variable_style(name);
-            if style == Some("equal") {
-                continue;
-            }
-            let mut d = match style {
+        for m in r.motions() {
+            for name in m.dvar.iter().chain(std::iter::once(&m.theta_var)).flatten() {
+                let word = format!("v_{name}");
+                let style = sim.variable_style(name);
+                if style == Some("equal") {
+                    continue;
+                }
+                let mut d = match style {
                 None => Diag::new(format!(
                     "region {} of this wall moves with v_{name} ({}), and there is no variable {name} (LAMMPS: Variable name for region does not exist): define it with 'variable {name} equal ...'",
                     self.region_id, m.origin
@@ -453,12 +511,13 @@ impl FixStyle for WallGranRegion {
                 )),
             }
             .word(word);
-            if style.is_none() {
-                if let Some(h) = crate::error::did_you_mean(name, sim.variable_names()) {
-                    d = d.help(h);
+                if style.is_none() {
+                    if let Some(h) = crate::error::did_you_mean(name, sim.variable_names()) {
+                        d = d.help(h);
+                    }
                 }
+                return Err(d.in_command(&f.origin, "fix wall/gran/region"));
             }
-            return Err(d.in_command(&f.origin, "fix wall/gran/region"));
         }
         Ok(())
     }
@@ -479,7 +538,7 @@ impl FixStyle for WallGranRegion {
     /// A moving region's variables at this force call (LAMMPS `Region::prematch` in
     /// `post_force`), for the step to see as plain numbers.
     fn prepare(&mut self, sim: &mut dyn Pointers, f: &FixInfo, hook: u32) -> Result<()> {
-        if hook != mask::POST_FORCE || self.region.motion.is_none() {
+        if hook != mask::POST_FORCE || !self.region.dynamic() {
             return Ok(());
         }
         let step = sim.sys().step;
@@ -487,15 +546,7 @@ impl FixStyle for WallGranRegion {
             e.in_command(&f.origin, "fix wall/gran/region")
                 .at_step(step)
         })?;
-        let now = sim
-            .region(&self.region_id)?
-            .motion
-            .as_ref()
-            .map(|m| (m.d, m.theta));
-        if let (Some(m), Some((d, theta))) = (self.region.motion.as_mut(), now) {
-            m.d = d;
-            m.theta = theta;
-        }
+        self.region.take_motion_state(sim.region(&self.region_id)?);
         Ok(())
     }
     fn post_force(&mut self, sys: &mut System, c: &mut StepCtx) -> Result<()> {
@@ -516,7 +567,7 @@ impl FixStyle for WallGranRegion {
         r.map_err(|e| e.at_step(c.step))
     }
     fn energy_input(&self, id: &str) -> Option<String> {
-        self.region.motion.as_ref().map(|_| {
+        self.region.dynamic().then(|| {
             format!(
                 "the wall of fix {id} moves (region {} ... move/rotate)",
                 self.region_id
@@ -530,7 +581,7 @@ impl FixStyle for WallGranRegion {
     }
     fn column(&self) -> Option<ColumnSpec> {
         self.has_history().then_some(ColumnSpec {
-            width: WIDTH,
+            width: width(self.tmax),
             restart: true,
         })
     }

@@ -12,22 +12,41 @@ impl Sim {
     /// LAMMPS `Region::prematch`: a moving region's variables evaluated now, for the command
     /// about to match atoms against it (a static region is left as it is).
     pub(crate) fn prematch_region(&mut self, id: &str) -> Result<()> {
-        let Some(m) = self.regions.get(id).and_then(|r| r.motion.clone()) else {
-            return Ok(());
-        };
-        let mut d = [0.0; 3];
-        for (k, v) in m.dvar.iter().enumerate() {
-            if let Some(name) = v {
-                d[k] = crate::input::variables::eval::compute_equal(self, name)?;
+        match self.regions.get(id) {
+            Some(r) if r.dynamic() => {
+                // a union's or intersect's regions move too (LAMMPS RegUnion::pretransform):
+                // the copy is brought up to date, then put back
+                let mut r = r.clone();
+                self.pretransform(&mut r)?;
+                self.regions.insert(id.to_string(), r);
+                Ok(())
             }
+            _ => Ok(()),
         }
-        let theta = match &m.theta_var {
-            Some(name) => crate::input::variables::eval::compute_equal(self, name)?,
-            None => 0.0,
-        };
-        if let Some(mm) = self.regions.get_mut(id).and_then(|r| r.motion.as_mut()) {
-            mm.d = d;
-            mm.theta = theta;
+    }
+
+    /// LAMMPS `Region::pretransform` (and a union's or intersect's, on each of its regions in
+    /// turn): the displacement variables, then the angle's.
+    fn pretransform(&mut self, r: &mut crate::domain::Region) -> Result<()> {
+        if let Some(m) = r.motion.as_mut() {
+            let mut d = [0.0; 3];
+            for (k, v) in m.dvar.iter().enumerate() {
+                if let Some(name) = v {
+                    d[k] = crate::input::variables::eval::compute_equal(self, name)?;
+                }
+            }
+            let theta = match &m.theta_var {
+                Some(name) => crate::input::variables::eval::compute_equal(self, name)?,
+                None => 0.0,
+            };
+            m.d = d;
+            m.theta = theta;
+        }
+        if let crate::domain::Shape::Union(rs) | crate::domain::Shape::Intersect(rs) = &mut r.shape
+        {
+            for s in rs {
+                self.pretransform(s)?;
+            }
         }
         Ok(())
     }

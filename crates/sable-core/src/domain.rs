@@ -323,6 +323,8 @@ pub fn minimum_image_1d(mut d: f64, p: f64) -> f64 {
 
 pub use crate::lattice::Lattice;
 
+mod surface;
+
 /// A region's geometry, already in box units.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
@@ -420,9 +422,6 @@ impl Shape {
     }
 }
 
-/// LAMMPS's `BIG` in `region_cylinder.cpp` (the starting distance of the open-face search).
-const REGION_BIG: f64 = 1.0e20;
-
 /// One point of contact between a sphere and a region's surface (LAMMPS `Region::Contact`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Contact {
@@ -434,12 +433,11 @@ pub struct Contact {
     /// inner side of a cylinder of radius R (concave), +2R on its outer side (convex)
     pub radius: f64,
     /// which face (the key of the contact history): block 0..5 = xlo xhi ylo yhi zlo zhi;
-    /// cylinder 0 = lo cap, 1 = hi cap, 2 = curved side (inside); 0 for any exterior contact
+    /// cylinder and cone 0 = lo cap, 1 = hi cap, 2 = curved side (inside); 0 for any exterior
+    /// contact; in a union or intersect, the sub-region's face plus the `cmax` of the
+    /// sub-regions before it (inside), or the sub-region's index (outside)
     pub iwall: i32,
 }
-
-/// Most contacts a region can report for one sphere (LAMMPS `cmax`: 6 faces of a block).
-pub const CMAX: usize = 6;
 
 /// A region of the `region` command (doc `region.rst`, LAMMPS `Region`).
 #[derive(Clone, Debug, PartialEq)]
@@ -452,7 +450,7 @@ pub struct Region {
     pub shape: Shape,
     /// `side in` (default) or `side out`
     pub inside: bool,
-    /// `open N` faces (LAMMPS `open_faces`, face N at index N-1); cylinders only in sable
+    /// `open N` faces (LAMMPS `open_faces`, face N at index N-1): blocks, cylinders, cones
     pub open: [bool; 6],
     /// `move` / `rotate`: a region that moves with equal-style variables (LAMMPS `dynamic`)
     pub motion: Option<Box<Motion>>,
@@ -615,13 +613,7 @@ impl Region {
     /// LAMMPS `Region::match`: a region with an open face matches every point (region.rst: open
     /// faces make the region usable only as a wall); otherwise `inside` XOR `side out`.
     pub fn contains(&self, p: &V3) -> bool {
-        if self.openflag() {
-            return true;
-        }
-        match &self.motion {
-            Some(m) => self.inside_shape(&m.inverse(p)) == self.inside,
-            None => self.inside_shape(p) == self.inside,
-        }
+        self.matches_as(p, self.inside)
     }
     /// Bounding box of the `side in` volume (the extent LAMMPS gives a region with `bboxflag`).
     /// A moving region has none in sable (the whole box is searched).
@@ -723,252 +715,6 @@ impl Region {
                 Some((blo, bhi))
             }
         }
-    }
-    /// Most contacts one sphere may have with the region (LAMMPS `tmax`): a block's corner
-    /// inside (3), a cylinder's rim inside (side and one cap, 2), one from outside.
-    pub fn tmax(&self) -> usize {
-        match (&self.shape, self.inside) {
-            (Shape::Block { .. }, true) => 3,
-            (Shape::Cylinder { .. }, true) => 2,
-            _ => 1,
-        }
-    }
-
-    /// The contacts of a sphere of radius `cutoff` centred at `x` with the region's surface
-    /// (LAMMPS `Region::surface`): into `out`, returns how many. With an open face both the
-    /// exterior and the interior searches run, as LAMMPS does (one finds none). A moving region
-    /// finds them at the point moved back ([`Motion::inverse`]); a rotating one then moves each
-    /// contact point forward and takes `del` from it (`r` stays the unmoved distance, as in
-    /// LAMMPS).
-    pub fn surface(&self, x: &V3, cutoff: f64, out: &mut [Contact; CMAX]) -> usize {
-        let Some(m) = &self.motion else {
-            return self.surface_unmoved(x, cutoff, out);
-        };
-        let xnear = m.inverse(x);
-        let n = self.surface_unmoved(&xnear, cutoff, out);
-        if m.theta_var.is_some() {
-            for c in out.iter_mut().take(n) {
-                let xs = m.forward(&V3::new(
-                    xnear[0] - c.del[0],
-                    xnear[1] - c.del[1],
-                    xnear[2] - c.del[2],
-                ));
-                c.del = [x[0] - xs[0], x[1] - xs[1], x[2] - xs[2]];
-            }
-        }
-        n
-    }
-
-    /// [`Region::surface`] of the unmoved shape.
-    fn surface_unmoved(&self, x: &V3, cutoff: f64, out: &mut [Contact; CMAX]) -> usize {
-        let x = [x.x, x.y, x.z];
-        if !self.openflag() {
-            if self.inside {
-                self.surface_interior(&x, cutoff, out)
-            } else {
-                self.surface_exterior(&x, cutoff, out)
-            }
-        } else {
-            let ne = self.surface_exterior(&x, cutoff, out);
-            ne + self.surface_interior(&x, cutoff, out)
-        }
-    }
-
-    /// Contacts with the inner faces (LAMMPS `surface_interior`): one per face closer than
-    /// `cutoff`, none if `x` is outside.
-    fn surface_interior(&self, x: &[f64; 3], cutoff: f64, out: &mut [Contact; CMAX]) -> usize {
-        let mut n = 0;
-        // a flat face at distance delta along dim, facing +dim (sign 1) or -dim (sign -1)
-        fn face(
-            out: &mut [Contact; CMAX],
-            n: &mut usize,
-            dim: usize,
-            delta: f64,
-            sign: f64,
-            iwall: i32,
-        ) {
-            let mut del = [0.0; 3];
-            del[dim] = sign * delta;
-            out[*n] = Contact {
-                r: delta,
-                del,
-                radius: 0.0,
-                iwall,
-            };
-            *n += 1;
-        }
-        match &self.shape {
-            Shape::Block { lo, hi } => {
-                if (0..3).any(|d| x[d] < lo[d] || x[d] > hi[d]) {
-                    return 0;
-                }
-                for d in 0..3 {
-                    let delta = x[d] - lo[d];
-                    if delta < cutoff && !self.open[2 * d] {
-                        face(out, &mut n, d, delta, 1.0, 2 * d as i32);
-                    }
-                    let delta = hi[d] - x[d];
-                    if delta < cutoff && !self.open[2 * d + 1] {
-                        face(out, &mut n, d, delta, -1.0, 2 * d as i32 + 1);
-                    }
-                }
-            }
-            Shape::Cylinder {
-                axis,
-                c1,
-                c2,
-                radius,
-                lo,
-                hi,
-            } => {
-                let (ax, (a, b)) = (*axis, Shape::across(*axis));
-                let del1 = x[a] - c1;
-                let del2 = x[b] - c2;
-                let r = (del1 * del1 + del2 * del2).sqrt();
-                if r > *radius || x[ax] < *lo || x[ax] > *hi {
-                    return 0;
-                }
-                let delta = radius - r;
-                if delta < cutoff && r > 0.0 && !self.open[2] {
-                    // the nearest point of the curved side lies on the ray from the axis
-                    let mut del = [0.0; 3];
-                    del[a] = del1 * (1.0 - radius / r);
-                    del[b] = del2 * (1.0 - radius / r);
-                    out[n] = Contact {
-                        r: delta,
-                        del,
-                        radius: -2.0 * radius,
-                        iwall: 2,
-                    };
-                    n += 1;
-                }
-                let delta = x[ax] - lo;
-                if delta < cutoff && !self.open[0] {
-                    face(out, &mut n, ax, delta, 1.0, 0);
-                }
-                let delta = hi - x[ax];
-                if delta < cutoff && !self.open[1] {
-                    face(out, &mut n, ax, delta, -1.0, 1);
-                }
-            }
-            // walls and pour take blocks and cylinders only (checked when they are defined)
-            _ => return 0,
-        }
-        n
-    }
-
-    /// The one contact with the outer surface (LAMMPS `surface_exterior`): the nearest surface
-    /// point, if closer than `cutoff`; none if `x` is strictly inside.
-    fn surface_exterior(&self, x: &[f64; 3], cutoff: f64, out: &mut [Contact; CMAX]) -> usize {
-        let mut p = [0.0; 3];
-        let mut crad = 0.0;
-        match &self.shape {
-            Shape::Block { lo, hi } => {
-                if (0..3).any(|d| x[d] <= lo[d] - cutoff || x[d] >= hi[d] + cutoff) {
-                    return 0;
-                }
-                if (0..3).all(|d| x[d] > lo[d] && x[d] < hi[d]) {
-                    return 0;
-                }
-                // open faces of a block are refused by the region command
-                for d in 0..3 {
-                    p[d] = if x[d] < lo[d] {
-                        lo[d]
-                    } else if x[d] > hi[d] {
-                        hi[d]
-                    } else {
-                        x[d]
-                    };
-                }
-            }
-            Shape::Cylinder {
-                axis,
-                c1,
-                c2,
-                radius,
-                lo,
-                hi,
-            } => {
-                let (ax, (a, b)) = (*axis, Shape::across(*axis));
-                let (radius, lo, hi) = (*radius, *lo, *hi);
-                let del1 = x[a] - c1;
-                let del2 = x[b] - c2;
-                let r = (del1 * del1 + del2 * del2).sqrt();
-                if r >= radius + cutoff || x[ax] <= lo - cutoff || x[ax] >= hi + cutoff {
-                    return 0;
-                }
-                if r < radius && x[ax] > lo && x[ax] < hi {
-                    return 0;
-                }
-                let on_side = |p: &mut [f64; 3]| {
-                    p[a] = c1 + del1 * radius / r;
-                    p[b] = c2 + del2 * radius / r;
-                };
-                if !self.openflag() {
-                    if r > radius {
-                        on_side(&mut p);
-                        crad = 2.0 * radius;
-                    } else {
-                        p[a] = x[a];
-                        p[b] = x[b];
-                    }
-                    p[ax] = if x[ax] < lo {
-                        lo
-                    } else if x[ax] > hi {
-                        hi
-                    } else {
-                        x[ax]
-                    };
-                } else {
-                    // the nearest of the closed faces; LAMMPS gives these contacts no curvature
-                    let dr = r - radius;
-                    let dr2 = dr * dr;
-                    let mut d2prev = REGION_BIG;
-                    if !self.open[2] {
-                        on_side(&mut p);
-                        let dx = if x[ax] < lo {
-                            p[ax] = lo;
-                            lo - x[ax]
-                        } else if x[ax] > hi {
-                            p[ax] = hi;
-                            x[ax] - hi
-                        } else {
-                            p[ax] = x[ax];
-                            0.0
-                        };
-                        d2prev = dr2 + dx * dx;
-                    }
-                    for (face, cap) in [(0, lo), (1, hi)] {
-                        if self.open[face] {
-                            continue;
-                        }
-                        let dx = cap - x[ax];
-                        let d2 = if r < radius { dx * dx } else { dr2 + dx * dx };
-                        if d2 < d2prev {
-                            p[ax] = cap;
-                            if r < radius {
-                                p[a] = x[a];
-                                p[b] = x[b];
-                            } else {
-                                on_side(&mut p);
-                            }
-                            d2prev = d2;
-                        }
-                    }
-                }
-            }
-            // walls and pour take blocks and cylinders only (checked when they are defined)
-            _ => return 0,
-        }
-        // LAMMPS Region::add_contact
-        let del = [x[0] - p[0], x[1] - p[1], x[2] - p[2]];
-        out[0] = Contact {
-            r: (del[0] * del[0] + del[1] * del[1] + del[2] * del[2]).sqrt(),
-            del,
-            radius: crad,
-            iwall: 0,
-        };
-        usize::from(out[0].r < cutoff)
     }
 }
 
@@ -1083,7 +829,7 @@ mod tests {
     #[test]
     fn cylinder_surface_inside_at_the_rim_gives_side_then_cap() {
         let z = cylinder(2, true, [false; 6]);
-        let mut c = [Contact::default(); CMAX];
+        let mut c = Vec::new();
         // 0.3 from the side, 0.4 above the floor, radius 0.5: two contacts
         let n = z.surface(&V3::new(1.0 + 1.7, -1.0, 0.4), 0.5, &mut c);
         assert_eq!(n, 2);
@@ -1103,7 +849,7 @@ mod tests {
     #[test]
     fn cylinder_surface_outside_side_is_convex_and_the_cap_flat() {
         let out = cylinder(2, false, [false; 6]);
-        let mut c = [Contact::default(); CMAX];
+        let mut c = Vec::new();
         // 0.2 beyond the side at mid height
         assert_eq!(out.surface(&V3::new(3.2, -1.0, 5.0), 0.5, &mut c), 1);
         assert!((c[0].r - 0.2).abs() < 1e-15 && c[0].radius == 4.0 && c[0].iwall == 0);
@@ -1157,7 +903,7 @@ mod tests {
             .unwrap()
             .forward(&b.motion.as_ref().unwrap().inverse(&x));
         assert!((back - x).norm() < 1e-14);
-        let mut c = [Contact::default(); CMAX];
+        let mut c = Vec::new();
         assert_eq!(b.surface(&x, 0.5, &mut c), 1);
         assert_eq!(c[0].iwall, 3);
         assert!((c[0].r - 0.2).abs() < 1e-12);
@@ -1178,7 +924,7 @@ mod tests {
             motion: None,
             serial: 0,
         };
-        let mut c = [Contact::default(); CMAX];
+        let mut c = Vec::new();
         let n = b.surface(&V3::new(0.3, 3.8, 0.4), 0.5, &mut c);
         assert_eq!(n, 3);
         assert_eq!((c[0].iwall, c[1].iwall, c[2].iwall), (0, 3, 4));
