@@ -935,6 +935,66 @@ fn sliding_and_turning_region_wall_hooke_as_lammps() {
     assert!(max_abs(&fs, "vx") > 0.3, "vx {}", max_abs(&fs, "vx"));
 }
 
+#[test]
+fn funnel_of_an_open_cone_over_a_plug_as_lammps() {
+    // a union of a cone open at both ends and a cylinder open at its top (the plug) as one
+    // hertz/history wall: beads slide down the cone's side, through its opening, onto the plug;
+    // the plug defined again open and the beads fall out: thermo equal, the 25 dumps
+    // byte-identical over the 6000 steps
+    let Some((_, fs)) = moving_region_case("region_cone_wall.in", "fun.", 25) else {
+        return;
+    };
+    let at = |step: i64| fs.iter().find(|f| f.step == step).unwrap();
+    // at step 4000 every bead is in the plugged cylinder (radius 1.2, z 0 to 3), six of them
+    // on its floor (their radius, 0.35, above it)
+    let f = at(4000);
+    let (x, y, z) = (
+        f.col("x").unwrap(),
+        f.col("y").unwrap(),
+        f.col("z").unwrap(),
+    );
+    assert_eq!(f.rows.len(), 12);
+    assert!(
+        f.rows
+            .iter()
+            .all(|r| r[z] > 0.3 && r[z] < 3.0 && r[x].hypot(r[y]) < 1.2),
+        "in the plug"
+    );
+    assert_eq!(f.rows.iter().filter(|r| r[z] < 0.4).count(), 6);
+    // and at step 6000 all have left through the open bottom
+    assert_eq!(at(6000).rows.len(), 0);
+}
+
+#[test]
+fn mixer_of_turning_paddles_in_an_intersect_as_lammps() {
+    // an intersect of a cylinder and two turning blocks side out (the paddles of
+    // in.granregion.mixer) as one hertz/history wall: the paddles' faces push the beads round;
+    // thermo equal, the 21 dumps byte-identical over 5000 steps
+    let Some((_, fs)) = moving_region_case("region_mixer.in", "fun.", 21) else {
+        return;
+    };
+    // the paddles set the beads on the floor moving (they start at rest)
+    assert!(max_abs(&fs, "vx") > 0.5, "vx {}", max_abs(&fs, "vx"));
+}
+
+#[test]
+fn cone_block_and_intersect_faces_as_lammps() {
+    // walls of cones along x, y and z (inside, ends closed; outside), of blocks with an open
+    // face (inside and outside: the nearest of the closed faces) and of an intersect seen from
+    // outside, each on its own beads: thermo equal (lost atoms too), the 17 dumps
+    // byte-identical over 4000 steps
+    let Some((_, fs)) = moving_region_case("region_cone_faces.in", "fun.", 17) else {
+        return;
+    };
+    // bead 4 rolled into the y cone's cap, which LAMMPS pushes along z (region_cone.cpp)
+    let f = fs.iter().find(|f| f.step == 1000).unwrap();
+    let (id, vz) = (f.col("id").unwrap(), f.col("vz").unwrap());
+    let b4 = f.rows.iter().find(|r| r[id] == 4.0).unwrap();
+    assert!(b4[vz] > 0.5, "bead 4 vz {}", b4[vz]);
+    // three beads leave the box (thermo_modify lost ignore), as in LAMMPS
+    assert_eq!(fs.last().unwrap().rows.len(), 9);
+}
+
 /// Over all frames of the `region_flat_faces.in` bin (x, y in [-2.5, 2.5], floor z = 0): beads
 /// within their radius of two faces, and of three (a corner).
 fn in_edges_and_corners(frames: &[sable::io::dump_read::Frame]) -> (usize, usize) {
