@@ -40,6 +40,8 @@ pub struct Sim {
     /// `comm_style tiled` (LAMMPS `comm->style`): no effect on one process, but LAMMPS's tiled
     /// communication refuses a contact history with newton on, and `rcb` balancing needs it
     pub comm_tiled: bool,
+    /// `neighbor SKIN multi` was given (what `comm_modify mode multi` needs in LAMMPS)
+    pub neighbor_multi: bool,
     pub lattice: Lattice,
     pub ntypes: usize,
     pub groups: Groups,
@@ -115,6 +117,7 @@ impl Sim {
             newton_pair: true,
             comm_vel: false,
             comm_tiled: false,
+            neighbor_multi: false,
             lattice: Lattice::default(),
             ntypes: 0,
             groups: Groups::default(),

@@ -995,6 +995,65 @@ fn cone_block_and_intersect_faces_as_lammps() {
     assert_eq!(fs.last().unwrap().rows.len(), 9);
 }
 
+#[test]
+fn change_box_as_lammps() {
+    // tests/live/change_box.in: final/delta (lattice and box units), scale, volume by one and
+    // two dimensions, set and remap of a group, faces made s, m, f and periodic again, ortho:
+    // the box lines printed after each change, the image-flag warning and the five data files
+    // (after their comment line) as LAMMPS's
+    let deck = std::fs::read_to_string(root().join("tests/live/change_box.in")).unwrap();
+    let Some((l, s)) = both("change-box", &deck, &[]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}", l.stdout, s.stderr);
+    let boxes = |out: &str| -> Vec<String> {
+        out.lines()
+            .filter(|l| l.contains("orthogonal box =") && !l.contains("using box units"))
+            .map(|l| l.to_string())
+            .chain(
+                out.lines()
+                    .filter(|l| l.starts_with("WARNING: Resetting image flags"))
+                    .map(|l| l.split(" (").next().unwrap().to_string()),
+            )
+            .collect()
+    };
+    let (bl, bs) = (boxes(&l.stdout), boxes(&s.stdout));
+    assert_eq!(bl.len(), 10, "{bl:?}");
+    assert_eq!(bl, bs);
+    for i in 1..=5 {
+        let body = |r: &Run| -> Vec<String> {
+            std::fs::read_to_string(r.dir.join(format!("cb{i}.data")))
+                .unwrap()
+                .lines()
+                .skip(1)
+                .map(|x| x.to_string())
+                .collect()
+        };
+        assert_eq!(body(&s), body(&l), "cb{i}.data");
+    }
+}
+
+#[test]
+fn group_forms_as_lammps() {
+    // tests/live/group_forms.in: id and type lists, ranges with a step, comparisons, a region,
+    // an atom-style variable, clear, delete again, subtract/union/intersect: every "N atoms in
+    // group" line as LAMMPS's
+    let deck = std::fs::read_to_string(root().join("tests/live/group_forms.in")).unwrap();
+    let Some((l, s)) = both("group-forms", &deck, &[]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}", l.stdout, s.stderr);
+    let counts = |out: &str| -> Vec<String> {
+        out.lines()
+            .filter(|l| l.contains("atoms in group"))
+            .map(|l| l.trim().to_string())
+            .collect()
+    };
+    let (cl, cs) = (counts(&l.stdout), counts(&s.stdout));
+    assert_eq!(cl.len(), 16, "{cl:?}");
+    assert_eq!(cl, cs);
+}
+
 /// Over all frames of the `region_flat_faces.in` bin (x, y in [-2.5, 2.5], floor z = 0): beads
 /// within their radius of two faces, and of three (a corner).
 fn in_edges_and_corners(frames: &[sable::io::dump_read::Frame]) -> (usize, usize) {

@@ -62,8 +62,10 @@ fn box_line(d: &Domain, prefix: &str) -> String {
     line
 }
 
-/// LAMMPS `Domain::set_initial_box()` (no expansion) after a change: the bounds checked and
-/// the shrink-wrap margins made 1e-4 of the new lengths.
+/// LAMMPS `Domain::set_initial_box()` (no expansion) after a change: the bounds checked, the
+/// shrink-wrap margins made 1e-4 of the new lengths, and the minimum of an `m` face made the
+/// face as it is now (measured on LAMMPS 22 Jul 2025: an m face keeps the box of the last
+/// change, tests/live/change_box.in).
 fn set_initial_box(d: &mut Domain, a: &Args, k: usize) -> Result<()> {
     for dim in 0..3 {
         if d.boxlo[dim] >= d.boxhi[dim] {
@@ -76,6 +78,12 @@ fn set_initial_box(d: &mut Domain, a: &Args, k: usize) -> Result<()> {
             .word(a.w[k].text.clone()));
         }
         d.small[dim] = 1.0e-4 * (d.boxhi[dim] - d.boxlo[dim]);
+        if d.boundary[dim][0] == Bound::ShrinkMin {
+            d.minlo[dim] = d.boxlo[dim];
+        }
+        if d.boundary[dim][1] == Bound::ShrinkMin {
+            d.minhi[dim] = d.boxhi[dim];
+        }
     }
     Ok(())
 }
@@ -337,15 +345,6 @@ pub fn change_box(sim: &mut Sim, a: &Args) -> Result<()> {
                 }
                 d.boundary = *b;
                 sim.boundary = *b;
-                // an m face's minimum is the box as it is now
-                for dim in 0..3 {
-                    if b[dim][0] == Bound::ShrinkMin {
-                        d.minlo[dim] = d.boxlo[dim];
-                    }
-                    if b[dim][1] == Bound::ShrinkMin {
-                        d.minhi[dim] = d.boxhi[dim];
-                    }
-                }
                 set_initial_box(&mut d, a, *k)?;
             }
             Op::Ortho => sim.out.line(&box_line(&d, "  ")),

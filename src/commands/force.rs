@@ -56,6 +56,7 @@ pub fn neighbor(sim: &mut Sim, a: &Args) -> Result<()> {
         ));
     }
     sim.sys.neigh_settings.skin = Some(skin);
+    sim.neighbor_multi = style == "multi";
     Ok(())
 }
 

@@ -1,5 +1,5 @@
-//! `group` (doc `group.rst`): `region`, `type`, `id`, `empty`, `delete`, `clear`; the id/type
-//! ranges it reads are shared with `set`.
+//! `group` (doc `group.rst`): `region`, `type`, `id`, `variable`, `empty`, `delete`, `clear`,
+//! `subtract`, `union`, `intersect`; the id/type ranges it reads are shared with `set`.
 
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
@@ -24,7 +24,9 @@ pub(super) fn int_range(s: &str, max: i64) -> Option<(i64, i64, i64)> {
     }
 }
 
-/// Which atoms an id/type list selects: values and ranges, or a logical comparison.
+/// Which atoms an id/type list selects: values and ranges (`a`, `a:b`, `a:b:c`; LAMMPS's
+/// group takes no `*`: "Incorrect range string"), or a logical comparison of one integer (two
+/// for `<>`; LAMMPS: "Illegal group command" when the second is missing).
 fn select_by(values: &[i64], a: &Args, k: usize, what: &str, max: i64) -> Result<Vec<bool>> {
     let op = a.word(
         k,
@@ -32,7 +34,23 @@ fn select_by(values: &[i64], a: &Args, k: usize, what: &str, max: i64) -> Result
     )?;
     if ["<", ">", "<=", ">=", "==", "!=", "<>"].contains(&op) {
         let x = a.int(k + 1, what)?;
-        let y = if op == "<>" { a.int(k + 2, what)? } else { 0 };
+        let y = if op == "<>" {
+            a.int(
+                k + 2,
+                &format!("the upper {what} of '<>' (two values: lo hi)"),
+            )?
+        } else {
+            0
+        };
+        let n = if op == "<>" { 3 } else { 2 };
+        if a.len() > k + n {
+            return Err(Diag::new(format!(
+                "'{op}' takes {} value{} (LAMMPS: Illegal group command)",
+                n - 1,
+                if n > 2 { "s" } else { "" }
+            ))
+            .word(a.w[k + n].text.clone()));
+        }
         return Ok(values
             .iter()
             .map(|&v| match op {
@@ -49,6 +67,12 @@ fn select_by(values: &[i64], a: &Args, k: usize, what: &str, max: i64) -> Result
     let mut ranges = Vec::new();
     for i in k..a.len() {
         let w = a.w[i].text.as_str();
+        if w.contains('*') {
+            return Err(Diag::new(format!(
+                "expected {what} values or ranges (n, a:b, a:b:step): LAMMPS's group takes no '*' (Incorrect range string '{w}'); write 1:{max} for all"
+            ))
+            .word(w));
+        }
         let r = int_range(w, max).ok_or_else(|| {
             Diag::new(format!(
                 "expected {what} values or ranges (n, a:b, a:b:step, a*b)"
@@ -75,6 +99,7 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
     )?;
     let sel: Vec<bool> = match style {
         "delete" => {
+            a.count(2, 2, "ID delete")?;
             let b = sim.groups.delete(id)?;
             for m in &mut sim.sys.atoms.mask {
                 *m &= !b;
@@ -82,6 +107,13 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
             return Ok(());
         }
         "clear" => {
+            if id == "all" {
+                return Err(Diag::new(
+                    "group all cannot be cleared (LAMMPS: Cannot clear group all)",
+                )
+                .word(id));
+            }
+            a.count(2, 2, "ID clear")?;
             let b = sim.groups.require(id)?;
             for m in &mut sim.sys.atoms.mask {
                 *m &= !b;
@@ -104,9 +136,48 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
             let max = sim.sys.atoms.max_tag();
             select_by(&sim.sys.atoms.tag.clone(), a, 2, "atom id", max)?
         }
-        "empty" => vec![false; sim.sys.atoms.len()],
+        "empty" => {
+            a.count(2, 2, "ID empty")?;
+            vec![false; sim.sys.atoms.len()]
+        }
+        "variable" => {
+            // LAMMPS Group::assign: an atom-style variable, an atom in the group where it is
+            // not zero
+            a.count(3, 3, "ID variable NAME")?;
+            let name = a.word(2, "an atom-style variable name")?;
+            match sim.vars.map.get(name).map(|v| v.style()) {
+                Some("atom") => {}
+                None => {
+                    let mut d = Diag::new(format!(
+                        "no variable {name} (LAMMPS: Variable name {name} for group does not exist)"
+                    ))
+                    .word(name);
+                    let known: Vec<&str> = sim.vars.map.keys().map(|s| s.as_str()).collect();
+                    if let Some(h) = crate::error::did_you_mean(name, known.iter().copied()) {
+                        d = d.help(h);
+                    }
+                    return Err(d);
+                }
+                Some(st) => {
+                    return Err(Diag::new(format!(
+                        "variable {name} is {st}-style; group variable takes an atom-style one (LAMMPS: Variable {name} for group is invalid style)"
+                    ))
+                    .word(name))
+                }
+            }
+            let v = crate::input::variables::eval::compute_atom(sim, name)?;
+            v.iter().map(|&x| x != 0.0).collect()
+        }
+        "molecule" | "include" => {
+            // sable's atoms (atom_style sphere) carry no molecule IDs
+            return Err(Diag::new(format!(
+                "atom_style sphere has no molecule IDs (LAMMPS: Group {}molecule command requires atom attribute molecule)",
+                if style == "include" { "include " } else { "" }
+            ))
+            .word(style));
+        }
         "subtract" | "union" | "intersect" => return combine(sim, a, id, style),
-        s if ["dynamic", "static", "molecule", "variable", "include"].contains(&s) => {
+        s if ["dynamic", "static"].contains(&s) => {
             return Err(Diag::new("sable does not support this group style yet").word(s))
         }
         _ => {
@@ -116,6 +187,11 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
                     "region",
                     "type",
                     "id",
+                    "variable",
+                    "molecule",
+                    "include",
+                    "dynamic",
+                    "static",
                     "delete",
                     "clear",
                     "empty",

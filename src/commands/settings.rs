@@ -198,6 +198,15 @@ pub fn comm_modify(sim: &mut Sim, a: &Args) -> Result<()> {
     if let Some(v) = comm_keywords(a, 0)? {
         sim.comm_vel = v;
     }
+    // LAMMPS Comm::modify_params stops here when the neighbor style is not multi (in.granregion.
+    // funnel does this with 'neighbor ... bin'); with no ghost atoms the mode changes nothing
+    let multi =
+        (0..a.len().saturating_sub(1)).any(|k| a.w[k].text == "mode" && a.w[k + 1].text == "multi");
+    if multi && !sim.neighbor_multi {
+        sim.note_once(
+            "comm_modify mode multi: LAMMPS 22 Jul 2025 stops here unless the neighbor style is multi (Cannot use comm mode 'multi' without 'multi' style neighbor lists); sable, with no ghost atoms, goes on",
+        );
+    }
     Ok(())
 }
 
