@@ -264,6 +264,13 @@ pub fn change_box(sim: &mut Sim, a: &Args) -> Result<()> {
                 lattice_units = a.choice(k + 1, "units", &["box", "lattice"])? == "lattice";
                 k += 2;
             }
+            w @ ("x" | "y" | "z" | "xy" | "xz" | "yz" | "boundary" | "ortho" | "triclinic"
+            | "set" | "remap") => {
+                return Err(Diag::new(format!(
+                    "the operations come before the units keyword (LAMMPS: Unknown change_box keyword: {w})"
+                ))
+                .word(w))
+            }
             _ => return Err(a.unknown_keyword(k, &["units"])),
         }
     }

@@ -69,7 +69,7 @@ fn select_by(values: &[i64], a: &Args, k: usize, what: &str, max: i64) -> Result
         let w = a.w[i].text.as_str();
         if w.contains('*') {
             return Err(Diag::new(format!(
-                "expected {what} values or ranges (n, a:b, a:b:step): LAMMPS's group takes no '*' (Incorrect range string '{w}'); write 1:{max} for all"
+                "expected {what} values or ranges (n, a:b, a:b:step): LAMMPS's group takes no '*' (Incorrect range string '{w}')"
             ))
             .word(w));
         }

@@ -129,7 +129,7 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "union" | "intersect" => {
             // LAMMPS: at least 2 ("Illegal region union command")
-            let count = a.int_min(2, 2, "the number of regions (2 or more)")? as usize;
+            let count = a.int_min(2, 2, "the number of regions")? as usize;
             let mut subs = Vec::with_capacity(count);
             for k in 0..count {
                 let rid = a.word(3 + k, "a region ID")?;
