@@ -214,9 +214,9 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 the regions match, each with its own side; a bounding box when LAMMPS has one: \
                 reference/lammps/regions, the same atoms to the bit) and `cylinder dim c1 c2 \
                 radius lo hi` (axis `x y z`; lo/hi a number, `INF` or `EDGE`, as LAMMPS: not \
-                `-INF`), `side in/out`, `units box/lattice`, `open 1|2|3` (cylinders only: lo cap, \
-                hi cap, side; a region with an open face matches every point and serves as a wall, \
-                as LAMMPS); `prism xlo xhi ylo yhi zlo zhi xy xz yz` (LAMMPS's inverse edge \
+                `-INF`), `side in/out`, `units box/lattice`, `open N` (blocks 1 to 6, cylinders and \
+                cones 1|2|3: lo end, hi end, side; a region with an open face matches every point \
+                and serves as a wall, as LAMMPS); union and intersect take 2 regions or more; `prism xlo xhi ylo yhi zlo zhi xy xz yz` (LAMMPS's inverse edge \
                 matrix and bounding box; a tilt refused along an infinite dimension); `move v_x \
                 v_y v_z` (NULL allowed) and `rotate v_theta Px Py Pz Rx Ry Rz` (radians, about P and \
                 the unit axis) with equal-style variables evaluated when a command uses the region \
@@ -227,10 +227,11 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 after lo `INF`/`EDGE`, hi is the box edge whatever number is written, and an `INF` \
                 hi along y is the box edge, as LAMMPS 2025 reads them: sable warns) and \
                 `ellipsoid x y z a b c`: reference/lammps/regions_cone, the same atoms to the bit; \
-                `region ID delete`. Not yet: variable shapes (`v_` in sphere, cylinder, cone, \
-                ellipsoid), open faces of cones, moving regions in a union/intersect; \
-                `fix wall/gran/region` takes blocks and cylinders, static or moving (its wall then \
-                moves with the region, as LAMMPS's), `fix pour` static ones"
+                `region ID delete`; moving regions inside a union or intersect move there. Not yet: \
+                variable shapes (`v_` in sphere, cylinder, cone, ellipsoid); `fix \
+                wall/gran/region` takes blocks, cylinders and cones, static or moving, and unions \
+                and intersects of them (its wall then moves with the regions, as LAMMPS's), `fix \
+                pour` static blocks and cylinders"
             ),
             cmd!(
                 "create_box",
@@ -375,7 +376,12 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 true,
                 Partial,
                 "named sets of atoms",
-                "`region`, `type`, `id` (lists, ranges, comparisons), `subtract`, `union`, `intersect` (as LAMMPS: subtract also takes the later groups' atoms out of a group that had them), `empty`, `delete`, `clear`; not yet `dynamic`, `static`, `variable`, `molecule`, `include`"
+                "`region`, `type`, `id` (lists, ranges `a:b:c` without `*` as LAMMPS, comparisons), \
+                `variable` (atom-style, non-zero), `subtract`, `union`, `intersect` (as LAMMPS: \
+                subtract also takes the later groups' atoms out of a group that had them), \
+                `empty`, `delete`, `clear` (not of all): tests/live_lammps.rs `group_forms_as_lammps`, \
+                the same counts; `molecule` and `include molecule` refused as LAMMPS refuses them \
+                without molecule IDs (atom_style sphere); not yet `dynamic`, `static`"
             ),
             cmd!(
                 "mass",

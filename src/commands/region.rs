@@ -130,6 +130,13 @@ pub fn region(sim: &mut Sim, a: &Args) -> Result<()> {
         "union" | "intersect" => {
             // LAMMPS: at least 2 ("Illegal region union command")
             let count = a.int_min(2, 2, "the number of regions")? as usize;
+            if a.len() < 3 + count {
+                return Err(Diag::new(format!(
+                    "expected {count} region IDs after the count, found {} (LAMMPS: Illegal region {style} command: missing argument(s))",
+                    a.len().saturating_sub(3)
+                ))
+                .word(a.w[2].text.clone()));
+            }
             let mut subs = Vec::with_capacity(count);
             for k in 0..count {
                 let rid = a.word(3 + k, "a region ID")?;

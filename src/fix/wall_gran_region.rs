@@ -42,11 +42,18 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     info: StyleInfo {
         name: "wall/gran/region",
         status: Status::Partial,
-        summary: "the surface of a block or cylinder region, static or moving, as a frictional wall (2013 and 2025 syntax), per-face contact history",
+        summary: "the surface of a block, cylinder or cone region (open faces too) or of a union or intersect of them, static or moving, as a frictional wall (2013 and 2025 syntax), per-face contact history",
         usage: "fix ID group wall/gran/region model params region RID",
         notes: "the contact laws of `wall/gran` (2013 and 2025 forms) on the surface of a \
-        `block` or `cylinder` region, `side in` (every inner face a bead touches, up to 3 at once \
-        for a block, 2 for a cylinder) or `side out` (the nearest outer point); contact history \
+        `block`, `cylinder` or `cone` region, `side in` (every inner face a bead touches, up to 3 \
+        at once for a block, 2 for a cylinder or cone) or `side out` (the nearest outer point), \
+        open faces left out (LAMMPS's `surface_interior`/`surface_exterior` operation for \
+        operation, the y cone's end contacts along z as LAMMPS's); a `union` or `intersect` of \
+        them (LAMMPS's contacts of each region on the combined surface, walls numbered by \
+        `cmax`; moving regions inside move its surface, and its contacts have no wall velocity, \
+        as LAMMPS 22 Jul 2025 gives them none; a union seen from outside refused: LAMMPS gives \
+        it no force): tests/live region_cone_wall.in, region_mixer.in, region_cone_faces.in, \
+        byte-identical dumps; contact history \
         per face, kept across neighbor rebuilds and in restart files, in LAMMPS's slot order \
         (`update_contacts`); the 2013 law on a curved face projects the shear history where the \
         2025 line rotates it, so the printed 2025 line is exact on flat faces only; \
