@@ -430,7 +430,9 @@ pub struct Contact {
     /// the vector from the surface point to the centre
     pub del: [f64; 3],
     /// the surface's curvature term for the granular contact laws: 0 for a flat face, -2R on the
-    /// inner side of a cylinder of radius R (concave), +2R on its outer side (convex)
+    /// inner side of a cylinder of radius R (concave), +2R on its outer side (convex); -2 times
+    /// the local radius on a cone's side, inside and (as LAMMPS's region_cone.cpp has it)
+    /// outside
     pub radius: f64,
     /// which face (the key of the contact history): block 0..5 = xlo xhi ylo yhi zlo zhi;
     /// cylinder and cone 0 = lo cap, 1 = hi cap, 2 = curved side (inside); 0 for any exterior
