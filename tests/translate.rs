@@ -747,7 +747,8 @@ fn translated_decks_run_on_lammps() {
             for e in std::fs::read_dir(from).unwrap() {
                 let p = e.unwrap().path();
                 let f = p.file_name().unwrap().to_string_lossy().to_string();
-                if f.starts_with("data.") {
+                // (and molecule files, which the rigid-body decks read)
+                if f.starts_with("data.") || f.ends_with(".mol") {
                     std::fs::copy(&p, dir.join(&f)).unwrap();
                 }
             }
@@ -779,7 +780,7 @@ fn translated_decks_run_on_lammps() {
             for e in std::fs::read_dir(from).unwrap() {
                 let p = e.unwrap().path();
                 let f = p.file_name().unwrap().to_string_lossy().to_string();
-                if f.starts_with("data.") {
+                if f.starts_with("data.") || f.ends_with(".mol") {
                     std::fs::copy(&p, dir.join(&f)).unwrap();
                 }
             }
