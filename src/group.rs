@@ -1,6 +1,8 @@
 //! Groups: up to 32 named sets of atoms, one bit each in the per-atom mask (LAMMPS `group.cpp`).
-//! Group `all` is bit 0 and always exists. Membership is static: `group` assigns bits to the atoms
-//! present when it is issued; atoms created later join `all` and whatever group their creator says.
+//! Group `all` is bit 0 and always exists. A static group's membership is set by the `group`
+//! commands: bits assigned to the atoms present when it is issued; atoms created later join `all`
+//! and whatever group their creator says. A dynamic group (`group ID dynamic`) has the rule of
+//! LAMMPS's `FixGroup` instead, which the run applies ([`Dynamic`]).
 
 use crate::error::{Diag, Result};
 
@@ -10,13 +12,30 @@ pub(crate) const MAX_GROUPS: usize = 32;
 pub struct Groups {
     /// name of each bit; None for a free slot
     pub names: Vec<Option<String>>,
+    /// the rule of each dynamic group, by bit; None for a static group
+    pub dynamic: Vec<Option<Dynamic>>,
+}
+
+/// The rule of a dynamic group (`group ID dynamic PARENT ...`, LAMMPS `FixGroup`): at each
+/// run's setup and on the steps that are multiples of `every`, after the forces and before
+/// the `post_force` fixes, an atom is in the group when it is in the parent group, inside the
+/// region, and the atom-style variable is not zero (those given).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Dynamic {
+    pub parent: String,
+    pub region: Option<String>,
+    pub var: Option<String>,
+    pub every: i64,
 }
 
 impl Default for Groups {
     fn default() -> Self {
         let mut names = vec![None; MAX_GROUPS];
         names[0] = Some("all".to_string());
-        Groups { names }
+        Groups {
+            names,
+            dynamic: vec![None; MAX_GROUPS],
+        }
     }
 }
 
@@ -63,7 +82,20 @@ impl Groups {
         }
         let b = self.require(name)?;
         self.names[b.trailing_zeros() as usize] = None;
+        self.dynamic[b.trailing_zeros() as usize] = None;
         Ok(b)
+    }
+
+    /// The rule of group `bit` (one bit), if it is dynamic.
+    pub fn dynamic_rule(&self, bit: u32) -> Option<&Dynamic> {
+        self.dynamic
+            .get(bit.trailing_zeros() as usize)
+            .and_then(|d| d.as_ref())
+    }
+
+    /// Is group `bit` (one bit) dynamic?
+    pub fn is_dynamic(&self, bit: u32) -> bool {
+        self.dynamic_rule(bit).is_some()
     }
 }
 

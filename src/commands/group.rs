@@ -1,12 +1,13 @@
-//! `group` (doc `group.rst`): `region`, `type`, `id`, `variable`, `empty`, `delete`, `clear`,
-//! `subtract`, `union`, `intersect`; the id/type ranges it reads are shared with `set`.
+//! `group` (doc `group.rst`): `region`, `type`, `id`, `molecule`, `variable`, `include
+//! molecule`, `empty`, `delete`, `clear`, `subtract`, `union`, `intersect`, `dynamic`, `static`;
+//! and the run's updates of the dynamic groups (LAMMPS `FixGroup`, [`update_dynamic`]).
 
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
 use crate::sim::Sim;
 
 /// Parse `a`, `a:b`, `a*b`, `*`, `a:b:c` as LAMMPS's id/type ranges.
-pub(super) fn int_range(s: &str, max: i64) -> Option<(i64, i64, i64)> {
+fn int_range(s: &str, max: i64) -> Option<(i64, i64, i64)> {
     if let Some((x, y)) = s.split_once('*') {
         let lo = if x.is_empty() { 1 } else { x.parse().ok()? };
         let hi = if y.is_empty() { max } else { y.parse().ok()? };
@@ -169,16 +170,51 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
             v.iter().map(|&x| x != 0.0).collect()
         }
         "molecule" | "include" => {
-            // sable's atoms (atom_style sphere) carry no molecule IDs
-            return Err(Diag::new(format!(
-                "atom_style sphere has no molecule IDs (LAMMPS: Group {}molecule command requires atom attribute molecule)",
-                if style == "include" { "include " } else { "" }
-            ))
-            .word(style));
+            // molecule IDs exist with a fix property/atom mol (LAMMPS: atom attribute molecule)
+            if style == "include" {
+                a.count(3, 3, "ID include molecule")?;
+                a.choice(
+                    2,
+                    "what to include (LAMMPS: Unknown group include keyword)",
+                    &["molecule"],
+                )?;
+            }
+            let Some(col) = crate::fix::property_atom::molecule_column(&*sim) else {
+                return Err(Diag::new(format!(
+                    "the atoms have no molecule IDs: define them with 'fix ID all property/atom mol' (LAMMPS: Group {}molecule command requires atom attribute molecule)",
+                    if style == "include" { "include " } else { "" }
+                ))
+                .word(style));
+            };
+            let mol: Vec<i64> = match sim.sys.atoms.column(col) {
+                Some(c) => c.data.iter().map(|&m| m as i64).collect(),
+                None => vec![0; sim.sys.atoms.len()],
+            };
+            if style == "molecule" {
+                let max = mol.iter().copied().max().unwrap_or(0);
+                select_by(&mol, a, 2, "molecule ID", max)?
+            } else {
+                // LAMMPS Group::add_molecules: every atom whose molecule ID is one of the
+                // group's atoms'
+                let bit = sim.groups.find_or_create(id)?;
+                let ids: std::collections::HashSet<i64> = mol
+                    .iter()
+                    .zip(&sim.sys.atoms.mask)
+                    .filter(|(_, &m)| m & bit != 0)
+                    .map(|(&id, _)| id)
+                    .collect();
+                mol.iter().map(|m| ids.contains(m)).collect()
+            }
         }
         "subtract" | "union" | "intersect" => return combine(sim, a, id, style),
-        s if ["dynamic", "static"].contains(&s) => {
-            return Err(Diag::new("sable does not support this group style yet").word(s))
+        "dynamic" => return dynamic(sim, a, id),
+        "static" => {
+            // LAMMPS: the group keeps the atoms it has now, and its rule is dropped
+            a.count(2, 2, "ID static (LAMMPS: Illegal group static command)")?;
+            let bit = sim.groups.find_or_create(id)?;
+            sim.groups.dynamic[bit.trailing_zeros() as usize] = None;
+            report(sim, id, bit);
+            return Ok(());
         }
         _ => {
             return Err(a.unknown_keyword(
@@ -212,6 +248,179 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
     Ok(())
 }
 
+/// `group ID dynamic PARENT [region R] [var V] [property P] [every N]` (LAMMPS
+/// `Group::assign` and the `FixGroup` it creates): the rule is kept and applied by the run
+/// ([`update_dynamic`]); the group's atoms stay as they are until then, and nothing is
+/// printed, as in LAMMPS.
+fn dynamic(sim: &mut Sim, a: &Args, id: &str) -> Result<()> {
+    if a.len() < 3 {
+        return Err(Diag::new(
+            "expected the parent group after 'dynamic' (LAMMPS: Illegal group command)",
+        )
+        .word("dynamic"));
+    }
+    let parent = a.word(2, "the parent group ID")?;
+    if parent == id {
+        return Err(Diag::new(
+            "a dynamic group cannot be its own parent (LAMMPS: Group dynamic cannot reference itself)",
+        )
+        .word(parent));
+    }
+    sim.groups.require(parent)?;
+    if id == "all" {
+        return Err(Diag::new("group all cannot be made dynamic").word(id));
+    }
+    let mut rule = crate::group::Dynamic {
+        parent: parent.to_string(),
+        region: None,
+        var: None,
+        every: 1,
+    };
+    let mut k = 3;
+    while k < a.len() {
+        let kw = a.word(k, "a keyword (region, var, property, every)")?;
+        if !["region", "var", "property", "every"].contains(&kw) {
+            return Err(a.unknown_keyword(k, &["region", "var", "property", "every"]));
+        }
+        let w = a.word(k + 1, &format!("a value after '{kw}' (LAMMPS: Illegal group dynamic {kw} command: missing argument(s))"))?;
+        match kw {
+            "region" => {
+                if !sim.regions.contains_key(w) {
+                    return Err(Diag::new(format!(
+                        "no region with this ID (LAMMPS: Region {w} for dynamic group {id} does not exist)"
+                    ))
+                    .word(w));
+                }
+                rule.region = Some(w.to_string());
+            }
+            "var" => {
+                if !sim.vars.map.contains_key(w) {
+                    return Err(Diag::new(format!(
+                        "no variable with this name (LAMMPS: Variable '{w}' for dynamic group {id} does not exist)"
+                    ))
+                    .word(w));
+                }
+                rule.var = Some(w.to_string());
+            }
+            "property" => {
+                // the custom per-atom vectors of fix property/atom (i_name, d_name), which
+                // sable does not have: none exists
+                return Err(Diag::new(format!(
+                    "no custom per-atom vector with this name: sable's fix property/atom defines mol only (LAMMPS: Custom per-atom property vector {w} for dynamic group {id} does not exist)"
+                ))
+                .word(w));
+            }
+            _ => {
+                let n = a.int(k + 1, "an integer number of steps after 'every'")?;
+                if n <= 0 {
+                    return Err(Diag::new(format!(
+                        "expected a number of steps > 0 (LAMMPS: Illegal every value {n} for dynamic group {id})"
+                    ))
+                    .word(w));
+                }
+                rule.every = n;
+            }
+        }
+        k += 2;
+    }
+    let bit = sim.groups.find_or_create(id)?;
+    sim.groups.dynamic[bit.trailing_zeros() as usize] = Some(rule);
+    Ok(())
+}
+
+/// The checks of a run's init on the dynamic groups (LAMMPS `FixGroup::init` and
+/// `Modify::init`): the parent is static, the region and the atom-style variable exist, and
+/// every fix of a dynamic group allows one ([`crate::fix::FixStyle::dynamic_group_allow`]).
+pub(crate) fn check_dynamic(sim: &Sim) -> Result<()> {
+    for (slot, rule) in sim.groups.dynamic.iter().enumerate() {
+        let Some(rule) = rule else { continue };
+        let name = sim.groups.names[slot].as_deref().unwrap_or("");
+        let pbit = sim.groups.require(&rule.parent).map_err(|_| {
+            Diag::new(format!(
+                "the parent group {} of dynamic group {name} no longer exists",
+                rule.parent
+            ))
+        })?;
+        if sim.groups.is_dynamic(pbit) {
+            return Err(Diag::new(format!(
+                "the parent group {} of dynamic group {name} is dynamic itself (LAMMPS: Dynamic group parent group {} cannot be dynamic)",
+                rule.parent, rule.parent
+            )));
+        }
+        if let Some(r) = &rule.region {
+            if !sim.regions.contains_key(r) {
+                return Err(Diag::new(format!(
+                    "region {r} of dynamic group {name} no longer exists (LAMMPS: Region {r} for dynamic group does not exist)"
+                )));
+            }
+        }
+        if let Some(v) = &rule.var {
+            match sim.vars.map.get(v) {
+                None => {
+                    return Err(Diag::new(format!(
+                        "variable {v} of dynamic group {name} no longer exists (LAMMPS: Variable '{v}' for dynamic group does not exist)"
+                    )))
+                }
+                Some(var) if var.style() != "atom" => {
+                    return Err(Diag::new(format!(
+                        "variable {v} of dynamic group {name} is {}-style: a dynamic group takes an atom-style variable (LAMMPS: Variable for dynamic group is of incompatible style)",
+                        var.style()
+                    )))
+                }
+                Some(_) => {}
+            }
+        }
+    }
+    for f in sim.fixes.values() {
+        if sim.groups.is_dynamic(f.groupbit) && !f.state.dynamic_group_allow() {
+            return Err(Diag::new(format!(
+                "fix {} {} acts on dynamic group {}, which it does not allow (LAMMPS: Fix {} does not allow use with a dynamic group)",
+                f.id, f.style, f.group, f.style
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Apply the rules of the dynamic groups (LAMMPS `FixGroup::set_group`): all of them at a run's
+/// setup (`setup`), else those whose `every` divides the step. The atom-style variable is
+/// evaluated for all atoms, the region's motion brought to the step first.
+pub(crate) fn update_dynamic(sim: &mut Sim, setup: bool) -> Result<()> {
+    for slot in 0..sim.groups.dynamic.len() {
+        let Some(rule) = sim.groups.dynamic[slot].clone() else {
+            continue;
+        };
+        if !setup && sim.sys.step % rule.every != 0 {
+            continue;
+        }
+        let bit = 1u32 << slot;
+        let pbit = sim.groups.require(&rule.parent)?;
+        let var = match &rule.var {
+            Some(v) => Some(crate::input::variables::eval::compute_atom(sim, v)?),
+            None => None,
+        };
+        let inside: Option<Vec<bool>> = match &rule.region {
+            Some(r) => {
+                sim.prematch_region(r)?;
+                let reg = sim.region(r)?;
+                Some(sim.sys.atoms.x.iter().map(|p| reg.contains(p)).collect())
+            }
+            None => None,
+        };
+        for (i, m) in sim.sys.atoms.mask.iter_mut().enumerate() {
+            let member = *m & pbit != 0
+                && inside.as_ref().is_none_or(|v| v[i])
+                && var.as_ref().is_none_or(|v| v[i] != 0.0);
+            if member {
+                *m |= bit;
+            } else {
+                *m &= !bit;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// LAMMPS's line after a group command: the atoms now in the group.
 fn report(sim: &mut Sim, id: &str, bit: u32) {
     let n = sim.sys.atoms.mask.iter().filter(|&&m| m & bit != 0).count();
@@ -235,7 +444,19 @@ fn combine(sim: &mut Sim, a: &Args, id: &str, style: &str) -> Result<()> {
     let bit = sim.groups.find_or_create(id)?;
     let mut bits = Vec::with_capacity(a.len() - 2);
     for k in 2..a.len() {
-        bits.push(sim.groups.require(a.word(k, "a group ID")?)?);
+        let b = sim.groups.require(a.word(k, "a group ID")?)?;
+        if sim.groups.is_dynamic(b) {
+            return Err(Diag::new(format!(
+                "group {style} takes static groups only: this one is dynamic (LAMMPS: {})",
+                match style {
+                    "subtract" => "Cannot subtract dynamic groups",
+                    "union" => "Cannot union groups from a dynamic group",
+                    _ => "Cannot intersect groups using a dynamic group",
+                }
+            ))
+            .word(a.w[k].text.clone()));
+        }
+        bits.push(b);
     }
     let mask = &mut sim.sys.atoms.mask;
     match style {

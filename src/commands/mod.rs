@@ -11,7 +11,7 @@ pub(crate) mod delete_atoms;
 mod displace_atoms;
 pub mod doc;
 mod force;
-mod group;
+pub(crate) mod group;
 mod lattice;
 mod mass;
 pub(crate) mod modify;
@@ -230,7 +230,7 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 `ellipsoid x y z a b c`: reference/lammps/regions_cone, the same atoms to the bit; \
                 `region ID delete`; moving regions inside a union or intersect move there. Not yet: \
                 variable shapes (`v_` in sphere, cylinder, cone, ellipsoid); `fix \
-                wall/gran/region` takes blocks, cylinders and cones, static or moving, and unions \
+                wall/gran/region` takes blocks, cylinders, cones, planes and spheres, static or moving, and unions \
                 and intersects of them (its wall then moves with the regions, as LAMMPS's), `fix \
                 pour` static blocks and cylinders"
             ),

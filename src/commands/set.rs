@@ -1,11 +1,61 @@
 //! `set` (doc `set.rst`, LAMMPS `src/set.cpp`): per-atom values of the atoms an atom, type,
 //! group or region selects.
 
-use super::group::int_range;
 use crate::atoms::V3;
 use crate::error::{Diag, Result};
 use crate::input::args::Args;
 use crate::sim::Sim;
+
+/// LAMMPS `utils::bounds` for `set atom` and `set type`: `n`, `*`, `*n`, `n*`, `m*n`, from 1;
+/// atom IDs have no upper bound (LAMMPS's is the largest tag it can hold), types end at
+/// `max`. The colon ranges of `group` (`a:b`) are refused, as LAMMPS refuses them.
+fn bounds(w: &str, max: i64, style: &str) -> Result<(i64, i64)> {
+    let what = if style == "atom" {
+        "atom ID"
+    } else {
+        "atom type"
+    };
+    let invalid = || {
+        let hint = if w.contains(':') {
+            format!(
+                ": set takes '*' ranges, not group's colons: write {}",
+                w.split(':').take(2).collect::<Vec<_>>().join("*")
+            )
+        } else {
+            String::new()
+        };
+        Diag::new(format!(
+            "expected an {what} or a range (n, *, *n, n*, m*n; from 1){hint} (LAMMPS: Invalid range string: {w})"
+        ))
+        .word(w)
+    };
+    let num = |t: &str| {
+        t.parse::<i64>()
+            .ok()
+            .filter(|&v| v >= 1)
+            .ok_or_else(invalid)
+    };
+    let (lo, hi) = match w.split_once('*') {
+        Some((x, y)) => (
+            if x.is_empty() { 1 } else { num(x)? },
+            if y.is_empty() { max.max(1) } else { num(y)? },
+        ),
+        None => {
+            let v = num(w)?;
+            (v, v)
+        }
+    };
+    let limit = if style == "atom" { i64::MAX } else { max };
+    if lo > hi || hi > limit {
+        return Err(Diag::new(format!(
+            "the range is empty or past the last {what} (LAMMPS: Numeric index {} is out of bounds (1-{}))",
+            if hi > limit { hi } else { lo },
+            if hi > limit { limit } else { hi }
+        ))
+        .word(w));
+    }
+    Ok((lo, hi))
+}
 
 pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
     let style = a.choice(
@@ -32,9 +82,7 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
             } else {
                 sim.ntypes as i64
             };
-            let (lo, hi, _) = int_range(id, max).ok_or_else(|| {
-                Diag::new(format!("expected an {style} ID or range (n, a*b, *)")).word(id)
-            })?;
+            let (lo, hi) = bounds(id, max, style)?;
             (0..n)
                 .map(|i| {
                     let v = if style == "atom" {
@@ -59,7 +107,8 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
         // LAMMPS Set::varparse: a value written v_name is an atom-style variable, evaluated
         // for every atom before the keyword sets anything
         let nvals = match kw {
-            "diameter" | "density" | "mass" | "vx" | "vy" | "vz" | "x" | "y" | "z" | "type" => 1,
+            "diameter" | "density" | "mass" | "vx" | "vy" | "vz" | "x" | "y" | "z" | "type"
+            | "mol" => 1,
             "omega" => 3,
             _ => 0,
         };
@@ -91,10 +140,33 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
         let pick = |j: usize, c: Option<f64>, i: usize| -> f64 {
             c.unwrap_or_else(|| vars[j].as_ref().map_or(0.0, |v| v[i]))
         };
+        let molcol = crate::fix::property_atom::molecule_column(&*sim);
         let at = &mut sim.sys.atoms;
         // LAMMPS counts the atoms changed for the type/* keywords, the atoms selected otherwise
         let mut made = count;
         match kw {
+            "mol" => {
+                // molecule IDs, kept by fix property/atom mol (LAMMPS: atom->molecule)
+                let Some(col) = molcol else {
+                    return Err(Diag::new(
+                        "the atoms have no molecule IDs: define them with 'fix ID all property/atom mol' first (LAMMPS: Cannot set attribute mol for atom style sphere)",
+                    )
+                    .word(kw));
+                };
+                let m0 = if vars[0].is_some() {
+                    None
+                } else {
+                    Some(a.int_min(k + 1, 0, "a molecule ID (0 or more)")? as f64)
+                };
+                let sel_i: Vec<usize> = (0..n).filter(|&i| sel[i]).collect();
+                let vals: Vec<f64> = sel_i.iter().map(|&i| pick(0, m0, i).trunc()).collect();
+                if let Some(c) = at.column_mut(col) {
+                    for (&i, v) in sel_i.iter().zip(vals) {
+                        c.data[i] = v;
+                    }
+                }
+                k += 2;
+            }
             "diameter" => {
                 let d = num(0, "the diameter")?;
                 for i in (0..n).filter(|&i| sel[i]) {
@@ -271,6 +343,7 @@ pub fn set(sim: &mut Sim, a: &Args) -> Result<()> {
                 return Err(a.unknown_keyword(
                     k,
                     &[
+                        "mol",
                         "diameter",
                         "density",
                         "mass",

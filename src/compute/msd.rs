@@ -43,6 +43,12 @@ pub(crate) const ENTRY: ComputeEntry = ComputeEntry {
 
 fn create(sim: &mut dyn Pointers, c: &ComputeArgs) -> Result<Box<dyn ComputeStyle>> {
     let mut m = Msd::parse(c.args)?;
+    if sim.groups().is_dynamic(c.groupbit) {
+        return Err(c.plain(crate::error::Diag::new(format!(
+            "compute msd takes a static group: group {} is dynamic (LAMMPS: Compute msd is not compatible with dynamic groups)",
+            c.group
+        ))));
+    }
     m.column = Some(store_reference(sim, c, m.com).map_err(|e| c.plain(e))?);
     Ok(Box::new(m))
 }

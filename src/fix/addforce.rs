@@ -398,6 +398,10 @@ impl AddForce {
 }
 
 impl FixStyle for AddForce {
+    /// LAMMPS's fix sets `dynamic_group_allow`
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn setmask(&self) -> u32 {
         let prepare = if self.region.is_some() || self.variables().next().is_some() {
             mask::PREPARE

@@ -396,6 +396,10 @@ impl AveTime {
 }
 
 impl FixStyle for AveTime {
+    /// LAMMPS's fix sets `dynamic_group_allow`
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn setmask(&self) -> u32 {
         mask::END_OF_STEP
     }

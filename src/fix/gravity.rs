@@ -118,6 +118,10 @@ impl Gravity {
 }
 
 impl FixStyle for Gravity {
+    /// LAMMPS's fix sets `dynamic_group_allow`
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn setmask(&self) -> u32 {
         mask::POST_FORCE
     }

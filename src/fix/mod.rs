@@ -241,6 +241,11 @@ pub trait FixStyle: FixBase + std::fmt::Debug + Send + Sync + 'static {
 
     // --- capabilities
 
+    /// May act on a dynamic group (LAMMPS `dynamic_group_allow`); a run refuses any other fix
+    /// of one.
+    fn dynamic_group_allow(&self) -> bool {
+        false
+    }
     /// Integrates positions and velocities (LAMMPS `time_integrate`).
     fn time_integrate(&self) -> bool {
         false

@@ -50,6 +50,10 @@ impl Nve {
 }
 
 impl FixStyle for Nve {
+    /// LAMMPS's fix sets `dynamic_group_allow`
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn setmask(&self) -> u32 {
         mask::INITIAL_INTEGRATE | mask::FINAL_INTEGRATE
     }

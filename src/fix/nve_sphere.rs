@@ -129,6 +129,10 @@ impl NveSphere {
 }
 
 impl FixStyle for NveSphere {
+    /// LAMMPS's fix sets `dynamic_group_allow`
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn setmask(&self) -> u32 {
         mask::INITIAL_INTEGRATE | mask::FINAL_INTEGRATE
     }

@@ -87,6 +87,10 @@ pub(crate) struct PropertyAtom {
 }
 
 impl FixStyle for PropertyAtom {
+    /// LAMMPS's fix sets `dynamic_group_allow`
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn setmask(&self) -> u32 {
         0
     }

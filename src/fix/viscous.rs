@@ -120,6 +120,10 @@ impl Viscous {
 }
 
 impl FixStyle for Viscous {
+    /// LAMMPS's fix sets `dynamic_group_allow`
+    fn dynamic_group_allow(&self) -> bool {
+        true
+    }
     fn setmask(&self) -> u32 {
         mask::POST_FORCE
     }

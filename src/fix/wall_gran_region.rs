@@ -90,11 +90,11 @@ fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
     Ok(Box::new(w))
 }
 
-/// Has the region a curved face (a cylinder's or a cone's side), where the 2013 and 2025 laws
-/// part?
+/// Has the region a curved face (a cylinder's or a cone's side, a sphere), where the 2013 and
+/// 2025 laws part?
 fn curved(r: &Region) -> bool {
     match &r.shape {
-        Shape::Cylinder { .. } | Shape::Cone { .. } => true,
+        Shape::Cylinder { .. } | Shape::Cone { .. } | Shape::Sphere { .. } => true,
         Shape::Union(rs) | Shape::Intersect(rs) => rs.iter().any(curved),
         _ => false,
     }
@@ -411,7 +411,7 @@ fn lookup(regions: &indexmap::IndexMap<String, Region>, rid: &str) -> Result<Reg
                 format!(" (region {rid} holds region {}, a {})", u.id, u.style)
             };
             return Err(Diag::new(format!(
-                "sable's wall/gran/region takes block, cylinder and cone regions and unions and intersects of them, not a {} region yet{inner}",
+                "sable's wall/gran/region takes block, cylinder, cone, plane and sphere regions and unions and intersects of them, not a {} region yet{inner}",
                 u.style
             ))
             .word(rid));

@@ -841,6 +841,8 @@ fn read_bytes(sim: &mut dyn OutputPointers, bytes: &[u8]) -> Result<()> {
     *sim.parts().comm_vel = comm_vel;
     *sim.parts().newton_pair = newton;
     sim.parts().groups.names = groups;
+    // LAMMPS's restart files keep the names only: every group read is static
+    sim.parts().groups.dynamic = vec![None; sim.parts().groups.names.len()];
     for line in &restoring {
         sim.out().line(line);
     }

@@ -117,8 +117,13 @@ pub(crate) fn flags(ntypes: usize) -> Vec<Vec<bool>> {
 /// LAMMPS `utils::bounds` for atom types: `3`, `*`, `2*`, `*4`, `2*4`.
 pub fn type_bounds(s: &str, ntypes: usize) -> Result<(usize, usize)> {
     let bad = || {
+        let lammps = if s.contains(':') {
+            format!(" (LAMMPS: Invalid range string: {s})")
+        } else {
+            String::new()
+        };
         Diag::new(format!(
-            "expected an atom type or a range (*, n*, *n, m*n) within 1..{ntypes}"
+            "expected an atom type or a range (*, n*, *n, m*n) within 1..{ntypes}{lammps}"
         ))
         .word(s)
     };

@@ -296,6 +296,10 @@ fn forces(sim: &mut Sim, plan: &Plan, update: bool) -> Result<()> {
     // the post_force fixes in definition order (gravity, freeze, walls); at the setup, with the
     // fixes that have a setup of their own (LAMMPS `Modify::setup`: every fix's `setup`, which
     // for these is their `post_force`)
+    // the dynamic groups take their atoms before the post_force fixes act (LAMMPS: FixGroup,
+    // at the setup and on its steps, before the other fixes; measured against LAMMPS 22 Jul
+    // 2025: after the step's reneighboring, before fix addforce of the group)
+    crate::commands::group::update_dynamic(sim, !update)?;
     let mut crossed = None;
     let list = if update {
         &plan.hooks.post_force
@@ -392,6 +396,7 @@ fn forces_virial_only(sim: &mut Sim, plan: &Plan) {
 }
 
 fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
+    crate::commands::group::check_dynamic(sim)?;
     crate::io::thermo::print_setup(sim, &plan.notes);
     crate::compute::eval::init_all(sim)?;
     crate::io::thermo::check_compatible(sim)?;
@@ -412,6 +417,7 @@ fn setup(sim: &mut Sim, plan: &Plan) -> Result<()> {
         if due.virial || due.vatom {
             forces_virial_only(sim, plan);
         }
+        crate::commands::group::update_dynamic(sim, true)?;
     } else {
         forces(sim, plan, false)?;
     }

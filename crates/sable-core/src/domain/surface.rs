@@ -1,7 +1,8 @@
 //! The surface of a region as a granular wall sees it: LAMMPS's `Region::surface` and the
-//! `surface_interior` / `surface_exterior` of its block, cylinder, cone, union and intersect
-//! regions (region.cpp, region_block.cpp, region_cylinder.cpp, region_cone.cpp,
-//! region_union.cpp, region_intersect.cpp of LAMMPS 22 Jul 2025), operation for operation so
+//! `surface_interior` / `surface_exterior` of its block, cylinder, cone, plane, sphere, union
+//! and intersect regions (region.cpp, region_block.cpp, region_cylinder.cpp, region_cone.cpp,
+//! region_plane.cpp, region_sphere.cpp, region_union.cpp, region_intersect.cpp of LAMMPS 22 Jul
+//! 2025), operation for operation so
 //! that the contact vectors agree to the bit.
 //!
 //! LAMMPS flips a sub-region's `interior` flag while a union or intersect looks for its outer
@@ -195,10 +196,15 @@ impl Region {
     }
 
     /// The region, or the first region inside it, whose surface sable cannot give a wall; a
-    /// region of blocks, cylinders and cones (and unions and intersects of them) gives None.
+    /// region of blocks, cylinders, cones, planes and spheres (and unions and intersects of
+    /// them) gives None.
     pub fn unsupported_wall(&self) -> Option<&Region> {
         match &self.shape {
-            Shape::Block { .. } | Shape::Cylinder { .. } | Shape::Cone { .. } => None,
+            Shape::Block { .. }
+            | Shape::Cylinder { .. }
+            | Shape::Cone { .. }
+            | Shape::Plane { .. }
+            | Shape::Sphere { .. } => None,
             Shape::Union(rs) | Shape::Intersect(rs) => rs.iter().find_map(Region::unsupported_wall),
             _ => Some(self),
         }
@@ -365,6 +371,36 @@ impl Region {
                     out.push(flat(end, delta, -1.0, 1));
                 }
             }
+            Shape::Plane { p, n } => {
+                // on the normal's side, closer than the cutoff (or on the plane)
+                let dot = (x[0] - p[0]) * n[0] + (x[1] - p[1]) * n[1] + (x[2] - p[2]) * n[2];
+                if dot < cutoff && dot >= 0.0 {
+                    out.push(Contact {
+                        r: dot,
+                        del: [dot * n[0], dot * n[1], dot * n[2]],
+                        radius: 0.0,
+                        iwall: 0,
+                    });
+                }
+            }
+            Shape::Sphere { c, radius } => {
+                // none outside or at the centre; the wall's radius negative (concave)
+                let (d0, d1, d2) = (x[0] - c[0], x[1] - c[1], x[2] - c[2]);
+                let r = (d0 * d0 + d1 * d1 + d2 * d2).sqrt();
+                if r > *radius || r == 0.0 {
+                    return;
+                }
+                let delta = radius - r;
+                if delta < cutoff {
+                    let k = 1.0 - radius / r;
+                    out.push(Contact {
+                        r: delta,
+                        del: [d0 * k, d1 * k, d2 * k],
+                        radius: -radius,
+                        iwall: 0,
+                    });
+                }
+            }
             Shape::Union(rs) => self.combined(rs, x, cutoff, out, true, true),
             Shape::Intersect(rs) => self.combined(rs, x, cutoff, out, false, true),
             // the walls take the shapes above only (Region::unsupported_wall)
@@ -376,6 +412,38 @@ impl Region {
     /// point of the closed faces, if closer than `cutoff`; none if `x` is strictly inside.
     fn surface_exterior(&self, x: &[f64; 3], cutoff: f64, out: &mut Vec<Contact>) {
         let (p, crad) = match &self.shape {
+            Shape::Plane { p, n } => {
+                // on the other side of the plane, closer than the cutoff (or on it)
+                let dot = (x[0] - p[0]) * n[0] + (x[1] - p[1]) * n[1] + (x[2] - p[2]) * n[2];
+                let dot = -dot;
+                if dot < cutoff && dot >= 0.0 {
+                    out.push(Contact {
+                        r: dot,
+                        del: [-dot * n[0], -dot * n[1], -dot * n[2]],
+                        radius: 0.0,
+                        iwall: 0,
+                    });
+                }
+                return;
+            }
+            Shape::Sphere { c, radius } => {
+                let (d0, d1, d2) = (x[0] - c[0], x[1] - c[1], x[2] - c[2]);
+                let r = (d0 * d0 + d1 * d1 + d2 * d2).sqrt();
+                if r < *radius {
+                    return;
+                }
+                let delta = r - radius;
+                if delta < cutoff {
+                    let k = 1.0 - radius / r;
+                    out.push(Contact {
+                        r: delta,
+                        del: [d0 * k, d1 * k, d2 * k],
+                        radius: *radius,
+                        iwall: 0,
+                    });
+                }
+                return;
+            }
             Shape::Block { lo, hi } => {
                 if (0..3).any(|d| x[d] <= lo[d] - cutoff || x[d] >= hi[d] + cutoff) {
                     return;
