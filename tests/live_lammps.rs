@@ -1616,3 +1616,53 @@ fn pour_2d_molecules_rigid_as_lammps() {
     assert_eq!(a.len(), 13, "{a:?}");
     assert_eq!(b, a);
 }
+
+#[test]
+fn drum_of_cylinder_and_planes_as_lammps() {
+    // tests/live/drum_planes.in: a cylinder and two plane walls (granular hertz/material and
+    // the classic hertz/history) turning about the drum's axis: thermo equal, dumps
+    // byte-identical over all 4500 steps
+    let Some((_, fs)) = moving_region_case("drum_planes.in", "drum.", 10) else {
+        return;
+    };
+    assert!(max_abs(&fs, "vx") > 0.2, "vx {}", max_abs(&fs, "vx"));
+}
+
+#[test]
+fn sphere_walls_as_lammps() {
+    // tests/live/sphere_walls.in: a sliding, turning bowl (sphere side in, hooke/history), a
+    // ball seen from outside (granular) in a cage (sphere side in, hertz/history): thermo
+    // equal, dumps byte-identical over 3000 steps
+    let Some((_, fs)) = moving_region_case("sphere_walls.in", "sph.", 7) else {
+        return;
+    };
+    assert!(max_abs(&fs, "vx") > 0.1, "vx {}", max_abs(&fs, "vx"));
+}
+
+#[test]
+fn dynamic_groups_as_lammps() {
+    // tests/live/dynamic_group.in: a group by region updated every step and pushed by a fix
+    // addforce, one by an atom-style variable every 7 steps, delete_atoms of each between runs,
+    // group static, group molecule and include molecule: the group lines and every thermo row
+    let deck = std::fs::read_to_string(root().join("tests/live/dynamic_group.in")).unwrap();
+    let Some((l, s)) = both("dynamic-group", &deck, &[]) else {
+        return;
+    };
+    assert!(l.ok && s.ok, "{}\n{}\n{}", l.stderr, s.stdout, s.stderr);
+    let lines = |out: &str| -> Vec<String> {
+        out.lines()
+            .filter(|x| x.contains("atoms in group") || x.starts_with("Deleted"))
+            .map(|x| x.to_string())
+            .collect()
+    };
+    assert_eq!(lines(&l.stdout), lines(&s.stdout));
+    assert_eq!(lines(&l.stdout).len(), 6, "{}", l.stdout);
+    let (tl, ts) = (thermo_rows(&l.stdout), thermo_rows(&s.stdout));
+    assert!(tl.len() > 30, "{} rows", tl.len());
+    assert_eq!(tl, ts);
+    // the slab's group filled and emptied, the variable's group thinned between updates
+    assert!(
+        tl.iter().any(|r| r.split_whitespace().nth(3) == Some("98")),
+        "{tl:?}"
+    );
+}

@@ -280,8 +280,10 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 true,
                 Partial,
                 "per-atom values",
-                "`atom type group region` with `diameter density mass omega vx vy vz x y z type \
-                image`, each number of the first ten may be `v_name` of an atom-style variable \
+                "`atom type group region` (atom IDs and types as `n`, `*`, `*n`, `n*`, `m*n`; \
+                group's `a:b` refused, as LAMMPS refuses it: Invalid range string) with `diameter \
+                density mass omega vx vy vz x y z type mol image` (`mol` with a `fix property/atom \
+                mol`), each number of the first ten may be `v_name` of an atom-style variable \
                 (evaluated for every atom first, as LAMMPS's varparse); `type/fraction T F SEED` \
                 (the generator reset from each position, as LAMMPS), `type/ratio T F SEED` and \
                 `type/subset T N SEED` (exactly floor(F n) or N of the selected atoms, LAMMPS's \
@@ -381,8 +383,15 @@ pub fn table() -> &'static IndexMap<&'static str, CommandSpec> {
                 `variable` (atom-style, non-zero), `subtract`, `union`, `intersect` (as LAMMPS: \
                 subtract also takes the later groups' atoms out of a group that had them), \
                 `empty`, `delete`, `clear` (not of all): tests/live_lammps.rs `group_forms_as_lammps`, \
-                the same counts; `molecule` and `include molecule` refused as LAMMPS refuses them \
-                without molecule IDs (atom_style sphere); not yet `dynamic`, `static`"
+                the same counts; `molecule` (lists, ranges, comparisons) and `include molecule` with \
+                the molecule IDs of a `fix property/atom mol` (refused without, as LAMMPS); \
+                `dynamic PARENT region R var V every N` (LAMMPS's FixGroup: updated at each run's \
+                setup and on the steps that are multiples of N, before the post_force fixes; \
+                refused as LAMMPS refuses them: itself or a dynamic parent, in subtract/union/\
+                intersect, by fixes that do not allow one such as freeze, move, pour, the walls, \
+                ave/atom, ave/chunk, print, by compute msd; `property` finds no custom vector, which \
+                sable has none of) and `static` (keeps its atoms): tests/live_lammps.rs \
+                `dynamic_groups_as_lammps`, the same counts and thermo rows"
             ),
             cmd!(
                 "molecule",
