@@ -405,13 +405,18 @@ fn outer_union(r: &Region) -> Option<&Region> {
 fn lookup(regions: &indexmap::IndexMap<String, Region>, rid: &str) -> Result<Region> {
     if let Some(r) = regions.get(rid) {
         if let Some(u) = r.unsupported_wall() {
+            let a = if u.style.starts_with(['a', 'e', 'i', 'o', 'u']) {
+                "an"
+            } else {
+                "a"
+            };
             let inner = if u.id == rid {
                 String::new()
             } else {
-                format!(" (region {rid} holds region {}, a {})", u.id, u.style)
+                format!(" (region {rid} holds region {}, {a} {})", u.id, u.style)
             };
             return Err(Diag::new(format!(
-                "sable's wall/gran/region takes block, cylinder, cone, plane and sphere regions and unions and intersects of them, not a {} region yet{inner}",
+                "sable's wall/gran/region takes block, cylinder, cone, plane and sphere regions and unions and intersects of them, not {a} {} region yet{inner}",
                 u.style
             ))
             .word(rid));
