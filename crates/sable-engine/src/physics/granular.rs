@@ -39,6 +39,27 @@ const TWOROOTFIVEBYSIX: f64 = 1.82574185835055380345; // 2 sqrt(5/6)
 #[allow(clippy::excessive_precision)]
 const ROOTTHREEBYTWO: f64 = 1.22474487139158894067; // sqrt(3/2)
 
+/// The C library's `cbrt`, which LAMMPS calls. Rust's `f64::cbrt` is not it: the binary links
+/// `compiler_builtins`' port of musl's under the same name, which is correctly rounded where
+/// glibc's is not (glibc 2.36: `cbrt(54383.27242996068)` is 37.8868453893524, one ulp below the
+/// correctly rounded 37.88684538935241). glibc's `cbrtf64` is its `cbrt` under a name nothing
+/// else defines (glibc 2.27 on). JKR's contact radius and pull-off distance take their cube
+/// roots here, so they round as LAMMPS's do on the same C library.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+pub fn cbrt(x: f64) -> f64 {
+    #[link(name = "m")]
+    unsafe extern "C" {
+        fn cbrtf64(x: f64) -> f64;
+    }
+    // SAFETY: cbrt is a pure function of a double
+    unsafe { cbrtf64(x) }
+}
+/// The cube root (no glibc to follow: Rust's own).
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+pub fn cbrt(x: f64) -> f64 {
+    x.cbrt()
+}
+
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
@@ -716,7 +737,7 @@ impl GranularModel {
             return 0.0;
         }
         let d = &self.d;
-        JKRPREFIX * (reff * d.cohesion * d.cohesion / (d.emix * d.emix)).cbrt()
+        JKRPREFIX * cbrt(reff * d.cohesion * d.cohesion / (d.emix * d.emix))
     }
 
     /// LAMMPS `GranSubModNormal::touch`: whether the bodies touch, `rsq` their squared centre
@@ -726,7 +747,7 @@ impl GranularModel {
         if self.beyond_contact() && touching {
             let d = &self.d;
             let delta_pulloff =
-                JKRPREFIX * (reff * d.cohesion * d.cohesion / (d.emix * d.emix)).cbrt();
+                JKRPREFIX * cbrt(reff * d.cohesion * d.cohesion / (d.emix * d.emix));
             let dist = radsum + delta_pulloff;
             rsq < dist * dist
         } else {
@@ -758,7 +779,7 @@ impl GranularModel {
         let t2 = 8.0 * dr * dr2 * emix * emix * emix;
         let t3 = 4.0 * dr2 * emix;
         let sqrt1 = f64_max(0.0, t0 * (t1 + 2.0 * t2));
-        let t4 = (t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt()).cbrt();
+        let t4 = cbrt(t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt());
         let t5 = t3 / t4 + t4 / emix;
         let sqrt2 = f64_max(0.0, 2.0 * dr + t5);
         let t6 = sqrt2.sqrt();
