@@ -3,7 +3,8 @@
 //! coefficients with LAMMPS's mixing, 20 steps of `fix nve/sphere` with a neighbor rebuild on
 //! every step (so the contact history is carried across rebuilds, capped and rescaled); the
 //! forces and torques of every atom on every step agree with LAMMPS's to 1e-10 (relative, or
-//! against 1e-3 of the column's largest value where the value is near zero). LAMMPS is
+//! against 1e-3 of the column's largest value where the value is near zero); on 48 beads in
+//! chains, where no bead touches more than two, the dumps are LAMMPS's byte for byte. LAMMPS is
 //! installed by scripts/install-lammps.sh when missing; without it these tests skip, except
 //! under CI=true, where they fail.
 
@@ -62,6 +63,59 @@ fn beads() -> String {
     format!(
         "beads for the pair granular checks\n\n{n} atoms\n2 atom types\n\n-2 5 xlo xhi\n-2 5 ylo yhi\n\
          -2 5 zlo zhi\n\nAtoms # sphere\n\n{atoms}\nVelocities\n\n{vels}"
+    )
+}
+
+/// 48 beads in 12 short chains of 4 along x, the chains 3 apart in y and z (they never meet):
+/// types at random, diameters as [`beads`], each bead overlapping the next in its chain by up
+/// to 10 % of their radius sum along a direction a little off x, velocities up to 1 and spins
+/// up to 10 per component. No bead touches more than two others, so however the force of its
+/// contacts is summed (sable's neighbor rows are in the order of its bins, LAMMPS's in the
+/// order of its stencil) the sum is the same double: the dumps test the contact law alone, to
+/// the bit.
+fn chains() -> String {
+    let mut r = Lcg(2024);
+    let mut atoms = String::new();
+    let mut vels = String::new();
+    let mut n = 0;
+    for c in 0..12 {
+        let (y, z) = ((c % 4) as f64 * 3.0 - 1.0, (c / 4) as f64 * 3.0 - 1.0);
+        let mut p = [-1.5, y, z];
+        let mut rprev = 0.0;
+        for b in 0..4 {
+            n += 1;
+            let t = 1 + (r.next() < 0.5) as usize;
+            let d = if t == 1 {
+                0.8 + 0.2 * r.next()
+            } else {
+                0.6 + 0.15 * r.next()
+            };
+            let rho = 1.0 + r.next();
+            if b > 0 {
+                let gap = (rprev + 0.5 * d) * (1.0 - 0.1 * r.next());
+                let (a, e) = (0.4 * (r.next() - 0.5), 0.4 * (r.next() - 0.5));
+                let u = [1.0, a, e];
+                let m = (1.0 + a * a + e * e).sqrt();
+                for k in 0..3 {
+                    p[k] += gap * u[k] / m;
+                }
+            }
+            rprev = 0.5 * d;
+            atoms.push_str(&format!(
+                "{n} {t} {d:.17e} {rho:.17e} {:.17e} {:.17e} {:.17e}\n",
+                p[0], p[1], p[2]
+            ));
+            let v: Vec<f64> = (0..3).map(|_| 2.0 * (r.next() - 0.5)).collect();
+            let w: Vec<f64> = (0..3).map(|_| 20.0 * (r.next() - 0.5)).collect();
+            vels.push_str(&format!(
+                "{n} {:.17e} {:.17e} {:.17e} {:.17e} {:.17e} {:.17e}\n",
+                v[0], v[1], v[2], w[0], w[1], w[2]
+            ));
+        }
+    }
+    format!(
+        "chains for the pair granular checks\n\n{n} atoms\n2 atom types\n\n-3 3 xlo xhi\n-3 10 ylo yhi\n\
+         -3 7 zlo zhi\n\nAtoms # sphere\n\n{atoms}\nVelocities\n\n{vels}"
     )
 }
 
@@ -146,6 +200,10 @@ fn assert_same_forces(l: &Run, s: &Run, tol: f64, steps: usize) -> f64 {
     worst
 }
 
+/// Every sub-model combination on the dense beads within 1e-10 of LAMMPS (sable's sums per
+/// atom of several contacts go in another order: the two part by round-off, 3e-13 at most over
+/// 20 steps), and on the chains to the bit, with newton off and on: the dumps are byte for
+/// byte LAMMPS's.
 fn check(name: &str, coeffs: &[&str]) {
     let steps = 20;
     let Some((l, s)) = both(name, &deck(&coeffs.join("\n"), steps), &beads()) else {
@@ -153,6 +211,29 @@ fn check(name: &str, coeffs: &[&str]) {
     };
     let worst = assert_same_forces(&l, &s, 1e-10, steps);
     eprintln!("{name}: worst relative difference {worst:.2e}");
+    // the chains: 200 steps, newton off and on (LAMMPS's owner of a pair then follows its
+    // bins, and it negates the rolling and twisting values when the owner changes)
+    let steps = 200;
+    for newton in ["off", "on"] {
+        let name = format!("{name}-chains-{newton}");
+        let d = deck(&coeffs.join("\n"), steps).replace("newton off", &format!("newton {newton}"));
+        let (l, s) = both(&name, &d, &chains()).unwrap();
+        assert_same_forces(&l, &s, 1e-10, steps);
+        let a = std::fs::read_to_string(l.dir.join("dump.t")).unwrap();
+        let b = std::fs::read_to_string(s.dir.join("dump.t")).unwrap();
+        if let Some((k, (x, y))) = a
+            .lines()
+            .zip(b.lines())
+            .enumerate()
+            .find(|(_, (x, y))| x != y)
+        {
+            panic!(
+                "{name}: dump line {} differs:\nLAMMPS {x}\nsable  {y}",
+                k + 1
+            );
+        }
+        assert_eq!(a, b, "{name}: the dumps differ");
+    }
 }
 
 #[test]
@@ -243,6 +324,41 @@ fn hooke_coeff_restitution_and_an_explicit_cross_pair() {
     );
 }
 
+/// The JKR contact radius is a cube root: glibc's, as LAMMPS's (one ulp from Rust's here and
+/// there), seen through the viscoelastic damping and linear_nohistory's tangential force.
+#[test]
+fn jkr_viscoelastic_linear_nohistory_mixed() {
+    check(
+        "jkr_nohist",
+        &[
+            "pair_coeff 1 1 jkr 1e6 5 0.3 200 tangential linear_nohistory 0.5 0.1",
+            "pair_coeff 2 2 jkr 2e6 3 0.25 100 tangential linear_nohistory 0.3 0.2",
+        ],
+    );
+}
+
+#[test]
+fn dmt_mass_velocity_mindlin_rescale_force_twisting_marshall_mixed() {
+    check(
+        "dmt_rescale_force_marshall",
+        &[
+            "pair_coeff 1 1 dmt 1e6 5 0.3 20 tangential mindlin_rescale/force NULL 0.5 0.1 damping mass_velocity twisting marshall",
+            "pair_coeff 2 2 dmt 2e6 3 0.25 10 tangential mindlin_rescale/force 5e4 0.3 0.2 damping mass_velocity twisting marshall",
+        ],
+    );
+}
+
+#[test]
+fn jkr_velocity_mindlin_force_rolling_twisting_sds_mixed() {
+    check(
+        "jkr_force_sds",
+        &[
+            "pair_coeff 1 1 jkr 1e6 5 0.3 200 tangential mindlin/force NULL 0.5 0.1 damping velocity rolling sds 200 2 0.1 twisting sds 50 0.5 0.05",
+            "pair_coeff 2 2 jkr 2e6 3 0.25 100 tangential mindlin/force 1e5 0.3 0.2 damping velocity rolling sds 100 1 0.2 twisting sds 30 0.2 0.1",
+        ],
+    );
+}
+
 #[test]
 fn hertz_viscoelastic_linear_history_twisting_sds_mixed() {
     check(
@@ -255,7 +371,8 @@ fn hertz_viscoelastic_linear_history_twisting_sds_mixed() {
 }
 
 /// Two JKR beads pulled apart: the contact holds, attractive, beyond touching up to the
-/// pull-off distance, then lets go (LAMMPS `GranSubModNormalJKR::touch`).
+/// pull-off distance, then lets go (LAMMPS `GranSubModNormalJKR::touch`); every force and
+/// torque is LAMMPS's to the bit.
 #[test]
 fn jkr_contact_holds_to_the_pulloff_distance() {
     let data = "two beads\n\n2 atoms\n1 atom types\n\n-2 3 xlo xhi\n-2 2 ylo yhi\n-2 2 zlo zhi\n\n\
@@ -270,7 +387,7 @@ fn jkr_contact_holds_to_the_pulloff_distance() {
     let Some((l, s)) = both("jkr_pulloff", &d, data) else {
         return;
     };
-    // (two beads: the error is relative to the force itself)
+    // (two beads: the same doubles)
     let (fl, fs) = (l.frames("dump.t"), s.frames("dump.t"));
     let mut attractive_apart = 0;
     for (a, b) in fl.iter().zip(&fs) {
@@ -281,7 +398,7 @@ fn jkr_contact_holds_to_the_pulloff_distance() {
             for id in [1, 2] {
                 let (x, y) = (ra[&id][ka], rb[&id][kb]);
                 assert!(
-                    (x - y).abs() <= 1e-10 * x.abs().max(1e-12),
+                    x.to_bits() == y.to_bits(),
                     "step {} atom {id} {c}: LAMMPS {x:e}, sable {y:e}",
                     a.step
                 );

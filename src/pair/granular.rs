@@ -424,7 +424,7 @@ impl PairGranular {
         }
         // (a mixed model takes the history places of its own sub-models, as LAMMPS copies
         // them from type I's model)
-        let (width, flip) = PairModels::layout(&mut models[..nd]);
+        let (width, flip, flip_owner) = PairModels::layout(&mut models[..nd]);
         if nd > 0 {
             let hist = models[0].hist;
             for m in &mut models[nd..] {
@@ -437,6 +437,7 @@ impl PairGranular {
             models,
             width,
             flip,
+            flip_owner,
         })
     }
 }
@@ -559,8 +560,12 @@ mod tests {
         .unwrap();
         // tangential 4 (rescale), rolling 3, twisting 3, the touch flag
         assert_eq!(t.width, 11);
-        assert_eq!(t.flip[3], 1.0);
-        assert_eq!(t.flip[10], 1.0);
+        assert_eq!(t.flip[..4], [-1.0, -1.0, -1.0, 1.0]);
+        assert_eq!(t.flip[4..], [1.0; 7]);
+        // LAMMPS negates the rolling and twisting values when a pair's owner changes
+        assert_eq!(t.flip_owner[..4], [1.0; 4]);
+        assert_eq!(t.flip_owner[4..10], [-1.0; 6]);
+        assert_eq!(t.flip_owner[10], 1.0);
         assert_eq!(t.model(1, 2).hist.twisting, 7);
     }
 }

@@ -31,6 +31,9 @@ pub struct Plan {
     /// as it is, as under LAMMPS's `fix nve`, and still enters the contact velocity)
     pub omega: bool,
     pub skin: f64,
+    /// LAMMPS's neighbor bin size: half its largest neighbor cutoff (for the owner of a pair
+    /// in its list, [`crate::engine::neighbor::OwnerRule`])
+    pub lammps_binsize: f64,
     /// `pair lubricate` (alone or in a hybrid), None without it or when its settings are
     /// refused (the run's checks then give the error)
     pub lubricate: Option<crate::pair::lubricate::LubPlan>,
@@ -268,6 +271,7 @@ impl Plan {
             freeze_bit: crate::fix::freeze_bit(sim),
             hooks: crate::fix::HookLists::new(&sim.fixes),
             skin: choose_skin(sim).0,
+            lammps_binsize: 0.5 * crate::run::sort::cutneighmax(sim),
             notes,
         }
     }

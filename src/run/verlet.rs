@@ -18,6 +18,7 @@
 //! restart file continues bit for bit ([`crate::run::signals`]); the progress line is
 //! [`crate::run::progress`].
 
+use crate::engine::neighbor::OwnerRule;
 use crate::error::{Diag, Result};
 use crate::fix::StepCtx;
 use crate::pointers::Pointers;
@@ -186,9 +187,9 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
     sim.timers.comm += (t1 - t).as_secs_f64();
     let domain = sim.sys.domain.as_ref().unwrap();
     // pair_style granular keeps more history values per contact than the gran/* styles
-    let (blocks, flip) = match &plan.models {
-        Some(m) => (m.blocks().max(1), m.flip.clone()),
-        None => (1, Vec::new()),
+    let (blocks, flip, flip_owner) = match &plan.models {
+        Some(m) => (m.blocks().max(1), m.flip.clone(), m.flip_owner.clone()),
+        None => (1, Vec::new(), Vec::new()),
     };
     if sim.sys.neigh.hist_blocks.max(1) != blocks {
         // another layout: the history of the last run cannot be carried
@@ -196,6 +197,13 @@ fn rebuild(sim: &mut Sim, plan: &Plan) -> Result<()> {
     }
     sim.sys.neigh.hist_blocks = blocks;
     sim.sys.neigh.hist_flip = flip;
+    // pair granular's rolling and twisting values, which LAMMPS negates when a pair's owner
+    // changes: LAMMPS's owner of each pair, from its list's rule and bins
+    sim.sys.neigh.owner_rule = (!flip_owner.is_empty()).then_some(OwnerRule {
+        newton: sim.newton_pair,
+        binsize: plan.lammps_binsize,
+    });
+    sim.sys.neigh.hist_flip_owner = flip_owner;
     sim.sys.neigh.build(
         &sim.sys.atoms,
         domain,

@@ -99,6 +99,33 @@ fn transfer(dst: &mut [[f64; 3]], src: &[[f64; 3]], flipped: bool, flip: &[f64])
     }
 }
 
+/// Multiply a pair's history values by `factors` (one per value; missing ones are 1).
+fn turn(dst: &mut [[f64; 3]], factors: &[f64]) {
+    for (b, d) in dst.iter_mut().enumerate() {
+        for (c, v) in d.iter_mut().enumerate() {
+            *v *= factors.get(3 * b + c).copied().unwrap_or(1.0);
+        }
+    }
+}
+
+/// The image index of no periodic shift ([`NeighList::shift`]).
+const NO_SHIFT: u8 = 13;
+
+/// Which atom of a pair LAMMPS's neighbor list makes the pair's `i` (its owner), for the history
+/// values LAMMPS negates when a pair's owner changes and sable keeps as they are
+/// ([`NeighList::hist_flip_owner`]: pair granular's rolling and twisting values).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OwnerRule {
+    /// `newton on` (LAMMPS `half/bin/newton`): the pair belongs to the atom from whose bin the
+    /// other's (image's) bin is in the upper half stencil (further in z, else in y, else in x),
+    /// within one bin the lower atom index, or for an image in the same bin the atom below it;
+    /// `newton off` (`half/bin/newtoff`): the lower atom index, and a pair across a periodic
+    /// face is kept by both atoms, each its own copy that never turns
+    pub newton: bool,
+    /// LAMMPS's neighbor bin size: half its largest neighbor cutoff (`NBinStandard::setup_bins`)
+    pub binsize: f64,
+}
+
 /// `neighbor SKIN bin` and `neigh_modify delay/every/check/once`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NeighSettings {
@@ -375,9 +402,96 @@ pub struct NeighList {
     /// per history value, the factor it takes when the pair's owner changes (LAMMPS
     /// `transfer_history_factor`); empty: all -1 (the shear displacement turns with the pair)
     pub hist_flip: Vec<f64>,
+    /// per history value, the factor it takes when LAMMPS's owner of the pair changes
+    /// ([`OwnerRule`]), on top of `hist_flip` when sable's does; empty: none
+    pub hist_flip_owner: Vec<f64>,
+    /// how LAMMPS's owner of a pair is found (used with `hist_flip_owner`)
+    pub owner_rule: Option<OwnerRule>,
+    /// per listed pair, the id of LAMMPS's owner atom (-1: a copy that never turns); empty
+    /// without `owner_rule`
+    owner: Vec<i64>,
 }
 
 impl NeighList {
+    /// The id of LAMMPS's owner atom of every listed pair ([`OwnerRule`]), -1 for a copy that
+    /// never turns. With newton on, the atoms are binned as LAMMPS bins them
+    /// (`NBinStandard::setup_bins`, `coord2bin`: bins fitted to the box, of about `binsize`),
+    /// the periodic image of j at `x_j + shift`, as LAMMPS's ghost.
+    fn lammps_owners(&self, rule: OwnerRule, atoms: &Atoms, domain: &Domain) -> Vec<i64> {
+        let np = self.j.len();
+        let tag = &atoms.tag;
+        if !rule.newton {
+            return (0..np)
+                .map(|k| {
+                    if self.shift[k] == NO_SHIFT {
+                        tag[self.pi[k] as usize]
+                    } else {
+                        -1
+                    }
+                })
+                .collect();
+        }
+        let (lo, hi) = (domain.boxlo, domain.boxhi);
+        let bbox: [f64; 3] = std::array::from_fn(|d| hi[d] - lo[d]);
+        let opt = if rule.binsize > 0.0 {
+            rule.binsize
+        } else {
+            bbox[0]
+        };
+        let binsizeinv = 1.0 / opt;
+        let mut nbin = [1i64; 3];
+        let mut inv = [0.0; 3];
+        for d in 0..3 {
+            let mut n = (bbox[d] * binsizeinv) as i32 as i64;
+            if d == 2 && domain.dimension == 2 {
+                n = 1;
+            }
+            nbin[d] = n.max(1);
+            inv[d] = 1.0 / (bbox[d] / nbin[d] as f64);
+        }
+        let bin = |x: [f64; 3]| -> [i64; 3] {
+            std::array::from_fn(|d| {
+                if x[d] >= hi[d] {
+                    ((x[d] - hi[d]) * inv[d]) as i32 as i64 + nbin[d]
+                } else if x[d] >= lo[d] {
+                    (((x[d] - lo[d]) * inv[d]) as i32 as i64).min(nbin[d] - 1)
+                } else {
+                    ((x[d] - lo[d]) * inv[d]) as i32 as i64 - 1
+                }
+            })
+        };
+        (0..np)
+            .map(|k| {
+                let (i, j) = (self.pi[k] as usize, self.j[k] as usize);
+                let v = self.shift_vec[self.shift[k] as usize];
+                let (pi, pj) = (atoms.x[i], atoms.x[j]);
+                let xi = [pi.x, pi.y, pi.z];
+                let xj = [pj.x + v[0], pj.y + v[1], pj.z + v[2]];
+                let (ci, cj) = (bin(xi), bin(xj));
+                let d = [cj[0] - ci[0], cj[1] - ci[1], cj[2] - ci[2]];
+                let i_owns = if d[2] != 0 {
+                    d[2] > 0
+                } else if d[1] != 0 {
+                    d[1] > 0
+                } else if d[0] != 0 {
+                    d[0] > 0
+                } else if self.shift[k] == NO_SHIFT {
+                    // one bin: the lower index first in its list (j > i in sable's list)
+                    true
+                } else {
+                    // a ghost in i's own bin is i's if it is above and to the right
+                    !(xj[2] < xi[2]
+                        || xj[2] == xi[2] && (xj[1] < xi[1] || xj[1] == xi[1] && xj[0] < xi[0]))
+                };
+                if i_owns {
+                    tag[i]
+                } else {
+                    tag[j]
+                }
+            })
+            .collect()
+    }
+
     /// The number of listed pairs (LAMMPS: the sum of `numneigh`).
     pub fn npairs(&self) -> usize {
         self.j.len()
@@ -682,6 +796,26 @@ impl NeighList {
             }
         }
 
+        // LAMMPS's owner of each pair, to turn the values it turns when that changes
+        let old_owner = std::mem::take(&mut self.owner);
+        if let (Some(rule), true) = (
+            self.owner_rule,
+            with_history && !self.hist_flip_owner.is_empty(),
+        ) {
+            self.owner = self.lammps_owners(rule, atoms, domain);
+        }
+        let owners = (old_owner.len() == old_j.len() && !self.owner.is_empty()).then_some((
+            &old_owner,
+            &self.owner,
+            &self.hist_flip_owner,
+        ));
+        let owner_turn = |s: &mut [[f64; 3]], q: usize, k: usize| {
+            if let Some((old, new, f)) = owners {
+                if old[q] != new[k] && old[q] >= 0 && new[k] >= 0 {
+                    turn(s, f);
+                }
+            }
+        };
         // carry the shear history of pairs listed before, found by atom ids
         self.history = if with_history {
             let mut h = vec![[0.0; 3]; np * nb];
@@ -725,6 +859,7 @@ impl NeighList {
                             };
                             if let Some(q) = hit {
                                 s.copy_from_slice(&oh[q * nb..(q + 1) * nb]);
+                                owner_turn(s, q, k);
                                 at = q + 1;
                             }
                         }
@@ -750,6 +885,7 @@ impl NeighList {
                             debug_assert!(k >= offsets[i] as usize);
                             if let Some((q, flipped)) = old.find_at(tags[i], tags[js[k] as usize]) {
                                 transfer(s, &old.h[q * nb..(q + 1) * nb], flipped, flip);
+                                owner_turn(s, q, k);
                             }
                         }
                     };

@@ -1067,9 +1067,17 @@ pub struct PairModels {
     pub models: Vec<GranularModel>,
     /// history values per pair (0: no history)
     pub width: usize,
-    /// per history value, its factor when the pair's owner changes (LAMMPS
-    /// `transfer_history_factor`)
+    /// per history value, its factor when sable's i and j of the pair swap (sable's list
+    /// orders a pair by atom index): -1 for the tangential displacement or force, which turn
+    /// with the pair; +1 for mindlin_rescale's contact radius and the JKR touch flag, and for
+    /// the rolling and twisting values, which do not (the rolling velocity and the twist rate
+    /// are the same either way round)
     pub flip: Vec<f64>,
+    /// per history value, its factor when LAMMPS's owner of the pair changes (LAMMPS
+    /// `FixNeighHistory` negates every value then, `transfer_history_factor` aside): -1 for the
+    /// rolling and twisting values, +1 for the rest (their turn is in `flip`, as the pair's
+    /// frame in sable); empty without rolling and twisting models
+    pub flip_owner: Vec<f64>,
 }
 
 impl PairModels {
@@ -1084,8 +1092,9 @@ impl PairModels {
     }
     /// Lay out the history of `models` together (LAMMPS `PairGranular::init_style`): each
     /// sub-model's values start at the same place in every model, after the largest of the
-    /// sub-models before it; the JKR touch flag last.
-    pub fn layout(models: &mut [GranularModel]) -> (usize, Vec<f64>) {
+    /// sub-models before it; the JKR touch flag last. Returns the width and the factors of
+    /// [`PairModels::flip`] and [`PairModels::flip_owner`].
+    pub fn layout(models: &mut [GranularModel]) -> (usize, Vec<f64>, Vec<f64>) {
         let (mut t, mut r, mut w) = (0, 0, 0);
         let mut touch = false;
         let mut rescale = false;
@@ -1107,14 +1116,17 @@ impl PairModels {
             m.hist = hist;
         }
         let width = t + r + w + touch as usize;
-        let mut flip = vec![-1.0; width];
+        let mut flip = vec![1.0; width];
+        flip[..t].fill(-1.0);
         if rescale {
             flip[3] = 1.0;
         }
-        if touch {
-            flip[width - 1] = 1.0;
+        let mut flip_owner = Vec::new();
+        if r + w > 0 {
+            flip_owner = vec![1.0; width];
+            flip_owner[t..t + r + w].fill(-1.0);
         }
-        (width, flip)
+        (width, flip, flip_owner)
     }
 }
 
