@@ -910,10 +910,19 @@ impl NeighList {
                         atoms.tag[self.j[k] as usize],
                     );
                     let dst = &mut h[k * nb..(k + 1) * nb];
-                    if let Some(s) = m.get(&(ti, tj)) {
+                    // the first id of a written pair is LAMMPS's owner when it was written
+                    let was = if let Some(s) = m.get(&(ti, tj)) {
                         transfer(dst, &blocks(s), false, flip);
+                        ti
                     } else if let Some(s) = m.get(&(tj, ti)) {
                         transfer(dst, &blocks(s), true, flip);
+                        tj
+                    } else {
+                        continue;
+                    };
+                    let now = self.owner.get(k).copied().unwrap_or(-1);
+                    if now >= 0 && now != was {
+                        turn(dst, &self.hist_flip_owner);
                     }
                 }
             }
@@ -935,7 +944,9 @@ impl NeighList {
     }
 
     /// Contact history keyed by atom ids, as stored in restart files: (tag_i, tag_j, the
-    /// pair's history values, 3 per block).
+    /// pair's history values, 3 per block). With an [`OwnerRule`], i is LAMMPS's owner of the
+    /// pair and the values are on its side (as LAMMPS writes its partners' values), so the build
+    /// after the restart turns what LAMMPS's does if the owner is another then.
     pub fn history_by_tags(&self) -> Vec<(i64, i64, Vec<f64>)> {
         let tags = &self.tag_hold;
         let nb = self.blocks();
@@ -946,11 +957,17 @@ impl NeighList {
                 for k in self.offsets[i] as usize..self.offsets[i + 1] as usize {
                     let hk = &h[k * nb..(k + 1) * nb];
                     if hk.iter().any(|b| *b != [0.0; 3]) && self.slots.live(k, np) {
-                        out.push((
-                            tags[i],
-                            tags[self.j[k] as usize],
-                            hk.iter().flatten().copied().collect(),
-                        ));
+                        let (ti, tj) = (tags[i], tags[self.j[k] as usize]);
+                        let mut v: Vec<f64> = hk.iter().flatten().copied().collect();
+                        if self.owner.len() == np && self.owner[k] == tj {
+                            // LAMMPS's owner first, the values turned to its side
+                            for (m, x) in v.iter_mut().enumerate() {
+                                *x *= self.hist_flip.get(m).copied().unwrap_or(-1.0);
+                            }
+                            out.push((tj, ti, v));
+                        } else {
+                            out.push((ti, tj, v));
+                        }
                     }
                 }
             }
