@@ -39,6 +39,27 @@ const TWOROOTFIVEBYSIX: f64 = 1.82574185835055380345; // 2 sqrt(5/6)
 #[allow(clippy::excessive_precision)]
 const ROOTTHREEBYTWO: f64 = 1.22474487139158894067; // sqrt(3/2)
 
+/// The C library's `cbrt`, which LAMMPS calls. Rust's `f64::cbrt` is not it: the binary links
+/// `compiler_builtins`' port of musl's under the same name, which is correctly rounded where
+/// glibc's is not (glibc 2.36: `cbrt(54383.27242996068)` is 37.8868453893524, one ulp below the
+/// correctly rounded 37.88684538935241). glibc's `cbrtf64` is its `cbrt` under a name nothing
+/// else defines (glibc 2.27 on). JKR's contact radius and pull-off distance take their cube
+/// roots here, so they round as LAMMPS's do on the same C library.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+pub fn cbrt(x: f64) -> f64 {
+    #[link(name = "m")]
+    unsafe extern "C" {
+        fn cbrtf64(x: f64) -> f64;
+    }
+    // SAFETY: cbrt is a pure function of a double
+    unsafe { cbrtf64(x) }
+}
+/// The cube root (no glibc to follow: Rust's own).
+#[cfg(not(all(target_os = "linux", target_env = "gnu")))]
+pub fn cbrt(x: f64) -> f64 {
+    x.cbrt()
+}
+
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
@@ -716,7 +737,7 @@ impl GranularModel {
             return 0.0;
         }
         let d = &self.d;
-        JKRPREFIX * (reff * d.cohesion * d.cohesion / (d.emix * d.emix)).cbrt()
+        JKRPREFIX * cbrt(reff * d.cohesion * d.cohesion / (d.emix * d.emix))
     }
 
     /// LAMMPS `GranSubModNormal::touch`: whether the bodies touch, `rsq` their squared centre
@@ -726,7 +747,7 @@ impl GranularModel {
         if self.beyond_contact() && touching {
             let d = &self.d;
             let delta_pulloff =
-                JKRPREFIX * (reff * d.cohesion * d.cohesion / (d.emix * d.emix)).cbrt();
+                JKRPREFIX * cbrt(reff * d.cohesion * d.cohesion / (d.emix * d.emix));
             let dist = radsum + delta_pulloff;
             rsq < dist * dist
         } else {
@@ -758,7 +779,7 @@ impl GranularModel {
         let t2 = 8.0 * dr * dr2 * emix * emix * emix;
         let t3 = 4.0 * dr2 * emix;
         let sqrt1 = f64_max(0.0, t0 * (t1 + 2.0 * t2));
-        let t4 = (t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt()).cbrt();
+        let t4 = cbrt(t1 + t2 + THREEROOT3 * PI * sqrt1.sqrt());
         let t5 = t3 / t4 + t4 / emix;
         let sqrt2 = f64_max(0.0, 2.0 * dr + t5);
         let t6 = sqrt2.sqrt();
@@ -1046,9 +1067,17 @@ pub struct PairModels {
     pub models: Vec<GranularModel>,
     /// history values per pair (0: no history)
     pub width: usize,
-    /// per history value, its factor when the pair's owner changes (LAMMPS
-    /// `transfer_history_factor`)
+    /// per history value, its factor when sable's i and j of the pair swap (sable's list
+    /// orders a pair by atom index): -1 for the tangential displacement or force, which turn
+    /// with the pair; +1 for mindlin_rescale's contact radius and the JKR touch flag, and for
+    /// the rolling and twisting values, which do not (the rolling velocity and the twist rate
+    /// are the same either way round)
     pub flip: Vec<f64>,
+    /// per history value, its factor when LAMMPS's owner of the pair changes (LAMMPS
+    /// `FixNeighHistory` negates every value then, `transfer_history_factor` aside): -1 for the
+    /// rolling and twisting values, +1 for the rest (their turn is in `flip`, as the pair's
+    /// frame in sable); empty without rolling and twisting models
+    pub flip_owner: Vec<f64>,
 }
 
 impl PairModels {
@@ -1063,8 +1092,9 @@ impl PairModels {
     }
     /// Lay out the history of `models` together (LAMMPS `PairGranular::init_style`): each
     /// sub-model's values start at the same place in every model, after the largest of the
-    /// sub-models before it; the JKR touch flag last.
-    pub fn layout(models: &mut [GranularModel]) -> (usize, Vec<f64>) {
+    /// sub-models before it; the JKR touch flag last. Returns the width and the factors of
+    /// [`PairModels::flip`] and [`PairModels::flip_owner`].
+    pub fn layout(models: &mut [GranularModel]) -> (usize, Vec<f64>, Vec<f64>) {
         let (mut t, mut r, mut w) = (0, 0, 0);
         let mut touch = false;
         let mut rescale = false;
@@ -1086,14 +1116,17 @@ impl PairModels {
             m.hist = hist;
         }
         let width = t + r + w + touch as usize;
-        let mut flip = vec![-1.0; width];
+        let mut flip = vec![1.0; width];
+        flip[..t].fill(-1.0);
         if rescale {
             flip[3] = 1.0;
         }
-        if touch {
-            flip[width - 1] = 1.0;
+        let mut flip_owner = Vec::new();
+        if r + w > 0 {
+            flip_owner = vec![1.0; width];
+            flip_owner[t..t + r + w].fill(-1.0);
         }
-        (width, flip)
+        (width, flip, flip_owner)
     }
 }
 
