@@ -175,7 +175,12 @@ def one(entry, folder_of, sable, lmp, keep):
     ok = code == 0 and loops >= nruns
     if not ok:
         err = next((l for l in text.splitlines() if l.startswith("ERROR")), f"exit {code}")
-        return [name, f"no: {err}", "", "", f"{secs:.2f} s / "]
+        why = f"no: {err}"
+        if "lammps" in out and out["lammps"][0] != 0:
+            lerr = next((l for l in out["lammps"][1].splitlines() if l.startswith("ERROR")),
+                        f"exit {out['lammps'][0]}")
+            why += f"; LAMMPS 22 Jul 2025 stops too: {lerr}"
+        return [name, why, "", "", f"{secs:.2f} s / "]
     if not compared:
         return [name, "yes", "LAMMPS 2025 refuses this form", "", f"{secs:.2f} s / (none)"]
     lcode, ltext, lsecs = out["lammps"]
