@@ -117,11 +117,25 @@ def runs_in(deck_text):
     return sum(1 for l in deck_text.splitlines() if re.match(r"\s*run\s", l))
 
 
+# thermo columns that time the run, not the physics: left out of the comparison
+TIMING = {"CPU", "CPULeft", "T/CPU", "S/CPU", "Cpu", "CPUlft"}
+
+
+def untimed(tables):
+    """The rows of the tables, without the timing columns, and the last table's header."""
+    rows, head = [], []
+    for h, rs in tables:
+        keep = [k for k, name in enumerate(h) if name not in TIMING]
+        head = [h[k] for k in keep]
+        rows += [[r[k] for k in keep] for r in rs]
+    return rows, head
+
+
 def compare(sab, lmp):
-    """Rows identical from the start: (identical rows, step of the last identical row, last
-    step), and the statistics of the rows after the parting."""
-    rs = [r for _, rows in sab for r in rows]
-    rl = [r for _, rows in lmp for r in rows]
+    """Rows identical from the start (timing columns left out): (identical rows, step of the
+    last identical row, last step), and the statistics of the rows after the parting."""
+    rs, _ = untimed(sab)
+    rl, head = untimed(lmp)
     same = 0
     for a, b in zip(rs, rl):
         if a != b:
@@ -131,7 +145,6 @@ def compare(sab, lmp):
     last = rl[-1][0] if rl else "none"
     stats = ""
     if rs and rl and same < min(len(rs), len(rl)):
-        head = lmp[-1][0]
         tail_s, tail_l = rs[same:], rl[same:]
         parts, agree = [], True
         for k, name in enumerate(head[1:], start=1):
