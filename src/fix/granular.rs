@@ -143,15 +143,49 @@ impl GranularModel {
         &self,
         c: &Bodies,
         r: f64,
-        h: &mut [f64; 3],
+        h: &mut [f64],
         update: bool,
         dt: f64,
     ) -> Forces {
-        let reff = if c.radj == 0.0 {
-            c.radi
-        } else {
-            c.radi * c.radj / (c.radi + c.radj)
-        };
+        let reff = wall_reff(c.radi, c.radj);
         self.model.calculate(c, r, c.radi, reff, h, update, dt)
+    }
+
+    /// History values per wall contact (LAMMPS `FixWallGran`'s `size_history`).
+    pub fn history_size(&self) -> usize {
+        self.model.wall_history_size()
+    }
+
+    /// LAMMPS `GranularModel::check_contact` for a wall (WALL and WALLREGION): does a bead of
+    /// radius `radi` touch the wall of radius term `radj` at squared distance `rsq`? `h` the
+    /// contact's history: JKR reads its touch flag and holds on to the pull-off distance, and
+    /// sets the flag when touching. The caller zeroes the history when not touching.
+    pub fn wall_touch(&self, rsq: f64, radi: f64, radj: f64, h: Option<&mut [f64]>) -> bool {
+        let m = &self.model;
+        if !m.beyond_contact() {
+            return rsq < radi * radi;
+        }
+        let h = h.expect("a JKR wall keeps its touch flag in the history");
+        let t = m.hist.touch;
+        let touch = m.touch(rsq, radi, wall_reff(radi, radj), h[t] != 0.0);
+        if touch {
+            h[t] = 1.0;
+        }
+        touch
+    }
+
+    /// LAMMPS `pulloff_distance(radi, 0.0)`, what `fix wall/gran/region` adds to the radius
+    /// when it asks the region for contacts (0: the effective radius of a zero radius is 0).
+    pub fn region_pulloff(&self, radi: f64) -> f64 {
+        self.model.pulloff_distance(radi, 0.0)
+    }
+}
+
+/// The effective radius of a wall contact: R_i for a flat wall, R_i radj / (R_i + radj) else.
+fn wall_reff(radi: f64, radj: f64) -> f64 {
+    if radj == 0.0 {
+        radi
+    } else {
+        radi * radj / (radi + radj)
     }
 }

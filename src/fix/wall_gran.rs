@@ -93,6 +93,25 @@ pub(crate) enum WallLaw {
 }
 
 impl WallLaw {
+    /// History values per contact: 3 for the 2013 laws, the model's `size_history` (with the
+    /// JKR touch flag) for the 2025 ones.
+    pub fn history_size(&self) -> usize {
+        match self {
+            WallLaw::Legacy { .. } => 3,
+            WallLaw::Granular(m) => m.history_size(),
+        }
+    }
+
+    /// Does the bead touch the wall (`rsq` the squared contact distance, `rwall` the wall's
+    /// radius term)? The 2013 laws and the 2025 ones but JKR: r^2 < R^2 (strict); JKR as LAMMPS's
+    /// `check_contact`, with its touch flag in `h` (set here when touching).
+    pub fn touch(&self, rsq: f64, radi: f64, rwall: f64, h: Option<&mut [f64]>) -> bool {
+        match self {
+            WallLaw::Legacy { .. } => rsq < radi * radi,
+            WallLaw::Granular(m) => m.wall_touch(rsq, radi, rwall, h),
+        }
+    }
+
     /// One bead-wall contact, shared by `fix wall/gran` and `fix wall/gran/region`. `c` has the
     /// wall as body j with `radj = 0`; `r` is the contact distance (LAMMPS 2025's region walls
     /// give it directly, the others sqrt(rsq)); `rwall` the wall's curvature term (0 flat, -2R
@@ -106,7 +125,7 @@ impl WallLaw {
         r: f64,
         rwall: f64,
         frictionless: bool,
-        h: Option<&mut [f64; 3]>,
+        h: Option<&mut [f64]>,
         update: bool,
         dt: f64,
     ) -> Forces {
@@ -128,6 +147,7 @@ impl WallLaw {
             }
             WallLaw::Legacy { law, p } => {
                 let mut none = [0.0; 3];
+                let h: Option<&mut [f64; 3]> = h.map(|h| h.try_into().unwrap());
                 legacy(match law {
                     GranLaw::Hooke => gran::hooke(p, c, c.radi),
                     GranLaw::HookeHistory => {
@@ -145,7 +165,7 @@ impl WallLaw {
                 })
             }
             WallLaw::Granular(m) => {
-                let mut none = [0.0; 3];
+                let mut none = [0.0; 0];
                 let mut cj = *c;
                 cj.radj = rwall;
                 m.wall_contact_at(&cj, r, h.unwrap_or(&mut none), update, dt)
@@ -355,7 +375,7 @@ impl WallGran {
         }
     }
 
-    /// Does this wall keep per-atom contact history (3 values per atom)?
+    /// Does this wall keep per-atom contact history ([`WallLaw::history_size`] values per atom)?
     pub(crate) fn has_history(&self) -> bool {
         match &self.law {
             WallLaw::Legacy { law, .. } => law.has_history() && !self.frictionless(),
@@ -395,7 +415,7 @@ impl WallGran {
     }
 
     /// Forces and torques of the wall on the atoms of the group. `history` is the per-atom array
-    /// (3 per atom) when the law keeps history; `update` is false during setup (no history
+    /// ([`WallLaw::history_size`] per atom) when the law keeps history; `update` is false during setup (no history
     /// increment on the setup force call, as LAMMPS).
     #[allow(clippy::too_many_arguments)]
     pub fn forces(
@@ -432,8 +452,9 @@ impl WallGran {
         let chunk = crate::threads::chunk_len(n, 1024);
         let f = &mut atoms.f;
         let t = &mut atoms.torque;
+        let hw = self.law.history_size();
         let mut hists: Vec<Option<&mut [f64]>> = match history {
-            Some(h) => h.chunks_mut(3 * chunk).map(Some).collect(),
+            Some(h) => h.chunks_mut(hw * chunk).map(Some).collect(),
             None => (0..n.div_ceil(chunk)).map(|_| None).collect(),
         };
         if crate::threads::split(n, 1024) {
@@ -516,12 +537,12 @@ impl WallGran {
                     (del, rsq, rwall)
                 }
             };
-            let h: Option<&mut [f64; 3]> = hist
-                .as_deref_mut()
-                .map(|h| (&mut h[3 * di..3 * di + 3]).try_into().unwrap());
-            if rsq >= radius * radius {
+            let hw = self.law.history_size();
+            let mut h: Option<&mut [f64]> =
+                hist.as_deref_mut().map(|h| &mut h[hw * di..hw * (di + 1)]);
+            if !self.law.touch(rsq, radius, rwall, h.as_deref_mut()) {
                 if let Some(h) = h {
-                    *h = [0.0; 3];
+                    h.fill(0.0);
                 }
                 continue;
             }
@@ -584,7 +605,7 @@ impl FixStyle for WallGran {
     }
     fn column(&self) -> Option<ColumnSpec> {
         self.has_history().then_some(ColumnSpec {
-            width: 3,
+            width: self.law.history_size(),
             restart: true,
         })
     }

@@ -100,10 +100,10 @@ fn curved(r: &Region) -> bool {
     }
 }
 
-/// Values per bead of the history array for `tmax` contacts: ncontact, walls[tmax],
-/// history[tmax][3] (LAMMPS's `ncontact`, `walls`, `history_many`).
-pub(crate) const fn width(tmax: usize) -> usize {
-    1 + tmax + 3 * tmax
+/// Values per bead of the history array for `tmax` contacts of `sh` history values each:
+/// ncontact, walls[tmax], history[tmax][sh] (LAMMPS's `ncontact`, `walls`, `history_many`).
+pub(crate) const fn width(tmax: usize, sh: usize) -> usize {
+    1 + tmax + sh * tmax
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -286,7 +286,8 @@ impl WallGranRegion {
     ) -> Result<()> {
         let region = &self.region;
         let tmax = region.tmax();
-        let (hmax, width) = (self.tmax, width(self.tmax));
+        let sh = self.law.history_size();
+        let (hmax, width) = (self.tmax, width(self.tmax, sh));
         let frictionless = self.frictionless();
         let legacy = matches!(self.law, WallLaw::Legacy { .. });
         let mut contact = Vec::with_capacity(region.cmax());
@@ -301,7 +302,13 @@ impl WallGranRegion {
                 continue;
             }
             let radius = atoms.radius[i];
-            let nc = region.surface(&x, radius, &mut contact);
+            // LAMMPS asks for the contacts within radius + pulloff_distance(radius, 0), which
+            // is the radius (JKR's pull-off distance of a zero radius is 0)
+            let reach = match &self.law {
+                WallLaw::Granular(m) => radius + m.region_pulloff(radius),
+                WallLaw::Legacy { .. } => radius,
+            };
+            let nc = region.surface(&x, reach, &mut contact);
             if nc > tmax {
                 return Err(Diag::new(format!(
                     "atom {} touches {nc} faces of region {} at once, more than the {tmax} a bead can (LAMMPS: Too many wall/gran/region contacts for one particle): the region is too small for its beads",
@@ -322,22 +329,30 @@ impl WallGranRegion {
                     if h[0] == 0.0 {
                         h[0] = 1.0;
                         h[1] = iwall;
-                        h[1 + hmax..1 + hmax + 3].fill(0.0);
+                        h[1 + hmax..1 + hmax + sh].fill(0.0);
                     } else if h[0] > 1.0 || iwall != h[1] {
-                        update_contacts(h, hmax, &contact[..nc], &mut c2r);
+                        update_contacts(h, hmax, sh, &contact[..nc], &mut c2r);
                     }
                 } else {
-                    update_contacts(h, hmax, &contact[..nc], &mut c2r);
+                    update_contacts(h, hmax, sh, &contact[..nc], &mut c2r);
                 }
             }
             for (ic, ct) in contact.iter().enumerate().take(nc) {
-                let slot = 1 + hmax + 3 * c2r[ic];
+                let slot = width * i + 1 + hmax + sh * c2r[ic];
                 let rsq = ct.r * ct.r;
                 // LAMMPS 2025 GranularModel::check_contact (WALLREGION): touching if
-                // r^2 < R^2; the 2013 law takes every contact the region reports
-                if !legacy && rsq >= radius * radius {
+                // r^2 < R^2 (JKR: its own test, its touch flag first in the contact's history);
+                // the 2013 law takes every contact the region reports
+                if !legacy
+                    && !self.law.touch(
+                        rsq,
+                        radius,
+                        ct.radius,
+                        history.as_deref_mut().map(|h| &mut h[slot..slot + sh]),
+                    )
+                {
                     if let Some(h) = history.as_deref_mut() {
-                        h[width * i + slot..width * i + slot + 3].fill(0.0);
+                        h[slot..slot + sh].fill(0.0);
                     }
                     continue;
                 }
@@ -365,11 +380,7 @@ impl WallGranRegion {
                     omegaj: [0.0; 3],
                     meff: atoms.rmass[i],
                 };
-                let h: Option<&mut [f64; 3]> = history.as_deref_mut().map(|h| {
-                    (&mut h[width * i + slot..width * i + slot + 3])
-                        .try_into()
-                        .unwrap()
-                });
+                let h: Option<&mut [f64]> = history.as_deref_mut().map(|h| &mut h[slot..slot + sh]);
                 let e = self
                     .law
                     .contact(&c, ct.r, ct.radius, frictionless, h, update, dt);
@@ -454,15 +465,15 @@ fn lookup(regions: &indexmap::IndexMap<String, Region>, rid: &str) -> Result<Reg
 /// gap), add the new faces with zero history, and fill `c2r`. LAMMPS writes the slot of an old
 /// contact as `c2r[slot] = contact` but reads `c2r[contact]`; with at most two contacts the map
 /// is its own inverse, and sable keeps LAMMPS's assignment so that three agree too.
-fn update_contacts(h: &mut [f64], tmax: usize, contacts: &[Contact], c2r: &mut [usize]) {
+fn update_contacts(h: &mut [f64], tmax: usize, sh: usize, contacts: &[Contact], c2r: &mut [usize]) {
     let walls = |h: &[f64], m: usize| h[1 + m];
     let mut iold = 0;
     while iold < h[0] as usize {
         let w = walls(h, iold);
         if !contacts.iter().any(|c| c.iwall as f64 == w) {
             let ilast = h[0] as usize - 1;
-            let (a, b) = (1 + tmax + 3 * iold, 1 + tmax + 3 * ilast);
-            for j in 0..3 {
+            let (a, b) = (1 + tmax + sh * iold, 1 + tmax + sh * ilast);
+            for j in 0..sh {
                 h[a + j] = h[b + j];
             }
             h[1 + iold] = h[1 + ilast];
@@ -479,7 +490,7 @@ fn update_contacts(h: &mut [f64], tmax: usize, contacts: &[Contact], c2r: &mut [
             None => {
                 let iadd = h[0] as usize;
                 c2r[iadd] = inew;
-                h[1 + tmax + 3 * iadd..1 + tmax + 3 * iadd + 3].fill(0.0);
+                h[1 + tmax + sh * iadd..1 + tmax + sh * iadd + sh].fill(0.0);
                 h[1 + iadd] = iwall;
                 h[0] += 1.0;
             }
@@ -602,7 +613,7 @@ impl FixStyle for WallGranRegion {
     }
     fn column(&self) -> Option<ColumnSpec> {
         self.has_history().then_some(ColumnSpec {
-            width: width(self.tmax),
+            width: width(self.tmax, self.law.history_size()),
             restart: true,
         })
     }

@@ -128,12 +128,6 @@ pub fn parse_model(a: &Args, contact: ContactKind) -> Result<Parsed> {
         }
         return Err(unknown_model(a, 0, "normal", &normal_names));
     };
-    if !pair && nk == NormalKind::Jkr {
-        return Err(Diag::new(
-            "sable's granular walls do not take the jkr normal model yet (its contact holds beyond touching)",
-        )
-        .word(nw));
-    }
     let nc = coeffs(a, 0, nk.ncoeffs(), nk.name(), nk.usage())?;
     let mut k = 1 + nk.ncoeffs();
     let mut damping = None;
@@ -173,23 +167,10 @@ pub fn parse_model(a: &Args, contact: ContactKind) -> Result<Parsed> {
                 let Some(tk) = TangentialKind::NAMED.into_iter().find(|x| x.name() == t) else {
                     return Err(unknown_model(a, k + 1, "tangential", &names));
                 };
-                if !pair && tk.history() > 3 {
-                    return Err(Diag::new(
-                        "sable's granular walls keep 3 history values per atom: the rescaled \
-                         Mindlin models (4) are not supported on walls yet",
-                    )
-                    .word(t));
-                }
                 let c = coeffs(a, k + 1, tk.ncoeffs(), tk.name(), tk.usage())?;
                 tangential = Some(Coeffs { kind: tk, c });
                 words[2] = t.to_string();
                 k += 2 + tk.ncoeffs();
-            }
-            "rolling" | "twisting" if !pair => {
-                return Err(Diag::new(format!(
-                    "sable's granular walls do not take a {w} model yet (pair_style granular does)"
-                ))
-                .word(w))
             }
             "rolling" => {
                 let r = a.word(k + 1, "a rolling model (sds)")?;

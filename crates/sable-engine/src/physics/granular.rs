@@ -609,15 +609,25 @@ impl GranularModel {
             }
         }
         self.d = d;
-        // a lone model's layout (fix wall/gran): the sub-models' values in LAMMPS's order
+        // a lone model's layout: the sub-models' values in LAMMPS's order; a wall's (LAMMPS
+        // `FixWallGran::init`) starts with the JKR touch flag, a pair's keeps it last (its
+        // common layout is [`PairModels::layout`]'s)
         let (t, r, w) = self.history_sizes();
+        let o = (self.contact == ContactKind::Wall && self.beyond_contact()) as usize;
         self.hist = HistIndex {
-            tangential: 0,
-            rolling: t,
-            twisting: t + r,
-            touch: t + r + w,
+            tangential: o,
+            rolling: o + t,
+            twisting: o + t + r,
+            touch: if o == 1 { 0 } else { t + r + w },
         };
         Ok(())
+    }
+
+    /// The history values of one wall contact (LAMMPS `FixWallGran`'s `size_history`: the
+    /// sub-models' and the JKR touch flag).
+    pub fn wall_history_size(&self) -> usize {
+        let (t, r, w) = self.history_sizes();
+        t + r + w + self.beyond_contact() as usize
     }
 
     /// The history values of the tangential, rolling and twisting models (LAMMPS
