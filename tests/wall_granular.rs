@@ -260,16 +260,20 @@ fn zcylinder_dmt_mindlin_rescale_force_rolling_twisting_sds() {
 
 /// The wall history (JKR touch flag, mindlin_rescale's 4 values, rolling's 3, twisting's 3:
 /// 11 per atom on the plane, 1 + 2 + 2 x 11 per atom on the cylinder region) is written to the
-/// restart file: a run resumed from the file of step 150 of a 300-step run ends where the
-/// whole run does, to the bit, and one whose wall (another ID) starts without it does not.
+/// restart file: a run resumed from the file of step 150 of a 300-step run ends where
+/// LAMMPS's resumed from its own file does, to the bit (not exactly where the whole run does:
+/// the setup force call after read_restart recomputes a capped tangential force from the
+/// capped history, LAMMPS's as sable's), and one whose wall (another ID) starts without the
+/// history does not.
 #[test]
-fn a_resumed_run_continues_the_wall_history_exactly() {
+fn a_resumed_run_continues_the_wall_history_as_lammps() {
+    let Some(lmp) = lammps() else {
+        return;
+    };
     for (name, cyl, wall) in [
         ("plane", false, format!("wall/gran {JKR} zplane 0 NULL")),
         ("region", true, format!("wall/gran/region {JKR} region cyl")),
     ] {
-        let dir = fresh_dir(&format!("wall-granular-restart-{name}"));
-        std::fs::write(dir.join("data.beads"), beads(cyl)).unwrap();
         let dump = "write_dump all custom DUMP id x y z vx vy vz omegax omegay omegaz fx fy fz \
                     tqx tqy tqz modify sort id format float %.17g\n";
         let whole = deck(&format!("fix w all {wall}"), 300)
@@ -286,36 +290,52 @@ fn a_resumed_run_continues_the_wall_history_exactly() {
                  fix 1 all nve/sphere\nfix g all gravity 9.81 vector 0 0 -1\nfix {id} all {wall}\nrun 150\n"
             ) + &dump.replace("DUMP", out)
         };
-        for (f, text) in [
-            ("whole.in", whole),
-            ("resumed.in", resumed("w", "resumed.dump")),
-            ("fresh.in", resumed("w2", "fresh.dump")),
-        ] {
-            std::fs::write(dir.join(f), &text).unwrap();
-            let o = Command::new(env!("CARGO_BIN_EXE_sable"))
-                .args(["-in", f, "-log", "none"])
-                .current_dir(&dir)
-                .output()
-                .unwrap();
-            let out = String::from_utf8_lossy(&o.stdout).to_string();
-            assert!(
-                o.status.success(),
-                "{name} {f}: {out}{}",
-                String::from_utf8_lossy(&o.stderr)
-            );
-            if f == "resumed.in" {
-                assert!(out.contains("Resetting peratom fix info"), "{name}: {out}");
+        let mut dirs = Vec::new();
+        for who in ["lammps", "sable"] {
+            let dir = fresh_dir(&format!("wall-granular-restart-{name}-{who}"));
+            std::fs::write(dir.join("data.beads"), beads(cyl)).unwrap();
+            for (f, text) in [
+                ("whole.in", whole.clone()),
+                ("resumed.in", resumed("w", "resumed.dump")),
+                ("fresh.in", resumed("w2", "fresh.dump")),
+            ] {
+                std::fs::write(dir.join(f), &text).unwrap();
+                let mut c = if who == "lammps" {
+                    Command::new(&lmp)
+                } else {
+                    Command::new(env!("CARGO_BIN_EXE_sable"))
+                };
+                let o = c
+                    .args(["-in", f, "-log", "none"])
+                    .current_dir(&dir)
+                    .output()
+                    .unwrap();
+                let out = String::from_utf8_lossy(&o.stdout).to_string();
+                assert!(
+                    o.status.success(),
+                    "{who} {name} {f}: {out}{}",
+                    String::from_utf8_lossy(&o.stderr)
+                );
+                if f == "resumed.in" {
+                    assert!(
+                        out.contains("Resetting peratom fix info"),
+                        "{who} {name}: {out}"
+                    );
+                }
             }
+            dirs.push(dir);
         }
-        let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
-        assert_eq!(
-            read("whole.dump"),
-            read("resumed.dump"),
-            "{name}: the resumed run differs from the whole run"
-        );
+        let read = |d: &std::path::Path, f: &str| std::fs::read_to_string(d.join(f)).unwrap();
+        for f in ["whole.dump", "resumed.dump", "fresh.dump"] {
+            assert_eq!(
+                read(&dirs[0], f),
+                read(&dirs[1], f),
+                "{name}: sable's {f} differs from LAMMPS's"
+            );
+        }
         assert_ne!(
-            read("whole.dump"),
-            read("fresh.dump"),
+            read(&dirs[1], "resumed.dump"),
+            read(&dirs[1], "fresh.dump"),
             "{name}: a wall without its history should not end the same"
         );
     }
