@@ -36,9 +36,12 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
         usage: "fix ID group wall/gran model params xplane|yplane|zplane lo hi | zcylinder R [wiggle dim A T] [shear dim v]",
         notes: "2013 form (model from the pair style) and 2025 forms `hooke`, `hooke/history`, \
         `hertz/history`, `granular` (the sub-models of pair granular: normal `hooke hertz \
-        hertz/material dmt`, damping `velocity mass_velocity viscoelastic tsuji \
-        coeff_restitution`, tangential `linear_nohistory linear_history mindlin mindlin/force`, \
-        `limit_damping`; not yet on walls: jkr, the rescaled Mindlin models, rolling, twisting); walls `xplane yplane zplane` (lo, hi or NULL) and `zcylinder R` (around \
+        hertz/material dmt jkr`, damping `velocity mass_velocity viscoelastic tsuji \
+        coeff_restitution`, tangential `linear_nohistory linear_history mindlin mindlin/force \
+        mindlin_rescale mindlin_rescale/force`, rolling `sds`, twisting `marshall sds`, \
+        `limit_damping`; the per-atom history sized from the model as LAMMPS's (the JKR touch \
+        flag first), JKR's contact held to its pull-off distance: tests/wall_granular.rs, dumps \
+        byte for byte LAMMPS's; not yet: `heat`, `contacts`, `temperature`); walls `xplane yplane zplane` (lo, hi or NULL) and `zcylinder R` (around \
         the z axis, on beads inside and outside; the Hertz laws take the curvature rwall = -2R \
         inside, +2R outside); `wiggle dim A T` (`z` only for `zcylinder`, whose velocity moves, \
         not its position), `shear dim v` (`z` only for `zcylinder`: LAMMPS 2025 adds each bead's \

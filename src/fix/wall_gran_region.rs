@@ -8,7 +8,8 @@
 //! centre is in the region (`Region::match`; with an `open` face every bead is).
 //!
 //! Contact history, as LAMMPS keeps it: per bead, the number of wall contacts, the face
-//! (`iwall`) of each, and 3 values per contact; a contact keeps its history as long as the bead
+//! (`iwall`) of each, and the law's history values per contact (3 for the 2013 laws, the
+//! model's `size_history` for the 2025 ones, the JKR touch flag first); a contact keeps its history as long as the bead
 //! keeps touching the same face, whatever the other faces do, and across neighbor rebuilds (it
 //! is a per-atom array, sorted and saved in restart files with the atoms).
 //!
@@ -53,8 +54,11 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
         `cmax`; moving regions inside move its surface, and its contacts have no wall velocity, \
         as LAMMPS 22 Jul 2025 gives them none; a union seen from outside refused: LAMMPS gives \
         it no force): tests/live region_cone_wall.in, region_mixer.in, region_cone_faces.in, \
-        byte-identical dumps; contact history \
-        per face, kept across neighbor rebuilds and in restart files, in LAMMPS's slot order \
+        byte-identical dumps; the 2025 `granular` sub-models of `wall/gran` (jkr, the \
+        rescaled Mindlin models, rolling, twisting: tests/wall_granular.rs on a cylinder, \
+        byte-identical dumps; JKR's contacts sought within the radius, as LAMMPS's \
+        `pulloff_distance(R, 0)` is 0); contact history \
+        per face, the model's `size_history` values each, kept across neighbor rebuilds and in restart files, in LAMMPS's slot order \
         (`update_contacts`); the 2013 law on a curved face projects the shear history where the \
         2025 line rotates it, so the printed 2025 line is exact on flat faces only; \
         a region with `move`/`rotate` moves the wall: its velocity at each contact point is \
