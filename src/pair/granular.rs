@@ -210,7 +210,7 @@ pub fn parse_model(a: &Args, contact: ContactKind) -> Result<Parsed> {
             "synchronized_verlet" if pair => {
                 return Err(Diag::new("sable does not support synchronized_verlet yet").word(w));
             }
-            "synchronized_verlet" | "cutoff" => {
+            "synchronized_verlet" | "cutoff" if !pair => {
                 // (not pair: LAMMPS's FixWallGran keyword loop knows neither)
                 return Err(Diag::new(format!(
                     "{w} is a pair_coeff keyword of pair_style granular; walls do not take it (LAMMPS: Unknown fix wall/gran keyword {w})"
