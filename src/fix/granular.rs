@@ -165,10 +165,11 @@ impl GranularModel {
         if !m.beyond_contact() {
             return rsq < radi * radi;
         }
-        let h = h.expect("a JKR wall keeps its touch flag in the history");
+        // (a JKR wall always keeps a history; without one, the contact is a new one)
         let t = m.hist.touch;
-        let touch = m.touch(rsq, radi, wall_reff(radi, radj), h[t] != 0.0);
-        if touch {
+        let held = h.as_deref().is_some_and(|h| h[t] != 0.0);
+        let touch = m.touch(rsq, radi, wall_reff(radi, radj), held);
+        if let (true, Some(h)) = (touch, h) {
             h[t] = 1.0;
         }
         touch

@@ -41,7 +41,8 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
         mindlin_rescale mindlin_rescale/force`, rolling `sds`, twisting `marshall sds`, \
         `limit_damping`; the per-atom history sized from the model as LAMMPS's (the JKR touch \
         flag first), JKR's contact held to its pull-off distance: tests/wall_granular.rs, dumps \
-        byte for byte LAMMPS's; not yet: `heat`, `contacts`, `temperature`); walls `xplane yplane zplane` (lo, hi or NULL) and `zcylinder R` (around \
+        byte for byte LAMMPS's; not yet: `heat`, `contacts`, `temperature`); walls `xplane \
+        yplane zplane` (lo, hi or NULL) and `zcylinder R` (around \
         the z axis, on beads inside and outside; the Hertz laws take the curvature rwall = -2R \
         inside, +2R outside); `wiggle dim A T` (`z` only for `zcylinder`, whose velocity moves, \
         not its position), `shear dim v` (`z` only for `zcylinder`: LAMMPS 2025 adds each bead's \
@@ -418,8 +419,8 @@ impl WallGran {
     }
 
     /// Forces and torques of the wall on the atoms of the group. `history` is the per-atom array
-    /// ([`WallLaw::history_size`] per atom) when the law keeps history; `update` is false during setup (no history
-    /// increment on the setup force call, as LAMMPS).
+    /// ([`WallLaw::history_size`] per atom) when the law keeps history; `update` is false
+    /// during setup (no history increment on the setup force call, as LAMMPS).
     #[allow(clippy::too_many_arguments)]
     pub fn forces(
         &self,

@@ -9,9 +9,10 @@
 //!
 //! Contact history, as LAMMPS keeps it: per bead, the number of wall contacts, the face
 //! (`iwall`) of each, and the law's history values per contact (3 for the 2013 laws, the
-//! model's `size_history` for the 2025 ones, the JKR touch flag first); a contact keeps its history as long as the bead
-//! keeps touching the same face, whatever the other faces do, and across neighbor rebuilds (it
-//! is a per-atom array, sorted and saved in restart files with the atoms).
+//! model's `size_history` for the 2025 ones, the JKR touch flag first); a contact keeps its
+//! history as long as the bead keeps touching the same face, whatever the other faces do, and
+//! across neighbor rebuilds (it is a per-atom array, sorted and saved in restart files with the
+//! atoms).
 //!
 //! LAMMPS refuses `wiggle` and `shear` here ("Cannot wiggle or shear with fix
 //! wall/gran/region"); a moving wall is a region with `move`/`rotate` (`Region::motion`). As
@@ -58,7 +59,8 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
         rescaled Mindlin models, rolling, twisting: tests/wall_granular.rs on a cylinder, \
         byte-identical dumps; JKR's contacts sought within the radius, as LAMMPS's \
         `pulloff_distance(R, 0)` is 0); contact history \
-        per face, the model's `size_history` values each, kept across neighbor rebuilds and in restart files, in LAMMPS's slot order \
+        per face, the model's `size_history` values each, kept across neighbor rebuilds and in \
+        restart files, in LAMMPS's slot order \
         (`update_contacts`); the 2013 law on a curved face projects the shear history where the \
         2025 line rotates it, so the printed 2025 line is exact on flat faces only; \
         a region with `move`/`rotate` moves the wall: its velocity at each contact point is \
