@@ -128,7 +128,8 @@ impl Molecule {
                 continue;
             }
             let w: Vec<&str> = t.split_whitespace().collect();
-            let num = |x: &str| x.parse::<f64>().ok();
+            // finite decimal numbers only, as LAMMPS's utils::numeric (no nan, inf, 1e400)
+            let num = |x: &str| crate::input::args::parse_f64(x);
             let last = *w.last().unwrap();
             let is_header = w.len() >= 2 && num(w[0]).is_some();
             if !is_header {
@@ -154,6 +155,11 @@ impl Molecule {
                     if n < 1 {
                         return Err(err(file, k + 1, "no atoms or invalid atom count in molecule file"));
                     }
+                    // (every atom takes a line of each section: more than the file has lines
+                    // cannot be read, and is refused before anything is allocated for it)
+                    if n as usize > lines.len() {
+                        return Err(err(file, k + 1, format!("{n} atoms, but the molecule file has only {} lines", lines.len())));
+                    }
                     natoms = Some(n as usize);
                 }
                 "bonds" | "angles" | "dihedrals" | "impropers" | "fragments" => {
@@ -171,7 +177,10 @@ impl Molecule {
                 }
                 "mass" => {
                     want(2)?;
-                    masstotal = Some(w[0].parse::<f64>().unwrap() * s * s * s);
+                    let m = num(w[0]).filter(|m| *m > 0.0).ok_or_else(|| {
+                        err(file, k + 1, format!("expected a positive total mass, got '{}'", w[0]))
+                    })?;
+                    masstotal = Some(m * s * s * s);
                 }
                 "com" => {
                     want(4)?;
@@ -286,8 +295,8 @@ impl Molecule {
                 ));
             }
             let f = |w: &str, line: usize| -> Result<f64> {
-                w.parse::<f64>()
-                    .map_err(|_| err(file, line, format!("expected a number, got '{w}'")))
+                crate::input::args::parse_f64(w)
+                    .ok_or_else(|| err(file, line, format!("expected a number, got '{w}'")))
             };
             match keyword.as_str() {
                 "Coords" => {
@@ -310,7 +319,16 @@ impl Molecule {
                         let t: i32 = w[1].parse().map_err(|_| {
                             err(file, *line, format!("expected an atom type, got '{}' (type labels are not supported)", w[1]))
                         })?;
-                        v[*i] = t + opts.toffset;
+                        v[*i] = t.checked_add(opts.toffset).ok_or_else(|| {
+                            err(
+                                file,
+                                *line,
+                                format!(
+                                    "atom type {t} plus the offset {} is too large",
+                                    opts.toffset
+                                ),
+                            )
+                        })?;
                         if v[*i] <= 0 || (ntypes > 0 && v[*i] as usize > ntypes) {
                             return Err(err(file, *line, format!("invalid atom type {} for atom {} in molecule file (the box has {ntypes} types)", v[*i], i + 1)));
                         }

@@ -91,9 +91,12 @@ fn set_initial_box(d: &mut Domain, a: &Args, k: usize) -> Result<()> {
 /// LAMMPS `ChangeBox::volume_preserve`: the lengths of `dims` scaled about their middles so that
 /// the volume is `oldvol` again (both by the square root of the factor when there are two).
 fn volume_preserve(d: &mut Domain, dims: &[usize], oldvol: f64) {
+    // (in 2d the area, as the old volume is)
     let mut newvol = d.boxhi[0] - d.boxlo[0];
     newvol *= d.boxhi[1] - d.boxlo[1];
-    newvol *= d.boxhi[2] - d.boxlo[2];
+    if d.dimension == 3 {
+        newvol *= d.boxhi[2] - d.boxlo[2];
+    }
     let scale = oldvol / newvol;
     let f = if dims.len() == 1 { scale } else { scale.sqrt() };
     for &k in dims {

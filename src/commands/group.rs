@@ -7,12 +7,7 @@ use crate::input::args::Args;
 use crate::sim::Sim;
 
 /// Parse `a`, `a:b`, `a*b`, `*`, `a:b:c` as LAMMPS's id/type ranges.
-fn int_range(s: &str, max: i64) -> Option<(i64, i64, i64)> {
-    if let Some((x, y)) = s.split_once('*') {
-        let lo = if x.is_empty() { 1 } else { x.parse().ok()? };
-        let hi = if y.is_empty() { max } else { y.parse().ok()? };
-        return Some((lo, hi, 1));
-    }
+fn int_range(s: &str) -> Option<(i64, i64, i64)> {
     let parts: Vec<&str> = s.split(':').collect();
     match parts.as_slice() {
         [a] => {
@@ -28,7 +23,7 @@ fn int_range(s: &str, max: i64) -> Option<(i64, i64, i64)> {
 /// Which atoms an id/type list selects: values and ranges (`a`, `a:b`, `a:b:c`; LAMMPS's
 /// group takes no `*`: "Incorrect range string"), or a logical comparison of one integer (two
 /// for `<>`; LAMMPS: "Illegal group command" when the second is missing).
-fn select_by(values: &[i64], a: &Args, k: usize, what: &str, max: i64) -> Result<Vec<bool>> {
+fn select_by(values: &[i64], a: &Args, k: usize, what: &str) -> Result<Vec<bool>> {
     let op = a.word(
         k,
         &format!("{what} values or ranges, or a comparison (<, >, <=, >=, ==, !=, <>)"),
@@ -74,12 +69,24 @@ fn select_by(values: &[i64], a: &Args, k: usize, what: &str, max: i64) -> Result
             ))
             .word(w));
         }
-        let r = int_range(w, max).ok_or_else(|| {
+        let r = int_range(w).ok_or_else(|| {
             Diag::new(format!(
-                "expected {what} values or ranges (n, a:b, a:b:step, a*b)"
+                "expected {what} values or ranges (n, a:b, a:b:step)"
             ))
             .word(w)
         })?;
+        // LAMMPS: a step of 0 is "Illegal range increment value", a negative one a syntax error
+        if r.2 < 1 {
+            return Err(Diag::new(format!(
+                "the step of a range must be a positive integer (LAMMPS: {})",
+                if r.2 == 0 {
+                    "Illegal range increment value".to_string()
+                } else {
+                    format!("Incorrect range string '{w}'")
+                }
+            ))
+            .word(w));
+        }
         ranges.push(r);
     }
     Ok(values
@@ -87,7 +94,10 @@ fn select_by(values: &[i64], a: &Args, k: usize, what: &str, max: i64) -> Result
         .map(|&v| {
             ranges
                 .iter()
-                .any(|&(lo, hi, st)| v >= lo && v <= hi && (v - lo) % st.max(1) == 0)
+                // (i128: a user's lo near i64::MIN cannot overflow the difference)
+                .any(|&(lo, hi, st)| {
+                    v >= lo && v <= hi && (v as i128 - lo as i128) % st as i128 == 0
+                })
         })
         .collect())
 }
@@ -131,12 +141,9 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
         }
         "type" => {
             let t: Vec<i64> = sim.sys.atoms.type_.iter().map(|&t| t as i64).collect();
-            select_by(&t, a, 2, "atom type", sim.ntypes as i64)?
+            select_by(&t, a, 2, "atom type")?
         }
-        "id" => {
-            let max = sim.sys.atoms.max_tag();
-            select_by(&sim.sys.atoms.tag.clone(), a, 2, "atom id", max)?
-        }
+        "id" => select_by(&sim.sys.atoms.tag.clone(), a, 2, "atom id")?,
         "empty" => {
             a.count(2, 2, "ID empty")?;
             vec![false; sim.sys.atoms.len()]
@@ -191,8 +198,7 @@ pub fn group(sim: &mut Sim, a: &Args) -> Result<()> {
                 None => vec![0; sim.sys.atoms.len()],
             };
             if style == "molecule" {
-                let max = mol.iter().copied().max().unwrap_or(0);
-                select_by(&mol, a, 2, "molecule ID", max)?
+                select_by(&mol, a, 2, "molecule ID")?
             } else {
                 // LAMMPS Group::add_molecules: every atom whose molecule ID is one of the
                 // group's atoms'

@@ -27,14 +27,16 @@ pub fn molecule(sim: &mut Sim, a: &Args) -> Result<()> {
     while k < a.len() {
         match a.word(k, "a keyword")? {
             "offset" => {
-                opts.toffset = a.int_min(k + 1, 0, "the atom type offset")? as i32;
+                opts.toffset =
+                    a.int_range(k + 1, 0, i32::MAX as i64, "the atom type offset")? as i32;
                 for j in 2..=5 {
                     a.int_min(k + j, 0, "a type offset")?;
                 }
                 k += 6;
             }
             "toff" => {
-                opts.toffset = a.int_min(k + 1, 0, "the atom type offset")? as i32;
+                opts.toffset =
+                    a.int_range(k + 1, 0, i32::MAX as i64, "the atom type offset")? as i32;
                 k += 2;
             }
             "boff" | "aoff" | "doff" | "ioff" => {

@@ -281,7 +281,7 @@ pub fn parse_model(a: &Args, contact: ContactKind) -> Result<Parsed> {
     if let Err(msg) = model.init() {
         let word = if msg.contains("limit damping") {
             "limit_damping".to_string()
-        } else if msg.starts_with("Cannot use") {
+        } else if msg.starts_with("Cannot use") || msg.contains("coeff_restitution") {
             words[1].clone()
         } else if msg.contains("rolling") {
             words[3].clone()

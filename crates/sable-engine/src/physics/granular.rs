@@ -497,14 +497,26 @@ impl GranularModel {
                 };
                 d.kn = FOURTHIRDS * e_eff;
                 d.emix = e_eff;
+                let name = match nk {
+                    NormalKind::HertzMaterial => "Hertz material",
+                    NormalKind::Dmt => "DMT",
+                    _ => "JKR",
+                };
                 if d.emod < 0.0 || d.damp < 0.0 {
+                    return Err(format!("Illegal {name} normal model"));
+                }
+                // (sable's checks, where LAMMPS goes on with an infinite or NaN stiffness or a
+                // repulsive "cohesion")
+                if !(d.poiss > -1.0 && d.poiss < 1.0) {
                     return Err(format!(
-                        "Illegal {} normal model",
-                        match nk {
-                            NormalKind::HertzMaterial => "Hertz material",
-                            NormalKind::Dmt => "DMT",
-                            _ => "JKR",
-                        }
+                        "Illegal {name} normal model: Poisson's ratio {} must lie strictly between -1 and 1 (the modulus is E / (1 - nu^2)) (sable's check)",
+                        d.poiss
+                    ));
+                }
+                if d.cohesion < 0.0 {
+                    return Err(format!(
+                        "Illegal {name} normal model: the cohesion (surface energy) {} is negative (sable's check)",
+                        d.cohesion
                     ));
                 }
             }
@@ -519,6 +531,13 @@ impl GranularModel {
                 v
             }
             DampingKind::CoeffRestitution => {
+                // (a cohesive normal model is refused below, with LAMMPS's message)
+                if !nk.cohesive() && !(d.damp > 0.0 && d.damp <= 1.0) {
+                    return Err(format!(
+                        "Illegal coeff_restitution damping: the coefficient of restitution {} must be in (0, 1] (its log sets the damping) (sable's check)",
+                        d.damp
+                    ));
+                }
                 let logcor = d.damp.ln();
                 if nk == NormalKind::Hooke {
                     -2.0 * logcor / (PI * PI + logcor * logcor).sqrt()
