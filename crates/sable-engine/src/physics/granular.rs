@@ -532,7 +532,8 @@ impl GranularModel {
             }
             DampingKind::CoeffRestitution => {
                 // (a cohesive normal model is refused below, with LAMMPS's message)
-                if !nk.cohesive() && !(d.damp > 0.0 && d.damp <= 1.0) {
+                let valid = d.damp > 0.0 && d.damp <= 1.0;
+                if !nk.cohesive() && !valid {
                     return Err(format!(
                         "Illegal coeff_restitution damping: the coefficient of restitution {} must be in (0, 1] (its log sets the damping) (sable's check)",
                         d.damp
