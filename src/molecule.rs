@@ -16,12 +16,7 @@
 //! moment first), the orientation quaternion and each atom's displacement in the body frame.
 
 use crate::error::{Diag, Result};
-use crate::rigid_math::{self as mx, Mat3, Quat, Vec3};
-
-/// Moment of inertia factor of a sphere (LAMMPS `SINERTIA`).
-const SINERTIA: f64 = 0.4;
-/// LAMMPS's `EPSILON` of `compute_inertia`: principal moments below it (relative) are zero.
-const EPSILON: f64 = 1.0e-7;
+use crate::rigid_math::{self as mx, Quat, Vec3, SINERTIA};
 
 /// A molecule template with its derived quantities.
 #[derive(Clone, Debug, PartialEq)]
@@ -576,30 +571,13 @@ impl Molecule {
             self.itensor = it;
         }
         let it = self.itensor;
-        let tensor: Mat3 = [
-            [it[0], it[5], it[4]],
-            [it[5], it[1], it[3]],
-            [it[4], it[3], it[2]],
-        ];
-        let (mut inertia, evec) = mx::jacobi3(&tensor, mx::Sort::Decreasing).ok_or_else(|| {
-            Diag::new(format!(
-                "molecule {}: insufficient Jacobi rotations for its inertia tensor (LAMMPS: Insufficient Jacobi rotations for rigid molecule)",
-                self.id
-            ))
-        })?;
-        let ex = [evec[0][0], evec[1][0], evec[2][0]];
-        let ey = [evec[0][1], evec[1][1], evec[2][1]];
-        let mut ez = [evec[0][2], evec[1][2], evec[2][2]];
-        let max = inertia[0].max(inertia[1]).max(inertia[2]);
-        for v in &mut inertia {
-            if *v < EPSILON * max {
-                *v = 0.0;
-            }
-        }
-        let cross = mx::cross3(&ex, &ey);
-        if mx::dot3(&cross, &ez) < 0.0 {
-            ez = [-ez[0], -ez[1], -ez[2]];
-        }
+        let (inertia, ex, ey, ez) = mx::principal_axes(&it, mx::Sort::Decreasing, false)
+            .ok_or_else(|| {
+                Diag::new(format!(
+                    "molecule {}: insufficient Jacobi rotations for its inertia tensor (LAMMPS: Insufficient Jacobi rotations for rigid molecule)",
+                    self.id
+                ))
+            })?;
         self.inertia = inertia;
         self.ex = ex;
         self.ey = ey;

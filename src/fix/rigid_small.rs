@@ -28,7 +28,7 @@ use crate::error::{Diag, Result};
 use crate::fix::{mask, ColumnSpec, FixArgs, FixEntry, FixInfo, FixStyle, StepCtx};
 use crate::molecule::Molecule;
 use crate::pointers::Pointers;
-use crate::rigid_math::{self as mx, Quat, Vec3};
+use crate::rigid_math::{self as mx, Quat, Vec3, SINERTIA};
 use crate::style::{Status, StyleInfo};
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -52,9 +52,7 @@ pub(crate) const ENTRY: FixEntry = FixEntry {
     create,
 };
 
-const SINERTIA: f64 = 0.4;
 const TOLERANCE: f64 = 1.0e-6;
-const EPSILON: f64 = 1.0e-7;
 
 /// The per-atom column of the fix: the owner's atom ID (0: in no body), the displacement in the
 /// body frame, the image flags relative to the body's (LAMMPS `xcmimage`, centred on 0), and
@@ -475,31 +473,12 @@ impl RigidSmall {
         }
         for (k, b) in self.bodies.iter_mut().enumerate() {
             let it = itensor[k];
-            let tensor = [
-                [it[0], it[5], it[4]],
-                [it[5], it[1], it[3]],
-                [it[4], it[3], it[2]],
-            ];
-            let (mut inertia, ev) = mx::jacobi3(&tensor, mx::Sort::Increasing).ok_or_else(|| {
-                Diag::new("insufficient Jacobi rotations for a rigid body (LAMMPS: Insufficient Jacobi rotations for rigid body)")
-            })?;
-            let ex = [ev[0][0], ev[1][0], ev[2][0]];
-            let mut ey = [ev[0][1], ev[1][1], ev[2][1]];
-            let mut ez = [ev[0][2], ev[1][2], ev[2][2]];
-            if self.dimension == 2 && (ez[0].abs() > EPSILON || ez[1].abs() > EPSILON) {
-                inertia.swap(1, 2);
-                std::mem::swap(&mut ey, &mut ez);
-            }
-            let max = inertia[0].max(inertia[1]).max(inertia[2]);
-            for v in &mut inertia {
-                if *v < EPSILON * max {
-                    *v = 0.0;
-                }
-            }
-            let cross = mx::cross3(&ex, &ey);
-            if mx::dot3(&cross, &ez) < 0.0 {
-                ez = [-ez[0], -ez[1], -ez[2]];
-            }
+            let (inertia, ex, ey, ez) =
+                mx::principal_axes(&it, mx::Sort::Increasing, self.dimension == 2).ok_or_else(
+                    || {
+                        Diag::new("insufficient Jacobi rotations for a rigid body (LAMMPS: Insufficient Jacobi rotations for rigid body)")
+                    },
+                )?;
             b.inertia = inertia;
             b.ex = ex;
             b.ey = ey;
