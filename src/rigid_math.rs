@@ -412,6 +412,45 @@ pub fn jacobi3(mat: &Mat3, sort: Sort) -> Option<(Vec3, Mat3)> {
     Some((eval, evec))
 }
 
+/// Moment of inertia factor of a solid sphere (LAMMPS `SINERTIA`), for the finite-size atoms
+/// of a body or molecule.
+pub const SINERTIA: f64 = 0.4;
+/// Moments below this fraction of the largest are zero (LAMMPS `EPSILON` in molecule.cpp and
+/// fix_rigid_small.cpp); also the tolerance of the 2d check on the z axis.
+pub const EPSILON: f64 = 1.0e-7;
+
+/// The principal moments and axes of the inertia tensor given as `xx yy zz yz xz xy`, as
+/// LAMMPS's `Molecule::compute_inertia` and `FixRigidSmall::setup_bodies_static` make them:
+/// `jacobi3` with `sort`, the eigenvectors as columns; with `plane` (a 2d run) the z axis put
+/// third when it is not (moments and axes 1 and 2 swapped); moments below EPSILON of the
+/// largest set to zero; ez turned so that (ex, ey, ez) is right-handed. None when the Jacobi
+/// rotations do not converge.
+pub fn principal_axes(it: &[f64; 6], sort: Sort, plane: bool) -> Option<(Vec3, Vec3, Vec3, Vec3)> {
+    let tensor: Mat3 = [
+        [it[0], it[5], it[4]],
+        [it[5], it[1], it[3]],
+        [it[4], it[3], it[2]],
+    ];
+    let (mut inertia, ev) = jacobi3(&tensor, sort)?;
+    let ex = [ev[0][0], ev[1][0], ev[2][0]];
+    let mut ey = [ev[0][1], ev[1][1], ev[2][1]];
+    let mut ez = [ev[0][2], ev[1][2], ev[2][2]];
+    if plane && (ez[0].abs() > EPSILON || ez[1].abs() > EPSILON) {
+        inertia.swap(1, 2);
+        std::mem::swap(&mut ey, &mut ez);
+    }
+    let max = inertia[0].max(inertia[1]).max(inertia[2]);
+    for v in &mut inertia {
+        if *v < EPSILON * max {
+            *v = 0.0;
+        }
+    }
+    if dot3(&cross3(&ex, &ey), &ez) < 0.0 {
+        ez = [-ez[0], -ez[1], -ez[2]];
+    }
+    Some((inertia, ex, ey, ez))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -450,43 +489,4 @@ mod tests {
             assert!((a[k] - b[k]).abs() < 1e-14);
         }
     }
-}
-
-/// Moment of inertia factor of a solid sphere (LAMMPS `SINERTIA`), for the finite-size atoms
-/// of a body or molecule.
-pub const SINERTIA: f64 = 0.4;
-/// Moments below this fraction of the largest are zero (LAMMPS `EPSILON` in molecule.cpp and
-/// fix_rigid_small.cpp); also the tolerance of the 2d check on the z axis.
-pub const EPSILON: f64 = 1.0e-7;
-
-/// The principal moments and axes of the inertia tensor given as `xx yy zz yz xz xy`, as
-/// LAMMPS's `Molecule::compute_inertia` and `FixRigidSmall::setup_bodies_static` make them:
-/// `jacobi3` with `sort`, the eigenvectors as columns; with `plane` (a 2d run) the z axis put
-/// third when it is not (moments and axes 1 and 2 swapped); moments below EPSILON of the
-/// largest set to zero; ez turned so that (ex, ey, ez) is right-handed. None when the Jacobi
-/// rotations do not converge.
-pub fn principal_axes(it: &[f64; 6], sort: Sort, plane: bool) -> Option<(Vec3, Vec3, Vec3, Vec3)> {
-    let tensor: Mat3 = [
-        [it[0], it[5], it[4]],
-        [it[5], it[1], it[3]],
-        [it[4], it[3], it[2]],
-    ];
-    let (mut inertia, ev) = jacobi3(&tensor, sort)?;
-    let ex = [ev[0][0], ev[1][0], ev[2][0]];
-    let mut ey = [ev[0][1], ev[1][1], ev[2][1]];
-    let mut ez = [ev[0][2], ev[1][2], ev[2][2]];
-    if plane && (ez[0].abs() > EPSILON || ez[1].abs() > EPSILON) {
-        inertia.swap(1, 2);
-        std::mem::swap(&mut ey, &mut ez);
-    }
-    let max = inertia[0].max(inertia[1]).max(inertia[2]);
-    for v in &mut inertia {
-        if *v < EPSILON * max {
-            *v = 0.0;
-        }
-    }
-    if dot3(&cross3(&ex, &ey), &ez) < 0.0 {
-        ez = [-ez[0], -ez[1], -ez[2]];
-    }
-    Some((inertia, ex, ey, ez))
 }

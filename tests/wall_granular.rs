@@ -93,34 +93,11 @@ fn deck(wall: &str, steps: usize) -> String {
 
 /// Run `deck` with `data` as data.beads through LAMMPS and sable; None without LAMMPS.
 fn both(name: &str, deck: &str, data: &str) -> Option<(Run, Run)> {
-    let lmp = lammps()?;
-    let mut out = Vec::new();
-    for who in ["lammps", "sable"] {
-        let dir = fresh_dir(&format!("wall-granular-{name}-{who}"));
-        std::fs::write(dir.join("in.deck"), deck).unwrap();
-        std::fs::write(dir.join("data.beads"), data).unwrap();
-        let mut c = if who == "lammps" {
-            Command::new(&lmp)
-        } else {
-            Command::new(env!("CARGO_BIN_EXE_sable"))
-        };
-        let o = c
-            .args(["-in", "in.deck", "-log", "log.lammps"])
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        let r = Run {
-            dir,
-            stdout: String::from_utf8_lossy(&o.stdout).to_string(),
-            stderr: String::from_utf8_lossy(&o.stderr).to_string(),
-            ok: o.status.success(),
-        };
-        assert!(r.ok, "{who} failed on {name}:\n{}\n{}", r.stdout, r.stderr);
-        out.push(r);
-    }
-    let s = out.pop().unwrap();
-    let l = out.pop().unwrap();
-    Some((l, s))
+    both_ok(
+        &format!("wall-granular-{name}"),
+        deck,
+        &[("data.beads", data)],
+    )
 }
 
 /// What the run did: (steps with a wall force on some bead, contacts that broke, beads with

@@ -189,6 +189,15 @@ fn create(sim: &mut dyn Pointers, f: &FixArgs) -> Result<Box<dyn FixStyle>> {
 }
 
 /// LAMMPS `Domain::unmap` with relative image flags.
+/// The image counts of atom `i`, as the fix's column keeps them.
+fn ximg(col: &[f64], i: usize) -> [f64; 3] {
+    [
+        col[i * W + XIMG],
+        col[i * W + XIMG + 1],
+        col[i * W + XIMG + 2],
+    ]
+}
+
 fn unmap(x: &V3, img: [f64; 3], prd: &V3) -> Vec3 {
     [
         x.x + img[0] * prd.x,
@@ -402,13 +411,6 @@ impl RigidSmall {
             b.mass = 0.0;
             b.natoms = 0;
         }
-        let ximg = |col: &[f64], i: usize| {
-            [
-                col[i * W + XIMG],
-                col[i * W + XIMG + 1],
-                col[i * W + XIMG + 2],
-            ]
-        };
         for i in 0..n {
             let bi = self.atom2body[i];
             if bi < 0 {
@@ -576,12 +578,7 @@ impl RigidSmall {
             b.vcm[0] += v.x * m;
             b.vcm[1] += v.y * m;
             b.vcm[2] += v.z * m;
-            let img = [
-                col[i * W + XIMG],
-                col[i * W + XIMG + 1],
-                col[i * W + XIMG + 2],
-            ];
-            let u = unmap(&atoms.x[i], img, &prd);
+            let u = unmap(&atoms.x[i], ximg(col, i), &prd);
             let (dx, dy, dz) = (u[0] - b.xcm[0], u[1] - b.xcm[1], u[2] - b.xcm[2]);
             b.angmom[0] += dy * m * v.z - dz * m * v.y;
             b.angmom[1] += dz * m * v.x - dx * m * v.z;
@@ -628,12 +625,7 @@ impl RigidSmall {
             b.fcm[0] += f.x;
             b.fcm[1] += f.y;
             b.fcm[2] += f.z;
-            let img = [
-                col[i * W + XIMG],
-                col[i * W + XIMG + 1],
-                col[i * W + XIMG + 2],
-            ];
-            let u = unmap(&atoms.x[i], img, &prd);
+            let u = unmap(&atoms.x[i], ximg(col, i), &prd);
             let (dx, dy, dz) = (u[0] - b.xcm[0], u[1] - b.xcm[1], u[2] - b.xcm[2]);
             b.torque[0] += dy * f.z - dz * f.y;
             b.torque[1] += dz * f.x - dx * f.z;
@@ -697,11 +689,7 @@ impl RigidSmall {
                 x[2] = 0.0;
                 v[2] = 0.0;
             }
-            let img = [
-                col[i * W + XIMG],
-                col[i * W + XIMG + 1],
-                col[i * W + XIMG + 2],
-            ];
+            let img = ximg(col, i);
             x[0] += b.xcm[0] - img[0] * prd.x;
             x[1] += b.xcm[1] - img[1] * prd.y;
             x[2] += b.xcm[2] - img[2] * prd.z;

@@ -223,3 +223,39 @@ pub fn lammps() -> Option<PathBuf> {
     eprintln!("LAMMPS not available: test skipped");
     None
 }
+
+/// Run `deck` (as in.deck, with the files `(name, text)` beside it) through LAMMPS and then
+/// sable, each in its own fresh folder `{name}-lammps`, `{name}-sable`, with `-log log.lammps`;
+/// each must succeed. None without LAMMPS (which fails instead under CI=true, see [`lammps`]).
+pub fn both_ok(name: &str, deck: &str, files: &[(&str, &str)]) -> Option<(Run, Run)> {
+    let lmp = lammps()?;
+    let mut out = Vec::new();
+    for who in ["lammps", "sable"] {
+        let dir = fresh_dir(&format!("{name}-{who}"));
+        std::fs::write(dir.join("in.deck"), deck).unwrap();
+        for (f, text) in files {
+            std::fs::write(dir.join(f), text).unwrap();
+        }
+        let mut c = if who == "lammps" {
+            Command::new(&lmp)
+        } else {
+            Command::new(env!("CARGO_BIN_EXE_sable"))
+        };
+        let o = c
+            .args(["-in", "in.deck", "-log", "log.lammps"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        let r = Run {
+            dir,
+            stdout: String::from_utf8_lossy(&o.stdout).to_string(),
+            stderr: String::from_utf8_lossy(&o.stderr).to_string(),
+            ok: o.status.success(),
+        };
+        assert!(r.ok, "{who} failed on {name}:\n{}\n{}", r.stdout, r.stderr);
+        out.push(r);
+    }
+    let s = out.pop().unwrap();
+    let l = out.pop().unwrap();
+    Some((l, s))
+}

@@ -200,13 +200,7 @@ pub fn pair_compute(
             v: &atoms.v,
             omega: &atoms.omega,
             radius: &atoms.radius,
-            // the mass of an atom in a contact: its rigid body's, when it is in one (LAMMPS
-            // `mass_rigid`)
-            rmass: if mass_rigid.len() == atoms.len() {
-                mass_rigid
-            } else {
-                &atoms.rmass
-            },
+            rmass: contact_masses(&atoms.rmass, mass_rigid),
             pi: &nl.pi,
             j: &nl.j,
             shift: &nl.shift,
@@ -317,12 +311,7 @@ pub fn granular_compute(
             v: &atoms.v,
             omega: &atoms.omega,
             radius: &atoms.radius,
-            // as pair_compute: a rigid body's mass for its atoms (LAMMPS `mass_rigid`)
-            rmass: if mass_rigid.len() == atoms.len() {
-                mass_rigid
-            } else {
-                &atoms.rmass
-            },
+            rmass: contact_masses(&atoms.rmass, mass_rigid),
             pi: &nl.pi,
             j: &nl.j,
             shift: &nl.shift,
@@ -621,5 +610,15 @@ fn per_atom_chunks<F>(
         body(0, f, t);
     } else {
         body(0, f, &mut []);
+    }
+}
+
+/// The mass of each atom in its contacts: its rigid body's when it is in one (LAMMPS
+/// `mass_rigid`, [`crate::system::System::mass_rigid`], empty without rigid bodies), else its own.
+fn contact_masses<'a>(rmass: &'a [f64], mass_rigid: &'a [f64]) -> &'a [f64] {
+    if mass_rigid.len() == rmass.len() {
+        mass_rigid
+    } else {
+        rmass
     }
 }
