@@ -744,11 +744,7 @@ impl Pour {
         } else {
             None
         };
-        if self.ninserted < self.params.n_insert {
-            self.next_step += self.nfreq as i64;
-        } else {
-            self.next_step = 0;
-        }
+        self.schedule_next();
 
         Insertion {
             step,
@@ -880,11 +876,7 @@ impl Pour {
         self.ninserted += nsuccess;
         self.next_id_base += seq as i64;
         let warning = (nsuccess < nnew).then(|| "Fewer insertions than requested".to_string());
-        if self.ninserted < self.params.n_insert {
-            self.next_step += self.nfreq as i64;
-        } else {
-            self.next_step = 0;
-        }
+        self.schedule_next();
         Insertion {
             step,
             performed: true,
@@ -896,6 +888,16 @@ impl Pour {
             n_near,
             attempts: attempt as i64,
             warning,
+        }
+    }
+
+    /// The next event nfreq steps on, or none once every bead is in (end of LAMMPS's
+    /// `pre_exchange`).
+    fn schedule_next(&mut self) {
+        if self.ninserted < self.params.n_insert {
+            self.next_step += self.nfreq as i64;
+        } else {
+            self.next_step = 0;
         }
     }
 
